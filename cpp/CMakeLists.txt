@@ -1,0 +1,17 @@
+# One static library per layer; each layer's folder lists its own sources.
+# Layers (docs/architecture.md): model <- plant <- control <- io/rt.
+set(SOFTGRIP_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+function(softgrip_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(softgrip_${name} STATIC ${L_SOURCES})
+  target_include_directories(softgrip_${name} PUBLIC ${SOFTGRIP_INCLUDE_DIR})
+  target_link_libraries(softgrip_${name} PUBLIC Eigen3::Eigen ${L_DEPS})
+  target_compile_options(softgrip_${name} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+foreach(layer model plant control io)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
+    add_subdirectory(src/${layer})
+  endif()
+endforeach()

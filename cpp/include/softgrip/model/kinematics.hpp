@@ -1,0 +1,45 @@
+// PCC kinematics of an n-segment finger (thesis section 4.1; DESIGN.md section 3).
+//
+// Segment i (0-based here, 1-based in the thesis) with length L_i and bending angle q_i has,
+// in its own base frame, the centre line p(s) = (L/q)(1 - cos(q s/L), sin(q s/L)). Frames chain
+// with phi_i = q_0 + ... + q_{i-1} and R(phi) = [[cos, sin], [-sin, cos]] (angles from +y
+// towards +x). Eq. (3-3) as printed does not chain into one smooth curve; this is the
+// consistent form (tested against the integrated centre line).
+#pragma once
+
+#include "softgrip/model/finger_data.hpp"
+
+namespace softgrip {
+
+/// R(phi): rotation of a vector by phi from +y towards +x.
+inline Mat2 rotation(double phi) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  Mat2 R;
+  R << c, s, -s, c;
+  return R;
+}
+
+/// Positions and Jacobians at configuration q [rad], shape (n).
+/// Writes data.phi_base, seg_*, base, com, tip, tip_angle, J_tip, J_com.
+template <int N>
+void computeKinematics(const FingerModelT<N>& model, FingerDataT<N>& data,
+                       const Vec<N>& q);
+
+/// Time derivatives of the Jacobians at (q, dq) [rad, rad/s]; requires computeKinematics(q)
+/// first (it uses the second derivatives stored there). Writes data.dJ_tip and data.dJ_com.
+template <int N>
+void computeKinematicsDerivatives(const FingerModelT<N>& model, FingerDataT<N>& data,
+                                  const Vec<N>& dq);
+
+/// Kinematic regressor Y_k(q), 2 x n: tip = Y_k(q) * L, linear in the lengths (chapter 6).
+template <int N>
+Mat2N<N> kinematicRegressor(const Vec<N>& q);
+
+/// Point at arc length fraction u in [0, 1] of segment i (0-based) after computeKinematics.
+template <int N>
+Vec2 centreLinePoint(const FingerModelT<N>& model, const FingerDataT<N>& data,
+                     const Vec<N>& q, int segment, double u);
+
+}  // namespace softgrip
+
+#include "softgrip/model/kinematics.hxx"

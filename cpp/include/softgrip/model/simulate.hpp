@@ -1,0 +1,49 @@
+// Open-loop simulation of a bare finger over a whole trajectory in one call (the engine
+// behind softgrip.simulate). Pressures and tip forces are given per step (held over it).
+#pragma once
+
+#include <stdexcept>
+
+#include "softgrip/model/rk4.hpp"
+
+namespace softgrip {
+
+/// Trajectory of n_steps + 1 states. Row k of q/dq is the state at t = k dt.
+struct Trajectory {
+  Eigen::VectorXd t;
+  Eigen::MatrixXd q, dq;  ///< (n_steps + 1) x n
+};
+
+/// pressure: n_steps x n [bar] (row k held over step k); f_ext: n_steps x 2 [N] or empty.
+/// @throw std::invalid_argument on wrong shapes or a non-positive dt.
+template <int N>
+Trajectory simulateOpenLoop(const FingerModelT<N>& model, const Vec<N>& q0, const Vec<N>& dq0,
+                            const Eigen::MatrixXd& pressure, const Eigen::MatrixXd& f_ext,
+                            double dt) {
+  const int n = model.n();
+  const Eigen::Index steps = pressure.rows();
+  if (!(dt > 0.0)) throw std::invalid_argument("simulate: dt must be > 0");
+  if (pressure.cols() != n) throw std::invalid_argument("simulate: pressure needs n columns");
+  if (f_ext.size() != 0 && (f_ext.rows() != steps || f_ext.cols() != 2))
+    throw std::invalid_argument("simulate: f_ext must be n_steps x 2");
+  FingerDataT<N> data(model);
+  Rk4T<N> rk4(n);
+  FingerStateT<N> x{q0, dq0};
+  Trajectory out;
+  out.t = Eigen::VectorXd::LinSpaced(steps + 1, 0.0, dt * static_cast<double>(steps));
+  out.q.resize(steps + 1, n);
+  out.dq.resize(steps + 1, n);
+  out.q.row(0) = x.q.transpose();
+  out.dq.row(0) = x.dq.transpose();
+  Vec<N> p(n);
+  for (Eigen::Index k = 0; k < steps; ++k) {
+    p = pressure.row(k).transpose();
+    const Vec2 f = f_ext.size() ? Vec2(f_ext(k, 0), f_ext(k, 1)) : Vec2::Zero();
+    rk4.step(model, data, x, p, f, dt);
+    out.q.row(k + 1) = x.q.transpose();
+    out.dq.row(k + 1) = x.dq.transpose();
+  }
+  return out;
+}
+
+}  // namespace softgrip
