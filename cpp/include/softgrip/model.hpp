@@ -8,3 +8,4 @@
 #include "softgrip/model/regressor.hpp"
 #include "softgrip/model/rk4.hpp"
 #include "softgrip/model/simulate.hpp"
+#include "softgrip/model/stability.hpp"

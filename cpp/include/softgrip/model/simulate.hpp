@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "softgrip/model/rk4.hpp"
+#include "softgrip/model/stability.hpp"
 
 namespace softgrip {
 
@@ -15,17 +16,21 @@ struct Trajectory {
 };
 
 /// pressure: n_steps x n [bar] (row k held over step k); f_ext: n_steps x 2 [N] or empty.
+/// Each step of dt [s] is split into `substeps` RK4 steps (0: chosen by rk4Substeps).
 /// @throw std::invalid_argument on wrong shapes or a non-positive dt.
 template <int N>
 Trajectory simulateOpenLoop(const FingerModelT<N>& model, const Vec<N>& q0, const Vec<N>& dq0,
                             const Eigen::MatrixXd& pressure, const Eigen::MatrixXd& f_ext,
-                            double dt) {
+                            double dt, int substeps = 0) {
   const int n = model.n();
   const Eigen::Index steps = pressure.rows();
   if (!(dt > 0.0)) throw std::invalid_argument("simulate: dt must be > 0");
   if (pressure.cols() != n) throw std::invalid_argument("simulate: pressure needs n columns");
   if (f_ext.size() != 0 && (f_ext.rows() != steps || f_ext.cols() != 2))
     throw std::invalid_argument("simulate: f_ext must be n_steps x 2");
+  if (substeps < 0) throw std::invalid_argument("simulate: substeps must be >= 0");
+  if (substeps == 0) substeps = rk4Substeps(model, q0, dt);
+  const double h = dt / substeps;
   FingerDataT<N> data(model);
   Rk4T<N> rk4(n);
   FingerStateT<N> x{q0, dq0};
@@ -39,7 +44,7 @@ Trajectory simulateOpenLoop(const FingerModelT<N>& model, const Vec<N>& q0, cons
   for (Eigen::Index k = 0; k < steps; ++k) {
     p = pressure.row(k).transpose();
     const Vec2 f = f_ext.size() ? Vec2(f_ext(k, 0), f_ext(k, 1)) : Vec2::Zero();
-    rk4.step(model, data, x, p, f, dt);
+    for (int s = 0; s < substeps; ++s) rk4.step(model, data, x, p, f, h);
     out.q.row(k + 1) = x.q.transpose();
     out.dq.row(k + 1) = x.dq.transpose();
   }

@@ -1,0 +1,13 @@
+# C++ benchmarks: plain executables that print medians (not CTest tests).
+file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${_bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE softgrip_model)
+  foreach(layer plant control io)
+    if(TARGET softgrip_${layer})
+      target_link_libraries(${name} PRIVATE softgrip_${layer})
+    endif()
+  endforeach()
+endforeach()

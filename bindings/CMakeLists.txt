@@ -1,0 +1,11 @@
+find_package(pybind11 CONFIG REQUIRED)
+# One bind_<layer>.cpp per layer; module.cpp only calls them.
+file(GLOB _bind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bind_*.cpp)
+pybind11_add_module(_core module.cpp ${_bind_sources})
+target_link_libraries(_core PRIVATE softgrip_model)
+foreach(layer plant control io)
+  if(TARGET softgrip_${layer})
+    target_link_libraries(_core PRIVATE softgrip_${layer})
+  endif()
+endforeach()
+install(TARGETS _core LIBRARY DESTINATION .)

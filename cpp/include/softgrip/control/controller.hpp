@@ -1,0 +1,44 @@
+// The one controller interface of softgrip (libfranka style: the loop owns time, the
+// controller maps a measurement and a reference to a command). The same object runs in
+// simulation (closed-loop simulator) and on the rig (softgrip-rig's RigLoop).
+#pragma once
+
+#include <string>
+
+#include "softgrip/model/types.hpp"
+
+namespace softgrip {
+
+/// What the controller sees each period: the rig's sensor readings after calibration.
+template <int N>
+struct MeasurementT {
+  double t = 0.0;  ///< time since start [s]
+  Vec<N> q;        ///< measured bending angles (flex sensors) [rad]
+  Vec<N> p;        ///< measured chamber pressures [bar]
+};
+
+/// Desired bending angles and their first two time derivatives.
+template <int N>
+struct ReferenceT {
+  Vec<N> q, dq, ddq;  ///< [rad], [rad/s], [rad/s^2]
+};
+
+/// Why a controller commanded what it did; the supervisor vents on anything but Ok.
+enum class ControllerFault { Ok = 0, NonFiniteMeasurement, NonFiniteReference };
+
+/// Interface of every bending-angle controller. step() must not allocate.
+template <int N>
+class ControllerT {
+ public:
+  virtual ~ControllerT() = default;
+  /// Forget all internal state (integrators, estimates) and start from this measurement.
+  virtual void reset(const MeasurementT<N>& m) = 0;
+  /// One control period: returns chamber pressure commands [bar], in [0, p_max].
+  /// dt [s] is the time since the previous call (the nominal period on the first call).
+  virtual const Vec<N>& step(double dt, const MeasurementT<N>& m, const ReferenceT<N>& r) = 0;
+  /// Fault raised by the last step (non-finite input -> zero pressure and a fault).
+  virtual ControllerFault fault() const = 0;
+  virtual std::string name() const = 0;
+};
+
+}  // namespace softgrip
