@@ -1,0 +1,118 @@
+// Adaptive-sliding bending-angle controller with external-force estimation (thesis section
+// 5.1, eqs. 4-2 to 4-9, after Slotine & Li), gains of Table 4.1 as defaults.
+//
+//   dq_r  = dq_d - Lambda (q - q_d)                       (4-3)
+//   s     = dq - dq_r = D_dq + Lambda D_q                 (4-2, 4-14), D_q = q - q_d
+//   tau   = Y_d(q, dq, dq_r, ddq_r) theta_hat - Kv D_dq - Kp D_q - J^T F_hat     (4-7)
+//   F_hat'     =  P^-1 J s                                (4-8)
+//   theta_hat' = -Ld Y_d^T s                              (4-9)
+//   p     = clip(tau ./ alpha_hat, 0, p_max)
+//
+// With the model  M ddq + (C + D) dq + G + K q = tau + J^T F  and the errors
+// Dtheta = theta - theta_hat, DF = F - F_hat (the convention of eqs. 4-10/4-12), the
+// Lyapunov function (4-11)
+//   V = 1/2 s^T M s + 1/2 Dtheta^T Ld^-1 Dtheta + 1/2 D_q^T (Kp + Lambda Kv) D_q
+//       + 1/2 DF^T P DF
+// has  V' = -D_dq^T Kv D_dq - D_q^T Lambda Kp D_q - s^T D s <= 0  exactly with the printed
+// signs of 4-7, 4-8 and 4-9 (docs/control.md derives it). What the thesis does not cover, and
+// this implementation adds:
+// - projection: theta_hat is kept in a box [theta_min, theta_max] (masses, stiffness,
+//   damping >= 0 by default; upper bound a multiple of the initial estimate) and F_hat in
+//   |F_hat_j| <= force_limit, so noise cannot drive the estimates away (projection onto a box
+//   containing the true parameters never increases V);
+// - anti-windup: while segment i is clipped and s_i asks for more of the clipped direction,
+//   s_i is zeroed in both adaptation laws (the estimates cannot learn from torque that was not
+//   applied);
+// - velocity: dq is the filtered derivative of the measured angle (the rig has none), or the
+//   measurement's dq when it has one.
+#pragma once
+
+#include "softgrip/control/controller.hpp"
+#include "softgrip/control/pressure_allocation.hpp"
+#include "softgrip/control/velocity_filter.hpp"
+#include "softgrip/model/regressor.hpp"
+
+namespace softgrip {
+
+/// Gains and settings (Table 4.1 for Kv, Kp, Ld, Lambda). Vectors of size 1 apply to all.
+struct AdaptiveSlidingGains {
+  Eigen::VectorXd Kv = Eigen::VectorXd::Constant(1, 0.002);   ///< [N m s/rad], n entries
+  Eigen::VectorXd Kp = Eigen::VectorXd::Constant(1, 0.015);   ///< [N m/rad], n entries
+  Eigen::VectorXd Lambda = Eigen::VectorXd::Constant(1, 10.0);  ///< [1/s], n entries
+  /// Parameter adaptation gain Ld, 1 or 3n entries (order of theta_d: masses, K, D).
+  Eigen::VectorXd Ld = Eigen::VectorXd::Constant(1, 0.001);
+  /// Force adaptation gain P^-1 [N/m] (F_hat' [N/s] = P^-1 J s [m/s]), 1 or 2 entries.
+  /// Not in the thesis; chosen so that a 0.2 N contact force is learnt within ~0.3 s at the
+  /// tip-speed errors of the constrained experiment (docs/control.md).
+  Eigen::VectorXd force_gain = Eigen::VectorXd::Constant(1, 50.0);
+  bool adapt_parameters = true;
+  bool estimate_force = true;
+  double force_limit = 2.0;         ///< |F_hat_x|, |F_hat_y| <= force_limit [N]
+  Eigen::VectorXd theta_min;        ///< lower bounds (3n), empty: all 0
+  Eigen::VectorXd theta_max;        ///< upper bounds (3n), empty: theta_max_factor * initial
+  double theta_max_factor = 5.0;
+  double velocity_cutoff_hz = 20.0; ///< corner of the velocity filter [Hz]
+  double p_max = 2.0;               ///< upper pressure limit [bar]
+};
+
+template <int N>
+class AdaptiveSlidingControllerT final : public ControllerT<N> {
+ public:
+  /// estimate: the controller's model. Lengths, gravity and alpha are taken as known; its
+  /// masses, stiffness and damping are the initial parameter estimate theta_hat(0).
+  /// @throw std::invalid_argument on a gain of the wrong size or sign, or bounds that do not
+  /// contain the initial estimate.
+  AdaptiveSlidingControllerT(const FingerModelT<N>& estimate,
+                             const AdaptiveSlidingGains& gains = AdaptiveSlidingGains());
+
+  void reset(const MeasurementT<N>& m) override;
+  const Vec<N>& step(double dt, const MeasurementT<N>& m, const ReferenceT<N>& r) override;
+  ControllerFault fault() const override { return fault_; }
+  std::string name() const override { return "adaptive_sliding"; }
+  const SignalSet& signals() const override { return signals_; }
+  int n() const override { return model_.n(); }
+
+  const ThetaVec<N>& thetaHat() const { return theta_hat_; }  ///< [masses, K, D]
+  const Vec2& forceHat() const { return f_hat_; }             ///< F_hat [N], base frame
+  const Vec<N>& slidingVariable() const { return s_; }        ///< s [rad/s]
+  const Vec<N>& torque() const { return tau_; }               ///< commanded torque [N m]
+  /// 1/2 s^T M_hat s + 1/2 D_q^T (Kp + Lambda Kv) D_q: the part of V (4-11) the controller
+  /// can evaluate (it knows neither M nor the parameter and force errors) [J].
+  double lyapunovEstimate() const { return v_hat_; }
+
+  /// The full Lyapunov function (4-11) [J] for a known truth (analysis and tests): true M,
+  /// theta and tip force f_true [N], state (q, dq), reference r, and this controller's
+  /// current estimates and gains.
+  double lyapunov(const FingerModelT<N>& truth, const Vec<N>& q, const Vec<N>& dq,
+                  const ReferenceT<N>& r, const Vec2& f_true) const;
+
+  const Vec<N>& Kv() const { return Kv_; }
+  const Vec<N>& Kp() const { return Kp_; }
+  const Vec<N>& Lambda() const { return Lambda_; }
+
+ private:
+  void publishSignals(const Vec<N>& dq_hat);
+
+  FingerModelT<N> model_;
+  mutable FingerDataT<N> data_;
+  Vec<N> Kv_, Kp_, Lambda_;
+  ThetaVec<N> Ld_, theta0_, theta_min_, theta_max_, theta_hat_;
+  Vec2 Lf_ = Vec2::Constant(50.0), f_hat_ = Vec2::Zero();
+  bool adapt_parameters_, estimate_force_;
+  double force_limit_;
+  PressureAllocationT<N> alloc_;
+  VelocityFilterT<N> filter_;
+  Vec<N> dqr_, ddqr_, s_, s_eff_, eq_, edq_, tau_;
+  ThetaVec<N> ytheta_;
+  double v_hat_ = 0.0;
+  ControllerFault fault_ = ControllerFault::Ok;
+  SignalSet signals_;
+};
+
+using AdaptiveSlidingController2 = AdaptiveSlidingControllerT<2>;
+using AdaptiveSlidingController = AdaptiveSlidingControllerT<Dynamic>;
+
+extern template class AdaptiveSlidingControllerT<2>;
+extern template class AdaptiveSlidingControllerT<Dynamic>;
+
+}  // namespace softgrip

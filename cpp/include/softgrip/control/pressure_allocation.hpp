@@ -1,0 +1,87 @@
+// Torque-to-pressure allocation shared by every bending-angle controller: the actuators are
+// unidirectional chambers, so a commanded torque tau_i [N m] becomes p_i = tau_i / alpha_hat_i
+// [bar] clipped to [0, p_max] (eq. 3-19: tau = alpha .* p). The controller needs to know
+// which way each segment was clipped to stop its integrators and adaptation laws from
+// winding up.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "softgrip/model/types.hpp"
+
+namespace softgrip {
+
+/// Which bound a segment's command hit in the last allocation.
+enum class Saturation : signed char { Low = -1, None = 0, High = 1 };
+
+template <int N>
+class PressureAllocationT {
+ public:
+  PressureAllocationT() = default;
+  /// alpha_hat [N m/bar] > 0 per segment, p_max [bar] > 0.
+  /// @throw std::invalid_argument naming the offending value.
+  PressureAllocationT(const Vec<N>& alpha_hat, double p_max)
+      : alpha_(alpha_hat), p_max_(p_max), p_(Vec<N>::Zero(alpha_hat.size())) {
+    for (Eigen::Index i = 0; i < alpha_.size(); ++i)
+      if (!(alpha_[i] > 0.0) || !std::isfinite(alpha_[i]))
+        throw std::invalid_argument("pressure allocation: alpha_hat[" + std::to_string(i) +
+                                    "] = " + std::to_string(alpha_[i]) + ", expected > 0");
+    if (!(p_max > 0.0) || !std::isfinite(p_max))
+      throw std::invalid_argument("pressure allocation: p_max = " + std::to_string(p_max) +
+                                  " bar, expected > 0");
+    if (alpha_.size() > kMaxSegments)
+      throw std::invalid_argument("pressure allocation: at most " + std::to_string(kMaxSegments) +
+                                  " segments");
+    sat_.fill(Saturation::None);
+  }
+
+  /// p = clip(tau ./ alpha_hat, 0, p_max) [bar]; records the saturation of each segment.
+  const Vec<N>& allocate(const Vec<N>& tau) {
+    for (Eigen::Index i = 0; i < p_.size(); ++i) {
+      const double p = tau[i] / alpha_[i];
+      if (p <= 0.0) {
+        p_[i] = 0.0;
+        sat_[std::size_t(i)] = p < 0.0 ? Saturation::Low : Saturation::None;
+      } else if (p >= p_max_) {
+        p_[i] = p_max_;
+        sat_[std::size_t(i)] = p > p_max_ ? Saturation::High : Saturation::None;
+      } else {
+        p_[i] = p;
+        sat_[std::size_t(i)] = Saturation::None;
+      }
+    }
+    return p_;
+  }
+
+  /// All-zero command (venting), clears the saturation flags.
+  const Vec<N>& zero() {
+    p_.setZero();
+    sat_.fill(Saturation::None);
+    return p_;
+  }
+
+  /// True when pushing segment i further in the direction `sign` (+1: more torque) would
+  /// only deepen the clipping: the condition under which integrators must hold.
+  bool blocks(Eigen::Index i, double sign) const {
+    const Saturation s = sat_[std::size_t(i)];
+    return (s == Saturation::High && sign > 0.0) || (s == Saturation::Low && sign < 0.0);
+  }
+
+  Saturation saturation(Eigen::Index i) const { return sat_[std::size_t(i)]; }
+  const Vec<N>& command() const { return p_; }
+  const Vec<N>& alpha() const { return alpha_; }
+  double pMax() const { return p_max_; }
+
+ private:
+  static constexpr int kMaxSegments = 16;  // fixed storage for the flags (no allocation)
+  Vec<N> alpha_;
+  double p_max_ = 2.0;
+  Vec<N> p_;
+  std::array<Saturation, kMaxSegments> sat_{};
+};
+
+}  // namespace softgrip

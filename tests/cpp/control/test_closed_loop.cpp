@@ -1,0 +1,62 @@
+#include <gtest/gtest.h>
+
+#include "test_helpers.hpp"
+
+using namespace softgrip;
+
+namespace {
+// A controller that replays a fixed pressure: the closed loop then is an open-loop run.
+class ConstantPressure final : public ControllerT<2> {
+ public:
+  explicit ConstantPressure(const Vec2& p) : p_(p) {}
+  void reset(const MeasurementT<2>&) override {}
+  const Vec2& step(double, const MeasurementT<2>&, const ReferenceT<2>&) override { return p_; }
+  ControllerFault fault() const override { return ControllerFault::Ok; }
+  std::string name() const override { return "constant"; }
+  const SignalSet& signals() const override { return signals_; }
+  int n() const override { return 2; }
+
+ private:
+  Vec2 p_;
+  SignalSet signals_;
+};
+}  // namespace
+
+TEST(ClosedLoop, WithAConstantCommandMatchesTheOpenLoopSimulation) {
+  const FingerModel2 truth = FingerModel2::thesis();
+  IdealRig2 rig(truth);
+  ConstantPressure c(Vec2(0.8, 0.5));
+  SinusoidReference2 ref(Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), Vec2::Zero());
+  const auto log = simulateClosedLoop<2>(rig, c, ref, 0.5, Vec2(0.1, 0.2));
+  ASSERT_EQ(log.t.size(), 500);
+  Eigen::MatrixXd P(500, 2);
+  P.col(0).setConstant(0.8);
+  P.col(1).setConstant(0.5);
+  const Trajectory tr = simulateOpenLoop<2>(truth, Vec2(0.1, 0.2), Vec2::Zero(), P,
+                                            Eigen::MatrixXd(), 1e-3, rig.substeps());
+  for (Eigen::Index k = 0; k < 500; k += 50) {
+    EXPECT_NEAR(log.t[k], tr.t[k], 1e-12);
+    EXPECT_NEAR(log.q(k, 0), tr.q(k, 0), 1e-12);
+    EXPECT_NEAR(log.q(k, 1), tr.q(k, 1), 1e-12);
+  }
+  EXPECT_EQ(log.p_cmd(10, 0), 0.8);
+}
+
+TEST(ClosedLoop, PidTracksTheThesisPidReferenceOnTheExactModel) {
+  IdealRig2 rig(FingerModel2::thesis());
+  PidController2 c(FingerModel2::thesis().alpha);
+  SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(3.0, 3.0), Vec2(0.0, 1.57));
+  const auto log = simulateClosedLoop<2>(rig, c, ref, 8.0, Vec2(0.0, 0.0));
+  EXPECT_TRUE(log.q.allFinite());
+  const Eigen::MatrixXd e = (log.q - log.q_ref).bottomRows(4000);
+  EXPECT_LT(softgrip::test::rms(e.col(0)), 0.1);
+  EXPECT_LT(softgrip::test::rms(e.col(1)), 0.1);
+  EXPECT_EQ(log.signal_names.size(), std::size_t(log.signals.cols()));
+}
+
+TEST(ClosedLoop, RefusesMismatchedSizes) {
+  IdealRig2 rig(FingerModel2::thesis());
+  PidController2 c(FingerModel2::thesis().alpha);
+  SinusoidReference2 ref(Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), Vec2::Zero());
+  EXPECT_THROW(simulateClosedLoop<2>(rig, c, ref, -1.0, Vec2::Zero()), std::invalid_argument);
+}
