@@ -1,0 +1,82 @@
+// VirtualRigConfig: every number the virtual rig assumes about the hardware (DESIGN.md
+// section 5), each a documented default that a config can change. Units: SI, pressure in bar.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "softgrip/model/types.hpp"
+
+namespace softgrip {
+
+/// Thrown for a configuration value that makes no physical sense; the message names the key.
+class InvalidRigConfig : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// A compliant ("resilient") obstacle: the half-plane behind a line through `point` with
+/// outward unit normal `normal` (pointing into free space). Penalty contact on the fingertip:
+/// with penetration d = -normal.(tip - point) > 0 the tip feels
+///   f = normal * max(0, stiffness d - damping normal.v_tip)       (pushes only, no friction).
+struct ObstacleConfig {
+  bool enabled = false;
+  Vec2 point = Vec2(0.06, 0.0);    ///< a point on the surface [m] (default: wall at x = 60 mm)
+  Vec2 normal = Vec2(-1.0, 0.0);   ///< outward normal (normalised on validation)
+  double stiffness = 200.0;        ///< [N/m]: a soft foam block, ~2 mm under 0.4 N
+  double damping = 0.5;            ///< [N s/m]
+};
+
+/// External tip force in the finger base frame [N]. Either constant over [start, end) or,
+/// when `times` is non-empty, sampled: linear interpolation of `forces` (rows) over `times`
+/// [s], zero outside [times.front(), times.back()].
+struct ForceProfileConfig {
+  bool enabled = false;
+  double start = 1.0;              ///< [s]
+  double end = 1e300;              ///< [s] (default: until the end of the run)
+  Vec2 force = Vec2(0.2, 0.0);     ///< [N] (thesis chapter 6 applies 0.2 N)
+  std::vector<double> times;       ///< sampled profile: strictly increasing [s]
+  std::vector<Vec2, Eigen::aligned_allocator<Vec2>> forces;  ///< one per time [N]
+};
+
+struct VirtualRigConfig {
+  double sample_rate = 1000.0;     ///< [Hz] sensor sampling and command update (thesis: 1 kHz)
+
+  // --- pneumatics: commanded -> chamber pressure, per chamber ----------------------------
+  /// First-order time constants [s], one per chamber; chamber i >= size uses the last entry.
+  /// Segment 2 has the larger hollow volume and fills more slowly (thesis section 4.2.1).
+  std::vector<double> time_constant = {0.03, 0.05};
+  double rate_limit = 20.0;        ///< [bar/s] slew limit of the proportional valves
+  double p_max = 2.0;              ///< [bar] chamber pressure saturates to [0, p_max]
+
+  // --- sensors ----------------------------------------------------------------------------
+  double flex_noise = 0.003;       ///< [rad] std of white noise on the flex angle (before the filter)
+  double flex_quantum = 0.0015;    ///< [rad] ADC step (~ 10 bit over 1.5 rad); 0 = none
+  double flex_cutoff = 30.0;       ///< [Hz] first-order low-pass of the amplifier; 0 = none
+  double pressure_noise = 0.005;   ///< [bar] std of white noise on the pressure reading
+
+  // --- unmodelled effects -----------------------------------------------------------------
+  ObstacleConfig obstacle;
+  ForceProfileConfig force;
+  /// Base deflection beta under tip load (chapter 6): the whole finger turns about its base by
+  /// beta = base_compliance * (tip moment about the base) [rad/(N m)]; 0 = off (default).
+  double base_compliance = 0.0;
+
+  std::uint64_t seed = 1;          ///< noise seed: the same seed gives the same log
+  int substeps = 0;                ///< RK4 sub-steps per sample; 0 = rk4Substeps (with contact)
+
+  double period() const { return 1.0 / sample_rate; }
+  /// Time constant of chamber i (0-based).
+  double timeConstant(int i) const {
+    return time_constant.empty() ? 0.0
+                                 : time_constant[std::min<size_t>(i, time_constant.size() - 1)];
+  }
+  /// @throw InvalidRigConfig naming the offending key.
+  void validate() const;
+};
+
+}  // namespace softgrip

@@ -1,0 +1,229 @@
+#include "softgrip/plant/virtual_rig.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace softgrip {
+namespace {
+
+[[noreturn]] void bad(const std::string& key, const std::string& what) {
+  throw InvalidRigConfig("VirtualRigConfig: " + key + " " + what);
+}
+
+void requirePositive(const std::string& key, double v) {
+  if (!(std::isfinite(v) && v > 0.0)) {
+    std::ostringstream os;
+    os << "= " << v << " must be finite and > 0";
+    bad(key, os.str());
+  }
+}
+
+void requireNonNegative(const std::string& key, double v) {
+  if (!(std::isfinite(v) && v >= 0.0)) {
+    std::ostringstream os;
+    os << "= " << v << " must be finite and >= 0";
+    bad(key, os.str());
+  }
+}
+
+}  // namespace
+
+void VirtualRigConfig::validate() const {
+  requirePositive("sample_rate", sample_rate);
+  if (time_constant.empty()) bad("time_constant", "needs at least one entry [s]");
+  for (size_t i = 0; i < time_constant.size(); ++i)
+    requireNonNegative("time_constant[" + std::to_string(i) + "]", time_constant[i]);
+  requirePositive("rate_limit", rate_limit);
+  requirePositive("p_max", p_max);
+  requireNonNegative("flex_noise", flex_noise);
+  requireNonNegative("flex_quantum", flex_quantum);
+  requireNonNegative("flex_cutoff", flex_cutoff);
+  requireNonNegative("pressure_noise", pressure_noise);
+  requireNonNegative("base_compliance", base_compliance);
+  if (substeps < 0) bad("substeps", "must be >= 0 (0 = automatic)");
+  if (obstacle.enabled) {
+    if (!obstacle.point.allFinite()) bad("obstacle.point", "must be finite");
+    if (!(obstacle.normal.allFinite() && obstacle.normal.norm() > 1e-12))
+      bad("obstacle.normal", "must be a finite non-zero vector");
+    requireNonNegative("obstacle.stiffness", obstacle.stiffness);
+    requireNonNegative("obstacle.damping", obstacle.damping);
+  }
+  if (force.enabled) {
+    if (force.times.empty()) {
+      if (!(std::isfinite(force.start) && !std::isnan(force.end) && force.end >= force.start))
+        bad("force.start/end", "must satisfy start <= end (start finite)");
+      if (!force.force.allFinite()) bad("force.force", "must be finite");
+    } else {
+      if (force.forces.size() != force.times.size())
+        bad("force.forces", "needs one force per entry of force.times");
+      for (size_t i = 0; i < force.times.size(); ++i) {
+        if (!std::isfinite(force.times[i]) || (i > 0 && !(force.times[i] > force.times[i - 1])))
+          bad("force.times[" + std::to_string(i) + "]", "must be finite and strictly increasing");
+        if (!force.forces[i].allFinite())
+          bad("force.forces[" + std::to_string(i) + "]", "must be finite");
+      }
+    }
+  }
+}
+
+template <int N>
+VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig& cfg)
+    : truth_(truth), cfg_(cfg), data_(truth), rk4_(truth.n()) {
+  truth_.validate();
+  cfg_.validate();
+  const int n = truth_.n();
+  x_.q.setZero(n);
+  x_.dq.setZero(n);
+  for (auto* v : {&p_, &p_cmd_, &flex_state_, &tau_, &flex_override_, &p_override_}) v->setZero(n);
+  has_flex_override_.setConstant(n, false);
+  has_p_override_.setConstant(n, false);
+  meas_.q.setZero(n);
+  meas_.p.setZero(n);
+  for (int i = 0; i < n; ++i) tau_[i] = cfg_.timeConstant(i);
+  if (cfg_.obstacle.enabled) normal_ = cfg_.obstacle.normal.normalized();
+  substeps_ = cfg_.substeps;
+  if (substeps_ == 0) {
+    const double k = cfg_.obstacle.enabled ? cfg_.obstacle.stiffness : 0.0;
+    const double c = cfg_.obstacle.enabled ? cfg_.obstacle.damping : 0.0;
+    substeps_ = rk4Substeps(truth_, Vec<N>::Zero(n).eval(), cfg_.period(), k, c);
+  }
+  reset(Vec<N>::Zero(n));
+}
+
+template <int N>
+void VirtualRigT<N>::reset(const Vec<N>& q0) {
+  if (q0.size() != truth_.n() || !q0.allFinite())
+    throw std::invalid_argument("VirtualRig::reset: q0 needs n finite entries [rad]");
+  x_.q = q0;
+  x_.dq.setZero();
+  p_.setZero();
+  p_cmd_.setZero();
+  flex_state_ = q0;
+  t_ = 0.0;
+  beta_ = 0.0;
+  f_tip_.setZero();
+  step_count_ = 0;
+  rng_.seed(cfg_.seed);
+  gauss_.reset();
+  sample();
+}
+
+template <int N>
+void VirtualRigT<N>::setCommand(const Vec<N>& p_cmd) {
+  for (int i = 0; i < truth_.n(); ++i) {
+    const double c = p_cmd[i];
+    // A non-finite command vents the chamber (what the valve driver does with garbage).
+    p_cmd_[i] = std::isfinite(c) ? std::clamp(c, 0.0, cfg_.p_max) : 0.0;
+  }
+}
+
+// Exact step of the first-order lag over h, then the valve's slew limit and saturation.
+template <int N>
+void VirtualRigT<N>::updatePressure(double h) {
+  const double max_dp = cfg_.rate_limit * h;
+  for (int i = 0; i < truth_.n(); ++i) {
+    const double gain = tau_[i] > 0.0 ? -std::expm1(-h / tau_[i]) : 1.0;
+    const double dp = std::clamp(gain * (p_cmd_[i] - p_[i]), -max_dp, max_dp);
+    p_[i] = std::clamp(p_[i] + dp, 0.0, cfg_.p_max);
+  }
+}
+
+template <int N>
+Vec2 VirtualRigT<N>::externalForce(double t) const {
+  const ForceProfileConfig& f = cfg_.force;
+  if (!f.enabled) return Vec2::Zero();
+  if (f.times.empty()) return (t >= f.start && t < f.end) ? f.force : Vec2::Zero();
+  if (t < f.times.front() || t > f.times.back()) return Vec2::Zero();
+  const auto it = std::upper_bound(f.times.begin(), f.times.end(), t);
+  if (it == f.times.end()) return f.forces.back();
+  const size_t k = static_cast<size_t>(it - f.times.begin());
+  const double u = (t - f.times[k - 1]) / (f.times[k] - f.times[k - 1]);
+  return (1.0 - u) * f.forces[k - 1] + u * f.forces[k];
+}
+
+template <int N>
+void VirtualRigT<N>::advance() {
+  const double T = cfg_.period();
+  const double h = T / substeps_;
+  const ObstacleConfig& ob = cfg_.obstacle;
+  for (int s = 0; s < substeps_; ++s) {
+    const double ts = t_ + s * h;
+    updatePressure(h);
+    const Vec2 f_ext = externalForce(ts);
+    const Mat2 R = rotation(beta_);  // finger turned by beta about its base
+    // Force on the tip in the PCC (undeflected) frame, seen at every RK4 stage.
+    auto force = [&](const Vec2& tip, const Vec2& v) -> Vec2 {
+      Vec2 f = f_ext;
+      if (ob.enabled) {
+        const Vec2 tw = R * tip, vw = R * v;
+        const double depth = -normal_.dot(tw - ob.point);
+        if (depth > 0.0) f += normal_ * std::max(0.0, ob.stiffness * depth - ob.damping * normal_.dot(vw));
+      }
+      f_tip_ = f;
+      return R.transpose() * f;
+    };
+    rk4_.stepWithForce(truth_, data_, x_, p_, force, h);
+    if (cfg_.base_compliance > 0.0) {
+      // Quasi-static rotational compliance at the base (chapter 6): beta follows the moment
+      // of the tip force about the base, lagged by one sub-step (no extra state).
+      computeKinematics(truth_, data_, x_.q);
+      const Vec2 tw = rotation(beta_) * data_.tip;
+      const double moment = tw.y() * f_tip_.x() - tw.x() * f_tip_.y();
+      beta_ = cfg_.base_compliance * moment;
+    }
+  }
+  ++step_count_;
+  t_ = static_cast<double>(step_count_) * T;  // no drift from summing periods
+  sample();
+}
+
+template <int N>
+void VirtualRigT<N>::sample() {
+  const int n = truth_.n();
+  const double a = cfg_.flex_cutoff > 0.0
+                       ? -std::expm1(-2.0 * M_PI * cfg_.flex_cutoff * cfg_.period())
+                       : 1.0;
+  meas_.t = t_;
+  for (int i = 0; i < n; ++i) {
+    const double raw = x_.q[i] + cfg_.flex_noise * gauss_(rng_);
+    // Settled at reset: the filter starts on the true angle.
+    flex_state_[i] = step_count_ == 0 ? raw : flex_state_[i] + a * (raw - flex_state_[i]);
+    double y = flex_state_[i];
+    if (cfg_.flex_quantum > 0.0) y = cfg_.flex_quantum * std::round(y / cfg_.flex_quantum);
+    meas_.q[i] = has_flex_override_[i] ? flex_override_[i] : y;
+    const double pm = p_[i] + cfg_.pressure_noise * gauss_(rng_);
+    meas_.p[i] = has_p_override_[i] ? p_override_[i] : pm;
+  }
+}
+
+template <int N>
+Vec2 VirtualRigT<N>::tip() const {
+  computeKinematics(truth_, data_, x_.q);
+  return rotation(beta_) * data_.tip;
+}
+
+template <int N>
+void VirtualRigT<N>::overrideFlex(int i, double value) {
+  if (i < 0 || i >= truth_.n()) throw std::out_of_range("VirtualRig::overrideFlex: bad channel");
+  flex_override_[i] = value;
+  has_flex_override_[i] = true;
+}
+
+template <int N>
+void VirtualRigT<N>::overridePressure(int i, double value) {
+  if (i < 0 || i >= truth_.n()) throw std::out_of_range("VirtualRig::overridePressure: bad channel");
+  p_override_[i] = value;
+  has_p_override_[i] = true;
+}
+
+template <int N>
+void VirtualRigT<N>::clearOverrides() {
+  has_flex_override_.setConstant(false);
+  has_p_override_.setConstant(false);
+}
+
+template class VirtualRigT<2>;
+template class VirtualRigT<Dynamic>;
+
+}  // namespace softgrip

@@ -1,0 +1,216 @@
+// Virtual rig: each effect checked against an independent computation (analytic lag and
+// filter responses, the static equilibrium of eq. 3-19, the penalty law).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "softgrip/plant/virtual_rig.hpp"
+
+using namespace softgrip;
+
+namespace {
+
+VirtualRigConfig quietConfig() {
+  VirtualRigConfig c;
+  c.flex_noise = 0.0;
+  c.flex_quantum = 0.0;
+  c.pressure_noise = 0.0;
+  return c;
+}
+
+}  // namespace
+
+TEST(VirtualRig, SameSeedGivesSameLogAndAnotherSeedDiffers) {
+  auto run = [](std::uint64_t seed) {
+    VirtualRigConfig c;
+    c.seed = seed;
+    VirtualRig2 rig(FingerModel2::thesis(), c);
+    rig.reset(Vec<2>::Zero());
+    rig.setCommand(Vec<2>(1.0, 0.5));
+    Eigen::MatrixXd log(200, 4);
+    for (int k = 0; k < 200; ++k) {
+      rig.advance();
+      log.row(k) << rig.measurement().q.transpose(), rig.measurement().p.transpose();
+    }
+    return log;
+  };
+  const Eigen::MatrixXd a = run(7), b = run(7), c = run(8);
+  EXPECT_EQ((a - b).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT((a - c).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(VirtualRig, ChamberPressureFollowsFirstOrderLagAnalytically) {
+  VirtualRigConfig c = quietConfig();
+  c.rate_limit = 1e6;  // no slew limit: pure lag
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>::Zero());
+  rig.setCommand(Vec<2>(1.0, 1.0));
+  for (int k = 0; k < 40; ++k) rig.advance();
+  const double t = rig.time();
+  EXPECT_NEAR(rig.chamberPressure()[0], 1.0 - std::exp(-t / 0.03), 1e-12);
+  EXPECT_NEAR(rig.chamberPressure()[1], 1.0 - std::exp(-t / 0.05), 1e-12);
+  EXPECT_NEAR(rig.measurement().p[1], rig.chamberPressure()[1], 0.0);
+}
+
+TEST(VirtualRig, RateLimitAndSaturationBoundThePressure) {
+  VirtualRigConfig c = quietConfig();
+  c.rate_limit = 2.0;
+  c.time_constant = {0.0};  // instantaneous valve: only the slew limit acts
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>::Zero());
+  rig.setCommand(Vec<2>(5.0, 1.0));  // 5 bar is clamped to p_max = 2
+  for (int k = 0; k < 100; ++k) rig.advance();  // 0.1 s at 2 bar/s -> 0.2 bar
+  EXPECT_NEAR(rig.chamberPressure()[0], 0.2, 1e-9);
+  for (int k = 0; k < 2000; ++k) rig.advance();
+  EXPECT_NEAR(rig.chamberPressure()[0], 2.0, 1e-12);
+  EXPECT_NEAR(rig.chamberPressure()[1], 1.0, 1e-12);
+}
+
+TEST(VirtualRig, SettlesAtTheStaticEquilibriumOfTheModel) {
+  VirtualRig2 rig(FingerModel2::thesis(), quietConfig());
+  rig.reset(Vec<2>::Zero());
+  const Vec<2> p(1.2, 0.7);
+  rig.setCommand(p);
+  for (int k = 0; k < 3000; ++k) rig.advance();
+  // K q + G(q) = alpha p, evaluated with the model's inverse dynamics at rest.
+  const FingerModel2 m = FingerModel2::thesis();
+  FingerData2 d(m);
+  const Vec<2> tau = inverseDynamics(m, d, rig.q(), Vec<2>::Zero().eval(), Vec<2>::Zero().eval());
+  EXPECT_LT((tau - m.alpha.cwiseProduct(p)).norm(), 1e-9);
+  // The filtered flex reading has settled on the angle too.
+  EXPECT_NEAR(rig.measurement().q[0], rig.q()[0], 1e-9);
+}
+
+TEST(VirtualRig, FlexFilterIsFirstOrderAtTheCutoff) {
+  // Step the *angle* seen by the sensor: reset at q0 then hold q0 -> the filter starts
+  // settled; instead compare one filter step with the discrete first-order law.
+  VirtualRigConfig c = quietConfig();
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>(0.5, 0.5));  // not an equilibrium: the finger moves
+  const double y0 = rig.measurement().q[0];
+  rig.advance();
+  const double a = 1.0 - std::exp(-2.0 * M_PI * 30.0 / 1000.0);
+  EXPECT_NEAR(rig.measurement().q[0], y0 + a * (rig.q()[0] - y0), 1e-12);
+}
+
+TEST(VirtualRig, QuantisedFlexReadingIsAMultipleOfTheStep) {
+  VirtualRigConfig c;
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>::Zero());
+  rig.setCommand(Vec<2>(1.0, 1.0));
+  for (int k = 0; k < 50; ++k) {
+    rig.advance();
+    for (int i = 0; i < 2; ++i) {
+      const double r = rig.measurement().q[i] / c.flex_quantum;
+      EXPECT_NEAR(r, std::round(r), 1e-9);
+    }
+  }
+}
+
+TEST(VirtualRig, ObstaclePushesBackWithThePenaltyLaw) {
+  VirtualRigConfig c = quietConfig();
+  c.obstacle.enabled = true;
+  c.obstacle.point = Vec2(0.04, 0.0);
+  c.obstacle.normal = Vec2(-1.0, 0.0);
+  c.obstacle.stiffness = 100.0;
+  c.obstacle.damping = 0.0;
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>::Zero());
+  rig.setCommand(Vec<2>(1.5, 1.5));
+  for (int k = 0; k < 3000; ++k) rig.advance();
+  const Vec2 tip = rig.tip();
+  ASSERT_GT(tip.x(), 0.04);  // penetrates a little
+  EXPECT_NEAR(rig.tipForce().x(), -100.0 * (tip.x() - 0.04), 1e-6);
+  EXPECT_NEAR(rig.tipForce().y(), 0.0, 1e-12);
+  // At rest the contact force balances: K q + G = alpha p + J^T f.
+  const FingerModel2 m = FingerModel2::thesis();
+  FingerData2 d(m);
+  const Vec<2> tau = inverseDynamics(m, d, rig.q(), Vec<2>::Zero().eval(), Vec<2>::Zero().eval());
+  computeKinematics(m, d, rig.q());
+  const Vec<2> rhs = m.alpha.cwiseProduct(rig.chamberPressure()) + d.J_tip.transpose() * rig.tipForce();
+  EXPECT_LT((tau - rhs).norm(), 1e-7);
+}
+
+TEST(VirtualRig, ForceWindowActsOnlyInsideItsWindow) {
+  VirtualRigConfig c = quietConfig();
+  c.force.enabled = true;
+  c.force.start = 0.1;
+  c.force.end = 0.2;
+  c.force.force = Vec2(0.2, 0.0);
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>::Zero());
+  for (int k = 0; k < 300; ++k) {
+    const double t = rig.time();
+    rig.advance();
+    const bool inside = t >= 0.1 - 1e-12 && t < 0.2 - 1e-3;
+    if (inside) EXPECT_NEAR(rig.tipForce().x(), 0.2, 1e-12) << "t=" << t;
+    if (t < 0.099 || t > 0.2005) EXPECT_EQ(rig.tipForce().x(), 0.0) << "t=" << t;
+  }
+}
+
+TEST(VirtualRig, SampledForceProfileInterpolatesLinearly) {
+  VirtualRigConfig c = quietConfig();
+  c.force.enabled = true;
+  c.force.times = {0.0, 1.0};
+  c.force.forces = {Vec2(0.0, 0.0), Vec2(1.0, -2.0)};
+  c.substeps = 1;
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>::Zero());
+  for (int k = 0; k < 500; ++k) rig.advance();
+  // Last sub-step started at t = 0.499 s.
+  EXPECT_NEAR(rig.tipForce().x(), 0.499, 1e-9);
+  EXPECT_NEAR(rig.tipForce().y(), -0.998, 1e-9);
+}
+
+TEST(VirtualRig, FaultInjectionReplacesTheReading) {
+  VirtualRig2 rig(FingerModel2::thesis(), quietConfig());
+  rig.reset(Vec<2>::Zero());
+  rig.overrideFlex(1, std::nan(""));
+  rig.advance();
+  EXPECT_TRUE(std::isnan(rig.measurement().q[1]));
+  EXPECT_TRUE(std::isfinite(rig.measurement().q[0]));
+  rig.clearOverrides();
+  rig.advance();
+  EXPECT_TRUE(std::isfinite(rig.measurement().q[1]));
+}
+
+TEST(VirtualRig, BadConfigIsRefusedNamingTheKey) {
+  VirtualRigConfig c;
+  c.p_max = -1.0;
+  try {
+    VirtualRig2 rig(FingerModel2::thesis(), c);
+    FAIL() << "expected InvalidRigConfig";
+  } catch (const InvalidRigConfig& e) {
+    EXPECT_NE(std::string(e.what()).find("p_max"), std::string::npos);
+  }
+}
+
+TEST(VirtualRig, DynamicSizeMatchesFixedSize) {
+  VirtualRigConfig c;
+  VirtualRig2 a(FingerModel2::thesis(), c);
+  VirtualRig b(FingerModel::thesis(), c);
+  a.reset(Vec<2>::Zero());
+  b.reset(Eigen::VectorXd::Zero(2));
+  a.setCommand(Vec<2>(1.0, 0.4));
+  b.setCommand(Eigen::Vector2d(1.0, 0.4));
+  for (int k = 0; k < 100; ++k) {
+    a.advance();
+    b.advance();
+  }
+  EXPECT_LT((a.q() - b.q()).norm(), 1e-12);
+  EXPECT_LT((a.measurement().q - b.measurement().q).norm(), 1e-12);
+}
+
+TEST(VirtualRig, BaseComplianceTurnsTheFingerUnderTipLoad) {
+  VirtualRigConfig c = quietConfig();
+  c.force.enabled = true;
+  c.force.start = 0.0;
+  c.force.force = Vec2(0.2, 0.0);
+  c.base_compliance = 0.5;  // rad / (N m)
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>::Zero());
+  for (int k = 0; k < 2000; ++k) rig.advance();
+  const Vec2 tip = rig.tip();
+  const double moment = tip.y() * 0.2;
+  EXPECT_NEAR(rig.baseDeflection(), 0.5 * moment, 1e-6);
+}
