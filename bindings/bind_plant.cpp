@@ -1,0 +1,337 @@
+// softgrip._core.VirtualRig (plant layer) and the batch helpers identification needs:
+// the virtual rig configured from a dict of documented keys, one-call open-loop protocol runs,
+// the stacked dynamic regressor over a whole log, and the fast stiff simulator.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <set>
+
+#include "convert.hpp"
+#include "finger_handle.hpp"
+#include "registry.hpp"
+#include "softgrip/plant/batch_regressor.hpp"
+#include "softgrip/plant/rosenbrock.hpp"
+#include "softgrip/plant/virtual_rig.hpp"
+
+namespace softgrip::py_bind {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// ---- config dict <-> VirtualRigConfig ------------------------------------------------------
+
+void refuseUnknown(const py::dict& d, const std::set<std::string>& known, const std::string& where) {
+  for (auto item : d) {
+    const std::string key = py::str(item.first);
+    if (!known.count(key)) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw py::key_error(where + ": unknown key '" + key + "'; expected one of: " + list);
+    }
+  }
+}
+
+double number(py::handle v, const std::string& key) {
+  try {
+    if (py::isinstance<py::bool_>(v)) throw py::cast_error();
+    return v.cast<double>();
+  } catch (const py::cast_error&) {
+    throw py::value_error("VirtualRig config: " + key + ": expected a number, got " +
+                          std::string(py::str(py::type::of(v).attr("__name__"))));
+  }
+}
+
+Vec2 vec2(py::handle v, const std::string& key) {
+  return Vec2(vectorArg(v, 2, key.c_str()));
+}
+
+void parseObstacle(const py::dict& d, ObstacleConfig& o) {
+  refuseUnknown(d, {"enabled", "point", "normal", "stiffness", "damping"}, "VirtualRig config 'obstacle'");
+  o.enabled = true;  // giving an obstacle enables it unless said otherwise
+  if (d.contains("enabled")) o.enabled = d["enabled"].cast<bool>();
+  if (d.contains("point")) o.point = vec2(d["point"], "obstacle.point");
+  if (d.contains("normal")) o.normal = vec2(d["normal"], "obstacle.normal");
+  if (d.contains("stiffness")) o.stiffness = number(d["stiffness"], "obstacle.stiffness");
+  if (d.contains("damping")) o.damping = number(d["damping"], "obstacle.damping");
+}
+
+void parseForce(const py::dict& d, ForceProfileConfig& f) {
+  refuseUnknown(d, {"enabled", "start", "end", "force", "times", "forces"}, "VirtualRig config 'force'");
+  f.enabled = true;
+  if (d.contains("enabled")) f.enabled = d["enabled"].cast<bool>();
+  if (d.contains("start")) f.start = number(d["start"], "force.start");
+  if (d.contains("end")) f.end = d["end"].is_none() ? 1e300 : number(d["end"], "force.end");
+  if (d.contains("force")) f.force = vec2(d["force"], "force.force");
+  if (d.contains("times") != d.contains("forces"))
+    throw py::value_error("VirtualRig config 'force': 'times' and 'forces' go together");
+  if (d.contains("times")) {
+    const Array ta = asArray(d["times"], "force.times");
+    if (ta.ndim() != 1) throw py::value_error("force.times: expected shape (k,), got " + shapeOf(ta));
+    const MatrixXd F = matrixArg(d["forces"], ta.shape(0), 2, "force.forces");
+    f.times.assign(ta.data(), ta.data() + ta.shape(0));
+    f.forces.clear();
+    for (Eigen::Index k = 0; k < F.rows(); ++k) f.forces.emplace_back(F(k, 0), F(k, 1));
+  }
+}
+
+VirtualRigConfig parseConfig(py::object cfg, py::object seed) {
+  VirtualRigConfig c;
+  if (!cfg.is_none()) {
+    if (!py::isinstance<py::dict>(cfg)) throw py::type_error("VirtualRig config: expected a dict or None");
+    const py::dict d = cfg;
+    refuseUnknown(d, {"sample_rate", "time_constant", "rate_limit", "p_max", "flex_noise",
+                      "flex_quantum", "flex_cutoff", "pressure_noise", "obstacle", "force",
+                      "base_compliance", "seed", "substeps"}, "VirtualRig config");
+    auto num = [&](const char* k, double& out) { if (d.contains(k)) out = number(d[k], k); };
+    num("sample_rate", c.sample_rate);
+    num("rate_limit", c.rate_limit);
+    num("p_max", c.p_max);
+    num("flex_noise", c.flex_noise);
+    num("flex_quantum", c.flex_quantum);
+    num("flex_cutoff", c.flex_cutoff);
+    num("pressure_noise", c.pressure_noise);
+    num("base_compliance", c.base_compliance);
+    if (d.contains("time_constant")) {
+      py::object v = d["time_constant"];
+      if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) {
+        c.time_constant = {number(v, "time_constant")};
+      } else {
+        const Array a = asArray(v, "time_constant");
+        if (a.ndim() != 1) throw py::value_error("time_constant: expected a number or shape (n,)");
+        c.time_constant.assign(a.data(), a.data() + a.shape(0));
+      }
+    }
+    if (d.contains("seed")) c.seed = d["seed"].cast<std::uint64_t>();
+    if (d.contains("substeps")) c.substeps = d["substeps"].cast<int>();
+    if (d.contains("obstacle") && !d["obstacle"].is_none()) {
+      if (!py::isinstance<py::dict>(d["obstacle"])) throw py::type_error("obstacle: expected a dict");
+      parseObstacle(d["obstacle"].cast<py::dict>(), c.obstacle);
+    }
+    if (d.contains("force") && !d["force"].is_none()) {
+      if (!py::isinstance<py::dict>(d["force"])) throw py::type_error("force: expected a dict");
+      parseForce(d["force"].cast<py::dict>(), c.force);
+    }
+  }
+  if (!seed.is_none()) c.seed = seed.cast<std::uint64_t>();
+  try {
+    c.validate();
+  } catch (const InvalidRigConfig& e) {
+    throw py::value_error(e.what());
+  }
+  return c;
+}
+
+py::dict configDict(const VirtualRigConfig& c) {
+  py::dict ob, f, d;
+  ob["enabled"] = c.obstacle.enabled;
+  ob["point"] = std::vector<double>{c.obstacle.point.x(), c.obstacle.point.y()};
+  ob["normal"] = std::vector<double>{c.obstacle.normal.x(), c.obstacle.normal.y()};
+  ob["stiffness"] = c.obstacle.stiffness;
+  ob["damping"] = c.obstacle.damping;
+  f["enabled"] = c.force.enabled;
+  f["start"] = c.force.start;
+  f["end"] = c.force.end >= 1e300 ? py::object(py::none()) : py::object(py::float_(c.force.end));
+  f["force"] = std::vector<double>{c.force.force.x(), c.force.force.y()};
+  if (!c.force.times.empty()) {
+    f["times"] = c.force.times;
+    std::vector<std::vector<double>> F;
+    for (const auto& v : c.force.forces) F.push_back({v.x(), v.y()});
+    f["forces"] = F;
+  }
+  d["sample_rate"] = c.sample_rate;
+  d["time_constant"] = c.time_constant;
+  d["rate_limit"] = c.rate_limit;
+  d["p_max"] = c.p_max;
+  d["flex_noise"] = c.flex_noise;
+  d["flex_quantum"] = c.flex_quantum;
+  d["flex_cutoff"] = c.flex_cutoff;
+  d["pressure_noise"] = c.pressure_noise;
+  d["obstacle"] = ob;
+  d["force"] = f;
+  d["base_compliance"] = c.base_compliance;
+  d["seed"] = c.seed;
+  d["substeps"] = c.substeps;
+  return d;
+}
+
+// ---- the rig behind Python's VirtualRig: fixed-size fast path for n = 2 ---------------------
+
+struct RigHandle {
+  std::unique_ptr<VirtualRig2> rig2;
+  std::unique_ptr<VirtualRig> rigN;
+  int n = 0;
+
+  RigHandle(const FingerHandle& f, const VirtualRigConfig& c) : n(f.n()) {
+    try {
+      if (f.model2) rig2 = std::make_unique<VirtualRig2>(*f.model2, c);
+      else rigN = std::make_unique<VirtualRig>(f.model, c);
+    } catch (const InvalidRigConfig& e) {
+      throw py::value_error(e.what());
+    }
+  }
+  template <class Fn>
+  decltype(auto) visit(Fn&& fn) { return rig2 ? fn(*rig2) : fn(*rigN); }
+  template <class Fn>
+  decltype(auto) visit(Fn&& fn) const { return rig2 ? fn(*rig2) : fn(*rigN); }
+};
+
+// Log of an open-loop protocol: row k is the reading at t_k and the command sent at t_k.
+template <class Rig>
+py::dict runProtocol(Rig& rig, const MatrixXd& P) {
+  const Eigen::Index K = P.rows();
+  const int n = static_cast<int>(P.cols());
+  VectorXd t(K);
+  MatrixXd q(K, n), p(K, n), qt(K, n), dqt(K, n), pc(K, n), tip(K, 2), f(K, 2);
+  {
+    py::gil_scoped_release release;
+    using V = std::decay_t<decltype(rig.q())>;
+    V cmd(n);
+    for (Eigen::Index k = 0; k < K; ++k) {
+      const auto& m = rig.measurement();
+      t[k] = m.t;
+      q.row(k) = m.q.transpose();
+      p.row(k) = m.p.transpose();
+      qt.row(k) = rig.q().transpose();
+      dqt.row(k) = rig.dq().transpose();
+      pc.row(k) = rig.chamberPressure().transpose();
+      tip.row(k) = rig.tip().transpose();
+      f.row(k) = rig.tipForce().transpose();
+      cmd = P.row(k).transpose();
+      rig.setCommand(cmd);
+      rig.advance();
+    }
+  }
+  py::dict out;
+  out["t"] = t;
+  out["p_cmd"] = P;
+  out["p"] = p;
+  out["q"] = q;
+  out["q_true"] = qt;
+  out["dq_true"] = dqt;
+  out["p_chamber"] = pc;
+  out["tip"] = tip;
+  out["f_tip"] = f;
+  return out;
+}
+
+void bindRig(py::module_& m) {
+  py::class_<RigHandle>(m, "VirtualRig", R"doc(
+The virtual test rig (DESIGN.md section 5): a true finger behind valves and sensors.
+
+VirtualRig(finger, config=None, seed=None)
+
+config: dict with any of the keys sample_rate [Hz], time_constant [s] (number or one per
+chamber), rate_limit [bar/s], p_max [bar], flex_noise [rad], flex_quantum [rad],
+flex_cutoff [Hz], pressure_noise [bar], base_compliance [rad/(N m)], seed, substeps,
+obstacle {enabled, point [m], normal, stiffness [N/m], damping [N s/m]},
+force {enabled, start [s], end [s], force [N], times [s], forces [N]}.
+Unknown keys raise KeyError naming them; bad values raise ValueError naming the key.
+See softgrip._core.default_rig_config() and docs/virtual_rig.md for defaults.
+)doc")
+      .def(py::init([](const FingerHandle& f, py::object cfg, py::object seed) {
+             auto h = std::make_unique<RigHandle>(f, parseConfig(cfg, seed));
+             return h;
+           }),
+           py::arg("finger"), py::arg("config") = py::none(), py::arg("seed") = py::none())
+      .def_property_readonly("n", [](const RigHandle& h) { return h.n; })
+      .def("reset", [](RigHandle& h, py::handle q0) {
+             const VectorXd q = vectorArg(q0, h.n, "q0");
+             h.visit([&](auto& r) { r.reset(q); });
+           }, py::arg("q0"), "Rest at q0 [rad], t = 0, chambers vented, filters settled, noise reseeded.")
+      .def("set_command", [](RigHandle& h, py::handle p) {
+             const VectorXd v = vectorArg(p, h.n, "p_cmd");
+             h.visit([&](auto& r) { r.setCommand(v); });
+           }, py::arg("p_cmd"), "Valve command [bar], held until the next call.")
+      .def("advance", [](RigHandle& h, int periods) {
+             if (periods < 0) throw py::value_error("periods: expected >= 0");
+             h.visit([&](auto& r) { for (int k = 0; k < periods; ++k) r.advance(); });
+           }, py::arg("periods") = 1, "Advance by whole sample periods.")
+      .def_property_readonly("measurement", [](const RigHandle& h) {
+             return h.visit([](const auto& r) {
+               const auto& m = r.measurement();
+               return py::make_tuple(m.t, VectorXd(m.q), VectorXd(m.p));
+             });
+           }, "Latest reading (t [s], q [rad], p [bar]).")
+      .def_property_readonly("time", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.time(); }); })
+      .def_property_readonly("q", [](const RigHandle& h) { return h.visit([](const auto& r) { return VectorXd(r.q()); }); }, "true angles [rad]")
+      .def_property_readonly("dq", [](const RigHandle& h) { return h.visit([](const auto& r) { return VectorXd(r.dq()); }); })
+      .def_property_readonly("chamber_pressure", [](const RigHandle& h) { return h.visit([](const auto& r) { return VectorXd(r.chamberPressure()); }); })
+      .def_property_readonly("tip", [](const RigHandle& h) { return h.visit([](const auto& r) { return Eigen::Vector2d(r.tip()); }); })
+      .def_property_readonly("tip_force", [](const RigHandle& h) { return h.visit([](const auto& r) { return Eigen::Vector2d(r.tipForce()); }); })
+      .def_property_readonly("base_deflection", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.baseDeflection(); }); })
+      .def_property_readonly("substeps", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.substeps(); }); })
+      .def_property_readonly("period", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.config().period(); }); })
+      .def_property_readonly("config", [](const RigHandle& h) { return h.visit([](const auto& r) { return configDict(r.config()); }); })
+      .def("override_flex", [](RigHandle& h, int i, double v) {
+             if (i < 0 || i >= h.n) throw py::index_error("override_flex: channel out of range");
+             h.visit([&](auto& r) { r.overrideFlex(i, v); });
+           }, py::arg("channel"), py::arg("value"))
+      .def("override_pressure", [](RigHandle& h, int i, double v) {
+             if (i < 0 || i >= h.n) throw py::index_error("override_pressure: channel out of range");
+             h.visit([&](auto& r) { r.overridePressure(i, v); });
+           }, py::arg("channel"), py::arg("value"))
+      .def("clear_overrides", [](RigHandle& h) { h.visit([](auto& r) { r.clearOverrides(); }); })
+      .def("run", [](RigHandle& h, py::handle p_cmd) {
+             const MatrixXd P = matrixArg(p_cmd, -1, h.n, "p_cmd");
+             return h.visit([&](auto& r) { return runProtocol(r, P); });
+           }, py::arg("p_cmd"), R"doc(
+Run an open-loop protocol from the current state: p_cmd (k, n) [bar], row j sent at the j-th
+period. Returns a dict of arrays, row j at time t_j: t, p_cmd, p (measured), q (measured),
+and the truth q_true, dq_true, p_chamber (k, n), tip, f_tip (k, 2).)doc");
+
+  m.def("default_rig_config", []() { return configDict(VirtualRigConfig{}); },
+        "The virtual rig's default configuration as a dict (documented in docs/virtual_rig.md).");
+}
+
+// ---- identification helpers --------------------------------------------------------------
+
+void bindIdentification(py::module_& m) {
+  m.def("stacked_regressor",
+        [](const FingerHandle& f, py::handle q, py::handle dq, py::handle ddq) {
+          const MatrixXd Q = matrixArg(q, -1, f.n(), "q");
+          const MatrixXd DQ = matrixArg(dq, Q.rows(), f.n(), "dq");
+          const MatrixXd DDQ = matrixArg(ddq, Q.rows(), f.n(), "ddq");
+          MatrixXd Y;
+          {
+            py::gil_scoped_release release;
+            Y = f.model2 ? stackedRegressor<2>(*f.model2, Q, DQ, DDQ)
+                         : stackedRegressor<Dynamic>(f.model, Q, DQ, DDQ);
+          }
+          return Y;
+        },
+        py::arg("finger"), py::arg("q"), py::arg("dq"), py::arg("ddq"),
+        "Dynamic regressor Y_d(q, dq, dq, ddq) of every sample stacked: shape (k*n, 3n), rows "
+        "k*n + i; columns [masses, K, D] (eqs. 3-21 to 3-24).");
+
+  m.def("simulate_stiff",
+        [](const FingerHandle& f, py::handle q0, py::handle dq0, py::handle pressure, double dt,
+           int substeps) {
+          const VectorXd q = vectorArg(q0, f.n(), "q0"), v = vectorArg(dq0, f.n(), "dq0");
+          const MatrixXd P = matrixArg(pressure, -1, f.n(), "pressure");
+          if (!(dt > 0.0)) throw py::value_error("dt: expected > 0");
+          if (substeps < 1) throw py::value_error("substeps: expected >= 1");
+          MatrixXd Qout;
+          {
+            py::gil_scoped_release release;
+            Qout = f.model2 ? simulateRosenbrock<2>(*f.model2, q, v, P, dt, substeps)
+                            : simulateRosenbrock<Dynamic>(f.model, q, v, P, dt, substeps);
+          }
+          return Qout;
+        },
+        py::arg("finger"), py::arg("q0"), py::arg("dq0"), py::arg("pressure"), py::arg("dt"),
+        py::arg("substeps") = 1,
+        "Angles q (k, n) at the samples of `pressure` (k, n) [bar], interpolated linearly "
+        "between samples; L-stable Rosenbrock (ROS2), so no stiffness sub-steps are needed.");
+}
+
+void bindPlant(py::module_& m) {
+  bindRig(m);
+  bindIdentification(m);
+}
+
+const RegisterBinder reg(10, &bindPlant);
+
+}  // namespace
+}  // namespace softgrip::py_bind
