@@ -10,6 +10,7 @@
 #include "convert.hpp"
 #include "finger_handle.hpp"
 #include "registry.hpp"
+#include "rig_handle.hpp"
 #include "softgrip/plant/batch_regressor.hpp"
 #include "softgrip/plant/rosenbrock.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
@@ -158,24 +159,8 @@ py::dict configDict(const VirtualRigConfig& c) {
 
 // ---- the rig behind Python's VirtualRig: fixed-size fast path for n = 2 ---------------------
 
-struct RigHandle {
-  std::unique_ptr<VirtualRig2> rig2;
-  std::unique_ptr<VirtualRig> rigN;
-  int n = 0;
-
-  RigHandle(const FingerHandle& f, const VirtualRigConfig& c) : n(f.n()) {
-    try {
-      if (f.model2) rig2 = std::make_unique<VirtualRig2>(*f.model2, c);
-      else rigN = std::make_unique<VirtualRig>(f.model, c);
-    } catch (const InvalidRigConfig& e) {
-      throw py::value_error(e.what());
-    }
-  }
-  template <class Fn>
-  decltype(auto) visit(Fn&& fn) { return rig2 ? fn(*rig2) : fn(*rigN); }
-  template <class Fn>
-  decltype(auto) visit(Fn&& fn) const { return rig2 ? fn(*rig2) : fn(*rigN); }
-};
+// RigHandle lives in rig_handle.hpp so that other layers' bindings (the closed-loop
+// simulator in bind_control.cpp) can take a Python VirtualRig.
 
 // Log of an open-loop protocol: row k is the reading at t_k and the command sent at t_k.
 template <class Rig>

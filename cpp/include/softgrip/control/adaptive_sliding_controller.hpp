@@ -42,9 +42,11 @@ struct AdaptiveSlidingGains {
   /// Parameter adaptation gain Ld, 1 or 3n entries (order of theta_d: masses, K, D).
   Eigen::VectorXd Ld = Eigen::VectorXd::Constant(1, 0.001);
   /// Force adaptation gain P^-1 [N/m] (F_hat' [N/s] = P^-1 J s [m/s]), 1 or 2 entries.
-  /// Not in the thesis; chosen so that a 0.2 N contact force is learnt within ~0.3 s at the
-  /// tip-speed errors of the constrained experiment (docs/control.md).
-  Eigen::VectorXd force_gain = Eigen::VectorXd::Constant(1, 50.0);
+  /// Not in the thesis. F_hat integrates the tip-velocity error, so it acts as an integral
+  /// term of gain ~ force_gain |J|^2 Lambda on the bending error (~0.3 N m/(rad s) at the
+  /// default); 3 N/m tracks best on the virtual rig, >= 10 N/m starts to oscillate with the
+  /// pneumatic lag (scan in docs/control.md).
+  Eigen::VectorXd force_gain = Eigen::VectorXd::Constant(1, 3.0);
   bool adapt_parameters = true;
   bool estimate_force = true;
   double force_limit = 2.0;         ///< |F_hat_x|, |F_hat_y| <= force_limit [N]
@@ -97,7 +99,7 @@ class AdaptiveSlidingControllerT final : public ControllerT<N> {
   mutable FingerDataT<N> data_;
   Vec<N> Kv_, Kp_, Lambda_;
   ThetaVec<N> Ld_, theta0_, theta_min_, theta_max_, theta_hat_;
-  Vec2 Lf_ = Vec2::Constant(50.0), f_hat_ = Vec2::Zero();
+  Vec2 Lf_ = Vec2::Constant(3.0), f_hat_ = Vec2::Zero();
   bool adapt_parameters_, estimate_force_;
   double force_limit_;
   PressureAllocationT<N> alloc_;

@@ -1,0 +1,98 @@
+// Control-layer benchmarks (not tests): median time of one controller step, and of a 20 s
+// closed-loop run at 1 kHz on the virtual rig and on the ideal (exact, noise-free) rig.
+// Run: cmake --build build --target bench_control && ./build/bench/bench_control
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "softgrip/control.hpp"
+#include "softgrip/plant/virtual_rig.hpp"
+
+using namespace softgrip;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double medianOf(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// Median over `batches` of the mean time per step of `per_batch` steps [ns].
+double stepNanoseconds(ControllerT<2>& c, int batches = 200, int per_batch = 1000) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(2.0, 2.0), Vec2::Zero());
+  std::vector<MeasurementT<2>> ms(per_batch);
+  std::vector<ReferenceT<2>> rs(per_batch);
+  for (int k = 0; k < per_batch; ++k) {
+    rs[k] = ref.at(k * 1e-3);
+    ms[k].t = k * 1e-3;
+    ms[k].q = rs[k].q + Vec2(noise(rng), noise(rng));
+    ms[k].p = Vec2(0.8, 0.8);
+  }
+  c.reset(ms[0]);
+  std::vector<double> per_step;
+  double sink = 0.0;
+  for (int b = 0; b < batches; ++b) {
+    const auto t0 = Clock::now();
+    for (int k = 0; k < per_batch; ++k) sink += c.step(1e-3, ms[k], rs[k])[0];
+    const auto t1 = Clock::now();
+    per_step.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / per_batch);
+  }
+  if (sink == 42.0) std::puts("");
+  return medianOf(per_step);
+}
+
+template <class Rig>
+double closedLoopMilliseconds(Rig& rig, ControllerT<2>& c, const ReferenceGenerator2& ref,
+                              int repeats, double* rmse = nullptr) {
+  std::vector<double> ms;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    const ClosedLoopLog log = simulateClosedLoop<2>(rig, c, ref, 20.0, Vec2(0.0, 0.0));
+    const auto t1 = Clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    if (rmse) *rmse = std::sqrt((log.q - log.q_ref).bottomRows(15000).col(0).squaredNorm() / 15000);
+  }
+  return medianOf(ms);
+}
+
+}  // namespace
+
+int main() {
+  const FingerModel2 truth = FingerModel2::thesis();
+  FingerModel2 estimate = truth;
+  estimate.mass *= 0.7;
+  estimate.stiffness *= 0.7;
+  estimate.damping *= 0.7;
+  PidController2 pid(truth.alpha);
+  AdaptiveSlidingController2 ada(estimate);
+  std::printf("controller step (median of 200 x 1000 steps):\n");
+  std::printf("  pid               %8.1f ns\n", stepNanoseconds(pid));
+  std::printf("  adaptive_sliding  %8.1f ns\n", stepNanoseconds(ada));
+
+  SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(2.0, 2.0), Vec2::Zero());
+  std::printf("20 s closed loop at 1 kHz (median of 5 runs):\n");
+  VirtualRigConfig free_cfg;
+  VirtualRig2 rig_free(truth, free_cfg);
+  VirtualRigConfig con_cfg;
+  con_cfg.obstacle.enabled = true;
+  VirtualRig2 rig_con(truth, con_cfg);
+  IdealRig2 ideal(truth);
+  for (ControllerT<2>* c : {static_cast<ControllerT<2>*>(&pid), static_cast<ControllerT<2>*>(&ada)}) {
+    double e = 0.0;
+    const double t_free = closedLoopMilliseconds(rig_free, *c, ref, 5, &e);
+    std::printf("  %-16s virtual rig, free        %7.1f ms  (%d RK4 sub-steps/period, %5.0fx real time)\n",
+                c->name().c_str(), t_free, rig_free.substeps(), 20000.0 / t_free);
+    const double t_con = closedLoopMilliseconds(rig_con, *c, ref, 5);
+    std::printf("  %-16s virtual rig, obstacle    %7.1f ms  (%d RK4 sub-steps/period)\n",
+                c->name().c_str(), t_con, rig_con.substeps());
+    const double t_ideal = closedLoopMilliseconds(ideal, *c, ref, 5);
+    std::printf("  %-16s ideal rig                %7.1f ms  (%d RK4 sub-steps/period)\n",
+                c->name().c_str(), t_ideal, ideal.substeps());
+  }
+  return 0;
+}

@@ -1,0 +1,423 @@
+// softgrip._core controllers, reference generators, the ideal rig and the closed-loop
+// simulator (control layer). n = 2 runs on the fixed-size fast path; any other n on the
+// Dynamic instantiation of the same C++ code.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <set>
+
+#include "convert.hpp"
+#include "finger_handle.hpp"
+#include "registry.hpp"
+#include "rig_handle.hpp"
+#include "softgrip/control.hpp"
+
+namespace softgrip::py_bind {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// ---- handles: one object, fixed N = 2 or Dynamic ---------------------------------------------
+
+template <template <int> class T>
+struct Either {
+  std::unique_ptr<T<2>> two;
+  std::unique_ptr<T<Dynamic>> dyn;
+  int n = 0;
+  template <class Fn>
+  decltype(auto) visit(Fn&& fn) { return two ? fn(*two) : fn(*dyn); }
+  template <class Fn>
+  decltype(auto) visit(Fn&& fn) const { return two ? fn(*two) : fn(*dyn); }
+};
+
+struct ControllerHandle : Either<ControllerT> {
+  std::unique_ptr<MeasurementT<2>> m2;  // scratch for step() from Python
+};
+struct PidHandle : ControllerHandle {};
+struct AdaptiveHandle : ControllerHandle {};
+struct ReferenceHandle : Either<ReferenceGeneratorT> {};
+struct IdealRigHandle : Either<IdealRigT> {};
+
+template <int N>
+MeasurementT<N> makeMeasurement(int n, double t, py::handle q, py::handle p, py::handle dq) {
+  MeasurementT<N> m;
+  m.t = t;
+  // NaN is allowed here on purpose: the controller itself must turn it into a fault.
+  auto vec = [&](py::handle v, const char* name) -> Vec<N> {
+    Array a = asArray(v, name);
+    if (a.ndim() != 1 || a.shape(0) != n)
+      throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) +
+                            ",), got " + shapeOf(a));
+    return Eigen::Map<const VectorXd>(a.data(), n);
+  };
+  m.q = vec(q, "q");
+  m.p = p.is_none() ? Vec<N>(Vec<N>::Zero(n)) : vec(p, "p");
+  m.has_dq = !dq.is_none();
+  m.dq = m.has_dq ? vec(dq, "dq") : Vec<N>(Vec<N>::Zero(n));
+  return m;
+}
+
+template <int N>
+ReferenceT<N> makeReference(int n, py::handle q, py::handle dq, py::handle ddq) {
+  ReferenceT<N> r;
+  auto vec = [&](py::handle v, const char* name) -> Vec<N> {
+    if (v.is_none()) return Vec<N>::Zero(n);
+    Array a = asArray(v, name);
+    if (a.ndim() != 1 || a.shape(0) != n)
+      throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) +
+                            ",), got " + shapeOf(a));
+    return Eigen::Map<const VectorXd>(a.data(), n);
+  };
+  r.q = vec(q, "qd");
+  r.dq = vec(dq, "dqd");
+  r.ddq = vec(ddq, "ddqd");
+  return r;
+}
+
+py::dict signalsDict(const SignalSet& s) {
+  py::dict d;
+  for (int i = 0; i < s.size(); ++i) d[py::str(s.names()[std::size_t(i)])] = s[i];
+  return d;
+}
+
+template <class Fn>
+auto translate(Fn&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+// ---- closed loop -----------------------------------------------------------------------------
+
+py::dict logDict(ClosedLoopLog&& log) {
+  py::dict d;
+  d["t"] = std::move(log.t);
+  d["q_true"] = std::move(log.q);
+  d["dq_true"] = std::move(log.dq);
+  d["q"] = std::move(log.q_meas);
+  d["p"] = std::move(log.p_meas);
+  d["p_cmd"] = std::move(log.p_cmd);
+  d["p_chamber"] = std::move(log.p_chamber);
+  d["qd"] = std::move(log.q_ref);
+  d["dqd"] = std::move(log.dq_ref);
+  d["ddqd"] = std::move(log.ddq_ref);
+  d["tip"] = std::move(log.tip);
+  d["f_tip"] = std::move(log.tip_force);
+  d["fault"] = std::move(log.fault);
+  d["signal_names"] = log.signal_names;
+  d["signals"] = std::move(log.signals);
+  d["lyapunov"] = std::move(log.lyapunov);
+  d["controller"] = log.controller;
+  return d;
+}
+
+template <class RigH>
+py::dict runClosedLoop(RigH& rig, ControllerHandle& c, const ReferenceHandle& r, double duration,
+                       py::object q0, bool log_lyapunov) {
+  const int n = rig.n;
+  if (c.n != n) throw py::value_error("controller: built for " + std::to_string(c.n) +
+                                      " segments, the rig has " + std::to_string(n));
+  if (r.n != n) throw py::value_error("reference: has " + std::to_string(r.n) +
+                                      " segments, the rig has " + std::to_string(n));
+  const VectorXd q = q0.is_none() ? VectorXd::Zero(n) : vectorArg(q0, n, "q0");
+  ClosedLoopOptions opt;
+  opt.log_lyapunov = log_lyapunov;
+  ClosedLoopLog log;
+  translate([&] {
+    py::gil_scoped_release release;
+    if (rig.rig2) {
+      if (!c.two || !r.two) throw std::invalid_argument("closed loop: n = 2 mismatch");
+      log = simulateClosedLoop<2>(*rig.rig2, *c.two, *r.two, duration, Vec2(q), opt);
+    } else {
+      log = simulateClosedLoop<Dynamic>(*rig.rigN, *c.dyn, *r.dyn, duration, q, opt);
+    }
+    return 0;
+  });
+  return logDict(std::move(log));
+}
+
+// Adapt the Either layout of IdealRigHandle to the rig2/rigN names runClosedLoop uses.
+struct IdealView {
+  IdealRigT<2>* rig2;
+  IdealRigT<Dynamic>* rigN;
+  int n;
+};
+
+// ---- binders ---------------------------------------------------------------------------------
+
+void bindReferences(py::module_& m) {
+  py::class_<ReferenceHandle>(m, "Reference", "A reference generator q_d(t) with analytic derivatives.")
+      .def_property_readonly("n", [](const ReferenceHandle& h) { return h.n; })
+      .def("at", [](const ReferenceHandle& h, double t) {
+             return h.visit([&](const auto& g) {
+               const auto r = g.at(t);
+               return py::make_tuple(VectorXd(r.q), VectorXd(r.dq), VectorXd(r.ddq));
+             });
+           }, py::arg("t"), "(q_d [rad], dq_d [rad/s], ddq_d [rad/s^2]) at time t [s].")
+      .def("sample", [](const ReferenceHandle& h, py::handle times) {
+             Array ta = asArray(times, "t");
+             if (ta.ndim() != 1) throw py::value_error("t: expected shape (k,), got " + shapeOf(ta));
+             const Eigen::Index K = ta.shape(0);
+             MatrixXd q(K, h.n), dq(K, h.n), ddq(K, h.n);
+             h.visit([&](const auto& g) {
+               auto r = g.make();
+               for (Eigen::Index k = 0; k < K; ++k) {
+                 g.evaluate(ta.data()[k], r);
+                 q.row(k) = r.q.transpose();
+                 dq.row(k) = r.dq.transpose();
+                 ddq.row(k) = r.ddq.transpose();
+               }
+               return 0;
+             });
+             return py::make_tuple(q, dq, ddq);
+           }, py::arg("t"), "Arrays (k, n) of q_d, dq_d, ddq_d at the times t (k,).");
+
+  m.def("sinusoid_reference", [](py::handle offset, py::handle amplitude, py::handle omega,
+                                 py::handle phase) {
+          Array oa = asArray(offset, "offset");
+          if (oa.ndim() != 1 || oa.shape(0) < 1)
+            throw py::value_error("offset: expected shape (n,), got " + shapeOf(oa));
+          const int n = int(oa.shape(0));
+          const VectorXd o = vectorArg(offset, n, "offset"), a = vectorArg(amplitude, n, "amplitude"),
+                         w = vectorArg(omega, n, "omega"), ph = vectorArg(phase, n, "phase");
+          ReferenceHandle h;
+          h.n = n;
+          translate([&] {
+            if (n == 2) h.two = std::make_unique<SinusoidReferenceT<2>>(o, a, w, ph);
+            else h.dyn = std::make_unique<SinusoidReferenceT<Dynamic>>(o, a, w, ph);
+            return 0;
+          });
+          return h;
+        }, py::arg("offset"), py::arg("amplitude"), py::arg("omega"), py::arg("phase"),
+        "q_d = offset + amplitude sin(omega t + phase), per segment [rad, rad, rad/s, rad].");
+  m.def("smooth_step_reference", [](py::handle q0, py::handle q1, double t0, double duration) {
+          Array qa = asArray(q0, "q0");
+          if (qa.ndim() != 1 || qa.shape(0) < 1)
+            throw py::value_error("q0: expected shape (n,), got " + shapeOf(qa));
+          const int n = int(qa.shape(0));
+          const VectorXd a = vectorArg(q0, n, "q0"), b = vectorArg(q1, n, "q1");
+          ReferenceHandle h;
+          h.n = n;
+          translate([&] {
+            if (n == 2) h.two = std::make_unique<SmoothStepReferenceT<2>>(a, b, t0, duration);
+            else h.dyn = std::make_unique<SmoothStepReferenceT<Dynamic>>(a, b, t0, duration);
+            return 0;
+          });
+          return h;
+        }, py::arg("q0"), py::arg("q1"), py::arg("t0"), py::arg("duration"),
+        "Quintic (minimum-jerk) step from q0 to q1 [rad] over [t0, t0 + duration] [s].");
+  m.def("spline_reference", [](py::handle t, py::handle q) {
+          Array ta = asArray(t, "t");
+          if (ta.ndim() != 1) throw py::value_error("t: expected shape (m,), got " + shapeOf(ta));
+          Array qa = asArray(q, "q");
+          if (qa.ndim() != 2) throw py::value_error("q: expected shape (m, n), got " + shapeOf(qa));
+          const MatrixXd Q = matrixArg(q, ta.shape(0), qa.shape(1), "q");
+          const VectorXd T = vectorArg(t, ta.shape(0), "t");
+          ReferenceHandle h;
+          h.n = int(Q.cols());
+          translate([&] {
+            if (h.n == 2) h.two = std::make_unique<SplineReferenceT<2>>(T, Q);
+            else h.dyn = std::make_unique<SplineReferenceT<Dynamic>>(T, Q);
+            return 0;
+          });
+          return h;
+        }, py::arg("t"), py::arg("q"),
+        "Natural cubic spline through samples t (m,) [s], q (m, n) [rad]; holds the end values.");
+}
+
+template <int N>
+const Vec<N>& stepN(ControllerT<N>& c, int n, double dt, double t, py::handle q, py::handle p,
+                    py::handle dq, py::handle qd, py::handle dqd, py::handle ddqd) {
+  const MeasurementT<N> m = makeMeasurement<N>(n, t, q, p, dq);
+  const ReferenceT<N> r = makeReference<N>(n, qd, dqd, ddqd);
+  return c.step(dt, m, r);
+}
+
+const AdaptiveSlidingControllerT<2>& adaptive2(const AdaptiveHandle& h) {
+  return static_cast<const AdaptiveSlidingControllerT<2>&>(*h.two);
+}
+const AdaptiveSlidingControllerT<Dynamic>& adaptiveN(const AdaptiveHandle& h) {
+  return static_cast<const AdaptiveSlidingControllerT<Dynamic>&>(*h.dyn);
+}
+
+void bindControllers(py::module_& m) {
+  py::class_<ControllerHandle>(m, "Controller", R"doc(
+A bending-angle controller: step(dt, q, qd, ...) -> chamber pressure commands [bar].
+The same C++ object the rig loop runs; state is reset with reset(q).)doc")
+      .def_property_readonly("n", [](const ControllerHandle& h) { return h.n; })
+      .def_property_readonly("name", [](const ControllerHandle& h) {
+        return h.visit([](const auto& c) { return c.name(); });
+      })
+      .def("reset", [](ControllerHandle& h, py::handle q, py::handle p, py::handle dq, double t) {
+             if (h.two) h.two->reset(makeMeasurement<2>(2, t, q, p, dq));
+             else h.dyn->reset(makeMeasurement<Dynamic>(h.n, t, q, p, dq));
+           }, py::arg("q"), py::arg("p") = py::none(), py::arg("dq") = py::none(),
+           py::arg("t") = 0.0, "Forget all state and start from measured angles q [rad].")
+      .def("step", [](ControllerHandle& h, double dt, py::handle q, py::handle qd, py::handle dqd,
+                      py::handle ddqd, py::handle p, py::handle dq, double t) {
+             if (h.two) return VectorXd(stepN<2>(*h.two, 2, dt, t, q, p, dq, qd, dqd, ddqd));
+             return VectorXd(stepN<Dynamic>(*h.dyn, h.n, dt, t, q, p, dq, qd, dqd, ddqd));
+           }, py::arg("dt"), py::arg("q"), py::arg("qd"), py::arg("dqd") = py::none(),
+           py::arg("ddqd") = py::none(), py::arg("p") = py::none(), py::arg("dq") = py::none(),
+           py::arg("t") = 0.0,
+           "One period: measured q [rad] (NaN allowed: it becomes a fault and zero pressure), "
+           "reference qd, dqd, ddqd (None = 0) -> pressure commands [bar].")
+      .def_property_readonly("fault", [](const ControllerHandle& h) {
+        return std::string(toString(h.visit([](const auto& c) { return c.fault(); })));
+      }, "'ok' or why the last step commanded zero pressure.")
+      .def_property_readonly("signal_names", [](const ControllerHandle& h) {
+        return h.visit([](const auto& c) { return c.signals().names(); });
+      })
+      .def_property_readonly("signals", [](const ControllerHandle& h) {
+        return h.visit([](const auto& c) { return signalsDict(c.signals()); });
+      }, "Internal signals after the last step, {name: value}.");
+
+  py::class_<PidHandle, ControllerHandle>(m, "PidController")
+      .def(py::init([](py::handle alpha, py::handle kp, py::handle ki, py::handle kd,
+                       double cutoff, double p_max) {
+             Array aa = asArray(alpha, "alpha_hat");
+             if (aa.ndim() != 1 || aa.shape(0) < 1)
+               throw py::value_error("alpha_hat: expected shape (n,), got " + shapeOf(aa));
+             const int n = int(aa.shape(0));
+             auto gain = [&](py::handle g, const char* name) {
+               Array ga = asArray(g, name);
+               if (ga.ndim() == 0) return VectorXd::Constant(1, *ga.data()).eval();
+               if (ga.ndim() != 1) throw py::value_error(std::string(name) + ": expected a number or shape (n,)");
+               return vectorArg(g, ga.shape(0), name);
+             };
+             PidGains g;
+             g.kp = gain(kp, "kp");
+             g.ki = gain(ki, "ki");
+             g.kd = gain(kd, "kd");
+             g.velocity_cutoff_hz = cutoff;
+             g.p_max = p_max;
+             const VectorXd a = vectorArg(alpha, n, "alpha_hat");
+             PidHandle h;
+             h.n = n;
+             translate([&] {
+               if (n == 2) h.two = std::make_unique<PidControllerT<2>>(Vec2(a), g);
+               else h.dyn = std::make_unique<PidControllerT<Dynamic>>(a, g);
+               return 0;
+             });
+             return h;
+           }),
+           py::arg("alpha_hat"), py::arg("kp") = 0.03, py::arg("ki") = 1.2,
+           py::arg("kd") = std::vector<double>{0.004, 0.0005},
+           py::arg("velocity_cutoff_hz") = 20.0, py::arg("p_max") = 2.0);
+
+  py::class_<AdaptiveHandle, ControllerHandle>(m, "AdaptiveSlidingController")
+      .def(py::init([](const FingerHandle& est, py::dict kw) {
+             AdaptiveSlidingGains g;
+             auto vec = [&](const char* key, VectorXd& out) {
+               if (!kw.contains(key)) return;
+               Array a = asArray(kw[key], key);
+               if (a.ndim() == 0) out = VectorXd::Constant(1, *a.data());
+               else if (a.ndim() == 1) out = vectorArg(kw[key], a.shape(0), key);
+               else throw py::value_error(std::string(key) + ": expected a number or a vector");
+             };
+             for (auto item : kw) {
+               const std::string k = py::str(item.first);
+               static const std::set<std::string> known = {
+                   "Kv", "Kp", "Lambda", "Ld", "force_gain", "adapt_parameters", "estimate_force",
+                   "force_limit", "theta_min", "theta_max", "theta_max_factor",
+                   "velocity_cutoff_hz", "p_max"};
+               if (!known.count(k)) {
+                 std::string list;
+                 for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
+                 throw py::key_error("AdaptiveSlidingController: unknown gain '" + k +
+                                     "'; expected one of: " + list);
+               }
+             }
+             vec("Kv", g.Kv); vec("Kp", g.Kp); vec("Lambda", g.Lambda); vec("Ld", g.Ld);
+             vec("force_gain", g.force_gain); vec("theta_min", g.theta_min);
+             vec("theta_max", g.theta_max);
+             if (kw.contains("adapt_parameters")) g.adapt_parameters = kw["adapt_parameters"].cast<bool>();
+             if (kw.contains("estimate_force")) g.estimate_force = kw["estimate_force"].cast<bool>();
+             if (kw.contains("force_limit")) g.force_limit = kw["force_limit"].cast<double>();
+             if (kw.contains("theta_max_factor")) g.theta_max_factor = kw["theta_max_factor"].cast<double>();
+             if (kw.contains("velocity_cutoff_hz")) g.velocity_cutoff_hz = kw["velocity_cutoff_hz"].cast<double>();
+             if (kw.contains("p_max")) g.p_max = kw["p_max"].cast<double>();
+             AdaptiveHandle h;
+             h.n = est.n();
+             translate([&] {
+               if (est.model2) h.two = std::make_unique<AdaptiveSlidingControllerT<2>>(*est.model2, g);
+               else h.dyn = std::make_unique<AdaptiveSlidingControllerT<Dynamic>>(est.model, g);
+               return 0;
+             });
+             return h;
+           }),
+           py::arg("estimate"), py::arg("gains") = py::dict(),
+           "estimate: the controller's Finger (lengths, gravity, alpha known; masses, stiffness, "
+           "damping = initial estimate). gains: dict of AdaptiveSlidingGains fields.")
+      .def_property_readonly("theta_hat", [](const AdaptiveHandle& h) {
+        return h.two ? VectorXd(adaptive2(h).thetaHat()) : VectorXd(adaptiveN(h).thetaHat());
+      }, "Parameter estimate [masses (kg), stiffness (N m/rad), damping (N m s/rad)].")
+      .def_property_readonly("force_hat", [](const AdaptiveHandle& h) {
+        return h.two ? Vec2(adaptive2(h).forceHat()) : Vec2(adaptiveN(h).forceHat());
+      }, "External tip-force estimate F_hat [N], base frame.")
+      .def_property_readonly("sliding_variable", [](const AdaptiveHandle& h) {
+        return h.two ? VectorXd(adaptive2(h).slidingVariable()) : VectorXd(adaptiveN(h).slidingVariable());
+      }, "s = (dq - dq_d) + Lambda (q - q_d) [rad/s] after the last step.");
+}
+
+void bindIdealRig(py::module_& m) {
+  py::class_<IdealRigHandle>(m, "IdealRig", R"doc(
+The exact model as a perfect plant: no noise, no pneumatic lag, measurement includes dq.
+IdealRig(finger, sample_rate=1000, substeps=0, p_max=2, tip_force=(0, 0)))doc")
+      .def(py::init([](const FingerHandle& f, double rate, int substeps, double p_max,
+                       py::handle force) {
+             IdealRigConfig c;
+             c.sample_rate = rate;
+             c.substeps = substeps;
+             c.p_max = p_max;
+             c.tip_force = Vec2(vectorArg(force, 2, "tip_force"));
+             IdealRigHandle h;
+             h.n = f.n();
+             translate([&] {
+               if (f.model2) h.two = std::make_unique<IdealRigT<2>>(*f.model2, c);
+               else h.dyn = std::make_unique<IdealRigT<Dynamic>>(f.model, c);
+               return 0;
+             });
+             return h;
+           }),
+           py::arg("finger"), py::arg("sample_rate") = 1000.0, py::arg("substeps") = 0,
+           py::arg("p_max") = 2.0, py::arg("tip_force") = std::vector<double>{0.0, 0.0})
+      .def_property_readonly("n", [](const IdealRigHandle& h) { return h.n; })
+      .def_property_readonly("substeps", [](const IdealRigHandle& h) {
+        return h.visit([](const auto& r) { return r.substeps(); });
+      });
+
+  m.def("simulate_closed_loop",
+        [](py::object rig, ControllerHandle& c, const ReferenceHandle& r, double duration,
+           py::object q0, bool log_lyapunov) {
+          if (py::isinstance<RigHandle>(rig)) {
+            return runClosedLoop(rig.cast<RigHandle&>(), c, r, duration, q0, log_lyapunov);
+          }
+          if (py::isinstance<IdealRigHandle>(rig)) {
+            auto& h = rig.cast<IdealRigHandle&>();
+            IdealView v{h.two.get(), h.dyn.get(), h.n};
+            return runClosedLoop(v, c, r, duration, q0, log_lyapunov);
+          }
+          throw py::type_error("rig: expected a VirtualRig or an IdealRig");
+        },
+        py::arg("rig"), py::arg("controller"), py::arg("reference"), py::arg("duration"),
+        py::arg("q0") = py::none(), py::arg("log_lyapunov") = false,
+        "Closed loop at the rig's sample rate for `duration` [s] from rest at q0 [rad]; "
+        "returns a dict of logged arrays (row k = sample k).");
+}
+
+void bindControl(py::module_& m) {
+  bindReferences(m);
+  bindControllers(m);
+  bindIdealRig(m);
+}
+
+}  // namespace
+
+const RegisterBinder reg(20, &bindControl);
+
+}  // namespace softgrip::py_bind
