@@ -1,0 +1,177 @@
+"""Bending-angle controllers (thesis chapter 5) and the closed-loop simulator.
+
+The controllers are the C++ objects the rig loop runs (``step`` allocates nothing, runs in
+well under a microsecond); this module adds construction from a :class:`~softgrip.Finger`,
+and :func:`simulate_closed_loop`, which runs a controller at the rig's sample rate against
+the virtual rig (or the ideal, exact-model rig) in one C++ call and returns every signal.
+
+Examples
+--------
+>>> import numpy as np, softgrip
+>>> from softgrip import control, references
+>>> finger = softgrip.Finger.thesis()
+>>> pid = control.PidController(finger)
+>>> result = control.simulate_closed_loop(control.IdealRig(finger), pid,
+...                                       references.thesis_pid(), duration=2.0)
+>>> result.q.shape, bool(np.all(result.p_cmd >= 0))
+((2000, 2), True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional, Sequence
+
+import numpy as np
+
+from . import _core
+from .riglog import RigLog
+
+Controller = _core.Controller
+IdealRig = _core.IdealRig
+
+__all__ = [
+    "Controller", "PidController", "AdaptiveSlidingController", "IdealRig",
+    "ClosedLoopResult", "simulate_closed_loop", "rmse", "PID_GAINS", "ADAPTIVE_GAINS",
+]
+
+#: Thesis Table 4.2. kd is per segment: kd1 (upper) and kd2 (lower), see docs/control.md.
+PID_GAINS = {"kp": 0.03, "ki": 1.2, "kd": (0.004, 0.0005)}
+#: Thesis Table 4.1 (Kv, Kp, Ld, Lambda) plus the force-adaptation gain P^-1 the thesis omits.
+ADAPTIVE_GAINS = {"Kv": 0.002, "Kp": 0.015, "Ld": 0.001, "Lambda": 10.0, "force_gain": 3.0}
+
+
+def PidController(finger, *, kp=0.03, ki=1.2, kd=(0.004, 0.0005), velocity_cutoff_hz=20.0,
+                  p_max=2.0) -> Controller:
+    """Per-segment PID on the bending angle, torque -> pressure through alpha_hat.
+
+    Parameters
+    ----------
+    finger : Finger or array_like (n,)
+        The controller's model (only alpha [N m/bar] is used) or alpha_hat itself.
+    kp, ki, kd : float or array_like (n,)
+        Gains on torque: [N m/rad], [N m/(rad s)], [N m s/rad]. Defaults: Table 4.2.
+    velocity_cutoff_hz : float
+        Corner of the filter whose derivative of q the D term uses [Hz].
+    p_max : float
+        Upper pressure limit [bar]; commands are clipped to [0, p_max], the integrator holds
+        while clipped.
+    """
+    alpha = np.asarray(getattr(finger, "alpha", finger), dtype=float)
+    return _core.PidController(alpha, kp=kp, ki=ki, kd=kd,
+                               velocity_cutoff_hz=velocity_cutoff_hz, p_max=p_max)
+
+
+def AdaptiveSlidingController(estimate, **gains) -> Controller:
+    """Adaptive-sliding controller with external-force estimation (eqs. 4-2 to 4-9).
+
+    Parameters
+    ----------
+    estimate : Finger
+        The controller's model: lengths, gravity and alpha are taken as known, its masses,
+        stiffness and damping are the initial estimate theta_hat(0).
+    **gains
+        Kv [N m s/rad], Kp [N m/rad], Lambda [1/s] (number or (n,)), Ld (number or (3n,)),
+        force_gain P^-1 [N/m] (number or (2,)), adapt_parameters, estimate_force (bool),
+        force_limit [N], theta_min, theta_max (3n,), theta_max_factor, velocity_cutoff_hz
+        [Hz], p_max [bar]. Defaults: Table 4.1 and :data:`ADAPTIVE_GAINS`.
+    """
+    return _core.AdaptiveSlidingController(estimate, gains)
+
+
+def rmse(error: np.ndarray, t: np.ndarray, transient: float) -> np.ndarray:
+    """Root-mean-square of ``error`` (k, n) over the samples with t >= transient [s]."""
+    keep = np.asarray(t) >= transient
+    if not np.any(keep):
+        raise ValueError(f"transient = {transient} s leaves no samples (run ends at {t[-1]} s)")
+    e = np.asarray(error)[keep]
+    return np.sqrt(np.mean(e ** 2, axis=0))
+
+
+@dataclass
+class ClosedLoopResult:
+    """Every signal of a closed-loop run; row k is sample k at ``t[k]``.
+
+    Attributes
+    ----------
+    t : (k,) [s]
+    q, dq : (k, n) true bending angles [rad] and rates [rad/s]
+    q_meas, p_meas : (k, n) what the controller saw (flex angle [rad], pressure [bar])
+    p_cmd, p_chamber : (k, n) commanded and true chamber pressure [bar]
+    qd, dqd, ddqd : (k, n) the reference
+    tip, f_tip : (k, 2) true fingertip [m] and external tip force [N], base frame
+    fault : (k,) int, 0 = ok (see ``softgrip._core.Controller.fault``)
+    signals : dict name -> (k,) the controller's internal signals
+    lyapunov : (k,) the true Lyapunov function (4-11), or None
+    controller : str
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    q_meas: np.ndarray
+    p_meas: np.ndarray
+    p_cmd: np.ndarray
+    p_chamber: np.ndarray
+    qd: np.ndarray
+    dqd: np.ndarray
+    ddqd: np.ndarray
+    tip: np.ndarray
+    f_tip: np.ndarray
+    fault: np.ndarray
+    signals: dict = field(default_factory=dict)
+    lyapunov: Optional[np.ndarray] = None
+    controller: str = ""
+
+    @property
+    def error(self) -> np.ndarray:
+        """True tracking error q - q_d (k, n) [rad]."""
+        return self.q - self.qd
+
+    def rmse(self, transient: float = 5.0) -> np.ndarray:
+        """RMSE of the true bending angle per segment [rad], samples with t >= transient [s]."""
+        return rmse(self.error, self.t, transient)
+
+    def to_riglog(self) -> RigLog:
+        """The run as a rig log (DESIGN.md section 6): measured q/p, commands, reference,
+        tip, tip force, the true angles (``q_true_i``) and every controller signal."""
+        extra = {"x_tip": self.tip[:, 0], "y_tip": self.tip[:, 1],
+                 "fx": self.f_tip[:, 0], "fy": self.f_tip[:, 1], "q_true": self.q,
+                 "fault": self.fault.astype(float)}
+        for name, v in self.signals.items():
+            extra[name] = v
+        if self.lyapunov is not None:
+            extra["V"] = self.lyapunov
+        log = RigLog.from_arrays(self.t, p=self.p_meas, q=self.q_meas, p_cmd=self.p_cmd,
+                                 qd=self.qd, source=f"simulate_closed_loop({self.controller})",
+                                 **extra)
+        return log
+
+
+def simulate_closed_loop(rig, controller: Controller, reference, duration: float, *,
+                         q0: Optional[Sequence[float]] = None,
+                         log_lyapunov: bool = False) -> ClosedLoopResult:
+    """Run ``controller`` on ``rig`` for ``duration`` [s] from rest at ``q0`` [rad] (default 0).
+
+    Parameters
+    ----------
+    rig : softgrip.VirtualRig or IdealRig
+        The plant; its sample rate is the controller's rate. It is reset to q0.
+    controller : Controller
+        Reset from the rig's first reading.
+    reference : softgrip.references.Reference
+    log_lyapunov : bool
+        For an adaptive-sliding controller, also log the true V of eq. (4-11) (uses the rig's
+        true model and tip force).
+    """
+    d = _core.simulate_closed_loop(rig, controller, reference, float(duration),
+                                   None if q0 is None else np.asarray(q0, dtype=float),
+                                   bool(log_lyapunov))
+    S = d["signals"]
+    signals = {name: S[:, j].copy() for j, name in enumerate(d["signal_names"])}
+    lyap = d["lyapunov"] if log_lyapunov and d["lyapunov"].size else None
+    return ClosedLoopResult(
+        t=d["t"], q=d["q_true"], dq=d["dq_true"], q_meas=d["q"], p_meas=d["p"],
+        p_cmd=d["p_cmd"], p_chamber=d["p_chamber"], qd=d["qd"], dqd=d["dqd"], ddqd=d["ddqd"],
+        tip=d["tip"], f_tip=d["f_tip"], fault=d["fault"], signals=signals, lyapunov=lyap,
+        controller=d["controller"])

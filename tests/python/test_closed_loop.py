@@ -1,0 +1,94 @@
+"""Closed-loop simulation: exact-model theory, the default virtual rig, faults, logs."""
+
+import numpy as np
+import pytest
+
+import softgrip
+from softgrip import _core, control, references
+from softgrip.experiments import chapter5
+
+
+@pytest.fixture(scope="module")
+def finger():
+    return softgrip.Finger.thesis()
+
+
+def scaled(f, k):
+    return f.replace(masses=list(k * f.masses), stiffness=list(k * f.stiffness),
+                     damping=list(k * f.damping))
+
+
+def test_exact_model_lyapunov_function_is_non_increasing_and_error_vanishes(finger):
+    rig = control.IdealRig(finger, p_max=50.0)  # unclipped, as the proof assumes
+    c = control.AdaptiveSlidingController(finger, p_max=50.0)
+    res = control.simulate_closed_loop(rig, c, references.thesis_adaptive_free(), 8.0,
+                                       q0=[0.4, 0.4], log_lyapunov=True)
+    V = res.lyapunov
+    assert np.max(np.diff(V)) <= 1e-6 * V[0]
+    early = np.abs(res.error[res.t < 0.5]).max(axis=0)
+    late = np.abs(res.error[res.t > 7.0]).max(axis=0)
+    assert np.all(late < 0.01 * early)
+
+
+def test_closed_loop_log_becomes_a_rig_log_that_round_trips(finger, tmp_path):
+    res = control.simulate_closed_loop(_core.VirtualRig(finger), control.PidController(finger),
+                                       references.thesis_pid(), 0.5)
+    log = res.to_riglog()
+    path = log.write_csv(tmp_path / "run.csv")
+    back = softgrip.riglog.RigLog.read_csv(path)
+    np.testing.assert_allclose(back.q, res.q_meas)
+    np.testing.assert_allclose(back.p_cmd, res.p_cmd)
+    np.testing.assert_allclose(back.qd, res.qd)
+    assert "integral_1" in back.columns and "x_tip" in back.columns
+
+
+def test_adaptive_beats_pid_in_constrained_motion_on_the_default_rig(finger):
+    """Same reference, same rig (noise, lag, obstacle), estimates 30 % off."""
+    e = {}
+    for kind in ("adaptive_sliding", "pid"):
+        for protocol in ("adaptive", "pid"):
+            run = chapter5.run_one(kind, "constrained", protocol, duration=20.0, truth=finger)
+            e[kind, protocol] = run.result.rmse(5.0)
+    for protocol in ("adaptive", "pid"):
+        assert e["adaptive_sliding", protocol].sum() < e["pid", protocol].sum(), e
+
+
+@pytest.mark.parametrize("kind", ["adaptive_sliding", "pid"])
+@pytest.mark.parametrize("unreachable", [3.0, -0.6])
+def test_no_loss_of_stability_when_the_reference_needs_more_than_p_max_or_less_than_zero(
+        finger, kind, unreachable):
+    est = scaled(finger, 0.7)
+    c = control.AdaptiveSlidingController(est) if kind != "pid" else control.PidController(est)
+    # 5 s of an unreachable angle, then a smooth move back to a reachable one
+    ref = references.smooth_step(unreachable, 0.6, t0=5.0, duration=1.0)
+    res = control.simulate_closed_loop(_core.VirtualRig(finger, {"seed": 3}), c, ref, 14.0,
+                                       q0=[0.3, 0.3])
+    assert np.all(np.isfinite(res.p_cmd)) and np.all(np.isfinite(res.q))
+    assert res.p_cmd.min() >= 0.0 and res.p_cmd.max() <= 2.0
+    saturated = (res.p_cmd[res.t < 5.0] == (2.0 if unreachable > 1 else 0.0)).mean()
+    assert saturated > 0.5  # the reference really asked for the impossible
+    mid = np.abs(res.error[(res.t >= 8) & (res.t < 10)]).max(axis=0)
+    late = np.abs(res.error[res.t >= 12]).max(axis=0)
+    assert np.all(late < 0.1), late
+    assert np.all(late <= mid + 0.01), (mid, late)
+
+
+@pytest.mark.parametrize("kind", ["adaptive_sliding", "pid"])
+def test_a_broken_flex_sensor_gives_zero_pressure_and_a_fault_never_nan(finger, kind):
+    c = control.AdaptiveSlidingController(finger) if kind != "pid" else control.PidController(finger)
+    rig = _core.VirtualRig(finger)
+    rig.override_flex(1, float("nan"))
+    res = control.simulate_closed_loop(rig, c, references.thesis_adaptive_free(), 0.2)
+    assert np.all(np.isfinite(res.p_cmd))
+    faulted = res.fault != 0
+    assert faulted.mean() > 0.9
+    assert np.all(res.p_cmd[faulted] == 0.0)
+    assert all(np.all(np.isfinite(v)) for v in res.signals.values())
+
+
+def test_mismatched_controller_and_rig_are_refused(finger):
+    three = softgrip.Finger(lengths=[0.05] * 3, masses=[0.02] * 3, stiffness=[0.07] * 3,
+                            damping=[0.003] * 3, alpha=[0.07] * 3)
+    with pytest.raises(ValueError, match="controller"):
+        control.simulate_closed_loop(_core.VirtualRig(finger), control.PidController(three,
+                                     kd=0.001), references.thesis_pid(), 0.1)
