@@ -212,14 +212,20 @@ def _plots(runs: list[Run], out: Path, transient: float) -> list[Path]:
 def run(out: Path, *, quick: bool = False, progress=None) -> ChapterReport:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    # The eight 20 s runs take a few seconds in all, so `quick` changes nothing: a shorter run
-    # would compare the adaptive controller before it has adapted (it overtakes PID on its own
-    # slow reference only after ~10 s, see docs/control.md).
+    # The eight 20 s runs take a few seconds in all, so `quick` keeps them (a shorter run would
+    # compare the adaptive controller before it has adapted: it overtakes PID on its own slow
+    # reference only after ~10 s, see docs/control.md); it only skips writing the rig logs.
     duration, transient = DURATION, TRANSIENT
     runs = run_all(duration, progress)
     rows = _table(runs, transient)
     table = _write_csv(rows, out / "ch5_rmse.csv")
     figs = _plots(runs, out, transient)
+    tables = {"rmse": table}
+    if not quick:  # the thesis-protocol runs as rig logs (~8 MB each)
+        for r in runs:
+            if r.thesis_protocol:
+                name = f"riglog_{r.controller}_{r.mode}"
+                tables[name] = r.result.to_riglog().write_csv(out / f"ch5_{name}.csv")
 
     def find(k, m, p):
         return next(r for r in rows if r["controller"] == k and r["mode"] == m and r["reference"] == p)
@@ -254,4 +260,4 @@ def run(out: Path, *, quick: bool = False, progress=None) -> ChapterReport:
                  f"same-reference comparisons.")
     lines += ["", *[f"![{p.stem}]({p.name})" for p in figs]]
     return ChapterReport(chapter=5, title=TITLE, markdown="\n".join(lines),
-                         tables={"rmse": table}, figures=figs, checks=checks)
+                         tables=tables, figures=figs, checks=checks)
