@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+
+#include "test_helpers.hpp"
+
+using namespace softgrip;
+using Eigen::VectorXd;
+
+namespace {
+// Energy with the work of constant pressures folded in: E = T + V - (alpha.*p).q.
+double totalEnergy(const FingerModel& m, FingerData& d, const VectorXd& q, const VectorXd& dq,
+                   const VectorXd& p) {
+  return energy(m, d, q, dq).total() - m.alpha.cwiseProduct(p).dot(q);
+}
+}  // namespace
+
+TEST(Integrator, ConservesEnergyWithoutDampingOver10sAt1kHz) {
+  auto model = FingerModel::thesis();
+  model.damping.setZero();
+  FingerData data(model);
+  Rk4 rk4(2);
+  const VectorXd p = VectorXd::Constant(2, 1.2);
+  FingerStateT<Dynamic> x{VectorXd::Zero(2), VectorXd::Zero(2)};
+  const double dt = 1e-3;
+  const int sub = 25;  // 1 kHz output, RK4 at 25 kHz: the undamped fast mode (~960 rad/s) needs it
+  const double E0 = totalEnergy(model, data, x.q, x.dq, p);
+  double maxDrift = 0.0, maxKinetic = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    for (int s = 0; s < sub; ++s) rk4.step(model, data, x, p, Vec2::Zero(), dt / sub);
+    maxDrift = std::max(maxDrift, std::abs(totalEnergy(model, data, x.q, x.dq, p) - E0));
+    maxKinetic = std::max(maxKinetic, energy(model, data, x.q, x.dq).kinetic);
+  }
+  ASSERT_GT(maxKinetic, 1e-4);  // the finger really swings
+  EXPECT_LT(maxDrift / maxKinetic, 1e-6) << "drift " << maxDrift << " J, kinetic " << maxKinetic;
+}
+
+TEST(Integrator, EnergyDecreasesAtTheDampingRate) {
+  std::mt19937 rng(20);
+  const auto model = test::randomModel(rng, 2);
+  FingerData data(model);
+  Rk4 rk4(2);
+  const VectorXd p = VectorXd::Constant(2, 0.9);
+  FingerStateT<Dynamic> x{VectorXd::Constant(2, -0.2), VectorXd::Constant(2, 1.0)};
+  const double h = 2e-5;
+  const double E0 = totalEnergy(model, data, x.q, x.dq, p);
+  // Dissipated work int dq^T D dq dt by the trapezoidal rule on the same fine grid.
+  double dissipated = 0.0;
+  double prevPower = x.dq.dot(model.damping.cwiseProduct(x.dq));
+  for (int k = 0; k < 50000; ++k) {  // 1 s
+    rk4.step(model, data, x, p, Vec2::Zero(), h);
+    const double power = x.dq.dot(model.damping.cwiseProduct(x.dq));
+    dissipated += 0.5 * h * (power + prevPower);
+    prevPower = power;
+  }
+  const double E1 = totalEnergy(model, data, x.q, x.dq, p);
+  ASSERT_GT(dissipated, 0.0);
+  EXPECT_NEAR(E0 - E1, dissipated, 1e-6 * dissipated);
+}
+
+TEST(Integrator, SubstepsFollowTheStiffnessOfTheModel) {
+  const auto model = FingerModel::thesis();
+  FingerData data(model);
+  const VectorXd zero = VectorXd::Zero(2);
+  const double rate = fastestRate(model, data, zero);
+  EXPECT_GT(rate, 1e4);  // the fast damped mode of the point-mass model
+  const int sub = rk4Substeps(model, zero, 1e-3);
+  EXPECT_GE(sub * 2.0, rate * 1e-3);
+  // With those sub-steps the straight finger under pressure does not blow up ...
+  FingerStateT<Dynamic> x{zero, zero};
+  Rk4 rk4(2);
+  for (int k = 0; k < 1000 * sub; ++k)
+    rk4.step(model, data, x, VectorXd::Constant(2, 1.0).eval(), Vec2::Zero(), 1e-3 / sub);
+  EXPECT_TRUE(x.q.allFinite());
+  EXPECT_LT(x.dq.norm(), 1.0);
+  // ... and with a quarter of them it does: the bound is not loose by a large factor.
+  FingerStateT<Dynamic> y{zero, zero};
+  const int few = std::max(1, sub / 4);
+  for (int k = 0; k < 200 * few && y.q.allFinite() && y.q.norm() < 1e3; ++k)
+    rk4.step(model, data, y, VectorXd::Constant(2, 1.0).eval(), Vec2::Zero(), 1e-3 / few);
+  EXPECT_FALSE(y.q.allFinite() && y.q.norm() < 1e3);
+}

@@ -1,0 +1,35 @@
+#include "../no_malloc.hpp"  // first: arms Eigen's allocation check
+
+#include <gtest/gtest.h>
+
+#include "softgrip/model.hpp"
+
+using namespace softgrip;
+
+TEST(NoAllocation, CheckIsArmed) {
+  test::ForbidEigenMalloc guard;
+  EXPECT_THROW(Eigen::VectorXd(10), std::logic_error);
+}
+
+TEST(NoAllocation, Rk4StepOfTwoSegmentFingerDoesNotAllocate) {
+  const auto model = FingerModel2::thesis();
+  FingerData2 data(model);
+  Rk42 rk4(2);
+  FingerStateT<2> x{Vec<2>(0.3, 0.5), Vec<2>(0.1, 0.0)};
+  const Vec<2> p(1.0, 0.8);
+  test::ForbidEigenMalloc guard;
+  for (int k = 0; k < 10; ++k) rk4.step(model, data, x, p, Vec2(0.01, 0.0), 1e-4);
+  dynamicRegressor(model, data, x.q, x.dq, x.dq, x.dq);
+  SUCCEED();
+}
+
+TEST(NoAllocation, DynamicSizeStepWithPreallocatedDataDoesNotAllocate) {
+  const auto model = FingerModel::thesis();
+  FingerData data(model);
+  Rk4 rk4(2);
+  FingerStateT<Dynamic> x{Eigen::VectorXd::Constant(2, 0.3), Eigen::VectorXd::Zero(2)};
+  const Eigen::VectorXd p = Eigen::VectorXd::Constant(2, 1.0);
+  test::ForbidEigenMalloc guard;
+  rk4.step(model, data, x, p, Vec2::Zero(), 1e-4);
+  SUCCEED();
+}
