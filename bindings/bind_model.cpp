@@ -2,6 +2,8 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <string>
+
 #include "convert.hpp"
 #include "finger_handle.hpp"
 #include "registry.hpp"
@@ -141,21 +143,25 @@ void bindModel(py::module_& m) {
 
   m.def("simulate_open_loop",
         [](const FH& f, py::handle q0, py::handle dq0, py::handle pressure, py::object fext,
-           double dt, int substeps) {
+           double dt, int substeps, const std::string& method) {
+          if (method != "rk4" && method != "ros2")
+            throw py::value_error("method: expected 'rk4' or 'ros2', got '" + method + "'");
+          const Method mth = method == "rk4" ? Method::Rk4 : Method::Ros2;
           const VectorXd q = vectorArg(q0, f.n(), "q0"), dq = vectorArg(dq0, f.n(), "dq0");
           const MatrixXd P = matrixArg(pressure, -1, f.n(), "pressure");
           const MatrixXd F = fext.is_none() ? MatrixXd() : matrixArg(fext, P.rows(), 2, "f_ext");
           Trajectory tr;
           {
             py::gil_scoped_release release;
-            tr = f.model2 ? simulateOpenLoop<2>(*f.model2, q, dq, P, F, dt, substeps)
-                          : simulateOpenLoop<Dynamic>(f.model, q, dq, P, F, dt, substeps);
+            tr = f.model2 ? simulateOpenLoop<2>(*f.model2, q, dq, P, F, dt, substeps, mth)
+                          : simulateOpenLoop<Dynamic>(f.model, q, dq, P, F, dt, substeps, mth);
           }
           return py::make_tuple(tr.t, tr.q, tr.dq);
         },
         py::arg("finger"), py::arg("q0"), py::arg("dq0"), py::arg("pressure"),
         py::arg("f_ext") = py::none(), py::arg("dt"), py::arg("substeps") = 0,
-        "RK4 trajectory; pressure (k, n) bar held per step; returns (t, q, dq).");
+        py::arg("method") = "ros2",
+        "Trajectory; pressure (k, n) bar held per step; returns (t, q, dq).");
   m.def("rk4_substeps", [](const FH& f, py::handle q, double dt) {
           return rk4Substeps(f.model, vectorArg(q, f.n(), "q"), dt);
         }, py::arg("finger"), py::arg("q"), py::arg("dt"));

@@ -57,6 +57,7 @@ def simulate(
     duration: float,
     f_ext=None,
     substeps: Optional[int] = None,
+    method: str = "ros2",
 ) -> Trajectory:
     """Simulate the finger under chamber pressures, RK4 with inputs held over each step.
 
@@ -74,8 +75,13 @@ def simulate(
     f_ext : None, array_like (2,) or (k, 2), or callable t -> (2,)
         Tip force [N] in the base frame.
     substeps : int, optional
-        RK4 sub-steps per dt. By default chosen from the stiffness of the model (the PCC
-        point-mass model has a fast damped mode, see docs/model.md).
+        Integrator steps per dt. Default: ``ros2`` steps of at most 1 ms; ``rk4`` as many as
+        the stiffness of the model needs (the point-mass PCC model has a fast damped mode,
+        ~4e4 1/s for the thesis finger: about 20 RK4 steps per millisecond; see docs/model.md).
+    method : {"ros2", "rk4"}
+        ``ros2``: linearly implicit Rosenbrock W-method, 2nd order, L-stable (fast: one step per
+        millisecond whatever the stiffness). ``rk4``: classical explicit Runge-Kutta, 4th
+        order (the reference; slow on this stiff model).
 
     Returns
     -------
@@ -100,5 +106,5 @@ def simulate(
     F = None if f_ext is None else _per_step(f_ext, steps, 2, "f_ext", dt)
     if substeps is not None and (int(substeps) != substeps or substeps < 1):
         raise ValueError(f"substeps: expected a positive integer, got {substeps}")
-    t, q, dq = _core.simulate_open_loop(finger, q0, dq0, P, F, dt, int(substeps or 0))
+    t, q, dq = _core.simulate_open_loop(finger, q0, dq0, P, F, dt, int(substeps or 0), method)
     return Trajectory(t, q, dq)

@@ -7,5 +7,6 @@
 #include "softgrip/model/pcc_functions.hpp"
 #include "softgrip/model/regressor.hpp"
 #include "softgrip/model/rk4.hpp"
+#include "softgrip/model/ros2.hpp"
 #include "softgrip/model/simulate.hpp"
 #include "softgrip/model/stability.hpp"

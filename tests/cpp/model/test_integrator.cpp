@@ -78,3 +78,51 @@ TEST(Integrator, SubstepsFollowTheStiffnessOfTheModel) {
     rk4.step(model, data, y, VectorXd::Constant(2, 1.0).eval(), Vec2::Zero(), 1e-3 / few);
   EXPECT_FALSE(y.q.allFinite() && y.q.norm() < 1e3);
 }
+
+namespace {
+// Thesis validation pressures (section 4.2.1), held per millisecond.
+Eigen::MatrixXd validationPressures(double T) {
+  const int k = static_cast<int>(std::lround(T * 1000));
+  Eigen::MatrixXd P(k, 2);
+  for (int i = 0; i < k; ++i) {
+    const double t = i * 1e-3;
+    P(i, 0) = 0.8 + 0.4 * std::sin(3 * t);
+    P(i, 1) = 0.8 + 0.4 * std::sin(3 * t + 1.57);
+  }
+  return P;
+}
+}  // namespace
+
+TEST(Ros2, ConvergesAtSecondOrderToTheRk4Reference) {
+  const auto model = FingerModel2::thesis();
+  const Eigen::MatrixXd P = validationPressures(2.0), none;
+  const Vec<2> z = Vec<2>::Zero();
+  const auto ref = simulateOpenLoop<2>(model, z, z, P, none, 1e-3, 40, Method::Rk4);
+  double err[3];
+  int k = 0;
+  for (int sub : {1, 2, 4}) {
+    const auto tr = simulateOpenLoop<2>(model, z, z, P, none, 1e-3, sub, Method::Ros2);
+    err[k++] = (tr.q - ref.q).cwiseAbs().maxCoeff();
+  }
+  EXPECT_LT(err[0], 1e-3);  // 1 ms steps: well below flex-sensor noise
+  EXPECT_NEAR(err[0] / err[1], 4.0, 0.8);
+  EXPECT_NEAR(err[1] / err[2], 4.0, 0.8);
+}
+
+TEST(Ros2, StableAtOneMillisecondWhereRk4NeedsThousandsOfSubsteps) {
+  const int n = 4;
+  const FingerModel model(Eigen::VectorXd::Constant(n, 0.05), Eigen::VectorXd::Constant(n, 0.02),
+                          Eigen::VectorXd::Constant(n, 0.08), Eigen::VectorXd::Constant(n, 0.003),
+                          Eigen::VectorXd::Constant(n, 0.07));
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+  ASSERT_GT(rk4Substeps(model, z, 1e-3), 1000);
+  const Eigen::MatrixXd P = Eigen::MatrixXd::Constant(10000, n, 1.0), none;
+  const auto tr = simulateOpenLoop<Dynamic>(model, z, z, P, none, 1e-3, 1, Method::Ros2);
+  ASSERT_TRUE(tr.q.allFinite());
+  // Settles at the static equilibrium: K q + G(q) = alpha p.
+  FingerData data(model);
+  const Eigen::VectorXd q = tr.q.bottomRows(1).transpose();
+  computeDynamics(model, data, q, z);
+  const Eigen::VectorXd residual = model.stiffness.cwiseProduct(q) + data.G - model.alpha;
+  EXPECT_LT(residual.norm(), 1e-6);
+}

@@ -33,3 +33,14 @@ TEST(NoAllocation, DynamicSizeStepWithPreallocatedDataDoesNotAllocate) {
   rk4.step(model, data, x, p, Vec2::Zero(), 1e-4);
   SUCCEED();
 }
+
+TEST(NoAllocation, Ros2StepOfTwoSegmentFingerDoesNotAllocate) {
+  const auto model = FingerModel2::thesis();
+  FingerData2 data(model);
+  Ros22 ros2(2);
+  FingerStateT<2> x{Vec<2>(0.3, 0.5), Vec<2>(0.1, 0.0)};
+  test::ForbidEigenMalloc guard;
+  for (int k = 0; k < 10; ++k)
+    ros2.stepWithForce(model, data, x, Vec<2>(1.0, 0.8), ConstantTipForce{}, 1e-3, 200.0, 0.5);
+  SUCCEED();
+}

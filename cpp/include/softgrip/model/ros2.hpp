@@ -1,0 +1,93 @@
+// Linearly implicit two-stage Rosenbrock W-method ROS2 (Verwer, Spee, Blom & Hundsdorfer,
+// SIAM J. Sci. Comput. 20(4), 1999) for the finger state x = (q, dq), inputs held over the step.
+//
+// Why: the point-mass PCC model is stiff (stability.hpp): its fast damped mode needs ~20 RK4
+// sub-steps per millisecond for the thesis finger and ~1e4 for a 4-segment one. ROS2 is
+// second order for *any* matrix A in W = I - gamma h A (a W-method), and L-stable when A is
+// the Jacobian. We take A from the stiff linear part only,
+//   A = [[0, I], [-M^-1 K_eff, -M^-1 D_eff]],  K_eff = K + k J^T J,  D_eff = D + c J^T J
+// (k, c: an optional tip contact stiffness and damping), so a step costs two dynamics
+// evaluations and one n x n Cholesky of the SPD matrix S = M + gamma h D_eff + (gamma h)^2 K_eff:
+//   W k = f  <=>  S k_v = M f_v - gamma h K_eff f_q,  k_q = f_q + gamma h k_v.
+// The scheme: k1 = W^-1 f(x), k2 = W^-1 (f(x + h k1) - 2 k1), x+ = x + h (3/2 k1 + 1/2 k2).
+#pragma once
+
+#include <cmath>
+
+#include "softgrip/model/rk4.hpp"
+
+namespace softgrip {
+
+template <int N>
+class Ros2T {
+ public:
+  static constexpr double kGamma = 1.0 + 0.70710678118654752440;  // 1 + 1/sqrt(2)
+
+  Ros2T() = default;
+  explicit Ros2T(int n) { resize(n); }
+  void resize(int n) {
+    for (auto* v : {&fq_, &fv_, &k1q_, &k1v_, &k2q_, &k2v_, &qs_, &dqs_, &rhs_}) v->setZero(n);
+    S_.setZero(n, n);
+    Keff_.setZero(n, n);
+    llt_ = Eigen::LLT<Mat<N>>(n);
+    M_.setZero(n, n);
+  }
+
+  /// Advance x by h [s] under pressures p [bar] and the tip force field `force`
+  /// (see forwardDynamicsWithForce); tip_k [N/m], tip_c [N s/m]: the force field's stiffness
+  /// and damping, used only in the W matrix (0 when there is no contact).
+  template <class TipForce>
+  void stepWithForce(const FingerModelT<N>& model, FingerDataT<N>& data, FingerStateT<N>& x,
+                     const Vec<N>& p, TipForce&& force, double h, double tip_k = 0.0,
+                     double tip_c = 0.0) {
+    const double gh = kGamma * h;
+    // Stage 1: f(x) and the W matrix at x.
+    fv_ = forwardDynamicsWithForce(model, data, x.q, x.dq, p, force);
+    fq_ = x.dq;
+    M_ = data.M;
+    Keff_ = model.stiffness.asDiagonal();
+    S_ = M_;
+    S_.diagonal() += gh * model.damping + gh * gh * model.stiffness;
+    if (tip_k != 0.0 || tip_c != 0.0) {
+      const auto JtJ = (data.J_tip.transpose() * data.J_tip).eval();
+      Keff_.noalias() += tip_k * JtJ;
+      S_.noalias() += (gh * tip_c + gh * gh * tip_k) * JtJ;
+    }
+    llt_.compute(S_);
+    solveW(gh, k1q_, k1v_);
+    // Stage 2: f(x + h k1) - 2 k1.
+    qs_ = x.q + h * k1q_;
+    dqs_ = x.dq + h * k1v_;
+    fv_ = forwardDynamicsWithForce(model, data, qs_, dqs_, p, force);
+    fq_ = dqs_;
+    fv_ -= 2.0 * k1v_;
+    fq_ -= 2.0 * k1q_;
+    solveW(gh, k2q_, k2v_);
+    x.q += h * (1.5 * k1q_ + 0.5 * k2q_);
+    x.dq += h * (1.5 * k1v_ + 0.5 * k2v_);
+  }
+
+  /// Constant tip force f_ext [N].
+  void step(const FingerModelT<N>& model, FingerDataT<N>& data, FingerStateT<N>& x,
+            const Vec<N>& p, const Vec2& f_ext, double h) {
+    stepWithForce(model, data, x, p, ConstantTipForce{f_ext}, h);
+  }
+
+ private:
+  // Solve W (kq, kv) = (fq_, fv_) with the factorised S (see the header comment).
+  void solveW(double gh, Vec<N>& kq, Vec<N>& kv) {
+    rhs_.noalias() = M_ * fv_;
+    rhs_.noalias() -= gh * (Keff_ * fq_);
+    kv = llt_.solve(rhs_);
+    kq = fq_ + gh * kv;
+  }
+
+  Vec<N> fq_, fv_, k1q_, k1v_, k2q_, k2v_, qs_, dqs_, rhs_;
+  Mat<N> M_, S_, Keff_;
+  Eigen::LLT<Mat<N>> llt_;
+};
+
+using Ros2 = Ros2T<Dynamic>;
+using Ros22 = Ros2T<2>;
+
+}  // namespace softgrip
