@@ -171,3 +171,20 @@ def test_pressure_inputs_constant_array_and_callable_agree():
     c = softgrip.simulate(f, [0, 0], [0, 0], lambda t: [1.0, 1.0], dt=1e-3, duration=0.2)
     np.testing.assert_array_equal(a.q, b.q)
     np.testing.assert_array_equal(a.q, c.q)
+
+
+def test_cpp_core_and_plain_numpy_implementation_agree():
+    import numpy_model
+
+    f = softgrip.Finger(**OTHER)
+    params = (f.lengths, f.masses, f.stiffness, f.damping, f.alpha, f.gravity)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q, dq = rng.uniform(0.05, 2.0, 2) * rng.choice([-1, 1], 2), rng.uniform(-3, 3, 2)
+        M, C, G, J, dJ = numpy_model.dynamics(f.lengths, f.masses, f.gravity, q, dq)
+        np.testing.assert_allclose(f.mass_matrix(q), M, rtol=1e-9)
+        np.testing.assert_allclose(f.coriolis(q, dq), C, rtol=1e-8, atol=1e-14)
+        np.testing.assert_allclose(f.gravity_torque(q), G, rtol=1e-9)
+        np.testing.assert_allclose(f.jacobian_dot(q, dq), dJ, rtol=1e-8, atol=1e-14)
+        p = np.array([0.7, 1.1])
+        np.testing.assert_allclose(f.forward_dynamics(q, dq, p), numpy_model.forward_dynamics(params, q, dq, p), rtol=1e-7)

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Install what building and testing softgrip needs on a fresh Debian machine (run as root,
+# or with sudo available): GoogleTest and CAN tools from Debian, build and test tools from PyPI.
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+
+apt_packages=(libgtest-dev libgmock-dev libbenchmark-dev iproute2 can-utils)
+missing=()
+for p in "${apt_packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+if [ "${#missing[@]}" -gt 0 ]; then
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq "${missing[@]}"
+fi
+
+python -m pip install -q "scikit-build-core>=0.9" "pybind11>=2.12" "cmeel-eigen>=3.4" cmake ninja \
+  numpy scipy matplotlib pytest hypothesis sympy cantools tqdm
