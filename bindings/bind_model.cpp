@@ -69,6 +69,16 @@ void bindModel(py::module_& m) {
              P.row(f.n()) = f.data.tip.transpose();
              return P;
            }, py::arg("q"), "Base of each segment and the tip, shape (n+1, 2) [m].")
+      .def("segment_frames", [](const FH& f, py::handle q) {
+             computeKinematics(f.model, f.data, vectorArg(q, f.n(), "q"));
+             MatrixXd F(f.n() + 1, 3);
+             for (int i = 0; i < f.n(); ++i)
+               F.row(i) << f.data.base(0, i), f.data.base(1, i), f.data.phi_base[i];
+             F.row(f.n()) << f.data.tip.x(), f.data.tip.y(), f.data.tip_angle;
+             return F;
+           }, py::arg("q"),
+           "Frame of each segment's base and of the tip as rows (x [m], y [m], angle [rad]), "
+           "shape (n+1, 3). A point with coordinates v in frame i is at (x, y) + R(angle) v.")
       .def("centre_line", [](const FH& f, py::handle q, int points) {
              if (points < 2) throw py::value_error("points_per_segment: expected >= 2");
              const VectorXd qq = vectorArg(q, f.n(), "q");

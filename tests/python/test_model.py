@@ -188,3 +188,13 @@ def test_cpp_core_and_plain_numpy_implementation_agree():
         np.testing.assert_allclose(f.jacobian_dot(q, dq), dJ, rtol=1e-8, atol=1e-14)
         p = np.array([0.7, 1.1])
         np.testing.assert_allclose(f.forward_dynamics(q, dq, p), numpy_model.forward_dynamics(params, q, dq, p), rtol=1e-7)
+
+
+def test_segment_frames_chain_segment_chords():
+    f = softgrip.Finger.thesis()
+    q = np.array([0.8, -1.3])
+    frames = f.segment_frames(q)
+    np.testing.assert_allclose(frames[:, 2], [0.0, 0.8, 0.8 - 1.3])
+    np.testing.assert_allclose(frames[-1, :2], f.tip(q), atol=1e-16)
+    # frame 2 is frame 1 moved by the chord of segment 1: L1 ((1 - cos q1)/q1, sin q1/q1)
+    np.testing.assert_allclose(frames[1, :2], 0.067 * np.array([(1 - np.cos(0.8)) / 0.8, np.sin(0.8) / 0.8]), rtol=1e-14)
