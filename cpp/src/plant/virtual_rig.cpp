@@ -75,7 +75,8 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
   const int n = truth_.n();
   x_.q.setZero(n);
   x_.dq.setZero(n);
-  for (auto* v : {&p_, &p_cmd_, &flex_state_, &tau_, &flex_override_, &p_override_}) v->setZero(n);
+  for (auto* v : {&p_, &p_mid_, &p_cmd_, &flex_state_, &tau_, &flex_override_, &p_override_})
+    v->setZero(n);
   has_flex_override_.setConstant(n, false);
   has_p_override_.setConstant(n, false);
   meas_.q.setZero(n);
@@ -149,7 +150,9 @@ void VirtualRigT<N>::advance() {
   const ObstacleConfig& ob = cfg_.obstacle;
   for (int s = 0; s < substeps_; ++s) {
     const double ts = t_ + s * h;
+    p_mid_ = p_;
     updatePressure(h);
+    p_mid_ = 0.5 * (p_mid_ + p_);  // mean chamber pressure over the sub-step (2nd order)
     const Vec2 f_ext = externalForce(ts);
     const Mat2 R = rotation(beta_);  // finger turned by beta about its base
     // Force on the tip in the PCC (undeflected) frame, seen at every RK4 stage.
@@ -163,7 +166,7 @@ void VirtualRigT<N>::advance() {
       f_tip_ = f;
       return R.transpose() * f;
     };
-    rk4_.stepWithForce(truth_, data_, x_, p_, force, h);
+    rk4_.stepWithForce(truth_, data_, x_, p_mid_, force, h);
     if (cfg_.base_compliance > 0.0) {
       // Quasi-static rotational compliance at the base (chapter 6): beta follows the moment
       // of the tip force about the base, lagged by one sub-step (no extra state).

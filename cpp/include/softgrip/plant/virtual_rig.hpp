@@ -72,7 +72,7 @@ class VirtualRigT {
   mutable FingerDataT<N> data_;  // workspace (tip() is const)
   Rk4T<N> rk4_;
   FingerStateT<N> x_;
-  Vec<N> p_, p_cmd_, flex_state_, tau_;
+  Vec<N> p_, p_mid_, p_cmd_, flex_state_, tau_;
   Vec<N> flex_override_, p_override_;
   Eigen::Matrix<bool, N, 1> has_flex_override_, has_p_override_;
   MeasurementT<N> meas_;

@@ -1,0 +1,558 @@
+"""Identification of K, D and alpha from a rig log (thesis section 4.2.1, eqs. 3-21 to 3-24).
+
+Masses, lengths and gravity are known (measured), as in the thesis. Two stages:
+
+1. **Equation error** (what the thesis did): velocities and accelerations of the measured
+   angles by Savitzky-Golay differentiation (zero phase), then per segment the linear least
+   squares of eq. (3-21),  [q_i, dq_i, -p_i] [K_i, D_i, alpha_i]^T = -(M ddq + C dq + G)_i,
+   built from the C++ stacked regressor. The flex sensor's 30 Hz low-pass delays the angles;
+   the pressures are passed through the same filter so that both sides see the same delay.
+2. **Output error** (refinement): K, D, alpha such that the model driven by the log's
+   measured pressures, seen through the flex sensor's low-pass, reproduces the measured
+   angles (scipy ``least_squares``, trust-region, finite-difference Jacobian; each residual
+   evaluation is one C++ ROS2 simulation of the whole log). Equation error alone is biased:
+   on slow ramps the scale of (K, D, alpha) rests only on the small gravity term, and the
+   smoothing attenuates the accelerations of faster data.
+
+Standard errors: residuals of such logs are strongly correlated in time (filtered noise,
+slow model error), so the plain least-squares covariance is far too optimistic. We use the
+sandwich covariance H^-1 S H^-1 with H = J^T J and S estimated by *batch means* of the
+score J_t^T r_t over contiguous time blocks much longer than the residual correlation time
+(a block estimate of the long-run covariance, like the block bootstrap without resampling).
+
+Why the masses are not estimated as well: eq. (3-19) is homogeneous in (mu, K, D, alpha),
+so from pressures and angles alone only their ratios are identifiable; some scale must be
+measured (the thesis weighed the segments).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional, Union
+
+import numpy as np
+from scipy import optimize, signal
+
+from . import _core
+from .finger import THESIS_PARAMETERS, Finger
+from .riglog import RigLog, atomic_write_text
+from .validation import sensor_filter, simulate_sensor
+
+__all__ = ["IdentificationResult", "identify", "equation_error", "output_error",
+           "known_finger", "denoise_pressure", "load_parameters", "save_parameters", "batch_means_covariance",
+           "PARAMETER_KINDS"]
+
+PARAMETER_KINDS = ("stiffness", "damping", "alpha")
+_SYMBOL = {"stiffness": "K", "damping": "D", "alpha": "alpha"}
+_UNITS = {"stiffness": "N m/rad", "damping": "N m s/rad", "alpha": "N m/bar"}
+#: A parameter whose relative standard error exceeds this is reported as poorly excited...
+POOR_EXCITATION_RSE = 0.10
+#: ...and so is one whose excitation (below) is under this fraction, however small the noise.
+POOR_EXCITATION_LEVEL = 0.005
+
+
+@dataclass
+class IdentificationResult:
+    """Identified parameters of one log.
+
+    Attributes
+    ----------
+    finger : Finger         known lengths/masses/gravity with the identified K, D, alpha
+    names : list of str     'K_1', ..., 'D_1', ..., 'alpha_1', ... (order of ``values``)
+    values, std_errors : (3n,) SI units (pressure in bar)
+    method : 'equation-error' or 'output-error'
+    condition_number : of the column-normalised equation-error regressor (eq. 3-22)
+    residual_rms : (n,) output-error angle residual [rad], or equation residual [N m]
+    excitation : (3n,) how much the log excites each parameter: the RMS change of the
+        output that doubling it causes when the other parameters re-fit (linearised,
+        sqrt(1/(H^-1)_jj) theta_j / sqrt(rows)), relative to the RMS variation of the output
+        (angles for output error, torques for equation error). Independent of the noise level.
+    poorly_excited : names with excitation < 0.5 % or relative standard error > 10 %
+    warnings : human-readable warnings (poor excitation, irregular sampling...)
+    start : the equation-error result the refinement started from (or None)
+    timings : seconds per stage
+    """
+
+    finger: Finger
+    names: list
+    values: np.ndarray
+    std_errors: np.ndarray
+    method: str
+    condition_number: float
+    residual_rms: np.ndarray
+    poorly_excited: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+    start: Optional["IdentificationResult"] = None
+    timings: dict = field(default_factory=dict)
+    excitation: Optional[np.ndarray] = None
+    samples: int = 0
+    source: Optional[str] = None
+
+    def value(self, name: str) -> float:
+        return float(self.values[self.names.index(name)])
+
+    def std_error(self, name: str) -> float:
+        return float(self.std_errors[self.names.index(name)])
+
+    def to_dict(self) -> dict[str, Any]:
+        """Parameter file content (DESIGN.md section 6): model parameters in SI units with
+        per-parameter standard errors and a summary of the identification."""
+        n = self.finger.n
+        d: dict[str, Any] = dict(self.finger.to_dict())
+        d["std_errors"] = {k: self.std_errors[j * n:(j + 1) * n].tolist()
+                           for j, k in enumerate(PARAMETER_KINDS)}
+        d["identification"] = {
+            "method": self.method,
+            "log": self.source,
+            "samples": self.samples,
+            "condition_number": self.condition_number,
+            "residual_rms": self.residual_rms.tolist(),
+            "residual_units": "rad" if self.method == "output-error" else "N m",
+            "excitation": None if self.excitation is None else self.excitation.tolist(),
+            "poorly_excited": list(self.poorly_excited),
+            "warnings": list(self.warnings),
+            "units": {"lengths": "m", "masses": "kg", **_UNITS, "gravity": "m/s^2"},
+        }
+        return d
+
+    def table(self) -> list[tuple[str, str, float, float]]:
+        """Rows (name, unit, value, standard error)."""
+        n = self.finger.n
+        return [(self.names[j * n + i], _UNITS[k], float(self.values[j * n + i]),
+                 float(self.std_errors[j * n + i]))
+                for j, k in enumerate(PARAMETER_KINDS) for i in range(n)]
+
+
+# ---- parameter files -----------------------------------------------------------------------
+
+_FINGER_KEYS = ("lengths", "masses", "stiffness", "damping", "alpha", "gravity")
+_PARAM_FILE_KEYS = set(_FINGER_KEYS) | {"std_errors", "identification", "units", "validation"}
+
+
+def load_parameters(path: Union[str, Path], require_dynamics: bool = True) -> tuple[Finger, dict]:
+    """Read a parameter JSON file; returns (Finger, the whole dict).
+
+    With ``require_dynamics=False`` only lengths and masses are needed (a file of *known*
+    parameters for :func:`identify`); missing K, D, alpha are filled with placeholders.
+    Unknown keys are refused with their name.
+    """
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a JSON object of parameters")
+    unknown = sorted(set(data) - _PARAM_FILE_KEYS)
+    if unknown:
+        raise ValueError(f"{path}: unknown key(s) {unknown}; expected some of {sorted(_PARAM_FILE_KEYS)}")
+    for key in ("lengths", "masses") + (("stiffness", "damping", "alpha") if require_dynamics else ()):
+        if key not in data:
+            raise ValueError(f"{path}: missing key '{key}'")
+    params = {k: data[k] for k in _FINGER_KEYS if k in data}
+    n = len(params["lengths"])
+    for k in ("stiffness", "damping", "alpha"):
+        params.setdefault(k, [0.0] * n)
+    try:
+        return Finger.from_dict(params), data
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
+
+
+def save_parameters(result: IdentificationResult, path: Union[str, Path]) -> Path:
+    """Write the parameter file atomically (nothing is left half-written)."""
+    return atomic_write_text(path, json.dumps(result.to_dict(), indent=2) + "\n")
+
+
+def known_finger(n: int, known: Union[None, Finger, dict] = None) -> Finger:
+    """The measured part of the model: a Finger, a dict, or None (the thesis finger's
+    lengths, masses and gravity, Table 3.2; n must be 2 then)."""
+    if known is None:
+        if n != 2:
+            raise ValueError(f"a {n}-segment log needs the known lengths and masses (--params)")
+        return Finger(**THESIS_PARAMETERS)
+    if isinstance(known, dict):
+        d = dict(known)
+        m = len(d.get("lengths", []))
+        for k in ("stiffness", "damping", "alpha"):
+            d.setdefault(k, [0.0] * m)
+        known = Finger.from_dict({k: d[k] for k in _FINGER_KEYS if k in d})
+    if known.n != n:
+        raise ValueError(f"the log has {n} segments, the known parameters {known.n}")
+    return known
+
+
+# ---- standard errors -------------------------------------------------------------------------
+
+
+def batch_means_covariance(J: np.ndarray, r: np.ndarray, blocks: int = 20) -> np.ndarray:
+    """Sandwich covariance of least-squares parameters with time-correlated residuals.
+
+    J : (k, m, p) Jacobian of the residuals of sample t, channel j w.r.t. the p parameters;
+    r : (k, m) residuals at the optimum. The long-run covariance S of the score
+    sum_t J_t^T r_t is estimated from ``blocks`` contiguous blocks (batch means), which is
+    consistent when a block is much longer than the residual correlation time.
+    """
+    k = r.shape[0]
+    J2 = J.reshape(k * r.shape[1], -1)
+    H = J2.T @ J2
+    scores = np.einsum("tmp,tm->tp", J, r)  # (k, p)
+    blocks = max(2, min(blocks, k // 2))
+    edges = np.linspace(0, k, blocks + 1).astype(int)
+    B = np.array([scores[a:b].sum(axis=0) for a, b in zip(edges[:-1], edges[1:])])
+    B -= B.mean(axis=0)  # the scores sum to ~0 at the optimum; remove what is left
+    S = B.T @ B * blocks / (blocks - 1)
+    Hi = np.linalg.pinv(H)
+    return Hi @ S @ Hi
+
+
+# ---- equation error ------------------------------------------------------------------------
+
+
+def _smooth(log: RigLog, window: float, cutoff: Optional[float]):
+    dt = log.dt
+    w = max(5, int(round(window / dt)) | 1)
+    if w >= len(log):
+        raise ValueError(f"{log.source or 'log'}: {len(log)} samples are too few for a "
+                         f"{window} s smoothing window")
+    y = log.q
+    p = sensor_filter(log.p, dt, cutoff)  # the same delay as the flex channel
+    kw = dict(window_length=w, polyorder=3, axis=0, mode="interp")
+    q = signal.savgol_filter(y, deriv=0, **kw)
+    dq = signal.savgol_filter(y, deriv=1, delta=dt, **kw)
+    ddq = signal.savgol_filter(y, deriv=2, delta=dt, **kw)
+    ps = signal.savgol_filter(p, deriv=0, **kw)
+    cut = slice(w, len(log) - w)  # edges of a Savitzky-Golay fit are poor
+    return q[cut], dq[cut], ddq[cut], ps[cut], w
+
+
+def equation_error(log: RigLog, known=None, window: float = 0.05,
+                   cutoff: Optional[float] = 30.0, blocks: int = 20) -> IdentificationResult:
+    """Linear least squares of eqs. (3-21)-(3-24) per segment.
+
+    Parameters
+    ----------
+    log : RigLog (t, p_i, q_i)
+    known : Finger/dict with the measured lengths, masses, gravity (None: thesis finger)
+    window : Savitzky-Golay window [s] (cubic) for angles, rates and accelerations
+    cutoff : flex sensor low-pass [Hz] the pressures are filtered with (None: none)
+    """
+    t0 = time.perf_counter()
+    n = log.n
+    base = known_finger(n, known)
+    q, dq, ddq, ps, _ = _smooth(log, window, cutoff)
+    Y = _core.stacked_regressor(base, q, dq, ddq)  # (k*n, 3n)
+    k = q.shape[0]
+    known_part = (Y[:, :n] @ base.masses).reshape(k, n)  # M ddq + C dq + G
+    theta = np.zeros((3, n))
+    se = np.zeros((3, n))
+    exc = np.zeros((3, n))
+    rms = np.zeros(n)
+    sv = []
+    for i in range(n):
+        A = np.column_stack([q[:, i], dq[:, i], -ps[:, i]])
+        b = -known_part[:, i]
+        scale = np.linalg.norm(A, axis=0)
+        scale[scale == 0] = 1.0
+        x, *_ = np.linalg.lstsq(A / scale, b, rcond=None)
+        x /= scale
+        e = A @ x - b
+        cov = batch_means_covariance(A[:, None, :], e[:, None], blocks)
+        theta[:, i] = x
+        se[:, i] = np.sqrt(np.maximum(np.diag(cov), 0.0))
+        exc[:, i] = excitation_levels(A, x, b)
+        rms[i] = math.sqrt(float(np.mean(e ** 2)))
+        sv.extend(np.linalg.svd(A / scale, compute_uv=False))
+    cond = float(max(sv) / max(min(sv), 1e-300))
+    res = _result(base, theta.reshape(-1), se.reshape(-1), "equation-error", cond, rms, k, log,
+                  exc.reshape(-1))
+    res.timings["equation_error"] = time.perf_counter() - t0
+    return res
+
+
+def excitation_levels(J: np.ndarray, values: np.ndarray, output: np.ndarray) -> np.ndarray:
+    """See :attr:`IdentificationResult.excitation`; J (rows, p), output (rows,)."""
+    Hi = np.linalg.pinv(J.T @ J)
+    spread = float(np.sqrt(np.mean((output - output.mean()) ** 2))) or 1.0
+    d = np.sqrt(np.maximum(np.diag(Hi), 1e-300))
+    return np.abs(values) / d / math.sqrt(J.shape[0]) / spread
+
+
+def _result(base: Finger, values, se, method, cond, rms, samples, log,
+            excitation=None) -> IdentificationResult:
+    n = base.n
+    names = [f"{_SYMBOL[k]}_{i + 1}" for k in PARAMETER_KINDS for i in range(n)]
+    v = np.asarray(values, dtype=float)
+    finger = base.replace(stiffness=np.maximum(v[:n], 0.0).tolist(),
+                          damping=np.maximum(v[n:2 * n], 0.0).tolist(),
+                          alpha=np.maximum(v[2 * n:], 0.0).tolist())
+    res = IdentificationResult(finger, names, v, np.asarray(se, dtype=float), method, cond,
+                               np.asarray(rms, dtype=float), samples=samples, source=log.source,
+                               excitation=None if excitation is None else np.asarray(excitation))
+    for j, name in enumerate(names):
+        rse = se[j] / abs(v[j]) if v[j] != 0 else math.inf
+        level = math.inf if excitation is None else float(excitation[j])
+        if not (rse <= POOR_EXCITATION_RSE and level >= POOR_EXCITATION_LEVEL):
+            res.poorly_excited.append(name)
+            res.warnings.append(
+                f"{name} is poorly excited by this log (relative standard error {100 * rse:.1f} %,"
+                f" excitation {100 * level:.2f} % of the output variation); its value is not "
+                f"reliable: use a richer protocol (e.g. softgrip rig-sim --protocol multisine)")
+    if cond > 1e4:
+        res.warnings.append(f"the regressor is ill-conditioned (condition number {cond:.3g})")
+    return res
+
+
+# ---- output error ----------------------------------------------------------------------------
+
+
+def denoise_pressure(p: np.ndarray, threshold: float = 6.0) -> np.ndarray:
+    """Zero-phase spectral denoising of measured pressures (k, n) [bar].
+
+    Output error driven by *noisy* inputs is biased: the noise's path through the model
+    depends on the parameters (more damping filters it more), so D, K and alpha come out too
+    large, by several standard errors on long logs. The noise that matters lies inside the
+    finger's own bandwidth (a few Hz), so a plain low-pass cannot remove it. The chamber
+    pressure, however, is a smooth, low-dimensional signal (a ramp, a few sines) while the
+    sensor noise is white: per FFT bin of the whole record (after removing the straight line
+    between the end points, so the record is periodic), keep the Wiener gain 1 - N/P where the
+    power P exceeds ``threshold`` times the white-noise floor N (the median power in the top
+    fifth of the band), and zero elsewhere. A noise-only bin passes with probability
+    exp(-6) = 0.25 %, so almost all of the noise goes while every component of the signal
+    that stands out of it stays.
+    """
+    return _denoise(p, threshold)[0]
+
+
+def _denoise(p: np.ndarray, threshold: float = 6.0):
+    """(denoised p, per-bin gain (bins, n), white-noise std per channel [bar])."""
+    p = np.asarray(p, dtype=float)
+    k = p.shape[0]
+    if k < 64:
+        return p.copy(), None, np.zeros(p.shape[1])
+    u = np.linspace(0.0, 1.0, k)[:, None]
+    line = p[:1] + u * (p[-1:] - p[:1])
+    X = np.fft.rfft(p - line, axis=0)
+    P = np.abs(X) ** 2
+    # Mean noise power per bin: the median of an exponential distribution is ln 2 its mean.
+    floor = np.median(P[int(0.8 * P.shape[0]):], axis=0) / np.log(2.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gain = np.where(P > threshold * floor, 1.0 - floor / P, 0.0)
+    gain[0] = 1.0  # the mean
+    sigma = np.sqrt(floor / k)  # E|X_j|^2 = k sigma^2 for white noise
+    return np.fft.irfft(X * gain, n=k, axis=0) + line, gain, sigma
+
+
+def _input_noise_covariance(simulate, theta, p, gain, sigma, J, mask, draws=6, seed=0):
+    """Covariance of the parameters due to the pressure noise the denoising keeps.
+
+    The noise left in the denoised pressures lies where the signal is (low frequencies), so
+    its effect on the fit is slow and correlated over the whole log; the residual-based
+    estimate misses most of it. Linearised Monte Carlo: synthetic white noise of the measured
+    level through the same spectral gain, its effect on the simulated angles, mapped to the
+    parameters by the Gauss-Newton step -H^-1 J^T dy.
+    """
+    if gain is None or not np.any(sigma > 0):
+        return np.zeros((theta.size, theta.size))
+    rng = np.random.default_rng(seed)
+    k, n = p.shape
+    J2 = J.reshape(-1, theta.size)
+    Hi = np.linalg.pinv(J2.T @ J2)
+    base = simulate(theta, p)[mask]
+    steps = []
+    for _ in range(draws):
+        w = rng.normal(size=(k, n)) * sigma[None, :]
+        r = np.fft.irfft(np.fft.rfft(w, axis=0) * gain, n=k, axis=0)
+        dy = (simulate(theta, p + r)[mask] - base).reshape(-1)
+        steps.append(-Hi @ (J2.T @ dy))
+    D = np.array(steps)
+    return D.T @ D / draws
+
+
+def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[float] = 30.0,
+                 skip: float = 0.2, blocks: int = 20, max_iterations: int = 10,
+                 fine_substeps: int = 2, denoise: bool = True) -> IdentificationResult:
+    """Refine K, D, alpha so that the simulated sensor angles match the measured ones.
+
+    Parameters
+    ----------
+    start : an equation-error result (its known part is kept)
+    cutoff : flex sensor low-pass [Hz] applied to the simulated angles
+    skip : seconds excluded at the start (the simulation starts from the first reading)
+    denoise : drive the model by spectrally denoised pressures (:func:`denoise_pressure`)
+    """
+    t0 = time.perf_counter()
+    n = log.n
+    base = start.finger
+    dt = log.dt
+    if denoise:
+        p, gain, sigma = _denoise(log.p)
+        p = np.ascontiguousarray(p)
+    else:
+        p, gain, sigma = np.ascontiguousarray(log.p), None, np.zeros(n)
+    y = log.q
+    # Initial state from a local cubic fit (zero phase) of the first readings.
+    w = max(5, int(round(0.05 / dt)) | 1)
+    ys = signal.savgol_filter(y[: 4 * w], w, 3, axis=0, mode="interp")
+    dys = signal.savgol_filter(y[: 4 * w], w, 3, deriv=1, delta=dt, axis=0, mode="interp")
+    tau_f = 1.0 / (2 * np.pi * cutoff) if cutoff else 0.0
+    q0 = ys[0] + tau_f * dys[0]  # undo the sensor's delay
+    dq0 = dys[0]
+    mask = (log.t - log.t[0]) >= skip
+    lengths, masses, gravity = base.lengths, base.masses, base.gravity
+
+    def model(theta):
+        return _core.Finger(lengths, masses, theta[:n], theta[n:2 * n], theta[2 * n:], gravity)
+
+    def simulate(theta, pressure=p, substeps=1):
+        return simulate_sensor(model(theta), pressure, dt, q0, dq0, cutoff=cutoff, y0=ys[0],
+                               substeps=substeps)
+
+    x0 = start.values.copy()
+    scale = np.abs(x0).copy()
+    for i in range(n):  # a poorly excited or negative damping start: a physical guess
+        if not x0[n + i] > 0:
+            x0[n + i] = 0.04 * max(x0[i], 1e-6)  # D/K of 40 ms
+        scale[n + i] = max(scale[n + i], x0[n + i])
+    scale[scale == 0] = 1.0
+    x0 = np.maximum(x0, 1e-9)
+    # Coarse iterations with one ROS2 step per sample, then polish with two: the integrator's
+    # own error (~4e-5 rad on fast data, second order) would otherwise bias D by ~0.1 %.
+    lm = _chord_gauss_newton(lambda th, ss: (simulate(th, substeps=ss) - y)[mask],
+                             x0, scale, fine_level=fine_substeps, iterations=max_iterations)
+    x, r, J = lm.x, lm.r, lm.J
+    nfev = lm.nfev
+
+    class sol:  # noqa: N801 (a record, like scipy's OptimizeResult)
+        pass
+
+    sol.x, sol.success, sol.message = x, lm.converged, lm.message
+    cov = batch_means_covariance(J, r, blocks)
+    cov += _input_noise_covariance(
+        lambda th, pr: simulate(th, np.ascontiguousarray(pr)), sol.x, p, gain, sigma, J, mask)
+    se = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    rms = np.sqrt((r ** 2).mean(axis=0))
+    exc = excitation_levels(J.reshape(-1, sol.x.size), sol.x, y[mask].reshape(-1))
+    res = _result(base, sol.x, se, "output-error", start.condition_number, rms, r.shape[0], log,
+                  exc)
+    res.start = start
+    if not sol.success:
+        res.warnings.append(f"output-error refinement did not converge: {sol.message}")
+    res.timings = dict(start.timings)
+    res.timings["output_error"] = time.perf_counter() - t0
+    res.timings["output_error_simulations"] = int(nfev)
+    res.timings["output_error_fine_simulator"] = bool(lm.fine)
+    return res
+
+
+@dataclass
+class _FitResult:
+    x: np.ndarray
+    r: np.ndarray      # (rows, n) residuals at x
+    J: np.ndarray      # (rows, n, p) Jacobian near x
+    nfev: int          # simulations run
+    converged: bool
+    message: str
+    fine: bool         # whether the finer simulator was needed
+
+
+def _chord_gauss_newton(residual, x0, scale, fine_level=2, iterations=10, tol=1e-5) -> _FitResult:
+    """Gauss-Newton with a frozen (chord) Jacobian for a simulation residual, x >= 0.
+
+    ``residual(x, level)`` -> (rows, n), ``level`` the simulator's sub-steps per sample.
+    Every forward-difference Jacobian costs p simulations and changes little near the
+    optimum, so it is computed twice only: at the start and once the iteration has settled;
+    in between each step costs one simulation (plus halvings when the cost would rise). A
+    chord method converges to the same point as full Gauss-Newton (its fixed point is
+    J^T r = 0 with J evaluated near the optimum). Finally the residual is re-evaluated with
+    the finer simulator; when that changes it by more than 2 % of its RMS the iteration
+    continues there.
+    """
+    x = np.asarray(x0, dtype=float).copy()
+    count = [0]
+
+    def res(xv, level):
+        count[0] += 1
+        return residual(xv, level)
+
+    def jac(xv, rv, level):
+        J = np.empty(rv.shape + (xv.size,))
+        for j in range(xv.size):
+            h = 1e-5 * max(abs(xv[j]), scale[j])
+            xh = xv.copy()
+            xh[j] += h
+            J[..., j] = (res(xh, level) - rv) / h
+        return J
+
+    def iterate(xv, rv, J, level):
+        A = J.reshape(-1, xv.size) * scale
+        cost = float(np.sum(rv ** 2))
+        for _ in range(iterations):
+            step = -np.linalg.lstsq(A, rv.reshape(-1), rcond=None)[0] * scale
+            for _halving in range(6):
+                xn = np.maximum(xv + step, 1e-12 * scale)
+                rn = res(xn, level)
+                cn = float(np.sum(rn ** 2))
+                if cn <= cost:
+                    break
+                step *= 0.5
+            else:
+                return xv, rv, False
+            done = bool(np.all(np.abs(xn - xv) <= tol * scale))
+            xv, rv, cost = xn, rn, cn
+            if done:
+                return xv, rv, True
+        return xv, rv, False
+
+    r = res(x, 1)
+    J = jac(x, r, 1)
+    x, r, _ = iterate(x, r, J, 1)
+    J = jac(x, r, 1)  # refresh near the optimum: this one also serves the covariance
+    x, r, ok = iterate(x, r, J, 1)
+    fine = False
+    if fine_level > 1:
+        rf = res(x, fine_level)
+        if np.sqrt(np.mean((rf - r) ** 2)) > 0.02 * np.sqrt(np.mean(r ** 2)):
+            fine = True
+            x, r, ok = iterate(x, rf, J, fine_level)
+    return _FitResult(x, r, J, count[0], ok, "converged" if ok else "iteration limit", fine)
+
+
+def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
+             cutoff: Optional[float] = 30.0, window: float = 0.05) -> IdentificationResult:
+    """Identify K, D, alpha per segment from a rig log: equation error, then (``refine``)
+    output error. See the module docstring.
+
+    Examples
+    --------
+    >>> import softgrip
+    >>> from softgrip.protocols import multisine, run_on_rig
+    >>> rig = softgrip._core.VirtualRig(softgrip.Finger.thesis(), None, 1)
+    >>> log = run_on_rig(rig, multisine(duration=10.0))
+    >>> res = identify(log)
+    >>> abs(res.value("K_1") / 0.068 - 1) < 0.02
+    True
+    """
+    if not isinstance(log, RigLog):
+        log = RigLog.read_csv(log)
+    _check_sampling(log)
+    ee = equation_error(log, known, window=window, cutoff=cutoff)
+    if not refine:
+        return ee
+    return output_error(log, ee, cutoff=cutoff)
+
+
+def _check_sampling(log: RigLog) -> None:
+    if len(log) < 100:
+        raise ValueError(f"{log.source or 'log'}: only {len(log)} samples; identification needs "
+                         "at least 100")
+    d = np.diff(log.t)
+    if d.max() > 1.5 * np.median(d) or d.min() < 0.5 * np.median(d):
+        raise ValueError(f"{log.source or 'log'}: irregular sampling (periods {d.min():.3g} to "
+                         f"{d.max():.3g} s); identification needs a fixed period")

@@ -1,0 +1,155 @@
+"""Excitation protocols the lab can run, and running them on the virtual rig.
+
+- :func:`ramp`: the thesis identification ramp (section 4.2.1): 0.3 -> 1.8 bar at 0.1 bar/s on
+  each actuator (both together), after the finger has settled at 0.3 bar.
+- :func:`multisine`: a richer protocol of ours that also identifies the damping D: a sum of
+  sines per actuator with interleaved frequencies (uncorrelated inputs) from 0.1 to 6 Hz,
+  Schroeder phases (low crest factor), over the same pressure range.
+- :func:`validation_sine`: the thesis validation input, p1 = 0.8 + 0.4 sin(3t),
+  p2 = 0.8 + 0.4 sin(3t + 1.57) bar.
+
+A :class:`Protocol` is a command table (one row per sample period) plus a settling time
+spent at its first command before logging starts (on the real rig: hold until still, then
+start the log). :func:`run_on_rig` runs one on a :class:`softgrip._core.VirtualRig` and
+returns a :class:`~softgrip.riglog.RigLog`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Optional
+
+import numpy as np
+
+from . import _core
+from .riglog import RigLog
+
+__all__ = ["Protocol", "ramp", "multisine", "validation_sine", "PROTOCOLS", "run_on_rig",
+           "make_protocol"]
+
+
+@dataclass
+class Protocol:
+    """Open-loop pressure commands.
+
+    Attributes
+    ----------
+    name : str
+    p_cmd : ndarray, shape (k, n)   valve commands [bar], row j sent at t = j / rate
+    rate : float                    sample rate [Hz]
+    settle : float                  time held at ``p_cmd[0]`` before logging [s]
+    """
+
+    name: str
+    p_cmd: np.ndarray
+    rate: float = 1000.0
+    settle: float = 3.0
+
+    @property
+    def duration(self) -> float:
+        return self.p_cmd.shape[0] / self.rate
+
+    @property
+    def t(self) -> np.ndarray:
+        return np.arange(self.p_cmd.shape[0]) / self.rate
+
+
+def _grid(duration: float, rate: float) -> np.ndarray:
+    if not (duration > 0 and rate > 0):
+        raise ValueError(f"duration and rate must be > 0, got {duration}, {rate}")
+    return np.arange(int(round(duration * rate))) / rate
+
+
+def ramp(n: int = 2, rate: float = 1000.0, p_start: float = 0.3, p_end: float = 1.8,
+         slope: float = 0.1, hold: float = 1.0, settle: float = 3.0) -> Protocol:
+    """Thesis ramp: every actuator from ``p_start`` to ``p_end`` [bar] at ``slope`` [bar/s],
+    then ``hold`` [s] at ``p_end``. Default 16 s at 1 kHz."""
+    if not slope > 0:
+        raise ValueError(f"slope: expected > 0 bar/s, got {slope}")
+    t = _grid((p_end - p_start) / slope + hold, rate)
+    p = np.minimum(p_start + slope * t, p_end)
+    return Protocol("ramp", np.repeat(p[:, None], n, axis=1), rate, settle)
+
+
+def multisine(n: int = 2, rate: float = 1000.0, duration: float = 30.0, p_mean: float = 1.0,
+              p_amplitude: float = 0.7, f_min: float = 0.1, f_max: float = 6.0,
+              lines: int = 24, settle: float = 3.0, seed: int = 0) -> Protocol:
+    """Multisine on each actuator, for identifying K, D and alpha together.
+
+    ``lines`` frequencies log-spaced in [f_min, f_max] Hz (snapped to multiples of 1/duration
+    so the signal is periodic) are dealt round-robin to the n actuators, so no two actuators
+    share a frequency. Schroeder phases; each signal is scaled to ``p_mean +- p_amplitude``
+    [bar]. Amplitudes fall as 1/sqrt(f) so the slow lines that fix the static gain (and the
+    nonlinear gravity term that sets the scale of K, D, alpha) keep most of the power, while
+    the fast ones (D omega ~ K near 4 Hz) identify the damping.
+    """
+    t = _grid(duration, rate)
+    df = 1.0 / duration
+    f = np.unique(np.maximum(np.round(np.geomspace(f_min, f_max, lines) / df), 1) * df)
+    rng = np.random.default_rng(seed)
+    p = np.empty((t.size, n))
+    for i in range(n):
+        fi = f[i::n]
+        amp = 1.0 / np.sqrt(fi)
+        m = np.arange(1, fi.size + 1)
+        phase = -np.pi * m * (m - 1) / fi.size + rng.uniform(0, 0.1)  # Schroeder
+        s = (amp[None, :] * np.sin(2 * np.pi * t[:, None] * fi[None, :] + phase[None, :])).sum(1)
+        s = s / np.abs(s).max()
+        p[:, i] = p_mean + p_amplitude * s
+    return Protocol("multisine", p, rate, settle)
+
+
+def validation_sine(n: int = 2, rate: float = 1000.0, duration: float = 20.0,
+                    settle: float = 3.0) -> Protocol:
+    """Thesis validation (section 4.2.1): p_i = 0.8 + 0.4 sin(3t + 1.57 (i-1)) bar."""
+    t = _grid(duration, rate)
+    p = np.column_stack([0.8 + 0.4 * np.sin(3.0 * t + 1.57 * i) for i in range(n)])
+    return Protocol("validation", p, rate, settle)
+
+
+PROTOCOLS: dict[str, Callable[..., Protocol]] = {
+    "ramp": ramp,
+    "multisine": multisine,
+    "validation": validation_sine,
+}
+
+
+def make_protocol(name: str, n: int = 2, rate: float = 1000.0, **kwargs) -> Protocol:
+    """A protocol by name ('ramp', 'multisine', 'validation')."""
+    try:
+        fn = PROTOCOLS[name]
+    except KeyError:
+        raise ValueError(f"protocol '{name}': unknown; expected one of {sorted(PROTOCOLS)}") from None
+    return fn(n=n, rate=rate, **kwargs)
+
+
+def run_on_rig(rig: "_core.VirtualRig", protocol: Protocol, q0: Optional[np.ndarray] = None,
+               truth: bool = False) -> RigLog:
+    """Run a protocol open loop on a virtual rig and return its log.
+
+    The rig is reset at ``q0`` (default straight), held at the first command for
+    ``protocol.settle`` seconds (not logged), then driven through the table. The log's time
+    starts at 0. With ``truth=True`` the log also holds the rig's true angles
+    (``q_true_i``), chamber pressures (``p_chamber_i``), tip (``x_tip``, ``y_tip``) and tip
+    force (``fx``, ``fy``), for analysis.
+    """
+    n = rig.n
+    if protocol.p_cmd.shape[1] != n:
+        raise ValueError(f"protocol has {protocol.p_cmd.shape[1]} actuators, the rig {n}")
+    rate = 1.0 / rig.period
+    if abs(rate - protocol.rate) > 1e-9 * rate:
+        raise ValueError(f"protocol rate {protocol.rate} Hz differs from the rig's {rate} Hz")
+    rig.reset(np.zeros(n) if q0 is None else np.asarray(q0, dtype=float))
+    settle = int(round(protocol.settle * rate))
+    if settle:
+        rig.run(np.repeat(protocol.p_cmd[:1], settle, axis=0))
+    out = rig.run(protocol.p_cmd)
+    t = out["t"] - out["t"][0]
+    extra = {}
+    if truth:
+        extra = dict(q_true=out["q_true"], p_chamber=out["p_chamber"],
+                     x_tip=out["tip"][:, 0], y_tip=out["tip"][:, 1],
+                     fx=out["f_tip"][:, 0], fy=out["f_tip"][:, 1])
+    log = RigLog.from_arrays(t=t, p_cmd=out["p_cmd"], p=out["p"], q=out["q"], **extra)
+    log.meta["protocol"] = protocol.name
+    return log

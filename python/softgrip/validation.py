@@ -1,0 +1,102 @@
+"""Model validation (thesis section 4.2.1, Table 3.4, Figs 3-10 to 3-13).
+
+The model is driven by the log's *measured* chamber pressures (as the thesis drove its
+Simulink model by the Festo sensors' output), its angles are passed through the flex sensor's
+30 Hz low-pass (the measured angles went through it too), and the per-segment RMSE against
+the measured angles is reported.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+from scipy import signal
+
+from . import _core
+from .riglog import RigLog
+
+__all__ = ["ValidationResult", "validate", "simulate_sensor", "sensor_filter",
+           "THESIS_VALIDATION_RMSE"]
+
+#: Table 3.4: model vs real rig, segment 1 / segment 2 [rad].
+THESIS_VALIDATION_RMSE = (0.0474, 0.1278)
+
+
+def sensor_filter(q: np.ndarray, dt: float, cutoff: Optional[float], y0=None) -> np.ndarray:
+    """The flex sensor's first-order low-pass [Hz], as the virtual rig samples it:
+    y_k = y_{k-1} + a (q_k - y_{k-1}), a = 1 - exp(-2 pi f_c dt); y_0 = ``y0`` (default q_0).
+    ``cutoff`` None or 0: no filter."""
+    q = np.asarray(q, dtype=float)
+    if not cutoff:
+        return q.copy()
+    a = -np.expm1(-2.0 * np.pi * cutoff * dt)
+    y0 = q[0] if y0 is None else np.asarray(y0, dtype=float)
+    # lfilter (direct form II transposed): y_0 = a q_0 + zi, so zi = y0 - a q_0.
+    zi = np.atleast_1d(y0 - a * q[0])[None, ...] if q.ndim == 2 else np.atleast_1d(y0 - a * q[0])
+    y, _ = signal.lfilter([a], [1.0, -(1.0 - a)], q, axis=0, zi=zi)
+    return y
+
+
+def simulate_sensor(finger, p: np.ndarray, dt: float, q0, dq0=None,
+                    cutoff: Optional[float] = 30.0, y0=None, substeps: int = 1) -> np.ndarray:
+    """Angles the flex sensors would read when the model is driven by pressures p (k, n) [bar]
+    sampled every dt [s], from state (q0, dq0) at sample 0. Fast: the L-stable ROS2
+    simulator, one step per sample (docs/identification.md shows its error is < 1e-4 rad)."""
+    q0 = np.asarray(q0, dtype=float)
+    dq0 = np.zeros_like(q0) if dq0 is None else np.asarray(dq0, dtype=float)
+    q = _core.simulate_stiff(finger, q0, dq0, np.ascontiguousarray(p, dtype=float), dt, substeps)
+    return sensor_filter(q, dt, cutoff, y0)
+
+
+@dataclass
+class ValidationResult:
+    """Measured vs simulated angles of one log.
+
+    Attributes
+    ----------
+    t : (k,) [s];  p : (k, n) measured pressures [bar]
+    q_measured, q_simulated : (k, n) [rad] (simulated as the flex sensor would read it)
+    rmse : (n,) per-segment RMSE [rad] over the samples from ``skip`` seconds on
+    max_error : (n,) [rad]
+    """
+
+    t: np.ndarray
+    p: np.ndarray
+    q_measured: np.ndarray
+    q_simulated: np.ndarray
+    rmse: np.ndarray
+    max_error: np.ndarray
+    skip: float
+    source: Optional[str] = None
+
+    @property
+    def error(self) -> np.ndarray:
+        return self.q_simulated - self.q_measured
+
+    def to_dict(self) -> dict:
+        return {"rmse": self.rmse.tolist(), "max_error": self.max_error.tolist(),
+                "samples": int(self.t.size), "skip_s": self.skip, "log": self.source}
+
+
+def validate(log: RigLog, finger, cutoff: Optional[float] = 30.0, skip: float = 0.0) -> ValidationResult:
+    """Simulate ``finger`` driven by the log's measured pressures, starting from the first
+    measured angles at rest, and compare with the measured angles.
+
+    Parameters
+    ----------
+    log : RigLog with t, p_i, q_i
+    finger : Finger (the model to validate)
+    cutoff : flex sensor low-pass [Hz] applied to the simulation (None: compare raw)
+    skip : seconds excluded from the RMSE at the start (initial transient)
+    """
+    if log.n != finger.n:
+        raise ValueError(f"{log.source or 'log'} has {log.n} segments, the model {finger.n}")
+    t, p, y = log.t, log.p, log.q
+    dt = log.dt
+    ys = simulate_sensor(finger, p, dt, y[0], cutoff=cutoff, y0=y[0])
+    mask = t - t[0] >= skip
+    e = (ys - y)[mask]
+    return ValidationResult(t, p, y, ys, np.sqrt((e ** 2).mean(axis=0)), np.abs(e).max(axis=0),
+                            skip, log.source)
