@@ -82,6 +82,9 @@ int main() {
   con_cfg.obstacle.enabled = true;
   VirtualRig2 rig_con(truth, con_cfg);
   IdealRig2 ideal(truth);
+  IdealRigConfig ros2_cfg;
+  ros2_cfg.integrator = Method::Ros2;
+  IdealRig2 ideal_ros2(truth, ros2_cfg);
   for (ControllerT<2>* c : {static_cast<ControllerT<2>*>(&pid), static_cast<ControllerT<2>*>(&ada)}) {
     double e = 0.0;
     const double t_free = closedLoopMilliseconds(rig_free, *c, ref, 5, &e);
@@ -93,6 +96,9 @@ int main() {
     const double t_ideal = closedLoopMilliseconds(ideal, *c, ref, 5);
     std::printf("  %-16s ideal rig                %7.1f ms  (%d RK4 sub-steps/period)\n",
                 c->name().c_str(), t_ideal, ideal.substeps());
+    const double t_ros2 = closedLoopMilliseconds(ideal_ros2, *c, ref, 5);
+    std::printf("  %-16s ideal rig, ROS2          %7.1f ms  (%d ROS2 step/period)\n",
+                c->name().c_str(), t_ros2, ideal_ros2.substeps());
   }
   return 0;
 }

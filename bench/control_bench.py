@@ -32,6 +32,7 @@ def main():
         "virtual rig, free": lambda: _core.VirtualRig(finger),
         "virtual rig, obstacle": lambda: _core.VirtualRig(finger, chapter5.rig_config("constrained")),
         "ideal rig": lambda: control.IdealRig(finger),
+        "ideal rig, ROS2": lambda: control.IdealRig(finger, integrator="ros2"),
     }
     ctrls = {
         "pid": lambda: control.PidController(est),

@@ -367,10 +367,15 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
 void bindIdealRig(py::module_& m) {
   py::class_<IdealRigHandle>(m, "IdealRig", R"doc(
 The exact model as a perfect plant: no noise, no pneumatic lag, measurement includes dq.
-IdealRig(finger, sample_rate=1000, substeps=0, p_max=2, tip_force=(0, 0)))doc")
+IdealRig(finger, sample_rate=1000, substeps=0, p_max=2, tip_force=(0, 0), integrator="rk4")
+integrator: "rk4" (sub-stepped explicit RK4, substeps=0: as stability needs) or "ros2"
+(L-stable Rosenbrock, substeps=0: one step per period).)doc")
       .def(py::init([](const FingerHandle& f, double rate, int substeps, double p_max,
-                       py::handle force) {
+                       py::handle force, const std::string& integrator) {
              IdealRigConfig c;
+             if (integrator == "ros2") c.integrator = Method::Ros2;
+             else if (integrator != "rk4")
+               throw py::value_error("integrator: expected 'rk4' or 'ros2', got '" + integrator + "'");
              c.sample_rate = rate;
              c.substeps = substeps;
              c.p_max = p_max;
@@ -385,7 +390,8 @@ IdealRig(finger, sample_rate=1000, substeps=0, p_max=2, tip_force=(0, 0)))doc")
              return h;
            }),
            py::arg("finger"), py::arg("sample_rate") = 1000.0, py::arg("substeps") = 0,
-           py::arg("p_max") = 2.0, py::arg("tip_force") = std::vector<double>{0.0, 0.0})
+           py::arg("p_max") = 2.0, py::arg("tip_force") = std::vector<double>{0.0, 0.0},
+           py::arg("integrator") = "rk4")
       .def_property_readonly("n", [](const IdealRigHandle& h) { return h.n; })
       .def_property_readonly("substeps", [](const IdealRigHandle& h) {
         return h.visit([](const auto& r) { return r.substeps(); });

@@ -33,7 +33,7 @@ TEST(ClosedLoop, WithAConstantCommandMatchesTheOpenLoopSimulation) {
   P.col(0).setConstant(0.8);
   P.col(1).setConstant(0.5);
   const Trajectory tr = simulateOpenLoop<2>(truth, Vec2(0.1, 0.2), Vec2::Zero(), P,
-                                            Eigen::MatrixXd(), 1e-3, rig.substeps());
+                                            Eigen::MatrixXd(), 1e-3, rig.substeps(), Method::Rk4);
   for (Eigen::Index k = 0; k < 500; k += 50) {
     EXPECT_NEAR(log.t[k], tr.t[k], 1e-12);
     EXPECT_NEAR(log.q(k, 0), tr.q(k, 0), 1e-12);
@@ -59,4 +59,19 @@ TEST(ClosedLoop, RefusesMismatchedSizes) {
   PidController2 c(FingerModel2::thesis().alpha);
   SinusoidReference2 ref(Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), Vec2::Zero());
   EXPECT_THROW(simulateClosedLoop<2>(rig, c, ref, -1.0, Vec2::Zero()), std::invalid_argument);
+}
+
+// ROS2 (one step per period) and sub-stepped RK4 integrate the same closed loop: they must
+// agree to the accuracy of a second-order method at h = 1 ms.
+TEST(ClosedLoop, Ros2PlantAgreesWithRk4Plant) {
+  IdealRigConfig cfg;
+  IdealRig2 rk4(FingerModel2::thesis(), cfg);
+  cfg.integrator = Method::Ros2;
+  IdealRig2 ros2(FingerModel2::thesis(), cfg);
+  EXPECT_EQ(ros2.substeps(), 1);
+  SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(2.0, 2.0), Vec2::Zero());
+  AdaptiveSlidingController2 a(FingerModel2::thesis()), b(FingerModel2::thesis());
+  const auto la = simulateClosedLoop<2>(rk4, a, ref, 3.0, Vec2(0.5, 0.5));
+  const auto lb = simulateClosedLoop<2>(ros2, b, ref, 3.0, Vec2(0.5, 0.5));
+  EXPECT_LT((la.q - lb.q).cwiseAbs().maxCoeff(), 2e-3);
 }

@@ -2,20 +2,26 @@
 // theory (no noise, no pneumatic lag, no quantisation; the measurement includes the true dq).
 // It has the shape of the virtual rig (reset / setCommand / advance / measurement) so the
 // closed-loop simulator runs on either. Chamber pressure = command, clipped to [0, p_max];
-// an optional constant tip force [N] in the base frame acts throughout.
+// an optional constant tip force [N] in the base frame acts throughout. The plant is
+// integrated with sub-stepped RK4 (default) or, much faster, with the model layer's ROS2.
 #pragma once
 
 #include <stdexcept>
 
 #include "softgrip/control/controller.hpp"
 #include "softgrip/model/rk4.hpp"
+#include "softgrip/model/ros2.hpp"
+#include "softgrip/model/simulate.hpp"
 #include "softgrip/model/stability.hpp"
 
 namespace softgrip {
 
 struct IdealRigConfig {
   double sample_rate = 1000.0;    ///< controller / measurement rate [Hz]
-  int substeps = 0;               ///< RK4 steps per period (0: rk4Substeps decides)
+  /// Rk4: explicit, sub-stepped for stability (rk4Substeps: ~20 per ms); Ros2: the model
+  /// layer's L-stable Rosenbrock W-method, one step per period suffices.
+  Method integrator = Method::Rk4;
+  int substeps = 0;               ///< steps per period (0: rk4Substeps for RK4, 1 for ROS2)
   double p_max = 2.0;             ///< [bar]
   Vec2 tip_force = Vec2::Zero();  ///< constant external tip force [N], base frame
 };
@@ -25,7 +31,7 @@ class IdealRigT {
  public:
   /// @throw std::invalid_argument on a non-positive sample rate or negative substeps.
   IdealRigT(const FingerModelT<N>& truth, const IdealRigConfig& cfg = IdealRigConfig())
-      : truth_(truth), cfg_(cfg), data_(truth), rk4_(truth.n()) {
+      : truth_(truth), cfg_(cfg), data_(truth), rk4_(truth.n()), ros2_(truth.n()) {
     if (!(cfg.sample_rate > 0.0)) throw std::invalid_argument("ideal rig: sample_rate must be > 0");
     if (cfg.substeps < 0) throw std::invalid_argument("ideal rig: substeps must be >= 0");
     const int n = truth.n();
@@ -41,7 +47,8 @@ class IdealRigT {
     p_.setZero();
     t_ = 0.0;
     k_ = 0;
-    if (cfg_.substeps == 0) substeps_ = rk4Substeps(truth_, q0, 1.0 / cfg_.sample_rate);
+    if (cfg_.substeps == 0)
+      substeps_ = defaultSubsteps(truth_, q0, 1.0 / cfg_.sample_rate, cfg_.integrator);
     updateMeasurement();
   }
   /// Pressure command [bar], held until the next call; clipped to [0, p_max].
@@ -49,7 +56,11 @@ class IdealRigT {
   /// One sample period of RK4 sub-steps.
   void advance() {
     const double h = 1.0 / (cfg_.sample_rate * substeps_);
-    for (int s = 0; s < substeps_; ++s) rk4_.step(truth_, data_, x_, p_, cfg_.tip_force, h);
+    if (cfg_.integrator == Method::Ros2) {
+      for (int s = 0; s < substeps_; ++s) ros2_.step(truth_, data_, x_, p_, cfg_.tip_force, h);
+    } else {
+      for (int s = 0; s < substeps_; ++s) rk4_.step(truth_, data_, x_, p_, cfg_.tip_force, h);
+    }
     ++k_;
     t_ = double(k_) / cfg_.sample_rate;
     updateMeasurement();
@@ -81,6 +92,7 @@ class IdealRigT {
   IdealRigConfig cfg_;
   FingerDataT<N> data_;
   Rk4T<N> rk4_;
+  Ros2T<N> ros2_;
   FingerStateT<N> x_;
   Vec<N> p_;
   MeasurementT<N> m_;
