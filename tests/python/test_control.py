@@ -66,3 +66,20 @@ def test_measurement_of_the_wrong_shape_is_refused_with_its_name(finger):
     c = control.PidController(finger)
     with pytest.raises(ValueError, match=r"q: expected shape \(2,\)"):
         c.step(1e-3, [0.1, 0.2, 0.3], [0.8, 0.8])
+
+
+from hypothesis import given, settings, strategies as st
+
+_angles = st.lists(st.floats(-10, 10), min_size=2, max_size=2)
+
+
+@given(q=_angles, qd=_angles, dq=_angles, dqd=_angles, ddqd=_angles,
+       kind=st.sampled_from(["pid", "adaptive_sliding"]))
+@settings(max_examples=60, deadline=None)
+def test_commands_are_always_finite_and_within_zero_and_p_max(q, qd, dq, dqd, ddqd, kind):
+    finger = softgrip.Finger.thesis()
+    c = control.PidController(finger) if kind == "pid" else control.AdaptiveSlidingController(finger)
+    c.reset(q)
+    for k in range(20):
+        p = c.step(1e-3, q, qd, dqd, ddqd, dq=dq if k % 2 else None)
+        assert np.all(np.isfinite(p)) and np.all(p >= 0.0) and np.all(p <= 2.0)

@@ -75,3 +75,15 @@ TEST(ClosedLoop, Ros2PlantAgreesWithRk4Plant) {
   const auto lb = simulateClosedLoop<2>(ros2, b, ref, 3.0, Vec2(0.5, 0.5));
   EXPECT_LT((la.q - lb.q).cwiseAbs().maxCoeff(), 2e-3);
 }
+
+TEST(ControllerFactory, BuildsControllersByNameAndRefusesUnknownNames) {
+  const FingerModel2 m = FingerModel2::thesis();
+  EXPECT_EQ(makeController<2>("pid", m)->name(), "pid");
+  EXPECT_EQ(makeController<2>("adaptive_sliding", m)->name(), "adaptive_sliding");
+  try {
+    makeController<2>("lqr", m);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("adaptive_sliding"), std::string::npos) << e.what();
+  }
+}
