@@ -43,7 +43,8 @@ from .riglog import RigLog, atomic_write_text
 from .validation import sensor_filter, simulate_sensor
 
 __all__ = ["IdentificationResult", "identify", "equation_error", "output_error",
-           "known_finger", "denoise_pressure", "load_parameters", "save_parameters", "batch_means_covariance",
+           "known_finger", "denoise_pressure", "load_parameters", "save_parameters", "spectral_covariance",
+           "batch_means_covariance",
            "PARAMETER_KINDS"]
 
 PARAMETER_KINDS = ("stiffness", "damping", "alpha")
@@ -191,13 +192,43 @@ def known_finger(n: int, known: Union[None, Finger, dict] = None) -> Finger:
 # ---- standard errors -------------------------------------------------------------------------
 
 
-def batch_means_covariance(J: np.ndarray, r: np.ndarray, blocks: int = 20) -> np.ndarray:
-    """Sandwich covariance of least-squares parameters with time-correlated residuals.
+def spectral_covariance(J: np.ndarray, r: np.ndarray, smooth_hz: float = 1.0,
+                        dt: float = 1e-3) -> np.ndarray:
+    """Sandwich covariance H^-1 (J^T Sigma J) H^-1 of least-squares parameters whose residuals
+    are correlated in time (a correlation-aware estimate).
 
-    J : (k, m, p) Jacobian of the residuals of sample t, channel j w.r.t. the p parameters;
-    r : (k, m) residuals at the optimum. The long-run covariance S of the score
-    sum_t J_t^T r_t is estimated from ``blocks`` contiguous blocks (batch means), which is
-    consistent when a block is much longer than the residual correlation time.
+    J : (k, m, p) Jacobian of the residual of sample t, channel j; r : (k, m) residuals at the
+    optimum. Each channel's residual is taken as a stationary process; its power spectrum is
+    the periodogram smoothed over ``smooth_hz`` [Hz], and J^T Sigma J = sum_f X(f)^H Phi(f)
+    X(f) over the FFT X of the Jacobian's columns (Parseval: a flat Phi = sigma^2 gives the
+    ordinary sigma^2 J^T J). Unlike averaging the scores J_t r_t over time blocks, this stays
+    right when the information about a parameter comes from a short stretch of the log (the
+    end of a ramp holds most of what a ramp says about D).
+    """
+    k, m, p = J.shape
+    H = J.reshape(k * m, p).T @ J.reshape(k * m, p)
+    S = np.zeros((p, p))
+    nfft = int(2 ** np.ceil(np.log2(2 * k)))  # zero padding: no wrap-around between ends
+    weights = np.full(nfft // 2 + 1, 2.0)
+    weights[0] = weights[-1] = 1.0
+    width = max(1, int(round(smooth_hz * nfft * dt)))
+    kernel = np.ones(2 * width + 1) / (2 * width + 1)
+    for j in range(m):
+        R = np.fft.rfft(r[:, j], n=nfft)
+        P = np.abs(R) ** 2 / k  # periodogram: the PSD per bin of the stationary residual
+        P = np.convolve(np.pad(P, width, mode="reflect"), kernel, mode="valid")
+        X = np.fft.rfft(J[:, j, :], n=nfft, axis=0)
+        Xw = X * (weights * P)[:, None]
+        S += np.real(X.conj().T @ Xw) / nfft
+    S *= k / max(k - p, 1)
+    Hi = np.linalg.pinv(H)
+    return Hi @ S @ Hi
+
+
+def batch_means_covariance(J: np.ndarray, r: np.ndarray, blocks: int = 20) -> np.ndarray:
+    """Sandwich covariance with the score's long-run covariance from ``blocks`` contiguous
+    time blocks (batch means). Kept for comparison: it fails when a parameter's information
+    sits in a short stretch of the log (see :func:`spectral_covariance`).
     """
     k = r.shape[0]
     J2 = J.reshape(k * r.shape[1], -1)
@@ -206,7 +237,7 @@ def batch_means_covariance(J: np.ndarray, r: np.ndarray, blocks: int = 20) -> np
     blocks = max(2, min(blocks, k // 2))
     edges = np.linspace(0, k, blocks + 1).astype(int)
     B = np.array([scores[a:b].sum(axis=0) for a, b in zip(edges[:-1], edges[1:])])
-    B -= B.mean(axis=0)  # the scores sum to ~0 at the optimum; remove what is left
+    B -= B.mean(axis=0)
     S = B.T @ B * blocks / (blocks - 1)
     Hi = np.linalg.pinv(H)
     return Hi @ S @ Hi
@@ -263,7 +294,7 @@ def equation_error(log: RigLog, known=None, window: float = 0.05,
         x, *_ = np.linalg.lstsq(A / scale, b, rcond=None)
         x /= scale
         e = A @ x - b
-        cov = batch_means_covariance(A[:, None, :], e[:, None], blocks)
+        cov = spectral_covariance(A[:, None, :], e[:, None], dt=log.dt)
         theta[:, i] = x
         se[:, i] = np.sqrt(np.maximum(np.diag(cov), 0.0))
         exc[:, i] = excitation_levels(A, x, b)
@@ -424,7 +455,7 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     x0 = np.maximum(x0, 1e-9)
     # Coarse iterations with one ROS2 step per sample, then polish with two: the integrator's
     # own error (~4e-5 rad on fast data, second order) would otherwise bias D by ~0.1 %.
-    lm = _chord_gauss_newton(lambda th, ss: (simulate(th, substeps=ss) - y)[mask],
+    lm = _gauss_newton(lambda th, ss: (simulate(th, substeps=ss) - y)[mask],
                              x0, scale, fine_level=fine_substeps, iterations=max_iterations)
     x, r, J = lm.x, lm.r, lm.J
     nfev = lm.nfev
@@ -433,7 +464,7 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
         pass
 
     sol.x, sol.success, sol.message = x, lm.converged, lm.message
-    cov = batch_means_covariance(J, r, blocks)
+    cov = spectral_covariance(J, r, dt=dt)
     cov += _input_noise_covariance(
         lambda th, pr: simulate(th, np.ascontiguousarray(pr)), sol.x, p, gain, sigma, J, mask)
     se = np.sqrt(np.maximum(np.diag(cov), 0.0))
@@ -462,17 +493,17 @@ class _FitResult:
     fine: bool         # whether the finer simulator was needed
 
 
-def _chord_gauss_newton(residual, x0, scale, fine_level=2, iterations=10, tol=1e-5) -> _FitResult:
-    """Gauss-Newton with a frozen (chord) Jacobian for a simulation residual, x >= 0.
+def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.02) -> _FitResult:
+    """Gauss-Newton (Levenberg-Marquardt safeguarded) for a simulation residual, x >= 0.
 
     ``residual(x, level)`` -> (rows, n), ``level`` the simulator's sub-steps per sample.
-    Every forward-difference Jacobian costs p simulations and changes little near the
-    optimum, so it is computed twice only: at the start and once the iteration has settled;
-    in between each step costs one simulation (plus halvings when the cost would rise). A
-    chord method converges to the same point as full Gauss-Newton (its fixed point is
-    J^T r = 0 with J evaluated near the optimum). Finally the residual is re-evaluated with
-    the finer simulator; when that changes it by more than 2 % of its RMS the iteration
-    continues there.
+    Each iteration takes a fresh forward-difference Jacobian (p simulations): with a frozen
+    Jacobian the iteration crawls along the flat valley of a poorly excited parameter and
+    stops far from the optimum. The iteration stops when every step is below ``precision``
+    times the parameter's (white-noise) standard error, i.e. when it no longer matters
+    statistically. Then the residual is re-evaluated with the finer simulator; when that
+    changes it by more than 2 % of its RMS, Gauss-Newton continues there with the last
+    Jacobian (accurate at this point, so the chord steps converge).
     """
     x = np.asarray(x0, dtype=float).copy()
     count = [0]
@@ -490,37 +521,46 @@ def _chord_gauss_newton(residual, x0, scale, fine_level=2, iterations=10, tol=1e
             J[..., j] = (res(xh, level) - rv) / h
         return J
 
-    def iterate(xv, rv, J, level):
-        A = J.reshape(-1, xv.size) * scale
+    def gn_step(J, rv, lam):
+        A = J.reshape(-1, x.size) * scale
+        H = A.T @ A
+        g = A.T @ rv.reshape(-1)
+        step = -np.linalg.solve(H + lam * np.diag(np.diag(H)), g) * scale
+        sigma2 = float(np.sum(rv ** 2)) / max(rv.size - x.size, 1)
+        se = np.sqrt(np.maximum(np.diag(np.linalg.pinv(H)) * sigma2, 0.0)) * scale
+        return step, se
+
+    def iterate(xv, rv, level, fresh, J=None):
         cost = float(np.sum(rv ** 2))
+        lam = 0.0
         for _ in range(iterations):
-            step = -np.linalg.lstsq(A, rv.reshape(-1), rcond=None)[0] * scale
-            for _halving in range(6):
+            if fresh or J is None:
+                J = jac(xv, rv, level)
+            while True:
+                step, se = gn_step(J, rv, lam)
                 xn = np.maximum(xv + step, 1e-12 * scale)
                 rn = res(xn, level)
                 cn = float(np.sum(rn ** 2))
-                if cn <= cost:
+                if cn <= cost or lam > 1e6:
                     break
-                step *= 0.5
-            else:
-                return xv, rv, False
-            done = bool(np.all(np.abs(xn - xv) <= tol * scale))
+                lam = max(10.0 * lam, 1e-3)  # shorten and turn towards the gradient
+            if cn > cost:
+                return xv, rv, J, False
+            done = bool(np.all(np.abs(xn - xv) <= precision * np.maximum(se, 1e-15)))
             xv, rv, cost = xn, rn, cn
+            lam = lam / 10.0 if lam > 1e-6 else 0.0
             if done:
-                return xv, rv, True
-        return xv, rv, False
+                return xv, rv, J, True
+        return xv, rv, J, False
 
     r = res(x, 1)
-    J = jac(x, r, 1)
-    x, r, _ = iterate(x, r, J, 1)
-    J = jac(x, r, 1)  # refresh near the optimum: this one also serves the covariance
-    x, r, ok = iterate(x, r, J, 1)
+    x, r, J, ok = iterate(x, r, 1, fresh=True)
     fine = False
     if fine_level > 1:
         rf = res(x, fine_level)
         if np.sqrt(np.mean((rf - r) ** 2)) > 0.02 * np.sqrt(np.mean(r ** 2)):
             fine = True
-            x, r, ok = iterate(x, rf, J, fine_level)
+            x, r, J, ok = iterate(x, rf, fine_level, fresh=False, J=J)
     return _FitResult(x, r, J, count[0], ok, "converged" if ok else "iteration limit", fine)
 
 
