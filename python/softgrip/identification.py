@@ -353,10 +353,10 @@ def denoise_pressure(p: np.ndarray, threshold: float = 6.0) -> np.ndarray:
     pressure, however, is a smooth, low-dimensional signal (a ramp, a few sines) while the
     sensor noise is white: per FFT bin of the whole record (after removing the straight line
     between the end points, so the record is periodic), keep the Wiener gain 1 - N/P where the
-    power P exceeds ``threshold`` times the white-noise floor N (the median power in the top
-    fifth of the band), and zero elsewhere. A noise-only bin passes with probability
-    exp(-6) = 0.25 %, so almost all of the noise goes while every component of the signal
-    that stands out of it stays.
+    power P exceeds c times the white-noise floor N (estimated from the median power in the
+    top fifth of the band), and zero elsewhere, with c = max(threshold, ln(bins)): a
+    noise-only bin passes with probability exp(-c), about one in the whole record, so almost
+    all of the noise goes while every component of the signal that stands out of it stays.
     """
     return _denoise(p, threshold)[0]
 
@@ -367,14 +367,23 @@ def _denoise(p: np.ndarray, threshold: float = 6.0):
     k = p.shape[0]
     if k < 64:
         return p.copy(), None, np.zeros(p.shape[1])
+    # The straight line between the ends (each end from a local linear fit over 50 samples,
+    # not the single noisy sample) makes the record periodic without leakage.
+    m = min(50, k // 8)
+    s = np.arange(m)
+    c0 = np.polyfit(s, p[:m], 1)
+    c1 = np.polyfit(s, p[-m:], 1)
+    start, end = c0[1], c1[0] * (m - 1) + c1[1]
     u = np.linspace(0.0, 1.0, k)[:, None]
-    line = p[:1] + u * (p[-1:] - p[:1])
+    line = start[None, :] + u * (end - start)[None, :]
     X = np.fft.rfft(p - line, axis=0)
     P = np.abs(X) ** 2
     # Mean noise power per bin: the median of an exponential distribution is ln 2 its mean.
     floor = np.median(P[int(0.8 * P.shape[0]):], axis=0) / np.log(2.0)
+    # A noise-only bin passes with probability exp(-c): c = ln(bins) lets ~1 through in all.
+    c = max(threshold, math.log(P.shape[0]))
     with np.errstate(divide="ignore", invalid="ignore"):
-        gain = np.where(P > threshold * floor, 1.0 - floor / P, 0.0)
+        gain = np.where(P > c * floor, 1.0 - floor / P, 0.0)
     gain[0] = 1.0  # the mean
     sigma = np.sqrt(floor / k)  # E|X_j|^2 = k sigma^2 for white noise
     return np.fft.irfft(X * gain, n=k, axis=0) + line, gain, sigma
