@@ -48,7 +48,7 @@ def run(out: Path, *, quick: bool = False, progress: Progress = None) -> Chapter
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     step = [0]
-    total = 7.0
+    total = 8.0
 
     def tick(label: str) -> None:
         step[0] += 1
@@ -165,8 +165,8 @@ def run(out: Path, *, quick: bool = False, progress: Progress = None) -> Chapter
         lines.append(f"- ramp: {w}")
     for w in ms_oe.warnings:
         lines.append(f"- multisine: {w}")
-    lines += ["", "Standard errors: sandwich covariance with a batch-means (block) estimate of the "
-              "score's long-run covariance plus the propagated pressure-sensor noise "
+    lines += ["", "Standard errors: sandwich covariance with the residuals' own (smoothed) power spectrum "
+              "as their correlation, plus the propagated pressure-sensor noise "
               "(docs/identification.md).", "",
               "### Validation RMSE next to Table 3.4 (thesis sine input, first 0.5 s excluded)", "",
               "| model | " + " | ".join(f"segment {i + 1} [rad]" for i in range(n)) + " |",

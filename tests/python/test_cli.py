@@ -1,0 +1,93 @@
+"""The softgrip command line: the rig -> identify -> validate chain, bad logs refused with
+file/line/column and nothing written, reproduce's report and its not-implemented lines."""
+
+import json
+
+import pytest
+
+from softgrip import cli
+from softgrip.experiments import CHAPTERS
+
+
+@pytest.fixture(scope="module")
+def ramp_log(tmp_path_factory):
+    path = tmp_path_factory.mktemp("logs") / "ramp.csv"
+    assert cli.main(["rig-sim", "--protocol", "ramp", "--out", str(path), "--seed", "2"]) == 0
+    return path
+
+
+def test_rig_sim_identify_validate_chain(ramp_log, tmp_path, capsys):
+    out = tmp_path / "params.json"
+    fig = tmp_path / "id.png"
+    assert cli.main(["identify", str(ramp_log), "--out", str(out), "--plot", str(fig)]) == 0
+    text = capsys.readouterr().out
+    assert "K_1" in text and "condition number" in text and "D_1 is poorly excited" in text
+    params = json.loads(out.read_text())
+    assert params["stiffness"][0] == pytest.approx(0.068, rel=0.05)
+    assert fig.stat().st_size > 10_000
+    assert cli.main(["validate", str(ramp_log), "--params", str(out)]) == 0
+    assert "0.1278" in capsys.readouterr().out  # Table 3.4 printed beside ours
+
+
+def test_known_parameters_file_supplies_lengths_and_masses(ramp_log, tmp_path, capsys):
+    known = tmp_path / "known.json"
+    known.write_text(json.dumps({"lengths": [0.067, 0.077], "masses": [0.020, 0.0251]}))
+    assert cli.main(["identify", str(ramp_log), "--params", str(known), "--no-refine"]) == 0
+    assert "equation-error" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda lines: [lines[0].replace(",q_2", "")] + [",".join(l.split(",")[:-1]) for l in lines[1:]],
+     ":1: missing column 'q_2'"),
+    (lambda lines: lines[:3] + [lines[3].replace(lines[3].split(",")[3], "x1", 1)] + lines[4:],
+     ":4:4: 'x1' is not a number (column 'q_1')"),
+    (lambda lines: lines[:-1] + [lines[-1][:5]], "truncated last line"),
+    (lambda lines: lines[:5] + [lines[3]] + lines[6:], ":6:1: time does not increase"),
+    (lambda lines: lines[:7] + [",".join(["nan"] * 7)] + lines[8:], ":8:1: NaN value"),
+])
+def test_bad_logs_are_refused_naming_file_line_column_and_nothing_is_written(
+        ramp_log, tmp_path, capsys, edit, message):
+    lines = ramp_log.read_text().splitlines()[:400]
+    bad = tmp_path / "bad.csv"
+    bad.write_text("\n".join(edit(lines)) + ("\n" if "truncated" not in message else ""))
+    out = tmp_path / "params.json"
+    assert cli.main(["identify", str(bad), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "softgrip identify: error:" in err and str(bad) in err and message in err, err
+    assert not out.exists()
+
+
+def test_rig_sim_refuses_unknown_config_keys(tmp_path, capsys):
+    cfg = tmp_path / "rig.json"
+    cfg.write_text(json.dumps({"flex_noise": 0.001, "pmax": 3}))
+    assert cli.main(["rig-sim", "--out", str(tmp_path / "x.csv"), "--config", str(cfg)]) == 2
+    assert "unknown key 'pmax'" in capsys.readouterr().err
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_reproduce_writes_chapter_4_and_a_line_for_missing_chapters(tmp_path, monkeypatch):
+    monkeypatch.setitem(CHAPTERS, 99, "softgrip.experiments.chapter99_not_written")
+    assert cli.main(["reproduce", "--out", str(tmp_path), "--quick", "--no-progress", "4", "99"]) == 0
+    report = (tmp_path / "report.md").read_text()
+    assert "| 99 | not implemented yet |" in report
+    assert "8/8 checks passed" in report
+    assert "0.0474" in report and "0.068" in report  # Tables 3.4 and 3.2 beside ours
+    assert (tmp_path / "chapter4" / "identified_parameters.csv").exists()
+    assert (tmp_path / "chapter4" / "validation_rmse.csv").exists()
+    assert (tmp_path / "chapter4" / "fig_3_11_to_3_13_validation.png").exists()
+
+
+def test_subcommands_can_come_from_other_modules(monkeypatch):
+    import sys
+    import types
+
+    mod = types.ModuleType("softgrip_fake_cmd")
+
+    def register(sub):
+        p = sub.add_parser("hello")
+        p.set_defaults(func=lambda args: 7)
+
+    mod.register = register
+    monkeypatch.setitem(sys.modules, "softgrip_fake_cmd", mod)
+    monkeypatch.setattr(cli, "COMMAND_MODULES", cli.COMMAND_MODULES + ["softgrip_fake_cmd"])
+    assert cli.main(["hello"]) == 7
