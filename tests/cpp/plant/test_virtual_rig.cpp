@@ -2,11 +2,27 @@
 // filter responses, the static equilibrium of eq. 3-19, the penalty law).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 
 #include "softgrip/plant/virtual_rig.hpp"
 
 using namespace softgrip;
+
+// Count heap allocations while armed: advance() must not allocate (real-time rule).
+namespace {
+std::atomic<bool> g_armed{false};
+std::atomic<long> g_allocs{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  if (g_armed) ++g_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -213,4 +229,34 @@ TEST(VirtualRig, BaseComplianceTurnsTheFingerUnderTipLoad) {
   const Vec2 tip = rig.tip();
   const double moment = tip.y() * 0.2;
   EXPECT_NEAR(rig.baseDeflection(), 0.5 * moment, 1e-6);
+}
+
+TEST(VirtualRig, AdvanceDoesNotAllocateForFixedOrDynamicSize) {
+  VirtualRigConfig c;
+  c.obstacle.enabled = true;
+  c.force.enabled = true;
+  c.force.start = 0.0;
+  c.base_compliance = 0.1;
+  VirtualRig2 a(FingerModel2::thesis(), c);
+  VirtualRig b(FingerModel::thesis(), c);
+  a.reset(Vec<2>::Zero());
+  b.reset(Eigen::VectorXd::Zero(2));
+  const Vec<2> cmd2(1.0, 1.0);
+  const Eigen::VectorXd cmdN = Eigen::VectorXd::Constant(2, 1.0);
+  g_allocs = 0;
+  g_armed = true;
+  for (int k = 0; k < 50; ++k) {
+    a.setCommand(cmd2);
+    a.advance();
+    b.setCommand(cmdN);
+    b.advance();
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocs.load(), 0);
+  // The counter itself works: a dynamic vector allocates.
+  g_armed = true;
+  Eigen::VectorXd v(3);
+  g_armed = false;
+  EXPECT_GT(g_allocs.load(), 0);
+  v.setZero();
 }

@@ -1,0 +1,74 @@
+// Plant-layer benchmark: the virtual rig's sample period and the ROS2 simulator used by
+// identification, against the sub-stepped RK4 it replaces. Prints medians (not a test).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "softgrip/plant/rosenbrock.hpp"
+#include "softgrip/plant/virtual_rig.hpp"
+
+using namespace softgrip;
+using Clock = std::chrono::steady_clock;
+
+template <class F>
+double medianSeconds(F&& f, int repeats) {
+  std::vector<double> t;
+  for (int r = 0; r < repeats; ++r) {
+    const auto a = Clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(Clock::now() - a).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+int main() {
+  const FingerModel2 model = FingerModel2::thesis();
+  const int samples = 10000;  // 10 s at 1 kHz
+  Eigen::MatrixXd P(samples, 2);
+  for (int k = 0; k < samples; ++k) {
+    const double t = k * 1e-3;
+    P(k, 0) = 0.8 + 0.4 * std::sin(3 * t);
+    P(k, 1) = 0.8 + 0.4 * std::sin(3 * t + 1.57);
+  }
+
+  VirtualRigConfig cfg;
+  VirtualRig2 rig(model, cfg);
+  const double rig_s = medianSeconds([&] {
+    rig.reset(Vec<2>::Zero());
+    for (int k = 0; k < samples; ++k) {
+      rig.setCommand(P.row(k).transpose());
+      rig.advance();
+    }
+  }, 5);
+  std::printf("VirtualRig2::advance (1 ms, %d RK4 sub-steps): %.0f ns per sample, %.0fx real time\n",
+              rig.substeps(), 1e9 * rig_s / samples, 1e-3 * samples / rig_s);
+
+  cfg.obstacle.enabled = true;
+  VirtualRig2 rig_c(model, cfg);
+  const double rigc_s = medianSeconds([&] {
+    rig_c.reset(Vec<2>::Zero());
+    for (int k = 0; k < samples; ++k) {
+      rig_c.setCommand(P.row(k).transpose());
+      rig_c.advance();
+    }
+  }, 5);
+  std::printf("VirtualRig2::advance with obstacle (%d sub-steps): %.0f ns per sample, %.0fx real time\n",
+              rig_c.substeps(), 1e9 * rigc_s / samples, 1e-3 * samples / rigc_s);
+
+  const Vec<2> q0(0.3, 0.3), dq0 = Vec<2>::Zero();
+  for (int ss : {1, 2}) {
+    const double s = medianSeconds([&] { simulateRosenbrock<2>(model, q0, dq0, P, 1e-3, ss); }, 7);
+    std::printf("simulateRosenbrock (%d step/ms): %.0f ns per sample, %.0fx real time\n", ss,
+                1e9 * s / samples, 1e-3 * samples / s);
+  }
+  const int sub = rk4Substeps(model, Vec<2>::Zero().eval(), 1e-3);
+  const double rk = medianSeconds([&] {
+    simulateOpenLoop<2>(model, q0, dq0, P, Eigen::MatrixXd(), 1e-3, 0);
+  }, 5);
+  std::printf("simulateOpenLoop RK4 (%d sub-steps/ms): %.0f ns per sample, %.0fx real time\n", sub,
+              1e9 * rk / samples, 1e-3 * samples / rk);
+  return 0;
+}
