@@ -11,18 +11,17 @@
 
 using namespace softgrip;
 
-// Count heap allocations while armed: advance() must not allocate (real-time rule).
+// Count heap allocations while armed: advance() must not allocate (real-time rule). Eigen
+// allocates with malloc, not operator new, so malloc itself is interposed (glibc).
 namespace {
 std::atomic<bool> g_armed{false};
 std::atomic<long> g_allocs{0};
 }  // namespace
-void* operator new(std::size_t n) {
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* malloc(std::size_t n) {
   if (g_armed) ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
+  return __libc_malloc(n);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
