@@ -29,7 +29,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional, Union
@@ -389,7 +391,7 @@ def _denoise(p: np.ndarray, threshold: float = 6.0):
     return np.fft.irfft(X * gain, n=k, axis=0) + line, gain, sigma
 
 
-def _input_noise_covariance(simulate, theta, p, gain, sigma, J, mask, draws=6, seed=0):
+def _input_noise_covariance(simulate, theta, p, gain, sigma, J, mask, draws=5, seed=0):
     """Covariance of the parameters due to the pressure noise the denoising keeps.
 
     The noise left in the denoised pressures lies where the signal is (low frequencies), so
@@ -417,7 +419,8 @@ def _input_noise_covariance(simulate, theta, p, gain, sigma, J, mask, draws=6, s
 
 def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[float] = 30.0,
                  skip: float = 0.2, blocks: int = 20, max_iterations: int = 10,
-                 fine_substeps: int = 2, denoise: bool = True) -> IdentificationResult:
+                 fine_substeps: int = 2, denoise: bool = True,
+                 workers: Optional[int] = None) -> IdentificationResult:
     """Refine K, D, alpha so that the simulated sensor angles match the measured ones.
 
     Parameters
@@ -426,10 +429,13 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     cutoff : flex sensor low-pass [Hz] applied to the simulated angles
     skip : seconds excluded at the start (the simulation starts from the first reading)
     denoise : drive the model by spectrally denoised pressures (:func:`denoise_pressure`)
+    workers : threads for the Jacobian's simulations (default: the CPU count, at most 4)
     """
     t0 = time.perf_counter()
     n = log.n
     base = start.finger
+    if workers is None:
+        workers = max(1, min(4, os.cpu_count() or 1))
     dt = log.dt
     if denoise:
         p, gain, sigma = _denoise(log.p)
@@ -465,7 +471,8 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     # Coarse iterations with one ROS2 step per sample, then polish with two: the integrator's
     # own error (~4e-5 rad on fast data, second order) would otherwise bias D by ~0.1 %.
     lm = _gauss_newton(lambda th, ss: (simulate(th, substeps=ss) - y)[mask],
-                             x0, scale, fine_level=fine_substeps, iterations=max_iterations)
+                             x0, scale, fine_level=fine_substeps, iterations=max_iterations,
+                             workers=workers)
     x, r, J = lm.x, lm.r, lm.J
     nfev = lm.nfev
 
@@ -502,15 +509,17 @@ class _FitResult:
     fine: bool         # whether the finer simulator was needed
 
 
-def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.02) -> _FitResult:
+def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.02,
+                  workers=1) -> _FitResult:
     """Gauss-Newton (Levenberg-Marquardt safeguarded) for a simulation residual, x >= 0.
 
     ``residual(x, level)`` -> (rows, n), ``level`` the simulator's sub-steps per sample.
-    Each iteration takes a fresh forward-difference Jacobian (p simulations): with a frozen
-    Jacobian the iteration crawls along the flat valley of a poorly excited parameter and
-    stops far from the optimum. The iteration stops when every step is below ``precision``
-    times the parameter's (white-noise) standard error, i.e. when it no longer matters
-    statistically. Then the residual is re-evaluated with the finer simulator; when that
+    A forward-difference Jacobian costs p simulations. The iteration starts with one and
+    Broyden's rank-1 updates (one simulation per step), then finishes with fresh Jacobians
+    at every step: with a frozen or updated Jacobian alone the iteration stops short along
+    the flat valley of a poorly excited parameter (the fixed point is J^T r = 0 for the
+    *approximate* J). A stage stops when every step is below ``precision`` times the
+    parameter's (white-noise) standard error, i.e. when it no longer matters statistically. Then the residual is re-evaluated with the finer simulator; when that
     changes it by more than 2 % of its RMS, Gauss-Newton continues there with the last
     Jacobian (accurate at this point, so the chord steps converge).
     """
@@ -522,13 +531,21 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
         return residual(xv, level)
 
     def jac(xv, rv, level):
-        J = np.empty(rv.shape + (xv.size,))
-        for j in range(xv.size):
-            h = 1e-5 * max(abs(xv[j]), scale[j])
+        # The p simulations are independent and release the GIL: run them on `workers` threads.
+        hs = [1e-5 * max(abs(xv[j]), scale[j]) for j in range(xv.size)]
+
+        def column(j):
             xh = xv.copy()
-            xh[j] += h
-            J[..., j] = (res(xh, level) - rv) / h
-        return J
+            xh[j] += hs[j]
+            return (residual(xh, level) - rv) / hs[j]
+
+        count[0] += xv.size
+        if workers > 1:
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                cols = list(pool.map(column, range(xv.size)))
+        else:
+            cols = [column(j) for j in range(xv.size)]
+        return np.stack(cols, axis=-1)
 
     def gn_step(J, rv, lam):
         A = J.reshape(-1, x.size) * scale
@@ -539,11 +556,12 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
         se = np.sqrt(np.maximum(np.diag(np.linalg.pinv(H)) * sigma2, 0.0)) * scale
         return step, se
 
-    def iterate(xv, rv, level, fresh, J=None):
+    def iterate(xv, rv, level, mode, J=None):
+        """mode 'fresh': new Jacobian each step; 'broyden': rank-1 updates; 'fixed': chord."""
         cost = float(np.sum(rv ** 2))
         lam = 0.0
-        for _ in range(iterations):
-            if fresh or J is None:
+        for it in range(iterations):
+            if J is None or (mode == "fresh" and it > 0):
                 J = jac(xv, rv, level)
             while True:
                 step, se = gn_step(J, rv, lam)
@@ -555,6 +573,10 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
                 lam = max(10.0 * lam, 1e-3)  # shorten and turn towards the gradient
             if cn > cost:
                 return xv, rv, J, False
+            if mode == "broyden":  # J += (dr - J s) s^T / s^T s
+                sv = xn - xv
+                J2 = J.reshape(-1, xv.size)
+                J2 += np.outer((rn - rv).reshape(-1) - J2 @ sv, sv / (sv @ sv))
             done = bool(np.all(np.abs(xn - xv) <= precision * np.maximum(se, 1e-15)))
             xv, rv, cost = xn, rn, cn
             lam = lam / 10.0 if lam > 1e-6 else 0.0
@@ -563,13 +585,16 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
         return xv, rv, J, False
 
     r = res(x, 1)
-    x, r, J, ok = iterate(x, r, 1, fresh=True)
+    # Broyden updates walk most of the way for one simulation per step; a fresh Jacobian at
+    # the end makes the fixed point the true optimum (and serves the covariance).
+    x, r, _, _ = iterate(x, r, 1, "broyden")
+    x, r, J, ok = iterate(x, r, 1, "fresh", J=jac(x, r, 1))
     fine = False
     if fine_level > 1:
         rf = res(x, fine_level)
         if np.sqrt(np.mean((rf - r) ** 2)) > 0.02 * np.sqrt(np.mean(r ** 2)):
             fine = True
-            x, r, J, ok = iterate(x, rf, fine_level, fresh=False, J=J)
+            x, r, J, ok = iterate(x, rf, fine_level, "fixed", J=J)
     return _FitResult(x, r, J, count[0], ok, "converged" if ok else "iteration limit", fine)
 
 
