@@ -7,6 +7,15 @@
 namespace softgrip {
 namespace {
 
+// SplitMix64 (Steele, Lea, Flood 2014): spreads a small seed over 64 bits, so that
+// consecutive seeds start the Mersenne Twister in unrelated states.
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
   throw InvalidRigConfig("VirtualRigConfig: " + key + " " + what);
 }
@@ -105,7 +114,10 @@ void VirtualRigT<N>::reset(const Vec<N>& q0) {
   beta_ = 0.0;
   f_tip_.setZero();
   step_count_ = 0;
-  rng_.seed(cfg_.seed);
+  const std::uint64_t a = splitmix64(cfg_.seed), b = splitmix64(a);
+  std::seed_seq seq{static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(a >> 32),
+                    static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(b >> 32)};
+  rng_.seed(seq);
   gauss_.reset();
   sample();
 }
