@@ -85,9 +85,10 @@ def plot_identification(result, log: RigLog, path: PathLike, cutoff: Optional[fl
     from .validation import validate
 
     v = validate(log, result.finger, cutoff=cutoff)
-    lines = [f"{name} = {val:.4g} +- {se:.2g} {unit}" for name, unit, val, se in result.table()]
+    rows = result.table()
+    n = result.finger.n
+    lines = ["   ".join(f"{name} = {val:.4g} ± {se:.2g} {unit}" for name, unit, val, se in
+                        rows[k * n:(k + 1) * n]) for k in range(len(rows) // n)]
     title = (f"{result.method} identification of {Path(log.source).name if log.source else 'log'}"
-             f" (cond {result.condition_number:.3g})\n" + ";  ".join(lines))
-    fig = None
-    path = plot_validation(v, path, title=title, labels=("measured", "identified model"))
-    return path
+             f" (condition number {result.condition_number:.3g})\n" + "\n".join(lines))
+    return plot_validation(v, path, title=title, labels=("measured", "identified model"))

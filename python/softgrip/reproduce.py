@@ -20,16 +20,40 @@ from .riglog import atomic_write_text
 __all__ = ["reproduce"]
 
 
+class _PlainBar:
+    """The few tqdm methods _Progress uses, printing a line per 10 %."""
+
+    def __init__(self, total: int):
+        import sys
+
+        self.total, self.n, self._shown, self._label, self._out = total, 0, -1, "", sys.stderr
+
+    def set_postfix_str(self, label: str) -> None:
+        self._label = label
+
+    def refresh(self) -> None:
+        decile = int(10 * self.n / max(self.total, 1))
+        if decile != self._shown:
+            self._shown = decile
+            print(f"reproduce: {10 * decile:3d} % {self._label}", file=self._out, flush=True)
+
+    def close(self) -> None:
+        self.refresh()
+
+
 class _Progress:
     """Maps a chapter's progress(done, total, label) onto one overall tqdm bar."""
 
     def __init__(self, chapters: int, enabled: bool):
         self.bar = None
         if enabled:
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=100 * chapters, unit="%", desc="reproduce",
-                            bar_format="{l_bar}{bar}| {elapsed}<{remaining} {postfix}")
+            try:
+                from tqdm import tqdm
+            except ImportError:  # tqdm is optional: plain progress lines instead
+                self.bar = _PlainBar(100 * chapters)
+            else:
+                self.bar = tqdm(total=100 * chapters, unit="%", desc="reproduce",
+                                bar_format="{l_bar}{bar}| {elapsed}<{remaining} {postfix}")
         self.base = 0
 
     def chapter(self, index: int, label: str) -> None:
