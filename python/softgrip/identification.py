@@ -29,7 +29,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional, Union
@@ -43,7 +45,8 @@ from .riglog import RigLog, atomic_write_text
 from .validation import sensor_filter, simulate_sensor
 
 __all__ = ["IdentificationResult", "identify", "equation_error", "output_error",
-           "known_finger", "denoise_pressure", "load_parameters", "save_parameters", "batch_means_covariance",
+           "known_finger", "denoise_pressure", "load_parameters", "save_parameters", "spectral_covariance",
+           "batch_means_covariance",
            "PARAMETER_KINDS"]
 
 PARAMETER_KINDS = ("stiffness", "damping", "alpha")
@@ -191,13 +194,43 @@ def known_finger(n: int, known: Union[None, Finger, dict] = None) -> Finger:
 # ---- standard errors -------------------------------------------------------------------------
 
 
-def batch_means_covariance(J: np.ndarray, r: np.ndarray, blocks: int = 20) -> np.ndarray:
-    """Sandwich covariance of least-squares parameters with time-correlated residuals.
+def spectral_covariance(J: np.ndarray, r: np.ndarray, smooth_hz: float = 1.0,
+                        dt: float = 1e-3) -> np.ndarray:
+    """Sandwich covariance H^-1 (J^T Sigma J) H^-1 of least-squares parameters whose residuals
+    are correlated in time (a correlation-aware estimate).
 
-    J : (k, m, p) Jacobian of the residuals of sample t, channel j w.r.t. the p parameters;
-    r : (k, m) residuals at the optimum. The long-run covariance S of the score
-    sum_t J_t^T r_t is estimated from ``blocks`` contiguous blocks (batch means), which is
-    consistent when a block is much longer than the residual correlation time.
+    J : (k, m, p) Jacobian of the residual of sample t, channel j; r : (k, m) residuals at the
+    optimum. Each channel's residual is taken as a stationary process; its power spectrum is
+    the periodogram smoothed over ``smooth_hz`` [Hz], and J^T Sigma J = sum_f X(f)^H Phi(f)
+    X(f) over the FFT X of the Jacobian's columns (Parseval: a flat Phi = sigma^2 gives the
+    ordinary sigma^2 J^T J). Unlike averaging the scores J_t r_t over time blocks, this stays
+    right when the information about a parameter comes from a short stretch of the log (the
+    end of a ramp holds most of what a ramp says about D).
+    """
+    k, m, p = J.shape
+    H = J.reshape(k * m, p).T @ J.reshape(k * m, p)
+    S = np.zeros((p, p))
+    nfft = int(2 ** np.ceil(np.log2(2 * k)))  # zero padding: no wrap-around between ends
+    weights = np.full(nfft // 2 + 1, 2.0)
+    weights[0] = weights[-1] = 1.0
+    width = max(1, int(round(smooth_hz * nfft * dt)))
+    kernel = np.ones(2 * width + 1) / (2 * width + 1)
+    for j in range(m):
+        R = np.fft.rfft(r[:, j], n=nfft)
+        P = np.abs(R) ** 2 / k  # periodogram: the PSD per bin of the stationary residual
+        P = np.convolve(np.pad(P, width, mode="reflect"), kernel, mode="valid")
+        X = np.fft.rfft(J[:, j, :], n=nfft, axis=0)
+        Xw = X * (weights * P)[:, None]
+        S += np.real(X.conj().T @ Xw) / nfft
+    S *= k / max(k - p, 1)
+    Hi = np.linalg.pinv(H)
+    return Hi @ S @ Hi
+
+
+def batch_means_covariance(J: np.ndarray, r: np.ndarray, blocks: int = 20) -> np.ndarray:
+    """Sandwich covariance with the score's long-run covariance from ``blocks`` contiguous
+    time blocks (batch means). Kept for comparison: it fails when a parameter's information
+    sits in a short stretch of the log (see :func:`spectral_covariance`).
     """
     k = r.shape[0]
     J2 = J.reshape(k * r.shape[1], -1)
@@ -206,7 +239,7 @@ def batch_means_covariance(J: np.ndarray, r: np.ndarray, blocks: int = 20) -> np
     blocks = max(2, min(blocks, k // 2))
     edges = np.linspace(0, k, blocks + 1).astype(int)
     B = np.array([scores[a:b].sum(axis=0) for a, b in zip(edges[:-1], edges[1:])])
-    B -= B.mean(axis=0)  # the scores sum to ~0 at the optimum; remove what is left
+    B -= B.mean(axis=0)
     S = B.T @ B * blocks / (blocks - 1)
     Hi = np.linalg.pinv(H)
     return Hi @ S @ Hi
@@ -263,7 +296,7 @@ def equation_error(log: RigLog, known=None, window: float = 0.05,
         x, *_ = np.linalg.lstsq(A / scale, b, rcond=None)
         x /= scale
         e = A @ x - b
-        cov = batch_means_covariance(A[:, None, :], e[:, None], blocks)
+        cov = spectral_covariance(A[:, None, :], e[:, None], dt=log.dt)
         theta[:, i] = x
         se[:, i] = np.sqrt(np.maximum(np.diag(cov), 0.0))
         exc[:, i] = excitation_levels(A, x, b)
@@ -322,10 +355,10 @@ def denoise_pressure(p: np.ndarray, threshold: float = 6.0) -> np.ndarray:
     pressure, however, is a smooth, low-dimensional signal (a ramp, a few sines) while the
     sensor noise is white: per FFT bin of the whole record (after removing the straight line
     between the end points, so the record is periodic), keep the Wiener gain 1 - N/P where the
-    power P exceeds ``threshold`` times the white-noise floor N (the median power in the top
-    fifth of the band), and zero elsewhere. A noise-only bin passes with probability
-    exp(-6) = 0.25 %, so almost all of the noise goes while every component of the signal
-    that stands out of it stays.
+    power P exceeds c times the white-noise floor N (estimated from the median power in the
+    top fifth of the band), and zero elsewhere, with c = max(threshold, ln(bins)): a
+    noise-only bin passes with probability exp(-c), about one in the whole record, so almost
+    all of the noise goes while every component of the signal that stands out of it stays.
     """
     return _denoise(p, threshold)[0]
 
@@ -336,20 +369,29 @@ def _denoise(p: np.ndarray, threshold: float = 6.0):
     k = p.shape[0]
     if k < 64:
         return p.copy(), None, np.zeros(p.shape[1])
+    # The straight line between the ends (each end from a local linear fit over 50 samples,
+    # not the single noisy sample) makes the record periodic without leakage.
+    m = min(50, k // 8)
+    s = np.arange(m)
+    c0 = np.polyfit(s, p[:m], 1)
+    c1 = np.polyfit(s, p[-m:], 1)
+    start, end = c0[1], c1[0] * (m - 1) + c1[1]
     u = np.linspace(0.0, 1.0, k)[:, None]
-    line = p[:1] + u * (p[-1:] - p[:1])
+    line = start[None, :] + u * (end - start)[None, :]
     X = np.fft.rfft(p - line, axis=0)
     P = np.abs(X) ** 2
     # Mean noise power per bin: the median of an exponential distribution is ln 2 its mean.
     floor = np.median(P[int(0.8 * P.shape[0]):], axis=0) / np.log(2.0)
+    # A noise-only bin passes with probability exp(-c): c = ln(bins) lets ~1 through in all.
+    c = max(threshold, math.log(P.shape[0]))
     with np.errstate(divide="ignore", invalid="ignore"):
-        gain = np.where(P > threshold * floor, 1.0 - floor / P, 0.0)
+        gain = np.where(P > c * floor, 1.0 - floor / P, 0.0)
     gain[0] = 1.0  # the mean
     sigma = np.sqrt(floor / k)  # E|X_j|^2 = k sigma^2 for white noise
     return np.fft.irfft(X * gain, n=k, axis=0) + line, gain, sigma
 
 
-def _input_noise_covariance(simulate, theta, p, gain, sigma, J, mask, draws=6, seed=0):
+def _input_noise_covariance(simulate, theta, p, gain, sigma, J, mask, draws=5, seed=0):
     """Covariance of the parameters due to the pressure noise the denoising keeps.
 
     The noise left in the denoised pressures lies where the signal is (low frequencies), so
@@ -377,7 +419,8 @@ def _input_noise_covariance(simulate, theta, p, gain, sigma, J, mask, draws=6, s
 
 def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[float] = 30.0,
                  skip: float = 0.2, blocks: int = 20, max_iterations: int = 10,
-                 fine_substeps: int = 2, denoise: bool = True) -> IdentificationResult:
+                 fine_substeps: int = 2, denoise: bool = True,
+                 workers: Optional[int] = None) -> IdentificationResult:
     """Refine K, D, alpha so that the simulated sensor angles match the measured ones.
 
     Parameters
@@ -386,10 +429,13 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     cutoff : flex sensor low-pass [Hz] applied to the simulated angles
     skip : seconds excluded at the start (the simulation starts from the first reading)
     denoise : drive the model by spectrally denoised pressures (:func:`denoise_pressure`)
+    workers : threads for the Jacobian's simulations (default: the CPU count, at most 4)
     """
     t0 = time.perf_counter()
     n = log.n
     base = start.finger
+    if workers is None:
+        workers = max(1, min(4, os.cpu_count() or 1))
     dt = log.dt
     if denoise:
         p, gain, sigma = _denoise(log.p)
@@ -424,8 +470,9 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     x0 = np.maximum(x0, 1e-9)
     # Coarse iterations with one ROS2 step per sample, then polish with two: the integrator's
     # own error (~4e-5 rad on fast data, second order) would otherwise bias D by ~0.1 %.
-    lm = _chord_gauss_newton(lambda th, ss: (simulate(th, substeps=ss) - y)[mask],
-                             x0, scale, fine_level=fine_substeps, iterations=max_iterations)
+    lm = _gauss_newton(lambda th, ss: (simulate(th, substeps=ss) - y)[mask],
+                             x0, scale, fine_level=fine_substeps, iterations=max_iterations,
+                             workers=workers)
     x, r, J = lm.x, lm.r, lm.J
     nfev = lm.nfev
 
@@ -433,7 +480,7 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
         pass
 
     sol.x, sol.success, sol.message = x, lm.converged, lm.message
-    cov = batch_means_covariance(J, r, blocks)
+    cov = spectral_covariance(J, r, dt=dt)
     cov += _input_noise_covariance(
         lambda th, pr: simulate(th, np.ascontiguousarray(pr)), sol.x, p, gain, sigma, J, mask)
     se = np.sqrt(np.maximum(np.diag(cov), 0.0))
@@ -462,17 +509,19 @@ class _FitResult:
     fine: bool         # whether the finer simulator was needed
 
 
-def _chord_gauss_newton(residual, x0, scale, fine_level=2, iterations=10, tol=1e-5) -> _FitResult:
-    """Gauss-Newton with a frozen (chord) Jacobian for a simulation residual, x >= 0.
+def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.02,
+                  workers=1) -> _FitResult:
+    """Gauss-Newton (Levenberg-Marquardt safeguarded) for a simulation residual, x >= 0.
 
     ``residual(x, level)`` -> (rows, n), ``level`` the simulator's sub-steps per sample.
-    Every forward-difference Jacobian costs p simulations and changes little near the
-    optimum, so it is computed twice only: at the start and once the iteration has settled;
-    in between each step costs one simulation (plus halvings when the cost would rise). A
-    chord method converges to the same point as full Gauss-Newton (its fixed point is
-    J^T r = 0 with J evaluated near the optimum). Finally the residual is re-evaluated with
-    the finer simulator; when that changes it by more than 2 % of its RMS the iteration
-    continues there.
+    A forward-difference Jacobian costs p simulations. The iteration starts with one and
+    Broyden's rank-1 updates (one simulation per step), then finishes with fresh Jacobians
+    at every step: with a frozen or updated Jacobian alone the iteration stops short along
+    the flat valley of a poorly excited parameter (the fixed point is J^T r = 0 for the
+    *approximate* J). A stage stops when every step is below ``precision`` times the
+    parameter's (white-noise) standard error, i.e. when it no longer matters statistically. Then the residual is re-evaluated with the finer simulator; when that
+    changes it by more than 2 % of its RMS, Gauss-Newton continues there with the last
+    Jacobian (accurate at this point, so the chord steps converge).
     """
     x = np.asarray(x0, dtype=float).copy()
     count = [0]
@@ -482,45 +531,70 @@ def _chord_gauss_newton(residual, x0, scale, fine_level=2, iterations=10, tol=1e
         return residual(xv, level)
 
     def jac(xv, rv, level):
-        J = np.empty(rv.shape + (xv.size,))
-        for j in range(xv.size):
-            h = 1e-5 * max(abs(xv[j]), scale[j])
-            xh = xv.copy()
-            xh[j] += h
-            J[..., j] = (res(xh, level) - rv) / h
-        return J
+        # The p simulations are independent and release the GIL: run them on `workers` threads.
+        hs = [1e-5 * max(abs(xv[j]), scale[j]) for j in range(xv.size)]
 
-    def iterate(xv, rv, J, level):
-        A = J.reshape(-1, xv.size) * scale
+        def column(j):
+            xh = xv.copy()
+            xh[j] += hs[j]
+            return (residual(xh, level) - rv) / hs[j]
+
+        count[0] += xv.size
+        if workers > 1:
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                cols = list(pool.map(column, range(xv.size)))
+        else:
+            cols = [column(j) for j in range(xv.size)]
+        return np.stack(cols, axis=-1)
+
+    def gn_step(J, rv, lam):
+        A = J.reshape(-1, x.size) * scale
+        H = A.T @ A
+        g = A.T @ rv.reshape(-1)
+        step = -np.linalg.solve(H + lam * np.diag(np.diag(H)), g) * scale
+        sigma2 = float(np.sum(rv ** 2)) / max(rv.size - x.size, 1)
+        se = np.sqrt(np.maximum(np.diag(np.linalg.pinv(H)) * sigma2, 0.0)) * scale
+        return step, se
+
+    def iterate(xv, rv, level, mode, J=None):
+        """mode 'fresh': new Jacobian each step; 'broyden': rank-1 updates; 'fixed': chord."""
         cost = float(np.sum(rv ** 2))
-        for _ in range(iterations):
-            step = -np.linalg.lstsq(A, rv.reshape(-1), rcond=None)[0] * scale
-            for _halving in range(6):
+        lam = 0.0
+        for it in range(iterations):
+            if J is None or (mode == "fresh" and it > 0):
+                J = jac(xv, rv, level)
+            while True:
+                step, se = gn_step(J, rv, lam)
                 xn = np.maximum(xv + step, 1e-12 * scale)
                 rn = res(xn, level)
                 cn = float(np.sum(rn ** 2))
-                if cn <= cost:
+                if cn <= cost or lam > 1e6:
                     break
-                step *= 0.5
-            else:
-                return xv, rv, False
-            done = bool(np.all(np.abs(xn - xv) <= tol * scale))
+                lam = max(10.0 * lam, 1e-3)  # shorten and turn towards the gradient
+            if cn > cost:
+                return xv, rv, J, False
+            if mode == "broyden":  # J += (dr - J s) s^T / s^T s
+                sv = xn - xv
+                J2 = J.reshape(-1, xv.size)
+                J2 += np.outer((rn - rv).reshape(-1) - J2 @ sv, sv / (sv @ sv))
+            done = bool(np.all(np.abs(xn - xv) <= precision * np.maximum(se, 1e-15)))
             xv, rv, cost = xn, rn, cn
+            lam = lam / 10.0 if lam > 1e-6 else 0.0
             if done:
-                return xv, rv, True
-        return xv, rv, False
+                return xv, rv, J, True
+        return xv, rv, J, False
 
     r = res(x, 1)
-    J = jac(x, r, 1)
-    x, r, _ = iterate(x, r, J, 1)
-    J = jac(x, r, 1)  # refresh near the optimum: this one also serves the covariance
-    x, r, ok = iterate(x, r, J, 1)
+    # Broyden updates walk most of the way for one simulation per step; a fresh Jacobian at
+    # the end makes the fixed point the true optimum (and serves the covariance).
+    x, r, _, _ = iterate(x, r, 1, "broyden")
+    x, r, J, ok = iterate(x, r, 1, "fresh", J=jac(x, r, 1))
     fine = False
     if fine_level > 1:
         rf = res(x, fine_level)
         if np.sqrt(np.mean((rf - r) ** 2)) > 0.02 * np.sqrt(np.mean(r ** 2)):
             fine = True
-            x, r, ok = iterate(x, rf, J, fine_level)
+            x, r, J, ok = iterate(x, rf, fine_level, "fixed", J=J)
     return _FitResult(x, r, J, count[0], ok, "converged" if ok else "iteration limit", fine)
 
 
