@@ -46,7 +46,7 @@ struct FingerDataT {
     J_com.setZero(2 * n, n); dJ_com.setZero(2 * n, n);
     M.setZero(n, n); C.setZero(n, n); G.setZero(n);
     tau.setZero(n); rhs.setZero(n); ddq.setZero(n);
-    llt = Eigen::LLT<Mat<N>>(n);
+    if constexpr (N == Dynamic) llt = Eigen::LLT<Mat<N>>(n);  // fixed size: nothing to size
     Y.setZero(n, 3 * n);
   }
 };

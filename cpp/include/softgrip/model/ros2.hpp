@@ -29,7 +29,7 @@ class Ros2T {
     for (auto* v : {&fq_, &fv_, &k1q_, &k1v_, &k2q_, &k2v_, &qs_, &dqs_, &rhs_}) v->setZero(n);
     S_.setZero(n, n);
     Keff_.setZero(n, n);
-    llt_ = Eigen::LLT<Mat<N>>(n);
+    if constexpr (N == Dynamic) llt_ = Eigen::LLT<Mat<N>>(n);
     M_.setZero(n, n);
   }
 
