@@ -1,0 +1,81 @@
+// The board's side of the protocol, for softgrip-virtual-rig and the loop tests: answers
+// the handshake, streams sensor frames at a fixed rate on absolute deadlines, applies valve
+// commands to a plant, vents on Vent or when commands stop (the board's own watchdog, which
+// also covers a host that died without venting), and injects faults on request.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <random>
+
+#include "softgrip/io/calibration.hpp"
+#include "softgrip/io/serial_transport.hpp"
+
+namespace softgrip::io {
+
+/// What stands behind the board: chamber pressures and bending angles of one finger.
+class BoardPlant {
+ public:
+  virtual ~BoardPlant() = default;
+  /// Valve set-points [bar] (0 after a vent).
+  virtual void setCommand(const double p_cmd[2]) = 0;
+  /// Advances one sample period dt [s].
+  virtual void advance(double dt) = 0;
+  /// Current readings: q [rad], p [bar]; NaN allowed (a failed sensor).
+  virtual void read(double q[2], double p[2]) const = 0;
+  /// Opens every chamber to atmosphere.
+  virtual void vent() = 0;
+};
+
+struct FaultInjection {
+  double stop_after_s = -1;        ///< stop streaming this long after streaming started
+  double corrupt_fraction = 0;     ///< fraction of frames with one byte changed
+  double drop_fraction = 0;        ///< fraction of frames never sent
+  double pause_at_s = -1;          ///< pause streaming at this time ...
+  double pause_ms = 0;             ///< ... for this long, then resume
+  double nan_at_s = -1;            ///< from then on the flex readings are NaN (flagged invalid)
+  double out_of_range_at_s = -1;   ///< from then on the flex counts read full scale (broken wire)
+  int version = kProtocolVersion;  ///< protocol version the board claims
+  std::uint32_t seed = 1;
+};
+
+struct BoardConfig {
+  double rate_hz = 1000;
+  double command_timeout_s = 0.05;  ///< board-side watchdog on valve commands
+  SegmentCalibration segment[2];
+  FaultInjection faults;
+};
+
+
+struct BoardEvents {
+  std::int64_t streaming_started_ns = 0, streaming_stopped_ns = 0, vent_received_ns = 0;
+  std::int64_t first_command_ns = 0, command_timeout_ns = 0, fault_injected_ns = 0;
+  std::uint64_t frames_sent = 0, frames_corrupted = 0, frames_dropped = 0, commands = 0;
+};
+
+class BoardEmulator {
+ public:
+  BoardEmulator(SerialTransport& link, BoardPlant& plant, const BoardConfig& cfg);
+  /// Runs until `stop` is set or `max_s` (> 0) has passed. Writes one line per event to
+  /// `events` (if non-null): "event <name> t_mono_ns=<CLOCK_MONOTONIC ns>".
+  void run(const std::atomic<bool>& stop, double max_s = -1, std::FILE* events = nullptr);
+  const BoardEvents& events() const { return ev_; }
+
+ private:
+  void loop(const std::atomic<bool>& stop, double max_s, std::FILE* events);
+  void handle(const Message& m, std::int64_t now, std::FILE* events);
+  void sendFrame(const SensorFrame& f);
+
+  SerialTransport& link_;
+  BoardPlant& plant_;
+  BoardConfig cfg_;
+  BoardEvents ev_;
+  std::mt19937 rng_;
+  std::uint16_t seq_ = 0;
+  bool streaming_ = false, vented_ = false;
+  std::int64_t last_command_ns_ = 0;
+  double p_cmd_[2] = {0, 0};
+};
+
+}  // namespace softgrip::io

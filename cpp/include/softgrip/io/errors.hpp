@@ -1,0 +1,76 @@
+// Typed errors of the rig link (libfranka style): one type for every way the link can fail.
+// The reaction to each is fixed by the rig loop (docs/rig.md, "Faults"): every one of them
+// vents all chambers before the exception leaves RigLoop::run(), and softgrip-rig maps each
+// to its own exit code.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace softgrip::io {
+
+/// Exit codes of softgrip-rig, one per error type (0 = normal end or SIGINT/SIGTERM).
+enum class ExitCode : int {
+  Ok = 0,
+  ConfigError = 2,      ///< bad command line or rig.toml; nothing was opened
+  TransportError = 3,   ///< device/interface missing, read/write failed, link closed
+  ProtocolError = 4,    ///< handshake never answered, board reported an error
+  VersionMismatch = 5,  ///< the board speaks another protocol version; refused to start
+  WatchdogTimeout = 6,  ///< no valid sensor frame within the watchdog time
+  SensorFault = 7,      ///< non-finite or out-of-range reading, or a controller fault
+  RealtimeError = 8,    ///< real-time "enforce" requested but not permitted
+};
+
+/// Opening, reading or writing the device failed, or the link closed.
+/// Reaction: vent (best effort: the link itself may be gone), exit 3.
+class TransportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The peer broke the protocol in a way that cannot be skipped frame by frame (no handshake
+/// answer, an Error message from the board). Single corrupt frames are *not* errors: they are
+/// counted and dropped, and only the watchdog turns a run of them into a fault.
+/// Reaction: vent, exit 4.
+class ProtocolError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The board answered the handshake (or sent a frame) with another protocol version.
+/// Reaction: refuse to start; no valve command is ever sent (a Vent is), exit 5.
+class VersionMismatch : public ProtocolError {
+ public:
+  VersionMismatch(int ours, int theirs)
+      : ProtocolError("protocol version mismatch: softgrip-rig speaks v" + std::to_string(ours) +
+                      ", the board v" + std::to_string(theirs)),
+        ours_(ours), theirs_(theirs) {}
+  int ours() const { return ours_; }
+  int theirs() const { return theirs_; }
+
+ private:
+  int ours_, theirs_;
+};
+
+/// No valid sensor frame for longer than the watchdog time.
+/// Reaction: vent every chamber within one period of the timeout, exit 6.
+class WatchdogTimeout : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A calibrated reading is non-finite or outside its configured range, or the controller
+/// reported a fault. Reaction: vent at once, exit 7.
+class SensorFault : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Real-time scheduling was set to "enforce" but SCHED_FIFO or mlockall was refused.
+/// Reaction: nothing has been opened yet; exit 8.
+class RealtimeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace softgrip::io

@@ -1,0 +1,66 @@
+// Serial framing of the wire protocol (docs/protocol.md, "Serial framing"):
+//   packet = version u8 | type u8 | seq u16 | len u8 | payload[len] | crc32 u32   (little endian)
+//   frame  = COBS(packet) | 0x00
+// The decoder never trusts the length field: a packet is accepted only if its decoded size,
+// its len byte and the fixed size of its type all agree and the CRC matches.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "softgrip/io/cobs.hpp"
+#include "softgrip/io/messages.hpp"
+
+namespace softgrip::io {
+
+constexpr std::size_t kHeaderSize = 5;
+constexpr std::size_t kCrcSize = 4;
+constexpr std::size_t kMaxPayload = 32;  ///< larger than every message; longer packets are rejected
+constexpr std::size_t kMaxPacket = kHeaderSize + kMaxPayload + kCrcSize;
+constexpr std::size_t kMaxFrame = cobsMaxEncodedSize(kMaxPacket) + 1;
+
+/// Writes the little-endian payload of m into out (capacity >= kMaxPayload); returns its size.
+std::size_t encodePayload(const Payload& p, std::uint8_t* out);
+/// Parses a payload of the given type; false if the type is unknown or the size is wrong.
+bool decodePayload(std::uint8_t type, const std::uint8_t* in, std::size_t n, Payload& out);
+
+/// Encodes one message as a complete frame (COBS + trailing 0x00) into out (>= kMaxFrame bytes).
+/// `version` is only for tests of the version check (a real sender uses kProtocolVersion).
+std::size_t encodeFrame(const Message& m, std::uint8_t* out, std::uint8_t version = kProtocolVersion);
+
+/// Why a frame was rejected; counted per reason.
+enum class Reject : int { None = 0, Overlong, BadCobs, TooShort, BadCrc, UnknownType, BadLength, BadField, Count };
+const char* rejectName(Reject r);
+
+struct DecoderStats {
+  std::uint64_t frames_ok = 0;
+  std::uint64_t frames_rejected = 0;                     ///< sum of by_reason
+  std::uint64_t by_reason[static_cast<int>(Reject::Count)] = {};
+  std::uint64_t version_mismatches = 0;                   ///< well-formed frames of another version
+  int last_foreign_version = -1;
+};
+
+/// Streaming decoder: feed bytes as they arrive; every 0x00 ends a frame. No allocation.
+class FrameDecoder {
+ public:
+  enum class Result { Incomplete, Message, Rejected, ForeignVersion };
+  /// Feeds one byte. On Message, `out` holds the decoded message; on ForeignVersion,
+  /// stats().last_foreign_version holds the version byte of the (CRC-valid) frame.
+  Result feed(std::uint8_t byte, Message& out);
+  const DecoderStats& stats() const { return stats_; }
+  void resetStats() { stats_ = DecoderStats{}; }
+
+ private:
+  Result finish(Message& out);
+  Result reject(Reject r);
+  std::uint8_t buf_[kMaxFrame];
+  std::size_t n_ = 0;
+  bool overflow_ = false;
+  DecoderStats stats_;
+};
+
+/// Decodes one complete packet (already COBS-decoded). Returns Reject::None on success;
+/// sets `version` to the packet's version byte whenever the CRC matched.
+Reject decodePacket(const std::uint8_t* pkt, std::size_t n, Message& out, int& version);
+
+}  // namespace softgrip::io

@@ -1,0 +1,175 @@
+#include "softgrip/io/board_emulator.hpp"
+
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+
+#include "softgrip/io/errors.hpp"
+#include "softgrip/io/frame_codec.hpp"
+
+namespace softgrip::io {
+
+namespace {
+std::int64_t nowNs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+void sleepUntil(std::int64_t t) {
+  timespec ts{static_cast<time_t>(t / 1000000000), static_cast<long>(t % 1000000000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+void event(std::FILE* f, const char* name, std::int64_t t) {
+  if (f == nullptr) return;
+  std::fprintf(f, "event %s t_mono_ns=%lld\n", name, static_cast<long long>(t));
+  std::fflush(f);
+}
+}  // namespace
+
+BoardEmulator::BoardEmulator(SerialTransport& link, BoardPlant& plant, const BoardConfig& cfg)
+    : link_(link), plant_(plant), cfg_(cfg), rng_(cfg.faults.seed) {}
+
+void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events) {
+  if (std::holds_alternative<Hello>(m.payload)) {
+    HelloAck ack;
+    ack.version = static_cast<std::uint16_t>(cfg_.faults.version);
+    ack.sample_rate_hz = static_cast<std::uint16_t>(cfg_.rate_hz);
+    std::uint8_t frame[kMaxFrame];
+    const std::size_t n = encodeFrame(Message{seq_++, ack}, frame, static_cast<std::uint8_t>(cfg_.faults.version));
+    link_.sendRaw(frame, n);
+    if (!streaming_ && cfg_.faults.version == kProtocolVersion) {
+      streaming_ = true;
+      vented_ = false;
+      ev_.streaming_started_ns = now;
+      last_command_ns_ = now;
+      event(events, "streaming_started", now);
+    }
+  } else if (const auto* c = std::get_if<ValveCommand>(&m.payload)) {
+    ++ev_.commands;
+    if (ev_.first_command_ns == 0) {
+      ev_.first_command_ns = now;
+      event(events, "first_command", now);
+    }
+    last_command_ns_ = now;
+    if (!vented_) {
+      for (int i = 0; i < 2; ++i) p_cmd_[i] = cfg_.segment[i].valve.toBar(c->valve[cfg_.segment[i].valve.channel]);
+      plant_.setCommand(p_cmd_);
+    }
+  } else if (std::holds_alternative<Vent>(m.payload)) {
+    if (ev_.vent_received_ns == 0) {
+      ev_.vent_received_ns = now;
+      event(events, "vent_received", now);
+    }
+    vented_ = true;
+    plant_.vent();
+  }
+}
+
+void BoardEmulator::sendFrame(const SensorFrame& f) {
+  const FaultInjection& fi = cfg_.faults;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  if (fi.drop_fraction > 0 && u(rng_) < fi.drop_fraction) {
+    ++ev_.frames_dropped;
+    ++seq_;  // the frame existed: the host sees a gap in the sequence
+    return;
+  }
+  std::uint8_t frame[kMaxFrame];
+  const std::size_t n = encodeFrame(Message{seq_++, f}, frame, static_cast<std::uint8_t>(fi.version));
+  if (fi.corrupt_fraction > 0 && u(rng_) < fi.corrupt_fraction) {
+    // change one byte of the body to another non-zero value (a line error, not a framing gap)
+    const std::size_t i = std::uniform_int_distribution<std::size_t>(0, n - 2)(rng_);
+    frame[i] = static_cast<std::uint8_t>(frame[i] == 0xFF ? 0x01 : frame[i] + 1);
+    ++ev_.frames_corrupted;
+  }
+  link_.sendRaw(frame, n);
+  ++ev_.frames_sent;
+}
+
+void BoardEmulator::run(const std::atomic<bool>& stop, double max_s, std::FILE* events) {
+  try {
+    loop(stop, max_s, events);
+  } catch (const TransportError& e) {
+    // The host closed the link: a board vents when its host disappears.
+    vented_ = true;
+    plant_.vent();
+    event(events, "link_closed_vent", nowNs());
+  }
+  if (events != nullptr)
+    std::fprintf(events, "stats frames_sent=%llu corrupted=%llu dropped=%llu commands=%llu\n",
+                 static_cast<unsigned long long>(ev_.frames_sent), static_cast<unsigned long long>(ev_.frames_corrupted),
+                 static_cast<unsigned long long>(ev_.frames_dropped), static_cast<unsigned long long>(ev_.commands));
+}
+
+void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE* events) {
+  const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
+  const double dt = period * 1e-9;
+  const FaultInjection& fi = cfg_.faults;
+  const std::int64_t t0 = nowNs();
+  std::int64_t deadline = t0;
+  Message m;
+  bool stopped_streaming = false, faulted = false;
+  while (!stop.load(std::memory_order_relaxed)) {
+    if (!streaming_) {  // idle: wait for a Hello
+      if (link_.receive(m, std::chrono::milliseconds(10)) == RecvStatus::Message) handle(m, nowNs(), events);
+      deadline = nowNs();
+      if (max_s > 0 && (nowNs() - t0) * 1e-9 > max_s) break;
+      continue;
+    }
+    sleepUntil(deadline);
+    deadline += period;
+    const std::int64_t now = nowNs();
+    if (max_s > 0 && (now - t0) * 1e-9 > max_s) break;
+    while (link_.receive(m, std::chrono::nanoseconds(0)) == RecvStatus::Message) handle(m, now, events);
+
+    // Board-side watchdog: the host stopped commanding -> vent on our own.
+    if (!vented_ && now - last_command_ns_ > static_cast<std::int64_t>(cfg_.command_timeout_s * 1e9)) {
+      vented_ = true;
+      plant_.vent();
+      ev_.command_timeout_ns = now;
+      event(events, "command_timeout_vent", now);
+    }
+    plant_.advance(dt);
+
+    const double ts = (now - ev_.streaming_started_ns) * 1e-9;
+    if (fi.stop_after_s >= 0 && ts >= fi.stop_after_s) {
+      if (!stopped_streaming) {
+        stopped_streaming = true;
+        ev_.streaming_stopped_ns = now;
+        event(events, "streaming_stopped", now);
+      }
+      continue;
+    }
+    if (fi.pause_at_s >= 0 && ts >= fi.pause_at_s && ts < fi.pause_at_s + fi.pause_ms * 1e-3) {
+      if (!stopped_streaming) {
+        stopped_streaming = true;
+        event(events, "pause_started", now);
+      }
+      continue;
+    }
+
+    double q[2], p[2];
+    plant_.read(q, p);
+    SensorFrame f;
+    f.board_time_us = static_cast<std::uint32_t>((now - t0) / 1000);
+    const bool nan_now = fi.nan_at_s >= 0 && ts >= fi.nan_at_s;
+    const bool oor_now = fi.out_of_range_at_s >= 0 && ts >= fi.out_of_range_at_s;
+    if ((nan_now || oor_now) && !faulted) {
+      faulted = true;
+      ev_.fault_injected_ns = now;
+      event(events, nan_now ? "nan_injected" : "out_of_range_injected", now);
+    }
+    if (nan_now) q[0] = NAN;
+    for (int i = 0; i < 2; ++i) {
+      const SegmentCalibration& s = cfg_.segment[i];
+      if (!std::isfinite(q[i]) || !std::isfinite(p[i])) f.status |= kReadingInvalid;
+      f.flex[s.flex.channel] = oor_now ? 65535 : (std::isfinite(q[i]) ? s.flex.toCounts(q[i]) : 65535);
+      f.pressure[s.pressure.channel] = std::isfinite(p[i]) ? s.pressure.toCounts(p[i]) : 65535;
+    }
+    if (vented_) f.status |= kValvesVented;
+    sendFrame(f);
+  }
+}
+
+}  // namespace softgrip::io

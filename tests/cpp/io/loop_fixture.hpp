@@ -1,0 +1,129 @@
+// A board emulator on the master side of a real pty, the RigLoop on the slave side: the loop
+// tests run the real transports, framing and timing, in one process.
+#pragma once
+
+#include <pty.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <thread>
+
+#include "softgrip/io/board_emulator.hpp"
+#include "softgrip/io/serial_transport.hpp"
+#include "softgrip/rt/realtime.hpp"
+#include "softgrip/rt/rig_loop.hpp"
+
+namespace softgrip::testing {
+
+/// Chamber pressure follows the command through a 20 ms lag; q = 0.5 rad/bar * p.
+class LagPlant : public io::BoardPlant {
+ public:
+  void setCommand(const double c[2]) override { cmd_[0] = c[0], cmd_[1] = c[1]; }
+  void advance(double dt) override {
+    for (int i = 0; i < 2; ++i) p_[i] += dt / 0.02 * (cmd_[i] - p_[i]);
+  }
+  void read(double q[2], double p[2]) const override {
+    for (int i = 0; i < 2; ++i) p[i] = p_[i], q[i] = 0.5 * p_[i];
+  }
+  void vent() override { cmd_[0] = cmd_[1] = p_[0] = p_[1] = 0; }
+  double pressure(int i) const { return p_[i]; }
+
+ private:
+  double cmd_[2] = {0, 0}, p_[2] = {0, 0};
+};
+
+/// Commands a constant pressure.
+class ConstantController : public ControllerT<2> {
+ public:
+  explicit ConstantController(double p) { u_.setConstant(p); }
+  void reset(const MeasurementT<2>&) override { ++resets; }
+  const Vec<2>& step(double, const MeasurementT<2>& m, const ReferenceT<2>&) override {
+    last_q = m.q;
+    ++steps;
+    return u_;
+  }
+  ControllerFault fault() const override { return ControllerFault::Ok; }
+  std::string name() const override { return "constant"; }
+  Vec2 u_, last_q = Vec2::Zero();
+  int resets = 0;
+  long steps = 0;
+};
+
+inline io::SegmentCalibration testSegment(int ch) {
+  io::SegmentCalibration s;
+  s.flex = {ch, 2048, 0.001, -1.0, 2.0};
+  s.pressure = {ch, 400, 0.0005, -0.2, 1.6};
+  s.valve = {ch, 0, 1365, 4095};
+  s.p_max_bar = 1.5;
+  return s;
+}
+
+struct PtyPair {
+  int master = -1, slave = -1;
+  PtyPair() {
+    if (openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
+    io::makeRaw(slave, 0, "pty slave");
+  }
+};
+
+/// Makes the calling (test) thread real-time where permitted.
+inline void realtimeTestThread() {
+  static const bool once = [] {
+    rt::setupRealtime(rt::RealtimeMode::Try, 80, -1, 0, false);
+    return true;
+  }();
+  (void)once;
+}
+
+/// Runs the board emulator in a thread for the lifetime of the object.
+class BoardThread {
+ public:
+  BoardThread(int master_fd, const io::FaultInjection& fi = {})
+      : link_(io::SerialTransport::fromFd(master_fd, "pty master")) {
+    realtimeTestThread();
+    cfg_.segment[0] = testSegment(0);
+    cfg_.segment[1] = testSegment(1);
+    cfg_.faults = fi;
+    emu_ = std::make_unique<io::BoardEmulator>(link_, plant_, cfg_);
+    thread_ = std::thread([this] {
+      // A busy 2-core CI machine delays ordinary threads by tens of ms: the board and the
+      // loop run SCHED_FIFO where permitted, as on the rig (a warning-free no-op elsewhere).
+      rt::setupRealtime(rt::RealtimeMode::Try, 70, -1, 0, false);
+      emu_->run(stop_, 10.0);
+    });
+  }
+  ~BoardThread() {
+    stop_ = true;
+    thread_.join();
+  }
+  const io::BoardEvents& events() const { return emu_->events(); }
+  LagPlant& plant() { return plant_; }
+
+ private:
+  io::SerialTransport link_;
+  LagPlant plant_;
+  io::BoardConfig cfg_;
+  std::unique_ptr<io::BoardEmulator> emu_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+inline rt::RigLoopConfig testLoopConfig() {
+  realtimeTestThread();
+  rt::RigLoopConfig c;
+  c.segment[0] = testSegment(0);
+  c.segment[1] = testSegment(1);
+  c.handshake_timeout_s = 0.5;
+  // This machine is a VM whose vCPUs the host sometimes deschedules for >20 ms; tests that
+  // are not about the watchdog use a generous one so such hiccups do not fail them.
+  c.watchdog_s = 0.2;
+  return c;
+}
+
+inline void zeroReference(double, ReferenceT<2>& r) {
+  r.q.setZero();
+  r.dq.setZero();
+  r.ddq.setZero();
+}
+
+}  // namespace softgrip::testing
