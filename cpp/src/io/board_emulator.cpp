@@ -39,12 +39,14 @@ void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events
     std::uint8_t frame[kMaxFrame];
     const std::size_t n = encodeFrame(Message{seq_++, ack}, frame, static_cast<std::uint8_t>(cfg_.faults.version));
     link_.sendRaw(frame, n);
-    if (!streaming_ && cfg_.faults.version == kProtocolVersion) {
+    if (cfg_.faults.version == kProtocolVersion) {  // a (new) host: start or restart
+      if (!streaming_) {
+        ev_.streaming_started_ns = now;
+        event(events, "streaming_started", now);
+      }
       streaming_ = true;
       vented_ = false;
-      ev_.streaming_started_ns = now;
       last_command_ns_ = now;
-      event(events, "streaming_started", now);
     }
   } else if (const auto* c = std::get_if<ValveCommand>(&m.payload)) {
     ++ev_.commands;
@@ -61,6 +63,12 @@ void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events
     if (ev_.vent_received_ns == 0) {
       ev_.vent_received_ns = now;
       event(events, "vent_received", now);
+      if (events != nullptr)
+        std::fprintf(events, "stats_at_vent frames_sent=%llu corrupted=%llu dropped=%llu commands=%llu\n",
+                     static_cast<unsigned long long>(ev_.frames_sent),
+                     static_cast<unsigned long long>(ev_.frames_corrupted),
+                     static_cast<unsigned long long>(ev_.frames_dropped),
+                     static_cast<unsigned long long>(ev_.commands));
     }
     vented_ = true;
     plant_.vent();
@@ -109,7 +117,8 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
   const std::int64_t t0 = nowNs();
   std::int64_t deadline = t0;
   Message m;
-  bool stopped_streaming = false, faulted = false;
+  bool stopped_streaming = false, paused = false, faulted = false;
+  std::int64_t ticks = 0;
   while (!stop.load(std::memory_order_relaxed)) {
     if (!streaming_) {  // idle: wait for a Hello
       if (link_.receive(m, std::chrono::milliseconds(10)) == RecvStatus::Message) handle(m, nowNs(), events);
@@ -131,6 +140,7 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
       event(events, "command_timeout_vent", now);
     }
     plant_.advance(dt);
+    ++ticks;
 
     const double ts = (now - ev_.streaming_started_ns) * 1e-9;
     if (fi.stop_after_s >= 0 && ts >= fi.stop_after_s) {
@@ -142,8 +152,8 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
       continue;
     }
     if (fi.pause_at_s >= 0 && ts >= fi.pause_at_s && ts < fi.pause_at_s + fi.pause_ms * 1e-3) {
-      if (!stopped_streaming) {
-        stopped_streaming = true;
+      if (!paused) {
+        paused = true;
         event(events, "pause_started", now);
       }
       continue;
@@ -152,7 +162,9 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
     double q[2], p[2];
     plant_.read(q, p);
     SensorFrame f;
-    f.board_time_us = static_cast<std::uint32_t>((now - t0) / 1000);
+    // Stamp with the simulated sampling instant (the plant advances exactly one period per
+    // tick), not the wake-up time: a real board stamps its ADC's sampling clock.
+    f.board_time_us = static_cast<std::uint32_t>(ticks * (period / 1000));
     const bool nan_now = fi.nan_at_s >= 0 && ts >= fi.nan_at_s;
     const bool oor_now = fi.out_of_range_at_s >= 0 && ts >= fi.out_of_range_at_s;
     if ((nan_now || oor_now) && !faulted) {

@@ -105,11 +105,12 @@ void RigLoop::vent() {
   }
 }
 
-void RigLoop::handshake() {
+bool RigLoop::handshake(const std::atomic<bool>& stop) {
   const std::int64_t t_end = nowNs() + static_cast<std::int64_t>(cfg_.handshake_timeout_s * 1e9);
   std::int64_t next_hello = 0;
   io::Message m;
   while (nowNs() < t_end) {
+    if (stop.load()) return false;
     if (nowNs() >= next_hello) {
       link_.send(io::Message{tx_seq_++, io::Hello{}});
       next_hello = nowNs() + 50000000;  // repeat every 50 ms: the first may be lost
@@ -121,7 +122,7 @@ void RigLoop::handshake() {
     if (const auto* a = std::get_if<io::HelloAck>(&m.payload)) {
       if (a->version != io::kProtocolVersion) throw io::VersionMismatch(io::kProtocolVersion, a->version);
       handshake_done_ = true;
-      return;
+      return true;
     }
     if (const auto* e = std::get_if<io::ErrorReport>(&m.payload))
       throw io::ProtocolError("board reported error " + std::to_string(e->code) + " during the handshake");
@@ -136,8 +137,7 @@ void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, doub
   fault_ns_ = 0;
   handshake_done_ = false;
   try {
-    handshake();
-    loop(controller, reference, duration_s, stop);
+    if (handshake(stop)) loop(controller, reference, duration_s, stop);
   } catch (const io::VersionMismatch& e) {
     summary_.fault = Fault::Version;
     summary_.fault_message = e.what();
@@ -190,7 +190,7 @@ void RigLoop::finishSummary() {
 void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
                    const std::atomic<bool>& stop) {
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
-  const double dt_nominal = period * 1e-9;
+  const double dt_nominal = period * 1e-9;  // controller dt for the first frame
   const std::int64_t n_periods = duration_s > 0 ? static_cast<std::int64_t>(std::llround(duration_s * cfg_.rate_hz)) : -1;
   Supervisor supervisor(cfg_.segment, cfg_.rate_limit_bar_per_s);
   Watchdog watchdog(static_cast<std::int64_t>(cfg_.watchdog_s * 1e9));
@@ -201,6 +201,8 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
   MeasurementT<2> m;
   m.q.setZero();
   m.p.setZero();
+  m.dq.setZero();
+  m.has_dq = false;  // the controllers filter their own velocity from q
   io::Message msg;
   io::SensorFrame last{};
   bool have_frame = false, seq_known = false;
@@ -215,8 +217,9 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
   const std::int64_t t_start = nowNs();
   watchdog.arm(t_start);
   std::int64_t deadline = t_start;
-  std::int64_t prev_wake = t_start - period;
   bool controller_started = false;
+  std::uint32_t board_t0_us = 0, prev_board_us = 0;
+  Vec2 u = Vec2::Zero();
 
   for (std::int64_t k = 0; n_periods < 0 || k < n_periods; ++k) {
     if (stop.load(std::memory_order_relaxed)) break;
@@ -281,6 +284,14 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
 
     // 3. Calibrate and judge the reading.
     if (fresh) {
+      if ((last.status & io::kValvesVented) && controller_started) {
+        // The board vented on its own (its command watchdog fired: our commands stopped
+        // reaching it). Commanding on would be blind: stop.
+        fault_ns_ = nowNs();
+        summary_.fault = Fault::Protocol;
+        summary_.fault_message = "the board reports it vented on its own (its command watchdog fired)";
+        break;
+      }
       if (last.status & io::kReadingInvalid) {
         fault_ns_ = nowNs();
         summary_.fault = Fault::Sensor;
@@ -299,26 +310,35 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
       }
     }
     const double t = (wake - t_start) * 1e-9;
-    m.t = t;
 
-    // 4. Controller, then the supervisor has the last word.
-    reference(t, ref);
-    double dt = (wake - prev_wake) * 1e-9;
-    if (!controller_started) {
-      controller.reset(m);
-      controller_started = true;
-      dt = dt_nominal;
+    // 4. The controller runs on the sensor's time base: once per new frame, with dt from the
+    // board's timestamps (two free-running clocks drift, so a period may see no new frame
+    // or two; stepping on repeated samples would corrupt the controller's velocity
+    // estimate). Without a new frame the last command is held (and re-sent, which keeps
+    // the board's own command watchdog fed).
+    if (fresh) {
+      double dt = dt_nominal;
+      if (!controller_started) {
+        controller.reset(m);
+        controller_started = true;
+        board_t0_us = last.board_time_us;
+      } else {
+        dt = static_cast<std::uint32_t>(last.board_time_us - prev_board_us) * 1e-6;  // wraps
+        if (!(dt > 0.0)) dt = dt_nominal;  // a board that does not stamp its frames
+      }
+      prev_board_us = last.board_time_us;
+      m.t = static_cast<std::uint32_t>(last.board_time_us - board_t0_us) * 1e-6;
+      reference(m.t, ref);
+      const Vec2& u_ctrl = controller.step(dt, m, ref);
+      if (controller.fault() != ControllerFault::Ok) {
+        fault_ns_ = nowNs();
+        summary_.fault = Fault::Sensor;
+        std::snprintf(why, sizeof(why), "controller reported fault: %s", toString(controller.fault()));
+        summary_.fault_message = why;
+        break;
+      }
+      u = supervisor.command(u_ctrl, dt);
     }
-    prev_wake = wake;
-    const Vec2& u_ctrl = controller.step(dt, m, ref);
-    if (controller.fault() != ControllerFault::Ok) {
-      fault_ns_ = nowNs();
-      summary_.fault = Fault::Sensor;
-      std::snprintf(why, sizeof(why), "controller %s reported fault %d", "step", static_cast<int>(controller.fault()));
-      summary_.fault_message = why;
-      break;
-    }
-    const Vec2& u = supervisor.command(u_ctrl, dt);
 
     // 5. Valve command.
     io::ValveCommand cmd;

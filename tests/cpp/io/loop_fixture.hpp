@@ -44,6 +44,9 @@ class ConstantController : public ControllerT<2> {
   }
   ControllerFault fault() const override { return ControllerFault::Ok; }
   std::string name() const override { return "constant"; }
+  const SignalSet& signals() const override { return signals_; }
+  int n() const override { return 2; }
+  SignalSet signals_;
   Vec2 u_, last_q = Vec2::Zero();
   int resets = 0;
   long steps = 0;
@@ -84,6 +87,7 @@ class BoardThread {
     cfg_.segment[0] = testSegment(0);
     cfg_.segment[1] = testSegment(1);
     cfg_.faults = fi;
+    cfg_.command_timeout_s = 0.2;  // generous, as the watchdog: this VM stalls now and then
     emu_ = std::make_unique<io::BoardEmulator>(link_, plant_, cfg_);
     thread_ = std::thread([this] {
       // A busy 2-core CI machine delays ordinary threads by tens of ms: the board and the

@@ -171,7 +171,11 @@ TEST(RigLoop, StopFlagEndsTheRunCleanlyAndVents) {
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
     stop = true;
   });
-  loop.run(ctrl, zeroReference, -1, stop);
+  try {
+    loop.run(ctrl, zeroReference, -1, stop);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << e.what();
+  }
   stopper.join();
   EXPECT_EQ(loop.summary().fault, rt::Fault::None);
   EXPECT_GT(board.events().vent_received_ns, 0);

@@ -68,7 +68,7 @@ class RigLoop {
   void vent();
 
  private:
-  void handshake();
+  bool handshake(const std::atomic<bool>& stop);  ///< false if stopped first
   void loop(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
             const std::atomic<bool>& stop);
   void finishSummary();

@@ -1,0 +1,306 @@
+#include "rig_config.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "softgrip/rt/realtime.hpp"
+
+namespace softgrip::apps {
+
+namespace {
+
+// Reads typed values from a TOML table, remembering which keys were used so that unknown
+// keys (usually typos) can be refused.
+class Reader {
+ public:
+  Reader(const toml::table& t, std::string path, std::string file)
+      : t_(t), path_(std::move(path)), file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& why, const toml::node* n = nullptr) const {
+    const toml::source_region& src = n != nullptr ? n->source() : t_.source();
+    std::ostringstream os;
+    os << file_ << ":" << src.begin.line << ":" << src.begin.column << ": " << qualified(key) << ": " << why;
+    throw ConfigError(os.str());
+  }
+  std::string qualified(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  const toml::node* get(const std::string& key) {
+    used_.insert(key);
+    return t_.get(key);
+  }
+  double number(const std::string& key, double def, double lo = -INFINITY, double hi = INFINITY) {
+    const toml::node* n = get(key);
+    if (n == nullptr) return def;
+    return toNumber(*n, key, lo, hi);
+  }
+  double requiredNumber(const std::string& key, double lo = -INFINITY, double hi = INFINITY) {
+    const toml::node* n = get(key);
+    if (n == nullptr) fail(key, "missing (required)");
+    return toNumber(*n, key, lo, hi);
+  }
+  long long integer(const std::string& key, long long def, long long lo, long long hi) {
+    const toml::node* n = get(key);
+    if (n == nullptr) return def;
+    const auto v = n->value<std::int64_t>();
+    if (!n->is_integer() || !v) fail(key, std::string("expected an integer, got ") + typeName(*n), n);
+    if (*v < lo || *v > hi) fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", n);
+    return *v;
+  }
+  std::string string(const std::string& key, const std::string& def, std::initializer_list<const char*> allowed = {}) {
+    const toml::node* n = get(key);
+    if (n == nullptr) return def;
+    if (!n->is_string()) fail(key, std::string("expected a string, got ") + typeName(*n), n);
+    const std::string v = **n->as_string();
+    if (allowed.size() > 0) {
+      std::string list;
+      for (const char* a : allowed) {
+        if (v == a) return v;
+        list += std::string(list.empty() ? "" : ", ") + "\"" + a + "\"";
+      }
+      fail(key, "must be one of " + list + ", not \"" + v + "\"", n);
+    }
+    return v;
+  }
+  bool boolean(const std::string& key, bool def) {
+    const toml::node* n = get(key);
+    if (n == nullptr) return def;
+    if (!n->is_boolean()) fail(key, std::string("expected true or false, got ") + typeName(*n), n);
+    return **n->as_boolean();
+  }
+  /// A number for both segments, or an array of two numbers.
+  Vec2 pair(const std::string& key, const Vec2& def, double lo = -INFINITY, double hi = INFINITY) {
+    const toml::node* n = get(key);
+    if (n == nullptr) return def;
+    if (const toml::array* a = n->as_array()) {
+      if (a->size() != 2) fail(key, "expected a number or an array of 2 numbers (one per segment), got " +
+                                        std::to_string(a->size()) + " elements", n);
+      return Vec2(toNumber(*a->get(0), key + "[0]", lo, hi), toNumber(*a->get(1), key + "[1]", lo, hi));
+    }
+    const double v = toNumber(*n, key, lo, hi);
+    return Vec2(v, v);
+  }
+  Reader sub(const std::string& key, bool required = false) {
+    const toml::node* n = get(key);
+    if (n == nullptr) {
+      if (required) fail(key, "missing table (required)");
+      return Reader(empty_, qualified(key), file_);
+    }
+    if (!n->is_table()) fail(key, std::string("expected a table, got ") + typeName(*n), n);
+    return Reader(*n->as_table(), qualified(key), file_);
+  }
+  /// Refuses keys nobody asked for.
+  void finish() const {
+    for (const auto& [k, v] : t_) {
+      const std::string key(k.str());
+      if (used_.count(key) == 0) fail(key, "unknown key", &v);
+    }
+  }
+  const toml::table& table() const { return t_; }
+  const std::string& file() const { return file_; }
+
+ private:
+  static const char* typeName(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a number";
+      case toml::node_type::boolean: return "a boolean";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::table: return "a table";
+      default: return "a date/time";
+    }
+  }
+  double toNumber(const toml::node& n, const std::string& key, double lo, double hi) const {
+    double v;
+    if (n.is_floating_point()) v = **n.as_floating_point();
+    else if (n.is_integer()) v = static_cast<double>(**n.as_integer());
+    else fail(key, std::string("expected a number, got ") + typeName(n), &n);
+    if (!std::isfinite(v)) fail(key, "must be finite", &n);
+    if (v < lo || v > hi) {
+      std::ostringstream os;
+      os << "must be in [" << lo << ", " << hi << "], got " << v;
+      fail(key, os.str(), &n);
+    }
+    return v;
+  }
+  static inline const toml::table empty_{};
+  const toml::table& t_;
+  std::string path_, file_;
+  std::set<std::string> used_;
+};
+
+io::SensorChannel sensor(Reader& seg, const char* what, const char* unit, double lo_def, double hi_def) {
+  io::SensorChannel c;
+  c.channel = static_cast<int>(seg.integer(std::string(what) + "_channel", -1, 0, io::kChannels - 1));
+  if (c.channel < 0) seg.fail(std::string(what) + "_channel", "missing (required)");
+  Reader r = seg.sub(what, true);
+  c.offset_counts = r.requiredNumber("offset_counts");
+  c.per_count = r.requiredNumber(std::string(unit) + "_per_count");
+  if (c.per_count == 0) r.fail(std::string(unit) + "_per_count", "must be non-zero");
+  c.min = r.number(std::string("min_") + unit, lo_def);
+  c.max = r.number(std::string("max_") + unit, hi_def);
+  if (!(c.min < c.max)) r.fail(std::string("min_") + unit, std::string("must be below max_") + unit);
+  r.finish();
+  return c;
+}
+
+void readSegments(Reader& root, rt::RigLoopConfig& loop) {
+  const toml::node* n = root.get("segment");
+  if (n == nullptr) root.fail("segment", "missing: two [[segment]] tables (upper, lower) are required");
+  const toml::array* arr = n->as_array();
+  if (arr == nullptr || !arr->is_array_of_tables())
+    root.fail("segment", "expected [[segment]] tables", n);
+  if (arr->size() != 2) root.fail("segment", "expected exactly 2 [[segment]] tables, got " + std::to_string(arr->size()), n);
+  for (int i = 0; i < 2; ++i) {
+    Reader seg(*arr->get(static_cast<std::size_t>(i))->as_table(), "segment[" + std::to_string(i + 1) + "]", root.file());
+    seg.string("name", "");
+    io::SegmentCalibration& s = loop.segment[i];
+    s.flex = sensor(seg, "flex", "rad", -M_PI, M_PI);
+    s.pressure = sensor(seg, "pressure", "bar", -0.5, 3.0);
+    s.valve.channel = static_cast<int>(seg.integer("valve_channel", -1, 0, io::kChannels - 1));
+    if (s.valve.channel < 0) seg.fail("valve_channel", "missing (required)");
+    Reader v = seg.sub("valve", true);
+    s.valve.counts_at_zero = v.number("counts_at_zero", 0.0, 0.0, 65535.0);
+    s.valve.counts_per_bar = v.requiredNumber("counts_per_bar", 1e-9);
+    s.valve.max_counts = static_cast<std::uint16_t>(v.integer("max_counts", 4095, 1, 65535));
+    v.finish();
+    s.p_max_bar = seg.requiredNumber("p_max_bar", 1e-9, 10.0);
+    seg.finish();
+    try {
+      io::validate(s, "segment[" + std::to_string(i + 1) + "]");
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(root.file() + ": " + e.what());
+    }
+  }
+}
+
+}  // namespace
+
+RigConfig loadRigConfig(const std::string& path) {
+  toml::table tbl;
+  try {
+    tbl = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    throw ConfigError(os.str());
+  }
+  RigConfig c;
+  c.source = path;
+  Reader root(tbl, "", path);
+
+  Reader tr = root.sub("transport", true);
+  c.transport = tr.string("kind", "serial", {"serial", "can"});
+  c.device = tr.string("device", c.device);
+  c.baud = static_cast<int>(tr.integer("baud", c.baud, 1, 4000000));
+  if (io::SerialTransport::baudConstant(c.baud) == 0) tr.fail("baud", "unsupported baud rate " + std::to_string(c.baud));
+  c.can_interface = tr.string("interface", c.can_interface);
+  tr.finish();
+
+  Reader lp = root.sub("loop");
+  c.loop.rate_hz = lp.number("rate_hz", 1000.0, 1.0, 10000.0);
+  c.realtime = lp.string("realtime", "try", {"enforce", "try", "ignore"});
+  c.priority = static_cast<int>(lp.integer("priority", 80, 1, 99));
+  c.cpu = static_cast<int>(lp.integer("cpu", -1, -1, 1023));
+  lp.finish();
+
+  Reader sf = root.sub("safety");
+  c.loop.watchdog_s = sf.number("watchdog_ms", 20.0, 0.1, 10000.0) * 1e-3;
+  c.loop.handshake_timeout_s = sf.number("handshake_timeout_ms", 1000.0, 1.0, 60000.0) * 1e-3;
+  c.loop.rate_limit_bar_per_s = sf.number("rate_limit_bar_per_s", 20.0, 1e-6);
+  sf.finish();
+  if (c.loop.watchdog_s * c.loop.rate_hz < 2.0)
+    throw ConfigError(path + ": safety.watchdog_ms: must be at least two loop periods");
+
+  readSegments(root, c.loop);
+
+  Reader ct = root.sub("controller");
+  c.controller.name = ct.string("name", "adaptive", {"adaptive", "pid", "constant"});
+  c.controller.estimate_scale = ct.number("estimate_scale", 1.0, 0.05, 20.0);
+  {
+    Reader a = ct.sub("adaptive");
+    c.controller.Kv = a.pair("Kv", c.controller.Kv, 0.0);
+    c.controller.Kp = a.pair("Kp", c.controller.Kp, 0.0);
+    c.controller.Lambda = a.pair("Lambda", c.controller.Lambda, 0.0);
+    c.controller.Ld = a.number("Ld", c.controller.Ld, 0.0);
+    c.controller.estimate_force = a.boolean("estimate_force", true);
+    a.finish();
+    Reader p = ct.sub("pid");
+    c.controller.kp = p.pair("kp", c.controller.kp, 0.0);
+    c.controller.ki = p.pair("ki", c.controller.ki, 0.0);
+    c.controller.kd = p.pair("kd", c.controller.kd, 0.0);
+    p.finish();
+    Reader k = ct.sub("constant");
+    c.controller.constant_p = k.pair("p_bar", c.controller.constant_p, 0.0, 10.0);
+    k.finish();
+  }
+  ct.finish();
+
+  Reader rf = root.sub("reference");
+  c.reference.kind = rf.string("kind", "sine", {"sine", "hold"});
+  c.reference.offset = rf.pair("offset_rad", c.reference.offset, -M_PI, M_PI);
+  c.reference.amplitude = rf.pair("amplitude_rad", c.reference.amplitude, 0.0, M_PI);
+  c.reference.omega = rf.pair("omega_rad_s", c.reference.omega, 0.0, 1000.0);
+  c.reference.phase = rf.pair("phase_rad", c.reference.phase, -2 * M_PI, 2 * M_PI);
+  rf.finish();
+
+  Reader lg = root.sub("log");
+  c.log_path = lg.string("path", "");
+  lg.finish();
+
+  Reader vr = root.sub("virtual_rig");
+  c.virtual_rig.seed = static_cast<std::uint64_t>(vr.integer("seed", 1, 0, INT64_MAX));
+  c.virtual_rig.command_timeout_s = vr.number("command_timeout_ms", 50.0, 1.0, 10000.0) * 1e-3;
+  c.virtual_rig.flex_noise = vr.number("flex_noise_rad", 0.003, 0.0, 1.0);
+  c.virtual_rig.pressure_noise = vr.number("pressure_noise_bar", 0.005, 0.0, 1.0);
+  c.virtual_rig.q0 = vr.pair("q0_rad", Vec2::Zero(), -M_PI, M_PI);
+  vr.finish();
+
+  root.finish();
+  return c;
+}
+
+void applyReferenceArg(const std::string& arg, ReferenceConfig& ref) {
+  if (arg == "config") return;
+  if (arg == "hold") {
+    ref.kind = "hold";
+    return;
+  }
+  ref.kind = "sine";
+  ref.phase.setZero();
+  if (arg == "free") {
+    ref.offset.setConstant(0.8), ref.amplitude.setConstant(0.4), ref.omega.setConstant(2.0);
+  } else if (arg == "constrained") {
+    ref.offset.setConstant(0.7), ref.amplitude.setConstant(0.3), ref.omega.setConstant(2.0);
+  } else if (arg == "pid") {
+    ref.offset.setConstant(0.8), ref.amplitude.setConstant(0.4), ref.omega.setConstant(3.0);
+    ref.phase[1] = 1.57;
+  } else if (arg.rfind("sine:", 0) == 0) {
+    double v[4] = {0, 0, 0, 0};
+    int n = 0;
+    std::stringstream ss(arg.substr(5));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      if (n == 4) throw ConfigError("--reference " + arg + ": at most 4 numbers");
+      try {
+        std::size_t used = 0;
+        v[n] = std::stod(item, &used);
+        if (used != item.size()) throw std::invalid_argument(item);
+      } catch (const std::exception&) {
+        throw ConfigError("--reference " + arg + ": '" + item + "' is not a number");
+      }
+      ++n;
+    }
+    if (n < 3) throw ConfigError("--reference " + arg + ": expected sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]");
+    ref.offset.setConstant(v[0]), ref.amplitude.setConstant(v[1]), ref.omega.setConstant(v[2]);
+    ref.phase[1] = v[3];
+  } else {
+    throw ConfigError("--reference " + arg +
+                      ": expected config, hold, free, constrained, pid or sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]");
+  }
+}
+
+}  // namespace softgrip::apps

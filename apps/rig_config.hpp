@@ -1,0 +1,64 @@
+// The rig's TOML configuration (DESIGN.md section 6; every key is listed in docs/rig.md).
+// Loading is strict: a wrong type, a value out of range, a missing required key or an
+// unknown key is refused with "file:line:col: key: what is wrong".
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "softgrip/io/board_emulator.hpp"
+#include "softgrip/rt/rig_loop.hpp"
+
+namespace softgrip::apps {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ReferenceConfig {
+  std::string kind = "sine";  ///< "sine" | "hold"
+  Vec2 offset = Vec2(0.8, 0.8), amplitude = Vec2(0.4, 0.4), omega = Vec2(2.0, 2.0), phase = Vec2::Zero();
+};
+
+struct ControllerConfig {
+  std::string name = "adaptive";  ///< "adaptive" | "pid" | "constant"
+  Vec2 Kv = Vec2::Constant(0.002), Kp = Vec2::Constant(0.015), Lambda = Vec2::Constant(10.0);
+  double Ld = 0.001;
+  bool estimate_force = true;
+  Vec2 kp = Vec2::Constant(0.03), ki = Vec2::Constant(1.2), kd = Vec2(0.004, 0.0005);
+  Vec2 constant_p = Vec2::Constant(0.5);
+  double estimate_scale = 1.0;  ///< controller's model = scale * thesis parameters (mass, K, D)
+};
+
+struct VirtualRigSection {
+  std::uint64_t seed = 1;
+  double command_timeout_s = 0.05;
+  double flex_noise = 0.003, pressure_noise = 0.005;
+  Vec2 q0 = Vec2::Zero();
+};
+
+struct RigConfig {
+  std::string source;  ///< the file it came from
+  std::string transport = "serial";  ///< "serial" | "can"
+  std::string device = "/dev/ttyACM0";
+  int baud = 1000000;
+  std::string can_interface = "can0";
+  std::string realtime = "try";
+  int priority = 80, cpu = -1;
+  rt::RigLoopConfig loop;
+  ControllerConfig controller;
+  ReferenceConfig reference;
+  std::string log_path;
+  VirtualRigSection virtual_rig;
+};
+
+/// @throw ConfigError naming the file, line, column and key.
+RigConfig loadRigConfig(const std::string& path);
+
+/// Parses a --reference argument: "config", "hold", "free" (0.8 + 0.4 sin 2t), "constrained"
+/// (0.7 + 0.3 sin 2t), "pid" (0.8 + 0.4 sin(3t), seg. 2 phase 1.57) or
+/// "sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]". @throw ConfigError.
+void applyReferenceArg(const std::string& arg, ReferenceConfig& ref);
+
+}  // namespace softgrip::apps

@@ -1,0 +1,37 @@
+// What softgrip-rig and softgrip-virtual-rig build from a RigConfig: the controller (the
+// same ControllerT<2> objects the closed-loop simulator runs), the reference generator, and
+// the virtual rig's plant behind the emulated board.
+#pragma once
+
+#include <memory>
+
+#include "rig_config.hpp"
+#include "softgrip/control/reference.hpp"
+#include "softgrip/io/board_emulator.hpp"
+#include "softgrip/plant/virtual_rig.hpp"
+
+namespace softgrip::apps {
+
+/// "adaptive" (Table 4.1 gains, model estimate = estimate_scale x thesis finger), "pid"
+/// (Table 4.2) or "constant". p_max of the controller = the smaller segment p_max_bar.
+std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name);
+std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r);
+/// The virtual rig's settings from the config (thesis finger as truth, [virtual_rig] noise).
+VirtualRigConfig virtualRigConfig(const RigConfig& c);
+
+/// Adapts VirtualRig2 (plant layer) to the board emulator.
+class VirtualRigPlant : public io::BoardPlant {
+ public:
+  VirtualRigPlant(const RigConfig& c);
+  void setCommand(const double p_cmd[2]) override { rig_.setCommand(Vec2(p_cmd[0], p_cmd[1])); }
+  void advance(double) override { rig_.advance(); }
+  void read(double q[2], double p[2]) const override;
+  void vent() override { rig_.setCommand(Vec2::Zero()); vented_ = true; }
+  VirtualRig2& rig() { return rig_; }
+
+ private:
+  VirtualRig2 rig_;
+  bool vented_ = false;
+};
+
+}  // namespace softgrip::apps

@@ -1,0 +1,205 @@
+// softgrip-rig: runs a bending-angle controller on the rig at 1 kHz (docs/rig.md).
+//   softgrip-rig --config rig.toml [--controller adaptive|pid|constant] [--reference REF]
+//                [--duration S] [--log run.csv] [--device PATH] [--realtime MODE] [--offline]
+// Exit codes: 0 normal end or SIGINT/SIGTERM, 2 bad config/arguments, 3 TransportError,
+// 4 ProtocolError, 5 VersionMismatch, 6 WatchdogTimeout, 7 SensorFault, 8 RealtimeError.
+// Every exit after the link was opened vents every chamber first.
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "rig_config.hpp"
+#include "rig_setup.hpp"
+#include "softgrip/rt/supervisor.hpp"
+#include "softgrip/io/errors.hpp"
+#include "softgrip/io/serial_transport.hpp"
+#include "softgrip/io/socketcan_transport.hpp"
+#include "softgrip/rt/realtime.hpp"
+
+using namespace softgrip;
+using io::ExitCode;
+
+namespace {
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+const char* kUsage =
+    "usage: softgrip-rig --config rig.toml [--controller adaptive|pid|constant] [--reference REF]\n"
+    "                    [--duration S] [--log run.csv] [--device PATH] [--realtime enforce|try|ignore]\n"
+    "                    [--offline]\n"
+    "REF: config (default), hold, free, constrained, pid, sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]\n"
+    "--offline runs the same controller against the in-process virtual rig (no link, no real\n"
+    "time) and writes the same log; see docs/rig.md.\n";
+
+int fail(ExitCode code, const char* kind, const std::string& msg) {
+  std::fprintf(stderr, "softgrip-rig: %s: %s\n", kind, msg.c_str());
+  return static_cast<int>(code);
+}
+
+// The offline twin of a run: the same controller, reference, supervisor and calibration
+// against VirtualRig2 in-process, without the link and without real time. The signal path is
+// the rig's: readings pass through the calibration's counts, commands through the valve
+// counts, and a command reaches the plant `delay` periods after the sample it came from
+// (0: within the same board period, the common case on the pty; 1: the next one).
+int runOffline(const apps::RigConfig& cfg, ControllerT<2>& ctrl, const ReferenceGenerator2& ref,
+               double duration, const std::string& log_path, int delay) {
+  VirtualRig2 rig(FingerModelT<2>::thesis(), apps::virtualRigConfig(cfg));
+  rig.reset(cfg.virtual_rig.q0);
+  rt::Supervisor sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s);
+  const io::SegmentCalibration* seg = cfg.loop.segment;
+  const double dt = 1.0 / cfg.loop.rate_hz;
+  const long K = std::lround((duration > 0 ? duration : 5.0) * cfg.loop.rate_hz);
+  auto sample = [&](MeasurementT<2>& m) {
+    const MeasurementT<2>& raw = rig.measurement();
+    for (int i = 0; i < 2; ++i) {
+      m.q[i] = seg[i].flex.toUnits(seg[i].flex.toCounts(raw.q[i]));
+      m.p[i] = seg[i].pressure.toUnits(seg[i].pressure.toCounts(raw.p[i]));
+    }
+  };
+  MeasurementT<2> m;
+  m.dq.setZero();
+  m.has_dq = false;
+  sample(m);
+  ctrl.reset(m);
+  ReferenceT<2> r = ref.make();
+  Vec2 in_flight = Vec2::Zero();
+  rt::LogWriter w(log_path);
+  for (long k = 0; k < K; ++k) {
+    sample(m);
+    m.t = k * dt;
+    ref.evaluate(m.t, r);
+    const Vec2 u = sup.command(ctrl.step(dt, m, r), dt);
+    Vec2 applied;
+    for (int i = 0; i < 2; ++i) applied[i] = seg[i].valve.toBar(seg[i].valve.toCounts(u[i]));
+    rt::LogRow row;
+    row.t = m.t;
+    for (int i = 0; i < 2; ++i) row.p_cmd[i] = u[i], row.p[i] = m.p[i], row.q[i] = m.q[i], row.qd[i] = r.q[i];
+    row.seq = static_cast<std::uint16_t>(k);
+    while (!w.push(row)) {
+    }
+    rig.setCommand(delay > 0 ? in_flight : applied);
+    in_flight = applied;
+    rig.advance();
+  }
+  w.close();
+  std::printf("offline run: %ld periods of %s written to %s\n", K, ctrl.name().c_str(),
+              log_path.empty() ? "(nowhere)" : log_path.c_str());
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config, controller_name, reference_arg = "config", log_path, device, realtime;
+  double duration = -1;
+  bool offline = false, log_given = false;
+  int offline_delay = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto val = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "softgrip-rig: %s needs a value\n%s", a.c_str(), kUsage);
+        std::exit(static_cast<int>(ExitCode::ConfigError));
+      }
+      return argv[++i];
+    };
+    if (a == "--config") config = val();
+    else if (a == "--controller") controller_name = val();
+    else if (a == "--reference") reference_arg = val();
+    else if (a == "--log") log_path = val(), log_given = true;
+    else if (a == "--device") device = val();
+    else if (a == "--realtime") realtime = val();
+    else if (a == "--offline") offline = true;
+    else if (a == "--offline-delay") offline_delay = std::atoi(val().c_str());
+    else if (a == "--duration") {
+      const std::string v = val();
+      char* end = nullptr;
+      duration = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(duration > 0))
+        return fail(ExitCode::ConfigError, "bad argument", "--duration must be a positive number of seconds, not '" + v + "'");
+    } else if (a == "-h" || a == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else {
+      std::fprintf(stderr, "softgrip-rig: unknown argument %s\n%s", a.c_str(), kUsage);
+      return static_cast<int>(ExitCode::ConfigError);
+    }
+  }
+  if (config.empty()) {
+    std::fprintf(stderr, "softgrip-rig: --config is required\n%s", kUsage);
+    return static_cast<int>(ExitCode::ConfigError);
+  }
+
+  apps::RigConfig cfg;
+  std::unique_ptr<ControllerT<2>> ctrl;
+  std::unique_ptr<ReferenceGenerator2> ref;
+  rt::RealtimeMode rt_mode;
+  try {
+    cfg = apps::loadRigConfig(config);
+    if (!log_given) log_path = cfg.log_path;
+    if (!device.empty()) cfg.device = device;
+    apps::applyReferenceArg(reference_arg, cfg.reference);
+    ctrl = apps::makeController(cfg, controller_name.empty() ? cfg.controller.name : controller_name);
+    ref = apps::makeReference(cfg.reference);
+    rt_mode = rt::parseRealtimeMode(realtime.empty() ? cfg.realtime : realtime);
+  } catch (const apps::ConfigError& e) {
+    return fail(ExitCode::ConfigError, "config error", e.what());
+  } catch (const std::invalid_argument& e) {
+    return fail(ExitCode::ConfigError, "config error", std::string(realtime.empty() ? "loop.realtime: " : "--realtime: ") + e.what());
+  }
+  if (offline) return runOffline(cfg, *ctrl, *ref, duration, log_path, offline_delay);
+
+  // Real time first (mlockall also locks what is allocated below), then the link and log.
+  try {
+    const rt::RealtimeResult r = rt::setupRealtime(rt_mode, cfg.priority, cfg.cpu);
+    if (!r.warnings.empty()) std::fprintf(stderr, "softgrip-rig: warning: %s", r.warnings.c_str());
+  } catch (const io::RealtimeError& e) {
+    return fail(ExitCode::RealtimeError, "RealtimeError", e.what());
+  }
+  std::unique_ptr<io::Transport> link;
+  try {
+    if (cfg.transport == "can") link = std::make_unique<io::SocketCanTransport>(cfg.can_interface);
+    else link = std::make_unique<io::SerialTransport>(cfg.device, cfg.baud);
+  } catch (const io::TransportError& e) {
+    return fail(ExitCode::TransportError, "TransportError", e.what());
+  }
+  std::unique_ptr<rt::LogWriter> log;
+  try {
+    log = std::make_unique<rt::LogWriter>(log_path);
+  } catch (const std::exception& e) {
+    return fail(ExitCode::ConfigError, "log", e.what());
+  }
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  rt::RigLoop loop(*link, cfg.loop, *log);
+  const rt::ReferenceFn reference = [&ref](double t, ReferenceT<2>& r) { ref->evaluate(t, r); };
+  std::fprintf(stdout, "softgrip-rig: %s on %s at %.0f Hz, watchdog %.1f ms\n", ctrl->name().c_str(),
+               link->describe().c_str(), cfg.loop.rate_hz, cfg.loop.watchdog_s * 1e3);
+  std::fflush(stdout);
+  int code = 0;
+  try {
+    loop.run(*ctrl, reference, duration, g_stop);
+  } catch (const io::VersionMismatch& e) {
+    code = fail(ExitCode::VersionMismatch, "VersionMismatch", std::string(e.what()) + "; refusing to start");
+  } catch (const io::ProtocolError& e) {
+    code = fail(ExitCode::ProtocolError, "ProtocolError", e.what());
+  } catch (const io::TransportError& e) {
+    code = fail(ExitCode::TransportError, "TransportError", e.what());
+  } catch (const io::WatchdogTimeout& e) {
+    code = fail(ExitCode::WatchdogTimeout, "WatchdogTimeout", std::string(e.what()) + "; vented");
+  } catch (const io::SensorFault& e) {
+    code = fail(ExitCode::SensorFault, "SensorFault", std::string(e.what()) + "; vented");
+  } catch (const std::exception& e) {
+    code = fail(ExitCode::ProtocolError, "error", e.what());
+  }
+  std::fputs(loop.summary().report().c_str(), stdout);
+  if (g_stop) std::fputs("stopped by signal\n", stdout);
+  return code;
+}

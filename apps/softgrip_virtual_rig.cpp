@@ -1,0 +1,133 @@
+// softgrip-virtual-rig: plays the rig's microcontroller board on a pseudo-terminal, with the
+// virtual rig's simulated finger (plant layer) behind it, so that softgrip-rig can be run and
+// tested for real without hardware. Prints "pty <path>" first; then one line per event.
+#include <pty.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "rig_config.hpp"
+#include "rig_setup.hpp"
+#include "softgrip/io/errors.hpp"
+#include "softgrip/rt/realtime.hpp"
+
+using namespace softgrip;
+
+namespace {
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+const char* kUsage =
+    "usage: softgrip-virtual-rig --config rig.toml [--link PATH] [--duration S] [--realtime MODE]\n"
+    "         [--stop-after S] [--corrupt FRACTION] [--drop FRACTION] [--pause-at S --pause-ms MS]\n"
+    "         [--nan-at S] [--out-of-range-at S] [--version V] [--seed N]\n"
+    "Emulates the rig's board on a pty (its path is printed as 'pty <path>'); --link makes a\n"
+    "symlink to it. Fault injection times are seconds after the handshake. See docs/rig.md.\n";
+
+double number(const char* flag, const char* v) {
+  char* end = nullptr;
+  const double d = std::strtod(v, &end);
+  if (end == v || *end != '\0') {
+    std::fprintf(stderr, "softgrip-virtual-rig: %s: '%s' is not a number\n", flag, v);
+    std::exit(2);
+  }
+  return d;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config, link;
+  double duration = -1;
+  std::string realtime = "try";
+  io::FaultInjection fi;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto val = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "softgrip-virtual-rig: %s needs a value\n%s", a.c_str(), kUsage);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--config") config = val();
+    else if (a == "--link") link = val();
+    else if (a == "--duration") duration = number("--duration", val());
+    else if (a == "--realtime") realtime = val();
+    else if (a == "--stop-after") fi.stop_after_s = number("--stop-after", val());
+    else if (a == "--corrupt") fi.corrupt_fraction = number("--corrupt", val());
+    else if (a == "--drop") fi.drop_fraction = number("--drop", val());
+    else if (a == "--pause-at") fi.pause_at_s = number("--pause-at", val());
+    else if (a == "--pause-ms") fi.pause_ms = number("--pause-ms", val());
+    else if (a == "--nan-at") fi.nan_at_s = number("--nan-at", val());
+    else if (a == "--out-of-range-at") fi.out_of_range_at_s = number("--out-of-range-at", val());
+    else if (a == "--version") fi.version = static_cast<int>(number("--version", val()));
+    else if (a == "--seed") fi.seed = static_cast<std::uint32_t>(number("--seed", val()));
+    else if (a == "-h" || a == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else {
+      std::fprintf(stderr, "softgrip-virtual-rig: unknown argument %s\n%s", a.c_str(), kUsage);
+      return 2;
+    }
+  }
+  if (config.empty()) {
+    std::fprintf(stderr, "softgrip-virtual-rig: --config is required\n%s", kUsage);
+    return 2;
+  }
+  if (fi.corrupt_fraction < 0 || fi.corrupt_fraction > 1 || fi.drop_fraction < 0 || fi.drop_fraction > 1 ||
+      fi.version < 0 || fi.version > 255) {
+    std::fprintf(stderr, "softgrip-virtual-rig: --corrupt/--drop must be in [0, 1], --version in [0, 255]\n");
+    return 2;
+  }
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  try {
+    const apps::RigConfig cfg = apps::loadRigConfig(config);
+    apps::VirtualRigPlant plant(cfg);
+    io::BoardConfig bc;
+    bc.rate_hz = cfg.loop.rate_hz;
+    bc.command_timeout_s = cfg.virtual_rig.command_timeout_s;
+    bc.segment[0] = cfg.loop.segment[0];
+    bc.segment[1] = cfg.loop.segment[1];
+    bc.faults = fi;
+
+    int master = -1, slave = -1;
+    char name[256] = {};
+    if (openpty(&master, &slave, name, nullptr, nullptr) != 0) {
+      std::fprintf(stderr, "softgrip-virtual-rig: openpty failed: %s\n", std::strerror(errno));
+      return 3;
+    }
+    // Raw mode on the slave now, before anyone opens it: a cooked pty would echo our frames
+    // back to us. We keep the slave open so that a host closing it is not a hang-up for us.
+    io::makeRaw(slave, 0, name);
+    if (!link.empty()) {
+      ::unlink(link.c_str());
+      if (::symlink(name, link.c_str()) != 0) {
+        std::fprintf(stderr, "softgrip-virtual-rig: cannot create symlink %s: %s\n", link.c_str(), std::strerror(errno));
+        return 3;
+      }
+    }
+    signal(SIGINT, onSignal);
+    signal(SIGTERM, onSignal);
+    const rt::RealtimeResult r = rt::setupRealtime(rt::parseRealtimeMode(realtime), 70, -1);
+    if (!r.warnings.empty()) std::fprintf(stderr, "softgrip-virtual-rig: warning: %s", r.warnings.c_str());
+    std::printf("pty %s\n", name);
+    if (!link.empty()) std::printf("link %s\n", link.c_str());
+    auto board_link = io::SerialTransport::fromFd(master, name);
+    io::BoardEmulator emu(board_link, plant, bc);
+    emu.run(g_stop, duration, stdout);
+    if (!link.empty()) ::unlink(link.c_str());
+    ::close(slave);
+  } catch (const apps::ConfigError& e) {
+    std::fprintf(stderr, "softgrip-virtual-rig: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "softgrip-virtual-rig: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,149 @@
+"""Runs softgrip-virtual-rig and softgrip-rig as real processes on a real pty, for the
+end-to-end tests (tests/python/test_rig_*.py). Every process is killed on the way out.
+
+The executables are looked up in $SOFTGRIP_APPS_DIR, then <repo>/build/apps, then the
+installed package's softgrip/bin (a wheel built with toml++ present ships them there).
+"""
+from __future__ import annotations
+
+import os
+import re
+import signal
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[2]
+EXAMPLE_CONFIG = REPO / "examples" / "rig.toml"
+
+# Exit codes of softgrip-rig (cpp/include/softgrip/io/errors.hpp, docs/rig.md).
+EXIT = {"ok": 0, "config": 2, "transport": 3, "protocol": 4, "version": 5, "watchdog": 6,
+        "sensor": 7, "realtime": 8}
+
+
+def find_apps() -> Path | None:
+    candidates = []
+    if os.environ.get("SOFTGRIP_APPS_DIR"):
+        candidates.append(Path(os.environ["SOFTGRIP_APPS_DIR"]))
+    candidates.append(REPO / "build" / "apps")
+    try:
+        import softgrip
+
+        candidates.append(Path(softgrip.__file__).parent / "bin")
+    except ImportError:
+        pass
+    for c in candidates:
+        if (c / "softgrip-rig").is_file() and (c / "softgrip-virtual-rig").is_file():
+            return c
+    return None
+
+
+def write_config(tmp_path: Path, device: str, **keys) -> Path:
+    """examples/rig.toml with `device` and any `key=value` replaced (value as TOML text)."""
+    text = EXAMPLE_CONFIG.read_text()
+    text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{device}"', text)
+    for key, value in keys.items():
+        text, n = re.subn(rf"(?m)^{key} = [^#\n]*", f"{key} = {value} ", text)
+        assert n >= 1, key
+    path = tmp_path / "rig.toml"
+    path.write_text(text)
+    return path
+
+
+class VirtualRig:
+    """softgrip-virtual-rig in the background; collects its event lines with their times."""
+
+    def __init__(self, apps: Path, config: Path, link: Path, *flags: str, duration: float = 30.0):
+        self.cmd = [str(apps / "softgrip-virtual-rig"), "--config", str(config), "--link", str(link),
+                    "--duration", str(duration), *flags]
+        self.link = link
+        self.lines: list[str] = []
+        self.proc: subprocess.Popen | None = None
+
+    def __enter__(self) -> "VirtualRig":
+        if self.link.is_symlink():
+            self.link.unlink()
+        self.proc = subprocess.Popen(self.cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
+        deadline = time.monotonic() + 5.0
+        while not any(line.startswith("link ") for line in self.lines):
+            if self.proc.poll() is not None or time.monotonic() > deadline:
+                self.__exit__(None, None, None)
+                raise RuntimeError("softgrip-virtual-rig did not come up: " + "\n".join(self.lines))
+            time.sleep(0.01)
+        return self
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            self.lines.append(line.rstrip())
+
+    def __exit__(self, *exc) -> None:
+        if self.proc is None:
+            return
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout=3)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self._reader.join(timeout=2)
+
+    def stop(self) -> None:
+        self.__exit__(None, None, None)
+
+    def event(self, name: str) -> int | None:
+        """CLOCK_MONOTONIC time [ns] of the first event `name`, or None."""
+        for line in self.lines:
+            m = re.match(rf"event {name} t_mono_ns=(\d+)", line)
+            if m:
+                return int(m.group(1))
+        return None
+
+    def stat(self, name: str, at_vent: bool = False) -> int | None:
+        """A counter from the final stats line, or from the one printed when Vent arrived."""
+        prefix = "stats_at_vent" if at_vent else "stats "
+        for line in self.lines:
+            m = re.search(rf"\b{name}=(\d+)", line)
+            if line.startswith(prefix) and m:
+                return int(m.group(1))
+        return None
+
+
+def run_rig(apps: Path, config: Path, *args: str, timeout: float = 20.0) -> subprocess.CompletedProcess:
+    return subprocess.run([str(apps / "softgrip-rig"), "--config", str(config), *args],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def read_log(path: Path) -> np.ndarray:
+    return np.genfromtxt(path, delimiter=",", names=True, ndmin=1)
+
+
+def summary_value(stdout: str, label: str) -> list[float]:
+    """Numbers on the summary line that starts with `label`."""
+    for line in stdout.splitlines():
+        if line.startswith(label):
+            return [float(x) for x in re.findall(r"-?\d+(?:\.\d+)?", line[len(label):])]
+    raise AssertionError(f"no '{label}' in the summary:\n{stdout}")
+
+
+def stall_mask(log: np.ndarray, stall_us: float = 3000.0, recovery_s: float = 0.1) -> np.ndarray:
+    """True for rows not within `recovery_s` after a host stall (a wake-up or a frame more
+    than `stall_us` late: on this VM the host deschedules vCPUs for up to tens of ms)."""
+    stalled = (log["latency_us"] > stall_us) | (log["frame_age_us"] > stall_us)
+    ok = np.ones(len(log), dtype=bool)
+    for t in log["t"][stalled]:
+        ok &= ~((log["t"] >= t) & (log["t"] < t + recovery_s))
+    return ok
+
+
+def tracking_rmse(log: np.ndarray, t_from: float = 1.0, mask: np.ndarray | None = None) -> np.ndarray:
+    """RMSE of q_i - qd_i for t >= t_from (transients excluded, as in thesis Table 4.3)."""
+    m = log["t"] >= t_from
+    if mask is not None:
+        m &= mask
+    return np.array([np.sqrt(np.mean((log[f"q_{i}"][m] - log[f"qd_{i}"][m]) ** 2)) for i in (1, 2)])
