@@ -1,0 +1,114 @@
+// rig.toml loading: the examples load, and every kind of bad value is refused with a
+// message naming file:line:col and the key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "rig_config.hpp"
+
+using namespace softgrip::apps;
+
+namespace {
+std::string readFile(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+const std::string kExample = std::string(SOFTGRIP_EXAMPLES_DIR) + "/rig.toml";
+
+// Loads the example with one regex replacement; returns the error message ("" if none).
+std::string errorWith(const std::string& pattern, const std::string& replacement) {
+  std::string text = readFile(kExample);
+  const std::string changed = std::regex_replace(text, std::regex(pattern), replacement,
+                                                 std::regex_constants::format_first_only);
+  EXPECT_NE(changed, text) << pattern;
+  const std::string path = ::testing::TempDir() + "bad_rig.toml";
+  std::ofstream(path) << changed;
+  try {
+    loadRigConfig(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(RigConfig, ExamplesLoadWithTheirDocumentedValues) {
+  const RigConfig c = loadRigConfig(kExample);
+  EXPECT_EQ(c.transport, "serial");
+  EXPECT_EQ(c.device, "/tmp/softgrip-vrig");
+  EXPECT_DOUBLE_EQ(c.loop.watchdog_s, 0.020);
+  EXPECT_DOUBLE_EQ(c.loop.rate_hz, 1000.0);
+  EXPECT_EQ(c.loop.segment[1].flex.channel, 1);
+  EXPECT_DOUBLE_EQ(c.loop.segment[0].flex.per_count, 0.001);
+  EXPECT_DOUBLE_EQ(c.loop.segment[0].valve.counts_per_bar, 1365);
+  EXPECT_EQ(c.controller.name, "adaptive");
+  EXPECT_DOUBLE_EQ(c.controller.kd[1], 0.0005);
+  EXPECT_DOUBLE_EQ(c.reference.offset[1], 0.8);
+  const RigConfig b = loadRigConfig(std::string(SOFTGRIP_EXAMPLES_DIR) + "/rig_serial_board.toml");
+  EXPECT_EQ(b.device, "/dev/ttyACM0");
+  EXPECT_EQ(b.realtime, "enforce");
+  EXPECT_DOUBLE_EQ(b.reference.phase[1], 1.57);
+}
+
+TEST(RigConfig, WrongTypeNamesFileLineColumnAndKey) {
+  const std::string e = errorWith("watchdog_ms = 20", "watchdog_ms = \"20\"");
+  EXPECT_NE(e.find("bad_rig.toml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("safety.watchdog_ms: expected a number, got a string"), std::string::npos) << e;
+  EXPECT_TRUE(std::regex_search(e, std::regex(R"(bad_rig\.toml:\d+:\d+: )"))) << e;
+}
+
+TEST(RigConfig, OutOfRangeAndBadChoicesAreRefusedByKey) {
+  EXPECT_NE(errorWith("rate_hz = 1000", "rate_hz = 0").find("loop.rate_hz: must be in [1, 10000], got 0"),
+            std::string::npos);
+  EXPECT_NE(errorWith("realtime = \"try\"", "realtime = \"always\"").find("loop.realtime: must be one of"),
+            std::string::npos);
+  EXPECT_NE(errorWith("kind = \"serial\"", "kind = \"usb\"").find("transport.kind: must be one of"), std::string::npos);
+  EXPECT_NE(errorWith("baud = 1000000", "baud = 12345").find("transport.baud: unsupported baud rate 12345"),
+            std::string::npos);
+  EXPECT_NE(errorWith("watchdog_ms = 20", "watchdog_ms = 1").find("safety.watchdog_ms: must be at least two loop periods"),
+            std::string::npos);
+}
+
+TEST(RigConfig, CalibrationErrorsNameTheSegmentKey) {
+  EXPECT_NE(errorWith("rad_per_count = 0.001", "rad_per_count = 0").find("segment[1].flex.rad_per_count: must be non-zero"),
+            std::string::npos);
+  EXPECT_NE(errorWith("flex_channel = 1", "flex_channel = 7").find("segment[2].flex_channel: must be in [0, 3]"),
+            std::string::npos);
+  EXPECT_NE(errorWith("counts_per_bar = 1365", "counts_per_bar = -3").find("segment[1].valve.counts_per_bar: must be in"),
+            std::string::npos);
+  const std::string e = errorWith("p_max_bar = 2.0", "p_max_bar = 3.5");
+  EXPECT_NE(e.find("segment[1].p_max_bar: exceeds what the valve can be commanded"), std::string::npos) << e;
+  EXPECT_NE(errorWith("pressure = \\{ offset_counts = 400, ", "pressure = { ").find("segment[1].pressure.offset_counts: missing"),
+            std::string::npos);
+}
+
+TEST(RigConfig, UnknownKeysAndMissingTablesAreRefused) {
+  EXPECT_NE(errorWith("watchdog_ms = 20", "watchdog_msec = 20").find("safety.watchdog_msec: unknown key"),
+            std::string::npos);
+  EXPECT_NE(errorWith("\\[transport\\]", "[transprt]").find("transport: missing table (required)"), std::string::npos);
+  const std::string e = errorWith("\\[\\[segment\\]\\]\nname = \"lower\"", "[notsegment]\nname = \"lower\"");
+  EXPECT_NE(e.find("expected exactly 2 [[segment]] tables, got 1"), std::string::npos) << e;
+  EXPECT_NE(errorWith("Kv = 0.002", "Kv = [0.002, 0.1, 3]").find("controller.adaptive.Kv: expected a number or an array of 2"),
+            std::string::npos);
+}
+
+TEST(RigConfig, SyntaxErrorsCarryTheirPosition) {
+  const std::string e = errorWith("rate_hz = 1000", "rate_hz = = 1000");
+  EXPECT_TRUE(std::regex_search(e, std::regex(R"(bad_rig\.toml:\d+:\d+: )"))) << e;
+}
+
+TEST(RigConfig, ReferenceArgumentsSetTheThesisReferences) {
+  ReferenceConfig r;
+  applyReferenceArg("pid", r);
+  EXPECT_DOUBLE_EQ(r.omega[0], 3.0);
+  EXPECT_DOUBLE_EQ(r.phase[1], 1.57);
+  applyReferenceArg("sine:0.7,0.3,2", r);
+  EXPECT_DOUBLE_EQ(r.offset[0], 0.7);
+  EXPECT_DOUBLE_EQ(r.phase[1], 0.0);
+  EXPECT_THROW(applyReferenceArg("sine:0.7,x,2", r), ConfigError);
+  EXPECT_THROW(applyReferenceArg("zigzag", r), ConfigError);
+}
