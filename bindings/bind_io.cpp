@@ -1,0 +1,168 @@
+// softgrip._core.io: the C++ wire-protocol encoder/decoder and CAN mapping seen from Python,
+// for tooling and for the cross-checks against the pure-Python implementation
+// (softgrip.protocol) and against docs/softgrip.dbc (cantools). A message is a dict:
+//   {"type": "SensorFrame", "seq": 7, "board_time_us": ..., "flex": [4], "pressure": [4],
+//    "status": ...}; field names as in cpp/include/softgrip/io/messages.hpp.
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "registry.hpp"
+#include "softgrip/io/can_mapping.hpp"
+#include "softgrip/io/frame_codec.hpp"
+
+namespace softgrip::py_bind {
+namespace {
+
+namespace py = pybind11;
+using namespace softgrip::io;
+
+template <class T>
+T field(const py::dict& d, const char* key) {
+  if (!d.contains(key)) throw py::key_error(std::string("message field '") + key + "' missing");
+  return d[key].cast<T>();
+}
+Counts counts(const py::dict& d, const char* key) {
+  const auto v = field<std::vector<long>>(d, key);
+  if (v.size() != kChannels) throw py::value_error(std::string(key) + ": expected 4 counts");
+  Counts c;
+  for (int i = 0; i < kChannels; ++i) {
+    if (v[i] < 0 || v[i] > 65535) throw py::value_error(std::string(key) + ": counts must be in [0, 65535]");
+    c[i] = static_cast<std::uint16_t>(v[i]);
+  }
+  return c;
+}
+py::list list(const Counts& c) {
+  py::list l;
+  for (auto x : c) l.append(x);
+  return l;
+}
+
+Message fromDict(const py::dict& d) {
+  Message m;
+  m.seq = field<std::uint16_t>(d, "seq");
+  const std::string type = field<std::string>(d, "type");
+  if (type == "Hello") {
+    m.payload = Hello{field<std::uint16_t>(d, "version"), field<std::uint16_t>(d, "flags")};
+  } else if (type == "HelloAck") {
+    HelloAck a;
+    a.version = field<std::uint16_t>(d, "version");
+    a.n_flex = field<std::uint8_t>(d, "n_flex");
+    a.n_pressure = field<std::uint8_t>(d, "n_pressure");
+    a.n_valves = field<std::uint8_t>(d, "n_valves");
+    a.sample_rate_hz = field<std::uint16_t>(d, "sample_rate_hz");
+    m.payload = a;
+  } else if (type == "SensorFrame") {
+    SensorFrame f;
+    f.board_time_us = field<std::uint32_t>(d, "board_time_us");
+    f.flex = counts(d, "flex");
+    f.pressure = counts(d, "pressure");
+    f.status = field<std::uint16_t>(d, "status");
+    m.payload = f;
+  } else if (type == "ValveCommand") {
+    m.payload = ValveCommand{counts(d, "valve")};
+  } else if (type == "Vent") {
+    m.payload = Vent{};
+  } else if (type == "Heartbeat") {
+    const int s = field<int>(d, "state");
+    if (s < 0 || s > 3) throw py::value_error("state: expected 0..3");
+    m.payload = Heartbeat{field<std::uint32_t>(d, "time_us"), static_cast<BoardState>(s),
+                          field<std::uint8_t>(d, "error_count")};
+  } else if (type == "Error") {
+    m.payload = ErrorReport{field<std::uint16_t>(d, "code"), field<std::uint16_t>(d, "detail")};
+  } else {
+    throw py::value_error("unknown message type '" + type + "'");
+  }
+  return m;
+}
+
+py::dict toDict(const Message& m) {
+  py::dict d;
+  d["seq"] = m.seq;
+  d["type"] = typeName(static_cast<std::uint8_t>(typeOf(m.payload)));
+  if (const auto* h = std::get_if<Hello>(&m.payload)) {
+    d["version"] = h->version, d["flags"] = h->flags;
+  } else if (const auto* a = std::get_if<HelloAck>(&m.payload)) {
+    d["version"] = a->version, d["n_flex"] = a->n_flex, d["n_pressure"] = a->n_pressure;
+    d["n_valves"] = a->n_valves, d["sample_rate_hz"] = a->sample_rate_hz;
+  } else if (const auto* f = std::get_if<SensorFrame>(&m.payload)) {
+    d["board_time_us"] = f->board_time_us, d["flex"] = list(f->flex), d["pressure"] = list(f->pressure);
+    d["status"] = f->status;
+  } else if (const auto* v = std::get_if<ValveCommand>(&m.payload)) {
+    d["valve"] = list(v->valve);
+  } else if (const auto* b = std::get_if<Heartbeat>(&m.payload)) {
+    d["time_us"] = b->time_us, d["state"] = static_cast<int>(b->state), d["error_count"] = b->error_count;
+  } else if (const auto* e = std::get_if<ErrorReport>(&m.payload)) {
+    d["code"] = e->code, d["detail"] = e->detail;
+  }
+  return d;
+}
+
+void bindIo(py::module_& root) {
+  py::module_ m = root.def_submodule("io", "Rig wire protocol (docs/protocol.md): C++ encoder/decoder");
+  m.attr("PROTOCOL_VERSION") = static_cast<int>(kProtocolVersion);
+  m.def(
+      "encode_frame",
+      [](const py::dict& msg, int version) {
+        std::uint8_t buf[kMaxFrame];
+        const std::size_t n = encodeFrame(fromDict(msg), buf, static_cast<std::uint8_t>(version));
+        return py::bytes(reinterpret_cast<const char*>(buf), n);
+      },
+      py::arg("message"), py::arg("version") = static_cast<int>(kProtocolVersion),
+      "One message as a serial frame: COBS(packet) + 0x00.");
+  m.def(
+      "decode_stream",
+      [](const py::bytes& data) {
+        const std::string s = data;
+        FrameDecoder dec;
+        py::list out;
+        Message msg;
+        for (unsigned char c : s)
+          if (dec.feed(c, msg) == FrameDecoder::Result::Message) out.append(toDict(msg));
+        const DecoderStats& st = dec.stats();
+        py::dict stats;
+        stats["frames_ok"] = st.frames_ok;
+        stats["frames_rejected"] = st.frames_rejected;
+        stats["version_mismatches"] = st.version_mismatches;
+        for (int r = 1; r < static_cast<int>(Reject::Count); ++r)
+          stats[rejectName(static_cast<Reject>(r))] = st.by_reason[r];
+        return py::make_tuple(out, stats);
+      },
+      py::arg("data"), "Feeds bytes to a fresh stream decoder: (messages, stats).");
+  m.def(
+      "can_encode",
+      [](const py::dict& msg) {
+        CanFrame f[3];
+        const int n = toCanFrames(fromDict(msg), f);
+        if (n == 0) throw py::value_error("not representable on CAN: counts above 4095");
+        py::list out;
+        for (int i = 0; i < n; ++i)
+          out.append(py::make_tuple(f[i].id, py::bytes(reinterpret_cast<const char*>(f[i].data), f[i].dlc)));
+        return out;
+      },
+      py::arg("message"), "The CAN frames [(id, data)] of one message (docs/softgrip.dbc).");
+  m.def(
+      "can_decode",
+      [](const std::vector<std::pair<std::uint32_t, py::bytes>>& frames) {
+        CanAssembler a;
+        py::list out;
+        Message msg;
+        for (const auto& [id, data] : frames) {
+          const std::string s = data;
+          if (s.size() > 8) throw py::value_error("CAN data longer than 8 bytes");
+          CanFrame f;
+          f.id = id;
+          f.dlc = static_cast<std::uint8_t>(s.size());
+          std::copy(s.begin(), s.end(), f.data);
+          if (a.feed(f, msg) == CanAssembler::Result::Message) out.append(toDict(msg));
+        }
+        return out;
+      },
+      py::arg("frames"), "Joins CAN frames [(id, data)] into messages.");
+}
+
+const RegisterBinder reg(30, &bindIo);
+
+}  // namespace
+}  // namespace softgrip::py_bind
