@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "softgrip/io/crc32.hpp"
 #include "softgrip/io/frame_codec.hpp"
 
 using namespace softgrip::io;
@@ -137,4 +138,58 @@ TEST(DecoderFuzz, EveryMutatedFrameIsRejectedOrDecodedUnchanged) {
   for (int r = 1; r < static_cast<int>(Reject::Count); ++r)
     std::printf(", %s %llu", rejectName(static_cast<Reject>(r)), static_cast<unsigned long long>(s.by_reason[r]));
   std::printf(", unchanged %llu\n", static_cast<unsigned long long>(identical));
+}
+
+// Structure-aware mutations that keep the CRC valid (header fields, payload bytes, payload
+// length), so that the checks behind the CRC are exercised too. Law: a frame is accepted only
+// if re-encoding the decoded message gives back exactly the same bytes (the decoder accepts
+// nothing the encoder would not produce); everything else is counted as rejected.
+TEST(DecoderFuzz, CrcValidMutationsAreAcceptedOnlyInCanonicalForm) {
+  const long n_frames = std::getenv("SOFTGRIP_FUZZ_FRAMES") ? std::atol(std::getenv("SOFTGRIP_FUZZ_FRAMES")) : 1000000;
+  std::mt19937 rng(7);
+  FrameDecoder dec;
+  std::uint8_t buf[kMaxFrame], pkt[kMaxFrame], out_frame[kMaxFrame];
+  std::uint64_t accepted = 0, chunks = 0;
+  Message out;
+  for (long i = 0; i < n_frames; ++i) {
+    const std::size_t n = encodeFrame(randomMessage(rng), buf);
+    std::vector<std::uint8_t> p(pkt, pkt + cobsDecode(buf, n - 1, pkt, sizeof(pkt)));
+    p.resize(p.size() - 4);  // drop the CRC, mutate, append a fresh one
+    switch (rng() % 5) {
+      case 0: p[1] = static_cast<std::uint8_t>(rng()); break;                   // type
+      case 1: p[4] = static_cast<std::uint8_t>(rng() % 40); break;              // length byte
+      case 2: p.resize(5 + rng() % 30); break;                                  // payload size
+      case 3:  // a payload byte
+        if (p.size() > 5) p[5 + rng() % (p.size() - 5)] ^= static_cast<std::uint8_t>(1 + rng() % 255);
+        break;
+      default: p[1] = static_cast<std::uint8_t>(rng()), p[4] = static_cast<std::uint8_t>(p.size() - 5); break;
+    }
+    if (p.size() < 5) p.resize(5);
+    const std::uint32_t c = crc32(p.data(), p.size());
+    for (int k = 0; k < 4; ++k) p.push_back(static_cast<std::uint8_t>(c >> (8 * k)));
+    std::vector<std::uint8_t> f(cobsMaxEncodedSize(p.size()) + 1);
+    f.resize(cobsEncode(p.data(), p.size(), f.data(), f.size()));
+    f.push_back(0);
+    ++chunks;
+    FrameDecoder::Result r = FrameDecoder::Result::Incomplete;
+    for (auto b : f) r = dec.feed(b, out);
+    ASSERT_NE(r, FrameDecoder::Result::Incomplete);
+    ASSERT_NE(r, FrameDecoder::Result::ForeignVersion);
+    if (r == FrameDecoder::Result::Message) {
+      ++accepted;
+      const std::size_t m = encodeFrame(out, out_frame);
+      ASSERT_EQ(std::vector<std::uint8_t>(out_frame, out_frame + m), f) << "non-canonical frame accepted";
+    }
+  }
+  const DecoderStats& s = dec.stats();
+  EXPECT_EQ(s.frames_ok, accepted);
+  EXPECT_EQ(s.frames_ok + s.frames_rejected, chunks);
+  EXPECT_GT(s.by_reason[int(Reject::UnknownType)], 0u);
+  EXPECT_GT(s.by_reason[int(Reject::BadLength)], 0u);
+  EXPECT_GT(s.by_reason[int(Reject::BadField)], 0u);
+  std::printf("[ fuzz ] %ld CRC-valid mutations: %llu accepted (canonical), %llu rejected", n_frames,
+              static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(s.frames_rejected));
+  for (int r = 1; r < static_cast<int>(Reject::Count); ++r)
+    std::printf(", %s %llu", rejectName(static_cast<Reject>(r)), static_cast<unsigned long long>(s.by_reason[r]));
+  std::printf("\n");
 }
