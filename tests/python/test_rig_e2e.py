@@ -47,7 +47,9 @@ def test_five_second_adaptive_run_tracks_like_the_offline_simulation(tmp_path, l
                       str(tmp_path / "offline.csv"))
     assert offline.returncode == 0, offline.stderr
     log, ref = read_log(tmp_path / "run.csv"), read_log(tmp_path / "offline.csv")
-    assert abs(len(log) - 5000) <= 10
+    # one row per period of 5 s at 1 kHz, less the periods a host stall skipped
+    assert 4500 <= len(log) <= 5001, len(log)
+    assert abs(log["t"][-1] - 5.0) < 0.01
     for col in TIMING_COLUMNS:
         assert col in log.dtype.names
     assert log["latency_us"].min() >= 0

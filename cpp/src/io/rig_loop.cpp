@@ -40,7 +40,7 @@ std::string RunSummary::report() const {
   char buf[1024];
   std::snprintf(buf, sizeof(buf),
                 "periods run        %lld\n"
-                "overruns           %lld\n"
+                "overruns           %lld (periods skipped %lld)\n"
                 "jitter median/p99/max  %.1f / %.1f / %.1f us\n"
                 "exec max           %.1f us\n"
                 "frames ok / lost / rejected / foreign-version  %llu / %llu / %llu / %llu\n"
@@ -50,7 +50,8 @@ std::string RunSummary::report() const {
                 "commands clamped   %ld\n"
                 "faults             %s%s%s\n"
                 "vent               %s%s\n",
-                static_cast<long long>(periods), static_cast<long long>(overruns), jitter_median_ns / 1e3,
+                static_cast<long long>(periods), static_cast<long long>(overruns),
+                static_cast<long long>(periods_skipped), jitter_median_ns / 1e3,
                 jitter_p99_ns / 1e3, jitter_max_ns / 1e3, exec_max_ns / 1e3,
                 static_cast<unsigned long long>(frames_ok), static_cast<unsigned long long>(frames_lost),
                 static_cast<unsigned long long>(frames_rejected),
@@ -191,6 +192,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
                    const std::atomic<bool>& stop) {
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
   const double dt_nominal = period * 1e-9;  // controller dt for the first frame
+  // Duration is wall time: deadlines skipped after an overrun do not extend the run.
   const std::int64_t n_periods = duration_s > 0 ? static_cast<std::int64_t>(std::llround(duration_s * cfg_.rate_hz)) : -1;
   Supervisor supervisor(cfg_.segment, cfg_.rate_limit_bar_per_s);
   Watchdog watchdog(static_cast<std::int64_t>(cfg_.watchdog_s * 1e9));
@@ -221,8 +223,9 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
   std::uint32_t board_t0_us = 0, prev_board_us = 0;
   Vec2 u = Vec2::Zero();
 
-  for (std::int64_t k = 0; n_periods < 0 || k < n_periods; ++k) {
+  for (;;) {
     if (stop.load(std::memory_order_relaxed)) break;
+    if (n_periods >= 0 && deadline - t_start >= n_periods * period) break;
     sleepUntil(deadline);
     const std::int64_t wake = nowNs();
     timing_.addLatency(wake - deadline);
@@ -368,7 +371,10 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
     if (done > deadline) {
       timing_.addOverrun();
       row.overrun = 1;
-      while (deadline < done) deadline += period;
+      while (deadline < done) {
+        deadline += period;
+        ++summary_.periods_skipped;
+      }
     }
     log_.push(row);
   }

@@ -38,6 +38,7 @@ const char* faultName(Fault f);
 
 struct RunSummary {
   std::int64_t periods = 0, overruns = 0;
+  std::int64_t periods_skipped = 0;  ///< deadlines dropped after overruns (wall time kept)
   std::int64_t jitter_median_ns = 0, jitter_p99_ns = 0, jitter_max_ns = 0;
   std::int64_t exec_max_ns = 0;
   std::uint64_t frames_ok = 0, frames_lost = 0, frames_rejected = 0, version_mismatches = 0;
