@@ -7,6 +7,15 @@
 namespace softgrip {
 namespace {
 
+// SplitMix64 (Steele, Lea, Flood 2014): spreads a small seed over 64 bits, so that
+// consecutive seeds start the Mersenne Twister in unrelated states.
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
   throw InvalidRigConfig("VirtualRigConfig: " + key + " " + what);
 }
@@ -75,7 +84,8 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
   const int n = truth_.n();
   x_.q.setZero(n);
   x_.dq.setZero(n);
-  for (auto* v : {&p_, &p_cmd_, &flex_state_, &tau_, &flex_override_, &p_override_}) v->setZero(n);
+  for (auto* v : {&p_, &p_mid_, &p_cmd_, &flex_state_, &tau_, &flex_override_, &p_override_})
+    v->setZero(n);
   has_flex_override_.setConstant(n, false);
   has_p_override_.setConstant(n, false);
   meas_.q.setZero(n);
@@ -104,7 +114,10 @@ void VirtualRigT<N>::reset(const Vec<N>& q0) {
   beta_ = 0.0;
   f_tip_.setZero();
   step_count_ = 0;
-  rng_.seed(cfg_.seed);
+  const std::uint64_t a = splitmix64(cfg_.seed), b = splitmix64(a);
+  std::seed_seq seq{static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(a >> 32),
+                    static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(b >> 32)};
+  rng_.seed(seq);
   gauss_.reset();
   sample();
 }
@@ -149,7 +162,9 @@ void VirtualRigT<N>::advance() {
   const ObstacleConfig& ob = cfg_.obstacle;
   for (int s = 0; s < substeps_; ++s) {
     const double ts = t_ + s * h;
+    p_mid_ = p_;
     updatePressure(h);
+    p_mid_ = 0.5 * (p_mid_ + p_);  // mean chamber pressure over the sub-step (2nd order)
     const Vec2 f_ext = externalForce(ts);
     const Mat2 R = rotation(beta_);  // finger turned by beta about its base
     // Force on the tip in the PCC (undeflected) frame, seen at every RK4 stage.
@@ -163,7 +178,7 @@ void VirtualRigT<N>::advance() {
       f_tip_ = f;
       return R.transpose() * f;
     };
-    rk4_.stepWithForce(truth_, data_, x_, p_, force, h);
+    rk4_.stepWithForce(truth_, data_, x_, p_mid_, force, h);
     if (cfg_.base_compliance > 0.0) {
       // Quasi-static rotational compliance at the base (chapter 6): beta follows the moment
       // of the tip force about the base, lagged by one sub-step (no extra state).
