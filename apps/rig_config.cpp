@@ -218,7 +218,7 @@ RigConfig loadRigConfig(const std::string& path) {
   readSegments(root, c.loop);
 
   Reader ct = root.sub("controller");
-  c.controller.name = ct.string("name", "adaptive", {"adaptive", "pid", "constant"});
+  c.controller.name = ct.string("name", "adaptive", {"adaptive", "adaptive_sliding", "pid", "constant"});
   c.controller.estimate_scale = ct.number("estimate_scale", 1.0, 0.05, 20.0);
   {
     Reader a = ct.sub("adaptive");

@@ -1,7 +1,6 @@
 #include "rig_setup.hpp"
 
-#include "softgrip/control/adaptive_sliding_controller.hpp"
-#include "softgrip/control/pid_controller.hpp"
+#include "softgrip/control/controller_factory.hpp"
 
 namespace softgrip::apps {
 
@@ -30,26 +29,26 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
   est.mass *= c.controller.estimate_scale;
   est.stiffness *= c.controller.estimate_scale;
   est.damping *= c.controller.estimate_scale;
-  if (name == "adaptive") {
-    AdaptiveSlidingGains g;
-    g.Kv = dyn(c.controller.Kv);
-    g.Kp = dyn(c.controller.Kp);
-    g.Lambda = dyn(c.controller.Lambda);
-    g.Ld = Eigen::VectorXd::Constant(1, c.controller.Ld);
-    g.estimate_force = c.controller.estimate_force;
-    g.p_max = p_max;
-    return std::make_unique<AdaptiveSlidingControllerT<2>>(est, g);
-  }
-  if (name == "pid") {
-    PidGains g;
-    g.kp = dyn(c.controller.kp);
-    g.ki = dyn(c.controller.ki);
-    g.kd = dyn(c.controller.kd);
-    g.p_max = p_max;
-    return std::make_unique<PidControllerT<2>>(est.alpha, g);
-  }
   if (name == "constant") return std::make_unique<ConstantController>(c.controller.constant_p);
-  throw ConfigError("--controller " + name + ": expected adaptive, pid or constant");
+  if (name != "adaptive" && name != "adaptive_sliding" && name != "pid")
+    throw ConfigError("--controller " + name + ": expected adaptive (adaptive_sliding), pid or constant");
+  AdaptiveSlidingGains a;
+  a.Kv = dyn(c.controller.Kv);
+  a.Kp = dyn(c.controller.Kp);
+  a.Lambda = dyn(c.controller.Lambda);
+  a.Ld = Eigen::VectorXd::Constant(1, c.controller.Ld);
+  a.estimate_force = c.controller.estimate_force;
+  a.p_max = p_max;
+  PidGains p;
+  p.kp = dyn(c.controller.kp);
+  p.ki = dyn(c.controller.ki);
+  p.kd = dyn(c.controller.kd);
+  p.p_max = p_max;
+  try {
+    return softgrip::makeController<2>(name == "adaptive" ? "adaptive_sliding" : name, est, p, a);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("controller: ") + e.what());
+  }
 }
 
 std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r) {

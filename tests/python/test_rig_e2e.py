@@ -62,7 +62,9 @@ def test_five_second_adaptive_run_tracks_like_the_offline_simulation(tmp_path, l
           f"offline {rmse_sim} rad")
     assert kept >= 0.5, f"the host stalled the run too often ({kept:.0%} calm)"
     assert (rmse_rig <= 1.5 * rmse_sim).all(), (rmse_rig, rmse_sim)
-    assert summary_value(run.stdout, "periods run") == [len(log)]
+    assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
+    (periods,) = summary_value(run.stdout, "periods run")
+    assert len(log) <= periods <= len(log) + 5  # the first periods wait for the first frame
     assert "vent               sent, confirmed by the board" in run.stdout
     assert vr.event("vent_received") is not None
 
@@ -100,7 +102,7 @@ def vent_delay_ms(vr, since="streaming_stopped"):
 def test_stream_stop_vents_within_watchdog_plus_one_period(tmp_path, link):
     def timely(vr):
         d = vent_delay_ms(vr)
-        return None if d <= 52.0 else f"vent {d:.1f} ms after the stream stopped"
+        return None if 49.0 <= d <= 52.0 else f"vent {d:.1f} ms after the stream stopped"
 
     run, vr, log = run_fault(tmp_path, link, ["--stop-after", "0.3"], EXIT["watchdog"], timely=timely,
                              watchdog_ms="50")
@@ -156,7 +158,7 @@ def test_corrupt_frames_are_counted_and_rejected(tmp_path, link):
     assert corrupted - 5 <= rejected <= corrupted, (rejected, corrupted)
     assert 0.15 * (ok + rejected) < rejected < 0.25 * (ok + rejected)
     assert lost >= rejected - 5
-    assert len(log) >= 1450  # (a period skipped after an overrun has no row)
+    assert len(log) >= 1300  # (a period skipped after a host stall has no row)
 
 
 def test_dropped_frames_show_as_lost(tmp_path, link):
