@@ -230,3 +230,26 @@ def test_missing_device_and_bad_config_are_clear_errors(tmp_path):
     assert run.returncode == EXIT["config"]
     assert "safety.watchdog_ms: expected a number, got a string" in run.stderr
     assert f"{bad}:" in run.stderr  # file:line:col
+
+
+def test_board_disappearing_is_a_transport_error(tmp_path, link):
+    """The link itself goes (board unplugged): TransportError, exit 3, log kept."""
+    cfg = write_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000")
+    log_path = tmp_path / "gone.csv"
+    with VirtualRig(APPS, cfg, link) as vr:
+        proc = subprocess.Popen([str(APPS / "softgrip-rig"), "--config", str(cfg), "--controller", "constant",
+                                 "--duration", "5", "--log", str(log_path)],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            time.sleep(0.5)
+            vr.proc.kill()  # the pty's master side closes with the process
+            out, err = proc.communicate(timeout=5)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    assert proc.returncode == EXIT["transport"], out + err
+    assert "TransportError: link closed" in err
+    log = read_log(log_path)
+    assert summary_value(out, "log rows / dropped") == [len(log), 0]
+    assert len(log) > 200

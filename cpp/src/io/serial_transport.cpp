@@ -133,7 +133,7 @@ bool SerialTransport::fill(int timeout_ms) {
   } while (r < 0 && errno == EINTR);
   if (r < 0) throw TransportError(sysError("poll on", name_));
   if (r == 0) return false;
-  if (p.revents & (POLLERR | POLLNVAL)) throw TransportError("link error on " + name_);
+  if (p.revents & POLLNVAL) throw TransportError("link error on " + name_ + " (not open)");
   const ssize_t n = ::read(fd_, rx_, sizeof(rx_));
   if (n > 0) {
     rx_pos_ = 0;
@@ -141,7 +141,7 @@ bool SerialTransport::fill(int timeout_ms) {
     extra_.bytes_in += rx_len_;
     return true;
   }
-  if (n == 0 || (n < 0 && errno == EIO) || (p.revents & POLLHUP))
+  if (n == 0 || (n < 0 && errno == EIO) || (p.revents & (POLLHUP | POLLERR)))
     throw TransportError("link closed: " + name_ + " (the other end hung up)");
   if (errno == EAGAIN || errno == EINTR) return false;
   throw TransportError(sysError("read from", name_));

@@ -113,3 +113,42 @@ TEST(TimingStats, QuantilesMatchASortedSampleToOneMicrosecond) {
   }
   EXPECT_EQ(s.maxNs(), v.back());
 }
+
+#include "softgrip/rt/supervisor.hpp"
+
+namespace io = softgrip::io;
+
+static io::SegmentCalibration supervisedSegment(double p_max) {
+  io::SegmentCalibration s;
+  s.flex = {0, 0, 0.001, -0.5, 2.5};
+  s.pressure = {0, 0, 0.001, -0.2, 2.2};
+  s.valve = {0, 0, 1000, 4095};
+  s.p_max_bar = p_max;
+  return s;
+}
+
+TEST(Supervisor, CommandIsClampedThenRateLimited) {
+  const io::SegmentCalibration seg[2] = {supervisedSegment(1.5), supervisedSegment(2.0)};
+  rt::Supervisor sup(seg, 10.0);
+  const double dt = 1e-3;
+  Vec2 u = Vec2::Zero();
+  for (int k = 0; k < 400; ++k) {
+    const Vec2 next = sup.command(Vec2(5.0, -1.0), dt);
+    EXPECT_LE(std::abs(next[0] - u[0]), 10.0 * dt + 1e-12);  // never faster than 10 bar/s
+    u = next;
+  }
+  EXPECT_DOUBLE_EQ(u[0], 1.5);  // saturated at p_max of segment 1
+  EXPECT_DOUBLE_EQ(u[1], 0.0);  // never below 0
+  EXPECT_GT(sup.clampedCount(), 0);
+}
+
+TEST(Supervisor, ReadingOutsideItsRangeOrNonFiniteIsRefusedWithItsName) {
+  const io::SegmentCalibration seg[2] = {supervisedSegment(1.5), supervisedSegment(2.0)};
+  rt::Supervisor sup(seg, 10.0);
+  char why[256];
+  EXPECT_TRUE(sup.readingOk(Vec2(0.5, 0.5), Vec2(1.0, 1.0), why, sizeof why));
+  EXPECT_FALSE(sup.readingOk(Vec2(0.5, 3.0), Vec2(1.0, 1.0), why, sizeof why));
+  EXPECT_STREQ(why, "segment 2 flex reading 3 rad outside [-0.5, 2.5]");
+  EXPECT_FALSE(sup.readingOk(Vec2(0.5, 0.5), Vec2(NAN, 1.0), why, sizeof why));
+  EXPECT_NE(std::string(why).find("segment 1 pressure reading nan"), std::string::npos) << why;
+}
