@@ -186,7 +186,8 @@ def test_short_pause_is_ridden_through_long_pause_trips_the_watchdog(tmp_path, l
     assert run.returncode == EXIT["watchdog"], run.stdout + run.stderr
 
 
-def test_sigint_vents_flushes_the_log_and_exits_zero(tmp_path, link):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_signal_vents_flushes_the_log_and_exits_zero(tmp_path, link, sig):
     cfg = write_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000")
     log_path = tmp_path / "sig.csv"
     with VirtualRig(APPS, cfg, link) as vr:
@@ -194,7 +195,7 @@ def test_sigint_vents_flushes_the_log_and_exits_zero(tmp_path, link):
                                  "--log", str(log_path)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             time.sleep(1.0)
-            proc.send_signal(signal.SIGINT)
+            proc.send_signal(sig)
             out, err = proc.communicate(timeout=5)
         finally:
             if proc.poll() is None:
