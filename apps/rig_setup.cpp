@@ -1,0 +1,79 @@
+#include "rig_setup.hpp"
+
+#include "softgrip/control/controller_factory.hpp"
+
+namespace softgrip::apps {
+
+namespace {
+class ConstantController final : public ControllerT<2> {
+ public:
+  explicit ConstantController(const Vec2& p) : p_(p) {}
+  void reset(const MeasurementT<2>&) override {}
+  const Vec<2>& step(double, const MeasurementT<2>&, const ReferenceT<2>&) override { return p_; }
+  ControllerFault fault() const override { return ControllerFault::Ok; }
+  std::string name() const override { return "constant"; }
+  const SignalSet& signals() const override { return signals_; }
+  int n() const override { return 2; }
+
+ private:
+  Vec2 p_;
+  SignalSet signals_;
+};
+
+Eigen::VectorXd dyn(const Vec2& v) { return Eigen::VectorXd(v); }
+}  // namespace
+
+std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name) {
+  const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
+  FingerModelT<2> est = FingerModelT<2>::thesis();
+  est.mass *= c.controller.estimate_scale;
+  est.stiffness *= c.controller.estimate_scale;
+  est.damping *= c.controller.estimate_scale;
+  if (name == "constant") return std::make_unique<ConstantController>(c.controller.constant_p);
+  if (name != "adaptive" && name != "adaptive_sliding" && name != "pid")
+    throw ConfigError("--controller " + name + ": expected adaptive (adaptive_sliding), pid or constant");
+  AdaptiveSlidingGains a;
+  a.Kv = dyn(c.controller.Kv);
+  a.Kp = dyn(c.controller.Kp);
+  a.Lambda = dyn(c.controller.Lambda);
+  a.Ld = Eigen::VectorXd::Constant(1, c.controller.Ld);
+  a.estimate_force = c.controller.estimate_force;
+  a.p_max = p_max;
+  PidGains p;
+  p.kp = dyn(c.controller.kp);
+  p.ki = dyn(c.controller.ki);
+  p.kd = dyn(c.controller.kd);
+  p.p_max = p_max;
+  try {
+    return softgrip::makeController<2>(name == "adaptive" ? "adaptive_sliding" : name, est, p, a);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("controller: ") + e.what());
+  }
+}
+
+std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r) {
+  if (r.kind == "hold")
+    return std::make_unique<SinusoidReference2>(r.offset, Vec2::Zero(), Vec2::Zero(), Vec2::Zero());
+  return std::make_unique<SinusoidReference2>(r.offset, r.amplitude, r.omega, r.phase);
+}
+
+VirtualRigConfig virtualRigConfig(const RigConfig& c) {
+  VirtualRigConfig v;
+  v.sample_rate = c.loop.rate_hz;
+  v.flex_noise = c.virtual_rig.flex_noise;
+  v.pressure_noise = c.virtual_rig.pressure_noise;
+  v.p_max = std::max(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
+  v.seed = c.virtual_rig.seed;
+  return v;
+}
+
+VirtualRigPlant::VirtualRigPlant(const RigConfig& c) : rig_(FingerModelT<2>::thesis(), virtualRigConfig(c)) {
+  rig_.reset(c.virtual_rig.q0);
+}
+
+void VirtualRigPlant::read(double q[2], double p[2]) const {
+  const MeasurementT<2>& m = rig_.measurement();
+  for (int i = 0; i < 2; ++i) q[i] = m.q[i], p[i] = m.p[i];
+}
+
+}  // namespace softgrip::apps
