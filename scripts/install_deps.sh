@@ -6,7 +6,7 @@ export DEBIAN_FRONTEND=noninteractive
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 
-apt_packages=(libgtest-dev libgmock-dev libbenchmark-dev iproute2 can-utils)
+apt_packages=(libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev iproute2 can-utils)
 missing=()
 for p in "${apt_packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ "${#missing[@]}" -gt 0 ]; then

@@ -1,12 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# softgrip_gtest(NAME SOURCES... DEPS...): one test executable, its cases registered in CTest.
+# softgrip_gtest(NAME [SERIAL] SOURCES... DEPS...): one test executable, its cases registered
+# in CTest. SERIAL: timing-sensitive cases (real-time loop) that must not share the CPUs with
+# other tests under `ctest -j`.
 function(softgrip_gtest name)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(T_SERIAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 foreach(layer model plant control io apps)
