@@ -515,10 +515,12 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
 
     ``residual(x, level)`` -> (rows, n), ``level`` the simulator's sub-steps per sample.
     A forward-difference Jacobian costs p simulations. The iteration starts with one and
-    Broyden's rank-1 updates (one simulation per step), then finishes with fresh Jacobians
-    at every step: with a frozen or updated Jacobian alone the iteration stops short along
-    the flat valley of a poorly excited parameter (the fixed point is J^T r = 0 for the
-    *approximate* J). A stage stops when every step is below ``precision`` times the
+    Broyden's rank-1 updates (one simulation per step) until the steps are below 0.3
+    standard errors, then takes a fresh Jacobian there and finishes with chord steps: with
+    the starting Jacobian alone (frozen or updated) the iteration stops short along the flat
+    valley of a poorly excited parameter (the fixed point is J^T r = 0 for the Jacobian
+    used, so it must be evaluated near the optimum; test
+    ``test_output_error_reaches_the_least_squares_optimum`` compares with scipy). A stage stops when every step is below ``precision`` times the
     parameter's (white-noise) standard error, i.e. when it no longer matters statistically. Then the residual is re-evaluated with the finer simulator; when that
     changes it by more than 2 % of its RMS, Gauss-Newton continues there with the last
     Jacobian (accurate at this point, so the chord steps converge).
@@ -556,7 +558,7 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
         se = np.sqrt(np.maximum(np.diag(np.linalg.pinv(H)) * sigma2, 0.0)) * scale
         return step, se
 
-    def iterate(xv, rv, level, mode, J=None):
+    def iterate(xv, rv, level, mode, J=None, loose=1.0):
         """mode 'fresh': new Jacobian each step; 'broyden': rank-1 updates; 'fixed': chord."""
         cost = float(np.sum(rv ** 2))
         lam = 0.0
@@ -577,7 +579,7 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
                 sv = xn - xv
                 J2 = J.reshape(-1, xv.size)
                 J2 += np.outer((rn - rv).reshape(-1) - J2 @ sv, sv / (sv @ sv))
-            done = bool(np.all(np.abs(xn - xv) <= precision * np.maximum(se, 1e-15)))
+            done = bool(np.all(np.abs(xn - xv) <= loose * precision * np.maximum(se, 1e-15)))
             xv, rv, cost = xn, rn, cn
             lam = lam / 10.0 if lam > 1e-6 else 0.0
             if done:
@@ -587,8 +589,10 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
     r = res(x, 1)
     # Broyden updates walk most of the way for one simulation per step; a fresh Jacobian at
     # the end makes the fixed point the true optimum (and serves the covariance).
-    x, r, _, _ = iterate(x, r, 1, "broyden")
-    x, r, J, ok = iterate(x, r, 1, "fresh", J=jac(x, r, 1))
+    x, r, _, _ = iterate(x, r, 1, "broyden", loose=15.0)
+    # One fresh Jacobian near the optimum; chord steps with it converge to within a small
+    # fraction of a standard error (the fixed point moves by (J(x) - J(x*))^T r).
+    x, r, J, ok = iterate(x, r, 1, "fixed", J=jac(x, r, 1))
     fine = False
     if fine_level > 1:
         rf = res(x, fine_level)

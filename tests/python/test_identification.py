@@ -153,3 +153,27 @@ def test_too_short_or_irregular_logs_are_refused():
     gap = RigLog.from_arrays(t=t, p=np.ones((200, 2)), q=np.zeros((200, 2)))
     with pytest.raises(ValueError, match="irregular sampling"):
         identify(gap)
+
+
+def test_output_error_reaches_the_least_squares_optimum(monkeypatch):
+    """Our Broyden/chord Gauss-Newton lands where scipy's trust-region least squares (run to
+    tight tolerances on the same residual) does, within a fraction of a standard error."""
+    from scipy import optimize
+
+    import softgrip.identification as ident
+
+    log = run_on_rig(_core.VirtualRig(OTHER, None, 9), ramp())
+    ee = equation_error(log, known=OTHER)
+    ours = ident.output_error(log, ee, fine_substeps=1)
+
+    def reference(residual, x0, scale, **_):
+        fun = lambda x: residual(np.maximum(x, 1e-12), 1).reshape(-1)  # noqa: E731
+        sol = optimize.least_squares(fun, x0, x_scale=scale, xtol=1e-12, ftol=1e-14,
+                                     gtol=1e-14, diff_step=1e-6, bounds=(0, np.inf))
+        r = residual(sol.x, 1)
+        return ident._FitResult(sol.x, r, sol.jac.reshape(r.shape + (x0.size,)), sol.nfev,
+                                True, "", False)
+
+    monkeypatch.setattr(ident, "_gauss_newton", reference)
+    exact = ident.output_error(log, ee, fine_substeps=1)
+    assert np.all(np.abs(ours.values - exact.values) < 0.3 * ours.std_errors)
