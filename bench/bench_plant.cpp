@@ -66,7 +66,7 @@ int main() {
   }
   const int sub = rk4Substeps(model, Vec<2>::Zero().eval(), 1e-3);
   const double rk = medianSeconds([&] {
-    simulateOpenLoop<2>(model, q0, dq0, P, Eigen::MatrixXd(), 1e-3, 0);
+    simulateOpenLoop<2>(model, q0, dq0, P, Eigen::MatrixXd(), 1e-3, 0, Method::Rk4);
   }, 5);
   std::printf("simulateOpenLoop RK4 (%d sub-steps/ms): %.0f ns per sample, %.0fx real time\n", sub,
               1e9 * rk / samples, 1e-3 * samples / rk);

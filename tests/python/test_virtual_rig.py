@@ -1,5 +1,5 @@
 """Virtual rig from Python: config dict checking, reproducibility, protocol runs, and the
-fast ROS2 simulator against the lead's RK4 (an independent integrator)."""
+sampled-input ROS2 simulator against finely sub-stepped RK4 (an independent integrator)."""
 
 import numpy as np
 import pytest
@@ -76,7 +76,8 @@ def test_ros2_simulator_converges_at_second_order_to_finely_substepped_rk4(finge
     t4 = np.arange(12000) * 2.5e-4
     P4 = np.column_stack([np.interp(t4, t, P[:, i]) for i in range(2)])
     _, q4, _ = _core.simulate_open_loop(finger, [0.3, 0.3], [0.0, 0.0],
-                                        0.5 * (P4 + np.vstack([P4[1:], P4[-1:]])), None, 2.5e-4, 0)
+                                        0.5 * (P4 + np.vstack([P4[1:], P4[-1:]])), None, 2.5e-4, 0,
+                                        "rk4")
     ref = q4[::4][: len(q_ros)]
     err1 = np.abs(q_ros - ref)[100:].max()
     q_ros2 = _core.simulate_stiff(finger, [0.3, 0.3], [0.0, 0.0], P, 1e-3, 2)
