@@ -83,7 +83,7 @@ VirtualRigConfig parseConfig(py::object cfg, py::object seed) {
     const py::dict d = cfg;
     refuseUnknown(d, {"sample_rate", "time_constant", "rate_limit", "p_max", "flex_noise",
                       "flex_quantum", "flex_cutoff", "pressure_noise", "obstacle", "force",
-                      "base_compliance", "seed", "substeps"}, "VirtualRig config");
+                      "base_compliance", "seed", "substeps", "integrator"}, "VirtualRig config");
     auto num = [&](const char* k, double& out) { if (d.contains(k)) out = number(d[k], k); };
     num("sample_rate", c.sample_rate);
     num("rate_limit", c.rate_limit);
@@ -105,6 +105,12 @@ VirtualRigConfig parseConfig(py::object cfg, py::object seed) {
     }
     if (d.contains("seed")) c.seed = d["seed"].cast<std::uint64_t>();
     if (d.contains("substeps")) c.substeps = d["substeps"].cast<int>();
+    if (d.contains("integrator")) {
+      const std::string m = py::str(d["integrator"]);
+      if (m != "rk4" && m != "ros2")
+        throw py::value_error("VirtualRig config: integrator: expected 'rk4' or 'ros2', got '" + m + "'");
+      c.integrator = m == "rk4" ? Method::Rk4 : Method::Ros2;
+    }
     if (d.contains("obstacle") && !d["obstacle"].is_none()) {
       if (!py::isinstance<py::dict>(d["obstacle"])) throw py::type_error("obstacle: expected a dict");
       parseObstacle(d["obstacle"].cast<py::dict>(), c.obstacle);
@@ -153,6 +159,7 @@ py::dict configDict(const VirtualRigConfig& c) {
   d["base_compliance"] = c.base_compliance;
   d["seed"] = c.seed;
   d["substeps"] = c.substeps;
+  d["integrator"] = c.integrator == Method::Rk4 ? "rk4" : "ros2";
   return d;
 }
 
@@ -225,6 +232,7 @@ VirtualRig(finger, config=None, seed=None)
 config: dict with any of the keys sample_rate [Hz], time_constant [s] (number or one per
 chamber), rate_limit [bar/s], p_max [bar], flex_noise [rad], flex_quantum [rad],
 flex_cutoff [Hz], pressure_noise [bar], base_compliance [rad/(N m)], seed, substeps,
+integrator ('rk4' default, or 'ros2': one L-stable step per ms, much faster),
 obstacle {enabled, point [m], normal, stiffness [N/m], damping [N s/m]},
 force {enabled, start [s], end [s], force [N], times [s], forces [N]}.
 Unknown keys raise KeyError naming them; bad values raise ValueError naming the key.

@@ -94,3 +94,10 @@ def test_fault_injection_shows_in_the_log(finger):
     rig.advance()
     _, q, _ = rig.measurement
     assert np.isnan(q[1]) and np.isfinite(q[0])
+
+
+def test_integrator_choice_is_a_config_key(finger):
+    rig = _core.VirtualRig(finger, {"integrator": "ros2"})
+    assert rig.substeps == 1 and rig.config["integrator"] == "ros2"
+    with pytest.raises(ValueError, match="integrator: expected 'rk4' or 'ros2'"):
+        _core.VirtualRig(finger, {"integrator": "euler"})

@@ -78,7 +78,7 @@ void VirtualRigConfig::validate() const {
 
 template <int N>
 VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig& cfg)
-    : truth_(truth), cfg_(cfg), data_(truth), rk4_(truth.n()) {
+    : truth_(truth), cfg_(cfg), data_(truth), rk4_(truth.n()), ros2_(truth.n()) {
   truth_.validate();
   cfg_.validate();
   const int n = truth_.n();
@@ -96,7 +96,9 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
   if (substeps_ == 0) {
     const double k = cfg_.obstacle.enabled ? cfg_.obstacle.stiffness : 0.0;
     const double c = cfg_.obstacle.enabled ? cfg_.obstacle.damping : 0.0;
-    substeps_ = rk4Substeps(truth_, Vec<N>::Zero(n).eval(), cfg_.period(), k, c);
+    substeps_ = cfg_.integrator == Method::Rk4
+                    ? rk4Substeps(truth_, Vec<N>::Zero(n).eval(), cfg_.period(), k, c)
+                    : defaultSubsteps(truth_, Vec<N>::Zero(n).eval(), cfg_.period(), Method::Ros2);
   }
   reset(Vec<N>::Zero(n));
 }
@@ -178,7 +180,12 @@ void VirtualRigT<N>::advance() {
       f_tip_ = f;
       return R.transpose() * f;
     };
-    rk4_.stepWithForce(truth_, data_, x_, p_mid_, force, h);
+    if (cfg_.integrator == Method::Rk4) {
+      rk4_.stepWithForce(truth_, data_, x_, p_mid_, force, h);
+    } else {  // the contact's stiffness and damping enter ROS2's W matrix
+      ros2_.stepWithForce(truth_, data_, x_, p_mid_, force, h, ob.enabled ? ob.stiffness : 0.0,
+                          ob.enabled ? ob.damping : 0.0);
+    }
     if (cfg_.base_compliance > 0.0) {
       // Quasi-static rotational compliance at the base (chapter 6): beta follows the moment
       // of the tip force about the base, lagged by one sub-step (no extra state).

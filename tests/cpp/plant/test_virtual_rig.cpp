@@ -259,3 +259,48 @@ TEST(VirtualRig, AdvanceDoesNotAllocateForFixedOrDynamicSize) {
   EXPECT_GT(g_allocs.load(), 0);
   v.setZero();
 }
+
+namespace {
+// Largest |q_rk4 - q_ros2| after 0.1 s of a sine protocol (3 s).
+double ros2VersusRk4(VirtualRigConfig c, int ros2_substeps, long* allocs) {
+  VirtualRig2 rk(FingerModel2::thesis(), c);
+  c.integrator = Method::Ros2;
+  c.substeps = ros2_substeps;
+  VirtualRig2 ro(FingerModel2::thesis(), c);
+  rk.reset(Vec<2>::Zero());
+  ro.reset(Vec<2>::Zero());
+  double worst = 0.0;
+  g_allocs = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * 1e-3;
+    const Vec<2> cmd(0.9 + 0.6 * std::sin(3 * t), 0.9 + 0.6 * std::sin(3 * t + 1.57));
+    rk.setCommand(cmd);
+    rk.advance();
+    g_armed = true;
+    ro.setCommand(cmd);
+    ro.advance();
+    g_armed = false;
+    if (t > 0.1) worst = std::max(worst, (rk.q() - ro.q()).cwiseAbs().maxCoeff());
+  }
+  *allocs = g_allocs.load();
+  return worst;
+}
+}  // namespace
+
+TEST(VirtualRig, Ros2IntegratorAgreesWithRk4AndDoesNotAllocate) {
+  long allocs = -1;
+  const double free_motion = ros2VersusRk4(quietConfig(), 0, &allocs);
+  EXPECT_EQ(allocs, 0);
+  EXPECT_LT(free_motion, 1e-3);  // 2nd order at 1 ms: ~5e-4 rad, the filtered flex noise ~1e-3
+  // Through contact on/off events (a 200 N/m wall dominates the stiffness) ROS2 needs finer
+  // steps: the error falls with them (recorded in docs/virtual_rig.md).
+  VirtualRigConfig c = quietConfig();
+  c.obstacle.enabled = true;
+  c.obstacle.point = Vec2(0.05, 0.0);
+  const double contact1 = ros2VersusRk4(c, 1, &allocs);
+  const double contact4 = ros2VersusRk4(c, 4, &allocs);
+  std::printf("ROS2 vs RK4: free %.2e rad, contact 1 step/ms %.2e, 4 steps/ms %.2e\n",
+              free_motion, contact1, contact4);
+  EXPECT_EQ(allocs, 0);
+  EXPECT_LT(contact4, contact1 / 4);
+}

@@ -49,7 +49,7 @@ class VirtualRigT {
   Vec2 tipForce() const { return f_tip_; }
   /// Base deflection beta [rad] (0 unless base_compliance > 0).
   double baseDeflection() const { return beta_; }
-  /// RK4 sub-steps per sample in use.
+  /// Integrator sub-steps per sample in use.
   int substeps() const { return substeps_; }
 
   const VirtualRigConfig& config() const { return cfg_; }
@@ -71,6 +71,7 @@ class VirtualRigT {
   VirtualRigConfig cfg_;
   mutable FingerDataT<N> data_;  // workspace (tip() is const)
   Rk4T<N> rk4_;
+  Ros2T<N> ros2_;
   FingerStateT<N> x_;
   Vec<N> p_, p_mid_, p_cmd_, flex_state_, tau_;
   Vec<N> flex_override_, p_override_;

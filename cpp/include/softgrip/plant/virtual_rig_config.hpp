@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "softgrip/model/simulate.hpp"  // Method
 #include "softgrip/model/types.hpp"
 
 namespace softgrip {
@@ -67,7 +68,12 @@ struct VirtualRigConfig {
   double base_compliance = 0.0;
 
   std::uint64_t seed = 1;          ///< noise seed: the same seed gives the same log
-  int substeps = 0;                ///< RK4 sub-steps per sample; 0 = rk4Substeps (with contact)
+  /// Integrator of the true finger: Rk4 (default: 4th order, the reference truth) or Ros2
+  /// (L-stable, one step per ms: ~30x faster for n = 2, and the only practical one for
+  /// fingers of many segments, whose RK4 needs hundreds of sub-steps).
+  Method integrator = Method::Rk4;
+  int substeps = 0;                ///< sub-steps per sample; 0 = automatic (RK4: rk4Substeps
+                                   ///< with the contact; ROS2: steps of at most 1 ms)
 
   double period() const { return 1.0 / sample_rate; }
   /// Time constant of chamber i (0-based).
