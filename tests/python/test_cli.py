@@ -91,3 +91,14 @@ def test_subcommands_can_come_from_other_modules(monkeypatch):
     monkeypatch.setitem(sys.modules, "softgrip_fake_cmd", mod)
     monkeypatch.setattr(cli, "COMMAND_MODULES", cli.COMMAND_MODULES + ["softgrip_fake_cmd"])
     assert cli.main(["hello"]) == 7
+
+
+def test_identify_reads_a_log_with_only_t_p_q(ramp_log, tmp_path, capsys):
+    from softgrip.riglog import RigLog
+
+    full = RigLog.read_csv(ramp_log)
+    slim = RigLog.from_arrays(t=full.t, p=full.p, q=full.q)
+    path = slim.write_csv(tmp_path / "slim.csv")
+    assert path.read_text().splitlines()[0] == "t,p_1,q_1,p_2,q_2"
+    assert cli.main(["identify", str(path), "--no-refine"]) == 0
+    assert "K_2" in capsys.readouterr().out
