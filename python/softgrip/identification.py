@@ -549,10 +549,14 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
             cols = [column(j) for j in range(xv.size)]
         return np.stack(cols, axis=-1)
 
+    normal = {}  # (J^T J, scaled) of the current Jacobian: chord steps reuse it
+
     def gn_step(J, rv, lam):
-        A = J.reshape(-1, x.size) * scale
-        H = A.T @ A
-        g = A.T @ rv.reshape(-1)
+        J2 = J.reshape(-1, x.size)
+        if normal.get("id") is not J or normal.get("version") != normal.get("seen"):
+            normal.update(id=J, seen=normal.get("version"), H=(J2.T @ J2) * np.outer(scale, scale))
+        H = normal["H"]
+        g = (J2.T @ rv.reshape(-1)) * scale
         step = -np.linalg.solve(H + lam * np.diag(np.diag(H)), g) * scale
         sigma2 = float(np.sum(rv ** 2)) / max(rv.size - x.size, 1)
         se = np.sqrt(np.maximum(np.diag(np.linalg.pinv(H)) * sigma2, 0.0)) * scale
@@ -579,6 +583,7 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
                 sv = xn - xv
                 J2 = J.reshape(-1, xv.size)
                 J2 += np.outer((rn - rv).reshape(-1) - J2 @ sv, sv / (sv @ sv))
+                normal["version"] = normal.get("version", 0) + 1  # J changed in place
             done = bool(np.all(np.abs(xn - xv) <= loose * precision * np.maximum(se, 1e-15)))
             xv, rv, cost = xn, rn, cn
             lam = lam / 10.0 if lam > 1e-6 else 0.0
