@@ -217,7 +217,7 @@ VirtualRig(finger, config=None, seed=None)
 config: dict with any of the keys sample_rate [Hz], time_constant [s] (number or one per
 chamber), rate_limit [bar/s], p_max [bar], flex_noise [rad], flex_quantum [rad],
 flex_cutoff [Hz], pressure_noise [bar], base_compliance [rad/(N m)], seed, substeps,
-integrator ('rk4' default, or 'ros2': one L-stable step per ms, much faster),
+integrator ('ros2' default: L-stable W-method, steps <= 0.5 ms; or 'rk4', the sub-stepped reference),
 obstacle {enabled, point [m], normal, stiffness [N/m], damping [N s/m]},
 force {enabled, start [s], end [s], force [N], times [s], forces [N]}.
 Unknown keys raise KeyError naming them; bad values raise ValueError naming the key.

@@ -98,6 +98,7 @@ def test_fault_injection_shows_in_the_log(finger):
 
 def test_integrator_choice_is_a_config_key(finger):
     rig = _core.VirtualRig(finger, {"integrator": "ros2"})
-    assert rig.substeps == 1 and rig.config["integrator"] == "ros2"
+    assert rig.substeps == 2 and rig.config["integrator"] == "ros2"  # steps of <= 0.5 ms
+    assert _core.VirtualRig(finger, {"integrator": "rk4"}).substeps >= 20  # stiffness
     with pytest.raises(ValueError, match="integrator: expected 'rk4' or 'ros2'"):
         _core.VirtualRig(finger, {"integrator": "euler"})

@@ -98,7 +98,7 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
     const double c = cfg_.obstacle.enabled ? cfg_.obstacle.damping : 0.0;
     substeps_ = cfg_.integrator == Method::Rk4
                     ? rk4Substeps(truth_, Vec<N>::Zero(n).eval(), cfg_.period(), k, c)
-                    : defaultSubsteps(truth_, Vec<N>::Zero(n).eval(), cfg_.period(), Method::Ros2);
+                    : std::max(1, static_cast<int>(std::ceil(cfg_.period() / kRos2MaxStep - 1e-9)));
   }
   reset(Vec<N>::Zero(n));
 }
@@ -158,6 +158,12 @@ Vec2 VirtualRigT<N>::externalForce(double t) const {
 }
 
 template <int N>
+bool VirtualRigT<N>::inContact(const Mat2& R) const {
+  computeKinematics(truth_, data_, x_.q);
+  return -normal_.dot(R * data_.tip - cfg_.obstacle.point) > 0.0;
+}
+
+template <int N>
 void VirtualRigT<N>::advance() {
   const double T = cfg_.period();
   const double h = T / substeps_;
@@ -182,9 +188,17 @@ void VirtualRigT<N>::advance() {
     };
     if (cfg_.integrator == Method::Rk4) {
       rk4_.stepWithForce(truth_, data_, x_, p_mid_, force, h);
-    } else {  // the contact's stiffness and damping enter ROS2's W matrix
-      ros2_.stepWithForce(truth_, data_, x_, p_mid_, force, h, ob.enabled ? ob.stiffness : 0.0,
-                          ob.enabled ? ob.damping : 0.0);
+    } else {
+      // While in contact the wall's stiffness k n n^T and damping c n n^T (turned into the
+      // PCC frame) enter ROS2's W matrix: the stiff contact then stays stable at 1 ms steps.
+      Mat2 k_tip = Mat2::Zero(), c_tip = Mat2::Zero();
+      if (ob.enabled && inContact(R)) {
+        const Vec2 n_pcc = R.transpose() * normal_;
+        const Mat2 nn = n_pcc * n_pcc.transpose();
+        k_tip = ob.stiffness * nn;
+        c_tip = ob.damping * nn;
+      }
+      ros2_.stepWithForce(truth_, data_, x_, p_mid_, force, h, k_tip, c_tip);
     }
     if (cfg_.base_compliance > 0.0) {
       // Quasi-static rotational compliance at the base (chapter 6): beta follows the moment

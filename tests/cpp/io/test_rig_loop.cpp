@@ -40,38 +40,48 @@ static long runAndCountAllocations(double seconds, rt::RunSummary* out = nullptr
 }
 
 TEST(RigLoop, RunsAtRateTracksTheBoardAndVentsAtTheEnd) {
-  PtyPair pty;
-  BoardThread board(pty.master);
-  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-  const std::string path = ::testing::TempDir() + "rig_loop_log.csv";
-  rt::LogWriter log(path);
-  rt::RigLoop loop(link, testLoopConfig(), log);
-  ConstantController ctrl(1.0);
-  std::atomic<bool> stop{false};
-  loop.run(ctrl, zeroReference, 0.4, stop);
-  const rt::RunSummary& s = loop.summary();
-  EXPECT_EQ(s.fault, rt::Fault::None);
-  // 0.4 s of wall time: periods run + periods a stall made it skip (the last skip may jump
-  // past the end)
-  EXPECT_GE(s.periods + s.periods_skipped, 400);
-  EXPECT_LE(s.periods, 400);
-  EXPECT_GT(s.periods, 300);
-  EXPECT_EQ(ctrl.resets, 1);
-  EXPECT_TRUE(s.vent_sent);
-  EXPECT_TRUE(s.vent_confirmed);
-  EXPECT_EQ(s.frames_rejected, 0u);
-  // the plant reached ~1 bar through its 20 ms lag (rate limit 20 bar/s: 50 ms ramp), and
-  // the loop saw it: q = 0.5 rad/bar * p within calibration resolution
-  EXPECT_NEAR(ctrl.last_q[0], 0.5, 0.01);
-  EXPECT_EQ(board.plant().pressure(0), 0.0);  // vented
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  EXPECT_EQ(line + "\n", rt::LogWriter::header());
-  long rows = 0;
-  while (std::getline(f, line)) ++rows;
-  EXPECT_EQ(rows, static_cast<long>(s.log_rows));
-  EXPECT_GT(rows, 300);
+  // A host stall of this VM (10-100 ms, see docs/rig.md) makes the loop skip periods; such an
+  // attempt is repeated, at most 3x, saying so, so that the rate checks below stay strict.
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    PtyPair pty;
+    BoardThread board(pty.master);
+    auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+    const std::string path = ::testing::TempDir() + "rig_loop_log.csv";
+    rt::LogWriter log(path);
+    rt::RigLoop loop(link, testLoopConfig(), log);
+    ConstantController ctrl(1.0);
+    std::atomic<bool> stop{false};
+    loop.run(ctrl, zeroReference, 0.4, stop);
+    const rt::RunSummary& s = loop.summary();
+    if (s.periods_skipped > 50 && attempt < 3) {
+      std::printf("attempt %d: a host stall skipped %llu periods; repeating\n", attempt,
+                  static_cast<unsigned long long>(s.periods_skipped));
+      continue;
+    }
+    EXPECT_EQ(s.fault, rt::Fault::None);
+    // 0.4 s of wall time: periods run + periods a stall made it skip (the last skip may jump
+    // past the end)
+    EXPECT_GE(s.periods + s.periods_skipped, 400);
+    EXPECT_LE(s.periods, 400);
+    EXPECT_GT(s.periods, 300);
+    EXPECT_EQ(ctrl.resets, 1);
+    EXPECT_TRUE(s.vent_sent);
+    EXPECT_TRUE(s.vent_confirmed);
+    EXPECT_EQ(s.frames_rejected, 0u);
+    // the plant reached ~1 bar through its 20 ms lag (rate limit 20 bar/s: 50 ms ramp), and
+    // the loop saw it: q = 0.5 rad/bar * p within calibration resolution
+    EXPECT_NEAR(ctrl.last_q[0], 0.5, 0.01);
+    EXPECT_EQ(board.plant().pressure(0), 0.0);  // vented
+    std::ifstream f(path);
+    std::string line;
+    std::getline(f, line);
+    EXPECT_EQ(line + "\n", rt::LogWriter::header());
+    long rows = 0;
+    while (std::getline(f, line)) ++rows;
+    EXPECT_EQ(rows, static_cast<long>(s.log_rows));
+    EXPECT_GT(rows, 300);
+    break;
+  }
 }
 
 TEST(RigLoop, AllocationsDoNotGrowWithThePeriodsRun) {

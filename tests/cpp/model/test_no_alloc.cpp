@@ -41,6 +41,20 @@ TEST(NoAllocation, Ros2StepOfTwoSegmentFingerDoesNotAllocate) {
   FingerStateT<2> x{Vec<2>(0.3, 0.5), Vec<2>(0.1, 0.0)};
   test::ForbidEigenMalloc guard;
   for (int k = 0; k < 10; ++k)
-    ros2.stepWithForce(model, data, x, Vec<2>(1.0, 0.8), ConstantTipForce{}, 1e-3, 200.0, 0.5);
+    ros2.stepWithForce(model, data, x, Vec<2>(1.0, 0.8), ConstantTipForce{}, 1e-3,
+                       Mat2::Identity() * 200.0, Mat2::Identity() * 0.5);
+  SUCCEED();
+}
+
+TEST(NoAllocation, Ros2StepWithContactOfDynamicSizeDoesNotAllocate) {
+  const auto model = FingerModel::thesis();
+  FingerData data(model);
+  Ros2 ros2(2);
+  FingerStateT<Dynamic> x{Eigen::VectorXd::Constant(2, 0.3), Eigen::VectorXd::Zero(2)};
+  const Eigen::VectorXd p = Eigen::VectorXd::Constant(2, 1.0);
+  Mat2 K;
+  K << 200.0, 0.0, 0.0, 0.0;  // wall normal along x
+  test::ForbidEigenMalloc guard;
+  ros2.stepWithForce(model, data, x, p, ConstantTipForce{}, 1e-3, K, 0.002 * K);
   SUCCEED();
 }

@@ -263,6 +263,7 @@ TEST(VirtualRig, AdvanceDoesNotAllocateForFixedOrDynamicSize) {
 namespace {
 // Largest |q_rk4 - q_ros2| after 0.1 s of a sine protocol (3 s).
 double ros2VersusRk4(VirtualRigConfig c, int ros2_substeps, long* allocs) {
+  c.integrator = Method::Rk4;  // the reference: sub-stepped from the stiffness, 4th order
   VirtualRig2 rk(FingerModel2::thesis(), c);
   c.integrator = Method::Ros2;
   c.substeps = ros2_substeps;
@@ -298,9 +299,11 @@ TEST(VirtualRig, Ros2IntegratorAgreesWithRk4AndDoesNotAllocate) {
   c.obstacle.enabled = true;
   c.obstacle.point = Vec2(0.05, 0.0);
   const double contact1 = ros2VersusRk4(c, 1, &allocs);
+  const double contact2 = ros2VersusRk4(c, 0, &allocs);  // the default: 2 steps per ms
   const double contact4 = ros2VersusRk4(c, 4, &allocs);
-  std::printf("ROS2 vs RK4: free %.2e rad, contact 1 step/ms %.2e, 4 steps/ms %.2e\n",
-              free_motion, contact1, contact4);
+  std::printf("ROS2 vs RK4: free %.2e rad, contact 1 step/ms %.2e, 2 (default) %.2e, 4 %.2e\n",
+              free_motion, contact1, contact2, contact4);
   EXPECT_EQ(allocs, 0);
+  EXPECT_LT(contact2, 1e-3);  // below the filtered flex noise
   EXPECT_LT(contact4, contact1 / 4);
 }

@@ -5,8 +5,9 @@
 // sub-steps per millisecond for the thesis finger and ~1e4 for a 4-segment one. ROS2 is
 // second order for *any* matrix A in W = I - gamma h A (a W-method), and L-stable when A is
 // the Jacobian. We take A from the stiff linear part only,
-//   A = [[0, I], [-M^-1 K_eff, -M^-1 D_eff]],  K_eff = K + k J^T J,  D_eff = D + c J^T J
-// (k, c: an optional tip contact stiffness and damping), so a step costs two dynamics
+//   A = [[0, I], [-M^-1 K_eff, -M^-1 D_eff]],  K_eff = K + J^T K_tip J,  D_eff = D + J^T C_tip J
+// (K_tip, C_tip: 2x2 stiffness and damping of a tip contact, e.g. k n n^T for a penalty wall
+// with normal n, zero when not in contact), so a step costs two dynamics
 // evaluations and one n x n Cholesky of the SPD matrix S = M + gamma h D_eff + (gamma h)^2 K_eff:
 //   W k = f  <=>  S k_v = M f_v - gamma h K_eff f_q,  k_q = f_q + gamma h k_v.
 // The scheme: k1 = W^-1 f(x), k2 = W^-1 (f(x + h k1) - 2 k1), x+ = x + h (3/2 k1 + 1/2 k2).
@@ -29,17 +30,22 @@ class Ros2T {
     for (auto* v : {&fq_, &fv_, &k1q_, &k1v_, &k2q_, &k2v_, &qs_, &dqs_, &rhs_}) v->setZero(n);
     S_.setZero(n, n);
     Keff_.setZero(n, n);
+    contact_.setZero(n, n);
+    KJ_.setZero(2, n);
     if constexpr (N == Dynamic) llt_ = Eigen::LLT<Mat<N>>(n);
     M_.setZero(n, n);
   }
 
   /// Advance x by h [s] under pressures p [bar] and the tip force field `force`
-  /// (see forwardDynamicsWithForce); tip_k [N/m], tip_c [N s/m]: the force field's stiffness
-  /// and damping, used only in the W matrix (0 when there is no contact).
+  /// (see forwardDynamicsWithForce). tip_stiffness [N/m] and tip_damping [N s/m] are the
+  /// 2x2 matrices -d force/d tip and -d force/d tip velocity (base frame); they enter only the
+  /// W matrix, so zero is always correct, and the contact's own values keep a stiff contact
+  /// stable at large steps.
   template <class TipForce>
   void stepWithForce(const FingerModelT<N>& model, FingerDataT<N>& data, FingerStateT<N>& x,
-                     const Vec<N>& p, TipForce&& force, double h, double tip_k = 0.0,
-                     double tip_c = 0.0) {
+                     const Vec<N>& p, TipForce&& force, double h,
+                     const Mat2& tip_stiffness = Mat2::Zero(),
+                     const Mat2& tip_damping = Mat2::Zero()) {
     const double gh = kGamma * h;
     // Stage 1: f(x) and the W matrix at x.
     fv_ = forwardDynamicsWithForce(model, data, x.q, x.dq, p, force);
@@ -48,10 +54,14 @@ class Ros2T {
     Keff_ = model.stiffness.asDiagonal();
     S_ = M_;
     S_.diagonal() += gh * model.damping + gh * gh * model.stiffness;
-    if (tip_k != 0.0 || tip_c != 0.0) {
-      const auto JtJ = (data.J_tip.transpose() * data.J_tip).eval();
-      Keff_.noalias() += tip_k * JtJ;
-      S_.noalias() += (gh * tip_c + gh * gh * tip_k) * JtJ;
+    if (!tip_stiffness.isZero(0.0) || !tip_damping.isZero(0.0)) {
+      KJ_.noalias() = tip_stiffness * data.J_tip;
+      contact_.noalias() = data.J_tip.transpose() * KJ_;  // J^T K_tip J
+      Keff_ += contact_;
+      S_ += (gh * gh) * contact_;
+      KJ_.noalias() = tip_damping * data.J_tip;
+      contact_.noalias() = data.J_tip.transpose() * KJ_;  // J^T C_tip J
+      S_ += gh * contact_;
     }
     llt_.compute(S_);
     solveW(gh, k1q_, k1v_);
@@ -83,7 +93,8 @@ class Ros2T {
   }
 
   Vec<N> fq_, fv_, k1q_, k1v_, k2q_, k2v_, qs_, dqs_, rhs_;
-  Mat<N> M_, S_, Keff_;
+  Mat<N> M_, S_, Keff_, contact_;
+  Mat2N<N> KJ_;
   Eigen::LLT<Mat<N>> llt_;
 };
 

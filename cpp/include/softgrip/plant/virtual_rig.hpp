@@ -65,6 +65,8 @@ class VirtualRigT {
  private:
   void updatePressure(double h);
   Vec2 externalForce(double t) const;
+  /// Is the tip inside the obstacle at the current state? (R: base deflection rotation)
+  bool inContact(const Mat2& R) const;
   void sample();
 
   FingerModelT<N> truth_;

@@ -24,6 +24,9 @@ class InvalidRigConfig : public std::invalid_argument {
 /// outward unit normal `normal` (pointing into free space). Penalty contact on the fingertip:
 /// with penetration d = -normal.(tip - point) > 0 the tip feels
 ///   f = normal * max(0, stiffness d - damping normal.v_tip)       (pushes only, no friction).
+/// Longest automatic ROS2 step of the virtual rig [s].
+constexpr double kRos2MaxStep = 5e-4;
+
 struct ObstacleConfig {
   bool enabled = false;
   Vec2 point = Vec2(0.06, 0.0);    ///< a point on the surface [m] (default: wall at x = 60 mm)
@@ -71,9 +74,13 @@ struct VirtualRigConfig {
   /// Integrator of the true finger: Rk4 (default: 4th order, the reference truth) or Ros2
   /// (L-stable, one step per ms: ~30x faster for n = 2, and the only practical one for
   /// fingers of many segments, whose RK4 needs hundreds of sub-steps).
-  Method integrator = Method::Rk4;
+  /// Plant integrator. ROS2 (default): the model layer's L-stable W-method, with the wall's
+  /// stiffness in its W matrix during contact; against a 40-sub-step RK4 it is within
+  /// ~1e-4 rad in free motion and ~6e-4 rad through contact events at 2 steps per ms, below
+  /// the filtered flex noise, at a tenth of RK4's cost. RK4: the 4th-order reference.
+  Method integrator = Method::Ros2;
   int substeps = 0;                ///< sub-steps per sample; 0 = automatic (RK4: rk4Substeps
-                                   ///< with the contact; ROS2: steps of at most 1 ms)
+                                   ///< with the contact; ROS2: steps of at most kRos2MaxStep)
 
   double period() const { return 1.0 / sample_rate; }
   /// Time constant of chamber i (0-based).
