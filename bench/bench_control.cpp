@@ -88,10 +88,10 @@ int main() {
   for (ControllerT<2>* c : {static_cast<ControllerT<2>*>(&pid), static_cast<ControllerT<2>*>(&ada)}) {
     double e = 0.0;
     const double t_free = closedLoopMilliseconds(rig_free, *c, ref, 5, &e);
-    std::printf("  %-16s virtual rig, free        %7.1f ms  (%d RK4 sub-steps/period, %5.0fx real time)\n",
+    std::printf("  %-16s virtual rig, free        %7.1f ms  (%d ROS2 steps/period, %5.0fx real time)\n",
                 c->name().c_str(), t_free, rig_free.substeps(), 20000.0 / t_free);
     const double t_con = closedLoopMilliseconds(rig_con, *c, ref, 5);
-    std::printf("  %-16s virtual rig, obstacle    %7.1f ms  (%d RK4 sub-steps/period)\n",
+    std::printf("  %-16s virtual rig, obstacle    %7.1f ms  (%d ROS2 steps/period)\n",
                 c->name().c_str(), t_con, rig_con.substeps());
     const double t_ideal = closedLoopMilliseconds(ideal, *c, ref, 5);
     std::printf("  %-16s ideal rig                %7.1f ms  (%d RK4 sub-steps/period)\n",
