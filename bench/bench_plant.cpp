@@ -43,7 +43,7 @@ int main() {
       rig.advance();
     }
   }, 5);
-  std::printf("VirtualRig2::advance (1 ms, %d RK4 sub-steps): %.0f ns per sample, %.0fx real time\n",
+  std::printf("VirtualRig2::advance (1 ms, %d ROS2 steps): %.0f ns per sample, %.0fx real time\n",
               rig.substeps(), 1e9 * rig_s / samples, 1e-3 * samples / rig_s);
 
   cfg.obstacle.enabled = true;
@@ -57,6 +57,19 @@ int main() {
   }, 5);
   std::printf("VirtualRig2::advance with obstacle (%d sub-steps): %.0f ns per sample, %.0fx real time\n",
               rig_c.substeps(), 1e9 * rigc_s / samples, 1e-3 * samples / rigc_s);
+
+  VirtualRigConfig rk_cfg;
+  rk_cfg.integrator = Method::Rk4;  // the reference integrator, for the ratio
+  VirtualRig2 rig_rk(model, rk_cfg);
+  const double rk_s = medianSeconds([&] {
+    rig_rk.reset(Vec<2>::Zero());
+    for (int k = 0; k < samples; ++k) {
+      rig_rk.setCommand(P.row(k).transpose());
+      rig_rk.advance();
+    }
+  }, 3);
+  std::printf("VirtualRig2::advance, RK4 (%d sub-steps): %.0f ns per sample, %.0fx real time (%.1fx the ROS2 rig's time)\n",
+              rig_rk.substeps(), 1e9 * rk_s / samples, 1e-3 * samples / rk_s, rk_s / rig_s);
 
   const Vec<2> q0(0.3, 0.3), dq0 = Vec<2>::Zero();
   for (int ss : {1, 2}) {

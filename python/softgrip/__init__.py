@@ -3,11 +3,59 @@
 The heavy lifting is in the C++ core (``softgrip._core``); this package adds the Python
 conveniences: numpy in and out, named results, identification, experiments, plotting and the
 ``softgrip`` command line. Units are SI except pressure, which is in bar.
+
+Main entry points
+-----------------
+- :class:`Finger`, :func:`simulate`: the PCC model (thesis chapter 4) and open-loop runs.
+- :class:`VirtualRig`, :mod:`softgrip.protocols`, :class:`RigLog`: the simulated rig and its logs.
+- :func:`identify`, :func:`validate`: parameters with standard errors from rig logs.
+- :mod:`softgrip.control`, :mod:`softgrip.references`: PID and adaptive-sliding controllers,
+  references, :func:`simulate_closed_loop` (thesis chapter 5).
+- ``softgrip reproduce``: every implemented thesis experiment, as a Markdown report.
 """
 
-from ._core import Energy
+from . import control, references
+from ._core import Energy, VirtualRig, default_rig_config
+from .control import (
+    AdaptiveSlidingController,
+    ClosedLoopResult,
+    IdealRig,
+    PidController,
+    simulate_closed_loop,
+)
 from .finger import Finger
+from .identification import IdentificationResult, identify, load_parameters, save_parameters
+from .protocols import Protocol, multisine, ramp, run_on_rig, validation_sine
+from .riglog import RigLog, RigLogError
 from .simulate import Trajectory, simulate
+from .validation import ValidationResult, validate
 
-__all__ = ["Energy", "Finger", "Trajectory", "simulate"]
+__all__ = [
+    "AdaptiveSlidingController",
+    "ClosedLoopResult",
+    "Energy",
+    "Finger",
+    "IdealRig",
+    "IdentificationResult",
+    "PidController",
+    "Protocol",
+    "RigLog",
+    "RigLogError",
+    "Trajectory",
+    "ValidationResult",
+    "VirtualRig",
+    "control",
+    "default_rig_config",
+    "identify",
+    "load_parameters",
+    "multisine",
+    "ramp",
+    "references",
+    "run_on_rig",
+    "save_parameters",
+    "simulate",
+    "simulate_closed_loop",
+    "validate",
+    "validation_sine",
+]
 __version__ = "0.1.0"

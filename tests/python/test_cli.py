@@ -102,3 +102,15 @@ def test_identify_reads_a_log_with_only_t_p_q(ramp_log, tmp_path, capsys):
     assert path.read_text().splitlines()[0] == "t,p_1,q_1,p_2,q_2"
     assert cli.main(["identify", str(path), "--no-refine"]) == 0
     assert "K_2" in capsys.readouterr().out
+
+
+def test_rig_executables_are_on_the_path_after_install():
+    import shutil
+    import subprocess
+
+    for name in ("softgrip-rig", "softgrip-virtual-rig"):
+        exe = shutil.which(name)
+        assert exe is not None, f"{name} is not on PATH"
+        run = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=30)
+        assert run.returncode == 0, run.stderr
+        assert "--config" in run.stdout + run.stderr
