@@ -1,25 +1,11 @@
 #include "rig_setup.hpp"
 
+#include "softgrip/control/constant_pressure_controller.hpp"
 #include "softgrip/control/controller_factory.hpp"
 
 namespace softgrip::apps {
 
 namespace {
-class ConstantController final : public ControllerT<2> {
- public:
-  explicit ConstantController(const Vec2& p) : p_(p) {}
-  void reset(const MeasurementT<2>&) override {}
-  const Vec<2>& step(double, const MeasurementT<2>&, const ReferenceT<2>&) override { return p_; }
-  ControllerFault fault() const override { return ControllerFault::Ok; }
-  std::string name() const override { return "constant"; }
-  const SignalSet& signals() const override { return signals_; }
-  int n() const override { return 2; }
-
- private:
-  Vec2 p_;
-  SignalSet signals_;
-};
-
 Eigen::VectorXd dyn(const Vec2& v) { return Eigen::VectorXd(v); }
 }  // namespace
 
@@ -29,7 +15,7 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
   est.mass *= c.controller.estimate_scale;
   est.stiffness *= c.controller.estimate_scale;
   est.damping *= c.controller.estimate_scale;
-  if (name == "constant") return std::make_unique<ConstantController>(c.controller.constant_p);
+  if (name == "constant") return std::make_unique<ConstantPressureController2>(c.controller.constant_p);
   if (name != "adaptive" && name != "adaptive_sliding" && name != "pid")
     throw ConfigError("--controller " + name + ": expected adaptive (adaptive_sliding), pid or constant");
   AdaptiveSlidingGains a;

@@ -1,5 +1,7 @@
 #include "softgrip/io/board_emulator.hpp"
 
+#include "softgrip/rt/monotonic_clock.hpp"
+
 #include <time.h>
 
 #include <cerrno>
@@ -11,16 +13,6 @@
 namespace softgrip::io {
 
 namespace {
-std::int64_t nowNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-void sleepUntil(std::int64_t t) {
-  timespec ts{static_cast<time_t>(t / 1000000000), static_cast<long>(t % 1000000000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
 void event(std::FILE* f, const char* name, std::int64_t t) {
   if (f == nullptr) return;
   std::fprintf(f, "event %s t_mono_ns=%lld\n", name, static_cast<long long>(t));
@@ -102,7 +94,7 @@ void BoardEmulator::run(const std::atomic<bool>& stop, double max_s, std::FILE* 
     // The host closed the link: a board vents when its host disappears.
     vented_ = true;
     plant_.vent();
-    event(events, "link_closed_vent", nowNs());
+    event(events, "link_closed_vent", rt::monotonicNs());
   }
   if (events != nullptr)
     std::fprintf(events, "stats frames_sent=%llu corrupted=%llu dropped=%llu commands=%llu\n",
@@ -114,21 +106,21 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
   const double dt = period * 1e-9;
   const FaultInjection& fi = cfg_.faults;
-  const std::int64_t t0 = nowNs();
+  const std::int64_t t0 = rt::monotonicNs();
   std::int64_t deadline = t0;
   Message m;
   bool stopped_streaming = false, paused = false, faulted = false;
   std::int64_t ticks = 0;
   while (!stop.load(std::memory_order_relaxed)) {
     if (!streaming_) {  // idle: wait for a Hello
-      if (link_.receive(m, std::chrono::milliseconds(10)) == RecvStatus::Message) handle(m, nowNs(), events);
-      deadline = nowNs();
-      if (max_s > 0 && (nowNs() - t0) * 1e-9 > max_s) break;
+      if (link_.receive(m, std::chrono::milliseconds(10)) == RecvStatus::Message) handle(m, rt::monotonicNs(), events);
+      deadline = rt::monotonicNs();
+      if (max_s > 0 && (rt::monotonicNs() - t0) * 1e-9 > max_s) break;
       continue;
     }
-    sleepUntil(deadline);
+    rt::sleepUntilNs(deadline);
     deadline += period;
-    const std::int64_t now = nowNs();
+    const std::int64_t now = rt::monotonicNs();
     if (max_s > 0 && (now - t0) * 1e-9 > max_s) break;
     while (link_.receive(m, std::chrono::nanoseconds(0)) == RecvStatus::Message) handle(m, now, events);
 

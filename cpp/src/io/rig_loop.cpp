@@ -1,5 +1,7 @@
 #include "softgrip/rt/rig_loop.hpp"
 
+#include "softgrip/rt/monotonic_clock.hpp"
+
 #include <time.h>
 
 #include <cmath>
@@ -10,19 +12,6 @@
 #include "softgrip/rt/watchdog.hpp"
 
 namespace softgrip::rt {
-
-namespace {
-std::int64_t nowNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-void sleepUntil(std::int64_t t_ns) {
-  timespec ts{static_cast<time_t>(t_ns / 1000000000), static_cast<long>(t_ns % 1000000000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
-}  // namespace
 
 const char* faultName(Fault f) {
   switch (f) {
@@ -92,12 +81,12 @@ void RigLoop::vent() {
   }
   if (sent) {
     summary_.vent_sent = true;
-    if (fault_ns_ != 0) summary_.vent_after_fault_ms = (nowNs() - fault_ns_) / 1e6;
+    if (fault_ns_ != 0) summary_.vent_after_fault_ms = (monotonicNs() - fault_ns_) / 1e6;
   }
-  const std::int64_t until = nowNs() + 100000000;
+  const std::int64_t until = monotonicNs() + 100000000;
   io::Message m;
   try {
-    while (!summary_.vent_confirmed && nowNs() < until) {
+    while (!summary_.vent_confirmed && monotonicNs() < until) {
       if (link_.receive(m, std::chrono::milliseconds(5)) != io::RecvStatus::Message) continue;
       if (const auto* f = std::get_if<io::SensorFrame>(&m.payload))
         summary_.vent_confirmed = (f->status & io::kValvesVented) != 0;
@@ -107,14 +96,14 @@ void RigLoop::vent() {
 }
 
 bool RigLoop::handshake(const std::atomic<bool>& stop) {
-  const std::int64_t t_end = nowNs() + static_cast<std::int64_t>(cfg_.handshake_timeout_s * 1e9);
+  const std::int64_t t_end = monotonicNs() + static_cast<std::int64_t>(cfg_.handshake_timeout_s * 1e9);
   std::int64_t next_hello = 0;
   io::Message m;
-  while (nowNs() < t_end) {
+  while (monotonicNs() < t_end) {
     if (stop.load()) return false;
-    if (nowNs() >= next_hello) {
+    if (monotonicNs() >= next_hello) {
       link_.send(io::Message{tx_seq_++, io::Hello{}});
-      next_hello = nowNs() + 50000000;  // repeat every 50 ms: the first may be lost
+      next_hello = monotonicNs() + 50000000;  // repeat every 50 ms: the first may be lost
     }
     const io::RecvStatus r = link_.receive(m, std::chrono::milliseconds(10));
     if (r == io::RecvStatus::ForeignVersion)
@@ -216,7 +205,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
   ref.dq.setZero();
   ref.ddq.setZero();
 
-  const std::int64_t t_start = nowNs();
+  const std::int64_t t_start = monotonicNs();
   watchdog.arm(t_start);
   std::int64_t deadline = t_start;
   bool controller_started = false;
@@ -226,8 +215,8 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
   for (;;) {
     if (stop.load(std::memory_order_relaxed)) break;
     if (n_periods >= 0 && deadline - t_start >= n_periods * period) break;
-    sleepUntil(deadline);
-    const std::int64_t wake = nowNs();
+    sleepUntilNs(deadline);
+    const std::int64_t wake = monotonicNs();
     timing_.addLatency(wake - deadline);
 
     // 1. Everything the board sent since the last period; the newest sensor frame wins.
@@ -258,7 +247,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
       }
     }
     if (summary_.fault != Fault::None) {
-      fault_ns_ = nowNs();
+      fault_ns_ = monotonicNs();
       summary_.fault_message = why;
       break;
     }
@@ -290,13 +279,13 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
       if ((last.status & io::kValvesVented) && controller_started) {
         // The board vented on its own (its command watchdog fired: our commands stopped
         // reaching it). Commanding on would be blind: stop.
-        fault_ns_ = nowNs();
+        fault_ns_ = monotonicNs();
         summary_.fault = Fault::Protocol;
         summary_.fault_message = "the board reports it vented on its own (its command watchdog fired)";
         break;
       }
       if (last.status & io::kReadingInvalid) {
-        fault_ns_ = nowNs();
+        fault_ns_ = monotonicNs();
         summary_.fault = Fault::Sensor;
         summary_.fault_message = "board flagged a reading invalid (non-finite sensor value)";
         break;
@@ -306,7 +295,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
         m.p[i] = seg[i].pressure.toUnits(last.pressure[seg[i].pressure.channel]);
       }
       if (!supervisor.readingOk(m.q, m.p, why, sizeof(why))) {
-        fault_ns_ = nowNs();
+        fault_ns_ = monotonicNs();
         summary_.fault = Fault::Sensor;
         summary_.fault_message = why;
         break;
@@ -334,7 +323,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
       reference(m.t, ref);
       const Vec2& u_ctrl = controller.step(dt, m, ref);
       if (controller.fault() != ControllerFault::Ok) {
-        fault_ns_ = nowNs();
+        fault_ns_ = monotonicNs();
         summary_.fault = Fault::Sensor;
         std::snprintf(why, sizeof(why), "controller reported fault: %s", toString(controller.fault()));
         summary_.fault_message = why;
@@ -347,7 +336,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
     io::ValveCommand cmd;
     for (int i = 0; i < 2; ++i) cmd.valve[seg[i].valve.channel] = seg[i].valve.toCounts(u[i]);
     link_.send(io::Message{tx_seq_++, cmd});
-    const std::int64_t done = nowNs();
+    const std::int64_t done = monotonicNs();
 
     // 6. Log row (lock-free; the logging thread writes it).
     LogRow row;

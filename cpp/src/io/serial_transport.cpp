@@ -1,5 +1,7 @@
 #include "softgrip/io/serial_transport.hpp"
 
+#include "softgrip/rt/monotonic_clock.hpp"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <termios.h>
@@ -19,11 +21,6 @@ std::string sysError(const std::string& what, const std::string& name) {
 int toMs(std::chrono::nanoseconds t) {
   if (t.count() <= 0) return 0;
   return static_cast<int>((t.count() + 999999) / 1000000);
-}
-std::int64_t nowNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 }  // namespace
 
@@ -97,7 +94,7 @@ SerialTransport::~SerialTransport() {
 
 bool SerialTransport::sendRaw(const std::uint8_t* data, std::size_t n) {
   std::size_t done = 0;
-  const std::int64_t give_up = nowNs() + 2000000;  // 2 ms: never stall the loop longer
+  const std::int64_t give_up = rt::monotonicNs() + 2000000;  // 2 ms: never stall the loop longer
   while (done < n) {
     const ssize_t w = ::write(fd_, data + done, n - done);
     if (w > 0) {
@@ -106,7 +103,7 @@ bool SerialTransport::sendRaw(const std::uint8_t* data, std::size_t n) {
     }
     if (w < 0 && errno == EINTR) continue;
     if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK) throw TransportError(sysError("write to", name_));
-    const std::int64_t left = give_up - nowNs();
+    const std::int64_t left = give_up - rt::monotonicNs();
     if (left <= 0) {
       ++extra_.tx_dropped;
       return false;
@@ -148,14 +145,14 @@ bool SerialTransport::fill(int timeout_ms) {
 }
 
 RecvStatus SerialTransport::receive(Message& out, std::chrono::nanoseconds timeout) {
-  const std::int64_t deadline = nowNs() + timeout.count();
+  const std::int64_t deadline = rt::monotonicNs() + timeout.count();
   for (;;) {
     while (rx_pos_ < rx_len_) {
       const auto r = decoder_.feed(rx_[rx_pos_++], out);
       if (r == FrameDecoder::Result::Message) return RecvStatus::Message;
       if (r == FrameDecoder::Result::ForeignVersion) return RecvStatus::ForeignVersion;
     }
-    const std::int64_t left = deadline - nowNs();
+    const std::int64_t left = deadline - rt::monotonicNs();
     if (!fill(left > 0 ? toMs(std::chrono::nanoseconds(left)) : 0)) {
       if (left <= 0) return RecvStatus::Timeout;
     }

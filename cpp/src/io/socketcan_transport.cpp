@@ -1,5 +1,7 @@
 #include "softgrip/io/socketcan_transport.hpp"
 
+#include "softgrip/rt/monotonic_clock.hpp"
+
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
@@ -15,14 +17,6 @@
 #include "softgrip/io/errors.hpp"
 
 namespace softgrip::io {
-
-namespace {
-std::int64_t nowNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-}  // namespace
 
 SocketCanTransport::SocketCanTransport(const std::string& interface) : interface_(interface) {
   if (interface.empty() || interface.size() >= IFNAMSIZ)
@@ -77,7 +71,7 @@ bool SocketCanTransport::send(const Message& m) {
 }
 
 RecvStatus SocketCanTransport::receive(Message& out, std::chrono::nanoseconds timeout) {
-  const std::int64_t deadline = nowNs() + timeout.count();
+  const std::int64_t deadline = rt::monotonicNs() + timeout.count();
   for (;;) {
     can_frame cf{};
     const ssize_t r = ::read(fd_, &cf, sizeof(cf));
@@ -102,7 +96,7 @@ RecvStatus SocketCanTransport::receive(Message& out, std::chrono::nanoseconds ti
     }
     if (r < 0 && errno != EAGAIN && errno != EINTR)
       throw TransportError("read from CAN interface '" + interface_ + "': " + std::strerror(errno));
-    const std::int64_t left = deadline - nowNs();
+    const std::int64_t left = deadline - rt::monotonicNs();
     if (left <= 0) return RecvStatus::Timeout;
     pollfd p{fd_, POLLIN, 0};
     ::poll(&p, 1, static_cast<int>((left + 999999) / 1000000));

@@ -1,31 +1,15 @@
 #include <gtest/gtest.h>
 
+#include "softgrip/control/constant_pressure_controller.hpp"
 #include "test_helpers.hpp"
 
 using namespace softgrip;
 
-namespace {
-// A controller that replays a fixed pressure: the closed loop then is an open-loop run.
-class ConstantPressure final : public ControllerT<2> {
- public:
-  explicit ConstantPressure(const Vec2& p) : p_(p) {}
-  void reset(const MeasurementT<2>&) override {}
-  const Vec2& step(double, const MeasurementT<2>&, const ReferenceT<2>&) override { return p_; }
-  ControllerFault fault() const override { return ControllerFault::Ok; }
-  std::string name() const override { return "constant"; }
-  const SignalSet& signals() const override { return signals_; }
-  int n() const override { return 2; }
-
- private:
-  Vec2 p_;
-  SignalSet signals_;
-};
-}  // namespace
 
 TEST(ClosedLoop, WithAConstantCommandMatchesTheOpenLoopSimulation) {
   const FingerModel2 truth = FingerModel2::thesis();
   IdealRig2 rig(truth);
-  ConstantPressure c(Vec2(0.8, 0.5));
+  ConstantPressureController2 c(Vec2(0.8, 0.5));
   SinusoidReference2 ref(Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), Vec2::Zero());
   const auto log = simulateClosedLoop<2>(rig, c, ref, 0.5, Vec2(0.1, 0.2));
   ASSERT_EQ(log.t.size(), 500);
