@@ -213,14 +213,23 @@ def test_signal_vents_flushes_the_log_and_exits_zero(tmp_path, link, sig):
 def test_killed_rig_is_vented_by_the_board_watchdog(tmp_path, link):
     """SIGKILL cannot be caught: the board's own command watchdog vents (50 ms)."""
     cfg = write_config(tmp_path, str(link), watchdog_ms="1000")
-    with VirtualRig(APPS, cfg, link) as vr:
-        proc = subprocess.Popen([str(APPS / "softgrip-rig"), "--config", str(cfg), "--controller", "constant"],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(0.6)
-        proc.kill()
-        killed = time.monotonic_ns()
-        proc.wait()
-        time.sleep(0.2)
+    for attempt in range(3):
+        with VirtualRig(APPS, cfg, link) as vr:
+            proc = subprocess.Popen([str(APPS / "softgrip-rig"), "--config", str(cfg), "--controller", "constant"],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            time.sleep(0.6)
+            exited_early = proc.poll() is not None
+            proc.kill()
+            killed = time.monotonic_ns()
+            _, err = proc.communicate()
+            time.sleep(0.2)
+        if not exited_early:
+            break
+        # A host stall longer than the board's 50 ms command timeout made the board vent on
+        # its own and the rig stop with a fault before the kill: not the case under test.
+        print(f"attempt {attempt}: the rig stopped before SIGKILL ({err.strip()[-200:]}), again")
+    else:
+        pytest.fail("three attempts spoilt by host stalls")
     vent = vr.event("command_timeout_vent")
     assert vent is not None, vr.lines
     assert vr.event("vent_received") is None
