@@ -227,6 +227,7 @@ RigConfig loadRigConfig(const std::string& path) {
     c.controller.Lambda = a.pair("Lambda", c.controller.Lambda, 0.0);
     c.controller.Ld = a.number("Ld", c.controller.Ld, 0.0);
     c.controller.estimate_force = a.boolean("estimate_force", true);
+    c.controller.force_gain = a.pair("force_gain", c.controller.force_gain, 0.0);
     a.finish();
     Reader p = ct.sub("pid");
     c.controller.kp = p.pair("kp", c.controller.kp, 0.0);

@@ -26,6 +26,8 @@ struct ControllerConfig {
   Vec2 Kv = Vec2::Constant(0.002), Kp = Vec2::Constant(0.015), Lambda = Vec2::Constant(10.0);
   double Ld = 0.001;
   bool estimate_force = true;
+  /// Force adaptation gain P^-1 [N/m] of eq. 4-8 (the control layer's default; docs/control.md).
+  Vec2 force_gain = Vec2::Constant(3.0);
   Vec2 kp = Vec2::Constant(0.03), ki = Vec2::Constant(1.2), kd = Vec2(0.004, 0.0005);
   Vec2 constant_p = Vec2::Constant(0.5);
   double estimate_scale = 1.0;  ///< controller's model = scale * thesis parameters (mass, K, D)

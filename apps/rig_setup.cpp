@@ -38,12 +38,17 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
   a.Lambda = dyn(c.controller.Lambda);
   a.Ld = Eigen::VectorXd::Constant(1, c.controller.Ld);
   a.estimate_force = c.controller.estimate_force;
+  a.force_gain = dyn(c.controller.force_gain);
   a.p_max = p_max;
+  // The controller knows the supervisor's slope limit, so that its adaptation laws (and the
+  // PID integrator) hold while it binds instead of winding up (docs/control.md).
+  a.rate_limit = c.loop.rate_limit_bar_per_s;
   PidGains p;
   p.kp = dyn(c.controller.kp);
   p.ki = dyn(c.controller.ki);
   p.kd = dyn(c.controller.kd);
   p.p_max = p_max;
+  p.rate_limit = c.loop.rate_limit_bar_per_s;
   try {
     return softgrip::makeController<2>(name == "adaptive" ? "adaptive_sliding" : name, est, p, a);
   } catch (const std::invalid_argument& e) {

@@ -278,7 +278,7 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
 
   py::class_<PidHandle, ControllerHandle>(m, "PidController")
       .def(py::init([](py::handle alpha, py::handle kp, py::handle ki, py::handle kd,
-                       double cutoff, double p_max) {
+                       double cutoff, double p_max, double rate_limit) {
              Array aa = asArray(alpha, "alpha_hat");
              if (aa.ndim() != 1 || aa.shape(0) < 1)
                throw py::value_error("alpha_hat: expected shape (n,), got " + shapeOf(aa));
@@ -295,6 +295,7 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
              g.kd = gain(kd, "kd");
              g.velocity_cutoff_hz = cutoff;
              g.p_max = p_max;
+             g.rate_limit = rate_limit;
              const VectorXd a = vectorArg(alpha, n, "alpha_hat");
              PidHandle h;
              h.n = n;
@@ -307,7 +308,8 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
            }),
            py::arg("alpha_hat"), py::arg("kp") = 0.03, py::arg("ki") = 1.2,
            py::arg("kd") = std::vector<double>{0.004, 0.0005},
-           py::arg("velocity_cutoff_hz") = 20.0, py::arg("p_max") = 2.0);
+           py::arg("velocity_cutoff_hz") = 20.0, py::arg("p_max") = 2.0,
+           py::arg("rate_limit") = std::numeric_limits<double>::infinity());
 
   py::class_<AdaptiveHandle, ControllerHandle>(m, "AdaptiveSlidingController")
       .def(py::init([](const FingerHandle& est, py::dict kw) {
@@ -324,7 +326,7 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
                static const std::set<std::string> known = {
                    "Kv", "Kp", "Lambda", "Ld", "force_gain", "adapt_parameters", "estimate_force",
                    "force_limit", "theta_min", "theta_max", "theta_max_factor",
-                   "velocity_cutoff_hz", "p_max"};
+                   "velocity_cutoff_hz", "p_max", "rate_limit"};
                if (!known.count(k)) {
                  std::string list;
                  for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
@@ -341,6 +343,7 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
              if (kw.contains("theta_max_factor")) g.theta_max_factor = kw["theta_max_factor"].cast<double>();
              if (kw.contains("velocity_cutoff_hz")) g.velocity_cutoff_hz = kw["velocity_cutoff_hz"].cast<double>();
              if (kw.contains("p_max")) g.p_max = kw["p_max"].cast<double>();
+             if (kw.contains("rate_limit")) g.rate_limit = kw["rate_limit"].cast<double>();
              AdaptiveHandle h;
              h.n = est.n();
              translate([&] {

@@ -42,7 +42,7 @@ ADAPTIVE_GAINS = {"Kv": 0.002, "Kp": 0.015, "Ld": 0.001, "Lambda": 10.0, "force_
 
 
 def PidController(finger, *, kp=0.03, ki=1.2, kd=(0.004, 0.0005), velocity_cutoff_hz=20.0,
-                  p_max=2.0) -> Controller:
+                  p_max=2.0, rate_limit=float("inf")) -> Controller:
     """Per-segment PID on the bending angle, torque -> pressure through alpha_hat.
 
     Parameters
@@ -56,10 +56,14 @@ def PidController(finger, *, kp=0.03, ki=1.2, kd=(0.004, 0.0005), velocity_cutof
     p_max : float
         Upper pressure limit [bar]; commands are clipped to [0, p_max], the integrator holds
         while clipped.
+    rate_limit : float
+        Slope limit of the command [bar/s] (the rig supervisor's); the integrator also holds
+        while it binds. Default: none.
     """
     alpha = np.asarray(getattr(finger, "alpha", finger), dtype=float)
     return _core.PidController(alpha, kp=kp, ki=ki, kd=kd,
-                               velocity_cutoff_hz=velocity_cutoff_hz, p_max=p_max)
+                               velocity_cutoff_hz=velocity_cutoff_hz, p_max=p_max,
+                               rate_limit=rate_limit)
 
 
 def AdaptiveSlidingController(estimate, **gains) -> Controller:
@@ -74,7 +78,9 @@ def AdaptiveSlidingController(estimate, **gains) -> Controller:
         Kv [N m s/rad], Kp [N m/rad], Lambda [1/s] (number or (n,)), Ld (number or (3n,)),
         force_gain P^-1 [N/m] (number or (2,)), adapt_parameters, estimate_force (bool),
         force_limit [N], theta_min, theta_max (3n,), theta_max_factor, velocity_cutoff_hz
-        [Hz], p_max [bar]. Defaults: Table 4.1 and :data:`ADAPTIVE_GAINS`.
+        [Hz], p_max [bar], rate_limit [bar/s] (slope limit of the command, default none: set
+        it to the rig supervisor's so that adaptation holds while it binds). Defaults:
+        Table 4.1 and :data:`ADAPTIVE_GAINS`.
     """
     return _core.AdaptiveSlidingController(estimate, gains)
 

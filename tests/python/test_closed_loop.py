@@ -92,3 +92,27 @@ def test_mismatched_controller_and_rig_are_refused(finger):
     with pytest.raises(ValueError, match="controller"):
         control.simulate_closed_loop(_core.VirtualRig(finger), control.PidController(three,
                                      kd=0.001), references.thesis_pid(), 0.1)
+
+
+def _free_motion_rmse(finger, rig_config, duration=6.0, **gains):
+    """Free thesis reference from rest on the virtual rig, exact estimate (rig.toml's setup):
+    RMSE of the true angle for t >= 2 s, per segment [rad]."""
+    ctrl = control.AdaptiveSlidingController(finger, **gains)
+    rig = _core.VirtualRig(finger, {"seed": 1, **rig_config})
+    res = control.simulate_closed_loop(rig, ctrl, references.thesis_adaptive_free(), duration)
+    return res.rmse(2.0)
+
+
+def test_default_force_gain_keeps_a_margin_against_the_pneumatic_lag(finger):
+    # F_hat' = P^-1 J s acts on the bending error like a proportional gain J^T P^-1 J (plus
+    # an integral one), which the pneumatic lag (30/50 ms) limits: on this rig the loop
+    # limit-cycles (~6 Hz, RMSE ~0.35 rad) from P^-1 ~ 10 N/m at the nominal lag and ~7 N/m
+    # at 1.5x the lag (docs/control.md). The default must keep a factor 2 in gain and 1.5 in
+    # lag; the 50 N/m the rig apps were first measured with failed both.
+    lf = control.ADAPTIVE_GAINS["force_gain"]
+    nominal = _free_motion_rmse(finger, {}, force_gain=lf)
+    doubled = _free_motion_rmse(finger, {}, force_gain=2 * lf)
+    slower = _free_motion_rmse(finger, {"time_constant": [0.045, 0.075]}, force_gain=lf)
+    print("free-motion RMSE", nominal, "2x force gain", doubled, "1.5x lag", slower)
+    for rmse in (nominal, doubled, slower):
+        assert (rmse < 0.03).all(), rmse

@@ -75,6 +75,31 @@ def test_five_second_adaptive_run_tracks_like_the_offline_simulation(tmp_path, l
     assert vr.event("vent_received") is not None
 
 
+def test_offline_twin_with_the_force_estimate_tracks_like_the_closed_loop_simulator(tmp_path, link):
+    # The same controller (Table 4.1, force estimate on, exact estimate), reference, virtual
+    # rig and seed through the rig's signal path (calibration counts, the supervisor's 20 bar/s
+    # slope limit) and through simulate_closed_loop (neither). Before the controller knew the
+    # supervisor's slope limit, its adaptation laws integrated the torque the supervisor held
+    # back during the start from rest: F_hat wound up and the twin tracked 1.5x worse.
+    np = pytest.importorskip("numpy")
+    from softgrip import Finger, _core, control, references
+
+    cfg = write_config(tmp_path, str(link), estimate_force="true")
+    twin = run_rig(APPS, cfg, "--controller", "adaptive", "--reference", "free", "--duration", "5",
+                   "--offline", "--log", str(tmp_path / "offline.csv"))
+    assert twin.returncode == 0, twin.stderr
+    rmse_twin = tracking_rmse(read_log(tmp_path / "offline.csv"))
+    finger = Finger.thesis()
+    res = control.simulate_closed_loop(
+        _core.VirtualRig(finger, {"seed": 1, "flex_noise": 0.003, "pressure_noise": 0.005}),
+        control.AdaptiveSlidingController(finger), references.thesis_adaptive_free(), 5.0)
+    m = res.t >= 1.0
+    rmse_sim = np.sqrt(np.mean((res.q_meas[m] - res.qd[m]) ** 2, axis=0))
+    print(f"tracking RMSE offline twin {rmse_twin} rad, simulate_closed_loop {rmse_sim} rad")
+    assert (rmse_twin < 0.03).all(), rmse_twin  # no limit cycle (it had ~0.4 rad)
+    assert (rmse_twin <= 1.25 * rmse_sim).all(), (rmse_twin, rmse_sim)
+
+
 def run_fault(tmp_path, link, flags, expect_code, *, duration="3", attempts=5, stop_event="streaming_stopped",
               timely=None, **keys):
     """Runs until the expected fault; an attempt spoilt by a host stall is repeated."""

@@ -29,7 +29,7 @@ AdaptiveSlidingControllerT<N>::AdaptiveSlidingControllerT(const FingerModelT<N>&
                                                           const AdaptiveSlidingGains& g)
     : model_(estimate), data_(estimate), adapt_parameters_(g.adapt_parameters),
       estimate_force_(g.estimate_force), force_limit_(g.force_limit),
-      alloc_(estimate.alpha, g.p_max), filter_(estimate.n(), g.velocity_cutoff_hz),
+      alloc_(estimate.alpha, g.p_max, g.rate_limit), filter_(estimate.n(), g.velocity_cutoff_hz),
       signals_(adaptiveSignalNames(estimate.n())) {
   model_.validate();
   const int n = model_.n();
@@ -107,7 +107,7 @@ const Vec<N>& AdaptiveSlidingControllerT<N>::step(double dt, const MeasurementT<
   tau_.noalias() = Y * theta_hat_;                      // (4-7)
   tau_ -= Kv_.cwiseProduct(edq_) + Kp_.cwiseProduct(eq_);
   if (estimate_force_) tau_.noalias() -= data_.J_tip.transpose() * f_hat_;
-  const Vec<N>& p = alloc_.allocate(tau_);
+  const Vec<N>& p = alloc_.allocate(tau_, dt);
 
   // Anti-windup: s_i > 0 asks for less torque on segment i, s_i < 0 for more.
   for (Eigen::Index i = 0; i < s_.size(); ++i)

@@ -27,7 +27,7 @@ std::vector<std::string> pidSignalNames(int n) {
 
 template <int N>
 PidControllerT<N>::PidControllerT(const Vec<N>& alpha_hat, const PidGains& gains)
-    : alloc_(alpha_hat, gains.p_max),
+    : alloc_(alpha_hat, gains.p_max, gains.rate_limit),
       filter_(int(alpha_hat.size()), gains.velocity_cutoff_hz),
       signals_(pidSignalNames(int(alpha_hat.size()))) {
   const int n = int(alpha_hat.size());
@@ -61,7 +61,7 @@ const Vec<N>& PidControllerT<N>::step(double dt, const MeasurementT<N>& m,
   e_ = r.q - m.q;
   de_ = r.dq - dq_hat;
   tau_ = kp_.cwiseProduct(e_) + ki_.cwiseProduct(integral_) + kd_.cwiseProduct(de_);
-  const Vec<N>& p = alloc_.allocate(tau_);
+  const Vec<N>& p = alloc_.allocate(tau_, dt);
   // Conditional integration: hold where more integral would only deepen the clipping.
   for (Eigen::Index i = 0; i < e_.size(); ++i)
     if (!alloc_.blocks(i, e_[i])) integral_[i] += e_[i] * dt;

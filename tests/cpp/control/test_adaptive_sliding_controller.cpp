@@ -184,3 +184,32 @@ TEST(AdaptiveSlidingController, PublishesNamedSignals) {
   EXPECT_GE(c.signals().index("V_hat"), 0);
   EXPECT_EQ(c.signals().size(), int(c.signals().names().size()));
 }
+
+// The rig's supervisor limits every command's slope (20 bar/s). Before the controller knew
+// that limit, its adaptation laws integrated torque the supervisor never let through: from
+// rest, 0.8 rad below the reference, F_hat reached ~0.1 N in the first 50 ms, a spurious tip
+// force (free motion) that took ~20 s to decay. With the limit the command ramps at 20 bar/s
+// and theta_hat and F_hat hold while it binds; without it the same steps move both.
+TEST(AdaptiveSlidingController, AdaptationHoldsWhileTheRateLimitHoldsTheCommand) {
+  AdaptiveSlidingGains limited;
+  limited.rate_limit = 20.0;  // bar/s
+  AdaptiveSlidingController2 with(scaledEstimate(0.7), limited), without(scaledEstimate(0.7));
+  const Vec2 q = Vec2::Zero();
+  with.reset(measurement(0.0, q));
+  without.reset(measurement(0.0, q));
+  const ThetaVec<2> theta0 = with.thetaHat();
+  Vec2 last = Vec2::Zero();
+  for (int k = 0; k < 10; ++k) {  // 10 ms: 0.2 bar, below the ~0.4 bar both segments ask
+    const double t = 1e-3 * k;
+    const Vec2 p = with.step(1e-3, measurement(t, q), reference(Vec2(0.8, 0.8)));
+    EXPECT_LE((p - last).cwiseAbs().maxCoeff(), 20.0 * 1e-3 + 1e-12);
+    EXPECT_GT(p.minCoeff(), last.minCoeff());  // ramping up, never jumping
+    last = p;
+    const Vec2 p_free = without.step(1e-3, measurement(t, q), reference(Vec2(0.8, 0.8)));
+    EXPECT_LT(p.maxCoeff() - p_free.minCoeff(), 0.0);  // really held back
+  }
+  EXPECT_EQ(with.forceHat(), Vec2::Zero());
+  EXPECT_EQ(with.thetaHat(), theta0);
+  EXPECT_GT(without.forceHat().norm(), 1e-3);
+  EXPECT_GT((without.thetaHat() - theta0).norm(), 0.0);
+}

@@ -20,12 +20,15 @@
 //   damping >= 0 by default; upper bound a multiple of the initial estimate) and F_hat in
 //   |F_hat_j| <= force_limit, so noise cannot drive the estimates away (projection onto a box
 //   containing the true parameters never increases V);
-// - anti-windup: while segment i is clipped and s_i asks for more of the clipped direction,
+// - anti-windup: while segment i is clipped (to [0, p_max], or by the optional slope limit
+//   that the rig's supervisor also applies) and s_i asks for more of the clipped direction,
 //   s_i is zeroed in both adaptation laws (the estimates cannot learn from torque that was not
 //   applied);
 // - velocity: dq is the filtered derivative of the measured angle (the rig has none), or the
 //   measurement's dq when it has one.
 #pragma once
+
+#include <limits>
 
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
@@ -55,6 +58,10 @@ struct AdaptiveSlidingGains {
   double theta_max_factor = 5.0;
   double velocity_cutoff_hz = 20.0; ///< corner of the velocity filter [Hz]
   double p_max = 2.0;               ///< upper pressure limit [bar]
+  /// Slope limit of the command [bar/s]. Set it to the rig's safety.rate_limit_bar_per_s:
+  /// then the adaptation laws hold while it binds instead of learning from torque the
+  /// supervisor never let through (docs/control.md). Infinity: none (the default).
+  double rate_limit = std::numeric_limits<double>::infinity();
 };
 
 template <int N>

@@ -18,6 +18,8 @@
 // (N m per rad), converted to pressure by alpha_hat like every softgrip controller.
 #pragma once
 
+#include <limits>
+
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
 #include "softgrip/control/velocity_filter.hpp"
@@ -31,6 +33,9 @@ struct PidGains {
   Eigen::VectorXd kd = (Eigen::VectorXd(2) << 0.004, 0.0005).finished();  ///< [N m s/rad]
   double velocity_cutoff_hz = 20.0;  ///< corner of the derivative filter [Hz]
   double p_max = 2.0;                ///< upper pressure limit [bar]
+  /// Slope limit of the command [bar/s] (the rig's safety.rate_limit_bar_per_s), so that the
+  /// integrator holds while it binds; infinity: none (the default).
+  double rate_limit = std::numeric_limits<double>::infinity();
 };
 
 template <int N>
