@@ -189,7 +189,13 @@ def test_corrupt_frames_are_counted_and_rejected(tmp_path, link):
     assert corrupted - 5 <= rejected <= corrupted, (rejected, corrupted)
     assert 0.15 * (ok + rejected) < rejected < 0.25 * (ok + rejected)
     assert lost >= rejected - 5
-    assert len(log) >= 1300  # (a period skipped after a host stall has no row)
+    # one row per period run; periods a host stall made the loop skip have none, but together
+    # they cover the 1.5 s
+    (periods,) = summary_value(run.stdout, "periods run")
+    _, skipped = summary_value(run.stdout, "overruns")
+    assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
+    assert periods - 1 <= len(log) <= periods  # the period interrupted by the end may have none
+    assert periods + skipped >= 1495
 
 
 def test_dropped_frames_show_as_lost(tmp_path, link):

@@ -240,8 +240,7 @@ def run(out: Path, *, quick: bool = False, progress=None) -> ChapterReport:
         0.0 <= r["p_cmd_min"] and r["p_cmd_max"] <= 2.0 for r in rows)
     checks["no controller faults"] = all(r["faults"] == 0 for r in rows)
 
-    lines = [f"## Chapter 5 — {TITLE}", "",
-             f"Virtual rig defaults (noise, 30 Hz filter, ADC, pneumatic lag 30/50 ms, 20 bar/s, "
+    lines = [f"Virtual rig defaults (noise, 30 Hz filter, ADC, pneumatic lag 30/50 ms, 20 bar/s, "
              f"p_max 2 bar), controller estimates x{ESTIMATE_SCALE} of the true masses, "
              f"stiffness and damping, {duration:g} s at 1 kHz. Constrained: foam wall at "
              f"x = {OBSTACLE['point'][0] * 1e3:g} mm, {OBSTACLE['stiffness']:g} N/m. "

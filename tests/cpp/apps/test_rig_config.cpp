@@ -112,3 +112,11 @@ TEST(RigConfig, ReferenceArgumentsSetTheThesisReferences) {
   EXPECT_THROW(applyReferenceArg("sine:0.7,x,2", r), ConfigError);
   EXPECT_THROW(applyReferenceArg("zigzag", r), ConfigError);
 }
+
+TEST(RigConfig, ForceGainIsANonNegativeNumberOrPair) {
+  const std::string neg = errorWith(R"(force_gain = 3\.0)", "force_gain = -1.0");
+  EXPECT_NE(neg.find("controller.adaptive.force_gain"), std::string::npos) << neg;
+  const std::string text = errorWith(R"(force_gain = 3\.0)", "force_gain = \"high\"");
+  EXPECT_NE(text.find("controller.adaptive.force_gain"), std::string::npos) << text;
+  EXPECT_EQ(errorWith(R"(force_gain = 3\.0)", "force_gain = [2.0, 4.0]"), "");
+}
