@@ -6,7 +6,8 @@ from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
-from hypothesis import strategies as st
+
+import protocol_strategies
 
 cantools = pytest.importorskip("cantools")
 core_io = pytest.importorskip("softgrip._core").io
@@ -14,20 +15,7 @@ core_io = pytest.importorskip("softgrip._core").io
 DBC = Path(__file__).resolve().parents[2] / "docs" / "softgrip.dbc"
 db = cantools.database.load_file(str(DBC))
 
-u8, u16, u32 = (st.integers(0, 2**k - 1) for k in (8, 16, 32))
-c12 = st.lists(st.integers(0, 4095), min_size=4, max_size=4)
-messages = st.one_of(
-    st.fixed_dictionaries({"type": st.just("Hello"), "seq": u16, "version": u16, "flags": u16}),
-    st.fixed_dictionaries({"type": st.just("HelloAck"), "seq": u16, "version": u16, "n_flex": u8,
-                           "n_pressure": u8, "n_valves": u8, "sample_rate_hz": u16}),
-    st.fixed_dictionaries({"type": st.just("SensorFrame"), "seq": u16, "board_time_us": u32, "flex": c12,
-                           "pressure": c12, "status": u16}),
-    st.fixed_dictionaries({"type": st.just("ValveCommand"), "seq": u16, "valve": c12}),
-    st.fixed_dictionaries({"type": st.just("Vent"), "seq": u16}),
-    st.fixed_dictionaries({"type": st.just("Heartbeat"), "seq": u16, "time_us": u32, "state": st.integers(0, 3),
-                           "error_count": u8}),
-    st.fixed_dictionaries({"type": st.just("Error"), "seq": u16, "code": u16, "detail": u16}),
-)
+messages = protocol_strategies.messages(count_bits=12)
 
 
 def expected_signals(msg: dict) -> dict[str, dict[str, int]]:
