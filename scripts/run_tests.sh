@@ -9,5 +9,12 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSOFTGRIP_BUILD_TESTS=O
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
+# The wire-protocol decoder's 2 x 10^6-frame mutation test again, under AddressSanitizer and
+# UBSan (a separate build of the io layer only; ~1 min).
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSOFTGRIP_SANITIZE=ON \
+  -DSOFTGRIP_BUILD_TESTS=ON -DSOFTGRIP_BUILD_APPS=OFF -DSOFTGRIP_BUILD_BENCH=OFF
+cmake --build build-asan -j "$jobs" --target test_decoder_fuzz
+build-asan/tests/cpp/io/test_decoder_fuzz
+
 python -m pip install -q ".[test]"
 python -m pytest -q tests/python
