@@ -67,7 +67,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerT<2>& ctrl, const Reference
   ctrl.reset(m);
   ReferenceT<2> r = ref.make();
   Vec2 in_flight = Vec2::Zero();
-  rt::LogWriter w(log_path);
+  rt::LogWriter w(log_path, ctrl.signals().names());
   for (long k = 0; k < K; ++k) {
     sample(m);
     m.t = k * dt;
@@ -79,6 +79,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerT<2>& ctrl, const Reference
     row.t = m.t;
     for (int i = 0; i < 2; ++i) row.p_cmd[i] = u[i], row.p[i] = m.p[i], row.q[i] = m.q[i], row.qd[i] = r.q[i];
     row.seq = static_cast<std::uint16_t>(k);
+    rt::copySignals(ctrl.signals(), row);
     while (!w.push(row)) {
     }
     rig.setCommand(delay > 0 ? in_flight : applied);
@@ -150,7 +151,13 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     return fail(ExitCode::ConfigError, "config error", std::string(realtime.empty() ? "loop.realtime: " : "--realtime: ") + e.what());
   }
-  if (offline) return runOffline(cfg, *ctrl, *ref, duration, log_path, offline_delay);
+  if (offline) {
+    try {
+      return runOffline(cfg, *ctrl, *ref, duration, log_path, offline_delay);
+    } catch (const std::exception& e) {  // the log could not be opened (path, signals)
+      return fail(ExitCode::ConfigError, "log", e.what());
+    }
+  }
 
   // Real time first (mlockall also locks what is allocated below), then the link and log.
   try {
@@ -168,7 +175,7 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<rt::LogWriter> log;
   try {
-    log = std::make_unique<rt::LogWriter>(log_path);
+    log = std::make_unique<rt::LogWriter>(log_path, ctrl->signals().names());
   } catch (const std::exception& e) {
     return fail(ExitCode::ConfigError, "log", e.what());
   }

@@ -1,5 +1,6 @@
 #include "softgrip/rt/log_writer.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -7,17 +8,38 @@
 
 namespace softgrip::rt {
 
-const char* LogWriter::header() {
-  return "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
-         "board_time_us,seq\n";
+std::vector<std::string> LogWriter::signalColumns(const std::vector<std::string>& names) {
+  if (names.size() > static_cast<std::size_t>(kMaxLogSignals))
+    throw std::invalid_argument("the controller has " + std::to_string(names.size()) +
+                                " signals; the rig log carries at most " + std::to_string(kMaxLogSignals) +
+                                " (rt::kMaxLogSignals)");
+  std::vector<std::string> cols;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::string c = "ctrl_";
+    if (names[i].empty()) c += "signal_" + std::to_string(i + 1);
+    for (const char ch : names[i]) c += std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' ? ch : '_';
+    for (std::size_t j = 0; j < cols.size(); ++j)
+      if (cols[j] == c)
+        throw std::invalid_argument("controller signals " + std::to_string(j + 1) + " ('" + names[j] + "') and " +
+                                    std::to_string(i + 1) + " ('" + names[i] + "') both give the log column " + c);
+    cols.push_back(c);
+  }
+  return cols;
 }
 
-LogWriter::LogWriter(const std::string& path, std::size_t capacity_rows) : ring_(capacity_rows) {
+LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& signal_names,
+                     std::size_t capacity_rows)
+    : ring_(capacity_rows) {
+  header_ = "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
+            "board_time_us,seq";
+  for (const std::string& c : signalColumns(signal_names)) header_ += "," + c;
+  header_ += "\n";
+  signal_count_ = static_cast<int>(signal_names.size());
   if (!path.empty()) {
     file_ = std::fopen(path.c_str(), "w");
     if (file_ == nullptr) throw std::runtime_error("cannot create log " + path + ": " + std::strerror(errno));
     std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
-    std::fputs(header(), file_);
+    std::fputs(header_.c_str(), file_);
   }
   thread_ = std::thread([this] { threadMain(); });
 }
@@ -28,10 +50,13 @@ void LogWriter::drain() {
   LogRow r;
   while (ring_.pop(r)) {
     if (file_ != nullptr) {
-      std::fprintf(file_, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.1f,%.1f,%.1f,%u,%u,%u\n", r.t,
+      std::fprintf(file_, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.1f,%.1f,%.1f,%u,%u,%u", r.t,
                    r.p_cmd[0], r.p[0], r.q[0], r.p_cmd[1], r.p[1], r.q[1], r.qd[0], r.qd[1], r.latency_us,
                    r.exec_us, r.frame_age_us, static_cast<unsigned>(r.overrun), r.board_time_us,
                    static_cast<unsigned>(r.seq));
+      // signals span many decades (masses ~1e-2 kg, V_hat ~1e-6): significant digits, not decimals
+      for (int i = 0; i < signal_count_; ++i) std::fprintf(file_, ",%.9g", r.signal[i]);
+      std::fputc('\n', file_);
     }
     written_.fetch_add(1, std::memory_order_relaxed);
   }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 #include "softgrip/rt/supervisor.hpp"
 #include "softgrip/rt/watchdog.hpp"
@@ -123,6 +124,12 @@ bool RigLoop::handshake(const std::atomic<bool>& stop) {
 
 void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
                   const std::atomic<bool>& stop) {
+  // Before anything is sent: a log opened for other signals would mislabel its columns.
+  if (controller.signals().size() != log_.signalCount())
+    throw std::invalid_argument("the log was opened for " + std::to_string(log_.signalCount()) +
+                                " controller signals, controller '" + controller.name() + "' has " +
+                                std::to_string(controller.signals().size()) +
+                                ": open the LogWriter with controller.signals().names()");
   summary_ = RunSummary{};
   fault_ns_ = 0;
   handshake_done_ = false;
@@ -352,6 +359,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
     row.frame_age_us = (wake - last_frame_ns) / 1e3;
     row.board_time_us = last.board_time_us;
     row.seq = used_seq;
+    copySignals(controller.signals(), row);  // after the last step (held when stale)
     if (done - wake > summary_.exec_max_ns) summary_.exec_max_ns = done - wake;
 
     // 7. Next absolute deadline; a period that ends past it is an overrun, and deadlines

@@ -52,6 +52,25 @@ class ConstantController : public ControllerT<2> {
   long steps = 0;
 };
 
+/// Commands a constant pressure and exposes signals whose values a test can recompute
+/// from the log's own columns: the angles it saw (= the row's q_i), how many steps it ran
+/// (+1 in exactly the periods with a new sensor frame, i.e. a new seq) and the time it
+/// was given. One name needs sanitising for the CSV header ("t seen [s]").
+class SignalController : public ConstantController {
+ public:
+  explicit SignalController(double p) : ConstantController(p) {
+    signals_ = SignalSet({"q_seen_1", "q_seen_2", "steps", "t seen [s]"});
+  }
+  const Vec<2>& step(double dt, const MeasurementT<2>& m, const ReferenceT<2>& r) override {
+    const Vec<2>& u = ConstantController::step(dt, m, r);
+    signals_[0] = m.q[0];
+    signals_[1] = m.q[1];
+    signals_[2] = double(steps);
+    signals_[3] = m.t;
+    return u;
+  }
+};
+
 inline io::SegmentCalibration testSegment(int ch) {
   io::SegmentCalibration s;
   s.flex = {ch, 2048, 0.001, -1.0, 2.0};

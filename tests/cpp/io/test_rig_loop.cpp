@@ -6,6 +6,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 #include "loop_fixture.hpp"
 
@@ -27,9 +29,10 @@ static long runAndCountAllocations(double seconds, rt::RunSummary* out = nullptr
   PtyPair pty;
   BoardThread board(pty.master);
   auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-  rt::LogWriter log("");
+  // a controller with signals: copying them into each row must not allocate either
+  SignalController ctrl(0.5);
+  rt::LogWriter log("", ctrl.signals().names());
   rt::RigLoop loop(link, testLoopConfig(), log);
-  ConstantController ctrl(0.5);
   std::atomic<bool> stop{false};
   const rt::ReferenceFn ref = zeroReference;
   const long before = t_allocs;
@@ -75,13 +78,116 @@ TEST(RigLoop, RunsAtRateTracksTheBoardAndVentsAtTheEnd) {
     std::ifstream f(path);
     std::string line;
     std::getline(f, line);
-    EXPECT_EQ(line + "\n", rt::LogWriter::header());
+    EXPECT_EQ(line + "\n", log.header());
     long rows = 0;
     while (std::getline(f, line)) ++rows;
     EXPECT_EQ(rows, static_cast<long>(s.log_rows));
     EXPECT_GT(rows, 300);
     break;
   }
+}
+
+// Splits one CSV line (the log has no quoting).
+static std::vector<std::string> csvFields(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  return out;
+}
+
+TEST(LogWriter, HeaderHasOneSanitisedColumnPerControllerSignal) {
+  const rt::LogWriter log("", {"s_1", "V_hat", "t seen [s]", ""});
+  const std::vector<std::string> cols = csvFields(log.header().substr(0, log.header().size() - 1));
+  ASSERT_EQ(cols.size(), 15u + 4u);
+  EXPECT_EQ(cols[14], "seq");  // the fixed columns first, unchanged
+  EXPECT_EQ(cols[15], "ctrl_s_1");
+  EXPECT_EQ(cols[16], "ctrl_V_hat");
+  EXPECT_EQ(cols[17], "ctrl_t_seen__s_");
+  EXPECT_EQ(cols[18], "ctrl_signal_4");
+  EXPECT_EQ(log.signalCount(), 4);
+  EXPECT_EQ(rt::LogWriter("").header(),
+            "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
+            "board_time_us,seq\n");
+}
+
+TEST(LogWriter, RefusesMoreSignalsThanARowCarries) {
+  std::vector<std::string> names;
+  for (int i = 0; i <= rt::kMaxLogSignals; ++i) names.push_back("x" + std::to_string(i));
+  try {
+    rt::LogWriter log("", names);
+    FAIL() << "33 signals accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 32"), std::string::npos) << e.what();
+  }
+  names.pop_back();
+  EXPECT_EQ(rt::LogWriter("", names).signalCount(), rt::kMaxLogSignals);
+}
+
+TEST(LogWriter, RefusesSignalsThatGiveTheSameColumn) {
+  try {
+    rt::LogWriter log("", {"a b", "a_b"});
+    FAIL() << "duplicate column accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ctrl_a_b"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RigLoop, LogRowsCarryTheControllerSignalsOfTheirPeriod) {
+  PtyPair pty;
+  BoardThread board(pty.master);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  const std::string path = ::testing::TempDir() + "rig_loop_signals.csv";
+  SignalController ctrl(1.0);
+  rt::LogWriter log(path, ctrl.signals().names());
+  rt::RigLoop loop(link, testLoopConfig(), log);
+  std::atomic<bool> stop{false};
+  loop.run(ctrl, zeroReference, 0.3, stop);
+  ASSERT_EQ(loop.summary().fault, rt::Fault::None);
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  const std::vector<std::string> head = csvFields(line);
+  ASSERT_EQ(head.size(), 19u);
+  EXPECT_EQ(head[15], "ctrl_q_seen_1");
+  EXPECT_EQ(head[16], "ctrl_q_seen_2");
+  EXPECT_EQ(head[17], "ctrl_steps");
+  EXPECT_EQ(head[18], "ctrl_t_seen__s_");
+  long rows = 0;
+  double prev_steps = 0, prev_seq = -1, last_steps = 0;
+  while (std::getline(f, line)) {
+    const std::vector<std::string> v = csvFields(line);
+    ASSERT_EQ(v.size(), 19u) << line;
+    const double q1 = std::stod(v[3]), q2 = std::stod(v[6]), seq = std::stod(v[14]);
+    // the angles the controller saw are the ones logged from the measurement (%.6f there)
+    EXPECT_NEAR(std::stod(v[15]), q1, 1e-6) << line;
+    EXPECT_NEAR(std::stod(v[16]), q2, 1e-6) << line;
+    // one step per new sensor frame, none in a stale period (values held)
+    const double steps = std::stod(v[17]);
+    EXPECT_EQ(steps - prev_steps, seq != prev_seq ? 1.0 : 0.0) << "row " << rows << ": " << line;
+    prev_steps = steps, prev_seq = seq, last_steps = steps;
+    ++rows;
+  }
+  EXPECT_GT(rows, 200);
+  EXPECT_EQ(last_steps, double(ctrl.steps));
+}
+
+TEST(RigLoop, RefusesALogOpenedForOtherSignalsBeforeSendingAnything) {
+  PtyPair pty;
+  BoardThread board(pty.master);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  rt::LogWriter log("");  // opened for no signals
+  rt::RigLoop loop(link, testLoopConfig(), log);
+  SignalController ctrl(0.5);
+  std::atomic<bool> stop{false};
+  try {
+    loop.run(ctrl, zeroReference, 0.2, stop);
+    FAIL() << "mismatched log accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("has 4"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ctrl.steps, 0);
+  EXPECT_EQ(board.events().commands, 0u);
 }
 
 TEST(RigLoop, AllocationsDoNotGrowWithThePeriodsRun) {

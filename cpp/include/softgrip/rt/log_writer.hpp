@@ -1,6 +1,9 @@
 // The rig log (DESIGN.md section 6) written off the control thread: the loop pushes fixed-size
 // rows into a lock-free SPSC ring; a logging thread drains it every few milliseconds and
 // writes CSV. The file is opened before the loop starts, so a bad path fails early.
+// "Plus whatever else a controller logs": the controller's SignalSet values ride along in
+// each row (a fixed-size array, so the control thread copies, never allocates), one column
+// per signal, named `ctrl_<signal name>` in the header.
 #pragma once
 
 #include <atomic>
@@ -8,10 +11,16 @@
 #include <cstdio>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "softgrip/control/controller.hpp"
 #include "softgrip/rt/spsc_ring.hpp"
 
 namespace softgrip::rt {
+
+/// Most controller signals a log row carries (the adaptive-sliding controller has 15 for
+/// two segments, the PID 8). A controller with more is refused when the log is opened.
+inline constexpr int kMaxLogSignals = 32;
 
 /// One control period (SI units, pressure in bar, timing in microseconds).
 struct LogRow {
@@ -23,13 +32,26 @@ struct LogRow {
   std::uint32_t board_time_us = 0;
   std::uint16_t seq = 0;               ///< sequence number of the sensor frame used
   std::uint8_t overrun = 0;            ///< 1 if this period finished after the next deadline
+  /// The controller's SignalSet values after its last step (held in periods without one);
+  /// the first LogWriter::signalCount() entries are logged.
+  double signal[kMaxLogSignals] = {};
 };
+
+/// Copies a controller's signal values into a row (no allocation).
+inline void copySignals(const SignalSet& s, LogRow& row) {
+  const int n = s.size() < kMaxLogSignals ? s.size() : kMaxLogSignals;
+  for (int i = 0; i < n; ++i) row.signal[i] = s[i];
+}
 
 class LogWriter {
  public:
-  /// Opens `path` for writing (empty: rows are counted and discarded).
-  /// @throw std::runtime_error naming the path if it cannot be created.
-  LogWriter(const std::string& path, std::size_t capacity_rows = 1 << 16);
+  /// Opens `path` for writing (empty: rows are counted and discarded) and writes the header,
+  /// with one column per controller signal (`signal_names`: the controller's
+  /// `signals().names()`, see signalColumns()).
+  /// @throw std::runtime_error naming the path if it cannot be created;
+  ///        std::invalid_argument from signalColumns() (before the file is created).
+  explicit LogWriter(const std::string& path, const std::vector<std::string>& signal_names = {},
+                     std::size_t capacity_rows = 1 << 16);
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
@@ -45,13 +67,24 @@ class LogWriter {
   void close();
   std::uint64_t written() const { return written_.load(); }
   std::uint64_t dropped() const { return dropped_.load(); }
-  static const char* header();
+  /// The CSV header line (with its newline).
+  const std::string& header() const { return header_; }
+  /// Number of controller signal columns (RigLoop::run checks the controller has as many).
+  int signalCount() const { return signal_count_; }
+  /// Column names for controller signals: `ctrl_` + the name, every character other than
+  /// [A-Za-z0-9_] replaced by '_' (an empty name becomes `ctrl_signal_<i>`, 1-based), so the
+  /// header stays plain CSV and cannot collide with the fixed columns.
+  /// @throw std::invalid_argument if there are more than kMaxLogSignals names or two of
+  ///        them give the same column.
+  static std::vector<std::string> signalColumns(const std::vector<std::string>& names);
 
  private:
   void drain();
   void threadMain();
   SpscRing<LogRow> ring_;
   std::FILE* file_ = nullptr;
+  std::string header_;
+  int signal_count_ = 0;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> written_{0}, dropped_{0};

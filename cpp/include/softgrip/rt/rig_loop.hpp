@@ -60,6 +60,8 @@ class RigLoop {
   /// then vents. Every path out of run() - normal, stop, fault or exception - vents first.
   /// @throw io::VersionMismatch (refused to start), io::ProtocolError, io::TransportError,
   ///        io::WatchdogTimeout, io::SensorFault. summary() is valid afterwards either way.
+  ///        std::invalid_argument, before anything is sent, if the log was not opened for
+  ///        the controller's signals (LogWriter(path, controller.signals().names())).
   void run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
            const std::atomic<bool>& stop);
 
