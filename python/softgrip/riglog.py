@@ -3,7 +3,8 @@
 A log has one row per control period and a header row. Columns: ``t`` [s], then per segment
 i = 1..n ``p_cmd_i`` (commanded bar), ``p_i`` (measured bar), ``q_i`` (measured rad);
 optionally ``qd_i`` (reference rad), ``x_tip``, ``y_tip`` [m], ``fx``, ``fy`` [N] and anything
-else a controller logs (kept as is). Only ``t``, ``p_i`` and ``q_i`` are needed to identify.
+else a controller logs (kept as is; softgrip-rig names them ``ctrl_<signal>``). Only ``t``,
+``p_i`` and ``q_i`` are needed to identify.
 
 Bad files are refused with :class:`RigLogError`, whose message names the file, the line
 (1-based, the header is line 1) and the column (1-based, and its name): missing columns,

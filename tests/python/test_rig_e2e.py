@@ -13,7 +13,11 @@ import signal
 import subprocess
 import time
 
+import numpy as np
 import pytest
+
+import softgrip
+from softgrip.riglog import RigLog
 
 from rig_harness import (EXIT, VirtualRig, find_apps, read_log, run_rig, stall_mask, summary_value,
                          tracking_rmse, write_config)
@@ -73,6 +77,17 @@ def test_five_second_adaptive_run_tracks_like_the_offline_simulation(tmp_path, l
     assert len(log) <= periods <= len(log) + 5  # the first periods wait for the first frame
     assert "vent               sent, confirmed by the board" in run.stdout
     assert vr.event("vent_received") is not None
+    # "plus whatever else a controller logs": one ctrl_<name> column per controller signal,
+    # named as the controller (through the bindings) names them, in the rig log and in the
+    # offline twin's alike, read by the rig-log reader with the extra columns kept
+    names = softgrip.AdaptiveSlidingController(softgrip.Finger.thesis()).signal_names
+    assert {"s_1", "s_2", "V_hat", "fx_hat"} <= set(names)
+    for path in (tmp_path / "run.csv", tmp_path / "offline.csv"):
+        rl = RigLog.read_csv(path, require=["t", "p", "q"])
+        for nm in names:
+            col = rl.columns[f"ctrl_{nm}"]
+            assert col.shape == (len(rl),) and np.isfinite(col).all(), (path, nm)
+        assert np.ptp(rl.columns["ctrl_s_1"]) > 0  # the sliding variable moves
 
 
 def test_offline_twin_with_the_force_estimate_tracks_like_the_closed_loop_simulator(tmp_path, link):
