@@ -140,12 +140,13 @@ class ClosedLoopResult:
 
     def to_riglog(self) -> RigLog:
         """The run as a rig log (DESIGN.md section 6): measured q/p, commands, reference,
-        tip, tip force, the true angles (``q_true_i``) and every controller signal."""
+        tip, tip force, the true angles (``q_true_i``) and every controller signal as
+        ``ctrl_<name>``, the columns softgrip-rig writes for the same controller."""
         extra = {"x_tip": self.tip[:, 0], "y_tip": self.tip[:, 1],
                  "fx": self.f_tip[:, 0], "fy": self.f_tip[:, 1], "q_true": self.q,
                  "fault": self.fault.astype(float)}
         for name, v in self.signals.items():
-            extra[name] = v
+            extra["ctrl_" + name] = v
         if self.lyapunov is not None:
             extra["V"] = self.lyapunov
         log = RigLog.from_arrays(self.t, p=self.p_meas, q=self.q_meas, p_cmd=self.p_cmd,

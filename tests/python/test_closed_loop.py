@@ -39,7 +39,7 @@ def test_closed_loop_log_becomes_a_rig_log_that_round_trips(finger, tmp_path):
     np.testing.assert_allclose(back.q, res.q_meas)
     np.testing.assert_allclose(back.p_cmd, res.p_cmd)
     np.testing.assert_allclose(back.qd, res.qd)
-    assert "integral_1" in back.columns and "x_tip" in back.columns
+    assert "ctrl_integral_1" in back.columns and "x_tip" in back.columns  # as softgrip-rig names it
 
 
 def test_adaptive_beats_pid_in_constrained_motion_on_the_default_rig(finger):

@@ -51,7 +51,7 @@ class LogWriter {
   /// @throw std::runtime_error naming the path if it cannot be created;
   ///        std::invalid_argument from signalColumns() (before the file is created).
   explicit LogWriter(const std::string& path, const std::vector<std::string>& signal_names = {},
-                     std::size_t capacity_rows = 1 << 16);
+                     std::size_t capacity_rows = 1 << 14);  // 16 s at 1 kHz, ~6 MB locked
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
