@@ -140,7 +140,8 @@ def load_parameters(path: Union[str, Path], require_dynamics: bool = True) -> tu
     """Read a parameter JSON file; returns (Finger, the whole dict).
 
     With ``require_dynamics=False`` only lengths and masses are needed (a file of *known*
-    parameters for :func:`identify`); missing K, D, alpha are filled with placeholders.
+    parameters for :func:`identify`); missing K, D, alpha are set to 0 there, because
+    :func:`identify` estimates them and reads only lengths, masses and gravity from the file.
     Unknown keys are refused with their name.
     """
     path = Path(path)

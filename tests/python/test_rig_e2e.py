@@ -182,7 +182,9 @@ def test_out_of_range_reading_is_a_sensor_fault(tmp_path, link):
     assert run.returncode == EXIT["sensor"], run.stdout + run.stderr
     assert "SensorFault: segment 1 flex reading" in run.stderr and "outside" in run.stderr
     assert vr.event("vent_received") is not None
-    assert abs(log["t"][-1] - 0.3) < 0.01
+    # the log is intact up to the faulty frame, which the board sends at its time 0.3 s (loop
+    # time can drift from board time by the periods a host stall made the loop skip)
+    assert abs(log["board_time_us"][-1] * 1e-6 - 0.3) < 0.01
 
 
 def test_wrong_protocol_version_refuses_to_start(tmp_path, link):

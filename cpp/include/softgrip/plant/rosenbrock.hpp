@@ -10,7 +10,7 @@
 
 #include <stdexcept>
 
-#include "softgrip/model/ros2.hpp"
+#include "softgrip/model/simulate.hpp"
 
 namespace softgrip {
 
@@ -26,23 +26,19 @@ Eigen::MatrixXd simulateRosenbrock(const FingerModelT<N>& model, const Vec<N>& q
   if (pressure.cols() != n) throw std::invalid_argument("simulateRosenbrock: pressure must be (k, n)");
   if (!(dt > 0.0) || substeps < 1)
     throw std::invalid_argument("simulateRosenbrock: needs dt > 0 and substeps >= 1");
-  const double h = dt / substeps;
-  FingerDataT<N> data(model);
-  Ros2T<N> ros2(n);
-  FingerStateT<N> x{q0, dq0};
-  Vec<N> p(n);
-  const Vec2 no_force = Vec2::Zero();
-  Eigen::MatrixXd out(K, n);
-  if (K == 0) return out;
-  out.row(0) = x.q.transpose();
-  for (Eigen::Index k = 0; k + 1 < K; ++k) {
+  if (K == 0) return Eigen::MatrixXd(0, n);
+  // The model layer's open-loop simulator, one ROS2 step per sub-interval, each holding the
+  // pressure interpolated at the sub-interval's midpoint.
+  Eigen::MatrixXd held((K - 1) * substeps, n);
+  for (Eigen::Index k = 0; k + 1 < K; ++k)
     for (int s = 0; s < substeps; ++s) {
       const double u = (s + 0.5) / substeps;
-      p = (1.0 - u) * pressure.row(k).transpose() + u * pressure.row(k + 1).transpose();
-      ros2.step(model, data, x, p, no_force, h);
+      held.row(k * substeps + s) = (1.0 - u) * pressure.row(k) + u * pressure.row(k + 1);
     }
-    out.row(k + 1) = x.q.transpose();
-  }
+  const Trajectory tr = simulateOpenLoop<N>(model, q0, dq0, held, Eigen::MatrixXd(), dt / substeps,
+                                            1, Method::Ros2);
+  Eigen::MatrixXd out(K, n);
+  for (Eigen::Index k = 0; k < K; ++k) out.row(k) = tr.q.row(k * substeps);
   return out;
 }
 
