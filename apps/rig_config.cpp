@@ -211,6 +211,7 @@ RigConfig loadRigConfig(const std::string& path) {
   c.loop.watchdog_s = sf.number("watchdog_ms", 20.0, 0.1, 10000.0) * 1e-3;
   c.loop.handshake_timeout_s = sf.number("handshake_timeout_ms", 1000.0, 1.0, 60000.0) * 1e-3;
   c.loop.rate_limit_bar_per_s = sf.number("rate_limit_bar_per_s", 20.0, 1e-6);
+  c.loop.max_out_of_sequence = static_cast<int>(sf.integer("max_out_of_sequence", 10, 0, 1000000));
   sf.finish();
   if (c.loop.watchdog_s * c.loop.rate_hz < 2.0)
     throw ConfigError(path + ": safety.watchdog_ms: must be at least two loop periods");

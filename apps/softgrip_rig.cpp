@@ -194,7 +194,9 @@ int main(int argc, char** argv) {
   try {
     loop.run(*ctrl, reference, duration, g_stop);
   } catch (const io::VersionMismatch& e) {
-    code = fail(ExitCode::VersionMismatch, "VersionMismatch", std::string(e.what()) + "; refusing to start");
+    // before the first command: refused to start; during the run: a foreign frame, vented
+    code = fail(ExitCode::VersionMismatch, "VersionMismatch",
+                std::string(e.what()) + (loop.summary().periods > 0 ? " (a frame during the run); vented" : "; refusing to start"));
   } catch (const io::ProtocolError& e) {
     code = fail(ExitCode::ProtocolError, "ProtocolError", e.what());
   } catch (const io::TransportError& e) {

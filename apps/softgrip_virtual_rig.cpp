@@ -26,6 +26,10 @@ const char* kUsage =
     "usage: softgrip-virtual-rig --config rig.toml [--link PATH] [--duration S] [--realtime MODE]\n"
     "         [--stop-after S] [--corrupt FRACTION] [--drop FRACTION] [--pause-at S --pause-ms MS]\n"
     "         [--nan-at S] [--out-of-range-at S] [--version V] [--seed N]\n"
+    "         [--clock-step-at S --clock-step-ms MS] [--replay-at S [--replay-count N]]\n"
+    "         [--reorder-at S] [--duplicate-at S [--duplicate-count N]] [--freeze-at S]\n"
+    "         [--foreign-at S] [--heartbeat-ms MS] [--error-at S] [--reserved-status-at S]\n"
+    "         [--adc-overrun-at S [--adc-overrun-frames N]] [--self-vent-at S]\n"
     "Emulates the rig's board on a pty (its path is printed as 'pty <path>'); --link makes a\n"
     "symlink to it. Fault injection times are seconds after the handshake. See docs/rig.md.\n";
 
@@ -67,6 +71,21 @@ int main(int argc, char** argv) {
     else if (a == "--out-of-range-at") fi.out_of_range_at_s = number("--out-of-range-at", val());
     else if (a == "--version") fi.version = static_cast<int>(number("--version", val()));
     else if (a == "--seed") fi.seed = static_cast<std::uint32_t>(number("--seed", val()));
+    else if (a == "--clock-step-at") fi.clock_step_at_s = number("--clock-step-at", val());
+    else if (a == "--clock-step-ms") fi.clock_step_ms = number("--clock-step-ms", val());
+    else if (a == "--replay-at") fi.replay_at_s = number("--replay-at", val());
+    else if (a == "--replay-count") fi.replay_count = static_cast<int>(number("--replay-count", val()));
+    else if (a == "--reorder-at") fi.reorder_at_s = number("--reorder-at", val());
+    else if (a == "--duplicate-at") fi.duplicate_at_s = number("--duplicate-at", val());
+    else if (a == "--duplicate-count") fi.duplicate_count = static_cast<int>(number("--duplicate-count", val()));
+    else if (a == "--freeze-at") fi.freeze_at_s = number("--freeze-at", val());
+    else if (a == "--foreign-at") fi.foreign_at_s = number("--foreign-at", val());
+    else if (a == "--heartbeat-ms") fi.heartbeat_every_ms = number("--heartbeat-ms", val());
+    else if (a == "--error-at") fi.error_at_s = number("--error-at", val());
+    else if (a == "--reserved-status-at") fi.reserved_status_at_s = number("--reserved-status-at", val());
+    else if (a == "--adc-overrun-at") fi.adc_overrun_at_s = number("--adc-overrun-at", val());
+    else if (a == "--adc-overrun-frames") fi.adc_overrun_frames = static_cast<int>(number("--adc-overrun-frames", val()));
+    else if (a == "--self-vent-at") fi.self_vent_at_s = number("--self-vent-at", val());
     else if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
       return 0;
@@ -80,8 +99,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (fi.corrupt_fraction < 0 || fi.corrupt_fraction > 1 || fi.drop_fraction < 0 || fi.drop_fraction > 1 ||
-      fi.version < 0 || fi.version > 255) {
-    std::fprintf(stderr, "softgrip-virtual-rig: --corrupt/--drop must be in [0, 1], --version in [0, 255]\n");
+      fi.version < 0 || fi.version > 255 || fi.replay_count < 1 || fi.replay_count > 50 || fi.duplicate_count < 1 ||
+      fi.adc_overrun_frames < 1 || fi.heartbeat_every_ms < 0) {
+    std::fprintf(stderr, "softgrip-virtual-rig: --corrupt/--drop must be in [0, 1], --version in [0, 255], "
+                 "--replay-count in [1, 50], --duplicate-count and --adc-overrun-frames >= 1, --heartbeat-ms >= 0\n");
     return 2;
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);

@@ -20,6 +20,9 @@ from dataclasses import dataclass, field
 PROTOCOL_VERSION = 1
 HEADER = struct.Struct("<BBHB")  # version, type, seq, payload length
 MAX_PAYLOAD = 32
+# SensorFrame status bits defined in version 1 (ADC overrun, valves vented, reading invalid);
+# the others are reserved and must be 0.
+STATUS_DEFINED = 0x7
 
 # type code -> (name, struct of the payload, field names); counts are 4 x u16.
 LAYOUTS: dict[int, tuple[str, struct.Struct, tuple[str, ...]]] = {
@@ -129,6 +132,8 @@ def decode_packet(pkt: bytes) -> dict:
             msg[n] = values.pop(0)
     if name == "HelloAck" and payload[5] != 0:
         raise ProtocolError("bad field", "reserved byte")
+    if name == "SensorFrame" and msg["status"] & ~STATUS_DEFINED:
+        raise ProtocolError("bad field", "reserved status bits")
     if name == "Heartbeat" and msg["state"] > 3:
         raise ProtocolError("bad field", "state")
     return msg

@@ -14,7 +14,8 @@ def messages(count_bits: int = 16):
         st.fixed_dictionaries({"type": st.just("HelloAck"), "seq": u16, "version": u16, "n_flex": u8,
                                "n_pressure": u8, "n_valves": u8, "sample_rate_hz": u16}),
         st.fixed_dictionaries({"type": st.just("SensorFrame"), "seq": u16, "board_time_us": u32,
-                               "flex": counts, "pressure": counts, "status": u16}),
+                               "flex": counts, "pressure": counts,
+                               "status": st.integers(0, 7)}),  # bits 3-15 reserved
         st.fixed_dictionaries({"type": st.just("ValveCommand"), "seq": u16, "valve": counts}),
         st.fixed_dictionaries({"type": st.just("Vent"), "seq": u16}),
         st.fixed_dictionaries({"type": st.just("Heartbeat"), "seq": u16, "time_us": u32,

@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 
 #include "softgrip/io/errors.hpp"
 #include "softgrip/io/frame_codec.hpp"
@@ -67,8 +68,31 @@ void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events
   }
 }
 
-void BoardEmulator::sendFrame(const SensorFrame& f) {
+void BoardEmulator::sendBytes(const std::uint8_t* frame, std::size_t n) {
+  link_.sendRaw(frame, n);
+  ++ev_.frames_sent;
+}
+
+void BoardEmulator::remember(const std::uint8_t* frame, std::size_t n) {
+  const std::size_t k = history_n_++ % kHistory;
+  std::memcpy(history_[k], frame, n);
+  history_len_[k] = n;
+}
+
+namespace {
+bool due(double at_s, double ts) { return at_s >= 0 && ts >= at_s; }
+}  // namespace
+
+void BoardEmulator::sendFrame(const SensorFrame& f, double ts, std::FILE* events) {
   const FaultInjection& fi = cfg_.faults;
+  const std::int64_t now = rt::monotonicNs();
+  if (due(fi.freeze_at_s, ts) && history_n_ > 0) {  // the same bytes again and again
+    if (!frozen_) event(events, "frozen", now);
+    frozen_ = true;
+    const std::size_t k = (history_n_ - 1) % kHistory;
+    sendBytes(history_[k], history_len_[k]);
+    return;
+  }
   std::uniform_real_distribution<double> u(0.0, 1.0);
   if (fi.drop_fraction > 0 && u(rng_) < fi.drop_fraction) {
     ++ev_.frames_dropped;
@@ -77,14 +101,65 @@ void BoardEmulator::sendFrame(const SensorFrame& f) {
   }
   std::uint8_t frame[kMaxFrame];
   const std::size_t n = encodeFrame(Message{seq_++, f}, frame, static_cast<std::uint8_t>(fi.version));
+  remember(frame, n);
   if (fi.corrupt_fraction > 0 && u(rng_) < fi.corrupt_fraction) {
     // change one byte of the body to another non-zero value (a line error, not a framing gap)
     const std::size_t i = std::uniform_int_distribution<std::size_t>(0, n - 2)(rng_);
     frame[i] = static_cast<std::uint8_t>(frame[i] == 0xFF ? 0x01 : frame[i] + 1);
     ++ev_.frames_corrupted;
   }
-  link_.sendRaw(frame, n);
-  ++ev_.frames_sent;
+  if (due(fi.reorder_at_s, ts) && !reordered_) {  // hold this one back, send it after the next
+    reordered_ = true;
+    std::memcpy(held_, frame, n);
+    held_len_ = n;
+    event(events, "reordered", now);
+    return;
+  }
+  sendBytes(frame, n);
+  if (held_len_ > 0) {
+    sendBytes(held_, held_len_);
+    held_len_ = 0;
+  }
+  if (due(fi.duplicate_at_s, ts) && !duplicated_) {
+    duplicated_ = true;
+    event(events, "duplicated", now);
+    for (int k = 0; k < fi.duplicate_count; ++k) sendBytes(frame, n);
+  }
+  if (due(fi.replay_at_s, ts) && !replayed_ && history_n_ > 50) {
+    replayed_ = true;
+    event(events, "replayed", now);
+    for (int k = 0; k < fi.replay_count; ++k) {
+      const std::size_t j = (history_n_ - 51 + static_cast<std::size_t>(k)) % kHistory;
+      sendBytes(history_[j], history_len_[j]);
+    }
+  }
+}
+
+void BoardEmulator::sendExtras(double ts, std::FILE* events) {
+  const FaultInjection& fi = cfg_.faults;
+  const std::int64_t now = rt::monotonicNs();
+  std::uint8_t frame[kMaxFrame];
+  if (fi.heartbeat_every_ms > 0 && ts >= next_heartbeat_s_) {
+    next_heartbeat_s_ = ts + fi.heartbeat_every_ms * 1e-3;
+    Heartbeat hb{static_cast<std::uint32_t>(ts * 1e6), BoardState::Streaming, 0};
+    link_.sendRaw(frame, encodeFrame(Message{seq_++, hb}, frame, static_cast<std::uint8_t>(fi.version)));
+  }
+  if (due(fi.error_at_s, ts) && !error_sent_) {
+    error_sent_ = true;
+    event(events, "error_sent", now);
+    link_.sendRaw(frame, encodeFrame(Message{seq_++, ErrorReport{0x0101, 1}}, frame,
+                                     static_cast<std::uint8_t>(fi.version)));
+  }
+  if (due(fi.foreign_at_s, ts) && !foreign_sent_) {
+    foreign_sent_ = true;
+    event(events, "foreign_version_sent", now);
+    link_.sendRaw(frame, encodeFrame(Message{seq_++, SensorFrame{}}, frame, 2));
+  }
+  if (due(fi.self_vent_at_s, ts) && !self_vented_) {
+    self_vented_ = vented_ = true;
+    plant_.vent();
+    event(events, "self_vent", now);
+  }
 }
 
 void BoardEmulator::run(const std::atomic<bool>& stop, double max_s, std::FILE* events) {
@@ -157,6 +232,17 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
     // Stamp with the simulated sampling instant (the plant advances exactly one period per
     // tick), not the wake-up time: a real board stamps its ADC's sampling clock.
     f.board_time_us = static_cast<std::uint32_t>(ticks * (period / 1000));
+    if (due(fi.clock_step_at_s, ts)) {
+      if (!clock_stepped_) event(events, "clock_stepped", now);
+      clock_stepped_ = true;
+      f.board_time_us += static_cast<std::uint32_t>(static_cast<std::int64_t>(std::llround(fi.clock_step_ms * 1e3)));
+    }
+    if (due(fi.reserved_status_at_s, ts)) f.status |= 1u << 3;
+    if (due(fi.adc_overrun_at_s, ts) && adc_overruns_left_ != 0) {
+      if (adc_overruns_left_ < 0) adc_overruns_left_ = fi.adc_overrun_frames;
+      --adc_overruns_left_;
+      f.status |= kAdcOverrun;
+    }
     const bool nan_now = fi.nan_at_s >= 0 && ts >= fi.nan_at_s;
     const bool oor_now = fi.out_of_range_at_s >= 0 && ts >= fi.out_of_range_at_s;
     if ((nan_now || oor_now) && !faulted) {
@@ -171,8 +257,9 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
       f.flex[s.flex.channel] = oor_now ? 65535 : (std::isfinite(q[i]) ? s.flex.toCounts(q[i]) : 65535);
       f.pressure[s.pressure.channel] = std::isfinite(p[i]) ? s.pressure.toCounts(p[i]) : 65535;
     }
+    sendExtras(ts, events);
     if (vented_) f.status |= kValvesVented;
-    sendFrame(f);
+    sendFrame(f, ts, events);
   }
 }
 

@@ -127,6 +127,7 @@ CanAssembler::Result CanAssembler::feed(const CanFrame& f, Message& out) {
       }
       partial_.board_time_us = getU32(d + 1);
       have_ = 0;
+      if (partial_.status & ~kStatusDefined) return reject();  // reserved status bits
       out.seq = unwrap(d[0]);
       out.payload = partial_;
       break;

@@ -83,6 +83,7 @@ bool decodePayload(std::uint8_t type, const std::uint8_t* p, std::size_t n, Payl
       getCounts(p + 4, m.flex);
       getCounts(p + 12, m.pressure);
       m.status = getU16(p + 20);
+      if (m.status & ~kStatusDefined) return false;  // reserved status bits must be zero
       out = m;
       return true;
     }

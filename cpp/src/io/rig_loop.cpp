@@ -4,13 +4,13 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
-#include "softgrip/rt/supervisor.hpp"
-#include "softgrip/rt/watchdog.hpp"
 
 namespace softgrip::rt {
 
@@ -52,6 +52,18 @@ std::string RunSummary::report() const {
                 fault == Fault::None ? "" : ": ", fault_message.c_str(),
                 vent_sent ? "sent" : "NOT sent", vent_sent ? (vent_confirmed ? ", confirmed by the board" : ", not confirmed by the board") : "");
   std::string s = buf;
+  const AdmissionCounts& a = admission;
+  std::snprintf(buf, sizeof(buf),
+                "out of sequence    %llu (duplicate %llu, reordered %llu, replayed %llu, board time not advancing %llu, "
+                "board time jump %llu)\n"
+                "adc overruns       %llu\n"
+                "dt refused         %llu\n",
+                static_cast<unsigned long long>(a.outOfSequence()), static_cast<unsigned long long>(a.duplicates),
+                static_cast<unsigned long long>(a.reordered), static_cast<unsigned long long>(a.replayed),
+                static_cast<unsigned long long>(a.time_not_advancing), static_cast<unsigned long long>(a.time_jumps),
+                static_cast<unsigned long long>(a.adc_overruns),
+                static_cast<unsigned long long>(controller_dt_refused));
+  s += buf;
   if (vent_after_fault_ms >= 0) {
     std::snprintf(buf, sizeof(buf), "vent after fault   %.2f ms\n", vent_after_fault_ms);
     s += buf;
@@ -59,11 +71,30 @@ std::string RunSummary::report() const {
   return s;
 }
 
-RigLoop::RigLoop(io::Transport& link, const RigLoopConfig& cfg, LogWriter& log)
-    : link_(link), cfg_(cfg), log_(log) {
+RigLoop::RigLoop(io::Transport& link, const RigLoopConfig& cfg, LogWriter& log, LoopClock* clock)
+    : link_(link),
+      cfg_(cfg),
+      log_(log),
+      clock_(clock != nullptr ? clock : &monotonic_),
+      supervisor_(cfg.segment, cfg.rate_limit_bar_per_s),
+      watchdog_(static_cast<std::int64_t>(cfg.watchdog_s * 1e9)),
+      admission_(0, 0) {
   for (int i = 0; i < 2; ++i) io::validate(cfg_.segment[i], "segment[" + std::to_string(i + 1) + "]");
   if (!(cfg_.rate_hz > 0 && cfg_.rate_hz <= 10000)) throw std::invalid_argument("loop.rate_hz: must be in (0, 10000]");
   if (!(cfg_.watchdog_s > 0)) throw std::invalid_argument("safety.watchdog_ms: must be > 0");
+  if (!(cfg_.rate_limit_bar_per_s > 0)) throw std::invalid_argument("safety.rate_limit_bar_per_s: must be > 0");
+  if (cfg_.max_out_of_sequence < 0) throw std::invalid_argument("safety.max_out_of_sequence: must be >= 0");
+}
+
+bool RigLoop::setFault(Fault f, std::int64_t t, const char* fmt, ...) {
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(why_, sizeof(why_), fmt, args);
+  va_end(args);
+  fault_ns_ = t;
+  summary_.fault = f;
+  summary_.fault_message = why_;  // the run ends here: allocating is fine now
+  return false;
 }
 
 void RigLoop::vent() {
@@ -82,12 +113,12 @@ void RigLoop::vent() {
   }
   if (sent) {
     summary_.vent_sent = true;
-    if (fault_ns_ != 0) summary_.vent_after_fault_ms = (monotonicNs() - fault_ns_) / 1e6;
+    if (fault_ns_ != 0) summary_.vent_after_fault_ms = (clock_->nowNs() - fault_ns_) / 1e6;
   }
-  const std::int64_t until = monotonicNs() + 100000000;
+  const std::int64_t until = clock_->nowNs() + 100000000;
   io::Message m;
   try {
-    while (!summary_.vent_confirmed && monotonicNs() < until) {
+    while (!summary_.vent_confirmed && clock_->nowNs() < until) {
       if (link_.receive(m, std::chrono::milliseconds(5)) != io::RecvStatus::Message) continue;
       if (const auto* f = std::get_if<io::SensorFrame>(&m.payload))
         summary_.vent_confirmed = (f->status & io::kValvesVented) != 0;
@@ -97,22 +128,26 @@ void RigLoop::vent() {
 }
 
 bool RigLoop::handshake(const std::atomic<bool>& stop) {
-  const std::int64_t t_end = monotonicNs() + static_cast<std::int64_t>(cfg_.handshake_timeout_s * 1e9);
+  const std::int64_t t_end = clock_->nowNs() + static_cast<std::int64_t>(cfg_.handshake_timeout_s * 1e9);
   std::int64_t next_hello = 0;
   io::Message m;
-  while (monotonicNs() < t_end) {
+  while (clock_->nowNs() < t_end) {
     if (stop.load()) return false;
-    if (monotonicNs() >= next_hello) {
+    if (clock_->nowNs() >= next_hello) {
       link_.send(io::Message{tx_seq_++, io::Hello{}});
-      next_hello = monotonicNs() + 50000000;  // repeat every 50 ms: the first may be lost
+      next_hello = clock_->nowNs() + 50000000;  // repeat every 50 ms: the first may be lost
     }
-    const io::RecvStatus r = link_.receive(m, std::chrono::milliseconds(10));
+    // 1 ms slices (and a signal ends a wait at once): a SIGINT is acted on within ~1 ms
+    const io::RecvStatus r = link_.receive(m, std::chrono::milliseconds(1));
     if (r == io::RecvStatus::ForeignVersion)
       throw io::VersionMismatch(io::kProtocolVersion, link_.stats().last_foreign_version);
     if (r != io::RecvStatus::Message) continue;
     if (const auto* a = std::get_if<io::HelloAck>(&m.payload)) {
       if (a->version != io::kProtocolVersion) throw io::VersionMismatch(io::kProtocolVersion, a->version);
+      board_rate_hz_ = a->sample_rate_hz;
       handshake_done_ = true;
+      admission_ = FrameAdmission(0, 0);  // (bounds set when the loop starts)
+      hello_ack_seq_ = m.seq;
       return true;
     }
     if (const auto* e = std::get_if<io::ErrorReport>(&m.payload))
@@ -137,7 +172,7 @@ void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, doub
     if (handshake(stop)) loop(controller, reference, duration_s, stop);
   } catch (const io::VersionMismatch& e) {
     summary_.fault = Fault::Version;
-    summary_.fault_message = e.what();
+    summary_.fault_message = std::string(e.what()) + "; refusing to start";
     vent();
     finishSummary();
     throw;
@@ -165,6 +200,7 @@ void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, doub
     case Fault::Watchdog: throw io::WatchdogTimeout(summary_.fault_message);
     case Fault::Sensor: throw io::SensorFault(summary_.fault_message);
     case Fault::Protocol: throw io::ProtocolError(summary_.fault_message);
+    case Fault::Version: throw io::VersionMismatch(io::kProtocolVersion, link_.stats().last_foreign_version);
     default: break;
   }
 }
@@ -175,6 +211,8 @@ void RigLoop::finishSummary() {
   summary_.frames_rejected = ls.frames_rejected;
   summary_.version_mismatches = ls.version_mismatches;
   summary_.tx_dropped = ls.tx_dropped;
+  summary_.admission = admission_.counts();
+  summary_.frames_lost = summary_.admission.lost;
   summary_.periods = timing_.count();
   summary_.overruns = timing_.overruns();
   summary_.jitter_median_ns = timing_.quantileNs(0.5);
@@ -182,200 +220,205 @@ void RigLoop::finishSummary() {
   summary_.jitter_max_ns = timing_.maxNs();
   summary_.log_rows = log_.written();
   summary_.log_dropped = log_.dropped();
+  summary_.commands_clamped = supervisor_.clampedCount();
+}
+
+// 1. Everything the board sent since the last period, each message judged by admission;
+// the newest admitted sensor frame wins.
+bool RigLoop::readBoard(std::int64_t wake, bool& fresh) {
+  fresh = false;
+  for (;;) {
+    const io::RecvStatus r = link_.receive(msg_, std::chrono::nanoseconds(0));
+    if (r == io::RecvStatus::Timeout) return true;
+    if (r == io::RecvStatus::ForeignVersion)
+      return setFault(Fault::Version, wake, "CRC-valid frame of protocol version %d during the run (softgrip-rig speaks v%d)",
+                      link_.stats().last_foreign_version, io::kProtocolVersion);
+    if (const auto* f = std::get_if<io::SensorFrame>(&msg_.payload)) {
+      if (admission_.sensorFrame(msg_.seq, f->board_time_us, (f->status & io::kAdcOverrun) != 0) ==
+          Admission::Admitted) {
+        frame_ = *f;
+        frame_seq_ = msg_.seq;
+        fresh = true;
+        ++summary_.frames_ok;
+      }
+    } else {
+      admission_.message(msg_.seq);  // heartbeats and errors share the board's one counter
+      if (const auto* e = std::get_if<io::ErrorReport>(&msg_.payload))
+        return setFault(Fault::Protocol, wake, "board reported error code %u detail %u", e->code, e->detail);
+    }
+    const AdmissionCounts& n = admission_.counts();
+    if (n.outOfSequence() > static_cast<std::uint64_t>(cfg_.max_out_of_sequence))
+      return setFault(Fault::Protocol, wake,
+                      "%llu board messages out of sequence (duplicate %llu, reordered %llu, replayed %llu, "
+                      "board time not advancing %llu, board time jump %llu): more than safety.max_out_of_sequence = %d",
+                      static_cast<unsigned long long>(n.outOfSequence()), static_cast<unsigned long long>(n.duplicates),
+                      static_cast<unsigned long long>(n.reordered), static_cast<unsigned long long>(n.replayed),
+                      static_cast<unsigned long long>(n.time_not_advancing),
+                      static_cast<unsigned long long>(n.time_jumps), cfg_.max_out_of_sequence);
+  }
+}
+
+// 3. Calibrate the new frame and judge it.
+bool RigLoop::judgeReading(std::int64_t now) {
+  if ((frame_.status & io::kValvesVented) && controller_started_)
+    // The board vented on its own (its command watchdog fired: our commands stopped
+    // reaching it). Commanding on would be blind: stop.
+    return setFault(Fault::Protocol, now, "the board reports it vented on its own (its command watchdog fired)");
+  if (frame_.status & io::kReadingInvalid)
+    return setFault(Fault::Sensor, now, "board flagged a reading invalid (non-finite sensor value)");
+  const io::SegmentCalibration* seg = cfg_.segment;
+  for (int i = 0; i < 2; ++i) {
+    m_.q[i] = seg[i].flex.toUnits(frame_.flex[seg[i].flex.channel]);
+    m_.p[i] = seg[i].pressure.toUnits(frame_.pressure[seg[i].pressure.channel]);
+  }
+  char why[200];
+  if (!supervisor_.readingOk(m_.q, m_.p, why, sizeof(why))) return setFault(Fault::Sensor, now, "%s", why);
+  return true;
+}
+
+// 4. The controller runs on the sensor's time base: once per admitted frame, with dt the
+// board time since the frame it last stepped on (its sampling interval; admission keeps it
+// at least half a board period). A dt beyond the watchdog (the host stalled longer than it
+// tolerates a silent board) is not stepped on: its output is held and the next frame steps
+// from this one.
+bool RigLoop::stepController(ControllerT<2>& controller, const ReferenceFn& reference, std::int64_t wake) {
+  double dt = period_ns_ * 1e-9;
+  if (!controller_started_) {
+    controller.reset(m_);
+    controller_started_ = true;
+    board_t0_us_ = frame_.board_time_us;
+    last_command_ns_ = wake - period_ns_;  // the first command may move one period's worth
+  } else {
+    const std::int64_t advance_us = static_cast<std::int32_t>(frame_.board_time_us - stepped_board_us_);
+    dt = advance_us * 1e-6;
+    if (advance_us * 1000 > watchdog_.timeoutNs()) {
+      ++summary_.controller_dt_refused;
+      stepped_board_us_ = frame_.board_time_us;
+      return true;
+    }
+  }
+  stepped_board_us_ = frame_.board_time_us;
+  m_.t = static_cast<std::uint32_t>(frame_.board_time_us - board_t0_us_) * 1e-6;
+  reference(m_.t, ref_);
+  u_ctrl_ = controller.step(dt, m_, ref_);
+  if (controller.fault() != ControllerFault::Ok)
+    return setFault(Fault::Sensor, clock_->nowNs(), "controller reported fault: %s", toString(controller.fault()));
+  return true;
+}
+
+// 5. Valve command, every period: the supervisor moves the command towards the controller's
+// newest output (clamped to [0, p_max]) by at most the slope limit times the host time since
+// the last command went out (at most the watchdog), so consecutive commands never differ by
+// more than the limit allows on the host's clock, whatever the board's frames say and
+// whether or not this period brought a new frame. It is re-sent in periods without a new
+// frame (which keeps the board's own command watchdog fed).
+void RigLoop::sendCommand(std::int64_t wake) {
+  const std::int64_t since = std::min(wake - last_command_ns_, watchdog_.timeoutNs());
+  u_ = supervisor_.command(u_ctrl_, since * 1e-9);
+  last_command_ns_ = wake;
+  io::ValveCommand cmd;
+  const io::SegmentCalibration* seg = cfg_.segment;
+  for (int i = 0; i < 2; ++i) cmd.valve[seg[i].valve.channel] = seg[i].valve.toCounts(u_[i]);
+  link_.send(io::Message{tx_seq_++, cmd});
+}
+
+// 6. Log row (lock-free; the logging thread writes it).
+void RigLoop::logPeriod(const ControllerT<2>& controller, std::int64_t wake, std::int64_t done) {
+  row_.t = (wake - t_start_) * 1e-9;
+  for (int i = 0; i < 2; ++i) {
+    row_.p_cmd[i] = u_[i];
+    row_.p[i] = m_.p[i];
+    row_.q[i] = m_.q[i];
+    row_.qd[i] = ref_.q[i];
+  }
+  row_.latency_us = (wake - deadline_) / 1e3;
+  row_.exec_us = (done - wake) / 1e3;
+  row_.frame_age_us = (wake - last_frame_ns_) / 1e3;
+  row_.board_time_us = frame_.board_time_us;
+  row_.seq = frame_seq_;
+  row_.overrun = 0;
+  copySignals(controller.signals(), row_);  // after the last step (held when stale)
+  if (done - wake > summary_.exec_max_ns) summary_.exec_max_ns = done - wake;
+}
+
+// 7. Next absolute deadline; a period that ends past it is an overrun, and deadlines
+// already missed are skipped rather than run back to back.
+void RigLoop::nextDeadline(std::int64_t done) {
+  deadline_ += period_ns_;
+  if (done > deadline_) {
+    timing_.addOverrun();
+    row_.overrun = 1;
+    while (deadline_ < done) {
+      deadline_ += period_ns_;
+      ++summary_.periods_skipped;
+    }
+  }
 }
 
 void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
                    const std::atomic<bool>& stop) {
-  const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
-  const double dt_nominal = period * 1e-9;  // controller dt for the first frame
+  period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
   // Duration is wall time: deadlines skipped after an overrun do not extend the run.
   const std::int64_t n_periods = duration_s > 0 ? static_cast<std::int64_t>(std::llround(duration_s * cfg_.rate_hz)) : -1;
-  Supervisor supervisor(cfg_.segment, cfg_.rate_limit_bar_per_s);
-  Watchdog watchdog(static_cast<std::int64_t>(cfg_.watchdog_s * 1e9));
-  const io::SegmentCalibration* seg = cfg_.segment;
+  supervisor_ = Supervisor(cfg_.segment, cfg_.rate_limit_bar_per_s);
+  // Admission: a frame's board time must advance by at least half a board sample period and
+  // at most the watchdog. The board's own sequence starts with its HelloAck.
+  const double board_rate = board_rate_hz_ > 0 ? board_rate_hz_ : cfg_.rate_hz;
+  admission_ = FrameAdmission(static_cast<std::uint32_t>(0.5e6 / board_rate),
+                              static_cast<std::uint32_t>(cfg_.watchdog_s * 1e6));
+  admission_.message(hello_ack_seq_);
+  m_.q.setZero();
+  m_.p.setZero();
+  m_.dq.setZero();
+  m_.has_dq = false;  // the controllers filter their own velocity from q
+  ref_.q.setZero();
+  ref_.dq.setZero();
+  ref_.ddq.setZero();
+  u_.setZero();
+  u_ctrl_.setZero();
+  have_frame_ = controller_started_ = false;
+  frame_ = io::SensorFrame{};
+  frame_seq_ = 0;
 
   // Wait for the first sensor frame (the board starts streaming after the handshake) so the
   // controller is reset from a real measurement; the watchdog covers this wait too.
-  MeasurementT<2> m;
-  m.q.setZero();
-  m.p.setZero();
-  m.dq.setZero();
-  m.has_dq = false;  // the controllers filter their own velocity from q
-  io::Message msg;
-  io::SensorFrame last{};
-  bool have_frame = false, seq_known = false;
-  std::uint16_t last_seq = 0, used_seq = 0;
-  std::int64_t last_frame_ns = 0;
-  char why[256] = {};
-  ReferenceT<2> ref;
-  ref.q.setZero();
-  ref.dq.setZero();
-  ref.ddq.setZero();
-
-  const std::int64_t t_start = monotonicNs();
-  watchdog.arm(t_start);
-  std::int64_t deadline = t_start;
-  bool controller_started = false;
-  std::uint32_t board_t0_us = 0, prev_board_us = 0;
-  Vec2 u = Vec2::Zero();
-
+  t_start_ = clock_->nowNs();
+  watchdog_.arm(t_start_);
+  deadline_ = t_start_;
+  last_frame_ns_ = t_start_;
   for (;;) {
     if (stop.load(std::memory_order_relaxed)) break;
-    if (n_periods >= 0 && deadline - t_start >= n_periods * period) break;
-    sleepUntilNs(deadline);
-    const std::int64_t wake = monotonicNs();
-    timing_.addLatency(wake - deadline);
+    if (n_periods >= 0 && deadline_ - t_start_ >= n_periods * period_ns_) break;
+    clock_->sleepUntilNs(deadline_);
+    const std::int64_t wake = clock_->nowNs();
+    timing_.addLatency(wake - deadline_);
 
-    // 1. Everything the board sent since the last period; the newest sensor frame wins.
     bool fresh = false;
-    for (;;) {
-      const io::RecvStatus r = link_.receive(msg, std::chrono::nanoseconds(0));
-      if (r == io::RecvStatus::Timeout) break;
-      if (r == io::RecvStatus::ForeignVersion) {
-        summary_.fault = Fault::Protocol;
-        std::snprintf(why, sizeof(why), "frame of protocol version %d received during the run",
-                      link_.stats().last_foreign_version);
-        break;
-      }
-      if (const auto* f = std::get_if<io::SensorFrame>(&msg.payload)) {
-        if (seq_known) {
-          const std::uint16_t gap = static_cast<std::uint16_t>(msg.seq - last_seq);
-          if (gap > 1 && gap < 0x8000) summary_.frames_lost += gap - 1u;
-        }
-        seq_known = true;
-        last_seq = msg.seq;
-        last = *f;
-        ++summary_.frames_ok;
-        fresh = true;
-      } else if (const auto* e = std::get_if<io::ErrorReport>(&msg.payload)) {
-        summary_.fault = Fault::Protocol;
-        std::snprintf(why, sizeof(why), "board reported error code %u detail %u", e->code, e->detail);
-        break;
-      }
-    }
-    if (summary_.fault != Fault::None) {
-      fault_ns_ = monotonicNs();
-      summary_.fault_message = why;
-      break;
-    }
+    if (!readBoard(wake, fresh)) break;
     if (fresh) {
-      watchdog.feed(wake);
-      last_frame_ns = wake;
-      have_frame = true;
-      used_seq = last_seq;
+      watchdog_.feed(wake);
+      last_frame_ns_ = wake;
+      have_frame_ = true;
     } else {
       ++summary_.stale_periods;
     }
-
-    // 2. Watchdog: no valid frame for too long -> vent.
-    if (watchdog.expired(wake)) {
-      fault_ns_ = wake;
-      summary_.fault = Fault::Watchdog;
-      std::snprintf(why, sizeof(why), "no valid sensor frame for %.1f ms (watchdog %.1f ms)",
-                    watchdog.sinceLastFeed(wake) / 1e6, cfg_.watchdog_s * 1e3);
-      summary_.fault_message = why;
+    // 2. Watchdog, on host time: no admitted frame for too long -> vent.
+    if (watchdog_.expired(wake)) {
+      setFault(Fault::Watchdog, wake, "no valid sensor frame for %.1f ms (watchdog %.1f ms)",
+               watchdog_.sinceLastFeed(wake) / 1e6, cfg_.watchdog_s * 1e3);
       break;
     }
-    if (!have_frame) {  // still waiting for the first frame: no command yet
-      deadline += period;
+    if (!have_frame_) {  // still waiting for the first frame: no command yet
+      deadline_ += period_ns_;
       continue;
     }
-
-    // 3. Calibrate and judge the reading.
-    if (fresh) {
-      if ((last.status & io::kValvesVented) && controller_started) {
-        // The board vented on its own (its command watchdog fired: our commands stopped
-        // reaching it). Commanding on would be blind: stop.
-        fault_ns_ = monotonicNs();
-        summary_.fault = Fault::Protocol;
-        summary_.fault_message = "the board reports it vented on its own (its command watchdog fired)";
-        break;
-      }
-      if (last.status & io::kReadingInvalid) {
-        fault_ns_ = monotonicNs();
-        summary_.fault = Fault::Sensor;
-        summary_.fault_message = "board flagged a reading invalid (non-finite sensor value)";
-        break;
-      }
-      for (int i = 0; i < 2; ++i) {
-        m.q[i] = seg[i].flex.toUnits(last.flex[seg[i].flex.channel]);
-        m.p[i] = seg[i].pressure.toUnits(last.pressure[seg[i].pressure.channel]);
-      }
-      if (!supervisor.readingOk(m.q, m.p, why, sizeof(why))) {
-        fault_ns_ = monotonicNs();
-        summary_.fault = Fault::Sensor;
-        summary_.fault_message = why;
-        break;
-      }
-    }
-    const double t = (wake - t_start) * 1e-9;
-
-    // 4. The controller runs on the sensor's time base: once per new frame, with dt from the
-    // board's timestamps (two free-running clocks drift, so a period may see no new frame
-    // or two; stepping on repeated samples would corrupt the controller's velocity
-    // estimate). Without a new frame the last command is held (and re-sent, which keeps
-    // the board's own command watchdog fed).
-    if (fresh) {
-      double dt = dt_nominal;
-      if (!controller_started) {
-        controller.reset(m);
-        controller_started = true;
-        board_t0_us = last.board_time_us;
-      } else {
-        dt = static_cast<std::uint32_t>(last.board_time_us - prev_board_us) * 1e-6;  // wraps
-        if (!(dt > 0.0)) dt = dt_nominal;  // a board that does not stamp its frames
-      }
-      prev_board_us = last.board_time_us;
-      m.t = static_cast<std::uint32_t>(last.board_time_us - board_t0_us) * 1e-6;
-      reference(m.t, ref);
-      const Vec2& u_ctrl = controller.step(dt, m, ref);
-      if (controller.fault() != ControllerFault::Ok) {
-        fault_ns_ = monotonicNs();
-        summary_.fault = Fault::Sensor;
-        std::snprintf(why, sizeof(why), "controller reported fault: %s", toString(controller.fault()));
-        summary_.fault_message = why;
-        break;
-      }
-      u = supervisor.command(u_ctrl, dt);
-    }
-
-    // 5. Valve command.
-    io::ValveCommand cmd;
-    for (int i = 0; i < 2; ++i) cmd.valve[seg[i].valve.channel] = seg[i].valve.toCounts(u[i]);
-    link_.send(io::Message{tx_seq_++, cmd});
-    const std::int64_t done = monotonicNs();
-
-    // 6. Log row (lock-free; the logging thread writes it).
-    LogRow row;
-    row.t = t;
-    for (int i = 0; i < 2; ++i) {
-      row.p_cmd[i] = u[i];
-      row.p[i] = m.p[i];
-      row.q[i] = m.q[i];
-      row.qd[i] = ref.q[i];
-    }
-    row.latency_us = (wake - deadline) / 1e3;
-    row.exec_us = (done - wake) / 1e3;
-    row.frame_age_us = (wake - last_frame_ns) / 1e3;
-    row.board_time_us = last.board_time_us;
-    row.seq = used_seq;
-    copySignals(controller.signals(), row);  // after the last step (held when stale)
-    if (done - wake > summary_.exec_max_ns) summary_.exec_max_ns = done - wake;
-
-    // 7. Next absolute deadline; a period that ends past it is an overrun, and deadlines
-    // already missed are skipped rather than run back to back.
-    deadline += period;
-    if (done > deadline) {
-      timing_.addOverrun();
-      row.overrun = 1;
-      while (deadline < done) {
-        deadline += period;
-        ++summary_.periods_skipped;
-      }
-    }
-    log_.push(row);
+    if (fresh && !(judgeReading(clock_->nowNs()) && stepController(controller, reference, wake))) break;
+    sendCommand(wake);
+    const std::int64_t done = clock_->nowNs();
+    logPeriod(controller, wake, done);
+    nextDeadline(done);
+    log_.push(row_);
   }
-  summary_.commands_clamped = supervisor.clampedCount();
 }
 
 }  // namespace softgrip::rt

@@ -121,26 +121,27 @@ bool SerialTransport::send(const Message& m) {
   return sendRaw(frame, n);
 }
 
-// Reads what is available, waiting up to timeout_ms for the first byte. False on timeout.
-bool SerialTransport::fill(int timeout_ms) {
+// Reads what is available, waiting up to timeout_ms for the first byte.
+SerialTransport::Fill SerialTransport::fill(int timeout_ms) {
   pollfd p{fd_, POLLIN, 0};
-  int r;
-  do {
-    r = ::poll(&p, 1, timeout_ms);
-  } while (r < 0 && errno == EINTR);
+  const int r = ::poll(&p, 1, timeout_ms);
+  // A signal ends the wait (as a timeout): the caller checks its stop flag now, instead of
+  // after another full timeout (a SIGINT during the handshake is acted on at once).
+  if (r < 0 && errno == EINTR) return Fill::Interrupted;
   if (r < 0) throw TransportError(sysError("poll on", name_));
-  if (r == 0) return false;
+  if (r == 0) return Fill::Timeout;
   if (p.revents & POLLNVAL) throw TransportError("link error on " + name_ + " (not open)");
   const ssize_t n = ::read(fd_, rx_, sizeof(rx_));
   if (n > 0) {
     rx_pos_ = 0;
     rx_len_ = static_cast<std::size_t>(n);
     extra_.bytes_in += rx_len_;
-    return true;
+    return Fill::Data;
   }
   if (n == 0 || (n < 0 && errno == EIO) || (p.revents & (POLLHUP | POLLERR)))
     throw TransportError("link closed: " + name_ + " (the other end hung up)");
-  if (errno == EAGAIN || errno == EINTR) return false;
+  if (errno == EAGAIN) return Fill::Timeout;
+  if (errno == EINTR) return Fill::Interrupted;
   throw TransportError(sysError("read from", name_));
 }
 
@@ -153,9 +154,8 @@ RecvStatus SerialTransport::receive(Message& out, std::chrono::nanoseconds timeo
       if (r == FrameDecoder::Result::ForeignVersion) return RecvStatus::ForeignVersion;
     }
     const std::int64_t left = deadline - rt::monotonicNs();
-    if (!fill(left > 0 ? toMs(std::chrono::nanoseconds(left)) : 0)) {
-      if (left <= 0) return RecvStatus::Timeout;
-    }
+    const Fill f = fill(left > 0 ? toMs(std::chrono::nanoseconds(left)) : 0);
+    if (f == Fill::Interrupted || (f == Fill::Timeout && left <= 0)) return RecvStatus::Timeout;
   }
 }
 

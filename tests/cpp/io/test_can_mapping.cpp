@@ -11,7 +11,7 @@ TEST(CanMapping, RoundTripsEveryMessageType) {
   sf.board_time_us = 987654321;
   sf.flex = {1, 2, 4095, 2048};
   sf.pressure = {4095, 0, 17, 3000};
-  sf.status = 0x0203;
+  sf.status = kValvesVented | kAdcOverrun;
   ValveCommand vc;
   vc.valve = {0, 4095, 1234, 7};
   const Message msgs[] = {Message{3, Hello{}}, Message{4, HelloAck{}}, Message{5, sf}, Message{6, vc},

@@ -34,7 +34,7 @@ Message randomMessage(std::mt19937& rng) {
       f.board_time_us = static_cast<std::uint32_t>(rng());
       for (auto& c : f.flex) c = u16();
       for (auto& c : f.pressure) c = u16();
-      f.status = u16();
+      f.status = u16() & kStatusDefined;  // reserved bits: refused (test_protocol.cpp)
       m.payload = f;
       break;
     }

@@ -119,7 +119,7 @@ TEST(FrameCodec, SensorFrameLayoutIsLittleEndianAtDocumentedOffsets) {
   sf.board_time_us = 0x04030201;
   sf.flex = {0x0A0B, 0, 0, 0};
   sf.pressure = {0, 0, 0, 0x0C0D};
-  sf.status = 0x0102;
+  sf.status = kAdcOverrun | kReadingInvalid;  // 0x0005 (bits 3-15 are reserved)
   std::uint8_t frame[kMaxFrame], pkt[kMaxFrame];
   const std::size_t n = encodeFrame(Message{0x3412, sf}, frame);
   const long m = cobsDecode(frame, n - 1, pkt, sizeof(pkt));
@@ -135,7 +135,8 @@ TEST(FrameCodec, SensorFrameLayoutIsLittleEndianAtDocumentedOffsets) {
   EXPECT_EQ(pkt[10], 0x0A);
   EXPECT_EQ(pkt[23], 0x0D);
   EXPECT_EQ(pkt[24], 0x0C);
-  EXPECT_EQ(pkt[25], 0x02);
+  EXPECT_EQ(pkt[25], 0x05);
+  EXPECT_EQ(pkt[26], 0x00);
   EXPECT_EQ(getU32(pkt + 27), crc32(pkt, 27));
 }
 
@@ -198,4 +199,21 @@ TEST(FrameCodec, ForeignVersionIsReportedNotDecoded) {
   EXPECT_EQ(feedAll(d, Bytes(f, f + n)), FrameDecoder::Result::ForeignVersion);
   EXPECT_EQ(d.stats().last_foreign_version, kProtocolVersion + 1);
   EXPECT_EQ(d.stats().frames_ok, 0u);
+}
+
+TEST(FrameCodec, SensorFrameWithAReservedStatusBitIsABadField) {
+  // docs/protocol.md: status bits 3-15 are 0 in version 1; a CRC-valid frame with one of
+  // them set is refused as "bad field", not passed on with a meaning nobody defined.
+  for (int bit = 3; bit < 16; ++bit) {
+    SensorFrame sf;
+    sf.status = static_cast<std::uint16_t>(1u << bit);
+    std::uint8_t frame[kMaxFrame];
+    const std::size_t n = encodeFrame(Message{7, sf}, frame);
+    FrameDecoder dec;
+    Message out;
+    FrameDecoder::Result r = FrameDecoder::Result::Incomplete;
+    for (std::size_t i = 0; i < n; ++i) r = dec.feed(frame[i], out);
+    EXPECT_EQ(r, FrameDecoder::Result::Rejected) << "bit " << bit;
+    EXPECT_EQ(dec.stats().by_reason[static_cast<int>(Reject::BadField)], 1u) << "bit " << bit;
+  }
 }

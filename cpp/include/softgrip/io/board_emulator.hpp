@@ -10,6 +10,7 @@
 #include <random>
 
 #include "softgrip/io/calibration.hpp"
+#include "softgrip/io/frame_codec.hpp"
 #include "softgrip/io/serial_transport.hpp"
 
 namespace softgrip::io {
@@ -38,6 +39,23 @@ struct FaultInjection {
   double out_of_range_at_s = -1;   ///< from then on the flex counts read full scale (broken wire)
   int version = kProtocolVersion;  ///< protocol version the board claims
   std::uint32_t seed = 1;
+  // Faults of sequence and time: what a broken or hostile board can send that only the
+  // host's semantic checks catch (every one of them a CRC-valid frame).
+  double clock_step_at_s = -1;     ///< from then on board_time_us is off by ...
+  double clock_step_ms = 0;        ///< ... this much (negative: the clock stepped back)
+  double replay_at_s = -1;         ///< re-send `replay_count` frames sent 50 frames earlier
+  int replay_count = 1;
+  double reorder_at_s = -1;        ///< send the next two frames in swapped order
+  double duplicate_at_s = -1;      ///< send one frame `duplicate_count` more times
+  int duplicate_count = 1;
+  double freeze_at_s = -1;         ///< from then on repeat the last frame, byte for byte
+  double foreign_at_s = -1;        ///< send one CRC-valid frame of protocol version 2
+  double heartbeat_every_ms = 0;   ///< interleave a Heartbeat this often (shares the seq)
+  double error_at_s = -1;          ///< send an Error report (code 0x0101, detail 1)
+  double reserved_status_at_s = -1;  ///< from then on set status bit 3 (reserved)
+  double adc_overrun_at_s = -1;    ///< set the ADC-overrun bit for ...
+  int adc_overrun_frames = 1;      ///< ... this many frames
+  double self_vent_at_s = -1;      ///< vent on its own (as if its command watchdog fired)
 };
 
 struct BoardConfig {
@@ -65,7 +83,10 @@ class BoardEmulator {
  private:
   void loop(const std::atomic<bool>& stop, double max_s, std::FILE* events);
   void handle(const Message& m, std::int64_t now, std::FILE* events);
-  void sendFrame(const SensorFrame& f);
+  void sendFrame(const SensorFrame& f, double ts, std::FILE* events);
+  void sendExtras(double ts, std::FILE* events);  ///< heartbeats, Error, foreign frame, self-vent
+  void sendBytes(const std::uint8_t* frame, std::size_t n);
+  void remember(const std::uint8_t* frame, std::size_t n);
 
   SerialTransport& link_;
   BoardPlant& plant_;
@@ -76,6 +97,17 @@ class BoardEmulator {
   bool streaming_ = false, vented_ = false;
   std::int64_t last_command_ns_ = 0;
   double p_cmd_[2] = {0, 0};
+  // the frames sent last, for replays and the frozen board
+  static constexpr int kHistory = 64;
+  std::uint8_t history_[kHistory][kMaxFrame] = {};
+  std::size_t history_len_[kHistory] = {};
+  std::uint64_t history_n_ = 0;
+  bool replayed_ = false, reordered_ = false, duplicated_ = false, foreign_sent_ = false, error_sent_ = false;
+  bool frozen_ = false, self_vented_ = false, clock_stepped_ = false;
+  int adc_overruns_left_ = -1;
+  std::uint8_t held_[kMaxFrame] = {};  ///< a frame held back to be sent after the next
+  std::size_t held_len_ = 0;
+  double next_heartbeat_s_ = 0;
 };
 
 }  // namespace softgrip::io

@@ -42,6 +42,7 @@ enum SensorStatus : std::uint16_t {
   kAdcOverrun = 1u << 0,    ///< the board missed an ADC conversion
   kValvesVented = 1u << 1,  ///< the board has vented (own watchdog or Vent received)
   kReadingInvalid = 1u << 2,  ///< a reading could not be converted (sensor failed, NaN)
+  kStatusDefined = 0x7u,      ///< bits 3-15 are reserved (0) in version 1: a frame with one set is refused
 };
 struct SensorFrame {
   std::uint32_t board_time_us = 0;  ///< board clock, wraps after 71 min

@@ -36,7 +36,8 @@ class SerialTransport : public Transport {
 
  private:
   SerialTransport(int fd, std::string name) : fd_(fd), name_(std::move(name)) {}
-  bool fill(int timeout_ms);
+  enum class Fill { Data, Timeout, Interrupted };
+  Fill fill(int timeout_ms);  ///< Interrupted: a signal arrived (the caller checks its stop flag)
 
   int fd_ = -1;
   std::string name_;

@@ -1,9 +1,13 @@
 // The 1 kHz rig loop (libfranka's robot.control()): it owns time and the link, the
 // controller is the same ControllerT<2> object used in simulation. Per period, on an
-// absolute CLOCK_MONOTONIC deadline:
-//   read every pending frame (newest valid sensor frame wins) -> watchdog -> calibrate ->
-//   check readings -> controller.step() -> supervisor (clamp, rate limit) -> valve command
-//   -> log row into the lock-free ring.
+// absolute deadline of the host clock (CLOCK_MONOTONIC on the rig):
+//   readBoard (every pending message through FrameAdmission; the newest admitted sensor
+//   frame wins) -> watchdog -> judgeReading (calibrate, check) -> stepController
+//   (controller.step(), supervisor: clamp, slope limit on host time) -> sendCommand ->
+//   log row into the lock-free ring -> next deadline.
+// Nothing the board sends steers the host's time: the watchdog and the slope limit run on
+// the host clock, and the controller's dt (board time between the frames it steps on, its
+// sampling interval) is bounded by admission and by the watchdog (docs/rig.md, "Time").
 // No heap allocation and no disk I/O happen in the loop (tests/cpp/io/test_rig_loop.cpp
 // checks the allocation count does not grow with the number of periods).
 #pragma once
@@ -17,8 +21,12 @@
 #include "softgrip/io/calibration.hpp"
 #include "softgrip/io/errors.hpp"
 #include "softgrip/io/transport.hpp"
+#include "softgrip/rt/frame_admission.hpp"
 #include "softgrip/rt/log_writer.hpp"
+#include "softgrip/rt/loop_clock.hpp"
+#include "softgrip/rt/supervisor.hpp"
 #include "softgrip/rt/timing_stats.hpp"
+#include "softgrip/rt/watchdog.hpp"
 
 namespace softgrip::rt {
 
@@ -26,7 +34,11 @@ struct RigLoopConfig {
   double rate_hz = 1000.0;             ///< control rate
   double watchdog_s = 0.020;           ///< max time without a valid sensor frame
   double handshake_timeout_s = 1.0;    ///< max wait for the board's HelloAck
-  double rate_limit_bar_per_s = 20.0;  ///< max command slope per channel
+  double rate_limit_bar_per_s = 20.0;  ///< max command slope per channel, on host time
+  /// Board messages refused for their seq or board time (duplicates, replays, reordered,
+  /// a clock that stands still, steps back or jumps) tolerated per run; one more is a
+  /// ProtocolError.
+  int max_out_of_sequence = 10;
   io::SegmentCalibration segment[2];
 };
 
@@ -41,7 +53,10 @@ struct RunSummary {
   std::int64_t periods_skipped = 0;  ///< deadlines dropped after overruns (wall time kept)
   std::int64_t jitter_median_ns = 0, jitter_p99_ns = 0, jitter_max_ns = 0;
   std::int64_t exec_max_ns = 0;
-  std::uint64_t frames_ok = 0, frames_lost = 0, frames_rejected = 0, version_mismatches = 0;
+  std::uint64_t frames_ok = 0;  ///< admitted sensor frames
+  std::uint64_t frames_lost = 0, frames_rejected = 0, version_mismatches = 0;
+  AdmissionCounts admission;        ///< every board message's verdict (frame_admission.hpp)
+  std::uint64_t controller_dt_refused = 0;  ///< admitted frames not stepped on: dt > watchdog
   std::uint64_t stale_periods = 0;  ///< periods without a new sensor frame (measurement held)
   std::uint64_t tx_dropped = 0, log_rows = 0, log_dropped = 0;
   long commands_clamped = 0;
@@ -54,7 +69,8 @@ struct RunSummary {
 
 class RigLoop {
  public:
-  RigLoop(io::Transport& link, const RigLoopConfig& cfg, LogWriter& log);
+  /// `clock`: the host clock (nullptr: CLOCK_MONOTONIC); it must outlive the loop.
+  RigLoop(io::Transport& link, const RigLoopConfig& cfg, LogWriter& log, LoopClock* clock = nullptr);
 
   /// Handshake, then runs until `duration_s` (<= 0: forever) or until `stop` becomes true,
   /// then vents. Every path out of run() - normal, stop, fault or exception - vents first.
@@ -74,16 +90,45 @@ class RigLoop {
   bool handshake(const std::atomic<bool>& stop);  ///< false if stopped first
   void loop(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
             const std::atomic<bool>& stop);
+  // The steps of one period; each returns false when it set a fault (the run ends).
+  bool readBoard(std::int64_t wake, bool& fresh);
+  bool judgeReading(std::int64_t now);
+  bool stepController(ControllerT<2>& controller, const ReferenceFn& reference, std::int64_t wake);
+  void sendCommand(std::int64_t wake);
+  void logPeriod(const ControllerT<2>& controller, std::int64_t wake, std::int64_t done);
+  void nextDeadline(std::int64_t done);
+  bool setFault(Fault f, std::int64_t t, const char* fmt, ...);
   void finishSummary();
 
   io::Transport& link_;
   RigLoopConfig cfg_;
   LogWriter& log_;
+  MonotonicLoopClock monotonic_;
+  LoopClock* clock_;
   TimingStats timing_;
   RunSummary summary_;
   std::uint16_t tx_seq_ = 0;
   std::int64_t fault_ns_ = 0;
   bool handshake_done_ = false;
+  std::uint16_t board_rate_hz_ = 0;  ///< from the HelloAck (0: not said)
+  std::uint16_t hello_ack_seq_ = 0;  ///< the board's sequence starts there
+
+  // State of the running loop, shared by the period's steps.
+  std::int64_t period_ns_ = 0, deadline_ = 0, t_start_ = 0, last_frame_ns_ = 0, last_command_ns_ = 0;
+  Supervisor supervisor_;
+  Watchdog watchdog_;
+  FrameAdmission admission_;
+  io::Message msg_;
+  io::SensorFrame frame_{};          ///< newest admitted sensor frame
+  std::uint16_t frame_seq_ = 0;
+  bool have_frame_ = false, controller_started_ = false;
+  std::uint32_t board_t0_us_ = 0, stepped_board_us_ = 0;
+  MeasurementT<2> m_;
+  ReferenceT<2> ref_;
+  Vec2 u_ctrl_ = Vec2::Zero();  ///< the controller's newest output
+  Vec2 u_ = Vec2::Zero();       ///< the supervised command sent
+  LogRow row_;
+  char why_[256] = {};
 };
 
 }  // namespace softgrip::rt

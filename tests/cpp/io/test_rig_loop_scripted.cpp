@@ -1,0 +1,311 @@
+// The real RigLoop against scripted boards that break the protocol's sequence and time rules
+// in every way a CRC check cannot see (issue: "the board must not be able to steer the
+// safety layer"). Host time is a SteppedClock, so the bounds are the documented ones,
+// exactly: no retries, no stall allowances.
+#include <gtest/gtest.h>
+
+#include "scripted_board.hpp"
+
+using namespace softgrip;
+using namespace softgrip::testing;
+
+namespace {
+
+rt::RigLoopConfig cfgWithWatchdog(double watchdog_s, int max_out_of_sequence = 10) {
+  rt::RigLoopConfig c = testLoopConfig();
+  c.watchdog_s = watchdog_s;
+  c.max_out_of_sequence = max_out_of_sequence;
+  return c;
+}
+
+template <class E>
+bool threw(const ScriptedRun& r) {
+  if (!r.error) return false;
+  try {
+    std::rethrow_exception(r.error);
+  } catch (const E&) {
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
+// The controller stepped once per admitted frame and never on a refused one: its dt is the
+// board time between the frames it stepped on, inside [0.5 period, watchdog].
+void expectDtsInRange(const SwingController& c, double watchdog_s) {
+  for (double dt : c.dts) {
+    EXPECT_GE(dt, 0.0005);
+    EXPECT_LE(dt, watchdog_s);
+  }
+}
+
+}  // namespace
+
+TEST(RigLoopScripted, CleanStreamStepsOncePerFrameOnBoardTime) {
+  BoardScript b(300);
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.summary.fault, rt::Fault::None);
+  EXPECT_EQ(r.summary.admission.outOfSequence(), 0u);
+  EXPECT_EQ(r.summary.frames_lost, 0u);
+  ASSERT_GT(c.steps, 200);
+  // the controller's time is the board's, since the first frame (frame k: k ms); it steps on
+  // the first frame too, right after reset()
+  for (std::size_t k = 0; k < c.times.size(); ++k) EXPECT_NEAR(c.times[k], 0.001 * k, 1e-12);
+  for (double dt : c.dts) EXPECT_NEAR(dt, 0.001, 1e-12);
+  expectSlopeLimitedOnHostTime(valveCommands(r), 20.0, 0.2);
+}
+
+TEST(RigLoopScripted, OneFrameStampedInThePastIsRefusedAndTheRunGoesOn) {
+  BoardScript b(300);
+  b.frames[100].board_time_us -= 3'000'000;  // a replayed stamp, a wrapped counter: ~4295 s as unsigned
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.summary.admission.time_not_advancing, 1u);
+  EXPECT_EQ(r.summary.admission.outOfSequence(), 1u);
+  expectDtsInRange(c, 0.2);
+  expectSlopeLimitedOnHostTime(valveCommands(r), 20.0, 0.2);
+  EXPECT_EQ(c.steps, static_cast<long>(r.summary.frames_ok));  // one step per admitted frame
+}
+
+TEST(RigLoopScripted, BoardClockSteppingBackForGoodIsAProtocolErrorAfterTheConfiguredCount) {
+  BoardScript b(300);
+  for (int k = 100; k < 300; ++k) b.frames[k].board_time_us -= 50'000;  // clock reset by 50 ms
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25, cfgWithWatchdog(0.2, 10));
+  EXPECT_TRUE(threw<io::ProtocolError>(r));
+  EXPECT_EQ(r.summary.fault, rt::Fault::Protocol);
+  EXPECT_EQ(r.summary.admission.time_not_advancing, 11u);  // the 11th is one too many
+  EXPECT_NE(r.summary.fault_message.find("safety.max_out_of_sequence = 10"), std::string::npos);
+  expectDtsInRange(c, 0.2);
+  expectSlopeLimitedOnHostTime(valveCommands(r), 20.0, 0.2);
+  EXPECT_TRUE(r.summary.vent_sent);
+}
+
+TEST(RigLoopScripted, BoardClockJumpingAheadIsRefusedAndNeverSteppedOn) {
+  BoardScript b(300);
+  for (int k = 100; k < 300; ++k) b.frames[k].board_time_us += 5'000'000;
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25, cfgWithWatchdog(0.05, 1000));
+  // refused frames do not feed the watchdog: it fires watchdog + one period after the last
+  // admitted frame was read (frames 100..150 refused by then)
+  EXPECT_TRUE(threw<io::WatchdogTimeout>(r));
+  EXPECT_EQ(r.summary.admission.time_jumps, 51u);
+  EXPECT_EQ(c.steps, 100);
+  expectDtsInRange(c, 0.05);
+  expectSlopeLimitedOnHostTime(valveCommands(r), 20.0, 0.05);
+}
+
+TEST(RigLoopScripted, ReplayedFramesAreRefusedAndNotCountedLost) {
+  BoardScript b(300);
+  // frames 40..44 once more, after frame 150 (same bytes: seq and time from the past)
+  for (int k = 0; k < 5; ++k) {
+    BoardScript::Frame f = b.frames[40 + k];
+    f.at_ns = b.frames[150].at_ns + 1000 + k;
+    b.frames.insert(b.frames.begin() + 151 + k, f);
+  }
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.summary.admission.replayed, 5u);
+  EXPECT_EQ(r.summary.frames_lost, 0u);  // it was 65k+ before (the replay re-based the sequence)
+  expectDtsInRange(c, 0.2);
+  expectSlopeLimitedOnHostTime(valveCommands(r), 20.0, 0.2);
+}
+
+TEST(RigLoopScripted, ReorderedFramesAreLateNotLost) {
+  BoardScript b(300);
+  std::swap(b.frames[100].at_ns, b.frames[101].at_ns);  // 101 arrives first
+  std::swap(b.frames[100], b.frames[101]);
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.summary.admission.reordered, 1u);
+  EXPECT_EQ(r.summary.frames_lost, 0u);
+  expectDtsInRange(c, 0.2);
+}
+
+TEST(RigLoopScripted, DuplicatesAreRefused) {
+  BoardScript b(300);
+  for (int k = 0; k < 3; ++k) {
+    BoardScript::Frame f = b.frames[120];
+    f.at_ns += 1 + k;
+    b.frames.insert(b.frames.begin() + 121 + k, f);
+  }
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.summary.admission.duplicates, 3u);
+  EXPECT_EQ(r.summary.frames_lost, 0u);
+}
+
+TEST(RigLoopScripted, FrozenBoardRepeatingOneFrameDoesNotFeedTheWatchdog) {
+  BoardScript b(100);
+  for (int k = 100; k < 400; ++k) {  // frame 99 again every millisecond
+    BoardScript::Frame f = b.frames[99];
+    f.at_ns = b.start_ns + k * kMs + 300'000;
+    b.frames.push_back(f);
+  }
+  SwingController c(1.5);
+  const double watchdog = 0.020;
+  const ScriptedRun r = runScript(b, c, 0.35, cfgWithWatchdog(watchdog, 100000));
+  EXPECT_TRUE(threw<io::WatchdogTimeout>(r));
+  // Frame 99 was read at the wake-up 100 ms after the loop's start; the watchdog is checked
+  // each period, so the vent goes out at the first wake-up more than 20 ms later: 21 ms.
+  const std::int64_t last_read = b.start_ns + 100 * kMs;
+  std::int64_t vent_at = 0;
+  for (const io::SentMessage& m : r.sent)
+    if (std::holds_alternative<io::Vent>(m.message.payload) && vent_at == 0) vent_at = m.at_ns;
+  EXPECT_EQ(vent_at - last_read, 21 * kMs);
+  EXPECT_GE(r.summary.admission.duplicates, 20u);
+}
+
+TEST(RigLoopScripted, FrozenBoardIsAProtocolErrorWithTheDefaultCount) {
+  BoardScript b(100);
+  for (int k = 100; k < 400; ++k) {
+    BoardScript::Frame f = b.frames[99];
+    f.at_ns = b.start_ns + k * kMs + 300'000;
+    b.frames.push_back(f);
+  }
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.35, cfgWithWatchdog(0.2));
+  EXPECT_TRUE(threw<io::ProtocolError>(r));
+  EXPECT_EQ(r.summary.admission.duplicates, 11u);
+}
+
+TEST(RigLoopScripted, HeartbeatsShareTheSequenceAndAreNotLosses) {
+  BoardScript b(300);
+  // a Heartbeat after every 10th frame takes the next seq; the frames after it move on by one
+  std::uint16_t shift = 0;
+  for (std::size_t k = 0; k < b.frames.size(); ++k) {
+    b.frames[k].seq = static_cast<std::uint16_t>(b.frames[k].seq + shift);
+    if (k % 10 == 9) {
+      ++shift;
+      b.extra.push_back({b.frames[k].at_ns + 100, io::kProtocolVersion,
+                         io::Message{static_cast<std::uint16_t>(b.frames[k].seq + 1), io::Heartbeat{}}});
+    }
+  }
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.summary.frames_lost, 0u);
+  EXPECT_EQ(r.summary.admission.outOfSequence(), 0u);
+}
+
+TEST(RigLoopScripted, ForeignVersionFrameMidRunIsAVersionMismatch) {
+  BoardScript b(300);
+  b.frames[150].version = 2;
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_TRUE(threw<io::VersionMismatch>(r));
+  EXPECT_EQ(r.summary.fault, rt::Fault::Version);
+  EXPECT_TRUE(r.summary.vent_sent);
+}
+
+TEST(RigLoopScripted, ErrorReportFromTheBoardIsAProtocolError) {
+  BoardScript b(300);
+  b.extra.push_back({b.frames[150].at_ns + 100, io::kProtocolVersion, io::Message{151, io::ErrorReport{0x0101, 1}}});
+  for (std::size_t k = 150; k < b.frames.size(); ++k) ++b.frames[k].seq;
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_TRUE(threw<io::ProtocolError>(r));
+  EXPECT_NE(r.summary.fault_message.find("board reported error code 257 detail 1"), std::string::npos)
+      << r.summary.fault_message;
+}
+
+TEST(RigLoopScripted, AdcOverrunFramesAreCountedAndNotSteppedOn) {
+  BoardScript b(300);
+  for (int k = 100; k < 105; ++k) b.frames[k].status = io::kAdcOverrun;
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.summary.admission.adc_overruns, 5u);
+  EXPECT_EQ(r.summary.frames_lost, 0u);
+  expectDtsInRange(c, 0.2);
+  // the step after the overruns covers them: 6 ms of board time
+  EXPECT_NE(std::find_if(c.dts.begin(), c.dts.end(), [](double d) { return std::abs(d - 0.006) < 1e-12; }),
+            c.dts.end());
+}
+
+TEST(RigLoopScripted, BoardVentingOnItsOwnIsAProtocolError) {
+  BoardScript b(300);
+  for (std::size_t k = 150; k < b.frames.size(); ++k) b.frames[k].status = io::kValvesVented;
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_TRUE(threw<io::ProtocolError>(r));
+  EXPECT_NE(r.summary.fault_message.find("vented on its own"), std::string::npos);
+}
+
+TEST(RigLoopScripted, HostStallLongerThanTheWatchdogIsNotSteppedOn) {
+  // The host sleeps 30 ms past one deadline (watchdog 20 ms) while the board streams on:
+  // the frames waiting are admitted (the board is alive), but the controller is not handed
+  // a 30 ms dt, and the command after the stall moves at most r * watchdog.
+  BoardScript b(300);
+  std::vector<std::int64_t> late(300, 0);
+  late[100] = 30 * kMs;
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.25, cfgWithWatchdog(0.020), late);
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.summary.controller_dt_refused, 1u);
+  expectDtsInRange(c, 0.020);
+  expectSlopeLimitedOnHostTime(valveCommands(r), 20.0, 0.020);
+}
+
+TEST(RigLoopScripted, CommandsAboveThePressureLimitAreClampedToIt) {
+  BoardScript b(300);
+  ConstantController c(5.0);  // p_max is 1.5 bar
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  const std::vector<Command> cmds = valveCommands(r);
+  ASSERT_GT(cmds.size(), 150u);
+  double top = 0;
+  for (const Command& m : cmds) top = std::max({top, m.bar[0], m.bar[1]});
+  EXPECT_LE(top, 1.5 + 1.0 / 1365);
+  EXPECT_NEAR(cmds.back().bar[0], 1.5, 1.0 / 1365);  // reached after the 75 ms ramp
+  EXPECT_GT(r.summary.commands_clamped, 0);
+}
+
+TEST(RigLoopScripted, EveryWayOutSendsVentThreeTimesWithAZeroCommand) {
+  BoardScript b(300);
+  ConstantController c(1.0);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  std::size_t first_vent = r.sent.size();
+  for (std::size_t i = 0; i < r.sent.size(); ++i)
+    if (std::holds_alternative<io::Vent>(r.sent[i].message.payload)) {
+      first_vent = i;
+      break;
+    }
+  ASSERT_LT(first_vent, r.sent.size());
+  int vents = 0, zeros = 0;
+  for (std::size_t i = first_vent; i < r.sent.size(); ++i) {
+    if (std::holds_alternative<io::Vent>(r.sent[i].message.payload)) ++vents;
+    if (const auto* v = std::get_if<io::ValveCommand>(&r.sent[i].message.payload)) {
+      EXPECT_EQ(v->valve[0], 0);
+      EXPECT_EQ(v->valve[1], 0);
+      ++zeros;
+    }
+  }
+  EXPECT_EQ(vents, 3);
+  EXPECT_EQ(zeros, 3);
+}
+
+namespace {
+class FaultingController : public ConstantController {
+ public:
+  FaultingController() : ConstantController(0.5) {}
+  ControllerFault fault() const override { return steps >= 50 ? ControllerFault::NonFiniteMeasurement : ControllerFault::Ok; }
+};
+}  // namespace
+
+TEST(RigLoopScripted, ControllerFaultIsASensorFaultAndVents) {
+  BoardScript b(300);
+  FaultingController c;
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_TRUE(threw<io::SensorFault>(r));
+  EXPECT_NE(r.summary.fault_message.find("controller reported fault"), std::string::npos);
+  EXPECT_TRUE(r.summary.vent_sent);
+  EXPECT_EQ(c.steps, 50);
+}
