@@ -10,7 +10,10 @@
 
 #include "registry.hpp"
 #include "softgrip/io/can_mapping.hpp"
+#include "softgrip/io/errors.hpp"
 #include "softgrip/io/frame_codec.hpp"
+#include "softgrip/io/replay_transport.hpp"
+#include "softgrip/rt/rig_loop.hpp"
 
 namespace softgrip::py_bind {
 namespace {
@@ -99,6 +102,94 @@ py::dict toDict(const Message& m) {
   return d;
 }
 
+// Returns the given pressures in turn, one pair per step, and records what it was handed.
+class ScriptedCommands final : public ControllerT<2> {
+ public:
+  explicit ScriptedCommands(std::vector<std::pair<double, double>> u) : u_(std::move(u)) {
+    if (u_.empty()) throw py::value_error("commands: give at least one (p1, p2) pair");
+  }
+  void reset(const MeasurementT<2>&) override {}
+  const Vec<2>& step(double dt, const MeasurementT<2>& m, const ReferenceT<2>&) override {
+    steps.emplace_back(dt, m.t);
+    const auto& p = u_[k_++ % u_.size()];
+    out_ << p.first, p.second;
+    return out_;
+  }
+  ControllerFault fault() const override { return ControllerFault::Ok; }
+  std::string name() const override { return "scripted"; }
+  const SignalSet& signals() const override { return signals_; }
+  int n() const override { return 2; }
+  std::vector<std::pair<double, double>> steps;
+
+ private:
+  std::vector<std::pair<double, double>> u_;
+  std::size_t k_ = 0;
+  Vec<2> out_ = Vec<2>::Zero();
+  SignalSet signals_;
+};
+
+SegmentCalibration scriptedSegment(int ch) {
+  SegmentCalibration s;
+  s.flex = {ch, 2048, 0.001, -1.0, 2.0};
+  s.pressure = {ch, 400, 0.0005, -0.2, 1.6};
+  s.valve = {ch, 0, 1365, 4095};
+  s.p_max_bar = 1.5;
+  return s;
+}
+
+py::dict runScriptedLoop(const std::vector<std::tuple<double, int, py::dict>>& script,
+                         const std::vector<std::pair<double, double>>& commands, double duration_s,
+                         double rate_limit, double watchdog_ms, int max_out_of_sequence,
+                         const std::vector<double>& lateness_ms) {
+  constexpr std::int64_t kStart = 1'000'000'000;
+  std::vector<ScriptedMessage> s;
+  for (const auto& [at_s, version, msg] : script)
+    s.push_back({kStart + static_cast<std::int64_t>(std::llround(at_s * 1e9)), static_cast<std::uint8_t>(version),
+                 fromDict(msg)});
+  std::vector<std::int64_t> late;
+  for (double l : lateness_ms) late.push_back(static_cast<std::int64_t>(std::llround(l * 1e6)));
+  rt::SteppedClock clock(kStart);
+  clock.setLateness(late.data(), static_cast<std::int64_t>(late.size()));
+  ReplayTransport link(clock, std::move(s));
+  rt::RigLoopConfig cfg;
+  cfg.segment[0] = scriptedSegment(0);
+  cfg.segment[1] = scriptedSegment(1);
+  cfg.rate_limit_bar_per_s = rate_limit;
+  cfg.watchdog_s = watchdog_ms * 1e-3;
+  cfg.max_out_of_sequence = max_out_of_sequence;
+  cfg.handshake_timeout_s = 0.5;
+  rt::LogWriter log("");
+  rt::RigLoop loop(link, cfg, log, &clock);
+  ScriptedCommands ctrl(commands);
+  std::atomic<bool> stop{false};
+  py::dict out;
+  out["error"] = py::none();
+  try {
+    loop.run(ctrl, [](double, ReferenceT<2>& r) { r.q.setZero(), r.dq.setZero(), r.ddq.setZero(); }, duration_s, stop);
+  } catch (const VersionMismatch& e) {
+    out["error"] = py::make_tuple("VersionMismatch", e.what());
+  } catch (const ProtocolError& e) {
+    out["error"] = py::make_tuple("ProtocolError", e.what());
+  } catch (const WatchdogTimeout& e) {
+    out["error"] = py::make_tuple("WatchdogTimeout", e.what());
+  } catch (const SensorFault& e) {
+    out["error"] = py::make_tuple("SensorFault", e.what());
+  }
+  py::list sent;
+  for (const SentMessage& m : link.sent()) sent.append(py::make_tuple((m.at_ns - kStart) * 1e-9, toDict(m.message)));
+  out["sent"] = sent;
+  out["steps"] = ctrl.steps;
+  const rt::RunSummary& r = loop.summary();
+  out["fault"] = rt::faultName(r.fault);
+  out["frames_ok"] = r.frames_ok;
+  out["frames_lost"] = r.frames_lost;
+  out["out_of_sequence"] = r.admission.outOfSequence();
+  out["controller_dt_refused"] = r.controller_dt_refused;
+  out["counts_per_bar"] = cfg.segment[0].valve.counts_per_bar;
+  out["p_max"] = cfg.segment[0].p_max_bar;
+  return out;
+}
+
 void bindIo(py::module_& root) {
   py::module_ m = root.def_submodule("io", "Rig wire protocol (docs/protocol.md): C++ encoder/decoder");
   m.attr("PROTOCOL_VERSION") = static_cast<int>(kProtocolVersion);
@@ -160,6 +251,16 @@ void bindIo(py::module_& root) {
         return out;
       },
       py::arg("frames"), "Joins CAN frames [(id, data)] into messages.");
+  m.def("run_scripted_loop", &runScriptedLoop, py::arg("script"), py::arg("commands"), py::arg("duration"),
+        py::arg("rate_limit_bar_per_s") = 20.0, py::arg("watchdog_ms") = 20.0, py::arg("max_out_of_sequence") = 10,
+        py::arg("lateness_ms") = std::vector<double>{},
+        "Runs the real RigLoop against a scripted board on a stepped host clock (faster than real\n"
+        "time). script: [(t_s, version, message dict)] sorted by t_s (time 0 = the clock's start;\n"
+        "include the HelloAck); commands: (p1, p2) bar returned by the controller in turn;\n"
+        "lateness_ms: how late each host wake-up is (a stall). Calibration: flex (counts - 2048) *\n"
+        "1 mrad, pressure (counts - 400) * 0.5 mbar, valve 1365 counts/bar, p_max 1.5 bar.\n"
+        "Returns {'sent': [(t_s, message)], 'steps': [(dt, t)], 'error': None | (type, what),\n"
+        "'fault', 'frames_ok', 'frames_lost', 'out_of_sequence', 'controller_dt_refused', ...}.");
 }
 
 const RegisterBinder reg(30, &bindIo);
