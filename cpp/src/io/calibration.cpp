@@ -48,6 +48,11 @@ void validate(const SegmentCalibration& s, const std::string& prefix) {
   if (s.valve.toCounts(s.p_max_bar) >= s.valve.max_counts &&
       s.valve.counts_at_zero + s.p_max_bar * s.valve.counts_per_bar > s.valve.max_counts)
     bad(prefix + ".p_max_bar", "exceeds what the valve can be commanded (valve.max_counts)");
+  // A pressure the supervisor lets the controller command must not read as a sensor fault;
+  // the margin above p_max up to pressure.max_bar is what overshoot and noise may use.
+  if (s.p_max_bar >= s.pressure.max)
+    bad(prefix + ".p_max_bar", "must be below pressure.max_bar (" + std::to_string(s.pressure.max) +
+                                   " bar): a reading above max_bar is a SensorFault");
 }
 
 }  // namespace softgrip::io

@@ -60,4 +60,8 @@ TEST(Calibration, ValidateNamesTheKey) {
   s = good();
   s.pressure.min = 3.0;
   EXPECT_NE(errorOf(s).find("segment[2].pressure.min_bar"), std::string::npos);
+  // a commandable pressure must not read as a sensor fault
+  s = good();
+  s.pressure.max = 2.0;  // == p_max
+  EXPECT_EQ(errorOf(s).rfind("segment[2].p_max_bar: must be below pressure.max_bar (2.0", 0), 0u) << errorOf(s);
 }
