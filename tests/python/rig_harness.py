@@ -131,16 +131,6 @@ def summary_value(stdout: str, label: str) -> list[float]:
     raise AssertionError(f"no '{label}' in the summary:\n{stdout}")
 
 
-def stall_mask(log: np.ndarray, stall_us: float = 3000.0, recovery_s: float = 0.1) -> np.ndarray:
-    """True for rows not within `recovery_s` after a host stall (a wake-up or a frame more
-    than `stall_us` late: on this VM the host deschedules vCPUs for up to tens of ms)."""
-    stalled = (log["latency_us"] > stall_us) | (log["frame_age_us"] > stall_us)
-    ok = np.ones(len(log), dtype=bool)
-    for t in log["t"][stalled]:
-        ok &= ~((log["t"] >= t) & (log["t"] < t + recovery_s))
-    return ok
-
-
 def tracking_rmse(log: np.ndarray, t_from: float = 1.0, mask: np.ndarray | None = None) -> np.ndarray:
     """RMSE of q_i - qd_i for t >= t_from (transients excluded, as in thesis Table 4.3)."""
     m = log["t"] >= t_from

@@ -3,12 +3,15 @@
 The machine these run on is a VM whose host stalls its vCPUs now and then: a SCHED_FIFO
 1 kHz sleeper sees ~8 wake-ups per second more than 3 ms late, up to ~60 ms (docs/rig.md).
 So the watchdog is generous (200 ms) wherever it is not what is tested; the watchdog test
-uses 50 ms (the 20 ms default is tested in-process, tests/cpp/io/test_rig_loop.cpp); and an
-attempt spoilt by a stall (the watchdog fired before the injected fault, or the vent
-arrived late) is repeated, at most 5 times, saying so.
+uses 50 ms (the 20 ms default is timed exactly on a stepped clock,
+tests/cpp/io/test_rig_loop_scripted.cpp). A test that times a reaction against the
+documented bound runs three attempts, prints each, and needs two to pass: a bug that spoils
+half the runs fails it. The bound itself is never widened for the noise; the tracking test
+measures the noise instead (a calibration run with a trivial controller in the same test).
 """
 from __future__ import annotations
 
+import re
 import signal
 import subprocess
 import time
@@ -19,8 +22,7 @@ import pytest
 import softgrip
 from softgrip.riglog import RigLog
 
-from rig_harness import (EXIT, VirtualRig, find_apps, read_log, run_rig, stall_mask, summary_value,
-                         tracking_rmse, write_config)
+from rig_harness import EXIT, VirtualRig, find_apps, read_log, run_rig, summary_value, tracking_rmse, write_config
 
 APPS = find_apps()
 pytestmark = pytest.mark.skipif(
@@ -37,30 +39,65 @@ def link(tmp_path):
     return tmp_path / "vrig"
 
 
+def long_periods(log, us: float = 2000.0) -> int:
+    """Periods whose wake-up or work took longer than `us` (a period is 1000 us)."""
+    return int(((log["latency_us"] > us) | (log["exec_us"] > us)).sum())
+
+
+def majority(attempts: int, trial) -> list:
+    """Runs trial() until a majority of `attempts` passed (or can no longer pass); prints and
+    returns every outcome. A trial returns None if it passed, else why not."""
+    outcomes = []
+    for k in range(attempts):
+        why = trial(k)
+        outcomes.append(why)
+        print(f"attempt {k}: {'ok' if why is None else why}")
+        passed = sum(o is None for o in outcomes)
+        if passed > attempts // 2 or (k + 1 - passed) > attempts // 2:
+            break
+    return outcomes
+
+
+def assert_majority(outcomes):
+    assert sum(o is None for o in outcomes) >= 2, outcomes  # 2 of (at most) 3
+
+
 def test_five_second_adaptive_run_tracks_like_the_offline_simulation(tmp_path, link):
     cfg = write_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000")
     offline = run_rig(APPS, cfg, "--controller", "adaptive", "--duration", "5", "--offline", "--log",
                       str(tmp_path / "offline.csv"))
     assert offline.returncode == 0, offline.stderr
     ref = read_log(tmp_path / "offline.csv")
-    for attempt in range(3):
-        with VirtualRig(APPS, cfg, link) as vr:
-            run = run_rig(APPS, cfg, "--controller", "adaptive", "--duration", "5", "--log",
-                          str(tmp_path / "run.csv"))
-        if run.returncode == EXIT["watchdog"]:
-            print(f"attempt {attempt}: a host stall of more than 1 s, again")
-            continue
-        assert run.returncode == 0, run.stdout + run.stderr
-        log = read_log(tmp_path / "run.csv")
-        # The stack is judged on the periods the host let it run: 100 ms after each host
-        # stall (> 3 ms) are left out; at least 30 % of t >= 1 s must remain.
-        calm = stall_mask(log)
-        kept = calm[log["t"] >= 1.0].mean()
-        if kept >= 0.3:
-            break
-        print(f"attempt {attempt}: the host stalled the run too often ({kept:.0%} calm), again")
-    else:
-        pytest.fail("three attempts spoilt by host stalls")
+    rmse_sim = tracking_rmse(ref)
+    runs = {}
+
+    def trial(k):
+        # The machine's own noise, measured by the same harness in the same test: a run of
+        # the trivial constant controller, then the adaptive run. Every row counts (none is
+        # dropped as "late"); the adaptive run may have no more long periods than the
+        # calibration run's count plus three Poisson standard deviations plus 5: a control
+        # thread that blocks 5 ms every 250 ms adds 20 in 5 s.
+        logs = {}
+        for ctrl in ("constant", "adaptive"):
+            with VirtualRig(APPS, cfg, link) as vr:
+                run = run_rig(APPS, cfg, "--controller", ctrl, "--duration", "5", "--log", str(tmp_path / f"{ctrl}.csv"))
+            if run.returncode != 0:
+                return f"{ctrl} exited {run.returncode}: {run.stderr.strip()[-200:]}"
+            logs[ctrl] = read_log(tmp_path / f"{ctrl}.csv")
+            runs[ctrl] = (run, vr)
+        calib, log = long_periods(logs["constant"]), long_periods(logs["adaptive"])
+        rmse = tracking_rmse(logs["adaptive"])
+        print(f"  long periods: calibration {calib}, adaptive {log}; RMSE rig {rmse} rad, offline {rmse_sim} rad")
+        if log > calib + 3 * np.sqrt(calib + 1) + 5:
+            return f"{log} long periods against the calibration's {calib}"
+        if not (rmse <= 1.5 * rmse_sim).all():
+            return f"RMSE {rmse} > 1.5 x offline {rmse_sim}"
+        runs["log"] = logs["adaptive"]
+        return None
+
+    assert_majority(majority(3, trial))
+    log = runs["log"]
+    run, vr = runs["adaptive"]
     # one row per period of 5 s at 1 kHz, less the periods a host stall made it skip
     overruns, skipped = summary_value(run.stdout, "overruns")
     assert 4995 <= len(log) + skipped <= 5100 and len(log) >= 4000, (len(log), skipped)
@@ -68,10 +105,6 @@ def test_five_second_adaptive_run_tracks_like_the_offline_simulation(tmp_path, l
     for col in TIMING_COLUMNS:
         assert col in log.dtype.names
     assert log["latency_us"].min() >= 0
-    rmse_rig, rmse_all, rmse_sim = tracking_rmse(log, mask=calm), tracking_rmse(log), tracking_rmse(ref)
-    print(f"tracking RMSE rig {rmse_rig} rad ({kept:.0%} of t >= 1 s; all rows {rmse_all}), "
-          f"offline {rmse_sim} rad")
-    assert (rmse_rig <= 1.5 * rmse_sim).all(), (rmse_rig, rmse_sim)
     assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
     (periods,) = summary_value(run.stdout, "periods run")
     assert len(log) <= periods <= len(log) + 5  # the first periods wait for the first frame
@@ -82,7 +115,7 @@ def test_five_second_adaptive_run_tracks_like_the_offline_simulation(tmp_path, l
     # offline twin's alike, read by the rig-log reader with the extra columns kept
     names = softgrip.AdaptiveSlidingController(softgrip.Finger.thesis()).signal_names
     assert {"s_1", "s_2", "V_hat", "fx_hat"} <= set(names)
-    for path in (tmp_path / "run.csv", tmp_path / "offline.csv"):
+    for path in (tmp_path / "adaptive.csv", tmp_path / "offline.csv"):
         rl = RigLog.read_csv(path, require=["t", "p", "q"])
         for nm in names:
             col = rl.columns[f"ctrl_{nm}"]
@@ -115,73 +148,90 @@ def test_offline_twin_with_the_force_estimate_tracks_like_the_closed_loop_simula
     assert (rmse_twin <= 1.25 * rmse_sim).all(), (rmse_twin, rmse_sim)
 
 
-def run_fault(tmp_path, link, flags, expect_code, *, duration="3", attempts=5, stop_event="streaming_stopped",
-              timely=None, **keys):
-    """Runs until the expected fault; an attempt spoilt by a host stall is repeated."""
+def run_fault(tmp_path, link, flags, expect_code, *, duration="3", check=None, **keys):
+    """Runs softgrip-rig (constant controller) against a board injecting `flags` until the
+    expected exit. With a timing `check(run, vr, log) -> None | why`, a majority of three
+    attempts must pass it (this VM stalls now and then; every attempt is reported); returns
+    the last passing attempt."""
     keys.setdefault("command_timeout_ms", "400")  # the board's own watchdog: not under test here
     keys.setdefault("watchdog_ms", "200")
     cfg = write_config(tmp_path, str(link), **keys)
-    for attempt in range(attempts):
-        log_path = tmp_path / f"fault{attempt}.csv"
+    last = {}
+
+    def trial(k):
+        log_path = tmp_path / f"fault{k}.csv"
         with VirtualRig(APPS, cfg, link, *flags) as vr:
             run = run_rig(APPS, cfg, "--controller", "constant", "--duration", duration, "--log", str(log_path))
             time.sleep(0.05)
-        if run.returncode == EXIT["watchdog"] and expect_code != EXIT["watchdog"]:
-            print(f"attempt {attempt}: watchdog before the injected fault (host stall), again")
-            continue
-        stopped = vr.event(stop_event)
-        if expect_code == EXIT["watchdog"] and stopped is None:
-            print(f"attempt {attempt}: watchdog before the stream stopped (host stall), again")
-            continue
-        late = timely(vr) if timely is not None and run.returncode == expect_code else None
-        if late is not None and attempt + 1 < attempts:
-            print(f"attempt {attempt}: {late} (host stall?), again")
-            continue
-        return run, vr, read_log(log_path)
-    pytest.fail(f"{attempts} host stalls in a row")
+        if run.returncode != expect_code:
+            return f"exit {run.returncode}, expected {expect_code}: {run.stderr.strip()[-300:]}"
+        why = check(run, vr, read_log(log_path)) if check is not None else None
+        if why is None:
+            last["r"] = (run, vr, read_log(log_path))
+        return why
+
+    if check is None:
+        why = trial(0)
+        assert why is None, why
+    else:
+        assert_majority(majority(3, trial))
+    return last["r"]
 
 
 def vent_delay_ms(vr, since="streaming_stopped"):
     return (vr.event("vent_received") - vr.event(since)) / 1e6
 
 
-def test_stream_stop_vents_within_watchdog_plus_one_period(tmp_path, link):
-    def timely(vr):
-        d = vent_delay_ms(vr)
-        return None if 49.0 <= d <= 52.0 else f"vent {d:.1f} ms after the stream stopped"
+def host_vent_ms(run) -> float:
+    (ms,) = summary_value(run.stdout, "vent after fault")
+    return ms
 
-    run, vr, log = run_fault(tmp_path, link, ["--stop-after", "0.3"], EXIT["watchdog"], timely=timely,
-                             watchdog_ms="50")
-    assert run.returncode == EXIT["watchdog"], run.stdout + run.stderr
-    assert "WatchdogTimeout: no valid sensor frame for" in run.stderr
+
+def test_stream_stop_vents_within_watchdog_plus_one_period(tmp_path, link):
+    # docs/rig.md: the watchdog counts host time from the wake-up that read the last valid
+    # frame and fires at the first wake-up more than watchdog_ms later: the fault says how
+    # long it had been, in (50, 51] ms; the Vent is written in that same period (< 1 ms). The
+    # board, which reads its link once per 1 ms tick, sees it at most 50 + 1 + 1 ms after it
+    # stopped (its last frame left one tick before that).
+    def check(run, vr, log):
+        since = float(re.search(r"no valid sensor frame for ([\d.]+) ms", run.stderr).group(1))
+        d = vent_delay_ms(vr)
+        if not 50.0 < since <= 51.05:
+            return f"watchdog fired {since} ms after the last frame was read"
+        if host_vent_ms(run) > 1.0 or not 49.0 <= d <= 52.0:
+            return f"vent {host_vent_ms(run)} ms after the fault, board saw it {d:.2f} ms after it stopped"
+        return None
+
+    run, vr, log = run_fault(tmp_path, link, ["--stop-after", "0.3"], EXIT["watchdog"], check=check, watchdog_ms="50")
     assert "vented" in run.stderr
-    dt_ms = vent_delay_ms(vr)
-    # the last frame left one board period before "stopped"; watchdog 50 ms + one 1 ms period
-    assert 49.0 <= dt_ms <= 50.0 + 1.0 + 1.0, dt_ms
     # the log keeps every row up to the fault
     assert abs(log["t"][-1] - (0.3 + 0.050)) < 0.01
     assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
     assert len(log) > 250  # (periods skipped after an overrun have no row)
 
 
-def test_nan_reading_is_a_sensor_fault(tmp_path, link):
-    def timely(vr):
-        d = vent_delay_ms(vr, "nan_injected")
-        return None if d <= 3.0 else f"vent {d:.1f} ms after the NaN"
+def sensor_fault_is_timely(event):
+    # docs/rig.md: a faulty reading is vented in the period that reads it (Vent written < 1 ms
+    # after detection); the host reads within one period of the board sending it, and the
+    # board sees the Vent at its next tick: at most 2 ms after the board sent the frame.
+    def check(run, vr, log):
+        d = vent_delay_ms(vr, event)
+        if host_vent_ms(run) > 1.0 or not 0 <= d <= 2.0:
+            return f"vent {host_vent_ms(run)} ms after detection, {d:.2f} ms after the board sent it"
+        return None
+    return check
 
-    run, vr, log = run_fault(tmp_path, link, ["--nan-at", "0.3"], EXIT["sensor"], timely=timely)
-    assert run.returncode == EXIT["sensor"], run.stdout + run.stderr
+
+def test_nan_reading_is_a_sensor_fault(tmp_path, link):
+    run, vr, log = run_fault(tmp_path, link, ["--nan-at", "0.3"], EXIT["sensor"], check=sensor_fault_is_timely("nan_injected"))
     assert "SensorFault: board flagged a reading invalid (non-finite" in run.stderr
-    # the frame leaves with the NaN flag; the rig sees it within one period and vents
-    assert 0 <= vent_delay_ms(vr, "nan_injected") <= 1.0 + 1.0 + 1.0
     assert abs(log["t"][-1] - 0.3) < 0.01
 
 
 def test_out_of_range_reading_is_a_sensor_fault(tmp_path, link):
-    run, vr, log = run_fault(tmp_path, link, ["--out-of-range-at", "0.3"], EXIT["sensor"])
-    assert run.returncode == EXIT["sensor"], run.stdout + run.stderr
+    run, vr, log = run_fault(tmp_path, link, ["--out-of-range-at", "0.3"], EXIT["sensor"],
+                             check=sensor_fault_is_timely("out_of_range_injected"))
     assert "SensorFault: segment 1 flex reading" in run.stderr and "outside" in run.stderr
-    assert vr.event("vent_received") is not None
     # the log is intact up to the faulty frame, which the board sends at its time 0.3 s (loop
     # time can drift from board time by the periods a host stall made the loop skip)
     assert abs(log["board_time_us"][-1] * 1e-6 - 0.3) < 0.01
@@ -189,7 +239,6 @@ def test_out_of_range_reading_is_a_sensor_fault(tmp_path, link):
 
 def test_wrong_protocol_version_refuses_to_start(tmp_path, link):
     run, vr, log = run_fault(tmp_path, link, ["--version", "2"], EXIT["version"])
-    assert run.returncode == EXIT["version"], run.stdout + run.stderr
     assert "VersionMismatch: protocol version mismatch: softgrip-rig speaks v1, the board v2" in run.stderr
     assert vr.event("first_command") is None  # not a single valve command
     assert vr.event("vent_received") is not None
@@ -225,13 +274,19 @@ def test_dropped_frames_show_as_lost(tmp_path, link):
 
 
 def test_short_pause_is_ridden_through_long_pause_trips_the_watchdog(tmp_path, link):
-    run, vr, log = run_fault(tmp_path, link, ["--pause-at", "0.3", "--pause-ms", "8"], EXIT["ok"], duration="1",
-                             watchdog_ms="50")
-    assert run.returncode == 0, run.stdout + run.stderr
-    assert summary_value(run.stdout, "stale periods")[0] >= 7
-    run, vr, log = run_fault(tmp_path, link, ["--pause-at", "0.3", "--pause-ms", "120"], EXIT["watchdog"],
-                             duration="1", stop_event="pause_started", watchdog_ms="50")
-    assert run.returncode == EXIT["watchdog"], run.stdout + run.stderr
+    # a 50 ms watchdog on a VM that stalls: each half needs a majority of three attempts
+    def rode_through(run, vr, log):
+        stale = summary_value(run.stdout, "stale periods")[0]
+        return None if stale >= 7 else f"{stale} stale periods"
+
+    run_fault(tmp_path, link, ["--pause-at", "0.3", "--pause-ms", "8"], EXIT["ok"], duration="1",
+              check=rode_through, watchdog_ms="50")
+
+    def tripped_at_the_pause(run, vr, log):
+        return None if vr.event("pause_started") is not None else "tripped before the pause"
+
+    run_fault(tmp_path, link, ["--pause-at", "0.3", "--pause-ms", "120"], EXIT["watchdog"], duration="1",
+              check=tripped_at_the_pause, watchdog_ms="50")
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
@@ -259,29 +314,34 @@ def test_signal_vents_flushes_the_log_and_exits_zero(tmp_path, link, sig):
 
 
 def test_killed_rig_is_vented_by_the_board_watchdog(tmp_path, link):
-    """SIGKILL cannot be caught: the board's own command watchdog vents (50 ms)."""
+    """SIGKILL cannot be caught: the board's own command watchdog vents. docs/rig.md: the
+    board vents at its first tick more than command_timeout_ms (50) after the tick that read
+    the last command, i.e. in (50, 51] ms; the rig commanded every period until it died, so
+    that last command was read within a few ms of the kill."""
     cfg = write_config(tmp_path, str(link), watchdog_ms="1000")
-    for attempt in range(3):
+
+    def trial(k):
         with VirtualRig(APPS, cfg, link) as vr:
             proc = subprocess.Popen([str(APPS / "softgrip-rig"), "--config", str(cfg), "--controller", "constant"],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
             time.sleep(0.6)
             exited_early = proc.poll() is not None
-            proc.kill()
             killed = time.monotonic_ns()
+            proc.kill()
             _, err = proc.communicate()
             time.sleep(0.2)
-        if not exited_early:
-            break
-        # A host stall longer than the board's 50 ms command timeout made the board vent on
-        # its own and the rig stop with a fault before the kill: not the case under test.
-        print(f"attempt {attempt}: the rig stopped before SIGKILL ({err.strip()[-200:]}), again")
-    else:
-        pytest.fail("three attempts spoilt by host stalls")
-    vent = vr.event("command_timeout_vent")
-    assert vent is not None, vr.lines
-    assert vr.event("vent_received") is None
-    assert (vent - killed) / 1e6 < 50 + 100  # 50 ms timeout; generous: a stall may intervene
+        if exited_early:  # the board vented on its own before the kill (a host stall > 50 ms)
+            return f"the rig stopped before SIGKILL ({err.strip()[-200:]})"
+        vent = vr.event("command_timeout_vent")
+        if vent is None or vr.event("vent_received") is not None:
+            return f"no board-watchdog vent: {vr.lines[-5:]}"
+        d = (vent - vr.event("last_command")) / 1e6
+        last = (vr.event("last_command") - killed) / 1e6
+        if not 50.0 < d <= 51.0:
+            return f"board vented {d:.2f} ms after the last command it read"
+        return None if -5.0 <= last <= 1.0 else f"the last command was read {last:.2f} ms after the kill"
+
+    assert_majority(majority(3, trial))
 
 
 def test_missing_device_and_bad_config_are_clear_errors(tmp_path):

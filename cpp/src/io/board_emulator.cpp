@@ -204,6 +204,7 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
       vented_ = true;
       plant_.vent();
       ev_.command_timeout_ns = now;
+      event(events, "last_command", last_command_ns_);  // the tick that read it
       event(events, "command_timeout_vent", now);
     }
     plant_.advance(dt);

@@ -2,6 +2,7 @@
 
 #include "softgrip/rt/monotonic_clock.hpp"
 
+#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -13,6 +14,19 @@
 
 
 namespace softgrip::rt {
+
+namespace {
+// Voluntary context switches of the calling thread: the control thread's only one per period
+// should be its sleep until the next deadline; one more means it waited (a lock, blocking
+// I/O, a page fault from disk). A period that waited and took more than half a period is a
+// "blocked period". Host stalls of a VM are no voluntary switch, so they do not count; the
+// kernel's own short waits in a pty write (its tty mutex, microseconds) are below the bound.
+long voluntarySwitches() {
+  rusage u;
+  getrusage(RUSAGE_THREAD, &u);
+  return u.ru_nvcsw;
+}
+}  // namespace
 
 const char* faultName(Fault f) {
   switch (f) {
@@ -57,12 +71,14 @@ std::string RunSummary::report() const {
                 "out of sequence    %llu (duplicate %llu, reordered %llu, replayed %llu, board time not advancing %llu, "
                 "board time jump %llu)\n"
                 "adc overruns       %llu\n"
-                "dt refused         %llu\n",
+                "dt refused         %llu\n"
+                "blocked periods    %llu\n",
                 static_cast<unsigned long long>(a.outOfSequence()), static_cast<unsigned long long>(a.duplicates),
                 static_cast<unsigned long long>(a.reordered), static_cast<unsigned long long>(a.replayed),
                 static_cast<unsigned long long>(a.time_not_advancing), static_cast<unsigned long long>(a.time_jumps),
                 static_cast<unsigned long long>(a.adc_overruns),
-                static_cast<unsigned long long>(controller_dt_refused));
+                static_cast<unsigned long long>(controller_dt_refused),
+                static_cast<unsigned long long>(blocked_periods));
   s += buf;
   if (vent_after_fault_ms >= 0) {
     std::snprintf(buf, sizeof(buf), "vent after fault   %.2f ms\n", vent_after_fault_ms);
@@ -391,6 +407,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
     if (n_periods >= 0 && deadline_ - t_start_ >= n_periods * period_ns_) break;
     clock_->sleepUntilNs(deadline_);
     const std::int64_t wake = clock_->nowNs();
+    const long switches = voluntarySwitches();
     timing_.addLatency(wake - deadline_);
 
     bool fresh = false;
@@ -416,6 +433,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
     sendCommand(wake);
     const std::int64_t done = clock_->nowNs();
     logPeriod(controller, wake, done);
+    if (voluntarySwitches() != switches && 2 * (done - wake) > period_ns_) ++summary_.blocked_periods;
     nextDeadline(done);
     log_.push(row_);
   }

@@ -5,8 +5,13 @@
 #include <pty.h>
 #include <unistd.h>
 
+#include <net/if.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 
 #include "softgrip/io/errors.hpp"
 #include "softgrip/io/serial_transport.hpp"
@@ -109,14 +114,14 @@ TEST(SocketCanTransport, MissingInterfaceIsAClearError) {
 
 TEST(SocketCanTransport, RoundTripOnVcan0WhenPresent) {
   const char* ifname = std::getenv("SOFTGRIP_VCAN") ? std::getenv("SOFTGRIP_VCAN") : "vcan0";
-  std::unique_ptr<SocketCanTransport> a, b;
-  try {
-    a = std::make_unique<SocketCanTransport>(ifname);
-    b = std::make_unique<SocketCanTransport>(ifname);
-  } catch (const TransportError& e) {
-    GTEST_SKIP() << "no CAN interface " << ifname << " on this machine (" << e.what()
-                 << "); this kernel has no vcan module, so the CAN round trip cannot run here";
-  }
+  // Skip only when the kernel has no interface of that name; with one, a transport that
+  // fails to open it is a failure, not a skip.
+  if (if_nametoindex(ifname) == 0)
+    GTEST_SKIP() << "no network interface " << ifname << " on this machine (if_nametoindex: "
+                 << std::strerror(errno) << "); create one with 'ip link add dev " << ifname
+                 << " type vcan' where the kernel has the vcan module";
+  auto a = std::make_unique<SocketCanTransport>(ifname);
+  auto b = std::make_unique<SocketCanTransport>(ifname);
   SensorFrame f;
   f.flex = {1, 2, 3, 4095};
   f.board_time_us = 77;

@@ -57,6 +57,10 @@ struct RunSummary {
   std::uint64_t frames_lost = 0, frames_rejected = 0, version_mismatches = 0;
   AdmissionCounts admission;        ///< every board message's verdict (frame_admission.hpp)
   std::uint64_t controller_dt_refused = 0;  ///< admitted frames not stepped on: dt > watchdog
+  /// Periods in which the control thread waited between its wake-up and the end of its work
+  /// (a voluntary context switch: a lock, blocking I/O) and the work took more than half a
+  /// period; 0 on a correct build.
+  std::uint64_t blocked_periods = 0;
   std::uint64_t stale_periods = 0;  ///< periods without a new sensor frame (measurement held)
   std::uint64_t tx_dropped = 0, log_rows = 0, log_dropped = 0;
   long commands_clamped = 0;
