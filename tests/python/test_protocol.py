@@ -97,3 +97,18 @@ def test_message_dicts_are_checked():
         core_io.encode_frame({"type": "Teleport", "seq": 0})
     with pytest.raises(KeyError, match="valve"):
         core_io.encode_frame({"type": "ValveCommand", "seq": 0})
+
+
+@given(st.integers(3, 15))
+def test_both_decoders_refuse_a_reserved_status_bit(bit):
+    # docs/protocol.md: status bits 3-15 are 0 in version 1; both implementations call a
+    # CRC-valid frame with one of them "bad field" (the encoders can still write one: the
+    # virtual rig injects it)
+    msg = {"type": "SensorFrame", "seq": 3, "board_time_us": 1000, "flex": [1, 2, 3, 4],
+           "pressure": [5, 6, 7, 8], "status": 1 << bit}
+    frame = P.encode_frame(msg)
+    assert frame == core_io.encode_frame(msg)
+    with pytest.raises(P.ProtocolError, match="bad field"):
+        P.decode_frame(frame[:-1])  # without the 0x00 delimiter
+    decoded, stats = core_io.decode_stream(frame)
+    assert decoded == [] and stats["bad field"] == 1
