@@ -11,6 +11,7 @@
 #include "registry.hpp"
 #include "softgrip/io/can_mapping.hpp"
 #include "softgrip/io/frame_codec.hpp"
+#include "softgrip/io/tip_datagram.hpp"
 
 namespace softgrip::py_bind {
 namespace {
@@ -99,6 +100,30 @@ py::dict toDict(const Message& m) {
   return d;
 }
 
+// Tip stream datagrams (docs/protocol.md, "Tip stream") as dicts with the fields of TipSample.
+TipSample tipFromDict(const py::dict& d) {
+  TipSample s;
+  const int finger = field<int>(d, "finger"), status = field<int>(d, "status");
+  if (finger < 0 || finger >= kTipFingers) throw py::value_error("finger: expected 0..1, got " + std::to_string(finger));
+  if (status < 0 || status > 2) throw py::value_error("status: expected 0..2, got " + std::to_string(status));
+  s.finger = static_cast<std::uint8_t>(finger);
+  s.status = static_cast<TipStatus>(status);
+  s.seq = field<std::uint32_t>(d, "seq");
+  s.capture_time_us = field<std::uint64_t>(d, "capture_time_us");
+  s.latency_us = field<std::uint32_t>(d, "latency_us");
+  s.x = static_cast<float>(field<double>(d, "x"));
+  s.y = static_cast<float>(field<double>(d, "y"));
+  s.quality_um = field<std::uint16_t>(d, "quality_um");
+  return s;
+}
+py::dict tipToDict(const TipSample& s) {
+  py::dict d;
+  d["finger"] = static_cast<int>(s.finger), d["status"] = static_cast<int>(s.status), d["seq"] = s.seq;
+  d["capture_time_us"] = s.capture_time_us, d["latency_us"] = s.latency_us;
+  d["x"] = static_cast<double>(s.x), d["y"] = static_cast<double>(s.y), d["quality_um"] = s.quality_um;
+  return d;
+}
+
 void bindIo(py::module_& root) {
   py::module_ m = root.def_submodule("io", "Rig wire protocol (docs/protocol.md): C++ encoder/decoder");
   m.attr("PROTOCOL_VERSION") = static_cast<int>(kProtocolVersion);
@@ -160,6 +185,28 @@ void bindIo(py::module_& root) {
         return out;
       },
       py::arg("frames"), "Joins CAN frames [(id, data)] into messages.");
+  m.attr("TIP_STREAM_VERSION") = static_cast<int>(kTipStreamVersion);
+  m.def(
+      "encode_tip_datagram",
+      [](const py::dict& sample, int version) {
+        std::uint8_t buf[kTipDatagramSize];
+        if (encodeTipDatagram(tipFromDict(sample), buf, static_cast<std::uint8_t>(version)) == 0)
+          throw py::value_error("tip not sendable: a valid tip needs finite x, y");
+        return py::bytes(reinterpret_cast<const char*>(buf), kTipDatagramSize);
+      },
+      py::arg("sample"), py::arg("version") = static_cast<int>(kTipStreamVersion),
+      "One tip as its 36-byte datagram.");
+  m.def(
+      "decode_tip_datagram",
+      [](const py::bytes& data) -> py::object {
+        const std::string s = data;
+        TipSample out;
+        int version = -1;
+        const TipReject r = decodeTipDatagram(reinterpret_cast<const std::uint8_t*>(s.data()), s.size(), out, version);
+        if (r != TipReject::None) return py::str(tipRejectName(r));
+        return tipToDict(out);
+      },
+      py::arg("data"), "A datagram -> sample dict, or the reject reason as a str.");
 }
 
 const RegisterBinder reg(30, &bindIo);

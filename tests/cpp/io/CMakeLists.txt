@@ -1,5 +1,5 @@
 softgrip_gtest(test_io
-  SOURCES test_protocol.cpp test_can_mapping.cpp test_safety.cpp test_calibration.cpp test_transports.cpp
+  SOURCES test_protocol.cpp test_tip_datagram.cpp test_can_mapping.cpp test_safety.cpp test_calibration.cpp test_transports.cpp
   DEPS softgrip_io)
 # Own executable: it replaces the global operator new to count allocations.
 softgrip_gtest(test_rig_loop SERIAL SOURCES test_rig_loop.cpp DEPS softgrip_io)
