@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Install what building and testing softgrip needs on a fresh Debian machine (run as root,
-# or with sudo available): GoogleTest and CAN tools from Debian, build and test tools from PyPI.
+# or with sudo available): GoogleTest and CAN tools from Debian, build and test tools from PyPI
+# (OpenCV, headless, for softgrip track and its tests).
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 SUDO=""
@@ -15,4 +16,5 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 
 python -m pip install -q "scikit-build-core>=0.9" "pybind11>=2.12" "cmeel-eigen>=3.4" cmake ninja \
-  numpy scipy matplotlib pytest hypothesis sympy cantools tqdm
+  numpy scipy matplotlib pytest hypothesis sympy cantools tqdm \
+  "opencv-python-headless>=4.8"

@@ -1,0 +1,1 @@
+"""Subcommands of ``softgrip`` that live in their own modules (see softgrip.cli)."""
