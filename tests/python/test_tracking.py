@@ -193,3 +193,54 @@ def test_track_refuses_bad_input(demo, tmp_path, capsys):
     assert "--camera N or --video FILE" in capsys.readouterr().err
     assert main(["track", "--video", str(video), "--calibration", str(cal), "--send", "localhost"]) == 2
     assert "HOST:PORT" in capsys.readouterr().err
+
+
+# ---- lens distortion -----------------------------------------------------------------------
+
+K_TRUE = np.array([[800.0, 0, 319.5], [0, 800.0, 239.5], [0, 0, 1]])
+DIST_TRUE = np.array([-0.25, 0.08, 0.0, 0.0, 0.0])  # a cheap wide webcam lens
+VIEWS = [(0, 0), (0.35, 0), (-0.35, 0), (0, 0.35), (0, -0.35), (0.25, 0.25), (-0.25, 0.3)]
+
+
+@pytest.fixture(scope="module")
+def checkerboards(tmp_path_factory):
+    root = tmp_path_factory.mktemp("lens")
+    paths = []
+    for i, (rx, ry) in enumerate(VIEWS):
+        img = render.render_checkerboard(K_TRUE, DIST_TRUE, [rx, ry, 0.02 * i], [-0.11, -0.07, 0.45], seed=i)
+        paths.append(str(root / f"cb{i}.png"))
+        cv2.imwrite(paths[-1], img)
+    return paths
+
+
+def test_lens_calibration_and_known_points_map_distorted_pixels_to_the_plane(checkerboards, tmp_path):
+    # the plane 0.35 m in front of the camera, seen straight on; true pixels by cv2.projectPoints
+    rvec, tvec = np.array([0.2, -0.1, 0.0]), np.array([-0.1, -0.06, 0.35])
+
+    def seen(plane_xy):
+        obj = np.column_stack([plane_xy, np.zeros(len(plane_xy))])
+        return cv2.projectPoints(obj, rvec, tvec, K_TRUE, DIST_TRUE)[0].reshape(-1, 2)
+
+    corners = np.array([[0.0, 0.0], [0.2, 0.0], [0.2, 0.12], [0.0, 0.12], [0.1, 0.0], [0.1, 0.12],
+                        [0.0, 0.06], [0.2, 0.06]])
+    args = ["track", "calibrate", "--image-size", "640x480", "--out", str(tmp_path / "cal.json"),
+            "--checkerboard", *checkerboards, "--pattern", "9x6", "--square", "0.025"]
+    for (u, v), (x, y) in zip(seen(corners), corners):
+        args += ["--point", str(u), str(v), str(x), str(y)]
+    assert main(args) == 0
+    cal = Calibration.load(tmp_path / "cal.json")
+    assert cal.intrinsics_rms_px < 0.2
+    g = np.stack(np.meshgrid(np.linspace(0.01, 0.19, 7), np.linspace(0.01, 0.11, 5)), -1).reshape(-1, 2)
+    px = seen(g)
+    assert np.all((px > 40) & (px < [600, 440]))  # inside the area the checkerboards covered
+    err = np.linalg.norm(cal.pixels_to_plane(px) - g, axis=1)
+    mm_per_px = 0.35 / 800 * 1e3
+    print(f"lens model: max error {1e3 * err.max():.3f} mm ({1e3 * err.max() / mm_per_px:.2f} px) "
+          f"over the plane")
+    assert err.max() < 0.5 * mm_per_px * 1e-3  # half a pixel
+    # the same points without the lens model are off by pixels: the test can see distortion
+    flat = Calibration.from_json(dict(cal.to_json(), camera_matrix=None, dist_coeffs=None))
+    from softgrip.tracking.calibration import fit_homography as fit
+    H, _ = fit(seen(corners), corners)
+    flat.homography = H
+    assert np.linalg.norm(flat.pixels_to_plane(px) - g, axis=1).max() > 4 * err.max()

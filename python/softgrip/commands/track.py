@@ -211,7 +211,8 @@ def _calibrate(args) -> int:
     import cv2
 
     from ..tracking.calibration import (BoardSpec, Calibration, board_pose, calibrate_from_board,
-                                        calibrate_from_points, intrinsics_from_checkerboards)
+                                        calibrate_from_points, intrinsics_from_checkerboards,
+                                        undistort_exact)
 
     common = dict(marker_size=args.marker_size, fingers=_finger_markers(args.finger))
     K = dist = rms = None
@@ -237,7 +238,7 @@ def _calibrate(args) -> int:
         px = np.array([[p[0], p[1]] for p in args.point])
         plane = np.array([[p[2], p[3]] for p in args.point])
         if K is not None:
-            px = cv2.undistortPoints(px.reshape(-1, 1, 2), K, dist, P=K).reshape(-1, 2)
+            px = undistort_exact(px.reshape(-1, 1, 2), K, dist).reshape(-1, 2)
         cal = calibrate_from_points(px, plane, size, camera_matrix=K, dist_coeffs=dist, **common)
     cal.intrinsics_rms_px = rms
     cal.save(args.out)

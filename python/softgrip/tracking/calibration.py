@@ -72,8 +72,7 @@ class Calibration:
         px = np.asarray(pixels, dtype=np.float64).reshape(-1, 2)
         if self.camera_matrix is None:
             return px
-        return cv2.undistortPoints(px.reshape(-1, 1, 2), self.camera_matrix, self.dist_coeffs,
-                                   P=self.camera_matrix).reshape(-1, 2)
+        return undistort_exact(px.reshape(-1, 1, 2), self.camera_matrix, self.dist_coeffs).reshape(-1, 2)
 
     def pixels_to_plane(self, pixels: np.ndarray) -> np.ndarray:
         """(k, 2) pixels -> (k, 2) plane coordinates [m]."""
@@ -168,6 +167,16 @@ class Calibration:
                    K, dist, d.get("intrinsics_rms_px"), str(d.get("method", "")))
 
 
+def undistort_exact(pixels: np.ndarray, K: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """Distorted -> undistorted pixels (same camera matrix), iterated to 1e-10: OpenCV's
+    default of 5 iterations leaves tenths of a pixel at the image corners of a wide lens."""
+    crit = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 100, 1e-10)
+    src = np.asarray(pixels, dtype=np.float64)
+    if hasattr(cv2, "undistortPointsIter"):  # OpenCV 4.x
+        return cv2.undistortPointsIter(src, K, dist, None, K, crit)
+    return cv2.undistortPoints(src, K, dist, R=None, P=K, criteria=crit)  # 5.x
+
+
 def apply_homography(H: np.ndarray, pts: np.ndarray) -> np.ndarray:
     p = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
     h = p @ H[:, :2].T + H[:, 2]
@@ -231,7 +240,9 @@ def intrinsics_from_checkerboards(paths: Sequence[str], pattern: tuple, square: 
         imgs.append(c)
     if len(objs) < 3:
         raise CalibrationError(f"lens calibration needs >= 3 checkerboard images, got {len(objs)}")
-    rms, K, dist, _, _ = cv2.calibrateCamera(objs, imgs, size, None, None)
+    # k3 fixed at 0: with a few views it trades off against k1, k2 and extrapolates badly
+    # towards the image corners; two radial terms suit the usual webcam lens.
+    rms, K, dist, _, _ = cv2.calibrateCamera(objs, imgs, size, None, None, flags=cv2.CALIB_FIX_K3)
     return K, dist.ravel(), float(rms)
 
 
@@ -239,7 +250,7 @@ def calibrate_from_board(image: np.ndarray, spec: BoardSpec, pose: np.ndarray, *
     pixels, board_xy = detect_board(image, spec)
     K, dist = kw.pop("camera_matrix", None), kw.pop("dist_coeffs", None)
     if K is not None:
-        pixels = cv2.undistortPoints(pixels.reshape(-1, 1, 2), K, dist, P=K).reshape(-1, 2)
+        pixels = undistort_exact(pixels.reshape(-1, 1, 2), K, dist).reshape(-1, 2)
     plane = (board_xy @ pose[:2, :2].T) + pose[:2, 2]
     H, err = fit_homography(pixels, plane)
     h, w = to_grey(image).shape

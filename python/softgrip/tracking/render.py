@@ -18,6 +18,7 @@ from typing import Dict, List, Optional, Sequence
 import cv2
 import numpy as np
 
+from .calibration import undistort_exact
 from .markers import FINGER_DICTIONARY, dictionary
 
 SUPERSAMPLE = 2
@@ -268,3 +269,33 @@ def two_finger_demo(frames: int = 90, fps: float = 60.0, seed: int = 0, finger=N
                   occlusions=occ, seed=seed)
     tips = np.array([[fs.tip(q[i, j]) for j, fs in enumerate(fingers)] for i in range(frames)])
     return Demo(scene, q, tips, fps)
+
+
+def render_checkerboard(K: np.ndarray, dist: np.ndarray, rvec, tvec, pattern=(9, 6), square=0.025,
+                        size=(640, 480), px_per_square: int = 40, noise_sigma: float = 2.0,
+                        seed: int = 0) -> np.ndarray:
+    """A checkerboard (`pattern` inner corners, first inner corner at the board origin) seen by
+    a camera with matrix K and lens distortion `dist` (OpenCV's model) from pose rvec, tvec:
+    drawn through the pinhole homography, then distorted by looking up, for every distorted
+    pixel, its undistorted position (iterated to convergence) in the pinhole image."""
+    cols, rows = pattern[0] + 1, pattern[1] + 1
+    m = 1  # white margin, in squares
+    img = np.full(((rows + 2 * m) * px_per_square, (cols + 2 * m) * px_per_square), 230, np.float32)
+    for j in range(rows):
+        for i in range(cols):
+            if (i + j) % 2 == 0:
+                y0, x0 = (j + m) * px_per_square, (i + m) * px_per_square
+                img[y0:y0 + px_per_square, x0:x0 + px_per_square] = 25
+    k = square / px_per_square
+    o = (m + 1) * px_per_square - 0.5  # pixel-edge position of the first inner corner
+    B = np.array([[k, 0, -o * k], [0, k, -o * k], [0, 0, 1.0]])
+    R, _ = cv2.Rodrigues(np.asarray(rvec, dtype=np.float64))
+    H = K @ np.column_stack([R[:, 0], R[:, 1], np.asarray(tvec, dtype=np.float64).ravel()]) @ B
+    w, h = size
+    pinhole = cv2.warpPerspective(img, H, (w, h), flags=cv2.INTER_LINEAR, borderValue=120)
+    grid = np.stack(np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64)), -1)
+    und = undistort_exact(grid.reshape(-1, 1, 2), K, dist).reshape(h, w, 2).astype(np.float32)
+    frame = cv2.remap(pinhole, und[..., 0], und[..., 1], cv2.INTER_LINEAR, borderValue=120)
+    frame = cv2.GaussianBlur(frame, (0, 0), 0.6)
+    frame += noise_sigma * np.random.default_rng(seed).standard_normal(frame.shape, dtype=np.float32)
+    return np.clip(np.round(frame), 0, 255).astype(np.uint8)
