@@ -193,6 +193,16 @@ def test_track_refuses_bad_input(demo, tmp_path, capsys):
     assert "--camera N or --video FILE" in capsys.readouterr().err
     assert main(["track", "--video", str(video), "--calibration", str(cal), "--send", "localhost"]) == 2
     assert "HOST:PORT" in capsys.readouterr().err
+    assert main(["track", "--camera", "57", "--calibration", str(cal)]) == 2
+    assert "camera 57 (/dev/video57): cannot open" in capsys.readouterr().err
+    # the headless OpenCV has no windows: a clear refusal, not a traceback
+    assert main(["track", "--video", str(video), "--calibration", str(cal), "--show", "--frames", "1"]) == 2
+    assert "--show needs an OpenCV build with a GUI" in capsys.readouterr().err
+    assert main(["track", "calibrate", "--out", str(tmp_path / "c.json")]) == 2
+    assert "--board IMAGE or four or more --point" in capsys.readouterr().err
+    assert main(["track", "calibrate", "--board", str(tmp_path / "none.png"), "--out", str(tmp_path / "c.json")]) == 2
+    assert "cannot read image" in capsys.readouterr().err
+    assert not (tmp_path / "c.json").exists()
 
 
 # ---- lens distortion -----------------------------------------------------------------------
