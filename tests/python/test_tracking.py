@@ -254,3 +254,21 @@ def test_lens_calibration_and_known_points_map_distorted_pixels_to_the_plane(che
     H, _ = fit(seen(corners), corners)
     flat.homography = H
     assert np.linalg.norm(flat.pixels_to_plane(px) - g, axis=1).max() > 4 * err.max()
+
+
+@settings(max_examples=100)
+@given(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3), st.floats(-0.2, 0.2), st.floats(-math.pi, math.pi),
+       st.floats(0.01, 0.03))
+def test_calibration_and_tip_invert_any_camera(tilt_x, tilt_y, roll, angle, du):
+    """Square marker corners seen through any tilted camera, mapped back by a calibration that
+    holds that camera's inverse, give the tip exactly: no perspective bias in the centre."""
+    H = render.camera_homography(tilt=(tilt_x, tilt_y), roll=roll)
+    cal = Calibration(np.linalg.inv(H), (640, 480), 0.0, 4)
+    eu = np.array([math.cos(angle), math.sin(angle)])
+    ev = np.array([-eu[1], eu[0]])
+    c = np.array([0.02, 0.09])
+    signs = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])
+    corners = c + 0.007 * (signs[:, :1] * eu + signs[:, 1:] * ev)
+    tip, misfit = tip_from_corners(cal.pixels_to_plane(apply_homography(H, corners)), 0.014, (du, 0.0))
+    np.testing.assert_allclose(tip, c + du * eu, atol=1e-9)
+    assert misfit < 1e-9

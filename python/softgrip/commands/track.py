@@ -49,6 +49,8 @@ def frames(args):
     if args.video and args.realtime:
         fps = cap.get(cv2.CAP_PROP_FPS)
         period = 1.0 / fps if fps and fps > 0 else 1.0 / 60.0
+    driver_stamps = args.camera is not None and args.stamp == "driver"
+    args.implausible_stamps = 0
     next_t = time.monotonic()
     try:
         while True:
@@ -59,12 +61,28 @@ def frames(args):
             t_us = _monotonic_us()
             if not ok:
                 return
+            if driver_stamps:
+                t_us = _driver_stamp(cap, t_us, args)
             ok, frame = cap.retrieve()
             if not ok:
                 return
             yield frame, t_us
     finally:
         cap.release()
+
+
+def _driver_stamp(cap, arrival_us: int, args) -> int:
+    """The V4L2 buffer timestamp (set by the driver when the frame was captured; CLOCK_MONOTONIC
+    on UVC cameras), which OpenCV's V4L2 backend returns as CAP_PROP_POS_MSEC. Used only when
+    plausible: not after the frame's arrival and at most 1 s before it; else the arrival time
+    (counted and reported)."""
+    import cv2
+
+    t_us = int(round(cap.get(cv2.CAP_PROP_POS_MSEC) * 1000.0))
+    if arrival_us - 1_000_000 <= t_us <= arrival_us:
+        return t_us
+    args.implausible_stamps += 1
+    return arrival_us
 
 
 class Sender:
@@ -161,6 +179,9 @@ def _track(args) -> int:
             log_file.close()
     elapsed = time.monotonic() - t_start
     _summary(seq, elapsed, counts, latencies, work, sender)
+    if getattr(args, "implausible_stamps", 0):
+        print(f"--stamp driver: {args.implausible_stamps} frames had an implausible driver timestamp "
+              "(used the arrival time)")
     return 0
 
 
@@ -264,6 +285,9 @@ def register(sub) -> None:
     p.add_argument("--realtime", action="store_true", help="--video: play at the file's frame rate")
     p.add_argument("--frames", type=int, default=0, help="stop after N frames (0: until the end)")
     p.add_argument("--no-roi", action="store_true", help="search the full frame every time (slower)")
+    p.add_argument("--stamp", choices=["arrival", "driver"], default="arrival",
+                   help="capture timestamp: when the frame arrived (default), or the V4L2 driver's "
+                        "buffer time (--camera; falls back to arrival when implausible)")
     p.set_defaults(func=_track, track_command=None)
 
     tsub = p.add_subparsers(dest="track_command", metavar="calibrate")
