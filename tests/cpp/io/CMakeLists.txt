@@ -3,6 +3,6 @@ softgrip_gtest(test_io
   DEPS softgrip_io)
 # Own executable: it replaces the global operator new to count allocations.
 softgrip_gtest(test_rig_loop SERIAL SOURCES test_rig_loop.cpp DEPS softgrip_io)
-softgrip_gtest(test_decoder_fuzz SOURCES test_decoder_fuzz.cpp DEPS softgrip_io)
+softgrip_gtest(test_decoder_fuzz SOURCES test_decoder_fuzz.cpp test_tip_datagram_fuzz.cpp DEPS softgrip_io)
 target_link_libraries(test_io PRIVATE util)
 target_link_libraries(test_rig_loop PRIVATE util)
