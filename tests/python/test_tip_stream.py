@@ -114,3 +114,15 @@ def test_unsendable_tips_are_refused_by_both():
         core_io.encode_tip_datagram(dict(as_dict(GOOD), finger=2))
     with pytest.raises(ValueError, match="finger"):
         ts.encode(ts.TipSample(2, ts.VALID, 0, 0, 0, 0.0, 0.0))
+
+
+@settings(max_examples=300)
+@given(st.binary(max_size=80))
+def test_arbitrary_bytes_are_refused_with_a_reason_never_a_crash(data):
+    r = core_io.decode_tip_datagram(data)
+    try:
+        s = ts.decode(data)
+    except ts.TipDatagramError as e:
+        assert r == e.reason
+    else:  # only a well-formed datagram (practically never drawn at random)
+        assert ts.TipSample(**r) == s

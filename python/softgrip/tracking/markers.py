@@ -29,9 +29,9 @@ def dictionary(name: str):
 def detector_parameters() -> "cv2.aruco.DetectorParameters":
     p = cv2.aruco.DetectorParameters()
     # Two adaptive-threshold windows (7 and 23 px) instead of OpenCV's three (3, 13, 23):
-    # a third faster, and still a small one for markers of ~6 px cells and a large one for
-    # close-up markers; contours shorter than 5 % of the frame (a marker under ~8 px a side,
-    # too small to decode) are not even tried.
+    # ~27 % less time per full-frame search (docs/benchmarks.md), still a small window for
+    # markers of ~6 px cells and a large one for close-up markers. Contours shorter than 5 %
+    # of the frame (a marker under ~8 px a side, too small to decode) are not even tried.
     p.adaptiveThreshWinSizeMin = 7
     p.adaptiveThreshWinSizeMax = 23
     p.adaptiveThreshWinSizeStep = 16
