@@ -5,14 +5,19 @@
 #include <pty.h>
 #include <unistd.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 
 #include "softgrip/io/cobs.hpp"
 #include "softgrip/io/crc32.hpp"
 #include "softgrip/io/frame_codec.hpp"
+#include "softgrip/io/replay_transport.hpp"
 #include "softgrip/io/serial_transport.hpp"
+#include "softgrip/rt/frame_admission.hpp"
 #include "softgrip/rt/log_writer.hpp"
+#include "softgrip/rt/rig_loop.hpp"
 #include "softgrip/rt/spsc_ring.hpp"
 #include "timing.hpp"
 
@@ -20,6 +25,61 @@ using namespace softgrip;
 using bench::doNotOptimize;
 using bench::report;
 using bench::timePerCall;
+
+namespace {
+class Hold final : public ControllerT<2> {
+ public:
+  void reset(const MeasurementT<2>&) override {}
+  const Vec<2>& step(double, const MeasurementT<2>&, const ReferenceT<2>&) override { return u_; }
+  ControllerFault fault() const override { return ControllerFault::Ok; }
+  std::string name() const override { return "hold"; }
+  const SignalSet& signals() const override { return s_; }
+  int n() const override { return 2; }
+
+ private:
+  Vec<2> u_ = Vec<2>::Constant(0.5);
+  SignalSet s_;
+};
+
+// The loop's own cost per period (admission, calibration, checks, supervisor, command, log
+// row), without the sleep: a 10 s scripted stream on a stepped clock, timed on the wall.
+bench::Stats rigLoopPeriod() {
+  constexpr int kFrames = 10000;
+  constexpr std::int64_t kStart = 1'000'000'000;
+  std::vector<io::ScriptedMessage> script;
+  script.push_back({kStart - 1'000'000, io::kProtocolVersion, io::Message{0, io::HelloAck{}}});
+  for (std::int64_t k = 0; k < kFrames; ++k) {
+    io::SensorFrame f;
+    f.board_time_us = static_cast<std::uint32_t>(k * 1000);
+    f.flex = {2448, 2448, 0, 0};
+    f.pressure = {400, 400, 0, 0};
+    script.push_back({kStart + k * 1'000'000 + 300'000, io::kProtocolVersion,
+                      io::Message{static_cast<std::uint16_t>(k + 1), f}});
+  }
+  rt::RigLoopConfig cfg;
+  for (int i = 0; i < 2; ++i) {
+    cfg.segment[i].flex = {i, 2048, 0.001, -1.0, 2.0};
+    cfg.segment[i].pressure = {i, 400, 0.0005, -0.2, 1.6};
+    cfg.segment[i].valve = {i, 0, 1365, 4095};
+    cfg.segment[i].p_max_bar = 1.5;
+  }
+  std::vector<double> per_period;
+  for (int r = 0; r < 7; ++r) {
+    rt::SteppedClock clock(kStart - 2'000'000);
+    io::ReplayTransport link(clock, script);
+    rt::LogWriter log("");
+    rt::RigLoop loop(link, cfg, log, &clock);
+    Hold ctrl;
+    std::atomic<bool> stop{false};
+    const auto t0 = std::chrono::steady_clock::now();
+    loop.run(ctrl, [](double, ReferenceT<2>& ref) { ref.q.setZero(); }, (kFrames - 1) * 1e-3, stop);
+    const auto t1 = std::chrono::steady_clock::now();
+    per_period.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / loop.summary().periods);
+  }
+  std::sort(per_period.begin(), per_period.end());
+  return {per_period[3], per_period[0], per_period[6]};
+}
+}  // namespace
 
 int main() {
   io::SensorFrame f;
@@ -59,6 +119,19 @@ int main() {
            ring.pop(got);
            doNotOptimize(got.t);
          }));
+
+  rt::FrameAdmission adm(500, 20000);
+  std::uint16_t seq = 0;
+  std::uint32_t board_us = 0;
+  report("FrameAdmission: judge one sensor frame", timePerCall([&] {
+           doNotOptimize(adm.sensorFrame(++seq, board_us += 1000, false));
+         }));
+  rusage ru;
+  report("getrusage(RUSAGE_THREAD), twice a period", timePerCall([&] {
+           getrusage(RUSAGE_THREAD, &ru);
+           doNotOptimize(ru.ru_nvcsw);
+         }));
+  report("RigLoop: one period, scripted board, stepped clock", rigLoopPeriod());
 
   int master, slave;
   if (openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) return 1;
