@@ -15,6 +15,12 @@ function(softgrip_gtest name)
   endif()
 endfunction()
 
+# The one heap-allocation detector (heap_allocations.hpp): add this source to every test
+# executable that checks "allocates nothing"; it interposes malloc for that executable.
+set(SOFTGRIP_TEST_HEAP_ALLOCATIONS ${CMAKE_CURRENT_SOURCE_DIR}/heap_allocations.cpp)
+softgrip_gtest(test_heap_allocations
+  SOURCES test_heap_allocations.cpp ${SOFTGRIP_TEST_HEAP_ALLOCATIONS} DEPS softgrip_model)
+
 foreach(layer model plant control io apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})

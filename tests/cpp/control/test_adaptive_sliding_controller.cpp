@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 
-#include "allocation_counter.hpp"
 #include "test_helpers.hpp"
 
 using namespace softgrip;
@@ -19,7 +22,7 @@ ClosedLoopLog runIdeal(const FingerModel2& estimate, const AdaptiveSlidingGains&
   IdealRig2 rig(FingerModel2::thesis(), cfg);
   AdaptiveSlidingController2 c(estimate, gains);
   ClosedLoopOptions opt;
-  opt.log_lyapunov = true;
+  opt.log_lyapunov = true;  // only to check lyapunov() against the test's own V below
   return simulateClosedLoop<2>(rig, c, ref, duration, q0, opt);
 }
 
@@ -27,6 +30,48 @@ AdaptiveSlidingGains wideLimits() {
   AdaptiveSlidingGains g;
   g.p_max = 50.0;  // the Lyapunov argument assumes the torque is applied unclipped
   return g;
+}
+
+double signal(const ClosedLoopLog& log, Eigen::Index k, const std::string& name) {
+  const auto it = std::find(log.signal_names.begin(), log.signal_names.end(), name);
+  if (it == log.signal_names.end()) throw std::runtime_error("no signal " + name);
+  return log.signals(k, it - log.signal_names.begin());
+}
+
+// Eq. (4-11) written out here from the thesis, independently of the controller's lyapunov():
+//   V = 1/2 s^T M s + 1/2 Dtheta^T Ld^-1 Dtheta + 1/2 D_q^T (Kp + Lambda Kv) D_q
+//       + 1/2 DF^T P DF,
+// s = D_dq + Lambda D_q (4-2), D_q = q - q_d, Dtheta = theta - theta_hat, DF = F - F_hat,
+// P = 1 / force_gain. M is the true mass matrix (model layer), theta = [masses, K, D] of the
+// truth, the estimates come from the controller's logged signals, the gains are the scalars
+// of `g`. V_k pairs the state at sample k with the estimates the controller held then, i.e.
+// after step k-1 (the initial estimate and F_hat = 0 for k = 0).
+Eigen::VectorXd lyapunov411(const ClosedLoopLog& log, const FingerModel2& truth,
+                            const FingerModel2& estimate, const AdaptiveSlidingGains& g) {
+  const double Kv = g.Kv[0], Kp = g.Kp[0], Lambda = g.Lambda[0], Ld = g.Ld[0];
+  const double P = 1.0 / g.force_gain[0];
+  FingerData2 d(truth);
+  Eigen::VectorXd V(log.t.size());
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    const Vec2 q = log.q.row(k).transpose(), dq = log.dq.row(k).transpose();
+    const Vec2 eq = q - log.q_ref.row(k).transpose();
+    const Vec2 s = dq - log.dq_ref.row(k).transpose() + Lambda * eq;
+    computeDynamics(truth, d, q, dq);
+    double v = 0.5 * s.dot(d.M * s) + 0.5 * (Kp + Lambda * Kv) * eq.squaredNorm();
+    for (int i = 0; i < 2; ++i) {
+      const std::string seg = std::to_string(i + 1);
+      const double m_hat = k == 0 ? estimate.mass[i] : signal(log, k - 1, "mass_hat_" + seg);
+      const double K_hat = k == 0 ? estimate.stiffness[i] : signal(log, k - 1, "stiffness_hat_" + seg);
+      const double D_hat = k == 0 ? estimate.damping[i] : signal(log, k - 1, "damping_hat_" + seg);
+      v += 0.5 / Ld * (std::pow(truth.mass[i] - m_hat, 2) + std::pow(truth.stiffness[i] - K_hat, 2) +
+                       std::pow(truth.damping[i] - D_hat, 2));
+    }
+    const Vec2 f_hat = k == 0 ? Vec2::Zero()
+                              : Vec2(signal(log, k - 1, "fx_hat"), signal(log, k - 1, "fy_hat"));
+    v += 0.5 * P * (log.tip_force.row(k).transpose() - f_hat).squaredNorm();
+    V[k] = v;
+  }
+  return V;
 }
 
 Eigen::VectorXd trackingError(const ClosedLoopLog& log, int seg, double t0, double t1) {
@@ -71,7 +116,12 @@ TEST(AdaptiveSlidingController, ExactModelTracksWithErrorGoingToZero) {
     EXPECT_GT(early, 0.2);
     EXPECT_LT(late, 0.01 * early) << "segment " << i + 1;  // still falling (F_hat relaxes slowly)
   }
-  EXPECT_LT(largestRelativeIncrease(log.lyapunov), 1e-6);
+  const Eigen::VectorXd V =
+      lyapunov411(log, FingerModel2::thesis(), FingerModel2::thesis(), wideLimits());
+  EXPECT_LT(largestRelativeIncrease(V), 1e-6);
+  // The controller's analysis function lyapunov() computes the same V.
+  for (Eigen::Index k = 0; k < V.size(); k += 500)
+    EXPECT_NEAR(log.lyapunov[k], V[k], 1e-12 * V[0]) << "sample " << k;
 }
 
 // Initial estimates 30 % off: V (4-11) including the parameter error must not increase, and
@@ -79,8 +129,10 @@ TEST(AdaptiveSlidingController, ExactModelTracksWithErrorGoingToZero) {
 TEST(AdaptiveSlidingController, LyapunovFunctionIsNonIncreasingWithWrongEstimates) {
   SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(2.0, 2.0), Vec2::Zero());
   const auto log = runIdeal(scaledEstimate(0.7), wideLimits(), ref, 20.0, Vec2(0.8, 0.8));
-  EXPECT_LT(largestRelativeIncrease(log.lyapunov), 1e-6);
-  EXPECT_LT(log.lyapunov[log.lyapunov.size() - 1], log.lyapunov[0]);
+  const Eigen::VectorXd V =
+      lyapunov411(log, FingerModel2::thesis(), scaledEstimate(0.7), wideLimits());
+  EXPECT_LT(largestRelativeIncrease(V), 1e-6);
+  EXPECT_LT(V[V.size() - 1], V[0]);
   for (int i = 0; i < 2; ++i)
     EXPECT_LT(rms(trackingError(log, i, 15.0, 20.0)), 0.5 * rms(trackingError(log, i, 0.0, 5.0)))
         << "segment " << i + 1;
@@ -96,11 +148,13 @@ TEST(AdaptiveSlidingController, LyapunovFunctionIsNonIncreasingUnderAConstantTip
     cfg.tip_force = Vec2(-0.2, 0.05);
     cfg.sample_rate = rate;
     const auto log = runIdeal(scaledEstimate(1.3), wideLimits(), ref, 10.0, Vec2(0.7, 0.7), cfg);
-    const double increase = largestRelativeIncrease(log.lyapunov);
+    const Eigen::VectorXd V =
+        lyapunov411(log, FingerModel2::thesis(), scaledEstimate(1.3), wideLimits());
+    const double increase = largestRelativeIncrease(V);
     EXPECT_LT(increase, 1e-4);
     if (rate == 1000.0) increase_1khz = increase;
     else EXPECT_LT(increase, 0.5 * increase_1khz);
-    EXPECT_LT(log.lyapunov[log.lyapunov.size() - 1], log.lyapunov[0]);
+    EXPECT_LT(V[V.size() - 1], V[0]);
     const int fx = int(std::find(log.signal_names.begin(), log.signal_names.end(), "fx_hat") -
                        log.signal_names.begin());
     EXPECT_LT(log.signals(log.t.size() - 1, fx), -0.05);  // F_hat moved towards F
@@ -168,13 +222,16 @@ TEST(AdaptiveSlidingController, NonFiniteMeasurementCommandsZeroAndReportsTheFau
   EXPECT_TRUE(c.signals().values().allFinite());
 }
 
+// step() must not allocate (controller.hpp), for the fixed size and for Dynamic.
 TEST(AdaptiveSlidingController, StepDoesNotAllocate) {
-  AdaptiveSlidingController2 c(scaledEstimate(0.7));
-  c.reset(measurement(0.0, Vec2(0.1, 0.1)));
-  const std::size_t before = softgrip::test::allocationCount();
-  for (int k = 0; k < 100; ++k)
-    c.step(1e-3, measurement(k * 1e-3, Vec2(0.1, 0.2)), reference(Vec2(0.8, 0.8)));
-  EXPECT_EQ(softgrip::test::allocationCount(), before);
+  AdaptiveSlidingController2 fixed(scaledEstimate(0.7));
+  EXPECT_EQ(softgrip::test::allocationsInSteps<2>(fixed), 0);
+  FingerModel estimate = FingerModel::thesis();
+  estimate.mass *= 0.7;
+  estimate.stiffness *= 0.7;
+  estimate.damping *= 0.7;
+  AdaptiveSlidingController dynamic(estimate);
+  EXPECT_EQ(softgrip::test::allocationsInSteps<Dynamic>(dynamic), 0);
 }
 
 TEST(AdaptiveSlidingController, PublishesNamedSignals) {

@@ -71,3 +71,27 @@ TEST(ControllerFactory, BuildsControllersByNameAndRefusesUnknownNames) {
     EXPECT_NE(std::string(e.what()).find("adaptive_sliding"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+// Heap allocations of one closed-loop run of `seconds` with an adaptive controller.
+template <int N>
+long closedLoopAllocations(double seconds) {
+  const FingerModelT<N> truth = FingerModelT<N>::thesis();
+  IdealRigT<N> rig(truth);
+  AdaptiveSlidingControllerT<N> c(truth);
+  const Vec<N> c2 = Vec<N>::Constant(2, 2.0);
+  SinusoidReferenceT<N> ref(Vec<N>::Constant(2, 0.8), Vec<N>::Constant(2, 0.4), c2,
+                            Vec<N>::Zero(2));
+  const Vec<N> q0 = Vec<N>::Zero(2);
+  return softgrip::test::heapAllocationsDuring(
+      [&] { simulateClosedLoop<N>(rig, c, ref, seconds, q0); });
+}
+}  // namespace
+
+// The log's matrices are sized once before the loop: a longer run allocates exactly as often
+// as a shorter one (a per-period allocation anywhere in the loop, the rig or the controller
+// would add 500 or more).
+TEST(ClosedLoop, AllocatesNothingPerPeriodForFixedAndDynamicSize) {
+  EXPECT_EQ(closedLoopAllocations<2>(1.0), closedLoopAllocations<2>(0.5));
+  EXPECT_EQ(closedLoopAllocations<Dynamic>(1.0), closedLoopAllocations<Dynamic>(0.5));
+}

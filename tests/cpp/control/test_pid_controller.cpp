@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include "allocation_counter.hpp"
 #include "test_helpers.hpp"
 
 using namespace softgrip;
@@ -78,13 +77,13 @@ TEST(PidController, NonFiniteMeasurementCommandsZeroAndReportsTheFault) {
   EXPECT_GT(p3[0], 0.0);
 }
 
+// step() must not allocate (controller.hpp), for the fixed size and for Dynamic.
 TEST(PidController, StepDoesNotAllocate) {
-  PidController2 c(kAlpha);
-  c.reset(measurement(0.0, Vec2(0.1, 0.1)));
-  const std::size_t before = softgrip::test::allocationCount();
-  for (int k = 0; k < 100; ++k)
-    c.step(1e-3, measurement(k * 1e-3, Vec2(0.1, 0.2)), reference(Vec2(0.8, 0.8)));
-  EXPECT_EQ(softgrip::test::allocationCount(), before);
+  PidController2 fixed(kAlpha);
+  EXPECT_EQ(softgrip::test::allocationsInSteps<2>(fixed), 0);
+  const Eigen::VectorXd alpha = kAlpha;
+  PidController dynamic(alpha);
+  EXPECT_EQ(softgrip::test::allocationsInSteps<Dynamic>(dynamic), 0);
 }
 
 TEST(PidController, RefusesAGainVectorOfTheWrongSize) {

@@ -9,21 +9,14 @@
 #include <sstream>
 #include <vector>
 
+#include "../heap_allocations.hpp"
 #include "loop_fixture.hpp"
 
 using namespace softgrip;
 using namespace softgrip::testing;
 
-// Allocation counter for the calling thread only (the board thread allocates nothing either,
-// but gtest's own threads are none of our business).
-static thread_local long t_allocs = 0;
-void* operator new(std::size_t n) {
-  ++t_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Allocations of the calling thread only, malloc included (heap_allocations.hpp; the board
+// thread allocates nothing either, but gtest's own threads are none of our business).
 
 static long runAndCountAllocations(double seconds, rt::RunSummary* out = nullptr) {
   PtyPair pty;
@@ -35,9 +28,8 @@ static long runAndCountAllocations(double seconds, rt::RunSummary* out = nullptr
   rt::RigLoop loop(link, testLoopConfig(), log);
   std::atomic<bool> stop{false};
   const rt::ReferenceFn ref = zeroReference;
-  const long before = t_allocs;
-  loop.run(ctrl, ref, seconds, stop);
-  const long n = t_allocs - before;
+  const long n =
+      softgrip::test::heapAllocationsDuring([&] { loop.run(ctrl, ref, seconds, stop); });
   if (out != nullptr) *out = loop.summary();
   return n;
 }

@@ -1,15 +1,13 @@
-#include "../no_malloc.hpp"  // first: arms Eigen's allocation check
-
+// Integrator steps and the regressor with preallocated Data allocate nothing, for N = 2 and
+// Dynamic (finger_data.hpp, rk4.hpp). Counted by the malloc interposer (heap_allocations.hpp),
+// which also sees allocations inside softgrip_model's own translation units.
 #include <gtest/gtest.h>
 
+#include "../heap_allocations.hpp"
 #include "softgrip/model.hpp"
 
 using namespace softgrip;
-
-TEST(NoAllocation, CheckIsArmed) {
-  test::ForbidEigenMalloc guard;
-  EXPECT_THROW(Eigen::VectorXd(10), std::logic_error);
-}
+using softgrip::test::heapAllocationsDuring;
 
 TEST(NoAllocation, Rk4StepOfTwoSegmentFingerDoesNotAllocate) {
   const auto model = FingerModel2::thesis();
@@ -17,10 +15,11 @@ TEST(NoAllocation, Rk4StepOfTwoSegmentFingerDoesNotAllocate) {
   Rk42 rk4(2);
   FingerStateT<2> x{Vec<2>(0.3, 0.5), Vec<2>(0.1, 0.0)};
   const Vec<2> p(1.0, 0.8);
-  test::ForbidEigenMalloc guard;
-  for (int k = 0; k < 10; ++k) rk4.step(model, data, x, p, Vec2(0.01, 0.0), 1e-4);
-  dynamicRegressor(model, data, x.q, x.dq, x.dq, x.dq);
-  SUCCEED();
+  EXPECT_EQ(heapAllocationsDuring([&] {
+              for (int k = 0; k < 10; ++k) rk4.step(model, data, x, p, Vec2(0.01, 0.0), 1e-4);
+              dynamicRegressor(model, data, x.q, x.dq, x.dq, x.dq);
+            }),
+            0);
 }
 
 TEST(NoAllocation, DynamicSizeStepWithPreallocatedDataDoesNotAllocate) {
@@ -29,9 +28,11 @@ TEST(NoAllocation, DynamicSizeStepWithPreallocatedDataDoesNotAllocate) {
   Rk4 rk4(2);
   FingerStateT<Dynamic> x{Eigen::VectorXd::Constant(2, 0.3), Eigen::VectorXd::Zero(2)};
   const Eigen::VectorXd p = Eigen::VectorXd::Constant(2, 1.0);
-  test::ForbidEigenMalloc guard;
-  rk4.step(model, data, x, p, Vec2::Zero(), 1e-4);
-  SUCCEED();
+  EXPECT_EQ(heapAllocationsDuring([&] {
+              for (int k = 0; k < 10; ++k) rk4.step(model, data, x, p, Vec2::Zero(), 1e-4);
+              dynamicRegressor(model, data, x.q, x.dq, x.dq, x.dq);
+            }),
+            0);
 }
 
 TEST(NoAllocation, Ros2StepOfTwoSegmentFingerDoesNotAllocate) {
@@ -39,11 +40,12 @@ TEST(NoAllocation, Ros2StepOfTwoSegmentFingerDoesNotAllocate) {
   FingerData2 data(model);
   Ros22 ros2(2);
   FingerStateT<2> x{Vec<2>(0.3, 0.5), Vec<2>(0.1, 0.0)};
-  test::ForbidEigenMalloc guard;
-  for (int k = 0; k < 10; ++k)
-    ros2.stepWithForce(model, data, x, Vec<2>(1.0, 0.8), ConstantTipForce{}, 1e-3,
-                       Mat2::Identity() * 200.0, Mat2::Identity() * 0.5);
-  SUCCEED();
+  EXPECT_EQ(heapAllocationsDuring([&] {
+              for (int k = 0; k < 10; ++k)
+                ros2.stepWithForce(model, data, x, Vec<2>(1.0, 0.8), ConstantTipForce{}, 1e-3,
+                                   Mat2::Identity() * 200.0, Mat2::Identity() * 0.5);
+            }),
+            0);
 }
 
 TEST(NoAllocation, Ros2StepWithContactOfDynamicSizeDoesNotAllocate) {
@@ -54,7 +56,9 @@ TEST(NoAllocation, Ros2StepWithContactOfDynamicSizeDoesNotAllocate) {
   const Eigen::VectorXd p = Eigen::VectorXd::Constant(2, 1.0);
   Mat2 K;
   K << 200.0, 0.0, 0.0, 0.0;  // wall normal along x
-  test::ForbidEigenMalloc guard;
-  ros2.stepWithForce(model, data, x, p, ConstantTipForce{}, 1e-3, K, 0.002 * K);
-  SUCCEED();
+  EXPECT_EQ(heapAllocationsDuring([&] {
+              for (int k = 0; k < 10; ++k)
+                ros2.stepWithForce(model, data, x, p, ConstantTipForce{}, 1e-3, K, 0.002 * K);
+            }),
+            0);
 }

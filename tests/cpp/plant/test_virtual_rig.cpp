@@ -2,26 +2,13 @@
 // filter responses, the static equilibrium of eq. 3-19, the penalty law).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 
+#include "../heap_allocations.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
 
 using namespace softgrip;
-
-// Count heap allocations while armed: advance() must not allocate (real-time rule). Eigen
-// allocates with malloc, not operator new, so malloc itself is interposed (glibc).
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocs{0};
-}  // namespace
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  if (g_armed) ++g_allocs;
-  return __libc_malloc(n);
-}
 
 namespace {
 
@@ -242,22 +229,15 @@ TEST(VirtualRig, AdvanceDoesNotAllocateForFixedOrDynamicSize) {
   b.reset(Eigen::VectorXd::Zero(2));
   const Vec<2> cmd2(1.0, 1.0);
   const Eigen::VectorXd cmdN = Eigen::VectorXd::Constant(2, 1.0);
-  g_allocs = 0;
-  g_armed = true;
-  for (int k = 0; k < 50; ++k) {
-    a.setCommand(cmd2);
-    a.advance();
-    b.setCommand(cmdN);
-    b.advance();
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocs.load(), 0);
-  // The counter itself works: a dynamic vector allocates.
-  g_armed = true;
-  Eigen::VectorXd v(3);
-  g_armed = false;
-  EXPECT_GT(g_allocs.load(), 0);
-  v.setZero();
+  EXPECT_EQ(test::heapAllocationsDuring([&] {
+              for (int k = 0; k < 50; ++k) {
+                a.setCommand(cmd2);
+                a.advance();
+                b.setCommand(cmdN);
+                b.advance();
+              }
+            }),
+            0);
 }
 
 namespace {
@@ -271,19 +251,18 @@ double ros2VersusRk4(VirtualRigConfig c, int ros2_substeps, long* allocs) {
   rk.reset(Vec<2>::Zero());
   ro.reset(Vec<2>::Zero());
   double worst = 0.0;
-  g_allocs = 0;
+  *allocs = 0;
   for (int k = 0; k < 3000; ++k) {
     const double t = k * 1e-3;
     const Vec<2> cmd(0.9 + 0.6 * std::sin(3 * t), 0.9 + 0.6 * std::sin(3 * t + 1.57));
     rk.setCommand(cmd);
     rk.advance();
-    g_armed = true;
-    ro.setCommand(cmd);
-    ro.advance();
-    g_armed = false;
+    *allocs += test::heapAllocationsDuring([&] {
+      ro.setCommand(cmd);
+      ro.advance();
+    });
     if (t > 0.1) worst = std::max(worst, (rk.q() - ro.q()).cwiseAbs().maxCoeff());
   }
-  *allocs = g_allocs.load();
   return worst;
 }
 }  // namespace
