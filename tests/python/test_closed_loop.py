@@ -18,13 +18,40 @@ def scaled(f, k):
                      damping=list(k * f.damping))
 
 
+def lyapunov_4_11(res, truth, estimate, gains):
+    """V of eq. (4-11) from the run's logged state and estimates, written out independently of
+    the controller: 1/2 s^T M s + 1/2 Dtheta^T Ld^-1 Dtheta + 1/2 D_q^T (Kp + Lambda Kv) D_q
+    + 1/2 DF^T P DF, s = D_dq + Lambda D_q, P = 1/force_gain, M(q) from the model's inverse
+    dynamics (M e_j = tau(q, 0, e_j) - tau(q, 0, 0)). Sample k pairs the state at t_k with the
+    estimates the controller held then (after step k-1; the initial ones at k = 0)."""
+    Kv, Kp, Lam, Ld, P = (gains[k] for k in ("Kv", "Kp", "Lambda", "Ld", "force_gain"))
+    P = 1.0 / P
+    theta = np.r_[truth.masses, truth.stiffness, truth.damping]
+    names = [f"{kind}_hat_{i}" for kind in ("mass", "stiffness", "damping") for i in (1, 2)]
+    est = np.column_stack([res.signals[n] for n in names])
+    est = np.vstack([np.r_[estimate.masses, estimate.stiffness, estimate.damping], est[:-1]])
+    f_hat = np.column_stack([res.signals["fx_hat"], res.signals["fy_hat"]])
+    f_hat = np.vstack([np.zeros(2), f_hat[:-1]])
+    V = np.empty(res.t.size)
+    for k in range(res.t.size):
+        q = res.q[k]
+        eq = q - res.qd[k]
+        s = res.dq[k] - res.dqd[k] + Lam * eq
+        tau0 = truth.inverse_dynamics(q, np.zeros(2), np.zeros(2))
+        M = np.column_stack([truth.inverse_dynamics(q, np.zeros(2), e) - tau0 for e in np.eye(2)])
+        V[k] = (0.5 * s @ M @ s + 0.5 / Ld * np.sum((theta - est[k]) ** 2)
+                + 0.5 * (Kp + Lam * Kv) * eq @ eq + 0.5 * P * np.sum((res.f_tip[k] - f_hat[k]) ** 2))
+    return V
+
+
 def test_exact_model_lyapunov_function_is_non_increasing_and_error_vanishes(finger):
     rig = control.IdealRig(finger, p_max=50.0)  # unclipped, as the proof assumes
     c = control.AdaptiveSlidingController(finger, p_max=50.0)
     res = control.simulate_closed_loop(rig, c, references.thesis_adaptive_free(), 8.0,
                                        q0=[0.4, 0.4], log_lyapunov=True)
-    V = res.lyapunov
+    V = lyapunov_4_11(res, finger, finger, control.ADAPTIVE_GAINS)
     assert np.max(np.diff(V)) <= 1e-6 * V[0]
+    np.testing.assert_allclose(res.lyapunov, V, rtol=1e-9)  # the binding's lyapunov() agrees
     early = np.abs(res.error[res.t < 0.5]).max(axis=0)
     late = np.abs(res.error[res.t > 7.0]).max(axis=0)
     assert np.all(late < 0.01 * early)
@@ -42,15 +69,19 @@ def test_closed_loop_log_becomes_a_rig_log_that_round_trips(finger, tmp_path):
     assert "ctrl_integral_1" in back.columns and "x_tip" in back.columns  # as softgrip-rig names it
 
 
-def test_adaptive_beats_pid_in_constrained_motion_on_the_default_rig(finger):
-    """Same reference, same rig (noise, lag, obstacle), estimates 30 % off."""
-    e = {}
-    for kind in ("adaptive_sliding", "pid"):
+@pytest.mark.parametrize("seed", [11, 12])
+def test_adaptive_beats_pid_in_every_comparison_on_other_noise(finger, seed):
+    """Chapter 5's ranking (docs/control.md: lower summed RMSE in all four same-reference
+    comparisons, seed 5 in tests/python/test_chapter5.py) is not one noise realisation's:
+    same rig (noise, lag, obstacle), estimates 30 % off, other seeds. The smallest margin, on
+    the slow adaptive reference, is ~15 %."""
+    for mode in ("free", "constrained"):
         for protocol in ("adaptive", "pid"):
-            run = chapter5.run_one(kind, "constrained", protocol, duration=20.0, truth=finger)
-            e[kind, protocol] = run.result.rmse(5.0)
-    for protocol in ("adaptive", "pid"):
-        assert e["adaptive_sliding", protocol].sum() < e["pid", protocol].sum(), e
+            e = {kind: chapter5.run_one(kind, mode, protocol, duration=20.0, truth=finger,
+                                        seed=seed).result for kind in ("adaptive_sliding", "pid")}
+            summed = {k: np.sqrt(np.mean((r.q - r.qd)[r.t >= 5.0] ** 2, axis=0)).sum()
+                      for k, r in e.items()}
+            assert summed["adaptive_sliding"] < summed["pid"], (mode, protocol, summed)
 
 
 @pytest.mark.parametrize("kind", ["adaptive_sliding", "pid"])

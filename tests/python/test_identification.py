@@ -2,6 +2,7 @@
 and parameter sets other than Table 3.2, plus the laws its parts rest on."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -78,21 +79,26 @@ def test_plain_least_squares_errors_would_be_far_too_small():
 
 
 def test_equation_error_recovers_exact_parameters_from_exact_derivatives():
-    """On noise-free states with exact accelerations (forward dynamics), eq. (3-21) is solved
-    exactly: an independent check of how the stacked regressor is assembled."""
-    rng = np.random.default_rng(1)
-    k = 400
-    q = rng.uniform(-0.5, 2.0, (k, 2))
-    dq = rng.normal(0, 2.0, (k, 2))
-    p = rng.uniform(0, 2, (k, 2))
-    ddq = np.array([OTHER.forward_dynamics(q[i], dq[i], p[i]) for i in range(k)])
-    Y = _core.stacked_regressor(OTHER, q, dq, ddq)
-    known = (Y[:, :2] @ OTHER.masses).reshape(k, 2)
-    for i in range(2):
-        A = np.column_stack([q[:, i], dq[:, i], -p[:, i]])
-        x = np.linalg.lstsq(A, -known[:, i], rcond=None)[0]
-        np.testing.assert_allclose(x, [OTHER.stiffness[i], OTHER.damping[i], OTHER.alpha[i]],
-                                   rtol=1e-9)
+    """equation_error on a log where its method is exact: the angles are cubic polynomials of
+    time (a cubic Savitzky-Golay fit returns them and their derivatives exactly) and the
+    pressures solve eq. (3-19) for them (the model layer's inverse dynamics, tau = alpha p).
+    The least squares (3-21)..(3-24) must then give K, D, alpha of the true finger to rounding:
+    a wrong sign or column in the regression, a mis-assembled stacked regressor, or smoothing
+    that shifts the pressures against the angles would not."""
+    dt = 1e-3
+    t = np.arange(0.0, 4.0, dt)
+    coef = np.array([[0.3, 0.9, -0.2, 0.02], [1.2, -0.6, 0.25, -0.03]])  # q_i = sum c_j t^j
+    powers = np.vander(t, 4, increasing=True)
+    q = powers @ coef.T
+    dq = powers[:, :3] @ (coef[:, 1:] * [1, 2, 3]).T
+    ddq = powers[:, :2] @ (coef[:, 2:] * [2, 6]).T
+    tau = np.array([OTHER.inverse_dynamics(q[k], dq[k], ddq[k]) for k in range(t.size)])
+    log = RigLog.from_arrays(t, p=tau / OTHER.alpha, q=q)
+    # A 5-sample window: smoothing the (non-polynomial) pressures then errs by about
+    # (5 dt)^4 times their fourth derivative, ~1e-10 here.
+    res = equation_error(log, known=OTHER, window=5 * dt, cutoff=None)
+    assert res.method == "equation-error"
+    np.testing.assert_allclose(res.values, truth_of(OTHER), rtol=1e-6)
 
 
 def test_spectral_covariance_is_the_ordinary_one_for_white_residuals():
@@ -177,3 +183,41 @@ def test_output_error_reaches_the_least_squares_optimum(monkeypatch):
     monkeypatch.setattr(ident, "_gauss_newton", reference)
     exact = ident.output_error(log, ee, fine_substeps=1)
     assert np.all(np.abs(ours.values - exact.values) < 0.3 * ours.std_errors)
+
+
+def test_standard_errors_are_calibrated_over_seeds():
+    """docs/identification.md: the reported standard errors are calibrated (slightly
+    conservative). Tested both ways over 30 seeds of a 10 s multisine (the identify()
+    docstring's log; ~0.3-0.8 s each): per parameter, the 1-sigma and 2-sigma intervals must
+    cover the truth about 68.3 % and 95.4 % of the time (binomial quantiles) and z must spread
+    like N(0, 1) (chi-square quantiles of (n - 1) s^2). Family-wise level 1 % (Bonferroni over
+    the 18 checks); the seeds are fixed, so the test is deterministic. These bounds catch
+    errors ~1.7x too large or too small (std z outside [0.58, 1.47]). Known and measured, but
+    finer than 30 seeds resolve: segment 1's errors are 1.45-1.6x too large (std z of K_1, D_1,
+    alpha_1: 0.69, 0.64, 0.69 over seeds 1..40; 0.70, 0.61, 0.71 here, D_1 just inside its
+    bound 0.58), segment 2's ~1.2x (std z 0.82-0.87); see docs/identification.md."""
+    from scipy import stats
+
+    seeds = range(101, 131)
+    truth = truth_of(THESIS)
+    Z = []
+    for s in seeds:
+        res = identify(run_on_rig(_core.VirtualRig(THESIS, None, s), multisine(duration=10.0)),
+                       known=THESIS)
+        Z.append((res.values - truth) / res.std_errors)
+    Z = np.array(Z)
+    n, m = Z.shape
+    a = 0.01 / (3 * m)
+    report = []
+    for j, name in enumerate(res.names):
+        z = Z[:, j]
+        for width in (1.0, 2.0):
+            p = math.erf(width / math.sqrt(2.0))
+            k = int(np.sum(np.abs(z) < width))
+            lo, hi = stats.binom.ppf(a / 2, n, p), stats.binom.ppf(1 - a / 2, n, p)
+            report.append((name, f"|z| < {width:g}", k, lo, hi, lo <= k <= hi))
+        s2 = (n - 1) * np.var(z, ddof=1)
+        lo, hi = stats.chi2.ppf(a / 2, n - 1), stats.chi2.ppf(1 - a / 2, n - 1)
+        report.append((name, "(n-1) s^2 of z", s2, lo, hi, lo <= s2 <= hi))
+    print("\n".join(f"{r[0]:8s} {r[1]:15s} {r[2]:7.2f} in [{r[3]:.2f}, {r[4]:.2f}]" for r in report))
+    assert all(r[5] for r in report), [r for r in report if not r[5]]
