@@ -53,34 +53,6 @@ def rmse(runs):
     return {key: rmse_after(res, chapter5.TRANSIENT) for key, res in runs.items()}
 
 
-def test_chapter5_writes_the_table_of_these_runs_and_figures(tmp_path, rmse):
-    assert load_chapter(5) is chapter5
-    calls = []
-    report = chapter5.run(tmp_path, quick=True, progress=lambda d, t, s: calls.append((d, t)))
-    assert report.chapter == 5
-    assert calls[-1][0] == calls[-1][1] == 8
-    with report.tables["rmse"].open() as fh:
-        rows = list(csv.DictReader(fh))
-    assert len(rows) == 8
-    for r in rows:
-        key = (r["controller"], r["mode"], r["reference"])
-        # the table holds the RMSE of exactly these runs (written with 6 significant digits)
-        np.testing.assert_allclose([float(r["rmse_seg1"]), float(r["rmse_seg2"])], rmse[key],
-                                   rtol=1e-5)
-        thesis_protocol = (key[0] == "adaptive_sliding") == (key[2] == "adaptive")
-        assert (r["thesis_protocol"] == "True") == thesis_protocol
-        if thesis_protocol:
-            assert (float(r["thesis_seg1"]), float(r["thesis_seg2"])) == \
-                chapter5.THESIS_RMSE[key[0], key[1]]
-    assert len(report.figures) == 4 + 4 + 1
-    assert all(p.exists() and p.stat().st_size > 0 for p in report.figures)
-    # the report's verdicts agree with the independently recomputed numbers
-    for m in ("free", "constrained"):
-        for p in ("adaptive", "pid"):
-            wins = rmse["adaptive_sliding", m, p].sum() < rmse["pid", m, p].sum()
-            assert report.checks[f"adaptive beats PID, {m}, {p} reference"] == wins
-
-
 @pytest.mark.parametrize("key", list(DOCUMENTED), ids=["-".join(k) for k in DOCUMENTED])
 def test_each_rmse_is_the_documented_one(rmse, key):
     np.testing.assert_allclose(rmse[key], DOCUMENTED[key], rtol=REL_TOL)
@@ -124,3 +96,32 @@ def test_no_faults_and_commands_within_zero_and_p_max(runs):
         assert np.all(np.isfinite(res.p_cmd)), key
         assert res.p_cmd.min() >= 0.0 and res.p_cmd.max() <= 2.0, key
         assert res.p_cmd.max() > 1.0, key  # the commands really use the range
+
+
+# Last: the report (figures included) is the slow part; the claims above fail first.
+def test_chapter5_writes_the_table_of_these_runs_and_figures(tmp_path, rmse):
+    assert load_chapter(5) is chapter5
+    calls = []
+    report = chapter5.run(tmp_path, quick=True, progress=lambda d, t, s: calls.append((d, t)))
+    assert report.chapter == 5
+    assert calls[-1][0] == calls[-1][1] == 8
+    with report.tables["rmse"].open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 8
+    for r in rows:
+        key = (r["controller"], r["mode"], r["reference"])
+        # the table holds the RMSE of exactly these runs (written with 6 significant digits)
+        np.testing.assert_allclose([float(r["rmse_seg1"]), float(r["rmse_seg2"])], rmse[key],
+                                   rtol=1e-5)
+        thesis_protocol = (key[0] == "adaptive_sliding") == (key[2] == "adaptive")
+        assert (r["thesis_protocol"] == "True") == thesis_protocol
+        if thesis_protocol:
+            assert (float(r["thesis_seg1"]), float(r["thesis_seg2"])) == \
+                chapter5.THESIS_RMSE[key[0], key[1]]
+    assert len(report.figures) == 4 + 4 + 1
+    assert all(p.exists() and p.stat().st_size > 0 for p in report.figures)
+    # the report's verdicts agree with the independently recomputed numbers
+    for m in ("free", "constrained"):
+        for p in ("adaptive", "pid"):
+            wins = rmse["adaptive_sliding", m, p].sum() < rmse["pid", m, p].sum()
+            assert report.checks[f"adaptive beats PID, {m}, {p} reference"] == wins
