@@ -62,6 +62,7 @@ def pytest_(node: str) -> Test:
 TESTS = {
     "adaptive-no-alloc": gtest("test_control", "AdaptiveSlidingController.StepDoesNotAllocate"),
     "pid-no-alloc": gtest("test_control", "PidController.StepDoesNotAllocate"),
+    "pid-defaults": gtest("test_control", "PidController.DefaultsAreTable42WithKdPerSegment"),
     "model-no-alloc": gtest("test_model_no_alloc", "NoAllocation.*"),
     "rig-loop-no-alloc": gtest("test_rig_loop", "RigLoop.AllocationsDoNotGrowWithThePeriodsRun"),
     "lyapunov-wrong-estimates": gtest(
@@ -114,7 +115,10 @@ MUTANTS = [
            "adapt_parameters_(g.adapt_parameters)", "adapt_parameters_(false)", "chapter5"),
     Mutant("no force estimate", ASC,
            "estimate_force_(g.estimate_force)", "estimate_force_(false)", "chapter5"),
-    Mutant("PID kd = 0", "python/softgrip/control.py",
+    Mutant("PID kd = 0 (C++ default)", "cpp/include/softgrip/control/pid_controller.hpp",
+           "(Eigen::VectorXd(2) << 0.004, 0.0005).finished();",
+           "(Eigen::VectorXd(2) << 0.0, 0.0).finished();", "pid-defaults"),
+    Mutant("PID kd = 0 (Python default)", "python/softgrip/control.py",
            "def PidController(finger, *, kp=0.03, ki=1.2, kd=(0.004, 0.0005),",
            "def PidController(finger, *, kp=0.03, ki=1.2, kd=(0.0, 0.0),", "chapter5"),
     Mutant("adaptive Kv = 0 (no velocity feedback)", ASC,
