@@ -45,7 +45,7 @@ class Test:
 
 #: tests/cpp/<layer>/ of each GoogleTest executable (the build tree mirrors the sources).
 GTEST_DIRS = {"test_control": "control", "test_model_no_alloc": "model", "test_model": "model",
-              "test_plant": "plant", "test_rig_loop": "io", "test_io": "io",
+              "test_plant": "plant", "test_rig_loop": "io", "test_io": "io", "test_rig_loop_scripted": "io",
               "test_heap_allocations": ""}
 
 
@@ -72,6 +72,14 @@ TESTS = {
     "lyapunov-tip-force": gtest(
         "test_control", "AdaptiveSlidingController.LyapunovFunctionIsNonIncreasingUnderAConstantTipForce"),
     "chapter5": pytest_("tests/python/test_chapter5.py"),
+    "scripted-clean": gtest("test_rig_loop_scripted", "RigLoopScripted.CleanStream*"),
+    "scripted-stamp-past": gtest("test_rig_loop_scripted", "RigLoopScripted.OneFrameStampedInThePast*"),
+    "scripted-frozen": gtest("test_rig_loop_scripted", "RigLoopScripted.FrozenBoardRepeatingOneFrame*"),
+    "scripted-reorder": gtest("test_rig_loop_scripted", "RigLoopScripted.ReorderedFramesAreLateNotLost"),
+    "scripted-foreign": gtest("test_rig_loop_scripted", "RigLoopScripted.ForeignVersionFrameMidRun*"),
+    "scripted-stall": gtest("test_rig_loop_scripted", "RigLoopScripted.HostStallLongerThanTheWatchdog*"),
+    "scripted-vent": gtest("test_rig_loop_scripted", "RigLoopScripted.EveryWayOutSendsVent*"),
+    "reserved-status": gtest("test_io", "FrameCodec.SensorFrameWithAReservedStatusBitIsABadField"),
     "se-calibration": pytest_(
         "tests/python/test_identification.py::test_standard_errors_are_calibrated_over_seeds"),
     "equation-error-exact": pytest_(
@@ -131,6 +139,31 @@ MUTANTS = [
     Mutant("adaptive Kv = 0 (no velocity feedback)", ASC,
            "tau_ -= Kv_.cwiseProduct(edq_) + Kp_.cwiseProduct(eq_);",
            "tau_ -= Kp_.cwiseProduct(eq_);", "chapter5"),
+    # --- the rig loop: the board must not steer the safety layer (issue 8)
+    Mutant("board time compared unsigned (a step back reads as ~71 min ahead)",
+           "cpp/src/io/frame_admission.cpp",
+           "const std::int64_t advance = static_cast<std::int32_t>(board_time_us - last_time_us_);",
+           "const std::int64_t advance = static_cast<std::uint32_t>(board_time_us - last_time_us_);",
+           "scripted-stamp-past"),
+    Mutant("slope limit on a dt the host did not measure (the watchdog every period)",
+           "cpp/src/io/rig_loop.cpp",
+           "const std::int64_t since = std::min(wake - last_command_ns_, watchdog_.timeoutNs());",
+           "const std::int64_t since = watchdog_.timeoutNs();", "scripted-clean"),
+    Mutant("refused frames feed the watchdog", "cpp/src/io/rig_loop.cpp",
+           "(f->status & io::kAdcOverrun) != 0) ==\n          Admission::Admitted) {",
+           "(f->status & io::kAdcOverrun) != 0) !=\n          Admission::AdcOverrun) {",
+           "scripted-frozen"),
+    Mutant("a reordered frame stays counted lost", "cpp/src/io/frame_admission.cpp",
+           "    --n_.lost;  // it was late, not lost", "", "scripted-reorder"),
+    Mutant("foreign version mid-run reported as a ProtocolError", "cpp/src/io/rig_loop.cpp",
+           "return setFault(Fault::Version, wake, \"CRC-valid frame", "return setFault(Fault::Protocol, wake, \"CRC-valid frame",
+           "scripted-foreign"),
+    Mutant("controller stepped on a dt beyond the watchdog", "cpp/src/io/rig_loop.cpp",
+           "if (advance_us * 1000 > watchdog_.timeoutNs()) {", "if (false) {", "scripted-stall"),
+    Mutant("Vent sent once, not three times", "cpp/src/io/rig_loop.cpp",
+           "for (int k = 0; k < 3; ++k) {", "for (int k = 0; k < 1; ++k) {", "scripted-vent"),
+    Mutant("reserved status bits accepted", "cpp/src/io/frame_codec.cpp",
+           "if (m.status & ~kStatusDefined) return false;", "", "reserved-status"),
     # --- identification
     Mutant("output-error standard errors 2x too large", "python/softgrip/identification.py",
            "se = np.sqrt(np.maximum(np.diag(cov), 0.0))\n    rms",
