@@ -1,4 +1,4 @@
-// The rig's TOML configuration (DESIGN.md section 6; every key is listed in docs/rig.md).
+// The rig's TOML configuration (docs/conventions.md section 5; every key is listed in docs/rig.md).
 // Loading is strict: a wrong type, a value out of range, a missing required key or an
 // unknown key is refused with "file:line:col: key: what is wrong".
 #pragma once

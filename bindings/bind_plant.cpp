@@ -210,7 +210,7 @@ py::dict runProtocol(Rig& rig, const MatrixXd& P) {
 
 void bindRig(py::module_& m) {
   py::class_<RigHandle>(m, "VirtualRig", R"doc(
-The virtual test rig (DESIGN.md section 5): a true finger behind valves and sensors.
+The virtual test rig (docs/virtual_rig.md): a true finger behind valves and sensors.
 
 VirtualRig(finger, config=None, seed=None)
 

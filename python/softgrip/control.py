@@ -139,7 +139,7 @@ class ClosedLoopResult:
         return rmse(self.error, self.t, transient)
 
     def to_riglog(self) -> RigLog:
-        """The run as a rig log (DESIGN.md section 6): measured q/p, commands, reference,
+        """The run as a rig log (docs/conventions.md section 5): measured q/p, commands, reference,
         tip, tip force, the true angles (``q_true_i``) and every controller signal as
         ``ctrl_<name>``, the columns softgrip-rig writes for the same controller."""
         extra = {"x_tip": self.tip[:, 0], "y_tip": self.tip[:, 1],

@@ -102,7 +102,7 @@ class IdentificationResult:
         return float(self.std_errors[self.names.index(name)])
 
     def to_dict(self) -> dict[str, Any]:
-        """Parameter file content (DESIGN.md section 6): model parameters in SI units with
+        """Parameter file content (docs/conventions.md section 5): model parameters in SI units with
         per-parameter standard errors and a summary of the identification."""
         n = self.finger.n
         d: dict[str, Any] = dict(self.finger.to_dict())

@@ -1,4 +1,4 @@
-"""Rig logs: the CSV of DESIGN.md section 6, read strictly and written atomically.
+"""Rig logs: the CSV of docs/conventions.md section 5, read strictly and written atomically.
 
 A log has one row per control period and a header row. Columns: ``t`` [s], then per segment
 i = 1..n ``p_cmd_i`` (commanded bar), ``p_i`` (measured bar), ``q_i`` (measured rad);

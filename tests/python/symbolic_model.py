@@ -1,7 +1,7 @@
 """An independent model of the PCC finger: the point-mass Lagrangian derived with sympy.
 
-Nothing here uses softgrip's C++ code. The centres of mass are written from DESIGN.md
-section 3/4 in closed form, the Lagrangian is differentiated symbolically, and M, C
+Nothing here uses softgrip's C++ code. The centres of mass are written from
+docs/conventions.md (sections 3, 4) in closed form, the Lagrangian is differentiated symbolically, and M, C
 (Christoffel symbols), G and the tip are lambdified to numpy. The closed forms divide by q,
 so evaluate away from q = 0 (the C++ tests cover q -> 0 with series and finite differences).
 """

@@ -1,4 +1,4 @@
-// Calibration of the board's raw channels (DESIGN.md section 6, rig configuration):
+// Calibration of the board's raw channels (docs/conventions.md section 5, rig configuration):
 //   flex:      q [rad]  = (counts - offset_counts) * rad_per_count
 //   pressure:  p [bar]  = (counts - offset_counts) * bar_per_count
 //   valve:     counts   = round(counts_at_zero + p_cmd [bar] * counts_per_bar), clamped to

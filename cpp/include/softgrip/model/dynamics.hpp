@@ -1,4 +1,4 @@
-// Dynamics of the PCC finger (thesis section 4.2, eqs. 3-17 to 3-19; DESIGN.md section 4).
+// Dynamics of the PCC finger (thesis section 4.2, eqs. 3-17 to 3-19; docs/conventions.md section 4).
 //
 // Della Santina's augmented formulation matches each segment with an RPPR rigid chain whose
 // only mass is a point mass mu_i at the centre of mass of the arc. For point masses eq. (3-18)

@@ -1,4 +1,4 @@
-// FingerModelT: what never changes during a run (DESIGN.md section 4, thesis Table 3.2).
+// FingerModelT: what never changes during a run (docs/conventions.md section 4, thesis Table 3.2).
 // Validated on construction; every algorithm takes it by const reference together with a
 // FingerDataT workspace (the Pinocchio Model/Data split).
 #pragma once

@@ -1,4 +1,4 @@
-// PCC kinematics of an n-segment finger (thesis section 4.1; DESIGN.md section 3).
+// PCC kinematics of an n-segment finger (thesis section 4.1; docs/conventions.md section 3).
 //
 // Segment i (0-based here, 1-based in the thesis) with length L_i and bending angle q_i has,
 // in its own base frame, the centre line p(s) = (L/q)(1 - cos(q s/L), sin(q s/L)). Frames chain

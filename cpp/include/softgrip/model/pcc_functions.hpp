@@ -1,7 +1,7 @@
 // The functions of one segment's bending angle q that PCC kinematics is made of, with their
 // first and second derivatives, accurate for every q including 0, |q| << 1 and q < 0.
 //
-//   sinc   = sin q / q            cosc   = (1 - cos q) / q      (tip,  DESIGN.md section 3)
+//   sinc   = sin q / q            cosc   = (1 - cos q) / q      (tip,  docs/conventions.md section 3)
 //   comx   = (q - sin q) / q^2    comy   = (1 - cos q) / q^2    (centre of mass of the arc)
 //
 // The closed forms lose digits to cancellation as q -> 0 (the second derivative of comx goes

@@ -1,4 +1,4 @@
-// Dynamic regressor for adaptive control (thesis eqs. 4-1, 4-6; DESIGN.md section 4):
+// Dynamic regressor for adaptive control (thesis eqs. 4-1, 4-6; docs/conventions.md section 4):
 //   Y_d(q, dq, dq_r, ddq_r) theta_d = M(q) ddq_r + C(q, dq) dq_r + D dq_r + G(q) + K q
 // with theta_d = [mu_1..mu_n, K_1..K_n, D_1..D_n]. Column i (mass mu_i) is
 //   Jc_i^T (Jc_i ddq_r + dJc_i(q, dq) dq_r - g),

@@ -1,4 +1,4 @@
-// VirtualRigT: the simulated test rig that stands in for hardware (DESIGN.md section 5).
+// VirtualRigT: the simulated test rig that stands in for hardware (docs/virtual_rig.md).
 //
 // Each sample period (1/sample_rate) the rig
 //   1. moves every chamber pressure towards its held valve command: first-order lag with

@@ -1,5 +1,5 @@
-// VirtualRigConfig: every number the virtual rig assumes about the hardware (DESIGN.md
-// section 5), each a documented default that a config can change. Units: SI, pressure in bar.
+// VirtualRigConfig: every number the virtual rig assumes about the hardware 
+// (docs/virtual_rig.md), each a documented default that a config can change. Units: SI, pressure in bar.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// The rig log (DESIGN.md section 6) written off the control thread: the loop pushes fixed-size
+// The rig log (docs/conventions.md section 5) written off the control thread: the loop pushes fixed-size
 // rows into a lock-free SPSC ring; a logging thread drains it every few milliseconds and
 // writes CSV. The file is opened before the loop starts, so a bad path fails early.
 // "Plus whatever else a controller logs": the controller's SignalSet values ride along in
