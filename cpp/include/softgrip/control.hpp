@@ -1,5 +1,6 @@
 // Everything of the control layer in one include.
 #pragma once
+#include "softgrip/control/adaptive_gain_presets.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
 #include "softgrip/control/closed_loop.hpp"
 #include "softgrip/control/controller.hpp"

@@ -27,7 +27,8 @@ std::vector<std::string> adaptiveSignalNames(int n) {
 template <int N>
 AdaptiveSlidingControllerT<N>::AdaptiveSlidingControllerT(const FingerModelT<N>& estimate,
                                                           const AdaptiveSlidingGains& g)
-    : model_(estimate), data_(estimate), adapt_parameters_(g.adapt_parameters),
+    : model_(estimate), data_(estimate), leakage_(g.leakage), force_leakage_(g.force_leakage),
+      adapt_parameters_(g.adapt_parameters),
       estimate_force_(g.estimate_force), force_limit_(g.force_limit),
       alloc_(estimate.alpha, g.p_max, g.rate_limit), filter_(estimate.n(), g.velocity_cutoff_hz),
       signals_(adaptiveSignalNames(estimate.n())) {
@@ -40,6 +41,11 @@ AdaptiveSlidingControllerT<N>::AdaptiveSlidingControllerT(const FingerModelT<N>&
     if (!(Lambda_[i] > 0.0))
       throw std::invalid_argument("adaptive Lambda[" + std::to_string(i) + "]: expected > 0");
   Ld_ = broadcastGain(g.Ld, 3 * n, "adaptive Ld");
+  dead_zone_ = broadcastGain(g.s_dead_zone, n, "adaptive s_dead_zone");
+  if (!(leakage_ >= 0.0) || !std::isfinite(leakage_))
+    throw std::invalid_argument("adaptive leakage: expected a finite value >= 0");
+  if (!(force_leakage_ >= 0.0) || !std::isfinite(force_leakage_))
+    throw std::invalid_argument("adaptive force_leakage: expected a finite value >= 0");
   Lf_ = broadcastGain(g.force_gain, 2, "adaptive force_gain");
   if (!(force_limit_ >= 0.0) || !std::isfinite(force_limit_))
     throw std::invalid_argument("adaptive force_limit: expected a finite value >= 0");
@@ -109,18 +115,21 @@ const Vec<N>& AdaptiveSlidingControllerT<N>::step(double dt, const MeasurementT<
   if (estimate_force_) tau_.noalias() -= data_.J_tip.transpose() * f_hat_;
   const Vec<N>& p = alloc_.allocate(tau_, dt);
 
-  // Anti-windup: s_i > 0 asks for less torque on segment i, s_i < 0 for more.
-  for (Eigen::Index i = 0; i < s_.size(); ++i)
-    s_eff_[i] = alloc_.blocks(i, -s_[i]) ? 0.0 : s_[i];
+  // Anti-windup: s_i > 0 asks for less torque on segment i, s_i < 0 for more. Then the dead
+  // zone: the laws see s_i shrunk towards 0 by dead_zone_i.
+  for (Eigen::Index i = 0; i < s_.size(); ++i) {
+    const double shrunk = std::max(std::abs(s_[i]) - dead_zone_[i], 0.0);
+    s_eff_[i] = alloc_.blocks(i, -s_[i]) ? 0.0 : std::copysign(shrunk, s_[i]);
+  }
 
-  if (adapt_parameters_) {                              // (4-9) with projection
+  if (adapt_parameters_) {                              // (4-9), leakage, projection
     ytheta_.noalias() = Y.transpose() * s_eff_;
-    theta_hat_ -= dt * Ld_.cwiseProduct(ytheta_);
+    theta_hat_ -= dt * (Ld_.cwiseProduct(ytheta_) + leakage_ * (theta_hat_ - theta0_));
     theta_hat_ = theta_hat_.cwiseMax(theta_min_).cwiseMin(theta_max_);
   }
-  if (estimate_force_) {                                // (4-8) with projection
+  if (estimate_force_) {                                // (4-8), leakage, projection
     const Vec2 js = data_.J_tip * s_eff_;
-    f_hat_ += dt * Lf_.cwiseProduct(js);
+    f_hat_ += dt * (Lf_.cwiseProduct(js) - force_leakage_ * f_hat_);
     f_hat_ = f_hat_.cwiseMax(-force_limit_).cwiseMin(force_limit_);
   }
   publishSignals(dq_hat);

@@ -24,6 +24,11 @@
 //   that the rig's supervisor also applies) and s_i asks for more of the clipped direction,
 //   s_i is zeroed in both adaptation laws (the estimates cannot learn from torque that was not
 //   applied);
+// - robust adaptation (both off in the thesis preset): a dead zone on s (the adaptation laws
+//   see s_i shrunk towards 0 by s_dead_zone_i, so noise-sized sliding errors do not drive the
+//   estimates) and sigma-modification (theta_hat leaks towards theta_hat(0) at `leakage` 1/s,
+//   so the estimates stay bounded without relying on the projection box alone), and the
+//   same for F_hat towards 0 at `force_leakage` 1/s;
 // - velocity: dq is the filtered derivative of the measured angle (the rig has none), or the
 //   measurement's dq when it has one.
 #pragma once
@@ -37,7 +42,9 @@
 
 namespace softgrip {
 
-/// Gains and settings (Table 4.1 for Kv, Kp, Ld, Lambda). Vectors of size 1 apply to all.
+/// Gains and settings. The defaults are the `thesis` preset (Table 4.1 for Kv, Kp, Ld,
+/// Lambda, no robust modification); adaptive_gain_presets.hpp builds the finger-scaled
+/// `normalised` preset. Vectors of size 1 apply to all.
 struct AdaptiveSlidingGains {
   Eigen::VectorXd Kv = Eigen::VectorXd::Constant(1, 0.002);   ///< [N m s/rad], n entries
   Eigen::VectorXd Kp = Eigen::VectorXd::Constant(1, 0.015);   ///< [N m/rad], n entries
@@ -50,6 +57,16 @@ struct AdaptiveSlidingGains {
   /// default); 3 N/m tracks best on the virtual rig, >= 10 N/m starts to oscillate with the
   /// pneumatic lag (scan in docs/control.md).
   Eigen::VectorXd force_gain = Eigen::VectorXd::Constant(1, 3.0);
+  /// Dead zone of the adaptation laws on s [rad/s], 1 or n entries (0: none). The laws use
+  /// sign(s_i) max(|s_i| - s_dead_zone_i, 0): continuous, so no chattering at the edge.
+  Eigen::VectorXd s_dead_zone = Eigen::VectorXd::Zero(1);
+  /// Sigma-modification [1/s]: theta_hat' = -Ld Y^T s - leakage (theta_hat - theta_hat(0)).
+  double leakage = 0.0;
+  /// Sigma-modification of the force estimate [1/s]: F_hat' = P^-1 J s - force_leakage F_hat.
+  /// In free motion F = 0, and a constant base-frame F_hat explains much of a stiffness or
+  /// mass error (J^T F and K q are nearly collinear over a slow motion); the leak lets the
+  /// parameters take over what persists, and keeps F_hat bounded by the persistent error.
+  double force_leakage = 0.0;
   bool adapt_parameters = true;
   bool estimate_force = true;
   double force_limit = 2.0;         ///< |F_hat_x|, |F_hat_y| <= force_limit [N]
@@ -98,13 +115,15 @@ class AdaptiveSlidingControllerT final : public ControllerT<N> {
   const Vec<N>& Kv() const { return Kv_; }
   const Vec<N>& Kp() const { return Kp_; }
   const Vec<N>& Lambda() const { return Lambda_; }
+  const ThetaVec<N>& Ld() const { return Ld_; }  ///< per-parameter adaptation gain
 
  private:
   void publishSignals(const Vec<N>& dq_hat);
 
   FingerModelT<N> model_;
   mutable FingerDataT<N> data_;
-  Vec<N> Kv_, Kp_, Lambda_;
+  Vec<N> Kv_, Kp_, Lambda_, dead_zone_;
+  double leakage_, force_leakage_;
   ThetaVec<N> Ld_, theta0_, theta_min_, theta_max_, theta_hat_;
   Vec2 Lf_ = Vec2::Constant(3.0), f_hat_ = Vec2::Zero();
   bool adapt_parameters_, estimate_force_;
