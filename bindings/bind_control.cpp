@@ -313,7 +313,22 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
 
   py::class_<AdaptiveHandle, ControllerHandle>(m, "AdaptiveSlidingController")
       .def(py::init([](const FingerHandle& est, py::dict kw) {
-             AdaptiveSlidingGains g;
+             // A preset first (default "thesis": Table 4.1), then the explicit gains on top.
+             const std::string preset =
+                 kw.contains("preset") ? kw["preset"].cast<std::string>() : std::string("thesis");
+             VectorXd theta_std;
+             if (kw.contains("theta_std") && !kw["theta_std"].is_none()) {
+               // NaN is allowed here: it marks an estimate without a standard error.
+               Array a = asArray(kw["theta_std"], "theta_std");
+               if (a.ndim() != 1 || a.shape(0) != 3 * est.n())
+                 throw py::value_error("theta_std: expected shape (" + std::to_string(3 * est.n()) +
+                                       ",), got " + shapeOf(a));
+               theta_std = Eigen::Map<const VectorXd>(a.data(), a.shape(0));
+             }
+             AdaptiveSlidingGains g = translate([&] {
+               return est.model2 ? adaptiveGainsPreset<2>(preset, *est.model2, theta_std)
+                                 : adaptiveGainsPreset<Dynamic>(preset, est.model, theta_std);
+             });
              auto vec = [&](const char* key, VectorXd& out) {
                if (!kw.contains(key)) return;
                Array a = asArray(kw[key], key);
@@ -326,7 +341,8 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
                static const std::set<std::string> known = {
                    "Kv", "Kp", "Lambda", "Ld", "force_gain", "adapt_parameters", "estimate_force",
                    "force_limit", "theta_min", "theta_max", "theta_max_factor",
-                   "velocity_cutoff_hz", "p_max", "rate_limit"};
+                   "velocity_cutoff_hz", "p_max", "rate_limit", "s_dead_zone", "leakage",
+                   "force_leakage", "preset", "theta_std"};
                if (!known.count(k)) {
                  std::string list;
                  for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
@@ -337,6 +353,9 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
              vec("Kv", g.Kv); vec("Kp", g.Kp); vec("Lambda", g.Lambda); vec("Ld", g.Ld);
              vec("force_gain", g.force_gain); vec("theta_min", g.theta_min);
              vec("theta_max", g.theta_max);
+             vec("s_dead_zone", g.s_dead_zone);
+             if (kw.contains("leakage")) g.leakage = kw["leakage"].cast<double>();
+             if (kw.contains("force_leakage")) g.force_leakage = kw["force_leakage"].cast<double>();
              if (kw.contains("adapt_parameters")) g.adapt_parameters = kw["adapt_parameters"].cast<bool>();
              if (kw.contains("estimate_force")) g.estimate_force = kw["estimate_force"].cast<bool>();
              if (kw.contains("force_limit")) g.force_limit = kw["force_limit"].cast<double>();
@@ -359,6 +378,9 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
       .def_property_readonly("theta_hat", [](const AdaptiveHandle& h) {
         return h.two ? VectorXd(adaptive2(h).thetaHat()) : VectorXd(adaptiveN(h).thetaHat());
       }, "Parameter estimate [masses (kg), stiffness (N m/rad), damping (N m s/rad)].")
+      .def_property_readonly("Ld", [](const AdaptiveHandle& h) {
+        return h.two ? VectorXd(adaptive2(h).Ld()) : VectorXd(adaptiveN(h).Ld());
+      }, "Per-parameter adaptation gain Ld (order of theta_hat).")
       .def_property_readonly("force_hat", [](const AdaptiveHandle& h) {
         return h.two ? Vec2(adaptive2(h).forceHat()) : Vec2(adaptiveN(h).forceHat());
       }, "External tip-force estimate F_hat [N], base frame.")

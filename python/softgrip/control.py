@@ -33,11 +33,13 @@ IdealRig = _core.IdealRig
 __all__ = [
     "Controller", "PidController", "AdaptiveSlidingController", "IdealRig",
     "ClosedLoopResult", "simulate_closed_loop", "rmse", "PID_GAINS", "ADAPTIVE_GAINS",
+    "ADAPTIVE_PRESETS", "theta_std_from_parameters",
 ]
 
 #: Thesis Table 4.2. kd is per segment: kd1 (upper) and kd2 (lower), see docs/control.md.
 PID_GAINS = {"kp": 0.03, "ki": 1.2, "kd": (0.004, 0.0005)}
-#: Thesis Table 4.1 (Kv, Kp, Ld, Lambda) plus the force-adaptation gain P^-1 the thesis omits.
+#: Thesis Table 4.1 (Kv, Kp, Ld, Lambda) plus the force-adaptation gain P^-1 the thesis omits:
+#: the "thesis" preset of :func:`AdaptiveSlidingController`.
 ADAPTIVE_GAINS = {"Kv": 0.002, "Kp": 0.015, "Ld": 0.001, "Lambda": 10.0, "force_gain": 3.0}
 
 
@@ -66,7 +68,27 @@ def PidController(finger, *, kp=0.03, ki=1.2, kd=(0.004, 0.0005), velocity_cutof
                                rate_limit=rate_limit)
 
 
-def AdaptiveSlidingController(estimate, **gains) -> Controller:
+#: Names of the adaptive-sliding gain presets (docs/control.md).
+ADAPTIVE_PRESETS = ("normalised", "thesis")
+
+
+def theta_std_from_parameters(params: dict, n: int) -> np.ndarray:
+    """Standard errors in the order of theta_hat (masses, K, D), NaN where unknown, from a
+    parameter file's dict (``softgrip identify --out``: ``std_errors.stiffness`` and
+    ``std_errors.damping``; the masses are measured, so they have none)."""
+    out = np.full(3 * n, np.nan)
+    se = params.get("std_errors") or {}
+    for j, key in ((1, "stiffness"), (2, "damping")):
+        if key in se and se[key] is not None:
+            v = np.asarray(se[key], dtype=float)
+            if v.shape != (n,):
+                raise ValueError(f"std_errors.{key}: expected {n} values, got shape {v.shape}")
+            out[j * n:(j + 1) * n] = v
+    return out
+
+
+def AdaptiveSlidingController(estimate, preset: str = "normalised", theta_std=None,
+                              **gains) -> Controller:
     """Adaptive-sliding controller with external-force estimation (eqs. 4-2 to 4-9).
 
     Parameters
@@ -74,14 +96,30 @@ def AdaptiveSlidingController(estimate, **gains) -> Controller:
     estimate : Finger
         The controller's model: lengths, gravity and alpha are taken as known, its masses,
         stiffness and damping are the initial estimate theta_hat(0).
+    preset : {"normalised", "thesis"}
+        "normalised" (default): per-parameter adaptation gains Ld_j = gamma u_j^2 from the
+        uncertainty u_j of each estimate (30 % of it, or 3 standard errors from
+        ``theta_std``, at least 10 %), a dead zone on s and sigma-modification.
+        "thesis": Table 4.1 (one scalar Ld = 0.001, no robust modification), what
+        chapter 5 of ``softgrip reproduce`` runs.
+    theta_std : array_like (3n,), optional
+        Standard errors of the initial estimate (masses, K, D; NaN = unknown), e.g.
+        :func:`theta_std_from_parameters` of an identification result. Sets the
+        normalised gains; ignored by "thesis".
     **gains
         Kv [N m s/rad], Kp [N m/rad], Lambda [1/s] (number or (n,)), Ld (number or (3n,)),
         force_gain P^-1 [N/m] (number or (2,)), adapt_parameters, estimate_force (bool),
         force_limit [N], theta_min, theta_max (3n,), theta_max_factor, velocity_cutoff_hz
         [Hz], p_max [bar], rate_limit [bar/s] (slope limit of the command, default none: set
         it to the rig supervisor's so that adaptation holds while it binds). Defaults:
-        Table 4.1 and :data:`ADAPTIVE_GAINS`.
+        the preset's; ``s_dead_zone`` [rad/s] (number or (n,)) and ``leakage`` [1/s]
+        override its robust modification.
     """
+    if preset not in ADAPTIVE_PRESETS:
+        raise ValueError(f"preset {preset!r}: unknown; expected one of {ADAPTIVE_PRESETS}")
+    gains = dict(gains, preset=preset)
+    if theta_std is not None:
+        gains["theta_std"] = np.asarray(theta_std, dtype=float)
     return _core.AdaptiveSlidingController(estimate, gains)
 
 

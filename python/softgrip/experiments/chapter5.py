@@ -77,7 +77,7 @@ def rig_config(mode: str, seed: int = SEED) -> dict:
 def make_controller(kind: str, estimate: Finger):
     if kind == "pid":
         return PidController(estimate)
-    return AdaptiveSlidingController(estimate)
+    return AdaptiveSlidingController(estimate, preset="thesis")  # Table 4.1, as the thesis ran
 
 
 def make_reference(protocol: str, mode: str):
