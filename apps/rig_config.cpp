@@ -225,7 +225,10 @@ RigConfig loadRigConfig(const std::string& path) {
     c.controller.Kv = a.pair("Kv", c.controller.Kv, 0.0);
     c.controller.Kp = a.pair("Kp", c.controller.Kp, 0.0);
     c.controller.Lambda = a.pair("Lambda", c.controller.Lambda, 0.0);
+    c.controller.adaptive_preset = a.string("preset", c.controller.adaptive_preset, {"normalised", "thesis"});
     c.controller.Ld = a.number("Ld", c.controller.Ld, 0.0);
+    c.controller.s_dead_zone = a.number("s_dead_zone", c.controller.s_dead_zone, 0.0);
+    c.controller.leakage = a.number("leakage", c.controller.leakage, 0.0);
     c.controller.estimate_force = a.boolean("estimate_force", true);
     c.controller.force_gain = a.pair("force_gain", c.controller.force_gain, 0.0);
     a.finish();

@@ -3,6 +3,7 @@
 // unknown key is refused with "file:line:col: key: what is wrong".
 #pragma once
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -24,7 +25,12 @@ struct ReferenceConfig {
 struct ControllerConfig {
   std::string name = "adaptive";  ///< "adaptive" | "pid" | "constant"
   Vec2 Kv = Vec2::Constant(0.002), Kp = Vec2::Constant(0.015), Lambda = Vec2::Constant(10.0);
-  double Ld = 0.001;
+  /// Adaptation gain preset (control/adaptive_gain_presets.hpp): "normalised" | "thesis".
+  std::string adaptive_preset = "normalised";
+  /// Overrides of the preset; NaN: the preset's value.
+  double Ld = NAN;           ///< one scalar for every parameter (the thesis's form)
+  double s_dead_zone = NAN;  ///< [rad/s]
+  double leakage = NAN;      ///< [1/s]
   bool estimate_force = true;
   /// Force adaptation gain P^-1 [N/m] of eq. 4-8 (the control layer's default; docs/control.md).
   Vec2 force_gain = Vec2::Constant(3.0);

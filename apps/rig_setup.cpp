@@ -1,5 +1,6 @@
 #include "rig_setup.hpp"
 
+#include "softgrip/control/adaptive_gain_presets.hpp"
 #include "softgrip/control/constant_pressure_controller.hpp"
 #include "softgrip/control/controller_factory.hpp"
 
@@ -9,20 +10,31 @@ namespace {
 Eigen::VectorXd dyn(const Vec2& v) { return Eigen::VectorXd(v); }
 }  // namespace
 
-std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name) {
+std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name,
+                                               const IdentifiedParams* params) {
   const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
   FingerModelT<2> est = FingerModelT<2>::thesis();
   est.mass *= c.controller.estimate_scale;
   est.stiffness *= c.controller.estimate_scale;
   est.damping *= c.controller.estimate_scale;
+  if (params != nullptr) est = params->model;
   if (name == "constant") return std::make_unique<ConstantPressureController2>(c.controller.constant_p);
   if (name != "adaptive" && name != "adaptive_sliding" && name != "pid")
     throw ConfigError("--controller " + name + ": expected adaptive (adaptive_sliding), pid or constant");
   AdaptiveSlidingGains a;
+  try {
+    a = adaptiveGainsPreset<2>(c.controller.adaptive_preset, est,
+                               params != nullptr ? params->theta_std : Eigen::VectorXd());
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("controller.adaptive.preset: ") + e.what());
+  }
   a.Kv = dyn(c.controller.Kv);
   a.Kp = dyn(c.controller.Kp);
   a.Lambda = dyn(c.controller.Lambda);
-  a.Ld = Eigen::VectorXd::Constant(1, c.controller.Ld);
+  if (std::isfinite(c.controller.Ld)) a.Ld = Eigen::VectorXd::Constant(1, c.controller.Ld);
+  if (std::isfinite(c.controller.s_dead_zone))
+    a.s_dead_zone = Eigen::VectorXd::Constant(1, c.controller.s_dead_zone);
+  if (std::isfinite(c.controller.leakage)) a.leakage = c.controller.leakage;
   a.estimate_force = c.controller.estimate_force;
   a.force_gain = dyn(c.controller.force_gain);
   a.p_max = p_max;

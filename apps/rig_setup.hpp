@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "params_file.hpp"
 #include "rig_config.hpp"
 #include "softgrip/control/reference.hpp"
 #include "softgrip/io/board_emulator.hpp"
@@ -12,9 +13,12 @@
 
 namespace softgrip::apps {
 
-/// "adaptive" (Table 4.1 gains, model estimate = estimate_scale x thesis finger), "pid"
-/// (Table 4.2) or "constant". p_max of the controller = the smaller segment p_max_bar.
-std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name);
+/// "adaptive" (gains of controller.adaptive.preset, default the finger-scaled "normalised"),
+/// "pid" (Table 4.2) or "constant". The controllers' model: the identification result
+/// `params` when given (its standard errors scale the normalised adaptation gains), else
+/// estimate_scale x thesis finger. p_max of the controller = the smaller segment p_max_bar.
+std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name,
+                                               const IdentifiedParams* params = nullptr);
 std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r);
 /// The virtual rig's settings from the config (thesis finger as truth, [virtual_rig] noise).
 VirtualRigConfig virtualRigConfig(const RigConfig& c);

@@ -1,6 +1,7 @@
 // softgrip-rig: runs a bending-angle controller on the rig at 1 kHz (docs/rig.md).
 //   softgrip-rig --config rig.toml [--controller adaptive|pid|constant] [--reference REF]
 //                [--duration S] [--log run.csv] [--device PATH] [--realtime MODE] [--offline]
+//                [--params identified.json]
 // Exit codes: 0 normal end or SIGINT/SIGTERM, 2 bad config/arguments, 3 TransportError,
 // 4 ProtocolError, 5 VersionMismatch, 6 WatchdogTimeout, 7 SensorFault, 8 RealtimeError.
 // Every exit after the link was opened vents every chamber first.
@@ -30,10 +31,11 @@ void onSignal(int) { g_stop = true; }
 const char* kUsage =
     "usage: softgrip-rig --config rig.toml [--controller adaptive|pid|constant] [--reference REF]\n"
     "                    [--duration S] [--log run.csv] [--device PATH] [--realtime enforce|try|ignore]\n"
-    "                    [--offline]\n"
+    "                    [--offline] [--params identified.json]\n"
     "REF: config (default), hold, free, constrained, pid, sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]\n"
     "--offline runs the same controller against the in-process virtual rig (no link, no real\n"
-    "time) and writes the same log; see docs/rig.md.\n";
+    "time) and writes the same log; see docs/rig.md.\n"
+    "--params starts the controllers from an identification result (softgrip identify --out).\n";
 
 int fail(ExitCode code, const char* kind, const std::string& msg) {
   std::fprintf(stderr, "softgrip-rig: %s: %s\n", kind, msg.c_str());
@@ -94,7 +96,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerT<2>& ctrl, const Reference
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config, controller_name, reference_arg = "config", log_path, device, realtime;
+  std::string config, controller_name, reference_arg = "config", log_path, device, realtime, params_path;
   double duration = -1;
   bool offline = false, log_given = false;
   int offline_delay = 0;
@@ -114,6 +116,7 @@ int main(int argc, char** argv) {
     else if (a == "--device") device = val();
     else if (a == "--realtime") realtime = val();
     else if (a == "--offline") offline = true;
+    else if (a == "--params") params_path = val();
     else if (a == "--offline-delay") offline_delay = std::atoi(val().c_str());
     else if (a == "--duration") {
       const std::string v = val();
@@ -143,7 +146,9 @@ int main(int argc, char** argv) {
     if (!log_given) log_path = cfg.log_path;
     if (!device.empty()) cfg.device = device;
     apps::applyReferenceArg(reference_arg, cfg.reference);
-    ctrl = apps::makeController(cfg, controller_name.empty() ? cfg.controller.name : controller_name);
+    std::unique_ptr<apps::IdentifiedParams> params;
+    if (!params_path.empty()) params = std::make_unique<apps::IdentifiedParams>(apps::loadIdentifiedParams(params_path));
+    ctrl = apps::makeController(cfg, controller_name.empty() ? cfg.controller.name : controller_name, params.get());
     ref = apps::makeReference(cfg.reference);
     rt_mode = rt::parseRealtimeMode(realtime.empty() ? cfg.realtime : realtime);
   } catch (const apps::ConfigError& e) {
