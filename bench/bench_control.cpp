@@ -72,7 +72,10 @@ int main() {
   AdaptiveSlidingController2 ada(estimate);
   std::printf("controller step (median of 200 x 1000 steps):\n");
   std::printf("  pid               %8.1f ns\n", stepNanoseconds(pid));
-  std::printf("  adaptive_sliding  %8.1f ns\n", stepNanoseconds(ada));
+  std::printf("  adaptive_sliding  %8.1f ns  (thesis preset)\n", stepNanoseconds(ada));
+  AdaptiveSlidingController2 ada_n(estimate, adaptiveGainsPreset<2>("normalised", estimate));
+  std::printf("  adaptive_sliding  %8.1f ns  (normalised preset: dead zone, leakage)\n",
+              stepNanoseconds(ada_n));
 
   SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(2.0, 2.0), Vec2::Zero());
   std::printf("20 s closed loop at 1 kHz (median of 5 runs):\n");

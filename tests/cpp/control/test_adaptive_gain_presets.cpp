@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "allocation_counter.hpp"
 #include "test_helpers.hpp"
 
 using namespace softgrip;
@@ -127,4 +128,14 @@ TEST(AdaptiveGainPresets, LeakagePullsTheEstimateBackToItsStartAtItsRate) {
   for (int j = 0; j < 6; ++j)
     if (std::abs(moved[j]) > 1e-12)
       EXPECT_NEAR((c.thetaHat() - theta0)[j], decay * moved[j], 1e-9 * std::abs(moved[j]) + 1e-15) << j;
+}
+
+TEST(AdaptiveGainPresets, NormalisedStepDoesNotAllocate) {
+  const FingerModel2 est = scaledEstimate(0.7);
+  AdaptiveSlidingController2 c(est, adaptiveGainsPreset<2>("normalised", est));
+  c.reset(measurement(0.0, Vec2(0.1, 0.1)));
+  const std::size_t before = softgrip::test::allocationCount();
+  for (int k = 0; k < 100; ++k)
+    c.step(1e-3, measurement(k * 1e-3, Vec2(0.1, 0.2)), reference(Vec2(0.8, 0.8)));
+  EXPECT_EQ(softgrip::test::allocationCount(), before);
 }
