@@ -135,3 +135,24 @@ def test_robust_modifications_stop_the_noise_driven_drift_of_the_damping_estimat
     assert m240 > 1.05 * m60
     t60, t240 = damping_ratio(preset="thesis")
     assert t240 > 1.05 * t60
+
+
+def test_standard_errors_of_an_identification_set_the_gains():
+    # the layout `softgrip identify --out` writes; u_j = max(3 sigma_j, 0.1 |theta_j|), the
+    # masses (no standard error) 0.3 |theta_j|, the damping plus K * 50 ms; Ld_j = 30 u_j^2
+    f = softgrip.Finger.thesis()
+    params = dict(f.to_dict(), std_errors={"stiffness": [0.004, 1e-5], "damping": [3e-4, 3e-4],
+                                           "alpha": [1e-4, 1e-4]})
+    theta_std = control.theta_std_from_parameters(params, 2)
+    assert np.isnan(theta_std[:2]).all()
+    c = control.AdaptiveSlidingController(f, theta_std=theta_std)
+    u = np.array([0.3 * 0.020, 0.3 * 0.0251, 3 * 0.004, 0.1 * 0.070,
+                  3 * 3e-4 + 0.068 * 0.05, 3 * 3e-4 + 0.070 * 0.05])
+    np.testing.assert_allclose(c.Ld, 30.0 * u ** 2, rtol=1e-12)
+    np.testing.assert_array_equal(control.AdaptiveSlidingController(f, preset="thesis").Ld, 0.001)
+    with pytest.raises(ValueError, match="preset 'fast'"):
+        control.AdaptiveSlidingController(f, preset="fast")
+    with pytest.raises(ValueError, match="theta_std: expected shape"):
+        control.AdaptiveSlidingController(f, theta_std=[0.1, 0.2])
+    with pytest.raises(ValueError, match="std_errors.damping"):
+        control.theta_std_from_parameters(dict(params, std_errors={"damping": [1e-4]}), 2)
