@@ -36,7 +36,9 @@ const char* kIdentified = R"({
 })";
 
 std::string write(const std::string& text, const std::string& name = "identified.json") {
-  const std::string path = ::testing::TempDir() + name;
+  // one file per test: ctest -j runs the tests of this executable as parallel processes
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string path = ::testing::TempDir() + test + "_" + name;
   std::ofstream(path) << text;
   return path;
 }

@@ -25,7 +25,9 @@ std::string errorWith(const std::string& pattern, const std::string& replacement
   const std::string changed = std::regex_replace(text, std::regex(pattern), replacement,
                                                  std::regex_constants::format_first_only);
   EXPECT_NE(changed, text) << pattern;
-  const std::string path = ::testing::TempDir() + "bad_rig.toml";
+  // one file per test: ctest -j runs the tests of this executable as parallel processes
+  const std::string path =
+      ::testing::TempDir() + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_bad_rig.toml";
   std::ofstream(path) << changed;
   try {
     loadRigConfig(path);
