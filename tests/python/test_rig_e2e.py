@@ -124,7 +124,7 @@ def test_five_second_adaptive_run_tracks_like_the_offline_simulation(tmp_path, l
 
 
 def test_offline_twin_with_the_force_estimate_tracks_like_the_closed_loop_simulator(tmp_path, link):
-    # The same controller (Table 4.1, force estimate on, exact estimate), reference, virtual
+    # The same controller (the default normalised gains, force estimate on, exact estimate), reference, virtual
     # rig and seed through the rig's signal path (calibration counts, the supervisor's 20 bar/s
     # slope limit) and through simulate_closed_loop (neither). Before the controller knew the
     # supervisor's slope limit, its adaptation laws integrated the torque the supervisor held
