@@ -4,6 +4,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <memory>
 #include <set>
 
@@ -83,7 +84,8 @@ VirtualRigConfig parseConfig(py::object cfg, py::object seed) {
     if (!py::isinstance<py::dict>(cfg)) throw py::type_error("VirtualRig config: expected a dict or None");
     const py::dict d = cfg;
     refuseUnknown(d, {"sample_rate", "time_constant", "rate_limit", "p_max", "flex_noise",
-                      "flex_quantum", "flex_cutoff", "pressure_noise", "obstacle", "force",
+                      "flex_quantum", "flex_cutoff", "flex_order", "flex_delay", "pressure_noise",
+                      "obstacle", "force",
                       "base_compliance", "seed", "substeps", "integrator"}, "VirtualRig config");
     auto num = [&](const char* k, double& out) { if (d.contains(k)) out = number(d[k], k); };
     num("sample_rate", c.sample_rate);
@@ -92,6 +94,14 @@ VirtualRigConfig parseConfig(py::object cfg, py::object seed) {
     num("flex_noise", c.flex_noise);
     num("flex_quantum", c.flex_quantum);
     num("flex_cutoff", c.flex_cutoff);
+    num("flex_delay", c.flex_delay);
+    if (d.contains("flex_order")) {
+      const double v = number(d["flex_order"], "flex_order");
+      if (v != std::floor(v))
+        throw py::value_error("VirtualRig config: flex_order: expected an integer, got " +
+                              std::string(py::str(d["flex_order"])));
+      c.flex_order = std::abs(v) < 1e6 ? static_cast<int>(v) : -1;  // validate() names it
+    }
     num("pressure_noise", c.pressure_noise);
     num("base_compliance", c.base_compliance);
     if (d.contains("time_constant")) {
@@ -154,6 +164,8 @@ py::dict configDict(const VirtualRigConfig& c) {
   d["flex_noise"] = c.flex_noise;
   d["flex_quantum"] = c.flex_quantum;
   d["flex_cutoff"] = c.flex_cutoff;
+  d["flex_order"] = c.flex_order;
+  d["flex_delay"] = c.flex_delay;
   d["pressure_noise"] = c.pressure_noise;
   d["obstacle"] = ob;
   d["force"] = f;
@@ -216,7 +228,8 @@ VirtualRig(finger, config=None, seed=None)
 
 config: dict with any of the keys sample_rate [Hz], time_constant [s] (number or one per
 chamber), rate_limit [bar/s], p_max [bar], flex_noise [rad], flex_quantum [rad],
-flex_cutoff [Hz], pressure_noise [bar], base_compliance [rad/(N m)], seed, substeps,
+flex_cutoff [Hz] (corner of each section), flex_order (1..4 first-order sections),
+flex_delay [s] (pure delay of the flex reading), pressure_noise [bar], base_compliance [rad/(N m)], seed, substeps,
 integrator ('ros2' default: L-stable W-method, steps <= 0.5 ms; or 'rk4', the sub-stepped reference),
 obstacle {enabled, point [m], normal, stiffness [N/m], damping [N s/m]},
 force {enabled, start [s], end [s], force [N], times [s], forces [N]}.

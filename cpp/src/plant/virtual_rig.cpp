@@ -48,6 +48,15 @@ void VirtualRigConfig::validate() const {
   requireNonNegative("flex_noise", flex_noise);
   requireNonNegative("flex_quantum", flex_quantum);
   requireNonNegative("flex_cutoff", flex_cutoff);
+  if (flex_order < 1 || flex_order > kMaxFlexOrder)
+    bad("flex_order", "= " + std::to_string(flex_order) + " must be an integer in [1, " +
+                          std::to_string(kMaxFlexOrder) + "] (first-order sections in cascade)");
+  requireNonNegative("flex_delay", flex_delay);
+  if (flex_delay > kMaxFlexDelay) {
+    std::ostringstream os;
+    os << "= " << flex_delay << " s exceeds the longest modelled delay " << kMaxFlexDelay << " s";
+    bad("flex_delay", os.str());
+  }
   requireNonNegative("pressure_noise", pressure_noise);
   requireNonNegative("base_compliance", base_compliance);
   if (substeps < 0) bad("substeps", "must be >= 0 (0 = automatic)");
@@ -84,8 +93,11 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
   const int n = truth_.n();
   x_.q.setZero(n);
   x_.dq.setZero(n);
-  for (auto* v : {&p_, &p_mid_, &p_cmd_, &flex_state_, &tau_, &flex_override_, &p_override_})
-    v->setZero(n);
+  for (auto* v : {&p_, &p_mid_, &p_cmd_, &tau_, &flex_override_, &p_override_}) v->setZero(n);
+  flex_state_.setZero(cfg_.flex_order, n);
+  // Delay line of true angles: q(t_k - d) needs samples k - m and k - m - 1, m = floor(d / T).
+  delay_samples_ = cfg_.flex_delay * cfg_.sample_rate;
+  delay_line_.setZero(static_cast<Eigen::Index>(std::floor(delay_samples_)) + 2, n);
   has_flex_override_.setConstant(n, false);
   has_p_override_.setConstant(n, false);
   meas_.q.setZero(n);
@@ -111,7 +123,8 @@ void VirtualRigT<N>::reset(const Vec<N>& q0) {
   x_.dq.setZero();
   p_.setZero();
   p_cmd_.setZero();
-  flex_state_ = q0;
+  for (Eigen::Index j = 0; j < flex_state_.rows(); ++j) flex_state_.row(j) = q0.transpose();
+  for (Eigen::Index j = 0; j < delay_line_.rows(); ++j) delay_line_.row(j) = q0.transpose();
   t_ = 0.0;
   beta_ = 0.0;
   f_tip_.setZero();
@@ -220,12 +233,25 @@ void VirtualRigT<N>::sample() {
   const double a = cfg_.flex_cutoff > 0.0
                        ? -std::expm1(-2.0 * M_PI * cfg_.flex_cutoff * cfg_.period())
                        : 1.0;
+  // The delay line holds the true angles of the last rows() samples; row (k mod rows) is k.
+  const Eigen::Index rows = delay_line_.rows();
+  delay_line_.row(step_count_ % rows) = x_.q.transpose();
+  const long long m = static_cast<long long>(std::floor(delay_samples_));
+  const double frac = delay_samples_ - static_cast<double>(m);
+  // Before the first sample the finger rested at q0 (reset filled the line with it).
+  auto past = [&](long long j, int i) { return delay_line_(std::max(j, 0LL) % rows, i); };
   meas_.t = t_;
   for (int i = 0; i < n; ++i) {
-    const double raw = x_.q[i] + cfg_.flex_noise * gauss_(rng_);
-    // Settled at reset: the filter starts on the true angle.
-    flex_state_[i] = step_count_ == 0 ? raw : flex_state_[i] + a * (raw - flex_state_[i]);
-    double y = flex_state_[i];
+    const double seen = (1.0 - frac) * past(step_count_ - m, i) + frac * past(step_count_ - m - 1, i);
+    double x = seen + cfg_.flex_noise * gauss_(rng_);
+    // Identical first-order sections in cascade, each discretised exactly (step invariant);
+    // settled at reset: the filters start on the first reading.
+    for (Eigen::Index j = 0; j < flex_state_.rows(); ++j) {
+      double& y = flex_state_(j, i);
+      y = step_count_ == 0 ? x : y + a * (x - y);
+      x = y;
+    }
+    double y = x;
     if (cfg_.flex_quantum > 0.0) y = cfg_.flex_quantum * std::round(y / cfg_.flex_quantum);
     meas_.q[i] = has_flex_override_[i] ? flex_override_[i] : y;
     const double pm = p_[i] + cfg_.pressure_noise * gauss_(rng_);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "softgrip/plant/virtual_rig.hpp"
 
@@ -236,6 +238,8 @@ TEST(VirtualRig, AdvanceDoesNotAllocateForFixedOrDynamicSize) {
   c.force.enabled = true;
   c.force.start = 0.0;
   c.base_compliance = 0.1;
+  c.flex_order = 3;       // the filter sections and the delay line are sized on construction
+  c.flex_delay = 0.0042;
   VirtualRig2 a(FingerModel2::thesis(), c);
   VirtualRig b(FingerModel::thesis(), c);
   a.reset(Vec<2>::Zero());
@@ -306,4 +310,54 @@ TEST(VirtualRig, Ros2IntegratorAgreesWithRk4AndDoesNotAllocate) {
   EXPECT_EQ(allocs, 0);
   EXPECT_LT(contact2, 1e-3);  // below the filtered flex noise
   EXPECT_LT(contact4, contact1 / 4);
+}
+
+// The flex chain: the true angle delayed (linear interpolation, rest angle before the start)
+// through flex_order exact first-order sections, written out here from the rig's true angles.
+TEST(VirtualRig, FlexChainIsDelayThenFirstOrderSections) {
+  VirtualRigConfig c = quietConfig();
+  c.flex_order = 2;
+  c.flex_cutoff = 15.0;
+  c.flex_delay = 0.0027;
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>(0.1, 0.2));
+  rig.setCommand(Vec<2>(1.2, 0.4));
+  std::vector<double> q_true{rig.q()[0]}, read{rig.measurement().q[0]};
+  for (int k = 0; k < 300; ++k) {
+    rig.advance();
+    q_true.push_back(rig.q()[0]);
+    read.push_back(rig.measurement().q[0]);
+  }
+  const double a = 1.0 - std::exp(-2.0 * M_PI * 15.0 * 1e-3);
+  double y1 = 0.1, y2 = 0.1;
+  for (size_t k = 0; k < q_true.size(); ++k) {
+    const double s = static_cast<double>(k) - 2.7;  // read position in samples
+    const double seen = s <= 0.0 ? 0.1
+                                 : q_true[static_cast<size_t>(std::floor(s))] * (1.0 - (s - std::floor(s))) +
+                                       q_true[static_cast<size_t>(std::floor(s)) + 1] * (s - std::floor(s));
+    y1 += a * (seen - y1);
+    y2 += a * (y1 - y2);
+    ASSERT_NEAR(read[k], y2, 1e-12) << "sample " << k;
+  }
+}
+
+TEST(VirtualRig, BadFlexChainIsRefusedNamingTheKey) {
+  VirtualRigConfig c;
+  c.flex_order = 0;
+  EXPECT_THROW(VirtualRig2(FingerModel2::thesis(), c), InvalidRigConfig);
+  c.flex_order = 5;
+  try {
+    VirtualRig2 r(FingerModel2::thesis(), c);
+    FAIL();
+  } catch (const InvalidRigConfig& e) {
+    EXPECT_NE(std::string(e.what()).find("flex_order"), std::string::npos);
+  }
+  c.flex_order = 1;
+  c.flex_delay = 0.5;
+  try {
+    VirtualRig2 r(FingerModel2::thesis(), c);
+    FAIL();
+  } catch (const InvalidRigConfig& e) {
+    EXPECT_NE(std::string(e.what()).find("flex_delay"), std::string::npos);
+  }
 }

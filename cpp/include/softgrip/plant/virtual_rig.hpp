@@ -5,8 +5,9 @@
 //      time constant tau_i, slew-limited to rate_limit, saturated to [0, p_max];
 //   2. integrates the *true* finger (eq. 3-19) with sub-stepped RK4, the tip feeling the
 //      penalty contact of a compliant obstacle and an external force profile;
-//   3. samples the sensors: flex angle = angle + white noise -> first-order 30 Hz low-pass
-//      (the LM324N amplifier's filter) -> ADC quantisation; pressure = pressure + noise.
+//   3. samples the sensors: flex angle = angle delayed by flex_delay + white noise ->
+//      flex_order first-order low-pass sections (default one at 30 Hz: the LM324N
+//      amplifier's filter) -> ADC quantisation; pressure = pressure + noise.
 // The truth model may differ from the one a controller or identifier uses (that is the point).
 // Noise comes from one seeded generator: the same seed and commands give the same log.
 // advance() does not allocate (all buffers are sized in the constructor).
@@ -75,7 +76,10 @@ class VirtualRigT {
   Rk4T<N> rk4_;
   Ros2T<N> ros2_;
   FingerStateT<N> x_;
-  Vec<N> p_, p_mid_, p_cmd_, flex_state_, tau_;
+  Vec<N> p_, p_mid_, p_cmd_, tau_;
+  Eigen::MatrixXd flex_state_;  // (flex_order, n): state of each filter section
+  Eigen::MatrixXd delay_line_;  // (floor(delay/T) + 2, n) ring of true angles
+  double delay_samples_ = 0.0;  // flex_delay in sample periods
   Vec<N> flex_override_, p_override_;
   Eigen::Matrix<bool, N, 1> has_flex_override_, has_p_override_;
   MeasurementT<N> meas_;

@@ -26,6 +26,10 @@ class InvalidRigConfig : public std::invalid_argument {
 ///   f = normal * max(0, stiffness d - damping normal.v_tip)       (pushes only, no friction).
 /// Longest automatic ROS2 step of the virtual rig [s].
 constexpr double kRos2MaxStep = 5e-4;
+/// Highest flex filter order (first-order sections in cascade) the virtual rig models.
+constexpr int kMaxFlexOrder = 4;
+/// Longest flex transport/ADC delay the virtual rig models [s] (its delay line is sized by it).
+constexpr double kMaxFlexDelay = 0.1;
 
 struct ObstacleConfig {
   bool enabled = false;
@@ -60,7 +64,14 @@ struct VirtualRigConfig {
   // --- sensors ----------------------------------------------------------------------------
   double flex_noise = 0.003;       ///< [rad] std of white noise on the flex angle (before the filter)
   double flex_quantum = 0.0015;    ///< [rad] ADC step (~ 10 bit over 1.5 rad); 0 = none
-  double flex_cutoff = 30.0;       ///< [Hz] first-order low-pass of the amplifier; 0 = none
+  double flex_cutoff = 30.0;       ///< [Hz] corner of each low-pass section; 0 = no filter
+  /// Number of identical first-order sections at flex_cutoff in cascade (1..kMaxFlexOrder):
+  /// 1 is the thesis amplifier's RC filter; more model an anti-aliasing stage or a second
+  /// amplifier. Each section adds about 1/(2 pi flex_cutoff) of delay at low frequencies.
+  int flex_order = 1;
+  /// Pure delay of the flex reading [s] (ADC timing, transport), 0..kMaxFlexDelay: the
+  /// sensor sees the angle of flex_delay seconds ago (linear interpolation between samples).
+  double flex_delay = 0.0;
   double pressure_noise = 0.005;   ///< [bar] std of white noise on the pressure reading
 
   // --- unmodelled effects -----------------------------------------------------------------
