@@ -84,7 +84,7 @@ def plot_identification(result, log: RigLog, path: PathLike, cutoff: Optional[fl
     the parameter table in the title block."""
     from .validation import validate
 
-    v = validate(log, result.finger, cutoff=cutoff)
+    v = validate(log, result.finger, cutoff=cutoff, chain=getattr(result, "sensor", None))
     rows = result.table()
     n = result.finger.n
     lines = ["   ".join(f"{name} = {val:.4g} ± {se:.2g} {unit}" for name, unit, val, se in

@@ -2,7 +2,7 @@
 
 The model is driven by the log's *measured* chamber pressures (as the thesis drove its
 Simulink model by the Festo sensors' output), its angles are passed through the flex sensor's
-30 Hz low-pass (the measured angles went through it too), and the per-segment RMSE against
+sensor chain (default the 30 Hz low-pass; the measured angles went through it too), and the per-segment RMSE against
 the measured angles is reported.
 """
 
@@ -12,10 +12,10 @@ from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
-from scipy import signal
 
 from . import _core
 from .riglog import RigLog
+from .sensor import SensorChain
 
 __all__ = ["ValidationResult", "validate", "simulate_sensor", "sensor_filter",
            "THESIS_VALIDATION_RMSE"]
@@ -24,30 +24,29 @@ __all__ = ["ValidationResult", "validate", "simulate_sensor", "sensor_filter",
 THESIS_VALIDATION_RMSE = (0.0474, 0.1278)
 
 
-def sensor_filter(q: np.ndarray, dt: float, cutoff: Optional[float], y0=None) -> np.ndarray:
-    """The flex sensor's first-order low-pass [Hz], as the virtual rig samples it:
-    y_k = y_{k-1} + a (q_k - y_{k-1}), a = 1 - exp(-2 pi f_c dt); y_0 = ``y0`` (default q_0).
-    ``cutoff`` None or 0: no filter."""
-    q = np.asarray(q, dtype=float)
-    if not cutoff:
-        return q.copy()
-    a = -np.expm1(-2.0 * np.pi * cutoff * dt)
-    y0 = q[0] if y0 is None else np.asarray(y0, dtype=float)
-    # lfilter (direct form II transposed): y_0 = a q_0 + zi, so zi = y0 - a q_0.
-    zi = np.atleast_1d(y0 - a * q[0])[None, ...] if q.ndim == 2 else np.atleast_1d(y0 - a * q[0])
-    y, _ = signal.lfilter([a], [1.0, -(1.0 - a)], q, axis=0, zi=zi)
-    return y
+def _chain(cutoff: Optional[float], chain) -> SensorChain:
+    return chain if chain is not None else SensorChain(cutoff=cutoff or None)
+
+
+def sensor_filter(q: np.ndarray, dt: float, cutoff: Optional[float] = 30.0,
+                  chain: Optional[SensorChain] = None) -> np.ndarray:
+    """Readings of q (k,) or (k, n) through the flex sensor chain (``chain``, default the
+    first-order ``cutoff`` [Hz] low-pass as the virtual rig samples it; None or 0: none),
+    settled on q[0] before the first sample."""
+    return _chain(cutoff, chain).apply(q, dt)
 
 
 def simulate_sensor(finger, p: np.ndarray, dt: float, q0, dq0=None,
-                    cutoff: Optional[float] = 30.0, y0=None, substeps: int = 1) -> np.ndarray:
+                    cutoff: Optional[float] = 30.0, substeps: int = 1,
+                    chain: Optional[SensorChain] = None) -> np.ndarray:
     """Angles the flex sensors would read when the model is driven by pressures p (k, n) [bar]
-    sampled every dt [s], from state (q0, dq0) at sample 0. Fast: the L-stable ROS2
-    simulator, one step per sample (docs/identification.md shows its error is < 1e-4 rad)."""
+    sampled every dt [s], from state (q0, dq0) at sample 0, through the sensor ``chain``
+    (default: first-order ``cutoff`` low-pass). Before sample 0 the chain saw the angle
+    q0 + dq0 (t - t_0). Fast: the L-stable ROS2 simulator, one step per sample."""
     q0 = np.asarray(q0, dtype=float)
     dq0 = np.zeros_like(q0) if dq0 is None else np.asarray(dq0, dtype=float)
     q = _core.simulate_stiff(finger, q0, dq0, np.ascontiguousarray(p, dtype=float), dt, substeps)
-    return sensor_filter(q, dt, cutoff, y0)
+    return _chain(cutoff, chain).apply(q, dt, q0, dq0)
 
 
 @dataclass
@@ -80,7 +79,8 @@ class ValidationResult:
                 "samples": int(self.t.size), "skip_s": self.skip, "log": self.source}
 
 
-def validate(log: RigLog, finger, cutoff: Optional[float] = 30.0, skip: float = 0.0) -> ValidationResult:
+def validate(log: RigLog, finger, cutoff: Optional[float] = 30.0, skip: float = 0.0,
+             chain: Optional[SensorChain] = None) -> ValidationResult:
     """Simulate ``finger`` driven by the log's measured pressures, starting from the first
     measured angles at rest, and compare with the measured angles.
 
@@ -89,13 +89,14 @@ def validate(log: RigLog, finger, cutoff: Optional[float] = 30.0, skip: float = 
     log : RigLog with t, p_i, q_i
     finger : Finger (the model to validate)
     cutoff : flex sensor low-pass [Hz] applied to the simulation (None: compare raw)
+    chain : the whole sensor chain instead (e.g. an identification result's ``sensor``)
     skip : seconds excluded from the RMSE at the start (initial transient)
     """
     if log.n != finger.n:
         raise ValueError(f"{log.source or 'log'} has {log.n} segments, the model {finger.n}")
     t, p, y = log.t, log.p, log.q
     dt = log.dt
-    ys = simulate_sensor(finger, p, dt, y[0], cutoff=cutoff, y0=y[0])
+    ys = simulate_sensor(finger, p, dt, y[0], cutoff=cutoff, chain=chain)
     mask = t - t[0] >= skip
     e = (ys - y)[mask]
     return ValidationResult(t, p, y, ys, np.sqrt((e ** 2).mean(axis=0)), np.abs(e).max(axis=0),
