@@ -5,20 +5,27 @@ Masses, lengths and gravity are known (measured), as in the thesis. Two stages:
 1. **Equation error** (what the thesis did): velocities and accelerations of the measured
    angles by Savitzky-Golay differentiation (zero phase), then per segment the linear least
    squares of eq. (3-21),  [q_i, dq_i, -p_i] [K_i, D_i, alpha_i]^T = -(M ddq + C dq + G)_i,
-   built from the C++ stacked regressor. The flex sensor's 30 Hz low-pass delays the angles;
-   the pressures are passed through the same filter so that both sides see the same delay.
+   built from the C++ stacked regressor. The flex sensor chain delays the angles; the
+   pressures are passed through the same chain so that both sides see the same delay.
 2. **Output error** (refinement): K, D, alpha such that the model driven by the log's
-   measured pressures, seen through the flex sensor's low-pass, reproduces the measured
-   angles (scipy ``least_squares``, trust-region, finite-difference Jacobian; each residual
-   evaluation is one C++ ROS2 simulation of the whole log). Equation error alone is biased:
+   measured pressures, seen through the sensor chain, reproduces the measured angles
+   (Gauss-Newton with finite-difference Jacobians; each residual evaluation is one C++ ROS2
+   simulation of the whole log). Equation error alone is biased:
    on slow ramps the scale of (K, D, alpha) rests only on the small gravity term, and the
    smoothing attenuates the accelerations of faster data.
 
 Standard errors: residuals of such logs are strongly correlated in time (filtered noise,
 slow model error), so the plain least-squares covariance is far too optimistic. We use the
-sandwich covariance H^-1 S H^-1 with H = J^T J and S estimated by *batch means* of the
-score J_t^T r_t over contiguous time blocks much longer than the residual correlation time
-(a block estimate of the long-run covariance, like the block bootstrap without resampling).
+sandwich covariance H^-1 (J^T Sigma J) H^-1 with Sigma from each channel's residual power
+spectrum (:func:`spectral_covariance`), plus the part due to the pressure noise.
+
+The flex sensor chain (delay, then a low-pass: :class:`softgrip.sensor.SensorChain`) is part
+of the model, used alike by the equation-error prefilter, the output-error simulation and
+the start-state correction. It is given, or estimated (``estimate_sensor``: its corner and
+delay as two more output-error parameters, its order and family by comparing fits). After
+every output-error fit a timing check (:mod:`softgrip.residual_checks`) asks whether the
+residual still carries the signature of a timing error, and if so warns and widens the
+standard errors by the bias it implies.
 
 Why the masses are not estimated as well: eq. (3-19) is homogeneous in (mu, K, D, alpha),
 so from pressures and angles alone only their ratios are identifiable; some scale must be
@@ -30,6 +37,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -42,7 +50,8 @@ from scipy import optimize, signal
 from . import _core
 from .finger import THESIS_PARAMETERS, Finger
 from .riglog import RigLog, atomic_write_text
-from .validation import sensor_filter, simulate_sensor
+from .residual_checks import TimingCheck, timing_check
+from .sensor import FAMILIES, MAX_ORDER, SensorChain
 
 __all__ = ["IdentificationResult", "identify", "equation_error", "output_error",
            "known_finger", "denoise_pressure", "load_parameters", "save_parameters", "spectral_covariance",
@@ -77,6 +86,13 @@ class IdentificationResult:
     poorly_excited : names with excitation < 0.5 % or relative standard error > 10 %
     warnings : human-readable warnings (poor excitation, irregular sampling...)
     start : the equation-error result the refinement started from (or None)
+    sensor : the flex sensor chain of the model (given, or estimated when
+        ``sensor_estimated``); ``sensor_std_errors`` {'cutoff' [Hz], 'delay' [s]} when estimated
+    sensor_fits : when estimated, (chain description, residual RMS [rad]) of every candidate
+        order/family compared
+    timing : the misspecification check (:func:`softgrip.residual_checks.timing_check`);
+        when it fires, ``std_errors`` are widened by the bias it implies and
+        ``std_errors_unwidened`` keeps the sandwich errors
     timings : seconds per stage
     """
 
@@ -94,6 +110,12 @@ class IdentificationResult:
     excitation: Optional[np.ndarray] = None
     samples: int = 0
     source: Optional[str] = None
+    sensor: Optional[SensorChain] = None
+    sensor_std_errors: dict = field(default_factory=dict)
+    sensor_estimated: bool = False
+    sensor_fits: list = field(default_factory=list)
+    timing: Optional[TimingCheck] = None
+    std_errors_unwidened: Optional[np.ndarray] = None
 
     def value(self, name: str) -> float:
         return float(self.values[self.names.index(name)])
@@ -118,6 +140,10 @@ class IdentificationResult:
             "excitation": None if self.excitation is None else self.excitation.tolist(),
             "poorly_excited": list(self.poorly_excited),
             "warnings": list(self.warnings),
+            "sensor": None if self.sensor is None else {
+                **self.sensor.to_dict(), "estimated": self.sensor_estimated,
+                "std_errors": dict(self.sensor_std_errors)},
+            "timing_check": None if self.timing is None else self.timing.to_dict(),
             "units": {"lengths": "m", "masses": "kg", **_UNITS, "gravity": "m/s^2"},
         }
         return d
@@ -249,14 +275,16 @@ def batch_means_covariance(J: np.ndarray, r: np.ndarray, blocks: int = 20) -> np
 # ---- equation error ------------------------------------------------------------------------
 
 
-def _smooth(log: RigLog, window: float, cutoff: Optional[float]):
+def _smooth(log: RigLog, window: float, cutoff: Optional[float],
+            sensor: Optional[SensorChain] = None):
     dt = log.dt
     w = max(5, int(round(window / dt)) | 1)
     if w >= len(log):
         raise ValueError(f"{log.source or 'log'}: {len(log)} samples are too few for a "
                          f"{window} s smoothing window")
     y = log.q
-    p = sensor_filter(log.p, dt, cutoff)  # the same delay as the flex channel
+    chain = sensor if sensor is not None else SensorChain(cutoff=cutoff or None)
+    p = chain.apply(log.p, dt)  # the same delay and filter as the flex channel
     kw = dict(window_length=w, polyorder=3, axis=0, mode="interp")
     q = signal.savgol_filter(y, deriv=0, **kw)
     dq = signal.savgol_filter(y, deriv=1, delta=dt, **kw)
@@ -267,7 +295,8 @@ def _smooth(log: RigLog, window: float, cutoff: Optional[float]):
 
 
 def equation_error(log: RigLog, known=None, window: float = 0.05,
-                   cutoff: Optional[float] = 30.0, blocks: int = 20) -> IdentificationResult:
+                   cutoff: Optional[float] = 30.0, blocks: int = 20,
+                   sensor: Optional[SensorChain] = None) -> IdentificationResult:
     """Linear least squares of eqs. (3-21)-(3-24) per segment.
 
     Parameters
@@ -276,11 +305,13 @@ def equation_error(log: RigLog, known=None, window: float = 0.05,
     known : Finger/dict with the measured lengths, masses, gravity (None: thesis finger)
     window : Savitzky-Golay window [s] (cubic) for angles, rates and accelerations
     cutoff : flex sensor low-pass [Hz] the pressures are filtered with (None: none)
+    sensor : the whole sensor chain instead of ``cutoff`` (:class:`softgrip.sensor.SensorChain`)
     """
     t0 = time.perf_counter()
     n = log.n
     base = known_finger(n, known)
-    q, dq, ddq, ps, _ = _smooth(log, window, cutoff)
+    chain = sensor if sensor is not None else SensorChain(cutoff=cutoff or None)
+    q, dq, ddq, ps, _ = _smooth(log, window, None, chain)
     Y = _core.stacked_regressor(base, q, dq, ddq)  # (k*n, 3n)
     k = q.shape[0]
     known_part = (Y[:, :n] @ base.masses).reshape(k, n)  # M ddq + C dq + G
@@ -306,6 +337,7 @@ def equation_error(log: RigLog, known=None, window: float = 0.05,
     cond = float(max(sv) / max(min(sv), 1e-300))
     res = _result(base, theta.reshape(-1), se.reshape(-1), "equation-error", cond, rms, k, log,
                   exc.reshape(-1))
+    res.sensor = chain
     res.timings["equation_error"] = time.perf_counter() - t0
     return res
 
@@ -418,16 +450,38 @@ def _input_noise_covariance(simulate, theta, p, gain, sigma, J, mask, draws=5, s
     return D.T @ D / draws
 
 
+def sensor_candidates(family: Optional[str] = None, order: Optional[int] = None) -> list:
+    """Chain shapes compared when the sensor chain is estimated: first order, and each family
+    at orders 2..4 (their amplitude and phase differ beyond the common low-frequency delay),
+    restricted to a ``family`` and/or ``order`` when given."""
+    shapes = [("rc", 1)] + [(f, k) for k in range(2, MAX_ORDER + 1) for f in FAMILIES]
+    out = [SensorChain(order=k, family=f) for f, k in shapes
+           if (family is None or f == family or k == 1) and (order is None or k == order)]
+    if family is not None and order == 1:
+        out = [SensorChain(order=1, family="rc")]
+    return out
+
+
 def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[float] = 30.0,
                  skip: float = 0.2, blocks: int = 20, max_iterations: int = 10,
                  fine_substeps: int = 2, denoise: bool = True,
-                 workers: Optional[int] = None) -> IdentificationResult:
+                 workers: Optional[int] = None, sensor: Optional[SensorChain] = None,
+                 estimate_sensor: bool = False, candidates: Optional[list] = None,
+                 check: bool = True) -> IdentificationResult:
     """Refine K, D, alpha so that the simulated sensor angles match the measured ones.
 
     Parameters
     ----------
     start : an equation-error result (its known part is kept)
-    cutoff : flex sensor low-pass [Hz] applied to the simulated angles
+    cutoff : flex sensor low-pass [Hz] applied to the simulated angles (when ``sensor`` and
+        ``start.sensor`` are None)
+    sensor : the sensor chain of the model (:class:`softgrip.sensor.SensorChain`); with
+        ``estimate_sensor`` the starting guess of the estimated one
+    estimate_sensor : also estimate the chain's corner and delay (two more output-error
+        parameters, shared by all flex channels) and choose its order and family among
+        ``candidates`` (default :func:`sensor_candidates`) by comparing fits
+    check : run the timing misspecification check (:func:`softgrip.residual_checks.timing_check`)
+        and widen the standard errors when it fires
     skip : seconds excluded at the start (the simulation starts from the first reading)
     denoise : drive the model by spectrally denoised pressures (:func:`denoise_pressure`)
     workers : threads for the Jacobian's simulations (default: the CPU count, at most 4)
@@ -435,6 +489,7 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     t0 = time.perf_counter()
     n = log.n
     base = start.finger
+    chain0 = sensor or start.sensor or SensorChain(cutoff=cutoff or None)
     if workers is None:
         workers = max(1, min(4, os.cpu_count() or 1))
     dt = log.dt
@@ -448,55 +503,184 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     w = max(5, int(round(0.05 / dt)) | 1)
     ys = signal.savgol_filter(y[: 4 * w], w, 3, axis=0, mode="interp")
     dys = signal.savgol_filter(y[: 4 * w], w, 3, deriv=1, delta=dt, axis=0, mode="interp")
-    tau_f = 1.0 / (2 * np.pi * cutoff) if cutoff else 0.0
-    q0 = ys[0] + tau_f * dys[0]  # undo the sensor's delay
-    dq0 = dys[0]
     mask = (log.t - log.t[0]) >= skip
     lengths, masses, gravity = base.lengths, base.masses, base.gravity
+    m = 3 * n
+
+    def start_state(chain):
+        # The reading lags the angle by the chain's delay: undo it (first order in the rate).
+        return ys[0] + chain.group_delay(dt) * dys[0], dys[0].copy()
 
     def model(theta):
-        return _core.Finger(lengths, masses, theta[:n], theta[n:2 * n], theta[2 * n:], gravity)
+        return _core.Finger(lengths, masses, theta[:n], theta[n:2 * n], theta[2 * n:m], gravity)
 
-    def simulate(theta, pressure=p, substeps=1):
-        return simulate_sensor(model(theta), pressure, dt, q0, dq0, cutoff=cutoff, y0=ys[0],
-                               substeps=substeps)
+    cache: dict = {}
+    lock = threading.Lock()
 
-    x0 = start.values.copy()
-    scale = np.abs(x0).copy()
-    for i in range(n):  # a poorly excited or negative damping start: a physical guess
-        if not x0[n + i] > 0:
-            x0[n + i] = 0.04 * max(x0[i], 1e-6)  # D/K of 40 ms
-        scale[n + i] = max(scale[n + i], x0[n + i])
-    scale[scale == 0] = 1.0
-    x0 = np.maximum(x0, 1e-9)
-    # Coarse iterations with one ROS2 step per sample, then polish with two: the integrator's
-    # own error (~4e-5 rad on fast data, second order) would otherwise bias D by ~0.1 %.
-    lm = _gauss_newton(lambda th, ss: (simulate(th, substeps=ss) - y)[mask],
-                             x0, scale, fine_level=fine_substeps, iterations=max_iterations,
-                             workers=workers)
+    def angles(theta, q0, dq0, pressure, substeps):
+        """Simulated angles; cached for the log's pressures (a Jacobian column of a chain
+        parameter then costs only the filtering)."""
+        key = None if pressure is not None else (theta[:m].tobytes(), q0.tobytes(), substeps)
+        with lock:
+            q = cache.get(key) if key else None
+        if q is None:
+            q = _core.simulate_stiff(model(theta), q0, dq0, p if pressure is None else pressure,
+                                     dt, substeps)
+            if key:
+                with lock:
+                    cache[key] = q
+                    while len(cache) > 48:
+                        cache.pop(next(iter(cache)))
+        return q
+
+    def problem(shape, q0, dq0):
+        """(chain of x, reading of x) for a chain shape; x = [K, D, alpha] (+ [tau, delay])."""
+        def chain_of(x):
+            return shape.with_time_constant(x[m], x[m + 1]) if estimate_sensor else shape
+
+        def reading(x, pressure=None, substeps=1):
+            return chain_of(x).apply(angles(x, q0, dq0, pressure, substeps), dt, q0, dq0)
+
+        return chain_of, reading
+
+    def physical(values):
+        x = values.copy()
+        sc = np.abs(x).copy()
+        for i in range(n):  # a poorly excited or negative damping start: a physical guess
+            if not x[n + i] > 0:
+                x[n + i] = 0.04 * max(x[i], 1e-6)  # D/K of 40 ms
+            sc[n + i] = max(sc[n + i], x[n + i])
+        sc[sc == 0] = 1.0
+        return np.maximum(x, 1e-9), sc
+
+    x0, scale = physical(start.values)
+
+    def fit(shape, x_start, q0, dq0, free=slice(None)):
+        """Gauss-Newton over the parameters ``free`` of x (the others held)."""
+        _, reading = problem(shape, q0, dq0)
+        held = x_start.copy()
+
+        def residual(xv, level):
+            full = held.copy()
+            full[free] = xv
+            return (reading(full, substeps=level) - y)[mask]
+
+        lm = _gauss_newton(residual, x_start[free], full_scale[free], fine_level=fine_substeps,
+                           iterations=max_iterations * (2 if estimate_sensor else 1),
+                           workers=workers)
+        full = held.copy()
+        full[free] = lm.x
+        lm.x = full
+        return lm
+
+    fits = []
+    if estimate_sensor:
+        tau0, d0 = chain0.time_constant, chain0.delay
+        x0 = np.r_[x0, max(tau0, 1e-4), max(d0, 1e-6)]
+        full_scale = np.r_[scale, max(tau0, 1e-3), 1e-3]
+        q0, dq0 = start_state(chain0)
+        shape = chain0 if chain0.b is None else SensorChain()
+        rms = lambda f: float(np.sqrt(np.mean(f.r ** 2)))  # noqa: E731
+        # A start near the chain: its corner and delay from a few corners with the
+        # equation-error K, D, alpha held (cheap: one simulation, cached), then equation
+        # error again through that chain (its bias follows the chain's delay).
+        pre = None
+        for fc in (10.0, 25.0, 60.0):
+            xs = x0.copy()
+            xs[m], xs[m + 1] = 1.0 / (2 * math.pi * fc), 1e-6
+            c = fit(shape, xs, q0, dq0, free=slice(m, m + 2))
+            pre = c if pre is None or rms(c) < rms(pre) else pre
+        chain1 = shape.with_time_constant(pre.x[m], pre.x[m + 1])
+        ee1 = equation_error(log, base, sensor=chain1)
+        x0 = np.r_[physical(ee1.values)[0], pre.x[m:m + 2]]
+        q0, dq0 = start_state(chain1)
+        lm = fit(shape, x0, q0, dq0)
+        fits.append((shape.with_time_constant(lm.x[m], lm.x[m + 1]).describe(), rms(lm)))
+        # Order and family: fit each other shape's corner and delay with K, D, alpha held
+        # (cheap: the simulations are cached), then refit all jointly for the best one.
+        gd = shape.with_time_constant(lm.x[m], 0.0).group_delay(dt)
+        screened = []
+        for cand in (candidates if candidates is not None else sensor_candidates()):
+            if (cand.family, cand.order) == (shape.family, shape.order):
+                continue
+            ref = cand.with_time_constant(max(lm.x[m], 1e-4), 0.0).group_delay(dt)
+            tau = max(lm.x[m], 1e-4) * gd / ref if ref > 0 else lm.x[m]
+            xc = lm.x.copy()
+            xc[m] = max(tau, 1e-4)
+            c_fit = fit(cand, xc, q0, dq0, free=slice(m, m + 2))
+            screened.append((rms(c_fit), cand, c_fit))
+            fits.append((cand.with_time_constant(c_fit.x[m], c_fit.x[m + 1]).describe()
+                         + " (corner and delay only)", rms(c_fit)))
+        screened.sort(key=lambda e: e[0])
+        if screened and screened[0][0] < rms(lm):
+            cand = screened[0][1]
+            chain_c = cand.with_time_constant(screened[0][2].x[m], screened[0][2].x[m + 1])
+            q0c, dq0c = start_state(chain_c)
+            lm_c = fit(cand, screened[0][2].x, q0c, dq0c)
+            fits.append((cand.with_time_constant(lm_c.x[m], lm_c.x[m + 1]).describe(), rms(lm_c)))
+            if rms(lm_c) < rms(lm):
+                shape, lm, q0, dq0 = cand, lm_c, q0c, dq0c
+    else:
+        full_scale = scale
+        shape = chain0
+        q0, dq0 = start_state(chain0)
+        # Coarse iterations with one ROS2 step per sample, then polish with two: the
+        # integrator's own error (~4e-5 rad on fast data, second order) would otherwise bias
+        # D by ~0.1 %.
+        lm = fit(shape, x0, q0, dq0)
+    chain_of, reading = problem(shape, q0, dq0)
     x, r, J = lm.x, lm.r, lm.J
-    nfev = lm.nfev
-
-    class sol:  # noqa: N801 (a record, like scipy's OptimizeResult)
-        pass
-
-    sol.x, sol.success, sol.message = x, lm.converged, lm.message
+    chain = chain_of(x)
     cov = spectral_covariance(J, r, dt=dt)
     cov += _input_noise_covariance(
-        lambda th, pr: simulate(th, np.ascontiguousarray(pr)), sol.x, p, gain, sigma, J, mask)
-    se = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    rms = np.sqrt((r ** 2).mean(axis=0))
-    exc = excitation_levels(J.reshape(-1, sol.x.size), sol.x, y[mask].reshape(-1))
-    res = _result(base, sol.x, se, "output-error", start.condition_number, rms, r.shape[0], log,
-                  exc)
+        lambda th, pr: reading(th, np.ascontiguousarray(pr)), x, p, gain, sigma, J, mask)
+    se_all = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    rms_ch = np.sqrt((r ** 2).mean(axis=0))
+    exc = excitation_levels(J.reshape(-1, x.size), x, y[mask].reshape(-1))
+    res = _result(base, x[:m], se_all[:m], "output-error", start.condition_number, rms_ch,
+                  r.shape[0], log, exc[:m])
     res.start = start
-    if not sol.success:
-        res.warnings.append(f"output-error refinement did not converge: {sol.message}")
+    res.sensor = chain
+    res.sensor_estimated = bool(estimate_sensor)
+    res.sensor_fits = fits
+    if estimate_sensor:
+        tau, se_tau = x[m], se_all[m]
+        res.sensor_std_errors = {
+            "cutoff": se_tau / (2 * math.pi * tau ** 2) if chain.cutoff else math.inf,
+            "delay": float(se_all[m + 1])}
+    if check:
+        rate = np.gradient(reading(x, substeps=2 if lm.fine else 1), dt, axis=0)[mask]
+        res.timing = timing_check(J, r, rate, dt)
+        _apply_timing_check(res, m)
+    if not lm.converged:
+        res.warnings.append(f"output-error refinement did not converge: {lm.message}")
     res.timings = dict(start.timings)
     res.timings["output_error"] = time.perf_counter() - t0
-    res.timings["output_error_simulations"] = int(nfev)
+    res.timings["output_error_simulations"] = int(lm.nfev)
     res.timings["output_error_fine_simulator"] = bool(lm.fine)
     return res
+
+
+def _apply_timing_check(res: IdentificationResult, m: int) -> None:
+    """When the residuals carry the timing-error signature, warn and widen every standard
+    error by the parameter change that modelling the extra delay would cause (the bias the
+    mismatch implies), so that the truth stays within the reported errors."""
+    tc = res.timing
+    if tc is None or not tc.fired:
+        return
+    shift = tc.parameter_shift[:m]
+    res.std_errors_unwidened = res.std_errors.copy()
+    res.std_errors = np.sqrt(res.std_errors ** 2 + shift ** 2)
+    worst = int(np.argmax(np.abs(tc.z)))
+    res.warnings.append(
+        "the residuals correlate with the rate of the simulated angle (the signature of a "
+        f"timing error): segment {worst + 1}'s reading looks {1e3 * tc.delay[worst]:+.2f} "
+        f"± {1e3 * tc.std_error[worst]:.2f} ms later than the sensor model says (z = "
+        f"{tc.z[worst]:.1f}); K, D, alpha may be biased, their standard errors are widened "
+        "by that bias (up to "
+        f"{np.max(res.std_errors / np.maximum(res.std_errors_unwidened, 1e-300)):.1f}x); "
+        "give the right chain (--sensor-order/--sensor-cutoff/--sensor-delay) or estimate it "
+        "(--estimate-sensor)")
 
 
 @dataclass
@@ -558,7 +742,11 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
             normal.update(id=J, seen=normal.get("version"), H=(J2.T @ J2) * np.outer(scale, scale))
         H = normal["H"]
         g = (J2.T @ rv.reshape(-1)) * scale
-        step = -np.linalg.solve(H + lam * np.diag(np.diag(H)), g) * scale
+        A = H + lam * np.diag(np.diag(H))
+        try:
+            step = -np.linalg.solve(A, g) * scale
+        except np.linalg.LinAlgError:  # a parameter without effect (e.g. held at a bound)
+            step = -np.linalg.lstsq(A, g, rcond=None)[0] * scale
         sigma2 = float(np.sum(rv ** 2)) / max(rv.size - x.size, 1)
         se = np.sqrt(np.maximum(np.diag(np.linalg.pinv(H)) * sigma2, 0.0)) * scale
         return step, se
@@ -580,8 +768,8 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
                 lam = max(10.0 * lam, 1e-3)  # shorten and turn towards the gradient
             if cn > cost:
                 return xv, rv, J, False
-            if mode == "broyden":  # J += (dr - J s) s^T / s^T s
-                sv = xn - xv
+            sv = xn - xv
+            if mode == "broyden" and sv @ sv > 0:  # J += (dr - J s) s^T / s^T s
                 J2 = J.reshape(-1, xv.size)
                 J2 += np.outer((rn - rv).reshape(-1) - J2 @ sv, sv / (sv @ sv))
                 normal["version"] = normal.get("version", 0) + 1  # J changed in place
@@ -609,9 +797,16 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
 
 
 def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
-             cutoff: Optional[float] = 30.0, window: float = 0.05) -> IdentificationResult:
+             cutoff: Optional[float] = 30.0, window: float = 0.05,
+             sensor: Optional[SensorChain] = None, estimate_sensor: bool = False,
+             candidates: Optional[list] = None, check: bool = True) -> IdentificationResult:
     """Identify K, D, alpha per segment from a rig log: equation error, then (``refine``)
     output error. See the module docstring.
+
+    ``sensor`` is the flex sensor chain of the model (default: first-order ``cutoff`` [Hz]
+    low-pass, no delay); ``estimate_sensor`` estimates its corner and delay and chooses its
+    order among ``candidates`` (output error only); ``check`` runs the timing
+    misspecification check.
 
     Examples
     --------
@@ -626,10 +821,15 @@ def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
     if not isinstance(log, RigLog):
         log = RigLog.read_csv(log)
     _check_sampling(log)
-    ee = equation_error(log, known, window=window, cutoff=cutoff)
+    chain = sensor if sensor is not None else SensorChain(cutoff=cutoff or None)
+    if estimate_sensor and not refine:
+        raise ValueError("estimating the sensor chain needs the output-error refinement "
+                         "(drop --no-refine)")
+    ee = equation_error(log, known, window=window, sensor=chain)
     if not refine:
         return ee
-    return output_error(log, ee, cutoff=cutoff)
+    return output_error(log, ee, sensor=chain, estimate_sensor=estimate_sensor,
+                        candidates=candidates, check=check)
 
 
 def _check_sampling(log: RigLog) -> None:

@@ -1,0 +1,73 @@
+"""Misspecification checks of an output-error fit: is what is left over only noise?
+
+A sensor chain that delays the reading by delta more than the model assumes leaves the
+residual r(t) ~ -delta * dy/dt of the simulated reading: the *timing-error signature*. K, D
+and alpha can absorb part of it (K moves about 3 % per ms on a multisine), so the fit still
+looks excellent and its standard errors, computed as if the model were right, are far too
+small. The check asks whether adding one more parameter per channel, an extra delay of that
+channel's reading, would explain a significant part of the residual:
+
+- augmented Jacobian [J, G] with G[:, i, i] = -d y_sim_i / dt (the derivative of reading i
+  with respect to its delay);
+- the Gauss-Newton step of the augmented problem from the optimum (J^T r = 0 there), whose
+  delay part is the least-squares extra delay (Frisch-Waugh: the part of the rate not already
+  explained by K, D, alpha) and whose parameter part is the change modelling it would cause;
+- its covariance from the same correlation-aware sandwich as the parameters
+  (:func:`softgrip.identification.spectral_covariance`), so that the coloured noise of a
+  correct model is not taken for structure;
+- fired when some channel's |z| = |delay / standard error| exceeds ``threshold`` (3: a
+  matched model trips it on 2 channels with probability ~0.5 %).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["TimingCheck", "timing_check", "TIMING_Z_THRESHOLD"]
+
+TIMING_Z_THRESHOLD = 3.0
+
+
+@dataclass
+class TimingCheck:
+    """delay, std_error, z : (n,) extra delay per channel that would fit better [s];
+    parameter_shift : (p,) change of the fitted parameters if it were modelled (its size is
+    the bias the mismatch implies); fired : any |z| > threshold."""
+
+    delay: np.ndarray
+    std_error: np.ndarray
+    z: np.ndarray
+    parameter_shift: np.ndarray
+    threshold: float
+    fired: bool
+
+    def to_dict(self) -> dict:
+        return {"extra_delay_s": self.delay.tolist(), "std_error_s": self.std_error.tolist(),
+                "z": self.z.tolist(), "threshold": self.threshold, "fired": self.fired}
+
+
+def timing_check(J: np.ndarray, r: np.ndarray, rate: np.ndarray, dt: float,
+                 threshold: float = TIMING_Z_THRESHOLD) -> TimingCheck:
+    """J (k, n, p) Jacobian of the residual at the optimum, r (k, n) residual, rate (k, n)
+    time derivative of the simulated reading on the same rows; dt [s]."""
+    from .identification import spectral_covariance  # the one sandwich estimate
+
+    k, n, p = J.shape
+    G = np.zeros((k, n, n))
+    for i in range(n):
+        G[:, i, i] = -rate[:, i]
+    Ja = np.concatenate([J, G], axis=2)
+    A = Ja.reshape(k * n, p + n)
+    # Column scaling: the delay columns are in rad/s, the parameters' in rad per unit.
+    s = np.linalg.norm(A, axis=0)
+    s[s == 0] = 1.0
+    H = (A / s).T @ (A / s)
+    # lstsq: a parameter held at a bound (e.g. no filter) has a zero column
+    step = -np.linalg.lstsq(H, (A / s).T @ r.reshape(-1), rcond=None)[0] / s
+    cov = spectral_covariance(Ja, r, dt=dt)
+    se = np.sqrt(np.maximum(np.diag(cov)[p:], 1e-300))
+    delay = step[p:]
+    z = delay / se
+    return TimingCheck(delay, se, z, step[:p], threshold, bool(np.any(np.abs(z) > threshold)))
