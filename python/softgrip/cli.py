@@ -42,7 +42,10 @@ def _identify(args) -> int:
     log = RigLog.read_csv(args.log)
     known = load_parameters(args.params, require_dynamics=False)[0] if args.params else None
     t0 = time.perf_counter()
-    res = identify(log, known=known, refine=not args.no_refine, cutoff=args.cutoff or None)
+    chain = _sensor_chain(args)
+    res = identify(log, known=known, refine=not args.no_refine, sensor=chain,
+                   estimate_sensor=args.estimate_sensor,
+                   candidates=_candidates(args) if args.estimate_sensor else None)
     elapsed = time.perf_counter() - t0
     print(f"{args.log}: {len(log)} samples, {log.n} segments, {log.t[-1] - log.t[0]:.1f} s")
     if known is None:
@@ -52,6 +55,21 @@ def _identify(args) -> int:
     for name, unit, v, se in res.table():
         rel = f"{100 * se / abs(v):6.2f}%" if v else "    inf"
         print(f"{name:<10} {v:12.6g} {se:11.3g} {rel:>7}  {unit}")
+    if res.sensor is not None:
+        how = "estimated" if res.sensor_estimated else "given"
+        print(f"sensor chain ({how}): {res.sensor.describe()}, low-frequency delay "
+              f"{1e3 * res.sensor.group_delay(log.dt):.2f} ms")
+        if res.sensor_estimated:
+            se = res.sensor_std_errors
+            print(f"  cutoff std error {se['cutoff']:.3g} Hz, delay std error "
+                  f"{1e3 * se['delay']:.3g} ms; candidates compared (residual RMS):")
+            for desc, rms in res.sensor_fits:
+                print(f"    {rms:.5g} rad  {desc}")
+    if res.timing is not None:
+        print("timing check (extra delay per channel that would fit better): " + ", ".join(
+            f"{1e3 * d:+.3f} ± {1e3 * e:.3f} ms" for d, e in zip(res.timing.delay,
+                                                              res.timing.std_error))
+              + (" -> FIRED, standard errors widened" if res.timing.fired else " -> ok"))
     unit = "rad" if res.method == "output-error" else "N m"
     print(f"condition number (equation-error regressor): {res.condition_number:.4g}")
     print("residual RMS: " + ", ".join(f"segment {i + 1} {r:.3g} {unit}"
@@ -61,12 +79,54 @@ def _identify(args) -> int:
     if args.plot:
         from .plotting import plot_identification
 
-        plot_identification(res, log, args.plot, cutoff=args.cutoff or None)
+        plot_identification(res, log, args.plot)
         print(f"figure: {args.plot}")
     if args.out:
         save_parameters(res, args.out)
         print(f"parameters: {args.out}")
     return 0
+
+
+def _sensor_chain(args):
+    """The sensor chain of the identify flags; bad values are refused naming the flag."""
+    from .sensor import SensorChain
+
+    cutoff = args.sensor_cutoff if args.sensor_cutoff is not None else args.cutoff
+    try:
+        return SensorChain(order=args.sensor_order, cutoff=cutoff or None,
+                           delay=args.sensor_delay, family=args.sensor_family)
+    except ValueError as exc:
+        raise UserError(f"--sensor-*: {exc}") from None
+
+
+def _candidates(args):
+    """Shapes compared when estimating: all, unless --sensor-order/--sensor-family pin them."""
+    from .identification import sensor_candidates
+
+    return sensor_candidates(family=args.sensor_family if args.family_given else None,
+                             order=args.sensor_order if args.order_given else None)
+
+
+def _bounded(kind, lo, hi, unit, flag):
+    def parse(text):
+        try:
+            v = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a{'n integer' if kind is int else ' number'}") from None
+        if not (lo <= v <= hi):
+            raise argparse.ArgumentTypeError(f"{text} {unit} is outside [{lo}, {hi}]".replace("  ", " "))
+        return v
+
+    parse.__name__ = flag
+    return parse
+
+
+class _Given(argparse.Action):
+    """Stores the value and remembers that the flag was given (it then pins the estimate)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        setattr(namespace, {"sensor_order": "order_given", "sensor_family": "family_given"}[self.dest], True)
 
 
 def _validate(args) -> int:
@@ -75,8 +135,20 @@ def _validate(args) -> int:
     from .validation import THESIS_VALIDATION_RMSE, validate
 
     log = RigLog.read_csv(args.log)
-    finger, _ = load_parameters(args.params)
-    res = validate(log, finger, cutoff=args.cutoff or None, skip=args.skip)
+    finger, data = load_parameters(args.params)
+    chain = None
+    stored = (data.get("identification") or {}).get("sensor")
+    if args.cutoff is None and stored:  # the chain the parameters were identified with
+        from .sensor import SensorChain
+
+        keys = ("family", "order", "cutoff", "delay", "b", "a")
+        try:
+            chain = SensorChain(**{k: stored[k] for k in keys if k in stored})
+        except (TypeError, ValueError) as exc:
+            raise UserError(f"{args.params}: identification.sensor: {exc}") from None
+        print(f"sensor chain from {args.params}: {chain.describe()}")
+    cutoff = 30.0 if args.cutoff is None else args.cutoff
+    res = validate(log, finger, cutoff=cutoff or None, skip=args.skip, chain=chain)
     print(f"{args.log}: model {args.params} driven by the measured pressures")
     print(f"{'segment':<8} {'RMSE [rad]':>11} {'max [rad]':>10} {'thesis Table 3.4':>17}")
     for i, (r, m) in enumerate(zip(res.rmse, res.max_error)):
@@ -134,15 +206,32 @@ def register(sub) -> None:
     p.add_argument("--out", help="write the identified parameters (JSON) here")
     p.add_argument("--plot", help="write a PNG of measured vs identified-model angles")
     p.add_argument("--no-refine", action="store_true", help="equation error only (the thesis method)")
-    p.add_argument("--cutoff", type=float, default=30.0,
-                   help="flex sensor low-pass [Hz] (0: none); default 30")
-    p.set_defaults(func=_identify)
+    p.add_argument("--cutoff", type=_bounded(float, 0.0, 1e6, "Hz", "cutoff"), default=30.0,
+                   help="same as --sensor-cutoff (kept for old scripts)")
+    g = p.add_argument_group("sensor chain (docs/identification.md)",
+                             "what the flex reading went through: a pure delay, then a low-pass")
+    g.add_argument("--sensor-order", type=_bounded(int, 1, 4, "", "order"), default=1,
+                   action=_Given, help="low-pass order 1..4 (default 1)")
+    g.add_argument("--sensor-family", choices=["rc", "butter", "bessel"], default="rc",
+                   action=_Given, help="rc: identical first-order sections like the virtual rig "
+                                       "(default); butter, bessel: analog designs")
+    g.add_argument("--sensor-cutoff", type=_bounded(float, 0.0, 1e6, "Hz", "cutoff"),
+                   help="corner [Hz] (0: no filter); default 30")
+    g.add_argument("--sensor-delay", type=_bounded(float, 0.0, 0.1, "s", "delay"), default=0.0,
+                   help="pure delay [s], 0..0.1 (default 0)")
+    g.add_argument("--estimate-sensor", action="store_true",
+                   help="estimate the corner and delay with K, D, alpha and choose the order and "
+                        "family by comparing fits (only among those pinned by --sensor-order/"
+                        "--sensor-family when given); the flags above are the starting guess")
+    p.set_defaults(func=_identify, order_given=False, family_given=False)
 
     p = sub.add_parser("validate", help="simulate a model on a log's pressures, report RMSE (Table 3.4)")
     p.add_argument("log")
     p.add_argument("--params", required=True, help="parameter JSON (e.g. from identify --out)")
     p.add_argument("--plot", help="PNG like thesis Figs 3-10..3-13")
-    p.add_argument("--cutoff", type=float, default=30.0, help="flex sensor low-pass [Hz] (0: none)")
+    p.add_argument("--cutoff", type=_bounded(float, 0.0, 1e6, "Hz", "cutoff"),
+                   help="flex sensor first-order low-pass [Hz] (0: none); default: the sensor "
+                        "chain stored in --params by identify, else 30")
     p.add_argument("--skip", type=float, default=0.0, help="seconds excluded at the start")
     p.set_defaults(func=_validate)
 

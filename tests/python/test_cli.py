@@ -114,3 +114,42 @@ def test_rig_executables_are_on_the_path_after_install():
         run = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=30)
         assert run.returncode == 0, run.stderr
         assert "--config" in run.stdout + run.stderr
+
+
+@pytest.mark.parametrize("flags,message", [
+    (["--sensor-order", "5"], "argument --sensor-order: 5 is outside [1, 4]"),
+    (["--sensor-order", "two"], "argument --sensor-order: 'two' is not an integer"),
+    (["--sensor-cutoff", "-10"], "argument --sensor-cutoff: -10 Hz is outside"),
+    (["--sensor-delay", "0.5"], "argument --sensor-delay: 0.5 s is outside [0.0, 0.1]"),
+    (["--sensor-family", "cheby"], "argument --sensor-family: invalid choice: 'cheby'"),
+])
+def test_identify_refuses_bad_sensor_chain_flags_naming_them(ramp_log, flags, message, capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["identify", str(ramp_log)] + flags)
+    assert exc.value.code == 2
+    assert message in capsys.readouterr().err
+
+
+def test_estimating_the_chain_needs_the_refinement(ramp_log, capsys):
+    assert cli.main(["identify", str(ramp_log), "--no-refine", "--estimate-sensor"]) == 2
+    assert "needs the output-error refinement" in capsys.readouterr().err
+
+
+def test_identify_with_a_given_chain_stores_it_and_validate_uses_it(tmp_path, capsys):
+    """A log made with a 2-section 20 Hz chain and 2 ms delay, identified with that chain
+    given: printed, stored in the parameter file, reused by validate."""
+    log = tmp_path / "ms.csv"
+    cfg = tmp_path / "rig.json"
+    cfg.write_text(json.dumps({"flex_order": 2, "flex_cutoff": 20.0, "flex_delay": 0.002}))
+    assert cli.main(["rig-sim", "--protocol", "multisine", "--duration", "10", "--out", str(log),
+                     "--config", str(cfg)]) == 0
+    out = tmp_path / "p.json"
+    assert cli.main(["identify", str(log), "--sensor-order", "2", "--sensor-cutoff", "20",
+                     "--sensor-delay", "0.002", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "sensor chain (given): rc order 2 at 20 Hz, delay 2 ms" in text
+    assert "timing check" in text and "-> ok" in text
+    stored = json.loads(out.read_text())["identification"]["sensor"]
+    assert stored["order"] == 2 and stored["delay"] == 0.002 and stored["estimated"] is False
+    assert cli.main(["validate", str(log), "--params", str(out)]) == 0
+    assert "sensor chain from" in capsys.readouterr().out
