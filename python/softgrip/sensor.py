@@ -31,10 +31,13 @@ from typing import Optional
 import numpy as np
 from scipy import signal
 
-__all__ = ["SensorChain", "FAMILIES", "MAX_ORDER", "MAX_DELAY", "THESIS_CHAIN"]
+__all__ = ["SensorChain", "FAMILIES", "MAX_ORDER", "MAX_DELAY", "MIN_CUTOFF", "THESIS_CHAIN"]
 
 FAMILIES = ("rc", "butter", "bessel")
 MAX_ORDER = 4
+#: Lowest corner accepted [Hz] (besides 0 = no filter): a flex filter below the slowest
+#: protocol line would hide the motion it measures; it also bounds the settling pre-roll.
+MIN_CUTOFF = 0.5
 #: Longest delay accepted [s]: beyond it the reading would lag by more than the thesis
 #: protocols' fastest period (0.17 s), a wiring problem rather than a sensor chain.
 MAX_DELAY = 0.1
@@ -76,9 +79,10 @@ class SensorChain:
                 raise ValueError(f"sensor chain: order = {self.order} must be an integer in "
                                  f"[1, {MAX_ORDER}]")
             object.__setattr__(self, "order", int(self.order))
-            if self.cutoff is not None and not (math.isfinite(self.cutoff) and self.cutoff >= 0):
-                raise ValueError(f"sensor chain: cutoff = {self.cutoff} Hz must be finite and "
-                                 ">= 0 (0: no filter)")
+            if self.cutoff is not None and not (math.isfinite(self.cutoff) and (
+                    self.cutoff == 0 or self.cutoff >= MIN_CUTOFF)):
+                raise ValueError(f"sensor chain: cutoff = {self.cutoff} Hz must be 0 (no filter) "
+                                 f"or finite and >= {MIN_CUTOFF} Hz")
             if self.cutoff == 0:
                 object.__setattr__(self, "cutoff", None)
         if not (math.isfinite(self.delay) and 0.0 <= self.delay <= MAX_DELAY):
@@ -108,6 +112,7 @@ class SensorChain:
     def with_time_constant(self, tau: float, delay: float) -> "SensorChain":
         """This family and order with corner 1/(2 pi tau) (tau <= 0: no filter) and a delay;
         the parametrisation output error estimates (continuous at tau = 0)."""
+        tau = min(tau, 1.0 / (2.0 * math.pi * MIN_CUTOFF))
         cutoff = 1.0 / (2.0 * math.pi * tau) if tau > 1e-9 else None
         return replace(self, cutoff=cutoff, delay=min(max(delay, 0.0), MAX_DELAY))
 

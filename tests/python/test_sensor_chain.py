@@ -35,6 +35,7 @@ def rc_loop(x, dt, fc, order):
     (dict(order=1.5), "order"),
     (dict(family="cheby"), "family 'cheby' unknown"),
     (dict(cutoff=-3.0), "cutoff = -3.0 Hz"),
+    (dict(cutoff=0.1), "cutoff = 0.1 Hz must be 0 \\(no filter\\) or finite and >= 0.5"),
     (dict(cutoff=float("nan")), "cutoff"),
     (dict(delay=-0.001), "delay = -0.001 s must be in"),
     (dict(delay=0.5), "delay = 0.5 s"),
