@@ -61,7 +61,8 @@ def _identify(args) -> int:
               f"{1e3 * res.sensor.group_delay(log.dt):.2f} ms")
         if res.sensor_estimated:
             se = res.sensor_std_errors
-            print(f"  cutoff std error {se['cutoff']:.3g} Hz, delay std error "
+            cut = "-" if se["cutoff"] is None else f"{se['cutoff']:.3g}"
+            print(f"  cutoff std error {cut} Hz, delay std error "
                   f"{1e3 * se['delay']:.3g} ms; candidates compared (residual RMS):")
             for desc, rms in res.sensor_fits:
                 print(f"    {rms:.5g} rad  {desc}")

@@ -646,7 +646,7 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     if estimate_sensor:
         tau, se_tau = x[m], se_all[m]
         res.sensor_std_errors = {
-            "cutoff": se_tau / (2 * math.pi * tau ** 2) if chain.cutoff else math.inf,
+            "cutoff": float(se_tau / (2 * math.pi * tau ** 2)) if chain.cutoff else None,
             "delay": float(se_all[m + 1])}
     if check:
         rate = np.gradient(reading(x, substeps=2 if lm.fine else 1), dt, axis=0)[mask]

@@ -153,3 +153,25 @@ def test_identify_with_a_given_chain_stores_it_and_validate_uses_it(tmp_path, ca
     assert stored["order"] == 2 and stored["delay"] == 0.002 and stored["estimated"] is False
     assert cli.main(["validate", str(log), "--params", str(out)]) == 0
     assert "sensor chain from" in capsys.readouterr().out
+
+
+def test_identify_estimates_an_unknown_chain_and_prints_it_with_errors(tmp_path, capsys):
+    log = tmp_path / "ms.csv"
+    cfg = tmp_path / "rig.json"
+    cfg.write_text(json.dumps({"flex_order": 2, "flex_cutoff": 20.0, "flex_delay": 0.002}))
+    assert cli.main(["rig-sim", "--protocol", "multisine", "--duration", "10", "--out", str(log),
+                     "--config", str(cfg), "--seed", "3"]) == 0
+    out = tmp_path / "p.json"
+    assert cli.main(["identify", str(log), "--estimate-sensor", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "sensor chain (estimated)" in text and "delay std error" in text
+    assert "candidates compared" in text
+    ident = json.loads(out.read_text())["identification"]
+    assert ident["sensor"]["estimated"] is True and ident["sensor"]["std_errors"]["delay"] > 0
+    # the truth: two 20 Hz sections (2 x 7.5 ms at 1 kHz) and 2 ms, within 1 ms
+    from softgrip.sensor import SensorChain
+
+    keys = ("family", "order", "cutoff", "delay")
+    est = SensorChain(**{k: ident["sensor"][k] for k in keys})
+    true = SensorChain(order=2, cutoff=20.0, delay=0.002)
+    assert abs(est.group_delay(1e-3) - true.group_delay(1e-3)) < 1e-3
