@@ -695,7 +695,7 @@ class _FitResult:
 
 
 def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.02,
-                  workers=1) -> _FitResult:
+                  workers=1, restarts=3) -> _FitResult:
     """Gauss-Newton (Levenberg-Marquardt safeguarded) for a simulation residual, x >= 0.
 
     ``residual(x, level)`` -> (rows, n), ``level`` the simulator's sub-steps per sample.
@@ -787,6 +787,12 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
     # One fresh Jacobian near the optimum; chord steps with it converge to within a small
     # fraction of a standard error (the fixed point moves by (J(x) - J(x*))^T r).
     x, r, J, ok = iterate(x, r, 1, "fixed", J=jac(x, r, 1))
+    # Still moving after the iteration limit (a start far down a curved valley, e.g. with the
+    # sensor chain estimated): a fresh Jacobian where it got to, up to `restarts` times.
+    for _ in range(restarts):
+        if ok:
+            break
+        x, r, J, ok = iterate(x, r, 1, "fixed", J=jac(x, r, 1))
     fine = False
     if fine_level > 1:
         rf = res(x, fine_level)
