@@ -262,6 +262,8 @@ RigConfig loadRigConfig(const std::string& path) {
   c.virtual_rig.flex_noise = vr.number("flex_noise_rad", 0.003, 0.0, 1.0);
   c.virtual_rig.pressure_noise = vr.number("pressure_noise_bar", 0.005, 0.0, 1.0);
   c.virtual_rig.q0 = vr.pair("q0_rad", Vec2::Zero(), -M_PI, M_PI);
+  c.virtual_rig.flex_order = static_cast<int>(vr.integer("flex_order", 1, 1, 4));
+  c.virtual_rig.flex_delay_s = vr.number("flex_delay_ms", 0.0, 0.0, 100.0) * 1e-3;
   vr.finish();
 
   root.finish();

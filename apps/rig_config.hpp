@@ -43,6 +43,8 @@ struct VirtualRigSection {
   std::uint64_t seed = 1;
   double command_timeout_s = 0.05;
   double flex_noise = 0.003, pressure_noise = 0.005;
+  int flex_order = 1;         ///< first-order sections of the flex low-pass (the sensor chain)
+  double flex_delay_s = 0.0;  ///< pure delay of the flex reading
   Vec2 q0 = Vec2::Zero();
 };
 

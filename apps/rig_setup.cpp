@@ -65,6 +65,8 @@ VirtualRigConfig virtualRigConfig(const RigConfig& c) {
   v.sample_rate = c.loop.rate_hz;
   v.flex_noise = c.virtual_rig.flex_noise;
   v.pressure_noise = c.virtual_rig.pressure_noise;
+  v.flex_order = c.virtual_rig.flex_order;
+  v.flex_delay = c.virtual_rig.flex_delay_s;
   v.p_max = std::max(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
   v.seed = c.virtual_rig.seed;
   return v;

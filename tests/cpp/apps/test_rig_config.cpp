@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "rig_config.hpp"
+#include "rig_setup.hpp"
 
 using namespace softgrip::apps;
 
@@ -121,4 +122,20 @@ TEST(RigConfig, ForceGainIsANonNegativeNumberOrPair) {
   const std::string text = errorWith(R"(force_gain = 3\.0)", "force_gain = \"high\"");
   EXPECT_NE(text.find("controller.adaptive.force_gain"), std::string::npos) << text;
   EXPECT_EQ(errorWith(R"(force_gain = 3\.0)", "force_gain = [2.0, 4.0]"), "");
+}
+
+TEST(RigConfig, VirtualRigSensorChainKeysReachTheVirtualRigAndAreChecked) {
+  EXPECT_NE(errorWith("q0_rad = \\[0.0, 0.0\\]", "q0_rad = [0.0, 0.0]\nflex_order = 5")
+                .find("virtual_rig.flex_order: must be in [1, 4]"),
+            std::string::npos);
+  EXPECT_NE(errorWith("q0_rad = \\[0.0, 0.0\\]", "q0_rad = [0.0, 0.0]\nflex_delay_ms = -1")
+                .find("virtual_rig.flex_delay_ms: must be in [0, 100]"),
+            std::string::npos);
+  std::string text = readFile(kExample);
+  text = std::regex_replace(text, std::regex("q0_rad = \\[0.0, 0.0\\]"), "q0_rad = [0.0, 0.0]\nflex_order = 3\nflex_delay_ms = 4.5");
+  const std::string path = ::testing::TempDir() + "chain_rig.toml";
+  std::ofstream(path) << text;
+  const softgrip::VirtualRigConfig v = virtualRigConfig(loadRigConfig(path));
+  EXPECT_EQ(v.flex_order, 3);
+  EXPECT_DOUBLE_EQ(v.flex_delay, 0.0045);
 }
