@@ -46,7 +46,8 @@ def lyapunov_4_11(res, truth, estimate, gains):
 
 def test_exact_model_lyapunov_function_is_non_increasing_and_error_vanishes(finger):
     rig = control.IdealRig(finger, p_max=50.0)  # unclipped, as the proof assumes
-    c = control.AdaptiveSlidingController(finger, p_max=50.0)
+    # the thesis law (Table 4.1, no dead zone or leakage), for which (4-11) is non-increasing
+    c = control.AdaptiveSlidingController(finger, p_max=50.0, preset="thesis")
     res = control.simulate_closed_loop(rig, c, references.thesis_adaptive_free(), 8.0,
                                        q0=[0.4, 0.4], log_lyapunov=True)
     V = lyapunov_4_11(res, finger, finger, control.ADAPTIVE_GAINS)

@@ -421,7 +421,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
     }
     // 2. Watchdog, on host time: no admitted frame for too long -> vent.
     if (watchdog_.expired(wake)) {
-      setFault(Fault::Watchdog, wake, "no valid sensor frame for %.1f ms (watchdog %.1f ms)",
+      setFault(Fault::Watchdog, wake, "no valid sensor frame for %.3f ms (watchdog %.1f ms)",
                watchdog_.sinceLastFeed(wake) / 1e6, cfg_.watchdog_s * 1e3);
       break;
     }
