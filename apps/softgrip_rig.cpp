@@ -15,6 +15,7 @@
 
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
+#include "softgrip/control/closed_loop.hpp"
 #include "softgrip/rt/supervisor.hpp"
 #include "softgrip/io/errors.hpp"
 #include "softgrip/io/serial_transport.hpp"
@@ -43,54 +44,44 @@ int fail(ExitCode code, const char* kind, const std::string& msg) {
 }
 
 // The offline twin of a run: the same controller, reference, supervisor and calibration
-// against VirtualRig2 in-process, without the link and without real time. The signal path is
-// the rig's: readings pass through the calibration's counts, commands through the valve
-// counts, and a command reaches the plant `delay` periods after the sample it came from
-// (0: within the same board period, the common case on the pty; 1: the next one).
+// against VirtualRig2 in-process, without the link and without real time: the closed-loop
+// simulator with the rig's signal path. Readings pass through the calibration's counts,
+// commands through the supervisor and the valve counts, and a command reaches the plant
+// `delay` periods after the sample it came from (0: within the same board period, the common
+// case on the pty; 1: the next one).
 int runOffline(const apps::RigConfig& cfg, ControllerT<2>& ctrl, const ReferenceGenerator2& ref,
                double duration, const std::string& log_path, int delay) {
   VirtualRig2 rig(FingerModelT<2>::thesis(), apps::virtualRigConfig(cfg));
-  rig.reset(cfg.virtual_rig.q0);
   rt::Supervisor sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s);
   const io::SegmentCalibration* seg = cfg.loop.segment;
-  const double dt = 1.0 / cfg.loop.rate_hz;
-  const long K = std::lround((duration > 0 ? duration : 5.0) * cfg.loop.rate_hz);
-  auto sample = [&](MeasurementT<2>& m) {
-    const MeasurementT<2>& raw = rig.measurement();
+  ClosedLoopOptionsT<2> path;
+  path.supervisor = &sup;
+  path.sense = [seg](MeasurementT<2>& m) {
     for (int i = 0; i < 2; ++i) {
-      m.q[i] = seg[i].flex.toUnits(seg[i].flex.toCounts(raw.q[i]));
-      m.p[i] = seg[i].pressure.toUnits(seg[i].pressure.toCounts(raw.p[i]));
+      m.q[i] = seg[i].flex.toUnits(seg[i].flex.toCounts(m.q[i]));
+      m.p[i] = seg[i].pressure.toUnits(seg[i].pressure.toCounts(m.p[i]));
     }
+    m.has_dq = false;  // the rig has no velocity sensor
   };
-  MeasurementT<2> m;
-  m.dq.setZero();
-  m.has_dq = false;
-  sample(m);
-  ctrl.reset(m);
-  ReferenceT<2> r = ref.make();
-  Vec2 in_flight = Vec2::Zero();
+  path.actuate = [seg](Vec2& u) {
+    for (int i = 0; i < 2; ++i) u[i] = seg[i].valve.toBar(seg[i].valve.toCounts(u[i]));
+  };
+  path.command_delay = delay;
   rt::LogWriter w(log_path, ctrl.signals().names());
-  for (long k = 0; k < K; ++k) {
-    sample(m);
-    m.t = k * dt;
-    ref.evaluate(m.t, r);
-    const Vec2 u = sup.command(ctrl.step(dt, m, r), dt);
-    Vec2 applied;
-    for (int i = 0; i < 2; ++i) applied[i] = seg[i].valve.toBar(seg[i].valve.toCounts(u[i]));
+  const ClosedLoopLog log = simulateClosedLoop<2>(rig, ctrl, ref, duration > 0 ? duration : 5.0, cfg.virtual_rig.q0, path);
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
     rt::LogRow row;
-    row.t = m.t;
-    for (int i = 0; i < 2; ++i) row.p_cmd[i] = u[i], row.p[i] = m.p[i], row.q[i] = m.q[i], row.qd[i] = r.q[i];
+    row.t = log.t[k];
+    for (int i = 0; i < 2; ++i)
+      row.p_cmd[i] = log.p_cmd(k, i), row.p[i] = log.p_meas(k, i), row.q[i] = log.q_meas(k, i), row.qd[i] = log.q_ref(k, i);
     row.seq = static_cast<std::uint16_t>(k);
-    rt::copySignals(ctrl.signals(), row);
+    for (Eigen::Index j = 0; j < log.signals.cols() && j < rt::kMaxLogSignals; ++j) row.signal[j] = log.signals(k, j);
     while (!w.push(row)) {
     }
-    rig.setCommand(delay > 0 ? in_flight : applied);
-    in_flight = applied;
-    rig.advance();
   }
   w.close();
-  std::printf("offline run: %ld periods of %s written to %s\n", K, ctrl.name().c_str(),
-              log_path.empty() ? "(nowhere)" : log_path.c_str());
+  std::printf("offline run: %lld periods of %s written to %s\n", static_cast<long long>(log.t.size()),
+              ctrl.name().c_str(), log_path.empty() ? "(nowhere)" : log_path.c_str());
   return 0;
 }
 }  // namespace
@@ -117,7 +108,12 @@ int main(int argc, char** argv) {
     else if (a == "--realtime") realtime = val();
     else if (a == "--offline") offline = true;
     else if (a == "--params") params_path = val();
-    else if (a == "--offline-delay") offline_delay = std::atoi(val().c_str());
+    else if (a == "--offline-delay") {
+      const std::string v = val();
+      if (v != "0" && v != "1")
+        return fail(ExitCode::ConfigError, "bad argument", "--offline-delay must be 0 or 1 (periods), not '" + v + "'");
+      offline_delay = v == "1";
+    }
     else if (a == "--duration") {
       const std::string v = val();
       char* end = nullptr;

@@ -110,7 +110,7 @@ py::dict logDict(ClosedLoopLog&& log) {
   d["fault"] = std::move(log.fault);
   d["signal_names"] = log.signal_names;
   d["signals"] = std::move(log.signals);
-  d["lyapunov"] = std::move(log.lyapunov);
+  d["lyapunov"] = std::move(log.analysis);  // the only analysis the bindings offer
   d["controller"] = log.controller;
   return d;
 }
@@ -124,15 +124,19 @@ py::dict runClosedLoop(RigH& rig, ControllerHandle& c, const ReferenceHandle& r,
   if (r.n != n) throw py::value_error("reference: has " + std::to_string(r.n) +
                                       " segments, the rig has " + std::to_string(n));
   const VectorXd q = q0.is_none() ? VectorXd::Zero(n) : vectorArg(q0, n, "q0");
-  ClosedLoopOptions opt;
-  opt.log_lyapunov = log_lyapunov;
   ClosedLoopLog log;
   translate([&] {
     py::gil_scoped_release release;
     if (rig.rig2) {
       if (!c.two || !r.two) throw std::invalid_argument("closed loop: n = 2 mismatch");
+      ClosedLoopOptionsT<2> opt;
+      if (const auto* a = dynamic_cast<const AdaptiveSlidingControllerT<2>*>(c.two.get()); a && log_lyapunov)
+        opt.analysis = lyapunovAnalysis(*a);
       log = simulateClosedLoop<2>(*rig.rig2, *c.two, *r.two, duration, Vec2(q), opt);
     } else {
+      ClosedLoopOptionsT<Dynamic> opt;
+      if (const auto* a = dynamic_cast<const AdaptiveSlidingControllerT<Dynamic>*>(c.dyn.get()); a && log_lyapunov)
+        opt.analysis = lyapunovAnalysis(*a);
       log = simulateClosedLoop<Dynamic>(*rig.rigN, *c.dyn, *r.dyn, duration, q, opt);
     }
     return 0;

@@ -46,6 +46,7 @@ class Test:
 #: tests/cpp/<layer>/ of each GoogleTest executable (the build tree mirrors the sources).
 GTEST_DIRS = {"test_control": "control", "test_model_no_alloc": "model", "test_model": "model",
               "test_plant": "plant", "test_rig_loop": "io", "test_io": "io", "test_rig_loop_scripted": "io",
+              "test_rig_config": "apps",
               "test_heap_allocations": ""}
 
 
@@ -79,6 +80,7 @@ TESTS = {
     "scripted-foreign": gtest("test_rig_loop_scripted", "RigLoopScripted.ForeignVersionFrameMidRun*"),
     "scripted-stall": gtest("test_rig_loop_scripted", "RigLoopScripted.HostStallLongerThanTheWatchdog*"),
     "scripted-vent": gtest("test_rig_loop_scripted", "RigLoopScripted.EveryWayOutSendsVent*"),
+    "one-period": gtest("test_rig_config", "OnePeriod.*"),
     "reserved-status": gtest("test_io", "FrameCodec.SensorFrameWithAReservedStatusBitIsABadField"),
     "se-calibration": pytest_(
         "tests/python/test_identification.py::test_standard_errors_are_calibrated_over_seeds"),
@@ -162,6 +164,12 @@ MUTANTS = [
            "if (advance_us * 1000 > watchdog_.timeoutNs()) {", "if (false) {", "scripted-stall"),
     Mutant("Vent sent once, not three times", "cpp/src/io/rig_loop.cpp",
            "for (int k = 0; k < 3; ++k) {", "for (int k = 0; k < 1; ++k) {", "scripted-vent"),
+    Mutant("rig loop without the supervisor the simulator runs", "cpp/src/io/rig_loop.cpp",
+           "period_.emplace(controller, reference, &supervisor_);",
+           "period_.emplace(controller, reference, nullptr);", "one-period"),
+    Mutant("rig loop's controller time from a product (one ulp off the simulator's)", "cpp/src/io/rig_loop.cpp",
+           "m_.t = static_cast<std::uint32_t>(frame_.board_time_us - board_t0_us_) / 1e6;",
+           "m_.t = static_cast<std::uint32_t>(frame_.board_time_us - board_t0_us_) * 1e-6;", "one-period"),
     Mutant("reserved status bits accepted", "cpp/src/io/frame_codec.cpp",
            "if (m.status & ~kStatusDefined) return false;", "", "reserved-status"),
     # --- identification

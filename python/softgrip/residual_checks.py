@@ -13,7 +13,7 @@ channel's reading, would explain a significant part of the residual:
   delay part is the least-squares extra delay (Frisch-Waugh: the part of the rate not already
   explained by K, D, alpha) and whose parameter part is the change modelling it would cause;
 - its covariance from the same correlation-aware sandwich as the parameters
-  (:func:`softgrip.identification.spectral_covariance`), so that the coloured noise of a
+  (:func:`softgrip.sandwich.spectral_covariance`), so that the coloured noise of a
   correct model is not taken for structure;
 - fired when some channel's |z| = |delay / standard error| exceeds ``threshold`` (3: a
   matched model trips it on 2 channels with probability ~0.5 %).
@@ -24,6 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from .sandwich import spectral_covariance  # the one sandwich estimate
 
 __all__ = ["TimingCheck", "timing_check", "TIMING_Z_THRESHOLD"]
 
@@ -52,7 +54,6 @@ def timing_check(J: np.ndarray, r: np.ndarray, rate: np.ndarray, dt: float,
                  threshold: float = TIMING_Z_THRESHOLD) -> TimingCheck:
     """J (k, n, p) Jacobian of the residual at the optimum, r (k, n) residual, rate (k, n)
     time derivative of the simulated reading on the same rows; dt [s]."""
-    from .identification import spectral_covariance  # the one sandwich estimate
 
     k, n, p = J.shape
     G = np.zeros((k, n, n))

@@ -296,56 +296,59 @@ bool RigLoop::judgeReading(std::int64_t now) {
 // board time since the frame it last stepped on (its sampling interval; admission keeps it
 // at least half a board period). A dt beyond the watchdog (the host stalled longer than it
 // tolerates a silent board) is not stepped on: its output is held and the next frame steps
-// from this one.
-bool RigLoop::stepController(ControllerT<2>& controller, const ReferenceFn& reference, std::int64_t wake) {
-  double dt = period_ns_ * 1e-9;
+// from this one. Times are microsecond stamps / 1e6: the correctly rounded seconds, as the
+// simulator's k / rate, so that both runners give bit-identical runs. True: step on it.
+bool RigLoop::frameTiming(std::int64_t wake, double& dt) {
+  dt = period_ns_ / 1e9;
   if (!controller_started_) {
-    controller.reset(m_);
+    period_->start(m_);
     controller_started_ = true;
     board_t0_us_ = frame_.board_time_us;
     last_command_ns_ = wake - period_ns_;  // the first command may move one period's worth
   } else {
     const std::int64_t advance_us = static_cast<std::int32_t>(frame_.board_time_us - stepped_board_us_);
-    dt = advance_us * 1e-6;
+    dt = advance_us / 1e6;
     if (advance_us * 1000 > watchdog_.timeoutNs()) {
       ++summary_.controller_dt_refused;
       stepped_board_us_ = frame_.board_time_us;
-      return true;
+      return false;
     }
   }
   stepped_board_us_ = frame_.board_time_us;
-  m_.t = static_cast<std::uint32_t>(frame_.board_time_us - board_t0_us_) * 1e-6;
-  reference(m_.t, ref_);
-  u_ctrl_ = controller.step(dt, m_, ref_);
-  if (controller.fault() != ControllerFault::Ok)
-    return setFault(Fault::Sensor, clock_->nowNs(), "controller reported fault: %s", toString(controller.fault()));
+  m_.t = static_cast<std::uint32_t>(frame_.board_time_us - board_t0_us_) / 1e6;
   return true;
 }
 
-// 5. Valve command, every period: the supervisor moves the command towards the controller's
-// newest output (clamped to [0, p_max]) by at most the slope limit times the host time since
-// the last command went out (at most the watchdog), so consecutive commands never differ by
-// more than the limit allows on the host's clock, whatever the board's frames say and
-// whether or not this period brought a new frame. It is re-sent in periods without a new
-// frame (which keeps the board's own command watchdog fed).
-void RigLoop::sendCommand(std::int64_t wake) {
+// 5. One control period (ControlPeriodT, as in simulation) and the valve command, every
+// period: the supervisor moves the command towards the controller's newest output (clamped
+// to [0, p_max]) by at most the slope limit times the host time since the last command went
+// out (at most the watchdog), so consecutive commands never differ by more than the limit
+// allows on the host's clock, whatever the board's frames say and whether or not this period
+// brought a new frame. It is re-sent in periods without a new frame (which keeps the board's
+// own command watchdog fed).
+bool RigLoop::commandPeriod(bool step, double dt, std::int64_t wake) {
   const std::int64_t since = std::min(wake - last_command_ns_, watchdog_.timeoutNs());
-  u_ = supervisor_.command(u_ctrl_, since * 1e-9);
+  const bool ok = period_->step(step, m_, m_.t, dt, since / 1e9);  // (/ 1e9: correctly rounded)
   last_command_ns_ = wake;
+  if (!ok)
+    return setFault(Fault::Sensor, clock_->nowNs(), "controller reported fault: %s",
+                    toString(period_->controller().fault()));
   io::ValveCommand cmd;
   const io::SegmentCalibration* seg = cfg_.segment;
-  for (int i = 0; i < 2; ++i) cmd.valve[seg[i].valve.channel] = seg[i].valve.toCounts(u_[i]);
+  const Vec2& u = period_->command();
+  for (int i = 0; i < 2; ++i) cmd.valve[seg[i].valve.channel] = seg[i].valve.toCounts(u[i]);
   link_.send(io::Message{tx_seq_++, cmd});
+  return true;
 }
 
 // 6. Log row (lock-free; the logging thread writes it).
 void RigLoop::logPeriod(const ControllerT<2>& controller, std::int64_t wake, std::int64_t done) {
   row_.t = (wake - t_start_) * 1e-9;
   for (int i = 0; i < 2; ++i) {
-    row_.p_cmd[i] = u_[i];
+    row_.p_cmd[i] = period_->command()[i];
     row_.p[i] = m_.p[i];
     row_.q[i] = m_.q[i];
-    row_.qd[i] = ref_.q[i];
+    row_.qd[i] = period_->reference().q[i];
   }
   row_.latency_us = (wake - deadline_) / 1e3;
   row_.exec_us = (done - wake) / 1e3;
@@ -387,11 +390,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
   m_.p.setZero();
   m_.dq.setZero();
   m_.has_dq = false;  // the controllers filter their own velocity from q
-  ref_.q.setZero();
-  ref_.dq.setZero();
-  ref_.ddq.setZero();
-  u_.setZero();
-  u_ctrl_.setZero();
+  period_.emplace(controller, reference, &supervisor_);  // (copies the reference function once)
   have_frame_ = controller_started_ = false;
   frame_ = io::SensorFrame{};
   frame_seq_ = 0;
@@ -429,8 +428,10 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
       deadline_ += period_ns_;
       continue;
     }
-    if (fresh && !(judgeReading(clock_->nowNs()) && stepController(controller, reference, wake))) break;
-    sendCommand(wake);
+    if (fresh && !judgeReading(clock_->nowNs())) break;
+    double dt = 0.0;
+    const bool step = fresh && frameTiming(wake, dt);
+    if (!commandPeriod(step, dt, wake)) break;
     const std::int64_t done = clock_->nowNs();
     logPeriod(controller, wake, done);
     if (voluntarySwitches() != switches && 2 * (done - wake) > period_ns_) ++summary_.blocked_periods;

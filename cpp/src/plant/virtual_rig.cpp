@@ -223,7 +223,9 @@ void VirtualRigT<N>::advance() {
     }
   }
   ++step_count_;
-  t_ = static_cast<double>(step_count_) * T;  // no drift from summing periods
+  // k / rate, not k * (1 / rate): no drift from summing periods, and the correctly rounded
+  // time, as the rig loop computes it from microsecond stamps (bit-identical runs)
+  t_ = static_cast<double>(step_count_) / cfg_.sample_rate;
   sample();
 }
 

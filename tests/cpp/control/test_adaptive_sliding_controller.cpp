@@ -22,7 +22,7 @@ ClosedLoopLog runIdeal(const FingerModel2& estimate, const AdaptiveSlidingGains&
   IdealRig2 rig(FingerModel2::thesis(), cfg);
   AdaptiveSlidingController2 c(estimate, gains);
   ClosedLoopOptions opt;
-  opt.log_lyapunov = true;  // only to check lyapunov() against the test's own V below
+  opt.analysis = lyapunovAnalysis(c);  // only to check lyapunov() against the test's own V below
   return simulateClosedLoop<2>(rig, c, ref, duration, q0, opt);
 }
 
@@ -121,7 +121,7 @@ TEST(AdaptiveSlidingController, ExactModelTracksWithErrorGoingToZero) {
   EXPECT_LT(largestRelativeIncrease(V), 1e-6);
   // The controller's analysis function lyapunov() computes the same V.
   for (Eigen::Index k = 0; k < V.size(); k += 500)
-    EXPECT_NEAR(log.lyapunov[k], V[k], 1e-12 * V[0]) << "sample " << k;
+    EXPECT_NEAR(log.analysis[k], V[k], 1e-12 * V[0]) << "sample " << k;
 }
 
 // Initial estimates 30 % off: V (4-11) including the parameter error must not increase, and

@@ -143,4 +143,12 @@ using AdaptiveSlidingController = AdaptiveSlidingControllerT<Dynamic>;
 extern template class AdaptiveSlidingControllerT<2>;
 extern template class AdaptiveSlidingControllerT<Dynamic>;
 
+/// The controller's Lyapunov function (4-11) as a closed-loop analysis
+/// (ClosedLoopOptionsT::analysis); the controller must outlive the run.
+template <int N>
+auto lyapunovAnalysis(const AdaptiveSlidingControllerT<N>& c) {
+  return [&c](const FingerModelT<N>& truth, const Vec<N>& q, const Vec<N>& dq, const ReferenceT<N>& r,
+              const Vec2& f) { return c.lyapunov(truth, q, dq, r, f); };
+}
+
 }  // namespace softgrip

@@ -1,10 +1,12 @@
 // Closed-loop simulation in one call: the controller runs at the rig's sample rate on the
-// rig's sensor readings, the rig integrates the plant (RK4 with sub-steps) between samples,
-// and every signal is logged into preallocated matrices (row k = sample k at t_k).
+// rig's sensor readings, the rig integrates the plant between samples, and every signal is
+// logged into preallocated matrices (row k = sample k at t_k).
 //
-// Order within a period k (as on the real rig): read measurement m_k, evaluate the reference
-// at t_k, step the controller, log, send the command, advance the plant by one period (the
-// command is held: zero-order hold).
+// Each period is ControlPeriodT's (control_period.hpp), as on the rig: read measurement m_k
+// (through the optional `sense` path), reference at t_k, controller step, supervisor (if
+// given), log, command to the plant (through the optional `actuate` path, optionally one
+// period late), advance the plant by one period (zero-order hold). With softgrip-rig's
+// supervisor and calibration as the signal path this *is* its --offline twin.
 //
 // Rig: any type with reset(q0), setCommand(p), advance(), measurement(), time(), q(), dq(),
 // chamberPressure(), tip(), tipForce(), truth() and config().sample_rate [Hz] -- the virtual
@@ -12,12 +14,14 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "softgrip/control/adaptive_sliding_controller.hpp"
+#include "softgrip/control/control_period.hpp"
 #include "softgrip/control/reference.hpp"
+#include "softgrip/model/finger_model.hpp"
 
 namespace softgrip {
 
@@ -31,15 +35,26 @@ struct ClosedLoopLog {
   Eigen::VectorXi fault;                     ///< ControllerFault as int, K
   std::vector<std::string> signal_names;     ///< controller's internal signals
   Eigen::MatrixXd signals;                   ///< K x signal count
-  Eigen::VectorXd lyapunov;                  ///< true V (4-11), K; empty unless requested
+  Eigen::VectorXd analysis;                  ///< options.analysis each sample, K; empty without
   std::string controller;
 };
 
-struct ClosedLoopOptions {
-  /// Log the true Lyapunov function (4-11) of an adaptive-sliding controller each sample
-  /// (uses the rig's truth and tip force; analysis only, costs a dynamics evaluation).
-  bool log_lyapunov = false;
+/// A quantity computed each sample from the true state, for analysis only (e.g. the
+/// adaptive-sliding controller's Lyapunov function (4-11): lyapunovAnalysis()).
+template <int N>
+using ClosedLoopAnalysisT = std::function<double(const FingerModelT<N>& truth, const Vec<N>& q, const Vec<N>& dq,
+                                                 const ReferenceT<N>& r, const Vec2& tip_force)>;
+
+template <int N>
+struct ClosedLoopOptionsT {
+  ClosedLoopAnalysisT<N> analysis;  ///< logged in ClosedLoopLog::analysis when set
+  // The rig's signal path, so that a simulated run sees what softgrip-rig does:
+  CommandSupervisorT<N>* supervisor = nullptr;    ///< clamp and slope limit, every period
+  std::function<void(MeasurementT<N>&)> sense;    ///< reading -> what the controller sees (e.g. ADC counts and back)
+  std::function<void(Vec<N>&)> actuate;           ///< command -> what the valves apply (e.g. DAC counts)
+  int command_delay = 0;                          ///< periods from command to plant: 0 or 1
 };
+using ClosedLoopOptions = ClosedLoopOptionsT<2>;
 
 /// Run `duration` [s] from rest at q0 [rad]: K = round(duration * sample_rate) samples.
 /// @throw std::invalid_argument when sizes disagree or duration is not positive.
@@ -47,18 +62,19 @@ template <int N, class Rig>
 ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerT<N>& controller,
                                  const ReferenceGeneratorT<N>& reference, double duration,
                                  const Vec<N>& q0,
-                                 const ClosedLoopOptions& options = ClosedLoopOptions()) {
+                                 const ClosedLoopOptionsT<N>& options = ClosedLoopOptionsT<N>()) {
   const int n = rig.truth().n();
   if (controller.n() != n || reference.n() != n || q0.size() != n)
     throw std::invalid_argument("closed loop: rig, controller, reference and q0 must have the "
                                 "same number of segments");
   if (!(duration > 0.0) || !std::isfinite(duration))
     throw std::invalid_argument("closed loop: duration must be > 0");
+  if (options.command_delay != 0 && options.command_delay != 1)
+    throw std::invalid_argument("closed loop: command_delay must be 0 or 1");
   const double rate = rig.config().sample_rate;
   const double dt = 1.0 / rate;
   const Eigen::Index K = std::max<Eigen::Index>(1, Eigen::Index(std::llround(duration * rate)));
-  const auto* adaptive = dynamic_cast<const AdaptiveSlidingControllerT<N>*>(&controller);
-  const bool log_v = options.log_lyapunov && adaptive != nullptr;
+  const bool analyse = static_cast<bool>(options.analysis);
 
   ClosedLoopLog log;
   log.controller = controller.name();
@@ -71,18 +87,30 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerT<N>& controller,
   log.fault.resize(K);
   log.signal_names = controller.signals().names();
   log.signals.resize(K, controller.signals().size());
-  if (log_v) log.lyapunov.resize(K);
+  if (analyse) log.analysis.resize(K);
 
   rig.reset(q0);
-  controller.reset(rig.measurement());
-  ReferenceT<N> r = reference.make();
+  ControlPeriodT<N> period(controller, [&reference](double t, ReferenceT<N>& r) { reference.evaluate(t, r); },
+                           options.supervisor);
+  MeasurementT<N> m = rig.measurement();  // sized once: the copies below reuse its storage
+  Vec<N> applied = Vec<N>::Zero(n), in_flight = Vec<N>::Zero(n);
+  ReferenceT<N> r_analysis = reference.make();
+  auto sense = [&] {
+    m = rig.measurement();
+    if (options.sense) options.sense(m);
+  };
+  sense();
+  period.start(m);
   for (Eigen::Index k = 0; k < K; ++k) {
-    const MeasurementT<N>& m = rig.measurement();
+    sense();
     const double t = rig.time();
-    reference.evaluate(t, r);
-    if (log_v)
-      log.lyapunov[k] = adaptive->lyapunov(rig.truth(), rig.q(), rig.dq(), r, rig.tipForce());
-    const Vec<N>& p = controller.step(dt, m, r);
+    if (analyse) {  // before the step: the state at t_k with the estimates held then
+      reference.evaluate(t, r_analysis);
+      log.analysis[k] = options.analysis(rig.truth(), rig.q(), rig.dq(), r_analysis, rig.tipForce());
+    }
+    period.step(true, m, t, dt, dt);
+    const ReferenceT<N>& r = period.reference();
+    const Vec<N>& p = period.command();
     log.t[k] = t;
     log.q.row(k) = rig.q().transpose();
     log.dq.row(k) = rig.dq().transpose();
@@ -97,7 +125,10 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerT<N>& controller,
     log.tip_force.row(k) = rig.tipForce().transpose();
     log.fault[k] = static_cast<int>(controller.fault());
     log.signals.row(k) = controller.signals().values().transpose();
-    rig.setCommand(p);
+    applied = p;
+    if (options.actuate) options.actuate(applied);
+    rig.setCommand(options.command_delay > 0 ? in_flight : applied);
+    in_flight = applied;
     rig.advance();
   }
   return log;

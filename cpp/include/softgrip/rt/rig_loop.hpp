@@ -2,9 +2,10 @@
 // controller is the same ControllerT<2> object used in simulation. Per period, on an
 // absolute deadline of the host clock (CLOCK_MONOTONIC on the rig):
 //   readBoard (every pending message through FrameAdmission; the newest admitted sensor
-//   frame wins) -> watchdog -> judgeReading (calibrate, check) -> stepController
-//   (controller.step(), supervisor: clamp, slope limit on host time) -> sendCommand ->
-//   log row into the lock-free ring -> next deadline.
+//   frame wins) -> watchdog -> judgeReading (calibrate, check) -> frameTiming (the
+//   controller's dt and time) -> commandPeriod (the ControlPeriodT that simulation runs too:
+//   reference, controller.step(), supervisor with its slope limit on host time; valve
+//   command) -> log row into the lock-free ring -> next deadline.
 // Nothing the board sends steers the host's time: the watchdog and the slope limit run on
 // the host clock, and the controller's dt (board time between the frames it steps on, its
 // sampling interval) is bounded by admission and by the watchdog (docs/rig.md, "Time").
@@ -15,6 +16,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "softgrip/control/controller.hpp"
@@ -42,8 +44,8 @@ struct RigLoopConfig {
   io::SegmentCalibration segment[2];
 };
 
-/// Reference trajectory: fills r for loop time t [s]. Must not allocate.
-using ReferenceFn = std::function<void(double t, ReferenceT<2>& r)>;
+/// Reference trajectory: fills r for the controller's time t [s]. Must not allocate.
+using ReferenceFn = ReferenceFnT<2>;
 
 enum class Fault { None, Transport, Protocol, Version, Watchdog, Sensor };
 const char* faultName(Fault f);
@@ -97,8 +99,8 @@ class RigLoop {
   // The steps of one period; each returns false when it set a fault (the run ends).
   bool readBoard(std::int64_t wake, bool& fresh);
   bool judgeReading(std::int64_t now);
-  bool stepController(ControllerT<2>& controller, const ReferenceFn& reference, std::int64_t wake);
-  void sendCommand(std::int64_t wake);
+  bool frameTiming(std::int64_t wake, double& dt);
+  bool commandPeriod(bool step, double dt, std::int64_t wake);
   void logPeriod(const ControllerT<2>& controller, std::int64_t wake, std::int64_t done);
   void nextDeadline(std::int64_t done);
   bool setFault(Fault f, std::int64_t t, const char* fmt, ...);
@@ -128,9 +130,7 @@ class RigLoop {
   bool have_frame_ = false, controller_started_ = false;
   std::uint32_t board_t0_us_ = 0, stepped_board_us_ = 0;
   MeasurementT<2> m_;
-  ReferenceT<2> ref_;
-  Vec2 u_ctrl_ = Vec2::Zero();  ///< the controller's newest output
-  Vec2 u_ = Vec2::Zero();       ///< the supervised command sent
+  std::optional<ControlPeriodT<2>> period_;  ///< the controller, reference and supervisor of the run
   LogRow row_;
   char why_[256] = {};
 };

@@ -6,13 +6,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "softgrip/control/control_period.hpp"
 #include "softgrip/io/calibration.hpp"
 #include "softgrip/rt/pressure_clamp.hpp"
 #include "softgrip/rt/rate_limiter.hpp"
 
 namespace softgrip::rt {
 
-class Supervisor {
+class Supervisor final : public CommandSupervisorT<2> {
  public:
   Supervisor(const io::SegmentCalibration (&seg)[2], double rate_limit_bar_per_s)
       : seg_{seg[0], seg[1]},
@@ -20,7 +21,7 @@ class Supervisor {
         limiter_(Vec2::Constant(rate_limit_bar_per_s), Vec2::Zero()) {}
 
   /// Controller output [bar] -> the command actually sent [bar]. Does not allocate.
-  const Vec2& command(const Vec2& p, double dt) { return limiter_(clamp_(p), dt); }
+  const Vec2& command(const Vec2& p, double dt) override { return limiter_(clamp_(p), dt); }
   /// After venting the chambers are at 0 bar: ramp up from there again.
   void vented() { limiter_.reset(Vec2::Zero()); }
 

@@ -1,0 +1,79 @@
+// One control period, written once: measurement -> reference -> controller -> supervisor ->
+// command. The closed-loop simulator, softgrip-rig's RigLoop and its --offline twin all run
+// their periods through ControlPeriodT, so a simulated run and a rig run differ only in where
+// the measurement comes from and where the command goes (tests/cpp/apps/test_one_period.cpp
+// checks the simulator and the rig loop give the same commands to the last bit).
+#pragma once
+
+#include <functional>
+
+#include "softgrip/control/controller.hpp"
+
+namespace softgrip {
+
+/// What stands between a controller's output and the valves (softgrip-rig's safety
+/// supervisor: clamp to [0, p_max], slope limit). The loop calls it every period with the
+/// time since the last command went out; it must not allocate.
+template <int N>
+class CommandSupervisorT {
+ public:
+  virtual ~CommandSupervisorT() = default;
+  /// The controller's newest output [bar], dt [s] since the last command -> the command sent.
+  virtual const Vec<N>& command(const Vec<N>& u, double dt) = 0;
+};
+
+/// The reference trajectory as the loop sees it: fills r for time t [s]. Must not allocate.
+template <int N>
+using ReferenceFnT = std::function<void(double t, ReferenceT<N>& r)>;
+
+template <int N>
+class ControlPeriodT {
+ public:
+  /// `supervisor` may be null (the command is then the controller's output); it and the
+  /// controller must outlive the period object.
+  ControlPeriodT(ControllerT<N>& controller, ReferenceFnT<N> reference, CommandSupervisorT<N>* supervisor)
+      : controller_(controller), reference_(std::move(reference)), supervisor_(supervisor) {
+    const int n = controller.n();
+    r_.q = Vec<N>::Zero(n);
+    r_.dq = Vec<N>::Zero(n);
+    r_.ddq = Vec<N>::Zero(n);
+    u_ctrl_ = Vec<N>::Zero(n);
+    u_ = Vec<N>::Zero(n);
+  }
+
+  /// The run starts from its first measurement; the chambers are vented (command 0).
+  void start(const MeasurementT<N>& m) {
+    controller_.reset(m);
+    u_ctrl_.setZero();
+    u_.setZero();
+  }
+
+  /// One period. With a new measurement (`fresh`), the reference at time t [s] and one
+  /// controller step of dt_controller [s]; false if the controller then reports a fault (its
+  /// output is zero; the caller decides whether to vent). Fresh or not, the command moves to
+  /// the controller's newest output through the supervisor over dt_command [s].
+  bool step(bool fresh, const MeasurementT<N>& m, double t, double dt_controller, double dt_command) {
+    bool ok = true;
+    if (fresh) {
+      reference_(t, r_);
+      u_ctrl_ = controller_.step(dt_controller, m, r_);
+      ok = controller_.fault() == ControllerFault::Ok;
+    }
+    u_ = supervisor_ != nullptr ? supervisor_->command(u_ctrl_, dt_command) : u_ctrl_;
+    return ok;
+  }
+
+  const Vec<N>& command() const { return u_; }               ///< to the valves [bar]
+  const Vec<N>& controllerOutput() const { return u_ctrl_; }  ///< before the supervisor [bar]
+  const ReferenceT<N>& reference() const { return r_; }      ///< of the last fresh period
+  const ControllerT<N>& controller() const { return controller_; }
+
+ private:
+  ControllerT<N>& controller_;
+  ReferenceFnT<N> reference_;
+  CommandSupervisorT<N>* supervisor_;
+  ReferenceT<N> r_;
+  Vec<N> u_ctrl_, u_;
+};
+
+}  // namespace softgrip
