@@ -36,6 +36,7 @@ struct ControllerHandle : Either<ControllerT> {
   std::unique_ptr<MeasurementT<2>> m2;  // scratch for step() from Python
 };
 struct PidHandle : ControllerHandle {};
+struct PythonControllerHandle : ControllerHandle {};
 struct AdaptiveHandle : ControllerHandle {};
 struct ReferenceHandle : Either<ReferenceGeneratorT> {};
 struct IdealRigHandle : Either<IdealRigT> {};
@@ -248,6 +249,52 @@ const AdaptiveSlidingControllerT<Dynamic>& adaptiveN(const AdaptiveHandle& h) {
   return static_cast<const AdaptiveSlidingControllerT<Dynamic>&>(*h.dyn);
 }
 
+// A controller written in Python, behind the C++ interface, so that the closed-loop simulator
+// runs it like any other (for prototyping: every step takes the GIL and crosses into Python,
+// ~100x slower than a C++ step; the rig runs C++ controllers only). `impl` has
+// reset(t, q, p) and step(dt, t, q, p, qd, dqd, ddqd) -> n pressures [bar]; inputs are checked
+// as for every controller (a NaN is a fault and zero pressure, and impl is not called).
+template <int N>
+class PythonControllerT final : public ControllerT<N> {
+ public:
+  PythonControllerT(py::object impl, int n, std::string name)
+      : impl_(std::move(impl)), n_(n), name_(std::move(name)), u_(Vec<N>::Zero(n)) {}
+  ~PythonControllerT() override {
+    py::gil_scoped_acquire gil;
+    impl_ = py::object();
+  }
+  void reset(const MeasurementT<N>& m) override {
+    py::gil_scoped_acquire gil;
+    fault_ = ControllerFault::Ok;
+    u_.setZero();
+    impl_.attr("reset")(m.t, VectorXd(m.q), VectorXd(m.p));
+  }
+  const Vec<N>& step(double dt, const MeasurementT<N>& m, const ReferenceT<N>& r) override {
+    fault_ = checkControllerInputs(dt, m, r);
+    if (fault_ != ControllerFault::Ok) {
+      u_.setZero();
+      return u_;
+    }
+    py::gil_scoped_acquire gil;
+    const py::object out = impl_.attr("step")(dt, m.t, VectorXd(m.q), VectorXd(m.p), VectorXd(r.q),
+                                              VectorXd(r.dq), VectorXd(r.ddq));
+    u_ = vectorArg(out, n_, (name_ + ".step() result").c_str());
+    return u_;
+  }
+  ControllerFault fault() const override { return fault_; }
+  std::string name() const override { return name_; }
+  const SignalSet& signals() const override { return signals_; }
+  int n() const override { return n_; }
+
+ private:
+  py::object impl_;
+  int n_;
+  std::string name_;
+  Vec<N> u_;
+  ControllerFault fault_ = ControllerFault::Ok;
+  SignalSet signals_;
+};
+
 void bindControllers(py::module_& m) {
   py::class_<ControllerHandle>(m, "Controller", R"doc(
 A bending-angle controller: step(dt, q, qd, ...) -> chamber pressure commands [bar].
@@ -279,6 +326,23 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
       .def_property_readonly("signals", [](const ControllerHandle& h) {
         return h.visit([](const auto& c) { return signalsDict(c.signals()); });
       }, "Internal signals after the last step, {name: value}.");
+
+  py::class_<PythonControllerHandle, ControllerHandle>(m, "PythonController", R"doc(
+A controller written in Python behind the C++ controller interface, for prototyping in the
+closed-loop simulator (softgrip.control.PythonController).)doc")
+      .def(py::init([](py::object impl, int n, std::string name) {
+             for (const char* method : {"reset", "step"})
+               if (!py::hasattr(impl, method))
+                 throw py::type_error(std::string("PythonController: the controller object needs a ") + method +
+                                      "() method (reset(t, q, p), step(dt, t, q, p, qd, dqd, ddqd) -> pressures)");
+             if (n < 1) throw py::value_error("n: expected >= 1 segments");
+             PythonControllerHandle h;
+             h.n = n;
+             if (n == 2) h.two = std::make_unique<PythonControllerT<2>>(impl, n, name);
+             else h.dyn = std::make_unique<PythonControllerT<Dynamic>>(impl, n, name);
+             return h;
+           }),
+           py::arg("impl"), py::arg("n"), py::arg("name") = "python");
 
   py::class_<PidHandle, ControllerHandle>(m, "PidController")
       .def(py::init([](py::handle alpha, py::handle kp, py::handle ki, py::handle kd,

@@ -31,7 +31,7 @@ Controller = _core.Controller
 IdealRig = _core.IdealRig
 
 __all__ = [
-    "Controller", "PidController", "AdaptiveSlidingController", "IdealRig",
+    "Controller", "PidController", "AdaptiveSlidingController", "PythonController", "IdealRig",
     "ClosedLoopResult", "simulate_closed_loop", "rmse", "PID_GAINS", "ADAPTIVE_GAINS",
     "ADAPTIVE_PRESETS", "theta_std_from_parameters",
 ]
@@ -66,6 +66,34 @@ def PidController(finger, *, kp=0.03, ki=1.2, kd=(0.004, 0.0005), velocity_cutof
     return _core.PidController(alpha, kp=kp, ki=ki, kd=kd,
                                velocity_cutoff_hz=velocity_cutoff_hz, p_max=p_max,
                                rate_limit=rate_limit)
+
+
+def PythonController(impl, n: int = 2, name: str = "python") -> Controller:
+    """A controller written in Python, run by :func:`simulate_closed_loop` like the C++ ones.
+
+    For prototyping a control law before writing it in C++: each step calls into Python
+    (about 100x slower than a C++ step), and ``softgrip-rig`` runs C++ controllers only.
+
+    ``impl`` needs two methods, called with numpy arrays (SI units, bar):
+    ``reset(t, q, p)`` at the start of a run, and ``step(dt, t, q, p, qd, dqd, ddqd)``, which
+    returns the n chamber pressures [bar]. As for every controller, a non-finite input or dt
+    is a fault with zero pressure and ``impl.step`` is not called; an exception in ``impl``
+    ends the simulation with that exception; a result of the wrong shape is a ValueError.
+
+    Examples
+    --------
+    >>> import numpy as np, softgrip
+    >>> from softgrip import control, references
+    >>> class P:
+    ...     def reset(self, t, q, p): pass
+    ...     def step(self, dt, t, q, p, qd, dqd, ddqd):
+    ...         return np.clip(0.03 * (qd - q) / np.array([0.076, 0.062]), 0.0, 2.0)
+    >>> res = control.simulate_closed_loop(control.IdealRig(softgrip.Finger.thesis()),
+    ...                                    control.PythonController(P()), references.thesis_pid(), 1.0)
+    >>> res.p_cmd.shape
+    (1000, 2)
+    """
+    return _core.PythonController(impl, int(n), str(name))
 
 
 #: Names of the adaptive-sliding gain presets (docs/control.md).
