@@ -18,7 +18,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "softgrip/model/types.hpp"
+#include "softgrip/core/types.hpp"
 
 namespace softgrip {
 

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "softgrip/model/types.hpp"
+#include "softgrip/core/types.hpp"
 
 namespace softgrip {
 

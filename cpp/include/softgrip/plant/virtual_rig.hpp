@@ -15,7 +15,7 @@
 
 #include <random>
 
-#include "softgrip/control/controller.hpp"
+#include "softgrip/core/controller_types.hpp"
 #include "softgrip/model.hpp"
 #include "softgrip/plant/virtual_rig_config.hpp"
 

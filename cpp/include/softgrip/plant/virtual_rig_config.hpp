@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "softgrip/model/simulate.hpp"  // Method
-#include "softgrip/model/types.hpp"
+#include "softgrip/core/types.hpp"
 
 namespace softgrip {
 

@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "softgrip/control/controller.hpp"
+#include "softgrip/core/controller_types.hpp"
 #include "softgrip/rt/spsc_ring.hpp"
 
 namespace softgrip::rt {

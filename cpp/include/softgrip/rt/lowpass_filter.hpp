@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "softgrip/model/types.hpp"
+#include "softgrip/core/types.hpp"
 
 namespace softgrip::rt {
 

@@ -3,7 +3,7 @@
 // supervisor calls reset(0) so that 0 bar is reached at once.
 #pragma once
 
-#include "softgrip/model/types.hpp"
+#include "softgrip/core/types.hpp"
 
 namespace softgrip::rt {
 
