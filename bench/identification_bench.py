@@ -11,7 +11,7 @@ import time
 import softgrip
 from softgrip import _core
 from softgrip.identification import equation_error, identify
-from softgrip.protocols import multisine, run_on_rig
+from softgrip.excitation import multisine, run_on_rig
 from softgrip.riglog import RigLog
 
 

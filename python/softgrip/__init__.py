@@ -7,7 +7,7 @@ conveniences: numpy in and out, named results, identification, experiments, plot
 Main entry points
 -----------------
 - :class:`Finger`, :func:`simulate`: the PCC model (thesis chapter 4) and open-loop runs.
-- :class:`VirtualRig`, :mod:`softgrip.protocols`, :class:`RigLog`: the simulated rig and its logs.
+- :class:`VirtualRig`, :mod:`softgrip.excitation`, :class:`RigLog`: the simulated rig and its logs.
 - :func:`identify`, :func:`validate`: parameters with standard errors from rig logs.
 - :mod:`softgrip.control`, :mod:`softgrip.references`: PID and adaptive-sliding controllers,
   references, :func:`simulate_closed_loop` (thesis chapter 5).
@@ -25,7 +25,7 @@ from .control import (
 )
 from .finger import Finger
 from .identification import IdentificationResult, identify, load_parameters, save_parameters
-from .protocols import Protocol, multisine, ramp, run_on_rig, validation_sine
+from .excitation import Protocol, multisine, ramp, run_on_rig, validation_sine
 from .riglog import RigLog, RigLogError
 from .simulate import Trajectory, simulate
 from .validation import ValidationResult, validate

@@ -167,7 +167,7 @@ def _rig_sim(args) -> int:
     from . import _core
     from .finger import Finger
     from .identification import load_parameters
-    from .protocols import make_protocol, run_on_rig
+    from .excitation import make_protocol, run_on_rig
 
     truth = load_parameters(args.truth)[0] if args.truth else Finger.thesis()
     config = None

@@ -764,7 +764,7 @@ def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
     Examples
     --------
     >>> import softgrip
-    >>> from softgrip.protocols import multisine, run_on_rig
+    >>> from softgrip.excitation import multisine, run_on_rig
     >>> rig = softgrip._core.VirtualRig(softgrip.Finger.thesis(), None, 1)
     >>> log = run_on_rig(rig, multisine(duration=10.0))
     >>> res = identify(log)

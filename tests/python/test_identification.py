@@ -11,7 +11,7 @@ import softgrip
 from softgrip import _core
 from softgrip.identification import (denoise_pressure, equation_error, identify,
                                      load_parameters, save_parameters, spectral_covariance)
-from softgrip.protocols import multisine, ramp, run_on_rig
+from softgrip.excitation import multisine, ramp, run_on_rig
 from softgrip.riglog import RigLog
 
 THESIS = softgrip.Finger.thesis()

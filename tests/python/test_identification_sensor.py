@@ -16,7 +16,7 @@ import independent_rig as ir
 import softgrip
 from softgrip import _core
 from softgrip.identification import identify
-from softgrip.protocols import multisine, run_on_rig
+from softgrip.excitation import multisine, run_on_rig
 from softgrip.riglog import RigLog
 from softgrip.sensor import SensorChain
 

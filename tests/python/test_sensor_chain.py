@@ -12,7 +12,7 @@ from scipy import signal
 
 import softgrip
 from softgrip import _core
-from softgrip.protocols import run_on_rig, validation_sine
+from softgrip.excitation import run_on_rig, validation_sine
 from softgrip.sensor import SensorChain
 
 DT = 1e-3

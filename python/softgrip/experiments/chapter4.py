@@ -22,7 +22,7 @@ from .. import _core
 from ..finger import THESIS_PARAMETERS, Finger
 from ..identification import IdentificationResult, identify, save_parameters
 from ..plotting import plot_identification, plot_pressures, plot_validation
-from ..protocols import multisine, ramp, run_on_rig, validation_sine
+from ..excitation import multisine, ramp, run_on_rig, validation_sine
 from ..validation import THESIS_VALIDATION_RMSE, validate
 from .report import ChapterReport
 
