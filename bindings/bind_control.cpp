@@ -295,7 +295,27 @@ class PythonControllerT final : public ControllerT<N> {
   SignalSet signals_;
 };
 
+// The controllers' default gains as Python values (a 1-entry vector as a number): defined once,
+// in the C++ gain structs (PidGains: Table 4.2; AdaptiveSlidingGains: Table 4.1, the thesis
+// preset, plus the force-adaptation gain).
+py::object gainValue(const VectorXd& v) {
+  if (v.size() == 1) return py::float_(v[0]);
+  return py::tuple(py::cast(std::vector<double>(v.data(), v.data() + v.size())));
+}
+py::dict defaultGains() {
+  const PidGains p;
+  const AdaptiveSlidingGains a;
+  py::dict pid, adaptive, out;
+  pid["kp"] = gainValue(p.kp), pid["ki"] = gainValue(p.ki), pid["kd"] = gainValue(p.kd);
+  adaptive["Kv"] = gainValue(a.Kv), adaptive["Kp"] = gainValue(a.Kp), adaptive["Ld"] = gainValue(a.Ld);
+  adaptive["Lambda"] = gainValue(a.Lambda), adaptive["force_gain"] = gainValue(a.force_gain);
+  out["pid"] = pid;
+  out["adaptive_thesis"] = adaptive;
+  return out;
+}
+
 void bindControllers(py::module_& m) {
+  m.def("default_gains", &defaultGains, "The C++ controllers' default gains: {'pid': Table 4.2, 'adaptive_thesis': Table 4.1 + force_gain}.");
   py::class_<ControllerHandle>(m, "Controller", R"doc(
 A bending-angle controller: step(dt, q, qd, ...) -> chamber pressure commands [bar].
 The same C++ object the rig loop runs; state is reset with reset(q).)doc")

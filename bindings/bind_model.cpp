@@ -151,6 +151,20 @@ void bindModel(py::module_& m) {
              return fastestRate(f.model, f.data, vectorArg(q, f.n(), "q"));
            }, py::arg("q"), "Fastest eigen-rate of the linearised finger [1/s] (stiffness of the ODE).");
 
+  m.def("thesis_parameters", [] {
+    // the one definition of the thesis finger (Table 3.2) is FingerModelT::thesis()
+    const FingerModelT<Dynamic> t = FingerModelT<Dynamic>::thesis();
+    auto list = [](const VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    py::dict d;
+    d["lengths"] = list(t.length);
+    d["masses"] = list(t.mass);
+    d["stiffness"] = list(t.stiffness);
+    d["damping"] = list(t.damping);
+    d["alpha"] = list(t.alpha);
+    d["gravity"] = std::vector<double>{t.gravity.x(), t.gravity.y()};
+    return d;
+  }, "The thesis finger (Table 3.2), SI units and bar, from the C++ definition.");
+
   m.def("simulate_open_loop",
         [](const FH& f, py::handle q0, py::handle dq0, py::handle pressure, py::object fext,
            double dt, int substeps, const std::string& method) {

@@ -36,14 +36,16 @@ __all__ = [
     "ADAPTIVE_PRESETS", "theta_std_from_parameters",
 ]
 
+_DEFAULTS = _core.default_gains()  # defined once, in the C++ gain structs
+
 #: Thesis Table 4.2. kd is per segment: kd1 (upper) and kd2 (lower), see docs/control.md.
-PID_GAINS = {"kp": 0.03, "ki": 1.2, "kd": (0.004, 0.0005)}
+PID_GAINS = _DEFAULTS["pid"]
 #: Thesis Table 4.1 (Kv, Kp, Ld, Lambda) plus the force-adaptation gain P^-1 the thesis omits:
 #: the "thesis" preset of :func:`AdaptiveSlidingController`.
-ADAPTIVE_GAINS = {"Kv": 0.002, "Kp": 0.015, "Ld": 0.001, "Lambda": 10.0, "force_gain": 3.0}
+ADAPTIVE_GAINS = _DEFAULTS["adaptive_thesis"]
 
 
-def PidController(finger, *, kp=0.03, ki=1.2, kd=(0.004, 0.0005), velocity_cutoff_hz=20.0,
+def PidController(finger, *, kp=PID_GAINS["kp"], ki=PID_GAINS["ki"], kd=PID_GAINS["kd"], velocity_cutoff_hz=20.0,
                   p_max=2.0, rate_limit=float("inf")) -> Controller:
     """Per-segment PID on the bending angle, torque -> pressure through alpha_hat.
 

@@ -9,14 +9,10 @@ import numpy as np
 from . import _core
 
 # Thesis Table 3.2: segment 1 (upper, at the base), segment 2 (lower, at the tip).
-THESIS_PARAMETERS: dict[str, Any] = {
-    "lengths": [0.067, 0.077],  # m
-    "masses": [0.020, 0.0251],  # kg
-    "stiffness": [0.068, 0.070],  # N m / rad
-    "damping": [0.0029, 0.0029],  # N m s / rad
-    "alpha": [0.076, 0.062],  # N m / bar
-    "gravity": [0.0, 9.81],  # m / s^2, base frame (fingers hang down: y is down)
-}
+#: The thesis finger (Table 3.2): lengths [m], masses [kg], stiffness [N m/rad], damping
+#: [N m s/rad], alpha [N m/bar], gravity [m/s^2] in the base frame (the fingers hang down: y
+#: is down). Defined once, in C++ (FingerModelT::thesis()).
+THESIS_PARAMETERS: dict[str, Any] = _core.thesis_parameters()
 
 _FIELDS = ("lengths", "masses", "stiffness", "damping", "alpha", "gravity")
 

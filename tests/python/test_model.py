@@ -198,3 +198,21 @@ def test_segment_frames_chain_segment_chords():
     np.testing.assert_allclose(frames[-1, :2], f.tip(q), atol=1e-16)
     # frame 2 is frame 1 moved by the chord of segment 1: L1 ((1 - cos q1)/q1, sin q1/q1)
     np.testing.assert_allclose(frames[1, :2], 0.067 * np.array([(1 - np.cos(0.8)) / 0.8, np.sin(0.8) / 0.8]), rtol=1e-14)
+
+
+def test_thesis_finger_is_table_3_2():
+    # The thesis's Table 3.2, written here from the thesis (segment 1 upper / segment 2
+    # lower): the one C++ definition that Finger.thesis() and THESIS_PARAMETERS read.
+    table = {"lengths": [0.067, 0.077], "masses": [0.020, 0.0251], "stiffness": [0.068, 0.07],
+             "damping": [0.0029, 0.0029], "alpha": [0.076, 0.062], "gravity": [0.0, 9.81]}
+    f = softgrip.Finger.thesis()
+    for key, value in table.items():
+        np.testing.assert_array_equal(THESIS[key], value, err_msg=key)
+        np.testing.assert_array_equal(np.asarray(getattr(f, key)), value, err_msg=key)
+
+
+def test_python_gain_constants_are_the_cpp_defaults():
+    from softgrip import control
+    # Table 4.2 and Table 4.1 (+ the force gain), as the docs print them
+    assert control.PID_GAINS == {"kp": 0.03, "ki": 1.2, "kd": (0.004, 0.0005)}
+    assert control.ADAPTIVE_GAINS == {"Kv": 0.002, "Kp": 0.015, "Ld": 0.001, "Lambda": 10.0, "force_gain": 3.0}
