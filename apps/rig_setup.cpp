@@ -60,6 +60,25 @@ std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r) {
   return std::make_unique<SinusoidReference2>(r.offset, r.amplitude, r.omega, r.phase);
 }
 
+ClosedLoopOptionsT<2> rigSignalPath(const io::SegmentCalibration (&seg)[2], CommandSupervisorT<2>& supervisor,
+                                    int command_delay) {
+  ClosedLoopOptionsT<2> path;
+  path.supervisor = &supervisor;
+  const io::SegmentCalibration s[2] = {seg[0], seg[1]};
+  path.sense = [s](MeasurementT<2>& m) {
+    for (int i = 0; i < 2; ++i) {
+      m.q[i] = s[i].flex.toUnits(s[i].flex.toCounts(m.q[i]));
+      m.p[i] = s[i].pressure.toUnits(s[i].pressure.toCounts(m.p[i]));
+    }
+    m.has_dq = false;
+  };
+  path.actuate = [s](Vec2& u) {
+    for (int i = 0; i < 2; ++i) u[i] = s[i].valve.toBar(s[i].valve.toCounts(u[i]));
+  };
+  path.command_delay = command_delay;
+  return path;
+}
+
 VirtualRigConfig virtualRigConfig(const RigConfig& c) {
   VirtualRigConfig v;
   v.sample_rate = c.loop.rate_hz;

@@ -7,6 +7,7 @@
 
 #include "params_file.hpp"
 #include "rig_config.hpp"
+#include "softgrip/control/closed_loop.hpp"
 #include "softgrip/control/reference.hpp"
 #include "softgrip/io/board_emulator.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
@@ -22,6 +23,11 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
 std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r);
 /// The virtual rig's settings from the config (thesis finger as truth, [virtual_rig] noise).
 VirtualRigConfig virtualRigConfig(const RigConfig& c);
+/// The rig's signal path for the closed-loop simulator (what --offline runs): readings
+/// through the calibration's ADC counts and back (no velocity: the rig has no such sensor),
+/// commands through `supervisor` and the valve's DAC counts, `command_delay` periods late.
+ClosedLoopOptionsT<2> rigSignalPath(const io::SegmentCalibration (&seg)[2], CommandSupervisorT<2>& supervisor,
+                                    int command_delay = 0);
 
 /// Adapts VirtualRig2 (plant layer) to the board emulator.
 class VirtualRigPlant : public io::BoardPlant {

@@ -53,20 +53,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerT<2>& ctrl, const Reference
                double duration, const std::string& log_path, int delay) {
   VirtualRig2 rig(FingerModelT<2>::thesis(), apps::virtualRigConfig(cfg));
   rt::Supervisor sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s);
-  const io::SegmentCalibration* seg = cfg.loop.segment;
-  ClosedLoopOptionsT<2> path;
-  path.supervisor = &sup;
-  path.sense = [seg](MeasurementT<2>& m) {
-    for (int i = 0; i < 2; ++i) {
-      m.q[i] = seg[i].flex.toUnits(seg[i].flex.toCounts(m.q[i]));
-      m.p[i] = seg[i].pressure.toUnits(seg[i].pressure.toCounts(m.p[i]));
-    }
-    m.has_dq = false;  // the rig has no velocity sensor
-  };
-  path.actuate = [seg](Vec2& u) {
-    for (int i = 0; i < 2; ++i) u[i] = seg[i].valve.toBar(seg[i].valve.toCounts(u[i]));
-  };
-  path.command_delay = delay;
+  const ClosedLoopOptionsT<2> path = apps::rigSignalPath(cfg.loop.segment, sup, delay);
   rt::LogWriter w(log_path, ctrl.signals().names());
   const ClosedLoopLog log = simulateClosedLoop<2>(rig, ctrl, ref, duration > 0 ? duration : 5.0, cfg.virtual_rig.q0, path);
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {

@@ -2,6 +2,7 @@
 // admission, calibration counts, supervisor and valve counts) and the closed-loop simulator
 // given the rig's signal path (what --offline runs) step the same controller, on the same
 // virtual rig and seed, with the same inputs and produce the same commands - to the last bit.
+// The simulator's signal path is apps::rigSignalPath, the one softgrip-rig --offline runs.
 // The board here is the virtual rig behind the protocol in-process, on a stepped host clock,
 // so the comparison is exact; a difference anywhere in the signal path (a reading not
 // quantised the same way, a slope limit on another dt, a reference at another time) shows.
@@ -10,6 +11,7 @@
 #include <atomic>
 #include <vector>
 
+#include "rig_setup.hpp"
 #include "softgrip/control/adaptive_gain_presets.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
 #include "softgrip/control/closed_loop.hpp"
@@ -150,18 +152,7 @@ TEST(OnePeriod, RigLoopAndSimulatorGiveTheSameCommandsToTheLastBit) {
   AdaptiveSlidingController2 ctrl_b(estimate, adaptiveGainsPreset<2>("normalised", estimate));
   Recorder rec_b(ctrl_b);
   rt::Supervisor sup(seg, cfg.rate_limit_bar_per_s);
-  ClosedLoopOptionsT<2> path;
-  path.supervisor = &sup;
-  path.sense = [&seg](MeasurementT<2>& m) {
-    for (int i = 0; i < 2; ++i) {
-      m.q[i] = seg[i].flex.toUnits(seg[i].flex.toCounts(m.q[i]));
-      m.p[i] = seg[i].pressure.toUnits(seg[i].pressure.toCounts(m.p[i]));
-    }
-    m.has_dq = false;
-  };
-  path.actuate = [&seg](Vec2& u) {
-    for (int i = 0; i < 2; ++i) u[i] = seg[i].valve.toBar(seg[i].valve.toCounts(u[i]));
-  };
+  const ClosedLoopOptionsT<2> path = apps::rigSignalPath(seg, sup);  // what --offline runs
   const ClosedLoopLog sim = simulateClosedLoop<2>(rig_b, rec_b, ref, kPeriods * 1e-3, Vec2::Zero(), path);
 
   ASSERT_GE(rec_a.rows.size(), static_cast<std::size_t>(kPeriods));
