@@ -215,7 +215,7 @@ class Scratch:
             return
         cmd = ["cmake", "-S", self.root, "-B", self.build, "-G", "Ninja",
                "-DCMAKE_BUILD_TYPE=Release", "-DSOFTGRIP_BUILD_TESTS=ON",
-               "-DSOFTGRIP_BUILD_PYTHON=ON", "-DSOFTGRIP_BUILD_APPS=OFF",
+               "-DSOFTGRIP_BUILD_PYTHON=ON", "-DSOFTGRIP_BUILD_APPS=ON",
                "-DSOFTGRIP_BUILD_BENCH=OFF", f"-DPython_EXECUTABLE={sys.executable}"]
         try:
             import pybind11
