@@ -60,7 +60,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerT<2>& ctrl, const Reference
     rt::LogRow row;
     row.t = log.t[k];
     for (int i = 0; i < 2; ++i)
-      row.p_cmd[i] = log.p_cmd(k, i), row.p[i] = log.p_meas(k, i), row.q[i] = log.q_meas(k, i), row.qd[i] = log.q_ref(k, i);
+      row.p_cmd[i] = log.p_cmd(k, i), row.p[i] = log.p_meas(k, i), row.q[i] = log.q_meas(k, i), row.qd[i] = log.reference(k, i);  // q_ref_1..n come first
     row.seq = static_cast<std::uint16_t>(k);
     for (Eigen::Index j = 0; j < log.signals.cols() && j < rt::kMaxLogSignals; ++j) row.signal[j] = log.signals(k, j);
     while (!w.push(row)) {

@@ -55,7 +55,7 @@ double closedLoopMilliseconds(Rig& rig, ControllerT<2>& c, const ReferenceGenera
     const ClosedLoopLog log = simulateClosedLoop<2>(rig, c, ref, 20.0, Vec2(0.0, 0.0));
     const auto t1 = Clock::now();
     ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-    if (rmse) *rmse = std::sqrt((log.q - log.q_ref).bottomRows(15000).col(0).squaredNorm() / 15000);
+    if (rmse) *rmse = std::sqrt((log.q - log.jointReference()).bottomRows(15000).col(0).squaredNorm() / 15000);
   }
   return medianOf(ms);
 }

@@ -103,9 +103,20 @@ py::dict logDict(ClosedLoopLog&& log) {
   d["p"] = std::move(log.p_meas);
   d["p_cmd"] = std::move(log.p_cmd);
   d["p_chamber"] = std::move(log.p_chamber);
-  d["qd"] = std::move(log.q_ref);
-  d["dqd"] = std::move(log.dq_ref);
-  d["ddqd"] = std::move(log.ddq_ref);
+  const Eigen::Index n = log.q.cols();
+  if (!log.reference_names.empty() && log.reference_names[0] == "q_ref_1") {  // joint space
+    d["qd"] = MatrixXd(log.reference.leftCols(n));
+    d["dqd"] = MatrixXd(log.reference.middleCols(n, n));
+    d["ddqd"] = MatrixXd(log.reference.rightCols(n));
+  } else {  // a fingertip run: x_d, dx_d, ddx_d (K x 2 each)
+    d["xd"] = MatrixXd(log.reference.leftCols(2));
+    d["dxd"] = MatrixXd(log.reference.middleCols(2, 2));
+    d["ddxd"] = MatrixXd(log.reference.rightCols(2));
+  }
+  d["reference_names"] = log.reference_names;
+  d["reference"] = std::move(log.reference);
+  d["measurement_names"] = log.measurement_names;
+  d["measurement"] = std::move(log.measurement);
   d["tip"] = std::move(log.tip);
   d["f_tip"] = std::move(log.tip_force);
   d["fault"] = std::move(log.fault);

@@ -2,6 +2,8 @@
 #pragma once
 #include "softgrip/control/adaptive_gain_presets.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
+#include "softgrip/control/cartesian_adaptive_controller.hpp"
+#include "softgrip/control/cartesian_fl_controller.hpp"
 #include "softgrip/control/closed_loop.hpp"
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/controller_factory.hpp"
@@ -10,4 +12,7 @@
 #include "softgrip/control/pid_controller.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
 #include "softgrip/control/reference.hpp"
+#include "softgrip/control/rig_concept.hpp"
+#include "softgrip/control/tip_estimator.hpp"
+#include "softgrip/control/tip_reference.hpp"
 #include "softgrip/control/velocity_filter.hpp"

@@ -59,6 +59,27 @@ void VirtualRigConfig::validate() const {
   }
   requireNonNegative("pressure_noise", pressure_noise);
   requireNonNegative("base_compliance", base_compliance);
+  requireNonNegative("junction_compliance", junction_compliance);
+  if (load_cell.enabled) {
+    if (!load_cell.point.allFinite()) bad("load_cell.point", "must be finite");
+    if (!(load_cell.normal.allFinite() && load_cell.normal.norm() > 1e-12))
+      bad("load_cell.normal", "must be a finite non-zero vector");
+    requirePositive("load_cell.stiffness", load_cell.stiffness);
+    requireNonNegative("load_cell.damping", load_cell.damping);
+    requireNonNegative("load_cell.noise", load_cell.noise);
+  }
+  if (camera.enabled) {
+    requirePositive("camera.rate", camera.rate);
+    if (camera.rate > sample_rate) bad("camera.rate", "must not exceed sample_rate");
+    requireNonNegative("camera.latency", camera.latency);
+    if (camera.latency > kMaxCameraLatency) bad("camera.latency", "exceeds the longest modelled latency 1 s");
+    requireNonNegative("camera.noise", camera.noise);
+    if (!(camera.drop_probability >= 0.0 && camera.drop_probability < 1.0))
+      bad("camera.drop_probability", "must be in [0, 1)");
+    if (std::isnan(camera.dropout_start) || std::isnan(camera.dropout_end) ||
+        camera.dropout_end < camera.dropout_start)
+      bad("camera.dropout_start/end", "must satisfy dropout_start <= dropout_end");
+  }
   if (substeps < 0) bad("substeps", "must be >= 0 (0 = automatic)");
   if (obstacle.enabled) {
     if (!obstacle.point.allFinite()) bad("obstacle.point", "must be finite");
@@ -103,11 +124,18 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
   meas_.q.setZero(n);
   meas_.p.setZero(n);
   for (int i = 0; i < n; ++i) tau_[i] = cfg_.timeConstant(i);
-  if (cfg_.obstacle.enabled) normal_ = cfg_.obstacle.normal.normalized();
+  if (cfg_.junction_compliance > 0.0 && n < 2)
+    throw InvalidRigConfig("VirtualRigConfig: junction_compliance needs at least 2 segments");
+  const ObstacleConfig& ob = cfg_.obstacle;
+  if (ob.enabled) obstacle_ = Face{true, ob.point, ob.normal.normalized(), ob.stiffness, ob.damping};
+  const LoadCellConfig& lc = cfg_.load_cell;
+  if (lc.enabled) cell_ = Face{true, lc.point, lc.normal.normalized(), lc.stiffness, lc.damping};
+  if (cfg_.camera.enabled)
+    camera_queue_.resize(static_cast<std::size_t>(std::ceil(cfg_.camera.latency * cfg_.camera.rate)) + 2);
   substeps_ = cfg_.substeps;
   if (substeps_ == 0) {
-    const double k = cfg_.obstacle.enabled ? cfg_.obstacle.stiffness : 0.0;
-    const double c = cfg_.obstacle.enabled ? cfg_.obstacle.damping : 0.0;
+    const double k = obstacle_.stiffness + cell_.stiffness;
+    const double c = obstacle_.damping + cell_.damping;
     substeps_ = cfg_.integrator == Method::Rk4
                     ? rk4Substeps(truth_, Vec<N>::Zero(n).eval(), cfg_.period(), k, c)
                     : std::max(1, static_cast<int>(std::ceil(cfg_.period() / kRos2MaxStep - 1e-9)));
@@ -126,14 +154,25 @@ void VirtualRigT<N>::reset(const Vec<N>& q0) {
   for (Eigen::Index j = 0; j < flex_state_.rows(); ++j) flex_state_.row(j) = q0.transpose();
   for (Eigen::Index j = 0; j < delay_line_.rows(); ++j) delay_line_.row(j) = q0.transpose();
   t_ = 0.0;
-  beta_ = 0.0;
+  beta_ = beta1_ = 0.0;
   f_tip_.setZero();
+  f_cell_ = cell_reading_ = 0.0;
   step_count_ = 0;
+  meas_.tip = TipSample{};
+  camera_head_ = camera_count_ = 0;
+  camera_frame_ = 0;
   const std::uint64_t a = splitmix64(cfg_.seed), b = splitmix64(a);
   std::seed_seq seq{static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(a >> 32),
                     static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(b >> 32)};
   rng_.seed(seq);
   gauss_.reset();
+  // The camera's own generator (a different stream of the same seed): turning the camera on
+  // leaves the flex and pressure noise of a seed unchanged.
+  const std::uint64_t c = splitmix64(b ^ 0x63616d657261ULL);  // "camera"
+  std::seed_seq cseq{static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(c >> 32)};
+  camera_rng_.seed(cseq);
+  uniform_.reset();
+  camera_gauss_.reset();
   sample();
 }
 
@@ -171,56 +210,77 @@ Vec2 VirtualRigT<N>::externalForce(double t) const {
 }
 
 template <int N>
-bool VirtualRigT<N>::inContact(const Mat2& R) const {
+Vec2 VirtualRigT<N>::junction() const {
+  return truth_.n() >= 2 ? Vec2(data_.base.col(1)) : Vec2::Zero();
+}
+
+// Base deflection turns the whole finger about the origin; the junction deflection turns
+// segment 2 onwards about the end of segment 1: w = R(b0) (e1 + R(b1) (tip - e1)).
+template <int N>
+Vec2 VirtualRigT<N>::deflect(const Vec2& tip_pcc, const Vec2& e1) const {
+  return rotation(beta_) * (e1 + rotation(beta1_) * (tip_pcc - e1));
+}
+
+// Quasi-static compliance (chapter 6): beta_j = c_j * (moment of the tip force about joint j),
+// the moment taken on the deflected geometry at the end of the sub-step; beta therefore lags
+// the force by one sub-step (0.5 ms), and needs no state of its own.
+template <int N>
+void VirtualRigT<N>::updateDeflection() {
+  if (cfg_.base_compliance <= 0.0 && cfg_.junction_compliance <= 0.0) return;
   computeKinematics(truth_, data_, x_.q);
-  return -normal_.dot(R * data_.tip - cfg_.obstacle.point) > 0.0;
+  const Vec2 e1 = junction();
+  const Vec2 tw = deflect(data_.tip, e1);
+  auto moment = [&](const Vec2& r) { return r.y() * f_tip_.x() - r.x() * f_tip_.y(); };
+  const double m0 = moment(tw), m1 = moment(tw - rotation(beta_) * e1);
+  beta_ = cfg_.base_compliance * m0;
+  beta1_ = cfg_.junction_compliance * m1;
 }
 
 template <int N>
 void VirtualRigT<N>::advance() {
   const double T = cfg_.period();
   const double h = T / substeps_;
-  const ObstacleConfig& ob = cfg_.obstacle;
+  const bool junction_on = cfg_.junction_compliance > 0.0;
   for (int s = 0; s < substeps_; ++s) {
     const double ts = t_ + s * h;
     p_mid_ = p_;
     updatePressure(h);
     p_mid_ = 0.5 * (p_mid_ + p_);  // mean chamber pressure over the sub-step (2nd order)
     const Vec2 f_ext = externalForce(ts);
-    const Mat2 R = rotation(beta_);  // finger turned by beta about its base
-    // Force on the tip in the PCC (undeflected) frame, seen at every RK4 stage.
+    // The deflections of the sub-step's start, held over it. The tip's frame is turned by
+    // b0 + b1; the force's generalised torques use the PCC Jacobian in that frame, which for
+    // segment 1's share is off by the junction angle b1 (an O(b1) approximation: b1 is a few
+    // hundredths of a rad at the chapter-6 loads; docs/virtual_rig.md).
+    if (junction_on) computeKinematics(truth_, data_, x_.q);
+    const Vec2 e1 = junction_on ? junction() : Vec2::Zero();
+    const Mat2 Rt = rotation(beta_ + beta1_);
     auto force = [&](const Vec2& tip, const Vec2& v) -> Vec2 {
-      Vec2 f = f_ext;
-      if (ob.enabled) {
-        const Vec2 tw = R * tip, vw = R * v;
-        const double depth = -normal_.dot(tw - ob.point);
-        if (depth > 0.0) f += normal_ * std::max(0.0, ob.stiffness * depth - ob.damping * normal_.dot(vw));
-      }
-      f_tip_ = f;
-      return R.transpose() * f;
+      const Vec2 tw = deflect(tip, e1), vw = Rt * v;
+      const double fo = obstacle_.force(tw, vw), fc = cell_.force(tw, vw);
+      f_cell_ = fc;
+      f_tip_ = f_ext + fo * obstacle_.normal + fc * cell_.normal;
+      return Rt.transpose() * f_tip_;
     };
     if (cfg_.integrator == Method::Rk4) {
       rk4_.stepWithForce(truth_, data_, x_, p_mid_, force, h);
     } else {
-      // While in contact the wall's stiffness k n n^T and damping c n n^T (turned into the
+      // While in contact the faces' stiffness k n n^T and damping c n n^T (turned into the
       // PCC frame) enter ROS2's W matrix: the stiff contact then stays stable at 1 ms steps.
       Mat2 k_tip = Mat2::Zero(), c_tip = Mat2::Zero();
-      if (ob.enabled && inContact(R)) {
-        const Vec2 n_pcc = R.transpose() * normal_;
-        const Mat2 nn = n_pcc * n_pcc.transpose();
-        k_tip = ob.stiffness * nn;
-        c_tip = ob.damping * nn;
+      if (obstacle_.enabled || cell_.enabled) {
+        computeKinematics(truth_, data_, x_.q);
+        const Vec2 tw = deflect(data_.tip, e1);
+        for (const Face* f : {&obstacle_, &cell_}) {
+          if (!f->enabled || f->depth(tw) <= 0.0) continue;
+          const Vec2 n_pcc = Rt.transpose() * f->normal;
+          const Mat2 nn = n_pcc * n_pcc.transpose();
+          k_tip += f->stiffness * nn;
+          c_tip += f->damping * nn;
+        }
       }
       ros2_.stepWithForce(truth_, data_, x_, p_mid_, force, h, k_tip, c_tip);
     }
-    if (cfg_.base_compliance > 0.0) {
-      // Quasi-static rotational compliance at the base (chapter 6): beta follows the moment
-      // of the tip force about the base, lagged by one sub-step (no extra state).
-      computeKinematics(truth_, data_, x_.q);
-      const Vec2 tw = rotation(beta_) * data_.tip;
-      const double moment = tw.y() * f_tip_.x() - tw.x() * f_tip_.y();
-      beta_ = cfg_.base_compliance * moment;
-    }
+    updateDeflection();
   }
   ++step_count_;
   // k / rate, not k * (1 / rate): no drift from summing periods, and the correctly rounded
@@ -259,12 +319,46 @@ void VirtualRigT<N>::sample() {
     const double pm = p_[i] + cfg_.pressure_noise * gauss_(rng_);
     meas_.p[i] = has_p_override_[i] ? p_override_[i] : pm;
   }
+  if (cell_.enabled) cell_reading_ = f_cell_ + cfg_.load_cell.noise * gauss_(rng_);
+  if (cfg_.camera.enabled) sampleCamera();
+}
+
+// Frame j is due at j / rate and captured at the first sample at or after that; it reaches
+// the measurement `latency` after its capture. Frames leave the queue in capture order, so
+// the measurement always holds the newest released frame.
+template <int N>
+void VirtualRigT<N>::sampleCamera() {
+  const CameraConfig& cam = cfg_.camera;
+  const std::size_t cap = camera_queue_.size();
+  constexpr double eps = 1e-9;  // [s]: frame times and sample times are both exact quotients
+  while (double(camera_frame_) / cam.rate <= t_ + eps && camera_count_ < cap) {
+    TipSample f;
+    f.t = t_;
+    f.seq = camera_frame_++;
+    const bool lost = (t_ >= cam.dropout_start && t_ < cam.dropout_end) ||
+                      (cam.drop_probability > 0.0 && uniform_(camera_rng_) < cam.drop_probability);
+    f.valid = !lost;
+    if (lost) {
+      f.x = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      f.x = tip();
+      f.x.x() += cam.noise * camera_gauss_(camera_rng_);
+      f.x.y() += cam.noise * camera_gauss_(camera_rng_);
+    }
+    camera_queue_[(camera_head_ + camera_count_) % cap] = f;
+    ++camera_count_;
+  }
+  while (camera_count_ > 0 && camera_queue_[camera_head_].t + cam.latency <= t_ + eps) {
+    meas_.tip = camera_queue_[camera_head_];
+    camera_head_ = (camera_head_ + 1) % cap;
+    --camera_count_;
+  }
 }
 
 template <int N>
 Vec2 VirtualRigT<N>::tip() const {
   computeKinematics(truth_, data_, x_.q);
-  return rotation(beta_) * data_.tip;
+  return deflect(data_.tip, junction());
 }
 
 template <int N>

@@ -54,8 +54,8 @@ Eigen::VectorXd lyapunov411(const ClosedLoopLog& log, const FingerModel2& truth,
   Eigen::VectorXd V(log.t.size());
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
     const Vec2 q = log.q.row(k).transpose(), dq = log.dq.row(k).transpose();
-    const Vec2 eq = q - log.q_ref.row(k).transpose();
-    const Vec2 s = dq - log.dq_ref.row(k).transpose() + Lambda * eq;
+    const Vec2 eq = q - log.jointReference(0).row(k).transpose();
+    const Vec2 s = dq - log.jointReference(1).row(k).transpose() + Lambda * eq;
     computeDynamics(truth, d, q, dq);
     double v = 0.5 * s.dot(d.M * s) + 0.5 * (Kp + Lambda * Kv) * eq.squaredNorm();
     for (int i = 0; i < 2; ++i) {
@@ -77,7 +77,7 @@ Eigen::VectorXd lyapunov411(const ClosedLoopLog& log, const FingerModel2& truth,
 Eigen::VectorXd trackingError(const ClosedLoopLog& log, int seg, double t0, double t1) {
   std::vector<double> e;
   for (Eigen::Index k = 0; k < log.t.size(); ++k)
-    if (log.t[k] >= t0 && log.t[k] < t1) e.push_back(log.q(k, seg) - log.q_ref(k, seg));
+    if (log.t[k] >= t0 && log.t[k] < t1) e.push_back(log.q(k, seg) - log.reference(k, seg));
   return Eigen::Map<Eigen::VectorXd>(e.data(), Eigen::Index(e.size()));
 }
 

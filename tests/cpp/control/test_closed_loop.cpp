@@ -32,7 +32,7 @@ TEST(ClosedLoop, PidTracksTheThesisPidReferenceOnTheExactModel) {
   SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(3.0, 3.0), Vec2(0.0, 1.57));
   const auto log = simulateClosedLoop<2>(rig, c, ref, 8.0, Vec2(0.0, 0.0));
   EXPECT_TRUE(log.q.allFinite());
-  const Eigen::MatrixXd e = (log.q - log.q_ref).bottomRows(4000);
+  const Eigen::MatrixXd e = (log.q - log.jointReference()).bottomRows(4000);
   EXPECT_LT(softgrip::test::rms(e.col(0)), 0.1);
   EXPECT_LT(softgrip::test::rms(e.col(1)), 0.1);
   EXPECT_EQ(log.signal_names.size(), std::size_t(log.signals.cols()));

@@ -23,20 +23,20 @@ class CommandSupervisorT {
 };
 
 /// The reference trajectory as the loop sees it: fills r for time t [s]. Must not allocate.
-template <int N>
-using ReferenceFnT = std::function<void(double t, ReferenceT<N>& r)>;
+template <int N, class Reference = JointReferenceT<N>>
+using ReferenceFnT = std::function<void(double t, Reference& r)>;
 
-template <int N>
+/// One period of a controller of either reference space (JointReferenceT or TipReference).
+template <int N, class Reference = JointReferenceT<N>>
 class ControlPeriodT {
  public:
+  using Controller = ControllerForT<N, Reference>;
   /// `supervisor` may be null (the command is then the controller's output); it and the
   /// controller must outlive the period object.
-  ControlPeriodT(ControllerT<N>& controller, ReferenceFnT<N> reference, CommandSupervisorT<N>* supervisor)
+  ControlPeriodT(Controller& controller, ReferenceFnT<N, Reference> reference, CommandSupervisorT<N>* supervisor)
       : controller_(controller), reference_(std::move(reference)), supervisor_(supervisor) {
     const int n = controller.n();
-    r_.q = Vec<N>::Zero(n);
-    r_.dq = Vec<N>::Zero(n);
-    r_.ddq = Vec<N>::Zero(n);
+    r_ = ReferenceTraits<Reference>::zero(n);
     u_ctrl_ = Vec<N>::Zero(n);
     u_ = Vec<N>::Zero(n);
   }
@@ -65,14 +65,14 @@ class ControlPeriodT {
 
   const Vec<N>& command() const { return u_; }               ///< to the valves [bar]
   const Vec<N>& controllerOutput() const { return u_ctrl_; }  ///< before the supervisor [bar]
-  const ReferenceT<N>& reference() const { return r_; }      ///< of the last fresh period
-  const ControllerT<N>& controller() const { return controller_; }
+  const Reference& reference() const { return r_; }         ///< of the last fresh period
+  const Controller& controller() const { return controller_; }
 
  private:
-  ControllerT<N>& controller_;
-  ReferenceFnT<N> reference_;
+  Controller& controller_;
+  ReferenceFnT<N, Reference> reference_;
   CommandSupervisorT<N>* supervisor_;
-  ReferenceT<N> r_;
+  Reference r_;
   Vec<N> u_ctrl_, u_;
 };
 

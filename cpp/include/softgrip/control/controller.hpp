@@ -1,6 +1,13 @@
 // The one controller interface of softgrip (libfranka style: the loop owns time, the
 // controller maps a measurement and a reference to a command). The same object runs in
 // simulation (closed-loop simulator) and on the rig (softgrip-rig's RigLoop).
+//
+// A controller is typed by the space of its reference (libfranka's typed control spaces):
+// ControllerT<N> follows bending angles (JointReferenceT), TipControllerT<N> the fingertip
+// (TipReference). The two step() signatures differ, so a tip reference handed to a joint
+// controller does not compile (tests/cpp/control/typed_reference_check.cmake shows it).
+// Each declares which measurement signals it reads (ros2_control's declared interfaces);
+// the loops check at start that the rig provides them.
 #pragma once
 
 #include <string>
@@ -10,16 +17,13 @@
 
 namespace softgrip {
 
-/// Interface of every bending-angle controller. step() must not allocate.
+/// What every controller has, whatever its reference space. Nothing here allocates per step.
 template <int N>
-class ControllerT {
+class ControllerBaseT {
  public:
-  virtual ~ControllerT() = default;
+  virtual ~ControllerBaseT() = default;
   /// Forget all internal state (integrators, estimates) and start from this measurement.
   virtual void reset(const MeasurementT<N>& m) = 0;
-  /// One control period: returns chamber pressure commands [bar], in [0, p_max].
-  /// dt [s] is the time since the previous call (the nominal period on the first call).
-  virtual const Vec<N>& step(double dt, const MeasurementT<N>& m, const ReferenceT<N>& r) = 0;
   /// Fault raised by the last step (non-finite input -> zero pressure and a fault).
   virtual ControllerFault fault() const = 0;
   virtual std::string name() const = 0;
@@ -27,6 +31,25 @@ class ControllerT {
   virtual const SignalSet& signals() const = 0;
   /// Number of segments the controller was built for.
   virtual int n() const = 0;
+  /// The measurement signals step() reads (SignalMask bits). Default: angles only.
+  virtual unsigned reads() const { return kSignalAngles; }
 };
+
+/// A controller whose reference is of type `Reference`. step() must not allocate.
+template <int N, class Reference>
+class ControllerForT : public ControllerBaseT<N> {
+ public:
+  using ReferenceType = Reference;
+  /// One control period: returns chamber pressure commands [bar], in [0, p_max].
+  /// dt [s] is the time since the previous call (the nominal period on the first call).
+  virtual const Vec<N>& step(double dt, const MeasurementT<N>& m, const Reference& r) = 0;
+};
+
+/// Bending-angle (joint-space) controller: PID, adaptive-sliding.
+template <int N>
+using ControllerT = ControllerForT<N, JointReferenceT<N>>;
+/// Fingertip (task-space) controller: Cartesian adaptive Jacobian, feedback linearisation.
+template <int N>
+using TipControllerT = ControllerForT<N, TipReference>;
 
 }  // namespace softgrip

@@ -1,5 +1,6 @@
 // IdealRig: the exact model as a perfect plant, for testing controllers against their own
-// theory (no noise, no pneumatic lag, no quantisation; the measurement includes the true dq).
+// theory (no noise, no pneumatic lag, no quantisation; the measurement includes the true dq
+// and a valid, current tip sample every period: a perfect camera).
 // It has the shape of the virtual rig (reset / setCommand / advance / measurement) so the
 // closed-loop simulator runs on either. Chamber pressure = command, clipped to [0, p_max];
 // an optional constant tip force [N] in the base frame acts throughout. The plant is
@@ -67,6 +68,8 @@ class IdealRigT {
   }
 
   const MeasurementT<N>& measurement() const { return m_; }
+  /// Everything: angles, pressures, rates and the tip.
+  unsigned provides() const { return kSignalAngles | kSignalPressures | kSignalRates | kSignalTip; }
   double time() const { return t_; }
   const Vec<N>& q() const { return x_.q; }
   const Vec<N>& dq() const { return x_.dq; }
@@ -86,6 +89,10 @@ class IdealRigT {
     m_.has_dq = true;
     computeKinematics(truth_, data_, x_.q);
     tip_ = data_.tip;
+    m_.tip.t = t_;
+    m_.tip.x = tip_;
+    m_.tip.valid = true;
+    m_.tip.seq = static_cast<std::uint32_t>(k_);
   }
 
   FingerModelT<N> truth_;

@@ -75,6 +75,10 @@ class PressureAllocationT {
     return p_;
   }
 
+  /// New gains alpha_hat [N m/bar] (an adaptive controller's estimate; the caller keeps them
+  /// > 0, e.g. by projection). Same size as before: no allocation.
+  void setAlpha(const Vec<N>& alpha_hat) { alpha_ = alpha_hat; }
+
   /// All-zero command (venting), clears the saturation flags; a rate-limited command ramps
   /// up from 0 again, as the supervisor's does after a vent.
   const Vec<N>& zero() {

@@ -1,15 +1,57 @@
 // The types every layer shares about control (they sit at the bottom, in core, so that the
 // plant can produce a measurement without knowing any controller): what a controller sees
-// (MeasurementT), what it is asked (ReferenceT), why it commanded zero (ControllerFault), and
-// the named values it exposes for logging (SignalSet).
+// (MeasurementT, with an optional TipSample), what it is asked (a JointReferenceT in joint
+// space or a TipReference in task space: two types, so that one cannot be passed for the
+// other), what a rig provides and a controller reads (SignalMask), why it commanded zero
+// (ControllerFault), and the named values it exposes for logging (SignalSet).
 #pragma once
 
+#include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "softgrip/core/types.hpp"
 
 namespace softgrip {
+
+/// One fingertip position from a tip source (a camera and tracker): where the tip was at
+/// capture time t, in the finger base frame. A camera runs at tens of Hz and late, so t is
+/// older than the measurement's own t; a frame in which the marker was lost is invalid, and
+/// its x must not be used (it is never a stale position passed off as new).
+struct TipSample {
+  double t = 0.0;             ///< capture time on the measurement's clock [s]
+  Vec2 x = Vec2::Zero();      ///< tip [m], finger base frame
+  bool valid = false;         ///< false: no tip yet, or the tracker lost the marker
+  std::uint32_t seq = 0;      ///< sample number from the source (a new sample has a new seq)
+};
+
+/// What a rig provides in its measurement and what a controller reads from it, as bits.
+/// The loop refuses to start a controller that reads something the rig does not provide.
+enum SignalMask : unsigned {
+  kSignalAngles = 1u,     ///< q: flex angles
+  kSignalPressures = 2u,  ///< p: chamber pressures
+  kSignalRates = 4u,      ///< dq: bending rates (an observer or a perfect simulation)
+  kSignalTip = 8u,        ///< tip: camera fingertip samples
+};
+
+/// "angles, tip" for a mask (for error messages).
+inline std::string signalNames(unsigned mask) {
+  std::string out;
+  const char* names[] = {"angles", "pressures", "rates", "tip"};
+  for (unsigned b = 0; b < 4; ++b)
+    if (mask & (1u << b)) out += (out.empty() ? "" : ", ") + std::string(names[b]);
+  return out.empty() ? "nothing" : out;
+}
+
+/// @throw std::invalid_argument naming what `reads` needs and `provides` lacks.
+inline void requireSignals(unsigned provides, unsigned reads, const std::string& controller) {
+  const unsigned missing = reads & ~provides;
+  if (missing != 0)
+    throw std::invalid_argument("controller " + controller + " reads " + signalNames(reads) +
+                                ", but the rig provides only " + signalNames(provides) +
+                                " (missing: " + signalNames(missing) + ")");
+}
 
 /// What the controller sees each period: the rig's sensor readings after calibration.
 template <int N>
@@ -22,12 +64,68 @@ struct MeasurementT {
   /// differentiate q themselves through their velocity filter.
   Vec<N> dq;
   bool has_dq = false;
+  /// The latest fingertip sample of the rig's tip source (invalid when it has none).
+  TipSample tip;
 };
 
-/// Desired bending angles and their first two time derivatives.
+/// Joint-space reference: desired bending angles and their first two time derivatives.
 template <int N>
-struct ReferenceT {
+struct JointReferenceT {
   Vec<N> q, dq, ddq;  ///< [rad], [rad/s], [rad/s^2]
+};
+/// The bending-angle controllers' reference (the joint-space one).
+template <int N>
+using ReferenceT = JointReferenceT<N>;
+
+/// Task-space reference: desired fingertip position in the finger base frame and its first
+/// two time derivatives. Not convertible to or from a JointReferenceT.
+struct TipReference {
+  Vec2 x = Vec2::Zero();    ///< [m]
+  Vec2 dx = Vec2::Zero();   ///< [m/s]
+  Vec2 ddx = Vec2::Zero();  ///< [m/s^2]
+};
+
+/// How the loop sizes, checks and logs a reference type (one specialisation per type).
+template <class Reference>
+struct ReferenceTraits;
+
+template <int N>
+struct ReferenceTraits<JointReferenceT<N>> {
+  static JointReferenceT<N> zero(int n) { return {Vec<N>::Zero(n), Vec<N>::Zero(n), Vec<N>::Zero(n)}; }
+  static bool finite(const JointReferenceT<N>& r) {
+    return r.q.allFinite() && r.dq.allFinite() && r.ddq.allFinite();
+  }
+  static std::vector<std::string> names(int n) {
+    std::vector<std::string> out;
+    for (const char* base : {"q_ref_", "dq_ref_", "ddq_ref_"})
+      for (int i = 1; i <= n; ++i) out.push_back(base + std::to_string(i));
+    return out;
+  }
+  /// Write the reference into `row` (3n values, in the order of names()).
+  template <class Row>
+  static void write(const JointReferenceT<N>& r, Row&& row) {
+    const Eigen::Index n = r.q.size();
+    row.segment(0, n) = r.q.transpose();
+    row.segment(n, n) = r.dq.transpose();
+    row.segment(2 * n, n) = r.ddq.transpose();
+  }
+};
+
+template <>
+struct ReferenceTraits<TipReference> {
+  static TipReference zero(int) { return {}; }
+  static bool finite(const TipReference& r) {
+    return r.x.allFinite() && r.dx.allFinite() && r.ddx.allFinite();
+  }
+  static std::vector<std::string> names(int) {
+    return {"x_ref", "y_ref", "dx_ref", "dy_ref", "ddx_ref", "ddy_ref"};
+  }
+  template <class Row>
+  static void write(const TipReference& r, Row&& row) {
+    row.segment(0, 2) = r.x.transpose();
+    row.segment(2, 2) = r.dx.transpose();
+    row.segment(4, 2) = r.ddx.transpose();
+  }
 };
 
 /// Why a controller commanded what it did; the supervisor vents on anything but Ok.
@@ -36,7 +134,7 @@ struct ReferenceT {
 enum class ControllerFault {
   Ok = 0,
   NonFiniteMeasurement,  ///< NaN/inf in m.t, m.q, m.p (or m.dq when has_dq)
-  NonFiniteReference,    ///< NaN/inf in r.q, r.dq or r.ddq
+  NonFiniteReference,    ///< NaN/inf in the reference (r.q, r.dq, r.ddq or r.x, r.dx, r.ddx)
   InvalidTimeStep,       ///< dt not finite or <= 0
 };
 

@@ -35,6 +35,18 @@ void computeKinematicsDerivatives(const FingerModelT<N>& model, FingerDataT<N>& 
 template <int N>
 Mat2N<N> kinematicRegressor(const Vec<N>& q);
 
+/// Y_k(q) * L without forming Y_k: the PCC tip [m] for bending angles q and lengths L (no
+/// allocation, for any N).
+template <int N>
+Vec2 tipFromLengths(const Vec<N>& q, const Vec<N>& L);
+
+/// Velocity regressor Y_J(q, dq), 2 x n: d(tip)/dt = J(q, L) dq = Y_J(q, dq) * L, linear in
+/// the lengths (the adaptive Jacobian law of chapter 6 adapts L through it). Column j is
+/// d/dt of Y_k's column j: dphi_j E y_j + dq_j R(phi_j) (cosc', sinc')(q_j). Writes into Y
+/// (sized 2 x n by the caller: no allocation).
+template <int N>
+void velocityRegressor(const Vec<N>& q, const Vec<N>& dq, Mat2N<N>& Y);
+
 /// Point at arc length fraction u in [0, 1] of segment i (0-based) after computeKinematics.
 template <int N>
 Vec2 centreLinePoint(const FingerModelT<N>& model, const FingerDataT<N>& data,

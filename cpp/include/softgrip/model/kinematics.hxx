@@ -99,6 +99,31 @@ Mat2N<N> kinematicRegressor(const Vec<N>& q) {
 }
 
 template <int N>
+Vec2 tipFromLengths(const Vec<N>& q, const Vec<N>& L) {
+  Vec2 x = Vec2::Zero();
+  double phi = 0.0;
+  for (Eigen::Index j = 0; j < q.size(); ++j) {
+    const PccFunctions f = pccFunctions(q[j]);
+    x += L[j] * (rotation(phi) * Vec2(f.cosc.v, f.sinc.v));
+    phi += q[j];
+  }
+  return x;
+}
+
+template <int N>
+void velocityRegressor(const Vec<N>& q, const Vec<N>& dq, Mat2N<N>& Y) {
+  const int n = static_cast<int>(q.size());
+  double phi = 0.0, dphi = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const PccFunctions f = pccFunctions(q[j]);
+    const Mat2 R = rotation(phi);
+    Y.col(j) = dphi * detail::perp(R * Vec2(f.cosc.v, f.sinc.v)) + dq[j] * (R * Vec2(f.cosc.d1, f.sinc.d1));
+    phi += q[j];
+    dphi += dq[j];
+  }
+}
+
+template <int N>
 Vec2 centreLinePoint(const FingerModelT<N>& model, const FingerDataT<N>& data, const Vec<N>& q,
                      int segment, double u) {
   const double qu = q[segment] * u;

@@ -3,17 +3,22 @@
 // Each sample period (1/sample_rate) the rig
 //   1. moves every chamber pressure towards its held valve command: first-order lag with
 //      time constant tau_i, slew-limited to rate_limit, saturated to [0, p_max];
-//   2. integrates the *true* finger (eq. 3-19) with sub-stepped RK4, the tip feeling the
-//      penalty contact of a compliant obstacle and an external force profile;
+//   2. integrates the *true* finger (eq. 3-19) with ROS2 (default) or sub-stepped RK4, the tip
+//      feeling the penalty contact of a compliant obstacle and of a load cell and an external
+//      force profile, the finger deflecting quasi-statically at its base and at the junction
+//      under the tip's moment (chapter 6);
 //   3. samples the sensors: flex angle = angle delayed by flex_delay + white noise ->
 //      flex_order first-order low-pass sections (default one at 30 Hz: the LM324N
-//      amplifier's filter) -> ADC quantisation; pressure = pressure + noise.
+//      amplifier's filter) -> ADC quantisation; pressure = pressure + noise; the load cell's
+//      force + noise; and, when the camera is on, captures and releases camera frames of the
+//      tip (rate, latency, noise, lost frames) into the measurement's TipSample.
 // The truth model may differ from the one a controller or identifier uses (that is the point).
 // Noise comes from one seeded generator: the same seed and commands give the same log.
 // advance() does not allocate (all buffers are sized in the constructor).
 #pragma once
 
 #include <random>
+#include <vector>
 
 #include "softgrip/core/controller_types.hpp"
 #include "softgrip/model.hpp"
@@ -35,8 +40,14 @@ class VirtualRigT {
   /// One sample period: sub-stepped RK4 and pneumatics, then a new sensor reading.
   void advance();
 
-  /// Latest sensor reading (t [s], flex angle q [rad], pressure p [bar]).
+  /// Latest sensor reading (t [s], flex angle q [rad], pressure p [bar], camera tip sample).
   const MeasurementT<N>& measurement() const { return meas_; }
+  /// What the measurement carries: angles and pressures, and the tip when the camera is on.
+  unsigned provides() const {
+    return kSignalAngles | kSignalPressures | (cfg_.camera.enabled ? unsigned(kSignalTip) : 0u);
+  }
+  /// Load cell reading: the normal force on its face + noise [N] (0 + noise when no contact).
+  double loadCellReading() const { return cell_reading_; }
 
   // --- truth, for analysis ----------------------------------------------------------------
   double time() const { return t_; }
@@ -44,12 +55,16 @@ class VirtualRigT {
   const Vec<N>& dq() const { return x_.dq; }
   const Vec<N>& chamberPressure() const { return p_; }
   const Vec<N>& command() const { return p_cmd_; }
-  /// Fingertip [m] in the base frame (turned by the base deflection beta when enabled).
+  /// Fingertip [m] in the base frame, with the base and junction deflections.
   Vec2 tip() const;
   /// Total external force on the tip (obstacle + profile) [N], base frame, last sub-step.
   Vec2 tipForce() const { return f_tip_; }
-  /// Base deflection beta [rad] (0 unless base_compliance > 0).
+  /// Base deflection beta_0 [rad] (0 unless base_compliance > 0).
   double baseDeflection() const { return beta_; }
+  /// Junction deflection beta_1 [rad] (0 unless junction_compliance > 0).
+  double junctionDeflection() const { return beta1_; }
+  /// True normal force on the load cell's face [N] (>= 0), last sub-step.
+  double loadCellForce() const { return f_cell_; }
   /// Integrator sub-steps per sample in use.
   int substeps() const { return substeps_; }
 
@@ -64,11 +79,29 @@ class VirtualRigT {
   void clearOverrides();
 
  private:
+  /// A half-plane the tip can press into (the obstacle, the load cell's face).
+  struct Face {
+    bool enabled = false;
+    Vec2 point = Vec2::Zero(), normal = Vec2(-1.0, 0.0);
+    double stiffness = 0.0, damping = 0.0;
+    /// Penetration of a tip at w [m] (> 0: in contact).
+    double depth(const Vec2& w) const { return -normal.dot(w - point); }
+    /// Normal force magnitude on a tip at w moving at v [N] (>= 0).
+    double force(const Vec2& w, const Vec2& v) const {
+      const double d = depth(w);
+      return enabled && d > 0.0 ? std::max(0.0, stiffness * d - damping * normal.dot(v)) : 0.0;
+    }
+  };
   void updatePressure(double h);
   Vec2 externalForce(double t) const;
-  /// Is the tip inside the obstacle at the current state? (R: base deflection rotation)
-  bool inContact(const Mat2& R) const;
+  /// Tip [m] of the deflected finger for a PCC tip (undeflected frame) and junction e1.
+  Vec2 deflect(const Vec2& tip_pcc, const Vec2& e1) const;
+  /// Junction (end of segment 1) in the undeflected frame, from data_'s kinematics.
+  Vec2 junction() const;
+  /// beta_0, beta_1 from the moments of the tip force on the current geometry.
+  void updateDeflection();
   void sample();
+  void sampleCamera();
 
   FingerModelT<N> truth_;
   VirtualRigConfig cfg_;
@@ -83,13 +116,21 @@ class VirtualRigT {
   Vec<N> flex_override_, p_override_;
   Eigen::Matrix<bool, N, 1> has_flex_override_, has_p_override_;
   MeasurementT<N> meas_;
-  double t_ = 0.0, beta_ = 0.0;
+  double t_ = 0.0, beta_ = 0.0, beta1_ = 0.0;
   Vec2 f_tip_ = Vec2::Zero();
-  Vec2 normal_ = Vec2(-1.0, 0.0);
+  double f_cell_ = 0.0, cell_reading_ = 0.0;
+  Face obstacle_, cell_;
   int substeps_ = 1;
   long long step_count_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
+  // camera: frames captured and not yet released (a ring sized in the constructor)
+  std::vector<TipSample> camera_queue_;
+  std::size_t camera_head_ = 0, camera_count_ = 0;
+  std::uint32_t camera_frame_ = 0;  // index of the next frame to capture
+  std::mt19937_64 camera_rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::normal_distribution<double> camera_gauss_{0.0, 1.0};  // its own: the pair cache is per object
 };
 
 using VirtualRig = VirtualRigT<Dynamic>;

@@ -1,0 +1,90 @@
+// Where the fingertip is *now*, from a camera that is late and slow (the Cartesian
+// controllers' tip feedback). A camera sample says where the tip was at its capture time
+// t_c, some tens of ms ago. The flex angles are read every period, so the estimator keeps
+// the angles of the last `capacity` periods and carries the camera's tip forward by what the
+// kinematics predict the angles did since t_c:
+//     x_now = x_cam + Y_k(q_now) L_hat - Y_k(q(t_c)) L_hat          (x = Y_k(q) L, chapter 6)
+// An error of the kinematic estimate then only enters through the motion since t_c, not
+// through the whole position. Without any valid sample yet the estimate is the kinematics
+// alone, Y_k(q_now) L_hat; an invalid (lost) sample is skipped and the last valid one is
+// carried forward; a sample older than the history is carried from the oldest angles kept.
+// The loop, not the estimator, decides when a camera is stale enough to be a fault
+// (softgrip-rig's tip watchdog). No allocation after construction.
+#pragma once
+
+#include <algorithm>
+
+#include "softgrip/core/controller_types.hpp"
+#include "softgrip/model/kinematics.hpp"
+
+namespace softgrip {
+
+template <int N>
+class TipEstimatorT {
+ public:
+  TipEstimatorT() = default;
+  /// n segments, angle history of `capacity` periods (>= 2; 256 covers 250 ms at 1 kHz).
+  TipEstimatorT(int n, int capacity = 256)
+      : t_(Eigen::VectorXd::Zero(capacity)), q_(Eigen::MatrixXd::Zero(n, capacity)),
+        q_cap_(Vec<N>::Zero(n)), interp_(Vec<N>::Zero(n)) {}
+
+  void reset() {
+    count_ = 0;
+    head_ = 0;
+    have_camera_ = false;
+  }
+
+  /// Record this period's angles, take the measurement's tip sample if it is new and valid,
+  /// and return the tip estimate [m] for lengths L_hat.
+  const Vec2& update(const MeasurementT<N>& m, const Vec<N>& L_hat) {
+    push(m.t, m.q);
+    if (m.tip.valid && (!have_camera_ || m.tip.seq != seq_ || m.tip.t != t_cam_)) {
+      have_camera_ = true;
+      seq_ = m.tip.seq;
+      t_cam_ = m.tip.t;
+      x_cam_ = m.tip.x;
+      anglesAt(t_cam_, q_cap_);
+    }
+    const Vec2 x_model = tipFromLengths<N>(m.q, L_hat);
+    x_ = have_camera_ ? Vec2(x_cam_ + x_model - tipFromLengths<N>(q_cap_, L_hat)) : x_model;
+    return x_;
+  }
+
+  const Vec2& tip() const { return x_; }
+  bool hasCamera() const { return have_camera_; }
+  double cameraTime() const { return t_cam_; }  ///< capture time of the sample in use [s]
+
+ private:
+  void push(double t, const Vec<N>& q) {
+    const Eigen::Index cap = t_.size();
+    const Eigen::Index i = (head_ + count_) % cap;
+    t_[i] = t;
+    q_.col(i) = q;
+    if (count_ < cap) ++count_; else head_ = (head_ + 1) % cap;
+  }
+  // Angles at time tc, linearly interpolated between the recorded periods (clamped to the
+  // oldest and newest kept).
+  void anglesAt(double tc, Vec<N>& out) {
+    const Eigen::Index cap = t_.size();
+    auto at = [&](Eigen::Index k) { return (head_ + k) % cap; };
+    Eigen::Index hi = count_ - 1;
+    if (tc >= t_[at(hi)]) { out = q_.col(at(hi)); return; }
+    if (tc <= t_[at(0)]) { out = q_.col(at(0)); return; }
+    while (hi > 0 && t_[at(hi - 1)] > tc) --hi;
+    const Eigen::Index a = at(hi - 1), b = at(hi);
+    const double u = (tc - t_[a]) / (t_[b] - t_[a]);
+    interp_ = (1.0 - u) * q_.col(a) + u * q_.col(b);
+    out = interp_;
+  }
+
+  Eigen::VectorXd t_;
+  Eigen::MatrixXd q_;
+  Eigen::Index head_ = 0, count_ = 0;
+  bool have_camera_ = false;
+  std::uint32_t seq_ = 0;
+  double t_cam_ = 0.0;
+  Vec2 x_cam_ = Vec2::Zero(), x_ = Vec2::Zero();
+  Vec<N> q_cap_, interp_;
+};
+
+}  // namespace softgrip

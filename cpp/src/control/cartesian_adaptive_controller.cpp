@@ -1,0 +1,207 @@
+#include "softgrip/control/cartesian_adaptive_controller.hpp"
+
+#include "softgrip/control/input_check.hpp"
+#include "softgrip/control/pid_controller.hpp"  // broadcastGain
+
+namespace softgrip {
+
+namespace {
+std::vector<std::string> cartesianSignalNames(int n) {
+  std::vector<std::string> names;
+  auto per_segment = [&](const std::string& base) {
+    for (int i = 1; i <= n; ++i) names.push_back(base + std::to_string(i));
+  };
+  for (const char* s : {"x_hat", "y_hat", "ex", "ey"}) names.push_back(s);
+  per_segment("s_");
+  per_segment("length_hat_");
+  per_segment("mass_hat_");
+  per_segment("stiffness_hat_");
+  per_segment("damping_hat_");
+  per_segment("alpha_hat_");
+  per_segment("tau_");
+  names.push_back("tip_from_camera");
+  return names;
+}
+
+void requirePositive(double v, const char* what) {
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("cartesian adaptive ") + what + ": expected a finite value > 0");
+}
+}  // namespace
+
+CartesianAdaptiveGains cartesianThesisGains() {
+  CartesianAdaptiveGains g;
+  g.Kp = 50.0;
+  g.Kv = 10.0;
+  g.lambda = 3.0;
+  g.Ld = Eigen::VectorXd::Constant(1, 0.01);
+  g.Lk = Eigen::VectorXd::Constant(1, 1.6);
+  g.La = Eigen::VectorXd::Constant(1, 0.0);
+  return g;
+}
+
+template <int N>
+CartesianAdaptiveControllerT<N>::CartesianAdaptiveControllerT(const FingerModelT<N>& estimate,
+                                                              const CartesianAdaptiveGains& g)
+    : model_(estimate), kin_(estimate), data_(estimate), kin_data_(estimate), Kp_(g.Kp), Kv_(g.Kv),
+      lambda_(g.lambda), mu_(g.singularity_damping), dead_zone_(g.tip_dead_zone),
+      alloc_(estimate.alpha, g.p_max, g.rate_limit), filter_(estimate.n(), g.velocity_cutoff_hz),
+      tips_(estimate.n()), signals_(cartesianSignalNames(estimate.n())) {
+  model_.validate();
+  const int n = model_.n();
+  if (!(Kp_ >= 0.0) || !(Kv_ >= 0.0) || !std::isfinite(Kp_) || !std::isfinite(Kv_))
+    throw std::invalid_argument("cartesian adaptive Kp, Kv: expected finite values >= 0");
+  requirePositive(lambda_, "lambda");
+  requirePositive(mu_, "singularity_damping");
+  if (!(dead_zone_ >= 0.0)) throw std::invalid_argument("cartesian adaptive tip_dead_zone: expected >= 0");
+  if (!(g.length_min_factor > 0.0 && g.length_min_factor <= 1.0 && g.length_max_factor >= 1.0))
+    throw std::invalid_argument("cartesian adaptive length bounds: need 0 < min_factor <= 1 <= max_factor");
+  if (!(g.alpha_min_factor > 0.0 && g.alpha_min_factor <= 1.0 && g.alpha_max_factor >= 1.0))
+    throw std::invalid_argument("cartesian adaptive alpha bounds: need 0 < min_factor <= 1 <= max_factor");
+  if (!(g.theta_max_factor >= 1.0)) throw std::invalid_argument("cartesian adaptive theta_max_factor: expected >= 1");
+  Ld_ = broadcastGain(g.Ld, 3 * n, "cartesian adaptive Ld");
+  Lk_ = broadcastGain(g.Lk, n, "cartesian adaptive Lk");
+  La_ = broadcastGain(g.La, n, "cartesian adaptive La");
+  theta0_ = dynamicParameters(model_);
+  theta_max_ = g.theta_max_factor * theta0_;
+  theta_hat_ = theta0_;
+  ytheta_ = ThetaVec<N>::Zero(3 * n);
+  L0_ = model_.length;
+  L_min_ = g.length_min_factor * L0_;
+  L_max_ = g.length_max_factor * L0_;
+  alpha0_ = model_.alpha;
+  alpha_min_ = g.alpha_min_factor * alpha0_;
+  alpha_max_ = g.alpha_max_factor * alpha0_;
+  L_hat_ = L0_;
+  alpha_hat_ = alpha0_;
+  dqr_ = ddqr_ = s_ = s_eff_ = tau_ = tmp_ = Vec<N>::Zero(n);
+  YJ_.setZero(2, n);
+}
+
+template <int N>
+void CartesianAdaptiveControllerT<N>::reset(const MeasurementT<N>& m) {
+  filter_.reset(m.q, m.has_dq ? &m.dq : nullptr);
+  tips_.reset();
+  theta_hat_ = theta0_;
+  L_hat_ = L0_;
+  alpha_hat_ = alpha0_;
+  kin_.length = L_hat_;
+  alloc_.setAlpha(alpha_hat_);
+  s_.setZero();
+  tau_.setZero();
+  e_.setZero();
+  de_.setZero();
+  F_.setZero();
+  alloc_.zero();
+  fault_ = ControllerFault::Ok;
+  signals_.clear();
+}
+
+template <int N>
+const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const MeasurementT<N>& m,
+                                                    const TipReference& r) {
+  fault_ = checkControllerInputs(dt, m, r);
+  if (fault_ != ControllerFault::Ok) {
+    tau_.setZero();
+    return alloc_.zero();
+  }
+  if (m.has_dq) filter_.reset(m.q, &m.dq); else filter_.update(dt, m.q);
+  const Vec<N>& dq = m.has_dq ? m.dq : filter_.rate();
+
+  // Task-space errors through the estimated kinematics.
+  const Vec2& x = tips_.update(m, L_hat_);
+  kin_.length = L_hat_;
+  computeKinematics(kin_, kin_data_, m.q);
+  computeKinematicsDerivatives(kin_, kin_data_, dq);
+  const Mat2N<N>& J = kin_data_.J_tip;
+  e_ = x - r.x;
+  de_.noalias() = J * dq;
+  de_ -= r.dx;
+  const Vec2 dx_r = r.dx - lambda_ * e_;
+  const Vec2 ddx_r = r.ddx - lambda_ * de_;
+  dampedInverseApply<N>(J, mu_, dx_r, dqr_);
+  const Vec2 acc = ddx_r - kin_data_.dJ_tip * dqr_;
+  dampedInverseApply<N>(J, mu_, acc, ddqr_);
+  s_ = dq - dqr_;
+
+  // Control law (5-15): regressor torque minus the task-space PD through J_hat^T.
+  F_ = Kv_ * de_ + Kp_ * e_;
+  const RegressorMat<N>& Y = dynamicRegressor(model_, data_, m.q, dq, dqr_, ddqr_);
+  tau_.noalias() = Y * theta_hat_;
+  tau_.noalias() -= J.transpose() * F_;
+  const Vec<N>& p = alloc_.allocate(tau_, dt);
+
+  // Anti-windup: a segment clipped in the direction s asks for teaches nothing.
+  bool any_blocked = false;
+  for (Eigen::Index i = 0; i < s_.size(); ++i) {
+    const bool blocked = alloc_.blocks(i, -s_[i]);
+    s_eff_[i] = blocked ? 0.0 : s_[i];
+    any_blocked = any_blocked || blocked;
+  }
+  // (5-16) dynamic parameters, projected onto [0, theta_max].
+  ytheta_.noalias() = Y.transpose() * s_eff_;
+  theta_hat_ -= dt * Ld_.cwiseProduct(ytheta_);
+  theta_hat_ = theta_hat_.cwiseMax(0.0).cwiseMin(theta_max_);
+  // Actuator gains: alpha_hat' = La p .* s, projected onto [alpha_min, alpha_max].
+  alpha_hat_ += dt * La_.cwiseProduct(p.cwiseProduct(s_eff_));
+  alpha_hat_ = alpha_hat_.cwiseMax(alpha_min_).cwiseMin(alpha_max_);
+  alloc_.setAlpha(alpha_hat_);
+  // (5-17) lengths, from the position error (the estimated task velocity needs this form);
+  // held while any segment saturates: the tip did not go where the law assumed it was sent.
+  if (!any_blocked) {
+    const double en = e_.norm();
+    const double shrink = en > dead_zone_ ? (en - dead_zone_) / en : 0.0;
+    velocityRegressor<N>(m.q, dq, YJ_);
+    const Vec2 ew = (Kp_ + lambda_ * Kv_) * shrink * e_;
+    tmp_.noalias() = YJ_.transpose() * ew;
+    L_hat_ += dt * Lk_.cwiseProduct(tmp_);
+    L_hat_ = L_hat_.cwiseMax(L_min_).cwiseMin(L_max_);
+  }
+  publishSignals();
+  return p;
+}
+
+template <int N>
+void CartesianAdaptiveControllerT<N>::publishSignals() {
+  const int n = model_.n();
+  int k = 0;
+  signals_.set(k, tips_.tip()); k += 2;
+  signals_.set(k, e_); k += 2;
+  signals_.set(k, s_); k += n;
+  signals_.set(k, L_hat_); k += n;
+  signals_.set(k, theta_hat_); k += 3 * n;
+  signals_.set(k, alpha_hat_); k += n;
+  signals_.set(k, tau_); k += n;
+  signals_[k] = tips_.hasCamera() ? 1.0 : 0.0;
+}
+
+template <int N>
+double CartesianAdaptiveControllerT<N>::lyapunov(const FingerModelT<N>& truth, const Vec<N>& q,
+                                                 const Vec<N>& dq, const TipReference& r) const {
+  // s and e as the controller defines them, from the true state and this controller's
+  // current kinematic estimate; the true tip from the truth's lengths.
+  FingerModelT<N> kin = kin_;
+  kin.length = L_hat_;
+  FingerDataT<N> dk(kin), d(truth);
+  computeKinematics(kin, dk, q);
+  const Vec2 e = tipFromLengths<N>(q, truth.length) - r.x;
+  Vec<N> dqr(q.size());
+  dampedInverseApply<N>(dk.J_tip, mu_, Vec2(r.dx - lambda_ * e), dqr);
+  const Vec<N> s = dq - dqr;
+  computeDynamics(truth, d, q, dq);
+  double v = 0.5 * s.dot(d.M * s) + 0.5 * (Kp_ + lambda_ * Kv_) * e.squaredNorm();
+  const ThetaVec<N> dth = dynamicParameters(truth) - theta_hat_;
+  for (Eigen::Index j = 0; j < dth.size(); ++j)
+    if (Ld_[j] > 0.0) v += 0.5 * dth[j] * dth[j] / Ld_[j];
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double dl = truth.length[i] - L_hat_[i], da = truth.alpha[i] - alpha_hat_[i];
+    if (Lk_[i] > 0.0) v += 0.5 * dl * dl / Lk_[i];
+    if (La_[i] > 0.0) v += 0.5 * da * da / La_[i];
+  }
+  return v;
+}
+
+template class CartesianAdaptiveControllerT<2>;
+template class CartesianAdaptiveControllerT<Dynamic>;
+
+}  // namespace softgrip

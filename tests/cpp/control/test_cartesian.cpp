@@ -1,0 +1,243 @@
+// Fingertip (task-space) control: the kinematic pieces against independent computations, the
+// adaptive Jacobian controller against its own theory on the ideal rig (error -> 0, V never
+// increases), and no allocation in either Cartesian controller's step.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "softgrip/plant/virtual_rig.hpp"
+#include "test_helpers.hpp"
+
+namespace softgrip {
+namespace {
+
+using test::heapAllocationsDuring;
+
+// The PCC tip written out from its formula (segment chord (L/q)(1 - cos q, sin q) turned by
+// the angles before it): independent of kinematics.hxx.
+Vec2 tipByFormula(const Vec2& q, const Vec2& L) {
+  auto chord = [](double qi, double Li) {  // the series below 1e-3 rad (no cancellation)
+    if (std::abs(qi) < 1e-3) return Vec2(Li * (qi / 2 - qi * qi * qi / 24), Li * (1 - qi * qi / 6));
+    return Vec2(Li * (1.0 - std::cos(qi)) / qi, Li * std::sin(qi) / qi);
+  };
+  return chord(q[0], L[0]) + rotation(q[0]) * chord(q[1], L[1]);
+}
+
+TEST(TipKinematics, TipFromLengthsMatchesTheFormulaAndTheModel) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 2.0);
+  FingerModel2 f = FingerModel2::thesis();
+  FingerData2 d(f);
+  for (int k = 0; k < 50; ++k) {
+    const Vec2 q(u(rng), u(rng));
+    const Vec2 L(0.05 + 0.02 * u(rng), 0.05 + 0.02 * u(rng));
+    EXPECT_LT((tipFromLengths<2>(q, L) - tipByFormula(q, L)).norm(), 1e-12);
+    f.length = L;
+    computeKinematics(f, d, q);
+    EXPECT_LT((tipFromLengths<2>(q, L) - d.tip).norm(), 1e-12);
+  }
+}
+
+// d/dt tip(q(t), L) along q(t) = q + dq t, by central differences, against Y_J(q, dq) L, and
+// against J(q, L) dq from the model's Jacobian.
+TEST(TipKinematics, VelocityRegressorIsTheTimeDerivativeOfTheTip) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 2.0);
+  FingerModel2 f = FingerModel2::thesis();
+  FingerData2 d(f);
+  for (int k = 0; k < 50; ++k) {
+    const Vec2 q(u(rng), u(rng)), dq(u(rng), u(rng)), L(0.067, 0.077);
+    const double h = 1e-6;
+    const Vec2 fd = (tipByFormula(q + h * dq, L) - tipByFormula(q - h * dq, L)) / (2 * h);
+    Mat2 YJ;
+    velocityRegressor<2>(q, dq, YJ);
+    EXPECT_LT((YJ * L - fd).norm(), 1e-8 * (1.0 + fd.norm()));
+    computeKinematics(f, d, q);
+    EXPECT_LT((YJ * L - d.J_tip * dq).norm(), 1e-12);
+  }
+  // At q = 0 too (the series branch of the PCC functions).
+  Mat2 YJ;
+  velocityRegressor<2>(Vec2::Zero(), Vec2(0.3, -0.2), YJ);
+  const Vec2 L(0.067, 0.077), dq(0.3, -0.2);
+  const Vec2 fd = (tipByFormula(1e-6 * dq, L) - tipByFormula(-1e-6 * dq, L)) / 2e-6;
+  EXPECT_LT((YJ * L - fd).norm(), 1e-8);
+}
+
+TEST(DampedInverse, InvertsAwayFromTheSingularityAndStaysBoundedAtIt) {
+  FingerModel2 f = FingerModel2::thesis();
+  FingerData2 d(f);
+  computeKinematics(f, d, Vec2(0.8, 0.9));
+  const Vec2 v(0.01, -0.02);
+  Vec2 dq;
+  dampedInverseApply<2>(d.J_tip, 1e-7, v, dq);
+  EXPECT_LT((d.J_tip * dq - v).norm(), 1e-9);
+  // Both segments straight: J has rank 1; the damped inverse is bounded by |v| / (2 mu).
+  computeKinematics(f, d, Vec2(Vec2::Zero()));
+  EXPECT_LT(std::abs(d.J_tip.determinant()), 1e-12);
+  const double mu = 0.005;
+  dampedInverseApply<2>(d.J_tip, mu, v, dq);
+  EXPECT_TRUE(dq.allFinite());
+  EXPECT_LE((d.J_tip.transpose() * (d.J_tip * d.J_tip.transpose() + mu * mu * Mat2::Identity()).inverse()).norm(),
+            1.0 / (2.0 * mu) + 1e-9);
+}
+
+// A camera 40 ms late: with exact lengths the estimator puts the tip where it is now, not
+// where the camera saw it; an invalid sample is skipped (the last valid one carried on).
+TEST(TipEstimator, CarriesALateCameraSampleToNow) {
+  const Vec2 L(0.067, 0.077);
+  TipEstimatorT<2> est(2);
+  auto q_of = [](double t) { return Vec2(0.5 + 0.3 * std::sin(2 * t), 0.7 + 0.2 * std::cos(3 * t)); };
+  MeasurementT<2> m = test::measurement(0.0, q_of(0.0));
+  for (int k = 0; k <= 500; ++k) {
+    const double t = k * 1e-3;
+    m.t = t;
+    m.q = q_of(t);
+    if (k >= 40 && (k - 40) % 17 == 0) {  // a frame every 17 ms, 40 ms late
+      m.tip.t = t - 0.040;
+      m.tip.x = tipByFormula(q_of(t - 0.040), L);
+      m.tip.valid = (k != 40 + 17 * 10);  // one lost frame
+      m.tip.seq++;
+    }
+    const Vec2 x = est.update(m, L);
+    if (k >= 40) {
+      EXPECT_TRUE(est.hasCamera());
+      EXPECT_LT((x - tipByFormula(q_of(t), L)).norm(), 1e-9) << "k = " << k;
+    } else {
+      EXPECT_FALSE(est.hasCamera());  // the kinematics alone until the first frame
+      EXPECT_LT((x - tipByFormula(q_of(t), L)).norm(), 1e-12);
+    }
+  }
+  // Wrong lengths: the camera still fixes the position, the kinematics only the motion since.
+  TipEstimatorT<2> est2(2);
+  m = test::measurement(0.0, q_of(0.0));
+  double worst_camera = 0.0;
+  for (int k = 0; k <= 300; ++k) {
+    const double t = k * 1e-3;
+    m.t = t;
+    m.q = q_of(t);
+    if (k % 17 == 0) {
+      m.tip = {t - 0.025, tipByFormula(q_of(t - 0.025), L), true, std::uint32_t(k)};
+    }
+    const Vec2 x = est2.update(m, 0.7 * L);
+    if (k > 50) worst_camera = std::max(worst_camera, (x - tipByFormula(q_of(t), L)).norm());
+  }
+  const double kinematics_alone = (tipByFormula(q_of(0.3), 0.7 * L) - tipByFormula(q_of(0.3), L)).norm();
+  EXPECT_LT(worst_camera, 0.1 * kinematics_alone);
+}
+
+// A reachable ellipse: 5 mm around the tip at q = (0.9, 1.1), where the thesis finger is
+// far from its singularity and the path keeps every angle above 0.4 rad (checked below), so
+// no chamber has to vent to follow it.
+std::shared_ptr<TipCurveReference> reachableEllipse(const FingerModel2& f) {
+  const Vec2 c = tipFromLengths<2>(Vec2(0.9, 1.1), f.length);
+  return ellipseTipReference(c, Vec2(0.005, 0.005), Vec2(1.0, 1.0), Vec2(0.0, M_PI / 2));
+}
+
+struct LyapunovRun {
+  double e_first = 0, e_last = 0, worst_rise = 0, v0 = 0, v_end = 0, q_min = 1e9;
+};
+
+// The ideal rig gives exact dq and an exact, current tip; mu is tiny so that
+// J_hat J_hat^+ = I, as the analysis assumes; p_max is out of reach (no saturation).
+LyapunovRun runOnIdealRig(double dynamics_factor) {
+  const FingerModel2 truth = FingerModel2::thesis();
+  IdealRigConfig rc;
+  rc.integrator = Method::Ros2;
+  rc.substeps = 4;
+  rc.p_max = 10.0;
+  IdealRig2 rig(truth, rc);
+  CartesianAdaptiveGains g;
+  g.singularity_damping = 1e-7;
+  g.p_max = 10.0;
+  g.Ld = Eigen::VectorXd::Constant(1, 0.01);
+  g.Lk = Eigen::VectorXd::Constant(1, 0.02);
+  g.La = Eigen::VectorXd::Constant(1, 1e-4);
+  CartesianAdaptiveController2 c(test::scaledEstimate(dynamics_factor), g);
+  const auto ref = reachableEllipse(truth);
+  TipClosedLoopOptionsT<2> opt;
+  opt.analysis = [&c](const FingerModel2& tr, const Vec2& q, const Vec2& dq, const TipReference& r, const Vec2&) {
+    return c.lyapunov(tr, q, dq, r);
+  };
+  const ClosedLoopLog log = simulateClosedLoop<2>(rig, c, *ref, 20.0, Vec2(0.9, 1.1), opt);
+  EXPECT_EQ(log.measurement_names.size(), 5u);
+  LyapunovRun out;
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    const double e = (log.tip.row(k) - log.reference.row(k).head<2>()).norm();
+    if (log.t[k] < 1.0) out.e_first = std::max(out.e_first, e);
+    if (log.t[k] > 15.0) out.e_last = std::max(out.e_last, e);
+    if (k > 0) out.worst_rise = std::max(out.worst_rise, log.analysis[k] - log.analysis[k - 1]);
+    out.q_min = std::min(out.q_min, log.q.row(k).minCoeff());
+  }
+  out.v0 = log.analysis[0];
+  out.v_end = log.analysis[log.t.size() - 1];
+  return out;
+}
+
+// Must show (issue): exact kinematics, no force, no noise: the tracking error goes to 0 and
+// V never increases (every law on: lengths, dynamics and alpha may move; V accounts for it).
+TEST(CartesianAdaptive, ErrorVanishesAndLyapunovNeverIncreasesWithTheExactModel) {
+  const LyapunovRun r = runOnIdealRig(1.0);
+  EXPECT_GT(r.q_min, 0.4);       // the path stays in the unidirectional finger's reach
+  EXPECT_GT(r.e_first, 4e-3);    // it starts 5 mm off
+  EXPECT_LT(r.e_last, 0.01 * r.e_first);
+  EXPECT_LT(r.worst_rise, 1e-6 * r.v0);  // rounding and the 1 kHz discretisation only
+}
+
+// The same with masses, K and D 30 % low: V still never increases (beyond the
+// discretisation of a 1 kHz law) while the estimates adapt, and it falls by most of V(0).
+TEST(CartesianAdaptive, LyapunovNeverIncreasesWhileTheDynamicsAdapt) {
+  const LyapunovRun r = runOnIdealRig(0.7);
+  EXPECT_GT(r.q_min, 0.4);
+  EXPECT_LT(r.worst_rise, 1e-3 * r.v0);
+  EXPECT_LT(r.v_end, 0.25 * r.v0);
+}
+
+TEST(CartesianControllers, RefuseARigWithoutATipSource) {
+  VirtualRigConfig cfg;  // camera off
+  VirtualRig2 rig(FingerModel2::thesis(), cfg);
+  CartesianAdaptiveController2 c(FingerModel2::thesis());
+  const auto ref = reachableEllipse(FingerModel2::thesis());
+  try {
+    simulateClosedLoop<2>(rig, c, *ref, 1.0, Vec2(0.7, 0.7));
+    FAIL() << "expected a refusal";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("missing: tip"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CartesianControllers, StepsDoNotAllocateAndFaultOnNaN) {
+  const FingerModel2 f = FingerModel2::thesis();
+  CartesianAdaptiveController2 a(f);
+  CartesianFlController2 fl(f);
+  CartesianAdaptiveController ad(FingerModel(f.length, f.mass, f.stiffness, f.damping, f.alpha));
+  auto steps = [](auto& c, auto q0) {
+    using V = decltype(q0);
+    MeasurementT<V::RowsAtCompileTime> m;
+    const int n = c.n();
+    m.q = V::Constant(n, 0.6);
+    m.p = V::Zero(n);
+    m.dq = V::Zero(n);
+    TipReference r;
+    r.x = Vec2(0.08, 0.09);
+    c.reset(m);
+    bool faulted = false;
+    const long allocs = heapAllocationsDuring([&] {
+      for (int k = 0; k < 300; ++k) {
+        m.t = k * 1e-3;
+        for (int i = 0; i < n; ++i) m.q[i] = 0.6 + 0.3 * std::sin(0.01 * k + i);
+        if (k % 17 == 0) m.tip = {m.t - 0.025, Vec2(0.08, 0.1), k != 34, std::uint32_t(k)};
+        if (k == 200) m.q[0] = std::numeric_limits<double>::quiet_NaN();
+        const auto& p = c.step(1e-3, m, r);
+        if (k == 200) faulted = c.fault() == ControllerFault::NonFiniteMeasurement && p.isZero();
+      }
+    });
+    EXPECT_TRUE(faulted);
+    return allocs;
+  };
+  EXPECT_EQ(steps(a, Vec2()), 0);
+  EXPECT_EQ(steps(fl, Vec2()), 0);
+  EXPECT_EQ(steps(ad, Eigen::VectorXd(2)), 0);
+}
+
+}  // namespace
+}  // namespace softgrip
