@@ -46,6 +46,34 @@ double stepNanoseconds(ControllerT<2>& c, int batches = 200, int per_batch = 100
   return medianOf(per_step);
 }
 
+// The same for a fingertip controller, on a reachable ellipse with a 60 Hz camera sample.
+double tipStepNanoseconds(TipControllerT<2>& c, int batches = 200, int per_batch = 1000) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  const Vec2 centre = tipFromLengths<2>(Vec2(0.9, 1.1), Vec2(0.067, 0.077));
+  const auto ref = ellipseTipReference(centre, Vec2(0.005, 0.005), Vec2(1.0, 1.0), Vec2(0.0, 1.57));
+  std::vector<MeasurementT<2>> ms(per_batch);
+  std::vector<TipReference> rs(per_batch);
+  for (int k = 0; k < per_batch; ++k) {
+    rs[k] = ref->at(k * 1e-3);
+    ms[k].t = k * 1e-3;
+    ms[k].q = Vec2(0.9 + 0.1 * std::sin(k * 1e-3), 1.1) + Vec2(noise(rng), noise(rng));
+    ms[k].p = Vec2(0.8, 0.8);
+    ms[k].tip = {std::floor(k / 17) * 0.017, rs[k].x, true, std::uint32_t(k / 17)};
+  }
+  c.reset(ms[0]);
+  std::vector<double> per_step;
+  double sink = 0.0;
+  for (int b = 0; b < batches; ++b) {
+    const auto t0 = Clock::now();
+    for (int k = 0; k < per_batch; ++k) sink += c.step(1e-3, ms[k], rs[k])[0];
+    const auto t1 = Clock::now();
+    per_step.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / per_batch);
+  }
+  if (sink == 42.0) std::puts("");
+  return medianOf(per_step);
+}
+
 template <class Rig>
 double closedLoopMilliseconds(Rig& rig, ControllerT<2>& c, const ReferenceGenerator2& ref,
                               int repeats, double* rmse = nullptr) {
@@ -76,6 +104,11 @@ int main() {
   AdaptiveSlidingController2 ada_n(estimate, adaptiveGainsPreset<2>("normalised", estimate));
   std::printf("  adaptive_sliding  %8.1f ns  (normalised preset: dead zone, leakage)\n",
               stepNanoseconds(ada_n));
+
+  CartesianAdaptiveController2 cart(estimate);
+  CartesianFlController2 cart_fl(estimate);
+  std::printf("  cartesian_adaptive %7.1f ns\n", tipStepNanoseconds(cart));
+  std::printf("  cartesian_fl       %7.1f ns\n", tipStepNanoseconds(cart_fl));
 
   SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(2.0, 2.0), Vec2::Zero());
   std::printf("20 s closed loop at 1 kHz (median of 5 runs):\n");

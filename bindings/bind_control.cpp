@@ -540,10 +540,205 @@ integrator: "rk4" (sub-stepped explicit RK4, substeps=0: as stability needs) or 
         "returns a dict of logged arrays (row k = sample k).");
 }
 
+// ---- fingertip (task-space) control -----------------------------------------------------------
+
+struct TipReferenceHandle {
+  std::shared_ptr<const TipReferenceGenerator> g;
+};
+template <int N>
+using TipControllerOf = TipControllerT<N>;
+struct TipControllerHandle : Either<TipControllerOf> {};
+struct CartesianAdaptiveHandle : TipControllerHandle {};
+struct CartesianFlHandle : TipControllerHandle {};
+
+TipReferenceHandle tipCurve(std::shared_ptr<const ReferenceGeneratorT<2>> curve) {
+  return translate([&] { return TipReferenceHandle{std::make_shared<TipCurveReference>(std::move(curve))}; });
+}
+
+double numberArg(const py::dict& kw, const char* key, double fallback) {
+  return kw.contains(key) ? kw[key].cast<double>() : fallback;
+}
+
+void refuseUnknownGains(const py::dict& kw, const std::set<std::string>& known, const char* who) {
+  for (auto item : kw) {
+    const std::string k = py::str(item.first);
+    if (known.count(k)) continue;
+    std::string list;
+    for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
+    throw py::key_error(std::string(who) + ": unknown gain '" + k + "'; expected one of: " + list);
+  }
+}
+
+template <class RigH>
+py::dict runTipClosedLoop(RigH& rig, TipControllerHandle& c, const TipReferenceHandle& r, double duration,
+                          py::object q0, bool log_lyapunov) {
+  const int n = rig.n;
+  if (c.n != n) throw py::value_error("controller: built for " + std::to_string(c.n) +
+                                      " segments, the rig has " + std::to_string(n));
+  const VectorXd q = q0.is_none() ? VectorXd::Zero(n) : vectorArg(q0, n, "q0");
+  ClosedLoopLog log;
+  translate([&] {
+    py::gil_scoped_release release;
+    if (rig.rig2) {
+      TipClosedLoopOptionsT<2> opt;
+      if (const auto* a = dynamic_cast<const CartesianAdaptiveControllerT<2>*>(c.two.get()); a && log_lyapunov)
+        opt.analysis = [a](const FingerModelT<2>& tr, const Vec2& qq, const Vec2& dq, const TipReference& rr,
+                           const Vec2&) { return a->lyapunov(tr, qq, dq, rr); };
+      log = simulateClosedLoop<2>(*rig.rig2, *c.two, *r.g, duration, Vec2(q), opt);
+    } else {
+      TipClosedLoopOptionsT<Dynamic> opt;
+      if (const auto* a = dynamic_cast<const CartesianAdaptiveControllerT<Dynamic>*>(c.dyn.get()); a && log_lyapunov)
+        opt.analysis = [a](const FingerModelT<Dynamic>& tr, const VectorXd& qq, const VectorXd& dq,
+                           const TipReference& rr, const Vec2&) { return a->lyapunov(tr, qq, dq, rr); };
+      log = simulateClosedLoop<Dynamic>(*rig.rigN, *c.dyn, *r.g, duration, q, opt);
+    }
+    return 0;
+  });
+  return logDict(std::move(log));
+}
+
+void bindTipControl(py::module_& m) {
+  py::class_<TipReferenceHandle>(m, "TipReference",
+                                 "A fingertip reference x_d(t) [m], finger base frame, with analytic derivatives.")
+      .def("at", [](const TipReferenceHandle& h, double t) {
+             const TipReference r = h.g->at(t);
+             return py::make_tuple(Vec2(r.x), Vec2(r.dx), Vec2(r.ddx));
+           }, py::arg("t"), "(x_d [m], dx_d [m/s], ddx_d [m/s^2]) at time t [s].")
+      .def("sample", [](const TipReferenceHandle& h, py::handle times) {
+             Array ta = asArray(times, "t");
+             if (ta.ndim() != 1) throw py::value_error("t: expected shape (k,), got " + shapeOf(ta));
+             const Eigen::Index K = ta.shape(0);
+             MatrixXd x(K, 2), dx(K, 2), ddx(K, 2);
+             TipReference r;
+             for (Eigen::Index k = 0; k < K; ++k) {
+               h.g->evaluate(ta.data()[k], r);
+               x.row(k) = r.x.transpose();
+               dx.row(k) = r.dx.transpose();
+               ddx.row(k) = r.ddx.transpose();
+             }
+             return py::make_tuple(x, dx, ddx);
+           }, py::arg("t"), "Arrays (k, 2) of x_d, dx_d, ddx_d at the times t (k,).");
+  m.def("tip_ellipse_reference", [](py::handle centre, py::handle amplitude, py::handle omega, py::handle phase) {
+          const Vec2 c(vectorArg(centre, 2, "centre")), a(vectorArg(amplitude, 2, "amplitude")),
+              w(vectorArg(omega, 2, "omega")), p(vectorArg(phase, 2, "phase"));
+          return translate([&] { return TipReferenceHandle{ellipseTipReference(c, a, w, p)}; });
+        }, py::arg("centre"), py::arg("amplitude"), py::arg("omega"), py::arg("phase"),
+        "x_d = centre + amplitude sin(omega t + phase) per axis [m, m, rad/s, rad].");
+  m.def("thesis_tip_reference", [] { return TipReferenceHandle{thesisTipReference()}; },
+        "The chapter-6 path as printed: x_d = 62 + 33 sin t mm, y_d = 113 + 26.5 sin(t + 1.57) mm.");
+  m.def("tip_spline_reference", [](py::handle t, py::handle x) {
+          Array ta = asArray(t, "t");
+          if (ta.ndim() != 1) throw py::value_error("t: expected shape (m,), got " + shapeOf(ta));
+          const MatrixXd X = matrixArg(x, ta.shape(0), 2, "x");
+          const VectorXd T = vectorArg(t, ta.shape(0), "t");
+          return tipCurve(translate([&] { return std::make_shared<SplineReferenceT<2>>(T, X); }));
+        }, py::arg("t"), py::arg("x"),
+        "Natural cubic spline through tip samples t (m,) [s], x (m, 2) [m]; holds the end point.");
+
+  py::class_<TipControllerHandle>(m, "TipController",
+                                  "A fingertip (task-space) controller: it follows a TipReference.")
+      .def_property_readonly("n", [](const TipControllerHandle& h) { return h.n; })
+      .def_property_readonly("name", [](const TipControllerHandle& h) {
+        return h.visit([](const auto& c) { return c.name(); });
+      })
+      .def_property_readonly("signals", [](const TipControllerHandle& h) {
+        return h.visit([](const auto& c) { return signalsDict(c.signals()); });
+      });
+
+  static const std::set<std::string> adaptive_keys = {
+      "preset", "Kp", "Kv", "lambda", "Ld", "Lk", "La", "singularity_damping", "length_min_factor",
+      "length_max_factor", "alpha_min_factor", "alpha_max_factor", "theta_max_factor", "tip_dead_zone",
+      "velocity_cutoff_hz", "p_max", "rate_limit"};
+  py::class_<CartesianAdaptiveHandle, TipControllerHandle>(m, "CartesianAdaptiveController")
+      .def(py::init([](const FingerHandle& est, py::dict kw) {
+             refuseUnknownGains(kw, adaptive_keys, "CartesianAdaptiveController");
+             const std::string preset = kw.contains("preset") ? kw["preset"].cast<std::string>() : "default";
+             if (preset != "default" && preset != "thesis")
+               throw py::value_error("CartesianAdaptiveController preset: expected 'default' or 'thesis', got '" + preset + "'");
+             CartesianAdaptiveGains g = preset == "thesis" ? cartesianThesisGains() : CartesianAdaptiveGains();
+             auto vec = [&](const char* key, VectorXd& out) {
+               if (!kw.contains(key)) return;
+               Array a = asArray(kw[key], key);
+               out = a.ndim() == 0 ? VectorXd::Constant(1, *a.data()) : vectorArg(kw[key], a.shape(0), key);
+             };
+             g.Kp = numberArg(kw, "Kp", g.Kp);
+             g.Kv = numberArg(kw, "Kv", g.Kv);
+             g.lambda = numberArg(kw, "lambda", g.lambda);
+             vec("Ld", g.Ld); vec("Lk", g.Lk); vec("La", g.La);
+             g.singularity_damping = numberArg(kw, "singularity_damping", g.singularity_damping);
+             g.length_min_factor = numberArg(kw, "length_min_factor", g.length_min_factor);
+             g.length_max_factor = numberArg(kw, "length_max_factor", g.length_max_factor);
+             g.alpha_min_factor = numberArg(kw, "alpha_min_factor", g.alpha_min_factor);
+             g.alpha_max_factor = numberArg(kw, "alpha_max_factor", g.alpha_max_factor);
+             g.theta_max_factor = numberArg(kw, "theta_max_factor", g.theta_max_factor);
+             g.tip_dead_zone = numberArg(kw, "tip_dead_zone", g.tip_dead_zone);
+             g.velocity_cutoff_hz = numberArg(kw, "velocity_cutoff_hz", g.velocity_cutoff_hz);
+             g.p_max = numberArg(kw, "p_max", g.p_max);
+             g.rate_limit = numberArg(kw, "rate_limit", g.rate_limit);
+             CartesianAdaptiveHandle h;
+             h.n = est.n();
+             translate([&] {
+               if (est.model2) h.two = std::make_unique<CartesianAdaptiveControllerT<2>>(*est.model2, g);
+               else h.dyn = std::make_unique<CartesianAdaptiveControllerT<Dynamic>>(est.model, g);
+               return 0;
+             });
+             return h;
+           }),
+           py::arg("estimate"), py::arg("gains") = py::dict(),
+           "estimate: the controller's Finger (lengths = L_hat(0), masses/K/D = theta_hat(0), "
+           "alpha = alpha_hat(0)). gains: dict of CartesianAdaptiveGains fields, preset "
+           "'default' or 'thesis' (Table 5.1).")
+      .def_property_readonly("length_hat", [](const CartesianAdaptiveHandle& h) {
+        return h.two ? VectorXd(static_cast<const CartesianAdaptiveControllerT<2>&>(*h.two).lengthHat())
+                     : VectorXd(static_cast<const CartesianAdaptiveControllerT<Dynamic>&>(*h.dyn).lengthHat());
+      }, "Effective segment lengths L_hat [m].");
+
+  static const std::set<std::string> fl_keys = {"Kp", "Kd", "singularity_damping", "velocity_cutoff_hz",
+                                                "p_max", "rate_limit"};
+  py::class_<CartesianFlHandle, TipControllerHandle>(m, "CartesianFlController")
+      .def(py::init([](const FingerHandle& nominal, py::dict kw) {
+             refuseUnknownGains(kw, fl_keys, "CartesianFlController");
+             CartesianFlGains g;
+             g.Kp = numberArg(kw, "Kp", g.Kp);
+             g.Kd = numberArg(kw, "Kd", g.Kd);
+             g.singularity_damping = numberArg(kw, "singularity_damping", g.singularity_damping);
+             g.velocity_cutoff_hz = numberArg(kw, "velocity_cutoff_hz", g.velocity_cutoff_hz);
+             g.p_max = numberArg(kw, "p_max", g.p_max);
+             g.rate_limit = numberArg(kw, "rate_limit", g.rate_limit);
+             CartesianFlHandle h;
+             h.n = nominal.n();
+             translate([&] {
+               if (nominal.model2) h.two = std::make_unique<CartesianFlControllerT<2>>(*nominal.model2, g);
+               else h.dyn = std::make_unique<CartesianFlControllerT<Dynamic>>(nominal.model, g);
+               return 0;
+             });
+             return h;
+           }),
+           py::arg("nominal"), py::arg("gains") = py::dict(),
+           "Task-space computed torque with the nominal model and lengths (nothing adapted).");
+
+  m.def("simulate_tip_closed_loop",
+        [](py::object rig, TipControllerHandle& c, const TipReferenceHandle& r, double duration,
+           py::object q0, bool log_lyapunov) {
+          if (py::isinstance<RigHandle>(rig))
+            return runTipClosedLoop(rig.cast<RigHandle&>(), c, r, duration, q0, log_lyapunov);
+          if (py::isinstance<IdealRigHandle>(rig)) {
+            auto& h = rig.cast<IdealRigHandle&>();
+            IdealView v{h.two.get(), h.dyn.get(), h.n};
+            return runTipClosedLoop(v, c, r, duration, q0, log_lyapunov);
+          }
+          throw py::type_error("rig: expected a VirtualRig or an IdealRig");
+        },
+        py::arg("rig"), py::arg("controller"), py::arg("reference"), py::arg("duration"),
+        py::arg("q0") = py::none(), py::arg("log_lyapunov") = false,
+        "Fingertip closed loop (a TipController on a TipReference); the log as simulate_closed_loop's.");
+}
+
 void bindControl(py::module_& m) {
   bindReferences(m);
   bindControllers(m);
   bindIdealRig(m);
+  bindTipControl(m);
 }
 
 }  // namespace

@@ -59,6 +59,28 @@ void parseObstacle(const py::dict& d, ObstacleConfig& o) {
   if (d.contains("damping")) o.damping = number(d["damping"], "obstacle.damping");
 }
 
+void parseLoadCell(const py::dict& d, LoadCellConfig& o) {
+  refuseUnknown(d, {"enabled", "point", "normal", "stiffness", "damping", "noise"}, "VirtualRig config 'load_cell'");
+  if (d.contains("enabled")) o.enabled = d["enabled"].cast<bool>();
+  if (d.contains("point")) o.point = vec2(d["point"], "load_cell.point");
+  if (d.contains("normal")) o.normal = vec2(d["normal"], "load_cell.normal");
+  if (d.contains("stiffness")) o.stiffness = number(d["stiffness"], "load_cell.stiffness");
+  if (d.contains("damping")) o.damping = number(d["damping"], "load_cell.damping");
+  if (d.contains("noise")) o.noise = number(d["noise"], "load_cell.noise");
+}
+
+void parseCamera(const py::dict& d, CameraConfig& o) {
+  refuseUnknown(d, {"enabled", "rate", "latency", "noise", "drop_probability", "dropout_start", "dropout_end"},
+                "VirtualRig config 'camera'");
+  if (d.contains("enabled")) o.enabled = d["enabled"].cast<bool>();
+  if (d.contains("rate")) o.rate = number(d["rate"], "camera.rate");
+  if (d.contains("latency")) o.latency = number(d["latency"], "camera.latency");
+  if (d.contains("noise")) o.noise = number(d["noise"], "camera.noise");
+  if (d.contains("drop_probability")) o.drop_probability = number(d["drop_probability"], "camera.drop_probability");
+  if (d.contains("dropout_start")) o.dropout_start = d["dropout_start"].is_none() ? 1e300 : number(d["dropout_start"], "camera.dropout_start");
+  if (d.contains("dropout_end")) o.dropout_end = d["dropout_end"].is_none() ? 1e300 : number(d["dropout_end"], "camera.dropout_end");
+}
+
 void parseForce(const py::dict& d, ForceProfileConfig& f) {
   refuseUnknown(d, {"enabled", "start", "end", "force", "times", "forces"}, "VirtualRig config 'force'");
   f.enabled = true;
@@ -85,8 +107,8 @@ VirtualRigConfig parseConfig(py::object cfg, py::object seed) {
     const py::dict d = cfg;
     refuseUnknown(d, {"sample_rate", "time_constant", "rate_limit", "p_max", "flex_noise",
                       "flex_quantum", "flex_cutoff", "flex_order", "flex_delay", "pressure_noise",
-                      "obstacle", "force",
-                      "base_compliance", "seed", "substeps", "integrator"}, "VirtualRig config");
+                      "obstacle", "force", "load_cell", "camera",
+                      "base_compliance", "junction_compliance", "seed", "substeps", "integrator"}, "VirtualRig config");
     auto num = [&](const char* k, double& out) { if (d.contains(k)) out = number(d[k], k); };
     num("sample_rate", c.sample_rate);
     num("rate_limit", c.rate_limit);
@@ -104,6 +126,7 @@ VirtualRigConfig parseConfig(py::object cfg, py::object seed) {
     }
     num("pressure_noise", c.pressure_noise);
     num("base_compliance", c.base_compliance);
+    num("junction_compliance", c.junction_compliance);
     if (d.contains("time_constant")) {
       py::object v = d["time_constant"];
       if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) {
@@ -125,6 +148,14 @@ VirtualRigConfig parseConfig(py::object cfg, py::object seed) {
     if (d.contains("obstacle") && !d["obstacle"].is_none()) {
       if (!py::isinstance<py::dict>(d["obstacle"])) throw py::type_error("obstacle: expected a dict");
       parseObstacle(d["obstacle"].cast<py::dict>(), c.obstacle);
+    }
+    if (d.contains("load_cell") && !d["load_cell"].is_none()) {
+      if (!py::isinstance<py::dict>(d["load_cell"])) throw py::type_error("load_cell: expected a dict");
+      parseLoadCell(d["load_cell"].cast<py::dict>(), c.load_cell);
+    }
+    if (d.contains("camera") && !d["camera"].is_none()) {
+      if (!py::isinstance<py::dict>(d["camera"])) throw py::type_error("camera: expected a dict");
+      parseCamera(d["camera"].cast<py::dict>(), c.camera);
     }
     if (d.contains("force") && !d["force"].is_none()) {
       if (!py::isinstance<py::dict>(d["force"])) throw py::type_error("force: expected a dict");
@@ -170,6 +201,24 @@ py::dict configDict(const VirtualRigConfig& c) {
   d["obstacle"] = ob;
   d["force"] = f;
   d["base_compliance"] = c.base_compliance;
+  d["junction_compliance"] = c.junction_compliance;
+  py::dict lc, cam;
+  lc["enabled"] = c.load_cell.enabled;
+  lc["point"] = std::vector<double>{c.load_cell.point.x(), c.load_cell.point.y()};
+  lc["normal"] = std::vector<double>{c.load_cell.normal.x(), c.load_cell.normal.y()};
+  lc["stiffness"] = c.load_cell.stiffness;
+  lc["damping"] = c.load_cell.damping;
+  lc["noise"] = c.load_cell.noise;
+  d["load_cell"] = lc;
+  auto when = [](double v) { return v >= 1e300 ? py::object(py::none()) : py::object(py::float_(v)); };
+  cam["enabled"] = c.camera.enabled;
+  cam["rate"] = c.camera.rate;
+  cam["latency"] = c.camera.latency;
+  cam["noise"] = c.camera.noise;
+  cam["drop_probability"] = c.camera.drop_probability;
+  cam["dropout_start"] = when(c.camera.dropout_start);
+  cam["dropout_end"] = when(c.camera.dropout_end);
+  d["camera"] = cam;
   d["seed"] = c.seed;
   d["substeps"] = c.substeps;
   d["integrator"] = c.integrator == Method::Rk4 ? "rk4" : "ros2";
@@ -187,7 +236,9 @@ py::dict runProtocol(Rig& rig, const MatrixXd& P) {
   const Eigen::Index K = P.rows();
   const int n = static_cast<int>(P.cols());
   VectorXd t(K);
-  MatrixXd q(K, n), p(K, n), qt(K, n), dqt(K, n), pc(K, n), tip(K, 2), f(K, 2);
+  MatrixXd q(K, n), p(K, n), qt(K, n), dqt(K, n), pc(K, n), tip(K, 2), f(K, 2), cam(K, 2);
+  VectorXd cam_t(K), cell(K);
+  Eigen::VectorXi cam_valid(K);
   {
     py::gil_scoped_release release;
     using V = std::decay_t<decltype(rig.q())>;
@@ -202,6 +253,10 @@ py::dict runProtocol(Rig& rig, const MatrixXd& P) {
       pc.row(k) = rig.chamberPressure().transpose();
       tip.row(k) = rig.tip().transpose();
       f.row(k) = rig.tipForce().transpose();
+      cam.row(k) = m.tip.x.transpose();
+      cam_t[k] = m.tip.t;
+      cam_valid[k] = m.tip.valid ? 1 : 0;
+      cell[k] = rig.loadCellReading();
       cmd = P.row(k).transpose();
       rig.setCommand(cmd);
       rig.advance();
@@ -217,6 +272,10 @@ py::dict runProtocol(Rig& rig, const MatrixXd& P) {
   out["p_chamber"] = pc;
   out["tip"] = tip;
   out["f_tip"] = f;
+  out["tip_camera"] = cam;          // latest released camera sample (NaN when lost)
+  out["tip_camera_t"] = cam_t;      // its capture time [s]
+  out["tip_camera_valid"] = cam_valid;
+  out["load_cell"] = cell;          // load cell reading [N]
   return out;
 }
 
@@ -231,6 +290,9 @@ chamber), rate_limit [bar/s], p_max [bar], flex_noise [rad], flex_quantum [rad],
 flex_cutoff [Hz] (corner of each section), flex_order (1..4 first-order sections),
 flex_delay [s] (pure delay of the flex reading), pressure_noise [bar], base_compliance [rad/(N m)], seed, substeps,
 integrator ('ros2' default: L-stable W-method, steps <= 0.5 ms; or 'rk4', the sub-stepped reference),
+junction_compliance [rad/(N m)],
+load_cell {enabled, point [m], normal, stiffness [N/m], damping [N s/m], noise [N]},
+camera {enabled, rate [Hz], latency [s], noise [m], drop_probability, dropout_start [s], dropout_end [s]},
 obstacle {enabled, point [m], normal, stiffness [N/m], damping [N s/m]},
 force {enabled, start [s], end [s], force [N], times [s], forces [N]}.
 Unknown keys raise KeyError naming them; bad values raise ValueError naming the key.
@@ -267,6 +329,15 @@ See softgrip._core.default_rig_config() and docs/virtual_rig.md for defaults.
       .def_property_readonly("tip", [](const RigHandle& h) { return h.visit([](const auto& r) { return Eigen::Vector2d(r.tip()); }); })
       .def_property_readonly("tip_force", [](const RigHandle& h) { return h.visit([](const auto& r) { return Eigen::Vector2d(r.tipForce()); }); })
       .def_property_readonly("base_deflection", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.baseDeflection(); }); })
+      .def_property_readonly("junction_deflection", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.junctionDeflection(); }); })
+      .def_property_readonly("load_cell_reading", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.loadCellReading(); }); }, "load cell force + noise [N]")
+      .def_property_readonly("load_cell_force", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.loadCellForce(); }); }, "true normal force on the load cell [N]")
+      .def_property_readonly("camera_sample", [](const RigHandle& h) {
+             return h.visit([](const auto& r) {
+               const TipSample& s = r.measurement().tip;
+               return py::make_tuple(s.t, Eigen::Vector2d(s.x), s.valid, s.seq);
+             });
+           }, "Latest released camera sample (capture time [s], tip [m], valid, seq).")
       .def_property_readonly("substeps", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.substeps(); }); })
       .def_property_readonly("period", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.config().period(); }); })
       .def_property_readonly("config", [](const RigHandle& h) { return h.visit([](const auto& r) { return configDict(r.config()); }); })
@@ -285,7 +356,8 @@ See softgrip._core.default_rig_config() and docs/virtual_rig.md for defaults.
            }, py::arg("p_cmd"), R"doc(
 Run an open-loop protocol from the current state: p_cmd (k, n) [bar], row j sent at the j-th
 period. Returns a dict of arrays, row j at time t_j: t, p_cmd, p (measured), q (measured),
-and the truth q_true, dq_true, p_chamber (k, n), tip, f_tip (k, 2).)doc");
+and the truth q_true, dq_true, p_chamber (k, n), tip, f_tip (k, 2); the camera's latest
+sample tip_camera (k, 2) with tip_camera_t, tip_camera_valid (k,), and load_cell (k,) [N].)doc");
 
   m.def("default_rig_config", []() { return configDict(VirtualRigConfig{}); },
         "The virtual rig's default configuration as a dict (documented in docs/virtual_rig.md).");

@@ -14,7 +14,7 @@ Main entry points
 - ``softgrip reproduce``: every implemented thesis experiment, as a Markdown report.
 """
 
-from . import control, references
+from . import cartesian, control, references
 from ._core import Energy, VirtualRig, default_rig_config
 from .control import (
     AdaptiveSlidingController,

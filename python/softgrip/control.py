@@ -239,6 +239,17 @@ def simulate_closed_loop(rig, controller: Controller, reference, duration: float
         For an adaptive-sliding controller, also log the true V of eq. (4-11) (uses the rig's
         true model and tip force).
     """
+    if isinstance(controller, _core.TipController) or isinstance(reference, _core.TipReference):
+        if isinstance(controller, _core.TipController) and isinstance(reference, _core.TipReference):
+            raise TypeError(f"{controller.name} is a fingertip controller: run it with "
+                            "softgrip.cartesian.simulate, whose result has the tip reference")
+        if isinstance(reference, _core.TipReference):
+            raise TypeError(f"{getattr(controller, 'name', type(controller).__name__)} is a "
+                            "bending-angle controller: it follows a bending-angle reference "
+                            "(softgrip.references), not a fingertip TipReference")
+        raise TypeError(f"{controller.name} is a fingertip controller: it follows a "
+                        f"softgrip.cartesian.TipReference, not a {type(reference).__name__} "
+                        "(bending angles)")
     d = _core.simulate_closed_loop(rig, controller, reference, float(duration),
                                    None if q0 is None else np.asarray(q0, dtype=float),
                                    bool(log_lyapunov))
