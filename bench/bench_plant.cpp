@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "softgrip/plant/rosenbrock.hpp"
+#include "softgrip/model/simulate_sampled.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
 
 using namespace softgrip;
@@ -73,8 +73,8 @@ int main() {
 
   const Vec<2> q0(0.3, 0.3), dq0 = Vec<2>::Zero();
   for (int ss : {1, 2}) {
-    const double s = medianSeconds([&] { simulateRosenbrock<2>(model, q0, dq0, P, 1e-3, ss); }, 7);
-    std::printf("simulateRosenbrock (%d step/ms): %.0f ns per sample, %.0fx real time\n", ss,
+    const double s = medianSeconds([&] { simulateSampled<2>(model, q0, dq0, P, 1e-3, ss); }, 7);
+    std::printf("simulateSampled (%d step/ms): %.0f ns per sample, %.0fx real time\n", ss,
                 1e9 * s / samples, 1e-3 * samples / s);
   }
   const int sub = rk4Substeps(model, Vec<2>::Zero().eval(), 1e-3);

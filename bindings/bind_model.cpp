@@ -1,4 +1,5 @@
-// softgrip._core.Finger and simulate_open_loop: the model layer seen from Python.
+// softgrip._core.Finger, simulate_open_loop, and identification's whole-log helpers
+// (stacked_regressor, simulate_sampled): the model layer seen from Python.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -7,6 +8,8 @@
 #include "convert.hpp"
 #include "finger_handle.hpp"
 #include "registry.hpp"
+#include "softgrip/model/simulate_sampled.hpp"
+#include "softgrip/model/stacked_regressor.hpp"
 
 namespace softgrip::py_bind {
 namespace {
@@ -27,6 +30,47 @@ FingerModel makeModel(py::handle L, py::handle mu, py::handle K, py::handle D, p
   } catch (const InvalidParameter& e) {
     throw py::value_error(e.what());
   }
+}
+
+// ---- whole-log helpers of identification (model layer) ----------------------------------
+
+void bindWholeLog(py::module_& m) {
+  m.def("stacked_regressor",
+        [](const FingerHandle& f, py::handle q, py::handle dq, py::handle ddq) {
+          const MatrixXd Q = matrixArg(q, -1, f.n(), "q");
+          const MatrixXd DQ = matrixArg(dq, Q.rows(), f.n(), "dq");
+          const MatrixXd DDQ = matrixArg(ddq, Q.rows(), f.n(), "ddq");
+          MatrixXd Y;
+          {
+            py::gil_scoped_release release;
+            Y = f.model2 ? stackedRegressor<2>(*f.model2, Q, DQ, DDQ)
+                         : stackedRegressor<Dynamic>(f.model, Q, DQ, DDQ);
+          }
+          return Y;
+        },
+        py::arg("finger"), py::arg("q"), py::arg("dq"), py::arg("ddq"),
+        "Dynamic regressor Y_d(q, dq, dq, ddq) of every sample stacked: shape (k*n, 3n), rows "
+        "k*n + i; columns [masses, K, D] (eqs. 3-21 to 3-24).");
+
+  m.def("simulate_sampled",
+        [](const FingerHandle& f, py::handle q0, py::handle dq0, py::handle pressure, double dt,
+           int substeps) {
+          const VectorXd q = vectorArg(q0, f.n(), "q0"), v = vectorArg(dq0, f.n(), "dq0");
+          const MatrixXd P = matrixArg(pressure, -1, f.n(), "pressure");
+          if (!(dt > 0.0)) throw py::value_error("dt: expected > 0");
+          if (substeps < 1) throw py::value_error("substeps: expected >= 1");
+          MatrixXd Qout;
+          {
+            py::gil_scoped_release release;
+            Qout = f.model2 ? simulateSampled<2>(*f.model2, q, v, P, dt, substeps)
+                            : simulateSampled<Dynamic>(f.model, q, v, P, dt, substeps);
+          }
+          return Qout;
+        },
+        py::arg("finger"), py::arg("q0"), py::arg("dq0"), py::arg("pressure"), py::arg("dt"),
+        py::arg("substeps") = 1,
+        "Angles q (k, n) at the samples of `pressure` (k, n) [bar], interpolated linearly "
+        "between samples; L-stable Rosenbrock (ROS2), so no stiffness sub-steps are needed.");
 }
 
 void bindModel(py::module_& m) {
@@ -189,6 +233,7 @@ void bindModel(py::module_& m) {
   m.def("rk4_substeps", [](const FH& f, py::handle q, double dt) {
           return rk4Substeps(f.model, vectorArg(q, f.n(), "q"), dt);
         }, py::arg("finger"), py::arg("q"), py::arg("dt"));
+  bindWholeLog(m);  // after Finger: its signatures name the Python type
 }
 
 const RegisterBinder reg(0, &bindModel);

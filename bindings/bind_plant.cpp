@@ -1,6 +1,5 @@
-// softgrip._core.VirtualRig (plant layer) and the batch helpers identification needs:
-// the virtual rig configured from a dict of documented keys, one-call open-loop protocol runs,
-// the stacked dynamic regressor over a whole log, and the fast stiff simulator.
+// softgrip._core.VirtualRig (plant layer): the virtual rig configured from a dict of
+// documented keys, and one-call open-loop protocol runs.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -12,8 +11,6 @@
 #include "finger_handle.hpp"
 #include "registry.hpp"
 #include "rig_handle.hpp"
-#include "softgrip/plant/batch_regressor.hpp"
-#include "softgrip/plant/rosenbrock.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
 
 namespace softgrip::py_bind {
@@ -291,50 +288,8 @@ and the truth q_true, dq_true, p_chamber (k, n), tip, f_tip (k, 2).)doc");
         "The virtual rig's default configuration as a dict (documented in docs/virtual_rig.md).");
 }
 
-// ---- identification helpers --------------------------------------------------------------
-
-void bindIdentification(py::module_& m) {
-  m.def("stacked_regressor",
-        [](const FingerHandle& f, py::handle q, py::handle dq, py::handle ddq) {
-          const MatrixXd Q = matrixArg(q, -1, f.n(), "q");
-          const MatrixXd DQ = matrixArg(dq, Q.rows(), f.n(), "dq");
-          const MatrixXd DDQ = matrixArg(ddq, Q.rows(), f.n(), "ddq");
-          MatrixXd Y;
-          {
-            py::gil_scoped_release release;
-            Y = f.model2 ? stackedRegressor<2>(*f.model2, Q, DQ, DDQ)
-                         : stackedRegressor<Dynamic>(f.model, Q, DQ, DDQ);
-          }
-          return Y;
-        },
-        py::arg("finger"), py::arg("q"), py::arg("dq"), py::arg("ddq"),
-        "Dynamic regressor Y_d(q, dq, dq, ddq) of every sample stacked: shape (k*n, 3n), rows "
-        "k*n + i; columns [masses, K, D] (eqs. 3-21 to 3-24).");
-
-  m.def("simulate_stiff",
-        [](const FingerHandle& f, py::handle q0, py::handle dq0, py::handle pressure, double dt,
-           int substeps) {
-          const VectorXd q = vectorArg(q0, f.n(), "q0"), v = vectorArg(dq0, f.n(), "dq0");
-          const MatrixXd P = matrixArg(pressure, -1, f.n(), "pressure");
-          if (!(dt > 0.0)) throw py::value_error("dt: expected > 0");
-          if (substeps < 1) throw py::value_error("substeps: expected >= 1");
-          MatrixXd Qout;
-          {
-            py::gil_scoped_release release;
-            Qout = f.model2 ? simulateRosenbrock<2>(*f.model2, q, v, P, dt, substeps)
-                            : simulateRosenbrock<Dynamic>(f.model, q, v, P, dt, substeps);
-          }
-          return Qout;
-        },
-        py::arg("finger"), py::arg("q0"), py::arg("dq0"), py::arg("pressure"), py::arg("dt"),
-        py::arg("substeps") = 1,
-        "Angles q (k, n) at the samples of `pressure` (k, n) [bar], interpolated linearly "
-        "between samples; L-stable Rosenbrock (ROS2), so no stiffness sub-steps are needed.");
-}
-
 void bindPlant(py::module_& m) {
   bindRig(m);
-  bindIdentification(m);
 }
 
 const RegisterBinder reg(10, &bindPlant);

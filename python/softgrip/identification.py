@@ -471,7 +471,7 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
         with lock:
             q = cache.get(key) if key else None
         if q is None:
-            q = _core.simulate_stiff(model(theta), q0, dq0, p if pressure is None else pressure,
+            q = _core.simulate_sampled(model(theta), q0, dq0, p if pressure is None else pressure,
                                      dt, substeps)
             if key:
                 with lock:

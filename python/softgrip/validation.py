@@ -45,7 +45,7 @@ def simulate_sensor(finger, p: np.ndarray, dt: float, q0, dq0=None,
     q0 + dq0 (t - t_0). Fast: the L-stable ROS2 simulator, one step per sample."""
     q0 = np.asarray(q0, dtype=float)
     dq0 = np.zeros_like(q0) if dq0 is None else np.asarray(dq0, dtype=float)
-    q = _core.simulate_stiff(finger, q0, dq0, np.ascontiguousarray(p, dtype=float), dt, substeps)
+    q = _core.simulate_sampled(finger, q0, dq0, np.ascontiguousarray(p, dtype=float), dt, substeps)
     return _chain(cutoff, chain).apply(q, dt, q0, dq0)
 
 

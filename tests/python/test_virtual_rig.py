@@ -71,7 +71,7 @@ def test_protocols_cover_the_thesis_ranges():
 def test_ros2_simulator_converges_at_second_order_to_finely_substepped_rk4(finger):
     t = np.arange(3000) * 1e-3
     P = np.column_stack([0.8 + 0.4 * np.sin(3 * t), 0.8 + 0.4 * np.sin(3 * t + 1.57)])
-    q_ros = _core.simulate_stiff(finger, [0.3, 0.3], [0.0, 0.0], P, 1e-3, 1)
+    q_ros = _core.simulate_sampled(finger, [0.3, 0.3], [0.0, 0.0], P, 1e-3, 1)
     # RK4 on a 0.25 ms grid with the pressure interpolated the same way (linearly).
     t4 = np.arange(12000) * 2.5e-4
     P4 = np.column_stack([np.interp(t4, t, P[:, i]) for i in range(2)])
@@ -80,7 +80,7 @@ def test_ros2_simulator_converges_at_second_order_to_finely_substepped_rk4(finge
                                         "rk4")
     ref = q4[::4][: len(q_ros)]
     err1 = np.abs(q_ros - ref)[100:].max()
-    q_ros2 = _core.simulate_stiff(finger, [0.3, 0.3], [0.0, 0.0], P, 1e-3, 2)
+    q_ros2 = _core.simulate_sampled(finger, [0.3, 0.3], [0.0, 0.0], P, 1e-3, 2)
     err2 = np.abs(q_ros2 - ref)[100:].max()
     print("ROS2 - RK4 after the initial transient: 1 step/ms", err1, "2 steps/ms", err2)
     assert err1 < 5e-4  # vs the flex noise of ~1e-3 rad after the sensor filter

@@ -9,4 +9,6 @@
 #include "softgrip/model/rk4.hpp"
 #include "softgrip/model/ros2.hpp"
 #include "softgrip/model/simulate.hpp"
+#include "softgrip/model/simulate_sampled.hpp"
+#include "softgrip/model/stacked_regressor.hpp"
 #include "softgrip/model/stability.hpp"

@@ -1,5 +1,6 @@
 // The dynamic regressor of a whole log at once (thesis eqs. 3-21 to 3-24): the equations of
 // all samples stacked, for least-squares identification without a Python loop per sample.
+// Model layer: it needs only the regressor (model/regressor.hpp).
 #pragma once
 
 #include <stdexcept>

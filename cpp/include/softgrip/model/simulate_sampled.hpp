@@ -1,5 +1,8 @@
 // The simulator behind output-error identification and validation: the finger driven by
 // *sampled* (measured) pressures, one L-stable ROS2 step (model/ros2.hpp, Ros2T) per sample.
+// One name everywhere: simulateSampled here, _core.simulate_sampled in Python. It lives in
+// the model layer because it needs nothing but the model (its only users are the bindings
+// for identification/validation and the benchmarks).
 //
 // Explicit RK4 needs ~20 sub-steps per millisecond because of the tiny smallest eigenvalue of
 // M(q) (stability.hpp); ROS2 is stable at 1 ms and second order. Between two samples the
@@ -18,14 +21,14 @@ namespace softgrip {
 /// (q0 [rad], dq0 [rad/s]) at sample 0; `substeps` ROS2 steps per sample.
 /// @throw std::invalid_argument on a wrong shape, dt <= 0 or substeps < 1.
 template <int N>
-Eigen::MatrixXd simulateRosenbrock(const FingerModelT<N>& model, const Vec<N>& q0,
+Eigen::MatrixXd simulateSampled(const FingerModelT<N>& model, const Vec<N>& q0,
                                    const Vec<N>& dq0, const Eigen::MatrixXd& pressure,
                                    double dt, int substeps = 1) {
   const int n = model.n();
   const Eigen::Index K = pressure.rows();
-  if (pressure.cols() != n) throw std::invalid_argument("simulateRosenbrock: pressure must be (k, n)");
+  if (pressure.cols() != n) throw std::invalid_argument("simulateSampled: pressure must be (k, n)");
   if (!(dt > 0.0) || substeps < 1)
-    throw std::invalid_argument("simulateRosenbrock: needs dt > 0 and substeps >= 1");
+    throw std::invalid_argument("simulateSampled: needs dt > 0 and substeps >= 1");
   if (K == 0) return Eigen::MatrixXd(0, n);
   // The model layer's open-loop simulator, one ROS2 step per sub-interval, each holding the
   // pressure interpolated at the sub-interval's midpoint.
