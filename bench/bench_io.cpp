@@ -13,7 +13,7 @@
 #include "softgrip/io/cobs.hpp"
 #include "softgrip/io/crc32.hpp"
 #include "softgrip/io/frame_codec.hpp"
-#include "softgrip/io/replay_transport.hpp"
+#include "softgrip/rt/replay_transport.hpp"
 #include "softgrip/io/serial_transport.hpp"
 #include "softgrip/rt/frame_admission.hpp"
 #include "softgrip/rt/log_writer.hpp"
@@ -46,7 +46,7 @@ class Hold final : public ControllerT<2> {
 bench::Stats rigLoopPeriod() {
   constexpr int kFrames = 10000;
   constexpr std::int64_t kStart = 1'000'000'000;
-  std::vector<io::ScriptedMessage> script;
+  std::vector<rt::ScriptedMessage> script;
   script.push_back({kStart - 1'000'000, io::kProtocolVersion, io::Message{0, io::HelloAck{}}});
   for (std::int64_t k = 0; k < kFrames; ++k) {
     io::SensorFrame f;
@@ -66,7 +66,7 @@ bench::Stats rigLoopPeriod() {
   std::vector<double> per_period;
   for (int r = 0; r < 7; ++r) {
     rt::SteppedClock clock(kStart - 2'000'000);
-    io::ReplayTransport link(clock, script);
+    rt::ReplayTransport link(clock, script);
     rt::LogWriter log("");
     rt::RigLoop loop(link, cfg, log, &clock);
     Hold ctrl;

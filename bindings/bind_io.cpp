@@ -12,7 +12,7 @@
 #include "softgrip/io/can_mapping.hpp"
 #include "softgrip/io/errors.hpp"
 #include "softgrip/io/frame_codec.hpp"
-#include "softgrip/io/replay_transport.hpp"
+#include "softgrip/rt/replay_transport.hpp"
 #include "softgrip/rt/rig_loop.hpp"
 #include "softgrip/io/tip_datagram.hpp"
 
@@ -143,7 +143,7 @@ py::dict runScriptedLoop(const std::vector<std::tuple<double, int, py::dict>>& s
                          double rate_limit, double watchdog_ms, int max_out_of_sequence,
                          const std::vector<double>& lateness_ms) {
   constexpr std::int64_t kStart = 1'000'000'000;
-  std::vector<ScriptedMessage> s;
+  std::vector<rt::ScriptedMessage> s;
   for (const auto& [at_s, version, msg] : script)
     s.push_back({kStart + static_cast<std::int64_t>(std::llround(at_s * 1e9)), static_cast<std::uint8_t>(version),
                  fromDict(msg)});
@@ -151,7 +151,7 @@ py::dict runScriptedLoop(const std::vector<std::tuple<double, int, py::dict>>& s
   for (double l : lateness_ms) late.push_back(static_cast<std::int64_t>(std::llround(l * 1e6)));
   rt::SteppedClock clock(kStart);
   clock.setLateness(late.data(), static_cast<std::int64_t>(late.size()));
-  ReplayTransport link(clock, std::move(s));
+  rt::ReplayTransport link(clock, std::move(s));
   rt::RigLoopConfig cfg;
   cfg.segment[0] = scriptedSegment(0);
   cfg.segment[1] = scriptedSegment(1);
@@ -177,7 +177,7 @@ py::dict runScriptedLoop(const std::vector<std::tuple<double, int, py::dict>>& s
     out["error"] = py::make_tuple("SensorFault", e.what());
   }
   py::list sent;
-  for (const SentMessage& m : link.sent()) sent.append(py::make_tuple((m.at_ns - kStart) * 1e-9, toDict(m.message)));
+  for (const rt::SentMessage& m : link.sent()) sent.append(py::make_tuple((m.at_ns - kStart) * 1e-9, toDict(m.message)));
   out["sent"] = sent;
   out["steps"] = ctrl.steps;
   const rt::RunSummary& r = loop.summary();

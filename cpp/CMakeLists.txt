@@ -1,5 +1,6 @@
 # One static library per layer; each layer's folder lists its own sources.
-# Layers (docs/architecture.md): model <- plant <- control <- io/rt.
+# Layers (docs/architecture.md): core <- model <- plant, control; core <- io <- rt (rt also
+# uses control's headers).
 set(SOFTGRIP_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 function(softgrip_layer name)
@@ -10,7 +11,7 @@ function(softgrip_layer name)
   target_compile_options(softgrip_${name} PRIVATE -Wall -Wextra -Wpedantic)
 endfunction()
 
-foreach(layer model plant control io)
+foreach(layer model plant control io rt)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
   endif()

@@ -11,14 +11,15 @@ REPO = Path(__file__).resolve().parents[2]
 INCLUDE = REPO / "cpp" / "include" / "softgrip"
 SOURCE = REPO / "cpp" / "src"
 
-#: layer -> the layers it may include (besides itself), bottom up. io and rt are one layer
-#: (one target, softgrip_io): the wire protocol and the real-time loop that uses it.
+#: layer -> the layers it may include (besides itself), bottom up. io (the wire protocol and
+#: the transports) needs nothing but the standard library and POSIX; rt (the real-time loop)
+#: sits on io: RigLoop drives an io::Transport, and io never includes rt.
 LAYERS = {
     "core": set(),
     "model": {"core"},
     "plant": {"core", "model"},
     "control": {"core", "model"},
-    "io": {"core", "model", "control", "rt"},
+    "io": set(),
     "rt": {"core", "model", "control", "io"},
 }
 INCLUDE_RE = re.compile(r'#include\s+"softgrip/([a-z_]+)(?:/[^"]*|\.hpp)"')
@@ -51,6 +52,26 @@ def test_every_include_goes_to_the_same_layer_or_one_below():
 def test_every_layer_folder_is_known():
     folders = {p.name for p in INCLUDE.iterdir() if p.is_dir()} | {p.name for p in SOURCE.iterdir() if p.is_dir()}
     assert folders <= set(LAYERS), folders - set(LAYERS)
+
+
+LAYER_CALL_RE = re.compile(r"softgrip_layer\(\s*([a-z_]+)(.*?)\)", re.S)
+
+
+def cmake_layers():
+    """layer -> the softgrip_<layer> libraries its target links, from cpp/src/<layer>/CMakeLists.txt."""
+    out = {}
+    for path in sorted(SOURCE.glob("*/CMakeLists.txt")):
+        for name, rest in LAYER_CALL_RE.findall(path.read_text()):
+            out[name] = set(re.findall(r"\bsoftgrip_([a-z_]+)", rest.split("DEPS", 1)[1])) if "DEPS" in rest else set()
+    return out
+
+
+def test_every_layer_folder_is_its_own_cmake_target_linking_only_layers_below():
+    targets = cmake_layers()
+    for folder in sorted(p.name for p in SOURCE.iterdir() if p.is_dir()):
+        assert folder in targets, f"cpp/src/{folder}/ has no softgrip_layer({folder} ...) target"
+    for layer, deps in targets.items():
+        assert deps <= LAYERS[layer], f"softgrip_{layer} links {sorted(deps - LAYERS[layer])}, above or beside it"
 
 
 def test_the_architecture_table_names_the_same_dependencies():

@@ -4,7 +4,7 @@ The machine these run on is a VM whose host stalls its vCPUs now and then: a SCH
 1 kHz sleeper sees ~8 wake-ups per second more than 3 ms late, up to ~60 ms (docs/rig.md).
 So the watchdog is generous (200 ms) wherever it is not what is tested; the watchdog test
 uses 50 ms (the 20 ms default is timed exactly on a stepped clock,
-tests/cpp/io/test_rig_loop_scripted.cpp). A test that times a reaction against the
+tests/cpp/rt/test_rig_loop_scripted.cpp). A test that times a reaction against the
 documented bound runs three attempts, prints each, and needs two to pass: a bug that spoils
 half the runs fails it. The bound itself is never widened for the noise; the tracking test
 measures the noise instead (a calibration run with a trivial controller in the same test).

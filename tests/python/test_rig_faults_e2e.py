@@ -11,7 +11,7 @@ own). In each run, whatever the board did:
 - the exit code and message are the documented ones (docs/rig.md, "Faults"), the board saw
   the Vent, and the log holds every row up to the end.
 
-The exact time bounds are checked on a stepped clock (tests/cpp/io/test_rig_loop_scripted.cpp);
+The exact time bounds are checked on a stepped clock (tests/cpp/rt/test_rig_loop_scripted.cpp);
 here the host's scheduling is real, so these tests check what happened, not within how many
 microseconds.
 """

@@ -1,6 +1,6 @@
 #include "softgrip/io/board_emulator.hpp"
 
-#include "softgrip/rt/monotonic_clock.hpp"
+#include "softgrip/io/monotonic_clock.hpp"
 
 #include <time.h>
 
@@ -85,7 +85,7 @@ bool due(double at_s, double ts) { return at_s >= 0 && ts >= at_s; }
 
 void BoardEmulator::sendFrame(const SensorFrame& f, double ts, std::FILE* events) {
   const FaultInjection& fi = cfg_.faults;
-  const std::int64_t now = rt::monotonicNs();
+  const std::int64_t now = monotonicNs();
   if (due(fi.freeze_at_s, ts) && history_n_ > 0) {  // the same bytes again and again
     if (!frozen_) event(events, "frozen", now);
     frozen_ = true;
@@ -137,7 +137,7 @@ void BoardEmulator::sendFrame(const SensorFrame& f, double ts, std::FILE* events
 
 void BoardEmulator::sendExtras(double ts, std::FILE* events) {
   const FaultInjection& fi = cfg_.faults;
-  const std::int64_t now = rt::monotonicNs();
+  const std::int64_t now = monotonicNs();
   std::uint8_t frame[kMaxFrame];
   if (fi.heartbeat_every_ms > 0 && ts >= next_heartbeat_s_) {
     next_heartbeat_s_ = ts + fi.heartbeat_every_ms * 1e-3;
@@ -169,7 +169,7 @@ void BoardEmulator::run(const std::atomic<bool>& stop, double max_s, std::FILE* 
     // The host closed the link: a board vents when its host disappears.
     vented_ = true;
     plant_.vent();
-    event(events, "link_closed_vent", rt::monotonicNs());
+    event(events, "link_closed_vent", monotonicNs());
   }
   if (events != nullptr)
     std::fprintf(events, "stats frames_sent=%llu corrupted=%llu dropped=%llu commands=%llu\n",
@@ -181,21 +181,21 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
   const double dt = period * 1e-9;
   const FaultInjection& fi = cfg_.faults;
-  const std::int64_t t0 = rt::monotonicNs();
+  const std::int64_t t0 = monotonicNs();
   std::int64_t deadline = t0;
   Message m;
   bool stopped_streaming = false, paused = false, faulted = false;
   std::int64_t ticks = 0;
   while (!stop.load(std::memory_order_relaxed)) {
     if (!streaming_) {  // idle: wait for a Hello
-      if (link_.receive(m, std::chrono::milliseconds(10)) == RecvStatus::Message) handle(m, rt::monotonicNs(), events);
-      deadline = rt::monotonicNs();
-      if (max_s > 0 && (rt::monotonicNs() - t0) * 1e-9 > max_s) break;
+      if (link_.receive(m, std::chrono::milliseconds(10)) == RecvStatus::Message) handle(m, monotonicNs(), events);
+      deadline = monotonicNs();
+      if (max_s > 0 && (monotonicNs() - t0) * 1e-9 > max_s) break;
       continue;
     }
-    rt::sleepUntilNs(deadline);
+    sleepUntilNs(deadline);
     deadline += period;
-    const std::int64_t now = rt::monotonicNs();
+    const std::int64_t now = monotonicNs();
     if (max_s > 0 && (now - t0) * 1e-9 > max_s) break;
     while (link_.receive(m, std::chrono::nanoseconds(0)) == RecvStatus::Message) handle(m, now, events);
 

@@ -1,6 +1,6 @@
 #include "softgrip/io/serial_transport.hpp"
 
-#include "softgrip/rt/monotonic_clock.hpp"
+#include "softgrip/io/monotonic_clock.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -94,7 +94,7 @@ SerialTransport::~SerialTransport() {
 
 bool SerialTransport::sendRaw(const std::uint8_t* data, std::size_t n) {
   std::size_t done = 0;
-  const std::int64_t give_up = rt::monotonicNs() + 2000000;  // 2 ms: never stall the loop longer
+  const std::int64_t give_up = monotonicNs() + 2000000;  // 2 ms: never stall the loop longer
   while (done < n) {
     const ssize_t w = ::write(fd_, data + done, n - done);
     if (w > 0) {
@@ -103,7 +103,7 @@ bool SerialTransport::sendRaw(const std::uint8_t* data, std::size_t n) {
     }
     if (w < 0 && errno == EINTR) continue;
     if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK) throw TransportError(sysError("write to", name_));
-    const std::int64_t left = give_up - rt::monotonicNs();
+    const std::int64_t left = give_up - monotonicNs();
     if (left <= 0) {
       ++extra_.tx_dropped;
       return false;
@@ -146,14 +146,14 @@ SerialTransport::Fill SerialTransport::fill(int timeout_ms) {
 }
 
 RecvStatus SerialTransport::receive(Message& out, std::chrono::nanoseconds timeout) {
-  const std::int64_t deadline = rt::monotonicNs() + timeout.count();
+  const std::int64_t deadline = monotonicNs() + timeout.count();
   for (;;) {
     while (rx_pos_ < rx_len_) {
       const auto r = decoder_.feed(rx_[rx_pos_++], out);
       if (r == FrameDecoder::Result::Message) return RecvStatus::Message;
       if (r == FrameDecoder::Result::ForeignVersion) return RecvStatus::ForeignVersion;
     }
-    const std::int64_t left = deadline - rt::monotonicNs();
+    const std::int64_t left = deadline - monotonicNs();
     const Fill f = fill(left > 0 ? toMs(std::chrono::nanoseconds(left)) : 0);
     if (f == Fill::Interrupted || (f == Fill::Timeout && left <= 0)) return RecvStatus::Timeout;
   }

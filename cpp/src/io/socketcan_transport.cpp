@@ -1,6 +1,6 @@
 #include "softgrip/io/socketcan_transport.hpp"
 
-#include "softgrip/rt/monotonic_clock.hpp"
+#include "softgrip/io/monotonic_clock.hpp"
 
 #include <linux/can.h>
 #include <linux/can/raw.h>
@@ -71,7 +71,7 @@ bool SocketCanTransport::send(const Message& m) {
 }
 
 RecvStatus SocketCanTransport::receive(Message& out, std::chrono::nanoseconds timeout) {
-  const std::int64_t deadline = rt::monotonicNs() + timeout.count();
+  const std::int64_t deadline = monotonicNs() + timeout.count();
   for (;;) {
     can_frame cf{};
     const ssize_t r = ::read(fd_, &cf, sizeof(cf));
@@ -96,7 +96,7 @@ RecvStatus SocketCanTransport::receive(Message& out, std::chrono::nanoseconds ti
     }
     if (r < 0 && errno != EAGAIN && errno != EINTR)
       throw TransportError("read from CAN interface '" + interface_ + "': " + std::strerror(errno));
-    const std::int64_t left = deadline - rt::monotonicNs();
+    const std::int64_t left = deadline - monotonicNs();
     if (left <= 0) return RecvStatus::Timeout;
     pollfd p{fd_, POLLIN, 0};
     ::poll(&p, 1, static_cast<int>((left + 999999) / 1000000));

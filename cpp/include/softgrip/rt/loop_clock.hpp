@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-#include "softgrip/rt/monotonic_clock.hpp"
+#include "softgrip/io/monotonic_clock.hpp"
 
 namespace softgrip::rt {
 
@@ -22,8 +22,8 @@ class LoopClock {
 /// CLOCK_MONOTONIC and clock_nanosleep(TIMER_ABSTIME): the rig's clock.
 class MonotonicLoopClock final : public LoopClock {
  public:
-  std::int64_t nowNs() override { return monotonicNs(); }
-  void sleepUntilNs(std::int64_t t_ns) override { rt::sleepUntilNs(t_ns); }
+  std::int64_t nowNs() override { return io::monotonicNs(); }
+  void sleepUntilNs(std::int64_t t_ns) override { io::sleepUntilNs(t_ns); }
 };
 
 /// A clock that only moves when the loop sleeps: sleepUntilNs(t) sets now to t plus the

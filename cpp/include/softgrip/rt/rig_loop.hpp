@@ -9,7 +9,7 @@
 // Nothing the board sends steers the host's time: the watchdog and the slope limit run on
 // the host clock, and the controller's dt (board time between the frames it steps on, its
 // sampling interval) is bounded by admission and by the watchdog (docs/rig.md, "Time").
-// No heap allocation and no disk I/O happen in the loop (tests/cpp/io/test_rig_loop.cpp
+// No heap allocation and no disk I/O happen in the loop (tests/cpp/rt/test_rig_loop.cpp
 // checks the allocation count does not grow with the number of periods).
 #pragma once
 

@@ -1,4 +1,4 @@
-// A board written down as a script (io::ReplayTransport on a SteppedClock): the real RigLoop
+// A board written down as a script (rt::ReplayTransport on a SteppedClock): the real RigLoop
 // runs against it faster than real time, with every host wake-up at a known time, so the
 // tests can state exact bounds (watchdog + one period, the slope limit per host period).
 #pragma once
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "loop_fixture.hpp"
-#include "softgrip/io/replay_transport.hpp"
+#include "softgrip/rt/replay_transport.hpp"
 
 namespace softgrip::testing {
 
@@ -31,15 +31,15 @@ struct BoardScript {
   };
   std::int64_t start_ns;
   std::vector<Frame> frames;
-  std::vector<io::ScriptedMessage> extra;  ///< other messages (heartbeats, errors)
+  std::vector<rt::ScriptedMessage> extra;  ///< other messages (heartbeats, errors)
 
   BoardScript(int n, std::int64_t start_ns = 1'000'000'000) : start_ns(start_ns) {
     for (int k = 0; k < n; ++k)
       frames.push_back({start_ns + k * kMs + 300'000, static_cast<std::uint16_t>(k + 1),
                         static_cast<std::uint32_t>(k * 1000)});
   }
-  std::vector<io::ScriptedMessage> build() const {
-    std::vector<io::ScriptedMessage> s;
+  std::vector<rt::ScriptedMessage> build() const {
+    std::vector<rt::ScriptedMessage> s;
     s.push_back({start_ns - kMs, io::kProtocolVersion, io::Message{0, io::HelloAck{}}});
     for (const Frame& f : frames) {
       io::SensorFrame sf;
@@ -50,7 +50,7 @@ struct BoardScript {
       s.push_back({f.at_ns, f.version, io::Message{f.seq, sf}});
     }
     s.insert(s.end(), extra.begin(), extra.end());
-    std::stable_sort(s.begin(), s.end(), [](const io::ScriptedMessage& a, const io::ScriptedMessage& b) {
+    std::stable_sort(s.begin(), s.end(), [](const rt::ScriptedMessage& a, const rt::ScriptedMessage& b) {
       return a.at_ns < b.at_ns;
     });
     return s;
@@ -76,7 +76,7 @@ class SwingController : public ConstantController {
 
 struct ScriptedRun {
   rt::RunSummary summary;
-  std::vector<io::SentMessage> sent;
+  std::vector<rt::SentMessage> sent;
   std::exception_ptr error;
 };
 
@@ -86,7 +86,7 @@ inline ScriptedRun runScript(const BoardScript& script, ControllerT<2>& ctrl, do
                              const std::vector<std::int64_t>& lateness_ns = {}) {
   rt::SteppedClock clock(script.start_ns - 2 * kMs);
   clock.setLateness(lateness_ns.data(), static_cast<std::int64_t>(lateness_ns.size()));
-  io::ReplayTransport link(clock, script.build());
+  rt::ReplayTransport link(clock, script.build());
   rt::LogWriter log("", ctrl.signals().names());
   rt::RigLoop loop(link, cfg, log, &clock);
   std::atomic<bool> stop{false};
@@ -109,7 +109,7 @@ struct Command {
 inline std::vector<Command> valveCommands(const ScriptedRun& run, bool stop_at_vent = true) {
   std::vector<Command> out;
   const io::SegmentCalibration s0 = testSegment(0), s1 = testSegment(1);
-  for (const io::SentMessage& m : run.sent) {
+  for (const rt::SentMessage& m : run.sent) {
     if (stop_at_vent && std::holds_alternative<io::Vent>(m.message.payload)) break;
     if (const auto* v = std::get_if<io::ValveCommand>(&m.message.payload))
       out.push_back({m.at_ns, {s0.valve.toBar(v->valve[0]), s1.valve.toBar(v->valve[1])}});

@@ -1,7 +1,5 @@
 #include "softgrip/rt/rig_loop.hpp"
 
-#include "softgrip/rt/monotonic_clock.hpp"
-
 #include <sys/resource.h>
 #include <time.h>
 

@@ -156,7 +156,7 @@ TEST(RigLoopScripted, FrozenBoardRepeatingOneFrameDoesNotFeedTheWatchdog) {
   // each period, so the vent goes out at the first wake-up more than 20 ms later: 21 ms.
   const std::int64_t last_read = b.start_ns + 100 * kMs;
   std::int64_t vent_at = 0;
-  for (const io::SentMessage& m : r.sent)
+  for (const rt::SentMessage& m : r.sent)
     if (std::holds_alternative<io::Vent>(m.message.payload) && vent_at == 0) vent_at = m.at_ns;
   EXPECT_EQ(vent_at - last_read, 21 * kMs);
   EXPECT_GE(r.summary.admission.duplicates, 20u);

@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstdint>
 
-namespace softgrip::rt {
+namespace softgrip::io {
 
 inline std::int64_t monotonicNs() {
   timespec ts;
@@ -22,4 +22,4 @@ inline void sleepUntilNs(std::int64_t t_ns) {
   }
 }
 
-}  // namespace softgrip::rt
+}  // namespace softgrip::io
