@@ -3,7 +3,8 @@
 //                [--duration S] [--log run.csv] [--device PATH] [--realtime MODE] [--offline]
 //                [--params identified.json]
 // Exit codes: 0 normal end or SIGINT/SIGTERM, 2 bad config/arguments, 3 TransportError,
-// 4 ProtocolError, 5 VersionMismatch, 6 WatchdogTimeout, 7 SensorFault, 8 RealtimeError.
+// 4 ProtocolError, 5 VersionMismatch, 6 WatchdogTimeout, 7 SensorFault, 8 RealtimeError,
+// 9 ReferenceFault (apps/exit_code.hpp).
 // Every exit after the link was opened vents every chamber first.
 #include <signal.h>
 
@@ -13,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "exit_code.hpp"
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/closed_loop.hpp"
@@ -20,10 +22,11 @@
 #include "softgrip/io/errors.hpp"
 #include "softgrip/io/serial_transport.hpp"
 #include "softgrip/io/socketcan_transport.hpp"
+#include "softgrip/rt/errors.hpp"
 #include "softgrip/rt/realtime.hpp"
 
 using namespace softgrip;
-using io::ExitCode;
+using apps::ExitCode;
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -151,7 +154,7 @@ int main(int argc, char** argv) {
   try {
     const rt::RealtimeResult r = rt::setupRealtime(rt_mode, cfg.priority, cfg.cpu);
     if (!r.warnings.empty()) std::fprintf(stderr, "softgrip-rig: warning: %s", r.warnings.c_str());
-  } catch (const io::RealtimeError& e) {
+  } catch (const rt::RealtimeError& e) {
     return fail(ExitCode::RealtimeError, "RealtimeError", e.what());
   }
   std::unique_ptr<io::Transport> link;
@@ -193,6 +196,8 @@ int main(int argc, char** argv) {
     code = fail(ExitCode::WatchdogTimeout, "WatchdogTimeout", std::string(e.what()) + "; vented");
   } catch (const io::SensorFault& e) {
     code = fail(ExitCode::SensorFault, "SensorFault", std::string(e.what()) + "; vented");
+  } catch (const rt::ReferenceFault& e) {
+    code = fail(ExitCode::ReferenceFault, "ReferenceFault", std::string(e.what()) + "; vented");
   } catch (const std::exception& e) {
     code = fail(ExitCode::ProtocolError, "error", e.what());
   }

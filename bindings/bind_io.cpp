@@ -175,6 +175,8 @@ py::dict runScriptedLoop(const std::vector<std::tuple<double, int, py::dict>>& s
     out["error"] = py::make_tuple("WatchdogTimeout", e.what());
   } catch (const SensorFault& e) {
     out["error"] = py::make_tuple("SensorFault", e.what());
+  } catch (const rt::ReferenceFault& e) {
+    out["error"] = py::make_tuple("ReferenceFault", e.what());
   }
   py::list sent;
   for (const rt::SentMessage& m : link.sent()) sent.append(py::make_tuple((m.at_ns - kStart) * 1e-9, toDict(m.message)));

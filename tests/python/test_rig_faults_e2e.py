@@ -212,6 +212,8 @@ EXIT_CASES = {
     6: dict(flags=["--stop-after", "0.2"], args=["--duration", "2"]),
     7: dict(flags=["--nan-at", "0.2"], args=["--duration", "1"]),
     8: dict(flags=None, args=["--duration", "0.5", "--realtime", "enforce"], no_rt_caps=True),
+    # a reference whose rates overflow to inf (A w = 1e311): the PID refuses it at its first step
+    9: dict(flags=[], args=["--duration", "1", "--controller", "pid", "--reference", "sine:0,1e308,1000"]),
 }
 
 

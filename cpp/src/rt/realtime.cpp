@@ -8,7 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "softgrip/io/errors.hpp"
+#include "softgrip/rt/errors.hpp"
 
 namespace softgrip::rt {
 
@@ -50,7 +50,7 @@ RealtimeResult setupRealtime(RealtimeMode mode, int priority, int cpu, std::size
   }
   if (stack_bytes > 0) prefaultStack(stack_bytes);
   if (mode == RealtimeMode::Enforce && (!r.fifo || !r.locked))
-    throw io::RealtimeError("real-time was set to \"enforce\" but: " + r.warnings);
+    throw RealtimeError("real-time was set to \"enforce\" but: " + r.warnings);
   return r;
 }
 

@@ -34,6 +34,7 @@ const char* faultName(Fault f) {
     case Fault::Version: return "VersionMismatch";
     case Fault::Watchdog: return "WatchdogTimeout";
     case Fault::Sensor: return "SensorFault";
+    case Fault::Reference: return "ReferenceFault";
   }
   return "?";
 }
@@ -213,6 +214,7 @@ void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, doub
   switch (summary_.fault) {
     case Fault::Watchdog: throw io::WatchdogTimeout(summary_.fault_message);
     case Fault::Sensor: throw io::SensorFault(summary_.fault_message);
+    case Fault::Reference: throw ReferenceFault(summary_.fault_message);
     case Fault::Protocol: throw io::ProtocolError(summary_.fault_message);
     case Fault::Version: throw io::VersionMismatch(io::kProtocolVersion, link_.stats().last_foreign_version);
     default: break;
@@ -328,9 +330,12 @@ bool RigLoop::commandPeriod(bool step, double dt, std::int64_t wake) {
   const std::int64_t since = std::min(wake - last_command_ns_, watchdog_.timeoutNs());
   const bool ok = period_->step(step, m_, m_.t, dt, since / 1e9);  // (/ 1e9: correctly rounded)
   last_command_ns_ = wake;
-  if (!ok)
-    return setFault(Fault::Sensor, clock_->nowNs(), "controller reported fault: %s",
-                    toString(period_->controller().fault()));
+  if (!ok) {
+    // A non-finite reference is the reference generator's fault, not the rig's.
+    const ControllerFault why = period_->controller().fault();
+    return setFault(why == ControllerFault::NonFiniteReference ? Fault::Reference : Fault::Sensor,
+                    clock_->nowNs(), "controller reported fault: %s", toString(why));
+  }
   io::ValveCommand cmd;
   const io::SegmentCalibration* seg = cfg_.segment;
   const Vec2& u = period_->command();

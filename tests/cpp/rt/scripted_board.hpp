@@ -83,7 +83,8 @@ struct ScriptedRun {
 /// Runs the loop (its clock starts at the script's start) against the script for `seconds`.
 inline ScriptedRun runScript(const BoardScript& script, ControllerT<2>& ctrl, double seconds,
                              rt::RigLoopConfig cfg = testLoopConfig(),
-                             const std::vector<std::int64_t>& lateness_ns = {}) {
+                             const std::vector<std::int64_t>& lateness_ns = {},
+                             const rt::ReferenceFn& reference = zeroReference) {
   rt::SteppedClock clock(script.start_ns - 2 * kMs);
   clock.setLateness(lateness_ns.data(), static_cast<std::int64_t>(lateness_ns.size()));
   rt::ReplayTransport link(clock, script.build());
@@ -92,7 +93,7 @@ inline ScriptedRun runScript(const BoardScript& script, ControllerT<2>& ctrl, do
   std::atomic<bool> stop{false};
   ScriptedRun out;
   try {
-    loop.run(ctrl, zeroReference, seconds, stop);
+    loop.run(ctrl, reference, seconds, stop);
   } catch (...) {
     out.error = std::current_exception();
   }

@@ -4,7 +4,11 @@
 // exactly: no retries, no stall allowances.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "scripted_board.hpp"
+#include "softgrip/control/input_check.hpp"
 
 using namespace softgrip;
 using namespace softgrip::testing;
@@ -308,4 +312,56 @@ TEST(RigLoopScripted, ControllerFaultIsASensorFaultAndVents) {
   EXPECT_NE(r.summary.fault_message.find("controller reported fault"), std::string::npos);
   EXPECT_TRUE(r.summary.vent_sent);
   EXPECT_EQ(c.steps, 50);
+}
+
+namespace {
+// Checks its inputs as every real controller does (control/input_check.hpp) and records the
+// controller time of each step.
+class CheckingController : public ConstantController {
+ public:
+  CheckingController() : ConstantController(0.5) {}
+  const Vec<2>& step(double dt, const MeasurementT<2>& m, const ReferenceT<2>& r) override {
+    times.push_back(m.t);
+    fault_ = checkControllerInputs(dt, m, r);
+    ConstantController::step(dt, m, r);
+    if (fault_ != ControllerFault::Ok) zero_.setZero();
+    return fault_ == ControllerFault::Ok ? u_ : zero_;
+  }
+  ControllerFault fault() const override { return fault_; }
+  std::vector<double> times;
+
+ private:
+  ControllerFault fault_ = ControllerFault::Ok;
+  Vec2 zero_ = Vec2::Zero();
+};
+}  // namespace
+
+// A reference that turns non-finite is the reference generator's fault, not a sensor's: its
+// own fault (exit code 9 in softgrip-rig), vented in the period that sees it. A loop that
+// still reported it as a SensorFault, or kept commanding, fails here.
+TEST(RigLoopScripted, NonFiniteReferenceIsAReferenceFaultAndVents) {
+  BoardScript b(300);
+  CheckingController c;
+  constexpr double kBadFrom = 0.05;  // [s] controller time
+  const rt::ReferenceFn nan_from = [](double t, ReferenceT<2>& r) {
+    zeroReference(t, r);
+    if (t >= kBadFrom) r.dq[1] = std::numeric_limits<double>::quiet_NaN();
+  };
+  const ScriptedRun r = runScript(b, c, 0.25, testLoopConfig(), {}, nan_from);
+  EXPECT_TRUE(threw<rt::ReferenceFault>(r));
+  EXPECT_FALSE(threw<io::SensorFault>(r));
+  EXPECT_EQ(r.summary.fault, rt::Fault::Reference);
+  EXPECT_STREQ(rt::faultName(r.summary.fault), "ReferenceFault");
+  EXPECT_NE(r.summary.fault_message.find("non-finite reference"), std::string::npos) << r.summary.fault_message;
+  EXPECT_TRUE(r.summary.vent_sent);
+  // The loop stopped at the first step given the bad reference: the step before was fine.
+  ASSERT_GE(c.times.size(), 2u);
+  EXPECT_GE(c.times.back(), kBadFrom);
+  EXPECT_LT(c.times[c.times.size() - 2], kBadFrom);
+  // No valve command after that step opened a chamber: the next thing sent is the Vent.
+  const std::vector<Command> cmds = valveCommands(r);
+  ASSERT_FALSE(cmds.empty());
+  // This board sends a frame every period, so after the first frame every period steps the
+  // controller: one command per fine step, none in the period of the bad one.
+  EXPECT_EQ(cmds.size(), c.times.size() - 1);
 }

@@ -1,25 +1,13 @@
 // Typed errors of the rig link (libfranka style): one type for every way the link can fail.
 // The reaction to each is fixed by the rig loop (docs/rig.md, "Faults"): every one of them
 // vents all chambers before the exception leaves RigLoop::run(), and softgrip-rig maps each
-// to its own exit code.
+// to its own exit code (apps/exit_code.hpp). The loop's own errors are in rt/errors.hpp.
 #pragma once
 
 #include <stdexcept>
 #include <string>
 
 namespace softgrip::io {
-
-/// Exit codes of softgrip-rig, one per error type (0 = normal end or SIGINT/SIGTERM).
-enum class ExitCode : int {
-  Ok = 0,
-  ConfigError = 2,      ///< bad command line or rig.toml; nothing was opened
-  TransportError = 3,   ///< device/interface missing, read/write failed, link closed
-  ProtocolError = 4,    ///< handshake never answered, board reported an error
-  VersionMismatch = 5,  ///< the board speaks another protocol version; refused to start
-  WatchdogTimeout = 6,  ///< no valid sensor frame within the watchdog time
-  SensorFault = 7,      ///< non-finite or out-of-range reading, or a controller fault
-  RealtimeError = 8,    ///< real-time "enforce" requested but not permitted
-};
 
 /// Opening, reading or writing the device failed, or the link closed.
 /// Reaction: vent (best effort: the link itself may be gone), exit 3.
@@ -60,15 +48,9 @@ class WatchdogTimeout : public std::runtime_error {
 };
 
 /// A calibrated reading is non-finite or outside its configured range, or the controller
-/// reported a fault. Reaction: vent at once, exit 7.
+/// refused its measurement or time step (a non-finite reference is rt::ReferenceFault).
+/// Reaction: vent at once, exit 7.
 class SensorFault : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// Real-time scheduling was set to "enforce" but SCHED_FIFO or mlockall was refused.
-/// Reaction: nothing has been opened yet; exit 8.
-class RealtimeError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

@@ -20,7 +20,7 @@ struct RealtimeResult {
 };
 
 /// Requests SCHED_FIFO at `priority` (1..99), locks all memory, pins to `cpu` (-1: no
-/// pinning) and pre-faults `stack_bytes` of stack. @throw softgrip::io::RealtimeError under
+/// pinning) and pre-faults `stack_bytes` of stack. @throw softgrip::rt::RealtimeError under
 /// Enforce if SCHED_FIFO or mlockall is refused. lock_memory = false skips mlockall (threads
 /// of a process that already locked its memory).
 RealtimeResult setupRealtime(RealtimeMode mode, int priority, int cpu, std::size_t stack_bytes = 256 * 1024,

@@ -23,6 +23,7 @@
 #include "softgrip/io/calibration.hpp"
 #include "softgrip/io/errors.hpp"
 #include "softgrip/io/transport.hpp"
+#include "softgrip/rt/errors.hpp"
 #include "softgrip/rt/frame_admission.hpp"
 #include "softgrip/rt/log_writer.hpp"
 #include "softgrip/rt/loop_clock.hpp"
@@ -47,7 +48,9 @@ struct RigLoopConfig {
 /// Reference trajectory: fills r for the controller's time t [s]. Must not allocate.
 using ReferenceFn = ReferenceFnT<2>;
 
-enum class Fault { None, Transport, Protocol, Version, Watchdog, Sensor };
+/// Why a run ended early. Sensor: a reading, or the controller refusing its measurement or
+/// dt; Reference: the controller refusing a non-finite reference (ControllerFault).
+enum class Fault { None, Transport, Protocol, Version, Watchdog, Sensor, Reference };
 const char* faultName(Fault f);
 
 struct RunSummary {
@@ -81,7 +84,8 @@ class RigLoop {
   /// Handshake, then runs until `duration_s` (<= 0: forever) or until `stop` becomes true,
   /// then vents. Every path out of run() - normal, stop, fault or exception - vents first.
   /// @throw io::VersionMismatch (refused to start), io::ProtocolError, io::TransportError,
-  ///        io::WatchdogTimeout, io::SensorFault. summary() is valid afterwards either way.
+  ///        io::WatchdogTimeout, io::SensorFault, rt::ReferenceFault. summary() is valid
+  ///        afterwards either way.
   ///        std::invalid_argument, before anything is sent, if the log was not opened for
   ///        the controller's signals (LogWriter(path, controller.signals().names())).
   void run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
