@@ -3,6 +3,11 @@
 # uses control's headers).
 set(SOFTGRIP_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
+# core: headers only (the Eigen aliases and the rules every layer shares).
+add_library(softgrip_core INTERFACE)
+target_include_directories(softgrip_core INTERFACE ${SOFTGRIP_INCLUDE_DIR})
+target_link_libraries(softgrip_core INTERFACE Eigen3::Eigen)
+
 function(softgrip_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
   add_library(softgrip_${name} STATIC ${L_SOURCES})

@@ -46,7 +46,7 @@ class Test:
 #: tests/cpp/<layer>/ of each GoogleTest executable (the build tree mirrors the sources).
 GTEST_DIRS = {"test_control": "control", "test_model_no_alloc": "model", "test_model": "model",
               "test_plant": "plant", "test_rig_loop": "rt", "test_io": "io", "test_rig_loop_scripted": "rt",
-              "test_rt": "rt",
+              "test_rt": "rt", "test_core": "core",
               "test_rig_config": "apps",
               "test_heap_allocations": ""}
 

@@ -6,7 +6,7 @@ discrete filter at the log's sample period:
 
 - ``family="rc"``: ``order`` identical first-order sections at ``cutoff``, each discretised
   exactly like the virtual rig samples them, y_k = y_{k-1} + a (x_k - y_{k-1}),
-  a = 1 - exp(-2 pi f_c dt). Order 1 at 30 Hz is the thesis amplifier's RC filter (default).
+  a = 1 - exp(-2 pi f_c dt) (``_core.lowpass_coefficient``, the C++ definition). Order 1 at 30 Hz is the thesis amplifier's RC filter (default).
 - ``family="butter"`` / ``"bessel"``: the analog Butterworth / Bessel (phase-normalised)
   low-pass of that order and corner, discretised with a first-order (triangle) hold, i.e.
   exactly for a linearly interpolated input, so that the corner moves the phase continuously
@@ -30,6 +30,8 @@ from typing import Optional
 
 import numpy as np
 from scipy import signal
+
+from . import _core
 
 __all__ = ["SensorChain", "FAMILIES", "MAX_ORDER", "MAX_DELAY", "MIN_CUTOFF", "THESIS_CHAIN"]
 
@@ -131,7 +133,7 @@ class SensorChain:
             return np.array([1.0]), np.array([1.0])
         wc = 2.0 * math.pi * self.cutoff
         if self.family == "rc":
-            g = -math.expm1(-wc * dt)
+            g = _core.lowpass_coefficient(self.cutoff, dt)  # the C++ rig's own coefficient
             b, a = np.array([1.0]), np.array([1.0])
             for _ in range(self.order):
                 b, a = np.convolve(b, [g]), np.convolve(a, [1.0, -(1.0 - g)])

@@ -21,7 +21,7 @@ set(SOFTGRIP_TEST_HEAP_ALLOCATIONS ${CMAKE_CURRENT_SOURCE_DIR}/heap_allocations.
 softgrip_gtest(test_heap_allocations
   SOURCES test_heap_allocations.cpp ${SOFTGRIP_TEST_HEAP_ALLOCATIONS} DEPS softgrip_model)
 
-foreach(layer model plant control io rt apps)
+foreach(layer core model plant control io rt apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -30,6 +30,29 @@ def rc_loop(x, dt, fc, order):
     return x
 
 
+@given(fc=st.floats(0.5, 500.0), dt=st.floats(1e-5, 1e-2))
+@settings(max_examples=200, deadline=None)
+def test_lowpass_coefficient_is_the_held_step_of_the_continuous_lag(fc, dt):
+    """_core.lowpass_coefficient (the one C++ definition the rig, the virtual rig and
+    SensorChain share) against the continuous lag y' = w (x - y) over a held step:
+    1 - exp(-w dt), by its Taylor series where w dt < 1 (there 1 - exp() would cancel)."""
+    x = 2 * math.pi * fc * dt
+    if x < 1.0:
+        exact, term = 0.0, -1.0
+        for k in range(1, 40):
+            term *= -x / k
+            exact += term
+    else:
+        exact = 1.0 - math.exp(-x)
+    assert _core.lowpass_coefficient(fc, dt) == pytest.approx(exact, rel=1e-14)
+    b, a = SensorChain(order=1, cutoff=fc).coefficients(dt)
+    assert b[0] == _core.lowpass_coefficient(fc, dt) and a[1] == pytest.approx(b[0] - 1.0, abs=2e-16)
+
+
+def test_lowpass_coefficient_without_a_cutoff_passes_the_input():
+    assert _core.lowpass_coefficient(0.0, 1e-3) == 1.0
+
+
 @pytest.mark.parametrize("kwargs,match", [
     (dict(order=5), "order = 5 must be an integer in \\[1, 4\\]"),
     (dict(order=1.5), "order"),

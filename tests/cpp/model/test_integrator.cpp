@@ -126,3 +126,20 @@ TEST(Ros2, StableAtOneMillisecondWhereRk4NeedsThousandsOfSubsteps) {
   const Eigen::VectorXd residual = model.stiffness.cwiseProduct(q) + data.G - model.alpha;
   EXPECT_LT(residual.norm(), 1e-6);
 }
+
+// The one ROS2 step rule (ros2.hpp): the fewest steps of at most max_step covering dt.
+TEST(Ros2, StepRuleIsTheFewestStepsNoLongerThanTheMaximum) {
+  for (double max_step : {kRos2MaxStepFree, kRos2MaxStepContact})
+    for (double dt : {1e-5, 1e-4, 5e-4, 1e-3, 1.5e-3, 2e-3, 1e-2, 0.0123}) {
+      const int n = ros2Substeps(dt, max_step);
+      ASSERT_GE(n, 1);
+      EXPECT_LE(dt / n, max_step * (1 + 1e-9)) << dt << " / " << max_step;  // short enough
+      if (n > 1) EXPECT_GT(dt / (n - 1), max_step) << dt << " / " << max_step;  // and no more
+    }
+  // the rig's sample period: one free-motion step, two with the contact rule
+  EXPECT_EQ(ros2Substeps(1e-3, kRos2MaxStepFree), 1);
+  EXPECT_EQ(ros2Substeps(1e-3, kRos2MaxStepContact), 2);
+  // simulateOpenLoop's default follows the free-motion rule
+  const FingerModelT<2> model = FingerModelT<2>::thesis();
+  EXPECT_EQ(defaultSubsteps<2>(model, Vec2::Zero(), 2.5e-3, Method::Ros2), 3);
+}

@@ -13,11 +13,27 @@
 // The scheme: k1 = W^-1 f(x), k2 = W^-1 (f(x + h k1) - 2 k1), x+ = x + h (3/2 k1 + 1/2 k2).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "softgrip/model/rk4.hpp"
 
 namespace softgrip {
+
+// ---- the step rule: how long a ROS2 step may be (docs/model.md, docs/virtual_rig.md) -------
+/// Longest automatic ROS2 step [s] for the finger in free motion: 1 ms, where its error on the
+/// thesis validation protocol is < 5e-4 rad (simulateOpenLoop's default, docs/model.md).
+constexpr double kRos2MaxStepFree = 1e-3;
+/// Longest automatic ROS2 step [s] for a plant whose tip can hit a compliant wall (the
+/// virtual rig): through contact on/off events with a 200 N/m wall 1 ms steps are 2.5e-3 rad
+/// off the RK4 reference, 0.5 ms steps 7.3e-4 rad (docs/virtual_rig.md).
+constexpr double kRos2MaxStepContact = 5e-4;
+
+/// The fewest ROS2 steps of at most max_step [s] that cover dt [s] (at least one). The 1e-9
+/// keeps dt an exact multiple of max_step from rounding up to one step more.
+inline int ros2Substeps(double dt, double max_step) {
+  return std::max(1, static_cast<int>(std::ceil(dt / max_step - 1e-9)));
+}
 
 template <int N>
 class Ros2T {

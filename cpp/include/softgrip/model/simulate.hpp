@@ -16,12 +16,12 @@ namespace softgrip {
 /// Ros2: linearly implicit W-method, 2nd order, L-stable; 1 ms steps are stable for any n.
 enum class Method { Rk4, Ros2 };
 
-/// Default sub-steps: Rk4 from the model's stiffness; Ros2 so that h <= 1 ms (its error on the
-/// thesis validation protocol is then < 5e-4 rad, see docs/model.md).
+/// Default sub-steps: Rk4 from the model's stiffness; Ros2 the step rule of ros2.hpp for a
+/// finger in free motion (h <= kRos2MaxStepFree).
 template <int N>
 int defaultSubsteps(const FingerModelT<N>& model, const Vec<N>& q0, double dt, Method method) {
   if (method == Method::Rk4) return rk4Substeps(model, q0, dt);
-  return std::max(1, static_cast<int>(std::ceil(dt / 1e-3 - 1e-9)));
+  return ros2Substeps(dt, kRos2MaxStepFree);
 }
 
 /// Trajectory of n_steps + 1 states. Row k of q/dq is the state at t = k dt.

@@ -1,10 +1,9 @@
-// First-order low-pass filter, discretised exactly for a zero-order-hold input:
-// y_k = y_{k-1} + a (x_k - y_{k-1}), a = 1 - exp(-2 pi f_c dt). Used on the flex readings
-// (the rig's analogue 30 Hz filter has a digital twin here for boards without one).
+// The flex sensor's first-order low-pass (core/lowpass.hpp: the one definition the virtual
+// rig and the Python sensor chain use too) as a filter over n channels that starts on its
+// first input. The rig's analogue 30 Hz filter has a digital twin here for boards without one.
 #pragma once
 
-#include <cmath>
-
+#include "softgrip/core/lowpass.hpp"
 #include "softgrip/core/types.hpp"
 
 namespace softgrip::rt {
@@ -12,14 +11,14 @@ namespace softgrip::rt {
 template <int N>
 class LowPassFilterT {
  public:
-  /// cutoff_hz [Hz] > 0, dt [s] > 0 the sample period.
-  LowPassFilterT(double cutoff_hz, double dt) : a_(1.0 - std::exp(-2.0 * M_PI * cutoff_hz * dt)) {}
+  /// cutoff_hz [Hz] (0: no filter), dt [s] > 0 the sample period.
+  LowPassFilterT(double cutoff_hz, double dt) : a_(lowPassCoefficient(cutoff_hz, dt)) {}
   const Vec<N>& operator()(const Vec<N>& x) {
     if (!init_) {
       y_ = x;
       init_ = true;
     } else {
-      y_ += a_ * (x - y_);
+      for (Eigen::Index i = 0; i < y_.size(); ++i) y_[i] = lowPassStep(y_[i], x[i], a_);
     }
     return y_;
   }

@@ -1,9 +1,9 @@
-// Saturates chamber pressure commands to [0, p_max] per channel (the actuators are
-// unidirectional and burst above p_max). A non-finite command becomes 0 bar (vented).
+// Saturates chamber pressure commands to [0, p_max] per channel with the one rule
+// (core/pressure_limits.hpp: a non-finite command becomes 0 bar, vented), and counts how
+// often it had to.
 #pragma once
 
-#include <cmath>
-
+#include "softgrip/core/pressure_limits.hpp"
 #include "softgrip/core/types.hpp"
 
 namespace softgrip::rt {
@@ -16,11 +16,8 @@ class PressureClampT {
   Vec<N> operator()(const Vec<N>& p) {
     Vec<N> out = p;
     for (int i = 0; i < p.size(); ++i) {
-      double v = p[i];
-      if (!std::isfinite(v)) v = 0.0;
-      v = v < 0.0 ? 0.0 : (v > p_max_[i] ? p_max_[i] : v);
-      if (v != p[i]) ++clamped_;
-      out[i] = v;
+      out[i] = clampPressure(p[i], p_max_[i]);
+      if (out[i] != p[i]) ++clamped_;  // (NaN != anything: a vented NaN counts)
     }
     return out;
   }
