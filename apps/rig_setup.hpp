@@ -36,12 +36,11 @@ class VirtualRigPlant : public io::BoardPlant {
   void setCommand(const double p_cmd[2]) override { rig_.setCommand(Vec2(p_cmd[0], p_cmd[1])); }
   void advance(double) override { rig_.advance(); }
   void read(double q[2], double p[2]) const override;
-  void vent() override { rig_.setCommand(Vec2::Zero()); vented_ = true; }
+  void vent() override { rig_.setCommand(Vec2::Zero()); }
   VirtualRig2& rig() { return rig_; }
 
  private:
   VirtualRig2 rig_;
-  bool vented_ = false;
 };
 
 }  // namespace softgrip::apps

@@ -59,7 +59,7 @@ def simulate(
     substeps: Optional[int] = None,
     method: str = "ros2",
 ) -> Trajectory:
-    """Simulate the finger under chamber pressures, RK4 with inputs held over each step.
+    """Simulate the finger under chamber pressures held over each step (ROS2 by default, or RK4).
 
     Parameters
     ----------

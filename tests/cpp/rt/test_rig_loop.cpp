@@ -2,8 +2,6 @@
 // detects each fault with its typed error, and does not allocate per period.
 #include <gtest/gtest.h>
 
-#include <malloc.h>
-
 #include <cstdio>
 #include <fstream>
 #include <sstream>

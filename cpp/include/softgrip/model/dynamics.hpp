@@ -28,7 +28,7 @@ const Vec<N>& forwardDynamics(const FingerModelT<N>& model, FingerDataT<N>& data
                               const Vec2& f_ext = Vec2::Zero());
 
 /// The same, with the tip force a function of the tip state: force(tip [m], tip velocity
-/// [m/s]) -> Vec2 [N]. Contact models plug in here so that RK4 sees them at every stage.
+/// [m/s]) -> Vec2 [N]. Contact models plug in here so that the integrator (ROS2 or RK4) sees them at every stage.
 template <int N, class TipForce>
 const Vec<N>& forwardDynamicsWithForce(const FingerModelT<N>& model, FingerDataT<N>& data,
                                        const Vec<N>& q, const Vec<N>& dq, const Vec<N>& p,
