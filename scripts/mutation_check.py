@@ -81,6 +81,8 @@ TESTS = {
     "scripted-foreign": gtest("test_rig_loop_scripted", "RigLoopScripted.ForeignVersionFrameMidRun*"),
     "scripted-stall": gtest("test_rig_loop_scripted", "RigLoopScripted.HostStallLongerThanTheWatchdog*"),
     "scripted-vent": gtest("test_rig_loop_scripted", "RigLoopScripted.EveryWayOutSendsVent*"),
+    "scripted-reference": gtest("test_rig_loop_scripted", "RigLoopScripted.NonFiniteReference*"),
+    "core-rules": gtest("test_core", "*"),
     "one-period": gtest("test_rig_config", "OnePeriod.*"),
     "reserved-status": gtest("test_io", "FrameCodec.SensorFrameWithAReservedStatusBitIsABadField"),
     "se-calibration": pytest_(
@@ -172,6 +174,14 @@ MUTANTS = [
     Mutant("rig loop's controller time from a product (one ulp off the simulator's)", "cpp/src/rt/rig_loop.cpp",
            "m_.t = static_cast<std::uint32_t>(frame_.board_time_us - board_t0_us_) / 1e6;",
            "m_.t = static_cast<std::uint32_t>(frame_.board_time_us - board_t0_us_) * 1e-6;", "one-period"),
+    Mutant("a non-finite reference reported as a SensorFault", "cpp/src/rt/rig_loop.cpp",
+           "why == ControllerFault::NonFiniteReference ? Fault::Reference : Fault::Sensor",
+           "Fault::Sensor", "scripted-reference"),
+    Mutant("+inf command saturated to p_max instead of vented", "cpp/include/softgrip/core/pressure_limits.hpp",
+           "if (!std::isfinite(p_bar)) return 0.0;", "if (std::isnan(p_bar)) return 0.0;", "core-rules"),
+    Mutant("low-pass coefficient as 1 - exp (cancels at small f_c dt)", "cpp/include/softgrip/core/lowpass.hpp",
+           "-std::expm1(-2.0 * M_PI * cutoff_hz * dt)", "1.0 - std::exp(-2.0 * M_PI * cutoff_hz * dt)",
+           "core-rules"),
     Mutant("reserved status bits accepted", "cpp/src/io/frame_codec.cpp",
            "if (m.status & ~kStatusDefined) return false;", "", "reserved-status"),
     # --- identification
