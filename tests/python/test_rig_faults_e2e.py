@@ -11,7 +11,7 @@ own). In each run, whatever the board did:
 - the exit code and message are the documented ones (docs/rig.md, "Faults"), the board saw
   the Vent, and the log holds every row up to the end.
 
-The exact time bounds are checked on a stepped clock (tests/cpp/io/test_rig_loop_scripted.cpp);
+The exact time bounds are checked on a stepped clock (tests/cpp/rt/test_rig_loop_scripted.cpp);
 here the host's scheduling is real, so these tests check what happened, not within how many
 microseconds.
 """
@@ -212,6 +212,8 @@ EXIT_CASES = {
     6: dict(flags=["--stop-after", "0.2"], args=["--duration", "2"]),
     7: dict(flags=["--nan-at", "0.2"], args=["--duration", "1"]),
     8: dict(flags=None, args=["--duration", "0.5", "--realtime", "enforce"], no_rt_caps=True),
+    # a reference whose rates overflow to inf (A w = 1e311): the PID refuses it at its first step
+    9: dict(flags=[], args=["--duration", "1", "--controller", "pid", "--reference", "sine:0,1e308,1000"]),
 }
 
 
