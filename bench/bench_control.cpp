@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "softgrip/control.hpp"
+#include "softgrip/plant/ideal_rig.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
 
 using namespace softgrip;

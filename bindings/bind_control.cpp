@@ -12,6 +12,7 @@
 #include "registry.hpp"
 #include "rig_handle.hpp"
 #include "softgrip/control.hpp"
+#include "softgrip/plant/ideal_rig.hpp"
 
 namespace softgrip::py_bind {
 namespace {
@@ -646,7 +647,7 @@ void bindTipControl(py::module_& m) {
       });
 
   static const std::set<std::string> adaptive_keys = {
-      "preset", "Kp", "Kv", "lambda", "Ld", "Lk", "La", "singularity_damping", "length_min_factor",
+      "preset", "Kp", "Kv", "lambda", "Ld", "Lk", "La", "prediction_gain", "singularity_damping", "length_min_factor",
       "length_max_factor", "alpha_min_factor", "alpha_max_factor", "theta_max_factor", "tip_dead_zone",
       "velocity_cutoff_hz", "p_max", "rate_limit"};
   py::class_<CartesianAdaptiveHandle, TipControllerHandle>(m, "CartesianAdaptiveController")
@@ -665,6 +666,7 @@ void bindTipControl(py::module_& m) {
              g.Kv = numberArg(kw, "Kv", g.Kv);
              g.lambda = numberArg(kw, "lambda", g.lambda);
              vec("Ld", g.Ld); vec("Lk", g.Lk); vec("La", g.La);
+             g.prediction_gain = numberArg(kw, "prediction_gain", g.prediction_gain);
              g.singularity_damping = numberArg(kw, "singularity_damping", g.singularity_damping);
              g.length_min_factor = numberArg(kw, "length_min_factor", g.length_min_factor);
              g.length_max_factor = numberArg(kw, "length_max_factor", g.length_max_factor);
@@ -693,14 +695,13 @@ void bindTipControl(py::module_& m) {
                      : VectorXd(static_cast<const CartesianAdaptiveControllerT<Dynamic>&>(*h.dyn).lengthHat());
       }, "Effective segment lengths L_hat [m].");
 
-  static const std::set<std::string> fl_keys = {"Kp", "Kd", "singularity_damping", "velocity_cutoff_hz",
+  static const std::set<std::string> fl_keys = {"lambda", "singularity_damping", "velocity_cutoff_hz",
                                                 "p_max", "rate_limit"};
   py::class_<CartesianFlHandle, TipControllerHandle>(m, "CartesianFlController")
       .def(py::init([](const FingerHandle& nominal, py::dict kw) {
              refuseUnknownGains(kw, fl_keys, "CartesianFlController");
              CartesianFlGains g;
-             g.Kp = numberArg(kw, "Kp", g.Kp);
-             g.Kd = numberArg(kw, "Kd", g.Kd);
+             g.lambda = numberArg(kw, "lambda", g.lambda);
              g.singularity_damping = numberArg(kw, "singularity_damping", g.singularity_damping);
              g.velocity_cutoff_hz = numberArg(kw, "velocity_cutoff_hz", g.velocity_cutoff_hz);
              g.p_max = numberArg(kw, "p_max", g.p_max);

@@ -194,8 +194,8 @@ py::dict runScriptedLoop(const std::vector<std::tuple<double, int, py::dict>>& s
 }
 
 // Tip stream datagrams (docs/protocol.md, "Tip stream") as dicts with the fields of TipSample.
-TipSample tipFromDict(const py::dict& d) {
-  TipSample s;
+io::TipSample tipFromDict(const py::dict& d) {
+  io::TipSample s;
   const int finger = field<int>(d, "finger"), status = field<int>(d, "status");
   if (finger < 0 || finger >= kTipFingers) throw py::value_error("finger: expected 0..1, got " + std::to_string(finger));
   if (status < 0 || status > 2) throw py::value_error("status: expected 0..2, got " + std::to_string(status));
@@ -209,7 +209,7 @@ TipSample tipFromDict(const py::dict& d) {
   s.quality_um = field<std::uint16_t>(d, "quality_um");
   return s;
 }
-py::dict tipToDict(const TipSample& s) {
+py::dict tipToDict(const io::TipSample& s) {
   py::dict d;
   d["finger"] = static_cast<int>(s.finger), d["status"] = static_cast<int>(s.status), d["seq"] = s.seq;
   d["capture_time_us"] = s.capture_time_us, d["latency_us"] = s.latency_us;
@@ -303,7 +303,7 @@ void bindIo(py::module_& root) {
       "decode_tip_datagram",
       [](const py::bytes& data) -> py::object {
         const std::string s = data;
-        TipSample out;
+        io::TipSample out;
         int version = -1;
         const TipReject r = decodeTipDatagram(reinterpret_cast<const std::uint8_t*>(s.data()), s.size(), out, version);
         if (r != TipReject::None) return py::str(tipRejectName(r));

@@ -68,8 +68,9 @@ def CartesianAdaptiveController(estimate, preset: str = "default", **gains) -> T
 
 
 def CartesianFlController(nominal, **gains) -> TipController:
-    """Task-space feedback linearisation with the nominal model and lengths: Kp [1/s^2],
-    Kd [1/s], singularity_damping [m], velocity_cutoff_hz, p_max [bar], rate_limit [bar/s]."""
+    """Task-space feedback linearisation with the nominal model and lengths: lambda [1/s] (the
+    tip error's decay rate), singularity_damping [m], velocity_cutoff_hz, p_max [bar],
+    rate_limit [bar/s]."""
     return _core.CartesianFlController(nominal, dict(gains))
 
 

@@ -7,7 +7,6 @@
 #include "softgrip/control/closed_loop.hpp"
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/controller_factory.hpp"
-#include "softgrip/control/ideal_rig.hpp"
 #include "softgrip/control/input_check.hpp"
 #include "softgrip/control/pid_controller.hpp"
 #include "softgrip/control/pressure_allocation.hpp"

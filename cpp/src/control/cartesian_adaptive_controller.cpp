@@ -11,7 +11,9 @@ std::vector<std::string> cartesianSignalNames(int n) {
   auto per_segment = [&](const std::string& base) {
     for (int i = 1; i <= n; ++i) names.push_back(base + std::to_string(i));
   };
-  for (const char* s : {"x_hat", "y_hat", "ex", "ey"}) names.push_back(s);
+  // x_hat: the tip the controller uses (camera carried to now); xk_hat: its kinematic model
+  // alone, Y_k(q) L_hat, which converges to the measured tip as L_hat learns the bent finger.
+  for (const char* s : {"x_hat", "y_hat", "xk_hat", "yk_hat", "ex", "ey"}) names.push_back(s);
   per_segment("s_");
   per_segment("length_hat_");
   per_segment("mass_hat_");
@@ -37,6 +39,7 @@ CartesianAdaptiveGains cartesianThesisGains() {
   g.Ld = Eigen::VectorXd::Constant(1, 0.01);
   g.Lk = Eigen::VectorXd::Constant(1, 1.6);
   g.La = Eigen::VectorXd::Constant(1, 0.0);
+  g.prediction_gain = 0.0;  // eq. 5-17 alone
   return g;
 }
 
@@ -53,6 +56,9 @@ CartesianAdaptiveControllerT<N>::CartesianAdaptiveControllerT(const FingerModelT
     throw std::invalid_argument("cartesian adaptive Kp, Kv: expected finite values >= 0");
   requirePositive(lambda_, "lambda");
   requirePositive(mu_, "singularity_damping");
+  if (!(g.prediction_gain >= 0.0) || !std::isfinite(g.prediction_gain))
+    throw std::invalid_argument("cartesian adaptive prediction_gain: expected a finite value >= 0");
+  gamma_p_ = g.prediction_gain;
   if (!(dead_zone_ >= 0.0)) throw std::invalid_argument("cartesian adaptive tip_dead_zone: expected >= 0");
   if (!(g.length_min_factor > 0.0 && g.length_min_factor <= 1.0 && g.length_max_factor >= 1.0))
     throw std::invalid_argument("cartesian adaptive length bounds: need 0 < min_factor <= 1 <= max_factor");
@@ -154,9 +160,15 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
     velocityRegressor<N>(m.q, dq, YJ_);
     const Vec2 ew = (Kp_ + lambda_ * Kv_) * shrink * e_;
     tmp_.noalias() = YJ_.transpose() * ew;
+    if (gamma_p_ > 0.0 && tips_.hasCamera()) {  // the composite (prediction) term
+      kinematicRegressorInto<N>(tips_.captureAngles(), YJ_);
+      const Vec2 eps = tips_.cameraTip() - YJ_ * L_hat_;
+      tmp_.noalias() += YJ_.transpose() * Vec2(gamma_p_ * eps);
+    }
     L_hat_ += dt * Lk_.cwiseProduct(tmp_);
     L_hat_ = L_hat_.cwiseMax(L_min_).cwiseMin(L_max_);
   }
+  x_kin_ = kin_data_.tip;  // Y_k(q) L_hat with the L_hat of this step
   publishSignals();
   return p;
 }
@@ -166,6 +178,7 @@ void CartesianAdaptiveControllerT<N>::publishSignals() {
   const int n = model_.n();
   int k = 0;
   signals_.set(k, tips_.tip()); k += 2;
+  signals_.set(k, x_kin_); k += 2;
   signals_.set(k, e_); k += 2;
   signals_.set(k, s_); k += n;
   signals_.set(k, L_hat_); k += n;

@@ -19,13 +19,12 @@ CartesianFlControllerT<N>::CartesianFlControllerT(const FingerModelT<N>& nominal
     : model_(nominal), data_(nominal), g_(g), alloc_(nominal.alpha, g.p_max, g.rate_limit),
       filter_(nominal.n(), g.velocity_cutoff_hz), tips_(nominal.n()), signals_(flSignalNames(nominal.n())) {
   model_.validate();
-  for (double v : {g.Kp, g.Kd})
-    if (!(v >= 0.0) || !std::isfinite(v))
-      throw std::invalid_argument("cartesian fl Kp, Kd: expected finite values >= 0");
+  if (!(g.lambda > 0.0) || !std::isfinite(g.lambda))
+    throw std::invalid_argument("cartesian fl lambda: expected a finite value > 0");
   if (!(g.singularity_damping > 0.0))
     throw std::invalid_argument("cartesian fl singularity_damping: expected > 0");
   theta_ = dynamicParameters(model_);
-  ddq_ = tau_ = Vec<N>::Zero(model_.n());
+  dqr_ = ddq_ = tau_ = Vec<N>::Zero(model_.n());
 }
 
 template <int N>
@@ -55,9 +54,10 @@ const Vec<N>& CartesianFlControllerT<N>::step(double dt, const MeasurementT<N>& 
   e_ = x - r.x;
   de_.noalias() = data_.J_tip * dq;
   de_ -= r.dx;
-  const Vec2 a = r.ddx - g_.Kd * de_ - g_.Kp * e_ - data_.dJ_tip * dq;
+  dampedInverseApply<N>(data_.J_tip, g_.singularity_damping, Vec2(r.dx - g_.lambda * e_), dqr_);
+  const Vec2 a = r.ddx - g_.lambda * de_ - data_.dJ_tip * dqr_;
   dampedInverseApply<N>(data_.J_tip, g_.singularity_damping, a, ddq_);
-  tau_.noalias() = dynamicRegressor(model_, data_, m.q, dq, dq, ddq_) * theta_;
+  tau_.noalias() = dynamicRegressor(model_, data_, m.q, dq, dqr_, ddq_) * theta_;
   const Vec<N>& p = alloc_.allocate(tau_, dt);
   const int n = model_.n();
   signals_.set(0, tips_.tip());

@@ -1,5 +1,9 @@
 #include "softgrip/plant/virtual_rig.hpp"
 
+#include "softgrip/core/lowpass.hpp"
+#include "softgrip/core/pressure_limits.hpp"
+#include "softgrip/model/ros2.hpp"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -138,7 +142,7 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
     const double c = obstacle_.damping + cell_.damping;
     substeps_ = cfg_.integrator == Method::Rk4
                     ? rk4Substeps(truth_, Vec<N>::Zero(n).eval(), cfg_.period(), k, c)
-                    : std::max(1, static_cast<int>(std::ceil(cfg_.period() / kRos2MaxStep - 1e-9)));
+                    : ros2Substeps(cfg_.period(), kRos2MaxStepContact);
   }
   reset(Vec<N>::Zero(n));
 }
@@ -181,7 +185,7 @@ void VirtualRigT<N>::setCommand(const Vec<N>& p_cmd) {
   for (int i = 0; i < truth_.n(); ++i) {
     const double c = p_cmd[i];
     // A non-finite command vents the chamber (what the valve driver does with garbage).
-    p_cmd_[i] = std::isfinite(c) ? std::clamp(c, 0.0, cfg_.p_max) : 0.0;
+    p_cmd_[i] = clampPressure(c, cfg_.p_max);
   }
 }
 
@@ -292,9 +296,7 @@ void VirtualRigT<N>::advance() {
 template <int N>
 void VirtualRigT<N>::sample() {
   const int n = truth_.n();
-  const double a = cfg_.flex_cutoff > 0.0
-                       ? -std::expm1(-2.0 * M_PI * cfg_.flex_cutoff * cfg_.period())
-                       : 1.0;
+  const double a = lowPassCoefficient(cfg_.flex_cutoff, cfg_.period());
   // The delay line holds the true angles of the last rows() samples; row (k mod rows) is k.
   const Eigen::Index rows = delay_line_.rows();
   delay_line_.row(step_count_ % rows) = x_.q.transpose();
@@ -310,7 +312,7 @@ void VirtualRigT<N>::sample() {
     // settled at reset: the filters start on the first reading.
     for (Eigen::Index j = 0; j < flex_state_.rows(); ++j) {
       double& y = flex_state_(j, i);
-      y = step_count_ == 0 ? x : y + a * (x - y);
+      y = step_count_ == 0 ? x : lowPassStep(y, x, a);
       x = y;
     }
     double y = x;

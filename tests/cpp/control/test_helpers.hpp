@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "softgrip/control.hpp"
+#include "softgrip/plant/ideal_rig.hpp"
 #include "softgrip/model.hpp"
 #include "../heap_allocations.hpp"
 

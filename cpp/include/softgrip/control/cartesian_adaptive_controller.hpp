@@ -12,7 +12,7 @@
 //   tau    = Y_d(q, dq, dq_r, ddq_r) theta_hat - J_hat^T F                (5-15)
 //   p      = clip(tau ./ alpha_hat, 0, p_max)
 //   theta_hat' = -Ld Y_d^T s                                               (5-16)
-//   L_hat'     =  Lk Y_J(q, dq)^T (Kp + lambda Kv) e                       (5-17, see below)
+//   L_hat'     =  Lk [Y_J(q, dq)^T (Kp + lambda Kv) e + gamma_p Y_k(q_c)^T eps]  (5-17, below)
 //   alpha_hat' =  La p .* s
 // With V = 1/2 s^T M s + 1/2 (Kp + lambda Kv) |e|^2 + 1/2 |Dtheta|^2_{Ld^-1}
 //          + 1/2 |DL|^2_{Lk^-1} + 1/2 |Dalpha|^2_{La^-1}
@@ -20,6 +20,12 @@
 // estimated one, J_hat dq (a 60 Hz camera with 25 ms latency cannot be differentiated), and
 // then the kinematic law must see the position error only: eq. 5-17 as printed, with
 // (Kv de + Kp e), is the same law when the true task velocity is measured.
+// eps = x_cam - Y_k(q_c) L_hat is the camera's prediction error: the last camera tip against
+// the estimated kinematics at the angles q_c of its capture time (composite adaptation, after
+// Slotine and Li). It adds -gamma_p |Y_k(q_c) DL|^2 to V' (when the finger is a PCC finger
+// with lengths L), and it is what makes Y_k(q) L_hat converge to the measured tip: the
+// tracking term alone only asks for a Jacobian good enough to track, because the tip it
+// tracks is the camera's. gamma_p = 0 (the thesis preset) is eq. 5-17 alone.
 // J_hat^+ is the damped least-squares inverse J^T (J J^T + mu^2 I)^-1: the finger is singular
 // when every segment is straight (all columns of J point along x), and near there the damping
 // bounds dq_r at |dx_r| / (2 mu) instead of letting it grow without bound.
@@ -51,7 +57,8 @@ struct CartesianAdaptiveGains {
   double lambda = 3.0;    ///< [1/s]: dx_r = dx_d - lambda e (the "alpha" of Table 5.1)
   Eigen::VectorXd Ld = Eigen::VectorXd::Constant(1, 0.01);  ///< 1 or 3n (masses, K, D)
   /// Length adaptation gain [m^2/(J s)... L_hat' [m/s] = Lk Y_J^T (Kp + lambda Kv) e], 1 or n.
-  Eigen::VectorXd Lk = Eigen::VectorXd::Constant(1, 0.05);
+  Eigen::VectorXd Lk = Eigen::VectorXd::Constant(1, 1.0);
+  double prediction_gain = 2.0;  ///< gamma_p [N/m] of the camera prediction term (0: none)
   Eigen::VectorXd La = Eigen::VectorXd::Constant(1, 0.0);   ///< alpha gain, 1 or n (0: alpha fixed)
   double singularity_damping = 0.005;  ///< mu [m] of the damped inverse
   double length_min_factor = 0.5, length_max_factor = 2.0;  ///< projection of L_hat
@@ -100,7 +107,7 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
   FingerModelT<N> model_;      // dynamics: the estimate's lengths, theta_hat in the regressor
   FingerModelT<N> kin_;        // kinematics: lengths L_hat
   mutable FingerDataT<N> data_, kin_data_;
-  double Kp_, Kv_, lambda_, mu_, dead_zone_;
+  double Kp_, Kv_, lambda_, mu_, dead_zone_, gamma_p_ = 0.0;
   ThetaVec<N> Ld_, theta0_, theta_max_, theta_hat_, ytheta_;
   Vec<N> Lk_, L0_, L_hat_, L_min_, L_max_;
   Vec<N> La_, alpha0_, alpha_hat_, alpha_min_, alpha_max_;
@@ -109,7 +116,7 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
   TipEstimatorT<N> tips_;
   Vec<N> dqr_, ddqr_, s_, s_eff_, tau_, tmp_;
   Mat2N<N> YJ_;
-  Vec2 e_ = Vec2::Zero(), de_ = Vec2::Zero(), F_ = Vec2::Zero();
+  Vec2 e_ = Vec2::Zero(), de_ = Vec2::Zero(), F_ = Vec2::Zero(), x_kin_ = Vec2::Zero();
   ControllerFault fault_ = ControllerFault::Ok;
   SignalSet signals_;
 };

@@ -2,12 +2,16 @@
 // torque with the controller's nominal model and nominal lengths, nothing adapted.
 //   x from the camera carried to now (TipEstimatorT, nominal lengths), e = x - x_d,
 //   de = J dq - dx_d, J = d(Y_k(q) L_nominal)/dq
-//   a_x   = ddx_d - Kd de - Kp e                       (the desired tip acceleration)
-//   ddq*  = J^+ (a_x - dJ dq)                          (damped inverse, as the adaptive one)
-//   tau   = M ddq* + C dq + D dq + G + K q             (= Y_d(q, dq, dq, ddq*) theta_nominal)
+//   dq_r  = J^+ (dx_d - lambda e),  ddq_r = J^+ (ddx_d - lambda de - dJ dq_r)
+//   tau   = M ddq_r + C dq_r + D dq_r + G + K q       (= Y_d(q, dq, dq_r, ddq_r) theta_nominal)
 //   p     = clip(tau ./ alpha, 0, p_max)
-// With the exact model and lengths the tip error obeys de' + Kd de + Kp e = 0; with wrong
-// parameters or a bent finger it does not, and nothing learns the difference.
+// With the exact model the loop becomes M s' + (C + D) s = 0, s = dq - dq_r, so s -> 0 and
+// then de + lambda e = 0: the tip error decays at rate lambda. The acceleration-level form
+// (ddq* = J^+ (ddx_d - Kd de - Kp e - dJ dq), tau = M ddq* + ...) does not survive the
+// 1 kHz zero-order hold on this finger: segment 2's D/M is ~1/(1.3 ms), so within one
+// period the damping absorbs the commanded acceleration and the tip barely follows (8 mm of
+// error stayed 7 mm on the exact model); linearising onto the velocity-level surface puts
+// the damping on the controller's side (docs/control.md, "Cartesian control").
 #pragma once
 
 #include <limits>
@@ -21,8 +25,7 @@
 namespace softgrip {
 
 struct CartesianFlGains {
-  double Kp = 64.0;   ///< [1/s^2]: natural frequency 8 rad/s
-  double Kd = 16.0;   ///< [1/s]: critically damped
+  double lambda = 8.0;  ///< [1/s]: rate of the tip error's decay
   double singularity_damping = 0.005;  ///< mu [m] of the damped inverse
   double velocity_cutoff_hz = 20.0;
   double p_max = 2.0;
@@ -52,7 +55,7 @@ class CartesianFlControllerT final : public TipControllerT<N> {
   PressureAllocationT<N> alloc_;
   VelocityFilterT<N> filter_;
   TipEstimatorT<N> tips_;
-  Vec<N> ddq_, tau_;
+  Vec<N> dqr_, ddq_, tau_;
   Vec2 e_ = Vec2::Zero(), de_ = Vec2::Zero();
   ControllerFault fault_ = ControllerFault::Ok;
   SignalSet signals_;

@@ -53,6 +53,8 @@ class TipEstimatorT {
   const Vec2& tip() const { return x_; }
   bool hasCamera() const { return have_camera_; }
   double cameraTime() const { return t_cam_; }  ///< capture time of the sample in use [s]
+  const Vec2& cameraTip() const { return x_cam_; }  ///< that sample's tip [m]
+  const Vec<N>& captureAngles() const { return q_cap_; }  ///< the angles at its capture [rad]
 
  private:
   void push(double t, const Vec<N>& q) {

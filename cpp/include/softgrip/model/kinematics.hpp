@@ -35,6 +35,10 @@ void computeKinematicsDerivatives(const FingerModelT<N>& model, FingerDataT<N>& 
 template <int N>
 Mat2N<N> kinematicRegressor(const Vec<N>& q);
 
+/// Y_k(q) written into Y (sized 2 x n by the caller: no allocation).
+template <int N>
+void kinematicRegressorInto(const Vec<N>& q, Mat2N<N>& Y);
+
 /// Y_k(q) * L without forming Y_k: the PCC tip [m] for bending angles q and lengths L (no
 /// allocation, for any N).
 template <int N>

@@ -99,6 +99,16 @@ Mat2N<N> kinematicRegressor(const Vec<N>& q) {
 }
 
 template <int N>
+void kinematicRegressorInto(const Vec<N>& q, Mat2N<N>& Y) {
+  double phi = 0.0;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const PccFunctions f = pccFunctions(q[i]);
+    Y.col(i) = rotation(phi) * Vec2(f.cosc.v, f.sinc.v);
+    phi += q[i];
+  }
+}
+
+template <int N>
 Vec2 tipFromLengths(const Vec<N>& q, const Vec<N>& L) {
   Vec2 x = Vec2::Zero();
   double phi = 0.0;

@@ -37,7 +37,7 @@ class VirtualRigT {
   void reset(const Vec<N>& q0);
   /// Valve command [bar] (clamped to [0, p_max] like the valve), held until the next call.
   void setCommand(const Vec<N>& p_cmd);
-  /// One sample period: sub-stepped RK4 and pneumatics, then a new sensor reading.
+  /// One sample period: integrator sub-steps and pneumatics, then a new sensor reading.
   void advance();
 
   /// Latest sensor reading (t [s], flex angle q [rad], pressure p [bar], camera tip sample).

@@ -20,8 +20,6 @@ class InvalidRigConfig : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// Longest automatic ROS2 step of the virtual rig [s].
-constexpr double kRos2MaxStep = 5e-4;
 /// Highest flex filter order (first-order sections in cascade) the virtual rig models.
 constexpr int kMaxFlexOrder = 4;
 /// Longest flex transport/ADC delay the virtual rig models [s] (its delay line is sized by it).
@@ -127,7 +125,8 @@ struct VirtualRigConfig {
   /// many segments, whose RK4 needs hundreds of sub-steps. RK4: the 4th-order reference.
   Method integrator = Method::Ros2;
   int substeps = 0;                ///< sub-steps per sample; 0 = automatic (RK4: rk4Substeps
-                                   ///< with the contact; ROS2: steps of at most kRos2MaxStep)
+                                   ///< with the contact; ROS2: steps of at most kRos2MaxStepContact,
+                                   ///< model/ros2.hpp)
 
   double period() const { return 1.0 / sample_rate; }
   /// Time constant of chamber i (0-based).

@@ -1,4 +1,4 @@
-// IdealRig: the exact model as a perfect plant, for testing controllers against their own
+// IdealRig (plant layer): the exact model as a perfect plant, for testing controllers against their own
 // theory (no noise, no pneumatic lag, no quantisation; the measurement includes the true dq
 // and a valid, current tip sample every period: a perfect camera).
 // It has the shape of the virtual rig (reset / setCommand / advance / measurement) so the
@@ -9,7 +9,8 @@
 
 #include <stdexcept>
 
-#include "softgrip/control/controller.hpp"
+#include "softgrip/core/controller_types.hpp"
+#include "softgrip/core/pressure_limits.hpp"
 #include "softgrip/model/rk4.hpp"
 #include "softgrip/model/ros2.hpp"
 #include "softgrip/model/simulate.hpp"
@@ -53,8 +54,8 @@ class IdealRigT {
     updateMeasurement();
   }
   /// Pressure command [bar], held until the next call; clipped to [0, p_max].
-  void setCommand(const Vec<N>& p_cmd) { p_ = p_cmd.cwiseMax(0.0).cwiseMin(cfg_.p_max); }
-  /// One sample period of RK4 sub-steps.
+  void setCommand(const Vec<N>& p_cmd) { p_ = clampPressure<N>(p_cmd, cfg_.p_max); }
+  /// One sample period of integrator sub-steps.
   void advance() {
     const double h = 1.0 / (cfg_.sample_rate * substeps_);
     if (cfg_.integrator == Method::Ros2) {
