@@ -124,6 +124,30 @@ def deflected_tip(L, q, c, force, iterations=None):
         return -np.imag(np.conj(r) * F)
 
     beta = fsolve(lambda b: b - c * moments(b), np.zeros(nb), xtol=1e-14)
+    assert np.max(np.abs(beta - c * moments(beta))) < 1e-13, "deflection not solved"
     full = np.zeros(n)
     full[:nb] = beta
     return tip(L, q, full), beta
+
+
+def deflected_tips(L, q, c, force):
+    """:func:`deflected_tip` for many samples at once: q (k, n), force (k, 2); one fsolve on
+    all the deflections stacked. Returns (tips complex (k,), beta (k, len(c)))."""
+    from scipy.optimize import fsolve
+
+    L, q, c = np.asarray(L, float), np.asarray(q, float), np.asarray(c, float)
+    F = np.asarray(force, float) @ np.array([1.0, 1j])
+    k, n = q.shape
+    nb = c.size
+
+    def moments(flat):
+        beta = np.zeros((k, n))
+        beta[:, :nb] = flat.reshape(k, nb)
+        r = tip(L, q, beta)[:, None] - joints(L, q, beta)[:, :nb]
+        return -np.imag(np.conj(r) * F[:, None])
+
+    flat = fsolve(lambda b: b - (c * moments(b)).ravel(), np.zeros(k * nb), xtol=1e-14)
+    assert np.max(np.abs(flat - (c * moments(flat)).ravel())) < 1e-13, "deflection not solved"
+    beta = np.zeros((k, n))
+    beta[:, :nb] = flat.reshape(k, nb)
+    return tip(L, q, beta), beta[:, :nb]
