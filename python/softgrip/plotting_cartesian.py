@@ -48,7 +48,7 @@ def plot_workspace(kinematic, static, static_ok, path: PathLike, check=None, nea
 
 
 def plot_compliance(result, path: PathLike):
-    """Tip error [mm] of the rigid PCC model and of the compliant one against the force
+    """Tip error (measured - model) [mm] of the rigid PCC model and of the compliant one against the force
     magnitude [N], horizontal (x) and vertical (y) apart."""
     fig = Figure(figsize=(8.0, 6.0), layout="constrained")
     f = np.linalg.norm(result.force, axis=1)
