@@ -42,8 +42,10 @@ def test_ik_of_a_statically_reachable_tip_returns_its_angles(p1, p2):
     assert abs(pf.tip(L, res.q) - target) <= 1e-9
     ph = pf.holding_pressures(_params(THESIS), res.q)
     assert np.all(ph >= -1e-6) and np.all(ph <= P_MAX + 1e-6)
-    # the 2-segment map q -> tip is one-to-one here, so the angles come back
-    np.testing.assert_allclose(res.q, q, atol=1e-6)
+    # the 2-segment map q -> tip is one-to-one here (det J < 0 but at q = 0), so the angles
+    # come back, to the tip tolerance divided by the smallest singular value of J
+    sigma = np.linalg.svd(THESIS.jacobian(q), compute_uv=False)[-1]
+    np.testing.assert_allclose(res.q, q, atol=1e-6 + 1e-9 / sigma)
 
 
 @settings(max_examples=30, deadline=None)
