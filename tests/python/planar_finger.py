@@ -11,6 +11,8 @@ Everything is vectorised over leading axes of q (shape (..., n)).
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 
@@ -123,7 +125,9 @@ def deflected_tip(L, q, c, force, iterations=None):
         # + i (rx Fy - ry Fx), so the moment is -Im(conj(r) F).
         return -np.imag(np.conj(r) * F)
 
-    beta = fsolve(lambda b: b - c * moments(b), np.zeros(nb), xtol=1e-14)
+    with warnings.catch_warnings():  # "xtol too small" at a root exact to rounding: checked below
+        warnings.simplefilter("ignore", RuntimeWarning)
+        beta = fsolve(lambda b: b - c * moments(b), np.zeros(nb), xtol=1e-14)
     assert np.max(np.abs(beta - c * moments(beta))) < 1e-13, "deflection not solved"
     full = np.zeros(n)
     full[:nb] = beta
@@ -146,7 +150,9 @@ def deflected_tips(L, q, c, force):
         r = tip(L, q, beta)[:, None] - joints(L, q, beta)[:, :nb]
         return -np.imag(np.conj(r) * F[:, None])
 
-    flat = fsolve(lambda b: b - (c * moments(b)).ravel(), np.zeros(k * nb), xtol=1e-14)
+    with warnings.catch_warnings():  # as above
+        warnings.simplefilter("ignore", RuntimeWarning)
+        flat = fsolve(lambda b: b - (c * moments(b)).ravel(), np.zeros(k * nb), xtol=1e-14)
     assert np.max(np.abs(flat - (c * moments(flat)).ravel())) < 1e-13, "deflection not solved"
     beta = np.zeros((k, n))
     beta[:, :nb] = flat.reshape(k, nb)

@@ -55,9 +55,10 @@ def test_compliances_within_5_percent_and_3_standard_errors(fits):
     assert np.mean(np.abs(rel) < 0.05) >= 0.95, rel
     assert np.all(np.abs(rel[:, 0]) < 0.05), rel[:, 0]
     assert np.mean(np.abs(z) <= 3) >= 0.95, z
-    # calibration of the standard errors: z ~ N(0, 1); for 120 values the sample std lies in
-    # [0.75, 1.3] and |mean| < 0.4 with probability > 99.9 % when they are right
-    assert 0.75 < z.std() < 1.3, z.std()
+    # calibration of the standard errors: z ~ N(0, 1); for 120 values the sample std has a
+    # std of ~1/sqrt(240) = 0.065, so it lies in [0.79, 1.21] (+-3.3 sigma) and |mean| < 0.4
+    # with probability > 99.9 % when they are right (SEs sqrt(2) too large or small: 0.77, 1.54)
+    assert 0.79 < z.std() < 1.21, z.std()
     assert abs(z.mean()) < 0.4, z.mean()
 
 
