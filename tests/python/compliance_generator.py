@@ -1,8 +1,8 @@
 """An independent generator of compliance experiments (thesis section 6.1) for the tests.
 
 Its own kinematics (planar_finger.py: complex numbers, the deflection solved with fsolve), its
-own random fingers, compliances and load-cell forces; nothing from softgrip but the result's
-container. Noise: camera 0.2 mm per coordinate, flex angles 0.5 mrad, both Gaussian.
+own random fingers, compliances and load-cell forces; softgrip only builds the Finger object
+the code under test needs (its kinematics is not used here). Noise: camera 0.2 mm per coordinate, flex angles 0.5 mrad, both Gaussian.
 """
 
 from __future__ import annotations
