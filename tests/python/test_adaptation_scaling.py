@@ -14,6 +14,7 @@ import pytest
 
 import softgrip
 from softgrip import _core, control, references
+from softgrip.uncertainty import random_finger, scaled_estimate
 
 N_FINGERS = 20
 SEED = 11
@@ -22,17 +23,11 @@ DURATION, AFTER = 20.0, 10.0
 
 
 def draw_finger(rng):
-    n = 2
-    finger = softgrip.Finger(
-        lengths=list(rng.uniform(0.05, 0.09, n)), masses=list(rng.uniform(0.010, 0.030, n)),
-        stiffness=list(rng.uniform(0.04, 0.10, n)), damping=list(rng.uniform(0.002, 0.005, n)),
-        alpha=list(rng.uniform(0.05, 0.09, n)), gravity=[0.0, 9.81])
-    return finger, list(rng.uniform(0.02, 0.08, n))
+    return random_finger(rng)  # the package's definition (softgrip.uncertainty), shared with sweeps
 
 
 def scaled(f, k):
-    return f.replace(masses=list(k * np.asarray(f.masses)), stiffness=list(k * np.asarray(f.stiffness)),
-                     damping=list(k * np.asarray(f.damping)))
+    return scaled_estimate(f, k)
 
 
 def rmse_after(finger, lag, controller, seed, saturation=None):

@@ -1,0 +1,63 @@
+"""Throughput of softgrip sweep (docs/benchmarks.md, "Sweep throughput"): twenty-second
+closed-loop runs of the adaptive controller on random fingers (examples/sweep_fidelity.toml,
+adaptive only), on a LocalCluster of 1 and of 2 worker processes.
+
+Run: python bench/sweep_throughput.py [--runs 2000] [--repeats 3] [--full 10000]
+Prints runs/s per repeat and their median for 1 and 2 workers, the ratio of the medians,
+and with --full N the wall time of one study of N runs on 2 workers (cluster start-up
+excluded, result merging included).
+"""
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import softgrip
+from softgrip.sweep import local_client, parse_spec, sweep
+
+SPEC = Path(__file__).resolve().parents[1] / "examples" / "sweep_fidelity.toml"
+
+
+def study(runs: int):
+    text = SPEC.read_text().replace("runs = 1000 ", f"runs = {runs} ", 1)
+    text = text.replace('controllers = ["adaptive", "pid"]', 'controllers = ["adaptive"]')
+    text = text.split("[controller.pid]")[0] + text.split("[controller.pid]")[1].split("\n", 2)[2]
+    s = parse_spec(text, "bench")
+    assert s.total_runs == runs and s.controllers == ["adaptive"] and s.duration == 20.0
+    return s
+
+
+def rate(client, runs: int) -> tuple[float, float]:
+    s = study(runs)
+    client.run(lambda: softgrip.Finger.thesis())  # workers have imported softgrip
+    t0 = time.perf_counter()
+    t = sweep(s, client)
+    wall = time.perf_counter() - t0
+    assert t.num_rows == runs
+    return runs / wall, wall
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", type=int, default=2000)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--full", type=int, default=0, help="also one study of this many runs on 2 workers")
+    a = ap.parse_args()
+    med = {}
+    for workers in (1, 2):
+        with local_client(workers) as client:
+            rates = [rate(client, a.runs)[0] for _ in range(a.repeats)]
+        med[workers] = statistics.median(rates)
+        print(f"{workers} worker(s): {a.runs} runs x {a.repeats}: runs/s " + ", ".join(f"{r:.1f}" for r in rates)
+              + f"; median {med[workers]:.1f} ({1e3 * workers / med[workers]:.1f} ms per run per worker)", flush=True)
+    print(f"ratio 2 workers / 1 worker (medians): {med[2] / med[1]:.2f}")
+    if a.full:
+        with local_client(2) as client:
+            r, wall = rate(client, a.full)
+        print(f"full study: {a.full} runs on 2 workers in {wall:.1f} s ({r:.1f} runs/s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,114 @@
+"""``softgrip sweep``: a robustness study on Dask (docs/sweep.md); ``softgrip sweep --replay
+DIR ROW``: one of its runs again, with its rig log and plots; ``softgrip tune``: gains that
+minimise a quantile of the RMSE over the study's uncertainty."""
+from __future__ import annotations
+
+import sys
+import time
+
+
+def _user_error(msg: str):
+    from ..cli import UserError
+
+    return UserError(msg)
+
+
+def _client(args):
+    """The Client of --scheduler, a LocalCluster of --workers processes, or None (default)."""
+    if args.scheduler and args.workers:
+        raise _user_error("give --workers or --scheduler, not both")
+    if args.scheduler:
+        from dask.distributed import Client
+
+        try:
+            return Client(args.scheduler, timeout="10s")
+        except OSError as exc:
+            raise _user_error(f"--scheduler {args.scheduler}: {exc}") from None
+    from ..sweep import local_client
+
+    return local_client(args.workers)
+
+
+def _sweep(args) -> int:
+    from ..sweep import load_spec, sweep
+    from ..sweep.report import replay, write_report
+
+    if args.replay:
+        folder, row, rmse = replay(args.replay[0], int(args.replay[1]))
+        print(f"{folder}: log.csv, run.png; run {row['run']} {row['controller']}: RMSE {rmse:.6f} rad "
+              f"(table: {row['rmse']:.6f})")
+        return 0 if rmse == row["rmse"] else 1
+    if not args.spec:
+        raise _user_error("give SPEC.toml (or --replay DIR ROW)")
+    study = load_spec(args.spec)
+    out = args.out or "sweep-out"
+    client = _client(args)
+    t0 = time.perf_counter()
+    interrupted = False
+    try:
+        table = sweep(study, client, out=out, resume=args.resume, progress=not args.no_progress)
+    except KeyboardInterrupt:
+        interrupted = True
+        from ..sweep.results import ResultStore
+
+        table = ResultStore.read(out)
+    finally:
+        client.close()
+        if client.cluster is not None and not args.scheduler:
+            client.cluster.close()
+    report = write_report(out, study, table)
+    runs = len(set(table.column("run").to_pylist())) if table.num_rows else 0
+    print(f"{out}: {runs} of {study.total_runs} runs ({table.num_rows} rows) in "
+          f"{time.perf_counter() - t0:.1f} s; results.parquet, results.csv, {report.name}")
+    if interrupted:
+        print("interrupted: the results so far are kept; --resume runs the rest", file=sys.stderr)
+        return 130
+    return 0
+
+
+def _tune(args) -> int:
+    from ..sweep import load_spec
+    from ..sweep.tune import tune
+
+    study = load_spec(args.spec)
+    client = _client(args)
+    try:
+        res = tune(study, client, out=args.out, progress=not args.no_progress)
+    finally:
+        client.close()
+        if client.cluster is not None and not args.scheduler:
+            client.cluster.close()
+    q = f"p{100 * res.quantile:g}"
+    print(f"best {res.controller} gains {res.gains}: {q} RMSE {res.objective:.5f} rad (tuning runs), "
+          f"{res.holdout:.5f} rad held out (the spec's gains: {res.baseline_holdout:.5f})")
+    print(f"gains: {res.path}")
+    return 0
+
+
+def _cluster_options(p) -> None:
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--workers", type=int, metavar="N",
+                   help="LocalCluster of N worker processes (default: this machine's cores)")
+    g.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run on this existing Dask scheduler")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("sweep", help="robustness study: many closed-loop runs on Dask (docs/sweep.md)",
+                       description="Runs every run of a study spec (local cores or a Dask cluster), "
+                                   "writes results.parquet, results.csv and summary.md to --out.")
+    p.add_argument("spec", nargs="?", metavar="SPEC.toml")
+    p.add_argument("--out", help="results folder (default sweep-out)")
+    p.add_argument("--resume", action="store_true", help="skip the runs --out holds already")
+    p.add_argument("--replay", nargs=2, metavar=("DIR", "ROW"),
+                   help="re-run row ROW of a study's table: DIR/replay-ROW/log.csv and run.png")
+    _cluster_options(p)
+    p.set_defaults(func=_sweep)
+
+    p = sub.add_parser("tune", help="tune controller gains for a robust RMSE quantile (optuna on Dask)",
+                       description="Searches the [tune] gains of a study spec; writes gains.toml "
+                                   "(softgrip-rig's [controller] tables) and trials.csv to --out.")
+    p.add_argument("spec", metavar="SPEC.toml")
+    p.add_argument("--out", default="tune-out", help="output folder (default tune-out)")
+    _cluster_options(p)
+    p.set_defaults(func=_tune)

@@ -1,0 +1,296 @@
+"""A study spec (TOML): what ``softgrip sweep`` / ``softgrip tune`` run (docs/sweep.md).
+
+Parsed with tomllib; every key is checked against the parameters that exist (the finger's,
+the virtual rig's :func:`softgrip.default_rig_config`, the controllers' keyword arguments)
+and an unknown key or distribution is refused as ``FILE:LINE: key: message``.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional, Union
+
+from . import distributions as D
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+__all__ = ["SpecError", "Study", "Parameter", "load_spec", "parse_spec", "CONTROLLER_KEYS",
+           "REFERENCES", "TUNABLE"]
+
+
+class SpecError(ValueError):
+    """A spec the user must fix; the message starts with ``FILE:LINE: key:``."""
+
+
+#: Keyword arguments of each controller (softgrip.control) a spec may set or draw.
+CONTROLLER_KEYS: dict[str, tuple[str, ...]] = {
+    "adaptive": ("preset", "Kv", "Kp", "Lambda", "Ld", "force_gain", "adapt_parameters",
+                 "estimate_force", "force_limit", "theta_max_factor", "velocity_cutoff_hz",
+                 "p_max", "rate_limit", "s_dead_zone", "leakage", "force_leakage"),
+    "pid": ("kp", "ki", "kd", "velocity_cutoff_hz", "p_max", "rate_limit"),
+}
+#: Gains ``softgrip tune`` may search: those softgrip-rig's [controller.<name>] tables accept.
+TUNABLE: dict[str, tuple[str, ...]] = {
+    "adaptive": ("Kv", "Kp", "Lambda", "Ld", "s_dead_zone", "leakage", "force_gain"),
+    "pid": ("kp", "ki", "kd"),
+}
+REFERENCES = ("thesis_adaptive_free", "thesis_adaptive_constrained", "thesis_pid")
+FINGER_KEYS = ("lengths", "masses", "stiffness", "damping", "alpha")
+#: Rig settings with one value per segment (the others are scalars or fixed-size vectors).
+PER_SEGMENT_RIG = ("time_constant",)
+ESTIMATE_KEYS = ("scale", "masses", "stiffness", "damping", "alpha")
+STUDY_KEYS = {"runs": int, "seed": int, "duration": float, "transient": float, "fail_rmse": float,
+              "reference": (str, dict), "controllers": list, "q0": list, "batch": int}
+TUNE_KEYS = ("controller", "trials", "runs", "quantile", "seed", "gains")
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One input of a run: ``group`` (finger, rig, estimate, or a controller's name), its key
+    (dotted for nested rig tables, e.g. ``obstacle.stiffness``) and a constant or a
+    distribution; ``per_segment``: it has one value per segment."""
+    group: str
+    key: str
+    value: Any
+    per_segment: bool
+
+    @property
+    def column(self) -> str:
+        return f"{self.group}.{self.key}"
+
+
+@dataclass
+class Study:
+    source: str
+    text: str
+    runs: int
+    seed: int
+    duration: float
+    transient: float
+    fail_rmse: float
+    reference: Union[str, dict]
+    controllers: list[str]
+    q0: Optional[list[float]]
+    batch: int
+    parameters: list[Parameter] = field(default_factory=list)
+    tune: Optional[dict] = None
+
+    @property
+    def grids(self) -> list[Parameter]:
+        return [p for p in self.parameters if isinstance(p.value, D.Grid)]
+
+    @property
+    def cells(self) -> int:
+        return D.grid_cells([p.value for p in self.grids])
+
+    @property
+    def total_runs(self) -> int:
+        return self.runs * self.cells
+
+
+class _Lines:
+    """Line of each key in the TOML text (tomllib keeps none): table headers and ``key =``
+    lines; a key inside an inline table gets its parent's line."""
+
+    _HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?")
+    _KEY = re.compile(r"^\s*([A-Za-z0-9_\-\"'.]+)\s*=")
+
+    def __init__(self, text: str):
+        self.lines: dict[str, int] = {}
+        table = ""
+        for no, line in enumerate(text.splitlines(), 1):
+            if m := self._HEADER.match(line):
+                table = self._norm(m.group(1))
+                self.lines.setdefault(table, no)
+            elif m := self._KEY.match(line):
+                key = self._norm(m.group(1))
+                self.lines.setdefault(f"{table}.{key}" if table else key, no)
+
+    @staticmethod
+    def _norm(key: str) -> str:
+        return ".".join(part.strip().strip("\"'") for part in key.split("."))
+
+    def of(self, dotted: str) -> int:
+        parts = dotted.split(".")
+        for k in range(len(parts), 0, -1):
+            if (line := self.lines.get(".".join(parts[:k]))) is not None:
+                return line
+        return 1
+
+
+class _Checker:
+    def __init__(self, source: str, text: str):
+        self.source, self.lines = source, _Lines(text)
+
+    def fail(self, key: str, msg: str):
+        raise SpecError(f"{self.source}:{self.lines.of(key)}: {key}: {msg}")
+
+    def unknown(self, table: dict, prefix: str, allowed) -> None:
+        for k in table:
+            if k not in allowed:
+                self.fail(f"{prefix}.{k}" if prefix else k,
+                          f"unknown key; expected one of {sorted(allowed)}")
+
+    def value(self, key: str, v: Any):
+        """A constant or a distribution (inline table with a distribution key)."""
+        if isinstance(v, dict):
+            try:
+                return D.parse(v)
+            except ValueError as exc:
+                self.fail(key, str(exc))
+        return v
+
+
+def _rig_keys() -> dict[str, Any]:
+    """The virtual rig's settings, nested tables flattened to dotted keys, with defaults."""
+    from .. import default_rig_config
+
+    out = {}
+    for k, v in default_rig_config().items():
+        if isinstance(v, dict):
+            out.update({f"{k}.{kk}": vv for kk, vv in v.items()})
+        elif k != "seed":  # a run's noise seed derives from the study seed and its index
+            out[k] = v
+    return out
+
+
+def _flatten(table: dict, nested: set[str]) -> dict[str, Any]:
+    """The rig's nested tables (obstacle, force) -> dotted keys; any other table is a value
+    (a distribution, checked as one)."""
+    out = {}
+    for k, v in table.items():
+        if k in nested and isinstance(v, dict) and not (set(v) & set(D.KINDS)):
+            out.update({f"{k}.{kk}": vv for kk, vv in v.items()})
+        else:
+            out[k] = v
+    return out
+
+
+def _study_table(c: _Checker, t: dict) -> dict:
+    c.unknown(t, "study", STUDY_KEYS)
+    for k, kind in STUDY_KEYS.items():
+        if k in t:
+            v = t[k]
+            ok = isinstance(v, kind) and not isinstance(v, bool)
+            if kind is float:
+                ok = isinstance(v, (int, float)) and not isinstance(v, bool)
+            if not ok:
+                c.fail(f"study.{k}", f"expected {getattr(kind, '__name__', 'a string or a table')}, got {v!r}")
+    out = dict(runs=t.get("runs", 100), seed=t.get("seed", 1), duration=float(t.get("duration", 20.0)),
+               transient=float(t.get("transient", 10.0)), fail_rmse=float(t.get("fail_rmse", 0.1)),
+               reference=t.get("reference", "thesis_adaptive_free"),
+               controllers=t.get("controllers", ["adaptive"]), q0=t.get("q0"), batch=t.get("batch", 0))
+    if out["runs"] < 1:
+        c.fail("study.runs", f"must be >= 1, got {out['runs']}")
+    if out["batch"] < 0:
+        c.fail("study.batch", f"must be >= 0 (0: automatic), got {out['batch']}")
+    if not (0 <= out["transient"] < out["duration"]):
+        c.fail("study.transient", f"must be in [0, duration = {out['duration']}) s, got {out['transient']}")
+    for name in out["controllers"]:
+        if name not in CONTROLLER_KEYS:
+            c.fail("study.controllers", f"unknown controller {name!r}; expected some of {sorted(CONTROLLER_KEYS)}")
+    if not out["controllers"] or len(set(out["controllers"])) != len(out["controllers"]):
+        c.fail("study.controllers", f"expected distinct controller names, got {out['controllers']!r}")
+    ref = out["reference"]
+    if isinstance(ref, str) and ref not in REFERENCES:
+        c.fail("study.reference", f"unknown reference {ref!r}; expected one of {list(REFERENCES)} or a "
+                                  "table {{ offset, amplitude, omega, phase }}")
+    if isinstance(ref, dict):
+        c.unknown(ref, "study.reference", ("offset", "amplitude", "omega", "phase"))
+        for k in ("offset", "amplitude", "omega"):
+            if k not in ref:
+                c.fail("study.reference", f"sinusoid: missing {k}")
+    return out
+
+
+def _parameters(c: _Checker, doc: dict, controllers: list[str]) -> list[Parameter]:
+    params: list[Parameter] = []
+    finger = doc.get("finger", {})
+    c.unknown(finger, "finger", FINGER_KEYS)
+    for k, v in finger.items():
+        params.append(_param(c, "finger", k, v, True))
+    rig_keys = _rig_keys()
+    nested = {k.split(".")[0] for k in rig_keys if "." in k}
+    for k, v in _flatten(doc.get("rig", {}), nested).items():
+        if k not in rig_keys:
+            c.fail(f"rig.{k}", f"unknown key; expected one of {sorted(rig_keys)}")
+        params.append(_param(c, "rig", k, v, k in PER_SEGMENT_RIG))
+    est = doc.get("estimate", {})
+    c.unknown(est, "estimate", ESTIMATE_KEYS)
+    for k, v in est.items():
+        params.append(_param(c, "estimate", k, v, False))
+    ctl = doc.get("controller", {})
+    c.unknown(ctl, "controller", CONTROLLER_KEYS)
+    for name, table in ctl.items():
+        if not isinstance(table, dict):
+            c.fail(f"controller.{name}", "expected a table")
+        if name not in controllers:
+            c.fail(f"controller.{name}", f"not in study.controllers {controllers}")
+        c.unknown(table, f"controller.{name}", CONTROLLER_KEYS[name])
+        for k, v in table.items():
+            params.append(_param(c, name, k, v, False))
+    return params
+
+
+def _param(c: _Checker, group: str, key: str, v: Any, per_segment: bool) -> Parameter:
+    where = f"{group if group in ('finger', 'rig', 'estimate') else 'controller.' + group}.{key}"
+    value = c.value(where, v)
+    if isinstance(value, D.Distribution):
+        per_segment = per_segment and value.per_segment
+    return Parameter(group, key, value, per_segment)
+
+
+def _tune_table(c: _Checker, t: dict, controllers: list[str]) -> dict:
+    c.unknown(t, "tune", TUNE_KEYS)
+    name = t.get("controller", controllers[0])
+    if name not in TUNABLE:
+        c.fail("tune.controller", f"unknown controller {name!r}; expected one of {sorted(TUNABLE)}")
+    gains = t.get("gains")
+    if not isinstance(gains, dict) or not gains:
+        c.fail("tune.gains", "expected a table of gain = { uniform | loguniform | choice = ... }")
+    space = {}
+    for k, v in gains.items():
+        if k not in TUNABLE[name]:
+            c.fail(f"tune.gains.{k}", f"not a gain softgrip-rig accepts for {name}; expected one of {list(TUNABLE[name])}")
+        d = c.value(f"tune.gains.{k}", v)
+        if not isinstance(d, (D.Uniform, D.LogUniform, D.Choice)):
+            c.fail(f"tune.gains.{k}", "expected a search range { uniform | loguniform | choice = ... }")
+        space[k] = d
+    q = t.get("quantile", 0.9)
+    if not (isinstance(q, (int, float)) and 0 < q <= 1):
+        c.fail("tune.quantile", f"expected a number in (0, 1], got {q!r}")
+    out = dict(controller=name, trials=t.get("trials", 30), runs=t.get("runs", 32), quantile=float(q),
+               seed=t.get("seed", 1), gains=space)
+    for k in ("trials", "runs", "seed"):
+        if not isinstance(out[k], int) or isinstance(out[k], bool) or out[k] < (0 if k == "seed" else 1):
+            c.fail(f"tune.{k}", f"expected a positive integer, got {out[k]!r}")
+    return out
+
+
+def parse_spec(text: str, source: str = "<spec>") -> Study:
+    """A :class:`Study` from the spec's TOML text; SpecError names the file, line and key."""
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(f"{source}: {exc}") from None
+    c = _Checker(source, text)
+    c.unknown(doc, "", ("study", "finger", "rig", "estimate", "controller", "tune"))
+    study = _study_table(c, doc.get("study", {}))
+    params = _parameters(c, doc, study["controllers"])
+    tune = _tune_table(c, doc["tune"], study["controllers"]) if "tune" in doc else None
+    return Study(source=source, text=text, parameters=params, tune=tune, **study)
+
+
+def load_spec(path) -> Study:
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise SpecError(f"{path}: {exc.strerror}") from None
+    return parse_spec(text, str(path))
