@@ -277,7 +277,14 @@ def test_cli_sweep_report_and_replay(tmp_path, capsys):
     spec = tmp_path / "s.toml"
     spec.write_text(SMALL.format(runs=6, batch=2))
     out = tmp_path / "out"
-    assert main(["sweep", str(spec), "--out", str(out), "--workers", "2", "--no-progress"]) == 0
+    from dask.distributed import LocalCluster
+
+    # an existing cluster, reached by its scheduler's address as a remote one would be
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
+        assert main(["sweep", str(spec), "--out", str(out), "--scheduler", cluster.scheduler_address,
+                     "--no-progress"]) == 0
+    assert comparable(pq.read_table(out / "results.parquet").to_pylist()) == comparable(
+        serial_rows(parse_spec(spec.read_text(), str(spec))))
     csv_rows = (out / "results.csv").read_text().splitlines()
     assert len(csv_rows) == 1 + 12
     summary = (out / "summary.md").read_text()

@@ -15,8 +15,6 @@ def _user_error(msg: str):
 
 def _client(args):
     """The Client of --scheduler, a LocalCluster of --workers processes, or None (default)."""
-    if args.scheduler and args.workers:
-        raise _user_error("give --workers or --scheduler, not both")
     if args.scheduler:
         from dask.distributed import Client
 
@@ -27,6 +25,13 @@ def _client(args):
     from ..sweep import local_client
 
     return local_client(args.workers)
+
+
+def _close(client, args) -> None:
+    """Close the client, and the LocalCluster it started (never an existing scheduler)."""
+    client.close()
+    if client.cluster is not None and not args.scheduler:
+        client.cluster.close()
 
 
 def _sweep(args) -> int:
@@ -53,9 +58,7 @@ def _sweep(args) -> int:
 
         table = ResultStore.read(out)
     finally:
-        client.close()
-        if client.cluster is not None and not args.scheduler:
-            client.cluster.close()
+        _close(client, args)
     report = write_report(out, study, table)
     runs = len(set(table.column("run").to_pylist())) if table.num_rows else 0
     print(f"{out}: {runs} of {study.total_runs} runs ({table.num_rows} rows) in "
@@ -75,9 +78,7 @@ def _tune(args) -> int:
     try:
         res = tune(study, client, out=args.out, progress=not args.no_progress)
     finally:
-        client.close()
-        if client.cluster is not None and not args.scheduler:
-            client.cluster.close()
+        _close(client, args)
     q = f"p{100 * res.quantile:g}"
     print(f"best {res.controller} gains {res.gains}: {q} RMSE {res.objective:.5f} rad (tuning runs), "
           f"{res.holdout:.5f} rad held out (the spec's gains: {res.baseline_holdout:.5f})")
