@@ -7,6 +7,7 @@ import os
 import re
 import signal
 import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -300,6 +301,26 @@ def test_cli_sweep_report_and_replay(tmp_path, capsys):
     spec.write_text(SMALL.format(runs=6, batch=2).replace("masses =", "mass ="))
     assert main(["sweep", str(spec), "--out", str(tmp_path / "o2")]) == 2
     assert f"{spec}:12: finger.mass: unknown key" in capsys.readouterr().err
+
+
+def test_ctrl_c_on_the_cli_keeps_the_results_so_far_and_exits_130(tmp_path):
+    # a terminal's Ctrl-C: SIGINT to the whole process group (client and worker processes)
+    spec = tmp_path / "s.toml"
+    spec.write_text(SMALL.format(runs=400, batch=2))
+    out = tmp_path / "out"
+    p = subprocess.Popen([sys.executable, "-m", "softgrip.cli", "sweep", str(spec), "--out", str(out),
+                          "--workers", "2", "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, preexec_fn=lambda: (signal.signal(signal.SIGINT, signal.SIG_DFL), os.setpgrp()))
+    deadline = time.monotonic() + 120
+    while not list((out / "parts").glob("*.parquet")) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    os.killpg(p.pid, signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == 130, stderr
+    assert "interrupted: the results so far are kept" in stderr and "Traceback" not in stderr, stderr
+    kept = pq.read_table(out / "results.parquet").column("run").to_pylist()
+    assert 0 < len(set(kept)) < 400 and len(kept) == 2 * len(set(kept))
+    assert f"{len(set(kept))} of 400 runs" in stdout
 
 
 # ---- tune: gains the rig accepts ------------------------------------------------------------

@@ -10,6 +10,8 @@ workers, and the client keeps exactly one result per task (its future's).
 from __future__ import annotations
 
 import os
+import signal
+import threading
 import uuid
 from pathlib import Path
 from typing import Callable, Optional, Union
@@ -45,10 +47,18 @@ def local_client(workers: Optional[int] = None, threads: bool = False):
     from dask.distributed import Client, LocalCluster
 
     n = workers or os.cpu_count() or 1
-    if threads:
-        cluster = LocalCluster(n_workers=1, threads_per_worker=n, processes=False, dashboard_address=":0")
-    else:
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
+    # A terminal's Ctrl-C goes to the whole process group: the worker processes start with
+    # SIGINT ignored (inherited), so that only this process stops, cancels and keeps results.
+    main = threading.current_thread() is threading.main_thread()
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN) if main and not threads else None
+    try:
+        if threads:
+            cluster = LocalCluster(n_workers=1, threads_per_worker=n, processes=False, dashboard_address=":0")
+        else:
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
+    finally:
+        if old is not None:
+            signal.signal(signal.SIGINT, old)
     return Client(cluster)
 
 
