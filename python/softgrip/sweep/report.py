@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
+from . import distributions as D
 from .results import ResultStore
 from .run import simulate_run
 from .spec import Study, parse_spec
@@ -29,8 +30,10 @@ def _rate(k: int, n: int) -> str:
     return f"{100 * p:.1f} % ± {100 * math.sqrt(p * (1 - p) / n):.1f}"
 
 
-def _input_columns(t: pa.Table) -> list[str]:
-    return [c for c in t.column_names if "." in c and c != "rig.seed"]
+def _drawn_columns(t: pa.Table, study: Study) -> list[str]:
+    """The table's columns of the inputs that vary (distributions and grids), not constants."""
+    drawn = {p.column for p in study.parameters if isinstance(p.value, D.Distribution)}
+    return [c for c in t.column_names if c in drawn or c.rsplit("_", 1)[0] in drawn]
 
 
 def summary(t: pa.Table, study: Study, out: str = "DIR") -> str:
@@ -93,7 +96,7 @@ def _cells(by: dict, study: Study) -> list[str]:
 
 def _worst(t: pa.Table, study: Study, out: str) -> list[str]:
     rows = t.to_pylist()
-    inputs = _input_columns(t)
+    inputs = _drawn_columns(t, study)
     lines = ["", f"## Worst cases ({WORST} per controller, by RMSE)", "",
              "Re-run one with `softgrip sweep --replay " + out + " ROW` (its rig log and plots).", ""]
     for c in study.controllers:
