@@ -3,7 +3,7 @@ closed-loop runs of the adaptive controller on random fingers (examples/sweep_fi
 adaptive only), on a LocalCluster of 1 and of 2 worker processes.
 
 Run: python bench/sweep_throughput.py [--runs 2000] [--repeats 3] [--full 10000]
-Prints runs/s per repeat and their median for 1 and 2 workers, the ratio of the medians,
+Prints the CPU and wall time of one run in-process, runs/s per repeat and their median for 1 and 2 workers, the ratio of the medians,
 and with --full N the wall time of one study of N runs on 2 workers (cluster start-up
 excluded, result merging included).
 """
@@ -38,12 +38,30 @@ def rate(client, runs: int) -> tuple[float, float]:
     return runs / wall, wall
 
 
+def cpu_per_run(runs: int) -> tuple[float, float]:
+    """(median CPU time, median wall time) [s] of one run in this process: the CPU time does
+    not count the time other processes had the core, the wall time does."""
+    from softgrip.sweep.run import run_index
+
+    s = study(runs)
+    cpu, wall = [], []
+    for i in range(runs):
+        c0, w0 = time.thread_time(), time.perf_counter()
+        run_index(s, i)
+        cpu.append(time.thread_time() - c0)
+        wall.append(time.perf_counter() - w0)
+    return statistics.median(cpu), statistics.median(wall)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=2000)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--full", type=int, default=0, help="also one study of this many runs on 2 workers")
     a = ap.parse_args()
+    cpu, wall = cpu_per_run(100)
+    print(f"one run in-process (100 runs, medians): CPU {1e3 * cpu:.1f} ms, wall {1e3 * wall:.1f} ms "
+          f"(wall/CPU {wall / cpu:.2f}: the share of the core others took)", flush=True)
     med = {}
     for workers in (1, 2):
         with local_client(workers) as client:
