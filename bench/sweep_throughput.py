@@ -56,20 +56,21 @@ def cpu_per_run(runs: int) -> tuple[float, float]:
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=2000)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=3, help="0: only --full")
     ap.add_argument("--full", type=int, default=0, help="also one study of this many runs on 2 workers")
     a = ap.parse_args()
     cpu, wall = cpu_per_run(100)
     print(f"one run in-process (100 runs, medians): CPU {1e3 * cpu:.1f} ms, wall {1e3 * wall:.1f} ms "
           f"(wall/CPU {wall / cpu:.2f}: the share of the core others took)", flush=True)
     med = {}
-    for workers in (1, 2):
+    for workers in (1, 2) if a.repeats else ():
         with local_client(workers) as client:
             rates = [rate(client, a.runs)[0] for _ in range(a.repeats)]
         med[workers] = statistics.median(rates)
         print(f"{workers} worker(s): {a.runs} runs x {a.repeats}: runs/s " + ", ".join(f"{r:.1f}" for r in rates)
               + f"; median {med[workers]:.1f} ({1e3 * workers / med[workers]:.1f} ms per run per worker)", flush=True)
-    print(f"ratio 2 workers / 1 worker (medians): {med[2] / med[1]:.2f}")
+    if med:
+        print(f"ratio 2 workers / 1 worker (medians): {med[2] / med[1]:.2f}")
     if a.full:
         with local_client(2) as client:
             r, wall = rate(client, a.full)
