@@ -346,6 +346,7 @@ def test_tune_writes_gains_that_python_and_the_rig_accept(tmp_path):
     assert len(trials) == 1 + 4
     best = min(float(line.split(",")[-1]) for line in trials[1:])
     assert f"{best:.5f} rad while tuning" in (tmp_path / "gains.toml").read_text()
+    assert re.search(r"held-out runs with RMSE > 0.1 rad: \d of 3", (tmp_path / "gains.toml").read_text())
     f = softgrip.Finger.thesis()
     c = controller_from_gains(tmp_path / "gains.toml", f)
     direct = control.AdaptiveSlidingController(f, **gains)

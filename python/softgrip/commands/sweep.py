@@ -81,7 +81,8 @@ def _tune(args) -> int:
         _close(client, args)
     q = f"p{100 * res.quantile:g}"
     print(f"best {res.controller} gains {res.gains}: {q} RMSE {res.objective:.5f} rad (tuning runs), "
-          f"{res.holdout:.5f} rad held out (the spec's gains: {res.baseline_holdout:.5f})")
+          f"{res.holdout:.5f} rad held out (the spec's gains: {res.baseline_holdout:.5f}); held-out runs "
+          f"above fail_rmse: {res.failed} (the spec's gains: {res.baseline_failed})")
     print(f"gains: {res.path}")
     return 0
 

@@ -33,6 +33,8 @@ class TuneResult:
     baseline_holdout: float     # the spec's own gains on the held-out runs
     quantile: float
     trials: list                # (number, gains, objective)
+    failed: int = 0             # held-out runs with RMSE > the study's fail_rmse, tuned gains
+    baseline_failed: int = 0    # the same with the spec's gains
     path: Optional[Path] = None
 
 
@@ -42,13 +44,13 @@ def _suggest(trial, name: str, d: D.Distribution):
     return trial.suggest_float(name, d.low, d.high, log=isinstance(d, D.LogUniform))
 
 
-def _quantile_rmse(client, study: Study, indices: list[int], override: dict, q: float) -> float:
+def _rmse(client, study: Study, indices: list[int], override: dict) -> np.ndarray:
     chunks = batches(indices, max(1, len(indices) // (2 * _workers(client))))
     [shared] = client.scatter([study], broadcast=True)
     futures = client.map(run_batch, [shared] * len(chunks), chunks, override=override, pure=False)
     rmse = np.array([r["rmse"] for rows in client.gather(futures) for r in rows], dtype=float)
     rmse[~np.isfinite(rmse)] = np.inf  # a diverged run is the worst possible, not missing
-    return float(np.quantile(rmse, q))
+    return rmse
 
 
 def tune(spec, client=None, *, out, workers: Optional[int] = None, progress: bool = False) -> TuneResult:
@@ -77,7 +79,8 @@ def tune(spec, client=None, *, out, workers: Optional[int] = None, progress: boo
         for _ in range(t["trials"]):
             trial = opt.ask()
             gains = {k: _suggest(trial, k, d) for k, d in t["gains"].items()}
-            value = _quantile_rmse(client, only, tuning, {f"{name}.{k}": v for k, v in gains.items()}, t["quantile"])
+            rmse = _rmse(client, only, tuning, {f"{name}.{k}": v for k, v in gains.items()})
+            value = float(np.quantile(rmse, t["quantile"]))
             opt.tell(trial, value)
             trials.append((trial.number, gains, value))
             if progress:
@@ -85,13 +88,16 @@ def tune(spec, client=None, *, out, workers: Optional[int] = None, progress: boo
         best = opt.best_trial
         gains = {k: best.params[k] for k in t["gains"]}
         override = {f"{name}.{k}": v for k, v in gains.items()}
-        holdout = _quantile_rmse(client, only, held_out, override, t["quantile"])
-        baseline = _quantile_rmse(client, only, held_out, {}, t["quantile"])
+        holdout = _rmse(client, only, held_out, override)
+        baseline = _rmse(client, only, held_out, {})
     finally:
         if own:
             client.close()
             client.cluster.close()
-    res = TuneResult(name, gains, best.value, holdout, baseline, t["quantile"], trials)
+    q = t["quantile"]
+    res = TuneResult(name, gains, best.value, float(np.quantile(holdout, q)), float(np.quantile(baseline, q)), q,
+                     trials, failed=int(np.sum(holdout > study.fail_rmse)),
+                     baseline_failed=int(np.sum(baseline > study.fail_rmse)))
     res.path = _write(out, study, res)
     return res
 
@@ -105,6 +111,8 @@ def _write(out: Path, study: Study, res: TuneResult) -> Path:
         f"softgrip tune {study.source}: {len(res.trials)} trials, {q} of the RMSE over {study.tune['runs']} runs",
         f"{q} RMSE: {res.objective:.5f} rad while tuning; held-out runs: {res.holdout:.5f} rad "
         f"(the spec's gains: {res.baseline_holdout:.5f} rad)",
+        f"held-out runs with RMSE > {study.fail_rmse:g} rad: {res.failed} of {study.tune['runs']} "
+        f"(the spec's gains: {res.baseline_failed}); a quantile hides the tail beyond it: sweep before use",
         "Paste over the [controller] tables of a rig.toml, or softgrip.sweep.controller_from_gains(path, finger).",
     ])
     lines = ["trial," + ",".join(res.gains) + f",{q}_rmse"]
