@@ -7,10 +7,10 @@ import sys
 import time
 
 
-def _user_error(msg: str):
-    from ..cli import UserError
-
-    return UserError(msg)
+def _user_error(msg: str) -> ValueError:
+    # a ValueError: cli.main prints it as one line also under `python -m softgrip.cli`,
+    # where cli.UserError is __main__'s class, not the one this module would import
+    return ValueError(msg)
 
 
 def _client(args):
@@ -39,6 +39,8 @@ def _sweep(args) -> int:
     from ..sweep.report import replay, write_report
 
     if args.replay:
+        if not args.replay[1].isdigit():
+            raise _user_error(f"--replay: ROW must be a row number, not {args.replay[1]!r}")
         folder, row, rmse = replay(args.replay[0], int(args.replay[1]))
         print(f"{folder}: log.csv, run.png; run {row['run']} {row['controller']}: RMSE {rmse:.6f} rad "
               f"(table: {row['rmse']:.6f})")
