@@ -65,12 +65,13 @@ def test_camera_frames_arrive_at_their_rate_late_by_the_latency_with_their_noise
     age = (t - tc)[valid]
     assert age.min() >= 0.025 - 1e-9            # never earlier than the latency
     assert age.max() <= 0.025 + 1 / 60 + 1e-3 + 1e-9   # at most one frame period older
-    frames = np.unique(tc[valid])
+    rows = np.flatnonzero(valid)
+    frames, first = np.unique(tc[rows], return_index=True)   # each frame's first row
     assert abs(len(frames) - (t[-1] - 0.025) * 60) <= 2
     # Each frame is the true tip at its capture time plus noise: std 0.2 mm within its SE.
     idx = np.searchsorted(t, frames)
-    first = np.searchsorted(tc, frames)         # the row where the frame first appears
-    err = out["tip_camera"][first] - out["tip"][idx]
+    assert np.allclose(t[idx], frames)
+    err = out["tip_camera"][rows[first]] - out["tip"][idx]
     n = err.size
     sd = np.sqrt(np.mean(err ** 2))
     z = (sd - 2e-4) / (2e-4 / np.sqrt(2 * n))
@@ -144,3 +145,75 @@ def test_load_cell_reads_the_penetration_times_its_stiffness():
     assert depth > 0
     assert rig.load_cell_force == pytest.approx(2000.0 * depth, rel=1e-3)
     assert rig.tip_force[0] == pytest.approx(-rig.load_cell_force, rel=1e-9)
+
+
+# ---- must show: the adaptive Jacobian controller against feedback linearisation ---------------
+
+def random_finger(rng):
+    return softgrip.Finger(
+        lengths=list(rng.uniform(0.05, 0.09, 2)), masses=list(rng.uniform(0.010, 0.030, 2)),
+        stiffness=list(rng.uniform(0.04, 0.10, 2)), damping=list(rng.uniform(0.002, 0.005, 2)),
+        alpha=list(rng.uniform(0.05, 0.09, 2)), gravity=[0.0, 9.81])
+
+
+def test_adaptive_beats_feedback_linearisation_and_learns_the_bent_finger():
+    """Estimates at 70 % (lengths, masses, K, D, alpha), base and junction compliance, 0.2 N
+    from 5 to 15 s, camera latency and noise; the thesis finger and three others, other seeds.
+    A reachable 8 mm ellipse around the tip at q = (0.9, 1.1) of each true finger."""
+    from softgrip.experiments import chapter6
+    rng = np.random.default_rng(3)
+    fingers = [softgrip.Finger.thesis()] + [random_finger(rng) for _ in range(3)]
+    rows = []
+    for i, f in enumerate(fingers):
+        qc = np.array([0.9, 1.1])
+        ref = cartesian.ellipse(np.asarray(f.tip(qc)), (0.008, 0.008))
+        est = chapter6.scaled_estimate(f)
+        c = chapter6.compare(f, ref, seed=10 + i, q0=qc, estimate=est)
+        rows.append((c.rmse_adaptive, c.rmse_fl, c.kin_error_start, c.kin_error_end,
+                     c.adaptive.signals["length_hat_1"][-1] / f.lengths[0]))
+        assert c.adaptive.p_cmd.min() >= 0 and c.adaptive.p_cmd.max() <= chapter6.P_MAX
+    for ada, fl, k0, k1, _ in rows:
+        assert ada < fl, rows
+        # Y_k(q) L_hat converges to the measured tip: to within the camera noise's scale.
+        assert k1 < 0.05 * k0 and k1 < 1e-3, rows
+
+
+def test_without_the_prediction_term_the_lengths_do_not_learn_the_tip():
+    """The mutant the composite term exists for: gamma_p = 0 tracks, but Y_k(q) L_hat stays
+    far from the measured tip."""
+    from softgrip.experiments import chapter6
+    f = softgrip.Finger.thesis()
+    qc = np.array([0.9, 1.1])
+    ref = cartesian.ellipse(np.asarray(f.tip(qc)), (0.008, 0.008))
+    est = chapter6.scaled_estimate(f)
+    run = cartesian.simulate(chapter6.chapter6_rig(f, 10),
+                             cartesian.CartesianAdaptiveController(est, p_max=2.0, prediction_gain=0.0),
+                             ref, 20.0, q0=qc)
+    kin = np.c_[run.signals["xk_hat"], run.signals["yk_hat"]]
+    assert np.linalg.norm(kin[-1] - run.tip[-1]) > 5e-3
+
+
+def test_compliance_against_a_stiff_load_cell_settles_in_balance():
+    """A stiff face and a compliant finger: beta, the face's force and the tip agree (the plain
+    fixed-point iteration of beta chattered here: its gain is c k r^2 ~ 70)."""
+    f = softgrip.Finger.thesis()
+    c0, c1, k = 2.0, 3.0, 2000.0
+    n = np.array([-0.88, 0.48]) / np.hypot(-0.88, 0.48)
+    point = np.array([0.0502, 0.1318])
+    rig = softgrip.VirtualRig(f, {"base_compliance": c0, "junction_compliance": c1,
+                                  "flex_noise": 0.0, "pressure_noise": 0.0,
+                                  "load_cell": {"enabled": True, "point": list(point),
+                                                "normal": list(n), "stiffness": k, "noise": 0.0}})
+    rig.set_command([0.8, 0.8])
+    rig.advance(3000)
+    e1, tip_pcc, R = pcc_tip(rig.q, f.lengths)
+    b0, b1 = rig.base_deflection, rig.junction_deflection
+    tip = R(b0) @ (e1 + R(b1) @ (tip_pcc - e1))
+    np.testing.assert_allclose(rig.tip, tip, atol=1e-12)
+    depth = -n @ (tip - point)
+    assert depth > 0
+    F = rig.load_cell_force
+    assert F == pytest.approx(k * depth, rel=1e-3)
+    cross = lambda r: r[1] * F * n[0] - r[0] * F * n[1]
+    assert b0 == pytest.approx(c0 * cross(tip), rel=1e-3)
+    assert b1 == pytest.approx(c1 * cross(tip - R(b0) @ e1), rel=1e-3)

@@ -5,6 +5,7 @@
 #include "softgrip/model/ros2.hpp"
 
 #include <cmath>
+#include <Eigen/LU>
 #include <limits>
 #include <sstream>
 
@@ -225,19 +226,48 @@ Vec2 VirtualRigT<N>::deflect(const Vec2& tip_pcc, const Vec2& e1) const {
   return rotation(beta_) * (e1 + rotation(beta1_) * (tip_pcc - e1));
 }
 
-// Quasi-static compliance (chapter 6): beta_j = c_j * (moment of the tip force about joint j),
-// the moment taken on the deflected geometry at the end of the sub-step; beta therefore lags
-// the force by one sub-step (0.5 ms), and needs no state of its own.
+// Quasi-static compliance (chapter 6): beta_j = c_j * (moment of the tip force about joint j)
+// on the deflected geometry at the end of each sub-step. The force itself depends on beta when
+// the tip presses a stiff face (a 2000 N/m load cell turns the plain fixed-point iteration
+// beta <- c M(beta) into one with gain c k r^2 ~ 70: it chatters), so beta solves
+// g(beta) = beta - c .* M(beta, F(beta)) = 0 by Newton's method, F the static part of the tip
+// force (external + k * depth of every face; the faces' damping acts in the integrator),
+// started from the last sub-step's beta. With no face in contact F is the external force and
+// the solve converges in one or two steps.
 template <int N>
-void VirtualRigT<N>::updateDeflection() {
+void VirtualRigT<N>::updateDeflection(const Vec2& f_ext) {
   if (cfg_.base_compliance <= 0.0 && cfg_.junction_compliance <= 0.0) return;
   computeKinematics(truth_, data_, x_.q);
-  const Vec2 e1 = junction();
-  const Vec2 tw = deflect(data_.tip, e1);
-  auto moment = [&](const Vec2& r) { return r.y() * f_tip_.x() - r.x() * f_tip_.y(); };
-  const double m0 = moment(tw), m1 = moment(tw - rotation(beta_) * e1);
-  beta_ = cfg_.base_compliance * m0;
-  beta1_ = cfg_.junction_compliance * m1;
+  const Vec2 e1 = junction(), tip = data_.tip;
+  const Vec2 c(cfg_.base_compliance, cfg_.junction_compliance);
+  auto residual = [&](const Vec2& b) -> Vec2 {
+    const Mat2 R0 = rotation(b[0]);
+    const Vec2 jw = R0 * e1, tw = jw + R0 * rotation(b[1]) * (tip - e1);
+    Vec2 f = f_ext;
+    for (const Face* face : {&obstacle_, &cell_})
+      if (face->enabled) f += face->stiffness * std::max(0.0, face->depth(tw)) * face->normal;
+    auto moment = [&](const Vec2& r) { return r.y() * f.x() - r.x() * f.y(); };
+    return b - c.cwiseProduct(Vec2(moment(tw), moment(tw - jw)));
+  };
+  Vec2 b(beta_, beta1_);
+  for (int it = 0; it < 8; ++it) {
+    const Vec2 g = residual(b);
+    if (g.norm() < 1e-13) break;
+    Mat2 A;  // dg/dbeta by central differences (a face's kink is where Newton needs care)
+    const double h = 1e-7;
+    for (int j = 0; j < 2; ++j) {
+      Vec2 d = Vec2::Zero();
+      d[j] = h;
+      A.col(j) = (residual(b + d) - residual(b - d)) / (2.0 * h);
+    }
+    Vec2 step = A.fullPivLu().solve(g);
+    if (!step.allFinite()) break;
+    const double cap = 0.05;  // [rad] per iteration: stay in the basin across a face's kink
+    if (step.norm() > cap) step *= cap / step.norm();
+    b -= step;
+  }
+  beta_ = b[0];
+  beta1_ = b[1];
 }
 
 template <int N>
@@ -284,7 +314,7 @@ void VirtualRigT<N>::advance() {
       }
       ros2_.stepWithForce(truth_, data_, x_, p_mid_, force, h, k_tip, c_tip);
     }
-    updateDeflection();
+    updateDeflection(f_ext);
   }
   ++step_count_;
   // k / rate, not k * (1 / rate): no drift from summing periods, and the correctly rounded

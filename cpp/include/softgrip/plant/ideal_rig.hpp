@@ -54,7 +54,9 @@ class IdealRigT {
     updateMeasurement();
   }
   /// Pressure command [bar], held until the next call; clipped to [0, p_max].
-  void setCommand(const Vec<N>& p_cmd) { p_ = clampPressure<N>(p_cmd, cfg_.p_max); }
+  void setCommand(const Vec<N>& p_cmd) {
+    for (Eigen::Index i = 0; i < p_.size(); ++i) p_[i] = clampPressure(p_cmd[i], cfg_.p_max);  // in place: no allocation
+  }
   /// One sample period of integrator sub-steps.
   void advance() {
     const double h = 1.0 / (cfg_.sample_rate * substeps_);

@@ -98,8 +98,8 @@ class VirtualRigT {
   Vec2 deflect(const Vec2& tip_pcc, const Vec2& e1) const;
   /// Junction (end of segment 1) in the undeflected frame, from data_'s kinematics.
   Vec2 junction() const;
-  /// beta_0, beta_1 from the moments of the tip force on the current geometry.
-  void updateDeflection();
+  /// beta_0, beta_1 in quasi-static balance with the tip force (external f_ext and faces).
+  void updateDeflection(const Vec2& f_ext);
   void sample();
   void sampleCamera();
 

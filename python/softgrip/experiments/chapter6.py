@@ -1,0 +1,286 @@
+"""Thesis chapter 6 on the virtual rig: the tip under load (section 6.1) and Cartesian control
+under kinematic uncertainty (section 6.3).
+
+Section 6.1, the force experiment. The thesis finger with a rotational compliance at its base
+and at the junction (the truth of this experiment: ``COMPLIANCE``), a load cell and a camera.
+At fixed pressures the load cell intercepts the tip at several positions; each hold is
+averaged once settled into one sample (flex angles, load-cell force, camera tip). The rigid
+PCC tip from the measured angles and nominal lengths misses the camera's tip by more as the
+force grows (the thesis's Fig 3-15); one least-squares fit of the two compliances over part
+of the forces (``softgrip.compliance``) then predicts the held-out ones.
+
+Section 6.3, the controllers. The thesis's protocol: estimates of lengths, masses, stiffness,
+damping and alpha at 70 % of the truth, the compliance on, a 0.2 N tip force over a window,
+the camera's latency and noise. The adaptive Jacobian controller against task-space feedback
+linearisation, on the path as printed (it leaves the finger's reach: ``softgrip workspace
+--thesis 6``) and on the nearest reachable path of its shape that keeps the thesis's centre
+(our documented choice: the same operating point, only smaller).
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+
+from .. import _core, cartesian
+from ..compliance import ComplianceData, deflected_tips, identify_compliance
+from ..finger import Finger
+from ..workspace import THESIS_CHAPTER6_PATH, nearest_reachable_path
+from .report import ChapterReport
+
+TITLE = "Interaction with the environment and Cartesian control"
+
+COMPLIANCE = (2.0, 3.0)        # base, junction [rad/(N m)]: the truth of this chapter
+ESTIMATE_SCALE = 0.7           # the thesis: estimates at 70 % of the actual quantities
+FORCE = (0.2, 0.0)             # [N], the thesis's 0.2 N (direction: ours, +x)
+FORCE_WINDOW = (5.0, 15.0)     # [s], dashed on the plots
+DURATION, TRANSIENT = 20.0, 2.0
+P_MAX = 2.0
+CAMERA = {"enabled": True, "rate": 60.0, "latency": 0.025, "noise": 2e-4}
+
+
+# ---- section 6.1: the force experiment ---------------------------------------------------------
+
+def _hold(rig, p, settle=1.5, average=0.5):
+    """Hold pressures p until settled; the mean flex angles, load-cell force on the tip [N]
+    and camera tip over the last `average` seconds (valid camera frames only)."""
+    k_settle, k_avg = int(settle * 1000), int(average * 1000)
+    out = rig.run(np.tile(np.asarray(p, float), (k_settle + k_avg, 1)))
+    sl = slice(k_settle, None)
+    valid = out["tip_camera_valid"][sl].astype(bool)
+    _, first = np.unique(out["tip_camera_t"][sl][valid], return_index=True)
+    cam = out["tip_camera"][sl][valid][first]
+    return out["q"][sl].mean(axis=0), out["load_cell"][sl].mean(), cam.mean(axis=0), len(cam)
+
+
+def _faces(finger: Finger, levels):
+    """One load-cell face per contact level p_c [bar]: through the static tip at (p_c, p_c),
+    half a millimetre further along the way the tip moves as the pressure rises, facing
+    back against that motion (so more pressure pushes the tip into it)."""
+    from ..inverse_kinematics import static_angles
+    faces = []
+    for pc in levels:
+        x0 = np.asarray(finger.tip(np.asarray(static_angles(finger, np.array([pc, pc])))))
+        x1 = np.asarray(finger.tip(np.asarray(static_angles(finger, np.array([pc + 0.05, pc + 0.05])))))
+        d = (x1 - x0) / np.linalg.norm(x1 - x0)
+        faces.append((pc, x0 + 5e-4 * d, -d))
+    return faces
+
+
+def force_experiment(finger: Finger, compliance=COMPLIANCE, seed: int = 61,
+                     levels=(0.4, 0.6, 0.8, 1.0), pushes=(0.15, 0.3, 0.45, 0.6, 0.75, 0.9)):
+    """The load cell at one face per contact level (``_faces``), each held at p_c + push [bar]
+    in both chambers; ComplianceData with one sample per hold in contact (thesis 6.1)."""
+    q, F, tip, cell = [], [], [], []
+    for i, (pc, point, normal) in enumerate(_faces(finger, levels)):
+        cfg = {"seed": seed + i, "p_max": P_MAX, "camera": CAMERA,
+               "base_compliance": compliance[0], "junction_compliance": compliance[1],
+               "load_cell": {"enabled": True, "point": list(point), "normal": list(normal)}}
+        rig = _core.VirtualRig(finger, cfg)
+        for push in pushes:
+            p = min(pc + push, P_MAX)
+            qm, f, x, _ = _hold(rig, (p, p))
+            if f < 0.01:       # the tip did not press the cell at this pressure
+                continue
+            q.append(qm)
+            F.append(f * normal)  # the cell pushes the tip back along its normal
+            tip.append(x)
+            cell.append(point)
+    return ComplianceData(q=np.array(q), force=np.array(F), tip=np.array(tip), cell=np.array(cell),
+                          source="virtual rig, load cell")
+
+
+def compliance_study(finger: Finger, seed: int = 61):
+    """Fit on the forces below the median, predict the rest: (fit, hold-out RMS of the
+    compliant and of the rigid model [m], data)."""
+    data = force_experiment(finger, seed=seed)
+    mag = np.linalg.norm(data.force, axis=1)
+    fit_mask = mag <= np.median(mag)
+    fit = identify_compliance(finger, data.subset(fit_mask))
+    q, f, tip = data.q[~fit_mask], data.force[~fit_mask], data.tip[~fit_mask]
+    pred, _ = deflected_tips(finger, q, f, fit.compliance)
+    rigid, _ = deflected_tips(finger, q, f, np.zeros(finger.n))
+    rms = lambda a: float(np.sqrt(np.mean((a - tip) ** 2)))
+    return fit, rms(pred), rms(rigid), data
+
+
+# ---- section 6.3: the controllers --------------------------------------------------------------
+
+def scaled_estimate(finger: Finger, k: float = ESTIMATE_SCALE) -> Finger:
+    """Lengths, masses, stiffness, damping and alpha all at k of the truth."""
+    s = lambda v: list(k * np.asarray(v, float))
+    return finger.replace(lengths=s(finger.lengths), masses=s(finger.masses),
+                          stiffness=s(finger.stiffness), damping=s(finger.damping),
+                          alpha=s(finger.alpha))
+
+
+def chapter6_rig(finger: Finger, seed: int, compliance=COMPLIANCE, force=FORCE, window=FORCE_WINDOW):
+    return _core.VirtualRig(finger, {
+        "seed": seed, "p_max": P_MAX, "camera": CAMERA,
+        "base_compliance": compliance[0], "junction_compliance": compliance[1],
+        "force": {"enabled": True, "start": window[0], "end": window[1], "force": list(force)}})
+
+
+def reachable_thesis_path(finger: Finger):
+    """The nearest reachable copy of the chapter-6 path that keeps its centre (max_shift 0)."""
+    near = nearest_reachable_path(finger, THESIS_CHAPTER6_PATH, P_MAX, max_shift=0.0)
+    e = near.ellipse
+    w = 2 * np.pi / e.period
+    return cartesian.ellipse(e.centre, e.amplitudes, (w, w), (0.0, e.phase)), near
+
+
+@dataclass
+class Comparison:
+    adaptive: cartesian.TipRunResult
+    fl: cartesian.TipRunResult
+    rmse_adaptive: float
+    rmse_fl: float
+    kin_error_start: float   # |Y_k(q) L_hat - tip| over the first second [m] (mean)
+    kin_error_end: float     # ... over the last second
+
+
+def _rmse(run, transient):
+    keep = run.t >= transient
+    return float(np.sqrt(np.mean(np.sum(run.error[keep] ** 2, axis=1))))
+
+
+def compare(finger: Finger, reference, seed: int, q0, duration: float = DURATION,
+            transient: float = TRANSIENT, estimate: Optional[Finger] = None) -> Comparison:
+    """Both controllers from the same (70 %) estimate on the same rig and seed."""
+    est = estimate or scaled_estimate(finger)
+    ada = cartesian.simulate(chapter6_rig(finger, seed), cartesian.CartesianAdaptiveController(est, p_max=P_MAX),
+                             reference, duration, q0=q0)
+    fl = cartesian.simulate(chapter6_rig(finger, seed), cartesian.CartesianFlController(est, p_max=P_MAX),
+                            reference, duration, q0=q0)
+    kin = np.c_[ada.signals["xk_hat"], ada.signals["yk_hat"]]
+    d = np.linalg.norm(kin - ada.tip, axis=1)
+    return Comparison(ada, fl, _rmse(ada, transient), _rmse(fl, transient),
+                      float(d[ada.t < 1.0].mean()), float(d[ada.t >= ada.t[-1] - 1.0].mean()))
+
+
+def start_angles(finger: Finger, reference):
+    """Bending angles whose tip is the reference's start (inverse kinematics, q >= 0)."""
+    from ..inverse_kinematics import inverse_kinematics
+    x0 = reference.at(0.0)[0]
+    return np.asarray(inverse_kinematics(finger, x0, p_max=P_MAX).q)
+
+
+# ---- the chapter -------------------------------------------------------------------------------
+
+def _plots(out: Path, comps: dict, comp_fit, data) -> list:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from ..plotting_cartesian import plot_compliance
+    figs = [Path(plot_compliance(comp_fit, out / "ch6_force_error.png"))]
+    for name, c in comps.items():
+        fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+        for ax, j, lab in ((axes[0], 0, "x"), (axes[1], 1, "y")):
+            ax.plot(c.adaptive.t, c.adaptive.xd[:, j] * 1e3, "k--", lw=1, label="reference")
+            ax.plot(c.adaptive.t, c.adaptive.tip[:, j] * 1e3, label="adaptive Jacobian")
+            ax.plot(c.fl.t, c.fl.tip[:, j] * 1e3, label="feedback linearisation")
+            ax.set_ylabel(f"{lab} [mm]")
+        L = np.c_[c.adaptive.signals["length_hat_1"], c.adaptive.signals["length_hat_2"]]
+        axes[2].plot(c.adaptive.t, L * 1e3)
+        axes[2].set_ylabel("L_hat [mm]")
+        axes[2].set_xlabel("t [s]")
+        for ax in axes:
+            for tw in FORCE_WINDOW:
+                ax.axvline(tw, color="0.5", ls=":", lw=1)
+            ax.grid(alpha=0.3)
+        axes[0].legend(fontsize=8)
+        axes[0].set_title(f"{name}: estimates at 70 %, compliance, 0.2 N over the dotted window")
+        fig.tight_layout()
+        p = out / f"ch6_tracking_{name}.png"
+        fig.savefig(p, dpi=100)
+        plt.close(fig)
+        figs.append(p)
+        fig, ax = plt.subplots(figsize=(6, 6))
+        kin = np.c_[c.adaptive.signals["xk_hat"], c.adaptive.signals["yk_hat"]]
+        ax.plot(c.adaptive.xd[:, 0] * 1e3, c.adaptive.xd[:, 1] * 1e3, "k--", lw=1, label="reference")
+        ax.plot(c.adaptive.tip[:, 0] * 1e3, c.adaptive.tip[:, 1] * 1e3, lw=1, label="tip (adaptive)")
+        ax.plot(kin[:, 0] * 1e3, kin[:, 1] * 1e3, lw=1, label="Y_k(q) L_hat")
+        ax.plot(c.fl.tip[:, 0] * 1e3, c.fl.tip[:, 1] * 1e3, lw=1, label="tip (FL)")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("y [mm]")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        p = out / f"ch6_path_{name}.png"
+        fig.savefig(p, dpi=100)
+        plt.close(fig)
+        figs.append(p)
+    return figs
+
+
+def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) -> ChapterReport:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    finger = Finger.thesis()
+    step = (lambda d, label: progress(d, 4, label)) if progress else (lambda d, label: None)
+    step(0, "force experiment")
+    fit, hold_rms, rigid_rms, data = compliance_study(finger)
+    step(1, "reachable path")
+    reach_ref, near = reachable_thesis_path(finger)
+    printed = cartesian.thesis_path()
+    comps = {}
+    step(2, "controllers, reachable path")
+    comps["reachable"] = compare(finger, reach_ref, seed=62, q0=start_angles(finger, reach_ref))
+    step(3, "controllers, path as printed")
+    comps["as_printed"] = compare(finger, printed, seed=63, q0=start_angles(finger, printed))
+    figs = _plots(out, comps, fit, data)
+
+    rows = [{"path": k, "controller": ctrl, "rmse_mm": 1e3 * v}
+            for k, c in comps.items() for ctrl, v in (("adaptive_jacobian", c.rmse_adaptive),
+                                                       ("feedback_linearisation", c.rmse_fl))]
+    table = out / "ch6_rmse.csv"
+    with open(table, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["path", "controller", "rmse_mm"])
+        w.writeheader()
+        w.writerows(rows)
+    c_true = np.asarray(COMPLIANCE)
+    z = (fit.compliance - c_true) / fit.std_error
+    rel = np.abs(fit.compliance / c_true - 1)
+    r = comps["reachable"]
+    checks = {
+        "compliance within 5 % of the truth": bool(np.all(rel < 0.05)),
+        "truth inside 3 standard errors": bool(np.all(np.abs(z) < 3)),
+        "compliant model predicts held-out forces 5x better than rigid PCC": bool(hold_rms * 5 < rigid_rms),
+        "adaptive beats feedback linearisation (reachable path)": bool(r.rmse_adaptive < r.rmse_fl),
+        "kinematic estimate converges towards the camera's tip": bool(r.kin_error_end < 0.5 * r.kin_error_start),
+        "commands within [0, p_max]": bool(all(
+            (c.adaptive.p_cmd.min() >= 0) and (c.adaptive.p_cmd.max() <= P_MAX + 1e-12) for c in comps.values())),
+    }
+    e = near.ellipse
+    lines = [
+        "### 6.1 The tip under load", "",
+        f"Thesis finger, base and junction compliance {COMPLIANCE[0]:g} and {COMPLIANCE[1]:g} rad/(N m) "
+        f"(the truth), a load cell met at four poses (contact at 0.4..1.0 bar, pushed by up to 0.9 bar more), camera "
+        f"{CAMERA['rate']:g} Hz, {CAMERA['noise'] * 1e3:g} mm noise; {len(data)} holds in contact.", "",
+        "| joint | identified [rad/(N m)] | std. error | truth | z |", "|---|---|---|---|---|",
+        *[f"| {name} | {fit.compliance[i]:.3f} | {fit.std_error[i]:.3f} | {c_true[i]:g} | {z[i]:+.2f} |"
+          for i, name in enumerate(("base", "junction"))],
+        "",
+        f"Fitted on the forces up to the median; on the others the compliant model's tip RMS error is "
+        f"{hold_rms * 1e3:.3f} mm against {rigid_rms * 1e3:.2f} mm for rigid PCC with the nominal lengths.", "",
+        "### 6.3 Cartesian control", "",
+        "Estimates at 70 % (lengths, masses, stiffness, damping, alpha), the compliance on, "
+        f"{np.hypot(*FORCE):g} N from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s, the camera's latency "
+        f"({CAMERA['latency'] * 1e3:g} ms) and noise; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s. "
+        "The path as printed leaves the reach of the 67 + 77 mm finger (by up to 22 mm: "
+        "`softgrip workspace --thesis 6`); the reachable path is the largest copy of it that fits "
+        f"around the same centre: amplitudes {e.amplitudes[0] * 1e3:.1f} x {e.amplitudes[1] * 1e3:.1f} mm "
+        f"(scale {near.scale:.3f}). The thesis does not print its Table 5.2; this one stands alone.", "",
+        "| path | adaptive Jacobian [mm] | feedback linearisation [mm] |", "|---|---|---|",
+        *[f"| {k} | {c.rmse_adaptive * 1e3:.2f} | {c.rmse_fl * 1e3:.2f} |" for k, c in comps.items()],
+        "",
+        f"Kinematic estimate Y_k(q) L_hat against the true tip (reachable path): "
+        f"{r.kin_error_start * 1e3:.1f} mm in the first second, {r.kin_error_end * 1e3:.2f} mm in the last.",
+        "", *[f"![{p.stem}]({p.name})" for p in figs]]
+    step(4, "done")
+    return ChapterReport(chapter=6, title=TITLE, markdown="\n".join(lines), tables={"rmse": table},
+                         figures=figs, checks=checks)
