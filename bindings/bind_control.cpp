@@ -96,6 +96,7 @@ auto translate(Fn&& fn) -> decltype(fn()) {
 // ---- closed loop -----------------------------------------------------------------------------
 
 py::dict logDict(ClosedLoopLog&& log) {
+  const Eigen::Index n = log.q.cols();  // before the moves below empty log.q
   py::dict d;
   d["t"] = std::move(log.t);
   d["q_true"] = std::move(log.q);
@@ -104,7 +105,6 @@ py::dict logDict(ClosedLoopLog&& log) {
   d["p"] = std::move(log.p_meas);
   d["p_cmd"] = std::move(log.p_cmd);
   d["p_chamber"] = std::move(log.p_chamber);
-  const Eigen::Index n = log.q.cols();
   if (!log.reference_names.empty() && log.reference_names[0] == "q_ref_1") {  // joint space
     d["qd"] = MatrixXd(log.reference.leftCols(n));
     d["dqd"] = MatrixXd(log.reference.middleCols(n, n));
