@@ -14,6 +14,7 @@ enum class ExitCode : int {
   SensorFault = 7,      ///< non-finite or out-of-range reading, or the controller refused its measurement or dt
   RealtimeError = 8,    ///< real-time "enforce" requested but not permitted
   ReferenceFault = 9,   ///< the reference given to the controller was non-finite
+  TipStale = 10,        ///< fingertip controller: no valid tip within tip.max_age_ms (on_stale = vent)
 };
 
 }  // namespace softgrip::apps

@@ -219,7 +219,8 @@ RigConfig loadRigConfig(const std::string& path) {
   readSegments(root, c.loop);
 
   Reader ct = root.sub("controller");
-  c.controller.name = ct.string("name", "adaptive", {"adaptive", "adaptive_sliding", "pid", "constant"});
+  c.controller.name = ct.string("name", "adaptive", {"adaptive", "adaptive_sliding", "pid", "constant",
+                                                     "cartesian-adaptive", "cartesian-fl"});
   c.controller.estimate_scale = ct.number("estimate_scale", 1.0, 0.05, 20.0);
   {
     Reader a = ct.sub("adaptive");
@@ -264,11 +265,40 @@ RigConfig loadRigConfig(const std::string& path) {
   c.virtual_rig.q0 = vr.pair("q0_rad", Vec2::Zero(), -M_PI, M_PI);
   c.virtual_rig.flex_order = static_cast<int>(vr.integer("flex_order", 1, 1, 4));
   c.virtual_rig.flex_delay_s = vr.number("flex_delay_ms", 0.0, 0.0, 100.0) * 1e-3;
+  {
+    Reader cam = vr.sub("camera");
+    c.tip.camera = cam.boolean("enabled", false);
+    c.tip.camera_rate_hz = cam.number("rate_hz", 60.0, 1.0, c.loop.rate_hz);
+    c.tip.camera_latency_s = cam.number("latency_ms", 25.0, 0.0, 1000.0) * 1e-3;
+    c.tip.camera_noise_m = cam.number("noise_mm", 0.2, 0.0, 100.0) * 1e-3;
+    c.tip.camera_drop = cam.number("drop_probability", 0.0, 0.0, 0.999);
+    cam.finish();
+  }
   vr.finish();
+
+  Reader tp = root.sub("tip");
+  c.tip.source = tp.string("source", "none", {"none", "udp"});
+  c.tip.bind = tp.string("bind", c.tip.bind);
+  try {
+    std::string host;
+    int port = 0;
+    io::parseHostPort(c.tip.bind, host, port);
+  } catch (const std::invalid_argument& e) {
+    tp.fail("bind", e.what(), tp.get("bind"));
+  }
+  c.tip.finger = static_cast<int>(tp.integer("finger", 0, 0, io::kTipFingers - 1));
+  c.loop.tip_max_age_s = tp.number("max_age_ms", 100.0, 1.0, 10000.0) * 1e-3;
+  c.loop.tip_on_stale = tp.string("on_stale", "vent", {"vent", "hold"}) == "hold"
+                            ? rt::RigLoopConfig::TipStaleReaction::Hold
+                            : rt::RigLoopConfig::TipStaleReaction::Vent;
+  c.tip.reference = tp.string("reference", c.tip.reference);
+  tp.finish();
 
   root.finish();
   return c;
 }
+
+bool isTipController(const std::string& name) { return name == "cartesian-adaptive" || name == "cartesian-fl"; }
 
 void applyReferenceArg(const std::string& arg, ReferenceConfig& ref) {
   if (arg == "config") return;

@@ -22,8 +22,21 @@ struct ReferenceConfig {
   Vec2 offset = Vec2(0.8, 0.8), amplitude = Vec2(0.4, 0.4), omega = Vec2(2.0, 2.0), phase = Vec2::Zero();
 };
 
+/// The fingertip's source and the Cartesian controllers' reference ([tip]; docs/rig.md).
+struct TipConfig {
+  std::string source = "none";          ///< "none" | "udp" (the tip stream of docs/protocol.md)
+  std::string bind = "127.0.0.1:47000";  ///< where the rig receives the stream
+  int finger = 0;                       ///< the finger id of the tips it follows
+  /// Fingertip reference: "reachable" (5 mm circle around the tip at q = (0.9, 1.1) rad),
+  /// "thesis-6" (chapter 6, as printed) or "ellipse:CX,CY,AX,AY,OMEGA" [m], [m], [rad/s].
+  std::string reference = "reachable";
+  /// Virtual rig only: its camera model and where it sends the camera's frames.
+  bool camera = false;
+  double camera_rate_hz = 60.0, camera_latency_s = 0.025, camera_noise_m = 0.0002, camera_drop = 0.0;
+};
+
 struct ControllerConfig {
-  std::string name = "adaptive";  ///< "adaptive" | "pid" | "constant"
+  std::string name = "adaptive";  ///< "adaptive" | "pid" | "constant" | "cartesian-adaptive" | "cartesian-fl"
   Vec2 Kv = Vec2::Constant(0.002), Kp = Vec2::Constant(0.015), Lambda = Vec2::Constant(10.0);
   /// Adaptation gain preset (control/adaptive_gain_presets.hpp): "normalised" | "thesis".
   std::string adaptive_preset = "normalised";
@@ -61,6 +74,7 @@ struct RigConfig {
   ReferenceConfig reference;
   std::string log_path;
   VirtualRigSection virtual_rig;
+  TipConfig tip;
 };
 
 /// @throw ConfigError naming the file, line, column and key.
@@ -70,5 +84,8 @@ RigConfig loadRigConfig(const std::string& path);
 /// (0.7 + 0.3 sin 2t), "pid" (0.8 + 0.4 sin(3t), seg. 2 phase 1.57) or
 /// "sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]". @throw ConfigError.
 void applyReferenceArg(const std::string& arg, ReferenceConfig& ref);
+
+/// True for the fingertip (task-space) controllers' names.
+bool isTipController(const std::string& name);
 
 }  // namespace softgrip::apps

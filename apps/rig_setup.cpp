@@ -1,6 +1,11 @@
 #include "rig_setup.hpp"
 
+#include <sstream>
+
 #include "softgrip/control/adaptive_gain_presets.hpp"
+#include "softgrip/control/cartesian_adaptive_controller.hpp"
+#include "softgrip/control/cartesian_fl_controller.hpp"
+#include "softgrip/model/kinematics.hpp"
 #include "softgrip/control/constant_pressure_controller.hpp"
 #include "softgrip/control/controller_factory.hpp"
 
@@ -8,16 +13,73 @@ namespace softgrip::apps {
 
 namespace {
 Eigen::VectorXd dyn(const Vec2& v) { return Eigen::VectorXd(v); }
-}  // namespace
 
-std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name,
-                                               const IdentifiedParams* params) {
-  const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
+FingerModelT<2> controllerModel(const RigConfig& c, const IdentifiedParams* params) {
   FingerModelT<2> est = FingerModelT<2>::thesis();
   est.mass *= c.controller.estimate_scale;
   est.stiffness *= c.controller.estimate_scale;
   est.damping *= c.controller.estimate_scale;
   if (params != nullptr) est = params->model;
+  return est;
+}
+}  // namespace
+
+std::unique_ptr<TipControllerT<2>> makeTipController(const RigConfig& c, const std::string& name,
+                                                     const IdentifiedParams* params) {
+  const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
+  const FingerModelT<2> est = controllerModel(c, params);
+  try {
+    if (name == "cartesian-adaptive") {
+      CartesianAdaptiveGains g;
+      g.p_max = p_max;
+      g.rate_limit = c.loop.rate_limit_bar_per_s;
+      return std::make_unique<CartesianAdaptiveController2>(est, g);
+    }
+    if (name == "cartesian-fl") {
+      CartesianFlGains g;
+      g.p_max = p_max;
+      g.rate_limit = c.loop.rate_limit_bar_per_s;
+      return std::make_unique<CartesianFlController2>(est, g);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("controller: ") + e.what());
+  }
+  throw ConfigError("--controller " + name + ": expected cartesian-adaptive or cartesian-fl");
+}
+
+std::shared_ptr<TipReferenceGenerator> makeTipReference(const std::string& spec) {
+  if (spec == "thesis-6") return thesisTipReference();
+  if (spec == "reachable") {
+    // 5 mm around the thesis finger's tip at q = (0.9, 1.1) rad, away from its singularity
+    const Vec2 centre = tipFromLengths<2>(Vec2(0.9, 1.1), FingerModelT<2>::thesis().length);
+    return ellipseTipReference(centre, Vec2(0.005, 0.005), Vec2(1.0, 1.0), Vec2(0.0, M_PI / 2));
+  }
+  if (spec.rfind("ellipse:", 0) == 0) {
+    double v[5];
+    int n = 0;
+    std::stringstream ss(spec.substr(8));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      if (n == 5) throw ConfigError("tip reference " + spec + ": at most 5 numbers");
+      try {
+        std::size_t used = 0;
+        v[n] = std::stod(item, &used);
+        if (used != item.size() || !std::isfinite(v[n])) throw std::invalid_argument(item);
+      } catch (const std::exception&) {
+        throw ConfigError("tip reference " + spec + ": '" + item + "' is not a number");
+      }
+      ++n;
+    }
+    if (n != 5) throw ConfigError("tip reference " + spec + ": expected ellipse:CX,CY,AX,AY,OMEGA");
+    return ellipseTipReference(Vec2(v[0], v[1]), Vec2(v[2], v[3]), Vec2(v[4], v[4]), Vec2(0.0, M_PI / 2));
+  }
+  throw ConfigError("tip reference '" + spec + "': expected reachable, thesis-6 or ellipse:CX,CY,AX,AY,OMEGA");
+}
+
+std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name,
+                                               const IdentifiedParams* params) {
+  const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
+  const FingerModelT<2> est = controllerModel(c, params);
   if (name == "constant") return std::make_unique<ConstantPressureController2>(c.controller.constant_p);
   if (name != "adaptive" && name != "adaptive_sliding" && name != "pid")
     throw ConfigError("--controller " + name + ": expected adaptive (adaptive_sliding), pid or constant");
@@ -60,25 +122,6 @@ std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r) {
   return std::make_unique<SinusoidReference2>(r.offset, r.amplitude, r.omega, r.phase);
 }
 
-ClosedLoopOptionsT<2> rigSignalPath(const io::SegmentCalibration (&seg)[2], CommandSupervisorT<2>& supervisor,
-                                    int command_delay) {
-  ClosedLoopOptionsT<2> path;
-  path.supervisor = &supervisor;
-  const io::SegmentCalibration s[2] = {seg[0], seg[1]};
-  path.sense = [s](MeasurementT<2>& m) {
-    for (int i = 0; i < 2; ++i) {
-      m.q[i] = s[i].flex.toUnits(s[i].flex.toCounts(m.q[i]));
-      m.p[i] = s[i].pressure.toUnits(s[i].pressure.toCounts(m.p[i]));
-    }
-    m.has_dq = false;
-  };
-  path.actuate = [s](Vec2& u) {
-    for (int i = 0; i < 2; ++i) u[i] = s[i].valve.toBar(s[i].valve.toCounts(u[i]));
-  };
-  path.command_delay = command_delay;
-  return path;
-}
-
 VirtualRigConfig virtualRigConfig(const RigConfig& c) {
   VirtualRigConfig v;
   v.sample_rate = c.loop.rate_hz;
@@ -88,10 +131,17 @@ VirtualRigConfig virtualRigConfig(const RigConfig& c) {
   v.flex_delay = c.virtual_rig.flex_delay_s;
   v.p_max = std::max(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
   v.seed = c.virtual_rig.seed;
+  v.camera.enabled = c.tip.camera;
+  v.camera.rate = c.tip.camera_rate_hz;
+  v.camera.latency = c.tip.camera_latency_s;
+  v.camera.noise = c.tip.camera_noise_m;
+  v.camera.drop_probability = c.tip.camera_drop;
   return v;
 }
 
-VirtualRigPlant::VirtualRigPlant(const RigConfig& c) : rig_(FingerModelT<2>::thesis(), virtualRigConfig(c)) {
+VirtualRigPlant::VirtualRigPlant(const RigConfig& c) : VirtualRigPlant(c, virtualRigConfig(c)) {}
+
+VirtualRigPlant::VirtualRigPlant(const RigConfig& c, const VirtualRigConfig& v) : rig_(FingerModelT<2>::thesis(), v) {
   rig_.reset(c.virtual_rig.q0);
 }
 

@@ -9,6 +9,7 @@
 #include "rig_config.hpp"
 #include "softgrip/control/closed_loop.hpp"
 #include "softgrip/control/reference.hpp"
+#include "softgrip/control/tip_reference.hpp"
 #include "softgrip/io/board_emulator.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
 
@@ -20,27 +21,58 @@ namespace softgrip::apps {
 /// estimate_scale x thesis finger. p_max of the controller = the smaller segment p_max_bar.
 std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name,
                                                const IdentifiedParams* params = nullptr);
+/// "cartesian-adaptive" (CartesianAdaptiveGains defaults, p_max and the slope limit of the
+/// rig) or "cartesian-fl", on the same model as makeController. @throw ConfigError.
+std::unique_ptr<TipControllerT<2>> makeTipController(const RigConfig& c, const std::string& name,
+                                                     const IdentifiedParams* params = nullptr);
 std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r);
+/// The fingertip reference named by tip.reference / --reference (rig_config.hpp). @throw ConfigError.
+std::shared_ptr<TipReferenceGenerator> makeTipReference(const std::string& spec);
 /// The virtual rig's settings from the config (thesis finger as truth, [virtual_rig] noise).
 VirtualRigConfig virtualRigConfig(const RigConfig& c);
 /// The rig's signal path for the closed-loop simulator (what --offline runs): readings
 /// through the calibration's ADC counts and back (no velocity: the rig has no such sensor),
 /// commands through `supervisor` and the valve's DAC counts, `command_delay` periods late.
-ClosedLoopOptionsT<2> rigSignalPath(const io::SegmentCalibration (&seg)[2], CommandSupervisorT<2>& supervisor,
-                                    int command_delay = 0);
+template <class Reference = JointReferenceT<2>>
+ClosedLoopOptionsT<2, Reference> rigSignalPath(const io::SegmentCalibration (&seg)[2],
+                                               CommandSupervisorT<2>& supervisor, int command_delay = 0) {
+  ClosedLoopOptionsT<2, Reference> path;
+  path.supervisor = &supervisor;
+  const io::SegmentCalibration s[2] = {seg[0], seg[1]};
+  path.sense = [s](MeasurementT<2>& m) {
+    for (int i = 0; i < 2; ++i) {
+      m.q[i] = s[i].flex.toUnits(s[i].flex.toCounts(m.q[i]));
+      m.p[i] = s[i].pressure.toUnits(s[i].pressure.toCounts(m.p[i]));
+    }
+    m.has_dq = false;
+  };
+  path.actuate = [s](Vec2& u) {
+    for (int i = 0; i < 2; ++i) u[i] = s[i].valve.toBar(s[i].valve.toCounts(u[i]));
+  };
+  path.command_delay = command_delay;
+  return path;
+}
 
 /// Adapts VirtualRig2 (plant layer) to the board emulator.
 class VirtualRigPlant : public io::BoardPlant {
  public:
   VirtualRigPlant(const RigConfig& c);
+  /// With the virtual rig's settings given (e.g. virtualRigConfig(c) with a camera dropout).
+  VirtualRigPlant(const RigConfig& c, const VirtualRigConfig& v);
   void setCommand(const double p_cmd[2]) override { rig_.setCommand(Vec2(p_cmd[0], p_cmd[1])); }
-  void advance(double) override { rig_.advance(); }
+  void advance(double) override {
+    rig_.advance();
+    if (on_advance_) on_advance_(rig_);
+  }
+  /// Called after every plant sample (the tip sender hooks the camera's frames here).
+  void onAdvance(std::function<void(const VirtualRig2&)> f) { on_advance_ = std::move(f); }
   void read(double q[2], double p[2]) const override;
   void vent() override { rig_.setCommand(Vec2::Zero()); }
   VirtualRig2& rig() { return rig_; }
 
  private:
   VirtualRig2 rig_;
+  std::function<void(const VirtualRig2&)> on_advance_;
 };
 
 }  // namespace softgrip::apps

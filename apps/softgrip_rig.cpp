@@ -1,10 +1,10 @@
-// softgrip-rig: runs a bending-angle controller on the rig at 1 kHz (docs/rig.md).
-//   softgrip-rig --config rig.toml [--controller adaptive|pid|constant] [--reference REF]
+// softgrip-rig: runs a bending-angle or fingertip controller on the rig at 1 kHz (docs/rig.md).
+//   softgrip-rig --config rig.toml [--controller adaptive|pid|constant|cartesian-adaptive|cartesian-fl] [--reference REF]
 //                [--duration S] [--log run.csv] [--device PATH] [--realtime MODE] [--offline]
 //                [--params identified.json]
 // Exit codes: 0 normal end or SIGINT/SIGTERM, 2 bad config/arguments, 3 TransportError,
 // 4 ProtocolError, 5 VersionMismatch, 6 WatchdogTimeout, 7 SensorFault, 8 RealtimeError,
-// 9 ReferenceFault (apps/exit_code.hpp).
+// 9 ReferenceFault, 10 TipStale (apps/exit_code.hpp).
 // Every exit after the link was opened vents every chamber first.
 #include <signal.h>
 
@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include "exit_code.hpp"
 #include "rig_config.hpp"
@@ -33,10 +34,13 @@ std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
 
 const char* kUsage =
-    "usage: softgrip-rig --config rig.toml [--controller adaptive|pid|constant] [--reference REF]\n"
+    "usage: softgrip-rig --config rig.toml [--controller adaptive|pid|constant|cartesian-adaptive|cartesian-fl]\n"
+    "                    [--reference REF]\n"
     "                    [--duration S] [--log run.csv] [--device PATH] [--realtime enforce|try|ignore]\n"
     "                    [--offline] [--params identified.json]\n"
     "REF: config (default), hold, free, constrained, pid, sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]\n"
+    "     for a cartesian controller: config (tip.reference), reachable, thesis-6, ellipse:CX,CY,AX,AY,OMEGA\n"
+    "     (the tip comes from [tip] source = \"udp\"; docs/rig.md \"Tip source\")\n"
     "--offline runs the same controller against the in-process virtual rig (no link, no real\n"
     "time) and writes the same log; see docs/rig.md.\n"
     "--params starts the controllers from an identification result (softgrip identify --out).\n";
@@ -52,18 +56,33 @@ int fail(ExitCode code, const char* kind, const std::string& msg) {
 // commands through the supervisor and the valve counts, and a command reaches the plant
 // `delay` periods after the sample it came from (0: within the same board period, the common
 // case on the pty; 1: the next one).
-int runOffline(const apps::RigConfig& cfg, ControllerT<2>& ctrl, const ReferenceGenerator2& ref,
+// A fingertip controller runs with the virtual rig's camera on (its [virtual_rig.camera]
+// settings) in place of the UDP tip stream.
+template <class Reference, class Generator>
+int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, const Generator& ref,
                double duration, const std::string& log_path, int delay) {
-  VirtualRig2 rig(FingerModelT<2>::thesis(), apps::virtualRigConfig(cfg));
+  constexpr bool tip = std::is_same_v<Reference, TipReference>;
+  VirtualRigConfig vc = apps::virtualRigConfig(cfg);
+  if (tip) vc.camera.enabled = true;
+  VirtualRig2 rig(FingerModelT<2>::thesis(), vc);
   rt::Supervisor sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s);
-  const ClosedLoopOptionsT<2> path = apps::rigSignalPath(cfg.loop.segment, sup, delay);
+  const ClosedLoopOptionsT<2, Reference> path = apps::rigSignalPath<Reference>(cfg.loop.segment, sup, delay);
   rt::LogWriter w(log_path, ctrl.signals().names());
   const ClosedLoopLog log = simulateClosedLoop<2>(rig, ctrl, ref, duration > 0 ? duration : 5.0, cfg.virtual_rig.q0, path);
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
     rt::LogRow row;
     row.t = log.t[k];
-    for (int i = 0; i < 2; ++i)
-      row.p_cmd[i] = log.p_cmd(k, i), row.p[i] = log.p_meas(k, i), row.q[i] = log.q_meas(k, i), row.qd[i] = log.reference(k, i);  // q_ref_1..n come first
+    for (int i = 0; i < 2; ++i) {
+      row.p_cmd[i] = log.p_cmd(k, i), row.p[i] = log.p_meas(k, i), row.q[i] = log.q_meas(k, i);
+      // the first two reference columns: q_ref_1..2, or x_ref, y_ref
+      (tip ? row.xd[i] : row.qd[i]) = log.reference(k, i);
+    }
+    if (tip && log.measurement.cols() >= 4) {  // tip_t, tip_x, tip_y, tip_valid (closed_loop.hpp)
+      row.tip_t = log.measurement(k, 0);
+      row.tip_x[0] = log.measurement(k, 1);
+      row.tip_x[1] = log.measurement(k, 2);
+      row.tip_valid = log.measurement(k, 3) != 0.0;
+    }
     row.seq = static_cast<std::uint16_t>(k);
     for (Eigen::Index j = 0; j < log.signals.cols() && j < rt::kMaxLogSignals; ++j) row.signal[j] = log.signals(k, j);
     while (!w.push(row)) {
@@ -124,18 +143,30 @@ int main(int argc, char** argv) {
   }
 
   apps::RigConfig cfg;
-  std::unique_ptr<ControllerT<2>> ctrl;
+  std::unique_ptr<ControllerT<2>> ctrl;            // a bending-angle controller, or
+  std::unique_ptr<TipControllerT<2>> tip_ctrl;     // a fingertip one
   std::unique_ptr<ReferenceGenerator2> ref;
+  std::shared_ptr<TipReferenceGenerator> tip_ref;
+  std::unique_ptr<io::TipReceiver> tips;
   rt::RealtimeMode rt_mode;
   try {
     cfg = apps::loadRigConfig(config);
     if (!log_given) log_path = cfg.log_path;
     if (!device.empty()) cfg.device = device;
-    apps::applyReferenceArg(reference_arg, cfg.reference);
     std::unique_ptr<apps::IdentifiedParams> params;
     if (!params_path.empty()) params = std::make_unique<apps::IdentifiedParams>(apps::loadIdentifiedParams(params_path));
-    ctrl = apps::makeController(cfg, controller_name.empty() ? cfg.controller.name : controller_name, params.get());
-    ref = apps::makeReference(cfg.reference);
+    const std::string name = controller_name.empty() ? cfg.controller.name : controller_name;
+    if (apps::isTipController(name)) {
+      tip_ctrl = apps::makeTipController(cfg, name, params.get());
+      tip_ref = apps::makeTipReference(reference_arg == "config" ? cfg.tip.reference : reference_arg);
+      if (!offline && cfg.tip.source == "none")
+        throw apps::ConfigError("--controller " + name + " reads the fingertip, but the rig has no tip source: "
+                                "set [tip] source = \"udp\" in " + config);
+    } else {
+      apps::applyReferenceArg(reference_arg, cfg.reference);
+      ctrl = apps::makeController(cfg, name, params.get());
+      ref = apps::makeReference(cfg.reference);
+    }
     rt_mode = rt::parseRealtimeMode(realtime.empty() ? cfg.realtime : realtime);
   } catch (const apps::ConfigError& e) {
     return fail(ExitCode::ConfigError, "config error", e.what());
@@ -144,7 +175,8 @@ int main(int argc, char** argv) {
   }
   if (offline) {
     try {
-      return runOffline(cfg, *ctrl, *ref, duration, log_path, offline_delay);
+      if (tip_ctrl) return runOffline<TipReference>(cfg, *tip_ctrl, *tip_ref, duration, log_path, offline_delay);
+      return runOffline<JointReferenceT<2>>(cfg, *ctrl, *ref, duration, log_path, offline_delay);
     } catch (const std::exception& e) {  // the log could not be opened (path, signals)
       return fail(ExitCode::ConfigError, "log", e.what());
     }
@@ -164,9 +196,17 @@ int main(int argc, char** argv) {
   } catch (const io::TransportError& e) {
     return fail(ExitCode::TransportError, "TransportError", e.what());
   }
+  if (cfg.tip.source == "udp") {
+    try {
+      tips = std::make_unique<io::TipReceiver>(cfg.tip.bind, cfg.tip.finger);
+    } catch (const io::TransportError& e) {
+      return fail(ExitCode::TransportError, "TransportError", e.what());
+    }
+  }
+  const ControllerBaseT<2>& base = tip_ctrl ? static_cast<const ControllerBaseT<2>&>(*tip_ctrl) : *ctrl;
   std::unique_ptr<rt::LogWriter> log;
   try {
-    log = std::make_unique<rt::LogWriter>(log_path, ctrl->signals().names());
+    log = std::make_unique<rt::LogWriter>(log_path, base.signals().names());
   } catch (const std::exception& e) {
     return fail(ExitCode::ConfigError, "log", e.what());
   }
@@ -177,13 +217,27 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   rt::RigLoop loop(*link, cfg.loop, *log);
-  const rt::ReferenceFn reference = [&ref](double t, ReferenceT<2>& r) { ref->evaluate(t, r); };
-  std::fprintf(stdout, "softgrip-rig: %s on %s at %.0f Hz, watchdog %.1f ms\n", ctrl->name().c_str(),
+  loop.setTipSource(tips.get());
+  std::fprintf(stdout, "softgrip-rig: %s on %s at %.0f Hz, watchdog %.1f ms\n", base.name().c_str(),
                link->describe().c_str(), cfg.loop.rate_hz, cfg.loop.watchdog_s * 1e3);
+  if (tips)
+    std::fprintf(stdout, "softgrip-rig: tip stream on udp %s (port %d), max age %.1f ms, on stale: %s\n",
+                 cfg.tip.bind.c_str(), tips->port(), cfg.loop.tip_max_age_s * 1e3,
+                 cfg.loop.tip_on_stale == rt::RigLoopConfig::TipStaleReaction::Hold ? "hold" : "vent");
   std::fflush(stdout);
   int code = 0;
   try {
-    loop.run(*ctrl, reference, duration, g_stop);
+    if (tip_ctrl) {
+      const rt::TipReferenceFn reference = [&tip_ref](double t, TipReference& r) { tip_ref->evaluate(t, r); };
+      loop.run(*tip_ctrl, reference, duration, g_stop);
+    } else {
+      const rt::ReferenceFn reference = [&ref](double t, ReferenceT<2>& r) { ref->evaluate(t, r); };
+      loop.run(*ctrl, reference, duration, g_stop);
+    }
+  } catch (const std::invalid_argument& e) {  // before anything was sent: what the controller reads
+    code = fail(ExitCode::ConfigError, "config error", e.what());
+  } catch (const rt::TipStale& e) {
+    code = fail(ExitCode::TipStale, "TipStale", std::string(e.what()) + "; vented");
   } catch (const io::VersionMismatch& e) {
     // before the first command: refused to start; during the run: a foreign frame, vented
     code = fail(ExitCode::VersionMismatch, "VersionMismatch",

@@ -1,6 +1,8 @@
 // softgrip-virtual-rig: plays the rig's microcontroller board on a pseudo-terminal, with the
 // virtual rig's simulated finger (plant layer) behind it, so that softgrip-rig can be run and
 // tested for real without hardware. Prints "pty <path>" first; then one line per event.
+// With --tip-udp it is also the tracker: its camera model's frames go to the rig as tip
+// datagrams (docs/protocol.md "Tip stream").
 #include <pty.h>
 #include <signal.h>
 #include <unistd.h>
@@ -9,10 +11,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
+#include "tip_sender.hpp"
 #include "softgrip/io/errors.hpp"
 #include "softgrip/rt/realtime.hpp"
 
@@ -30,8 +34,12 @@ const char* kUsage =
     "         [--reorder-at S] [--duplicate-at S [--duplicate-count N]] [--freeze-at S]\n"
     "         [--foreign-at S] [--heartbeat-ms MS] [--error-at S] [--reserved-status-at S]\n"
     "         [--adc-overrun-at S [--adc-overrun-frames N]] [--self-vent-at S]\n"
+    "         [--tip-udp HOST:PORT [--camera-dropout-at S --camera-dropout-ms MS]\n"
+    "          [--tip-silent-at S --tip-silent-ms MS] [--malformed-tip-at S [--malformed-tip-count N]]]\n"
     "Emulates the rig's board on a pty (its path is printed as 'pty <path>'); --link makes a\n"
-    "symlink to it. Fault injection times are seconds after the handshake. See docs/rig.md.\n";
+    "symlink to it. Fault injection times are seconds after the handshake. See docs/rig.md.\n"
+    "--tip-udp sends the camera's frames ([virtual_rig.camera], turned on) to the rig's tip\n"
+    "receiver; a camera dropout sends its frames as Lost, a silent window sends nothing.\n";
 
 double number(const char* flag, const char* v) {
   char* end = nullptr;
@@ -49,6 +57,9 @@ int main(int argc, char** argv) {
   double duration = -1;
   std::string realtime = "try";
   io::FaultInjection fi;
+  std::string tip_udp;
+  double dropout_at = -1, dropout_ms = 0;
+  apps::TipSenderFaults tf;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto val = [&]() -> const char* {
@@ -86,6 +97,13 @@ int main(int argc, char** argv) {
     else if (a == "--adc-overrun-at") fi.adc_overrun_at_s = number("--adc-overrun-at", val());
     else if (a == "--adc-overrun-frames") fi.adc_overrun_frames = static_cast<int>(number("--adc-overrun-frames", val()));
     else if (a == "--self-vent-at") fi.self_vent_at_s = number("--self-vent-at", val());
+    else if (a == "--tip-udp") tip_udp = val();
+    else if (a == "--camera-dropout-at") dropout_at = number("--camera-dropout-at", val());
+    else if (a == "--camera-dropout-ms") dropout_ms = number("--camera-dropout-ms", val());
+    else if (a == "--tip-silent-at") tf.silent_at_s = number("--tip-silent-at", val());
+    else if (a == "--tip-silent-ms") tf.silent_ms = number("--tip-silent-ms", val());
+    else if (a == "--malformed-tip-at") tf.malformed_at_s = number("--malformed-tip-at", val());
+    else if (a == "--malformed-tip-count") tf.malformed_count = static_cast<int>(number("--malformed-tip-count", val()));
     else if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
       return 0;
@@ -108,7 +126,20 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   try {
     const apps::RigConfig cfg = apps::loadRigConfig(config);
-    apps::VirtualRigPlant plant(cfg);
+    VirtualRigConfig vc = apps::virtualRigConfig(cfg);
+    if (!tip_udp.empty()) vc.camera.enabled = true;
+    if (dropout_at >= 0) vc.camera.dropout_start = dropout_at, vc.camera.dropout_end = dropout_at + dropout_ms * 1e-3;
+    apps::VirtualRigPlant plant(cfg, vc);
+    std::unique_ptr<apps::TipSender> tips;
+    if (!tip_udp.empty()) {
+      try {
+        tips = std::make_unique<apps::TipSender>(tip_udp, cfg.tip.finger, tf);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "softgrip-virtual-rig: --tip-udp %s\n", e.what());
+        return 2;
+      }
+      plant.onAdvance([&tips](const VirtualRig2& rig) { tips->onSample(rig); });
+    }
     io::BoardConfig bc;
     bc.rate_hz = cfg.loop.rate_hz;
     bc.command_timeout_s = cfg.virtual_rig.command_timeout_s;
@@ -141,6 +172,9 @@ int main(int argc, char** argv) {
     auto board_link = io::SerialTransport::fromFd(master, name);
     io::BoardEmulator emu(board_link, plant, bc);
     emu.run(g_stop, duration, stdout);
+    if (tips)
+      std::printf("tip_stats sent=%llu malformed=%llu\n", static_cast<unsigned long long>(tips->sent()),
+                  static_cast<unsigned long long>(tips->malformedSent()));
     if (!link.empty()) ::unlink(link.c_str());
     ::close(slave);
   } catch (const apps::ConfigError& e) {

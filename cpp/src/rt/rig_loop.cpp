@@ -24,6 +24,33 @@ long voluntarySwitches() {
   getrusage(RUSAGE_THREAD, &u);
   return u.ru_nvcsw;
 }
+
+// A ControlPeriodT of either reference space behind the loop's one LoopPeriod interface.
+template <class Reference>
+class LoopPeriodT final : public LoopPeriod {
+ public:
+  LoopPeriodT(ControllerForT<2, Reference>& c, const ReferenceFnT<2, Reference>& r, CommandSupervisorT<2>* s)
+      : p_(c, r, s) {}
+  void start(const MeasurementT<2>& m) override { p_.start(m); }
+  bool step(bool fresh, const MeasurementT<2>& m, double t, double dt_controller, double dt_command) override {
+    return p_.step(fresh, m, t, dt_controller, dt_command);
+  }
+  const Vec2& command() const override { return p_.command(); }
+  const ControllerBaseT<2>& controller() const override { return p_.controller(); }
+  void loggedReference(double qd[2], double xd[2]) const override;
+
+ private:
+  ControlPeriodT<2, Reference> p_;
+};
+
+template <>
+void LoopPeriodT<JointReferenceT<2>>::loggedReference(double qd[2], double xd[2]) const {
+  for (int i = 0; i < 2; ++i) qd[i] = p_.reference().q[i], xd[i] = NAN;
+}
+template <>
+void LoopPeriodT<TipReference>::loggedReference(double qd[2], double xd[2]) const {
+  for (int i = 0; i < 2; ++i) qd[i] = NAN, xd[i] = p_.reference().x[i];
+}
 }  // namespace
 
 const char* faultName(Fault f) {
@@ -35,6 +62,7 @@ const char* faultName(Fault f) {
     case Fault::Watchdog: return "WatchdogTimeout";
     case Fault::Sensor: return "SensorFault";
     case Fault::Reference: return "ReferenceFault";
+    case Fault::TipStale: return "TipStale";
   }
   return "?";
 }
@@ -79,6 +107,17 @@ std::string RunSummary::report() const {
                 static_cast<unsigned long long>(controller_dt_refused),
                 static_cast<unsigned long long>(blocked_periods));
   s += buf;
+  if (tip_source) {
+    std::snprintf(buf, sizeof(buf),
+                  "tip datagrams      %llu received, %llu accepted, %llu malformed, %llu foreign version, "
+                  "%llu foreign finger, %llu out of order\n"
+                  "tip stale periods  %llu (newest valid tip age max %.1f ms)\n",
+                  static_cast<unsigned long long>(tip.received), static_cast<unsigned long long>(tip.accepted),
+                  static_cast<unsigned long long>(tip.malformed), static_cast<unsigned long long>(tip.foreign_version),
+                  static_cast<unsigned long long>(tip.foreign_finger), static_cast<unsigned long long>(tip.out_of_order),
+                  static_cast<unsigned long long>(tip_stale_periods), tip_age_max_ms);
+    s += buf;
+  }
   if (vent_after_fault_ms >= 0) {
     std::snprintf(buf, sizeof(buf), "vent after fault   %.2f ms\n", vent_after_fault_ms);
     s += buf;
@@ -172,49 +211,80 @@ bool RigLoop::handshake(const std::atomic<bool>& stop) {
                           std::to_string(cfg_.handshake_timeout_s) + " s");
 }
 
-void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
-                  const std::atomic<bool>& stop) {
-  // Before anything is sent: a log opened for other signals would mislabel its columns.
-  if (controller.signals().size() != log_.signalCount())
-    throw std::invalid_argument("the log was opened for " + std::to_string(log_.signalCount()) +
+unsigned RigLoop::provides() const {
+  return kSignalAngles | kSignalPressures | (tips_ != nullptr ? unsigned(kSignalTip) : 0u);
+}
+
+namespace {
+// Before anything is sent: a log opened for other signals would mislabel its columns, and a
+// controller that reads what the rig does not provide would run blind.
+void checkBeforeStart(const ControllerBaseT<2>& controller, const LogWriter& log, unsigned provides) {
+  if (controller.signals().size() != log.signalCount())
+    throw std::invalid_argument("the log was opened for " + std::to_string(log.signalCount()) +
                                 " controller signals, controller '" + controller.name() + "' has " +
                                 std::to_string(controller.signals().size()) +
                                 ": open the LogWriter with controller.signals().names()");
+  requireSignals(provides, controller.reads(), controller.name());
+}
+}  // namespace
+
+void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
+                  const std::atomic<bool>& stop) {
+  checkBeforeStart(controller, log_, provides());
+  LoopPeriodT<JointReferenceT<2>> period(controller, reference, &supervisor_);
+  runPeriods(period, duration_s, stop);
+}
+
+void RigLoop::run(TipControllerT<2>& controller, const TipReferenceFn& reference, double duration_s,
+                  const std::atomic<bool>& stop) {
+  checkBeforeStart(controller, log_, provides());
+  LoopPeriodT<TipReference> period(controller, reference, &supervisor_);
+  runPeriods(period, duration_s, stop);
+}
+
+void RigLoop::runPeriods(LoopPeriod& period, double duration_s, const std::atomic<bool>& stop) {
+  period_ = &period;
   summary_ = RunSummary{};
   fault_ns_ = 0;
   handshake_done_ = false;
   try {
-    if (handshake(stop)) loop(controller, reference, duration_s, stop);
+    if (handshake(stop)) loop(duration_s, stop);
   } catch (const io::VersionMismatch& e) {
     summary_.fault = Fault::Version;
     summary_.fault_message = std::string(e.what()) + "; refusing to start";
     vent();
     finishSummary();
+    period_ = nullptr;
     throw;
   } catch (const io::ProtocolError& e) {
     summary_.fault = Fault::Protocol;
     summary_.fault_message = e.what();
     vent();
     finishSummary();
+    period_ = nullptr;
     throw;
   } catch (const io::TransportError& e) {
     summary_.fault = Fault::Transport;
     summary_.fault_message = e.what();
     vent();
     finishSummary();
+    period_ = nullptr;
     throw;
   } catch (...) {
     summary_.fault_message = "unexpected exception";
     vent();
     finishSummary();
+    period_ = nullptr;
     throw;
   }
   vent();
   finishSummary();
+  period_ = nullptr;
   switch (summary_.fault) {
     case Fault::Watchdog: throw io::WatchdogTimeout(summary_.fault_message);
     case Fault::Sensor: throw io::SensorFault(summary_.fault_message);
     case Fault::Reference: throw ReferenceFault(summary_.fault_message);
+    case Fault::TipStale: throw TipStale(summary_.fault_message);
     case Fault::Protocol: throw io::ProtocolError(summary_.fault_message);
     case Fault::Version: throw io::VersionMismatch(io::kProtocolVersion, link_.stats().last_foreign_version);
     default: break;
@@ -237,6 +307,30 @@ void RigLoop::finishSummary() {
   summary_.log_rows = log_.written();
   summary_.log_dropped = log_.dropped();
   summary_.commands_clamped = supervisor_.clampedCount();
+  summary_.tip_source = tips_ != nullptr;
+  if (tips_ != nullptr) summary_.tip = tips_->counts();
+}
+
+// 2b. The tip stream (with a tip source): drain every pending datagram, then the tip
+// watchdog on host time. The age of the newest VALID tip is now minus its capture time, both
+// CLOCK_MONOTONIC microseconds (the tracker shares the host's clock); before the first valid
+// tip it counts from the loop's start. Older than tip_max_age_s: the tip is stale; vent ends
+// the run, hold keeps the controller's last output (tip_ok false: not stepped).
+bool RigLoop::readTip(std::int64_t wake, bool& tip_ok) {
+  tip_ok = true;
+  if (tips_ == nullptr) return true;
+  tips_->poll();
+  const std::int64_t now_us = wake / 1000;
+  const std::int64_t since_us =
+      tips_->hasValid() ? static_cast<std::int64_t>(tips_->newestValid().capture_time_us) : t_start_ / 1000;
+  const double age_s = (now_us - since_us) * 1e-6;
+  if (age_s * 1e3 > summary_.tip_age_max_ms) summary_.tip_age_max_ms = age_s * 1e3;
+  if (age_s <= cfg_.tip_max_age_s) return true;
+  tip_ok = false;
+  ++summary_.tip_stale_periods;
+  if (cfg_.tip_on_stale == RigLoopConfig::TipStaleReaction::Hold) return true;
+  return setFault(Fault::TipStale, wake, "no valid tip for %.1f ms (tip.max_age_ms %.1f)%s", age_s * 1e3,
+                  cfg_.tip_max_age_s * 1e3, tips_->hasValid() ? "" : ": none received since the start");
 }
 
 // 1. Everything the board sent since the last period, each message judged by admission;
@@ -316,6 +410,15 @@ bool RigLoop::frameTiming(std::int64_t wake, double& dt) {
   }
   stepped_board_us_ = frame_.board_time_us;
   m_.t = static_cast<std::uint32_t>(frame_.board_time_us - board_t0_us_) / 1e6;
+  if (tips_ != nullptr && tips_->hasSample()) {
+    // The tip's capture time on the measurement clock: m.t minus the tip's age on the host
+    // clock (the frame just read is less than a period old, so m.t stands for "now").
+    const io::TipSample& s = tips_->newest();
+    m_.tip.t = m_.t - (wake / 1000 - static_cast<std::int64_t>(s.capture_time_us)) * 1e-6;
+    m_.tip.x = Vec2(s.x, s.y);
+    m_.tip.valid = s.valid();
+    m_.tip.seq = s.seq;
+  }
   return true;
 }
 
@@ -345,13 +448,19 @@ bool RigLoop::commandPeriod(bool step, double dt, std::int64_t wake) {
 }
 
 // 6. Log row (lock-free; the logging thread writes it).
-void RigLoop::logPeriod(const ControllerT<2>& controller, std::int64_t wake, std::int64_t done) {
+void RigLoop::logPeriod(std::int64_t wake, std::int64_t done) {
   row_.t = (wake - t_start_) * 1e-9;
   for (int i = 0; i < 2; ++i) {
     row_.p_cmd[i] = period_->command()[i];
     row_.p[i] = m_.p[i];
     row_.q[i] = m_.q[i];
-    row_.qd[i] = period_->reference().q[i];
+  }
+  period_->loggedReference(row_.qd, row_.xd);
+  if (tips_ != nullptr) {
+    row_.tip_t = m_.tip.t;
+    row_.tip_x[0] = m_.tip.x[0];
+    row_.tip_x[1] = m_.tip.x[1];
+    row_.tip_valid = m_.tip.valid ? 1 : 0;
   }
   row_.latency_us = (wake - deadline_) / 1e3;
   row_.exec_us = (done - wake) / 1e3;
@@ -359,7 +468,7 @@ void RigLoop::logPeriod(const ControllerT<2>& controller, std::int64_t wake, std
   row_.board_time_us = frame_.board_time_us;
   row_.seq = frame_seq_;
   row_.overrun = 0;
-  copySignals(controller.signals(), row_);  // after the last step (held when stale)
+  copySignals(period_->controller().signals(), row_);  // after the last step (held when stale)
   if (done - wake > summary_.exec_max_ns) summary_.exec_max_ns = done - wake;
 }
 
@@ -377,8 +486,7 @@ void RigLoop::nextDeadline(std::int64_t done) {
   }
 }
 
-void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
-                   const std::atomic<bool>& stop) {
+void RigLoop::loop(double duration_s, const std::atomic<bool>& stop) {
   period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
   // Duration is wall time: deadlines skipped after an overrun do not extend the run.
   const std::int64_t n_periods = duration_s > 0 ? static_cast<std::int64_t>(std::llround(duration_s * cfg_.rate_hz)) : -1;
@@ -393,7 +501,7 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
   m_.p.setZero();
   m_.dq.setZero();
   m_.has_dq = false;  // the controllers filter their own velocity from q
-  period_.emplace(controller, reference, &supervisor_);  // (copies the reference function once)
+  m_.tip = TipSample{};
   have_frame_ = controller_started_ = false;
   frame_ = io::SensorFrame{};
   frame_seq_ = 0;
@@ -432,11 +540,13 @@ void RigLoop::loop(ControllerT<2>& controller, const ReferenceFn& reference, dou
       continue;
     }
     if (fresh && !judgeReading(clock_->nowNs())) break;
+    bool tip_ok = true;
+    if (!readTip(wake, tip_ok)) break;
     double dt = 0.0;
-    const bool step = fresh && frameTiming(wake, dt);
+    const bool step = fresh && frameTiming(wake, dt) && tip_ok;
     if (!commandPeriod(step, dt, wake)) break;
     const std::int64_t done = clock_->nowNs();
-    logPeriod(controller, wake, done);
+    logPeriod(wake, done);
     if (voluntarySwitches() != switches && 2 * (done - wake) > period_ns_) ++summary_.blocked_periods;
     nextDeadline(done);
     log_.push(row_);

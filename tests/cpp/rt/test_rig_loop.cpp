@@ -89,16 +89,17 @@ static std::vector<std::string> csvFields(const std::string& line) {
 TEST(LogWriter, HeaderHasOneSanitisedColumnPerControllerSignal) {
   const rt::LogWriter log("", {"s_1", "V_hat", "t seen [s]", ""});
   const std::vector<std::string> cols = csvFields(log.header().substr(0, log.header().size() - 1));
-  ASSERT_EQ(cols.size(), 15u + 4u);
+  ASSERT_EQ(cols.size(), 21u + 4u);
   EXPECT_EQ(cols[14], "seq");  // the fixed columns first, unchanged
-  EXPECT_EQ(cols[15], "ctrl_s_1");
-  EXPECT_EQ(cols[16], "ctrl_V_hat");
-  EXPECT_EQ(cols[17], "ctrl_t_seen__s_");
-  EXPECT_EQ(cols[18], "ctrl_signal_4");
+  EXPECT_EQ(cols[20], "xd_2");  // then the tip's
+  EXPECT_EQ(cols[21], "ctrl_s_1");
+  EXPECT_EQ(cols[22], "ctrl_V_hat");
+  EXPECT_EQ(cols[23], "ctrl_t_seen__s_");
+  EXPECT_EQ(cols[24], "ctrl_signal_4");
   EXPECT_EQ(log.signalCount(), 4);
   EXPECT_EQ(rt::LogWriter("").header(),
             "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
-            "board_time_us,seq\n");
+            "board_time_us,seq,tip_t,tip_x,tip_y,tip_valid,xd_1,xd_2\n");
 }
 
 TEST(LogWriter, RefusesMoreSignalsThanARowCarries) {

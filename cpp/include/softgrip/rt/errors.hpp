@@ -15,6 +15,14 @@ class ReferenceFault : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The fingertip controller's tip source fell silent: the newest valid tip is older than
+/// tip.max_age_ms (a camera dropout, a tracker that stopped, a stream that never started), and
+/// tip.on_stale is "vent". Reaction: vent at once, exit 10.
+class TipStale : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Real-time scheduling was set to "enforce" but SCHED_FIFO or mlockall was refused.
 /// Reaction: nothing has been opened yet; exit 8.
 class RealtimeError : public std::runtime_error {

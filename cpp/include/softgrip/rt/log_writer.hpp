@@ -7,6 +7,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -32,6 +33,12 @@ struct LogRow {
   std::uint32_t board_time_us = 0;
   std::uint16_t seq = 0;               ///< sequence number of the sensor frame used
   std::uint8_t overrun = 0;            ///< 1 if this period finished after the next deadline
+  /// The tip the controller saw (tip source on; NaN and 0 without one): capture time on the
+  /// measurement clock [s], position [m], valid; and the tip reference x_d [m] of a
+  /// fingertip controller (NaN for a joint-space one).
+  double tip_t = NAN, tip_x[2] = {NAN, NAN};
+  std::uint8_t tip_valid = 0;
+  double xd[2] = {NAN, NAN};
   /// The controller's SignalSet values after its last step (held in periods without one);
   /// the first LogWriter::signalCount() entries are logged.
   double signal[kMaxLogSignals] = {};

@@ -1,5 +1,8 @@
 // The 1 kHz rig loop (libfranka's robot.control()): it owns time and the link, the
-// controller is the same ControllerT<2> object used in simulation. Per period, on an
+// controller is the same ControllerT<2> (bending angles) or TipControllerT<2> (fingertip)
+// object used in simulation. A fingertip controller needs a tip source (setTipSource: the UDP
+// tip stream of docs/protocol.md); each period the loop drains it, hands the newest tip to
+// the controller in m.tip and runs the tip watchdog (docs/rig.md, "Tip source"). Per period, on an
 // absolute deadline of the host clock (CLOCK_MONOTONIC on the rig):
 //   readBoard (every pending message through FrameAdmission; the newest admitted sensor
 //   frame wins) -> watchdog -> judgeReading (calibrate, check) -> frameTiming (the
@@ -22,6 +25,7 @@
 #include "softgrip/control/controller.hpp"
 #include "softgrip/io/calibration.hpp"
 #include "softgrip/io/errors.hpp"
+#include "softgrip/io/tip_receiver.hpp"
 #include "softgrip/io/transport.hpp"
 #include "softgrip/rt/errors.hpp"
 #include "softgrip/rt/frame_admission.hpp"
@@ -43,14 +47,34 @@ struct RigLoopConfig {
   /// ProtocolError.
   int max_out_of_sequence = 10;
   io::SegmentCalibration segment[2];
+  /// Tip watchdog (used only with a tip source): the newest valid tip may be at most
+  /// tip_max_age_s old (host clock, capture time to now); beyond it, tip_on_stale.
+  double tip_max_age_s = 0.100;
+  enum class TipStaleReaction { Vent, Hold } tip_on_stale = TipStaleReaction::Vent;
 };
 
 /// Reference trajectory: fills r for the controller's time t [s]. Must not allocate.
 using ReferenceFn = ReferenceFnT<2>;
+/// Fingertip reference: fills x_d, dx_d, ddx_d for the controller's time t [s]. Must not allocate.
+using TipReferenceFn = ReferenceFnT<2, TipReference>;
+
+/// The loop's view of one ControlPeriodT, whatever its controller's reference space.
+class LoopPeriod {
+ public:
+  virtual ~LoopPeriod() = default;
+  virtual void start(const MeasurementT<2>& m) = 0;
+  virtual bool step(bool fresh, const MeasurementT<2>& m, double t, double dt_controller, double dt_command) = 0;
+  virtual const Vec2& command() const = 0;
+  virtual const ControllerBaseT<2>& controller() const = 0;
+  /// The reference of the last fresh period, for the log: q_d [rad] and x_d [m] (NaN where
+  /// the controller's space is the other one).
+  virtual void loggedReference(double qd[2], double xd[2]) const = 0;
+};
 
 /// Why a run ended early. Sensor: a reading, or the controller refusing its measurement or
 /// dt; Reference: the controller refusing a non-finite reference (ControllerFault).
-enum class Fault { None, Transport, Protocol, Version, Watchdog, Sensor, Reference };
+/// TipStale: the newest valid tip older than tip_max_age_s with tip_on_stale = Vent.
+enum class Fault { None, Transport, Protocol, Version, Watchdog, Sensor, Reference, TipStale };
 const char* faultName(Fault f);
 
 struct RunSummary {
@@ -73,6 +97,10 @@ struct RunSummary {
   std::string fault_message;
   bool vent_sent = false, vent_confirmed = false;
   double vent_after_fault_ms = -1;  ///< fault detected -> Vent written
+  bool tip_source = false;          ///< a tip source was configured (the tip_ counts mean something)
+  io::TipReceiverCounts tip;        ///< tip datagrams: received, accepted, dropped by reason
+  std::uint64_t tip_stale_periods = 0;  ///< periods with the newest valid tip older than the limit
+  double tip_age_max_ms = 0;        ///< largest age of the newest valid tip seen by the controller
   std::string report() const;       ///< the human-readable end-of-run summary
 };
 
@@ -90,6 +118,17 @@ class RigLoop {
   ///        the controller's signals (LogWriter(path, controller.signals().names())).
   void run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
            const std::atomic<bool>& stop);
+  /// The same for a fingertip controller. Also @throw std::invalid_argument, before anything
+  /// is sent, if the controller reads a signal the rig does not provide (the tip, without
+  /// setTipSource), and rt::TipStale (tip watchdog, on_stale = vent).
+  void run(TipControllerT<2>& controller, const TipReferenceFn& reference, double duration_s,
+           const std::atomic<bool>& stop);
+  /// The tip stream the loop drains each period (nullptr: none); it must outlive the run.
+  /// Tip capture times are CLOCK_MONOTONIC microseconds of the tracker's host, read against
+  /// this loop's clock: the tracker and the rig share a host (or synchronised clocks).
+  void setTipSource(io::TipReceiver* tips) { tips_ = tips; }
+  /// What the rig's measurement carries: angles, pressures, and the tip with a tip source.
+  unsigned provides() const;
 
   const RunSummary& summary() const { return summary_; }
   /// Sends Vent + zero valve command (three times: one corrupt frame must not keep a chamber
@@ -98,14 +137,15 @@ class RigLoop {
 
  private:
   bool handshake(const std::atomic<bool>& stop);  ///< false if stopped first
-  void loop(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
-            const std::atomic<bool>& stop);
+  void runPeriods(LoopPeriod& period, double duration_s, const std::atomic<bool>& stop);
+  void loop(double duration_s, const std::atomic<bool>& stop);
   // The steps of one period; each returns false when it set a fault (the run ends).
   bool readBoard(std::int64_t wake, bool& fresh);
   bool judgeReading(std::int64_t now);
   bool frameTiming(std::int64_t wake, double& dt);
   bool commandPeriod(bool step, double dt, std::int64_t wake);
-  void logPeriod(const ControllerT<2>& controller, std::int64_t wake, std::int64_t done);
+  bool readTip(std::int64_t wake, bool& tip_ok);
+  void logPeriod(std::int64_t wake, std::int64_t done);
   void nextDeadline(std::int64_t done);
   bool setFault(Fault f, std::int64_t t, const char* fmt, ...);
   void finishSummary();
@@ -134,7 +174,8 @@ class RigLoop {
   bool have_frame_ = false, controller_started_ = false;
   std::uint32_t board_t0_us_ = 0, stepped_board_us_ = 0;
   MeasurementT<2> m_;
-  std::optional<ControlPeriodT<2>> period_;  ///< the controller, reference and supervisor of the run
+  LoopPeriod* period_ = nullptr;  ///< the controller, reference and supervisor of the run
+  io::TipReceiver* tips_ = nullptr;
   LogRow row_;
   char why_[256] = {};
 };

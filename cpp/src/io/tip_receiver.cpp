@@ -1,0 +1,98 @@
+#include "softgrip/io/tip_receiver.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include "softgrip/io/errors.hpp"
+
+namespace softgrip::io {
+
+void parseHostPort(const std::string& s, std::string& host, int& port) {
+  const std::size_t colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == s.size())
+    throw std::invalid_argument("'" + s + "': expected HOST:PORT (e.g. 127.0.0.1:47000)");
+  host = s.substr(0, colon);
+  const std::string p = s.substr(colon + 1);
+  char* end = nullptr;
+  const long v = std::strtol(p.c_str(), &end, 10);
+  if (*end != '\0' || v < 0 || v > 65535)
+    throw std::invalid_argument("'" + s + "': port '" + p + "' is not in [0, 65535]");
+  in_addr a{};
+  if (inet_pton(AF_INET, host.c_str(), &a) != 1)
+    throw std::invalid_argument("'" + s + "': host '" + host + "' is not a numeric IPv4 address");
+  port = static_cast<int>(v);
+}
+
+TipReceiver::TipReceiver(const std::string& bind, int finger) : finger_(finger), bind_(bind) {
+  if (finger < 0 || finger >= kTipFingers)
+    throw std::invalid_argument("tip finger " + std::to_string(finger) + ": must be 0 or 1");
+  std::string host;
+  int port = 0;
+  parseHostPort(bind, host, port);
+  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) throw TransportError("tip stream: socket(): " + std::string(std::strerror(errno)));
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  inet_pton(AF_INET, host.c_str(), &addr.sin_addr);
+  if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fd_);
+    fd_ = -1;
+    throw TransportError("tip stream: cannot bind " + bind + ": " + why);
+  }
+  socklen_t len = sizeof(addr);
+  ::getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len);
+  port_ = ntohs(addr.sin_port);
+}
+
+TipReceiver::~TipReceiver() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool TipReceiver::poll() {
+  bool fresh = false;
+  for (;;) {
+    const ssize_t n = ::recv(fd_, buf_, sizeof(buf_), MSG_DONTWAIT);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return fresh;  // EAGAIN: drained (any other error: the stream goes stale, the watchdog acts)
+    }
+    ++counts_.received;
+    TipSample s;
+    int version = 0;
+    const TipReject r = decodeTipDatagram(buf_, static_cast<std::size_t>(n), s, version);
+    if (r == TipReject::ForeignVersion) {
+      ++counts_.foreign_version;
+      continue;
+    }
+    if (r != TipReject::None) {
+      ++counts_.malformed;
+      continue;
+    }
+    if (s.finger != finger_) {
+      ++counts_.foreign_finger;
+      continue;
+    }
+    // seq is the camera frame number: a frame not newer than the newest is late (reordered
+    // by the network) or a duplicate. Wrap-around: newer if the signed difference is > 0.
+    if (have_ && static_cast<std::int32_t>(s.seq - newest_.seq) <= 0) {
+      ++counts_.out_of_order;
+      continue;
+    }
+    newest_ = s;
+    have_ = true;
+    if (s.valid()) newest_valid_ = s, have_valid_ = true;
+    ++counts_.accepted;
+    fresh = true;
+  }
+}
+
+}  // namespace softgrip::io
