@@ -2,6 +2,8 @@
 // detects each fault with its typed error, and does not allocate per period.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -139,22 +141,26 @@ TEST(RigLoop, LogRowsCarryTheControllerSignalsOfTheirPeriod) {
   std::string line;
   std::getline(f, line);
   const std::vector<std::string> head = csvFields(line);
-  ASSERT_EQ(head.size(), 19u);
-  EXPECT_EQ(head[15], "ctrl_q_seen_1");
-  EXPECT_EQ(head[16], "ctrl_q_seen_2");
-  EXPECT_EQ(head[17], "ctrl_steps");
-  EXPECT_EQ(head[18], "ctrl_t_seen__s_");
+  ASSERT_EQ(head.size(), 25u);  // 21 fixed columns (the tip's among them), then the signals
+  EXPECT_EQ(head[15], "tip_t");
+  EXPECT_EQ(head[21], "ctrl_q_seen_1");
+  EXPECT_EQ(head[22], "ctrl_q_seen_2");
+  EXPECT_EQ(head[23], "ctrl_steps");
+  EXPECT_EQ(head[24], "ctrl_t_seen__s_");
   long rows = 0;
   double prev_steps = 0, prev_seq = -1, last_steps = 0;
   while (std::getline(f, line)) {
     const std::vector<std::string> v = csvFields(line);
-    ASSERT_EQ(v.size(), 19u) << line;
+    ASSERT_EQ(v.size(), 25u) << line;
     const double q1 = std::stod(v[3]), q2 = std::stod(v[6]), seq = std::stod(v[14]);
+    // no tip source: the tip columns say so (NaN, not valid); a joint controller has no x_d
+    EXPECT_EQ(v[18], "0") << line;
+    EXPECT_TRUE(std::isnan(std::stod(v[15])) && std::isnan(std::stod(v[19]))) << line;
     // the angles the controller saw are the ones logged from the measurement (%.6f there)
-    EXPECT_NEAR(std::stod(v[15]), q1, 1e-6) << line;
-    EXPECT_NEAR(std::stod(v[16]), q2, 1e-6) << line;
+    EXPECT_NEAR(std::stod(v[21]), q1, 1e-6) << line;
+    EXPECT_NEAR(std::stod(v[22]), q2, 1e-6) << line;
     // one step per new sensor frame, none in a stale period (values held)
-    const double steps = std::stod(v[17]);
+    const double steps = std::stod(v[23]);
     EXPECT_EQ(steps - prev_steps, seq != prev_seq ? 1.0 : 0.0) << "row " << rows << ": " << line;
     prev_steps = steps, prev_seq = seq, last_steps = steps;
     ++rows;

@@ -23,7 +23,23 @@ struct TipReceiverCounts {
   std::uint64_t dropped() const { return malformed + foreign_version + foreign_finger + out_of_order; }
 };
 
-class TipReceiver {
+/// What the rig loop reads the tip from: the UDP receiver, or a scripted source in tests.
+class TipSource {
+ public:
+  virtual ~TipSource() = default;
+  /// Takes in everything that arrived since the last call, without blocking or allocating.
+  /// Returns true if a new sample arrived.
+  virtual bool poll() = 0;
+  virtual bool hasSample() const = 0;
+  /// The newest accepted sample (valid or not); meaningful when hasSample().
+  virtual const TipSample& newest() const = 0;
+  virtual bool hasValid() const = 0;
+  /// The newest accepted VALID sample; meaningful when hasValid().
+  virtual const TipSample& newestValid() const = 0;
+  virtual TipReceiverCounts counts() const = 0;
+};
+
+class TipReceiver final : public TipSource {
  public:
   /// Binds a UDP socket to "HOST:PORT" (numeric IPv4; PORT 0: any free port, see port()) and
   /// keeps the samples of `finger`. @throw TransportError (bind/socket failure),
@@ -34,14 +50,12 @@ class TipReceiver {
   TipReceiver& operator=(const TipReceiver&) = delete;
 
   /// Reads every pending datagram without blocking. Returns true if a new sample arrived.
-  bool poll();
-  bool hasSample() const { return have_; }
-  /// The newest accepted sample (valid or not); meaningful when hasSample().
-  const TipSample& newest() const { return newest_; }
-  /// The newest accepted VALID sample; meaningful when hasValid().
-  const TipSample& newestValid() const { return newest_valid_; }
-  bool hasValid() const { return have_valid_; }
-  const TipReceiverCounts& counts() const { return counts_; }
+  bool poll() override;
+  bool hasSample() const override { return have_; }
+  const TipSample& newest() const override { return newest_; }
+  const TipSample& newestValid() const override { return newest_valid_; }
+  bool hasValid() const override { return have_valid_; }
+  TipReceiverCounts counts() const override { return counts_; }
   int port() const { return port_; }
   std::string describe() const { return bind_; }
 

@@ -126,7 +126,7 @@ class RigLoop {
   /// The tip stream the loop drains each period (nullptr: none); it must outlive the run.
   /// Tip capture times are CLOCK_MONOTONIC microseconds of the tracker's host, read against
   /// this loop's clock: the tracker and the rig share a host (or synchronised clocks).
-  void setTipSource(io::TipReceiver* tips) { tips_ = tips; }
+  void setTipSource(io::TipSource* tips) { tips_ = tips; }
   /// What the rig's measurement carries: angles, pressures, and the tip with a tip source.
   unsigned provides() const;
 
@@ -175,7 +175,7 @@ class RigLoop {
   std::uint32_t board_t0_us_ = 0, stepped_board_us_ = 0;
   MeasurementT<2> m_;
   LoopPeriod* period_ = nullptr;  ///< the controller, reference and supervisor of the run
-  io::TipReceiver* tips_ = nullptr;
+  io::TipSource* tips_ = nullptr;
   LogRow row_;
   char why_[256] = {};
 };
