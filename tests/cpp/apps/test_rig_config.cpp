@@ -2,6 +2,7 @@
 // message naming file:line:col and the key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -138,4 +139,43 @@ TEST(RigConfig, VirtualRigSensorChainKeysReachTheVirtualRigAndAreChecked) {
   const softgrip::VirtualRigConfig v = virtualRigConfig(loadRigConfig(path));
   EXPECT_EQ(v.flex_order, 3);
   EXPECT_DOUBLE_EQ(v.flex_delay, 0.0045);
+}
+
+TEST(RigConfig, TipSectionLoadsAndIsChecked) {
+  const RigConfig c = loadRigConfig(kExample);
+  EXPECT_EQ(c.tip.source, "none");
+  EXPECT_EQ(c.tip.bind, "127.0.0.1:47000");
+  EXPECT_DOUBLE_EQ(c.loop.tip_max_age_s, 0.100);
+  EXPECT_EQ(c.loop.tip_on_stale, softgrip::rt::RigLoopConfig::TipStaleReaction::Vent);
+  EXPECT_FALSE(c.tip.camera);
+  EXPECT_NE(errorWith("on_stale = \"vent\"", "on_stale = \"ignore\"").find("tip.on_stale: must be one of \"vent\", \"hold\""),
+            std::string::npos);
+  EXPECT_NE(errorWith("bind = \"127.0.0.1:47000\"", "bind = \"127.0.0.1\"").find("tip.bind: '127.0.0.1': expected HOST:PORT"),
+            std::string::npos);
+  EXPECT_NE(errorWith("max_age_ms = 100", "max_age_ms = 0").find("tip.max_age_ms: must be in [1, 10000]"),
+            std::string::npos);
+  EXPECT_NE(errorWith("source = \"none\"", "source = \"none\"\nsoruce = \"udp\"").find("tip.soruce: unknown key"),
+            std::string::npos);
+  EXPECT_NE(errorWith("latency_ms = 25", "latency_ms = -1").find("virtual_rig.camera.latency_ms: must be in [0, 1000]"),
+            std::string::npos);
+}
+
+TEST(RigConfig, TipReferencesByName) {
+  // ellipse:CX,CY,AX,AY,W is x = CX + AX sin(W t), y = CY + AY sin(W t + pi/2)
+  const auto e = makeTipReference("ellipse:0.06,0.11,0.004,0.003,2");
+  const softgrip::TipReference r = e->at(0.3);
+  EXPECT_NEAR(r.x[0], 0.06 + 0.004 * std::sin(0.6), 1e-15);
+  EXPECT_NEAR(r.x[1], 0.11 + 0.003 * std::cos(0.6), 1e-15);
+  EXPECT_NEAR(r.dx[0], 0.008 * std::cos(0.6), 1e-15);
+  // thesis-6 as printed in chapter 6: x_d = 62 + 33 sin t mm, y_d = 113 + 26.5 sin(t + 1.57) mm
+  const softgrip::TipReference t = makeTipReference("thesis-6")->at(1.0);
+  EXPECT_NEAR(t.x[0], 0.062 + 0.033 * std::sin(1.0), 1e-12);
+  EXPECT_NEAR(t.x[1], 0.113 + 0.0265 * std::sin(1.0 + 1.57), 1e-12);
+  EXPECT_THROW(makeTipReference("ellipse:1,2,3"), ConfigError);
+  EXPECT_THROW(makeTipReference("ellipse:1,2,3,4,x"), ConfigError);
+  EXPECT_THROW(makeTipReference("circle"), ConfigError);
+  const RigConfig c = loadRigConfig(kExample);
+  EXPECT_EQ(makeTipController(c, "cartesian-adaptive")->name(), "cartesian_adaptive");
+  EXPECT_EQ(makeTipController(c, "cartesian-fl")->name(), "cartesian_fl");
+  EXPECT_THROW(makeTipController(c, "adaptive"), ConfigError);
 }
