@@ -9,6 +9,7 @@
 #include <signal.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -84,6 +85,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
       row.tip_valid = log.measurement(k, 3) != 0.0;
     }
     row.seq = static_cast<std::uint16_t>(k);
+    row.board_time_us = static_cast<std::uint32_t>(std::llround(log.t[k] * 1e6));  // the simulated board's clock
     for (Eigen::Index j = 0; j < log.signals.cols() && j < rt::kMaxLogSignals; ++j) row.signal[j] = log.signals(k, j);
     while (!w.push(row)) {
     }

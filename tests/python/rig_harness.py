@@ -21,7 +21,7 @@ EXAMPLE_CONFIG = REPO / "examples" / "rig.toml"
 
 # Exit codes of softgrip-rig (cpp/include/softgrip/io/errors.hpp, docs/rig.md).
 EXIT = {"ok": 0, "config": 2, "transport": 3, "protocol": 4, "version": 5, "watchdog": 6,
-        "sensor": 7, "realtime": 8, "reference": 9}
+        "sensor": 7, "realtime": 8, "reference": 9, "tip_stale": 10}
 
 
 def find_apps() -> Path | None:
