@@ -68,7 +68,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
   VirtualRig2 rig(FingerModelT<2>::thesis(), vc);
   rt::Supervisor sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s);
   const ClosedLoopOptionsT<2, Reference> path = apps::rigSignalPath<Reference>(cfg.loop.segment, sup, delay);
-  rt::LogWriter w(log_path, ctrl.signals().names());
+  rt::LogWriter w(log_path, ctrl.signals().names(), tip ? rt::LogSpace::Tip : rt::LogSpace::Joint);
   const ClosedLoopLog log = simulateClosedLoop<2>(rig, ctrl, ref, duration > 0 ? duration : 5.0, cfg.virtual_rig.q0, path);
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
     rt::LogRow row;
@@ -80,9 +80,9 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
     }
     if (tip && log.measurement.cols() >= 4) {  // tip_t, tip_x, tip_y, tip_valid (closed_loop.hpp)
       row.tip_t = log.measurement(k, 0);
-      row.tip_x[0] = log.measurement(k, 1);
-      row.tip_x[1] = log.measurement(k, 2);
       row.tip_valid = log.measurement(k, 3) != 0.0;
+      row.tip_x[0] = row.tip_valid ? log.measurement(k, 1) : 0.0;
+      row.tip_x[1] = row.tip_valid ? log.measurement(k, 2) : 0.0;
     }
     row.seq = static_cast<std::uint16_t>(k);
     row.board_time_us = static_cast<std::uint32_t>(std::llround(log.t[k] * 1e6));  // the simulated board's clock
@@ -208,7 +208,8 @@ int main(int argc, char** argv) {
   const ControllerBaseT<2>& base = tip_ctrl ? static_cast<const ControllerBaseT<2>&>(*tip_ctrl) : *ctrl;
   std::unique_ptr<rt::LogWriter> log;
   try {
-    log = std::make_unique<rt::LogWriter>(log_path, base.signals().names());
+    log = std::make_unique<rt::LogWriter>(log_path, base.signals().names(),
+                                          tip_ctrl ? rt::LogSpace::Tip : rt::LogSpace::Joint);
   } catch (const std::exception& e) {
     return fail(ExitCode::ConfigError, "log", e.what());
   }

@@ -200,7 +200,7 @@ def _docs_exit_codes() -> set[int]:
     text = (REPO / "docs" / "rig.md").read_text()
     table = text[text.index("| fault | detected when"):]
     table = table[:table.index("\n\n")]
-    return {int(m) for m in re.findall(r"\|\s*(\d)\s*\|\s*[\w`,. -]*\|?\s*$", table, re.M)}
+    return {int(m) for m in re.findall(r"\|\s*(\d+)\s*\|\s*[\w`,. -]*\|?\s*$", table, re.M)}
 
 
 EXIT_CASES = {
@@ -214,6 +214,9 @@ EXIT_CASES = {
     8: dict(flags=None, args=["--duration", "0.5", "--realtime", "enforce"], no_rt_caps=True),
     # a reference whose rates overflow to inf (A w = 1e311): the PID refuses it at its first step
     9: dict(flags=[], args=["--duration", "1", "--controller", "pid", "--reference", "sine:0,1e308,1000"]),
+    # a fingertip controller whose tip stream never starts (port 0: any free port, no sender)
+    10: dict(flags=[], args=["--duration", "1", "--controller", "cartesian-adaptive"],
+             keys=dict(source='"udp"', bind='"127.0.0.1:0"')),
 }
 
 
@@ -225,7 +228,7 @@ def test_the_documented_exit_codes_are_all_tested():
 def test_every_documented_exit_code_from_a_real_process(tmp_path, link, code):
     case = EXIT_CASES[code]
     device = str(tmp_path / "no-such-tty") if case.get("device") == "missing" else str(link)
-    cfg = write_config(tmp_path, device, watchdog_ms="200", command_timeout_ms="400")
+    cfg = write_config(tmp_path, device, watchdog_ms="200", command_timeout_ms="400", **case.get("keys", {}))
     cmd = [str(APPS / "softgrip-rig"), "--config", str(cfg), "--controller", "constant", *case["args"]]
     if "--controller" in case["args"][2:]:
         cmd = [str(APPS / "softgrip-rig"), "--config", str(cfg), *case["args"]]

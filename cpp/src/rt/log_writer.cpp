@@ -27,11 +27,14 @@ std::vector<std::string> LogWriter::signalColumns(const std::vector<std::string>
   return cols;
 }
 
-LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& signal_names,
+LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& signal_names, LogSpace space,
                      std::size_t capacity_rows)
-    : ring_(capacity_rows) {
-  header_ = "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
-            "board_time_us,seq,tip_t,tip_x,tip_y,tip_valid,xd_1,xd_2";
+    : ring_(capacity_rows), space_(space) {
+  header_ = space == LogSpace::Tip
+                ? "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,latency_us,exec_us,frame_age_us,overrun,"
+                  "board_time_us,seq,tip_t,tip_x,tip_y,tip_valid,xd_1,xd_2"
+                : "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
+                  "board_time_us,seq";
   for (const std::string& c : signalColumns(signal_names)) header_ += "," + c;
   header_ += "\n";
   signal_count_ = static_cast<int>(signal_names.size());
@@ -50,12 +53,15 @@ void LogWriter::drain() {
   LogRow r;
   while (ring_.pop(r)) {
     if (file_ != nullptr) {
-      std::fprintf(file_, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.1f,%.1f,%.1f,%u,%u,%u", r.t,
-                   r.p_cmd[0], r.p[0], r.q[0], r.p_cmd[1], r.p[1], r.q[1], r.qd[0], r.qd[1], r.latency_us,
-                   r.exec_us, r.frame_age_us, static_cast<unsigned>(r.overrun), r.board_time_us,
-                   static_cast<unsigned>(r.seq));
-      std::fprintf(file_, ",%.6f,%.7f,%.7f,%u,%.7f,%.7f", r.tip_t, r.tip_x[0], r.tip_x[1],
-                   static_cast<unsigned>(r.tip_valid), r.xd[0], r.xd[1]);
+      std::fprintf(file_, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r.t, r.p_cmd[0], r.p[0], r.q[0], r.p_cmd[1],
+                   r.p[1], r.q[1]);
+      if (space_ == LogSpace::Joint) std::fprintf(file_, ",%.6f,%.6f", r.qd[0], r.qd[1]);
+      std::fprintf(file_, ",%.1f,%.1f,%.1f,%u,%u,%u", r.latency_us, r.exec_us, r.frame_age_us,
+                   static_cast<unsigned>(r.overrun), r.board_time_us, static_cast<unsigned>(r.seq));
+      // tip [m] to 0.1 um (%.7f): below the camera's resolution, as the angles' %.6f rad
+      if (space_ == LogSpace::Tip)
+        std::fprintf(file_, ",%.6f,%.7f,%.7f,%u,%.7f,%.7f", r.tip_t, r.tip_x[0], r.tip_x[1],
+                     static_cast<unsigned>(r.tip_valid), r.xd[0], r.xd[1]);
       // signals span many decades (masses ~1e-2 kg, V_hat ~1e-6): significant digits, not decimals
       for (int i = 0; i < signal_count_; ++i) std::fprintf(file_, ",%.9g", r.signal[i]);
       std::fputc('\n', file_);

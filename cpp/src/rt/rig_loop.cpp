@@ -45,11 +45,11 @@ class LoopPeriodT final : public LoopPeriod {
 
 template <>
 void LoopPeriodT<JointReferenceT<2>>::loggedReference(double qd[2], double xd[2]) const {
-  for (int i = 0; i < 2; ++i) qd[i] = p_.reference().q[i], xd[i] = NAN;
+  for (int i = 0; i < 2; ++i) qd[i] = p_.reference().q[i], xd[i] = 0.0;
 }
 template <>
 void LoopPeriodT<TipReference>::loggedReference(double qd[2], double xd[2]) const {
-  for (int i = 0; i < 2; ++i) qd[i] = NAN, xd[i] = p_.reference().x[i];
+  for (int i = 0; i < 2; ++i) qd[i] = 0.0, xd[i] = p_.reference().x[i];
 }
 }  // namespace
 
@@ -218,7 +218,12 @@ unsigned RigLoop::provides() const {
 namespace {
 // Before anything is sent: a log opened for other signals would mislabel its columns, and a
 // controller that reads what the rig does not provide would run blind.
-void checkBeforeStart(const ControllerBaseT<2>& controller, const LogWriter& log, unsigned provides) {
+void checkBeforeStart(const ControllerBaseT<2>& controller, const LogWriter& log, unsigned provides, LogSpace space) {
+  if (log.space() != space)
+    throw std::invalid_argument(std::string("the log was opened for a ") +
+                                (log.space() == LogSpace::Tip ? "fingertip" : "joint-space") + " run, controller '" +
+                                controller.name() + "' is a " + (space == LogSpace::Tip ? "fingertip" : "joint-space") +
+                                " one: open the LogWriter with LogSpace::" + (space == LogSpace::Tip ? "Tip" : "Joint"));
   if (controller.signals().size() != log.signalCount())
     throw std::invalid_argument("the log was opened for " + std::to_string(log.signalCount()) +
                                 " controller signals, controller '" + controller.name() + "' has " +
@@ -230,14 +235,14 @@ void checkBeforeStart(const ControllerBaseT<2>& controller, const LogWriter& log
 
 void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
                   const std::atomic<bool>& stop) {
-  checkBeforeStart(controller, log_, provides());
+  checkBeforeStart(controller, log_, provides(), LogSpace::Joint);
   LoopPeriodT<JointReferenceT<2>> period(controller, reference, &supervisor_);
   runPeriods(period, duration_s, stop);
 }
 
 void RigLoop::run(TipControllerT<2>& controller, const TipReferenceFn& reference, double duration_s,
                   const std::atomic<bool>& stop) {
-  checkBeforeStart(controller, log_, provides());
+  checkBeforeStart(controller, log_, provides(), LogSpace::Tip);
   LoopPeriodT<TipReference> period(controller, reference, &supervisor_);
   runPeriods(period, duration_s, stop);
 }
@@ -458,9 +463,9 @@ void RigLoop::logPeriod(std::int64_t wake, std::int64_t done) {
   period_->loggedReference(row_.qd, row_.xd);
   if (tips_ != nullptr) {
     row_.tip_t = m_.tip.t;
-    row_.tip_x[0] = m_.tip.x[0];
-    row_.tip_x[1] = m_.tip.x[1];
     row_.tip_valid = m_.tip.valid ? 1 : 0;
+    row_.tip_x[0] = m_.tip.valid ? m_.tip.x[0] : 0.0;  // (NaN in an invalid tip; the log has none)
+    row_.tip_x[1] = m_.tip.valid ? m_.tip.x[1] : 0.0;
   }
   row_.latency_us = (wake - deadline_) / 1e3;
   row_.exec_us = (done - wake) / 1e3;

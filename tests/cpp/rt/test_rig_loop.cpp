@@ -2,8 +2,6 @@
 // detects each fault with its typed error, and does not allocate per period.
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -91,17 +89,16 @@ static std::vector<std::string> csvFields(const std::string& line) {
 TEST(LogWriter, HeaderHasOneSanitisedColumnPerControllerSignal) {
   const rt::LogWriter log("", {"s_1", "V_hat", "t seen [s]", ""});
   const std::vector<std::string> cols = csvFields(log.header().substr(0, log.header().size() - 1));
-  ASSERT_EQ(cols.size(), 21u + 4u);
+  ASSERT_EQ(cols.size(), 15u + 4u);
   EXPECT_EQ(cols[14], "seq");  // the fixed columns first, unchanged
-  EXPECT_EQ(cols[20], "xd_2");  // then the tip's
-  EXPECT_EQ(cols[21], "ctrl_s_1");
-  EXPECT_EQ(cols[22], "ctrl_V_hat");
-  EXPECT_EQ(cols[23], "ctrl_t_seen__s_");
-  EXPECT_EQ(cols[24], "ctrl_signal_4");
+  EXPECT_EQ(cols[15], "ctrl_s_1");
+  EXPECT_EQ(cols[16], "ctrl_V_hat");
+  EXPECT_EQ(cols[17], "ctrl_t_seen__s_");
+  EXPECT_EQ(cols[18], "ctrl_signal_4");
   EXPECT_EQ(log.signalCount(), 4);
   EXPECT_EQ(rt::LogWriter("").header(),
             "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
-            "board_time_us,seq,tip_t,tip_x,tip_y,tip_valid,xd_1,xd_2\n");
+            "board_time_us,seq\n");
 }
 
 TEST(LogWriter, RefusesMoreSignalsThanARowCarries) {
@@ -141,26 +138,22 @@ TEST(RigLoop, LogRowsCarryTheControllerSignalsOfTheirPeriod) {
   std::string line;
   std::getline(f, line);
   const std::vector<std::string> head = csvFields(line);
-  ASSERT_EQ(head.size(), 25u);  // 21 fixed columns (the tip's among them), then the signals
-  EXPECT_EQ(head[15], "tip_t");
-  EXPECT_EQ(head[21], "ctrl_q_seen_1");
-  EXPECT_EQ(head[22], "ctrl_q_seen_2");
-  EXPECT_EQ(head[23], "ctrl_steps");
-  EXPECT_EQ(head[24], "ctrl_t_seen__s_");
+  ASSERT_EQ(head.size(), 19u);
+  EXPECT_EQ(head[15], "ctrl_q_seen_1");
+  EXPECT_EQ(head[16], "ctrl_q_seen_2");
+  EXPECT_EQ(head[17], "ctrl_steps");
+  EXPECT_EQ(head[18], "ctrl_t_seen__s_");
   long rows = 0;
   double prev_steps = 0, prev_seq = -1, last_steps = 0;
   while (std::getline(f, line)) {
     const std::vector<std::string> v = csvFields(line);
-    ASSERT_EQ(v.size(), 25u) << line;
+    ASSERT_EQ(v.size(), 19u) << line;
     const double q1 = std::stod(v[3]), q2 = std::stod(v[6]), seq = std::stod(v[14]);
-    // no tip source: the tip columns say so (NaN, not valid); a joint controller has no x_d
-    EXPECT_EQ(v[18], "0") << line;
-    EXPECT_TRUE(std::isnan(std::stod(v[15])) && std::isnan(std::stod(v[19]))) << line;
     // the angles the controller saw are the ones logged from the measurement (%.6f there)
-    EXPECT_NEAR(std::stod(v[21]), q1, 1e-6) << line;
-    EXPECT_NEAR(std::stod(v[22]), q2, 1e-6) << line;
+    EXPECT_NEAR(std::stod(v[15]), q1, 1e-6) << line;
+    EXPECT_NEAR(std::stod(v[16]), q2, 1e-6) << line;
     // one step per new sensor frame, none in a stale period (values held)
-    const double steps = std::stod(v[23]);
+    const double steps = std::stod(v[17]);
     EXPECT_EQ(steps - prev_steps, seq != prev_seq ? 1.0 : 0.0) << "row " << rows << ": " << line;
     prev_steps = steps, prev_seq = seq, last_steps = steps;
     ++rows;

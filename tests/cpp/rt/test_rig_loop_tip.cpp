@@ -106,7 +106,7 @@ TipRun runTips(const BoardScript& script, TipRecorder& ctrl, std::vector<Scripte
   rt::SteppedClock clock(script.start_ns - 2 * kMs);
   rt::ReplayTransport link(clock, script.build());
   ScriptedTips source(clock, std::move(tips));
-  rt::LogWriter log("", ctrl.signals().names());
+  rt::LogWriter log("", ctrl.signals().names(), rt::LogSpace::Tip);
   rt::RigLoop loop(link, cfg, log, &clock);
   if (with_source) loop.setTipSource(&source);
   std::atomic<bool> stop{false};
@@ -241,4 +241,24 @@ TEST(RigLoopTip, AFingertipControllerWithoutATipSourceIsRefusedBeforeAnythingIsS
   }
   EXPECT_TRUE(r.sent.empty());
   EXPECT_EQ(c.resets, 0);
+}
+
+TEST(RigLoopTip, AFingertipLogHasTheTipColumnsInPlaceOfQd) {
+  const rt::LogWriter tip("", {"a"}, rt::LogSpace::Tip);
+  EXPECT_EQ(tip.header(),
+            "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,latency_us,exec_us,frame_age_us,overrun,"
+            "board_time_us,seq,tip_t,tip_x,tip_y,tip_valid,xd_1,xd_2,ctrl_a\n");
+  // and a joint-space log for a fingertip controller is refused before anything is sent
+  BoardScript b(10);
+  TipRecorder c;
+  rt::SteppedClock clock(b.start_ns - 2 * kMs);
+  rt::ReplayTransport link(clock, b.build());
+  ScriptedTips source(clock, {});
+  rt::LogWriter joint("", c.signals().names());
+  rt::RigLoop loop(link, tipConfig(0.1, rt::RigLoopConfig::TipStaleReaction::Vent), joint, &clock);
+  loop.setTipSource(&source);
+  std::atomic<bool> stop{false};
+  const rt::TipReferenceFn ref = [](double, TipReference& r) { r = TipReference{}; };
+  EXPECT_THROW(loop.run(c, ref, 0.01, stop), std::invalid_argument);
+  EXPECT_TRUE(link.sent().empty());
 }

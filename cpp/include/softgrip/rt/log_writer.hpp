@@ -33,12 +33,12 @@ struct LogRow {
   std::uint32_t board_time_us = 0;
   std::uint16_t seq = 0;               ///< sequence number of the sensor frame used
   std::uint8_t overrun = 0;            ///< 1 if this period finished after the next deadline
-  /// The tip the controller saw (tip source on; NaN and 0 without one): capture time on the
-  /// measurement clock [s], position [m], valid; and the tip reference x_d [m] of a
-  /// fingertip controller (NaN for a joint-space one).
-  double tip_t = NAN, tip_x[2] = {NAN, NAN};
+  /// Fingertip runs only (LogSpace::Tip): the tip the controller saw - capture time on the
+  /// measurement clock [s], position [m] (0 when not valid: the log format has no NaN),
+  /// valid - and the tip reference x_d [m].
+  double tip_t = 0, tip_x[2] = {0, 0};
   std::uint8_t tip_valid = 0;
-  double xd[2] = {NAN, NAN};
+  double xd[2] = {0, 0};
   /// The controller's SignalSet values after its last step (held in periods without one);
   /// the first LogWriter::signalCount() entries are logged.
   double signal[kMaxLogSignals] = {};
@@ -50,6 +50,10 @@ inline void copySignals(const SignalSet& s, LogRow& row) {
   for (int i = 0; i < n; ++i) row.signal[i] = s[i];
 }
 
+/// The reference space of the run a log is for: joint (qd_1, qd_2 columns) or fingertip
+/// (tip_t, tip_x, tip_y, tip_valid, xd_1, xd_2 in their place, after seq).
+enum class LogSpace { Joint, Tip };
+
 class LogWriter {
  public:
   /// Opens `path` for writing (empty: rows are counted and discarded) and writes the header,
@@ -58,7 +62,10 @@ class LogWriter {
   /// @throw std::runtime_error naming the path if it cannot be created;
   ///        std::invalid_argument from signalColumns() (before the file is created).
   explicit LogWriter(const std::string& path, const std::vector<std::string>& signal_names = {},
-                     std::size_t capacity_rows = 1 << 14);  // 16 s at 1 kHz, ~6 MB locked
+                     std::size_t capacity_rows = 1 << 14)  // 16 s at 1 kHz, ~6 MB locked
+      : LogWriter(path, signal_names, LogSpace::Joint, capacity_rows) {}
+  LogWriter(const std::string& path, const std::vector<std::string>& signal_names, LogSpace space,
+            std::size_t capacity_rows = 1 << 14);
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
@@ -78,6 +85,7 @@ class LogWriter {
   const std::string& header() const { return header_; }
   /// Number of controller signal columns (RigLoop::run checks the controller has as many).
   int signalCount() const { return signal_count_; }
+  LogSpace space() const { return space_; }
   /// Column names for controller signals: `ctrl_` + the name, every character other than
   /// [A-Za-z0-9_] replaced by '_' (an empty name becomes `ctrl_signal_<i>`, 1-based), so the
   /// header stays plain CSV and cannot collide with the fixed columns.
@@ -92,6 +100,7 @@ class LogWriter {
   std::FILE* file_ = nullptr;
   std::string header_;
   int signal_count_ = 0;
+  LogSpace space_ = LogSpace::Joint;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> written_{0}, dropped_{0};
