@@ -1,6 +1,17 @@
 // RigLoop against the board emulator over a real pty: runs at rate, vents on every way out,
 // detects each fault with its typed error, and does not allocate per period.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "softgrip/control/cartesian_adaptive_controller.hpp"
+#include "softgrip/io/monotonic_clock.hpp"
+#include "softgrip/io/tip_receiver.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -188,6 +199,59 @@ TEST(RigLoop, AllocationsDoNotGrowWithThePeriodsRun) {
   EXPECT_EQ(b.fault, rt::Fault::None);
   EXPECT_GT(b.periods, a.periods + 150);
   EXPECT_EQ(long_run, short_run) << "the loop allocates per period";
+}
+
+// A fingertip run: the Cartesian adaptive controller, tips over real loopback UDP at 60 Hz
+// from a thread started outside the counted region (it sends one pre-encoded datagram
+// buffer, re-stamped in place: no allocation of its own).
+static long runTipAndCountAllocations(double seconds, rt::RunSummary* out) {
+  PtyPair pty;
+  BoardThread board(pty.master);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  CartesianAdaptiveController2 ctrl(FingerModel2::thesis());
+  rt::LogWriter log("", ctrl.signals().names(), rt::LogSpace::Tip);
+  io::TipReceiver tips("127.0.0.1:0");
+  rt::RigLoop loop(link, testLoopConfig(), log);
+  loop.setTipSource(&tips);
+  std::atomic<bool> stop{false}, sending{true};
+  std::thread tracker([&] {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(tips.port()));
+    inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
+    io::TipSample s;
+    s.status = io::TipStatus::Valid, s.x = 0.09f, s.y = 0.08f, s.quality_um = 10;
+    std::uint8_t buf[io::kTipDatagramSize];
+    for (std::uint32_t seq = 0; sending.load(); ++seq) {
+      s.seq = seq;
+      s.capture_time_us = static_cast<std::uint64_t>(io::monotonicNs() / 1000);
+      ::sendto(fd, buf, io::encodeTipDatagram(s, buf), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
+      std::this_thread::sleep_for(std::chrono::microseconds(16667));
+    }
+    ::close(fd);
+  });
+  const rt::TipReferenceFn ref = [](double t, TipReference& r) {
+    r.x = Vec2(0.09 + 0.005 * std::sin(t), 0.08);
+    r.dx = Vec2(0.005 * std::cos(t), 0.0);
+    r.ddx = Vec2(-0.005 * std::sin(t), 0.0);
+  };
+  const long n = softgrip::test::heapAllocationsDuring([&] { loop.run(ctrl, ref, seconds, stop); });
+  sending = false;
+  tracker.join();
+  *out = loop.summary();
+  return n;
+}
+
+TEST(RigLoop, FingertipRunAllocationsDoNotGrowWithThePeriodsRun) {
+  rt::RunSummary a, b;
+  const long short_run = runTipAndCountAllocations(0.1, &a);
+  const long long_run = runTipAndCountAllocations(0.4, &b);
+  EXPECT_EQ(a.fault, rt::Fault::None) << a.fault_message;
+  EXPECT_EQ(b.fault, rt::Fault::None) << b.fault_message;
+  EXPECT_GT(b.periods, a.periods + 150);
+  EXPECT_GT(b.tip.accepted, a.tip.accepted + 10);  // the tips did arrive and were read
+  EXPECT_EQ(long_run, short_run) << "the fingertip loop allocates per period";
 }
 
 TEST(RigLoop, WatchdogVentsWithinTimeoutPlusOnePeriod) {
