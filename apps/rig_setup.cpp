@@ -6,6 +6,7 @@
 #include "softgrip/control/cartesian_adaptive_controller.hpp"
 #include "softgrip/control/cartesian_fl_controller.hpp"
 #include "softgrip/model/kinematics.hpp"
+#include "tip_path_csv.hpp"
 #include "softgrip/control/constant_pressure_controller.hpp"
 #include "softgrip/control/controller_factory.hpp"
 
@@ -49,6 +50,7 @@ std::unique_ptr<TipControllerT<2>> makeTipController(const RigConfig& c, const s
 
 std::shared_ptr<TipReferenceGenerator> makeTipReference(const std::string& spec) {
   if (spec == "thesis-6") return thesisTipReference();
+  if (spec.rfind("csv:", 0) == 0) return loadTipPathCsv(spec.substr(4));
   if (spec == "reachable") {
     // 5 mm around the thesis finger's tip at q = (0.9, 1.1) rad, away from its singularity
     const Vec2 centre = tipFromLengths<2>(Vec2(0.9, 1.1), FingerModelT<2>::thesis().length);
@@ -73,7 +75,7 @@ std::shared_ptr<TipReferenceGenerator> makeTipReference(const std::string& spec)
     if (n != 5) throw ConfigError("tip reference " + spec + ": expected ellipse:CX,CY,AX,AY,OMEGA");
     return ellipseTipReference(Vec2(v[0], v[1]), Vec2(v[2], v[3]), Vec2(v[4], v[4]), Vec2(0.0, M_PI / 2));
   }
-  throw ConfigError("tip reference '" + spec + "': expected reachable, thesis-6 or ellipse:CX,CY,AX,AY,OMEGA");
+  throw ConfigError("tip reference '" + spec + "': expected reachable, thesis-6, ellipse:CX,CY,AX,AY,OMEGA or csv:PATH");
 }
 
 std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name,

@@ -179,3 +179,40 @@ TEST(RigConfig, TipReferencesByName) {
   EXPECT_EQ(makeTipController(c, "cartesian-fl")->name(), "cartesian_fl");
   EXPECT_THROW(makeTipController(c, "adaptive"), ConfigError);
 }
+
+namespace {
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+std::string tipPathError(const std::string& text) {
+  try {
+    makeTipReference("csv:" + writeTemp("bad_tip_path.csv", text));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(RigConfig, TipPathFromCsvPassesThroughItsSamples) {
+  // a straight line at constant speed: the natural spline through it is the line itself
+  const std::string path =
+      writeTemp("tip_path.csv", "comment,t,y,x\na,0,0.10,0.05\nb,1,0.12,0.06\nc,2,0.14,0.07\n\n");
+  const auto ref = makeTipReference("csv:" + path);
+  for (double t : {0.0, 0.5, 1.0, 1.7, 2.0}) {
+    const softgrip::TipReference r = ref->at(t);
+    EXPECT_NEAR(r.x[0], 0.05 + 0.01 * t, 1e-12) << t;  // columns found by name, not position
+    EXPECT_NEAR(r.x[1], 0.10 + 0.02 * t, 1e-12) << t;
+    if (t > 0.0 && t < 2.0) EXPECT_NEAR(r.dx[0], 0.01, 1e-12) << t;  // (the ends hold: rate 0)
+  }
+  EXPECT_NE(tipPathError("t,x\n0,1\n1,2\n").find("bad_tip_path.csv:1: no column 'y'"), std::string::npos);
+  EXPECT_NE(tipPathError("t,x,y\n0,1,2\n1,abc,3\n").find("bad_tip_path.csv:3:2: 'abc' is not a finite number (column 'x')"),
+            std::string::npos);
+  EXPECT_NE(tipPathError("t,x,y\n0,1,2\n0,1,3\n").find("bad_tip_path.csv:3:1: t must increase strictly"),
+            std::string::npos);
+  EXPECT_NE(tipPathError("t,x,y\n0,1,2\n1,2\n").find("bad_tip_path.csv:3: 2 fields, expected 3"), std::string::npos);
+  EXPECT_NE(tipPathError("t,x,y\n0,1,2\n").find("at least 2 samples"), std::string::npos);
+  EXPECT_NE(tipPathError("t,x,y\n0,1,nan\n1,2,3\n").find("'nan' is not a finite number (column 'y')"), std::string::npos);
+}
