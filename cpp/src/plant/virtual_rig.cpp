@@ -363,10 +363,10 @@ void VirtualRigT<N>::sampleCamera() {
   const CameraConfig& cam = cfg_.camera;
   const std::size_t cap = camera_queue_.size();
   constexpr double eps = 1e-9;  // [s]: frame times and sample times are both exact quotients
-  while (double(camera_frame_) / cam.rate <= t_ + eps && camera_count_ < cap) {
+  while (double(camera_frame_) / cam.rate <= t_ + eps && camera_count_ < cap) {  // frame j = camera_frame_ is due at j / rate
     TipSample f;
     f.t = t_;
-    f.seq = camera_frame_++;
+    f.seq = ++camera_frame_;  // frames count from 1: seq 0 is the empty sample before any
     const bool lost = (t_ >= cam.dropout_start && t_ < cam.dropout_end) ||
                       (cam.drop_probability > 0.0 && uniform_(camera_rng_) < cam.drop_probability);
     f.valid = !lost;
