@@ -29,6 +29,10 @@ def main(repeats: int = 7) -> None:
     qc = np.array([0.9, 1.1])
     ref = cartesian.ellipse(np.asarray(f.tip(qc)), (0.008, 0.008))
     rows = []
+    camera_only = lambda: softgrip.VirtualRig(f, {"seed": 1, "camera": {"enabled": True}})
+    ms = median_ms(lambda: cartesian.simulate(camera_only(), cartesian.CartesianAdaptiveController(est), ref, 20.0,
+                                              q0=qc), repeats)
+    rows.append(("cartesian_adaptive, camera only (no compliance, no force)", ms))
     for name, make in (("cartesian_adaptive", lambda: cartesian.CartesianAdaptiveController(est)),
                        ("cartesian_fl", lambda: cartesian.CartesianFlController(est))):
         ms = median_ms(lambda: cartesian.simulate(chapter6.chapter6_rig(f, 1), make(), ref, 20.0, q0=qc), repeats)
