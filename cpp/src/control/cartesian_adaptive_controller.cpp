@@ -114,11 +114,12 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   if (m.has_dq) filter_.reset(m.q, &m.dq); else filter_.update(dt, m.q);
   const Vec<N>& dq = m.has_dq ? m.dq : filter_.rate();
 
-  // Task-space errors through the estimated kinematics.
-  const Vec2& x = tips_.update(m, L_hat_);
+  // Task-space errors through the estimated kinematics (one kinematics pass with L_hat
+  // serves the tip estimate, J_hat, its rate and Y_J).
   kin_.length = L_hat_;
   computeKinematics(kin_, kin_data_, m.q);
   computeKinematicsDerivatives(kin_, kin_data_, dq);
+  const Vec2& x = tips_.update(m, kin_data_.tip, L_hat_);
   const Mat2N<N>& J = kin_data_.J_tip;
   e_ = x - r.x;
   de_.noalias() = J * dq;
@@ -157,18 +158,25 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   if (!any_blocked) {
     const double en = e_.norm();
     const double shrink = en > dead_zone_ ? (en - dead_zone_) / en : 0.0;
-    velocityRegressor<N>(m.q, dq, YJ_);
+    // Y_J from this step's kinematics: column j is (dphi_j E t_j + dq_j t'_j) / L_hat_j, t_j the
+    // chord of segment j (the same as velocityRegressor, without another PCC pass).
+    double dphi = 0.0;
+    for (Eigen::Index j = 0; j < dq.size(); ++j) {
+      const Vec2 t = kin_data_.seg_tip.col(j), td = kin_data_.seg_tip_d1.col(j);
+      YJ_.col(j) = (dphi * Vec2(t.y(), -t.x()) + dq[j] * td) / L_hat_[j];
+      dphi += dq[j];
+    }
     const Vec2 ew = (Kp_ + lambda_ * Kv_) * shrink * e_;
     tmp_.noalias() = YJ_.transpose() * ew;
     if (gamma_p_ > 0.0 && tips_.hasCamera()) {  // the composite (prediction) term
-      kinematicRegressorInto<N>(tips_.captureAngles(), YJ_);
-      const Vec2 eps = tips_.cameraTip() - YJ_ * L_hat_;
-      tmp_.noalias() += YJ_.transpose() * Vec2(gamma_p_ * eps);
+      const Mat2N<N>& Yc = tips_.captureRegressor();
+      const Vec2 eps = tips_.cameraTip() - Yc * L_hat_;
+      tmp_.noalias() += Yc.transpose() * Vec2(gamma_p_ * eps);
     }
     L_hat_ += dt * Lk_.cwiseProduct(tmp_);
     L_hat_ = L_hat_.cwiseMax(L_min_).cwiseMin(L_max_);
   }
-  x_kin_ = kin_data_.tip;  // Y_k(q) L_hat with the L_hat of this step
+  x_kin_ = kin_data_.tip;  // Y_k(q) L_hat with the L_hat this step started from
   publishSignals();
   return p;
 }

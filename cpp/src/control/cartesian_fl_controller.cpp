@@ -48,9 +48,9 @@ const Vec<N>& CartesianFlControllerT<N>::step(double dt, const MeasurementT<N>& 
   }
   if (m.has_dq) filter_.reset(m.q, &m.dq); else filter_.update(dt, m.q);
   const Vec<N>& dq = m.has_dq ? m.dq : filter_.rate();
-  const Vec2& x = tips_.update(m, model_.length);
   computeKinematics(model_, data_, m.q);
   computeKinematicsDerivatives(model_, data_, dq);
+  const Vec2& x = tips_.update(m, data_.tip, model_.length);
   e_ = x - r.x;
   de_.noalias() = data_.J_tip * dq;
   de_ -= r.dx;

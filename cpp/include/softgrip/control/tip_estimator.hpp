@@ -26,7 +26,7 @@ class TipEstimatorT {
   /// n segments, angle history of `capacity` periods (>= 2; 256 covers 250 ms at 1 kHz).
   TipEstimatorT(int n, int capacity = 256)
       : t_(Eigen::VectorXd::Zero(capacity)), q_(Eigen::MatrixXd::Zero(n, capacity)),
-        q_cap_(Vec<N>::Zero(n)), interp_(Vec<N>::Zero(n)) {}
+        q_cap_(Vec<N>::Zero(n)), interp_(Vec<N>::Zero(n)), Y_cap_(Mat2N<N>::Zero(2, n)) {}
 
   void reset() {
     count_ = 0;
@@ -37,6 +37,11 @@ class TipEstimatorT {
   /// Record this period's angles, take the measurement's tip sample if it is new and valid,
   /// and return the tip estimate [m] for lengths L_hat.
   const Vec2& update(const MeasurementT<N>& m, const Vec<N>& L_hat) {
+    return update(m, tipFromLengths<N>(m.q, L_hat), L_hat);
+  }
+  /// The same when the caller has the kinematic tip Y_k(q_now) L_hat already (no second
+  /// kinematics pass: Y_k at the capture angles is computed once per camera sample).
+  const Vec2& update(const MeasurementT<N>& m, const Vec2& x_model, const Vec<N>& L_hat) {
     push(m.t, m.q);
     if (m.tip.valid && (!have_camera_ || m.tip.seq != seq_ || m.tip.t != t_cam_)) {
       have_camera_ = true;
@@ -44,9 +49,9 @@ class TipEstimatorT {
       t_cam_ = m.tip.t;
       x_cam_ = m.tip.x;
       anglesAt(t_cam_, q_cap_);
+      kinematicRegressorInto<N>(q_cap_, Y_cap_);
     }
-    const Vec2 x_model = tipFromLengths<N>(m.q, L_hat);
-    x_ = have_camera_ ? Vec2(x_cam_ + x_model - tipFromLengths<N>(q_cap_, L_hat)) : x_model;
+    x_ = have_camera_ ? Vec2(x_cam_ + x_model - Y_cap_ * L_hat) : x_model;
     return x_;
   }
 
@@ -55,6 +60,7 @@ class TipEstimatorT {
   double cameraTime() const { return t_cam_; }  ///< capture time of the sample in use [s]
   const Vec2& cameraTip() const { return x_cam_; }  ///< that sample's tip [m]
   const Vec<N>& captureAngles() const { return q_cap_; }  ///< the angles at its capture [rad]
+  const Mat2N<N>& captureRegressor() const { return Y_cap_; }  ///< Y_k at those angles
 
  private:
   void push(double t, const Vec<N>& q) {
@@ -87,6 +93,7 @@ class TipEstimatorT {
   double t_cam_ = 0.0;
   Vec2 x_cam_ = Vec2::Zero(), x_ = Vec2::Zero();
   Vec<N> q_cap_, interp_;
+  Mat2N<N> Y_cap_;
 };
 
 }  // namespace softgrip
