@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "softgrip/control/controller_factory.hpp"
 #include "softgrip/rt/realtime.hpp"
 
 namespace softgrip::apps {
@@ -220,7 +221,10 @@ RigConfig loadRigConfig(const std::string& path) {
 
   Reader ct = root.sub("controller");
   c.controller.name = ct.string("name", "adaptive", {"adaptive", "adaptive_sliding", "pid", "constant",
-                                                     "cartesian-adaptive", "cartesian-fl"});
+                                                     "cartesian-adaptive", "cartesian_adaptive",
+                                                     "cartesian-fl", "cartesian_fl"});
+  if (findController(c.controller.name) == nullptr)  // the list above must spell the table's names
+    throw ConfigError("controller.name = " + c.controller.name + ": expected one of " + controllerNameList());
   c.controller.estimate_scale = ct.number("estimate_scale", 1.0, 0.05, 20.0);
   {
     Reader a = ct.sub("adaptive");
@@ -298,7 +302,10 @@ RigConfig loadRigConfig(const std::string& path) {
   return c;
 }
 
-bool isTipController(const std::string& name) { return name == "cartesian-adaptive" || name == "cartesian-fl"; }
+bool isTipController(const std::string& name) {
+  const ControllerName* c = findController(name);  // the control layer's one name table
+  return c != nullptr && c->fingertip;
+}
 
 void applyReferenceArg(const std::string& arg, ReferenceConfig& ref) {
   if (arg == "config") return;

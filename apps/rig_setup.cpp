@@ -29,23 +29,17 @@ std::unique_ptr<TipControllerT<2>> makeTipController(const RigConfig& c, const s
                                                      const IdentifiedParams* params) {
   const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
   const FingerModelT<2> est = controllerModel(c, params);
+  CartesianAdaptiveGains ga;
+  ga.p_max = p_max;
+  ga.rate_limit = c.loop.rate_limit_bar_per_s;
+  CartesianFlGains gf;
+  gf.p_max = p_max;
+  gf.rate_limit = c.loop.rate_limit_bar_per_s;
   try {
-    if (name == "cartesian-adaptive") {
-      CartesianAdaptiveGains g;
-      g.p_max = p_max;
-      g.rate_limit = c.loop.rate_limit_bar_per_s;
-      return std::make_unique<CartesianAdaptiveController2>(est, g);
-    }
-    if (name == "cartesian-fl") {
-      CartesianFlGains g;
-      g.p_max = p_max;
-      g.rate_limit = c.loop.rate_limit_bar_per_s;
-      return std::make_unique<CartesianFlController2>(est, g);
-    }
+    return softgrip::makeTipController<2>(name, est, ga, gf);  // the one factory and name table
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("controller: ") + e.what());
+    throw ConfigError(std::string("--controller ") + e.what());
   }
-  throw ConfigError("--controller " + name + ": expected cartesian-adaptive or cartesian-fl");
 }
 
 std::shared_ptr<TipReferenceGenerator> makeTipReference(const std::string& spec) {
@@ -83,8 +77,9 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
   const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
   const FingerModelT<2> est = controllerModel(c, params);
   if (name == "constant") return std::make_unique<ConstantPressureController2>(c.controller.constant_p);
-  if (name != "adaptive" && name != "adaptive_sliding" && name != "pid")
-    throw ConfigError("--controller " + name + ": expected adaptive (adaptive_sliding), pid or constant");
+  const ControllerName* entry = findController(name);
+  if (entry == nullptr || entry->fingertip)
+    throw ConfigError("--controller " + name + ": expected one of " + controllerNameList());
   AdaptiveSlidingGains a;
   try {
     a = adaptiveGainsPreset<2>(c.controller.adaptive_preset, est,
@@ -112,7 +107,7 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
   p.p_max = p_max;
   p.rate_limit = c.loop.rate_limit_bar_per_s;
   try {
-    return softgrip::makeController<2>(name == "adaptive" ? "adaptive_sliding" : name, est, p, a);
+    return softgrip::makeController<2>(name, est, p, a);  // aliases resolve in the one name table
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("controller: ") + e.what());
   }

@@ -1,33 +1,91 @@
-// A controller by name, for configuration files and the rig's command line
-// (`softgrip-rig --controller pid|adaptive_sliding`). Construction allocates; step() does not.
+// Controllers by name, for configuration files and the rig's command line. One table names
+// every controller softgrip builds by name: its canonical name (what name() returns, what logs
+// and Python show), the spelling softgrip-rig's command line has always accepted, and its
+// reference space. Construction allocates; step() does not.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "softgrip/control/adaptive_sliding_controller.hpp"
+#include "softgrip/control/cartesian_adaptive_controller.hpp"
+#include "softgrip/control/cartesian_fl_controller.hpp"
 #include "softgrip/control/pid_controller.hpp"
 
 namespace softgrip {
 
-/// Names makeController accepts.
-inline const char* controllerNames() { return "pid, adaptive_sliding"; }
+struct ControllerName {
+  const char* name;   ///< canonical: the controller's name()
+  const char* alias;  ///< the command-line spelling (the same when there is none)
+  bool fingertip;     ///< follows a TipReference (else bending angles)
+};
 
-/// model: the controller's model (PID uses only its alpha; adaptive-sliding takes its masses,
-/// stiffness and damping as the initial estimate). Gains of the other controller are ignored.
-/// @throw std::invalid_argument for an unknown name (listing the known ones) or bad gains.
+/// The one table of controller names (the constant-pressure controller is the rig's test
+/// helper: softgrip-rig builds it from its config).
+inline constexpr std::array<ControllerName, 5> kControllerNames{{
+    {"pid", "pid", false},
+    {"adaptive_sliding", "adaptive", false},
+    {"constant", "constant", false},
+    {"cartesian_adaptive", "cartesian-adaptive", true},
+    {"cartesian_fl", "cartesian-fl", true},
+}};
+
+/// The entry whose canonical name or alias is `name`, or null.
+inline const ControllerName* findController(const std::string& name) {
+  for (const ControllerName& c : kControllerNames)
+    if (name == c.name || name == c.alias) return &c;
+  return nullptr;
+}
+
+/// "pid, adaptive_sliding (or adaptive), constant, ..." for error messages.
+inline std::string controllerNameList() {
+  std::string out;
+  for (const ControllerName& c : kControllerNames) {
+    out += (out.empty() ? "" : ", ") + std::string(c.name);
+    if (std::string(c.alias) != c.name) out += " (or " + std::string(c.alias) + ")";
+  }
+  return out;
+}
+
+/// Names makeController accepts (kept for callers of the old list).
+inline std::string controllerNames() { return controllerNameList(); }
+
+/// A bending-angle controller by name or alias. model: the controller's model (PID uses only
+/// its alpha; adaptive-sliding takes its masses, stiffness and damping as the initial
+/// estimate). Gains of the other controllers are ignored.
+/// @throw std::invalid_argument for an unknown name or a fingertip controller's (listing the
+/// known ones) or bad gains.
 template <int N>
-std::unique_ptr<ControllerT<N>> makeController(const std::string& name,
-                                               const FingerModelT<N>& model,
+std::unique_ptr<ControllerT<N>> makeController(const std::string& name, const FingerModelT<N>& model,
                                                const PidGains& pid = PidGains(),
-                                               const AdaptiveSlidingGains& adaptive =
-                                                   AdaptiveSlidingGains()) {
-  if (name == "pid") return std::make_unique<PidControllerT<N>>(model.alpha, pid);
-  if (name == "adaptive_sliding")
-    return std::make_unique<AdaptiveSlidingControllerT<N>>(model, adaptive);
-  throw std::invalid_argument("controller '" + name + "': unknown; expected one of " +
-                              std::string(controllerNames()));
+                                               const AdaptiveSlidingGains& adaptive = AdaptiveSlidingGains()) {
+  const ControllerName* c = findController(name);
+  const std::string canonical = c ? c->name : "";
+  if (canonical == "pid") return std::make_unique<PidControllerT<N>>(model.alpha, pid);
+  if (canonical == "adaptive_sliding") return std::make_unique<AdaptiveSlidingControllerT<N>>(model, adaptive);
+  throw std::invalid_argument("controller '" + name + "': " +
+                              (c && c->fingertip ? "a fingertip controller, not a bending-angle one"
+                                                 : "unknown") +
+                              "; expected one of " + controllerNameList());
+}
+
+/// A fingertip controller by name or alias, from its model (lengths, dynamics, alpha are the
+/// initial estimates of the adaptive one; FL's nominal model).
+/// @throw std::invalid_argument for an unknown name or a bending-angle controller's, or bad gains.
+template <int N>
+std::unique_ptr<TipControllerT<N>> makeTipController(const std::string& name, const FingerModelT<N>& model,
+                                                     const CartesianAdaptiveGains& adaptive = CartesianAdaptiveGains(),
+                                                     const CartesianFlGains& fl = CartesianFlGains()) {
+  const ControllerName* c = findController(name);
+  const std::string canonical = c ? c->name : "";
+  if (canonical == "cartesian_adaptive") return std::make_unique<CartesianAdaptiveControllerT<N>>(model, adaptive);
+  if (canonical == "cartesian_fl") return std::make_unique<CartesianFlControllerT<N>>(model, fl);
+  throw std::invalid_argument("controller '" + name + "': " +
+                              (c && !c->fingertip ? "a bending-angle controller, not a fingertip one"
+                                                  : "unknown") +
+                              "; expected one of " + controllerNameList());
 }
 
 }  // namespace softgrip
