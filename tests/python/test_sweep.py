@@ -353,7 +353,9 @@ def test_tune_writes_gains_that_python_and_the_rig_accept(tmp_path):
     a, b = (control.simulate_closed_loop(control.IdealRig(f), x, references.thesis_adaptive_free(), 1.0) for x in (c, direct))
     np.testing.assert_array_equal(a.p_cmd, b.p_cmd)
     apps = find_apps()
-    if apps is None:
+    if apps is None:  # CI installs toml++, so there a missing rig is a failure, not a skip
+        if os.environ.get("CI"):
+            pytest.fail("softgrip-rig not built under CI: the rig half of this test cannot be skipped")
         pytest.skip("softgrip-rig not built (needs toml++): the rig half of this test")
     fragment = (tmp_path / "gains.toml").read_text()
     ok = _rig_offline(apps, tmp_path, fragment)
