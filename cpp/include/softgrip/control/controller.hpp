@@ -52,4 +52,9 @@ using ControllerT = ControllerForT<N, JointReferenceT<N>>;
 template <int N>
 using TipControllerT = ControllerForT<N, TipReference>;
 
+/// Two-finger gripper controller (chapter 7): the measurement stacks both fingers' segments,
+/// q = (finger 1 segment 1, segment 2, finger 2 segment 1, segment 2), likewise p and the
+/// command; m.tip and m.tip2 are the fingers' camera tips in the gripper frame.
+using GripperControllerT = ControllerForT<4, GripperReference>;
+
 }  // namespace softgrip

@@ -64,8 +64,11 @@ struct MeasurementT {
   /// differentiate q themselves through their velocity filter.
   Vec<N> dq;
   bool has_dq = false;
-  /// The latest fingertip sample of the rig's tip source (invalid when it has none).
+  /// The latest fingertip sample of the rig's tip source (invalid when it has none). On a
+  /// two-finger gripper: finger 1's tip, in the gripper frame.
   TipSample tip;
+  /// Finger 2's tip sample on a two-finger gripper, gripper frame (invalid otherwise).
+  TipSample tip2;
 };
 
 /// Joint-space reference: desired bending angles and their first two time derivatives.
@@ -83,6 +86,15 @@ struct TipReference {
   Vec2 x = Vec2::Zero();    ///< [m]
   Vec2 dx = Vec2::Zero();   ///< [m/s]
   Vec2 ddx = Vec2::Zero();  ///< [m/s^2]
+};
+
+/// Two-finger gripper reference (chapter 7), gripper frame: the locked system x_L (where the
+/// held object is: the fingertips' locked coordinate) and the shaped system x_E (tip 1 minus
+/// tip 2: the grasp width and the tilt of the line between the tips), each with its first
+/// two time derivatives. Not convertible to or from the single-finger references.
+struct GripperReference {
+  Vec2 xL = Vec2::Zero(), dxL = Vec2::Zero(), ddxL = Vec2::Zero();  ///< [m], [m/s], [m/s^2]
+  Vec2 xE = Vec2::Zero(), dxE = Vec2::Zero(), ddxE = Vec2::Zero();  ///< [m], [m/s], [m/s^2]
 };
 
 /// How the loop sizes, checks and logs a reference type (one specialisation per type).
@@ -125,6 +137,28 @@ struct ReferenceTraits<TipReference> {
     row.segment(0, 2) = r.x.transpose();
     row.segment(2, 2) = r.dx.transpose();
     row.segment(4, 2) = r.ddx.transpose();
+  }
+};
+
+template <>
+struct ReferenceTraits<GripperReference> {
+  static GripperReference zero(int) { return {}; }
+  static bool finite(const GripperReference& r) {
+    return r.xL.allFinite() && r.dxL.allFinite() && r.ddxL.allFinite() && r.xE.allFinite() &&
+           r.dxE.allFinite() && r.ddxE.allFinite();
+  }
+  static std::vector<std::string> names(int) {
+    return {"xL_ref",  "yL_ref",  "dxL_ref", "dyL_ref", "ddxL_ref", "ddyL_ref",
+            "xE_ref",  "yE_ref",  "dxE_ref", "dyE_ref", "ddxE_ref", "ddyE_ref"};
+  }
+  template <class Row>
+  static void write(const GripperReference& r, Row&& row) {
+    row.segment(0, 2) = r.xL.transpose();
+    row.segment(2, 2) = r.dxL.transpose();
+    row.segment(4, 2) = r.ddxL.transpose();
+    row.segment(6, 2) = r.xE.transpose();
+    row.segment(8, 2) = r.dxE.transpose();
+    row.segment(10, 2) = r.ddxE.transpose();
   }
 };
 
