@@ -161,6 +161,7 @@ void VirtualRigT<N>::reset(const Vec<N>& q0) {
   t_ = 0.0;
   beta_ = beta1_ = 0.0;
   f_tip_.setZero();
+  f_field_.setZero();
   f_cell_ = cell_reading_ = 0.0;
   step_count_ = 0;
   meas_.tip = TipSample{};
@@ -272,50 +273,70 @@ void VirtualRigT<N>::updateDeflection(const Vec2& f_ext) {
 
 template <int N>
 void VirtualRigT<N>::advance() {
+  for (int s = 0; s < substeps_; ++s) subStep(s, nullptr);
+  endPeriod();
+}
+
+template <int N>
+void VirtualRigT<N>::subStep(int s, const TipForceField* field) {
   const double T = cfg_.period();
   const double h = T / substeps_;
   const bool junction_on = cfg_.junction_compliance > 0.0;
-  for (int s = 0; s < substeps_; ++s) {
-    const double ts = t_ + s * h;
-    p_mid_ = p_;
-    updatePressure(h);
-    p_mid_ = 0.5 * (p_mid_ + p_);  // mean chamber pressure over the sub-step (2nd order)
-    const Vec2 f_ext = externalForce(ts);
-    // The deflections of the sub-step's start, held over it. The tip's frame is turned by
-    // b0 + b1; the force's generalised torques use the PCC Jacobian in that frame, which for
-    // segment 1's share is off by the junction angle b1 (an O(b1) approximation: b1 is a few
-    // hundredths of a rad at the chapter-6 loads; docs/virtual_rig.md).
-    if (junction_on) computeKinematics(truth_, data_, x_.q);
-    const Vec2 e1 = junction_on ? junction() : Vec2::Zero();
-    const Mat2 Rt = rotation(beta_ + beta1_);
-    auto force = [&](const Vec2& tip, const Vec2& v) -> Vec2 {
-      const Vec2 tw = deflect(tip, e1), vw = Rt * v;
-      const double fo = obstacle_.force(tw, vw), fc = cell_.force(tw, vw);
-      f_cell_ = fc;
-      f_tip_ = f_ext + fo * obstacle_.normal + fc * cell_.normal;
-      return Rt.transpose() * f_tip_;
-    };
-    if (cfg_.integrator == Method::Rk4) {
-      rk4_.stepWithForce(truth_, data_, x_, p_mid_, force, h);
-    } else {
-      // While in contact the faces' stiffness k n n^T and damping c n n^T (turned into the
-      // PCC frame) enter ROS2's W matrix: the stiff contact then stays stable at 1 ms steps.
-      Mat2 k_tip = Mat2::Zero(), c_tip = Mat2::Zero();
-      if (obstacle_.enabled || cell_.enabled) {
-        computeKinematics(truth_, data_, x_.q);
-        const Vec2 tw = deflect(data_.tip, e1);
-        for (const Face* f : {&obstacle_, &cell_}) {
-          if (!f->enabled || f->depth(tw) <= 0.0) continue;
-          const Vec2 n_pcc = Rt.transpose() * f->normal;
-          const Mat2 nn = n_pcc * n_pcc.transpose();
-          k_tip += f->stiffness * nn;
-          c_tip += f->damping * nn;
-        }
-      }
-      ros2_.stepWithForce(truth_, data_, x_, p_mid_, force, h, k_tip, c_tip);
+  const double ts = t_ + s * h;
+  p_mid_ = p_;
+  updatePressure(h);
+  p_mid_ = 0.5 * (p_mid_ + p_);  // mean chamber pressure over the sub-step (2nd order)
+  const Vec2 f_ext = externalForce(ts);
+  // The deflections of the sub-step's start, held over it. The tip's frame is turned by
+  // b0 + b1; the force's generalised torques use the PCC Jacobian in that frame, which for
+  // segment 1's share is off by the junction angle b1 (an O(b1) approximation: b1 is a few
+  // hundredths of a rad at the chapter-6 loads; docs/virtual_rig.md).
+  if (junction_on) computeKinematics(truth_, data_, x_.q);
+  const Vec2 e1 = junction_on ? junction() : Vec2::Zero();
+  const Mat2 Rt = rotation(beta_ + beta1_);
+  auto force = [&](const Vec2& tip, const Vec2& v) -> Vec2 {
+    const Vec2 tw = deflect(tip, e1), vw = Rt * v;
+    const double fo = obstacle_.force(tw, vw), fc = cell_.force(tw, vw);
+    f_cell_ = fc;
+    f_tip_ = f_ext + fo * obstacle_.normal + fc * cell_.normal;
+    if (field) {  // only then: adding a zero would still be exact, but keep the no-field path as it was
+      f_field_ = field->force(tw, vw);
+      f_tip_ += f_field_;
     }
-    updateDeflection(f_ext);
+    return Rt.transpose() * f_tip_;
+  };
+  if (cfg_.integrator == Method::Rk4) {
+    rk4_.stepWithForce(truth_, data_, x_, p_mid_, force, h);
+  } else {
+    // While in contact the faces' stiffness k n n^T and damping c n n^T (turned into the
+    // PCC frame) enter ROS2's W matrix: the stiff contact then stays stable at 1 ms steps.
+    // So do the field's own stiffness and damping.
+    Mat2 k_tip = Mat2::Zero(), c_tip = Mat2::Zero();
+    if (obstacle_.enabled || cell_.enabled || field) {
+      computeKinematics(truth_, data_, x_.q);
+      const Vec2 tw = deflect(data_.tip, e1);
+      for (const Face* f : {&obstacle_, &cell_}) {
+        if (!f->enabled || f->depth(tw) <= 0.0) continue;
+        const Vec2 n_pcc = Rt.transpose() * f->normal;
+        const Mat2 nn = n_pcc * n_pcc.transpose();
+        k_tip += f->stiffness * nn;
+        c_tip += f->damping * nn;
+      }
+      if (field) {
+        Mat2 kf, cf;
+        field->jacobians(tw, kf, cf);
+        k_tip += Rt.transpose() * kf * Rt;
+        c_tip += Rt.transpose() * cf * Rt;
+      }
+    }
+    ros2_.stepWithForce(truth_, data_, x_, p_mid_, force, h, k_tip, c_tip);
   }
+  // The field's force is held in the deflection balance (not re-evaluated with beta).
+  updateDeflection(field ? Vec2(f_ext + f_field_) : f_ext);
+}
+
+template <int N>
+void VirtualRigT<N>::endPeriod() {
   ++step_count_;
   // k / rate, not k * (1 / rate): no drift from summing periods, and the correctly rounded
   // time, as the rig loop computes it from microsecond stamps (bit-identical runs)
@@ -391,6 +412,12 @@ template <int N>
 Vec2 VirtualRigT<N>::tip() const {
   computeKinematics(truth_, data_, x_.q);
   return deflect(data_.tip, junction());
+}
+
+template <int N>
+Vec2 VirtualRigT<N>::tipVelocity() const {
+  computeKinematics(truth_, data_, x_.q);
+  return rotation(beta_ + beta1_) * (data_.J_tip * x_.dq);
 }
 
 template <int N>

@@ -26,6 +26,20 @@
 
 namespace softgrip {
 
+/// An extra force on the fingertip from outside the rig (the held object of a GripperRig),
+/// evaluated at every integrator stage of a sub-step. Finger base frame, deflected tip.
+class TipForceField {
+ public:
+  /// Force on the tip [N] at tip position w [m] moving at v [m/s].
+  virtual Vec2 force(const Vec2& w, const Vec2& v) const = 0;
+  /// -d force/d w [N/m] and -d force/d v [N s/m] at w, for ROS2's W matrix (zero is always
+  /// correct; the true values keep a stiff contact stable at long steps).
+  virtual void jacobians(const Vec2& w, Mat2& stiffness, Mat2& damping) const = 0;
+
+ protected:
+  ~TipForceField() = default;
+};
+
 template <int N>
 class VirtualRigT {
  public:
@@ -38,7 +52,14 @@ class VirtualRigT {
   /// Valve command [bar] (clamped to [0, p_max] like the valve), held until the next call.
   void setCommand(const Vec<N>& p_cmd);
   /// One sample period: integrator sub-steps and pneumatics, then a new sensor reading.
+  /// Exactly subStep(s) for s = 0 .. substeps() - 1, then endPeriod().
   void advance();
+  /// advance() in pieces, for a plant that couples this finger to other bodies between
+  /// sub-steps (GripperRig): sub-step s (0-based) of the current period, the tip also feeling
+  /// `field` (none: nullptr, bit-identical to advance()'s sub-step).
+  void subStep(int s, const TipForceField* field = nullptr);
+  /// Ends the period after its sub-steps: the clock moves on and the sensors sample.
+  void endPeriod();
 
   /// Latest sensor reading (t [s], flex angle q [rad], pressure p [bar], camera tip sample).
   const MeasurementT<N>& measurement() const { return meas_; }
@@ -57,7 +78,9 @@ class VirtualRigT {
   const Vec<N>& command() const { return p_cmd_; }
   /// Fingertip [m] in the base frame, with the base and junction deflections.
   Vec2 tip() const;
-  /// Total external force on the tip (obstacle + profile) [N], base frame, last sub-step.
+  /// Fingertip velocity [m/s] in the base frame (the deflections held: beta has no rate).
+  Vec2 tipVelocity() const;
+  /// Total external force on the tip (obstacle + profile + field) [N], base frame, last sub-step.
   Vec2 tipForce() const { return f_tip_; }
   /// Base deflection beta_0 [rad] (0 unless base_compliance > 0).
   double baseDeflection() const { return beta_; }
@@ -118,6 +141,7 @@ class VirtualRigT {
   MeasurementT<N> meas_;
   double t_ = 0.0, beta_ = 0.0, beta1_ = 0.0;
   Vec2 f_tip_ = Vec2::Zero();
+  Vec2 f_field_ = Vec2::Zero();  // the TipForceField's share of f_tip_, last stage
   double f_cell_ = 0.0, cell_reading_ = 0.0;
   Face obstacle_, cell_;
   int substeps_ = 1;
