@@ -150,12 +150,19 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
 
 template <int N>
 void VirtualRigT<N>::reset(const Vec<N>& q0) {
+  reset(q0, Vec<N>::Zero(truth_.n()));
+}
+
+template <int N>
+void VirtualRigT<N>::reset(const Vec<N>& q0, const Vec<N>& p0) {
+  if (p0.size() != truth_.n())
+    throw std::invalid_argument("VirtualRig::reset: p0 needs n entries [bar]");
   if (q0.size() != truth_.n() || !q0.allFinite())
     throw std::invalid_argument("VirtualRig::reset: q0 needs n finite entries [rad]");
   x_.q = q0;
   x_.dq.setZero();
-  p_.setZero();
-  p_cmd_.setZero();
+  setCommand(p0);
+  p_ = p_cmd_;
   for (Eigen::Index j = 0; j < flex_state_.rows(); ++j) flex_state_.row(j) = q0.transpose();
   for (Eigen::Index j = 0; j < delay_line_.rows(); ++j) delay_line_.row(j) = q0.transpose();
   t_ = 0.0;

@@ -49,6 +49,9 @@ class VirtualRigT {
   /// Rest at bending angles q0 [rad], t = 0, chamber pressures and commands 0, sensor
   /// filters settled on q0; the noise generator restarts from cfg.seed.
   void reset(const Vec<N>& q0);
+  /// The same, but the chambers start at p0 [bar] (clamped like a command) and the valves
+  /// hold p0: a finger that starts pressurised (a grasp already made, GripperRig).
+  void reset(const Vec<N>& q0, const Vec<N>& p0);
   /// Valve command [bar] (clamped to [0, p_max] like the valve), held until the next call.
   void setCommand(const Vec<N>& p_cmd);
   /// One sample period: integrator sub-steps and pneumatics, then a new sensor reading.

@@ -1,0 +1,222 @@
+#include "softgrip/plant/grasped_object.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace softgrip {
+namespace {
+
+void requireFinite(const std::string& key, double v, bool positive) {
+  if (!(std::isfinite(v) && (positive ? v > 0.0 : v >= 0.0))) {
+    std::ostringstream os;
+    os << "GripperRigConfig: " << key << " = " << v << " must be finite and " << (positive ? "> 0" : ">= 0");
+    throw InvalidRigConfig(os.str());
+  }
+}
+
+// The object's angle turns its x axis from +x towards +y: axis (cos, sin), the angle of a
+// line as atan2(dy, dx). A material point r (from the centre) then moves at omega * perp(r)
+// and a force F at r has the torque cross(r, F).
+Mat2 objectRotation(double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  Mat2 R;
+  R << c, -s, s, c;
+  return R;
+}
+
+Vec2 perp(const Vec2& v) { return Vec2(-v.y(), v.x()); }
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double signOf(double x) { return x < 0.0 ? -1.0 : 1.0; }
+
+}  // namespace
+
+void GraspedObjectConfig::validate() const {
+  requireFinite("object.side", side, true);
+  requireFinite("object.mass", mass, true);
+  requireFinite("object.inertia", inertia, false);
+  if (!gravity.allFinite()) throw InvalidRigConfig("GripperRigConfig: object.gravity must be finite");
+}
+
+void FingertipContactConfig::validate() const {
+  requireFinite("contact.stiffness", stiffness, true);
+  requireFinite("contact.damping", damping, false);
+  requireFinite("contact.friction", friction, false);
+  requireFinite("contact.tangential_stiffness", tangential_stiffness, true);
+  requireFinite("contact.tangential_damping", tangential_damping, false);
+  requireFinite("contact.tip_radius", tip_radius, false);
+}
+
+GraspedObject::GraspedObject(const GraspedObjectConfig& object, const FingertipContactConfig& contact)
+    : obj_(object), con_(contact) {
+  obj_.validate();
+  con_.validate();
+  inertia_ = obj_.inertiaInUse();
+  reset(Vec3::Zero());
+}
+
+int GraspedObject::check(int i) {
+  if (i != 0 && i != 1) throw std::out_of_range("GraspedObject: tip index must be 0 or 1");
+  return i;
+}
+
+void GraspedObject::reset(const Vec3& pose, const Vec3& velocity, double t0) {
+  if (!pose.allFinite() || !velocity.allFinite())
+    throw std::invalid_argument("GraspedObject::reset: pose and velocity must be finite");
+  pose_ = pose;
+  vel_ = velocity;
+  t_ = last_contact_t_ = t0;
+  drop_time_ = -1.0;
+  for (int i = 0; i < 2; ++i) {
+    anchor_[i] = Anchor{};
+    contact_[i] = ContactState{};
+  }
+  slideAnchors();  // anchors of the tips already touching, and the contact states
+}
+
+void GraspedObject::setTip(int i, const Vec2& position, const Vec2& velocity) {
+  tip_[check(i)] = position;
+  tip_vel_[i] = velocity;
+}
+
+// Signed distance of the tip ball to the square: in the object frame the nearest face (inside)
+// or the nearest point of a face or corner (outside); depth = radius - distance.
+GraspedObject::Eval GraspedObject::evaluate(const Vec2& w, const Vec2& v, const Vec3& x, const Vec3& xd,
+                                            const Anchor& a) const {
+  Eval e;
+  const Vec2 c = x.head<2>();
+  const Mat2 R = objectRotation(x[2]);
+  const Vec2 p = R.transpose() * (w - c);
+  const double half = 0.5 * obj_.side;
+  const Vec2 q = p.cwiseAbs() - Vec2::Constant(half);
+  double sdf;
+  Vec2 n_local;
+  if (q.x() > 0.0 || q.y() > 0.0) {
+    const Vec2 g = q.cwiseMax(0.0);
+    sdf = g.norm();
+    n_local = Vec2(signOf(p.x()) * g.x(), signOf(p.y()) * g.y()) / sdf;
+  } else if (q.x() > q.y()) {
+    sdf = q.x();
+    n_local = Vec2(signOf(p.x()), 0.0);
+  } else {
+    sdf = q.y();
+    n_local = Vec2(0.0, signOf(p.y()));
+  }
+  e.depth = con_.tip_radius - sdf;
+  if (!(e.depth > 0.0)) return e;
+  e.touching = true;
+  e.normal = R * n_local;
+  e.tangent = perp(e.normal);
+  e.point = c + R * (p - sdf * n_local);
+  const Vec2 v_point = xd.head<2>() + xd[2] * perp(e.point - c);
+  const Vec2 v_rel = v - v_point;
+  e.fn = std::max(0.0, con_.stiffness * e.depth - con_.damping * e.normal.dot(v_rel));
+  if (a.set) e.stretch = e.tangent.dot(e.point - (c + R * a.local));
+  const double trial = -(con_.tangential_stiffness * e.stretch + con_.tangential_damping * e.tangent.dot(v_rel));
+  const double limit = con_.friction * e.fn;
+  e.clipped = std::abs(trial) > limit;
+  e.ft = e.clipped ? signOf(trial) * limit : trial;
+  return e;
+}
+
+Vec2 GraspedObject::tipForce(int i, const Vec2& w, const Vec2& v) const {
+  return evaluate(w, v, pose_, vel_, anchor_[check(i)]).onTip();
+}
+
+void GraspedObject::tipJacobians(int i, const Vec2& w, Mat2& stiffness, Mat2& damping) const {
+  const Eval e = evaluate(w, tip_vel_[check(i)], pose_, vel_, anchor_[i]);
+  if (!e.touching) {
+    stiffness.setZero();
+    damping.setZero();
+    return;
+  }
+  const Mat2 nn = e.normal * e.normal.transpose(), tt = Mat2::Identity() - nn;
+  stiffness = con_.stiffness * nn + con_.tangential_stiffness * tt;
+  damping = con_.damping * nn + con_.tangential_damping * tt;
+}
+
+Vec3 GraspedObject::acceleration(const Vec3& x, const Vec3& xd) const {
+  Vec2 f = obj_.mass * obj_.gravity;
+  double torque = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    const Eval e = evaluate(tip_[i], tip_vel_[i], x, xd, anchor_[i]);
+    if (!e.touching) continue;
+    const Vec2 on_object = -e.onTip();
+    f += on_object;
+    torque += cross(e.point - x.head<2>(), on_object);
+  }
+  return Vec3(f.x() / obj_.mass, f.y() / obj_.mass, torque / inertia_);
+}
+
+// Velocity Verlet (kick-drift-kick) with the tips and anchors frozen: exact for the constant
+// gravity of free fall, second order and symplectic for the conservative (frictionless,
+// undamped) contact; the velocity-dependent forces use the half-step velocity.
+void GraspedObject::step(double h) {
+  const Vec3 v_half = vel_ + 0.5 * h * acceleration(pose_, vel_);
+  pose_ += h * v_half;
+  vel_ = v_half + 0.5 * h * acceleration(pose_, v_half);
+  t_ += h;
+  slideAnchors();
+  detectDrop();
+}
+
+// The elasto-plastic anchor: a contact that starts anchors at its point; while the spring
+// would pull harder than mu f_n the anchor moves along the face until it pulls exactly
+// mu f_n (the damper's share is clipped in the force, not remembered here).
+void GraspedObject::slideAnchors() {
+  const Mat2 R = objectRotation(pose_[2]);
+  const Vec2 c = pose_.head<2>();
+  for (int i = 0; i < 2; ++i) {
+    Anchor& a = anchor_[i];
+    ContactState& s = contact_[i];
+    Eval e = evaluate(tip_[i], tip_vel_[i], pose_, vel_, a);
+    s.sliding = false;
+    if (!e.touching) {
+      a.set = false;
+      s.in_contact = false;
+      s.normal_force = s.tangential_force = s.depth = 0.0;
+      continue;
+    }
+    if (!a.set) {
+      a.set = true;
+      a.local = R.transpose() * (e.point - c);
+    } else {
+      const double limit = con_.friction * e.fn / con_.tangential_stiffness;  // longest stick stretch [m]
+      if (std::abs(e.stretch) > limit) {
+        const double moved = e.stretch - signOf(e.stretch) * limit;
+        a.local = R.transpose() * (c + R * a.local + moved * e.tangent - c);
+        s.slip_distance += std::abs(moved);
+        s.sliding = true;
+      }
+    }
+    e = evaluate(tip_[i], tip_vel_[i], pose_, vel_, a);
+    s.in_contact = true;
+    s.normal_force = e.fn;
+    s.tangential_force = e.ft;
+    s.point = e.point;
+    s.normal = e.normal;
+    s.depth = e.depth;
+  }
+}
+
+void GraspedObject::detectDrop() {
+  if (dropped()) return;
+  if (contact_[0].in_contact || contact_[1].in_contact) last_contact_t_ = t_;
+  const double below = pose_[1] - 0.5 * (tip_[0].y() + tip_[1].y());  // y points down
+  if (t_ - last_contact_t_ >= kDropNoContact - 1e-12 || below > obj_.side) drop_time_ = t_;
+}
+
+double GraspedObject::energy() const {
+  const Vec2 v = vel_.head<2>();
+  double e = 0.5 * obj_.mass * v.squaredNorm() + 0.5 * inertia_ * vel_[2] * vel_[2] -
+             obj_.mass * obj_.gravity.dot(pose_.head<2>());
+  for (int i = 0; i < 2; ++i) {
+    const Eval c = evaluate(tip_[i], tip_vel_[i], pose_, vel_, anchor_[i]);
+    if (c.touching)
+      e += 0.5 * con_.stiffness * c.depth * c.depth + 0.5 * con_.tangential_stiffness * c.stretch * c.stretch;
+  }
+  return e;
+}
+
+}  // namespace softgrip
