@@ -78,7 +78,7 @@ GripperRigConfig GripperRig::withSubsteps(const FingerModelT<2>& f1, const Finge
                        (f.load_cell.enabled ? f.load_cell.damping : 0.0);
       n = std::max(n, rk4Substeps(*model[i], Vec<2>::Zero().eval(), T, k, d));
     } else {
-      n = std::max(n, ros2Substeps(T, kRos2MaxStepContact));
+      n = std::max(n, ros2Substeps(T, kGripperMaxStep));
     }
   }
   c.finger[0].substeps = c.finger[1].substeps = n;

@@ -24,9 +24,16 @@
 
 namespace softgrip {
 
+/// Longest automatic sub-step [s] with the object: 0.25 ms. On a grasp run the fingers are
+/// 8.4e-4 rad and the object 33 um off the same scheme at 1/16 of the step; at the single
+/// finger's 0.5 ms (kRos2MaxStepContact) they are 2.7e-3 rad and 0.11 mm off, above the
+/// flex noise (docs/virtual_rig.md; the fingertip contact is 10x stiffer than the obstacle).
+constexpr double kGripperMaxStep = 2.5e-4;
+
 struct GripperRigConfig {
   /// Finger 1 (index 0, at +x) and finger 2; their sample rates must be equal, and their
-  /// substeps too when given (0 = automatic: at most 0.5 ms, shorter if the contact needs it).
+  /// substeps too when given (0 = automatic: steps of at most kGripperMaxStep with the object,
+  /// shorter if the object's own step needs it; without the object each rig's own rule).
   std::array<VirtualRigConfig, 2> finger;
   GripperFrame frame;
   bool object_enabled = true;  ///< false: two fingers and no object
