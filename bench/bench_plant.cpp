@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "softgrip/model/simulate_sampled.hpp"
+#include "softgrip/plant/gripper_rig.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
 
 using namespace softgrip;
@@ -83,5 +84,34 @@ int main() {
   }, 5);
   std::printf("simulateOpenLoop RK4 (%d sub-steps/ms): %.0f ns per sample, %.0fx real time\n", sub,
               1e9 * rk / samples, 1e-3 * samples / rk);
+
+  // The two-finger gripper holding the 20 g square (thesis chapter 7's grasp at ~82 mm): the
+  // fingers start settled against a wall where the object's faces are.
+  {
+    const Vec<2> p0(1.0, 1.5);
+    VirtualRigConfig wall;
+    wall.obstacle.enabled = true;
+    wall.obstacle.point = Vec2(0.09, 0.0);
+    wall.obstacle.stiffness = 2000.0;
+    wall.obstacle.damping = 2.0;
+    VirtualRig2 lone(model, wall);
+    lone.reset(Vec<2>::Zero(), p0);
+    for (int k = 0; k < 3000; ++k) lone.advance();
+    const Vec<4> q_grasp = (Vec<4>() << lone.q(), lone.q()).finished();
+    const Vec<4> p_grasp = (Vec<4>() << p0, p0).finished();
+    GripperRig grip(model, model, GripperRigConfig{});
+    bool dropped = false;
+    const double g_s = medianSeconds([&] {
+      grip.reset(q_grasp, Vec3(0.0, lone.tip().y(), 0.0), p_grasp);
+      for (int k = 0; k < samples; ++k) {
+        const double s = 0.2 * std::sin(3e-3 * k);  // lifts and lowers the object, keeping the grip
+        grip.setCommand(p_grasp + Vec<4>(0.3 * s, s, 0.3 * s, s));
+        grip.advance();
+      }
+      dropped = dropped || grip.dropped();
+    }, 5);
+    std::printf("GripperRig::advance (1 ms, 2 fingers + object, %d sub-steps%s): %.0f ns per sample, %.0fx real time\n",
+                grip.substeps(), dropped ? ", OBJECT DROPPED" : "", 1e9 * g_s / samples, 1e-3 * samples / g_s);
+  }
   return 0;
 }
