@@ -178,6 +178,49 @@ TEST(GraspedObject, EnoughFrictionHoldsWithoutSlip) {
   EXPECT_NEAR(o.velocity()[1], 0.0, 1e-9);
 }
 
+// Pinned by two fixed sticking tips at the side faces' centres (no gravity, no damping), the
+// object rocks at omega^2 = k_theta / I with k_theta = 2 (a/2 - d) (f_n + k_t a/2): per tip the
+// turned normal force gives f_n (a/2 - d) theta of restoring torque and the anchor spring,
+// stretched by (a/2 - d) theta at lever a/2, k_t (a/2) (a/2 - d) theta. Plausible bugs: a
+// torque or tangent sign (rocking would grow, or the frequency be off), anchors not moving
+// with the object, the wrong inertia.
+TEST(GraspedObject, PinnedObjectRocksAtTheAnalyticFrequencyAndKeepsItsEnergy) {
+  FingertipContactConfig c;
+  c.damping = c.tangential_damping = 0.0;
+  c.friction = 100.0;  // always sticks
+  GraspedObjectConfig obj;
+  obj.gravity = Vec2::Zero();
+  const double depth = 5e-4, half = 0.5 * obj.side, fn = c.stiffness * depth;
+  GraspedObject o(obj, c);
+  o.setTip(0, Vec2(half - depth, 0.0), Vec2::Zero());
+  o.setTip(1, Vec2(-half + depth, 0.0), Vec2::Zero());
+  o.reset(Vec3::Zero(), Vec3(0.0, 0.0, 0.05));  // anchors at the face centres; a 0.05 rad/s kick
+  const double k_theta = 2.0 * (half - depth) * (fn + c.tangential_stiffness * half);
+  const double omega = std::sqrt(k_theta / obj.inertiaInUse());
+  // the period from the angle's upward zero crossings
+  const double h = 1e-5, e0 = o.energy();
+  double prev = o.pose()[2], first = -1.0, last = -1.0, e_dev = 0.0;
+  int crossings = 0;
+  for (int k = 1; k <= 20000; ++k) {  // 0.2 s, ~14 periods
+    o.step(h);
+    const double th = o.pose()[2];
+    if (prev < 0.0 && th >= 0.0) {
+      const double tc = (k - 1) * h + h * (-prev) / (th - prev);
+      if (first < 0.0) first = tc;
+      last = tc;
+      ++crossings;
+    }
+    prev = th;
+    e_dev = std::max(e_dev, std::abs(o.energy() - e0));
+  }
+  ASSERT_GE(crossings, 10);
+  const double period = (last - first) / (crossings - 1);
+  EXPECT_NEAR(period * omega / (2.0 * M_PI), 1.0, 2e-3);  // small-angle, Verlet (omega h)^2/24 ~ 1e-6
+  EXPECT_LT(e_dev, 1e-4 * e0);
+  EXPECT_NEAR(o.pose()[0], 0.0, 1e-12);  // the two tips' forces cancel: pure rotation
+  EXPECT_EQ(o.contact(0).slip_distance, 0.0);
+}
+
 // The distance to the square against a brute-force minimum over its boundary points.
 TEST(GraspedObject, ContactDepthAndNormalMatchBruteForceDistance) {
   FingertipContactConfig c;

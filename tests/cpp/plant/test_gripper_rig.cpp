@@ -33,10 +33,11 @@ struct Grasp {
   Vec3 pose() const { return Vec3(0.0, tip.y(), 0.0); }
 };
 
-Grasp grasp(const Vec<2>& p0 = Vec<2>(1.0, 1.5)) {
+Grasp grasp(const Vec<2>& p0 = Vec<2>(1.0, 1.5), double side = 0.02) {
   Grasp g;
   g.p0 = p0;
   g.cfg.finger = {quiet(), quiet()};
+  g.cfg.object.side = side;
   VirtualRigConfig wall = quiet();
   wall.obstacle.enabled = true;
   wall.obstacle.point = Vec2(0.5 * g.cfg.frame.base_separation - 0.5 * g.cfg.object.side, 0.0);
@@ -152,6 +153,46 @@ TEST(GripperRig, HeldGraspIsInEachFingersStaticBalance) {
   EXPECT_NEAR(g.objectPose()[0], 0.0, 1e-12);
   EXPECT_NEAR(g.objectPose()[2], 0.0, 1e-9);
   EXPECT_NEAR(g.tip(0).x(), -g.tip(1).x(), 1e-12);
+}
+
+// An immovable (1e9 kg), frictionless object with the fingers pressing its side faces is, for
+// each finger, the lone rig's obstacle wall with the same penalty law: the same trajectory
+// through the moving contact. Plausible bugs: the field's force or velocity not mirrored,
+// the contact's damping or W matrix in the wrong frame, a lag between finger and object.
+TEST(GripperRig, ImmovableFrictionlessObjectIsEachFingersObstacleWall) {
+  Grasp gr = grasp(Vec<2>(1.0, 1.5), 0.06);  // 60 mm: the tip stays on the face (a wall has no corner)
+  gr.cfg.object.mass = 1e9;
+  gr.cfg.object.gravity = Vec2::Zero();
+  gr.cfg.contact.friction = 0.0;
+  gr.cfg.contact.tangential_stiffness = 1e-12;  // > 0 by validation; W then equals the wall's
+  gr.cfg.contact.tangential_damping = 0.0;
+  GripperRig g(FingerModel2::thesis(), FingerModel2::thesis(), gr.cfg);
+  VirtualRigConfig wall = quiet();
+  wall.obstacle.enabled = true;
+  wall.obstacle.point = Vec2(0.5 * gr.cfg.frame.base_separation - 0.5 * gr.cfg.object.side, 0.0);
+  wall.obstacle.stiffness = gr.cfg.contact.stiffness;
+  wall.obstacle.damping = gr.cfg.contact.damping;
+  wall.substeps = g.substeps();
+  VirtualRig2 lone(FingerModel2::thesis(), wall);
+  g.reset(gr.q0(), gr.pose(), gr.p());
+  lone.reset(gr.q, gr.p0);
+  double worst = 0.0;
+  int touching = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const double s = std::sin(5.0 * k * 1e-3);
+    const Vec<2> p(gr.p0[0] + 0.6 * s, gr.p0[1] + 1.0 * s);  // slides along the face, leaves it
+    g.setCommand((Vec<4>() << p, p).finished());
+    lone.setCommand(p);
+    g.advance();
+    lone.advance();
+    worst = std::max(worst, (g.q().head<2>() - lone.q()).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (g.q().tail<2>() - lone.q()).cwiseAbs().maxCoeff());
+    touching += g.contact(0).in_contact ? 1 : 0;
+  }
+  std::printf("immovable object vs wall: %.3g rad, in contact %d of 1000 samples\n", worst, touching);
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(touching, 100);
+  EXPECT_LT(touching, 1000);
 }
 
 // Too little friction: the object slips out and then falls at g. Plausible bugs: the object
