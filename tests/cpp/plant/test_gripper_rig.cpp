@@ -259,6 +259,22 @@ TEST(GripperRig, StaggeredSchemeIsWithinItsDocumentedErrorOfA16xFinerRun) {
   EXPECT_LT(d_q, 1e-3);     // measured 8.4e-4 rad (2.7e-3 rad at 2 sub-steps/ms)
 }
 
+// reset(q0): the object at rest midway between the tips, turned to the line between them
+// (finger 1's tip minus finger 2's), both contacts anchored where they touch.
+TEST(GripperRig, ResetCentresTheObjectOnTheLineBetweenTheTips) {
+  GripperRig g(FingerModel2::thesis(), FingerModel2::thesis(), GripperRigConfig{});
+  g.reset(Vec<4>(1.0, 0.6, 0.9, 0.9));
+  const Vec2 t1 = g.tip(0), t2 = g.tip(1), d = t1 - t2;
+  EXPECT_NEAR((g.objectPose().head<2>() - 0.5 * (t1 + t2)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(g.objectPose()[2], std::atan2(d.y(), d.x()), 1e-15);
+  EXPECT_NE(d.y(), 0.0);  // a tilted line: the angle is really tested
+  EXPECT_EQ(g.objectVelocity(), Vec3::Zero());
+  EXPECT_EQ(g.time(), 0.0);
+  EXPECT_EQ(g.provides(), unsigned(kSignalAngles | kSignalPressures));  // no cameras: no tip
+  EXPECT_FALSE(g.measurement().tip.valid);
+  EXPECT_FALSE(g.measurement().tip2.valid);
+}
+
 TEST(GripperRig, BadConfigIsRefusedNamingTheKey) {
   auto message = [](const GripperRigConfig& c) -> std::string {
     try {
