@@ -65,6 +65,7 @@ void GraspedObject::reset(const Vec3& pose, const Vec3& velocity, double t0) {
   if (!pose.allFinite() || !velocity.allFinite())
     throw std::invalid_argument("GraspedObject::reset: pose and velocity must be finite");
   pose_ = pose;
+  R_ = objectRotation(pose_[2]);
   vel_ = velocity;
   t_ = last_contact_t_ = t0;
   drop_time_ = -1.0;
@@ -82,11 +83,10 @@ void GraspedObject::setTip(int i, const Vec2& position, const Vec2& velocity) {
 
 // Signed distance of the tip ball to the square: in the object frame the nearest face (inside)
 // or the nearest point of a face or corner (outside); depth = radius - distance.
-GraspedObject::Eval GraspedObject::evaluate(const Vec2& w, const Vec2& v, const Vec3& x, const Vec3& xd,
-                                            const Anchor& a) const {
+GraspedObject::Eval GraspedObject::evaluate(const Vec2& w, const Vec2& v, const Vec3& x, const Mat2& R,
+                                            const Vec3& xd, const Anchor& a) const {
   Eval e;
   const Vec2 c = x.head<2>();
-  const Mat2 R = objectRotation(x[2]);
   const Vec2 p = R.transpose() * (w - c);
   const double half = 0.5 * obj_.side;
   const Vec2 q = p.cwiseAbs() - Vec2::Constant(half);
@@ -121,11 +121,11 @@ GraspedObject::Eval GraspedObject::evaluate(const Vec2& w, const Vec2& v, const 
 }
 
 Vec2 GraspedObject::tipForce(int i, const Vec2& w, const Vec2& v) const {
-  return evaluate(w, v, pose_, vel_, anchor_[check(i)]).onTip();
+  return evaluate(w, v, pose_, R_, vel_, anchor_[check(i)]).onTip();
 }
 
 void GraspedObject::tipJacobians(int i, const Vec2& w, Mat2& stiffness, Mat2& damping) const {
-  const Eval e = evaluate(w, tip_vel_[check(i)], pose_, vel_, anchor_[i]);
+  const Eval e = evaluate(w, tip_vel_[check(i)], pose_, R_, vel_, anchor_[i]);
   if (!e.touching) {
     stiffness.setZero();
     damping.setZero();
@@ -139,8 +139,9 @@ void GraspedObject::tipJacobians(int i, const Vec2& w, Mat2& stiffness, Mat2& da
 Vec3 GraspedObject::acceleration(const Vec3& x, const Vec3& xd) const {
   Vec2 f = obj_.mass * obj_.gravity;
   double torque = 0.0;
+  const Mat2 R = objectRotation(x[2]);
   for (int i = 0; i < 2; ++i) {
-    const Eval e = evaluate(tip_[i], tip_vel_[i], x, xd, anchor_[i]);
+    const Eval e = evaluate(tip_[i], tip_vel_[i], x, R, xd, anchor_[i]);
     if (!e.touching) continue;
     const Vec2 on_object = -e.onTip();
     f += on_object;
@@ -155,6 +156,7 @@ Vec3 GraspedObject::acceleration(const Vec3& x, const Vec3& xd) const {
 void GraspedObject::step(double h) {
   const Vec3 v_half = vel_ + 0.5 * h * acceleration(pose_, vel_);
   pose_ += h * v_half;
+  R_ = objectRotation(pose_[2]);
   vel_ = v_half + 0.5 * h * acceleration(pose_, v_half);
   t_ += h;
   slideAnchors();
@@ -165,12 +167,12 @@ void GraspedObject::step(double h) {
 // would pull harder than mu f_n the anchor moves along the face until it pulls exactly
 // mu f_n (the damper's share is clipped in the force, not remembered here).
 void GraspedObject::slideAnchors() {
-  const Mat2 R = objectRotation(pose_[2]);
+  const Mat2& R = R_;
   const Vec2 c = pose_.head<2>();
   for (int i = 0; i < 2; ++i) {
     Anchor& a = anchor_[i];
     ContactState& s = contact_[i];
-    Eval e = evaluate(tip_[i], tip_vel_[i], pose_, vel_, a);
+    Eval e = evaluate(tip_[i], tip_vel_[i], pose_, R_, vel_, a);
     s.sliding = false;
     if (!e.touching) {
       a.set = false;
@@ -190,7 +192,7 @@ void GraspedObject::slideAnchors() {
         s.sliding = true;
       }
     }
-    e = evaluate(tip_[i], tip_vel_[i], pose_, vel_, a);
+    e = evaluate(tip_[i], tip_vel_[i], pose_, R_, vel_, a);
     s.in_contact = true;
     s.normal_force = e.fn;
     s.tangential_force = e.ft;
@@ -212,7 +214,7 @@ double GraspedObject::energy() const {
   double e = 0.5 * obj_.mass * v.squaredNorm() + 0.5 * inertia_ * vel_[2] * vel_[2] -
              obj_.mass * obj_.gravity.dot(pose_.head<2>());
   for (int i = 0; i < 2; ++i) {
-    const Eval c = evaluate(tip_[i], tip_vel_[i], pose_, vel_, anchor_[i]);
+    const Eval c = evaluate(tip_[i], tip_vel_[i], pose_, R_, vel_, anchor_[i]);
     if (c.touching)
       e += 0.5 * con_.stiffness * c.depth * c.depth + 0.5 * con_.tangential_stiffness * c.stretch * c.stretch;
   }

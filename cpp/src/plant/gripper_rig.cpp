@@ -135,8 +135,11 @@ void GripperRig::setCommand(const Vec<4>& p) {
 }
 
 void GripperRig::handTipsToObject() {
-  for (int i = 0; i < 2; ++i)
-    object_.setTip(i, tip(i), GripperFrame::vectorToGripper(i, rigs_[i].tipVelocity()));
+  for (int i = 0; i < 2; ++i) {
+    Vec2 w, v;
+    rigs_[i].tipState(w, v);
+    object_.setTip(i, cfg_.frame.pointToGripper(i, w), GripperFrame::vectorToGripper(i, v));
+  }
 }
 
 void GripperRig::advance() {

@@ -428,6 +428,13 @@ Vec2 VirtualRigT<N>::tipVelocity() const {
 }
 
 template <int N>
+void VirtualRigT<N>::tipState(Vec2& position, Vec2& velocity) const {
+  computeKinematics(truth_, data_, x_.q);
+  position = deflect(data_.tip, junction());
+  velocity = rotation(beta_ + beta1_) * (data_.J_tip * x_.dq);
+}
+
+template <int N>
 void VirtualRigT<N>::overrideFlex(int i, double value) {
   if (i < 0 || i >= truth_.n()) throw std::out_of_range("VirtualRig::overrideFlex: bad channel");
   flex_override_[i] = value;

@@ -126,7 +126,8 @@ class GraspedObject {
     Vec2 onTip() const { return fn * normal + ft * tangent; }
   };
   static int check(int i);
-  Eval evaluate(const Vec2& w, const Vec2& v, const Vec3& x, const Vec3& xd, const Anchor& a) const;
+  /// R: the rotation of x's angle (computed once per pose).
+  Eval evaluate(const Vec2& w, const Vec2& v, const Vec3& x, const Mat2& R, const Vec3& xd, const Anchor& a) const;
   /// Force and torque on the object (about its centre) from both tips, and gravity.
   Vec3 acceleration(const Vec3& x, const Vec3& xd) const;
   void slideAnchors();
@@ -136,6 +137,7 @@ class GraspedObject {
   FingertipContactConfig con_;
   double inertia_ = 0.0;
   Vec3 pose_ = Vec3::Zero(), vel_ = Vec3::Zero();
+  Mat2 R_ = Mat2::Identity();  // rotation of pose_'s angle
   std::array<Vec2, 2> tip_{Vec2::Zero(), Vec2::Zero()}, tip_vel_{Vec2::Zero(), Vec2::Zero()};
   std::array<Anchor, 2> anchor_;
   std::array<ContactState, 2> contact_;

@@ -83,6 +83,8 @@ class VirtualRigT {
   Vec2 tip() const;
   /// Fingertip velocity [m/s] in the base frame (the deflections held: beta has no rate).
   Vec2 tipVelocity() const;
+  /// tip() and tipVelocity() from one kinematics evaluation.
+  void tipState(Vec2& position, Vec2& velocity) const;
   /// Total external force on the tip (obstacle + profile + field) [N], base frame, last sub-step.
   Vec2 tipForce() const { return f_tip_; }
   /// Base deflection beta_0 [rad] (0 unless base_compliance > 0).
