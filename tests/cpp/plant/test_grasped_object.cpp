@@ -156,8 +156,9 @@ TEST(GraspedObject, TooLittleFrictionSlidesAndDropsAtThePredictedTime) {
     }
   }
   ASSERT_TRUE(o.dropped());
-  // 2 ms: the neglected stick transient (the anchor spring's mu f_n / k_t = 37 um of
-  // stretch before the slide) and the tip's depth at the corner (49 um), at ~0.3 m/s.
+  // 2 ms: the prediction neglects the stick transient (the object first falls at g until the
+  // anchor springs stretch to mu f_n / k_t = 37 um) and the tip's 49 um depth at the corner;
+  // measured 1.2 ms early.
   EXPECT_NEAR(o.dropTime(), t1 + t2, 2e-3);
   EXPECT_GT(o.contact(0).slip_distance, 0.5 * a - 2e-4);
 }

@@ -259,6 +259,34 @@ TEST(GripperRig, StaggeredSchemeIsWithinItsDocumentedErrorOfA16xFinerRun) {
   EXPECT_LT(d_q, 1e-3);     // measured 8.4e-4 rad (2.7e-3 rad at 2 sub-steps/ms)
 }
 
+// The fine reference itself against a second integrator: RK4 fingers (automatic sub-steps
+// with the contact's stiffness: 24 per ms) on the same grasp run. Plausible bugs: the
+// reference converging to a wrong answer (a coupling error that does not shrink with h), the
+// RK4 path ignoring the field.
+TEST(GripperRig, Rk4FingersAgreeWithTheFineRos2Reference) {
+  Grasp rk = grasp();
+  Grasp fine = rk;
+  rk.cfg.finger[0].integrator = rk.cfg.finger[1].integrator = Method::Rk4;
+  fine.cfg.finger[0].substeps = fine.cfg.finger[1].substeps = 64;
+  GripperRig a(FingerModel2::thesis(), FingerModel2::thesis(), rk.cfg);
+  GripperRig b(FingerModel2::thesis(), FingerModel2::thesis(), fine.cfg);
+  a.reset(rk.q0(), rk.pose(), rk.p());
+  b.reset(rk.q0(), rk.pose(), rk.p());
+  double d_pose = 0.0, d_q = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    a.setCommand(sineCommand(rk, k));
+    b.setCommand(sineCommand(rk, k));
+    a.advance();
+    b.advance();
+    d_pose = std::max(d_pose, (a.objectPose() - b.objectPose()).head<2>().norm());
+    d_q = std::max(d_q, (a.q() - b.q()).cwiseAbs().maxCoeff());
+  }
+  std::printf("RK4 fingers (%d sub-steps) vs ROS2 at 64: object %.3g m, finger angles %.3g rad\n", a.substeps(), d_pose, d_q);
+  EXPECT_GE(a.substeps(), 16);
+  EXPECT_LT(d_pose, 2e-6);  // measured 4.8e-7 m
+  EXPECT_LT(d_q, 3e-5);     // measured 9.7e-6 rad: 1 % of the default's error
+}
+
 // reset(q0): the object at rest midway between the tips, turned to the line between them
 // (finger 1's tip minus finger 2's), both contacts anchored where they touch.
 TEST(GripperRig, ResetCentresTheObjectOnTheLineBetweenTheTips) {
