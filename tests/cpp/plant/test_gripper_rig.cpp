@@ -7,6 +7,8 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/Eigenvalues>
+
 #include "../heap_allocations.hpp"
 #include "softgrip/plant/gripper_rig.hpp"
 
@@ -193,6 +195,97 @@ TEST(GripperRig, ImmovableFrictionlessObjectIsEachFingersObstacleWall) {
   EXPECT_LT(worst, 1e-12);
   EXPECT_GT(touching, 100);
   EXPECT_LT(touching, 1000);
+}
+
+// The held grasp is a saddle of the potential energy, written here from the laws alone:
+// fingers 1/2 q^T K q + gravity - alpha p . q (constant pressure torques), the contact springs
+// 1/2 k_n d^2 and 1/2 k_t s^2 with the anchors pinned on the side faces where the equilibrium's
+// tangential forces put them, and the object's weight. Its gradient vanishes at the simulated
+// equilibrium, and its Hessian has exactly one negative eigenvalue whose mode is the object's
+// tilt with the fingers moving antisymmetrically: the open-loop tilt instability the plant
+// shows (docs/virtual_rig.md) follows from the energy, not from the integrator. Plausible bugs:
+// an equilibrium that is not one (a force missing from the simulation), a tilt instability
+// that is only a coding error (then the Hessian would be positive definite).
+TEST(GripperRig, HeldGraspIsASaddleOfThePotentialAlongTheTilt) {
+  const Grasp gr = grasp();
+  GripperRig g(FingerModel2::thesis(), FingerModel2::thesis(), gr.cfg);
+  g.reset(gr.q0(), gr.pose(), gr.p());
+  g.setCommand(gr.p());
+  for (int k = 0; k < 3000; ++k) g.advance();
+  ASSERT_FALSE(g.dropped());
+  const FingerModel2 m = FingerModel2::thesis();
+  const GripperRigConfig& c = g.config();
+  const double half = 0.5 * c.object.side, kn = c.contact.stiffness, kt = c.contact.tangential_stiffness;
+  auto rot = [](double a) { return (Mat2() << std::cos(a), -std::sin(a), std::sin(a), std::cos(a)).finished(); };
+  const Vec3 pose = g.objectPose();
+  double anchor_y[2];  // on face x = +-a/2 (object frame), from f_t = -k_t s, s = n_x (p_y - anchor_y)
+  for (int i = 0; i < 2; ++i) {
+    const ContactState st = g.contact(i);
+    const Vec2 b = rot(pose[2]).transpose() * (st.point - pose.head<2>());
+    const double nx = i == 0 ? 1.0 : -1.0;
+    anchor_y[i] = b.y() + st.tangential_force / kt / nx;
+  }
+  using X = Eigen::Matrix<double, 7, 1>;  // q (4), object x, y, angle
+  FingerData2 data(m);
+  auto potential = [&](const X& x) {
+    double v = -c.object.mass * c.object.gravity.dot(x.segment<2>(4));
+    const Mat2 R = rot(x[6]);
+    for (int i = 0; i < 2; ++i) {
+      const Vec<2> q = x.segment<2>(2 * i);
+      const Energy e = energy(m, data, q, Vec<2>::Zero().eval());
+      v += e.gravity + e.elastic - m.alpha.dot(gr.p0.cwiseProduct(q));
+      computeKinematics(m, data, q);
+      const Vec2 pl = R.transpose() * (c.frame.pointToGripper(i, data.tip) - x.segment<2>(4));
+      const double nx = i == 0 ? 1.0 : -1.0, d = half - nx * pl.x(), s = nx * (pl.y() - anchor_y[i]);
+      v += (d > 0.0 ? 0.5 * kn * d * d : 0.0) + 0.5 * kt * s * s;
+    }
+    return v;
+  };
+  X x0;
+  x0 << g.q(), pose;
+  const double e = 1e-5;
+  X grad;
+  Eigen::Matrix<double, 7, 7> H;
+  for (int a = 0; a < 7; ++a) {
+    X u = X::Zero();
+    u[a] = e;
+    grad[a] = (potential(x0 + u) - potential(x0 - u)) / (2.0 * e);
+    for (int b = 0; b < 7; ++b) {
+      X w = X::Zero();
+      w[b] = e;
+      H(a, b) = (potential(x0 + u + w) - potential(x0 + u - w) - potential(x0 - u + w) + potential(x0 - u - w)) / (4.0 * e * e);
+    }
+  }
+  EXPECT_LT(grad.norm(), 1e-8);  // measured 2.6e-10: the plant rests where the energy is flat
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> es(0.5 * (H + H.transpose()));
+  const auto& ev = es.eigenvalues();
+  std::printf("potential Hessian eigenvalues: %.3g %.3g %.3g ...\n", ev[0], ev[1], ev[2]);
+  EXPECT_LT(ev[0], 0.0);  // measured -2.9e-3
+  EXPECT_GT(ev[1], 0.0);  // only one unstable direction
+  const X mode = es.eigenvectors().col(0);
+  EXPECT_GT(std::abs(mode[6]), 0.9);                 // mostly the object's angle
+  EXPECT_NEAR(mode[0] + mode[2], 0.0, 1e-3);         // fingers antisymmetric
+  EXPECT_NEAR(mode[1] + mode[3], 0.0, 1e-3);
+  EXPECT_GT(std::abs(mode[0]), 0.02);
+}
+
+// The saddle seen in the dynamics: 0.01 bar more on finger 2's segment 1 tilts the object and
+// rolls it out of the grasp (docs/virtual_rig.md: ~0.4 s).
+TEST(GripperRig, AsymmetricOpenLoopGraspTiltsAndDrops) {
+  const Grasp gr = grasp();
+  GripperRig g(FingerModel2::thesis(), FingerModel2::thesis(), gr.cfg);
+  g.reset(gr.q0(), gr.pose(), gr.p());
+  Vec<4> p = gr.p();
+  p[2] += 0.01;
+  g.setCommand(p);
+  double max_tilt = 0.0;
+  for (int k = 0; k < 1000 && !g.dropped(); ++k) {
+    g.advance();
+    max_tilt = std::max(max_tilt, std::abs(g.objectPose()[2]));
+  }
+  EXPECT_TRUE(g.dropped());
+  EXPECT_LT(g.dropTime(), 0.6);
+  EXPECT_GT(max_tilt, 0.3);
 }
 
 // Too little friction: the object slips out and then falls at g. Plausible bugs: the object
