@@ -304,7 +304,7 @@ RigConfig loadRigConfig(const std::string& path) {
 
 bool isTipController(const std::string& name) {
   const ControllerName* c = findController(name);  // the control layer's one name table
-  return c != nullptr && c->fingertip;
+  return c != nullptr && c->fingertip();
 }
 
 void applyReferenceArg(const std::string& arg, ReferenceConfig& ref) {

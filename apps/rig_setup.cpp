@@ -78,7 +78,10 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
   const FingerModelT<2> est = controllerModel(c, params);
   if (name == "constant") return std::make_unique<ConstantPressureController2>(c.controller.constant_p);
   const ControllerName* entry = findController(name);
-  if (entry == nullptr || entry->fingertip)
+  if (entry != nullptr && entry->space == ReferenceSpace::Gripper)
+    throw ConfigError("--controller " + name + ": " + toString(entry->space) +
+                      "; softgrip-rig drives one finger");
+  if (entry == nullptr || entry->fingertip())
     throw ConfigError("--controller " + name + ": expected one of " + controllerNameList());
   AdaptiveSlidingGains a;
   try {

@@ -10,3 +10,8 @@ add_test(NAME TypedReferences.TipReferenceDoesNotCompileIntoAJointController
           "-DFLAGS=-std=c++17 -I${PROJECT_SOURCE_DIR}/cpp/include -I$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>, -I>"
           -DSNIPPET=${CMAKE_CURRENT_SOURCE_DIR}/typed_reference_snippet.cpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/typed_reference_check.cmake)
+
+# The two-finger gripper controller (chapter 7): its own executable, so that it builds alone.
+softgrip_gtest(test_shaped_locked
+  SOURCES test_shaped_locked.cpp ${SOFTGRIP_TEST_HEAP_ALLOCATIONS}
+  DEPS softgrip_control softgrip_plant softgrip_model)

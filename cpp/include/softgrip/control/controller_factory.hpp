@@ -1,7 +1,8 @@
 // Controllers by name, for configuration files and the rig's command line. One table names
 // every controller softgrip builds by name: its canonical name (what name() returns, what logs
 // and Python show), the spelling softgrip-rig's command line has always accepted, and its
-// reference space. Construction allocates; step() does not.
+// reference space: bending angles, the fingertip, or the two-finger gripper (chapter 7).
+// Construction allocates; step() does not.
 #pragma once
 
 #include <array>
@@ -13,23 +14,42 @@
 #include "softgrip/control/cartesian_adaptive_controller.hpp"
 #include "softgrip/control/cartesian_fl_controller.hpp"
 #include "softgrip/control/pid_controller.hpp"
+#include "softgrip/control/shaped_locked_controller.hpp"
 
 namespace softgrip {
 
+/// What a controller's reference is, and so which factory builds it.
+enum class ReferenceSpace {
+  Joint,      ///< JointReferenceT, one finger: makeController
+  Fingertip,  ///< TipReference, one finger: makeTipController
+  Gripper,    ///< GripperReference, two fingers: makeGripperController
+};
+
+inline const char* toString(ReferenceSpace s) {
+  switch (s) {
+    case ReferenceSpace::Joint: return "a bending-angle controller";
+    case ReferenceSpace::Fingertip: return "a fingertip controller";
+    case ReferenceSpace::Gripper: return "a two-finger gripper controller";
+  }
+  return "unknown";
+}
+
 struct ControllerName {
-  const char* name;   ///< canonical: the controller's name()
-  const char* alias;  ///< the command-line spelling (the same when there is none)
-  bool fingertip;     ///< follows a TipReference (else bending angles)
+  const char* name;      ///< canonical: the controller's name()
+  const char* alias;     ///< the command-line spelling (the same when there is none)
+  ReferenceSpace space;  ///< the reference it follows
+  bool fingertip() const { return space == ReferenceSpace::Fingertip; }
 };
 
 /// The one table of controller names (the constant-pressure controller is the rig's test
 /// helper: softgrip-rig builds it from its config).
-inline constexpr std::array<ControllerName, 5> kControllerNames{{
-    {"pid", "pid", false},
-    {"adaptive_sliding", "adaptive", false},
-    {"constant", "constant", false},
-    {"cartesian_adaptive", "cartesian-adaptive", true},
-    {"cartesian_fl", "cartesian-fl", true},
+inline constexpr std::array<ControllerName, 6> kControllerNames{{
+    {"pid", "pid", ReferenceSpace::Joint},
+    {"adaptive_sliding", "adaptive", ReferenceSpace::Joint},
+    {"constant", "constant", ReferenceSpace::Joint},
+    {"cartesian_adaptive", "cartesian-adaptive", ReferenceSpace::Fingertip},
+    {"cartesian_fl", "cartesian-fl", ReferenceSpace::Fingertip},
+    {"shaped-locked", "shaped-locked", ReferenceSpace::Gripper},
 }};
 
 /// The entry whose canonical name or alias is `name`, or null.
@@ -66,8 +86,8 @@ std::unique_ptr<ControllerT<N>> makeController(const std::string& name, const Fi
   if (canonical == "pid") return std::make_unique<PidControllerT<N>>(model.alpha, pid);
   if (canonical == "adaptive_sliding") return std::make_unique<AdaptiveSlidingControllerT<N>>(model, adaptive);
   throw std::invalid_argument("controller '" + name + "': " +
-                              (c && c->fingertip ? "a fingertip controller, not a bending-angle one"
-                                                 : "unknown") +
+                              (c ? std::string(toString(c->space)) + ", not a bending-angle one"
+                                 : std::string("unknown")) +
                               "; expected one of " + controllerNameList());
 }
 
@@ -83,8 +103,24 @@ std::unique_ptr<TipControllerT<N>> makeTipController(const std::string& name, co
   if (canonical == "cartesian_adaptive") return std::make_unique<CartesianAdaptiveControllerT<N>>(model, adaptive);
   if (canonical == "cartesian_fl") return std::make_unique<CartesianFlControllerT<N>>(model, fl);
   throw std::invalid_argument("controller '" + name + "': " +
-                              (c && !c->fingertip ? "a bending-angle controller, not a fingertip one"
-                                                  : "unknown") +
+                              (c ? std::string(toString(c->space)) + ", not a fingertip one"
+                                 : std::string("unknown")) +
+                              "; expected one of " + controllerNameList());
+}
+
+/// A two-finger gripper controller by name or alias: estimate1, estimate2 are the models of
+/// finger 1 (at +x, mirrored) and finger 2 (initial estimates), frame the gripper's geometry.
+/// @throw std::invalid_argument for an unknown name or another space's, or bad gains.
+inline std::unique_ptr<GripperControllerT> makeGripperController(
+    const std::string& name, const FingerModelT<2>& estimate1, const FingerModelT<2>& estimate2,
+    const GripperFrame& frame, const ShapedLockedGains& gains = ShapedLockedGains()) {
+  const ControllerName* c = findController(name);
+  const std::string canonical = c ? c->name : "";
+  if (canonical == "shaped-locked")
+    return std::make_unique<ShapedLockedController>(estimate1, estimate2, frame, gains);
+  throw std::invalid_argument("controller '" + name + "': " +
+                              (c ? std::string(toString(c->space)) + ", not a gripper one"
+                                 : std::string("unknown")) +
                               "; expected one of " + controllerNameList());
 }
 

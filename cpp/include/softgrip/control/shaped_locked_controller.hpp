@@ -1,0 +1,129 @@
+// The shaped-and-locked gripper controller (thesis chapter 7, eqs. 6-24, 6-25, 6-30, 6-31 for
+// the locked system, 6-35 to 6-37 for the shaped one, the gripping spring of eq. 6-63; after
+// Lee and Li 2007 and Monfaredi, Rezaei and Talebi 2016). Two two-segment fingers; the locked
+// system X_L (the tips' midpoint: where the held object is) and the shaped system X_E
+// (tip 1 minus tip 2: grasp width and tilt) follow a GripperReference. Blind: it reads both
+// fingers' angles (and, optionally, the camera tips m.tip, m.tip2), never the object.
+// Derivation, the Lyapunov function and every deviation from the printed equations:
+// docs/control.md, "In-hand manipulation (chapter 7)". In short, with hats dropped:
+//
+//   x_i    tip i, gripper frame (kinematics with L_hat, or the camera tip carried to now)
+//   e_L = X_L - X_Ld,  de_L = (J1 dq1 + J2 dq2)/2 - dX_Ld,  s_L = de_L + lambda_1 e_L
+//   e_E = X_E - X_Ed,  de_E =  J1 dq1 - J2 dq2    - dX_Ed,  s_E = de_E + lambda_2 e_E
+//   v_ir   tip reference rates S0^-1 [dX_Ld - lambda_1 e_L; dX_Ed - lambda_2 e_E] (accelerations alike)
+//   dq_r,i = J_i^+ v_ir,  ddq_r,i = J_i^+ (a_ir - dJ_i dq_r,i),  W_i = J_i^+T Y_d,i
+//   T_L = Y_Lr theta_L - kv de_L - kp e_L - F_L                                   (6-24)
+//   T_E = Y_Er theta_E - kd s_E - k e_E - F_E - K_s X_E                    (6-35, 6-63)
+//   F_i = S0^T [T_L; T_E] (F1 = T_L/2 + T_E, F2 = T_L/2 - T_E),  tau_i = J_i^T F_i,
+//   p = clip(tau ./ alpha, 0, p_max)
+//   theta_L' = -G_Ld Y_Lr^T s_L,  theta_E' = -G_Ed Y_Er^T s_E                     (6-30, 6-36)
+//   F_L' = P_L^-1 s_L,  F_E' = P_E^-1 Pi s_E  (Pi: across the grasp axis when K_s > 0)  (6-31, 6-37)
+//   L'   = G_Lk [(kp + lambda_1 kv) Y_Lk^T e_L + k Y_Ek^T e_E]    (6-25; camera tips only)
+#pragma once
+
+#include <array>
+#include <limits>
+
+#include "softgrip/control/controller.hpp"
+#include "softgrip/control/gripper_regressors.hpp"
+#include "softgrip/control/pressure_allocation.hpp"
+#include "softgrip/control/tip_estimator.hpp"
+#include "softgrip/control/velocity_filter.hpp"
+#include "softgrip/model/gripper_frame.hpp"
+#include "softgrip/model/regressor.hpp"
+
+namespace softgrip {
+
+/// Gains and settings, SI task space (gripper frame). The defaults are scaled to the thesis
+/// finger and a 1 kHz loop (docs/control.md); shapedLockedThesisGains() is Tables 6.1, 6.2.
+struct ShapedLockedGains {
+  // Locked system (Table 6.1).
+  double kp_L = 4.0;       ///< k_p^L [N/m]
+  double kv_L = 0.6;       ///< k_v^L [N s/m]
+  double lambda_1 = 3.0;   ///< [1/s]: s_L = de_L + lambda_1 e_L
+  double Gamma_Lk = 1.0;   ///< length adaptation [m/s per (N/m * m * m/s)]: L' = Gamma_Lk Y^T (...)
+  double Gamma_Ld = 0.01;  ///< dynamic adaptation of theta_L [unit^2/(N m)]
+  double P_L = 1.0;        ///< force estimate: F_L' = s_L / P_L [m/N]
+  // Shaped system (Table 6.2).
+  double k_E = 1.0;        ///< k [N/m]
+  double kd_E = 0.15;      ///< k_d [N s/m]
+  double lambda_2 = 3.0;   ///< [1/s]: s_E = de_E + lambda_2 e_E
+  double Gamma_Ed = 0.01;  ///< dynamic adaptation of theta_E
+  double P_E = 1.0;        ///< force estimate: F_E' = Pi s_E / P_E [m/N]
+  // Gripping (eq. 6-63) and sensing.
+  double gripping_stiffness = 0.0;  ///< K_s [N/m] (grippingSpringStiffness; 0: no spring)
+  bool use_camera_tips = false;     ///< read m.tip, m.tip2; without them the lengths are not adapted
+  // Projection and numerics.
+  double force_limit = 1.0;          ///< |F_L,j|, |F_E,j| <= force_limit [N] (anti-windup)
+  double length_min_factor = 0.5, length_max_factor = 2.0;  ///< L_hat in [min, max] L_hat(0)
+  double theta_min_factor = 0.1, theta_max_factor = 5.0;    ///< theta_hat in [min, max] theta(0)
+  double singularity_damping = 0.005;  ///< mu [m] of the damped inverse J^+
+  double velocity_cutoff_hz = 20.0;    ///< the angle-rate filter (no velocity sensor)
+  double p_max = 2.0;                  ///< [bar]
+  double rate_limit = std::numeric_limits<double>::infinity();  ///< [bar/s], as the rig's
+};
+
+/// Tables 6.1 and 6.2 read in SI: locked kp 200 N/m, kv 3 N s/m, Gamma_Lk 0.0325,
+/// Gamma_Ld 0.4, P_L 1 m/N, lambda_1 20 1/s; shaped k 100 N/m, kd 5 N s/m, Gamma_Ed 0.4,
+/// P_E 1 m/N, lambda_2 20 1/s.
+ShapedLockedGains shapedLockedThesisGains();
+
+class ShapedLockedController final : public GripperControllerT {
+ public:
+  using Vec4 = Eigen::Vector4d;
+  using Vec12 = Eigen::Matrix<double, 12, 1>;
+
+  /// estimate1, estimate2: the controller's models of finger 1 (at +x, mirrored) and finger 2;
+  /// their lengths are L_hat(0) (and the dynamic regressor's fixed lengths), masses, K, D are
+  /// theta_L(0) = theta_E(0), alpha the pressure gains.
+  /// @throw std::invalid_argument on a gain of the wrong sign, InvalidParameter on a model.
+  ShapedLockedController(const FingerModelT<2>& estimate1, const FingerModelT<2>& estimate2,
+                         const GripperFrame& frame, const ShapedLockedGains& gains = ShapedLockedGains());
+
+  void reset(const MeasurementT<4>& m) override;
+  const Vec<4>& step(double dt, const MeasurementT<4>& m, const GripperReference& r) override;
+  ControllerFault fault() const override { return fault_; }
+  std::string name() const override { return "shaped-locked"; }
+  const SignalSet& signals() const override { return signals_; }
+  int n() const override { return 4; }
+  unsigned reads() const override { return kSignalAngles | (use_camera_ ? kSignalTip : 0u); }
+
+  const Vec4& lengthHat() const { return L_hat_; }
+  const Vec12& thetaLockedHat() const { return theta_L_; }
+  const Vec12& thetaShapedHat() const { return theta_E_; }
+  const Vec2& forceLockedHat() const { return F_L_; }
+  const Vec2& forceShapedHat() const { return F_E_; }
+  const Vec2& lockedError() const { return e_L_; }
+  const Vec2& shapedError() const { return e_E_; }
+  const Vec2& tip(int i) const { return x_[std::size_t(i)]; }  ///< tip i, gripper frame [m]
+  const ShapedLockedGains& gains() const { return g_; }
+
+ private:
+  void fingerKinematics(int i, const MeasurementT<4>& m, const Vec4& dq);
+  void adapt(double dt, const Vec4& dq);
+  void publishSignals();
+
+  ShapedLockedGains g_;
+  GripperFrame frame_;
+  bool use_camera_;
+  std::array<FingerModelT<2>, 2> model_, kin_;  // dynamics (fixed lengths) and kinematics (L_hat)
+  std::array<FingerDataT<2>, 2> data_, kin_data_;
+  std::array<TipEstimatorT<2>, 2> tips_;
+  std::array<MeasurementT<2>, 2> sub_;  // each finger's part of the measurement, finger frame
+  std::array<Vec2, 2> x_, v_, F_;
+  std::array<Mat2, 2> J_, dJ_, Jpinv_;  // gripper frame; Jpinv_ = J^+ (damped)
+  std::array<Mat26, 2> W_;
+  std::array<Vec2, 2> dqr_, ddqr_, sq_;
+  Vec4 L0_, L_hat_, L_min_, L_max_, tau_;
+  Vec12 theta0_, theta_L_, theta_E_, theta_min_, theta_max_;
+  Vec2 e_L_ = Vec2::Zero(), de_L_ = Vec2::Zero(), s_L_ = Vec2::Zero();
+  Vec2 e_E_ = Vec2::Zero(), de_E_ = Vec2::Zero(), s_E_ = Vec2::Zero();
+  Vec2 F_L_ = Vec2::Zero(), F_E_ = Vec2::Zero(), T_L_ = Vec2::Zero(), T_E_ = Vec2::Zero();
+  Vec2 grasp_axis_ = Vec2::UnitX(), spring_ = Vec2::Zero();
+  PressureAllocationT<4> alloc_;
+  VelocityFilterT<4> filter_;
+  ControllerFault fault_ = ControllerFault::Ok;
+  SignalSet signals_;
+};
+
+}  // namespace softgrip

@@ -1,0 +1,292 @@
+#include "softgrip/control/shaped_locked_controller.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "softgrip/control/input_check.hpp"
+
+namespace softgrip {
+
+namespace {
+
+const char* const kSegmentTags[4] = {"f1s1", "f1s2", "f2s1", "f2s2"};
+
+std::vector<std::string> shapedLockedSignalNames() {
+  std::vector<std::string> names;
+  for (const char* s : {"x_tip1", "y_tip1", "x_tip2", "y_tip2", "eL_x", "eL_y", "eE_x", "eE_y",
+                        "sL_x", "sL_y", "sE_x", "sE_y", "FL_hat_x", "FL_hat_y", "FE_hat_x",
+                        "FE_hat_y", "grip_force_x", "grip_force_y", "grip_force"})
+    names.push_back(s);
+  for (const char* t : kSegmentTags) names.push_back(std::string("length_hat_") + t);
+  for (const char* sys : {"L", "E"})
+    for (const char* par : {"mass", "stiffness", "damping"})
+      for (const char* t : kSegmentTags) names.push_back(par + std::string("_") + sys + "_hat_" + t);
+  for (const char* t : kSegmentTags) names.push_back(std::string("tau_") + t);
+  names.push_back("tip_from_camera");
+  return names;
+}
+
+void requireFinite(double v, bool ok, const char* what, const char* need) {
+  if (!ok || !std::isfinite(v))
+    throw std::invalid_argument(std::string("shaped-locked ") + what + " = " + std::to_string(v) +
+                                ", expected " + need);
+}
+
+// theta of one finger in the stacked order the regressors use: [masses, K, D].
+Eigen::Matrix<double, 6, 1> fingerTheta(const FingerModelT<2>& m) { return dynamicParameters(m); }
+
+Vec<4> stackedAlpha(const FingerModelT<2>& a, const FingerModelT<2>& b) {
+  Vec<4> alpha;
+  alpha << a.alpha, b.alpha;
+  return alpha;
+}
+
+// J^+ = J^T (J J^T + mu^2 I)^-1 for a 2 x 2 J (the damped inverse of the Cartesian controller).
+Mat2 dampedInverse(const Mat2& J, double mu) {
+  return J.transpose() * (J * J.transpose() + mu * mu * Mat2::Identity()).inverse();
+}
+
+}  // namespace
+
+ShapedLockedGains shapedLockedThesisGains() {
+  ShapedLockedGains g;
+  g.kp_L = 200.0;
+  g.kv_L = 3.0;
+  g.Gamma_Lk = 0.0325;
+  g.Gamma_Ld = 0.4;
+  g.P_L = 1.0;
+  g.lambda_1 = 20.0;
+  g.k_E = 100.0;
+  g.kd_E = 5.0;
+  g.Gamma_Ed = 0.4;
+  g.P_E = 1.0;
+  g.lambda_2 = 20.0;
+  return g;
+}
+
+ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
+                                               const FingerModelT<2>& estimate2,
+                                               const GripperFrame& frame, const ShapedLockedGains& g)
+    : g_(g), frame_(frame), use_camera_(g.use_camera_tips), model_{estimate1, estimate2},
+      kin_{estimate1, estimate2}, data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)},
+      kin_data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)}, tips_{TipEstimatorT<2>(2), TipEstimatorT<2>(2)},
+      alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
+      filter_(4, g.velocity_cutoff_hz), signals_(shapedLockedSignalNames()) {
+  model_[0].validate();
+  model_[1].validate();
+  requireFinite(frame.base_separation, frame.base_separation > 0.0, "base_separation", "> 0 m");
+  for (auto [v, what] : {std::pair{g.kp_L, "kp_L"}, {g.kv_L, "kv_L"}, {g.k_E, "k_E"}, {g.kd_E, "kd_E"},
+                         {g.Gamma_Lk, "Gamma_Lk"}, {g.Gamma_Ld, "Gamma_Ld"}, {g.Gamma_Ed, "Gamma_Ed"},
+                         {g.gripping_stiffness, "gripping_stiffness"}})
+    requireFinite(v, v >= 0.0, what, "a finite value >= 0");
+  for (auto [v, what] : {std::pair{g.lambda_1, "lambda_1"}, {g.lambda_2, "lambda_2"}, {g.P_L, "P_L"},
+                         {g.P_E, "P_E"}, {g.force_limit, "force_limit"},
+                         {g.singularity_damping, "singularity_damping"}})
+    requireFinite(v, v > 0.0, what, "a finite value > 0");
+  if (!(g.length_min_factor > 0.0 && g.length_min_factor <= 1.0 && g.length_max_factor >= 1.0))
+    throw std::invalid_argument("shaped-locked length bounds: need 0 < length_min_factor <= 1 <= length_max_factor");
+  if (!(g.theta_min_factor > 0.0 && g.theta_min_factor <= 1.0 && g.theta_max_factor >= 1.0))
+    throw std::invalid_argument("shaped-locked theta bounds: need 0 < theta_min_factor <= 1 <= theta_max_factor");
+  L0_ << estimate1.length, estimate2.length;
+  L_min_ = g.length_min_factor * L0_;
+  L_max_ = g.length_max_factor * L0_;
+  theta0_ << fingerTheta(estimate1), fingerTheta(estimate2);
+  // Physical box: masses > 0 (a zero mass would drop gravity compensation), K, D > 0 too.
+  theta_min_ = g.theta_min_factor * theta0_;
+  theta_max_ = g.theta_max_factor * theta0_;
+  for (int i = 0; i < 2; ++i) {
+    sub_[std::size_t(i)].q = Vec<2>::Zero();
+    sub_[std::size_t(i)].p = Vec<2>::Zero();
+    sub_[std::size_t(i)].dq = Vec<2>::Zero();
+  }
+  MeasurementT<4> zero;
+  zero.q = zero.p = zero.dq = Vec<4>::Zero();
+  reset(zero);
+}
+
+void ShapedLockedController::reset(const MeasurementT<4>& m) {
+  filter_.reset(m.q, m.has_dq ? &m.dq : nullptr);
+  for (auto& t : tips_) t.reset();
+  L_hat_ = L0_;
+  theta_L_ = theta_E_ = theta0_;
+  F_L_.setZero();
+  F_E_.setZero();
+  e_L_.setZero(); de_L_.setZero(); s_L_.setZero();
+  e_E_.setZero(); de_E_.setZero(); s_E_.setZero();
+  T_L_.setZero(); T_E_.setZero(); spring_.setZero();
+  tau_.setZero();
+  for (std::size_t i = 0; i < 2; ++i) {
+    x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = Vec2::Zero();
+    kin_[i].length = L_hat_.segment<2>(2 * Eigen::Index(i));
+  }
+  alloc_.zero();
+  fault_ = ControllerFault::Ok;
+  signals_.clear();
+}
+
+// Finger i's tip, rate, Jacobian and its rate in the gripper frame, with L_hat; the camera tip
+// (finger frame after pointToFinger) carried to now when the gains say to read it.
+void ShapedLockedController::fingerKinematics(int i, const MeasurementT<4>& m, const Vec4& dq) {
+  const std::size_t k = std::size_t(i);
+  const Vec2 qi = m.q.segment<2>(2 * i), dqi = dq.segment<2>(2 * i);
+  kin_[k].length = L_hat_.segment<2>(2 * i);
+  computeKinematics(kin_[k], kin_data_[k], qi);
+  computeKinematicsDerivatives(kin_[k], kin_data_[k], dqi);
+  Vec2 local = kin_data_[k].tip;
+  if (use_camera_) {
+    MeasurementT<2>& s = sub_[k];
+    const TipSample& cam = i == 0 ? m.tip : m.tip2;
+    s.t = m.t;
+    s.q = qi;
+    s.tip = cam;
+    if (cam.valid) s.tip.x = frame_.pointToFinger(i, cam.x);
+    local = tips_[k].update(s, kin_data_[k].tip, kin_[k].length);
+  }
+  x_[k] = frame_.pointToGripper(i, local);
+  J_[k] = mirrorRows(i, kin_data_[k].J_tip);
+  dJ_[k] = mirrorRows(i, kin_data_[k].dJ_tip);
+  v_[k] = J_[k] * dqi;
+  Jpinv_[k] = dampedInverse(J_[k], g_.singularity_damping);
+}
+
+const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, const GripperReference& r) {
+  fault_ = checkControllerInputs(dt, m, r);
+  if (fault_ == ControllerFault::Ok && m.tip2.valid && !(std::isfinite(m.tip2.t) && m.tip2.x.allFinite()))
+    fault_ = ControllerFault::NonFiniteMeasurement;
+  if (fault_ != ControllerFault::Ok) {
+    tau_.setZero();
+    return alloc_.zero();
+  }
+  // The observer: the thesis's hatted rates are J_hat times the filtered angle rates.
+  if (m.has_dq) filter_.reset(m.q, &m.dq); else filter_.update(dt, m.q);
+  const Vec4 dq = m.has_dq ? Vec4(m.dq) : Vec4(filter_.rate());
+  fingerKinematics(0, m, dq);
+  fingerKinematics(1, m, dq);
+
+  // Errors and sliding variables on the midpoint and the difference (S0, eq. 6-4).
+  e_L_ = 0.5 * (x_[0] + x_[1]) - r.xL;
+  e_E_ = (x_[0] - x_[1]) - r.xE;
+  de_L_ = 0.5 * (v_[0] + v_[1]) - r.dxL;
+  de_E_ = (v_[0] - v_[1]) - r.dxE;
+  s_L_ = de_L_ + g_.lambda_1 * e_L_;
+  s_E_ = de_E_ + g_.lambda_2 * e_E_;
+  const Vec2 vLr = r.dxL - g_.lambda_1 * e_L_, aLr = r.ddxL - g_.lambda_1 * de_L_;
+  const Vec2 vEr = r.dxE - g_.lambda_2 * e_E_, aEr = r.ddxE - g_.lambda_2 * de_E_;
+
+  // Each finger's joint reference and its tip-force regressor W_i = J_i^+T Y_d,i.
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = std::size_t(i);
+    const double half = i == 0 ? 0.5 : -0.5;  // S0^-1: v_1r = v_Lr + v_Er/2, v_2r = v_Lr - v_Er/2
+    const Vec2 vr = vLr + half * vEr, ar = aLr + half * aEr;
+    dqr_[k] = Jpinv_[k] * vr;
+    ddqr_[k] = Jpinv_[k] * (ar - dJ_[k] * dqr_[k]);
+    const Vec2 qi = m.q.segment<2>(2 * i), dqi = dq.segment<2>(2 * i);
+    sq_[k] = dqi - dqr_[k];
+    const RegressorMat<2>& Y = dynamicRegressor(model_[k], data_[k], qi, dqi, dqr_[k], ddqr_[k]);
+    W_[k].noalias() = Jpinv_[k].transpose() * Y;
+  }
+
+  // Locked (6-24) and shaped (6-35) forces; the gripping spring (6-63) is the shaped force
+  // -K_s X_E; tip forces by S0^T, joint torques by J^T.
+  const Vec2 XE = x_[0] - x_[1];
+  spring_ = -g_.gripping_stiffness * XE;
+  T_L_.noalias() = W_[0] * theta_L_.head<6>() + W_[1] * theta_L_.tail<6>();
+  T_L_ -= g_.kv_L * de_L_ + g_.kp_L * e_L_ + F_L_;
+  T_E_.noalias() = 0.5 * (W_[0] * theta_E_.head<6>() - W_[1] * theta_E_.tail<6>());
+  T_E_ -= g_.kd_E * s_E_ + g_.k_E * e_E_ + F_E_;
+  T_E_ += spring_;
+  F_[0] = 0.5 * T_L_ + T_E_;
+  F_[1] = 0.5 * T_L_ - T_E_;
+  tau_.head<2>().noalias() = J_[0].transpose() * F_[0];
+  tau_.tail<2>().noalias() = J_[1].transpose() * F_[1];
+  const Vec<4>& p = alloc_.allocate(tau_, dt);
+  adapt(dt, dq);
+  publishSignals();
+  return p;
+}
+
+// Adaptation laws (6-25, 6-30, 6-31, 6-36, 6-37) with projection and anti-windup.
+void ShapedLockedController::adapt(double dt, const Vec4& dq) {
+  // A segment clipped in the direction its joint sliding variable asks for teaches nothing
+  // (its applied torque is not the commanded one): its rows of the dynamic laws are held,
+  // and the force estimates and lengths (which every segment feeds) are held while any is.
+  bool any_blocked = false;
+  Vec4 mask;
+  for (Eigen::Index j = 0; j < 4; ++j) {
+    const double s = sq_[std::size_t(j / 2)][j % 2];
+    const bool blocked = alloc_.blocks(j, -s);
+    mask[j] = blocked ? 0.0 : 1.0;
+    any_blocked = any_blocked || blocked;
+  }
+  // Y_Lr^T s_L = [Y_1^T J_1^+ s_L; Y_2^T J_2^+ s_L] and Y_Er^T s_E = [Y_1^T J_1^+ s_E/2;
+  // -Y_2^T J_2^+ s_E/2]: the joint-space form, so that the mask acts per segment.
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = std::size_t(i);
+    const RegressorMat<2>& Y = data_[k].Y;  // this step's, from step()
+    const Vec2 m = mask.segment<2>(2 * i);
+    const Vec2 sigL = (Jpinv_[k] * s_L_).cwiseProduct(m);
+    const Vec2 sigE = ((i == 0 ? 0.5 : -0.5) * (Jpinv_[k] * s_E_)).cwiseProduct(m);
+    theta_L_.segment<6>(6 * i).noalias() -= (dt * g_.Gamma_Ld) * (Y.transpose() * sigL);
+    theta_E_.segment<6>(6 * i).noalias() -= (dt * g_.Gamma_Ed) * (Y.transpose() * sigE);
+  }
+  theta_L_ = theta_L_.cwiseMax(theta_min_).cwiseMin(theta_max_);
+  theta_E_ = theta_E_.cwiseMax(theta_min_).cwiseMin(theta_max_);
+  if (any_blocked) return;
+
+  // Force estimates. With the spring on, F_E must not act along the grasp axis: there it
+  // would integrate the squeeze away (e_E -> 0 along the axis is the tips at the object's
+  // faces with the spring cancelled: no normal force). Pi removes that component.
+  F_L_ += (dt / g_.P_L) * s_L_;
+  Vec2 sE = s_E_;
+  if (g_.gripping_stiffness > 0.0) {
+    const Vec2 XE = x_[0] - x_[1];
+    if (XE.norm() > 1e-9) grasp_axis_ = XE.normalized();
+    sE -= grasp_axis_ * grasp_axis_.dot(sE);
+    F_E_ -= grasp_axis_ * grasp_axis_.dot(F_E_);  // keep it across the axis as the axis turns
+  }
+  F_E_ += (dt / g_.P_E) * sE;
+  F_L_ = F_L_.cwiseMax(-g_.force_limit).cwiseMin(g_.force_limit);
+  F_E_ = F_E_.cwiseMax(-g_.force_limit).cwiseMin(g_.force_limit);
+
+  // Lengths (6-25) from the camera's tips only: with the kinematics alone the errors are
+  // measured through L_hat itself and carry no information about the true lengths.
+  if (!use_camera_ || g_.Gamma_Lk <= 0.0 || !tips_[0].hasCamera() || !tips_[1].hasCamera()) return;
+  // The adaptation must see position errors only (the rates are estimated through L_hat;
+  // docs/control.md): the weights are the ones the Lyapunov function's cancellation needs.
+  Mat24 YLk, YEk;
+  Vec4 q4;
+  q4 << sub_[0].q, sub_[1].q;
+  lockedShapedVelocityRegressors(q4, dq, YLk, YEk);
+  const Vec4 grad = YLk.transpose() * ((g_.kp_L + g_.lambda_1 * g_.kv_L) * e_L_) +
+                    YEk.transpose() * (g_.k_E * e_E_);
+  L_hat_ += (dt * g_.Gamma_Lk) * grad;
+  L_hat_ = L_hat_.cwiseMax(L_min_).cwiseMin(L_max_);
+}
+
+void ShapedLockedController::publishSignals() {
+  int k = 0;
+  signals_.set(k, x_[0]); k += 2;
+  signals_.set(k, x_[1]); k += 2;
+  signals_.set(k, e_L_); k += 2;
+  signals_.set(k, e_E_); k += 2;
+  signals_.set(k, s_L_); k += 2;
+  signals_.set(k, s_E_); k += 2;
+  signals_.set(k, F_L_); k += 2;
+  signals_.set(k, F_E_); k += 2;
+  signals_.set(k, spring_); k += 2;  // eq. 6-63's f_1 = K_s (x2 - x1) = -K_s X_E, on tip 1
+  signals_[k++] = spring_.norm();
+  signals_.set(k, L_hat_); k += 4;
+  // [masses, K, D] per system, each over the four segments (finger 1 then finger 2).
+  for (const Vec12* th : {&theta_L_, &theta_E_})
+    for (int par = 0; par < 3; ++par)
+      for (int f = 0; f < 2; ++f) {
+        signals_.set(k, th->segment<2>(6 * f + 2 * par));
+        k += 2;
+      }
+  signals_.set(k, tau_); k += 4;
+  signals_[k] = use_camera_ && tips_[0].hasCamera() && tips_[1].hasCamera() ? 1.0 : 0.0;
+}
+
+}  // namespace softgrip

@@ -1,0 +1,504 @@
+// The shaped-and-locked gripper controller (chapter 7): passive decomposition, regressors,
+// gripping spring, closed loop on two ideal fingers, faults, allocation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "softgrip/control/controller_factory.hpp"
+#include "softgrip/control/gripping_spring.hpp"
+#include "softgrip/control/passive_decomposition.hpp"
+#include "softgrip/control/shaped_locked_controller.hpp"
+#include "test_helpers.hpp"
+
+namespace softgrip {
+namespace {
+
+using test::heapAllocationsDuring;
+using Vec4 = Eigen::Vector4d;
+
+Mat2 randomSpd(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Mat2 A;
+  A << n(rng), n(rng), n(rng), n(rng);
+  return A * A.transpose() + 0.1 * Mat2::Identity();
+}
+
+Vec2 randomVec(std::mt19937& rng, double scale = 1.0) {
+  std::normal_distribution<double> n(0.0, scale);
+  return Vec2(n(rng), n(rng));
+}
+
+// ---------------------------------------------------------------- passive decomposition
+
+TEST(PassiveDecomposition, SInverseIsTheInverse) {
+  std::mt19937 rng(1);
+  for (int k = 0; k < 200; ++k) {
+    const PassiveDecomposition d(randomSpd(rng), randomSpd(rng));
+    EXPECT_LT((d.S() * d.Sinv() - Mat4::Identity()).norm(), 1e-10) << "sample " << k;
+    EXPECT_LT((d.Sinv() * d.S() - Mat4::Identity()).norm(), 1e-10) << "sample " << k;
+  }
+}
+
+TEST(PassiveDecomposition, KineticEnergyIsLockedPlusShaped) {
+  std::mt19937 rng(2);
+  for (int k = 0; k < 200; ++k) {
+    const Mat2 M1 = randomSpd(rng), M2 = randomSpd(rng);
+    const PassiveDecomposition d(M1, M2);
+    const Vec2 v1 = randomVec(rng), v2 = randomVec(rng);
+    const double tips = 0.5 * v1.dot(M1 * v1) + 0.5 * v2.dot(M2 * v2);
+    const Vec2 vL = d.lockedVelocity(v1, v2), vE = d.shapedVelocity(v1, v2);
+    // M_E from its definition, (M1^-1 + M2^-1)^-1, not from the class's product form.
+    const Mat2 ME = (M1.inverse() + M2.inverse()).inverse();
+    const double split = 0.5 * vL.dot((M1 + M2) * vL) + 0.5 * vE.dot(ME * vE);
+    EXPECT_NEAR(split, tips, 1e-10 * (1.0 + tips)) << "sample " << k;
+    EXPECT_LT((d.ME - ME).norm(), 1e-10 * (1.0 + ME.norm()));
+    // The same as a matrix identity: S^-T diag(M1, M2) S^-1 = diag(M_L, M_E).
+    Mat4 Mt = Mat4::Zero();
+    Mt.topLeftCorner<2, 2>() = M1;
+    Mt.bottomRightCorner<2, 2>() = M2;
+    EXPECT_LT((d.Sinv().transpose() * Mt * d.Sinv() - d.decomposedInertia()).norm(), 1e-9 * (1.0 + Mt.norm()));
+  }
+}
+
+TEST(PassiveDecomposition, EqualInertiasGiveTheThesisS) {
+  std::mt19937 rng(3);
+  const Mat2 M = randomSpd(rng);
+  const PassiveDecomposition d(M, M);
+  Mat4 eq64;  // eq. 6-4 as printed
+  eq64 << 0.5, 0, 0.5, 0, 0, 0.5, 0, 0.5, 1, 0, -1, 0, 0, 1, 0, -1;
+  EXPECT_LT((d.S() - eq64).norm(), 1e-12);
+  EXPECT_LT((midpointDifferenceS() - eq64).norm(), 0.0 + 1e-15);
+}
+
+TEST(PassiveDecomposition, ForcesArePowerConjugate) {
+  std::mt19937 rng(4);
+  for (int k = 0; k < 200; ++k) {
+    const PassiveDecomposition d(randomSpd(rng), randomSpd(rng));
+    const Vec2 v1 = randomVec(rng), v2 = randomVec(rng), TL = randomVec(rng), TE = randomVec(rng);
+    Vec2 F1, F2, TL2, TE2;
+    d.tipForces(TL, TE, F1, F2);
+    const double tip_power = F1.dot(v1) + F2.dot(v2);
+    const double split_power = TL.dot(d.lockedVelocity(v1, v2)) + TE.dot(d.shapedVelocity(v1, v2));
+    EXPECT_NEAR(tip_power, split_power, 1e-10 * (1.0 + std::abs(tip_power)));
+    d.splitForces(F1, F2, TL2, TE2);  // the inverse map
+    EXPECT_LT((TL2 - TL).norm() + (TE2 - TE).norm(), 1e-9 * (1.0 + TL.norm() + TE.norm()));
+    // F_tips = S^T T as a matrix product.
+    Vec4 T, F;
+    T << TL, TE;
+    F << F1, F2;
+    EXPECT_LT((d.S().transpose() * T - F).norm(), 1e-10 * (1.0 + F.norm()));
+  }
+}
+
+// The coupling keeps the passivity of the tips' dynamics: if dM_i - 2 C_i is skew-symmetric,
+// so is d/dt diag(M_L, M_E) - 2 Cbar. d/dt M_E by central differences along (dM1, dM2).
+TEST(PassiveDecomposition, CouplingTermsKeepSkewSymmetry) {
+  std::mt19937 rng(5);
+  for (int k = 0; k < 50; ++k) {
+    const Mat2 M1 = randomSpd(rng), M2 = randomSpd(rng);
+    Mat2 dM1 = randomSpd(rng) - randomSpd(rng), dM2 = randomSpd(rng) - randomSpd(rng);
+    dM1 = 0.5 * (dM1 + dM1.transpose()).eval();
+    dM2 = 0.5 * (dM2 + dM2.transpose()).eval();
+    const double w1 = randomVec(rng).x(), w2 = randomVec(rng).x();
+    Mat2 Sk;
+    Sk << 0, 1, -1, 0;
+    const Mat2 C1 = 0.5 * dM1 + w1 * Sk, C2 = 0.5 * dM2 + w2 * Sk;
+    const PassiveDecomposition d(M1, M2);
+    const double h = 1e-6;
+    const PassiveDecomposition dp(M1 + h * dM1, M2 + h * dM2), dm(M1 - h * dM1, M2 - h * dM2);
+    Mat4 dMbar = (dp.decomposedInertia() - dm.decomposedInertia()) / (2 * h);
+    const Mat4 N = dMbar - 2.0 * d.coupling(dM1, dM2, C1, C2);
+    EXPECT_LT((N + N.transpose()).norm(), 1e-6 * (1.0 + dMbar.norm())) << "sample " << k;
+  }
+}
+
+TEST(PassiveDecomposition, TipInertiaCarriesTheFingersKineticEnergy) {
+  const FingerModel2 f = FingerModel2::thesis();
+  FingerData2 d(f);
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(0.3, 1.5);
+  for (int k = 0; k < 50; ++k) {
+    const Vec2 q(u(rng), u(rng)), dq = randomVec(rng);
+    computeDynamics(f, d, q, dq);
+    const Mat2 J = d.J_tip;
+    const Vec2 v = J * dq;
+    const double joint = 0.5 * dq.dot(d.M * dq);
+    EXPECT_NEAR(0.5 * v.dot(tipInertia(d.M, J) * v), joint, 1e-9 * joint);
+  }
+}
+
+// ---------------------------------------------------------------- regressors
+
+Vec4 randomAngles(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.2, 1.6);
+  return Vec4(u(rng), u(rng), u(rng), u(rng));
+}
+
+// Tip i in the gripper frame from the model layer's kinematics (an independent path).
+Vec2 gripperTip(const GripperFrame& frame, int i, const FingerModel2& f, const Vec2& q) {
+  FingerData2 d(f);
+  computeKinematics(f, d, q);
+  return frame.pointToGripper(i, d.tip);
+}
+
+FingerModel2 withLengths(const Vec2& L) {
+  FingerModel2 f = FingerModel2::thesis();
+  f.length = L;
+  return f;
+}
+
+TEST(GripperRegressors, PositionRegressorGivesMidpointAndDifference) {
+  const GripperFrame frame{0.2};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> len(0.04, 0.1);
+  for (int k = 0; k < 100; ++k) {
+    const Vec4 q = randomAngles(rng), L(len(rng), len(rng), len(rng), len(rng));
+    Mat24 YL, YE;
+    Vec2 cL, cE;
+    lockedShapedPositionRegressors(frame, q, YL, YE, cL, cE);
+    const Vec2 x1 = gripperTip(frame, 0, withLengths(L.head<2>()), q.head<2>());
+    const Vec2 x2 = gripperTip(frame, 1, withLengths(L.tail<2>()), q.tail<2>());
+    EXPECT_LT((YL * L + cL - 0.5 * (x1 + x2)).norm(), 1e-12);
+    EXPECT_LT((YE * L + cE - (x1 - x2)).norm(), 1e-12);
+  }
+}
+
+TEST(GripperRegressors, VelocityRegressorIsTheRateOfTheMidpointAndDifference) {
+  const GripperFrame frame{0.2};
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> len(0.04, 0.1);
+  for (int k = 0; k < 100; ++k) {
+    const Vec4 q = randomAngles(rng), L(len(rng), len(rng), len(rng), len(rng));
+    std::normal_distribution<double> n(0.0, 1.0);
+    const Vec4 dq(n(rng), n(rng), n(rng), n(rng));
+    Mat24 YLk, YEk;
+    lockedShapedVelocityRegressors(q, dq, YLk, YEk);
+    const double h = 1e-6;
+    auto XLE = [&](const Vec4& qq, Vec2& XL, Vec2& XE) {
+      const Vec2 x1 = gripperTip(frame, 0, withLengths(L.head<2>()), qq.head<2>());
+      const Vec2 x2 = gripperTip(frame, 1, withLengths(L.tail<2>()), qq.tail<2>());
+      XL = 0.5 * (x1 + x2);
+      XE = x1 - x2;
+    };
+    Vec2 XLp, XEp, XLm, XEm;
+    XLE(q + h * dq, XLp, XEp);
+    XLE(q - h * dq, XLm, XEm);
+    EXPECT_LT((YLk * L - (XLp - XLm) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((YEk * L - (XEp - XEm) / (2 * h)).norm(), 1e-7);
+  }
+}
+
+// Y_Lr theta and Y_Er theta against the fingers' inverse dynamics mapped to the tips.
+TEST(GripperRegressors, DynamicRegressorsGiveTheLockedAndShapedInverseDynamics) {
+  const FingerModel2 f1 = test::scaledEstimate(0.8), f2 = test::scaledEstimate(1.3);
+  FingerData2 d1(f1), d2(f2), r1(f1), r2(f2);
+  std::mt19937 rng(9);
+  for (int k = 0; k < 100; ++k) {
+    const Vec4 q = randomAngles(rng);
+    std::normal_distribution<double> n(0.0, 1.0);
+    const Vec4 dq(n(rng), n(rng), n(rng), n(rng)), ddq(n(rng), n(rng), n(rng), n(rng));
+    const Vec2 tau1 = inverseDynamics(f1, d1, Vec2(q.head<2>()), Vec2(dq.head<2>()), Vec2(ddq.head<2>()));
+    const Vec2 tau2 = inverseDynamics(f2, d2, Vec2(q.tail<2>()), Vec2(dq.tail<2>()), Vec2(ddq.tail<2>()));
+    const Mat2 J1 = mirrorRows(0, d1.J_tip), J2 = mirrorRows(1, d2.J_tip);
+    const Vec2 F1 = J1.transpose().inverse() * tau1, F2 = J2.transpose().inverse() * tau2;
+    const Mat26 W1 = J1.transpose().inverse() * dynamicRegressor(f1, r1, Vec2(q.head<2>()), Vec2(dq.head<2>()),
+                                                                  Vec2(dq.head<2>()), Vec2(ddq.head<2>()));
+    const Mat26 W2 = J2.transpose().inverse() * dynamicRegressor(f2, r2, Vec2(q.tail<2>()), Vec2(dq.tail<2>()),
+                                                                  Vec2(dq.tail<2>()), Vec2(ddq.tail<2>()));
+    Mat212 YLr, YEr;
+    lockedShapedDynamicRegressors(W1, W2, YLr, YEr);
+    Eigen::Matrix<double, 12, 1> theta;
+    theta << dynamicParameters(f1), dynamicParameters(f2);
+    const double scale = 1.0 + F1.norm() + F2.norm();
+    EXPECT_LT((YLr * theta - (F1 + F2)).norm(), 1e-9 * scale);
+    EXPECT_LT((YEr * theta - 0.5 * (F1 - F2)).norm(), 1e-9 * scale);
+  }
+}
+
+// ---------------------------------------------------------------- the controller, open loop
+
+MeasurementT<4> gripperMeasurement(double t, const Vec4& q, const Vec4* dq = nullptr) {
+  MeasurementT<4> m;
+  m.t = t;
+  m.q = q;
+  m.p = Vec4::Zero();
+  m.dq = dq ? *dq : Vec4::Zero();
+  m.has_dq = dq != nullptr;
+  return m;
+}
+
+ShapedLockedGains exactGains() {
+  ShapedLockedGains g;
+  g.singularity_damping = 1e-9;  // J^+ = J^-1 to rounding
+  g.p_max = 1e6;                 // nothing clips
+  return g;
+}
+
+int signal(const ShapedLockedController& c, const std::string& name) {
+  const int i = c.signals().index(name);
+  EXPECT_GE(i, 0) << name;
+  return i;
+}
+
+Vec4 torques(const ShapedLockedController& c) {
+  const int i = signal(c, "tau_f1s1");
+  return c.signals().values().segment<4>(i);
+}
+
+// On the reference (zero errors) with the exact model and zero force estimates, the torque is
+// each finger's inverse dynamics at the joint accelerations that give the reference's tip
+// accelerations: this checks the mirror, S0^-1, J^+, the regressors, S0^T and J^T together.
+TEST(ShapedLockedController, TorqueOnTheReferenceIsEachFingersInverseDynamics) {
+  const FingerModel2 f = FingerModel2::thesis();
+  const GripperFrame frame{0.2};
+  std::mt19937 rng(10);
+  for (int k = 0; k < 20; ++k) {
+    ShapedLockedController c(f, f, frame, exactGains());
+    const Vec4 q = randomAngles(rng);
+    std::normal_distribution<double> n(0.0, 1.0);
+    const Vec4 dq(n(rng), n(rng), n(rng), n(rng)), ddq(n(rng), n(rng), n(rng), n(rng));
+    FingerData2 d1(f), d2(f);
+    const Vec2 tau1 = inverseDynamics(f, d1, Vec2(q.head<2>()), Vec2(dq.head<2>()), Vec2(ddq.head<2>()));
+    const Vec2 tau2 = inverseDynamics(f, d2, Vec2(q.tail<2>()), Vec2(dq.tail<2>()), Vec2(ddq.tail<2>()));
+    computeKinematicsDerivatives(f, d1, Vec2(dq.head<2>()));
+    computeKinematicsDerivatives(f, d2, Vec2(dq.tail<2>()));
+    // Tip positions, rates, accelerations in the gripper frame.
+    const Vec2 x1 = frame.pointToGripper(0, d1.tip), x2 = frame.pointToGripper(1, d2.tip);
+    const Vec2 v1 = GripperFrame::vectorToGripper(0, d1.J_tip * dq.head<2>());
+    const Vec2 v2 = GripperFrame::vectorToGripper(1, d2.J_tip * dq.tail<2>());
+    const Vec2 a1 = GripperFrame::vectorToGripper(0, d1.J_tip * ddq.head<2>() + d1.dJ_tip * dq.head<2>());
+    const Vec2 a2 = GripperFrame::vectorToGripper(1, d2.J_tip * ddq.tail<2>() + d2.dJ_tip * dq.tail<2>());
+    GripperReference r;
+    r.xL = 0.5 * (x1 + x2); r.dxL = 0.5 * (v1 + v2); r.ddxL = 0.5 * (a1 + a2);
+    r.xE = x1 - x2;         r.dxE = v1 - v2;         r.ddxE = a1 - a2;
+    const MeasurementT<4> m = gripperMeasurement(0.0, q, &dq);
+    c.reset(m);
+    c.step(1e-3, m, r);
+    ASSERT_EQ(c.fault(), ControllerFault::Ok);
+    Vec4 expected;
+    expected << tau1, tau2;
+    EXPECT_LT((torques(c) - expected).norm(), 1e-7 * (1.0 + expected.norm())) << "sample " << k;
+  }
+}
+
+// ---------------------------------------------------------------- gripping spring
+
+TEST(GrippingSpring, StiffnessFollowsTheFrictionRule) {
+  // 2 mu N >= s m g with N = K_s w: the thesis object (20 g, 20 mm), mu 0.5, s 2.
+  const double m = 0.020, mu = 0.5, w = 0.020, s = 2.0, g = 9.81;
+  const double Ks = grippingSpringStiffness(m, mu, w, s, g);
+  EXPECT_NEAR(Ks, 2.0 * 0.020 * 9.81 / (2.0 * 0.5 * 0.020), 1e-12);  // 19.62 N/m
+  // The friction the resulting squeeze can carry holds exactly s times the weight.
+  const double normal = Ks * w;
+  EXPECT_NEAR(2.0 * mu * normal, s * m * g, 1e-12);
+  // Heavier, more slippery, narrower: stiffer, in proportion.
+  EXPECT_NEAR(grippingSpringStiffness(2 * m, mu, w, s, g), 2 * Ks, 1e-12);
+  EXPECT_NEAR(grippingSpringStiffness(m, mu / 2, w, s, g), 2 * Ks, 1e-12);
+  EXPECT_NEAR(grippingSpringStiffness(m, mu, w / 2, s, g), 2 * Ks, 1e-12);
+}
+
+TEST(GrippingSpring, BadArgumentsAreNamed) {
+  auto message = [](auto f) {
+    try { f(); } catch (const std::invalid_argument& e) { return std::string(e.what()); }
+    return std::string("no throw");
+  };
+  EXPECT_NE(message([] { grippingSpringStiffness(-1, 0.5, 0.02); }).find("max_object_mass"), std::string::npos);
+  EXPECT_NE(message([] { grippingSpringStiffness(0.02, 0.0, 0.02); }).find("friction_coefficient"), std::string::npos);
+  EXPECT_NE(message([] { grippingSpringStiffness(0.02, 0.5, 0.0); }).find("grasp_width"), std::string::npos);
+  EXPECT_NE(message([] { grippingSpringStiffness(0.02, 0.5, 0.02, 0.5); }).find("safety_factor"), std::string::npos);
+  EXPECT_NE(message([] { grippingSpringStiffness(0.02, 0.5, 0.02, 2, NAN); }).find("gravity"), std::string::npos);
+}
+
+TEST(GrippingSpring, Eq663PullsTheTipsTogether) {
+  const Vec2 x1(0.03, 0.08), x2(-0.01, 0.09);
+  Vec2 f1, f2;
+  grippingSpringForces(10.0, x1, x2, f1, f2);
+  EXPECT_GT(f1.dot(x2 - x1), 0.0);  // tip 1 towards tip 2
+  EXPECT_GT(f2.dot(x1 - x2), 0.0);  // tip 2 towards tip 1
+  EXPECT_LT((f1 + f2).norm(), 1e-15);  // no net (locked) force
+  EXPECT_NEAR(f1.norm(), 10.0 * (x2 - x1).norm(), 1e-12);
+}
+
+// In the controller the spring adds J_i^T f_i to the torque, f_i of eq. 6-63 from the tips.
+TEST(GrippingSpring, ControllerAddsTheSpringAtTheTips) {
+  const FingerModel2 f = FingerModel2::thesis();
+  const GripperFrame frame{0.2};
+  ShapedLockedGains g0 = exactGains(), gs = exactGains();
+  gs.gripping_stiffness = 25.0;
+  ShapedLockedController c0(f, f, frame, g0), cs(f, f, frame, gs);
+  const Vec4 q(0.9, 1.1, 0.7, 1.3), dq(0.1, -0.2, 0.3, 0.0);
+  const MeasurementT<4> m = gripperMeasurement(0.0, q, &dq);
+  GripperReference r;
+  r.xL = Vec2(0.005, 0.08);
+  r.xE = Vec2(0.02, 0.0);
+  c0.reset(m);
+  cs.reset(m);
+  c0.step(1e-3, m, r);
+  cs.step(1e-3, m, r);
+  FingerData2 d1(f), d2(f);
+  computeKinematics(f, d1, Vec2(q.head<2>()));
+  computeKinematics(f, d2, Vec2(q.tail<2>()));
+  const Vec2 x1 = frame.pointToGripper(0, d1.tip), x2 = frame.pointToGripper(1, d2.tip);
+  const Vec2 f1 = 25.0 * (x2 - x1), f2 = -25.0 * (x2 - x1);  // eq. 6-63 written out
+  Vec4 expected;
+  expected << (mirrorRows(0, d1.J_tip).transpose() * f1), (mirrorRows(1, d2.J_tip).transpose() * f2);
+  EXPECT_LT((torques(cs) - torques(c0) - expected).norm(), 1e-9);
+  const int gi = signal(cs, "grip_force_x");
+  EXPECT_NEAR(cs.signals()[gi], f1.x(), 1e-12);
+  EXPECT_NEAR(cs.signals()[gi + 1], f1.y(), 1e-12);
+}
+
+// F_E must not integrate the squeeze away: with the spring on, a shaped error ALONG the grasp
+// axis (the tips held apart by an object) leaves F_E's axial part at zero; across it, F_E moves.
+TEST(ShapedLockedController, ShapedForceEstimateNeverActsAlongTheGraspAxis) {
+  const FingerModel2 f = FingerModel2::thesis();
+  const GripperFrame frame{0.2};
+  ShapedLockedGains g = exactGains();
+  g.gripping_stiffness = 20.0;
+  g.P_E = 0.01;  // fast, so that a wrong projection shows in 500 steps
+  ShapedLockedController c(f, f, frame, g), free(f, f, frame, [&] { auto h = g; h.gripping_stiffness = 0; return h; }());
+  const Vec4 q(0.9, 1.1, 0.9, 1.1);  // symmetric: the grasp axis is x
+  const MeasurementT<4> m = gripperMeasurement(0.0, q);
+  FingerData2 d(f);
+  computeKinematics(f, d, Vec2(q.head<2>()));
+  const Vec2 x1 = frame.pointToGripper(0, d.tip), x2 = frame.pointToGripper(1, d.tip);
+  GripperReference r;
+  r.xL = 0.5 * (x1 + x2);
+  r.xE = (x1 - x2) - Vec2(0.005, 0.002);  // the reference asks for 5 mm narrower, 2 mm tilt
+  c.reset(m);
+  free.reset(m);
+  for (int k = 0; k < 500; ++k) {
+    MeasurementT<4> mk = m;
+    mk.t = k * 1e-3;
+    c.step(1e-3, mk, r);
+    free.step(1e-3, mk, r);
+  }
+  const Vec2 axis = (x1 - x2).normalized();
+  EXPECT_LT(std::abs(c.forceShapedHat().dot(axis)), 1e-12);
+  EXPECT_GT(std::abs(c.forceShapedHat().y()), 1e-3);            // across the axis it integrates
+  EXPECT_GT(std::abs(free.forceShapedHat().dot(axis)), 1e-3);   // and without the spring along it too
+}
+
+// ---------------------------------------------------------------- faults, allocation, factory
+
+TEST(ShapedLockedController, NonFiniteInputGivesZeroCommandAndLeavesStateUntouched) {
+  const FingerModel2 f = FingerModel2::thesis();
+  ShapedLockedGains g;
+  g.use_camera_tips = true;
+  ShapedLockedController a(f, f, GripperFrame{}, g), b(f, f, GripperFrame{}, g);
+  Vec4 q(0.8, 1.0, 0.8, 1.0);
+  GripperReference r;
+  r.xL = Vec2(0.01, 0.08);
+  r.xE = Vec2(0.02, 0.0);
+  MeasurementT<4> m = gripperMeasurement(0.0, q);
+  a.reset(m);
+  b.reset(m);
+  for (int k = 0; k < 50; ++k) {
+    m.t = k * 1e-3;
+    m.q = q + Vec4::Constant(0.01 * std::sin(0.1 * k));
+    a.step(1e-3, m, r);
+    b.step(1e-3, m, r);
+  }
+  auto expectFault = [&](const MeasurementT<4>& bad, const GripperReference& rr, double dt, ControllerFault want) {
+    const Vec<4> p = a.step(dt, bad, rr);
+    EXPECT_EQ(a.fault(), want);
+    EXPECT_EQ(p, Vec4::Zero());
+  };
+  MeasurementT<4> bad = m;
+  bad.q[2] = std::numeric_limits<double>::quiet_NaN();
+  expectFault(bad, r, 1e-3, ControllerFault::NonFiniteMeasurement);
+  bad = m;
+  bad.tip2.valid = true;
+  bad.tip2.x = Vec2(NAN, 0.0);
+  expectFault(bad, r, 1e-3, ControllerFault::NonFiniteMeasurement);
+  GripperReference rbad = r;
+  rbad.ddxE.y() = INFINITY;
+  expectFault(m, rbad, 1e-3, ControllerFault::NonFiniteReference);
+  expectFault(m, r, 0.0, ControllerFault::InvalidTimeStep);
+  // State untouched: the next good step equals that of the twin that never saw the faults.
+  m.t = 0.05;
+  const Vec<4> pa = a.step(1e-3, m, r), pb = b.step(1e-3, m, r);
+  EXPECT_EQ(a.fault(), ControllerFault::Ok);
+  EXPECT_EQ(pa, pb);
+  EXPECT_EQ(a.thetaLockedHat(), b.thetaLockedHat());
+  EXPECT_EQ(a.forceLockedHat(), b.forceLockedHat());
+  EXPECT_EQ(a.lengthHat(), b.lengthHat());
+}
+
+TEST(ShapedLockedController, StepDoesNotAllocate) {
+  const FingerModel2 f = FingerModel2::thesis();
+  for (bool camera : {false, true}) {
+    ShapedLockedGains g;
+    g.use_camera_tips = camera;
+    g.gripping_stiffness = 10.0;
+    ShapedLockedController c(f, f, GripperFrame{}, g);
+    MeasurementT<4> m = gripperMeasurement(0.0, Vec4(0.8, 1.0, 0.8, 1.0));
+    GripperReference r;
+    r.xL = Vec2(0.01, 0.08);
+    r.xE = Vec2(0.02, 0.0);
+    c.reset(m);
+    const long allocs = heapAllocationsDuring([&] {
+      for (int k = 0; k < 200; ++k) {
+        m.t = k * 1e-3;
+        m.q = Vec4(0.8, 1.0, 0.8, 1.0) + Vec4::Constant(0.2 * std::sin(0.05 * k));
+        m.has_dq = k % 2 == 0;
+        m.tip.valid = m.tip2.valid = k % 10 == 0;
+        m.tip.seq = m.tip2.seq = std::uint32_t(k);
+        m.tip.t = m.tip2.t = m.t - 0.02;
+        m.tip.x = Vec2(0.02, 0.08);
+        m.tip2.x = Vec2(0.0, 0.08);
+        if (k == 150) m.q[1] = NAN;
+        c.step(1e-3, m, r);
+      }
+    });
+    EXPECT_EQ(allocs, 0) << "camera " << camera;
+  }
+}
+
+TEST(ShapedLockedController, NameReadsAndFactory) {
+  const FingerModel2 f = FingerModel2::thesis();
+  auto c = makeGripperController("shaped-locked", f, f, GripperFrame{});
+  EXPECT_EQ(c->name(), "shaped-locked");
+  EXPECT_EQ(c->reads(), unsigned(kSignalAngles));
+  ShapedLockedGains g;
+  g.use_camera_tips = true;
+  EXPECT_EQ(makeGripperController("shaped-locked", f, f, GripperFrame{}, g)->reads(),
+            unsigned(kSignalAngles | kSignalTip));
+  EXPECT_EQ(findController("shaped-locked")->space, ReferenceSpace::Gripper);
+  try {
+    makeGripperController("pid", f, f, GripperFrame{});
+    ADD_FAILURE() << "pid built as a gripper controller";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bending-angle"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(makeController<2>("shaped-locked", f), std::invalid_argument);
+  EXPECT_THROW(makeTipController<2>("shaped-locked", f), std::invalid_argument);
+  ShapedLockedGains bad;
+  bad.lambda_1 = 0.0;
+  try {
+    ShapedLockedController x(f, f, GripperFrame{}, bad);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lambda_1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ShapedLockedController, ThesisPresetIsTables61And62) {
+  const ShapedLockedGains g = shapedLockedThesisGains();
+  EXPECT_EQ(g.kp_L, 200.0);
+  EXPECT_EQ(g.kv_L, 3.0);
+  EXPECT_EQ(g.Gamma_Lk, 0.0325);
+  EXPECT_EQ(g.Gamma_Ld, 0.4);
+  EXPECT_EQ(g.P_L, 1.0);
+  EXPECT_EQ(g.lambda_1, 20.0);
+  EXPECT_EQ(g.k_E, 100.0);
+  EXPECT_EQ(g.kd_E, 5.0);
+  EXPECT_EQ(g.Gamma_Ed, 0.4);
+  EXPECT_EQ(g.P_E, 1.0);
+  EXPECT_EQ(g.lambda_2, 20.0);
+}
+
+}  // namespace
+}  // namespace softgrip
