@@ -1,6 +1,7 @@
 #include "softgrip/control/shaped_locked_controller.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -43,9 +44,19 @@ Vec<4> stackedAlpha(const FingerModelT<2>& a, const FingerModelT<2>& b) {
   return alpha;
 }
 
-// J^+ = J^T (J J^T + mu^2 I)^-1 for a 2 x 2 J (the damped inverse of the Cartesian controller).
-Mat2 dampedInverse(const Mat2& J, double mu) {
-  return J.transpose() * (J * J.transpose() + mu * mu * Mat2::Identity()).inverse();
+// J^+ = J^T (J J^T + mu_eff^2 I)^-1 for a 2 x 2 J: the exact inverse while the smallest
+// singular value sigma of J is above the band width, damped inside the band with
+// mu_eff^2 = mu^2 (1 - (sigma/band)^2) (singularity-robust inverse, Nakamura and Hanafusa 1986;
+// Chiaverini 1997). A constant damping biases J J^+ away from I everywhere: the tips then
+// follow a scaled-down reference rate, and at mu = 5 mm the thesis path kept a 5-12 mm error
+// with the exact model.
+Mat2 dampedInverse(const Mat2& J, double mu, double band) {
+  const Mat2 A = J * J.transpose();
+  const double tr = A.trace(), det = A.determinant();
+  const double sigma2 = 0.5 * (tr - std::sqrt(std::max(0.0, tr * tr - 4.0 * det)));
+  const double b2 = band * band;
+  const double mu2 = sigma2 < b2 ? mu * mu * (1.0 - sigma2 / b2) : 0.0;
+  return J.transpose() * (A + mu2 * Mat2::Identity()).inverse();
 }
 
 }  // namespace
@@ -83,7 +94,7 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
     requireFinite(v, v >= 0.0, what, "a finite value >= 0");
   for (auto [v, what] : {std::pair{g.lambda_1, "lambda_1"}, {g.lambda_2, "lambda_2"}, {g.P_L, "P_L"},
                          {g.P_E, "P_E"}, {g.force_limit, "force_limit"},
-                         {g.singularity_damping, "singularity_damping"}})
+                         {g.singularity_damping, "singularity_damping"}, {g.singularity_band, "singularity_band"}})
     requireFinite(v, v > 0.0, what, "a finite value > 0");
   if (!(g.length_min_factor > 0.0 && g.length_min_factor <= 1.0 && g.length_max_factor >= 1.0))
     throw std::invalid_argument("shaped-locked length bounds: need 0 < length_min_factor <= 1 <= length_max_factor");
@@ -148,7 +159,7 @@ void ShapedLockedController::fingerKinematics(int i, const MeasurementT<4>& m, c
   J_[k] = mirrorRows(i, kin_data_[k].J_tip);
   dJ_[k] = mirrorRows(i, kin_data_[k].dJ_tip);
   v_[k] = J_[k] * dqi;
-  Jpinv_[k] = dampedInverse(J_[k], g_.singularity_damping);
+  Jpinv_[k] = dampedInverse(J_[k], g_.singularity_damping, g_.singularity_band);
 }
 
 const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, const GripperReference& r) {

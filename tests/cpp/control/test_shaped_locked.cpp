@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <array>
 #include <random>
 
 #include "softgrip/control/controller_factory.hpp"
@@ -379,6 +380,196 @@ TEST(ShapedLockedController, ShapedForceEstimateNeverActsAlongTheGraspAxis) {
   EXPECT_LT(std::abs(c.forceShapedHat().dot(axis)), 1e-12);
   EXPECT_GT(std::abs(c.forceShapedHat().y()), 1e-3);            // across the axis it integrates
   EXPECT_GT(std::abs(free.forceShapedHat().dot(axis)), 1e-3);   // and without the spring along it too
+}
+
+// ---------------------------------------------------------------- closed loop, two free fingers
+
+// The thesis references (eqs. 6-64, 6-65), gripper frame [m].
+GripperReference thesisReference(double t) {
+  GripperReference r;
+  const double s = std::sin(3 * t), c = std::cos(3 * t);
+  r.xL = Vec2(0.010 + 0.010 * s, 0.081 - 0.017 * s);
+  r.dxL = Vec2(0.030 * c, -0.051 * c);
+  r.ddxL = Vec2(-0.090 * s, 0.153 * s);
+  r.xE = Vec2(0.020, 0.0);
+  return r;
+}
+
+constexpr double kPathPMax = 3.0;  // [bar] what the printed thesis path needs (see below)
+
+// Newton on the PCC tip (finger frame), warm-started; false if it does not converge.
+bool inverseKinematics(const FingerModel2& f, const Vec2& target, Vec2& q) {
+  FingerData2 d(f);
+  for (int it = 0; it < 100; ++it) {
+    computeKinematics(f, d, q);
+    const Vec2 r = d.tip - target;
+    if (r.norm() < 1e-12) return true;
+    q -= d.J_tip.inverse() * r;
+  }
+  computeKinematics(f, d, q);
+  return (d.tip - target).norm() < 1e-9;
+}
+
+// Both tips of the thesis path, over one period, reachable: IK converges, and the statics
+// K q + G(q) = alpha p hold it with 0 <= p <= p_max (2 bar) on every segment.
+TEST(ShapedLockedClosedLoop, ThesisReferenceIsReachable) {
+  const FingerModel2 f = FingerModel2::thesis();
+  const GripperFrame frame{0.2};
+  FingerData2 d(f);
+  Vec2 q[2] = {Vec2(0.8, 1.0), Vec2(0.8, 1.0)};
+  double p_lo = 1e9, p_hi = -1e9;
+  std::array<double, 5> worst{};
+  for (double t = 0.0; t <= 2 * M_PI / 3; t += 0.01) {
+    const GripperReference r = thesisReference(t);
+    for (int i = 0; i < 2; ++i) {
+      const Vec2 tip = r.xL + (i == 0 ? 0.5 : -0.5) * r.xE;
+      ASSERT_TRUE(inverseKinematics(f, frame.pointToFinger(i, tip), q[i])) << "t " << t << " finger " << i + 1;
+      computeDynamics(f, d, q[i], Vec2(Vec2::Zero()));
+      const Vec2 p = (f.stiffness.cwiseProduct(q[i]) + d.G).cwiseQuotient(f.alpha);
+      p_lo = std::min(p_lo, p.minCoeff());
+      if (p.maxCoeff() > p_hi) worst = {t, double(i + 1), p.maxCoeff(), q[i][0], q[i][1]};
+      p_hi = std::max(p_hi, p.maxCoeff());
+    }
+  }
+  // As printed the path is NOT reachable with the rig's 2 bar: finger 1 at the top of the path
+  // (X_L = (20, 64) mm, its tip 70 mm in and 64 mm down from its base) must curl its second
+  // segment to 2.5 rad, which needs 2.87 bar (no other IK branch needs less: a grid search over
+  // both angles finds 2.85 bar at best). The closed-loop tests run the printed path with
+  // p_max = 3 bar on both the plants and the controller.
+  EXPECT_GE(p_lo, 0.0);
+  EXPECT_GT(p_hi, 2.0);
+  EXPECT_LE(p_hi, kPathPMax);
+  std::printf("thesis path statics: pressures in [%.3f, %.3f] bar; highest at t = %.2f s, finger %.0f "
+              "(%.3f bar, q = %.3f, %.3f rad)\n", p_lo, p_hi, worst[0], worst[1], worst[2], worst[3], worst[4]);
+}
+
+struct GripperRun {
+  double rmse_L = 0, rmse_E = 0;           // true tips, t >= t_skip [m]
+  double rmse_L_x = 0, rmse_L_y = 0, rmse_E_x = 0, rmse_E_y = 0;
+  double max_error_start = 0;
+  double length_error = 0;  // |L_hat - L| at the end [m]
+};
+
+// Two IdealRig2 (the exact model as plants) stepped side by side, no object, no spring.
+GripperRun runGripper(ShapedLockedGains gains, double estimate_factor, bool exact_rates,
+                      double length_factor = 1.0, double duration = 8.0, double t_skip = 2.0) {
+  gains.p_max = kPathPMax;
+  const FingerModel2 truth = FingerModel2::thesis();
+  FingerModel2 est = test::scaledEstimate(estimate_factor);
+  est.length *= length_factor;
+  const GripperFrame frame{0.2};
+  IdealRigConfig rc;
+  rc.integrator = Method::Ros2;
+  rc.p_max = kPathPMax;
+  IdealRig2 rig1(truth, rc), rig2(truth, rc);
+  const GripperReference r0 = thesisReference(0.0);
+  Vec2 q1(0.8, 1.0), q2(0.8, 1.0);
+  inverseKinematics(truth, frame.pointToFinger(0, Vec2(r0.xL + 0.5 * r0.xE)), q1);
+  inverseKinematics(truth, frame.pointToFinger(1, Vec2(r0.xL - 0.5 * r0.xE)), q2);
+  rig1.reset(q1);
+  rig2.reset(q2);
+  ShapedLockedController c(est, est, frame, gains);
+  auto measure = [&] {
+    MeasurementT<4> m;
+    const auto &m1 = rig1.measurement(), &m2 = rig2.measurement();
+    m.t = m1.t;
+    m.q << m1.q, m2.q;
+    m.p << m1.p, m2.p;
+    m.dq << m1.dq, m2.dq;
+    m.has_dq = exact_rates;
+    m.tip = m1.tip;
+    m.tip.x = frame.pointToGripper(0, m1.tip.x);
+    m.tip2 = m2.tip;
+    m.tip2.x = frame.pointToGripper(1, m2.tip.x);
+    return m;
+  };
+  c.reset(measure());
+  const double dt = 1e-3;
+  const int steps = int(std::lround(duration / dt));
+  GripperRun out;
+  double sL[2] = {0, 0}, sE[2] = {0, 0};
+  int count = 0;
+  for (int k = 0; k < steps; ++k) {
+    const MeasurementT<4> m = measure();
+    const GripperReference r = thesisReference(m.t);
+    const Vec<4> p = c.step(dt, m, r);
+    rig1.setCommand(p.head<2>());
+    rig2.setCommand(p.tail<2>());
+    rig1.advance();
+    rig2.advance();
+    const GripperReference ra = thesisReference(rig1.time());
+    const Vec2 x1 = frame.pointToGripper(0, rig1.tip()), x2 = frame.pointToGripper(1, rig2.tip());
+    const Vec2 eL = 0.5 * (x1 + x2) - ra.xL, eE = (x1 - x2) - ra.xE;
+    if (rig1.time() < 0.5) out.max_error_start = std::max(out.max_error_start, std::max(eL.norm(), eE.norm()));
+    if (rig1.time() >= t_skip) {
+      for (int j = 0; j < 2; ++j) {
+        sL[j] += eL[j] * eL[j];
+        sE[j] += eE[j] * eE[j];
+      }
+      ++count;
+    }
+  }
+  out.length_error = (c.lengthHat() - Vec4(truth.length[0], truth.length[1], truth.length[0], truth.length[1])).norm();
+  out.rmse_L_x = std::sqrt(sL[0] / count);
+  out.rmse_L_y = std::sqrt(sL[1] / count);
+  out.rmse_E_x = std::sqrt(sE[0] / count);
+  out.rmse_E_y = std::sqrt(sE[1] / count);
+  out.rmse_L = std::sqrt((sL[0] + sL[1]) / count);
+  out.rmse_E = std::sqrt((sE[0] + sE[1]) / count);
+  return out;
+}
+
+void print(const char* what, const GripperRun& r) {
+  std::printf("%-44s locked RMSE %.3f mm (x %.3f, y %.3f), shaped %.3f mm (x %.3f, y %.3f)\n", what,
+              1e3 * r.rmse_L, 1e3 * r.rmse_L_x, 1e3 * r.rmse_L_y, 1e3 * r.rmse_E, 1e3 * r.rmse_E_x,
+              1e3 * r.rmse_E_y);
+}
+
+// Exact model, rates from the controller's filter (the rig has no velocity sensor).
+TEST(ShapedLockedClosedLoop, ExactModelTracksTheThesisPath) {
+  const GripperRun r = runGripper(ShapedLockedGains(), 1.0, false);
+  print("exact model", r);
+  EXPECT_LT(r.rmse_L, 0.5e-3);  // measured 0.21 mm
+  EXPECT_LT(r.rmse_E, 0.75e-3);  // measured 0.38 mm
+}
+
+TEST(ShapedLockedClosedLoop, AdaptationBeatsNoAdaptationWith70PercentEstimates) {
+  const ShapedLockedGains adaptive;
+  ShapedLockedGains fixed = adaptive;
+  fixed.Gamma_Ld = fixed.Gamma_Ed = 0.0;  // the force estimates stay on in both
+  const GripperRun a = runGripper(adaptive, 0.7, false), b = runGripper(fixed, 0.7, false);
+  print("70 % estimates, adaptive", a);
+  print("70 % estimates, dynamic adaptation off", b);
+  EXPECT_LT(a.rmse_L, 0.5 * b.rmse_L);  // measured 1.8 vs 18.9 mm
+  EXPECT_LT(a.rmse_E, 0.5 * b.rmse_E);  // measured 1.9 vs 7.1 mm
+  EXPECT_LT(a.rmse_L, 3e-3);
+  EXPECT_LT(a.rmse_E, 3e-3);
+}
+
+// Tables 6.1, 6.2 read in SI on the same plants: they track too (the ideal fingers have no
+// noise to excite the stiff gains), with the dynamic estimates at their projection bounds.
+TEST(ShapedLockedClosedLoop, ThesisPresetTracksOnIdealFingers) {
+  const GripperRun a = runGripper(shapedLockedThesisGains(), 0.7, false);
+  print("thesis preset, 70 % estimates", a);
+  EXPECT_LT(a.rmse_L, 3e-3);  // measured 1.8 mm
+  EXPECT_LT(a.rmse_E, 3e-3);  // measured 2.3 mm
+}
+
+// Lengths 10 % short: with the camera tips the length law (6-25) adapts them and the tracking
+// improves. It does not identify them: the tracking term asks only for a Jacobian good enough
+// to track (measured: |L_hat - L| grew from 14 to 26 mm in 8 s while the RMSE fell); chapter 6's
+// controller adds a camera prediction term for that, this one does not have it yet.
+TEST(ShapedLockedClosedLoop, CameraTipsAdaptTheLengths) {
+  ShapedLockedGains g;
+  g.use_camera_tips = true;
+  ShapedLockedGains off = g;
+  off.Gamma_Lk = 0.0;
+  const GripperRun a = runGripper(g, 1.0, false, 0.9), b = runGripper(off, 1.0, false, 0.9);
+  print("lengths 90 %, camera, lengths adapted", a);
+  print("lengths 90 %, camera, lengths fixed", b);
+  std::printf("|L_hat - L| at the end: adapted %.2f mm, fixed %.2f mm\n", 1e3 * a.length_error, 1e3 * b.length_error);
+  EXPECT_LT(a.rmse_L, 0.75 * b.rmse_L);  // measured 1.8 vs 3.2 mm
+  EXPECT_LT(a.rmse_E, 0.9 * b.rmse_E);   // measured 3.3 vs 4.4 mm
 }
 
 // ---------------------------------------------------------------- faults, allocation, factory

@@ -57,8 +57,12 @@ struct ShapedLockedGains {
   double force_limit = 1.0;          ///< |F_L,j|, |F_E,j| <= force_limit [N] (anti-windup)
   double length_min_factor = 0.5, length_max_factor = 2.0;  ///< L_hat in [min, max] L_hat(0)
   double theta_min_factor = 0.1, theta_max_factor = 5.0;    ///< theta_hat in [min, max] theta(0)
-  double singularity_damping = 0.005;  ///< mu [m] of the damped inverse J^+
-  double velocity_cutoff_hz = 20.0;    ///< the angle-rate filter (no velocity sensor)
+  double singularity_damping = 0.005;  ///< mu [m] of the damped inverse J^+ (at the singularity)
+  double singularity_band = 0.01;      ///< [m]: damping only where J's smallest singular value is below
+  /// The angle-rate filter (no velocity sensor) [Hz]. 50, not the single-finger controllers'
+  /// 20: with 20 Hz the rate's lag biases s, and the damping estimates ran to their bound
+  /// (12 mm error on the thesis path with the exact model; docs/control.md).
+  double velocity_cutoff_hz = 50.0;
   double p_max = 2.0;                  ///< [bar]
   double rate_limit = std::numeric_limits<double>::infinity();  ///< [bar/s], as the rig's
 };
