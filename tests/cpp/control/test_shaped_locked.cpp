@@ -452,7 +452,8 @@ struct GripperRun {
 
 // Two IdealRig2 (the exact model as plants) stepped side by side, no object, no spring.
 GripperRun runGripper(ShapedLockedGains gains, double estimate_factor, bool exact_rates,
-                      double length_factor = 1.0, double duration = 8.0, double t_skip = 2.0) {
+                      double length_factor = 1.0, double duration = 8.0, double t_skip = 2.0,
+                      const Vec2& tip_force = Vec2::Zero(), ShapedLockedController* keep = nullptr) {
   gains.p_max = kPathPMax;
   const FingerModel2 truth = FingerModel2::thesis();
   FingerModel2 est = test::scaledEstimate(estimate_factor);
@@ -461,7 +462,10 @@ GripperRun runGripper(ShapedLockedGains gains, double estimate_factor, bool exac
   IdealRigConfig rc;
   rc.integrator = Method::Ros2;
   rc.p_max = kPathPMax;
-  IdealRig2 rig1(truth, rc), rig2(truth, rc);
+  IdealRigConfig rc1 = rc, rc2 = rc;  // the same force on both tips, gripper frame
+  rc1.tip_force = GripperFrame::vectorToFinger(0, tip_force);
+  rc2.tip_force = GripperFrame::vectorToFinger(1, tip_force);
+  IdealRig2 rig1(truth, rc1), rig2(truth, rc2);
   const GripperReference r0 = thesisReference(0.0);
   Vec2 q1(0.8, 1.0), q2(0.8, 1.0);
   inverseKinematics(truth, frame.pointToFinger(0, Vec2(r0.xL + 0.5 * r0.xE)), q1);
@@ -509,6 +513,7 @@ GripperRun runGripper(ShapedLockedGains gains, double estimate_factor, bool exac
       ++count;
     }
   }
+  if (keep) *keep = c;
   out.length_error = (c.lengthHat() - Vec4(truth.length[0], truth.length[1], truth.length[0], truth.length[1])).norm();
   out.rmse_L_x = std::sqrt(sL[0] / count);
   out.rmse_L_y = std::sqrt(sL[1] / count);
@@ -553,6 +558,28 @@ TEST(ShapedLockedClosedLoop, ThesisPresetTracksOnIdealFingers) {
   print("thesis preset, 70 % estimates", a);
   EXPECT_LT(a.rmse_L, 3e-3);  // measured 1.8 mm
   EXPECT_LT(a.rmse_E, 3e-3);  // measured 2.3 mm
+}
+
+// A constant force on both tips (an unmodelled load, gripper frame): the locked force
+// estimate (6-31, with the sign the Lyapunov function needs) takes it up, F_L -> f1 + f2.
+// Dynamic adaptation off in both runs, so that the force estimate is the only integrator.
+TEST(ShapedLockedClosedLoop, LockedForceEstimateTakesUpAConstantTipLoad) {
+  const Vec2 f(0.01, 0.02);  // [N] on each tip
+  ShapedLockedGains g;
+  g.Gamma_Ld = g.Gamma_Ed = 0.0;  // otherwise theta_hat (K, masses) absorbs the load as well
+  ShapedLockedGains off = g;
+  off.P_L = off.P_E = 1e12;  // no force estimate
+  const FingerModel2 f0 = FingerModel2::thesis();
+  ShapedLockedController kept(f0, f0, GripperFrame{}, g);
+  const GripperRun a = runGripper(g, 1.0, false, 1.0, 12.0, 6.0, f, &kept);
+  const GripperRun b = runGripper(off, 1.0, false, 1.0, 12.0, 6.0, f);
+  print("0.01, 0.02 N on each tip, force estimate", a);
+  print("0.01, 0.02 N on each tip, no force estimate", b);
+  std::printf("F_L_hat = (%.4f, %.4f) N, f1 + f2 = (%.4f, %.4f) N\n", kept.forceLockedHat().x(),
+              kept.forceLockedHat().y(), 2 * f.x(), 2 * f.y());
+  EXPECT_LT(a.rmse_L, 0.2 * b.rmse_L);  // measured 0.51 vs 5.2 mm
+  // Still converging after 12 s (P_L = 1 m/N is slow): measured |F_L - 2f| = 0.32 |2f|.
+  EXPECT_LT((kept.forceLockedHat() - 2 * f).norm(), 0.5 * (2 * f).norm());
 }
 
 // Lengths 10 % short: with the camera tips the length law (6-25) adapts them and the tracking
