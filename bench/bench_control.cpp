@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "softgrip/control.hpp"
+#include "softgrip/control/shaped_locked_controller.hpp"
 #include "softgrip/plant/ideal_rig.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
 
@@ -75,6 +76,42 @@ double tipStepNanoseconds(TipControllerT<2>& c, int batches = 200, int per_batch
   return medianOf(per_step);
 }
 
+// The same for the two-finger shaped-locked controller on the thesis path (eqs. 6-64, 6-65),
+// both camera tips at 60 Hz when `camera`.
+double gripperStepNanoseconds(GripperControllerT& c, bool camera, int batches = 200, int per_batch = 1000) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  std::vector<MeasurementT<4>> ms(per_batch);
+  std::vector<GripperReference> rs(per_batch);
+  for (int k = 0; k < per_batch; ++k) {
+    const double t = k * 1e-3, s = std::sin(3 * t), co = std::cos(3 * t);
+    rs[k].xL = Vec2(0.010 + 0.010 * s, 0.081 - 0.017 * s);
+    rs[k].dxL = Vec2(0.030 * co, -0.051 * co);
+    rs[k].ddxL = Vec2(-0.090 * s, 0.153 * s);
+    rs[k].xE = Vec2(0.020, 0.0);
+    ms[k].t = t;
+    ms[k].q = Eigen::Vector4d(0.6, 1.4, 0.9, 0.6) + 0.1 * s * Eigen::Vector4d::Ones();
+    for (int i = 0; i < 4; ++i) ms[k].q[i] += noise(rng);
+    ms[k].p = Eigen::Vector4d::Constant(0.8);
+    ms[k].dq = Eigen::Vector4d::Zero();
+    if (camera) {
+      ms[k].tip = {std::floor(k / 17) * 0.017, Vec2(rs[k].xL + 0.5 * rs[k].xE), true, std::uint32_t(k / 17)};
+      ms[k].tip2 = {std::floor(k / 17) * 0.017, Vec2(rs[k].xL - 0.5 * rs[k].xE), true, std::uint32_t(k / 17)};
+    }
+  }
+  c.reset(ms[0]);
+  std::vector<double> per_step;
+  double sink = 0.0;
+  for (int b = 0; b < batches; ++b) {
+    const auto t0 = Clock::now();
+    for (int k = 0; k < per_batch; ++k) sink += c.step(1e-3, ms[k], rs[k])[0];
+    const auto t1 = Clock::now();
+    per_step.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / per_batch);
+  }
+  if (sink == 42.0) std::puts("");
+  return medianOf(per_step);
+}
+
 template <class Rig>
 double closedLoopMilliseconds(Rig& rig, ControllerT<2>& c, const ReferenceGenerator2& ref,
                               int repeats, double* rmse = nullptr) {
@@ -110,6 +147,15 @@ int main() {
   CartesianFlController2 cart_fl(estimate);
   std::printf("  cartesian_adaptive %7.1f ns\n", tipStepNanoseconds(cart));
   std::printf("  cartesian_fl       %7.1f ns\n", tipStepNanoseconds(cart_fl));
+  {
+    ShapedLockedGains g;
+    ShapedLockedController grip(estimate, estimate, GripperFrame{}, g);
+    g.use_camera_tips = true;
+    ShapedLockedController grip_cam(estimate, estimate, GripperFrame{}, g);
+    std::printf("  shaped-locked      %7.1f ns  (two fingers, angles only)\n", gripperStepNanoseconds(grip, false));
+    std::printf("  shaped-locked      %7.1f ns  (two fingers, camera tips, length adaptation)\n",
+                gripperStepNanoseconds(grip_cam, true));
+  }
 
   SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(2.0, 2.0), Vec2::Zero());
   std::printf("20 s closed loop at 1 kHz (median of 5 runs):\n");
