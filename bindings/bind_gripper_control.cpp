@@ -1,0 +1,206 @@
+// softgrip._core two-finger gripper control (chapter 7): the shaped-locked controller, its
+// gains (a dict, unknown keys refused, presets "default" and "thesis"), and the gripping
+// spring rule. Registers itself after the control layer's bindings.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+
+#include "convert.hpp"
+#include "finger_handle.hpp"
+#include "registry.hpp"
+#include "softgrip/control/controller_factory.hpp"
+#include "softgrip/control/gripping_spring.hpp"
+#include "softgrip/control/shaped_locked_controller.hpp"
+
+namespace softgrip::py_bind {
+namespace {
+
+using Eigen::VectorXd;
+
+struct GripperControllerHandle {
+  std::unique_ptr<ShapedLockedController> c;
+  const ShapedLockedController& get() const { return *c; }
+};
+
+// Every gain of ShapedLockedGains by its Python key (one table: parsing, refusing and listing).
+using NumberField = double ShapedLockedGains::*;
+const std::map<std::string, NumberField>& numberFields() {
+  static const std::map<std::string, NumberField> f = {
+      {"kp_L", &ShapedLockedGains::kp_L}, {"kv_L", &ShapedLockedGains::kv_L},
+      {"lambda_1", &ShapedLockedGains::lambda_1}, {"Gamma_Lk", &ShapedLockedGains::Gamma_Lk},
+      {"Gamma_Ld", &ShapedLockedGains::Gamma_Ld}, {"P_L", &ShapedLockedGains::P_L},
+      {"k_E", &ShapedLockedGains::k_E}, {"kd_E", &ShapedLockedGains::kd_E},
+      {"lambda_2", &ShapedLockedGains::lambda_2}, {"Gamma_Ed", &ShapedLockedGains::Gamma_Ed},
+      {"P_E", &ShapedLockedGains::P_E}, {"gripping_stiffness", &ShapedLockedGains::gripping_stiffness},
+      {"force_limit", &ShapedLockedGains::force_limit},
+      {"length_min_factor", &ShapedLockedGains::length_min_factor},
+      {"length_max_factor", &ShapedLockedGains::length_max_factor},
+      {"theta_min_factor", &ShapedLockedGains::theta_min_factor},
+      {"theta_max_factor", &ShapedLockedGains::theta_max_factor},
+      {"singularity_damping", &ShapedLockedGains::singularity_damping},
+      {"singularity_band", &ShapedLockedGains::singularity_band},
+      {"velocity_cutoff_hz", &ShapedLockedGains::velocity_cutoff_hz},
+      {"p_max", &ShapedLockedGains::p_max}, {"rate_limit", &ShapedLockedGains::rate_limit}};
+  return f;
+}
+
+std::string knownKeys() {
+  std::string list = "preset, use_camera_tips";
+  for (const auto& [k, _] : numberFields()) list += ", " + k;
+  return list;
+}
+
+ShapedLockedGains presetGains(const std::string& preset) {
+  if (preset == "default") return ShapedLockedGains();
+  if (preset == "thesis") return shapedLockedThesisGains();
+  throw py::value_error("ShapedLockedController preset: expected 'default' or 'thesis', got '" + preset + "'");
+}
+
+ShapedLockedGains parseGains(const py::dict& kw) {
+  const std::string preset = kw.contains("preset") ? kw["preset"].cast<std::string>() : "default";
+  ShapedLockedGains g = presetGains(preset);
+  for (auto item : kw) {
+    const std::string k = py::str(item.first);
+    if (k == "preset") continue;
+    if (k == "use_camera_tips") {
+      g.use_camera_tips = item.second.cast<bool>();
+      continue;
+    }
+    const auto it = numberFields().find(k);
+    if (it == numberFields().end())
+      throw py::key_error("ShapedLockedController: unknown gain '" + k + "'; expected one of: " + knownKeys());
+    try {
+      g.*(it->second) = item.second.cast<double>();
+    } catch (const py::cast_error&) {
+      throw py::value_error("ShapedLockedController gain '" + k + "': expected a number");
+    }
+  }
+  return g;
+}
+
+py::dict gainsDict(const ShapedLockedGains& g) {
+  py::dict d;
+  for (const auto& [k, f] : numberFields()) d[py::str(k)] = g.*f;
+  d["use_camera_tips"] = g.use_camera_tips;
+  return d;
+}
+
+const FingerModelT<2>& twoSegments(const FingerHandle& f, const char* name) {
+  if (!f.model2)
+    throw py::value_error(std::string(name) + ": the shaped-locked controller needs a two-segment finger, got n = " +
+                          std::to_string(f.n()));
+  return *f.model2;
+}
+
+Vec2 vec2(py::handle v, const char* name) { return Vec2(vectorArg(v, 2, name)); }
+
+// A measurement from Python; NaN allowed in q, p, dq on purpose (the controller must fault).
+MeasurementT<4> measurement(double t, py::handle q, py::handle p, py::handle dq, py::handle tip, py::handle tip2) {
+  auto vec4 = [](py::handle v, const char* name) -> Vec<4> {
+    Array a = asArray(v, name);
+    if (a.ndim() != 1 || a.shape(0) != 4)
+      throw py::value_error(std::string(name) + ": expected shape (4,), got " + shapeOf(a));
+    return Eigen::Map<const Eigen::Vector4d>(a.data());
+  };
+  auto sample = [](py::handle s, const char* name) {
+    TipSample out;
+    if (s.is_none()) return out;
+    Array a = asArray(s, name);
+    if (a.ndim() != 1 || a.shape(0) != 3)
+      throw py::value_error(std::string(name) + ": expected (t_capture, x, y), got shape " + shapeOf(a));
+    out.t = a.data()[0];
+    out.x = Vec2(a.data()[1], a.data()[2]);
+    out.valid = true;
+    return out;
+  };
+  MeasurementT<4> m;
+  m.t = t;
+  m.q = vec4(q, "q");
+  m.p = p.is_none() ? Vec<4>(Vec<4>::Zero()) : vec4(p, "p");
+  m.has_dq = !dq.is_none();
+  m.dq = m.has_dq ? vec4(dq, "dq") : Vec<4>(Vec<4>::Zero());
+  m.tip = sample(tip, "tip");
+  m.tip2 = sample(tip2, "tip2");
+  return m;
+}
+
+py::dict signalsDict(const SignalSet& s) {
+  py::dict d;
+  for (int i = 0; i < s.size(); ++i) d[py::str(s.names()[std::size_t(i)])] = s[i];
+  return d;
+}
+
+void bindGripperControl(py::module_& m) {
+  m.def("shaped_locked_gains", [](const std::string& preset) { return gainsDict(presetGains(preset)); },
+        py::arg("preset") = "default",
+        "The ShapedLockedGains of a preset as a dict: 'default' (scaled to the thesis finger and "
+        "a 1 kHz loop) or 'thesis' (Tables 6.1, 6.2 in SI units).");
+  m.def("gripping_spring_stiffness", &grippingSpringStiffness, py::arg("max_object_mass"),
+        py::arg("friction_coefficient"), py::arg("grasp_width"), py::arg("safety_factor") = 2.0,
+        py::arg("gravity") = 9.81,
+        "K_s = s m g / (2 mu w) [N/m]: the squeeze K_s w holds the heaviest object m [kg] by "
+        "friction mu on two contacts w [m] apart with safety factor s (eq. 6-63's spring).");
+
+  py::class_<GripperControllerHandle>(m, "ShapedLockedController", R"doc(
+Two-finger shaped-and-locked controller (chapter 7). q, p and the command stack both fingers:
+(finger 1 segment 1, segment 2, finger 2 segment 1, segment 2); finger 1 sits at +x and is
+mirrored (docs/conventions.md). The reference: locked X_L (tips' midpoint) and shaped X_E
+(tip 1 - tip 2) in the gripper frame [m] with their rates.)doc")
+      .def(py::init([](const FingerHandle& e1, const FingerHandle& e2, double base_separation, py::dict kw) {
+             const ShapedLockedGains g = parseGains(kw);
+             GripperControllerHandle h;
+             GripperFrame frame;
+             frame.base_separation = base_separation;
+             auto c = makeGripperController("shaped-locked", twoSegments(e1, "estimate1"),
+                                            twoSegments(e2, "estimate2"), frame, g);
+             h.c.reset(static_cast<ShapedLockedController*>(c.release()));
+             return h;
+           }),
+           py::arg("estimate1"), py::arg("estimate2"), py::arg("base_separation") = 0.2,
+           py::arg("gains") = py::dict())
+      .def("reset", [](GripperControllerHandle& h, double t, py::handle q, py::handle dq) {
+             h.c->reset(measurement(t, q, py::none(), dq, py::none(), py::none()));
+           }, py::arg("t"), py::arg("q"), py::arg("dq") = py::none())
+      .def("step", [](GripperControllerHandle& h, double dt, double t, py::handle q, py::handle xL,
+                      py::handle xE, py::handle dxL, py::handle ddxL, py::handle dxE, py::handle ddxE,
+                      py::handle p, py::handle dq, py::handle tip, py::handle tip2) {
+             GripperReference r;
+             r.xL = vec2(xL, "xL");
+             r.xE = vec2(xE, "xE");
+             r.dxL = vec2(dxL, "dxL");
+             r.ddxL = vec2(ddxL, "ddxL");
+             r.dxE = vec2(dxE, "dxE");
+             r.ddxE = vec2(ddxE, "ddxE");
+             const MeasurementT<4> m = measurement(t, q, p, dq, tip, tip2);
+             return VectorXd(h.c->step(dt, m, r));
+           },
+           py::arg("dt"), py::arg("t"), py::arg("q"), py::arg("xL"), py::arg("xE"),
+           py::arg("dxL") = std::vector<double>{0.0, 0.0}, py::arg("ddxL") = std::vector<double>{0.0, 0.0},
+           py::arg("dxE") = std::vector<double>{0.0, 0.0}, py::arg("ddxE") = std::vector<double>{0.0, 0.0},
+           py::arg("p") = py::none(), py::arg("dq") = py::none(), py::arg("tip") = py::none(),
+           py::arg("tip2") = py::none(),
+           "One period: chamber pressure commands (4,) [bar]. tip, tip2: camera samples "
+           "(t_capture, x, y) in the gripper frame, read when use_camera_tips.")
+      .def_property_readonly("name", [](const GripperControllerHandle& h) { return h.get().name(); })
+      .def_property_readonly("fault", [](const GripperControllerHandle& h) { return std::string(toString(h.get().fault())); })
+      .def_property_readonly("reads", [](const GripperControllerHandle& h) { return signalNames(h.get().reads()); })
+      .def_property_readonly("signals", [](const GripperControllerHandle& h) { return signalsDict(h.get().signals()); })
+      .def_property_readonly("signal_names", [](const GripperControllerHandle& h) { return h.get().signals().names(); })
+      .def_property_readonly("gains", [](const GripperControllerHandle& h) { return gainsDict(h.get().gains()); })
+      .def_property_readonly("length_hat", [](const GripperControllerHandle& h) { return VectorXd(h.get().lengthHat()); })
+      .def_property_readonly("theta_locked_hat", [](const GripperControllerHandle& h) { return VectorXd(h.get().thetaLockedHat()); })
+      .def_property_readonly("theta_shaped_hat", [](const GripperControllerHandle& h) { return VectorXd(h.get().thetaShapedHat()); })
+      .def_property_readonly("force_locked_hat", [](const GripperControllerHandle& h) { return Vec2(h.get().forceLockedHat()); })
+      .def_property_readonly("force_shaped_hat", [](const GripperControllerHandle& h) { return Vec2(h.get().forceShapedHat()); })
+      .def_property_readonly("locked_error", [](const GripperControllerHandle& h) { return Vec2(h.get().lockedError()); })
+      .def_property_readonly("shaped_error", [](const GripperControllerHandle& h) { return Vec2(h.get().shapedError()); });
+}
+
+}  // namespace
+
+const RegisterBinder reg_gripper(25, &bindGripperControl);
+
+}  // namespace softgrip::py_bind
