@@ -10,6 +10,7 @@
 
 #include "convert.hpp"
 #include "finger_handle.hpp"
+#include "gripper_controller_handle.hpp"
 #include "registry.hpp"
 #include "softgrip/control/controller_factory.hpp"
 #include "softgrip/control/gripping_spring.hpp"
@@ -19,11 +20,6 @@ namespace softgrip::py_bind {
 namespace {
 
 using Eigen::VectorXd;
-
-struct GripperControllerHandle {
-  std::unique_ptr<ShapedLockedController> c;
-  const ShapedLockedController& get() const { return *c; }
-};
 
 // Every gain of ShapedLockedGains by its Python key (one table: parsing, refusing and listing).
 using NumberField = double ShapedLockedGains::*;
@@ -43,12 +39,13 @@ const std::map<std::string, NumberField>& numberFields() {
       {"singularity_damping", &ShapedLockedGains::singularity_damping},
       {"singularity_band", &ShapedLockedGains::singularity_band},
       {"velocity_cutoff_hz", &ShapedLockedGains::velocity_cutoff_hz},
-      {"p_max", &ShapedLockedGains::p_max}, {"rate_limit", &ShapedLockedGains::rate_limit}};
+      {"p_max", &ShapedLockedGains::p_max}, {"rate_limit", &ShapedLockedGains::rate_limit},
+      {"valve_lag", &ShapedLockedGains::valve_lag}, {"pressure_loop_time", &ShapedLockedGains::pressure_loop_time}};
   return f;
 }
 
 std::string knownKeys() {
-  std::string list = "preset, use_camera_tips";
+  std::string list = "preset, use_camera_tips, gripping_feedforward";
   for (const auto& [k, _] : numberFields()) list += ", " + k;
   return list;
 }
@@ -69,6 +66,10 @@ ShapedLockedGains parseGains(const py::dict& kw) {
       g.use_camera_tips = item.second.cast<bool>();
       continue;
     }
+    if (k == "gripping_feedforward") {
+      g.gripping_feedforward = item.second.cast<bool>();
+      continue;
+    }
     const auto it = numberFields().find(k);
     if (it == numberFields().end())
       throw py::key_error("ShapedLockedController: unknown gain '" + k + "'; expected one of: " + knownKeys());
@@ -85,6 +86,7 @@ py::dict gainsDict(const ShapedLockedGains& g) {
   py::dict d;
   for (const auto& [k, f] : numberFields()) d[py::str(k)] = g.*f;
   d["use_camera_tips"] = g.use_camera_tips;
+  d["gripping_feedforward"] = g.gripping_feedforward;
   return d;
 }
 

@@ -16,7 +16,7 @@ Examples
 >>> rig = grasp.thesis_gripper(f, f, plant="ideal")
 >>> ref = grasp.thesis_reference()
 >>> ctrl = grasp_control.ShapedLockedController(f, f, preset="thesis", p_max=grasp.P_MAX_THESIS)
->>> run = grasp.simulate(rig, ctrl, ref, 1.0, q0=grasp.start_angles(f, f, ref))
+>>> run = grasp.simulate(rig, ctrl, ref, 1.0)
 >>> run.locked.shape
 (1000, 2)
 """
@@ -35,7 +35,7 @@ from .inverse_kinematics import inverse_kinematics
 GraspReference = _core.GraspReference
 
 __all__ = ["GraspReference", "sinusoid_reference", "thesis_reference", "P_MAX_THESIS",
-           "IDEAL_FINGER", "THESIS_OBJECT", "THESIS_FORCE", "thesis_gripper", "start_angles",
+           "IDEAL_FINGER", "THESIS_OBJECT", "THESIS_FORCE", "thesis_gripper", "start_state", "start_angles",
            "GraspResult", "simulate"]
 
 #: The pressure bound [bar] under which the printed chapter-7 reference is reachable by the
@@ -98,21 +98,36 @@ def thesis_gripper(finger1, finger2, plant: str = "ideal", p_max: float = P_MAX_
     return GripperRig(finger1, finger2, cfg)
 
 
-def start_angles(finger1, finger2, reference: GraspReference, p_max: float = P_MAX_THESIS,
-                 base_separation: float = 0.2) -> np.ndarray:
-    """Bending angles (4,) [rad] that put both tips where the reference starts (t = 0): each
-    finger's inverse kinematics in its own frame, statically reachable under p_max."""
+def start_state(finger1, finger2, reference: GraspReference, p_max: float = P_MAX_THESIS,
+                base_separation: float = 0.2, squeeze: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(q0 (4,) [rad], p0 (4,) [bar]): the bending angles that put both tips where the reference
+    starts (t = 0), each finger's inverse kinematics in its own frame, statically reachable
+    under p_max, and the pressures that hold them there while each tip presses ``squeeze`` [N]
+    towards the other (a grasp already made: the object's faces take that force)."""
     r = reference.at(0.0)
     xl, xe = np.asarray(r["xL"]), np.asarray(r["xE"])
     tips = (xl + 0.5 * xe, xl - 0.5 * xe)
-    q = []
+    towards = [tips[1] - tips[0], tips[0] - tips[1]]
+    q, p = [], []
     for i, f in enumerate((finger1, finger2)):
         ik = inverse_kinematics(f, to_finger(i, tips[i][None, :], base_separation)[0], p_max=p_max)
         if ik.status != "reachable":
-            raise ValueError(f"start_angles: finger {i + 1}'s start tip {tips[i] * 1e3} mm is "
+            raise ValueError(f"start_state: finger {i + 1}'s start tip {tips[i] * 1e3} mm is "
                              f"{ik.distance * 1e3:.2f} mm out of its reach under {p_max:g} bar")
+        # the tip pushes the object with f, so the object pushes back with -f: the chambers add
+        # J^T f (finger frame; the mirror maps gripper-frame directions of finger 1)
+        n = towards[i] / max(np.linalg.norm(towards[i]), 1e-12)
+        f_local = squeeze * n * np.array([-1.0 if i == 0 else 1.0, 1.0])
+        tau = np.asarray(f.jacobian(ik.q)).T @ f_local
         q.extend(ik.q)
-    return np.array(q)
+        p.extend(np.clip(np.asarray(ik.pressures) + tau / np.asarray(f.alpha), 0.0, p_max))
+    return np.array(q), np.array(p)
+
+
+def start_angles(finger1, finger2, reference: GraspReference, p_max: float = P_MAX_THESIS,
+                 base_separation: float = 0.2) -> np.ndarray:
+    """The angles of :func:`start_state`."""
+    return start_state(finger1, finger2, reference, p_max, base_separation)[0]
 
 
 @dataclass
@@ -187,19 +202,24 @@ class GraspResult:
 
 
 def simulate(rig, controller, reference: GraspReference, duration: float, *,
-             q0: Optional[Sequence[float]] = None) -> GraspResult:
-    """Run a gripper controller on a GripperRig from rest at q0 (4 angles [rad]; default: the
-    reference's start, :func:`start_angles` with the rig's fingers). The object starts at rest
-    between the tips."""
-    from .gripper import GripperRig
-
+             q0: Optional[Sequence[float]] = None, p0: Optional[Sequence[float]] = None) -> GraspResult:
+    """Run a gripper controller on a GripperRig from rest at q0 (4 angles [rad]), the chambers at
+    p0 (4 pressures [bar]; None: vented). Default (neither given): the grasp already made at the
+    reference's start, :func:`start_state` with the rig's fingers and the controller's gripping
+    squeeze K_s |x_E|. The object starts at rest between the tips."""
     if not isinstance(reference, GraspReference):
         raise TypeError(f"a gripper controller follows a softgrip.grasp.GraspReference (x_L, x_E), "
                         f"not a {type(reference).__name__}")
-    core_rig = rig.core if isinstance(rig, GripperRig) else rig
     if q0 is None:
-        q0 = start_angles(rig.finger1, rig.finger2, reference, rig.p_max, rig.base_separation)
-    d = _core.simulate_grasp(core_rig, controller, reference, float(duration), np.asarray(q0, dtype=float))
+        cfg = rig.config
+        K_s = controller.gains.get("gripping_stiffness", 0.0) if hasattr(controller, "gains") else 0.0
+        r0 = reference.at(0.0)
+        q0, p_hold = start_state(rig.finger_model(0), rig.finger_model(1), reference,
+                                 min(cfg["finger1"]["p_max"], cfg["finger2"]["p_max"]), cfg["base_separation"],
+                                 squeeze=K_s * float(np.linalg.norm(r0["xE"])) if cfg["object_enabled"] else 0.0)
+        p0 = p_hold if p0 is None else p0
+    d = _core.simulate_grasp(rig, controller, reference, float(duration), np.asarray(q0, dtype=float),
+                             None if p0 is None else np.asarray(p0, dtype=float))
     R = d["reference"]
     names = d["reference_names"]
     col = {n: j for j, n in enumerate(names)}

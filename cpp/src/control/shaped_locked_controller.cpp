@@ -84,6 +84,7 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
       kin_{estimate1, estimate2}, data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)},
       kin_data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)}, tips_{TipEstimatorT<2>(2), TipEstimatorT<2>(2)},
       alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
+      loop_(g.valve_lag, g.pressure_loop_time, 4, g.p_max),
       filter_(4, g.velocity_cutoff_hz), signals_(shapedLockedSignalNames()) {
   model_[0].validate();
   model_[1].validate();
@@ -202,7 +203,9 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   // Locked (6-24) and shaped (6-35) forces; the gripping spring (6-63) is the shaped force
   // -K_s X_E; tip forces by S0^T, joint torques by J^T.
   const Vec2 XE = x_[0] - x_[1];
-  spring_ = -g_.gripping_stiffness * XE;
+  // eq. 6-63 as printed: a spring on the measured X_E (position feedback of gain K_s); or the
+  // same squeeze at the reference X_Ed, fed forward (no feedback through the valve lag)
+  spring_ = -g_.gripping_stiffness * (g_.gripping_feedforward ? r.xE : XE);
   T_L_.noalias() = W_[0] * theta_L_.head<6>() + W_[1] * theta_L_.tail<6>();
   T_L_ -= g_.kv_L * de_L_ + g_.kp_L * e_L_ + F_L_;
   T_E_.noalias() = 0.5 * (W_[0] * theta_E_.head<6>() - W_[1] * theta_E_.tail<6>());
@@ -215,7 +218,7 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   const Vec<4>& p = alloc_.allocate(tau_, dt);
   adapt(dt, dq);
   publishSignals();
-  return p;
+  return loop_.enabled() ? loop_.command(p, m.p) : p;
 }
 
 // Adaptation laws (6-25, 6-30, 6-31, 6-36, 6-37) with projection and anti-windup.

@@ -63,7 +63,7 @@ def run_protocol(finger: Finger, plant: str, duration: float = DURATION, seed: i
     use_camera = plant == "virtual"
     ctrl = controller(finger, gripping_stiffness, use_camera_tips=use_camera, **gains)
     rig = grasp.thesis_gripper(finger, finger, plant=plant, seed=seed, config=config)
-    return grasp.simulate(rig, ctrl, ref, duration, q0=grasp.start_angles(finger, finger, ref))
+    return grasp.simulate(rig, ctrl, ref, duration)
 
 
 @dataclass

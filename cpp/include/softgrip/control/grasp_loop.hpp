@@ -43,15 +43,19 @@ struct GraspLog {
 };
 
 /// Run `duration` [s] from rest at q0 (4 angles [rad]); the object, when the rig has one, starts
-/// at rest between the tips (the rig's reset). K = round(duration * sample_rate) samples.
-/// `supervisor` may be null. @throw std::invalid_argument for a non-positive duration, a q0 of
-/// the wrong size, or a rig that lacks a signal the controller reads.
+/// at rest between the tips (the rig's reset). With `p0` [bar] the chambers start at those
+/// pressures, the valves holding them (a grasp already made: without it the fingers start
+/// vented and sag until the valves catch up). K = round(duration * sample_rate) samples.
+/// `supervisor` may be null. @throw std::invalid_argument for a non-positive duration, a
+/// non-finite q0 or p0, or a rig that lacks a signal the controller reads.
 template <class Rig>
 GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspReferenceGenerator& reference,
-                       double duration, const Vec<4>& q0, CommandSupervisorT<4>* supervisor = nullptr) {
+                       double duration, const Vec<4>& q0, const Vec<4>* p0 = nullptr,
+                       CommandSupervisorT<4>* supervisor = nullptr) {
   if (!(duration > 0.0) || !std::isfinite(duration))
     throw std::invalid_argument("grasp loop: duration must be > 0");
   if (!q0.allFinite()) throw std::invalid_argument("grasp loop: q0 must be 4 finite angles [rad]");
+  if (p0 && !p0->allFinite()) throw std::invalid_argument("grasp loop: p0 must be 4 finite pressures [bar]");
   requireSignals(rig.provides(), controller.reads(), controller.name());
   const double rate = rig.config().finger[0].sample_rate;
   const double dt = 1.0 / rate;
@@ -73,6 +77,11 @@ GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspRefe
   log.signals.resize(K, controller.signals().size());
 
   rig.reset(q0);
+  if (p0) {
+    const auto pose = rig.objectPose();  // the default start: centred between the tips
+    rig.reset(q0, pose, *p0);
+    rig.setCommand(*p0);
+  }
   ControlPeriodT<4, GripperReference> period(
       controller, [&reference](double t, GripperReference& r) { reference.evaluate(t, r); }, supervisor);
   MeasurementT<4> m = rig.measurement();

@@ -27,6 +27,7 @@
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/gripper_regressors.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
+#include "softgrip/control/pressure_loop.hpp"
 #include "softgrip/control/tip_estimator.hpp"
 #include "softgrip/control/velocity_filter.hpp"
 #include "softgrip/model/gripper_frame.hpp"
@@ -65,6 +66,14 @@ struct ShapedLockedGains {
   double velocity_cutoff_hz = 50.0;
   double p_max = 2.0;                  ///< [bar]
   double rate_limit = std::numeric_limits<double>::infinity();  ///< [bar/s], as the rig's
+  /// Valve lag T_v [s] of the chambers (0: none, the thesis's plant). With T_v > pressure_loop_time
+  /// the command is boosted through the measured chamber pressure (pressure_loop.hpp) so that
+  /// the chambers follow the wanted pressure with pressure_loop_time; reads pressures then.
+  double valve_lag = 0.0;
+  /// false: eq. 6-63's spring on the measured X_E; true: its force at the reference X_Ed,
+  /// fed forward (the squeeze without a position loop of gain K_s through the valve lag).
+  bool gripping_feedforward = false;
+  double pressure_loop_time = 0.01;  ///< T_d [s]
 };
 
 /// Tables 6.1 and 6.2 read in SI: locked kp 200 N/m, kv 3 N s/m, Gamma_Lk 0.0325,
@@ -90,7 +99,9 @@ class ShapedLockedController final : public GripperControllerT {
   std::string name() const override { return "shaped-locked"; }
   const SignalSet& signals() const override { return signals_; }
   int n() const override { return 4; }
-  unsigned reads() const override { return kSignalAngles | (use_camera_ ? kSignalTip : 0u); }
+  unsigned reads() const override {
+    return kSignalAngles | (use_camera_ ? kSignalTip : 0u) | (loop_.enabled() ? kSignalPressures : 0u);
+  }
 
   const Vec4& lengthHat() const { return L_hat_; }
   const Vec12& thetaLockedHat() const { return theta_L_; }
@@ -125,6 +136,7 @@ class ShapedLockedController final : public GripperControllerT {
   Vec2 F_L_ = Vec2::Zero(), F_E_ = Vec2::Zero(), T_L_ = Vec2::Zero(), T_E_ = Vec2::Zero();
   Vec2 grasp_axis_ = Vec2::UnitX(), spring_ = Vec2::Zero();
   PressureAllocationT<4> alloc_;
+  PressureLoopT<4> loop_;
   VelocityFilterT<4> filter_;
   ControllerFault fault_ = ControllerFault::Ok;
   SignalSet signals_;
