@@ -112,7 +112,9 @@ def nearest_reachable_grasp(finger1, finger2, path: EllipsePath, shaped, p_max: 
     inside their static workspaces with the shaped x_E held: scaled about its centre by the
     largest s in (0, 1] (to 1e-3) for which some shift fits, with the smallest such shift.
     Resolution: the workspace raster's pixel (0.5 mm). Raises ``ValueError`` when nothing fits."""
-    rasters = [ReachRaster(f, p_max) for f in (finger1, finger2)]
+    first = ReachRaster(finger1, p_max)
+    same = finger2 is finger1 or finger2.to_dict() == finger1.to_dict()
+    rasters = [first, first if same else ReachRaster(finger2, p_max)]  # one raster for twin fingers
     pixel = rasters[0].pixel
     pts = path.sample(samples)[1]
     c0 = np.asarray(path.centre, dtype=float)
