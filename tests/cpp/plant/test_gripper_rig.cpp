@@ -7,6 +7,8 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/Eigenvalues>
+
 #include "../heap_allocations.hpp"
 #include "softgrip/plant/gripper_rig.hpp"
 
@@ -33,10 +35,11 @@ struct Grasp {
   Vec3 pose() const { return Vec3(0.0, tip.y(), 0.0); }
 };
 
-Grasp grasp(const Vec<2>& p0 = Vec<2>(1.0, 1.5)) {
+Grasp grasp(const Vec<2>& p0 = Vec<2>(1.0, 1.5), double side = 0.02) {
   Grasp g;
   g.p0 = p0;
   g.cfg.finger = {quiet(), quiet()};
+  g.cfg.object.side = side;
   VirtualRigConfig wall = quiet();
   wall.obstacle.enabled = true;
   wall.obstacle.point = Vec2(0.5 * g.cfg.frame.base_separation - 0.5 * g.cfg.object.side, 0.0);
@@ -154,6 +157,137 @@ TEST(GripperRig, HeldGraspIsInEachFingersStaticBalance) {
   EXPECT_NEAR(g.tip(0).x(), -g.tip(1).x(), 1e-12);
 }
 
+// An immovable (1e9 kg), frictionless object with the fingers pressing its side faces is, for
+// each finger, the lone rig's obstacle wall with the same penalty law: the same trajectory
+// through the moving contact. Plausible bugs: the field's force or velocity not mirrored,
+// the contact's damping or W matrix in the wrong frame, a lag between finger and object.
+TEST(GripperRig, ImmovableFrictionlessObjectIsEachFingersObstacleWall) {
+  Grasp gr = grasp(Vec<2>(1.0, 1.5), 0.06);  // 60 mm: the tip stays on the face (a wall has no corner)
+  gr.cfg.object.mass = 1e9;
+  gr.cfg.object.gravity = Vec2::Zero();
+  gr.cfg.contact.friction = 0.0;
+  gr.cfg.contact.tangential_stiffness = 1e-12;  // > 0 by validation; W then equals the wall's
+  gr.cfg.contact.tangential_damping = 0.0;
+  GripperRig g(FingerModel2::thesis(), FingerModel2::thesis(), gr.cfg);
+  VirtualRigConfig wall = quiet();
+  wall.obstacle.enabled = true;
+  wall.obstacle.point = Vec2(0.5 * gr.cfg.frame.base_separation - 0.5 * gr.cfg.object.side, 0.0);
+  wall.obstacle.stiffness = gr.cfg.contact.stiffness;
+  wall.obstacle.damping = gr.cfg.contact.damping;
+  wall.substeps = g.substeps();
+  VirtualRig2 lone(FingerModel2::thesis(), wall);
+  g.reset(gr.q0(), gr.pose(), gr.p());
+  lone.reset(gr.q, gr.p0);
+  double worst = 0.0;
+  int touching = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const double s = std::sin(5.0 * k * 1e-3);
+    const Vec<2> p(gr.p0[0] + 0.6 * s, gr.p0[1] + 1.0 * s);  // slides along the face, leaves it
+    g.setCommand((Vec<4>() << p, p).finished());
+    lone.setCommand(p);
+    g.advance();
+    lone.advance();
+    worst = std::max(worst, (g.q().head<2>() - lone.q()).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (g.q().tail<2>() - lone.q()).cwiseAbs().maxCoeff());
+    touching += g.contact(0).in_contact ? 1 : 0;
+  }
+  std::printf("immovable object vs wall: %.3g rad, in contact %d of 1000 samples\n", worst, touching);
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(touching, 100);
+  EXPECT_LT(touching, 1000);
+}
+
+// The held grasp is a saddle of the potential energy, written here from the laws alone:
+// fingers 1/2 q^T K q + gravity - alpha p . q (constant pressure torques), the contact springs
+// 1/2 k_n d^2 and 1/2 k_t s^2 with the anchors pinned on the side faces where the equilibrium's
+// tangential forces put them, and the object's weight. Its gradient vanishes at the simulated
+// equilibrium, and its Hessian has exactly one negative eigenvalue whose mode is the object's
+// tilt with the fingers moving antisymmetrically: the open-loop tilt instability the plant
+// shows (docs/virtual_rig.md) follows from the energy, not from the integrator. Plausible bugs:
+// an equilibrium that is not one (a force missing from the simulation), a tilt instability
+// that is only a coding error (then the Hessian would be positive definite).
+TEST(GripperRig, HeldGraspIsASaddleOfThePotentialAlongTheTilt) {
+  const Grasp gr = grasp();
+  GripperRig g(FingerModel2::thesis(), FingerModel2::thesis(), gr.cfg);
+  g.reset(gr.q0(), gr.pose(), gr.p());
+  g.setCommand(gr.p());
+  for (int k = 0; k < 3000; ++k) g.advance();
+  ASSERT_FALSE(g.dropped());
+  const FingerModel2 m = FingerModel2::thesis();
+  const GripperRigConfig& c = g.config();
+  const double half = 0.5 * c.object.side, kn = c.contact.stiffness, kt = c.contact.tangential_stiffness;
+  auto rot = [](double a) { return (Mat2() << std::cos(a), -std::sin(a), std::sin(a), std::cos(a)).finished(); };
+  const Vec3 pose = g.objectPose();
+  double anchor_y[2];  // on face x = +-a/2 (object frame), from f_t = -k_t s, s = n_x (p_y - anchor_y)
+  for (int i = 0; i < 2; ++i) {
+    const ContactState st = g.contact(i);
+    const Vec2 b = rot(pose[2]).transpose() * (st.point - pose.head<2>());
+    const double nx = i == 0 ? 1.0 : -1.0;
+    anchor_y[i] = b.y() + st.tangential_force / kt / nx;
+  }
+  using X = Eigen::Matrix<double, 7, 1>;  // q (4), object x, y, angle
+  FingerData2 data(m);
+  auto potential = [&](const X& x) {
+    double v = -c.object.mass * c.object.gravity.dot(x.segment<2>(4));
+    const Mat2 R = rot(x[6]);
+    for (int i = 0; i < 2; ++i) {
+      const Vec<2> q = x.segment<2>(2 * i);
+      const Energy e = energy(m, data, q, Vec<2>::Zero().eval());
+      v += e.gravity + e.elastic - m.alpha.dot(gr.p0.cwiseProduct(q));
+      computeKinematics(m, data, q);
+      const Vec2 pl = R.transpose() * (c.frame.pointToGripper(i, data.tip) - x.segment<2>(4));
+      const double nx = i == 0 ? 1.0 : -1.0, d = half - nx * pl.x(), s = nx * (pl.y() - anchor_y[i]);
+      v += (d > 0.0 ? 0.5 * kn * d * d : 0.0) + 0.5 * kt * s * s;
+    }
+    return v;
+  };
+  X x0;
+  x0 << g.q(), pose;
+  const double e = 1e-5;
+  X grad;
+  Eigen::Matrix<double, 7, 7> H;
+  for (int a = 0; a < 7; ++a) {
+    X u = X::Zero();
+    u[a] = e;
+    grad[a] = (potential(x0 + u) - potential(x0 - u)) / (2.0 * e);
+    for (int b = 0; b < 7; ++b) {
+      X w = X::Zero();
+      w[b] = e;
+      H(a, b) = (potential(x0 + u + w) - potential(x0 + u - w) - potential(x0 - u + w) + potential(x0 - u - w)) / (4.0 * e * e);
+    }
+  }
+  EXPECT_LT(grad.norm(), 1e-8);  // measured 2.6e-10: the plant rests where the energy is flat
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> es(0.5 * (H + H.transpose()));
+  const auto& ev = es.eigenvalues();
+  std::printf("potential Hessian eigenvalues: %.3g %.3g %.3g ...\n", ev[0], ev[1], ev[2]);
+  EXPECT_LT(ev[0], 0.0);  // measured -2.9e-3
+  EXPECT_GT(ev[1], 0.0);  // only one unstable direction
+  const X mode = es.eigenvectors().col(0);
+  EXPECT_GT(std::abs(mode[6]), 0.9);                 // mostly the object's angle
+  EXPECT_NEAR(mode[0] + mode[2], 0.0, 1e-3);         // fingers antisymmetric
+  EXPECT_NEAR(mode[1] + mode[3], 0.0, 1e-3);
+  EXPECT_GT(std::abs(mode[0]), 0.02);
+}
+
+// The saddle seen in the dynamics: 0.01 bar more on finger 2's segment 1 tilts the object and
+// rolls it out of the grasp (docs/virtual_rig.md: ~0.4 s).
+TEST(GripperRig, AsymmetricOpenLoopGraspTiltsAndDrops) {
+  const Grasp gr = grasp();
+  GripperRig g(FingerModel2::thesis(), FingerModel2::thesis(), gr.cfg);
+  g.reset(gr.q0(), gr.pose(), gr.p());
+  Vec<4> p = gr.p();
+  p[2] += 0.01;
+  g.setCommand(p);
+  double max_tilt = 0.0;
+  for (int k = 0; k < 1000 && !g.dropped(); ++k) {
+    g.advance();
+    max_tilt = std::max(max_tilt, std::abs(g.objectPose()[2]));
+  }
+  EXPECT_TRUE(g.dropped());
+  EXPECT_LT(g.dropTime(), 0.6);
+  EXPECT_GT(max_tilt, 0.3);
+}
+
 // Too little friction: the object slips out and then falls at g. Plausible bugs: the object
 // still dragged by a lost contact, the drop never reported.
 TEST(GripperRig, SlipperyObjectDropsAndThenFallsFreely) {
@@ -216,6 +350,50 @@ TEST(GripperRig, StaggeredSchemeIsWithinItsDocumentedErrorOfA16xFinerRun) {
   std::printf("grasp run, automatic sub-steps vs 16x: object %.3g m, finger angles %.3g rad\n", d_pose, d_q);
   EXPECT_LT(d_pose, 5e-5);  // measured 3.3e-5 m
   EXPECT_LT(d_q, 1e-3);     // measured 8.4e-4 rad (2.7e-3 rad at 2 sub-steps/ms)
+}
+
+// The fine reference itself against a second integrator: RK4 fingers (automatic sub-steps
+// with the contact's stiffness: 24 per ms) on the same grasp run. Plausible bugs: the
+// reference converging to a wrong answer (a coupling error that does not shrink with h), the
+// RK4 path ignoring the field.
+TEST(GripperRig, Rk4FingersAgreeWithTheFineRos2Reference) {
+  Grasp rk = grasp();
+  Grasp fine = rk;
+  rk.cfg.finger[0].integrator = rk.cfg.finger[1].integrator = Method::Rk4;
+  fine.cfg.finger[0].substeps = fine.cfg.finger[1].substeps = 64;
+  GripperRig a(FingerModel2::thesis(), FingerModel2::thesis(), rk.cfg);
+  GripperRig b(FingerModel2::thesis(), FingerModel2::thesis(), fine.cfg);
+  a.reset(rk.q0(), rk.pose(), rk.p());
+  b.reset(rk.q0(), rk.pose(), rk.p());
+  double d_pose = 0.0, d_q = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    a.setCommand(sineCommand(rk, k));
+    b.setCommand(sineCommand(rk, k));
+    a.advance();
+    b.advance();
+    d_pose = std::max(d_pose, (a.objectPose() - b.objectPose()).head<2>().norm());
+    d_q = std::max(d_q, (a.q() - b.q()).cwiseAbs().maxCoeff());
+  }
+  std::printf("RK4 fingers (%d sub-steps) vs ROS2 at 64: object %.3g m, finger angles %.3g rad\n", a.substeps(), d_pose, d_q);
+  EXPECT_GE(a.substeps(), 16);
+  EXPECT_LT(d_pose, 2e-6);  // measured 4.8e-7 m
+  EXPECT_LT(d_q, 3e-5);     // measured 9.7e-6 rad: 1 % of the default's error
+}
+
+// reset(q0): the object at rest midway between the tips, turned to the line between them
+// (finger 1's tip minus finger 2's), both contacts anchored where they touch.
+TEST(GripperRig, ResetCentresTheObjectOnTheLineBetweenTheTips) {
+  GripperRig g(FingerModel2::thesis(), FingerModel2::thesis(), GripperRigConfig{});
+  g.reset(Vec<4>(1.0, 0.6, 0.9, 0.9));
+  const Vec2 t1 = g.tip(0), t2 = g.tip(1), d = t1 - t2;
+  EXPECT_NEAR((g.objectPose().head<2>() - 0.5 * (t1 + t2)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(g.objectPose()[2], std::atan2(d.y(), d.x()), 1e-15);
+  EXPECT_NE(d.y(), 0.0);  // a tilted line: the angle is really tested
+  EXPECT_EQ(g.objectVelocity(), Vec3::Zero());
+  EXPECT_EQ(g.time(), 0.0);
+  EXPECT_EQ(g.provides(), unsigned(kSignalAngles | kSignalPressures));  // no cameras: no tip
+  EXPECT_FALSE(g.measurement().tip.valid);
+  EXPECT_FALSE(g.measurement().tip2.valid);
 }
 
 TEST(GripperRig, BadConfigIsRefusedNamingTheKey) {
