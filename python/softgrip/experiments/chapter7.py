@@ -50,11 +50,16 @@ def design_stiffness(mass: float = DESIGN_MASS, friction: float = DESIGN_FRICTIO
     return grasp_control.gripping_spring_stiffness(mass, friction, THESIS_CHAPTER7_SHAPED[0], safety)
 
 
+#: The gains run (the thesis preset, Tables 6.1/6.2 read in SI, is reported beside).
+GAINS = dict(preset="default", kd_E=2.0, k_E=4.0, lambda_2=6.0, lambda_1=6.0, kv_L=1.5,
+             gripping_feedforward=True)
+
+
 def controller(finger: Finger, gripping_stiffness: Optional[float] = None, **gains):
     K_s = design_stiffness() if gripping_stiffness is None else gripping_stiffness
-    gains.setdefault("p_max", grasp.P_MAX_THESIS)
-    return grasp_control.ShapedLockedController(finger, finger, preset="thesis",
-                                                gripping_stiffness=K_s, **gains)
+    g = dict(GAINS, p_max=grasp.P_MAX_THESIS, gripping_stiffness=K_s)
+    g.update(gains)
+    return grasp_control.ShapedLockedController(finger, finger, **g)
 
 
 def run_protocol(finger: Finger, plant: str, duration: float = DURATION, seed: int = 71,
@@ -87,10 +92,11 @@ def grasp_map(finger: Finger, stiffness, friction, duration: float) -> GraspMap:
 
 
 def _reach(finger):
-    t, locked = THESIS_CHAPTER7_LOCKED.sample(181)
+    t, locked = THESIS_CHAPTER7_LOCKED.sample(61)  # 2 degrees of phase per sample
     checks = {pm: check_grasp(finger, finger, t, locked, THESIS_CHAPTER7_SHAPED, pm)
               for pm in (RIG_P_MAX, grasp.P_MAX_THESIS)}
-    near = nearest_reachable_grasp(finger, finger, THESIS_CHAPTER7_LOCKED, THESIS_CHAPTER7_SHAPED, RIG_P_MAX)
+    near = nearest_reachable_grasp(finger, finger, THESIS_CHAPTER7_LOCKED, THESIS_CHAPTER7_SHAPED, RIG_P_MAX,
+                                   samples=90)
     return checks, near
 
 
@@ -135,7 +141,7 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
             plot_grasp_map(gmap.stiffness, gmap.friction, gmap.held, gmap.drop_time, out / "ch7_grasp_map.png",
                            rule=lambda m: grasp_control.gripping_spring_stiffness(
                                0.020, m, THESIS_CHAPTER7_SHAPED[0], 1.0))]
-    gif = animate(runs["thesis plant"], finger, finger, out / "ch7_grasp.gif", fps=5 if quick else 10)
+    gif = animate(runs["thesis plant"], finger, finger, out / "ch7_grasp.gif", fps=5)
 
     rows = [_rmse_row(k, r) for k, r in {**runs, **weak}.items()]
     table = out / "ch7_rmse.csv"
