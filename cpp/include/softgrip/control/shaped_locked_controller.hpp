@@ -41,8 +41,8 @@ struct ShapedLockedGains {
   double kp_L = 4.0;       ///< k_p^L [N/m]
   double kv_L = 0.6;       ///< k_v^L [N s/m]
   double lambda_1 = 3.0;   ///< [1/s]: s_L = de_L + lambda_1 e_L
-  double Gamma_Lk = 1.0;   ///< length adaptation [m/s per (N/m * m * m/s)]: L' = Gamma_Lk Y^T (...)
-  double Gamma_Ld = 0.01;  ///< dynamic adaptation of theta_L [unit^2/(N m)]
+  double Gamma_Lk = 1.0;   ///< length adaptation [m/N]: L' = Gamma_Lk Y_k^T (force-weighted errors)
+  double Gamma_Ld = 0.01;  ///< dynamic adaptation of theta_L [(parameter unit)^2 / J]
   double P_L = 1.0;        ///< force estimate: F_L' = s_L / P_L [m/N]
   // Shaped system (Table 6.2).
   double k_E = 1.0;        ///< k [N/m]
