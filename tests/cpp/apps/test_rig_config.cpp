@@ -178,6 +178,16 @@ TEST(RigConfig, TipReferencesByName) {
   EXPECT_EQ(makeTipController(c, "cartesian-adaptive")->name(), "cartesian_adaptive");
   EXPECT_EQ(makeTipController(c, "cartesian-fl")->name(), "cartesian_fl");
   EXPECT_THROW(makeTipController(c, "adaptive"), ConfigError);
+  // The two-finger controller is in the name table, but the rig drives one finger: refused
+  // with that reason, not as an unknown name.
+  try {
+    makeController(c, "shaped-locked");
+    ADD_FAILURE() << "shaped-locked built for one finger";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("two-finger gripper controller; softgrip-rig drives one finger"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(makeTipController(c, "shaped-locked"), ConfigError);
 }
 
 namespace {
