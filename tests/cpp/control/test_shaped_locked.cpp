@@ -70,7 +70,7 @@ TEST(PassiveDecomposition, EqualInertiasGiveTheThesisS) {
   Mat4 eq64;  // eq. 6-4 as printed
   eq64 << 0.5, 0, 0.5, 0, 0, 0.5, 0, 0.5, 1, 0, -1, 0, 0, 1, 0, -1;
   EXPECT_LT((d.S() - eq64).norm(), 1e-12);
-  EXPECT_LT((midpointDifferenceS() - eq64).norm(), 0.0 + 1e-15);
+  EXPECT_LT((midpointDifferenceS() - eq64).norm(), 1e-15);
 }
 
 TEST(PassiveDecomposition, ForcesArePowerConjugate) {
@@ -446,7 +446,6 @@ TEST(ShapedLockedClosedLoop, ThesisReferenceIsReachable) {
 struct GripperRun {
   double rmse_L = 0, rmse_E = 0;           // true tips, t >= t_skip [m]
   double rmse_L_x = 0, rmse_L_y = 0, rmse_E_x = 0, rmse_E_y = 0;
-  double max_error_start = 0;
   double length_error = 0;  // |L_hat - L| at the end [m]
 };
 
@@ -504,7 +503,6 @@ GripperRun runGripper(ShapedLockedGains gains, double estimate_factor, bool exac
     const GripperReference ra = thesisReference(rig1.time());
     const Vec2 x1 = frame.pointToGripper(0, rig1.tip()), x2 = frame.pointToGripper(1, rig2.tip());
     const Vec2 eL = 0.5 * (x1 + x2) - ra.xL, eE = (x1 - x2) - ra.xE;
-    if (rig1.time() < 0.5) out.max_error_start = std::max(out.max_error_start, std::max(eL.norm(), eE.norm()));
     if (rig1.time() >= t_skip) {
       for (int j = 0; j < 2; ++j) {
         sL[j] += eL[j] * eL[j];
