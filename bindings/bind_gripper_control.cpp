@@ -35,6 +35,7 @@ const std::map<std::string, NumberField>& numberFields() {
       {"k_E", &ShapedLockedGains::k_E}, {"kd_E", &ShapedLockedGains::kd_E},
       {"lambda_2", &ShapedLockedGains::lambda_2}, {"Gamma_Ed", &ShapedLockedGains::Gamma_Ed},
       {"P_E", &ShapedLockedGains::P_E}, {"gripping_stiffness", &ShapedLockedGains::gripping_stiffness},
+      {"prediction_gain", &ShapedLockedGains::prediction_gain},
       {"force_limit", &ShapedLockedGains::force_limit},
       {"length_min_factor", &ShapedLockedGains::length_min_factor},
       {"length_max_factor", &ShapedLockedGains::length_max_factor},

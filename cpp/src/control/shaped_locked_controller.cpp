@@ -74,6 +74,7 @@ ShapedLockedGains shapedLockedThesisGains() {
   g.Gamma_Ed = 0.4;
   g.P_E = 1.0;
   g.lambda_2 = 20.0;
+  g.prediction_gain = 0.0;  // eq. 6-25 alone
   return g;
 }
 
@@ -90,7 +91,7 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
   requireFinite(frame.base_separation, frame.base_separation > 0.0, "base_separation", "> 0 m");
   for (auto [v, what] : {std::pair{g.kp_L, "kp_L"}, {g.kv_L, "kv_L"}, {g.k_E, "k_E"}, {g.kd_E, "kd_E"},
                          {g.Gamma_Lk, "Gamma_Lk"}, {g.Gamma_Ld, "Gamma_Ld"}, {g.Gamma_Ed, "Gamma_Ed"},
-                         {g.gripping_stiffness, "gripping_stiffness"}})
+                         {g.gripping_stiffness, "gripping_stiffness"}, {g.prediction_gain, "prediction_gain"}})
     requireFinite(v, v >= 0.0, what, "a finite value >= 0");
   for (auto [v, what] : {std::pair{g.lambda_1, "lambda_1"}, {g.lambda_2, "lambda_2"}, {g.P_L, "P_L"},
                          {g.P_E, "P_E"}, {g.force_limit, "force_limit"},
@@ -270,8 +271,18 @@ void ShapedLockedController::adapt(double dt, const Vec4& dq) {
   Vec4 q4;
   q4 << sub_[0].q, sub_[1].q;
   lockedShapedVelocityRegressors(q4, dq, YLk, YEk);
-  const Vec4 grad = YLk.transpose() * ((g_.kp_L + g_.lambda_1 * g_.kv_L) * e_L_) +
-                    YEk.transpose() * (g_.k_E * e_E_);
+  Vec4 grad = YLk.transpose() * ((g_.kp_L + g_.lambda_1 * g_.kv_L) * e_L_) +
+              YEk.transpose() * (g_.k_E * e_E_);
+  // The camera prediction term (composite adaptation, as the Cartesian controller's): each
+  // finger's last camera tip against its kinematics at the capture angles, in its own frame
+  // (the mirror is orthogonal, so the gripper frame would give the same gradient).
+  if (g_.prediction_gain > 0.0)
+    for (int i = 0; i < 2; ++i) {
+      const TipEstimatorT<2>& t = tips_[std::size_t(i)];
+      const Mat2 Yc = t.captureRegressor();
+      const Vec2 eps = t.cameraTip() - Yc * L_hat_.segment<2>(2 * i);
+      grad.segment<2>(2 * i).noalias() += Yc.transpose() * (g_.prediction_gain * eps);
+    }
   L_hat_ += (dt * g_.Gamma_Lk) * grad;
   L_hat_ = L_hat_.cwiseMax(L_min_).cwiseMin(L_max_);
 }

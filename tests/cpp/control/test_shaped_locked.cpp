@@ -581,20 +581,27 @@ TEST(ShapedLockedClosedLoop, LockedForceEstimateTakesUpAConstantTipLoad) {
 }
 
 // Lengths 10 % short: with the camera tips the length law (6-25) adapts them and the tracking
-// improves. It does not identify them: the tracking term asks only for a Jacobian good enough
-// to track (measured: |L_hat - L| grew from 14 to 26 mm in 8 s while the RMSE fell); chapter 6's
-// controller adds a camera prediction term for that, this one does not have it yet.
+// improves. The tracking term alone does not identify them (it asks only for a Jacobian good
+// enough to track: |L_hat - L| grew from 14 to 26 mm in 8 s while the RMSE fell); with the
+// camera prediction term they converge.
 TEST(ShapedLockedClosedLoop, CameraTipsAdaptTheLengths) {
   ShapedLockedGains g;
   g.use_camera_tips = true;
-  ShapedLockedGains off = g;
+  ShapedLockedGains tracking_only = g, off = g;
+  tracking_only.prediction_gain = 0.0;
   off.Gamma_Lk = 0.0;
-  const GripperRun a = runGripper(g, 1.0, false, 0.9), b = runGripper(off, 1.0, false, 0.9);
-  print("lengths 90 %, camera, lengths adapted", a);
+  const GripperRun a = runGripper(g, 1.0, false, 0.9), t = runGripper(tracking_only, 1.0, false, 0.9),
+                   b = runGripper(off, 1.0, false, 0.9);
+  print("lengths 90 %, camera, length law + prediction", a);
+  print("lengths 90 %, camera, length law (6-25) alone", t);
   print("lengths 90 %, camera, lengths fixed", b);
-  std::printf("|L_hat - L| at the end: adapted %.2f mm, fixed %.2f mm\n", 1e3 * a.length_error, 1e3 * b.length_error);
-  EXPECT_LT(a.rmse_L, 0.75 * b.rmse_L);  // measured 1.8 vs 3.2 mm
-  EXPECT_LT(a.rmse_E, 0.9 * b.rmse_E);   // measured 3.3 vs 4.4 mm
+  std::printf("|L_hat - L| at the end: with prediction %.2f mm, 6-25 alone %.2f mm, fixed %.2f mm\n",
+              1e3 * a.length_error, 1e3 * t.length_error, 1e3 * b.length_error);
+  EXPECT_LT(t.rmse_L, 0.75 * b.rmse_L);  // measured 1.8 vs 3.2 mm
+  EXPECT_LT(t.rmse_E, 0.9 * b.rmse_E);   // measured 3.3 vs 4.4 mm
+  EXPECT_LT(a.rmse_L, 0.5 * b.rmse_L);  // measured 0.51 vs 3.2 mm
+  EXPECT_LT(a.rmse_E, 0.5 * b.rmse_E);  // measured 0.90 vs 4.4 mm
+  EXPECT_LT(a.length_error, 1e-3);      // measured 0.11 mm (from 14.4 mm)
 }
 
 // ---------------------------------------------------------------- faults, allocation, factory

@@ -18,7 +18,8 @@
 //   p = clip(tau ./ alpha, 0, p_max)
 //   theta_L' = -G_Ld Y_Lr^T s_L,  theta_E' = -G_Ed Y_Er^T s_E                     (6-30, 6-36)
 //   F_L' = P_L^-1 s_L,  F_E' = P_E^-1 Pi s_E  (Pi: across the grasp axis when K_s > 0)  (6-31, 6-37)
-//   L'   = G_Lk [(kp + lambda_1 kv) Y_Lk^T e_L + k Y_Ek^T e_E]    (6-25; camera tips only)
+//   L'   = G_Lk [(kp + lambda_1 kv) Y_Lk^T e_L + k Y_Ek^T e_E       (6-25; camera tips only)
+//               + gamma_p sum_i Y_k(q_c,i)^T (x_cam,i - Y_k(q_c,i) L_i)]  (camera prediction)
 #pragma once
 
 #include <array>
@@ -53,6 +54,9 @@ struct ShapedLockedGains {
   // Gripping (eq. 6-63) and sensing.
   double gripping_stiffness = 0.0;  ///< K_s [N/m] (grippingSpringStiffness; 0: no spring)
   bool use_camera_tips = false;     ///< read m.tip, m.tip2; without them the lengths are not adapted
+  /// gamma_p [N/m] of the camera prediction term of the length law (chapter 6's composite
+  /// adaptation: it makes Y_k(q) L_hat converge to the camera's tips); 0: eq. 6-25 alone.
+  double prediction_gain = 2.0;
   // Projection and numerics.
   double force_limit = 1.0;          ///< |F_L,j|, |F_E,j| <= force_limit [N] (anti-windup)
   double length_min_factor = 0.5, length_max_factor = 2.0;  ///< L_hat in [min, max] L_hat(0)
