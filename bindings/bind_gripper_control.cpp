@@ -10,6 +10,7 @@
 
 #include "convert.hpp"
 #include "finger_handle.hpp"
+#include "gripper_controller_handle.hpp"
 #include "registry.hpp"
 #include "softgrip/control/controller_factory.hpp"
 #include "softgrip/control/gripping_spring.hpp"
@@ -19,11 +20,6 @@ namespace softgrip::py_bind {
 namespace {
 
 using Eigen::VectorXd;
-
-struct GripperControllerHandle {
-  std::unique_ptr<ShapedLockedController> c;
-  const ShapedLockedController& get() const { return *c; }
-};
 
 // Every gain of ShapedLockedGains by its Python key (one table: parsing, refusing and listing).
 using NumberField = double ShapedLockedGains::*;
