@@ -1,5 +1,5 @@
-// The C++ object behind softgrip._core.ShapedLockedController, shared by the controller's own
-// bindings and the grasp closed loop's (bind_grasp_loop.cpp).
+// The C++ object behind _core.ShapedLockedController, in a header so that other bindings (a
+// gripper closed loop) can take the Python object and run its GripperControllerT.
 #pragma once
 
 #include <memory>
@@ -11,6 +11,8 @@ namespace softgrip::py_bind {
 struct GripperControllerHandle {
   std::unique_ptr<ShapedLockedController> c;
   const ShapedLockedController& get() const { return *c; }
+  /// The controller as the gripper loop runs it.
+  GripperControllerT& controller() { return *c; }
 };
 
 }  // namespace softgrip::py_bind
