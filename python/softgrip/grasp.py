@@ -35,7 +35,7 @@ from .inverse_kinematics import inverse_kinematics
 GraspReference = _core.GraspReference
 
 __all__ = ["GraspReference", "sinusoid_reference", "thesis_reference", "P_MAX_THESIS",
-           "IDEAL_FINGER", "THESIS_OBJECT", "THESIS_FORCE", "thesis_gripper", "start_state", "start_angles",
+           "IDEAL_FINGER", "THESIS_OBJECT", "THESIS_FORCE", "thesis_gripper", "start_state", "start_angles", "grasp_pressures",
            "GraspResult", "simulate"]
 
 #: The pressure bound [bar] under which the printed chapter-7 reference is reachable by the
@@ -98,36 +98,48 @@ def thesis_gripper(finger1, finger2, plant: str = "ideal", p_max: float = P_MAX_
     return GripperRig(finger1, finger2, cfg)
 
 
-def start_state(finger1, finger2, reference: GraspReference, p_max: float = P_MAX_THESIS,
-                base_separation: float = 0.2, squeeze: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """(q0 (4,) [rad], p0 (4,) [bar]): the bending angles that put both tips where the reference
-    starts (t = 0), each finger's inverse kinematics in its own frame, statically reachable
-    under p_max, and the pressures that hold them there while each tip presses ``squeeze`` [N]
-    towards the other (a grasp already made: the object's faces take that force)."""
+def _start_tips(reference: GraspReference):
     r = reference.at(0.0)
     xl, xe = np.asarray(r["xL"]), np.asarray(r["xE"])
-    tips = (xl + 0.5 * xe, xl - 0.5 * xe)
-    towards = [tips[1] - tips[0], tips[0] - tips[1]]
-    q, p = [], []
-    for i, f in enumerate((finger1, finger2)):
-        ik = inverse_kinematics(f, to_finger(i, tips[i][None, :], base_separation)[0], p_max=p_max)
-        if ik.status != "reachable":
-            raise ValueError(f"start_state: finger {i + 1}'s start tip {tips[i] * 1e3} mm is "
-                             f"{ik.distance * 1e3:.2f} mm out of its reach under {p_max:g} bar")
-        # the tip pushes the object with f, so the object pushes back with -f: the chambers add
-        # J^T f (finger frame; the mirror maps gripper-frame directions of finger 1)
-        n = towards[i] / max(np.linalg.norm(towards[i]), 1e-12)
-        f_local = squeeze * n * np.array([-1.0 if i == 0 else 1.0, 1.0])
-        tau = np.asarray(f.jacobian(ik.q)).T @ f_local
-        q.extend(ik.q)
-        p.extend(np.clip(np.asarray(ik.pressures) + tau / np.asarray(f.alpha), 0.0, p_max))
-    return np.array(q), np.array(p)
+    return xl + 0.5 * xe, xl - 0.5 * xe
 
 
 def start_angles(finger1, finger2, reference: GraspReference, p_max: float = P_MAX_THESIS,
                  base_separation: float = 0.2) -> np.ndarray:
-    """The angles of :func:`start_state`."""
-    return start_state(finger1, finger2, reference, p_max, base_separation)[0]
+    """Bending angles (4,) [rad] that put both tips where the reference starts (t = 0): each
+    finger's inverse kinematics in its own frame, statically reachable under p_max."""
+    q = []
+    for i, (f, tip) in enumerate(zip((finger1, finger2), _start_tips(reference))):
+        ik = inverse_kinematics(f, to_finger(i, tip[None, :], base_separation)[0], p_max=p_max)
+        if ik.status != "reachable":
+            raise ValueError(f"start_angles: finger {i + 1}'s start tip {tip * 1e3} mm is "
+                             f"{ik.distance * 1e3:.2f} mm out of its reach under {p_max:g} bar")
+        q.extend(ik.q)
+    return np.array(q)
+
+
+def grasp_pressures(finger1, finger2, q0, reference: GraspReference, squeeze: float = 0.0,
+                      p_max: float = P_MAX_THESIS) -> np.ndarray:
+    """Chamber pressures (4,) [bar] that hold the fingers at q0 (4,) while each tip presses
+    ``squeeze`` [N] towards the other (a grasp already made: the object's faces take that
+    force): alpha p = G(q) + K q + J^T f, clipped to [0, p_max]."""
+    tips = _start_tips(reference)
+    towards = (tips[1] - tips[0], tips[0] - tips[1])
+    p = []
+    for i, f in enumerate((finger1, finger2)):
+        q = np.asarray(q0[2 * i:2 * i + 2], dtype=float)
+        n = towards[i] / max(np.linalg.norm(towards[i]), 1e-12)
+        f_local = squeeze * n * np.array([-1.0 if i == 0 else 1.0, 1.0])  # mirror finger 1
+        tau = np.asarray(f.gravity_torque(q)) + np.asarray(f.stiffness) * q + np.asarray(f.jacobian(q)).T @ f_local
+        p.extend(np.clip(tau / np.asarray(f.alpha), 0.0, p_max))
+    return np.array(p)
+
+
+def start_state(finger1, finger2, reference: GraspReference, p_max: float = P_MAX_THESIS,
+                base_separation: float = 0.2, squeeze: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(q0, p0): :func:`start_angles` and their :func:`grasp_pressures` with ``squeeze``."""
+    q0 = start_angles(finger1, finger2, reference, p_max, base_separation)
+    return q0, grasp_pressures(finger1, finger2, q0, reference, squeeze, p_max)
 
 
 @dataclass

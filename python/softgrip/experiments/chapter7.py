@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import csv
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -62,13 +63,23 @@ def controller(finger: Finger, gripping_stiffness: Optional[float] = None, **gai
     return grasp_control.ShapedLockedController(finger, finger, **g)
 
 
+@lru_cache(maxsize=8)
+def _start_angles(finger_key: tuple) -> np.ndarray:
+    finger = Finger.from_dict(dict(finger_key))
+    return grasp.start_angles(finger, finger, grasp.thesis_reference(), grasp.P_MAX_THESIS)
+
+
 def run_protocol(finger: Finger, plant: str, duration: float = DURATION, seed: int = 71,
                  gripping_stiffness: Optional[float] = None, config: Optional[dict] = None, **gains):
     ref = grasp.thesis_reference()
     use_camera = plant == "virtual"
-    ctrl = controller(finger, gripping_stiffness, use_camera_tips=use_camera, **gains)
+    K_s = design_stiffness() if gripping_stiffness is None else gripping_stiffness
+    ctrl = controller(finger, K_s, use_camera_tips=use_camera, **gains)
     rig = grasp.thesis_gripper(finger, finger, plant=plant, seed=seed, config=config)
-    return grasp.simulate(rig, ctrl, ref, duration)
+    # the inverse kinematics once per finger (it is most of a run's cost), the squeeze per run
+    q0 = _start_angles(tuple((k, tuple(v)) for k, v in finger.to_dict().items()))
+    p0 = grasp.grasp_pressures(finger, finger, q0, ref, K_s * float(np.linalg.norm(ref.at(0.0)["xE"])))
+    return grasp.simulate(rig, ctrl, ref, duration, q0=q0, p0=p0)
 
 
 @dataclass
