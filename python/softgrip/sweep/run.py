@@ -42,7 +42,7 @@ def _grid_values(study: Study, index: int) -> dict[str, Any]:
 
 def draw_inputs(study: Study, index: int, override: Optional[dict] = None) -> dict[str, Any]:
     """Every parameter's value for run ``index``: ``column -> value`` (a list for per-segment
-    parameters) plus ``rig.seed``. Draws happen in the spec's order from the run's own
+    parameters) plus ``rig.seed`` (grasp studies: ``rig1.seed``, ``rig2.seed``). Draws happen in the spec's order from the run's own
     stream; ``override`` (column -> value, e.g. a tuning trial's gains) replaces values
     after drawing, so the other draws do not move."""
     if not 0 <= index < study.total_runs:
@@ -52,7 +52,11 @@ def draw_inputs(study: Study, index: int, override: Optional[dict] = None) -> di
     values: dict[str, Any] = {}
     for p in study.parameters:
         values[p.column] = _value(p, rng, grid)
-    values["rig.seed"] = int(rng.integers(0, 2 ** 31 - 1))
+    if study.kind == "grasp":  # one rig (noise) seed per finger, from the run's stream
+        for i in (1, 2):
+            values[f"rig{i}.seed"] = int(rng.integers(0, 2 ** 31 - 1))
+    else:
+        values["rig.seed"] = int(rng.integers(0, 2 ** 31 - 1))
     values.update(override or {})
     return values
 
@@ -146,6 +150,11 @@ def flat_inputs(values: dict) -> dict[str, Any]:
 def run_index(study: Study, index: int, override: Optional[dict] = None) -> list[dict[str, Any]]:
     """The rows of run ``index``: one per controller of the study, sharing its inputs (a
     paired comparison), controller-specific inputs only in that controller's row."""
+    if study.kind == "grasp":
+        from .grasp_run import grasp_rows
+
+        values = draw_inputs(study, index, override)
+        return grasp_rows(study, index, values, flat_inputs(values))
     rows = []
     for name in study.controllers:
         res, values, seconds = simulate_run(study, index, name, override)

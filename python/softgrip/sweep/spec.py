@@ -46,7 +46,11 @@ FINGER_KEYS = ("lengths", "masses", "stiffness", "damping", "alpha")
 PER_SEGMENT_RIG = ("time_constant",)
 ESTIMATE_KEYS = ("scale", "masses", "stiffness", "damping", "alpha")
 STUDY_KEYS = {"runs": int, "seed": int, "duration": float, "transient": float, "fail_rmse": float,
-              "reference": (str, dict), "controllers": list, "q0": list, "batch": int}
+              "reference": (str, dict), "controllers": list, "q0": list, "batch": int, "kind": str}
+#: Study kinds: one finger on the virtual rig (the default) or two fingers holding an object.
+KINDS = ("finger", "grasp")
+#: Parameter groups that are top-level tables (any other group is a controller's name).
+TABLE_GROUPS = ("finger", "rig", "estimate", "finger1", "finger2", "rig1", "rig2", "object", "contact")
 TUNE_KEYS = ("controller", "trials", "runs", "quantile", "seed", "gains")
 
 
@@ -80,6 +84,9 @@ class Study:
     batch: int
     parameters: list[Parameter] = field(default_factory=list)
     tune: Optional[dict] = None
+    kind: str = "finger"
+    #: grasp studies: the chapter-7 plant, "ideal" or "virtual" (softgrip.grasp.thesis_gripper)
+    plant: str = "virtual"
 
     @property
     def grids(self) -> list[Parameter]:
@@ -172,9 +179,10 @@ def _flatten(table: dict, nested: set[str]) -> dict[str, Any]:
     return out
 
 
-def _study_table(c: _Checker, t: dict) -> dict:
-    c.unknown(t, "study", STUDY_KEYS)
-    for k, kind in STUDY_KEYS.items():
+def _check_types(c: _Checker, t: dict, keys: dict) -> None:
+    """[study]: unknown keys and values of the wrong type refused."""
+    c.unknown(t, "study", keys)
+    for k, kind in keys.items():
         if k in t:
             v = t[k]
             ok = isinstance(v, kind) and not isinstance(v, bool)
@@ -182,7 +190,11 @@ def _study_table(c: _Checker, t: dict) -> dict:
                 ok = isinstance(v, (int, float)) and not isinstance(v, bool)
             if not ok:
                 c.fail(f"study.{k}", f"expected {getattr(kind, '__name__', 'a string or a table')}, got {v!r}")
-    out = dict(runs=t.get("runs", 100), seed=t.get("seed", 1), duration=float(t.get("duration", 20.0)),
+
+
+def _study_table(c: _Checker, t: dict) -> dict:
+    _check_types(c, t, STUDY_KEYS)
+    out = dict(kind=t.get("kind", "finger"), runs=t.get("runs", 100), seed=t.get("seed", 1), duration=float(t.get("duration", 20.0)),
                transient=float(t.get("transient", 10.0)), fail_rmse=float(t.get("fail_rmse", 0.1)),
                reference=t.get("reference", "thesis_adaptive_free"),
                controllers=t.get("controllers", ["adaptive"]), q0=t.get("q0"), batch=t.get("batch", 0))
@@ -239,7 +251,7 @@ def _parameters(c: _Checker, doc: dict, controllers: list[str]) -> list[Paramete
 
 
 def _param(c: _Checker, group: str, key: str, v: Any, per_segment: bool) -> Parameter:
-    where = f"{group if group in ('finger', 'rig', 'estimate') else 'controller.' + group}.{key}"
+    where = f"{group if group in TABLE_GROUPS else 'controller.' + group}.{key}"
     value = c.value(where, v)
     if isinstance(value, D.Distribution):
         per_segment = per_segment and value.per_segment
@@ -280,6 +292,13 @@ def parse_spec(text: str, source: str = "<spec>") -> Study:
     except tomllib.TOMLDecodeError as exc:
         raise SpecError(f"{source}: {exc}") from None
     c = _Checker(source, text)
+    kind = doc.get("study", {}).get("kind", "finger")
+    if kind not in KINDS:
+        c.fail("study.kind", f"unknown study kind {kind!r}; expected one of {list(KINDS)}")
+    if kind == "grasp":
+        from .grasp_spec import parse_grasp
+
+        return parse_grasp(c, doc, source, text)
     c.unknown(doc, "", ("study", "finger", "rig", "estimate", "controller", "tune"))
     study = _study_table(c, doc.get("study", {}))
     params = _parameters(c, doc, study["controllers"])
