@@ -34,6 +34,20 @@ def _close(client, args) -> None:
         client.cluster.close()
 
 
+def _grasp_replayed(folder, row: dict, scores: dict) -> int:
+    import math
+
+    def same(a, b):
+        return a == b or (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b))
+
+    differ = [k for k, v in scores.items() if not same(v, row.get(k))]
+    what = f"dropped at {scores['drop_time']:.3f} s" if scores["dropped"] else "held"
+    print(f"{folder}: log.csv, run.png; run {row['run']} {row['controller']}: {what}, locked RMSE x/y "
+          f"{1e3 * scores['rmse_locked_x']:.4f}/{1e3 * scores['rmse_locked_y']:.4f} mm; "
+          + (f"differs from the table in {differ}" if differ else "every score as in the table"))
+    return 1 if differ else 0
+
+
 def _sweep(args) -> int:
     from ..sweep import load_spec, sweep
     from ..sweep.report import replay, write_report
@@ -42,6 +56,8 @@ def _sweep(args) -> int:
         if not args.replay[1].isdigit():
             raise _user_error(f"--replay: ROW must be a row number, not {args.replay[1]!r}")
         folder, row, rmse = replay(args.replay[0], int(args.replay[1]))
+        if isinstance(rmse, dict):  # a grasp study's row: every score replayed
+            return _grasp_replayed(folder, row, rmse)
         print(f"{folder}: log.csv, run.png; run {row['run']} {row['controller']}: RMSE {rmse:.6f} rad "
               f"(table: {row['rmse']:.6f})")
         return 0 if rmse == row["rmse"] else 1

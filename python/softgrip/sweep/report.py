@@ -37,6 +37,10 @@ def _drawn_columns(t: pa.Table, study: Study) -> list[str]:
 
 
 def summary(t: pa.Table, study: Study, out: str = "DIR") -> str:
+    if study.kind == "grasp":
+        from .grasp_report import grasp_summary
+
+        return grasp_summary(t, study, out)
     rows = t.to_pylist()
     lines = [f"# Study {study.source}", "",
              f"{study.total_runs} runs x {len(study.controllers)} controller(s) "
@@ -115,6 +119,10 @@ def _fmt(v) -> str:
 
 
 def write_report(out, study: Study, t: pa.Table) -> Path:
+    if study.kind == "grasp":
+        from .grasp_report import write_grasp_report
+
+        return write_grasp_report(out, study, t)
     out = Path(out)
     path = out / "summary.md"
     path.write_text(summary(t, study, str(out)))
@@ -147,13 +155,20 @@ def _histogram(t: pa.Table, study: Study, path: Path) -> None:
 
 def replay(out, row: int) -> tuple[Path, dict, float]:
     """Re-run row ``row`` of a study folder: writes ``replay-ROW/log.csv`` (the rig log) and
-    ``replay-ROW/run.png``; returns (folder, the stored row, the replayed RMSE)."""
+    ``replay-ROW/run.png``; returns (folder, the stored row, the replayed RMSE). A grasp
+    study's row: the replayed scores (a dict of its metric columns) in place of the RMSE
+    (grasp_report.replay_grasp)."""
     out = Path(out)
     t = ResultStore.read(out)
     if not 0 <= row < t.num_rows:
         raise ValueError(f"row {row}: {out}/results.parquet has rows 0..{t.num_rows - 1}")
     stored = t.slice(row, 1).to_pylist()[0]
     study = parse_spec((out / ResultStore.SPEC).read_text(), str(out / ResultStore.SPEC))
+    if study.kind == "grasp":
+        from .grasp_report import replay_grasp
+
+        folder, scores = replay_grasp(out, row, stored, study)
+        return folder, stored, scores
     res, _, _ = simulate_run(study, int(stored["run"]), stored["controller"])
     late = res.t >= study.transient
     rmse = float(np.sqrt(np.mean(res.error[late] ** 2)))
