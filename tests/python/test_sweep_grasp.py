@@ -267,3 +267,12 @@ def test_cli_grasp_sweep_report_and_replay(tmp_path, capsys):
                                                                                  rel=1e-9)
     # the logged object is below the tips' midpoint by more than its side at the end: it fell
     assert log["object_y"][-1] - 0.5 * (log["tip1_y"][-1] + log["tip2_y"][-1]) > 0.020
+
+
+def test_a_finger_that_cannot_reach_the_start_is_a_failed_row_saying_why():
+    # finger 1's segments 30 mm long: its tip cannot get to (20, 81) mm (the reference's start)
+    s = parse_spec('[study]\nkind = "grasp"\nruns = 1\nduration = 0.5\nplant = "ideal"\n'
+                   '[finger1]\nlengths = 0.03\n', "u.toml")
+    row = run_index(s, 0)[0]
+    assert row["failed"] and not row["dropped"] and row["error"].startswith("start_state: finger 1's")
+    assert all(math.isnan(row[k]) for k in ("rmse_locked_x", "rmse_object_angle", "max_slip", "drop_time"))
