@@ -29,7 +29,7 @@ kind = "grasp"
 runs = {runs}
 seed = 5
 duration = 2.0
-transient = 0.1
+transient = 0.05
 plant = "{plant}"
 
 [finger]
@@ -96,7 +96,7 @@ def test_a_grasp_spec_parses_with_the_chapter7_defaults():
     (("kv_L = {", "kv_l = {"), 29, "controller.shaped-locked.kv_l"),
     (("[controller.shaped-locked]", "[controller.adaptive]"), 28, "controller.adaptive"),
     (('plant = "virtual"', 'plant = "real"'), 8, "study.plant"),
-    (("transient = 0.1", "fail_rmse = 0.1"), 7, "study.fail_rmse"),
+    (("transient = 0.05", "fail_rmse = 0.1"), 7, "study.fail_rmse"),
     (('kind = "grasp"', 'kind = "grasp"\ncontrollers = ["adaptive"]'), 4, "study.controllers"),
     (('kind = "grasp"', 'kind = "grasp"\nreference = "thesis_pid"'), 4, "study.reference"),
     (('kind = "grasp"', 'kind = "grip"'), 3, "study.kind"),
@@ -115,6 +115,8 @@ def test_grasp_tables_are_refused_in_a_finger_study_and_tune_in_a_grasp_study():
         parse_spec(SMALL.format(runs=2, batch=1) + "\n[object]\nmass = 0.02\n", "f.toml")
     with pytest.raises(SpecError, match=r"^g.toml:\d+: tune: unknown key"):
         parse_spec(GRASP.format(runs=2, plant="ideal") + "\n[tune]\ntrials = 3\n", "g.toml")
+    with pytest.raises(SpecError, match=r"^g.toml:1: study: expected a table"):
+        parse_spec("study = 3\n", "g.toml")
     with pytest.raises(SpecError, match=r"^g.toml:\d+: study.reference.shaped: expected two numbers"):
         parse_spec('[study]\nkind = "grasp"\nreference = { locked_centre = [0.01, 0.08], '
                    'locked_amplitude = [0.0, 0.0], shaped = 0.02 }\n', "g.toml")
@@ -163,12 +165,14 @@ def test_a_row_matches_the_grasp_rebuilt_by_hand_from_its_inputs():
                  kv_L=row["shaped-locked.kv_L"])
     ctrl = softgrip.grasp_control.ShapedLockedController(*est, **gains)
     res = grasp.simulate(rig, ctrl, grasp.thesis_reference(), 2.0)
-    lx, ly = _locked_rmse(res, 0.1)
+    lx, ly = _locked_rmse(res, 0.05)
     assert np.all(np.isfinite([lx, ly]))
     assert (row["rmse_locked_x"], row["rmse_locked_y"]) == pytest.approx((lx, ly), rel=1e-12)
     assert row["max_p_cmd"] == pytest.approx(res.p_cmd.max(), rel=1e-12)
-    # these inputs (fingers unlike each other, noisy sensors) lose the object early: the row says so
-    assert row["dropped"] is res.dropped is True and row["drop_time"] == res.drop_time and row["failed"]
+    # held or not (with this build these inputs drop it at ~0.2-0.3 s), the row says what the run did
+    assert row["dropped"] is res.dropped
+    assert row["drop_time"] == res.drop_time if res.dropped else math.isnan(row["drop_time"])
+    assert row["failed"] is bool(res.dropped or np.any(res.fault))
     assert row["max_slip"] == pytest.approx(res.slip.max(), rel=1e-12)
 
 

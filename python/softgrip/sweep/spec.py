@@ -292,7 +292,10 @@ def parse_spec(text: str, source: str = "<spec>") -> Study:
     except tomllib.TOMLDecodeError as exc:
         raise SpecError(f"{source}: {exc}") from None
     c = _Checker(source, text)
-    kind = doc.get("study", {}).get("kind", "finger")
+    study_table = doc.get("study", {})
+    if not isinstance(study_table, dict):
+        c.fail("study", "expected a table [study]")
+    kind = study_table.get("kind", "finger")
     if kind not in KINDS:
         c.fail("study.kind", f"unknown study kind {kind!r}; expected one of {list(KINDS)}")
     if kind == "grasp":
