@@ -33,8 +33,9 @@ VirtualRigConfig virtualRigConfig(const RigConfig& c);
 /// The rig's signal path for the closed-loop simulator (what --offline runs): readings
 /// through the calibration's ADC counts and back (no velocity: the rig has no such sensor),
 /// commands through `supervisor` and the valve's DAC counts, `command_delay` periods late.
+/// `seg`: the finger's two segments (the first two of the rig config's).
 template <class Reference = JointReferenceT<2>>
-ClosedLoopOptionsT<2, Reference> rigSignalPath(const io::SegmentCalibration (&seg)[2],
+ClosedLoopOptionsT<2, Reference> rigSignalPath(const io::SegmentCalibration* seg,
                                                CommandSupervisorT<2>& supervisor, int command_delay = 0) {
   ClosedLoopOptionsT<2, Reference> path;
   path.supervisor = &supervisor;

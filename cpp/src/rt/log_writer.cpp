@@ -33,8 +33,13 @@ LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& si
   header_ = space == LogSpace::Tip
                 ? "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,latency_us,exec_us,frame_age_us,overrun,"
                   "board_time_us,seq,tip_t,tip_x,tip_y,tip_valid,xd_1,xd_2"
-                : "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
-                  "board_time_us,seq";
+                : space == LogSpace::Joint
+                ? "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
+                  "board_time_us,seq"
+                : "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,p_cmd_3,p_3,q_3,p_cmd_4,p_4,q_4,latency_us,exec_us,"
+                  "frame_age_us,overrun,board_time_us,seq";
+  if (space == LogSpace::Gripper)
+    for (const std::string& c : ReferenceTraits<GripperReference>::names(4)) header_ += "," + c;
   for (const std::string& c : signalColumns(signal_names)) header_ += "," + c;
   header_ += "\n";
   signal_count_ = static_cast<int>(signal_names.size());
@@ -55,6 +60,8 @@ void LogWriter::drain() {
     if (file_ != nullptr) {
       std::fprintf(file_, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r.t, r.p_cmd[0], r.p[0], r.q[0], r.p_cmd[1],
                    r.p[1], r.q[1]);
+      if (space_ == LogSpace::Gripper)
+        std::fprintf(file_, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r.p_cmd[2], r.p[2], r.q[2], r.p_cmd[3], r.p[3], r.q[3]);
       if (space_ == LogSpace::Joint) std::fprintf(file_, ",%.6f,%.6f", r.qd[0], r.qd[1]);
       std::fprintf(file_, ",%.1f,%.1f,%.1f,%u,%u,%u", r.latency_us, r.exec_us, r.frame_age_us,
                    static_cast<unsigned>(r.overrun), r.board_time_us, static_cast<unsigned>(r.seq));
@@ -62,6 +69,9 @@ void LogWriter::drain() {
       if (space_ == LogSpace::Tip)
         std::fprintf(file_, ",%.6f,%.7f,%.7f,%u,%.7f,%.7f", r.tip_t, r.tip_x[0], r.tip_x[1],
                      static_cast<unsigned>(r.tip_valid), r.xd[0], r.xd[1]);
+      // the gripper's reference [m, m/s, m/s^2] to 0.1 um, as the tip's
+      if (space_ == LogSpace::Gripper)
+        for (double v : r.gripper_ref) std::fprintf(file_, ",%.7f", v);
       // signals span many decades (masses ~1e-2 kg, V_hat ~1e-6): significant digits, not decimals
       for (int i = 0; i < signal_count_; ++i) std::fprintf(file_, ",%.9g", r.signal[i]);
       std::fputc('\n', file_);

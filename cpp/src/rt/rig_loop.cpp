@@ -25,31 +25,58 @@ long voluntarySwitches() {
   return u.ru_nvcsw;
 }
 
-// A ControlPeriodT of either reference space behind the loop's one LoopPeriod interface.
-template <class Reference>
+// A ControlPeriodT of any segment count and reference space, with the supervisor of its
+// segments, behind the loop's one LoopPeriod interface. The loop's measurement has room for
+// every board segment; the period hands its controller the first N (a copy of a few doubles:
+// no allocation, and the values are the loop's bit for bit).
+template <int N, class Reference>
 class LoopPeriodT final : public LoopPeriod {
  public:
-  LoopPeriodT(ControllerForT<2, Reference>& c, const ReferenceFnT<2, Reference>& r, CommandSupervisorT<2>* s)
-      : p_(c, r, s) {}
-  void start(const MeasurementT<2>& m) override { p_.start(m); }
-  bool step(bool fresh, const MeasurementT<2>& m, double t, double dt_controller, double dt_command) override {
-    return p_.step(fresh, m, t, dt_controller, dt_command);
+  LoopPeriodT(ControllerForT<N, Reference>& c, const ReferenceFnT<N, Reference>& r, const io::SegmentCalibration* seg,
+              double rate_limit_bar_per_s)
+      : supervisor_(seg, rate_limit_bar_per_s), p_(c, r, &supervisor_) {}
+  int segments() const override { return N; }
+  void start(const LoopMeasurement& m) override { p_.start(narrow(m)); }
+  bool step(bool fresh, const LoopMeasurement& m, double t, double dt_controller, double dt_command) override {
+    return p_.step(fresh, narrow(m), t, dt_controller, dt_command);
   }
-  const Vec2& command() const override { return p_.command(); }
-  const ControllerBaseT<2>& controller() const override { return p_.controller(); }
-  void loggedReference(double qd[2], double xd[2]) const override;
+  double command(int i) const override { return p_.command()[i]; }
+  ControllerFault fault() const override { return p_.controller().fault(); }
+  const SignalSet& signals() const override { return p_.controller().signals(); }
+  bool readingOk(const LoopMeasurement& m, char* why, std::size_t cap) const override {
+    return supervisor_.readingOk(m.q.template head<N>(), m.p.template head<N>(), why, cap);
+  }
+  long clampedCount() const override { return supervisor_.clampedCount(); }
+  void logReference(LogRow& row) const override;
 
  private:
-  ControlPeriodT<2, Reference> p_;
+  const MeasurementT<N>& narrow(const LoopMeasurement& m) {
+    m_.t = m.t;
+    m_.q = m.q.template head<N>();
+    m_.p = m.p.template head<N>();
+    m_.dq = m.dq.template head<N>();
+    m_.has_dq = m.has_dq;
+    m_.tip = m.tip;
+    m_.tip2 = m.tip2;
+    return m_;
+  }
+  SupervisorT<N> supervisor_;  // (before p_, which points at it)
+  ControlPeriodT<N, Reference> p_;
+  MeasurementT<N> m_;
 };
 
 template <>
-void LoopPeriodT<JointReferenceT<2>>::loggedReference(double qd[2], double xd[2]) const {
-  for (int i = 0; i < 2; ++i) qd[i] = p_.reference().q[i], xd[i] = 0.0;
+void LoopPeriodT<2, JointReferenceT<2>>::logReference(LogRow& row) const {
+  for (int i = 0; i < 2; ++i) row.qd[i] = p_.reference().q[i], row.xd[i] = 0.0;
 }
 template <>
-void LoopPeriodT<TipReference>::loggedReference(double qd[2], double xd[2]) const {
-  for (int i = 0; i < 2; ++i) qd[i] = 0.0, xd[i] = p_.reference().x[i];
+void LoopPeriodT<2, TipReference>::logReference(LogRow& row) const {
+  for (int i = 0; i < 2; ++i) row.qd[i] = 0.0, row.xd[i] = p_.reference().x[i];
+}
+template <>
+void LoopPeriodT<4, GripperReference>::logReference(LogRow& row) const {
+  ReferenceTraits<GripperReference>::write(p_.reference(),
+                                           Eigen::Map<Eigen::Matrix<double, 1, kGripperReferenceValues>>(row.gripper_ref));
 }
 }  // namespace
 
@@ -130,7 +157,6 @@ RigLoop::RigLoop(io::Transport& link, const RigLoopConfig& cfg, LogWriter& log, 
       cfg_(cfg),
       log_(log),
       clock_(clock != nullptr ? clock : &monotonic_),
-      supervisor_(cfg.segment, cfg.rate_limit_bar_per_s),
       watchdog_(static_cast<std::int64_t>(cfg.watchdog_s * 1e9)),
       admission_(0, 0) {
   for (int i = 0; i < 2; ++i) io::validate(cfg_.segment[i], "segment[" + std::to_string(i + 1) + "]");
@@ -153,7 +179,7 @@ bool RigLoop::setFault(Fault f, std::int64_t t, const char* fmt, ...) {
 
 void RigLoop::vent() {
   io::ValveCommand zero;
-  for (int i = 0; i < 2; ++i) zero.valve[cfg_.segment[i].valve.channel] = cfg_.segment[i].valve.toCounts(0.0);
+  for (int i = 0; i < segments_; ++i) zero.valve[cfg_.segment[i].valve.channel] = cfg_.segment[i].valve.toCounts(0.0);
   bool sent = false;
   for (int k = 0; k < 3; ++k) {
     try {
@@ -218,12 +244,17 @@ unsigned RigLoop::provides() const {
 namespace {
 // Before anything is sent: a log opened for other signals would mislabel its columns, and a
 // controller that reads what the rig does not provide would run blind.
-void checkBeforeStart(const ControllerBaseT<2>& controller, const LogWriter& log, unsigned provides, LogSpace space) {
+const char* spaceName(LogSpace s) {
+  return s == LogSpace::Tip ? "fingertip" : s == LogSpace::Joint ? "joint-space" : "gripper";
+}
+const char* spaceEnum(LogSpace s) { return s == LogSpace::Tip ? "Tip" : s == LogSpace::Joint ? "Joint" : "Gripper"; }
+
+template <int N>
+void checkBeforeStart(const ControllerBaseT<N>& controller, const LogWriter& log, unsigned provides, LogSpace space) {
   if (log.space() != space)
-    throw std::invalid_argument(std::string("the log was opened for a ") +
-                                (log.space() == LogSpace::Tip ? "fingertip" : "joint-space") + " run, controller '" +
-                                controller.name() + "' is a " + (space == LogSpace::Tip ? "fingertip" : "joint-space") +
-                                " one: open the LogWriter with LogSpace::" + (space == LogSpace::Tip ? "Tip" : "Joint"));
+    throw std::invalid_argument(std::string("the log was opened for a ") + spaceName(log.space()) +
+                                " run, controller '" + controller.name() + "' is a " + spaceName(space) +
+                                " one: open the LogWriter with LogSpace::" + spaceEnum(space));
   if (controller.signals().size() != log.signalCount())
     throw std::invalid_argument("the log was opened for " + std::to_string(log.signalCount()) +
                                 " controller signals, controller '" + controller.name() + "' has " +
@@ -236,19 +267,53 @@ void checkBeforeStart(const ControllerBaseT<2>& controller, const LogWriter& log
 void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
                   const std::atomic<bool>& stop) {
   checkBeforeStart(controller, log_, provides(), LogSpace::Joint);
-  LoopPeriodT<JointReferenceT<2>> period(controller, reference, &supervisor_);
+  LoopPeriodT<2, JointReferenceT<2>> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s);
   runPeriods(period, duration_s, stop);
 }
 
 void RigLoop::run(TipControllerT<2>& controller, const TipReferenceFn& reference, double duration_s,
                   const std::atomic<bool>& stop) {
   checkBeforeStart(controller, log_, provides(), LogSpace::Tip);
-  LoopPeriodT<TipReference> period(controller, reference, &supervisor_);
+  LoopPeriodT<2, TipReference> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s);
+  runPeriods(period, duration_s, stop);
+}
+
+namespace {
+// Four segments on one board: each must be a valid calibration, and no two may share a
+// sensor or a valve (a copied [[segment]] table would otherwise read finger 1 twice and
+// leave finger 2 uncommanded, silently).
+void checkGripperChannels(const io::SegmentCalibration (&seg)[RigLoopConfig::kMaxSegments]) {
+  for (int i = 2; i < 4; ++i) io::validate(seg[i], "segment[" + std::to_string(i + 1) + "]");
+  const char* kinds[] = {"flex", "pressure", "valve"};
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        auto ch = [k](const io::SegmentCalibration& s) {
+          return k == 0 ? s.flex.channel : k == 1 ? s.pressure.channel : s.valve.channel;
+        };
+        if (ch(seg[i]) == ch(seg[j]))
+          throw std::invalid_argument("gripper: segments " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
+                                      " (finger " + std::to_string(i / 2 + 1) + " segment " + std::to_string(i % 2 + 1) +
+                                      ", finger " + std::to_string(j / 2 + 1) + " segment " + std::to_string(j % 2 + 1) +
+                                      ") share " + kinds[k] + " channel " + std::to_string(ch(seg[i])));
+      }
+}
+}  // namespace
+
+void RigLoop::run(GripperControllerT& controller, const GripperReferenceFn& reference, double duration_s,
+                  const std::atomic<bool>& stop) {
+  if (tips_ != nullptr)
+    throw std::invalid_argument("a gripper run takes no tip source (the tip stream carries one finger's tip in its "
+                                "own base frame); unset it with setTipSource(nullptr)");
+  checkGripperChannels(cfg_.segment);
+  checkBeforeStart(controller, log_, provides(), LogSpace::Gripper);
+  LoopPeriodT<4, GripperReference> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s);
   runPeriods(period, duration_s, stop);
 }
 
 void RigLoop::runPeriods(LoopPeriod& period, double duration_s, const std::atomic<bool>& stop) {
   period_ = &period;
+  segments_ = period.segments();
   summary_ = RunSummary{};
   fault_ns_ = 0;
   handshake_done_ = false;
@@ -311,7 +376,7 @@ void RigLoop::finishSummary() {
   summary_.jitter_max_ns = timing_.maxNs();
   summary_.log_rows = log_.written();
   summary_.log_dropped = log_.dropped();
-  summary_.commands_clamped = supervisor_.clampedCount();
+  summary_.commands_clamped = period_->clampedCount();
   summary_.tip_source = tips_ != nullptr;
   if (tips_ != nullptr) summary_.tip = tips_->counts();
 }
@@ -379,15 +444,17 @@ bool RigLoop::judgeReading(std::int64_t now) {
     // The board vented on its own (its command watchdog fired: our commands stopped
     // reaching it). Commanding on would be blind: stop.
     return setFault(Fault::Protocol, now, "the board reports it vented on its own (its command watchdog fired)");
-  if (frame_.status & io::kReadingInvalid)
-    return setFault(Fault::Sensor, now, "board flagged a reading invalid (non-finite sensor value)");
   const io::SegmentCalibration* seg = cfg_.segment;
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < segments_; ++i) {
     m_.q[i] = seg[i].flex.toUnits(frame_.flex[seg[i].flex.channel]);
     m_.p[i] = seg[i].pressure.toUnits(frame_.pressure[seg[i].pressure.channel]);
   }
   char why[200];
-  if (!supervisor_.readingOk(m_.q, m_.p, why, sizeof(why))) return setFault(Fault::Sensor, now, "%s", why);
+  const bool in_range = period_->readingOk(m_, why, sizeof(why));
+  if (frame_.status & io::kReadingInvalid)  // (the board sends a failed reading as full scale: say which, if it shows)
+    return setFault(Fault::Sensor, now, "board flagged a reading invalid (non-finite sensor value)%s%s",
+                    in_range ? "" : ": ", in_range ? "" : why);
+  if (!in_range) return setFault(Fault::Sensor, now, "%s", why);
   return true;
 }
 
@@ -440,14 +507,13 @@ bool RigLoop::commandPeriod(bool step, double dt, std::int64_t wake) {
   last_command_ns_ = wake;
   if (!ok) {
     // A non-finite reference is the reference generator's fault, not the rig's.
-    const ControllerFault why = period_->controller().fault();
+    const ControllerFault why = period_->fault();
     return setFault(why == ControllerFault::NonFiniteReference ? Fault::Reference : Fault::Sensor,
                     clock_->nowNs(), "controller reported fault: %s", toString(why));
   }
   io::ValveCommand cmd;
   const io::SegmentCalibration* seg = cfg_.segment;
-  const Vec2& u = period_->command();
-  for (int i = 0; i < 2; ++i) cmd.valve[seg[i].valve.channel] = seg[i].valve.toCounts(u[i]);
+  for (int i = 0; i < segments_; ++i) cmd.valve[seg[i].valve.channel] = seg[i].valve.toCounts(period_->command(i));
   link_.send(io::Message{tx_seq_++, cmd});
   return true;
 }
@@ -455,12 +521,12 @@ bool RigLoop::commandPeriod(bool step, double dt, std::int64_t wake) {
 // 6. Log row (lock-free; the logging thread writes it).
 void RigLoop::logPeriod(std::int64_t wake, std::int64_t done) {
   row_.t = (wake - t_start_) * 1e-9;
-  for (int i = 0; i < 2; ++i) {
-    row_.p_cmd[i] = period_->command()[i];
+  for (int i = 0; i < segments_; ++i) {
+    row_.p_cmd[i] = period_->command(i);
     row_.p[i] = m_.p[i];
     row_.q[i] = m_.q[i];
   }
-  period_->loggedReference(row_.qd, row_.xd);
+  period_->logReference(row_);
   if (tips_ != nullptr) {
     row_.tip_t = m_.tip.t;
     row_.tip_valid = m_.tip.valid ? 1 : 0;
@@ -473,7 +539,7 @@ void RigLoop::logPeriod(std::int64_t wake, std::int64_t done) {
   row_.board_time_us = frame_.board_time_us;
   row_.seq = frame_seq_;
   row_.overrun = 0;
-  copySignals(period_->controller().signals(), row_);  // after the last step (held when stale)
+  copySignals(period_->signals(), row_);  // after the last step (held when stale)
   if (done - wake > summary_.exec_max_ns) summary_.exec_max_ns = done - wake;
 }
 
@@ -495,7 +561,6 @@ void RigLoop::loop(double duration_s, const std::atomic<bool>& stop) {
   period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
   // Duration is wall time: deadlines skipped after an overrun do not extend the run.
   const std::int64_t n_periods = duration_s > 0 ? static_cast<std::int64_t>(std::llround(duration_s * cfg_.rate_hz)) : -1;
-  supervisor_ = Supervisor(cfg_.segment, cfg_.rate_limit_bar_per_s);
   // Admission: a frame's board time must advance by at least half a board sample period and
   // at most the watchdog. The board's own sequence starts with its HelloAck.
   const double board_rate = board_rate_hz_ > 0 ? board_rate_hz_ : cfg_.rate_hz;
@@ -506,7 +571,7 @@ void RigLoop::loop(double duration_s, const std::atomic<bool>& stop) {
   m_.p.setZero();
   m_.dq.setZero();
   m_.has_dq = false;  // the controllers filter their own velocity from q
-  m_.tip = TipSample{};
+  m_.tip = m_.tip2 = TipSample{};
   have_frame_ = controller_started_ = false;
   frame_ = io::SensorFrame{};
   frame_seq_ = 0;

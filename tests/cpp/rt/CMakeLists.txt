@@ -3,5 +3,5 @@ softgrip_gtest(test_rt SOURCES test_safety.cpp DEPS softgrip_rt)
 softgrip_gtest(test_rig_loop SERIAL SOURCES test_rig_loop.cpp ${SOFTGRIP_TEST_HEAP_ALLOCATIONS}
   DEPS softgrip_rt softgrip_control)
 target_link_libraries(test_rig_loop PRIVATE util)
-softgrip_gtest(test_rig_loop_scripted SOURCES test_rig_loop_scripted.cpp test_rig_loop_tip.cpp test_frame_admission.cpp DEPS softgrip_rt)
+softgrip_gtest(test_rig_loop_scripted SOURCES test_rig_loop_scripted.cpp test_rig_loop_tip.cpp test_rig_loop_gripper.cpp test_frame_admission.cpp DEPS softgrip_rt)
 target_link_libraries(test_rig_loop_scripted PRIVATE util)

@@ -23,10 +23,17 @@ namespace softgrip::rt {
 /// two segments, the PID 8). A controller with more is refused when the log is opened.
 inline constexpr int kMaxLogSignals = 32;
 
+/// Segments a row carries: one finger's 2, or the gripper's 4 (finger 1 segment 1, segment 2,
+/// finger 2 segment 1, segment 2), one per board channel pair.
+inline constexpr int kMaxLogSegments = 4;
+/// Values of the gripper reference (ReferenceTraits<GripperReference>::names()).
+inline constexpr int kGripperReferenceValues = 12;
+
 /// One control period (SI units, pressure in bar, timing in microseconds).
 struct LogRow {
   double t = 0;                        ///< loop time since start [s]
-  double p_cmd[2] = {}, p[2] = {}, q[2] = {}, qd[2] = {};
+  double p_cmd[kMaxLogSegments] = {}, p[kMaxLogSegments] = {}, q[kMaxLogSegments] = {};
+  double qd[2] = {};
   double latency_us = 0;               ///< wake-up minus absolute deadline
   double exec_us = 0;                  ///< wake-up to command sent
   double frame_age_us = 0;             ///< time since the newest valid sensor frame
@@ -39,6 +46,9 @@ struct LogRow {
   double tip_t = 0, tip_x[2] = {0, 0};
   std::uint8_t tip_valid = 0;
   double xd[2] = {0, 0};
+  /// Gripper runs only (LogSpace::Gripper): x_L, x_E and their derivatives, in the order of
+  /// ReferenceTraits<GripperReference>::names() [m, m/s, m/s^2].
+  double gripper_ref[kGripperReferenceValues] = {};
   /// The controller's SignalSet values after its last step (held in periods without one);
   /// the first LogWriter::signalCount() entries are logged.
   double signal[kMaxLogSignals] = {};
@@ -50,9 +60,11 @@ inline void copySignals(const SignalSet& s, LogRow& row) {
   for (int i = 0; i < n; ++i) row.signal[i] = s[i];
 }
 
-/// The reference space of the run a log is for: joint (qd_1, qd_2 columns) or fingertip
-/// (tip_t, tip_x, tip_y, tip_valid, xd_1, xd_2 in their place, after seq).
-enum class LogSpace { Joint, Tip };
+/// The reference space of the run a log is for: joint (qd_1, qd_2 columns), fingertip
+/// (tip_t, tip_x, tip_y, tip_valid, xd_1, xd_2 in their place, after seq) or the two-finger
+/// gripper (four segments: p_cmd_i, p_i, q_i for i = 1..4, i.e. finger 1 segment 1, 2, finger 2
+/// segment 1, 2; after seq the gripper reference's columns xL_ref ... ddyE_ref).
+enum class LogSpace { Joint, Tip, Gripper };
 
 class LogWriter {
  public:

@@ -1,6 +1,6 @@
 // The 1 kHz rig loop (libfranka's robot.control()): it owns time and the link, the
-// controller is the same ControllerT<2> (bending angles) or TipControllerT<2> (fingertip)
-// object used in simulation. A fingertip controller needs a tip source (setTipSource: the UDP
+// controller is the same ControllerT<2> (bending angles), TipControllerT<2> (fingertip) or
+// GripperControllerT (two fingers on one board, four segments) object used in simulation. A fingertip controller needs a tip source (setTipSource: the UDP
 // tip stream of docs/protocol.md); each period the loop drains it, hands the newest tip to
 // the controller in m.tip and runs the tip watchdog (docs/rig.md, "Tip source"). Per period, on an
 // absolute deadline of the host clock (CLOCK_MONOTONIC on the rig):
@@ -46,7 +46,10 @@ struct RigLoopConfig {
   /// a clock that stands still, steps back or jumps) tolerated per run; one more is a
   /// ProtocolError.
   int max_out_of_sequence = 10;
-  io::SegmentCalibration segment[2];
+  /// Every segment the board serves, in the controllers' segment order: 0-1 one finger (or
+  /// finger 1 of the gripper), 2-3 finger 2 of the gripper (read by gripper runs only).
+  static constexpr int kMaxSegments = io::kChannels;
+  io::SegmentCalibration segment[kMaxSegments];
   /// Tip watchdog (used only with a tip source): the newest valid tip may be at most
   /// tip_max_age_s old (host clock, capture time to now); beyond it, tip_on_stale.
   double tip_max_age_s = 0.100;
@@ -57,18 +60,30 @@ struct RigLoopConfig {
 using ReferenceFn = ReferenceFnT<2>;
 /// Fingertip reference: fills x_d, dx_d, ddx_d for the controller's time t [s]. Must not allocate.
 using TipReferenceFn = ReferenceFnT<2, TipReference>;
+/// Gripper reference (x_L, x_E and their derivatives) for the controller's time t [s]. Must not allocate.
+using GripperReferenceFn = ReferenceFnT<4, GripperReference>;
 
-/// The loop's view of one ControlPeriodT, whatever its controller's reference space.
+/// The loop's measurement: room for every segment of the board; a run of N segments reads
+/// the first N entries of q and p.
+using LoopMeasurement = MeasurementT<RigLoopConfig::kMaxSegments>;
+
+/// The loop's view of one ControlPeriodT with its supervisor, whatever its controller's
+/// segment count and reference space (rig_loop.cpp: LoopPeriodT<N, Reference>).
 class LoopPeriod {
  public:
   virtual ~LoopPeriod() = default;
-  virtual void start(const MeasurementT<2>& m) = 0;
-  virtual bool step(bool fresh, const MeasurementT<2>& m, double t, double dt_controller, double dt_command) = 0;
-  virtual const Vec2& command() const = 0;
-  virtual const ControllerBaseT<2>& controller() const = 0;
-  /// The reference of the last fresh period, for the log: q_d [rad] and x_d [m] (NaN where
-  /// the controller's space is the other one).
-  virtual void loggedReference(double qd[2], double xd[2]) const = 0;
+  virtual int segments() const = 0;
+  virtual void start(const LoopMeasurement& m) = 0;
+  virtual bool step(bool fresh, const LoopMeasurement& m, double t, double dt_controller, double dt_command) = 0;
+  /// The command of segment i [bar], after the supervisor.
+  virtual double command(int i) const = 0;
+  virtual ControllerFault fault() const = 0;
+  virtual const SignalSet& signals() const = 0;
+  /// The supervisor's judgement of the first segments() readings of m.
+  virtual bool readingOk(const LoopMeasurement& m, char* why, std::size_t cap) const = 0;
+  virtual long clampedCount() const = 0;
+  /// The reference of the last fresh period into the log row (q_d, x_d or the gripper's).
+  virtual void logReference(LogRow& row) const = 0;
 };
 
 /// Why a run ended early. Sensor: a reading, or the controller refusing its measurement or
@@ -123,6 +138,13 @@ class RigLoop {
   /// setTipSource), and rt::TipStale (tip watchdog, on_stale = vent).
   void run(TipControllerT<2>& controller, const TipReferenceFn& reference, double duration_s,
            const std::atomic<bool>& stop);
+  /// The same for the two-finger gripper: all four segments (cfg.segment[0..3]) under one
+  /// supervisor, so a fault on either finger vents the board (both fingers). Also @throw
+  /// std::invalid_argument, before anything is sent, if segment[2..3] are invalid, two
+  /// segments share a flex, pressure or valve channel, the log is not a LogSpace::Gripper
+  /// one, or a tip source is set (the tip stream carries one finger's tip in its own frame).
+  void run(GripperControllerT& controller, const GripperReferenceFn& reference, double duration_s,
+           const std::atomic<bool>& stop);
   /// The tip stream the loop drains each period (nullptr: none); it must outlive the run.
   /// Tip capture times are CLOCK_MONOTONIC microseconds of the tracker's host, read against
   /// this loop's clock: the tracker and the rig share a host (or synchronised clocks).
@@ -162,10 +184,10 @@ class RigLoop {
   bool handshake_done_ = false;
   std::uint16_t board_rate_hz_ = 0;  ///< from the HelloAck (0: not said)
   std::uint16_t hello_ack_seq_ = 0;  ///< the board's sequence starts there
+  int segments_ = 2;                  ///< segments of the running controller (2 or 4)
 
   // State of the running loop, shared by the period's steps.
   std::int64_t period_ns_ = 0, deadline_ = 0, t_start_ = 0, last_frame_ns_ = 0, last_command_ns_ = 0;
-  Supervisor supervisor_;
   Watchdog watchdog_;
   FrameAdmission admission_;
   io::Message msg_;
@@ -173,7 +195,7 @@ class RigLoop {
   std::uint16_t frame_seq_ = 0;
   bool have_frame_ = false, controller_started_ = false;
   std::uint32_t board_t0_us_ = 0, stepped_board_us_ = 0;
-  MeasurementT<2> m_;
+  LoopMeasurement m_;
   LoopPeriod* period_ = nullptr;  ///< the controller, reference and supervisor of the run
   io::TipSource* tips_ = nullptr;
   LogRow row_;
