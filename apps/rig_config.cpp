@@ -148,17 +148,21 @@ io::SensorChannel sensor(Reader& seg, const char* what, const char* unit, double
   return c;
 }
 
-void readSegments(Reader& root, rt::RigLoopConfig& loop) {
-  const toml::node* n = root.get("segment");
-  if (n == nullptr) root.fail("segment", "missing: two [[segment]] tables (upper, lower) are required");
+// Two [[segment]] tables of `table` (the root's: finger 1; [gripper]'s: finger 2) into
+// loop.segment[first], loop.segment[first + 1].
+void readSegments(Reader& table, rt::RigLoopConfig& loop, int first = 0) {
+  const std::string tables = "[[" + table.qualified("segment") + "]]";
+  const toml::node* n = table.get("segment");
+  if (n == nullptr) table.fail("segment", "missing: two " + tables + " tables (upper, lower) are required");
   const toml::array* arr = n->as_array();
   if (arr == nullptr || !arr->is_array_of_tables())
-    root.fail("segment", "expected [[segment]] tables", n);
-  if (arr->size() != 2) root.fail("segment", "expected exactly 2 [[segment]] tables, got " + std::to_string(arr->size()), n);
+    table.fail("segment", "expected " + tables + " tables", n);
+  if (arr->size() != 2) table.fail("segment", "expected exactly 2 " + tables + " tables, got " + std::to_string(arr->size()), n);
   for (int i = 0; i < 2; ++i) {
-    Reader seg(*arr->get(static_cast<std::size_t>(i))->as_table(), "segment[" + std::to_string(i + 1) + "]", root.file());
+    const std::string name = table.qualified("segment[" + std::to_string(i + 1) + "]");
+    Reader seg(*arr->get(static_cast<std::size_t>(i))->as_table(), name, table.file());
     seg.string("name", "");
-    io::SegmentCalibration& s = loop.segment[i];
+    io::SegmentCalibration& s = loop.segment[first + i];
     s.flex = sensor(seg, "flex", "rad", -M_PI, M_PI);
     s.pressure = sensor(seg, "pressure", "bar", -0.5, 3.0);
     s.valve.channel = static_cast<int>(seg.integer("valve_channel", -1, 0, io::kChannels - 1));
@@ -171,11 +175,44 @@ void readSegments(Reader& root, rt::RigLoopConfig& loop) {
     s.p_max_bar = seg.requiredNumber("p_max_bar", 1e-9, 10.0);
     seg.finish();
     try {
-      io::validate(s, "segment[" + std::to_string(i + 1) + "]");
+      io::validate(s, name);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(root.file() + ": " + e.what());
+      throw ConfigError(table.file() + ": " + e.what());
     }
   }
+}
+
+// [gripper]: finger 2's segments, the frame, the controller and reference, the virtual rig's
+// object. Its four segments must not share a channel (checked again by RigLoop).
+void readGripper(Reader& root, RigConfig& c) {
+  if (root.table().get("gripper") == nullptr) {
+    root.get("gripper");  // (known key, absent)
+    return;
+  }
+  Reader g = root.sub("gripper");
+  c.gripper.present = true;
+  c.gripper.base_separation = g.number("base_separation_mm", 200.0, 1.0, 2000.0) * 1e-3;
+  c.gripper.controller = g.string("controller", c.gripper.controller, {"shaped-locked", "shaped_locked"});
+  c.gripper.reference = g.string("reference", c.gripper.reference);
+  c.gripper.finger2_params = g.string("finger2_params", "");
+  c.gripper.object = g.boolean("object", true);
+  c.gripper.q0_finger2 = g.pair("q0_finger2_rad", Vec2::Zero(), -M_PI, M_PI);
+  readSegments(g, c.loop, 2);
+  const char* kinds[] = {"flex_channel", "pressure_channel", "valve_channel"};
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 4; ++i)
+      for (int j = std::max(i + 1, 2); j < 4; ++j) {
+        auto ch = [k](const io::SegmentCalibration& s) {
+          return k == 0 ? s.flex.channel : k == 1 ? s.pressure.channel : s.valve.channel;
+        };
+        auto key = [](int s) {
+          return s < 2 ? "segment[" + std::to_string(s + 1) + "]" : "gripper.segment[" + std::to_string(s - 1) + "]";
+        };
+        if (ch(c.loop.segment[i]) == ch(c.loop.segment[j]))
+          throw ConfigError(root.file() + ": " + key(j) + "." + kinds[k] + ": " + std::to_string(ch(c.loop.segment[j])) +
+                            " is already " + key(i) + "'s (each segment needs its own board channel)");
+      }
+  g.finish();
 }
 
 }  // namespace
@@ -297,6 +334,8 @@ RigConfig loadRigConfig(const std::string& path) {
                             : rt::RigLoopConfig::TipStaleReaction::Vent;
   c.tip.reference = tp.string("reference", c.tip.reference);
   tp.finish();
+
+  readGripper(root, c);
 
   root.finish();
   return c;

@@ -61,6 +61,23 @@ struct VirtualRigSection {
   Vec2 q0 = Vec2::Zero();
 };
 
+/// The two-finger gripper ([gripper]; softgrip-rig --gripper, softgrip-virtual-rig --gripper):
+/// finger 1 is the [[segment]] finger, finger 2's two segments are [[gripper.segment]] (they
+/// fill loop.segment[2..3]). docs/rig.md, "The gripper".
+struct GripperConfig {
+  bool present = false;              ///< the file has a [gripper] table
+  double base_separation = 0.2;      ///< distance between the finger bases [m]
+  std::string controller = "shaped-locked";
+  /// Gripper reference of --reference config: "thesis-7" (x_E = (20, 0) mm, x_L = (10 + 10 sin 3t,
+  /// 81 - 17 sin 3t) mm) or "sine:CX,CY,AX,AY,OMEGA,EX,EY" (x_L = C + A sin(OMEGA t), x_E = E; m, rad/s).
+  std::string reference = "thesis-7";
+  /// Finger 2's model for the controller: a parameter file as --params (""; the thesis finger
+  /// x controller.estimate_scale, as finger 1 without --params).
+  std::string finger2_params;
+  bool object = true;                ///< virtual rig only: the held object between the tips
+  Vec2 q0_finger2 = Vec2::Zero();    ///< virtual rig only: finger 2's initial angles [rad]
+};
+
 struct RigConfig {
   std::string source;  ///< the file it came from
   std::string transport = "serial";  ///< "serial" | "can"
@@ -75,6 +92,7 @@ struct RigConfig {
   std::string log_path;
   VirtualRigSection virtual_rig;
   TipConfig tip;
+  GripperConfig gripper;
 };
 
 /// @throw ConfigError naming the file, line, column and key.

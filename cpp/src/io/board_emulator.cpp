@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include "softgrip/io/errors.hpp"
 #include "softgrip/io/frame_codec.hpp"
@@ -22,7 +24,19 @@ void event(std::FILE* f, const char* name, std::int64_t t) {
 }  // namespace
 
 BoardEmulator::BoardEmulator(SerialTransport& link, BoardPlant& plant, const BoardConfig& cfg)
-    : link_(link), plant_(plant), cfg_(cfg), rng_(cfg.faults.seed) {}
+    : link_(link), plant_(plant), cfg_(cfg), rng_(cfg.faults.seed) {
+  const int n = plant.segments();
+  if (n < 1 || n > kChannels)
+    throw std::invalid_argument("board emulator: a plant of " + std::to_string(n) + " segments (the board has " +
+                                std::to_string(kChannels) + " channels)");
+  if (cfg.faults.nan_channel >= 0) {
+    bool found = false;
+    for (int i = 0; i < n; ++i) found |= cfg.segment[i].flex.channel == cfg.faults.nan_channel;
+    if (!found)
+      throw std::invalid_argument("board emulator: NaN injection on flex channel " +
+                                  std::to_string(cfg.faults.nan_channel) + ", which no segment reads");
+  }
+}
 
 void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events) {
   if (std::holds_alternative<Hello>(m.payload)) {
@@ -49,7 +63,7 @@ void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events
     }
     last_command_ns_ = now;
     if (!vented_) {
-      for (int i = 0; i < 2; ++i) p_cmd_[i] = cfg_.segment[i].valve.toBar(c->valve[cfg_.segment[i].valve.channel]);
+      for (int i = 0; i < plant_.segments(); ++i) p_cmd_[i] = cfg_.segment[i].valve.toBar(c->valve[cfg_.segment[i].valve.channel]);
       plant_.setCommand(p_cmd_);
     }
   } else if (std::holds_alternative<Vent>(m.payload)) {
@@ -227,7 +241,7 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
       continue;
     }
 
-    double q[2], p[2];
+    double q[kChannels], p[kChannels];
     plant_.read(q, p);
     SensorFrame f;
     // Stamp with the simulated sampling instant (the plant advances exactly one period per
@@ -251,9 +265,9 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
       ev_.fault_injected_ns = now;
       event(events, nan_now ? "nan_injected" : "out_of_range_injected", now);
     }
-    if (nan_now) q[0] = NAN;
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < plant_.segments(); ++i) {
       const SegmentCalibration& s = cfg_.segment[i];
+      if (nan_now && (fi.nan_channel < 0 ? i == 0 : s.flex.channel == fi.nan_channel)) q[i] = NAN;
       if (!std::isfinite(q[i]) || !std::isfinite(p[i])) f.status |= kReadingInvalid;
       f.flex[s.flex.channel] = oor_now ? 65535 : (std::isfinite(q[i]) ? s.flex.toCounts(q[i]) : 65535);
       f.pressure[s.pressure.channel] = std::isfinite(p[i]) ? s.pressure.toCounts(p[i]) : 65535;

@@ -15,15 +15,19 @@
 
 namespace softgrip::io {
 
-/// What stands behind the board: chamber pressures and bending angles of one finger.
+/// What stands behind the board: chamber pressures and bending angles of one finger (two
+/// segments) or of a two-finger gripper (four: finger 1 segment 1, 2, finger 2 segment 1, 2).
+/// The arrays hold segments() values, segment i on BoardConfig::segment[i]'s channels.
 class BoardPlant {
  public:
   virtual ~BoardPlant() = default;
-  /// Valve set-points [bar] (0 after a vent).
+  /// Segments behind the board: 2 or 4 (at most kChannels).
+  virtual int segments() const { return 2; }
+  /// Valve set-points [bar] (0 after a vent), segments() of them.
   virtual void setCommand(const double p_cmd[2]) = 0;
   /// Advances one sample period dt [s].
   virtual void advance(double dt) = 0;
-  /// Current readings: q [rad], p [bar]; NaN allowed (a failed sensor).
+  /// Current readings: q [rad], p [bar], segments() of each; NaN allowed (a failed sensor).
   virtual void read(double q[2], double p[2]) const = 0;
   /// Opens every chamber to atmosphere.
   virtual void vent() = 0;
@@ -35,7 +39,8 @@ struct FaultInjection {
   double drop_fraction = 0;        ///< fraction of frames never sent
   double pause_at_s = -1;          ///< pause streaming at this time ...
   double pause_ms = 0;             ///< ... for this long, then resume
-  double nan_at_s = -1;            ///< from then on the flex readings are NaN (flagged invalid)
+  double nan_at_s = -1;            ///< from then on a flex reading is NaN (flagged invalid) ...
+  int nan_channel = -1;            ///< ... that of this board flex channel (-1: segment 1's)
   double out_of_range_at_s = -1;   ///< from then on the flex counts read full scale (broken wire)
   int version = kProtocolVersion;  ///< protocol version the board claims
   std::uint32_t seed = 1;
@@ -61,7 +66,7 @@ struct FaultInjection {
 struct BoardConfig {
   double rate_hz = 1000;
   double command_timeout_s = 0.05;  ///< board-side watchdog on valve commands
-  SegmentCalibration segment[2];
+  SegmentCalibration segment[kChannels];  ///< the plant's segments() first entries are used
   FaultInjection faults;
 };
 
@@ -96,7 +101,7 @@ class BoardEmulator {
   std::uint16_t seq_ = 0;
   bool streaming_ = false, vented_ = false;
   std::int64_t last_command_ns_ = 0;
-  double p_cmd_[2] = {0, 0};
+  double p_cmd_[kChannels] = {0, 0, 0, 0};
   // the frames sent last, for replays and the frozen board
   static constexpr int kHistory = 64;
   std::uint8_t history_[kHistory][kMaxFrame] = {};

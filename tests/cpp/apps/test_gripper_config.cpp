@@ -1,0 +1,112 @@
+// The [gripper] section of the rig config (examples/gripper.toml): finger 2's segments land in
+// the loop's segments 3 and 4, the gripper keys are read with their units, and bad values,
+// unknown keys and shared channels are refused naming file, line and key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "rig_config.hpp"
+
+using namespace softgrip::apps;
+
+namespace {
+std::string readFile(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+const std::string kGripper = std::string(SOFTGRIP_EXAMPLES_DIR) + "/gripper.toml";
+const std::string kFinger = std::string(SOFTGRIP_EXAMPLES_DIR) + "/rig.toml";
+
+// Loads the gripper example with one regex replacement; the error message ("" if none).
+std::string errorWith(const std::string& pattern, const std::string& replacement) {
+  const std::string text = readFile(kGripper);
+  const std::string changed =
+      std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
+  EXPECT_NE(changed, text) << pattern;
+  const std::string path =
+      ::testing::TempDir() + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_gripper.toml";
+  std::ofstream(path) << changed;
+  try {
+    loadRigConfig(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(GripperConfig, ExampleLoadsFinger2OntoSegments3And4) {
+  const RigConfig c = loadRigConfig(kGripper);
+  ASSERT_TRUE(c.gripper.present);
+  EXPECT_DOUBLE_EQ(c.gripper.base_separation, 0.2);
+  EXPECT_EQ(c.gripper.controller, "shaped-locked");
+  EXPECT_EQ(c.gripper.reference, "thesis-7");
+  EXPECT_TRUE(c.gripper.object);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(c.loop.segment[i].flex.channel, i);
+    EXPECT_EQ(c.loop.segment[i].pressure.channel, i);
+    EXPECT_EQ(c.loop.segment[i].valve.channel, i);
+    EXPECT_DOUBLE_EQ(c.loop.segment[i].p_max_bar, 2.0);
+  }
+  // the single-finger example has no gripper
+  EXPECT_FALSE(loadRigConfig(kFinger).gripper.present);
+}
+
+TEST(GripperConfig, KeysAreReadWithTheirUnits) {
+  std::string text = readFile(kGripper);
+  text = std::regex_replace(text, std::regex("base_separation_mm = 200"), "base_separation_mm = 150");
+  text = std::regex_replace(text, std::regex("object = true"), "object = false");
+  text = std::regex_replace(text, std::regex(R"(q0_finger2_rad = \[0.0, 0.0\])"), "q0_finger2_rad = [0.25, -0.5]");
+  const std::string path = ::testing::TempDir() + "gripper_keys.toml";
+  std::ofstream(path) << text;
+  const RigConfig c = loadRigConfig(path);
+  EXPECT_DOUBLE_EQ(c.gripper.base_separation, 0.15);
+  EXPECT_FALSE(c.gripper.object);
+  EXPECT_DOUBLE_EQ(c.gripper.q0_finger2[0], 0.25);
+  EXPECT_DOUBLE_EQ(c.gripper.q0_finger2[1], -0.5);
+}
+
+TEST(GripperConfig, UnknownKeysAreRefusedWithFileLineAndKey) {
+  const std::string e = errorWith("object = true", "object = true\nobjekt = true");
+  EXPECT_NE(e.find("gripper.objekt: unknown key"), std::string::npos) << e;
+  EXPECT_TRUE(std::regex_search(e, std::regex(R"(_gripper\.toml:\d+:\d+: gripper\.objekt: unknown key)"))) << e;
+  // inside finger 2's segment tables too
+  const std::string s = errorWith(R"(name = "finger 2 lower")", "name = \"finger 2 lower\"\nflex_chanel = 3");
+  EXPECT_TRUE(std::regex_search(s, std::regex(R"(:\d+:\d+: gripper\.segment\[2\]\.flex_chanel: unknown key)"))) << s;
+}
+
+TEST(GripperConfig, BadValuesAreRefusedByKey) {
+  EXPECT_NE(errorWith("base_separation_mm = 200", "base_separation_mm = 0").find("gripper.base_separation_mm: must be in"),
+            std::string::npos);
+  EXPECT_NE(errorWith("controller = \"shaped-locked\"", "controller = \"adaptive\"").find("gripper.controller: must be one of"),
+            std::string::npos);
+  EXPECT_NE(errorWith("object = true", "object = 1").find("gripper.object: expected true or false"), std::string::npos);
+  // finger 2's calibration is checked like finger 1's, under its own key
+  const std::string cal = errorWith("flex_channel = 3", "flex_channel = 4");
+  EXPECT_NE(cal.find("gripper.segment[2].flex_channel: must be in [0, 3]"), std::string::npos) << cal;
+}
+
+TEST(GripperConfig, Finger2NeedsItsOwnChannelsAndTwoSegments) {
+  // finger 2's lower segment on finger 1's flex sensor
+  const std::string e = errorWith("flex_channel = 3", "flex_channel = 1");
+  EXPECT_NE(e.find("gripper.segment[2].flex_channel: 1 is already segment[2]'s"), std::string::npos) << e;
+  const std::string v = errorWith("valve_channel = 3", "valve_channel = 2");
+  EXPECT_NE(v.find("gripper.segment[2].valve_channel: 2 is already gripper.segment[1]'s"), std::string::npos) << v;
+  // one [[gripper.segment]] table only
+  std::string text = readFile(kGripper);
+  text = text.substr(0, text.rfind("[[gripper.segment]]"));
+  const std::string path = ::testing::TempDir() + "gripper_one_segment.toml";
+  std::ofstream(path) << text;
+  try {
+    loadRigConfig(path);
+    ADD_FAILURE() << "one finger-2 segment accepted";
+  } catch (const ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find("gripper.segment: expected exactly 2 [[gripper.segment]] tables, got 1"),
+              std::string::npos)
+        << err.what();
+  }
+}
