@@ -15,21 +15,29 @@
 
 namespace softgrip::testing {
 
-/// Chamber pressure follows the command through a 20 ms lag; q = 0.5 rad/bar * p.
+/// Chamber pressure follows the command through a 20 ms lag; q = 0.5 rad/bar * p. One finger
+/// (2 segments) or a gripper (4).
 class LagPlant : public io::BoardPlant {
  public:
-  void setCommand(const double c[2]) override { cmd_[0] = c[0], cmd_[1] = c[1]; }
+  explicit LagPlant(int segments = 2) : n_(segments) {}
+  int segments() const override { return n_; }
+  void setCommand(const double c[2]) override {
+    for (int i = 0; i < n_; ++i) cmd_[i] = c[i];
+  }
   void advance(double dt) override {
-    for (int i = 0; i < 2; ++i) p_[i] += dt / 0.02 * (cmd_[i] - p_[i]);
+    for (int i = 0; i < n_; ++i) p_[i] += dt / 0.02 * (cmd_[i] - p_[i]);
   }
   void read(double q[2], double p[2]) const override {
-    for (int i = 0; i < 2; ++i) p[i] = p_[i], q[i] = 0.5 * p_[i];
+    for (int i = 0; i < n_; ++i) p[i] = p_[i], q[i] = 0.5 * p_[i];
   }
-  void vent() override { cmd_[0] = cmd_[1] = p_[0] = p_[1] = 0; }
+  void vent() override {
+    for (int i = 0; i < n_; ++i) cmd_[i] = p_[i] = 0;
+  }
   double pressure(int i) const { return p_[i]; }
 
  private:
-  double cmd_[2] = {0, 0}, p_[2] = {0, 0};
+  int n_;
+  double cmd_[4] = {0, 0, 0, 0}, p_[4] = {0, 0, 0, 0};
 };
 
 /// Commands a constant pressure.
@@ -100,11 +108,11 @@ inline void realtimeTestThread() {
 /// Runs the board emulator in a thread for the lifetime of the object.
 class BoardThread {
  public:
-  BoardThread(int master_fd, const io::FaultInjection& fi = {})
-      : link_(io::SerialTransport::fromFd(master_fd, "pty master")) {
+  /// `segments`: 2 (one finger on channels 0-1) or 4 (a gripper on channels 0-3).
+  BoardThread(int master_fd, const io::FaultInjection& fi = {}, int segments = 2)
+      : link_(io::SerialTransport::fromFd(master_fd, "pty master")), plant_(segments) {
     realtimeTestThread();
-    cfg_.segment[0] = testSegment(0);
-    cfg_.segment[1] = testSegment(1);
+    for (int i = 0; i < segments; ++i) cfg_.segment[i] = testSegment(i);
     cfg_.faults = fi;
     cfg_.command_timeout_s = 0.2;  // generous, as the watchdog: this VM stalls now and then
     emu_ = std::make_unique<io::BoardEmulator>(link_, plant_, cfg_);

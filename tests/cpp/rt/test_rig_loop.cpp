@@ -361,3 +361,92 @@ TEST(RigLoop, StopFlagEndsTheRunCleanlyAndVents) {
   EXPECT_GT(loop.summary().periods, 50);
   EXPECT_LT(loop.summary().periods, 160);
 }
+
+// ---- The two-finger gripper on one board (four segments) ----
+
+namespace {
+/// A gripper controller of the test only: commands a fixed pressure per segment.
+class FixedGripperController : public GripperControllerT {
+ public:
+  explicit FixedGripperController(const Vec<4>& u) : u_(u) {}
+  void reset(const MeasurementT<4>&) override {}
+  const Vec<4>& step(double, const MeasurementT<4>& m, const GripperReference&) override {
+    last_q = m.q;
+    return u_;
+  }
+  ControllerFault fault() const override { return ControllerFault::Ok; }
+  std::string name() const override { return "fixed-gripper"; }
+  const SignalSet& signals() const override { return signals_; }
+  int n() const override { return 4; }
+  Vec<4> u_, last_q = Vec<4>::Zero();
+
+ private:
+  SignalSet signals_;
+};
+
+rt::RigLoopConfig gripperLoopConfig() {
+  rt::RigLoopConfig c = testLoopConfig();
+  for (int i = 0; i < 4; ++i) c.segment[i] = testSegment(i);
+  return c;
+}
+
+void gripperReference(double t, GripperReference& r) {
+  r.xL = Vec2(0.01 + 0.01 * std::sin(3 * t), 0.081 - 0.017 * std::sin(3 * t));
+  r.dxL = Vec2(0.03 * std::cos(3 * t), -0.051 * std::cos(3 * t));
+  r.ddxL = Vec2(-0.09 * std::sin(3 * t), 0.153 * std::sin(3 * t));
+  r.xE = Vec2(0.02, 0.0);
+  r.dxE.setZero();
+  r.ddxE.setZero();
+}
+
+long runGripperAndCountAllocations(double seconds, rt::RunSummary* out) {
+  PtyPair pty;
+  BoardThread board(pty.master, {}, 4);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  FixedGripperController ctrl(Vec<4>(0.2, 0.4, 0.6, 0.8));
+  rt::LogWriter log("", ctrl.signals().names(), rt::LogSpace::Gripper);
+  rt::RigLoop loop(link, gripperLoopConfig(), log);
+  std::atomic<bool> stop{false};
+  const rt::GripperReferenceFn ref = gripperReference;
+  const long n = softgrip::test::heapAllocationsDuring([&] { loop.run(ctrl, ref, seconds, stop); });
+  if (out != nullptr) *out = loop.summary();
+  return n;
+}
+}  // namespace
+
+TEST(RigLoopGripper, AllocationsDoNotGrowWithThePeriodsRun) {
+  rt::RunSummary a, b;
+  const long short_run = runGripperAndCountAllocations(0.1, &a);
+  const long long_run = runGripperAndCountAllocations(0.4, &b);
+  EXPECT_EQ(a.fault, rt::Fault::None) << a.fault_message;
+  EXPECT_EQ(b.fault, rt::Fault::None) << b.fault_message;
+  EXPECT_GT(b.periods, a.periods + 150);
+  EXPECT_EQ(long_run, short_run) << "the gripper loop allocates per period";
+}
+
+TEST(RigLoopGripper, NaNOnFinger2FlexFromTheBoardVentsBothFingers) {
+  // the board emulator's NaN on flex channel 2 (finger 2 segment 1), over the real pty
+  PtyPair pty;
+  io::FaultInjection fi;
+  fi.nan_at_s = 0.1;
+  fi.nan_channel = 2;
+  BoardThread board(pty.master, fi, 4);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  FixedGripperController ctrl(Vec<4>(0.2, 0.4, 0.6, 0.8));
+  rt::LogWriter log("", ctrl.signals().names(), rt::LogSpace::Gripper);
+  rt::RigLoop loop(link, gripperLoopConfig(), log);
+  std::atomic<bool> stop{false};
+  try {
+    loop.run(ctrl, gripperReference, 2.0, stop);
+    FAIL() << "no SensorFault";
+  } catch (const io::SensorFault& e) {
+    EXPECT_NE(std::string(e.what()).find("finger 2 segment 1 flex reading"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(loop.summary().vent_sent);
+  EXPECT_TRUE(loop.summary().vent_confirmed);  // the board reported kValvesVented
+  EXPECT_GT(board.events().vent_received_ns, 0);
+  // before the fault finger 2 was pressurised like finger 1; the board's vent emptied all four
+  // (LagPlant::vent zeroes every segment it has; the ramp to 0.8 bar took 40 ms of the 100)
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(board.plant().pressure(i), 0.0) << "segment " << i + 1;
+  EXPECT_GT(ctrl.last_q[3], 0.5 * 0.8 * 0.5) << "finger 2 never moved: its channels were not commanded";
+}
