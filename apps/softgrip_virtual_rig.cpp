@@ -29,7 +29,7 @@ void onSignal(int) { g_stop = true; }
 const char* kUsage =
     "usage: softgrip-virtual-rig --config rig.toml [--link PATH] [--duration S] [--realtime MODE]\n"
     "         [--stop-after S] [--corrupt FRACTION] [--drop FRACTION] [--pause-at S --pause-ms MS]\n"
-    "         [--nan-at S] [--out-of-range-at S] [--version V] [--seed N]\n"
+    "         [--nan-at S [--nan-channel C]] [--out-of-range-at S] [--version V] [--seed N]\n"
     "         [--clock-step-at S --clock-step-ms MS] [--replay-at S [--replay-count N]]\n"
     "         [--reorder-at S] [--duplicate-at S [--duplicate-count N]] [--freeze-at S]\n"
     "         [--foreign-at S] [--heartbeat-ms MS] [--error-at S] [--reserved-status-at S]\n"
@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
     else if (a == "--pause-at") fi.pause_at_s = number("--pause-at", val());
     else if (a == "--pause-ms") fi.pause_ms = number("--pause-ms", val());
     else if (a == "--nan-at") fi.nan_at_s = number("--nan-at", val());
+    else if (a == "--nan-channel") fi.nan_channel = static_cast<int>(number("--nan-channel", val()));
     else if (a == "--out-of-range-at") fi.out_of_range_at_s = number("--out-of-range-at", val());
     else if (a == "--version") fi.version = static_cast<int>(number("--version", val()));
     else if (a == "--seed") fi.seed = static_cast<std::uint32_t>(number("--seed", val()));
@@ -118,9 +119,10 @@ int main(int argc, char** argv) {
   }
   if (fi.corrupt_fraction < 0 || fi.corrupt_fraction > 1 || fi.drop_fraction < 0 || fi.drop_fraction > 1 ||
       fi.version < 0 || fi.version > 255 || fi.replay_count < 1 || fi.replay_count > 50 || fi.duplicate_count < 1 ||
-      fi.adc_overrun_frames < 1 || fi.heartbeat_every_ms < 0) {
+      fi.adc_overrun_frames < 1 || fi.heartbeat_every_ms < 0 || fi.nan_channel < -1 || fi.nan_channel >= io::kChannels) {
     std::fprintf(stderr, "softgrip-virtual-rig: --corrupt/--drop must be in [0, 1], --version in [0, 255], "
-                 "--replay-count in [1, 50], --duplicate-count and --adc-overrun-frames >= 1, --heartbeat-ms >= 0\n");
+                 "--replay-count in [1, 50], --duplicate-count and --adc-overrun-frames >= 1, --heartbeat-ms >= 0, "
+                 "--nan-channel in [0, 3]\n");
     return 2;
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
