@@ -328,3 +328,56 @@ TEST(RigLoopGripper, RefusedBeforeAnythingIsSent) {
   EXPECT_NE(refusal(bad, rt::LogSpace::Gripper).find("segment[3].flex"), std::string::npos);
   EXPECT_EQ(c.resets, 0);
 }
+
+namespace {
+/// Commands p_max and 0 in turn on every segment, finger 2 in antiphase to finger 1: the
+/// steepest demand there is, on all four channels.
+class SwingGripperController : public FixedGripperController {
+ public:
+  SwingGripperController() : FixedGripperController(Vec<4>::Zero()) {}
+  const Vec<4>& step(double dt, const MeasurementT<4>& m, const GripperReference& r) override {
+    FixedGripperController::step(dt, m, r);
+    const double a = steps % 2 ? 5.0 : 0.0, b = steps % 2 ? 0.0 : 5.0;
+    u_ << a, a, b, b;
+    return u_;
+  }
+};
+}  // namespace
+
+TEST(RigLoopGripper, EveryChannelIsSlopeLimitedOnHostTimeThroughStallsAndLostFrames) {
+  BoardScript b(600);
+  for (int k = 200; k < 230; ++k) b.frames[k].at_ns = b.frames[230].at_ns;  // 30 ms of silence, then a burst
+  b.frames.erase(b.frames.begin() + 400, b.frames.begin() + 420);  // 20 frames lost
+  std::vector<std::int64_t> lateness(600, 0);
+  for (int k = 100; k < 600; k += 37) lateness[static_cast<std::size_t>(k)] = 3 * kMs;  // host wake-ups late
+  rt::SteppedClock clock(b.start_ns - 2 * kMs);
+  clock.setLateness(lateness.data(), static_cast<std::int64_t>(lateness.size()));
+  rt::ReplayTransport link(clock, gripperScript(b));
+  SwingGripperController c;
+  rt::LogWriter log("", c.signals().names(), rt::LogSpace::Gripper);
+  rt::RigLoop loop(link, gripperConfig(), log, &clock);
+  std::atomic<bool> stop{false};
+  loop.run(c, rampReference, 0.55, stop);
+  ASSERT_EQ(loop.summary().fault, rt::Fault::None) << loop.summary().fault_message;
+  ASSERT_GT(c.steps, 400);
+  const double count = 1.0 / seg(0).valve.counts_per_bar, watchdog = gripperConfig().watchdog_s;
+  double prev[4] = {0, 0, 0, 0};
+  std::int64_t prev_t = -1;
+  int moved[4] = {0, 0, 0, 0};
+  for (const rt::SentMessage& m : link.sent()) {
+    if (std::holds_alternative<io::Vent>(m.message.payload)) break;
+    const auto* v = std::get_if<io::ValveCommand>(&m.message.payload);
+    if (v == nullptr) continue;
+    const double dt = prev_t < 0 ? 1e-3 : std::min((m.at_ns - prev_t) * 1e-9, watchdog);
+    for (int ch = 0; ch < 4; ++ch) {
+      const double bar = seg(ch).valve.toBar(v->valve[ch]);
+      ASSERT_LE(bar, 1.5 + 0.5 * count + 1e-12) << "channel " << ch;
+      ASSERT_LE(std::abs(bar - prev[ch]), 20.0 * dt + count + 1e-12)
+          << "channel " << ch << " stepped " << prev[ch] << " -> " << bar << " bar in " << dt * 1e3 << " ms";
+      moved[ch] += bar != prev[ch];
+      prev[ch] = bar;
+    }
+    prev_t = m.at_ns;
+  }
+  for (int ch = 0; ch < 4; ++ch) EXPECT_GT(moved[ch], 100) << "channel " << ch;  // the limiter was exercised
+}
