@@ -197,6 +197,7 @@ void readGripper(Reader& root, RigConfig& c) {
   c.gripper.finger2_params = g.string("finger2_params", "");
   c.gripper.object = g.boolean("object", true);
   c.gripper.q0_finger2 = g.pair("q0_finger2_rad", Vec2::Zero(), -M_PI, M_PI);
+  c.gripper.start_pressure = g.pair("start_pressure_bar", c.gripper.start_pressure, 0.0, 10.0);
   readSegments(g, c.loop, 2);
   const char* kinds[] = {"flex_channel", "pressure_channel", "valve_channel"};
   for (int k = 0; k < 3; ++k)

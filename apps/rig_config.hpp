@@ -75,7 +75,10 @@ struct GripperConfig {
   /// x controller.estimate_scale, as finger 1 without --params).
   std::string finger2_params;
   bool object = true;                ///< virtual rig only: the held object between the tips
-  Vec2 q0_finger2 = Vec2::Zero();    ///< virtual rig only: finger 2's initial angles [rad]
+  Vec2 q0_finger2 = Vec2::Zero();    ///< virtual rig only, without the object: finger 2's initial angles [rad]
+  /// Virtual rig only, with the object: it starts held, both fingers at these chamber
+  /// pressures (segment 1, 2) [bar] in their contact equilibrium (apps/gripper_setup.hpp).
+  Vec2 start_pressure = Vec2(1.0, 1.5);
 };
 
 struct RigConfig {

@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "gripper_setup.hpp"
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "tip_sender.hpp"
@@ -27,7 +28,7 @@ std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
 
 const char* kUsage =
-    "usage: softgrip-virtual-rig --config rig.toml [--link PATH] [--duration S] [--realtime MODE]\n"
+    "usage: softgrip-virtual-rig --config rig.toml [--gripper] [--link PATH] [--duration S] [--realtime MODE]\n"
     "         [--stop-after S] [--corrupt FRACTION] [--drop FRACTION] [--pause-at S --pause-ms MS]\n"
     "         [--nan-at S [--nan-channel C]] [--out-of-range-at S] [--version V] [--seed N]\n"
     "         [--clock-step-at S --clock-step-ms MS] [--replay-at S [--replay-count N]]\n"
@@ -39,7 +40,10 @@ const char* kUsage =
     "Emulates the rig's board on a pty (its path is printed as 'pty <path>'); --link makes a\n"
     "symlink to it. Fault injection times are seconds after the handshake. See docs/rig.md.\n"
     "--tip-udp sends the camera's frames ([virtual_rig.camera], turned on) to the rig's tip\n"
-    "receiver; a camera dropout sends its frames as Lost, a silent window sends nothing.\n";
+    "receiver; a camera dropout sends its frames as Lost, a silent window sends nothing.\n"
+    "--gripper serves the two-finger gripper of [gripper] (finger 1 on [[segment]]'s channels,\n"
+    "finger 2 on [[gripper.segment]]'s) holding the object; at exit it prints 'gripper_final ...'\n"
+    "(the object's pose, whether it dropped, the chamber pressures).\n";
 
 double number(const char* flag, const char* v) {
   char* end = nullptr;
@@ -58,6 +62,7 @@ int main(int argc, char** argv) {
   std::string realtime = "try";
   io::FaultInjection fi;
   std::string tip_udp;
+  bool gripper = false;
   double dropout_at = -1, dropout_ms = 0;
   apps::TipSenderFaults tf;
   for (int i = 1; i < argc; ++i) {
@@ -71,6 +76,7 @@ int main(int argc, char** argv) {
     };
     if (a == "--config") config = val();
     else if (a == "--link") link = val();
+    else if (a == "--gripper") gripper = true;
     else if (a == "--duration") duration = number("--duration", val());
     else if (a == "--realtime") realtime = val();
     else if (a == "--stop-after") fi.stop_after_s = number("--stop-after", val());
@@ -128,10 +134,19 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   try {
     const apps::RigConfig cfg = apps::loadRigConfig(config);
+    if (gripper && !cfg.gripper.present)
+      throw apps::ConfigError("--gripper: " + config + " has no [gripper] table (finger 2's [[gripper.segment]] "
+                              "calibration; examples/gripper.toml, docs/rig.md)");
+    if (gripper && !tip_udp.empty())
+      throw apps::ConfigError("--gripper: --tip-udp serves one finger's tip; the gripper serves none");
     VirtualRigConfig vc = apps::virtualRigConfig(cfg);
     if (!tip_udp.empty()) vc.camera.enabled = true;
     if (dropout_at >= 0) vc.camera.dropout_start = dropout_at, vc.camera.dropout_end = dropout_at + dropout_ms * 1e-3;
-    apps::VirtualRigPlant plant(cfg, vc);
+    std::unique_ptr<apps::VirtualRigPlant> finger;
+    std::unique_ptr<apps::GripperRigPlant> grip;
+    if (gripper) grip = std::make_unique<apps::GripperRigPlant>(cfg);
+    else finger = std::make_unique<apps::VirtualRigPlant>(cfg, vc);
+    io::BoardPlant& plant = gripper ? static_cast<io::BoardPlant&>(*grip) : *finger;
     std::unique_ptr<apps::TipSender> tips;
     if (!tip_udp.empty()) {
       try {
@@ -140,13 +155,12 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "softgrip-virtual-rig: --tip-udp %s\n", e.what());
         return 2;
       }
-      plant.onAdvance([&tips](const VirtualRig2& rig) { tips->onSample(rig); });
+      finger->onAdvance([&tips](const VirtualRig2& rig) { tips->onSample(rig); });
     }
     io::BoardConfig bc;
     bc.rate_hz = cfg.loop.rate_hz;
     bc.command_timeout_s = cfg.virtual_rig.command_timeout_s;
-    bc.segment[0] = cfg.loop.segment[0];
-    bc.segment[1] = cfg.loop.segment[1];
+    for (int i = 0; i < plant.segments(); ++i) bc.segment[i] = cfg.loop.segment[i];
     bc.faults = fi;
 
     int master = -1, slave = -1;
@@ -174,6 +188,7 @@ int main(int argc, char** argv) {
     auto board_link = io::SerialTransport::fromFd(master, name);
     io::BoardEmulator emu(board_link, plant, bc);
     emu.run(g_stop, duration, stdout);
+    if (grip) grip->report(stdout);
     if (tips)
       std::printf("tip_stats sent=%llu malformed=%llu\n", static_cast<unsigned long long>(tips->sent()),
                   static_cast<unsigned long long>(tips->malformedSent()));

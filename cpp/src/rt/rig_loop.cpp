@@ -32,11 +32,16 @@ long voluntarySwitches() {
 template <int N, class Reference>
 class LoopPeriodT final : public LoopPeriod {
  public:
+  /// `take_over`: the first command starts from the measured chamber pressures (the slope
+  /// limit runs from there), not from 0 bar.
   LoopPeriodT(ControllerForT<N, Reference>& c, const ReferenceFnT<N, Reference>& r, const io::SegmentCalibration* seg,
-              double rate_limit_bar_per_s)
-      : supervisor_(seg, rate_limit_bar_per_s), p_(c, r, &supervisor_) {}
+              double rate_limit_bar_per_s, bool take_over = false)
+      : supervisor_(seg, rate_limit_bar_per_s), p_(c, r, &supervisor_), take_over_(take_over) {}
   int segments() const override { return N; }
-  void start(const LoopMeasurement& m) override { p_.start(narrow(m)); }
+  void start(const LoopMeasurement& m) override {
+    p_.start(narrow(m));
+    if (take_over_) supervisor_.startFrom(m_.p);
+  }
   bool step(bool fresh, const LoopMeasurement& m, double t, double dt_controller, double dt_command) override {
     return p_.step(fresh, narrow(m), t, dt_controller, dt_command);
   }
@@ -63,6 +68,7 @@ class LoopPeriodT final : public LoopPeriod {
   SupervisorT<N> supervisor_;  // (before p_, which points at it)
   ControlPeriodT<N, Reference> p_;
   MeasurementT<N> m_;
+  bool take_over_;
 };
 
 template <>
@@ -307,7 +313,10 @@ void RigLoop::run(GripperControllerT& controller, const GripperReferenceFn& refe
                                 "own base frame); unset it with setTipSource(nullptr)");
   checkGripperChannels(cfg_.segment);
   checkBeforeStart(controller, log_, provides(), LogSpace::Gripper);
-  LoopPeriodT<4, GripperReference> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s);
+  // A gripper run takes over a grasp in hand: venting to 0 bar and ramping up again at the
+  // slope limit would drop the object, so its commands start from the chambers' pressures.
+  LoopPeriodT<4, GripperReference> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s,
+                                          /*take_over=*/true);
   runPeriods(period, duration_s, stop);
 }
 

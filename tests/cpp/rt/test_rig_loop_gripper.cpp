@@ -381,3 +381,29 @@ TEST(RigLoopGripper, EveryChannelIsSlopeLimitedOnHostTimeThroughStallsAndLostFra
   }
   for (int ch = 0; ch < 4; ++ch) EXPECT_GT(moved[ch], 100) << "channel " << ch;  // the limiter was exercised
 }
+
+TEST(RigLoopGripper, TakesOverAGraspInHandFromTheMeasuredPressures) {
+  // The board reports the chambers at 0.8, 1.0, 1.2 and 1.55 bar (above p_max = 1.5) when the
+  // run starts; the controller asks 0 bar everywhere. The commands leave the measured
+  // pressures (clamped to p_max) at the slope limit - 20 bar/s, 0.02 bar per 1 ms period -
+  // instead of starting from 0 bar, which would drop a held object.
+  const double p0[4] = {0.8, 1.0, 1.2, 1.55};
+  BoardScript b(100);
+  FixedGripperController c(Vec<4>::Zero());
+  const GripperRun r = runGripper(gripperScript(b,
+                                                [&p0](int, io::SensorFrame& f) {
+                                                  for (int ch = 0; ch < 4; ++ch)
+                                                    f.pressure[ch] = seg(ch).pressure.toCounts(p0[ch]);
+                                                }),
+                                  c, 0.05);
+  ASSERT_FALSE(r.error) << r.summary.fault_message;
+  const Sent s = split(r);
+  ASSERT_GE(s.before_vent.size(), 40u);
+  for (int k = 0; k < 40; ++k)
+    for (int ch = 0; ch < 4; ++ch) {
+      const double from = std::min(p0[ch], 1.5);
+      // (within one DAC count: from - 0.02 k can land on a half count, rounded either way)
+      EXPECT_NEAR(s.before_vent[k].valve[ch], seg(ch).valve.toCounts(std::max(0.0, from - 0.02 * (k + 1))), 1)
+          << "command " << k << " channel " << ch;
+    }
+}

@@ -143,6 +143,8 @@ class RigLoop {
   /// std::invalid_argument, before anything is sent, if segment[2..3] are invalid, two
   /// segments share a flex, pressure or valve channel, the log is not a LogSpace::Gripper
   /// one, or a tip source is set (the tip stream carries one finger's tip in its own frame).
+  /// A gripper run takes over a grasp in hand: its commands start from the measured chamber
+  /// pressures (clamped to [0, p_max]) and move from there at the slope limit, not from 0 bar.
   void run(GripperControllerT& controller, const GripperReferenceFn& reference, double duration_s,
            const std::atomic<bool>& stop);
   /// The tip stream the loop drains each period (nullptr: none); it must outlive the run.

@@ -29,6 +29,13 @@ class SupervisorT final : public CommandSupervisorT<N> {
   const Vec<N>& command(const Vec<N>& p, double dt) override { return limiter_(clamp_(p), dt); }
   /// After venting the chambers are at 0 bar: ramp up from there again.
   void vented() { limiter_.reset(Vec<N>::Zero()); }
+  /// Take over chambers already at p [bar] (a grasp in hand): the slope limit runs from p,
+  /// clamped to [0, p_max] (not counted as a clamped command), instead of from 0 bar.
+  void startFrom(const Vec<N>& p) {
+    Vec<N> from;
+    for (int i = 0; i < N; ++i) from[i] = clampPressure(p[i], clamp_.pMax()[i]);
+    limiter_.reset(from);
+  }
 
   /// Checks a calibrated reading; on a fault writes a message into `why` and returns false.
   bool readingOk(const Vec<N>& q, const Vec<N>& p, char* why, std::size_t cap) const {

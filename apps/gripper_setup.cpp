@@ -1,0 +1,73 @@
+#include "gripper_setup.hpp"
+
+#include <cmath>
+
+#include "rig_setup.hpp"
+
+namespace softgrip::apps {
+
+GripperRigConfig gripperRigConfig(const RigConfig& c) {
+  GripperRigConfig g;
+  g.finger[0] = virtualRigConfig(c);
+  g.finger[0].camera.enabled = false;  // (the tip stream serves one finger; the gripper run reads none)
+  g.finger[1] = g.finger[0];
+  g.finger[1].seed = c.virtual_rig.seed + 1;  // independent noise on the second finger
+  g.finger[1].p_max = std::max(c.loop.segment[2].p_max_bar, c.loop.segment[3].p_max_bar);
+  g.frame.base_separation = c.gripper.base_separation;
+  g.object_enabled = c.gripper.object;
+  return g;
+}
+
+Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_s) {
+  const double face = 0.5 * g.frame.base_separation - 0.5 * g.object.side;  // in each finger's own frame
+  Vec<4> q0;
+  for (int i = 0; i < 2; ++i) {
+    VirtualRigConfig fc = g.finger[i];
+    fc.obstacle.enabled = true;
+    fc.obstacle.point = Vec2(face, 0.0);
+    fc.obstacle.normal = Vec2(-1.0, 0.0);
+    fc.obstacle.stiffness = g.contact.stiffness;
+    fc.obstacle.damping = g.contact.damping;
+    fc.camera.enabled = false;
+    fc.substeps = 0;
+    VirtualRigT<2> lone(FingerModelT<2>::thesis(), fc);
+    lone.reset(Vec2::Zero());
+    lone.setCommand(p);
+    const long periods = std::lround(settle_s * fc.sample_rate);
+    for (long k = 0; k < periods; ++k) lone.advance();
+    q0.segment<2>(2 * i) = lone.q();
+  }
+  return q0;
+}
+
+GripperRigPlant::GripperRigPlant(const RigConfig& c)
+    : rig_(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), gripperRigConfig(c)) {
+  if (c.gripper.object) {
+    const Vec2 p = c.gripper.start_pressure;
+    const Vec<4> q0 = graspStartAngles(rig_.config(), p);
+    rig_.reset(q0);  // (places the object centred between the tips, turned to their line)
+    const Vec3 pose = rig_.objectPose();
+    rig_.reset(q0, pose, Vec<4>(p[0], p[1], p[0], p[1]));
+  } else {
+    Vec<4> q0;
+    q0 << c.virtual_rig.q0, c.gripper.q0_finger2;
+    rig_.reset(q0);
+  }
+}
+
+void GripperRigPlant::read(double q[2], double p[2]) const {
+  const MeasurementT<4>& m = rig_.measurement();
+  for (int i = 0; i < 4; ++i) q[i] = m.q[i], p[i] = m.p[i];
+}
+
+void GripperRigPlant::report(std::FILE* out) const {
+  const Vec3 pose = rig_.objectPose();
+  const Vec<4> pc = rig_.chamberPressure();
+  std::fprintf(out,
+               "gripper_final object_enabled=%d object_x_m=%.6f object_y_m=%.6f object_angle_rad=%.6f dropped=%d "
+               "drop_time_s=%.4f p_chamber_bar=%.4f,%.4f,%.4f,%.4f\n",
+               rig_.config().object_enabled ? 1 : 0, pose[0], pose[1], pose[2], rig_.dropped() ? 1 : 0,
+               rig_.dropTime(), pc[0], pc[1], pc[2], pc[3]);
+}
+
+}  // namespace softgrip::apps

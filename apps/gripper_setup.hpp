@@ -1,0 +1,48 @@
+// What softgrip-virtual-rig --gripper (and softgrip-rig --gripper) build from a RigConfig's
+// [gripper] section (docs/rig.md, "The gripper"): the GripperRig (two virtual fingers and the
+// held object) behind the emulated board, started from a grasp already made.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+
+#include "rig_config.hpp"
+#include "softgrip/io/board_emulator.hpp"
+#include "softgrip/plant/gripper_rig.hpp"
+
+namespace softgrip::apps {
+
+/// The virtual gripper: both fingers as [virtual_rig] says (finger 2 with the next noise
+/// seed, so the fingers' noise is independent, and its own segments' p_max), the frame of
+/// gripper.base_separation_mm, the thesis object when gripper.object is true.
+GripperRigConfig gripperRigConfig(const RigConfig& c);
+
+/// A grasp already made (the C++ twin of softgrip.gripper.grasp_start): each finger settled
+/// alone for `settle_s` at chamber pressures p [bar] (segment 1, 2) against a fixed wall
+/// where the object's side face will be (the rig's contact stiffness and damping). Returns
+/// the four angles q0; rig.reset(q0, pose, p0) then starts with the fingers in their contact
+/// equilibrium and only the object's weight not yet carried.
+Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_s = 3.0);
+
+/// Adapts GripperRig (plant layer) to the board emulator: four segments, finger 1 on the
+/// config's segments 1-2, finger 2 on 3-4. With the object it starts holding it at
+/// gripper.start_pressure_bar (both fingers alike, the valves holding it); without, at rest
+/// at virtual_rig.q0_rad and gripper.q0_finger2_rad, vented.
+class GripperRigPlant : public io::BoardPlant {
+ public:
+  explicit GripperRigPlant(const RigConfig& c);
+  int segments() const override { return 4; }
+  void setCommand(const double p_cmd[2]) override { rig_.setCommand(Vec<4>(p_cmd[0], p_cmd[1], p_cmd[2], p_cmd[3])); }
+  void advance(double) override { rig_.advance(); }
+  void read(double q[2], double p[2]) const override;
+  void vent() override { rig_.setCommand(Vec<4>::Zero()); }
+  /// One line "gripper_final object_enabled=0|1 object_x_m=.. object_y_m=.. object_angle_rad=..
+  /// dropped=0|1 drop_time_s=.. p_chamber_bar=a,b,c,d" (what the end-to-end test reads).
+  void report(std::FILE* out) const;
+  GripperRig& rig() { return rig_; }
+
+ private:
+  GripperRig rig_;
+};
+
+}  // namespace softgrip::apps
