@@ -1,10 +1,35 @@
 #include "gripper_setup.hpp"
 
 #include <cmath>
+#include <sstream>
+#include <vector>
 
 #include "rig_setup.hpp"
 
 namespace softgrip::apps {
+
+std::shared_ptr<GraspReferenceGenerator> makeGraspReference(const std::string& spec) {
+  if (spec == "thesis-7") return thesisGraspReference();
+  if (spec.rfind("sine:", 0) == 0) {
+    std::vector<double> v;
+    std::stringstream ss(spec.substr(5));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      try {
+        std::size_t used = 0;
+        const double d = std::stod(item, &used);
+        if (used != item.size() || !std::isfinite(d)) throw std::invalid_argument(item);
+        v.push_back(d);
+      } catch (const std::exception&) {
+        throw ConfigError("gripper reference " + spec + ": '" + item + "' is not a number");
+      }
+    }
+    if (v.size() != 7) throw ConfigError("gripper reference " + spec + ": expected sine:CX,CY,AX,AY,OMEGA,EX,EY");
+    return sinusoidGraspReference(Vec2(v[0], v[1]), Vec2(v[2], v[3]), Vec2(v[4], v[4]), Vec2::Zero(),
+                                  Vec2(v[5], v[6]));
+  }
+  throw ConfigError("gripper reference '" + spec + "': expected thesis-7 or sine:CX,CY,AX,AY,OMEGA,EX,EY");
+}
 
 GripperRigConfig gripperRigConfig(const RigConfig& c) {
   GripperRigConfig g;

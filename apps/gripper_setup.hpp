@@ -6,11 +6,18 @@
 #include <cstdio>
 #include <memory>
 
+#include "params_file.hpp"
 #include "rig_config.hpp"
+#include "softgrip/control/controller.hpp"
+#include "softgrip/control/grasp_reference.hpp"
 #include "softgrip/io/board_emulator.hpp"
 #include "softgrip/plant/gripper_rig.hpp"
 
 namespace softgrip::apps {
+
+/// The gripper reference named by gripper.reference / --reference: "thesis-7" or
+/// "sine:CX,CY,AX,AY,OMEGA,EX,EY" (m, rad/s). @throw ConfigError.
+std::shared_ptr<GraspReferenceGenerator> makeGraspReference(const std::string& spec);
 
 /// The virtual gripper: both fingers as [virtual_rig] says (finger 2 with the next noise
 /// seed, so the fingers' noise is independent, and its own segments' p_max), the frame of

@@ -4,6 +4,8 @@
 // hold the start pressures, and drops it when the board vents.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "gripper_setup.hpp"
 
 using namespace softgrip;
@@ -36,4 +38,35 @@ TEST(GripperRigPlant, StartsHoldingTheObjectAndKeepsItAtTheStartPressures) {
   for (int k = 0; k < 1000; ++k) plant.advance(1e-3);
   EXPECT_TRUE(plant.rig().dropped());
   EXPECT_LT(plant.rig().chamberPressure().maxCoeff(), 0.05);
+}
+
+TEST(GraspReferenceSpec, ThesisAndSineByNameAgainstTheirFormulas) {
+  const auto thesis = makeGraspReference("thesis-7");
+  for (double t : {0.0, 0.3, 1.7}) {
+    const GripperReference r = thesis->at(t);
+    // chapter 7 as printed: x_L = (10 + 10 sin 3t, 81 - 17 sin 3t) mm, x_E = (20, 0) mm
+    EXPECT_NEAR(r.xL.x(), 0.010 + 0.010 * std::sin(3 * t), 1e-12);
+    EXPECT_NEAR(r.xL.y(), 0.081 - 0.017 * std::sin(3 * t), 1e-12);
+    EXPECT_NEAR(r.dxL.y(), -0.051 * std::cos(3 * t), 1e-12);
+    EXPECT_NEAR(r.ddxL.x(), -0.090 * std::sin(3 * t), 1e-12);
+    EXPECT_NEAR(r.xE.x(), 0.020, 1e-15);
+    EXPECT_NEAR(r.xE.y(), 0.0, 1e-15);
+    EXPECT_EQ(r.dxE, Vec2::Zero());
+  }
+  const GripperReference s = makeGraspReference("sine:0.001,0.08,0.002,-0.003,2,0.021,0.001")->at(0.4);
+  EXPECT_NEAR(s.xL.x(), 0.001 + 0.002 * std::sin(0.8), 1e-12);
+  EXPECT_NEAR(s.xL.y(), 0.08 - 0.003 * std::sin(0.8), 1e-12);
+  EXPECT_NEAR(s.xE.x(), 0.021, 1e-15);
+  EXPECT_NEAR(s.xE.y(), 0.001, 1e-15);
+  auto error = [](const std::string& spec) {
+    try {
+      makeGraspReference(spec);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("sine:1,2,3").find("expected sine:CX,CY,AX,AY,OMEGA,EX,EY"), std::string::npos);
+  EXPECT_NE(error("sine:1,2,3,x,5,6,7").find("'x' is not a number"), std::string::npos);
+  EXPECT_NE(error("thesis-6").find("expected thesis-7 or sine:"), std::string::npos);
 }
