@@ -5,8 +5,38 @@
 #include <vector>
 
 #include "rig_setup.hpp"
+#include "softgrip/control/controller_factory.hpp"
 
 namespace softgrip::apps {
+
+namespace {
+FingerModelT<2> scaledThesis(const RigConfig& c) {
+  FingerModelT<2> est = FingerModelT<2>::thesis();
+  est.mass *= c.controller.estimate_scale;
+  est.stiffness *= c.controller.estimate_scale;
+  est.damping *= c.controller.estimate_scale;
+  return est;
+}
+}  // namespace
+
+std::unique_ptr<GripperControllerT> makeGripperController(const RigConfig& c, const std::string& name,
+                                                          const IdentifiedParams* finger1) {
+  const FingerModelT<2> est1 = finger1 != nullptr ? finger1->model : scaledThesis(c);
+  const FingerModelT<2> est2 =
+      c.gripper.finger2_params.empty() ? scaledThesis(c) : loadIdentifiedParams(c.gripper.finger2_params).model;
+  ShapedLockedGains g = c.gripper.gains;
+  g.p_max = c.loop.segment[0].p_max_bar;
+  for (int i = 1; i < 4; ++i) g.p_max = std::min(g.p_max, c.loop.segment[i].p_max_bar);
+  g.rate_limit = c.loop.rate_limit_bar_per_s;  // (the supervisor's: the controller knows its slope)
+  g.use_camera_tips = false;                   // the rig's gripper run reads no tip stream
+  GripperFrame frame;
+  frame.base_separation = c.gripper.base_separation;
+  try {
+    return softgrip::makeGripperController(name, est1, est2, frame, g);  // the one name table
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("gripper controller: ") + e.what());
+  }
+}
 
 std::shared_ptr<GraspReferenceGenerator> makeGraspReference(const std::string& spec) {
   if (spec == "thesis-7") return thesisGraspReference();

@@ -15,6 +15,13 @@
 
 namespace softgrip::apps {
 
+/// The gripper controller `name` (gripper.controller or --controller: "shaped-locked") on
+/// finger 1's model (`finger1`: --params, else the thesis finger x controller.estimate_scale)
+/// and finger 2's (gripper.finger2_params, the same default), in the frame of
+/// gripper.base_separation_mm, p_max the smallest segment p_max_bar, knowing the slope limit.
+/// @throw ConfigError.
+std::unique_ptr<GripperControllerT> makeGripperController(const RigConfig& c, const std::string& name,
+                                                          const IdentifiedParams* finger1 = nullptr);
 /// The gripper reference named by gripper.reference / --reference: "thesis-7" or
 /// "sine:CX,CY,AX,AY,OMEGA,EX,EY" (m, rad/s). @throw ConfigError.
 std::shared_ptr<GraspReferenceGenerator> makeGraspReference(const std::string& spec);

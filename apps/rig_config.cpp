@@ -198,6 +198,27 @@ void readGripper(Reader& root, RigConfig& c) {
   c.gripper.object = g.boolean("object", true);
   c.gripper.q0_finger2 = g.pair("q0_finger2_rad", Vec2::Zero(), -M_PI, M_PI);
   c.gripper.start_pressure = g.pair("start_pressure_bar", c.gripper.start_pressure, 0.0, 10.0);
+  {
+    Reader sl = g.sub("shaped_locked");
+    c.gripper.preset = sl.string("preset", "default", {"default", "thesis"});
+    ShapedLockedGains& k = c.gripper.gains;
+    k = c.gripper.preset == "thesis" ? shapedLockedThesisGains() : ShapedLockedGains();
+    k.kp_L = sl.number("kp_L", k.kp_L, 0.0);
+    k.kv_L = sl.number("kv_L", k.kv_L, 0.0);
+    k.lambda_1 = sl.number("lambda_1", k.lambda_1, 0.0);
+    k.Gamma_Ld = sl.number("Gamma_Ld", k.Gamma_Ld, 0.0);
+    k.P_L = sl.number("P_L", k.P_L, 1e-9);
+    k.k_E = sl.number("k_E", k.k_E, 0.0);
+    k.kd_E = sl.number("kd_E", k.kd_E, 0.0);
+    k.lambda_2 = sl.number("lambda_2", k.lambda_2, 0.0);
+    k.Gamma_Ed = sl.number("Gamma_Ed", k.Gamma_Ed, 0.0);
+    k.P_E = sl.number("P_E", k.P_E, 1e-9);
+    k.gripping_stiffness = sl.number("gripping_stiffness_N_per_m", k.gripping_stiffness, 0.0, 1e4);
+    k.gripping_feedforward = sl.boolean("gripping_feedforward", k.gripping_feedforward);
+    k.force_limit = sl.number("force_limit_N", k.force_limit, 0.0);
+    k.valve_lag = sl.number("valve_lag_ms", k.valve_lag * 1e3, 0.0, 1000.0) * 1e-3;
+    sl.finish();
+  }
   readSegments(g, c.loop, 2);
   const char* kinds[] = {"flex_channel", "pressure_channel", "valve_channel"};
   for (int k = 0; k < 3; ++k)

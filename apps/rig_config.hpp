@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "softgrip/control/shaped_locked_controller.hpp"
 #include "softgrip/io/board_emulator.hpp"
 #include "softgrip/rt/rig_loop.hpp"
 
@@ -79,6 +80,10 @@ struct GripperConfig {
   /// Virtual rig only, with the object: it starts held, both fingers at these chamber
   /// pressures (segment 1, 2) [bar] in their contact equilibrium (apps/gripper_setup.hpp).
   Vec2 start_pressure = Vec2(1.0, 1.5);
+  /// [gripper.shaped_locked]: the preset ("default": ShapedLockedGains(), "thesis": Tables
+  /// 6.1, 6.2) with the keys given there over it; p_max and the slope limit come from the rig.
+  std::string preset = "default";
+  ShapedLockedGains gains;
 };
 
 struct RigConfig {

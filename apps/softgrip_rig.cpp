@@ -2,6 +2,7 @@
 //   softgrip-rig --config rig.toml [--controller adaptive|pid|constant|cartesian-adaptive|cartesian-fl] [--reference REF]
 //                [--duration S] [--log run.csv] [--device PATH] [--realtime MODE] [--offline]
 //                [--params identified.json]
+//   softgrip-rig --config gripper.toml --gripper [--reference thesis-7|sine:...] [--duration S] [--log run.csv] ...
 // Exit codes: 0 normal end or SIGINT/SIGTERM, 2 bad config/arguments, 3 TransportError,
 // 4 ProtocolError, 5 VersionMismatch, 6 WatchdogTimeout, 7 SensorFault, 8 RealtimeError,
 // 9 ReferenceFault, 10 TipStale (apps/exit_code.hpp).
@@ -17,6 +18,7 @@
 #include <type_traits>
 
 #include "exit_code.hpp"
+#include "gripper_setup.hpp"
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/closed_loop.hpp"
@@ -45,7 +47,10 @@ const char* kUsage =
     "     (the tip comes from [tip] source = \"udp\"; docs/rig.md \"Tip source\")\n"
     "--offline runs the same controller against the in-process virtual rig (no link, no real\n"
     "time) and writes the same log; see docs/rig.md.\n"
-    "--params starts the controllers from an identification result (softgrip identify --out).\n";
+    "--params starts the controllers from an identification result (softgrip identify --out).\n"
+    "--gripper runs the two-finger gripper of [gripper] (gripper.controller, both fingers on the\n"
+    "     board: [[segment]] finger 1, [[gripper.segment]] finger 2); REF: config (gripper.reference),\n"
+    "     thesis-7, sine:CX,CY,AX,AY,OMEGA,EX,EY (x_L = C + A sin(OMEGA t), x_E = E; m, rad/s).\n";
 
 int fail(ExitCode code, const char* kind, const std::string& msg) {
   std::fprintf(stderr, "softgrip-rig: %s: %s\n", kind, msg.c_str());
@@ -101,7 +106,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
 int main(int argc, char** argv) {
   std::string config, controller_name, reference_arg = "config", log_path, device, realtime, params_path;
   double duration = -1;
-  bool offline = false, log_given = false;
+  bool offline = false, log_given = false, gripper = false;
   int offline_delay = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -119,6 +124,7 @@ int main(int argc, char** argv) {
     else if (a == "--device") device = val();
     else if (a == "--realtime") realtime = val();
     else if (a == "--offline") offline = true;
+    else if (a == "--gripper") gripper = true;
     else if (a == "--params") params_path = val();
     else if (a == "--offline-delay") {
       const std::string v = val();
@@ -151,6 +157,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<ReferenceGenerator2> ref;
   std::shared_ptr<TipReferenceGenerator> tip_ref;
   std::unique_ptr<io::TipReceiver> tips;
+  std::unique_ptr<GripperControllerT> grip_ctrl;   // or the two-finger gripper's
+  std::shared_ptr<GraspReferenceGenerator> grip_ref;
   rt::RealtimeMode rt_mode;
   try {
     cfg = apps::loadRigConfig(config);
@@ -159,7 +167,16 @@ int main(int argc, char** argv) {
     std::unique_ptr<apps::IdentifiedParams> params;
     if (!params_path.empty()) params = std::make_unique<apps::IdentifiedParams>(apps::loadIdentifiedParams(params_path));
     const std::string name = controller_name.empty() ? cfg.controller.name : controller_name;
-    if (apps::isTipController(name)) {
+    if (gripper) {
+      if (!cfg.gripper.present)
+        throw apps::ConfigError("--gripper: " + config + " has no [gripper] table (finger 2's [[gripper.segment]] "
+                                "calibration; examples/gripper.toml, docs/rig.md)");
+      if (cfg.tip.source != "none")
+        throw apps::ConfigError("--gripper: the gripper run reads no tip stream; set [tip] source = \"none\" in " + config);
+      grip_ctrl = apps::makeGripperController(cfg, controller_name.empty() ? cfg.gripper.controller : controller_name,
+                                              params.get());
+      grip_ref = apps::makeGraspReference(reference_arg == "config" ? cfg.gripper.reference : reference_arg);
+    } else if (apps::isTipController(name)) {
       tip_ctrl = apps::makeTipController(cfg, name, params.get());
       tip_ref = apps::makeTipReference(reference_arg == "config" ? cfg.tip.reference : reference_arg);
       if (!offline && cfg.tip.source == "none")
@@ -176,6 +193,8 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     return fail(ExitCode::ConfigError, "config error", std::string(realtime.empty() ? "loop.realtime: " : "--realtime: ") + e.what());
   }
+  if (offline && gripper)
+    return fail(ExitCode::ConfigError, "bad argument", "--offline --gripper: no offline twin of the gripper yet");
   if (offline) {
     try {
       if (tip_ctrl) return runOffline<TipReference>(cfg, *tip_ctrl, *tip_ref, duration, log_path, offline_delay);
@@ -206,11 +225,15 @@ int main(int argc, char** argv) {
       return fail(ExitCode::TransportError, "TransportError", e.what());
     }
   }
-  const ControllerBaseT<2>& base = tip_ctrl ? static_cast<const ControllerBaseT<2>&>(*tip_ctrl) : *ctrl;
+  const SignalSet& signals =
+      grip_ctrl ? grip_ctrl->signals() : tip_ctrl ? tip_ctrl->signals() : ctrl->signals();
+  const std::string ctrl_name = grip_ctrl ? grip_ctrl->name() : tip_ctrl ? tip_ctrl->name() : ctrl->name();
   std::unique_ptr<rt::LogWriter> log;
   try {
-    log = std::make_unique<rt::LogWriter>(log_path, base.signals().names(),
-                                          tip_ctrl ? rt::LogSpace::Tip : rt::LogSpace::Joint);
+    log = std::make_unique<rt::LogWriter>(log_path, signals.names(),
+                                          grip_ctrl  ? rt::LogSpace::Gripper
+                                          : tip_ctrl ? rt::LogSpace::Tip
+                                                     : rt::LogSpace::Joint);
   } catch (const std::exception& e) {
     return fail(ExitCode::ConfigError, "log", e.what());
   }
@@ -222,7 +245,7 @@ int main(int argc, char** argv) {
 
   rt::RigLoop loop(*link, cfg.loop, *log);
   loop.setTipSource(tips.get());
-  std::fprintf(stdout, "softgrip-rig: %s on %s at %.0f Hz, watchdog %.1f ms\n", base.name().c_str(),
+  std::fprintf(stdout, "softgrip-rig: %s on %s at %.0f Hz, watchdog %.1f ms\n", ctrl_name.c_str(),
                link->describe().c_str(), cfg.loop.rate_hz, cfg.loop.watchdog_s * 1e3);
   if (tips)
     std::fprintf(stdout, "softgrip-rig: tip stream on udp %s (port %d), max age %.1f ms, on stale: %s\n",
@@ -231,7 +254,10 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   int code = 0;
   try {
-    if (tip_ctrl) {
+    if (grip_ctrl) {
+      const rt::GripperReferenceFn reference = [&grip_ref](double t, GripperReference& r) { grip_ref->evaluate(t, r); };
+      loop.run(*grip_ctrl, reference, duration, g_stop);
+    } else if (tip_ctrl) {
       const rt::TipReferenceFn reference = [&tip_ref](double t, TipReference& r) { tip_ref->evaluate(t, r); };
       loop.run(*tip_ctrl, reference, duration, g_stop);
     } else {

@@ -110,3 +110,25 @@ TEST(GripperConfig, Finger2NeedsItsOwnChannelsAndTwoSegments) {
         << err.what();
   }
 }
+
+TEST(GripperConfig, ShapedLockedGainsOverTheirPreset) {
+  const RigConfig c = loadRigConfig(kGripper);
+  EXPECT_EQ(c.gripper.preset, "default");
+  const softgrip::ShapedLockedGains d;  // the preset the example starts from
+  EXPECT_DOUBLE_EQ(c.gripper.gains.kp_L, d.kp_L);  // not in the example: the preset's
+  EXPECT_DOUBLE_EQ(c.gripper.gains.lambda_1, 6.0);
+  EXPECT_DOUBLE_EQ(c.gripper.gains.k_E, 4.0);
+  EXPECT_DOUBLE_EQ(c.gripper.gains.gripping_stiffness, 30.7);
+  EXPECT_TRUE(c.gripper.gains.gripping_feedforward);
+  // the thesis preset is Tables 6.1, 6.2 under the example's overrides
+  std::string text = readFile(kGripper);
+  text = std::regex_replace(text, std::regex(R"(preset = "default" )"), "preset = \"thesis\" ");
+  const std::string path = ::testing::TempDir() + "gripper_thesis.toml";
+  std::ofstream(path) << text;
+  const RigConfig t = loadRigConfig(path);
+  EXPECT_DOUBLE_EQ(t.gripper.gains.kp_L, softgrip::shapedLockedThesisGains().kp_L);
+  EXPECT_DOUBLE_EQ(t.gripper.gains.lambda_1, 6.0);
+  const std::string e = errorWith("kv_L = 1.5", "kv_L = 1.5\nkv_l = 2");
+  EXPECT_TRUE(std::regex_search(e, std::regex(R"(:\d+:\d+: gripper\.shaped_locked\.kv_l: unknown key)"))) << e;
+  EXPECT_NE(errorWith("kv_L = 1.5", "kv_L = -1").find("gripper.shaped_locked.kv_L: must be in"), std::string::npos);
+}

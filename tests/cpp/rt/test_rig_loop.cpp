@@ -119,7 +119,7 @@ TEST(LogWriter, RefusesMoreSignalsThanARowCarries) {
     rt::LogWriter log("", names);
     FAIL() << "33 signals accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("at most 32"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 64"), std::string::npos) << e.what();
   }
   names.pop_back();
   EXPECT_EQ(rt::LogWriter("", names).signalCount(), rt::kMaxLogSignals);

@@ -20,8 +20,9 @@
 namespace softgrip::rt {
 
 /// Most controller signals a log row carries (the adaptive-sliding controller has 15 for
-/// two segments, the PID 8). A controller with more is refused when the log is opened.
-inline constexpr int kMaxLogSignals = 32;
+/// two segments, the PID 8, the shaped-locked gripper controller 52). A controller with more
+/// is refused when the log is opened.
+inline constexpr int kMaxLogSignals = 64;
 
 /// Segments a row carries: one finger's 2, or the gripper's 4 (finger 1 segment 1, segment 2,
 /// finger 2 segment 1, segment 2), one per board channel pair.
@@ -74,7 +75,7 @@ class LogWriter {
   /// @throw std::runtime_error naming the path if it cannot be created;
   ///        std::invalid_argument from signalColumns() (before the file is created).
   explicit LogWriter(const std::string& path, const std::vector<std::string>& signal_names = {},
-                     std::size_t capacity_rows = 1 << 14)  // 16 s at 1 kHz, ~6 MB locked
+                     std::size_t capacity_rows = 1 << 14)  // 16 s at 1 kHz, ~13 MB locked (808-byte rows)
       : LogWriter(path, signal_names, LogSpace::Joint, capacity_rows) {}
   LogWriter(const std::string& path, const std::vector<std::string>& signal_names, LogSpace space,
             std::size_t capacity_rows = 1 << 14);

@@ -1,0 +1,206 @@
+"""The two-finger gripper on the rig: softgrip-rig --gripper against softgrip-virtual-rig
+--gripper, real processes on a real pty, real time (thesis chapter 7; docs/rig.md, "The
+gripper").
+
+Both fingers are on the one emulated board (channels 0-1 finger 1, 2-3 finger 2), the virtual
+rig holds an object between the tips and reports at exit where it is and whether it dropped.
+As in test_rig_e2e.py the watchdogs are generous where they are not under test (this VM stalls
+now and then), and the one timed reaction (the vent after a faulty reading) keeps its
+documented bound and needs two of three attempts.
+"""
+from __future__ import annotations
+
+import re
+import time
+
+import numpy as np
+import pytest
+
+from rig_harness import EXIT, REPO, VirtualRig, find_apps, read_log, run_rig, summary_value
+
+APPS = find_apps()
+pytestmark = pytest.mark.skipif(
+    APPS is None,
+    reason="softgrip-rig/softgrip-virtual-rig not built (they need toml++: apt-get install "
+           "libtomlplusplus-dev); set SOFTGRIP_APPS_DIR or build into <repo>/build",
+)
+
+GRIPPER_CONFIG = REPO / "examples" / "gripper.toml"
+REFERENCE_COLUMNS = ("xL_ref", "yL_ref", "dxL_ref", "dyL_ref", "ddxL_ref", "ddyL_ref",
+                     "xE_ref", "yE_ref", "dxE_ref", "dyE_ref", "ddxE_ref", "ddyE_ref")
+P_MAX = 2.0  # examples/gripper.toml, every segment
+
+
+@pytest.fixture
+def link(tmp_path):
+    return tmp_path / "vrig"
+
+
+def write_gripper_config(tmp_path, device: str, **keys) -> "Path":
+    """examples/gripper.toml with `device` and any `key = value` replaced (value as TOML text)."""
+    text = GRIPPER_CONFIG.read_text()
+    text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{device}"', text)
+    for key, value in keys.items():
+        text, n = re.subn(rf"(?m)^{key} = [^#\n]*", f"{key} = {value} ", text)
+        assert n >= 1, key
+    path = tmp_path / "gripper.toml"
+    path.write_text(text)
+    return path
+
+
+def gripper_final(vr: VirtualRig) -> dict:
+    """The virtual rig's exit report: the object's pose, the drop verdict, the chambers."""
+    for line in vr.lines:
+        if line.startswith("gripper_final "):
+            return {k: v for k, v in re.findall(r"(\w+)=(\S+)", line)}
+    raise AssertionError("no gripper_final line from softgrip-virtual-rig:\n" + "\n".join(vr.lines[-20:]))
+
+
+def thesis_reference(t: np.ndarray) -> dict:
+    """Chapter 7's protocol as printed: x_E = (20, 0) mm, x_L = (10 + 10 sin 3t, 81 - 17 sin 3t) mm."""
+    s, c = np.sin(3 * t), np.cos(3 * t)
+    return {"xL_ref": 0.010 + 0.010 * s, "yL_ref": 0.081 - 0.017 * s,
+            "dxL_ref": 0.030 * c, "dyL_ref": -0.051 * c,
+            "ddxL_ref": -0.090 * s, "ddyL_ref": 0.153 * s,
+            "xE_ref": 0.020 + 0 * t, "yE_ref": 0 * t, "dxE_ref": 0 * t, "dyE_ref": 0 * t,
+            "ddxE_ref": 0 * t, "ddyE_ref": 0 * t}
+
+
+def controller_time(log) -> np.ndarray:
+    """The controller's time of each row: board time since the first frame (the loop's m.t)."""
+    b = log["board_time_us"].astype(np.int64)
+    return ((b - b[0]) % (1 << 32)) * 1e-6
+
+
+def majority(attempts: int, trial) -> list:
+    outcomes = []
+    for k in range(attempts):
+        why = trial(k)
+        outcomes.append(why)
+        print(f"attempt {k}: {'ok' if why is None else why}")
+        passed = sum(o is None for o in outcomes)
+        if passed > attempts // 2 or (k + 1 - passed) > attempts // 2:
+            break
+    return outcomes
+
+
+@pytest.fixture(scope="module")
+def grasp_run(tmp_path_factory):
+    """One 5 s run of the shaped-locked controller on the chapter-7 reference (thesis-7)."""
+    tmp_path = tmp_path_factory.mktemp("grasp")
+    link = tmp_path / "vrig"
+    cfg = write_gripper_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000")
+    log_path = tmp_path / "grasp.csv"
+    with VirtualRig(APPS, cfg, link, "--gripper") as vr:
+        run = run_rig(APPS, cfg, "--gripper", "--duration", "5", "--log", str(log_path))
+        time.sleep(0.05)
+    print(run.stdout[-1500:])
+    return run, vr, log_path
+
+
+def test_five_second_grasp_run_drives_both_fingers_on_the_chapter7_reference(grasp_run):
+    run, vr, log_path = grasp_run
+    assert run.returncode == 0, run.stderr
+    assert "softgrip-rig: shaped-locked on" in run.stdout
+    assert "faults             none" in run.stdout
+    assert "vent               sent, confirmed by the board" in run.stdout
+    log = read_log(log_path)
+    names = log.dtype.names
+    for i in (1, 2, 3, 4):
+        assert {f"p_cmd_{i}", f"p_{i}", f"q_{i}"} <= set(names)
+    assert set(REFERENCE_COLUMNS) <= set(names)
+    assert "qd_1" not in names and "tip_x" not in names
+    assert {"ctrl_eL_x", "ctrl_eE_x", "ctrl_grip_force"} <= set(names)  # the controller's signals
+    # one row per period of 5 s at 1 kHz, less the periods a host stall made the loop skip
+    _, skipped = summary_value(run.stdout, "overruns")
+    assert 4995 <= len(log) + skipped <= 5100 and len(log) >= 4000, (len(log), skipped)
+    assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
+    for col in names:
+        assert np.isfinite(log[col]).all(), col
+    # the reference the controller followed is chapter 7's, at the controller's time
+    t = controller_time(log)
+    for col, want in thesis_reference(t).items():
+        np.testing.assert_allclose(log[col], want, atol=2e-7, err_msg=col)
+    # both fingers were driven: every chamber pressurised, no command outside [0, p_max]
+    for i in (1, 2, 3, 4):
+        assert log[f"p_cmd_{i}"].min() >= 0 and log[f"p_cmd_{i}"].max() <= P_MAX + 1e-6, i
+        assert log[f"p_{i}"][t > 1.0].mean() > 0.05, f"chamber {i} never pressurised"
+    # the run took over the grasp in hand: the first command is the start pressure less one
+    # period of the 20 bar/s slope limit at most (not a ramp from 0 bar)
+    for i, p0 in zip((1, 2, 3, 4), (1.0, 1.5, 1.0, 1.5)):
+        assert abs(log[f"p_cmd_{i}"][0] - p0) <= 0.02 + 0.03, (i, log[f"p_cmd_{i}"][0])
+    final = gripper_final(vr)
+    print("virtual rig:", final)
+    assert final["object_enabled"] == "1", final
+    assert all(np.isfinite(float(final[k])) for k in ("object_x_m", "object_y_m", "object_angle_rad"))
+
+
+@pytest.mark.xfail(strict=True, reason="measured: with the example gains the object drops ~0.1 s into the run "
+                   "(the controller asks ~0.6-0.8 bar where the held grasp needs 1.0/1.5 bar; docs/rig.md)")
+def test_the_virtual_rig_reports_the_object_held_after_the_grasp(grasp_run):
+    run, vr, _ = grasp_run
+    final = gripper_final(vr)
+    assert final["dropped"] == "0", final
+
+
+def test_nan_on_finger2_flex_vents_both_fingers(tmp_path, link):
+    # NaN on flex channel 2 (finger 2, segment 1) from 0.5 s: SensorFault (exit 7) naming
+    # finger 2; the Vent out in the period that reads the frame, at the board within 2.2 ms of
+    # the faulty frame (the single-finger bound, docs/rig.md: one period plus the wake-up's
+    # latency, then the board's next tick); after it all four chambers empty.
+    cfg = write_gripper_config(tmp_path, str(link), watchdog_ms="200", command_timeout_ms="400")
+    last = {}
+
+    def trial(k):
+        log_path = tmp_path / f"nan{k}.csv"
+        with VirtualRig(APPS, cfg, link, "--gripper", "--nan-at", "0.5", "--nan-channel", "2") as vr:
+            run = run_rig(APPS, cfg, "--gripper", "--duration", "3", "--log", str(log_path))
+            time.sleep(0.3)  # the chambers vent on the board side before it is stopped
+        if run.returncode != EXIT["sensor"]:
+            return f"exit {run.returncode}: {run.stderr.strip()[-300:]}"
+        (host_ms,) = summary_value(run.stdout, "vent after fault")
+        d = (vr.event("vent_received") - vr.event("nan_injected")) / 1e6
+        last["r"] = (run, vr, read_log(log_path))
+        if host_ms > 1.0 or not 0 <= d <= 2.2:
+            return f"vent {host_ms} ms after detection, {d:.2f} ms after the board sent the frame"
+        return None
+
+    outcomes = majority(3, trial)
+    run, vr, log = last["r"]
+    # what does not depend on timing holds in every attempt's last run
+    assert "SensorFault: board flagged a reading invalid (non-finite sensor value): finger 2 segment 1 flex reading" \
+        in run.stderr, run.stderr
+    assert "(board channel 2)" in run.stderr and "vented" in run.stderr
+    assert "vent               sent, confirmed by the board" in run.stdout
+    assert vr.event("vent_received") is not None
+    # the log is intact up to the faulty frame, which the board sent at its time 0.5 s
+    assert abs(log["board_time_us"][-1] * 1e-6 - 0.5) < 0.01
+    assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
+    # both fingers were commanded before the fault, and the board vented them all
+    for i in (1, 2, 3, 4):
+        assert log[f"p_cmd_{i}"][-100:].max() > 0.0, f"segment {i} not commanded before the fault"
+    final = gripper_final(vr)
+    chambers = [float(x) for x in final["p_chamber_bar"].split(",")]
+    assert len(chambers) == 4 and max(chambers) < 0.05, final
+    assert sum(o is None for o in outcomes) >= 2, outcomes
+
+
+def test_gripper_config_errors_are_refused_with_file_line_and_key(tmp_path, link):
+    # --gripper on a single-finger config: no [gripper] table (both programs)
+    single = REPO / "examples" / "rig.toml"
+    run = run_rig(APPS, single, "--gripper", "--duration", "1")
+    assert run.returncode == EXIT["config"] and "has no [gripper] table" in run.stderr, run.stderr
+    # an unknown key in [gripper] or in finger 2's segment tables: file:line:col: key
+    cfg = write_gripper_config(tmp_path, str(link))
+    text = cfg.read_text()
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace("object = true", "object = true\nobjekt = true", 1))
+    run = run_rig(APPS, bad, "--gripper", "--duration", "1")
+    assert run.returncode == EXIT["config"], run.stderr
+    assert re.search(r"bad\.toml:\d+:\d+: gripper\.objekt: unknown key", run.stderr), run.stderr
+    bad.write_text(text.replace("valve_channel = 3", "valve_channel = 1", 1))
+    run = run_rig(APPS, bad, "--gripper", "--duration", "1")
+    assert run.returncode == EXIT["config"], run.stderr
+    assert "gripper.segment[2].valve_channel: 1 is already segment[2]'s" in run.stderr, run.stderr
+    run = run_rig(APPS, cfg, "--gripper", "--reference", "thesis-6", "--duration", "1")
+    assert run.returncode == EXIT["config"] and "expected thesis-7 or sine:" in run.stderr, run.stderr
