@@ -1,0 +1,128 @@
+#include "gripper_setup.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "rig_setup.hpp"
+#include "softgrip/control/controller_factory.hpp"
+
+namespace softgrip::apps {
+
+namespace {
+FingerModelT<2> scaledThesis(const RigConfig& c) {
+  FingerModelT<2> est = FingerModelT<2>::thesis();
+  est.mass *= c.controller.estimate_scale;
+  est.stiffness *= c.controller.estimate_scale;
+  est.damping *= c.controller.estimate_scale;
+  return est;
+}
+}  // namespace
+
+std::unique_ptr<GripperControllerT> makeGripperController(const RigConfig& c, const std::string& name,
+                                                          const IdentifiedParams* finger1) {
+  const FingerModelT<2> est1 = finger1 != nullptr ? finger1->model : scaledThesis(c);
+  const FingerModelT<2> est2 =
+      c.gripper.finger2_params.empty() ? scaledThesis(c) : loadIdentifiedParams(c.gripper.finger2_params).model;
+  ShapedLockedGains g = c.gripper.gains;
+  g.p_max = c.loop.segment[0].p_max_bar;
+  for (int i = 1; i < 4; ++i) g.p_max = std::min(g.p_max, c.loop.segment[i].p_max_bar);
+  g.rate_limit = c.loop.rate_limit_bar_per_s;  // (the supervisor's: the controller knows its slope)
+  g.use_camera_tips = false;                   // the rig's gripper run reads no tip stream
+  GripperFrame frame;
+  frame.base_separation = c.gripper.base_separation;
+  try {
+    return softgrip::makeGripperController(name, est1, est2, frame, g);  // the one name table
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("gripper controller: ") + e.what());
+  }
+}
+
+std::shared_ptr<GraspReferenceGenerator> makeGraspReference(const std::string& spec) {
+  if (spec == "thesis-7") return thesisGraspReference();
+  if (spec.rfind("sine:", 0) == 0) {
+    std::vector<double> v;
+    std::stringstream ss(spec.substr(5));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      try {
+        std::size_t used = 0;
+        const double d = std::stod(item, &used);
+        if (used != item.size() || !std::isfinite(d)) throw std::invalid_argument(item);
+        v.push_back(d);
+      } catch (const std::exception&) {
+        throw ConfigError("gripper reference " + spec + ": '" + item + "' is not a number");
+      }
+    }
+    if (v.size() != 7) throw ConfigError("gripper reference " + spec + ": expected sine:CX,CY,AX,AY,OMEGA,EX,EY");
+    return sinusoidGraspReference(Vec2(v[0], v[1]), Vec2(v[2], v[3]), Vec2(v[4], v[4]), Vec2::Zero(),
+                                  Vec2(v[5], v[6]));
+  }
+  throw ConfigError("gripper reference '" + spec + "': expected thesis-7 or sine:CX,CY,AX,AY,OMEGA,EX,EY");
+}
+
+GripperRigConfig gripperRigConfig(const RigConfig& c) {
+  GripperRigConfig g;
+  g.finger[0] = virtualRigConfig(c);
+  g.finger[0].camera.enabled = false;  // (the tip stream serves one finger; the gripper run reads none)
+  g.finger[1] = g.finger[0];
+  g.finger[1].seed = c.virtual_rig.seed + 1;  // independent noise on the second finger
+  g.finger[1].p_max = std::max(c.loop.segment[2].p_max_bar, c.loop.segment[3].p_max_bar);
+  g.frame.base_separation = c.gripper.base_separation;
+  g.object_enabled = c.gripper.object;
+  return g;
+}
+
+Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_s) {
+  const double face = 0.5 * g.frame.base_separation - 0.5 * g.object.side;  // in each finger's own frame
+  Vec<4> q0;
+  for (int i = 0; i < 2; ++i) {
+    VirtualRigConfig fc = g.finger[i];
+    fc.obstacle.enabled = true;
+    fc.obstacle.point = Vec2(face, 0.0);
+    fc.obstacle.normal = Vec2(-1.0, 0.0);
+    fc.obstacle.stiffness = g.contact.stiffness;
+    fc.obstacle.damping = g.contact.damping;
+    fc.camera.enabled = false;
+    fc.substeps = 0;
+    VirtualRigT<2> lone(FingerModelT<2>::thesis(), fc);
+    lone.reset(Vec2::Zero());
+    lone.setCommand(p);
+    const long periods = std::lround(settle_s * fc.sample_rate);
+    for (long k = 0; k < periods; ++k) lone.advance();
+    q0.segment<2>(2 * i) = lone.q();
+  }
+  return q0;
+}
+
+GripperRigPlant::GripperRigPlant(const RigConfig& c)
+    : rig_(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), gripperRigConfig(c)) {
+  if (c.gripper.object) {
+    const Vec2 p = c.gripper.start_pressure;
+    const Vec<4> q0 = graspStartAngles(rig_.config(), p);
+    rig_.reset(q0);  // (places the object centred between the tips, turned to their line)
+    const Vec3 pose = rig_.objectPose();
+    rig_.reset(q0, pose, Vec<4>(p[0], p[1], p[0], p[1]));
+  } else {
+    Vec<4> q0;
+    q0 << c.virtual_rig.q0, c.gripper.q0_finger2;
+    rig_.reset(q0);
+  }
+}
+
+void GripperRigPlant::read(double q[2], double p[2]) const {
+  const MeasurementT<4>& m = rig_.measurement();
+  for (int i = 0; i < 4; ++i) q[i] = m.q[i], p[i] = m.p[i];
+}
+
+void GripperRigPlant::report(std::FILE* out) const {
+  const Vec3 pose = rig_.objectPose();
+  const Vec<4> pc = rig_.chamberPressure();
+  std::fprintf(out,
+               "gripper_final object_enabled=%d object_x_m=%.6f object_y_m=%.6f object_angle_rad=%.6f dropped=%d "
+               "drop_time_s=%.4f p_chamber_bar=%.4f,%.4f,%.4f,%.4f\n",
+               rig_.config().object_enabled ? 1 : 0, pose[0], pose[1], pose[2], rig_.dropped() ? 1 : 0,
+               rig_.dropTime(), pc[0], pc[1], pc[2], pc[3]);
+}
+
+}  // namespace softgrip::apps
