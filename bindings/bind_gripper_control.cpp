@@ -40,12 +40,13 @@ const std::map<std::string, NumberField>& numberFields() {
       {"singularity_band", &ShapedLockedGains::singularity_band},
       {"velocity_cutoff_hz", &ShapedLockedGains::velocity_cutoff_hz},
       {"p_max", &ShapedLockedGains::p_max}, {"rate_limit", &ShapedLockedGains::rate_limit},
-      {"valve_lag", &ShapedLockedGains::valve_lag}, {"pressure_loop_time", &ShapedLockedGains::pressure_loop_time}};
+      {"valve_lag", &ShapedLockedGains::valve_lag}, {"pressure_loop_time", &ShapedLockedGains::pressure_loop_time},
+      {"sensor_lag", &ShapedLockedGains::sensor_lag}};
   return f;
 }
 
 std::string knownKeys() {
-  std::string list = "preset, use_camera_tips, gripping_feedforward";
+  std::string list = "preset, use_camera_tips, gripping_feedforward, pressure_lead";
   for (const auto& [k, _] : numberFields()) list += ", " + k;
   return list;
 }
@@ -70,6 +71,10 @@ ShapedLockedGains parseGains(const py::dict& kw) {
       g.gripping_feedforward = item.second.cast<bool>();
       continue;
     }
+    if (k == "pressure_lead") {
+      g.pressure_lead = item.second.cast<bool>();
+      continue;
+    }
     const auto it = numberFields().find(k);
     if (it == numberFields().end())
       throw py::key_error("ShapedLockedController: unknown gain '" + k + "'; expected one of: " + knownKeys());
@@ -87,6 +92,7 @@ py::dict gainsDict(const ShapedLockedGains& g) {
   for (const auto& [k, f] : numberFields()) d[py::str(k)] = g.*f;
   d["use_camera_tips"] = g.use_camera_tips;
   d["gripping_feedforward"] = g.gripping_feedforward;
+  d["pressure_lead"] = g.pressure_lead;
   return d;
 }
 

@@ -84,10 +84,12 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
       kin_{estimate1, estimate2}, data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)},
       kin_data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)}, tips_{TipEstimatorT<2>(2), TipEstimatorT<2>(2)},
       alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
-      loop_(g.valve_lag, g.pressure_loop_time, 4, g.p_max),
+      loop_(g.valve_lag, g.pressure_loop_time, 4, g.p_max,
+            g.pressure_lead ? PressureLoopMode::Lead : PressureLoopMode::Boost, g.rate_limit),
       filter_(4, g.velocity_cutoff_hz), signals_(shapedLockedSignalNames()) {
   model_[0].validate();
   model_[1].validate();
+  requireFinite(g.sensor_lag, g.sensor_lag >= 0.0, "sensor_lag", "a finite value >= 0 s");
   requireFinite(frame.base_separation, frame.base_separation > 0.0, "base_separation", "> 0 m");
   for (auto [v, what] : {std::pair{g.kp_L, "kp_L"}, {g.kv_L, "kv_L"}, {g.k_E, "k_E"}, {g.kd_E, "kd_E"},
                          {g.Gamma_Lk, "Gamma_Lk"}, {g.Gamma_Ld, "Gamma_Ld"}, {g.Gamma_Ed, "Gamma_Ed"},
@@ -134,6 +136,7 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
     kin_[i].length = L_hat_.segment<2>(2 * Eigen::Index(i));
   }
   alloc_.zero();
+  loop_.clear();
   fault_ = ControllerFault::Ok;
   signals_.clear();
 }
@@ -142,7 +145,7 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
 // (finger frame after pointToFinger) carried to now when the gains say to read it.
 void ShapedLockedController::fingerKinematics(int i, const MeasurementT<4>& m, const Vec4& dq) {
   const std::size_t k = std::size_t(i);
-  const Vec2 qi = m.q.segment<2>(2 * i), dqi = dq.segment<2>(2 * i);
+  const Vec2 qi = q_.segment<2>(2 * i), dqi = dq.segment<2>(2 * i);
   kin_[k].length = L_hat_.segment<2>(2 * i);
   computeKinematics(kin_[k], kin_data_[k], qi);
   computeKinematicsDerivatives(kin_[k], kin_data_[k], dqi);
@@ -174,6 +177,9 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   // The observer: the thesis's hatted rates are J_hat times the filtered angle rates.
   if (m.has_dq) filter_.reset(m.q, &m.dq); else filter_.update(dt, m.q);
   const Vec4 dq = m.has_dq ? Vec4(m.dq) : Vec4(filter_.rate());
+  // The flex amplifier's RC filter (time constant T_s) delays the angle by T_s at the
+  // frequencies the grasp's tilt loop works at: q ~ q_meas + T_s dq undoes it to first order.
+  q_ = m.q + g_.sensor_lag * dq;
   fingerKinematics(0, m, dq);
   fingerKinematics(1, m, dq);
 
@@ -194,7 +200,7 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
     const Vec2 vr = vLr + half * vEr, ar = aLr + half * aEr;
     dqr_[k] = Jpinv_[k] * vr;
     ddqr_[k] = Jpinv_[k] * (ar - dJ_[k] * dqr_[k]);
-    const Vec2 qi = m.q.segment<2>(2 * i), dqi = dq.segment<2>(2 * i);
+    const Vec2 qi = q_.segment<2>(2 * i), dqi = dq.segment<2>(2 * i);
     sq_[k] = dqi - dqr_[k];
     const RegressorMat<2>& Y = dynamicRegressor(model_[k], data_[k], qi, dqi, dqr_[k], ddqr_[k]);
     W_[k].noalias() = Jpinv_[k].transpose() * Y;
@@ -218,7 +224,7 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   const Vec<4>& p = alloc_.allocate(tau_, dt);
   adapt(dt, dq);
   publishSignals();
-  return loop_.enabled() ? loop_.command(p, m.p) : p;
+  return loop_.enabled() ? loop_.command(dt, p, m.p) : p;
 }
 
 // Adaptation laws (6-25, 6-30, 6-31, 6-36, 6-37) with projection and anti-windup.

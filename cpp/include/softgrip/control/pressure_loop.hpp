@@ -1,19 +1,35 @@
-// Pressure feedback around a lagging valve. A proportional valve and its chamber behave as a
+// Pressure compensation of a lagging valve. A proportional valve and its chamber behave as a
 // first-order lag, p' = (u - p) / T_v (the virtual rig's time_constant; on the rig, a step's
-// 63 % time). Commanding u = p_meas + b (p_d - p_meas) with b = T_v / T_d makes the chamber
-// follow the wanted pressure p_d with the shorter time constant T_d:
-//   p' = (b / T_v)(p_d - p) = (p_d - p) / T_d.
-// The controllers' torque laws assume the torque they command is applied at once; at 30-50 ms
-// of valve lag it is not, and a loop that must hold an open-loop unstable grasp (the held
-// object rolling between two point contacts) loses it. The boost uses the measured chamber
-// pressure (the rig has a pressure sensor per chamber), so it needs T_v only roughly: a wrong
-// T_v changes the closed time constant to T_d T_v,true / T_v, still faster than T_v,true.
-// b = max(1, T_v / T_d): with no lag (T_v = 0) the command is p_d itself. The command is then
-// clipped to [0, p_max], which bounds the boost in a large step (the valve saturates anyway).
+// 63 % time). The controllers' torque laws assume the torque they command is applied at once;
+// at 30-50 ms of valve lag it is not, and a loop that must hold an open-loop unstable grasp
+// (the held object rolling between two point contacts) loses it. Two ways to shorten the lag
+// to T_d < T_v:
+//
+// Boost (feedback through the measured chamber pressure): u = p_meas + b (p_d - p_meas),
+// b = T_v / T_d, gives p' = (b / T_v)(p_d - p) = (p_d - p) / T_d. Robust to a wrong T_v (the
+// closed time constant becomes T_d T_v,true / T_v), but it multiplies the pressure sensor's
+// noise and the wanted pressure's own noise by b, and against the valve's slew limit the
+// boosted error keeps growing: the command chatters between 0 and p_max.
+//
+// Lead (model inversion through a low-pass, no pressure reading): the wanted pressure is
+// filtered by a critically damped second-order low-pass of time constant T_d,
+// p_f = p_d / (1 + T_d s)^2, whose rate p_f' is a state of the filter (no numerical
+// derivative), and the valve is commanded u = p_f + T_v p_f'. Then the chamber obeys
+// p' = (u - p) / T_v = p_f' + (p_f - p) / T_v, i.e. (p - p_f)' = -(p - p_f) / T_v: the chamber
+// follows p_f exactly once the start transient is gone, so p = p_d / (1 + T_d s)^2 (a lag of
+// 2 T_d instead of T_v). The compensator (1 + T_v s) / (1 + T_d s)^2 rolls off at high
+// frequency, so noise in p_d is amplified by at most about T_v / (2 T_d) in a band and
+// attenuated above 1 / T_d, and p_f' is clipped to the valve's slew rate (the chamber cannot
+// follow faster, and the lead must not ask it to). A wrong T_v leaves
+// p = p_f (1 + T_v s) / (1 + T_v,true s): a lead or lag of their difference only.
+//
+// The command is clipped to [0, p_max] (the valve saturates anyway). With T_v <= T_d (or
+// T_v = 0) either mode passes p_d through unchanged.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -21,33 +37,66 @@
 
 namespace softgrip {
 
+enum class PressureLoopMode { Boost, Lead };
+
 template <int N>
 class PressureLoopT {
  public:
-  /// valve_lag T_v [s] >= 0 (0: off), loop_time T_d [s] > 0, n chambers, p_max [bar] > 0.
+  /// valve_lag T_v [s] >= 0 (0: off), loop_time T_d [s] > 0, n chambers, p_max [bar] > 0,
+  /// rate_limit [bar/s] > 0 (the valve's slew; Lead mode only).
   /// @throw std::invalid_argument naming the bad value.
-  PressureLoopT(double valve_lag, double loop_time, int n, double p_max)
-      : boost_(valve_lag > 0.0 ? std::max(1.0, valve_lag / loop_time) : 1.0), p_max_(p_max) {
+  PressureLoopT(double valve_lag, double loop_time, int n, double p_max,
+                PressureLoopMode mode = PressureLoopMode::Boost,
+                double rate_limit = std::numeric_limits<double>::infinity())
+      : mode_(mode), valve_lag_(valve_lag), loop_time_(loop_time),
+        boost_(valve_lag > 0.0 ? std::max(1.0, valve_lag / loop_time) : 1.0), p_max_(p_max),
+        rate_limit_(rate_limit) {
     if (!(valve_lag >= 0.0) || !std::isfinite(valve_lag))
       throw std::invalid_argument("pressure loop: valve_lag = " + std::to_string(valve_lag) +
                                   " s, expected a finite value >= 0");
     if (!(loop_time > 0.0) || !std::isfinite(loop_time))
       throw std::invalid_argument("pressure loop: pressure_loop_time = " + std::to_string(loop_time) +
                                   " s, expected a finite value > 0");
-    u_ = Vec<N>::Zero(n);
+    if (!(rate_limit > 0.0))
+      throw std::invalid_argument("pressure loop: rate_limit = " + std::to_string(rate_limit) +
+                                  " bar/s, expected a value > 0");
+    u_ = z1_ = z2_ = Vec<N>::Zero(n);
   }
-  /// True when the boost acts (a valve lag longer than the loop time).
+  /// True when the loop acts (a valve lag longer than the loop time).
   bool enabled() const { return boost_ > 1.0; }
+  /// True when the loop reads the measured chamber pressures (Boost mode, enabled).
+  bool readsPressures() const { return enabled() && mode_ == PressureLoopMode::Boost; }
   double boost() const { return boost_; }
-  /// The valve command for the wanted pressures p_d given the measured chamber pressures [bar].
-  const Vec<N>& command(const Vec<N>& p_d, const Vec<N>& p_meas) {
-    u_ = (p_meas + boost_ * (p_d - p_meas)).cwiseMax(0.0).cwiseMin(p_max_);
+  PressureLoopMode mode() const { return mode_; }
+  /// Lead mode: start the filter at rest at the chamber pressures p0 [bar].
+  void reset(const Vec<N>& p0) { z1_ = z2_ = p0; started_ = true; }
+  void clear() { started_ = false; }
+  /// The valve command for the wanted pressures p_d given the measured chamber pressures [bar]
+  /// (Boost) or the step dt [s] (Lead; the filter starts at the first p_d unless reset()).
+  const Vec<N>& command(double dt, const Vec<N>& p_d, const Vec<N>& p_meas) {
+    if (mode_ == PressureLoopMode::Boost) {
+      u_ = (p_meas + boost_ * (p_d - p_meas)).cwiseMax(0.0).cwiseMin(p_max_);
+      return u_;
+    }
+    if (!started_) reset(p_d);
+    // Exact step of z1' = (p_d - z1)/T_d (p_d held over dt); z2' = (z1 - z2)/T_d is p_f', clipped
+    // to the slew limit; the command uses this step's p_f and p_f', then z2 moves on (Euler,
+    // stable for dt < 2 T_d; at 1 kHz and T_d = 10 ms its error is dt/(2 T_d) = 5 % of a step).
+    const double a = -std::expm1(-dt / loop_time_);
+    for (Eigen::Index i = 0; i < z1_.size(); ++i) {
+      z1_[i] += a * (p_d[i] - z1_[i]);
+      const double rate = std::clamp((z1_[i] - z2_[i]) / loop_time_, -rate_limit_, rate_limit_);
+      u_[i] = std::clamp(z2_[i] + valve_lag_ * rate, 0.0, p_max_);
+      z2_[i] += dt * rate;
+    }
     return u_;
   }
 
  private:
-  double boost_, p_max_;
-  Vec<N> u_;
+  PressureLoopMode mode_;
+  double valve_lag_, loop_time_, boost_, p_max_, rate_limit_;
+  bool started_ = false;
+  Vec<N> u_, z1_, z2_;
 };
 
 }  // namespace softgrip

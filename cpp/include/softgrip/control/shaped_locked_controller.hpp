@@ -74,6 +74,12 @@ struct ShapedLockedGains {
   /// fed forward (the squeeze without a position loop of gain K_s through the valve lag).
   bool gripping_feedforward = false;
   double pressure_loop_time = 0.01;  ///< T_d [s]
+  /// false: the boost through the measured chamber pressures; true: the lead
+  /// (1 + T_v s) / (1 + T_d s)^2 on the wanted pressure, no pressure reading (pressure_loop.hpp).
+  bool pressure_lead = false;
+  /// Angle sensor lag T_s [s] (the flex amplifier's RC filter, 1 / (2 pi 30 Hz) = 5.3 ms on the
+  /// rig; 0: none, the thesis's plant): the controller uses q_meas + T_s dq_hat.
+  double sensor_lag = 0.0;
 };
 
 /// Tables 6.1 and 6.2 read in SI: locked kp 200 N/m, kv 3 N s/m, Gamma_Lk 0.0325,
@@ -100,7 +106,7 @@ class ShapedLockedController final : public GripperControllerT {
   const SignalSet& signals() const override { return signals_; }
   int n() const override { return 4; }
   unsigned reads() const override {
-    return kSignalAngles | (use_camera_ ? kSignalTip : 0u) | (loop_.enabled() ? kSignalPressures : 0u);
+    return kSignalAngles | (use_camera_ ? kSignalTip : 0u) | (loop_.readsPressures() ? kSignalPressures : 0u);
   }
 
   const Vec4& lengthHat() const { return L_hat_; }
@@ -129,6 +135,7 @@ class ShapedLockedController final : public GripperControllerT {
   std::array<Mat2, 2> J_, dJ_, Jpinv_;  // gripper frame; Jpinv_ = J^+ (damped)
   std::array<Mat26, 2> W_;
   std::array<Vec2, 2> dqr_, ddqr_, sq_;
+  Vec4 q_ = Vec4::Zero();  // the angles the laws use (the measured ones, sensor lag undone)
   Vec4 L0_, L_hat_, L_min_, L_max_, tau_;
   Vec12 theta0_, theta_L_, theta_E_, theta_min_, theta_max_;
   Vec2 e_L_ = Vec2::Zero(), de_L_ = Vec2::Zero(), s_L_ = Vec2::Zero();
