@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -142,6 +143,24 @@ py::dict signalsDict(const SignalSet& s) {
 }
 
 void bindGripperControl(py::module_& m) {
+  // The shaped-locked controller's valve-lag compensation alone, for tests against an
+  // independent model of the chamber (pressure_loop.hpp).
+  using Loop = PressureLoopT<Eigen::Dynamic>;
+  py::class_<Loop>(m, "PressureLoop", "Valve-lag compensation of the shaped-locked controller "
+                   "(boost through the measured pressure, or lead on the wanted pressure).")
+      .def(py::init([](double valve_lag, double loop_time, int n, double p_max, bool lead, double rate_limit) {
+             return Loop(valve_lag, loop_time, n, p_max, lead ? PressureLoopMode::Lead : PressureLoopMode::Boost,
+                         rate_limit);
+           }),
+           py::arg("valve_lag"), py::arg("loop_time"), py::arg("n"), py::arg("p_max"), py::arg("lead") = false,
+           py::arg("rate_limit") = std::numeric_limits<double>::infinity())
+      .def_property_readonly("enabled", &Loop::enabled)
+      .def_property_readonly("reads_pressures", &Loop::readsPressures)
+      .def("command", [](Loop& l, double dt, const Eigen::VectorXd& p_d, const Eigen::VectorXd& p_meas) {
+             return Eigen::VectorXd(l.command(dt, p_d, p_meas));
+           }, py::arg("dt"), py::arg("p_d"), py::arg("p_meas"),
+           "The valve command [bar] for the wanted pressures p_d, given the measured ones (boost).");
+
   m.def("shaped_locked_gains", [](const std::string& preset) { return gainsDict(presetGains(preset)); },
         py::arg("preset") = "default",
         "The ShapedLockedGains of a preset as a dict: 'default' (scaled to the thesis finger and "
