@@ -42,7 +42,8 @@ const std::map<std::string, NumberField>& numberFields() {
       {"velocity_cutoff_hz", &ShapedLockedGains::velocity_cutoff_hz},
       {"p_max", &ShapedLockedGains::p_max}, {"rate_limit", &ShapedLockedGains::rate_limit},
       {"valve_lag", &ShapedLockedGains::valve_lag}, {"pressure_loop_time", &ShapedLockedGains::pressure_loop_time},
-      {"sensor_lag", &ShapedLockedGains::sensor_lag}};
+      {"sensor_lag", &ShapedLockedGains::sensor_lag},
+      {"valve_lag_segment2", &ShapedLockedGains::valve_lag_segment2}};
   return f;
 }
 
@@ -55,7 +56,9 @@ std::string knownKeys() {
 ShapedLockedGains presetGains(const std::string& preset) {
   if (preset == "default") return ShapedLockedGains();
   if (preset == "thesis") return shapedLockedThesisGains();
-  throw py::value_error("ShapedLockedController preset: expected 'default' or 'thesis', got '" + preset + "'");
+  if (preset == "virtual_rig") return shapedLockedVirtualRigGains();
+  throw py::value_error("ShapedLockedController preset: expected 'default', 'thesis' or 'virtual_rig', got '" +
+                        preset + "'");
 }
 
 ShapedLockedGains parseGains(const py::dict& kw) {
@@ -148,11 +151,11 @@ void bindGripperControl(py::module_& m) {
   using Loop = PressureLoopT<Eigen::Dynamic>;
   py::class_<Loop>(m, "PressureLoop", "Valve-lag compensation of the shaped-locked controller "
                    "(boost through the measured pressure, or lead on the wanted pressure).")
-      .def(py::init([](double valve_lag, double loop_time, int n, double p_max, bool lead, double rate_limit) {
-             return Loop(valve_lag, loop_time, n, p_max, lead ? PressureLoopMode::Lead : PressureLoopMode::Boost,
+      .def(py::init([](const Eigen::VectorXd& valve_lag, double loop_time, double p_max, bool lead, double rate_limit) {
+             return Loop(valve_lag, loop_time, p_max, lead ? PressureLoopMode::Lead : PressureLoopMode::Boost,
                          rate_limit);
            }),
-           py::arg("valve_lag"), py::arg("loop_time"), py::arg("n"), py::arg("p_max"), py::arg("lead") = false,
+           py::arg("valve_lag"), py::arg("loop_time"), py::arg("p_max"), py::arg("lead") = false,
            py::arg("rate_limit") = std::numeric_limits<double>::infinity())
       .def_property_readonly("enabled", &Loop::enabled)
       .def_property_readonly("reads_pressures", &Loop::readsPressures)

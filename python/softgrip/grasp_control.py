@@ -18,14 +18,17 @@ def ShapedLockedController(estimate1, estimate2, preset: str = "thesis", base_se
     """The shaped-locked controller started from the two fingers' models (softgrip.Finger, two
     segments each: lengths = L_hat(0), masses/K/D = theta_hat(0), alpha the pressure gains).
 
-    preset: "thesis" (Tables 6.1, 6.2 read in SI) or "default" (scaled to the thesis finger and
-    a 1 kHz loop). Keyword gains override the preset (SI, gripper frame): kp_L [N/m],
+    preset: "thesis" (Tables 6.1, 6.2 read in SI), "default" (scaled to the thesis finger and
+    a 1 kHz loop) or "virtual_rig" (holds the chapter-7 grasp through the rig's 30/50 ms valve
+    lags and 30 Hz flex filter; docs/control.md). Keyword gains override the preset (SI, gripper frame): kp_L [N/m],
     kv_L [N s/m], lambda_1 [1/s], Gamma_Lk, Gamma_Ld, P_L [m/N], k_E [N/m], kd_E [N s/m],
     lambda_2 [1/s], Gamma_Ed, P_E [m/N], gripping_stiffness [N/m] (see
     gripping_spring_stiffness), use_camera_tips (bool: without camera tips the lengths are not
     adapted), force_limit [N], length_/theta_ min/max factors, singularity_damping [m],
-    singularity_band [m], velocity_cutoff_hz, p_max [bar], rate_limit [bar/s]. An unknown key
-    raises KeyError naming it.
+    singularity_band [m], velocity_cutoff_hz, p_max [bar], rate_limit [bar/s], valve_lag and
+    valve_lag_segment2 [s] (< 0: valve_lag), pressure_loop_time [s], pressure_lead (bool: lead
+    on the wanted pressure instead of the boost through the measured one), sensor_lag [s],
+    gripping_feedforward (bool). An unknown key raises KeyError naming it.
     """
     return _core.ShapedLockedController(estimate1, estimate2, base_separation, dict(gains, preset=preset))
 
@@ -39,5 +42,5 @@ def gripping_spring_stiffness(max_object_mass: float, friction_coefficient: floa
 
 
 def preset_gains(preset: str = "thesis") -> dict:
-    """The gains of a preset ("thesis" or "default") as a dict."""
+    """The gains of a preset ("thesis", "default" or "virtual_rig") as a dict."""
     return _core.shaped_locked_gains(preset)

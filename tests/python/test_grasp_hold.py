@@ -5,9 +5,9 @@ What is checked here:
   an independent model: an exact first-order valve lag driven by its command, compared with
   scipy's continuous response of the transfer function the compensation promises;
 - the thesis plant (no lag, no noise) with the protocol's gains still meets Table 6.4;
-- the virtual-rig protocol: the grasp is NOT yet held (strict xfail: these fail the day the
-  object is held, so that the expectation is updated with the fix). docs/control.md,
-  "Holding the grasp through the valve lag", has the measurements.
+- the virtual-rig protocol with the "virtual_rig" preset holds the object for 10 s (seeds, and
+  valve lags the controller is not told), and without each part of the fix it is lost.
+  docs/control.md, "Holding the grasp through the valve lag", has the measurements.
 """
 
 import numpy as np
@@ -24,16 +24,19 @@ def wanted(t):
     return 1.5 + 0.5 * np.sin(2 * np.pi * 3.0 * t) + 0.2 * np.sin(2 * np.pi * 7.0 * t)
 
 
-def chamber_run(loop, dt, duration=0.6, compensate=True):
-    """An exact first-order valve lag (T_V) over each step, its command held over the step."""
+def chamber_run(loop, dt, duration=0.6, compensate=True, lags=(T_V,)):
+    """Exact first-order valve lags (one per chamber) over each step, the command held over it;
+    every chamber is asked for the same wanted pressure."""
+    lags = np.asarray(lags, dtype=float)
     t = np.arange(0.0, duration, dt)
-    p, out = np.array([wanted(0.0)]), []
+    p, out = np.full(lags.size, wanted(0.0)), []
     for tk in t:
-        out.append(p[0])
-        pd = np.array([wanted(tk)])
+        out.append(p.copy())
+        pd = np.full(lags.size, wanted(tk))
         u = loop.command(dt, pd, p) if compensate else pd
-        p = p + (-np.expm1(-dt / T_V)) * (u - p)
-    return t, np.array(out)
+        p = p + (-np.expm1(-dt / lags)) * (u - p)
+    out = np.array(out)
+    return t, out[:, 0] if lags.size == 1 else out
 
 
 def expected(t, den):
@@ -49,53 +52,104 @@ def test_compensated_chamber_follows_the_promised_transfer_function(lead):
     den = np.polymul([T_D, 1.0], [T_D, 1.0]) if lead else [T_D, 1.0]
     errs = []
     for dt in (2e-4, 1e-4):
-        t, p = chamber_run(_core.PressureLoop(T_V, T_D, 1, 10.0, lead=lead), dt)
+        t, p = chamber_run(_core.PressureLoop([T_V], T_D, 10.0, lead=lead), dt)
         keep = t > 0.1  # the lead starts at rest on p_d(0); the chamber is at p_d(0) too
         errs.append(np.max(np.abs(p - expected(t, den))[keep]))
     # first order in dt (the held command, the filter's Euler step): halving dt halves the error
     assert errs[1] < 1e-3, errs  # measured: boost 1.6e-4, lead 6.1e-4 bar at dt = 0.1 ms
     assert 1.6 < errs[0] / errs[1] < 2.4, errs
     # mutant: the bare valve lag misses the promised response by far more than the bound
-    t, p = chamber_run(_core.PressureLoop(T_V, T_D, 1, 10.0, lead=lead), 1e-4, compensate=False)
+    t, p = chamber_run(_core.PressureLoop([T_V], T_D, 10.0, lead=lead), 1e-4, compensate=False)
     assert np.max(np.abs(p - expected(t, den))[t > 0.1]) > 50 * errs[1]
 
 
+def test_each_chamber_is_compensated_with_its_own_lag():
+    # the rig's segments: 30 and 50 ms; one lead for both would over-drive the 30 ms chamber
+    lags = (0.03, 0.05)
+    den = np.polymul([T_D, 1.0], [T_D, 1.0])
+    t, p = chamber_run(_core.PressureLoop(list(lags), T_D, 10.0, lead=True), 1e-4, lags=lags)
+    ref = expected(t, den)
+    for j in range(2):
+        assert np.max(np.abs(p[:, j] - ref)[t > 0.1]) < 1e-3, j
+    # mutant: the 50 ms lead on the 30 ms chamber misses it by far more
+    t, p = chamber_run(_core.PressureLoop([0.05, 0.05], T_D, 10.0, lead=True), 1e-4, lags=lags)
+    assert np.max(np.abs(p[:, 0] - ref)[t > 0.1]) > 0.05
+
+
 def test_lead_reads_no_pressure_and_is_off_without_a_lag():
-    assert _core.PressureLoop(T_V, T_D, 4, 3.0, lead=True).enabled
-    assert not _core.PressureLoop(T_V, T_D, 4, 3.0, lead=True).reads_pressures
-    assert _core.PressureLoop(T_V, T_D, 4, 3.0).reads_pressures
-    assert not _core.PressureLoop(0.0, T_D, 4, 3.0, lead=True).enabled
+    assert _core.PressureLoop([T_V] * 4, T_D, 3.0, lead=True).enabled
+    assert not _core.PressureLoop([T_V] * 4, T_D, 3.0, lead=True).reads_pressures
+    assert _core.PressureLoop([T_V] * 4, T_D, 3.0).reads_pressures
+    assert not _core.PressureLoop([0.0] * 4, T_D, 3.0, lead=True).enabled
+    with pytest.raises(ValueError, match=r"valve_lag\[1\]"):
+        _core.PressureLoop([T_V, np.nan], T_D, 3.0)
     with pytest.raises(ValueError, match="pressure_loop_time"):
-        _core.PressureLoop(T_V, 0.0, 4, 3.0)
+        _core.PressureLoop([T_V] * 4, 0.0, 3.0)
 
 
 FINGER = softgrip.Finger.thesis()
-PROTOCOL = dict(preset="default", p_max=3.0, gripping_stiffness=30.0, kd_E=2.0, k_E=4.0, lambda_2=6.0,
+K_S = 30.0  # gripping_spring_stiffness(0.05 kg, mu 0.8, ...) with safety 2: the protocol's
+PROTOCOL = dict(preset="default", p_max=3.0, gripping_stiffness=K_S, kd_E=2.0, k_E=4.0, lambda_2=6.0,
                 lambda_1=6.0, kv_L=1.5, gripping_feedforward=True)
 TABLE_6_4 = {"locked": (0.56e-3, 4.7e-3), "shaped": (3.9e-3, 0.66e-3)}  # x, y RMSE bounds [m]
-#: the best compensation found (docs/control.md): lead through the valve lag, the flex filter's
-#: RC lag undone on the angles
-BEST = dict(valve_lag=0.05, pressure_loop_time=0.002, pressure_lead=True, sensor_lag=2.0 / (2 * np.pi * 30.0))
+#: the thesis plant has no valve lag and no flex filter: nothing to compensate
+NO_LAGS = dict(valve_lag=0.0, valve_lag_segment2=0.0, sensor_lag=0.0)
 
 
-def run(plant, seed=7, **gains):
-    rig = grasp.thesis_gripper(FINGER, FINGER, plant=plant, seed=seed)
-    ctrl = grasp_control.ShapedLockedController(FINGER, FINGER, **dict(PROTOCOL, **gains))
-    return grasp.simulate(rig, ctrl, grasp.thesis_reference(), 10.0)
+def run(plant, seed=7, rig=None, preset="virtual_rig", **gains):
+    r = grasp.thesis_gripper(FINGER, FINGER, plant=plant, seed=seed, config=rig)
+    ctrl = grasp_control.ShapedLockedController(FINGER, FINGER, preset=preset, p_max=3.0,
+                                                gripping_stiffness=K_S, **gains)
+    return grasp.simulate(r, ctrl, grasp.thesis_reference(), 10.0)
 
 
-def test_thesis_plant_meets_table_6_4():
-    r = run("ideal")
+def test_virtual_rig_preset_is_the_protocol_plus_the_lag_compensation():
+    g, d = grasp_control.preset_gains("virtual_rig"), grasp_control.preset_gains("default")
+    for k, v in PROTOCOL.items():
+        if k not in ("preset", "p_max", "gripping_stiffness"):
+            assert g[k] == v, k
+    assert g["pressure_lead"] and g["valve_lag"] == 0.03 and g["valve_lag_segment2"] == 0.05
+    assert g["sensor_lag"] == pytest.approx(2.0 / (2 * np.pi * 30.0), rel=1e-12)
+    assert not d["pressure_lead"] and d["valve_lag"] == 0.0 and d["sensor_lag"] == 0.0
+
+
+@pytest.mark.parametrize("preset", ["default", "virtual_rig"])
+def test_thesis_plant_meets_table_6_4(preset):
+    gains = dict(PROTOCOL, **NO_LAGS) if preset == "default" else NO_LAGS
+    gains.pop("preset", None), gains.pop("p_max", None), gains.pop("gripping_stiffness", None)
+    r = run("ideal", preset=preset, **gains)
     assert not r.dropped
     assert np.all(r.rmse_locked() <= TABLE_6_4["locked"]), r.rmse_locked()
     assert np.all(r.rmse_shaped() <= TABLE_6_4["shaped"]), r.rmse_shaped()
 
 
-@pytest.mark.xfail(strict=True, reason="issue 13 open: the point-contact grasp's tilt mode (~10 Hz) is "
-                   "faster than the rig's valve lag and flex filter let the loop act (docs/control.md)")
-@pytest.mark.parametrize("gains", [dict(valve_lag=0.05, pressure_loop_time=0.01), BEST], ids=["boost", "best"])
-@pytest.mark.parametrize("seed", [1, 7])
-def test_virtual_rig_holds_the_object(gains, seed):
-    r = run("virtual", seed=seed, **gains)
+@pytest.mark.parametrize("seed", [1, 3, 5])
+def test_virtual_rig_holds_the_object(seed):
+    r = run("virtual", seed=seed)
     assert not r.dropped, f"dropped at {r.drop_time:.2f} s"
     assert r.slip.max() < 2e-3, r.slip.max()
+    assert np.all(r.rmse_shaped() < 2e-3) and np.all(r.rmse_locked() < 2e-3)
+
+
+@pytest.mark.parametrize("lags", [(0.02, 0.033), (0.036, 0.06)], ids=["fast-valves", "slow-valves"])
+def test_virtual_rig_holds_with_other_valve_lags(lags):
+    # the controller keeps its 30/50 ms; the rig's valves are 1.5x faster or 1.2x slower
+    cfg = {"finger1": {"time_constant": list(lags)}, "finger2": {"time_constant": list(lags)}}
+    r = run("virtual", rig=cfg)
+    assert not r.dropped, f"dropped at {r.drop_time:.2f} s"
+    assert r.slip.max() < 2e-3, r.slip.max()
+
+
+@pytest.mark.parametrize("mutant", [
+    dict(valve_lag=0.05, pressure_lead=False, pressure_loop_time=0.01, valve_lag_segment2=-1.0, sensor_lag=0.0),
+    dict(pressure_loop_time=0.004),  # a slower lead: 2 T_d = 8 ms of residual lag
+], ids=["boost-prototype", "slow-lead"])
+def test_without_the_fast_lead_the_object_is_dropped(mutant):
+    # measured: dropped at 1.17 s and 1.32 s
+    r = run("virtual", seed=1, **mutant)
+    assert r.dropped and r.drop_time < 3.0, r.drop_time
+
+
+def test_the_full_preset_is_not_for_a_plant_without_lags():
+    # its lead over-drives chambers that have no lag: the thesis plant then drops the object
+    assert run("ideal").dropped

@@ -59,6 +59,14 @@ Mat2 dampedInverse(const Mat2& J, double mu, double band) {
   return J.transpose() * (A + mu2 * Mat2::Identity()).inverse();
 }
 
+// Per chamber (finger 1 seg 1, seg 2, finger 2 seg 1, seg 2): valve_lag, or segment 2's own.
+Vec<4> chamberLags(const ShapedLockedGains& g) {
+  const double t2 = g.valve_lag_segment2 < 0.0 ? g.valve_lag : g.valve_lag_segment2;
+  Vec<4> lag;
+  lag << g.valve_lag, t2, g.valve_lag, t2;
+  return lag;
+}
+
 }  // namespace
 
 ShapedLockedGains shapedLockedThesisGains() {
@@ -77,6 +85,24 @@ ShapedLockedGains shapedLockedThesisGains() {
   return g;
 }
 
+ShapedLockedGains shapedLockedVirtualRigGains() {
+  ShapedLockedGains g;
+  g.kd_E = 2.0;
+  g.k_E = 4.0;
+  g.lambda_2 = 6.0;
+  g.lambda_1 = 6.0;
+  g.kv_L = 1.5;
+  g.gripping_feedforward = true;
+  g.valve_lag = 0.03;
+  g.valve_lag_segment2 = 0.05;
+  g.pressure_lead = true;
+  g.pressure_loop_time = 0.001;
+  // the flex reading's RC lag 1/(2 pi 30 Hz), twice: the rate estimate is read through the
+  // same filter and lags by about as much again (measured: 1x slips 1.5-3.5 mm, 2x 1.0-1.3 mm)
+  g.sensor_lag = 2.0 / (2.0 * M_PI * 30.0);
+  return g;
+}
+
 ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
                                                const FingerModelT<2>& estimate2,
                                                const GripperFrame& frame, const ShapedLockedGains& g)
@@ -84,7 +110,7 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
       kin_{estimate1, estimate2}, data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)},
       kin_data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)}, tips_{TipEstimatorT<2>(2), TipEstimatorT<2>(2)},
       alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
-      loop_(g.valve_lag, g.pressure_loop_time, 4, g.p_max,
+      loop_(chamberLags(g), g.pressure_loop_time, g.p_max,
             g.pressure_lead ? PressureLoopMode::Lead : PressureLoopMode::Boost, g.rate_limit),
       filter_(4, g.velocity_cutoff_hz), signals_(shapedLockedSignalNames()) {
   model_[0].validate();

@@ -23,8 +23,10 @@
 // follow faster, and the lead must not ask it to). A wrong T_v leaves
 // p = p_f (1 + T_v s) / (1 + T_v,true s): a lead or lag of their difference only.
 //
-// The command is clipped to [0, p_max] (the valve saturates anyway). With T_v <= T_d (or
-// T_v = 0) either mode passes p_d through unchanged.
+// T_v is per chamber: the rig's segments differ (30 and 50 ms), and one lead for both
+// over-drives the faster chamber (measured: the grasp then drops; docs/control.md). The command
+// is clipped to [0, p_max] (the valve saturates anyway). A chamber with T_v <= T_d (or T_v = 0)
+// gets p_d unchanged in Boost mode.
 #pragma once
 
 #include <algorithm>
@@ -42,31 +44,35 @@ enum class PressureLoopMode { Boost, Lead };
 template <int N>
 class PressureLoopT {
  public:
-  /// valve_lag T_v [s] >= 0 (0: off), loop_time T_d [s] > 0, n chambers, p_max [bar] > 0,
-  /// rate_limit [bar/s] > 0 (the valve's slew; Lead mode only).
-  /// @throw std::invalid_argument naming the bad value.
+  /// valve_lag T_v [s] >= 0 per chamber (0: off; one value for all, or one per chamber),
+  /// loop_time T_d [s] > 0, n chambers, p_max [bar] > 0, rate_limit [bar/s] > 0 (the valve's
+  /// slew; Lead mode only). @throw std::invalid_argument naming the bad value.
   PressureLoopT(double valve_lag, double loop_time, int n, double p_max,
                 PressureLoopMode mode = PressureLoopMode::Boost,
                 double rate_limit = std::numeric_limits<double>::infinity())
-      : mode_(mode), valve_lag_(valve_lag), loop_time_(loop_time),
-        boost_(valve_lag > 0.0 ? std::max(1.0, valve_lag / loop_time) : 1.0), p_max_(p_max),
-        rate_limit_(rate_limit) {
-    if (!(valve_lag >= 0.0) || !std::isfinite(valve_lag))
-      throw std::invalid_argument("pressure loop: valve_lag = " + std::to_string(valve_lag) +
-                                  " s, expected a finite value >= 0");
+      : PressureLoopT(Vec<N>::Constant(n, valve_lag), loop_time, p_max, mode, rate_limit) {}
+  PressureLoopT(const Vec<N>& valve_lag, double loop_time, double p_max,
+                PressureLoopMode mode = PressureLoopMode::Boost,
+                double rate_limit = std::numeric_limits<double>::infinity())
+      : mode_(mode), valve_lag_(valve_lag), loop_time_(loop_time), p_max_(p_max), rate_limit_(rate_limit) {
+    for (Eigen::Index i = 0; i < valve_lag.size(); ++i)
+      if (!(valve_lag[i] >= 0.0) || !std::isfinite(valve_lag[i]))
+        throw std::invalid_argument("pressure loop: valve_lag[" + std::to_string(i) + "] = " +
+                                    std::to_string(valve_lag[i]) + " s, expected a finite value >= 0");
     if (!(loop_time > 0.0) || !std::isfinite(loop_time))
       throw std::invalid_argument("pressure loop: pressure_loop_time = " + std::to_string(loop_time) +
                                   " s, expected a finite value > 0");
     if (!(rate_limit > 0.0))
       throw std::invalid_argument("pressure loop: rate_limit = " + std::to_string(rate_limit) +
                                   " bar/s, expected a value > 0");
-    u_ = z1_ = z2_ = Vec<N>::Zero(n);
+    boost_ = (valve_lag / loop_time).cwiseMax(1.0);
+    u_ = z1_ = z2_ = Vec<N>::Zero(valve_lag.size());
   }
   /// True when the loop acts (a valve lag longer than the loop time).
-  bool enabled() const { return boost_ > 1.0; }
+  bool enabled() const { return boost_.maxCoeff() > 1.0; }
   /// True when the loop reads the measured chamber pressures (Boost mode, enabled).
   bool readsPressures() const { return enabled() && mode_ == PressureLoopMode::Boost; }
-  double boost() const { return boost_; }
+  const Vec<N>& boost() const { return boost_; }
   PressureLoopMode mode() const { return mode_; }
   /// Lead mode: start the filter at rest at the chamber pressures p0 [bar].
   void reset(const Vec<N>& p0) { z1_ = z2_ = p0; started_ = true; }
@@ -75,7 +81,7 @@ class PressureLoopT {
   /// (Boost) or the step dt [s] (Lead; the filter starts at the first p_d unless reset()).
   const Vec<N>& command(double dt, const Vec<N>& p_d, const Vec<N>& p_meas) {
     if (mode_ == PressureLoopMode::Boost) {
-      u_ = (p_meas + boost_ * (p_d - p_meas)).cwiseMax(0.0).cwiseMin(p_max_);
+      u_ = (p_meas + boost_.cwiseProduct(p_d - p_meas)).cwiseMax(0.0).cwiseMin(p_max_);
       return u_;
     }
     if (!started_) reset(p_d);
@@ -86,7 +92,7 @@ class PressureLoopT {
     for (Eigen::Index i = 0; i < z1_.size(); ++i) {
       z1_[i] += a * (p_d[i] - z1_[i]);
       const double rate = std::clamp((z1_[i] - z2_[i]) / loop_time_, -rate_limit_, rate_limit_);
-      u_[i] = std::clamp(z2_[i] + valve_lag_ * rate, 0.0, p_max_);
+      u_[i] = std::clamp(z2_[i] + valve_lag_[i] * rate, 0.0, p_max_);
       z2_[i] += dt * rate;
     }
     return u_;
@@ -94,7 +100,9 @@ class PressureLoopT {
 
  private:
   PressureLoopMode mode_;
-  double valve_lag_, loop_time_, boost_, p_max_, rate_limit_;
+  Vec<N> valve_lag_;
+  double loop_time_, p_max_, rate_limit_;
+  Vec<N> boost_;
   bool started_ = false;
   Vec<N> u_, z1_, z2_;
 };

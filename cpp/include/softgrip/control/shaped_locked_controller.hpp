@@ -70,6 +70,9 @@ struct ShapedLockedGains {
   /// the command is boosted through the measured chamber pressure (pressure_loop.hpp) so that
   /// the chambers follow the wanted pressure with pressure_loop_time; reads pressures then.
   double valve_lag = 0.0;
+  /// Segment 2's valve lag [s] when it differs (the rig: 30 ms for segment 1, 50 ms for the
+  /// larger chamber of segment 2); < 0: valve_lag for both segments.
+  double valve_lag_segment2 = -1.0;
   /// false: eq. 6-63's spring on the measured X_E; true: its force at the reference X_Ed,
   /// fed forward (the squeeze without a position loop of gain K_s through the valve lag).
   bool gripping_feedforward = false;
@@ -86,6 +89,13 @@ struct ShapedLockedGains {
 /// Gamma_Ld 0.4, P_L 1 m/N, lambda_1 20 1/s; shaped k 100 N/m, kd 5 N s/m, Gamma_Ed 0.4,
 /// P_E 1 m/N, lambda_2 20 1/s.
 ShapedLockedGains shapedLockedThesisGains();
+
+/// The defaults retuned to hold the chapter-7 grasp on the virtual rig (docs/control.md,
+/// "Holding the grasp through the valve lag"): task gains kd_E 2, k_E 4, lambda_2 6,
+/// lambda_1 6, kv_L 1.5, the gripping spring fed forward, the valves' 30/50 ms lags led per
+/// chamber (pressure_lead, T_d = 1 ms) and the 30 Hz flex filter undone (sensor_lag
+/// 2 / (2 pi 30 Hz)). gripping_stiffness stays 0: it is the object's (grippingSpringStiffness).
+ShapedLockedGains shapedLockedVirtualRigGains();
 
 class ShapedLockedController final : public GripperControllerT {
  public:
