@@ -98,7 +98,8 @@ ShapedLockedGains shapedLockedVirtualRigGains() {
   g.pressure_lead = true;
   g.pressure_loop_time = 0.001;
   // the flex reading's RC lag 1/(2 pi 30 Hz), twice: the rate estimate is read through the
-  // same filter and lags by about as much again (measured: 1x slips 1.5-3.5 mm, 2x 1.0-1.3 mm)
+  // same filter and lags by about as much again (measured at T_d = 1 ms: without it the object
+  // slips 2.0-2.5 mm, with 2x 1.0-1.3 mm; docs/control.md)
   g.sensor_lag = 2.0 / (2.0 * M_PI * 30.0);
   return g;
 }

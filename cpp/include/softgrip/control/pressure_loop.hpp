@@ -24,7 +24,7 @@
 // p = p_f (1 + T_v s) / (1 + T_v,true s): a lead or lag of their difference only.
 //
 // T_v is per chamber: the rig's segments differ (30 and 50 ms), and one lead for both
-// over-drives the faster chamber (measured: the grasp then drops; docs/control.md). The command
+// over-drives the faster chamber (measured at T_d = 2 ms: the grasp then drops; docs/control.md). The command
 // is clipped to [0, p_max] (the valve saturates anyway). A chamber with T_v <= T_d (or T_v = 0)
 // gets p_d unchanged in Boost mode.
 #pragma once
