@@ -17,16 +17,16 @@
 // derivative), and the valve is commanded u = p_f + T_v p_f'. Then the chamber obeys
 // p' = (u - p) / T_v = p_f' + (p_f - p) / T_v, i.e. (p - p_f)' = -(p - p_f) / T_v: the chamber
 // follows p_f exactly once the start transient is gone, so p = p_d / (1 + T_d s)^2 (a lag of
-// 2 T_d instead of T_v). The compensator (1 + T_v s) / (1 + T_d s)^2 rolls off at high
-// frequency, so noise in p_d is amplified by at most about T_v / (2 T_d) in a band and
-// attenuated above 1 / T_d, and p_f' is clipped to the valve's slew rate (the chamber cannot
-// follow faster, and the lead must not ask it to). A wrong T_v leaves
+// 2 T_d instead of T_v). The compensator (1 + T_v s) / (1 + T_d s)^2 has its largest gain,
+// about T_v / (2 T_d), near 1 / T_d and falls as 1 / omega above: noise in p_d is amplified in
+// that band (attenuated only above T_v / T_d^2). p_f' is clipped to rate_limit when one is
+// given (the chamber cannot follow faster, and the lead must not ask it to). A wrong T_v leaves
 // p = p_f (1 + T_v s) / (1 + T_v,true s): a lead or lag of their difference only.
 //
 // T_v is per chamber: the rig's segments differ (30 and 50 ms), and one lead for both
-// over-drives the faster chamber (measured at T_d = 2 ms: the grasp then drops; docs/control.md). The command
-// is clipped to [0, p_max] (the valve saturates anyway). A chamber with T_v <= T_d (or T_v = 0)
-// gets p_d unchanged in Boost mode.
+// over-drives the faster chamber (measured at T_d = 2 ms: the grasp then drops;
+// docs/control.md). The command is clipped to [0, p_max] (the valve saturates anyway). A
+// chamber with T_v <= T_d (or T_v = 0) gets p_d unchanged in Boost mode.
 #pragma once
 
 #include <algorithm>
