@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -41,12 +42,14 @@ const std::map<std::string, NumberField>& numberFields() {
       {"singularity_band", &ShapedLockedGains::singularity_band},
       {"velocity_cutoff_hz", &ShapedLockedGains::velocity_cutoff_hz},
       {"p_max", &ShapedLockedGains::p_max}, {"rate_limit", &ShapedLockedGains::rate_limit},
-      {"valve_lag", &ShapedLockedGains::valve_lag}, {"pressure_loop_time", &ShapedLockedGains::pressure_loop_time}};
+      {"valve_lag", &ShapedLockedGains::valve_lag}, {"pressure_loop_time", &ShapedLockedGains::pressure_loop_time},
+      {"sensor_lag", &ShapedLockedGains::sensor_lag},
+      {"valve_lag_segment2", &ShapedLockedGains::valve_lag_segment2}};
   return f;
 }
 
 std::string knownKeys() {
-  std::string list = "preset, use_camera_tips, gripping_feedforward";
+  std::string list = "preset, use_camera_tips, gripping_feedforward, pressure_lead";
   for (const auto& [k, _] : numberFields()) list += ", " + k;
   return list;
 }
@@ -54,7 +57,9 @@ std::string knownKeys() {
 ShapedLockedGains presetGains(const std::string& preset) {
   if (preset == "default") return ShapedLockedGains();
   if (preset == "thesis") return shapedLockedThesisGains();
-  throw py::value_error("ShapedLockedController preset: expected 'default' or 'thesis', got '" + preset + "'");
+  if (preset == "virtual_rig") return shapedLockedVirtualRigGains();
+  throw py::value_error("ShapedLockedController preset: expected 'default', 'thesis' or 'virtual_rig', got '" +
+                        preset + "'");
 }
 
 ShapedLockedGains parseGains(const py::dict& kw) {
@@ -69,6 +74,10 @@ ShapedLockedGains parseGains(const py::dict& kw) {
     }
     if (k == "gripping_feedforward") {
       g.gripping_feedforward = item.second.cast<bool>();
+      continue;
+    }
+    if (k == "pressure_lead") {
+      g.pressure_lead = item.second.cast<bool>();
       continue;
     }
     const auto it = numberFields().find(k);
@@ -88,6 +97,7 @@ py::dict gainsDict(const ShapedLockedGains& g) {
   for (const auto& [k, f] : numberFields()) d[py::str(k)] = g.*f;
   d["use_camera_tips"] = g.use_camera_tips;
   d["gripping_feedforward"] = g.gripping_feedforward;
+  d["pressure_lead"] = g.pressure_lead;
   return d;
 }
 
@@ -137,6 +147,24 @@ py::dict signalsDict(const SignalSet& s) {
 }
 
 void bindGripperControl(py::module_& m) {
+  // The shaped-locked controller's valve-lag compensation alone, for tests against an
+  // independent model of the chamber (pressure_loop.hpp).
+  using Loop = PressureLoopT<Eigen::Dynamic>;
+  py::class_<Loop>(m, "PressureLoop", "Valve-lag compensation of the shaped-locked controller "
+                   "(boost through the measured pressure, or lead on the wanted pressure).")
+      .def(py::init([](const Eigen::VectorXd& valve_lag, double loop_time, double p_max, bool lead, double rate_limit) {
+             return Loop(valve_lag, loop_time, p_max, lead ? PressureLoopMode::Lead : PressureLoopMode::Boost,
+                         rate_limit);
+           }),
+           py::arg("valve_lag"), py::arg("loop_time"), py::arg("p_max"), py::arg("lead") = false,
+           py::arg("rate_limit") = std::numeric_limits<double>::infinity())
+      .def_property_readonly("enabled", &Loop::enabled)
+      .def_property_readonly("reads_pressures", &Loop::readsPressures)
+      .def("command", [](Loop& l, double dt, const Eigen::VectorXd& p_d, const Eigen::VectorXd& p_meas) {
+             return Eigen::VectorXd(l.command(dt, p_d, p_meas));
+           }, py::arg("dt"), py::arg("p_d"), py::arg("p_meas"),
+           "The valve command [bar] for the wanted pressures p_d, given the measured ones (boost).");
+
   m.def("shaped_locked_gains", [](const std::string& preset) { return gainsDict(presetGains(preset)); },
         py::arg("preset") = "default",
         "The ShapedLockedGains of a preset as a dict: 'default' (scaled to the thesis finger and "

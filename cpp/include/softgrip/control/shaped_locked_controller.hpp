@@ -74,16 +74,32 @@ struct ShapedLockedGains {
   /// the command is boosted through the measured chamber pressure (pressure_loop.hpp) so that
   /// the chambers follow the wanted pressure with pressure_loop_time; reads pressures then.
   double valve_lag = 0.0;
+  /// Segment 2's valve lag [s] when it differs (the rig: 30 ms for segment 1, 50 ms for the
+  /// larger chamber of segment 2); < 0: valve_lag for both segments.
+  double valve_lag_segment2 = -1.0;
   /// false: eq. 6-63's spring on the measured X_E; true: its force at the reference X_Ed,
   /// fed forward (the squeeze without a position loop of gain K_s through the valve lag).
   bool gripping_feedforward = false;
   double pressure_loop_time = 0.01;  ///< T_d [s]
+  /// false: the boost through the measured chamber pressures; true: the lead
+  /// (1 + T_v s) / (1 + T_d s)^2 on the wanted pressure, no pressure reading (pressure_loop.hpp).
+  bool pressure_lead = false;
+  /// Angle sensor lag T_s [s] (the flex amplifier's RC filter, 1 / (2 pi 30 Hz) = 5.3 ms on the
+  /// rig; 0: none, the thesis's plant): the controller uses q_meas + T_s dq_hat.
+  double sensor_lag = 0.0;
 };
 
 /// Tables 6.1 and 6.2 read in SI: locked kp 200 N/m, kv 3 N s/m, Gamma_Lk 0.0325,
 /// Gamma_Ld 0.4, P_L 1 m/N, lambda_1 20 1/s; shaped k 100 N/m, kd 5 N s/m, Gamma_Ed 0.4,
 /// P_E 1 m/N, lambda_2 20 1/s.
 ShapedLockedGains shapedLockedThesisGains();
+
+/// The defaults retuned to hold the chapter-7 grasp on the virtual rig (docs/control.md,
+/// "Holding the grasp through the valve lag"): task gains kd_E 2, k_E 4, lambda_2 6,
+/// lambda_1 6, kv_L 1.5, the gripping spring fed forward, the valves' 30/50 ms lags led per
+/// chamber (pressure_lead, T_d = 1 ms) and the 30 Hz flex filter undone (sensor_lag
+/// 2 / (2 pi 30 Hz)). gripping_stiffness stays 0: it is the object's (grippingSpringStiffness).
+ShapedLockedGains shapedLockedVirtualRigGains();
 
 class ShapedLockedController final : public GripperControllerT {
  public:
@@ -104,7 +120,7 @@ class ShapedLockedController final : public GripperControllerT {
   const SignalSet& signals() const override { return signals_; }
   int n() const override { return 4; }
   unsigned reads() const override {
-    return kSignalAngles | (use_camera_ ? kSignalTip : 0u) | (loop_.enabled() ? kSignalPressures : 0u);
+    return kSignalAngles | (use_camera_ ? kSignalTip : 0u) | (loop_.readsPressures() ? kSignalPressures : 0u);
   }
 
   const Vec4& lengthHat() const { return L_hat_; }
@@ -133,6 +149,7 @@ class ShapedLockedController final : public GripperControllerT {
   std::array<Mat2, 2> J_, dJ_, Jpinv_;  // gripper frame; Jpinv_ = J^+ (damped)
   std::array<Mat26, 2> W_;
   std::array<Vec2, 2> dqr_, ddqr_, sq_;
+  Vec4 q_ = Vec4::Zero();  // the angles the laws use (the measured ones, sensor lag undone)
   Vec4 L0_, L_hat_, L_min_, L_max_, tau_;
   Vec12 theta0_, theta_L_, theta_E_, theta_min_, theta_max_;
   Vec2 e_L_ = Vec2::Zero(), de_L_ = Vec2::Zero(), s_L_ = Vec2::Zero();
