@@ -38,7 +38,7 @@ def main(repeats: int = 5) -> None:
     for plant in ("ideal", "virtual"):
         def run():
             rig = grasp.thesis_gripper(f, f, plant=plant)
-            return grasp.simulate(rig, chapter7.controller(f, use_camera_tips=plant == "virtual"), ref,
+            return grasp.simulate(rig, chapter7.controller(f, plant=plant, use_camera_tips=plant == "virtual"), ref,
                                   DURATION, q0=q0, p0=p0)
         s = median_s(run, repeats)
         r = run()

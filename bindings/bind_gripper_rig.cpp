@@ -61,12 +61,11 @@ GripperRigConfig parseGripperConfig(py::object cfg) {
   if (cfg.is_none()) return c;
   if (!py::isinstance<py::dict>(cfg)) throw py::type_error("GripperRig config: expected a dict or None");
   const py::dict d = cfg;
-  refuseUnknownKeys(d, {"finger1", "finger2", "object", "contact", "base_separation", "object_enabled", "measure_rates"}, "GripperRig config");
+  refuseUnknownKeys(d, {"finger1", "finger2", "object", "contact", "base_separation", "object_enabled"}, "GripperRig config");
   if (d.contains("finger1")) c.finger[0] = fingerConfig(d["finger1"], "finger1");
   if (d.contains("finger2")) c.finger[1] = fingerConfig(d["finger2"], "finger2");
   if (d.contains("base_separation")) c.frame.base_separation = numberAt(d, "base_separation", "base_separation");
   if (d.contains("object_enabled")) c.object_enabled = d["object_enabled"].cast<bool>();
-  if (d.contains("measure_rates")) c.measure_rates = d["measure_rates"].cast<bool>();
   if (d.contains("object") && !d["object"].is_none()) {
     const py::dict o = subDict(d, "object");
     refuseUnknownKeys(o, {"side", "mass", "inertia", "gravity"}, "GripperRig config 'object'");
@@ -94,7 +93,6 @@ py::dict gripperConfigDict(const GripperRigConfig& c) {
   d["finger2"] = rigConfigDict(c.finger[1]);
   d["base_separation"] = c.frame.base_separation;
   d["object_enabled"] = c.object_enabled;
-  d["measure_rates"] = c.measure_rates;
   o["side"] = c.object.side;
   o["mass"] = c.object.mass;
   o["inertia"] = c.object.inertiaInUse();

@@ -162,8 +162,8 @@ void GripperRig::updateMeasurement() {
   meas_.t = a.t;
   meas_.q = stack(a.q, b.q);
   meas_.p = stack(a.p, b.p);
-  meas_.has_dq = cfg_.measure_rates;
-  if (cfg_.measure_rates) meas_.dq = dq(); else meas_.dq.setZero();
+  meas_.dq.setZero();
+  meas_.has_dq = false;
   auto toGripper = [&](int i, const TipSample& s) {
     TipSample g = s;
     if (cfg_.finger[i].camera.enabled) g.x = cfg_.frame.pointToGripper(i, s.x);  // NaN stays NaN
@@ -175,8 +175,7 @@ void GripperRig::updateMeasurement() {
 
 unsigned GripperRig::provides() const {
   const bool cameras = cfg_.finger[0].camera.enabled && cfg_.finger[1].camera.enabled;
-  return kSignalAngles | kSignalPressures | (cameras ? unsigned(kSignalTip) : 0u) |
-         (cfg_.measure_rates ? unsigned(kSignalRates) : 0u);
+  return kSignalAngles | kSignalPressures | (cameras ? unsigned(kSignalTip) : 0u);
 }
 
 ContactState GripperRig::contact(int finger) const {

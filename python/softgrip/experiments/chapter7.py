@@ -51,14 +51,20 @@ def design_stiffness(mass: float = DESIGN_MASS, friction: float = DESIGN_FRICTIO
     return grasp_control.gripping_spring_stiffness(mass, friction, THESIS_CHAPTER7_SHAPED[0], safety)
 
 
-#: The gains run (the thesis preset, Tables 6.1/6.2 read in SI, is reported beside).
+#: The gains on the thesis's plant: the default preset with the protocol's shaped damping and
+#: sliding rates, the squeeze fed forward (docs/control.md, "In-hand manipulation"). The thesis
+#: preset (Tables 6.1/6.2 read in SI) is run beside them.
 GAINS = dict(preset="default", kd_E=2.0, k_E=4.0, lambda_2=6.0, lambda_1=6.0, kv_L=1.5,
              gripping_feedforward=True)
+#: On the virtual rig: the same gains with the valve lag led and the flex filter's lag undone
+#: (the "virtual_rig" preset: docs/control.md, "Holding the grasp through the valve lag").
+RIG_GAINS = dict(preset="virtual_rig")
 
 
-def controller(finger: Finger, gripping_stiffness: Optional[float] = None, **gains):
+def controller(finger: Finger, gripping_stiffness: Optional[float] = None, plant: str = "ideal", **gains):
     K_s = design_stiffness() if gripping_stiffness is None else gripping_stiffness
-    g = dict(GAINS, p_max=grasp.P_MAX_THESIS, gripping_stiffness=K_s)
+    base = {} if gains.get("preset") == "thesis" else RIG_GAINS if plant == "virtual" else GAINS
+    g = dict(base, p_max=grasp.P_MAX_THESIS, gripping_stiffness=K_s)
     g.update(gains)
     return grasp_control.ShapedLockedController(finger, finger, **g)
 
@@ -74,7 +80,7 @@ def run_protocol(finger: Finger, plant: str, duration: float = DURATION, seed: i
     ref = grasp.thesis_reference()
     use_camera = plant == "virtual"
     K_s = design_stiffness() if gripping_stiffness is None else gripping_stiffness
-    ctrl = controller(finger, K_s, use_camera_tips=use_camera, **gains)
+    ctrl = controller(finger, K_s, plant, use_camera_tips=use_camera, **gains)
     rig = grasp.thesis_gripper(finger, finger, plant=plant, seed=seed, config=config)
     # the inverse kinematics once per finger (it is most of a run's cost), the squeeze per run
     q0 = _start_angles(tuple((k, tuple(v)) for k, v in finger.to_dict().items()))
@@ -136,6 +142,7 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
     runs["virtual rig"] = run_protocol(finger, "virtual")
     step(3, "too little grip")
     weak = {
+        "thesis preset (Tables 6.1/6.2 in SI)": run_protocol(finger, "ideal", 4.0, preset="thesis"),
         "no gripping spring": run_protocol(finger, "ideal", 4.0, gripping_stiffness=0.0),
         "friction 0.1": run_protocol(finger, "ideal", 4.0, config={"contact": {"friction": 0.1}}),
     }
@@ -178,7 +185,7 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
         "object's pose tracked (centre within 2 mm RMS of X_L, thesis plant)":
             bool(np.all(ideal.rmse_object()[:2] <= 2e-3)),
         "too little grip or friction drops the object, and the run says so":
-            bool(all(r.dropped for r in weak.values())),
+            bool(all(r.dropped for k, r in weak.items() if not k.startswith("thesis preset"))),
         "the map has both held and dropped grasps": bool(gmap.held.any() and (~gmap.held).any()),
         "commands within [0, p_max]": bool(all(r.p_cmd.min() >= 0 and r.p_cmd.max() <= grasp.P_MAX_THESIS + 1e-12
                                                for r in runs.values())),
@@ -200,9 +207,13 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
         f"about a centre moved to ({e.centre[0] * 1e3:.1f}, {e.centre[1] * 1e3:.1f}) mm.", "",
         "### 7.5 Shaped and locked control of the held object", "",
         f"Thesis fingers (estimates exact), object 20 mm / 20 g, contact friction 1.0, 0.3 N down on both tips "
-        f"from 1 s, {DURATION:g} s from rest at the reference's start, Tables 6.1/6.2, gripping spring "
+        f"from 1 s, {DURATION:g} s from rest at the reference's start (the grasp made: the chambers at the "
+        f"pressures that hold it), gripping spring "
         f"K_s = {design_stiffness():.1f} N/m (rule: objects up to {DESIGN_MASS * 1e3:g} g, friction "
-        f"{DESIGN_FRICTION:g}, safety {SAFETY:g}). RMSE over the whole run [mm]:", "",
+        f"{DESIGN_FRICTION:g}, safety {SAFETY:g}), fed forward at the reference width. Gains: the default "
+        f"preset with shaped damping kd_E 2 N s/m, k_E 4 N/m, lambda 6 1/s, kv_L 1.5 N s/m on the thesis "
+        f"plant; on the virtual rig its `virtual_rig` preset (the same, with the 30/50 ms valve lag led and "
+        f"the flex filter's lag undone: docs/control.md). RMSE over the whole run (up to the drop) [mm]:", "",
         "| run | locked x | locked y | shaped x | shaped y | object x, y [mm], angle [deg] | dropped |",
         "|---|---|---|---|---|---|---|",
         f"| thesis, Table 6.4 | {lim['locked'][0] * 1e3:.2f} | {lim['locked'][1] * 1e3:.2f} | "
@@ -211,6 +222,8 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
           f"{r.rmse_object()[1] * 1e3:.2f}, {np.degrees(r.rmse_object()[2]):.2f} | "
           f"{'at %.2f s' % r.drop_time if r.dropped else 'no'} |" for k, r in {**runs, **weak}.items()],
         "",
+        "The thesis preset (Tables 6.1/6.2 read in SI: kp 200 N/m, lambda 20 1/s) drives the "
+        "pressures between 0 and p_max and loses the object within a fraction of a second. "
         "Weak grips: without the gripping spring, and with friction 0.1, the object slides out and "
         "falls (the rig's drop verdict); the map below shows where the grasp holds over K_s and the "
         "friction coefficient (dashed: the rule's K_s for the 20 g object with safety factor 1).", "",

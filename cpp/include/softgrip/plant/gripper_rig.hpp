@@ -37,9 +37,6 @@ struct GripperRigConfig {
   std::array<VirtualRigConfig, 2> finger;
   GripperFrame frame;
   bool object_enabled = true;  ///< false: two fingers and no object
-  /// The measurement carries the true bending rates (has_dq): a simulation with ideal
-  /// sensors, as the thesis's chapter-7 plant. The rig has no velocity sensor: false.
-  bool measure_rates = false;
   GraspedObjectConfig object;
   FingertipContactConfig contact;
   /// @throw InvalidRigConfig naming the key ("object.mass", "finger2.sample_rate").
