@@ -200,9 +200,11 @@ void readGripper(Reader& root, RigConfig& c) {
   c.gripper.start_pressure = g.pair("start_pressure_bar", c.gripper.start_pressure, 0.0, 10.0);
   {
     Reader sl = g.sub("shaped_locked");
-    c.gripper.preset = sl.string("preset", "default", {"default", "thesis"});
+    c.gripper.preset = sl.string("preset", "default", {"default", "thesis", "virtual_rig"});
     ShapedLockedGains& k = c.gripper.gains;
-    k = c.gripper.preset == "thesis" ? shapedLockedThesisGains() : ShapedLockedGains();
+    k = c.gripper.preset == "thesis"        ? shapedLockedThesisGains()
+        : c.gripper.preset == "virtual_rig" ? shapedLockedVirtualRigGains()
+                                            : ShapedLockedGains();
     k.kp_L = sl.number("kp_L", k.kp_L, 0.0);
     k.kv_L = sl.number("kv_L", k.kv_L, 0.0);
     k.lambda_1 = sl.number("lambda_1", k.lambda_1, 0.0);
@@ -217,6 +219,11 @@ void readGripper(Reader& root, RigConfig& c) {
     k.gripping_feedforward = sl.boolean("gripping_feedforward", k.gripping_feedforward);
     k.force_limit = sl.number("force_limit_N", k.force_limit, 0.0);
     k.valve_lag = sl.number("valve_lag_ms", k.valve_lag * 1e3, 0.0, 1000.0) * 1e-3;
+    // < 0: segment 2's lag is valve_lag_ms too (the default)
+    k.valve_lag_segment2 = sl.number("valve_lag_segment2_ms", k.valve_lag_segment2 * 1e3, 0.0, 1000.0) * 1e-3;
+    k.pressure_lead = sl.boolean("pressure_lead", k.pressure_lead);
+    k.pressure_loop_time = sl.number("pressure_loop_time_ms", k.pressure_loop_time * 1e3, 1e-3, 1000.0) * 1e-3;
+    k.sensor_lag = sl.number("sensor_lag_ms", k.sensor_lag * 1e3, 0.0, 1000.0) * 1e-3;
     sl.finish();
   }
   readSegments(g, c.loop, 2);

@@ -135,12 +135,30 @@ def test_five_second_grasp_run_drives_both_fingers_on_the_chapter7_reference(gra
     assert all(np.isfinite(float(final[k])) for k in ("object_x_m", "object_y_m", "object_angle_rad"))
 
 
-@pytest.mark.xfail(strict=True, reason="measured: with the example gains the object drops ~0.1 s into the run "
-                   "(the controller asks ~0.6-0.8 bar where the held grasp needs 1.0/1.5 bar; docs/rig.md)")
+@pytest.mark.xfail(strict=True, reason="measured: on thesis-7 the object drops within 0.2-0.3 s (finger 1's "
+                   "path needs 3 bar where the rig allows 2, and the supervisor's 20 bar/s slope limit clips the "
+                   "virtual_rig preset's lead; docs/rig.md)")
 def test_the_virtual_rig_reports_the_object_held_after_the_grasp(grasp_run):
     run, vr, _ = grasp_run
     final = gripper_final(vr)
     assert final["dropped"] == "0", final
+
+
+def test_a_still_grasp_holds_over_the_rig_when_the_slope_limit_lets_the_lead_through(tmp_path, link):
+    # The virtual_rig preset leads the 30/50 ms valves with a command that moves at ~220 bar/s;
+    # the supervisor's 20 bar/s slope limit (examples/gripper.toml) clips that lead and the
+    # object drops (the xfail above, and at 0.47 s on this still reference). With the limit
+    # out of the way the same controller holds the object over the real pty for the whole run:
+    # what the rig path itself adds (the board, calibration, host timing) does not lose it.
+    cfg = write_gripper_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000",
+                               reference='"sine:0,0.0823,0,0,3,0.02,0"', rate_limit_bar_per_s="2000")
+    with VirtualRig(APPS, cfg, link, "--gripper") as vr:
+        run = run_rig(APPS, cfg, "--gripper", "--duration", "3", "--log", str(tmp_path / "still.csv"))
+        time.sleep(0.05)
+    assert run.returncode == 0, run.stderr
+    final = gripper_final(vr)
+    # held for the run: not dropped, or dropped only after the run's vent opened the fingers
+    assert final["dropped"] == "0" or float(final["drop_time_s"]) >= 3.0, final
 
 
 def test_nan_on_finger2_flex_vents_both_fingers(tmp_path, link):

@@ -113,21 +113,39 @@ TEST(GripperConfig, Finger2NeedsItsOwnChannelsAndTwoSegments) {
 
 TEST(GripperConfig, ShapedLockedGainsOverTheirPreset) {
   const RigConfig c = loadRigConfig(kGripper);
-  EXPECT_EQ(c.gripper.preset, "default");
-  const softgrip::ShapedLockedGains d;  // the preset the example starts from
+  EXPECT_EQ(c.gripper.preset, "virtual_rig");
+  const softgrip::ShapedLockedGains d = softgrip::shapedLockedVirtualRigGains();  // the example's preset
   EXPECT_DOUBLE_EQ(c.gripper.gains.kp_L, d.kp_L);  // not in the example: the preset's
+  // the preset's valve-lag lead and sensor-lag correction arrive as they are
+  EXPECT_TRUE(c.gripper.gains.pressure_lead);
+  EXPECT_DOUBLE_EQ(c.gripper.gains.valve_lag, 0.03);
+  EXPECT_DOUBLE_EQ(c.gripper.gains.valve_lag_segment2, 0.05);
+  EXPECT_DOUBLE_EQ(c.gripper.gains.pressure_loop_time, d.pressure_loop_time);
+  EXPECT_DOUBLE_EQ(c.gripper.gains.sensor_lag, d.sensor_lag);
   EXPECT_DOUBLE_EQ(c.gripper.gains.lambda_1, 6.0);
   EXPECT_DOUBLE_EQ(c.gripper.gains.k_E, 4.0);
   EXPECT_DOUBLE_EQ(c.gripper.gains.gripping_stiffness, 30.7);
   EXPECT_TRUE(c.gripper.gains.gripping_feedforward);
   // the thesis preset is Tables 6.1, 6.2 under the example's overrides
   std::string text = readFile(kGripper);
-  text = std::regex_replace(text, std::regex(R"(preset = "default" )"), "preset = \"thesis\" ");
+  text = std::regex_replace(text, std::regex(R"(preset = "virtual_rig" )"), "preset = \"thesis\" ");
   const std::string path = ::testing::TempDir() + "gripper_thesis.toml";
   std::ofstream(path) << text;
   const RigConfig t = loadRigConfig(path);
   EXPECT_DOUBLE_EQ(t.gripper.gains.kp_L, softgrip::shapedLockedThesisGains().kp_L);
   EXPECT_DOUBLE_EQ(t.gripper.gains.lambda_1, 6.0);
+  EXPECT_FALSE(t.gripper.gains.pressure_lead);
+  // the lead's keys, in their units (ms)
+  std::string lead = readFile(kGripper);
+  lead = std::regex_replace(lead, std::regex(R"(kv_L = 1.5)"), "kv_L = 1.5\nvalve_lag_ms = 40\nvalve_lag_segment2_ms = 60\npressure_loop_time_ms = 2\nsensor_lag_ms = 5\npressure_lead = false");
+  const std::string lead_path = ::testing::TempDir() + "gripper_lead.toml";
+  std::ofstream(lead_path) << lead;
+  const RigConfig l = loadRigConfig(lead_path);
+  EXPECT_DOUBLE_EQ(l.gripper.gains.valve_lag, 0.04);
+  EXPECT_DOUBLE_EQ(l.gripper.gains.valve_lag_segment2, 0.06);
+  EXPECT_DOUBLE_EQ(l.gripper.gains.pressure_loop_time, 0.002);
+  EXPECT_DOUBLE_EQ(l.gripper.gains.sensor_lag, 0.005);
+  EXPECT_FALSE(l.gripper.gains.pressure_lead);
   const std::string e = errorWith("kv_L = 1.5", "kv_L = 1.5\nkv_l = 2");
   EXPECT_TRUE(std::regex_search(e, std::regex(R"(:\d+:\d+: gripper\.shaped_locked\.kv_l: unknown key)"))) << e;
   EXPECT_NE(errorWith("kv_L = 1.5", "kv_L = -1").find("gripper.shaped_locked.kv_L: must be in"), std::string::npos);
