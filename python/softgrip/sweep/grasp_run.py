@@ -4,7 +4,7 @@ already made at the reference's start (softgrip.grasp.simulate), and its row of 
 
 Defaults are the chapter-7 protocol (softgrip.experiments.chapter7.run_protocol): thesis
 fingers, the thesis object (20 mm, 20 g), 0.3 N down on both tips from 1 s, the controller
-gains chapter7.GAINS at p_max 3 bar with the gripping spring of chapter7.design_stiffness()
+gains chapter7.GAINS (chapter7.RIG_GAINS, the virtual_rig preset, on the virtual plant) at p_max 3 bar with the gripping spring of chapter7.design_stiffness()
 and camera tips on the virtual plant; the spec's values replace any of them.
 """
 
@@ -80,7 +80,8 @@ def build_gripper(study: Study, values: dict, fingers: tuple[Finger, Finger]):
 def controller_gains(study: Study, name: str, values: dict) -> dict:
     from ..experiments import chapter7
 
-    gains = dict(chapter7.GAINS, p_max=grasp.P_MAX_THESIS, gripping_stiffness=chapter7.design_stiffness(),
+    base = chapter7.RIG_GAINS if study.plant == "virtual" else chapter7.GAINS  # as chapter 7 runs each plant
+    gains = dict(base, p_max=grasp.P_MAX_THESIS, gripping_stiffness=chapter7.design_stiffness(),
                  use_camera_tips=study.plant == "virtual")
     gains.update(_group(values, name))
     return gains
