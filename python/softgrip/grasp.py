@@ -35,7 +35,7 @@ from .inverse_kinematics import inverse_kinematics
 GraspReference = _core.GraspReference
 
 __all__ = ["GraspReference", "sinusoid_reference", "thesis_reference", "P_MAX_THESIS",
-           "IDEAL_FINGER", "THESIS_OBJECT", "THESIS_FORCE", "thesis_gripper", "start_state", "start_angles", "grasp_pressures",
+           "IDEAL_FINGER", "THESIS_OBJECT", "UnreachableStart", "THESIS_FORCE", "thesis_gripper", "start_state", "start_angles", "grasp_pressures",
            "GraspResult", "simulate"]
 
 #: The pressure bound [bar] under which the printed chapter-7 reference is reachable by the
@@ -98,6 +98,10 @@ def thesis_gripper(finger1, finger2, plant: str = "ideal", p_max: float = P_MAX_
     return GripperRig(finger1, finger2, cfg)
 
 
+class UnreachableStart(ValueError):
+    """A finger cannot put its tip where the reference starts (under the pressure bound)."""
+
+
 def _start_tips(reference: GraspReference):
     r = reference.at(0.0)
     xl, xe = np.asarray(r["xL"]), np.asarray(r["xE"])
@@ -112,7 +116,7 @@ def start_angles(finger1, finger2, reference: GraspReference, p_max: float = P_M
     for i, (f, tip) in enumerate(zip((finger1, finger2), _start_tips(reference))):
         ik = inverse_kinematics(f, to_finger(i, tip[None, :], base_separation)[0], p_max=p_max)
         if ik.status != "reachable":
-            raise ValueError(f"start_angles: finger {i + 1}'s start tip {tip * 1e3} mm is "
+            raise UnreachableStart(f"start_angles: finger {i + 1}'s start tip {tip * 1e3} mm is "
                              f"{ik.distance * 1e3:.2f} mm out of its reach under {p_max:g} bar")
         q.extend(ik.q)
     return np.array(q)

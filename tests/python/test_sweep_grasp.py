@@ -161,7 +161,7 @@ def test_a_row_matches_the_grasp_rebuilt_by_hand_from_its_inputs():
     sc = row["estimate.scale"]
     est = [f.replace(masses=list(np.multiply(f.masses, sc)), stiffness=list(np.multiply(f.stiffness, sc)),
                      damping=list(np.multiply(f.damping, sc))) for f in (f1, f2)]
-    gains = dict(chapter7.GAINS, p_max=3.0, gripping_stiffness=chapter7.design_stiffness(), use_camera_tips=True,
+    gains = dict(chapter7.RIG_GAINS, p_max=3.0, gripping_stiffness=chapter7.design_stiffness(), use_camera_tips=True,
                  kv_L=row["shaped-locked.kv_L"])
     ctrl = softgrip.grasp_control.ShapedLockedController(*est, **gains)
     res = grasp.simulate(rig, ctrl, grasp.thesis_reference(), 2.0)
@@ -169,7 +169,7 @@ def test_a_row_matches_the_grasp_rebuilt_by_hand_from_its_inputs():
     assert np.all(np.isfinite([lx, ly]))
     assert (row["rmse_locked_x"], row["rmse_locked_y"]) == pytest.approx((lx, ly), rel=1e-12)
     assert row["max_p_cmd"] == pytest.approx(res.p_cmd.max(), rel=1e-12)
-    # held or not (with this build these inputs drop it at ~0.2-0.3 s), the row says what the run did
+    # held or not, the row says what the run did
     assert row["dropped"] is res.dropped
     assert row["drop_time"] == res.drop_time if res.dropped else math.isnan(row["drop_time"])
     assert row["failed"] is bool(res.dropped or np.any(res.fault))
@@ -278,5 +278,5 @@ def test_a_finger_that_cannot_reach_the_start_is_a_failed_row_saying_why():
     s = parse_spec('[study]\nkind = "grasp"\nruns = 1\nduration = 0.5\nplant = "ideal"\n'
                    '[finger1]\nlengths = 0.03\n', "u.toml")
     row = run_index(s, 0)[0]
-    assert row["failed"] and not row["dropped"] and row["error"].startswith("start_state: finger 1's")
+    assert row["failed"] and not row["dropped"] and "finger 1's start tip" in row["error"]
     assert all(math.isnan(row[k]) for k in ("rmse_locked_x", "rmse_object_angle", "max_slip", "drop_time"))

@@ -141,9 +141,7 @@ def grasp_rows(study: Study, index: int, values: dict, flat: dict) -> list[dict[
         try:
             res, seconds = simulate_grasp_run(study, values, name)
             scores = grasp_metrics(study, res)
-        except ValueError as exc:
-            if not str(exc).startswith("start_state:"):
-                raise
+        except grasp.UnreachableStart as exc:
             # a drawn finger cannot reach the reference's start: a failed run, saying why
             scores, seconds = _unstarted(str(exc)), 0.0
         others = tuple(f"{c}." for c in study.controllers if c != name)
