@@ -78,12 +78,6 @@ ReferenceT<N> makeReference(int n, py::handle q, py::handle dq, py::handle ddq) 
   return r;
 }
 
-py::dict signalsDict(const SignalSet& s) {
-  py::dict d;
-  for (int i = 0; i < s.size(); ++i) d[py::str(s.names()[std::size_t(i)])] = s[i];
-  return d;
-}
-
 template <class Fn>
 auto translate(Fn&& fn) -> decltype(fn()) {
   try {

@@ -140,12 +140,6 @@ MeasurementT<4> measurement(double t, py::handle q, py::handle p, py::handle dq,
   return m;
 }
 
-py::dict signalsDict(const SignalSet& s) {
-  py::dict d;
-  for (int i = 0; i < s.size(); ++i) d[py::str(s.names()[std::size_t(i)])] = s[i];
-  return d;
-}
-
 void bindGripperControl(py::module_& m) {
   // The shaped-locked controller's valve-lag compensation alone, for tests against an
   // independent model of the chamber (pressure_loop.hpp).

@@ -1,5 +1,5 @@
-// Argument checking shared by the bindings: numpy in, Eigen out, with a ValueError that says
-// which argument had which shape or a non-finite value.
+// Conversions shared by the bindings: numpy in, Eigen out, with a ValueError that says which
+// argument had which shape or a non-finite value; a controller's signals out as a dict.
 #pragma once
 
 #include <pybind11/eigen.h>
@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <sstream>
 #include <string>
+
+#include "softgrip/core/controller_types.hpp"
 
 namespace softgrip::py_bind {
 
@@ -64,6 +66,13 @@ inline Eigen::MatrixXd matrixArg(py::handle obj, Eigen::Index rows, Eigen::Index
   requireFinite(a.data(), a.size(), name);
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   return Eigen::Map<const RowMajor>(a.data(), a.shape(0), cols);
+}
+
+/// A controller's named signals as {name: value} (for its `signals` property).
+inline py::dict signalsDict(const SignalSet& s) {
+  py::dict d;
+  for (int i = 0; i < s.size(); ++i) d[py::str(s.names()[std::size_t(i)])] = s[i];
+  return d;
 }
 
 }  // namespace softgrip::py_bind

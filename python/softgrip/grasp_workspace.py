@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .workspace import EllipsePath, PathCheck, ReachRaster, _feasible_centres, check_path
+from .workspace import (EllipsePath, ReachRaster, _feasible_centres, _largest_fitting_scale,
+                        check_path)
 
 __all__ = ["THESIS_CHAPTER7_LOCKED", "THESIS_CHAPTER7_SHAPED", "finger_base", "to_finger",
            "to_gripper", "tip_paths", "GraspCheck", "check_grasp", "ReachableGrasp",
@@ -133,21 +134,7 @@ def nearest_reachable_grasp(finger1, finger2, path: EllipsePath, shaped, p_max: 
             and margin <= 0:
         s, c = 1.0, c0
     else:
-        c = best_centre(1.0)
-        s = 1.0
-        if c is None:
-            lo, hi = 0.0, 1.0
-            c = best_centre(lo)
-            if c is None:
-                raise ValueError(f"no locked centre keeps both tips {margin * 1e3:.2f} mm inside "
-                                 "their workspaces with this shaped reference")
-            while hi - lo > 1e-3:
-                mid = 0.5 * (lo + hi)
-                cm = best_centre(mid)
-                if cm is None:
-                    hi = mid
-                else:
-                    lo, c = mid, cm
-            s = lo
+        s, c = _largest_fitting_scale(best_centre, f"no locked centre keeps both tips {margin * 1e3:.2f} mm "
+                                      "inside their workspaces with this shaped reference")
     ellipse = EllipsePath(tuple(c), tuple(s * np.asarray(path.amplitudes)), path.phase, path.period)
     return ReachableGrasp(s, np.asarray(c), np.asarray(c) - c0, ellipse, margin)

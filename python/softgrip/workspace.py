@@ -260,29 +260,36 @@ def nearest_reachable_path(finger, path, p_max: float, margin: float = 2e-3,
             return None
         return c[k]
 
-    c_at_1 = best_centre(1.0)
     if _fits_as_is(raster, pts, margin):
         s, c = 1.0, c0
-    elif c_at_1 is not None:
-        s, c = 1.0, c_at_1
     else:
-        lo, hi = 0.0, 1.0
-        c = best_centre(lo)
-        if c is None:
-            raise ValueError(f"no point within the allowed shift lies {margin * 1e3:.2f} mm inside "
-                             "the static workspace")
-        while hi - lo > 1e-3:
-            mid = 0.5 * (lo + hi)
-            cm = best_centre(mid)
-            if cm is None:
-                hi = mid
-            else:
-                lo, c = mid, cm
-        s = lo
+        s, c = _largest_fitting_scale(best_centre, f"no point within the allowed shift lies "
+                                      f"{margin * 1e3:.2f} mm inside the static workspace")
     ellipse = None
     if isinstance(path, EllipsePath):
         ellipse = EllipsePath(tuple(c), tuple(s * np.asarray(path.amplitudes)), path.phase, path.period)
     return ReachablePath(s, np.asarray(c), np.asarray(c) - c0, ellipse, margin)
+
+
+def _largest_fitting_scale(best_centre, nothing_fits: str):
+    """(s, centre): the largest scale s in (0, 1] (to 1e-3, by bisection after trying 1) for
+    which ``best_centre(s)`` finds a centre (it returns None when none fits). Raises
+    ``ValueError(nothing_fits)`` when not even a vanishing path (s = 0) fits."""
+    c = best_centre(1.0)
+    if c is not None:
+        return 1.0, c
+    lo, hi = 0.0, 1.0
+    c = best_centre(lo)
+    if c is None:
+        raise ValueError(nothing_fits)
+    while hi - lo > 1e-3:
+        mid = 0.5 * (lo + hi)
+        cm = best_centre(mid)
+        if cm is None:
+            hi = mid
+        else:
+            lo, c = mid, cm
+    return lo, c
 
 
 def _fits_as_is(raster, pts, margin):
