@@ -6,6 +6,8 @@
 
 #include <memory>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "convert.hpp"
 #include "finger_handle.hpp"
@@ -564,6 +566,36 @@ void refuseUnknownGains(const py::dict& kw, const std::set<std::string>& known, 
   }
 }
 
+// A gains struct's number fields by Python key: one table gives both the keys a controller
+// accepts and how each is read.
+template <class Gains>
+using NumberFields = std::vector<std::pair<const char*, double Gains::*>>;
+
+template <class Gains>
+std::set<std::string> keysOf(const NumberFields<Gains>& fields, std::initializer_list<const char*> more) {
+  std::set<std::string> keys(more.begin(), more.end());
+  for (const auto& f : fields) keys.insert(f.first);
+  return keys;
+}
+
+template <class Gains>
+void readNumbers(const py::dict& kw, const NumberFields<Gains>& fields, Gains& g) {
+  for (const auto& [key, field] : fields) g.*field = numberArg(kw, key, g.*field);
+}
+
+// The fixed-size controller for a two-segment finger, the dynamic one otherwise.
+template <template <int> class Controller, class Handle, class Gains>
+Handle makeTipHandle(const FingerHandle& f, const Gains& g) {
+  Handle h;
+  h.n = f.n();
+  translate([&] {
+    if (f.model2) h.two = std::make_unique<Controller<2>>(*f.model2, g);
+    else h.dyn = std::make_unique<Controller<Dynamic>>(f.model, g);
+    return 0;
+  });
+  return h;
+}
+
 template <class RigH>
 py::dict runTipClosedLoop(RigH& rig, TipControllerHandle& c, const TipReferenceHandle& r, double duration,
                           py::object q0, bool log_lyapunov) {
@@ -640,45 +672,30 @@ void bindTipControl(py::module_& m) {
         return h.visit([](const auto& c) { return signalsDict(c.signals()); });
       });
 
-  static const std::set<std::string> adaptive_keys = {
-      "preset", "Kp", "Kv", "lambda", "Ld", "Lk", "La", "prediction_gain", "singularity_damping", "length_min_factor",
-      "length_max_factor", "alpha_min_factor", "alpha_max_factor", "theta_max_factor", "tip_dead_zone",
-      "velocity_cutoff_hz", "p_max", "rate_limit"};
+  using AG = CartesianAdaptiveGains;
+  static const NumberFields<AG> adaptive_numbers = {
+      {"Kp", &AG::Kp}, {"Kv", &AG::Kv}, {"lambda", &AG::lambda}, {"prediction_gain", &AG::prediction_gain},
+      {"singularity_damping", &AG::singularity_damping}, {"length_min_factor", &AG::length_min_factor},
+      {"length_max_factor", &AG::length_max_factor}, {"alpha_min_factor", &AG::alpha_min_factor},
+      {"alpha_max_factor", &AG::alpha_max_factor}, {"theta_max_factor", &AG::theta_max_factor},
+      {"tip_dead_zone", &AG::tip_dead_zone}, {"velocity_cutoff_hz", &AG::velocity_cutoff_hz},
+      {"p_max", &AG::p_max}, {"rate_limit", &AG::rate_limit}};
+  static const std::set<std::string> adaptive_keys = keysOf(adaptive_numbers, {"preset", "Ld", "Lk", "La"});
   py::class_<CartesianAdaptiveHandle, TipControllerHandle>(m, "CartesianAdaptiveController")
       .def(py::init([](const FingerHandle& est, py::dict kw) {
              refuseUnknownGains(kw, adaptive_keys, "CartesianAdaptiveController");
              const std::string preset = kw.contains("preset") ? kw["preset"].cast<std::string>() : "default";
              if (preset != "default" && preset != "thesis")
                throw py::value_error("CartesianAdaptiveController preset: expected 'default' or 'thesis', got '" + preset + "'");
-             CartesianAdaptiveGains g = preset == "thesis" ? cartesianThesisGains() : CartesianAdaptiveGains();
+             AG g = preset == "thesis" ? cartesianThesisGains() : AG();
              auto vec = [&](const char* key, VectorXd& out) {
                if (!kw.contains(key)) return;
                Array a = asArray(kw[key], key);
                out = a.ndim() == 0 ? VectorXd::Constant(1, *a.data()) : vectorArg(kw[key], a.shape(0), key);
              };
-             g.Kp = numberArg(kw, "Kp", g.Kp);
-             g.Kv = numberArg(kw, "Kv", g.Kv);
-             g.lambda = numberArg(kw, "lambda", g.lambda);
+             readNumbers(kw, adaptive_numbers, g);
              vec("Ld", g.Ld); vec("Lk", g.Lk); vec("La", g.La);
-             g.prediction_gain = numberArg(kw, "prediction_gain", g.prediction_gain);
-             g.singularity_damping = numberArg(kw, "singularity_damping", g.singularity_damping);
-             g.length_min_factor = numberArg(kw, "length_min_factor", g.length_min_factor);
-             g.length_max_factor = numberArg(kw, "length_max_factor", g.length_max_factor);
-             g.alpha_min_factor = numberArg(kw, "alpha_min_factor", g.alpha_min_factor);
-             g.alpha_max_factor = numberArg(kw, "alpha_max_factor", g.alpha_max_factor);
-             g.theta_max_factor = numberArg(kw, "theta_max_factor", g.theta_max_factor);
-             g.tip_dead_zone = numberArg(kw, "tip_dead_zone", g.tip_dead_zone);
-             g.velocity_cutoff_hz = numberArg(kw, "velocity_cutoff_hz", g.velocity_cutoff_hz);
-             g.p_max = numberArg(kw, "p_max", g.p_max);
-             g.rate_limit = numberArg(kw, "rate_limit", g.rate_limit);
-             CartesianAdaptiveHandle h;
-             h.n = est.n();
-             translate([&] {
-               if (est.model2) h.two = std::make_unique<CartesianAdaptiveControllerT<2>>(*est.model2, g);
-               else h.dyn = std::make_unique<CartesianAdaptiveControllerT<Dynamic>>(est.model, g);
-               return 0;
-             });
-             return h;
+             return makeTipHandle<CartesianAdaptiveControllerT, CartesianAdaptiveHandle>(est, g);
            }),
            py::arg("estimate"), py::arg("gains") = py::dict(),
            "estimate: the controller's Finger (lengths = L_hat(0), masses/K/D = theta_hat(0), "
@@ -689,25 +706,17 @@ void bindTipControl(py::module_& m) {
                      : VectorXd(static_cast<const CartesianAdaptiveControllerT<Dynamic>&>(*h.dyn).lengthHat());
       }, "Effective segment lengths L_hat [m].");
 
-  static const std::set<std::string> fl_keys = {"lambda", "singularity_damping", "velocity_cutoff_hz",
-                                                "p_max", "rate_limit"};
+  using FG = CartesianFlGains;
+  static const NumberFields<FG> fl_numbers = {
+      {"lambda", &FG::lambda}, {"singularity_damping", &FG::singularity_damping},
+      {"velocity_cutoff_hz", &FG::velocity_cutoff_hz}, {"p_max", &FG::p_max}, {"rate_limit", &FG::rate_limit}};
+  static const std::set<std::string> fl_keys = keysOf(fl_numbers, {});
   py::class_<CartesianFlHandle, TipControllerHandle>(m, "CartesianFlController")
       .def(py::init([](const FingerHandle& nominal, py::dict kw) {
              refuseUnknownGains(kw, fl_keys, "CartesianFlController");
-             CartesianFlGains g;
-             g.lambda = numberArg(kw, "lambda", g.lambda);
-             g.singularity_damping = numberArg(kw, "singularity_damping", g.singularity_damping);
-             g.velocity_cutoff_hz = numberArg(kw, "velocity_cutoff_hz", g.velocity_cutoff_hz);
-             g.p_max = numberArg(kw, "p_max", g.p_max);
-             g.rate_limit = numberArg(kw, "rate_limit", g.rate_limit);
-             CartesianFlHandle h;
-             h.n = nominal.n();
-             translate([&] {
-               if (nominal.model2) h.two = std::make_unique<CartesianFlControllerT<2>>(*nominal.model2, g);
-               else h.dyn = std::make_unique<CartesianFlControllerT<Dynamic>>(nominal.model, g);
-               return 0;
-             });
-             return h;
+             FG g;
+             readNumbers(kw, fl_numbers, g);
+             return makeTipHandle<CartesianFlControllerT, CartesianFlHandle>(nominal, g);
            }),
            py::arg("nominal"), py::arg("gains") = py::dict(),
            "Task-space computed torque with the nominal model and lengths (nothing adapted).");
