@@ -22,6 +22,23 @@ double medianOf(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Median over `batches` of the mean time per step [ns] of a controller stepped through the
+// prepared measurements and references (any reference space).
+template <class Controller, class Measurement, class Reference>
+double timedSteps(Controller& c, const std::vector<Measurement>& ms, const std::vector<Reference>& rs, int batches) {
+  c.reset(ms[0]);
+  std::vector<double> per_step;
+  double sink = 0.0;  // keeps the steps from being optimised away
+  for (int b = 0; b < batches; ++b) {
+    const auto t0 = Clock::now();
+    for (std::size_t k = 0; k < ms.size(); ++k) sink += c.step(1e-3, ms[k], rs[k])[0];
+    const auto t1 = Clock::now();
+    per_step.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / double(ms.size()));
+  }
+  if (sink == 42.0) std::puts("");
+  return medianOf(per_step);
+}
+
 // Median over `batches` of the mean time per step of `per_batch` steps [ns].
 double stepNanoseconds(ControllerT<2>& c, int batches = 200, int per_batch = 1000) {
   std::mt19937 rng(1);
@@ -35,17 +52,7 @@ double stepNanoseconds(ControllerT<2>& c, int batches = 200, int per_batch = 100
     ms[k].q = rs[k].q + Vec2(noise(rng), noise(rng));
     ms[k].p = Vec2(0.8, 0.8);
   }
-  c.reset(ms[0]);
-  std::vector<double> per_step;
-  double sink = 0.0;
-  for (int b = 0; b < batches; ++b) {
-    const auto t0 = Clock::now();
-    for (int k = 0; k < per_batch; ++k) sink += c.step(1e-3, ms[k], rs[k])[0];
-    const auto t1 = Clock::now();
-    per_step.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / per_batch);
-  }
-  if (sink == 42.0) std::puts("");
-  return medianOf(per_step);
+  return timedSteps(c, ms, rs, batches);
 }
 
 // The same for a fingertip controller, on a reachable ellipse with a 60 Hz camera sample.
@@ -63,17 +70,7 @@ double tipStepNanoseconds(TipControllerT<2>& c, int batches = 200, int per_batch
     ms[k].p = Vec2(0.8, 0.8);
     ms[k].tip = {std::floor(k / 17) * 0.017, rs[k].x, true, std::uint32_t(k / 17)};
   }
-  c.reset(ms[0]);
-  std::vector<double> per_step;
-  double sink = 0.0;
-  for (int b = 0; b < batches; ++b) {
-    const auto t0 = Clock::now();
-    for (int k = 0; k < per_batch; ++k) sink += c.step(1e-3, ms[k], rs[k])[0];
-    const auto t1 = Clock::now();
-    per_step.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / per_batch);
-  }
-  if (sink == 42.0) std::puts("");
-  return medianOf(per_step);
+  return timedSteps(c, ms, rs, batches);
 }
 
 // The same for the two-finger shaped-locked controller on the thesis path (eqs. 6-64, 6-65),
@@ -99,17 +96,7 @@ double gripperStepNanoseconds(GripperControllerT& c, bool camera, int batches = 
       ms[k].tip2 = {std::floor(k / 17) * 0.017, Vec2(rs[k].xL - 0.5 * rs[k].xE), true, std::uint32_t(k / 17)};
     }
   }
-  c.reset(ms[0]);
-  std::vector<double> per_step;
-  double sink = 0.0;
-  for (int b = 0; b < batches; ++b) {
-    const auto t0 = Clock::now();
-    for (int k = 0; k < per_batch; ++k) sink += c.step(1e-3, ms[k], rs[k])[0];
-    const auto t1 = Clock::now();
-    per_step.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / per_batch);
-  }
-  if (sink == 42.0) std::puts("");
-  return medianOf(per_step);
+  return timedSteps(c, ms, rs, batches);
 }
 
 template <class Rig>
