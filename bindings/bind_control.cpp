@@ -57,7 +57,8 @@ MeasurementT<N> makeMeasurement(int n, double t, py::handle q, py::handle p, py:
     return Eigen::Map<const VectorXd>(a.data(), n);
   };
   m.q = vec(q, "q");
-  m.p = p.is_none() ? Vec<N>(Vec<N>::Zero(n)) : vec(p, "p");
+  m.has_p = !p.is_none();
+  m.p = m.has_p ? vec(p, "p") : Vec<N>(Vec<N>::Zero(n));
   m.has_dq = !dq.is_none();
   m.dq = m.has_dq ? vec(dq, "dq") : Vec<N>(Vec<N>::Zero(n));
   return m;
@@ -438,7 +439,8 @@ closed-loop simulator (softgrip.control.PythonController).)doc")
                    "Kv", "Kp", "Lambda", "Ld", "force_gain", "adapt_parameters", "estimate_force",
                    "force_limit", "theta_min", "theta_max", "theta_max_factor",
                    "velocity_cutoff_hz", "p_max", "rate_limit", "s_dead_zone", "leakage",
-                   "force_leakage", "preset", "theta_std"};
+                   "force_leakage", "preset", "theta_std", "composite_weight", "forgetting", "prediction_cutoff_hz", "sensor_lag", "valve_lag",
+                   "pressure_loop_time", "estimate_valve_lag", "valve_slew_limit"};
                if (!known.count(k)) {
                  std::string list;
                  for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
@@ -459,6 +461,14 @@ closed-loop simulator (softgrip.control.PythonController).)doc")
              if (kw.contains("velocity_cutoff_hz")) g.velocity_cutoff_hz = kw["velocity_cutoff_hz"].cast<double>();
              if (kw.contains("p_max")) g.p_max = kw["p_max"].cast<double>();
              if (kw.contains("rate_limit")) g.rate_limit = kw["rate_limit"].cast<double>();
+             if (kw.contains("composite_weight")) g.composite_weight = kw["composite_weight"].cast<double>();
+             if (kw.contains("forgetting")) g.forgetting = kw["forgetting"].cast<double>();
+             if (kw.contains("prediction_cutoff_hz")) g.prediction_cutoff_hz = kw["prediction_cutoff_hz"].cast<double>();
+             if (kw.contains("sensor_lag")) g.sensor_lag = kw["sensor_lag"].cast<double>();
+             if (kw.contains("pressure_loop_time")) g.pressure_loop_time = kw["pressure_loop_time"].cast<double>();
+             if (kw.contains("estimate_valve_lag")) g.estimate_valve_lag = kw["estimate_valve_lag"].cast<bool>();
+             if (kw.contains("valve_slew_limit")) g.valve_slew_limit = kw["valve_slew_limit"].cast<double>();
+             vec("valve_lag", g.valve_lag);
              AdaptiveHandle h;
              h.n = est.n();
              translate([&] {

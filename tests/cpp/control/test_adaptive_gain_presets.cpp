@@ -21,6 +21,9 @@ TEST(AdaptiveGainPresets, ThesisIsTable41) {
   EXPECT_EQ(g.Lambda[0], 10.0);
   EXPECT_EQ(g.s_dead_zone.cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(g.leakage, 0.0);
+  EXPECT_EQ(g.composite_weight, 0.0);  // the gradient law 4-9 alone
+  EXPECT_EQ(g.valve_lag.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_FALSE(g.estimate_valve_lag);
 }
 
 // Ld_j = gamma u_j^2 with u_j = 0.3 |theta_j| (no standard errors), and for the damping
@@ -42,8 +45,12 @@ TEST(AdaptiveGainPresets, NormalisedScalesEachParameterByItsSquaredUncertainty) 
   for (int j = 1; j < 4; ++j)
     EXPECT_NEAR(g.Ld[j] / (theta[j] * theta[j]), g.Ld[0] / (theta[0] * theta[0]), 1e-9);
   EXPECT_GT(g.s_dead_zone[0], 0.0);
-  EXPECT_GT(g.leakage, 0.0);
+  EXPECT_EQ(g.leakage, 0.0);  // the composite law's forgetting bounds the estimate instead
   EXPECT_GT(g.force_leakage, 0.0);
+  EXPECT_EQ(g.composite_weight, s.composite_weight);
+  EXPECT_GT(g.composite_weight, 0.0);
+  EXPECT_TRUE(g.estimate_valve_lag);
+  EXPECT_EQ(g.valve_lag[0], 0.05);
 }
 
 // With standard errors: u_j = max(3 sigma_j, 0.1 |theta_j|); NaN (the masses of an

@@ -5,7 +5,9 @@
 //   "normalised"  Ld_j = gamma u_j^2 per parameter, u_j the uncertainty of estimate j (from an
 //                 identification's standard error, or a fraction of the estimate; for the
 //                 damping plus K_hat times a valve lag), a projection box of 10 u around the
-//                 estimate, a dead zone on s and sigma-modification of theta_hat and F_hat.
+//                 estimate, a dead zone on s, sigma-modification of F_hat, the composite
+//                 (prediction-error, least-squares) law on the measured chamber pressure,
+//                 and the valve lag led out of the command with T_v estimated online.
 // Why per parameter: theta_d = [masses, K, D] spans 0.003 to 0.1 in its own units, and the
 // gradient law moves theta_j at Ld_j Y_j^T s. With one Ld the relative rate of parameter j
 // scales with 1/theta_j: D (0.003) moves ~20x faster than K (0.07) relative to its size.
@@ -42,10 +44,20 @@ struct AdaptationScaling {
   double box_multiple = 10.0;
   /// Dead zone on s [rad/s]: a few times the noise of s on a rig with ~3 mrad flex noise.
   double s_dead_zone = 0.02;
-  /// Sigma-modification rate [1/s] (time constant 1/leakage towards theta_hat(0)).
-  double leakage = 0.01;
+  /// Sigma-modification rate [1/s] (time constant 1/leakage towards theta_hat(0)). 0 with the
+  /// composite law: its forgetting towards the prior information already bounds the
+  /// estimate, and a leak towards a wrong start would pull a well-excited estimate back by
+  /// leakage / (leakage + forgetting) of its start error (measured: 1/6 at 0.01 and 0.05).
+  double leakage = 0.0;
   /// Sigma-modification of the force estimate towards 0 [1/s].
   double force_leakage = 0.2;
+  /// Composite law: weight R [rad/(N m s)] of the prediction error and forgetting [1/s]. R only
+  /// sets how fast the data outweigh the prior diag(1/Ld): at 5e4 the stiffness and damping
+  /// are learnt within a second or two of motion.
+  double composite_weight = 5e4;
+  double forgetting = 0.05;
+  /// Start value of the valve lag the lead compensates [s]; estimated online from there.
+  double valve_lag = 0.05;
 };
 
 /// Names adaptiveGainsPreset accepts.
@@ -99,6 +111,10 @@ AdaptiveSlidingGains adaptiveGainsPreset(const std::string& name, const FingerMo
   g.s_dead_zone = Eigen::VectorXd::Constant(1, s.s_dead_zone);
   g.leakage = s.leakage;
   g.force_leakage = s.force_leakage;
+  g.composite_weight = s.composite_weight;
+  g.forgetting = s.forgetting;
+  g.valve_lag = Eigen::VectorXd::Constant(1, s.valve_lag);
+  g.estimate_valve_lag = s.valve_lag > 0.0;
   return g;
 }
 

@@ -35,8 +35,12 @@
 
 #include <limits>
 
+#include <Eigen/Cholesky>
+
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
+#include "softgrip/control/pressure_loop.hpp"
+#include "softgrip/control/valve_lag_estimator.hpp"
 #include "softgrip/control/velocity_filter.hpp"
 #include "softgrip/model/regressor.hpp"
 
@@ -79,6 +83,31 @@ struct AdaptiveSlidingGains {
   /// then the adaptation laws hold while it binds instead of learning from torque the
   /// supervisor never let through (docs/control.md). Infinity: none (the default).
   double rate_limit = std::numeric_limits<double>::infinity();
+  // --- Composite adaptation (off in the thesis preset; docs/control.md, "Composite law") ---
+  /// Weight R [rad/(N m s)] of the prediction error in the composite law (0: off, the
+  /// gradient law 4-9 alone). With R > 0 the gain Ld becomes the initial covariance of a
+  /// least-squares estimate and the law learns from the applied torque alpha p_meas too.
+  double composite_weight = 0.0;
+  /// Forgetting rate of the least-squares information towards its start diag(1/Ld) [1/s]:
+  /// the memory of the estimate (~1/forgetting s); keeps the gain from vanishing.
+  double forgetting = 0.05;
+  /// Corner of the critically damped second-order prediction filter [Hz] that yields the
+  /// filtered q, dq, ddq and torque of the prediction (no numerical second derivative).
+  double prediction_cutoff_hz = 5.0;
+  /// The flex chain's lag [s]: the measured pressure is passed through a first-order lag of
+  /// this time constant before the prediction, so that torque and angle are compared at the
+  /// same instant (the rig's 30 Hz first-order low-pass: 1/(2 pi 30) s; 0: none).
+  double sensor_lag = 1.0 / (2.0 * M_PI * 30.0);
+  // --- Valve-lag compensation (off in the thesis preset; pressure_loop.hpp, Lead mode) ---
+  /// Valve lag T_v per chamber [s], 1 or n entries (0: no compensation). The start value when
+  /// estimate_valve_lag is set.
+  Eigen::VectorXd valve_lag = Eigen::VectorXd::Zero(1);
+  /// Time constant T_d of the lead's low-pass [s]: the chamber then lags by 2 T_d, not T_v.
+  double pressure_loop_time = 0.002;
+  /// Estimate T_v online from the commands and measured pressures (valve_lag_estimator.hpp).
+  bool estimate_valve_lag = false;
+  /// The valve's slew limit [bar/s]: samples at it are left out of the lag estimate.
+  double valve_slew_limit = 20.0;
 };
 
 template <int N>
@@ -116,9 +145,16 @@ class AdaptiveSlidingControllerT final : public ControllerT<N> {
   const Vec<N>& Kp() const { return Kp_; }
   const Vec<N>& Lambda() const { return Lambda_; }
   const ThetaVec<N>& Ld() const { return Ld_; }  ///< per-parameter adaptation gain
+  /// The valve lags the lead uses [s] (estimated online when estimate_valve_lag).
+  const Vec<N>& valveLag() const { return loop_.valveLag(); }
+  /// Prediction error W theta_hat - (alpha p)_f of the composite law [N m] (0 when off).
+  const Vec<N>& predictionError() const { return e_pred_; }
 
  private:
   void publishSignals(const Vec<N>& dq_hat);
+  bool filterPrediction(double dt, const MeasurementT<N>& m, const ReferenceT<N>& r);
+  void adaptParameters(double dt, const RegressorMat<N>& Y, bool predict);
+  const Vec<N>& valveCommand(double dt, const Vec<N>& p_d, const MeasurementT<N>& m);
 
   FingerModelT<N> model_;
   mutable FingerDataT<N> data_;
@@ -132,6 +168,24 @@ class AdaptiveSlidingControllerT final : public ControllerT<N> {
   VelocityFilterT<N> filter_;
   Vec<N> dqr_, ddqr_, s_, s_eff_, eq_, edq_, tau_;
   ThetaVec<N> ytheta_;
+  // composite law
+  using ThetaMat = Eigen::Matrix<double, times(3, N), times(3, N)>;
+  double composite_weight_, forgetting_, sensor_lag_;
+  FingerDataT<N> pdata_, zdata_;           // for W (measured) and Z (reference, instrument)
+  VelocityFilterT<N> q_pred_, qd_pred_, tau_pred_;  // the prediction filter on q, q_d, alpha p
+  Vec<N> p_seen_, qd_seen_, tau_applied_, ddq_pred_, ddqd_pred_, e_pred_;
+  bool pred_started_ = false;
+  double pred_time_ = 0.0;                // since the prediction filters started [s]
+  ThetaMat info_, info0_;                 // least-squares information, its start diag(1/Ld)
+  Eigen::LLT<ThetaMat> llt_;
+  ThetaMat wtw_;                          // W^T W
+  ThetaVec<N> step_, wte_;                // the parameter step, W^T e
+  // valve-lag compensation
+  PressureLoopT<N> loop_;
+  bool estimate_lag_;
+  ValveLagEstimatorT<N> lag_estimator_;
+  Vec<N> u_, p_prev_;
+  bool have_prev_ = false;
   double v_hat_ = 0.0;
   ControllerFault fault_ = ControllerFault::Ok;
   SignalSet signals_;

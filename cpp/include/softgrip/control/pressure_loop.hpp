@@ -68,6 +68,16 @@ class PressureLoopT {
     boost_ = (valve_lag / loop_time).cwiseMax(1.0);
     u_ = z1_ = z2_ = Vec<N>::Zero(valve_lag.size());
   }
+  /// New valve lags [s] (an online estimate), same size; values < 0 or not finite are refused.
+  void setValveLag(const Vec<N>& valve_lag) {
+    for (Eigen::Index i = 0; i < valve_lag.size(); ++i)
+      if (!(valve_lag[i] >= 0.0) || !std::isfinite(valve_lag[i]))
+        throw std::invalid_argument("pressure loop: valve_lag[" + std::to_string(i) + "] = " +
+                                    std::to_string(valve_lag[i]) + " s, expected a finite value >= 0");
+    valve_lag_ = valve_lag;
+    boost_ = (valve_lag / loop_time_).cwiseMax(1.0);
+  }
+  const Vec<N>& valveLag() const { return valve_lag_; }
   /// True when the loop acts (a valve lag longer than the loop time).
   bool enabled() const { return boost_.maxCoeff() > 1.0; }
   /// True when the loop reads the measured chamber pressures (Boost mode, enabled).
