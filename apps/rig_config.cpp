@@ -301,6 +301,9 @@ RigConfig loadRigConfig(const std::string& path) {
     c.controller.Ld = a.number("Ld", c.controller.Ld, 0.0);
     c.controller.s_dead_zone = a.number("s_dead_zone", c.controller.s_dead_zone, 0.0);
     c.controller.leakage = a.number("leakage", c.controller.leakage, 0.0);
+    c.controller.composite_weight = a.number("composite_weight", c.controller.composite_weight, 0.0);
+    c.controller.valve_lag = a.pair("valve_lag_ms", c.controller.valve_lag * 1e3, 0.0, 1000.0) * 1e-3;
+    c.controller.estimate_valve_lag = a.boolean("estimate_valve_lag", true);
     c.controller.estimate_force = a.boolean("estimate_force", true);
     c.controller.force_gain = a.pair("force_gain", c.controller.force_gain, 0.0);
     a.finish();

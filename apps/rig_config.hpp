@@ -45,6 +45,9 @@ struct ControllerConfig {
   double Ld = NAN;           ///< one scalar for every parameter (the thesis's form)
   double s_dead_zone = NAN;  ///< [rad/s]
   double leakage = NAN;      ///< [1/s]
+  double composite_weight = NAN;  ///< [rad/(N m s)], NaN: the preset's
+  Vec2 valve_lag = Vec2::Constant(NAN);  ///< start value of the lead's T_v [s], NaN: the preset's
+  bool estimate_valve_lag = true;
   bool estimate_force = true;
   /// Force adaptation gain P^-1 [N/m] of eq. 4-8 (the control layer's default; docs/control.md).
   Vec2 force_gain = Vec2::Constant(3.0);

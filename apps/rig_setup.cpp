@@ -97,6 +97,11 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
   if (std::isfinite(c.controller.s_dead_zone))
     a.s_dead_zone = Eigen::VectorXd::Constant(1, c.controller.s_dead_zone);
   if (std::isfinite(c.controller.leakage)) a.leakage = c.controller.leakage;
+  if (std::isfinite(c.controller.composite_weight)) a.composite_weight = c.controller.composite_weight;
+  if (c.controller.valve_lag.allFinite()) a.valve_lag = dyn(c.controller.valve_lag);
+  // the lag estimate needs a start value > 0: with a lag of 0 (lead off) there is none to run
+  a.estimate_valve_lag = a.estimate_valve_lag && c.controller.estimate_valve_lag &&
+                         a.valve_lag.minCoeff() > 0.0;
   a.estimate_force = c.controller.estimate_force;
   a.force_gain = dyn(c.controller.force_gain);
   a.p_max = p_max;

@@ -1,39 +1,32 @@
 """The random-finger campaign of docs/control.md ("Results on fingers the controller was
-not tuned on"): prints one line per preset / override, the numbers of its table.
+not tuned on"): prints one line per preset / override / sensor chain, the rows of its table.
 
-Run: python bench/adaptation_campaign.py   (~10 s; the fingers, seeds and metric are those
-of tests/python/test_adaptation_scaling.py, imported from there)
+Run: python bench/adaptation_campaign.py [--seed 11]   (~15 s; the fingers, seeds, estimate
+errors and metric are those of tests/python/test_adaptation_scaling.py, imported from there)
 """
+import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 import test_adaptation_scaling as T  # noqa: E402
-from softgrip import control  # noqa: E402
 
 
-def campaign(preset, **overrides):
-    rng = np.random.default_rng(T.SEED)
-    rows = []
-    for i in range(T.N_FINGERS):
-        f, lag = T.draw_finger(rng)
-        seed = 100 + i
-        pid = T.rmse_after(f, lag, control.PidController(f, p_max=T.P_MAX), seed)
-        ex = T.rmse_after(f, lag, control.AdaptiveSlidingController(f, preset=preset, p_max=T.P_MAX, **overrides), seed)
-        for k in (0.7, 1.3):
-            est = T.scaled(f, k)
-            ad = T.rmse_after(f, lag, control.AdaptiveSlidingController(est, preset=preset, p_max=T.P_MAX, **overrides), seed)
-            rows.append((ad, pid, ex))
-    ad, pid, ex = np.array(rows).T
-    r = ad / ex
-    print(f"{preset:10s} {str(overrides):24s} beats PID {np.sum(ad < pid)}/{len(ad)}  RMSE median {np.median(ad):.4f} "
-          f"worst {ad.max():.4f}  ratio to exact median {np.median(r):.2f} worst {r.max():.2f}  "
-          f"(PID median {np.median(pid):.4f}, exact median {np.median(ex):.4f})")
+def row(label, preset, seed, rig=None, **gains):
+    s = T.summary(T.campaign(preset, seed=seed, rig=rig, **gains)[0])
+    n = 2 * T.N_FINGERS
+    print(f"{label:44s} beats PID {round(s['wins'] * n)}/{n}  RMSE median {s['median_rmse']:.4f} "
+          f"worst {s['worst_rmse']:.4f}  ratio to exact median {s['median_ratio']:.2f} "
+          f"worst {s['worst_ratio']:.2f}  within 1.5x {round(s['within_1_5'] * n)}/{n}  "
+          f"(PID median {s['median_pid']:.4f})")
 
 
 if __name__ == "__main__":
-    campaign("thesis")
-    campaign("normalised")
-    campaign("normalised", force_leakage=0.0)
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seed", type=int, default=T.SEED, help="draw of the 20 fingers (default 11)")
+    seed = ap.parse_args().seed
+    row("thesis", "thesis", seed)
+    row("gradient only (normalised before)", "normalised", seed, **T.GRADIENT_ONLY)
+    row("normalised", "normalised", seed)
+    row("normalised, 2nd-order chain + 3 ms + 10 mrad", "normalised", seed,
+        rig={"flex_order": 2, "flex_delay": 0.003, "flex_noise": 0.01})

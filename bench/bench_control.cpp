@@ -127,7 +127,7 @@ int main() {
   std::printf("  pid               %8.1f ns\n", stepNanoseconds(pid));
   std::printf("  adaptive_sliding  %8.1f ns  (thesis preset)\n", stepNanoseconds(ada));
   AdaptiveSlidingController2 ada_n(estimate, adaptiveGainsPreset<2>("normalised", estimate));
-  std::printf("  adaptive_sliding  %8.1f ns  (normalised preset: dead zone, leakage)\n",
+  std::printf("  adaptive_sliding  %8.1f ns  (normalised preset: composite law, valve-lag lead and estimate)\n",
               stepNanoseconds(ada_n));
 
   CartesianAdaptiveController2 cart(estimate);

@@ -127,9 +127,13 @@ def AdaptiveSlidingController(estimate, preset: str = "normalised", theta_std=No
         The controller's model: lengths, gravity and alpha are taken as known, its masses,
         stiffness and damping are the initial estimate theta_hat(0).
     preset : {"normalised", "thesis"}
-        "normalised" (default): per-parameter adaptation gains Ld_j = gamma u_j^2 from the
-        uncertainty u_j of each estimate (30 % of it, or 3 standard errors from
-        ``theta_std``, at least 10 %), a dead zone on s and sigma-modification.
+        "normalised" (default): per-parameter gains Ld_j = gamma u_j^2 from the uncertainty
+        u_j of each estimate (30 % of it, or 3 standard errors from ``theta_std``, at least
+        10 %) as the prior of a composite law that also learns from the applied torque
+        alpha p (measured chamber pressure), a dead zone on s, and the valve lag led out of
+        the command with T_v estimated online from 50 ms (docs/control.md, "Composite
+        adaptation and the valve-lag lead"). Assumes a free tip: in contact use "thesis" or
+        ``composite_weight=0``.
         "thesis": Table 4.1 (one scalar Ld = 0.001, no robust modification), what
         chapter 5 of ``softgrip reproduce`` runs.
     theta_std : array_like (3n,), optional
@@ -143,7 +147,12 @@ def AdaptiveSlidingController(estimate, preset: str = "normalised", theta_std=No
         [Hz], p_max [bar], rate_limit [bar/s] (slope limit of the command, default none: set
         it to the rig supervisor's so that adaptation holds while it binds). Defaults:
         the preset's; ``s_dead_zone`` [rad/s] (number or (n,)) and ``leakage`` [1/s]
-        override its robust modification.
+        override its robust modification. Composite law: ``composite_weight`` R
+        [rad/(N m s)] (0: off), ``forgetting`` [1/s], ``prediction_cutoff_hz`` [Hz],
+        ``sensor_lag`` [s] (the flex chain's lag, matched on the pressure). Valve-lag lead:
+        ``valve_lag`` [s] (number or (n,); 0: off; the start value when estimated),
+        ``estimate_valve_lag`` (bool), ``pressure_loop_time`` T_d [s], ``valve_slew_limit``
+        [bar/s].
     """
     if preset not in ADAPTIVE_PRESETS:
         raise ValueError(f"preset {preset!r}: unknown; expected one of {ADAPTIVE_PRESETS}")

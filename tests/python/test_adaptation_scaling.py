@@ -1,12 +1,13 @@
-"""Issue 11, part 2: adaptation gains scaled to the finger, on fingers the controller was
-not tuned on. Random fingers (lengths 50-90 mm, masses 10-30 g, K 0.04-0.10 N m/rad,
-D 2-5 mN m s/rad, alpha 0.05-0.09 N m/bar, valve lags 20-80 ms), the controller's masses, K,
-D 30 % off (x0.7 and x1.3; lengths and alpha known), free thesis reference, 20 s on the
-virtual rig (C++ closed-loop simulator), RMSE of the true angle over t >= 10 s.
+"""Issue 11, part 2: adaptive control on fingers the controller was not tuned on. Random
+fingers (lengths 50-90 mm, masses 10-30 g, K 0.04-0.10 N m/rad, D 2-5 mN m s/rad, alpha
+0.05-0.09 N m/bar, valve lags 20-80 ms), the controller's masses, K, D and valve lags 30 % off
+(x0.7 and x1.3; lengths and alpha known), free thesis reference, 20 s on the virtual rig (C++
+closed-loop simulator), RMSE of the true angle over t >= 10 s.
 
 Compared with PID (Table 4.2) on the same finger and seed, and with the same adaptive
-controller given the exact model. The thesis preset (one scalar Ld) is the mutant that must
-fail. Numbers: docs/control.md, "Adaptation gains scaled to the finger".
+controller given the exact model (and the true valve lags). The thesis preset (one scalar Ld)
+and the gradient law without the composite term and the lead (what the normalised preset was
+before) are the mutants that must fail. Numbers: docs/control.md, "Composite adaptation".
 """
 
 import numpy as np
@@ -30,8 +31,8 @@ def scaled(f, k):
     return scaled_estimate(f, k)
 
 
-def rmse_after(finger, lag, controller, seed, saturation=None):
-    rig = _core.VirtualRig(finger, {"seed": seed, "time_constant": lag, "p_max": P_MAX})
+def rmse_after(finger, lag, controller, seed, saturation=None, rig=None):
+    rig = _core.VirtualRig(finger, dict({"seed": seed, "time_constant": lag, "p_max": P_MAX}, **(rig or {})))
     res = control.simulate_closed_loop(rig, controller, references.thesis_adaptive_free(), DURATION)
     late = res.t >= AFTER
     if saturation is not None:  # fraction of late samples with a command at p_max
@@ -40,20 +41,30 @@ def rmse_after(finger, lag, controller, seed, saturation=None):
     return float(np.sqrt(np.mean(e ** 2)))  # both segments
 
 
-def campaign(preset):
+#: what the normalised preset ran before the composite law and the lead (the mutant)
+GRADIENT_ONLY = dict(composite_weight=0.0, leakage=0.01, valve_lag=0.0, estimate_valve_lag=False)
+
+
+def campaign(preset, seed=SEED, rig=None, **gains):
     """(adaptive, pid, exact-model adaptive) RMSE per run, runs = fingers x (0.7, 1.3), and
-    the saturated fraction of every exact-model run."""
-    rng = np.random.default_rng(SEED)
+    the saturated fraction of every exact-model run. The valve lag the lead starts from is the
+    estimate's too (x0.7, x1.3; the true one for the exact model), unless the gains switch the
+    lead off."""
+    rng = np.random.default_rng(seed)
+    lead = preset == "normalised" and gains.get("valve_lag", None) != 0.0
     rows, saturation = [], []
     for i in range(N_FINGERS):
         finger, lag = draw_finger(rng)
-        seed = 100 + i
-        pid = rmse_after(finger, lag, control.PidController(finger, p_max=P_MAX), seed)
-        exact = rmse_after(finger, lag, control.AdaptiveSlidingController(finger, preset=preset, p_max=P_MAX),
-                           seed, saturation)
+        run_seed = 100 + i
+
+        def adaptive(est, k):
+            kw = dict(gains, valve_lag=[k * v for v in lag]) if lead else gains
+            return control.AdaptiveSlidingController(est, preset=preset, p_max=P_MAX, **kw)
+
+        pid = rmse_after(finger, lag, control.PidController(finger, p_max=P_MAX), run_seed, rig=rig)
+        exact = rmse_after(finger, lag, adaptive(finger, 1.0), run_seed, saturation, rig=rig)
         for k in (0.7, 1.3):
-            est = scaled(finger, k)
-            ad = rmse_after(finger, lag, control.AdaptiveSlidingController(est, preset=preset, p_max=P_MAX), seed)
+            ad = rmse_after(finger, lag, adaptive(scaled(finger, k), k), run_seed, rig=rig)
             rows.append((ad, pid, exact))
     return np.array(rows), np.array(saturation)
 
@@ -73,6 +84,11 @@ def thesis():
     return campaign("thesis")[0]
 
 
+@pytest.fixture(scope="module")
+def gradient_only():
+    return campaign("normalised", **GRADIENT_ONLY)[0]
+
+
 def test_reference_is_reachable_on_every_drawn_finger(normalised_campaign):
     # P_MAX = 3 bar must not saturate the steady motion, or the campaign would measure the
     # anti-windup instead of the adaptation: after 10 s the exact-model controller commands
@@ -83,37 +99,52 @@ def test_reference_is_reachable_on_every_drawn_finger(normalised_campaign):
 def summary(rows):
     ad, pid, exact = rows.T
     ratio = ad / exact
-    return {"wins": float(np.mean(ad < pid)), "median_ratio": float(np.median(ratio)),
-            "worst_ratio": float(ratio.max()), "median_rmse": float(np.median(ad)),
-            "worst_rmse": float(ad.max())}
+    return {"wins": float(np.mean(ad < pid)), "within_1_5": float(np.mean(ratio <= 1.5)),
+            "median_ratio": float(np.median(ratio)), "worst_ratio": float(ratio.max()),
+            "median_rmse": float(np.median(ad)), "worst_rmse": float(ad.max()),
+            "median_pid": float(np.median(pid))}
 
 
-def test_normalised_gains_beat_pid_on_random_fingers(normalised, thesis):
-    s, t = summary(normalised), summary(thesis)
-    print("normalised", s, "\nthesis", t)
+def test_adaptive_beats_pid_and_comes_within_1_5x_of_the_exact_model(normalised):
+    # Issue 11's bar, in at least 95 % of the 40 runs each. Measured (seed 11): wins 40/40,
+    # ratio <= 1.5 in 40/40, median 1.03, worst 1.29; RMSE median 3.2 mrad against PID's 33.
+    s = summary(normalised)
+    print("normalised", s)
     assert s["wins"] >= 0.95
-    # the mutant: the thesis's one scalar Ld (what softgrip ran before) fails the same bar
-    assert t["wins"] < 0.95
-    # and the normalised law tracks better in absolute terms, run by run at the median and
-    # in the worst case (measured: 0.014 vs 0.027 rad median, 0.024 vs 0.049 worst)
-    assert s["median_rmse"] < 0.7 * t["median_rmse"]
-    assert s["worst_rmse"] < 0.7 * t["worst_rmse"]
+    assert s["within_1_5"] >= 0.95
+    assert s["median_ratio"] < 1.15
 
 
-def test_distance_to_the_exact_model_controller_is_reported_not_met(normalised, thesis):
-    # Issue 11 asks for RMSE(t >= 10 s) within 1.5x of the same controller given the exact
-    # model. That is NOT met (docs/control.md: median 3.3x, worst 10.9x; the thesis preset
-    # 5.0x / 11.1x). What holds, and is held here so that a regression shows: the median
-    # ratio of the normalised preset is below the thesis preset's.
-    assert summary(normalised)["median_ratio"] < summary(thesis)["median_ratio"]
+def test_the_mutants_fail_the_same_bar(thesis, gradient_only):
+    # the thesis's one scalar Ld, and the per-parameter gradient law without the composite term
+    # and the lead (measured: 3.3x median, 10.9x worst, 30 % of runs within 1.5x)
+    t, g = summary(thesis), summary(gradient_only)
+    print("thesis", t, "\ngradient only", g)
+    assert t["wins"] < 0.95 and t["within_1_5"] < 0.5
+    assert g["within_1_5"] < 0.5 and g["median_ratio"] > 2.0
+
+
+@pytest.mark.parametrize("rig,seed", [
+    ({"flex_order": 2, "flex_delay": 0.003, "flex_noise": 0.01}, 11),  # not the chain it assumes
+    ({}, 12),                                                         # other fingers
+])
+def test_the_bar_holds_on_other_sensor_chains_and_fingers(rig, seed):
+    # A second-order flex chain with 3 ms of delay and 3x the noise (the controller still
+    # assumes one 30 Hz section), and a second draw of 20 fingers. Measured: within 1.5x in
+    # 40/40 and 40/40, medians 1.01 and 1.03; RMSE 5.0 and 2.8 mrad against PID's 29 and 34.
+    s = summary(campaign("normalised", seed=seed, rig=rig)[0])
+    print(rig, seed, s)
+    assert s["wins"] >= 0.95
+    assert s["within_1_5"] >= 0.95
 
 
 def test_robust_modifications_stop_the_noise_driven_drift_of_the_damping_estimate():
     # Holding still (no excitation) under 10 mrad flex noise, the gradient law's D column
     # Y_D^T s contains -Lambda^2 n^2 < 0 on average, so D_hat creeps up for ever without a
-    # robust modification (thesis preset: +44 % at 30 s, +74 % at 240 s, still rising). With
-    # the dead zone and leakage it settles and returns towards the estimate; the same
-    # normalised gains without them keep drifting (the mutant).
+    # robust modification (thesis preset: +48 % at 60 s, +74 % at 240 s, still rising). The
+    # composite law's prior pull (through P, at the forgetting rate, along the unexcited
+    # damping direction) holds it: measured 1.02 at 60 and 240 s. Its mutant, the per-parameter
+    # gradient law without dead zone and leakage, keeps drifting (1.21 -> 1.36).
     f = softgrip.Finger.thesis()
     ref = references.sinusoid(0.8, 0.0, 0.0)
 
@@ -125,9 +156,9 @@ def test_robust_modifications_stop_the_noise_driven_drift_of_the_damping_estimat
         return d[np.searchsorted(res.t, 60.0)], d[-1]
 
     d60, d240 = damping_ratio(preset="normalised")
-    assert d240 < d60 and d240 < 1.15
-    m60, m240 = damping_ratio(preset="normalised", s_dead_zone=0.0, leakage=0.0, force_leakage=0.0)
-    assert m240 > 1.05 * m60
+    assert abs(d60 - 1.0) < 0.05 and abs(d240 - 1.0) < 0.05
+    m60, m240 = damping_ratio(preset="normalised", s_dead_zone=0.0, **GRADIENT_ONLY | {"leakage": 0.0})
+    assert m240 > 1.05 * m60 and m240 > 1.2
     t60, t240 = damping_ratio(preset="thesis")
     assert t240 > 1.05 * t60
 

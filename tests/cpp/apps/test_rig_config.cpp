@@ -9,6 +9,7 @@
 
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
+#include "softgrip/control/adaptive_sliding_controller.hpp"
 
 using namespace softgrip::apps;
 
@@ -225,4 +226,26 @@ TEST(RigConfig, TipPathFromCsvPassesThroughItsSamples) {
   EXPECT_NE(tipPathError("t,x,y\n0,1,2\n1,2\n").find("bad_tip_path.csv:3: 2 fields, expected 3"), std::string::npos);
   EXPECT_NE(tipPathError("t,x,y\n0,1,2\n").find("at least 2 samples"), std::string::npos);
   EXPECT_NE(tipPathError("t,x,y\n0,1,nan\n1,2,3\n").find("'nan' is not a finite number (column 'y')"), std::string::npos);
+}
+
+// The adaptive controller's composite-law and valve-lag keys reach the controller; a lag out of
+// range is refused by key.
+TEST(RigConfig, AdaptiveValveLagAndCompositeKeysReachTheController) {
+  std::string text = readFile(kExample);
+  text = std::regex_replace(text, std::regex("Kv = 0.002"),
+                            "Kv = 0.002\nvalve_lag_ms = [30, 60]\nestimate_valve_lag = false\ncomposite_weight = 0",
+                            std::regex_constants::format_first_only);
+  const std::string path = ::testing::TempDir() + "adaptive_lag_rig.toml";
+  std::ofstream(path) << text;
+  const RigConfig c = loadRigConfig(path);
+  auto ctrl = makeController(c, "adaptive");
+  const auto* a = dynamic_cast<const softgrip::AdaptiveSlidingControllerT<2>*>(ctrl.get());
+  ASSERT_NE(a, nullptr);
+  EXPECT_DOUBLE_EQ(a->valveLag()[0], 0.030);
+  EXPECT_DOUBLE_EQ(a->valveLag()[1], 0.060);
+  // the example's defaults: the normalised preset's 50 ms start
+  auto plain = makeController(loadRigConfig(kExample), "adaptive");
+  EXPECT_DOUBLE_EQ(dynamic_cast<const softgrip::AdaptiveSlidingControllerT<2>&>(*plain).valveLag()[0], 0.05);
+  const std::string e = errorWith("Kv = 0.002", "Kv = 0.002\nvalve_lag_ms = -5");
+  EXPECT_NE(e.find("controller.adaptive.valve_lag_ms"), std::string::npos) << e;
 }
