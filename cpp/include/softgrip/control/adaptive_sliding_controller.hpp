@@ -30,7 +30,15 @@
 //   so the estimates stay bounded without relying on the projection box alone), and the
 //   same for F_hat towards 0 at `force_leakage` 1/s;
 // - velocity: dq is the filtered derivative of the measured angle (the rig has none), or the
-//   measurement's dq when it has one.
+//   measurement's dq when it has one;
+// - the composite law (off in the thesis preset): theta_hat also learns from the prediction
+//   error of the filtered model against the applied torque alpha p_meas, with a least-squares
+//   gain P whose start is diag(Ld), the reference's regressor as instrument and the start
+//   estimate as a persistent prior (adaptParameters() below; docs/control.md, "Composite
+//   adaptation and the valve-lag lead"). It assumes a free tip;
+// - the valve-lag lead (off in the thesis preset): the pressure command goes through
+//   (1 + T_v s)/(1 + T_d s)^2 (pressure_loop.hpp), with T_v per chamber estimated online
+//   (valve_lag_estimator.hpp), so the chamber follows the wanted pressure within 2 T_d.
 #pragma once
 
 #include <limits>
