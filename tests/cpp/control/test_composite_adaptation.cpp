@@ -48,8 +48,8 @@ Outcome run(double scale, const std::function<void(AdaptiveSlidingGains&)>& chan
 }  // namespace
 
 // Started 30 % low or high, the stiffness and damping are learnt to 3 % within 15 s and the
-// valve lags (50 ms start for both chambers) to 3 %. Measured: K, D within 1.7 %, T_v 29.7-30.4
-// and 48.7-49.8 ms, RMSE 2.8-3.1 mrad. The masses are not identifiable from this motion (their torque is a few percent of
+// valve lags (50 ms start for both chambers) to 3 %. Measured: K within 2.1 %, D within 2.7 %,
+// T_v 29.7-30.5 and 48.6-49.9 ms, RMSE 2.9-3.1 mrad. The masses are not identifiable from this motion (their torque is a few percent of
 // K q) and are not asserted.
 TEST(CompositeAdaptation, LearnsStiffnessDampingAndValveLagsFromTheAppliedTorque) {
   for (double scale : {0.7, 1.3}) {
