@@ -7,35 +7,19 @@
 #include <regex>
 #include <sstream>
 
+#include "config_edit.hpp"
 #include "rig_config.hpp"
 
 using namespace softgrip::apps;
 
 namespace {
-std::string readFile(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using softgrip::apps::test::readFile;
 const std::string kGripper = std::string(SOFTGRIP_EXAMPLES_DIR) + "/gripper.toml";
 const std::string kFinger = std::string(SOFTGRIP_EXAMPLES_DIR) + "/rig.toml";
 
 // Loads the gripper example with one regex replacement; the error message ("" if none).
 std::string errorWith(const std::string& pattern, const std::string& replacement) {
-  const std::string text = readFile(kGripper);
-  const std::string changed =
-      std::regex_replace(text, std::regex(pattern), replacement, std::regex_constants::format_first_only);
-  EXPECT_NE(changed, text) << pattern;
-  const std::string path =
-      ::testing::TempDir() + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_gripper.toml";
-  std::ofstream(path) << changed;
-  try {
-    loadRigConfig(path);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return softgrip::apps::test::configErrorWith(kGripper, pattern, replacement, "_gripper.toml");
 }
 }  // namespace
 

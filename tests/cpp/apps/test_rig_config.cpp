@@ -7,6 +7,7 @@
 #include <regex>
 #include <sstream>
 
+#include "config_edit.hpp"
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
@@ -14,30 +15,12 @@
 using namespace softgrip::apps;
 
 namespace {
-std::string readFile(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using softgrip::apps::test::readFile;
 const std::string kExample = std::string(SOFTGRIP_EXAMPLES_DIR) + "/rig.toml";
 
 // Loads the example with one regex replacement; returns the error message ("" if none).
 std::string errorWith(const std::string& pattern, const std::string& replacement) {
-  std::string text = readFile(kExample);
-  const std::string changed = std::regex_replace(text, std::regex(pattern), replacement,
-                                                 std::regex_constants::format_first_only);
-  EXPECT_NE(changed, text) << pattern;
-  // one file per test: ctest -j runs the tests of this executable as parallel processes
-  const std::string path =
-      ::testing::TempDir() + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_bad_rig.toml";
-  std::ofstream(path) << changed;
-  try {
-    loadRigConfig(path);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return softgrip::apps::test::configErrorWith(kExample, pattern, replacement, "_bad_rig.toml");
 }
 }  // namespace
 

@@ -48,7 +48,7 @@ class ValveLagEstimatorT {
       throw std::invalid_argument("valve lag estimator: slew_limit = " + std::to_string(slew_limit) +
                                   " bar/s, expected > 0");
     lag_ = lag0_;
-    szx_ = szy_ = p_model_ = a0_ = Vec<N>::Zero(lag0.size());  // sized here: update() must not allocate
+    szx_ = szy_ = p_model_ = a0_ = a_ = a_lo_ = a_hi_ = Vec<N>::Zero(lag0.size());  // sized here: update() must not allocate
     dt0_ = 0.0;
   }
 
@@ -66,7 +66,7 @@ class ValveLagEstimatorT {
       const double leak = forgetting_ * dt;
       szx_[i] -= leak * (szx_[i] - prior_weight_);
       szy_[i] -= leak * (szy_[i] - prior_weight_ * a0_[i]);
-      const double a_now = -std::expm1(-dt / lag_[i]), max_step = slew_limit_ * dt;
+      const double a_now = a_[i], max_step = slew_limit_ * dt;
       p_model_[i] += std::clamp(a_now * z, -max_step, max_step);
       // At the slew limit by the model's step on the instrument or on the measured gap, with
       // the faster of the current and the start lag (an estimate that has run slow must not
@@ -77,8 +77,9 @@ class ValveLagEstimatorT {
         continue;
       szx_[i] += z * x;
       szy_[i] += z * y;
-      const double a = std::clamp(szy_[i] / szx_[i], 1e-6, 1.0 - 1e-9);
-      if (szx_[i] > 0.0) lag_[i] = std::clamp(-dt / std::log1p(-a), lag0_[i] / kBox, lag0_[i] * kBox);
+      if (!(szx_[i] > 0.0)) continue;
+      a_[i] = std::clamp(szy_[i] / szx_[i], a_lo_[i], a_hi_[i]);
+      lag_[i] = -dt / std::log1p(-a_[i]);
     }
     return lag_;
   }
@@ -88,14 +89,19 @@ class ValveLagEstimatorT {
  private:
   void restart(double dt) {
     dt0_ = dt;
-    for (Eigen::Index i = 0; i < lag0_.size(); ++i) a0_[i] = -std::expm1(-dt / lag0_[i]);
+    for (Eigen::Index i = 0; i < lag0_.size(); ++i) {
+      a0_[i] = -std::expm1(-dt / lag0_[i]);
+      a_lo_[i] = -std::expm1(-dt / (kBox * lag0_[i]));  // the slowest lag allowed
+      a_hi_[i] = -std::expm1(-dt * kBox / lag0_[i]);    // the fastest
+    }
+    a_ = a0_;
     szx_.setConstant(prior_weight_);
     szy_ = prior_weight_ * a0_;
     lag_ = lag0_;
   }
 
   static constexpr double kBox = 5.0;  // the estimate stays in [lag0 / 5, 5 lag0]
-  Vec<N> lag0_, lag_, a0_, szx_, szy_, p_model_;
+  Vec<N> lag0_, lag_, a0_, a_, a_lo_, a_hi_, szx_, szy_, p_model_;  // a_: the current slope
   double prior_weight_ = 1.0, forgetting_ = 0.0, slew_limit_ = 1.0, dt0_ = 0.0;
 };
 

@@ -59,8 +59,9 @@ struct MeasurementT {
   double t = 0.0;  ///< time since start [s]
   Vec<N> q;        ///< measured bending angles (flex sensors) [rad]
   Vec<N> p;        ///< measured chamber pressures [bar]
-  /// False when no pressure was measured (p is then 0, a placeholder): controllers that learn
-  /// from the applied torque alpha p (the composite adaptation law) skip that period.
+  /// False when the period has no pressure reading (p then holds zeros, not a measurement):
+  /// controllers that learn from the applied torque alpha p (the composite adaptation law)
+  /// learn nothing from that period.
   bool has_p = true;
   /// Bending rates [rad/s] when a velocity is known (an observer, or a perfect simulation);
   /// the rig has no velocity sensor, so by default (has_dq = false) controllers
