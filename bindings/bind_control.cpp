@@ -323,6 +323,37 @@ py::dict defaultGains() {
   return out;
 }
 
+double numberArg(const py::dict& kw, const char* key, double fallback) {
+  return kw.contains(key) ? kw[key].cast<double>() : fallback;
+}
+
+void refuseUnknownGains(const py::dict& kw, const std::set<std::string>& known, const char* who) {
+  for (auto item : kw) {
+    const std::string k = py::str(item.first);
+    if (known.count(k)) continue;
+    std::string list;
+    for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
+    throw py::key_error(std::string(who) + ": unknown gain '" + k + "'; expected one of: " + list);
+  }
+}
+
+// A gains struct's number fields by Python key: one table gives both the keys a controller
+// accepts and how each is read.
+template <class Gains>
+using NumberFields = std::vector<std::pair<const char*, double Gains::*>>;
+
+template <class Gains>
+std::set<std::string> keysOf(const NumberFields<Gains>& fields, std::initializer_list<const char*> more) {
+  std::set<std::string> keys(more.begin(), more.end());
+  for (const auto& f : fields) keys.insert(f.first);
+  return keys;
+}
+
+template <class Gains>
+void readNumbers(const py::dict& kw, const NumberFields<Gains>& fields, Gains& g) {
+  for (const auto& [key, field] : fields) g.*field = numberArg(kw, key, g.*field);
+}
+
 void bindControllers(py::module_& m) {
   m.def("default_gains", &defaultGains, "The C++ controllers' default gains: {'pid': Table 4.2, 'adaptive_thesis': Table 4.1 + force_gain}.");
   py::class_<ControllerHandle>(m, "Controller", R"doc(
@@ -433,42 +464,30 @@ closed-loop simulator (softgrip.control.PythonController).)doc")
                else if (a.ndim() == 1) out = vectorArg(kw[key], a.shape(0), key);
                else throw py::value_error(std::string(key) + ": expected a number or a vector");
              };
-             for (auto item : kw) {
-               const std::string k = py::str(item.first);
-               static const std::set<std::string> known = {
-                   "Kv", "Kp", "Lambda", "Ld", "force_gain", "adapt_parameters", "estimate_force",
-                   "force_limit", "theta_min", "theta_max", "theta_max_factor",
-                   "velocity_cutoff_hz", "p_max", "rate_limit", "s_dead_zone", "leakage",
-                   "force_leakage", "preset", "theta_std", "composite_weight", "forgetting", "prediction_cutoff_hz", "sensor_lag", "valve_lag",
-                   "pressure_loop_time", "estimate_valve_lag", "valve_slew_limit"};
-               if (!known.count(k)) {
-                 std::string list;
-                 for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
-                 throw py::key_error("AdaptiveSlidingController: unknown gain '" + k +
-                                     "'; expected one of: " + list);
-               }
-             }
+             using AG = AdaptiveSlidingGains;
+             static const NumberFields<AG> numbers = {
+                 {"leakage", &AG::leakage}, {"force_leakage", &AG::force_leakage},
+                 {"force_limit", &AG::force_limit}, {"theta_max_factor", &AG::theta_max_factor},
+                 {"velocity_cutoff_hz", &AG::velocity_cutoff_hz}, {"p_max", &AG::p_max},
+                 {"rate_limit", &AG::rate_limit}, {"composite_weight", &AG::composite_weight},
+                 {"forgetting", &AG::forgetting}, {"prediction_cutoff_hz", &AG::prediction_cutoff_hz},
+                 {"sensor_lag", &AG::sensor_lag}, {"pressure_loop_time", &AG::pressure_loop_time},
+                 {"valve_slew_limit", &AG::valve_slew_limit}};
+             static const std::set<std::string> known = keysOf(numbers, {
+                 "Kv", "Kp", "Lambda", "Ld", "force_gain", "theta_min", "theta_max", "s_dead_zone",
+                 "valve_lag", "adapt_parameters", "estimate_force", "estimate_valve_lag", "preset",
+                 "theta_std"});
+             refuseUnknownGains(kw, known, "AdaptiveSlidingController");
              vec("Kv", g.Kv); vec("Kp", g.Kp); vec("Lambda", g.Lambda); vec("Ld", g.Ld);
              vec("force_gain", g.force_gain); vec("theta_min", g.theta_min);
              vec("theta_max", g.theta_max);
              vec("s_dead_zone", g.s_dead_zone);
-             if (kw.contains("leakage")) g.leakage = kw["leakage"].cast<double>();
-             if (kw.contains("force_leakage")) g.force_leakage = kw["force_leakage"].cast<double>();
-             if (kw.contains("adapt_parameters")) g.adapt_parameters = kw["adapt_parameters"].cast<bool>();
-             if (kw.contains("estimate_force")) g.estimate_force = kw["estimate_force"].cast<bool>();
-             if (kw.contains("force_limit")) g.force_limit = kw["force_limit"].cast<double>();
-             if (kw.contains("theta_max_factor")) g.theta_max_factor = kw["theta_max_factor"].cast<double>();
-             if (kw.contains("velocity_cutoff_hz")) g.velocity_cutoff_hz = kw["velocity_cutoff_hz"].cast<double>();
-             if (kw.contains("p_max")) g.p_max = kw["p_max"].cast<double>();
-             if (kw.contains("rate_limit")) g.rate_limit = kw["rate_limit"].cast<double>();
-             if (kw.contains("composite_weight")) g.composite_weight = kw["composite_weight"].cast<double>();
-             if (kw.contains("forgetting")) g.forgetting = kw["forgetting"].cast<double>();
-             if (kw.contains("prediction_cutoff_hz")) g.prediction_cutoff_hz = kw["prediction_cutoff_hz"].cast<double>();
-             if (kw.contains("sensor_lag")) g.sensor_lag = kw["sensor_lag"].cast<double>();
-             if (kw.contains("pressure_loop_time")) g.pressure_loop_time = kw["pressure_loop_time"].cast<double>();
-             if (kw.contains("estimate_valve_lag")) g.estimate_valve_lag = kw["estimate_valve_lag"].cast<bool>();
-             if (kw.contains("valve_slew_limit")) g.valve_slew_limit = kw["valve_slew_limit"].cast<double>();
              vec("valve_lag", g.valve_lag);
+             readNumbers(kw, numbers, g);
+             auto flag = [&](const char* key, bool& out) { if (kw.contains(key)) out = kw[key].cast<bool>(); };
+             flag("adapt_parameters", g.adapt_parameters);
+             flag("estimate_force", g.estimate_force);
+             flag("estimate_valve_lag", g.estimate_valve_lag);
              AdaptiveHandle h;
              h.n = est.n();
              translate([&] {
@@ -560,37 +579,6 @@ struct CartesianFlHandle : TipControllerHandle {};
 
 TipReferenceHandle tipCurve(std::shared_ptr<const ReferenceGeneratorT<2>> curve) {
   return translate([&] { return TipReferenceHandle{std::make_shared<TipCurveReference>(std::move(curve))}; });
-}
-
-double numberArg(const py::dict& kw, const char* key, double fallback) {
-  return kw.contains(key) ? kw[key].cast<double>() : fallback;
-}
-
-void refuseUnknownGains(const py::dict& kw, const std::set<std::string>& known, const char* who) {
-  for (auto item : kw) {
-    const std::string k = py::str(item.first);
-    if (known.count(k)) continue;
-    std::string list;
-    for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
-    throw py::key_error(std::string(who) + ": unknown gain '" + k + "'; expected one of: " + list);
-  }
-}
-
-// A gains struct's number fields by Python key: one table gives both the keys a controller
-// accepts and how each is read.
-template <class Gains>
-using NumberFields = std::vector<std::pair<const char*, double Gains::*>>;
-
-template <class Gains>
-std::set<std::string> keysOf(const NumberFields<Gains>& fields, std::initializer_list<const char*> more) {
-  std::set<std::string> keys(more.begin(), more.end());
-  for (const auto& f : fields) keys.insert(f.first);
-  return keys;
-}
-
-template <class Gains>
-void readNumbers(const py::dict& kw, const NumberFields<Gains>& fields, Gains& g) {
-  for (const auto& [key, field] : fields) g.*field = numberArg(kw, key, g.*field);
 }
 
 // The fixed-size controller for a two-segment finger, the dynamic one otherwise.
