@@ -2,9 +2,11 @@
 number of workers, a killed worker, resume, replay, the GIL release of the closed-loop
 binding, and tuned gains the rig's config parser accepts."""
 
+import asyncio
 import itertools
 import os
 import re
+import select
 import signal
 import subprocess
 import sys
@@ -23,6 +25,7 @@ from softgrip.cli import main
 from softgrip.sweep import SpecError, controller_from_gains, load_gains, parse_spec, sweep
 from softgrip.sweep import distributions as D
 from softgrip.sweep.run import draw_inputs, run_index
+from softgrip.sweep.interrupt import deferred_interrupt
 from softgrip.sweep.runner import local_client
 from softgrip.uncertainty import scaled_estimate
 
@@ -211,6 +214,44 @@ def test_interrupt_keeps_the_results_and_resume_runs_only_the_rest(tmp_path):
         sweep(s, "unused", out=tmp_path)
 
 
+def test_ctrl_c_inside_a_blocking_dask_call_is_raised_between_batches(tmp_path):
+    # SIGINT while the main thread waits in a Dask client call: raised there, distributed's
+    # sync() clean-up can fail and print a traceback (CI, distributed 2026.11); the sweep must
+    # let the call finish and raise KeyboardInterrupt before the next batch
+    s = small(runs=12, batch=2)
+    seen, finished = [], []
+
+    def interrupt_in_a_client_call(rows):
+        seen.append(rows)
+        if len(seen) == 2:
+            threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT)).start()
+            client.sync(asyncio.sleep, 0.3)  # blocks in distributed.utils.sync when SIGINT lands
+            finished.append(True)
+    with local_client(1, threads=True) as client:
+        with pytest.raises(KeyboardInterrupt):
+            sweep(s, client, out=tmp_path, on_batch=interrupt_in_a_client_call)
+    assert finished == [True] and len(seen) == 2
+    assert pq.read_table(tmp_path / "results.parquet").num_rows == 2 * 2 * 2
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handler restored
+
+
+def test_an_ignored_sigint_stays_ignored_during_a_sweep():
+    # under nohup (SIGINT ignored) a sweep must not make itself interruptible
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        with deferred_interrupt() as outer:
+            assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+            assert not outer.requested
+    finally:
+        signal.signal(signal.SIGINT, old)
+    with deferred_interrupt() as outer, deferred_interrupt() as inner:
+        assert inner is outer  # nested blocks share one record
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.01)
+        with pytest.raises(KeyboardInterrupt):
+            inner.check()
+
+
 # ---- the GIL ----------------------------------------------------------------------------------
 
 def _long_run(out, controller=None):
@@ -303,14 +344,19 @@ def test_cli_sweep_report_and_replay(tmp_path, capsys):
     assert f"{spec}:12: finger.mass: unknown key" in capsys.readouterr().err
 
 
+def _cli_in_own_group(*argv):
+    # its own process group, as a terminal's foreground job: killpg(SIGINT) is a Ctrl-C
+    return subprocess.Popen([sys.executable, "-m", "softgrip.cli", *argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: (signal.signal(signal.SIGINT, signal.SIG_DFL), os.setpgrp()))
+
+
 def test_ctrl_c_on_the_cli_keeps_the_results_so_far_and_exits_130(tmp_path):
     # a terminal's Ctrl-C: SIGINT to the whole process group (client and worker processes)
     spec = tmp_path / "s.toml"
     spec.write_text(SMALL.format(runs=400, batch=2))
     out = tmp_path / "out"
-    p = subprocess.Popen([sys.executable, "-m", "softgrip.cli", "sweep", str(spec), "--out", str(out),
-                          "--workers", "2", "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True, preexec_fn=lambda: (signal.signal(signal.SIGINT, signal.SIG_DFL), os.setpgrp()))
+    p = _cli_in_own_group("sweep", str(spec), "--out", str(out), "--workers", "2", "--no-progress")
     deadline = time.monotonic() + 120
     while not list((out / "parts").glob("*.parquet")) and time.monotonic() < deadline:
         time.sleep(0.1)
@@ -363,6 +409,22 @@ def test_tune_writes_gains_that_python_and_the_rig_accept(tmp_path):
     # the mutant: a value the rig must refuse, in the same place, is refused by name
     bad = _rig_offline(apps, tmp_path, re.sub(r"(?m)^Kv = .*$", "Kv = -1.0", fragment))
     assert bad.returncode != 0 and "Kv" in bad.stderr
+
+
+def test_ctrl_c_during_tune_exits_130_with_one_line_and_no_traceback(tmp_path):
+    text = SMALL.format(runs=6, batch=1) + TUNE.replace("trials = 4", "trials = 500")
+    spec = tmp_path / "t.toml"
+    spec.write_text(text)
+    p = _cli_in_own_group("tune", str(spec), "--out", str(tmp_path), "--workers", "2")
+    ready, _, _ = select.select([p.stdout], [], [], 120)  # a hung child fails, not hangs, the test
+    first = p.stdout.readline() if ready else ""  # "trial   0: ...": the cluster is up and tuning
+    if not first.startswith("trial"):
+        os.killpg(p.pid, signal.SIGKILL)
+        pytest.fail(f"no first trial within 120 s: {first!r} {p.communicate()[1]}")
+    os.killpg(p.pid, signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == 130, stderr
+    assert stderr.strip().endswith("softgrip tune: interrupted") and "Traceback" not in stderr, stderr
 
 
 def _rig_offline(apps, tmp_path, fragment):

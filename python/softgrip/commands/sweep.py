@@ -50,6 +50,7 @@ def _grasp_replayed(folder, row: dict, scores: dict) -> int:
 
 def _sweep(args) -> int:
     from ..sweep import load_spec, sweep
+    from ..sweep.interrupt import deferred_interrupt
     from ..sweep.report import replay, write_report
 
     if args.replay:
@@ -68,15 +69,16 @@ def _sweep(args) -> int:
     client = _client(args)
     t0 = time.perf_counter()
     interrupted = False
-    try:
-        table = sweep(study, client, out=out, resume=args.resume, progress=not args.no_progress)
-    except KeyboardInterrupt:
-        interrupted = True
-        from ..sweep.results import ResultStore
+    with deferred_interrupt():  # the sweep raises Ctrl-C between batches; closing waits for it
+        try:
+            table = sweep(study, client, out=out, resume=args.resume, progress=not args.no_progress)
+        except KeyboardInterrupt:
+            interrupted = True
+            from ..sweep.results import ResultStore
 
-        table = ResultStore.read(out)
-    finally:
-        _close(client, args)
+            table = ResultStore.read(out)
+        finally:
+            _close(client, args)
     report = write_report(out, study, table)
     runs = len(set(table.column("run").to_pylist())) if table.num_rows else 0
     print(f"{out}: {runs} of {study.total_runs} runs ({table.num_rows} rows) in "

@@ -12,17 +12,19 @@ from __future__ import annotations
 import os
 import signal
 import threading
+import time
 import uuid
 from pathlib import Path
 from typing import Callable, Optional, Union
 
 import pyarrow as pa
 
+from .interrupt import deferred_interrupt
 from .results import ResultStore, rows_to_table
 from .run import run_index
 from .spec import Study, load_spec
 
-__all__ = ["sweep", "run_batch", "local_client", "batches"]
+__all__ = ["sweep", "run_batch", "local_client", "batches", "each_completed", "scatter_study"]
 
 
 def run_batch(study: Study, indices: list[int], override: Optional[dict] = None) -> list[dict]:
@@ -85,8 +87,8 @@ def sweep(spec: Union[Study, str, Path], client=None, *, out=None, resume: bool 
     on_batch : callable, optional
         Called with the rows of each finished batch (after they are written).
 
-    On KeyboardInterrupt the pending tasks are cancelled, the results so far are merged
-    into ``out``, and the KeyboardInterrupt propagates.
+    On Ctrl-C (SIGINT, taken between batches: see ``interrupt.py``) the pending tasks are
+    cancelled, the results so far are merged into ``out``, and KeyboardInterrupt propagates.
     """
     study = spec if isinstance(spec, Study) else load_spec(spec)
     store = ResultStore(out, study.text, resume) if out is not None else None
@@ -97,45 +99,79 @@ def sweep(spec: Union[Study, str, Path], client=None, *, out=None, resume: bool 
     if own:
         client = local_client(workers)
     bar = _progress(progress, study.total_runs, len(done))
-    try:
-        if todo:
-            _run(client, study, todo, store, memory, bar, on_batch)
-    finally:
-        if bar is not None:
-            bar.close()
-        if own:
-            client.close()
-            client.cluster.close()
-        if store is not None:
-            store.finalize(study.controllers)
+    with deferred_interrupt():  # a Ctrl-C during the clean-up waits for it, too
+        try:
+            if todo:
+                _run(client, study, todo, store, memory, bar, on_batch)
+        finally:
+            if bar is not None:
+                bar.close()
+            if own:
+                client.close()
+                client.cluster.close()
+            if store is not None:
+                store.finalize(study.controllers)
     if store is not None:
         return store.table(study.controllers)
     return _memory_table(memory, study.controllers)
 
 
 def _run(client, study, todo, store, memory, bar, on_batch) -> None:
-    from dask.distributed import as_completed
-
     token = uuid.uuid4().hex[:8]
     chunks = batches(todo, _batch_size(study, len(todo), _workers(client)))
-    [shared] = client.scatter([study], broadcast=True)
+    [shared] = scatter_study(client, study)
     futures = client.map(run_batch, [shared] * len(chunks), chunks,
                          key=[f"sweep-{token}-{c[0]}" for c in chunks])
-    try:
-        for fut in as_completed(futures):
-            rows = fut.result()
-            if store is not None:
-                store.write_part(rows, f"runs-{rows[0]['run']:09d}")
-            else:
-                memory.extend(rows)
-            if bar is not None:
-                bar.update(len({r["run"] for r in rows}))
-            if on_batch is not None:
-                on_batch(rows)
-            fut.release()
-    except BaseException:
-        client.cancel(futures)
-        raise
+    each_completed(client, futures, lambda rows: _collect(rows, store, memory, bar, on_batch))
+
+
+def scatter_study(client, study: Study):
+    """``study`` on every worker, under a key of its own.
+
+    Not the default content-hash key: the same study sent again right after its previous
+    copy was released (a resumed sweep, the next tuning trial) would share that key, and the
+    scheduler can take the late release for the new copy, cancelling every task that needs
+    it ("lost dependencies"; seen in the tuning test)."""
+    return client.scatter([study], broadcast=True, hash=False)
+
+
+def each_completed(client, futures, handle: Callable) -> None:
+    """``handle(result)`` for each of ``futures`` as it finishes (then released).
+
+    A Ctrl-C is raised here, between two results, never inside a Dask call (see
+    ``interrupt.py``); on it, or on any error (``handle``'s too), the futures not yet read
+    are cancelled."""
+    from dask.distributed import as_completed
+
+    with deferred_interrupt() as interrupt:
+        pending = as_completed(futures)
+        try:
+            while not pending.is_empty():
+                ready = pending.next_batch(block=False)
+                if not ready:
+                    interrupt.check()
+                    time.sleep(_POLL_S)  # as_completed's own wait would not wake on a signal
+                for fut in ready:
+                    interrupt.check()
+                    handle(fut.result())
+                    fut.release()
+        except BaseException:
+            client.cancel(futures)
+            raise
+
+
+_POLL_S = 0.02  # a Ctrl-C is honoured within this; a batch takes ~0.5 s
+
+
+def _collect(rows, store, memory, bar, on_batch) -> None:
+    if store is not None:
+        store.write_part(rows, f"runs-{rows[0]['run']:09d}")
+    else:
+        memory.extend(rows)
+    if bar is not None:
+        bar.update(len({r["run"] for r in rows}))
+    if on_batch is not None:
+        on_batch(rows)
 
 
 def _memory_table(rows: list[dict], controllers: list[str]) -> pa.Table:

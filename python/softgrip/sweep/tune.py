@@ -18,7 +18,7 @@ import numpy as np
 
 from . import distributions as D
 from .gains import RIG_GAIN_KEYS, write_gains
-from .runner import _workers, batches, local_client, run_batch
+from .runner import _workers, batches, each_completed, local_client, run_batch, scatter_study
 from .spec import Study, load_spec
 
 __all__ = ["TuneResult", "tune"]
@@ -46,9 +46,11 @@ def _suggest(trial, name: str, d: D.Distribution):
 
 def _rmse(client, study: Study, indices: list[int], override: dict) -> np.ndarray:
     chunks = batches(indices, max(1, len(indices) // (2 * _workers(client))))
-    [shared] = client.scatter([study], broadcast=True)
+    [shared] = scatter_study(client, study)
     futures = client.map(run_batch, [shared] * len(chunks), chunks, override=override, pure=False)
-    rmse = np.array([r["rmse"] for rows in client.gather(futures) for r in rows], dtype=float)
+    rows: list[dict] = []
+    each_completed(client, futures, rows.extend)  # Ctrl-C between batches, not inside Dask
+    rmse = np.array([r["rmse"] for r in rows], dtype=float)
     rmse[~np.isfinite(rmse)] = np.inf  # a diverged run is the worst possible, not missing
     return rmse
 
