@@ -9,8 +9,8 @@ Tables: ``[finger]`` (both fingers) and ``[finger1]``/``[finger2]`` (one each, o
 
 from __future__ import annotations
 
-from .spec import (ESTIMATE_KEYS, FINGER_KEYS, PER_SEGMENT_RIG, Parameter, Study, _check_types, _Checker,
-                   _flatten, _param, _rig_keys)
+from .spec import (ESTIMATE_KEYS, FINGER_KEYS, Parameter, Study, _check_types, _Checker, _param,
+                   controller_parameters, rig_parameters)
 
 __all__ = ["parse_grasp", "GRASP_CONTROLLERS", "GRASP_REFERENCES", "OBJECT_KEYS", "CONTACT_KEYS"]
 
@@ -84,26 +84,13 @@ def _grasp_parameters(c: _Checker, doc: dict, controllers: list[str]) -> list[Pa
         t = _table(c, doc, group)
         c.unknown(t, group, FINGER_KEYS)
         params += [_param(c, group, k, v, True) for k, v in t.items()]
-    rig_keys = _rig_keys()
-    nested = {k.split(".")[0] for k in rig_keys if "." in k}
     for group in ("rig", "rig1", "rig2"):
-        for k, v in _flatten(_table(c, doc, group), nested).items():
-            if k not in rig_keys:
-                c.fail(f"{group}.{k}", f"unknown key; expected one of {sorted(rig_keys)}")
-            params.append(_param(c, group, k, v, k in PER_SEGMENT_RIG))
+        params += rig_parameters(c, group, _table(c, doc, group))
     for group, keys in (("object", OBJECT_KEYS), ("contact", CONTACT_KEYS), ("estimate", ESTIMATE_KEYS)):
         t = _table(c, doc, group)
         c.unknown(t, group, keys)
         params += [_param(c, group, k, v, False) for k, v in t.items()]
-    ctl = _table(c, doc, "controller")
-    c.unknown(ctl, "controller", GRASP_CONTROLLERS)
-    for name, table in ctl.items():
-        if not isinstance(table, dict):
-            c.fail(f"controller.{name}", "expected a table")
-        if name not in controllers:
-            c.fail(f"controller.{name}", f"not in study.controllers {controllers}")
-        c.unknown(table, f"controller.{name}", GRASP_CONTROLLERS[name])
-        params += [_param(c, name, k, v, False) for k, v in table.items()]
+    params += controller_parameters(c, _table(c, doc, "controller"), controllers, GRASP_CONTROLLERS)
     return params
 
 

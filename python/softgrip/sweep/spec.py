@@ -227,26 +227,40 @@ def _parameters(c: _Checker, doc: dict, controllers: list[str]) -> list[Paramete
     c.unknown(finger, "finger", FINGER_KEYS)
     for k, v in finger.items():
         params.append(_param(c, "finger", k, v, True))
-    rig_keys = _rig_keys()
-    nested = {k.split(".")[0] for k in rig_keys if "." in k}
-    for k, v in _flatten(doc.get("rig", {}), nested).items():
-        if k not in rig_keys:
-            c.fail(f"rig.{k}", f"unknown key; expected one of {sorted(rig_keys)}")
-        params.append(_param(c, "rig", k, v, k in PER_SEGMENT_RIG))
+    params += rig_parameters(c, "rig", doc.get("rig", {}))
     est = doc.get("estimate", {})
     c.unknown(est, "estimate", ESTIMATE_KEYS)
     for k, v in est.items():
         params.append(_param(c, "estimate", k, v, False))
-    ctl = doc.get("controller", {})
-    c.unknown(ctl, "controller", CONTROLLER_KEYS)
+    params += controller_parameters(c, doc.get("controller", {}), controllers, CONTROLLER_KEYS)
+    return params
+
+
+def rig_parameters(c: _Checker, group: str, table: dict) -> list[Parameter]:
+    """The parameters of a rig table (``group``: rig, or rig1/rig2 of a grasp study), its
+    nested tables flattened to dotted keys, each key checked against the rig's."""
+    rig_keys = _rig_keys()
+    nested = {k.split(".")[0] for k in rig_keys if "." in k}
+    params = []
+    for k, v in _flatten(table, nested).items():
+        if k not in rig_keys:
+            c.fail(f"{group}.{k}", f"unknown key; expected one of {sorted(rig_keys)}")
+        params.append(_param(c, group, k, v, k in PER_SEGMENT_RIG))
+    return params
+
+
+def controller_parameters(c: _Checker, ctl: dict, controllers: list, known: dict) -> list[Parameter]:
+    """The parameters of the [controller.NAME] tables: NAME one of ``known`` and of the study's
+    controllers, each key one of ``known[NAME]``."""
+    c.unknown(ctl, "controller", known)
+    params = []
     for name, table in ctl.items():
         if not isinstance(table, dict):
             c.fail(f"controller.{name}", "expected a table")
         if name not in controllers:
             c.fail(f"controller.{name}", f"not in study.controllers {controllers}")
-        c.unknown(table, f"controller.{name}", CONTROLLER_KEYS[name])
-        for k, v in table.items():
-            params.append(_param(c, name, k, v, False))
+        c.unknown(table, f"controller.{name}", known[name])
+        params += [_param(c, name, k, v, False) for k, v in table.items()]
     return params
 
 
