@@ -4,8 +4,10 @@ Python raises KeyboardInterrupt wherever the main thread happens to be. Inside o
 blocking client calls (``Future.result``, ``Client.cancel``, ...) that point is
 ``distributed.utils.sync``, whose clean-up can then fail on the event loop and print a
 traceback (distributed 2026.11: its ``cancel`` callback reads a ``future`` not yet assigned,
-NameError; the results were kept, but the user is shown a crash). So while a study runs, SIGINT only records the request, and the loop that collects
-results raises KeyboardInterrupt between two batches, where nothing of Dask is mid-call.
+NameError; the results were kept, but the user is shown a crash). So while a study runs,
+SIGINT only records the request, and the loop that collects results raises KeyboardInterrupt
+between two batches, where nothing of Dask is mid-call. A Ctrl-C during the clean-up after
+the last batch is recorded and dropped: the results are complete by then.
 """
 
 from __future__ import annotations
