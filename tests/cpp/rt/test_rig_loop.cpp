@@ -43,51 +43,6 @@ static long runAndCountAllocations(double seconds, rt::RunSummary* out = nullptr
   return n;
 }
 
-TEST(RigLoop, RunsAtRateTracksTheBoardAndVentsAtTheEnd) {
-  // A host stall of this VM (10-100 ms, see docs/rig.md) makes the loop skip periods; such an
-  // attempt is repeated, at most 3x, saying so, so that the rate checks below stay strict.
-  for (int attempt = 1; attempt <= 3; ++attempt) {
-    PtyPair pty;
-    BoardThread board(pty.master);
-    auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-    const std::string path = ::testing::TempDir() + "rig_loop_log.csv";
-    rt::LogWriter log(path);
-    rt::RigLoop loop(link, testLoopConfig(), log);
-    ConstantController ctrl(1.0);
-    std::atomic<bool> stop{false};
-    loop.run(ctrl, zeroReference, 0.4, stop);
-    const rt::RunSummary& s = loop.summary();
-    if (s.periods_skipped > 50 && attempt < 3) {
-      std::printf("attempt %d: a host stall skipped %llu periods; repeating\n", attempt,
-                  static_cast<unsigned long long>(s.periods_skipped));
-      continue;
-    }
-    EXPECT_EQ(s.fault, rt::Fault::None);
-    // 0.4 s of wall time: periods run + periods a stall made it skip (the last skip may jump
-    // past the end)
-    EXPECT_GE(s.periods + s.periods_skipped, 400);
-    EXPECT_LE(s.periods, 400);
-    EXPECT_GT(s.periods, 300);
-    EXPECT_EQ(ctrl.resets, 1);
-    EXPECT_TRUE(s.vent_sent);
-    EXPECT_TRUE(s.vent_confirmed);
-    EXPECT_EQ(s.frames_rejected, 0u);
-    // the plant reached ~1 bar through its 20 ms lag (rate limit 20 bar/s: 50 ms ramp), and
-    // the loop saw it: q = 0.5 rad/bar * p within calibration resolution
-    EXPECT_NEAR(ctrl.last_q[0], 0.5, 0.01);
-    EXPECT_EQ(board.plant().pressure(0), 0.0);  // vented
-    std::ifstream f(path);
-    std::string line;
-    std::getline(f, line);
-    EXPECT_EQ(line + "\n", log.header());
-    long rows = 0;
-    while (std::getline(f, line)) ++rows;
-    EXPECT_EQ(rows, static_cast<long>(s.log_rows));
-    EXPECT_GT(rows, 300);
-    break;
-  }
-}
-
 // Splits one CSV line (the log has no quoting).
 static std::vector<std::string> csvFields(const std::string& line) {
   std::vector<std::string> out;
@@ -95,6 +50,76 @@ static std::vector<std::string> csvFields(const std::string& line) {
   std::string f;
   while (std::getline(ss, f, ',')) out.push_back(f);
   return out;
+}
+
+// The rate, read from the log's host times (not from the loop's counters). The host of this
+// VM stalls its vCPUs now and then for 10-100 ms (docs/rig.md); a stall makes any loop skip
+// deadlines, so the test counts skips rather than forbidding them, and it checks the loop
+// itself. Four checks:
+// - each row's deadline (t - latency) falls on the 1 ms grid from the start;
+// - the grid points missing between rows are exactly the periods skipped;
+// - a skip comes only after a row the loop flagged as an overrun, which ran past its period;
+// - almost every row woke and finished within half a period. A stall spoils one row; a loop
+//   that is itself slow, or stalls itself now and then, spoils many.
+TEST(RigLoop, RunsAtRateTracksTheBoardAndVentsAtTheEnd) {
+  PtyPair pty;
+  BoardThread board(pty.master);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  const std::string path = ::testing::TempDir() + "rig_loop_log.csv";
+  rt::LogWriter log(path);
+  rt::RigLoop loop(link, testLoopConfig(), log);
+  ConstantController ctrl(1.0);
+  std::atomic<bool> stop{false};
+  loop.run(ctrl, zeroReference, 0.4, stop);
+  const rt::RunSummary& s = loop.summary();
+  std::printf("periods %lld, skipped %lld, blocked %llu, jitter p99 %.0f us\n",
+              static_cast<long long>(s.periods), static_cast<long long>(s.periods_skipped),
+              static_cast<unsigned long long>(s.blocked_periods), s.jitter_p99_ns / 1e3);
+  EXPECT_EQ(s.fault, rt::Fault::None);
+  // 0.4 s of wall time: periods run + periods skipped (the last skip may jump past the end)
+  EXPECT_GE(s.periods + s.periods_skipped, 400);
+  EXPECT_LE(s.periods, 400);
+  EXPECT_EQ(ctrl.resets, 1);
+  EXPECT_TRUE(s.vent_sent);
+  EXPECT_TRUE(s.vent_confirmed);
+  EXPECT_EQ(s.frames_rejected, 0u);
+  // the plant reached ~1 bar through its 20 ms lag (rate limit 20 bar/s: 50 ms ramp), and
+  // the loop saw it: q = 0.5 rad/bar * p within calibration resolution
+  EXPECT_NEAR(ctrl.last_q[0], 0.5, 0.01);
+  EXPECT_EQ(board.plant().pressure(0), 0.0);  // vented
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  EXPECT_EQ(line + "\n", log.header());
+  long rows = 0, slow_rows = 0, gaps = 0, prev_k = -1;
+  bool prev_overrun = false;
+  while (std::getline(f, line)) {
+    const std::vector<std::string> v = csvFields(line);
+    ASSERT_EQ(v.size(), 15u) << line;
+    const double t_us = std::stod(v[0]) * 1e6, latency = std::stod(v[9]), exec = std::stod(v[10]);
+    const bool overrun = v[12] == "1";
+    const double deadline = t_us - latency;  // [us] from the start
+    const long k = std::lround(deadline / 1000.0);
+    EXPECT_NEAR(deadline, 1000.0 * k, 2.0) << "row " << rows << " off the 1 ms grid: " << line;
+    if (prev_k >= 0) {
+      EXPECT_GT(k, prev_k) << line;
+      if (k - prev_k > 1) EXPECT_TRUE(prev_overrun) << "deadlines skipped after a period on time, row " << rows;
+      gaps += k - prev_k - 1;
+    }
+    if (std::abs(latency + exec - 1000.0) > 1.0)  // (the log rounds both to 0.1 us)
+      EXPECT_EQ(overrun, latency + exec > 1000.0) << "overrun flag, row " << rows << ": " << line;
+    if (latency > 500.0 || exec > 500.0) ++slow_rows;
+    prev_k = k, prev_overrun = overrun;
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<long>(s.log_rows));
+  EXPECT_GT(rows, 100);  // even a 200 ms stall (the watchdog) leaves as many
+  // skipped = the grid points missing between rows, plus those an overrun in the last row
+  // jumped past the end
+  EXPECT_LE(gaps, s.periods_skipped);
+  if (!prev_overrun) EXPECT_EQ(gaps, s.periods_skipped);
+  std::printf("rows %ld, late %ld\n", rows, slow_rows);
+  EXPECT_LE(slow_rows, rows / 20) << slow_rows << " of " << rows << " rows woke or ran late";
 }
 
 TEST(LogWriter, HeaderHasOneSanitisedColumnPerControllerSignal) {
@@ -169,7 +194,9 @@ TEST(RigLoop, LogRowsCarryTheControllerSignalsOfTheirPeriod) {
     prev_steps = steps, prev_seq = seq, last_steps = steps;
     ++rows;
   }
-  EXPECT_GT(rows, 200);
+  // enough rows for the checks above (the rate is RunsAtRate's: a host stall may take some)
+  EXPECT_EQ(rows, static_cast<long>(loop.summary().log_rows));
+  EXPECT_GT(rows, 50);
   EXPECT_EQ(last_steps, double(ctrl.steps));
 }
 
