@@ -6,7 +6,8 @@ So the watchdog is generous (200 ms) wherever it is not what is tested; the watc
 uses 50 ms (the 20 ms default is timed exactly on a stepped clock,
 tests/cpp/rt/test_rig_loop_scripted.cpp). A test that times a reaction against the
 documented bound runs three attempts, prints each, and needs two to pass: a bug that spoils
-half the runs fails it. The bound itself is never widened for the noise; the tracking test
+half the runs fails it. An attempt during which the host stole more than 2 % of the CPU
+(/proc/stat's steal) is not judged and is repeated (rig_harness.majority). The bound itself is never widened for the noise; the tracking test
 measures the noise instead (a calibration run with a trivial controller in the same test).
 """
 from __future__ import annotations
@@ -22,7 +23,8 @@ import pytest
 import softgrip
 from softgrip.riglog import RigLog
 
-from rig_harness import EXIT, VirtualRig, find_apps, read_log, run_rig, summary_value, tracking_rmse, write_config
+from rig_harness import (EXIT, VirtualRig, assert_majority, find_apps, majority, read_log, run_rig, summary_value,
+                         tracking_rmse, write_config)
 
 APPS = find_apps()
 pytestmark = pytest.mark.skipif(
@@ -42,24 +44,6 @@ def link(tmp_path):
 def long_periods(log, us: float = 2000.0) -> int:
     """Periods whose wake-up or work took longer than `us` (a period is 1000 us)."""
     return int(((log["latency_us"] > us) | (log["exec_us"] > us)).sum())
-
-
-def majority(attempts: int, trial) -> list:
-    """Runs trial() until a majority of `attempts` passed (or can no longer pass); prints and
-    returns every outcome. A trial returns None if it passed, else why not."""
-    outcomes = []
-    for k in range(attempts):
-        why = trial(k)
-        outcomes.append(why)
-        print(f"attempt {k}: {'ok' if why is None else why}")
-        passed = sum(o is None for o in outcomes)
-        if passed > attempts // 2 or (k + 1 - passed) > attempts // 2:
-            break
-    return outcomes
-
-
-def assert_majority(outcomes):
-    assert sum(o is None for o in outcomes) >= 2, outcomes  # 2 of (at most) 3
 
 
 def test_five_second_adaptive_run_tracks_like_the_offline_simulation(tmp_path, link):

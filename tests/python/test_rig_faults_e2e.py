@@ -30,7 +30,8 @@ import pytest
 
 from softgrip import protocol
 
-from rig_harness import EXIT, REPO, VirtualRig, find_apps, read_log, run_rig, summary_value, write_config
+from rig_harness import (EXIT, REPO, VirtualRig, assert_majority, find_apps, majority, read_log, run_rig,
+                         summary_value, write_config)
 
 APPS = find_apps()
 pytestmark = pytest.mark.skipif(APPS is None, reason="softgrip-rig/softgrip-virtual-rig not built (need toml++)")
@@ -291,6 +292,7 @@ def test_sigint_during_the_handshake_vents_within_2_ms(tmp_path):
     # Documented bound (docs/rig.md): 2 ms (1 ms receive slices; a signal ends a wait at
     # once). It was ~10 ms: the serial poll restarted its full timeout after EINTR. Three
     # attempts, each reported; a majority must meet the bound (a host stall spoils one).
-    delays = [_sigint_during_handshake_delay_ms(tmp_path) for _ in range(3)]
-    print("SIGINT -> Vent during the handshake [ms]:", [f"{d:.2f}" for d in delays])
-    assert sum(d <= 2.0 for d in delays) >= 2, delays
+    def trial(k):
+        d = _sigint_during_handshake_delay_ms(tmp_path)
+        return None if d <= 2.0 else f"SIGINT -> Vent {d:.2f} ms"
+    assert_majority(majority(3, trial))

@@ -16,7 +16,7 @@ import time
 import numpy as np
 import pytest
 
-from rig_harness import EXIT, REPO, VirtualRig, find_apps, read_log, run_rig, summary_value
+from rig_harness import EXIT, REPO, VirtualRig, assert_majority, find_apps, majority, read_log, run_rig, summary_value
 
 APPS = find_apps()
 pytestmark = pytest.mark.skipif(
@@ -70,18 +70,6 @@ def controller_time(log) -> np.ndarray:
     """The controller's time of each row: board time since the first frame (the loop's m.t)."""
     b = log["board_time_us"].astype(np.int64)
     return ((b - b[0]) % (1 << 32)) * 1e-6
-
-
-def majority(attempts: int, trial) -> list:
-    outcomes = []
-    for k in range(attempts):
-        why = trial(k)
-        outcomes.append(why)
-        print(f"attempt {k}: {'ok' if why is None else why}")
-        passed = sum(o is None for o in outcomes)
-        if passed > attempts // 2 or (k + 1 - passed) > attempts // 2:
-            break
-    return outcomes
 
 
 @pytest.fixture(scope="module")
@@ -200,7 +188,7 @@ def test_nan_on_finger2_flex_vents_both_fingers(tmp_path, link):
     final = gripper_final(vr)
     chambers = [float(x) for x in final["p_chamber_bar"].split(",")]
     assert len(chambers) == 4 and max(chambers) < 0.05, final
-    assert sum(o is None for o in outcomes) >= 2, outcomes
+    assert_majority(outcomes)
 
 
 def test_gripper_config_errors_are_refused_with_file_line_and_key(tmp_path, link):
