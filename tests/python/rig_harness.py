@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE_CONFIG = REPO / "examples" / "rig.toml"
@@ -155,17 +156,17 @@ def stolen_ms() -> float:
         return 0.0
 
 
-def majority(attempts: int, trial, needed: int | None = None) -> list:
-    """Runs ``trial(k)`` (None if it passed, else why not) until ``needed`` (default: a
-    majority of ``attempts``) judged attempts passed, or can no longer pass; prints every
-    attempt and returns the judged outcomes.
+def majority(attempts: int, trial) -> list:
+    """Runs ``trial(k)`` (None if it passed, else why not) until a majority of ``attempts``
+    judged attempts passed, or can no longer pass; prints every attempt and returns the
+    judged outcomes.
 
     An attempt during which the host stole more than STEAL_LIMIT of the CPU time (measured
     by the kernel: this VM's host runs other machines on its vCPUs, at times most of the
     time) is printed and not judged, and another is run, up to 2 x ``attempts`` in all. If
     too few could be judged the test is skipped, saying how much the host stole: a timing
     bound cannot be checked on CPU time the machine did not have."""
-    needed = needed or attempts // 2 + 1
+    needed = attempts // 2 + 1
     judged: list = []
     stolen_all = []
     for k in range(2 * attempts):
@@ -184,13 +185,11 @@ def majority(attempts: int, trial, needed: int | None = None) -> list:
         if passed >= needed or len(judged) - passed > attempts - needed:
             return judged
     if len(judged) < needed:
-        import pytest
-
         pytest.skip(f"the host stole the CPU in {len(stolen_all)} attempts ({', '.join(stolen_all)}): "
                     f"{len(judged)} judged, {needed} needed")
     return judged
 
 
-def assert_majority(outcomes, needed: int = 2):
-    assert sum(o is None for o in outcomes) >= needed, outcomes
+def assert_majority(outcomes):
+    assert sum(o is None for o in outcomes) >= 2, outcomes  # 2 of (at most) 3 judged
 

@@ -7,8 +7,9 @@ uses 50 ms (the 20 ms default is timed exactly on a stepped clock,
 tests/cpp/rt/test_rig_loop_scripted.cpp). A test that times a reaction against the
 documented bound runs three attempts, prints each, and needs two to pass: a bug that spoils
 half the runs fails it. An attempt during which the host stole more than 2 % of the CPU
-(/proc/stat's steal) is not judged and is repeated (rig_harness.majority). The bound itself is never widened for the noise; the tracking test
-measures the noise instead (a calibration run with a trivial controller in the same test).
+(/proc/stat's steal) is not judged and is repeated (rig_harness.majority). The bound itself
+is never widened for the noise; the tracking test measures the noise instead (a calibration
+run with a trivial controller in the same test).
 """
 from __future__ import annotations
 

@@ -129,9 +129,10 @@ def scatter_study(client, study: Study):
     """``study`` on every worker, under a key of its own.
 
     Not the default content-hash key: the same study sent again right after its previous
-    copy was released (a resumed sweep, the next tuning trial) would share that key, and the
-    scheduler can take the late release for the new copy, cancelling every task that needs
-    it ("lost dependencies"; seen in the tuning test)."""
+    copy was released (a resumed sweep, or another study or tuning on the same client) would
+    share that key, and the scheduler can take the late release for the new copy, cancelling
+    every task that needs it ("lost dependencies"; seen when tuning re-sent its study for each
+    trial)."""
     return client.scatter([study], broadcast=True, hash=False)
 
 

@@ -44,9 +44,9 @@ def _suggest(trial, name: str, d: D.Distribution):
     return trial.suggest_float(name, d.low, d.high, log=isinstance(d, D.LogUniform))
 
 
-def _rmse(client, study: Study, indices: list[int], override: dict) -> np.ndarray:
+def _rmse(client, shared, indices: list[int], override: dict) -> np.ndarray:
+    """The RMSE of the runs ``indices`` of the study ``shared`` (on the workers already)."""
     chunks = batches(indices, max(1, len(indices) // (2 * _workers(client))))
-    [shared] = scatter_study(client, study)
     futures = client.map(run_batch, [shared] * len(chunks), chunks, override=override, pure=False)
     rows: list[dict] = []
     each_completed(client, futures, rows.extend)  # Ctrl-C between batches, not inside Dask
@@ -78,10 +78,11 @@ def tune(spec, client=None, *, out, workers: Optional[int] = None, progress: boo
     opt = optuna.create_study(direction="minimize", sampler=optuna.samplers.TPESampler(seed=t["seed"]))
     trials = []
     try:
+        [shared] = scatter_study(client, only)  # once: every trial runs the same study
         for _ in range(t["trials"]):
             trial = opt.ask()
             gains = {k: _suggest(trial, k, d) for k, d in t["gains"].items()}
-            rmse = _rmse(client, only, tuning, {f"{name}.{k}": v for k, v in gains.items()})
+            rmse = _rmse(client, shared, tuning, {f"{name}.{k}": v for k, v in gains.items()})
             value = float(np.quantile(rmse, t["quantile"]))
             opt.tell(trial, value)
             trials.append((trial.number, gains, value))
@@ -90,8 +91,8 @@ def tune(spec, client=None, *, out, workers: Optional[int] = None, progress: boo
         best = opt.best_trial
         gains = {k: best.params[k] for k in t["gains"]}
         override = {f"{name}.{k}": v for k, v in gains.items()}
-        holdout = _rmse(client, only, held_out, override)
-        baseline = _rmse(client, only, held_out, {})
+        holdout = _rmse(client, shared, held_out, override)
+        baseline = _rmse(client, shared, held_out, {})
     finally:
         if own:
             client.close()
