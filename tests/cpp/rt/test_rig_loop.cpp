@@ -284,10 +284,14 @@ TEST(RigLoop, RefusesALogOpenedForOtherSignalsBeforeSendingAnything) {
   EXPECT_EQ(board.events().commands, 0u);
 }
 
+// The long run lasts 1.2 s of wall time, not 0.4: with the host stealing most of the CPU
+// (measured: 147 of 400 periods run in 0.4 s, 46 of 100 in 0.1 s) 0.4 s was not always 150
+// periods more than the short run, and then the count compared nothing. The premise is
+// still asserted.
 TEST(RigLoop, AllocationsDoNotGrowWithThePeriodsRun) {
   rt::RunSummary a, b;
   const long short_run = runAndCountAllocations(0.1, &a);
-  const long long_run = runAndCountAllocations(0.4, &b);
+  const long long_run = runAndCountAllocations(1.2, &b);
   EXPECT_EQ(a.fault, rt::Fault::None);
   EXPECT_EQ(b.fault, rt::Fault::None);
   EXPECT_GT(b.periods, a.periods + 150);
@@ -339,7 +343,7 @@ static long runTipAndCountAllocations(double seconds, rt::RunSummary* out) {
 TEST(RigLoop, FingertipRunAllocationsDoNotGrowWithThePeriodsRun) {
   rt::RunSummary a, b;
   const long short_run = runTipAndCountAllocations(0.1, &a);
-  const long long_run = runTipAndCountAllocations(0.4, &b);
+  const long long_run = runTipAndCountAllocations(1.2, &b);
   EXPECT_EQ(a.fault, rt::Fault::None) << a.fault_message;
   EXPECT_EQ(b.fault, rt::Fault::None) << b.fault_message;
   EXPECT_GT(b.periods, a.periods + 150);
@@ -450,8 +454,9 @@ TEST(RigLoop, StopFlagEndsTheRunCleanlyAndVents) {
   stopper.join();
   EXPECT_EQ(loop.summary().fault, rt::Fault::None);
   EXPECT_GT(board.events().vent_received_ns, 0);
-  // the handshake ran inside the 150 ms, so fewer periods than that
-  EXPECT_GT(loop.summary().periods, 50);
+  // the handshake ran inside the 150 ms, so fewer periods than that; the loop's deadlines
+  // (run or skipped: host steal can take most of the CPU) cover what was left of it
+  EXPECT_GT(loop.summary().periods + loop.summary().periods_skipped, 50);
   EXPECT_LT(loop.summary().periods, 160);
 }
 
@@ -510,7 +515,7 @@ long runGripperAndCountAllocations(double seconds, rt::RunSummary* out) {
 TEST(RigLoopGripper, AllocationsDoNotGrowWithThePeriodsRun) {
   rt::RunSummary a, b;
   const long short_run = runGripperAndCountAllocations(0.1, &a);
-  const long long_run = runGripperAndCountAllocations(0.4, &b);
+  const long long_run = runGripperAndCountAllocations(1.2, &b);
   EXPECT_EQ(a.fault, rt::Fault::None) << a.fault_message;
   EXPECT_EQ(b.fault, rt::Fault::None) << b.fault_message;
   EXPECT_GT(b.periods, a.periods + 150);
