@@ -15,7 +15,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE_CONFIG = REPO / "examples" / "rig.toml"
@@ -138,58 +137,3 @@ def tracking_rmse(log: np.ndarray, t_from: float = 1.0, mask: np.ndarray | None 
     if mask is not None:
         m &= mask
     return np.array([np.sqrt(np.mean((log[f"q_{i}"][m] - log[f"qd_{i}"][m]) ** 2)) for i in (1, 2)])
-
-
-# ---- timing attempts on a VM whose host takes its CPUs ---------------------------------------
-
-STEAL_LIMIT = 0.02  # an attempt is judged when the host stole at most 2 % of the CPU time
-
-
-def stolen_ms() -> float:
-    """CPU time the hypervisor gave to other machines on this VM's vCPUs, summed over the
-    vCPUs [ms]: the "steal" field of /proc/stat (the kernel's accounting, independent of the
-    code under test; 0 where there is none)."""
-    try:
-        fields = Path("/proc/stat").read_text().split("\n", 1)[0].split()
-        return 1000.0 * int(fields[8]) / os.sysconf("SC_CLK_TCK") if fields[0] == "cpu" else 0.0
-    except (OSError, IndexError, ValueError):
-        return 0.0
-
-
-def majority(attempts: int, trial) -> list:
-    """Runs ``trial(k)`` (None if it passed, else why not) until a majority of ``attempts``
-    judged attempts passed, or can no longer pass; prints every attempt and returns the
-    judged outcomes.
-
-    An attempt during which the host stole more than STEAL_LIMIT of the CPU time (measured
-    by the kernel: this VM's host runs other machines on its vCPUs, at times most of the
-    time) is printed and not judged, and another is run, up to 2 x ``attempts`` in all. If
-    too few could be judged the test is skipped, saying how much the host stole: a timing
-    bound cannot be checked on CPU time the machine did not have."""
-    needed = attempts // 2 + 1
-    judged: list = []
-    stolen_all = []
-    for k in range(2 * attempts):
-        s0, t0 = stolen_ms(), time.monotonic()
-        why = trial(k)
-        stolen, wall = stolen_ms() - s0, 1000.0 * (time.monotonic() - t0)
-        share = stolen / (wall * (os.cpu_count() or 1))
-        if share > STEAL_LIMIT:
-            stolen_all.append(f"{stolen:.0f} ms of {wall:.0f} ms")
-            print(f"attempt {k}: not judged, the host stole {stolen:.0f} ms of CPU in {wall:.0f} ms "
-                  f"({100 * share:.0f} %); {'ok' if why is None else why}")
-            continue
-        judged.append(why)
-        print(f"attempt {k}: {'ok' if why is None else why} (host steal {stolen:.0f} ms)")
-        passed = sum(o is None for o in judged)
-        if passed >= needed or len(judged) - passed > attempts - needed:
-            return judged
-    if len(judged) < needed:
-        pytest.skip(f"the host stole the CPU in {len(stolen_all)} attempts ({', '.join(stolen_all)}): "
-                    f"{len(judged)} judged, {needed} needed")
-    return judged
-
-
-def assert_majority(outcomes):
-    assert sum(o is None for o in outcomes) >= 2, outcomes  # 2 of (at most) 3 judged
-

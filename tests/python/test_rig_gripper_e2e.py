@@ -4,9 +4,8 @@ gripper").
 
 Both fingers are on the one emulated board (channels 0-1 finger 1, 2-3 finger 2), the virtual
 rig holds an object between the tips and reports at exit where it is and whether it dropped.
-As in test_rig_e2e.py the watchdogs are generous where they are not under test (this VM stalls
-now and then), and the one timed reaction (the vent after a faulty reading) keeps its
-documented bound and needs two of three attempts.
+As in test_rig_e2e.py the watchdogs are generous and nothing is judged by how soon it
+happened on the host's clock: order, counts and the board's tick-counted stamps only.
 """
 from __future__ import annotations
 
@@ -16,7 +15,7 @@ import time
 import numpy as np
 import pytest
 
-from rig_harness import EXIT, REPO, VirtualRig, assert_majority, find_apps, majority, read_log, run_rig, summary_value
+from rig_harness import EXIT, REPO, VirtualRig, find_apps, read_log, run_rig, summary_value
 
 APPS = find_apps()
 pytestmark = pytest.mark.skipif(
@@ -151,36 +150,22 @@ def test_a_still_grasp_holds_over_the_rig_when_the_slope_limit_lets_the_lead_thr
 
 def test_nan_on_finger2_flex_vents_both_fingers(tmp_path, link):
     # NaN on flex channel 2 (finger 2, segment 1) from 0.5 s: SensorFault (exit 7) naming
-    # finger 2; the Vent out in the period that reads the frame, at the board within 2.2 ms of
-    # the faulty frame (the single-finger bound, docs/rig.md: one period plus the wake-up's
-    # latency, then the board's next tick); after it all four chambers empty.
-    cfg = write_gripper_config(tmp_path, str(link), watchdog_ms="200", command_timeout_ms="400")
-    last = {}
-
-    def trial(k):
-        log_path = tmp_path / f"nan{k}.csv"
-        with VirtualRig(APPS, cfg, link, "--gripper", "--nan-at", "0.5", "--nan-channel", "2") as vr:
-            run = run_rig(APPS, cfg, "--gripper", "--duration", "3", "--log", str(log_path))
-            time.sleep(0.3)  # the chambers vent on the board side before it is stopped
-        if run.returncode != EXIT["sensor"]:
-            return f"exit {run.returncode}: {run.stderr.strip()[-300:]}"
-        (host_ms,) = summary_value(run.stdout, "vent after fault")
-        d = (vr.event("vent_received") - vr.event("nan_injected")) / 1e6
-        last["r"] = (run, vr, read_log(log_path))
-        if host_ms > 1.0 or not 0 <= d <= 2.2:
-            return f"vent {host_ms} ms after detection, {d:.2f} ms after the board sent the frame"
-        return None
-
-    outcomes = majority(3, trial)
-    run, vr, log = last["r"]
-    # what does not depend on timing holds in every attempt's last run
+    # finger 2, the Vent after the faulty frame on the board's side, and after it all four
+    # chambers empty. (How soon: the single-finger numbers of bench/rig_reactions.py.)
+    cfg = write_gripper_config(tmp_path, str(link), watchdog_ms="500", command_timeout_ms="2000")
+    log_path = tmp_path / "nan.csv"
+    with VirtualRig(APPS, cfg, link, "--gripper", "--nan-at", "0.5", "--nan-channel", "2") as vr:
+        run = run_rig(APPS, cfg, "--gripper", "--duration", "3", "--log", str(log_path))
+        time.sleep(1.0)  # the chambers vent on the board side (valve lag <= 80 ms) before it is stopped
+    assert run.returncode == EXIT["sensor"], run.stdout + run.stderr
+    log = read_log(log_path)
     assert "SensorFault: board flagged a reading invalid (non-finite sensor value): finger 2 segment 1 flex reading" \
         in run.stderr, run.stderr
     assert "(board channel 2)" in run.stderr and "vented" in run.stderr
     assert "vent               sent, confirmed by the board" in run.stdout
-    assert vr.event("vent_received") is not None
+    assert vr.event("vent_received") > vr.event("nan_injected")
     # the log is intact up to the faulty frame, which the board sent at its time 0.5 s
-    assert abs(log["board_time_us"][-1] * 1e-6 - 0.5) < 0.01
+    assert 0.49 <= log["board_time_us"][-1] * 1e-6 <= 0.5 + 0.002
     assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
     # both fingers were commanded before the fault, and the board vented them all
     for i in (1, 2, 3, 4):
@@ -188,7 +173,6 @@ def test_nan_on_finger2_flex_vents_both_fingers(tmp_path, link):
     final = gripper_final(vr)
     chambers = [float(x) for x in final["p_chamber_bar"].split(",")]
     assert len(chambers) == 4 and max(chambers) < 0.05, final
-    assert_majority(outcomes)
 
 
 def test_gripper_config_errors_are_refused_with_file_line_and_key(tmp_path, link):

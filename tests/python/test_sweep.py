@@ -261,31 +261,31 @@ def _long_run(out, controller=None):
 
 
 def test_the_closed_loop_releases_the_gil_for_cpp_controllers():
-    # While a 60 s C++ run (~0.1 s of wall time) is inside _core.simulate_closed_loop in
-    # another thread, this thread keeps executing Python: it time-stamps its loop, and the
-    # stamps fall all through the call. With the GIL held (the bug) this thread could only
-    # run in the slivers before the call enters C++ and after it returns (a switch interval,
-    # 5 ms, each): one gap would cover most of the call.
+    # With a switch interval of an hour the interpreter never takes the GIL from a thread that
+    # holds it: this thread, woken by `entered` just before the other enters a 600 s C++ run
+    # (~1 s of wall time), can run only once that thread releases the GIL. If the call releases
+    # it, this thread runs while the call is under way and sees `done` unset; if it held the GIL
+    # (the bug), this thread would run only after the call returned, and see `done` set.
     f = softgrip.Finger.thesis()
     rig, c, ref = _core.VirtualRig(f, {"seed": 3}), control.PidController(f), references.thesis_pid()
-    span = []
+    entered, done = threading.Event(), threading.Event()
 
     def run():
-        t0 = time.perf_counter()
-        _core.simulate_closed_loop(rig, c, ref, 60.0, None, False)
-        span.extend([t0, time.perf_counter()])
+        entered.set()
+        _core.simulate_closed_loop(rig, c, ref, 600.0, None, False)
+        done.set()
 
-    stamps = []
-    th = threading.Thread(target=run)
-    th.start()
-    while th.is_alive():
-        stamps.append(time.perf_counter())
-        for _ in range(200):
-            pass
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(3600.0)
+    try:
+        th = threading.Thread(target=run)
+        th.start()
+        entered.wait()
+        ran_during_the_call = not done.is_set()
+    finally:
+        sys.setswitchinterval(old)
     th.join()
-    t0, t1 = span
-    inside = [t0] + [s for s in stamps if t0 < s < t1] + [t1]
-    assert max(np.diff(inside)) < 0.5 * (t1 - t0), (t1 - t0, max(np.diff(inside)), len(inside))
+    assert ran_during_the_call, "this thread ran only after the C++ closed loop returned: it holds the GIL"
 
 
 class _Pid:  # the Python controller of test_python_controller, enough to need the GIL
