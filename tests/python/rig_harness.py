@@ -2,7 +2,9 @@
 end-to-end tests (tests/python/test_rig_*.py). Every process is killed on the way out.
 
 The executables are looked up in $SOFTGRIP_APPS_DIR, then <repo>/build/apps, then the
-installed package's softgrip/bin (a wheel built with toml++ present ships them there).
+installed package's softgrip/bin (every wheel ships them there). A test module that needs
+them marks itself ``pytest.mark.usefixtures("rig_apps")`` (conftest.py): missing apps fail
+its tests with what to do, they are never skipped.
 """
 from __future__ import annotations
 
@@ -15,6 +17,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE_CONFIG = REPO / "examples" / "rig.toml"
@@ -22,6 +25,19 @@ EXAMPLE_CONFIG = REPO / "examples" / "rig.toml"
 # Exit codes of softgrip-rig (cpp/include/softgrip/io/errors.hpp, docs/rig.md).
 EXIT = {"ok": 0, "config": 2, "transport": 3, "protocol": 4, "version": 5, "watchdog": 6,
         "sensor": 7, "realtime": 8, "reference": 9, "tip_stale": 10}
+
+
+APPS_MISSING = ("softgrip-rig and softgrip-virtual-rig not found in $SOFTGRIP_APPS_DIR, <repo>/build/apps or "
+                "the installed package's softgrip/bin: they are always built (toml++ is vendored), so build "
+                "them (cmake --build build) or reinstall (pip install .); `softgrip doctor` says what is missing")
+
+
+def require_apps() -> Path:
+    """The rig executables, or a failure (never a skip: a build that lost them is a bug)."""
+    apps = find_apps()
+    if apps is None:
+        pytest.fail(APPS_MISSING, pytrace=False)
+    return apps
 
 
 def find_apps() -> Path | None:

@@ -27,11 +27,7 @@ from softgrip.riglog import RigLog
 from rig_harness import EXIT, VirtualRig, find_apps, read_log, run_rig, summary_value, tracking_rmse, write_config
 
 APPS = find_apps()
-pytestmark = pytest.mark.skipif(
-    APPS is None,
-    reason="softgrip-rig/softgrip-virtual-rig not built (they need toml++: apt-get install "
-           "libtomlplusplus-dev); set SOFTGRIP_APPS_DIR or build into <repo>/build",
-)
+pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip
 
 TIMING_COLUMNS = ("latency_us", "exec_us", "frame_age_us", "overrun")
 

@@ -33,7 +33,7 @@ from softgrip import protocol
 from rig_harness import EXIT, REPO, VirtualRig, find_apps, read_log, run_rig, summary_value, write_config
 
 APPS = find_apps()
-pytestmark = pytest.mark.skipif(APPS is None, reason="softgrip-rig/softgrip-virtual-rig not built (need toml++)")
+pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip
 
 RATE = 20.0        # bar/s, examples/rig.toml
 WATCHDOG = 0.500   # s, generous: no assertion depends on how soon it fires (the 20 ms default is timed on a stepped clock)

@@ -18,11 +18,7 @@ import pytest
 from rig_harness import EXIT, REPO, VirtualRig, find_apps, read_log, run_rig, summary_value
 
 APPS = find_apps()
-pytestmark = pytest.mark.skipif(
-    APPS is None,
-    reason="softgrip-rig/softgrip-virtual-rig not built (they need toml++: apt-get install "
-           "libtomlplusplus-dev); set SOFTGRIP_APPS_DIR or build into <repo>/build",
-)
+pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip
 
 GRIPPER_CONFIG = REPO / "examples" / "gripper.toml"
 REFERENCE_COLUMNS = ("xL_ref", "yL_ref", "dxL_ref", "dyL_ref", "ddxL_ref", "ddyL_ref",

@@ -17,8 +17,8 @@ CONFIG = REPO / "examples" / "rig.toml"
 
 def rig_exe() -> Path:
     exe = apps.BIN / "softgrip-rig"
-    if not exe.is_file():  # built only where toml++ is present (docs/rig.md)
-        pytest.skip("softgrip-rig not built (toml++ absent)")
+    if not exe.is_file():  # every wheel ships it: a missing one is a broken install
+        pytest.fail(f"softgrip-rig not installed in {apps.BIN}: reinstall softgrip (pip install .)", pytrace=False)
     return exe
 
 

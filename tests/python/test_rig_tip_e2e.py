@@ -21,7 +21,7 @@ import pytest
 from rig_harness import EXIT, VirtualRig, find_apps, read_log, run_rig, summary_value, write_config
 
 APPS = find_apps()
-pytestmark = pytest.mark.skipif(APPS is None, reason="softgrip-rig/softgrip-virtual-rig not built (need toml++)")
+pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip
 
 P_MAX = 2.0            # bar, examples/rig.toml
 PRESSURE_NOISE = 0.005  # bar, [virtual_rig] pressure_noise_bar: measured p may exceed p_max by noise

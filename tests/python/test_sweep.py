@@ -29,7 +29,7 @@ from softgrip.sweep.interrupt import deferred_interrupt
 from softgrip.sweep.runner import local_client
 from softgrip.uncertainty import scaled_estimate
 
-from rig_harness import EXAMPLE_CONFIG, find_apps
+from rig_harness import EXAMPLE_CONFIG, require_apps
 
 SMALL = """
 [study]
@@ -398,11 +398,7 @@ def test_tune_writes_gains_that_python_and_the_rig_accept(tmp_path):
     direct = control.AdaptiveSlidingController(f, **gains)
     a, b = (control.simulate_closed_loop(control.IdealRig(f), x, references.thesis_adaptive_free(), 1.0) for x in (c, direct))
     np.testing.assert_array_equal(a.p_cmd, b.p_cmd)
-    apps = find_apps()
-    if apps is None:  # CI installs toml++, so there a missing rig is a failure, not a skip
-        if os.environ.get("CI"):
-            pytest.fail("softgrip-rig not built under CI: the rig half of this test cannot be skipped")
-        pytest.skip("softgrip-rig not built (needs toml++): the rig half of this test")
+    apps = require_apps()
     fragment = (tmp_path / "gains.toml").read_text()
     ok = _rig_offline(apps, tmp_path, fragment)
     assert ok.returncode == 0, ok.stderr
