@@ -5,7 +5,6 @@
 #include <pty.h>
 #include <unistd.h>
 
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -125,11 +124,6 @@ int main() {
   std::uint32_t board_us = 0;
   report("FrameAdmission: judge one sensor frame", timePerCall([&] {
            doNotOptimize(adm.sensorFrame(++seq, board_us += 1000, false));
-         }));
-  rusage ru;
-  report("getrusage(RUSAGE_THREAD), twice a period", timePerCall([&] {
-           getrusage(RUSAGE_THREAD, &ru);
-           doNotOptimize(ru.ru_nvcsw);
          }));
   report("RigLoop: one period, scripted board, stepped clock", rigLoopPeriod());
 

@@ -21,6 +21,11 @@ set(SOFTGRIP_TEST_HEAP_ALLOCATIONS ${CMAKE_CURRENT_SOURCE_DIR}/heap_allocations.
 softgrip_gtest(test_heap_allocations
   SOURCES test_heap_allocations.cpp ${SOFTGRIP_TEST_HEAP_ALLOCATIONS} DEPS softgrip_model)
 
+# The one system-call counter (syscall_counter.hpp: seccomp user notification): add this
+# source to every test executable that checks "makes only the system calls the design allows".
+set(SOFTGRIP_TEST_SYSCALL_COUNTER ${CMAKE_CURRENT_SOURCE_DIR}/syscall_counter.cpp)
+softgrip_gtest(test_syscall_counter SOURCES test_syscall_counter.cpp ${SOFTGRIP_TEST_SYSCALL_COUNTER})
+
 foreach(layer core model plant control io rt apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})

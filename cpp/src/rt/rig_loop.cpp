@@ -1,6 +1,5 @@
 #include "softgrip/rt/rig_loop.hpp"
 
-#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -14,17 +13,6 @@
 namespace softgrip::rt {
 
 namespace {
-// Voluntary context switches of the calling thread: the control thread's only one per period
-// should be its sleep until the next deadline; one more means it waited (a lock, blocking
-// I/O, a page fault from disk). A period that waited and took more than half a period is a
-// "blocked period". Host stalls of a VM are no voluntary switch, so they do not count; the
-// kernel's own short waits in a pty write (its tty mutex, microseconds) are below the bound.
-long voluntarySwitches() {
-  rusage u;
-  getrusage(RUSAGE_THREAD, &u);
-  return u.ru_nvcsw;
-}
-
 // A ControlPeriodT of any segment count and reference space, with the supervisor of its
 // segments, behind the loop's one LoopPeriod interface. The loop's measurement has room for
 // every board segment; the period hands its controller the first N (a copy of a few doubles:
@@ -131,14 +119,12 @@ std::string RunSummary::report() const {
                 "out of sequence    %llu (duplicate %llu, reordered %llu, replayed %llu, board time not advancing %llu, "
                 "board time jump %llu)\n"
                 "adc overruns       %llu\n"
-                "dt refused         %llu\n"
-                "blocked periods    %llu\n",
+                "dt refused         %llu\n",
                 static_cast<unsigned long long>(a.outOfSequence()), static_cast<unsigned long long>(a.duplicates),
                 static_cast<unsigned long long>(a.reordered), static_cast<unsigned long long>(a.replayed),
                 static_cast<unsigned long long>(a.time_not_advancing), static_cast<unsigned long long>(a.time_jumps),
                 static_cast<unsigned long long>(a.adc_overruns),
-                static_cast<unsigned long long>(controller_dt_refused),
-                static_cast<unsigned long long>(blocked_periods));
+                static_cast<unsigned long long>(controller_dt_refused));
   s += buf;
   if (tip_source) {
     std::snprintf(buf, sizeof(buf),
@@ -596,7 +582,6 @@ void RigLoop::loop(double duration_s, const std::atomic<bool>& stop) {
     if (n_periods >= 0 && deadline_ - t_start_ >= n_periods * period_ns_) break;
     clock_->sleepUntilNs(deadline_);
     const std::int64_t wake = clock_->nowNs();
-    const long switches = voluntarySwitches();
     timing_.addLatency(wake - deadline_);
 
     bool fresh = false;
@@ -626,7 +611,6 @@ void RigLoop::loop(double duration_s, const std::atomic<bool>& stop) {
     if (!commandPeriod(step, dt, wake)) break;
     const std::int64_t done = clock_->nowNs();
     logPeriod(wake, done);
-    if (voluntarySwitches() != switches && 2 * (done - wake) > period_ns_) ++summary_.blocked_periods;
     nextDeadline(done);
     log_.push(row_);
   }

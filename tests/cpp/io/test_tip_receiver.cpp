@@ -54,9 +54,10 @@ TipSample validTip(std::uint32_t seq, float x = 0.06f, std::uint8_t finger = 0) 
 }
 
 // Loopback delivery is immediate but not synchronous with sendto's return: poll until the
-// expected number of datagrams has been read (bounded; a lost datagram fails the count).
+// expected number of datagrams has been read (a lost datagram fails the count; the 30 s only
+// keep a lost one from hanging the suite, a host stall cannot reach them).
 void pollUntil(TipReceiver& rx, std::uint64_t received) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (rx.counts().received < received && std::chrono::steady_clock::now() < until) {
     rx.poll();
     std::this_thread::sleep_for(std::chrono::microseconds(200));

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include "softgrip/io/board_emulator.hpp"
@@ -123,9 +124,22 @@ class BoardThread {
       emu_->run(stop_, 10.0);
     });
   }
-  ~BoardThread() {
+  ~BoardThread() { stop(); }
+  /// Stops the emulator; events() and plant() are final (and race-free) afterwards.
+  void stop() {
+    if (!thread_.joinable()) return;
     stop_ = true;
     thread_.join();
+  }
+  /// Waits until the board has received a Vent - an event, not a time bound: the loop's
+  /// vent() waits only 100 ms of wall time for the board's confirmation, which a host stall
+  /// can outlast - then stops the emulator. False if no Vent came (the 30 s only keep a
+  /// broken loop from hanging the suite).
+  bool ventedAndStopped() {
+    for (int i = 0; i < 30000 && emu_->events().vent_received_ns == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    stop();
+    return emu_->events().vent_received_ns != 0;
   }
   const io::BoardEvents& events() const { return emu_->events(); }
   LagPlant& plant() { return plant_; }

@@ -1,28 +1,24 @@
-// RigLoop against the board emulator over a real pty: runs at rate, vents on every way out,
-// detects each fault with its typed error, and does not allocate per period.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
+// RigLoop against the board emulator over a real pty: runs at rate on the 1 ms grid, vents on
+// every way out, detects each fault with its typed error, and does not allocate per period.
+// Every check holds on any host, however loaded or stalled: runs last a number of
+// control steps, not a wall time; faults end runs of no fixed duration; what the board
+// received is read once it has received it. Timeliness (latency, jitter, the watchdog's vent
+// delay on a real clock) is a benchmark's subject: bench/bench_rig_loop.cpp,
+// docs/benchmarks.md. The exact timing bounds are checked on the stepped clock
+// (test_rig_loop_scripted.cpp), the loop's system calls per period by test_rt_discipline.cpp.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <thread>
-
-#include "softgrip/control/cartesian_adaptive_controller.hpp"
-#include "softgrip/io/monotonic_clock.hpp"
-#include "softgrip/io/tip_receiver.hpp"
-
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "../heap_allocations.hpp"
-#include "loop_fixture.hpp"
+#include "rig_loop_fixture.hpp"
+#include "softgrip/control/cartesian_adaptive_controller.hpp"
 
 using namespace softgrip;
 using namespace softgrip::testing;
@@ -30,7 +26,7 @@ using namespace softgrip::testing;
 // Allocations of the calling thread only, malloc included (heap_allocations.hpp; the board
 // thread allocates nothing either, but gtest's own threads are none of our business).
 
-static long runAndCountAllocations(double seconds, rt::RunSummary* out = nullptr) {
+static long runAndCountAllocations(long steps, rt::RunSummary* out, long* stepped) {
   PtyPair pty;
   BoardThread board(pty.master);
   auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
@@ -39,10 +35,10 @@ static long runAndCountAllocations(double seconds, rt::RunSummary* out = nullptr
   rt::LogWriter log("", ctrl.signals().names());
   rt::RigLoop loop(link, testLoopConfig(), log);
   std::atomic<bool> stop{false};
-  const rt::ReferenceFn ref = zeroReference;
-  const long n =
-      softgrip::test::heapAllocationsDuring([&] { loop.run(ctrl, ref, seconds, stop); });
-  if (out != nullptr) *out = loop.summary();
+  const rt::ReferenceFn ref = stopAfterSteps(zeroReference, steps, stop);
+  const long n = softgrip::test::heapAllocationsDuring([&] { loop.run(ctrl, ref, -1, stop); });
+  *out = loop.summary();
+  *stepped = ctrl.steps;
   return n;
 }
 
@@ -55,27 +51,9 @@ static std::vector<std::string> csvFields(const std::string& line) {
   return out;
 }
 
-static double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
-// CPU time the hypervisor ran others on this VM's vCPUs, summed over the vCPUs [ms]: the
-// "steal" field of /proc/stat (kernel accounting, independent of the loop; 0 where absent).
-static double stolenMs() {
-  std::ifstream f("/proc/stat");
-  std::string cpu;
-  long long user, nice, system, idle, iowait, irq, softirq, steal = 0;
-  if (!(f >> cpu >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal) || cpu != "cpu")
-    return 0.0;
-  return 1000.0 * static_cast<double>(steal) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
-
 struct RateRows {
-  long rows = 0, late = 0, gaps = 0;
+  long rows = 0, gaps = 0, first_k = -1, last_k = -1;
   bool last_overrun = false;
-  std::vector<double> latency, exec;
 };
 
 // Reads the log's rows, checking on each: its deadline (t - latency) lies on the 1 ms grid
@@ -101,14 +79,15 @@ static RateRows readRateRows(const std::string& path, const std::string& header)
       EXPECT_GT(k, prev_k) << line;
       if (k - prev_k > 1) EXPECT_TRUE(r.last_overrun) << "deadlines skipped after a period on time, row " << r.rows;
       r.gaps += k - prev_k - 1;
+    } else {
+      r.first_k = k;
     }
     if (std::abs(latency + exec - 1000.0) > 1.0)  // (the log rounds both to 0.1 us)
       EXPECT_EQ(overrun, latency + exec > 1000.0) << "overrun flag, row " << r.rows << ": " << line;
-    if (latency > 500.0 || exec > 500.0) ++r.late;
-    r.latency.push_back(latency), r.exec.push_back(exec);
     prev_k = k, r.last_overrun = overrun;
     ++r.rows;
   }
+  r.last_k = prev_k;
   return r;
 }
 
@@ -128,64 +107,52 @@ class SlowOnceController : public ConstantController {
   }
 };
 
-// The rate, read from the log's host times (not from the loop's counters). This VM's host
-// runs other machines on its vCPUs (steal time, /proc/stat: 5-20 % of the CPU in a bad
-// minute, stalls of 10-100 ms); a stall makes any loop skip deadlines. So the accounting is
-// checked exactly on every attempt:
+// The rate, read from the log's host times (not from the loop's counters), checked exactly in
+// one run of 300 control steps, whatever the host's load (a stall only adds skips):
 // - the deadlines of the rows (t - latency) lie on the 1 ms grid;
-// - the grid points missing between rows are exactly the periods skipped;
-// - a skip comes only after a row flagged as an overrun, one that ran past its period.
-// The loop's own timeliness is judged on the first attempt during which the host stole no
-// CPU time (at most one 10 ms accounting tick): the median row wakes and finishes well
-// within the period, and at most 5 % of the rows take more than half a period (0-2 % seen
-// on steal-free runs). The controller's one slow step makes every run skip deadlines. A loop
-// at half rate, one that spins 3 ms every 10th period (10 % of its rows late) and one that
-// does not count its skips fail. Up to 5 attempts; each prints its steal and counts.
+// - the grid points missing between rows are exactly the periods skipped, and the rows with
+//   the missing points cover the grid up to the last row: periods run + points missing;
+// - a skip comes only after a row flagged as an overrun, one that ran past its period (the
+//   flag: latency + exec > 1 ms).
+// The controller's one slow step (3.5 ms) makes every run skip at least 3 deadlines. A loop
+// at half rate and one that does not count its skips fail. How late the loop wakes and how
+// long it works (medians, tails) are benchmark numbers (bench/bench_rig_loop.cpp).
 TEST(RigLoop, RunsAtRateTracksTheBoardAndVentsAtTheEnd) {
-  for (int attempt = 1; attempt <= 5; ++attempt) {
-    PtyPair pty;
-    BoardThread board(pty.master);
-    auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-    const std::string path = ::testing::TempDir() + "rig_loop_log.csv";
-    rt::LogWriter log(path);
-    rt::RigLoop loop(link, testLoopConfig(), log);
-    SlowOnceController ctrl(1.0);
-    std::atomic<bool> stop{false};
-    const double stolen0 = stolenMs();
-    loop.run(ctrl, zeroReference, 0.4, stop);
-    const double stolen = stolenMs() - stolen0;
-    const rt::RunSummary& s = loop.summary();
-    EXPECT_EQ(s.fault, rt::Fault::None);
-    // 0.4 s of wall time: periods run + periods skipped (the last skip may jump past the end)
-    EXPECT_GE(s.periods + s.periods_skipped, 400);
-    EXPECT_LE(s.periods, 400);
-    EXPECT_EQ(ctrl.resets, 1);
-    EXPECT_TRUE(s.vent_sent);
-    EXPECT_TRUE(s.vent_confirmed);
-    EXPECT_EQ(s.frames_rejected, 0u);
-    // the plant reached ~1 bar through its 20 ms lag (rate limit 20 bar/s: 50 ms ramp), and
-    // the loop saw it: q = 0.5 rad/bar * p within calibration resolution
-    EXPECT_NEAR(ctrl.last_q[0], 0.5, 0.01);
-    EXPECT_EQ(board.plant().pressure(0), 0.0);  // vented
-    const RateRows r = readRateRows(path, log.header());
-    EXPECT_EQ(r.rows, static_cast<long>(s.log_rows));
-    EXPECT_GT(r.rows, 20);
-    // skipped = the grid points missing between rows, plus those an overrun of the last row
-    // jumped past the end
-    EXPECT_LE(r.gaps, s.periods_skipped);
-    if (!r.last_overrun) EXPECT_EQ(r.gaps, s.periods_skipped);
-    EXPECT_GE(r.gaps, 3);  // the slow step's own (more after host stalls)
-    std::printf("attempt %d: host steal %.0f ms; %ld rows, %lld skipped, %ld late, median latency "
-                "%.0f us, exec %.0f us\n", attempt, stolen, r.rows, static_cast<long long>(s.periods_skipped),
-                r.late, median(r.latency), median(r.exec));
-    if (stolen > 10.0) continue;
-    EXPECT_LT(median(r.latency), 200.0) << "us";
-    EXPECT_LT(median(r.exec), 200.0) << "us";
-    EXPECT_LE(r.late, r.rows / 20) << r.late << " of " << r.rows << " rows woke or ran late";
-    return;
-  }
-  std::printf("the host stole CPU time during every attempt: the loop's timeliness was not judged "
-              "(the accounting was, on each)\n");
+  PtyPair pty;
+  BoardThread board(pty.master);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  const std::string path = ::testing::TempDir() + "rig_loop_log.csv";
+  rt::LogWriter log(path);
+  rt::RigLoop loop(link, testLoopConfig(), log);
+  SlowOnceController ctrl(1.0);
+  std::atomic<bool> stop{false};
+  loop.run(ctrl, stopAfterSteps(zeroReference, 300, stop), -1, stop);
+  const rt::RunSummary& s = loop.summary();
+  EXPECT_EQ(s.fault, rt::Fault::None) << s.fault_message;
+  EXPECT_EQ(ctrl.steps, 300);
+  EXPECT_EQ(ctrl.resets, 1);
+  EXPECT_TRUE(s.vent_sent);
+  EXPECT_EQ(s.frames_rejected, 0u);
+  // the plant reached ~1 bar through its 20 ms lag (rate limit 20 bar/s: 50 ms ramp; 300 board
+  // frames are 300 ms of the board's time), and the loop saw it: q = 0.5 rad/bar * p within
+  // calibration resolution
+  EXPECT_NEAR(ctrl.last_q[0], 0.5, 0.01);
+  ASSERT_TRUE(board.ventedAndStopped());
+  EXPECT_EQ(board.plant().pressure(0), 0.0);  // vented
+  const RateRows r = readRateRows(path, log.header());
+  EXPECT_EQ(r.rows, static_cast<long>(s.log_rows));
+  EXPECT_EQ(s.log_dropped, 0u);
+  EXPECT_GE(r.rows, 300);  // one row per period after the first frame; a step in each fresh one
+  // skipped = the grid points missing between rows, plus those an overrun of the last row
+  // jumped past the end
+  EXPECT_LE(r.gaps, s.periods_skipped);
+  if (!r.last_overrun) EXPECT_EQ(r.gaps, s.periods_skipped);
+  EXPECT_GE(r.gaps, 3);  // the slow step's own (more after host stalls)
+  // the periods before the first frame log no row, and skip nothing
+  EXPECT_EQ(r.last_k + 1, s.periods + r.gaps);
+  EXPECT_EQ(r.first_k, s.periods - r.rows);
+  std::printf("%ld rows, %lld periods, %lld skipped, %lld overruns\n", r.rows, static_cast<long long>(s.periods),
+              static_cast<long long>(s.periods_skipped), static_cast<long long>(s.overruns));
 }
 
 TEST(LogWriter, HeaderHasOneSanitisedColumnPerControllerSignal) {
@@ -234,7 +201,7 @@ TEST(RigLoop, LogRowsCarryTheControllerSignalsOfTheirPeriod) {
   rt::LogWriter log(path, ctrl.signals().names());
   rt::RigLoop loop(link, testLoopConfig(), log);
   std::atomic<bool> stop{false};
-  loop.run(ctrl, zeroReference, 0.3, stop);
+  loop.run(ctrl, stopAfterSteps(zeroReference, 100, stop), -1, stop);
   ASSERT_EQ(loop.summary().fault, rt::Fault::None);
   std::ifstream f(path);
   std::string line;
@@ -260,10 +227,11 @@ TEST(RigLoop, LogRowsCarryTheControllerSignalsOfTheirPeriod) {
     prev_steps = steps, prev_seq = seq, last_steps = steps;
     ++rows;
   }
-  // enough rows for the checks above (the rate is RunsAtRate's: a host stall may take some)
+  // a row for every period after the first frame: at least one per step
   EXPECT_EQ(rows, static_cast<long>(loop.summary().log_rows));
-  EXPECT_GT(rows, 20);
-  EXPECT_EQ(last_steps, double(ctrl.steps));
+  EXPECT_GE(rows, 100);
+  EXPECT_EQ(last_steps, 100.0);
+  EXPECT_EQ(ctrl.steps, 100);
 }
 
 TEST(RigLoop, RefusesALogOpenedForOtherSignalsBeforeSendingAnything) {
@@ -284,107 +252,84 @@ TEST(RigLoop, RefusesALogOpenedForOtherSignalsBeforeSendingAnything) {
   EXPECT_EQ(board.events().commands, 0u);
 }
 
-// The long run lasts 1.2 s of wall time, not 0.4: with the host stealing most of the CPU
-// (measured: 147 of 400 periods run in 0.4 s, 46 of 100 in 0.1 s) 0.4 s was not always 150
-// periods more than the short run, and then the count compared nothing. The premise is
-// still asserted.
+// A short and a long run, each of a number of control steps (not of wall time: under host
+// steal 0.4 s once ran 147 periods, so a wall duration did not make the long run longer):
+// the long one runs 300 more stepped periods, whatever the host's load, and allocates no more.
 TEST(RigLoop, AllocationsDoNotGrowWithThePeriodsRun) {
   rt::RunSummary a, b;
-  const long short_run = runAndCountAllocations(0.1, &a);
-  const long long_run = runAndCountAllocations(1.2, &b);
-  EXPECT_EQ(a.fault, rt::Fault::None);
-  EXPECT_EQ(b.fault, rt::Fault::None);
-  EXPECT_GT(b.periods, a.periods + 150);
+  long a_steps = 0, b_steps = 0;
+  const long short_run = runAndCountAllocations(100, &a, &a_steps);
+  const long long_run = runAndCountAllocations(400, &b, &b_steps);
+  EXPECT_EQ(a.fault, rt::Fault::None) << a.fault_message;
+  EXPECT_EQ(b.fault, rt::Fault::None) << b.fault_message;
+  EXPECT_EQ(b_steps - a_steps, 300);
+  EXPECT_GE(b.periods, 400);
   EXPECT_EQ(long_run, short_run) << "the loop allocates per period";
 }
 
 // A fingertip run: the Cartesian adaptive controller, tips over real loopback UDP at 60 Hz
-// from a thread started outside the counted region (it sends one pre-encoded datagram
-// buffer, re-stamped in place: no allocation of its own).
-static long runTipAndCountAllocations(double seconds, rt::RunSummary* out) {
+// from a thread started outside the counted region (TipTracker: one stack buffer, no
+// allocation of its own). The tip watchdog's bounds are test_rig_loop_tip.cpp's subject, on
+// the stepped clock; here a host stall must not end the run, so the tip may be 1 s old.
+static long runTipAndCountAllocations(long steps, rt::RunSummary* out) {
   PtyPair pty;
   BoardThread board(pty.master);
   auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
   CartesianAdaptiveController2 ctrl(FingerModel2::thesis());
   rt::LogWriter log("", ctrl.signals().names(), rt::LogSpace::Tip);
   io::TipReceiver tips("127.0.0.1:0");
-  rt::RigLoop loop(link, testLoopConfig(), log);
+  TipTracker tracker(tips.port());
+  rt::RigLoopConfig cfg = testLoopConfig();
+  cfg.tip_max_age_s = 1.0;
+  rt::RigLoop loop(link, cfg, log);
   loop.setTipSource(&tips);
-  std::atomic<bool> stop{false}, sending{true};
-  std::thread tracker([&] {
-    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in to{};
-    to.sin_family = AF_INET;
-    to.sin_port = htons(static_cast<std::uint16_t>(tips.port()));
-    inet_pton(AF_INET, "127.0.0.1", &to.sin_addr);
-    io::TipSample s;
-    s.status = io::TipStatus::Valid, s.x = 0.09f, s.y = 0.08f, s.quality_um = 10;
-    std::uint8_t buf[io::kTipDatagramSize];
-    for (std::uint32_t seq = 0; sending.load(); ++seq) {
-      s.seq = seq;
-      s.capture_time_us = static_cast<std::uint64_t>(io::monotonicNs() / 1000);
-      ::sendto(fd, buf, io::encodeTipDatagram(s, buf), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
-      std::this_thread::sleep_for(std::chrono::microseconds(16667));
-    }
-    ::close(fd);
-  });
-  const rt::TipReferenceFn ref = [](double t, TipReference& r) {
-    r.x = Vec2(0.09 + 0.005 * std::sin(t), 0.08);
-    r.dx = Vec2(0.005 * std::cos(t), 0.0);
-    r.ddx = Vec2(-0.005 * std::sin(t), 0.0);
-  };
-  const long n = softgrip::test::heapAllocationsDuring([&] { loop.run(ctrl, ref, seconds, stop); });
-  sending = false;
-  tracker.join();
+  std::atomic<bool> stop{false};
+  const rt::TipReferenceFn ref = stopAfterSteps(rt::TipReferenceFn(tipReference), steps, stop);
+  const long n = softgrip::test::heapAllocationsDuring([&] { loop.run(ctrl, ref, -1, stop); });
   *out = loop.summary();
   return n;
 }
 
 TEST(RigLoop, FingertipRunAllocationsDoNotGrowWithThePeriodsRun) {
   rt::RunSummary a, b;
-  const long short_run = runTipAndCountAllocations(0.1, &a);
-  const long long_run = runTipAndCountAllocations(1.2, &b);
+  const long short_run = runTipAndCountAllocations(100, &a);
+  const long long_run = runTipAndCountAllocations(400, &b);
   EXPECT_EQ(a.fault, rt::Fault::None) << a.fault_message;
   EXPECT_EQ(b.fault, rt::Fault::None) << b.fault_message;
-  EXPECT_GT(b.periods, a.periods + 150);
-  EXPECT_GT(b.tip.accepted, a.tip.accepted + 10);  // the tips did arrive and were read
+  // (the runs step exactly 100 and 400 times: stopAfterSteps; each step is a period)
+  EXPECT_GE(a.periods, 100);
+  EXPECT_GE(b.periods, 400);
+  EXPECT_GT(b.tip.accepted, 0u);  // the tips did arrive and were read (the first before the run)
   EXPECT_EQ(long_run, short_run) << "the fingertip loop allocates per period";
 }
 
-TEST(RigLoop, WatchdogVentsWithinTimeoutPlusOnePeriod) {
-  // This machine is a VM: a host hiccup can starve the stream for >20 ms before the
-  // injected stop or delay the vent. Such an attempt is repeated, at most 5x, saying so.
-  for (int attempt = 1; attempt <= 5; ++attempt) {
-    PtyPair pty;
-    io::FaultInjection fi;
-    fi.stop_after_s = 0.1;
-    BoardThread board(pty.master, fi);
-    auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-    rt::LogWriter log("");
-    auto cfg = testLoopConfig();
-    cfg.watchdog_s = 0.020;
-    rt::RigLoop loop(link, cfg, log);
-    ConstantController ctrl(0.5);
-    std::atomic<bool> stop{false};
-    EXPECT_THROW(loop.run(ctrl, zeroReference, 2.0, stop), io::WatchdogTimeout);
-    const auto& ev = board.events();
-    ASSERT_GT(ev.vent_received_ns, 0);
-    if (ev.streaming_stopped_ns == 0 || ev.vent_received_ns <= ev.streaming_stopped_ns) {
-      std::printf("attempt %d: the watchdog fired before the injected stop (host hiccup); again\n", attempt);
-      continue;
-    }
-    const double ms = (ev.vent_received_ns - ev.streaming_stopped_ns) / 1e6;
-    if (ms > 22.0 && attempt < 5) {
-      std::printf("attempt %d: vent %.1f ms after the stop (host stall?); again\n", attempt, ms);
-      continue;
-    }
-    // the last frame was sent one board period before streaming stopped
-    EXPECT_LE(ms, 20.0 + 1.0 + 1.0) << "vent " << ms << " ms after the stream stopped";
-    EXPECT_GE(ms, 19.0);
-    EXPECT_TRUE(loop.summary().vent_sent);
-    return;
-  }
-  FAIL() << "five host stalls in a row";
+// The board stops streaming 0.1 s after it started: the watchdog vents. How soon after the
+// stop (the first wake-up more than watchdog_ms after the one that read the last frame, the
+// Vent in that same period) is checked exactly on the stepped clock
+// (RigLoopScripted.BoardThatStopsStreamingIsVentedAtTheFirstWakeUpPastTheWatchdog); the delay
+// on a real clock is a benchmark number. Here what holds on any host: the run (of no fixed
+// duration) ends in WatchdogTimeout, the board receives the Vent, and the fault names a
+// silence of at least the watchdog (a host stall can lengthen it, never shorten it).
+TEST(RigLoop, WatchdogVentsWhenTheBoardStopsStreaming) {
+  PtyPair pty;
+  io::FaultInjection fi;
+  fi.stop_after_s = 0.1;
+  BoardThread board(pty.master, fi);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  rt::LogWriter log("");
+  auto cfg = testLoopConfig();
+  cfg.watchdog_s = 0.020;
+  rt::RigLoop loop(link, cfg, log);
+  ConstantController ctrl(0.5);
+  std::atomic<bool> stop{false};
+  EXPECT_THROW(loop.run(ctrl, zeroReference, -1, stop), io::WatchdogTimeout);
+  EXPECT_TRUE(loop.summary().vent_sent);
+  EXPECT_TRUE(board.ventedAndStopped());
+  const std::string& why = loop.summary().fault_message;
+  const std::size_t at = why.find("no valid sensor frame for ");
+  ASSERT_NE(at, std::string::npos) << why;
+  const double silent_ms = std::stod(why.substr(at + 26));
+  EXPECT_GE(silent_ms, 20.0) << why;
 }
 
 TEST(RigLoop, OutOfRangeReadingIsASensorFaultAndVents) {
@@ -398,12 +343,12 @@ TEST(RigLoop, OutOfRangeReadingIsASensorFaultAndVents) {
   ConstantController ctrl(0.5);
   std::atomic<bool> stop{false};
   try {
-    loop.run(ctrl, zeroReference, 2.0, stop);
+    loop.run(ctrl, zeroReference, -1, stop);  // (the fault ends it)
     FAIL() << "no SensorFault";
   } catch (const io::SensorFault& e) {
     EXPECT_NE(std::string(e.what()).find("segment 1 flex reading"), std::string::npos) << e.what();
   }
-  EXPECT_GT(board.events().vent_received_ns, 0);
+  EXPECT_TRUE(board.ventedAndStopped());
 }
 
 TEST(RigLoop, WrongProtocolVersionRefusesToStartWithoutCommanding) {
@@ -434,6 +379,9 @@ TEST(RigLoop, NoHandshakeAnswerIsAProtocolError) {
   ::close(pty.master);
 }
 
+// The stop flag, set once the board has the loop's first command (an event: the loop is
+// running), ends the run cleanly. The only time bound is one a real clock gives for free: the
+// loop cannot have run or skipped more deadlines than milliseconds passed around run().
 TEST(RigLoop, StopFlagEndsTheRunCleanlyAndVents) {
   PtyPair pty;
   BoardThread board(pty.master);
@@ -443,61 +391,33 @@ TEST(RigLoop, StopFlagEndsTheRunCleanlyAndVents) {
   ConstantController ctrl(0.5);
   std::atomic<bool> stop{false};
   std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    for (int i = 0; i < 30000 && board.events().first_command_ns == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     stop = true;
   });
+  const std::int64_t t0 = io::monotonicNs();
   try {
     loop.run(ctrl, zeroReference, -1, stop);
   } catch (const std::exception& e) {
     ADD_FAILURE() << e.what();
   }
+  const std::int64_t elapsed_ns = io::monotonicNs() - t0;
   stopper.join();
-  EXPECT_EQ(loop.summary().fault, rt::Fault::None);
-  EXPECT_GT(board.events().vent_received_ns, 0);
-  // the handshake ran inside the 150 ms, so fewer periods than that; the loop's deadlines
-  // (run or skipped: host steal can take most of the CPU) cover what was left of it
-  EXPECT_GT(loop.summary().periods + loop.summary().periods_skipped, 50);
-  EXPECT_LT(loop.summary().periods, 160);
+  const rt::RunSummary& s = loop.summary();
+  EXPECT_EQ(s.fault, rt::Fault::None) << s.fault_message;
+  EXPECT_TRUE(s.vent_sent);
+  EXPECT_TRUE(board.ventedAndStopped());
+  EXPECT_GT(s.periods, 0);
+  EXPECT_GT(ctrl.steps, 0);
+  // (the last skip may jump one deadline past the end)
+  EXPECT_LE(s.periods + s.periods_skipped, elapsed_ns / 1'000'000 + 2);
 }
 
 // ---- The two-finger gripper on one board (four segments) ----
 
 namespace {
-/// A gripper controller of the test only: commands a fixed pressure per segment.
-class FixedGripperController : public GripperControllerT {
- public:
-  explicit FixedGripperController(const Vec<4>& u) : u_(u) {}
-  void reset(const MeasurementT<4>&) override {}
-  const Vec<4>& step(double, const MeasurementT<4>& m, const GripperReference&) override {
-    last_q = m.q;
-    return u_;
-  }
-  ControllerFault fault() const override { return ControllerFault::Ok; }
-  std::string name() const override { return "fixed-gripper"; }
-  const SignalSet& signals() const override { return signals_; }
-  int n() const override { return 4; }
-  Vec<4> u_, last_q = Vec<4>::Zero();
-
- private:
-  SignalSet signals_;
-};
-
-rt::RigLoopConfig gripperLoopConfig() {
-  rt::RigLoopConfig c = testLoopConfig();
-  for (int i = 0; i < 4; ++i) c.segment[i] = testSegment(i);
-  return c;
-}
-
-void gripperReference(double t, GripperReference& r) {
-  r.xL = Vec2(0.01 + 0.01 * std::sin(3 * t), 0.081 - 0.017 * std::sin(3 * t));
-  r.dxL = Vec2(0.03 * std::cos(3 * t), -0.051 * std::cos(3 * t));
-  r.ddxL = Vec2(-0.09 * std::sin(3 * t), 0.153 * std::sin(3 * t));
-  r.xE = Vec2(0.02, 0.0);
-  r.dxE.setZero();
-  r.ddxE.setZero();
-}
-
-long runGripperAndCountAllocations(double seconds, rt::RunSummary* out) {
+long runGripperAndCountAllocations(long steps, rt::RunSummary* out, long* stepped) {
   PtyPair pty;
   BoardThread board(pty.master, {}, 4);
   auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
@@ -505,20 +425,22 @@ long runGripperAndCountAllocations(double seconds, rt::RunSummary* out) {
   rt::LogWriter log("", ctrl.signals().names(), rt::LogSpace::Gripper);
   rt::RigLoop loop(link, gripperLoopConfig(), log);
   std::atomic<bool> stop{false};
-  const rt::GripperReferenceFn ref = gripperReference;
-  const long n = softgrip::test::heapAllocationsDuring([&] { loop.run(ctrl, ref, seconds, stop); });
-  if (out != nullptr) *out = loop.summary();
+  const rt::GripperReferenceFn ref = stopAfterSteps(rt::GripperReferenceFn(gripperReference), steps, stop);
+  const long n = softgrip::test::heapAllocationsDuring([&] { loop.run(ctrl, ref, -1, stop); });
+  *out = loop.summary();
+  *stepped = ctrl.steps;
   return n;
 }
 }  // namespace
 
 TEST(RigLoopGripper, AllocationsDoNotGrowWithThePeriodsRun) {
   rt::RunSummary a, b;
-  const long short_run = runGripperAndCountAllocations(0.1, &a);
-  const long long_run = runGripperAndCountAllocations(1.2, &b);
+  long a_steps = 0, b_steps = 0;
+  const long short_run = runGripperAndCountAllocations(100, &a, &a_steps);
+  const long long_run = runGripperAndCountAllocations(400, &b, &b_steps);
   EXPECT_EQ(a.fault, rt::Fault::None) << a.fault_message;
   EXPECT_EQ(b.fault, rt::Fault::None) << b.fault_message;
-  EXPECT_GT(b.periods, a.periods + 150);
+  EXPECT_EQ(b_steps - a_steps, 300);
   EXPECT_EQ(long_run, short_run) << "the gripper loop allocates per period";
 }
 
@@ -535,16 +457,17 @@ TEST(RigLoopGripper, NaNOnFinger2FlexFromTheBoardVentsBothFingers) {
   rt::RigLoop loop(link, gripperLoopConfig(), log);
   std::atomic<bool> stop{false};
   try {
-    loop.run(ctrl, gripperReference, 2.0, stop);
+    loop.run(ctrl, gripperReference, -1, stop);  // (the fault ends it)
     FAIL() << "no SensorFault";
   } catch (const io::SensorFault& e) {
     EXPECT_NE(std::string(e.what()).find("finger 2 segment 1 flex reading"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(loop.summary().vent_sent);
-  EXPECT_TRUE(loop.summary().vent_confirmed);  // the board reported kValvesVented
-  EXPECT_GT(board.events().vent_received_ns, 0);
-  // before the fault finger 2 was pressurised like finger 1; the board's vent emptied all four
-  // (LagPlant::vent zeroes every segment it has; the ramp to 0.8 bar took 40 ms of the 100)
+  // the board got the Vent (whether its confirmation came within vent()'s 100 ms of wall time
+  // is the host's business), and it emptied all four chambers (LagPlant::vent zeroes every
+  // segment it has; before the fault finger 2 was pressurised like finger 1: the ramp to 0.8
+  // bar took 40 ms of the 100)
+  ASSERT_TRUE(board.ventedAndStopped());
   for (int i = 0; i < 4; ++i) EXPECT_EQ(board.plant().pressure(i), 0.0) << "segment " << i + 1;
   EXPECT_GT(ctrl.last_q[3], 0.5 * 0.8 * 0.5) << "finger 2 never moved: its channels were not commanded";
 }

@@ -166,6 +166,66 @@ TEST(RigLoopScripted, FrozenBoardRepeatingOneFrameDoesNotFeedTheWatchdog) {
   EXPECT_GE(r.summary.admission.duplicates, 20u);
 }
 
+// The board stops streaming for good (frames 0..99, then nothing). Frame 99 is read at the
+// wake-up 100 ms after the loop's start; the watchdog fires at the first wake-up more than
+// watchdog_ms after that one, 21 ms later, and the Vent is written in that same period (no
+// command first). The pty test (RigLoop.WatchdogVentsWhenTheBoardStopsStreaming) checks only
+// what a real clock allows.
+TEST(RigLoopScripted, BoardThatStopsStreamingIsVentedAtTheFirstWakeUpPastTheWatchdog) {
+  BoardScript b(100);
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.35, cfgWithWatchdog(0.020));
+  ASSERT_TRUE(threw<io::WatchdogTimeout>(r));
+  const std::int64_t last_read = b.start_ns + 100 * kMs;
+  std::int64_t vent_at = 0, last_command_at = 0;
+  for (const rt::SentMessage& m : r.sent) {
+    if (std::holds_alternative<io::Vent>(m.message.payload)) {
+      vent_at = m.at_ns;
+      break;
+    }
+    if (std::holds_alternative<io::ValveCommand>(m.message.payload)) last_command_at = m.at_ns;
+  }
+  EXPECT_EQ(vent_at - last_read, 21 * kMs);
+  EXPECT_EQ(vent_at - last_command_at, kMs);  // the period before commanded; the firing one vents
+  EXPECT_NE(r.summary.fault_message.find("no valid sensor frame for 21.000 ms (watchdog 20.0 ms)"), std::string::npos)
+      << r.summary.fault_message;
+  EXPECT_EQ(r.summary.vent_after_fault_ms, 0.0);  // (the clock stands still between the two)
+}
+
+// A host stall after the stop (the wake-up due 9 ms after the one that read the last frame
+// comes 40 ms late):
+// the watchdog fires at the first wake-up after it, and its message names the whole silence,
+// longer than the watchdog: a stall can lengthen the time to the vent, never shorten it.
+TEST(RigLoopScripted, AHostStallAfterTheStopDelaysTheVentToTheNextWakeUp) {
+  BoardScript b(100);
+  SwingController c(1.5);
+  std::vector<std::int64_t> late(300, 0);
+  late[110] = 40 * kMs;  // (wake-up k is due k - 1 ms after the script's start)
+  const ScriptedRun r = runScript(b, c, 0.35, cfgWithWatchdog(0.020), late);
+  ASSERT_TRUE(threw<io::WatchdogTimeout>(r));
+  std::int64_t vent_at = 0;
+  for (const rt::SentMessage& m : r.sent)
+    if (std::holds_alternative<io::Vent>(m.message.payload) && vent_at == 0) vent_at = m.at_ns;
+  EXPECT_EQ(vent_at - (b.start_ns + 100 * kMs), (9 + 40) * kMs);
+  EXPECT_NE(r.summary.fault_message.find("no valid sensor frame for 49.000 ms"), std::string::npos)
+      << r.summary.fault_message;
+}
+
+// A run's duration is host time: deadlines skipped after an overrun do not extend it. One
+// wake-up 30 ms late (a host stall) is one overrun, and the deadlines it passed are skipped,
+// not run back to back: run + skipped = the run's 250 deadlines.
+TEST(RigLoopScripted, ARunLastsItsDurationAndSkipsTheDeadlinesAStallPassed) {
+  BoardScript b(300);
+  std::vector<std::int64_t> late(300, 0);
+  late[100] = 30 * kMs;
+  ConstantController c(0.5);
+  const ScriptedRun r = runScript(b, c, 0.25, cfgWithWatchdog(0.2), late);
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.summary.overruns, 1);
+  EXPECT_EQ(r.summary.periods_skipped, 29);
+  EXPECT_EQ(r.summary.periods + r.summary.periods_skipped, 250);
+}
+
 TEST(RigLoopScripted, FrozenBoardIsAProtocolErrorWithTheDefaultCount) {
   BoardScript b(100);
   for (int k = 100; k < 400; ++k) {

@@ -12,8 +12,10 @@
 // Nothing the board sends steers the host's time: the watchdog and the slope limit run on
 // the host clock, and the controller's dt (board time between the frames it steps on, its
 // sampling interval) is bounded by admission and by the watchdog (docs/rig.md, "Time").
-// No heap allocation and no disk I/O happen in the loop (tests/cpp/rt/test_rig_loop.cpp
-// checks the allocation count does not grow with the number of periods).
+// No heap allocation and no disk I/O happen in the loop, and per period the loop makes only
+// the link's reads and its command write, the tip stream's non-blocking recv and the sleep to
+// the next deadline (tests/cpp/rt/test_rt_discipline.cpp counts its system calls with seccomp
+// and its allocations, period by period).
 #pragma once
 
 #include <atomic>
@@ -101,10 +103,6 @@ struct RunSummary {
   std::uint64_t frames_lost = 0, frames_rejected = 0, version_mismatches = 0;
   AdmissionCounts admission;        ///< every board message's verdict (frame_admission.hpp)
   std::uint64_t controller_dt_refused = 0;  ///< admitted frames not stepped on: dt > watchdog
-  /// Periods in which the control thread waited between its wake-up and the end of its work
-  /// (a voluntary context switch: a lock, blocking I/O) and the work took more than half a
-  /// period; 0 on a correct build.
-  std::uint64_t blocked_periods = 0;
   std::uint64_t stale_periods = 0;  ///< periods without a new sensor frame (measurement held)
   std::uint64_t tx_dropped = 0, log_rows = 0, log_dropped = 0;
   long commands_clamped = 0;

@@ -1,0 +1,210 @@
+// Real-time loop benchmark: the timing numbers the tests do not assert. The real
+// RigLoop on a pty against the board emulator in a thread of the same process (the loop test
+// fixture's setup: SCHED_FIFO 80 / 70 where permitted), on CLOCK_MONOTONIC:
+//   1. one run of `seconds` (default 10) at 1 kHz: wake-up latency (wake-up minus deadline)
+//      and exec time (wake-up to command sent) per period, from the log's rows: median, p90,
+//      p99, max; rows with either above half a period ("late"); overruns and deadlines skipped;
+//   2. `reps` (default 20) runs whose board stops streaming after 0.1 s, watchdog 20 ms: the
+//      delay from the board's stream stop to the Vent it receives (both board side, on the
+//      same clock). On time it is the watchdog plus at most one loop period (the stepped-clock
+//      test's exact 21 ms after the last frame was read), less the up to one board period
+//      between the last frame and the stop; a host stall adds to it.
+// Run: build/bench/bench_rig_loop [seconds] [reps]   (see docs/benchmarks.md)
+#include <pty.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "softgrip/io/board_emulator.hpp"
+#include "softgrip/io/serial_transport.hpp"
+#include "softgrip/rt/log_writer.hpp"
+#include "softgrip/rt/realtime.hpp"
+#include "softgrip/rt/rig_loop.hpp"
+
+using namespace softgrip;
+
+namespace {
+
+// Chamber pressure follows the command through a 20 ms lag; q = 0.5 rad/bar * p.
+class LagPlant : public io::BoardPlant {
+ public:
+  void setCommand(const double c[2]) override { cmd_[0] = c[0], cmd_[1] = c[1]; }
+  void advance(double dt) override {
+    for (int i = 0; i < 2; ++i) p_[i] += dt / 0.02 * (cmd_[i] - p_[i]);
+  }
+  void read(double q[2], double p[2]) const override {
+    for (int i = 0; i < 2; ++i) p[i] = p_[i], q[i] = 0.5 * p_[i];
+  }
+  void vent() override { cmd_[0] = cmd_[1] = p_[0] = p_[1] = 0; }
+
+ private:
+  double cmd_[2] = {0, 0}, p_[2] = {0, 0};
+};
+
+class Hold final : public ControllerT<2> {
+ public:
+  void reset(const MeasurementT<2>&) override {}
+  const Vec<2>& step(double, const MeasurementT<2>&, const ReferenceT<2>&) override { return u_; }
+  ControllerFault fault() const override { return ControllerFault::Ok; }
+  std::string name() const override { return "hold"; }
+  const SignalSet& signals() const override { return s_; }
+  int n() const override { return 2; }
+
+ private:
+  Vec<2> u_ = Vec<2>::Constant(0.5);
+  SignalSet s_;
+};
+
+io::SegmentCalibration segment(int ch) {
+  io::SegmentCalibration s;
+  s.flex = {ch, 2048, 0.001, -1.0, 2.0};
+  s.pressure = {ch, 400, 0.0005, -0.2, 1.6};
+  s.valve = {ch, 0, 1365, 4095};
+  s.p_max_bar = 1.5;
+  return s;
+}
+
+// The board emulator on the master side of a pty, in its own thread.
+struct Board {
+  int master = -1, slave = -1;
+  std::unique_ptr<io::SerialTransport> link;
+  LagPlant plant;
+  io::BoardConfig cfg;
+  std::unique_ptr<io::BoardEmulator> emu;
+  std::atomic<bool> stop{false};
+  std::thread thread;
+  explicit Board(const io::FaultInjection& fi) {
+    if (openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
+    io::makeRaw(slave, 0, "pty slave");
+    link = std::make_unique<io::SerialTransport>(io::SerialTransport::fromFd(master, "pty master"));
+    for (int i = 0; i < 2; ++i) cfg.segment[i] = segment(i);
+    cfg.faults = fi;
+    cfg.command_timeout_s = 0.2;
+    emu = std::make_unique<io::BoardEmulator>(*link, plant, cfg);
+    thread = std::thread([this] {
+      rt::setupRealtime(rt::RealtimeMode::Try, 70, -1, 0, false);
+      emu->run(stop, 600.0);
+    });
+  }
+  ~Board() {
+    stop = true;
+    thread.join();
+  }
+};
+
+rt::RigLoopConfig loopConfig(double watchdog_s) {
+  rt::RigLoopConfig c;
+  c.segment[0] = segment(0);
+  c.segment[1] = segment(1);
+  c.watchdog_s = watchdog_s;
+  return c;
+}
+
+void zeroReference(double, ReferenceT<2>& r) {
+  r.q.setZero();
+  r.dq.setZero();
+  r.ddq.setZero();
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+void printStats(const char* what, const std::vector<double>& v, const char* unit) {
+  std::printf("%-34s median %8.1f  p90 %8.1f  p99 %8.1f  max %9.1f %s  (n = %zu)\n", what, quantile(v, 0.5),
+              quantile(v, 0.9), quantile(v, 0.99), v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()), unit,
+              v.size());
+}
+
+std::string loadAverage() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  f >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double seconds = argc > 1 ? std::atof(argv[1]) : 10.0;
+  const int reps = argc > 2 ? std::atoi(argv[2]) : 20;
+  const rt::RealtimeResult rts = rt::setupRealtime(rt::RealtimeMode::Try, 80, -1, 0, false);
+  std::printf("bench_rig_loop: %.1f s at 1 kHz, %d watchdog runs; load average %s; %s\n", seconds, reps,
+              loadAverage().c_str(), rts.fifo ? "SCHED_FIFO 80 (board 70)" : "SCHED_OTHER (no real-time priority)");
+
+  {  // 1. latency and exec time per period
+    Board board({});
+    auto link = io::SerialTransport::fromFd(board.slave, "pty slave");
+    const std::string path = "/tmp/bench_rig_loop_" + std::to_string(getpid()) + ".csv";
+    rt::LogWriter log(path);
+    rt::RigLoop loop(link, loopConfig(0.2), log);
+    Hold ctrl;
+    std::atomic<bool> stop{false};
+    loop.run(ctrl, zeroReference, seconds, stop);
+    const rt::RunSummary& s = loop.summary();
+    std::vector<double> latency, exec;
+    long late = 0;
+    std::ifstream f(path);
+    std::string line;
+    std::getline(f, line);
+    while (std::getline(f, line)) {
+      std::vector<std::string> v;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) v.push_back(x);
+      if (v.size() < 11) continue;
+      latency.push_back(std::stod(v[9]));
+      exec.push_back(std::stod(v[10]));
+      late += latency.back() > 500.0 || exec.back() > 500.0;
+    }
+    std::remove(path.c_str());
+    printStats("wake-up latency", latency, "us");
+    printStats("exec (wake-up to command sent)", exec, "us");
+    std::printf("periods run %lld, overruns %lld, deadlines skipped %lld, late rows (> 500 us) %ld (%.2f %%), "
+                "fault %s\n",
+                static_cast<long long>(s.periods), static_cast<long long>(s.overruns),
+                static_cast<long long>(s.periods_skipped), late,
+                latency.empty() ? 0.0 : 100.0 * static_cast<double>(late) / static_cast<double>(latency.size()),
+                rt::faultName(s.fault));
+  }
+
+  // 2. the watchdog's vent after the board stops streaming
+  std::vector<double> delay;
+  int early = 0;
+  for (int k = 0; k < reps; ++k) {
+    io::FaultInjection fi;
+    fi.stop_after_s = 0.1;
+    Board board(fi);
+    auto link = io::SerialTransport::fromFd(board.slave, "pty slave");
+    rt::LogWriter log("");
+    rt::RigLoop loop(link, loopConfig(0.020), log);
+    Hold ctrl;
+    std::atomic<bool> stop{false};
+    try {
+      loop.run(ctrl, zeroReference, -1, stop);
+    } catch (const io::WatchdogTimeout&) {
+    }
+    for (int i = 0; i < 5000 && board.emu->events().vent_received_ns == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const io::BoardEvents& ev = board.emu->events();
+    if (ev.streaming_stopped_ns == 0 || ev.vent_received_ns <= ev.streaming_stopped_ns) {
+      ++early;  // a host stall longer than the watchdog before the stop
+      continue;
+    }
+    delay.push_back((ev.vent_received_ns - ev.streaming_stopped_ns) / 1e6);
+  }
+  printStats("vent after stream stop (wd 20 ms)", delay, "ms");
+  std::printf("watchdog fired before the stop (host stall > 20 ms): %d of %d runs\n", early, reps);
+  std::printf("load average at the end %s\n", loadAverage().c_str());
+  return 0;
+}
