@@ -5,7 +5,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${SOFTGRIP_JOBS:-2}"
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSOFTGRIP_BUILD_TESTS=ON
+# The CTest build hides the system toml++ (scripts/install_deps.sh installs Debian's) from
+# CMake, so the rig apps and their tests are built from the copy vendored in
+# third_party/tomlplusplus, the one a fresh machine's `pip install .` uses; the check below
+# fails the run if that path ever stops being taken. The `pip install ".[test]"` further down
+# still finds the system copy, so both paths are built and tested.
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSOFTGRIP_BUILD_TESTS=ON \
+  -DCMAKE_DISABLE_FIND_PACKAGE_tomlplusplus=ON
+if ! grep -qx 'SOFTGRIP_TOMLPLUSPLUS:INTERNAL=vendored' build/CMakeCache.txt; then
+  echo "run_tests.sh: the CTest build does not use the vendored toml++ ($(grep '^SOFTGRIP_TOMLPLUSPLUS' build/CMakeCache.txt || echo 'SOFTGRIP_TOMLPLUSPLUS unset: apps skipped?'))" >&2
+  exit 1
+fi
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
 

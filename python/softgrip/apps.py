@@ -20,9 +20,10 @@ def executable(name: str) -> Path:
     path = BIN / name
     if not path.is_file():
         raise SystemExit(
-            f"{name}: not installed in {BIN}. The rig executables are built only where toml++ is "
-            "available: install it (Debian: apt-get install libtomlplusplus-dev) and reinstall "
-            "softgrip (pip install .)."
+            f"{name}: not installed in {BIN}: this installation of softgrip lacks the rig "
+            "executables (every `pip install .` builds them, with the toml++ vendored in "
+            "third_party/ where no system copy is found). Reinstall softgrip (pip install .); "
+            "`softgrip doctor` says what is missing."
         )
     return path
 
