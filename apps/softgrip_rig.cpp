@@ -24,6 +24,7 @@
 #include "softgrip/control/closed_loop.hpp"
 #include "softgrip/rt/supervisor.hpp"
 #include "softgrip/io/errors.hpp"
+#include "softgrip/io/messages.hpp"
 #include "softgrip/io/serial_transport.hpp"
 #include "softgrip/io/socketcan_transport.hpp"
 #include "softgrip/rt/errors.hpp"
@@ -41,6 +42,7 @@ const char* kUsage =
     "                    [--reference REF]\n"
     "                    [--duration S] [--log run.csv] [--device PATH] [--realtime enforce|try|ignore]\n"
     "                    [--offline] [--params identified.json]\n"
+    "       softgrip-rig --version   (prints 'softgrip-rig VERSION (wire protocol vN)')\n"
     "REF: config (default), hold, free, constrained, pid, sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]\n"
     "     for a cartesian controller: config (tip.reference), reachable, thesis-6, ellipse:CX,CY,AX,AY,OMEGA,\n"
     "     csv:PATH (columns t, x, y)\n"
@@ -51,6 +53,10 @@ const char* kUsage =
     "--gripper runs the two-finger gripper of [gripper] (gripper.controller, both fingers on the\n"
     "     board: [[segment]] finger 1, [[gripper.segment]] finger 2); REF: config (gripper.reference),\n"
     "     thesis-7, sine:CX,CY,AX,AY,OMEGA,EX,EY (x_L = C + A sin(OMEGA t), x_E = E; m, rad/s).\n";
+
+#ifndef SOFTGRIP_VERSION
+#error "SOFTGRIP_VERSION (the CMake project version) must be defined by the build (apps/CMakeLists.txt)"
+#endif
 
 int fail(ExitCode code, const char* kind, const std::string& msg) {
   std::fprintf(stderr, "softgrip-rig: %s: %s\n", kind, msg.c_str());
@@ -140,6 +146,9 @@ int main(int argc, char** argv) {
         return fail(ExitCode::ConfigError, "bad argument", "--duration must be a positive number of seconds, not '" + v + "'");
     } else if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--version") {
+      std::printf("softgrip-rig %s (wire protocol v%d)\n", SOFTGRIP_VERSION, static_cast<int>(io::kProtocolVersion));
       return 0;
     } else {
       std::fprintf(stderr, "softgrip-rig: unknown argument %s\n%s", a.c_str(), kUsage);

@@ -19,6 +19,7 @@
 #include "rig_setup.hpp"
 #include "tip_sender.hpp"
 #include "softgrip/io/errors.hpp"
+#include "softgrip/io/messages.hpp"
 #include "softgrip/rt/realtime.hpp"
 
 using namespace softgrip;
@@ -43,7 +44,13 @@ const char* kUsage =
     "receiver; a camera dropout sends its frames as Lost, a silent window sends nothing.\n"
     "--gripper serves the two-finger gripper of [gripper] (finger 1 on [[segment]]'s channels,\n"
     "finger 2 on [[gripper.segment]]'s) holding the object; at exit it prints 'gripper_final ...'\n"
-    "(the object's pose, whether it dropped, the chamber pressures).\n";
+    "(the object's pose, whether it dropped, the chamber pressures).\n"
+    "--version without a value (last, or before another --option) prints\n"
+    "'softgrip-virtual-rig VERSION (wire protocol vN)' and exits; --version V claims protocol version V.\n";
+
+#ifndef SOFTGRIP_VERSION
+#error "SOFTGRIP_VERSION (the CMake project version) must be defined by the build (apps/CMakeLists.txt)"
+#endif
 
 double number(const char* flag, const char* v) {
   char* end = nullptr;
@@ -87,6 +94,10 @@ int main(int argc, char** argv) {
     else if (a == "--nan-at") fi.nan_at_s = number("--nan-at", val());
     else if (a == "--nan-channel") fi.nan_channel = static_cast<int>(number("--nan-channel", val()));
     else if (a == "--out-of-range-at") fi.out_of_range_at_s = number("--out-of-range-at", val());
+    else if (a == "--version" && (i + 1 >= argc || std::strncmp(argv[i + 1], "--", 2) == 0)) {
+      std::printf("softgrip-virtual-rig %s (wire protocol v%d)\n", SOFTGRIP_VERSION, static_cast<int>(io::kProtocolVersion));
+      return 0;
+    }
     else if (a == "--version") fi.version = static_cast<int>(number("--version", val()));
     else if (a == "--seed") fi.seed = static_cast<std::uint32_t>(number("--seed", val()));
     else if (a == "--clock-step-at") fi.clock_step_at_s = number("--clock-step-at", val());
