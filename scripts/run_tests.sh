@@ -8,8 +8,7 @@ jobs="${SOFTGRIP_JOBS:-2}"
 # The CTest build hides the system toml++ (scripts/install_deps.sh installs Debian's) from
 # CMake, so the rig apps and their tests are built from the copy vendored in
 # third_party/tomlplusplus, the one a fresh machine's `pip install .` uses; the check below
-# fails the run if that path ever stops being taken. The `pip install ".[test]"` further down
-# still finds the system copy, so both paths are built and tested.
+# fails the run if that path ever stops being taken.
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSOFTGRIP_BUILD_TESTS=ON \
   -DCMAKE_DISABLE_FIND_PACKAGE_tomlplusplus=ON
 if ! grep -qx 'SOFTGRIP_TOMLPLUSPLUS:INTERNAL=vendored' build/CMakeCache.txt; then
@@ -26,5 +25,8 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSOFTGRIP_S
 cmake --build build-asan -j "$jobs" --target test_decoder_fuzz
 build-asan/tests/cpp/io/test_decoder_fuzz
 
-python -m pip install -q ".[test]"
+# The package the Python tests import, built in the CTest build's directory: the libraries
+# and apps compiled above are reused (same flags), only the bindings are new. Without build
+# isolation, so the CMake that configured `build` (scripts/install_deps.sh) configures it again.
+python -m pip install -q --no-build-isolation -C build-dir=build ".[test]"
 python -m pytest -q tests/python
