@@ -1,7 +1,7 @@
 """Console entry points ``softgrip-rig`` and ``softgrip-virtual-rig``.
 
-The executables are C++ (``apps/``) and installed into ``softgrip/bin`` when the wheel is
-built where toml++ is available; these shims put them on the PATH of the environment that
+The executables are C++ (``apps/``) and installed into ``softgrip/bin`` by every wheel (toml++,
+which they need, is vendored); these shims put them on the PATH of the environment that
 installed softgrip and replace themselves with the real process (signals, exit codes and
 timing are the executable's own).
 """
