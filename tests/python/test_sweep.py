@@ -221,11 +221,14 @@ def test_ctrl_c_inside_a_blocking_dask_call_is_raised_between_batches(tmp_path):
     s = small(runs=12, batch=2)
     seen, finished = [], []
 
+    async def sigint_then_wait():  # runs on the client's event-loop thread
+        os.kill(os.getpid(), signal.SIGINT)  # the main thread is inside client.sync: it waits for this
+        await asyncio.sleep(0.1)
+
     def interrupt_in_a_client_call(rows):
         seen.append(rows)
         if len(seen) == 2:
-            threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT)).start()
-            client.sync(asyncio.sleep, 0.3)  # blocks in distributed.utils.sync when SIGINT lands
+            client.sync(sigint_then_wait)  # SIGINT lands while the main thread waits in distributed.utils.sync
             finished.append(True)
     with local_client(1, threads=True) as client:
         with pytest.raises(KeyboardInterrupt):
@@ -244,6 +247,14 @@ def test_an_ignored_sigint_stays_ignored_during_a_sweep():
             assert not outer.requested
     finally:
         signal.signal(signal.SIGINT, old)
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)  # Python's own, whatever ran before
+    try:
+        _nested_blocks_share_one_record()
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def _nested_blocks_share_one_record():
     with deferred_interrupt() as outer, deferred_interrupt() as inner:
         assert inner is outer  # nested blocks share one record
         os.kill(os.getpid(), signal.SIGINT)

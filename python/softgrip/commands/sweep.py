@@ -91,14 +91,16 @@ def _sweep(args) -> int:
 
 def _tune(args) -> int:
     from ..sweep import load_spec
+    from ..sweep.interrupt import deferred_interrupt
     from ..sweep.tune import tune
 
     study = load_spec(args.spec)
     client = _client(args)
-    try:
-        res = tune(study, client, out=args.out, progress=not args.no_progress)
-    finally:
-        _close(client, args)
+    with deferred_interrupt():  # tune raises Ctrl-C between trials; closing the client waits for it
+        try:
+            res = tune(study, client, out=args.out, progress=not args.no_progress)
+        finally:
+            _close(client, args)
     q = f"p{100 * res.quantile:g}"
     print(f"best {res.controller} gains {res.gains}: {q} RMSE {res.objective:.5f} rad (tuning runs), "
           f"{res.holdout:.5f} rad held out (the spec's gains: {res.baseline_holdout:.5f}); held-out runs "

@@ -18,6 +18,7 @@ import numpy as np
 
 from . import distributions as D
 from .gains import RIG_GAIN_KEYS, write_gains
+from .interrupt import deferred_interrupt
 from .runner import _workers, batches, each_completed, local_client, run_batch, scatter_study
 from .spec import Study, load_spec
 
@@ -77,26 +78,31 @@ def tune(spec, client=None, *, out, workers: Optional[int] = None, progress: boo
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     opt = optuna.create_study(direction="minimize", sampler=optuna.samplers.TPESampler(seed=t["seed"]))
     trials = []
-    try:
-        [shared] = scatter_study(client, only)  # once: every trial runs the same study
-        for _ in range(t["trials"]):
-            trial = opt.ask()
-            gains = {k: _suggest(trial, k, d) for k, d in t["gains"].items()}
-            rmse = _rmse(client, shared, tuning, {f"{name}.{k}": v for k, v in gains.items()})
-            value = float(np.quantile(rmse, t["quantile"]))
-            opt.tell(trial, value)
-            trials.append((trial.number, gains, value))
-            if progress:
-                print(f"trial {trial.number:3d}: p{100 * t['quantile']:g} RMSE {value:.5f} rad  {gains}", flush=True)
-        best = opt.best_trial
-        gains = {k: best.params[k] for k in t["gains"]}
-        override = {f"{name}.{k}": v for k, v in gains.items()}
-        holdout = _rmse(client, shared, held_out, override)
-        baseline = _rmse(client, shared, held_out, {})
-    finally:
-        if own:
-            client.close()
-            client.cluster.close()
+    # Ctrl-C is taken between trials (and between batches, in _rmse), never inside a Dask call
+    # such as client.map or scatter, nor inside the clean-up (interrupt.py)
+    with deferred_interrupt() as interrupt:
+        try:
+            [shared] = scatter_study(client, only)  # once: every trial runs the same study
+            for _ in range(t["trials"]):
+                interrupt.check()
+                trial = opt.ask()
+                gains = {k: _suggest(trial, k, d) for k, d in t["gains"].items()}
+                rmse = _rmse(client, shared, tuning, {f"{name}.{k}": v for k, v in gains.items()})
+                value = float(np.quantile(rmse, t["quantile"]))
+                opt.tell(trial, value)
+                trials.append((trial.number, gains, value))
+                if progress:
+                    print(f"trial {trial.number:3d}: p{100 * t['quantile']:g} RMSE {value:.5f} rad  {gains}", flush=True)
+            interrupt.check()
+            best = opt.best_trial
+            gains = {k: best.params[k] for k in t["gains"]}
+            override = {f"{name}.{k}": v for k, v in gains.items()}
+            holdout = _rmse(client, shared, held_out, override)
+            baseline = _rmse(client, shared, held_out, {})
+        finally:
+            if own:
+                client.close()
+                client.cluster.close()
     q = t["quantile"]
     res = TuneResult(name, gains, best.value, float(np.quantile(holdout, q)), float(np.quantile(baseline, q)), q,
                      trials, failed=int(np.sum(holdout > study.fail_rmse)),
