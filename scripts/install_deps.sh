@@ -16,5 +16,5 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 
 python -m pip install -q "scikit-build-core>=0.9" "pybind11>=2.12" "cmeel-eigen>=3.4" cmake ninja \
-  numpy scipy matplotlib pytest hypothesis sympy cantools tqdm \
+  numpy scipy matplotlib pytest pytest-xdist hypothesis sympy cantools tqdm \
   "opencv-python-headless>=4.8" "dask[distributed]>=2023.1" "pyarrow>=12" "optuna>=3.0"

@@ -29,4 +29,6 @@ build-asan/tests/cpp/io/test_decoder_fuzz
 # and apps compiled above are reused (same flags), only the bindings are new. Without build
 # isolation, so the CMake that configured `build` (scripts/install_deps.sh) configures it again.
 python -m pip install -q --no-build-isolation -C build-dir=build ".[test]"
-python -m pytest -q tests/python
+# Two workers, each taking whole files (fixed ports and clusters stay within one module):
+# the end-to-end tests spend most of their time waiting on real-time processes.
+python -m pytest -q -n 2 --dist loadfile tests/python
