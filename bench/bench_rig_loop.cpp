@@ -29,90 +29,19 @@
 #include "softgrip/rt/log_writer.hpp"
 #include "softgrip/rt/realtime.hpp"
 #include "softgrip/rt/rig_loop.hpp"
+#include "rt/loop_fixture.hpp"  // the loop tests' board on a pty (tests/cpp)
 
 using namespace softgrip;
 
 namespace {
 
-// Chamber pressure follows the command through a 20 ms lag; q = 0.5 rad/bar * p.
-class LagPlant : public io::BoardPlant {
- public:
-  void setCommand(const double c[2]) override { cmd_[0] = c[0], cmd_[1] = c[1]; }
-  void advance(double dt) override {
-    for (int i = 0; i < 2; ++i) p_[i] += dt / 0.02 * (cmd_[i] - p_[i]);
-  }
-  void read(double q[2], double p[2]) const override {
-    for (int i = 0; i < 2; ++i) p[i] = p_[i], q[i] = 0.5 * p_[i];
-  }
-  void vent() override { cmd_[0] = cmd_[1] = p_[0] = p_[1] = 0; }
-
- private:
-  double cmd_[2] = {0, 0}, p_[2] = {0, 0};
-};
-
-class Hold final : public ControllerT<2> {
- public:
-  void reset(const MeasurementT<2>&) override {}
-  const Vec<2>& step(double, const MeasurementT<2>&, const ReferenceT<2>&) override { return u_; }
-  ControllerFault fault() const override { return ControllerFault::Ok; }
-  std::string name() const override { return "hold"; }
-  const SignalSet& signals() const override { return s_; }
-  int n() const override { return 2; }
-
- private:
-  Vec<2> u_ = Vec<2>::Constant(0.5);
-  SignalSet s_;
-};
-
-io::SegmentCalibration segment(int ch) {
-  io::SegmentCalibration s;
-  s.flex = {ch, 2048, 0.001, -1.0, 2.0};
-  s.pressure = {ch, 400, 0.0005, -0.2, 1.6};
-  s.valve = {ch, 0, 1365, 4095};
-  s.p_max_bar = 1.5;
-  return s;
-}
-
-// The board emulator on the master side of a pty, in its own thread.
-struct Board {
-  int master = -1, slave = -1;
-  std::unique_ptr<io::SerialTransport> link;
-  LagPlant plant;
-  io::BoardConfig cfg;
-  std::unique_ptr<io::BoardEmulator> emu;
-  std::atomic<bool> stop{false};
-  std::thread thread;
-  explicit Board(const io::FaultInjection& fi) {
-    if (openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
-    io::makeRaw(slave, 0, "pty slave");
-    link = std::make_unique<io::SerialTransport>(io::SerialTransport::fromFd(master, "pty master"));
-    for (int i = 0; i < 2; ++i) cfg.segment[i] = segment(i);
-    cfg.faults = fi;
-    cfg.command_timeout_s = 0.2;
-    emu = std::make_unique<io::BoardEmulator>(*link, plant, cfg);
-    thread = std::thread([this] {
-      rt::setupRealtime(rt::RealtimeMode::Try, 70, -1, 0, false);
-      emu->run(stop, 600.0);
-    });
-  }
-  ~Board() {
-    stop = true;
-    thread.join();
-  }
-};
+using testing::BoardThread;
+using testing::PtyPair;
 
 rt::RigLoopConfig loopConfig(double watchdog_s) {
-  rt::RigLoopConfig c;
-  c.segment[0] = segment(0);
-  c.segment[1] = segment(1);
+  rt::RigLoopConfig c = testing::testLoopConfig();
   c.watchdog_s = watchdog_s;
   return c;
-}
-
-void zeroReference(double, ReferenceT<2>& r) {
-  r.q.setZero();
-  r.dq.setZero();
-  r.ddq.setZero();
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -144,14 +73,15 @@ int main(int argc, char** argv) {
               loadAverage().c_str(), rts.fifo ? "SCHED_FIFO 80 (board 70)" : "SCHED_OTHER (no real-time priority)");
 
   {  // 1. latency and exec time per period
-    Board board({});
-    auto link = io::SerialTransport::fromFd(board.slave, "pty slave");
+    PtyPair pty;
+    BoardThread board(pty.master, {}, 2, seconds + 60.0);
+    auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
     const std::string path = "/tmp/bench_rig_loop_" + std::to_string(getpid()) + ".csv";
     rt::LogWriter log(path);
     rt::RigLoop loop(link, loopConfig(0.2), log);
-    Hold ctrl;
+    testing::ConstantController ctrl(0.5);
     std::atomic<bool> stop{false};
-    loop.run(ctrl, zeroReference, seconds, stop);
+    loop.run(ctrl, testing::zeroReference, seconds, stop);
     const rt::RunSummary& s = loop.summary();
     std::vector<double> latency, exec;
     long late = 0;
@@ -184,19 +114,20 @@ int main(int argc, char** argv) {
   for (int k = 0; k < reps; ++k) {
     io::FaultInjection fi;
     fi.stop_after_s = 0.1;
-    Board board(fi);
-    auto link = io::SerialTransport::fromFd(board.slave, "pty slave");
+    PtyPair pty;
+    BoardThread board(pty.master, fi, 2, 60.0);
+    auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
     rt::LogWriter log("");
     rt::RigLoop loop(link, loopConfig(0.020), log);
-    Hold ctrl;
+    testing::ConstantController ctrl(0.5);
     std::atomic<bool> stop{false};
     try {
-      loop.run(ctrl, zeroReference, -1, stop);
+      loop.run(ctrl, testing::zeroReference, -1, stop);
     } catch (const io::WatchdogTimeout&) {
     }
-    for (int i = 0; i < 5000 && board.emu->events().vent_received_ns == 0; ++i)
+    for (int i = 0; i < 5000 && board.events().vent_received_ns == 0; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    const io::BoardEvents& ev = board.emu->events();
+    const io::BoardEvents& ev = board.events();
     if (ev.streaming_stopped_ns == 0 || ev.vent_received_ns <= ev.streaming_stopped_ns) {
       ++early;  // a host stall longer than the watchdog before the stop
       continue;

@@ -109,19 +109,20 @@ inline void realtimeTestThread() {
 /// Runs the board emulator in a thread for the lifetime of the object.
 class BoardThread {
  public:
-  /// `segments`: 2 (one finger on channels 0-1) or 4 (a gripper on channels 0-3).
-  BoardThread(int master_fd, const io::FaultInjection& fi = {}, int segments = 2)
+  /// `segments`: 2 (one finger on channels 0-1) or 4 (a gripper on channels 0-3); the
+  /// emulator stops by itself after `max_s` seconds.
+  BoardThread(int master_fd, const io::FaultInjection& fi = {}, int segments = 2, double max_s = 10.0)
       : link_(io::SerialTransport::fromFd(master_fd, "pty master")), plant_(segments) {
     realtimeTestThread();
     for (int i = 0; i < segments; ++i) cfg_.segment[i] = testSegment(i);
     cfg_.faults = fi;
     cfg_.command_timeout_s = 0.2;  // generous, as the watchdog: this VM stalls now and then
     emu_ = std::make_unique<io::BoardEmulator>(link_, plant_, cfg_);
-    thread_ = std::thread([this] {
+    thread_ = std::thread([this, max_s] {
       // A busy 2-core CI machine delays ordinary threads by tens of ms: the board and the
       // loop run SCHED_FIFO where permitted, as on the rig (a warning-free no-op elsewhere).
       rt::setupRealtime(rt::RealtimeMode::Try, 70, -1, 0, false);
-      emu_->run(stop_, 10.0);
+      emu_->run(stop_, max_s);
     });
   }
   ~BoardThread() { stop(); }
