@@ -13,3 +13,4 @@ def rig_apps():
     from rig_harness import require_apps
 
     return require_apps()
+

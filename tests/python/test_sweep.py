@@ -3,6 +3,7 @@ number of workers, a killed worker, resume, replay, the GIL release of the close
 binding, and tuned gains the rig's config parser accepts."""
 
 import asyncio
+import contextlib
 import itertools
 import os
 import re
@@ -214,6 +215,18 @@ def test_interrupt_keeps_the_results_and_resume_runs_only_the_rest(tmp_path):
         sweep(s, "unused", out=tmp_path)
 
 
+@contextlib.contextmanager
+def python_sigint_handler():
+    """Python's default SIGINT handler for the block, as an interactive Python has it. A
+    process started in the background by a non-interactive shell (a CI script's `cmd &`)
+    inherits SIGINT ignored, and Python then leaves it ignored; the sweep, rightly, too."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
 def test_ctrl_c_inside_a_blocking_dask_call_is_raised_between_batches(tmp_path):
     # SIGINT while the main thread waits in a Dask client call: raised there, distributed's
     # sync() clean-up can fail and print a traceback (CI, distributed 2026.11); the sweep must
@@ -230,12 +243,12 @@ def test_ctrl_c_inside_a_blocking_dask_call_is_raised_between_batches(tmp_path):
         if len(seen) == 2:
             client.sync(sigint_then_wait)  # SIGINT lands while the main thread waits in distributed.utils.sync
             finished.append(True)
-    with local_client(1, threads=True) as client:
+    with python_sigint_handler(), local_client(1, threads=True) as client:
         with pytest.raises(KeyboardInterrupt):
             sweep(s, client, out=tmp_path, on_batch=interrupt_in_a_client_call)
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handler restored
     assert finished == [True] and len(seen) == 2
     assert pq.read_table(tmp_path / "results.parquet").num_rows == 2 * 2 * 2
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handler restored
 
 
 def test_an_ignored_sigint_stays_ignored_during_a_sweep():
@@ -247,15 +260,7 @@ def test_an_ignored_sigint_stays_ignored_during_a_sweep():
             assert not outer.requested
     finally:
         signal.signal(signal.SIGINT, old)
-    old = signal.signal(signal.SIGINT, signal.default_int_handler)  # Python's own, whatever ran before
-    try:
-        _nested_blocks_share_one_record()
-    finally:
-        signal.signal(signal.SIGINT, old)
-
-
-def _nested_blocks_share_one_record():
-    with deferred_interrupt() as outer, deferred_interrupt() as inner:
+    with python_sigint_handler(), deferred_interrupt() as outer, deferred_interrupt() as inner:
         assert inner is outer  # nested blocks share one record
         os.kill(os.getpid(), signal.SIGINT)
         time.sleep(0.01)
