@@ -8,8 +8,8 @@ watchdog's "no valid frame for X ms" is never less than the watchdog). None asse
 something happened on the host's clock: the exact times are checked on a stepped clock
 (tests/cpp/rt/test_rig_loop_scripted.cpp), and the real-time numbers (vent delays, jitter)
 are benchmark numbers (bench/rig_reactions.py, docs/benchmarks.md). The watchdog is 500 ms
-wherever it is not what is tested, and 500 ms where it is: no assertion depends on how soon
-it fires, only on its firing and not before a gap.
+in every test, the one about the watchdog included: no assertion depends on how soon it
+fires, only on its firing, and never before a gap.
 """
 from __future__ import annotations
 
@@ -150,7 +150,7 @@ def test_stream_stop_trips_the_watchdog_and_vents(tmp_path, link):
     # (test_rig_loop_scripted.cpp) and benchmarked (bench/rig_reactions.py).
     run, vr, log = run_fault(tmp_path, link, ["--stop-after", "0.3"], EXIT["watchdog"])
     since = float(re.search(r"no valid sensor frame for ([\d.]+) ms", run.stderr).group(1))
-    assert since > WATCHDOG_MS, run.stderr
+    assert since >= WATCHDOG_MS, run.stderr  # (fires past it; the message rounds to 1 us)
     assert "vented" in run.stderr
     assert_vented_after(vr, "streaming_stopped")
     # the log keeps every row up to the fault, the last with the last frame the board sent
