@@ -39,12 +39,18 @@ sys.path.insert(0, str(REPO / "tests" / "python"))
 from rig_harness import VirtualRig, read_log, run_rig, summary_value, tracking_rmse, write_config  # noqa: E402
 
 
-def watchdog(apps, tmp):
+def constant_run(apps, tmp, watchdog_ms, *flags):
+    """softgrip-rig's constant controller for up to 3 s against a board injecting `flags`."""
     link = tmp / "vrig"
-    cfg = write_config(tmp, str(link), watchdog_ms="50", command_timeout_ms="2000")
-    with VirtualRig(apps, cfg, link, "--stop-after", "0.3") as vr:
+    cfg = write_config(tmp, str(link), watchdog_ms=watchdog_ms, command_timeout_ms="2000")
+    with VirtualRig(apps, cfg, link, *flags) as vr:
         run = run_rig(apps, cfg, "--controller", "constant", "--duration", "3")
         time.sleep(0.05)
+    return run, vr
+
+
+def watchdog(apps, tmp):
+    run, vr = constant_run(apps, tmp, "50", "--stop-after", "0.3")
     m = re.search(r"no valid sensor frame for ([\d.]+) ms", run.stderr)
     if not m or vr.event("vent_received") is None:
         return None
@@ -53,11 +59,7 @@ def watchdog(apps, tmp):
 
 
 def sensor_fault(apps, tmp):
-    link = tmp / "vrig"
-    cfg = write_config(tmp, str(link), watchdog_ms="500", command_timeout_ms="2000")
-    with VirtualRig(apps, cfg, link, "--nan-at", "0.3") as vr:
-        run = run_rig(apps, cfg, "--controller", "constant", "--duration", "3")
-        time.sleep(0.05)
+    run, vr = constant_run(apps, tmp, "500", "--nan-at", "0.3")
     if vr.event("vent_received") is None:
         return None
     (host_ms,) = summary_value(run.stdout, "vent after fault")
