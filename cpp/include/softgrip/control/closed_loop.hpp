@@ -39,7 +39,8 @@ struct ClosedLoopLog {
   Eigen::MatrixXd q, dq;                     ///< true bending angles/rates, K x n
   Eigen::MatrixXd q_meas, p_meas;            ///< what the controller saw, K x n
   Eigen::MatrixXd p_cmd, p_chamber;          ///< command sent, true chamber pressure [bar]
-  Eigen::MatrixXd tip, tip_force;            ///< true tip [m] and tip force [N], K x 2
+  /// True tip [m] and tip force [N], K x 2 (a hand of F fingers: K x 2F, x1, y1, x2, ...)
+  Eigen::MatrixXd tip, tip_force;
   Eigen::VectorXi fault;                     ///< ControllerFault as int, K
   std::vector<std::string> reference_names;  ///< the reference type's columns
   Eigen::MatrixXd reference;                 ///< K x reference_names.size()
@@ -132,13 +133,18 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerForT<N, Reference>& control
   const Eigen::Index K = std::max<Eigen::Index>(1, Eigen::Index(std::llround(duration * rate)));
   const bool analyse = static_cast<bool>(options.analysis);
   const bool log_tip = (provides & kSignalTip) != 0;
+  // A hand (plant/hand_rig.hpp) is a plant of many fingers: its truth is no FingerModelT, so
+  // the analysis, a function of one finger's state, has nothing to look at.
+  constexpr bool one_finger = std::is_convertible_v<decltype(rig.truth()), const FingerModelT<N>&>;
+  if (!one_finger && options.analysis)
+    throw std::invalid_argument("closed loop: options.analysis needs a single-finger plant");
 
   ClosedLoopLog log;
   log.controller = controller.name();
   log.t.resize(K);
   for (auto* m : {&log.q, &log.dq, &log.q_meas, &log.p_meas, &log.p_cmd, &log.p_chamber}) m->resize(K, n);
-  log.tip.resize(K, 2);
-  log.tip_force.resize(K, 2);
+  log.tip.resize(K, rig.tip().size());
+  log.tip_force.resize(K, rig.tipForce().size());
   log.fault.resize(K);
   log.reference_names = ReferenceTraits<Reference>::names(n);
   log.reference.resize(K, Eigen::Index(log.reference_names.size()));
@@ -163,9 +169,11 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerForT<N, Reference>& control
   for (Eigen::Index k = 0; k < K; ++k) {
     sense();
     const double t = rig.time();
-    if (analyse) {  // before the step: the state at t_k with the estimates held then
-      reference.evaluate(t, r_analysis);
-      log.analysis[k] = options.analysis(rig.truth(), rig.q(), rig.dq(), r_analysis, rig.tipForce());
+    if constexpr (one_finger) {
+      if (analyse) {  // before the step: the state at t_k with the estimates held then
+        reference.evaluate(t, r_analysis);
+        log.analysis[k] = options.analysis(rig.truth(), rig.q(), rig.dq(), r_analysis, rig.tipForce());
+      }
     }
     period.step(true, m, t, dt, dt);
     const Vec<N>& p = period.command();
