@@ -11,6 +11,7 @@
 
 #include "convert.hpp"
 #include "finger_handle.hpp"
+#include "hand_handle.hpp"
 #include "registry.hpp"
 #include "rig_handle.hpp"
 #include "softgrip/control.hpp"
@@ -42,6 +43,11 @@ struct PidHandle : ControllerHandle {};
 struct PythonControllerHandle : ControllerHandle {};
 struct AdaptiveHandle : ControllerHandle {};
 struct ReferenceHandle : Either<ReferenceGeneratorT> {};
+/// A hand's fingerwise controller: it steps the fingers' own controller objects, which the
+/// Python list it was made from keeps alive.
+struct FingerwiseHandle : ControllerHandle {
+  py::tuple fingers;
+};
 struct IdealRigHandle : Either<IdealRigT> {};
 
 template <int N>
@@ -149,6 +155,98 @@ py::dict runClosedLoop(RigH& rig, ControllerHandle& c, const ReferenceHandle& r,
         opt.analysis = lyapunovAnalysis(*a);
       log = simulateClosedLoop<Dynamic>(*rig.rigN, *c.dyn, *r.dyn, duration, q, opt);
     }
+    return 0;
+  });
+  return logDict(std::move(log));
+}
+
+// A finger's controller stepped by a hand, owned by its Python handle.
+template <int N>
+class BorrowedController final : public ControllerT<N> {
+ public:
+  explicit BorrowedController(ControllerT<N>& c) : c_(c) {}
+  void reset(const MeasurementT<N>& m) override { c_.reset(m); }
+  const Vec<N>& step(double dt, const MeasurementT<N>& m, const ReferenceT<N>& r) override { return c_.step(dt, m, r); }
+  ControllerFault fault() const override { return c_.fault(); }
+  std::string name() const override { return c_.name(); }
+  const SignalSet& signals() const override { return c_.signals(); }
+  int n() const override { return c_.n(); }
+  unsigned reads() const override { return c_.reads(); }
+
+ private:
+  ControllerT<N>& c_;
+};
+
+template <int N>
+std::unique_ptr<ControllerT<Dynamic>> fingerwise(const std::vector<ControllerHandle*>& fingers) {
+  std::vector<std::unique_ptr<ControllerT<N>>> borrowed;
+  for (ControllerHandle* h : fingers) {
+    if constexpr (N == 2) borrowed.push_back(std::make_unique<BorrowedController<2>>(*h->two));
+    else borrowed.push_back(std::make_unique<BorrowedController<Dynamic>>(*h->dyn));
+  }
+  return std::make_unique<FingerwiseControllerT<N>>(std::move(borrowed));
+}
+
+FingerwiseHandle makeFingerwise(py::sequence controllers) {
+  std::vector<ControllerHandle*> fingers;
+  std::set<const ControllerHandle*> seen;
+  bool two = true;
+  for (py::handle h : controllers) {
+    if (!py::isinstance<ControllerHandle>(h) || py::isinstance<FingerwiseHandle>(h))
+      throw py::type_error("FingerwiseController: expected one bending-angle controller per finger, got a " +
+                           std::string(py::str(py::type::of(h).attr("__name__"))));
+    ControllerHandle* c = &h.cast<ControllerHandle&>();
+    if (!seen.insert(c).second)
+      throw py::value_error("FingerwiseController: finger " + std::to_string(fingers.size() + 1) +
+                            " has the same controller object as an earlier finger (each finger needs its own state)");
+    two = two && c->two != nullptr;
+    fingers.push_back(c);
+  }
+  if (fingers.empty()) throw py::value_error("FingerwiseController: no finger controllers");
+  FingerwiseHandle h;
+  h.fingers = py::tuple(controllers);
+  translate([&] {
+    h.dyn = two ? fingerwise<2>(fingers) : fingerwise<Dynamic>(fingers);
+    return 0;
+  });
+  h.n = h.dyn->n();
+  return h;
+}
+
+// A hand's reference is a dynamic one of K n segments (a two-segment one is used as is).
+class DynamicView final : public ReferenceGeneratorT<Dynamic> {
+ public:
+  explicit DynamicView(const ReferenceGeneratorT<2>& r) : r_(r), two_{Vec2::Zero(), Vec2::Zero(), Vec2::Zero()} {}
+  int n() const override { return 2; }
+  void evaluate(double t, ReferenceT<Dynamic>& out) const override {
+    r_.evaluate(t, two_);
+    out.q = two_.q;
+    out.dq = two_.dq;
+    out.ddq = two_.ddq;
+  }
+
+ private:
+  const ReferenceGeneratorT<2>& r_;
+  mutable ReferenceT<2> two_;
+};
+
+py::dict runHandClosedLoop(HandRigHandle& rig, ControllerHandle& c, const ReferenceHandle& r, double duration,
+                           py::object q0) {
+  const int n = rig.n();
+  if (!c.dyn || c.n != n)
+    throw py::value_error("controller: a hand of " + std::to_string(rig.fingers) + " fingers x " +
+                          std::to_string(rig.segments) + " segments runs a FingerwiseController of " +
+                          std::to_string(n) + " segments (softgrip.control.FingerwiseController), got " +
+                          std::to_string(c.n) + " segments");
+  if (r.n != n) throw py::value_error("reference: has " + std::to_string(r.n) + " segments, the hand " + std::to_string(n));
+  const VectorXd q = q0.is_none() ? VectorXd::Zero(n) : vectorArg(q0, n, "q0");
+  std::unique_ptr<DynamicView> view;
+  if (!r.dyn) view = std::make_unique<DynamicView>(*r.two);
+  const ReferenceGeneratorT<Dynamic>& ref = r.dyn ? *r.dyn : *view;
+  ClosedLoopLog log;
+  translate([&] {
+    py::gil_scoped_release release;
+    rig.visit([&](auto& h) { log = simulateClosedLoop<Dynamic>(h, *c.dyn, ref, duration, q); });
     return 0;
   });
   return logDict(std::move(log));
@@ -404,6 +502,14 @@ closed-loop simulator (softgrip.control.PythonController).)doc")
            }),
            py::arg("impl"), py::arg("n"), py::arg("name") = "python");
 
+  py::class_<FingerwiseHandle, ControllerHandle>(m, "FingerwiseController", R"doc(
+A hand's bending angles, finger by finger: one controller per finger (each its own object),
+run as one controller of the hand's K n stacked segments. A fault on any finger zeroes the
+whole hand's command. Signals are the fingers' own, prefixed 'f<i>_'.
+)doc")
+      .def(py::init(&makeFingerwise), py::arg("controllers"))
+      .def_property_readonly("fingers", [](const FingerwiseHandle& h) { return h.fingers; });
+
   py::class_<PidHandle, ControllerHandle>(m, "PidController")
       .def(py::init([](py::handle alpha, py::handle kp, py::handle ki, py::handle kd,
                        double cutoff, double p_max, double rate_limit) {
@@ -553,12 +659,16 @@ integrator: "rk4" (sub-stepped explicit RK4, substeps=0: as stability needs) or 
           if (py::isinstance<RigHandle>(rig)) {
             return runClosedLoop(rig.cast<RigHandle&>(), c, r, duration, q0, log_lyapunov);
           }
+          if (py::isinstance<HandRigHandle>(rig)) {
+            if (log_lyapunov) throw py::value_error("log_lyapunov: a hand has no single-finger Lyapunov function");
+            return runHandClosedLoop(rig.cast<HandRigHandle&>(), c, r, duration, q0);
+          }
           if (py::isinstance<IdealRigHandle>(rig)) {
             auto& h = rig.cast<IdealRigHandle&>();
             IdealView v{h.two.get(), h.dyn.get(), h.n};
             return runClosedLoop(v, c, r, duration, q0, log_lyapunov);
           }
-          throw py::type_error("rig: expected a VirtualRig or an IdealRig");
+          throw py::type_error("rig: expected a VirtualRig, an IdealRig or a HandRig");
         },
         py::arg("rig"), py::arg("controller"), py::arg("reference"), py::arg("duration"),
         py::arg("q0") = py::none(), py::arg("log_lyapunov") = false,

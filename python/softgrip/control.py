@@ -29,9 +29,12 @@ from .riglog import RigLog
 
 Controller = _core.Controller
 IdealRig = _core.IdealRig
+#: One bending-angle controller per finger of a hand, run as one (softgrip.hand).
+FingerwiseController = _core.FingerwiseController
 
 __all__ = [
     "Controller", "PidController", "AdaptiveSlidingController", "PythonController", "IdealRig",
+    "FingerwiseController",
     "ClosedLoopResult", "simulate_closed_loop", "rmse", "PID_GAINS", "ADAPTIVE_GAINS",
     "ADAPTIVE_PRESETS", "theta_std_from_parameters",
 ]
@@ -239,8 +242,10 @@ def simulate_closed_loop(rig, controller: Controller, reference, duration: float
 
     Parameters
     ----------
-    rig : softgrip.VirtualRig or IdealRig
-        The plant; its sample rate is the controller's rate. It is reset to q0.
+    rig : softgrip.VirtualRig, IdealRig or softgrip.hand.HandRig
+        The plant; its sample rate is the controller's rate. It is reset to q0. A hand of K
+        fingers of n segments runs a :class:`FingerwiseController` on a reference of K n
+        segments (finger-major); its tips are (k, 2K) in the hand frame.
     controller : Controller
         Reset from the rig's first reading.
     reference : softgrip.references.Reference

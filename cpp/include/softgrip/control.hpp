@@ -4,6 +4,7 @@
 #include "softgrip/control/adaptive_sliding_controller.hpp"
 #include "softgrip/control/cartesian_adaptive_controller.hpp"
 #include "softgrip/control/cartesian_fl_controller.hpp"
+#include "softgrip/control/fingerwise_controller.hpp"
 #include "softgrip/control/closed_loop.hpp"
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/controller_factory.hpp"
