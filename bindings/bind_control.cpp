@@ -718,13 +718,13 @@ py::dict runTipClosedLoop(RigH& rig, TipControllerHandle& c, const TipReferenceH
       TipClosedLoopOptionsT<2> opt;
       if (const auto* a = dynamic_cast<const CartesianAdaptiveControllerT<2>*>(c.two.get()); a && log_lyapunov)
         opt.analysis = [a](const FingerModelT<2>& tr, const Vec2& qq, const Vec2& dq, const TipReference& rr,
-                           const Vec2&) { return a->lyapunov(tr, qq, dq, rr); };
+                           const Vec2& f) { return a->lyapunov(tr, qq, dq, rr, f); };
       log = simulateClosedLoop<2>(*rig.rig2, *c.two, *r.g, duration, Vec2(q), opt);
     } else {
       TipClosedLoopOptionsT<Dynamic> opt;
       if (const auto* a = dynamic_cast<const CartesianAdaptiveControllerT<Dynamic>*>(c.dyn.get()); a && log_lyapunov)
         opt.analysis = [a](const FingerModelT<Dynamic>& tr, const VectorXd& qq, const VectorXd& dq,
-                           const TipReference& rr, const Vec2&) { return a->lyapunov(tr, qq, dq, rr); };
+                           const TipReference& rr, const Vec2& f) { return a->lyapunov(tr, qq, dq, rr, f); };
       log = simulateClosedLoop<Dynamic>(*rig.rigN, *c.dyn, *r.g, duration, q, opt);
     }
     return 0;
@@ -787,8 +787,10 @@ void bindTipControl(py::module_& m) {
       {"length_max_factor", &AG::length_max_factor}, {"alpha_min_factor", &AG::alpha_min_factor},
       {"alpha_max_factor", &AG::alpha_max_factor}, {"theta_max_factor", &AG::theta_max_factor},
       {"tip_dead_zone", &AG::tip_dead_zone}, {"velocity_cutoff_hz", &AG::velocity_cutoff_hz},
-      {"p_max", &AG::p_max}, {"rate_limit", &AG::rate_limit}};
-  static const std::set<std::string> adaptive_keys = keysOf(adaptive_numbers, {"preset", "Ld", "Lk", "La"});
+      {"p_max", &AG::p_max}, {"rate_limit", &AG::rate_limit}, {"force_limit", &AG::force_limit},
+      {"force_leakage", &AG::force_leakage}};
+  static const std::set<std::string> adaptive_keys =
+      keysOf(adaptive_numbers, {"preset", "Ld", "Lk", "La", "force_gain"});
   py::class_<CartesianAdaptiveHandle, TipControllerHandle>(m, "CartesianAdaptiveController")
       .def(py::init([](const FingerHandle& est, py::dict kw) {
              refuseUnknownGains(kw, adaptive_keys, "CartesianAdaptiveController");
@@ -802,7 +804,7 @@ void bindTipControl(py::module_& m) {
                out = a.ndim() == 0 ? VectorXd::Constant(1, *a.data()) : vectorArg(kw[key], a.shape(0), key);
              };
              readNumbers(kw, adaptive_numbers, g);
-             vec("Ld", g.Ld); vec("Lk", g.Lk); vec("La", g.La);
+             vec("Ld", g.Ld); vec("Lk", g.Lk); vec("La", g.La); vec("force_gain", g.force_gain);
              return makeTipHandle<CartesianAdaptiveControllerT, CartesianAdaptiveHandle>(est, g);
            }),
            py::arg("estimate"), py::arg("gains") = py::dict(),

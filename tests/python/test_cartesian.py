@@ -150,10 +150,8 @@ def test_load_cell_reads_the_penetration_times_its_stiffness():
 # ---- must show: the adaptive Jacobian controller against feedback linearisation ---------------
 
 def random_finger(rng):
-    return softgrip.Finger(
-        lengths=list(rng.uniform(0.05, 0.09, 2)), masses=list(rng.uniform(0.010, 0.030, 2)),
-        stiffness=list(rng.uniform(0.04, 0.10, 2)), damping=list(rng.uniform(0.002, 0.005, 2)),
-        alpha=list(rng.uniform(0.05, 0.09, 2)), gravity=[0.0, 9.81])
+    from softgrip.experiments.chapter6 import random_finger as chapter6_finger
+    return chapter6_finger(rng)
 
 
 def test_adaptive_beats_feedback_linearisation_and_learns_the_bent_finger():

@@ -22,6 +22,8 @@ std::vector<std::string> cartesianSignalNames(int n) {
   per_segment("alpha_hat_");
   per_segment("tau_");
   names.push_back("tip_from_camera");
+  names.push_back("fx_hat");
+  names.push_back("fy_hat");
   return names;
 }
 
@@ -40,6 +42,7 @@ CartesianAdaptiveGains cartesianThesisGains() {
   g.Lk = Eigen::VectorXd::Constant(1, 1.6);
   g.La = Eigen::VectorXd::Constant(1, 0.0);
   g.prediction_gain = 0.0;  // eq. 5-17 alone
+  g.force_gain = Eigen::VectorXd::Constant(1, 0.0);  // eq. 5-15 has no force estimate
   return g;
 }
 
@@ -68,6 +71,13 @@ CartesianAdaptiveControllerT<N>::CartesianAdaptiveControllerT(const FingerModelT
   Ld_ = broadcastGain(g.Ld, 3 * n, "cartesian adaptive Ld");
   Lk_ = broadcastGain(g.Lk, n, "cartesian adaptive Lk");
   La_ = broadcastGain(g.La, n, "cartesian adaptive La");
+  Lf_ = broadcastGain(g.force_gain, 2, "cartesian adaptive force_gain");
+  force_limit_ = g.force_limit;
+  force_leakage_ = g.force_leakage;
+  if (!(force_limit_ >= 0.0) || !std::isfinite(force_limit_))
+    throw std::invalid_argument("cartesian adaptive force_limit: expected a finite value >= 0");
+  if (!(force_leakage_ >= 0.0) || !std::isfinite(force_leakage_))
+    throw std::invalid_argument("cartesian adaptive force_leakage: expected a finite value >= 0");
   theta0_ = dynamicParameters(model_);
   theta_max_ = g.theta_max_factor * theta0_;
   theta_hat_ = theta0_;
@@ -98,6 +108,7 @@ void CartesianAdaptiveControllerT<N>::reset(const MeasurementT<N>& m) {
   e_.setZero();
   de_.setZero();
   F_.setZero();
+  f_hat_.setZero();
   alloc_.zero();
   fault_ = ControllerFault::Ok;
   signals_.clear();
@@ -135,7 +146,7 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   F_ = Kv_ * de_ + Kp_ * e_;
   const RegressorMat<N>& Y = dynamicRegressor(model_, data_, m.q, dq, dqr_, ddqr_);
   tau_.noalias() = Y * theta_hat_;
-  tau_.noalias() -= J.transpose() * F_;
+  tau_.noalias() -= J.transpose() * (F_ + f_hat_);
   const Vec<N>& p = alloc_.allocate(tau_, dt);
 
   // Anti-windup: a segment clipped in the direction s asks for teaches nothing.
@@ -153,6 +164,10 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   alpha_hat_ += dt * La_.cwiseProduct(p.cwiseProduct(s_eff_));
   alpha_hat_ = alpha_hat_.cwiseMax(alpha_min_).cwiseMin(alpha_max_);
   alloc_.setAlpha(alpha_hat_);
+  // The external tip force, projected onto the box |f_hat_i| <= force_limit.
+  const Vec2 js = J * s_eff_;
+  f_hat_ += dt * (Lf_.cwiseProduct(js) - force_leakage_ * f_hat_);
+  f_hat_ = f_hat_.cwiseMax(-force_limit_).cwiseMin(force_limit_);
   // (5-17) lengths, from the position error (the estimated task velocity needs this form);
   // held while any segment saturates: the tip did not go where the law assumed it was sent.
   if (!any_blocked) {
@@ -193,12 +208,14 @@ void CartesianAdaptiveControllerT<N>::publishSignals() {
   signals_.set(k, theta_hat_); k += 3 * n;
   signals_.set(k, alpha_hat_); k += n;
   signals_.set(k, tau_); k += n;
-  signals_[k] = tips_.hasCamera() ? 1.0 : 0.0;
+  signals_[k++] = tips_.hasCamera() ? 1.0 : 0.0;
+  signals_.set(k, f_hat_);
 }
 
 template <int N>
 double CartesianAdaptiveControllerT<N>::lyapunov(const FingerModelT<N>& truth, const Vec<N>& q,
-                                                 const Vec<N>& dq, const TipReference& r) const {
+                                                 const Vec<N>& dq, const TipReference& r,
+                                                 const Vec2& f_true) const {
   // s and e as the controller defines them, from the true state and this controller's
   // current kinematic estimate; the true tip from the truth's lengths.
   FingerModelT<N> kin = kin_;
@@ -218,6 +235,10 @@ double CartesianAdaptiveControllerT<N>::lyapunov(const FingerModelT<N>& truth, c
     const double dl = truth.length[i] - L_hat_[i], da = truth.alpha[i] - alpha_hat_[i];
     if (Lk_[i] > 0.0) v += 0.5 * dl * dl / Lk_[i];
     if (La_[i] > 0.0) v += 0.5 * da * da / La_[i];
+  }
+  for (int i = 0; i < 2; ++i) {
+    const double df = f_true[i] - f_hat_[i];
+    if (Lf_[i] > 0.0) v += 0.5 * df * df / Lf_[i];
   }
   return v;
 }

@@ -118,6 +118,16 @@ def scaled_estimate(finger: Finger, k: float = ESTIMATE_SCALE) -> Finger:
                           alpha=s(finger.alpha))
 
 
+def random_finger(rng: np.random.Generator) -> Finger:
+    """A two-segment finger unlike the thesis's (lengths 50-90 mm, masses 10-30 g, K, D,
+    alpha in ranges around Table 3.2): docs/control.md's random fingers are the first three of
+    ``np.random.default_rng(3)``."""
+    return Finger(
+        lengths=list(rng.uniform(0.05, 0.09, 2)), masses=list(rng.uniform(0.010, 0.030, 2)),
+        stiffness=list(rng.uniform(0.04, 0.10, 2)), damping=list(rng.uniform(0.002, 0.005, 2)),
+        alpha=list(rng.uniform(0.05, 0.09, 2)), gravity=[0.0, 9.81])
+
+
 def chapter6_rig(finger: Finger, seed: int, compliance=COMPLIANCE, force=FORCE, window=FORCE_WINDOW):
     return _core.VirtualRig(finger, {
         "seed": seed, "p_max": P_MAX, "camera": CAMERA,

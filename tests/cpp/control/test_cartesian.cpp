@@ -135,16 +135,19 @@ std::shared_ptr<TipCurveReference> reachableEllipse(const FingerModel2& f) {
 
 struct LyapunovRun {
   double e_first = 0, e_last = 0, worst_rise = 0, v0 = 0, v_end = 0, q_min = 1e9;
+  Vec2 f_hat_end = Vec2::Zero();
 };
 
 // The ideal rig gives exact dq and an exact, current tip; mu is tiny so that
 // J_hat J_hat^+ = I, as the analysis assumes; p_max is out of reach (no saturation).
-LyapunovRun runOnIdealRig(double dynamics_factor) {
+LyapunovRun runOnIdealRig(double dynamics_factor, const Vec2& tip_force = Vec2::Zero(), double force_gain = 0.0,
+                          bool adapt_model = true) {
   const FingerModel2 truth = FingerModel2::thesis();
   IdealRigConfig rc;
   rc.integrator = Method::Ros2;
   rc.substeps = 4;
   rc.p_max = 10.0;
+  rc.tip_force = tip_force;
   IdealRig2 rig(truth, rc);
   CartesianAdaptiveGains g;
   g.singularity_damping = 1e-7;
@@ -152,11 +155,13 @@ LyapunovRun runOnIdealRig(double dynamics_factor) {
   g.Ld = Eigen::VectorXd::Constant(1, 0.01);
   g.Lk = Eigen::VectorXd::Constant(1, 0.02);
   g.La = Eigen::VectorXd::Constant(1, 1e-4);
+  g.force_gain = Eigen::VectorXd::Constant(1, force_gain);
+  if (!adapt_model) g.Ld = g.Lk = g.La = Eigen::VectorXd::Zero(1);
   CartesianAdaptiveController2 c(test::scaledEstimate(dynamics_factor), g);
   const auto ref = reachableEllipse(truth);
   TipClosedLoopOptionsT<2> opt;
-  opt.analysis = [&c](const FingerModel2& tr, const Vec2& q, const Vec2& dq, const TipReference& r, const Vec2&) {
-    return c.lyapunov(tr, q, dq, r);
+  opt.analysis = [&c](const FingerModel2& tr, const Vec2& q, const Vec2& dq, const TipReference& r, const Vec2& f) {
+    return c.lyapunov(tr, q, dq, r, f);
   };
   const ClosedLoopLog log = simulateClosedLoop<2>(rig, c, *ref, 20.0, Vec2(0.9, 1.1), opt);
   EXPECT_EQ(log.measurement_names.size(), 5u);
@@ -170,6 +175,7 @@ LyapunovRun runOnIdealRig(double dynamics_factor) {
   }
   out.v0 = log.analysis[0];
   out.v_end = log.analysis[log.t.size() - 1];
+  out.f_hat_end = c.forceHat();
   return out;
 }
 
@@ -190,6 +196,24 @@ TEST(CartesianAdaptive, LyapunovNeverIncreasesWhileTheDynamicsAdapt) {
   EXPECT_GT(r.q_min, 0.4);
   EXPECT_LT(r.worst_rise, 1e-3 * r.v0);
   EXPECT_LT(r.v_end, 0.25 * r.v0);
+}
+
+// A constant tip force the law is not told of, with its force estimate (f_hat' = P^-1 J_hat s).
+// Every law on: the V that counts the force error never increases beyond the 1 kHz
+// discretisation (measured 3.6e-6 V(0)). The model exact and held, only the force adapting:
+// f_hat converges to the force and the tip error vanishes; without the estimate the same
+// force leaves an offset (the mutant the estimate is for).
+TEST(CartesianAdaptive, AConstantTipForceIsEstimatedAndLyapunovNeverIncreases) {
+  const Vec2 f(0.08, -0.05);
+  const LyapunovRun all = runOnIdealRig(1.0, f, 3.0);
+  EXPECT_GT(all.q_min, 0.4);
+  EXPECT_LT(all.worst_rise, 1e-5 * all.v0);
+  const LyapunovRun force_only = runOnIdealRig(1.0, f, 3.0, false);
+  EXPECT_LT(force_only.worst_rise, 1e-5 * force_only.v0);
+  EXPECT_LT((force_only.f_hat_end - f).norm(), 0.02 * f.norm()) << force_only.f_hat_end.transpose();
+  EXPECT_LT(force_only.e_last, 1e-4);
+  const LyapunovRun blind = runOnIdealRig(1.0, f, 0.0, false);
+  EXPECT_GT(blind.e_last, 1e-3);
 }
 
 TEST(CartesianControllers, RefuseARigWithoutATipSource) {

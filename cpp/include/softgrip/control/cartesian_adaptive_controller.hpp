@@ -9,14 +9,16 @@
 //   dx_r   = dx_d - lambda e,      dq_r = J_hat^+ dx_r,   ddq_r = J_hat^+ (ddx_r - dJ_hat dq_r)
 //   s      = dq - dq_r
 //   F      = Kv de + Kp e                                   (task-space "force" [N])
-//   tau    = Y_d(q, dq, dq_r, ddq_r) theta_hat - J_hat^T F                (5-15)
+//   tau    = Y_d(q, dq, dq_r, ddq_r) theta_hat - J_hat^T F - J_hat^T f_hat        (5-15)
 //   p      = clip(tau ./ alpha_hat, 0, p_max)
 //   theta_hat' = -Ld Y_d^T s                                               (5-16)
 //   L_hat'     =  Lk [Y_J(q, dq)^T (Kp + lambda Kv) e + gamma_p Y_k(q_c)^T eps]  (5-17, below)
 //   alpha_hat' =  La p .* s
+//   f_hat'     =  P^-1 J_hat s          (the external tip force, as the joint controller's 4-8)
 // With V = 1/2 s^T M s + 1/2 (Kp + lambda Kv) |e|^2 + 1/2 |Dtheta|^2_{Ld^-1}
-//          + 1/2 |DL|^2_{Lk^-1} + 1/2 |Dalpha|^2_{La^-1}
-// these laws give V' = -s^T D s - Kv |de|^2 - lambda Kp |e|^2 <= 0. The task velocity is the
+//          + 1/2 |DL|^2_{Lk^-1} + 1/2 |Dalpha|^2_{La^-1} + 1/2 |f - f_hat|^2_P
+// these laws give V' = -s^T D s - Kv |de|^2 - lambda Kp |e|^2 <= 0 for a constant tip force f
+// (plus s^T (J - J_hat)^T f, which vanishes as the lengths converge). The task velocity is the
 // estimated one, J_hat dq (a 60 Hz camera with 25 ms latency cannot be differentiated), and
 // then the kinematic law must see the position error only: eq. 5-17 as printed, with
 // (Kv de + Kp e), is the same law when the true task velocity is measured.
@@ -54,7 +56,9 @@ namespace softgrip {
 struct CartesianAdaptiveGains {
   double Kp = 2.0;        ///< [N/m]
   double Kv = 0.3;        ///< [N s/m]
-  double lambda = 3.0;    ///< [1/s]: dx_r = dx_d - lambda e (the "alpha" of Table 5.1)
+  /// [1/s]: dx_r = dx_d - lambda e (the "alpha" of Table 5.1, 3 there; 5 with the force
+  /// estimate: the estimate's integral gain is force_gain * lambda)
+  double lambda = 5.0;
   Eigen::VectorXd Ld = Eigen::VectorXd::Constant(1, 0.01);  ///< 1 or 3n (masses, K, D)
   /// Length adaptation gain [m^2/(J s)... L_hat' [m/s] = Lk Y_J^T (Kp + lambda Kv) e], 1 or n.
   Eigen::VectorXd Lk = Eigen::VectorXd::Constant(1, 1.0);
@@ -65,6 +69,14 @@ struct CartesianAdaptiveGains {
   double alpha_min_factor = 0.3, alpha_max_factor = 3.0;    ///< projection of alpha_hat
   double theta_max_factor = 5.0;  ///< theta_hat in [0, factor * theta_hat(0)]
   double tip_dead_zone = 0.0;     ///< [m]: the length law sees e shrunk by this (noise)
+  /// External tip force adaptation P^-1 [N/m] (f_hat' [N/s] = P^-1 J_hat s [m/s]), 1 or 2
+  /// entries; 0: no force estimate (eq. 5-15 as printed). At rest J_hat s = lambda e, so it
+  /// acts as an integral term of gain P^-1 lambda on the tip error, and through J_hat s's de
+  /// part as P^-1 more task stiffness: on chapter 6's rig the thesis finger diverges from
+  /// P^-1 = 5 N/m at lambda = 5 (bench/cartesian_load.py), so the default keeps 2.5x from it.
+  Eigen::VectorXd force_gain = Eigen::VectorXd::Constant(1, 2.0);
+  double force_limit = 1.0;       ///< |f_hat_x|, |f_hat_y| <= force_limit [N]
+  double force_leakage = 0.0;     ///< [1/s]: f_hat' -= force_leakage f_hat (sigma-modification)
   double velocity_cutoff_hz = 20.0;
   double p_max = 2.0;             ///< [bar]
   double rate_limit = std::numeric_limits<double>::infinity();  ///< [bar/s], as the rig's
@@ -95,11 +107,13 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
   const Vec<N>& lengthHat() const { return L_hat_; }        ///< L_hat [m]
   const ThetaVec<N>& thetaHat() const { return theta_hat_; }  ///< [masses, K, D]
   const Vec<N>& alphaHat() const { return alpha_hat_; }     ///< [N m/bar]
+  const Vec2& forceHat() const { return f_hat_; }           ///< f_hat [N], base frame
   const Vec2& tipEstimate() const { return tips_.tip(); }   ///< x [m]
   /// The Lyapunov function above for a known truth [J] (analysis and tests): true model, state
-  /// (q, dq), reference r, and the true tip of the truth's PCC kinematics.
+  /// (q, dq), reference r, the true tip of the truth's PCC kinematics and the true constant
+  /// tip force f_true [N] (its term only when the force is estimated).
   double lyapunov(const FingerModelT<N>& truth, const Vec<N>& q, const Vec<N>& dq,
-                  const TipReference& r) const;
+                  const TipReference& r, const Vec2& f_true = Vec2::Zero()) const;
 
  private:
   void publishSignals();
@@ -107,7 +121,8 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
   FingerModelT<N> model_;      // dynamics: the estimate's lengths, theta_hat in the regressor
   FingerModelT<N> kin_;        // kinematics: lengths L_hat
   mutable FingerDataT<N> data_, kin_data_;
-  double Kp_, Kv_, lambda_, mu_, dead_zone_, gamma_p_ = 0.0;
+  double Kp_, Kv_, lambda_, mu_, dead_zone_, gamma_p_ = 0.0, force_limit_ = 0.0, force_leakage_ = 0.0;
+  Vec2 Lf_ = Vec2::Zero(), f_hat_ = Vec2::Zero();
   ThetaVec<N> Ld_, theta0_, theta_max_, theta_hat_, ytheta_;
   Vec<N> Lk_, L0_, L_hat_, L_min_, L_max_;
   Vec<N> La_, alpha0_, alpha_hat_, alpha_min_, alpha_max_;
