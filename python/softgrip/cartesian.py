@@ -62,7 +62,9 @@ def CartesianAdaptiveController(estimate, preset: str = "default", **gains) -> T
     preset: "default" (gains scaled to the finger, docs/control.md) or "thesis" (Table 5.1 as
     printed). Keyword gains override the preset: Kp [N/m], Kv [N s/m], lambda [1/s], Ld, Lk,
     La, singularity_damping [m], length_/alpha_ min/max factors, theta_max_factor,
-    tip_dead_zone [m], velocity_cutoff_hz, p_max [bar], rate_limit [bar/s].
+    tip_dead_zone [m], velocity_cutoff_hz, p_max [bar], rate_limit [bar/s], and the external
+    tip-force estimate: force_gain [N/m] (0: none, as eq. 5-15), force_limit [N],
+    force_leakage [1/s]. The estimate is the signals ``fx_hat``, ``fy_hat``.
     """
     return _core.CartesianAdaptiveController(estimate, dict(gains, preset=preset))
 
