@@ -1,0 +1,92 @@
+"""What the hand can carry, from the model alone, against the gripper plant: the statics
+against an independent time simulation, the carried mass against the plant's own drop
+threshold at a constant squeeze (fingers, widths and frictions the model was not built on),
+and the command's errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import softgrip
+from softgrip.experiments.chapter6 import random_finger
+from softgrip.grasp_capacity import capacity, carried_mass, pad_squeeze
+from softgrip.gripper import GripperRig, grasp_start
+
+THESIS = softgrip.Finger.thesis()
+OTHER = random_finger(np.random.default_rng(5))  # 82 + 82 mm, K and alpha unlike the thesis's
+
+
+def plant_drops(finger, p, friction, mass, side, seconds=2.0):
+    """The gripper plant at a constant squeeze p, started from the fingers' rest at the faces."""
+    rig = GripperRig(finger, finger, {"contact": {"friction": friction},
+                                      "object": {"mass": mass, "side": side, "inertia": mass * side ** 2 / 6}})
+    q0, p0 = grasp_start(rig, p, p)
+    rig.reset(q0, p0=p0)
+    rig.set_command(p0)
+    rig.advance(int(seconds * 1000))
+    return rig.dropped
+
+
+@settings(max_examples=12, deadline=None)
+@given(st.floats(0.6, 1.6), st.floats(0.9, 1.9))
+def test_the_statics_are_the_fingers_rest_against_the_face_in_a_time_simulation(p1, p2):
+    """grasp_start settles a virtual rig against a wall for 3 s (the ROS2 integrator, penalty
+    contact); pad_squeeze minimises the potential. Two algorithms, one rest."""
+    rig = GripperRig(THESIS, THESIS, {"object": {"side": 0.02}})
+    q_sim, _ = grasp_start(rig, [p1, p2], [p1, p2])
+    s = pad_squeeze(THESIS, [p1, p2], face=0.09)
+    np.testing.assert_allclose(s.q, q_sim[:2], atol=2e-5)
+
+
+@pytest.mark.parametrize("finger, p, side, friction", [
+    (THESIS, (1.0, 1.5), 0.020, 0.5),
+    (THESIS, (1.5, 1.0), 0.024, 0.3),
+    (OTHER, (1.3, 1.2), 0.017, 0.8),
+    (OTHER, (1.5, 1.2), 0.022, 1.0),
+    (OTHER, (0.8, 1.5), 0.022, 0.6),
+])
+def test_the_carried_mass_is_the_plants_drop_threshold_within_10_percent(finger, p, side, friction):
+    m = carried_mass(finger, p, 0.5 * (0.2 - side), friction)
+    assert m > 0.002
+    assert not plant_drops(finger, p, friction, 0.9 * m, side), f"dropped {0.9 * m:.4f} kg"
+    assert plant_drops(finger, p, friction, 1.1 * m, side), f"held {1.1 * m:.4f} kg"
+
+
+@pytest.mark.parametrize("finger, side, friction", [(THESIS, 0.024, 0.3), (OTHER, 0.017, 0.8)])
+def test_the_capacity_is_held_below_and_dropped_above_at_its_own_squeeze(finger, side, friction):
+    c = capacity(finger, 2.0, side, friction, resolution=5)
+    assert c.mass > 0.01 and (c.pressures <= 2.0).all()
+    assert not plant_drops(finger, c.pressures, friction, 0.9 * c.mass, side)
+    assert plant_drops(finger, c.pressures, friction, 1.1 * c.mass, side)
+
+
+def test_a_squeeze_whose_tips_miss_the_faces_carries_nothing():
+    """At 2 bar in both chambers the thesis finger curls past the face without pressing it:
+    the model says 0, and the plant drops even a 1 g object."""
+    assert carried_mass(THESIS, (2.0, 2.0), 0.09, 1.0) == 0.0
+    assert plant_drops(THESIS, (2.0, 2.0), 1.0, 0.001, 0.02)
+
+
+def test_bad_input_names_what_is_wrong():
+    with pytest.raises(ValueError, match="p: expected 2 finite pressures"):
+        pad_squeeze(THESIS, [1.0, np.nan], 0.09)
+    with pytest.raises(ValueError, match="face"):
+        pad_squeeze(THESIS, [1.0, 1.0], -0.01)
+    with pytest.raises(ValueError, match="friction"):
+        carried_mass(THESIS, [1.0, 1.5], 0.09, 0.0)
+
+
+def test_the_command_writes_the_map_and_refuses_an_object_wider_than_the_hand(tmp_path, capsys):
+    from softgrip.cli import main
+
+    out = tmp_path / "cap"
+    assert main(["grasp", "capacity", "--friction", "0.5", "--masses", "10,200", "--resolution", "3",
+                 "--out", str(out)]) == 0
+    rows = (out / "capacity.csv").read_text().splitlines()
+    assert rows[0] == "mass_g,friction,need_per_pad_N,capacity_g,within_capacity"
+    assert [r.split(",")[-1] for r in rows[1:]] == ["1", "0"]
+    assert (out / "capacity.png").stat().st_size > 0
+    assert main(["grasp", "capacity", "--side", "250", "--out", str(tmp_path / "x")]) == 2
+    assert "--side 250.0 mm must be below --base-separation 200.0 mm" in capsys.readouterr().err
