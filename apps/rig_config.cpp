@@ -135,7 +135,7 @@ class Reader {
 
 io::SensorChannel sensor(Reader& seg, const char* what, const char* unit, double lo_def, double hi_def) {
   io::SensorChannel c;
-  c.channel = static_cast<int>(seg.integer(std::string(what) + "_channel", -1, 0, io::kChannels - 1));
+  c.channel = static_cast<int>(seg.integer(std::string(what) + "_channel", -1, 0, io::kMaxChannels - 1));
   if (c.channel < 0) seg.fail(std::string(what) + "_channel", "missing (required)");
   Reader r = seg.sub(what, true);
   c.offset_counts = r.requiredNumber("offset_counts");
@@ -165,7 +165,7 @@ void readSegments(Reader& table, rt::RigLoopConfig& loop, int first = 0) {
     io::SegmentCalibration& s = loop.segment[first + i];
     s.flex = sensor(seg, "flex", "rad", -M_PI, M_PI);
     s.pressure = sensor(seg, "pressure", "bar", -0.5, 3.0);
-    s.valve.channel = static_cast<int>(seg.integer("valve_channel", -1, 0, io::kChannels - 1));
+    s.valve.channel = static_cast<int>(seg.integer("valve_channel", -1, 0, io::kMaxChannels - 1));
     if (s.valve.channel < 0) seg.fail("valve_channel", "missing (required)");
     Reader v = seg.sub("valve", true);
     s.valve.counts_at_zero = v.number("counts_at_zero", 0.0, 0.0, 65535.0);

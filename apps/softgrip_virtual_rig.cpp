@@ -29,7 +29,8 @@ std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
 
 const char* kUsage =
-    "usage: softgrip-virtual-rig --config rig.toml [--gripper] [--link PATH] [--duration S] [--realtime MODE]\n"
+    "usage: softgrip-virtual-rig --config rig.toml [--gripper] [--channels N] [--link PATH] [--duration S]\n"
+    "         [--realtime MODE]\n"
     "         [--stop-after S] [--corrupt FRACTION] [--drop FRACTION] [--pause-at S --pause-ms MS]\n"
     "         [--nan-at S [--nan-channel C]] [--out-of-range-at S] [--version V] [--seed N]\n"
     "         [--clock-step-at S --clock-step-ms MS] [--replay-at S [--replay-count N]]\n"
@@ -45,8 +46,10 @@ const char* kUsage =
     "--gripper serves the two-finger gripper of [gripper] (finger 1 on [[segment]]'s channels,\n"
     "finger 2 on [[gripper.segment]]'s) holding the object; at exit it prints 'gripper_final ...'\n"
     "(the object's pose, whether it dropped, the chamber pressures).\n"
+    "--channels N: the board serves N flex, pressure and valve channels (1..16, default 4; HelloAck).\n"
     "--version without a value (last, or before another --option) prints\n"
-    "'softgrip-virtual-rig VERSION (wire protocol vN)' and exits; --version V claims protocol version V.\n";
+    "'softgrip-virtual-rig VERSION (wire protocol vN)' and exits; --version V claims protocol version V\n"
+    "(--version 1: a board of protocol v1, which softgrip-rig refuses).\n";
 
 #ifndef SOFTGRIP_VERSION
 #error "SOFTGRIP_VERSION (the CMake project version) must be defined by the build (apps/CMakeLists.txt)"
@@ -70,6 +73,7 @@ int main(int argc, char** argv) {
   io::FaultInjection fi;
   std::string tip_udp;
   bool gripper = false;
+  int channels = io::kDefaultChannels;
   double dropout_at = -1, dropout_ms = 0;
   apps::TipSenderFaults tf;
   for (int i = 1; i < argc; ++i) {
@@ -84,6 +88,7 @@ int main(int argc, char** argv) {
     if (a == "--config") config = val();
     else if (a == "--link") link = val();
     else if (a == "--gripper") gripper = true;
+    else if (a == "--channels") channels = static_cast<int>(number("--channels", val()));
     else if (a == "--duration") duration = number("--duration", val());
     else if (a == "--realtime") realtime = val();
     else if (a == "--stop-after") fi.stop_after_s = number("--stop-after", val());
@@ -136,10 +141,11 @@ int main(int argc, char** argv) {
   }
   if (fi.corrupt_fraction < 0 || fi.corrupt_fraction > 1 || fi.drop_fraction < 0 || fi.drop_fraction > 1 ||
       fi.version < 0 || fi.version > 255 || fi.replay_count < 1 || fi.replay_count > 50 || fi.duplicate_count < 1 ||
-      fi.adc_overrun_frames < 1 || fi.heartbeat_every_ms < 0 || fi.nan_channel < -1 || fi.nan_channel >= io::kChannels) {
+      fi.adc_overrun_frames < 1 || fi.heartbeat_every_ms < 0 || fi.nan_channel < -1 || fi.nan_channel >= channels ||
+      channels < 1 || channels > io::kMaxChannels) {
     std::fprintf(stderr, "softgrip-virtual-rig: --corrupt/--drop must be in [0, 1], --version in [0, 255], "
                  "--replay-count in [1, 50], --duplicate-count and --adc-overrun-frames >= 1, --heartbeat-ms >= 0, "
-                 "--nan-channel in [0, 3]\n");
+                 "--channels in [1, 16], --nan-channel in [0, channels - 1]\n");
     return 2;
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -171,6 +177,7 @@ int main(int argc, char** argv) {
     io::BoardConfig bc;
     bc.rate_hz = cfg.loop.rate_hz;
     bc.command_timeout_s = cfg.virtual_rig.command_timeout_s;
+    bc.channels = channels;
     for (int i = 0; i < plant.segments(); ++i) bc.segment[i] = cfg.loop.segment[i];
     bc.faults = fi;
 

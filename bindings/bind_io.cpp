@@ -1,8 +1,9 @@
 // softgrip._core.io: the C++ wire-protocol encoder/decoder and CAN mapping seen from Python,
 // for tooling and for the cross-checks against the pure-Python implementation
 // (softgrip.protocol) and against docs/softgrip.dbc (cantools). A message is a dict:
-//   {"type": "SensorFrame", "seq": 7, "board_time_us": ..., "flex": [4], "pressure": [4],
-//    "status": ...}; field names as in cpp/include/softgrip/io/messages.hpp.
+//   {"type": "SensorFrame", "seq": 7, "board_time_us": ..., "flex": [n], "pressure": [n],
+//    "status": ...}; field names as in cpp/include/softgrip/io/messages.hpp, a message's
+//   channel count is the length of its lists (1..16).
 #include <pybind11/stl.h>
 
 #include <string>
@@ -27,19 +28,23 @@ T field(const py::dict& d, const char* key) {
   if (!d.contains(key)) throw py::key_error(std::string("message field '") + key + "' missing");
   return d[key].cast<T>();
 }
-Counts counts(const py::dict& d, const char* key) {
+// A list of 1..kMaxChannels counts (one per channel the message carries).
+Counts counts(const py::dict& d, const char* key, std::uint8_t& channels) {
   const auto v = field<std::vector<long>>(d, key);
-  if (v.size() != kChannels) throw py::value_error(std::string(key) + ": expected 4 counts");
-  Counts c;
-  for (int i = 0; i < kChannels; ++i) {
+  if (v.empty() || v.size() > static_cast<std::size_t>(kMaxChannels))
+    throw py::value_error(std::string(key) + ": expected 1.." + std::to_string(kMaxChannels) + " counts, got " +
+                          std::to_string(v.size()));
+  Counts c{};
+  for (std::size_t i = 0; i < v.size(); ++i) {
     if (v[i] < 0 || v[i] > 65535) throw py::value_error(std::string(key) + ": counts must be in [0, 65535]");
     c[i] = static_cast<std::uint16_t>(v[i]);
   }
+  channels = static_cast<std::uint8_t>(v.size());
   return c;
 }
-py::list list(const Counts& c) {
+py::list list(const Counts& c, int channels) {
   py::list l;
-  for (auto x : c) l.append(x);
+  for (int i = 0; i < channels; ++i) l.append(c[i]);
   return l;
 }
 
@@ -60,12 +65,18 @@ Message fromDict(const py::dict& d) {
   } else if (type == "SensorFrame") {
     SensorFrame f;
     f.board_time_us = field<std::uint32_t>(d, "board_time_us");
-    f.flex = counts(d, "flex");
-    f.pressure = counts(d, "pressure");
+    std::uint8_t n_pressure = 0;
+    f.flex = counts(d, "flex", f.channels);
+    f.pressure = counts(d, "pressure", n_pressure);
+    if (n_pressure != f.channels)
+      throw py::value_error("SensorFrame: " + std::to_string(f.channels) + " flex but " + std::to_string(n_pressure) +
+                            " pressure counts (one channel count for both)");
     f.status = field<std::uint16_t>(d, "status");
     m.payload = f;
   } else if (type == "ValveCommand") {
-    m.payload = ValveCommand{counts(d, "valve")};
+    ValveCommand v;
+    v.valve = counts(d, "valve", v.channels);
+    m.payload = v;
   } else if (type == "Vent") {
     m.payload = Vent{};
   } else if (type == "Heartbeat") {
@@ -91,10 +102,11 @@ py::dict toDict(const Message& m) {
     d["version"] = a->version, d["n_flex"] = a->n_flex, d["n_pressure"] = a->n_pressure;
     d["n_valves"] = a->n_valves, d["sample_rate_hz"] = a->sample_rate_hz;
   } else if (const auto* f = std::get_if<SensorFrame>(&m.payload)) {
-    d["board_time_us"] = f->board_time_us, d["flex"] = list(f->flex), d["pressure"] = list(f->pressure);
+    d["board_time_us"] = f->board_time_us, d["flex"] = list(f->flex, f->channels);
+    d["pressure"] = list(f->pressure, f->channels);
     d["status"] = f->status;
   } else if (const auto* v = std::get_if<ValveCommand>(&m.payload)) {
-    d["valve"] = list(v->valve);
+    d["valve"] = list(v->valve, v->channels);
   } else if (const auto* b = std::get_if<Heartbeat>(&m.payload)) {
     d["time_us"] = b->time_us, d["state"] = static_cast<int>(b->state), d["error_count"] = b->error_count;
   } else if (const auto* e = std::get_if<ErrorReport>(&m.payload)) {
@@ -220,11 +232,13 @@ py::dict tipToDict(const io::TipSample& s) {
 void bindIo(py::module_& root) {
   py::module_ m = root.def_submodule("io", "Rig wire protocol (docs/protocol.md): C++ encoder/decoder");
   m.attr("PROTOCOL_VERSION") = static_cast<int>(kProtocolVersion);
+  m.attr("MAX_CHANNELS") = kMaxChannels;
   m.def(
       "encode_frame",
       [](const py::dict& msg, int version) {
         std::uint8_t buf[kMaxFrame];
         const std::size_t n = encodeFrame(fromDict(msg), buf, static_cast<std::uint8_t>(version));
+        if (n == 0) throw py::value_error("not encodable: a message carries 1.." + std::to_string(kMaxChannels) + " channels");
         return py::bytes(reinterpret_cast<const char*>(buf), n);
       },
       py::arg("message"), py::arg("version") = static_cast<int>(kProtocolVersion),
@@ -251,9 +265,9 @@ void bindIo(py::module_& root) {
   m.def(
       "can_encode",
       [](const py::dict& msg) {
-        CanFrame f[3];
+        CanFrame f[kMaxCanFrames];
         const int n = toCanFrames(fromDict(msg), f);
-        if (n == 0) throw py::value_error("not representable on CAN: counts above 4095");
+        if (n == 0) throw py::value_error("not representable on CAN: counts above 4095 or a channel count outside 1..16");
         py::list out;
         for (int i = 0; i < n; ++i)
           out.append(py::make_tuple(f[i].id, py::bytes(reinterpret_cast<const char*>(f[i].data), f[i].dlc)));
@@ -278,6 +292,28 @@ void bindIo(py::module_& root) {
         return out;
       },
       py::arg("frames"), "Joins CAN frames [(id, data)] into messages.");
+  m.def(
+      "can_table",
+      [] {
+        py::list out;
+        for (const CanMessageSpec& c : canTable()) {
+          py::list signals;
+          for (const CanSignal& s : c.signals) {
+            py::dict d;
+            d["name"] = s.name, d["start"] = s.start, d["bits"] = s.bits, d["unit"] = s.unit;
+            d["comment"] = s.comment, d["choices"] = s.choices;
+            signals.append(d);
+          }
+          py::dict d;
+          d["id"] = c.id, d["name"] = c.name, d["dlc"] = c.dlc, d["sender"] = c.from_host ? "HOST" : "BOARD";
+          d["signals"] = signals, d["comment"] = c.comment;
+          out.append(d);
+        }
+        return out;
+      },
+      "The CAN message table the C++ codec packs frames from (can_table.hpp), in id order:\n"
+      "[{'id', 'name', 'dlc', 'sender', 'comment', 'signals': [{'name', 'start', 'bits', 'unit',\n"
+      "'comment', 'choices'}]}]. scripts/gen_dbc.py writes docs/softgrip.dbc from it.");
   m.def("run_scripted_loop", &runScriptedLoop, py::arg("script"), py::arg("commands"), py::arg("duration"),
         py::arg("rate_limit_bar_per_s") = 20.0, py::arg("watchdog_ms") = 20.0, py::arg("max_out_of_sequence") = 10,
         py::arg("lateness_ms") = std::vector<double>{},

@@ -3,11 +3,12 @@
 A second, independent implementation of what ``cpp/src/io`` does, for tooling (sniffing a
 serial link, replaying a capture, scripting a board) and for cross-checking the C++ code:
 the tests compare both byte for byte. A message is a dict with ``type`` and ``seq`` and the
-fields of its type, e.g. ``{"type": "ValveCommand", "seq": 3, "valve": [0, 1365, 0, 0]}``.
+fields of its type, e.g. ``{"type": "ValveCommand", "seq": 3, "valve": [0, 1365, 0, 0]}``; the
+channel count of a SensorFrame or ValveCommand is the length of its lists (1..16).
 
 >>> frame = encode_frame({"type": "Vent", "seq": 258})
 >>> frame.hex()
-'050121020105d9f353f900'
+'0502210201050989f3be00'
 >>> decode_frame(frame[:-1])
 {'type': 'Vent', 'seq': 258}
 """
@@ -17,25 +18,29 @@ import struct
 import zlib
 from dataclasses import dataclass, field
 
-PROTOCOL_VERSION = 1
+PROTOCOL_VERSION = 2
 HEADER = struct.Struct("<BBHB")  # version, type, seq, payload length
-MAX_PAYLOAD = 32
-# SensorFrame status bits defined in version 1 (ADC overrun, valves vented, reading invalid);
-# the others are reserved and must be 0.
+MAX_CHANNELS = 16  # flex, pressure or valve channels of a board: K fingers x n segments <= 16
+# SensorFrame status bits defined (ADC overrun, valves vented, reading invalid); the others
+# are reserved and must be 0.
 STATUS_DEFINED = 0x7
 
-# type code -> (name, struct of the payload, field names); counts are 4 x u16.
+# Fixed-size types: type code -> (name, struct of the payload, field names).
 LAYOUTS: dict[int, tuple[str, struct.Struct, tuple[str, ...]]] = {
     0x01: ("Hello", struct.Struct("<HH"), ("version", "flags")),
     0x02: ("HelloAck", struct.Struct("<HBBBxH"), ("version", "n_flex", "n_pressure", "n_valves", "sample_rate_hz")),
-    0x10: ("SensorFrame", struct.Struct("<I4H4HH"), ("board_time_us", "flex", "pressure", "status")),
-    0x20: ("ValveCommand", struct.Struct("<4H"), ("valve",)),
     0x21: ("Vent", struct.Struct("<"), ()),
     0x30: ("Heartbeat", struct.Struct("<IBB"), ("time_us", "state", "error_count")),
     0x3F: ("Error", struct.Struct("<HH"), ("code", "detail")),
 }
-TYPE_CODES = {name: code for code, (name, _, _) in LAYOUTS.items()}
-ARRAY_FIELDS = {"flex", "pressure", "valve"}
+# Types that carry a channel count n and n counts per array field: code -> (name, struct of
+# the fields before the counts (the last one is n), array fields).
+VARIABLE: dict[int, tuple[str, struct.Struct, tuple[str, ...], tuple[str, ...]]] = {
+    0x10: ("SensorFrame", struct.Struct("<IHB"), ("board_time_us", "status"), ("flex", "pressure")),
+    0x20: ("ValveCommand", struct.Struct("<B"), (), ("valve",)),
+}
+TYPE_CODES = {name: code for code, (name, *_) in (LAYOUTS | VARIABLE).items()}
+MAX_PAYLOAD = max(head.size + 2 * MAX_CHANNELS * len(arrays) for _, head, _, arrays in VARIABLE.values())
 
 
 class ProtocolError(ValueError):
@@ -86,25 +91,72 @@ def cobs_decode(data: bytes) -> bytes:
     return bytes(out)
 
 
-def _flatten(msg: dict, names: tuple[str, ...]) -> list[int]:
-    values: list[int] = []
-    for n in names:
-        v = msg[n]
-        values.extend(v if n in ARRAY_FIELDS else [v])
-    return values
+def channels_of(msg: dict) -> int:
+    """The channel count of a SensorFrame / ValveCommand: the length of its lists (all equal)."""
+    _, _, _, arrays = VARIABLE[TYPE_CODES[msg["type"]]]
+    lengths = {len(msg[a]) for a in arrays}
+    if len(lengths) != 1:
+        raise ValueError(f"{msg['type']}: {', '.join(arrays)} must have one length (the channel count)")
+    (n,) = lengths
+    if not 1 <= n <= MAX_CHANNELS:
+        raise ValueError(f"{msg['type']}: {n} channels, a message carries 1..{MAX_CHANNELS}")
+    return n
 
 
 def encode_payload(msg: dict) -> tuple[int, bytes]:
     code = TYPE_CODES[msg["type"]]
+    if code in VARIABLE:
+        _, head, names, arrays = VARIABLE[code]
+        n = channels_of(msg)
+        counts = [c for a in arrays for c in msg[a]]
+        return code, head.pack(*(msg[k] for k in names), n) + struct.pack(f"<{len(counts)}H", *counts)
     _, layout, names = LAYOUTS[code]
-    return code, layout.pack(*_flatten(msg, names))
+    return code, layout.pack(*(msg[k] for k in names))
 
 
 def encode_frame(msg: dict, version: int = PROTOCOL_VERSION) -> bytes:
     """One message as a serial frame: COBS(header | payload | crc32) + 0x00."""
     code, payload = encode_payload(msg)
-    body = HEADER.pack(version, code, msg["seq"], len(payload)) + payload
+    return frame_of(HEADER.pack(version, code, msg["seq"], len(payload)) + payload)
+
+
+def frame_of(body: bytes) -> bytes:
+    """Header and payload (any bytes, e.g. a hostile one) as a frame with a valid CRC."""
     return cobs_encode(body + struct.pack("<I", zlib.crc32(body))) + b"\0"
+
+
+def _decode_variable(code: int, payload: bytes) -> dict:
+    name, head, names, arrays = VARIABLE[code]
+    if len(payload) < head.size:
+        raise ProtocolError("bad length", "shorter than its channel count")
+    *values, n = head.unpack(payload[:head.size])
+    if not 1 <= n <= MAX_CHANNELS:
+        raise ProtocolError("bad field", f"{n} channels (1..{MAX_CHANNELS})")
+    if len(payload) != head.size + 2 * n * len(arrays):  # the count, not the length byte, says the size
+        raise ProtocolError("bad length", f"{len(payload)} bytes for {n} channels")
+    counts = struct.unpack(f"<{n * len(arrays)}H", payload[head.size:])
+    msg: dict = {"type": name, **dict(zip(names, values))}
+    for i, a in enumerate(arrays):
+        msg[a] = list(counts[i * n:(i + 1) * n])
+    if name == "SensorFrame" and msg["status"] & ~STATUS_DEFINED:
+        raise ProtocolError("bad field", "reserved status bits")
+    return msg
+
+
+def _decode_fixed(code: int, payload: bytes) -> dict:
+    name, layout, names = LAYOUTS[code]
+    if len(payload) != layout.size:
+        raise ProtocolError("bad length")
+    msg: dict = {"type": name, **dict(zip(names, layout.unpack(payload)))}
+    if name == "HelloAck":
+        if payload[5] != 0:
+            raise ProtocolError("bad field", "reserved byte")
+        for k in ("n_flex", "n_pressure", "n_valves"):
+            if not 1 <= msg[k] <= MAX_CHANNELS:
+                raise ProtocolError("bad field", f"{k} {msg[k]} (1..{MAX_CHANNELS})")
+    if name == "Heartbeat" and msg["state"] > 3:
+        raise ProtocolError("bad field", "state")
+    return msg
 
 
 def decode_packet(pkt: bytes) -> dict:
@@ -116,27 +168,14 @@ def decode_packet(pkt: bytes) -> dict:
         raise ProtocolError("bad CRC")
     version, code, seq, length = HEADER.unpack(body[:HEADER.size])
     if version != PROTOCOL_VERSION:
-        raise ProtocolError("foreign version", str(version))
-    if code not in LAYOUTS:
+        raise ProtocolError("foreign version", f"v{version} (this is v{PROTOCOL_VERSION})")
+    if code not in LAYOUTS and code not in VARIABLE:
         raise ProtocolError("unknown type", hex(code))
-    name, layout, names = LAYOUTS[code]
     payload = body[HEADER.size:]
-    if length != len(payload) or length != layout.size:  # never trust the length byte
+    if length != len(payload):  # never trust the length byte
         raise ProtocolError("bad length")
-    values = list(layout.unpack(payload))
-    msg: dict = {"type": name, "seq": seq}
-    for n in names:
-        if n in ARRAY_FIELDS:
-            msg[n], values = values[:4], values[4:]
-        else:
-            msg[n] = values.pop(0)
-    if name == "HelloAck" and payload[5] != 0:
-        raise ProtocolError("bad field", "reserved byte")
-    if name == "SensorFrame" and msg["status"] & ~STATUS_DEFINED:
-        raise ProtocolError("bad field", "reserved status bits")
-    if name == "Heartbeat" and msg["state"] > 3:
-        raise ProtocolError("bad field", "state")
-    return msg
+    msg = _decode_variable(code, payload) if code in VARIABLE else _decode_fixed(code, payload)
+    return {"type": msg.pop("type"), "seq": seq, **msg}
 
 
 def decode_frame(frame: bytes) -> dict:

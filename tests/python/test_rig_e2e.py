@@ -173,8 +173,10 @@ def test_a_faulty_reading_is_a_sensor_fault_vented_after_it_and_logged_up_to_it(
 
 
 def test_wrong_protocol_version_refuses_to_start(tmp_path, link):
-    run, vr, log = run_fault(tmp_path, link, ["--version", "2"], EXIT["version"])
-    assert "VersionMismatch: protocol version mismatch: softgrip-rig speaks v1, the board v2" in run.stderr
+    # a board of protocol v1 (4 fixed channels): refused at its HelloAck, with what to do
+    run, vr, log = run_fault(tmp_path, link, ["--version", "1"], EXIT["version"])
+    assert ("VersionMismatch: protocol version mismatch: softgrip-rig speaks v2, the board v1 (update the "
+            "board's firmware to protocol v2, or run a softgrip release that speaks v1)") in run.stderr
     assert vr.event("first_command") is None  # not a single valve command
     assert vr.event("vent_received") is not None
     assert len(log) == 0

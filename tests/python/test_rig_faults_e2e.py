@@ -145,8 +145,8 @@ def test_frozen_board_does_not_feed_the_watchdog(tmp_path, link):
 def test_foreign_version_mid_run_is_a_version_mismatch(tmp_path, link):
     run, vr, log = fault_run(tmp_path, link, ["--foreign-at", "0.5"])
     assert run.returncode == EXIT["version"], run.stdout + run.stderr  # was 4 (ProtocolError)
-    assert ("VersionMismatch: protocol version mismatch: softgrip-rig speaks v1, the board v2 "
-            "(a frame during the run); vented") in run.stderr
+    assert ("VersionMismatch: protocol version mismatch: softgrip-rig speaks v2, the board v3 (update softgrip "
+            "to a release that speaks protocol v3) (a frame during the run); vented") in run.stderr
     assert abs(log["board_time_us"][-1] * 1e-6 - 0.5) < 0.01
     assert_slope_limited_on_host_time(log)
     assert_complete(run, vr, log)
@@ -208,7 +208,7 @@ EXIT_CASES = {
     2: dict(flags=None, args=["--duration", "0.5", "--controller", "no-such-controller"]),
     3: dict(flags=None, args=["--duration", "0.5"], device="missing"),
     4: dict(flags=["--error-at", "0.2"], args=["--duration", "1"]),
-    5: dict(flags=["--version", "2"], args=["--duration", "1"]),
+    5: dict(flags=["--version", "1"], args=["--duration", "1"]),
     6: dict(flags=["--stop-after", "0.2"], args=["--duration", "2"]),
     7: dict(flags=["--nan-at", "0.2"], args=["--duration", "1"]),
     8: dict(flags=None, args=["--duration", "0.5", "--realtime", "enforce"], no_rt_caps=True),

@@ -17,6 +17,7 @@ from softgrip import _core
 
 RATE = 20.0  # bar/s
 WATCHDOG_MS = 20.0
+V = _core.io.PROTOCOL_VERSION
 
 seq_step = st.sampled_from([1] * 12 + [0, -1, -3, 2, 5, 40000])
 time_step = st.one_of(st.sampled_from([1000] * 12 + [0, -1, 400, 600, 2000, 25000]),
@@ -31,14 +32,14 @@ def frame(seq: int, t_us: int, status: int = 0) -> dict:
 @st.composite
 def boards(draw):
     n = draw(st.integers(20, 250))
-    script = [(0.0, 1, {"type": "HelloAck", "seq": 0, "version": 1, "n_flex": 4, "n_pressure": 4,
+    script = [(0.0, V, {"type": "HelloAck", "seq": 0, "version": V, "n_flex": 4, "n_pressure": 4,
                         "n_valves": 4, "sample_rate_hz": 1000})]
     seq, t_us = 0, 0
     for k in range(n):
         seq += draw(seq_step)
         t_us += draw(time_step)
         status = 1 if draw(st.integers(0, 30)) == 0 else 0  # now and then an ADC overrun
-        version = 2 if draw(st.integers(0, 400)) == 0 else 1
+        version = V + 1 if draw(st.integers(0, 400)) == 0 else V
         script.append((0.0013 + 0.001 * k, version, frame(seq, t_us, status)))
     commands = draw(st.lists(st.tuples(st.floats(-1.0, 3.0), st.floats(-1.0, 3.0)), min_size=1, max_size=20))
     lateness = draw(st.lists(st.sampled_from([0.0] * 8 + [0.4, 2.5, 15.0, 40.0]), max_size=300))

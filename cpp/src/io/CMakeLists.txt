@@ -3,5 +3,5 @@
 # standard library and POSIX; TOML config loading lives in apps/.
 # Below rt: nothing here includes rt/ (docs/architecture.md).
 softgrip_layer(io
-  SOURCES cobs.cpp crc32.cpp messages.cpp frame_codec.cpp can_mapping.cpp serial_transport.cpp
+  SOURCES cobs.cpp crc32.cpp messages.cpp frame_codec.cpp can_table.cpp can_mapping.cpp serial_transport.cpp
           socketcan_transport.cpp calibration.cpp tip_datagram.cpp tip_receiver.cpp board_emulator.cpp)

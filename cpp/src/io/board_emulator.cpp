@@ -4,6 +4,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -26,9 +27,21 @@ void event(std::FILE* f, const char* name, std::int64_t t) {
 BoardEmulator::BoardEmulator(SerialTransport& link, BoardPlant& plant, const BoardConfig& cfg)
     : link_(link), plant_(plant), cfg_(cfg), rng_(cfg.faults.seed) {
   const int n = plant.segments();
-  if (n < 1 || n > kChannels)
+  const int c = cfg.channels;
+  if (c < 1 || c > kMaxChannels)
+    throw std::invalid_argument("board emulator: " + std::to_string(c) + " channels (a board serves 1.." +
+                                std::to_string(kMaxChannels) + ")");
+  if (n < 1 || n > c)
     throw std::invalid_argument("board emulator: a plant of " + std::to_string(n) + " segments (the board has " +
-                                std::to_string(kChannels) + " channels)");
+                                std::to_string(c) + " channels)");
+  for (int i = 0; i < n; ++i) {
+    const SegmentCalibration& s = cfg.segment[i];
+    const int highest = std::max({s.flex.channel, s.pressure.channel, s.valve.channel});
+    if (highest >= c)
+      throw std::invalid_argument("board emulator: segment " + std::to_string(i + 1) + " on channel " +
+                                  std::to_string(highest) + ", the board has " + std::to_string(c) +
+                                  " channels (0.." + std::to_string(c - 1) + ")");
+  }
   if (cfg.faults.nan_channel >= 0) {
     bool found = false;
     for (int i = 0; i < n; ++i) found |= cfg.segment[i].flex.channel == cfg.faults.nan_channel;
@@ -40,8 +53,9 @@ BoardEmulator::BoardEmulator(SerialTransport& link, BoardPlant& plant, const Boa
 
 void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events) {
   if (std::holds_alternative<Hello>(m.payload)) {
-    HelloAck ack;
+    HelloAck ack;  // (a v1 board's HelloAck has the same payload, under version byte 1)
     ack.version = static_cast<std::uint16_t>(cfg_.faults.version);
+    ack.n_flex = ack.n_pressure = ack.n_valves = static_cast<std::uint8_t>(cfg_.channels);
     ack.sample_rate_hz = static_cast<std::uint16_t>(cfg_.rate_hz);
     std::uint8_t frame[kMaxFrame];
     const std::size_t n = encodeFrame(Message{seq_++, ack}, frame, static_cast<std::uint8_t>(cfg_.faults.version));
@@ -167,7 +181,7 @@ void BoardEmulator::sendExtras(double ts, std::FILE* events) {
   if (due(fi.foreign_at_s, ts) && !foreign_sent_) {
     foreign_sent_ = true;
     event(events, "foreign_version_sent", now);
-    link_.sendRaw(frame, encodeFrame(Message{seq_++, SensorFrame{}}, frame, 2));
+    link_.sendRaw(frame, encodeFrame(Message{seq_++, SensorFrame{}}, frame, kProtocolVersion + 1));
   }
   if (due(fi.self_vent_at_s, ts) && !self_vented_) {
     self_vented_ = vented_ = true;
@@ -241,9 +255,10 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
       continue;
     }
 
-    double q[kChannels], p[kChannels];
+    double q[kMaxChannels], p[kMaxChannels];
     plant_.read(q, p);
     SensorFrame f;
+    f.channels = static_cast<std::uint8_t>(cfg_.channels);
     // Stamp with the simulated sampling instant (the plant advances exactly one period per
     // tick), not the wake-up time: a real board stamps its ADC's sampling clock.
     f.board_time_us = static_cast<std::uint32_t>(ticks * (period / 1000));

@@ -23,7 +23,7 @@ namespace {
   throw std::invalid_argument(key + ": " + why);
 }
 void checkChannel(int ch, const std::string& key) {
-  if (ch < 0 || ch >= kChannels) bad(key, "must be a channel index in 0.." + std::to_string(kChannels - 1));
+  if (ch < 0 || ch >= kMaxChannels) bad(key, "must be a channel index in 0.." + std::to_string(kMaxChannels - 1));
 }
 void checkSensor(const SensorChannel& c, const std::string& key, const char* unit) {
   checkChannel(c.channel, key + "_channel");

@@ -9,12 +9,31 @@ namespace {
 template <class... F> struct Overload : F... { using F::operator()...; };
 template <class... F> Overload(F...) -> Overload<F...>;
 
-void putCounts(std::uint8_t* p, const Counts& c) {
-  for (int i = 0; i < kChannels; ++i) putU16(p + 2 * i, c[i]);
+bool validChannels(int n) { return n >= 1 && n <= kMaxChannels; }
+void putCounts(std::uint8_t* p, const Counts& c, int n) {
+  for (int i = 0; i < n; ++i) putU16(p + 2 * i, c[i]);
 }
-void getCounts(const std::uint8_t* p, Counts& c) {
-  for (int i = 0; i < kChannels; ++i) c[i] = getU16(p + 2 * i);
+void getCounts(const std::uint8_t* p, Counts& c, int n) {
+  c.fill(0);
+  for (int i = 0; i < n; ++i) c[i] = getU16(p + 2 * i);
 }
+bool isVariable(std::uint8_t type) {
+  return type == static_cast<std::uint8_t>(MsgType::SensorFrame) ||
+         type == static_cast<std::uint8_t>(MsgType::ValveCommand);
+}
+// Where a variable-size payload says how many channels it carries.
+std::size_t channelsOffset(std::uint8_t type) {
+  return type == static_cast<std::uint8_t>(MsgType::SensorFrame) ? 6 : 0;
+}
+}  // namespace
+
+bool encodable(const Payload& p) {
+  if (const auto* f = std::get_if<SensorFrame>(&p)) return validChannels(f->channels);
+  if (const auto* v = std::get_if<ValveCommand>(&p)) return validChannels(v->channels);
+  return true;
+}
+
+namespace {
 }  // namespace
 
 std::size_t encodePayload(const Payload& payload, std::uint8_t* p) {
@@ -34,15 +53,18 @@ std::size_t encodePayload(const Payload& payload, std::uint8_t* p) {
                           return 8;
                         },
                         [&](const SensorFrame& m) -> std::size_t {
+                          const int n = m.channels;
                           putU32(p, m.board_time_us);
-                          putCounts(p + 4, m.flex);
-                          putCounts(p + 12, m.pressure);
-                          putU16(p + 20, m.status);
-                          return 22;
+                          putU16(p + 4, m.status);
+                          p[6] = m.channels;
+                          putCounts(p + kSensorFrameFixed, m.flex, n);
+                          putCounts(p + kSensorFrameFixed + 2 * n, m.pressure, n);
+                          return kSensorFrameFixed + 4 * static_cast<std::size_t>(n);
                         },
                         [&](const ValveCommand& m) -> std::size_t {
-                          putCounts(p, m.valve);
-                          return 8;
+                          p[0] = m.channels;
+                          putCounts(p + kValveCommandFixed, m.valve, m.channels);
+                          return kValveCommandFixed + 2 * static_cast<std::size_t>(m.channels);
                         },
                         [&](const Vent&) -> std::size_t { return 0; },
                         [&](const Heartbeat& m) -> std::size_t {
@@ -60,14 +82,27 @@ std::size_t encodePayload(const Payload& payload, std::uint8_t* p) {
                     payload);
 }
 
+namespace {
+// The payload size the packet implies (its type and, if variable, its channel count), or
+// the reason it cannot be decoded. n is the payload size actually received.
+Reject checkSize(std::uint8_t type, const std::uint8_t* p, std::size_t n) {
+  if (payloadSize(type, 0) == 0 && static_cast<MsgType>(type) != MsgType::Vent) return Reject::UnknownType;
+  if (!isVariable(type)) return n == payloadSize(type, 0) ? Reject::None : Reject::BadLength;
+  if (n <= channelsOffset(type)) return Reject::BadLength;  // not even the count arrived
+  const int channels = p[channelsOffset(type)];
+  if (!validChannels(channels)) return Reject::BadField;
+  return n == payloadSize(type, channels) ? Reject::None : Reject::BadLength;
+}
+}  // namespace
+
 bool decodePayload(std::uint8_t type, const std::uint8_t* p, std::size_t n, Payload& out) {
-  const std::size_t want = payloadSize(type);
-  if (want == 0 && static_cast<MsgType>(type) != MsgType::Vent) return false;
-  if (n != want) return false;
+  if (checkSize(type, p, n) != Reject::None) return false;
   switch (static_cast<MsgType>(type)) {
     case MsgType::Hello: out = Hello{getU16(p), getU16(p + 2)}; return true;
     case MsgType::HelloAck: {
       if (p[5] != 0) return false;  // reserved must be zero
+      for (int k = 2; k <= 4; ++k)  // a board serves 1..kMaxChannels of each kind
+        if (!validChannels(p[k])) return false;
       HelloAck m;
       m.version = getU16(p);
       m.n_flex = p[2];
@@ -80,16 +115,18 @@ bool decodePayload(std::uint8_t type, const std::uint8_t* p, std::size_t n, Payl
     case MsgType::SensorFrame: {
       SensorFrame m;
       m.board_time_us = getU32(p);
-      getCounts(p + 4, m.flex);
-      getCounts(p + 12, m.pressure);
-      m.status = getU16(p + 20);
+      m.status = getU16(p + 4);
+      m.channels = p[6];
+      getCounts(p + kSensorFrameFixed, m.flex, m.channels);
+      getCounts(p + kSensorFrameFixed + 2 * m.channels, m.pressure, m.channels);
       if (m.status & ~kStatusDefined) return false;  // reserved status bits must be zero
       out = m;
       return true;
     }
     case MsgType::ValveCommand: {
       ValveCommand m;
-      getCounts(p, m.valve);
+      m.channels = p[0];
+      getCounts(p + kValveCommandFixed, m.valve, m.channels);
       out = m;
       return true;
     }
@@ -105,6 +142,7 @@ bool decodePayload(std::uint8_t type, const std::uint8_t* p, std::size_t n, Payl
 }
 
 std::size_t encodeFrame(const Message& m, std::uint8_t* out, std::uint8_t version) {
+  if (!encodable(m.payload)) return 0;
   std::uint8_t pkt[kMaxPacket];
   pkt[0] = version;
   pkt[1] = static_cast<std::uint8_t>(typeOf(m.payload));
@@ -141,11 +179,11 @@ Reject decodePacket(const std::uint8_t* pkt, std::size_t n, Message& out, int& v
   if (pkt[0] != kProtocolVersion) return Reject::None;  // caller checks `version`
   const std::uint8_t type = pkt[1];
   const std::size_t len = pkt[4];
-  const std::size_t want = payloadSize(type);
-  if (want == 0 && static_cast<MsgType>(type) != MsgType::Vent) return Reject::UnknownType;
+  if (payloadSize(type, 0) == 0 && static_cast<MsgType>(type) != MsgType::Vent) return Reject::UnknownType;
   // The length byte is only a cross-check: it must agree with the bytes actually received
-  // and with the fixed size of the type.
-  if (len != body - kHeaderSize || len != want) return Reject::BadLength;
+  // and with the size the type (and its channel count, read from the received bytes) implies.
+  if (len != body - kHeaderSize) return Reject::BadLength;
+  if (const Reject r = checkSize(type, pkt + kHeaderSize, len); r != Reject::None) return r;
   if (!decodePayload(type, pkt + kHeaderSize, len, out.payload)) return Reject::BadField;
   out.seq = getU16(pkt + 2);
   return Reject::None;

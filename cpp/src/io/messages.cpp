@@ -5,6 +5,13 @@ namespace softgrip::io {
 namespace {
 template <class... F> struct Overload : F... { using F::operator()...; };
 template <class... F> Overload(F...) -> Overload<F...>;
+
+// Only the channels a message carries are part of it.
+bool sameCounts(const Counts& a, const Counts& b, int channels) {
+  for (int i = 0; i < channels && i < kMaxChannels; ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
 }  // namespace
 
 MsgType typeOf(const Payload& p) {
@@ -20,18 +27,21 @@ MsgType typeOf(const Payload& p) {
                     p);
 }
 
-std::size_t payloadSize(std::uint8_t type) {
+std::size_t payloadSize(std::uint8_t type, int channels) {
+  const std::size_t n = static_cast<std::size_t>(channels);
   switch (static_cast<MsgType>(type)) {
     case MsgType::Hello: return 4;
     case MsgType::HelloAck: return 8;
-    case MsgType::SensorFrame: return 22;
-    case MsgType::ValveCommand: return 8;
+    case MsgType::SensorFrame: return kSensorFrameFixed + 4 * n;  // flex[n], pressure[n]
+    case MsgType::ValveCommand: return kValveCommandFixed + 2 * n;
     case MsgType::Vent: return 0;
     case MsgType::Heartbeat: return 6;
     case MsgType::Error: return 4;
   }
   return 0;
 }
+
+std::size_t maxPayloadSize(std::uint8_t type) { return payloadSize(type, kMaxChannels); }
 
 const char* typeName(std::uint8_t type) {
   switch (static_cast<MsgType>(type)) {
@@ -61,10 +71,14 @@ bool operator==(const Payload& a, const Payload& b) {
                         },
                         [&](const SensorFrame& x) {
                           const auto& y = std::get<SensorFrame>(b);
-                          return x.board_time_us == y.board_time_us && x.flex == y.flex &&
-                                 x.pressure == y.pressure && x.status == y.status;
+                          return x.board_time_us == y.board_time_us && x.channels == y.channels &&
+                                 sameCounts(x.flex, y.flex, x.channels) &&
+                                 sameCounts(x.pressure, y.pressure, x.channels) && x.status == y.status;
                         },
-                        [&](const ValveCommand& x) { return x.valve == std::get<ValveCommand>(b).valve; },
+                        [&](const ValveCommand& x) {
+                          const auto& y = std::get<ValveCommand>(b);
+                          return x.channels == y.channels && sameCounts(x.valve, y.valve, x.channels);
+                        },
                         [&](const Vent&) { return true; },
                         [&](const Heartbeat& x) {
                           const auto& y = std::get<Heartbeat>(b);

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <stdexcept>
+#include <string>
 #include <cstring>
 
 #include "softgrip/io/errors.hpp"
@@ -118,6 +120,10 @@ bool SerialTransport::sendRaw(const std::uint8_t* data, std::size_t n) {
 bool SerialTransport::send(const Message& m) {
   std::uint8_t frame[kMaxFrame];
   const std::size_t n = encodeFrame(m, frame);
+  if (n == 0)  // a programming error: every caller builds messages of 1..kMaxChannels channels
+    throw std::invalid_argument(std::string("serial link: cannot encode a ") +
+                                typeName(static_cast<std::uint8_t>(typeOf(m.payload))) +
+                                " of other than 1.." + std::to_string(kMaxChannels) + " channels");
   return sendRaw(frame, n);
 }
 

@@ -49,9 +49,9 @@ SocketCanTransport::~SocketCanTransport() {
 }
 
 bool SocketCanTransport::send(const Message& m) {
-  CanFrame frames[3];
+  CanFrame frames[kMaxCanFrames];
   const int n = toCanFrames(m, frames);
-  if (n == 0) throw TransportError("message not representable on CAN (count above 4095)");
+  if (n == 0) throw TransportError("message not representable on CAN (a count above 4095, or a channel count outside 1..16)");
   for (int i = 0; i < n; ++i) {
     can_frame cf{};
     cf.can_id = frames[i].id;

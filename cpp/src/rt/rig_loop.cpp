@@ -171,6 +171,7 @@ bool RigLoop::setFault(Fault f, std::int64_t t, const char* fmt, ...) {
 
 void RigLoop::vent() {
   io::ValveCommand zero;
+  zero.channels = board_valves_;
   for (int i = 0; i < segments_; ++i) zero.valve[cfg_.segment[i].valve.channel] = cfg_.segment[i].valve.toCounts(0.0);
   bool sent = false;
   for (int k = 0; k < 3; ++k) {
@@ -216,7 +217,9 @@ bool RigLoop::handshake(const std::atomic<bool>& stop) {
     if (r != io::RecvStatus::Message) continue;
     if (const auto* a = std::get_if<io::HelloAck>(&m.payload)) {
       if (a->version != io::kProtocolVersion) throw io::VersionMismatch(io::kProtocolVersion, a->version);
+      checkBoardChannels(*a);
       board_rate_hz_ = a->sample_rate_hz;
+      board_valves_ = a->n_valves;
       handshake_done_ = true;
       admission_ = FrameAdmission(0, 0);  // (bounds set when the loop starts)
       hello_ack_seq_ = m.seq;
@@ -227,6 +230,26 @@ bool RigLoop::handshake(const std::atomic<bool>& stop) {
   }
   throw io::ProtocolError("no handshake answer (HelloAck) from " + link_.describe() + " within " +
                           std::to_string(cfg_.handshake_timeout_s) + " s");
+}
+
+// Every segment of the run must read and drive channels the board has: a board with fewer
+// channels than the configuration expects (another board, or one set up for fewer fingers)
+// would leave a segment unread and its chamber uncommanded.
+void RigLoop::checkBoardChannels(const io::HelloAck& ack) const {
+  const char* kinds[] = {"flex", "pressure", "valve"};
+  const int have[] = {ack.n_flex, ack.n_pressure, ack.n_valves};
+  for (int i = 0; i < segments_; ++i) {
+    const io::SegmentCalibration& s = cfg_.segment[i];
+    const int want[] = {s.flex.channel, s.pressure.channel, s.valve.channel};
+    for (int k = 0; k < 3; ++k)
+      if (want[k] >= have[k])
+        throw io::ProtocolError("the board on " + link_.describe() + " serves " + std::to_string(have[k]) + " " +
+                                kinds[k] + " channels (0.." + std::to_string(have[k] - 1) + "), segment " +
+                                std::to_string(i + 1) + " is configured on " + kinds[k] + " channel " +
+                                std::to_string(want[k]) + ": connect a board with at least " +
+                                std::to_string(want[k] + 1) + " " + kinds[k] +
+                                " channels or fix [[segment]] " + kinds[k] + "_channel");
+  }
 }
 
 unsigned RigLoop::provides() const {
@@ -441,6 +464,11 @@ bool RigLoop::judgeReading(std::int64_t now) {
     return setFault(Fault::Protocol, now, "the board reports it vented on its own (its command watchdog fired)");
   const io::SegmentCalibration* seg = cfg_.segment;
   for (int i = 0; i < segments_; ++i) {
+    // (the board announced enough channels at the handshake; each frame must carry them too)
+    const int need = std::max(seg[i].flex.channel, seg[i].pressure.channel) + 1;
+    if (frame_.channels < need)
+      return setFault(Fault::Protocol, now, "sensor frame carries %d channels, segment %d reads channel %d",
+                      frame_.channels, i + 1, need - 1);
     m_.q[i] = seg[i].flex.toUnits(frame_.flex[seg[i].flex.channel]);
     m_.p[i] = seg[i].pressure.toUnits(frame_.pressure[seg[i].pressure.channel]);
   }
@@ -507,6 +535,7 @@ bool RigLoop::commandPeriod(bool step, double dt, std::int64_t wake) {
                     clock_->nowNs(), "controller reported fault: %s", toString(why));
   }
   io::ValveCommand cmd;
+  cmd.channels = board_valves_;
   const io::SegmentCalibration* seg = cfg_.segment;
   for (int i = 0; i < segments_; ++i) cmd.valve[seg[i].valve.channel] = seg[i].valve.toCounts(period_->command(i));
   link_.send(io::Message{tx_seq_++, cmd});

@@ -70,8 +70,8 @@ TEST(GripperConfig, BadValuesAreRefusedByKey) {
             std::string::npos);
   EXPECT_NE(errorWith("object = true", "object = 1").find("gripper.object: expected true or false"), std::string::npos);
   // finger 2's calibration is checked like finger 1's, under its own key
-  const std::string cal = errorWith("flex_channel = 3", "flex_channel = 4");
-  EXPECT_NE(cal.find("gripper.segment[2].flex_channel: must be in [0, 3]"), std::string::npos) << cal;
+  const std::string cal = errorWith("flex_channel = 3", "flex_channel = 16");
+  EXPECT_NE(cal.find("gripper.segment[2].flex_channel: must be in [0, 15]"), std::string::npos) << cal;
 }
 
 TEST(GripperConfig, Finger2NeedsItsOwnChannelsAndTwoSegments) {

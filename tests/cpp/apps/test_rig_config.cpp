@@ -64,7 +64,7 @@ TEST(RigConfig, OutOfRangeAndBadChoicesAreRefusedByKey) {
 TEST(RigConfig, CalibrationErrorsNameTheSegmentKey) {
   EXPECT_NE(errorWith("rad_per_count = 0.001", "rad_per_count = 0").find("segment[1].flex.rad_per_count: must be non-zero"),
             std::string::npos);
-  EXPECT_NE(errorWith("flex_channel = 1", "flex_channel = 7").find("segment[2].flex_channel: must be in [0, 3]"),
+  EXPECT_NE(errorWith("flex_channel = 1", "flex_channel = 16").find("segment[2].flex_channel: must be in [0, 15]"),
             std::string::npos);
   EXPECT_NE(errorWith("counts_per_bar = 1365", "counts_per_bar = -3").find("segment[1].valve.counts_per_bar: must be in"),
             std::string::npos);

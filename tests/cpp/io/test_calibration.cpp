@@ -49,8 +49,8 @@ TEST(Calibration, ValidateNamesTheKey) {
   s.flex.per_count = 0;
   EXPECT_EQ(errorOf(s), "segment[2].flex.rad_per_count: must be finite and non-zero");
   s = good();
-  s.pressure.channel = 4;
-  EXPECT_EQ(errorOf(s), "segment[2].pressure_channel: must be a channel index in 0..3");
+  s.pressure.channel = 16;
+  EXPECT_EQ(errorOf(s), "segment[2].pressure_channel: must be a channel index in 0..15");
   s = good();
   s.valve.counts_per_bar = -1;
   EXPECT_EQ(errorOf(s), "segment[2].valve.counts_per_bar: must be finite and > 0");

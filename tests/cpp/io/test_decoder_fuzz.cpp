@@ -24,7 +24,8 @@ Message randomMessage(std::mt19937& rng) {
     case 1: {
       HelloAck a;
       a.version = u16();
-      a.n_flex = static_cast<std::uint8_t>(rng());
+      a.n_flex = static_cast<std::uint8_t>(1 + rng() % kMaxChannels);  // others: refused (test_protocol.cpp)
+      a.n_valves = static_cast<std::uint8_t>(1 + rng() % kMaxChannels);
       a.sample_rate_hz = u16();
       m.payload = a;
       break;
@@ -32,15 +33,16 @@ Message randomMessage(std::mt19937& rng) {
     case 2: {
       SensorFrame f;
       f.board_time_us = static_cast<std::uint32_t>(rng());
-      for (auto& c : f.flex) c = u16();
-      for (auto& c : f.pressure) c = u16();
+      f.channels = static_cast<std::uint8_t>(1 + rng() % kMaxChannels);
+      for (int k = 0; k < f.channels; ++k) f.flex[k] = u16(), f.pressure[k] = u16();
       f.status = u16() & kStatusDefined;  // reserved bits: refused (test_protocol.cpp)
       m.payload = f;
       break;
     }
     case 3: {
       ValveCommand v;
-      for (auto& c : v.valve) c = u16();
+      v.channels = static_cast<std::uint8_t>(1 + rng() % kMaxChannels);
+      for (int k = 0; k < v.channels; ++k) v.valve[k] = u16();
       m.payload = v;
       break;
     }
@@ -64,7 +66,7 @@ std::vector<std::uint8_t> mutate(std::vector<std::uint8_t> f, std::mt19937& rng)
     case 3: f.erase(f.begin() + pos(f.size())); break;
     case 4: f.resize(pos(f.size())); break;
     case 5:
-      f.resize(rng() % 120);
+      f.resize(rng() % (2 * kMaxFrame));
       for (auto& b : f) b = static_cast<std::uint8_t>(rng());
       break;
     default: {  // two frames glued together without their delimiter
@@ -141,7 +143,8 @@ TEST(DecoderFuzz, EveryMutatedFrameIsRejectedOrDecodedUnchanged) {
 }
 
 // Structure-aware mutations that keep the CRC valid (header fields, payload bytes, payload
-// length), so that the checks behind the CRC are exercised too. Law: a frame is accepted only
+// length, the channel count of a SensorFrame or ValveCommand), so that the checks behind the
+// CRC are exercised too. Law: a frame is accepted only
 // if re-encoding the decoded message gives back exactly the same bytes (the decoder accepts
 // nothing the encoder would not produce); everything else is counted as rejected.
 TEST(DecoderFuzz, CrcValidMutationsAreAcceptedOnlyInCanonicalForm) {
@@ -155,10 +158,14 @@ TEST(DecoderFuzz, CrcValidMutationsAreAcceptedOnlyInCanonicalForm) {
     const std::size_t n = encodeFrame(randomMessage(rng), buf);
     std::vector<std::uint8_t> p(pkt, pkt + cobsDecode(buf, n - 1, pkt, sizeof(pkt)));
     p.resize(p.size() - 4);  // drop the CRC, mutate, append a fresh one
-    switch (rng() % 5) {
+    const std::size_t count_at = p[1] == 0x10 ? 5 + 6 : 5;  // a SensorFrame's / ValveCommand's channel count
+    switch (rng() % 6) {
       case 0: p[1] = static_cast<std::uint8_t>(rng()); break;                   // type
-      case 1: p[4] = static_cast<std::uint8_t>(rng() % 40); break;              // length byte
-      case 2: p.resize(5 + rng() % 30); break;                                  // payload size
+      case 1: p[4] = static_cast<std::uint8_t>(rng() % (kMaxPayload + 10)); break;  // length byte
+      case 2: p.resize(5 + rng() % (kMaxPayload + 8)); break;                   // payload size
+      case 5:  // the channel count (of the other types: some payload byte)
+        if (p.size() > count_at) p[count_at] = static_cast<std::uint8_t>(rng() % (kMaxChannels + 4));
+        break;
       case 3:  // a payload byte
         if (p.size() > 5) p[5 + rng() % (p.size() - 5)] ^= static_cast<std::uint8_t>(1 + rng() % 255);
         break;

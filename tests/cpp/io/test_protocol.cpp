@@ -3,6 +3,7 @@
 // refusal of every malformed frame with the right reason.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -77,18 +78,44 @@ TEST(Crc32, MatchesTheCheckValue) {
   EXPECT_EQ(crc32(nullptr, 0), 0u);
 }
 
+// Builds a frame from a hand-made packet (valid CRC unless told otherwise).
+static Bytes frameOf(Bytes pkt, bool fix_crc = true) {
+  if (fix_crc) {
+    const std::uint32_t c = crc32(pkt.data(), pkt.size());
+    for (int i = 0; i < 4; ++i) pkt.push_back(static_cast<std::uint8_t>(c >> (8 * i)));
+  }
+  Bytes f = cobs(pkt);
+  f.push_back(0);
+  return f;
+}
+static FrameDecoder::Result feedAll(FrameDecoder& d, const Bytes& f) {
+  Message m;
+  FrameDecoder::Result r = FrameDecoder::Result::Incomplete;
+  for (auto b : f) r = d.feed(b, m);
+  return r;
+}
+
 static std::vector<Message> sampleMessages() {
   SensorFrame sf;
   sf.board_time_us = 0xDEADBEEF;
   sf.flex = {1, 2000, 4095, 65535};
   sf.pressure = {0, 300, 0x1234, 0xFF00};
   sf.status = kValvesVented;
+  SensorFrame one = sf, hand = sf;  // the smallest and the largest board
+  one.channels = 1;
+  hand.channels = kMaxChannels;
+  for (int i = 0; i < kMaxChannels; ++i) hand.flex[i] = static_cast<std::uint16_t>(1000 + i), hand.pressure[i] = static_cast<std::uint16_t>(i);
   ValveCommand vc;
   vc.valve = {0, 1, 0x0F0F, 4095};
+  ValveCommand vc16 = vc;
+  vc16.channels = kMaxChannels;
+  vc16.valve[15] = 0xABCD;
   HelloAck ack;
   ack.sample_rate_hz = 1000;
+  ack.n_valves = kMaxChannels;
   return {Message{0, Hello{}},         Message{1, ack},
-          Message{0xFFFF, sf},         Message{7, vc},
+          Message{0xFFFF, sf},         Message{2, one},  Message{3, hand},
+          Message{7, vc},              Message{11, vc16},
           Message{8, Vent{}},          Message{9, Heartbeat{123456, BoardState::Streaming, 3}},
           Message{10, ErrorReport{42, 1}}};
 }
@@ -113,60 +140,164 @@ TEST(FrameCodec, RoundTripsEveryMessageType) {
 }
 
 TEST(FrameCodec, SensorFrameLayoutIsLittleEndianAtDocumentedOffsets) {
-  // docs/protocol.md: version, type, seq u16, len, then time u32, flex[4] u16, pressure[4] u16,
-  // status u16, crc32.
+  // docs/protocol.md: version, type, seq u16, len, then time u32, status u16, channels u8,
+  // flex[channels] u16, pressure[channels] u16, crc32.
   SensorFrame sf;
   sf.board_time_us = 0x04030201;
-  sf.flex = {0x0A0B, 0, 0, 0};
-  sf.pressure = {0, 0, 0, 0x0C0D};
+  sf.channels = 3;
+  sf.flex = {0x0A0B, 0, 0x0E0F, 0x7777};  // (channel 3 is not carried)
+  sf.pressure = {0, 0, 0x0C0D, 0x7777};
   sf.status = kAdcOverrun | kReadingInvalid;  // 0x0005 (bits 3-15 are reserved)
   std::uint8_t frame[kMaxFrame], pkt[kMaxFrame];
   const std::size_t n = encodeFrame(Message{0x3412, sf}, frame);
   const long m = cobsDecode(frame, n - 1, pkt, sizeof(pkt));
-  ASSERT_EQ(m, 5 + 22 + 4);
-  EXPECT_EQ(pkt[0], kProtocolVersion);
+  ASSERT_EQ(m, 5 + 7 + 4 * 3 + 4);
+  EXPECT_EQ(pkt[0], 2);  // version 2
   EXPECT_EQ(pkt[1], 0x10);
   EXPECT_EQ(pkt[2], 0x12);
   EXPECT_EQ(pkt[3], 0x34);
-  EXPECT_EQ(pkt[4], 22);
+  EXPECT_EQ(pkt[4], 19);
   EXPECT_EQ(pkt[5], 0x01);
   EXPECT_EQ(pkt[8], 0x04);
-  EXPECT_EQ(pkt[9], 0x0B);
-  EXPECT_EQ(pkt[10], 0x0A);
-  EXPECT_EQ(pkt[23], 0x0D);
-  EXPECT_EQ(pkt[24], 0x0C);
-  EXPECT_EQ(pkt[25], 0x05);
-  EXPECT_EQ(pkt[26], 0x00);
-  EXPECT_EQ(getU32(pkt + 27), crc32(pkt, 27));
+  EXPECT_EQ(pkt[9], 0x05);   // status
+  EXPECT_EQ(pkt[10], 0x00);
+  EXPECT_EQ(pkt[11], 3);     // channels
+  EXPECT_EQ(pkt[12], 0x0B);  // flex[0]
+  EXPECT_EQ(pkt[13], 0x0A);
+  EXPECT_EQ(pkt[16], 0x0F);  // flex[2]
+  EXPECT_EQ(pkt[17], 0x0E);
+  EXPECT_EQ(pkt[22], 0x0D);  // pressure[2]
+  EXPECT_EQ(pkt[23], 0x0C);
+  EXPECT_EQ(getU32(pkt + 24), crc32(pkt, 24));
 }
 
-// Builds a frame from a hand-made packet (valid CRC unless told otherwise).
-static Bytes frameOf(Bytes pkt, bool fix_crc = true) {
-  if (fix_crc) {
-    const std::uint32_t c = crc32(pkt.data(), pkt.size());
-    for (int i = 0; i < 4; ++i) pkt.push_back(static_cast<std::uint8_t>(c >> (8 * i)));
-  }
-  Bytes f = cobs(pkt);
-  f.push_back(0);
-  return f;
+TEST(FrameCodec, ValveCommandLayoutCarriesItsChannelCount) {
+  ValveCommand vc;
+  vc.channels = 2;
+  vc.valve = {0x0102, 0x0304, 0x0506, 0};
+  std::uint8_t frame[kMaxFrame], pkt[kMaxFrame];
+  const std::size_t n = encodeFrame(Message{1, vc}, frame);
+  ASSERT_EQ(cobsDecode(frame, n - 1, pkt, sizeof(pkt)), 5 + 1 + 2 * 2 + 4);
+  EXPECT_EQ(pkt[4], 5);
+  EXPECT_EQ(pkt[5], 2);
+  EXPECT_EQ(getU16(pkt + 6), 0x0102);
+  EXPECT_EQ(getU16(pkt + 8), 0x0304);
 }
-static FrameDecoder::Result feedAll(FrameDecoder& d, const Bytes& f) {
-  Message m;
+
+TEST(FrameCodec, TheLongestFrameIsASixteenChannelSensorFrame) {
+  // docs/protocol.md, "overlong": 5 + 71 + 4 = 80 bytes of packet, 82 of frame.
+  EXPECT_EQ(kMaxPayload, 71u);
+  EXPECT_EQ(kMaxPacket, 80u);
+  EXPECT_EQ(kMaxFrame, 82u);
+  std::size_t longest = 0;
+  for (std::uint8_t t = 0; t < 0xFF; ++t) longest = std::max(longest, maxPayloadSize(t));
+  EXPECT_EQ(longest, kMaxPayload);
+  SensorFrame sf;
+  sf.channels = kMaxChannels;
+  sf.flex.fill(0xFFFF);
+  sf.pressure.fill(0xFFFF);
+  sf.board_time_us = 0xFFFFFFFF;
+  sf.status = kStatusDefined;
+  std::uint8_t f[kMaxFrame];
+  const std::size_t n = encodeFrame(Message{0xFFFF, sf}, f);
+  EXPECT_LE(n, kMaxFrame);
+  FrameDecoder d;
+  Message out;
   FrameDecoder::Result r = FrameDecoder::Result::Incomplete;
-  for (auto b : f) r = d.feed(b, m);
-  return r;
+  for (std::size_t i = 0; i < n; ++i) r = d.feed(f[i], out);
+  EXPECT_EQ(r, FrameDecoder::Result::Message);
+  // the bound is the buffer's: kMaxFrame bytes before the delimiter are decoded (and fail
+  // later), one more is overlong
+  Bytes at(kMaxFrame, 0x11), over(kMaxFrame + 1, 0x11);
+  at.push_back(0);
+  over.push_back(0);
+  feedAll(d, at);
+  EXPECT_EQ(d.stats().by_reason[int(Reject::Overlong)], 0u);
+  feedAll(d, over);
+  EXPECT_EQ(d.stats().by_reason[int(Reject::Overlong)], 1u);
+}
+
+TEST(FrameCodec, ChannelCountsOutside1To16AreNotEncoded) {
+  std::uint8_t f[kMaxFrame];
+  for (int c : {0, kMaxChannels + 1, 255}) {
+    SensorFrame sf;
+    sf.channels = static_cast<std::uint8_t>(c);
+    ValveCommand vc;
+    vc.channels = static_cast<std::uint8_t>(c);
+    EXPECT_EQ(encodeFrame(Message{0, sf}, f), 0u) << c;
+    EXPECT_EQ(encodeFrame(Message{0, vc}, f), 0u) << c;
+  }
 }
 
 TEST(FrameCodec, DecoderNeverTrustsTheLengthField) {
   FrameDecoder d;
-  // len byte claims 22 but only 8 payload bytes follow (CRC valid over what was sent)
-  Bytes p{kProtocolVersion, 0x10, 0, 0, 22, 1, 2, 3, 4, 5, 6, 7, 8};
+  // len byte claims 23 (a 4-channel frame) but only 8 payload bytes follow (CRC valid over what was sent)
+  Bytes p{kProtocolVersion, 0x10, 0, 0, 23, 1, 2, 3, 4, 0, 0, 4, 8};
   EXPECT_EQ(feedAll(d, frameOf(p)), FrameDecoder::Result::Rejected);
   EXPECT_EQ(d.stats().by_reason[int(Reject::BadLength)], 1u);
-  // len agrees with the bytes but not with the type's fixed size
-  Bytes q{kProtocolVersion, 0x10, 0, 0, 8, 1, 2, 3, 4, 5, 6, 7, 8};
+  // len agrees with the bytes but not with the size the channel count (4) implies
+  Bytes q{kProtocolVersion, 0x10, 0, 0, 8, 1, 2, 3, 4, 0, 0, 4, 8};
   EXPECT_EQ(feedAll(d, frameOf(q)), FrameDecoder::Result::Rejected);
   EXPECT_EQ(d.stats().by_reason[int(Reject::BadLength)], 2u);
+  // a fixed-size type with a consistent len but the wrong size
+  EXPECT_EQ(feedAll(d, frameOf({kProtocolVersion, 0x30, 0, 0, 2, 0, 0})), FrameDecoder::Result::Rejected);
+  EXPECT_EQ(d.stats().by_reason[int(Reject::BadLength)], 3u);
+  // a variable type too short to hold its channel count
+  EXPECT_EQ(feedAll(d, frameOf({kProtocolVersion, 0x10, 0, 0, 3, 1, 2, 3})), FrameDecoder::Result::Rejected);
+  EXPECT_EQ(feedAll(d, frameOf({kProtocolVersion, 0x20, 0, 0, 0})), FrameDecoder::Result::Rejected);
+  EXPECT_EQ(d.stats().by_reason[int(Reject::BadLength)], 5u);
+}
+
+// A packet of a SensorFrame / ValveCommand saying it carries `count` channels, with
+// `carried` channels of counts actually present (len consistent with what was sent).
+static Bytes variablePacket(std::uint8_t type, int count, int carried) {
+  Bytes p{kProtocolVersion, type, 0, 0, 0};
+  if (type == 0x10) p.insert(p.end(), {1, 0, 0, 0, 0, 0});  // time, status
+  p.push_back(static_cast<std::uint8_t>(count));
+  for (int i = 0; i < carried * (type == 0x10 ? 2 : 1); ++i) p.insert(p.end(), {0x34, 0x12});
+  p[4] = static_cast<std::uint8_t>(p.size() - 5);
+  return p;
+}
+
+TEST(FrameCodec, ChannelCountAbove16IsABadFieldAndOneDisagreeingWithLenABadLength) {
+  for (std::uint8_t type : {std::uint8_t{0x10}, std::uint8_t{0x20}}) {
+    FrameDecoder d;
+    EXPECT_EQ(feedAll(d, frameOf(variablePacket(type, 17, 16))), FrameDecoder::Result::Rejected);
+    EXPECT_EQ(feedAll(d, frameOf(variablePacket(type, 0, 0))), FrameDecoder::Result::Rejected);
+    EXPECT_EQ(feedAll(d, frameOf(variablePacket(type, 255, 1))), FrameDecoder::Result::Rejected);
+    EXPECT_EQ(d.stats().by_reason[int(Reject::BadField)], 3u) << int(type);
+    EXPECT_EQ(feedAll(d, frameOf(variablePacket(type, 5, 4))), FrameDecoder::Result::Rejected);
+    EXPECT_EQ(feedAll(d, frameOf(variablePacket(type, 4, 5))), FrameDecoder::Result::Rejected);
+    EXPECT_EQ(feedAll(d, frameOf(variablePacket(type, 16, 15))), FrameDecoder::Result::Rejected);
+    EXPECT_EQ(d.stats().by_reason[int(Reject::BadLength)], 3u) << int(type);
+    EXPECT_EQ(feedAll(d, frameOf(variablePacket(type, 16, 16))), FrameDecoder::Result::Message);
+    EXPECT_EQ(feedAll(d, frameOf(variablePacket(type, 1, 1))), FrameDecoder::Result::Message);
+  }
+  // 17 channels of sensor counts do not fit the frame buffer: refused before decoding
+  FrameDecoder d;
+  EXPECT_EQ(feedAll(d, frameOf(variablePacket(0x10, 17, 17))), FrameDecoder::Result::Rejected);
+  EXPECT_EQ(d.stats().by_reason[int(Reject::Overlong)], 1u);
+}
+
+TEST(FrameCodec, HelloAckWithAChannelCountOutside1To16IsABadField) {
+  for (int k = 2; k <= 4; ++k)
+    for (int c : {0, 17}) {
+      Bytes p{kProtocolVersion, 0x02, 0, 0, 8, 2, 0, 4, 4, 4, 0, 0xE8, 0x03};
+      p[5 + k] = static_cast<std::uint8_t>(c);
+      FrameDecoder d;
+      EXPECT_EQ(feedAll(d, frameOf(p)), FrameDecoder::Result::Rejected);
+      EXPECT_EQ(d.stats().by_reason[int(Reject::BadField)], 1u) << k << " " << c;
+    }
+}
+
+TEST(FrameCodec, AVersion1FrameIsReportedAsForeignNotDecoded) {
+  // A v1 board's SensorFrame: 22 bytes, time, flex[4], pressure[4], status (no channel count).
+  Bytes p{1, 0x10, 0, 0, 22};
+  for (int i = 0; i < 22; ++i) p.push_back(static_cast<std::uint8_t>(i + 1));
+  FrameDecoder d;
+  EXPECT_EQ(feedAll(d, frameOf(p)), FrameDecoder::Result::ForeignVersion);
+  EXPECT_EQ(d.stats().last_foreign_version, 1);
+  EXPECT_EQ(d.stats().frames_ok + d.stats().frames_rejected, 0u);
 }
 
 TEST(FrameCodec, DecoderRejectsEachMalformationWithItsReason) {
@@ -202,7 +333,7 @@ TEST(FrameCodec, ForeignVersionIsReportedNotDecoded) {
 }
 
 TEST(FrameCodec, SensorFrameWithAReservedStatusBitIsABadField) {
-  // docs/protocol.md: status bits 3-15 are 0 in version 1; a CRC-valid frame with one of
+  // docs/protocol.md: status bits 3-15 are reserved (0); a CRC-valid frame with one of
   // them set is refused as "bad field", not passed on with a meaning nobody defined.
   for (int bit = 3; bit < 16; ++bit) {
     SensorFrame sf;

@@ -110,11 +110,13 @@ inline void realtimeTestThread() {
 class BoardThread {
  public:
   /// `segments`: 2 (one finger on channels 0-1) or 4 (a gripper on channels 0-3); the
-  /// emulator stops by itself after `max_s` seconds.
-  BoardThread(int master_fd, const io::FaultInjection& fi = {}, int segments = 2, double max_s = 10.0)
+  /// emulator stops by itself after `max_s` seconds; it serves `channels` channels (HelloAck).
+  BoardThread(int master_fd, const io::FaultInjection& fi = {}, int segments = 2, double max_s = 10.0,
+              int channels = io::kDefaultChannels)
       : link_(io::SerialTransport::fromFd(master_fd, "pty master")), plant_(segments) {
     realtimeTestThread();
     for (int i = 0; i < segments; ++i) cfg_.segment[i] = testSegment(i);
+    cfg_.channels = channels;
     cfg_.faults = fi;
     cfg_.command_timeout_s = 0.2;  // generous, as the watchdog: this VM stalls now and then
     emu_ = std::make_unique<io::BoardEmulator>(link_, plant_, cfg_);

@@ -366,6 +366,42 @@ TEST(RigLoop, WrongProtocolVersionRefusesToStartWithoutCommanding) {
   EXPECT_EQ(ctrl.steps, 0);
 }
 
+TEST(RigLoop, AVersion1BoardIsRefusedSayingWhatToDo) {
+  PtyPair pty;
+  io::FaultInjection fi;
+  fi.version = 1;  // a board of protocol v1: 4 fixed channels, the same HelloAck under version byte 1
+  BoardThread board(pty.master, fi);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  rt::LogWriter log("");
+  rt::RigLoop loop(link, testLoopConfig(), log);
+  ConstantController ctrl(0.5);
+  std::atomic<bool> stop{false};
+  try {
+    loop.run(ctrl, zeroReference, 1.0, stop);
+    FAIL() << "a v1 board was accepted";
+  } catch (const io::VersionMismatch& e) {
+    EXPECT_EQ(e.theirs(), 1);
+    EXPECT_STREQ(e.what(), "protocol version mismatch: softgrip-rig speaks v2, the board v1 (update the board's "
+                           "firmware to protocol v2, or run a softgrip release that speaks v1)");
+  }
+  EXPECT_EQ(board.events().commands, 0u);
+  EXPECT_TRUE(board.ventedAndStopped());
+}
+
+TEST(RigLoop, ASixteenChannelBoardServesAOneFingerRun) {
+  PtyPair pty;
+  BoardThread board(pty.master, {}, 2, 10.0, io::kMaxChannels);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  rt::LogWriter log("");
+  rt::RigLoop loop(link, testLoopConfig(), log);
+  ConstantController ctrl(0.5);
+  std::atomic<bool> stop{false};
+  loop.run(ctrl, zeroReference, 0.2, stop);
+  EXPECT_GT(loop.summary().frames_ok, 0u);
+  EXPECT_GT(board.events().commands, 0u);
+  EXPECT_EQ(loop.summary().fault, rt::Fault::None);
+}
+
 TEST(RigLoop, NoHandshakeAnswerIsAProtocolError) {
   PtyPair pty;  // nobody on the master side
   auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");

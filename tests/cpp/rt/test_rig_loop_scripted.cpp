@@ -260,7 +260,7 @@ TEST(RigLoopScripted, HeartbeatsShareTheSequenceAndAreNotLosses) {
 
 TEST(RigLoopScripted, ForeignVersionFrameMidRunIsAVersionMismatch) {
   BoardScript b(300);
-  b.frames[150].version = 2;
+  b.frames[150].version = io::kProtocolVersion + 1;
   SwingController c(1.5);
   const ScriptedRun r = runScript(b, c, 0.25);
   EXPECT_TRUE(threw<io::VersionMismatch>(r));

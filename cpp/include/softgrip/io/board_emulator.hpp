@@ -16,12 +16,12 @@
 namespace softgrip::io {
 
 /// What stands behind the board: chamber pressures and bending angles of one finger (two
-/// segments) or of a two-finger gripper (four: finger 1 segment 1, 2, finger 2 segment 1, 2).
+/// segments) or of a hand (finger-major: finger 1 segment 1..n, finger 2 segment 1..n, ...).
 /// The arrays hold segments() values, segment i on BoardConfig::segment[i]'s channels.
 class BoardPlant {
  public:
   virtual ~BoardPlant() = default;
-  /// Segments behind the board: 2 or 4 (at most kChannels).
+  /// Segments behind the board (at most BoardConfig::channels).
   virtual int segments() const { return 2; }
   /// Valve set-points [bar] (0 after a vent), segments() of them.
   virtual void setCommand(const double p_cmd[2]) = 0;
@@ -42,7 +42,7 @@ struct FaultInjection {
   double nan_at_s = -1;            ///< from then on a flex reading is NaN (flagged invalid) ...
   int nan_channel = -1;            ///< ... that of this board flex channel (-1: segment 1's)
   double out_of_range_at_s = -1;   ///< from then on the flex counts read full scale (broken wire)
-  int version = kProtocolVersion;  ///< protocol version the board claims
+  int version = kProtocolVersion;  ///< protocol version the board claims (1: a v1 board, refused by the host)
   std::uint32_t seed = 1;
   // Faults of sequence and time: what a broken or hostile board can send that only the
   // host's semantic checks catch (every one of them a CRC-valid frame).
@@ -54,7 +54,7 @@ struct FaultInjection {
   double duplicate_at_s = -1;      ///< send one frame `duplicate_count` more times
   int duplicate_count = 1;
   double freeze_at_s = -1;         ///< from then on repeat the last frame, byte for byte
-  double foreign_at_s = -1;        ///< send one CRC-valid frame of protocol version 2
+  double foreign_at_s = -1;        ///< send one CRC-valid frame of protocol version kProtocolVersion + 1
   double heartbeat_every_ms = 0;   ///< interleave a Heartbeat this often (shares the seq)
   double error_at_s = -1;          ///< send an Error report (code 0x0101, detail 1)
   double reserved_status_at_s = -1;  ///< from then on set status bit 3 (reserved)
@@ -66,7 +66,8 @@ struct FaultInjection {
 struct BoardConfig {
   double rate_hz = 1000;
   double command_timeout_s = 0.05;  ///< board-side watchdog on valve commands
-  SegmentCalibration segment[kChannels];  ///< the plant's segments() first entries are used
+  int channels = kDefaultChannels;  ///< flex, pressure and valve channels served (HelloAck), 1..kMaxChannels
+  SegmentCalibration segment[kMaxChannels];  ///< the plant's segments() first entries are used
   FaultInjection faults;
 };
 
@@ -101,7 +102,7 @@ class BoardEmulator {
   std::uint16_t seq_ = 0;
   bool streaming_ = false, vented_ = false;
   std::int64_t last_command_ns_ = 0;
-  double p_cmd_[kChannels] = {0, 0, 0, 0};
+  double p_cmd_[kMaxChannels] = {};
   // the frames sent last, for replays and the frozen board
   static constexpr int kHistory = 64;
   std::uint8_t history_[kHistory][kMaxFrame] = {};

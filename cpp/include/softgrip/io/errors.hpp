@@ -31,12 +31,18 @@ class VersionMismatch : public ProtocolError {
  public:
   VersionMismatch(int ours, int theirs)
       : ProtocolError("protocol version mismatch: softgrip-rig speaks v" + std::to_string(ours) +
-                      ", the board v" + std::to_string(theirs)),
+                      ", the board v" + std::to_string(theirs) + advice(ours, theirs)),
         ours_(ours), theirs_(theirs) {}
   int ours() const { return ours_; }
   int theirs() const { return theirs_; }
 
  private:
+  static std::string advice(int ours, int theirs) {
+    if (theirs < ours)
+      return " (update the board's firmware to protocol v" + std::to_string(ours) +
+             ", or run a softgrip release that speaks v" + std::to_string(theirs) + ")";
+    return " (update softgrip to a release that speaks protocol v" + std::to_string(theirs) + ")";
+  }
   int ours_, theirs_;
 };
 

@@ -2,7 +2,8 @@
 //   packet = version u8 | type u8 | seq u16 | len u8 | payload[len] | crc32 u32   (little endian)
 //   frame  = COBS(packet) | 0x00
 // The decoder never trusts the length field: a packet is accepted only if its decoded size,
-// its len byte and the fixed size of its type all agree and the CRC matches.
+// its len byte and the size its type (and, for SensorFrame and ValveCommand, its channel
+// count) implies all agree and the CRC matches.
 #pragma once
 
 #include <cstddef>
@@ -15,16 +16,21 @@ namespace softgrip::io {
 
 constexpr std::size_t kHeaderSize = 5;
 constexpr std::size_t kCrcSize = 4;
-constexpr std::size_t kMaxPayload = 32;  ///< larger than every message; longer packets are rejected
+/// The longest payload: a SensorFrame of kMaxChannels channels (7 + 4 x 16 = 71 bytes).
+constexpr std::size_t kMaxPayload = kSensorFrameFixed + 4 * kMaxChannels;
 constexpr std::size_t kMaxPacket = kHeaderSize + kMaxPayload + kCrcSize;
 constexpr std::size_t kMaxFrame = cobsMaxEncodedSize(kMaxPacket) + 1;
 
-/// Writes the little-endian payload of m into out (capacity >= kMaxPayload); returns its size.
+/// Whether p can be sent: a SensorFrame or ValveCommand carries 1..kMaxChannels channels.
+bool encodable(const Payload& p);
+/// Writes the little-endian payload of p (encodable) into out (capacity >= kMaxPayload);
+/// returns its size.
 std::size_t encodePayload(const Payload& p, std::uint8_t* out);
 /// Parses a payload of the given type; false if the type is unknown or the size is wrong.
 bool decodePayload(std::uint8_t type, const std::uint8_t* in, std::size_t n, Payload& out);
 
-/// Encodes one message as a complete frame (COBS + trailing 0x00) into out (>= kMaxFrame bytes).
+/// Encodes one message as a complete frame (COBS + trailing 0x00) into out (>= kMaxFrame
+/// bytes); returns its size, 0 if the message is not encodable.
 /// `version` is only for tests of the version check (a real sender uses kProtocolVersion).
 std::size_t encodeFrame(const Message& m, std::uint8_t* out, std::uint8_t version = kProtocolVersion);
 

@@ -1,6 +1,9 @@
 // The messages of the softgrip wire protocol (docs/protocol.md), independent of framing.
-// Channel counts are fixed (4 flex, 4 pressure, 4 valves: two fingers of two segments) so
-// every layout is fixed-size; a rig that uses fewer channels leaves the rest at zero.
+// A board serves up to kMaxChannels flex, pressure and valve channels (a hand of K fingers
+// of n segments, K x n <= 16, finger-major: finger 1 segment 1..n, finger 2 segment 1..n,
+// ...). On the wire a SensorFrame or ValveCommand carries its channel count and only that
+// many counts; in memory every message is fixed-size (an array of kMaxChannels plus the
+// count) so the rig loop never allocates.
 #pragma once
 
 #include <array>
@@ -11,10 +14,12 @@
 namespace softgrip::io {
 
 /// Protocol version spoken by this build. Bump on any layout change (docs/protocol.md).
-constexpr std::uint8_t kProtocolVersion = 1;
-constexpr int kChannels = 4;  ///< flex sensors, pressure sensors and valves per board
+constexpr std::uint8_t kProtocolVersion = 2;
+constexpr int kMaxChannels = 16;     ///< most flex, pressure or valve channels a board may serve
+constexpr int kDefaultChannels = 4;  ///< a board of two fingers of two segments (the virtual rig's default)
 
-using Counts = std::array<std::uint16_t, kChannels>;
+/// Counts of every channel; a message uses the first `channels` entries, the rest stay 0.
+using Counts = std::array<std::uint16_t, kMaxChannels>;
 
 /// Message type codes (byte 1 of every serial packet).
 enum class MsgType : std::uint8_t {
@@ -33,7 +38,8 @@ struct Hello {
 };
 struct HelloAck {
   std::uint16_t version = kProtocolVersion;  ///< the board's protocol version
-  std::uint8_t n_flex = kChannels, n_pressure = kChannels, n_valves = kChannels;
+  /// Channels the board serves, each 1..kMaxChannels.
+  std::uint8_t n_flex = kDefaultChannels, n_pressure = kDefaultChannels, n_valves = kDefaultChannels;
   std::uint16_t sample_rate_hz = 1000;
 };
 /// Status bits of a sensor frame.
@@ -42,16 +48,18 @@ enum SensorStatus : std::uint16_t {
   kAdcOverrun = 1u << 0,    ///< the board missed an ADC conversion
   kValvesVented = 1u << 1,  ///< the board has vented (own watchdog or Vent received)
   kReadingInvalid = 1u << 2,  ///< a reading could not be converted (sensor failed, NaN)
-  kStatusDefined = 0x7u,      ///< bits 3-15 are reserved (0) in version 1: a frame with one set is refused
+  kStatusDefined = 0x7u,      ///< bits 3-15 are reserved (0): a frame with one set is refused
 };
 struct SensorFrame {
   std::uint32_t board_time_us = 0;  ///< board clock, wraps after 71 min
+  std::uint8_t channels = kDefaultChannels;  ///< flex and pressure channels carried, 1..kMaxChannels
   Counts flex{};                    ///< raw ADC counts of the flex amplifiers
   Counts pressure{};                ///< raw ADC counts of the pressure sensors
   std::uint16_t status = 0;         ///< SensorStatus bits
 };
 struct ValveCommand {
-  Counts valve{};  ///< valve set-points in DAC counts
+  std::uint8_t channels = kDefaultChannels;  ///< valve channels carried, 1..kMaxChannels
+  Counts valve{};                            ///< valve set-points in DAC counts
 };
 struct Vent {};
 enum class BoardState : std::uint8_t { Idle = 0, Streaming = 1, Vented = 2, Fault = 3 };
@@ -74,8 +82,14 @@ struct Message {
 };
 
 MsgType typeOf(const Payload& p);
-/// Payload size in bytes of a message type on the serial link (fixed per type); 0 if unknown.
-std::size_t payloadSize(std::uint8_t type);
+/// Payload size in bytes on the serial link of a message of this type carrying `channels`
+/// channels (the fixed types ignore it); 0 if the type is unknown.
+std::size_t payloadSize(std::uint8_t type, int channels);
+/// The most a payload of this type can be (kMaxChannels channels); 0 if the type is unknown.
+std::size_t maxPayloadSize(std::uint8_t type);
+/// Payload bytes before the channel counts of a SensorFrame / ValveCommand (header of the payload).
+constexpr std::size_t kSensorFrameFixed = 7;   ///< board_time_us u32, status u16, channels u8
+constexpr std::size_t kValveCommandFixed = 1;  ///< channels u8
 const char* typeName(std::uint8_t type);
 
 bool operator==(const Payload& a, const Payload& b);

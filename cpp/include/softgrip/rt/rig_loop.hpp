@@ -48,9 +48,10 @@ struct RigLoopConfig {
   /// a clock that stands still, steps back or jumps) tolerated per run; one more is a
   /// ProtocolError.
   int max_out_of_sequence = 10;
-  /// Every segment the board serves, in the controllers' segment order: 0-1 one finger (or
-  /// finger 1 of the gripper), 2-3 finger 2 of the gripper (read by gripper runs only).
-  static constexpr int kMaxSegments = io::kChannels;
+  /// Every segment the loop's controllers drive, in their segment order: 0-1 one finger (or
+  /// finger 1 of the gripper), 2-3 finger 2 of the gripper (read by gripper runs only). Each
+  /// maps to board channels below the board's counts (HelloAck; at most io::kMaxChannels).
+  static constexpr int kMaxSegments = 4;
   io::SegmentCalibration segment[kMaxSegments];
   /// Tip watchdog (used only with a tip source): the newest valid tip may be at most
   /// tip_max_age_s old (host clock, capture time to now); beyond it, tip_on_stale.
@@ -159,6 +160,7 @@ class RigLoop {
 
  private:
   bool handshake(const std::atomic<bool>& stop);  ///< false if stopped first
+  void checkBoardChannels(const io::HelloAck& ack) const;  ///< throws io::ProtocolError
   void runPeriods(LoopPeriod& period, double duration_s, const std::atomic<bool>& stop);
   void loop(double duration_s, const std::atomic<bool>& stop);
   // The steps of one period; each returns false when it set a fault (the run ends).
@@ -183,6 +185,7 @@ class RigLoop {
   std::int64_t fault_ns_ = 0;
   bool handshake_done_ = false;
   std::uint16_t board_rate_hz_ = 0;  ///< from the HelloAck (0: not said)
+  std::uint8_t board_valves_ = 0;    ///< valve channels the board serves (HelloAck): every command carries them all
   std::uint16_t hello_ack_seq_ = 0;  ///< the board's sequence starts there
   int segments_ = 2;                  ///< segments of the running controller (2 or 4)
 
