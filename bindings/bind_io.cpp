@@ -209,7 +209,7 @@ py::dict runScriptedLoop(const std::vector<std::tuple<double, int, py::dict>>& s
 io::TipSample tipFromDict(const py::dict& d) {
   io::TipSample s;
   const int finger = field<int>(d, "finger"), status = field<int>(d, "status");
-  if (finger < 0 || finger >= kTipFingers) throw py::value_error("finger: expected 0..1, got " + std::to_string(finger));
+  if (finger < 0 || finger >= kTipFingers) throw py::value_error("finger: expected 0.." + std::to_string(kTipFingers - 1) + ", got " + std::to_string(finger));
   if (status < 0 || status > 2) throw py::value_error("status: expected 0..2, got " + std::to_string(status));
   s.finger = static_cast<std::uint8_t>(finger);
   s.status = static_cast<TipStatus>(status);

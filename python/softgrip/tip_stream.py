@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 
 VERSION = 1
 SIZE = 36
-FINGERS = 2
+FINGERS = 8  # finger ids 0..7: a hand of up to eight fingers
 NO_QUALITY = 0xFFFF
 NAN_BITS = 0x7FC00000
 VALID, LOST, REJECTED = 0, 1, 2

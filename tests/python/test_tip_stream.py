@@ -17,7 +17,7 @@ from softgrip import _core
 core_io = _core.io
 
 positions = st.floats(-1.0, 1.0, allow_nan=False, width=32)
-samples = st.builds(ts.TipSample, finger=st.integers(0, 1), status=st.integers(0, 2),
+samples = st.builds(ts.TipSample, finger=st.integers(0, ts.FINGERS - 1), status=st.integers(0, 2),
                     seq=st.integers(0, 2**32 - 1), capture_time_us=st.integers(0, 2**64 - 1),
                     latency_us=st.integers(0, 2**32 - 1), x=positions, y=positions,
                     quality_um=st.integers(0, 2**16 - 1))
@@ -80,7 +80,7 @@ def malformed():
     yield "bad length", d + b"\0"
     yield "bad length", b""
     yield "foreign version", reseal(bytearray(b"\x02" + d[1:]))
-    for offset, value in ((1, 2), (2, 3), (3, 1), (31, 1)):  # finger, status, reserved bytes
+    for offset, value in ((1, ts.FINGERS), (2, 3), (3, 1), (31, 1)):  # finger, status, reserved bytes
         b = bytearray(d)
         b[offset] = value
         yield "bad field", reseal(b)
@@ -111,9 +111,9 @@ def test_unsendable_tips_are_refused_by_both():
     with pytest.raises(ValueError, match="finite"):
         core_io.encode_tip_datagram(as_dict(bad))
     with pytest.raises(ValueError, match="finger"):
-        core_io.encode_tip_datagram(dict(as_dict(GOOD), finger=2))
+        core_io.encode_tip_datagram(dict(as_dict(GOOD), finger=ts.FINGERS))
     with pytest.raises(ValueError, match="finger"):
-        ts.encode(ts.TipSample(2, ts.VALID, 0, 0, 0, 0.0, 0.0))
+        ts.encode(ts.TipSample(ts.FINGERS, ts.VALID, 0, 0, 0, 0.0, 0.0))
 
 
 @settings(max_examples=300)

@@ -30,9 +30,14 @@ void parseHostPort(const std::string& s, std::string& host, int& port) {
   port = static_cast<int>(v);
 }
 
-TipReceiver::TipReceiver(const std::string& bind, int finger) : finger_(finger), bind_(bind) {
+TipReceiver::TipReceiver(const std::string& bind, int finger, int fingers)
+    : first_(finger), fingers_(fingers), bind_(bind) {
   if (finger < 0 || finger >= kTipFingers)
-    throw std::invalid_argument("tip finger " + std::to_string(finger) + ": must be 0 or 1");
+    throw std::invalid_argument("tip finger " + std::to_string(finger) + ": must be in 0.." +
+                                std::to_string(kTipFingers - 1));
+  if (fingers < 1 || finger + fingers > kTipFingers)
+    throw std::invalid_argument("tip fingers " + std::to_string(finger) + ".." + std::to_string(finger + fingers - 1) +
+                                ": at least one, all within 0.." + std::to_string(kTipFingers - 1));
   std::string host;
   int port = 0;
   parseHostPort(bind, host, port);
@@ -57,6 +62,13 @@ TipReceiver::~TipReceiver() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+const TipReceiver::Finger& TipReceiver::at(int finger) const {
+  if (!serves(finger))
+    throw std::out_of_range("tip receiver on " + bind_ + " serves fingers " + std::to_string(first_) + ".." +
+                            std::to_string(first_ + fingers_ - 1) + ", not " + std::to_string(finger));
+  return finger_[finger - first_];
+}
+
 bool TipReceiver::poll() {
   bool fresh = false;
   for (;;) {
@@ -77,19 +89,21 @@ bool TipReceiver::poll() {
       ++counts_.malformed;
       continue;
     }
-    if (s.finger != finger_) {
+    if (!serves(s.finger)) {
       ++counts_.foreign_finger;
       continue;
     }
-    // seq is the camera frame number: a frame not newer than the newest is late (reordered
-    // by the network) or a duplicate. Wrap-around: newer if the signed difference is > 0.
-    if (have_ && static_cast<std::int32_t>(s.seq - newest_.seq) <= 0) {
+    // seq is the camera frame number (each finger's own sequence, though the fingers of a
+    // frame share it): a frame not newer than this finger's newest is late (reordered by the
+    // network) or a duplicate. Wrap-around: newer if the signed difference is > 0.
+    Finger& f = finger_[s.finger - first_];
+    if (f.have && static_cast<std::int32_t>(s.seq - f.newest.seq) <= 0) {
       ++counts_.out_of_order;
       continue;
     }
-    newest_ = s;
-    have_ = true;
-    if (s.valid()) newest_valid_ = s, have_valid_ = true;
+    f.newest = s;
+    f.have = true;
+    if (s.valid()) f.newest_valid = s, f.have_valid = true;
     ++counts_.accepted;
     fresh = true;
   }

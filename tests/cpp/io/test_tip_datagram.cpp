@@ -54,7 +54,7 @@ TEST(TipDatagram, RoundTripsRandomSamples) {
   std::uniform_real_distribution<float> pos(-0.3f, 0.3f);
   for (int i = 0; i < 2000; ++i) {
     TipSample s;
-    s.finger = static_cast<std::uint8_t>(rng() % 2);
+    s.finger = static_cast<std::uint8_t>(rng() % kTipFingers);
     s.status = static_cast<TipStatus>(rng() % 3);
     s.seq = static_cast<std::uint32_t>(rng());
     s.capture_time_us = rng();
@@ -88,7 +88,7 @@ TEST(TipDatagram, RefusesUnsendableSamples) {
   EXPECT_EQ(encodeTipDatagram(s, buf), 0u);
   s = exampleValid(), s.y = std::numeric_limits<float>::infinity();
   EXPECT_EQ(encodeTipDatagram(s, buf), 0u);
-  s = exampleValid(), s.finger = 2;
+  s = exampleValid(), s.finger = kTipFingers;
   EXPECT_EQ(encodeTipDatagram(s, buf), 0u);
   s = exampleValid(), s.status = static_cast<TipStatus>(3);
   EXPECT_EQ(encodeTipDatagram(s, buf), 0u);
@@ -135,7 +135,7 @@ TEST(TipDatagram, BadFieldsAreRejectedEvenWithAValidCrc) {
     reseal(b);
     EXPECT_EQ(decode(b, d), TipReject::BadField) << what;
   };
-  expectBadField([](Bytes& b) { b[1] = 2; }, "finger 2");
+  expectBadField([](Bytes& b) { b[1] = kTipFingers; }, "finger 8");
   expectBadField([](Bytes& b) { b[2] = 3; }, "status 3");
   expectBadField([](Bytes& b) { b[3] = 1; }, "reserved byte");
   expectBadField([](Bytes& b) { b[31] = 1; }, "reserved u16");

@@ -141,7 +141,9 @@ TEST(TipReceiver, BadAddressesAndBusyPortsAreClearErrors) {
   EXPECT_THROW(TipReceiver("localhost:47000"), std::invalid_argument);  // numeric IPv4 only
   EXPECT_THROW(TipReceiver("127.0.0.1"), std::invalid_argument);
   EXPECT_THROW(TipReceiver("127.0.0.1:70000"), std::invalid_argument);
-  EXPECT_THROW(TipReceiver("127.0.0.1:1", 2), std::invalid_argument);  // finger 0 or 1
+  EXPECT_THROW(TipReceiver("127.0.0.1:1", kTipFingers), std::invalid_argument);  // fingers 0..7
+  EXPECT_THROW(TipReceiver("127.0.0.1:1", 6, 3), std::invalid_argument);
+  EXPECT_THROW(TipReceiver("127.0.0.1:1", 0, 0), std::invalid_argument);
   TipReceiver first("127.0.0.1:0");
   try {
     TipReceiver second("127.0.0.1:" + std::to_string(first.port()));
@@ -149,4 +151,33 @@ TEST(TipReceiver, BadAddressesAndBusyPortsAreClearErrors) {
   } catch (const TransportError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot bind"), std::string::npos);
   }
+}
+
+TEST(TipReceiver, ServesKFingersEachWithItsNewestValidTip) {
+  TipReceiver rx("127.0.0.1:0", 1, 6);  // fingers 1..6 of a hand
+  Sender tx(rx.port());
+  std::uint64_t sent = 0;
+  for (std::uint32_t seq = 1; seq <= 3; ++seq)
+    for (std::uint8_t f = 0; f < kTipFingers; ++f, ++sent) {
+      TipSample s = validTip(seq, 0.01f * f + 0.001f * seq, f);
+      if (seq == 3 && f % 2 == 0) s = TipSample{}, s.finger = f, s.seq = seq;  // even fingers lost in frame 3
+      tx.tip(s);
+    }
+  tx.tip(validTip(2, 0.5f, 4));  // finger 4's frame 2 again, late: not newer than its frame 3
+  ++sent;
+  pollUntil(rx, sent);
+  EXPECT_EQ(rx.counts().foreign_finger, 6u);  // fingers 0 and 7, three frames each
+  EXPECT_EQ(rx.counts().out_of_order, 1u);
+  EXPECT_EQ(rx.counts().accepted, 18u);
+  for (int f = 1; f <= 6; ++f) {
+    ASSERT_TRUE(rx.hasSample(f) && rx.hasValid(f)) << f;
+    EXPECT_EQ(rx.newest(f).seq, 3u) << f;
+    EXPECT_EQ(rx.newest(f).valid(), f % 2 == 1) << f;
+    const std::uint32_t valid_seq = f % 2 == 1 ? 3 : 2;
+    EXPECT_EQ(rx.newestValid(f).seq, valid_seq) << f;
+    EXPECT_EQ(rx.newestValid(f).x, 0.01f * f + 0.001f * valid_seq) << f;
+  }
+  EXPECT_EQ(rx.newest().finger, 1);  // as a TipSource: its first finger
+  EXPECT_FALSE(rx.serves(0));
+  EXPECT_THROW(rx.newest(7), std::out_of_range);
 }

@@ -12,7 +12,7 @@ namespace softgrip::io {
 
 constexpr std::uint8_t kTipStreamVersion = 1;
 constexpr std::size_t kTipDatagramSize = 36;
-constexpr int kTipFingers = 2;                      ///< finger ids 0 and 1 (a two-finger gripper)
+constexpr int kTipFingers = 8;                      ///< finger ids 0..7 (a hand of up to 8 fingers)
 constexpr std::uint16_t kTipNoQuality = 0xFFFF;     ///< quality of a tip that was not measured
 constexpr std::uint32_t kTipNanBits = 0x7FC00000u;  ///< the one NaN an invalid tip carries
 

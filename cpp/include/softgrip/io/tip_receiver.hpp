@@ -1,9 +1,10 @@
 // The controller host's end of the UDP tip stream (docs/protocol.md, "Tip stream"): a
 // non-blocking socket bound to host:port that poll() drains once per control period. Every
 // pending datagram is decoded with the tip codec; refused ones are counted by reason and
-// dropped, datagrams of another finger or older than the newest one (by camera seq) are
-// counted and dropped, and the newest sample (valid or not) is kept. poll() makes no heap
-// allocation: the receive buffer is a member.
+// dropped, datagrams of a finger it does not serve or older than that finger's newest one (by
+// camera seq) are counted and dropped, and per finger the newest sample (valid or not) and the
+// newest valid one are kept. poll() makes no heap allocation: the receive buffer and the
+// per-finger state are members.
 #pragma once
 
 #include <cstdint>
@@ -39,31 +40,44 @@ class TipSource {
   virtual TipReceiverCounts counts() const = 0;
 };
 
+/// As a TipSource it serves its first finger (the one a single-finger controller reads); a
+/// hand reads every finger it serves with the per-finger accessors.
 class TipReceiver final : public TipSource {
  public:
   /// Binds a UDP socket to "HOST:PORT" (numeric IPv4; PORT 0: any free port, see port()) and
-  /// keeps the samples of `finger`. @throw TransportError (bind/socket failure),
-  /// std::invalid_argument (bad address or finger).
-  TipReceiver(const std::string& bind, int finger = 0);
+  /// keeps the samples of fingers [finger, finger + fingers) (within 0..kTipFingers-1).
+  /// @throw TransportError (bind/socket failure), std::invalid_argument (bad address or fingers).
+  TipReceiver(const std::string& bind, int finger = 0, int fingers = 1);
   ~TipReceiver();
   TipReceiver(const TipReceiver&) = delete;
   TipReceiver& operator=(const TipReceiver&) = delete;
 
   /// Reads every pending datagram without blocking. Returns true if a new sample arrived.
   bool poll() override;
-  bool hasSample() const override { return have_; }
-  const TipSample& newest() const override { return newest_; }
-  const TipSample& newestValid() const override { return newest_valid_; }
-  bool hasValid() const override { return have_valid_; }
+  bool hasSample() const override { return hasSample(first_); }
+  const TipSample& newest() const override { return newest(first_); }
+  const TipSample& newestValid() const override { return newestValid(first_); }
+  bool hasValid() const override { return hasValid(first_); }
   TipReceiverCounts counts() const override { return counts_; }
+  /// Per finger (a finger id it serves, see serves()).
+  bool serves(int finger) const { return finger >= first_ && finger < first_ + fingers_; }
+  bool hasSample(int finger) const { return at(finger).have; }
+  const TipSample& newest(int finger) const { return at(finger).newest; }
+  bool hasValid(int finger) const { return at(finger).have_valid; }
+  const TipSample& newestValid(int finger) const { return at(finger).newest_valid; }
   int port() const { return port_; }
   std::string describe() const { return bind_; }
 
  private:
-  int fd_ = -1, port_ = 0, finger_ = 0;
+  struct Finger {
+    bool have = false, have_valid = false;
+    TipSample newest{}, newest_valid{};
+  };
+  /// @throw std::out_of_range for a finger it does not serve (a caller's mistake).
+  const Finger& at(int finger) const;
+  int fd_ = -1, port_ = 0, first_ = 0, fingers_ = 1;
   std::string bind_;
-  bool have_ = false, have_valid_ = false;
-  TipSample newest_{}, newest_valid_{};
+  Finger finger_[kTipFingers];  // index: finger id - first_
   TipReceiverCounts counts_;
   std::uint8_t buf_[512] = {};  // larger than a datagram: an oversize one is seen as such
 };
