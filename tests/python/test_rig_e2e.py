@@ -172,6 +172,22 @@ def test_a_faulty_reading_is_a_sensor_fault_vented_after_it_and_logged_up_to_it(
     assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
 
 
+def test_a_sixteen_channel_board_serves_a_one_finger_run(tmp_path, link):
+    # 16-channel sensor frames are the longest frames of the protocol (82 bytes): the real pty,
+    # the transports' buffers and the decoder take every one of them at 1 kHz
+    run, vr, log = run_fault(tmp_path, link, ["--channels", "16"], EXIT["ok"], duration="1")
+    ok, lost, rejected, foreign = summary_value(run.stdout, "frames ok / lost / rejected / foreign-version")
+    assert ok > 0 and rejected == 0 and foreign == 0, run.stdout
+    assert vr.event("first_command") is not None and len(log) > 0
+
+
+def test_the_virtual_rig_refuses_a_channel_count_above_16(tmp_path, link):
+    cfg = write_config(tmp_path, str(link))
+    r = subprocess.run([str(APPS / "softgrip-virtual-rig"), "--config", str(cfg), "--channels", "17"],
+                       capture_output=True, text=True, timeout=20)
+    assert r.returncode == 2 and "--channels in [1, 16]" in r.stderr, r.stderr
+
+
 def test_wrong_protocol_version_refuses_to_start(tmp_path, link):
     # a board of protocol v1 (4 fixed channels): refused at its HelloAck, with what to do
     run, vr, log = run_fault(tmp_path, link, ["--version", "1"], EXIT["version"])
