@@ -11,6 +11,7 @@
 
 #include "softgrip/io/cobs.hpp"
 #include "softgrip/io/crc32.hpp"
+#include "softgrip/io/can_mapping.hpp"
 #include "softgrip/io/frame_codec.hpp"
 #include "softgrip/rt/replay_transport.hpp"
 #include "softgrip/io/serial_transport.hpp"
@@ -98,6 +99,30 @@ int main() {
   io::encodeFrame(msg, frame);
   report("FrameDecoder: one SensorFrame, byte by byte", timePerCall([&] {
            for (std::size_t i = 0; i < n; ++i) dec.feed(frame[i], out);
+           doNotOptimize(out.seq);
+         }));
+  // The longest frame of the protocol: a hand of 16 channels (82 bytes), serial and CAN.
+  io::SensorFrame hand;
+  hand.channels = io::kMaxChannels;
+  for (int i = 0; i < io::kMaxChannels; ++i) hand.flex[i] = static_cast<std::uint16_t>(1000 + i), hand.pressure[i] = 400;
+  io::Message hand_msg{7, hand};
+  std::uint8_t hand_frame[io::kMaxFrame];
+  const std::size_t hand_n = io::encodeFrame(hand_msg, hand_frame);
+  report("encodeFrame(SensorFrame, 16 channels)", timePerCall([&] {
+           ++hand_msg.seq;
+           doNotOptimize(io::encodeFrame(hand_msg, hand_frame));
+         }));
+  io::encodeFrame(hand_msg, hand_frame);
+  report("FrameDecoder: one 16-channel SensorFrame, byte by byte", timePerCall([&] {
+           for (std::size_t i = 0; i < hand_n; ++i) dec.feed(hand_frame[i], out);
+           doNotOptimize(out.seq);
+         }));
+  io::CanFrame can[io::kMaxCanFrames];
+  io::CanAssembler assembler;
+  report("CAN: 16-channel SensorFrame to 9 frames and assembled", timePerCall([&] {
+           ++hand_msg.seq;
+           const int k = io::toCanFrames(hand_msg, can);
+           for (int i = 0; i < k; ++i) assembler.feed(can[i], out);
            doNotOptimize(out.seq);
          }));
   std::uint8_t pkt[io::kMaxPacket] = {1, 2, 3};
