@@ -85,6 +85,9 @@ TESTS = {
     "core-rules": gtest("test_core", "*"),
     "one-period": gtest("test_rig_config", "OnePeriod.*"),
     "reserved-status": gtest("test_io", "FrameCodec.SensorFrameWithAReservedStatusBitIsABadField"),
+    "channel-count": gtest("test_io", "FrameCodec.ChannelCountAbove16IsABadFieldAndOneDisagreeingWithLenABadLength"),
+    "can-groups": gtest("test_io", "CanMapping.ASampleMissingAGroupOrWithAnExtraOneIsRejected"),
+    "board-channels": gtest("test_rig_loop_scripted", "RigLoopScripted.ABoardWithFewerChannelsThanTheSegmentsUseIsRefused"),
     "se-calibration": pytest_(
         "tests/python/test_identification.py::test_standard_errors_are_calibrated_over_seeds"),
     "equation-error-exact": pytest_(
@@ -184,6 +187,16 @@ MUTANTS = [
            "core-rules"),
     Mutant("reserved status bits accepted", "cpp/src/io/frame_codec.cpp",
            "if (m.status & ~kStatusDefined) return false;", "", "reserved-status"),
+    Mutant("channel count trusted: not checked against len", "cpp/src/io/frame_codec.cpp",
+           "return n == payloadSize(type, channels) ? Reject::None : Reject::BadLength;", "return Reject::None;",
+           "channel-count"),
+    Mutant("channel count above 16 accepted", "cpp/src/io/frame_codec.cpp",
+           "if (!validChannels(channels)) return Reject::BadField;", "", "channel-count"),
+    Mutant("CAN sample with a group beyond its channel count accepted", "cpp/src/io/can_mapping.cpp",
+           "if (flex != all || pressure != all) return reject();",
+           "if ((flex & all) != all || (pressure & all) != all) return reject();", "can-groups"),
+    Mutant("board channel count check off by one", "cpp/src/rt/rig_loop.cpp",
+           "if (want[k] >= have[k])", "if (want[k] > have[k])", "board-channels"),
     # --- identification
     Mutant("output-error standard errors 2x too large", "python/softgrip/identification.py",
            "se = np.sqrt(np.maximum(np.diag(cov), 0.0))\n    rms",

@@ -111,12 +111,15 @@ TEST(CanMapping, ASampleMissingAGroupOrWithAnExtraOneIsRejected) {
       if (i != skip) r = a.feed(f[i], out);
     EXPECT_EQ(r, CanAssembler::Result::Rejected) << "part " << skip << " missing";
   }
-  // a group beyond the channel count (a board that sends 12 channels but says 9)
+  // a group beyond the channel count (a board that sends groups 0..3 but says 9 channels:
+  // groups 0..2), its counts 0 so that only the group check can refuse it
+  SensorFrame sixteen = sensorFrame(16, rng);
+  for (int ch = 9; ch < 16; ++ch) sixteen.flex[ch] = sixteen.pressure[ch] = 0;
   CanFrame g[kMaxCanFrames];
-  toCanFrames(Message{20, sensorFrame(12, rng)}, g);
+  ASSERT_EQ(toCanFrames(Message{20, sixteen}, g), 9);
   CanAssembler a;
   Message out;
-  for (int i = 0; i < 6; ++i) a.feed(g[i], out);
+  for (int i = 0; i < 8; ++i) a.feed(g[i], out);
   EXPECT_EQ(a.feed(f[6], out), CanAssembler::Result::Rejected);
 }
 

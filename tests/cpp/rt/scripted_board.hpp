@@ -30,6 +30,8 @@ struct BoardScript {
     std::uint16_t flex = 2448;  // (2448 - 2048) * 0.001 = 0.4 rad
   };
   std::int64_t start_ns;
+  io::HelloAck hello_ack{};  ///< the handshake answer (4 channels of each kind)
+  std::uint8_t hello_ack_version = io::kProtocolVersion;  ///< its frame's version byte
   std::vector<Frame> frames;
   std::vector<rt::ScriptedMessage> extra;  ///< other messages (heartbeats, errors)
 
@@ -40,7 +42,7 @@ struct BoardScript {
   }
   std::vector<rt::ScriptedMessage> build() const {
     std::vector<rt::ScriptedMessage> s;
-    s.push_back({start_ns - kMs, io::kProtocolVersion, io::Message{0, io::HelloAck{}}});
+    s.push_back({start_ns - kMs, hello_ack_version, io::Message{0, hello_ack}});
     for (const Frame& f : frames) {
       io::SensorFrame sf;
       sf.board_time_us = f.board_time_us;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "scripted_board.hpp"
 #include "softgrip/control/input_check.hpp"
@@ -266,6 +267,69 @@ TEST(RigLoopScripted, ForeignVersionFrameMidRunIsAVersionMismatch) {
   EXPECT_TRUE(threw<io::VersionMismatch>(r));
   EXPECT_EQ(r.summary.fault, rt::Fault::Version);
   EXPECT_TRUE(r.summary.vent_sent);
+}
+
+// The handshake refuses a board that cannot serve the run, before any valve command.
+namespace {
+bool anyValveCommand(const ScriptedRun& r) {
+  for (const rt::SentMessage& m : r.sent)
+    if (std::holds_alternative<io::ValveCommand>(m.message.payload)) return true;
+  return false;
+}
+std::string what(const ScriptedRun& r) {
+  try {
+    std::rethrow_exception(r.error);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+}  // namespace
+
+TEST(RigLoopScripted, AV1BoardIsRefusedAtItsHelloAckWithoutAValveCommand) {
+  BoardScript b(100);
+  b.hello_ack_version = 1;  // (v1's HelloAck payload is v2's)
+  b.hello_ack.version = 1;
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.05);
+  ASSERT_TRUE(threw<io::VersionMismatch>(r));
+  EXPECT_NE(what(r).find("the board v1 (update the board's firmware to protocol v2"), std::string::npos) << what(r);
+  EXPECT_EQ(r.summary.fault, rt::Fault::Version);
+  EXPECT_FALSE(anyValveCommand(r));
+  EXPECT_TRUE(r.summary.vent_sent);
+}
+
+TEST(RigLoopScripted, ABoardWithFewerChannelsThanTheSegmentsUseIsRefused) {
+  // testLoopConfig: segments 1 and 2 on flex, pressure and valve channels 0 and 1
+  for (int kind = 0; kind < 3; ++kind) {
+    BoardScript b(100);
+    (kind == 0 ? b.hello_ack.n_flex : kind == 1 ? b.hello_ack.n_pressure : b.hello_ack.n_valves) = 1;
+    SwingController c(1.5);
+    const ScriptedRun r = runScript(b, c, 0.05);
+    ASSERT_TRUE(threw<io::ProtocolError>(r)) << kind;
+    EXPECT_FALSE(threw<io::VersionMismatch>(r));
+    const char* name[] = {"flex", "pressure", "valve"};
+    EXPECT_NE(what(r).find(std::string("serves 1 ") + name[kind] + " channels (0..0), segment 2 is configured on " +
+                           name[kind] + " channel 1"),
+              std::string::npos)
+        << what(r);
+    EXPECT_FALSE(anyValveCommand(r)) << kind;
+    EXPECT_TRUE(r.summary.vent_sent);
+  }
+}
+
+TEST(RigLoopScripted, EveryCommandCarriesTheBoardsValveCount) {
+  BoardScript b(100);
+  b.hello_ack.n_valves = io::kMaxChannels;
+  SwingController c(1.5);
+  const ScriptedRun r = runScript(b, c, 0.05);
+  EXPECT_FALSE(r.error);
+  int commands = 0;
+  for (const rt::SentMessage& m : r.sent)
+    if (const auto* v = std::get_if<io::ValveCommand>(&m.message.payload)) {
+      ++commands;
+      EXPECT_EQ(v->channels, io::kMaxChannels);
+    }
+  EXPECT_GT(commands, 0);
 }
 
 TEST(RigLoopScripted, ErrorReportFromTheBoardIsAProtocolError) {
