@@ -21,9 +21,19 @@ bool isVariable(std::uint8_t type) {
   return type == static_cast<std::uint8_t>(MsgType::SensorFrame) ||
          type == static_cast<std::uint8_t>(MsgType::ValveCommand);
 }
-// Where a variable-size payload says how many channels it carries.
+// Where a variable-size payload says how many channels it carries (its last fixed byte).
 std::size_t channelsOffset(std::uint8_t type) {
-  return type == static_cast<std::uint8_t>(MsgType::SensorFrame) ? 6 : 0;
+  return (type == static_cast<std::uint8_t>(MsgType::SensorFrame) ? kSensorFrameFixed : kValveCommandFixed) - 1;
+}
+// Whether n received payload bytes are the size the type implies (for SensorFrame and
+// ValveCommand: the size their channel count implies; the count is read only if received).
+Reject checkSize(std::uint8_t type, const std::uint8_t* p, std::size_t n) {
+  if (payloadSize(type, 0) == 0 && static_cast<MsgType>(type) != MsgType::Vent) return Reject::UnknownType;
+  if (!isVariable(type)) return n == payloadSize(type, 0) ? Reject::None : Reject::BadLength;
+  if (n <= channelsOffset(type)) return Reject::BadLength;  // not even the count arrived
+  const int channels = p[channelsOffset(type)];
+  if (!validChannels(channels)) return Reject::BadField;
+  return n == payloadSize(type, channels) ? Reject::None : Reject::BadLength;
 }
 }  // namespace
 
@@ -32,9 +42,6 @@ bool encodable(const Payload& p) {
   if (const auto* v = std::get_if<ValveCommand>(&p)) return validChannels(v->channels);
   return true;
 }
-
-namespace {
-}  // namespace
 
 std::size_t encodePayload(const Payload& payload, std::uint8_t* p) {
   return std::visit(Overload{
@@ -81,19 +88,6 @@ std::size_t encodePayload(const Payload& payload, std::uint8_t* p) {
                     },
                     payload);
 }
-
-namespace {
-// The payload size the packet implies (its type and, if variable, its channel count), or
-// the reason it cannot be decoded. n is the payload size actually received.
-Reject checkSize(std::uint8_t type, const std::uint8_t* p, std::size_t n) {
-  if (payloadSize(type, 0) == 0 && static_cast<MsgType>(type) != MsgType::Vent) return Reject::UnknownType;
-  if (!isVariable(type)) return n == payloadSize(type, 0) ? Reject::None : Reject::BadLength;
-  if (n <= channelsOffset(type)) return Reject::BadLength;  // not even the count arrived
-  const int channels = p[channelsOffset(type)];
-  if (!validChannels(channels)) return Reject::BadField;
-  return n == payloadSize(type, channels) ? Reject::None : Reject::BadLength;
-}
-}  // namespace
 
 bool decodePayload(std::uint8_t type, const std::uint8_t* p, std::size_t n, Payload& out) {
   if (checkSize(type, p, n) != Reject::None) return false;
