@@ -38,7 +38,8 @@ const char* kUsage =
     "         [--foreign-at S] [--heartbeat-ms MS] [--error-at S] [--reserved-status-at S]\n"
     "         [--adc-overrun-at S [--adc-overrun-frames N]] [--self-vent-at S]\n"
     "         [--tip-udp HOST:PORT [--camera-dropout-at S --camera-dropout-ms MS]\n"
-    "          [--tip-silent-at S --tip-silent-ms MS] [--malformed-tip-at S [--malformed-tip-count N]]]\n"
+    "          [--tip-silent-at S --tip-silent-ms MS] [--malformed-tip-at S [--malformed-tip-count N]]\n"
+    "          [--tip-future-at S [--tip-future-s S]]]\n"
     "Emulates the rig's board on a pty (its path is printed as 'pty <path>'); --link makes a\n"
     "symlink to it. Fault injection times are seconds after the handshake. See docs/rig.md.\n"
     "--tip-udp sends the camera's frames ([virtual_rig.camera], turned on) to the rig's tip\n"
@@ -125,6 +126,8 @@ int main(int argc, char** argv) {
     else if (a == "--camera-dropout-ms") dropout_ms = number("--camera-dropout-ms", val());
     else if (a == "--tip-silent-at") tf.silent_at_s = number("--tip-silent-at", val());
     else if (a == "--tip-silent-ms") tf.silent_ms = number("--tip-silent-ms", val());
+    else if (a == "--tip-future-at") tf.future_at_s = number("--tip-future-at", val());
+    else if (a == "--tip-future-s") tf.future_s = number("--tip-future-s", val());
     else if (a == "--malformed-tip-at") tf.malformed_at_s = number("--malformed-tip-at", val());
     else if (a == "--malformed-tip-count") tf.malformed_count = static_cast<int>(number("--malformed-tip-count", val()));
     else if (a == "-h" || a == "--help") {

@@ -76,6 +76,10 @@ void TipSender::onSample(const VirtualRig2& rig) {
   const double age_s = t - tip.t;  // the camera's latency: captured that long ago
   const std::int64_t now_us = monotonicUs();
   s.capture_time_us = static_cast<std::uint64_t>(now_us - static_cast<std::int64_t>(age_s * 1e6));
+  if (faults_.future_at_s >= 0 && t >= faults_.future_at_s && !future_sent_) {
+    s.capture_time_us += static_cast<std::uint64_t>(faults_.future_s * 1e6);
+    future_sent_ = true;
+  }
   s.latency_us = static_cast<std::uint32_t>(age_s * 1e6);
   s.x = static_cast<float>(tip.x.x());
   s.y = static_cast<float>(tip.x.y());

@@ -2,7 +2,7 @@
 // (docs/protocol.md, "Tip stream") to the rig's tip receiver over UDP, one per released frame,
 // stamped with the frame's capture time on CLOCK_MONOTONIC (the rig's clock on this host).
 // Fault injection for the end-to-end tests: a window in which nothing is sent (the stream
-// stops) and a burst of malformed datagrams.
+// stops), a burst of malformed datagrams and one frame stamped in the future (a clock that lies).
 #pragma once
 
 #include <cstdint>
@@ -17,6 +17,7 @@ struct TipSenderFaults {
   double silent_at_s = -1, silent_ms = 0;  ///< send nothing for silent_ms from rig time silent_at_s
   double malformed_at_s = -1;              ///< from then, malformed_count garbage datagrams
   int malformed_count = 20;                ///< (one per plant sample: bad CRC, short, foreign version)
+  double future_at_s = -1, future_s = 20;  ///< the first frame from rig time future_at_s stamped future_s ahead
 };
 
 class TipSender {
@@ -36,7 +37,7 @@ class TipSender {
   int fd_ = -1, finger_ = 0;
   TipSenderFaults faults_;
   std::uint32_t last_seq_ = 0;
-  bool have_seq_ = false;
+  bool have_seq_ = false, future_sent_ = false;
   std::uint64_t sent_ = 0, malformed_sent_ = 0;
   std::uint8_t buf_[64] = {};
   unsigned char addr_[16] = {};  // sockaddr_in

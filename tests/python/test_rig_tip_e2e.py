@@ -50,9 +50,10 @@ def tip_run(tmp_path, vr_flags, duration, max_age_ms=200, on_stale="vent", contr
 
 
 def tip_counts(stdout):
-    received, accepted, malformed, foreign_version, foreign_finger, out_of_order = summary_value(stdout, "tip datagrams")
+    received, accepted, malformed, foreign_version, foreign_finger, out_of_order, from_future = \
+        summary_value(stdout, "tip datagrams")
     return dict(received=received, accepted=accepted, malformed=malformed, foreign_version=foreign_version,
-                foreign_finger=foreign_finger, out_of_order=out_of_order)
+                foreign_finger=foreign_finger, out_of_order=out_of_order, from_future=from_future)
 
 
 def camera_tracking_rmse(log, t_from=1.0):
@@ -152,3 +153,18 @@ def test_cartesian_controller_without_tip_source_is_a_config_error(tmp_path):
     assert run.returncode == EXIT["config"], run.stderr
     assert "reads the fingertip, but the rig has no tip source" in run.stderr
     assert 'set [tip] source = "udp"' in run.stderr
+
+
+def test_a_tip_stamped_in_the_future_is_refused_and_the_silence_after_it_vents(tmp_path):
+    """One frame stamped 20 s ahead, then silence: the receiver refuses it (it would never grow
+    old, and the tip watchdog would never fire), so the last honest tip ages and the run vents."""
+    run, vr, log, _ = tip_run(tmp_path, ["--tip-future-at", "1.0", "--tip-silent-at", "1.01",
+                                         "--tip-silent-ms", "5000"], duration=3.0)
+    assert run.returncode == EXIT["tip_stale"], run.stdout + run.stderr
+    assert tip_counts(run.stdout)["from_future"] == 1, run.stdout
+    # the controller never saw it: no row's tip was captured after that row's own time
+    t_meas = (log["board_time_us"] - log["board_time_us"][0]) * 1e-6
+    valid = log["tip_valid"] > 0
+    assert (log["tip_t"][valid] <= t_meas[valid] + 1e-9).all()
+    assert log["tip_t"][valid].max() < 1.0 + 0.02
+    assert_safe_and_complete(run, vr, log)

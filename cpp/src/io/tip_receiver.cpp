@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "softgrip/io/errors.hpp"
+#include "softgrip/io/monotonic_clock.hpp"
 
 namespace softgrip::io {
 
@@ -69,7 +70,9 @@ const TipReceiver::Finger& TipReceiver::at(int finger) const {
   return finger_[finger - first_];
 }
 
-bool TipReceiver::poll() {
+bool TipReceiver::poll() { return poll(monotonicNs() / 1000); }
+
+bool TipReceiver::poll(std::int64_t now_us) {
   bool fresh = false;
   for (;;) {
     const ssize_t n = ::recv(fd_, buf_, sizeof(buf_), MSG_DONTWAIT);
@@ -96,6 +99,10 @@ bool TipReceiver::poll() {
     // seq is the camera frame number (each finger's own sequence, though the fingers of a
     // frame share it): a frame not newer than this finger's newest is late (reordered by the
     // network) or a duplicate. Wrap-around: newer if the signed difference is > 0.
+    if (static_cast<std::int64_t>(s.capture_time_us) - now_us > kTipMaxLeadUs) {
+      ++counts_.from_future;
+      continue;
+    }
     Finger& f = finger_[s.finger - first_];
     if (f.have && static_cast<std::int32_t>(s.seq - f.newest.seq) <= 0) {
       ++counts_.out_of_order;

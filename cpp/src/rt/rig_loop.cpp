@@ -129,12 +129,13 @@ std::string RunSummary::report() const {
   if (tip_source) {
     std::snprintf(buf, sizeof(buf),
                   "tip datagrams      %llu received, %llu accepted, %llu malformed, %llu foreign version, "
-                  "%llu foreign finger, %llu out of order\n"
+                  "%llu foreign finger, %llu out of order, %llu from the future\n"
                   "tip stale periods  %llu (newest valid tip age max %.1f ms)\n",
                   static_cast<unsigned long long>(tip.received), static_cast<unsigned long long>(tip.accepted),
                   static_cast<unsigned long long>(tip.malformed), static_cast<unsigned long long>(tip.foreign_version),
                   static_cast<unsigned long long>(tip.foreign_finger), static_cast<unsigned long long>(tip.out_of_order),
-                  static_cast<unsigned long long>(tip_stale_periods), tip_age_max_ms);
+                  static_cast<unsigned long long>(tip.from_future), static_cast<unsigned long long>(tip_stale_periods),
+                  tip_age_max_ms);
     s += buf;
   }
   if (vent_after_fault_ms >= 0) {
@@ -407,8 +408,8 @@ void RigLoop::finishSummary() {
 bool RigLoop::readTip(std::int64_t wake, bool& tip_ok) {
   tip_ok = true;
   if (tips_ == nullptr) return true;
-  tips_->poll();
   const std::int64_t now_us = wake / 1000;
+  tips_->poll(now_us);
   const std::int64_t since_us =
       tips_->hasValid() ? static_cast<std::int64_t>(tips_->newestValid().capture_time_us) : t_start_ / 1000;
   const double age_s = (now_us - since_us) * 1e-6;

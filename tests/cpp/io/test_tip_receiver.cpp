@@ -56,16 +56,42 @@ TipSample validTip(std::uint32_t seq, float x = 0.06f, std::uint8_t finger = 0) 
 // Loopback delivery is immediate but not synchronous with sendto's return: poll until the
 // expected number of datagrams has been read (a lost datagram fails the count; the 30 s only
 // keep a lost one from hanging the suite, a host stall cannot reach them).
-void pollUntil(TipReceiver& rx, std::uint64_t received) {
+// now_us < 0: judged against this host's clock; else against the clock reading given.
+void pollUntil(TipReceiver& rx, std::uint64_t received, std::int64_t now_us = -1) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (rx.counts().received < received && std::chrono::steady_clock::now() < until) {
-    rx.poll();
+    if (now_us < 0) rx.poll(); else rx.poll(now_us);
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   ASSERT_EQ(rx.counts().received, received);
 }
 
 }  // namespace
+
+// A tip stamped ahead of the host's clock by more than kTipMaxLeadUs is refused and counted,
+// and displaces nothing: the newest valid tip stays the last honest one (so it grows old and
+// the loop's tip watchdog fires), while one at the tolerance is still taken.
+TEST(TipReceiver, RefusesATipFromTheFutureAndKeepsTheLastHonestOne) {
+  TipReceiver rx("127.0.0.1:0");
+  Sender tx(rx.port());
+  const std::int64_t now = 50'000'000;  // the host clock poll() is given [us]
+  auto at = [](std::uint32_t seq, std::int64_t t_us) {
+    TipSample s = validTip(seq);
+    s.capture_time_us = static_cast<std::uint64_t>(t_us);
+    return s;
+  };
+  tx.tip(at(1, now - 30'000));
+  tx.tip(at(2, now + 20'000'000));           // 20 s ahead
+  tx.tip(at(3, now + kTipMaxLeadUs + 1));    // just beyond the tolerance
+  pollUntil(rx, 3, now);
+  EXPECT_EQ(rx.counts().from_future, 2u);
+  EXPECT_EQ(rx.counts().accepted, 1u);
+  EXPECT_EQ(rx.newestValid().seq, 1u);
+  tx.tip(at(4, now + kTipMaxLeadUs));        // at the tolerance
+  pollUntil(rx, 4, now);
+  EXPECT_EQ(rx.counts().from_future, 2u);
+  EXPECT_EQ(rx.newestValid().seq, 4u);
+}
 
 TEST(TipReceiver, AcceptsAValidTipAndKeepsItsFields) {
   TipReceiver rx("127.0.0.1:0");

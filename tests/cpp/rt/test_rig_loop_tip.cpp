@@ -25,7 +25,7 @@ class ScriptedTips final : public io::TipSource {
     io::TipSample sample;
   };
   ScriptedTips(rt::SteppedClock& clock, std::vector<Arrival> a) : clock_(clock), arrivals_(std::move(a)) {}
-  bool poll() override {
+  bool poll(std::int64_t) override {  // a script of arrivals: the receiver's refusals are test_tip_receiver's
     bool fresh = false;
     while (next_ < arrivals_.size() && arrivals_[next_].at_ns <= clock_.nowNs()) {
       newest_ = arrivals_[next_++].sample;

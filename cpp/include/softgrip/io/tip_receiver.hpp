@@ -14,6 +14,12 @@
 
 namespace softgrip::io {
 
+/// How far a tip's capture time may be ahead of the receiving host's clock [us]: the tracker
+/// and the rig share a host, or clocks synchronised to a few ms. A tip from further ahead is a
+/// clock (or a sender) that lies: it is refused, never used, and never counts as fresh for
+/// the tip watchdog (a sample from the future would never grow old).
+constexpr std::int64_t kTipMaxLeadUs = 20000;
+
 struct TipReceiverCounts {
   std::uint64_t received = 0;       ///< datagrams read from the socket
   std::uint64_t accepted = 0;       ///< became the newest sample
@@ -21,16 +27,18 @@ struct TipReceiverCounts {
   std::uint64_t foreign_version = 0;
   std::uint64_t foreign_finger = 0; ///< a well-formed tip of another finger
   std::uint64_t out_of_order = 0;   ///< camera seq not newer than the newest sample's
-  std::uint64_t dropped() const { return malformed + foreign_version + foreign_finger + out_of_order; }
+  std::uint64_t from_future = 0;    ///< captured more than kTipMaxLeadUs after the host's now
+  std::uint64_t dropped() const { return malformed + foreign_version + foreign_finger + out_of_order + from_future; }
 };
 
 /// What the rig loop reads the tip from: the UDP receiver, or a scripted source in tests.
 class TipSource {
  public:
   virtual ~TipSource() = default;
-  /// Takes in everything that arrived since the last call, without blocking or allocating.
+  /// Takes in everything that arrived since the last call, without blocking or allocating,
+  /// judging capture times against the host's now_us (CLOCK_MONOTONIC [us]).
   /// Returns true if a new sample arrived.
-  virtual bool poll() = 0;
+  virtual bool poll(std::int64_t now_us) = 0;
   virtual bool hasSample() const = 0;
   /// The newest accepted sample (valid or not); meaningful when hasSample().
   virtual const TipSample& newest() const = 0;
@@ -52,8 +60,11 @@ class TipReceiver final : public TipSource {
   TipReceiver(const TipReceiver&) = delete;
   TipReceiver& operator=(const TipReceiver&) = delete;
 
-  /// Reads every pending datagram without blocking. Returns true if a new sample arrived.
-  bool poll() override;
+  /// Reads every pending datagram without blocking; a tip captured more than kTipMaxLeadUs
+  /// after now_us is refused (from_future). Returns true if a new sample arrived.
+  bool poll(std::int64_t now_us) override;
+  /// The same, now being this host's CLOCK_MONOTONIC.
+  bool poll();
   bool hasSample() const override { return hasSample(first_); }
   const TipSample& newest() const override { return newest(first_); }
   const TipSample& newestValid() const override { return newestValid(first_); }
