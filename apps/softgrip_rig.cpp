@@ -85,16 +85,14 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
     rt::LogRow row;
     row.t = log.t[k];
-    for (int i = 0; i < 2; ++i) {
-      row.p_cmd[i] = log.p_cmd(k, i), row.p[i] = log.p_meas(k, i), row.q[i] = log.q_meas(k, i);
-      // the first two reference columns: q_ref_1..2, or x_ref, y_ref
-      (tip ? row.xd[i] : row.qd[i]) = log.reference(k, i);
-    }
+    for (int i = 0; i < 2; ++i) row.p_cmd[i] = log.p_cmd(k, i), row.p[i] = log.p_meas(k, i), row.q[i] = log.q_meas(k, i);
+    for (Eigen::Index j = 0; j < log.reference.cols(); ++j) row.reference[j] = log.reference(k, j);
+    row.fault = log.fault[k];
     if (tip && log.measurement.cols() >= 4) {  // tip_t, tip_x, tip_y, tip_valid (closed_loop.hpp)
-      row.tip_t = log.measurement(k, 0);
-      row.tip_valid = log.measurement(k, 3) != 0.0;
-      row.tip_x[0] = row.tip_valid ? log.measurement(k, 1) : 0.0;
-      row.tip_x[1] = row.tip_valid ? log.measurement(k, 2) : 0.0;
+      row.tip_t[0] = log.measurement(k, 0);
+      row.tip_valid[0] = log.measurement(k, 3) != 0.0;
+      row.tip_x[0] = row.tip_valid[0] ? log.measurement(k, 1) : 0.0;
+      row.tip_y[0] = row.tip_valid[0] ? log.measurement(k, 2) : 0.0;
     }
     row.seq = static_cast<std::uint16_t>(k);
     row.board_time_us = static_cast<std::uint32_t>(std::llround(log.t[k] * 1e6));  // the simulated board's clock

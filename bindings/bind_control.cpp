@@ -102,7 +102,7 @@ py::dict logDict(ClosedLoopLog&& log) {
   d["p"] = std::move(log.p_meas);
   d["p_cmd"] = std::move(log.p_cmd);
   d["p_chamber"] = std::move(log.p_chamber);
-  if (!log.reference_names.empty() && log.reference_names[0] == "q_ref_1") {  // joint space
+  if (!log.reference_names.empty() && log.reference_names[0] == "qd_1") {  // joint space
     d["qd"] = MatrixXd(log.reference.leftCols(n));
     d["dqd"] = MatrixXd(log.reference.middleCols(n, n));
     d["ddqd"] = MatrixXd(log.reference.rightCols(n));

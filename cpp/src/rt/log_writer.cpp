@@ -1,6 +1,5 @@
 #include "softgrip/rt/log_writer.hpp"
 
-#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -8,41 +7,74 @@
 
 namespace softgrip::rt {
 
-std::vector<std::string> LogWriter::signalColumns(const std::vector<std::string>& names) {
-  if (names.size() > static_cast<std::size_t>(kMaxLogSignals))
-    throw std::invalid_argument("the controller has " + std::to_string(names.size()) +
-                                " signals; the rig log carries at most " + std::to_string(kMaxLogSignals) +
-                                " (rt::kMaxLogSignals)");
-  std::vector<std::string> cols;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    std::string c = "ctrl_";
-    if (names[i].empty()) c += "signal_" + std::to_string(i + 1);
-    for (const char ch : names[i]) c += std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' ? ch : '_';
-    for (std::size_t j = 0; j < cols.size(); ++j)
-      if (cols[j] == c)
-        throw std::invalid_argument("controller signals " + std::to_string(j + 1) + " ('" + names[j] + "') and " +
-                                    std::to_string(i + 1) + " ('" + names[i] + "') both give the log column " + c);
-    cols.push_back(c);
+namespace {
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buf;
+    } else out += c;
   }
-  return cols;
+  return out + "\"";
 }
 
-LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& signal_names, LogSpace space,
+std::string groupNames(unsigned g) {
+  std::string out;
+  const std::pair<unsigned, const char*> names[] = {{record::kTipSample, "tip_sample"},
+                                                    {record::kRigTiming, "rig_timing"},
+                                                    {record::kTruth, "truth"},
+                                                    {record::kObject, "object"},
+                                                    {record::kAnalysis, "analysis"}};
+  for (const auto& [bit, name] : names)
+    if (g & bit) out += (out.empty() ? "" : ",") + std::string(name);
+  return out;
+}
+}  // namespace
+
+record::Layout rigLayout(LogSpace space, const std::vector<std::string>& signal_names) {
+  record::Layout l;
+  l.fingers = space == LogSpace::Gripper ? 2 : 1;
+  l.segments = 2;
+  l.space = space;
+  l.groups = record::kRigTiming | (space == LogSpace::Tip ? record::kTipSample : 0u);
+  l.signals = signal_names;
+  return l;
+}
+
+std::string LogWriter::headerBlock(const record::Layout& l, const std::vector<record::Column>& cols,
+                                   const RecordSettings& settings) {
+  std::string h = "# softgrip record " + std::to_string(record::kSchemaVersion) + "\n";
+  h += "# fingers = " + std::to_string(l.fingers) + "\n";
+  h += "# segments = " + std::to_string(l.segments) + "\n";
+  h += std::string("# space = ") + record::spaceKey(l.space) + "\n";
+  h += "# groups = " + groupNames(l.groups) + "\n";
+  h += "# settings = {";
+  for (std::size_t i = 0; i < settings.size(); ++i)
+    h += (i ? ", " : "") + jsonString(settings[i].first) + ": " + jsonString(settings[i].second);
+  h += "}\n# units = ";
+  for (std::size_t i = 0; i < cols.size(); ++i) h += (i ? "," : "") + cols[i].unit;
+  h += "\n";
+  for (std::size_t i = 0; i < cols.size(); ++i) h += (i ? "," : "") + cols[i].name;
+  return h + "\n";
+}
+
+LogWriter::LogWriter(const std::string& path, const record::Layout& layout, const RecordSettings& settings,
                      std::size_t capacity_rows)
-    : ring_(capacity_rows), space_(space) {
-  header_ = space == LogSpace::Tip
-                ? "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,latency_us,exec_us,frame_age_us,overrun,"
-                  "board_time_us,seq,tip_t,tip_x,tip_y,tip_valid,xd_1,xd_2"
-                : space == LogSpace::Joint
-                ? "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
-                  "board_time_us,seq"
-                : "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,p_cmd_3,p_3,q_3,p_cmd_4,p_4,q_4,latency_us,exec_us,"
-                  "frame_age_us,overrun,board_time_us,seq";
-  if (space == LogSpace::Gripper)
-    for (const std::string& c : ReferenceTraits<GripperReference>::names(4)) header_ += "," + c;
-  for (const std::string& c : signalColumns(signal_names)) header_ += "," + c;
-  header_ += "\n";
-  signal_count_ = static_cast<int>(signal_names.size());
+    : ring_(capacity_rows), layout_(layout) {
+  if (!(layout.groups & record::kRigTiming))
+    throw std::invalid_argument("rig log: the layout must have the rig's timing columns (record::kRigTiming)");
+  if ((layout.groups & (record::kTruth | record::kObject | record::kAnalysis)) != 0)
+    throw std::invalid_argument("rig log: a rig row has no simulator truth, object or analysis columns");
+  if ((layout.groups & record::kTipSample) && layout.fingers > kMaxLogTips)
+    throw std::invalid_argument("rig log: a row carries the camera tips of at most " + std::to_string(kMaxLogTips) +
+                                " fingers, not " + std::to_string(layout.fingers));
+  const std::vector<record::Column> cols = record::columns(layout);  // throws on a bad layout or signals
+  names_ = record::columnNames(cols);
+  scratch_.resize(cols.size());
+  header_ = headerBlock(layout, cols, settings);
   if (!path.empty()) {
     file_ = std::fopen(path.c_str(), "w");
     if (file_ == nullptr) throw std::runtime_error("cannot create log " + path + ": " + std::strerror(errno));
@@ -54,26 +86,32 @@ LogWriter::LogWriter(const std::string& path, const std::vector<std::string>& si
 
 LogWriter::~LogWriter() { close(); }
 
+void LogWriter::values(const LogRow& r, double* out) const {
+  const int s = layout_.fingers * layout_.segments;
+  double* v = out;
+  *v++ = r.t;
+  for (const double* a : {r.q, r.p, r.p_cmd})
+    for (int i = 0; i < s; ++i) *v++ = a[i];
+  const int nr = record::referenceCount(layout_.space, layout_.fingers, layout_.segments);
+  for (int i = 0; i < nr; ++i) *v++ = r.reference[i];
+  *v++ = r.fault;
+  if (layout_.groups & record::kTipSample) {
+    for (const double* a : {r.tip_t, r.tip_x, r.tip_y})
+      for (int k = 0; k < layout_.fingers; ++k) *v++ = a[k];
+    for (int k = 0; k < layout_.fingers; ++k) *v++ = r.tip_valid[k];
+  }
+  for (double x : {r.latency_us, r.exec_us, r.frame_age_us, double(r.overrun), double(r.board_time_us), double(r.seq)})
+    *v++ = x;
+  for (int i = 0; i < signalCount(); ++i) *v++ = r.signal[i];
+}
+
 void LogWriter::drain() {
   LogRow r;
   while (ring_.pop(r)) {
     if (file_ != nullptr) {
-      std::fprintf(file_, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r.t, r.p_cmd[0], r.p[0], r.q[0], r.p_cmd[1],
-                   r.p[1], r.q[1]);
-      if (space_ == LogSpace::Gripper)
-        std::fprintf(file_, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r.p_cmd[2], r.p[2], r.q[2], r.p_cmd[3], r.p[3], r.q[3]);
-      if (space_ == LogSpace::Joint) std::fprintf(file_, ",%.6f,%.6f", r.qd[0], r.qd[1]);
-      std::fprintf(file_, ",%.1f,%.1f,%.1f,%u,%u,%u", r.latency_us, r.exec_us, r.frame_age_us,
-                   static_cast<unsigned>(r.overrun), r.board_time_us, static_cast<unsigned>(r.seq));
-      // tip [m] to 0.1 um (%.7f): below the camera's resolution, as the angles' %.6f rad
-      if (space_ == LogSpace::Tip)
-        std::fprintf(file_, ",%.6f,%.7f,%.7f,%u,%.7f,%.7f", r.tip_t, r.tip_x[0], r.tip_x[1],
-                     static_cast<unsigned>(r.tip_valid), r.xd[0], r.xd[1]);
-      // the gripper's reference [m, m/s, m/s^2] to 0.1 um, as the tip's
-      if (space_ == LogSpace::Gripper)
-        for (double v : r.gripper_ref) std::fprintf(file_, ",%.7f", v);
-      // signals span many decades (masses ~1e-2 kg, V_hat ~1e-6): significant digits, not decimals
-      for (int i = 0; i < signal_count_; ++i) std::fprintf(file_, ",%.9g", r.signal[i]);
+      values(r, scratch_.data());
+      // %.17g: every double reads back bit for bit (the record is compared with its sources)
+      for (std::size_t i = 0; i < scratch_.size(); ++i) std::fprintf(file_, i ? ",%.17g" : "%.17g", scratch_[i]);
       std::fputc('\n', file_);
     }
     written_.fetch_add(1, std::memory_order_relaxed);

@@ -40,7 +40,10 @@ class LoopPeriodT final : public LoopPeriod {
     return supervisor_.readingOk(m.q.template head<N>(), m.p.template head<N>(), why, cap);
   }
   long clampedCount() const override { return supervisor_.clampedCount(); }
-  void logReference(LogRow& row) const override;
+  void logReference(LogRow& row) const override {
+    static_assert(3 * N <= kMaxLogReference, "a row carries the reference");
+    ReferenceTraits<Reference>::write(p_.reference(), Eigen::Map<Eigen::Matrix<double, 1, kMaxLogReference>>(row.reference));
+  }
 
  private:
   const MeasurementT<N>& narrow(const LoopMeasurement& m) {
@@ -59,19 +62,6 @@ class LoopPeriodT final : public LoopPeriod {
   bool take_over_;
 };
 
-template <>
-void LoopPeriodT<2, JointReferenceT<2>>::logReference(LogRow& row) const {
-  for (int i = 0; i < 2; ++i) row.qd[i] = p_.reference().q[i], row.xd[i] = 0.0;
-}
-template <>
-void LoopPeriodT<2, TipReference>::logReference(LogRow& row) const {
-  for (int i = 0; i < 2; ++i) row.qd[i] = 0.0, row.xd[i] = p_.reference().x[i];
-}
-template <>
-void LoopPeriodT<4, GripperReference>::logReference(LogRow& row) const {
-  ReferenceTraits<GripperReference>::write(p_.reference(),
-                                           Eigen::Map<Eigen::Matrix<double, 1, kGripperReferenceValues>>(row.gripper_ref));
-}
 }  // namespace
 
 const char* faultName(Fault f) {
@@ -522,11 +512,12 @@ void RigLoop::logPeriod(std::int64_t wake, std::int64_t done) {
     row_.q[i] = m_.q[i];
   }
   period_->logReference(row_);
+  row_.fault = static_cast<std::int32_t>(period_->fault());
   if (tips_ != nullptr) {
-    row_.tip_t = m_.tip.t;
-    row_.tip_valid = m_.tip.valid ? 1 : 0;
-    row_.tip_x[0] = m_.tip.valid ? m_.tip.x[0] : 0.0;  // (NaN in an invalid tip; the log has none)
-    row_.tip_x[1] = m_.tip.valid ? m_.tip.x[1] : 0.0;
+    row_.tip_t[0] = m_.tip.t;
+    row_.tip_valid[0] = m_.tip.valid ? 1 : 0;
+    row_.tip_x[0] = m_.tip.valid ? m_.tip.x[0] : 0.0;  // (NaN in an invalid tip; the record has none)
+    row_.tip_y[0] = m_.tip.valid ? m_.tip.x[1] : 0.0;
   }
   row_.latency_us = (wake - deadline_) / 1e3;
   row_.exec_us = (done - wake) / 1e3;

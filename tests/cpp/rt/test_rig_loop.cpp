@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "../heap_allocations.hpp"
+#include "record_csv.hpp"
 #include "rig_loop_fixture.hpp"
 #include "softgrip/control/cartesian_adaptive_controller.hpp"
 
@@ -42,14 +43,8 @@ static long runAndCountAllocations(long steps, rt::RunSummary* out, long* steppe
   return n;
 }
 
-// Splits one CSV line (the log has no quoting).
-static std::vector<std::string> csvFields(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) out.push_back(f);
-  return out;
-}
+using softgrip::test::csvFields;
+using softgrip::test::readRecordCsv;
 
 struct RateRows {
   long rows = 0, gaps = 0, first_k = -1, last_k = -1;
@@ -59,31 +54,28 @@ struct RateRows {
 // Reads the log's rows, checking on each: its deadline (t - latency) lies on the 1 ms grid
 // from the start, deadlines are skipped only after an overrun, and the overrun flag says
 // whether the period ran past its deadline.
-static RateRows readRateRows(const std::string& path, const std::string& header) {
+static RateRows readRateRows(const std::string& path, const rt::LogWriter& log) {
   RateRows r;
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  EXPECT_EQ(line + "\n", header);
+  const test::RecordCsv rec = readRecordCsv(path);
+  EXPECT_EQ(rec.header() + "\n", log.header().substr(log.header().rfind('\n', log.header().size() - 2) + 1));
   long prev_k = -1;
-  while (std::getline(f, line)) {
-    const std::vector<std::string> v = csvFields(line);
-    EXPECT_EQ(v.size(), 15u) << line;
-    if (v.size() != 15u) break;
-    const double t_us = std::stod(v[0]) * 1e6, latency = std::stod(v[9]), exec = std::stod(v[10]);
-    const bool overrun = v[12] == "1";
+  for (const std::vector<double>& v : rec.rows) {
+    EXPECT_EQ(v.size(), rec.names.size());
+    if (v.size() != rec.names.size()) break;
+    const double t_us = v[rec.col("t")] * 1e6, latency = v[rec.col("latency_us")], exec = v[rec.col("exec_us")];
+    const bool overrun = v[rec.col("overrun")] == 1.0;
     const double deadline = t_us - latency;  // [us] from the start
     const long k = std::lround(deadline / 1000.0);
-    EXPECT_NEAR(deadline, 1000.0 * k, 2.0) << "row " << r.rows << " off the 1 ms grid: " << line;
+    EXPECT_NEAR(deadline, 1000.0 * k, 2.0) << "row " << r.rows << " off the 1 ms grid";
     if (prev_k >= 0) {
-      EXPECT_GT(k, prev_k) << line;
+      EXPECT_GT(k, prev_k) << "row " << r.rows;
       if (k - prev_k > 1) EXPECT_TRUE(r.last_overrun) << "deadlines skipped after a period on time, row " << r.rows;
       r.gaps += k - prev_k - 1;
     } else {
       r.first_k = k;
     }
-    if (std::abs(latency + exec - 1000.0) > 1.0)  // (the log rounds both to 0.1 us)
-      EXPECT_EQ(overrun, latency + exec > 1000.0) << "overrun flag, row " << r.rows << ": " << line;
+    if (std::abs(latency + exec - 1000.0) > 1.0)
+      EXPECT_EQ(overrun, latency + exec > 1000.0) << "overrun flag, row " << r.rows;
     prev_k = k, r.last_overrun = overrun;
     ++r.rows;
   }
@@ -139,7 +131,7 @@ TEST(RigLoop, RunsAtRateTracksTheBoardAndVentsAtTheEnd) {
   EXPECT_NEAR(ctrl.last_q[0], 0.5, 0.01);
   ASSERT_TRUE(board.ventedAndStopped());
   EXPECT_EQ(board.plant().pressure(0), 0.0);  // vented
-  const RateRows r = readRateRows(path, log.header());
+  const RateRows r = readRateRows(path, log);
   EXPECT_EQ(r.rows, static_cast<long>(s.log_rows));
   EXPECT_EQ(s.log_dropped, 0u);
   EXPECT_GE(r.rows, 300);  // one row per period after the first frame; a step in each fresh one
@@ -157,17 +149,60 @@ TEST(RigLoop, RunsAtRateTracksTheBoardAndVentsAtTheEnd) {
 
 TEST(LogWriter, HeaderHasOneSanitisedColumnPerControllerSignal) {
   const rt::LogWriter log("", {"s_1", "V_hat", "t seen [s]", ""});
-  const std::vector<std::string> cols = csvFields(log.header().substr(0, log.header().size() - 1));
-  ASSERT_EQ(cols.size(), 15u + 4u);
-  EXPECT_EQ(cols[14], "seq");  // the fixed columns first, unchanged
-  EXPECT_EQ(cols[15], "ctrl_s_1");
-  EXPECT_EQ(cols[16], "ctrl_V_hat");
-  EXPECT_EQ(cols[17], "ctrl_t_seen__s_");
-  EXPECT_EQ(cols[18], "ctrl_signal_4");
+  const std::vector<std::string>& cols = log.columnNames();
+  ASSERT_EQ(cols.size(), 20u + 4u);
+  EXPECT_EQ(cols[19], "seq");  // the fixed columns first
+  EXPECT_EQ(cols[20], "ctrl_s_1");
+  EXPECT_EQ(cols[21], "ctrl_V_hat");
+  EXPECT_EQ(cols[22], "ctrl_t_seen__s_");
+  EXPECT_EQ(cols[23], "ctrl_signal_4");
   EXPECT_EQ(log.signalCount(), 4);
+  // the whole header of a joint-space rig log, written out (docs/conventions.md section 5)
   EXPECT_EQ(rt::LogWriter("").header(),
-            "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,qd_1,qd_2,latency_us,exec_us,frame_age_us,overrun,"
-            "board_time_us,seq\n");
+            "# softgrip record 1\n# fingers = 1\n# segments = 2\n# space = joint\n# groups = rig_timing\n"
+            "# settings = {}\n# units = s,rad,rad,bar,bar,bar,bar,rad,rad,rad/s,rad/s,rad/s^2,rad/s^2,1,us,us,us,1,us,1\n"
+            "t,q_1,q_2,p_1,p_2,p_cmd_1,p_cmd_2,qd_1,qd_2,dqd_1,dqd_2,ddqd_1,ddqd_2,fault,latency_us,exec_us,"
+            "frame_age_us,overrun,board_time_us,seq\n");
+}
+
+TEST(LogWriter, HeaderCarriesTheRunsSettingsAsJson) {
+  const rt::LogWriter log("", rt::rigLayout(rt::LogSpace::Joint, {}), {{"controller", "pid"}, {"note", "a \"b\"\n"}});
+  EXPECT_NE(log.header().find("# settings = {\"controller\": \"pid\", \"note\": \"a \\\"b\\\"\\u000a\"}\n"),
+            std::string::npos)
+      << log.header();
+}
+
+TEST(LogWriter, RowsReadBackBitForBit) {
+  const std::string path = ::testing::TempDir() + "log_writer_values.csv";
+  std::vector<rt::LogRow> pushed(3);
+  {
+    rt::LogWriter log(path, {"x"});
+    for (int k = 0; k < 3; ++k) {
+      rt::LogRow& r = pushed[std::size_t(k)];
+      r.t = 0.1 * k + 1.0 / 3.0;
+      for (int i = 0; i < 2; ++i) r.q[i] = std::sqrt(2.0) * (k + i + 1), r.p[i] = 1.1 * i + k, r.p_cmd[i] = 0.7 / (i + 1);
+      for (int j = 0; j < 6; ++j) r.reference[j] = std::exp(-j - k);
+      r.fault = k, r.latency_us = 12.5, r.seq = std::uint16_t(65535 - k), r.board_time_us = 4000000000u, r.overrun = 1;
+      r.signal[0] = 1e-300 * (k + 1);
+      ASSERT_TRUE(log.push(r));
+    }
+  }
+  const test::RecordCsv rec = readRecordCsv(path);
+  ASSERT_EQ(rec.rows.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const rt::LogRow& r = pushed[k];
+    EXPECT_EQ(rec.value(k, "t"), r.t);
+    EXPECT_EQ(rec.value(k, "q_2"), r.q[1]);
+    EXPECT_EQ(rec.value(k, "p_1"), r.p[0]);
+    EXPECT_EQ(rec.value(k, "p_cmd_2"), r.p_cmd[1]);
+    EXPECT_EQ(rec.value(k, "qd_1"), r.reference[0]);
+    EXPECT_EQ(rec.value(k, "dqd_2"), r.reference[3]);
+    EXPECT_EQ(rec.value(k, "ddqd_2"), r.reference[5]);
+    EXPECT_EQ(rec.value(k, "fault"), r.fault);
+    EXPECT_EQ(rec.value(k, "seq"), r.seq);
+    EXPECT_EQ(rec.value(k, "board_time_us"), 4000000000.0);
+    EXPECT_EQ(rec.value(k, "ctrl_x"), r.signal[0]);
+  }
 }
 
 TEST(LogWriter, RefusesMoreSignalsThanARowCarries) {
@@ -203,27 +238,23 @@ TEST(RigLoop, LogRowsCarryTheControllerSignalsOfTheirPeriod) {
   std::atomic<bool> stop{false};
   loop.run(ctrl, stopAfterSteps(zeroReference, 100, stop), -1, stop);
   ASSERT_EQ(loop.summary().fault, rt::Fault::None);
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  const std::vector<std::string> head = csvFields(line);
-  ASSERT_EQ(head.size(), 19u);
-  EXPECT_EQ(head[15], "ctrl_q_seen_1");
-  EXPECT_EQ(head[16], "ctrl_q_seen_2");
-  EXPECT_EQ(head[17], "ctrl_steps");
-  EXPECT_EQ(head[18], "ctrl_t_seen__s_");
+  const test::RecordCsv rec = readRecordCsv(path);
+  ASSERT_EQ(rec.names.size(), 24u);
+  EXPECT_EQ(rec.names[20], "ctrl_q_seen_1");
+  EXPECT_EQ(rec.names[21], "ctrl_q_seen_2");
+  EXPECT_EQ(rec.names[22], "ctrl_steps");
+  EXPECT_EQ(rec.names[23], "ctrl_t_seen__s_");
   long rows = 0;
   double prev_steps = 0, prev_seq = -1, last_steps = 0;
-  while (std::getline(f, line)) {
-    const std::vector<std::string> v = csvFields(line);
-    ASSERT_EQ(v.size(), 19u) << line;
-    const double q1 = std::stod(v[3]), q2 = std::stod(v[6]), seq = std::stod(v[14]);
-    // the angles the controller saw are the ones logged from the measurement (%.6f there)
-    EXPECT_NEAR(std::stod(v[15]), q1, 1e-6) << line;
-    EXPECT_NEAR(std::stod(v[16]), q2, 1e-6) << line;
+  for (std::size_t k = 0; k < rec.rows.size(); ++k) {
+    ASSERT_EQ(rec.rows[k].size(), 24u) << "row " << k;
+    const double q1 = rec.value(k, "q_1"), q2 = rec.value(k, "q_2"), seq = rec.value(k, "seq");
+    // the angles the controller saw are the ones logged from the measurement, bit for bit
+    EXPECT_EQ(rec.value(k, "ctrl_q_seen_1"), q1) << "row " << k;
+    EXPECT_EQ(rec.value(k, "ctrl_q_seen_2"), q2) << "row " << k;
     // one step per new sensor frame, none in a stale period (values held)
-    const double steps = std::stod(v[17]);
-    EXPECT_EQ(steps - prev_steps, seq != prev_seq ? 1.0 : 0.0) << "row " << rows << ": " << line;
+    const double steps = rec.value(k, "ctrl_steps");
+    EXPECT_EQ(steps - prev_steps, seq != prev_seq ? 1.0 : 0.0) << "row " << rows;
     prev_steps = steps, prev_seq = seq, last_steps = steps;
     ++rows;
   }

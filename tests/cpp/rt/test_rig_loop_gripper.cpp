@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "record_csv.hpp"
 #include "scripted_board.hpp"
 
 using namespace softgrip;
@@ -263,38 +264,26 @@ TEST(RigLoopGripper, LogHasTheFourSegmentsAndTheGripperReferenceColumns) {
   FixedGripperController c(kDemand);
   const GripperRun r = runGripper(gripperScript(b), c, 0.05, gripperConfig(), path);
   ASSERT_FALSE(r.error) << r.summary.fault_message;
-  std::ifstream in(path);
-  std::string header;
-  std::getline(in, header);
-  EXPECT_EQ(header,
-            "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2,p_cmd_3,p_3,q_3,p_cmd_4,p_4,q_4,latency_us,exec_us,frame_age_us,"
-            "overrun,board_time_us,seq,xL_ref,yL_ref,dxL_ref,dyL_ref,ddxL_ref,ddyL_ref,xE_ref,yE_ref,dxE_ref,"
-            "dyE_ref,ddxE_ref,ddyE_ref,ctrl_steps,ctrl_q_seen_3");
-  std::vector<std::string> cols;
-  {
-    std::stringstream h(header);
-    for (std::string x; std::getline(h, x, ',');) cols.push_back(x);
-  }
-  auto col = [&cols](const std::string& name) {
-    for (std::size_t i = 0; i < cols.size(); ++i)
-      if (cols[i] == name) return i;
-    return cols.size();
-  };
+  const test::RecordCsv rec = test::readRecordCsv(path);
+  EXPECT_EQ(rec.header(),
+            "t,q_f1_s1,q_f1_s2,q_f2_s1,q_f2_s2,p_f1_s1,p_f1_s2,p_f2_s1,p_f2_s2,p_cmd_f1_s1,p_cmd_f1_s2,p_cmd_f2_s1,"
+            "p_cmd_f2_s2,xL_ref,yL_ref,dxL_ref,dyL_ref,ddxL_ref,ddyL_ref,xE_ref,yE_ref,dxE_ref,dyE_ref,ddxE_ref,"
+            "ddyE_ref,fault,latency_us,exec_us,frame_age_us,overrun,board_time_us,seq,ctrl_steps,ctrl_q_seen_3");
+  EXPECT_EQ(rec.block.at(1), "fingers = 2");
+  EXPECT_EQ(rec.block.at(3), "space = gripper");
+  const char* kSeg[] = {"f1_s1", "f1_s2", "f2_s1", "f2_s2"};
   int rows = 0;
-  for (std::string line; std::getline(in, line); ++rows) {
-    std::vector<double> v;
-    std::stringstream ls(line);
-    for (std::string x; std::getline(ls, x, ',');) v.push_back(std::stod(x));
-    ASSERT_EQ(v.size(), cols.size()) << "row " << rows;
-    const double t = v[col("board_time_us")] * 1e-6;  // board time 0 at the first frame: the controller's t
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(v[col("q_" + std::to_string(i + 1))], kQ[i], 1e-6);
-    EXPECT_NEAR(v[col("xL_ref")], 0.010 + 0.5 * t, 1e-7);
-    EXPECT_NEAR(v[col("yL_ref")], 0.081 - 0.25 * t, 1e-7);
-    EXPECT_NEAR(v[col("dxL_ref")], 0.5, 1e-7);
-    EXPECT_NEAR(v[col("xE_ref")], 0.020 + 0.125 * t, 1e-7);
-    EXPECT_NEAR(v[col("yE_ref")], -0.001, 1e-7);
-    EXPECT_NEAR(v[col("ctrl_q_seen_3")], kQ[2], 1e-9);
-    EXPECT_LE(v[col("p_cmd_4")], 1.5 + 1e-9);
+  for (std::size_t k = 0; k < rec.rows.size(); ++k, ++rows) {
+    ASSERT_EQ(rec.rows[k].size(), rec.names.size()) << "row " << rows;
+    const double t = rec.value(k, "board_time_us") * 1e-6;  // board time 0 at the first frame: the controller's t
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(rec.value(k, std::string("q_") + kSeg[i]), kQ[i], 1e-6);
+    EXPECT_NEAR(rec.value(k, "xL_ref"), 0.010 + 0.5 * t, 1e-12);
+    EXPECT_NEAR(rec.value(k, "yL_ref"), 0.081 - 0.25 * t, 1e-12);
+    EXPECT_NEAR(rec.value(k, "dxL_ref"), 0.5, 1e-12);
+    EXPECT_NEAR(rec.value(k, "xE_ref"), 0.020 + 0.125 * t, 1e-12);
+    EXPECT_NEAR(rec.value(k, "yE_ref"), -0.001, 1e-12);
+    EXPECT_EQ(rec.value(k, "ctrl_q_seen_3"), rec.value(k, "q_f2_s1"));
+    EXPECT_LE(rec.value(k, "p_cmd_f2_s2"), 1.5 + 1e-9);
   }
   EXPECT_EQ(rows, static_cast<int>(r.summary.log_rows));
   EXPECT_GE(rows, 45);

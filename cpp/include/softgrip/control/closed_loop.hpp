@@ -68,7 +68,7 @@ struct ClosedLoopLog {
   /// Joint-space runs: the reference's q_d, dq_d, ddq_d (derivative 0, 1, 2), K x n.
   Eigen::MatrixXd jointReference(int derivative = 0) const {
     const Eigen::Index n = q.cols();
-    if (reference_names.empty() || reference_names[0] != "q_ref_1")
+    if (reference_names.empty() || reference_names[0] != "qd_1")
       throw std::logic_error("closed-loop log: not a joint-space run");
     return reference.middleCols(derivative * n, n);
   }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "softgrip/core/types.hpp"
+#include "softgrip/core/record_schema.hpp"
 
 namespace softgrip {
 
@@ -111,12 +112,8 @@ struct ReferenceTraits<JointReferenceT<N>> {
   static bool finite(const JointReferenceT<N>& r) {
     return r.q.allFinite() && r.dq.allFinite() && r.ddq.allFinite();
   }
-  static std::vector<std::string> names(int n) {
-    std::vector<std::string> out;
-    for (const char* base : {"q_ref_", "dq_ref_", "ddq_ref_"})
-      for (int i = 1; i <= n; ++i) out.push_back(base + std::to_string(i));
-    return out;
-  }
+  /// The record's reference columns (record_schema.hpp): qd_i, dqd_i, ddqd_i.
+  static std::vector<std::string> names(int n) { return record::columnNames(record::referenceColumns(record::Space::Joint, 1, n)); }
   /// Write the reference into `row` (3n values, in the order of names()).
   template <class Row>
   static void write(const JointReferenceT<N>& r, Row&& row) {
@@ -133,9 +130,8 @@ struct ReferenceTraits<TipReference> {
   static bool finite(const TipReference& r) {
     return r.x.allFinite() && r.dx.allFinite() && r.ddx.allFinite();
   }
-  static std::vector<std::string> names(int) {
-    return {"x_ref", "y_ref", "dx_ref", "dy_ref", "ddx_ref", "ddy_ref"};
-  }
+  /// The record's reference columns: xd_x, xd_y, dxd_x, dxd_y, ddxd_x, ddxd_y.
+  static std::vector<std::string> names(int) { return record::columnNames(record::referenceColumns(record::Space::Tip, 1, 2)); }
   template <class Row>
   static void write(const TipReference& r, Row&& row) {
     row.segment(0, 2) = r.x.transpose();
@@ -151,9 +147,9 @@ struct ReferenceTraits<GripperReference> {
     return r.xL.allFinite() && r.dxL.allFinite() && r.ddxL.allFinite() && r.xE.allFinite() &&
            r.dxE.allFinite() && r.ddxE.allFinite();
   }
+  /// The record's reference columns: xL_ref, yL_ref, dxL_ref, ... ddyE_ref.
   static std::vector<std::string> names(int) {
-    return {"xL_ref",  "yL_ref",  "dxL_ref", "dyL_ref", "ddxL_ref", "ddyL_ref",
-            "xE_ref",  "yE_ref",  "dxE_ref", "dyE_ref", "ddxE_ref", "ddyE_ref"};
+    return record::columnNames(record::referenceColumns(record::Space::Gripper, 2, 2));
   }
   template <class Row>
   static void write(const GripperReference& r, Row&& row) {
