@@ -73,14 +73,16 @@ int fail(ExitCode code, const char* kind, const std::string& msg) {
 // settings) in place of the UDP tip stream.
 template <class Reference, class Generator>
 int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, const Generator& ref,
-               double duration, const std::string& log_path, int delay) {
+               double duration, const std::string& log_path, int delay, rt::RecordSettings settings) {
   constexpr bool tip = std::is_same_v<Reference, TipReference>;
   VirtualRigConfig vc = apps::virtualRigConfig(cfg);
   if (tip) vc.camera.enabled = true;
   VirtualRig2 rig(FingerModelT<2>::thesis(), vc);
   rt::Supervisor sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s);
   const ClosedLoopOptionsT<2, Reference> path = apps::rigSignalPath<Reference>(cfg.loop.segment, sup, delay);
-  rt::LogWriter w(log_path, ctrl.signals().names(), tip ? rt::LogSpace::Tip : rt::LogSpace::Joint);
+  settings.emplace_back("offline_delay", std::to_string(delay));
+  rt::LogWriter w(log_path, rt::rigLayout(tip ? rt::LogSpace::Tip : rt::LogSpace::Joint, ctrl.signals().names()),
+                  settings);
   const ClosedLoopLog log = simulateClosedLoop<2>(rig, ctrl, ref, duration > 0 ? duration : 5.0, cfg.virtual_rig.q0, path);
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
     rt::LogRow row;
@@ -91,6 +93,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
     if (tip && log.measurement.cols() >= 4) {  // tip_t, tip_x, tip_y, tip_valid (closed_loop.hpp)
       row.tip_t[0] = log.measurement(k, 0);
       row.tip_valid[0] = log.measurement(k, 3) != 0.0;
+      row.tip_seq[0] = static_cast<std::uint32_t>(log.measurement(k, 4));
       row.tip_x[0] = row.tip_valid[0] ? log.measurement(k, 1) : 0.0;
       row.tip_y[0] = row.tip_valid[0] ? log.measurement(k, 2) : 0.0;
     }
@@ -204,8 +207,11 @@ int main(int argc, char** argv) {
     return fail(ExitCode::ConfigError, "bad argument", "--offline --gripper: no offline twin of the gripper yet");
   if (offline) {
     try {
-      if (tip_ctrl) return runOffline<TipReference>(cfg, *tip_ctrl, *tip_ref, duration, log_path, offline_delay);
-      return runOffline<JointReferenceT<2>>(cfg, *ctrl, *ref, duration, log_path, offline_delay);
+      const rt::RecordSettings settings = {{"runner", "softgrip-rig --offline"}, {"config", config},
+                                           {"controller", tip_ctrl ? tip_ctrl->name() : ctrl->name()},
+                                           {"reference", reference_arg}, {"rate_hz", std::to_string(cfg.loop.rate_hz)}};
+      if (tip_ctrl) return runOffline<TipReference>(cfg, *tip_ctrl, *tip_ref, duration, log_path, offline_delay, settings);
+      return runOffline<JointReferenceT<2>>(cfg, *ctrl, *ref, duration, log_path, offline_delay, settings);
     } catch (const std::exception& e) {  // the log could not be opened (path, signals)
       return fail(ExitCode::ConfigError, "log", e.what());
     }
@@ -237,10 +243,14 @@ int main(int argc, char** argv) {
   const std::string ctrl_name = grip_ctrl ? grip_ctrl->name() : tip_ctrl ? tip_ctrl->name() : ctrl->name();
   std::unique_ptr<rt::LogWriter> log;
   try {
-    log = std::make_unique<rt::LogWriter>(log_path, signals.names(),
-                                          grip_ctrl  ? rt::LogSpace::Gripper
-                                          : tip_ctrl ? rt::LogSpace::Tip
-                                                     : rt::LogSpace::Joint);
+    // the run's settings in the record's header (docs/conventions.md section 5)
+    const rt::RecordSettings settings = {{"runner", "softgrip-rig"}, {"config", config}, {"controller", ctrl_name},
+                                         {"reference", reference_arg}, {"rate_hz", std::to_string(cfg.loop.rate_hz)},
+                                         {"link", link->describe()}};
+    log = std::make_unique<rt::LogWriter>(
+        log_path, rt::rigLayout(grip_ctrl ? rt::LogSpace::Gripper : tip_ctrl ? rt::LogSpace::Tip : rt::LogSpace::Joint,
+                                signals.names()),
+        settings);
   } catch (const std::exception& e) {
     return fail(ExitCode::ConfigError, "log", e.what());
   }

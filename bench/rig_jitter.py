@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from softgrip.record import read as read_record
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -85,11 +86,11 @@ def main() -> int:
         if rig.returncode != 0:
             print(err, file=sys.stderr)
             return rig.returncode
-        d = np.genfromtxt(log, delimiter=",", names=True)
+        d = read_record(log).columns  # the rig's record (docs/conventions.md section 5)
         lat = d["latency_us"]
         print(f"\n== {args.duration:.0f} s at 1 kHz, {args.controller}, on {os.uname().nodename} "
               f"({os.cpu_count()} CPUs, load {os.getloadavg()[0]:.2f})")
-        print(f"rows                 {len(d)}")
+        print(f"rows                 {len(d["t"])}")
         print(f"jitter median/p99/max [us]  {np.median(lat):.1f} / {np.percentile(lat, 99):.1f} / {lat.max():.1f}")
         print(f"periods > 100 us late        {np.count_nonzero(lat > 100)} ({np.mean(lat > 100):.2%})")
         print(f"overruns                     {int(d['overrun'].sum())}")

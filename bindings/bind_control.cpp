@@ -12,6 +12,7 @@
 #include "convert.hpp"
 #include "finger_handle.hpp"
 #include "registry.hpp"
+#include "record_dict.hpp"
 #include "rig_handle.hpp"
 #include "softgrip/control.hpp"
 #include "softgrip/plant/ideal_rig.hpp"
@@ -92,38 +93,7 @@ auto translate(Fn&& fn) -> decltype(fn()) {
 
 // ---- closed loop -----------------------------------------------------------------------------
 
-py::dict logDict(ClosedLoopLog&& log) {
-  const Eigen::Index n = log.q.cols();  // before the moves below empty log.q
-  py::dict d;
-  d["t"] = std::move(log.t);
-  d["q_true"] = std::move(log.q);
-  d["dq_true"] = std::move(log.dq);
-  d["q"] = std::move(log.q_meas);
-  d["p"] = std::move(log.p_meas);
-  d["p_cmd"] = std::move(log.p_cmd);
-  d["p_chamber"] = std::move(log.p_chamber);
-  if (!log.reference_names.empty() && log.reference_names[0] == "qd_1") {  // joint space
-    d["qd"] = MatrixXd(log.reference.leftCols(n));
-    d["dqd"] = MatrixXd(log.reference.middleCols(n, n));
-    d["ddqd"] = MatrixXd(log.reference.rightCols(n));
-  } else {  // a fingertip run: x_d, dx_d, ddx_d (K x 2 each)
-    d["xd"] = MatrixXd(log.reference.leftCols(2));
-    d["dxd"] = MatrixXd(log.reference.middleCols(2, 2));
-    d["ddxd"] = MatrixXd(log.reference.rightCols(2));
-  }
-  d["reference_names"] = log.reference_names;
-  d["reference"] = std::move(log.reference);
-  d["measurement_names"] = log.measurement_names;
-  d["measurement"] = std::move(log.measurement);
-  d["tip"] = std::move(log.tip);
-  d["f_tip"] = std::move(log.tip_force);
-  d["fault"] = std::move(log.fault);
-  d["signal_names"] = log.signal_names;
-  d["signals"] = std::move(log.signals);
-  d["lyapunov"] = std::move(log.analysis);  // the only analysis the bindings offer
-  d["controller"] = log.controller;
-  return d;
-}
+py::dict logDict(ClosedLoopLog&& log) { return recordDict(toRecord(log), log.controller); }
 
 template <class RigH>
 py::dict runClosedLoop(RigH& rig, ControllerHandle& c, const ReferenceHandle& r, double duration,
@@ -563,7 +533,7 @@ integrator: "rk4" (sub-stepped explicit RK4, substeps=0: as stability needs) or 
         py::arg("rig"), py::arg("controller"), py::arg("reference"), py::arg("duration"),
         py::arg("q0") = py::none(), py::arg("log_lyapunov") = false,
         "Closed loop at the rig's sample rate for `duration` [s] from rest at q0 [rad]; "
-        "returns a dict of logged arrays (row k = sample k).");
+        "returns the run's record as a dict (columns, units, data (T, C); softgrip.record.Record.from_run).");
 }
 
 // ---- fingertip (task-space) control -----------------------------------------------------------

@@ -8,6 +8,7 @@
 
 #include "convert.hpp"
 #include "gripper_controller_handle.hpp"
+#include "record_dict.hpp"
 #include "registry.hpp"
 #include "softgrip/control/grasp_loop.hpp"
 #include "softgrip/plant/gripper_rig.hpp"
@@ -39,16 +40,12 @@ py::dict runGrasp(GripperRig& rig, GripperControllerHandle& c, const GraspRefere
     py::gil_scoped_release release;  // the run touches no Python object
     log = simulateGrasp(rig, *c.c, *r.g, duration, q, hold ? &p : nullptr);  // invalid_argument -> ValueError
   }
-  py::dict d;
-  d["t"] = log.t; d["q"] = log.q; d["dq"] = log.dq; d["q_meas"] = log.q_meas; d["p_meas"] = log.p_meas;
-  d["p_cmd"] = log.p_cmd; d["p_chamber"] = log.p_chamber; d["tip"] = log.tip;
-  d["object"] = log.object; d["object_velocity"] = log.object_velocity;
-  d["normal_force"] = log.normal_force; d["tangential_force"] = log.tangential_force;
-  d["slip"] = log.slip; d["in_contact"] = log.in_contact; d["fault"] = log.fault;
-  d["reference_names"] = log.reference_names; d["reference"] = log.reference;
-  d["signal_names"] = log.signal_names; d["signals"] = log.signals;
-  d["object_enabled"] = log.object_enabled; d["dropped"] = log.dropped; d["drop_time"] = log.drop_time;
-  d["controller"] = log.controller;
+  py::dict d = recordDict(toRecord(log), log.controller);
+  py::dict outcome;
+  outcome["object_enabled"] = log.object_enabled;
+  outcome["dropped"] = log.dropped;
+  outcome["drop_time"] = log.drop_time;
+  d["outcome"] = outcome;
   return d;
 }
 
@@ -85,7 +82,7 @@ void bindGraspLoop(py::module_& m) {
         py::arg("duration"), py::arg("q0"), py::arg("p0") = py::none(),
         "Gripper closed loop from rest at q0 (4,) [rad] (chambers at p0 (4,) [bar] if given, "
         "else vented), the object at rest between the tips; "
-        "dict of the log (the object's pose, contact forces, slip, dropped, drop_time).");
+        "the run's record as a dict (columns, units, data; outcome: dropped, drop_time, object_enabled).");
 }
 
 const RegisterBinder reg(27, &bindGraspLoop);

@@ -26,6 +26,8 @@ from .control import (
 from .finger import Finger
 from .identification import IdentificationResult, identify, load_parameters, save_parameters
 from .excitation import Protocol, multisine, ramp, run_on_rig, validation_sine
+from . import record
+from .record import Record
 from .riglog import RigLog, RigLogError
 from .simulate import Trajectory, simulate
 from .validation import ValidationResult, validate
@@ -39,6 +41,7 @@ __all__ = [
     "IdentificationResult",
     "PidController",
     "Protocol",
+    "Record",
     "RigLog",
     "RigLogError",
     "Trajectory",
@@ -50,6 +53,7 @@ __all__ = [
     "load_parameters",
     "multisine",
     "ramp",
+    "record",
     "references",
     "run_on_rig",
     "save_parameters",

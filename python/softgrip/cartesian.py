@@ -29,6 +29,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from . import _core
+from .record import Record
 
 TipReference = _core.TipReference
 TipController = _core.TipController
@@ -98,6 +99,22 @@ class TipRunResult:
     signals: dict = field(default_factory=dict)
     lyapunov: Optional[np.ndarray] = None
     controller: str = ""
+    record: Optional[Record] = None
+
+    @classmethod
+    def from_record(cls, rec: Record) -> "TipRunResult":
+        """The result of a fingertip run from its record."""
+        c = rec.columns
+        xy = lambda a, b: np.column_stack([c[a], c[b]])  # noqa: E731
+        camera = {nm: c[nm] for nm in ("tip_t", "tip_x", "tip_y", "tip_valid", "tip_seq") if nm in c}
+        return cls(t=rec.t, q=rec.flat("q_true"), dq=rec.flat("dq_true"), q_meas=rec.flat("q"),
+                   p_cmd=rec.flat("p_cmd"), p_chamber=rec.flat("p_chamber"), tip=xy("x_tip", "y_tip"),
+                   f_tip=xy("fx", "fy"), xd=xy("xd_x", "xd_y"), dxd=xy("dxd_x", "dxd_y"),
+                   ddxd=xy("ddxd_x", "ddxd_y"), fault=rec.fault, camera=camera, signals=rec.signals,
+                   lyapunov=c.get("lyapunov"), controller=rec.settings.get("controller", ""), record=rec)
+
+    def to_record(self) -> Record:
+        return self.record
 
     @property
     def error(self) -> np.ndarray:
@@ -123,13 +140,4 @@ def simulate(rig, controller: TipController, reference: TipReference, duration: 
     d = _core.simulate_tip_closed_loop(rig, controller, reference, float(duration),
                                        None if q0 is None else np.asarray(q0, dtype=float),
                                        bool(log_lyapunov))
-    S = d["signals"]
-    signals = {name: S[:, j].copy() for j, name in enumerate(d["signal_names"])}
-    M = d["measurement"]
-    camera = {name: M[:, j].copy() for j, name in enumerate(d["measurement_names"])}
-    return TipRunResult(
-        t=d["t"], q=d["q_true"], dq=d["dq_true"], q_meas=d["q"], p_cmd=d["p_cmd"],
-        p_chamber=d["p_chamber"], tip=d["tip"], f_tip=d["f_tip"], xd=d["xd"], dxd=d["dxd"],
-        ddxd=d["ddxd"], fault=d["fault"], camera=camera, signals=signals,
-        lyapunov=d["lyapunov"] if log_lyapunov and d["lyapunov"].size else None,
-        controller=d["controller"])
+    return TipRunResult.from_record(Record.from_run(d, source=f"cartesian.simulate({d['controller']})"))

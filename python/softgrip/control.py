@@ -25,6 +25,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from . import _core
+from .record import Record
 from .riglog import RigLog
 
 Controller = _core.Controller
@@ -187,6 +188,8 @@ class ClosedLoopResult:
     signals : dict name -> (k,) the controller's internal signals
     lyapunov : (k,) the true Lyapunov function (4-11), or None
     controller : str
+    record : the run's :class:`softgrip.record.Record` (the columns softgrip-rig writes, with
+        the simulator's truth); every attribute above is a view of it
     """
 
     t: np.ndarray
@@ -205,6 +208,21 @@ class ClosedLoopResult:
     signals: dict = field(default_factory=dict)
     lyapunov: Optional[np.ndarray] = None
     controller: str = ""
+    record: Optional[Record] = None
+
+    @classmethod
+    def from_record(cls, rec: Record) -> "ClosedLoopResult":
+        """The result of a joint-space run from its record (one finger)."""
+        c = rec.columns
+        return cls(t=rec.t, q=rec.flat("q_true"), dq=rec.flat("dq_true"), q_meas=rec.flat("q"),
+                   p_meas=rec.flat("p"), p_cmd=rec.flat("p_cmd"), p_chamber=rec.flat("p_chamber"),
+                   qd=rec.flat("qd"), dqd=rec.flat("dqd"), ddqd=rec.flat("ddqd"),
+                   tip=np.column_stack([c["x_tip"], c["y_tip"]]), f_tip=np.column_stack([c["fx"], c["fy"]]),
+                   fault=rec.fault, signals=rec.signals, lyapunov=c.get("lyapunov"),
+                   controller=rec.settings.get("controller", ""), record=rec)
+
+    def to_record(self) -> Record:
+        return self.record
 
     @property
     def error(self) -> np.ndarray:
@@ -216,20 +234,10 @@ class ClosedLoopResult:
         return rmse(self.error, self.t, transient)
 
     def to_riglog(self) -> RigLog:
-        """The run as a rig log (docs/conventions.md section 5): measured q/p, commands, reference,
-        tip, tip force, the true angles (``q_true_i``) and every controller signal as
-        ``ctrl_<name>``, the columns softgrip-rig writes for the same controller."""
-        extra = {"x_tip": self.tip[:, 0], "y_tip": self.tip[:, 1],
-                 "fx": self.f_tip[:, 0], "fy": self.f_tip[:, 1], "q_true": self.q,
-                 "fault": self.fault.astype(float)}
-        for name, v in self.signals.items():
-            extra["ctrl_" + name] = v
-        if self.lyapunov is not None:
-            extra["V"] = self.lyapunov
-        log = RigLog.from_arrays(self.t, p=self.p_meas, q=self.q_meas, p_cmd=self.p_cmd,
-                                 qd=self.qd, source=f"simulate_closed_loop({self.controller})",
-                                 **extra)
-        return log
+        """The run as a rig log over its record (docs/conventions.md section 5): the columns
+        softgrip-rig writes for the same controller, with the simulator's truth (``q_true_i``,
+        ``x_tip``, ``fx``, ...); ``write_csv`` writes the record."""
+        return RigLog.from_record(self.record)
 
 
 def simulate_closed_loop(rig, controller: Controller, reference, duration: float, *,
@@ -262,11 +270,5 @@ def simulate_closed_loop(rig, controller: Controller, reference, duration: float
     d = _core.simulate_closed_loop(rig, controller, reference, float(duration),
                                    None if q0 is None else np.asarray(q0, dtype=float),
                                    bool(log_lyapunov))
-    S = d["signals"]
-    signals = {name: S[:, j].copy() for j, name in enumerate(d["signal_names"])}
-    lyap = d["lyapunov"] if log_lyapunov and d["lyapunov"].size else None
-    return ClosedLoopResult(
-        t=d["t"], q=d["q_true"], dq=d["dq_true"], q_meas=d["q"], p_meas=d["p"],
-        p_cmd=d["p_cmd"], p_chamber=d["p_chamber"], qd=d["qd"], dqd=d["dqd"], ddqd=d["ddqd"],
-        tip=d["tip"], f_tip=d["f_tip"], fault=d["fault"], signals=signals, lyapunov=lyap,
-        controller=d["controller"])
+    rec = Record.from_run(d, source=f"simulate_closed_loop({d['controller']})")
+    return ClosedLoopResult.from_record(rec)

@@ -29,6 +29,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from . import _core
+from .record import Record
 from .grasp_workspace import finger_base, to_finger
 from .inverse_kinematics import inverse_kinematics
 
@@ -172,6 +173,31 @@ class GraspResult:
     object_enabled: bool = True
     signals: dict = field(default_factory=dict)
     controller: str = ""
+    record: Optional[Record] = None
+
+    @classmethod
+    def from_record(cls, rec: Record) -> "GraspResult":
+        """The result of a gripper run from its record (two fingers of two segments)."""
+        c = rec.columns
+        xy = lambda a, b: np.column_stack([c[a], c[b]])  # noqa: E731
+        ref = {key: xy(a, b) for key, (a, b) in {
+            "xL": ("xL_ref", "yL_ref"), "dxL": ("dxL_ref", "dyL_ref"), "ddxL": ("ddxL_ref", "ddyL_ref"),
+            "xE": ("xE_ref", "yE_ref"), "dxE": ("dxE_ref", "dyE_ref"), "ddxE": ("ddxE_ref", "ddyE_ref")}.items()}
+        tip = np.column_stack([c["x_tip_f1"], c["y_tip_f1"], c["x_tip_f2"], c["y_tip_f2"]])
+        obj = lambda *names: np.column_stack([c[nm] for nm in names])  # noqa: E731
+        out = rec.outcome
+        return cls(t=rec.t, q=rec.flat("q_true"), q_meas=rec.flat("q"), p_cmd=rec.flat("p_cmd"),
+                   p_chamber=rec.flat("p_chamber"), tip=tip, object=obj("object_x", "object_y", "object_angle"),
+                   object_velocity=obj("object_dx", "object_dy", "object_dangle"),
+                   normal_force=obj("normal_force_c1", "normal_force_c2"),
+                   tangential_force=obj("tangential_force_c1", "tangential_force_c2"),
+                   slip=obj("slip_c1", "slip_c2"), in_contact=obj("in_contact_c1", "in_contact_c2").astype(bool),
+                   reference=ref, fault=rec.fault, dropped=bool(out.get("dropped", False)),
+                   drop_time=float(out.get("drop_time", -1.0)), object_enabled=bool(out.get("object_enabled", True)),
+                   signals=rec.signals, controller=rec.settings.get("controller", ""), record=rec)
+
+    def to_record(self) -> Record:
+        return self.record
 
     @property
     def locked(self) -> np.ndarray:
@@ -236,17 +262,4 @@ def simulate(rig, controller, reference: GraspReference, duration: float, *,
         p0 = p_hold if p0 is None else p0
     d = _core.simulate_grasp(rig, controller, reference, float(duration), np.asarray(q0, dtype=float),
                              None if p0 is None else np.asarray(p0, dtype=float))
-    R = d["reference"]
-    names = d["reference_names"]
-    col = {n: j for j, n in enumerate(names)}
-    ref = {key: R[:, [col[a], col[b]]] for key, (a, b) in {
-        "xL": ("xL_ref", "yL_ref"), "dxL": ("dxL_ref", "dyL_ref"), "ddxL": ("ddxL_ref", "ddyL_ref"),
-        "xE": ("xE_ref", "yE_ref"), "dxE": ("dxE_ref", "dyE_ref"), "ddxE": ("ddxE_ref", "ddyE_ref")}.items()}
-    S = d["signals"]
-    return GraspResult(
-        t=d["t"], q=d["q"], q_meas=d["q_meas"], p_cmd=d["p_cmd"], p_chamber=d["p_chamber"], tip=d["tip"],
-        object=d["object"], object_velocity=d["object_velocity"], normal_force=d["normal_force"],
-        tangential_force=d["tangential_force"], slip=d["slip"], in_contact=d["in_contact"].astype(bool),
-        reference=ref, fault=d["fault"], dropped=bool(d["dropped"]), drop_time=float(d["drop_time"]),
-        object_enabled=bool(d["object_enabled"]),
-        signals={n: S[:, j].copy() for j, n in enumerate(d["signal_names"])}, controller=d["controller"])
+    return GraspResult.from_record(Record.from_run(d, source=f"grasp.simulate({d['controller']})"))

@@ -1,15 +1,19 @@
-"""Rig logs: the CSV of docs/conventions.md section 5, read strictly and written atomically.
+"""Rig logs by column name: the record of docs/conventions.md section 5 (read through
+:mod:`softgrip.record`) and the plain tables identification works on, read strictly and
+written atomically.
 
-A log has one row per control period and a header row. Columns: ``t`` [s], then per segment
-i = 1..n ``p_cmd_i`` (commanded bar), ``p_i`` (measured bar), ``q_i`` (measured rad);
-optionally ``qd_i`` (reference rad), ``x_tip``, ``y_tip`` [m], ``fx``, ``fy`` [N] and anything
-else a controller logs (kept as is; softgrip-rig names them ``ctrl_<signal>``). Only ``t``,
-``p_i`` and ``q_i`` are needed to identify.
+A record (a file starting ``# softgrip record``) is read by :func:`softgrip.record.read` and
+seen here by its columns: ``t`` [s], ``q_i``, ``p_i``, ``p_cmd_i`` per segment (a gripper's
+``q_f<k>_s<i>`` too: :attr:`RigLog.q` is (k, K * n), finger-major), the reference, the
+controller's ``ctrl_<signal>``. A plain table (a bare header row: the format softgrip-rig wrote
+before the record, or an identification log from :func:`RigLog.from_arrays`) is read as its
+columns: ``t``, then per segment i = 1..n ``p_cmd_i``, ``p_i``, ``q_i``, optionally ``qd_i`` and
+anything else. Only ``t``, ``p_i`` and ``q_i`` are needed to identify.
 
-Bad files are refused with :class:`RigLogError`, whose message names the file, the line
-(1-based, the header is line 1) and the column (1-based, and its name): missing columns,
-non-numeric or empty cells, NaN values, a row with the wrong number of fields (a truncated
-last line says so), time that does not increase.
+Bad files are refused with :class:`RigLogError` (:class:`softgrip.record.RecordError`), whose
+message names the file, the line (1-based) and the column (1-based, and its name): missing
+columns, non-numeric or empty cells, NaN values, a row with the wrong number of fields (a
+truncated last line says so), time that does not increase.
 """
 
 from __future__ import annotations
@@ -26,6 +30,9 @@ from typing import Iterable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
+from . import record as _record
+from .record import Record, RecordError
+
 __all__ = ["RigLog", "RigLogError"]
 
 _SEGMENT_COLUMN = re.compile(r"^(?P<kind>[A-Za-z_]+?)_(?P<index>[1-9][0-9]*)$")
@@ -33,19 +40,8 @@ _SEGMENT_COLUMN = re.compile(r"^(?P<kind>[A-Za-z_]+?)_(?P<index>[1-9][0-9]*)$")
 SEGMENT_KINDS = ("p_cmd", "p", "q", "qd")
 
 
-class RigLogError(ValueError):
-    """A rig log that cannot be used; ``path``, ``line`` and ``column`` say where."""
-
-    def __init__(self, path: str, message: str, line: Optional[int] = None,
-                 column: Optional[int] = None, name: Optional[str] = None):
-        where = str(path)
-        if line is not None:
-            where += f":{line}"
-            if column is not None:
-                where += f":{column}"
-        col = f" (column '{name}')" if name is not None else ""
-        super().__init__(f"{where}: {message}{col}")
-        self.path, self.line, self.column, self.name = str(path), line, column, name
+#: The errors of a log that cannot be used (the record's: path, line, column, name).
+RigLogError = RecordError
 
 
 @dataclass
@@ -63,6 +59,13 @@ class RigLog:
     columns: dict[str, np.ndarray]
     source: Optional[str] = None
     meta: dict = field(default_factory=dict)
+    #: the record the columns are of (None for a plain table)
+    record: Optional[Record] = None
+
+    @classmethod
+    def from_record(cls, rec: Record) -> "RigLog":
+        """A record's columns as a rig log (the same arrays)."""
+        return cls(rec.columns, rec.source, {"settings": rec.settings}, rec)
 
     # ---- construction -------------------------------------------------------------------
     @classmethod
@@ -107,7 +110,10 @@ class RigLog:
 
     @property
     def n(self) -> int:
-        """Number of segments: the largest i of any ``q_i``/``p_i``/``p_cmd_i`` column."""
+        """Number of segments (K * n of a record): the largest i of any ``q_i``/``p_i``/``p_cmd_i``
+        column."""
+        if self.record is not None:
+            return self.record.fingers * self.record.segments
         best = 0
         for name in self.columns:
             m = _SEGMENT_COLUMN.match(name)
@@ -120,7 +126,14 @@ class RigLog:
         return self.columns["t"]
 
     def segments(self, kind: str) -> Optional[np.ndarray]:
-        """Per-segment columns ``kind_1..kind_n`` as (k, n), or None when any is absent."""
+        """Per-segment columns ``kind_1..kind_n`` as (k, n) (a record's of every finger, finger-major),
+        or None when any is absent."""
+        if self.record is not None and self.record.fingers > 1:
+            names = [self.record.segment_column(kind, k, i) for k in range(1, self.record.fingers + 1)
+                     for i in range(1, self.record.segments + 1)]
+            if any(nm not in self.columns for nm in names):
+                return None
+            return np.column_stack([self.columns[nm] for nm in names])
         names = [f"{kind}_{i + 1}" for i in range(self.n)]
         if not names or any(nm not in self.columns for nm in names):
             return None
@@ -156,13 +169,21 @@ class RigLog:
         return float(np.median(np.diff(self.t))) if len(self) > 1 else float("nan")
 
     def slice(self, start: int, stop: Optional[int] = None) -> "RigLog":
-        return RigLog({k: v[start:stop].copy() for k, v in self.columns.items()}, self.source,
-                      dict(self.meta))
+        cols = {k: v[start:stop].copy() for k, v in self.columns.items()}
+        rec = None
+        if self.record is not None:
+            r = self.record
+            rec = Record(cols, dict(r.units), r.fingers, r.segments, r.space, r.groups, dict(r.settings),
+                         dict(r.outcome), r.source, r.version)
+        return RigLog(cols, self.source, dict(self.meta), rec)
 
     # ---- files -----------------------------------------------------------------------------
     def write_csv(self, path: Union[str, os.PathLike]) -> Path:
-        """Write the log; the file appears complete or not at all (temp file + rename)."""
+        """Write the log (a record's as the record, a plain table as a bare header row and its
+        rows); the file appears complete or not at all (temp file + rename)."""
         path = Path(path)
+        if self.record is not None:
+            return self.record.write(path)
         names = list(self.columns)
         data = np.column_stack([self.columns[nm] for nm in names]) if names else np.empty((0, 0))
         buf = io.StringIO()
@@ -187,15 +208,13 @@ class RigLog:
         RigLogError
             naming file, line and column of the first problem found.
         """
-        path = Path(path)
-        try:
-            raw = path.read_bytes()
-        except OSError as exc:
-            raise RigLogError(str(path), f"cannot read: {exc.strerror or exc}") from None
-        try:
-            text = raw.decode("utf-8-sig")
-        except UnicodeDecodeError as exc:
-            raise RigLogError(str(path), f"not UTF-8 text (byte {exc.start})") from None
+        text = _record._read_text(path)
+        if _record.is_record(text):
+            log = RigLog.from_record(_record._parse(str(path), text))
+            if len(log) == 0:
+                raise RigLogError(str(path), "no data rows after the header")
+            _check_header(str(path), list(log.columns), require, n=log.n, record=log.record)
+            return log
         return _parse(str(path), text, require)
 
 
@@ -206,21 +225,23 @@ def _parse(path: str, text: str, require: Sequence[str]) -> RigLog:
     lines = text.splitlines()
     if not lines or not lines[0].strip():
         raise RigLogError(path, "empty file: expected a header row", line=1)
+    if lines[0].startswith("#"):
+        raise RigLogError(path, f"a '#' line where the header row should be; a record starts with "
+                                f"'{_record.MAGIC}<version>'", line=1)
     header = next(csv.reader([lines[0]]))
     names = [h.strip() for h in header]
     _check_header(path, names, require)
-    width = len(names)
-    body = lines[1:]
-    ended_with_newline = text.endswith("\n") or text.endswith("\r")
-    data = _fast_parse(body, width)
-    if data is None:  # something is off: find it row by row for a precise message
-        data = _slow_parse(path, body, names, ended_with_newline)
-    _check_values(path, data, names)
+    data = _record.parse_rows(path, lines[1:], names, first_line=2,
+                              ended_with_newline=text.endswith("\n") or text.endswith("\r"))
+    if data.shape[0] == 0:
+        raise RigLogError(path, "no data rows after the header", line=2)
+    _record.check_time(path, data, names, first_line=2)
     cols = {nm: np.ascontiguousarray(data[:, j]) for j, nm in enumerate(names)}
     return RigLog(cols, source=path)
 
 
-def _check_header(path: str, names: list[str], require: Sequence[str]) -> None:
+def _check_header(path: str, names: list[str], require: Sequence[str], n: Optional[int] = None,
+                  record: Optional[Record] = None) -> None:
     seen: dict[str, int] = {}
     for j, nm in enumerate(names):
         if not nm:
@@ -229,97 +250,26 @@ def _check_header(path: str, names: list[str], require: Sequence[str]) -> None:
             raise RigLogError(path, f"duplicate column name (also column {seen[nm] + 1})",
                               line=1, column=j + 1, name=nm)
         seen[nm] = j
-    n = 0
-    for nm in names:
-        m = _SEGMENT_COLUMN.match(nm)
-        if m and m["kind"] in ("q", "p", "p_cmd"):
-            n = max(n, int(m["index"]))
+    if n is None:
+        n = 0
+        for nm in names:
+            m = _SEGMENT_COLUMN.match(nm)
+            if m and m["kind"] in ("q", "p", "p_cmd"):
+                n = max(n, int(m["index"]))
     for req in require:
-        wanted = [req] if req == "t" or _SEGMENT_COLUMN.match(req) or req not in SEGMENT_KINDS \
-            else [f"{req}_{i + 1}" for i in range(max(n, 1))]
+        if req in SEGMENT_KINDS and record is not None:
+            wanted = [record.segment_column(req, k, i) for k in range(1, record.fingers + 1)
+                      for i in range(1, record.segments + 1)]
+        elif req == "t" or _SEGMENT_COLUMN.match(req) or req not in SEGMENT_KINDS:
+            wanted = [req]
+        else:
+            wanted = [f"{req}_{i + 1}" for i in range(max(n, 1))]
         for w in wanted:
             if w not in seen:
                 raise RigLogError(path, f"missing column '{w}'; the header has {names}", line=1)
 
 
-def _fast_parse(body: list[str], width: int) -> Optional[np.ndarray]:
-    """numpy's C parser for the common, clean case; None when anything needs a closer look."""
-    if not body:
-        return np.empty((0, width))
-    if any(not ln.strip() for ln in body):
-        return None  # blank lines would shift line numbers: let the slow path report them
-    try:
-        data = np.loadtxt(body, delimiter=",", ndmin=2, dtype=float)
-    except ValueError:
-        return None
-    if data.shape != (len(body), width) or not np.isfinite(data).all():
-        return None
-    return data
-
-
-def _slow_parse(path: str, body: list[str], names: list[str], ended_with_newline: bool) -> np.ndarray:
-    width = len(names)
-    rows = []
-    for r, fields in enumerate(csv.reader(body)):
-        line = r + 2
-        last = r == len(body) - 1
-        if not fields or all(not f.strip() for f in fields):
-            raise RigLogError(path, "blank line inside the data", line=line)
-        if len(fields) != width:
-            if last and len(fields) < width:
-                hint = "" if ended_with_newline else " and no final newline"
-                raise RigLogError(path, f"truncated last line: {len(fields)} of {width} fields"
-                                        f"{hint} (was the log cut off?)", line=line)
-            raise RigLogError(path, f"{len(fields)} fields, expected {width} as in the header",
-                              line=line)
-        row = []
-        for j, cell in enumerate(fields):
-            s = cell.strip()
-            if not s:
-                raise RigLogError(path, "empty cell", line=line, column=j + 1, name=names[j])
-            try:
-                v = float(s)
-            except ValueError:
-                raise RigLogError(path, f"'{s}' is not a number", line=line, column=j + 1,
-                                  name=names[j]) from None
-            if math.isnan(v):
-                raise RigLogError(path, "NaN value (a sensor dropout?); NaN rows are not "
-                                        "used silently: remove or repair the row",
-                                  line=line, column=j + 1, name=names[j])
-            if math.isinf(v):
-                raise RigLogError(path, f"infinite value '{s}'", line=line, column=j + 1,
-                                  name=names[j])
-            row.append(v)
-        rows.append(row)
-    return np.array(rows, dtype=float).reshape(len(rows), width)
-
-
-def _check_values(path: str, data: np.ndarray, names: list[str]) -> None:
-    if data.shape[0] == 0:
-        raise RigLogError(path, "no data rows after the header", line=2)
-    if "t" in names:
-        j = names.index("t")
-        t = data[:, j]
-        bad = np.flatnonzero(~(np.diff(t) > 0))
-        if bad.size:
-            r = int(bad[0]) + 1
-            raise RigLogError(path, f"time does not increase: {t[r]:.9g} s after {t[r - 1]:.9g} s "
-                                    f"on line {r + 1}", line=r + 2, column=j + 1, name="t")
-
-
-def _atomic_write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+_atomic_write = _record.atomic_write
 
 
 def atomic_write_text(path: Union[str, os.PathLike], text: str) -> Path:

@@ -21,6 +21,8 @@ APPS = find_apps()
 pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip
 
 GRIPPER_CONFIG = REPO / "examples" / "gripper.toml"
+#: the record's names of the four segments, finger-major (docs/conventions.md section 5)
+SEGMENTS = ("f1_s1", "f1_s2", "f2_s1", "f2_s2")
 REFERENCE_COLUMNS = ("xL_ref", "yL_ref", "dxL_ref", "dyL_ref", "ddxL_ref", "ddyL_ref",
                      "xE_ref", "yE_ref", "dxE_ref", "dyE_ref", "ddxE_ref", "ddyE_ref")
 P_MAX = 2.0  # examples/gripper.toml, every segment
@@ -89,8 +91,8 @@ def test_five_second_grasp_run_drives_both_fingers_on_the_chapter7_reference(gra
     assert "vent               sent, confirmed by the board" in run.stdout
     log = read_log(log_path)
     names = log.dtype.names
-    for i in (1, 2, 3, 4):
-        assert {f"p_cmd_{i}", f"p_{i}", f"q_{i}"} <= set(names)
+    for seg in SEGMENTS:
+        assert {f"p_cmd_{seg}", f"p_{seg}", f"q_{seg}"} <= set(names)
     assert set(REFERENCE_COLUMNS) <= set(names)
     assert "qd_1" not in names and "tip_x" not in names
     assert {"ctrl_eL_x", "ctrl_eE_x", "ctrl_grip_force"} <= set(names)  # the controller's signals
@@ -105,12 +107,12 @@ def test_five_second_grasp_run_drives_both_fingers_on_the_chapter7_reference(gra
     for col, want in thesis_reference(t).items():
         np.testing.assert_allclose(log[col], want, atol=2e-7, err_msg=col)
     # both fingers were driven: every chamber pressurised, no command outside [0, p_max]
-    for i in (1, 2, 3, 4):
+    for i in SEGMENTS:
         assert log[f"p_cmd_{i}"].min() >= 0 and log[f"p_cmd_{i}"].max() <= P_MAX + 1e-6, i
         assert log[f"p_{i}"][t > 1.0].mean() > 0.05, f"chamber {i} never pressurised"
     # the run took over the grasp in hand: the first command is the start pressure less one
     # period of the 20 bar/s slope limit at most (not a ramp from 0 bar)
-    for i, p0 in zip((1, 2, 3, 4), (1.0, 1.5, 1.0, 1.5)):
+    for i, p0 in zip(SEGMENTS, (1.0, 1.5, 1.0, 1.5)):
         assert abs(log[f"p_cmd_{i}"][0] - p0) <= 0.02 + 0.03, (i, log[f"p_cmd_{i}"][0])
     final = gripper_final(vr)
     print("virtual rig:", final)
@@ -164,7 +166,7 @@ def test_nan_on_finger2_flex_vents_both_fingers(tmp_path, link):
     assert 0.49 <= log["board_time_us"][-1] * 1e-6 <= 0.5 + 0.002
     assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
     # both fingers were commanded before the fault, and the board vented them all
-    for i in (1, 2, 3, 4):
+    for i in SEGMENTS:
         assert log[f"p_cmd_{i}"][-100:].max() > 0.0, f"segment {i} not commanded before the fault"
     final = gripper_final(vr)
     chambers = [float(x) for x in final["p_chamber_bar"].split(",")]

@@ -63,8 +63,8 @@ def camera_tracking_rmse(log, t_from=1.0):
     new = np.r_[True, (np.diff(log["tip_x"]) != 0) | (np.diff(log["tip_y"]) != 0)]
     first = np.flatnonzero(valid & new)
     tip_t = log["tip_t"][first]
-    xd = np.interp(tip_t, t_meas, log["xd_1"])
-    yd = np.interp(tip_t, t_meas, log["xd_2"])
+    xd = np.interp(tip_t, t_meas, log["xd_x"])
+    yd = np.interp(tip_t, t_meas, log["xd_y"])
     e = np.hypot(log["tip_x"][first] - xd, log["tip_y"][first] - yd)
     return float(np.sqrt(np.mean(e ** 2))), len(e)
 

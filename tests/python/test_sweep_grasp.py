@@ -264,13 +264,16 @@ def test_cli_grasp_sweep_report_and_replay(tmp_path, capsys):
     assert "every score as in the table" in capsys.readouterr().out
     folder = out / f"replay-{worst}"
     assert (folder / "run.png").is_file()
-    log = np.genfromtxt(folder / "log.csv", delimiter=",", names=True)
+    rec = softgrip.record.read(folder / "log.csv")  # the run's record
+    assert (rec.fingers, rec.segments, rec.space) == (2, 2, "gripper") and rec.settings["run"] == table[worst]["run"]
+    assert rec.outcome["dropped"] and rec.outcome["drop_time"] == table[worst]["drop_time"]
+    log = rec.columns
     keep = log["t"] < table[worst]["drop_time"]
-    mid_x = 0.5 * (log["tip1_x"] + log["tip2_x"])[keep]
-    assert np.sqrt(np.mean((mid_x - log["xL_ref_x"][keep]) ** 2)) == pytest.approx(table[worst]["rmse_locked_x"],
-                                                                                 rel=1e-9)
+    mid_x = 0.5 * (log["x_tip_f1"] + log["x_tip_f2"])[keep]
+    assert np.sqrt(np.mean((mid_x - log["xL_ref"][keep]) ** 2)) == pytest.approx(table[worst]["rmse_locked_x"],
+                                                                               rel=1e-9)
     # the logged object is below the tips' midpoint by more than its side at the end: it fell
-    assert log["object_y"][-1] - 0.5 * (log["tip1_y"][-1] + log["tip2_y"][-1]) > 0.020
+    assert log["object_y"][-1] - 0.5 * (log["y_tip_f1"][-1] + log["y_tip_f2"][-1]) > 0.020
 
 
 def test_a_finger_that_cannot_reach_the_start_is_a_failed_row_saying_why():

@@ -23,12 +23,7 @@ std::string jsonString(const std::string& s) {
 
 std::string groupNames(unsigned g) {
   std::string out;
-  const std::pair<unsigned, const char*> names[] = {{record::kTipSample, "tip_sample"},
-                                                    {record::kRigTiming, "rig_timing"},
-                                                    {record::kTruth, "truth"},
-                                                    {record::kObject, "object"},
-                                                    {record::kAnalysis, "analysis"}};
-  for (const auto& [bit, name] : names)
+  for (const auto& [bit, name] : record::kGroupNames)
     if (g & bit) out += (out.empty() ? "" : ",") + std::string(name);
   return out;
 }
@@ -66,7 +61,7 @@ LogWriter::LogWriter(const std::string& path, const record::Layout& layout, cons
     : ring_(capacity_rows), layout_(layout) {
   if (!(layout.groups & record::kRigTiming))
     throw std::invalid_argument("rig log: the layout must have the rig's timing columns (record::kRigTiming)");
-  if ((layout.groups & (record::kTruth | record::kObject | record::kAnalysis)) != 0)
+  if ((layout.groups & (record::kTruth | record::kTipForce | record::kObject | record::kAnalysis)) != 0)
     throw std::invalid_argument("rig log: a rig row has no simulator truth, object or analysis columns");
   if ((layout.groups & record::kTipSample) && layout.fingers > kMaxLogTips)
     throw std::invalid_argument("rig log: a row carries the camera tips of at most " + std::to_string(kMaxLogTips) +
@@ -99,6 +94,7 @@ void LogWriter::values(const LogRow& r, double* out) const {
     for (const double* a : {r.tip_t, r.tip_x, r.tip_y})
       for (int k = 0; k < layout_.fingers; ++k) *v++ = a[k];
     for (int k = 0; k < layout_.fingers; ++k) *v++ = r.tip_valid[k];
+    for (int k = 0; k < layout_.fingers; ++k) *v++ = r.tip_seq[k];
   }
   for (double x : {r.latency_us, r.exec_us, r.frame_age_us, double(r.overrun), double(r.board_time_us), double(r.seq)})
     *v++ = x;

@@ -516,6 +516,7 @@ void RigLoop::logPeriod(std::int64_t wake, std::int64_t done) {
   if (tips_ != nullptr) {
     row_.tip_t[0] = m_.tip.t;
     row_.tip_valid[0] = m_.tip.valid ? 1 : 0;
+    row_.tip_seq[0] = m_.tip.seq;
     row_.tip_x[0] = m_.tip.valid ? m_.tip.x[0] : 0.0;  // (NaN in an invalid tip; the record has none)
     row_.tip_y[0] = m_.tip.valid ? m_.tip.x[1] : 0.0;
   }

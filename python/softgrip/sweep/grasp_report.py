@@ -6,7 +6,6 @@ against each drawn input, in four equal-width bins of its drawn range.
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
@@ -150,30 +149,6 @@ def _drops(t: pa.Table, study: Study, path: Path) -> None:
     save_figure(fig, path)
 
 
-def _log_columns(res) -> dict[str, np.ndarray]:
-    cols = {"t": res.t}
-    for name, a in (("q", res.q), ("q_meas", res.q_meas), ("p_cmd", res.p_cmd), ("p_chamber", res.p_chamber)):
-        cols.update({f"{name}_{j + 1}": a[:, j] for j in range(a.shape[1])})
-    cols.update({n: res.tip[:, j] for j, n in enumerate(("tip1_x", "tip1_y", "tip2_x", "tip2_y"))})
-    cols.update({n: res.object[:, j] for j, n in enumerate(("object_x", "object_y", "object_angle"))})
-    for key in ("xL", "xE"):
-        cols.update({f"{key}_ref_{a}": res.reference[key][:, j] for j, a in enumerate("xy")})
-    cols.update({f"slip_{j + 1}": res.slip[:, j] for j in range(res.slip.shape[1])})
-    cols.update({f"normal_force_{j + 1}": res.normal_force[:, j] for j in range(res.normal_force.shape[1])})
-    cols["fault"] = res.fault
-    return cols
-
-
-def write_grasp_log(res, path: Path) -> None:
-    """The run's signals as CSV, one row per sample (finger 1 segments 1, 2 then finger 2's)."""
-    cols = _log_columns(res)
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(cols)
-        for k in range(len(res.t)):
-            w.writerow([repr(float(v[k])) if v.dtype.kind == "f" else int(v[k]) for v in cols.values()])
-
-
 def replay_grasp(out: Path, row: int, stored: dict, study: Study) -> tuple[Path, dict]:
     """Re-run a grasp row: ``replay-ROW/log.csv`` and ``replay-ROW/run.png`` (locked and shaped
     systems against their references); returns (folder, the replayed scores)."""
@@ -185,7 +160,8 @@ def replay_grasp(out: Path, row: int, stored: dict, study: Study) -> tuple[Path,
     res, _ = simulate_grasp_run(study, values, stored["controller"])
     folder = Path(out) / f"replay-{row}"
     folder.mkdir(exist_ok=True)
-    write_grasp_log(res, folder / "log.csv")
+    res.record.settings.update({"study": str(out), "row": row, "run": int(stored["run"])})
+    res.record.write(folder / "log.csv")  # the run's record (docs/conventions.md section 5)
     what = f"dropped at {res.drop_time:.2f} s" if res.dropped else "held"
     plot_systems({f"row {row}: {stored['controller']}, run {stored['run']} ({what})": res}, folder / "run.png")
     return folder, grasp_metrics(study, res)

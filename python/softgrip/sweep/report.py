@@ -174,7 +174,8 @@ def replay(out, row: int) -> tuple[Path, dict, float]:
     rmse = float(np.sqrt(np.mean(res.error[late] ** 2)))
     folder = out / f"replay-{row}"
     folder.mkdir(exist_ok=True)
-    res.to_riglog().write_csv(folder / "log.csv")
+    res.record.settings.update({"study": str(out), "row": row, "run": int(stored["run"])})
+    res.record.write(folder / "log.csv")  # the run's record (docs/conventions.md section 5)
     _plot_run(res, folder / "run.png", f"row {row}: {stored['controller']}, run {stored['run']}")
     return folder, stored, rmse
 

@@ -11,10 +11,12 @@
 #include <atomic>
 #include <vector>
 
+#include "../rt/record_csv.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/adaptive_gain_presets.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
 #include "softgrip/control/closed_loop.hpp"
+#include "softgrip/control/run_record.hpp"
 #include "softgrip/control/reference.hpp"
 #include "softgrip/io/transport.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
@@ -141,7 +143,8 @@ TEST(OnePeriod, RigLoopAndSimulatorGiveTheSameCommandsToTheLastBit) {
   rt::RigLoopConfig cfg;
   cfg.segment[0] = seg[0];
   cfg.segment[1] = seg[1];
-  rt::LogWriter log("", rec_a.signals().names());
+  const std::string log_path = ::testing::TempDir() + "one_period_rig.csv";
+  rt::LogWriter log(log_path, rec_a.signals().names());
   rt::RigLoop loop(board, cfg, log, &clock);
   std::atomic<bool> stop{false};
   loop.run(rec_a, [&ref](double t, ReferenceT<2>& r) { ref.evaluate(t, r); }, kPeriods * 1e-3 + 0.01, stop);
@@ -165,4 +168,22 @@ TEST(OnePeriod, RigLoopAndSimulatorGiveTheSameCommandsToTheLastBit) {
   // not a trivial run: the finger moved and the supervisor's slope limit bound at the start
   EXPECT_GT(sim.q.col(0).maxCoeff(), 0.9);
   EXPECT_LT(sim.p_cmd(5, 0), rec_b.rows[5].u0);
+
+  // 3. their records: the rig's file (as written, read back as text) and the simulator's table
+  // agree bit for bit in every column both have (time differs by design: the rig's is host
+  // time since the loop started, the simulator's the plant's)
+  log.close();
+  const test::RecordCsv rig_rec = test::readRecordCsv(log_path);
+  const RunRecord sim_rec = toRecord(sim);
+  ASSERT_GE(rig_rec.rows.size(), static_cast<std::size_t>(kPeriods));
+  int common = 0;
+  for (std::size_t c = 0; c < sim_rec.columns.size(); ++c) {
+    const std::string& name = sim_rec.columns[c].name;
+    if (name == "t" || rig_rec.col(name) == rig_rec.names.size()) continue;
+    ++common;
+    for (int k = 0; k < kPeriods; ++k)
+      ASSERT_EQ(rig_rec.value(std::size_t(k), name), sim_rec.data(k, Eigen::Index(c))) << name << ", period " << k;
+  }
+  // q, p, p_cmd (2 each), qd, dqd, ddqd (2 each), fault and the adaptive controller's 15 signals
+  EXPECT_EQ(common, 6 + 6 + 1 + rec_a.signals().size());
 }

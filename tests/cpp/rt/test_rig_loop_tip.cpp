@@ -247,7 +247,7 @@ TEST(RigLoopTip, AFingertipLogHasTheTipColumnsInPlaceOfQd) {
   const rt::LogWriter tip("", {"a"}, rt::LogSpace::Tip);
   const std::string& h = tip.header();
   EXPECT_EQ(h.substr(h.rfind('\n', h.size() - 2) + 1),
-            "t,q_1,q_2,p_1,p_2,p_cmd_1,p_cmd_2,xd_x,xd_y,dxd_x,dxd_y,ddxd_x,ddxd_y,fault,tip_t,tip_x,tip_y,tip_valid,"
+            "t,q_1,q_2,p_1,p_2,p_cmd_1,p_cmd_2,xd_x,xd_y,dxd_x,dxd_y,ddxd_x,ddxd_y,fault,tip_t,tip_x,tip_y,tip_valid,tip_seq,"
             "latency_us,exec_us,frame_age_us,overrun,board_time_us,seq,ctrl_a\n");
   // and a joint-space log for a fingertip controller is refused before anything is sent
   BoardScript b(10);

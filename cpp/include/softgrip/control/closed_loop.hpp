@@ -13,10 +13,10 @@
 // checks that the rig provides every signal the controller reads.
 //
 // The log has fixed columns for the plant's truth and the controller's command, and named
-// columns that the parts of the run supply: the reference's (ReferenceTraits::names: q_ref_i...
-// or x_ref, y_ref...), the measurement's tip channels when the rig has a tip source, and the
-// controller's internal signals (SignalSet). A new controller or reference type adds columns
-// without a new log type.
+// columns that the parts of the run supply: the reference's (ReferenceTraits::names: qd_i...
+// or xd_x, xd_y...), the measurement's tip channels when the rig has a tip source, and the
+// controller's internal signals (SignalSet). toRecord() (run_record.hpp) lays it out as the
+// record softgrip-rig writes (core/record_schema.hpp).
 #pragma once
 
 #include <cmath>
@@ -35,6 +35,7 @@
 namespace softgrip {
 
 struct ClosedLoopLog {
+  record::Space space = record::Space::Joint;  ///< the reference's (joint or tip)
   Eigen::VectorXd t;                         ///< sample times [s], K
   Eigen::MatrixXd q, dq;                     ///< true bending angles/rates, K x n
   Eigen::MatrixXd q_meas, p_meas;            ///< what the controller saw, K x n
@@ -68,7 +69,7 @@ struct ClosedLoopLog {
   /// Joint-space runs: the reference's q_d, dq_d, ddq_d (derivative 0, 1, 2), K x n.
   Eigen::MatrixXd jointReference(int derivative = 0) const {
     const Eigen::Index n = q.cols();
-    if (reference_names.empty() || reference_names[0] != "qd_1")
+    if (space != record::Space::Joint)
       throw std::logic_error("closed-loop log: not a joint-space run");
     return reference.middleCols(derivative * n, n);
   }
@@ -135,6 +136,7 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerForT<N, Reference>& control
 
   ClosedLoopLog log;
   log.controller = controller.name();
+  log.space = joint ? record::Space::Joint : record::Space::Tip;
   log.t.resize(K);
   for (auto* m : {&log.q, &log.dq, &log.q_meas, &log.p_meas, &log.p_cmd, &log.p_chamber}) m->resize(K, n);
   log.tip.resize(K, 2);

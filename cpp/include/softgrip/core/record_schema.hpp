@@ -13,6 +13,7 @@
 #include <cctype>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace softgrip::record {
@@ -35,7 +36,13 @@ enum Group : unsigned {
   kTruth = 1u << 2,      ///< the simulator's true state (never on a real rig)
   kObject = 1u << 3,     ///< the grasp simulator's held object and contacts
   kAnalysis = 1u << 4,   ///< a quantity computed from the truth for analysis (lyapunov)
+  kTipForce = 1u << 5,   ///< the simulator's external tip force, per finger
 };
+
+/// The groups' names in a header's `# groups =` line, in column order.
+inline constexpr std::pair<unsigned, const char*> kGroupNames[] = {
+    {kTipSample, "tip_sample"}, {kRigTiming, "rig_timing"}, {kTruth, "truth"},
+    {kTipForce, "tip_force"},   {kObject, "object"},        {kAnalysis, "analysis"}};
 
 struct Layout {
   int fingers = 1;
@@ -167,6 +174,7 @@ inline std::vector<Column> columns(const Layout& l) {
     perFinger(out, l, "tip_x", "m");
     perFinger(out, l, "tip_y", "m");
     perFinger(out, l, "tip_valid", "1");
+    perFinger(out, l, "tip_seq", "1");
   }
   if (l.groups & kRigTiming)
     for (const char* c : {"latency_us", "exec_us", "frame_age_us", "overrun", "board_time_us", "seq"})
@@ -177,6 +185,8 @@ inline std::vector<Column> columns(const Layout& l) {
     perSegment(out, l, "p_chamber", "bar");
     perFinger(out, l, "x_tip", "m");
     perFinger(out, l, "y_tip", "m");
+  }
+  if (l.groups & kTipForce) {
     perFinger(out, l, "fx", "N");
     perFinger(out, l, "fy", "N");
   }

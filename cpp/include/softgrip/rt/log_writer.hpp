@@ -43,6 +43,7 @@ struct LogRow {
   /// time on the measurement clock [s], position [m] (0 when not valid: the record has no NaN).
   double tip_t[kMaxLogTips] = {}, tip_x[kMaxLogTips] = {}, tip_y[kMaxLogTips] = {};
   std::uint8_t tip_valid[kMaxLogTips] = {};
+  std::uint32_t tip_seq[kMaxLogTips] = {};  ///< the tip source's sequence number
   double latency_us = 0;    ///< wake-up minus absolute deadline
   double exec_us = 0;       ///< wake-up to command sent
   double frame_age_us = 0;  ///< time since the newest valid sensor frame

@@ -1,0 +1,115 @@
+// A simulated run as the record of core/record_schema.hpp: the closed-loop and grasp
+// simulators' matrices laid out in the columns softgrip-rig writes (plus the truth only a
+// simulator has), so that the bindings hand Python one table whose column names are the
+// rig's, and a simulated run and a rig log read into the same softgrip.record.Record.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "softgrip/control/closed_loop.hpp"
+#include "softgrip/control/grasp_loop.hpp"
+#include "softgrip/core/record_schema.hpp"
+
+namespace softgrip {
+
+struct RunRecord {
+  record::Layout layout;
+  std::vector<record::Column> columns;
+  Eigen::MatrixXd data;  ///< T x columns.size(), row k = period k
+};
+
+namespace detail {
+// Fills the record's columns block by block, in the order of record::columns().
+class RecordFiller {
+ public:
+  explicit RecordFiller(RunRecord& r, Eigen::Index rows) : r_(r) {
+    r_.columns = record::columns(r_.layout);
+    r_.data.resize(rows, Eigen::Index(r_.columns.size()));
+  }
+  template <class M>
+  void block(const M& m) {
+    r_.data.middleCols(next_, m.cols()) = m.template cast<double>();
+    next_ += m.cols();
+  }
+  void done() const {
+    if (next_ != r_.data.cols())
+      throw std::logic_error("run record: " + std::to_string(next_) + " columns filled of " +
+                             std::to_string(r_.data.cols()));
+  }
+
+ private:
+  RunRecord& r_;
+  Eigen::Index next_ = 0;
+};
+}  // namespace detail
+
+/// The closed-loop simulator's log as a record of one finger (joint or fingertip space, with
+/// the truth, the tip force, the camera tip when the rig had one, the analysis when logged).
+inline RunRecord toRecord(const ClosedLoopLog& log) {
+  RunRecord r;
+  const Eigen::Index T = log.t.size();
+  r.layout.fingers = 1;
+  r.layout.segments = static_cast<int>(log.q.cols());
+  r.layout.space = log.space;
+  r.layout.groups = record::kTruth | record::kTipForce | (log.measurement.cols() > 0 ? record::kTipSample : 0u) |
+                    (log.analysis.size() > 0 ? record::kAnalysis : 0u);
+  r.layout.signals = log.signal_names;
+  detail::RecordFiller f(r, T);
+  f.block(log.t);
+  f.block(log.q_meas);
+  f.block(log.p_meas);
+  f.block(log.p_cmd);
+  f.block(log.reference);
+  f.block(log.fault);
+  if (log.measurement.cols() > 0) {  // tip_t, tip_x, tip_y, tip_valid, tip_seq; 0 where invalid, as the rig
+    Eigen::MatrixXd tip = log.measurement;
+    for (Eigen::Index k = 0; k < T; ++k)
+      if (tip(k, 3) == 0.0) tip(k, 1) = tip(k, 2) = 0.0;
+    f.block(tip);
+  }
+  f.block(log.q);
+  f.block(log.dq);
+  f.block(log.p_chamber);
+  f.block(log.tip);
+  f.block(log.tip_force);
+  if (log.analysis.size() > 0) f.block(log.analysis);
+  f.block(log.signals);
+  f.done();
+  return r;
+}
+
+/// The grasp simulator's log as a record of two fingers of two segments (gripper space, with
+/// the fingers' truth and the object's).
+inline RunRecord toRecord(const GraspLog& log) {
+  RunRecord r;
+  r.layout.fingers = 2;
+  r.layout.segments = 2;
+  r.layout.space = record::Space::Gripper;
+  r.layout.groups = record::kTruth | record::kObject;
+  r.layout.signals = log.signal_names;
+  detail::RecordFiller f(r, log.t.size());
+  f.block(log.t);
+  f.block(log.q_meas);
+  f.block(log.p_meas);
+  f.block(log.p_cmd);
+  f.block(log.reference);
+  f.block(log.fault);
+  f.block(log.q);
+  f.block(log.dq);
+  f.block(log.p_chamber);
+  Eigen::MatrixXd xy(log.t.size(), 4);  // x_tip_f1, x_tip_f2, y_tip_f1, y_tip_f2 (log.tip: x1, y1, x2, y2)
+  xy << log.tip.col(0), log.tip.col(2), log.tip.col(1), log.tip.col(3);
+  f.block(xy);
+  f.block(log.object);
+  f.block(log.object_velocity);
+  f.block(log.normal_force);
+  f.block(log.tangential_force);
+  f.block(log.slip);
+  f.block(log.in_contact);
+  f.block(log.signals);
+  f.done();
+  return r;
+}
+
+}  // namespace softgrip
