@@ -22,6 +22,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import _core
+from .record import Record
 from .riglog import RigLog
 
 __all__ = ["Protocol", "ramp", "multisine", "validation_sine", "PROTOCOLS", "run_on_rig",
@@ -125,12 +126,13 @@ def make_protocol(name: str, n: int = 2, rate: float = 1000.0, **kwargs) -> Prot
 
 def run_on_rig(rig: "_core.VirtualRig", protocol: Protocol, q0: Optional[np.ndarray] = None,
                truth: bool = False) -> RigLog:
-    """Run a protocol open loop on a virtual rig and return its log.
+    """Run a protocol open loop on a virtual rig and return its log (a record of space ``none``,
+    docs/conventions.md section 5).
 
     The rig is reset at ``q0`` (default straight), held at the first command for
     ``protocol.settle`` seconds (not logged), then driven through the table. The log's time
     starts at 0. With ``truth=True`` the log also holds the rig's true angles
-    (``q_true_i``), chamber pressures (``p_chamber_i``), tip (``x_tip``, ``y_tip``) and tip
+    (``q_true_i``) and rates (``dq_true_i``), chamber pressures (``p_chamber_i``), tip (``x_tip``, ``y_tip``) and tip
     force (``fx``, ``fy``), for analysis.
     """
     n = rig.n
@@ -145,11 +147,15 @@ def run_on_rig(rig: "_core.VirtualRig", protocol: Protocol, q0: Optional[np.ndar
         rig.run(np.repeat(protocol.p_cmd[:1], settle, axis=0))
     out = rig.run(protocol.p_cmd)
     t = out["t"] - out["t"][0]
-    extra = {}
+    values = {"t": t, "fault": np.zeros(t.size)}
+    for base in ("q", "p", "p_cmd") + (("q_true", "dq_true", "p_chamber") if truth else ()):
+        values.update({f"{base}_{i + 1}": out[base][:, i] for i in range(n)})
     if truth:
-        extra = dict(q_true=out["q_true"], p_chamber=out["p_chamber"],
-                     x_tip=out["tip"][:, 0], y_tip=out["tip"][:, 1],
-                     fx=out["f_tip"][:, 0], fy=out["f_tip"][:, 1])
-    log = RigLog.from_arrays(t=t, p_cmd=out["p_cmd"], p=out["p"], q=out["q"], **extra)
+        values.update(x_tip=out["tip"][:, 0], y_tip=out["tip"][:, 1], fx=out["f_tip"][:, 0], fy=out["f_tip"][:, 1])
+    # an open-loop run's record (docs/conventions.md section 5): no reference, no controller
+    rec = Record.from_columns(1, n, "none", ("truth", "tip_force") if truth else (), values,
+                              settings={"runner": "excitation.run_on_rig", "protocol": protocol.name},
+                              source=f"run_on_rig({protocol.name})")
+    log = RigLog.from_record(rec)
     log.meta["protocol"] = protocol.name
     return log

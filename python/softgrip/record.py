@@ -180,6 +180,32 @@ class Record:
 
     # ---- construction --------------------------------------------------------------------------
     @classmethod
+    def from_columns(cls, fingers: int, segments: int, space: str, groups: Sequence[str],
+                     values: Mapping[str, np.ndarray], signals: Mapping[str, np.ndarray] = None,
+                     settings: Optional[dict] = None, source: Optional[str] = None) -> "Record":
+        """A record from arrays by column name (every column of the layout; signals by their
+        name without ``ctrl_``), put in the schema's order. @raise KeyError naming a missing
+        column, ValueError naming one that has no place in the layout or the wrong length."""
+        signals = dict(signals or {})
+        cols = columns(fingers, segments, space, groups, list(signals))
+        vals = dict(values)
+        vals.update({"ctrl_" + k: v for k, v in signals.items()})
+        out, units = {}, {}
+        T = None
+        for nm, unit in cols:
+            if nm not in vals:
+                raise KeyError(f"record ({fingers} x {segments}, {space}, groups {list(groups)}): no values for '{nm}'")
+            a = np.ascontiguousarray(np.asarray(vals.pop(nm), dtype=float).reshape(-1))
+            if T is not None and a.size != T:
+                raise ValueError(f"record column '{nm}': {a.size} values, the others have {T}")
+            T = a.size
+            out[nm], units[nm] = a, unit
+        if vals:
+            raise ValueError(f"record ({fingers} x {segments}, {space}): no column for {sorted(vals)}")
+        return cls(out, units, fingers, segments, space, tuple(g for g in GROUPS if g in groups),
+                   dict(settings or {}), {}, source)
+
+    @classmethod
     def from_run(cls, d: Mapping, source: Optional[str] = None, settings: Optional[dict] = None) -> "Record":
         """A simulated run's record from the bindings' dict (columns, units, data (T, C))."""
         data = np.asarray(d["data"], dtype=float)

@@ -47,7 +47,13 @@ def test_known_parameters_file_supplies_lengths_and_masses(ramp_log, tmp_path, c
 ])
 def test_bad_logs_are_refused_naming_file_line_column_and_nothing_is_written(
         ramp_log, tmp_path, capsys, edit, message):
-    lines = ramp_log.read_text().splitlines()[:400]
+    # the ramp as a plain table (a bare header row t,p_cmd_1,p_1,q_1,...: identification's own
+    # format; a record's header block is checked by tests/python/test_record.py)
+    from softgrip.riglog import RigLog
+
+    full = RigLog.read_csv(ramp_log)
+    plain = RigLog.from_arrays(t=full.t, p_cmd=full.p_cmd, p=full.p, q=full.q).write_csv(tmp_path / "plain.csv")
+    lines = plain.read_text().splitlines()[:400]
     bad = tmp_path / "bad.csv"
     bad.write_text("\n".join(edit(lines)) + ("\n" if "truncated" not in message else ""))
     out = tmp_path / "params.json"

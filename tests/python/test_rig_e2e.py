@@ -305,3 +305,23 @@ def test_board_disappearing_is_a_transport_error(tmp_path, link):
     log = read_log(log_path)
     assert summary_value(out, "log rows / dropped") == [len(log), 0]
     assert len(log) > 0
+
+
+def test_the_offline_twins_record_reads_back_with_the_configs_reference_and_settings(tmp_path, link):
+    # softgrip-rig's C++ LogWriter -> softgrip.record: the layout, the header's settings, and the
+    # reference columns against examples/rig.toml's q_d = 0.8 + 0.4 sin(2t) evaluated here
+    cfg = write_config(tmp_path, str(link))
+    path = tmp_path / "offline.csv"
+    run = run_rig(APPS, cfg, "--controller", "adaptive", "--duration", "0.5", "--offline", "--log", str(path))
+    assert run.returncode == 0, run.stderr
+    rec = softgrip.record.read(path)
+    assert (rec.fingers, rec.segments, rec.space, rec.groups) == (1, 2, "joint", ("rig_timing",))
+    assert rec.settings["runner"] == "softgrip-rig --offline" and rec.settings["controller"] == "adaptive_sliding"
+    assert rec.settings["config"] == str(cfg)
+    assert rec.q.shape == (500, 1, 2) and {"s_1", "s_2", "mass_hat_1", "V_hat"} <= set(rec.signals)  # docs/rig.md
+    t = rec.t[:, None]
+    np.testing.assert_allclose(rec.flat("qd"), 0.8 + 0.4 * np.sin(2 * t) * np.ones(2), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(rec.flat("dqd"), 0.8 * np.cos(2 * t) * np.ones(2), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(rec.flat("ddqd"), -1.6 * np.sin(2 * t) * np.ones(2), rtol=0, atol=1e-14)
+    assert not rec.fault.any()
+    assert rec.units["p_cmd_1"] == "bar" and rec.units["latency_us"] == "us"
