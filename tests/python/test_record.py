@@ -222,3 +222,15 @@ def test_riglog_reads_a_record_through_the_record_reader(good):
     assert log.record is not None and log.n == 2
     np.testing.assert_array_equal(log.q, log.record.q[:, 0, :])
     np.testing.assert_array_equal(log.qd, log.record.flat("qd"))
+
+
+def test_softgrip_record_show_prints_the_layout_settings_and_units(good, capsys):
+    assert main(["record", "show", str(good)]) == 0
+    out = capsys.readouterr().out
+    assert "1 fingers x 2 segments, space joint, groups tip_sample,truth,tip_force" in out  # IdealRig has a tip
+    assert "  p_cmd_2 [bar]" in out and "  ddqd_1 [rad/s^2]" in out and "'controller': 'pid'" in out
+    # and a v0 log is an error that says how to convert it (exit 2, one line)
+    old = good.parent / "old.csv"
+    write_v0(old, V0_JOINT)
+    assert main(["record", "show", str(old)]) == 2
+    assert f"softgrip record convert {old} NEW.csv" in capsys.readouterr().err

@@ -237,6 +237,10 @@ void checkBeforeStart(const ControllerBaseT<N>& controller, const LogWriter& log
     throw std::invalid_argument(std::string("the log was opened for a ") + spaceName(log.space()) +
                                 " run, controller '" + controller.name() + "' is a " + spaceName(space) +
                                 " one: open the LogWriter with LogSpace::" + spaceEnum(space));
+  if (log.layout().fingers * log.layout().segments != N)
+    throw std::invalid_argument("the log was opened for " + std::to_string(log.layout().fingers) + " x " +
+                                std::to_string(log.layout().segments) + " segments, controller '" + controller.name() +
+                                "' drives " + std::to_string(N) + ": open the LogWriter with rt::rigLayout()");
   if (controller.signals().size() != log.signalCount())
     throw std::invalid_argument("the log was opened for " + std::to_string(log.signalCount()) +
                                 " controller signals, controller '" + controller.name() + "' has " +

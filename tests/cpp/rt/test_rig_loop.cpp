@@ -205,6 +205,24 @@ TEST(LogWriter, RowsReadBackBitForBit) {
   }
 }
 
+TEST(RigLoop, RefusesALogOpenedForAnotherSegmentCountBeforeSendingAnything) {
+  PtyPair pty;
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  record::Layout three = rt::rigLayout(rt::LogSpace::Joint, {});
+  three.segments = 3;  // a joint log of 3 segments would label a 2-segment run's columns wrongly
+  rt::LogWriter log("", three);
+  rt::RigLoop loop(link, testLoopConfig(), log);
+  ConstantController ctrl(1.0);
+  std::atomic<bool> stop{false};
+  try {
+    loop.run(ctrl, zeroReference, 0.01, stop);
+    FAIL() << "a 3-segment log accepted for a 2-segment controller";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("1 x 3 segments"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ctrl.resets, 0);
+}
+
 TEST(LogWriter, RefusesMoreSignalsThanARowCarries) {
   std::vector<std::string> names;
   for (int i = 0; i <= rt::kMaxLogSignals; ++i) names.push_back("x" + std::to_string(i));
