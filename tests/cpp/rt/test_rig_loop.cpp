@@ -223,6 +223,48 @@ TEST(RigLoop, RefusesALogOpenedForAnotherSegmentCountBeforeSendingAnything) {
   EXPECT_EQ(ctrl.resets, 0);
 }
 
+// Every K x n a row carries, joint and tip_sample: each per-segment value lands in the column the
+// convention names for it (finger-major: row index (k - 1) n + i - 1 is q_f<k>_s<i>), each
+// per-finger one in <base>_f<k>, read back from the file by name.
+TEST(LogWriter, PerSegmentAndPerFingerValuesLandInTheirNamedColumns) {
+  for (int K = 1; K <= 2; ++K)
+    for (int n = 1; n <= 8; ++n) {
+      record::Layout l = rt::rigLayout(rt::LogSpace::Joint, {"a"});
+      l.fingers = K, l.segments = n, l.groups |= record::kTipSample;
+      const std::string path = ::testing::TempDir() + "log_writer_layout.csv";
+      rt::LogRow r;
+      r.t = 0.5;
+      for (int j = 0; j < K * n; ++j) r.q[j] = 1 + j, r.p[j] = 100 + j, r.p_cmd[j] = 200 + j;
+      for (int j = 0; j < 3 * K * n; ++j) r.reference[j] = 300 + j;
+      for (int k = 0; k < K; ++k) r.tip_x[k] = 400 + k, r.tip_seq[k] = 500u + unsigned(k);
+      r.signal[0] = -1;
+      {
+        rt::LogWriter log(path, l);
+        ASSERT_TRUE(log.push(r));
+      }
+      const test::RecordCsv rec = readRecordCsv(path);
+      ASSERT_EQ(rec.rows.size(), 1u);
+      ASSERT_EQ(rec.names.size(), rec.rows[0].size());
+      auto seg = [K](const std::string& base, int k, int i) {
+        return K == 1 ? base + "_" + std::to_string(i) : base + "_f" + std::to_string(k) + "_s" + std::to_string(i);
+      };
+      for (int k = 1; k <= K; ++k) {
+        for (int i = 1; i <= n; ++i) {
+          const int j = (k - 1) * n + i - 1;
+          EXPECT_EQ(rec.value(0, seg("q", k, i)), 1 + j) << K << "x" << n;
+          EXPECT_EQ(rec.value(0, seg("p", k, i)), 100 + j) << K << "x" << n;
+          EXPECT_EQ(rec.value(0, seg("p_cmd", k, i)), 200 + j) << K << "x" << n;
+          EXPECT_EQ(rec.value(0, seg("qd", k, i)), 300 + j) << K << "x" << n;
+          EXPECT_EQ(rec.value(0, seg("ddqd", k, i)), 300 + 2 * K * n + j) << K << "x" << n;
+        }
+        const std::string f = K == 1 ? "" : "_f" + std::to_string(k);
+        EXPECT_EQ(rec.value(0, "tip_x" + f), 400 + k - 1) << K << "x" << n;
+        EXPECT_EQ(rec.value(0, "tip_seq" + f), 500 + k - 1) << K << "x" << n;
+      }
+      EXPECT_EQ(rec.value(0, "ctrl_a"), -1.0);
+    }
+}
+
 TEST(LogWriter, RefusesMoreSignalsThanARowCarries) {
   std::vector<std::string> names;
   for (int i = 0; i <= rt::kMaxLogSignals; ++i) names.push_back("x" + std::to_string(i));
