@@ -28,7 +28,6 @@ import io
 import json
 import math
 import os
-import re
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -155,8 +154,9 @@ class Record:
 
     @property
     def reference_names(self) -> list[str]:
-        return [nm for nm, _ in columns(self.fingers, self.segments, self.space)
-                if nm not in ("t", "fault") and not _is_measured(nm)]
+        """The reference's columns: the schema's between the commands and ``fault``."""
+        mandatory = columns(self.fingers, self.segments, self.space)
+        return [nm for nm, _ in mandatory[1 + 3 * self.fingers * self.segments:-1]]
 
     @property
     def reference(self) -> dict:
@@ -241,10 +241,6 @@ class Record:
         np.savetxt(buf, data, delimiter=",", fmt="%.17g")
         atomic_write(path, buf.getvalue())
         return path
-
-
-def _is_measured(name: str) -> bool:
-    return re.match(r"^(q|p|p_cmd)_(\d+|f\d+_s\d+)$", name) is not None
 
 
 def _check_layout(r: Record) -> None:
