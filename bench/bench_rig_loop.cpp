@@ -30,6 +30,7 @@
 #include "softgrip/rt/realtime.hpp"
 #include "softgrip/rt/rig_loop.hpp"
 #include "rt/loop_fixture.hpp"  // the loop tests' board on a pty (tests/cpp)
+#include "rt/record_csv.hpp"    // and their record reader
 
 using namespace softgrip;
 
@@ -85,16 +86,10 @@ int main(int argc, char** argv) {
     const rt::RunSummary& s = loop.summary();
     std::vector<double> latency, exec;
     long late = 0;
-    std::ifstream f(path);
-    std::string line;
-    std::getline(f, line);
-    while (std::getline(f, line)) {
-      std::vector<std::string> v;
-      std::stringstream ss(line);
-      for (std::string x; std::getline(ss, x, ',');) v.push_back(x);
-      if (v.size() < 11) continue;
-      latency.push_back(std::stod(v[9]));
-      exec.push_back(std::stod(v[10]));
+    const test::RecordCsv rec = test::readRecordCsv(path);  // the record, by column name
+    for (std::size_t k = 0; k < rec.rows.size(); ++k) {
+      latency.push_back(rec.value(k, "latency_us"));
+      exec.push_back(rec.value(k, "exec_us"));
       late += latency.back() > 500.0 || exec.back() > 500.0;
     }
     std::remove(path.c_str());
