@@ -215,12 +215,17 @@ class ClosedLoopResult:
 
     @classmethod
     def from_record(cls, rec: Record) -> "ClosedLoopResult":
-        """The result of a joint-space run from its record (one finger)."""
+        """The result of a joint-space run from its record (one finger, or a hand: tip and
+        f_tip are then (k, 2K), x1, y1, x2, y2, ...)."""
         c = rec.columns
+
+        def xy(x, y):  # per finger (T, K) each -> (T, 2K) interleaved
+            return np.stack([rec.per_finger(x), rec.per_finger(y)], axis=2).reshape(len(rec.t), -1)
+
         return cls(t=rec.t, q=rec.flat("q_true"), dq=rec.flat("dq_true"), q_meas=rec.flat("q"),
                    p_meas=rec.flat("p"), p_cmd=rec.flat("p_cmd"), p_chamber=rec.flat("p_chamber"),
                    qd=rec.flat("qd"), dqd=rec.flat("dqd"), ddqd=rec.flat("ddqd"),
-                   tip=np.column_stack([c["x_tip"], c["y_tip"]]), f_tip=np.column_stack([c["fx"], c["fy"]]),
+                   tip=xy("x_tip", "y_tip"), f_tip=xy("fx", "fy"),
                    fault=rec.fault, signals=rec.signals, lyapunov=c.get("lyapunov"),
                    controller=rec.settings.get("controller", ""), record=rec)
 

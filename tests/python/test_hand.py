@@ -35,6 +35,10 @@ def test_three_fingers_are_three_single_finger_loops_to_the_bit():
     c = hand.FingerwiseController([control.PidController(f) for f in FINGERS])
     res = control.simulate_closed_loop(rig, c, references.sinusoid(OFFSET, AMPLITUDE, OMEGA, PHASE), 1.0, q0=Q0)
     assert res.q.shape == (1000, 6) and res.tip.shape == (1000, 6)
+    rec = res.record  # the hand's record: K = 3 fingers of n = 2, columns named per finger
+    assert (rec.fingers, rec.segments) == (3, 2)
+    np.testing.assert_array_equal(rec.per_segment("q_true")[:, 2, 1], res.q[:, 5])
+    np.testing.assert_array_equal(rec.columns["y_tip_f2"], res.tip[:, 3])
     seeds = [1, 7, 3]  # a finger without its own seed gets i + 1
     for i, f in enumerate(FINGERS):
         s = slice(2 * i, 2 * i + 2)

@@ -36,6 +36,7 @@ namespace softgrip {
 
 struct ClosedLoopLog {
   record::Space space = record::Space::Joint;  ///< the reference's (joint or tip)
+  int fingers = 1;                           ///< a hand's F (its q stacks F fingers finger-major)
   Eigen::VectorXd t;                         ///< sample times [s], K
   Eigen::MatrixXd q, dq;                     ///< true bending angles/rates, K x n
   Eigen::MatrixXd q_meas, p_meas;            ///< what the controller saw, K x n
@@ -142,6 +143,7 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerForT<N, Reference>& control
 
   ClosedLoopLog log;
   log.controller = controller.name();
+  log.fingers = static_cast<int>(rig.tip().size() / 2);
   log.space = joint ? record::Space::Joint : record::Space::Tip;
   log.t.resize(K);
   for (auto* m : {&log.q, &log.dq, &log.q_meas, &log.p_meas, &log.p_cmd, &log.p_chamber}) m->resize(K, n);

@@ -29,6 +29,10 @@ class RecordFiller {
   }
   template <class M>
   void block(const M& m) {
+    if (m.rows() != r_.data.rows() || next_ + m.cols() > r_.data.cols())
+      throw std::logic_error("run record: a block of " + std::to_string(m.rows()) + " x " + std::to_string(m.cols()) +
+                             " at column " + std::to_string(next_) + " of a " + std::to_string(r_.data.rows()) +
+                             " x " + std::to_string(r_.data.cols()) + " record");
     r_.data.middleCols(next_, m.cols()) = m.template cast<double>();
     next_ += m.cols();
   }
@@ -42,15 +46,26 @@ class RecordFiller {
   RunRecord& r_;
   Eigen::Index next_ = 0;
 };
+/// (x1, y1, x2, y2, ...) per row -> the record's x_f1 .. x_fF, y_f1 .. y_fF.
+inline Eigen::MatrixXd xThenY(const Eigen::MatrixXd& xy) {
+  const Eigen::Index F = xy.cols() / 2;
+  Eigen::MatrixXd out(xy.rows(), xy.cols());
+  for (Eigen::Index k = 0; k < F; ++k) {
+    out.col(k) = xy.col(2 * k);
+    out.col(F + k) = xy.col(2 * k + 1);
+  }
+  return out;
+}
 }  // namespace detail
 
-/// The closed-loop simulator's log as a record of one finger (joint or fingertip space, with
-/// the truth, the tip force, the camera tip when the rig had one, the analysis when logged).
+/// The closed-loop simulator's log as a record of one finger or a hand of log.fingers
+/// (joint or fingertip space, with the truth, the tip force, the camera tip when the rig had
+/// one, the analysis when logged).
 inline RunRecord toRecord(const ClosedLoopLog& log) {
   RunRecord r;
   const Eigen::Index T = log.t.size();
-  r.layout.fingers = 1;
-  r.layout.segments = static_cast<int>(log.q.cols());
+  r.layout.fingers = log.fingers;
+  r.layout.segments = static_cast<int>(log.q.cols()) / log.fingers;
   r.layout.space = log.space;
   r.layout.groups = record::kTruth | record::kTipForce | (log.measurement.cols() > 0 ? record::kTipSample : 0u) |
                     (log.analysis.size() > 0 ? record::kAnalysis : 0u);
@@ -71,8 +86,8 @@ inline RunRecord toRecord(const ClosedLoopLog& log) {
   f.block(log.q);
   f.block(log.dq);
   f.block(log.p_chamber);
-  f.block(log.tip);
-  f.block(log.tip_force);
+  f.block(detail::xThenY(log.tip));
+  f.block(detail::xThenY(log.tip_force));
   if (log.analysis.size() > 0) f.block(log.analysis);
   f.block(log.signals);
   f.done();
@@ -98,9 +113,7 @@ inline RunRecord toRecord(const GraspLog& log) {
   f.block(log.q);
   f.block(log.dq);
   f.block(log.p_chamber);
-  Eigen::MatrixXd xy(log.t.size(), 4);  // x_tip_f1, x_tip_f2, y_tip_f1, y_tip_f2 (log.tip: x1, y1, x2, y2)
-  xy << log.tip.col(0), log.tip.col(2), log.tip.col(1), log.tip.col(3);
-  f.block(xy);
+  f.block(detail::xThenY(log.tip));
   f.block(log.object);
   f.block(log.object_velocity);
   f.block(log.normal_force);
