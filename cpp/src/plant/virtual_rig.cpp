@@ -22,91 +22,38 @@ std::uint64_t splitmix64(std::uint64_t x) {
 }
 
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
-  throw InvalidRigConfig("VirtualRigConfig: " + key + " " + what);
+  throw InvalidRigConfig(key, "VirtualRigConfig: " + key + " " + what);
 }
 
-void requirePositive(const std::string& key, double v) {
-  if (!(std::isfinite(v) && v > 0.0)) {
-    std::ostringstream os;
-    os << "= " << v << " must be finite and > 0";
-    bad(key, os.str());
-  }
-}
-
-void requireNonNegative(const std::string& key, double v) {
-  if (!(std::isfinite(v) && v >= 0.0)) {
-    std::ostringstream os;
-    os << "= " << v << " must be finite and >= 0";
-    bad(key, os.str());
-  }
+// A face (obstacle, load cell) needs a direction to push along.
+void requireDirection(const std::string& key, const Vec2& normal) {
+  if (!(normal.allFinite() && normal.norm() > 1e-12)) bad(key, "must be a finite non-zero vector");
 }
 
 }  // namespace
 
+// The bounds of every key come from the settings table (virtualRigSettings()); what is left
+// here are the rules that tie keys together.
 void VirtualRigConfig::validate() const {
-  requirePositive("sample_rate", sample_rate);
+  if (const auto v = settings::firstViolation(virtualRigSettings(), *this))
+    throw InvalidRigConfig(v->first, "VirtualRigConfig: " + v->first + " = " + v->second);
   if (time_constant.empty()) bad("time_constant", "needs at least one entry [s]");
-  for (size_t i = 0; i < time_constant.size(); ++i)
-    requireNonNegative("time_constant[" + std::to_string(i) + "]", time_constant[i]);
-  requirePositive("rate_limit", rate_limit);
-  requirePositive("p_max", p_max);
-  requireNonNegative("flex_noise", flex_noise);
-  requireNonNegative("flex_quantum", flex_quantum);
-  requireNonNegative("flex_cutoff", flex_cutoff);
-  if (flex_order < 1 || flex_order > kMaxFlexOrder)
-    bad("flex_order", "= " + std::to_string(flex_order) + " must be an integer in [1, " +
-                          std::to_string(kMaxFlexOrder) + "] (first-order sections in cascade)");
-  requireNonNegative("flex_delay", flex_delay);
-  if (flex_delay > kMaxFlexDelay) {
-    std::ostringstream os;
-    os << "= " << flex_delay << " s exceeds the longest modelled delay " << kMaxFlexDelay << " s";
-    bad("flex_delay", os.str());
-  }
-  requireNonNegative("pressure_noise", pressure_noise);
-  requireNonNegative("base_compliance", base_compliance);
-  requireNonNegative("junction_compliance", junction_compliance);
-  if (load_cell.enabled) {
-    if (!load_cell.point.allFinite()) bad("load_cell.point", "must be finite");
-    if (!(load_cell.normal.allFinite() && load_cell.normal.norm() > 1e-12))
-      bad("load_cell.normal", "must be a finite non-zero vector");
-    requirePositive("load_cell.stiffness", load_cell.stiffness);
-    requireNonNegative("load_cell.damping", load_cell.damping);
-    requireNonNegative("load_cell.noise", load_cell.noise);
-  }
+  if (load_cell.enabled) requireDirection("load_cell.normal", load_cell.normal);
   if (camera.enabled) {
-    requirePositive("camera.rate", camera.rate);
     if (camera.rate > sample_rate) bad("camera.rate", "must not exceed sample_rate");
-    requireNonNegative("camera.latency", camera.latency);
-    if (camera.latency > kMaxCameraLatency) bad("camera.latency", "exceeds the longest modelled latency 1 s");
-    requireNonNegative("camera.noise", camera.noise);
-    if (!(camera.drop_probability >= 0.0 && camera.drop_probability < 1.0))
-      bad("camera.drop_probability", "must be in [0, 1)");
-    if (std::isnan(camera.dropout_start) || std::isnan(camera.dropout_end) ||
-        camera.dropout_end < camera.dropout_start)
+    if (camera.dropout_end < camera.dropout_start)
       bad("camera.dropout_start/end", "must satisfy dropout_start <= dropout_end");
   }
-  if (substeps < 0) bad("substeps", "must be >= 0 (0 = automatic)");
-  if (obstacle.enabled) {
-    if (!obstacle.point.allFinite()) bad("obstacle.point", "must be finite");
-    if (!(obstacle.normal.allFinite() && obstacle.normal.norm() > 1e-12))
-      bad("obstacle.normal", "must be a finite non-zero vector");
-    requireNonNegative("obstacle.stiffness", obstacle.stiffness);
-    requireNonNegative("obstacle.damping", obstacle.damping);
-  }
+  if (obstacle.enabled) requireDirection("obstacle.normal", obstacle.normal);
   if (force.enabled) {
     if (force.times.empty()) {
-      if (!(std::isfinite(force.start) && !std::isnan(force.end) && force.end >= force.start))
-        bad("force.start/end", "must satisfy start <= end (start finite)");
-      if (!force.force.allFinite()) bad("force.force", "must be finite");
+      if (force.end < force.start) bad("force.start/end", "must satisfy start <= end (start finite)");
     } else {
       if (force.forces.size() != force.times.size())
         bad("force.forces", "needs one force per entry of force.times");
-      for (size_t i = 0; i < force.times.size(); ++i) {
-        if (!std::isfinite(force.times[i]) || (i > 0 && !(force.times[i] > force.times[i - 1])))
+      for (size_t i = 1; i < force.times.size(); ++i)
+        if (!(force.times[i] > force.times[i - 1]))
           bad("force.times[" + std::to_string(i) + "]", "must be finite and strictly increasing");
-        if (!force.forces[i].allFinite())
-          bad("force.forces[" + std::to_string(i) + "]", "must be finite");
-      }
     }
   }
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "softgrip/model/simulate.hpp"  // Method
+#include "softgrip/core/settings.hpp"
 #include "softgrip/core/types.hpp"
 
 namespace softgrip {
@@ -18,6 +19,14 @@ namespace softgrip {
 class InvalidRigConfig : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
+  /// key: the dotted key at fault ("camera.rate", "force.times[2]"), so that a reader can
+  /// point at where the user wrote it (the TOML reader's file:line:col).
+  InvalidRigConfig(std::string key, const std::string& what)
+      : std::invalid_argument(what), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
 };
 
 /// Highest flex filter order (first-order sections in cascade) the virtual rig models.
@@ -137,5 +146,106 @@ struct VirtualRigConfig {
   /// @throw InvalidRigConfig naming the offending key.
   void validate() const;
 };
+
+// ---- the settings table: every key of the virtual rig, declared once -----------------------
+// The TOML reader (softgrip-virtual-rig's [virtual_rig]), the Python dict reader/writer
+// (VirtualRig(config=...)), the sweep's rig keys and docs/virtual_rig.md's key table all
+// come from these declarations; a new setting is a member above and one line here
+// (docs/architecture.md, "A new setting"). Bounds are checked by every reader and by
+// validate(); cross-field rules (camera.rate <= sample_rate, ...) stay in validate().
+
+inline const settings::Table<ObstacleConfig>& obstacleSettings() {
+  using C = ObstacleConfig;
+  using namespace settings;
+  static const Table<C> t{
+      flag("enabled", &C::enabled, "the compliant wall; giving an obstacle table enables it"),
+      vec2("point", &C::point, "m", anyFinite(), "a point on its surface (default: a wall at x = 60 mm)"),
+      vec2("normal", &C::normal, "", anyFinite(), "outward normal, into free space (normalised; facing the finger)"),
+      number("stiffness", &C::stiffness, "N/m", nonNegative(), "penalty stiffness: a soft foam block, ~2 mm under 0.4 N"),
+      number("damping", &C::damping, "N s/m", nonNegative(), "penalty damping (pushes only)"),
+  };
+  return t;
+}
+
+inline const settings::Table<LoadCellConfig>& loadCellSettings() {
+  using C = LoadCellConfig;
+  using namespace settings;
+  static const Table<C> t{
+      flag("enabled", &C::enabled, "the load cell face of thesis section 6.1"),
+      vec2("point", &C::point, "m", anyFinite(), "a point on its face (default: x = 90 mm)"),
+      vec2("normal", &C::normal, "", anyFinite(), "outward normal of the face (normalised)"),
+      number("stiffness", &C::stiffness, "N/m", positive(), "a load cell with a rubber pad: 0.1 mm per 0.2 N"),
+      number("damping", &C::damping, "N s/m", nonNegative(), "contact damping"),
+      number("noise", &C::noise, "N", nonNegative(), "std of white noise on its reading"),
+  };
+  return t;
+}
+
+inline const settings::Table<CameraConfig>& cameraSettings() {
+  using C = CameraConfig;
+  using namespace settings;
+  static const Table<C> t{
+      flag("enabled", &C::enabled, "the tip camera and tracker of thesis chapter 6"),
+      number("rate", &C::rate, "Hz", positive(), "frame rate (<= sample_rate)"),
+      number("latency", &C::latency, "s", closed(0.0, kMaxCameraLatency), "capture to available"),
+      number("noise", &C::noise, "m", nonNegative(), "std per axis (0.2 mm)"),
+      number("drop_probability", &C::drop_probability, "", halfOpen(0.0, 1.0),
+             "chance that a frame is lost (the marker not found)"),
+      number("dropout_start", &C::dropout_start, "s", anyFinite(),
+             "every frame captured in [dropout_start, dropout_end) is lost; none: no dropout").noneAt(1e300),
+      number("dropout_end", &C::dropout_end, "s", anyFinite(), "end of the camera dropout").noneAt(1e300),
+  };
+  return t;
+}
+
+inline const settings::Table<ForceProfileConfig>& forceSettings() {
+  using C = ForceProfileConfig;
+  using namespace settings;
+  static const Table<C> t{
+      flag("enabled", &C::enabled, "an external tip force; giving a force table enables it"),
+      number("start", &C::start, "s", anyFinite(), "constant force from start ..."),
+      number("end", &C::end, "s", anyFinite(), "... until end (none: to the end of the run)").noneAt(1e300),
+      vec2("force", &C::force, "N", anyFinite(), "the constant force, finger base frame (chapter 6 applies 0.2 N)"),
+      vector("times", &C::times, "s", anyFinite(), "sampled profile instead of the window: strictly increasing times"),
+      vec2List("forces", &C::forces, "N", anyFinite(), "one force per time, linearly interpolated, zero outside"),
+  };
+  return t;
+}
+
+inline const settings::Table<VirtualRigConfig>& virtualRigSettings() {
+  using C = VirtualRigConfig;
+  using namespace settings;
+  static const Table<C> t{
+      number("sample_rate", &C::sample_rate, "Hz", positive(), "sensor sampling and command update: the thesis loop rate"),
+      vector("time_constant", &C::time_constant, "s", nonNegative(),
+             "valve + chamber first-order lag per chamber (last entry repeats); segment 2's larger volume fills slower (thesis 4.2.1)")
+          .perSegment(),
+      number("rate_limit", &C::rate_limit, "bar/s", positive(), "valve slew limit; above what the thesis sines need (1.2 bar/s)"),
+      number("p_max", &C::p_max, "bar", positive(), "chamber pressure saturates to [0, p_max]; above the thesis ramp's 1.8 bar"),
+      number("flex_noise", &C::flex_noise, "rad", nonNegative(), "std of white noise on the flex angle, before the filter"),
+      number("flex_quantum", &C::flex_quantum, "rad", nonNegative(), "ADC step, a 10-bit ADC over ~1.5 rad (0: none)"),
+      number("flex_cutoff", &C::flex_cutoff, "Hz", nonNegative(), "corner of each flex low-pass section, the thesis's 30 Hz (0: no filter)"),
+      integer("flex_order", &C::flex_order, closed(1, kMaxFlexOrder),
+              "first-order flex low-pass sections in cascade (1: the thesis amplifier's RC filter)"),
+      number("flex_delay", &C::flex_delay, "s", closed(0.0, kMaxFlexDelay), "pure delay of the flex reading (ADC timing, transport)"),
+      number("pressure_noise", &C::pressure_noise, "bar", nonNegative(), "std of white noise on the pressure reading (Festo SDE1 class)"),
+      nested("obstacle", &C::obstacle, obstacleSettings(), "a compliant wall the tip can press into",
+             {/*enabled_when_given=*/true, /*checked_only_when_enabled=*/true}),
+      nested("force", &C::force, forceSettings(), "an external force on the tip", {true, true}),
+      number("base_compliance", &C::base_compliance, "rad/(N m)", nonNegative(),
+             "base deflection beta_0 per moment of the tip force (0: off)"),
+      number("junction_compliance", &C::junction_compliance, "rad/(N m)", nonNegative(),
+             "junction deflection beta_1 per moment about the junction (needs n >= 2; 0: off)"),
+      nested("load_cell", &C::load_cell, loadCellSettings(), "a load cell face that reads the contact force",
+             {false, true}),
+      nested("camera", &C::camera, cameraSettings(), "a camera and tracker that see the tip", {false, true}),
+      seed("seed", &C::seed, "noise seed: the same seed gives the same log"),
+      choice("integrator", &C::integrator, {{"rk4", Method::Rk4}, {"ros2", Method::Ros2}},
+             "plant integrator: ros2, the L-stable W-method (fast, practical for many segments), or rk4, the 4th-order reference"),
+      integer("substeps", &C::substeps, nonNegative(),
+              "integrator sub-steps per sample; 0: automatic (ROS2: steps <= 0.5 ms; RK4 from stiffness and contact)"),
+  };
+  return t;
+}
 
 }  // namespace softgrip
