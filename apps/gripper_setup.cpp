@@ -66,7 +66,7 @@ GripperRigConfig gripperRigConfig(const RigConfig& c) {
   g.finger[0] = virtualRigConfig(c);
   g.finger[0].camera.enabled = false;  // (the tip stream serves one finger; the gripper run reads none)
   g.finger[1] = g.finger[0];
-  g.finger[1].seed = c.virtual_rig.seed + 1;  // independent noise on the second finger
+  g.finger[1].seed = c.virtual_rig.plant.seed + 1;  // independent noise on the second finger
   g.finger[1].p_max = std::max(c.loop.segment[2].p_max_bar, c.loop.segment[3].p_max_bar);
   g.frame.base_separation = c.gripper.base_separation;
   g.object_enabled = c.gripper.object;

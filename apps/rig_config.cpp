@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include "rig_setup.hpp"  // virtualRigConfig
+#include "settings_toml.hpp"
 #include "softgrip/control/controller_factory.hpp"
 #include "softgrip/rt/realtime.hpp"
 
@@ -244,6 +246,43 @@ void readGripper(Reader& root, RigConfig& c) {
   g.finish();
 }
 
+// [virtual_rig]: the plant's settings from its table (plant/virtual_rig_config.hpp), and the
+// app's own command_timeout_ms and q0_rad.
+void readVirtualRig(Reader& root, RigConfig& c) {
+  Reader vr = root.sub("virtual_rig");
+  c.virtual_rig.command_timeout_s = vr.number("command_timeout_ms", 50.0, 1.0, 10000.0) * 1e-3;
+  c.virtual_rig.q0 = vr.pair("q0_rad", Vec2::Zero(), -M_PI, M_PI);
+  TomlSettingsReader<VirtualRigConfig>(virtualRigSettings(), vr.file(), "virtual_rig")
+      .alsoKnown({"command_timeout_ms", "q0_rad"})
+      .refuse("sample_rate", "set by loop.rate_hz (the virtual rig samples at the loop rate)")
+      .refuse("p_max", "set by the segments' p_max_bar (the virtual rig saturates at the larger)")
+      // the keys before the table: each names its new form
+      .renamed("flex_noise_rad", "flex_noise", 1.0)
+      .renamed("pressure_noise_bar", "pressure_noise", 1.0)
+      .renamed("flex_delay_ms", "flex_delay", 1e-3)
+      .renamed("camera.rate_hz", "camera.rate", 1.0)
+      .renamed("camera.latency_ms", "camera.latency", 1e-3)
+      .renamed("camera.noise_mm", "camera.noise", 1e-3)
+      .read(vr.table(), c.virtual_rig.plant);
+}
+
+// The rules between the virtual rig's keys (camera.rate <= the loop rate, ...), reported at
+// the key that breaks them.
+void checkVirtualRig(const toml::table& tbl, const RigConfig& c) {
+  try {
+    virtualRigConfig(c).validate();
+  } catch (const InvalidRigConfig& e) {
+    const toml::node* vr = tbl.get("virtual_rig");
+    const toml::node& n = vr != nullptr && vr->is_table() ? locate(*vr->as_table(), e.key()) : tbl;
+    std::string why = e.what();
+    const std::string head = "VirtualRigConfig: ";
+    if (why.rfind(head, 0) == 0) why = why.substr(head.size());  // "camera.rate must not ..."
+    std::ostringstream os;
+    os << c.source << ":" << n.source().begin.line << ":" << n.source().begin.column << ": virtual_rig." << why;
+    throw ConfigError(os.str());
+  }
+}
+
 }  // namespace
 
 RigConfig loadRigConfig(const std::string& path) {
@@ -330,24 +369,7 @@ RigConfig loadRigConfig(const std::string& path) {
   c.log_path = lg.string("path", "");
   lg.finish();
 
-  Reader vr = root.sub("virtual_rig");
-  c.virtual_rig.seed = static_cast<std::uint64_t>(vr.integer("seed", 1, 0, INT64_MAX));
-  c.virtual_rig.command_timeout_s = vr.number("command_timeout_ms", 50.0, 1.0, 10000.0) * 1e-3;
-  c.virtual_rig.flex_noise = vr.number("flex_noise_rad", 0.003, 0.0, 1.0);
-  c.virtual_rig.pressure_noise = vr.number("pressure_noise_bar", 0.005, 0.0, 1.0);
-  c.virtual_rig.q0 = vr.pair("q0_rad", Vec2::Zero(), -M_PI, M_PI);
-  c.virtual_rig.flex_order = static_cast<int>(vr.integer("flex_order", 1, 1, 4));
-  c.virtual_rig.flex_delay_s = vr.number("flex_delay_ms", 0.0, 0.0, 100.0) * 1e-3;
-  {
-    Reader cam = vr.sub("camera");
-    c.tip.camera = cam.boolean("enabled", false);
-    c.tip.camera_rate_hz = cam.number("rate_hz", 60.0, 1.0, c.loop.rate_hz);
-    c.tip.camera_latency_s = cam.number("latency_ms", 25.0, 0.0, 1000.0) * 1e-3;
-    c.tip.camera_noise_m = cam.number("noise_mm", 0.2, 0.0, 100.0) * 1e-3;
-    c.tip.camera_drop = cam.number("drop_probability", 0.0, 0.0, 0.999);
-    cam.finish();
-  }
-  vr.finish();
+  readVirtualRig(root, c);
 
   Reader tp = root.sub("tip");
   c.tip.source = tp.string("source", "none", {"none", "udp"});
@@ -370,6 +392,7 @@ RigConfig loadRigConfig(const std::string& path) {
   readGripper(root, c);
 
   root.finish();
+  checkVirtualRig(tbl, c);
   return c;
 }
 

@@ -7,16 +7,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "config_error.hpp"
 #include "softgrip/control/shaped_locked_controller.hpp"
+#include "softgrip/plant/virtual_rig_config.hpp"
 #include "softgrip/io/board_emulator.hpp"
 #include "softgrip/rt/rig_loop.hpp"
 
 namespace softgrip::apps {
-
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct ReferenceConfig {
   std::string kind = "sine";  ///< "sine" | "hold"
@@ -31,9 +28,6 @@ struct TipConfig {
   /// Fingertip reference: "reachable" (5 mm circle around the tip at q = (0.9, 1.1) rad),
   /// "thesis-6" (chapter 6, as printed) or "ellipse:CX,CY,AX,AY,OMEGA" [m], [m], [rad/s].
   std::string reference = "reachable";
-  /// Virtual rig only: its camera model and where it sends the camera's frames.
-  bool camera = false;
-  double camera_rate_hz = 60.0, camera_latency_s = 0.025, camera_noise_m = 0.0002, camera_drop = 0.0;
 };
 
 struct ControllerConfig {
@@ -56,12 +50,11 @@ struct ControllerConfig {
   double estimate_scale = 1.0;  ///< controller's model = scale * thesis parameters (mass, K, D)
 };
 
+/// [virtual_rig]: the plant's settings (every key of plant/virtual_rig_config.hpp's table but
+/// sample_rate and p_max, which come from [loop] and the segments) and the app's own two.
 struct VirtualRigSection {
-  std::uint64_t seed = 1;
-  double command_timeout_s = 0.05;
-  double flex_noise = 0.003, pressure_noise = 0.005;
-  int flex_order = 1;         ///< first-order sections of the flex low-pass (the sensor chain)
-  double flex_delay_s = 0.0;  ///< pure delay of the flex reading
+  VirtualRigConfig plant;
+  double command_timeout_s = 0.05;  ///< the emulated board's own command watchdog
   Vec2 q0 = Vec2::Zero();
 };
 

@@ -128,19 +128,9 @@ std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r) {
 }
 
 VirtualRigConfig virtualRigConfig(const RigConfig& c) {
-  VirtualRigConfig v;
+  VirtualRigConfig v = c.virtual_rig.plant;  // [virtual_rig]
   v.sample_rate = c.loop.rate_hz;
-  v.flex_noise = c.virtual_rig.flex_noise;
-  v.pressure_noise = c.virtual_rig.pressure_noise;
-  v.flex_order = c.virtual_rig.flex_order;
-  v.flex_delay = c.virtual_rig.flex_delay_s;
   v.p_max = std::max(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
-  v.seed = c.virtual_rig.seed;
-  v.camera.enabled = c.tip.camera;
-  v.camera.rate = c.tip.camera_rate_hz;
-  v.camera.latency = c.tip.camera_latency_s;
-  v.camera.noise = c.tip.camera_noise_m;
-  v.camera.drop_probability = c.tip.camera_drop;
   return v;
 }
 

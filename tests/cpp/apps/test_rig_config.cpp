@@ -110,19 +110,77 @@ TEST(RigConfig, ForceGainIsANonNegativeNumberOrPair) {
 }
 
 TEST(RigConfig, VirtualRigSensorChainKeysReachTheVirtualRigAndAreChecked) {
+  // bounds from the settings table (plant/virtual_rig_config.hpp): flex_order in [1, 4], flex_delay in [0, 0.1] s
   EXPECT_NE(errorWith("q0_rad = \\[0.0, 0.0\\]", "q0_rad = [0.0, 0.0]\nflex_order = 5")
-                .find("virtual_rig.flex_order: must be in [1, 4]"),
+                .find("virtual_rig.flex_order: 5 must be an integer in [1, 4]"),
             std::string::npos);
-  EXPECT_NE(errorWith("q0_rad = \\[0.0, 0.0\\]", "q0_rad = [0.0, 0.0]\nflex_delay_ms = -1")
-                .find("virtual_rig.flex_delay_ms: must be in [0, 100]"),
+  EXPECT_NE(errorWith("q0_rad = \\[0.0, 0.0\\]", "q0_rad = [0.0, 0.0]\nflex_delay = -0.001")
+                .find("virtual_rig.flex_delay: -0.001 s must be in [0, 0.1] s"),
             std::string::npos);
   std::string text = readFile(kExample);
-  text = std::regex_replace(text, std::regex("q0_rad = \\[0.0, 0.0\\]"), "q0_rad = [0.0, 0.0]\nflex_order = 3\nflex_delay_ms = 4.5");
+  text = std::regex_replace(text, std::regex("q0_rad = \\[0.0, 0.0\\]"), "q0_rad = [0.0, 0.0]\nflex_order = 3\nflex_delay = 0.0045");
   const std::string path = ::testing::TempDir() + "chain_rig.toml";
   std::ofstream(path) << text;
   const softgrip::VirtualRigConfig v = virtualRigConfig(loadRigConfig(path));
   EXPECT_EQ(v.flex_order, 3);
   EXPECT_DOUBLE_EQ(v.flex_delay, 0.0045);
+}
+
+TEST(RigConfig, VirtualRigTakesEveryKeyOfThePlantsTable) {
+  std::string text = readFile(kExample);
+  text = std::regex_replace(text, std::regex("q0_rad = \\[0.0, 0.0\\]"),
+                            "q0_rad = [0.0, 0.0]\ntime_constant = [0.02, 0.04]\nintegrator = \"rk4\"");
+  text = std::regex_replace(text, std::regex("\n\\[tip\\]"), "\n[virtual_rig.obstacle]\nstiffness = 350.0\npoint = [0.05, 0.01]\n\n[tip]");
+  const std::string path = ::testing::TempDir() + "table_rig.toml";
+  std::ofstream(path) << text;
+  const softgrip::VirtualRigConfig v = virtualRigConfig(loadRigConfig(path));
+  EXPECT_EQ(v.time_constant, (std::vector<double>{0.02, 0.04}));
+  EXPECT_EQ(v.integrator, softgrip::Method::Rk4);
+  EXPECT_TRUE(v.obstacle.enabled);  // giving the obstacle's table enables it
+  EXPECT_DOUBLE_EQ(v.obstacle.stiffness, 350.0);
+  EXPECT_DOUBLE_EQ(v.obstacle.point.y(), 0.01);
+  EXPECT_DOUBLE_EQ(v.sample_rate, 1000.0);  // from [loop]
+}
+
+TEST(RigConfig, VirtualRigKeysRefusedNameTheNewFormOrTheKnownKeys) {
+  const std::string old = errorWith("q0_rad = \\[0.0, 0.0\\]", "q0_rad = [0.0, 0.0]\nflex_delay_ms = 4.5");
+  EXPECT_NE(old.find("virtual_rig.flex_delay_ms: renamed: write virtual_rig.flex_delay = 0.0045 (s)"), std::string::npos) << old;
+  const std::string cam = errorWith("drop_probability = 0.0", "drop_probability = 0.0\nnoise_mm = 0.2");
+  EXPECT_NE(cam.find("virtual_rig.camera.noise_mm: renamed: write virtual_rig.camera.noise = 0.0002 (m)"), std::string::npos) << cam;
+  const std::string rate = errorWith("q0_rad = \\[0.0, 0.0\\]", "q0_rad = [0.0, 0.0]\nsample_rate = 500");
+  EXPECT_NE(rate.find("virtual_rig.sample_rate: set by loop.rate_hz"), std::string::npos) << rate;
+  const std::string typo = errorWith("q0_rad = \\[0.0, 0.0\\]", "q0_rad = [0.0, 0.0]\nflex_nosie = 0.1");
+  EXPECT_NE(typo.find("virtual_rig.flex_nosie: unknown key; expected one of: "), std::string::npos) << typo;
+  EXPECT_NE(typo.find("flex_noise"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("command_timeout_ms"), std::string::npos) << typo;
+  const std::string sub = errorWith("drop_probability = 0.0", "drop_probability = 0.0\nlatnecy = 0.1");
+  EXPECT_NE(sub.find("virtual_rig.camera.latnecy: unknown key; expected one of: enabled, rate, latency"), std::string::npos) << sub;
+  // file:line:col of the value: the camera table starts on the line of enabled = false
+  EXPECT_NE(errorWith("latency = 0.025", "latency = \"soon\"").find("virtual_rig.camera.latency: expected a number, got a string"),
+            std::string::npos);
+}
+
+TEST(RigConfig, VirtualRigCrossKeyRulesPointAtTheKey) {
+  // camera.rate <= sample_rate (= loop.rate_hz) is validate()'s, reported at camera.rate's line
+  std::string text = readFile(kExample);
+  text = std::regex_replace(text, std::regex("enabled = false              # also on"), "enabled = true # also on");
+  text = std::regex_replace(text, std::regex("rate = 60  "), "rate = 2000");
+  const std::string path = ::testing::TempDir() + "fast_camera.toml";
+  std::ofstream(path) << text;
+  int line = 0, no = 0;
+  for (std::istringstream in(text); std::getline(in, text);) {
+    ++no;
+    if (text.rfind("rate = 2000", 0) == 0) line = no;
+  }
+  ASSERT_GT(line, 0);
+  try {
+    loadRigConfig(path);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(":" + std::to_string(line) + ":"), std::string::npos) << m;
+    EXPECT_NE(m.find("virtual_rig.camera.rate must not exceed sample_rate"), std::string::npos) << m;
+  }
 }
 
 TEST(RigConfig, TipSectionLoadsAndIsChecked) {
@@ -131,7 +189,7 @@ TEST(RigConfig, TipSectionLoadsAndIsChecked) {
   EXPECT_EQ(c.tip.bind, "127.0.0.1:47000");
   EXPECT_DOUBLE_EQ(c.loop.tip_max_age_s, 0.100);
   EXPECT_EQ(c.loop.tip_on_stale, softgrip::rt::RigLoopConfig::TipStaleReaction::Vent);
-  EXPECT_FALSE(c.tip.camera);
+  EXPECT_FALSE(c.virtual_rig.plant.camera.enabled);
   EXPECT_NE(errorWith("on_stale = \"vent\"", "on_stale = \"ignore\"").find("tip.on_stale: must be one of \"vent\", \"hold\""),
             std::string::npos);
   EXPECT_NE(errorWith("bind = \"127.0.0.1:47000\"", "bind = \"127.0.0.1\"").find("tip.bind: '127.0.0.1': expected HOST:PORT"),
@@ -140,7 +198,7 @@ TEST(RigConfig, TipSectionLoadsAndIsChecked) {
             std::string::npos);
   EXPECT_NE(errorWith("source = \"none\"", "source = \"none\"\nsoruce = \"udp\"").find("tip.soruce: unknown key"),
             std::string::npos);
-  EXPECT_NE(errorWith("latency_ms = 25", "latency_ms = -1").find("virtual_rig.camera.latency_ms: must be in [0, 1000]"),
+  EXPECT_NE(errorWith("latency = 0.025", "latency = -1").find("virtual_rig.camera.latency: -1 s must be in [0, 1] s"),
             std::string::npos);
 }
 
