@@ -24,7 +24,7 @@ APPS = find_apps()
 pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip
 
 P_MAX = 2.0            # bar, examples/rig.toml
-PRESSURE_NOISE = 0.005  # bar, [virtual_rig] pressure_noise_bar: measured p may exceed p_max by noise
+PRESSURE_NOISE = 0.005  # bar, [virtual_rig] pressure_noise: measured p may exceed p_max by noise
 CIRCLE_RADIUS = 0.005  # m, tip reference "reachable"
 
 

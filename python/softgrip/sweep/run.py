@@ -16,7 +16,7 @@ from .. import _core, control, default_rig_config, references
 from ..finger import Finger
 from ..uncertainty import scaled_estimate
 from . import distributions as D
-from .spec import Parameter, Study
+from .spec import Parameter, Study, per_segment_rig_keys
 
 __all__ = ["draw_inputs", "run_index", "simulate_run", "METRICS"]
 
@@ -93,7 +93,7 @@ def build_rig_config(values: dict) -> dict:
             outer, inner = k.split(".", 1)
             cfg[outer][inner] = v
         else:
-            cfg[k] = _per_segment(v) if k == "time_constant" else v
+            cfg[k] = _per_segment(v) if k in per_segment_rig_keys() else v
     return cfg
 
 

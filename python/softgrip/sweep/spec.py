@@ -1,7 +1,8 @@
 """A study spec (TOML): what ``softgrip sweep`` / ``softgrip tune`` run (docs/sweep.md).
 
 Parsed with tomllib; every key is checked against the parameters that exist (the finger's,
-the virtual rig's :func:`softgrip.default_rig_config`, the controllers' keyword arguments)
+the virtual rig's settings table :func:`softgrip.settings.rig_settings`, the controllers'
+keyword arguments)
 and an unknown key or distribution is refused as ``FILE:LINE: key: message``.
 """
 
@@ -42,8 +43,6 @@ TUNABLE: dict[str, tuple[str, ...]] = {
 }
 REFERENCES = ("thesis_adaptive_free", "thesis_adaptive_constrained", "thesis_pid")
 FINGER_KEYS = ("lengths", "masses", "stiffness", "damping", "alpha")
-#: Rig settings with one value per segment (the others are scalars or fixed-size vectors).
-PER_SEGMENT_RIG = ("time_constant",)
 ESTIMATE_KEYS = ("scale", "masses", "stiffness", "damping", "alpha")
 STUDY_KEYS = {"runs": int, "seed": int, "duration": float, "transient": float, "fail_rmse": float,
               "reference": (str, dict), "controllers": list, "q0": list, "batch": int, "kind": str}
@@ -154,25 +153,43 @@ class _Checker:
         return v
 
 
+def _rig_table():
+    from ..settings import rig_settings
+
+    return rig_settings()
+
+
 def _rig_keys() -> dict[str, Any]:
-    """The virtual rig's settings, nested tables flattened to dotted keys, with defaults."""
-    from .. import default_rig_config
-
-    out = {}
-    for k, v in default_rig_config().items():
-        if isinstance(v, dict):
-            out.update({f"{k}.{kk}": vv for kk, vv in v.items()})
-        elif k != "seed":  # a run's noise seed derives from the study seed and its index
-            out[k] = v
-    return out
+    """The virtual rig's settings (its one table, softgrip.settings.rig_settings), nested
+    tables as dotted keys, with defaults; not ``seed``: a run's noise seed derives from the
+    study seed and its index."""
+    return {f.name: f.default for f in _rig_table().fields if f.name != "seed"}
 
 
-def _flatten(table: dict, nested: set[str]) -> dict[str, Any]:
-    """The rig's nested tables (obstacle, force) -> dotted keys; any other table is a value
-    (a distribution, checked as one)."""
+def per_segment_rig_keys() -> tuple[str, ...]:
+    """Rig settings with one value per segment (the others are scalars or fixed-size vectors)."""
+    return tuple(f.name for f in _rig_table().fields if f.per_segment)
+
+
+def _check_bounds(c: "_Checker", key: str, setting, value: Any) -> None:
+    """A constant out of the setting's bounds is refused here, at its line, not in a run
+    (a number, or each number of a list); types are the rig's to check."""
+    if isinstance(value, D.Distribution) or setting.kind in ("bool", "choice", "vec2_list"):
+        return
+    for x in value if isinstance(value, (list, tuple)) else [value]:
+        if isinstance(x, (int, float)) and not isinstance(x, bool) and not setting.contains(x):
+            unit = f" {setting.unit}" if setting.unit and setting.kind != "integer" else ""
+            c.fail(key, f"{x}{unit} must be {setting.requirement}")
+
+
+def _flatten(table: dict, nested: set[str], keys=()) -> dict[str, Any]:
+    """The rig's nested tables (obstacle, force, ...) -> dotted keys; any other table is a value
+    (a distribution, checked as one). A table whose keys are all the group's (``keys``) is
+    the group's even when a key is also a distribution's name (``obstacle.normal``)."""
     out = {}
     for k, v in table.items():
-        if k in nested and isinstance(v, dict) and not (set(v) & set(D.KINDS)):
+        ours = isinstance(v, dict) and bool(v) and all(f"{k}.{kk}" in keys for kk in v)
+        if k in nested and isinstance(v, dict) and (ours or not (set(v) & set(D.KINDS))):
             out.update({f"{k}.{kk}": vv for kk, vv in v.items()})
         else:
             out[k] = v
@@ -239,13 +256,16 @@ def _parameters(c: _Checker, doc: dict, controllers: list[str]) -> list[Paramete
 def rig_parameters(c: _Checker, group: str, table: dict) -> list[Parameter]:
     """The parameters of a rig table (``group``: rig, or rig1/rig2 of a grasp study), its
     nested tables flattened to dotted keys, each key checked against the rig's."""
+    rig = _rig_table()
     rig_keys = _rig_keys()
-    nested = {k.split(".")[0] for k in rig_keys if "." in k}
+    nested = {g.name for g in rig.groups}
     params = []
-    for k, v in _flatten(table, nested).items():
+    for k, v in _flatten(table, nested, rig_keys).items():
         if k not in rig_keys:
             c.fail(f"{group}.{k}", f"unknown key; expected one of {sorted(rig_keys)}")
-        params.append(_param(c, group, k, v, k in PER_SEGMENT_RIG))
+        p = _param(c, group, k, v, rig[k].per_segment)
+        _check_bounds(c, f"{group}.{k}", rig[k], p.value)
+        params.append(p)
     return params
 
 

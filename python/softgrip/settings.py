@@ -1,0 +1,91 @@
+"""The settings tables declared once in C++ (core/settings.hpp; the virtual rig's in
+plant/virtual_rig_config.hpp), as Python sees them: what ``softgrip.sweep`` takes its rig keys
+from and what ``scripts/gen_settings_docs.py`` writes docs' key tables from.
+
+Each :class:`Setting` is one dotted key (``camera.rate``) with its kind, unit, default (the
+struct's), bounds and one line of doc; :func:`tables` names every exported table.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Optional
+
+__all__ = ["Setting", "Group", "SettingsTable", "rig_settings", "tables"]
+
+
+@dataclass(frozen=True)
+class Setting:
+    name: str
+    kind: str  # number, integer, unsigned, bool, choice, vec2, vector, vec2_list
+    unit: str
+    default: Any
+    lo: float
+    hi: float
+    lo_open: bool
+    hi_open: bool
+    requirement: str  # "> 0 bar", "an integer in [1, 4]"; "" for bool and choice
+    doc: str
+    choices: tuple[str, ...]
+    per_segment: bool
+    none_means_never: bool  # None (the default "never") is a value
+
+    @property
+    def numeric(self) -> bool:
+        return self.kind in ("number", "integer", "unsigned")
+
+    def contains(self, v: float) -> bool:
+        """v within the bounds (an integer kind: and integral)."""
+        if self.none_means_never and v is None:
+            return True
+        if not math.isfinite(v):
+            return False
+        if self.kind in ("integer", "unsigned") and v != math.floor(v):
+            return False
+        above = v > self.lo if self.lo_open else v >= self.lo
+        below = v < self.hi if self.hi_open else v <= self.hi
+        return above and below
+
+
+@dataclass(frozen=True)
+class Group:
+    name: str
+    doc: str
+    enabled_when_given: bool
+
+
+@dataclass(frozen=True)
+class SettingsTable:
+    name: str
+    fields: tuple[Setting, ...]
+    groups: tuple[Group, ...]
+
+    def __getitem__(self, name: str) -> Setting:
+        for f in self.fields:
+            if f.name == name:
+                return f
+        raise KeyError(name)
+
+    def names(self) -> list[str]:
+        return [f.name for f in self.fields]
+
+    def group(self, name: str) -> Optional[Group]:
+        return next((g for g in self.groups if g.name == name), None)
+
+
+def _table(name: str, raw: dict) -> SettingsTable:
+    fields = tuple(Setting(**{**f, "choices": tuple(f["choices"])}) for f in raw["fields"])
+    return SettingsTable(name, fields, tuple(Group(**g) for g in raw["groups"]))
+
+
+def rig_settings() -> SettingsTable:
+    """The virtual rig's settings (VirtualRig(config=...), softgrip-virtual-rig's [virtual_rig])."""
+    from . import _core
+
+    return _table("virtual_rig", _core.rig_settings())
+
+
+def tables() -> dict[str, SettingsTable]:
+    """Every exported settings table by name (the docs generator writes one key table each)."""
+    return {"virtual_rig": rig_settings()}
