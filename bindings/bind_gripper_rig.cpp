@@ -1,17 +1,16 @@
 // softgrip._core.GripperRig (plant layer): the two-finger gripper holding an object
 // (docs/virtual_rig.md, "Two-finger gripper"), configured from a dict whose keys mirror
-// GripperRigConfig; finger1/finger2 are VirtualRig config dicts (bind_plant.cpp's parser).
+// GripperRigConfig's settings table; finger1/finger2 are VirtualRig config dicts.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include <memory>
-#include <set>
 #include <string>
 
 #include "convert.hpp"
 #include "finger_handle.hpp"
 #include "registry.hpp"
-#include "rig_config_dict.hpp"
+#include "settings_dict.hpp"
 #include "softgrip/plant/gripper_rig.hpp"
 
 namespace softgrip::py_bind {
@@ -20,93 +19,15 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-void refuseUnknownKeys(const py::dict& d, const std::set<std::string>& known, const std::string& where) {
-  for (auto item : d) {
-    const std::string key = py::str(item.first);
-    if (known.count(key)) continue;
-    std::string list;
-    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-    throw py::key_error(where + ": unknown key '" + key + "'; expected one of: " + list);
-  }
-}
-
-double numberAt(const py::dict& d, const char* k, const std::string& key) {
-  py::handle v = d[k];
-  if (py::isinstance<py::bool_>(v) || !(py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)))
-    throw py::value_error("GripperRig config: " + key + ": expected a number, got " +
-                          std::string(py::str(py::type::of(v).attr("__name__"))));
-  return v.cast<double>();
-}
-
-py::dict subDict(const py::dict& d, const char* k) {
-  if (!py::isinstance<py::dict>(d[k])) throw py::type_error(std::string("GripperRig config: ") + k + ": expected a dict");
-  return d[k].cast<py::dict>();
-}
-
-// A finger's VirtualRig dict, its errors prefixed with the finger's key.
-VirtualRigConfig fingerConfig(py::object v, const std::string& key) {
-  try {
-    return parseRigConfig(v, py::none());
-  } catch (const py::key_error& e) {
-    throw py::key_error("GripperRig config '" + key + "': " + e.what());
-  } catch (const py::value_error& e) {
-    throw py::value_error("GripperRig config '" + key + "': " + e.what());
-  } catch (const py::type_error& e) {
-    throw py::type_error("GripperRig config '" + key + "': " + e.what());
-  }
-}
-
+// The config dict <-> GripperRigConfig, both from its settings table (plant/gripper_rig.hpp):
+// finger1/finger2 are VirtualRig dicts, object and contact the grasped object's.
 GripperRigConfig parseGripperConfig(py::object cfg) {
   GripperRigConfig c;
-  if (cfg.is_none()) return c;
-  if (!py::isinstance<py::dict>(cfg)) throw py::type_error("GripperRig config: expected a dict or None");
-  const py::dict d = cfg;
-  refuseUnknownKeys(d, {"finger1", "finger2", "object", "contact", "base_separation", "object_enabled"}, "GripperRig config");
-  if (d.contains("finger1")) c.finger[0] = fingerConfig(d["finger1"], "finger1");
-  if (d.contains("finger2")) c.finger[1] = fingerConfig(d["finger2"], "finger2");
-  if (d.contains("base_separation")) c.frame.base_separation = numberAt(d, "base_separation", "base_separation");
-  if (d.contains("object_enabled")) c.object_enabled = d["object_enabled"].cast<bool>();
-  if (d.contains("object") && !d["object"].is_none()) {
-    const py::dict o = subDict(d, "object");
-    refuseUnknownKeys(o, {"side", "mass", "inertia", "gravity"}, "GripperRig config 'object'");
-    if (o.contains("side")) c.object.side = numberAt(o, "side", "object.side");
-    if (o.contains("mass")) c.object.mass = numberAt(o, "mass", "object.mass");
-    if (o.contains("inertia")) c.object.inertia = o["inertia"].is_none() ? 0.0 : numberAt(o, "inertia", "object.inertia");
-    if (o.contains("gravity")) c.object.gravity = Vec2(vectorArg(o["gravity"], 2, "object.gravity"));
-  }
-  if (d.contains("contact") && !d["contact"].is_none()) {
-    const py::dict o = subDict(d, "contact");
-    refuseUnknownKeys(o, {"stiffness", "damping", "friction", "tangential_stiffness", "tangential_damping", "tip_radius"},
-                      "GripperRig config 'contact'");
-    FingertipContactConfig& k = c.contact;
-    for (auto [name, field] : {std::pair<const char*, double*>{"stiffness", &k.stiffness}, {"damping", &k.damping},
-                               {"friction", &k.friction}, {"tangential_stiffness", &k.tangential_stiffness},
-                               {"tangential_damping", &k.tangential_damping}, {"tip_radius", &k.tip_radius}})
-      if (o.contains(name)) *field = numberAt(o, name, std::string("contact.") + name);
-  }
+  if (!cfg.is_none()) readSettings(cfg, gripperRigSettings(), c, "GripperRig config");
   return c;
 }
 
-py::dict gripperConfigDict(const GripperRigConfig& c) {
-  py::dict d, o, k;
-  d["finger1"] = rigConfigDict(c.finger[0]);
-  d["finger2"] = rigConfigDict(c.finger[1]);
-  d["base_separation"] = c.frame.base_separation;
-  d["object_enabled"] = c.object_enabled;
-  o["side"] = c.object.side;
-  o["mass"] = c.object.mass;
-  o["inertia"] = c.object.inertiaInUse();
-  o["gravity"] = std::vector<double>{c.object.gravity.x(), c.object.gravity.y()};
-  d["object"] = o;
-  k["stiffness"] = c.contact.stiffness;
-  k["damping"] = c.contact.damping;
-  k["friction"] = c.contact.friction;
-  k["tangential_stiffness"] = c.contact.tangential_stiffness;
-  k["tangential_damping"] = c.contact.tangential_damping;
-  k["tip_radius"] = c.contact.tip_radius;
-  d["contact"] = k;
-  return d;
-}
+py::dict gripperConfigDict(const GripperRigConfig& c) { return settingsDict(c, gripperRigSettings()); }
 
 const FingerModel2& model2(const FingerHandle& f, const char* name) {
   if (!f.model2) throw py::value_error(std::string(name) + ": the gripper needs two-segment fingers, got n = " + std::to_string(f.n()));
@@ -179,6 +100,8 @@ py::dict runGripper(GripperRig& g, const MatrixXd& P) {
 }
 
 void bindGripper(py::module_& m) {
+  m.def("gripper_settings", []() { return settingsTable(gripperRigSettings()); },
+        "The gripper's settings table, as softgrip._core.rig_settings() (plant/gripper_rig.hpp).");
   py::class_<GripperRig>(m, "GripperRig", R"doc(
 The two-finger gripper holding a square object (docs/virtual_rig.md, "Two-finger gripper").
 
@@ -187,7 +110,8 @@ config keys: finger1, finger2 (VirtualRig config dicts), base_separation [m],
 object_enabled, object {side [m], mass [kg], inertia [kg m^2] (None/0: m a^2/6),
 gravity [m/s^2]}, contact {stiffness [N/m], damping [N s/m], friction, tangential_stiffness
 [N/m], tangential_damping [N s/m], tip_radius [m]}. Unknown keys raise KeyError naming them;
-bad values ValueError naming the key. Gripper frame: origin between the bases, y down.
+bad values ValueError naming the key. Every key: softgrip._core.gripper_settings() (the
+table docs/virtual_rig.md lists). Gripper frame: origin between the bases, y down.
 )doc")
       .def(py::init([](const FingerHandle& f1, const FingerHandle& f2, py::object cfg) {
              const GripperRigConfig c = parseGripperConfig(cfg);

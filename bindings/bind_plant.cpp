@@ -9,7 +9,6 @@
 #include "convert.hpp"
 #include "finger_handle.hpp"
 #include "registry.hpp"
-#include "rig_config_dict.hpp"
 #include "rig_handle.hpp"
 #include "settings_dict.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
@@ -179,10 +178,5 @@ void bindPlant(py::module_& m) {
 const RegisterBinder reg(10, &bindPlant);
 
 }  // namespace
-
-// The VirtualRig dict parser, shared with the gripper's finger1/finger2 sub-dicts
-// (rig_config_dict.hpp).
-VirtualRigConfig parseRigConfig(py::object cfg, py::object seed) { return parseConfig(cfg, seed); }
-py::dict rigConfigDict(const VirtualRigConfig& c) { return configDict(c); }
 
 }  // namespace softgrip::py_bind

@@ -84,7 +84,7 @@ class Reader {
     const std::string& key = f.name;
     switch (f.kind) {
       case Kind::Number: {
-        const double x = v.is_none() && f.none_at ? *f.none_at : number(v, key);
+        const double x = v.is_none() && f.none_reads_as ? *f.none_reads_as : number(v, key);
         checked(f, key, x);
         f.number(s) = x;
         break;
@@ -158,7 +158,7 @@ template <class S>
 py::object value(const Field<S>& f, const S& s) {
   switch (f.kind) {
     case Kind::Number: {
-      const double v = f.numberOf(s);
+      const double v = f.written ? f.written(s) : f.numberOf(s);
       if (f.none_at && v >= *f.none_at) return py::none();
       return py::float_(v);
     }
@@ -242,6 +242,7 @@ py::dict settingsTable(const settings::Table<S>& table) {
     r["name"] = g.name;
     r["doc"] = g.doc;
     r["enabled_when_given"] = g.enabled_when_given;
+    r["documented_elsewhere"] = g.documented_elsewhere;
     groups.append(r);
   }
   py::dict out;

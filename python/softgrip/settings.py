@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Optional
 
-__all__ = ["Setting", "Group", "SettingsTable", "rig_settings", "tables"]
+__all__ = ["Setting", "Group", "SettingsTable", "rig_settings", "gripper_settings", "tables"]
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,7 @@ class Group:
     name: str
     doc: str
     enabled_when_given: bool
+    documented_elsewhere: bool  # its keys are another table's (a gripper's finger1: the rig's)
 
 
 @dataclass(frozen=True)
@@ -73,6 +74,10 @@ class SettingsTable:
     def group(self, name: str) -> Optional[Group]:
         return next((g for g in self.groups if g.name == name), None)
 
+    def in_group(self, group: str) -> list[Setting]:
+        """The fields of one group ("object"), by their names in it ("mass")."""
+        return [f for f in self.fields if f.name.rpartition(".")[0] == group]
+
 
 def _table(name: str, raw: dict) -> SettingsTable:
     fields = tuple(Setting(**{**f, "choices": tuple(f["choices"])}) for f in raw["fields"])
@@ -86,6 +91,14 @@ def rig_settings() -> SettingsTable:
     return _table("virtual_rig", _core.rig_settings())
 
 
+def gripper_settings() -> SettingsTable:
+    """The two-finger gripper's settings (GripperRig(config=...)): finger1/finger2 (each the
+    virtual rig's keys), base_separation, object_enabled, object.*, contact.*."""
+    from . import _core
+
+    return _table("gripper", _core.gripper_settings())
+
+
 def tables() -> dict[str, SettingsTable]:
     """Every exported settings table by name (the docs generator writes one key table each)."""
-    return {"virtual_rig": rig_settings()}
+    return {"virtual_rig": rig_settings(), "gripper": gripper_settings()}

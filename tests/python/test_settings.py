@@ -125,3 +125,66 @@ def test_every_key_is_in_the_generated_docs_and_the_committed_docs_are_the_gener
     for path, text in generate(ROOT).items():
         assert path.read_text() == text, f"{path.relative_to(ROOT)}: run scripts/gen_settings_docs.py"
     assert set(PAGES) >= {"virtual_rig"}
+
+
+# ---- the gripper's table: object, contact, frame (finger1/finger2 are the rig's, above) ------
+
+from softgrip.settings import gripper_settings  # noqa: E402
+
+GRIPPER = gripper_settings()
+GRIPPER_OWN = [f for f in GRIPPER.fields if not f.name.startswith(("finger1.", "finger2."))]
+GRIPPER_NUMERIC = [f for f in GRIPPER_OWN if f.kind == "number"]
+GRASP_SPEC = '[study]\nkind = "grasp"\n'
+
+
+def _gripper_config(name: str, value) -> dict:
+    group, _, leaf = name.rpartition(".")
+    return {group: {leaf: value}} if group else {name: value}
+
+
+def test_the_gripper_table_is_its_dict_readers_keys_with_the_rigs_per_finger():
+    d = _core.GripperRig(FINGER, FINGER, None).config
+    assert set(d["finger1"]) == set(d["finger2"]) == set(_core.default_rig_config())
+    own = {f"{k}.{kk}" if isinstance(v, dict) else k for k, v in d.items() if k not in ("finger1", "finger2")
+           for kk in (v if isinstance(v, dict) else [None])}
+    assert own == {f.name for f in GRIPPER_OWN}
+    assert {f"finger1.{n}" for n in RIG.names()} <= set(GRIPPER.names())
+    assert _core.GripperRig(FINGER, FINGER, d).config == d
+
+
+@pytest.mark.parametrize("f", GRIPPER_NUMERIC, ids=lambda f: f.name)
+@hsettings(max_examples=10, deadline=None)
+@given(data=st.data())
+def test_a_gripper_value_in_bounds_is_read_back(f, data):
+    v = data.draw(_in_bounds(f).filter(lambda x: x != 0.0 or f.name != "object.inertia"))  # 0: "in use" is written
+    out = _core.GripperRig(FINGER, FINGER, _gripper_config(f.name, v)).config
+    for part in f.name.split("."):
+        out = out[part]
+    assert out == v
+
+
+@pytest.mark.parametrize("f", GRIPPER_NUMERIC, ids=lambda f: f.name)
+def test_a_gripper_value_just_outside_is_refused_by_the_dict_reader_and_the_grasp_sweep(f):
+    for bad in _just_outside(f):
+        with pytest.raises(ValueError, match=rf"{re.escape(f.name)}( = |: )"):
+            _core.GripperRig(FINGER, FINGER, _gripper_config(f.name, bad))
+        group, _, leaf = f.name.rpartition(".")
+        if math.isnan(bad) or group not in ("object", "contact"):
+            continue  # base_separation is not a grasp-sweep key
+        with pytest.raises(SpecError, match=rf"^g\.toml:\d+: {re.escape(f.name)}: .*must be {re.escape(f.requirement)}"):
+            parse_spec(f"{GRASP_SPEC}[{group}]\n{leaf} = {bad!r}\n", "g.toml")
+
+
+@pytest.mark.parametrize("f", [f for f in GRIPPER_OWN if f.name.startswith(("object.", "contact."))], ids=lambda f: f.name)
+def test_every_object_and_contact_key_is_a_grasp_sweep_key(f):
+    group, _, leaf = f.name.rpartition(".")
+    value = f.default if f.kind == "number" else f.default
+    study = parse_spec(f"{GRASP_SPEC}[{group}]\n{leaf} = {value!r}\n", "g.toml")
+    assert [(p.group, p.key) for p in study.parameters] == [(group, leaf)]
+
+
+def test_the_gripper_docs_list_its_keys_and_the_fingers_as_one_row_each():
+    table = render(GRIPPER)
+    for f in GRIPPER_OWN:
+        assert f"| `{f.name}` |" in table, f.name
+    assert "| `finger1` | table |" in table and "finger1.sample_rate" not in table

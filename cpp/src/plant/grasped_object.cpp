@@ -8,12 +8,11 @@
 namespace softgrip {
 namespace {
 
-void requireFinite(const std::string& key, double v, bool positive) {
-  if (!(std::isfinite(v) && (positive ? v > 0.0 : v >= 0.0))) {
-    std::ostringstream os;
-    os << "GripperRigConfig: " << key << " = " << v << " must be finite and " << (positive ? "> 0" : ">= 0");
-    throw InvalidRigConfig(os.str());
-  }
+// Bounds from the settings tables (grasped_object.hpp), the key named with its table.
+template <class S>
+void validateBy(const settings::Table<S>& table, const S& s, const std::string& group) {
+  if (const auto v = settings::firstViolation(table, s))
+    throw InvalidRigConfig(group + "." + v->first, "GripperRigConfig: " + group + "." + v->first + " = " + v->second);
 }
 
 // The object's angle turns its x axis from +x towards +y: axis (cos, sin), the angle of a
@@ -32,21 +31,9 @@ double signOf(double x) { return x < 0.0 ? -1.0 : 1.0; }
 
 }  // namespace
 
-void GraspedObjectConfig::validate() const {
-  requireFinite("object.side", side, true);
-  requireFinite("object.mass", mass, true);
-  requireFinite("object.inertia", inertia, false);
-  if (!gravity.allFinite()) throw InvalidRigConfig("GripperRigConfig: object.gravity must be finite");
-}
+void GraspedObjectConfig::validate() const { validateBy(graspedObjectSettings(), *this, "object"); }
 
-void FingertipContactConfig::validate() const {
-  requireFinite("contact.stiffness", stiffness, true);
-  requireFinite("contact.damping", damping, false);
-  requireFinite("contact.friction", friction, false);
-  requireFinite("contact.tangential_stiffness", tangential_stiffness, true);
-  requireFinite("contact.tangential_damping", tangential_damping, false);
-  requireFinite("contact.tip_radius", tip_radius, false);
-}
+void FingertipContactConfig::validate() const { validateBy(fingertipContactSettings(), *this, "contact"); }
 
 GraspedObject::GraspedObject(const GraspedObjectConfig& object, const FingertipContactConfig& contact)
     : obj_(object), con_(contact) {

@@ -11,7 +11,7 @@ namespace softgrip {
 namespace {
 
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
-  throw InvalidRigConfig("GripperRigConfig: " + key + " " + what);
+  throw InvalidRigConfig(key, "GripperRigConfig: " + key + " " + what);
 }
 
 std::string fingerKey(int i) { return "finger" + std::to_string(i + 1); }
@@ -49,8 +49,8 @@ void GripperRigConfig::validate() const {
   }
   if (finger[0].substeps > 0 && finger[1].substeps > 0 && finger[0].substeps != finger[1].substeps)
     bad("finger2.substeps", "must equal finger1.substeps (the fingers and the object step together)");
-  if (!(std::isfinite(frame.base_separation) && frame.base_separation > 0.0))
-    bad("base_separation", "must be finite and > 0 [m]");
+  if (const auto v = settings::firstViolation(gripperFrameSettings(), frame))
+    bad(v->first, "= " + v->second);
   object.validate();
   contact.validate();
 }

@@ -9,7 +9,7 @@ Tables: ``[finger]`` (both fingers) and ``[finger1]``/``[finger2]`` (one each, o
 
 from __future__ import annotations
 
-from .spec import (ESTIMATE_KEYS, FINGER_KEYS, Parameter, Study, _check_types, _Checker, _param,
+from .spec import (ESTIMATE_KEYS, FINGER_KEYS, Parameter, Study, _check_bounds, _check_types, _Checker, _param,
                    controller_parameters, rig_parameters)
 
 __all__ = ["parse_grasp", "GRASP_CONTROLLERS", "GRASP_REFERENCES", "OBJECT_KEYS", "CONTACT_KEYS"]
@@ -20,8 +20,17 @@ GRASP_REFERENCES = ("thesis_grasp",)
 #: softgrip.grasp.sinusoid_reference's arguments: (x, y) pairs each [m, m, rad/s, rad, m]
 SINUSOID_KEYS = ("locked_centre", "locked_amplitude", "omega", "phase", "shaped")
 PLANTS = ("ideal", "virtual")
-OBJECT_KEYS = ("side", "mass", "inertia")
-CONTACT_KEYS = ("stiffness", "damping", "friction", "tangential_stiffness", "tangential_damping", "tip_radius")
+
+
+def _gripper_keys(group: str) -> tuple[str, ...]:
+    """The keys of one table of the gripper's settings (plant/grasped_object.hpp), declared once."""
+    from ..settings import gripper_settings
+
+    return tuple(f.name.rpartition(".")[2] for f in gripper_settings().in_group(group))
+
+
+OBJECT_KEYS = _gripper_keys("object")
+CONTACT_KEYS = _gripper_keys("contact")
 TABLES = ("study", "finger", "finger1", "finger2", "rig", "rig1", "rig2", "object", "contact", "estimate",
           "controller")
 
@@ -86,10 +95,17 @@ def _grasp_parameters(c: _Checker, doc: dict, controllers: list[str]) -> list[Pa
         params += [_param(c, group, k, v, True) for k, v in t.items()]
     for group in ("rig", "rig1", "rig2"):
         params += rig_parameters(c, group, _table(c, doc, group))
+    from ..settings import gripper_settings
+
+    gripper = gripper_settings()
     for group, keys in (("object", OBJECT_KEYS), ("contact", CONTACT_KEYS), ("estimate", ESTIMATE_KEYS)):
         t = _table(c, doc, group)
         c.unknown(t, group, keys)
-        params += [_param(c, group, k, v, False) for k, v in t.items()]
+        for k, v in t.items():
+            p = _param(c, group, k, v, False)
+            if group != "estimate":  # the gripper's settings: constants checked against their bounds
+                _check_bounds(c, f"{group}.{k}", gripper[f"{group}.{k}"], p.value)
+            params.append(p)
     params += controller_parameters(c, _table(c, doc, "controller"), controllers, GRASP_CONTROLLERS)
     return params
 

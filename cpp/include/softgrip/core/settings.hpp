@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -90,6 +91,11 @@ struct Field {
   std::vector<std::string> choices;  ///< Kind::Choice: the accepted strings, index = value
   /// A number at or above this means "never" (Python: None; TOML: leave the key out).
   std::optional<double> none_at;
+  /// What None reads as in a dict (none_at's value when that is set).
+  std::optional<double> none_reads_as;
+  /// The number written to dicts, when it is not the stored one (an "automatic" 0 written as
+  /// the value in use).
+  std::function<double(const S&)> written;
   bool per_segment = false;  ///< a Vector with one entry per chamber/segment
 
   // How to reach the value; only the member of the field's kind is set.
@@ -108,7 +114,9 @@ struct Field {
   std::function<bool(const S&)> active;
 
   Field& perSegment() { per_segment = true; return *this; }
-  Field& noneAt(double v) { none_at = v; return *this; }
+  Field& noneAt(double v) { none_at = v, none_reads_as = v; return *this; }
+  Field& noneReadsAs(double v) { none_reads_as = v; return *this; }
+  Field& writtenAs(std::function<double(const S&)> w) { written = std::move(w); return *this; }
 
   double& numberOf(const S& s) const { return number(const_cast<S&>(s)); }
   bool& flagOf(const S& s) const { return flag(const_cast<S&>(s)); }
@@ -135,6 +143,8 @@ struct Field {
 struct Group {
   std::string name, doc;
   bool enabled_when_given = false;
+  /// Its keys are another table's, documented there: docs list the group only.
+  bool documented_elsewhere = false;
 };
 
 template <class S>
@@ -278,31 +288,50 @@ Field<S> vec2List(std::string name, Vec2List S::*m, std::string unit, Bounds b, 
 struct NestedOptions {
   bool enabled_when_given = false;
   bool checked_only_when_enabled = false;
+  bool documented_elsewhere = false;
 };
 
 namespace detail {
-// The sub-table's field f, reached through the member m of the outer struct.
-template <class S, class Sub>
-Field<S> lift(const Field<Sub>& f, Sub S::*m, const std::string& prefix,
+// The sub-table's field f, reached through `get` from the outer struct.
+template <class S, class Sub, class Get>
+Field<S> lift(const Field<Sub>& f, Get get, const std::string& prefix,
               const std::function<bool(const S&)>& guard) {
   Field<S> o;
-  o.name = prefix + "." + f.name;
+  o.name = prefix.empty() ? f.name : prefix + "." + f.name;
   o.kind = f.kind, o.unit = f.unit, o.bounds = f.bounds, o.doc = f.doc;
-  o.choices = f.choices, o.none_at = f.none_at, o.per_segment = f.per_segment;
-  if (f.number) o.number = [m, g = f.number](S& s) -> double& { return g(s.*m); };
-  if (f.get_int) o.get_int = [m, g = f.get_int](const S& s) { return g(s.*m); };
-  if (f.set_int) o.set_int = [m, g = f.set_int](S& s, std::int64_t v) { g(s.*m, v); };
-  if (f.unsigned_int) o.unsigned_int = [m, g = f.unsigned_int](S& s) -> std::uint64_t& { return g(s.*m); };
-  if (f.flag) o.flag = [m, g = f.flag](S& s) -> bool& { return g(s.*m); };
-  if (f.get_choice) o.get_choice = [m, g = f.get_choice](const S& s) { return g(s.*m); };
-  if (f.set_choice) o.set_choice = [m, g = f.set_choice](S& s, int v) { g(s.*m, v); };
-  if (f.vec2) o.vec2 = [m, g = f.vec2](S& s) -> Vec2& { return g(s.*m); };
-  if (f.vector) o.vector = [m, g = f.vector](S& s) -> std::vector<double>& { return g(s.*m); };
-  if (f.vec2_list) o.vec2_list = [m, g = f.vec2_list](S& s) -> Vec2List& { return g(s.*m); };
-  o.active = [m, inner = f.active, guard](const S& s) {
-    return (!guard || guard(s)) && (!inner || inner(s.*m));
-  };
+  o.choices = f.choices, o.none_at = f.none_at, o.none_reads_as = f.none_reads_as, o.per_segment = f.per_segment;
+  auto sub = [get](const S& s) -> Sub& { return get(const_cast<S&>(s)); };
+  if (f.number) o.number = [sub, g = f.number](S& s) -> double& { return g(sub(s)); };
+  if (f.written) o.written = [sub, g = f.written](const S& s) { return g(sub(s)); };
+  if (f.get_int) o.get_int = [sub, g = f.get_int](const S& s) { return g(sub(s)); };
+  if (f.set_int) o.set_int = [sub, g = f.set_int](S& s, std::int64_t v) { g(sub(s), v); };
+  if (f.unsigned_int) o.unsigned_int = [sub, g = f.unsigned_int](S& s) -> std::uint64_t& { return g(sub(s)); };
+  if (f.flag) o.flag = [sub, g = f.flag](S& s) -> bool& { return g(sub(s)); };
+  if (f.get_choice) o.get_choice = [sub, g = f.get_choice](const S& s) { return g(sub(s)); };
+  if (f.set_choice) o.set_choice = [sub, g = f.set_choice](S& s, int v) { g(sub(s), v); };
+  if (f.vec2) o.vec2 = [sub, g = f.vec2](S& s) -> Vec2& { return g(sub(s)); };
+  if (f.vector) o.vector = [sub, g = f.vector](S& s) -> std::vector<double>& { return g(sub(s)); };
+  if (f.vec2_list) o.vec2_list = [sub, g = f.vec2_list](S& s) -> Vec2List& { return g(sub(s)); };
+  o.active = [sub, inner = f.active, guard](const S& s) { return (!guard || guard(s)) && (!inner || inner(sub(s))); };
   return o;
+}
+
+template <class S, class Sub, class Get>
+Entry<S> nestedVia(const std::string& name, Get get, const Table<Sub>& sub, std::string doc, NestedOptions opts) {
+  std::function<bool(const S&)> guard;
+  if (opts.checked_only_when_enabled) {
+    const Field<Sub>* en = sub.find("enabled");
+    if (en == nullptr || en->kind != Kind::Bool) throw std::logic_error(name + ": no 'enabled' flag to check by");
+    guard = [get, flag = en->flag](const S& s) { return flag(get(const_cast<S&>(s))); };
+  }
+  std::vector<Field<S>> fields;
+  for (const Field<Sub>& f : sub.fields) fields.push_back(lift<S, Sub>(f, get, name, guard));
+  std::vector<Group> groups;
+  if (!name.empty()) groups.push_back(Group{name, std::move(doc), opts.enabled_when_given, opts.documented_elsewhere});
+  for (const Group& g : sub.groups)
+    groups.push_back(Group{name.empty() ? g.name : name + "." + g.name, g.doc, g.enabled_when_given,
+                           g.documented_elsewhere || opts.documented_elsewhere});
+  return Entry<S>(std::move(fields), std::move(groups));
 }
 }  // namespace detail
 
@@ -310,17 +339,21 @@ Field<S> lift(const Field<Sub>& f, Sub S::*m, const std::string& prefix,
 template <class S, class Sub>
 Entry<S> nested(const std::string& name, Sub S::*m, const Table<Sub>& sub, std::string doc,
                 NestedOptions opts = {}) {
-  std::function<bool(const S&)> guard;
-  if (opts.checked_only_when_enabled) {
-    const Field<Sub>* en = sub.find("enabled");
-    if (en == nullptr || en->kind != Kind::Bool) throw std::logic_error(name + ": no 'enabled' flag to check by");
-    guard = [m, get = en->flag](const S& s) { return get(const_cast<Sub&>(s.*m)); };
-  }
-  std::vector<Field<S>> fields;
-  for (const Field<Sub>& f : sub.fields) fields.push_back(detail::lift(f, m, name, guard));
-  std::vector<Group> groups{Group{name, std::move(doc), opts.enabled_when_given}};
-  for (const Group& g : sub.groups) groups.push_back(Group{name + "." + g.name, g.doc, g.enabled_when_given});
-  return Entry<S>(std::move(fields), std::move(groups));
+  return detail::nestedVia<S, Sub>(name, [m](S& s) -> Sub& { return s.*m; }, sub, std::move(doc), opts);
+}
+
+/// The same for an element of an array member (a gripper's finger[i]).
+template <class S, class Sub, std::size_t N>
+Entry<S> nested(const std::string& name, std::array<Sub, N> S::*m, std::size_t i, const Table<Sub>& sub,
+                std::string doc, NestedOptions opts = {}) {
+  return detail::nestedVia<S, Sub>(name, [m, i](S& s) -> Sub& { return (s.*m)[i]; }, sub, std::move(doc), opts);
+}
+
+/// The fields of the member m's table as the outer table's own (no group): a sub-struct the
+/// user does not see as a table (the gripper's frame).
+template <class S, class Sub>
+Entry<S> inlined(Sub S::*m, const Table<Sub>& sub) {
+  return detail::nestedVia<S, Sub>("", [m](S& s) -> Sub& { return s.*m; }, sub, "", {});
 }
 
 // ---- bounds --------------------------------------------------------------------------------

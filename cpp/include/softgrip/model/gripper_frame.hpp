@@ -8,6 +8,7 @@
 // alike (and turns a Jacobian J_local into mirror_i * J_local).
 #pragma once
 
+#include "softgrip/core/settings.hpp"
 #include "softgrip/core/types.hpp"
 
 namespace softgrip {
@@ -26,5 +27,14 @@ struct GripperFrame {
   Vec2 pointToGripper(int i, const Vec2& p) const { return base(i) + vectorToGripper(i, p); }
   Vec2 pointToFinger(int i, const Vec2& w) const { return vectorToFinger(i, w - base(i)); }
 };
+
+/// The frame's settings (core/settings.hpp): the gripper's table lists them as its own keys.
+inline const settings::Table<GripperFrame>& gripperFrameSettings() {
+  using namespace settings;
+  static const Table<GripperFrame> t{
+      number("base_separation", &GripperFrame::base_separation, "m", positive(), "distance between the finger bases (thesis chapter 7)"),
+  };
+  return t;
+}
 
 }  // namespace softgrip

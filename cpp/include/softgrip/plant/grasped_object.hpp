@@ -144,4 +144,39 @@ class GraspedObject {
   double t_ = 0.0, last_contact_t_ = 0.0, drop_time_ = -1.0;
 };
 
+// ---- the settings tables (core/settings.hpp): the object's and the contact's keys, declared
+// once for the dict reader, validate()'s bounds, the grasp sweep and the docs.
+
+inline const settings::Table<GraspedObjectConfig>& graspedObjectSettings() {
+  using C = GraspedObjectConfig;
+  using namespace settings;
+  static const Table<C> t{
+      number("side", &C::side, "m", positive(), "edge length of the square (thesis chapter 7: 20 mm)"),
+      number("mass", &C::mass, "kg", positive(), "its mass (thesis chapter 7: 20 g)"),
+      number("inertia", &C::inertia, "kg m^2", nonNegative(),
+             "about its centre; 0 or none: a uniform square m a^2 / 6 (written as the value in use)")
+          .noneReadsAs(0.0)
+          .writtenAs([](const C& c) { return c.inertiaInUse(); }),
+      vec2("gravity", &C::gravity, "m/s^2", anyFinite(), "gravity in the gripper frame (y down)"),
+  };
+  return t;
+}
+
+inline const settings::Table<FingertipContactConfig>& fingertipContactSettings() {
+  using C = FingertipContactConfig;
+  using namespace settings;
+  static const Table<C> t{
+      number("stiffness", &C::stiffness, "N/m", positive(),
+             "normal penalty stiffness: a silicone pad on a rigid object, ~0.1 mm per 0.2 N (the load cell pad's)"),
+      number("damping", &C::damping, "N s/m", nonNegative(),
+             "normal damping: ratio ~0.16 for the 20 g object on one pad (critical: 2 sqrt(k m) = 12.6)"),
+      number("friction", &C::friction, "", nonNegative(), "Coulomb mu: silicone on plastic or metal, 0.8-1.2; the thesis assumes no slip"),
+      number("tangential_stiffness", &C::tangential_stiffness, "N/m", positive(),
+             "the friction anchor's spring: 2/3 of the normal one (Mindlin, incompressible pad)"),
+      number("tangential_damping", &C::tangential_damping, "N s/m", nonNegative(), "the anchor's damper: the normal ratio"),
+      number("tip_radius", &C::tip_radius, "m", nonNegative(), "fingertip ball radius; 0: point tips (a ball spins freely)"),
+  };
+  return t;
+}
+
 }  // namespace softgrip

@@ -113,4 +113,22 @@ class GripperRig {
   MeasurementT<4> meas_;
 };
 
+/// The gripper's settings (core/settings.hpp): finger1/finger2 are the virtual rig's table,
+/// base_separation the frame's, object and contact the grasped object's.
+inline const settings::Table<GripperRigConfig>& gripperRigSettings() {
+  using C = GripperRigConfig;
+  using namespace settings;
+  static const Table<C> t{
+      nested("finger1", &C::finger, 0, virtualRigSettings(),
+             "finger 1's virtual rig settings (the table above; sample rates must match, substeps too if given)",
+             {false, false, /*documented_elsewhere=*/true}),
+      nested("finger2", &C::finger, 1, virtualRigSettings(), "finger 2's, the same keys", {false, false, true}),
+      inlined(&C::frame, gripperFrameSettings()),
+      flag("object_enabled", &C::object_enabled, "false: two fingers, no object"),
+      nested("object", &C::object, graspedObjectSettings(), "the held object"),
+      nested("contact", &C::contact, fingertipContactSettings(), "the fingertip-object contact (both tips alike)"),
+  };
+  return t;
+}
+
 }  // namespace softgrip
