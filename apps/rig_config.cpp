@@ -53,13 +53,16 @@ class Reader {
     return *v;
   }
   std::string string(const std::string& key, const std::string& def, std::initializer_list<const char*> allowed = {}) {
+    return string(key, def, std::vector<std::string>(allowed.begin(), allowed.end()));
+  }
+  std::string string(const std::string& key, const std::string& def, const std::vector<std::string>& allowed) {
     const toml::node* n = get(key);
     if (n == nullptr) return def;
     if (!n->is_string()) fail(key, std::string("expected a string, got ") + typeName(*n), n);
     const std::string v = **n->as_string();
-    if (allowed.size() > 0) {
+    if (!allowed.empty()) {
       std::string list;
-      for (const char* a : allowed) {
+      for (const std::string& a : allowed) {
         if (v == a) return v;
         list += std::string(list.empty() ? "" : ", ") + "\"" + a + "\"";
       }
@@ -134,6 +137,19 @@ class Reader {
   std::string path_, file_;
   std::set<std::string> used_;
 };
+
+// The names [controller] name may take: every single-finger controller of the control
+// layer's one name table (controller_factory.hpp), canonical and alias; the gripper's is
+// [gripper] controller.
+std::vector<std::string> singleFingerControllerNames() {
+  std::vector<std::string> out;
+  for (const ControllerName& c : kControllerNames) {
+    if (c.space == ReferenceSpace::Gripper) continue;
+    out.emplace_back(c.alias);
+    if (std::string(c.name) != c.alias) out.emplace_back(c.name);
+  }
+  return out;
+}
 
 io::SensorChannel sensor(Reader& seg, const char* what, const char* unit, double lo_def, double hi_def) {
   io::SensorChannel c;
@@ -325,11 +341,7 @@ RigConfig loadRigConfig(const std::string& path) {
   readSegments(root, c.loop);
 
   Reader ct = root.sub("controller");
-  c.controller.name = ct.string("name", "adaptive", {"adaptive", "adaptive_sliding", "pid", "constant",
-                                                     "cartesian-adaptive", "cartesian_adaptive",
-                                                     "cartesian-fl", "cartesian_fl"});
-  if (findController(c.controller.name) == nullptr)  // the list above must spell the table's names
-    throw ConfigError("controller.name = " + c.controller.name + ": expected one of " + controllerNameList());
+  c.controller.name = ct.string("name", "adaptive", singleFingerControllerNames());
   c.controller.estimate_scale = ct.number("estimate_scale", 1.0, 0.05, 20.0);
   {
     Reader a = ct.sub("adaptive");

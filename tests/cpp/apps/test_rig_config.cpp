@@ -11,6 +11,7 @@
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
+#include "softgrip/control/controller_factory.hpp"
 
 using namespace softgrip::apps;
 
@@ -289,4 +290,26 @@ TEST(RigConfig, AdaptiveValveLagAndCompositeKeysReachTheController) {
   EXPECT_DOUBLE_EQ(dynamic_cast<const softgrip::AdaptiveSlidingControllerT<2>&>(*plain).valveLag()[0], 0.05);
   const std::string e = errorWith("Kv = 0.002", "Kv = 0.002\nvalve_lag_ms = -5");
   EXPECT_NE(e.find("controller.adaptive.valve_lag_ms"), std::string::npos) << e;
+}
+
+TEST(RigConfig, ControllerNameTakesEverySingleFingerControllerOfTheNameTable) {
+  // the control layer's table (controller_factory.hpp) is the list: a new controller there is
+  // accepted here with no edit, and a gripper controller is not a [controller] name
+  int seen = 0;
+  for (const softgrip::ControllerName& c : softgrip::kControllerNames) {
+    for (const std::string name : {std::string(c.name), std::string(c.alias)}) {
+      if (name == "adaptive") {  // the example's own: loads (ExamplesLoadWithTheirDocumentedValues)
+        ++seen;
+        continue;
+      }
+      const std::string e = errorWith("name = \"adaptive\"", "name = \"" + name + "\"");
+      if (c.space == softgrip::ReferenceSpace::Gripper) {
+        EXPECT_NE(e.find("controller.name: must be one of"), std::string::npos) << name << ": " << e;
+      } else {
+        EXPECT_EQ(e, "") << name;
+        ++seen;
+      }
+    }
+  }
+  EXPECT_GE(seen, 10);  // 5 single-finger controllers, each by name and alias
 }
