@@ -355,6 +355,21 @@ void readNumbers(const py::dict& kw, const NumberFields<Gains>& fields, Gains& g
 }
 
 void bindControllers(py::module_& m) {
+  m.def("controller_names", []() {
+          py::list out;
+          for (const ControllerName& c : kControllerNames) {
+            py::dict d;
+            d["name"] = c.name;
+            d["alias"] = c.alias;
+            d["space"] = c.space == ReferenceSpace::Joint       ? "joint"
+                         : c.space == ReferenceSpace::Fingertip ? "fingertip"
+                                                                : "gripper";
+            out.append(d);
+          }
+          return out;
+        },
+        "The control layer's one table of controller names (control/controller_factory.hpp): "
+        "[{name (canonical, the controller's .name), alias (softgrip-rig's spelling), space}].");
   m.def("default_gains", &defaultGains, "The C++ controllers' default gains: {'pid': Table 4.2, 'adaptive_thesis': Table 4.1 + force_gain}.");
   py::class_<ControllerHandle>(m, "Controller", R"doc(
 A bending-angle controller: step(dt, q, qd, ...) -> chamber pressure commands [bar].

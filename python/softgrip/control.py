@@ -33,10 +33,19 @@ IdealRig = _core.IdealRig
 __all__ = [
     "Controller", "PidController", "AdaptiveSlidingController", "PythonController", "IdealRig",
     "ClosedLoopResult", "simulate_closed_loop", "rmse", "PID_GAINS", "ADAPTIVE_GAINS",
-    "ADAPTIVE_PRESETS", "theta_std_from_parameters",
+    "ADAPTIVE_PRESETS", "theta_std_from_parameters", "CONTROLLER_NAMES", "controller_entry",
 ]
 
 _DEFAULTS = _core.default_gains()  # defined once, in the C++ gain structs
+
+#: The control layer's one table of controller names (control/controller_factory.hpp):
+#: canonical name (a controller's ``.name``), softgrip-rig's alias, reference space.
+CONTROLLER_NAMES: tuple[dict, ...] = tuple(_core.controller_names())
+
+
+def controller_entry(name: str) -> Optional[dict]:
+    """The name table's entry whose canonical name or alias is ``name``, or None."""
+    return next((c for c in CONTROLLER_NAMES if name in (c["name"], c["alias"])), None)
 
 #: Thesis Table 4.2. kd is per segment: kd1 (upper) and kd2 (lower), see docs/control.md.
 PID_GAINS = _DEFAULTS["pid"]
