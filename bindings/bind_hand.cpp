@@ -1,5 +1,6 @@
 // softgrip._core.HandRig (plant layer): a hand of K fingers placed by their base poses
-// (docs/virtual_rig.md, "A hand of K fingers"); each finger's config is a VirtualRig config dict.
+// (docs/virtual_rig.md, "A hand of K fingers"); each finger's config is a VirtualRig config dict
+// (its settings table's reader; the hand validates every finger and names it).
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -10,7 +11,8 @@
 #include "finger_handle.hpp"
 #include "hand_handle.hpp"
 #include "registry.hpp"
-#include "rig_config_dict.hpp"
+#include "settings_dict.hpp"
+#include "softgrip/plant/virtual_rig_config.hpp"
 
 namespace softgrip::py_bind {
 namespace {
@@ -70,7 +72,8 @@ HandRigConfig configArg(py::object configs, int fingers, double sample_rate) {
     const bool seeded = py::isinstance<py::dict>(cfg) && cfg.cast<py::dict>().contains("seed");
     VirtualRigConfig f;
     try {
-      f = parseRigConfig(cfg, seeded ? py::object(py::none()) : py::object(py::int_(i + 1)));
+      if (!cfg.is_none()) readSettings(cfg, virtualRigSettings(), f, "VirtualRig config");
+      if (!seeded) f.seed = std::uint64_t(i + 1);
     } catch (const py::key_error& e) {  // name the finger: "configs[2]: VirtualRig config: ..."
       throw py::key_error("configs[" + std::to_string(i) + "]: " + e.what());
     } catch (const py::value_error& e) {
