@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "params_file.hpp"
 #include "rig_config.hpp"
@@ -33,25 +34,31 @@ VirtualRigConfig virtualRigConfig(const RigConfig& c);
 /// The rig's signal path for the closed-loop simulator (what --offline runs): readings
 /// through the calibration's ADC counts and back (no velocity: the rig has no such sensor),
 /// commands through `supervisor` and the valve's DAC counts, `command_delay` periods late.
-/// `seg`: the finger's two segments (the first two of the rig config's).
-template <class Reference = JointReferenceT<2>>
-ClosedLoopOptionsT<2, Reference> rigSignalPath(const io::SegmentCalibration* seg,
-                                               CommandSupervisorT<2>& supervisor, int command_delay = 0) {
-  ClosedLoopOptionsT<2, Reference> path;
+/// `seg`: the run's n segments (a finger's two, a hand's K n), in the controller's order.
+template <int N, class Reference = JointReferenceT<N>>
+ClosedLoopOptionsT<N, Reference> rigSignalPathOf(const io::SegmentCalibration* seg, int n,
+                                                 CommandSupervisorT<N>& supervisor, int command_delay = 0) {
+  ClosedLoopOptionsT<N, Reference> path;
   path.supervisor = &supervisor;
-  const io::SegmentCalibration s[2] = {seg[0], seg[1]};
-  path.sense = [s](MeasurementT<2>& m) {
-    for (int i = 0; i < 2; ++i) {
-      m.q[i] = s[i].flex.toUnits(s[i].flex.toCounts(m.q[i]));
-      m.p[i] = s[i].pressure.toUnits(s[i].pressure.toCounts(m.p[i]));
+  const std::vector<io::SegmentCalibration> s(seg, seg + n);
+  path.sense = [s](MeasurementT<N>& m) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      m.q[Eigen::Index(i)] = s[i].flex.toUnits(s[i].flex.toCounts(m.q[Eigen::Index(i)]));
+      m.p[Eigen::Index(i)] = s[i].pressure.toUnits(s[i].pressure.toCounts(m.p[Eigen::Index(i)]));
     }
     m.has_dq = false;
   };
-  path.actuate = [s](Vec2& u) {
-    for (int i = 0; i < 2; ++i) u[i] = s[i].valve.toBar(s[i].valve.toCounts(u[i]));
+  path.actuate = [s](Vec<N>& u) {
+    for (std::size_t i = 0; i < s.size(); ++i) u[Eigen::Index(i)] = s[i].valve.toBar(s[i].valve.toCounts(u[Eigen::Index(i)]));
   };
   path.command_delay = command_delay;
   return path;
+}
+/// One finger's: the first two of the rig config's segments.
+template <class Reference = JointReferenceT<2>>
+ClosedLoopOptionsT<2, Reference> rigSignalPath(const io::SegmentCalibration* seg,
+                                               CommandSupervisorT<2>& supervisor, int command_delay = 0) {
+  return rigSignalPathOf<2, Reference>(seg, 2, supervisor, command_delay);
 }
 
 /// Adapts VirtualRig2 (plant layer) to the board emulator.

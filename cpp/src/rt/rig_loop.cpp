@@ -21,11 +21,14 @@ template <int N, class Reference>
 class LoopPeriodT final : public LoopPeriod {
  public:
   /// `take_over`: the first command starts from the measured chamber pressures (the slope
-  /// limit runs from there), not from 0 bar.
+  /// limit runs from there), not from 0 bar. `per_finger`: segments per finger (a hand's).
   LoopPeriodT(ControllerForT<N, Reference>& c, const ReferenceFnT<N, Reference>& r, const io::SegmentCalibration* seg,
-              double rate_limit_bar_per_s, bool take_over = false)
-      : supervisor_(seg, rate_limit_bar_per_s), p_(c, r, &supervisor_), take_over_(take_over) {}
-  int segments() const override { return N; }
+              double rate_limit_bar_per_s, bool take_over = false, int per_finger = 2)
+      : n_(c.n()), supervisor_(seg, rate_limit_bar_per_s, c.n(), per_finger), p_(c, r, &supervisor_),
+        take_over_(take_over) {
+    m_.q = m_.p = m_.dq = Vec<N>::Zero(n_);
+  }
+  int segments() const override { return n_; }
   void start(const LoopMeasurement& m) override {
     p_.start(narrow(m));
     if (take_over_) supervisor_.startFrom(m_.p);
@@ -37,25 +40,26 @@ class LoopPeriodT final : public LoopPeriod {
   ControllerFault fault() const override { return p_.controller().fault(); }
   const SignalSet& signals() const override { return p_.controller().signals(); }
   bool readingOk(const LoopMeasurement& m, char* why, std::size_t cap) const override {
-    return supervisor_.readingOk(m.q.template head<N>(), m.p.template head<N>(), why, cap);
+    return supervisor_.readingOk(m.q, m.p, why, cap);
   }
   long clampedCount() const override { return supervisor_.clampedCount(); }
   void logReference(LogRow& row) const override {
-    static_assert(3 * N <= kMaxLogReference, "a row carries the reference");
+    static_assert(N == Dynamic || 3 * N <= kMaxLogReference, "a row carries the reference");
     ReferenceTraits<Reference>::write(p_.reference(), Eigen::Map<Eigen::Matrix<double, 1, kMaxLogReference>>(row.reference));
   }
 
  private:
   const MeasurementT<N>& narrow(const LoopMeasurement& m) {
     m_.t = m.t;
-    m_.q = m.q.template head<N>();
-    m_.p = m.p.template head<N>();
-    m_.dq = m.dq.template head<N>();
+    m_.q = m.q.head(n_);
+    m_.p = m.p.head(n_);
+    m_.dq = m.dq.head(n_);
     m_.has_dq = m.has_dq;
     m_.tip = m.tip;
     m_.tip2 = m.tip2;
     return m_;
   }
+  int n_;
   SupervisorT<N> supervisor_;  // (before p_, which points at it)
   ControlPeriodT<N, Reference> p_;
   MeasurementT<N> m_;
@@ -256,15 +260,16 @@ const char* spaceName(LogSpace s) {
 const char* spaceEnum(LogSpace s) { return s == LogSpace::Tip ? "Tip" : s == LogSpace::Joint ? "Joint" : "Gripper"; }
 
 template <int N>
-void checkBeforeStart(const ControllerBaseT<N>& controller, const LogWriter& log, unsigned provides, LogSpace space) {
+void checkBeforeStart(const ControllerBaseT<N>& controller, const LogWriter& log, unsigned provides, LogSpace space,
+                      int segments = N) {
   if (log.space() != space)
     throw std::invalid_argument(std::string("the log was opened for a ") + spaceName(log.space()) +
                                 " run, controller '" + controller.name() + "' is a " + spaceName(space) +
                                 " one: open the LogWriter with LogSpace::" + spaceEnum(space));
-  if (log.layout().fingers * log.layout().segments != N)
+  if (log.layout().fingers * log.layout().segments != segments)
     throw std::invalid_argument("the log was opened for " + std::to_string(log.layout().fingers) + " x " +
                                 std::to_string(log.layout().segments) + " segments, controller '" + controller.name() +
-                                "' drives " + std::to_string(N) + ": open the LogWriter with rt::rigLayout()");
+                                "' drives " + std::to_string(segments) + ": open the LogWriter with rt::rigLayout()");
   if (controller.signals().size() != log.signalCount())
     throw std::invalid_argument("the log was opened for " + std::to_string(log.signalCount()) +
                                 " controller signals, controller '" + controller.name() + "' has " +
@@ -289,22 +294,24 @@ void RigLoop::run(TipControllerT<2>& controller, const TipReferenceFn& reference
 }
 
 namespace {
-// Four segments on one board: each must be a valid calibration, and no two may share a
-// sensor or a valve (a copied [[segment]] table would otherwise read finger 1 twice and
-// leave finger 2 uncommanded, silently).
-void checkGripperChannels(const io::SegmentCalibration (&seg)[RigLoopConfig::kMaxSegments]) {
-  for (int i = 2; i < 4; ++i) io::validate(seg[i], "segment[" + std::to_string(i + 1) + "]");
+// n segments on one board (per_finger to a finger): each must be a valid calibration, and no
+// two may share a sensor or a valve (a copied [[segment]] table would otherwise read one
+// finger twice and leave another uncommanded, silently).
+void checkChannels(const io::SegmentCalibration* seg, int n, int per_finger) {
+  for (int i = 0; i < n; ++i) io::validate(seg[i], "segment[" + std::to_string(i + 1) + "]");
   const char* kinds[] = {"flex", "pressure", "valve"};
+  auto where = [per_finger](int i) {
+    return "finger " + std::to_string(i / per_finger + 1) + " segment " + std::to_string(i % per_finger + 1);
+  };
   for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) {
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
         auto ch = [k](const io::SegmentCalibration& s) {
           return k == 0 ? s.flex.channel : k == 1 ? s.pressure.channel : s.valve.channel;
         };
         if (ch(seg[i]) == ch(seg[j]))
-          throw std::invalid_argument("gripper: segments " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
-                                      " (finger " + std::to_string(i / 2 + 1) + " segment " + std::to_string(i % 2 + 1) +
-                                      ", finger " + std::to_string(j / 2 + 1) + " segment " + std::to_string(j % 2 + 1) +
+          throw std::invalid_argument((n == 4 ? "gripper: segments " : "hand: segments ") + std::to_string(i + 1) +
+                                      " and " + std::to_string(j + 1) + " (" + where(i) + ", " + where(j) +
                                       ") share " + kinds[k] + " channel " + std::to_string(ch(seg[i])));
       }
 }
@@ -315,12 +322,29 @@ void RigLoop::run(GripperControllerT& controller, const GripperReferenceFn& refe
   if (tips_ != nullptr)
     throw std::invalid_argument("a gripper run takes no tip source (the tip stream carries one finger's tip in its "
                                 "own base frame); unset it with setTipSource(nullptr)");
-  checkGripperChannels(cfg_.segment);
+  checkChannels(cfg_.segment, 4, 2);
   checkBeforeStart(controller, log_, provides(), LogSpace::Gripper);
   // A gripper run takes over a grasp in hand: venting to 0 bar and ramping up again at the
   // slope limit would drop the object, so its commands start from the chambers' pressures.
   LoopPeriodT<4, GripperReference> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s,
                                           /*take_over=*/true);
+  runPeriods(period, duration_s, stop);
+}
+
+void RigLoop::run(ControllerT<Dynamic>& controller, const HandReferenceFn& reference, int fingers, double duration_s,
+                  const std::atomic<bool>& stop) {
+  const int n = controller.n();
+  if (fingers < 1 || n % fingers != 0 || n > RigLoopConfig::kMaxSegments)
+    throw std::invalid_argument("hand: controller '" + controller.name() + "' drives " + std::to_string(n) +
+                                " segments, which is not " + std::to_string(fingers) + " fingers of up to " +
+                                std::to_string(RigLoopConfig::kMaxSegments) + " segments in all");
+  if (tips_ != nullptr)
+    throw std::invalid_argument("a hand run takes no tip source yet (its measurement carries no tips); unset it "
+                                "with setTipSource(nullptr)");
+  checkChannels(cfg_.segment, n, n / fingers);
+  checkBeforeStart(controller, log_, provides(), LogSpace::Joint, n);
+  LoopPeriodT<Dynamic, JointReferenceT<Dynamic>> period(controller, reference, cfg_.segment,
+                                                        cfg_.rate_limit_bar_per_s, false, n / fingers);
   runPeriods(period, duration_s, stop);
 }
 

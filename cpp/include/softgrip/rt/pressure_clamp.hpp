@@ -11,21 +11,21 @@ namespace softgrip::rt {
 template <int N>
 class PressureClampT {
  public:
-  explicit PressureClampT(const Vec<N>& p_max) : p_max_(p_max) {}
-  /// p [bar] -> clamped p [bar]; counts how many channels it had to change.
-  Vec<N> operator()(const Vec<N>& p) {
-    Vec<N> out = p;
+  explicit PressureClampT(const Vec<N>& p_max) : p_max_(p_max), out_(p_max) {}
+  /// p [bar] -> clamped p [bar] (into a buffer sized once: no allocation for any N); counts
+  /// how many channels it had to change.
+  const Vec<N>& operator()(const Vec<N>& p) {
     for (int i = 0; i < p.size(); ++i) {
-      out[i] = clampPressure(p[i], p_max_[i]);
-      if (out[i] != p[i]) ++clamped_;  // (NaN != anything: a vented NaN counts)
+      out_[i] = clampPressure(p[i], p_max_[i]);
+      if (out_[i] != p[i]) ++clamped_;  // (NaN != anything: a vented NaN counts)
     }
-    return out;
+    return out_;
   }
   const Vec<N>& pMax() const { return p_max_; }
   long clampedCount() const { return clamped_; }
 
  private:
-  Vec<N> p_max_;
+  Vec<N> p_max_, out_;
   long clamped_ = 0;
 };
 

@@ -48,10 +48,10 @@ struct RigLoopConfig {
   /// a clock that stands still, steps back or jumps) tolerated per run; one more is a
   /// ProtocolError.
   int max_out_of_sequence = 10;
-  /// Every segment the loop's controllers drive, in their segment order: 0-1 one finger (or
-  /// finger 1 of the gripper), 2-3 finger 2 of the gripper (read by gripper runs only). Each
-  /// maps to board channels below the board's counts (HelloAck; at most io::kMaxChannels).
-  static constexpr int kMaxSegments = 4;
+  /// Every segment the loop's controllers drive, in their segment order (finger-major): 0-1
+  /// one finger, 0-3 the gripper, 0 .. K n - 1 a hand of K fingers of n segments. Each maps to
+  /// board channels below the board's counts (HelloAck; at most io::kMaxChannels).
+  static constexpr int kMaxSegments = io::kMaxChannels;
   io::SegmentCalibration segment[kMaxSegments];
   /// Tip watchdog (used only with a tip source): the newest valid tip may be at most
   /// tip_max_age_s old (host clock, capture time to now); beyond it, tip_on_stale.
@@ -65,6 +65,8 @@ using ReferenceFn = ReferenceFnT<2>;
 using TipReferenceFn = ReferenceFnT<2, TipReference>;
 /// Gripper reference (x_L, x_E and their derivatives) for the controller's time t [s]. Must not allocate.
 using GripperReferenceFn = ReferenceFnT<4, GripperReference>;
+/// A hand's bending-angle reference, K n stacked (finger-major). Must not allocate.
+using HandReferenceFn = ReferenceFnT<Dynamic>;
 
 /// The loop's measurement: room for every segment of the board; a run of N segments reads
 /// the first N entries of q and p.
@@ -145,6 +147,14 @@ class RigLoop {
   /// A gripper run takes over a grasp in hand: its commands start from the measured chamber
   /// pressures (clamped to [0, p_max]) and move from there at the slope limit, not from 0 bar.
   void run(GripperControllerT& controller, const GripperReferenceFn& reference, double duration_s,
+           const std::atomic<bool>& stop);
+  /// The same for a hand of `fingers` fingers: a bending-angle controller of K n stacked
+  /// segments (cfg.segment[0 .. K n - 1], finger-major; control/fingerwise_controller.hpp)
+  /// under one supervisor, so a fault on any finger vents the board. Also @throw
+  /// std::invalid_argument, before anything is sent, if K n exceeds kMaxSegments or is not a
+  /// multiple of `fingers`, a segment's calibration is invalid, two segments share a flex,
+  /// pressure or valve channel, or a tip source is set (a hand's tips are not read yet).
+  void run(ControllerT<Dynamic>& controller, const HandReferenceFn& reference, int fingers, double duration_s,
            const std::atomic<bool>& stop);
   /// The tip stream the loop drains each period (nullptr: none); it must outlive the run.
   /// Tip capture times are CLOCK_MONOTONIC microseconds of the tracker's host, read against

@@ -1,0 +1,200 @@
+// A three-finger hand through the rig's loop and through its offline twin: softgrip-rig's
+// RigLoop over protocol v2 with six channels (admission, calibration counts, one supervisor
+// for the six chambers, valve counts) and the closed-loop simulator given the rig's signal
+// path step the same fingerwise controller on the same hand rig and seeds, and give the same
+// commands to the last bit, and records that agree in every common column. The board is the
+// hand rig behind the protocol in-process, on a stepped host clock, so the comparison is exact.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <memory>
+#include <vector>
+
+#include "../rt/record_csv.hpp"
+#include "rig_setup.hpp"
+#include "softgrip/control/fingerwise_controller.hpp"
+#include "softgrip/control/pid_controller.hpp"
+#include "softgrip/control/run_record.hpp"
+#include "softgrip/plant/hand_rig.hpp"
+#include "softgrip/rt/rig_loop.hpp"
+#include "softgrip/rt/supervisor.hpp"
+
+using namespace softgrip;
+
+namespace {
+
+constexpr std::int64_t kStart = 1'000'000'000, kPeriod = 1'000'000;
+constexpr int kFingers = 3, kSegments = 6;
+
+// Segment i on board channel 5 - i (not the identity: a mix-up of segment and channel shows).
+io::SegmentCalibration segment(int i) {
+  io::SegmentCalibration s;
+  const int ch = kSegments - 1 - i;
+  s.flex = {ch, 2048, 0.001, -1.0, 3.0};
+  s.pressure = {ch, 400, 0.001, -0.3, 3.5};
+  s.valve = {ch, 0, 1365, 4095};
+  s.p_max_bar = 2.0;
+  return s;
+}
+
+// The hand rig as a six-channel board: frame k (the rig after k periods) is due 0.3 ms after
+// host deadline k; a valve command is applied at once and acts from the next advance.
+class HandBoard final : public io::Transport {
+ public:
+  HandBoard(rt::SteppedClock& clock, HandRigT<2>& rig, const std::vector<io::SegmentCalibration>& seg)
+      : clock_(clock), rig_(rig), seg_(seg), p_(Vec<Dynamic>::Zero(kSegments)) {}
+  bool send(const io::Message& m) override {
+    if (std::holds_alternative<io::Hello>(m.payload)) hello_ = true;
+    if (const auto* v = std::get_if<io::ValveCommand>(&m.payload)) {
+      for (int i = 0; i < kSegments; ++i) p_[i] = seg_[std::size_t(i)].valve.toBar(v->valve[seg_[std::size_t(i)].valve.channel]);
+      if (!vented_) rig_.setCommand(p_);
+      commands.emplace_back(v->valve.begin(), v->valve.begin() + kSegments);
+    }
+    if (std::holds_alternative<io::Vent>(m.payload)) vented_ = true;
+    return true;
+  }
+  io::RecvStatus receive(io::Message& out, std::chrono::nanoseconds timeout) override {
+    if (hello_) {
+      hello_ = false;
+      io::HelloAck ack;
+      ack.n_flex = ack.n_pressure = ack.n_valves = kSegments;
+      out = io::Message{seq_++, ack};
+      return io::RecvStatus::Message;
+    }
+    const std::int64_t due = kStart + k_ * kPeriod + 300'000;
+    if (clock_.nowNs() < due) {
+      if (timeout.count() > 0) clock_.advance(timeout.count());
+      return io::RecvStatus::Timeout;
+    }
+    if (k_ > 0) rig_.advance();
+    io::SensorFrame f;
+    f.channels = kSegments;
+    f.board_time_us = static_cast<std::uint32_t>(k_ * 1000);
+    const MeasurementT<Dynamic>& m = rig_.measurement();
+    for (int i = 0; i < kSegments; ++i) {
+      const io::SegmentCalibration& s = seg_[std::size_t(i)];
+      f.flex[s.flex.channel] = s.flex.toCounts(m.q[i]);
+      f.pressure[s.pressure.channel] = s.pressure.toCounts(m.p[i]);
+    }
+    ++k_;
+    out = io::Message{seq_++, f};
+    return io::RecvStatus::Message;
+  }
+  io::LinkStats stats() const override { return {}; }
+  std::string describe() const override { return "hand board"; }
+  std::vector<std::vector<std::uint16_t>> commands;  ///< per command, board channel order
+
+ private:
+  rt::SteppedClock& clock_;
+  HandRigT<2>& rig_;
+  std::vector<io::SegmentCalibration> seg_;
+  Vec<Dynamic> p_;
+  std::int64_t k_ = 0;
+  std::uint16_t seq_ = 0;
+  bool hello_ = false, vented_ = false;
+};
+
+HandModelT<2> hand() {
+  FingerModelT<2> b = FingerModelT<2>::thesis();
+  b.stiffness *= 1.3;
+  b.length *= 0.9;
+  return HandModelT<2>({FingerModelT<2>::thesis(), b, FingerModelT<2>::thesis()}, HandFrame::opposed(2, 1, 0.12));
+}
+
+FingerwiseControllerT<2> controller() {
+  std::vector<std::unique_ptr<ControllerT<2>>> c;
+  for (int i = 0; i < kFingers; ++i) c.push_back(std::make_unique<PidControllerT<2>>(hand().finger(i).alpha));
+  return FingerwiseControllerT<2>(std::move(c));
+}
+
+}  // namespace
+
+TEST(OnePeriod, AThreeFingerHandOnTheRigAndItsOfflineTwinAgreeToTheLastBit) {
+  std::vector<io::SegmentCalibration> seg;
+  for (int i = 0; i < kSegments; ++i) seg.push_back(segment(i));
+  Vec<Dynamic> offset(kSegments), amplitude(kSegments), omega(kSegments), phase(kSegments);
+  offset << 0.8, 0.7, 0.6, 0.9, 0.7, 0.5;
+  amplitude << 0.3, 0.3, 0.2, 0.3, 0.25, 0.2;
+  omega << 2.0, 2.0, 3.0, 1.5, 2.5, 2.0;
+  phase << 0.0, 1.57, 0.3, 0.0, 1.0, 2.0;
+  const SinusoidReferenceT<Dynamic> ref(offset, amplitude, omega, phase);
+  constexpr int kPeriods = 2000;
+
+  // 1. softgrip-rig's loop over the protocol, the hand rig as a six-channel board
+  HandRigT<2> rig_a(hand(), HandRigConfig{});
+  FingerwiseControllerT<2> ctrl_a = controller();
+  rt::SteppedClock clock(kStart - 2 * kPeriod);
+  HandBoard board(clock, rig_a, seg);
+  rt::RigLoopConfig cfg;
+  for (int i = 0; i < kSegments; ++i) cfg.segment[i] = seg[std::size_t(i)];
+  record::Layout layout{kFingers, kSegments / kFingers, record::Space::Joint, record::kRigTiming,
+                        ctrl_a.signals().names()};
+  const std::string log_path = ::testing::TempDir() + "one_period_hand.csv";
+  rt::LogWriter log(log_path, layout);
+  rt::RigLoop loop(board, cfg, log, &clock);
+  std::atomic<bool> stop{false};
+  loop.run(ctrl_a, [&ref](double t, ReferenceT<Dynamic>& r) { ref.evaluate(t, r); }, kFingers, kPeriods * 1e-3 + 0.01,
+           stop);
+  ASSERT_EQ(loop.summary().fault, rt::Fault::None) << loop.summary().fault_message;
+
+  // 2. the closed-loop simulator with the rig's signal path (the offline twin)
+  HandRigT<2> rig_b(hand(), HandRigConfig{});
+  FingerwiseControllerT<2> ctrl_b = controller();
+  rt::SupervisorT<Dynamic> sup(seg.data(), cfg.rate_limit_bar_per_s, kSegments, kSegments / kFingers);
+  const ClosedLoopOptionsT<Dynamic> path = apps::rigSignalPathOf<Dynamic>(seg.data(), kSegments, sup);
+  const ClosedLoopLog sim =
+      simulateClosedLoop<Dynamic>(rig_b, ctrl_b, ref, kPeriods * 1e-3, Vec<Dynamic>::Zero(kSegments), path);
+
+  ASSERT_GE(board.commands.size(), static_cast<std::size_t>(kPeriods));
+  for (int k = 0; k < kPeriods; ++k)
+    for (int i = 0; i < kSegments; ++i)
+      ASSERT_EQ(board.commands[std::size_t(k)][std::size_t(seg[std::size_t(i)].valve.channel)],
+                seg[std::size_t(i)].valve.toCounts(sim.p_cmd(k, i)))
+          << "command " << k << ", segment " << i;
+  // not a trivial run: every finger moved and the slope limit bound at the start
+  for (int i = 0; i < kSegments; ++i) EXPECT_GT(sim.q.col(i).maxCoeff(), 0.5) << "segment " << i;
+  EXPECT_LT(sim.p_cmd(5, 0), 0.2);
+
+  // 3. the records: the rig's file, read back as text, and the twin's table agree bit for bit
+  // in every column both have (time aside: the rig's is host time since the loop started)
+  log.close();
+  const test::RecordCsv rig_rec = test::readRecordCsv(log_path);
+  const RunRecord sim_rec = toRecord(sim);
+  int common = 0;
+  for (std::size_t c = 0; c < sim_rec.columns.size(); ++c) {
+    const std::string& name = sim_rec.columns[c].name;
+    if (name == "t" || rig_rec.col(name) == rig_rec.names.size()) continue;
+    ++common;
+    for (int k = 0; k < kPeriods; ++k)
+      ASSERT_EQ(rig_rec.value(std::size_t(k), name), sim_rec.data(k, Eigen::Index(c))) << name << ", period " << k;
+  }
+  // q, p, p_cmd (6 each), qd, dqd, ddqd (6 each), fault and the three PIDs' signals
+  EXPECT_EQ(common, 18 + 18 + 1 + ctrl_a.signals().size());
+  EXPECT_NE(rig_rec.col("q_f3_s2"), rig_rec.names.size());
+}
+
+TEST(OnePeriod, AHandRunRefusesSharedChannelsAndAControllerOfAnotherShape) {
+  std::vector<io::SegmentCalibration> seg;
+  for (int i = 0; i < kSegments; ++i) seg.push_back(segment(i));
+  seg[4].valve.channel = seg[1].valve.channel;  // finger 3 segment 1 on finger 1 segment 2's valve
+  rt::SteppedClock clock(kStart - 2 * kPeriod);
+  HandRigT<2> rig(hand(), HandRigConfig{});
+  HandBoard board(clock, rig, seg);
+  rt::RigLoopConfig cfg;
+  for (int i = 0; i < kSegments; ++i) cfg.segment[i] = seg[std::size_t(i)];
+  FingerwiseControllerT<2> c = controller();
+  rt::LogWriter log("", record::Layout{kFingers, 2, record::Space::Joint, record::kRigTiming, c.signals().names()});
+  rt::RigLoop loop(board, cfg, log, &clock);
+  std::atomic<bool> stop{false};
+  const rt::HandReferenceFn zero = [](double, ReferenceT<Dynamic>& r) { r.q.setZero(); };
+  try {
+    loop.run(c, zero, kFingers, 0.1, stop);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("finger 1 segment 2, finger 3 segment 1) share valve channel"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(board.commands.empty());
+  EXPECT_THROW(loop.run(c, zero, 4, 0.1, stop), std::invalid_argument);  // 6 segments are not 4 fingers
+}
