@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+from . import positive
+
 
 def _numbers(what: str):
     """'a,b,c' or 'start:stop:count' -> floats > 0."""
@@ -25,18 +27,6 @@ def _numbers(what: str):
         if values.size == 0 or not (np.isfinite(values).all() and (values > 0).all()):
             raise argparse.ArgumentTypeError(f"{what}: every value must be finite and > 0, got {text!r}")
         return values
-    return parse
-
-
-def _positive(what: str):
-    def parse(text: str):
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{what}: {text!r} is not a number") from None
-        if not (np.isfinite(v) and v > 0):
-            raise argparse.ArgumentTypeError(f"{what}: must be > 0, got {text}")
-        return v
     return parse
 
 
@@ -105,9 +95,9 @@ def register(sub) -> None:
                                     "squeeze in [0, p_max], from their statics against the object's faces; "
                                     "an object's need per pad is (m g + |F| + m a) / (2 mu).")
     c.add_argument("--params", help="parameter JSON (softgrip identify --out); default: thesis finger")
-    c.add_argument("--p-max", type=_positive("--p-max"), default=2.0, help="pressure limit [bar] (default 2)")
-    c.add_argument("--side", type=_positive("--side"), default=20.0, help="object width [mm] (default 20)")
-    c.add_argument("--base-separation", type=_positive("--base-separation"), default=200.0,
+    c.add_argument("--p-max", type=positive("--p-max"), default=2.0, help="pressure limit [bar] (default 2)")
+    c.add_argument("--side", type=positive("--side"), default=20.0, help="object width [mm] (default 20)")
+    c.add_argument("--base-separation", type=positive("--base-separation"), default=200.0,
                    help="distance between the finger bases [mm] (default 200)")
     c.add_argument("--friction", type=_numbers("--friction"), default=np.linspace(0.2, 1.0, 5),
                    help="pad friction coefficients: 'a,b,c' or 'start:stop:count' (default 0.2:1.0:5)")
@@ -115,7 +105,7 @@ def register(sub) -> None:
                    help="object masses of the map [g] (default 10:150:15)")
     c.add_argument("--disturbance", type=float, default=0.0, help="tip disturbance |F_dist| [N] (default 0)")
     c.add_argument("--acceleration", type=float, default=0.0, help="the path's largest acceleration [m/s^2]")
-    c.add_argument("--contact-stiffness", type=_positive("--contact-stiffness"), default=2000.0,
+    c.add_argument("--contact-stiffness", type=positive("--contact-stiffness"), default=2000.0,
                    help="pad contact stiffness [N/m] (default 2000, the gripper rig's)")
     c.add_argument("--resolution", type=int, default=9, help="squeezes tried per chamber (default 9)")
     c.add_argument("--out", default="grasp-capacity", help="output folder (default grasp-capacity)")

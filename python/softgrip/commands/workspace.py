@@ -7,6 +7,8 @@ import json
 
 import numpy as np
 
+from . import positive
+
 #: Reference CSV: t [s] and x, y [m], or t and x_mm, y_mm [mm] (base frame).
 REFERENCE_COLUMNS = (("x", "y", 1.0), ("x_mm", "y_mm", 1e-3))
 
@@ -124,20 +126,6 @@ def _print_nearest(near, ellipse_path, xy):
     return None, near.centre + near.scale * (xy - c0)
 
 
-def _positive(what):
-    import argparse
-
-    def parse(text):
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-        if not (np.isfinite(v) and v > 0):
-            raise argparse.ArgumentTypeError(f"{text}: {what} must be > 0")
-        return v
-
-    return parse
-
 
 def register(sub) -> None:
     p = sub.add_parser("workspace", help="draw the finger's workspace, check a Cartesian reference",
@@ -146,13 +134,13 @@ def register(sub) -> None:
                                    "with a reference, where and by how much it leaves the static "
                                    "workspace and the nearest reachable path of its shape.")
     p.add_argument("--params", help="parameter JSON (softgrip identify --out); default: thesis finger")
-    p.add_argument("--p-max", type=_positive("the pressure limit"), default=2.0, help="pressure limit [bar] (default 2)")
+    p.add_argument("--p-max", type=positive("the pressure limit"), default=2.0, help="pressure limit [bar] (default 2)")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--check", metavar="REFERENCE.csv",
                      help="reference CSV: t [s] and x, y [m] (or x_mm, y_mm [mm]) in the base frame")
     src.add_argument("--thesis", type=int, choices=[6], help="the thesis chapter-6 path, one period")
     p.add_argument("--samples", type=int, default=315, help="--thesis: samples over the period (default 315)")
-    p.add_argument("--margin", type=_positive("the margin"), default=2.0,
+    p.add_argument("--margin", type=positive("the margin"), default=2.0,
                    help="nearest reachable path: distance kept from the workspace edge [mm] (default 2)")
     p.add_argument("--max-shift", type=float, help="nearest reachable path: largest centre shift [mm] "
                                                    "(default: any)")

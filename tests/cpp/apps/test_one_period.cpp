@@ -11,7 +11,7 @@
 #include <atomic>
 #include <vector>
 
-#include "../rt/record_csv.hpp"
+#include "one_period_fixture.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/adaptive_gain_presets.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
@@ -27,16 +27,8 @@ using namespace softgrip;
 
 namespace {
 
-constexpr std::int64_t kStart = 1'000'000'000, kPeriod = 1'000'000;
-
-io::SegmentCalibration segment(int ch) {
-  io::SegmentCalibration s;
-  s.flex = {ch, 2048, 0.001, -1.0, 3.0};
-  s.pressure = {ch, 400, 0.001, -0.3, 3.5};
-  s.valve = {ch, 0, 1365, 4095};
-  s.p_max_bar = 2.0;
-  return s;
-}
+constexpr std::int64_t kStart = test::kOnePeriodStart, kPeriod = test::kOnePeriodNs;
+io::SegmentCalibration segment(int ch) { return test::segmentOnChannel(ch); }
 
 // The virtual rig as a board: frame k (the rig after k periods) is due 0.3 ms after host
 // deadline k; a valve command is applied at once and acts from the next advance.
@@ -174,16 +166,7 @@ TEST(OnePeriod, RigLoopAndSimulatorGiveTheSameCommandsToTheLastBit) {
   // time since the loop started, the simulator's the plant's)
   log.close();
   const test::RecordCsv rig_rec = test::readRecordCsv(log_path);
-  const RunRecord sim_rec = toRecord(sim);
-  ASSERT_GE(rig_rec.rows.size(), static_cast<std::size_t>(kPeriods));
-  int common = 0;
-  for (std::size_t c = 0; c < sim_rec.columns.size(); ++c) {
-    const std::string& name = sim_rec.columns[c].name;
-    if (name == "t" || rig_rec.col(name) == rig_rec.names.size()) continue;
-    ++common;
-    for (int k = 0; k < kPeriods; ++k)
-      ASSERT_EQ(rig_rec.value(std::size_t(k), name), sim_rec.data(k, Eigen::Index(c))) << name << ", period " << k;
-  }
+  const int common = test::compareCommonColumns(rig_rec, toRecord(sim), kPeriods);
   // q, p, p_cmd (2 each), qd, dqd, ddqd (2 each), fault and the adaptive controller's 15 signals
   EXPECT_EQ(common, 6 + 6 + 1 + rec_a.signals().size());
 }

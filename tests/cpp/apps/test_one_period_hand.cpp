@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "../rt/record_csv.hpp"
+#include "one_period_fixture.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/fingerwise_controller.hpp"
 #include "softgrip/control/pid_controller.hpp"
@@ -23,19 +23,11 @@ using namespace softgrip;
 
 namespace {
 
-constexpr std::int64_t kStart = 1'000'000'000, kPeriod = 1'000'000;
+constexpr std::int64_t kStart = test::kOnePeriodStart, kPeriod = test::kOnePeriodNs;
 constexpr int kFingers = 3, kSegments = 6;
 
 // Segment i on board channel 5 - i (not the identity: a mix-up of segment and channel shows).
-io::SegmentCalibration segment(int i) {
-  io::SegmentCalibration s;
-  const int ch = kSegments - 1 - i;
-  s.flex = {ch, 2048, 0.001, -1.0, 3.0};
-  s.pressure = {ch, 400, 0.001, -0.3, 3.5};
-  s.valve = {ch, 0, 1365, 4095};
-  s.p_max_bar = 2.0;
-  return s;
-}
+io::SegmentCalibration segment(int i) { return test::segmentOnChannel(kSegments - 1 - i); }
 
 // The hand rig as a six-channel board: frame k (the rig after k periods) is due 0.3 ms after
 // host deadline k; a valve command is applied at once and acts from the next advance.
@@ -159,15 +151,7 @@ TEST(OnePeriod, AThreeFingerHandOnTheRigAndItsOfflineTwinAgreeToTheLastBit) {
   // in every column both have (time aside: the rig's is host time since the loop started)
   log.close();
   const test::RecordCsv rig_rec = test::readRecordCsv(log_path);
-  const RunRecord sim_rec = toRecord(sim);
-  int common = 0;
-  for (std::size_t c = 0; c < sim_rec.columns.size(); ++c) {
-    const std::string& name = sim_rec.columns[c].name;
-    if (name == "t" || rig_rec.col(name) == rig_rec.names.size()) continue;
-    ++common;
-    for (int k = 0; k < kPeriods; ++k)
-      ASSERT_EQ(rig_rec.value(std::size_t(k), name), sim_rec.data(k, Eigen::Index(c))) << name << ", period " << k;
-  }
+  const int common = test::compareCommonColumns(rig_rec, toRecord(sim), kPeriods);
   // q, p, p_cmd (6 each), qd, dqd, ddqd (6 each), fault and the three PIDs' signals
   EXPECT_EQ(common, 18 + 18 + 1 + ctrl_a.signals().size());
   EXPECT_NE(rig_rec.col("q_f3_s2"), rig_rec.names.size());
