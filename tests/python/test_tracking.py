@@ -272,3 +272,24 @@ def test_calibration_and_tip_invert_any_camera(tilt_x, tilt_y, roll, angle, du):
     tip, misfit = tip_from_corners(cal.pixels_to_plane(apply_homography(H, corners)), 0.014, (du, 0.0))
     np.testing.assert_allclose(tip, c + du * eu, atol=1e-9)
     assert misfit < 1e-9
+
+
+@pytest.mark.parametrize("fraction", [0.01, 0.02, 0.04])
+def test_a_marker_with_a_covered_corner_is_never_a_tip_more_than_1_mm_off(demo, fraction):
+    """A patch over one corner of finger 0's marker (1-4 % of its area) for every frame: the
+    tracker either rejects the marker (its corners no longer fit the calibrated square) or
+    measures a tip within 1 mm of the renderer's true tip."""
+    d, _, cal = demo
+    scene = render.Scene(d.scene.fingers, d.scene.homography,
+                         occlusions=[render.Occlusion(0, range(FRAMES), corner=fraction)], seed=3)
+    tracker = TipTracker(Calibration.load(cal))
+    valid, worst = 0, 0.0
+    for i in range(0, FRAMES, 4):
+        s = tracker.measure(scene.render(d.q[i], i, i / d.fps), i, 0)[0]
+        if s.status == ts.VALID:
+            valid += 1
+            worst = max(worst, float(np.hypot(s.x - d.tips[i, 0, 0], s.y - d.tips[i, 0, 1])))
+        else:
+            assert math.isnan(s.x)
+    print(f"corner {fraction:.0%}: {valid} of {len(range(0, FRAMES, 4))} valid, worst {1e3 * worst:.2f} mm")
+    assert worst <= 1e-3

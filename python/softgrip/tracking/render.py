@@ -39,6 +39,10 @@ def camera_homography(size=(640, 480), focal_px=800.0, centre=(0.0, 0.08), dista
     return H / H[2, 2]
 
 
+def _unit2(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
 def _supersampled(H: np.ndarray, s: int = SUPERSAMPLE) -> np.ndarray:
     # pixel centres: final pixel i is the mean of supersampled pixels s*i .. s*i+s-1
     return np.array([[s, 0, (s - 1) / 2], [0, s, (s - 1) / 2], [0, 0, 1]]) @ H
@@ -95,6 +99,7 @@ class Occlusion:
     finger: int
     frames: Sequence[int]
     partial: bool = False  # cover half of the marker (else all of it)
+    corner: float = 0.0    # > 0: cover only this fraction of the marker's area at its corner 0
 
 
 @dataclass
@@ -173,7 +178,12 @@ class Scene:
             if occ is not None:
                 ev = f.tangent(q)
                 eu = np.array([ev[1], -ev[0]])
-                if occ.partial:  # a bar over the marker's right half
+                if occ.corner > 0:  # a right triangle over corner 0 (and the sticker beyond it)
+                    leg = s * math.sqrt(2.0 * occ.corner)
+                    k0 = corners[0]
+                    du, dv = _unit2(corners[1] - corners[0]), _unit2(corners[3] - corners[0])
+                    poly = [k0 - 0.5 * leg * (du + dv), k0 + leg * du - 0.5 * leg * dv, k0 - 0.5 * leg * du + leg * dv]
+                elif occ.partial:  # a bar over the marker's right half
                     poly = [c - 0.05 * s * eu - 0.9 * s * ev, c + 0.9 * s * eu - 0.9 * s * ev,
                             c + 0.9 * s * eu + 0.9 * s * ev, c - 0.05 * s * eu + 0.9 * s * ev]
                 else:
