@@ -22,6 +22,8 @@
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/closed_loop.hpp"
+#include "softgrip/control/grasp_loop.hpp"
+#include "softgrip/plant/gripper_rig.hpp"
 #include "softgrip/rt/supervisor.hpp"
 #include "softgrip/io/errors.hpp"
 #include "softgrip/io/messages.hpp"
@@ -63,6 +65,56 @@ int fail(ExitCode code, const char* kind, const std::string& msg) {
   return static_cast<int>(code);
 }
 
+// Period k of an offline run as the rig's log row: what the controller saw and commanded,
+// the reference, the fault and the controller's signals, on the simulated board's clock.
+rt::LogRow offlineRow(Eigen::Index k, const Eigen::VectorXd& t, const Eigen::MatrixXd& q, const Eigen::MatrixXd& p,
+                      const Eigen::MatrixXd& p_cmd, const Eigen::MatrixXd& reference, const Eigen::VectorXi& fault,
+                      const Eigen::MatrixXd& signals) {
+  rt::LogRow row;
+  row.t = t[k];
+  for (Eigen::Index i = 0; i < q.cols(); ++i) row.p_cmd[i] = p_cmd(k, i), row.p[i] = p(k, i), row.q[i] = q(k, i);
+  for (Eigen::Index j = 0; j < reference.cols(); ++j) row.reference[j] = reference(k, j);
+  row.fault = fault[k];
+  row.seq = static_cast<std::uint16_t>(k);
+  row.board_time_us = static_cast<std::uint32_t>(std::llround(t[k] * 1e6));  // the simulated board's clock
+  for (Eigen::Index j = 0; j < signals.cols() && j < rt::kMaxLogSignals; ++j) row.signal[j] = signals(k, j);
+  return row;
+}
+
+// The gripper's offline twin: the grasp simulator with the rig's signal path and the take-over
+// of the gripper run (its commands start from the measured chambers), on the virtual gripper
+// softgrip-virtual-rig --gripper emulates (apps::GripperRigPlant's start: holding the object at
+// gripper.start_pressure_bar, or at rest without it).
+int runOfflineGripper(const apps::RigConfig& cfg, GripperControllerT& ctrl, const GraspReferenceGenerator& ref,
+                      double duration, const std::string& log_path, int delay, rt::RecordSettings settings) {
+  GripperRig rig(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), apps::gripperRigConfig(cfg));
+  Vec<4> q0, p0 = Vec<4>::Zero();
+  const bool holding = cfg.gripper.object;
+  if (holding) {
+    const Vec2 p = cfg.gripper.start_pressure;
+    q0 = apps::graspStartAngles(rig.config(), p);
+    p0 << p, p;
+  } else {
+    q0 << cfg.virtual_rig.q0, cfg.gripper.q0_finger2;
+  }
+  rt::SupervisorT<4> sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s);
+  GraspLoopOptions path = apps::rigSignalPathOf<4, GripperReference>(cfg.loop.segment, 4, sup, delay);
+  path.take_over = true;
+  settings.emplace_back("offline_delay", std::to_string(delay));
+  rt::LogWriter w(log_path, rt::rigLayout(rt::LogSpace::Gripper, ctrl.signals().names()), settings);
+  const GraspLog log = simulateGrasp(rig, ctrl, ref, duration > 0 ? duration : 5.0, q0, holding ? &p0 : nullptr, path);
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    const rt::LogRow row = offlineRow(k, log.t, log.q_meas, log.p_meas, log.p_cmd, log.reference, log.fault, log.signals);
+    while (!w.push(row)) {
+    }
+  }
+  w.close();
+  std::printf("offline run: %lld periods of %s written to %s; object %s\n", static_cast<long long>(log.t.size()),
+              ctrl.name().c_str(), log_path.empty() ? "(nowhere)" : log_path.c_str(),
+              !log.object_enabled ? "none" : log.dropped ? "dropped" : "held");
+  return 0;
+}
+
 // The offline twin of a run: the same controller, reference, supervisor and calibration
 // against VirtualRig2 in-process, without the link and without real time: the closed-loop
 // simulator with the rig's signal path. Readings pass through the calibration's counts,
@@ -85,11 +137,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
                   settings);
   const ClosedLoopLog log = simulateClosedLoop<2>(rig, ctrl, ref, duration > 0 ? duration : 5.0, cfg.virtual_rig.q0, path);
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
-    rt::LogRow row;
-    row.t = log.t[k];
-    for (int i = 0; i < 2; ++i) row.p_cmd[i] = log.p_cmd(k, i), row.p[i] = log.p_meas(k, i), row.q[i] = log.q_meas(k, i);
-    for (Eigen::Index j = 0; j < log.reference.cols(); ++j) row.reference[j] = log.reference(k, j);
-    row.fault = log.fault[k];
+    rt::LogRow row = offlineRow(k, log.t, log.q_meas, log.p_meas, log.p_cmd, log.reference, log.fault, log.signals);
     if (tip && log.measurement.cols() >= 4) {  // tip_t, tip_x, tip_y, tip_valid (closed_loop.hpp)
       row.tip_t[0] = log.measurement(k, 0);
       row.tip_valid[0] = log.measurement(k, 3) != 0.0;
@@ -97,9 +145,6 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
       row.tip_x[0] = row.tip_valid[0] ? log.measurement(k, 1) : 0.0;
       row.tip_y[0] = row.tip_valid[0] ? log.measurement(k, 2) : 0.0;
     }
-    row.seq = static_cast<std::uint16_t>(k);
-    row.board_time_us = static_cast<std::uint32_t>(std::llround(log.t[k] * 1e6));  // the simulated board's clock
-    for (Eigen::Index j = 0; j < log.signals.cols() && j < rt::kMaxLogSignals; ++j) row.signal[j] = log.signals(k, j);
     while (!w.push(row)) {
     }
   }
@@ -203,13 +248,13 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     return fail(ExitCode::ConfigError, "config error", std::string(realtime.empty() ? "loop.realtime: " : "--realtime: ") + e.what());
   }
-  if (offline && gripper)
-    return fail(ExitCode::ConfigError, "bad argument", "--offline --gripper: no offline twin of the gripper yet");
   if (offline) {
     try {
+      const std::string name = grip_ctrl ? grip_ctrl->name() : tip_ctrl ? tip_ctrl->name() : ctrl->name();
       const rt::RecordSettings settings = {{"runner", "softgrip-rig --offline"}, {"config", config},
-                                           {"controller", tip_ctrl ? tip_ctrl->name() : ctrl->name()},
+                                           {"controller", name},
                                            {"reference", reference_arg}, {"rate_hz", std::to_string(cfg.loop.rate_hz)}};
+      if (grip_ctrl) return runOfflineGripper(cfg, *grip_ctrl, *grip_ref, duration, log_path, offline_delay, settings);
       if (tip_ctrl) return runOffline<TipReference>(cfg, *tip_ctrl, *tip_ref, duration, log_path, offline_delay, settings);
       return runOffline<JointReferenceT<2>>(cfg, *ctrl, *ref, duration, log_path, offline_delay, settings);
     } catch (const std::exception& e) {  // the log could not be opened (path, signals)

@@ -192,3 +192,30 @@ def test_gripper_config_errors_are_refused_with_file_line_and_key(tmp_path, link
     assert "gripper.segment[2].valve_channel: 1 is already segment[2]'s" in run.stderr, run.stderr
     run = run_rig(APPS, cfg, "--gripper", "--reference", "thesis-6", "--duration", "1")
     assert run.returncode == EXIT["config"] and "expected thesis-7 or sine:" in run.stderr, run.stderr
+
+
+def test_the_grippers_offline_twin_takes_over_the_grasp_and_writes_the_record(tmp_path):
+    """softgrip-rig --offline --gripper: the grasp simulator with the rig's signal path, no link.
+    Its record has the gripper's four segments and reference; its commands start from the
+    chambers at gripper.start_pressure_bar (the take-over) and stay within [0, p_max] and the
+    slope limit; it says whether the object was held (to the bit against the rig's loop:
+    OnePeriod.TheGrippersRigRunAndItsOfflineTwinAgreeToTheLastBit)."""
+    cfg = write_gripper_config(tmp_path, str(tmp_path / "unused"))
+    log_path = tmp_path / "twin.csv"
+    run = run_rig(APPS, cfg, "--gripper", "--offline", "--duration", "1.0", "--log", str(log_path))
+    assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+    assert re.search(r"offline run: 1000 periods of shaped-locked written to .*; object (held|dropped)", run.stdout), \
+        run.stdout
+    log = read_log(log_path)
+    assert len(log["t"]) == 1000
+    for name in REFERENCE_COLUMNS:
+        assert name in log.dtype.names, name
+    p_cmd = np.column_stack([log[f"p_cmd_{s}"] for s in SEGMENTS])
+    assert p_cmd.min() >= 0.0 and p_cmd.max() <= P_MAX
+    start = [float(v) for v in re.search(r"(?m)^start_pressure_bar\s*=\s*\[([^\]]*)\]",
+                                         cfg.read_text()).group(1).split(",")]
+    # the first command is the take-over: one period's slope (20 bar/s x 1 ms) from the measured
+    # chambers, which read the start pressure with the sensor's noise (0.005 bar; 6 sigma here).
+    # Starting from 0 bar instead would be 1 bar off.
+    np.testing.assert_allclose(p_cmd[0], start + start, atol=0.02 + 0.03)
+    assert np.abs(np.diff(p_cmd, axis=0)).max() <= 20.0 * 1e-3 + 1e-9

@@ -20,19 +20,15 @@ namespace {
 template <int N, class Reference>
 class LoopPeriodT final : public LoopPeriod {
  public:
-  /// `take_over`: the first command starts from the measured chamber pressures (the slope
-  /// limit runs from there), not from 0 bar. `per_finger`: segments per finger (a hand's).
+  /// `take_over`: the first command starts from the measured chamber pressures (the control
+  /// period's take-over), not from 0 bar. `per_finger`: segments per finger (a hand's).
   LoopPeriodT(ControllerForT<N, Reference>& c, const ReferenceFnT<N, Reference>& r, const io::SegmentCalibration* seg,
               double rate_limit_bar_per_s, bool take_over = false, int per_finger = 2)
-      : n_(c.n()), supervisor_(seg, rate_limit_bar_per_s, c.n(), per_finger), p_(c, r, &supervisor_),
-        take_over_(take_over) {
+      : n_(c.n()), supervisor_(seg, rate_limit_bar_per_s, c.n(), per_finger), p_(c, r, &supervisor_, take_over) {
     m_.q = m_.p = m_.dq = Vec<N>::Zero(n_);
   }
   int segments() const override { return n_; }
-  void start(const LoopMeasurement& m) override {
-    p_.start(narrow(m));
-    if (take_over_) supervisor_.startFrom(m_.p);
-  }
+  void start(const LoopMeasurement& m) override { p_.start(narrow(m)); }
   bool step(bool fresh, const LoopMeasurement& m, double t, double dt_controller, double dt_command) override {
     return p_.step(fresh, narrow(m), t, dt_controller, dt_command);
   }
@@ -63,7 +59,6 @@ class LoopPeriodT final : public LoopPeriod {
   SupervisorT<N> supervisor_;  // (before p_, which points at it)
   ControlPeriodT<N, Reference> p_;
   MeasurementT<N> m_;
-  bool take_over_;
 };
 
 }  // namespace

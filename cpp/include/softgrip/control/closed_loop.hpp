@@ -91,6 +91,9 @@ struct ClosedLoopOptionsT {
   std::function<void(MeasurementT<N>&)> sense;    ///< reading -> what the controller sees (e.g. ADC counts and back)
   std::function<void(Vec<N>&)> actuate;           ///< command -> what the valves apply (e.g. DAC counts)
   int command_delay = 0;                          ///< periods from command to plant: 0 or 1
+  /// The run takes over a plant already pressurised: the supervisor starts from the measured
+  /// chamber pressures (ControlPeriodT's take-over), as softgrip-rig's gripper run does.
+  bool take_over = false;
 };
 using ClosedLoopOptions = ClosedLoopOptionsT<2>;
 template <int N>
@@ -160,7 +163,8 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerForT<N, Reference>& control
 
   rig.reset(q0);
   ControlPeriodT<N, Reference> period(
-      controller, [&reference](double t, Reference& r) { reference.evaluate(t, r); }, options.supervisor);
+      controller, [&reference](double t, Reference& r) { reference.evaluate(t, r); }, options.supervisor,
+      options.take_over);
   MeasurementT<N> m = rig.measurement();  // sized once: the copies below reuse its storage
   Vec<N> applied = Vec<N>::Zero(n), in_flight = Vec<N>::Zero(n);
   Reference r_analysis = ReferenceTraits<Reference>::zero(n);

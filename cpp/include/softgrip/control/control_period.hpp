@@ -20,6 +20,9 @@ class CommandSupervisorT {
   virtual ~CommandSupervisorT() = default;
   /// The controller's newest output [bar], dt [s] since the last command -> the command sent.
   virtual const Vec<N>& command(const Vec<N>& u, double dt) = 0;
+  /// The run takes over chambers already at p [bar] (a grasp in hand): the commands start
+  /// from there, not from 0 bar. Default: nothing to do.
+  virtual void takeOver(const Vec<N>& /*p*/) {}
 };
 
 /// The reference trajectory as the loop sees it: fills r for time t [s]. Must not allocate.
@@ -32,20 +35,25 @@ class ControlPeriodT {
  public:
   using Controller = ControllerForT<N, Reference>;
   /// `supervisor` may be null (the command is then the controller's output); it and the
-  /// controller must outlive the period object.
-  ControlPeriodT(Controller& controller, ReferenceFnT<N, Reference> reference, CommandSupervisorT<N>* supervisor)
-      : controller_(controller), reference_(std::move(reference)), supervisor_(supervisor) {
+  /// controller must outlive the period object. `take_over`: the run takes over a plant
+  /// already pressurised (a grasp in hand): start() hands the supervisor the measured chamber
+  /// pressures, so that the commands move from them at the slope limit instead of venting.
+  ControlPeriodT(Controller& controller, ReferenceFnT<N, Reference> reference, CommandSupervisorT<N>* supervisor,
+                 bool take_over = false)
+      : controller_(controller), reference_(std::move(reference)), supervisor_(supervisor), take_over_(take_over) {
     const int n = controller.n();
     r_ = ReferenceTraits<Reference>::zero(n);
     u_ctrl_ = Vec<N>::Zero(n);
     u_ = Vec<N>::Zero(n);
   }
 
-  /// The run starts from its first measurement; the chambers are vented (command 0).
+  /// The run starts from its first measurement; the chambers are vented (command 0), or taken
+  /// over at their measured pressures.
   void start(const MeasurementT<N>& m) {
     controller_.reset(m);
     u_ctrl_.setZero();
     u_.setZero();
+    if (take_over_ && supervisor_ != nullptr) supervisor_->takeOver(m.p);
   }
 
   /// One period. With a new measurement (`fresh`), the reference at time t [s] and one
@@ -72,6 +80,7 @@ class ControlPeriodT {
   Controller& controller_;
   ReferenceFnT<N, Reference> reference_;
   CommandSupervisorT<N>* supervisor_;
+  bool take_over_;
   Reference r_;
   Vec<N> u_ctrl_, u_;
 };

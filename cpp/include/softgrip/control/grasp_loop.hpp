@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "softgrip/control/closed_loop.hpp"  // ClosedLoopOptionsT: the signal path
 #include "softgrip/control/control_period.hpp"
 #include "softgrip/control/grasp_reference.hpp"
 
@@ -48,14 +49,33 @@ struct GraspLog {
 /// vented and sag until the valves catch up). K = round(duration * sample_rate) samples.
 /// `supervisor` may be null. @throw std::invalid_argument for a non-positive duration, a
 /// non-finite q0 or p0, or a rig that lacks a signal the controller reads.
+/// The gripper's signal path (ClosedLoopOptionsT<4, GripperReference>: supervisor, sense,
+/// actuate, command_delay, take_over; `analysis` is not used): with softgrip-rig's supervisor,
+/// calibration and take-over it is the gripper's offline twin.
+using GraspLoopOptions = ClosedLoopOptionsT<4, GripperReference>;
+
+template <class Rig>
+GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspReferenceGenerator& reference,
+                       double duration, const Vec<4>& q0, const Vec<4>* p0, const GraspLoopOptions& options);
+
 template <class Rig>
 GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspReferenceGenerator& reference,
                        double duration, const Vec<4>& q0, const Vec<4>* p0 = nullptr,
                        CommandSupervisorT<4>* supervisor = nullptr) {
+  GraspLoopOptions options;
+  options.supervisor = supervisor;
+  return simulateGrasp(rig, controller, reference, duration, q0, p0, options);
+}
+
+template <class Rig>
+GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspReferenceGenerator& reference,
+                       double duration, const Vec<4>& q0, const Vec<4>* p0, const GraspLoopOptions& options) {
   if (!(duration > 0.0) || !std::isfinite(duration))
     throw std::invalid_argument("grasp loop: duration must be > 0");
   if (!q0.allFinite()) throw std::invalid_argument("grasp loop: q0 must be 4 finite angles [rad]");
   if (p0 && !p0->allFinite()) throw std::invalid_argument("grasp loop: p0 must be 4 finite pressures [bar]");
+  if (options.command_delay != 0 && options.command_delay != 1)
+    throw std::invalid_argument("grasp loop: command_delay must be 0 or 1");
   requireSignals(rig.provides(), controller.reads(), controller.name());
   const double rate = rig.config().finger[0].sample_rate;
   const double dt = 1.0 / rate;
@@ -83,11 +103,18 @@ GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspRefe
     rig.setCommand(*p0);
   }
   ControlPeriodT<4, GripperReference> period(
-      controller, [&reference](double t, GripperReference& r) { reference.evaluate(t, r); }, supervisor);
+      controller, [&reference](double t, GripperReference& r) { reference.evaluate(t, r); }, options.supervisor,
+      options.take_over);
   MeasurementT<4> m = rig.measurement();
-  period.start(m);
-  for (Eigen::Index k = 0; k < K; ++k) {
+  auto sense = [&] {
     m = rig.measurement();
+    if (options.sense) options.sense(m);
+  };
+  sense();
+  period.start(m);
+  Vec<4> applied = p0 ? *p0 : Vec<4>::Zero(), in_flight = applied;
+  for (Eigen::Index k = 0; k < K; ++k) {
+    sense();
     const double t = rig.time();
     period.step(true, m, t, dt, dt);
     const Vec<4>& p = period.command();
@@ -111,7 +138,10 @@ GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspRefe
     ReferenceTraits<GripperReference>::write(period.reference(), log.reference.row(k));
     log.fault[k] = static_cast<int>(controller.fault());
     log.signals.row(k) = controller.signals().values().transpose();
-    rig.setCommand(p);
+    applied = p;
+    if (options.actuate) options.actuate(applied);
+    rig.setCommand(options.command_delay > 0 ? in_flight : applied);
+    in_flight = applied;
     rig.advance();
   }
   log.dropped = rig.dropped();

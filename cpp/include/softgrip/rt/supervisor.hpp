@@ -35,7 +35,7 @@ class SupervisorT final : public CommandSupervisorT<N> {
   void vented() { limiter_.reset(Vec<N>::Zero(n_)); }
   /// Take over chambers already at p [bar] (a grasp in hand): the slope limit runs from p,
   /// clamped to [0, p_max] (not counted as a clamped command), instead of from 0 bar.
-  void startFrom(const Vec<N>& p) {
+  void takeOver(const Vec<N>& p) override {
     Vec<N> from(n_);
     for (int i = 0; i < n_; ++i) from[i] = clampPressure(p[i], clamp_.pMax()[i]);
     limiter_.reset(from);
