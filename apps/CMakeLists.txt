@@ -25,7 +25,7 @@ else()
   message(STATUS "softgrip: toml++: vendored 3.3.0 (${_vendored_toml})")
 endif()
 
-add_library(softgrip_rigapp STATIC rig_config.cpp rig_setup.cpp gripper_setup.cpp tip_sender.cpp tip_path_csv.cpp json_value.cpp params_file.cpp)
+add_library(softgrip_rigapp STATIC rig_config.cpp rig_setup.cpp gripper_setup.cpp hand_setup.cpp tip_sender.cpp tip_path_csv.cpp json_value.cpp params_file.cpp)
 target_include_directories(softgrip_rigapp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(softgrip_rigapp PUBLIC softgrip_rt softgrip_control softgrip_plant tomlplusplus::tomlplusplus)
 target_compile_options(softgrip_rigapp PRIVATE -Wall -Wextra -Wpedantic)

@@ -168,15 +168,19 @@ io::SensorChannel sensor(Reader& seg, const char* what, const char* unit, double
 
 // Two [[segment]] tables of `table` (the root's: finger 1; [gripper]'s: finger 2) into
 // loop.segment[first], loop.segment[first + 1].
-void readSegments(Reader& table, rt::RigLoopConfig& loop, int first = 0) {
+void readSegments(Reader& table, rt::RigLoopConfig& loop, int first = 0, int count = 2) {
   const std::string tables = "[[" + table.qualified("segment") + "]]";
+  const std::string expected = count == 2 ? "two " + tables + " tables (upper, lower)"
+                                          : std::to_string(count) + " " + tables + " tables";
   const toml::node* n = table.get("segment");
-  if (n == nullptr) table.fail("segment", "missing: two " + tables + " tables (upper, lower) are required");
+  if (n == nullptr) table.fail("segment", "missing: " + expected + " are required");
   const toml::array* arr = n->as_array();
   if (arr == nullptr || !arr->is_array_of_tables())
     table.fail("segment", "expected " + tables + " tables", n);
-  if (arr->size() != 2) table.fail("segment", "expected exactly 2 " + tables + " tables, got " + std::to_string(arr->size()), n);
-  for (int i = 0; i < 2; ++i) {
+  if (int(arr->size()) != count)
+    table.fail("segment", "expected exactly " + std::to_string(count) + " " + tables + " tables, got " +
+                              std::to_string(arr->size()), n);
+  for (int i = 0; i < count; ++i) {
     const std::string name = table.qualified("segment[" + std::to_string(i + 1) + "]");
     Reader seg(*arr->get(static_cast<std::size_t>(i))->as_table(), name, table.file());
     seg.string("name", "");
@@ -198,6 +202,23 @@ void readSegments(Reader& table, rt::RigLoopConfig& loop, int first = 0) {
       throw ConfigError(table.file() + ": " + e.what());
     }
   }
+}
+
+// Segment j (0-based, of `segments`) shares no board channel with an earlier one; `key(i)`
+// names segment i's table.
+template <class Key>
+void requireOwnChannels(const Reader& root, const rt::RigLoopConfig& loop, int segments, int first_checked, Key key) {
+  const char* kinds[] = {"flex_channel", "pressure_channel", "valve_channel"};
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < segments; ++i)
+      for (int j = std::max(i + 1, first_checked); j < segments; ++j) {
+        auto ch = [k](const io::SegmentCalibration& s) {
+          return k == 0 ? s.flex.channel : k == 1 ? s.pressure.channel : s.valve.channel;
+        };
+        if (ch(loop.segment[i]) == ch(loop.segment[j]))
+          throw ConfigError(root.file() + ": " + key(j) + "." + kinds[k] + ": " + std::to_string(ch(loop.segment[j])) +
+                            " is already " + key(i) + "'s (each segment needs its own board channel)");
+      }
 }
 
 // [gripper]: finger 2's segments, the frame, the controller and reference, the virtual rig's
@@ -245,21 +266,31 @@ void readGripper(Reader& root, RigConfig& c) {
     sl.finish();
   }
   readSegments(g, c.loop, 2);
-  const char* kinds[] = {"flex_channel", "pressure_channel", "valve_channel"};
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 4; ++i)
-      for (int j = std::max(i + 1, 2); j < 4; ++j) {
-        auto ch = [k](const io::SegmentCalibration& s) {
-          return k == 0 ? s.flex.channel : k == 1 ? s.pressure.channel : s.valve.channel;
-        };
-        auto key = [](int s) {
-          return s < 2 ? "segment[" + std::to_string(s + 1) + "]" : "gripper.segment[" + std::to_string(s - 1) + "]";
-        };
-        if (ch(c.loop.segment[i]) == ch(c.loop.segment[j]))
-          throw ConfigError(root.file() + ": " + key(j) + "." + kinds[k] + ": " + std::to_string(ch(c.loop.segment[j])) +
-                            " is already " + key(i) + "'s (each segment needs its own board channel)");
-      }
+  requireOwnChannels(root, c.loop, 4, 2, [](int s) {
+    return s < 2 ? "segment[" + std::to_string(s + 1) + "]" : "gripper.segment[" + std::to_string(s - 1) + "]";
+  });
   g.finish();
+}
+
+// [hand]: the number of fingers, their controller, fingers 2..K's segments.
+void readHand(Reader& root, RigConfig& c) {
+  if (root.table().get("hand") == nullptr) {
+    root.get("hand");  // (known key, absent)
+    return;
+  }
+  Reader h = root.sub("hand");
+  c.hand.present = true;
+  c.hand.fingers = static_cast<int>(h.integer("fingers", 3, 2, rt::RigLoopConfig::kMaxSegments / 2));
+  c.hand.controller = h.string("controller", c.hand.controller);
+  const ControllerName* name = findController(c.hand.controller);
+  if (name == nullptr || name->space != ReferenceSpace::Joint)
+    h.fail("controller", "a hand runs one bending-angle controller per finger (pid, adaptive_sliding, constant), not '" +
+                             c.hand.controller + "'");
+  readSegments(h, c.loop, 2, 2 * (c.hand.fingers - 1));
+  requireOwnChannels(root, c.loop, 2 * c.hand.fingers, 2, [](int s) {
+    return s < 2 ? "segment[" + std::to_string(s + 1) + "]" : "hand.segment[" + std::to_string(s - 1) + "]";
+  });
+  h.finish();
 }
 
 // [virtual_rig]: the plant's settings from its table (plant/virtual_rig_config.hpp), and the
@@ -402,6 +433,9 @@ RigConfig loadRigConfig(const std::string& path) {
   tp.finish();
 
   readGripper(root, c);
+  readHand(root, c);
+  if (c.gripper.present && c.hand.present)
+    throw ConfigError(root.file() + ": [hand] and [gripper] both fill the board's segments 3 onwards: keep one");
 
   root.finish();
   checkVirtualRig(tbl, c);

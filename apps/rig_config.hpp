@@ -82,6 +82,17 @@ struct GripperConfig {
   ShapedLockedGains gains;
 };
 
+/// A hand of K fingers of two segments ([hand]; softgrip-rig --hand, softgrip-virtual-rig
+/// --hand): finger 1 is the [[segment]] finger, fingers 2..K's segments are [[hand.segment]]
+/// (2 (K - 1) tables, finger-major; they fill loop.segment[2 .. 2K - 1]). Every finger runs
+/// its own `controller` (a bending-angle controller of makeController, on the same model)
+/// and follows the config's [reference]. docs/rig.md, "A hand of K fingers".
+struct HandConfig {
+  bool present = false;  ///< the file has a [hand] table
+  int fingers = 3;
+  std::string controller = "pid";
+};
+
 struct RigConfig {
   std::string source;  ///< the file it came from
   std::string transport = "serial";  ///< "serial" | "can"
@@ -97,6 +108,7 @@ struct RigConfig {
   VirtualRigSection virtual_rig;
   TipConfig tip;
   GripperConfig gripper;
+  HandConfig hand;
 };
 
 /// @throw ConfigError naming the file, line, column and key.

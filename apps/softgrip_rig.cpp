@@ -19,6 +19,7 @@
 
 #include "exit_code.hpp"
 #include "gripper_setup.hpp"
+#include "hand_setup.hpp"
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/closed_loop.hpp"
@@ -43,7 +44,7 @@ const char* kUsage =
     "usage: softgrip-rig --config rig.toml [--controller adaptive|pid|constant|cartesian-adaptive|cartesian-fl]\n"
     "                    [--reference REF]\n"
     "                    [--duration S] [--log run.csv] [--device PATH] [--realtime enforce|try|ignore]\n"
-    "                    [--offline] [--params identified.json]\n"
+    "                    [--offline] [--params identified.json] [--gripper | --hand]\n"
     "       softgrip-rig --version   (prints 'softgrip-rig VERSION (wire protocol vN)')\n"
     "REF: config (default), hold, free, constrained, pid, sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]\n"
     "     for a cartesian controller: config (tip.reference), reachable, thesis-6, ellipse:CX,CY,AX,AY,OMEGA,\n"
@@ -52,6 +53,8 @@ const char* kUsage =
     "--offline runs the same controller against the in-process virtual rig (no link, no real\n"
     "time) and writes the same log; see docs/rig.md.\n"
     "--params starts the controllers from an identification result (softgrip identify --out).\n"
+    "--hand runs the hand of [hand]: hand.controller on each of its K fingers (finger 1 on [[segment]],\n"
+    "     fingers 2..K on [[hand.segment]]), each following [reference]; with --offline, its twin.\n"
     "--gripper runs the two-finger gripper of [gripper] (gripper.controller, both fingers on the\n"
     "     board: [[segment]] finger 1, [[gripper.segment]] finger 2); REF: config (gripper.reference),\n"
     "     thesis-7, sine:CX,CY,AX,AY,OMEGA,EX,EY (x_L = C + A sin(OMEGA t), x_E = E; m, rad/s).\n";
@@ -115,6 +118,30 @@ int runOfflineGripper(const apps::RigConfig& cfg, GripperControllerT& ctrl, cons
   return 0;
 }
 
+// A hand's offline twin: the closed-loop simulator on the virtual hand softgrip-virtual-rig
+// --hand emulates, with the rig's signal path for its 2K segments.
+int runOfflineHand(const apps::RigConfig& cfg, FingerwiseControllerT<2>& ctrl, const ReferenceGeneratorT<Dynamic>& ref,
+                   double duration, const std::string& log_path, int delay, rt::RecordSettings settings) {
+  const int n = 2 * cfg.hand.fingers;
+  HandRigT<2> rig(apps::virtualHandModel(cfg), apps::virtualHandConfig(cfg));
+  rt::SupervisorT<Dynamic> sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s, n, 2);
+  const ClosedLoopOptionsT<Dynamic> path = apps::rigSignalPathOf<Dynamic>(cfg.loop.segment, n, sup, delay);
+  settings.emplace_back("offline_delay", std::to_string(delay));
+  rt::LogWriter w(log_path, record::Layout{cfg.hand.fingers, 2, record::Space::Joint, record::kRigTiming, ctrl.signals().names()},
+                  settings);
+  const ClosedLoopLog log =
+      simulateClosedLoop<Dynamic>(rig, ctrl, ref, duration > 0 ? duration : 5.0, apps::virtualHandStart(cfg), path);
+  for (Eigen::Index k = 0; k < log.t.size(); ++k) {
+    const rt::LogRow row = offlineRow(k, log.t, log.q_meas, log.p_meas, log.p_cmd, log.reference, log.fault, log.signals);
+    while (!w.push(row)) {
+    }
+  }
+  w.close();
+  std::printf("offline run: %lld periods of a %d-finger hand (%s) written to %s\n", static_cast<long long>(log.t.size()),
+              cfg.hand.fingers, ctrl.name().c_str(), log_path.empty() ? "(nowhere)" : log_path.c_str());
+  return 0;
+}
+
 // The offline twin of a run: the same controller, reference, supervisor and calibration
 // against VirtualRig2 in-process, without the link and without real time: the closed-loop
 // simulator with the rig's signal path. Readings pass through the calibration's counts,
@@ -158,7 +185,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
 int main(int argc, char** argv) {
   std::string config, controller_name, reference_arg = "config", log_path, device, realtime, params_path;
   double duration = -1;
-  bool offline = false, log_given = false, gripper = false;
+  bool offline = false, log_given = false, gripper = false, hand = false;
   int offline_delay = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -177,6 +204,7 @@ int main(int argc, char** argv) {
     else if (a == "--realtime") realtime = val();
     else if (a == "--offline") offline = true;
     else if (a == "--gripper") gripper = true;
+    else if (a == "--hand") hand = true;
     else if (a == "--params") params_path = val();
     else if (a == "--offline-delay") {
       const std::string v = val();
@@ -214,6 +242,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<io::TipReceiver> tips;
   std::unique_ptr<GripperControllerT> grip_ctrl;   // or the two-finger gripper's
   std::shared_ptr<GraspReferenceGenerator> grip_ref;
+  std::unique_ptr<FingerwiseControllerT<2>> hand_ctrl;  // or a hand's, K fingers
+  std::shared_ptr<apps::StackedReference> hand_ref;
   rt::RealtimeMode rt_mode;
   try {
     cfg = apps::loadRigConfig(config);
@@ -222,7 +252,18 @@ int main(int argc, char** argv) {
     std::unique_ptr<apps::IdentifiedParams> params;
     if (!params_path.empty()) params = std::make_unique<apps::IdentifiedParams>(apps::loadIdentifiedParams(params_path));
     const std::string name = controller_name.empty() ? cfg.controller.name : controller_name;
-    if (gripper) {
+    if (hand) {
+      if (gripper) throw apps::ConfigError("--hand and --gripper: one at a time");
+      if (!cfg.hand.present)
+        throw apps::ConfigError("--hand: " + config + " has no [hand] table (fingers 2..K's [[hand.segment]] "
+                                "calibration; docs/rig.md, \"A hand of K fingers\")");
+      if (cfg.tip.source != "none")
+        throw apps::ConfigError("--hand: a hand's run reads no tip stream; set [tip] source = \"none\" in " + config);
+      if (!controller_name.empty()) cfg.hand.controller = controller_name;
+      hand_ctrl = apps::makeHandController(cfg, params.get());
+      apps::applyReferenceArg(reference_arg, cfg.reference);
+      hand_ref = std::make_shared<apps::StackedReference>(apps::makeReference(cfg.reference), cfg.hand.fingers);
+    } else if (gripper) {
       if (!cfg.gripper.present)
         throw apps::ConfigError("--gripper: " + config + " has no [gripper] table (finger 2's [[gripper.segment]] "
                                 "calibration; examples/gripper.toml, docs/rig.md)");
@@ -250,10 +291,12 @@ int main(int argc, char** argv) {
   }
   if (offline) {
     try {
-      const std::string name = grip_ctrl ? grip_ctrl->name() : tip_ctrl ? tip_ctrl->name() : ctrl->name();
+      const std::string name = hand_ctrl ? hand_ctrl->name() : grip_ctrl ? grip_ctrl->name()
+                               : tip_ctrl ? tip_ctrl->name() : ctrl->name();
       const rt::RecordSettings settings = {{"runner", "softgrip-rig --offline"}, {"config", config},
                                            {"controller", name},
                                            {"reference", reference_arg}, {"rate_hz", std::to_string(cfg.loop.rate_hz)}};
+      if (hand_ctrl) return runOfflineHand(cfg, *hand_ctrl, *hand_ref, duration, log_path, offline_delay, settings);
       if (grip_ctrl) return runOfflineGripper(cfg, *grip_ctrl, *grip_ref, duration, log_path, offline_delay, settings);
       if (tip_ctrl) return runOffline<TipReference>(cfg, *tip_ctrl, *tip_ref, duration, log_path, offline_delay, settings);
       return runOffline<JointReferenceT<2>>(cfg, *ctrl, *ref, duration, log_path, offline_delay, settings);
@@ -283,19 +326,21 @@ int main(int argc, char** argv) {
       return fail(ExitCode::TransportError, "TransportError", e.what());
     }
   }
-  const SignalSet& signals =
-      grip_ctrl ? grip_ctrl->signals() : tip_ctrl ? tip_ctrl->signals() : ctrl->signals();
-  const std::string ctrl_name = grip_ctrl ? grip_ctrl->name() : tip_ctrl ? tip_ctrl->name() : ctrl->name();
+  const SignalSet& signals = hand_ctrl ? hand_ctrl->signals() : grip_ctrl ? grip_ctrl->signals()
+                             : tip_ctrl  ? tip_ctrl->signals() : ctrl->signals();
+  const std::string ctrl_name = hand_ctrl ? hand_ctrl->name() : grip_ctrl ? grip_ctrl->name()
+                                : tip_ctrl  ? tip_ctrl->name() : ctrl->name();
   std::unique_ptr<rt::LogWriter> log;
   try {
     // the run's settings in the record's header (docs/conventions.md section 5)
     const rt::RecordSettings settings = {{"runner", "softgrip-rig"}, {"config", config}, {"controller", ctrl_name},
                                          {"reference", reference_arg}, {"rate_hz", std::to_string(cfg.loop.rate_hz)},
                                          {"link", link->describe()}};
-    log = std::make_unique<rt::LogWriter>(
-        log_path, rt::rigLayout(grip_ctrl ? rt::LogSpace::Gripper : tip_ctrl ? rt::LogSpace::Tip : rt::LogSpace::Joint,
-                                signals.names()),
-        settings);
+    const record::Layout layout =
+        hand_ctrl ? record::Layout{cfg.hand.fingers, 2, record::Space::Joint, record::kRigTiming, signals.names()}
+                  : rt::rigLayout(grip_ctrl ? rt::LogSpace::Gripper : tip_ctrl ? rt::LogSpace::Tip : rt::LogSpace::Joint,
+                                  signals.names());
+    log = std::make_unique<rt::LogWriter>(log_path, layout, settings);
   } catch (const std::exception& e) {
     return fail(ExitCode::ConfigError, "log", e.what());
   }
@@ -316,7 +361,10 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   int code = 0;
   try {
-    if (grip_ctrl) {
+    if (hand_ctrl) {
+      const rt::HandReferenceFn reference = [&hand_ref](double t, ReferenceT<Dynamic>& r) { hand_ref->evaluate(t, r); };
+      loop.run(*hand_ctrl, reference, cfg.hand.fingers, duration, g_stop);
+    } else if (grip_ctrl) {
       const rt::GripperReferenceFn reference = [&grip_ref](double t, GripperReference& r) { grip_ref->evaluate(t, r); };
       loop.run(*grip_ctrl, reference, duration, g_stop);
     } else if (tip_ctrl) {

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "gripper_setup.hpp"
+#include "hand_setup.hpp"
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "tip_sender.hpp"
@@ -29,7 +30,7 @@ std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
 
 const char* kUsage =
-    "usage: softgrip-virtual-rig --config rig.toml [--gripper] [--channels N] [--link PATH] [--duration S]\n"
+    "usage: softgrip-virtual-rig --config rig.toml [--gripper | --hand] [--channels N] [--link PATH] [--duration S]\n"
     "         [--realtime MODE]\n"
     "         [--stop-after S] [--corrupt FRACTION] [--drop FRACTION] [--pause-at S --pause-ms MS]\n"
     "         [--nan-at S [--nan-channel C]] [--out-of-range-at S] [--version V] [--seed N]\n"
@@ -47,6 +48,8 @@ const char* kUsage =
     "--gripper serves the two-finger gripper of [gripper] (finger 1 on [[segment]]'s channels,\n"
     "finger 2 on [[gripper.segment]]'s) holding the object; at exit it prints 'gripper_final ...'\n"
     "(the object's pose, whether it dropped, the chamber pressures).\n"
+    "--hand serves the hand of [hand]: K fingers of two segments on [[segment]]'s and [[hand.segment]]'s\n"
+    "     channels (the board needs --channels 2K or more).\n"
     "--channels N: the board serves N flex, pressure and valve channels (1..16, default 4; HelloAck).\n"
     "--version without a value (last, or before another --option) prints\n"
     "'softgrip-virtual-rig VERSION (wire protocol vN)' and exits; --version V claims protocol version V\n"
@@ -73,7 +76,7 @@ int main(int argc, char** argv) {
   std::string realtime = "try";
   io::FaultInjection fi;
   std::string tip_udp;
-  bool gripper = false;
+  bool gripper = false, hand = false;
   int channels = io::kDefaultChannels;
   double dropout_at = -1, dropout_ms = 0;
   apps::TipSenderFaults tf;
@@ -89,6 +92,7 @@ int main(int argc, char** argv) {
     if (a == "--config") config = val();
     else if (a == "--link") link = val();
     else if (a == "--gripper") gripper = true;
+    else if (a == "--hand") hand = true;
     else if (a == "--channels") channels = static_cast<int>(number("--channels", val()));
     else if (a == "--duration") duration = number("--duration", val());
     else if (a == "--realtime") realtime = val();
@@ -159,14 +163,27 @@ int main(int argc, char** argv) {
                               "calibration; examples/gripper.toml, docs/rig.md)");
     if (gripper && !tip_udp.empty())
       throw apps::ConfigError("--gripper: --tip-udp serves one finger's tip; the gripper serves none");
+    if (hand && (gripper || !tip_udp.empty()))
+      throw apps::ConfigError("--hand: the hand serves neither the gripper nor a tip stream");
+    if (hand && !cfg.hand.present)
+      throw apps::ConfigError("--hand: " + config + " has no [hand] table (fingers 2..K's [[hand.segment]] "
+                              "calibration; docs/rig.md, \"A hand of K fingers\")");
+    if (hand && channels < 2 * cfg.hand.fingers)
+      throw apps::ConfigError("--hand: " + std::to_string(cfg.hand.fingers) + " fingers need " +
+                              std::to_string(2 * cfg.hand.fingers) + " channels; give --channels " +
+                              std::to_string(2 * cfg.hand.fingers));
     VirtualRigConfig vc = apps::virtualRigConfig(cfg);
     if (!tip_udp.empty()) vc.camera.enabled = true;
     if (dropout_at >= 0) vc.camera.dropout_start = dropout_at, vc.camera.dropout_end = dropout_at + dropout_ms * 1e-3;
     std::unique_ptr<apps::VirtualRigPlant> finger;
     std::unique_ptr<apps::GripperRigPlant> grip;
+    std::unique_ptr<apps::HandRigPlant> fingers;
     if (gripper) grip = std::make_unique<apps::GripperRigPlant>(cfg);
+    else if (hand) fingers = std::make_unique<apps::HandRigPlant>(cfg);
     else finger = std::make_unique<apps::VirtualRigPlant>(cfg, vc);
-    io::BoardPlant& plant = gripper ? static_cast<io::BoardPlant&>(*grip) : *finger;
+    io::BoardPlant& plant = gripper ? static_cast<io::BoardPlant&>(*grip)
+                            : hand  ? static_cast<io::BoardPlant&>(*fingers)
+                                    : *finger;
     std::unique_ptr<apps::TipSender> tips;
     if (!tip_udp.empty()) {
       try {

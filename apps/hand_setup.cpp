@@ -1,0 +1,57 @@
+#include "hand_setup.hpp"
+
+namespace softgrip::apps {
+
+std::unique_ptr<FingerwiseControllerT<2>> makeHandController(const RigConfig& c, const IdentifiedParams* params) {
+  std::vector<std::unique_ptr<ControllerT<2>>> fingers;
+  for (int i = 0; i < c.hand.fingers; ++i) fingers.push_back(makeController(c, c.hand.controller, params));
+  return std::make_unique<FingerwiseControllerT<2>>(std::move(fingers));
+}
+
+HandModelT<2> virtualHandModel(const RigConfig& c) {
+  const int K = c.hand.fingers;
+  return HandModelT<2>(std::vector<FingerModelT<2>>(std::size_t(K), FingerModelT<2>::thesis()),
+                       HandFrame::opposed((K + 1) / 2, K / 2, 0.2));
+}
+
+HandRigConfig virtualHandConfig(const RigConfig& c) {
+  const VirtualRigConfig v = virtualRigConfig(c);
+  HandRigConfig h;
+  h.sample_rate = v.sample_rate;
+  for (int i = 0; i < c.hand.fingers; ++i) {
+    VirtualRigConfig f = v;
+    f.seed = v.seed + std::uint64_t(i);
+    f.camera.enabled = false;  // (a hand's run reads no tips)
+    f.p_max = std::max(c.loop.segment[2 * i].p_max_bar, c.loop.segment[2 * i + 1].p_max_bar);
+    h.finger.push_back(f);
+  }
+  return h;
+}
+
+Vec<Dynamic> virtualHandStart(const RigConfig& c) {
+  Vec<Dynamic> q0(2 * c.hand.fingers);
+  for (int i = 0; i < c.hand.fingers; ++i) q0.segment<2>(2 * i) = c.virtual_rig.q0;
+  return q0;
+}
+
+HandRigPlant::HandRigPlant(const RigConfig& c)
+    : rig_(virtualHandModel(c), virtualHandConfig(c)), p_(Vec<Dynamic>::Zero(2 * c.hand.fingers)) {
+  rig_.reset(virtualHandStart(c));
+}
+
+void HandRigPlant::setCommand(const double p_cmd[2]) {
+  for (Eigen::Index i = 0; i < p_.size(); ++i) p_[i] = p_cmd[i];
+  rig_.setCommand(p_);
+}
+
+void HandRigPlant::read(double q[2], double p[2]) const {
+  const MeasurementT<Dynamic>& m = rig_.measurement();
+  for (Eigen::Index i = 0; i < p_.size(); ++i) q[i] = m.q[i], p[i] = m.p[i];
+}
+
+void HandRigPlant::vent() {
+  p_.setZero();
+  rig_.setCommand(p_);
+}
+
+}  // namespace softgrip::apps

@@ -1,0 +1,64 @@
+// softgrip-rig --hand and softgrip-virtual-rig --hand: a hand of K fingers of two segments
+// ([hand], rig_config.hpp) - its controllers, its reference, the virtual hand and the board
+// plant that serves it. docs/rig.md, "A hand of K fingers".
+#pragma once
+
+#include <memory>
+
+#include "rig_config.hpp"
+#include "rig_setup.hpp"
+#include "softgrip/control/fingerwise_controller.hpp"
+#include "softgrip/plant/hand_rig.hpp"
+
+namespace softgrip::apps {
+
+/// hand.controller for every finger (makeController: the same model for each), run as one.
+/// @throw ConfigError.
+std::unique_ptr<FingerwiseControllerT<2>> makeHandController(const RigConfig& c, const IdentifiedParams* params = nullptr);
+
+/// Every finger follows one bending-angle reference: K stacked copies of it.
+class StackedReference final : public ReferenceGeneratorT<Dynamic> {
+ public:
+  StackedReference(std::shared_ptr<const ReferenceGenerator2> finger, int fingers)
+      : finger_(std::move(finger)), fingers_(fingers), one_{Vec2::Zero(), Vec2::Zero(), Vec2::Zero()} {}
+  int n() const override { return 2 * fingers_; }
+  void evaluate(double t, ReferenceT<Dynamic>& out) const override {
+    finger_->evaluate(t, one_);
+    for (int i = 0; i < fingers_; ++i) {
+      out.q.segment<2>(2 * i) = one_.q;
+      out.dq.segment<2>(2 * i) = one_.dq;
+      out.ddq.segment<2>(2 * i) = one_.ddq;
+    }
+  }
+
+ private:
+  std::shared_ptr<const ReferenceGenerator2> finger_;
+  int fingers_;
+  mutable ReferenceT<2> one_;
+};
+
+/// The virtual hand: K thesis fingers, each with [virtual_rig]'s settings and its own noise
+/// seed (the config's + i), placed two groups opposing (placement does not enter a
+/// bending-angle run), at rest at virtual_rig.q0_rad, vented.
+HandModelT<2> virtualHandModel(const RigConfig& c);
+HandRigConfig virtualHandConfig(const RigConfig& c);
+/// virtual_rig.q0_rad for every finger.
+Vec<Dynamic> virtualHandStart(const RigConfig& c);
+
+/// Adapts HandRigT<2> (plant layer) to the board emulator: 2K segments on the config's
+/// segments 1 .. 2K.
+class HandRigPlant : public io::BoardPlant {
+ public:
+  explicit HandRigPlant(const RigConfig& c);
+  int segments() const override { return int(p_.size()); }
+  void setCommand(const double p_cmd[2]) override;
+  void advance(double) override { rig_.advance(); }
+  void read(double q[2], double p[2]) const override;
+  void vent() override;
+
+ private:
+  HandRigT<2> rig_;
+  Vec<Dynamic> p_;
+};
+
+}  // namespace softgrip::apps

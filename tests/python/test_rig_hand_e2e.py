@@ -1,0 +1,106 @@
+"""A hand of three fingers on the rig: softgrip-rig --hand against softgrip-virtual-rig --hand,
+real processes on a real pty, six chambers on one board served over protocol v2's channels
+(examples/hand.toml; docs/rig.md, "A hand of K fingers"). Judged by the record and the
+summaries' counts, against the offline twin of the same config; nothing by wall-clock time.
+"""
+from __future__ import annotations
+
+import re
+import time
+
+import numpy as np
+import pytest
+
+from rig_harness import EXIT, REPO, VirtualRig, find_apps, run_rig
+
+from softgrip.record import read
+
+APPS = find_apps()
+pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip
+
+HAND_CONFIG = REPO / "examples" / "hand.toml"
+FINGERS = 3
+
+
+def write_hand_config(tmp_path, device: str, text_edit=None, **keys):
+    """examples/hand.toml with `device` and any `key = value` replaced (value as TOML text)."""
+    text = HAND_CONFIG.read_text()
+    text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{device}"', text)
+    for key, value in keys.items():
+        text, n = re.subn(rf"(?m)^{key} = [^#\n]*", f"{key} = {value} ", text)
+        assert n >= 1, key
+    if text_edit:
+        text = text_edit(text)
+    path = tmp_path / "hand.toml"
+    path.write_text(text)
+    return path
+
+
+def rmse_per_segment(rec, t_from=1.0):
+    keep = rec.t >= t_from
+    e = rec.per_segment("q")[keep] - rec.per_segment("qd")[keep]
+    return np.sqrt(np.mean(e ** 2, axis=0))  # (K, n)
+
+
+@pytest.fixture(scope="module")
+def hand_runs(tmp_path_factory):
+    tmp_path = tmp_path_factory.mktemp("hand")
+    link = tmp_path / "vrig"
+    # Generous watchdogs: a busy host may stall a period; nothing here is judged by timing.
+    cfg = write_hand_config(tmp_path, str(link), watchdog_ms="500", command_timeout_ms="2000")
+    rig_log, twin_log = tmp_path / "hand.csv", tmp_path / "twin.csv"
+    with VirtualRig(APPS, cfg, link, "--hand", "--channels", "6") as vr:
+        run = run_rig(APPS, cfg, "--hand", "--duration", "4", "--log", str(rig_log))
+        time.sleep(0.05)
+    twin = run_rig(APPS, cfg, "--hand", "--offline", "--duration", "4", "--log", str(twin_log))
+    return run, vr, twin, rig_log, twin_log
+
+
+def test_three_fingers_run_over_the_pty_and_follow_their_reference_as_their_twin_does(hand_runs):
+    run, vr, twin, rig_log, twin_log = hand_runs
+    assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+    assert twin.returncode == EXIT["ok"], twin.stdout + twin.stderr
+    assert "faults             none" in run.stdout and "vent               sent, confirmed by the board" in run.stdout
+    rec, tw = read(rig_log), read(twin_log)
+    assert (rec.fingers, rec.segments) == (FINGERS, 2) and (tw.fingers, tw.segments) == (FINGERS, 2)
+    assert len(rec.t) >= 3500 and len(tw.t) == 4000
+    p_cmd = rec.per_segment("p_cmd")
+    assert p_cmd.min() >= 0.0 and p_cmd.max() <= 2.0
+    # every one of the six chambers was driven (a segment left on another's channel would not be)
+    assert (p_cmd[len(rec.t) // 2:].max(axis=0) > 0.3).all(), p_cmd.max(axis=0)
+    # each finger is read on its own channels: its own sensors' noise, not finger 1's readings
+    q = rec.per_segment("q")
+    for k in range(1, FINGERS):
+        assert np.abs(q[:, k] - q[:, 0]).max() > 0.005, f"finger {k + 1} reads finger 1's channels"
+    rig_rmse, twin_rmse = rmse_per_segment(rec), rmse_per_segment(tw)
+    print("RMSE per finger and segment [rad]: rig", np.round(rig_rmse, 4).tolist(), "twin", np.round(twin_rmse, 4).tolist())
+    # the twin tracks (PID on the thesis finger: a few hundredths of a rad) ...
+    assert (twin_rmse < 0.1).all(), twin_rmse
+    # ... and the rig, the same physics behind the wire, tracks as its twin does; the bound
+    # leaves room for the host's stale periods (held measurements), not for a wrong channel map
+    assert (rig_rmse < 2.0 * twin_rmse + 0.02).all(), (rig_rmse, twin_rmse)
+
+
+def test_a_hand_on_a_four_channel_board_is_refused_before_it_commands(tmp_path):
+    link = tmp_path / "vrig"
+    cfg = write_hand_config(tmp_path, str(link), watchdog_ms="500", command_timeout_ms="2000")
+    with VirtualRig(APPS, cfg, link) as vr:  # the default four channels, one finger's plant
+        run = run_rig(APPS, cfg, "--hand", "--duration", "1")
+        time.sleep(0.05)
+    assert run.returncode == EXIT["protocol"], run.stdout + run.stderr
+    assert "channel" in run.stderr and "4" in run.stderr, run.stderr
+
+
+def test_a_hand_config_with_a_shared_channel_or_no_hand_is_refused_with_its_key(tmp_path):
+    def share(text):  # finger 3's upper segment on finger 2's lower valve
+        return text.replace('name = "finger 3 upper"\nflex_channel = 4\npressure_channel = 4\nvalve_channel = 4',
+                            'name = "finger 3 upper"\nflex_channel = 4\npressure_channel = 4\nvalve_channel = 3')
+    cfg = write_hand_config(tmp_path, str(tmp_path / "unused"), text_edit=share)
+    run = run_rig(APPS, cfg, "--hand", "--offline", "--duration", "0.1")
+    assert run.returncode == EXIT["config"], run.stdout + run.stderr
+    assert "hand.segment[3].valve_channel: 3 is already hand.segment[2]'s" in run.stderr, run.stderr
+    plain = REPO / "examples" / "rig.toml"
+    run = run_rig(APPS, plain, "--hand", "--offline", "--duration", "0.1")
+    assert run.returncode == EXIT["config"] and "has no [hand] table" in run.stderr, run.stderr
+    run = run_rig(APPS, write_hand_config(tmp_path, "x", controller='"cartesian-adaptive"'), "--hand", "--offline")
+    assert run.returncode == EXIT["config"] and "one bending-angle controller per finger" in run.stderr, run.stderr
