@@ -30,59 +30,6 @@ namespace {
 constexpr std::int64_t kStart = test::kOnePeriodStart, kPeriod = test::kOnePeriodNs;
 io::SegmentCalibration segment(int ch) { return test::segmentOnChannel(ch); }
 
-// The virtual rig as a board: frame k (the rig after k periods) is due 0.3 ms after host
-// deadline k; a valve command is applied at once and acts from the next advance.
-class VirtualBoard final : public io::Transport {
- public:
-  VirtualBoard(rt::SteppedClock& clock, VirtualRig2& rig, const io::SegmentCalibration (&seg)[2])
-      : clock_(clock), rig_(rig), seg_{seg[0], seg[1]} {}
-  bool send(const io::Message& m) override {
-    if (std::holds_alternative<io::Hello>(m.payload)) hello_ = true;
-    if (const auto* v = std::get_if<io::ValveCommand>(&m.payload)) {
-      Vec2 p;
-      for (int i = 0; i < 2; ++i) p[i] = seg_[i].valve.toBar(v->valve[seg_[i].valve.channel]);
-      if (!vented_) rig_.setCommand(p);
-      commands.push_back({v->valve[0], v->valve[1]});
-    }
-    if (std::holds_alternative<io::Vent>(m.payload)) vented_ = true;
-    return true;
-  }
-  io::RecvStatus receive(io::Message& out, std::chrono::nanoseconds timeout) override {
-    if (hello_) {
-      hello_ = false;
-      out = io::Message{seq_++, io::HelloAck{}};
-      return io::RecvStatus::Message;
-    }
-    const std::int64_t due = kStart + k_ * kPeriod + 300'000;
-    if (clock_.nowNs() < due) {
-      if (timeout.count() > 0) clock_.advance(timeout.count());
-      return io::RecvStatus::Timeout;
-    }
-    if (k_ > 0) rig_.advance();
-    io::SensorFrame f;
-    f.board_time_us = static_cast<std::uint32_t>(k_ * 1000);
-    const MeasurementT<2>& m = rig_.measurement();
-    for (int i = 0; i < 2; ++i) {
-      f.flex[seg_[i].flex.channel] = seg_[i].flex.toCounts(m.q[i]);
-      f.pressure[seg_[i].pressure.channel] = seg_[i].pressure.toCounts(m.p[i]);
-    }
-    ++k_;
-    out = io::Message{seq_++, f};
-    return io::RecvStatus::Message;
-  }
-  io::LinkStats stats() const override { return {}; }
-  std::string describe() const override { return "virtual board"; }
-  std::vector<std::array<std::uint16_t, 2>> commands;
-
- private:
-  rt::SteppedClock& clock_;
-  VirtualRig2& rig_;
-  io::SegmentCalibration seg_[2];
-  std::int64_t k_ = 0;
-  std::uint16_t seq_ = 0;
-  bool hello_ = false, vented_ = false;
-};
-
 // Forwards to the controller under test and records everything it is handed and returns.
 class Recorder final : public ControllerT<2> {
  public:
@@ -131,7 +78,7 @@ TEST(OnePeriod, RigLoopAndSimulatorGiveTheSameCommandsToTheLastBit) {
   AdaptiveSlidingController2 ctrl_a(estimate, adaptiveGainsPreset<2>("normalised", estimate));
   Recorder rec_a(ctrl_a);
   rt::SteppedClock clock(kStart - 2 * kPeriod);
-  VirtualBoard board(clock, rig_a, seg);
+  test::SteppedBoard<VirtualRig2, 2> board(clock, rig_a, {seg[0], seg[1]});
   rt::RigLoopConfig cfg;
   cfg.segment[0] = seg[0];
   cfg.segment[1] = seg[1];

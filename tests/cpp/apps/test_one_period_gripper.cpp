@@ -24,60 +24,6 @@ namespace {
 constexpr std::int64_t kStart = test::kOnePeriodStart, kPeriod = test::kOnePeriodNs;
 constexpr int kSegments = 4;
 
-// The gripper rig as a four-channel board, the same protocol timing as the other one-period
-// boards: frame k (the rig after k periods) due 0.3 ms after host deadline k.
-class GripperBoard final : public io::Transport {
- public:
-  GripperBoard(rt::SteppedClock& clock, GripperRig& rig, const std::vector<io::SegmentCalibration>& seg)
-      : clock_(clock), rig_(rig), seg_(seg) {}
-  bool send(const io::Message& m) override {
-    if (std::holds_alternative<io::Hello>(m.payload)) hello_ = true;
-    if (const auto* v = std::get_if<io::ValveCommand>(&m.payload)) {
-      Vec<4> p;
-      for (int i = 0; i < kSegments; ++i) p[i] = seg_[std::size_t(i)].valve.toBar(v->valve[seg_[std::size_t(i)].valve.channel]);
-      if (!vented_) rig_.setCommand(p);
-      commands.emplace_back(v->valve.begin(), v->valve.begin() + kSegments);
-    }
-    if (std::holds_alternative<io::Vent>(m.payload)) vented_ = true;
-    return true;
-  }
-  io::RecvStatus receive(io::Message& out, std::chrono::nanoseconds timeout) override {
-    if (hello_) {
-      hello_ = false;
-      out = io::Message{seq_++, io::HelloAck{}};
-      return io::RecvStatus::Message;
-    }
-    const std::int64_t due = kStart + k_ * kPeriod + 300'000;
-    if (clock_.nowNs() < due) {
-      if (timeout.count() > 0) clock_.advance(timeout.count());
-      return io::RecvStatus::Timeout;
-    }
-    if (k_ > 0) rig_.advance();
-    io::SensorFrame f;
-    f.board_time_us = static_cast<std::uint32_t>(k_ * 1000);
-    const MeasurementT<4>& m = rig_.measurement();
-    for (int i = 0; i < kSegments; ++i) {
-      const io::SegmentCalibration& s = seg_[std::size_t(i)];
-      f.flex[s.flex.channel] = s.flex.toCounts(m.q[i]);
-      f.pressure[s.pressure.channel] = s.pressure.toCounts(m.p[i]);
-    }
-    ++k_;
-    out = io::Message{seq_++, f};
-    return io::RecvStatus::Message;
-  }
-  io::LinkStats stats() const override { return {}; }
-  std::string describe() const override { return "gripper board"; }
-  std::vector<std::vector<std::uint16_t>> commands;
-
- private:
-  rt::SteppedClock& clock_;
-  GripperRig& rig_;
-  std::vector<io::SegmentCalibration> seg_;
-  std::int64_t k_ = 0;
-  std::uint16_t seq_ = 0;
-  bool hello_ = false, vented_ = false;
-};
-
 GripperRigConfig rigConfig() {
   GripperRigConfig c;
   c.finger[0].seed = 5;
@@ -102,7 +48,7 @@ TEST(OnePeriod, TheGrippersRigRunAndItsOfflineTwinAgreeToTheLastBit) {
   rig_a.setCommand(p0);
   ShapedLockedController ctrl_a(f, f, GripperFrame{}, shapedLockedThesisGains());
   rt::SteppedClock clock(kStart - 2 * kPeriod);
-  GripperBoard board(clock, rig_a, seg);
+  test::SteppedBoard<GripperRig, 4> board(clock, rig_a, seg);
   rt::RigLoopConfig cfg;
   for (int i = 0; i < kSegments; ++i) cfg.segment[i] = seg[std::size_t(i)];
   const std::string log_path = ::testing::TempDir() + "one_period_gripper.csv";

@@ -29,63 +29,6 @@ constexpr int kFingers = 3, kSegments = 6;
 // Segment i on board channel 5 - i (not the identity: a mix-up of segment and channel shows).
 io::SegmentCalibration segment(int i) { return test::segmentOnChannel(kSegments - 1 - i); }
 
-// The hand rig as a six-channel board: frame k (the rig after k periods) is due 0.3 ms after
-// host deadline k; a valve command is applied at once and acts from the next advance.
-class HandBoard final : public io::Transport {
- public:
-  HandBoard(rt::SteppedClock& clock, HandRigT<2>& rig, const std::vector<io::SegmentCalibration>& seg)
-      : clock_(clock), rig_(rig), seg_(seg), p_(Vec<Dynamic>::Zero(kSegments)) {}
-  bool send(const io::Message& m) override {
-    if (std::holds_alternative<io::Hello>(m.payload)) hello_ = true;
-    if (const auto* v = std::get_if<io::ValveCommand>(&m.payload)) {
-      for (int i = 0; i < kSegments; ++i) p_[i] = seg_[std::size_t(i)].valve.toBar(v->valve[seg_[std::size_t(i)].valve.channel]);
-      if (!vented_) rig_.setCommand(p_);
-      commands.emplace_back(v->valve.begin(), v->valve.begin() + kSegments);
-    }
-    if (std::holds_alternative<io::Vent>(m.payload)) vented_ = true;
-    return true;
-  }
-  io::RecvStatus receive(io::Message& out, std::chrono::nanoseconds timeout) override {
-    if (hello_) {
-      hello_ = false;
-      io::HelloAck ack;
-      ack.n_flex = ack.n_pressure = ack.n_valves = kSegments;
-      out = io::Message{seq_++, ack};
-      return io::RecvStatus::Message;
-    }
-    const std::int64_t due = kStart + k_ * kPeriod + 300'000;
-    if (clock_.nowNs() < due) {
-      if (timeout.count() > 0) clock_.advance(timeout.count());
-      return io::RecvStatus::Timeout;
-    }
-    if (k_ > 0) rig_.advance();
-    io::SensorFrame f;
-    f.channels = kSegments;
-    f.board_time_us = static_cast<std::uint32_t>(k_ * 1000);
-    const MeasurementT<Dynamic>& m = rig_.measurement();
-    for (int i = 0; i < kSegments; ++i) {
-      const io::SegmentCalibration& s = seg_[std::size_t(i)];
-      f.flex[s.flex.channel] = s.flex.toCounts(m.q[i]);
-      f.pressure[s.pressure.channel] = s.pressure.toCounts(m.p[i]);
-    }
-    ++k_;
-    out = io::Message{seq_++, f};
-    return io::RecvStatus::Message;
-  }
-  io::LinkStats stats() const override { return {}; }
-  std::string describe() const override { return "hand board"; }
-  std::vector<std::vector<std::uint16_t>> commands;  ///< per command, board channel order
-
- private:
-  rt::SteppedClock& clock_;
-  HandRigT<2>& rig_;
-  std::vector<io::SegmentCalibration> seg_;
-  Vec<Dynamic> p_;
-  std::int64_t k_ = 0;
-  std::uint16_t seq_ = 0;
-  bool hello_ = false, vented_ = false;
-};
-
 HandModelT<2> hand() {
   FingerModelT<2> b = FingerModelT<2>::thesis();
   b.stiffness *= 1.3;
@@ -116,7 +59,7 @@ TEST(OnePeriod, AThreeFingerHandOnTheRigAndItsOfflineTwinAgreeToTheLastBit) {
   HandRigT<2> rig_a(hand(), HandRigConfig{});
   FingerwiseControllerT<2> ctrl_a = controller();
   rt::SteppedClock clock(kStart - 2 * kPeriod);
-  HandBoard board(clock, rig_a, seg);
+  test::SteppedBoard<HandRigT<2>, Dynamic> board(clock, rig_a, seg, kSegments);
   rt::RigLoopConfig cfg;
   for (int i = 0; i < kSegments; ++i) cfg.segment[i] = seg[std::size_t(i)];
   record::Layout layout{kFingers, kSegments / kFingers, record::Space::Joint, record::kRigTiming,
@@ -163,7 +106,7 @@ TEST(OnePeriod, AHandRunRefusesSharedChannelsAndAControllerOfAnotherShape) {
   seg[4].valve.channel = seg[1].valve.channel;  // finger 3 segment 1 on finger 1 segment 2's valve
   rt::SteppedClock clock(kStart - 2 * kPeriod);
   HandRigT<2> rig(hand(), HandRigConfig{});
-  HandBoard board(clock, rig, seg);
+  test::SteppedBoard<HandRigT<2>, Dynamic> board(clock, rig, seg, kSegments);
   rt::RigLoopConfig cfg;
   for (int i = 0; i < kSegments; ++i) cfg.segment[i] = seg[std::size_t(i)];
   FingerwiseControllerT<2> c = controller();
