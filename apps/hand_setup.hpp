@@ -8,6 +8,7 @@
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/fingerwise_controller.hpp"
+#include "softgrip/control/stacked_reference.hpp"
 #include "softgrip/plant/hand_rig.hpp"
 
 namespace softgrip::apps {
@@ -16,25 +17,17 @@ namespace softgrip::apps {
 /// @throw ConfigError.
 std::unique_ptr<FingerwiseControllerT<2>> makeHandController(const RigConfig& c, const IdentifiedParams* params = nullptr);
 
-/// Every finger follows one bending-angle reference: K stacked copies of it.
+/// Every finger follows one bending-angle reference: K stacked copies of it, owning it.
 class StackedReference final : public ReferenceGeneratorT<Dynamic> {
  public:
   StackedReference(std::shared_ptr<const ReferenceGenerator2> finger, int fingers)
-      : finger_(std::move(finger)), fingers_(fingers), one_{Vec2::Zero(), Vec2::Zero(), Vec2::Zero()} {}
-  int n() const override { return 2 * fingers_; }
-  void evaluate(double t, ReferenceT<Dynamic>& out) const override {
-    finger_->evaluate(t, one_);
-    for (int i = 0; i < fingers_; ++i) {
-      out.q.segment<2>(2 * i) = one_.q;
-      out.dq.segment<2>(2 * i) = one_.dq;
-      out.ddq.segment<2>(2 * i) = one_.ddq;
-    }
-  }
+      : finger_(std::move(finger)), stacked_(*finger_, fingers) {}
+  int n() const override { return stacked_.n(); }
+  void evaluate(double t, ReferenceT<Dynamic>& out) const override { stacked_.evaluate(t, out); }
 
  private:
-  std::shared_ptr<const ReferenceGenerator2> finger_;
-  int fingers_;
-  mutable ReferenceT<2> one_;
+  std::shared_ptr<const ReferenceGenerator2> finger_;  // (before stacked_, which refers to it)
+  StackedReferenceT<2> stacked_;
 };
 
 /// The virtual hand: K thesis fingers, each with [virtual_rig]'s settings and its own noise

@@ -292,6 +292,16 @@ void bindReferences(py::module_& m) {
           return h;
         }, py::arg("q0"), py::arg("q1"), py::arg("t0"), py::arg("duration"),
         "Quintic (minimum-jerk) step from q0 to q1 [rad] over [t0, t0 + duration] [s].");
+  m.def("stacked_reference", [](const ReferenceHandle& finger, int fingers) {
+          if (fingers < 1) throw py::value_error("stacked_reference: fingers must be >= 1, got " + std::to_string(fingers));
+          ReferenceHandle h;
+          h.n = fingers * finger.n;
+          if (finger.two) h.dyn = std::make_unique<StackedReferenceT<2>>(*finger.two, fingers);
+          else h.dyn = std::make_unique<StackedReferenceT<Dynamic>>(*finger.dyn, fingers);
+          return h;
+        },
+        py::arg("finger"), py::arg("fingers"), py::keep_alive<0, 1>(),
+        "A hand's reference: `fingers` stacked copies of one finger's (finger-major).");
   m.def("spline_reference", [](py::handle t, py::handle q) {
           Array ta = asArray(t, "t");
           if (ta.ndim() != 1) throw py::value_error("t: expected shape (m,), got " + shapeOf(ta));

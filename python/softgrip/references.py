@@ -27,7 +27,7 @@ from . import _core
 Reference = _core.Reference
 
 __all__ = [
-    "Reference", "sinusoid", "smooth_step", "spline", "spline_from_file",
+    "Reference", "sinusoid", "smooth_step", "spline", "spline_from_file", "stacked",
     "thesis_adaptive_free", "thesis_adaptive_constrained", "thesis_pid",
 ]
 
@@ -124,6 +124,12 @@ def spline_from_file(path: Union[str, os.PathLike]) -> Reference:
         return spline(data[:, 0], data[:, 1:])
     except ValueError as exc:
         raise ValueError(f"{path}: {exc}") from None
+
+
+def stacked(reference: Reference, fingers: int) -> Reference:
+    """A hand's reference (softgrip.hand): every one of ``fingers`` fingers follows
+    ``reference``, stacked finger-major."""
+    return _core.stacked_reference(reference, int(fingers))
 
 
 # ---- the thesis protocols (chapter 5) ------------------------------------------------------

@@ -17,6 +17,7 @@
 #include "softgrip/control/reference.hpp"
 #include "softgrip/control/rig_concept.hpp"
 #include "softgrip/control/shaped_locked_controller.hpp"
+#include "softgrip/control/stacked_reference.hpp"
 #include "softgrip/control/tip_estimator.hpp"
 #include "softgrip/control/tip_reference.hpp"
 #include "softgrip/control/velocity_filter.hpp"

@@ -57,6 +57,11 @@ def draw_inputs(study: Study, index: int, override: Optional[dict] = None) -> di
             values[f"rig{i}.seed"] = int(rng.integers(0, 2 ** 31 - 1))
     else:
         values["rig.seed"] = int(rng.integers(0, 2 ** 31 - 1))
+    for i in range(2, study.fingers + 1):  # a hand: finger i drawn from a stream of its own
+        rng_i = np.random.default_rng(np.random.SeedSequence(study.seed, spawn_key=(index, i)))
+        for p in study.parameters:
+            values[f"f{i}.{p.column}"] = _value(p, rng_i, grid)
+        values[f"f{i}.rig.seed"] = int(rng_i.integers(0, 2 ** 31 - 1))
     values.update(override or {})
     return values
 
@@ -113,9 +118,37 @@ def build_reference(study: Study):
     return references.sinusoid(r["offset"], r["amplitude"], r["omega"], r.get("phase", 0.0), n=N_SEGMENTS)
 
 
+def finger_values(values: dict, i: int) -> dict:
+    """Finger i's (1-based) inputs of a hand's run, under the names of a one-finger run:
+    finger 1's are the run's own, finger i's carry the prefix ``f<i>.``."""
+    if i == 1:
+        return {k: v for k, v in values.items() if not (k[:1] == "f" and k[1:2].isdigit() and "." in k)}
+    prefix = f"f{i}."
+    return {k[len(prefix):]: v for k, v in values.items() if k.startswith(prefix)}
+
+
+def _simulate_hand(study: Study, values: dict, controller: str):
+    from .. import hand
+
+    K = study.fingers
+    per = [finger_values(values, i) for i in range(1, K + 1)]
+    fingers = [build_finger(v) for v in per]
+    rig = hand.HandRig(fingers, placements=hand.opposed((K + 1) // 2, K // 2, 0.2),
+                       configs=[build_rig_config(v) for v in per])
+    ctrl = hand.FingerwiseController([build_controller(controller, v, f) for v, f in zip(per, fingers)])
+    q0 = None if study.q0 is None else list(study.q0) * K
+    return control.simulate_closed_loop(rig, ctrl, references.stacked(build_reference(study), K), study.duration,
+                                        q0=q0)
+
+
 def simulate_run(study: Study, index: int, controller: str, override: Optional[dict] = None):
-    """(ClosedLoopResult, inputs, run time [s]) of run ``index`` with ``controller``."""
+    """(ClosedLoopResult, inputs, run time [s]) of run ``index`` with ``controller``; a hand's
+    (study.fingers > 1) through softgrip.hand, every finger drawn on its own."""
     values = draw_inputs(study, index, override)
+    if study.fingers > 1:
+        t0 = time.perf_counter()
+        res = _simulate_hand(study, values, controller)
+        return res, values, time.perf_counter() - t0
     finger = build_finger(values)
     rig = _core.VirtualRig(finger, build_rig_config(values))
     ctrl = build_controller(controller, values, finger)
@@ -125,15 +158,22 @@ def simulate_run(study: Study, index: int, controller: str, override: Optional[d
 
 
 def metrics(study: Study, res) -> dict[str, Any]:
+    """The row's results; rmse_1, rmse_2 per segment (over every finger of a hand), and for a
+    hand also rmse_f<k> per finger."""
     late = res.t >= study.transient
     e = res.error[late]
-    per = np.sqrt(np.mean(e ** 2, axis=0))
+    by_segment = e.reshape(len(e), study.fingers, N_SEGMENTS)
+    per = np.sqrt(np.mean(by_segment ** 2, axis=(0, 1)))
     both = float(np.sqrt(np.mean(e ** 2)))
     faults = int(np.count_nonzero(res.fault))
     failed = bool(faults > 0 or not np.isfinite(both) or both > study.fail_rmse)
-    return {"rmse": both, "rmse_1": float(per[0]), "rmse_2": float(per[1]),
-            "max_error": float(np.max(np.abs(e))), "max_p_cmd": float(np.max(res.p_cmd)),
-            "max_p_chamber": float(np.max(res.p_chamber)), "fault_samples": faults, "failed": failed}
+    out = {"rmse": both, "rmse_1": float(per[0]), "rmse_2": float(per[1]),
+           "max_error": float(np.max(np.abs(e))), "max_p_cmd": float(np.max(res.p_cmd)),
+           "max_p_chamber": float(np.max(res.p_chamber)), "fault_samples": faults, "failed": failed}
+    if study.fingers > 1:
+        for k in range(study.fingers):
+            out[f"rmse_f{k + 1}"] = float(np.sqrt(np.mean(by_segment[:, k] ** 2)))
+    return out
 
 
 def flat_inputs(values: dict) -> dict[str, Any]:

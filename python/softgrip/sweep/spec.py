@@ -45,7 +45,8 @@ REFERENCES = ("thesis_adaptive_free", "thesis_adaptive_constrained", "thesis_pid
 FINGER_KEYS = ("lengths", "masses", "stiffness", "damping", "alpha")
 ESTIMATE_KEYS = ("scale", "masses", "stiffness", "damping", "alpha")
 STUDY_KEYS = {"runs": int, "seed": int, "duration": float, "transient": float, "fail_rmse": float,
-              "reference": (str, dict), "controllers": list, "q0": list, "batch": int, "kind": str}
+              "reference": (str, dict), "controllers": list, "q0": list, "batch": int, "kind": str,
+              "fingers": int}
 #: Study kinds: one finger on the virtual rig (the default) or two fingers holding an object.
 KINDS = ("finger", "grasp")
 #: Parameter groups that are top-level tables (any other group is a controller's name).
@@ -84,6 +85,8 @@ class Study:
     parameters: list[Parameter] = field(default_factory=list)
     tune: Optional[dict] = None
     kind: str = "finger"
+    #: finger studies: a hand of this many fingers (softgrip.hand), each drawn on its own
+    fingers: int = 1
     #: grasp studies: the chapter-7 plant, "ideal" or "virtual" (softgrip.grasp.thesis_gripper)
     plant: str = "virtual"
 
@@ -214,7 +217,12 @@ def _study_table(c: _Checker, t: dict) -> dict:
     out = dict(kind=t.get("kind", "finger"), runs=t.get("runs", 100), seed=t.get("seed", 1), duration=float(t.get("duration", 20.0)),
                transient=float(t.get("transient", 10.0)), fail_rmse=float(t.get("fail_rmse", 0.1)),
                reference=t.get("reference", "thesis_adaptive_free"),
-               controllers=t.get("controllers", ["adaptive"]), q0=t.get("q0"), batch=t.get("batch", 0))
+               controllers=t.get("controllers", ["adaptive"]), q0=t.get("q0"), batch=t.get("batch", 0),
+               fingers=t.get("fingers", 1))
+    if not 1 <= out["fingers"] <= 8:
+        c.fail("study.fingers", f"must be in [1, 8] (a hand of up to 8 fingers), got {out['fingers']}")
+    if out["fingers"] > 1 and out["kind"] != "finger":
+        c.fail("study.fingers", f"a {out['kind']} study has its own fingers; fingers is for finger studies")
     if out["runs"] < 1:
         c.fail("study.runs", f"must be >= 1, got {out['runs']}")
     if out["batch"] < 0:
