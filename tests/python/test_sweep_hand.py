@@ -57,8 +57,21 @@ def test_a_hand_study_runs_on_the_cluster_and_writes_its_table(tmp_path):
 
     s = spec(3)
     with local_client(2, threads=True) as client:
-        table = sweep(s, client, out=tmp_path / "out").to_pylist()
+        arrow = sweep(s, client, out=tmp_path / "out")
+    table = arrow.to_pylist()
     assert len(table) == s.total_runs * len(s.controllers)
     serial = {(r["run"], r["controller"]): r["rmse_f3"] for i in range(s.total_runs) for r in run_index(s, i)}
     assert {(r["run"], r["controller"]): r["rmse_f3"] for r in table} == serial
     assert (tmp_path / "out" / "results.parquet").exists()
+    from softgrip.sweep.report import summary
+
+    assert "a hand of 3 fingers" in summary(arrow, s)
+
+
+def test_the_example_hand_study_parses_and_its_first_run_has_three_fingers():
+    from pathlib import Path
+
+    s = parse_spec((Path(__file__).parents[2] / "examples" / "sweep_hand.toml").read_text(), "sweep_hand.toml")
+    assert s.fingers == 3 and s.total_runs == 100
+    row = run_index(s, 0)[0]
+    assert {"rmse_f1", "rmse_f2", "rmse_f3", "f3.finger.lengths_2"} <= set(row)

@@ -46,7 +46,10 @@ def summary(t: pa.Table, study: Study, out: str = "DIR") -> str:
              f"{study.total_runs} runs x {len(study.controllers)} controller(s) "
              f"({', '.join(study.controllers)}), seed {study.seed}, {study.duration:g} s each, "
              f"reference {study.reference}; RMSE of the true angle over t >= {study.transient:g} s, "
-             f"both segments. A run fails on a controller fault, a non-finite RMSE or RMSE > "
+             + ("both segments" if study.fingers == 1 else
+                f"every segment of a hand of {study.fingers} fingers (each finger drawn on its own; "
+                f"rmse_f1 .. rmse_f{study.fingers} per finger in the table)")
+             + f". A run fails on a controller fault, a non-finite RMSE or RMSE > "
              f"{study.fail_rmse:g} rad. Rows present: {len(rows)}.", "",
              "| controller | runs | failed | with faults | RMSE median | p90 | p99 | max | max p_cmd [bar] | run time median [ms] |",
              "|---|---|---|---|---|---|---|---|---|---|"]
