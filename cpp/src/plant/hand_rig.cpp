@@ -100,8 +100,8 @@ void HandRigT<N>::setCommand(const Vec<Dynamic>& p) {
     Vec<N>& s = slice_[std::size_t(i)];
     s = p.segment(i * n, n);
     rigs_[std::size_t(i)].setCommand(s);
+    cmd_.segment(i * n, n) = rigs_[std::size_t(i)].command();  // (the state moves only in advance())
   }
-  gather();
 }
 
 template <int N>
