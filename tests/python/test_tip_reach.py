@@ -1,0 +1,68 @@
+"""A reference that leaves the finger's reach, said plainly: the projected path against the
+static workspace as an image (ReachRaster: a grid of angles and their holding pressures, not
+the inverse-kinematics solver the projection uses), and a run's RMSE against both paths."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import softgrip
+from softgrip import cartesian, control
+from softgrip.tip_reach import reachable_reference, tip_rmse
+from softgrip.workspace import ReachRaster
+
+P_MAX = 2.0
+FINGER = softgrip.Finger.thesis()
+
+
+@pytest.fixture(scope="module")
+def projected():
+    return reachable_reference(FINGER, cartesian.thesis_path(), 8.0, P_MAX, rate=20.0)
+
+
+@pytest.fixture(scope="module")
+def raster():
+    return ReachRaster(FINGER, P_MAX, pixel=5e-4)
+
+
+def inside(raster, xy, slack_pixels=1):
+    """The pixel of xy, or one within `slack_pixels` of it, is in the static workspace."""
+    i, j = raster.index(xy)
+    s = slack_pixels
+    return bool(raster.mask[max(i - s, 0):i + s + 1, max(j - s, 0):j + s + 1].any())
+
+
+def test_the_printed_chapter6_path_is_partly_out_of_reach_and_marked_so(projected, raster):
+    p = projected
+    assert 0.1 < p.projected.mean() < 0.9, p.projected.mean()  # partly, as softgrip workspace --thesis 6 says
+    assert p.distance.max() > 0.01  # by up to ~22 mm
+    np.testing.assert_array_equal(p.reachable[~p.projected], p.printed[~p.projected])
+    far = p.distance > 2e-3
+    assert all(not inside(raster, xy) for xy in p.printed[far])  # the raster agrees they are out
+
+
+def test_every_reachable_point_is_in_the_workspace_and_the_nearest_of_it(projected, raster):
+    p = projected
+    pixels = raster.xy(np.argwhere(raster.mask))  # centres of every inside pixel [m]
+    for xy, target in zip(p.reachable[p.projected], p.printed[p.projected]):
+        assert inside(raster, xy), xy
+        nearest_pixel = np.min(np.linalg.norm(pixels - target, axis=1))
+        # no inside pixel is nearer than the projection by more than a pixel's diagonal
+        assert np.linalg.norm(xy - target) <= nearest_pixel + raster.pixel * np.sqrt(2), (xy, target)
+
+
+def test_a_run_is_scored_against_both_paths(projected):
+    rig = control.IdealRig(FINGER, tip_force=[0.0, 0.0], integrator="ros2")
+    q0 = softgrip.inverse_kinematics.inverse_kinematics(FINGER, projected.reachable[0], p_max=P_MAX).q
+    run = cartesian.simulate(rig, cartesian.CartesianAdaptiveController(FINGER, p_max=P_MAX),
+                             projected.reference, 8.0, q0=q0)
+    score = tip_rmse(run, projected, transient=2.0)
+    print(score)
+    assert score["reachable"] < 0.5 * score["printed"], score
+    assert 0.1 < score["out_of_reach"] < 0.9
+
+
+def test_bad_input_is_refused():
+    with pytest.raises(ValueError, match="duration and rate"):
+        reachable_reference(FINGER, cartesian.thesis_path(), 0.0, P_MAX)
