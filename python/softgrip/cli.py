@@ -45,7 +45,7 @@ def _identify(args) -> int:
     chain = _sensor_chain(args)
     res = identify(log, known=known, refine=not args.no_refine, sensor=chain,
                    estimate_sensor=args.estimate_sensor,
-                   candidates=_candidates(args) if args.estimate_sensor else None)
+                   candidates=_candidates(args) if args.estimate_sensor is not False else None)
     elapsed = time.perf_counter() - t0
     print(f"{args.log}: {len(log)} samples, {log.n} segments, {log.t[-1] - log.t[0]:.1f} s")
     if known is None:
@@ -55,6 +55,9 @@ def _identify(args) -> int:
     for name, unit, v, se in res.table():
         rel = f"{100 * se / abs(v):6.2f}%" if v else "    inf"
         print(f"{name:<10} {v:12.6g} {se:11.3g} {rel:>7}  {unit}")
+    if res.sensor_estimated_automatically:
+        print("sensor chain: the timing check fired for the assumed one, so it was estimated and the fit "
+              "redone (--no-estimate-sensor keeps the assumed chain)")
     if res.sensor is not None:
         how = "estimated" if res.sensor_estimated else "given"
         print(f"sensor chain ({how}): {res.sensor.describe()}, low-frequency delay "
@@ -220,10 +223,14 @@ def register(sub) -> None:
                    help="corner [Hz] (0: no filter); default 30")
     g.add_argument("--sensor-delay", type=_bounded(float, 0.0, 0.1, "s", "delay"), default=0.0,
                    help="pure delay [s], 0..0.1 (default 0)")
-    g.add_argument("--estimate-sensor", action="store_true",
-                   help="estimate the corner and delay with K, D, alpha and choose the order and "
-                        "family by comparing fits (only among those pinned by --sensor-order/"
-                        "--sensor-family when given); the flags above are the starting guess")
+    est = g.add_mutually_exclusive_group()
+    est.add_argument("--estimate-sensor", dest="estimate_sensor", action="store_const", const=True,
+                     help="estimate the corner and delay with K, D, alpha and choose the order and "
+                          "family by comparing fits (only among those pinned by --sensor-order/"
+                          "--sensor-family when given); the flags above are the starting guess. "
+                          "Default: only when the timing check fires for the assumed chain")
+    est.add_argument("--no-estimate-sensor", dest="estimate_sensor", action="store_const", const=False,
+                     help="keep the assumed chain even when the timing check says it does not fit")
     p.set_defaults(func=_identify, order_given=False, family_given=False)
 
     p = sub.add_parser("validate", help="simulate a model on a log's pressures, report RMSE (Table 3.4)")

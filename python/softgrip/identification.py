@@ -114,6 +114,10 @@ class IdentificationResult:
     sensor: Optional[SensorChain] = None
     sensor_std_errors: dict = field(default_factory=dict)
     sensor_estimated: bool = False
+    #: the chain was estimated because the timing check fired for the assumed one (identify's
+    #: default); the assumed chain's fit is then ``assumed_fit``
+    sensor_estimated_automatically: bool = False
+    assumed_fit: Optional["IdentificationResult"] = None
     sensor_fits: list = field(default_factory=list)
     timing: Optional[TimingCheck] = None
     std_errors_unwidened: Optional[np.ndarray] = None
@@ -143,6 +147,8 @@ class IdentificationResult:
             "warnings": list(self.warnings),
             "sensor": None if self.sensor is None else {
                 **self.sensor.to_dict(), "estimated": self.sensor_estimated,
+                "estimated_because": ("the timing check fired for the assumed chain"
+                                      if self.sensor_estimated_automatically else None),
                 "std_errors": dict(self.sensor_std_errors)},
             "timing_check": None if self.timing is None else self.timing.to_dict(),
             "units": {"lengths": "m", "masses": "kg", **_UNITS, "gravity": "m/s^2"},
@@ -751,15 +757,17 @@ def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.
 
 def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
              cutoff: Optional[float] = 30.0, window: float = 0.05,
-             sensor: Optional[SensorChain] = None, estimate_sensor: bool = False,
+             sensor: Optional[SensorChain] = None, estimate_sensor: Optional[bool] = None,
              candidates: Optional[list] = None, check: bool = True) -> IdentificationResult:
     """Identify K, D, alpha per segment from a rig log: equation error, then (``refine``)
     output error. See the module docstring.
 
     ``sensor`` is the flex sensor chain of the model (default: first-order ``cutoff`` [Hz]
-    low-pass, no delay); ``estimate_sensor`` estimates its corner and delay and chooses its
-    order among ``candidates`` (output error only); ``check`` runs the timing
-    misspecification check.
+    low-pass, no delay). ``estimate_sensor``: True estimates its corner and delay and chooses
+    its order among ``candidates`` (output error only); False keeps it; None (the default)
+    keeps it unless the timing check fires on that fit, and then estimates it and fits again
+    (``sensor_estimated_automatically``, a warning that says so, the first fit in
+    ``assumed_fit``). ``check`` runs the timing misspecification check.
 
     Examples
     --------
@@ -781,8 +789,17 @@ def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
     ee = equation_error(log, known, window=window, sensor=chain)
     if not refine:
         return ee
-    return output_error(log, ee, sensor=chain, estimate_sensor=estimate_sensor,
-                        candidates=candidates, check=check)
+    res = output_error(log, ee, sensor=chain, estimate_sensor=bool(estimate_sensor),
+                       candidates=candidates, check=check)
+    if estimate_sensor is not None or not (check and res.timing is not None and res.timing.fired):
+        return res
+    # The assumed chain does not fit the log's timing: a wide interval around a biased value.
+    again = output_error(log, ee, sensor=chain, estimate_sensor=True, candidates=candidates, check=check)
+    again.sensor_estimated_automatically = True
+    again.assumed_fit = res
+    again.warnings.insert(0, f"the timing check fired for the assumed sensor chain ({chain.describe()}): "
+                             "the chain was estimated and the fit redone (--no-estimate-sensor keeps it)")
+    return again
 
 
 def _check_sampling(log: RigLog) -> None:

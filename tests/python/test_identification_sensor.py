@@ -115,7 +115,7 @@ def test_timing_check_fires_on_a_mismatched_chain_when_estimation_is_disabled():
     filter. Not estimated, the fit looks fine but is biased; the check must fire, warn and
     widen the standard errors (so that the truth is no longer many errors away)."""
     name, chain = "long-light", ir.Chain("butter", 3, 20.0, 0.003)
-    res = identify(log_of(name, chain, 11), known=ir.FINGERS[name].known())
+    res = identify(log_of(name, chain, 11), known=ir.FINGERS[name].known(), estimate_sensor=False)
     truth = ir.FINGERS[name].truth
     assert res.timing.fired, res.timing
     assert any("timing error" in w for w in res.warnings)
@@ -126,6 +126,26 @@ def test_timing_check_fires_on_a_mismatched_chain_when_estimation_is_disabled():
     assert np.max(np.abs(z_narrow)) > 5  # the bias the check is for
     assert np.all(res.std_errors >= res.std_errors_unwidened)
     assert np.max(np.abs(z_wide)) < 0.5 * np.max(np.abs(z_narrow))
+
+
+def test_by_default_a_chain_the_timing_check_refuses_is_estimated_and_the_fit_redone():
+    """The README's plain `identify` on that log: the check fires for the assumed chain, so the
+    chain is estimated and the fit redone, and the answer is the estimated chain's, said so in
+    a warning and the JSON; the first fit is kept in assumed_fit."""
+    name, chain = "long-light", ir.Chain("butter", 3, 20.0, 0.003)
+    log = log_of(name, chain, 11)
+    res = identify(log, known=ir.FINGERS[name].known())
+    truth = ir.FINGERS[name].truth
+    assert res.sensor_estimated and res.sensor_estimated_automatically
+    assert res.assumed_fit is not None and res.assumed_fit.timing.fired
+    assert "the timing check fired for the assumed sensor chain" in res.warnings[0]
+    assert res.to_dict()["identification"]["sensor"]["estimated_because"] == "the timing check fired for the assumed chain"
+    z = (res.values - truth) / res.std_errors
+    z_assumed = (res.assumed_fit.values - truth) / res.assumed_fit.std_errors_unwidened
+    print(f"\ndefault identify: z {np.array2string(z, precision=2)}; the assumed chain's "
+          f"(unwidened) {np.array2string(z_assumed, precision=1)}")
+    assert np.max(np.abs(z)) <= 3, z
+    assert np.max(np.abs(res.values / truth - 1)) < 0.25 * np.max(np.abs(res.assumed_fit.values / truth - 1))
 
 
 @pytest.mark.parametrize("seed", [1, 2])
