@@ -108,17 +108,7 @@ class Reader {
   const std::string& file() const { return file_; }
 
  private:
-  static const char* typeName(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a number";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::table: return "a table";
-      default: return "a date/time";
-    }
-  }
+  static const char* typeName(const toml::node& n) { return tomlTypeName(n); }
   double toNumber(const toml::node& n, const std::string& key, double lo, double hi) const {
     double v;
     if (n.is_floating_point()) v = **n.as_floating_point();

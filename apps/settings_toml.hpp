@@ -17,6 +17,19 @@
 
 namespace softgrip::apps {
 
+/// "a string", "an integer", ... for error messages about a TOML value.
+inline const char* tomlTypeName(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date/time";
+  }
+}
+
 template <class S>
 class TomlSettingsReader {
  public:
@@ -90,17 +103,7 @@ class TomlSettingsReader {
     fail(key, "renamed: write " + qualified(hint), n);
   }
 
-  static const char* typeName(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a number";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::table: return "a table";
-      default: return "a date/time";
-    }
-  }
+  static const char* typeName(const toml::node& n) { return tomlTypeName(n); }
 
   double number(const settings::Field<S>& f, const std::string& key, const toml::node& n) const {
     double v = 0.0;

@@ -183,23 +183,6 @@ FingerwiseHandle makeFingerwise(py::sequence controllers) {
   return h;
 }
 
-// A hand's reference is a dynamic one of K n segments (a two-segment one is used as is).
-class DynamicView final : public ReferenceGeneratorT<Dynamic> {
- public:
-  explicit DynamicView(const ReferenceGeneratorT<2>& r) : r_(r), two_{Vec2::Zero(), Vec2::Zero(), Vec2::Zero()} {}
-  int n() const override { return 2; }
-  void evaluate(double t, ReferenceT<Dynamic>& out) const override {
-    r_.evaluate(t, two_);
-    out.q = two_.q;
-    out.dq = two_.dq;
-    out.ddq = two_.ddq;
-  }
-
- private:
-  const ReferenceGeneratorT<2>& r_;
-  mutable ReferenceT<2> two_;
-};
-
 py::dict runHandClosedLoop(HandRigHandle& rig, ControllerHandle& c, const ReferenceHandle& r, double duration,
                            py::object q0) {
   const int n = rig.n();
@@ -210,8 +193,10 @@ py::dict runHandClosedLoop(HandRigHandle& rig, ControllerHandle& c, const Refere
                           std::to_string(c.n) + " segments");
   if (r.n != n) throw py::value_error("reference: has " + std::to_string(r.n) + " segments, the hand " + std::to_string(n));
   const VectorXd q = q0.is_none() ? VectorXd::Zero(n) : vectorArg(q0, n, "q0");
-  std::unique_ptr<DynamicView> view;
-  if (!r.dyn) view = std::make_unique<DynamicView>(*r.two);
+  // A hand's reference is a dynamic one of K n segments; a two-segment one (a hand of one
+  // two-segment finger) is seen as dynamic through a stack of one.
+  std::unique_ptr<StackedReferenceT<2>> view;
+  if (!r.dyn) view = std::make_unique<StackedReferenceT<2>>(*r.two, 1);
   const ReferenceGeneratorT<Dynamic>& ref = r.dyn ? *r.dyn : *view;
   ClosedLoopLog log;
   translate([&] {
