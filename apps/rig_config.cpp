@@ -253,6 +253,16 @@ void readGripper(Reader& root, RigConfig& c) {
     k.pressure_lead = sl.boolean("pressure_lead", k.pressure_lead);
     k.pressure_loop_time = sl.number("pressure_loop_time_ms", k.pressure_loop_time * 1e3, 1e-3, 1000.0) * 1e-3;
     k.sensor_lag = sl.number("sensor_lag_ms", k.sensor_lag * 1e3, 0.0, 1000.0) * 1e-3;
+    k.regulate_squeeze = sl.boolean("regulate_squeeze", k.regulate_squeeze);
+    k.friction_min = sl.number("friction_min", k.friction_min, 1e-3, 10.0);
+    k.object_mass = sl.number("object_mass_kg", k.object_mass, 0.0, 10.0);
+    k.grip_margin = sl.number("grip_margin", k.grip_margin, 1.0, 100.0);
+    k.grip_aim = sl.number("grip_aim", k.grip_aim, 1.0, 1.5);
+    k.grip_force_min = sl.number("grip_force_min_N", k.grip_force_min, 0.0, 100.0);
+    k.grip_force_max = sl.number("grip_force_max_N", k.grip_force_max, 0.0, 100.0);
+    k.load_filter_time = sl.number("load_filter_time_ms", k.load_filter_time * 1e3, 1e-3, 1e4) * 1e-3;
+    k.prior_fade_time = sl.number("prior_fade_time_ms", k.prior_fade_time * 1e3, 1e-3, 1e6) * 1e-3;
+    k.disturbance_max = sl.number("disturbance_max_N", k.disturbance_max, 0.0, 100.0);
     sl.finish();
   }
   readSegments(g, c.loop, 2);

@@ -44,12 +44,18 @@ const std::map<std::string, NumberField>& numberFields() {
       {"p_max", &ShapedLockedGains::p_max}, {"rate_limit", &ShapedLockedGains::rate_limit},
       {"valve_lag", &ShapedLockedGains::valve_lag}, {"pressure_loop_time", &ShapedLockedGains::pressure_loop_time},
       {"sensor_lag", &ShapedLockedGains::sensor_lag},
-      {"valve_lag_segment2", &ShapedLockedGains::valve_lag_segment2}};
+      {"valve_lag_segment2", &ShapedLockedGains::valve_lag_segment2},
+      {"friction_min", &ShapedLockedGains::friction_min}, {"object_mass", &ShapedLockedGains::object_mass},
+      {"grip_margin", &ShapedLockedGains::grip_margin}, {"grip_aim", &ShapedLockedGains::grip_aim}, {"grip_force_min", &ShapedLockedGains::grip_force_min},
+      {"grip_force_max", &ShapedLockedGains::grip_force_max},
+      {"load_filter_time", &ShapedLockedGains::load_filter_time},
+      {"prior_fade_time", &ShapedLockedGains::prior_fade_time},
+      {"disturbance_max", &ShapedLockedGains::disturbance_max}};
   return f;
 }
 
 std::string knownKeys() {
-  std::string list = "preset, use_camera_tips, gripping_feedforward, pressure_lead";
+  std::string list = "preset, use_camera_tips, gripping_feedforward, pressure_lead, regulate_squeeze";
   for (const auto& [k, _] : numberFields()) list += ", " + k;
   return list;
 }
@@ -80,6 +86,10 @@ ShapedLockedGains parseGains(const py::dict& kw) {
       g.pressure_lead = item.second.cast<bool>();
       continue;
     }
+    if (k == "regulate_squeeze") {
+      g.regulate_squeeze = item.second.cast<bool>();
+      continue;
+    }
     const auto it = numberFields().find(k);
     if (it == numberFields().end())
       throw py::key_error("ShapedLockedController: unknown gain '" + k + "'; expected one of: " + knownKeys());
@@ -98,6 +108,7 @@ py::dict gainsDict(const ShapedLockedGains& g) {
   d["use_camera_tips"] = g.use_camera_tips;
   d["gripping_feedforward"] = g.gripping_feedforward;
   d["pressure_lead"] = g.pressure_lead;
+  d["regulate_squeeze"] = g.regulate_squeeze;
   return d;
 }
 

@@ -26,6 +26,7 @@ std::vector<std::string> shapedLockedSignalNames() {
       for (const char* t : kSegmentTags) names.push_back(par + std::string("_") + sys + "_hat_" + t);
   for (const char* t : kSegmentTags) names.push_back(std::string("tau_") + t);
   names.push_back("tip_from_camera");
+  for (const char* t : {"squeeze_target", "squeeze_need", "load_felt_x", "load_felt_y"}) names.push_back(t);
   return names;
 }
 
@@ -67,7 +68,31 @@ Vec<4> chamberLags(const ShapedLockedGains& g) {
   return lag;
 }
 
+// K_0 q + G_0(q) + D_0 dq: the told model's torque in slow motion at (q, dq), from the
+// regressor's centre-of-mass Jacobians (data after dynamicRegressor at q). The damping term is
+// not small: on the chapter-7 path the segments turn at up to 2 rad/s, and D dq is then about
+// half the torque a 0.45 N squeeze takes; inertia and Coriolis stay below 1/10 of it.
+Vec2 quasiStaticTorque(const FingerModelT<2>& m, const FingerDataT<2>& d, const Vec2& q, const Vec2& dq) {
+  Vec2 tau = m.stiffness.cwiseProduct(q) + m.damping.cwiseProduct(dq);
+  for (int j = 0; j < 2; ++j) tau.noalias() -= m.mass[j] * d.J_com.block<2, 2>(2 * j, 0).transpose() * m.gravity;
+  return tau;
+}
+
 }  // namespace
+
+GripForceSettings ShapedLockedGains::gripSettings() const {
+  GripForceSettings s;
+  s.friction_min = friction_min;
+  s.object_mass = object_mass;
+  s.margin = grip_margin;
+  s.aim = grip_aim;
+  s.force_min = grip_force_min;
+  s.force_max = grip_force_max;
+  s.load_filter_time = load_filter_time;
+  s.prior_fade_time = prior_fade_time;
+  s.disturbance_max = disturbance_max;
+  return s;
+}
 
 ShapedLockedGains shapedLockedThesisGains() {
   ShapedLockedGains g;
@@ -111,7 +136,7 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
     : g_(g), frame_(frame), use_camera_(g.use_camera_tips), model_{estimate1, estimate2},
       kin_{estimate1, estimate2}, data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)},
       kin_data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)}, tips_{TipEstimatorT<2>(2), TipEstimatorT<2>(2)},
-      alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
+      grip_(g.gripSettings()), alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
       loop_(chamberLags(g), g.pressure_loop_time, g.p_max,
             g.pressure_lead ? PressureLoopMode::Lead : PressureLoopMode::Boost, g.rate_limit),
       filter_(4, g.velocity_cutoff_hz), signals_(shapedLockedSignalNames()) {
@@ -158,9 +183,12 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
   e_L_.setZero(); de_L_.setZero(); s_L_.setZero();
   e_E_.setZero(); de_E_.setZero(); s_E_.setZero();
   T_L_.setZero(); T_E_.setZero(); spring_.setZero();
+  grip_.reset();
+  squeeze_ = 0.0;
+  grasp_axis_ = Vec2::UnitX();
   tau_.setZero();
   for (std::size_t i = 0; i < 2; ++i) {
-    x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = Vec2::Zero();
+    x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = static_[i] = Vec2::Zero();
     kin_[i].length = L_hat_.segment<2>(2 * Eigen::Index(i));
   }
   alloc_.zero();
@@ -216,10 +244,20 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   e_E_ = (x_[0] - x_[1]) - r.xE;
   de_L_ = 0.5 * (v_[0] + v_[1]) - r.dxL;
   de_E_ = (v_[0] - v_[1]) - r.dxE;
+  const Vec2 XE = x_[0] - x_[1];
+  if (XE.norm() > 1e-9) grasp_axis_ = XE.normalized();
+  // Under the grip-force law the width along the grasp axis is the object's: the shaped loop
+  // acts across the axis, and along it only damps the tips' relative rate.
+  const Mat2 across = g_.regulate_squeeze ? Mat2(Mat2::Identity() - grasp_axis_ * grasp_axis_.transpose())
+                                          : Mat2(Mat2::Identity());
+  if (g_.regulate_squeeze) {
+    e_E_ = across * e_E_;
+    de_E_ = across * de_E_ + grasp_axis_ * grasp_axis_.dot(v_[0] - v_[1]);
+  }
   s_L_ = de_L_ + g_.lambda_1 * e_L_;
   s_E_ = de_E_ + g_.lambda_2 * e_E_;
   const Vec2 vLr = r.dxL - g_.lambda_1 * e_L_, aLr = r.ddxL - g_.lambda_1 * de_L_;
-  const Vec2 vEr = r.dxE - g_.lambda_2 * e_E_, aEr = r.ddxE - g_.lambda_2 * de_E_;
+  const Vec2 vEr = across * r.dxE - g_.lambda_2 * e_E_, aEr = across * r.ddxE - g_.lambda_2 * (across * de_E_);
 
   // Each finger's joint reference and its tip-force regressor W_i = J_i^+T Y_d,i.
   for (int i = 0; i < 2; ++i) {
@@ -232,14 +270,15 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
     sq_[k] = dqi - dqr_[k];
     const RegressorMat<2>& Y = dynamicRegressor(model_[k], data_[k], qi, dqi, dqr_[k], ddqr_[k]);
     W_[k].noalias() = Jpinv_[k].transpose() * Y;
+    static_[k] = quasiStaticTorque(model_[k], data_[k], qi, dqi);
   }
 
   // Locked (6-24) and shaped (6-35) forces; the gripping spring (6-63) is the shaped force
   // -K_s X_E; tip forces by S0^T, joint torques by J^T.
-  const Vec2 XE = x_[0] - x_[1];
   // eq. 6-63 as printed: a spring on the measured X_E (position feedback of gain K_s); or the
   // same squeeze at the reference X_Ed, fed forward (no feedback through the valve lag)
   spring_ = -g_.gripping_stiffness * (g_.gripping_feedforward ? r.xE : XE);
+  if (g_.regulate_squeeze) spring_.setZero();  // the squeeze is regulateSqueeze's
   T_L_.noalias() = W_[0] * theta_L_.head<6>() + W_[1] * theta_L_.tail<6>();
   T_L_ -= g_.kv_L * de_L_ + g_.kp_L * e_L_ + F_L_;
   T_E_.noalias() = 0.5 * (W_[0] * theta_E_.head<6>() - W_[1] * theta_E_.tail<6>());
@@ -249,10 +288,35 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   F_[1] = 0.5 * T_L_ - T_E_;
   tau_.head<2>().noalias() = J_[0].transpose() * F_[0];
   tau_.tail<2>().noalias() = J_[1].transpose() * F_[1];
+  if (g_.regulate_squeeze) regulateSqueeze(dt, m, r);
   const Vec<4>& p = alloc_.allocate(tau_, dt);
   adapt(dt, dq);
   publishSignals();
   return loop_.enabled() ? loop_.command(dt, p, m.p) : p;
+}
+
+// The tip force [N, gripper frame] finger i's torques tau make in slow motion by the told
+// model: J^+T (tau - K_0 q - G_0(q) - D_0 dq).
+Vec2 ShapedLockedController::staticTipForce(int i, const Vec2& tau) const {
+  const std::size_t k = std::size_t(i);
+  return Jpinv_[k].transpose() * (tau - static_[k]);
+}
+
+// The grip-force law: the load the tips feel (from the chamber pressures) sets the squeeze
+// target; the torques are then corrected along the grasp axis so that, by the told model,
+// each pad presses with the target whatever the adaptation did to the rest of the law. Only
+// the internal force is set: the difference of the pads' forces along the axis (which moves
+// the object along it) stays the locked law's.
+void ShapedLockedController::regulateSqueeze(double dt, const MeasurementT<4>& m, const GripperReference& r) {
+  const Vec2& a = grasp_axis_;  // from tip 2 to tip 1: finger 1 presses along -a, finger 2 along +a
+  const Vec2 felt = staticTipForce(0, model_[0].alpha.cwiseProduct(m.p.head<2>())) +
+                    staticTipForce(1, model_[1].alpha.cwiseProduct(m.p.tail<2>()));
+  squeeze_ = grip_.update(dt, felt, r.ddxL);
+  const double made = 0.5 * (a.dot(staticTipForce(1, tau_.tail<2>())) - a.dot(staticTipForce(0, tau_.head<2>())));
+  const Vec2 add = (squeeze_ - made) * a;
+  tau_.head<2>().noalias() -= J_[0].transpose() * add;
+  tau_.tail<2>().noalias() += J_[1].transpose() * add;
+  spring_ = -squeeze_ * a;
 }
 
 // Adaptation laws (6-25, 6-30, 6-31, 6-36, 6-37) with projection and anti-windup.
@@ -288,9 +352,7 @@ void ShapedLockedController::adapt(double dt, const Vec4& dq) {
   // faces with the spring cancelled: no normal force). Pi removes that component.
   F_L_ += (dt / g_.P_L) * s_L_;
   Vec2 sE = s_E_;
-  if (g_.gripping_stiffness > 0.0) {
-    const Vec2 XE = x_[0] - x_[1];
-    if (XE.norm() > 1e-9) grasp_axis_ = XE.normalized();
+  if (g_.gripping_stiffness > 0.0 || g_.regulate_squeeze) {
     sE -= grasp_axis_ * grasp_axis_.dot(sE);
     F_E_ -= grasp_axis_ * grasp_axis_.dot(F_E_);  // keep it across the axis as the axis turns
   }
@@ -344,7 +406,10 @@ void ShapedLockedController::publishSignals() {
         k += 2;
       }
   signals_.set(k, tau_); k += 4;
-  signals_[k] = use_camera_ && tips_[0].hasCamera() && tips_[1].hasCamera() ? 1.0 : 0.0;
+  signals_[k++] = use_camera_ && tips_[0].hasCamera() && tips_[1].hasCamera() ? 1.0 : 0.0;
+  signals_[k++] = g_.regulate_squeeze ? grip_.target() : 0.0;
+  signals_[k++] = g_.regulate_squeeze ? grip_.need() : 0.0;
+  signals_.set(k, grip_.load());
 }
 
 }  // namespace softgrip

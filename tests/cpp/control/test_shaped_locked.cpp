@@ -725,3 +725,172 @@ TEST(ShapedLockedController, ThesisPresetIsTables61And62) {
 
 }  // namespace
 }  // namespace softgrip
+
+// ---------------------------------------------------------------- the grip-force law
+
+namespace softgrip {
+namespace {
+
+// The tip force [N, gripper frame] finger i's torques tau make in slow motion, written out
+// from computeDynamics (not the regressor path the controller takes): J^-T (tau - K q - G - D dq).
+Vec2 quasiStaticTipForce(const FingerModel2& f, int i, const Vec2& q, const Vec2& dq, const Vec2& tau) {
+  FingerData2 d(f);
+  computeDynamics(f, d, q, dq);
+  const Vec2 rest = tau - d.G - f.stiffness.cwiseProduct(q) - f.damping.cwiseProduct(dq);
+  return mirrorRows(i, d.J_tip).transpose().fullPivLu().solve(rest);
+}
+
+Vec2 gripperTip(const FingerModel2& f, const GripperFrame& frame, int i, const Vec2& q) {
+  FingerData2 d(f);
+  computeKinematics(f, d, q);
+  return frame.pointToGripper(i, d.tip);
+}
+
+// The pressures that make finger i press f_world [N, gripper frame] on the world at (q, dq).
+Vec2 pressuresFor(const FingerModel2& f, int i, const Vec2& q, const Vec2& dq, const Vec2& f_world) {
+  FingerData2 d(f);
+  computeDynamics(f, d, q, dq);
+  const Vec2 tau = d.G + f.stiffness.cwiseProduct(q) + f.damping.cwiseProduct(dq) +
+                   mirrorRows(i, d.J_tip).transpose() * f_world;
+  return tau.cwiseQuotient(f.alpha);
+}
+
+ShapedLockedGains gripGains() {
+  ShapedLockedGains g = exactGains();
+  g.regulate_squeeze = true;
+  g.friction_min = 0.6;
+  g.grip_margin = 1.5;
+  g.grip_force_max = 50.0;
+  return g;
+}
+
+}  // namespace
+
+// GripForceLaw's target against the need written out: the filter settles on a constant load,
+// the reserve shrinks by the load felt beyond the least one, the told mass's prior fades.
+TEST(GripForceLaw, TargetIsMarginTimesTheNeedOfTheFeltLoad) {
+  GripForceSettings s;
+  s.friction_min = 0.4;
+  s.margin = 2.0;
+  s.force_min = 0.01;
+  s.force_max = 100.0;
+  s.disturbance_max = 0.5;
+  GripForceLaw law(s);
+  law.reset();
+  const Vec2 weight(0.0, -0.3), accel(0.4, 0.3);  // |a| = 0.5 m/s^2
+  for (int k = 0; k < 2000; ++k) law.update(1e-3, weight, accel);
+  const double L = 0.3;
+  EXPECT_NEAR(law.load().norm(), L, 1e-9);
+  // the least load is read after 5 filter time constants: within e^-5 of the settled 0.3 N
+  const double full = (L + L / 9.81 * 0.5 + 0.5) / (2 * 0.4);
+  EXPECT_LE(law.need(), full + 1e-12);
+  EXPECT_GE(law.need(), full - L * std::exp(-5.0) / (2 * 0.4) - 1e-12);
+  EXPECT_NEAR(law.target(), 1.2 * 2.0 * law.need(), 1e-12);
+  // A force of 0.2 N on the tips is felt: the reserve shrinks by as much; the need grows by
+  // its inertial share only.
+  const double before = law.need();
+  for (int k = 0; k < 2000; ++k) law.update(1e-3, weight + Vec2(0.0, -0.2), accel);
+  EXPECT_NEAR(law.need(), before + 0.2 / 9.81 * 0.5 / (2 * 0.4), 1e-6);
+  // Beyond the reserve the need grows with the load.
+  for (int k = 0; k < 2000; ++k) law.update(1e-3, weight + Vec2(0.0, -0.9), accel);
+  EXPECT_NEAR(law.need(), (1.2 + 1.2 / 9.81 * 0.5) / (2 * 0.4), 1e-6);
+  // Clipped to the configured maximum.
+  s.force_max = 0.5;
+  GripForceLaw capped(s);
+  capped.reset();
+  for (int k = 0; k < 100; ++k) capped.update(1e-3, weight, accel);
+  EXPECT_DOUBLE_EQ(capped.target(), 0.5);
+}
+
+TEST(GripForceLaw, ToldMassCarriesTheObjectUntilTheLoadIsFelt) {
+  GripForceSettings s;
+  s.friction_min = 0.5;
+  s.object_mass = 0.05;
+  s.margin = 1.0;
+  s.force_min = 0.0;
+  s.prior_fade_time = 0.5;
+  GripForceLaw law(s);
+  law.reset();
+  law.update(1e-3, Vec2::Zero(), Vec2::Zero());
+  EXPECT_NEAR(law.need(), 0.05 * 9.81 / 1.0 * std::exp(-1e-3 / 0.5), 1e-12);
+  for (int k = 1; k < 5000; ++k) law.update(1e-3, Vec2::Zero(), Vec2::Zero());
+  EXPECT_LT(law.need(), 0.05 * 9.81 * std::exp(-9.0));  // 5 s = 10 fade times: gone
+}
+
+TEST(GripForceLaw, BadSettingsAreNamed) {
+  GripForceSettings s;
+  s.friction_min = 0.0;
+  EXPECT_THROW({ GripForceLaw law(s); }, std::invalid_argument);
+  s = GripForceSettings();
+  s.margin = 0.9;
+  try {
+    GripForceLaw law(s);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("grip_margin"), std::string::npos);
+  }
+}
+
+// Whatever the rest of the law asks, the torques make the target squeeze by the told model:
+// the internal force along the grasp axis, computed from the commanded torques by an
+// independent path (computeDynamics and J^-T), is the target.
+TEST(ShapedLockedController, GripLawTorquesMakeTheTargetSqueeze) {
+  const FingerModel2 f = FingerModel2::thesis();
+  const GripperFrame frame{0.2};
+  std::mt19937 rng(23);
+  std::normal_distribution<double> n(0.0, 0.3);
+  for (int k = 0; k < 20; ++k) {
+    ShapedLockedController c(f, f, frame, gripGains());
+    const Vec4 q = randomAngles(rng), dq(n(rng), n(rng), n(rng), n(rng));
+    MeasurementT<4> m = gripperMeasurement(0.0, q, &dq);
+    m.p = Vec4(0.5 + std::abs(n(rng)), 0.5 + std::abs(n(rng)), 0.5 + std::abs(n(rng)), 0.5 + std::abs(n(rng)));
+    GripperReference r;
+    r.xL = Vec2(0.005, 0.08) + 0.01 * Vec2(n(rng), n(rng));
+    r.dxL = Vec2(n(rng), n(rng)) * 0.01;
+    r.xE = Vec2(0.02, 0.0);
+    c.reset(m);
+    for (int s = 0; s < 3; ++s) c.step(1e-3, m, r);  // adaptation has moved the estimates
+    ASSERT_EQ(c.fault(), ControllerFault::Ok);
+    const Vec4 tau = torques(c);
+    const Vec2 x1 = gripperTip(f, frame, 0, q.head<2>()), x2 = gripperTip(f, frame, 1, q.tail<2>());
+    const Vec2 a = (x1 - x2).normalized();
+    const Vec2 F1 = quasiStaticTipForce(f, 0, q.head<2>(), dq.head<2>(), tau.head<2>());
+    const Vec2 F2 = quasiStaticTipForce(f, 1, q.tail<2>(), dq.tail<2>(), tau.tail<2>());
+    const double squeeze = 0.5 * (a.dot(F2) - a.dot(F1));
+    const double target = c.signals()[signal(c, "squeeze_target")];
+    EXPECT_NEAR(squeeze, target, 1e-9 * (1.0 + target)) << "sample " << k;
+    EXPECT_GE(target, gripGains().grip_force_min);
+  }
+}
+
+// The load the tips feel is the sum of the tip forces the pressures make at the measured
+// angles: pressures built for chosen tip forces give back their sum, and the need from it.
+TEST(ShapedLockedController, GripLawFeelsTheLoadThePressuresMake) {
+  const FingerModel2 f = FingerModel2::thesis();
+  const GripperFrame frame{0.2};
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 0.2);
+  for (int k = 0; k < 10; ++k) {
+    ShapedLockedGains g = gripGains();
+    ShapedLockedController c(f, f, frame, g);
+    const Vec4 q = randomAngles(rng), dq(n(rng), n(rng), n(rng), n(rng));
+    const Vec2 f1(n(rng), n(rng)), f2(n(rng), n(rng));  // on the world, gripper frame [N]
+    MeasurementT<4> m = gripperMeasurement(0.0, q, &dq);
+    m.p << pressuresFor(f, 0, q.head<2>(), dq.head<2>(), f1), pressuresFor(f, 1, q.tail<2>(), dq.tail<2>(), f2);
+    GripperReference r;
+    r.xL = Vec2(0.005, 0.08);
+    r.xE = Vec2(0.02, 0.0);
+    r.ddxL = Vec2(0.3, -0.4);
+    c.reset(m);
+    for (int s = 0; s < 1000; ++s) {  // 50 filter time constants on a frozen measurement
+      m.t = s * 1e-3;
+      c.step(1e-3, m, r);
+    }
+    const Vec2 load(c.signals()[signal(c, "load_felt_x")], c.signals()[signal(c, "load_felt_y")]);
+    EXPECT_LT((load - (f1 + f2)).norm(), 1e-9) << "sample " << k;
+    const double L = (f1 + f2).norm();
+    EXPECT_NEAR(c.signals()[signal(c, "squeeze_need")], (L + L / 9.81 * 0.5) / (2 * g.friction_min), 1e-9);
+  }
+}
+
+}  // namespace softgrip

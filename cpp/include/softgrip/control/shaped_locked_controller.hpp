@@ -26,6 +26,7 @@
 #include <limits>
 
 #include "softgrip/control/controller.hpp"
+#include "softgrip/control/grip_force.hpp"
 #include "softgrip/control/gripper_regressors.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
 #include "softgrip/control/pressure_loop.hpp"
@@ -87,6 +88,21 @@ struct ShapedLockedGains {
   /// Angle sensor lag T_s [s] (the flex amplifier's RC filter, 1 / (2 pi 30 Hz) = 5.3 ms on the
   /// rig; 0: none, the thesis's plant): the controller uses q_meas + T_s dq_hat.
   double sensor_lag = 0.0;
+  // The grip-force law (grip_force.hpp; docs/control.md, "A grip-force law"): instead of
+  // eq. 6-63's spring, the squeeze along the grasp axis is set to grip_margin x the need the
+  // fingers feel, and the shaped system's position loop acts across the axis only (the width
+  // is the object's, not the reference's). Reads the chamber pressures.
+  bool regulate_squeeze = false;
+  double friction_min = 0.5;       ///< lower bound of the pads' friction coefficient (told)
+  double object_mass = 0.0;        ///< [kg] told mass: the prior need while the load builds up; 0: none
+  double grip_margin = 1.5;        ///< safety factor on the need (>= 1): the squeeze's floor
+  double grip_aim = 1.2;           ///< the target is grip_aim x grip_margin x need (within [1, 1.5])
+  double grip_force_min = 0.05;    ///< [N] squeeze floor
+  double grip_force_max = 2.0;     ///< [N] the largest squeeze the law asks for
+  double load_filter_time = 0.02;  ///< [s] the felt load's low-pass
+  double prior_fade_time = 0.5;    ///< [s] the told mass's prior fades out with this
+  double disturbance_max = 0.0;    ///< [N] told bound of a sudden force on the tips: its squeeze is kept in reserve
+  GripForceSettings gripSettings() const;
 };
 
 /// Tables 6.1 and 6.2 read in SI: locked kp 200 N/m, kv 3 N s/m, Gamma_Lk 0.0325,
@@ -120,7 +136,8 @@ class ShapedLockedController final : public GripperControllerT {
   const SignalSet& signals() const override { return signals_; }
   int n() const override { return 4; }
   unsigned reads() const override {
-    return kSignalAngles | (use_camera_ ? kSignalTip : 0u) | (loop_.readsPressures() ? kSignalPressures : 0u);
+    return kSignalAngles | (use_camera_ ? kSignalTip : 0u) |
+           (loop_.readsPressures() || g_.regulate_squeeze ? kSignalPressures : 0u);
   }
 
   const Vec4& lengthHat() const { return L_hat_; }
@@ -132,10 +149,13 @@ class ShapedLockedController final : public GripperControllerT {
   const Vec2& shapedError() const { return e_E_; }
   const Vec2& tip(int i) const { return x_[std::size_t(i)]; }  ///< tip i, gripper frame [m]
   const ShapedLockedGains& gains() const { return g_; }
+  const GripForceLaw& grip() const { return grip_; }
 
  private:
   void fingerKinematics(int i, const MeasurementT<4>& m, const Vec4& dq);
   void adapt(double dt, const Vec4& dq);
+  Vec2 staticTipForce(int i, const Vec2& tau) const;
+  void regulateSqueeze(double dt, const MeasurementT<4>& m, const GripperReference& r);
   void publishSignals();
 
   ShapedLockedGains g_;
@@ -156,6 +176,9 @@ class ShapedLockedController final : public GripperControllerT {
   Vec2 e_E_ = Vec2::Zero(), de_E_ = Vec2::Zero(), s_E_ = Vec2::Zero();
   Vec2 F_L_ = Vec2::Zero(), F_E_ = Vec2::Zero(), T_L_ = Vec2::Zero(), T_E_ = Vec2::Zero();
   Vec2 grasp_axis_ = Vec2::UnitX(), spring_ = Vec2::Zero();
+  std::array<Vec2, 2> static_;  // K_0 q + G_0(q) + D_0 dq per finger: the told model in slow motion [N m]
+  GripForceLaw grip_;
+  double squeeze_ = 0.0;  // the squeeze the command makes by the told model [N]
   PressureAllocationT<4> alloc_;
   PressureLoopT<4> loop_;
   VelocityFilterT<4> filter_;
