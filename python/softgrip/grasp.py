@@ -37,7 +37,7 @@ GraspReference = _core.GraspReference
 
 __all__ = ["GraspReference", "sinusoid_reference", "thesis_reference", "P_MAX_THESIS",
            "IDEAL_FINGER", "THESIS_OBJECT", "UnreachableStart", "THESIS_FORCE", "thesis_gripper", "start_state", "start_angles", "grasp_pressures",
-           "GraspResult", "simulate"]
+           "GraspResult", "simulate", "start_squeeze"]
 
 #: The pressure bound [bar] under which the printed chapter-7 reference is reachable by the
 #: thesis fingers (finger 1's tip leaves the 2 bar workspace by up to 18 mm:
@@ -243,22 +243,31 @@ class GraspResult:
         return np.sqrt(np.mean(self.object_error[k] ** 2, axis=0))
 
 
+def start_squeeze(controller, reference: GraspReference, gravity: float = 9.81) -> float:
+    """The squeeze per pad [N] a grasp already made starts with: the spring's K_s |x_E(0)|, or
+    under the grip-force law its target at t = 0 (the told mass's prior and the disturbance
+    reserve, aim x margin x need, clipped: docs/control.md, "A grip-force law")."""
+    g = controller.gains if hasattr(controller, "gains") else {}
+    if not g.get("regulate_squeeze", False):
+        return g.get("gripping_stiffness", 0.0) * float(np.linalg.norm(reference.at(0.0)["xE"]))
+    a = float(np.linalg.norm(reference.at(0.0)["ddxL"]))
+    need = (g["object_mass"] * (gravity + a) + g["disturbance_max"]) / (2.0 * g["friction_min"])
+    return float(np.clip(g["grip_aim"] * g["grip_margin"] * need, g["grip_force_min"], g["grip_force_max"]))
+
+
 def simulate(rig, controller, reference: GraspReference, duration: float, *,
              q0: Optional[Sequence[float]] = None, p0: Optional[Sequence[float]] = None) -> GraspResult:
     """Run a gripper controller on a GripperRig from rest at q0 (4 angles [rad]), the chambers at
     p0 (4 pressures [bar]; None: vented). Default (neither given): the grasp already made at the
-    reference's start, :func:`start_state` with the rig's fingers and the controller's gripping
-    squeeze K_s |x_E|. The object starts at rest between the tips."""
+    reference's start, :func:`start_state` with the rig's fingers and :func:`start_squeeze`. The object starts at rest between the tips."""
     if not isinstance(reference, GraspReference):
         raise TypeError(f"a gripper controller follows a softgrip.grasp.GraspReference (x_L, x_E), "
                         f"not a {type(reference).__name__}")
     if q0 is None:
         cfg = rig.config
-        K_s = controller.gains.get("gripping_stiffness", 0.0) if hasattr(controller, "gains") else 0.0
-        r0 = reference.at(0.0)
         q0, p_hold = start_state(rig.finger_model(0), rig.finger_model(1), reference,
                                  min(cfg["finger1"]["p_max"], cfg["finger2"]["p_max"]), cfg["base_separation"],
-                                 squeeze=K_s * float(np.linalg.norm(r0["xE"])) if cfg["object_enabled"] else 0.0)
+                                 squeeze=start_squeeze(controller, reference) if cfg["object_enabled"] else 0.0)
         p0 = p_hold if p0 is None else p0
     d = _core.simulate_grasp(rig, controller, reference, float(duration), np.asarray(q0, dtype=float),
                              None if p0 is None else np.asarray(p0, dtype=float))
