@@ -92,3 +92,16 @@ def test_bad_grip_settings_are_refused_with_their_name():
         grasp_control.ShapedLockedController(FINGER, FINGER, regulate_squeeze=True, friction_min=0.0)
     with pytest.raises(ValueError, match="grip_margin"):
         grasp_control.ShapedLockedController(FINGER, FINGER, regulate_squeeze=True, grip_margin=0.5)
+
+
+def test_a_regulated_grasp_already_made_starts_at_the_laws_own_squeeze():
+    # Started with the spring's squeeze (0 under the grip law) the object falls out in 0.07 s
+    # before any load is felt; grasp.simulate starts at the law's t = 0 target instead.
+    ref = grasp.sinusoid_reference((0.0, 0.0823), (0.0, 0.0), shaped=(0.02, 0.0))
+    c = grasp_control.ShapedLockedController(FINGER, FINGER, preset="virtual_rig", p_max=2.0,
+                                             regulate_squeeze=True, friction_min=0.8, object_mass=0.02)
+    g = c.gains
+    need = g["object_mass"] * G / (2 * g["friction_min"])
+    assert grasp.start_squeeze(c, ref) == pytest.approx(g["grip_aim"] * g["grip_margin"] * need)
+    r = grasp.simulate(grasp.thesis_gripper(FINGER, FINGER, plant="virtual", p_max=2.0, force=None), c, ref, 3.0)
+    assert not r.dropped, r.drop_time
