@@ -191,7 +191,9 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
     x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = static_[i] = Vec2::Zero();
     kin_[i].length = L_hat_.segment<2>(2 * Eigen::Index(i));
   }
-  alloc_.zero();
+  // A slope-limited command starts from the chambers' pressures (a grasp already made is
+  // held, not dropped while the command ramps up from 0); m.p is zero on a vented plant.
+  if (std::isfinite(g_.rate_limit) && m.p.allFinite()) alloc_.startFrom(m.p); else alloc_.zero();
   loop_.clear();
   fault_ = ControllerFault::Ok;
   signals_.clear();

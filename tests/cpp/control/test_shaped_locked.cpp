@@ -894,3 +894,30 @@ TEST(ShapedLockedController, GripLawFeelsTheLoadThePressuresMake) {
 }
 
 }  // namespace softgrip
+
+namespace softgrip {
+
+// Taking over a grasp already made: a slope-limited command starts at the chambers' pressures,
+// not at 0 (from 0 at 20 bar/s the fingers would sag for 0.1 s and let the object go).
+TEST(ShapedLockedController, SlopeLimitedCommandStartsAtTheChamberPressures) {
+  const FingerModel2 f = FingerModel2::thesis();
+  ShapedLockedGains g = exactGains();
+  g.p_max = 3.0;
+  g.rate_limit = 20.0;
+  ShapedLockedController c(f, f, GripperFrame{0.2}, g);
+  const Vec4 q(0.9, 1.1, 0.7, 1.3), dq = Vec4::Zero();
+  MeasurementT<4> m = gripperMeasurement(0.0, q, &dq);
+  m.p = Vec4(1.0, 1.5, 1.2, 0.4);
+  GripperReference r;
+  r.xL = Vec2(0.0, 0.08);
+  r.xE = Vec2(0.02, 0.0);
+  c.reset(m);
+  const Vec4 p = c.step(1e-3, m, r);
+  EXPECT_LE((p - m.p).cwiseAbs().maxCoeff(), 20.0 * 1e-3 + 1e-12);
+  // a vented plant (p = 0) still ramps from 0
+  m.p.setZero();
+  c.reset(m);
+  EXPECT_LE(c.step(1e-3, m, r).maxCoeff(), 20.0 * 1e-3 + 1e-12);
+}
+
+}  // namespace softgrip

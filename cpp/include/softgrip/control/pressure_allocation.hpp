@@ -87,6 +87,14 @@ class PressureAllocationT {
     return p_;
   }
 
+  /// Start the slope limit from the command p [bar] a running plant is already under
+  /// (clipped to [0, p_max]), instead of ramping up from 0: taking over a grasp already made.
+  const Vec<N>& startFrom(const Vec<N>& p) {
+    p_ = p.cwiseMax(0.0).cwiseMin(p_max_);
+    sat_.fill(Saturation::None);
+    return p_;
+  }
+
   /// True when pushing segment i further in the direction `sign` (+1: more torque) would
   /// only deepen the clipping: the condition under which integrators must hold.
   bool blocks(Eigen::Index i, double sign) const {
