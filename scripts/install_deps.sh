@@ -17,4 +17,5 @@ fi
 
 python -m pip install -q "scikit-build-core>=0.9" "pybind11>=2.12" "cmeel-eigen>=3.4" cmake ninja \
   numpy scipy matplotlib pytest pytest-xdist hypothesis sympy cantools tqdm \
-  "opencv-python-headless>=4.8" "dask[distributed]>=2023.1" "pyarrow>=12" "optuna>=3.0"
+  "opencv-python-headless>=4.8" "dask[distributed]>=2023.1" "pyarrow>=12" "optuna>=3.0" \
+  "mcap>=1.1" "pandas>=1.5" "jsonschema>=4.0"

@@ -28,6 +28,7 @@ from .identification import IdentificationResult, identify, load_parameters, sav
 from .excitation import Protocol, multisine, ramp, run_on_rig, validation_sine
 from . import record
 from .record import Record
+from .dataframe import read_log, to_dataframe
 from .riglog import RigLog, RigLogError
 from .simulate import Trajectory, simulate
 from .validation import ValidationResult, validate
@@ -53,12 +54,14 @@ __all__ = [
     "load_parameters",
     "multisine",
     "ramp",
+    "read_log",
     "record",
     "references",
     "run_on_rig",
     "save_parameters",
     "simulate",
     "simulate_closed_loop",
+    "to_dataframe",
     "validate",
     "validation_sine",
 ]

@@ -30,6 +30,7 @@ import numpy as np
 
 from . import _core
 from .record import Record
+from .record_views import RecordViews
 
 TipReference = _core.TipReference
 TipController = _core.TipController
@@ -78,7 +79,7 @@ def CartesianFlController(nominal, **gains) -> TipController:
 
 
 @dataclass
-class TipRunResult:
+class TipRunResult(RecordViews):
     """Every signal of a fingertip closed-loop run; row k is sample k at ``t[k]``.
 
     tip: the true (deflected) tip [m]; xd, dxd, ddxd: the reference; camera: the tip samples the

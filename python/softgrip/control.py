@@ -26,6 +26,7 @@ import numpy as np
 
 from . import _core
 from .record import Record
+from .record_views import RecordViews
 from .riglog import RigLog
 
 Controller = _core.Controller
@@ -185,7 +186,7 @@ def rmse(error: np.ndarray, t: np.ndarray, transient: float) -> np.ndarray:
 
 
 @dataclass
-class ClosedLoopResult:
+class ClosedLoopResult(RecordViews):
     """Every signal of a closed-loop run; row k is sample k at ``t[k]``.
 
     Attributes

@@ -216,6 +216,20 @@ class Record:
         return cls(cols, dict(zip(names, units)), int(d["fingers"]), int(d["segments"]), str(d["space"]),
                    tuple(d["groups"]), st, dict(d.get("outcome", {})), source)
 
+    # ---- views (docs/views.md) ------------------------------------------------------------------
+    def to_dataframe(self):
+        """The record as a pandas DataFrame indexed by time, units in ``attrs``
+        (:func:`softgrip.dataframe.to_dataframe`)."""
+        from .dataframe import to_dataframe
+
+        return to_dataframe(self)
+
+    def write_mcap(self, path: PathLike) -> Path:
+        """The record as MCAP for Foxglove (:func:`softgrip.mcap_log.write_mcap`)."""
+        from .mcap_log import write_mcap
+
+        return write_mcap(self, path)
+
     # ---- files -------------------------------------------------------------------------------
     def header(self) -> str:
         """The header block and the column-name line."""

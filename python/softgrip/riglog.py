@@ -30,6 +30,7 @@ import numpy as np
 
 from . import record as _record
 from .record import Record, RecordError
+from .record_views import RecordViews
 
 __all__ = ["RigLog", "RigLogError"]
 
@@ -43,7 +44,7 @@ RigLogError = RecordError
 
 
 @dataclass
-class RigLog:
+class RigLog(RecordViews):
     """Columns of a rig log by name, in file order, each an array of shape (k,).
 
     Examples
