@@ -32,6 +32,7 @@
 #include "softgrip/io/socketcan_transport.hpp"
 #include "softgrip/rt/errors.hpp"
 #include "softgrip/rt/realtime.hpp"
+#include "softgrip/rt/record_publisher.hpp"
 
 using namespace softgrip;
 using apps::ExitCode;
@@ -44,7 +45,7 @@ const char* kUsage =
     "usage: softgrip-rig --config rig.toml [--controller adaptive|pid|constant|cartesian-adaptive|cartesian-fl]\n"
     "                    [--reference REF]\n"
     "                    [--duration S] [--log run.csv] [--device PATH] [--realtime enforce|try|ignore]\n"
-    "                    [--offline] [--params identified.json] [--gripper | --hand]\n"
+    "                    [--offline] [--params identified.json] [--gripper | --hand] [--publish HOST:PORT]\n"
     "       softgrip-rig --version   (prints 'softgrip-rig VERSION (wire protocol vN)')\n"
     "REF: config (default), hold, free, constrained, pid, sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]\n"
     "     for a cartesian controller: config (tip.reference), reachable, thesis-6, ellipse:CX,CY,AX,AY,OMEGA,\n"
@@ -57,7 +58,9 @@ const char* kUsage =
     "     fingers 2..K on [[hand.segment]]), each following [reference]; with --offline, its twin.\n"
     "--gripper runs the two-finger gripper of [gripper] (gripper.controller, both fingers on the\n"
     "     board: [[segment]] finger 1, [[gripper.segment]] finger 2); REF: config (gripper.reference),\n"
-    "     thesis-7, sine:CX,CY,AX,AY,OMEGA,EX,EY (x_L = C + A sin(OMEGA t), x_E = E; m, rad/s).\n";
+    "     thesis-7, sine:CX,CY,AX,AY,OMEGA,EX,EY (x_L = C + A sin(OMEGA t), x_E = E; m, rad/s).\n"
+    "--publish sends the record's rows as UDP datagrams to HOST:PORT (numeric IPv4) for `softgrip view`,\n"
+    "     from the log thread: never from the control thread, dropped (and counted) when refused.\n";
 
 #ifndef SOFTGRIP_VERSION
 #error "SOFTGRIP_VERSION (the CMake project version) must be defined by the build (apps/CMakeLists.txt)"
@@ -183,7 +186,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config, controller_name, reference_arg = "config", log_path, device, realtime, params_path;
+  std::string config, controller_name, reference_arg = "config", log_path, device, realtime, params_path, publish;
   double duration = -1;
   bool offline = false, log_given = false, gripper = false, hand = false;
   int offline_delay = 0;
@@ -206,6 +209,7 @@ int main(int argc, char** argv) {
     else if (a == "--gripper") gripper = true;
     else if (a == "--hand") hand = true;
     else if (a == "--params") params_path = val();
+    else if (a == "--publish") publish = val();
     else if (a == "--offline-delay") {
       const std::string v = val();
       if (v != "0" && v != "1")
@@ -289,6 +293,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     return fail(ExitCode::ConfigError, "config error", std::string(realtime.empty() ? "loop.realtime: " : "--realtime: ") + e.what());
   }
+  if (offline && !publish.empty())
+    return fail(ExitCode::ConfigError, "bad argument", "--publish is for a run on the link; an --offline run is "
+                "over at once: open its log (softgrip view --log, softgrip convert)");
   if (offline) {
     try {
       const std::string name = hand_ctrl ? hand_ctrl->name() : grip_ctrl ? grip_ctrl->name()
@@ -330,6 +337,7 @@ int main(int argc, char** argv) {
                              : tip_ctrl  ? tip_ctrl->signals() : ctrl->signals();
   const std::string ctrl_name = hand_ctrl ? hand_ctrl->name() : grip_ctrl ? grip_ctrl->name()
                                 : tip_ctrl  ? tip_ctrl->name() : ctrl->name();
+  std::unique_ptr<rt::RecordPublisher> feed;  // before the log: it outlives the log thread
   std::unique_ptr<rt::LogWriter> log;
   try {
     // the run's settings in the record's header (docs/conventions.md section 5)
@@ -343,6 +351,14 @@ int main(int argc, char** argv) {
     log = std::make_unique<rt::LogWriter>(log_path, layout, settings);
   } catch (const std::exception& e) {
     return fail(ExitCode::ConfigError, "log", e.what());
+  }
+  if (!publish.empty()) {
+    try {
+      feed = std::make_unique<rt::RecordPublisher>(publish, log->header(), log->columnNames().size());
+    } catch (const std::exception& e) {
+      return fail(ExitCode::ConfigError, "bad argument", std::string("--publish ") + e.what());
+    }
+    log->attach(feed.get());
   }
   struct sigaction sa {};
   sa.sa_handler = onSignal;
@@ -396,6 +412,11 @@ int main(int argc, char** argv) {
     code = fail(ExitCode::ProtocolError, "error", e.what());
   }
   std::fputs(loop.summary().report().c_str(), stdout);
+  if (feed)
+    std::printf("view feed          %llu rows sent in %llu datagrams to %s, %llu dropped\n",
+                static_cast<unsigned long long>(feed->rowsSent()),
+                static_cast<unsigned long long>(feed->datagramsSent()), feed->address().c_str(),
+                static_cast<unsigned long long>(feed->rowsDropped()));
   if (g_stop) std::fputs("stopped by signal\n", stdout);
   return code;
 }

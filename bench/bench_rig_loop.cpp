@@ -9,8 +9,12 @@
 //      same clock). On time it is the watchdog plus at most one loop period (the stepped-clock
 //      test's exact 21 ms after the last frame was read), less the up to one board period
 //      between the last frame and the stop; a host stall adds to it.
-// Run: build/bench/bench_rig_loop [seconds] [reps]   (see docs/benchmarks.md)
+//   With a third argument `feed`, run 1 is made twice, without and with the live view's feed
+//   (rt::RecordPublisher on the log thread, to a UDP socket drained here), and the ratios printed.
+// Run: build/bench/bench_rig_loop [seconds] [reps] [feed]   (see docs/benchmarks.md)
+#include <netinet/in.h>
 #include <pty.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,6 +32,7 @@
 #include "softgrip/io/serial_transport.hpp"
 #include "softgrip/rt/log_writer.hpp"
 #include "softgrip/rt/realtime.hpp"
+#include "softgrip/rt/record_publisher.hpp"
 #include "softgrip/rt/rig_loop.hpp"
 #include "rt/loop_fixture.hpp"  // the loop tests' board on a pty (tests/cpp)
 #include "rt/record_csv.hpp"    // and their record reader
@@ -64,6 +69,88 @@ std::string loadAverage() {
   return a + " " + b + " " + c;
 }
 
+struct PeriodStats {
+  std::vector<double> latency, exec;
+};
+
+// A UDP socket on 127.0.0.1 drained by a thread: the view's end of the feed.
+class FeedSink {
+ public:
+  FeedSink() {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a));
+    socklen_t len = sizeof(a);
+    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+    timeval tv{0, 50000};
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
+    thread_ = std::thread([this] {
+      char buf[65536];
+      while (!stop_) received_ += ::recv(fd_, buf, sizeof(buf), 0) > 0;
+    });
+  }
+  ~FeedSink() {
+    stop_ = true;
+    thread_.join();
+    ::close(fd_);
+  }
+  int port() const { return port_; }
+  long received() const { return received_; }
+
+ private:
+  int fd_ = -1, port_ = 0;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> received_{0};
+  std::thread thread_;
+};
+
+// One run of `seconds`; with `feed`, the log's rows also go to a RecordPublisher (docs/views.md).
+PeriodStats periodRun(double seconds, bool feed) {
+  PtyPair pty;
+  BoardThread board(pty.master, {}, 2, seconds + 60.0);
+  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  const std::string path = "/tmp/bench_rig_loop_" + std::to_string(getpid()) + ".csv";
+  rt::LogWriter log(path);
+  FeedSink sink;
+  std::unique_ptr<rt::RecordPublisher> pub;
+  if (feed) {
+    pub = std::make_unique<rt::RecordPublisher>("127.0.0.1:" + std::to_string(sink.port()), log.header(),
+                                                log.columnNames().size());
+    log.attach(pub.get());
+  }
+  rt::RigLoop loop(link, loopConfig(0.2), log);
+  testing::ConstantController ctrl(0.5);
+  std::atomic<bool> stop{false};
+  loop.run(ctrl, testing::zeroReference, seconds, stop);
+  const rt::RunSummary& s = loop.summary();
+  PeriodStats st;
+  long late = 0;
+  const test::RecordCsv rec = test::readRecordCsv(path);  // the record, by column name
+  for (std::size_t k = 0; k < rec.rows.size(); ++k) {
+    st.latency.push_back(rec.value(k, "latency_us"));
+    st.exec.push_back(rec.value(k, "exec_us"));
+    late += st.latency.back() > 500.0 || st.exec.back() > 500.0;
+  }
+  std::remove(path.c_str());
+  std::printf("-- view feed %s\n", feed ? "ON" : "off");
+  printStats("wake-up latency", st.latency, "us");
+  printStats("exec (wake-up to command sent)", st.exec, "us");
+  std::printf("periods run %lld, overruns %lld, deadlines skipped %lld, late rows (> 500 us) %ld (%.2f %%), "
+              "fault %s\n",
+              static_cast<long long>(s.periods), static_cast<long long>(s.overruns),
+              static_cast<long long>(s.periods_skipped), late,
+              st.latency.empty() ? 0.0 : 100.0 * static_cast<double>(late) / static_cast<double>(st.latency.size()),
+              rt::faultName(s.fault));
+  if (pub)
+    std::printf("feed: %llu rows sent in %llu datagrams, %llu dropped; %ld datagrams received\n",
+                static_cast<unsigned long long>(pub->rowsSent()), static_cast<unsigned long long>(pub->datagramsSent()),
+                static_cast<unsigned long long>(pub->rowsDropped()), sink.received());
+  return st;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,34 +160,15 @@ int main(int argc, char** argv) {
   std::printf("bench_rig_loop: %.1f s at 1 kHz, %d watchdog runs; load average %s; %s\n", seconds, reps,
               loadAverage().c_str(), rts.fifo ? "SCHED_FIFO 80 (board 70)" : "SCHED_OTHER (no real-time priority)");
 
-  {  // 1. latency and exec time per period
-    PtyPair pty;
-    BoardThread board(pty.master, {}, 2, seconds + 60.0);
-    auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-    const std::string path = "/tmp/bench_rig_loop_" + std::to_string(getpid()) + ".csv";
-    rt::LogWriter log(path);
-    rt::RigLoop loop(link, loopConfig(0.2), log);
-    testing::ConstantController ctrl(0.5);
-    std::atomic<bool> stop{false};
-    loop.run(ctrl, testing::zeroReference, seconds, stop);
-    const rt::RunSummary& s = loop.summary();
-    std::vector<double> latency, exec;
-    long late = 0;
-    const test::RecordCsv rec = test::readRecordCsv(path);  // the record, by column name
-    for (std::size_t k = 0; k < rec.rows.size(); ++k) {
-      latency.push_back(rec.value(k, "latency_us"));
-      exec.push_back(rec.value(k, "exec_us"));
-      late += latency.back() > 500.0 || exec.back() > 500.0;
-    }
-    std::remove(path.c_str());
-    printStats("wake-up latency", latency, "us");
-    printStats("exec (wake-up to command sent)", exec, "us");
-    std::printf("periods run %lld, overruns %lld, deadlines skipped %lld, late rows (> 500 us) %ld (%.2f %%), "
-                "fault %s\n",
-                static_cast<long long>(s.periods), static_cast<long long>(s.overruns),
-                static_cast<long long>(s.periods_skipped), late,
-                latency.empty() ? 0.0 : 100.0 * static_cast<double>(late) / static_cast<double>(latency.size()),
-                rt::faultName(s.fault));
+  // 1. latency and exec time per period; with "feed", without and with the view's feed
+  const bool compare = argc > 3 && std::string(argv[3]) == "feed";
+  const PeriodStats off = periodRun(seconds, false);
+  if (compare) {
+    const PeriodStats on = periodRun(seconds, true);
+    std::printf("the view feed's cost (on / off): latency median %.2f, p99 %.2f; exec median %.2f, p99 %.2f\n",
+                quantile(on.latency, 0.5) / quantile(off.latency, 0.5),
+                quantile(on.latency, 0.99) / quantile(off.latency, 0.99),
+                quantile(on.exec, 0.5) / quantile(off.exec, 0.5), quantile(on.exec, 0.99) / quantile(off.exec, 0.99));
   }
 
   // 2. the watchdog's vent after the board stops streaming

@@ -102,16 +102,19 @@ void LogWriter::values(const LogRow& r, double* out) const {
 }
 
 void LogWriter::drain() {
+  RowSink* const sink = sink_.load(std::memory_order_acquire);
   LogRow r;
   while (ring_.pop(r)) {
+    if (file_ != nullptr || sink != nullptr) values(r, scratch_.data());
     if (file_ != nullptr) {
-      values(r, scratch_.data());
       // %.17g: every double reads back bit for bit (the record is compared with its sources)
       for (std::size_t i = 0; i < scratch_.size(); ++i) std::fprintf(file_, i ? ",%.17g" : "%.17g", scratch_[i]);
       std::fputc('\n', file_);
     }
+    if (sink != nullptr) sink->row(written_.load(std::memory_order_relaxed), scratch_.data(), scratch_.size());
     written_.fetch_add(1, std::memory_order_relaxed);
   }
+  if (sink != nullptr) sink->flush();
 }
 
 void LogWriter::threadMain() {

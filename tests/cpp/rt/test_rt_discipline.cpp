@@ -34,14 +34,17 @@
 // Not caught: an uncontended lock (two atomics, no call: it costs nothing until contended,
 // and then its futex is caught), work that makes no call (a spin; that is a benchmark's
 // subject, docs/benchmarks.md), and a call the vDSO answers in user space.
+#include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <unistd.h>
 #include <sys/syscall.h>
 #include <time.h>
 
 #include <gtest/gtest.h>
 
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -51,6 +54,7 @@
 #include "../syscall_counter.hpp"
 #include "rig_loop_fixture.hpp"
 #include "softgrip/control/cartesian_adaptive_controller.hpp"
+#include "softgrip/rt/record_publisher.hpp"
 
 using namespace softgrip;
 using namespace softgrip::testing;
@@ -188,6 +192,31 @@ struct DisciplineRun {
   long allocations = 0;
   std::uint64_t board_frames_sent = 0;
   bool tip = false;
+  std::uint64_t feed_rows = 0, feed_datagrams_received = 0;  ///< with the view's feed attached
+};
+
+// A UDP socket on 127.0.0.1 that the view's feed sends to (the test counts what arrives).
+struct ViewSocket {
+  int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  int port = 0;
+  ViewSocket() {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));
+    socklen_t len = sizeof(a);
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    port = ntohs(a.sin_port);
+    int big = 1 << 22;  // room for the whole run: the count below is then every datagram sent
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &big, sizeof(big));
+  }
+  ~ViewSocket() { ::close(fd); }
+  std::uint64_t drain() const {
+    std::uint64_t n = 0;
+    char buf[65536];
+    while (::recv(fd, buf, sizeof(buf), MSG_DONTWAIT) > 0) ++n;
+    return n;
+  }
 };
 
 // Runs `run(loop)` on the counted thread and profiles its calls.
@@ -199,18 +228,32 @@ void counted(DisciplineRun& r, rt::RigLoop& loop, int link_fd, Run&& run) {
   r.p = profile(r.trace, link_fd, r.tip);
 }
 
-DisciplineRun fingerRun(long steps) {
+// feed: with the live view's feed attached to the log (RecordPublisher): its sends are the
+// log thread's, so the loop thread's calls must not change.
+DisciplineRun fingerRun(long steps, bool feed = false) {
   PtyPair pty;
   BoardThread board(pty.master);
   auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
   SignalController ctrl(0.5);  // with signals: the row copies them
   rt::LogWriter log("", ctrl.signals().names());  // (its thread starts here, unfiltered)
+  ViewSocket view;
+  std::unique_ptr<rt::RecordPublisher> pub;
+  if (feed) {
+    pub = std::make_unique<rt::RecordPublisher>("127.0.0.1:" + std::to_string(view.port), log.header(),
+                                                log.columnNames().size());
+    log.attach(pub.get());
+  }
   rt::RigLoop loop(link, testLoopConfig(), log);
   std::atomic<bool> stop{false};
   const rt::ReferenceFn ref = stopAfterSteps(zeroReference, steps, stop);
   DisciplineRun r;
-  counted(r, loop, link.fd(), [&] { loop.run(ctrl, ref, -1, stop); });
+  counted(r, loop, link.fd(), [&] { loop.run(ctrl, ref, -1, stop); });  // (run() closes the log)
   r.board_frames_sent = board.events().frames_sent;
+  if (pub) {
+    r.feed_rows = pub->rowsSent() + pub->rowsDropped();
+    r.feed_datagrams_received = view.drain();
+    EXPECT_EQ(r.feed_datagrams_received, pub->datagramsSent());
+  }
   return r;
 }
 
@@ -314,6 +357,17 @@ TEST(RtDiscipline, FingerLoopMakesOnlyTheLinksCallsAndOneSleepPerPeriod) {
   expectDiscipline(a, kShort, "finger");
   expectDiscipline(b, kLong, "finger");
   expectSameOutsideThePeriods(a, b);
+}
+
+TEST(RtDiscipline, TheViewFeedAddsNoCallAndNoAllocationToTheLoopThread) {
+  const DisciplineRun a = fingerRun(kShort, true), b = fingerRun(kLong, true);
+  expectDiscipline(a, kShort, "finger with the view feed");
+  expectDiscipline(b, kLong, "finger with the view feed");
+  expectSameOutsideThePeriods(a, b);
+  for (const DisciplineRun* r : {&a, &b}) {
+    EXPECT_EQ(r->feed_rows, r->s.log_rows) << "every row the log wrote went to the feed (sent or dropped)";
+    EXPECT_GT(r->feed_datagrams_received, 0u);
+  }
 }
 
 TEST(RtDiscipline, FingertipLoopAddsOnlyTheTipStreamsNonBlockingReads) {

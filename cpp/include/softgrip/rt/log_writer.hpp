@@ -67,6 +67,17 @@ using RecordSettings = std::vector<std::pair<std::string, std::string>>;
 /// tip), or the gripper's two; always with the rig's timing columns.
 record::Layout rigLayout(LogSpace space, const std::vector<std::string>& signal_names);
 
+/// Takes every row the log thread writes, in that thread (never the control thread's):
+/// LogWriter::attach. The live view's feed (RecordPublisher) is one.
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  /// Row `index` (0-based: its data line in the log) as `n` values in the record's column order.
+  virtual void row(std::uint64_t index, const double* values, std::size_t n) = 0;
+  /// After each pass over the ring (every few milliseconds, rows or not).
+  virtual void flush() = 0;
+};
+
 class LogWriter {
  public:
   /// Opens `path` for writing (empty: rows are counted and discarded) and writes the header
@@ -90,6 +101,9 @@ class LogWriter {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
+  /// Hands every row from now on to `sink` as well, in the log thread (nullptr: none). The
+  /// sink must outlive close(). The control thread's side (push) does not change.
+  void attach(RowSink* sink) { sink_.store(sink, std::memory_order_release); }
   /// Drains the ring, flushes and closes the file; idempotent.
   void close();
   std::uint64_t written() const { return written_.load(); }
@@ -119,6 +133,7 @@ class LogWriter {
   std::string header_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
+  std::atomic<RowSink*> sink_{nullptr};
   std::atomic<std::uint64_t> written_{0}, dropped_{0};
   bool closed_ = false;
 };
