@@ -183,14 +183,20 @@ def test_mcap_converts_back_to_the_same_record(run_csv, tmp_path):
         assert c1[nm].tobytes() == c0[nm].tobytes(), nm  # bit for bit
 
 
-def test_faults_vents_and_camera_dropouts_are_log_events_at_their_rows(tmp_path):
+def faulted_tip_record():
+    """A fingertip run with a controller fault in rows 100..119 (zero pressure commanded)."""
     rec = tip_run().to_record()
-    T = len(rec)
-    rec.columns["fault"] = np.zeros(T)
-    rec.columns["fault"][100:120] = 1.0  # a controller fault: zero pressure commanded
+    rec.columns["fault"] = np.zeros(len(rec))
+    rec.columns["fault"][100:120] = 1.0
     for nm in ("p_cmd_1", "p_cmd_2"):
         rec.columns[nm] = rec.columns[nm].copy()
         rec.columns[nm][100:120] = 0.0
+    return rec
+
+
+def test_faults_vents_and_camera_dropouts_are_log_events_at_their_rows(tmp_path):
+    rec = faulted_tip_record()
+    T = len(rec)
     path = rec.write(tmp_path / "fault.csv")
     assert main(["convert", str(path), str(tmp_path / "fault.mcap")]) == 0
     _, _, cols = parse_csv(path)
@@ -306,3 +312,66 @@ def test_a_rig_log_converts_to_a_frame_through_its_record(tmp_path):
         softgrip.RigLog.from_arrays(t=np.arange(3) * 1e-3, p=np.ones((3, 2)), q=np.zeros((3, 2))).to_dataframe()
     with pytest.raises(RecordError, match="missing.csv"):
         softgrip.read_log(tmp_path / "missing.csv")
+
+
+# ---- the view's figure -------------------------------------------------------------------------------
+
+
+def test_the_view_draws_the_records_columns_and_marks_its_fault(tmp_path, capsys):
+    from softgrip.live_view import RunView
+
+    path = faulted_tip_record().write(tmp_path / "fault.csv")
+    _, names, cols = parse_csv(path)
+    view = RunView()
+    view.show(record.read(path))
+    for nm in ("q_1", "q_2", "p_1", "p_cmd_2"):
+        np.testing.assert_array_equal(view.lines[nm].get_ydata(), cols[nm], err_msg=nm)
+        np.testing.assert_array_equal(view.lines[nm].get_xdata(), cols["t"], err_msg=nm)
+    np.testing.assert_array_equal(view.lines["tip_f1"].get_xdata(), cols["x_tip"])  # a simulation's true tip
+    np.testing.assert_array_equal(view.lines["xd"].get_ydata(), cols["xd_y"])
+    marks = [(e.name, e.t) for e in view.markers]
+    assert ("fault", cols["t"][100]) in marks and ("fault", cols["t"][120]) in marks
+    assert ("vent", cols["t"][100]) in marks
+    # the last window only
+    view.show(record.read(path), window=0.1)
+    t = view.lines["q_1"].get_xdata()
+    assert t[-1] == cols["t"][-1] and t[0] >= cols["t"][-1] - 0.1 and t.size < len(cols["t"])
+    assert main(["view", str(path), "--png", str(tmp_path / "v.png")]) == 0
+    assert (tmp_path / "v.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ---- the live feed's datagrams, packed here by the layout docs/views.md gives -----------------------
+
+
+def datagram(kind, run_id, body):
+    import struct
+
+    return struct.pack("<4sBBHI", b"SGRL", 1, kind, 0, run_id) + body
+
+
+def rows_datagram(run_id, first, data):
+    import struct
+
+    return datagram(2, run_id, struct.pack("<QII", first, data.shape[0], data.shape[1]) + data.astype("<f8").tobytes())
+
+
+def test_the_feed_receiver_decodes_rows_by_index_and_refuses_what_is_not_the_feed():
+    from softgrip.live_feed import FeedReceiver
+
+    rec = closed_loop().to_record()
+    data = np.column_stack(list(rec.columns.values()))
+    with FeedReceiver("127.0.0.1:0") as rx:
+        rx.feed(rows_datagram(7, 0, data[0:3]))  # rows before the header are kept
+        rx.feed(datagram(1, 7, rec.header().encode()))
+        rx.feed(rows_datagram(7, 5, data[5:9]))  # a gap: rows 3, 4 lost
+        for bad in (b"SGRL", datagram(9, 7, b""), b"XXXX" + datagram(2, 7, b"")[4:],
+                    rows_datagram(7, 9, data[9:10, :-1]),  # a row one column short
+                    datagram(2, 7, b"\0" * 5)):
+            rx.feed(bad)
+        assert rx.malformed == 5
+        got = rx.to_record()
+        assert list(got.columns) == list(rec.columns) and got.units == rec.units
+        np.testing.assert_array_equal(rx.indices(), [0, 1, 2, 5, 6, 7, 8])
+        np.testing.assert_array_equal(np.column_stack(list(got.columns.values())), data[[0, 1, 2, 5, 6, 7, 8]])
+        rx.feed(datagram(1, 8, rec.header().encode()))  # a new run starts over
+        assert rx.to_record() is not None and len(rx.to_record()) == 0
