@@ -1,5 +1,9 @@
 #include "softgrip/rt/log_writer.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -19,6 +23,21 @@ std::string jsonString(const std::string& s) {
     } else out += c;
   }
   return out + "\"";
+}
+
+// The log thread is started by the control thread after setupRealtime(), so it inherits its
+// SCHED_FIFO priority and its CPU: at the loop's own priority, formatting, writing the file and
+// sending the view's datagrams would hold the loop's wake-up back until the pass is done. It
+// runs as a normal thread on any CPU instead (giving priority up needs no privilege).
+void leaveRealTime() {
+  sched_param sp{};
+  sp.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+  cpu_set_t all;
+  CPU_ZERO(&all);
+  const long n = sysconf(_SC_NPROCESSORS_ONLN);
+  for (long c = 0; c < n && c < CPU_SETSIZE; ++c) CPU_SET(static_cast<int>(c), &all);
+  pthread_setaffinity_np(pthread_self(), sizeof(all), &all);  // (a cpuset may narrow it: fine)
 }
 
 std::string groupNames(unsigned g) {
@@ -118,6 +137,7 @@ void LogWriter::drain() {
 }
 
 void LogWriter::threadMain() {
+  leaveRealTime();
   while (!stop_.load(std::memory_order_acquire)) {
     drain();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

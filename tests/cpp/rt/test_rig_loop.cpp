@@ -6,6 +6,9 @@
 // delay on a real clock) is a benchmark's subject: bench/bench_rig_loop.cpp,
 // docs/benchmarks.md. The exact timing bounds are checked on the stepped clock
 // (test_rig_loop_scripted.cpp), the loop's system calls per period by test_rt_discipline.cpp.
+#include <pthread.h>
+#include <sched.h>
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -203,6 +206,66 @@ TEST(LogWriter, RowsReadBackBitForBit) {
     EXPECT_EQ(rec.value(k, "board_time_us"), 4000000000.0);
     EXPECT_EQ(rec.value(k, "ctrl_x"), r.signal[0]);
   }
+}
+
+namespace {
+// Keeps what the log thread hands a sink, and the thread's scheduling policy when it does.
+struct CapturingSink : rt::RowSink {
+  std::vector<std::uint64_t> index;
+  std::vector<std::vector<double>> rows;
+  int policy = -1;
+  long flushes = 0;
+  void row(std::uint64_t i, const double* v, std::size_t n) override {
+    index.push_back(i);
+    rows.emplace_back(v, v + n);
+    policy = sched_getscheduler(0);
+  }
+  void flush() override { ++flushes; }
+};
+}  // namespace
+
+TEST(LogWriter, AnAttachedSinkGetsEveryRowOfTheFileWithItsLineIndex) {
+  const std::string path = ::testing::TempDir() + "log_writer_sink.csv";
+  CapturingSink sink;
+  {
+    rt::LogWriter log(path, {"x"});
+    log.attach(&sink);
+    for (int k = 0; k < 50; ++k) {
+      rt::LogRow r;
+      r.t = 0.001 * k;
+      r.q[0] = std::sqrt(2.0) * k, r.p_cmd[1] = 1.0 / (k + 1), r.signal[0] = -1e-300 * k;
+      ASSERT_TRUE(log.push(r));
+    }
+  }  // (the destructor drains and joins)
+  const test::RecordCsv rec = readRecordCsv(path);
+  ASSERT_EQ(rec.rows.size(), 50u);
+  ASSERT_EQ(sink.rows.size(), 50u);
+  EXPECT_GE(sink.flushes, 1);
+  for (std::size_t k = 0; k < 50; ++k) {
+    EXPECT_EQ(sink.index[k], k);
+    ASSERT_EQ(sink.rows[k].size(), rec.names.size());
+    for (std::size_t j = 0; j < rec.names.size(); ++j) EXPECT_EQ(sink.rows[k][j], rec.value(k, rec.names[j])) << k << " " << j;
+  }
+}
+
+TEST(LogWriter, TheLogThreadRunsAtNormalPriorityUnderAFifoControlThread) {
+  CapturingSink sink;
+  bool fifo = false;
+  std::thread control([&] {  // a control thread as softgrip-rig's: SCHED_FIFO before it opens the log
+    sched_param sp{};
+    sp.sched_priority = 10;
+    fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+    if (!fifo) return;
+    rt::LogWriter log("");
+    log.attach(&sink);
+    rt::LogRow r;
+    log.push(r);
+    log.close();
+  });
+  control.join();
+  if (!fifo) GTEST_SKIP() << "SCHED_FIFO refused here (no CAP_SYS_NICE / RLIMIT_RTPRIO): nothing to inherit";
+  ASSERT_EQ(sink.rows.size(), 1u);
+  EXPECT_EQ(sink.policy, SCHED_OTHER) << "the log thread inherited the control thread's SCHED_FIFO";
 }
 
 TEST(RigLoop, RefusesALogOpenedForAnotherSegmentCountBeforeSendingAnything) {

@@ -1,6 +1,7 @@
 // The rig's record (docs/conventions.md section 5, columns: core/record_schema.hpp) written off
 // the control thread: the loop pushes fixed-size rows into a lock-free SPSC ring; a logging
-// thread drains it every few milliseconds and writes the CSV. The file and its header block
+// thread drains it every few milliseconds and writes the CSV. The logging thread runs at normal
+// priority (SCHED_OTHER, any CPU) even when the control thread that starts it is SCHED_FIFO. The file and its header block
 // (schema version, layout, the run's settings, units) are written before the loop starts, so a
 // bad path fails early. The controller's SignalSet values ride along in each row (a fixed-size
 // array: the control thread copies, never allocates).
