@@ -142,16 +142,25 @@ class RunView:
         ax.set_xlabel("t [s]")
 
     def _events(self, rec: Record, t: np.ndarray) -> None:
+        """Faults, vents and camera dropouts on every time axis (named on the angles'); the
+        loop's overruns, which a loaded host makes many of, only on the timing panel."""
         if t.size == 0:
             return
+        overruns = 0
         for e in events(rec):
             if e.name == "end" or e.t < t[0]:
                 continue
             colour = _LEVEL_COLOUR.get(e.level, "tab:green")
+            self.markers.append(e)
+            if e.name == "overrun":
+                self.ax_timing.axvline(e.t, color=colour, lw=0.5, alpha=0.4)
+                overruns += 1
+                continue
             for ax in (self.ax_q, self.ax_p, self.ax_timing):
                 ax.axvline(e.t, color=colour, lw=0.8, alpha=0.7)
             self.ax_q.annotate(e.name, (e.t, 1.0), xycoords=("data", "axes fraction"), fontsize=7,
                                color=colour, rotation=90, va="top", ha="right")
-            self.markers.append(e)
+        if overruns:
+            self.ax_timing.set_title(f"loop timing ({overruns} overruns marked)", fontsize=9)
         self.ax_q.set_xlabel("t [s]")
         self.ax_p.set_xlabel("t [s]")
