@@ -15,7 +15,7 @@ def _live(args) -> int:
     from ..live_view import RunView
 
     interactive, plt = _pyplot()
-    fig = plt.figure(figsize=(11.0, 7.5), layout="constrained") if interactive else None
+    fig = plt.figure(figsize=(11.0, 7.5)) if interactive else None
     view = RunView(fig)
     window = args.window or 10.0
     with FeedReceiver(args.listen) as rx:
@@ -82,7 +82,7 @@ def _static(args) -> int:
         path = save_figure(view.figure, args.png or str(args.log) + ".png")
         print(f"figure: {path}")
         return 0
-    fig = plt.figure(figsize=(11.0, 7.5), layout="constrained")
+    fig = plt.figure(figsize=(11.0, 7.5))
     RunView(fig).show(rec, window=args.window)
     plt.show()
     return 0
