@@ -375,3 +375,13 @@ def test_the_feed_receiver_decodes_rows_by_index_and_refuses_what_is_not_the_fee
         np.testing.assert_array_equal(np.column_stack(list(got.columns.values())), data[[0, 1, 2, 5, 6, 7, 8]])
         rx.feed(datagram(1, 8, rec.header().encode()))  # a new run starts over
         assert rx.to_record() is not None and len(rx.to_record()) == 0
+
+
+def test_record_show_prints_the_same_for_the_csv_and_its_mcap(tmp_path, capsys):
+    path = closed_loop().to_record().write(tmp_path / "r.csv")
+    assert main(["convert", str(path), str(tmp_path / "r.mcap")]) == 0
+    capsys.readouterr()
+    assert main(["record", "show", str(path)]) == 0
+    from_csv = capsys.readouterr().out
+    assert main(["record", "show", str(tmp_path / "r.mcap")]) == 0
+    assert capsys.readouterr().out == from_csv and "q_1 [rad]" in from_csv

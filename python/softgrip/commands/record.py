@@ -1,6 +1,6 @@
 """``softgrip record``: the record of a run (docs/conventions.md section 5). ``convert OLD NEW``
 turns a log of schema v0 (softgrip-rig's CSV before the record) into a record; ``show LOG``
-prints a record's layout, settings and columns with their units."""
+prints a record's (CSV or MCAP) layout, settings and columns with their units."""
 
 from __future__ import annotations
 
@@ -16,9 +16,9 @@ def _convert(args) -> int:
 
 
 def _show(args) -> int:
-    from ..record import read
+    from ..dataframe import read_record
 
-    rec = read(args.log)
+    rec = read_record(args.log)  # a CSV or an MCAP file (softgrip convert)
     print(f"schema {rec.version}: {len(rec)} periods, {rec.fingers} fingers x {rec.segments} segments, "
           f"space {rec.space}, groups {','.join(rec.groups) or 'none'}")
     print(f"settings {rec.settings}")
@@ -39,5 +39,5 @@ def register(sub) -> None:
     c.add_argument("new", metavar="NEW.csv")
     c.set_defaults(func=_convert)
     s = rsub.add_parser("show", help="print a record's layout, settings and columns")
-    s.add_argument("log", metavar="LOG.csv")
+    s.add_argument("log", metavar="LOG", help="a record: .csv, or .mcap (softgrip convert)")
     s.set_defaults(func=_show)
