@@ -78,11 +78,15 @@ class FeedReceiver:
         self._thread.start()
         return self
 
-    def close(self) -> None:
+    def stop(self) -> None:
+        """Stop the background thread (:meth:`start`), if any; what arrived stays."""
         if self._thread is not None:
             self._stop.set()
             self._thread.join()
             self._thread = None
+
+    def close(self) -> None:
+        self.stop()
         self.sock.close()
 
     def __enter__(self) -> "FeedReceiver":

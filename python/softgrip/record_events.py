@@ -20,6 +20,10 @@ __all__ = ["Event", "events", "FAULT_NAMES", "INFO", "WARNING", "ERROR"]
 # foxglove.LogLevel values
 INFO, WARNING, ERROR = 2, 3, 4
 
+#: No new camera tip (tip_seq unchanged) for this long [s] is a "camera silent" event: the rig's
+#: default tip.max_age_ms (docs/rig.md), past which a fingertip run vents or holds.
+CAMERA_SILENCE_S = 0.1
+
 #: ControllerFault (cpp/include/softgrip/core/controller_types.hpp) by code.
 FAULT_NAMES = {1: "non-finite measurement", 2: "non-finite reference", 3: "invalid time step"}
 
@@ -74,6 +78,28 @@ def _tip_events(rec: Record) -> list[Event]:
             out.append(Event(int(r), float(rec.t[r]), WARNING, "camera", f"finger {k}: camera tip lost"))
         for r in np.flatnonzero(~valid[:-1] & valid[1:]) + 1:
             out.append(Event(int(r), float(rec.t[r]), INFO, "camera", f"finger {k}: camera tip valid"))
+        out += _silences(rec, k)
+    return out
+
+
+def _silences(rec: Record, k: int) -> list[Event]:
+    """Stretches with no new camera tip (its seq unchanged) longer than CAMERA_SILENCE_S, from
+    the first sample: marked where the silence passes that length and where a tip comes again."""
+    seq, t = rec.columns[rec.finger_column("tip_seq", k)], rec.t
+    if t.size == 0 or not np.any(rec.columns[rec.finger_column("tip_valid", k)] != 0):
+        return []
+    new = np.flatnonzero(np.diff(seq) != 0) + 1  # rows with a new sample
+    if new.size == 0:
+        return []
+    out = []
+    for a, b in zip(new, np.append(new[1:], t.size)):
+        late = a + int(np.searchsorted(t[a:b], t[a] + CAMERA_SILENCE_S))
+        if late < b:
+            out.append(Event(int(late), float(t[late]), WARNING, "camera",
+                             f"finger {k}: no new camera tip for {1e3 * CAMERA_SILENCE_S:.0f} ms"))
+            if b < t.size:
+                out.append(Event(int(b), float(t[b]), INFO, "camera",
+                                 f"finger {k}: camera tip again after {1e3 * (t[b] - t[a]):.0f} ms"))
     return out
 
 

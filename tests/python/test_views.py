@@ -385,3 +385,24 @@ def test_record_show_prints_the_same_for_the_csv_and_its_mcap(tmp_path, capsys):
     from_csv = capsys.readouterr().out
     assert main(["record", "show", str(tmp_path / "r.mcap")]) == 0
     assert capsys.readouterr().out == from_csv and "q_1 [rad]" in from_csv
+
+
+def test_a_camera_that_goes_silent_is_marked_where_the_silence_passes_100_ms_and_where_it_ends(tmp_path):
+    rec = tip_run().to_record()
+    T = len(rec)
+    changes = [r for r in range(17, T, 17) if not 51 < r < 250] + [250]  # new samples; none in 52..249
+    seq = np.zeros(T)
+    for r in sorted(changes):
+        seq[r:] += 1
+    rec.columns["tip_seq"] = seq
+    rec.columns["tip_valid"] = np.ones(T)
+    path = rec.write(tmp_path / "silent.csv")
+    assert main(["convert", str(path), str(tmp_path / "silent.mcap")]) == 0
+    _, _, cols = parse_csv(path)
+    _, msgs = read_with_mcap_package(tmp_path / "silent.mcap")
+    camera = [(m["timestamp"]["sec"] * 10**9 + m["timestamp"]["nsec"], m["message"])
+              for topic, _, _, m, _, _ in msgs if topic == "/events" and m["name"] == "camera"]
+    t = cols["t"]
+    silent_from = int(np.argmax(t - t[51] >= 0.1))  # the first row 100 ms after the last new sample
+    assert camera == [(round(t[silent_from] * 1e9), "finger 1: no new camera tip for 100 ms"),
+                      (round(t[250] * 1e9), f"finger 1: camera tip again after {1e3 * (t[250] - t[51]):.0f} ms")]

@@ -21,11 +21,15 @@ def _live(args) -> int:
     with FeedReceiver(args.listen) as rx:
         host = args.listen.rpartition(":")[0]
         print(f"softgrip view: listening on udp {host}:{rx.port}", flush=True)
-        rx.start()  # receiving in its own thread: a slow frame never overflows the socket
+        if interactive:
+            rx.start()  # receiving in its own thread: a slow frame never overflows the socket
         drawn = -1
         try:
             while True:
-                time.sleep(1.0 / args.fps)
+                if interactive:
+                    time.sleep(1.0 / args.fps)
+                else:  # headless: nothing is drawn until the end, this thread receives
+                    rx.poll(1.0 / args.fps)
                 if interactive and rx.datagrams != drawn:  # (headless: only the last frame, below)
                     drawn = rx.datagrams
                     rec = rx.to_record(last_seconds=window)
@@ -48,6 +52,8 @@ def _live(args) -> int:
 def _finish(args, view, rx, window) -> None:
     from ..plotting import save_figure
 
+    rx.stop()
+    rx.poll(0.0)
     rec = rx.to_record()
     n = 0 if rec is None else len(rec)
     gaps = 0 if n == 0 else int(rx.indices()[-1] - rx.indices()[0] + 1 - n)
