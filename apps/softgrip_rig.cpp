@@ -30,6 +30,7 @@
 #include "softgrip/io/messages.hpp"
 #include "softgrip/io/serial_transport.hpp"
 #include "softgrip/io/socketcan_transport.hpp"
+#include "softgrip/io/tip_receiver.hpp"
 #include "softgrip/rt/errors.hpp"
 #include "softgrip/rt/realtime.hpp"
 #include "softgrip/rt/record_publisher.hpp"
@@ -292,6 +293,16 @@ int main(int argc, char** argv) {
     return fail(ExitCode::ConfigError, "config error", e.what());
   } catch (const std::invalid_argument& e) {
     return fail(ExitCode::ConfigError, "config error", std::string(realtime.empty() ? "loop.realtime: " : "--realtime: ") + e.what());
+  }
+  if (!publish.empty()) {  // refused before anything is opened
+    std::string host;
+    int port = 0;
+    try {
+      io::parseHostPort(publish, host, port);
+    } catch (const std::invalid_argument& e) {
+      return fail(ExitCode::ConfigError, "bad argument", std::string("--publish ") + e.what());
+    }
+    if (port == 0) return fail(ExitCode::ConfigError, "bad argument", "--publish " + publish + ": the view's port must not be 0");
   }
   if (offline && !publish.empty())
     return fail(ExitCode::ConfigError, "bad argument", "--publish is for a run on the link; an --offline run is "

@@ -128,3 +128,13 @@ def test_softgrip_view_listening_to_a_run_saves_the_rows_it_received_and_a_png(t
     np.testing.assert_array_equal(received, data[rows])
     assert (tmp_path / "view.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert f"{len(received)} rows received" in out
+
+
+@pytest.mark.parametrize("address, message", [("nonsense", "expected HOST:PORT"), ("localhost:47300", "not a numeric IPv4"),
+                                              ("127.0.0.1:0", "port must not be 0")])
+def test_a_bad_publish_address_is_refused_before_anything_is_opened(tmp_path, address, message):
+    cfg = write_config(tmp_path, str(tmp_path / "no-such-link"))
+    out = subprocess.run([str(APPS / "softgrip-rig"), "--config", str(cfg), "--publish", address],
+                         capture_output=True, text=True, timeout=30)
+    assert out.returncode == 2, out.stderr  # a config error, not the missing link's TransportError (3)
+    assert "--publish" in out.stderr and message in out.stderr
