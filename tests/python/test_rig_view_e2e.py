@@ -20,6 +20,8 @@ import pytest
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
+import softgrip
+from softgrip.cli import main
 from softgrip.live_feed import FeedReceiver
 from softgrip.live_view import RunView
 
@@ -92,6 +94,10 @@ def test_every_row_the_view_received_is_the_rigs_log_row_and_the_datagrams_add_u
         np.testing.assert_array_equal(idx, np.arange(len(data)))
     print(f"view: {idx.size} of {len(data)} rows in {rx.datagrams} datagrams, {frames} frames drawn, "
           f"kernel drops {drops}, rig socket drops {dropped}")
+    # the run's log as MCAP reads back to the same frame (a log of the link, its timing columns set)
+    assert main(["convert", str(log), str(tmp_path / "run.mcap")]) == 0
+    a, b = softgrip.read_log(log), softgrip.read_log(tmp_path / "run.mcap")
+    assert a.equals(b) and a["latency_us"].to_numpy().tobytes() == data[:, names.index("latency_us")].tobytes()
     # what the last frame shows is the received rows of its window
     rec = rx.to_record(last_seconds=10.0)
     view.show(rec, window=10.0)
