@@ -1,5 +1,9 @@
 #include "softgrip/rt/log_writer.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -19,6 +23,21 @@ std::string jsonString(const std::string& s) {
     } else out += c;
   }
   return out + "\"";
+}
+
+// The log thread is started by the control thread after setupRealtime(), so it inherits its
+// SCHED_FIFO priority and its CPU: at the loop's own priority, formatting, writing the file and
+// sending the view's datagrams would hold the loop's wake-up back until the pass is done. It
+// runs as a normal thread on any CPU instead (giving priority up needs no privilege).
+void leaveRealTime() {
+  sched_param sp{};
+  sp.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+  cpu_set_t all;
+  CPU_ZERO(&all);
+  const long n = sysconf(_SC_NPROCESSORS_ONLN);
+  for (long c = 0; c < n && c < CPU_SETSIZE; ++c) CPU_SET(static_cast<int>(c), &all);
+  pthread_setaffinity_np(pthread_self(), sizeof(all), &all);  // (a cpuset may narrow it: fine)
 }
 
 std::string groupNames(unsigned g) {
@@ -102,19 +121,23 @@ void LogWriter::values(const LogRow& r, double* out) const {
 }
 
 void LogWriter::drain() {
+  RowSink* const sink = sink_.load(std::memory_order_acquire);
   LogRow r;
   while (ring_.pop(r)) {
+    if (file_ != nullptr || sink != nullptr) values(r, scratch_.data());
     if (file_ != nullptr) {
-      values(r, scratch_.data());
       // %.17g: every double reads back bit for bit (the record is compared with its sources)
       for (std::size_t i = 0; i < scratch_.size(); ++i) std::fprintf(file_, i ? ",%.17g" : "%.17g", scratch_[i]);
       std::fputc('\n', file_);
     }
+    if (sink != nullptr) sink->row(written_.load(std::memory_order_relaxed), scratch_.data(), scratch_.size());
     written_.fetch_add(1, std::memory_order_relaxed);
   }
+  if (sink != nullptr) sink->flush();
 }
 
 void LogWriter::threadMain() {
+  leaveRealTime();
   while (!stop_.load(std::memory_order_acquire)) {
     drain();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -1,6 +1,7 @@
 // The rig's record (docs/conventions.md section 5, columns: core/record_schema.hpp) written off
 // the control thread: the loop pushes fixed-size rows into a lock-free SPSC ring; a logging
-// thread drains it every few milliseconds and writes the CSV. The file and its header block
+// thread drains it every few milliseconds and writes the CSV. The logging thread runs at normal
+// priority (SCHED_OTHER, any CPU) even when the control thread that starts it is SCHED_FIFO. The file and its header block
 // (schema version, layout, the run's settings, units) are written before the loop starts, so a
 // bad path fails early. The controller's SignalSet values ride along in each row (a fixed-size
 // array: the control thread copies, never allocates).
@@ -67,6 +68,17 @@ using RecordSettings = std::vector<std::pair<std::string, std::string>>;
 /// tip), or the gripper's two; always with the rig's timing columns.
 record::Layout rigLayout(LogSpace space, const std::vector<std::string>& signal_names);
 
+/// Takes every row the log thread writes, in that thread (never the control thread's):
+/// LogWriter::attach. The live view's feed (RecordPublisher) is one.
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  /// Row `index` (0-based: its data line in the log) as `n` values in the record's column order.
+  virtual void row(std::uint64_t index, const double* values, std::size_t n) = 0;
+  /// After each pass over the ring (every few milliseconds, rows or not).
+  virtual void flush() = 0;
+};
+
 class LogWriter {
  public:
   /// Opens `path` for writing (empty: rows are counted and discarded) and writes the header
@@ -90,6 +102,9 @@ class LogWriter {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
+  /// Hands every row from now on to `sink` as well, in the log thread (nullptr: none). The
+  /// sink must outlive close(). The control thread's side (push) does not change.
+  void attach(RowSink* sink) { sink_.store(sink, std::memory_order_release); }
   /// Drains the ring, flushes and closes the file; idempotent.
   void close();
   std::uint64_t written() const { return written_.load(); }
@@ -119,6 +134,7 @@ class LogWriter {
   std::string header_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
+  std::atomic<RowSink*> sink_{nullptr};
   std::atomic<std::uint64_t> written_{0}, dropped_{0};
   bool closed_ = false;
 };
