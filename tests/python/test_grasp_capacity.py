@@ -29,15 +29,48 @@ def plant_drops(finger, p, friction, mass, side, seconds=2.0):
     return rig.dropped
 
 
+def settled_against_wall(p, q_start, seconds):
+    """A lone virtual rig against the wall where the object's face is (grasp_start's), started
+    at rest at q_start under pressures p (no valve lag), after `seconds`: its angles."""
+    cfg = GripperRig(THESIS, THESIS, {"object": {"side": 0.02}}).config
+    # no valve lag: the chambers are at p from the first step (a vented start would move the
+    # finger off q_start, and near a fold onto the other rest)
+    fc = dict(cfg["finger1"], camera={"enabled": False}, substeps=0, time_constant=[0.0], rate_limit=1e6,
+              obstacle={"enabled": True, "point": [0.09, 0.0], "normal": [-1.0, 0.0],
+                        "stiffness": cfg["contact"]["stiffness"], "damping": cfg["contact"]["damping"]})
+    lone = softgrip._core.VirtualRig(THESIS, fc)
+    lone.reset(list(q_start))
+    lone.run(np.tile(np.asarray(p, dtype=float), (int(round(seconds / lone.period)), 1)))
+    return np.asarray(lone.q)
+
+
 @settings(max_examples=12, deadline=None)
 @given(st.floats(0.6, 1.6), st.floats(0.9, 1.9))
-def test_the_statics_are_the_fingers_rest_against_the_face_in_a_time_simulation(p1, p2):
-    """grasp_start settles a virtual rig against a wall for 3 s (the ROS2 integrator, penalty
-    contact); pad_squeeze minimises the potential. Two algorithms, one rest."""
-    rig = GripperRig(THESIS, THESIS, {"object": {"side": 0.02}})
-    q_sim, _ = grasp_start(rig, [p1, p2], [p1, p2])
+def test_the_statics_are_a_rest_of_the_time_simulation(p1, p2):
+    """pad_squeeze minimises the potential; the virtual rig (ROS2 integrator, penalty contact)
+    started there under the same pressures stays there: two algorithms, one rest."""
     s = pad_squeeze(THESIS, [p1, p2], face=0.09)
-    np.testing.assert_allclose(s.q, q_sim[:2], atol=2e-5)
+    np.testing.assert_allclose(settled_against_wall([p1, p2], s.q, 1.0), s.q, atol=2e-5)
+
+
+@pytest.mark.parametrize("p", [(0.9, 1.8), (1.13, 1.9), (1.3, 1.7), (1.6, 1.85)])
+def test_the_statics_follow_the_loading_path_the_time_simulation_takes(p):
+    """From vented, the time simulation settles where the statics' loading path ends."""
+    rig = GripperRig(THESIS, THESIS, {"object": {"side": 0.02}})
+    q_sim, _ = grasp_start(rig, p, p)
+    np.testing.assert_allclose(pad_squeeze(THESIS, p, face=0.09).q, q_sim[:2], atol=2e-5)
+
+
+def test_near_a_fold_the_time_simulation_creeps_and_the_statics_give_its_rest():
+    """At p = (1.13, 1.8984) bar the finger against the wall is near a fold of its statics:
+    grasp_start's 3 s settle from vented is still 0.37 rad away (q = 0.80, 1.88, creeping past
+    the fold's ghost), and the rig started there goes on to the statics' rest (1.17, 1.93)."""
+    p = (1.13, 1.8984)
+    rig = GripperRig(THESIS, THESIS, {"object": {"side": 0.02}})
+    q_sim, _ = grasp_start(rig, p, p)
+    s = pad_squeeze(THESIS, p, face=0.09)
+    assert np.abs(s.q - q_sim[:2]).max() > 0.1
+    np.testing.assert_allclose(settled_against_wall(p, q_sim[:2], 3.0), s.q, atol=2e-5)
 
 
 @pytest.mark.parametrize("finger, p, side, friction", [
