@@ -52,15 +52,8 @@ def test_adaptation_does_not_erode_the_squeeze():
     assert on.rmse_locked(1.0)[1] < off.rmse_locked(1.0)[1]
 
 
-# Told 0.7, the law squeezes 1.04 N: on the virtual rig the fingers then lose the tilt near
-# their workspace edge and the object goes at 17.2 s (docs/control.md, "A grip-force law",
-# what it does not do yet). Strict: the day it holds, this says so.
-HIGH_SQUEEZE_TILT_LOSS = pytest.mark.xfail(strict=True, reason="high squeeze loses the tilt on the virtual rig")
-
-
-@pytest.mark.parametrize("plant, friction_told, mass_told", [
-    (plant, mu, m) if (plant, mu) != ("virtual", 0.7) else pytest.param(plant, mu, m, marks=HIGH_SQUEEZE_TILT_LOSS)
-    for plant in ("ideal", "virtual") for mu, m in [(0.7, 0.020), (1.3, 0.020), (1.0, 0.010), (1.0, 0.030)]])
+@pytest.mark.parametrize("plant", ["ideal", "virtual"])
+@pytest.mark.parametrize("friction_told, mass_told", [(0.7, 0.020), (1.3, 0.020), (1.0, 0.010), (1.0, 0.030)])
 def test_mistold_friction_and_mass_hold_with_adaptation_on_never_worse_than_off(plant, friction_told, mass_told):
     """The object (20 g, pads of friction 1.0) told with friction +-30 % and mass +-50 %."""
     told = dict(GRIP, friction_min=friction_told, object_mass=mass_told)

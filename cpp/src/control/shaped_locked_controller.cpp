@@ -313,7 +313,10 @@ void ShapedLockedController::regulateSqueeze(double dt, const MeasurementT<4>& m
   const Vec2& a = grasp_axis_;  // from tip 2 to tip 1: finger 1 presses along -a, finger 2 along +a
   const Vec2 felt = staticTipForce(0, model_[0].alpha.cwiseProduct(m.p.head<2>())) +
                     staticTipForce(1, model_[1].alpha.cwiseProduct(m.p.tail<2>()));
-  squeeze_ = grip_.update(dt, felt, r.ddxL);
+  // Friction carries the load across the axis; along it the pads' normal forces do (the
+  // locked law's). Along the axis the felt sum is also where the two fingers' squeezes fail
+  // to cancel (valve lags, model error): fed back, it would raise the squeeze that made it.
+  squeeze_ = grip_.update(dt, felt - a * a.dot(felt), r.ddxL);
   const double made = 0.5 * (a.dot(staticTipForce(1, tau_.tail<2>())) - a.dot(staticTipForce(0, tau_.head<2>())));
   const Vec2 add = (squeeze_ - made) * a;
   tau_.head<2>().noalias() -= J_[0].transpose() * add;

@@ -863,8 +863,9 @@ TEST(ShapedLockedController, GripLawTorquesMakeTheTargetSqueeze) {
   }
 }
 
-// The load the tips feel is the sum of the tip forces the pressures make at the measured
-// angles: pressures built for chosen tip forces give back their sum, and the need from it.
+// The load the pads' friction carries is the sum of the tip forces the pressures make at the
+// measured angles, across the grasp axis: pressures built for chosen tip forces give it back,
+// and the need from it.
 TEST(ShapedLockedController, GripLawFeelsTheLoadThePressuresMake) {
   const FingerModel2 f = FingerModel2::thesis();
   const GripperFrame frame{0.2};
@@ -886,9 +887,12 @@ TEST(ShapedLockedController, GripLawFeelsTheLoadThePressuresMake) {
       m.t = s * 1e-3;
       c.step(1e-3, m, r);
     }
+    // friction carries the part across the grasp axis (tip 2 to tip 1)
+    const Vec2 a = (gripperTip(f, frame, 0, q.head<2>()) - gripperTip(f, frame, 1, q.tail<2>())).normalized();
+    const Vec2 across = (f1 + f2) - a * a.dot(f1 + f2);
     const Vec2 load(c.signals()[signal(c, "load_felt_x")], c.signals()[signal(c, "load_felt_y")]);
-    EXPECT_LT((load - (f1 + f2)).norm(), 1e-9) << "sample " << k;
-    const double L = (f1 + f2).norm();
+    EXPECT_LT((load - across).norm(), 1e-9) << "sample " << k;
+    const double L = across.norm();
     EXPECT_NEAR(c.signals()[signal(c, "squeeze_need")], (L + L / 9.81 * 0.5) / (2 * g.friction_min), 1e-9);
   }
 }

@@ -73,8 +73,8 @@ class GripForceLaw {
     target_ = s_.force_min;
   }
 
-  /// One period: the load felt at the tips [N] (gripper frame), the locked path's acceleration
-  /// [m/s^2]. Returns the squeeze per pad [N].
+  /// One period: the load the pads' friction carries [N] (gripper frame: the felt load across
+  /// the grasp axis), the locked path's acceleration [m/s^2]. Returns the squeeze per pad [N].
   double update(double dt, const Vec2& felt, const Vec2& accel) {
     load_ += (1.0 - std::exp(-dt / s_.load_filter_time)) * (felt - load_);
     held_time_ += dt;
