@@ -2,7 +2,7 @@
 # Standalone:   cmake -S . -B build && cmake --build build && ctest --test-dir build
 # Python:       pip install .   (scikit-build-core drives this file with SKBUILD=ON)
 cmake_minimum_required(VERSION 3.18)
-project(softgrip VERSION 0.1.0 LANGUAGES CXX)
+project(softgrip VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -46,6 +46,8 @@ if(NOT Eigen3_FOUND)
   message(FATAL_ERROR "Eigen3 not found: install libeigen3-dev or `pip install cmeel-eigen`.")
 endif()
 
+# The board's C codec first: the io layer wraps it (one codec for host and firmware).
+add_subdirectory(firmware)
 add_subdirectory(cpp)
 
 if(SOFTGRIP_BUILD_APPS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)

@@ -26,7 +26,7 @@ softgrip_gtest(test_heap_allocations
 set(SOFTGRIP_TEST_SYSCALL_COUNTER ${CMAKE_CURRENT_SOURCE_DIR}/syscall_counter.cpp)
 softgrip_gtest(test_syscall_counter SOURCES test_syscall_counter.cpp ${SOFTGRIP_TEST_SYSCALL_COUNTER})
 
-foreach(layer core model plant control io rt apps)
+foreach(layer core model plant control io rt apps firmware)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -1,27 +1,10 @@
+// The board firmware's CRC-32 (firmware/core/sg_crc32.c): one implementation for host and board.
 #include "softgrip/io/crc32.hpp"
 
-#include <array>
+#include "sg_crc32.h"
 
 namespace softgrip::io {
-namespace {
 
-constexpr std::array<std::uint32_t, 256> makeTable() {
-  std::array<std::uint32_t, 256> t{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[i] = c;
-  }
-  return t;
-}
-constexpr auto kTable = makeTable();
-
-}  // namespace
-
-std::uint32_t crc32(const std::uint8_t* data, std::size_t n) {
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < n; ++i) c = kTable[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
+std::uint32_t crc32(const std::uint8_t* data, std::size_t n) { return sg_crc32(data, n); }
 
 }  // namespace softgrip::io

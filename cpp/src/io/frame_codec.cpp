@@ -1,7 +1,8 @@
+// The wire codec is the board firmware's (firmware/core/sg_codec.c); this file only converts
+// between the C++ messages (std::variant) and its C struct.
 #include "softgrip/io/frame_codec.hpp"
 
-#include "softgrip/io/byte_order.hpp"
-#include "softgrip/io/crc32.hpp"
+#include <algorithm>
 
 namespace softgrip::io {
 
@@ -9,178 +10,111 @@ namespace {
 template <class... F> struct Overload : F... { using F::operator()...; };
 template <class... F> Overload(F...) -> Overload<F...>;
 
-bool validChannels(int n) { return n >= 1 && n <= kMaxChannels; }
-void putCounts(std::uint8_t* p, const Counts& c, int n) {
-  for (int i = 0; i < n; ++i) putU16(p + 2 * i, c[i]);
+template <class Array>
+void copyCounts(const Counts& from, Array& to) {
+  std::copy(from.begin(), from.end(), to);
 }
-void getCounts(const std::uint8_t* p, Counts& c, int n) {
-  c.fill(0);
-  for (int i = 0; i < n; ++i) c[i] = getU16(p + 2 * i);
-}
-bool isVariable(std::uint8_t type) {
-  return type == static_cast<std::uint8_t>(MsgType::SensorFrame) ||
-         type == static_cast<std::uint8_t>(MsgType::ValveCommand);
-}
-// Where a variable-size payload says how many channels it carries (its last fixed byte).
-std::size_t channelsOffset(std::uint8_t type) {
-  return (type == static_cast<std::uint8_t>(MsgType::SensorFrame) ? kSensorFrameFixed : kValveCommandFixed) - 1;
-}
-// Whether n received payload bytes are the size the type implies (for SensorFrame and
-// ValveCommand: the size their channel count implies; the count is read only if received).
-Reject checkSize(std::uint8_t type, const std::uint8_t* p, std::size_t n) {
-  if (payloadSize(type, 0) == 0 && static_cast<MsgType>(type) != MsgType::Vent) return Reject::UnknownType;
-  if (!isVariable(type)) return n == payloadSize(type, 0) ? Reject::None : Reject::BadLength;
-  if (n <= channelsOffset(type)) return Reject::BadLength;  // not even the count arrived
-  const int channels = p[channelsOffset(type)];
-  if (!validChannels(channels)) return Reject::BadField;
-  return n == payloadSize(type, channels) ? Reject::None : Reject::BadLength;
-}
+void copyCounts(const std::uint16_t* from, Counts& to) { std::copy(from, from + kMaxChannels, to.begin()); }
 }  // namespace
 
+sg_msg toC(const Message& msg) {
+  sg_msg c;  // (only the fields of msg's type are written and read)
+  c.seq = msg.seq;
+  c.type = static_cast<std::uint8_t>(typeOf(msg.payload));
+  std::visit(Overload{
+                 [&](const Hello& m) { c.u.hello = {m.version, m.flags}; },
+                 [&](const HelloAck& m) { c.u.hello_ack = {m.version, m.n_flex, m.n_pressure, m.n_valves, m.sample_rate_hz}; },
+                 [&](const SensorFrame& m) {
+                   c.u.sensor.board_time_us = m.board_time_us;
+                   c.u.sensor.status = m.status;
+                   c.u.sensor.channels = m.channels;
+                   copyCounts(m.flex, c.u.sensor.flex);
+                   copyCounts(m.pressure, c.u.sensor.pressure);
+                 },
+                 [&](const ValveCommand& m) {
+                   c.u.valve.channels = m.channels;
+                   copyCounts(m.valve, c.u.valve.valve);
+                 },
+                 [&](const Vent&) {},
+                 [&](const Heartbeat& m) { c.u.heartbeat = {m.time_us, static_cast<std::uint8_t>(m.state), m.error_count}; },
+                 [&](const ErrorReport& m) { c.u.error = {m.code, m.detail}; },
+             },
+             msg.payload);
+  return c;
+}
+
+void fromC(const sg_msg& c, Message& out) {
+  out.seq = c.seq;
+  switch (c.type) {
+    case SG_HELLO: out.payload = Hello{c.u.hello.version, c.u.hello.flags}; return;
+    case SG_HELLO_ACK: {
+      auto& m = out.payload.emplace<HelloAck>();
+      m.version = c.u.hello_ack.version;
+      m.n_flex = c.u.hello_ack.n_flex, m.n_pressure = c.u.hello_ack.n_pressure, m.n_valves = c.u.hello_ack.n_valves;
+      m.sample_rate_hz = c.u.hello_ack.sample_rate_hz;
+      return;
+    }
+    case SG_SENSOR_FRAME: {  // filled in place: this runs once per received frame
+      auto& m = out.payload.emplace<SensorFrame>();
+      m.board_time_us = c.u.sensor.board_time_us;
+      m.status = c.u.sensor.status;
+      m.channels = c.u.sensor.channels;
+      copyCounts(c.u.sensor.flex, m.flex);
+      copyCounts(c.u.sensor.pressure, m.pressure);
+      return;
+    }
+    case SG_VALVE_COMMAND: {
+      auto& m = out.payload.emplace<ValveCommand>();
+      m.channels = c.u.valve.channels;
+      copyCounts(c.u.valve.valve, m.valve);
+      return;
+    }
+    case SG_HEARTBEAT:
+      out.payload = Heartbeat{c.u.heartbeat.time_us, static_cast<BoardState>(c.u.heartbeat.state), c.u.heartbeat.error_count};
+      return;
+    case SG_ERROR: out.payload = ErrorReport{c.u.error.code, c.u.error.detail}; return;
+    default: out.payload = Vent{}; return;  // (the C codec decodes no other type)
+  }
+}
+
 bool encodable(const Payload& p) {
-  if (const auto* f = std::get_if<SensorFrame>(&p)) return validChannels(f->channels);
-  if (const auto* v = std::get_if<ValveCommand>(&p)) return validChannels(v->channels);
+  const sg_msg c = toC(Message{0, p});
+  return sg_encodable(&c) != 0;
+}
+
+std::size_t encodePayload(const Payload& p, std::uint8_t* out) {
+  const sg_msg c = toC(Message{0, p});
+  return sg_encode_payload(&c, out);
+}
+
+bool decodePayload(std::uint8_t type, const std::uint8_t* in, std::size_t n, Payload& out) {
+  sg_msg c;
+  if (sg_decode_payload(type, in, n, &c) != SG_OK) return false;
+  Message m;
+  fromC(c, m);
+  out = m.payload;
   return true;
 }
 
-std::size_t encodePayload(const Payload& payload, std::uint8_t* p) {
-  return std::visit(Overload{
-                        [&](const Hello& m) -> std::size_t {
-                          putU16(p, m.version);
-                          putU16(p + 2, m.flags);
-                          return 4;
-                        },
-                        [&](const HelloAck& m) -> std::size_t {
-                          putU16(p, m.version);
-                          p[2] = m.n_flex;
-                          p[3] = m.n_pressure;
-                          p[4] = m.n_valves;
-                          p[5] = 0;
-                          putU16(p + 6, m.sample_rate_hz);
-                          return 8;
-                        },
-                        [&](const SensorFrame& m) -> std::size_t {
-                          const int n = m.channels;
-                          putU32(p, m.board_time_us);
-                          putU16(p + 4, m.status);
-                          p[6] = m.channels;
-                          putCounts(p + kSensorFrameFixed, m.flex, n);
-                          putCounts(p + kSensorFrameFixed + 2 * n, m.pressure, n);
-                          return kSensorFrameFixed + 4 * static_cast<std::size_t>(n);
-                        },
-                        [&](const ValveCommand& m) -> std::size_t {
-                          p[0] = m.channels;
-                          putCounts(p + kValveCommandFixed, m.valve, m.channels);
-                          return kValveCommandFixed + 2 * static_cast<std::size_t>(m.channels);
-                        },
-                        [&](const Vent&) -> std::size_t { return 0; },
-                        [&](const Heartbeat& m) -> std::size_t {
-                          putU32(p, m.time_us);
-                          p[4] = static_cast<std::uint8_t>(m.state);
-                          p[5] = m.error_count;
-                          return 6;
-                        },
-                        [&](const ErrorReport& m) -> std::size_t {
-                          putU16(p, m.code);
-                          putU16(p + 2, m.detail);
-                          return 4;
-                        },
-                    },
-                    payload);
-}
-
-bool decodePayload(std::uint8_t type, const std::uint8_t* p, std::size_t n, Payload& out) {
-  if (checkSize(type, p, n) != Reject::None) return false;
-  switch (static_cast<MsgType>(type)) {
-    case MsgType::Hello: out = Hello{getU16(p), getU16(p + 2)}; return true;
-    case MsgType::HelloAck: {
-      if (p[5] != 0) return false;  // reserved must be zero
-      for (int k = 2; k <= 4; ++k)  // a board serves 1..kMaxChannels of each kind
-        if (!validChannels(p[k])) return false;
-      HelloAck m;
-      m.version = getU16(p);
-      m.n_flex = p[2];
-      m.n_pressure = p[3];
-      m.n_valves = p[4];
-      m.sample_rate_hz = getU16(p + 6);
-      out = m;
-      return true;
-    }
-    case MsgType::SensorFrame: {
-      SensorFrame m;
-      m.board_time_us = getU32(p);
-      m.status = getU16(p + 4);
-      m.channels = p[6];
-      getCounts(p + kSensorFrameFixed, m.flex, m.channels);
-      getCounts(p + kSensorFrameFixed + 2 * m.channels, m.pressure, m.channels);
-      if (m.status & ~kStatusDefined) return false;  // reserved status bits must be zero
-      out = m;
-      return true;
-    }
-    case MsgType::ValveCommand: {
-      ValveCommand m;
-      m.channels = p[0];
-      getCounts(p + kValveCommandFixed, m.valve, m.channels);
-      out = m;
-      return true;
-    }
-    case MsgType::Vent: out = Vent{}; return true;
-    case MsgType::Heartbeat: {
-      if (p[4] > static_cast<std::uint8_t>(BoardState::Fault)) return false;
-      out = Heartbeat{getU32(p), static_cast<BoardState>(p[4]), p[5]};
-      return true;
-    }
-    case MsgType::Error: out = ErrorReport{getU16(p), getU16(p + 2)}; return true;
-  }
-  return false;
-}
-
 std::size_t encodeFrame(const Message& m, std::uint8_t* out, std::uint8_t version) {
-  if (!encodable(m.payload)) return 0;
-  std::uint8_t pkt[kMaxPacket];
-  pkt[0] = version;
-  pkt[1] = static_cast<std::uint8_t>(typeOf(m.payload));
-  putU16(pkt + 2, m.seq);
-  const std::size_t len = encodePayload(m.payload, pkt + kHeaderSize);
-  pkt[4] = static_cast<std::uint8_t>(len);
-  putU32(pkt + kHeaderSize + len, crc32(pkt, kHeaderSize + len));
-  const std::size_t n = cobsEncode(pkt, kHeaderSize + len + kCrcSize, out, kMaxFrame - 1);
-  out[n] = 0;
-  return n + 1;
+  if (const auto* f = std::get_if<SensorFrame>(&m.payload)) {  // the hot path: no copy into the C struct
+    if (f->channels < 1 || f->channels > kMaxChannels) return 0;
+    std::uint8_t pkt[kMaxPacket];
+    const std::size_t len = sg_encode_sensor_payload(f->board_time_us, f->status, f->channels, f->flex.data(),
+                                                     f->pressure.data(), pkt + kHeaderSize);
+    return sg_seal_frame(pkt, version, SG_SENSOR_FRAME, m.seq, len, out);
+  }
+  const sg_msg c = toC(m);
+  return sg_encode_frame(&c, out, version);
 }
 
-const char* rejectName(Reject r) {
-  switch (r) {
-    case Reject::None: return "none";
-    case Reject::Overlong: return "overlong";
-    case Reject::BadCobs: return "bad COBS";
-    case Reject::TooShort: return "too short";
-    case Reject::BadCrc: return "bad CRC";
-    case Reject::UnknownType: return "unknown type";
-    case Reject::BadLength: return "bad length";
-    case Reject::BadField: return "bad field";
-    case Reject::Count: break;
-  }
-  return "?";
-}
+const char* rejectName(Reject r) { return sg_reject_name(static_cast<sg_reject>(r)); }
 
 Reject decodePacket(const std::uint8_t* pkt, std::size_t n, Message& out, int& version) {
-  version = -1;
-  if (n < kHeaderSize + kCrcSize) return Reject::TooShort;
-  const std::size_t body = n - kCrcSize;
-  if (crc32(pkt, body) != getU32(pkt + body)) return Reject::BadCrc;
-  version = pkt[0];
-  if (pkt[0] != kProtocolVersion) return Reject::None;  // caller checks `version`
-  const std::uint8_t type = pkt[1];
-  const std::size_t len = pkt[4];
-  if (payloadSize(type, 0) == 0 && static_cast<MsgType>(type) != MsgType::Vent) return Reject::UnknownType;
-  // The length byte is only a cross-check: it must agree with the bytes actually received
-  // and with the size the type (and its channel count, read from the received bytes) implies.
-  if (len != body - kHeaderSize) return Reject::BadLength;
-  if (const Reject r = checkSize(type, pkt + kHeaderSize, len); r != Reject::None) return r;
-  if (!decodePayload(type, pkt + kHeaderSize, len, out.payload)) return Reject::BadField;
-  out.seq = getU16(pkt + 2);
-  return Reject::None;
+  sg_msg c;
+  const sg_reject r = sg_decode_packet(pkt, n, &c, &version);
+  if (r == SG_OK && version == kProtocolVersion) fromC(c, out);
+  return static_cast<Reject>(r);
 }
 
 FrameDecoder::Result FrameDecoder::reject(Reject r) {
@@ -190,38 +124,18 @@ FrameDecoder::Result FrameDecoder::reject(Reject r) {
 }
 
 FrameDecoder::Result FrameDecoder::feed(std::uint8_t byte, Message& out) {
-  if (byte != 0) {
-    if (n_ < sizeof(buf_)) {
-      buf_[n_++] = byte;
-    } else {
-      overflow_ = true;  // keep swallowing until the delimiter, then reject the whole frame
-    }
-    return Result::Incomplete;
-  }
-  if (n_ == 0 && !overflow_) return Result::Incomplete;  // idle delimiters are allowed
-  return finish(out);
-}
-
-FrameDecoder::Result FrameDecoder::finish(Message& out) {
-  const std::size_t n = n_;
-  const bool overflow = overflow_;
-  n_ = 0;
-  overflow_ = false;
-  if (overflow) return reject(Reject::Overlong);
-  std::uint8_t pkt[kMaxFrame];
-  const long m = cobsDecode(buf_, n, pkt, sizeof(pkt));
-  if (m < 0) return reject(Reject::BadCobs);
-  int version = -1;
-  Message msg;
-  const Reject r = decodePacket(pkt, static_cast<std::size_t>(m), msg, version);
-  if (r != Reject::None) return reject(r);
-  if (version != kProtocolVersion) {
-    ++stats_.version_mismatches;
-    stats_.last_foreign_version = version;
-    return Result::ForeignVersion;
+  sg_msg c;
+  switch (sg_decoder_feed(&dec_, byte, &c)) {
+    case SG_FEED_INCOMPLETE: return Result::Incomplete;
+    case SG_FEED_REJECTED: return reject(static_cast<Reject>(dec_.last_reject));
+    case SG_FEED_FOREIGN_VERSION:
+      ++stats_.version_mismatches;
+      stats_.last_foreign_version = dec_.last_version;
+      return Result::ForeignVersion;
+    case SG_FEED_MESSAGE: break;
   }
   ++stats_.frames_ok;
-  out = msg;
+  fromC(c, out);
   return Result::Message;
 }
 

@@ -4,6 +4,8 @@
 // The decoder never trusts the length field: a packet is accepted only if its decoded size,
 // its len byte and the size its type (and, for SensorFrame and ValveCommand, its channel
 // count) implies all agree and the CRC matches.
+// The codec is the board firmware's (firmware/core/sg_codec.c, C11): these functions convert
+// between the C++ messages and its C struct, so host and board cannot drift apart.
 #pragma once
 
 #include <cstddef>
@@ -11,6 +13,7 @@
 
 #include "softgrip/io/cobs.hpp"
 #include "softgrip/io/messages.hpp"
+#include "sg_codec.h"
 
 namespace softgrip::io {
 
@@ -20,6 +23,9 @@ constexpr std::size_t kCrcSize = 4;
 constexpr std::size_t kMaxPayload = kSensorFrameFixed + 4 * kMaxChannels;
 constexpr std::size_t kMaxPacket = kHeaderSize + kMaxPayload + kCrcSize;
 constexpr std::size_t kMaxFrame = cobsMaxEncodedSize(kMaxPacket) + 1;
+static_assert(kMaxFrame == SG_MAX_FRAME && kMaxPacket == SG_MAX_PACKET && kMaxChannels == SG_MAX_CHANNELS &&
+                  kProtocolVersion == SG_PROTOCOL_VERSION,
+              "the C++ protocol constants are the C codec's");
 
 /// Whether p can be sent: a SensorFrame or ValveCommand carries 1..kMaxChannels channels.
 bool encodable(const Payload& p);
@@ -34,8 +40,14 @@ bool decodePayload(std::uint8_t type, const std::uint8_t* in, std::size_t n, Pay
 /// `version` is only for tests of the version check (a real sender uses kProtocolVersion).
 std::size_t encodeFrame(const Message& m, std::uint8_t* out, std::uint8_t version = kProtocolVersion);
 
-/// Why a frame was rejected; counted per reason.
+/// Why a frame was rejected; counted per reason (the C codec's enum sg_reject, same order).
 enum class Reject : int { None = 0, Overlong, BadCobs, TooShort, BadCrc, UnknownType, BadLength, BadField, Count };
+static_assert(static_cast<int>(Reject::Count) == SG_REJECT_COUNT && static_cast<int>(Reject::BadField) == SG_BAD_FIELD,
+              "Reject mirrors enum sg_reject");
+/// The C codec's message struct of m (m's type, seq and payload).
+sg_msg toC(const Message& m);
+/// The C++ message of a C message (its type known), written into `out`.
+void fromC(const sg_msg& m, Message& out);
 const char* rejectName(Reject r);
 
 struct DecoderStats {
@@ -50,6 +62,7 @@ struct DecoderStats {
 class FrameDecoder {
  public:
   enum class Result { Incomplete, Message, Rejected, ForeignVersion };
+  FrameDecoder() { sg_decoder_init(&dec_); }
   /// Feeds one byte. On Message, `out` holds the decoded message; on ForeignVersion,
   /// stats().last_foreign_version holds the version byte of the (CRC-valid) frame.
   Result feed(std::uint8_t byte, Message& out);
@@ -57,11 +70,8 @@ class FrameDecoder {
   void resetStats() { stats_ = DecoderStats{}; }
 
  private:
-  Result finish(Message& out);
   Result reject(Reject r);
-  std::uint8_t buf_[kMaxFrame];
-  std::size_t n_ = 0;
-  bool overflow_ = false;
+  sg_decoder dec_;
   DecoderStats stats_;
 };
 
