@@ -7,7 +7,9 @@ export DEBIAN_FRONTEND=noninteractive
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 
-apt_packages=(libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev iproute2 can-utils)
+# The board firmware (firmware/): its cross toolchain, newlib and the emulator its tests run it in.
+apt_packages=(libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev iproute2 can-utils
+              make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)
 missing=()
 for p in "${apt_packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ "${#missing[@]}" -gt 0 ]; then

@@ -33,14 +33,32 @@ static void send(sg_board* b, sg_msg* m) {
   sg_hal_uart_write(frame, sg_encode_frame(m, frame, SG_PROTOCOL_VERSION));
 }
 
+/* "sgfw vent_<why> tick=... last_command_tick=... hello_tick=... sampled_tick=... frames=...
+ * skipped_ticks=... overruns=... commands=... rejected=...": the session's account on the
+ * board's clock (every tick after the Hello's up to the last sampled one was streamed, or
+ * skipped and counted). */
+static void console_vent(const sg_board* b, const char* name, uint32_t now) {
+  static const char* const kKeys[] = {" last_command_tick=", " hello_tick=", " sampled_tick=", " frames=", " skipped_ticks=",
+                                      " overruns=", " commands=", " rejected="};
+  const uint32_t values[] = {b->last_command_tick, b->hello_tick, b->tick, b->session.frames_sent, b->session.skipped_ticks,
+                             b->session.overruns, b->session.commands, b->session.rejected};
+  char line[200];
+  char* p = put_u32(put_str(put_str(put_str(line, "sgfw "), name), " tick="), now);
+  for (unsigned i = 0; i < sizeof values / sizeof values[0]; ++i) p = put_u32(put_str(p, kKeys[i]), values[i]);
+  *p++ = '\n';
+  *p = '\0';
+  sg_hal_console(line);
+}
+
 static void vent(sg_board* b, enum sg_vent_reason why, uint32_t now) {
   sg_hal_vent();
   b->state = SG_STATE_VENTED;
   b->vent_reason = (uint8_t)why;
   b->vent_tick = now;
-  if (why == SG_VENT_WATCHDOG) console_event("vent_watchdog", now, "last_command_tick", b->last_command_tick);
-  else if (why == SG_VENT_COMMAND) console_event("vent_command", now, NULL, 0);
-  else console_event("vent_over_pressure", now, NULL, 0);
+  console_vent(b, why == SG_VENT_WATCHDOG  ? "vent_watchdog"
+                  : why == SG_VENT_COMMAND ? "vent_command"
+                                           : "vent_over_pressure",
+               now);
 }
 
 void sg_board_banner(const sg_board* b, const char* event, uint32_t now) {
@@ -84,16 +102,18 @@ static void on_hello(sg_board* b, const sg_hello* h, uint32_t now) {
   b->last_command_tick = now;
   b->vent_reason = SG_VENT_NONE;
   b->tick = now;
+  b->hello_tick = now;
+  memset(&b->session, 0, sizeof b->session);
   sg_board_banner(b, "hello", now); /* the handshake names the build target on the console */
 }
 
 static void on_valve_command(sg_board* b, const sg_valve_command* c, uint32_t now) {
   if (b->state != SG_STATE_STREAMING) return; /* vented or idle: until the next Hello */
   if (c->channels != b->cfg.channels) { /* the host must send the count the HelloAck announced */
-    ++b->counts.rejected;
+    ++b->counts.rejected, ++b->session.rejected;
     return;
   }
-  ++b->counts.commands;
+  ++b->counts.commands, ++b->session.commands;
   b->last_command_tick = now;
   for (int i = 0; i < c->channels; ++i) sg_hal_valve_set(i, c->valve[i]);
 }
@@ -114,7 +134,7 @@ void sg_board_on_byte(sg_board* b, uint8_t byte, uint32_t now) {
   sg_msg m;
   switch (sg_decoder_feed(&b->dec, byte, &m)) {
     case SG_FEED_MESSAGE: handle(b, &m, now); break;
-    case SG_FEED_REJECTED: ++b->counts.rejected; break;
+    case SG_FEED_REJECTED: ++b->counts.rejected, ++b->session.rejected; break;
     case SG_FEED_FOREIGN_VERSION:
       ++b->counts.foreign_version;
       console_event("foreign_version", now, "version", (uint32_t)b->dec.last_version);
@@ -149,7 +169,7 @@ static void sample(sg_board* b, uint32_t t, uint16_t status) {
   s->board_time_us = t * (1000000u / b->cfg.rate_hz); /* the sampling instant; wraps like the tick */
   s->status = status | (b->state == SG_STATE_VENTED ? SG_STATUS_VENTED : 0u);
   send(b, &f);
-  ++b->counts.frames_sent;
+  ++b->counts.frames_sent, ++b->session.frames_sent;
 }
 
 void sg_board_on_ticks(sg_board* b, uint32_t now) {
@@ -160,10 +180,12 @@ void sg_board_on_ticks(sg_board* b, uint32_t now) {
   uint16_t status = 0;
   if (now - b->tick > 1u) { /* ticks went by unsampled: say so instead of stamping a guess */
     status = SG_STATUS_ADC_OVERRUN;
-    ++b->counts.overruns;
+    ++b->counts.overruns, ++b->session.overruns;
+    b->counts.skipped_ticks += now - b->tick - 1u;
+    b->session.skipped_ticks += now - b->tick - 1u;
   }
-  b->tick = now;
   sample(b, now, status);
+  b->tick = now; /* after: a vent inside sample() reports the last tick already streamed */
 }
 
 void sg_board_poll(sg_board* b) {

@@ -24,8 +24,11 @@ enum sg_board_error { SG_ERR_OVER_PRESSURE = 0x0201 /* (the channel) */ };
 /* Why the board vented, for the console and tests. */
 enum sg_vent_reason { SG_VENT_NONE = 0, SG_VENT_COMMAND, SG_VENT_WATCHDOG, SG_VENT_OVER_PRESSURE };
 
+/* Since boot; `session` below counts the same since the last accepted Hello. */
 typedef struct {
-  uint32_t frames_sent, commands, rejected, foreign_version, refused_hello, overruns;
+  uint32_t frames_sent, commands, rejected, foreign_version, refused_hello;
+  uint32_t overruns;      /* frames sent with the ADC-overrun bit */
+  uint32_t skipped_ticks; /* ticks never sampled (each ends in an overrun frame) */
 } sg_board_counts;
 
 typedef struct {
@@ -35,9 +38,10 @@ typedef struct {
   uint16_t seq;              /* one counter over every message the board sends */
   uint32_t tick;             /* the last tick sampled */
   uint32_t last_command_tick;
+  uint32_t hello_tick;       /* the tick of the Hello that started the session */
   uint8_t vent_reason;       /* enum sg_vent_reason of the last vent */
   uint32_t vent_tick;
-  sg_board_counts counts;
+  sg_board_counts counts, session;
 } sg_board;
 
 void sg_board_init(sg_board* b, const sg_board_config* cfg);

@@ -149,7 +149,10 @@ TEST_F(BoardLogic, WatchdogVentsOnTheFirstTickMoreThanTheTimeoutAfterTheLastComm
   EXPECT_EQ(hal.vents, 1);
   EXPECT_EQ(hal.valve[0], 0);
   bool logged = false;
-  for (const auto& line : hal.console) logged |= line == "sgfw vent_watchdog tick=161 last_command_tick=110\n";
+  for (const auto& line : hal.console) logged |= line ==
+                "sgfw vent_watchdog tick=161 last_command_tick=110 hello_tick=100 sampled_tick=160 frames=60 "
+                "skipped_ticks=0 "
+                "overruns=0 commands=10 rejected=0\n";
   EXPECT_TRUE(logged);
   command(201);  // after a vent, commands are ignored until the next Hello
   EXPECT_EQ(hal.valve[0], 0);
@@ -223,6 +226,10 @@ TEST_F(BoardLogic, MissedTicksAreFlaggedAsAdcOverrunNotMadeUp) {
   EXPECT_EQ(after[0].board_time_us, 4000u);
   EXPECT_EQ(after[0].status & kAdcOverrun, kAdcOverrun);
   EXPECT_EQ(after[1].status & kAdcOverrun, 0);
+  // the session's account: every tick since the Hello streamed or counted as skipped
+  EXPECT_EQ(board.session.skipped_ticks, 2u);
+  EXPECT_EQ(board.session.overruns, 1u);
+  EXPECT_EQ(board.session.frames_sent + board.session.skipped_ticks, 5u);
 }
 
 // Hostile input: random garbage and mutated frames between valid ones. Every valid command

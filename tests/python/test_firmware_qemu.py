@@ -1,0 +1,228 @@
+"""The board firmware (firmware/) against the real host: the ELF cross-compiled with
+arm-none-eabi-gcc runs in qemu-system-arm, its protocol UART on a pty, and softgrip-rig (or
+this test, with the independent Python codec softgrip.protocol) speaks to it there.
+
+In QEMU the sensors and valves are the firmware's plant model (firmware/targets/qemu/plant.c)
+behind the same hardware layer a real board implements; the UARTs and the tick timer are the
+emulated machines' registers. QEMU may run slower than real time, so everything is judged on
+the board's own clock: its tick numbers (console) and board_time_us (frames), never wall time.
+Skipped, naming what is missing, only when the cross toolchain or QEMU is not installed
+(scripts/install_deps.sh installs both).
+"""
+from __future__ import annotations
+
+import os
+import re
+import select
+import signal
+import subprocess
+import termios
+import time
+import tty
+
+import numpy as np
+import pytest
+
+from firmware_harness import Qemu, build_firmware, missing_tools, parse_event
+from rig_harness import EXIT, REPO, find_apps, run_rig, summary_value
+
+from softgrip import protocol as P
+from softgrip.record import read
+
+MISSING = missing_tools()
+pytestmark = [
+    pytest.mark.skipif(bool(MISSING), reason=f"{', '.join(MISSING)} not installed (scripts/install_deps.sh installs "
+                                             "gcc-arm-none-eabi, libnewlib-arm-none-eabi and qemu-system-arm)"),
+    pytest.mark.usefixtures("rig_apps"),  # missing rig apps fail, never skip
+]
+APPS = find_apps()
+CHANNELS = 6  # the firmware's default build: up to three fingers of two segments
+#: K fingers -> the example configuration and softgrip-rig's mode flag
+LAYOUTS = {1: ("rig.toml", []), 2: ("gripper.toml", ["--gripper"]), 3: ("hand.toml", ["--hand"])}
+
+
+@pytest.fixture(scope="module")
+def elfs(tmp_path_factory):
+    return build_firmware(tmp_path_factory.mktemp("fw"))
+
+
+def rig_config(tmp_path, fingers: int, device: str):
+    """The example configuration of K fingers on `device`. The host's frame watchdog is
+    widened: QEMU's board may deliver its (evenly board-timed) frames in bursts."""
+    name, flags = LAYOUTS[fingers]
+    text = (REPO / "examples" / name).read_text()
+    text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{device}"', text)
+    text = re.sub(r"(?m)^watchdog_ms = \d+", "watchdog_ms = 500", text)
+    text = re.sub(r"(?m)^handshake_timeout_ms = \d+", "handshake_timeout_ms = 5000", text)
+    path = tmp_path / name
+    path.write_text(text)
+    return path, flags
+
+
+def open_raw(pty: str) -> int:
+    fd = os.open(pty, os.O_RDWR | os.O_NOCTTY)
+    tty.setraw(fd)
+    termios.tcflush(fd, termios.TCIOFLUSH)
+    return fd
+
+
+def read_messages(fd: int, decoder: P.StreamDecoder, until, limit_s: float = 20.0) -> list[dict]:
+    """Messages from the board until until(messages) holds (the limit only ends a wait for a
+    board that stopped; nothing is judged by it)."""
+    got: list[dict] = []
+    deadline = time.monotonic() + limit_s
+    while not until(got):
+        assert time.monotonic() < deadline, f"the board stopped answering: {got[-3:]}"
+        if select.select([fd], [], [], 0.05)[0]:
+            got += decoder.feed(os.read(fd, 4096))
+    return got
+
+
+def check_stream(log_path, stdout: str, vent: dict) -> int:
+    """The run judged on the board's clock, from three accounts that share no code: the
+    host's summary, the host's record (board_time_us and seq of the frame each period used)
+    and the board's own session counts at the host's Vent. Returns the board ticks streamed."""
+    ok, lost, rejected, foreign = summary_value(stdout, "frames ok / lost / rejected / foreign-version")
+    assert (lost, rejected, foreign) == (0, 0, 0), stdout  # no malformed frame, none missing
+    assert summary_value(stdout, "out of sequence")[0] == 0, stdout
+    (host_overruns,) = summary_value(stdout, "adc overruns")
+    ticks = int(vent["sampled_tick"]) - int(vent["hello_tick"])
+    frames, skipped, overruns = int(vent["frames"]), int(vent["skipped_ticks"]), int(vent["overruns"])
+    # every tick of the session was streamed, or skipped and said so by an ADC-overrun frame
+    assert frames + skipped == ticks and (skipped == 0) == (overruns == 0)
+    assert ok + host_overruns <= frames and host_overruns <= overruns
+    rec = read(log_path)
+    seq = rec.columns["seq"].astype(np.int64)
+    board_us = rec.columns["board_time_us"].astype(np.int64)
+    first = np.r_[True, np.diff(seq) != 0]  # a period without a new frame repeats the last one
+    dseq, dtick = np.diff(seq[first]), np.diff(board_us[first])
+    assert (dseq >= 1).all() and (dtick % 1000 == 0).all()
+    # board time is the tick count: between two frames the host used, as many ticks as frames
+    # sent, plus ticks the board skipped (at most all it skipped, each gap marked by an overrun)
+    extra = dtick // 1000 - dseq
+    assert (extra >= 0).all() and extra.sum() <= skipped and (extra > 0).sum() <= overruns
+    return ticks
+
+
+def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
+    with Qemu(target, elfs[target], tmp_path / "console.txt") as q:
+        assert q.runs_the_elf() and q.holds_pty_master(), "the pty's other end is not the QEMU running the ELF"
+        cfg, flags = rig_config(tmp_path, fingers, q.pty)
+        log = tmp_path / "run.csv"
+        run = run_rig(APPS, cfg, *flags, "--duration", str(duration), "--log", str(log), timeout=duration + 30)
+        assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+        # The Vent queues behind the commands QEMU has not read yet: on a loaded machine the
+        # emulated UART drains more slowly than 1 kHz of commands arrive (docs/firmware.md).
+        vent = parse_event(q.wait_console("sgfw vent_command", limit_s=90)[0])
+        events = [parse_event(x) for x in q.console_lines()]
+    # The rig waits 100 ms of its own clock for a vented frame, which a QEMU board running
+    # behind real time may not send in time; the board's console line is its confirmation.
+    assert "vent               sent" in run.stdout
+    # the handshake names the build target, the protocol and the board's channels; Hellos the
+    # host repeated before QEMU read the pty each restarted the session (docs/protocol.md)
+    hello = [e for e in events if e["event"] == "hello"][-1]
+    assert (hello["target"], hello["protocol"], hello["channels"]) == (q.machine, "2", str(CHANNELS))
+    assert hello["tick"] == vent["hello_tick"]
+    assert not {"vent_watchdog", "vent_over_pressure"} & {e["event"] for e in events}
+    ticks = check_stream(log, run.stdout, vent)
+    print(f"{target} K={fingers}: {ticks} board ticks streamed ({vent['skipped_ticks']} skipped), "
+          f"{vent['commands']} commands, in a {duration} s run")
+    return ticks
+
+
+# The 1 kHz streaming runs use the lm3s6965evb: its PL011 UART has a 16-byte receive FIFO.
+# mps2-an385's CMSDK UART holds one received byte, and QEMU hands it one byte per main-loop
+# pass: on a loaded machine that fell below the 22-24 bytes per tick of the commands, and the
+# board's own watchdog vented (docs/firmware.md). It is tested below for the rest.
+@pytest.mark.parametrize("fingers", [1, 2])
+def test_rig_streams_to_the_firmware_in_qemu(elfs, tmp_path, fingers):
+    run_layout(elfs, tmp_path, "lm3s6965evb", fingers, duration=3)
+
+
+def test_rig_streams_ten_seconds_to_a_hand_of_three_fingers(elfs, tmp_path):
+    run_layout(elfs, tmp_path, "lm3s6965evb", 3, duration=10)
+
+
+def test_firmware_watchdog_vents_when_the_rig_dies(elfs, tmp_path):
+    """softgrip-rig killed mid-run (SIGKILL: no Vent): the board vents on its own exactly one
+    tick past its 50-tick command timeout, and says so in every frame after."""
+    with Qemu("lm3s6965evb", elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
+        cfg, _ = rig_config(tmp_path, 1, q.pty)
+        rig = subprocess.Popen([str(APPS / "softgrip-rig"), "--config", str(cfg), "--duration", "30"],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            q.wait_console("sgfw hello")
+            time.sleep(0.5)  # let it command for a while (how long is judged on the board's ticks below)
+            alive = rig.poll() is None  # (a rig that saw a vented frame would have stopped by itself)
+        finally:
+            rig.send_signal(signal.SIGKILL)
+            rig.wait()
+        vent = parse_event(q.wait_console("sgfw vent_watchdog")[0])
+        fd = open_raw(q.pty)
+        try:
+            frames = [m for m in read_messages(fd, P.StreamDecoder(), lambda g: sum(m["type"] == "SensorFrame" for m in g) >= 20)
+                      if m["type"] == "SensorFrame"]
+        finally:
+            os.close(fd)
+    assert alive, rig.stdout.read()
+    last_command, vented_at = int(vent["last_command_tick"]), int(vent["tick"])
+    assert vented_at - last_command == 50 + 1  # the first tick more than 50 ticks after the last command
+    assert last_command > int(vent["hello_tick"]) and int(vent["commands"]) > 0  # the rig had been commanding
+    after = [f for f in frames if f["board_time_us"] >= vented_at * 1000]
+    assert after and all(f["status"] & 0x2 for f in after)  # "valves vented" from then on
+
+
+def test_mps2_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path):
+    """The mps2-an385 build, spoken to by the independent Python codec (softgrip.protocol):
+    the HelloAck, then one frame per board tick in sequence, and with no command ever sent the
+    watchdog vents on tick hello + 51, flagged in exactly the frames from that tick on."""
+    with Qemu("mps2_an385", elfs["mps2_an385"], tmp_path / "console.txt") as q:
+        assert q.runs_the_elf() and q.holds_pty_master(), "the pty's other end is not the QEMU running the ELF"
+        fd = open_raw(q.pty)
+        dec = P.StreamDecoder()
+        try:
+            os.write(fd, P.encode_frame({"type": "Hello", "seq": 0, "version": 2, "flags": 0}))
+            got = read_messages(fd, dec, lambda g: len(g) >= 301)
+        finally:
+            os.close(fd)
+        hello = parse_event(q.wait_console("sgfw hello")[0])
+        vent = parse_event(q.wait_console("sgfw vent_watchdog")[0])
+    ack, frames = got[0], got[1:301]
+    assert ack == {"type": "HelloAck", "seq": ack["seq"], "version": 2, "n_flex": CHANNELS, "n_pressure": CHANNELS,
+                   "n_valves": CHANNELS, "sample_rate_hz": 1000}
+    assert hello["target"] == "mps2-an385" and dec.rejected == {}
+    assert [f["seq"] for f in frames] == list(range(ack["seq"] + 1, ack["seq"] + 301))
+    t0 = int(hello["tick"])
+    for prev, f in zip([{"board_time_us": t0 * 1000}] + frames, frames):
+        step = f["board_time_us"] - prev["board_time_us"]
+        assert step == 1000 or (step > 1000 and f["status"] & 0x1), (prev, f)  # a skipped tick is flagged
+    assert int(vent["tick"]) == t0 + 51 and int(vent["last_command_tick"]) == t0
+    for f in frames:
+        assert bool(f["status"] & 0x2) == (f["board_time_us"] >= (t0 + 51) * 1000), f
+
+
+def test_version_mismatch_is_refused(elfs, tmp_path):
+    """A host of another protocol version gets no session: a CRC-valid v1 frame is not
+    answered, a v2 Hello announcing version 3 is answered with the board's version (so that
+    host can refuse) but starts no stream. Judged by the board's sequence numbers."""
+    with Qemu("mps2_an385", elfs["mps2_an385"], tmp_path / "console.txt") as q:
+        fd = open_raw(q.pty)
+        dec = P.StreamDecoder()
+        try:
+            os.write(fd, P.encode_frame({"type": "Hello", "seq": 0, "version": 1, "flags": 0}, version=1))
+            os.write(fd, P.encode_frame({"type": "Hello", "seq": 1, "version": 3, "flags": 0}))
+            q.wait_console("sgfw refused_hello")
+            os.write(fd, P.encode_frame({"type": "Hello", "seq": 2, "version": 2, "flags": 0}))
+            got = read_messages(fd, dec, lambda g: len(g) >= 3)
+        finally:
+            os.close(fd)
+        events = [parse_event(x) for x in q.console_lines()]
+    refused_ack, ack, first_frame = got[:3]
+    assert refused_ack["type"] == "HelloAck" and refused_ack["version"] == 2  # the v1 frame got nothing
+    assert ack["type"] == "HelloAck" and ack["seq"] == refused_ack["seq"] + 1  # no frame streamed in between
+    assert first_frame["type"] == "SensorFrame" and first_frame["seq"] == ack["seq"] + 1
+    assert dec.rejected == {}
+    kinds = [e["event"] for e in events]
+    assert kinds.index("foreign_version") < kinds.index("refused_hello") < kinds.index("hello")
+    assert next(e for e in events if e["event"] == "foreign_version")["version"] == "1"
+    assert next(e for e in events if e["event"] == "refused_hello")["version"] == "3"
