@@ -7,14 +7,21 @@ export DEBIAN_FRONTEND=noninteractive
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 
-# The board firmware (firmware/): its cross toolchain, newlib and the emulator its tests run it in.
-apt_packages=(libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev iproute2 can-utils
-              make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)
-missing=()
+apt_packages=(libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev iproute2 can-utils)
+# The board firmware (firmware/, docs/firmware.md): its cross toolchain, newlib and the emulator
+# its tests run it in; without recommends (~113 MB to download, ~0.9 GB installed).
+firmware_packages=(make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)
+missing=() missing_firmware=()
 for p in "${apt_packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
-if [ "${#missing[@]}" -gt 0 ]; then
+for p in "${firmware_packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing_firmware+=("$p"); done
+if [ "$((${#missing[@]} + ${#missing_firmware[@]}))" -gt 0 ]; then
   $SUDO apt-get update -qq
+fi
+if [ "${#missing[@]}" -gt 0 ]; then
   $SUDO apt-get install -y -qq "${missing[@]}"
+fi
+if [ "${#missing_firmware[@]}" -gt 0 ]; then
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing_firmware[@]}"
 fi
 
 python -m pip install -q "scikit-build-core>=0.9" "pybind11>=2.12" "cmeel-eigen>=3.4" cmake ninja \
