@@ -226,3 +226,66 @@ def test_version_mismatch_is_refused(elfs, tmp_path):
     assert kinds.index("foreign_version") < kinds.index("refused_hello") < kinds.index("hello")
     assert next(e for e in events if e["event"] == "foreign_version")["version"] == "1"
     assert next(e for e in events if e["event"] == "refused_hello")["version"] == "3"
+
+
+def hostile_stream(rng: np.random.Generator, n: int) -> bytes:
+    """n chunks between delimiters: valid 6-channel ValveCommands, the same mutated (bytes
+    changed, dropped, inserted, cut), garbage, channel counts that lie (0..40 said, 0..20
+    carried, CRC valid), valid commands of another channel count."""
+    out = bytearray()
+    for k in range(n):
+        cmd = P.encode_frame({"type": "ValveCommand", "seq": k % 65536, "valve": [int(v) for v in rng.integers(0, 4096, CHANNELS)]})
+        kind = k % 6
+        if kind == 0:
+            chunk = cmd
+        elif kind == 1:
+            body = bytearray(cmd[:-1])
+            i = int(rng.integers(len(body)))
+            op = int(rng.integers(4))
+            if op == 0:
+                body[i] = int(rng.integers(1, 256))
+            elif op == 1:
+                del body[i]
+            elif op == 2:
+                body.insert(i, int(rng.integers(0, 256)))
+            else:
+                body = body[:i]
+            chunk = bytes(body) + b"\0"
+        elif kind == 2:
+            chunk = bytes(rng.integers(1, 256, int(rng.integers(1, 120)), dtype=np.uint8)) + b"\0"
+        elif kind == 3:
+            count, carried = int(rng.integers(0, 41)), int(rng.integers(0, 21))
+            payload = bytes([count]) + b"\x34\x12" * carried
+            chunk = P.frame_of(P.HEADER.pack(P.PROTOCOL_VERSION, 0x20, k % 65536, len(payload)) + payload)
+        elif kind == 4:
+            chunk = P.encode_frame({"type": "ValveCommand", "seq": k % 65536, "valve": [100] * int(rng.integers(1, CHANNELS))})
+        else:
+            chunk = cmd
+        out += chunk
+    return bytes(out)
+
+
+def test_firmware_and_the_python_codec_agree_on_hostile_frames(elfs, tmp_path):
+    """The C codec compiled for the Cortex-M, judged frame by frame against the independent
+    Python codec: a stream of valid, mutated, lying and garbage frames after a Hello; the board's
+    own account at the final Vent must equal what softgrip.protocol makes of the same bytes:
+    every command it decodes (with the board's channel count) applied, everything else refused."""
+    stream = hostile_stream(np.random.default_rng(28), 600)
+    python = P.StreamDecoder()
+    decoded = python.feed(stream)
+    commands = sum(1 for m in decoded if m["type"] == "ValveCommand" and len(m["valve"]) == CHANNELS)
+    refused = sum(python.rejected.values()) + sum(1 for m in decoded if len(m.get("valve", [])) != CHANNELS)
+    assert commands >= 200 and refused >= 300 and "foreign version" not in python.rejected
+    with Qemu("lm3s6965evb", elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
+        fd = open_raw(q.pty)
+        try:
+            os.write(fd, P.encode_frame({"type": "Hello", "seq": 0, "version": 2, "flags": 0}))
+            q.wait_console("sgfw hello")
+            for i in range(0, len(stream), 512):  # (a pty takes a few KiB at a time)
+                os.write(fd, stream[i:i + 512])
+            os.write(fd, b"\0" + P.encode_frame({"type": "Vent", "seq": 1}))
+            vent = parse_event(q.wait_console("sgfw vent_", limit_s=60)[0])
+        finally:
+            os.close(fd)
+    assert vent["event"] == "vent_command", vent  # (not the watchdog: commands kept coming)
+    assert (int(vent["commands"]), int(vent["rejected"])) == (commands, refused), python.rejected
