@@ -60,7 +60,9 @@ class Qemu:
             self.proc.wait()
 
     def console_lines(self) -> list[str]:
-        return self.console.read_text().splitlines() if self.console.exists() else []
+        """The complete lines so far (QEMU may be half way through writing the last one)."""
+        text = self.console.read_text() if self.console.exists() else ""
+        return text[: text.rfind("\n") + 1].splitlines()
 
     def wait_console(self, prefix: str, count: int = 1, limit_s: float = 20.0) -> list[str]:
         """The console lines starting with `prefix`, once there are `count` of them. The limit

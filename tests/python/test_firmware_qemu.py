@@ -17,6 +17,7 @@ import select
 import signal
 import subprocess
 import termios
+import threading
 import time
 import tty
 
@@ -66,6 +67,35 @@ def open_raw(pty: str) -> int:
     return fd
 
 
+class Drain:
+    """Reads (and decodes) everything the board sends on the pty in a thread, for the times no
+    host reads it. Needed: QEMU's PL011 blocks the whole emulated board in its write until the
+    pty takes the byte, so a pty nobody reads freezes the board (and its watchdog)."""
+
+    def __init__(self, pty: str):
+        self.fd = open_raw(pty)
+        self.decoder = P.StreamDecoder()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self) -> None:
+        while not self._stop.is_set():
+            if select.select([self.fd], [], [], 0.02)[0]:
+                try:
+                    self.decoder.feed(os.read(self.fd, 65536))
+                except OSError:
+                    return
+
+    def __enter__(self) -> "Drain":
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join(timeout=2)
+        os.close(self.fd)
+
+
 def read_messages(fd: int, decoder: P.StreamDecoder, until, limit_s: float = 20.0) -> list[dict]:
     """Messages from the board until until(messages) holds (the limit only ends a wait for a
     board that stopped; nothing is judged by it)."""
@@ -81,7 +111,7 @@ def read_messages(fd: int, decoder: P.StreamDecoder, until, limit_s: float = 20.
 def check_stream(log_path, stdout: str, vent: dict) -> int:
     """The run judged on the board's clock, from three accounts that share no code: the
     host's summary, the host's record (board_time_us and seq of the frame each period used)
-    and the board's own session counts at the host's Vent. Returns the board ticks streamed."""
+    and the board's own session counts when it vented. Returns the board ticks streamed."""
     ok, lost, rejected, foreign = summary_value(stdout, "frames ok / lost / rejected / foreign-version")
     assert (lost, rejected, foreign) == (0, 0, 0), stdout  # no malformed frame, none missing
     assert summary_value(stdout, "out of sequence")[0] == 0, stdout
@@ -112,8 +142,12 @@ def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
         run = run_rig(APPS, cfg, *flags, "--duration", str(duration), "--log", str(log), timeout=duration + 30)
         assert run.returncode == EXIT["ok"], run.stdout + run.stderr
         # The Vent queues behind the commands QEMU has not read yet: on a loaded machine the
-        # emulated UART drains more slowly than 1 kHz of commands arrive (docs/firmware.md).
-        vent = parse_event(q.wait_console("sgfw vent_command", limit_s=90)[0])
+        # emulated UART drains more slowly than 1 kHz of commands arrive, and what is still
+        # queued when the rig closes the pty can be lost with it; then the board's watchdog
+        # ends the session 50 ticks after the last command that arrived (docs/firmware.md).
+        with Drain(q.pty):
+            vent = parse_event(q.wait_console("sgfw vent_", limit_s=90)[0])
+        assert vent["event"] in ("vent_command", "vent_watchdog"), vent
         events = [parse_event(x) for x in q.console_lines()]
     # The rig waits 100 ms of its own clock for a vented frame, which a QEMU board running
     # behind real time may not send in time; the board's console line is its confirmation.
@@ -123,10 +157,10 @@ def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
     hello = [e for e in events if e["event"] == "hello"][-1]
     assert (hello["target"], hello["protocol"], hello["channels"]) == (q.machine, "2", str(CHANNELS))
     assert hello["tick"] == vent["hello_tick"]
-    assert not {"vent_watchdog", "vent_over_pressure"} & {e["event"] for e in events}
+    assert "vent_over_pressure" not in {e["event"] for e in events}
     ticks = check_stream(log, run.stdout, vent)
     print(f"{target} K={fingers}: {ticks} board ticks streamed ({vent['skipped_ticks']} skipped), "
-          f"{vent['commands']} commands, in a {duration} s run")
+          f"{vent['commands']} commands, in a {duration} s run; ended by {vent['event']}")
     return ticks
 
 
@@ -157,15 +191,16 @@ def test_firmware_watchdog_vents_when_the_rig_dies(elfs, tmp_path):
         finally:
             rig.send_signal(signal.SIGKILL)
             rig.wait()
-        vent = parse_event(q.wait_console("sgfw vent_watchdog")[0])
-        fd = open_raw(q.pty)
-        try:
-            frames = [m for m in read_messages(fd, P.StreamDecoder(), lambda g: sum(m["type"] == "SensorFrame" for m in g) >= 20)
-                      if m["type"] == "SensorFrame"]
-        finally:
-            os.close(fd)
+        with Drain(q.pty) as drain:
+            vent = parse_event(q.wait_console("sgfw vent_watchdog")[0])
+            vented_at = int(vent["tick"])
+            while not any(m["type"] == "SensorFrame" and m["board_time_us"] >= (vented_at + 20) * 1000
+                          for m in list(drain.decoder.messages)):
+                assert q.proc.poll() is None
+                time.sleep(0.02)
+        frames = [m for m in drain.decoder.messages if m["type"] == "SensorFrame"]
     assert alive, rig.stdout.read()
-    last_command, vented_at = int(vent["last_command_tick"]), int(vent["tick"])
+    last_command = int(vent["last_command_tick"])
     assert vented_at - last_command == 50 + 1  # the first tick more than 50 ticks after the last command
     assert last_command > int(vent["hello_tick"]) and int(vent["commands"]) > 0  # the rig had been commanding
     after = [f for f in frames if f["board_time_us"] >= vented_at * 1000]
@@ -277,15 +312,13 @@ def test_firmware_and_the_python_codec_agree_on_hostile_frames(elfs, tmp_path):
     refused = sum(python.rejected.values()) + sum(1 for m in decoded if len(m.get("valve", [])) != CHANNELS)
     assert commands >= 200 and refused >= 300 and "foreign version" not in python.rejected
     with Qemu("lm3s6965evb", elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
-        fd = open_raw(q.pty)
-        try:
-            os.write(fd, P.encode_frame({"type": "Hello", "seq": 0, "version": 2, "flags": 0}))
+        with Drain(q.pty) as drain:
+            os.write(drain.fd, P.encode_frame({"type": "Hello", "seq": 0, "version": 2, "flags": 0}))
             q.wait_console("sgfw hello")
             for i in range(0, len(stream), 512):  # (a pty takes a few KiB at a time)
-                os.write(fd, stream[i:i + 512])
-            os.write(fd, b"\0" + P.encode_frame({"type": "Vent", "seq": 1}))
+                os.write(drain.fd, stream[i:i + 512])
+            os.write(drain.fd, b"\0" + P.encode_frame({"type": "Vent", "seq": 1}))
             vent = parse_event(q.wait_console("sgfw vent_", limit_s=60)[0])
-        finally:
-            os.close(fd)
+        assert drain.decoder.rejected == {}  # (and what the board sent was well formed)
     assert vent["event"] == "vent_command", vent  # (not the watchdog: commands kept coming)
     assert (int(vent["commands"]), int(vent["rejected"])) == (commands, refused), python.rejected
