@@ -130,9 +130,17 @@ int main() {
   std::printf("  adaptive_sliding  %8.1f ns  (normalised preset: composite law, valve-lag lead and estimate)\n",
               stepNanoseconds(ada_n));
 
-  CartesianAdaptiveController2 cart(estimate);
+  CartesianAdaptiveGains with_load;
+  with_load.observer.compliance = Vec2(2.0, 3.0);  // chapter 6's identified compliance
+  CartesianAdaptiveController2 cart(estimate, with_load);
+  CartesianAdaptiveGains gradient;
+  gradient.load_observer = false;
+  CartesianAdaptiveController2 cart_gradient(estimate, gradient);
   CartesianFlController2 cart_fl(estimate);
-  std::printf("  cartesian_adaptive %7.1f ns\n", tipStepNanoseconds(cart));
+  std::printf("  cartesian_adaptive %7.1f ns  (load observer, compliance (2, 3) rad/(N m), 60 Hz camera)\n",
+              tipStepNanoseconds(cart));
+  std::printf("  cartesian_adaptive %7.1f ns  (gradient length law: load_observer false)\n",
+              tipStepNanoseconds(cart_gradient));
   std::printf("  cartesian_fl       %7.1f ns\n", tipStepNanoseconds(cart_fl));
   {
     ShapedLockedGains g;

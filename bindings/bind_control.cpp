@@ -739,6 +739,11 @@ void bindTipControl(py::module_& m) {
           return translate([&] { return TipReferenceHandle{ellipseTipReference(c, a, w, p)}; });
         }, py::arg("centre"), py::arg("amplitude"), py::arg("omega"), py::arg("phase"),
         "x_d = centre + amplitude sin(omega t + phase) per axis [m, m, rad/s, rad].");
+  m.def("tip_step_reference", [](py::handle x0, py::handle x1, double t0, double duration) {
+          const Vec2 a(vectorArg(x0, 2, "x0")), b(vectorArg(x1, 2, "x1"));
+          return tipCurve(translate([&] { return std::make_shared<SmoothStepReferenceT<2>>(a, b, t0, duration); }));
+        }, py::arg("x0"), py::arg("x1"), py::arg("t0"), py::arg("duration"),
+        "x_d from x0 to x1 [m] by a quintic (minimum-jerk) transition over [t0, t0 + duration] [s].");
   m.def("thesis_tip_reference", [] { return TipReferenceHandle{thesisTipReference()}; },
         "The chapter-6 path as printed: x_d = 62 + 33 sin t mm, y_d = 113 + 26.5 sin(t + 1.57) mm.");
   m.def("tip_spline_reference", [](py::handle t, py::handle x) {
@@ -768,9 +773,19 @@ void bindTipControl(py::module_& m) {
       {"alpha_max_factor", &AG::alpha_max_factor}, {"theta_max_factor", &AG::theta_max_factor},
       {"tip_dead_zone", &AG::tip_dead_zone}, {"velocity_cutoff_hz", &AG::velocity_cutoff_hz},
       {"p_max", &AG::p_max}, {"rate_limit", &AG::rate_limit}, {"force_limit", &AG::force_limit},
-      {"force_leakage", &AG::force_leakage}};
-  static const std::set<std::string> adaptive_keys =
-      keysOf(adaptive_numbers, {"preset", "Ld", "Lk", "La", "force_gain"});
+      {"force_leakage", &AG::force_leakage}, {"angle_lag", &AG::angle_lag}};
+  using OS = TipLoadObserverSettings;
+  static const NumberFields<OS> observer_numbers = {
+      {"camera_noise", &OS::camera_noise}, {"length_prior", &OS::length_prior},
+      {"length_walk", &OS::length_walk}, {"force_prior", &OS::force_prior},
+      {"force_walk", &OS::force_walk}, {"force_jump", &OS::force_jump}, {"jump_gate", &OS::jump_gate},
+      {"timing_noise", &OS::timing_noise}};
+  static const std::set<std::string> adaptive_keys = [] {
+    std::set<std::string> k = keysOf(adaptive_numbers, {"preset", "Ld", "Lk", "La", "force_gain",
+                                                        "load_observer", "compliance", "jump_confirm"});
+    for (const auto& f : observer_numbers) k.insert(f.first);
+    return k;
+  }();
   py::class_<CartesianAdaptiveHandle, TipControllerHandle>(m, "CartesianAdaptiveController")
       .def(py::init([](const FingerHandle& est, py::dict kw) {
              refuseUnknownGains(kw, adaptive_keys, "CartesianAdaptiveController");
@@ -785,6 +800,10 @@ void bindTipControl(py::module_& m) {
              };
              readNumbers(kw, adaptive_numbers, g);
              vec("Ld", g.Ld); vec("Lk", g.Lk); vec("La", g.La); vec("force_gain", g.force_gain);
+             readNumbers(kw, observer_numbers, g.observer);
+             if (kw.contains("load_observer")) g.load_observer = kw["load_observer"].cast<bool>();
+             if (kw.contains("jump_confirm")) g.observer.jump_confirm = kw["jump_confirm"].cast<int>();
+             if (kw.contains("compliance")) g.observer.compliance = vectorArg(kw["compliance"], 2, "compliance");
              return makeTipHandle<CartesianAdaptiveControllerT, CartesianAdaptiveHandle>(est, g);
            }),
            py::arg("estimate"), py::arg("gains") = py::dict(),

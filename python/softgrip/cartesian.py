@@ -35,7 +35,7 @@ TipReference = _core.TipReference
 TipController = _core.TipController
 
 __all__ = ["TipReference", "TipController", "CartesianAdaptiveController", "CartesianFlController",
-           "ellipse", "thesis_path", "spline", "TipRunResult", "simulate"]
+           "ellipse", "step", "thesis_path", "spline", "TipRunResult", "simulate"]
 
 
 def ellipse(centre: Sequence[float], amplitude: Sequence[float], omega: Sequence[float] = (1.0, 1.0),
@@ -49,6 +49,12 @@ def thesis_path() -> TipReference:
     """The chapter-6 path as printed: x_d = 62 + 33 sin t mm, y_d = 113 + 26.5 sin(t + 1.57) mm.
     It leaves the reach of the 67 + 77 mm thesis finger (``softgrip workspace --thesis 6``)."""
     return _core.thesis_tip_reference()
+
+
+def step(x0: Sequence[float], x1: Sequence[float], t0: float, duration: float = 1e-3) -> TipReference:
+    """x_d from x0 to x1 [m] over [t0, t0 + duration] [s] (quintic, minimum jerk): a step when
+    ``duration`` is one control period."""
+    return _core.tip_step_reference(np.asarray(x0, float), np.asarray(x1, float), float(t0), float(duration))
 
 
 def spline(t: Sequence[float], x: np.ndarray) -> TipReference:
@@ -66,6 +72,13 @@ def CartesianAdaptiveController(estimate, preset: str = "default", **gains) -> T
     tip_dead_zone [m], velocity_cutoff_hz, p_max [bar], rate_limit [bar/s], and the external
     tip-force estimate: force_gain [N/m] (0: none, as eq. 5-15), force_limit [N],
     force_leakage [1/s]. The estimate is the signals ``fx_hat``, ``fy_hat``.
+
+    The load observer (default on, off in "thesis"; docs/control.md "Load rejection"):
+    load_observer (bool), compliance (base, junction) [rad/(N m)] as ``softgrip
+    identify-compliance`` gives it, camera_noise [m], length_prior (relative), length_walk
+    [m/sqrt(s)], force_prior [N], force_walk [N/sqrt(s)], force_jump [N], jump_gate (NIS).
+    Its force is the signals ``fx_obs``, ``fy_obs``; ``load_jumps`` counts the camera samples
+    it took as a load coming on or off.
     """
     return _core.CartesianAdaptiveController(estimate, dict(gains, preset=preset))
 

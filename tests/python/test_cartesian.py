@@ -177,15 +177,16 @@ def test_adaptive_beats_feedback_linearisation_and_learns_the_bent_finger():
 
 
 def test_without_the_prediction_term_the_lengths_do_not_learn_the_tip():
-    """The mutant the composite term exists for: gamma_p = 0 tracks, but Y_k(q) L_hat stays
-    far from the measured tip."""
+    """The mutant the composite term exists for (the gradient length law, load_observer off):
+    gamma_p = 0 tracks, but Y_k(q) L_hat stays far from the measured tip."""
     from softgrip.experiments import chapter6
     f = softgrip.Finger.thesis()
     qc = np.array([0.9, 1.1])
     ref = cartesian.ellipse(np.asarray(f.tip(qc)), (0.008, 0.008))
     est = chapter6.scaled_estimate(f)
     run = cartesian.simulate(chapter6.chapter6_rig(f, 10),
-                             cartesian.CartesianAdaptiveController(est, p_max=2.0, prediction_gain=0.0),
+                             cartesian.CartesianAdaptiveController(est, p_max=2.0, prediction_gain=0.0,
+                                                                   load_observer=False),
                              ref, 20.0, q0=qc)
     kin = np.c_[run.signals["xk_hat"], run.signals["yk_hat"]]
     assert np.linalg.norm(kin[-1] - run.tip[-1]) > 5e-3

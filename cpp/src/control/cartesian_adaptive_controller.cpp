@@ -24,7 +24,16 @@ std::vector<std::string> cartesianSignalNames(int n) {
   names.push_back("tip_from_camera");
   names.push_back("fx_hat");
   names.push_back("fy_hat");
+  // the load observer's force and how many camera samples it took as a jump of the load
+  for (const char* s : {"fx_obs", "fy_obs", "load_jumps"}) names.push_back(s);
   return names;
+}
+
+// The observer's force box is the controller's force_limit (one bound on every force estimate).
+TipLoadObserverSettings observerSettings(const CartesianAdaptiveGains& g) {
+  TipLoadObserverSettings s = g.observer;
+  s.force_limit = g.force_limit;
+  return s;
 }
 
 void requirePositive(double v, const char* what) {
@@ -43,6 +52,7 @@ CartesianAdaptiveGains cartesianThesisGains() {
   g.La = Eigen::VectorXd::Constant(1, 0.0);
   g.prediction_gain = 0.0;  // eq. 5-17 alone
   g.force_gain = Eigen::VectorXd::Constant(1, 0.0);  // eq. 5-15 has no force estimate
+  g.load_observer = false;  // eq. 5-17's length law
   return g;
 }
 
@@ -52,7 +62,9 @@ CartesianAdaptiveControllerT<N>::CartesianAdaptiveControllerT(const FingerModelT
     : model_(estimate), kin_(estimate), data_(estimate), kin_data_(estimate), Kp_(g.Kp), Kv_(g.Kv),
       lambda_(g.lambda), mu_(g.singularity_damping), dead_zone_(g.tip_dead_zone),
       alloc_(estimate.alpha, g.p_max, g.rate_limit), filter_(estimate.n(), g.velocity_cutoff_hz),
-      tips_(estimate.n()), signals_(cartesianSignalNames(estimate.n())) {
+      tips_(estimate.n()), use_observer_(g.load_observer),
+      observer_(estimate.n(), observerSettings(g)),
+      signals_(cartesianSignalNames(estimate.n())) {
   model_.validate();
   const int n = model_.n();
   if (!(Kp_ >= 0.0) || !(Kv_ >= 0.0) || !std::isfinite(Kp_) || !std::isfinite(Kv_))
@@ -92,6 +104,10 @@ CartesianAdaptiveControllerT<N>::CartesianAdaptiveControllerT(const FingerModelT
   alpha_hat_ = alpha0_;
   dqr_ = ddqr_ = s_ = s_eff_ = tau_ = tmp_ = Vec<N>::Zero(n);
   YJ_.setZero(2, n);
+  observer_.reset(L0_, L_min_, L_max_);
+  if (!(g.angle_lag >= 0.0) || !std::isfinite(g.angle_lag))
+    throw std::invalid_argument("cartesian adaptive angle_lag: expected a finite value >= 0");
+  if (use_observer_) tips_.setAngleLag(g.angle_lag);
 }
 
 template <int N>
@@ -109,6 +125,8 @@ void CartesianAdaptiveControllerT<N>::reset(const MeasurementT<N>& m) {
   de_.setZero();
   F_.setZero();
   f_hat_.setZero();
+  f_obs_.setZero();
+  observer_.reset(L0_, L_min_, L_max_);
   alloc_.zero();
   fault_ = ControllerFault::Ok;
   signals_.clear();
@@ -127,13 +145,12 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
 
   // Task-space errors through the estimated kinematics (one kinematics pass with L_hat
   // serves the tip estimate, J_hat, its rate and Y_J).
-  kin_.length = L_hat_;
-  computeKinematics(kin_, kin_data_, m.q);
+  const Vec2& x = estimateTip(m);
   computeKinematicsDerivatives(kin_, kin_data_, dq);
-  const Vec2& x = tips_.update(m, kin_data_.tip, L_hat_);
   const Mat2N<N>& J = kin_data_.J_tip;
   e_ = x - r.x;
   de_.noalias() = J * dq;
+  v_tip_ = de_;  // the tip's velocity, for the observer's timing noise at the next sample
   de_ -= r.dx;
   const Vec2 dx_r = r.dx - lambda_ * e_;
   const Vec2 ddx_r = r.ddx - lambda_ * de_;
@@ -146,7 +163,7 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   F_ = Kv_ * de_ + Kp_ * e_;
   const RegressorMat<N>& Y = dynamicRegressor(model_, data_, m.q, dq, dqr_, ddqr_);
   tau_.noalias() = Y * theta_hat_;
-  tau_.noalias() -= J.transpose() * (F_ + f_hat_);
+  tau_.noalias() -= J.transpose() * (F_ + f_hat_ + f_obs_);
   const Vec<N>& p = alloc_.allocate(tau_, dt);
 
   // Anti-windup: a segment clipped in the direction s asks for teaches nothing.
@@ -168,6 +185,38 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   const Vec2 js = J * s_eff_;
   f_hat_ += dt * (Lf_.cwiseProduct(js) - force_leakage_ * f_hat_);
   f_hat_ = f_hat_.cwiseMax(-force_limit_).cwiseMin(force_limit_);
+  adaptLengths(dt, dq, any_blocked);
+  x_kin_ = kin_data_.tip;  // Y_k(q) L_hat with the L_hat this step started from
+  publishSignals();
+  return p;
+}
+
+// The tip now, and one kinematics pass with L_hat at q (J_hat, Y_J and the tip from it).
+// With the load observer a new camera sample first updates L_hat and f_obs, and the camera
+// is carried to now by the deflected kinematics w(q) (tip_load_observer.hpp).
+template <int N>
+const Vec2& CartesianAdaptiveControllerT<N>::estimateTip(const MeasurementT<N>& m) {
+  if (!use_observer_) {
+    kin_.length = L_hat_;
+    computeKinematics(kin_, kin_data_, m.q);
+    return tips_.update(m, kin_data_.tip, L_hat_);
+  }
+  if (tips_.record(m)) {
+    observer_.update(tips_.captureAngles(), tips_.cameraTip(), tips_.cameraTime(), v_tip_);
+    L_hat_ = observer_.lengths();
+    f_obs_ = observer_.force();
+    x_cap_ = observer_.predict(tips_.captureAngles());
+  }
+  kin_.length = L_hat_;
+  computeKinematics(kin_, kin_data_, m.q);
+  if (!tips_.hasCamera()) return tips_.carry(kin_data_.tip, kin_data_.tip);  // curvature only
+  const Vec2 e1 = m.q.size() >= 2 ? Vec2(kin_data_.base.col(1)) : Vec2::Zero();
+  return tips_.carry(observer_.deflect(kin_data_.tip, e1), x_cap_);
+}
+
+template <int N>
+void CartesianAdaptiveControllerT<N>::adaptLengths(double dt, const Vec<N>& dq, bool any_blocked) {
+  if (use_observer_) return;  // the observer's lengths
   // (5-17) lengths, from the position error (the estimated task velocity needs this form);
   // held while any segment saturates: the tip did not go where the law assumed it was sent.
   if (!any_blocked) {
@@ -191,9 +240,6 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
     L_hat_ += dt * Lk_.cwiseProduct(tmp_);
     L_hat_ = L_hat_.cwiseMax(L_min_).cwiseMin(L_max_);
   }
-  x_kin_ = kin_data_.tip;  // Y_k(q) L_hat with the L_hat this step started from
-  publishSignals();
-  return p;
 }
 
 template <int N>
@@ -209,7 +255,9 @@ void CartesianAdaptiveControllerT<N>::publishSignals() {
   signals_.set(k, alpha_hat_); k += n;
   signals_.set(k, tau_); k += n;
   signals_[k++] = tips_.hasCamera() ? 1.0 : 0.0;
-  signals_.set(k, f_hat_);
+  signals_.set(k, f_hat_); k += 2;
+  signals_.set(k, f_obs_); k += 2;
+  signals_[k] = observer_.jumps();
 }
 
 template <int N>

@@ -159,10 +159,14 @@ def _rmse(run, transient):
 
 
 def compare(finger: Finger, reference, seed: int, q0, duration: float = DURATION,
-            transient: float = TRANSIENT, estimate: Optional[Finger] = None) -> Comparison:
-    """Both controllers from the same (70 %) estimate on the same rig and seed."""
+            transient: float = TRANSIENT, estimate: Optional[Finger] = None, compliance=None) -> Comparison:
+    """Both controllers from the same (70 %) estimate on the same rig and seed; the adaptive
+    one's load observer with ``compliance`` (base, junction) [rad/(N m)] (None: 0, the load
+    is then invisible to it)."""
     est = estimate or scaled_estimate(finger)
-    ada = cartesian.simulate(chapter6_rig(finger, seed), cartesian.CartesianAdaptiveController(est, p_max=P_MAX),
+    extra = {} if compliance is None else {"compliance": list(np.asarray(compliance, float))}
+    ada = cartesian.simulate(chapter6_rig(finger, seed),
+                             cartesian.CartesianAdaptiveController(est, p_max=P_MAX, **extra),
                              reference, duration, q0=q0)
     fl = cartesian.simulate(chapter6_rig(finger, seed), cartesian.CartesianFlController(est, p_max=P_MAX),
                             reference, duration, q0=q0)
@@ -231,7 +235,7 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     finger = Finger.thesis()
-    step = (lambda d, label: progress(d, 4, label)) if progress else (lambda d, label: None)
+    step = (lambda d, label: progress(d, 5, label)) if progress else (lambda d, label: None)
     step(0, "force experiment")
     fit, hold_rms, rigid_rms, data = compliance_study(finger)
     step(1, "reachable path")
@@ -239,9 +243,15 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
     printed = cartesian.thesis_path()
     comps = {}
     step(2, "controllers, reachable path")
-    comps["reachable"] = compare(finger, reach_ref, seed=62, q0=start_angles(finger, reach_ref))
+    comps["reachable"] = compare(finger, reach_ref, seed=62, q0=start_angles(finger, reach_ref),
+                                 compliance=fit.compliance)
     step(3, "controllers, path as printed")
-    comps["as_printed"] = compare(finger, printed, seed=63, q0=start_angles(finger, printed))
+    comps["as_printed"] = compare(finger, printed, seed=63, q0=start_angles(finger, printed),
+                                  compliance=fit.compliance)
+    step(4, "load rejection: the numbers")
+    from .. import cartesian_numbers as cn  # it builds on this module
+    load_rows, load_steps = cn.finger_rows("thesis", finger, fit.compliance,
+                                           ("ideal",) if quick else ("ideal", "virtual"), seed=64)
     figs = _plots(out, comps, fit, data)
 
     rows = [{"path": k, "controller": ctrl, "rmse_mm": 1e3 * v}
@@ -290,7 +300,17 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
         "",
         f"Kinematic estimate Y_k(q) L_hat against the true tip (reachable path): "
         f"{r.kin_error_start * 1e3:.1f} mm in the first second, {r.kin_error_end * 1e3:.2f} mm in the last.",
+        "", "### 6.4 Load rejection in the task space (not in the thesis)", "",
+        "The adaptive Jacobian controller with its camera load observer (docs/control.md, \"Load rejection\"), "
+        "the compliance identified in 6.1, against feedback linearisation, on paths the finger holds at rest "
+        f"with and without the load; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s, "
+        f"{np.hypot(*FORCE):g} N along +x from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s. Plant `ideal`: "
+        "no valve lag, no sensor noise or filter, a noise-free camera; `virtual`: this chapter's rig. "
+        "Issue 24's targets: <= 0.5 mm without load, <= 1 mm with it, offset <= 0.2 mm one second after "
+        "the load came on, the lengths within 1 %.", "",
+        *cn.TABLE_HEADER, *[cn.row_line(x) for x in load_rows], "",
+        *cn.STEP_HEADER, *[cn.step_line(x) for x in load_steps],
         "", *[f"![{p.stem}]({p.name})" for p in figs]]
-    step(4, "done")
+    step(5, "done")
     return ChapterReport(chapter=6, title=TITLE, markdown="\n".join(lines), tables={"rmse": table},
                          figures=figs, checks=checks)

@@ -150,6 +150,7 @@ LyapunovRun runOnIdealRig(double dynamics_factor, const Vec2& tip_force = Vec2::
   rc.tip_force = tip_force;
   IdealRig2 rig(truth, rc);
   CartesianAdaptiveGains g;
+  g.load_observer = false;  // the gradient length law of eq. 5-17, whose V this is
   g.singularity_damping = 1e-7;
   g.p_max = 10.0;
   g.Ld = Eigen::VectorXd::Constant(1, 0.01);

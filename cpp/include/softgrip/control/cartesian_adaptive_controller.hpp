@@ -42,6 +42,7 @@
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
 #include "softgrip/control/tip_estimator.hpp"
+#include "softgrip/control/tip_load_observer.hpp"
 #include "softgrip/control/velocity_filter.hpp"
 #include "softgrip/model/regressor.hpp"
 
@@ -77,6 +78,15 @@ struct CartesianAdaptiveGains {
   Eigen::VectorXd force_gain = Eigen::VectorXd::Constant(1, 2.0);
   double force_limit = 1.0;       ///< |f_hat_x|, |f_hat_y| <= force_limit [N]
   double force_leakage = 0.0;     ///< [1/s]: f_hat' -= force_leakage f_hat (sigma-modification)
+  /// Lengths and the tip load from the camera (TipLoadObserverT, docs/control.md "Load
+  /// rejection"): L_hat is the observer's (the length law above is off), the observed force
+  /// f_obs is cancelled through J_hat^T beside f_hat, and the tip is the camera carried to
+  /// now by the deflected kinematics. false: the gradient length law (eq. 5-17 + prediction).
+  bool load_observer = true;
+  TipLoadObserverSettings observer;  ///< its compliance (identify-compliance) and noise model
+  /// [s] the flex chain's delay: a camera sample captured at t_c is matched to the angles read
+  /// at t_c + angle_lag (a first-order low-pass at f_c delays by 1/(2 pi f_c)); observer only.
+  double angle_lag = 0.0;
   double velocity_cutoff_hz = 20.0;
   double p_max = 2.0;             ///< [bar]
   double rate_limit = std::numeric_limits<double>::infinity();  ///< [bar/s], as the rig's
@@ -108,6 +118,10 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
   const ThetaVec<N>& thetaHat() const { return theta_hat_; }  ///< [masses, K, D]
   const Vec<N>& alphaHat() const { return alpha_hat_; }     ///< [N m/bar]
   const Vec2& forceHat() const { return f_hat_; }           ///< f_hat [N], base frame
+  /// The observed tip load f_obs [N] (0 without the load observer or a camera).
+  const Vec2& observedForce() const { return f_obs_; }
+  /// True while the tip is the kinematics alone (no camera sample yet): curvature only.
+  bool curvatureOnly() const { return !tips_.hasCamera(); }
   const Vec2& tipEstimate() const { return tips_.tip(); }   ///< x [m]
   /// The Lyapunov function above for a known truth [J] (analysis and tests): true model, state
   /// (q, dq), reference r, the true tip of the truth's PCC kinematics and the true constant
@@ -117,6 +131,8 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
 
  private:
   void publishSignals();
+  const Vec2& estimateTip(const MeasurementT<N>& m);
+  void adaptLengths(double dt, const Vec<N>& dq, bool any_blocked);
 
   FingerModelT<N> model_;      // dynamics: the estimate's lengths, theta_hat in the regressor
   FingerModelT<N> kin_;        // kinematics: lengths L_hat
@@ -129,6 +145,9 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
   PressureAllocationT<N> alloc_;
   VelocityFilterT<N> filter_;
   TipEstimatorT<N> tips_;
+  bool use_observer_ = false;
+  TipLoadObserverT<N> observer_;
+  Vec2 f_obs_ = Vec2::Zero(), x_cap_ = Vec2::Zero(), v_tip_ = Vec2::Zero();
   Vec<N> dqr_, ddqr_, s_, s_eff_, tau_, tmp_;
   Mat2N<N> YJ_;
   Vec2 e_ = Vec2::Zero(), de_ = Vec2::Zero(), F_ = Vec2::Zero(), x_kin_ = Vec2::Zero();

@@ -29,6 +29,7 @@ class TipEstimatorT {
         q_cap_(Vec<N>::Zero(n)), interp_(Vec<N>::Zero(n)), Y_cap_(Mat2N<N>::Zero(2, n)) {}
 
   void reset() {
+    samples_ = 0;
     count_ = 0;
     head_ = 0;
     have_camera_ = false;
@@ -42,21 +43,36 @@ class TipEstimatorT {
   /// The same when the caller has the kinematic tip Y_k(q_now) L_hat already (no second
   /// kinematics pass: Y_k at the capture angles is computed once per camera sample).
   const Vec2& update(const MeasurementT<N>& m, const Vec2& x_model, const Vec<N>& L_hat) {
+    record(m);
+    return carry(x_model, Y_cap_ * L_hat);
+  }
+  /// Record this period's angles and take the measurement's tip sample if it is new and
+  /// valid: true when it was (then captureAngles() are its angles).
+  bool record(const MeasurementT<N>& m) {
     push(m.t, m.q);
-    if (m.tip.valid && (!have_camera_ || m.tip.seq != seq_ || m.tip.t != t_cam_)) {
-      have_camera_ = true;
-      seq_ = m.tip.seq;
-      t_cam_ = m.tip.t;
-      x_cam_ = m.tip.x;
-      anglesAt(t_cam_, q_cap_);
-      kinematicRegressorInto<N>(q_cap_, Y_cap_);
-    }
-    x_ = have_camera_ ? Vec2(x_cam_ + x_model - Y_cap_ * L_hat) : x_model;
+    if (!m.tip.valid || (have_camera_ && m.tip.seq == seq_ && m.tip.t == t_cam_)) return false;
+    have_camera_ = true;
+    ++samples_;
+    seq_ = m.tip.seq;
+    t_cam_ = m.tip.t;
+    x_cam_ = m.tip.x;
+    anglesAt(t_cam_ + angle_lag_, q_cap_);
+    kinematicRegressorInto<N>(q_cap_, Y_cap_);
+    return true;
+  }
+  /// The estimate from the model's tip now and at the capture angles [m] (any tip model: the
+  /// rigid Y_k L_hat, or a deflected one): x_cam + x_now - x_capture, x_now without a camera.
+  const Vec2& carry(const Vec2& x_now, const Vec2& x_capture) {
+    x_ = have_camera_ ? Vec2(x_cam_ + x_now - x_capture) : x_now;
     return x_;
   }
 
+  /// [s]: the angles read at t describe the finger at t - lag (the flex chain's delay), so a
+  /// sample captured at t_c is matched to the angles read at t_c + lag (default 0).
+  void setAngleLag(double lag) { angle_lag_ = lag; }
   const Vec2& tip() const { return x_; }
   bool hasCamera() const { return have_camera_; }
+  long samples() const { return samples_; }  ///< valid camera samples taken since reset
   double cameraTime() const { return t_cam_; }  ///< capture time of the sample in use [s]
   const Vec2& cameraTip() const { return x_cam_; }  ///< that sample's tip [m]
   const Vec<N>& captureAngles() const { return q_cap_; }  ///< the angles at its capture [rad]
@@ -89,8 +105,9 @@ class TipEstimatorT {
   Eigen::MatrixXd q_;
   Eigen::Index head_ = 0, count_ = 0;
   bool have_camera_ = false;
+  long samples_ = 0;
   std::uint32_t seq_ = 0;
-  double t_cam_ = 0.0;
+  double t_cam_ = 0.0, angle_lag_ = 0.0;
   Vec2 x_cam_ = Vec2::Zero(), x_ = Vec2::Zero();
   Vec<N> q_cap_, interp_;
   Mat2N<N> Y_cap_;
