@@ -77,7 +77,10 @@ def shrunk_path(finger: Finger):
     finger's reach is widest), then shrunk on about its centre until it is held with and
     without the load. Returns (reference, amplitudes [m], centre [m]) or (None, ...)."""
     for shift in (0.0, None):
-        near = nearest_reachable_path(finger, THESIS_CHAPTER6_PATH, P_MAX, max_shift=shift)
+        try:
+            near = nearest_reachable_path(finger, THESIS_CHAPTER6_PATH, P_MAX, max_shift=shift)
+        except ValueError:  # its centre is outside this finger's reach: move it
+            continue
         e = near.ellipse
         w = 2 * np.pi / e.period
         amp = np.asarray(e.amplitudes, float)

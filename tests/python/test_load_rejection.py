@@ -82,7 +82,7 @@ class NumpyObserver:
 
 
 SETTINGS = {"compliance": COMPLIANCE, "camera_noise": 2e-4, "length_prior": 0.3, "length_walk": 1e-5,
-            "force_prior": 0.02, "force_walk": 0.01, "force_jump": 0.5, "jump_gate": 30.0, "jump_confirm": 2}
+            "force_prior": 0.02, "force_walk": 0.01, "force_jump": 0.5, "jump_gate": 12.0, "jump_confirm": 2}
 
 
 def replay(rec, observer):
@@ -151,3 +151,26 @@ def test_without_camera_frames_the_tip_is_the_curvature_only_kinematics_and_the_
     assert np.array_equal(est, kin)
     L = np.column_stack([s["length_hat_1"], s["length_hat_2"]])
     assert np.all(L == np.asarray(chapter6.scaled_estimate(f).lengths))  # nothing to learn from
+
+
+def test_lost_frames_the_camera_carried_between_frames_beats_the_last_frame():
+    """60 Hz, 25 ms late, 30 % of the frames lost, no load: the controller's tip (the last valid
+    frame carried to now by the kinematics) is far nearer the true tip than that frame held."""
+    f = softgrip.Finger.thesis()
+    ref, _, _ = cn.ellipse_path(f)
+    cam = dict(chapter6.CAMERA, drop_probability=0.3)
+    ctrl = cartesian.CartesianAdaptiveController(chapter6.scaled_estimate(f), p_max=cn.P_MAX,
+                                                 compliance=list(COMPLIANCE))
+    run = cartesian.simulate(cn.rig(f, "ideal", 9, np.zeros(2), camera=cam), ctrl, ref, 12.0,
+                             q0=chapter6.start_angles(f, ref))
+    late = run.t >= 2.0
+    valid = run.camera["tip_valid"] > 0.5
+    assert 0.6 < valid[late].mean() < 0.8
+    est = np.column_stack([run.signals["x_hat"], run.signals["y_hat"]])
+    held = np.column_stack([run.camera["tip_x"], run.camera["tip_y"]])
+    for k in range(1, len(held)):  # the last valid frame, as the controller had it
+        if not valid[k]:
+            held[k] = held[k - 1]
+    rms = lambda d: float(np.sqrt(np.mean(np.sum(d[late] ** 2, axis=1))))  # noqa: E731
+    assert rms(est - run.tip) < 0.2 * rms(held - run.tip)
+    assert rms(est - run.tip) < 5e-5

@@ -9,6 +9,7 @@ import pytest
 
 import softgrip
 from softgrip import cartesian, control
+from softgrip.inverse_kinematics import inverse_kinematics
 from softgrip.tip_reach import reachable_reference, tip_rmse
 from softgrip.workspace import ReachRaster
 
@@ -66,3 +67,48 @@ def test_a_run_is_scored_against_both_paths(projected):
 def test_bad_input_is_refused():
     with pytest.raises(ValueError, match="duration and rate"):
         reachable_reference(FINGER, cartesian.thesis_path(), 0.0, P_MAX)
+
+
+# ---- held at rest under a load; the projection's mark in the record ---------------------------
+
+def test_a_held_point_is_where_the_virtual_rig_rests_under_the_load():
+    """hold_under_load's angles and pressures, fed to the compliant virtual rig (no valve lag,
+    no noise) with the same constant force: it comes to rest with its true tip on the point."""
+    from softgrip import _core
+    from softgrip.tip_reach import hold_under_load
+    f = softgrip.Finger.thesis()
+    c, force = (2.0, 3.0), np.array([0.2, -0.05])
+    pts = np.array([f.tip(np.array([0.9, 1.1])), f.tip(np.array([1.2, 0.8]))])
+    h = hold_under_load(f, pts, force, c, p_max=2.0)
+    assert h.holds.all()
+    for x, p in zip(pts, h.pressures):
+        rig = _core.VirtualRig(f, {"seed": 1, "base_compliance": c[0], "junction_compliance": c[1],
+                                   "time_constant": [0.0, 0.0], "flex_noise": 0.0, "pressure_noise": 0.0,
+                                   "force": {"enabled": True, "start": 0.0, "force": list(force)}})
+        out = rig.run(np.tile(p, (6000, 1)))
+        assert np.linalg.norm(out["tip"][-1] - x) < 1e-6
+
+
+def test_a_point_needing_negative_pressure_under_the_load_is_not_held():
+    from softgrip.tip_reach import hold_under_load
+    f = softgrip.Finger.thesis()
+    x = f.tip(np.array([0.3, 0.3]))  # little bent: a push along +x needs venting below 0
+    assert hold_under_load(f, [x], np.zeros(2), (2.0, 3.0), p_max=2.0).holds[0]
+    loaded = hold_under_load(f, [x], np.array([0.2, 0.0]), (2.0, 3.0), p_max=2.0)
+    assert not loaded.holds[0] and loaded.pressures[0].min() < 0
+
+
+def test_the_record_marks_the_projected_samples(tmp_path):
+    from softgrip import record
+    from softgrip.tip_reach import mark_projected, projected_rows, reachable_reference
+    f = softgrip.Finger.thesis()
+    proj = reachable_reference(f, cartesian.thesis_path(), 2.0, p_max=2.0, rate=25)
+    run = cartesian.simulate(control.IdealRig(f), cartesian.CartesianFlController(f), proj.reference, 2.0,
+                             q0=np.asarray(inverse_kinematics(f, proj.reachable[0], p_max=2.0).q))
+    rec = mark_projected(run.record, proj)
+    rows = projected_rows(rec)
+    assert np.array_equal(rows, proj.projected_at(rec.t))
+    assert rec.settings["reference_projected"]["share"] == pytest.approx(rows.mean())
+    assert not projected_rows(run.record).any()
+    back = record.read(rec.write(tmp_path / "run.csv"))  # the mark is in the file's header
+    assert np.array_equal(projected_rows(back), rows)

@@ -10,9 +10,12 @@
 // as wrong lengths (what the length estimates did under a load before). This observer is a
 // Kalman filter on z = (L, f) that says how each changes: the lengths are constant (a small
 // random walk keeps them alive), the force is piecewise constant: a slow random walk, and a
-// jump of `force_jump` standard deviation whenever a sample's normalised innovation
-// nu^T S^-1 nu exceeds `jump_gate` (a load coming on or off moves the tip by millimetres
-// within one frame; the lengths' covariance is by then far smaller, so the jump goes to f).
+// jump of `force_jump` standard deviation when `jump_confirm` samples in a row have a
+// normalised innovation nu^T S^-1 nu above `jump_gate` (a load coming on or off moves the tip
+// within one frame by more than the camera's noise; the lengths' covariance is by then far
+// smaller, so the jump goes to f). A lone sample above the gate is an outlier and skipped.
+// The measurement variance is the camera's plus timing_noise^2 v v^T: a tip moving at v is
+// mispredicted by v times any error in matching the sample to its angles.
 // While the path moves, Y_k(q) and the compliance C(q) = dw/df change differently, which is
 // what separates L from a slowly varying f. Measurement model: w exactly (a fixed point on
 // the deflected geometry, as the plant's balance); its Jacobian: H = [dw/dL at the held
@@ -37,7 +40,7 @@ struct TipLoadObserverSettings {
   double force_prior = 0.02;       ///< [N] std of f_hat(0) = 0
   double force_walk = 0.01;        ///< [N/sqrt(s)] slow drift of the force
   double force_jump = 0.5;         ///< [N] std added to the force on a jump
-  double jump_gate = 30.0;         ///< NIS above which a sample is a jump of the force
+  double jump_gate = 12.0;         ///< NIS above which a sample may be a jump of the force
   /// Consecutive samples above the gate that make a jump (a lone one is an outlier: skipped).
   int jump_confirm = 2;
   /// [s] std of the sample's timing against the angles (sensor-chain lag, capture jitter): the
