@@ -117,11 +117,18 @@ class Run:
 ANGLE_LAG = {"ideal": 0.0, "virtual": 1.0 / (2 * np.pi * 30.0)}
 
 
+#: Gains over the adaptive controller's defaults (lambda 5, force_gain 2) for every run here.
+#: None: {"lambda": 10, "force_gain": 1} (the same integral gain) settles the 5 mm step on the
+#: ideal plant in 0.74-0.85 s instead of 1.26-1.6 s, but on the virtual rig's valve lag it
+#: doubles some RMSEs (thesis shrunk path 0.35 -> 0.72 mm, random finger 1's 0.20 -> 3.6 mm).
+GAINS: dict = {}
+
+
 def controller(name: str, finger: Finger, compliance, plant: str = "ideal"):
     est = chapter6.scaled_estimate(finger)
     if name == "adaptive":
         return cartesian.CartesianAdaptiveController(est, p_max=P_MAX, compliance=list(compliance),
-                                                     angle_lag=ANGLE_LAG[plant])
+                                                     angle_lag=ANGLE_LAG[plant], **GAINS)
     if name == "fl":
         return cartesian.CartesianFlController(est, p_max=P_MAX)
     raise ValueError(f"controller: expected 'adaptive' or 'fl', got {name!r}")
@@ -146,7 +153,8 @@ def run(finger, ref, ctrl: str, plant: str, seed: int, compliance, load: bool) -
 
 def step_response(finger, centre, plant: str, seed: int, compliance, t_step=8.0, duration=11.0):
     """A 5 mm step along the direction that stays held, from rest at ``centre`` after t_step s
-    of adaptation: (time to enter and stay within max(2 %, 0.2 mm) [s], overshoot [fraction])."""
+    of adaptation: (time to enter and stay within max(2 %, 0.2 mm) [s] (inf: not by the end),
+    overshoot [fraction], mean and largest distance from the target in the last second [m])."""
     for d in (np.array([1.0, 0.0]), np.array([-1.0, 0.0]), np.array([0.0, 1.0]), np.array([0.0, -1.0])):
         x1 = centre + STEP * d
         if holds(finger, np.array([centre, x1])):
@@ -166,7 +174,9 @@ def step_response(finger, centre, plant: str, seed: int, compliance, t_step=8.0,
     else:
         settle = float("inf")  # still outside at the end of the run
     overshoot = float(max(0.0, np.max((r.tip[after] - x1) @ d)) / STEP)
-    return settle, overshoot
+    last = r.t >= duration - 1.0
+    e_last = r.tip[last] - x1
+    return settle, overshoot, float(np.linalg.norm(e_last.mean(axis=0))), float(np.max(np.linalg.norm(e_last, axis=1)))
 
 
 def finger_rows(name: str, finger: Finger, compliance, plants=("ideal", "virtual"), seed: int = 100,
@@ -188,23 +198,29 @@ def finger_rows(name: str, finger: Finger, compliance, plants=("ideal", "virtual
     centre = paths[1][1][2]
     if step and centre is not None:
         for plant in plants:
-            settle, over = step_response(finger, centre, plant, seed, compliance)
-            steps.append({"finger": name, "plant": plant, "settle": settle, "overshoot": over})
+            settle, over, off, worst = step_response(finger, centre, plant, seed, compliance)
+            steps.append({"finger": name, "plant": plant, "settle": settle, "overshoot": over,
+                          "final_offset": off, "final_worst": worst})
     return rows, steps
 
 
-TABLE_HEADER = ["| finger | path | plant | adaptive, no load [mm] | with 0.2 N [mm] | offset 6-15 s [mm] "
+TABLE_HEADER = ["| finger | path (size [mm]) | plant | adaptive, no load [mm] | with 0.2 N [mm] | offset 6-15 s [mm] "
                 "| max L error 6-15 s | FL, no load [mm] | FL, with 0.2 N [mm] |",
                 "|---|---|---|---|---|---|---|---|---|"]
-STEP_HEADER = ["| finger | plant | 5 mm step: within max(2 %, 0.2 mm) from [s] | overshoot |", "|---|---|---|---|"]
+STEP_HEADER = ["| finger | plant | 5 mm step: within max(2 %, 0.2 mm) from [s] | overshoot "
+               "| last second: mean offset, largest error [mm] |", "|---|---|---|---|---|"]
 
 
 def row_line(r: dict) -> str:
     if not r["held"]:
-        return f"| {r['finger']} | {r['path']} | - | not held under the load at any size tried | | | | | |"
-    return (f"| {r['finger']} | {r['path']} | {r['plant']} | {r['adaptive'] * 1e3:.2f} | {r['adaptive_load'] * 1e3:.2f} "
+        why = "at any size tried" if r["path"].startswith("ch6") else "at any centre tried"
+        return f"| {r['finger']} | {r['path']} | - | not held with and without the load {why} | | | | | |"
+    size = " x ".join(f"{2e3 * a:.1f}" for a in r["amplitude"])
+    return (f"| {r['finger']} | {r['path']} ({size}) | {r['plant']} | {r['adaptive'] * 1e3:.2f} | {r['adaptive_load'] * 1e3:.2f} "
             f"| {r['offset'] * 1e3:.3f} | {r['length_error']:.2%} | {r['fl'] * 1e3:.2f} | {r['fl_load'] * 1e3:.2f} |")
 
 
 def step_line(s: dict) -> str:
-    return f"| {s['finger']} | {s['plant']} | {s['settle']:.3f} | {s['overshoot']:.1%} |"
+    settle = "not by 3 s" if not np.isfinite(s["settle"]) else f"{s['settle']:.2f}"
+    return (f"| {s['finger']} | {s['plant']} | {settle} | {s['overshoot']:.1%} "
+            f"| {s['final_offset'] * 1e3:.3f}, {s['final_worst'] * 1e3:.2f} |")

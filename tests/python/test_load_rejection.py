@@ -132,6 +132,8 @@ def test_the_load_is_rejected_and_the_lengths_do_not_absorb_it(loaded_run):
     L = np.column_stack([run.signals["length_hat_1"], run.signals["length_hat_2"]])
     after = t >= chapter6.FORCE_WINDOW[0]
     assert np.max(np.abs(L[after] / np.asarray(f.lengths) - 1)) < 0.01   # never 1 % off under it
+    keep = t >= chapter6.TRANSIENT
+    assert np.sqrt(np.mean(np.sum(e[keep] ** 2, axis=1))) < 1e-3        # issue 24: <= 1 mm under load
     fo = np.column_stack([run.signals["fx_obs"], run.signals["fy_obs"]])
     assert np.linalg.norm(fo[t >= 6.0].mean(axis=0) - cn.FORCE) < 0.02  # the load, seen
 

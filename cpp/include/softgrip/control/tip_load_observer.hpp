@@ -53,12 +53,16 @@ struct TipLoadObserverSettings {
 /// (b0, b1) [rad] is both the start of the fixed point and its result.
 inline Vec2 deflectTip(const Vec2& tip, const Vec2& e1, const Vec2& c, const Vec2& f, Vec2& beta) {
   auto moment = [&](const Vec2& r) { return r.y() * f.x() - r.x() * f.y(); };
-  Vec2 w = tip;
-  for (int it = 0; it < 4; ++it) {  // contraction ~ c |r| |f| ~ 0.05 at chapter 6's loads
+  // Contraction ~ c |r| |f| ~ 0.05 at chapter 6's loads; warm-started from the last call's
+  // beta (the angles moved little since), so it usually stops after two or three passes.
+  for (int it = 0; it < 12; ++it) {
     const Mat2 R0 = rotation(beta[0]);
     const Vec2 jw = R0 * e1;
-    w = jw + R0 * rotation(beta[1]) * (tip - e1);
-    beta = Vec2(c[0] * moment(w), c[1] * moment(w - jw));
+    const Vec2 w = jw + R0 * rotation(beta[1]) * (tip - e1);
+    const Vec2 next(c[0] * moment(w), c[1] * moment(w - jw));
+    const double change = (next - beta).cwiseAbs().maxCoeff();
+    beta = next;
+    if (change < 1e-13) break;
   }
   const Mat2 R0 = rotation(beta[0]);
   return R0 * e1 + R0 * rotation(beta[1]) * (tip - e1);
@@ -153,7 +157,8 @@ class TipLoadObserverT {
     IKH_.noalias() -= K_ * H_;
     T_.noalias() = IKH_ * P_;
     P_.noalias() = T_ * IKH_.transpose();
-    P_.noalias() += K_ * R_ * K_.transpose();
+    PHt_.noalias() = K_ * R_;  // (the buffer is free again: no temporary for dynamic sizes)
+    P_.noalias() += PHt_ * K_.transpose();
     z_.head(n_) = z_.head(n_).cwiseMax(L_min_).cwiseMin(L_max_);
     z_.tail(2) = z_.tail(2).cwiseMax(-s_.force_limit).cwiseMin(s_.force_limit);
     L_ = z_.head(n_);
