@@ -114,7 +114,7 @@ class Run:
 
 #: The flex chain's delay the controller is told of: the virtual rig's 30 Hz first-order
 #: low-pass delays by 1 / (2 pi 30 Hz); the ideal plant has none.
-ANGLE_LAG = {"ideal": 0.0, "virtual": 1.0 / (2 * np.pi * 30.0)}
+ANGLE_LAG = {"ideal": 0.0, "virtual": chapter6.FLEX_DELAY}
 
 
 #: Gains over the adaptive controller's defaults (lambda 5, force_gain 2) for every run here.

@@ -155,9 +155,10 @@ def random_finger(rng):
 
 
 def test_adaptive_beats_feedback_linearisation_and_learns_the_bent_finger():
-    """Estimates at 70 % (lengths, masses, K, D, alpha), base and junction compliance, 0.2 N
-    from 5 to 15 s, camera latency and noise; the thesis finger and three others, other seeds.
-    A reachable 8 mm ellipse around the tip at q = (0.9, 1.1) of each true finger."""
+    """Estimates at 70 % (lengths, masses, K, D, alpha), base and junction compliance (told to
+    the load observer), 0.2 N from 5 to 15 s, camera latency and noise; the thesis finger and
+    three others, other seeds. A reachable 8 mm ellipse around the tip at q = (0.9, 1.1) of
+    each true finger."""
     from softgrip.experiments import chapter6
     rng = np.random.default_rng(3)
     fingers = [softgrip.Finger.thesis()] + [random_finger(rng) for _ in range(3)]
@@ -166,14 +167,17 @@ def test_adaptive_beats_feedback_linearisation_and_learns_the_bent_finger():
         qc = np.array([0.9, 1.1])
         ref = cartesian.ellipse(np.asarray(f.tip(qc)), (0.008, 0.008))
         est = chapter6.scaled_estimate(f)
-        c = chapter6.compare(f, ref, seed=10 + i, q0=qc, estimate=est)
+        c = chapter6.compare(f, ref, seed=10 + i, q0=qc, estimate=est, compliance=chapter6.COMPLIANCE)
         rows.append((c.rmse_adaptive, c.rmse_fl, c.kin_error_start, c.kin_error_end,
                      c.adaptive.signals["length_hat_1"][-1] / f.lengths[0]))
         assert c.adaptive.p_cmd.min() >= 0 and c.adaptive.p_cmd.max() <= chapter6.P_MAX
-    for ada, fl, k0, k1, _ in rows:
+    for ada, fl, k0, k1, ratio in rows:
         assert ada < fl, rows
-        # Y_k(q) L_hat converges to the measured tip: to within the camera noise's scale.
-        assert k1 < 0.05 * k0 and k1 < 1e-3, rows
+        # Y_k(q) L_hat converges to the measured tip, to the camera noise's scale (the load
+        # observer is there within the first second, whose mean k0 is already small), and the
+        # first length to within 1 % of the truth.
+        assert k1 < 0.1 * k0 and k1 < 2e-4, rows
+        assert abs(ratio - 1) < 0.01, rows
 
 
 def test_without_the_prediction_term_the_lengths_do_not_learn_the_tip():

@@ -41,6 +41,9 @@ FORCE_WINDOW = (5.0, 15.0)     # [s], dashed on the plots
 DURATION, TRANSIENT = 20.0, 2.0
 P_MAX = 2.0
 CAMERA = {"enabled": True, "rate": 60.0, "latency": 0.025, "noise": 2e-4}
+#: The delay of the rig's flex chain (its default first-order 30 Hz low-pass, 1 / (2 pi f_c)):
+#: the adaptive controller's `angle_lag`, matching a camera sample to the angles it was taken at.
+FLEX_DELAY = 1.0 / (2 * np.pi * 30.0)
 
 
 # ---- section 6.1: the force experiment ---------------------------------------------------------
@@ -164,7 +167,9 @@ def compare(finger: Finger, reference, seed: int, q0, duration: float = DURATION
     one's load observer with ``compliance`` (base, junction) [rad/(N m)] (None: 0, the load
     is then invisible to it)."""
     est = estimate or scaled_estimate(finger)
-    extra = {} if compliance is None else {"compliance": list(np.asarray(compliance, float))}
+    extra = {"angle_lag": FLEX_DELAY}
+    if compliance is not None:
+        extra["compliance"] = list(np.asarray(compliance, float))
     ada = cartesian.simulate(chapter6_rig(finger, seed),
                              cartesian.CartesianAdaptiveController(est, p_max=P_MAX, **extra),
                              reference, duration, q0=q0)
