@@ -148,6 +148,11 @@ int main() {
     g.use_camera_tips = true;
     ShapedLockedController grip_cam(estimate, estimate, GripperFrame{}, g);
     std::printf("  shaped-locked      %7.1f ns  (two fingers, angles only)\n", gripperStepNanoseconds(grip, false));
+    ShapedLockedGains gr;
+    gr.regulate_squeeze = true;
+    ShapedLockedController grip_law(estimate, estimate, GripperFrame{}, gr);
+    std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law: regulate_squeeze)\n",
+                gripperStepNanoseconds(grip_law, false));
     std::printf("  shaped-locked      %7.1f ns  (two fingers, camera tips, length adaptation)\n",
                 gripperStepNanoseconds(grip_cam, true));
   }
