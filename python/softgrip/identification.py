@@ -50,6 +50,7 @@ from scipy import optimize, signal
 from . import _core
 from .finger import THESIS_PARAMETERS, Finger
 from .riglog import RigLog, atomic_write_text
+from .chain_shape import ShapeAlternative, shape_variance
 from .residual_checks import TimingCheck, timing_check
 from .sandwich import batch_means_covariance, spectral_covariance  # re-exported
 from .sensor import FAMILIES, MAX_ORDER, SensorChain
@@ -57,7 +58,7 @@ from .sensor import FAMILIES, MAX_ORDER, SensorChain
 __all__ = ["IdentificationResult", "identify", "equation_error", "output_error",
            "known_finger", "denoise_pressure", "load_parameters", "save_parameters", "spectral_covariance",
            "batch_means_covariance",
-           "PARAMETER_KINDS"]
+           "PARAMETER_KINDS", "ASSUMED_CHAIN_DELAY_SD"]
 
 PARAMETER_KINDS = ("stiffness", "damping", "alpha")
 _SYMBOL = {"stiffness": "K", "damping": "D", "alpha": "alpha"}
@@ -66,6 +67,11 @@ _UNITS = {"stiffness": "N m/rad", "damping": "N m s/rad", "alpha": "N m/bar"}
 POOR_EXCITATION_RSE = 0.10
 #: ...and so is one whose excitation (below) is under this fraction, however small the noise.
 POOR_EXCITATION_LEVEL = 0.005
+#: How well the low-frequency delay of a chain that was assumed, not given, is known before
+#: the log is seen [s]: flex chains of first to third order at 15-45 Hz with up to 4 ms of
+#: delay span 3.5-25 ms, the default chain has 5.3 ms. When the timing check stays quiet the
+#: standard errors still carry what the log leaves open of it (docs/identification.md).
+ASSUMED_CHAIN_DELAY_SD = 0.010
 
 
 @dataclass
@@ -119,6 +125,9 @@ class IdentificationResult:
     sensor_estimated_automatically: bool = False
     assumed_fit: Optional["IdentificationResult"] = None
     sensor_fits: list = field(default_factory=list)
+    #: when estimated, (chain description, Vuong V, counted) of every other shape: counted
+    #: ones (not significantly worse) widen the errors by their spread (softgrip.chain_shape)
+    sensor_shapes: list = field(default_factory=list)
     timing: Optional[TimingCheck] = None
     std_errors_unwidened: Optional[np.ndarray] = None
 
@@ -420,7 +429,8 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
                  fine_substeps: int = 2, denoise: bool = True,
                  workers: Optional[int] = None, sensor: Optional[SensorChain] = None,
                  estimate_sensor: bool = False, candidates: Optional[list] = None,
-                 check: bool = True) -> IdentificationResult:
+                 check: bool = True, delay_prior: Optional[float] = None,
+                 from_fit: Optional[IdentificationResult] = None) -> IdentificationResult:
     """Refine K, D, alpha so that the simulated sensor angles match the measured ones.
 
     Parameters
@@ -435,6 +445,11 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
         ``candidates`` (default :func:`sensor_candidates`) by comparing fits
     check : run the timing misspecification check (:func:`softgrip.residual_checks.timing_check`)
         and widen the standard errors when it fires
+    from_fit : with ``estimate_sensor``, the assumed chain's output-error fit to start from
+        (its values corrected by its timing check) instead of equation error
+    delay_prior : the uncertainty [s] of the chain's delay when it is assumed, not known (see
+        :data:`ASSUMED_CHAIN_DELAY_SD`): when the check stays quiet the standard errors are
+        widened by what the log leaves open of that delay (None: the chain is known)
     skip : seconds excluded at the start (the simulation starts from the first reading)
     denoise : drive the model by spectrally denoised pressures (:func:`denoise_pressure`)
     workers : threads for the Jacobian's simulations (default: the CPU count, at most 4)
@@ -526,7 +541,7 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
         lm.x = full
         return lm
 
-    fits = []
+    fits, alternatives = [], []
     if estimate_sensor:
         tau0, d0 = chain0.time_constant, chain0.delay
         x0 = np.r_[x0, max(tau0, 1e-4), max(d0, 1e-6)]
@@ -534,36 +549,56 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
         q0, dq0 = start_state(chain0)
         shape = chain0 if chain0.b is None else SensorChain()
         rms = lambda f: float(np.sqrt(np.mean(f.r ** 2)))  # noqa: E731
-        # A start near the chain: its corner and delay from a few corners with the
-        # equation-error K, D, alpha held (cheap: one simulation, cached), then equation
-        # error again through that chain (its bias follows the chain's delay).
-        pre = None
-        for fc in (10.0, 25.0, 60.0):
-            xs = x0.copy()
-            xs[m], xs[m + 1] = 1.0 / (2 * math.pi * fc), 1e-6
-            c = fit(shape, xs, q0, dq0, free=slice(m, m + 2))
-            pre = c if pre is None or rms(c) < rms(pre) else pre
-        chain1 = shape.with_time_constant(pre.x[m], pre.x[m + 1])
-        ee1 = equation_error(log, base, sensor=chain1)
-        x0 = np.r_[physical(ee1.values)[0], pre.x[m:m + 2]]
+        if from_fit is not None and from_fit.timing is not None:
+            # A start from the assumed chain's fit: K, D, alpha moved by what its timing
+            # check says modelling the extra delay would do, the chain lengthened by it.
+            extra = float(np.mean(from_fit.timing.delay))
+            x0[:m] = np.maximum(from_fit.values + from_fit.timing.parameter_shift[:m], 1e-9)
+            x0[m + 1] = max(d0 + extra, 1e-6)
+            x0[m] = max(tau0 + min(d0 + extra, 0.0), 1e-4)  # a faster chain: less filter
+            pre = fit(shape, x0, q0, dq0, free=slice(m, m + 2))
+            chain1 = shape.with_time_constant(pre.x[m], pre.x[m + 1])
+        else:
+            # A start near the chain: its corner and delay from a few corners with the
+            # equation-error K, D, alpha held (cheap: one simulation, cached), then equation
+            # error again through that chain (its bias follows the chain's delay).
+            pre = None
+            for fc in (10.0, 25.0, 60.0):
+                xs = x0.copy()
+                xs[m], xs[m + 1] = 1.0 / (2 * math.pi * fc), 1e-6
+                c = fit(shape, xs, q0, dq0, free=slice(m, m + 2))
+                pre = c if pre is None or rms(c) < rms(pre) else pre
+            chain1 = shape.with_time_constant(pre.x[m], pre.x[m + 1])
+            ee1 = equation_error(log, base, sensor=chain1)
+            pre.x = np.r_[physical(ee1.values)[0], pre.x[m:m + 2]]
         q0, dq0 = start_state(chain1)
-        lm = fit(shape, x0, q0, dq0)
+        lm = fit(shape, pre.x, q0, dq0)
         fits.append((shape.with_time_constant(lm.x[m], lm.x[m + 1]).describe(), rms(lm)))
         # Order and family: fit each other shape's corner and delay with K, D, alpha held
         # (cheap: the simulations are cached), then refit all jointly for the best one.
-        gd = shape.with_time_constant(lm.x[m], 0.0).group_delay(dt)
+        total = shape.with_time_constant(lm.x[m], lm.x[m + 1]).group_delay(dt)
         screened = []
         for cand in (candidates if candidates is not None else sensor_candidates()):
             if (cand.family, cand.order) == (shape.family, shape.order):
                 continue
-            ref = cand.with_time_constant(max(lm.x[m], 1e-4), 0.0).group_delay(dt)
-            tau = max(lm.x[m], 1e-4) * gd / ref if ref > 0 else lm.x[m]
-            xc = lm.x.copy()
-            xc[m] = max(tau, 1e-4)
+            # The log pins the low-frequency delay, not how it splits between the filter
+            # and the pure delay: start from the best of a few splits (each one filtering
+            # of the cached simulation), then fit corner and delay.
+            unit = cand.with_time_constant(1e-3, 0.0).group_delay(dt) / 1e-3  # delay per tau
+            starts = []
+            for share in (1.0, 0.75, 0.5, 0.25):
+                xc = lm.x.copy()
+                xc[m] = max(share * total / unit, 1e-4) if unit > 0 else lm.x[m]
+                xc[m + 1] = max(total - cand.with_time_constant(xc[m], 0.0).group_delay(dt), 1e-6)
+                rc = cand.with_time_constant(xc[m], xc[m + 1]).apply(
+                    angles(xc, q0, dq0, None, 1), dt, q0, dq0)[mask] - y[mask]
+                starts.append((float(np.sum(rc ** 2)), share, xc))
+            xc = min(starts, key=lambda e: e[0])[2]
             c_fit = fit(cand, xc, q0, dq0, free=slice(m, m + 2))
             screened.append((rms(c_fit), cand, c_fit))
-            fits.append((cand.with_time_constant(c_fit.x[m], c_fit.x[m + 1]).describe()
-                         + " (corner and delay only)", rms(c_fit)))
+            desc = cand.with_time_constant(c_fit.x[m], c_fit.x[m + 1]).describe()
+            fits.append((desc + " (corner and delay only)", rms(c_fit)))
+            alternatives.append((cand, ShapeAlternative(desc, c_fit.x, c_fit.r)))
         screened.sort(key=lambda e: e[0])
         if screened and screened[0][0] < rms(lm):
             cand = screened[0][1]
@@ -572,6 +607,8 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
             lm_c = fit(cand, screened[0][2].x, q0c, dq0c)
             fits.append((cand.with_time_constant(lm_c.x[m], lm_c.x[m + 1]).describe(), rms(lm_c)))
             if rms(lm_c) < rms(lm):
+                alternatives = [a for a in alternatives if a[0] != cand] + [(shape, ShapeAlternative(
+                    shape.with_time_constant(lm.x[m], lm.x[m + 1]).describe(), lm.x, lm.r))]
                 shape, lm, q0, dq0 = cand, lm_c, q0c, dq0c
     else:
         full_scale = scale
@@ -587,6 +624,12 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     cov = spectral_covariance(J, r, dt=dt)
     cov += _input_noise_covariance(
         lambda th, pr: reading(th, np.ascontiguousarray(pr)), x, p, gain, sigma, J, mask)
+    shapes = []
+    if estimate_sensor and alternatives:
+        # The errors so far are conditional on the shape kept: add the spread over the
+        # shapes the log cannot tell apart from it (softgrip.chain_shape).
+        spread, shapes = shape_variance(J, r, x, [a for _, a in alternatives])
+        cov[np.diag_indices_from(cov)] += spread
     se_all = np.sqrt(np.maximum(np.diag(cov), 0.0))
     rms_ch = np.sqrt((r ** 2).mean(axis=0))
     exc = excitation_levels(J.reshape(-1, x.size), x, y[mask].reshape(-1))
@@ -596,6 +639,7 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     res.sensor = chain
     res.sensor_estimated = bool(estimate_sensor)
     res.sensor_fits = fits
+    res.sensor_shapes = [(d, v, c) for d, v, c, _ in shapes]
     if estimate_sensor:
         tau, se_tau = x[m], se_all[m]
         res.sensor_std_errors = {
@@ -603,7 +647,8 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
             "delay": float(se_all[m + 1])}
     if check:
         rate = np.gradient(reading(x, substeps=2 if lm.fine else 1), dt, axis=0)[mask]
-        res.timing = timing_check(J, r, rate, dt)
+        res.timing = timing_check(J, r, rate, dt,
+                                  prior=None if estimate_sensor else delay_prior)
         _apply_timing_check(res, m)
     if not lm.converged:
         res.warnings.append(f"output-error refinement did not converge: {lm.message}")
@@ -619,6 +664,11 @@ def _apply_timing_check(res: IdentificationResult, m: int) -> None:
     error by the parameter change that modelling the extra delay would cause (the bias the
     mismatch implies), so that the truth stays within the reported errors."""
     tc = res.timing
+    if tc is not None and not tc.fired and tc.prior_variance is not None:
+        # Quiet, but the chain was only assumed: what the log leaves open of its delay.
+        res.std_errors_unwidened = res.std_errors.copy()
+        res.std_errors = np.sqrt(res.std_errors ** 2 + tc.prior_variance[:m])
+        return
     if tc is None or not tc.fired:
         return
     shift = tc.parameter_shift[:m]
@@ -767,7 +817,10 @@ def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
     its order among ``candidates`` (output error only); False keeps it; None (the default)
     keeps it unless the timing check fires on that fit, and then estimates it and fits again
     (``sensor_estimated_automatically``, a warning that says so, the first fit in
-    ``assumed_fit``). ``check`` runs the timing misspecification check.
+    ``assumed_fit``). ``check`` runs the timing misspecification check. With the default
+    (None) the chain counts as assumed: if the check stays quiet, the standard errors also
+    carry the part of its delay (prior :data:`ASSUMED_CHAIN_DELAY_SD`) the log cannot pin
+    down (on a ramp, D's); False counts it as known.
 
     Examples
     --------
@@ -790,11 +843,13 @@ def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
     if not refine:
         return ee
     res = output_error(log, ee, sensor=chain, estimate_sensor=bool(estimate_sensor),
-                       candidates=candidates, check=check)
+                       candidates=candidates, check=check,
+                       delay_prior=ASSUMED_CHAIN_DELAY_SD if estimate_sensor is None else None)
     if estimate_sensor is not None or not (check and res.timing is not None and res.timing.fired):
         return res
     # The assumed chain does not fit the log's timing: a wide interval around a biased value.
-    again = output_error(log, ee, sensor=chain, estimate_sensor=True, candidates=candidates, check=check)
+    again = output_error(log, ee, sensor=chain, estimate_sensor=True, candidates=candidates,
+                         check=check, from_fit=res)
     again.sensor_estimated_automatically = True
     again.assumed_fit = res
     again.warnings.insert(0, f"the timing check fired for the assumed sensor chain ({chain.describe()}): "

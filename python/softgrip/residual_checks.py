@@ -17,15 +17,25 @@ channel's reading, would explain a significant part of the residual:
   correct model is not taken for structure;
 - fired when some channel's |z| = |delay / standard error| exceeds ``threshold`` (3: a
   matched model trips it on 2 channels with probability ~0.5 %).
+
+When the chain was assumed rather than known, a quiet check does not make it right: it only
+bounds the extra delay by what the log can see. On a ramp it sees almost nothing (a delay
+delta reads as damping K delta: both are proportional to the rate), so D can be 20 % off
+with the check quiet. ``prior`` [s] is the uncertainty of the assumed chain's delay before
+the log is seen; :attr:`TimingCheck.prior_variance` is then what the parameters' variances
+gain when that extra delay is a nuisance parameter with this prior (the augmented problem
+with the prior as a ridge, marginalised): about shift-per-ms^2 x (check's error)^2 where the
+log determines the delay, the prior's full effect where it does not.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
-from .sandwich import spectral_covariance  # the one sandwich estimate
+from .sandwich import spectral_score_covariance  # the one sandwich estimate
 
 __all__ = ["TimingCheck", "timing_check", "TIMING_Z_THRESHOLD"]
 
@@ -36,7 +46,8 @@ TIMING_Z_THRESHOLD = 3.0
 class TimingCheck:
     """delay, std_error, z : (n,) extra delay per channel that would fit better [s];
     parameter_shift : (p,) change of the fitted parameters if it were modelled (its size is
-    the bias the mismatch implies); fired : any |z| > threshold."""
+    the bias the mismatch implies); fired : any |z| > threshold; prior : the delay prior [s]
+    (None: none); prior_variance : (p,) what each parameter's variance gains from it."""
 
     delay: np.ndarray
     std_error: np.ndarray
@@ -44,16 +55,21 @@ class TimingCheck:
     parameter_shift: np.ndarray
     threshold: float
     fired: bool
+    prior: Optional[float] = None
+    prior_variance: Optional[np.ndarray] = None
 
     def to_dict(self) -> dict:
         return {"extra_delay_s": self.delay.tolist(), "std_error_s": self.std_error.tolist(),
-                "z": self.z.tolist(), "threshold": self.threshold, "fired": self.fired}
+                "z": self.z.tolist(), "threshold": self.threshold, "fired": self.fired,
+                "delay_prior_s": self.prior}
 
 
 def timing_check(J: np.ndarray, r: np.ndarray, rate: np.ndarray, dt: float,
-                 threshold: float = TIMING_Z_THRESHOLD) -> TimingCheck:
+                 threshold: float = TIMING_Z_THRESHOLD,
+                 prior: Optional[float] = None) -> TimingCheck:
     """J (k, n, p) Jacobian of the residual at the optimum, r (k, n) residual, rate (k, n)
-    time derivative of the simulated reading on the same rows; dt [s]."""
+    time derivative of the simulated reading on the same rows; dt [s]; ``prior`` [s] the
+    uncertainty of the assumed chain's delay (module docstring)."""
 
     k, n, p = J.shape
     G = np.zeros((k, n, n))
@@ -67,8 +83,29 @@ def timing_check(J: np.ndarray, r: np.ndarray, rate: np.ndarray, dt: float,
     H = (A / s).T @ (A / s)
     # lstsq: a parameter held at a bound (e.g. no filter) has a zero column
     step = -np.linalg.lstsq(H, (A / s).T @ r.reshape(-1), rcond=None)[0] / s
-    cov = spectral_covariance(Ja, r, dt=dt)
+    S = spectral_score_covariance(Ja, r, dt=dt) / np.outer(s, s)
+    Hi = np.linalg.pinv(H)
+    cov = Hi @ S @ Hi / np.outer(s, s)
     se = np.sqrt(np.maximum(np.diag(cov)[p:], 1e-300))
     delay = step[p:]
     z = delay / se
-    return TimingCheck(delay, se, z, step[:p], threshold, bool(np.any(np.abs(z) > threshold)))
+    check = TimingCheck(delay, se, z, step[:p], threshold, bool(np.any(np.abs(z) > threshold)))
+    if prior is not None and prior > 0:
+        check.prior = float(prior)
+        check.prior_variance = _prior_variance(H, S, s, p, prior)
+    return check
+
+
+def _prior_variance(H, S, s, p, prior):
+    """Diagonal of (marginal covariance of the parameters with the extra delays as nuisance
+    parameters of prior sd ``prior``) - (their covariance without them), in scaled
+    coordinates H, S (column scales s): (H + P)^-1 (S + P) (H + P)^-1, P the prior precision
+    on the delays (the P term is the spread of the true delays the ridge shrinks)."""
+    P = np.zeros_like(H)
+    d = np.arange(p, H.shape[0])
+    P[d, d] = 1.0 / (prior * s[d]) ** 2
+    Ri = np.linalg.pinv(H + P)
+    marginal = np.diag(Ri @ (S + P) @ Ri)[:p]
+    Hp = np.linalg.pinv(H[:p, :p])
+    plain = np.diag(Hp @ S[:p, :p] @ Hp)
+    return np.maximum(marginal - plain, 0.0) / s[:p] ** 2

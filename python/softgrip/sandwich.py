@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["spectral_covariance", "batch_means_covariance"]
+__all__ = ["spectral_covariance", "spectral_score_covariance", "batch_means_covariance"]
 
 
 def spectral_covariance(J: np.ndarray, r: np.ndarray, smooth_hz: float = 1.0,
@@ -24,6 +24,15 @@ def spectral_covariance(J: np.ndarray, r: np.ndarray, smooth_hz: float = 1.0,
     """
     k, m, p = J.shape
     H = J.reshape(k * m, p).T @ J.reshape(k * m, p)
+    Hi = np.linalg.pinv(H)
+    return Hi @ spectral_score_covariance(J, r, smooth_hz, dt) @ Hi
+
+
+def spectral_score_covariance(J: np.ndarray, r: np.ndarray, smooth_hz: float = 1.0,
+                              dt: float = 1e-3) -> np.ndarray:
+    """The middle of the sandwich, J^T Sigma J (p, p), of :func:`spectral_covariance` (with its
+    small-sample factor k / (k - p)); for callers that combine it with another bread."""
+    k, m, p = J.shape
     S = np.zeros((p, p))
     nfft = int(2 ** np.ceil(np.log2(2 * k)))  # zero padding: no wrap-around between ends
     weights = np.full(nfft // 2 + 1, 2.0)
@@ -37,9 +46,7 @@ def spectral_covariance(J: np.ndarray, r: np.ndarray, smooth_hz: float = 1.0,
         X = np.fft.rfft(J[:, j, :], n=nfft, axis=0)
         Xw = X * (weights * P)[:, None]
         S += np.real(X.conj().T @ Xw) / nfft
-    S *= k / max(k - p, 1)
-    Hi = np.linalg.pinv(H)
-    return Hi @ S @ Hi
+    return S * (k / max(k - p, 1))
 
 
 def batch_means_covariance(J: np.ndarray, r: np.ndarray, blocks: int = 20) -> np.ndarray:

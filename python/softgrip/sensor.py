@@ -24,6 +24,7 @@ pressures, and the start-state correction (:meth:`SensorChain.group_delay`).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import Optional
@@ -127,6 +128,10 @@ class SensorChain:
 
     def coefficients(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """(b, a) of the filter part at sample period dt [s] (DC gain 1)."""
+        b, a = _coefficients(self, float(dt))  # cached: output error asks ~100 times per fit
+        return b.copy(), a.copy()
+
+    def _design(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
         if self.b is not None:
             return np.asarray(self.b), np.asarray(self.a)
         if not self.cutoff:
@@ -162,7 +167,10 @@ class SensorChain:
         """Time [s] after which the filter's response to its start has decayed to round-off
         (36 time constants of its slowest pole: e^-36 ~ 2e-16, with room for the polynomial
         factor of repeated poles)."""
-        b, a = self.coefficients(dt)
+        return _settling_time(self, float(dt))
+
+    def _settling(self, dt: float) -> float:
+        b, a = _coefficients(self, dt)
         if a.size <= 1:
             return 0.0
         r = np.max(np.abs(np.roots(a)))
@@ -194,6 +202,16 @@ class SensorChain:
             seen, _ = signal.lfilter(b, a, seen, axis=0, zi=zi)
         y = seen[pre:pre + k]
         return y[:, 0] if one else y
+
+
+@functools.lru_cache(maxsize=256)
+def _coefficients(chain: SensorChain, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    return chain._design(dt)
+
+
+@functools.lru_cache(maxsize=256)
+def _settling_time(chain: SensorChain, dt: float) -> float:
+    return chain._settling(dt)
 
 
 def _fractional_delay(x: np.ndarray, D: float) -> np.ndarray:

@@ -155,6 +155,27 @@ class Multisine:
         peak = np.abs(np.sin(2 * np.pi * np.outer(grid, f) + phase) @ amp).max()
         return f, amp * self.amplitude / peak, phase
 
+    def chamber_function(self, tau):
+        """The chamber pressures at one time t [s] as floats (the closed form of
+        :meth:`chamber`; the ODE right-hand side calls it ~10^5 times per log)."""
+        terms, offsets = [], []
+        for i in range(2):
+            fr, amp, ph = self.lines_of(i)
+            w = 2 * np.pi * fr
+            gain = 1.0 / np.sqrt(1.0 + (w * tau[i]) ** 2)
+            lag = np.arctan(w * tau[i])
+            terms.append(list(zip(w.tolist(), (ph - lag).tolist(), (amp * gain).tolist())))
+            u0 = self.mean + float(np.sin(ph) @ amp)
+            s0 = self.mean + float(np.sin(ph - lag) @ (amp * gain))
+            offsets.append(u0 - s0)
+        mean, sin, exp = self.mean, math.sin, math.exp
+
+        def chamber(ti):
+            return [mean + sum(A * sin(w * ti + ph) for w, ph, A in terms[i])
+                    + offsets[i] * exp(-ti / tau[i]) for i in range(2)]
+
+        return chamber
+
     def chamber(self, t, tau):
         """(command, chamber pressure) (k, 2) at times t: the chamber held at the first
         command before t = 0, then behind a first-order lag tau_i (exact)."""
@@ -195,31 +216,18 @@ def generate(f: IndependentFinger, chain: Chain, excitation: Multisine = Multisi
     return {"t": t, "p": p_meas, "q": y, "q_true": tr["q_true"], "p_true": tr["p_true"]}
 
 
-def true_trajectory(f: IndependentFinger, excitation: Multisine = Multisine(),
+def true_trajectory(f: IndependentFinger, excitation=Multisine(),
                     rate: float = 1000.0) -> dict:
-    """The finger's true motion under the excitation (the expensive part, chain-independent)."""
+    """The finger's true motion under the excitation (the expensive part, chain-independent).
+    ``excitation`` is a :class:`Multisine` or a :class:`Ramp` (anything with ``duration``,
+    ``chamber(t, tau)`` and the float closed form ``chamber_function(tau)``)."""
     tau = np.array(f.valve_lag)
     t = np.arange(int(round(excitation.duration * rate))) / rate
     p_true = excitation.chamber(t, tau)[1]
     q_eq = equilibrium(f, p_true[0])
     if np.any(np.abs(q_eq) < 1e-3):
         raise ValueError("the closed forms need |q| > 1e-3")
-    terms, offsets = [], []
-    for i in range(2):
-        fr, amp, ph = excitation.lines_of(i)
-        w = 2 * np.pi * fr
-        gain = 1.0 / np.sqrt(1.0 + (w * tau[i]) ** 2)
-        lag = np.arctan(w * tau[i])
-        terms.append(list(zip(w.tolist(), (ph - lag).tolist(), (amp * gain).tolist())))
-        u0 = excitation.mean + float(np.sin(ph) @ amp)
-        s0 = excitation.mean + float(np.sin(ph - lag) @ (amp * gain))
-        offsets.append(u0 - s0)
-    mean = excitation.mean
-    sin, exp = math.sin, math.exp
-
-    def chamber(ti):  # the same closed form as Multisine.chamber, in floats
-        return [mean + sum(A * sin(w * ti + ph) for w, ph, A in terms[i])
-                + offsets[i] * exp(-ti / tau[i]) for i in range(2)]
+    chamber = excitation.chamber_function(tau)
 
     def rhs(ti, z):
         a0, a1 = forward_dynamics(f, (z[0], z[1]), (z[2], z[3]), chamber(ti))
@@ -230,6 +238,43 @@ def true_trajectory(f: IndependentFinger, excitation: Multisine = Multisine(),
     if not sol.success:
         raise RuntimeError(sol.message)
     return {"t": t, "q_eq": q_eq, "sol": sol.sol, "q_true": sol.sol(t)[:2].T, "p_true": p_true}
+
+
+@dataclass(frozen=True)
+class Ramp:
+    """The thesis ramp written independently: every command from ``start`` to ``end`` [bar]
+    at ``slope`` [bar/s], then held for ``hold`` [s], after the chamber and the finger have
+    settled at ``start``. Behind a first-order lag tau the chamber pressure is, during the
+    ramp, start + slope (t - tau (1 - e^(-t/tau))), and after it relaxes exponentially to
+    ``end`` (exact; continuous with its rate at the corner, so the ODE sees no kink in p)."""
+
+    start: float = 0.3
+    end: float = 1.8
+    slope: float = 0.1
+    hold: float = 1.0
+
+    @property
+    def duration(self) -> float:
+        return (self.end - self.start) / self.slope + self.hold
+
+    def chamber_function(self, tau):
+        T1 = (self.end - self.start) / self.slope
+        p0, s, p1 = self.start, self.slope, self.end
+        exp = math.exp
+        tail = [p0 + s * (T1 - ti * (1 - exp(-T1 / ti))) - p1 for ti in tau]
+
+        def chamber(t):
+            if t <= T1:
+                return [p0 + s * (t - ti * (1 - exp(-t / ti))) for ti in tau]
+            return [p1 + tail[i] * exp(-(t - T1) / tau[i]) for i in range(len(tau))]
+
+        return chamber
+
+    def chamber(self, t, tau):
+        """(command, chamber pressure) (k, 2) at times t."""
+        u = np.repeat(np.minimum(self.start + self.slope * t, self.end)[:, None], 2, axis=1)
+        f = self.chamber_function(tau)
+        return u, np.array([f(float(ti)) for ti in t])
 
 
 #: Fingers other than the thesis's (lengths, masses, K, D, alpha, valve lags all differ).
