@@ -43,7 +43,11 @@ def _identify(args) -> int:
     known = load_parameters(args.params, require_dynamics=False)[0] if args.params else None
     t0 = time.perf_counter()
     chain = _sensor_chain(args)
-    res = identify(log, known=known, refine=not args.no_refine, sensor=chain,
+    # No --sensor-* flag: the chain is only assumed (identify then keeps the part of its
+    # delay a quiet timing check leaves open in the standard errors).
+    given = (args.order_given or args.family_given or args.sensor_cutoff is not None
+             or args.cutoff is not None or args.sensor_delay is not None)
+    res = identify(log, known=known, refine=not args.no_refine, sensor=chain if given else None,
                    estimate_sensor=args.estimate_sensor,
                    candidates=_candidates(args) if args.estimate_sensor is not False else None)
     elapsed = time.perf_counter() - t0
@@ -97,8 +101,8 @@ def _sensor_chain(args):
 
     cutoff = args.sensor_cutoff if args.sensor_cutoff is not None else args.cutoff
     try:
-        return SensorChain(order=args.sensor_order, cutoff=cutoff or None,
-                           delay=args.sensor_delay, family=args.sensor_family)
+        return SensorChain(order=args.sensor_order, cutoff=30.0 if cutoff is None else cutoff or None,
+                           delay=args.sensor_delay or 0.0, family=args.sensor_family)
     except ValueError as exc:
         raise UserError(f"--sensor-*: {exc}") from None
 
@@ -210,7 +214,7 @@ def register(sub) -> None:
     p.add_argument("--out", help="write the identified parameters (JSON) here")
     p.add_argument("--plot", help="write a PNG of measured vs identified-model angles")
     p.add_argument("--no-refine", action="store_true", help="equation error only (the thesis method)")
-    p.add_argument("--cutoff", type=_bounded(float, 0.0, 1e6, "Hz", "cutoff"), default=30.0,
+    p.add_argument("--cutoff", type=_bounded(float, 0.0, 1e6, "Hz", "cutoff"),
                    help="same as --sensor-cutoff (kept for old scripts)")
     g = p.add_argument_group("sensor chain (docs/identification.md)",
                              "what the flex reading went through: a pure delay, then a low-pass")
@@ -221,7 +225,7 @@ def register(sub) -> None:
                                        "(default); butter, bessel: analog designs")
     g.add_argument("--sensor-cutoff", type=_bounded(float, 0.0, 1e6, "Hz", "cutoff"),
                    help="corner [Hz] (0: no filter); default 30")
-    g.add_argument("--sensor-delay", type=_bounded(float, 0.0, 0.1, "s", "delay"), default=0.0,
+    g.add_argument("--sensor-delay", type=_bounded(float, 0.0, 0.1, "s", "delay"),
                    help="pure delay [s], 0..0.1 (default 0)")
     est = g.add_mutually_exclusive_group()
     est.add_argument("--estimate-sensor", dest="estimate_sensor", action="store_const", const=True,

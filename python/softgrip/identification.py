@@ -523,15 +523,17 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
 
     x0, scale = physical(start.values)
 
-    def fit(shape, x_start, q0, dq0, free=slice(None)):
-        """Gauss-Newton over the parameters ``free`` of x (the others held)."""
+    def fit(shape, x_start, q0, dq0, free=slice(None), project=None):
+        """Gauss-Newton over the parameters ``free`` of x (the others held; with ``project``,
+        the residual's part they would explain to first order removed)."""
         _, reading = problem(shape, q0, dq0)
         held = x_start.copy()
 
         def residual(xv, level):
             full = held.copy()
             full[free] = xv
-            return (reading(full, substeps=level) - y)[mask]
+            r = (reading(full, substeps=level) - y)[mask]
+            return r if project is None else project(r)
 
         lm = _gauss_newton(residual, x_start[free], full_scale[free], fine_level=fine_substeps,
                            iterations=max_iterations * (2 if estimate_sensor else 1),
@@ -575,7 +577,16 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
         lm = fit(shape, pre.x, q0, dq0)
         fits.append((shape.with_time_constant(lm.x[m], lm.x[m + 1]).describe(), rms(lm)))
         # Order and family: fit each other shape's corner and delay with K, D, alpha held
-        # (cheap: the simulations are cached), then refit all jointly for the best one.
+        # (cheap: the simulations are cached) but the residual's part that refitting them
+        # would explain removed (to first order, with this fit's Jacobian: without it the
+        # held K, D, alpha of this shape pull the others' corner and delay off), then refit
+        # all jointly for the best one.
+        Q = np.linalg.qr(lm.J[..., :m].reshape(-1, m))[0]
+
+        def project(r):
+            flat = r.reshape(-1)
+            return (flat - Q @ (Q.T @ flat)).reshape(r.shape)
+
         total = shape.with_time_constant(lm.x[m], lm.x[m + 1]).group_delay(dt)
         screened = []
         for cand in (candidates if candidates is not None else sensor_candidates()):
@@ -586,19 +597,25 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
             # of the cached simulation), then fit corner and delay.
             unit = cand.with_time_constant(1e-3, 0.0).group_delay(dt) / 1e-3  # delay per tau
             starts = []
-            for share in (1.0, 0.75, 0.5, 0.25):
+            for share in (1.0, 0.8, 0.6, 0.4, 0.2):
                 xc = lm.x.copy()
                 xc[m] = max(share * total / unit, 1e-4) if unit > 0 else lm.x[m]
                 xc[m + 1] = max(total - cand.with_time_constant(xc[m], 0.0).group_delay(dt), 1e-6)
-                rc = cand.with_time_constant(xc[m], xc[m + 1]).apply(
-                    angles(xc, q0, dq0, None, 1), dt, q0, dq0)[mask] - y[mask]
+                rc = project(cand.with_time_constant(xc[m], xc[m + 1]).apply(
+                    angles(xc, q0, dq0, None, 1), dt, q0, dq0)[mask] - y[mask])
                 starts.append((float(np.sum(rc ** 2)), share, xc))
             xc = min(starts, key=lambda e: e[0])[2]
-            c_fit = fit(cand, xc, q0, dq0, free=slice(m, m + 2))
+            c_fit = fit(cand, xc, q0, dq0, free=slice(m, m + 2), project=project)
+            raw = cand.with_time_constant(c_fit.x[m], c_fit.x[m + 1]).apply(
+                angles(c_fit.x, q0, dq0, None, 1), dt, q0, dq0)[mask] - y[mask]
+            held_x = c_fit.x.copy()
+            # its K, D, alpha refitted to first order: the joint refit's start
+            c_fit.x[:m] -= np.linalg.lstsq(lm.J[..., :m].reshape(-1, m), raw.reshape(-1),
+                                           rcond=None)[0]
             screened.append((rms(c_fit), cand, c_fit))
             desc = cand.with_time_constant(c_fit.x[m], c_fit.x[m + 1]).describe()
-            fits.append((desc + " (corner and delay only)", rms(c_fit)))
-            alternatives.append((cand, ShapeAlternative(desc, c_fit.x, c_fit.r)))
+            fits.append((desc + " (corner and delay; K, D, alpha to first order)", rms(c_fit)))
+            alternatives.append((cand, ShapeAlternative(desc, held_x, raw)))
         screened.sort(key=lambda e: e[0])
         if screened and screened[0][0] < rms(lm):
             cand = screened[0][1]
@@ -817,10 +834,11 @@ def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
     its order among ``candidates`` (output error only); False keeps it; None (the default)
     keeps it unless the timing check fires on that fit, and then estimates it and fits again
     (``sensor_estimated_automatically``, a warning that says so, the first fit in
-    ``assumed_fit``). ``check`` runs the timing misspecification check. With the default
-    (None) the chain counts as assumed: if the check stays quiet, the standard errors also
-    carry the part of its delay (prior :data:`ASSUMED_CHAIN_DELAY_SD`) the log cannot pin
-    down (on a ramp, D's); False counts it as known.
+    ``assumed_fit``). ``check`` runs the timing misspecification check. With no ``sensor``
+    and ``estimate_sensor`` None the chain is only assumed: if the check stays quiet, the
+    standard errors also carry the part of its delay (prior :data:`ASSUMED_CHAIN_DELAY_SD`)
+    the log cannot pin down (on a ramp, D's); a ``sensor`` given, or estimate_sensor=False,
+    counts as known.
 
     Examples
     --------
@@ -844,7 +862,8 @@ def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
         return ee
     res = output_error(log, ee, sensor=chain, estimate_sensor=bool(estimate_sensor),
                        candidates=candidates, check=check,
-                       delay_prior=ASSUMED_CHAIN_DELAY_SD if estimate_sensor is None else None)
+                       delay_prior=(ASSUMED_CHAIN_DELAY_SD if estimate_sensor is None and sensor is None
+                                    else None))
     if estimate_sensor is not None or not (check and res.timing is not None and res.timing.fired):
         return res
     # The assumed chain does not fit the log's timing: a wide interval around a biased value.
