@@ -497,7 +497,9 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
             if key:
                 with lock:
                     cache[key] = q
-                    while len(cache) > 48:
+                    # A Jacobian needs its p simulations and the base one; more entries only
+                    # held memory (48 were 0.8 kB per sample of the log)
+                    while len(cache) > 12:
                         cache.pop(next(iter(cache)))
         return q
 

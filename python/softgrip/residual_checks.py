@@ -80,9 +80,9 @@ def timing_check(J: np.ndarray, r: np.ndarray, rate: np.ndarray, dt: float,
     # Column scaling: the delay columns are in rad/s, the parameters' in rad per unit.
     s = np.linalg.norm(A, axis=0)
     s[s == 0] = 1.0
-    H = (A / s).T @ (A / s)
+    H = (A.T @ A) / np.outer(s, s)  # not (A / s): a copy of A is ~100 B per sample
     # lstsq: a parameter held at a bound (e.g. no filter) has a zero column
-    step = -np.linalg.lstsq(H, (A / s).T @ r.reshape(-1), rcond=None)[0] / s
+    step = -np.linalg.lstsq(H, (A.T @ r.reshape(-1)) / s, rcond=None)[0] / s
     S = spectral_score_covariance(Ja, r, dt=dt) / np.outer(s, s)
     Hi = np.linalg.pinv(H)
     cov = Hi @ S @ Hi / np.outer(s, s)
