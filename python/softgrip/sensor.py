@@ -217,6 +217,8 @@ def _settling_time(chain: SensorChain, dt: float) -> float:
 def _fractional_delay(x: np.ndarray, D: float) -> np.ndarray:
     """x delayed by D >= 0 samples along axis 0 (Catmull-Rom spline; C1 in D). Samples before
     the start repeat x[0] (callers pad the history)."""
+    if D == 0.0:
+        return x.copy()  # what the spline gives at D = 0 (u = 1 below), without the padding
     m = int(math.floor(D))
     u = 1.0 - (D - m)  # read at position j - D = (j - m - 1) + u
     k = x.shape[0]
