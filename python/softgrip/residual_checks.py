@@ -23,9 +23,9 @@ bounds the extra delay by what the log can see. On a ramp it sees almost nothing
 delta reads as damping K delta: both are proportional to the rate), so D can be 20 % off
 with the check quiet. ``prior`` [s] is the uncertainty of the assumed chain's delay before
 the log is seen; :attr:`TimingCheck.prior_variance` is then what the parameters' variances
-gain when that extra delay is a nuisance parameter with this prior (the augmented problem
-with the prior as a ridge, marginalised): about shift-per-ms^2 x (check's error)^2 where the
-log determines the delay, the prior's full effect where it does not.
+gain when that extra delay is a nuisance known only through the log and this prior (its
+posterior variance through the parameter change per unit delay): about shift-per-ms^2 x
+(check's error)^2 where the log determines the delay, the prior's full effect where not.
 """
 
 from __future__ import annotations
@@ -92,20 +92,19 @@ def timing_check(J: np.ndarray, r: np.ndarray, rate: np.ndarray, dt: float,
     check = TimingCheck(delay, se, z, step[:p], threshold, bool(np.any(np.abs(z) > threshold)))
     if prior is not None and prior > 0:
         check.prior = float(prior)
-        check.prior_variance = _prior_variance(H, S, s, p, prior)
+        check.prior_variance = _prior_variance(H, cov, s, p, prior)
     return check
 
 
-def _prior_variance(H, S, s, p, prior):
-    """Diagonal of (marginal covariance of the parameters with the extra delays as nuisance
-    parameters of prior sd ``prior``) - (their covariance without them), in scaled
-    coordinates H, S (column scales s): (H + P)^-1 (S + P) (H + P)^-1, P the prior precision
-    on the delays (the P term is the spread of the true delays the ridge shrinks)."""
-    P = np.zeros_like(H)
-    d = np.arange(p, H.shape[0])
-    P[d, d] = 1.0 / (prior * s[d]) ** 2
-    Ri = np.linalg.pinv(H + P)
-    marginal = np.diag(Ri @ (S + P) @ Ri)[:p]
-    Hp = np.linalg.pinv(H[:p, :p])
-    plain = np.diag(Hp @ S[:p, :p] @ Hp)
-    return np.maximum(marginal - plain, 0.0) / s[:p] ** 2
+def _prior_variance(H, cov, s, p, prior):
+    """What the parameters' variances gain from extra delays of prior sd ``prior`` [s]: the
+    delays' posterior covariance V (the log's estimate, covariance cov[p:, p:] from the
+    sandwich, combined with the prior N(0, prior^2)) through the parameter change per unit
+    delay g = -H_pp^-1 H_pd (the partitioned regression, H scaled by s): diag(g V g^T). Where
+    the log pins the delays V is their sandwich covariance; where it cannot (D on a ramp) V
+    tends to prior^2 and the parameters carry the prior's whole effect."""
+    C = cov[p:, p:]
+    n = C.shape[0]
+    V = prior ** 2 * np.linalg.solve(C + prior ** 2 * np.eye(n), C)  # (C^-1 + I/prior^2)^-1
+    g = -np.linalg.pinv(H[:p, :p]) @ H[:p, p:] * s[None, p:] / s[:p, None]
+    return np.maximum(np.einsum("ij,jk,ik->i", g, 0.5 * (V + V.T), g), 0.0)
