@@ -69,9 +69,10 @@ POOR_EXCITATION_RSE = 0.10
 POOR_EXCITATION_LEVEL = 0.005
 #: How well the low-frequency delay of a chain that was assumed, not given, is known before
 #: the log is seen [s]: flex chains of first to third order at 15-45 Hz with up to 4 ms of
-#: delay span 3.5-25 ms, the default chain has 5.3 ms. When the timing check stays quiet the
-#: standard errors still carry what the log leaves open of it (docs/identification.md).
-ASSUMED_CHAIN_DELAY_SD = 0.010
+#: delay span 3.5-25 ms, the default chain has 5.3 ms, so it can be 20 ms short. When the
+#: timing check stays quiet the standard errors still carry what the log leaves open of it
+#: (docs/identification.md; 10 ms left ramp D's RMS(z) at 1.36 over the study's 32 ramps).
+ASSUMED_CHAIN_DELAY_SD = 0.015
 
 
 @dataclass

@@ -84,7 +84,7 @@ def test_on_a_ramp_a_quiet_check_does_not_make_D_exact():
     assert not res.timing.fired and res.std_errors_unwidened is not None
     assert np.max(np.abs(z_told[2:4])) > 3  # the bias the prior is for
     # The slowest chain of the family (low-frequency delay ~25 ms, the assumed one 5.3 ms):
-    # a 2-sigma event of the 10 ms prior, so within 3 errors, not 2.
+    # K_1 and alpha_1 stay ~2.6 errors off (the prior hardly moves them on a ramp)
     assert np.all(np.abs(z) <= 3.0), z
     assert np.max(np.abs(z[2:4])) < 0.5 * np.max(np.abs(z_told[2:4]))
     np.testing.assert_allclose(res.values, told.values, rtol=1e-12)  # only the errors differ
