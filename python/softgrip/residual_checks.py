@@ -17,15 +17,25 @@ channel's reading, would explain a significant part of the residual:
   correct model is not taken for structure;
 - fired when some channel's |z| = |delay / standard error| exceeds ``threshold`` (3: a
   matched model trips it on 2 channels with probability ~0.5 %).
+
+When the chain was assumed rather than known, a quiet check does not make it right: it only
+bounds the extra delay by what the log can see. On a ramp it sees almost nothing (a delay
+delta reads as damping K delta: both are proportional to the rate), so D can be 20 % off
+with the check quiet. ``prior`` [s] is the uncertainty of the assumed chain's delay before
+the log is seen; :attr:`TimingCheck.prior_variance` is then what the parameters' variances
+gain when that extra delay is a nuisance known only through the log and this prior (its
+posterior variance through the parameter change per unit delay): about shift-per-ms^2 x
+(check's error)^2 where the log determines the delay, the prior's full effect where not.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
-from .sandwich import spectral_covariance  # the one sandwich estimate
+from .sandwich import spectral_score_covariance  # the one sandwich estimate
 
 __all__ = ["TimingCheck", "timing_check", "TIMING_Z_THRESHOLD"]
 
@@ -36,7 +46,8 @@ TIMING_Z_THRESHOLD = 3.0
 class TimingCheck:
     """delay, std_error, z : (n,) extra delay per channel that would fit better [s];
     parameter_shift : (p,) change of the fitted parameters if it were modelled (its size is
-    the bias the mismatch implies); fired : any |z| > threshold."""
+    the bias the mismatch implies); fired : any |z| > threshold; prior : the delay prior [s]
+    (None: none); prior_variance : (p,) what each parameter's variance gains from it."""
 
     delay: np.ndarray
     std_error: np.ndarray
@@ -44,16 +55,21 @@ class TimingCheck:
     parameter_shift: np.ndarray
     threshold: float
     fired: bool
+    prior: Optional[float] = None
+    prior_variance: Optional[np.ndarray] = None
 
     def to_dict(self) -> dict:
         return {"extra_delay_s": self.delay.tolist(), "std_error_s": self.std_error.tolist(),
-                "z": self.z.tolist(), "threshold": self.threshold, "fired": self.fired}
+                "z": self.z.tolist(), "threshold": self.threshold, "fired": self.fired,
+                "delay_prior_s": self.prior}
 
 
 def timing_check(J: np.ndarray, r: np.ndarray, rate: np.ndarray, dt: float,
-                 threshold: float = TIMING_Z_THRESHOLD) -> TimingCheck:
+                 threshold: float = TIMING_Z_THRESHOLD,
+                 prior: Optional[float] = None) -> TimingCheck:
     """J (k, n, p) Jacobian of the residual at the optimum, r (k, n) residual, rate (k, n)
-    time derivative of the simulated reading on the same rows; dt [s]."""
+    time derivative of the simulated reading on the same rows; dt [s]; ``prior`` [s] the
+    uncertainty of the assumed chain's delay (module docstring)."""
 
     k, n, p = J.shape
     G = np.zeros((k, n, n))
@@ -64,11 +80,31 @@ def timing_check(J: np.ndarray, r: np.ndarray, rate: np.ndarray, dt: float,
     # Column scaling: the delay columns are in rad/s, the parameters' in rad per unit.
     s = np.linalg.norm(A, axis=0)
     s[s == 0] = 1.0
-    H = (A / s).T @ (A / s)
+    H = (A.T @ A) / np.outer(s, s)  # not (A / s): a copy of A is ~100 B per sample
     # lstsq: a parameter held at a bound (e.g. no filter) has a zero column
-    step = -np.linalg.lstsq(H, (A / s).T @ r.reshape(-1), rcond=None)[0] / s
-    cov = spectral_covariance(Ja, r, dt=dt)
+    step = -np.linalg.lstsq(H, (A.T @ r.reshape(-1)) / s, rcond=None)[0] / s
+    S = spectral_score_covariance(Ja, r, dt=dt) / np.outer(s, s)
+    Hi = np.linalg.pinv(H)
+    cov = Hi @ S @ Hi / np.outer(s, s)
     se = np.sqrt(np.maximum(np.diag(cov)[p:], 1e-300))
     delay = step[p:]
     z = delay / se
-    return TimingCheck(delay, se, z, step[:p], threshold, bool(np.any(np.abs(z) > threshold)))
+    check = TimingCheck(delay, se, z, step[:p], threshold, bool(np.any(np.abs(z) > threshold)))
+    if prior is not None and prior > 0:
+        check.prior = float(prior)
+        check.prior_variance = _prior_variance(H, cov, s, p, prior)
+    return check
+
+
+def _prior_variance(H, cov, s, p, prior):
+    """What the parameters' variances gain from extra delays of prior sd ``prior`` [s]: the
+    delays' posterior covariance V (the log's estimate, covariance cov[p:, p:] from the
+    sandwich, combined with the prior N(0, prior^2)) through the parameter change per unit
+    delay g = -H_pp^-1 H_pd (the partitioned regression, H scaled by s): diag(g V g^T). Where
+    the log pins the delays V is their sandwich covariance; where it cannot (D on a ramp) V
+    tends to prior^2 and the parameters carry the prior's whole effect."""
+    C = cov[p:, p:]
+    n = C.shape[0]
+    V = prior ** 2 * np.linalg.solve(C + prior ** 2 * np.eye(n), C)  # (C^-1 + I/prior^2)^-1
+    g = -np.linalg.pinv(H[:p, :p]) @ H[:p, p:] * s[None, p:] / s[:p, None]
+    return np.maximum(np.einsum("ij,jk,ik->i", g, 0.5 * (V + V.T), g), 0.0)
