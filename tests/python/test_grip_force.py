@@ -98,3 +98,15 @@ def test_a_regulated_grasp_already_made_starts_at_the_laws_own_squeeze():
     assert grasp.start_squeeze(c, ref) == pytest.approx(g["grip_aim"] * g["grip_margin"] * need)
     r = grasp.simulate(grasp.thesis_gripper(FINGER, FINGER, plant="virtual", p_max=2.0, force=None), c, ref, 3.0)
     assert not r.dropped, r.drop_time
+
+
+@pytest.mark.parametrize("mass, friction", [(0.020, 1.0), (0.030, 0.5), (0.050, 0.8)])
+def test_on_the_virtual_rig_a_squeeze_capped_at_what_the_fingers_hold_keeps_the_object(mass, friction):
+    """Told friction 0.2, the law would ask 2 N per pad; the virtual rig's fingers then
+    saturate at 3 bar and lose the tilt (docs/sweep.md). Capped at 0.8 N the same objects,
+    each within half of what 0.8 N carries, are held."""
+    told = dict(GRIP, friction_min=0.2, grip_force_max=0.8)
+    cfg = {"object": {"mass": mass}, "contact": {"friction": friction}}
+    assert mass * G / (2 * friction * 0.8) < 0.5
+    assert not chapter7.run_protocol(FINGER, "virtual", 10.0, config=cfg, **told).dropped
+    assert chapter7.run_protocol(FINGER, "virtual", 10.0, config=cfg, **dict(told, grip_force_max=2.0)).dropped
