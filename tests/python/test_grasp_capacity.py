@@ -48,9 +48,11 @@ def settled_against_wall(p, q_start, seconds):
 @given(st.floats(0.6, 1.6), st.floats(0.9, 1.9))
 def test_the_statics_are_a_rest_of_the_time_simulation(p1, p2):
     """pad_squeeze minimises the potential; the virtual rig (ROS2 integrator, penalty contact)
-    started there under the same pressures stays there: two algorithms, one rest."""
+    started there under the same pressures settles there again: two algorithms, one rest.
+    (Its first period moves it by up to 5e-3 rad, and the finger's slow mode takes seconds to
+    bring it back: at p = (1.47, 1.70) bar it is 2.7e-4 rad off after 1 s, 1e-8 after 3 s.)"""
     s = pad_squeeze(THESIS, [p1, p2], face=0.09)
-    np.testing.assert_allclose(settled_against_wall([p1, p2], s.q, 1.0), s.q, atol=2e-5)
+    np.testing.assert_allclose(settled_against_wall([p1, p2], s.q, 3.0), s.q, atol=2e-5)
 
 
 @pytest.mark.parametrize("p", [(0.9, 1.8), (1.13, 1.9), (1.3, 1.7), (1.6, 1.85)])
