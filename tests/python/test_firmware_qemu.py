@@ -239,8 +239,11 @@ def test_mps2_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path
 def test_version_mismatch_is_refused(elfs, tmp_path):
     """A host of another protocol version gets no session: a CRC-valid v1 frame is not
     answered, a v2 Hello announcing version 3 is answered with the board's version (so that
-    host can refuse) but starts no stream. Judged by the board's sequence numbers."""
-    with Qemu("mps2_an385", elfs["mps2_an385"], tmp_path / "console.txt") as q:
+    host can refuse) but starts no stream. Judged by the board's sequence numbers.
+    On the lm3s6965evb: the mps2-an385's UART holds one received byte, and under load the two
+    frames written back to back did not reach its firmware (1 of 2 runs beside two CPU hogs,
+    once in a clean-clone CI run); the refusal is the same C core on both targets."""
+    with Qemu("lm3s6965evb", elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
         fd = open_raw(q.pty)
         dec = P.StreamDecoder()
         try:
