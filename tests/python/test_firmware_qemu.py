@@ -120,7 +120,10 @@ def check_stream(log_path, stdout: str, vent: dict) -> int:
     frames, skipped, overruns = int(vent["frames"]), int(vent["skipped_ticks"]), int(vent["overruns"])
     # every tick of the session was streamed, or skipped and said so by an ADC-overrun frame
     assert frames + skipped == ticks and (skipped == 0) == (overruns == 0)
-    assert ok + host_overruns <= frames and host_overruns <= overruns
+    # the host admitted at most what the board sent, plus the frame of the tick the board vented
+    # in: a vent inside the sample (over-pressure) writes its account before that tick's frame
+    # goes out (sg_board.c), and under load the host still reads it (8412 + 243 = 8654 + 1 once)
+    assert ok + host_overruns <= frames + 1 and host_overruns <= overruns
     rec = read(log_path)
     seq = rec.columns["seq"].astype(np.int64)
     board_us = rec.columns["board_time_us"].astype(np.int64)
