@@ -18,13 +18,12 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Union
 
 import numpy as np
 
-from .record import Record, RecordError, _parse, check_time
+from .record import Record, RecordError, _parse, atomic_file, check_time
 from .record_channels import Field, channel_fields, channel_schema, topics
 from .record_events import events
 
@@ -107,43 +106,33 @@ def write_mcap(rec: Record, path: PathLike) -> Path:
     path = Path(path)
     by_topic = topics(channel_fields(rec))
     stamps = _log_times(rec)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            w = Writer(fh)
-            w.start(profile="", library="softgrip")
-            channels = {}
-            for topic, fields in by_topic.items():
-                schema = channel_schema(topic, fields)
-                sid = w.register_schema(schema["title"], "jsonschema", json.dumps(schema).encode())
-                units = json.dumps({f.column: f.unit for f in fields})
-                channels[topic] = (w.register_channel(topic, "json", sid, {"record_units": units}),
-                                   _messages(rec, fields))
-            log_sid = w.register_schema("foxglove.Log", "jsonschema", json.dumps(LOG_SCHEMA).encode())
-            log_ch = w.register_channel(EVENTS_TOPIC, "json", log_sid)
-            by_row: dict = {}
-            for e in events(rec):
-                by_row.setdefault(e.row, []).append(e)
-            seq = 0
-            for r, ns in enumerate(stamps):
-                for ch, msgs in channels.values():
-                    w.add_message(ch, log_time=ns, publish_time=ns, sequence=r, data=json.dumps(msgs[r]).encode())
-                for e in by_row.get(r, ()):
-                    msg = {"timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000},
-                           "level": e.level, "message": e.message, "name": e.name, "file": "", "line": 0}
-                    w.add_message(log_ch, log_time=ns, publish_time=ns, sequence=seq, data=json.dumps(msg).encode())
-                    seq += 1
-            w.add_metadata(RECORD_METADATA, _metadata(rec))
-            w.add_metadata("settings", {k: v if isinstance(v, str) else json.dumps(v) for k, v in rec.settings.items()})
-            w.finish()
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    with atomic_file(path, "wb") as fh:
+        w = Writer(fh)
+        w.start(profile="", library="softgrip")
+        channels = {}
+        for topic, fields in by_topic.items():
+            schema = channel_schema(topic, fields)
+            sid = w.register_schema(schema["title"], "jsonschema", json.dumps(schema).encode())
+            units = json.dumps({f.column: f.unit for f in fields})
+            channels[topic] = (w.register_channel(topic, "json", sid, {"record_units": units}),
+                               _messages(rec, fields))
+        log_sid = w.register_schema("foxglove.Log", "jsonschema", json.dumps(LOG_SCHEMA).encode())
+        log_ch = w.register_channel(EVENTS_TOPIC, "json", log_sid)
+        by_row: dict = {}
+        for e in events(rec):
+            by_row.setdefault(e.row, []).append(e)
+        seq = 0
+        for r, ns in enumerate(stamps):
+            for ch, msgs in channels.values():
+                w.add_message(ch, log_time=ns, publish_time=ns, sequence=r, data=json.dumps(msgs[r]).encode())
+            for e in by_row.get(r, ()):
+                msg = {"timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000},
+                       "level": e.level, "message": e.message, "name": e.name, "file": "", "line": 0}
+                w.add_message(log_ch, log_time=ns, publish_time=ns, sequence=seq, data=json.dumps(msg).encode())
+                seq += 1
+        w.add_metadata(RECORD_METADATA, _metadata(rec))
+        w.add_metadata("settings", {k: v if isinstance(v, str) else json.dumps(v) for k, v in rec.settings.items()})
+        w.finish()
     return path
 
 

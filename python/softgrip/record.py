@@ -23,6 +23,7 @@ A log of the format before the record (schema v0: a bare header row) is refused 
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
@@ -496,13 +497,15 @@ def check_time(path: str, data: np.ndarray, names: list[str], first_line: int) -
                                 f"{r + first_line - 1}", line=r + first_line, column=j + 1, name="t")
 
 
-def atomic_write(path: Path, text: str) -> None:
+@contextlib.contextmanager
+def atomic_file(path: Path, mode: str = "w"):
+    """An open file that appears at ``path`` complete or not at all (temp file + rename)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(text)
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"newline": ""})) as fh:
+            yield fh
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -510,6 +513,11 @@ def atomic_write(path: Path, text: str) -> None:
         except OSError:
             pass
         raise
+
+
+def atomic_write(path: Path, text: str) -> None:
+    with atomic_file(path) as fh:
+        fh.write(text)
 
 
 def write(record: Record, path: PathLike) -> Path:
