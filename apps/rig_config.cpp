@@ -229,11 +229,9 @@ void readGripper(Reader& root, RigConfig& c) {
   c.gripper.start_pressure = g.pair("start_pressure_bar", c.gripper.start_pressure, 0.0, 10.0);
   {
     Reader sl = g.sub("shaped_locked");
-    c.gripper.preset = sl.string("preset", "default", {"default", "thesis", "virtual_rig"});
+    c.gripper.preset = sl.string("preset", "default", shapedLockedPresetNames());
     ShapedLockedGains& k = c.gripper.gains;
-    k = c.gripper.preset == "thesis"        ? shapedLockedThesisGains()
-        : c.gripper.preset == "virtual_rig" ? shapedLockedVirtualRigGains()
-                                            : ShapedLockedGains();
+    k = *shapedLockedPreset(c.gripper.preset);
     k.kp_L = sl.number("kp_L", k.kp_L, 0.0);
     k.kv_L = sl.number("kv_L", k.kv_L, 0.0);
     k.lambda_1 = sl.number("lambda_1", k.lambda_1, 0.0);

@@ -61,11 +61,10 @@ std::string knownKeys() {
 }
 
 ShapedLockedGains presetGains(const std::string& preset) {
-  if (preset == "default") return ShapedLockedGains();
-  if (preset == "thesis") return shapedLockedThesisGains();
-  if (preset == "virtual_rig") return shapedLockedVirtualRigGains();
-  throw py::value_error("ShapedLockedController preset: expected 'default', 'thesis' or 'virtual_rig', got '" +
-                        preset + "'");
+  if (const auto g = shapedLockedPreset(preset)) return *g;
+  std::string names;
+  for (const std::string& n : shapedLockedPresetNames()) names += (names.empty() ? "'" : ", '") + n + "'";
+  throw py::value_error("ShapedLockedController preset: expected one of " + names + ", got '" + preset + "'");
 }
 
 ShapedLockedGains parseGains(const py::dict& kw) {
@@ -163,6 +162,8 @@ void bindGripperControl(py::module_& m) {
            }),
            py::arg("valve_lag"), py::arg("loop_time"), py::arg("p_max"), py::arg("lead") = false,
            py::arg("rate_limit") = std::numeric_limits<double>::infinity())
+      .def("start_from", [](Loop& l, const Eigen::VectorXd& p0) { l.startFrom(p0); }, py::arg("p0"),
+           "Take over chambers at p0 [bar]: the lead's filter at rest there, the slope limit from p0.")
       .def_property_readonly("enabled", &Loop::enabled)
       .def_property_readonly("reads_pressures", &Loop::readsPressures)
       .def("command", [](Loop& l, double dt, const Eigen::VectorXd& p_d, const Eigen::VectorXd& p_meas) {

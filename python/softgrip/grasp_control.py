@@ -19,8 +19,10 @@ def ShapedLockedController(estimate1, estimate2, preset: str = "thesis", base_se
     segments each: lengths = L_hat(0), masses/K/D = theta_hat(0), alpha the pressure gains).
 
     preset: "thesis" (Tables 6.1, 6.2 read in SI), "default" (scaled to the thesis finger and
-    a 1 kHz loop) or "virtual_rig" (holds the chapter-7 grasp through the rig's 30/50 ms valve
-    lags and 30 Hz flex filter; docs/control.md). Keyword gains override the preset (SI, gripper frame): kp_L [N/m],
+    a 1 kHz loop), "virtual_rig" (holds the chapter-7 grasp through the rig's 30/50 ms valve
+    lags and 30 Hz flex filter; docs/control.md) or "slope_limited" (virtual_rig behind the
+    rig supervisor's 20 bar/s command slope limit: a fifth of its task gains, a 3 ms lead,
+    no flex-lag correction, the grip-force law capped at 0.8 N; docs/control.md, "Behind a slope limit"). Keyword gains override the preset (SI, gripper frame): kp_L [N/m],
     kv_L [N s/m], lambda_1 [1/s], Gamma_Lk, Gamma_Ld, P_L [m/N], k_E [N/m], kd_E [N s/m],
     lambda_2 [1/s], Gamma_Ed, P_E [m/N], gripping_stiffness [N/m] (see
     gripping_spring_stiffness), use_camera_tips (bool: without camera tips the lengths are not
@@ -42,5 +44,5 @@ def gripping_spring_stiffness(max_object_mass: float, friction_coefficient: floa
 
 
 def preset_gains(preset: str = "thesis") -> dict:
-    """The gains of a preset ("thesis", "default" or "virtual_rig") as a dict."""
+    """The gains of a preset ("thesis", "default", "virtual_rig" or "slope_limited") as a dict."""
     return _core.shaped_locked_gains(preset)

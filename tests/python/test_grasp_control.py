@@ -33,7 +33,7 @@ def test_bad_gains_are_named():
     f = softgrip.Finger.thesis()
     with pytest.raises(KeyError, match="unknown gain 'kp'.*kp_L"):
         grasp_control.ShapedLockedController(f, f, kp=3.0)
-    with pytest.raises(ValueError, match="preset.*'tesis'"):
+    with pytest.raises(ValueError, match="preset.*'slope_limited'.*'tesis'"):
         grasp_control.ShapedLockedController(f, f, preset="tesis")
     with pytest.raises(ValueError, match="lambda_1"):
         grasp_control.ShapedLockedController(f, f, lambda_1=0.0)

@@ -12,6 +12,7 @@ What is checked here:
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 from scipy import signal
 
 import softgrip
@@ -85,6 +86,58 @@ def test_lead_reads_no_pressure_and_is_off_without_a_lag():
         _core.PressureLoop([T_V, np.nan], T_D, 3.0)
     with pytest.raises(ValueError, match="pressure_loop_time"):
         _core.PressureLoop([T_V] * 4, 0.0, 3.0)
+
+
+def unclipped_commands(lags, loop_time, p_max, lead, dt, p_d, p_meas, p0):
+    """The compensation's laws as pressure_loop.hpp states them, written here again (numpy):
+    boost u = p_meas + (T_v / T_d)(p_d - p_meas); lead u = p_f + T_v p_f' on the critically
+    damped filter of p_d started at rest on p0 (exact step of the first stage, Euler on the
+    second); both clipped to [0, p_max]."""
+    lags = np.asarray(lags, dtype=float)
+    if not lead:
+        b = np.maximum(lags / loop_time, 1.0)
+        return np.clip(p_meas + b * (p_d - p_meas), 0.0, p_max)
+    a = -np.expm1(-dt / loop_time)
+    z1 = z2 = np.asarray(p0, dtype=float)
+    out = []
+    for pk in p_d:
+        z1 = z1 + a * (pk - z1)
+        rate = (z1 - z2) / loop_time
+        out.append(np.clip(z2 + lags * rate, 0.0, p_max))
+        z2 = z2 + dt * rate
+    return np.array(out)
+
+
+@settings(max_examples=60, deadline=None)
+@given(lead=st.booleans(), rate=st.floats(1.0, 200.0), seed=st.integers(0, 2**31 - 1),
+       start=st.floats(0.0, 3.5))
+def test_a_slope_limited_loop_never_asks_the_valve_for_more_than_the_slope(lead, rate, seed, start):
+    # The rig's supervisor clips every valve command to its slope limit; a compensation that
+    # outruns it is clipped behind the controller's back. Given the slope (rate_limit), the
+    # loop's own commands stay within it from the take-over pressure on, and wherever the law
+    # above moves slower than the slope, the command is the law's.
+    rng = np.random.default_rng(seed)
+    lags, dt, p_max = [0.03, 0.05], 1e-3, 3.0
+    n = 400
+    p_d = np.clip(1.2 + np.cumsum(rng.normal(0, 0.02, (n, 2)), axis=0), 0.0, p_max)
+    p_meas = p_d + rng.normal(0, 0.005, (n, 2))
+    loop = _core.PressureLoop(lags, 0.001, p_max, lead=lead, rate_limit=rate)
+    p0 = np.full(2, start)
+    loop.start_from(p0)
+    u = np.array([loop.command(dt, p_d[k], p_meas[k]) for k in range(n)])
+    step = rate * dt * (1 + 1e-12)
+    prev = np.concatenate([[np.clip(p0, 0, p_max)], u[:-1]])
+    assert np.all(np.abs(u - prev) <= step + 1e-12)
+    assert np.all((u >= 0.0) & (u <= p_max))
+    # where the law's own step is within the slope, the limited loop gives the law's command
+    # (the lead's filter started at rest on p0, as start_from says)
+    free = _core.PressureLoop(lags, 0.001, p_max, lead=lead)
+    free.start_from(p0)
+    law = np.array([free.command(dt, p_d[k], p_meas[k]) for k in range(n)])
+    np.testing.assert_allclose(law, unclipped_commands(lags, 0.001, p_max, lead, dt, p_d, p_meas, p0), atol=1e-12)
+    within = np.all(np.abs(np.diff(np.concatenate([[np.clip(p0, 0, p_max)], law]), axis=0)) <= rate * dt, axis=1)
+    first_clip = int(np.argmin(within)) if not within.all() else n
+    np.testing.assert_allclose(u[:first_clip], law[:first_clip], atol=1e-12)
 
 
 FINGER = softgrip.Finger.thesis()

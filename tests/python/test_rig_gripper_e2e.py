@@ -120,30 +120,85 @@ def test_five_second_grasp_run_drives_both_fingers_on_the_chapter7_reference(gra
     assert all(np.isfinite(float(final[k])) for k in ("object_x_m", "object_y_m", "object_angle_rad"))
 
 
-@pytest.mark.xfail(strict=True, reason="measured: on thesis-7 the object drops within 0.2-0.3 s (finger 1's "
-                   "path needs 3 bar where the rig allows 2, and the supervisor's 20 bar/s slope limit clips the "
-                   "virtual_rig preset's lead; docs/rig.md)")
-def test_the_virtual_rig_reports_the_object_held_after_the_grasp(grasp_run):
-    run, vr, _ = grasp_run
-    final = gripper_final(vr)
-    assert final["dropped"] == "0", final
+#: a reference reachable under the example's 2 bar: the object held 3 mm either side of the
+#: grasp's start, at 1 rad/s, the tips 20 mm apart (softgrip workspace)
+SLOW_REFERENCE = '"sine:0,0.0823,0.003,0.003,1,0.02,0"'
+RATE_LIMIT = 20.0  # bar/s, examples/gripper.toml's [safety] rate_limit_bar_per_s
 
 
-def test_a_still_grasp_holds_over_the_rig_when_the_slope_limit_lets_the_lead_through(tmp_path, link):
-    # The virtual_rig preset leads the 30/50 ms valves with a command that moves at ~220 bar/s;
-    # the supervisor's 20 bar/s slope limit (examples/gripper.toml) clips that lead and the
-    # object drops (the xfail above, and at 0.47 s on this still reference). With the limit
-    # out of the way the same controller holds the object over the real pty for the whole run:
-    # what the rig path itself adds (the board, calibration, host timing) does not lose it.
-    cfg = write_gripper_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000",
-                               reference='"sine:0,0.0823,0,0,3,0.02,0"', rate_limit_bar_per_s="2000")
-    with VirtualRig(APPS, cfg, link, "--gripper") as vr:
-        run = run_rig(APPS, cfg, "--gripper", "--duration", "3", "--log", str(tmp_path / "still.csv"))
+def slope_limited_config(tmp_path, device: str, reference: str = SLOW_REFERENCE, **keys) -> "Path":
+    """examples/gripper.toml with the slope_limited preset in place of the example's own task
+    gains, the object told as at most 20 g on pads of friction at least 0.8 (bounds, not the
+    plant's values: the virtual rig's object is 20 g at friction 1.0)."""
+    cfg = write_gripper_config(tmp_path, device, reference=reference, **keys)
+    text = cfg.read_text()
+    for key in ("lambda_1", "kv_L", "k_E", "kd_E", "lambda_2", "gripping_stiffness_N_per_m", "gripping_feedforward"):
+        text, n = re.subn(rf"(?m)^{key} = [^\n]*\n", "", text, count=1)
+        assert n == 1, key
+    text, n = re.subn(r'(?m)^preset = "virtual_rig"[^\n]*', 'preset = "slope_limited"\nobject_mass_kg = 0.02\nfriction_min = 0.8', text)
+    assert n == 1
+    cfg.write_text(text)
+    return cfg
+
+
+def assert_commands_keep_the_slope(log):
+    """Every command within [0, p_max] and each step within the slope limit over the host time
+    between the two rows (the record's t: the period's wake-up), as the supervisor limits it."""
+    p = np.column_stack([log[f"p_cmd_{s}"] for s in SEGMENTS])
+    assert p.min() >= 0.0 and p.max() <= P_MAX + 1e-9
+    dt = np.diff(log["t"])
+    step = np.abs(np.diff(p, axis=0)).max(axis=1)
+    assert np.all(step <= RATE_LIMIT * dt + 1e-9), (step / np.maximum(dt, 1e-9)).max()
+
+
+def test_the_grasp_is_held_for_a_minute_over_the_rig_within_the_slope_limit(tmp_path, link):
+    # softgrip-rig against softgrip-virtual-rig over the real pty for 60 s, the supervisor's
+    # 20 bar/s slope limit and 2 bar p_max as examples/gripper.toml sets them; the verdict is
+    # the virtual rig's (its object, its contacts), not softgrip-rig's. The rig vents at the
+    # end of the run and the fingers let the object go then: held means no drop before it.
+    cfg = slope_limited_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000")
+    duration = 60.0
+    log_path = tmp_path / "hold.csv"
+    with VirtualRig(APPS, cfg, link, "--gripper", duration=duration + 30) as vr:
+        run = run_rig(APPS, cfg, "--gripper", "--duration", str(duration), "--log", str(log_path),
+                      timeout=duration + 30)
         time.sleep(0.05)
-    assert run.returncode == 0, run.stderr
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "faults             none" in run.stdout
     final = gripper_final(vr)
-    # held for the run: not dropped, or dropped only after the run's vent opened the fingers
-    assert final["dropped"] == "0" or float(final["drop_time_s"]) >= 3.0, final
+    assert final["dropped"] == "0" or float(final["drop_time_s"]) >= duration, final
+    log = read_log(log_path)
+    assert_commands_keep_the_slope(log)
+    # the squeeze was regulated, and the reference is the one asked for
+    assert np.all(log["ctrl_squeeze_target"] <= 0.8 + 1e-9)
+    t = controller_time(log)
+    np.testing.assert_allclose(log["yL_ref"], 0.0823 + 0.003 * np.sin(t), atol=2e-7)
+
+
+@pytest.mark.xfail(strict=True, reason="measured: the offline twin drops chapter 7's object on thesis-7 at "
+                   "p_max 3 bar with the slope_limited preset (3 of 3 seeds); moving the object at the "
+                   "thesis's 3 rad/s behind a 20 bar/s slope limit is open (docs/control.md, 'Behind a slope limit')")
+def test_the_chapter7_grasp_is_held_on_thesis7_behind_the_slope_limit(tmp_path):
+    cfg = slope_limited_config(tmp_path, str(tmp_path / "unused"), reference='"thesis-7"')
+    text = re.sub(r"(?m)^p_max_bar = 2.0", "p_max_bar = 3.0", cfg.read_text())
+    cfg.write_text(text)
+    run = run_rig(APPS, cfg, "--gripper", "--offline", "--duration", "20")
+    assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+    assert "object held" in run.stdout, run.stdout
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3, 4, 5])
+def test_the_offline_twin_holds_the_grasp_for_a_minute_within_the_slope_limit(tmp_path, seed):
+    # The rig's loop without the link (bit-identical to it given the same frames), over seeds
+    # of the virtual rig's noise: every one holds the object for 60 s of board time with the
+    # commands inside the slope limit.
+    cfg = slope_limited_config(tmp_path, str(tmp_path / "unused"))
+    cfg.write_text(re.sub(r"(?m)^seed = 1\b", f"seed = {seed}", cfg.read_text()))
+    log_path = tmp_path / "twin.csv"
+    run = run_rig(APPS, cfg, "--gripper", "--offline", "--duration", "60", "--log", str(log_path), timeout=120)
+    assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+    assert "object held" in run.stdout, run.stdout
+    assert_commands_keep_the_slope(read_log(log_path))
 
 
 def test_nan_on_finger2_flex_vents_both_fingers(tmp_path, link):

@@ -130,6 +130,35 @@ ShapedLockedGains shapedLockedVirtualRigGains() {
   return g;
 }
 
+ShapedLockedGains shapedLockedSlopeLimitedGains() {
+  ShapedLockedGains g = shapedLockedVirtualRigGains();
+  // A command that may move only rate_limit * dt per period adds phase lag to every loop
+  // through the valves: the task loops keep their margin at a fifth of the gains, the lead's
+  // loop time is 3 ms, and the flex filter's lag is not undone (its q + T_s dq is a derivative
+  // of the noisy angle the slope limit cannot follow). docs/control.md, "Behind a slope limit".
+  constexpr double kScale = 0.2;
+  for (double* k : {&g.kp_L, &g.kv_L, &g.k_E, &g.kd_E, &g.Gamma_Ed}) *k *= kScale;
+  g.pressure_loop_time = 0.003;
+  g.sensor_lag = 0.0;
+  g.rate_limit = 20.0;
+  g.regulate_squeeze = true;
+  g.grip_force_max = 0.8;
+  return g;
+}
+
+const std::vector<std::string>& shapedLockedPresetNames() {
+  static const std::vector<std::string> names{"default", "thesis", "virtual_rig", "slope_limited"};
+  return names;
+}
+
+std::optional<ShapedLockedGains> shapedLockedPreset(const std::string& name) {
+  if (name == "default") return ShapedLockedGains();
+  if (name == "thesis") return shapedLockedThesisGains();
+  if (name == "virtual_rig") return shapedLockedVirtualRigGains();
+  if (name == "slope_limited") return shapedLockedSlopeLimitedGains();
+  return std::nullopt;
+}
+
 ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
                                                const FingerModelT<2>& estimate2,
                                                const GripperFrame& frame, const ShapedLockedGains& g)
@@ -193,8 +222,13 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
   }
   // A slope-limited command starts from the chambers' pressures (a grasp already made is
   // held, not dropped while the command ramps up from 0); m.p is zero on a vented plant.
-  if (std::isfinite(g_.rate_limit) && m.p.allFinite()) alloc_.startFrom(m.p); else alloc_.zero();
   loop_.clear();
+  if (std::isfinite(g_.rate_limit) && m.p.allFinite()) {
+    alloc_.startFrom(m.p);
+    loop_.startFrom(m.p);
+  } else {
+    alloc_.zero();
+  }
   fault_ = ControllerFault::Ok;
   signals_.clear();
 }

@@ -95,6 +95,36 @@ TEST(GripperConfig, Finger2NeedsItsOwnChannelsAndTwoSegments) {
   }
 }
 
+// The slope_limited preset is virtual_rig with its task feedback and shaped adaptation
+// scaled by the same factor (the loops keep their ratios), the grip-force law on and capped,
+// and the controller's slope taken from [safety] (checked on the rig setup's gains elsewhere).
+TEST(GripperConfig, SlopeLimitedPresetIsTheVirtualRigPresetScaledDown) {
+  std::string text = readFile(kGripper);
+  text = std::regex_replace(text, std::regex(R"(preset = "virtual_rig" )"), "preset = \"slope_limited\" ");
+  for (const char* key : {"lambda_1", "kv_L", "k_E", "kd_E", "lambda_2"})
+    text = std::regex_replace(text, std::regex(std::string("\n") + key + " = [^\n]*"), "\n");
+  const std::string path = ::testing::TempDir() + "gripper_slope_limited.toml";
+  std::ofstream(path) << text;
+  const softgrip::ShapedLockedGains g = loadRigConfig(path).gripper.gains;
+  const softgrip::ShapedLockedGains v = softgrip::shapedLockedVirtualRigGains();
+  const double s = g.kp_L / v.kp_L;
+  EXPECT_GT(s, 0.0);
+  EXPECT_LT(s, 1.0);
+  EXPECT_DOUBLE_EQ(g.kv_L / v.kv_L, s);
+  EXPECT_DOUBLE_EQ(g.k_E / v.k_E, s);
+  EXPECT_DOUBLE_EQ(g.kd_E / v.kd_E, s);
+  EXPECT_DOUBLE_EQ(g.Gamma_Ed / v.Gamma_Ed, s);
+  EXPECT_DOUBLE_EQ(g.lambda_1, v.lambda_1);
+  EXPECT_DOUBLE_EQ(g.Gamma_Ld, v.Gamma_Ld);
+  EXPECT_TRUE(g.regulate_squeeze);
+  EXPECT_DOUBLE_EQ(g.grip_force_max, 0.8);
+  EXPECT_TRUE(g.pressure_lead);
+  // an unknown preset names every known one
+  const std::string e = errorWith("preset = \"virtual_rig\"", "preset = \"slope-limited\"");
+  for (const std::string& name : softgrip::shapedLockedPresetNames())
+    EXPECT_NE(e.find(name), std::string::npos) << e;
+}
+
 TEST(GripperConfig, ShapedLockedGainsOverTheirPreset) {
   const RigConfig c = loadRigConfig(kGripper);
   EXPECT_EQ(c.gripper.preset, "virtual_rig");

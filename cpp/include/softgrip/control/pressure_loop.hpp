@@ -66,7 +66,7 @@ class PressureLoopT {
       throw std::invalid_argument("pressure loop: rate_limit = " + std::to_string(rate_limit) +
                                   " bar/s, expected a value > 0");
     boost_ = (valve_lag / loop_time).cwiseMax(1.0);
-    u_ = z1_ = z2_ = Vec<N>::Zero(valve_lag.size());
+    u_ = z1_ = z2_ = lead_ = Vec<N>::Zero(valve_lag.size());
   }
   /// New valve lags [s] (an online estimate), same size; values < 0 or not finite are refused.
   void setValveLag(const Vec<N>& valve_lag) {
@@ -86,13 +86,20 @@ class PressureLoopT {
   PressureLoopMode mode() const { return mode_; }
   /// Lead mode: start the filter at rest at the chamber pressures p0 [bar].
   void reset(const Vec<N>& p0) { z1_ = z2_ = p0; started_ = true; }
-  void clear() { started_ = false; }
+  /// Take over chambers at p0 [bar]: the filter starts at rest there and the command's slope
+  /// limit runs from p0 (clipped to [0, p_max]), as the rig supervisor's does.
+  void startFrom(const Vec<N>& p0) {
+    reset(p0);
+    u_ = p0.cwiseMax(0.0).cwiseMin(p_max_);
+    have_u_ = true;
+  }
+  void clear() { started_ = have_u_ = false; }
   /// The valve command for the wanted pressures p_d given the measured chamber pressures [bar]
   /// (Boost) or the step dt [s] (Lead; the filter starts at the first p_d unless reset()).
   const Vec<N>& command(double dt, const Vec<N>& p_d, const Vec<N>& p_meas) {
     if (mode_ == PressureLoopMode::Boost) {
-      u_ = (p_meas + boost_.cwiseProduct(p_d - p_meas)).cwiseMax(0.0).cwiseMin(p_max_);
-      return u_;
+      const Vec<N> u = p_meas + boost_.cwiseProduct(p_d - p_meas);
+      return limitSlope(dt, u);
     }
     if (!started_) reset(p_d);
     // Exact step of z1' = (p_d - z1)/T_d (p_d held over dt); z2' = (z1 - z2)/T_d is p_f', clipped
@@ -102,10 +109,10 @@ class PressureLoopT {
     for (Eigen::Index i = 0; i < z1_.size(); ++i) {
       z1_[i] += a * (p_d[i] - z1_[i]);
       const double rate = std::clamp((z1_[i] - z2_[i]) / loop_time_, -rate_limit_, rate_limit_);
-      u_[i] = std::clamp(z2_[i] + valve_lag_[i] * rate, 0.0, p_max_);
+      lead_[i] = z2_[i] + valve_lag_[i] * rate;
       z2_[i] += dt * rate;
     }
-    return u_;
+    return limitSlope(dt, lead_);
   }
 
  private:
@@ -113,8 +120,20 @@ class PressureLoopT {
   Vec<N> valve_lag_;
   double loop_time_, p_max_, rate_limit_;
   Vec<N> boost_;
-  bool started_ = false;
-  Vec<N> u_, z1_, z2_;
+  // The command within [0, p_max] and, with a finite rate_limit, within rate_limit dt of the
+  // last command: the valve command the rig's supervisor would otherwise clip behind the
+  // controller's back.
+  const Vec<N>& limitSlope(double dt, const Vec<N>& u) {
+    const double step = have_u_ && std::isfinite(rate_limit_) ? rate_limit_ * dt
+                                                             : std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < u.size(); ++i)
+      u_[i] = std::clamp(std::clamp(u[i], u_[i] - step, u_[i] + step), 0.0, p_max_);
+    have_u_ = true;
+    return u_;
+  }
+
+  bool started_ = false, have_u_ = false;
+  Vec<N> u_, z1_, z2_, lead_;
 };
 
 }  // namespace softgrip

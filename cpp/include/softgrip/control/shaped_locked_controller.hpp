@@ -24,6 +24,9 @@
 
 #include <array>
 #include <limits>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/grip_force.hpp"
@@ -116,6 +119,21 @@ ShapedLockedGains shapedLockedThesisGains();
 /// chamber (pressure_lead, T_d = 1 ms) and the 30 Hz flex filter undone (sensor_lag
 /// 2 / (2 pi 30 Hz)). gripping_stiffness stays 0: it is the object's (grippingSpringStiffness).
 ShapedLockedGains shapedLockedVirtualRigGains();
+
+/// virtual_rig for a rig whose supervisor limits each valve command's slope (20 bar/s in the
+/// examples): the commands keep to rate_limit themselves, the task feedback (kp_L, kv_L, k_E,
+/// kd_E) and the shaped adaptation (Gamma_Ed) at a fifth of virtual_rig's, the lead's loop
+/// time 3 ms, no flex-lag correction, and the squeeze regulated by the grip-force law, capped
+/// at 0.8 N. At virtual_rig's own settings a command held to 20 bar/s loses the object's tilt
+/// within 0.5 s (docs/control.md, "Behind a slope limit"); callers set rate_limit to their
+/// supervisor's.
+ShapedLockedGains shapedLockedSlopeLimitedGains();
+
+/// The presets by name ("default", "thesis", "virtual_rig", "slope_limited"); nullopt for
+/// another name.
+std::optional<ShapedLockedGains> shapedLockedPreset(const std::string& name);
+/// The preset names, in that order.
+const std::vector<std::string>& shapedLockedPresetNames();
 
 class ShapedLockedController final : public GripperControllerT {
  public:
