@@ -7,6 +7,10 @@ column in the record's order, indexed by ``t`` [s]; ``attrs`` carries the units 
 (``attrs["units"]``, ``t`` included), the layout (``fingers``, ``segments``, ``space``,
 ``groups``), the run's ``settings`` and ``outcome``. :func:`from_dataframe` turns such a frame
 back into the record (checked against the schema as a file is). Needs pandas.
+
+A result whose time series is not a run's record (an open-loop :class:`softgrip.Trajectory`, a
+:class:`softgrip.ValidationResult`, a ``tip_reach.ProjectedReference``) gets the same layout
+from :func:`series_frame`: index ``t`` [s], ``attrs["units"]`` by column, ``t`` included.
 """
 
 from __future__ import annotations
@@ -18,7 +22,7 @@ import numpy as np
 
 from .record import Record, _check_layout, read
 
-__all__ = ["read_log", "to_dataframe", "from_dataframe", "read_record"]
+__all__ = ["read_log", "to_dataframe", "from_dataframe", "read_record", "series_frame"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -83,3 +87,21 @@ def from_dataframe(df) -> Record:
                  int(a.get("schema_version", 1)))
     _check_layout(rec)
     return rec
+
+
+def series_frame(t, columns: dict, units: dict, **attrs):
+    """A time series that is not a run's record as a DataFrame laid out as :func:`read_log`'s:
+    index ``t`` [s], one column per entry of ``columns`` (name -> (T,) array) in their order,
+    ``attrs["units"]`` for every column and ``t``, then ``attrs``.
+    @raise ValueError naming a column whose length is not t's or whose unit is not given."""
+    pd = _pandas()
+    t = np.asarray(t, dtype=float)
+    for nm, col in columns.items():
+        if len(col) != len(t):
+            raise ValueError(f"column {nm}: {len(col)} values for {len(t)} times")
+        if nm not in units:
+            raise ValueError(f"column {nm}: no unit given")
+    df = pd.DataFrame({nm: np.asarray(col) for nm, col in columns.items()}, index=pd.Index(t, name="t"),
+                      columns=list(columns))
+    df.attrs.update({"units": {"t": "s", **{nm: units[nm] for nm in columns}}, **attrs})
+    return df

@@ -30,6 +30,7 @@ import numpy as np
 
 from . import _core
 from .record import Record
+from .record_views import RecordViews
 from .grasp_workspace import finger_base, to_finger
 from .inverse_kinematics import inverse_kinematics
 
@@ -148,11 +149,12 @@ def start_state(finger1, finger2, reference: GraspReference, p_max: float = P_MA
 
 
 @dataclass
-class GraspResult:
+class GraspResult(RecordViews):
     """Every signal of a gripper run; row k is sample k at ``t[k]``. Angles, pressures and
     commands are (k, 4): finger 1 segments 1, 2, then finger 2's. ``tip`` (k, 4) is the true
     tips (x1, y1, x2, y2) [m, gripper frame]; ``object`` (k, 3) the object's x, y [m] and angle
-    [rad]; ``reference`` has xL, dxL, ddxL, xE, dxE, ddxE (k, 2) each."""
+    [rad]; ``reference`` has xL, dxL, ddxL, xE, dxE, ddxE (k, 2) each. ``to_dataframe()`` and
+    ``write_mcap(path)`` are views of its record (docs/views.md)."""
 
     t: np.ndarray
     q: np.ndarray

@@ -25,6 +25,18 @@ class Trajectory(NamedTuple):
     q: np.ndarray
     dq: np.ndarray
 
+    def to_dataframe(self):
+        """The trajectory as a DataFrame laid out as ``softgrip.read_log``'s (docs/views.md):
+        index ``t`` [s], columns ``q_1 .. q_n`` [rad] and ``dq_1 .. dq_n`` [rad/s] (an open-loop
+        run has no record: no commands, no reference), units in ``attrs["units"]``."""
+        from .dataframe import series_frame
+
+        n = self.q.shape[1]
+        cols = {f"q_{i + 1}": self.q[:, i] for i in range(n)}
+        cols.update({f"dq_{i + 1}": self.dq[:, i] for i in range(n)})
+        units = {nm: "rad" if nm.startswith("q_") else "rad/s" for nm in cols}
+        return series_frame(self.t, cols, units, fingers=1, segments=n, source="softgrip.simulate")
+
 
 def _per_step(value, steps: int, width: int, name: str, dt: float) -> np.ndarray:
     """Turn a constant, an array per step or a callable of t into a (steps, width) array."""

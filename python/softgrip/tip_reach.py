@@ -38,6 +38,18 @@ class ProjectedReference:
     distance: np.ndarray   # (k,) [m]: how far out of reach (0 inside)
     reference: TipReference  # a natural spline through ``reachable``: run this one
 
+    def to_dataframe(self):
+        """The reference as a DataFrame laid out as ``softgrip.read_log``'s (docs/views.md):
+        index ``t`` [s], ``printed_x, printed_y, reachable_x, reachable_y`` [m] (finger base
+        frame), ``projected`` (1: out of reach) and ``distance`` [m]; units in ``attrs``."""
+        from .dataframe import series_frame
+
+        cols = {"printed_x": self.printed[:, 0], "printed_y": self.printed[:, 1],
+                "reachable_x": self.reachable[:, 0], "reachable_y": self.reachable[:, 1],
+                "projected": self.projected.astype(float), "distance": self.distance}
+        units = {nm: "1" if nm == "projected" else "m" for nm in cols}
+        return series_frame(self.t, cols, units, source="softgrip.tip_reach.reachable_reference")
+
     def projected_at(self, t) -> np.ndarray:
         """Whether the printed reference was out of reach at times t (the nearest sample)."""
         i = np.clip(np.searchsorted(self.t, np.asarray(t, dtype=float)), 0, len(self.t) - 1)

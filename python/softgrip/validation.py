@@ -74,6 +74,21 @@ class ValidationResult:
     def error(self) -> np.ndarray:
         return self.q_simulated - self.q_measured
 
+    def to_dataframe(self):
+        """The comparison as a DataFrame laid out as ``softgrip.read_log``'s (docs/views.md):
+        index ``t`` [s], per segment the log's ``p_i`` [bar] and ``q_i`` [rad] (the record's
+        names) and the model's ``q_sim_i`` [rad]; ``attrs`` has the units, ``rmse``,
+        ``max_error`` [rad], ``skip`` [s] and the log's ``source``."""
+        from .dataframe import series_frame
+
+        n = self.q_measured.shape[1]
+        cols = {}
+        for base, arr in (("p", self.p), ("q", self.q_measured), ("q_sim", self.q_simulated)):
+            cols.update({f"{base}_{i + 1}": arr[:, i] for i in range(n)})
+        units = {nm: "bar" if nm.startswith("p_") else "rad" for nm in cols}
+        return series_frame(self.t, cols, units, segments=n, rmse=self.rmse.tolist(),
+                            max_error=self.max_error.tolist(), skip=self.skip, source=self.source)
+
     def to_dict(self) -> dict:
         return {"rmse": self.rmse.tolist(), "max_error": self.max_error.tolist(),
                 "samples": int(self.t.size), "skip_s": self.skip, "log": self.source}

@@ -292,7 +292,7 @@ def test_a_result_converts_to_the_frame_of_its_record(make, tmp_path):
     from softgrip.dataframe import from_dataframe
 
     res = make()
-    df = res.to_dataframe() if hasattr(res, "to_dataframe") else softgrip.to_dataframe(res)
+    df = res.to_dataframe()
     path = res.to_record().write(tmp_path / "r.csv")
     _, names, cols = parse_csv(path)
     assert list(df.columns) == names[1:]

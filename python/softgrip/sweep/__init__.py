@@ -6,8 +6,9 @@ and controller.
 """
 
 from .gains import controller_from_gains, load_gains, write_gains
+from .results_frame import results_frame
 from .runner import local_client, sweep
 from .spec import SpecError, Study, load_spec, parse_spec
 
 __all__ = ["sweep", "local_client", "load_spec", "parse_spec", "Study", "SpecError",
-           "load_gains", "write_gains", "controller_from_gains"]
+           "load_gains", "write_gains", "controller_from_gains", "results_frame"]
