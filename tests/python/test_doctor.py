@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 
-CHECKS = ["core", "rig", "track", "sweep", "can", "camera"]
+CHECKS = ["core", "rig", "track", "sweep", "views", "window", "can", "camera"]
 VERSION = metadata.version("softgrip")
 
 
@@ -113,7 +113,8 @@ def test_real_apps_ok(tmp_path):
 # ---- optional Python modules ------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("check, module, extra", [("track", "cv2", "track"), ("sweep", "dask", "sweep")])
+@pytest.mark.parametrize("check, module, extra", [("track", "cv2", "track"), ("sweep", "dask", "sweep"),
+                                                  ("views", "mcap", "views"), ("views", "pandas", "views")])
 def test_module_hidden(tmp_path, baseline, check, module, extra):
     hide = hidden_module(tmp_path, module)
     got = verdicts(tmp_path=tmp_path, hide=hide)
@@ -125,6 +126,68 @@ def test_module_hidden(tmp_path, baseline, check, module, extra):
     run = doctor("--need", check, tmp_path=tmp_path, hide=hide)
     assert run.returncode == 1
     assert run.stdout.splitlines()[-1] == f"needed but not ok: {check}"
+
+
+def test_views_ok_names_the_versions_it_used(baseline):
+    from importlib import metadata as md
+
+    views = baseline["views"]
+    assert views["status"] == "ok", views  # the test environment has the views extra
+    assert f"mcap {md.version('mcap')}" in views["detail"] and f"pandas {md.version('pandas')}" in views["detail"]
+
+
+def test_views_broken_on_use_is_failed(tmp_path):
+    # an mcap whose writer imports but does not write: importing alone would call it fine
+    hide = tmp_path / "broken-mcap"
+    (hide / "mcap").mkdir(parents=True)
+    (hide / "mcap" / "__init__.py").write_text("__version__ = '0.0'\n")
+    (hide / "mcap" / "reader.py").write_text("def make_reader(fh):\n    raise ValueError('no reader')\n")
+    (hide / "mcap" / "writer.py").write_text("class Writer:\n    def __init__(self, fh):\n        raise OSError('no writer')\n")
+    got = verdicts(tmp_path=tmp_path, hide=hide)
+    assert got["views"]["status"] == "failed" and "mcap: OSError: no writer" in got["views"]["detail"]
+
+
+# ---- softgrip view's window: matplotlib's backend -----------------------------------------------
+
+FAKE_GUI = """from matplotlib.backend_bases import FigureCanvasBase, FigureManagerBase
+
+
+class FigureCanvas(FigureCanvasBase):
+    required_interactive_framework = None  # runs anywhere, draws nowhere: a stand-in for a GUI
+
+
+FigureManager = FigureManagerBase
+"""
+
+
+def _no_display() -> dict:
+    return {"DISPLAY": "", "WAYLAND_DISPLAY": ""}
+
+
+def test_a_file_backend_is_missing_with_what_to_install(tmp_path):
+    run = doctor("--need", "window", tmp_path=tmp_path, MPLBACKEND="Agg")
+    assert run.returncode == 1
+    window = line(run.stdout, "window")
+    assert "MISSING" in window and "backend agg draws to files only" in window.lower()
+    assert "apt-get install -y python3-tk" in run.stdout and "pip install PyQt6" in run.stdout
+    assert run.stdout.splitlines()[-1] == "needed but not ok: window"
+
+
+def test_an_interactive_backend_that_cannot_run_here_is_failed(tmp_path):
+    # TkAgg with no display: matplotlib refuses to load it ('headless' is running), or tkinter is absent
+    run = doctor("--json", tmp_path=tmp_path, MPLBACKEND="TkAgg", **_no_display())
+    window = {c["name"]: c for c in json.loads(run.stdout)["checks"]}["window"]
+    assert window["status"] == "failed" and "TkAgg does not load" in window["detail"], window
+    assert any("python3-tk" in f for f in window["fix"])
+
+
+def test_an_interactive_backend_that_loads_is_ok(tmp_path):
+    gui = tmp_path / "gui"
+    gui.mkdir()
+    (gui / "fake_gui_backend.py").write_text(FAKE_GUI)
+    run = doctor("--need", "window", tmp_path=tmp_path, hide=gui, MPLBACKEND="module://fake_gui_backend")
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert line(run.stdout, "window").split()[1] == "ok" and "module://fake_gui_backend" in line(run.stdout, "window")
 
 
 # ---- CAN ----------------------------------------------------------------------------------------

@@ -175,6 +175,87 @@ def check_sweep(args) -> Result:
     return Result("sweep", "ok", ", ".join(found))
 
 
+VIEWS_FIX = 'pip install "softgrip[views]"   (mcap, pandas)'
+WINDOW_FIX = ("a display ($DISPLAY or $WAYLAND_DISPLAY) and a GUI toolkit for matplotlib: apt-get install -y "
+              "python3-tk (TkAgg), or pip install PyQt6 (QtAgg); MPLBACKEND=NAME picks one")
+
+
+def _mcap_round_trip() -> str:
+    """A one-message MCAP written to memory and read back with the mcap package's reader."""
+    import io
+
+    import mcap
+    from mcap.reader import make_reader
+    from mcap.writer import Writer
+
+    buf = io.BytesIO()
+    w = Writer(buf)
+    w.start()
+    ch = w.register_channel("/doctor", "json", w.register_schema("doctor", "jsonschema", b"{}"))
+    w.add_message(ch, log_time=1, publish_time=1, data=b"{}")
+    w.finish()
+    buf.seek(0)
+    got = [m.data for _, _, m in make_reader(buf).iter_messages()]
+    if got != [b"{}"]:
+        raise RuntimeError(f"read back {got!r}, wrote [b'{{}}']")
+    return f"mcap {getattr(mcap, '__version__', '?')}"
+
+
+def _pandas_frame() -> str:
+    import pandas as pd
+
+    df = pd.DataFrame({"q_1": [0.0, 1.0]}, index=pd.Index([0.0, 0.001], name="t"))
+    df.attrs["units"] = {"t": "s", "q_1": "rad"}
+    if df.loc[0.001, "q_1"] != 1.0:
+        raise RuntimeError("a two-row frame does not index by t")
+    return f"pandas {pd.__version__}"
+
+
+def check_views(args) -> Result:
+    """`softgrip convert`, `read_log`, `view LOG.mcap` need mcap and pandas: each is used (an MCAP
+    written and read in memory, a DataFrame indexed by time), not only imported."""
+    found, lacking, broken = [], [], []
+    for name, use in (("mcap", _mcap_round_trip), ("pandas", _pandas_frame)):
+        try:
+            found.append(use())
+        except ImportError as exc:
+            lacking.append(name if getattr(exc, "name", None) in (name, None) and name in str(exc) else f"{name} ({exc})")
+        except Exception as exc:  # imports, but fails on use
+            broken.append(f"{name}: {type(exc).__name__}: {exc}")
+    if broken:
+        return Result("views", "failed", "; ".join(broken), [VIEWS_FIX.replace("pip install", "pip install --force-reinstall")])
+    if lacking:
+        return Result("views", "missing", "do not import: " + ", ".join(lacking) + " (softgrip convert, read_log)",
+                      [VIEWS_FIX])
+    return Result("views", "ok", ", ".join(found))
+
+
+def check_window(args) -> Result:
+    """`softgrip view --listen` draws in a window: matplotlib's backend (MPLBACKEND, or the one
+    it picks) must be interactive and load (pyplot imported with it). Headless, `softgrip view
+    --png` still works: so a file backend is reported missing, not failed."""
+    from .view import interactive_backend
+
+    try:
+        import matplotlib
+
+        backend = matplotlib.get_backend()
+    except Exception as exc:
+        return Result("window", "failed", f"matplotlib: {type(exc).__name__}: {exc}",
+                      ["pip install --force-reinstall matplotlib"])
+    if not interactive_backend(backend):
+        return Result("window", "missing", f"matplotlib backend {backend} draws to files only: softgrip view "
+                                           "--listen opens no window (--png works headless)", [WINDOW_FIX])
+    try:
+        import matplotlib.pyplot as plt
+
+        plt.switch_backend(backend)  # loads the backend and checks its GUI framework can run
+    except Exception as exc:  # e.g. TkAgg with no display: "as 'headless' is currently running"
+        return Result("window", "failed", f"matplotlib backend {backend} does not load: {type(exc).__name__}: {exc}",
+                      [WINDOW_FIX])
+    return Result("window", "ok", f"matplotlib {matplotlib.__version__}, backend {backend}")
+
+
 def can_interfaces() -> list:
     """Network interfaces of link type CAN (real or vcan), by name."""
     names = []
@@ -286,7 +367,8 @@ def check_camera(args) -> Result:
 #: The checks, in report order; `--need` takes these names.
 CHECKS: dict[str, Callable[[argparse.Namespace], Result]] = {
     "core": check_core, "rig": check_rig, "track": check_track,
-    "sweep": check_sweep, "can": check_can, "camera": check_camera,
+    "sweep": check_sweep, "views": check_views, "window": check_window, "can": check_can,
+    "camera": check_camera,
 }
 
 
@@ -355,7 +437,8 @@ def register(sub) -> None:
                        description="Checks each piece by using it: core (softgrip._core), rig "
                                    "(softgrip-rig and softgrip-virtual-rig --version equal to the "
                                    "package's), track (OpenCV with ArUco), sweep (dask, distributed, "
-                                   "pyarrow, optuna), can (a raw SocketCAN socket), camera (the tip "
+                                   "pyarrow, optuna), views (mcap, pandas), window (an interactive "
+                                   "matplotlib backend for softgrip view), can (a raw SocketCAN socket), camera (the tip "
                                    "receiver's UDP port, V4L2 devices). Exit 0 if core works, 1 if "
                                    "it does not or if a piece named by --need is not ok.")
     p.add_argument("--need", action="append", type=_need_names, metavar="A,B",

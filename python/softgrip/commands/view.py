@@ -66,10 +66,19 @@ def _finish(args, view, rx, window) -> None:
         print(f"received rows: {rec.write(args.save)}")
 
 
+#: matplotlib backends that draw to files only: softgrip view then saves a PNG, opens no window.
+FILE_BACKENDS = ("agg", "pdf", "svg", "ps", "pgf", "cairo", "template")
+
+
+def interactive_backend(name: str) -> bool:
+    """Whether matplotlib backend ``name`` draws in a window (anything but the file backends)."""
+    return name.lower() not in FILE_BACKENDS
+
+
 def _pyplot():
     import matplotlib
 
-    interactive = matplotlib.get_backend().lower() not in ("agg", "pdf", "svg", "ps", "cairo", "template")
+    interactive = interactive_backend(matplotlib.get_backend())
     import matplotlib.pyplot as plt
 
     return interactive, plt
