@@ -56,15 +56,19 @@ def _sweep(args) -> int:
     if args.replay:
         if not args.replay[1].isdigit():
             raise _user_error(f"--replay: ROW must be a row number, not {args.replay[1]!r}")
-        folder, row, rmse = replay(args.replay[0], int(args.replay[1]))
+        folder, row, rmse = replay(args.replay[0], int(args.replay[1]), mcap=args.mcap)
         if isinstance(rmse, dict):  # a grasp study's row: every score replayed
             return _grasp_replayed(folder, row, rmse)
-        print(f"{folder}: log.csv, run.png; run {row['run']} {row['controller']}: RMSE {rmse:.6f} rad "
+        print(f"{folder}: log.csv{', log.mcap' if args.mcap else ''}, run.png; run {row['run']} {row['controller']}: RMSE {rmse:.6f} rad "
               f"(table: {row['rmse']:.6f})")
         return 0 if rmse == row["rmse"] else 1
     if not args.spec:
         raise _user_error("give SPEC.toml (or --replay DIR ROW)")
+    if args.mcap:
+        raise _user_error("--mcap is for --replay DIR ROW; a sweep writes its worst runs' MCAP logs with "
+                          "--worst-logs N (or [study] worst_logs)")
     study = load_spec(args.spec)
+    worst = study.worst_logs if args.worst_logs is None else args.worst_logs
     out = args.out or "sweep-out"
     client = _client(args)
     t0 = time.perf_counter()
@@ -86,7 +90,25 @@ def _sweep(args) -> int:
     if interrupted:
         print("interrupted: the results so far are kept; --resume runs the rest", file=sys.stderr)
         return 130
-    return 0
+    return _worst_logs(out, study, table, worst)
+
+
+def _worst_logs(out, study, table, n: int) -> int:
+    """The n worst runs per controller replayed with their logs (log.csv, log.mcap); exit 1 when
+    a replay does not give its row's score."""
+    if n == 0 or table.num_rows == 0:
+        return 0
+    from ..sweep.worst_logs import write_worst_logs
+
+    try:
+        logs = write_worst_logs(out, study, table, n)
+    except RuntimeError as exc:  # the mcap package missing
+        raise _user_error(f"--worst-logs: {exc}") from None
+    differ = [w.row for w in logs if not w.reproduced]
+    print(f"worst runs ({n} per controller): " + ", ".join(f"{w.folder}/log.mcap" for w in logs))
+    if differ:
+        print(f"replayed rows {differ} differ from the table", file=sys.stderr)
+    return 1 if differ else 0
 
 
 def _tune(args) -> int:
@@ -109,6 +131,14 @@ def _tune(args) -> int:
     return 0
 
 
+def _count(text: str) -> int:
+    import argparse
+
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"expected a number of runs >= 0, not {text!r}")
+    return int(text)
+
+
 def _cluster_options(p) -> None:
     g = p.add_mutually_exclusive_group()
     g.add_argument("--workers", type=int, metavar="N",
@@ -126,6 +156,11 @@ def register(sub) -> None:
     p.add_argument("--resume", action="store_true", help="skip the runs --out holds already")
     p.add_argument("--replay", nargs=2, metavar=("DIR", "ROW"),
                    help="re-run row ROW of a study's table: DIR/replay-ROW/log.csv and run.png")
+    p.add_argument("--mcap", action="store_true",
+                   help="with --replay: also DIR/replay-ROW/log.mcap, the record for Foxglove (docs/views.md)")
+    p.add_argument("--worst-logs", type=_count, metavar="N",
+                   help="after the sweep, replay the N worst runs per controller into DIR/replay-ROW/ with "
+                        "log.csv and log.mcap (default: the spec's [study] worst_logs, else 0)")
     _cluster_options(p)
     p.set_defaults(func=_sweep)
 

@@ -149,11 +149,13 @@ def _drops(t: pa.Table, study: Study, path: Path) -> None:
     save_figure(fig, path)
 
 
-def replay_grasp(out: Path, row: int, stored: dict, study: Study) -> tuple[Path, dict]:
-    """Re-run a grasp row: ``replay-ROW/log.csv`` and ``replay-ROW/run.png`` (locked and shaped
-    systems against their references); returns (folder, the replayed scores)."""
+def replay_grasp(out: Path, row: int, stored: dict, study: Study, mcap: bool = False) -> tuple[Path, dict]:
+    """Re-run a grasp row: ``replay-ROW/log.csv`` (with ``mcap`` also ``log.mcap``) and
+    ``replay-ROW/run.png`` (locked and shaped systems against their references); returns
+    (folder, the replayed scores)."""
     from ..plotting_grasp import plot_systems
     from .grasp_run import grasp_metrics, simulate_grasp_run
+    from .report import write_logs
     from .run import draw_inputs
 
     values = draw_inputs(study, int(stored["run"]))
@@ -161,7 +163,7 @@ def replay_grasp(out: Path, row: int, stored: dict, study: Study) -> tuple[Path,
     folder = Path(out) / f"replay-{row}"
     folder.mkdir(exist_ok=True)
     res.record.settings.update({"study": str(out), "row": row, "run": int(stored["run"])})
-    res.record.write(folder / "log.csv")  # the run's record (docs/conventions.md section 5)
+    write_logs(res.record, folder, mcap)
     what = f"dropped at {res.drop_time:.2f} s" if res.dropped else "held"
     plot_systems({f"row {row}: {stored['controller']}, run {stored['run']} ({what})": res}, folder / "run.png")
     return folder, grasp_metrics(study, res)

@@ -10,12 +10,13 @@ Tables: ``[finger]`` (both fingers) and ``[finger1]``/``[finger2]`` (one each, o
 from __future__ import annotations
 
 from .spec import (ESTIMATE_KEYS, FINGER_KEYS, Parameter, Study, _check_bounds, _check_types, _Checker, _param,
-                   controller_parameters, rig_parameters)
+                   check_worst_logs, controller_parameters, rig_parameters)
 
 __all__ = ["parse_grasp", "GRASP_CONTROLLERS", "GRASP_REFERENCES", "OBJECT_KEYS", "CONTACT_KEYS"]
 
 GRASP_STUDY_KEYS = {"kind": str, "runs": int, "seed": int, "duration": float, "transient": float,
-                    "reference": (str, dict), "controllers": list, "batch": int, "plant": str}
+                    "reference": (str, dict), "controllers": list, "batch": int, "plant": str,
+                    "worst_logs": int}
 GRASP_REFERENCES = ("thesis_grasp",)
 #: softgrip.grasp.sinusoid_reference's arguments: (x, y) pairs each [m, m, rad/s, rad, m]
 SINUSOID_KEYS = ("locked_centre", "locked_amplitude", "omega", "phase", "shaped")
@@ -51,7 +52,8 @@ def _grasp_study(c: _Checker, t: dict) -> dict:
                duration=float(t.get("duration", 10.0)), transient=float(t.get("transient", 0.0)),
                fail_rmse=float("nan"), reference=t.get("reference", "thesis_grasp"),
                controllers=t.get("controllers", ["shaped-locked"]), q0=None, batch=t.get("batch", 0),
-               plant=t.get("plant", "virtual"))
+               plant=t.get("plant", "virtual"), worst_logs=t.get("worst_logs", 0))
+    check_worst_logs(c, out["worst_logs"])
     if out["runs"] < 1:
         c.fail("study.runs", f"must be >= 1, got {out['runs']}")
     if out["batch"] < 0:

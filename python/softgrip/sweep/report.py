@@ -18,7 +18,7 @@ from .results import ResultStore
 from .run import simulate_run
 from .spec import Study, parse_spec
 
-__all__ = ["summary", "write_report", "replay", "WORST"]
+__all__ = ["summary", "write_report", "replay", "worst_rows", "WORST"]
 
 WORST = 5  # worst cases listed per controller
 
@@ -101,15 +101,19 @@ def _cells(by: dict, study: Study) -> list[str]:
     return out
 
 
+def worst_rows(rows: list[dict], controller: str) -> list[int]:
+    """Row numbers of ``controller``'s runs, worst first: by RMSE, a non-finite one first."""
+    idx = [k for k, r in enumerate(rows) if r["controller"] == controller]
+    return sorted(idx, key=lambda k: -(rows[k]["rmse"] if np.isfinite(rows[k]["rmse"]) else np.inf))
+
+
 def _worst(t: pa.Table, study: Study, out: str) -> list[str]:
     rows = t.to_pylist()
     inputs = _drawn_columns(t, study)
     lines = ["", f"## Worst cases ({WORST} per controller, by RMSE)", "",
              "Re-run one with `softgrip sweep --replay " + out + " ROW` (its rig log and plots).", ""]
     for c in study.controllers:
-        idx = [k for k, r in enumerate(rows) if r["controller"] == c]
-        idx.sort(key=lambda k: -(rows[k]["rmse"] if np.isfinite(rows[k]["rmse"]) else np.inf))
-        for k in idx[:WORST]:
+        for k in worst_rows(rows, c)[:WORST]:
             r = rows[k]
             shown = ", ".join(f"{n}={_fmt(r[n])}" for n in inputs if r.get(n) is not None)
             lines.append(f"- row {k}: {c}, run {r['run']}, RMSE {r['rmse']:.4f} rad, faults "
@@ -156,8 +160,9 @@ def _histogram(t: pa.Table, study: Study, path: Path) -> None:
     save_figure(fig, path)
 
 
-def replay(out, row: int) -> tuple[Path, dict, float]:
-    """Re-run row ``row`` of a study folder: writes ``replay-ROW/log.csv`` (the rig log) and
+def replay(out, row: int, mcap: bool = False) -> tuple[Path, dict, float]:
+    """Re-run row ``row`` of a study folder: writes ``replay-ROW/log.csv`` (the rig log), with
+    ``mcap`` also ``replay-ROW/log.mcap`` (the same record for Foxglove, docs/views.md), and
     ``replay-ROW/run.png``; returns (folder, the stored row, the replayed RMSE). A grasp
     study's row: the replayed scores (a dict of its metric columns) in place of the RMSE
     (grasp_report.replay_grasp)."""
@@ -170,7 +175,7 @@ def replay(out, row: int) -> tuple[Path, dict, float]:
     if study.kind == "grasp":
         from .grasp_report import replay_grasp
 
-        folder, scores = replay_grasp(out, row, stored, study)
+        folder, scores = replay_grasp(out, row, stored, study, mcap)
         return folder, stored, scores
     res, _, _ = simulate_run(study, int(stored["run"]), stored["controller"])
     late = res.t >= study.transient
@@ -178,9 +183,17 @@ def replay(out, row: int) -> tuple[Path, dict, float]:
     folder = out / f"replay-{row}"
     folder.mkdir(exist_ok=True)
     res.record.settings.update({"study": str(out), "row": row, "run": int(stored["run"])})
-    res.record.write(folder / "log.csv")  # the run's record (docs/conventions.md section 5)
+    write_logs(res.record, folder, mcap)
     _plot_run(res, folder / "run.png", f"row {row}: {stored['controller']}, run {stored['run']}")
     return folder, stored, rmse
+
+
+def write_logs(rec, folder: Path, mcap: bool) -> None:
+    """The run's record as ``log.csv`` (docs/conventions.md section 5) and, with ``mcap``,
+    ``log.mcap`` (softgrip.mcap_log: needs the mcap package, softgrip[views])."""
+    rec.write(folder / "log.csv")
+    if mcap:
+        rec.write_mcap(folder / "log.mcap")
 
 
 def _plot_run(res, path: Path, title: str) -> None:

@@ -46,7 +46,7 @@ FINGER_KEYS = ("lengths", "masses", "stiffness", "damping", "alpha")
 ESTIMATE_KEYS = ("scale", "masses", "stiffness", "damping", "alpha")
 STUDY_KEYS = {"runs": int, "seed": int, "duration": float, "transient": float, "fail_rmse": float,
               "reference": (str, dict), "controllers": list, "q0": list, "batch": int, "kind": str,
-              "fingers": int}
+              "fingers": int, "worst_logs": int}
 #: Study kinds: one finger on the virtual rig (the default) or two fingers holding an object.
 KINDS = ("finger", "grasp")
 #: Parameter groups that are top-level tables (any other group is a controller's name).
@@ -89,6 +89,9 @@ class Study:
     fingers: int = 1
     #: grasp studies: the chapter-7 plant, "ideal" or "virtual" (softgrip.grasp.thesis_gripper)
     plant: str = "virtual"
+    #: after the sweep, replay this many worst runs per controller into replay-ROW/ with their
+    #: record as log.csv and log.mcap (softgrip.sweep.worst_logs); 0: none
+    worst_logs: int = 0
 
     @property
     def grids(self) -> list[Parameter]:
@@ -218,7 +221,8 @@ def _study_table(c: _Checker, t: dict) -> dict:
                transient=float(t.get("transient", 10.0)), fail_rmse=float(t.get("fail_rmse", 0.1)),
                reference=t.get("reference", "thesis_adaptive_free"),
                controllers=t.get("controllers", ["adaptive"]), q0=t.get("q0"), batch=t.get("batch", 0),
-               fingers=t.get("fingers", 1))
+               fingers=t.get("fingers", 1), worst_logs=t.get("worst_logs", 0))
+    check_worst_logs(c, out["worst_logs"])
     if not 1 <= out["fingers"] <= 8:
         c.fail("study.fingers", f"must be in [1, 8] (a hand of up to 8 fingers), got {out['fingers']}")
     if out["fingers"] > 1 and out["kind"] != "finger":
@@ -244,6 +248,11 @@ def _study_table(c: _Checker, t: dict) -> dict:
             if k not in ref:
                 c.fail("study.reference", f"sinusoid: missing {k}")
     return out
+
+
+def check_worst_logs(c: _Checker, n: int) -> None:
+    if n < 0:
+        c.fail("study.worst_logs", f"must be >= 0 (runs per controller to write as logs; 0: none), got {n}")
 
 
 def _parameters(c: _Checker, doc: dict, controllers: list[str]) -> list[Parameter]:
