@@ -3,7 +3,9 @@
 The executables are C++ (``apps/``) and installed into ``softgrip/bin`` by every wheel (toml++,
 which they need, is vendored); these shims put them on the PATH of the environment that
 installed softgrip and replace themselves with the real process (signals, exit codes and
-timing are the executable's own).
+timing are the executable's own). One exception: ``softgrip-rig --mcap OUT.mcap`` keeps this
+process as the rig's parent, to convert the run's record to MCAP after the rig exits
+(:mod:`softgrip.rig_mcap`).
 """
 
 from __future__ import annotations
@@ -34,7 +36,24 @@ def _exec(name: str) -> None:
 
 
 def rig_main() -> None:
+    """softgrip-rig; with ``--mcap OUT.mcap`` it runs as this process's child and its record is
+    converted to MCAP after it exits (softgrip.rig_mcap: never in the rig's process)."""
+    args = sys.argv[1:]
+    if any(a == "--mcap" or a.startswith("--mcap=") for a in args):
+        from .rig_mcap import run_with_mcap
+
+        raise SystemExit(run_with_mcap(executable("softgrip-rig"), args))
+    if any(a in ("-h", "--help") for a in args):
+        import subprocess
+
+        code = subprocess.call([str(executable("softgrip-rig")), *args])
+        print(MCAP_HELP)
+        raise SystemExit(code)
     _exec("softgrip-rig")
+
+
+MCAP_HELP = ("--mcap OUT.mcap (this entry point, not the executable): after the run, the record (--log, default\n"
+             "     OUT.csv) is also written as MCAP for Foxglove, by this process once the rig has exited.")
 
 
 def virtual_rig_main() -> None:

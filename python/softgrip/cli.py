@@ -191,7 +191,13 @@ def _rig_sim(args) -> int:
         kw["duration"] = args.duration
     proto = make_protocol(args.protocol, n=truth.n, rate=1.0 / rig.period, **kw)
     log = run_on_rig(rig, proto, truth=args.truth_columns)
-    log.write_csv(args.out)
+    if Path(args.out).suffix.lower() == ".mcap":  # the record as MCAP for Foxglove (docs/views.md)
+        try:
+            log.write_mcap(args.out)
+        except RuntimeError as exc:  # the mcap package missing
+            raise UserError(str(exc)) from None
+    else:
+        log.write_csv(args.out)
     print(f"{args.out}: {args.protocol}, {len(log)} samples, {proto.duration:.1f} s, seed {args.seed}")
     return 0
 
@@ -249,7 +255,7 @@ def register(sub) -> None:
 
     p = sub.add_parser("rig-sim", help="run a protocol on the virtual rig and write its log")
     p.add_argument("--protocol", choices=["ramp", "multisine", "validation"], default="ramp")
-    p.add_argument("--out", required=True, help="log CSV to write")
+    p.add_argument("--out", required=True, help="log to write: the record as .csv, or .mcap (Foxglove)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--duration", type=float, help="seconds (multisine, validation)")
     p.add_argument("--truth", help="parameter JSON of the rig's true finger (default: thesis)")
