@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Renders the screenshots of docs/views.md from real runs: softgrip-rig against
 # softgrip-virtual-rig on a pty for 5 s, published live to `softgrip view`, which saves its
-# last frame headless (Agg).
+# last frame headless (Agg), then stores it as a 64-colour PNG.
 #   scripts/view_screenshot.sh joint [APPS_DIR] [OUT.png]   adaptive controller (docs/view.png)
 #   scripts/view_screenshot.sh tip   [APPS_DIR] [OUT.png]   cartesian-adaptive on the camera's UDP
 #       tip stream, the camera silent for 600 ms at 2 s, tip.on_stale = "hold" (docs/view_tip.png)
@@ -34,3 +34,13 @@ port="$(sed -n 's/.*listening on udp 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$tmp/view.
   --publish "127.0.0.1:$port" | grep -E "^(periods run|tip stale|view feed)"
 wait $view
 cat "$tmp/view.out"
+# A small PNG for the docs: the figure's few flat colours in a 64-colour palette (Pillow, which
+# matplotlib already needs), 1210x825 as drawn: ~40 kB instead of ~140 kB.
+python - "$out" <<'PY'
+import os, sys
+from PIL import Image
+path = sys.argv[1]
+Image.open(path).convert("RGB").quantize(colors=64, method=Image.Quantize.MEDIANCUT,
+                                         dither=Image.Dither.NONE).save(path, optimize=True)
+print(f"{path}: {os.path.getsize(path)} bytes")
+PY
