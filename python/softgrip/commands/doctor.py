@@ -219,7 +219,7 @@ def check_views(args) -> Result:
         try:
             found.append(use())
         except ImportError as exc:
-            lacking.append(name if getattr(exc, "name", None) in (name, None) and name in str(exc) else f"{name} ({exc})")
+            lacking.append(name if getattr(exc, "name", None) == name else f"{name} ({exc})")
         except Exception as exc:  # imports, but fails on use
             broken.append(f"{name}: {type(exc).__name__}: {exc}")
     if broken:
