@@ -104,7 +104,8 @@ def _worst(t: pa.Table, study: Study, out: str) -> list[str]:
     rows = t.to_pylist()
     inputs = _drawn(t, study)
     lines = ["", f"## Worst cases ({WORST} per controller: drops first, earliest first, then by locked RMSE)", "",
-             "Re-run one with `softgrip sweep --replay " + out + " ROW` (its log and plot).", ""]
+             "Re-run one with `softgrip sweep --replay " + out + " ROW` (its log and plot; with `--mcap` the "
+             "log as MCAP too).", ""]
     for c in study.controllers:
         for k in worst_rows(rows, c)[:WORST]:
             r = rows[k]

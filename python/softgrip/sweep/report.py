@@ -111,7 +111,8 @@ def _worst(t: pa.Table, study: Study, out: str) -> list[str]:
     rows = t.to_pylist()
     inputs = _drawn_columns(t, study)
     lines = ["", f"## Worst cases ({WORST} per controller, by RMSE)", "",
-             "Re-run one with `softgrip sweep --replay " + out + " ROW` (its rig log and plots).", ""]
+             "Re-run one with `softgrip sweep --replay " + out + " ROW` (its rig log and plots; with `--mcap` "
+             "the log as MCAP too).", ""]
     for c in study.controllers:
         for k in worst_rows(rows, c)[:WORST]:
             r = rows[k]
