@@ -110,6 +110,12 @@ def test_the_worst_runs_are_written_as_mcap_and_are_the_tables_runs(tmp_path, ca
     chosen = next(k for k in range(6) if k not in expected)
     assert main(["sweep", "--replay", str(out), str(chosen), "--mcap"]) == 0
     check_against_csv(out / f"replay-{chosen}" / "log.mcap", out / f"replay-{chosen}" / "log.csv")
+    # a finished study: --resume runs nothing again, --worst-logs 3 replays every run of each controller
+    (out / f"replay-{chosen}" / "log.mcap").unlink()
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "1", "--no-progress", "--resume",
+                 "--worst-logs", "3"]) == 0
+    assert sorted(int(p.parent.name.split("-")[1]) for p in out.glob("replay-*/log.mcap")) == list(range(6))
+    assert results_csv(out) == rows  # the table as it was
     # the table as a DataFrame: the CSV's values, units by column
     df = results_frame(out)
     assert df.index.name == "row" and list(df.index) == list(range(6))
