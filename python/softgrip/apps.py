@@ -39,16 +39,16 @@ def rig_main() -> None:
     """softgrip-rig; with ``--mcap OUT.mcap`` it runs as this process's child and its record is
     converted to MCAP after it exits (softgrip.rig_mcap: never in the rig's process)."""
     args = sys.argv[1:]
+    if any(a in ("-h", "--help") for a in args):
+        import subprocess
+
+        code = subprocess.call([str(executable("softgrip-rig")), "--help"])
+        print(MCAP_HELP)
+        raise SystemExit(code)
     if any(a == "--mcap" or a.startswith("--mcap=") for a in args):
         from .rig_mcap import run_with_mcap
 
         raise SystemExit(run_with_mcap(executable("softgrip-rig"), args))
-    if any(a in ("-h", "--help") for a in args):
-        import subprocess
-
-        code = subprocess.call([str(executable("softgrip-rig")), *args])
-        print(MCAP_HELP)
-        raise SystemExit(code)
     _exec("softgrip-rig")
 
 

@@ -122,3 +122,4 @@ def test_the_entry_points_help_adds_mcap_to_the_executables():
     assert out.returncode == 0, out.stderr
     assert out.stdout.startswith("usage: softgrip-rig --config rig.toml")
     assert "--mcap OUT.mcap (this entry point, not the executable)" in out.stdout
+    assert shim("--mcap", "x.mcap", "--help").stdout == out.stdout  # help, not a run
