@@ -47,6 +47,7 @@ const char* kUsage =
     "                    [--reference REF]\n"
     "                    [--duration S] [--log run.csv] [--device PATH] [--realtime enforce|try|ignore]\n"
     "                    [--offline] [--params identified.json] [--gripper | --hand] [--publish HOST:PORT]\n"
+    "       softgrip-rig --config rig.toml --check   (reads the config, prints its calibration, runs nothing)\n"
     "       softgrip-rig --version   (prints 'softgrip-rig VERSION (wire protocol vN)')\n"
     "REF: config (default), hold, free, constrained, pid, sine:OFFSET,AMPLITUDE,OMEGA[,PHASE2]\n"
     "     for a cartesian controller: config (tip.reference), reachable, thesis-6, ellipse:CX,CY,AX,AY,OMEGA,\n"
@@ -184,12 +185,26 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
               ctrl.name().c_str(), log_path.empty() ? "(nowhere)" : log_path.c_str());
   return 0;
 }
+// --check: the config was read and every object of the run built; print the calibration of
+// the [[segment]] finger, every number as the rig will use it (17 digits: it reads back to the
+// bit), so a tool that wrote the config can see what the rig makes of it.
+int printCheck(const apps::RigConfig& cfg) {
+  for (int i = 0; i < 2; ++i) {
+    const io::SegmentCalibration& s = cfg.loop.segment[i];
+    std::printf("segment %d flex channel=%d offset_counts=%.17g rad_per_count=%.17g min=%.17g max=%.17g\n", i + 1,
+                s.flex.channel, s.flex.offset_counts, s.flex.per_count, s.flex.min, s.flex.max);
+    std::printf("segment %d pressure channel=%d offset_counts=%.17g bar_per_count=%.17g min=%.17g max=%.17g\n", i + 1,
+                s.pressure.channel, s.pressure.offset_counts, s.pressure.per_count, s.pressure.min, s.pressure.max);
+  }
+  std::printf("config ok: %s\n", cfg.source.c_str());
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string config, controller_name, reference_arg = "config", log_path, device, realtime, params_path, publish;
   double duration = -1;
-  bool offline = false, log_given = false, gripper = false, hand = false;
+  bool offline = false, log_given = false, gripper = false, hand = false, check = false;
   int offline_delay = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -207,6 +222,7 @@ int main(int argc, char** argv) {
     else if (a == "--device") device = val();
     else if (a == "--realtime") realtime = val();
     else if (a == "--offline") offline = true;
+    else if (a == "--check") check = true;
     else if (a == "--gripper") gripper = true;
     else if (a == "--hand") hand = true;
     else if (a == "--params") params_path = val();
@@ -294,6 +310,7 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     return fail(ExitCode::ConfigError, "config error", std::string(realtime.empty() ? "loop.realtime: " : "--realtime: ") + e.what());
   }
+  if (check) return printCheck(cfg);
   if (!publish.empty()) {  // refused before anything is opened
     std::string host;
     int port = 0;

@@ -248,7 +248,7 @@ def register(sub) -> None:
     p.set_defaults(func=_validate)
 
     p = sub.add_parser("rig-sim", help="run a protocol on the virtual rig and write its log")
-    p.add_argument("--protocol", choices=["ramp", "multisine", "validation"], default="ramp")
+    p.add_argument("--protocol", choices=["ramp", "multisine", "validation", "calibration"], default="ramp")
     p.add_argument("--out", required=True, help="log CSV to write")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--duration", type=float, help="seconds (multisine, validation)")

@@ -7,6 +7,8 @@
   Schroeder phases (low crest factor), over the same pressure range.
 - :func:`validation_sine`: the thesis validation input, p1 = 0.8 + 0.4 sin(3t),
   p2 = 0.8 + 0.4 sin(3t + 1.57) bar.
+- :func:`calibration_staircase`: the sensors' calibration (docs/calibration.md): pressure levels
+  held still, up and down, between vented holds.
 
 A :class:`Protocol` is a command table (one row per sample period) plus a settling time
 spent at its first command before logging starts (on the real rig: hold until still, then
@@ -25,8 +27,8 @@ from . import _core
 from .record import Record
 from .riglog import RigLog
 
-__all__ = ["Protocol", "ramp", "multisine", "validation_sine", "PROTOCOLS", "run_on_rig",
-           "make_protocol"]
+__all__ = ["Protocol", "ramp", "multisine", "validation_sine", "calibration_staircase", "PROTOCOLS",
+           "run_on_rig", "make_protocol"]
 
 
 @dataclass
@@ -108,10 +110,36 @@ def validation_sine(n: int = 2, rate: float = 1000.0, duration: float = 20.0,
     return Protocol("validation", p, rate, settle)
 
 
+def calibration_staircase(n: int = 2, rate: float = 1000.0, levels=(0.3, 0.6, 0.9, 1.2, 1.5, 1.8),
+                          cycles: int = 2, hold: float = 4.0, move: float = 3.0, vent: float = 3.0,
+                          settle: float = 3.0) -> Protocol:
+    """The sensors' calibration protocol (docs/calibration.md): every actuator together, vented
+    for ``vent`` s, then ``cycles`` times up the pressure ``levels`` [bar] and down again to
+    vented, each level held ``hold`` s and reached by a smooth ``move`` s ramp (so that the
+    finger does not overshoot and turn its sensors' backlash). Default 169 s at 1 kHz."""
+    if not (hold > 0 and move > 0 and vent > 0 and cycles >= 1 and len(levels) >= 2):
+        raise ValueError("calibration_staircase: hold, move, vent > 0 s, cycles >= 1, two levels or more")
+    one = list(levels) + list(levels[-2::-1]) + [0.0]
+    targets = one * cycles
+    k_move, k_hold = int(round(move * rate)), int(round(hold * rate))
+    parts, last = [np.zeros(int(round(vent * rate)))], 0.0
+    for level in targets:
+        # a move whose first three derivatives start and end at 0: the lightly damped finger
+        # (zeta ~ 0.6) behind the chambers' lags then barely turns back at its end (< 0.05 mrad
+        # at 3 s, 1.3 mrad for a 1 s raised cosine), which would eat into the backlash it measures
+        u = np.arange(1, k_move + 1) / k_move
+        parts.append(last + (level - last) * u ** 4 * (35.0 - 84.0 * u + 70.0 * u ** 2 - 20.0 * u ** 3))
+        parts.append(np.full(k_hold if level else int(round(vent * rate)), float(level)))
+        last = level
+    p = np.concatenate(parts)
+    return Protocol("calibration", np.repeat(p[:, None], n, axis=1), rate, settle)
+
+
 PROTOCOLS: dict[str, Callable[..., Protocol]] = {
     "ramp": ramp,
     "multisine": multisine,
     "validation": validation_sine,
+    "calibration": calibration_staircase,
 }
 
 
@@ -152,10 +180,28 @@ def run_on_rig(rig: "_core.VirtualRig", protocol: Protocol, q0: Optional[np.ndar
         values.update({f"{base}_{i + 1}": out[base][:, i] for i in range(n)})
     if truth:
         values.update(x_tip=out["tip"][:, 0], y_tip=out["tip"][:, 1], fx=out["f_tip"][:, 0], fy=out["f_tip"][:, 1])
+    camera = bool(rig.config.get("camera", {}).get("enabled", False))
+    if camera:
+        values.update(_camera_columns(out, out["t"][0]))
+    groups = (("tip_sample",) if camera else ()) + (("truth", "tip_force") if truth else ())
     # an open-loop run's record (docs/conventions.md section 5): no reference, no controller
-    rec = Record.from_columns(1, n, "none", ("truth", "tip_force") if truth else (), values,
+    rec = Record.from_columns(1, n, "none", groups, values,
                               settings={"runner": "excitation.run_on_rig", "protocol": protocol.name},
                               source=f"run_on_rig({protocol.name})")
     log = RigLog.from_record(rec)
     log.meta["protocol"] = protocol.name
     return log
+
+
+def _camera_columns(out: dict, t0: float) -> dict:
+    """The record's tip_sample group from a run's camera samples: the latest released frame of
+    each period, its capture time on the log's clock, 0 where it is not valid (the record has no
+    NaN), its frame count as seq (0 before the first frame)."""
+    valid = out["tip_camera_valid"] != 0
+    ct = out["tip_camera_t"]
+    fresh = np.concatenate(([ct[0] > 0 or valid[0]], np.diff(ct) != 0))
+    seq = np.cumsum(fresh)
+    some = seq > 0
+    return {"tip_t": np.where(some, ct - t0, 0.0), "tip_valid": valid.astype(float),
+            "tip_x": np.where(valid, out["tip_camera"][:, 0], 0.0),
+            "tip_y": np.where(valid, out["tip_camera"][:, 1], 0.0), "tip_seq": seq.astype(float)}

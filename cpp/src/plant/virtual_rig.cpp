@@ -4,6 +4,7 @@
 #include "softgrip/core/pressure_limits.hpp"
 #include "softgrip/model/ros2.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <Eigen/LU>
 #include <limits>
@@ -31,6 +32,14 @@ void requireDirection(const std::string& key, const Vec2& normal) {
 }
 
 }  // namespace
+
+bool VirtualRigConfig::hasSensorErrors() const {
+  auto differs = [](const std::vector<double>& v, double ideal) {
+    return std::any_of(v.begin(), v.end(), [&](double x) { return x != ideal; });
+  };
+  return differs(flex_offset, 0.0) || differs(flex_scale, 1.0) || differs(flex_hysteresis, 0.0) ||
+         differs(flex_drift, 0.0) || differs(pressure_offset, 0.0);
+}
 
 // The bounds of every key come from the settings table (virtualRigSettings()); what is left
 // here are the rules that tie keys together.
@@ -66,7 +75,8 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
   const int n = truth_.n();
   x_.q.setZero(n);
   x_.dq.setZero(n);
-  for (auto* v : {&p_, &p_mid_, &p_cmd_, &tau_, &flex_override_, &p_override_}) v->setZero(n);
+  for (auto* v : {&p_, &p_mid_, &p_cmd_, &tau_, &play_, &flex_override_, &p_override_}) v->setZero(n);
+  sensor_errors_ = cfg_.hasSensorErrors();
   flex_state_.setZero(cfg_.flex_order, n);
   // Delay line of true angles: q(t_k - d) needs samples k - m and k - m - 1, m = floor(d / T).
   delay_samples_ = cfg_.flex_delay * cfg_.sample_rate;
@@ -112,6 +122,7 @@ void VirtualRigT<N>::reset(const Vec<N>& q0, const Vec<N>& p0) {
   p_ = p_cmd_;
   for (Eigen::Index j = 0; j < flex_state_.rows(); ++j) flex_state_.row(j) = q0.transpose();
   for (Eigen::Index j = 0; j < delay_line_.rows(); ++j) delay_line_.row(j) = q0.transpose();
+  play_ = q0;  // the backlash settled on the rest angle, like the filters
   t_ = 0.0;
   beta_ = beta1_ = 0.0;
   f_tip_.setZero();
@@ -312,7 +323,7 @@ void VirtualRigT<N>::sample() {
   meas_.t = t_;
   for (int i = 0; i < n; ++i) {
     const double seen = (1.0 - frac) * past(step_count_ - m, i) + frac * past(step_count_ - m - 1, i);
-    double x = seen + cfg_.flex_noise * gauss_(rng_);
+    double x = (sensor_errors_ ? flexSensor(i, seen) : seen) + cfg_.flex_noise * gauss_(rng_);
     // Identical first-order sections in cascade, each discretised exactly (step invariant);
     // settled at reset: the filters start on the first reading.
     for (Eigen::Index j = 0; j < flex_state_.rows(); ++j) {
@@ -323,11 +334,25 @@ void VirtualRigT<N>::sample() {
     double y = x;
     if (cfg_.flex_quantum > 0.0) y = cfg_.flex_quantum * std::round(y / cfg_.flex_quantum);
     meas_.q[i] = has_flex_override_[i] ? flex_override_[i] : y;
-    const double pm = p_[i] + cfg_.pressure_noise * gauss_(rng_);
+    const double p_seen = sensor_errors_ ? p_[i] + VirtualRigConfig::segmentValue(cfg_.pressure_offset, i, 0.0) : p_[i];
+    const double pm = p_seen + cfg_.pressure_noise * gauss_(rng_);
     meas_.p[i] = has_p_override_[i] ? p_override_[i] : pm;
   }
   if (cell_.enabled) cell_reading_ = f_cell_ + cfg_.load_cell.noise * gauss_(rng_);
   if (cfg_.camera.enabled) sampleCamera();
+}
+
+// The backlash (play operator) of width h: its output y stays while the angle is within h/2
+// of it and is dragged along otherwise, so a reading approached from below lags by h/2 and one
+// approached from above leads by h/2 (discretised at the sample rate).
+template <int N>
+double VirtualRigT<N>::flexSensor(int i, double seen) {
+  using C = VirtualRigConfig;
+  const double half = 0.5 * C::segmentValue(cfg_.flex_hysteresis, i, 0.0);
+  double& y = play_[i];
+  y = std::min(std::max(y, seen - half), seen + half);
+  return C::segmentValue(cfg_.flex_offset, i, 0.0) + C::segmentValue(cfg_.flex_drift, i, 0.0) * t_ +
+         C::segmentValue(cfg_.flex_scale, i, 1.0) * y;
 }
 
 // Frame j is due at j / rate and captured at the first sample at or after that; it reaches

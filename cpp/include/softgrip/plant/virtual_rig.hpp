@@ -9,7 +9,8 @@
 //      under the tip's moment (chapter 6);
 //   3. samples the sensors: flex angle = angle delayed by flex_delay + white noise ->
 //      flex_order first-order low-pass sections (default one at 30 Hz: the LM324N
-//      amplifier's filter) -> ADC quantisation; pressure = pressure + noise; the load cell's
+//      amplifier's filter) -> ADC quantisation, the sensor's offset, scale, backlash and drift
+//      before the noise when configured; pressure = pressure (+ offset) + noise; the load cell's
 //      force + noise; and, when the camera is on, captures and releases camera frames of the
 //      tip (rate, latency, noise, lost frames) into the measurement's TipSample.
 // The truth model may differ from the one a controller or identifier uses (that is the point).
@@ -129,6 +130,9 @@ class VirtualRigT {
   /// beta_0, beta_1 in quasi-static balance with the tip force (external f_ext and faces).
   void updateDeflection(const Vec2& f_ext);
   void sample();
+  /// Flex channel i's reading of the (delayed) angle `seen` before noise: offset, drift,
+  /// scale and backlash (VirtualRigConfig's sensor errors); advances the backlash.
+  double flexSensor(int i, double seen);
   void sampleCamera();
 
   FingerModelT<N> truth_;
@@ -141,6 +145,8 @@ class VirtualRigT {
   Eigen::MatrixXd flex_state_;  // (flex_order, n): state of each filter section
   Eigen::MatrixXd delay_line_;  // (floor(delay/T) + 2, n) ring of true angles
   double delay_samples_ = 0.0;  // flex_delay in sample periods
+  Vec<N> play_;                 // output of each flex sensor's backlash [rad]
+  bool sensor_errors_ = false;  // cfg_.hasSensorErrors(): off, the ideal sensor's arithmetic
   Vec<N> flex_override_, p_override_;
   Eigen::Matrix<bool, N, 1> has_flex_override_, has_p_override_;
   MeasurementT<N> meas_;

@@ -113,6 +113,18 @@ struct VirtualRigConfig {
   double flex_delay = 0.0;
   double pressure_noise = 0.005;   ///< [bar] std of white noise on the pressure reading
 
+  // --- sensor errors a calibration has to find (docs/calibration.md) ----------------------
+  // One entry per segment, the last entry repeating. The flex sensor reads
+  //   offset_i + drift_i t + scale_i * play_i(q(t - flex_delay))
+  // before its noise, filter and ADC: play_i is a backlash of total width hysteresis_i (its
+  // output moves only when the angle is more than hysteresis_i / 2 away from it; settled on
+  // the rest angle at reset), t the time since reset. The defaults are an ideal sensor.
+  std::vector<double> flex_offset = {0.0};      ///< [rad]
+  std::vector<double> flex_scale = {1.0};       ///< [1] reading per true rad
+  std::vector<double> flex_hysteresis = {0.0};  ///< [rad] width of the backlash
+  std::vector<double> flex_drift = {0.0};       ///< [rad/s] offset drift
+  std::vector<double> pressure_offset = {0.0};  ///< [bar] reading of a vented chamber
+
   // --- unmodelled effects -----------------------------------------------------------------
   ObstacleConfig obstacle;
   ForceProfileConfig force;
@@ -143,6 +155,12 @@ struct VirtualRigConfig {
     return time_constant.empty() ? 0.0
                                  : time_constant[std::min<size_t>(i, time_constant.size() - 1)];
   }
+  /// Entry i (0-based) of a per-segment vector, the last entry repeating (empty: `fallback`).
+  static double segmentValue(const std::vector<double>& v, int i, double fallback) {
+    return v.empty() ? fallback : v[std::min<size_t>(i, v.size() - 1)];
+  }
+  /// True when a flex or pressure sensor error differs from the ideal sensor's.
+  bool hasSensorErrors() const;
   /// @throw InvalidRigConfig naming the offending key.
   void validate() const;
 };
@@ -229,6 +247,19 @@ inline const settings::Table<VirtualRigConfig>& virtualRigSettings() {
               "first-order flex low-pass sections in cascade (1: the thesis amplifier's RC filter)"),
       number("flex_delay", &C::flex_delay, "s", closed(0.0, kMaxFlexDelay), "pure delay of the flex reading (ADC timing, transport)"),
       number("pressure_noise", &C::pressure_noise, "bar", nonNegative(), "std of white noise on the pressure reading (Festo SDE1 class)"),
+      vector("flex_offset", &C::flex_offset, "rad", anyFinite(),
+             "flex reading of a straight segment at t = 0, per segment (last entry repeats; a calibration finds it)")
+          .perSegment(),
+      vector("flex_scale", &C::flex_scale, "", positive(), "flex reading per true rad, per segment (last entry repeats)")
+          .perSegment(),
+      vector("flex_hysteresis", &C::flex_hysteresis, "rad", nonNegative(),
+             "width of the flex sensor's backlash (play) per segment: the reading moves only when the angle is more than half of it away")
+          .perSegment(),
+      vector("flex_drift", &C::flex_drift, "rad/s", anyFinite(), "drift of the flex offset per segment, from reset on")
+          .perSegment(),
+      vector("pressure_offset", &C::pressure_offset, "bar", anyFinite(),
+             "pressure reading of a vented chamber, per segment (last entry repeats)")
+          .perSegment(),
       nested("obstacle", &C::obstacle, obstacleSettings(), "a compliant wall the tip can press into",
              {/*enabled_when_given=*/true, /*checked_only_when_enabled=*/true}),
       nested("force", &C::force, forceSettings(), "an external force on the tip", {true, true}),
