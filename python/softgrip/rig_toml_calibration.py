@@ -67,28 +67,29 @@ def _replace_key(line: str, key: str, value: float) -> tuple:
 def updated_config(text: str, constants: list, where: str = "config") -> str:
     """``text`` (a rig.toml) with the calibration numbers of its first segments replaced."""
     lines = text.splitlines(keepends=True)
-    seg, table, done = -1, "", set()
+    count, inside, table, done = -1, False, "", set()   # [[segment]] tables seen, in one now
     header = re.compile(r"^\s*(\[\[?)\s*([A-Za-z0-9_.\" ]+?)\s*\]\]?")
     for j, line in enumerate(lines):
         m = header.match(line)
         if m:
             name = m.group(2).replace(" ", "")
             if m.group(1) == "[[" and name == "segment":
-                seg, table = seg + 1, ""
+                count, inside, table = count + 1, True, ""
             elif name in ("segment.flex", "segment.pressure"):
                 table = name.split(".")[1]
             else:
-                seg, table = (seg, "") if name.startswith("segment.") else (-99, "")
+                inside, table = inside and name.startswith("segment."), ""
             continue
-        if not 0 <= seg < len(constants):
+        seg = count
+        if not (inside and 0 <= seg < len(constants)):
             continue
         inline = re.match(r"^\s*(flex|pressure)\s*=\s*\{", line)
         which = inline.group(1) if inline else table
         if not which:
             continue
         for key, value in constants[seg][which].items():
-            lines[j], count = _replace_key(lines[j], key, value)
-            if count:
+            lines[j], replaced = _replace_key(lines[j], key, value)
+            if replaced:
                 done.add((seg, which, key))
     missing = [f"segment[{s + 1}].{w}.{k}" for s, c in enumerate(constants) for w in c for k in c[w]
                if (s, w, k) not in done]
