@@ -8,13 +8,15 @@ import subprocess
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 import softgrip
 import softgrip.record
 from softgrip import _core, apps, cli
-from softgrip.calibration import (approach_directions, calibrate, find_holds, read_jig_csv)
+from softgrip.calibration import (Calibration, FlexFit, PressureFit, approach_directions, calibrate, find_holds,
+                                  read_jig_csv)
 from softgrip.excitation import calibration_staircase, run_on_rig
-from softgrip.rig_toml_calibration import new_constants, read_segments
+from softgrip.rig_toml_calibration import new_constants, read_segments, updated_config
 
 from rig_harness import REPO
 
@@ -168,8 +170,6 @@ def written(tmp_path_factory):
 
 def test_the_written_rig_toml_is_read_by_softgrip_rig_and_gives_the_calibrated_angles(written):
     d, hidden, rec = written
-    from softgrip.calibration import Calibration
-
     cal = Calibration.from_dict(json.loads((d / "cal.json").read_text()))
     expect = new_constants(read_segments(CONFIG), cal)
     seen = rig_check(d / "rig.toml")
@@ -264,3 +264,43 @@ def test_a_log_without_camera_tips_or_jig_is_refused(tmp_path, capsys):
     softgrip.record.write(run_on_rig(rig, calibration_staircase(cycles=1)).record, tmp_path / "log.csv")
     assert cli.main(["calibrate", str(tmp_path / "log.csv")]) == 2
     assert "no camera tips" in capsys.readouterr().err
+
+
+# ---- the composition with the old calibration, as a law ------------------------------------
+
+def fit(offset, scale, drift):
+    se = {k: 1.0 for k in ("offset", "scale", "hysteresis", "drift")}
+    return FlexFit(offset, scale, 0.01, drift, se, 0.0, 10)
+
+
+@settings(max_examples=200, deadline=None)
+@given(oc=st.floats(0, 4000), rpc=st.floats(1e-4, 1e-2) | st.floats(-1e-2, -1e-4),
+       offset=st.floats(-0.3, 0.3), scale=st.floats(0.5, 2.0), drift=st.floats(-1e-3, 1e-3),
+       t_end=st.floats(1, 1000), counts=st.floats(0, 4095))
+def test_the_new_constants_give_the_fitted_angle_of_the_old_reading(oc, rpc, offset, scale, drift, t_end, counts):
+    """(counts - oc') rpc' is the angle the fit gives the old reading (counts - oc) rpc at t_end."""
+    segs = [{"flex": {"offset_counts": oc, "rad_per_count": rpc},
+             "pressure": {"offset_counts": 400.0, "bar_per_count": 0.001}}]
+    cal = Calibration([fit(offset, scale, drift)], [PressureFit(0.02, 1.0, 10)], t_end)
+    new = new_constants(segs, cal)[0]
+    angle = (counts - new["flex"]["offset_counts"]) * new["flex"]["rad_per_count"]
+    expect = cal.flex[0].angle((counts - oc) * rpc, t_end)
+    assert angle == pytest.approx(expect, abs=1e-9 * (1 + abs(expect)) + 1e-12 * abs(oc * rpc))
+    p = (400.0 - new["pressure"]["offset_counts"]) * new["pressure"]["bar_per_count"]
+    assert p == pytest.approx(-0.02, abs=1e-12)
+
+
+def test_a_config_with_segment_sub_tables_is_rewritten_too():
+    text = ('[transport]\nkind = "serial"\n\n[[segment]]\nname = "upper"\n[segment.flex]\noffset_counts = 1024\n'
+            'rad_per_count = 0.001   # a comment that stays\n[segment.pressure]\noffset_counts = 400\n'
+            'bar_per_count = 0.001\n\n[[segment]]\nname = "lower"\n'
+            'flex = { offset_counts = 1000, rad_per_count = 0.002 }\npressure = { offset_counts = 0, bar_per_count = 0.01 }\n'
+            '\n[controller]\nname = "pid"\n')
+    constants = [{"flex": {"offset_counts": 1100.5, "rad_per_count": 0.0009},
+                  "pressure": {"offset_counts": 420.25, "bar_per_count": 0.001}},
+                 {"flex": {"offset_counts": 990.0, "rad_per_count": 0.0021},
+                  "pressure": {"offset_counts": 1.5, "bar_per_count": 0.01}}]
+    out = updated_config(text, constants)
+    assert "rad_per_count = 0.0009   # a comment that stays" in out
+    assert "flex = { offset_counts = 990.0, rad_per_count = 0.0021 }" in out
+    assert out.count("\n") == text.count("\n") and 'name = "pid"' in out

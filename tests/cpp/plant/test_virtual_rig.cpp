@@ -340,3 +340,43 @@ TEST(VirtualRig, BadFlexChainIsRefusedNamingTheKey) {
     EXPECT_NE(std::string(e.what()).find("flex_delay"), std::string::npos);
   }
 }
+
+// The flex sensor's backlash: at one pressure, approached from below and from above, the finger
+// rests at one angle, and the readings differ by the scale times the backlash's width; the
+// pressure reading of a vented chamber is its offset. The moves are slow and smooth (first three
+// derivatives zero at both ends): a step makes the finger overshoot and turn back, and a
+// backlash does not follow a small turn back.
+TEST(VirtualRig, FlexBacklashSeparatesTheReadingsOfOneAngleApproachedFromBothSides) {
+  VirtualRigConfig c = quietConfig();
+  c.flex_cutoff = 0.0;
+  c.flex_offset = {0.02, -0.01};
+  c.flex_scale = {1.1, 0.9};
+  c.flex_hysteresis = {0.04, 0.01};
+  c.pressure_offset = {0.03, -0.02};
+  VirtualRig2 rig(FingerModel2::thesis(), c);
+  rig.reset(Vec<2>::Zero());
+  EXPECT_NEAR(rig.measurement().p[0], 0.03, 1e-15);
+  EXPECT_NEAR(rig.measurement().p[1], -0.02, 1e-15);
+  double p_now = 0.0;
+  auto moveTo = [&](double p, double seconds) {
+    const int steps = static_cast<int>(seconds * 1000);
+    for (int k = 1; k <= steps; ++k) {
+      const double u = double(k) / steps, shape = u * u * u * u * (35 - 84 * u + 70 * u * u - 20 * u * u * u);
+      rig.setCommand(Vec<2>::Constant(p_now + (p - p_now) * shape));
+      rig.advance();
+    }
+    p_now = p;
+    for (int k = 0; k < 3000; ++k) rig.advance();  // settle
+  };
+  moveTo(1.0, 8.0);
+  const Vec<2> q_up = rig.q(), r_up = rig.measurement().q;
+  moveTo(1.6, 8.0);
+  moveTo(1.0, 8.0);
+  const Vec<2> q_down = rig.q(), r_down = rig.measurement().q;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(q_down[i], q_up[i], 1e-9) << "the same static equilibrium";
+    EXPECT_NEAR(r_down[i] - r_up[i], c.flex_scale[i] * c.flex_hysteresis[i], 2e-5) << "segment " << i + 1;
+    // from below the backlash lags by half its width: reading = offset + scale (q - h/2)
+    EXPECT_NEAR(r_up[i], c.flex_offset[i] + c.flex_scale[i] * (q_up[i] - 0.5 * c.flex_hysteresis[i]), 2e-5);
+  }
+}
