@@ -147,6 +147,9 @@ def hold_angles_from_camera(finger, rec, holds: Sequence[Hold]) -> tuple:
     their standard errors (K, n) from the frames' scatter through the inverse kinematics."""
     if rec.per_finger("tip_t") is None:
         raise ValueError(f"{rec.source}: the log has no camera tips (group tip_sample); give --jig ANGLES.csv")
+    if finger.n > 2:
+        raise ValueError(f"{rec.source}: the tip's two coordinates do not determine the angles of "
+                         f"{finger.n} segments; give --jig ANGLES.csv")
     tt, valid = rec.per_finger("tip_t")[:, 0], rec.per_finger("tip_valid")[:, 0] != 0
     xy = np.column_stack([rec.per_finger("tip_x")[:, 0], rec.per_finger("tip_y")[:, 0]])
     _, first = np.unique(tt[valid], return_index=True)   # one row per frame, by capture time
@@ -161,7 +164,7 @@ def hold_angles_from_camera(finger, rec, holds: Sequence[Hold]) -> tuple:
         if sel.sum() < 3:
             continue
         qk, J, miss = tip_inverse(finger, fxy[sel].mean(axis=0), guess)
-        if miss > 1e-6 or np.linalg.cond(J) > 1e8:   # out of the model's reach, or straight
+        if miss > 1e-4 or np.linalg.cond(J) > 1e8:   # 0.1 mm out of the model's reach, or straight
             continue
         cov_tip = np.cov(fxy[sel].T) / sel.sum()
         Jinv = np.linalg.inv(J) if J.shape[0] == J.shape[1] else np.linalg.pinv(J)
