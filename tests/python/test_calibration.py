@@ -251,8 +251,9 @@ def test_compare_reports_the_constant_that_drifted_between_sessions(tmp_path, ca
     (["LOG", "--jig", "JIG"], "JIG:3: expected 3 cells"),
 ])
 def test_bad_input_is_refused_naming_what_and_where(tmp_path, capsys, args, message):
-    rec, _ = session(5, hidden_constants(5), truth=False)
-    softgrip.record.write(rec, tmp_path / "log.csv")
+    rig = _core.VirtualRig(FINGER, {"camera": {"enabled": True}}, seed=5)
+    softgrip.record.write(run_on_rig(rig, calibration_staircase(cycles=1, hold=1.6, move=0.5)).record,
+                          tmp_path / "log.csv")
     (tmp_path / "jig.csv").write_text("t,segment,angle\n1.0,1,0.5\n2.0,1\n")
     args = [a.replace("LOG", str(tmp_path / "log.csv")).replace("JIG", str(tmp_path / "jig.csv")) for a in args]
     assert cli.main(["calibrate", *args]) == 2
@@ -261,7 +262,8 @@ def test_bad_input_is_refused_naming_what_and_where(tmp_path, capsys, args, mess
 
 def test_a_log_without_camera_tips_or_jig_is_refused(tmp_path, capsys):
     rig = _core.VirtualRig(FINGER, None, seed=1)
-    softgrip.record.write(run_on_rig(rig, calibration_staircase(cycles=1)).record, tmp_path / "log.csv")
+    softgrip.record.write(run_on_rig(rig, calibration_staircase(cycles=1, hold=1.6, move=0.5)).record,
+                          tmp_path / "log.csv")
     assert cli.main(["calibrate", str(tmp_path / "log.csv")]) == 2
     assert "no camera tips" in capsys.readouterr().err
 
