@@ -27,9 +27,12 @@ static sg_rx_ring rx;
 
 void SysTick_Handler(void) { ++ticks; }
 
+/* Acknowledge first, then drain (as on the mps2-an385): QEMU's PL011 raises the RX interrupt
+ * when its FIFO goes from empty to one byte; acknowledged after the drain, a byte arriving in
+ * between loses its interrupt and the FIFO fills without another one. */
 void Irq5_Handler(void) {
-  while (!(UART_FR(UART0) & 0x10u)) sg_rx_push(&rx, (uint8_t)UART_DR(UART0));
   UART_ICR(UART0) = 0x50u;
+  while (!(UART_FR(UART0) & 0x10u)) sg_rx_push(&rx, (uint8_t)UART_DR(UART0));
 }
 
 static void uart_put(uint32_t base, uint8_t byte) {

@@ -12,7 +12,7 @@
 #define UART0 0x40004000u
 #define UART1 0x40005000u
 #define UART_DATA(b) SG_REG((b) + 0x00u)
-#define UART_STATE(b) SG_REG((b) + 0x04u) /* bit 0 TX full, bit 1 RX full */
+#define UART_STATE(b) SG_REG((b) + 0x04u) /* bit 0 TX full, 1 RX full, 3 RX overrun (write 1 clears) */
 #define UART_CTRL(b) SG_REG((b) + 0x08u)  /* bit 0 TX enable, 1 RX enable, 3 RX interrupt */
 #define UART_INTCLR(b) SG_REG((b) + 0x0Cu)
 #define UART_BAUDDIV(b) SG_REG((b) + 0x10u)
@@ -23,9 +23,17 @@ static sg_rx_ring rx;
 
 void SysTick_Handler(void) { ++ticks; }
 
+/* Acknowledge first, then drain. The RX interrupt status is set only when a byte arrives;
+ * acknowledged after the drain, a byte arriving between the last "empty" and the
+ * acknowledgement loses its interrupt, and with the holding register full the UART takes
+ * nothing more: receive stops for good (seen in QEMU on a loaded host, docs/firmware.md). */
 void Irq0_Handler(void) {
-  while (UART_STATE(UART0) & 2u) sg_rx_push(&rx, (uint8_t)UART_DATA(UART0));
   UART_INTCLR(UART0) = 2u;
+  while (UART_STATE(UART0) & 2u) sg_rx_push(&rx, (uint8_t)UART_DATA(UART0));
+  if (UART_STATE(UART0) & 8u) { /* a byte overwritten unread: the decoder then refuses its frame */
+    UART_STATE(UART0) = 8u;
+    ++rx.dropped;
+  }
 }
 
 static void uart_put(uint32_t base, uint8_t byte) {
