@@ -17,20 +17,25 @@ static char* put_str(char* p, const char* s) {
   while (*s) *p++ = *s++;
   return p;
 }
-static void console_event(const char* name, uint32_t tick, const char* key, uint32_t value) {
-  char line[96]; /* longest: "sgfw " + a name of < 32 + 2 x (" key=" + 10 digits) */
+/* key2 may be NULL (one key), key too (none). */
+static void console_event(const char* name, uint32_t tick, const char* key, uint32_t value, const char* key2,
+                          uint32_t value2) {
+  char line[128]; /* longest: "sgfw " + a name of < 32 + 3 x (" key=" + 10 digits) */
   char* p = put_str(put_str(line, "sgfw "), name);
   p = put_u32(put_str(p, " tick="), tick);
   if (key != NULL) p = put_u32(put_str(put_str(put_str(p, " "), key), "="), value);
+  if (key2 != NULL) p = put_u32(put_str(put_str(put_str(p, " "), key2), "="), value2);
   *p++ = '\n';
   *p = '\0';
   sg_hal_console(line);
 }
 
-static void send(sg_board* b, sg_msg* m) {
+/* Sends m with the next number of the board's one sequence counter; returns that number. */
+static uint16_t send(sg_board* b, sg_msg* m) {
   uint8_t frame[SG_MAX_FRAME];
   m->seq = b->seq++;
   sg_hal_uart_write(frame, sg_encode_frame(m, frame, SG_PROTOCOL_VERSION));
+  return m->seq;
 }
 
 /* "sgfw vent_<why> tick=... last_command_tick=... hello_tick=... sampled_tick=... frames=...
@@ -61,8 +66,8 @@ static void vent(sg_board* b, enum sg_vent_reason why, uint32_t now) {
                now);
 }
 
-void sg_board_banner(const sg_board* b, const char* event, uint32_t now) {
-  char line[160];
+void sg_board_banner(const sg_board* b, const char* event, uint32_t now, int32_t ack_seq) {
+  char line[192]; /* the longest line with a target name of up to 40 characters */
   char* p = put_str(put_str(put_str(line, "sgfw "), event), " target=");
   p = put_str(put_str(p, sg_hal_target()), " protocol=");
   p = put_u32(p, SG_PROTOCOL_VERSION);
@@ -71,6 +76,7 @@ void sg_board_banner(const sg_board* b, const char* event, uint32_t now) {
   p = put_u32(put_str(p, " rate_hz="), b->cfg.rate_hz);
   p = put_u32(put_str(p, " command_timeout_ticks="), b->cfg.command_timeout_ticks);
   p = put_u32(put_str(p, " max_pressure_counts="), b->cfg.max_pressure_counts);
+  if (ack_seq >= 0) p = put_u32(put_str(p, " ack_seq="), (uint32_t)ack_seq);
   *p++ = '\n';
   *p = '\0';
   sg_hal_console(line);
@@ -83,18 +89,21 @@ void sg_board_init(sg_board* b, const sg_board_config* cfg) {
   b->state = SG_STATE_IDLE;
 }
 
+/* A Hello ends the session running (if any): its final account, since frames go on after a
+ * vent, and the HelloAck below takes a sequence number between its frames and the next's. */
 static void on_hello(sg_board* b, const sg_hello* h, uint32_t now) {
+  if (b->state != SG_STATE_IDLE) console_vent(b, "session_end", now);
   sg_msg ack;
   ack.type = SG_HELLO_ACK;
   ack.u.hello_ack.version = SG_PROTOCOL_VERSION;
   ack.u.hello_ack.n_flex = ack.u.hello_ack.n_pressure = ack.u.hello_ack.n_valves = b->cfg.channels;
   ack.u.hello_ack.sample_rate_hz = b->cfg.rate_hz;
-  send(b, &ack); /* a host of another version learns ours from it and refuses (docs/protocol.md) */
+  const uint16_t ack_seq = send(b, &ack); /* a host of another version learns ours from it and refuses */
   if (h->version != SG_PROTOCOL_VERSION) {
     ++b->counts.refused_hello;
     sg_hal_vent();
     b->state = SG_STATE_IDLE;
-    console_event("refused_hello", now, "version", h->version);
+    console_event("refused_hello", now, "version", h->version, "ack_seq", ack_seq);
     return;
   }
   for (int i = 0; i < b->cfg.channels; ++i) sg_hal_valve_set(i, 0); /* a new session starts closed */
@@ -104,7 +113,7 @@ static void on_hello(sg_board* b, const sg_hello* h, uint32_t now) {
   b->tick = now;
   b->hello_tick = now;
   memset(&b->session, 0, sizeof b->session);
-  sg_board_banner(b, "hello", now); /* the handshake names the build target on the console */
+  sg_board_banner(b, "hello", now, ack_seq); /* the handshake names the build target on the console */
 }
 
 static void on_valve_command(sg_board* b, const sg_valve_command* c, uint32_t now) {
@@ -137,7 +146,7 @@ void sg_board_on_byte(sg_board* b, uint8_t byte, uint32_t now) {
     case SG_FEED_REJECTED: ++b->counts.rejected, ++b->session.rejected; break;
     case SG_FEED_FOREIGN_VERSION:
       ++b->counts.foreign_version;
-      console_event("foreign_version", now, "version", (uint32_t)b->dec.last_version);
+      console_event("foreign_version", now, "version", (uint32_t)b->dec.last_version, NULL, 0);
       break;
     default: break;
   }
@@ -163,7 +172,7 @@ static void sample(sg_board* b, uint32_t t, uint16_t status) {
       e.type = SG_ERROR;
       e.u.error.code = SG_ERR_OVER_PRESSURE;
       e.u.error.detail = (uint16_t)i;
-      send(b, &e);
+      console_event("error", t, "code", SG_ERR_OVER_PRESSURE, "seq", send(b, &e));
     }
   }
   s->board_time_us = t * (1000000u / b->cfg.rate_hz); /* the sampling instant; wraps like the tick */

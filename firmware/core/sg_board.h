@@ -46,9 +46,10 @@ typedef struct {
 
 void sg_board_init(sg_board* b, const sg_board_config* cfg);
 /* "sgfw <event> target=<sg_hal_target()> protocol=2 tick=... channels=... rate_hz=...
- * command_timeout_ticks=... max_pressure_counts=..." on the console: at boot and at every
- * accepted Hello (the HelloAck of protocol v2 has no field for the target). */
-void sg_board_banner(const sg_board* b, const char* event, uint32_t now);
+ * command_timeout_ticks=... max_pressure_counts=...[ ack_seq=...]" on the console: at boot
+ * (ack_seq < 0: none) and at every accepted Hello with the seq of its HelloAck (the HelloAck
+ * of protocol v2 has no field for the target). */
+void sg_board_banner(const sg_board* b, const char* event, uint32_t now, int32_t ack_seq);
 /* One byte from the protocol UART, at hardware tick `now`. */
 void sg_board_on_byte(sg_board* b, uint8_t byte, uint32_t now);
 /* The sample schedule: samples, checks and streams for every tick up to `now` (a tick that

@@ -22,7 +22,7 @@ int main(void) {
                                SG_FW_COMMAND_TIMEOUT_MS * SG_FW_RATE_HZ / 1000u, SG_FW_MAX_PRESSURE_COUNTS};
   sg_hal_init(cfg.rate_hz);
   sg_board_init(&board, &cfg);
-  sg_board_banner(&board, "boot", sg_hal_ticks());
+  sg_board_banner(&board, "boot", sg_hal_ticks(), -1);
   sg_board_run(&board);
   return 0;
 }

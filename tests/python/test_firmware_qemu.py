@@ -108,33 +108,93 @@ def read_messages(fd: int, decoder: P.StreamDecoder, until, limit_s: float = 20.
     return got
 
 
-def check_stream(log_path, stdout: str, vent: dict) -> int:
+def board_sessions(events: list[dict]) -> tuple[list[dict], list[int]]:
+    """The sessions the board streamed, from its console, in order: the Hello that started
+    each (its tick, the seq of its HelloAck) and the session's final account (the
+    `session_end` a later Hello printed, else its vent); and the seq of every message the
+    board sent that is not a sample frame (HelloAcks, Errors), as the board numbered them.
+    The host repeats its Hello every 50 ms until a HelloAck arrives; a QEMU board that reads
+    the pty late answers each one, and each restarts the session (docs/protocol.md)."""
+    sessions: list[dict] = []
+    not_frames: list[int] = []
+    for e in events:
+        kind = e["event"]
+        if kind in ("hello", "refused_hello"):
+            not_frames.append(int(e["ack_seq"]))
+        elif kind == "error":
+            not_frames.append(int(e["seq"]))
+        if kind == "hello":
+            sessions.append({"hello": e})
+        elif sessions and (kind == "session_end" or kind.startswith("vent_")):
+            sessions[-1]["account"] = e  # (a session_end comes after the session's vent)
+    assert sessions and all("account" in s for s in sessions), events
+    return sessions, sorted(not_frames)
+
+
+def check_session(seq, tick, account: dict) -> None:
+    """One session's frames that the host used (seq and board tick) against the board's own
+    account of the session: every tick after the Hello's up to the last sampled one was
+    streamed, or skipped and said so by an ADC-overrun frame."""
+    hello_tick, sampled = int(account["hello_tick"]), int(account["sampled_tick"])
+    frames, skipped, overruns = int(account["frames"]), int(account["skipped_ticks"]), int(account["overruns"])
+    assert frames + skipped == sampled - hello_tick and (skipped == 0) == (overruns == 0), account
+    # a vent inside the sample (over-pressure) writes the account before that tick's frame goes out
+    assert ((tick > hello_tick) & (tick <= sampled + (account["event"] == "vent_over_pressure"))).all(), account
+    dseq, dtick = np.diff(seq), np.diff(tick)
+    assert (dseq >= 1).all()
+    # board time is the tick count: between two frames the host used, as many ticks as frames
+    # sent, plus ticks the board skipped (at most all it skipped, each gap marked by an overrun)
+    extra = dtick - dseq
+    assert (extra >= 0).all() and extra.sum() <= skipped and (extra > 0).sum() <= overruns, (account, extra)
+
+
+def check_stream(log_path, stdout: str, events: list[dict]) -> int:
     """The run judged on the board's clock, from three accounts that share no code: the
     host's summary, the host's record (board_time_us and seq of the frame each period used)
-    and the board's own session counts when it vented. Returns the board ticks streamed."""
+    and the board's console (each session's counts, the seq of each message that is not a
+    sample frame). Returns the board ticks the last session streamed."""
     ok, lost, rejected, foreign = summary_value(stdout, "frames ok / lost / rejected / foreign-version")
     assert (lost, rejected, foreign) == (0, 0, 0), stdout  # no malformed frame, none missing
     assert summary_value(stdout, "out of sequence")[0] == 0, stdout
     (host_overruns,) = summary_value(stdout, "adc overruns")
-    ticks = int(vent["sampled_tick"]) - int(vent["hello_tick"])
-    frames, skipped, overruns = int(vent["frames"]), int(vent["skipped_ticks"]), int(vent["overruns"])
-    # every tick of the session was streamed, or skipped and said so by an ADC-overrun frame
-    assert frames + skipped == ticks and (skipped == 0) == (overruns == 0)
+    sessions, not_frames = board_sessions(events)
+    accounts = [s["account"] for s in sessions]
     # the host admitted at most what the board sent, plus the frame of the tick the board vented
     # in: a vent inside the sample (over-pressure) writes its account before that tick's frame
     # goes out (sg_board.c), and under load the host still reads it (8412 + 243 = 8654 + 1 once)
-    assert ok + host_overruns <= frames + 1 and host_overruns <= overruns
+    assert ok + host_overruns <= sum(int(a["frames"]) for a in accounts) + 1
+    assert host_overruns <= sum(int(a["overruns"]) for a in accounts)
     rec = read(log_path)
     seq = rec.columns["seq"].astype(np.int64)
     board_us = rec.columns["board_time_us"].astype(np.int64)
     first = np.r_[True, np.diff(seq) != 0]  # a period without a new frame repeats the last one
-    dseq, dtick = np.diff(seq[first]), np.diff(board_us[first])
-    assert (dseq >= 1).all() and (dtick % 1000 == 0).all()
-    # board time is the tick count: between two frames the host used, as many ticks as frames
-    # sent, plus ticks the board skipped (at most all it skipped, each gap marked by an overrun)
-    extra = dtick // 1000 - dseq
-    assert (extra >= 0).all() and extra.sum() <= skipped and (extra > 0).sum() <= overruns
-    return ticks
+    seq, board_us = seq[first], board_us[first]
+    assert (board_us % 1000 == 0).all() and not np.isin(seq, not_frames).any()
+    # each frame belongs to the session whose HelloAck came last before it: between that
+    # HelloAck's seq and the board's next message that is not a sample frame
+    judged = 0
+    for s in sessions:
+        ack = int(s["hello"]["ack_seq"])
+        later = [n for n in not_frames if n > ack]
+        mine = (seq > ack) & (seq < (later[0] if later else np.iinfo(np.int64).max))
+        check_session(seq[mine], board_us[mine] // 1000, s["account"])
+        judged += int(mine.sum())
+    assert judged == len(seq)  # (none outside a session)
+    return int(accounts[-1]["sampled_tick"]) - int(accounts[-1]["hello_tick"])
+
+
+def wait_final_vent(q: Qemu, limit_s: float = 90) -> list[dict]:
+    """The console once the session of the last Hello has vented. The Hellos the host
+    repeated are queued before its commands, so they are all answered by then."""
+    deadline = time.monotonic() + limit_s
+    while True:
+        events = [parse_event(x) for x in q.console_lines()]
+        kinds = [e["event"] for e in events]
+        last_hello = max((i for i, k in enumerate(kinds) if k == "hello"), default=len(kinds))
+        if any(k.startswith("vent_") for k in kinds[last_hello:]):
+            return events
+        assert q.proc.poll() is None and time.monotonic() < deadline, f"the board never vented: {kinds[-5:]}"
+        time.sleep(0.02)
 
 
 def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
@@ -149,9 +209,9 @@ def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
         # queued when the rig closes the pty can be lost with it; then the board's watchdog
         # ends the session 50 ticks after the last command that arrived (docs/firmware.md).
         with Drain(q.pty):
-            vent = parse_event(q.wait_console("sgfw vent_", limit_s=90)[0])
-        assert vent["event"] in ("vent_command", "vent_watchdog"), vent
-        events = [parse_event(x) for x in q.console_lines()]
+            events = wait_final_vent(q)
+    vent = [e for e in events if e["event"].startswith("vent_")][-1]
+    assert vent["event"] in ("vent_command", "vent_watchdog"), vent
     # The rig waits 100 ms of its own clock for a vented frame, which a QEMU board running
     # behind real time may not send in time; the board's console line is its confirmation.
     assert "vent               sent" in run.stdout
@@ -161,9 +221,10 @@ def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
     assert (hello["target"], hello["protocol"], hello["channels"]) == (q.machine, "2", str(CHANNELS))
     assert hello["tick"] == vent["hello_tick"]
     assert "vent_over_pressure" not in {e["event"] for e in events}
-    ticks = check_stream(log, run.stdout, vent)
+    ticks = check_stream(log, run.stdout, events)
     print(f"{target} K={fingers}: {ticks} board ticks streamed ({vent['skipped_ticks']} skipped), "
-          f"{vent['commands']} commands, in a {duration} s run; ended by {vent['event']}")
+          f"{vent['commands']} commands, in a {duration} s run; ended by {vent['event']}; "
+          f"{sum(e['event'] == 'hello' for e in events)} Hellos answered")
     return ticks
 
 

@@ -106,6 +106,7 @@ TEST_F(BoardLogic, AnswersHelloWithItsVersionChannelsAndRateThenStreamsOneFrameP
   EXPECT_EQ(a.n_valves, 6);
   EXPECT_EQ(a.sample_rate_hz, 1000);
   EXPECT_NE(hal.console.back().find("sgfw hello target=host-test protocol=2 tick=7 channels=6"), std::string::npos);
+  EXPECT_NE(hal.console.back().find(" ack_seq=" + std::to_string(ack[0].seq) + "\n"), std::string::npos);
   for (std::uint32_t t = 8; t <= 20; ++t) command(t);
   // frames follow the ticks exactly: one per tick, stamped with the tick's sampling instant
   std::uint32_t t = 7;
@@ -130,6 +131,38 @@ TEST_F(BoardLogic, OneSequenceCounterOverEveryMessageTheBoardSends) {
   ASSERT_EQ(msgs.size(), 6u);  // HelloAck, 3 frames, Error, frame
   for (std::size_t i = 0; i < msgs.size(); ++i) EXPECT_EQ(msgs[i].seq, i);
   EXPECT_TRUE(std::holds_alternative<ErrorReport>(msgs[4].payload));
+}
+
+// A host that repeats its Hello (the rig does every 50 ms until it gets a HelloAck) restarts
+// the session: the console gives the ended session's account and the seq of every HelloAck,
+// so that a host can tell the sample frames' numbers from the others'.
+TEST_F(BoardLogic, AHelloEndsTheSessionWithItsAccountAndTheConsoleNamesEveryHelloAcksSeq) {
+  send(Message{tx_seq++, Hello{}}, 10);
+  command(11);
+  for (std::uint32_t t = 11; t <= 13; ++t) sg_board_on_ticks(&board, t);
+  sg_board_on_ticks(&board, 15);                // tick 14 skipped
+  send(Message{tx_seq++, Hello{}}, 15);         // after tick 15's frame
+  send(Message{tx_seq++, Hello{}}, 15, 1);      // (a v1 frame: not answered, no seq taken)
+  sg_board_on_ticks(&board, 16);
+  Message v3{tx_seq++, Hello{3, 0}};
+  send(v3, 16);                                  // refused: answered, and no session
+  const auto msgs = received();
+  std::vector<std::uint16_t> acks, frames;
+  for (const Message& m : msgs) (std::holds_alternative<HelloAck>(m.payload) ? acks : frames).push_back(m.seq);
+  ASSERT_EQ(acks.size(), 3u);
+  EXPECT_EQ(frames, (std::vector<std::uint16_t>{1, 2, 3, 4, 6}));
+  const std::vector<std::string> want = {
+      "sgfw hello target=host-test protocol=2 tick=10 channels=6 rate_hz=1000 command_timeout_ticks=50 "
+      "max_pressure_counts=3400 ack_seq=0\n",
+      "sgfw session_end tick=15 last_command_tick=11 hello_tick=10 sampled_tick=15 frames=4 skipped_ticks=1 "
+      "overruns=1 commands=1 rejected=0\n",
+      "sgfw hello target=host-test protocol=2 tick=15 channels=6 rate_hz=1000 command_timeout_ticks=50 "
+      "max_pressure_counts=3400 ack_seq=5\n",
+      "sgfw foreign_version tick=15 version=1\n",
+      "sgfw session_end tick=16 last_command_tick=15 hello_tick=15 sampled_tick=16 frames=1 skipped_ticks=0 "
+      "overruns=0 commands=0 rejected=0\n",
+      "sgfw refused_hello tick=16 version=3 ack_seq=7\n"};
+  EXPECT_EQ(hal.console, want);
 }
 
 TEST_F(BoardLogic, WatchdogVentsOnTheFirstTickMoreThanTheTimeoutAfterTheLastCommand) {
@@ -175,6 +208,7 @@ TEST_F(BoardLogic, OverPressureOnRawCountsVentsAndReportsTheChannel) {
   EXPECT_EQ(e.code, SG_ERR_OVER_PRESSURE);
   EXPECT_EQ(e.detail, 4);
   EXPECT_TRUE(std::get<SensorFrame>(msgs[1].payload).status & kValvesVented);
+  EXPECT_EQ(hal.console.back(), "sgfw error tick=3 code=513 seq=" + std::to_string(msgs[0].seq) + "\n");
   EXPECT_EQ(hal.vents, 1);
   EXPECT_EQ(hal.valve[4], 0);
 }
