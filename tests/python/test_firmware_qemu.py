@@ -214,7 +214,7 @@ def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
     assert vent["event"] in ("vent_command", "vent_watchdog"), vent
     # The rig waits 100 ms of its own clock for a vented frame, which a QEMU board running
     # behind real time may not send in time; the board's console line is its confirmation.
-    assert "vent               sent" in run.stdout
+    assert "vent               sent" in run.stdout, run.stdout
     # the handshake names the build target, the protocol and the board's channels; Hellos the
     # host repeated before QEMU read the pty each restarted the session (docs/protocol.md)
     hello = [e for e in events if e["event"] == "hello"][-1]
@@ -228,10 +228,15 @@ def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
     return ticks
 
 
-# The 1 kHz streaming runs use the lm3s6965evb: its PL011 UART has a 16-byte receive FIFO.
-# mps2-an385's CMSDK UART holds one received byte, and QEMU hands it one byte per main-loop
-# pass: on a loaded machine that fell below the 22-24 bytes per tick of the commands, and the
-# board's own watchdog vented (docs/firmware.md). It is tested below for the rest.
+#: the targets the Python-host tests run on (both QEMU machines)
+TARGETS = ["mps2_an385", "lm3s6965evb"]
+
+
+# The 1 kHz softgrip-rig runs use the lm3s6965evb. QEMU's CMSDK UART (mps2-an385) takes one
+# byte per pass of QEMU's main loop; beside two CPU hogs that carried 6.5-17 bytes per board
+# tick, below the 24 of a 6-channel ValveCommand per tick, so the pty filled, the rig dropped
+# commands and its final Vent ("vent NOT sent") and the board's watchdog vented. The PL011's
+# 16-byte FIFO carried 35-38 (docs/firmware.md, "What QEMU does to the timing").
 @pytest.mark.parametrize("fingers", [1, 2])
 def test_rig_streams_to_the_firmware_in_qemu(elfs, tmp_path, fingers):
     run_layout(elfs, tmp_path, "lm3s6965evb", fingers, duration=3)
@@ -271,13 +276,12 @@ def test_firmware_watchdog_vents_when_the_rig_dies(elfs, tmp_path):
     assert after and all(f["status"] & 0x2 for f in after)  # "valves vented" from then on
 
 
-def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path):
+@pytest.mark.parametrize("target", TARGETS)
+def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path, target):
     """The board, spoken to by the independent Python codec (softgrip.protocol): the HelloAck,
     then one frame per board tick in sequence, and with no command ever sent the watchdog
-    vents on tick hello + 51, flagged in exactly the frames from that tick on. On the
-    lm3s6965evb: on the mps2-an385 the Hello did not reach the firmware in a clean-clone CI run
-    (its one-byte UART, docs/firmware.md), so that target is built and measured, not run here."""
-    with Qemu("lm3s6965evb", elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
+    vents on tick hello + 51, flagged in exactly the frames from that tick on."""
+    with Qemu(target, elfs[target], tmp_path / "console.txt") as q:
         assert q.runs_the_elf() and q.holds_pty_master(), "the pty's other end is not the QEMU running the ELF"
         fd = open_raw(q.pty)
         dec = P.StreamDecoder()
@@ -291,7 +295,7 @@ def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path):
     ack, frames = got[0], got[1:301]
     assert ack == {"type": "HelloAck", "seq": ack["seq"], "version": 2, "n_flex": CHANNELS, "n_pressure": CHANNELS,
                    "n_valves": CHANNELS, "sample_rate_hz": 1000}
-    assert hello["target"] == "lm3s6965evb" and dec.rejected == {}
+    assert hello["target"] == q.machine and int(hello["ack_seq"]) == ack["seq"] and dec.rejected == {}
     assert [f["seq"] for f in frames] == list(range(ack["seq"] + 1, ack["seq"] + 301))
     t0 = int(hello["tick"])
     for prev, f in zip([{"board_time_us": t0 * 1000}] + frames, frames):
@@ -302,14 +306,12 @@ def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path):
         assert bool(f["status"] & 0x2) == (f["board_time_us"] >= (t0 + 51) * 1000), f
 
 
-def test_version_mismatch_is_refused(elfs, tmp_path):
+@pytest.mark.parametrize("target", TARGETS)
+def test_version_mismatch_is_refused(elfs, tmp_path, target):
     """A host of another protocol version gets no session: a CRC-valid v1 frame is not
     answered, a v2 Hello announcing version 3 is answered with the board's version (so that
-    host can refuse) but starts no stream. Judged by the board's sequence numbers.
-    On the lm3s6965evb: the mps2-an385's UART holds one received byte, and under load the two
-    frames written back to back did not reach its firmware (1 of 2 runs beside two CPU hogs,
-    once in a clean-clone CI run); the refusal is the same C core on both targets."""
-    with Qemu("lm3s6965evb", elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
+    host can refuse) but starts no stream. Judged by the board's sequence numbers."""
+    with Qemu(target, elfs[target], tmp_path / "console.txt") as q:
         fd = open_raw(q.pty)
         dec = P.StreamDecoder()
         try:
@@ -329,7 +331,8 @@ def test_version_mismatch_is_refused(elfs, tmp_path):
     kinds = [e["event"] for e in events]
     assert kinds.index("foreign_version") < kinds.index("refused_hello") < kinds.index("hello")
     assert next(e for e in events if e["event"] == "foreign_version")["version"] == "1"
-    assert next(e for e in events if e["event"] == "refused_hello")["version"] == "3"
+    refused = next(e for e in events if e["event"] == "refused_hello")
+    assert refused["version"] == "3" and int(refused["ack_seq"]) == refused_ack["seq"]
 
 
 def hostile_stream(rng: np.random.Generator, n: int) -> bytes:
@@ -373,7 +376,10 @@ def test_firmware_and_the_python_codec_agree_on_hostile_frames(elfs, tmp_path):
     """The C codec compiled for the Cortex-M, judged frame by frame against the independent
     Python codec: a stream of valid, mutated, lying and garbage frames after a Hello; the board's
     own account at the final Vent must equal what softgrip.protocol makes of the same bytes:
-    every command it decodes (with the board's channel count) applied, everything else refused."""
+    every command it decodes (with the board's channel count) applied, everything else refused.
+    On the lm3s6965evb: on the mps2-an385 the ~20 kB took so long to pass QEMU's one-byte CMSDK
+    UART beside two CPU hogs that two valid commands arrived more than 50 board ticks apart
+    (2 of 7 runs) and the board's watchdog vented mid-stream, as it must."""
     stream = hostile_stream(np.random.default_rng(28), 600)
     python = P.StreamDecoder()
     decoded = python.feed(stream)
