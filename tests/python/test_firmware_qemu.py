@@ -138,8 +138,10 @@ def check_session(seq, tick, account: dict) -> None:
     hello_tick, sampled = int(account["hello_tick"]), int(account["sampled_tick"])
     frames, skipped, overruns = int(account["frames"]), int(account["skipped_ticks"]), int(account["overruns"])
     assert frames + skipped == sampled - hello_tick and (skipped == 0) == (overruns == 0), account
-    # a vent inside the sample (over-pressure) writes the account before that tick's frame goes out
-    assert ((tick > hello_tick) & (tick <= sampled + (account["event"] == "vent_over_pressure"))).all(), account
+    # a vent inside the sample (watchdog, over-pressure) writes the account before that tick's
+    # frame goes out, which the host may still use
+    inside_sample = account["event"] in ("vent_watchdog", "vent_over_pressure")
+    assert ((tick > hello_tick) & (tick <= sampled + inside_sample)).all(), account
     dseq, dtick = np.diff(seq), np.diff(tick)
     assert (dseq >= 1).all()
     # board time is the tick count: between two frames the host used, as many ticks as frames
@@ -160,8 +162,9 @@ def check_stream(log_path, stdout: str, events: list[dict]) -> int:
     sessions, not_frames = board_sessions(events)
     accounts = [s["account"] for s in sessions]
     # the host admitted at most what the board sent, plus the frame of the tick the board vented
-    # in: a vent inside the sample (over-pressure) writes its account before that tick's frame
-    # goes out (sg_board.c), and under load the host still reads it (8412 + 243 = 8654 + 1 once)
+    # in: a vent inside the sample (watchdog, over-pressure) writes its account before that
+    # tick's frame goes out (sg_board.c), and under load the host still reads it (8412 + 243 =
+    # 8654 + 1 once)
     assert ok + host_overruns <= sum(int(a["frames"]) for a in accounts) + 1
     assert host_overruns <= sum(int(a["overruns"]) for a in accounts)
     rec = read(log_path)
