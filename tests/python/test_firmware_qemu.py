@@ -108,33 +108,96 @@ def read_messages(fd: int, decoder: P.StreamDecoder, until, limit_s: float = 20.
     return got
 
 
-def check_stream(log_path, stdout: str, vent: dict) -> int:
+def board_sessions(events: list[dict]) -> tuple[list[dict], list[int]]:
+    """The sessions the board streamed, from its console, in order: the Hello that started
+    each (its tick, the seq of its HelloAck) and the session's final account (the
+    `session_end` a later Hello printed, else its vent); and the seq of every message the
+    board sent that is not a sample frame (HelloAcks, Errors), as the board numbered them.
+    The host repeats its Hello every 50 ms until a HelloAck arrives; a QEMU board that reads
+    the pty late answers each one, and each restarts the session (docs/protocol.md)."""
+    sessions: list[dict] = []
+    not_frames: list[int] = []
+    for e in events:
+        kind = e["event"]
+        if kind in ("hello", "refused_hello"):
+            not_frames.append(int(e["ack_seq"]))
+        elif kind == "error":
+            not_frames.append(int(e["seq"]))
+        if kind == "hello":
+            sessions.append({"hello": e})
+        elif sessions and (kind == "session_end" or kind.startswith("vent_")):
+            sessions[-1]["account"] = e  # (a session_end comes after the session's vent)
+    assert sessions and all("account" in s for s in sessions), events
+    return sessions, sorted(not_frames)
+
+
+def check_session(seq, tick, account: dict) -> None:
+    """One session's frames that the host used (seq and board tick) against the board's own
+    account of the session: every tick after the Hello's up to the last sampled one was
+    streamed, or skipped and said so by an ADC-overrun frame."""
+    hello_tick, sampled = int(account["hello_tick"]), int(account["sampled_tick"])
+    frames, skipped, overruns = int(account["frames"]), int(account["skipped_ticks"]), int(account["overruns"])
+    assert frames + skipped == sampled - hello_tick and (skipped == 0) == (overruns == 0), account
+    # a vent inside the sample (watchdog, over-pressure) writes the account before that tick's
+    # frame goes out, which the host may still use
+    inside_sample = account["event"] in ("vent_watchdog", "vent_over_pressure")
+    assert ((tick > hello_tick) & (tick <= sampled + inside_sample)).all(), account
+    dseq, dtick = np.diff(seq), np.diff(tick)
+    assert (dseq >= 1).all()
+    # board time is the tick count: between two frames the host used, as many ticks as frames
+    # sent, plus ticks the board skipped (at most all it skipped, each gap marked by an overrun)
+    extra = dtick - dseq
+    assert (extra >= 0).all() and extra.sum() <= skipped and (extra > 0).sum() <= overruns, (account, extra)
+
+
+def check_stream(log_path, stdout: str, events: list[dict]) -> int:
     """The run judged on the board's clock, from three accounts that share no code: the
     host's summary, the host's record (board_time_us and seq of the frame each period used)
-    and the board's own session counts when it vented. Returns the board ticks streamed."""
+    and the board's console (each session's counts, the seq of each message that is not a
+    sample frame). Returns the board ticks the last session streamed."""
     ok, lost, rejected, foreign = summary_value(stdout, "frames ok / lost / rejected / foreign-version")
     assert (lost, rejected, foreign) == (0, 0, 0), stdout  # no malformed frame, none missing
     assert summary_value(stdout, "out of sequence")[0] == 0, stdout
     (host_overruns,) = summary_value(stdout, "adc overruns")
-    ticks = int(vent["sampled_tick"]) - int(vent["hello_tick"])
-    frames, skipped, overruns = int(vent["frames"]), int(vent["skipped_ticks"]), int(vent["overruns"])
-    # every tick of the session was streamed, or skipped and said so by an ADC-overrun frame
-    assert frames + skipped == ticks and (skipped == 0) == (overruns == 0)
+    sessions, not_frames = board_sessions(events)
+    accounts = [s["account"] for s in sessions]
     # the host admitted at most what the board sent, plus the frame of the tick the board vented
-    # in: a vent inside the sample (over-pressure) writes its account before that tick's frame
-    # goes out (sg_board.c), and under load the host still reads it (8412 + 243 = 8654 + 1 once)
-    assert ok + host_overruns <= frames + 1 and host_overruns <= overruns
+    # in: a vent inside the sample (watchdog, over-pressure) writes its account before that
+    # tick's frame goes out (sg_board.c), and under load the host still reads it (8412 + 243 =
+    # 8654 + 1 once)
+    assert ok + host_overruns <= sum(int(a["frames"]) for a in accounts) + 1
+    assert host_overruns <= sum(int(a["overruns"]) for a in accounts)
     rec = read(log_path)
     seq = rec.columns["seq"].astype(np.int64)
     board_us = rec.columns["board_time_us"].astype(np.int64)
     first = np.r_[True, np.diff(seq) != 0]  # a period without a new frame repeats the last one
-    dseq, dtick = np.diff(seq[first]), np.diff(board_us[first])
-    assert (dseq >= 1).all() and (dtick % 1000 == 0).all()
-    # board time is the tick count: between two frames the host used, as many ticks as frames
-    # sent, plus ticks the board skipped (at most all it skipped, each gap marked by an overrun)
-    extra = dtick // 1000 - dseq
-    assert (extra >= 0).all() and extra.sum() <= skipped and (extra > 0).sum() <= overruns
-    return ticks
+    seq, board_us = seq[first], board_us[first]
+    assert (board_us % 1000 == 0).all() and not np.isin(seq, not_frames).any()
+    # each frame belongs to the session whose HelloAck came last before it: between that
+    # HelloAck's seq and the board's next message that is not a sample frame
+    judged = 0
+    for s in sessions:
+        ack = int(s["hello"]["ack_seq"])
+        later = [n for n in not_frames if n > ack]
+        mine = (seq > ack) & (seq < (later[0] if later else np.iinfo(np.int64).max))
+        check_session(seq[mine], board_us[mine] // 1000, s["account"])
+        judged += int(mine.sum())
+    assert judged == len(seq)  # (none outside a session)
+    return int(accounts[-1]["sampled_tick"]) - int(accounts[-1]["hello_tick"])
+
+
+def wait_final_vent(q: Qemu, limit_s: float = 90) -> list[dict]:
+    """The console once the session of the last Hello has vented. The Hellos the host
+    repeated are queued before its commands, so they are all answered by then."""
+    deadline = time.monotonic() + limit_s
+    while True:
+        events = [parse_event(x) for x in q.console_lines()]
+        kinds = [e["event"] for e in events]
+        last_hello = max((i for i, k in enumerate(kinds) if k == "hello"), default=len(kinds))
+        if any(k.startswith("vent_") for k in kinds[last_hello:]):
+            return events
+        assert q.proc.poll() is None and time.monotonic() < deadline, f"the board never vented: {kinds[-5:]}"
+        time.sleep(0.02)
 
 
 def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
@@ -149,28 +212,34 @@ def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
         # queued when the rig closes the pty can be lost with it; then the board's watchdog
         # ends the session 50 ticks after the last command that arrived (docs/firmware.md).
         with Drain(q.pty):
-            vent = parse_event(q.wait_console("sgfw vent_", limit_s=90)[0])
-        assert vent["event"] in ("vent_command", "vent_watchdog"), vent
-        events = [parse_event(x) for x in q.console_lines()]
+            events = wait_final_vent(q)
+    vent = [e for e in events if e["event"].startswith("vent_")][-1]
+    assert vent["event"] in ("vent_command", "vent_watchdog"), vent
     # The rig waits 100 ms of its own clock for a vented frame, which a QEMU board running
     # behind real time may not send in time; the board's console line is its confirmation.
-    assert "vent               sent" in run.stdout
+    assert "vent               sent" in run.stdout, run.stdout
     # the handshake names the build target, the protocol and the board's channels; Hellos the
     # host repeated before QEMU read the pty each restarted the session (docs/protocol.md)
     hello = [e for e in events if e["event"] == "hello"][-1]
     assert (hello["target"], hello["protocol"], hello["channels"]) == (q.machine, "2", str(CHANNELS))
     assert hello["tick"] == vent["hello_tick"]
     assert "vent_over_pressure" not in {e["event"] for e in events}
-    ticks = check_stream(log, run.stdout, vent)
+    ticks = check_stream(log, run.stdout, events)
     print(f"{target} K={fingers}: {ticks} board ticks streamed ({vent['skipped_ticks']} skipped), "
-          f"{vent['commands']} commands, in a {duration} s run; ended by {vent['event']}")
+          f"{vent['commands']} commands, in a {duration} s run; ended by {vent['event']}; "
+          f"{sum(e['event'] == 'hello' for e in events)} Hellos answered")
     return ticks
 
 
-# The 1 kHz streaming runs use the lm3s6965evb: its PL011 UART has a 16-byte receive FIFO.
-# mps2-an385's CMSDK UART holds one received byte, and QEMU hands it one byte per main-loop
-# pass: on a loaded machine that fell below the 22-24 bytes per tick of the commands, and the
-# board's own watchdog vented (docs/firmware.md). It is tested below for the rest.
+#: the targets the Python-host tests run on (both QEMU machines)
+TARGETS = ["mps2_an385", "lm3s6965evb"]
+
+
+# The 1 kHz softgrip-rig runs use the lm3s6965evb. QEMU's CMSDK UART (mps2-an385) takes one
+# byte per pass of QEMU's main loop; beside two CPU hogs that carried 6.5-17 bytes per board
+# tick, below the 24 of a 6-channel ValveCommand per tick, so the pty filled, the rig dropped
+# commands and its final Vent ("vent NOT sent") and the board's watchdog vented. The PL011's
+# 16-byte FIFO carried 35-38 (docs/firmware.md, "What QEMU does to the timing").
 @pytest.mark.parametrize("fingers", [1, 2])
 def test_rig_streams_to_the_firmware_in_qemu(elfs, tmp_path, fingers):
     run_layout(elfs, tmp_path, "lm3s6965evb", fingers, duration=3)
@@ -210,13 +279,12 @@ def test_firmware_watchdog_vents_when_the_rig_dies(elfs, tmp_path):
     assert after and all(f["status"] & 0x2 for f in after)  # "valves vented" from then on
 
 
-def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path):
+@pytest.mark.parametrize("target", TARGETS)
+def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path, target):
     """The board, spoken to by the independent Python codec (softgrip.protocol): the HelloAck,
     then one frame per board tick in sequence, and with no command ever sent the watchdog
-    vents on tick hello + 51, flagged in exactly the frames from that tick on. On the
-    lm3s6965evb: on the mps2-an385 the Hello did not reach the firmware in a clean-clone CI run
-    (its one-byte UART, docs/firmware.md), so that target is built and measured, not run here."""
-    with Qemu("lm3s6965evb", elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
+    vents on tick hello + 51, flagged in exactly the frames from that tick on."""
+    with Qemu(target, elfs[target], tmp_path / "console.txt") as q:
         assert q.runs_the_elf() and q.holds_pty_master(), "the pty's other end is not the QEMU running the ELF"
         fd = open_raw(q.pty)
         dec = P.StreamDecoder()
@@ -230,7 +298,7 @@ def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path):
     ack, frames = got[0], got[1:301]
     assert ack == {"type": "HelloAck", "seq": ack["seq"], "version": 2, "n_flex": CHANNELS, "n_pressure": CHANNELS,
                    "n_valves": CHANNELS, "sample_rate_hz": 1000}
-    assert hello["target"] == "lm3s6965evb" and dec.rejected == {}
+    assert hello["target"] == q.machine and int(hello["ack_seq"]) == ack["seq"] and dec.rejected == {}
     assert [f["seq"] for f in frames] == list(range(ack["seq"] + 1, ack["seq"] + 301))
     t0 = int(hello["tick"])
     for prev, f in zip([{"board_time_us": t0 * 1000}] + frames, frames):
@@ -241,14 +309,12 @@ def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path):
         assert bool(f["status"] & 0x2) == (f["board_time_us"] >= (t0 + 51) * 1000), f
 
 
-def test_version_mismatch_is_refused(elfs, tmp_path):
+@pytest.mark.parametrize("target", TARGETS)
+def test_version_mismatch_is_refused(elfs, tmp_path, target):
     """A host of another protocol version gets no session: a CRC-valid v1 frame is not
     answered, a v2 Hello announcing version 3 is answered with the board's version (so that
-    host can refuse) but starts no stream. Judged by the board's sequence numbers.
-    On the lm3s6965evb: the mps2-an385's UART holds one received byte, and under load the two
-    frames written back to back did not reach its firmware (1 of 2 runs beside two CPU hogs,
-    once in a clean-clone CI run); the refusal is the same C core on both targets."""
-    with Qemu("lm3s6965evb", elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
+    host can refuse) but starts no stream. Judged by the board's sequence numbers."""
+    with Qemu(target, elfs[target], tmp_path / "console.txt") as q:
         fd = open_raw(q.pty)
         dec = P.StreamDecoder()
         try:
@@ -268,7 +334,8 @@ def test_version_mismatch_is_refused(elfs, tmp_path):
     kinds = [e["event"] for e in events]
     assert kinds.index("foreign_version") < kinds.index("refused_hello") < kinds.index("hello")
     assert next(e for e in events if e["event"] == "foreign_version")["version"] == "1"
-    assert next(e for e in events if e["event"] == "refused_hello")["version"] == "3"
+    refused = next(e for e in events if e["event"] == "refused_hello")
+    assert refused["version"] == "3" and int(refused["ack_seq"]) == refused_ack["seq"]
 
 
 def hostile_stream(rng: np.random.Generator, n: int) -> bytes:
@@ -312,7 +379,10 @@ def test_firmware_and_the_python_codec_agree_on_hostile_frames(elfs, tmp_path):
     """The C codec compiled for the Cortex-M, judged frame by frame against the independent
     Python codec: a stream of valid, mutated, lying and garbage frames after a Hello; the board's
     own account at the final Vent must equal what softgrip.protocol makes of the same bytes:
-    every command it decodes (with the board's channel count) applied, everything else refused."""
+    every command it decodes (with the board's channel count) applied, everything else refused.
+    On the lm3s6965evb: on the mps2-an385 the ~20 kB took so long to pass QEMU's one-byte CMSDK
+    UART beside two CPU hogs that two valid commands arrived more than 50 board ticks apart
+    (2 of 7 runs) and the board's watchdog vented mid-stream, as it must."""
     stream = hostile_stream(np.random.default_rng(28), 600)
     python = P.StreamDecoder()
     decoded = python.feed(stream)
