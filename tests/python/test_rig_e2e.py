@@ -203,9 +203,12 @@ def test_corrupt_frames_are_counted_and_rejected(tmp_path, link):
     assert run.returncode == 0, run.stdout + run.stderr
     ok, lost, rejected, foreign = summary_value(run.stdout, "frames ok / lost / rejected / foreign-version")
     corrupted = vr.stat("corrupted", at_vent=True)
+    # a frame the full pty would not take whole (a busy host) is lost, or its head merges
+    # with the next frame into one more invalid one: the board counts those
+    unsent = vr.stat("unsent", at_vent=True)
     # every corrupted frame is rejected (a frame in flight at the end may be missing) and
     # each one shows as a gap in the sequence numbers
-    assert corrupted - 5 <= rejected <= corrupted, (rejected, corrupted)
+    assert corrupted - 5 <= rejected <= corrupted + unsent, (rejected, corrupted, unsent)
     assert 0.15 * (ok + rejected) < rejected < 0.25 * (ok + rejected)
     assert lost >= rejected - 5
     assert_rows_account_for_the_run(run, log, 1.5)
@@ -216,8 +219,9 @@ def test_dropped_frames_show_as_lost(tmp_path, link):
     assert run.returncode == 0, run.stdout + run.stderr
     ok, lost, rejected, foreign = summary_value(run.stdout, "frames ok / lost / rejected / foreign-version")
     dropped = vr.stat("dropped", at_vent=True)
-    assert dropped - 5 <= lost <= dropped
-    assert rejected == 0
+    unsent = vr.stat("unsent", at_vent=True)  # lost whole, or merged with the next: two lost
+    assert dropped - 5 <= lost <= dropped + 2 * unsent, (lost, dropped, unsent)
+    assert rejected <= unsent
 
 
 def test_short_pause_is_ridden_through(tmp_path, link):

@@ -85,11 +85,12 @@ void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events
       ev_.vent_received_ns = now;
       event(events, "vent_received", now);
       if (events != nullptr)
-        std::fprintf(events, "stats_at_vent frames_sent=%llu corrupted=%llu dropped=%llu commands=%llu\n",
+        std::fprintf(events, "stats_at_vent frames_sent=%llu corrupted=%llu dropped=%llu commands=%llu unsent=%llu\n",
                      static_cast<unsigned long long>(ev_.frames_sent),
                      static_cast<unsigned long long>(ev_.frames_corrupted),
                      static_cast<unsigned long long>(ev_.frames_dropped),
-                     static_cast<unsigned long long>(ev_.commands));
+                     static_cast<unsigned long long>(ev_.commands),
+                     static_cast<unsigned long long>(ev_.frames_unsent));
     }
     vented_ = true;
     plant_.vent();
@@ -97,7 +98,7 @@ void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events
 }
 
 void BoardEmulator::sendBytes(const std::uint8_t* frame, std::size_t n) {
-  link_.sendRaw(frame, n);
+  if (!link_.sendRaw(frame, n)) ++ev_.frames_unsent;
   ++ev_.frames_sent;
 }
 
@@ -200,9 +201,10 @@ void BoardEmulator::run(const std::atomic<bool>& stop, double max_s, std::FILE* 
     event(events, "link_closed_vent", monotonicNs());
   }
   if (events != nullptr)
-    std::fprintf(events, "stats frames_sent=%llu corrupted=%llu dropped=%llu commands=%llu\n",
+    std::fprintf(events, "stats frames_sent=%llu corrupted=%llu dropped=%llu commands=%llu unsent=%llu\n",
                  static_cast<unsigned long long>(ev_.frames_sent), static_cast<unsigned long long>(ev_.frames_corrupted),
-                 static_cast<unsigned long long>(ev_.frames_dropped), static_cast<unsigned long long>(ev_.commands));
+                 static_cast<unsigned long long>(ev_.frames_dropped), static_cast<unsigned long long>(ev_.commands),
+                 static_cast<unsigned long long>(ev_.frames_unsent));
 }
 
 void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE* events) {

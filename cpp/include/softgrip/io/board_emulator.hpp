@@ -76,6 +76,9 @@ struct BoardEvents {
   std::int64_t streaming_started_ns = 0, streaming_stopped_ns = 0, vent_received_ns = 0;
   std::int64_t first_command_ns = 0, command_timeout_ns = 0, fault_injected_ns = 0;
   std::uint64_t frames_sent = 0, frames_corrupted = 0, frames_dropped = 0, commands = 0;
+  /// frames the link would not take whole within its 2 ms (a full pty): not written, or their
+  /// tail missing, so the host sees a gap or one invalid frame merged with the next
+  std::uint64_t frames_unsent = 0;
 };
 
 class BoardEmulator {
