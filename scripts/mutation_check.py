@@ -93,6 +93,7 @@ TESTS = {
     "equation-error-exact": pytest_(
         "tests/python/test_identification.py::"
         "test_equation_error_recovers_exact_parameters_from_exact_derivatives"),
+    "sweep-batching": pytest_("tests/python/test_sweep_batching.py"),
 }
 
 
@@ -106,6 +107,8 @@ class Mutant:
 
 
 ASC = "cpp/src/control/adaptive_sliding_controller.cpp"
+SWEEP_RUNNER = "python/softgrip/sweep/runner.py"
+BATCHES = "    return [indices[k:k + size] for k in range(0, len(indices), size)]\n"
 MUTANTS = [
     # --- no allocation in a control step (a dynamic Eigen temporary, as issue 9 names it)
     Mutant("adaptive step allocates (Eigen temporary)", ASC,
@@ -206,6 +209,15 @@ MUTANTS = [
            "se = 0.5 * np.sqrt(np.maximum(np.diag(cov), 0.0))\n    rms", "se-calibration"),
     Mutant("equation error: known part with the wrong sign", "python/softgrip/identification.py",
            "b = -known_part[:, i]", "b = known_part[:, i]", "equation-error-exact"),
+    # --- the sweep: every run exactly once (issue 27)
+    Mutant("sweep batcher drops a trailing partial batch", SWEEP_RUNNER, BATCHES,
+           BATCHES.replace("range(0, len(indices), size)", "range(0, len(indices) - size + 1, size)"),
+           "sweep-batching"),
+    Mutant("sweep batcher sends the last batch twice", SWEEP_RUNNER, BATCHES,
+           BATCHES.replace("return [", "return (lambda b: b + b[-1:])([").rstrip() + ")\n", "sweep-batching"),
+    Mutant("resumed sweep runs the finished runs again", SWEEP_RUNNER,
+           "done = store.done_runs() if store is not None and resume else set()", "done = set()",
+           "sweep-batching"),
 ]
 
 
