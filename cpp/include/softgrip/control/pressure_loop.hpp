@@ -23,6 +23,10 @@
 // given (the chamber cannot follow faster, and the lead must not ask it to). A wrong T_v leaves
 // p = p_f (1 + T_v s) / (1 + T_v,true s): a lead or lag of their difference only.
 //
+// With a rate_limit, the command itself (both modes) moves at most rate_limit dt per step,
+// from the take-over pressure on (startFrom): the rig's supervisor limits the valve command's
+// slope on host time, and a command it clips is one the controller never knows it did not send.
+//
 // T_v is per chamber: the rig's segments differ (30 and 50 ms), and one lead for both
 // over-drives the faster chamber (measured at T_d = 2 ms: the grasp then drops;
 // docs/control.md). The command is clipped to [0, p_max] (the valve saturates anyway). A
@@ -45,8 +49,9 @@ template <int N>
 class PressureLoopT {
  public:
   /// valve_lag T_v [s] >= 0 per chamber (0: off; one value for all, or one per chamber),
-  /// loop_time T_d [s] > 0, n chambers, p_max [bar] > 0, rate_limit [bar/s] > 0 (the valve's
-  /// slew; Lead mode only). @throw std::invalid_argument naming the bad value.
+  /// loop_time T_d [s] > 0, n chambers, p_max [bar] > 0, rate_limit [bar/s] > 0 (the slope
+  /// the rig's supervisor allows: the command keeps to it, and the lead's p_f' too).
+  /// @throw std::invalid_argument naming the bad value.
   PressureLoopT(double valve_lag, double loop_time, int n, double p_max,
                 PressureLoopMode mode = PressureLoopMode::Boost,
                 double rate_limit = std::numeric_limits<double>::infinity())
@@ -66,7 +71,7 @@ class PressureLoopT {
       throw std::invalid_argument("pressure loop: rate_limit = " + std::to_string(rate_limit) +
                                   " bar/s, expected a value > 0");
     boost_ = (valve_lag / loop_time).cwiseMax(1.0);
-    u_ = z1_ = z2_ = lead_ = Vec<N>::Zero(valve_lag.size());
+    u_ = z1_ = z2_ = unlimited_ = Vec<N>::Zero(valve_lag.size());
   }
   /// New valve lags [s] (an online estimate), same size; values < 0 or not finite are refused.
   void setValveLag(const Vec<N>& valve_lag) {
@@ -98,8 +103,8 @@ class PressureLoopT {
   /// (Boost) or the step dt [s] (Lead; the filter starts at the first p_d unless reset()).
   const Vec<N>& command(double dt, const Vec<N>& p_d, const Vec<N>& p_meas) {
     if (mode_ == PressureLoopMode::Boost) {
-      const Vec<N> u = p_meas + boost_.cwiseProduct(p_d - p_meas);
-      return limitSlope(dt, u);
+      unlimited_ = p_meas + boost_.cwiseProduct(p_d - p_meas);
+      return limitSlope(dt, unlimited_);
     }
     if (!started_) reset(p_d);
     // Exact step of z1' = (p_d - z1)/T_d (p_d held over dt); z2' = (z1 - z2)/T_d is p_f', clipped
@@ -109,10 +114,10 @@ class PressureLoopT {
     for (Eigen::Index i = 0; i < z1_.size(); ++i) {
       z1_[i] += a * (p_d[i] - z1_[i]);
       const double rate = std::clamp((z1_[i] - z2_[i]) / loop_time_, -rate_limit_, rate_limit_);
-      lead_[i] = z2_[i] + valve_lag_[i] * rate;
+      unlimited_[i] = z2_[i] + valve_lag_[i] * rate;
       z2_[i] += dt * rate;
     }
-    return limitSlope(dt, lead_);
+    return limitSlope(dt, unlimited_);
   }
 
  private:
@@ -133,7 +138,7 @@ class PressureLoopT {
   }
 
   bool started_ = false, have_u_ = false;
-  Vec<N> u_, z1_, z2_, lead_;
+  Vec<N> u_, z1_, z2_, unlimited_;  // unlimited_: the command before limitSlope
 };
 
 }  // namespace softgrip
