@@ -3,9 +3,12 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 
+#include "json_value.hpp"
 #include "rig_setup.hpp"  // virtualRigConfig
 #include "settings_toml.hpp"
 #include "softgrip/control/controller_factory.hpp"
@@ -291,6 +294,93 @@ void readHand(Reader& root, RigConfig& c) {
   h.finish();
 }
 
+// The base and junction compliance [rad/(N m)] of a `softgrip identify-compliance --out` file
+// (python/softgrip/compliance.py ComplianceResult.to_dict): "compliance" = [base, junction],
+// "unit" = "rad/(N m)"; its other keys (standard errors, residuals, ...) are not needed here.
+Vec2 complianceFromJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot read the compliance file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  JsonValue root;
+  try {
+    root = parseJson(ss.str());
+  } catch (const JsonParseError& e) {
+    throw ConfigError(path + ":" + e.what() + " (not valid JSON)");
+  }
+  auto fail = [&](const JsonValue& at, const std::string& key, const std::string& why) {
+    throw ConfigError(path + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": " + key + ": " + why);
+  };
+  if (root.type != JsonValue::Type::Object)
+    fail(root, "(top level)", std::string("expected the object softgrip identify-compliance writes, got ") + root.typeName());
+  if (const JsonValue* u = root.find("unit"); u != nullptr && (u->type != JsonValue::Type::String || u->string != "rad/(N m)"))
+    fail(*u, "unit", "expected \"rad/(N m)\"");
+  const JsonValue* c = root.find("compliance");
+  if (c == nullptr) throw ConfigError(path + ": compliance: missing (required)");
+  if (c->type != JsonValue::Type::Array || c->array.size() != 2)
+    fail(*c, "compliance", "expected 2 numbers (base, junction 1: softgrip-rig drives a two-segment finger)");
+  Vec2 out;
+  for (int i = 0; i < 2; ++i) {
+    const JsonValue& e = c->array[static_cast<std::size_t>(i)];
+    const std::string key = "compliance[" + std::to_string(i) + "]";
+    if (e.type != JsonValue::Type::Number) fail(e, key, std::string("expected a number, got ") + e.typeName());
+    if (!std::isfinite(e.number) || e.number < 0.0 || e.number > 100.0)
+      fail(e, key, "must be finite and in [0, 100] rad/(N m)");
+    out[i] = e.number;
+  }
+  return out;
+}
+
+// compliance_rad_per_N_m = [base, junction] or compliance = "file.json" (relative to the
+// rig file's directory), not both; neither: the observer does not see the force (0).
+void readObserverCompliance(Reader& r, ControllerConfig& cc) {
+  const bool keys = r.table().get("compliance_rad_per_N_m") != nullptr;
+  const toml::node* file = r.get("compliance");
+  Vec2& c = cc.cartesian_adaptive.observer.compliance;
+  c = r.pair("compliance_rad_per_N_m", c, 0.0, 100.0);
+  if (keys) cc.compliance_source = "keys";
+  if (file == nullptr) return;
+  if (keys) r.fail("compliance", "give compliance_rad_per_N_m or compliance (a file), not both", file);
+  if (!file->is_string()) r.fail("compliance", "expected the path of a softgrip identify-compliance JSON file", file);
+  std::filesystem::path p(**file->as_string());
+  if (p.is_relative()) p = std::filesystem::path(r.file()).parent_path() / p;
+  try {
+    c = complianceFromJson(p.string());
+  } catch (const ConfigError& e) {
+    r.fail("compliance", e.what(), file);
+  }
+  cc.compliance_source = p.string();
+}
+
+// [controller.cartesian_adaptive]: the gains a rig user sets, over CartesianAdaptiveGains().
+void readCartesianAdaptive(Reader& ct, ControllerConfig& cc) {
+  Reader r = ct.sub("cartesian_adaptive");
+  CartesianAdaptiveGains& g = cc.cartesian_adaptive;
+  g.Kp = r.number("Kp", g.Kp, 0.0, 1e4);
+  g.Kv = r.number("Kv", g.Kv, 0.0, 1e3);
+  g.lambda = r.number("lambda", g.lambda, 0.0, 1e3);
+  const Vec2 fg = r.pair("force_gain", Vec2::Constant(g.force_gain[0]), 0.0, 1e3);
+  g.force_gain = fg[0] == fg[1] ? Eigen::VectorXd::Constant(1, fg[0]) : Eigen::VectorXd(fg);
+  g.force_limit = r.number("force_limit_N", g.force_limit, 0.0, 100.0);
+  g.load_observer = r.boolean("load_observer", g.load_observer);
+  readObserverCompliance(r, cc);
+  g.observer.camera_noise = r.number("camera_noise_mm", g.observer.camera_noise * 1e3, 1e-4, 100.0) * 1e-3;
+  g.angle_lag = r.number("angle_lag_ms", g.angle_lag * 1e3, 0.0, 1000.0) * 1e-3;
+  g.velocity_cutoff_hz = r.number("velocity_cutoff_hz", g.velocity_cutoff_hz, 0.1, 1e4);
+  g.singularity_damping = r.number("singularity_damping_mm", g.singularity_damping * 1e3, 0.0, 1000.0) * 1e-3;
+  r.finish();
+}
+
+// [controller.cartesian_fl]: over CartesianFlGains().
+void readCartesianFl(Reader& ct, ControllerConfig& cc) {
+  Reader r = ct.sub("cartesian_fl");
+  CartesianFlGains& g = cc.cartesian_fl;
+  g.lambda = r.number("lambda", g.lambda, 0.0, 1e3);
+  g.velocity_cutoff_hz = r.number("velocity_cutoff_hz", g.velocity_cutoff_hz, 0.1, 1e4);
+  g.singularity_damping = r.number("singularity_damping_mm", g.singularity_damping * 1e3, 0.0, 1000.0) * 1e-3;
+  r.finish();
+}
+
 // [virtual_rig]: the plant's settings from its table (plant/virtual_rig_config.hpp), and the
 // app's own command_timeout_ms and q0_rad.
 void readVirtualRig(Reader& root, RigConfig& c) {
@@ -395,6 +485,8 @@ RigConfig loadRigConfig(const std::string& path) {
     Reader k = ct.sub("constant");
     c.controller.constant_p = k.pair("p_bar", c.controller.constant_p, 0.0, 10.0);
     k.finish();
+    readCartesianAdaptive(ct, c.controller);
+    readCartesianFl(ct, c.controller);
   }
   ct.finish();
 

@@ -8,6 +8,8 @@
 #include <string>
 
 #include "config_error.hpp"
+#include "softgrip/control/cartesian_adaptive_controller.hpp"
+#include "softgrip/control/cartesian_fl_controller.hpp"
 #include "softgrip/control/shaped_locked_controller.hpp"
 #include "softgrip/plant/virtual_rig_config.hpp"
 #include "softgrip/io/board_emulator.hpp"
@@ -48,6 +50,13 @@ struct ControllerConfig {
   Vec2 kp = Vec2::Constant(0.03), ki = Vec2::Constant(1.2), kd = Vec2(0.004, 0.0005);
   Vec2 constant_p = Vec2::Constant(0.5);
   double estimate_scale = 1.0;  ///< controller's model = scale * thesis parameters (mass, K, D)
+  /// [controller.cartesian_adaptive] and [controller.cartesian_fl]: the fingertip controllers'
+  /// gains (the control layer's defaults when absent); p_max and the slope limit come from the rig.
+  CartesianAdaptiveGains cartesian_adaptive;
+  CartesianFlGains cartesian_fl;
+  /// Where cartesian_adaptive's observer compliance came from: "" (the default 0), "keys"
+  /// (compliance_rad_per_N_m) or the `softgrip identify-compliance` JSON it was read from.
+  std::string compliance_source;
 };
 
 /// [virtual_rig]: the plant's settings (every key of plant/virtual_rig_config.hpp's table but

@@ -29,10 +29,10 @@ std::unique_ptr<TipControllerT<2>> makeTipController(const RigConfig& c, const s
                                                      const IdentifiedParams* params) {
   const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
   const FingerModelT<2> est = controllerModel(c, params);
-  CartesianAdaptiveGains ga;
+  CartesianAdaptiveGains ga = c.controller.cartesian_adaptive;  // [controller.cartesian_adaptive]
   ga.p_max = p_max;
   ga.rate_limit = c.loop.rate_limit_bar_per_s;
-  CartesianFlGains gf;
+  CartesianFlGains gf = c.controller.cartesian_fl;  // [controller.cartesian_fl]
   gf.p_max = p_max;
   gf.rate_limit = c.loop.rate_limit_bar_per_s;
   try {

@@ -22,8 +22,9 @@ namespace softgrip::apps {
 /// estimate_scale x thesis finger. p_max of the controller = the smaller segment p_max_bar.
 std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name,
                                                const IdentifiedParams* params = nullptr);
-/// "cartesian-adaptive" (CartesianAdaptiveGains defaults, p_max and the slope limit of the
-/// rig) or "cartesian-fl", on the same model as makeController. @throw ConfigError.
+/// "cartesian-adaptive" ([controller.cartesian_adaptive] over CartesianAdaptiveGains(), p_max
+/// and the slope limit of the rig) or "cartesian-fl" ([controller.cartesian_fl]), on the same
+/// model as makeController. @throw ConfigError.
 std::unique_ptr<TipControllerT<2>> makeTipController(const RigConfig& c, const std::string& name,
                                                      const IdentifiedParams* params = nullptr);
 std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r);

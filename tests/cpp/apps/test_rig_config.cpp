@@ -11,6 +11,8 @@
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
+#include "softgrip/control/cartesian_adaptive_controller.hpp"
+#include "softgrip/control/cartesian_fl_controller.hpp"
 #include "softgrip/control/controller_factory.hpp"
 
 using namespace softgrip::apps;
@@ -312,4 +314,165 @@ TEST(RigConfig, ControllerNameTakesEverySingleFingerControllerOfTheNameTable) {
     }
   }
   EXPECT_GE(seen, 10);  // 5 single-finger controllers, each by name and alias
+}
+
+namespace {
+// The example with a [controller.cartesian_adaptive] / [controller.cartesian_fl] table
+// appended after [controller.constant] (so that its keys land in [controller]'s subtables).
+std::string withCartesianTables(const std::string& tables, const std::string& name) {
+  std::string text = readFile(kExample);
+  text = std::regex_replace(text, std::regex(R"(\[reference\])"), tables + "\n[reference]",
+                            std::regex_constants::format_first_only);
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string cartesianError(const std::string& tables) {
+  try {
+    loadRigConfig(withCartesianTables(
+        tables, std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_cart.toml"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A few periods of the controller from rest at q = (0.9, 1.1) on a fixed camera tip: the
+// commanded pressures (every gain moves them).
+std::vector<double> commands(softgrip::TipControllerT<2>& c) {
+  softgrip::MeasurementT<2> m;
+  m.q = softgrip::Vec2(0.9, 1.1);
+  m.dq.setZero();
+  m.p.setZero();
+  m.tip.valid = true;
+  m.tip.x = softgrip::Vec2(0.07, 0.11);
+  m.tip.t = 0.0;
+  c.reset(m);
+  auto ref = makeTipReference("reachable");
+  std::vector<double> out;
+  for (int k = 0; k < 200; ++k) {
+    m.t = 1e-3 * k;
+    if (k % 17 == 0) {  // a 60 Hz camera 25 ms late, its tip drifting
+      m.tip.x = softgrip::Vec2(0.07 + 1e-5 * k, 0.11);
+      m.tip.t = m.t - 0.025;
+      ++m.tip.seq;
+    }
+    const softgrip::Vec2& p = c.step(1e-3, m, ref->at(m.t));
+    out.push_back(p[0]);
+    out.push_back(p[1]);
+  }
+  return out;
+}
+}  // namespace
+
+// Every key of [controller.cartesian_adaptive] reaches the gains; the controller the rig builds
+// from them commands bit for bit what one built directly from those gains does (and not what
+// the defaults do).
+TEST(RigConfig, CartesianAdaptiveKeysReachTheController) {
+  const RigConfig d = loadRigConfig(kExample);  // no table: today's defaults
+  const softgrip::CartesianAdaptiveGains def;
+  EXPECT_EQ(d.controller.cartesian_adaptive.Kp, def.Kp);
+  EXPECT_EQ(d.controller.cartesian_adaptive.lambda, def.lambda);
+  EXPECT_EQ(d.controller.cartesian_adaptive.observer.compliance, def.observer.compliance);
+  EXPECT_EQ(d.controller.cartesian_adaptive.load_observer, def.load_observer);
+  EXPECT_EQ(d.controller.compliance_source, "");
+  const RigConfig c = loadRigConfig(withCartesianTables(
+      "[controller.cartesian_adaptive]\nKp = 3.5\nKv = 0.4\nlambda = 6\nforce_gain = [1.5, 2.5]\n"
+      "force_limit_N = 0.7\nload_observer = true\ncompliance_rad_per_N_m = [2.1, 3.2]\n"
+      "camera_noise_mm = 0.3\nangle_lag_ms = 5.3\nvelocity_cutoff_hz = 25\nsingularity_damping_mm = 4\n"
+      "[controller.cartesian_fl]\nlambda = 9\nvelocity_cutoff_hz = 30\nsingularity_damping_mm = 6\n",
+      "cartesian_keys_rig.toml"));
+  const softgrip::CartesianAdaptiveGains& g = c.controller.cartesian_adaptive;
+  EXPECT_EQ(g.Kp, 3.5);
+  EXPECT_EQ(g.Kv, 0.4);
+  EXPECT_EQ(g.lambda, 6.0);
+  ASSERT_EQ(g.force_gain.size(), 2);
+  EXPECT_EQ(g.force_gain[0], 1.5);
+  EXPECT_EQ(g.force_gain[1], 2.5);
+  EXPECT_EQ(g.force_limit, 0.7);
+  EXPECT_EQ(g.observer.compliance, softgrip::Vec2(2.1, 3.2));
+  EXPECT_DOUBLE_EQ(g.observer.camera_noise, 3e-4);
+  EXPECT_DOUBLE_EQ(g.angle_lag, 5.3e-3);
+  EXPECT_EQ(g.velocity_cutoff_hz, 25.0);
+  EXPECT_DOUBLE_EQ(g.singularity_damping, 4e-3);
+  EXPECT_EQ(c.controller.compliance_source, "keys");
+  EXPECT_EQ(c.controller.cartesian_fl.lambda, 9.0);
+  EXPECT_EQ(c.controller.cartesian_fl.velocity_cutoff_hz, 30.0);
+  EXPECT_DOUBLE_EQ(c.controller.cartesian_fl.singularity_damping, 6e-3);
+
+  // the rig's controller against one built here from the expected gains (the rig's p_max
+  // and slope limit, the thesis model x estimate_scale 1)
+  softgrip::CartesianAdaptiveGains expect = g;
+  expect.p_max = 2.0;
+  expect.rate_limit = c.loop.rate_limit_bar_per_s;
+  softgrip::CartesianAdaptiveController2 direct(softgrip::FingerModelT<2>::thesis(), expect);
+  auto rig = makeTipController(c, "cartesian-adaptive");
+  auto dflt = makeTipController(d, "cartesian-adaptive");
+  const std::vector<double> want = commands(direct);
+  EXPECT_EQ(commands(*rig), want);
+  EXPECT_NE(commands(*dflt), want);
+  softgrip::CartesianFlGains fl = c.controller.cartesian_fl;
+  fl.p_max = 2.0;
+  fl.rate_limit = c.loop.rate_limit_bar_per_s;
+  softgrip::CartesianFlController2 fl_direct(softgrip::FingerModelT<2>::thesis(), fl);
+  auto fl_rig = makeTipController(c, "cartesian-fl");
+  EXPECT_EQ(commands(*fl_rig), commands(fl_direct));
+  EXPECT_NE(commands(*makeTipController(d, "cartesian-fl")), commands(fl_direct));
+}
+
+TEST(RigConfig, CartesianBadValuesAreRefusedByKey) {
+  struct Case { const char* table; const char* expect; };
+  const Case cases[] = {
+      {"[controller.cartesian_adaptive]\nKp = -1", "controller.cartesian_adaptive.Kp: must be in [0, "},
+      {"[controller.cartesian_adaptive]\nlambda = \"5\"", "controller.cartesian_adaptive.lambda: expected a number"},
+      {"[controller.cartesian_adaptive]\nforce_gain = [1, 2, 3]", "controller.cartesian_adaptive.force_gain: expected a number or an array of 2"},
+      {"[controller.cartesian_adaptive]\nforce_limit_N = -0.1", "controller.cartesian_adaptive.force_limit_N: must be in"},
+      {"[controller.cartesian_adaptive]\nload_observer = 1", "controller.cartesian_adaptive.load_observer: expected true or false"},
+      {"[controller.cartesian_adaptive]\ncompliance_rad_per_N_m = [2, -3]", "controller.cartesian_adaptive.compliance_rad_per_N_m[1]: must be in [0, 100]"},
+      {"[controller.cartesian_adaptive]\nangle_lag_ms = 2000", "controller.cartesian_adaptive.angle_lag_ms: must be in [0, 1000]"},
+      {"[controller.cartesian_adaptive]\nvelocity_cutoff_hz = 0", "controller.cartesian_adaptive.velocity_cutoff_hz: must be in"},
+      {"[controller.cartesian_adaptive]\nkp = 2", "controller.cartesian_adaptive.kp: unknown key"},
+      {"[controller.cartesian_adaptive]\ncompliance = 2", "controller.cartesian_adaptive.compliance: expected the path"},
+      {"[controller.cartesian_adaptive]\ncompliance = \"x.json\"\ncompliance_rad_per_N_m = 1",
+       "controller.cartesian_adaptive.compliance: give compliance_rad_per_N_m or compliance (a file), not both"},
+      {"[controller.cartesian_adaptive]\ncompliance = \"no_such_compliance.json\"",
+       "no_such_compliance.json: cannot read the compliance file"},
+      {"[controller.cartesian_fl]\nlambda = -2", "controller.cartesian_fl.lambda: must be in [0, "},
+      {"[controller.cartesian_fl]\nKp = 2", "controller.cartesian_fl.Kp: unknown key"},
+  };
+  for (const Case& k : cases) {
+    const std::string e = cartesianError(k.table);
+    EXPECT_NE(e.find(k.expect), std::string::npos) << k.table << "\n -> " << e;
+    EXPECT_TRUE(std::regex_search(e, std::regex(R"(_cart\.toml:\d+:\d+: )"))) << e;
+  }
+}
+
+// compliance = "file.json": the output of `softgrip identify-compliance --out` (its keys as
+// python/softgrip/compliance.py ComplianceResult.to_dict writes them), relative to the rig file.
+TEST(RigConfig, CartesianComplianceFromAnIdentifyComplianceFile) {
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "fit_compliance.json")
+      << "{\n  \"compliance\": [\n    2.03,\n    2.96\n  ],\n  \"std_error\": [0.04, 0.05],\n"
+         "  \"joints\": [\"base\", \"junction 1\"],\n  \"unit\": \"rad/(N m)\",\n"
+         "  \"covariance\": [[0.0016, 0.0], [0.0, 0.0025]],\n  \"residual_rms_m\": 0.0002,\n"
+         "  \"rigid_residual_rms_m\": 0.004,\n  \"noise_std_m\": 0.0002,\n  \"samples\": 24,\n"
+         "  \"source\": \"loadcell.csv\",\n  \"warnings\": []\n}\n";
+  const RigConfig c = loadRigConfig(withCartesianTables(
+      "[controller.cartesian_adaptive]\ncompliance = \"fit_compliance.json\"\n", "compliance_file_rig.toml"));
+  EXPECT_EQ(c.controller.cartesian_adaptive.observer.compliance, softgrip::Vec2(2.03, 2.96));
+  EXPECT_NE(c.controller.compliance_source.find("fit_compliance.json"), std::string::npos);
+
+  // a file for a three-segment finger, a wrong unit, a negative value: refused with the
+  // file's position and the rig key
+  std::ofstream(dir + "three_compliance.json") << "{\"compliance\": [1, 2, 3], \"unit\": \"rad/(N m)\"}";
+  std::string e = cartesianError("[controller.cartesian_adaptive]\ncompliance = \"three_compliance.json\"");
+  EXPECT_NE(e.find("controller.cartesian_adaptive.compliance: "), std::string::npos) << e;
+  EXPECT_NE(e.find("three_compliance.json:1:16: compliance: expected 2 numbers"), std::string::npos) << e;
+  std::ofstream(dir + "unit_compliance.json") << "{\"compliance\": [1, 2], \"unit\": \"rad/N\"}";
+  e = cartesianError("[controller.cartesian_adaptive]\ncompliance = \"unit_compliance.json\"");
+  EXPECT_NE(e.find("unit_compliance.json:1:32: unit: expected \"rad/(N m)\""), std::string::npos) << e;
+  std::ofstream(dir + "neg_compliance.json") << "{\"compliance\": [1, -2]}";
+  e = cartesianError("[controller.cartesian_adaptive]\ncompliance = \"neg_compliance.json\"");
+  EXPECT_NE(e.find("neg_compliance.json:1:20: compliance[1]: must be finite and in [0, 100]"), std::string::npos) << e;
 }
