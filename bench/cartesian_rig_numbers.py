@@ -1,0 +1,248 @@
+"""The adaptive Jacobian fingertip controller over the wire (issue 24 item 3, docs/control.md
+"Load rejection over the pty rig"): softgrip-rig --controller cartesian-adaptive on a real pty
+against softgrip-virtual-rig --tip-udp (the board and the camera's tip stream, 60 Hz / 25 ms),
+beside the same controller in the rig's offline twin (softgrip-rig --offline) and in the
+Python simulations of bench/cartesian_numbers.py (softgrip.cartesian_numbers: the ideal plant
+and the virtual one).
+
+Setting (chapter 6, as softgrip.cartesian_numbers): the thesis finger as the plant, the
+controller's model at 70 % (lengths, masses, K, D, alpha; given to the rig with --params),
+base and junction compliance 2 and 3 rad/(N m), the 12 x 10 mm ellipse of
+``cartesian_numbers.ellipse_path`` (omega 1 rad/s; held at rest with and without the load),
+20 s, with and without 0.2 N along +x from 5 to 15 s. The controller's observer compliance:
+none (0) or the fit of ``chapter6.compliance_study`` (the virtual rig's load-cell holds, what
+``softgrip identify-compliance`` fits) written as its JSON file and given as
+``compliance = "fit.json"`` in [controller.cartesian_adaptive]; angle_lag_ms = the virtual
+rig's flex delay.
+
+The rig and its twin are judged from their logs: the camera's tip (each frame once, at its
+capture time) against the reference at that time, t >= 2 s. That includes the camera's
+noise (0.2 mm per axis), so the table also gives sqrt(RMSE^2 - 2 sigma^2), the tip's own
+error if the noise is white and independent of it. The Python rows are the plant's true tip
+over t >= 2 s (ideal: noise-free camera).
+
+With --camera-noise-mm 0 the virtual rig's camera is exact (the rig, its twin and the Python
+virtual plant), so the camera's tip at its capture time is the true tip and the rig's
+numbers need no correction.
+
+    python bench/cartesian_rig_numbers.py [--duration 20] [--seed 7] [--fl] [--camera-noise-mm 0.2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+from softgrip import cartesian, cartesian_numbers as cn
+from softgrip.experiments import chapter6
+from softgrip.finger import Finger
+from softgrip.record import read
+
+REPO = Path(__file__).resolve().parents[1]
+CAMERA_NOISE = chapter6.CAMERA["noise"]  # [m] per axis (--camera-noise-mm sets it)
+TRANSIENT = chapter6.TRANSIENT
+
+
+def find_apps() -> Path:
+    cands = [Path(os.environ["SOFTGRIP_APPS_DIR"])] if os.environ.get("SOFTGRIP_APPS_DIR") else []
+    cands.append(REPO / "build" / "apps")
+    import softgrip
+
+    cands.append(Path(softgrip.__file__).parent / "bin")
+    for c in cands:
+        if (c / "softgrip-rig").is_file() and (c / "softgrip-virtual-rig").is_file():
+            return c
+    sys.exit("softgrip-rig / softgrip-virtual-rig not found (build them, or set SOFTGRIP_APPS_DIR)")
+
+
+def free_udp_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def write_params(path: Path, est: Finger) -> None:
+    """The controller's model as a `softgrip identify --out` parameter file (--params)."""
+    path.write_text(json.dumps({"lengths": list(est.lengths), "masses": list(est.masses),
+                                "stiffness": list(est.stiffness), "damping": list(est.damping),
+                                "alpha": list(est.alpha), "gravity": list(est.gravity)}))
+
+
+def rig_config(d: Path, link: Path, port: int, centre, amp, q0, load: bool, compliance_file: str | None,
+               seed: int) -> Path:
+    """examples/rig.toml with chapter 6's virtual rig (softgrip.cartesian_numbers 'virtual':
+    the plant's defaults, its compliance and load, the camera) and the tip stream."""
+    text = (REPO / "examples" / "rig.toml").read_text()
+    text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{link}"', text)
+    # the plant's own defaults (softgrip.cartesian_numbers' virtual plant sets no noise keys)
+    text = re.sub(r"(?m)^(flex_noise|pressure_noise) = .*\n", "", text)
+
+    def sub(key, value):
+        nonlocal text
+        text, n = re.subn(rf"(?m)^{key} = [^#\n]*", f"{key} = {value} ", text)
+        assert n == 1, key
+
+    # a busy host: the sensor watchdog is not what is measured here
+    sub("watchdog_ms", "500")
+    sub("command_timeout_ms", "2000")
+    sub("seed", str(seed))
+    sub("q0_rad", f"[{q0[0]:.9f}, {q0[1]:.9f}]")
+    sub("enabled", "true")
+    sub("noise", repr(CAMERA_NOISE))
+    sub("source", '"udp"')
+    sub("bind", f'"127.0.0.1:{port}"')
+    sub("max_age_ms", "200")
+    sub("reference", f'"ellipse:{centre[0]:.9f},{centre[1]:.9f},{amp[0]},{amp[1]},1.0"')
+    vr = (f"base_compliance = {chapter6.COMPLIANCE[0]}\njunction_compliance = {chapter6.COMPLIANCE[1]}\n")
+    text = text.replace("\n[virtual_rig.camera]", vr + "\n[virtual_rig.camera]", 1)
+    extra = "[controller.cartesian_adaptive]\n"
+    extra += f"angle_lag_ms = {chapter6.FLEX_DELAY * 1e3:.6f}\n"
+    if compliance_file:
+        extra += f'compliance = "{compliance_file}"\n'
+    text = text.replace("\n[reference]", "\n" + extra + "\n[reference]", 1)
+    if load:
+        w = chapter6.FORCE_WINDOW
+        text += (f"\n[virtual_rig.force]\nenabled = true\nstart = {w[0]}\nend = {w[1]}\n"
+                 f"force = [{chapter6.FORCE[0]}, {chapter6.FORCE[1]}]\n")
+    path = d / "rig.toml"
+    path.write_text(text)
+    return path
+
+
+class VirtualRig:
+    """softgrip-virtual-rig in the background until the run is over."""
+
+    def __init__(self, apps, cfg, link, port, duration):
+        self.cmd = [str(apps / "softgrip-virtual-rig"), "--config", str(cfg), "--link", str(link),
+                    "--duration", str(duration + 30), "--tip-udp", f"127.0.0.1:{port}"]
+        self.link, self.lines = link, []
+
+    def __enter__(self):
+        if self.link.is_symlink():
+            self.link.unlink()
+        self.proc = subprocess.Popen(self.cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        threading.Thread(target=lambda: [self.lines.append(x.rstrip()) for x in self.proc.stdout],
+                         daemon=True).start()
+        deadline = time.monotonic() + 10.0
+        while not any(x.startswith("link ") for x in self.lines):
+            if self.proc.poll() is not None or time.monotonic() > deadline:
+                self.__exit__()
+                raise RuntimeError("softgrip-virtual-rig did not come up: " + "\n".join(self.lines))
+            time.sleep(0.01)
+        return self
+
+    def __exit__(self, *exc):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout=3)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+
+
+def camera_rmse(log_path: Path, t_from=TRANSIENT):
+    """(RMSE [m] of the camera's tip against x_d at its capture time over valid frames with
+    t >= t_from, frames, rows whose controller clock ran past the reference's)."""
+    c = read(log_path).columns
+    t = (c["board_time_us"] - c["board_time_us"][0]) * 1e-6  # the controller's clock
+    new = np.r_[True, (np.diff(c["tip_x"]) != 0) | (np.diff(c["tip_y"]) != 0)]
+    first = np.flatnonzero((c["tip_valid"] > 0) & new & (t >= t_from))
+    tt = c["tip_t"][first]
+    e = np.hypot(c["tip_x"][first] - np.interp(tt, t, c["xd_x"]), c["tip_y"][first] - np.interp(tt, t, c["xd_y"]))
+    return float(np.sqrt(np.mean(e ** 2))), len(e)
+
+
+def denoised(rmse: float) -> float:
+    return float(np.sqrt(max(rmse ** 2 - 2 * CAMERA_NOISE ** 2, 0.0)))
+
+
+def rig_run(apps, d: Path, args, load, compliance_file, controller, offline: bool):
+    port = free_udp_port()
+    link = d / "vrig"
+    cfg = rig_config(d, link, port, args.centre, args.amp, args.q0, load, compliance_file, args.seed)
+    log = d / ("offline.csv" if offline else "run.csv")
+    cmd = [str(apps / "softgrip-rig"), "--config", str(cfg), "--params", str(d / "params.json"),
+           "--controller", controller, "--duration", str(args.duration), "--log", str(log)]
+    if offline:
+        r = subprocess.run(cmd + ["--offline"], capture_output=True, text=True, timeout=600)
+    else:
+        with VirtualRig(apps, cfg, link, port, args.duration):
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=args.duration + 60)
+    if r.returncode != 0:
+        return None, f"exit {r.returncode}: {r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ''}"
+    rmse, frames = camera_rmse(log)
+    return rmse, f"{frames} frames"
+
+
+def python_rmse(finger, ref, plant, compliance, load, controller, seed, duration):
+    """softgrip.cartesian_numbers.run for `duration` s: the true tip's RMSE over t >= 2 s."""
+    r = cartesian.simulate(cn.rig(finger, plant, seed, cn.FORCE if load else np.zeros(2)),
+                           cn.controller(controller, finger, np.asarray(compliance, float), plant), ref,
+                           duration, q0=chapter6.start_angles(finger, ref))
+    keep = r.t >= TRANSIENT
+    return float(np.sqrt(np.mean(np.sum(r.error[keep] ** 2, axis=1))))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--duration", type=float, default=chapter6.DURATION)
+    ap.add_argument("--seed", type=int, default=7, help="the virtual rig's noise seed (rig, twin, Python)")
+    ap.add_argument("--fl", action="store_true", help="also feedback linearisation (no compliance)")
+    ap.add_argument("--camera-noise-mm", type=float, default=CAMERA_NOISE * 1e3)
+    args = ap.parse_args()
+    global CAMERA_NOISE
+    CAMERA_NOISE = args.camera_noise_mm * 1e-3
+    apps = find_apps()
+    finger = Finger.thesis()
+    ref, amp, centre = cn.ellipse_path(finger)
+    args.centre, args.amp = centre, amp
+    args.q0 = chapter6.start_angles(finger, ref)
+    fit, *_ = chapter6.compliance_study(finger)  # from the load-cell holds' camera, 0.2 mm noise
+    chapter6.CAMERA = dict(chapter6.CAMERA, noise=CAMERA_NOISE)  # the Python virtual plant's camera
+    cases = [("cartesian-adaptive", False), ("cartesian-adaptive", True)]
+    if args.fl:
+        cases.append(("cartesian-fl", False))
+    print(f"thesis finger, 12 x 10 mm ellipse about ({centre[0] * 1e3:.1f}, {centre[1] * 1e3:.1f}) mm, "
+          f"{args.duration:g} s, camera noise {args.camera_noise_mm:g} mm, identified compliance {fit.compliance[0]:.3f}, {fit.compliance[1]:.3f} rad/(N m)")
+    print("| controller | observer compliance | load | pty rig: camera [mm] | (noise removed) | offline twin: camera [mm] "
+          "| (noise removed) | Python ideal: true tip [mm] | Python virtual: true tip [mm] | rig / ideal |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        write_params(root / "params.json", chapter6.scaled_estimate(finger))
+        (root / "fit.json").write_text(json.dumps(fit.to_dict()))
+        for controller, with_c in cases:
+            for load in (False, True):
+                d = root / f"{controller}-{int(with_c)}-{int(load)}"
+                d.mkdir()
+                (d / "params.json").write_text((root / "params.json").read_text())
+                cfile = str(root / "fit.json") if with_c else None
+                rig, rig_note = rig_run(apps, d, args, load, cfile, controller, offline=False)
+                off, off_note = rig_run(apps, d, args, load, cfile, controller, offline=True)
+                pc = fit.compliance if with_c else np.zeros(2)
+                pname = "adaptive" if controller == "cartesian-adaptive" else "fl"
+                ideal = python_rmse(finger, ref, "ideal", pc, load, pname, args.seed, args.duration)
+                virt = python_rmse(finger, ref, "virtual", pc, load, pname, args.seed, args.duration)
+                mm = lambda v: "-" if v is None else f"{v * 1e3:.2f}"
+                ratio = "-" if rig is None else f"{denoised(rig) / ideal:.1f}x"
+                print(f"| {controller} | {'identified' if with_c else 'none (0)'} | {'0.2 N 5-15 s' if load else 'none'} "
+                      f"| {mm(rig)} ({rig_note}) | {mm(None if rig is None else denoised(rig))} "
+                      f"| {mm(off)} | {mm(None if off is None else denoised(off))} | {mm(ideal)} | {mm(virt)} "
+                      f"| {ratio} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
