@@ -153,16 +153,28 @@ class VirtualRig:
                 self.proc.wait()
 
 
-def camera_rmse(log_path: Path, t_from=TRANSIENT):
-    """(RMSE [m] of the camera's tip against x_d at its capture time over valid frames with
-    t >= t_from, frames, rows whose controller clock ran past the reference's)."""
+def frame_rmse(t, tip_t, tip_x, tip_y, valid, xd_x, xd_y, t_from=TRANSIENT):
+    """(RMSE [m] of the camera's tip against x_d at its capture time, frames): each valid frame
+    once (rows repeat a frame's tip bit for bit until the next), t >= t_from."""
+    new = np.r_[True, (np.diff(tip_x) != 0) | (np.diff(tip_y) != 0)]
+    first = np.flatnonzero((valid > 0) & new & (t >= t_from))
+    tt = tip_t[first]
+    e = np.hypot(tip_x[first] - np.interp(tt, t, xd_x), tip_y[first] - np.interp(tt, t, xd_y))
+    return float(np.sqrt(np.mean(e ** 2))), len(e)
+
+
+def log_numbers(log_path: Path, lengths):
+    """From a rig log: the camera-tip RMSE and frames, the observed force's mean over [6, 15) s
+    [N] and the largest |L_hat / L - 1| there."""
     c = read(log_path).columns
     t = (c["board_time_us"] - c["board_time_us"][0]) * 1e-6  # the controller's clock
-    new = np.r_[True, (np.diff(c["tip_x"]) != 0) | (np.diff(c["tip_y"]) != 0)]
-    first = np.flatnonzero((c["tip_valid"] > 0) & new & (t >= t_from))
-    tt = c["tip_t"][first]
-    e = np.hypot(c["tip_x"][first] - np.interp(tt, t, c["xd_x"]), c["tip_y"][first] - np.interp(tt, t, c["xd_y"]))
-    return float(np.sqrt(np.mean(e ** 2))), len(e)
+    rmse, frames = frame_rmse(t, c["tip_t"], c["tip_x"], c["tip_y"], c["tip_valid"], c["xd_x"], c["xd_y"])
+    win = (t >= chapter6.FORCE_WINDOW[0] + 1.0) & (t < chapter6.FORCE_WINDOW[1])
+    if "ctrl_fx_obs" not in c or not win.any():
+        return rmse, frames, None, None
+    f = np.array([c["ctrl_fx_obs"][win].mean(), c["ctrl_fy_obs"][win].mean()])
+    L = np.c_[c["ctrl_length_hat_1"][win], c["ctrl_length_hat_2"][win]]
+    return rmse, frames, f, float(np.max(np.abs(L / np.asarray(lengths) - 1)))
 
 
 def denoised(rmse: float) -> float:
@@ -182,28 +194,30 @@ def rig_run(apps, d: Path, args, load, compliance_file, controller, offline: boo
         with VirtualRig(apps, cfg, link, port, args.duration):
             r = subprocess.run(cmd, capture_output=True, text=True, timeout=args.duration + 60)
     if r.returncode != 0:
-        return None, f"exit {r.returncode}: {r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ''}"
-    rmse, frames = camera_rmse(log)
-    return rmse, f"{frames} frames"
+        sys.exit(f"softgrip-rig exit {r.returncode}: {r.stderr.strip()}")
+    return log_numbers(log, Finger.thesis().lengths)
 
 
 def python_rmse(finger, ref, plant, compliance, load, controller, seed, duration):
-    """softgrip.cartesian_numbers.run for `duration` s: the true tip's RMSE over t >= 2 s."""
+    """softgrip.cartesian_numbers.run for `duration` s: the true tip's RMSE over t >= 2 s and
+    the camera-tip one the rig's logs are judged by."""
     r = cartesian.simulate(cn.rig(finger, plant, seed, cn.FORCE if load else np.zeros(2)),
                            cn.controller(controller, finger, np.asarray(compliance, float), plant), ref,
                            duration, q0=chapter6.start_angles(finger, ref))
     keep = r.t >= TRANSIENT
-    return float(np.sqrt(np.mean(np.sum(r.error[keep] ** 2, axis=1))))
+    cam = r.camera
+    by_camera, _ = frame_rmse(r.t, cam["tip_t"], cam["tip_x"], cam["tip_y"], cam["tip_valid"], r.xd[:, 0], r.xd[:, 1])
+    return float(np.sqrt(np.mean(np.sum(r.error[keep] ** 2, axis=1)))), by_camera
 
 
 def main():
+    global CAMERA_NOISE
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=chapter6.DURATION)
     ap.add_argument("--seed", type=int, default=7, help="the virtual rig's noise seed (rig, twin, Python)")
     ap.add_argument("--fl", action="store_true", help="also feedback linearisation (no compliance)")
     ap.add_argument("--camera-noise-mm", type=float, default=CAMERA_NOISE * 1e3)
     args = ap.parse_args()
-    global CAMERA_NOISE
     CAMERA_NOISE = args.camera_noise_mm * 1e-3
     apps = find_apps()
     finger = Finger.thesis()
@@ -217,9 +231,11 @@ def main():
         cases.append(("cartesian-fl", False))
     print(f"thesis finger, 12 x 10 mm ellipse about ({centre[0] * 1e3:.1f}, {centre[1] * 1e3:.1f}) mm, "
           f"{args.duration:g} s, camera noise {args.camera_noise_mm:g} mm, identified compliance {fit.compliance[0]:.3f}, {fit.compliance[1]:.3f} rad/(N m)")
-    print("| controller | observer compliance | load | pty rig: camera [mm] | (noise removed) | offline twin: camera [mm] "
-          "| (noise removed) | Python ideal: true tip [mm] | Python virtual: true tip [mm] | rig / ideal |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| controller | observer compliance | load | pty rig: camera [mm] | offline twin: camera [mm] "
+          "| Python ideal: true tip (camera) [mm] | Python virtual: true tip (camera) [mm] "
+          "| pty rig / ideal (camera, noise removed / true) | pty rig: observed force 6-15 s [N], max L error |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    mm = lambda v: f"{v * 1e3:.2f}"  # noqa: E731
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         write_params(root / "params.json", chapter6.scaled_estimate(finger))
@@ -230,18 +246,17 @@ def main():
                 d.mkdir()
                 (d / "params.json").write_text((root / "params.json").read_text())
                 cfile = str(root / "fit.json") if with_c else None
-                rig, rig_note = rig_run(apps, d, args, load, cfile, controller, offline=False)
-                off, off_note = rig_run(apps, d, args, load, cfile, controller, offline=True)
+                rig, frames, f_obs, lerr = rig_run(apps, d, args, load, cfile, controller, offline=False)
+                off, *_ = rig_run(apps, d, args, load, cfile, controller, offline=True)
                 pc = fit.compliance if with_c else np.zeros(2)
                 pname = "adaptive" if controller == "cartesian-adaptive" else "fl"
-                ideal = python_rmse(finger, ref, "ideal", pc, load, pname, args.seed, args.duration)
-                virt = python_rmse(finger, ref, "virtual", pc, load, pname, args.seed, args.duration)
-                mm = lambda v: "-" if v is None else f"{v * 1e3:.2f}"
-                ratio = "-" if rig is None else f"{denoised(rig) / ideal:.1f}x"
+                ideal, ideal_cam = python_rmse(finger, ref, "ideal", pc, load, pname, args.seed, args.duration)
+                virt, virt_cam = python_rmse(finger, ref, "virtual", pc, load, pname, args.seed, args.duration)
+                est = "-" if f_obs is None else f"({f_obs[0]:.3f}, {f_obs[1]:.3f}), {lerr * 100:.2f} %"
                 print(f"| {controller} | {'identified' if with_c else 'none (0)'} | {'0.2 N 5-15 s' if load else 'none'} "
-                      f"| {mm(rig)} ({rig_note}) | {mm(None if rig is None else denoised(rig))} "
-                      f"| {mm(off)} | {mm(None if off is None else denoised(off))} | {mm(ideal)} | {mm(virt)} "
-                      f"| {ratio} |", flush=True)
+                      f"| {mm(rig)} ({frames} frames; {mm(denoised(rig))} noise removed) "
+                      f"| {mm(off)} ({mm(denoised(off))}) | {mm(ideal)} ({mm(ideal_cam)}) | {mm(virt)} ({mm(virt_cam)}) "
+                      f"| {rig / ideal_cam:.1f}x, {denoised(rig) / ideal:.1f}x | {est} |", flush=True)
 
 
 if __name__ == "__main__":
