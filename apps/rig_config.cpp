@@ -365,6 +365,8 @@ void readCartesianAdaptive(Reader& ct, ControllerConfig& cc) {
   g.load_observer = r.boolean("load_observer", g.load_observer);
   readObserverCompliance(r, cc);
   g.observer.camera_noise = r.number("camera_noise_mm", g.observer.camera_noise * 1e3, 1e-4, 100.0) * 1e-3;
+  g.observer.timing_noise = r.number("timing_noise_ms", g.observer.timing_noise * 1e3, 0.0, 1000.0) * 1e-3;
+  g.observer.jump_gate = r.number("jump_gate", g.observer.jump_gate, 1e-3, 1e6);
   g.angle_lag = r.number("angle_lag_ms", g.angle_lag * 1e3, 0.0, 1000.0) * 1e-3;
   g.velocity_cutoff_hz = r.number("velocity_cutoff_hz", g.velocity_cutoff_hz, 0.1, 1e4);
   g.singularity_damping = r.number("singularity_damping_mm", g.singularity_damping * 1e3, 0.0, 1000.0) * 1e-3;

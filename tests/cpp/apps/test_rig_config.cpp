@@ -380,7 +380,7 @@ TEST(RigConfig, CartesianAdaptiveKeysReachTheController) {
   const RigConfig c = loadRigConfig(withCartesianTables(
       "[controller.cartesian_adaptive]\nKp = 3.5\nKv = 0.4\nlambda = 6\nforce_gain = [1.5, 2.5]\n"
       "force_limit_N = 0.7\nload_observer = true\ncompliance_rad_per_N_m = [2.1, 3.2]\n"
-      "camera_noise_mm = 0.3\nangle_lag_ms = 5.3\nvelocity_cutoff_hz = 25\nsingularity_damping_mm = 4\n"
+      "camera_noise_mm = 0.3\ntiming_noise_ms = 12\njump_gate = 20\nangle_lag_ms = 5.3\nvelocity_cutoff_hz = 25\nsingularity_damping_mm = 4\n"
       "[controller.cartesian_fl]\nlambda = 9\nvelocity_cutoff_hz = 30\nsingularity_damping_mm = 6\n",
       "cartesian_keys_rig.toml"));
   const softgrip::CartesianAdaptiveGains& g = c.controller.cartesian_adaptive;
@@ -393,6 +393,8 @@ TEST(RigConfig, CartesianAdaptiveKeysReachTheController) {
   EXPECT_EQ(g.force_limit, 0.7);
   EXPECT_EQ(g.observer.compliance, softgrip::Vec2(2.1, 3.2));
   EXPECT_DOUBLE_EQ(g.observer.camera_noise, 3e-4);
+  EXPECT_DOUBLE_EQ(g.observer.timing_noise, 12e-3);
+  EXPECT_EQ(g.observer.jump_gate, 20.0);
   EXPECT_DOUBLE_EQ(g.angle_lag, 5.3e-3);
   EXPECT_EQ(g.velocity_cutoff_hz, 25.0);
   EXPECT_DOUBLE_EQ(g.singularity_damping, 4e-3);
@@ -431,6 +433,8 @@ TEST(RigConfig, CartesianBadValuesAreRefusedByKey) {
       {"[controller.cartesian_adaptive]\nload_observer = 1", "controller.cartesian_adaptive.load_observer: expected true or false"},
       {"[controller.cartesian_adaptive]\ncompliance_rad_per_N_m = [2, -3]", "controller.cartesian_adaptive.compliance_rad_per_N_m[1]: must be in [0, 100]"},
       {"[controller.cartesian_adaptive]\nangle_lag_ms = 2000", "controller.cartesian_adaptive.angle_lag_ms: must be in [0, 1000]"},
+      {"[controller.cartesian_adaptive]\ntiming_noise_ms = -1", "controller.cartesian_adaptive.timing_noise_ms: must be in [0, 1000]"},
+      {"[controller.cartesian_adaptive]\njump_gate = 0", "controller.cartesian_adaptive.jump_gate: must be in"},
       {"[controller.cartesian_adaptive]\nvelocity_cutoff_hz = 0", "controller.cartesian_adaptive.velocity_cutoff_hz: must be in"},
       {"[controller.cartesian_adaptive]\nkp = 2", "controller.cartesian_adaptive.kp: unknown key"},
       {"[controller.cartesian_adaptive]\ncompliance = 2", "controller.cartesian_adaptive.compliance: expected the path"},
