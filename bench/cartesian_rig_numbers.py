@@ -81,7 +81,7 @@ def write_params(path: Path, est: Finger) -> None:
 
 
 def rig_config(d: Path, link: Path, port: int, centre, amp, q0, load: bool, compliance_file: str | None,
-               seed: int) -> Path:
+               seed: int, observer=()) -> Path:
     """examples/rig.toml with chapter 6's virtual rig (softgrip.cartesian_numbers 'virtual':
     the plant's defaults, its compliance and load, the camera) and the tip stream."""
     text = (REPO / "examples" / "rig.toml").read_text()
@@ -111,6 +111,7 @@ def rig_config(d: Path, link: Path, port: int, centre, amp, q0, load: bool, comp
     extra += f"angle_lag_ms = {chapter6.FLEX_DELAY * 1e3:.6f}\n"
     if compliance_file:
         extra += f'compliance = "{compliance_file}"\n'
+    extra += "".join(f"{kv}\n" for kv in observer)
     text = text.replace("\n[reference]", "\n" + extra + "\n[reference]", 1)
     if load:
         w = chapter6.FORCE_WINDOW
@@ -165,16 +166,16 @@ def frame_rmse(t, tip_t, tip_x, tip_y, valid, xd_x, xd_y, t_from=TRANSIENT):
 
 def log_numbers(log_path: Path, lengths):
     """From a rig log: the camera-tip RMSE and frames, the observed force's mean over [6, 15) s
-    [N] and the largest |L_hat / L - 1| there."""
+    [N], the largest |L_hat / L - 1| there and the observer's load jumps in the run."""
     c = read(log_path).columns
     t = (c["board_time_us"] - c["board_time_us"][0]) * 1e-6  # the controller's clock
     rmse, frames = frame_rmse(t, c["tip_t"], c["tip_x"], c["tip_y"], c["tip_valid"], c["xd_x"], c["xd_y"])
     win = (t >= chapter6.FORCE_WINDOW[0] + 1.0) & (t < chapter6.FORCE_WINDOW[1])
     if "ctrl_fx_obs" not in c or not win.any():
-        return rmse, frames, None, None
+        return rmse, frames, None, None, 0
     f = np.array([c["ctrl_fx_obs"][win].mean(), c["ctrl_fy_obs"][win].mean()])
     L = np.c_[c["ctrl_length_hat_1"][win], c["ctrl_length_hat_2"][win]]
-    return rmse, frames, f, float(np.max(np.abs(L / np.asarray(lengths) - 1)))
+    return rmse, frames, f, float(np.max(np.abs(L / np.asarray(lengths) - 1))), int(c["ctrl_load_jumps"].max())
 
 
 def denoised(rmse: float) -> float:
@@ -184,7 +185,7 @@ def denoised(rmse: float) -> float:
 def rig_run(apps, d: Path, args, load, compliance_file, controller, offline: bool):
     port = free_udp_port()
     link = d / "vrig"
-    cfg = rig_config(d, link, port, args.centre, args.amp, args.q0, load, compliance_file, args.seed)
+    cfg = rig_config(d, link, port, args.centre, args.amp, args.q0, load, compliance_file, args.seed, args.set)
     log = d / ("offline.csv" if offline else "run.csv")
     cmd = [str(apps / "softgrip-rig"), "--config", str(cfg), "--params", str(d / "params.json"),
            "--controller", controller, "--duration", str(args.duration), "--log", str(log)]
@@ -217,6 +218,9 @@ def main():
     ap.add_argument("--seed", type=int, default=7, help="the virtual rig's noise seed (rig, twin, Python)")
     ap.add_argument("--fl", action="store_true", help="also feedback linearisation (no compliance)")
     ap.add_argument("--camera-noise-mm", type=float, default=CAMERA_NOISE * 1e3)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a [controller.cartesian_adaptive] key for the rig and its twin (TOML), e.g. timing_noise_ms=15")
+    ap.add_argument("--only-identified", action="store_true", help="only the runs with the identified compliance")
     args = ap.parse_args()
     CAMERA_NOISE = args.camera_noise_mm * 1e-3
     apps = find_apps()
@@ -226,14 +230,15 @@ def main():
     args.q0 = chapter6.start_angles(finger, ref)
     fit, *_ = chapter6.compliance_study(finger)  # from the load-cell holds' camera, 0.2 mm noise
     chapter6.CAMERA = dict(chapter6.CAMERA, noise=CAMERA_NOISE)  # the Python virtual plant's camera
-    cases = [("cartesian-adaptive", False), ("cartesian-adaptive", True)]
+    cases = [("cartesian-adaptive", True)] if args.only_identified else \
+        [("cartesian-adaptive", False), ("cartesian-adaptive", True)]
     if args.fl:
         cases.append(("cartesian-fl", False))
     print(f"thesis finger, 12 x 10 mm ellipse about ({centre[0] * 1e3:.1f}, {centre[1] * 1e3:.1f}) mm, "
-          f"{args.duration:g} s, camera noise {args.camera_noise_mm:g} mm, identified compliance {fit.compliance[0]:.3f}, {fit.compliance[1]:.3f} rad/(N m)")
+          f"{args.duration:g} s, camera noise {args.camera_noise_mm:g} mm, rig keys {args.set}, identified compliance {fit.compliance[0]:.3f}, {fit.compliance[1]:.3f} rad/(N m)")
     print("| controller | observer compliance | load | pty rig: camera [mm] | offline twin: camera [mm] "
           "| Python ideal: true tip (camera) [mm] | Python virtual: true tip (camera) [mm] "
-          "| pty rig / ideal (camera, noise removed / true) | pty rig: observed force 6-15 s [N], max L error |")
+          "| pty rig / ideal (camera, noise removed / true) | pty rig: observed force 6-15 s [N], max L error, load jumps |")
     print("|---|---|---|---|---|---|---|---|---|")
     mm = lambda v: f"{v * 1e3:.2f}"  # noqa: E731
     with tempfile.TemporaryDirectory() as tmp:
@@ -246,13 +251,13 @@ def main():
                 d.mkdir()
                 (d / "params.json").write_text((root / "params.json").read_text())
                 cfile = str(root / "fit.json") if with_c else None
-                rig, frames, f_obs, lerr = rig_run(apps, d, args, load, cfile, controller, offline=False)
+                rig, frames, f_obs, lerr, jumps = rig_run(apps, d, args, load, cfile, controller, offline=False)
                 off, *_ = rig_run(apps, d, args, load, cfile, controller, offline=True)
                 pc = fit.compliance if with_c else np.zeros(2)
                 pname = "adaptive" if controller == "cartesian-adaptive" else "fl"
                 ideal, ideal_cam = python_rmse(finger, ref, "ideal", pc, load, pname, args.seed, args.duration)
                 virt, virt_cam = python_rmse(finger, ref, "virtual", pc, load, pname, args.seed, args.duration)
-                est = "-" if f_obs is None else f"({f_obs[0]:.3f}, {f_obs[1]:.3f}), {lerr * 100:.2f} %"
+                est = "-" if f_obs is None else f"({f_obs[0]:.3f}, {f_obs[1]:.3f}), {lerr * 100:.2f} %, {jumps} jumps"
                 print(f"| {controller} | {'identified' if with_c else 'none (0)'} | {'0.2 N 5-15 s' if load else 'none'} "
                       f"| {mm(rig)} ({frames} frames; {mm(denoised(rig))} noise removed) "
                       f"| {mm(off)} ({mm(denoised(off))}) | {mm(ideal)} ({mm(ideal_cam)}) | {mm(virt)} ({mm(virt_cam)}) "
