@@ -257,7 +257,9 @@ def main():
                 pname = "adaptive" if controller == "cartesian-adaptive" else "fl"
                 ideal, ideal_cam = python_rmse(finger, ref, "ideal", pc, load, pname, args.seed, args.duration)
                 virt, virt_cam = python_rmse(finger, ref, "virtual", pc, load, pname, args.seed, args.duration)
-                est = "-" if f_obs is None else f"({f_obs[0]:.3f}, {f_obs[1]:.3f}), {lerr * 100:.2f} %, {jumps} jumps"
+                # c = 0: the force is not observable and the observer's jump count means nothing
+                jump_text = f"{jumps} jumps" if with_c else "-"
+                est = "-" if f_obs is None else f"({f_obs[0]:.3f}, {f_obs[1]:.3f}), {lerr * 100:.2f} %, {jump_text}"
                 print(f"| {controller} | {'identified' if with_c else 'none (0)'} | {'0.2 N 5-15 s' if load else 'none'} "
                       f"| {mm(rig)} ({frames} frames; {mm(denoised(rig))} noise removed) "
                       f"| {mm(off)} ({mm(denoised(off))}) | {mm(ideal)} ({mm(ideal_cam)}) | {mm(virt)} ({mm(virt_cam)}) "
