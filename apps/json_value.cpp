@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
+
+#include "config_error.hpp"
 
 namespace softgrip::apps {
 
@@ -192,5 +195,17 @@ class Parser {
 }  // namespace
 
 JsonValue parseJson(const std::string& text) { return Parser(text).document(); }
+
+JsonValue readJsonFile(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot read " + what);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return parseJson(ss.str());
+  } catch (const JsonParseError& e) {
+    throw ConfigError(path + ":" + e.what() + " (not valid JSON)");
+  }
+}
 
 }  // namespace softgrip::apps

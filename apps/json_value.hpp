@@ -36,4 +36,8 @@ class JsonParseError : public std::runtime_error {
 /// @throw JsonParseError on any syntax error, trailing text or a duplicate key.
 JsonValue parseJson(const std::string& text);
 
+/// The JSON document in the file at `path`; `what` names it in the errors ("the parameter
+/// file"). @throw ConfigError "path: cannot read what" or "path:line:col: ... (not valid JSON)".
+JsonValue readJsonFile(const std::string& path, const std::string& what);
+
 }  // namespace softgrip::apps

@@ -1,7 +1,6 @@
 #include "params_file.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -49,16 +48,7 @@ const JsonValue& required(const std::string& file, const JsonValue& obj, const s
 }  // namespace
 
 IdentifiedParams loadIdentifiedParams(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot read the parameter file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  JsonValue root;
-  try {
-    root = parseJson(ss.str());
-  } catch (const JsonParseError& e) {
-    throw ConfigError(path + ":" + e.what() + " (not valid JSON)");
-  }
+  const JsonValue root = readJsonFile(path, "the parameter file");
   if (root.type != JsonValue::Type::Object)
     fail(path, &root, "(top level)", std::string("expected an object of parameters, got ") + root.typeName());
   static const std::set<std::string> known = {"lengths", "masses", "stiffness", "damping", "alpha",

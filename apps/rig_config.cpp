@@ -298,16 +298,7 @@ void readHand(Reader& root, RigConfig& c) {
 // (python/softgrip/compliance.py ComplianceResult.to_dict): "compliance" = [base, junction],
 // "unit" = "rad/(N m)"; its other keys (standard errors, residuals, ...) are not needed here.
 Vec2 complianceFromJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot read the compliance file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  JsonValue root;
-  try {
-    root = parseJson(ss.str());
-  } catch (const JsonParseError& e) {
-    throw ConfigError(path + ":" + e.what() + " (not valid JSON)");
-  }
+  const JsonValue root = readJsonFile(path, "the compliance file");
   auto fail = [&](const JsonValue& at, const std::string& key, const std::string& why) {
     throw ConfigError(path + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": " + key + ": " + why);
   };
