@@ -32,15 +32,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import re
-import signal
 import socket
 import subprocess
 import sys
 import tempfile
-import threading
-import time
 from pathlib import Path
 
 import numpy as np
@@ -50,21 +46,12 @@ from softgrip.experiments import chapter6
 from softgrip.finger import Finger
 from softgrip.record import read
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+from rig_harness import VirtualRig, find_apps  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[1]
 CAMERA_NOISE = chapter6.CAMERA["noise"]  # [m] per axis (--camera-noise-mm sets it)
 TRANSIENT = chapter6.TRANSIENT
-
-
-def find_apps() -> Path:
-    cands = [Path(os.environ["SOFTGRIP_APPS_DIR"])] if os.environ.get("SOFTGRIP_APPS_DIR") else []
-    cands.append(REPO / "build" / "apps")
-    import softgrip
-
-    cands.append(Path(softgrip.__file__).parent / "bin")
-    for c in cands:
-        if (c / "softgrip-rig").is_file() and (c / "softgrip-virtual-rig").is_file():
-            return c
-    sys.exit("softgrip-rig / softgrip-virtual-rig not found (build them, or set SOFTGRIP_APPS_DIR)")
 
 
 def free_udp_port() -> int:
@@ -122,38 +109,6 @@ def rig_config(d: Path, link: Path, port: int, centre, amp, q0, load: bool, comp
     return path
 
 
-class VirtualRig:
-    """softgrip-virtual-rig in the background until the run is over."""
-
-    def __init__(self, apps, cfg, link, port, duration):
-        self.cmd = [str(apps / "softgrip-virtual-rig"), "--config", str(cfg), "--link", str(link),
-                    "--duration", str(duration + 30), "--tip-udp", f"127.0.0.1:{port}"]
-        self.link, self.lines = link, []
-
-    def __enter__(self):
-        if self.link.is_symlink():
-            self.link.unlink()
-        self.proc = subprocess.Popen(self.cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        threading.Thread(target=lambda: [self.lines.append(x.rstrip()) for x in self.proc.stdout],
-                         daemon=True).start()
-        deadline = time.monotonic() + 10.0
-        while not any(x.startswith("link ") for x in self.lines):
-            if self.proc.poll() is not None or time.monotonic() > deadline:
-                self.__exit__()
-                raise RuntimeError("softgrip-virtual-rig did not come up: " + "\n".join(self.lines))
-            time.sleep(0.01)
-        return self
-
-    def __exit__(self, *exc):
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGTERM)
-            try:
-                self.proc.wait(timeout=3)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-
-
 def frame_rmse(t, tip_t, tip_x, tip_y, valid, xd_x, xd_y, t_from=TRANSIENT):
     """(RMSE [m] of the camera's tip against x_d at its capture time, frames): each valid frame
     once (rows repeat a frame's tip bit for bit until the next), t >= t_from."""
@@ -192,7 +147,7 @@ def rig_run(apps, d: Path, args, load, compliance_file, controller, offline: boo
     if offline:
         r = subprocess.run(cmd + ["--offline"], capture_output=True, text=True, timeout=600)
     else:
-        with VirtualRig(apps, cfg, link, port, args.duration):
+        with VirtualRig(apps, cfg, link, "--tip-udp", f"127.0.0.1:{port}", duration=args.duration + 30):
             r = subprocess.run(cmd, capture_output=True, text=True, timeout=args.duration + 60)
     if r.returncode != 0:
         sys.exit(f"softgrip-rig exit {r.returncode}: {r.stderr.strip()}")
@@ -224,6 +179,8 @@ def main():
     args = ap.parse_args()
     CAMERA_NOISE = args.camera_noise_mm * 1e-3
     apps = find_apps()
+    if apps is None:
+        sys.exit("softgrip-rig / softgrip-virtual-rig not found (build them, or set SOFTGRIP_APPS_DIR)")
     finger = Finger.thesis()
     ref, amp, centre = cn.ellipse_path(finger)
     args.centre, args.amp = centre, amp
