@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "softgrip/control/input_check.hpp"
 
@@ -146,16 +147,29 @@ ShapedLockedGains shapedLockedSlopeLimitedGains() {
   return g;
 }
 
+namespace {
+ShapedLockedGains defaultGains() { return ShapedLockedGains(); }
+// The presets, named once: shapedLockedPreset and shapedLockedPresetNames read this table.
+constexpr std::pair<const char*, ShapedLockedGains (*)()> kPresets[] = {
+    {"default", defaultGains},
+    {"thesis", shapedLockedThesisGains},
+    {"virtual_rig", shapedLockedVirtualRigGains},
+    {"slope_limited", shapedLockedSlopeLimitedGains},
+};
+}  // namespace
+
 const std::vector<std::string>& shapedLockedPresetNames() {
-  static const std::vector<std::string> names{"default", "thesis", "virtual_rig", "slope_limited"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& [name, _] : kPresets) v.emplace_back(name);
+    return v;
+  }();
   return names;
 }
 
 std::optional<ShapedLockedGains> shapedLockedPreset(const std::string& name) {
-  if (name == "default") return ShapedLockedGains();
-  if (name == "thesis") return shapedLockedThesisGains();
-  if (name == "virtual_rig") return shapedLockedVirtualRigGains();
-  if (name == "slope_limited") return shapedLockedSlopeLimitedGains();
+  for (const auto& [preset, make] : kPresets)
+    if (name == preset) return make();
   return std::nullopt;
 }
 
