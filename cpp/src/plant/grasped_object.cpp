@@ -1,6 +1,8 @@
 #include "softgrip/plant/grasped_object.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -35,10 +37,14 @@ void GraspedObjectConfig::validate() const { validateBy(graspedObjectSettings(),
 
 void FingertipContactConfig::validate() const { validateBy(fingertipContactSettings(), *this, "contact"); }
 
-GraspedObject::GraspedObject(const GraspedObjectConfig& object, const FingertipContactConfig& contact)
-    : obj_(object), con_(contact) {
+void SupportConfig::validate() const { validateBy(supportSettings(), *this, "support"); }
+
+GraspedObject::GraspedObject(const GraspedObjectConfig& object, const FingertipContactConfig& contact,
+                             const SupportConfig& support)
+    : obj_(object), con_(contact), sup_(support) {
   obj_.validate();
   con_.validate();
+  sup_.validate();
   inertia_ = obj_.inertiaInUse();
   reset(Vec3::Zero());
 }
@@ -60,8 +66,47 @@ void GraspedObject::reset(const Vec3& pose, const Vec3& velocity, double t0) {
     anchor_[i] = Anchor{};
     contact_[i] = ContactState{};
   }
+  support_present_ = sup_.enabled;
+  support_y_ = support_start_y_ = lowestCorner(pose_);
   slideAnchors();  // anchors of the tips already touching, and the contact states
 }
+
+void GraspedObject::setSupport(bool present) {
+  if (!sup_.enabled || present == support_present_) return;
+  support_present_ = present;
+  // Put back, it comes up until it touches the object's lowest corner, never into the object.
+  if (present) support_y_ = std::max(support_start_y_, lowestCorner(pose_));
+}
+
+double GraspedObject::lowestCorner(const Vec3& x) const {
+  const Mat2 R = objectRotation(x[2]);
+  const double h = 0.5 * obj_.side;
+  double y = -std::numeric_limits<double>::infinity();
+  for (const Vec2 c : {Vec2(h, h), Vec2(-h, h), Vec2(h, -h), Vec2(-h, -h)}) y = std::max(y, x[1] + (R * c).y());
+  return y;
+}
+
+// Each corner below the surface (y down) is pushed up by k d + c d' (never pulled) and
+// dragged along it by the regularised Coulomb force -mu f_n tanh(v / v0).
+Vec3 GraspedObject::supportWrench(const Vec3& x, const Vec3& xd) const {
+  Vec3 w = Vec3::Zero();
+  if (!support_present_) return w;
+  const Mat2 R = objectRotation(x[2]);
+  const double h = 0.5 * obj_.side;
+  for (const Vec2 c : {Vec2(h, h), Vec2(-h, h), Vec2(h, -h), Vec2(-h, -h)}) {
+    const Vec2 r = R * c;
+    const double depth = x[1] + r.y() - support_y_;
+    if (depth <= 0.0) continue;
+    const Vec2 v = xd.head<2>() + xd[2] * perp(r);
+    const double fn = std::max(0.0, sup_.stiffness * depth + sup_.damping * v.y());
+    const Vec2 f(-sup_.friction * fn * std::tanh(v.x() / sup_.slip_speed), -fn);
+    w.head<2>() += f;
+    w[2] += cross(r, f);
+  }
+  return w;
+}
+
+double GraspedObject::supportForce() const { return -supportWrench(pose_, vel_)[1]; }
 
 void GraspedObject::setTip(int i, const Vec2& position, const Vec2& velocity) {
   tip_[check(i)] = position;
@@ -134,6 +179,9 @@ Vec3 GraspedObject::acceleration(const Vec3& x, const Vec3& xd) const {
     f += on_object;
     torque += cross(e.point - x.head<2>(), on_object);
   }
+  const Vec3 s = supportWrench(x, xd);
+  f += s.head<2>();
+  torque += s[2];
   return Vec3(f.x() / obj_.mass, f.y() / obj_.mass, torque / inertia_);
 }
 
@@ -191,6 +239,11 @@ void GraspedObject::slideAnchors() {
 
 void GraspedObject::detectDrop() {
   if (dropped()) return;
+  // Resting on the support is not a drop: it is where the object is picked from and placed.
+  if (support_present_ && lowestCorner(pose_) > support_y_) {
+    last_contact_t_ = t_;
+    return;
+  }
   if (contact_[0].in_contact || contact_[1].in_contact) last_contact_t_ = t_;
   const double below = pose_[1] - 0.5 * (tip_[0].y() + tip_[1].y());  // y points down
   if (t_ - last_contact_t_ >= kDropNoContact - 1e-12 || below > obj_.side) drop_time_ = t_;
@@ -204,6 +257,13 @@ double GraspedObject::energy() const {
     const Eval c = evaluate(tip_[i], tip_vel_[i], pose_, R_, vel_, anchor_[i]);
     if (c.touching)
       e += 0.5 * con_.stiffness * c.depth * c.depth + 0.5 * con_.tangential_stiffness * c.stretch * c.stretch;
+  }
+  if (support_present_) {
+    const double h = 0.5 * obj_.side;
+    for (const Vec2 c : {Vec2(h, h), Vec2(-h, h), Vec2(h, -h), Vec2(-h, -h)}) {
+      const double depth = pose_[1] + (R_ * c).y() - support_y_;
+      if (depth > 0.0) e += 0.5 * sup_.stiffness * depth * depth;
+    }
   }
   return e;
 }

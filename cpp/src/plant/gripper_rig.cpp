@@ -20,8 +20,12 @@ std::string fingerKey(int i) { return "finger" + std::to_string(i + 1); }
 // damping's rate c h / m_eff likewise), omega^2 <= 2 k (1/m + r^2/I) bounding the fastest mode
 // of the object on two contacts of stiffness k at lever arm r (corner + ball radius).
 int objectSubsteps(const GripperRigConfig& c) {
-  const double k = std::max(c.contact.stiffness, c.contact.tangential_stiffness);
-  const double d = std::max(c.contact.damping, c.contact.tangential_damping);
+  double k = std::max(c.contact.stiffness, c.contact.tangential_stiffness);
+  double d = std::max(c.contact.damping, c.contact.tangential_damping);
+  if (c.support.enabled) {
+    k = std::max(k, c.support.stiffness);
+    d = std::max(d, c.support.damping);
+  }
   const double r = c.object.side / std::sqrt(2.0) + c.contact.tip_radius;
   const double inv = 1.0 / c.object.mass + r * r / c.object.inertiaInUse();
   const double rate = std::max(std::sqrt(2.0 * k * inv), 2.0 * d * inv);  // [1/s]
@@ -53,6 +57,7 @@ void GripperRigConfig::validate() const {
     bad(v->first, "= " + v->second);
   object.validate();
   contact.validate();
+  support.validate();
 }
 
 GripperRigConfig GripperRig::withSubsteps(const FingerModelT<2>& f1, const FingerModelT<2>& f2,
@@ -89,7 +94,7 @@ GripperRig::GripperRig(const FingerModelT<2>& finger1, const FingerModelT<2>& fi
                        const GripperRigConfig& cfg)
     : cfg_(withSubsteps(finger1, finger2, cfg)),
       rigs_{{VirtualRigT<2>(finger1, cfg_.finger[0]), VirtualRigT<2>(finger2, cfg_.finger[1])}},
-      object_(cfg_.object, cfg_.contact),
+      object_(cfg_.object, cfg_.contact, cfg_.support),
       fields_{{ContactField(*this, 0), ContactField(*this, 1)}} {
   if (rigs_[0].substeps() != rigs_[1].substeps())
     bad("finger2.substeps", "(automatic: " + std::to_string(rigs_[1].substeps()) +

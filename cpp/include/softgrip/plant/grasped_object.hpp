@@ -20,6 +20,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "softgrip/core/types.hpp"
 #include "softgrip/plant/virtual_rig_config.hpp"  // InvalidRigConfig
@@ -64,6 +65,22 @@ struct FingertipContactConfig {
   void validate() const;
 };
 
+/// A support under the object (a table or a lab jack): a horizontal surface in the gripper
+/// frame that the object's corners rest on, so a grasp can be made on an object that is
+/// sitting somewhere, lifted off and put back. Its surface starts at the object's bottom at
+/// reset (the object rests on it); taken away (setSupport(false)) it is gone, and put back
+/// (setSupport(true)) it comes up under the object as far as its start height and no
+/// further than the object's lowest corner, so it never appears inside the object.
+struct SupportConfig {
+  bool enabled = false;        ///< false: no support (the object hangs in the fingers from t = 0)
+  double stiffness = 2000.0;   ///< [N/m] normal penalty per corner (the pads' value)
+  double damping = 5.0;        ///< [N s/m] per corner: near-critical for 20 g on two corners
+  double friction = 0.5;       ///< Coulomb coefficient of the object on the support
+  double slip_speed = 1e-3;    ///< [m/s] friction's tanh regularisation (a slow creep, not a stick)
+  /// @throw InvalidRigConfig naming the key ("support.friction").
+  void validate() const;
+};
+
 /// One fingertip's contact with the object, after the last step.
 struct ContactState {
   bool in_contact = false;
@@ -83,7 +100,8 @@ class GraspedObject {
   static constexpr double kDropNoContact = 0.05;
 
   /// @throw InvalidRigConfig naming the key of a bad value.
-  GraspedObject(const GraspedObjectConfig& object, const FingertipContactConfig& contact);
+  GraspedObject(const GraspedObjectConfig& object, const FingertipContactConfig& contact,
+                const SupportConfig& support = SupportConfig());
 
   /// Pose (x, y [m], angle [rad]: its x axis is (cos, sin), turned from +x towards +y) and
   /// velocity (vx, vy [m/s], omega [rad/s]), gripper frame;
@@ -91,6 +109,14 @@ class GraspedObject {
   void reset(const Vec3& pose, const Vec3& velocity = Vec3::Zero(), double t0 = 0.0);
   /// Fingertip i's position [m] and velocity [m/s], held over the next step(s).
   void setTip(int i, const Vec2& position, const Vec2& velocity);
+  /// Take the support away (false) or put it back under the object (true); no effect
+  /// without an enabled support.
+  void setSupport(bool present);
+  bool supportPresent() const { return support_present_; }
+  /// The support's surface height [m] (gripper frame, y down; +inf while it is away).
+  double supportHeight() const { return support_present_ ? support_y_ : std::numeric_limits<double>::infinity(); }
+  /// The upward force the support carries [N] (0 while it is away).
+  double supportForce() const;
   /// Advance by h [s] with the tips frozen; then the anchors slide, the drop detector runs.
   void step(double h);
 
@@ -107,7 +133,8 @@ class GraspedObject {
   const ContactState& contact(int i) const { return contact_[check(i)]; }
   bool dropped() const { return drop_time_ >= 0.0; }
   double dropTime() const { return drop_time_; }  ///< [s]; < 0 if not dropped
-  /// Kinetic + gravity (0 at y = 0) + normal and tangential spring energy [J].
+  /// Kinetic + gravity (0 at y = 0) + normal and tangential spring energy of the tips and
+  /// the support [J].
   double energy() const;
   const GraspedObjectConfig& objectConfig() const { return obj_; }
   const FingertipContactConfig& contactConfig() const { return con_; }
@@ -132,9 +159,15 @@ class GraspedObject {
   Vec3 acceleration(const Vec3& x, const Vec3& xd) const;
   void slideAnchors();
   void detectDrop();
+  /// Force (x, y) and torque about the centre from the support on the object at x, xd.
+  Vec3 supportWrench(const Vec3& x, const Vec3& xd) const;
+  double lowestCorner(const Vec3& x) const;  ///< y of the object's lowest corner [m]
 
   GraspedObjectConfig obj_;
   FingertipContactConfig con_;
+  SupportConfig sup_;
+  bool support_present_ = false;
+  double support_y_ = 0.0, support_start_y_ = 0.0;
   double inertia_ = 0.0;
   Vec3 pose_ = Vec3::Zero(), vel_ = Vec3::Zero();
   Mat2 R_ = Mat2::Identity();  // rotation of pose_'s angle
@@ -175,6 +208,19 @@ inline const settings::Table<FingertipContactConfig>& fingertipContactSettings()
              "the friction anchor's spring: 2/3 of the normal one (Mindlin, incompressible pad)"),
       number("tangential_damping", &C::tangential_damping, "N s/m", nonNegative(), "the anchor's damper: the normal ratio"),
       number("tip_radius", &C::tip_radius, "m", nonNegative(), "fingertip ball radius; 0: point tips (a ball spins freely)"),
+  };
+  return t;
+}
+
+inline const settings::Table<SupportConfig>& supportSettings() {
+  using C = SupportConfig;
+  using namespace settings;
+  static const Table<C> t{
+      flag("enabled", &C::enabled, "a support under the object at its start (taken away once the grasp is loaded)"),
+      number("stiffness", &C::stiffness, "N/m", positive(), "normal penalty per corner of the object"),
+      number("damping", &C::damping, "N s/m", nonNegative(), "normal damping per corner"),
+      number("friction", &C::friction, "", nonNegative(), "Coulomb coefficient of the object on the support"),
+      number("slip_speed", &C::slip_speed, "m/s", positive(), "the support friction's tanh regularisation speed"),
   };
   return t;
 }

@@ -39,6 +39,7 @@ struct GripperRigConfig {
   bool object_enabled = true;  ///< false: two fingers and no object
   GraspedObjectConfig object;
   FingertipContactConfig contact;
+  SupportConfig support;  ///< a support under the object at its start (off by default)
   /// @throw InvalidRigConfig naming the key ("object.mass", "finger2.sample_rate").
   void validate() const;
 };
@@ -82,6 +83,13 @@ class GripperRig {
   /// Finger i's contact with the object (point and normal in the gripper frame).
   ContactState contact(int finger) const;
   bool dropped() const { return cfg_.object_enabled && object_.dropped(); }
+  /// Take the object's support away or put it back (GraspedObject::setSupport; no effect
+  /// without an enabled support). A runner does it when the controller says the grasp is
+  /// loaded or placed, as the arm carrying a hand lifts it off a table and sets it down.
+  void setSupport(bool present) {
+    if (cfg_.object_enabled) object_.setSupport(present);
+  }
+  bool supportPresent() const { return cfg_.object_enabled && object_.supportPresent(); }
   double dropTime() const { return cfg_.object_enabled ? object_.dropTime() : -1.0; }
   const GraspedObject& object() const { return object_; }
   const VirtualRigT<2>& finger(int i) const { return rigs_[check(i)]; }
@@ -127,6 +135,7 @@ inline const settings::Table<GripperRigConfig>& gripperRigSettings() {
       flag("object_enabled", &C::object_enabled, "false: two fingers, no object"),
       nested("object", &C::object, graspedObjectSettings(), "the held object"),
       nested("contact", &C::contact, fingertipContactSettings(), "the fingertip-object contact (both tips alike)"),
+      nested("support", &C::support, supportSettings(), "a support the object rests on until the grasp is loaded"),
   };
   return t;
 }
