@@ -11,6 +11,7 @@
 #include "record_dict.hpp"
 #include "registry.hpp"
 #include "softgrip/control/grasp_loop.hpp"
+#include "softgrip/control/sequenced_grasp_reference.hpp"
 #include "softgrip/plant/gripper_rig.hpp"
 
 namespace softgrip::py_bind {
@@ -35,10 +36,13 @@ py::dict runGrasp(GripperRig& rig, GripperControllerHandle& c, const GraspRefere
   Vec<4> p = Vec<4>::Zero();
   const bool hold = !p0.is_none();
   if (hold) p = vectorArg(p0, 4, "p0");
+  // A sequenced grasp follows its path on the sequence's clock.
+  std::shared_ptr<const GraspReferenceGenerator> ref = r.g;
+  if (c.get().gains().sequence.enabled) ref = std::make_shared<SequencedGraspReference>(r.g, c.get().sequence());
   GraspLog log;
   {
     py::gil_scoped_release release;  // the run touches no Python object
-    log = simulateGrasp(rig, *c.c, *r.g, duration, q, hold ? &p : nullptr);  // invalid_argument -> ValueError
+    log = simulateGrasp(rig, *c.c, *ref, duration, q, hold ? &p : nullptr);  // invalid_argument -> ValueError
   }
   py::dict d = recordDict(toRecord(log), log.controller);
   py::dict outcome;

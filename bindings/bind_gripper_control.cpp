@@ -13,6 +13,7 @@
 #include "finger_handle.hpp"
 #include "gripper_controller_handle.hpp"
 #include "registry.hpp"
+#include "settings_dict.hpp"
 #include "softgrip/control/controller_factory.hpp"
 #include "softgrip/control/gripping_spring.hpp"
 #include "softgrip/control/shaped_locked_controller.hpp"
@@ -55,7 +56,7 @@ const std::map<std::string, NumberField>& numberFields() {
 }
 
 std::string knownKeys() {
-  std::string list = "preset, use_camera_tips, gripping_feedforward, pressure_lead, regulate_squeeze";
+  std::string list = "preset, use_camera_tips, gripping_feedforward, pressure_lead, regulate_squeeze, sequence";
   for (const auto& [k, _] : numberFields()) list += ", " + k;
   return list;
 }
@@ -89,6 +90,10 @@ ShapedLockedGains parseGains(const py::dict& kw) {
       g.regulate_squeeze = item.second.cast<bool>();
       continue;
     }
+    if (k == "sequence") {
+      readSettings(item.second, graspSequenceSettings(), g.sequence, "ShapedLockedController gains.sequence");
+      continue;
+    }
     const auto it = numberFields().find(k);
     if (it == numberFields().end())
       throw py::key_error("ShapedLockedController: unknown gain '" + k + "'; expected one of: " + knownKeys());
@@ -108,6 +113,7 @@ py::dict gainsDict(const ShapedLockedGains& g) {
   d["gripping_feedforward"] = g.gripping_feedforward;
   d["pressure_lead"] = g.pressure_lead;
   d["regulate_squeeze"] = g.regulate_squeeze;
+  d["sequence"] = settingsDict(g.sequence, graspSequenceSettings());
   return d;
 }
 

@@ -104,18 +104,23 @@ class UnreachableStart(ValueError):
     """A finger cannot put its tip where the reference starts (under the pressure bound)."""
 
 
-def _start_tips(reference: GraspReference):
+def _start_tips(reference: GraspReference, width: Optional[float] = None):
+    """The tips where the reference starts; with ``width`` [m] the tips that far apart along
+    the reference's x_E (a grasp not yet made: the fingers open around the object)."""
     r = reference.at(0.0)
     xl, xe = np.asarray(r["xL"]), np.asarray(r["xE"])
+    if width is not None:
+        xe = width * xe / max(np.linalg.norm(xe), 1e-12)
     return xl + 0.5 * xe, xl - 0.5 * xe
 
 
 def start_angles(finger1, finger2, reference: GraspReference, p_max: float = P_MAX_THESIS,
-                 base_separation: float = 0.2) -> np.ndarray:
+                 base_separation: float = 0.2, width: Optional[float] = None) -> np.ndarray:
     """Bending angles (4,) [rad] that put both tips where the reference starts (t = 0): each
-    finger's inverse kinematics in its own frame, statically reachable under p_max."""
+    finger's inverse kinematics in its own frame, statically reachable under p_max. With
+    ``width`` [m], the tips that far apart instead of the reference's x_E."""
     q = []
-    for i, (f, tip) in enumerate(zip((finger1, finger2), _start_tips(reference))):
+    for i, (f, tip) in enumerate(zip((finger1, finger2), _start_tips(reference, width))):
         ik = inverse_kinematics(f, to_finger(i, tip[None, :], base_separation)[0], p_max=p_max)
         if ik.status != "reachable":
             raise UnreachableStart(f"start_angles: finger {i + 1}'s start tip {tip * 1e3} mm is "
@@ -125,7 +130,7 @@ def start_angles(finger1, finger2, reference: GraspReference, p_max: float = P_M
 
 
 def grasp_pressures(finger1, finger2, q0, reference: GraspReference, squeeze: float = 0.0,
-                      p_max: float = P_MAX_THESIS) -> np.ndarray:
+                    p_max: float = P_MAX_THESIS) -> np.ndarray:
     """Chamber pressures (4,) [bar] that hold the fingers at q0 (4,) while each tip presses
     ``squeeze`` [N] towards the other (a grasp already made: the object's faces take that
     force): alpha p = G(q) + K q + J^T f, clipped to [0, p_max]."""
@@ -265,6 +270,9 @@ def simulate(rig, controller, reference: GraspReference, duration: float, *,
     if not isinstance(reference, GraspReference):
         raise TypeError(f"a gripper controller follows a softgrip.grasp.GraspReference (x_L, x_E), "
                         f"not a {type(reference).__name__}")
+    sequence = getattr(controller, "gains", {}).get("sequence", {})
+    if sequence.get("enabled", False):
+        return _simulate_sequence(rig, controller, reference, duration, sequence, q0, p0)
     if q0 is None:
         cfg = rig.config
         q0, p_hold = start_state(rig.finger_model(0), rig.finger_model(1), reference,
@@ -274,3 +282,21 @@ def simulate(rig, controller, reference: GraspReference, duration: float, *,
     d = _core.simulate_grasp(rig, controller, reference, float(duration), np.asarray(q0, dtype=float),
                              None if p0 is None else np.asarray(p0, dtype=float))
     return GraspResult.from_record(Record.from_run(d, source=f"grasp.simulate({d['controller']})"))
+
+
+def _simulate_sequence(rig, controller, reference, duration, sequence, q0, p0) -> GraspResult:
+    """A grasp made by the controller's sequence: the fingers start open (``start_width``) at
+    rest around the object, which rests on the rig's support (docs/control.md, "Made, held,
+    placed")."""
+    cfg = rig.config
+    if cfg["object_enabled"] and not cfg["support"]["enabled"]:
+        raise ValueError("a grasp sequence makes its grasp on an object that rests on a support: build the "
+                         "GripperRig with config={'support': {'enabled': True}}")
+    if q0 is None:
+        p_max = min(cfg["finger1"]["p_max"], cfg["finger2"]["p_max"])
+        f1, f2 = rig.finger_model(0), rig.finger_model(1)
+        q0 = start_angles(f1, f2, reference, p_max, cfg["base_separation"], width=sequence["start_width"])
+        p0 = grasp_pressures(f1, f2, q0, reference, 0.0, p_max) if p0 is None else p0
+    d = _core.simulate_grasp(rig, controller, reference, float(duration), np.asarray(q0, dtype=float),
+                             None if p0 is None else np.asarray(p0, dtype=float))
+    return GraspResult.from_record(Record.from_run(d, source=f"grasp.simulate({d['controller']}, sequence)"))

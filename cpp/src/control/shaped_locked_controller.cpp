@@ -28,6 +28,7 @@ std::vector<std::string> shapedLockedSignalNames() {
   for (const char* t : kSegmentTags) names.push_back(std::string("tau_") + t);
   names.push_back("tip_from_camera");
   for (const char* t : {"squeeze_target", "squeeze_need", "load_felt_x", "load_felt_y"}) names.push_back(t);
+  for (const char* t : {"grasp_phase", "squeeze_felt", "width_ref"}) names.push_back(t);
   return names;
 }
 
@@ -179,7 +180,7 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
     : g_(g), frame_(frame), use_camera_(g.use_camera_tips), model_{estimate1, estimate2},
       kin_{estimate1, estimate2}, data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)},
       kin_data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)}, tips_{TipEstimatorT<2>(2), TipEstimatorT<2>(2)},
-      grip_(g.gripSettings()), alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
+      grip_(g.gripSettings()), seq_(g.sequence), alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
       loop_(chamberLags(g), g.pressure_loop_time, g.p_max,
             g.pressure_lead ? PressureLoopMode::Lead : PressureLoopMode::Boost, g.rate_limit),
       filter_(4, g.velocity_cutoff_hz), signals_(shapedLockedSignalNames()) {
@@ -195,6 +196,8 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
                          {g.P_E, "P_E"}, {g.force_limit, "force_limit"},
                          {g.singularity_damping, "singularity_damping"}, {g.singularity_band, "singularity_band"}})
     requireFinite(v, v > 0.0, what, "a finite value > 0");
+  if (g.sequence.enabled && !g.regulate_squeeze)
+    throw std::invalid_argument("shaped-locked sequence: needs regulate_squeeze = true (the sequence loads the grip-force law's squeeze)");
   if (!(g.length_min_factor > 0.0 && g.length_min_factor <= 1.0 && g.length_max_factor >= 1.0))
     throw std::invalid_argument("shaped-locked length bounds: need 0 < length_min_factor <= 1 <= length_max_factor");
   if (!(g.theta_min_factor > 0.0 && g.theta_min_factor <= 1.0 && g.theta_max_factor >= 1.0))
@@ -231,9 +234,12 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
   grasp_axis_ = Vec2::UnitX();
   tau_.setZero();
   for (std::size_t i = 0; i < 2; ++i) {
-    x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = static_[i] = Vec2::Zero();
+    x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = static_[i] = felt_[i] = Vec2::Zero();
     kin_[i].length = L_hat_.segment<2>(2 * Eigen::Index(i));
+    computeKinematics(kin_[i], kin_data_[i], Vec2(m.q.segment<2>(2 * Eigen::Index(i))));
+    x_[i] = frame_.pointToGripper(int(i), kin_data_[i].tip);
   }
+  seq_.reset(m.t, (x_[0] - x_[1]).norm());
   // A slope-limited command starts from the chambers' pressures (a grasp already made is
   // held, not dropped while the command ramps up from 0); m.p is zero on a vented plant.
   loop_.clear();
@@ -272,8 +278,18 @@ void ShapedLockedController::fingerKinematics(int i, const MeasurementT<4>& m, c
   Jpinv_[k] = dampedInverse(J_[k], g_.singularity_damping, g_.singularity_band);
 }
 
-const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, const GripperReference& r) {
-  fault_ = checkControllerInputs(dt, m, r);
+GripperReference ShapedLockedController::sequenced(const GripperReference& r) const {
+  GripperReference out = r;
+  if (!g_.sequence.enabled || !seq_.positionsWidth()) return out;
+  const Vec2 dir = r.xE.norm() > 1e-9 ? Vec2(r.xE.normalized()) : grasp_axis_;
+  out.xE = seq_.widthReference() * dir;
+  out.dxE = seq_.widthRate() * dir;
+  out.ddxE.setZero();
+  return out;
+}
+
+const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, const GripperReference& r_in) {
+  fault_ = checkControllerInputs(dt, m, r_in);
   if (fault_ == ControllerFault::Ok && m.tip2.valid && !(std::isfinite(m.tip2.t) && m.tip2.x.allFinite()))
     fault_ = ControllerFault::NonFiniteMeasurement;
   if (fault_ != ControllerFault::Ok) {
@@ -288,6 +304,10 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   q_ = m.q + g_.sensor_lag * dq;
   fingerKinematics(0, m, dq);
   fingerKinematics(1, m, dq);
+  const GripperReference r = sequenced(r_in);
+  // While the sequence positions the width (closing, opening) the shaped loop acts on it
+  // whole; otherwise the grip-force law sets the squeeze along the grasp axis.
+  const bool regulate = g_.regulate_squeeze && !(g_.sequence.enabled && seq_.positionsWidth());
 
   // Errors and sliding variables on the midpoint and the difference (S0, eq. 6-4).
   e_L_ = 0.5 * (x_[0] + x_[1]) - r.xL;
@@ -298,9 +318,9 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   if (XE.norm() > 1e-9) grasp_axis_ = XE.normalized();
   // Under the grip-force law the width along the grasp axis is the object's: the shaped loop
   // acts across the axis, and along it only damps the tips' relative rate.
-  const Mat2 across = g_.regulate_squeeze ? Mat2(Mat2::Identity() - grasp_axis_ * grasp_axis_.transpose())
+  const Mat2 across = regulate ? Mat2(Mat2::Identity() - grasp_axis_ * grasp_axis_.transpose())
                                           : Mat2(Mat2::Identity());
-  if (g_.regulate_squeeze) {
+  if (regulate) {
     e_E_ = across * e_E_;
     de_E_ = across * de_E_ + grasp_axis_ * grasp_axis_.dot(v_[0] - v_[1]);
   }
@@ -328,7 +348,7 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   // eq. 6-63 as printed: a spring on the measured X_E (position feedback of gain K_s); or the
   // same squeeze at the reference X_Ed, fed forward (no feedback through the valve lag)
   spring_ = -g_.gripping_stiffness * (g_.gripping_feedforward ? r.xE : XE);
-  if (g_.regulate_squeeze) spring_.setZero();  // the squeeze is regulateSqueeze's
+  if (g_.regulate_squeeze) spring_.setZero();  // the squeeze is regulateSqueeze's (or the sequence's width loop's)
   T_L_.noalias() = W_[0] * theta_L_.head<6>() + W_[1] * theta_L_.tail<6>();
   T_L_ -= g_.kv_L * de_L_ + g_.kp_L * e_L_ + F_L_;
   T_E_.noalias() = 0.5 * (W_[0] * theta_E_.head<6>() - W_[1] * theta_E_.tail<6>());
@@ -338,9 +358,11 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   F_[1] = 0.5 * T_L_ - T_E_;
   tau_.head<2>().noalias() = J_[0].transpose() * F_[0];
   tau_.tail<2>().noalias() = J_[1].transpose() * F_[1];
-  if (g_.regulate_squeeze) regulateSqueeze(dt, m, r);
+  if (g_.regulate_squeeze) feltTipForces(m);
+  if (regulate) regulateSqueeze(dt, r);
   const Vec<4>& p = alloc_.allocate(tau_, dt);
   adapt(dt, dq);
+  if (g_.sequence.enabled) advanceSequence(m.t, dt);
   publishSignals();
   return loop_.enabled() ? loop_.command(dt, p, m.p) : p;
 }
@@ -357,14 +379,34 @@ Vec2 ShapedLockedController::staticTipForce(int i, const Vec2& tau) const {
 // each pad presses with the target whatever the adaptation did to the rest of the law. Only
 // the internal force is set: the difference of the pads' forces along the axis (which moves
 // the object along it) stays the locked law's.
-void ShapedLockedController::regulateSqueeze(double dt, const MeasurementT<4>& m, const GripperReference& r) {
+void ShapedLockedController::feltTipForces(const MeasurementT<4>& m) {
+  felt_[0] = staticTipForce(0, model_[0].alpha.cwiseProduct(m.p.head<2>()));
+  felt_[1] = staticTipForce(1, model_[1].alpha.cwiseProduct(m.p.tail<2>()));
+}
+
+// The sequence reads the squeeze the pressures make (half the pads' difference along the
+// axis) and the width; entering the hold starts the grip law afresh, so the told mass's
+// prior fades from the lift, not from the first touch (on the support the load is not felt).
+void ShapedLockedController::advanceSequence(double t, double dt) {
+  const Vec2& a = grasp_axis_;
+  const double felt = 0.5 * (a.dot(felt_[1]) - a.dot(felt_[0]));
+  const GraspPhase before = seq_.phase();
+  seq_.update(t, dt, (x_[0] - x_[1]).norm(), felt, grip_.target());
+  if (before != GraspPhase::Hold && seq_.phase() == GraspPhase::Hold) grip_.reset();
+}
+
+void ShapedLockedController::regulateSqueeze(double dt, const GripperReference& r) {
   const Vec2& a = grasp_axis_;  // from tip 2 to tip 1: finger 1 presses along -a, finger 2 along +a
-  const Vec2 felt = staticTipForce(0, model_[0].alpha.cwiseProduct(m.p.head<2>())) +
-                    staticTipForce(1, model_[1].alpha.cwiseProduct(m.p.tail<2>()));
+  const Vec2 felt = felt_[0] + felt_[1];
   // Friction carries the load across the axis; along it the pads' normal forces do (the
   // locked law's). Along the axis the felt sum is also where the two fingers' squeezes fail
   // to cancel (valve lags, model error): fed back, it would raise the squeeze that made it.
   squeeze_ = grip_.update(dt, felt - a * a.dot(felt), r.ddxL);
+  if (g_.sequence.enabled) {
+    const GraspPhase ph = seq_.phase();
+    if (ph == GraspPhase::Load) squeeze_ = std::max(seq_.contactSqueeze(), seq_.squeezeScale() * squeeze_);
+    if (ph == GraspPhase::Release) squeeze_ *= seq_.squeezeScale();
+  }
   const double made = 0.5 * (a.dot(staticTipForce(1, tau_.tail<2>())) - a.dot(staticTipForce(0, tau_.head<2>())));
   const Vec2 add = (squeeze_ - made) * a;
   tau_.head<2>().noalias() -= J_[0].transpose() * add;
@@ -462,7 +504,10 @@ void ShapedLockedController::publishSignals() {
   signals_[k++] = use_camera_ && tips_[0].hasCamera() && tips_[1].hasCamera() ? 1.0 : 0.0;
   signals_[k++] = g_.regulate_squeeze ? grip_.target() : 0.0;
   signals_[k++] = g_.regulate_squeeze ? grip_.need() : 0.0;
-  signals_.set(k, grip_.load());
+  signals_.set(k, grip_.load()); k += 2;
+  signals_[k++] = g_.sequence.enabled ? double(int(seq_.phase())) : -1.0;
+  signals_[k++] = seq_.feltSqueeze();
+  signals_[k++] = g_.sequence.enabled && seq_.positionsWidth() ? seq_.widthReference() : 0.0;
 }
 
 }  // namespace softgrip

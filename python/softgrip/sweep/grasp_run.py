@@ -62,7 +62,10 @@ def _set(cfg: dict, key: str, v) -> None:
 def build_gripper(study: Study, values: dict, fingers: tuple[Finger, Finger]):
     """The chapter-7 gripper of ``study.plant`` with [rig], [rig<i>], [object], [contact] and the
     run's two rig seeds over it."""
-    base = grasp.thesis_gripper(*fingers, plant=study.plant).config
+    # A made grasp (a sequence) has no protocol disturbance of its own: at the chapter-7 run's
+    # 1 s it would land mid-closing; [rig] force tables still apply.
+    force = None if makes_its_grasp(study, values) else grasp.THESIS_FORCE
+    base = grasp.thesis_gripper(*fingers, plant=study.plant, force=force).config
     config: dict[str, Any] = {}
     for i in (1, 2):
         cfg = copy.deepcopy(base[f"finger{i}"])
@@ -74,7 +77,9 @@ def build_gripper(study: Study, values: dict, fingers: tuple[Finger, Finger]):
     for group in ("object", "contact"):  # partial tables: the plant derives the rest (inertia from mass)
         if table := _group(values, group):
             config[group] = table
-    return grasp.thesis_gripper(*fingers, plant=study.plant, config=config)
+    if makes_its_grasp(study, values):
+        config["support"] = {"enabled": True}
+    return grasp.thesis_gripper(*fingers, plant=study.plant, force=force, config=config)
 
 
 def controller_gains(study: Study, name: str, values: dict) -> dict:
@@ -83,8 +88,17 @@ def controller_gains(study: Study, name: str, values: dict) -> dict:
     base = chapter7.RIG_GAINS if study.plant == "virtual" else chapter7.GAINS  # as chapter 7 runs each plant
     gains = dict(base, p_max=grasp.P_MAX_THESIS, gripping_stiffness=chapter7.design_stiffness(),
                  use_camera_tips=study.plant == "virtual")
-    gains.update(_group(values, name))
+    own = _group(values, name)
+    sequence = {k.partition(".")[2]: v for k, v in own.items() if k.startswith("sequence.")}
+    gains.update({k: v for k, v in own.items() if not k.startswith("sequence.")})
+    if sequence:
+        gains["sequence"] = sequence
     return gains
+
+
+def makes_its_grasp(study: Study, values: dict) -> bool:
+    """Whether the study's controller makes its grasp (a sequence: the object on a support)."""
+    return any(bool(values.get(f"{name}.sequence.enabled", False)) for name in study.controllers)
 
 
 def build_controller(study: Study, name: str, values: dict, fingers: tuple[Finger, Finger]):

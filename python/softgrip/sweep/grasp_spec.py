@@ -39,7 +39,9 @@ TABLES = ("study", "finger", "finger1", "finger2", "rig", "rig1", "rig2", "objec
 def _controller_keys() -> tuple[str, ...]:
     from .._core import shaped_locked_gains
 
-    return ("preset", *sorted(shaped_locked_gains("default")))
+    gains = shaped_locked_gains("default")
+    nested = [f"{k}.{kk}" for k, v in gains.items() if isinstance(v, dict) for kk in v]  # the sequence's
+    return ("preset", *sorted(k for k, v in gains.items() if not isinstance(v, dict)), *nested)
 
 
 #: Controllers of a grasp study and the keyword arguments a spec may set or draw.

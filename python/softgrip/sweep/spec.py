@@ -296,6 +296,8 @@ def controller_parameters(c: _Checker, ctl: dict, controllers: list, known: dict
             c.fail(f"controller.{name}", "expected a table")
         if name not in controllers:
             c.fail(f"controller.{name}", f"not in study.controllers {controllers}")
+        groups = {k.partition(".")[0] for k in known[name] if "." in k}  # [controller.NAME.sequence]
+        table = _flatten(table, groups, known[name])
         c.unknown(table, f"controller.{name}", known[name])
         params += [_param(c, name, k, v, False) for k, v in table.items()]
     return params

@@ -19,6 +19,7 @@
 #include "softgrip/control/closed_loop.hpp"  // ClosedLoopOptionsT: the signal path
 #include "softgrip/control/control_period.hpp"
 #include "softgrip/control/grasp_reference.hpp"
+#include "softgrip/control/grasp_sequence.hpp"
 
 namespace softgrip {
 
@@ -105,6 +106,10 @@ GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspRefe
   ControlPeriodT<4, GripperReference> period(
       controller, [&reference](double t, GripperReference& r) { reference.evaluate(t, r); }, options.supervisor,
       options.take_over);
+  // A controller that makes its grasp says when the object may leave its support
+  // (grasp_sequence.hpp): the support is taken away and put back on its word, as the arm
+  // carrying the hand would lift the object off a table and set it down.
+  const int phase_signal = controller.signals().index("grasp_phase");
   MeasurementT<4> m = rig.measurement();
   auto sense = [&] {
     m = rig.measurement();
@@ -138,6 +143,8 @@ GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspRefe
     ReferenceTraits<GripperReference>::write(period.reference(), log.reference.row(k));
     log.fault[k] = static_cast<int>(controller.fault());
     log.signals.row(k) = controller.signals().values().transpose();
+    if (phase_signal >= 0 && controller.signals()[phase_signal] >= 0.0)
+      rig.setSupport(GraspSequence::supportWanted(GraspPhase(int(controller.signals()[phase_signal]))));
     applied = p;
     if (options.actuate) options.actuate(applied);
     rig.setCommand(options.command_delay > 0 ? in_flight : applied);

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "softgrip/control/controller.hpp"
+#include "softgrip/control/grasp_sequence.hpp"
 #include "softgrip/control/grip_force.hpp"
 #include "softgrip/control/gripper_regressors.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
@@ -105,6 +106,9 @@ struct ShapedLockedGains {
   double load_filter_time = 0.02;  ///< [s] the felt load's low-pass
   double prior_fade_time = 0.5;    ///< [s] the told mass's prior fades out with this
   double disturbance_max = 0.0;    ///< [N] told bound of a sudden force on the tips: its squeeze is kept in reserve
+  /// The grasp as a sequence (grasp_sequence.hpp: close on contact, load, hold, place,
+  /// release); needs regulate_squeeze. Off: the grasp is already made at the start.
+  GraspSequenceSettings sequence;
   GripForceSettings gripSettings() const;
 };
 
@@ -168,12 +172,18 @@ class ShapedLockedController final : public GripperControllerT {
   const Vec2& tip(int i) const { return x_[std::size_t(i)]; }  ///< tip i, gripper frame [m]
   const ShapedLockedGains& gains() const { return g_; }
   const GripForceLaw& grip() const { return grip_; }
+  /// The grasp's sequence (its phase is meaningful when gains().sequence.enabled).
+  const GraspSequence& sequence() const { return seq_; }
 
  private:
   void fingerKinematics(int i, const MeasurementT<4>& m, const Vec4& dq);
   void adapt(double dt, const Vec4& dq);
   Vec2 staticTipForce(int i, const Vec2& tau) const;
-  void regulateSqueeze(double dt, const MeasurementT<4>& m, const GripperReference& r);
+  void regulateSqueeze(double dt, const GripperReference& r);
+  /// The reference the laws follow: r, with the width the sequence's while it positions it.
+  GripperReference sequenced(const GripperReference& r) const;
+  void feltTipForces(const MeasurementT<4>& m);
+  void advanceSequence(double t, double dt);
   void publishSignals();
 
   ShapedLockedGains g_;
@@ -196,6 +206,8 @@ class ShapedLockedController final : public GripperControllerT {
   Vec2 grasp_axis_ = Vec2::UnitX(), spring_ = Vec2::Zero();
   std::array<Vec2, 2> static_;  // K_0 q + G_0(q) + D_0 dq per finger: the told model in slow motion [N m]
   GripForceLaw grip_;
+  GraspSequence seq_;
+  std::array<Vec2, 2> felt_;  // each tip's force the measured pressures make by the told model [N]
   double squeeze_ = 0.0;  // the squeeze the command makes by the told model [N]
   PressureAllocationT<4> alloc_;
   PressureLoopT<4> loop_;

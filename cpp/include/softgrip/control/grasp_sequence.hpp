@@ -1,0 +1,124 @@
+// A grasp as a sequence (docs/control.md, "Made, held, placed"): the gripper closes on an
+// object that rests on a support, loads it to the squeeze its need asks for, holds it while it
+// moves, puts it back and lets go. Each phase ends on what the fingers feel, not on a clock,
+// except where the user says how long (the hold, the place and the release):
+//   Close   tips start open (start_width); the width follows a reference closing at close_speed
+//           until contact is felt: the squeeze the measured pressures make reaches
+//           contact_force (low-passed over contact_time) while the width has stopped closing
+//           (its rate, low-passed twice over contact_time, slower than half close_speed) a
+//           quarter of stall_gap behind its reference, or the width stalls stall_gap behind it;
+//   Load    the squeeze target ramps from the contact to the grip law's over load_time; the
+//           phase ends when the felt squeeze reaches loaded_share of the target with the
+//           width standing still (the pads on the object, not a squeeze closing on nothing):
+//           only then may the support go (supportWanted());
+//   Hold    the grip law holds the object while the reference moves it, for hold_time;
+//   Place   the object is taken back to where the grasp was made over place_time;
+//   Release the squeeze ramps to zero over release_time, the support back under the object;
+//   Open    the width follows a reference opening at open_speed to the made width + 2 open_gap;
+//   Done    the tips stay open.
+// The sequence decides; the controller acts (shaped_locked_controller.cpp) and the reference
+// follows the sequence's clock (SequencedGraspReference). No allocation.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "softgrip/core/settings.hpp"
+
+namespace softgrip {
+
+enum class GraspPhase { Close = 0, Load, Hold, Place, Release, Open, Done };
+
+const char* toString(GraspPhase p);
+
+struct GraspSequenceSettings {
+  bool enabled = false;
+  /// [m] the tips' distance at the start: open on objects up to start_width - 10 mm wide with
+  /// 5 mm or more on each side (34 mm: sides up to 24 mm).
+  double start_width = 0.034;
+  double close_speed = 0.01;   ///< [m/s] the closing reference's speed
+  double contact_force = 0.04; ///< [N] felt squeeze per pad that says both pads touch
+  double contact_time = 0.02;  ///< [s] the felt squeeze's low-pass time constant
+  double stall_gap = 0.002;    ///< [m] the width this far behind its closing reference: a stall
+  double min_width = 0.002;    ///< [m] closed this far with nothing felt: no object (Open)
+  double load_time = 0.3;      ///< [s] the squeeze target's ramp from contact to the grip law's
+  double loaded_share = 0.9;   ///< the felt squeeze at this share of the target ends the load
+  double hold_time = std::numeric_limits<double>::infinity();  ///< [s] before placing
+  double place_time = 1.0;     ///< [s] back to where the grasp was made
+  double release_time = 0.5;   ///< [s] the squeeze's ramp down to zero
+  double open_speed = 0.01;    ///< [m/s] the opening reference's speed
+  double open_gap = 0.005;     ///< [m] per pad: how far beyond the made width the tips open
+  /// @throw std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+class GraspSequence {
+ public:
+  explicit GraspSequence(const GraspSequenceSettings& s = GraspSequenceSettings());
+
+  /// At the controller's start: time t [s], the measured width [m] (the distance of the tips).
+  void reset(double t, double width);
+  /// One period at time t: the measured width [m], the squeeze per pad the measured pressures
+  /// make by the told model [N], and the grip law's target [N].
+  void update(double t, double dt, double width, double felt_squeeze, double target);
+
+  GraspPhase phase() const { return phase_; }
+  double phaseStart() const { return phase_t0_; }
+  /// Time the hold began [s] (+inf before) and the placing began [s] (+inf before).
+  double holdStart() const { return hold_t0_; }
+  double placeStart() const { return place_t0_; }
+  /// true while the width is a position reference (Close, Open, Done); then widthReference()
+  /// and widthRate() say where; otherwise the squeeze is regulated, scaled by squeezeScale().
+  bool positionsWidth() const;
+  double widthReference() const { return width_ref_; }
+  double widthRate() const { return width_rate_; }
+  /// Share of the grip law's target the squeeze is pinned to (0 to 1).
+  double squeezeScale() const { return scale_; }
+  /// The squeeze floor while loading: the contact's (so the ramp starts where the pads are).
+  double contactSqueeze() const { return contact_squeeze_; }
+  /// Whether the object should be on its support now (before the load is made, after placing).
+  bool supportWanted() const { return supportWanted(phase_); }
+  static bool supportWanted(GraspPhase p) { return p < GraspPhase::Hold || p >= GraspPhase::Release; }
+  double feltSqueeze() const { return felt_; }
+  /// The width's rate [m/s], low-passed twice over contact_time.
+  double measuredWidthRate() const { return rate_; }
+  const GraspSequenceSettings& settings() const { return s_; }
+
+ private:
+  void enter(GraspPhase p, double t);
+  void close(double t, double dt, double width);
+  void open(double dt);
+  bool still() const { return std::abs(rate_) < 0.5 * s_.close_speed; }
+
+  GraspSequenceSettings s_;
+  GraspPhase phase_ = GraspPhase::Close;
+  double phase_t0_ = 0.0, hold_t0_ = 0.0, place_t0_ = 0.0;
+  double width_ref_ = 0.0, width_rate_ = 0.0, made_width_ = 0.0;
+  double felt_ = 0.0, scale_ = 0.0, contact_squeeze_ = 0.0;
+  double width_f_ = 0.0, rate_ = 0.0;  // the measured width low-passed, and its rate
+};
+
+/// The sequence's settings (core/settings.hpp): the gains' "sequence" table.
+inline const settings::Table<GraspSequenceSettings>& graspSequenceSettings() {
+  using C = GraspSequenceSettings;
+  using namespace settings;
+  static const Table<C> t{
+      flag("enabled", &C::enabled, "make the grasp: close on contact, load, hold, place, release (needs regulate_squeeze)"),
+      number("start_width", &C::start_width, "m", positive(), "the tips' distance at the start (34 mm: objects up to 24 mm, 5 mm a side)"),
+      number("close_speed", &C::close_speed, "m/s", positive(), "the closing width reference's speed"),
+      number("contact_force", &C::contact_force, "N", positive(), "felt squeeze per pad that says the pads touch"),
+      number("contact_time", &C::contact_time, "s", positive(), "the felt squeeze's low-pass time constant"),
+      number("stall_gap", &C::stall_gap, "m", positive(), "the width this far behind its closing reference: a stall (contact)"),
+      number("min_width", &C::min_width, "m", nonNegative(), "closed this far with nothing felt: no object, open again"),
+      number("load_time", &C::load_time, "s", positive(), "the squeeze's ramp from contact to the grip law's target"),
+      number("loaded_share", &C::loaded_share, "", closed(0.0, 1.0), "the felt squeeze at this share of the target ends the load"),
+      number("hold_time", &C::hold_time, "s", nonNegative(), "how long to hold before placing; none: to the end").noneAt(kInf),
+      number("place_time", &C::place_time, "s", positive(), "back to where the grasp was made"),
+      number("release_time", &C::release_time, "s", positive(), "the squeeze's ramp down to zero"),
+      number("open_speed", &C::open_speed, "m/s", positive(), "the opening width reference's speed"),
+      number("open_gap", &C::open_gap, "m", nonNegative(), "per pad: how far beyond the made width the tips open"),
+  };
+  return t;
+}
+
+}  // namespace softgrip

@@ -1,0 +1,125 @@
+#include "softgrip/control/grasp_sequence.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace softgrip {
+
+const char* toString(GraspPhase p) {
+  switch (p) {
+    case GraspPhase::Close: return "close";
+    case GraspPhase::Load: return "load";
+    case GraspPhase::Hold: return "hold";
+    case GraspPhase::Place: return "place";
+    case GraspPhase::Release: return "release";
+    case GraspPhase::Open: return "open";
+    case GraspPhase::Done: return "done";
+  }
+  return "unknown";
+}
+
+void GraspSequenceSettings::validate() const {
+  auto need = [](bool ok, const char* what, double v, const char* bound) {
+    if (!ok || std::isnan(v))
+      throw std::invalid_argument(std::string("grasp sequence: ") + what + " = " + std::to_string(v) +
+                                  ", expected " + bound);
+  };
+  need(start_width > 0.0 && std::isfinite(start_width), "start_width", start_width, "> 0 m");
+  need(close_speed > 0.0 && std::isfinite(close_speed), "close_speed", close_speed, "> 0 m/s");
+  need(contact_force > 0.0 && std::isfinite(contact_force), "contact_force", contact_force, "> 0 N");
+  need(contact_time > 0.0 && std::isfinite(contact_time), "contact_time", contact_time, "> 0 s");
+  need(stall_gap > 0.0 && std::isfinite(stall_gap), "stall_gap", stall_gap, "> 0 m");
+  need(min_width >= 0.0 && min_width < start_width, "min_width", min_width, "in [0, start_width)");
+  need(load_time > 0.0 && std::isfinite(load_time), "load_time", load_time, "> 0 s");
+  need(loaded_share > 0.0 && loaded_share <= 1.0, "loaded_share", loaded_share, "in (0, 1]");
+  need(hold_time >= 0.0, "hold_time", hold_time, ">= 0 s (inf: hold to the end)");
+  need(place_time > 0.0 && std::isfinite(place_time), "place_time", place_time, "> 0 s");
+  need(release_time > 0.0 && std::isfinite(release_time), "release_time", release_time, "> 0 s");
+  need(open_speed > 0.0 && std::isfinite(open_speed), "open_speed", open_speed, "> 0 m/s");
+  need(open_gap >= 0.0 && std::isfinite(open_gap), "open_gap", open_gap, ">= 0 m");
+}
+
+GraspSequence::GraspSequence(const GraspSequenceSettings& s) : s_(s) { s_.validate(); }
+
+void GraspSequence::reset(double t, double width) {
+  felt_ = scale_ = contact_squeeze_ = rate_ = 0.0;
+  made_width_ = width_ref_ = width_f_ = width;
+  width_rate_ = -s_.close_speed;
+  hold_t0_ = place_t0_ = std::numeric_limits<double>::infinity();
+  enter(GraspPhase::Close, t);
+}
+
+bool GraspSequence::positionsWidth() const {
+  return phase_ == GraspPhase::Close || phase_ == GraspPhase::Open || phase_ == GraspPhase::Done;
+}
+
+void GraspSequence::enter(GraspPhase p, double t) {
+  phase_ = p;
+  phase_t0_ = t;
+  if (p == GraspPhase::Hold) hold_t0_ = t;
+  if (p == GraspPhase::Place) place_t0_ = t;
+}
+
+void GraspSequence::update(double t, double dt, double width, double felt_squeeze, double target) {
+  const double a = 1.0 - std::exp(-dt / s_.contact_time);
+  felt_ += a * (felt_squeeze - felt_);
+  const double dw = a * (width - width_f_);
+  width_f_ += dw;
+  rate_ += a * (dw / dt - rate_);
+  const double in_phase = t - phase_t0_;
+  switch (phase_) {
+    case GraspPhase::Close: close(t, dt, width); break;
+    case GraspPhase::Load:
+      scale_ = std::min(1.0, in_phase / s_.load_time);
+      if (scale_ >= 1.0 && felt_ >= s_.loaded_share * target && still()) enter(GraspPhase::Hold, t);
+      break;
+    case GraspPhase::Hold:
+      if (in_phase >= s_.hold_time) enter(GraspPhase::Place, t);
+      break;
+    case GraspPhase::Place:
+      if (in_phase >= s_.place_time) enter(GraspPhase::Release, t);
+      break;
+    case GraspPhase::Release:
+      scale_ = std::max(0.0, 1.0 - in_phase / s_.release_time);
+      if (scale_ <= 0.0) {
+        width_ref_ = width;
+        width_rate_ = s_.open_speed;
+        enter(GraspPhase::Open, t);
+      }
+      break;
+    case GraspPhase::Open: open(dt); if (width_rate_ == 0.0) enter(GraspPhase::Done, t); break;
+    case GraspPhase::Done: break;
+  }
+}
+
+// Contact is the felt squeeze or the width stalling behind its reference; closed to
+// min_width with neither, there is nothing to grasp and the tips open again.
+void GraspSequence::close(double t, double dt, double width) {
+  width_ref_ = std::max(s_.min_width, width_ref_ - s_.close_speed * dt);
+  // The felt squeeze counts once the width lags its reference a quarter of the stall gap
+  // (the pads held back by something), not at the start, where the pressures settle.
+  const double lag = width - width_ref_;
+  const bool felt = felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap && still();
+  const bool stalled = lag >= s_.stall_gap;
+  if (felt || stalled) {
+    made_width_ = width;
+    contact_squeeze_ = std::max(0.0, felt_);
+    width_rate_ = 0.0;
+    scale_ = 0.0;
+    enter(GraspPhase::Load, t);
+  } else if (width_ref_ <= s_.min_width) {
+    made_width_ = width - 2.0 * s_.open_gap;  // open back to where the tips were
+    width_rate_ = s_.open_speed;
+    enter(GraspPhase::Open, t);
+  }
+}
+
+void GraspSequence::open(double dt) {
+  const double goal = made_width_ + 2.0 * s_.open_gap;
+  width_ref_ = std::min(goal, width_ref_ + s_.open_speed * dt);
+  if (width_ref_ >= goal) width_rate_ = 0.0;
+}
+
+}  // namespace softgrip

@@ -1,0 +1,165 @@
+// The grasp sequence's decisions (grasp_sequence.hpp), driven with made-up readings: each
+// phase ends on what it is documented to end on, and on nothing else.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "softgrip/control/grasp_sequence.hpp"
+#include "softgrip/control/sequenced_grasp_reference.hpp"
+
+using namespace softgrip;
+
+namespace {
+
+constexpr double kDt = 1e-3;
+
+struct Driven {
+  GraspSequence seq;
+  double t = 0.0;
+  explicit Driven(GraspSequenceSettings s, double width = 0.034) : seq(s) { seq.reset(0.0, width); }
+  /// Periods until the phase changes or `limit` s pass; the readings from the callbacks.
+  template <class Width, class Felt>
+  double runUntilChange(double limit, Width width, Felt felt, double target) {
+    const GraspPhase start = seq.phase();
+    const double t0 = t;
+    while (seq.phase() == start && t - t0 < limit) {
+      t += kDt;
+      seq.update(t, kDt, width(t), felt(t), target);
+    }
+    return t - t0;
+  }
+};
+
+GraspSequenceSettings sequenceSettings() {
+  GraspSequenceSettings s;
+  s.enabled = true;
+  s.hold_time = 2.0;
+  return s;
+}
+
+}  // namespace
+
+// Plausible bugs: contact read from the raw (unfiltered) squeeze, the width reference not
+// closing at close_speed, the load ending before its ramp.
+TEST(GraspSequence, ClosesAtItsSpeedUntilTheFeltSqueezeSaysContact) {
+  Driven d(sequenceSettings());
+  // the tips follow the reference exactly; the pads touch at 20 mm, then feel 0.1 N
+  const double t_touch = (0.034 - 0.020) / 0.01;
+  auto width = [&](double) { return std::max(0.020, d.seq.widthReference()); };
+  auto felt = [&](double t) { return t >= t_touch ? 0.1 : 0.0; };
+  d.runUntilChange(10.0, width, felt, 1.0);
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Load);
+  // low-passed 0.1 N crosses 0.04 N after -tau ln(1 - 0.4) = 10.2 ms, but contact waits for
+  // the width to stand (its twice low-passed rate falls from 10 to 5 mm/s after x tau with
+  // (1 + x) e^-x = 1/2, x = 1.6783: 33.6 ms) and to lag its reference by 0.5 mm (50 ms)
+  const double x = 1.678347;
+  ASSERT_NEAR((1 + x) * std::exp(-x), 0.5, 1e-6);
+  EXPECT_NEAR(d.t, t_touch + std::max(x * 0.02, 0.25 * 0.002 / 0.01), 2e-3);
+  EXPECT_NEAR(d.seq.widthReference(), 0.034 - 0.01 * d.t, 2e-5);
+  EXPECT_FALSE(d.seq.positionsWidth());
+  EXPECT_TRUE(d.seq.supportWanted());
+  // the load ramps over load_time and ends only when the felt squeeze reaches 0.9 x target
+  const double t_load = d.t;
+  d.runUntilChange(10.0, width, [](double) { return 0.5; }, 1.0);  // 0.5 < 0.9: never
+  EXPECT_EQ(d.seq.phase(), GraspPhase::Load);
+  EXPECT_DOUBLE_EQ(d.seq.squeezeScale(), 1.0);
+  d.runUntilChange(10.0, width, [](double) { return 0.95; }, 1.0);
+  EXPECT_EQ(d.seq.phase(), GraspPhase::Hold);
+  EXPECT_FALSE(d.seq.supportWanted());
+  EXPECT_GT(d.t - t_load, 0.3);
+}
+
+// Plausible bugs: a stall measured from the wrong side, never ending the close.
+TEST(GraspSequence, AStalledWidthIsContactToo) {
+  Driven d(sequenceSettings());
+  auto width = [&](double) { return std::max(0.025, d.seq.widthReference()); };  // stops at 25 mm
+  d.runUntilChange(10.0, width, [](double) { return 0.0; }, 1.0);
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Load);
+  EXPECT_NEAR(d.seq.widthReference(), 0.025 - 0.002, 1.1e-5);  // 2 mm behind
+}
+
+// Plausible bugs: closing for ever on nothing, or squeezing on an empty hand.
+TEST(GraspSequence, NothingBetweenTheTipsOpensThemAgain) {
+  Driven d(sequenceSettings());
+  auto width = [&](double) { return d.seq.widthReference(); };
+  d.runUntilChange(10.0, width, [](double) { return 0.0; }, 1.0);
+  EXPECT_EQ(d.seq.phase(), GraspPhase::Open);
+  EXPECT_NEAR(d.t, (0.034 - 0.002) / 0.01, 2e-3);
+  d.runUntilChange(10.0, width, [](double) { return 0.0; }, 1.0);
+  EXPECT_EQ(d.seq.phase(), GraspPhase::Done);
+  EXPECT_NEAR(d.seq.widthReference(), 0.002, 1e-12);  // back to where the tips were
+}
+
+// Plausible bugs: placing before hold_time, releasing without a ramp, opening to the wrong
+// width, the support not wanted back before the squeeze is let go.
+TEST(GraspSequence, HoldsForItsTimeThenPlacesReleasesAndOpens) {
+  Driven d(sequenceSettings());
+  bool opening = false;  // the tips stand at 34 mm (the object fills them) until they open
+  auto width = [&](double) { return opening ? d.seq.widthReference() : 0.034; };
+  auto squeeze = [](double) { return 1.0; };
+  d.runUntilChange(10.0, width, squeeze, 1.0);  // contact at once (1 N felt)
+  d.runUntilChange(10.0, width, squeeze, 1.0);
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Hold);
+  EXPECT_NEAR(d.runUntilChange(10.0, width, squeeze, 1.0), 2.0, 1.5e-3);
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Place);
+  EXPECT_NEAR(d.runUntilChange(10.0, width, squeeze, 1.0), 1.0, 1.5e-3);
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Release);
+  EXPECT_TRUE(d.seq.supportWanted());
+  d.t += kDt;
+  d.seq.update(d.t, kDt, 0.034, 1.0, 1.0);
+  EXPECT_NEAR(d.seq.squeezeScale(), 1.0 - kDt / 0.5, 1e-9);
+  d.runUntilChange(10.0, width, squeeze, 1.0);
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Open);
+  EXPECT_TRUE(d.seq.positionsWidth());
+  opening = true;
+  d.runUntilChange(10.0, width, squeeze, 1.0);
+  EXPECT_EQ(d.seq.phase(), GraspPhase::Done);
+  EXPECT_NEAR(d.seq.widthReference(), 0.034 + 2 * 0.005, 1e-12);
+}
+
+TEST(GraspSequence, BadSettingsAreRefusedNamingTheField) {
+  GraspSequenceSettings s = sequenceSettings();
+  s.close_speed = 0.0;
+  try {
+    GraspSequence seq(s);
+    FAIL() << "close_speed = 0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("close_speed"), std::string::npos) << e.what();
+  }
+  s = sequenceSettings();
+  s.min_width = s.start_width;
+  EXPECT_THROW(GraspSequence{s}, std::invalid_argument);
+}
+
+// Plausible bugs: the path's clock not starting at the lift, the placing move not ending at
+// the path's start, derivatives that are not those of the positions.
+TEST(SequencedGraspReference, RunsThePathFromTheLiftAndTakesItBackByMinimumJerk) {
+  GraspSequenceSettings s = sequenceSettings();
+  Driven d(s);
+  auto width = [](double) { return 0.034; };
+  auto squeeze = [](double) { return 1.0; };
+  d.runUntilChange(10.0, width, squeeze, 1.0);
+  d.runUntilChange(10.0, width, squeeze, 1.0);
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Hold);
+  const auto path = thesisGraspReference();
+  const SequencedGraspReference ref(path, d.seq);
+  const double lift = d.seq.holdStart();
+  for (double t : {lift, lift + 0.3, lift + 1.7})
+    EXPECT_TRUE(ref.at(t).xL.isApprox(path->at(t - lift).xL, 1e-15)) << t;
+  d.runUntilChange(10.0, width, squeeze, 1.0);
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Place);
+  const double t0 = d.seq.placeStart(), T = s.place_time;
+  EXPECT_TRUE(ref.at(t0).xL.isApprox(path->at(t0 - lift).xL, 1e-12));
+  EXPECT_TRUE(ref.at(t0 + T).xL.isApprox(path->at(0.0).xL, 1e-12));
+  EXPECT_TRUE(ref.at(t0 + T).dxL.isZero(1e-12));
+  const double h = 1e-5;
+  for (double u : {0.1, 0.45, 0.8}) {
+    const double t = t0 + u * T;
+    const Vec2 v = (ref.at(t + h).xL - ref.at(t - h).xL) / (2 * h);
+    const Vec2 a = (ref.at(t + h).dxL - ref.at(t - h).dxL) / (2 * h);
+    EXPECT_TRUE(ref.at(t).dxL.isApprox(v, 1e-6)) << u;
+    EXPECT_TRUE(ref.at(t).ddxL.isApprox(a, 1e-5)) << u;
+  }
+}

@@ -1,0 +1,97 @@
+"""Made, held, placed (docs/control.md): the shaped-locked controller's grasp sequence on the
+gripper plants, judged by the plant's truth, which the controller never sees (object pose,
+contact forces, the support). The objects are other than the thesis's (sides 17-24 mm,
+5-20 g, pads 0.5-1.0); the controller is told only the bounds friction >= 0.5, mass <= 20 g."""
+
+import numpy as np
+import pytest
+
+import softgrip
+from softgrip import grasp, grasp_control
+from softgrip.experiments import chapter7
+
+G = 9.81
+FINGER = softgrip.Finger.thesis()
+TOLD = dict(regulate_squeeze=True, friction_min=0.5, object_mass=0.020, grip_margin=1.5, disturbance_max=0.0,
+            grip_force_min=0.5, p_max=3.0)
+PHASES = ("close", "load", "hold", "place", "release", "open", "done")
+
+
+def made_grasp(plant, side, mass, friction, hold=3.0, seed=7, **sequence):
+    cfg = {"object": {"side": side, "mass": mass}, "contact": {"friction": friction}, "support": {"enabled": True}}
+    rig = grasp.thesis_gripper(FINGER, FINGER, plant=plant, force=None, seed=seed, config=cfg)
+    gains = dict(chapter7.RIG_GAINS if plant == "virtual" else chapter7.GAINS, **TOLD,
+                 grip_force_max=0.8 if plant == "virtual" else 2.0, use_camera_tips=plant == "virtual",
+                 sequence=dict(enabled=True, hold_time=hold, **sequence))
+    c = grasp_control.ShapedLockedController(FINGER, FINGER, **gains)
+    return grasp.simulate(rig, c, grasp.thesis_reference(), hold + 5.0)
+
+
+CASES = [("ideal", 0.017, 0.005, 0.5), ("ideal", 0.024, 0.020, 0.5), ("virtual", 0.017, 0.020, 1.0),
+         ("virtual", 0.024, 0.005, 0.5), ("virtual", 0.020, 0.012, 0.7)]
+
+
+@pytest.fixture(scope="module", params=CASES, ids=lambda c: f"{c[0]}-{c[1] * 1e3:g}mm-{c[2] * 1e3:g}g-mu{c[3]:g}")
+def run(request):
+    return request.param, made_grasp(*request.param)
+
+
+def test_the_phases_come_in_order_and_each_comes(run):
+    _, r = run
+    phase = r.signals["grasp_phase"].astype(int)
+    assert np.all(np.diff(phase) >= 0)
+    assert set(phase) == set(range(len(PHASES)))
+
+
+def test_the_tips_start_at_least_5_mm_from_the_faces_with_one_reference_for_every_side(run):
+    (_, side, _, _), r = run
+    faces = r.object[0, 0] + np.array([0.5, -0.5]) * side  # the object's start: square to the gripper
+    gaps = np.abs(r.tip[0, [0, 2]] - faces)
+    assert gaps.min() >= 0.005 - 1e-6, gaps
+
+
+def test_the_support_goes_only_once_the_squeeze_carries_the_object(run):
+    """At the lift each pad presses with at least the object's need m g / (2 mu) (the
+    plant's normal forces and the object's true mass and friction)."""
+    (_, _, mass, friction), r = run
+    lift = np.argmax(r.signals["grasp_phase"] == 2)
+    need = mass * G / (2 * friction)
+    assert np.all(r.normal_force[lift] >= need), (r.normal_force[lift], need)
+    # before it: on the support, not moved by the closing fingers by more than a millimetre
+    assert np.max(np.abs(r.object[:lift, :2] - r.object[0, :2])) < 1e-3
+
+
+def test_the_object_is_held_placed_and_released_at_rest_on_its_support(run):
+    (plant, _, _, _), r = run
+    assert not r.dropped, r.drop_time
+    done = r.signals["grasp_phase"] == 6
+    assert np.all(r.normal_force[done] == 0.0)  # the tips have let go
+    assert np.linalg.norm(r.object_velocity[-1, :2]) < 1e-4  # at rest: not tossed
+    assert abs(r.object[-1, 2] - r.object[0, 2]) < 0.05  # set down square, not tipped over
+    # set down near where it was picked (the slip it took in the hold moves it)
+    assert np.linalg.norm(r.object[-1, :2] - r.object[0, :2]) < 0.01
+    assert r.p_cmd.max() <= 3.0 + 1e-12
+
+
+def test_an_empty_hand_closes_then_opens_and_never_squeezes():
+    """With the object elsewhere the fingers close to min_width, feel nothing and open."""
+    cfg = {"object_enabled": False}
+    rig = grasp.thesis_gripper(FINGER, FINGER, plant="ideal", force=None, config=cfg)
+    gains = dict(chapter7.GAINS, **TOLD, sequence=dict(enabled=True, min_width=0.008))
+    r = grasp.simulate(rig, grasp_control.ShapedLockedController(FINGER, FINGER, **gains), grasp.thesis_reference(), 4.0)
+    phase = r.signals["grasp_phase"].astype(int)
+    assert 2 not in phase and phase[-1] == 6  # never loaded, never lifted; open again
+    assert r.signals["grip_force"].max() == 0.0  # the law never pinned a squeeze
+
+
+def test_a_sequence_needs_a_support_and_the_grip_law():
+    rig = grasp.thesis_gripper(FINGER, FINGER, plant="ideal", force=None)
+    c = grasp_control.ShapedLockedController(FINGER, FINGER, **dict(chapter7.GAINS, **TOLD, sequence={"enabled": True}))
+    with pytest.raises(ValueError, match="support"):
+        grasp.simulate(rig, c, grasp.thesis_reference(), 1.0)
+    with pytest.raises(ValueError, match="regulate_squeeze"):
+        grasp_control.ShapedLockedController(FINGER, FINGER, sequence={"enabled": True})
+    with pytest.raises(ValueError, match="close_speed"):
+        grasp_control.ShapedLockedController(FINGER, FINGER, **dict(TOLD, sequence={"enabled": True, "close_speed": -1}))
+    with pytest.raises(KeyError, match="closing_speed"):
+        grasp_control.ShapedLockedController(FINGER, FINGER, **dict(TOLD, sequence={"closing_speed": 1}))
