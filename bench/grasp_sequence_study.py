@@ -21,6 +21,7 @@ import numpy as np
 import softgrip
 from softgrip import grasp, grasp_control
 from softgrip.experiments import chapter7
+from softgrip.uncertainty import scaled_estimate
 
 FINGER = softgrip.Finger.thesis()
 #: what the controller is told: the study's bounds, and the grip's floor and cap
@@ -37,13 +38,14 @@ def draw(seed: int, runs: int) -> np.ndarray:
 
 
 def run(args) -> dict:
-    plant, (side, mass, friction), rig_seed, hold, told, sequence = args
+    plant, (side, mass, friction), rig_seed, hold, told, sequence, scale = args
     cfg = {"object": {"side": side, "mass": mass}, "contact": {"friction": friction}, "support": {"enabled": sequence}}
     rig = grasp.thesis_gripper(FINGER, FINGER, plant=plant, force=None, seed=rig_seed, config=cfg)
     gains = dict(chapter7.RIG_GAINS if plant == "virtual" else chapter7.GAINS, **told,
                  grip_force_max=CAP[plant], use_camera_tips=plant == "virtual",
                  sequence=dict(enabled=sequence, hold_time=hold))
-    c = grasp_control.ShapedLockedController(FINGER, FINGER, **gains)
+    est = scaled_estimate(FINGER, scale)
+    c = grasp_control.ShapedLockedController(est, est, **gains)
     r = grasp.simulate(rig, c, grasp.thesis_reference(), hold + 5.0 if sequence else hold)
     phase = r.signals["grasp_phase"]
     lifted = bool(np.any(phase == 2)) or not sequence
@@ -71,16 +73,19 @@ def main() -> None:
     ap.add_argument("--margin", type=float, default=TOLD["grip_margin"], help="grip_margin")
     ap.add_argument("--no-sequence", action="store_true",
                     help="the grasp already made at the start, at the reference's 20 mm width (no support)")
+    ap.add_argument("--estimate-scale", type=float, default=1.0,
+                    help="the controller's finger model: masses, stiffness and damping times this")
     a = ap.parse_args()
     told = dict(TOLD, grip_force_min=a.floor, grip_margin=a.margin)
     objects = draw(a.seed, a.runs)
-    jobs = [(plant, tuple(o), 1000 * a.seed + 7 * i, a.hold, told, not a.no_sequence) for plant in a.plants.split(",")
+    jobs = [(plant, tuple(o), 1000 * a.seed + 7 * i, a.hold, told, not a.no_sequence, a.estimate_scale) for plant in a.plants.split(",")
             for i, o in enumerate(objects)]
     with Pool(a.workers) as pool:
         rows = pool.map(run, jobs)
     print(f"objects: {a.runs} from seed {a.seed} (sides 17-24 mm, 5-20 g, friction 0.5-1.0), hold {a.hold:g} s, "
           f"grip_force_min {a.floor:g} N, grip_margin {a.margin:g}"
-          f"{', the grasp made at the start (no sequence)' if a.no_sequence else ''}\n")
+          f"{', the grasp made at the start (no sequence)' if a.no_sequence else ''}, "
+          f"estimates x {a.estimate_scale:g}\n")
     print("| plant | lifted | held through the hold | placed and released at rest | max slip [mm] (median / max) "
           "| set down from where picked [mm] (median / max) |")
     print("|---|---|---|---|---|---|")

@@ -283,3 +283,54 @@ def test_a_finger_that_cannot_reach_the_start_is_a_failed_row_saying_why():
     row = run_index(s, 0)[0]
     assert row["failed"] and not row["dropped"] and "finger 1's start tip" in row["error"]
     assert all(math.isnan(row[k]) for k in ("rmse_locked_x", "rmse_object_angle", "max_slip", "drop_time"))
+
+
+SEQUENCE = """
+[controller.shaped-locked]
+regulate_squeeze = true
+friction_min = 0.5
+object_mass = 0.02
+grip_force_min = 0.5
+
+[controller.shaped-locked.sequence]
+enabled = true
+hold_time = {hold}
+"""
+
+
+def test_a_sequence_study_makes_its_grasp_on_a_support_like_the_run_built_by_hand():
+    """[controller.shaped-locked.sequence] reaches the controller, the rig gets its support and
+    no protocol disturbance: the row equals the sequence run built here from its inputs."""
+    # exact estimates: with the told fingers 10 % stiffer the closing width loop runs away
+    # (docs/control.md, "Made, held, placed")
+    text = GRASP.format(runs=1, plant="ideal").split("[controller.shaped-locked]")[0] + SEQUENCE.format(hold=0.5)
+    text = text.replace("scale = {{ choice = [0.9, 1.1] }}".replace("{{", "{").replace("}}", "}"), "scale = 1.0")
+    assert "scale = 1.0" in text
+    s = parse_spec(text.replace("duration = 2.0", "duration = 3.0"), "g.toml")
+    row = run_index(s, 0)[0]
+    base = softgrip.Finger.thesis()
+    k = [row["finger.stiffness_1"], row["finger.stiffness_2"]]
+    f1 = base.replace(stiffness=k)
+    f2 = base.replace(stiffness=k, masses=[row["finger2.masses_1"], row["finger2.masses_2"]])
+    tau = [row["rig1.time_constant_1"], row["rig1.time_constant_2"]]
+    rig = grasp.thesis_gripper(f1, f2, plant="ideal", force=None, config={
+        "finger1": {"seed": row["rig1.seed"], "time_constant": tau}, "finger2": {"seed": row["rig2.seed"]},
+        "object": {"mass": row["object.mass"]}, "contact": {"friction": row["contact.friction"]},
+        "support": {"enabled": True}})
+    sc = row["estimate.scale"]
+    est = [f.replace(masses=list(np.multiply(f.masses, sc)), stiffness=list(np.multiply(f.stiffness, sc)),
+                     damping=list(np.multiply(f.damping, sc))) for f in (f1, f2)]
+    gains = dict(chapter7.GAINS, p_max=3.0, gripping_stiffness=chapter7.design_stiffness(), regulate_squeeze=True,
+                 friction_min=0.5, object_mass=0.02, grip_force_min=0.5, sequence={"enabled": True, "hold_time": 0.5})
+    res = grasp.simulate(rig, softgrip.grasp_control.ShapedLockedController(*est, **gains), grasp.thesis_reference(), 3.0)
+    assert set(res.signals["grasp_phase"].astype(int)) >= {0, 1, 2, 3}  # made, held, placing
+    assert row["max_slip"] == pytest.approx(res.slip.max(), rel=1e-12)
+    assert row["rmse_locked_y"] == pytest.approx(_locked_rmse(res, 0.05)[1], rel=1e-12)
+    assert row["dropped"] is res.dropped is False
+
+
+def test_an_unknown_sequence_key_is_refused_with_its_line():
+    text = GRASP.format(runs=1, plant="ideal").split("[controller.shaped-locked]")[0] + SEQUENCE.format(hold=0.5)
+    with pytest.raises(SpecError) as exc:
+        parse_spec(text.replace("hold_time", "hold_for"), "g.toml")
+    assert "controller.shaped-locked.sequence.hold_for" in str(exc.value), str(exc.value)

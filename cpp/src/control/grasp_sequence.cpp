@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -45,6 +46,7 @@ GraspSequence::GraspSequence(const GraspSequenceSettings& s) : s_(s) { s_.valida
 
 void GraspSequence::reset(double t, double width) {
   felt_ = scale_ = contact_squeeze_ = rate_ = 0.0;
+  free_felt_ = std::numeric_limits<double>::infinity();
   made_width_ = width_ref_ = width_f_ = width;
   width_rate_ = -s_.close_speed;
   hold_t0_ = place_t0_ = std::numeric_limits<double>::infinity();
@@ -100,12 +102,16 @@ void GraspSequence::close(double t, double dt, double width) {
   width_ref_ = std::max(s_.min_width, width_ref_ - s_.close_speed * dt);
   // The felt squeeze counts once the width lags its reference a quarter of the stall gap
   // (the pads held back by something), not at the start, where the pressures settle.
+  // The squeeze is felt as a rise over the least felt while closing free: a told model that
+  // is off feels a squeeze where there is none, and that offset is not contact. A stall is a
+  // width that stands behind its reference, not one that runs away from it.
   const double lag = width - width_ref_;
-  const bool felt = felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap && still();
-  const bool stalled = lag >= s_.stall_gap;
+  free_felt_ = std::min(free_felt_, felt_);
+  const bool felt = felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap && still();
+  const bool stalled = lag >= s_.stall_gap && still();
   if (felt || stalled) {
     made_width_ = width;
-    contact_squeeze_ = std::max(0.0, felt_);
+    contact_squeeze_ = std::max(0.0, felt_ - free_felt_);
     width_rate_ = 0.0;
     scale_ = 0.0;
     enter(GraspPhase::Load, t);

@@ -69,6 +69,7 @@ def build_gripper(study: Study, values: dict, fingers: tuple[Finger, Finger]):
     config: dict[str, Any] = {}
     for i in (1, 2):
         cfg = copy.deepcopy(base[f"finger{i}"])
+        cfg["substeps"] = 0  # automatic for this run's object and support, not the base rig's
         for group in ("rig", f"rig{i}"):
             for k, v in _group(values, group).items():
                 _set(cfg, k, v)

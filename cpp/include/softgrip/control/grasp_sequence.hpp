@@ -3,10 +3,10 @@
 // moves, puts it back and lets go. Each phase ends on what the fingers feel, not on a clock,
 // except where the user says how long (the hold, the place and the release):
 //   Close   tips start open (start_width); the width follows a reference closing at close_speed
-//           until contact is felt: the squeeze the measured pressures make reaches
-//           contact_force (low-passed over contact_time) while the width has stopped closing
+//           until contact is felt: the squeeze the measured pressures make (low-passed over
+//           contact_time) rises contact_force above its least while closing, while the width has stopped closing
 //           (its rate, low-passed twice over contact_time, slower than half close_speed) a
-//           quarter of stall_gap behind its reference, or the width stalls stall_gap behind it;
+//           quarter of stall_gap behind its reference, or the width stands stall_gap behind it;
 //   Load    the squeeze target ramps from the contact to the grip law's over load_time; the
 //           phase ends when the felt squeeze reaches loaded_share of the target with the
 //           width standing still (the pads on the object, not a squeeze closing on nothing):
@@ -96,6 +96,7 @@ class GraspSequence {
   double width_ref_ = 0.0, width_rate_ = 0.0, made_width_ = 0.0;
   double felt_ = 0.0, scale_ = 0.0, contact_squeeze_ = 0.0;
   double width_f_ = 0.0, rate_ = 0.0;  // the measured width low-passed, and its rate
+  double free_felt_ = 0.0;             // the least felt squeeze while closing
 };
 
 /// The sequence's settings (core/settings.hpp): the gains' "sequence" table.
