@@ -46,7 +46,7 @@ GraspSequence::GraspSequence(const GraspSequenceSettings& s) : s_(s) { s_.valida
 
 void GraspSequence::reset(double t, double width) {
   felt_ = scale_ = contact_squeeze_ = rate_ = 0.0;
-  free_felt_ = std::numeric_limits<double>::infinity();
+  free_felt_ = 0.0;
   made_width_ = width_ref_ = width_f_ = width;
   width_rate_ = -s_.close_speed;
   hold_t0_ = place_t0_ = std::numeric_limits<double>::infinity();
@@ -67,6 +67,7 @@ void GraspSequence::enter(GraspPhase p, double t) {
 void GraspSequence::update(double t, double dt, double width, double felt_squeeze, double target) {
   const double a = 1.0 - std::exp(-dt / s_.contact_time);
   felt_ += a * (felt_squeeze - felt_);
+  if (phase_ == GraspPhase::Close) free_felt_ += (1.0 - std::exp(-dt / (10.0 * s_.contact_time))) * (felt_ - free_felt_);
   const double dw = a * (width - width_f_);
   width_f_ += dw;
   rate_ += a * (dw / dt - rate_);
@@ -102,11 +103,11 @@ void GraspSequence::close(double t, double dt, double width) {
   width_ref_ = std::max(s_.min_width, width_ref_ - s_.close_speed * dt);
   // The felt squeeze counts once the width lags its reference a quarter of the stall gap
   // (the pads held back by something), not at the start, where the pressures settle.
-  // The squeeze is felt as a rise over the least felt while closing free: a told model that
-  // is off feels a squeeze where there is none, and that offset is not contact. A stall is a
-  // width that stands behind its reference, not one that runs away from it.
+  // The squeeze is felt as a rise over its slow average while closing free (ten times the
+  // contact filter): a told model that is off feels a squeeze where there is none, and that
+  // offset is not contact. A stall is a width that stands behind its reference, not one
+  // that runs away from it.
   const double lag = width - width_ref_;
-  free_felt_ = std::min(free_felt_, felt_);
   const bool felt = felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap && still();
   const bool stalled = lag >= s_.stall_gap && still();
   if (felt || stalled) {

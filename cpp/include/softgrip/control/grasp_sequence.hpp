@@ -4,7 +4,8 @@
 // except where the user says how long (the hold, the place and the release):
 //   Close   tips start open (start_width); the width follows a reference closing at close_speed
 //           until contact is felt: the squeeze the measured pressures make (low-passed over
-//           contact_time) rises contact_force above its least while closing, while the width has stopped closing
+//           contact_time) rises contact_force above its slow average while closing (10 x
+//           contact_time), while the width has stopped closing
 //           (its rate, low-passed twice over contact_time, slower than half close_speed) a
 //           quarter of stall_gap behind its reference, or the width stands stall_gap behind it;
 //   Load    the squeeze target ramps from the contact to the grip law's over load_time; the
@@ -96,7 +97,7 @@ class GraspSequence {
   double width_ref_ = 0.0, width_rate_ = 0.0, made_width_ = 0.0;
   double felt_ = 0.0, scale_ = 0.0, contact_squeeze_ = 0.0;
   double width_f_ = 0.0, rate_ = 0.0;  // the measured width low-passed, and its rate
-  double free_felt_ = 0.0;             // the least felt squeeze while closing
+  double free_felt_ = 0.0;             // the felt squeeze's slow average while closing
 };
 
 /// The sequence's settings (core/settings.hpp): the gains' "sequence" table.
