@@ -28,7 +28,7 @@ std::unique_ptr<GripperControllerT> makeGripperController(const RigConfig& c, co
   g.p_max = c.loop.segment[0].p_max_bar;
   for (int i = 1; i < 4; ++i) g.p_max = std::min(g.p_max, c.loop.segment[i].p_max_bar);
   g.rate_limit = c.loop.rate_limit_bar_per_s;  // (the supervisor's: the controller knows its slope)
-  g.use_camera_tips = false;                   // the rig's gripper run reads no tip stream
+  g.use_camera_tips = c.tip.source != "none";  // the gripper run reads camera tips from the tip stream
   GripperFrame frame;
   frame.base_separation = c.gripper.base_separation;
   try {
@@ -64,7 +64,8 @@ std::shared_ptr<GraspReferenceGenerator> makeGraspReference(const std::string& s
 GripperRigConfig gripperRigConfig(const RigConfig& c) {
   GripperRigConfig g;
   g.finger[0] = virtualRigConfig(c);
-  g.finger[0].camera.enabled = false;  // (the tip stream serves one finger; the gripper run reads none)
+  // The cameras stand in for the tip stream: on when the run reads one (the offline twin's tips).
+  g.finger[0].camera.enabled = c.tip.source != "none";
   g.finger[1] = g.finger[0];
   g.finger[1].seed = c.virtual_rig.plant.seed + 1;  // independent noise on the second finger
   g.finger[1].p_max = std::max(c.loop.segment[2].p_max_bar, c.loop.segment[3].p_max_bar);

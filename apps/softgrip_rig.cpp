@@ -278,8 +278,6 @@ int main(int argc, char** argv) {
       if (!cfg.hand.present)
         throw apps::ConfigError("--hand: " + config + " has no [hand] table (fingers 2..K's [[hand.segment]] "
                                 "calibration; docs/rig.md, \"A hand of K fingers\")");
-      if (cfg.tip.source != "none")
-        throw apps::ConfigError("--hand: a hand's run reads no tip stream; set [tip] source = \"none\" in " + config);
       if (!controller_name.empty()) cfg.hand.controller = controller_name;
       hand_ctrl = apps::makeHandController(cfg, params.get());
       apps::applyReferenceArg(reference_arg, cfg.reference);
@@ -288,8 +286,6 @@ int main(int argc, char** argv) {
       if (!cfg.gripper.present)
         throw apps::ConfigError("--gripper: " + config + " has no [gripper] table (finger 2's [[gripper.segment]] "
                                 "calibration; examples/gripper.toml, docs/rig.md)");
-      if (cfg.tip.source != "none")
-        throw apps::ConfigError("--gripper: the gripper run reads no tip stream; set [tip] source = \"none\" in " + config);
       grip_ctrl = apps::makeGripperController(cfg, controller_name.empty() ? cfg.gripper.controller : controller_name,
                                               params.get());
       grip_ref = apps::makeGraspReference(reference_arg == "config" ? cfg.gripper.reference : reference_arg);
@@ -354,11 +350,16 @@ int main(int argc, char** argv) {
   } catch (const io::TransportError& e) {
     return fail(ExitCode::TransportError, "TransportError", e.what());
   }
+  // The tip stream serves every finger of the run: one, the gripper's two, a hand's K (finger
+  // ids tip.finger, tip.finger + 1, ...; gripper and hand tips in the hand frame).
+  const int run_fingers = hand_ctrl ? cfg.hand.fingers : grip_ctrl ? 2 : 1;
   if (cfg.tip.source == "udp") {
     try {
-      tips = std::make_unique<io::TipReceiver>(cfg.tip.bind, cfg.tip.finger);
+      tips = std::make_unique<io::TipReceiver>(cfg.tip.bind, cfg.tip.finger, run_fingers);
     } catch (const io::TransportError& e) {
       return fail(ExitCode::TransportError, "TransportError", e.what());
+    } catch (const std::invalid_argument& e) {
+      return fail(ExitCode::ConfigError, "config error", std::string("[tip] finger: ") + e.what());
     }
   }
   const SignalSet& signals = hand_ctrl ? hand_ctrl->signals() : grip_ctrl ? grip_ctrl->signals()
@@ -372,10 +373,11 @@ int main(int argc, char** argv) {
     const rt::RecordSettings settings = {{"runner", "softgrip-rig"}, {"config", config}, {"controller", ctrl_name},
                                          {"reference", reference_arg}, {"rate_hz", std::to_string(cfg.loop.rate_hz)},
                                          {"link", link->describe()}};
-    const record::Layout layout =
+    record::Layout layout =
         hand_ctrl ? record::Layout{cfg.hand.fingers, 2, record::Space::Joint, record::kRigTiming, signals.names()}
                   : rt::rigLayout(grip_ctrl ? rt::LogSpace::Gripper : tip_ctrl ? rt::LogSpace::Tip : rt::LogSpace::Joint,
                                   signals.names());
+    if (tips && (hand_ctrl || grip_ctrl)) layout.groups |= record::kTipSample;  // every finger's camera tip
     log = std::make_unique<rt::LogWriter>(log_path, layout, settings);
   } catch (const std::exception& e) {
     return fail(ExitCode::ConfigError, "log", e.what());
@@ -407,7 +409,7 @@ int main(int argc, char** argv) {
   try {
     if (hand_ctrl) {
       const rt::HandReferenceFn reference = [&hand_ref](double t, ReferenceT<Dynamic>& r) { hand_ref->evaluate(t, r); };
-      loop.run(*hand_ctrl, reference, cfg.hand.fingers, duration, g_stop);
+      loop.run(*hand_ctrl, reference, rt::RunOptions{cfg.hand.fingers, duration, &g_stop});
     } else if (grip_ctrl) {
       const rt::GripperReferenceFn reference = [&grip_ref](double t, GripperReference& r) { grip_ref->evaluate(t, r); };
       loop.run(*grip_ctrl, reference, duration, g_stop);

@@ -62,7 +62,7 @@ void TipSender::onSample(const VirtualRig2& rig) {
     send(buf_, malformed_sent_ % 3 == 1 ? n - 7 : n);
     ++malformed_sent_;
   }
-  const TipSample& tip = rig.measurement().tip;
+  const TipSample& tip = rig.measurement().tips[0];
   if (tip.seq == last_seq_ && have_seq_) return;
   if (tip.seq == 0 && !tip.valid && !have_seq_ && tip.t == 0.0) return;  // no frame released yet
   last_seq_ = tip.seq;

@@ -68,7 +68,7 @@ double tipStepNanoseconds(TipControllerT<2>& c, int batches = 200, int per_batch
     ms[k].t = k * 1e-3;
     ms[k].q = Vec2(0.9 + 0.1 * std::sin(k * 1e-3), 1.1) + Vec2(noise(rng), noise(rng));
     ms[k].p = Vec2(0.8, 0.8);
-    ms[k].tip = {std::floor(k / 17) * 0.017, rs[k].x, true, std::uint32_t(k / 17)};
+    ms[k].tips[0] = {std::floor(k / 17) * 0.017, rs[k].x, true, std::uint32_t(k / 17)};
   }
   return timedSteps(c, ms, rs, batches);
 }
@@ -92,8 +92,8 @@ double gripperStepNanoseconds(GripperControllerT& c, bool camera, int batches = 
     ms[k].p = Eigen::Vector4d::Constant(0.8);
     ms[k].dq = Eigen::Vector4d::Zero();
     if (camera) {
-      ms[k].tip = {std::floor(k / 17) * 0.017, Vec2(rs[k].xL + 0.5 * rs[k].xE), true, std::uint32_t(k / 17)};
-      ms[k].tip2 = {std::floor(k / 17) * 0.017, Vec2(rs[k].xL - 0.5 * rs[k].xE), true, std::uint32_t(k / 17)};
+      ms[k].tips[0] = {std::floor(k / 17) * 0.017, Vec2(rs[k].xL + 0.5 * rs[k].xE), true, std::uint32_t(k / 17)};
+      ms[k].tips[1] = {std::floor(k / 17) * 0.017, Vec2(rs[k].xL - 0.5 * rs[k].xE), true, std::uint32_t(k / 17)};
     }
   }
   return timedSteps(c, ms, rs, batches);

@@ -120,24 +120,44 @@ const FingerModelT<2>& twoSegments(const FingerHandle& f, const char* name) {
 
 Vec2 vec2(py::handle v, const char* name) { return Vec2(vectorArg(v, 2, name)); }
 
+// A camera sample (t_capture, x, y) from Python, or an invalid one for None.
+TipSample tipSample(py::handle s, const std::string& name) {
+  TipSample out;
+  if (s.is_none()) return out;
+  Array a = asArray(s, name.c_str());
+  if (a.ndim() != 1 || a.shape(0) != 3)
+    throw py::value_error(name + ": expected (t_capture, x, y), got shape " + shapeOf(a));
+  out.t = a.data()[0];
+  out.x = Vec2(a.data()[1], a.data()[2]);
+  out.valid = true;
+  return out;
+}
+
+// The two fingers' camera tips: either the sequence `tips` (one sample or None per finger)
+// or the keywords tip (finger 1), tip2 (finger 2); not both.
+void readTips(MeasurementT<4>& m, py::handle tip, py::handle tip2, py::handle tips) {
+  if (tips.is_none()) {
+    m.tips[0] = tipSample(tip, "tip");
+    m.tips[1] = tipSample(tip2, "tip2");
+    return;
+  }
+  if (!tip.is_none() || !tip2.is_none())
+    throw py::value_error("tips: give the fingers' tips either as tips=[...] or as tip=, tip2=, not both");
+  if (!py::isinstance<py::sequence>(tips) || py::isinstance<py::str>(tips))
+    throw py::value_error("tips: expected a sequence of (t_capture, x, y) or None, one per finger");
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(tips);
+  if (seq.size() > 2)
+    throw py::value_error("tips: the gripper has 2 fingers, got " + std::to_string(seq.size()) + " tips");
+  for (std::size_t f = 0; f < seq.size(); ++f) m.tips[f] = tipSample(seq[f], "tips[" + std::to_string(f) + "]");
+}
+
 // A measurement from Python; NaN allowed in q, p, dq on purpose (the controller must fault).
-MeasurementT<4> measurement(double t, py::handle q, py::handle p, py::handle dq, py::handle tip, py::handle tip2) {
+MeasurementT<4> measurement(double t, py::handle q, py::handle p, py::handle dq) {
   auto vec4 = [](py::handle v, const char* name) -> Vec<4> {
     Array a = asArray(v, name);
     if (a.ndim() != 1 || a.shape(0) != 4)
       throw py::value_error(std::string(name) + ": expected shape (4,), got " + shapeOf(a));
     return Eigen::Map<const Eigen::Vector4d>(a.data());
-  };
-  auto sample = [](py::handle s, const char* name) {
-    TipSample out;
-    if (s.is_none()) return out;
-    Array a = asArray(s, name);
-    if (a.ndim() != 1 || a.shape(0) != 3)
-      throw py::value_error(std::string(name) + ": expected (t_capture, x, y), got shape " + shapeOf(a));
-    out.t = a.data()[0];
-    out.x = Vec2(a.data()[1], a.data()[2]);
-    out.valid = true;
-    return out;
   };
   MeasurementT<4> m;
   m.t = t;
@@ -145,8 +165,6 @@ MeasurementT<4> measurement(double t, py::handle q, py::handle p, py::handle dq,
   m.p = p.is_none() ? Vec<4>(Vec<4>::Zero()) : vec4(p, "p");
   m.has_dq = !dq.is_none();
   m.dq = m.has_dq ? vec4(dq, "dq") : Vec<4>(Vec<4>::Zero());
-  m.tip = sample(tip, "tip");
-  m.tip2 = sample(tip2, "tip2");
   return m;
 }
 
@@ -199,11 +217,11 @@ mirrored (docs/conventions.md). The reference: locked X_L (tips' midpoint) and s
            py::arg("estimate1"), py::arg("estimate2"), py::arg("base_separation") = 0.2,
            py::arg("gains") = py::dict())
       .def("reset", [](GripperControllerHandle& h, double t, py::handle q, py::handle dq) {
-             h.c->reset(measurement(t, q, py::none(), dq, py::none(), py::none()));
+             h.c->reset(measurement(t, q, py::none(), dq));
            }, py::arg("t"), py::arg("q"), py::arg("dq") = py::none())
       .def("step", [](GripperControllerHandle& h, double dt, double t, py::handle q, py::handle xL,
                       py::handle xE, py::handle dxL, py::handle ddxL, py::handle dxE, py::handle ddxE,
-                      py::handle p, py::handle dq, py::handle tip, py::handle tip2) {
+                      py::handle p, py::handle dq, py::handle tip, py::handle tip2, py::handle tips) {
              GripperReference r;
              r.xL = vec2(xL, "xL");
              r.xE = vec2(xE, "xE");
@@ -211,16 +229,18 @@ mirrored (docs/conventions.md). The reference: locked X_L (tips' midpoint) and s
              r.ddxL = vec2(ddxL, "ddxL");
              r.dxE = vec2(dxE, "dxE");
              r.ddxE = vec2(ddxE, "ddxE");
-             const MeasurementT<4> m = measurement(t, q, p, dq, tip, tip2);
+             MeasurementT<4> m = measurement(t, q, p, dq);
+             readTips(m, tip, tip2, tips);
              return VectorXd(h.c->step(dt, m, r));
            },
            py::arg("dt"), py::arg("t"), py::arg("q"), py::arg("xL"), py::arg("xE"),
            py::arg("dxL") = std::vector<double>{0.0, 0.0}, py::arg("ddxL") = std::vector<double>{0.0, 0.0},
            py::arg("dxE") = std::vector<double>{0.0, 0.0}, py::arg("ddxE") = std::vector<double>{0.0, 0.0},
            py::arg("p") = py::none(), py::arg("dq") = py::none(), py::arg("tip") = py::none(),
-           py::arg("tip2") = py::none(),
-           "One period: chamber pressure commands (4,) [bar]. tip, tip2: camera samples "
-           "(t_capture, x, y) in the gripper frame, read when use_camera_tips.")
+           py::arg("tip2") = py::none(), py::arg("tips") = py::none(),
+           "One period: chamber pressure commands (4,) [bar]. tips: the fingers' camera samples "
+           "(t_capture, x, y) in the gripper frame, one per finger (None: none), read when "
+           "use_camera_tips; tip, tip2: the same for finger 1, finger 2 as keywords.")
       .def_property_readonly("name", [](const GripperControllerHandle& h) { return h.get().name(); })
       .def_property_readonly("fault", [](const GripperControllerHandle& h) { return std::string(toString(h.get().fault())); })
       .def_property_readonly("reads", [](const GripperControllerHandle& h) { return signalNames(h.get().reads()); })

@@ -144,7 +144,7 @@ table docs/virtual_rig.md lists). Gripper frame: origin between the bases, y dow
              return py::make_tuple(m.t, VectorXd(m.q), VectorXd(m.p));
            }, "Latest reading (t [s], q (4,) [rad], p (4,) [bar]).")
       .def_property_readonly("camera_samples", [](const GripperRig& g) {
-             return py::make_tuple(sampleTuple(g.measurement().tip), sampleTuple(g.measurement().tip2));
+             return py::make_tuple(sampleTuple(g.measurement().tips[0]), sampleTuple(g.measurement().tips[1]));
            }, "Both cameras' latest samples, gripper frame: ((t, tip, valid, seq), (...)).")
       .def_property_readonly("provides", &GripperRig::provides)
       .def_property_readonly("time", &GripperRig::time)

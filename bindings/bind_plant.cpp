@@ -63,9 +63,9 @@ py::dict runProtocol(Rig& rig, const MatrixXd& P) {
       pc.row(k) = rig.chamberPressure().transpose();
       tip.row(k) = rig.tip().transpose();
       f.row(k) = rig.tipForce().transpose();
-      cam.row(k) = m.tip.x.transpose();
-      cam_t[k] = m.tip.t;
-      cam_valid[k] = m.tip.valid ? 1 : 0;
+      cam.row(k) = m.tips[0].x.transpose();
+      cam_t[k] = m.tips[0].t;
+      cam_valid[k] = m.tips[0].valid ? 1 : 0;
       cell[k] = rig.loadCellReading();
       cmd = P.row(k).transpose();
       rig.setCommand(cmd);
@@ -138,7 +138,7 @@ See softgrip._core.default_rig_config() and docs/virtual_rig.md for defaults.
       .def_property_readonly("load_cell_force", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.loadCellForce(); }); }, "true normal force on the load cell [N]")
       .def_property_readonly("camera_sample", [](const RigHandle& h) {
              return h.visit([](const auto& r) {
-               const TipSample& s = r.measurement().tip;
+               const TipSample& s = r.measurement().tips[0];
                return py::make_tuple(s.t, Eigen::Vector2d(s.x), s.valid, s.seq);
              });
            }, "Latest released camera sample (capture time [s], tip [m], valid, seq).")

@@ -258,11 +258,11 @@ void ShapedLockedController::fingerKinematics(int i, const MeasurementT<4>& m, c
   Vec2 local = kin_data_[k].tip;
   if (use_camera_) {
     MeasurementT<2>& s = sub_[k];
-    const TipSample& cam = i == 0 ? m.tip : m.tip2;
+    const TipSample& cam = m.tips[k];
     s.t = m.t;
     s.q = qi;
-    s.tip = cam;
-    if (cam.valid) s.tip.x = frame_.pointToFinger(i, cam.x);
+    s.tips[0] = cam;
+    if (cam.valid) s.tips[0].x = frame_.pointToFinger(i, cam.x);
     local = tips_[k].update(s, kin_data_[k].tip, kin_[k].length);
   }
   x_[k] = frame_.pointToGripper(i, local);
@@ -274,7 +274,7 @@ void ShapedLockedController::fingerKinematics(int i, const MeasurementT<4>& m, c
 
 const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, const GripperReference& r) {
   fault_ = checkControllerInputs(dt, m, r);
-  if (fault_ == ControllerFault::Ok && m.tip2.valid && !(std::isfinite(m.tip2.t) && m.tip2.x.allFinite()))
+  if (fault_ == ControllerFault::Ok && m.tips[1].valid && !(std::isfinite(m.tips[1].t) && m.tips[1].x.allFinite()))
     fault_ = ControllerFault::NonFiniteMeasurement;
   if (fault_ != ControllerFault::Ok) {
     tau_.setZero();

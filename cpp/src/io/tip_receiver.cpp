@@ -63,11 +63,12 @@ TipReceiver::~TipReceiver() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-const TipReceiver::Finger& TipReceiver::at(int finger) const {
-  if (!serves(finger))
-    throw std::out_of_range("tip receiver on " + bind_ + " serves fingers " + std::to_string(first_) + ".." +
-                            std::to_string(first_ + fingers_ - 1) + ", not " + std::to_string(finger));
-  return finger_[finger - first_];
+const TipReceiver::Finger& TipReceiver::at(int slot) const {
+  if (slot < 0 || slot >= fingers_)
+    throw std::out_of_range("tip receiver on " + bind_ + " has slots 0.." + std::to_string(fingers_ - 1) +
+                            " (fingers " + std::to_string(first_) + ".." + std::to_string(first_ + fingers_ - 1) +
+                            "), not " + std::to_string(slot));
+  return finger_[slot];
 }
 
 bool TipReceiver::poll() { return poll(monotonicNs() / 1000); }

@@ -169,8 +169,8 @@ void GripperRig::updateMeasurement() {
     if (cfg_.finger[i].camera.enabled) g.x = cfg_.frame.pointToGripper(i, s.x);  // NaN stays NaN
     return g;
   };
-  meas_.tip = toGripper(0, a.tip);
-  meas_.tip2 = toGripper(1, b.tip);
+  meas_.tips[0] = toGripper(0, a.tips[0]);
+  meas_.tips[1] = toGripper(1, b.tips[0]);
 }
 
 unsigned GripperRig::provides() const {

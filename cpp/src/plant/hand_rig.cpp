@@ -124,9 +124,19 @@ void HandRigT<N>::gather() {
     cmd_.segment(i * n, n) = r.command();
     tips_.segment<2>(2 * i) = frame.pointToHand(i, r.tip());
     tip_forces_.segment<2>(2 * i) = frame.vectorToHand(i, r.tipForce());
+    TipSample cam = r.measurement().tips[0];
+    if (cfg_.finger[std::size_t(i)].camera.enabled) cam.x = frame.pointToHand(i, cam.x);  // NaN stays NaN
+    meas_.tips[std::size_t(i)] = cam;
   }
   meas_.t = rigs_[0].measurement().t;
   meas_.has_dq = false;
+}
+
+template <int N>
+unsigned HandRigT<N>::provides() const {
+  bool cameras = true;
+  for (const VirtualRigConfig& f : cfg_.finger) cameras = cameras && f.camera.enabled;
+  return kSignalAngles | kSignalPressures | (cameras ? unsigned(kSignalTip) : 0u);
 }
 
 template class HandRigT<2>;

@@ -129,7 +129,7 @@ void VirtualRigT<N>::reset(const Vec<N>& q0, const Vec<N>& p0) {
   f_field_.setZero();
   f_cell_ = cell_reading_ = 0.0;
   step_count_ = 0;
-  meas_.tip = TipSample{};
+  meas_.tips[0] = TipSample{};
   camera_head_ = camera_count_ = 0;
   camera_frame_ = 0;
   const std::uint64_t a = splitmix64(cfg_.seed), b = splitmix64(a);
@@ -381,7 +381,7 @@ void VirtualRigT<N>::sampleCamera() {
     ++camera_count_;
   }
   while (camera_count_ > 0 && camera_queue_[camera_head_].t + cam.latency <= t_ + eps) {
-    meas_.tip = camera_queue_[camera_head_];
+    meas_.tips[0] = camera_queue_[camera_head_];
     camera_head_ = (camera_head_ + 1) % cap;
     --camera_count_;
   }

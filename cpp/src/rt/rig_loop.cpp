@@ -12,6 +12,9 @@
 
 namespace softgrip::rt {
 
+static_assert(io::kTipFingers == kMaxFingers, "the tip stream's finger ids are the measurement's tips");
+static_assert(kMaxLogTips == kMaxFingers, "a log row carries every finger's tip");
+
 namespace {
 // A ControlPeriodT of any segment count and reference space, with the supervisor of its
 // segments, behind the loop's one LoopPeriod interface. The loop's measurement has room for
@@ -51,8 +54,7 @@ class LoopPeriodT final : public LoopPeriod {
     m_.p = m.p.head(n_);
     m_.dq = m.dq.head(n_);
     m_.has_dq = m.has_dq;
-    m_.tip = m.tip;
-    m_.tip2 = m.tip2;
+    m_.tips = m.tips;
     return m_;
   }
   int n_;
@@ -247,52 +249,15 @@ unsigned RigLoop::provides() const {
 }
 
 namespace {
-// Before anything is sent: a log opened for other signals would mislabel its columns, and a
-// controller that reads what the rig does not provide would run blind.
 const char* spaceName(LogSpace s) {
   return s == LogSpace::Tip ? "fingertip" : s == LogSpace::Joint ? "joint-space" : "gripper";
 }
 const char* spaceEnum(LogSpace s) { return s == LogSpace::Tip ? "Tip" : s == LogSpace::Joint ? "Joint" : "Gripper"; }
 
-template <int N>
-void checkBeforeStart(const ControllerBaseT<N>& controller, const LogWriter& log, unsigned provides, LogSpace space,
-                      int segments = N) {
-  if (log.space() != space)
-    throw std::invalid_argument(std::string("the log was opened for a ") + spaceName(log.space()) +
-                                " run, controller '" + controller.name() + "' is a " + spaceName(space) +
-                                " one: open the LogWriter with LogSpace::" + spaceEnum(space));
-  if (log.layout().fingers * log.layout().segments != segments)
-    throw std::invalid_argument("the log was opened for " + std::to_string(log.layout().fingers) + " x " +
-                                std::to_string(log.layout().segments) + " segments, controller '" + controller.name() +
-                                "' drives " + std::to_string(segments) + ": open the LogWriter with rt::rigLayout()");
-  if (controller.signals().size() != log.signalCount())
-    throw std::invalid_argument("the log was opened for " + std::to_string(log.signalCount()) +
-                                " controller signals, controller '" + controller.name() + "' has " +
-                                std::to_string(controller.signals().size()) +
-                                ": open the LogWriter with controller.signals().names()");
-  requireSignals(provides, controller.reads(), controller.name());
-}
-}  // namespace
-
-void RigLoop::run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
-                  const std::atomic<bool>& stop) {
-  checkBeforeStart(controller, log_, provides(), LogSpace::Joint);
-  LoopPeriodT<2, JointReferenceT<2>> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s);
-  runPeriods(period, duration_s, stop);
-}
-
-void RigLoop::run(TipControllerT<2>& controller, const TipReferenceFn& reference, double duration_s,
-                  const std::atomic<bool>& stop) {
-  checkBeforeStart(controller, log_, provides(), LogSpace::Tip);
-  LoopPeriodT<2, TipReference> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s);
-  runPeriods(period, duration_s, stop);
-}
-
-namespace {
 // n segments on one board (per_finger to a finger): each must be a valid calibration, and no
 // two may share a sensor or a valve (a copied [[segment]] table would otherwise read one
 // finger twice and leave another uncommanded, silently).
-void checkChannels(const io::SegmentCalibration* seg, int n, int per_finger) {
+void checkChannels(const io::SegmentCalibration* seg, int n, int per_finger, const char* run) {
   for (int i = 0; i < n; ++i) io::validate(seg[i], "segment[" + std::to_string(i + 1) + "]");
   const char* kinds[] = {"flex", "pressure", "valve"};
   auto where = [per_finger](int i) {
@@ -305,47 +270,79 @@ void checkChannels(const io::SegmentCalibration* seg, int n, int per_finger) {
           return k == 0 ? s.flex.channel : k == 1 ? s.pressure.channel : s.valve.channel;
         };
         if (ch(seg[i]) == ch(seg[j]))
-          throw std::invalid_argument((n == 4 ? "gripper: segments " : "hand: segments ") + std::to_string(i + 1) +
-                                      " and " + std::to_string(j + 1) + " (" + where(i) + ", " + where(j) +
-                                      ") share " + kinds[k] + " channel " + std::to_string(ch(seg[i])));
+          throw std::invalid_argument(std::string(run) + ": segments " + std::to_string(i + 1) + " and " +
+                                      std::to_string(j + 1) + " (" + where(i) + ", " + where(j) + ") share " +
+                                      kinds[k] + " channel " + std::to_string(ch(seg[i])));
       }
 }
 }  // namespace
 
-void RigLoop::run(GripperControllerT& controller, const GripperReferenceFn& reference, double duration_s,
-                  const std::atomic<bool>& stop) {
-  if (tips_ != nullptr)
-    throw std::invalid_argument("a gripper run takes no tip source (the tip stream carries one finger's tip in its "
-                                "own base frame); unset it with setTipSource(nullptr)");
-  checkChannels(cfg_.segment, 4, 2);
-  checkBeforeStart(controller, log_, provides(), LogSpace::Gripper);
+// Before anything is sent: segments that share a channel would read one finger twice, a log
+// opened for another run would mislabel its columns, a controller that reads what the rig
+// does not provide would run blind, and a tip source of other fingers would hand one finger
+// another's tip.
+void RigLoop::checkRun(const std::string& name, unsigned reads, int signals, record::Space space, int fingers,
+                       int segments) const {
+  if (fingers < 1 || segments % fingers != 0 || segments > RigLoopConfig::kMaxSegments)
+    throw std::invalid_argument("controller '" + name + "' drives " + std::to_string(segments) +
+                                " segments, which is not " + std::to_string(fingers) + " finger(s) of up to " +
+                                std::to_string(RigLoopConfig::kMaxSegments) + " segments in all");
+  checkChannels(cfg_.segment, segments, segments / fingers,
+                space == LogSpace::Gripper ? "gripper" : fingers > 1 ? "hand" : "finger");
+  const record::Layout& l = log_.layout();
+  if (l.space != space)
+    throw std::invalid_argument(std::string("the log was opened for a ") + spaceName(l.space) + " run, controller '" +
+                                name + "' is a " + spaceName(space) + " one: open the LogWriter with LogSpace::" +
+                                spaceEnum(space));
+  if (l.fingers != fingers || l.fingers * l.segments != segments)
+    throw std::invalid_argument("the log was opened for " + std::to_string(l.fingers) + " x " +
+                                std::to_string(l.segments) + " segments, controller '" + name + "' drives " +
+                                std::to_string(fingers) + " x " + std::to_string(segments / fingers) +
+                                ": open the LogWriter with rt::rigLayout() or the run's record::Layout");
+  if (signals != log_.signalCount())
+    throw std::invalid_argument("the log was opened for " + std::to_string(log_.signalCount()) +
+                                " controller signals, controller '" + name + "' has " + std::to_string(signals) +
+                                ": open the LogWriter with controller.signals().names()");
+  requireSignals(provides(), reads, name);
+  if (tips_ != nullptr && tips_->fingers() != fingers)
+    throw std::invalid_argument("the tip source serves " + std::to_string(tips_->fingers()) + " finger(s), the run of '" +
+                                name + "' has " + std::to_string(fingers) +
+                                ": serve one tip per finger (io::TipReceiver(bind, first, K)) or none");
+}
+
+template <int N, class Reference>
+void RigLoop::run(ControllerForT<N, Reference>& controller,
+                  const typename NotDeduced<ReferenceFnT<N, Reference>>::type& reference, const RunOptions& options) {
+  using Traits = ReferenceTraits<Reference>;
+  const int declared = controller.fingers(), n = controller.n();
+  const int fingers = options.fingers == 0 ? declared : options.fingers;
+  if (fingers != declared)
+    throw std::invalid_argument("controller '" + controller.name() + "' drives " + std::to_string(declared) +
+                                " finger(s) (" + std::to_string(n) + " segments), not the " + std::to_string(fingers) +
+                                " of the run (RunOptions::fingers)");
+  checkRun(controller.name(), controller.reads(), controller.signals().size(), Traits::space, fingers, n);
   // A gripper run takes over a grasp in hand: venting to 0 bar and ramping up again at the
   // slope limit would drop the object, so its commands start from the chambers' pressures.
-  LoopPeriodT<4, GripperReference> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s,
-                                          /*take_over=*/true);
-  runPeriods(period, duration_s, stop);
+  const bool take_over = Traits::space == record::Space::Gripper;
+  LoopPeriodT<N, Reference> period(controller, reference, cfg_.segment, cfg_.rate_limit_bar_per_s, take_over,
+                                   n / fingers);
+  static const std::atomic<bool> kNever{false};
+  runPeriods(period, fingers, options.duration_s, options.stop != nullptr ? *options.stop : kNever);
 }
 
-void RigLoop::run(ControllerT<Dynamic>& controller, const HandReferenceFn& reference, int fingers, double duration_s,
-                  const std::atomic<bool>& stop) {
-  const int n = controller.n();
-  if (fingers < 1 || n % fingers != 0 || n > RigLoopConfig::kMaxSegments)
-    throw std::invalid_argument("hand: controller '" + controller.name() + "' drives " + std::to_string(n) +
-                                " segments, which is not " + std::to_string(fingers) + " fingers of up to " +
-                                std::to_string(RigLoopConfig::kMaxSegments) + " segments in all");
-  if (tips_ != nullptr)
-    throw std::invalid_argument("a hand run takes no tip source yet (its measurement carries no tips); unset it "
-                                "with setTipSource(nullptr)");
-  checkChannels(cfg_.segment, n, n / fingers);
-  checkBeforeStart(controller, log_, provides(), LogSpace::Joint, n);
-  LoopPeriodT<Dynamic, JointReferenceT<Dynamic>> period(controller, reference, cfg_.segment,
-                                                        cfg_.rate_limit_bar_per_s, false, n / fingers);
-  runPeriods(period, duration_s, stop);
-}
+// The controllers the loop serves (rig_loop.hpp).
+template void RigLoop::run(ControllerForT<2, JointReferenceT<2>>&, const ReferenceFnT<2, JointReferenceT<2>>&,
+                           const RunOptions&);
+template void RigLoop::run(ControllerForT<2, TipReference>&, const ReferenceFnT<2, TipReference>&, const RunOptions&);
+template void RigLoop::run(ControllerForT<4, GripperReference>&, const ReferenceFnT<4, GripperReference>&,
+                           const RunOptions&);
+template void RigLoop::run(ControllerForT<Dynamic, JointReferenceT<Dynamic>>&,
+                           const ReferenceFnT<Dynamic, JointReferenceT<Dynamic>>&, const RunOptions&);
 
-void RigLoop::runPeriods(LoopPeriod& period, double duration_s, const std::atomic<bool>& stop) {
+void RigLoop::runPeriods(LoopPeriod& period, int fingers, double duration_s, const std::atomic<bool>& stop) {
   period_ = &period;
   segments_ = period.segments();
+  fingers_ = fingers;
   summary_ = RunSummary{};
   fault_ns_ = 0;
   handshake_done_ = false;
@@ -414,25 +411,48 @@ void RigLoop::finishSummary() {
 }
 
 // 2b. The tip stream (with a tip source): drain every pending datagram, then the tip
-// watchdog on host time. The age of the newest VALID tip is now minus its capture time, both
-// CLOCK_MONOTONIC microseconds (the tracker shares the host's clock); before the first valid
-// tip it counts from the loop's start. Older than tip_max_age_s: the tip is stale; vent ends
-// the run, hold keeps the controller's last output (tip_ok false: not stepped).
+// watchdog on host time, over every finger of the run. The age of a finger's newest VALID tip
+// is now minus its capture time, both CLOCK_MONOTONIC microseconds (the tracker shares the
+// host's clock); before its first valid tip it counts from the loop's start. The oldest
+// finger's tip older than tip_max_age_s makes the period stale: vent ends the run, hold keeps
+// the controller's last output (tip_ok false: not stepped).
 bool RigLoop::readTip(std::int64_t wake, bool& tip_ok) {
   tip_ok = true;
   if (tips_ == nullptr) return true;
   const std::int64_t now_us = wake / 1000;
   tips_->poll(now_us);
-  const std::int64_t since_us =
-      tips_->hasValid() ? static_cast<std::int64_t>(tips_->newestValid().capture_time_us) : t_start_ / 1000;
-  const double age_s = (now_us - since_us) * 1e-6;
+  int oldest = 0;
+  double age_s = -1.0;
+  for (int f = 0; f < fingers_; ++f) {
+    const std::int64_t since_us =
+        tips_->hasValid(f) ? static_cast<std::int64_t>(tips_->newestValid(f).capture_time_us) : t_start_ / 1000;
+    const double a = (now_us - since_us) * 1e-6;
+    if (a > age_s) age_s = a, oldest = f;
+  }
   if (age_s * 1e3 > summary_.tip_age_max_ms) summary_.tip_age_max_ms = age_s * 1e3;
   if (age_s <= cfg_.tip_max_age_s) return true;
   tip_ok = false;
   ++summary_.tip_stale_periods;
   if (cfg_.tip_on_stale == RigLoopConfig::TipStaleReaction::Hold) return true;
-  return setFault(Fault::TipStale, wake, "no valid tip for %.1f ms (tip.max_age_ms %.1f)%s", age_s * 1e3,
-                  cfg_.tip_max_age_s * 1e3, tips_->hasValid() ? "" : ": none received since the start");
+  char finger[32] = "";
+  if (fingers_ > 1) std::snprintf(finger, sizeof(finger), "finger %d: ", oldest + 1);
+  return setFault(Fault::TipStale, wake, "%sno valid tip for %.1f ms (tip.max_age_ms %.1f)%s", finger, age_s * 1e3,
+                  cfg_.tip_max_age_s * 1e3, tips_->hasValid(oldest) ? "" : ": none received since the start");
+}
+
+// Each finger's newest tip (valid or not) into the measurement, its capture time on the
+// measurement clock: m.t minus the tip's age on the host clock (the frame just read is less
+// than a period old, so m.t stands for "now").
+void RigLoop::takeTips(std::int64_t wake) {
+  for (int f = 0; f < fingers_; ++f) {
+    if (!tips_->hasSample(f)) continue;
+    const io::TipSample& s = tips_->newest(f);
+    TipSample& m = m_.tips[std::size_t(f)];
+    m.t = m_.t - (wake / 1000 - static_cast<std::int64_t>(s.capture_time_us)) * 1e-6;
+    m.x = Vec2(s.x, s.y);
+    m.valid = s.valid();
+    m.seq = s.seq;
+  }
 }
 
 // 1. Everything the board sent since the last period, each message judged by admission;
@@ -519,15 +539,7 @@ bool RigLoop::frameTiming(std::int64_t wake, double& dt) {
   }
   stepped_board_us_ = frame_.board_time_us;
   m_.t = static_cast<std::uint32_t>(frame_.board_time_us - board_t0_us_) / 1e6;
-  if (tips_ != nullptr && tips_->hasSample()) {
-    // The tip's capture time on the measurement clock: m.t minus the tip's age on the host
-    // clock (the frame just read is less than a period old, so m.t stands for "now").
-    const io::TipSample& s = tips_->newest();
-    m_.tip.t = m_.t - (wake / 1000 - static_cast<std::int64_t>(s.capture_time_us)) * 1e-6;
-    m_.tip.x = Vec2(s.x, s.y);
-    m_.tip.valid = s.valid();
-    m_.tip.seq = s.seq;
-  }
+  if (tips_ != nullptr) takeTips(wake);
   return true;
 }
 
@@ -566,13 +578,15 @@ void RigLoop::logPeriod(std::int64_t wake, std::int64_t done) {
   }
   period_->logReference(row_);
   row_.fault = static_cast<std::int32_t>(period_->fault());
-  if (tips_ != nullptr) {
-    row_.tip_t[0] = m_.tip.t;
-    row_.tip_valid[0] = m_.tip.valid ? 1 : 0;
-    row_.tip_seq[0] = m_.tip.seq;
-    row_.tip_x[0] = m_.tip.valid ? m_.tip.x[0] : 0.0;  // (NaN in an invalid tip; the record has none)
-    row_.tip_y[0] = m_.tip.valid ? m_.tip.x[1] : 0.0;
-  }
+  if (tips_ != nullptr)
+    for (int f = 0; f < fingers_; ++f) {
+      const TipSample& s = m_.tips[std::size_t(f)];
+      row_.tip_t[f] = s.t;
+      row_.tip_valid[f] = s.valid ? 1 : 0;
+      row_.tip_seq[f] = s.seq;
+      row_.tip_x[f] = s.valid ? s.x[0] : 0.0;  // (NaN in an invalid tip; the record has none)
+      row_.tip_y[f] = s.valid ? s.x[1] : 0.0;
+    }
   row_.latency_us = (wake - deadline_) / 1e3;
   row_.exec_us = (done - wake) / 1e3;
   row_.frame_age_us = (wake - last_frame_ns_) / 1e3;
@@ -611,7 +625,7 @@ void RigLoop::loop(double duration_s, const std::atomic<bool>& stop) {
   m_.p.setZero();
   m_.dq.setZero();
   m_.has_dq = false;  // the controllers filter their own velocity from q
-  m_.tip = m_.tip2 = TipSample{};
+  m_.tips.fill(TipSample{});
   have_frame_ = controller_started_ = false;
   frame_ = io::SensorFrame{};
   frame_seq_ = 0;

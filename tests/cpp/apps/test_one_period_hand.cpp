@@ -68,8 +68,8 @@ TEST(OnePeriod, AThreeFingerHandOnTheRigAndItsOfflineTwinAgreeToTheLastBit) {
   rt::LogWriter log(log_path, layout);
   rt::RigLoop loop(board, cfg, log, &clock);
   std::atomic<bool> stop{false};
-  loop.run(ctrl_a, [&ref](double t, ReferenceT<Dynamic>& r) { ref.evaluate(t, r); }, kFingers, kPeriods * 1e-3 + 0.01,
-           stop);
+  loop.run(ctrl_a, [&ref](double t, ReferenceT<Dynamic>& r) { ref.evaluate(t, r); },
+           rt::RunOptions{kFingers, kPeriods * 1e-3 + 0.01, &stop});
   ASSERT_EQ(loop.summary().fault, rt::Fault::None) << loop.summary().fault_message;
 
   // 2. the closed-loop simulator with the rig's signal path (the offline twin)
@@ -115,7 +115,7 @@ TEST(OnePeriod, AHandRunRefusesSharedChannelsAndAControllerOfAnotherShape) {
   std::atomic<bool> stop{false};
   const rt::HandReferenceFn zero = [](double, ReferenceT<Dynamic>& r) { r.q.setZero(); };
   try {
-    loop.run(c, zero, kFingers, 0.1, stop);
+    loop.run(c, zero, 0.1, stop);  // (K: the controller's three fingers)
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("finger 1 segment 2, finger 3 segment 1) share valve channel"),
@@ -123,5 +123,11 @@ TEST(OnePeriod, AHandRunRefusesSharedChannelsAndAControllerOfAnotherShape) {
         << e.what();
   }
   EXPECT_TRUE(board.commands.empty());
-  EXPECT_THROW(loop.run(c, zero, 4, 0.1, stop), std::invalid_argument);  // 6 segments are not 4 fingers
+  try {  // a run of 4 fingers for a controller of 3
+    loop.run(c, zero, rt::RunOptions{4, 0.1, &stop});
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("drives 3 finger(s) (6 segments), not the 4 of the run"), std::string::npos)
+        << e.what();
+  }
 }

@@ -345,18 +345,18 @@ std::vector<double> commands(softgrip::TipControllerT<2>& c) {
   m.q = softgrip::Vec2(0.9, 1.1);
   m.dq.setZero();
   m.p.setZero();
-  m.tip.valid = true;
-  m.tip.x = softgrip::Vec2(0.07, 0.11);
-  m.tip.t = 0.0;
+  m.tips[0].valid = true;
+  m.tips[0].x = softgrip::Vec2(0.07, 0.11);
+  m.tips[0].t = 0.0;
   c.reset(m);
   auto ref = makeTipReference("reachable");
   std::vector<double> out;
   for (int k = 0; k < 200; ++k) {
     m.t = 1e-3 * k;
     if (k % 17 == 0) {  // a 60 Hz camera 25 ms late, its tip drifting
-      m.tip.x = softgrip::Vec2(0.07 + 1e-5 * k, 0.11);
-      m.tip.t = m.t - 0.025;
-      ++m.tip.seq;
+      m.tips[0].x = softgrip::Vec2(0.07 + 1e-5 * k, 0.11);
+      m.tips[0].t = m.t - 0.025;
+      ++m.tips[0].seq;
     }
     const softgrip::Vec2& p = c.step(1e-3, m, ref->at(m.t));
     out.push_back(p[0]);

@@ -93,10 +93,10 @@ TEST(TipEstimator, CarriesALateCameraSampleToNow) {
     m.t = t;
     m.q = q_of(t);
     if (k >= 40 && (k - 40) % 17 == 0) {  // a frame every 17 ms, 40 ms late
-      m.tip.t = t - 0.040;
-      m.tip.x = tipByFormula(q_of(t - 0.040), L);
-      m.tip.valid = (k != 40 + 17 * 10);  // one lost frame
-      m.tip.seq++;
+      m.tips[0].t = t - 0.040;
+      m.tips[0].x = tipByFormula(q_of(t - 0.040), L);
+      m.tips[0].valid = (k != 40 + 17 * 10);  // one lost frame
+      m.tips[0].seq++;
     }
     const Vec2 x = est.update(m, L);
     if (k >= 40) {
@@ -116,7 +116,7 @@ TEST(TipEstimator, CarriesALateCameraSampleToNow) {
     m.t = t;
     m.q = q_of(t);
     if (k % 17 == 0) {
-      m.tip = {t - 0.025, tipByFormula(q_of(t - 0.025), L), true, std::uint32_t(k)};
+      m.tips[0] = {t - 0.025, tipByFormula(q_of(t - 0.025), L), true, std::uint32_t(k)};
     }
     const Vec2 x = est2.update(m, 0.7 * L);
     if (k > 50) worst_camera = std::max(worst_camera, (x - tipByFormula(q_of(t), L)).norm());
@@ -250,7 +250,7 @@ TEST(CartesianControllers, StepsDoNotAllocateAndFaultOnNaN) {
       for (int k = 0; k < 300; ++k) {
         m.t = k * 1e-3;
         for (int i = 0; i < n; ++i) m.q[i] = 0.6 + 0.3 * std::sin(0.01 * k + i);
-        if (k % 17 == 0) m.tip = {m.t - 0.025, Vec2(0.08, 0.1), k != 34, std::uint32_t(k)};
+        if (k % 17 == 0) m.tips[0] = {m.t - 0.025, Vec2(0.08, 0.1), k != 34, std::uint32_t(k)};
         if (k == 200) m.q[0] = std::numeric_limits<double>::quiet_NaN();
         const auto& p = c.step(1e-3, m, r);
         if (k == 200) faulted = c.fault() == ControllerFault::NonFiniteMeasurement && p.isZero();

@@ -480,10 +480,10 @@ GripperRun runGripper(ShapedLockedGains gains, double estimate_factor, bool exac
     m.p << m1.p, m2.p;
     m.dq << m1.dq, m2.dq;
     m.has_dq = exact_rates;
-    m.tip = m1.tip;
-    m.tip.x = frame.pointToGripper(0, m1.tip.x);
-    m.tip2 = m2.tip;
-    m.tip2.x = frame.pointToGripper(1, m2.tip.x);
+    m.tips[0] = m1.tips[0];
+    m.tips[0].x = frame.pointToGripper(0, m1.tips[0].x);
+    m.tips[1] = m2.tips[0];
+    m.tips[1].x = frame.pointToGripper(1, m2.tips[0].x);
     return m;
   };
   c.reset(measure());
@@ -633,8 +633,8 @@ TEST(ShapedLockedController, NonFiniteInputGivesZeroCommandAndLeavesStateUntouch
   bad.q[2] = std::numeric_limits<double>::quiet_NaN();
   expectFault(bad, r, 1e-3, ControllerFault::NonFiniteMeasurement);
   bad = m;
-  bad.tip2.valid = true;
-  bad.tip2.x = Vec2(NAN, 0.0);
+  bad.tips[1].valid = true;
+  bad.tips[1].x = Vec2(NAN, 0.0);
   expectFault(bad, r, 1e-3, ControllerFault::NonFiniteMeasurement);
   GripperReference rbad = r;
   rbad.ddxE.y() = INFINITY;
@@ -667,11 +667,11 @@ TEST(ShapedLockedController, StepDoesNotAllocate) {
         m.t = k * 1e-3;
         m.q = Vec4(0.8, 1.0, 0.8, 1.0) + Vec4::Constant(0.2 * std::sin(0.05 * k));
         m.has_dq = k % 2 == 0;
-        m.tip.valid = m.tip2.valid = k % 10 == 0;
-        m.tip.seq = m.tip2.seq = std::uint32_t(k);
-        m.tip.t = m.tip2.t = m.t - 0.02;
-        m.tip.x = Vec2(0.02, 0.08);
-        m.tip2.x = Vec2(0.0, 0.08);
+        m.tips[0].valid = m.tips[1].valid = k % 10 == 0;
+        m.tips[0].seq = m.tips[1].seq = std::uint32_t(k);
+        m.tips[0].t = m.tips[1].t = m.t - 0.02;
+        m.tips[0].x = Vec2(0.02, 0.08);
+        m.tips[1].x = Vec2(0.0, 0.08);
         if (k == 150) m.q[1] = NAN;
         c.step(1e-3, m, r);
       }

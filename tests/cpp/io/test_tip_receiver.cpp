@@ -195,15 +195,19 @@ TEST(TipReceiver, ServesKFingersEachWithItsNewestValidTip) {
   EXPECT_EQ(rx.counts().foreign_finger, 6u);  // fingers 0 and 7, three frames each
   EXPECT_EQ(rx.counts().out_of_order, 1u);
   EXPECT_EQ(rx.counts().accepted, 18u);
+  ASSERT_EQ(rx.fingers(), 6);
   for (int f = 1; f <= 6; ++f) {
-    ASSERT_TRUE(rx.hasSample(f) && rx.hasValid(f)) << f;
-    EXPECT_EQ(rx.newest(f).seq, 3u) << f;
-    EXPECT_EQ(rx.newest(f).valid(), f % 2 == 1) << f;
+    const int slot = f - 1;  // finger id 1 is slot 0
+    ASSERT_TRUE(rx.hasSample(slot) && rx.hasValid(slot)) << f;
+    EXPECT_EQ(rx.newest(slot).finger, f);
+    EXPECT_EQ(rx.newest(slot).seq, 3u) << f;
+    EXPECT_EQ(rx.newest(slot).valid(), f % 2 == 1) << f;
     const std::uint32_t valid_seq = f % 2 == 1 ? 3 : 2;
-    EXPECT_EQ(rx.newestValid(f).seq, valid_seq) << f;
-    EXPECT_EQ(rx.newestValid(f).x, 0.01f * f + 0.001f * valid_seq) << f;
+    EXPECT_EQ(rx.newestValid(slot).seq, valid_seq) << f;
+    EXPECT_EQ(rx.newestValid(slot).x, 0.01f * f + 0.001f * valid_seq) << f;
   }
-  EXPECT_EQ(rx.newest().finger, 1);  // as a TipSource: its first finger
+  EXPECT_EQ(rx.newest().finger, 1);  // a single finger's accessors: slot 0, its first finger
   EXPECT_FALSE(rx.serves(0));
-  EXPECT_THROW(rx.newest(7), std::out_of_range);
+  EXPECT_THROW(rx.newest(6), std::out_of_range);
+  EXPECT_THROW(rx.newest(-1), std::out_of_range);
 }

@@ -106,14 +106,14 @@ TEST(GripperRig, WithoutObjectEachFingerIsExactlyALoneRig) {
       ASSERT_EQ(g.q()[2 + j], b.q()[j]) << k;
       ASSERT_EQ(g.dq()[j], a.dq()[j]) << k;
     }
-    ASSERT_EQ(m.tip.seq, a.measurement().tip.seq);
-    ASSERT_EQ(m.tip.valid, a.measurement().tip.valid);
-    if (m.tip.valid) {
+    ASSERT_EQ(m.tips[0].seq, a.measurement().tips[0].seq);
+    ASSERT_EQ(m.tips[0].valid, a.measurement().tips[0].valid);
+    if (m.tips[0].valid) {
       ++valid_frames;
-      ASSERT_EQ(m.tip.x.x(), 0.1 - a.measurement().tip.x.x());  // finger 1 mirrored, at +100 mm
-      ASSERT_EQ(m.tip.x.y(), a.measurement().tip.x.y());
+      ASSERT_EQ(m.tips[0].x.x(), 0.1 - a.measurement().tips[0].x.x());  // finger 1 mirrored, at +100 mm
+      ASSERT_EQ(m.tips[0].x.y(), a.measurement().tips[0].x.y());
     }
-    if (m.tip2.valid) ASSERT_EQ(m.tip2.x.x(), -0.1 + b.measurement().tip.x.x());
+    if (m.tips[1].valid) ASSERT_EQ(m.tips[1].x.x(), -0.1 + b.measurement().tips[0].x.x());
   }
   EXPECT_GT(valid_frames, 20);
   EXPECT_EQ(g.tip(1).x(), -0.1 + b.tip().x());
@@ -392,8 +392,8 @@ TEST(GripperRig, ResetCentresTheObjectOnTheLineBetweenTheTips) {
   EXPECT_EQ(g.objectVelocity(), Vec3::Zero());
   EXPECT_EQ(g.time(), 0.0);
   EXPECT_EQ(g.provides(), unsigned(kSignalAngles | kSignalPressures));  // no cameras: no tip
-  EXPECT_FALSE(g.measurement().tip.valid);
-  EXPECT_FALSE(g.measurement().tip2.valid);
+  EXPECT_FALSE(g.measurement().tips[0].valid);
+  EXPECT_FALSE(g.measurement().tips[1].valid);
 }
 
 TEST(GripperRig, BadConfigIsRefusedNamingTheKey) {

@@ -35,10 +35,11 @@ class ScriptedTips final : public io::TipSource {
     }
     return fresh;
   }
-  bool hasSample() const override { return have_; }
-  const io::TipSample& newest() const override { return newest_; }
-  bool hasValid() const override { return have_valid_; }
-  const io::TipSample& newestValid() const override { return valid_; }
+  int fingers() const override { return 1; }
+  bool hasSample(int) const override { return have_; }
+  const io::TipSample& newest(int) const override { return newest_; }
+  bool hasValid(int) const override { return have_valid_; }
+  const io::TipSample& newestValid(int) const override { return valid_; }
   io::TipReceiverCounts counts() const override { return counts_; }
 
  private:
@@ -56,7 +57,7 @@ class TipRecorder final : public TipControllerT<2> {
   void reset(const MeasurementT<2>&) override { ++resets; }
   const Vec<2>& step(double, const MeasurementT<2>& m, const TipReference& r) override {
     times.push_back(m.t);
-    tips.push_back(m.tip);
+    tips.push_back(m.tips[0]);
     refs.push_back(r.x);
     u_.setConstant(0.3);
     return u_;

@@ -194,7 +194,7 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerForT<N, Reference>& control
     log.p_chamber.row(k) = rig.chamberPressure().transpose();
     ReferenceTraits<Reference>::write(period.reference(), log.reference.row(k));
     if (log_tip)
-      log.measurement.row(k) << m.tip.t, m.tip.x.x(), m.tip.x.y(), m.tip.valid ? 1.0 : 0.0, double(m.tip.seq);
+      log.measurement.row(k) << m.tips[0].t, m.tips[0].x.x(), m.tips[0].x.y(), m.tips[0].valid ? 1.0 : 0.0, double(m.tips[0].seq);
     log.tip.row(k) = rig.tip().transpose();
     log.tip_force.row(k) = rig.tipForce().transpose();
     log.fault[k] = static_cast<int>(controller.fault());

@@ -43,6 +43,9 @@ class ControllerForT : public ControllerBaseT<N> {
   /// One control period: returns chamber pressure commands [bar], in [0, p_max].
   /// dt [s] is the time since the previous call (the nominal period on the first call).
   virtual const Vec<N>& step(double dt, const MeasurementT<N>& m, const Reference& r) = 0;
+  /// The fingers K it drives (n() = K x segments per finger, finger-major): the loop runs it
+  /// for that K only. Default: its reference space's (one finger; the gripper's two).
+  virtual int fingers() const { return ReferenceTraits<Reference>::fingers; }
 };
 
 /// Bending-angle (joint-space) controller: PID, adaptive-sliding.
@@ -54,7 +57,7 @@ using TipControllerT = ControllerForT<N, TipReference>;
 
 /// Two-finger gripper controller (chapter 7): the measurement stacks both fingers' segments,
 /// q = (finger 1 segment 1, segment 2, finger 2 segment 1, segment 2), likewise p and the
-/// command; m.tip and m.tip2 are the fingers' camera tips in the gripper frame.
+/// command; m.tips[0], m.tips[1] are the fingers' camera tips in the gripper frame.
 using GripperControllerT = ControllerForT<4, GripperReference>;
 
 }  // namespace softgrip

@@ -32,7 +32,7 @@ class FingerwiseControllerT final : public ControllerT<Dynamic> {
   int n() const override { return fingers() * segments_; }
   unsigned reads() const override { return reads_; }
 
-  int fingers() const { return int(fingers_.size()); }
+  int fingers() const override { return int(fingers_.size()); }
   const ControllerT<N>& finger(int i) const { return *fingers_.at(std::size_t(i)); }
 
  private:

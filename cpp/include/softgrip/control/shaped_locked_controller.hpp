@@ -3,7 +3,7 @@
 // Lee and Li 2007 and Monfaredi, Rezaei and Talebi 2016). Two two-segment fingers; the locked
 // system X_L (the tips' midpoint: where the held object is) and the shaped system X_E
 // (tip 1 minus tip 2: grasp width and tilt) follow a GripperReference. Blind: it reads both
-// fingers' angles (and, optionally, the camera tips m.tip, m.tip2), never the object.
+// fingers' angles (and, optionally, the camera tips m.tips[0], m.tips[1]), never the object.
 // Derivation, the Lyapunov function and every deviation from the printed equations:
 // docs/control.md, "In-hand manipulation (chapter 7)". In short, with hats dropped:
 //
@@ -58,7 +58,7 @@ struct ShapedLockedGains {
   double P_E = 1.0;        ///< force estimate: F_E' = Pi s_E / P_E [m/N]
   // Gripping (eq. 6-63) and sensing.
   double gripping_stiffness = 0.0;  ///< K_s [N/m] (grippingSpringStiffness; 0: no spring)
-  bool use_camera_tips = false;     ///< read m.tip, m.tip2; without them the lengths are not adapted
+  bool use_camera_tips = false;     ///< read m.tips[0], m.tips[1]; without them the lengths are not adapted
   /// gamma_p [N/m] of the camera prediction term of the length law (chapter 6's composite
   /// adaptation: it makes Y_k(q) L_hat converge to the camera's tips); 0: eq. 6-25 alone.
   double prediction_gain = 2.0;

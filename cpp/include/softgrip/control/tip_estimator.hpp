@@ -50,12 +50,12 @@ class TipEstimatorT {
   /// valid: true when it was (then captureAngles() are its angles).
   bool record(const MeasurementT<N>& m) {
     push(m.t, m.q);
-    if (!m.tip.valid || (have_camera_ && m.tip.seq == seq_ && m.tip.t == t_cam_)) return false;
+    if (!m.tips[0].valid || (have_camera_ && m.tips[0].seq == seq_ && m.tips[0].t == t_cam_)) return false;
     have_camera_ = true;
     ++samples_;
-    seq_ = m.tip.seq;
-    t_cam_ = m.tip.t;
-    x_cam_ = m.tip.x;
+    seq_ = m.tips[0].seq;
+    t_cam_ = m.tips[0].t;
+    x_cam_ = m.tips[0].x;
     anglesAt(t_cam_ + angle_lag_, q_cap_);
     kinematicRegressorInto<N>(q_cap_, Y_cap_);
     return true;

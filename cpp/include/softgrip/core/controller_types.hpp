@@ -6,6 +6,7 @@
 // (ControllerFault), and the named values it exposes for logging (SignalSet).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -16,8 +17,12 @@
 
 namespace softgrip {
 
+/// Most fingers a hand has (the measurement's tips, the hand frame, the loop's fixed-size
+/// buffers and the tip stream's finger ids are sized by it).
+constexpr int kMaxFingers = 8;
+
 /// One fingertip position from a tip source (a camera and tracker): where the tip was at
-/// capture time t, in the finger base frame. A camera runs at tens of Hz and late, so t is
+/// capture time t, in the finger base frame (a hand's: in the hand frame). A camera runs at tens of Hz and late, so t is
 /// older than the measurement's own t; a frame in which the marker was lost is invalid, and
 /// its x must not be used (it is never a stale position passed off as new).
 struct TipSample {
@@ -33,7 +38,7 @@ enum SignalMask : unsigned {
   kSignalAngles = 1u,     ///< q: flex angles
   kSignalPressures = 2u,  ///< p: chamber pressures
   kSignalRates = 4u,      ///< dq: bending rates (an observer or a perfect simulation)
-  kSignalTip = 8u,        ///< tip: camera fingertip samples
+  kSignalTip = 8u,        ///< tips: camera fingertip samples
 };
 
 /// "angles, tip" for a mask (for error messages).
@@ -69,11 +74,11 @@ struct MeasurementT {
   /// differentiate q themselves through their velocity filter.
   Vec<N> dq;
   bool has_dq = false;
-  /// The latest fingertip sample of the rig's tip source (invalid when it has none). On a
-  /// two-finger gripper: finger 1's tip, in the gripper frame.
-  TipSample tip;
-  /// Finger 2's tip sample on a two-finger gripper, gripper frame (invalid otherwise).
-  TipSample tip2;
+  /// The latest camera tip of each finger from the rig's tip source, finger f (0-based) at
+  /// tips[f]: a single finger's in its base frame, a hand's (the gripper's) in the hand frame.
+  /// Invalid for a finger without a tip source and beyond the hand's fingers. A fixed array:
+  /// copying a measurement never allocates.
+  std::array<TipSample, kMaxFingers> tips{};
 };
 
 /// Joint-space reference: desired bending angles and their first two time derivatives.
@@ -108,6 +113,9 @@ struct ReferenceTraits;
 
 template <int N>
 struct ReferenceTraits<JointReferenceT<N>> {
+  static constexpr record::Space space = record::Space::Joint;
+  /// Fingers a controller of this space drives unless it says otherwise (a hand's does).
+  static constexpr int fingers = 1;
   static JointReferenceT<N> zero(int n) { return {Vec<N>::Zero(n), Vec<N>::Zero(n), Vec<N>::Zero(n)}; }
   static bool finite(const JointReferenceT<N>& r) {
     return r.q.allFinite() && r.dq.allFinite() && r.ddq.allFinite();
@@ -126,6 +134,8 @@ struct ReferenceTraits<JointReferenceT<N>> {
 
 template <>
 struct ReferenceTraits<TipReference> {
+  static constexpr record::Space space = record::Space::Tip;
+  static constexpr int fingers = 1;
   static TipReference zero(int) { return {}; }
   static bool finite(const TipReference& r) {
     return r.x.allFinite() && r.dx.allFinite() && r.ddx.allFinite();
@@ -142,6 +152,8 @@ struct ReferenceTraits<TipReference> {
 
 template <>
 struct ReferenceTraits<GripperReference> {
+  static constexpr record::Space space = record::Space::Gripper;
+  static constexpr int fingers = 2;
   static GripperReference zero(int) { return {}; }
   static bool finite(const GripperReference& r) {
     return r.xL.allFinite() && r.dxL.allFinite() && r.ddxL.allFinite() && r.xE.allFinite() &&

@@ -31,7 +31,8 @@ struct TipReceiverCounts {
   std::uint64_t dropped() const { return malformed + foreign_version + foreign_finger + out_of_order + from_future; }
 };
 
-/// What the rig loop reads the tip from: the UDP receiver, or a scripted source in tests.
+/// What the rig loop reads the tips from: the UDP receiver, or a scripted source in tests.
+/// It serves fingers() fingers in slots 0 .. fingers() - 1 (the run's fingers, in order).
 class TipSource {
  public:
   virtual ~TipSource() = default;
@@ -39,17 +40,23 @@ class TipSource {
   /// judging capture times against the host's now_us (CLOCK_MONOTONIC [us]).
   /// Returns true if a new sample arrived.
   virtual bool poll(std::int64_t now_us) = 0;
-  virtual bool hasSample() const = 0;
-  /// The newest accepted sample (valid or not); meaningful when hasSample().
-  virtual const TipSample& newest() const = 0;
-  virtual bool hasValid() const = 0;
-  /// The newest accepted VALID sample; meaningful when hasValid().
-  virtual const TipSample& newestValid() const = 0;
+  /// How many fingers it serves (slots).
+  virtual int fingers() const = 0;
+  virtual bool hasSample(int slot) const = 0;
+  /// The newest accepted sample of a slot (valid or not); meaningful when hasSample(slot).
+  virtual const TipSample& newest(int slot) const = 0;
+  virtual bool hasValid(int slot) const = 0;
+  /// The newest accepted VALID sample of a slot; meaningful when hasValid(slot).
+  virtual const TipSample& newestValid(int slot) const = 0;
   virtual TipReceiverCounts counts() const = 0;
+  // A single finger's (slot 0).
+  bool hasSample() const { return hasSample(0); }
+  const TipSample& newest() const { return newest(0); }
+  bool hasValid() const { return hasValid(0); }
+  const TipSample& newestValid() const { return newestValid(0); }
 };
 
-/// As a TipSource it serves its first finger (the one a single-finger controller reads); a
-/// hand reads every finger it serves with the per-finger accessors.
+/// As a TipSource, slot i is finger id first + i of the fingers it serves.
 class TipReceiver final : public TipSource {
  public:
   /// Binds a UDP socket to "HOST:PORT" (numeric IPv4; PORT 0: any free port, see port()) and
@@ -65,17 +72,21 @@ class TipReceiver final : public TipSource {
   bool poll(std::int64_t now_us) override;
   /// The same, now being this host's CLOCK_MONOTONIC.
   bool poll();
-  bool hasSample() const override { return hasSample(first_); }
-  const TipSample& newest() const override { return newest(first_); }
-  const TipSample& newestValid() const override { return newestValid(first_); }
-  bool hasValid() const override { return hasValid(first_); }
+  int fingers() const override { return fingers_; }
+  /// Per slot (0 .. fingers() - 1: finger id first() + slot). @throw std::out_of_range for
+  /// another slot (a caller's mistake).
+  bool hasSample(int slot) const override { return at(slot).have; }
+  const TipSample& newest(int slot) const override { return at(slot).newest; }
+  bool hasValid(int slot) const override { return at(slot).have_valid; }
+  const TipSample& newestValid(int slot) const override { return at(slot).newest_valid; }
+  using TipSource::hasSample;
+  using TipSource::hasValid;
+  using TipSource::newest;
+  using TipSource::newestValid;
   TipReceiverCounts counts() const override { return counts_; }
-  /// Per finger (a finger id it serves, see serves()).
+  /// Whether it keeps the tips of this finger id.
   bool serves(int finger) const { return finger >= first_ && finger < first_ + fingers_; }
-  bool hasSample(int finger) const { return at(finger).have; }
-  const TipSample& newest(int finger) const { return at(finger).newest; }
-  bool hasValid(int finger) const { return at(finger).have_valid; }
-  const TipSample& newestValid(int finger) const { return at(finger).newest_valid; }
+  int first() const { return first_; }
   int port() const { return port_; }
   std::string describe() const { return bind_; }
 
@@ -84,11 +95,10 @@ class TipReceiver final : public TipSource {
     bool have = false, have_valid = false;
     TipSample newest{}, newest_valid{};
   };
-  /// @throw std::out_of_range for a finger it does not serve (a caller's mistake).
-  const Finger& at(int finger) const;
+  const Finger& at(int slot) const;
   int fd_ = -1, port_ = 0, first_ = 0, fingers_ = 1;
   std::string bind_;
-  Finger finger_[kTipFingers];  // index: finger id - first_
+  Finger finger_[kTipFingers];  // index: slot = finger id - first_
   TipReceiverCounts counts_;
   std::uint8_t buf_[512] = {};  // larger than a datagram: an oversize one is seen as such
 };

@@ -15,13 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "softgrip/core/types.hpp"
+#include "softgrip/core/controller_types.hpp"
 
 namespace softgrip {
 
-/// Most fingers a hand has (the wire protocol's channel table and the loop's fixed-size
-/// buffers are sized by it).
-constexpr int kMaxFingers = 8;
+// (kMaxFingers, the most fingers a hand has, is core's: core/controller_types.hpp.)
 
 /// The pose of one finger's base in the hand frame.
 struct FingerPlacement {

@@ -62,7 +62,7 @@ class GripperRig {
   /// One sample period.
   void advance();
 
-  /// Stacked q, p of both fingers; tip / tip2 = finger 1's / finger 2's camera sample in the
+  /// Stacked q, p of both fingers; tips[0], tips[1] = finger 1's, finger 2's camera sample in the
   /// gripper frame (invalid when that camera is off).
   const MeasurementT<4>& measurement() const { return meas_; }
   /// Angles and pressures; the tip only when both cameras are on.

@@ -43,10 +43,11 @@ class HandRigT {
   /// One sample period of every finger.
   void advance();
 
-  /// Stacked flex angles and pressures of every finger (no tip: a hand's cameras are not
-  /// stacked into the measurement yet).
+  /// Stacked flex angles and pressures of every finger; tips[i] = finger i's camera sample in
+  /// the hand frame (invalid when that finger's camera is off), as GripperRig's.
   const MeasurementT<Dynamic>& measurement() const { return meas_; }
-  unsigned provides() const { return kSignalAngles | kSignalPressures; }
+  /// Angles and pressures; the tips only when every finger's camera is on.
+  unsigned provides() const;
 
   // --- truth, for analysis ----------------------------------------------------------------
   double time() const { return rigs_[0].time(); }

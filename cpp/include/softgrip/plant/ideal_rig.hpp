@@ -92,10 +92,10 @@ class IdealRigT {
     m_.has_dq = true;
     computeKinematics(truth_, data_, x_.q);
     tip_ = data_.tip;
-    m_.tip.t = t_;
-    m_.tip.x = tip_;
-    m_.tip.valid = true;
-    m_.tip.seq = static_cast<std::uint32_t>(k_);
+    m_.tips[0].t = t_;
+    m_.tips[0].x = tip_;
+    m_.tips[0].valid = true;
+    m_.tips[0].seq = static_cast<std::uint32_t>(k_);
   }
 
   FingerModelT<N> truth_;

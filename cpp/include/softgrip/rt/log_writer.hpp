@@ -27,7 +27,7 @@ inline constexpr int kMaxLogSegments = record::kMaxSegments;
 /// Reference values a row carries: a joint reference of every segment (3 per segment) is the most.
 inline constexpr int kMaxLogReference = 3 * record::kMaxSegments;
 /// Fingers whose camera tip a row carries.
-inline constexpr int kMaxLogTips = 2;
+inline constexpr int kMaxLogTips = kMaxFingers;
 
 /// The rig's name for the record's reference space (the run a log is for).
 using LogSpace = record::Space;

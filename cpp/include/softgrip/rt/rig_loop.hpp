@@ -1,8 +1,13 @@
 // The 1 kHz rig loop (libfranka's robot.control()): it owns time and the link, the
-// controller is the same ControllerT<2> (bending angles), TipControllerT<2> (fingertip) or
-// GripperControllerT (two fingers on one board, four segments) object used in simulation. A fingertip controller needs a tip source (setTipSource: the UDP
-// tip stream of docs/protocol.md); each period the loop drains it, hands the newest tip to
-// the controller in m.tip and runs the tip watchdog (docs/rig.md, "Tip source"). Per period, on an
+// controller is the same object used in simulation, of any reference space and K it declares:
+// bending angles of one finger (ControllerT<2>) or of a hand's K fingers (ControllerT<Dynamic>,
+// control/fingerwise_controller.hpp), the fingertip (TipControllerT<2>) or the two-finger
+// gripper (GripperControllerT, four segments). One run() serves them all; what a run needs
+// (its log's space and layout, its segments' channels, a tip source) follows from the
+// controller's reference space and fingers. With a tip source (setTipSource: the UDP tip
+// stream of docs/protocol.md, one tip per finger) the loop drains it each period, hands each
+// finger's newest tip to the controller in m.tips[f] and runs the tip watchdog over every
+// finger (docs/rig.md, "Tip source"). Per period, on an
 // absolute deadline of the host clock (CLOCK_MONOTONIC on the rig):
 //   readBoard (every pending message through FrameAdmission; the newest admitted sensor
 //   frame wins) -> watchdog -> judgeReading (calibrate, check) -> frameTiming (the
@@ -57,6 +62,23 @@ struct RigLoopConfig {
   /// tip_max_age_s old (host clock, capture time to now); beyond it, tip_on_stale.
   double tip_max_age_s = 0.100;
   enum class TipStaleReaction { Vent, Hold } tip_on_stale = TipStaleReaction::Vent;
+};
+
+/// T as written, in a context where a template argument is not deduced (the reference
+/// function's type follows from the controller's, so a lambda can be passed for it).
+template <class T>
+struct NotDeduced {
+  using type = T;
+};
+
+/// How a run goes: how many fingers, for how long, and what stops it.
+struct RunOptions {
+  /// The hand's fingers K; 0: the controller's own (ControllerForT::fingers()). A K the
+  /// controller does not declare is refused (std::invalid_argument).
+  int fingers = 0;
+  double duration_s = -1;  ///< <= 0: until stopped (or a fault)
+  /// Becomes true to end the run (it is vented first); nullptr: only duration_s ends it.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// Reference trajectory: fills r for the controller's time t [s]. Must not allocate.
@@ -125,38 +147,36 @@ class RigLoop {
   /// `clock`: the host clock (nullptr: CLOCK_MONOTONIC); it must outlive the loop.
   RigLoop(io::Transport& link, const RigLoopConfig& cfg, LogWriter& log, LoopClock* clock = nullptr);
 
-  /// Handshake, then runs until `duration_s` (<= 0: forever) or until `stop` becomes true,
-  /// then vents. Every path out of run() - normal, stop, fault or exception - vents first.
-  /// @throw io::VersionMismatch (refused to start), io::ProtocolError, io::TransportError,
-  ///        io::WatchdogTimeout, io::SensorFault, rt::ReferenceFault. summary() is valid
-  ///        afterwards either way.
-  ///        std::invalid_argument, before anything is sent, if the log was not opened for
-  ///        the controller's signals (LogWriter(path, controller.signals().names())).
-  void run(ControllerT<2>& controller, const ReferenceFn& reference, double duration_s,
-           const std::atomic<bool>& stop);
-  /// The same for a fingertip controller. Also @throw std::invalid_argument, before anything
-  /// is sent, if the controller reads a signal the rig does not provide (the tip, without
-  /// setTipSource), and rt::TipStale (tip watchdog, on_stale = vent).
-  void run(TipControllerT<2>& controller, const TipReferenceFn& reference, double duration_s,
-           const std::atomic<bool>& stop);
-  /// The same for the two-finger gripper: all four segments (cfg.segment[0..3]) under one
-  /// supervisor, so a fault on either finger vents the board (both fingers). Also @throw
-  /// std::invalid_argument, before anything is sent, if segment[2..3] are invalid, two
-  /// segments share a flex, pressure or valve channel, the log is not a LogSpace::Gripper
-  /// one, or a tip source is set (the tip stream carries one finger's tip in its own frame).
+  /// Handshake, then runs until `options.duration_s` (<= 0: forever) or until `*options.stop`
+  /// becomes true, then vents. Every path out of run() - normal, stop, fault or exception -
+  /// vents first. One entry for every controller the loop serves (explicitly instantiated in
+  /// rig_loop.cpp): a finger's bending angles or fingertip, a hand's K fingers, the gripper.
+  /// All segments of the run (cfg.segment[0 .. K n - 1], finger-major) are under one
+  /// supervisor, so a fault on any finger vents the board.
   /// A gripper run takes over a grasp in hand: its commands start from the measured chamber
   /// pressures (clamped to [0, p_max]) and move from there at the slope limit, not from 0 bar.
-  void run(GripperControllerT& controller, const GripperReferenceFn& reference, double duration_s,
-           const std::atomic<bool>& stop);
-  /// The same for a hand of `fingers` fingers: a bending-angle controller of K n stacked
-  /// segments (cfg.segment[0 .. K n - 1], finger-major; control/fingerwise_controller.hpp)
-  /// under one supervisor, so a fault on any finger vents the board. Also @throw
-  /// std::invalid_argument, before anything is sent, if K n exceeds kMaxSegments or is not a
-  /// multiple of `fingers`, a segment's calibration is invalid, two segments share a flex,
-  /// pressure or valve channel, or a tip source is set (a hand's tips are not read yet).
-  void run(ControllerT<Dynamic>& controller, const HandReferenceFn& reference, int fingers, double duration_s,
-           const std::atomic<bool>& stop);
-  /// The tip stream the loop drains each period (nullptr: none); it must outlive the run.
+  /// @throw io::VersionMismatch (refused to start), io::ProtocolError, io::TransportError,
+  ///        io::WatchdogTimeout, io::SensorFault, rt::ReferenceFault, rt::TipStale (tip
+  ///        watchdog, on_stale = vent). summary() is valid afterwards either way.
+  ///        std::invalid_argument, before anything is sent, for: a K the controller does not
+  ///        declare, K n beyond kMaxSegments; a segment's calibration invalid or two segments
+  ///        sharing a flex, pressure or valve channel; a log not opened for the controller's
+  ///        space, layout (K x n) and signals (LogWriter(path, layout) with
+  ///        controller.signals().names()); a controller reading a signal the rig does not
+  ///        provide (the tips, without setTipSource); a tip source serving other than K fingers.
+  template <int N, class Reference>
+  void run(ControllerForT<N, Reference>& controller,
+           const typename NotDeduced<ReferenceFnT<N, Reference>>::type& reference, const RunOptions& options);
+  /// The same for the controller's own fingers (options {0, duration_s, &stop}).
+  template <int N, class Reference>
+  void run(ControllerForT<N, Reference>& controller,
+           const typename NotDeduced<ReferenceFnT<N, Reference>>::type& reference, double duration_s,
+           const std::atomic<bool>& stop) {
+    run(controller, reference, RunOptions{0, duration_s, &stop});
+  }
+  /// The tip stream the loop drains each period (nullptr: none); it must outlive the run. Its
+  /// slot f is the run's finger f (0-based), so it serves as many fingers as the run has; a
+  /// gripper's or a hand's tips are in the hand frame (the tracker's calibration plane).
   /// Tip capture times are CLOCK_MONOTONIC microseconds of the tracker's host, read against
   /// this loop's clock: the tracker and the rig share a host (or synchronised clocks).
   void setTipSource(io::TipSource* tips) { tips_ = tips; }
@@ -171,7 +191,10 @@ class RigLoop {
  private:
   bool handshake(const std::atomic<bool>& stop);  ///< false if stopped first
   void checkBoardChannels(const io::HelloAck& ack) const;  ///< throws io::ProtocolError
-  void runPeriods(LoopPeriod& period, double duration_s, const std::atomic<bool>& stop);
+  /// The checks every run makes before anything is sent (the list at run()).
+  void checkRun(const std::string& controller, unsigned reads, int signals, record::Space space, int fingers,
+                int segments) const;
+  void runPeriods(LoopPeriod& period, int fingers, double duration_s, const std::atomic<bool>& stop);
   void loop(double duration_s, const std::atomic<bool>& stop);
   // The steps of one period; each returns false when it set a fault (the run ends).
   bool readBoard(std::int64_t wake, bool& fresh);
@@ -179,6 +202,7 @@ class RigLoop {
   bool frameTiming(std::int64_t wake, double& dt);
   bool commandPeriod(bool step, double dt, std::int64_t wake);
   bool readTip(std::int64_t wake, bool& tip_ok);
+  void takeTips(std::int64_t wake);
   void logPeriod(std::int64_t wake, std::int64_t done);
   void nextDeadline(std::int64_t done);
   bool setFault(Fault f, std::int64_t t, const char* fmt, ...);
@@ -197,7 +221,8 @@ class RigLoop {
   std::uint16_t board_rate_hz_ = 0;  ///< from the HelloAck (0: not said)
   std::uint8_t board_valves_ = 0;    ///< valve channels the board serves (HelloAck): every command carries them all
   std::uint16_t hello_ack_seq_ = 0;  ///< the board's sequence starts there
-  int segments_ = 2;                  ///< segments of the running controller (2 or 4)
+  int segments_ = 2;                  ///< segments of the running controller (K n)
+  int fingers_ = 1;                   ///< fingers of the running controller (K)
 
   // State of the running loop, shared by the period's steps.
   std::int64_t period_ns_ = 0, deadline_ = 0, t_start_ = 0, last_frame_ns_ = 0, last_command_ns_ = 0;
