@@ -9,3 +9,5 @@ target_link_libraries(test_rig_loop_scripted PRIVATE util)
 softgrip_gtest(test_rt_discipline SERIAL SOURCES test_rt_discipline.cpp ${SOFTGRIP_TEST_HEAP_ALLOCATIONS}
   ${SOFTGRIP_TEST_SYSCALL_COUNTER} DEPS softgrip_rt softgrip_control)
 target_link_libraries(test_rt_discipline PRIVATE util)
+# The gripper run reading both fingers' tips from a real UDP tip stream.
+softgrip_gtest(test_rig_loop_gripper_tips SOURCES test_rig_loop_gripper_tips.cpp DEPS softgrip_rt softgrip_control)
