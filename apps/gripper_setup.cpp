@@ -96,8 +96,8 @@ Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_
   return q0;
 }
 
-GripperRigPlant::GripperRigPlant(const RigConfig& c)
-    : rig_(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), gripperRigConfig(c)) {
+GripperRigPlant::GripperRigPlant(const RigConfig& c, const GripperRigConfig& g)
+    : rig_(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), g) {
   if (c.gripper.object) {
     const Vec2 p = c.gripper.start_pressure;
     const Vec<4> q0 = graspStartAngles(rig_.config(), p);

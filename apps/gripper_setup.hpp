@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdio>
+#include <functional>
 #include <memory>
 
 #include "params_file.hpp"
@@ -44,10 +45,17 @@ Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_
 /// at virtual_rig.q0_rad and gripper.q0_finger2_rad, vented.
 class GripperRigPlant : public io::BoardPlant {
  public:
-  explicit GripperRigPlant(const RigConfig& c);
+  explicit GripperRigPlant(const RigConfig& c) : GripperRigPlant(c, gripperRigConfig(c)) {}
+  /// With the gripper's settings given (e.g. gripperRigConfig(c) with the cameras on).
+  GripperRigPlant(const RigConfig& c, const GripperRigConfig& g);
   int segments() const override { return 4; }
   void setCommand(const double p_cmd[2]) override { rig_.setCommand(Vec<4>(p_cmd[0], p_cmd[1], p_cmd[2], p_cmd[3])); }
-  void advance(double) override { rig_.advance(); }
+  void advance(double) override {
+    rig_.advance();
+    if (on_advance_) on_advance_(rig_);
+  }
+  /// Called after every plant sample (the tip senders hook the cameras' frames here).
+  void onAdvance(std::function<void(const GripperRig&)> f) { on_advance_ = std::move(f); }
   void read(double q[2], double p[2]) const override;
   void vent() override { rig_.setCommand(Vec<4>::Zero()); }
   /// One line "gripper_final object_enabled=0|1 object_x_m=.. object_y_m=.. object_angle_rad=..
@@ -57,6 +65,7 @@ class GripperRigPlant : public io::BoardPlant {
 
  private:
   GripperRig rig_;
+  std::function<void(const GripperRig&)> on_advance_;
 };
 
 }  // namespace softgrip::apps

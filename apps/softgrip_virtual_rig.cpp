@@ -13,6 +13,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "gripper_setup.hpp"
 #include "hand_setup.hpp"
@@ -47,7 +48,8 @@ const char* kUsage =
     "receiver; a camera dropout sends its frames as Lost, a silent window sends nothing.\n"
     "--gripper serves the two-finger gripper of [gripper] (finger 1 on [[segment]]'s channels,\n"
     "finger 2 on [[gripper.segment]]'s) holding the object; at exit it prints 'gripper_final ...'\n"
-    "(the object's pose, whether it dropped, the chamber pressures).\n"
+    "(the object's pose, whether it dropped, the chamber pressures); with --tip-udp both fingers'\n"
+    "cameras send their tips (finger ids tip.finger, tip.finger + 1), in the gripper frame.\n"
     "--hand serves the hand of [hand]: K fingers of two segments on [[segment]]'s and [[hand.segment]]'s\n"
     "     channels (the board needs --channels 2K or more).\n"
     "--channels N: the board serves N flex, pressure and valve channels (1..16, default 4; HelloAck).\n"
@@ -161,8 +163,6 @@ int main(int argc, char** argv) {
     if (gripper && !cfg.gripper.present)
       throw apps::ConfigError("--gripper: " + config + " has no [gripper] table (finger 2's [[gripper.segment]] "
                               "calibration; examples/gripper.toml, docs/rig.md)");
-    if (gripper && !tip_udp.empty())
-      throw apps::ConfigError("--gripper: --tip-udp serves one finger's tip; the gripper serves none");
     if (hand && (gripper || !tip_udp.empty()))
       throw apps::ConfigError("--hand: the hand serves neither the gripper nor a tip stream");
     if (hand && !cfg.hand.present)
@@ -178,21 +178,36 @@ int main(int argc, char** argv) {
     std::unique_ptr<apps::VirtualRigPlant> finger;
     std::unique_ptr<apps::GripperRigPlant> grip;
     std::unique_ptr<apps::HandRigPlant> fingers;
-    if (gripper) grip = std::make_unique<apps::GripperRigPlant>(cfg);
+    if (gripper) {
+      GripperRigConfig gc = apps::gripperRigConfig(cfg);
+      for (VirtualRigConfig& f : gc.finger) {  // the cameras of both fingers, for --tip-udp
+        if (!tip_udp.empty()) f.camera.enabled = true;
+        f.camera.dropout_start = vc.camera.dropout_start, f.camera.dropout_end = vc.camera.dropout_end;
+      }
+      grip = std::make_unique<apps::GripperRigPlant>(cfg, gc);
+    }
     else if (hand) fingers = std::make_unique<apps::HandRigPlant>(cfg);
     else finger = std::make_unique<apps::VirtualRigPlant>(cfg, vc);
     io::BoardPlant& plant = gripper ? static_cast<io::BoardPlant&>(*grip)
                             : hand  ? static_cast<io::BoardPlant&>(*fingers)
                                     : *finger;
-    std::unique_ptr<apps::TipSender> tips;
+    // One sender per finger: finger id tip.finger (+ 1 for the gripper's second), each frame's
+    // tip in the camera's plane frame (the finger's base frame; the gripper frame).
+    std::vector<std::unique_ptr<apps::TipSender>> tips;
     if (!tip_udp.empty()) {
       try {
-        tips = std::make_unique<apps::TipSender>(tip_udp, cfg.tip.finger, tf);
+        for (int f = 0; f < (gripper ? 2 : 1); ++f)
+          tips.push_back(std::make_unique<apps::TipSender>(tip_udp, cfg.tip.finger + f, tf));
       } catch (const std::invalid_argument& e) {
         std::fprintf(stderr, "softgrip-virtual-rig: --tip-udp %s\n", e.what());
         return 2;
       }
-      finger->onAdvance([&tips](const VirtualRig2& rig) { tips->onSample(rig); });
+      if (gripper)
+        grip->onAdvance([&tips](const GripperRig& g) {
+          for (std::size_t f = 0; f < tips.size(); ++f) tips[f]->onSample(g.time(), g.measurement().tips[f]);
+        });
+      else
+        finger->onAdvance([&tips](const VirtualRig2& rig) { tips[0]->onSample(rig); });
     }
     io::BoardConfig bc;
     bc.rate_hz = cfg.loop.rate_hz;
@@ -227,9 +242,12 @@ int main(int argc, char** argv) {
     io::BoardEmulator emu(board_link, plant, bc);
     emu.run(g_stop, duration, stdout);
     if (grip) grip->report(stdout);
-    if (tips)
-      std::printf("tip_stats sent=%llu malformed=%llu\n", static_cast<unsigned long long>(tips->sent()),
-                  static_cast<unsigned long long>(tips->malformedSent()));
+    if (!tips.empty()) {
+      std::uint64_t sent = 0, malformed = 0;
+      for (const auto& t : tips) sent += t->sent(), malformed += t->malformedSent();
+      std::printf("tip_stats sent=%llu malformed=%llu\n", static_cast<unsigned long long>(sent),
+                  static_cast<unsigned long long>(malformed));
+    }
     if (!link.empty()) ::unlink(link.c_str());
     ::close(slave);
   } catch (const apps::ConfigError& e) {

@@ -47,8 +47,7 @@ void TipSender::send(const std::uint8_t* p, std::size_t n) {
   ::sendto(fd_, p, n, 0, reinterpret_cast<const sockaddr*>(addr_), sizeof(sockaddr_in));
 }
 
-void TipSender::onSample(const VirtualRig2& rig) {
-  const double t = rig.time();
+void TipSender::onSample(double t, const TipSample& tip) {
   if (faults_.malformed_at_s >= 0 && t >= faults_.malformed_at_s && malformed_sent_ < std::uint64_t(faults_.malformed_count)) {
     // Cycle through the ways a datagram is refused: bad CRC, short, foreign version.
     io::TipSample s;
@@ -62,7 +61,6 @@ void TipSender::onSample(const VirtualRig2& rig) {
     send(buf_, malformed_sent_ % 3 == 1 ? n - 7 : n);
     ++malformed_sent_;
   }
-  const TipSample& tip = rig.measurement().tips[0];
   if (tip.seq == last_seq_ && have_seq_) return;
   if (tip.seq == 0 && !tip.valid && !have_seq_ && tip.t == 0.0) return;  // no frame released yet
   last_seq_ = tip.seq;

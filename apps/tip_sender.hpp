@@ -1,4 +1,5 @@
-// softgrip-virtual-rig's tracker: sends the virtual rig's camera frames as tip datagrams
+// softgrip-virtual-rig's tracker: sends the virtual rig's camera frames (one finger's; the
+// gripper has one sender per finger) as tip datagrams
 // (docs/protocol.md, "Tip stream") to the rig's tip receiver over UDP, one per released frame,
 // stamped with the frame's capture time on CLOCK_MONOTONIC (the rig's clock on this host).
 // Fault injection for the end-to-end tests: a window in which nothing is sent (the stream
@@ -28,7 +29,9 @@ class TipSender {
   TipSender(const TipSender&) = delete;
   TipSender& operator=(const TipSender&) = delete;
   /// After every plant sample: sends the camera's newest frame if it is new.
-  void onSample(const VirtualRig2& rig);
+  void onSample(const VirtualRig2& rig) { onSample(rig.time(), rig.measurement().tips[0]); }
+  /// The same for a camera sample `tip` seen at plant time t [s] (a gripper's finger).
+  void onSample(double t, const TipSample& tip);
   std::uint64_t sent() const { return sent_; }
   std::uint64_t malformedSent() const { return malformed_sent_; }
 

@@ -70,12 +70,12 @@ def _shape(q):
     s, c = math.sin(q), math.cos(q)
     q2, q3, q4 = q * q, q ** 3, q ** 4
     tip = ((1 - c) / q, s / q)
-    tip1 = ((q * s - (1 - c)) / q2, (q * c - s) / q2)
-    tip2 = ((q2 * c - 2 * q * s + 2 * (1 - c)) / q3, (-q2 * s - 2 * q * c + 2 * s) / q3)
+    dtip = ((q * s - (1 - c)) / q2, (q * c - s) / q2)
+    ddtip = ((q2 * c - 2 * q * s + 2 * (1 - c)) / q3, (-q2 * s - 2 * q * c + 2 * s) / q3)
     com = ((q - s) / q2, (1 - c) / q2)
-    com1 = ((1 - c) / q2 - 2 * (q - s) / q3, s / q2 - 2 * (1 - c) / q3)
-    com2 = (s / q2 - 4 * (1 - c) / q3 + 6 * (q - s) / q4, c / q2 - 4 * s / q3 + 6 * (1 - c) / q4)
-    return tip, tip1, tip2, com, com1, com2
+    dcom = ((1 - c) / q2 - 2 * (q - s) / q3, s / q2 - 2 * (1 - c) / q3)
+    ddcom = (s / q2 - 4 * (1 - c) / q3 + 6 * (q - s) / q4, c / q2 - 4 * s / q3 + 6 * (1 - c) / q4)
+    return tip, dtip, ddtip, com, dcom, ddcom
 
 
 def forward_dynamics(f: IndependentFinger, q, dq, p):

@@ -20,13 +20,13 @@ def rot(phi):
 def _funcs(q):
     s, c = np.sin(q), np.cos(q)
     tip = np.array([(1 - c) / q, s / q])
-    tip1 = np.array([(q * s - (1 - c)) / q**2, (q * c - s) / q**2])
-    tip2 = np.array([(q * q * c - 2 * q * s + 2 * (1 - c)) / q**3, (-q * q * s - 2 * q * c + 2 * s) / q**3])
+    dtip = np.array([(q * s - (1 - c)) / q**2, (q * c - s) / q**2])
+    ddtip = np.array([(q * q * c - 2 * q * s + 2 * (1 - c)) / q**3, (-q * q * s - 2 * q * c + 2 * s) / q**3])
     com = np.array([(q - s) / q**2, (1 - c) / q**2])
-    com1 = np.array([(1 - c) / q**2 - 2 * (q - s) / q**3, s / q**2 - 2 * (1 - c) / q**3])
-    com2 = np.array([s / q**2 - 4 * (1 - c) / q**3 + 6 * (q - s) / q**4,
+    dcom = np.array([(1 - c) / q**2 - 2 * (q - s) / q**3, s / q**2 - 2 * (1 - c) / q**3])
+    ddcom = np.array([s / q**2 - 4 * (1 - c) / q**3 + 6 * (q - s) / q**4,
                      c / q**2 - 4 * s / q**3 + 6 * (1 - c) / q**4])
-    return tip, tip1, tip2, com, com1, com2
+    return tip, dtip, ddtip, com, dcom, ddcom
 
 
 def dynamics(L, mu, g, q, dq):

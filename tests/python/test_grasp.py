@@ -30,11 +30,11 @@ def test_frames_mirror_finger_1_and_round_trip():
 
 
 def test_tips_from_locked_and_shaped():
-    tip1, tip2 = tip_paths([[0.010, 0.081]], [0.020, 0.004])
-    np.testing.assert_allclose(tip1, [[0.020, 0.083]])
-    np.testing.assert_allclose(tip2, [[0.000, 0.079]])
-    np.testing.assert_allclose((tip1 + tip2) / 2, [[0.010, 0.081]])  # locked = midpoint
-    np.testing.assert_allclose(tip1 - tip2, [[0.020, 0.004]])        # shaped = difference
+    tip_f1, tip_f2 = tip_paths([[0.010, 0.081]], [0.020, 0.004])
+    np.testing.assert_allclose(tip_f1, [[0.020, 0.083]])
+    np.testing.assert_allclose(tip_f2, [[0.000, 0.079]])
+    np.testing.assert_allclose((tip_f1 + tip_f2) / 2, [[0.010, 0.081]])  # locked = midpoint
+    np.testing.assert_allclose(tip_f1 - tip_f2, [[0.020, 0.004]])        # shaped = difference
 
 
 def test_thesis_reference_leaves_finger_1_at_2_bar_and_fits_at_3_bar():

@@ -113,3 +113,30 @@ def test_non_finite_input_commands_zero_and_faults():
     np.testing.assert_array_equal(c.theta_locked_hat, theta)
     with pytest.raises(ValueError, match="xE"):
         c.step(1e-3, 0.0, q, xL=(0.0, 0.08), xE=(0.02,))
+
+
+def test_camera_tips_as_a_sequence_are_the_tip_and_tip2_keywords():
+    # The same camera tips given as tips=[...] and as tip=, tip2= drive two controllers to the
+    # same command, bit for bit; without tips a third commands otherwise (it reads them).
+    f = softgrip.Finger.thesis()
+    q = np.array([0.9, 1.1, 0.7, 1.3])
+    x1 = BASES[0] + MIRROR[0] @ f.tip(q[:2]) + [0.002, 0.0]  # the cameras see the tips 2 mm off
+    x2 = BASES[1] + MIRROR[1] @ f.tip(q[2:]) - [0.002, 0.0]
+    c = [grasp_control.ShapedLockedController(f, f, preset="default", use_camera_tips=True) for _ in range(3)]
+    for ck in c:
+        ck.reset(0.0, q)
+    ref = dict(xL=(0.0, 0.08), xE=(0.02, 0.0))
+    for k in range(1, 40):
+        t = 1e-3 * k
+        cam = ((t - 0.02, *x1), (t - 0.02, *x2)) if k % 10 == 1 else (None, None)
+        a = c[0].step(1e-3, t, q, tips=list(cam), **ref)
+        b = c[1].step(1e-3, t, q, tip=cam[0], tip2=cam[1], **ref)
+        blind = c[2].step(1e-3, t, q, **ref)
+        np.testing.assert_array_equal(a, b)
+    assert np.max(np.abs(a - blind)) > 1e-9
+    with pytest.raises(ValueError, match="not both"):
+        c[0].step(1e-3, 0.05, q, tips=[None, None], tip=(0.0, 0.0, 0.0), **ref)
+    with pytest.raises(ValueError, match="2 fingers, got 3"):
+        c[0].step(1e-3, 0.05, q, tips=[None, None, None], **ref)
+    with pytest.raises(ValueError, match=r"tips\[1\]"):
+        c[0].step(1e-3, 0.05, q, tips=[None, (0.0, 1.0)], **ref)

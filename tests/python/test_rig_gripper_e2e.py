@@ -10,6 +10,7 @@ happened on the host's clock: order, counts and the board's tick-counted stamps 
 from __future__ import annotations
 
 import re
+import socket
 import time
 
 import numpy as np
@@ -274,3 +275,38 @@ def test_the_grippers_offline_twin_takes_over_the_grasp_and_writes_the_record(tm
     # Starting from 0 bar instead would be 1 bar off.
     np.testing.assert_allclose(p_cmd[0], start + start, atol=0.02 + 0.03)
     assert np.abs(np.diff(p_cmd, axis=0)).max() <= 20.0 * 1e-3 + 1e-9
+
+
+def test_the_gripper_run_reads_both_fingers_camera_tips_from_the_tip_stream(tmp_path, link):
+    # [tip] source = "udp": softgrip-rig serves both fingers' tips (finger ids 0, 1) and the
+    # shaped-locked controller reads them (use_camera_tips); softgrip-virtual-rig --gripper
+    # --tip-udp sends both cameras' frames in the gripper frame. Each finger's recorded tip is
+    # its camera's, near that finger's true tip: finger 1 on the +x side, finger 2 on the -x.
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    cfg = write_gripper_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000",
+                               source='"udp"', bind=f'"127.0.0.1:{port}"', max_age_ms="500")
+    log_path = tmp_path / "tips.csv"
+    with VirtualRig(APPS, cfg, link, "--gripper", "--tip-udp", f"127.0.0.1:{port}") as vr:
+        run = run_rig(APPS, cfg, "--gripper", "--duration", "2", "--log", str(log_path))
+        time.sleep(0.05)
+    assert run.returncode == 0, run.stderr
+    assert "tip stream on udp" in run.stdout
+    assert "faults             none" in run.stdout
+    log = read_log(log_path)
+    assert {"tip_x_f1", "tip_y_f1", "tip_valid_f1", "tip_x_f2", "tip_valid_f2", "ctrl_x_tip1"} <= set(log.dtype.names)
+    received, accepted, *refused = summary_value(run.stdout, "tip datagrams")
+    assert accepted > 0 and sum(refused) == 0, (received, accepted, refused)
+    for f, side in ((1, +1.0), (2, -1.0)):
+        valid = log[f"tip_valid_f{f}"] > 0
+        assert valid[len(log) // 2:].all(), f  # after the first frames every period has a tip
+        x, y = log[f"tip_x_f{f}"][valid], log[f"tip_y_f{f}"][valid]
+        assert (side * x > 0.01).all() and (y > 0.05).all(), f
+        # a 60 Hz camera: one new frame every ~17 periods, each frame's seq once
+        seq = log[f"tip_seq_f{f}"][valid]
+        assert 60 <= len(np.unique(seq)) <= 130, (f, len(np.unique(seq)))
+        # the controller's own estimate of the tip agrees with its camera's to a few mm
+        est = log[f"ctrl_x_tip{f}"][valid]
+        assert np.max(np.abs(est - x)[len(x) // 2:]) < 0.005, f
+    assert gripper_final(vr)["dropped"] == "0"
