@@ -162,6 +162,67 @@ TEST(HandRig, TwoFingersAreTheGripperRigWithoutItsObjectToTheBit) {
   for (int i = 0; i < 2; ++i) EXPECT_EQ(gripper.tip(i), Vec2(hand.tip().segment<2>(2 * i)));
 }
 
+// Each finger's camera sample reaches the hand's measurement in the hand frame: placed by the
+// pose formula of docs/conventions.md written out here (base + R(angle) M local), not the
+// frame's code; a finger without a camera gives an invalid tip; the tips are provided only
+// when every finger has a camera. Two fingers with cameras give the gripper rig's tips.
+TEST(HandRig, EachCameraTipIsInTheHandFrameAndOnlyAllCamerasProvideTheTips) {
+  const std::vector<FingerPlacement> poses = {{Vec2(0.03, -0.01), 0.4, true}, {Vec2(-0.02, 0.0), -0.3, false},
+                                              {Vec2(0.0, 0.05), 1.2, true}};
+  const HandModelT<2> hand({FingerModelT<2>::thesis(), otherFinger(), FingerModelT<2>::thesis()}, HandFrame(poses));
+  HandRigConfig cfg = HandRigConfig{}.resolved(3);
+  cfg.finger[0].camera.enabled = cfg.finger[2].camera.enabled = true;
+  HandRigT<2> rig(hand, cfg);
+  EXPECT_EQ(rig.provides(), unsigned(kSignalAngles | kSignalPressures));  // finger 2 has none
+  Vec<Dynamic> q0(6);
+  q0 << 0.1, 0.2, 0.0, 0.3, -0.1, 0.05;
+  rig.reset(q0);
+  int valid = 0;
+  for (int k = 0; k < 200; ++k) {
+    rig.setCommand(command(3, k));
+    rig.advance();
+    for (int i : {0, 2}) {
+      const TipSample& local = rig.finger(i).measurement().tips[0];
+      const TipSample& s = rig.measurement().tips[std::size_t(i)];
+      ASSERT_EQ(s.valid, local.valid);
+      ASSERT_EQ(s.seq, local.seq);
+      ASSERT_EQ(s.t, local.t);
+      if (!s.valid) continue;
+      ++valid;
+      const FingerPlacement& f = poses[std::size_t(i)];
+      const double c = std::cos(f.angle), sn = std::sin(f.angle), mx = f.mirrored ? -local.x.x() : local.x.x();
+      const Vec2 want = f.base + Vec2(c * mx - sn * local.x.y(), sn * mx + c * local.x.y());
+      EXPECT_NEAR((s.x - want).norm(), 0.0, 1e-15) << "finger " << i + 1 << " period " << k;
+    }
+    EXPECT_FALSE(rig.measurement().tips[1].valid);
+    for (std::size_t f = 3; f < std::size_t(kMaxFingers); ++f) EXPECT_FALSE(rig.measurement().tips[f].valid);
+  }
+  EXPECT_GT(valid, 10);
+  cfg.finger[1].camera.enabled = true;
+  EXPECT_EQ(HandRigT<2>(hand, cfg).provides(), unsigned(kSignalAngles | kSignalPressures | kSignalTip));
+
+  GripperRigConfig gcfg;
+  gcfg.object_enabled = false;
+  gcfg.finger[1].seed = 2;
+  for (auto& f : gcfg.finger) f.camera.enabled = true;
+  GripperRig gripper(FingerModelT<2>::thesis(), otherFinger(), gcfg);
+  HandRigConfig hcfg;
+  hcfg.finger = {gcfg.finger[0], gcfg.finger[1]};
+  HandRigT<2> two(HandModelT<2>({FingerModelT<2>::thesis(), otherFinger()}, HandFrame::gripper(0.2)), hcfg);
+  gripper.reset(Vec<4>(0.2, 0.1, 0.3, 0.0));
+  two.reset(Vec<Dynamic>(Vec<4>(0.2, 0.1, 0.3, 0.0)));
+  for (int k = 0; k < 100; ++k) {
+    gripper.setCommand(Vec<4>(command(2, k)));
+    two.setCommand(command(2, k));
+    gripper.advance();
+    two.advance();
+    for (std::size_t i = 0; i < 2; ++i) {
+      ASSERT_EQ(two.measurement().tips[i].valid, gripper.measurement().tips[i].valid);
+      if (two.measurement().tips[i].valid) ASSERT_EQ(two.measurement().tips[i].x, gripper.measurement().tips[i].x);
+    }
+  }
+}
+
 TEST(HandRig, RefusesWrongSizesAndNamesTheFingerOfABadConfig) {
   HandRigT<2> rig(HandModelT<2>({FingerModelT<2>::thesis(), FingerModelT<2>::thesis()}, HandFrame::gripper(0.2)),
                   HandRigConfig{});
