@@ -86,7 +86,7 @@ class LogWriter {
   /// @throw std::runtime_error naming the path if it cannot be created;
   ///        std::invalid_argument from record::columns() (before the file is created).
   LogWriter(const std::string& path, const record::Layout& layout, const RecordSettings& settings = {},
-            std::size_t capacity_rows = 1 << 14);  // 16 s at 1 kHz, ~23 MB locked (1392-byte rows)
+            std::size_t capacity_rows = 1 << 14);  // 16 s at 1 kHz, ~26 MB locked (1560-byte rows: 16 segments, 8 fingers' tips)
   /// The rig's layout for `space` (rigLayout()).
   explicit LogWriter(const std::string& path, const std::vector<std::string>& signal_names = {},
                      LogSpace space = LogSpace::Joint, std::size_t capacity_rows = 1 << 14)
