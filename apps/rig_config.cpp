@@ -109,6 +109,7 @@ class Reader {
   }
   const toml::table& table() const { return t_; }
   const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
 
  private:
   static const char* typeName(const toml::node& n) { return tomlTypeName(n); }
@@ -131,13 +132,13 @@ class Reader {
   std::set<std::string> used_;
 };
 
-// The names [controller] name may take: every single-finger controller of the control
-// layer's one name table (controller_factory.hpp), canonical and alias; the gripper's is
+// The names [controller] name may take: every controller of the control layer's one name
+// table (controller_factory.hpp) that drives K = 1, canonical and alias; the gripper's is
 // [gripper] controller.
 std::vector<std::string> singleFingerControllerNames() {
   std::vector<std::string> out;
   for (const ControllerName& c : kControllerNames) {
-    if (c.space == ReferenceSpace::Gripper) continue;
+    if (!c.drives(1)) continue;
     out.emplace_back(c.alias);
     if (std::string(c.name) != c.alias) out.emplace_back(c.name);
   }
@@ -214,6 +215,16 @@ void requireOwnChannels(const Reader& root, const rt::RigLoopConfig& loop, int s
       }
 }
 
+// [gripper.shaped_locked]: the preset ("default" unless given), the table's keys over it.
+void readShapedLocked(Reader& g, GripperConfig& gc) {
+  Reader sl = g.sub("shaped_locked");
+  gc.preset = sl.string("preset", "default", shapedLockedPresetNames());
+  gc.gains = *shapedLockedPreset(gc.preset);
+  TomlSettingsReader<ShapedLockedGains>(shapedLockedSettings(), g.file(), sl.path())
+      .alsoKnown({"preset"})
+      .read(sl.table(), gc.gains);
+}
+
 // [gripper]: finger 2's segments, the frame, the controller and reference, the virtual rig's
 // object. Its four segments must not share a channel (checked again by RigLoop).
 void readGripper(Reader& root, RigConfig& c) {
@@ -230,42 +241,7 @@ void readGripper(Reader& root, RigConfig& c) {
   c.gripper.object = g.boolean("object", true);
   c.gripper.q0_finger2 = g.pair("q0_finger2_rad", Vec2::Zero(), -M_PI, M_PI);
   c.gripper.start_pressure = g.pair("start_pressure_bar", c.gripper.start_pressure, 0.0, 10.0);
-  {
-    Reader sl = g.sub("shaped_locked");
-    c.gripper.preset = sl.string("preset", "default", shapedLockedPresetNames());
-    ShapedLockedGains& k = c.gripper.gains;
-    k = *shapedLockedPreset(c.gripper.preset);
-    k.kp_L = sl.number("kp_L", k.kp_L, 0.0);
-    k.kv_L = sl.number("kv_L", k.kv_L, 0.0);
-    k.lambda_1 = sl.number("lambda_1", k.lambda_1, 0.0);
-    k.Gamma_Ld = sl.number("Gamma_Ld", k.Gamma_Ld, 0.0);
-    k.P_L = sl.number("P_L", k.P_L, 1e-9);
-    k.k_E = sl.number("k_E", k.k_E, 0.0);
-    k.kd_E = sl.number("kd_E", k.kd_E, 0.0);
-    k.lambda_2 = sl.number("lambda_2", k.lambda_2, 0.0);
-    k.Gamma_Ed = sl.number("Gamma_Ed", k.Gamma_Ed, 0.0);
-    k.P_E = sl.number("P_E", k.P_E, 1e-9);
-    k.gripping_stiffness = sl.number("gripping_stiffness_N_per_m", k.gripping_stiffness, 0.0, 1e4);
-    k.gripping_feedforward = sl.boolean("gripping_feedforward", k.gripping_feedforward);
-    k.force_limit = sl.number("force_limit_N", k.force_limit, 0.0);
-    k.valve_lag = sl.number("valve_lag_ms", k.valve_lag * 1e3, 0.0, 1000.0) * 1e-3;
-    // < 0: segment 2's lag is valve_lag_ms too (the default)
-    k.valve_lag_segment2 = sl.number("valve_lag_segment2_ms", k.valve_lag_segment2 * 1e3, 0.0, 1000.0) * 1e-3;
-    k.pressure_lead = sl.boolean("pressure_lead", k.pressure_lead);
-    k.pressure_loop_time = sl.number("pressure_loop_time_ms", k.pressure_loop_time * 1e3, 1e-3, 1000.0) * 1e-3;
-    k.sensor_lag = sl.number("sensor_lag_ms", k.sensor_lag * 1e3, 0.0, 1000.0) * 1e-3;
-    k.regulate_squeeze = sl.boolean("regulate_squeeze", k.regulate_squeeze);
-    k.friction_min = sl.number("friction_min", k.friction_min, 1e-3, 10.0);
-    k.object_mass = sl.number("object_mass_kg", k.object_mass, 0.0, 10.0);
-    k.grip_margin = sl.number("grip_margin", k.grip_margin, 1.0, 100.0);
-    k.grip_aim = sl.number("grip_aim", k.grip_aim, 1.0, 1.5);
-    k.grip_force_min = sl.number("grip_force_min_N", k.grip_force_min, 0.0, 100.0);
-    k.grip_force_max = sl.number("grip_force_max_N", k.grip_force_max, 0.0, 100.0);
-    k.load_filter_time = sl.number("load_filter_time_ms", k.load_filter_time * 1e3, 1e-3, 1e4) * 1e-3;
-    k.prior_fade_time = sl.number("prior_fade_time_ms", k.prior_fade_time * 1e3, 1e-3, 1e6) * 1e-3;
-    k.disturbance_max = sl.number("disturbance_max_N", k.disturbance_max, 0.0, 100.0);
-    sl.finish();
-  }
+  readShapedLocked(g, c.gripper);
   readSegments(g, c.loop, 2);
   requireOwnChannels(root, c.loop, 4, 2, [](int s) {
     return s < 2 ? "segment[" + std::to_string(s + 1) + "]" : "gripper.segment[" + std::to_string(s - 1) + "]";
@@ -284,9 +260,14 @@ void readHand(Reader& root, RigConfig& c) {
   c.hand.fingers = static_cast<int>(h.integer("fingers", 3, 2, rt::RigLoopConfig::kMaxSegments / 2));
   c.hand.controller = h.string("controller", c.hand.controller);
   const ControllerName* name = findController(c.hand.controller);
-  if (name == nullptr || name->space != ReferenceSpace::Joint)
-    h.fail("controller", "a hand runs one bending-angle controller per finger (pid, adaptive_sliding, constant), not '" +
-                             c.hand.controller + "'");
+  if (name == nullptr)
+    h.fail("controller", "unknown controller '" + c.hand.controller + "'; for K = " + std::to_string(c.hand.fingers) +
+                             ": " + controllersFor(c.hand.fingers));
+  try {
+    requireFingers(*name, c.hand.fingers);  // the registry says which K each controller drives
+  } catch (const std::invalid_argument& e) {
+    h.fail("controller", e.what(), h.table().get("controller"));
+  }
   readSegments(h, c.loop, 2, 2 * (c.hand.fingers - 1));
   requireOwnChannels(root, c.loop, 2 * c.hand.fingers, 2, [](int s) {
     return s < 2 ? "segment[" + std::to_string(s + 1) + "]" : "hand.segment[" + std::to_string(s - 1) + "]";
@@ -325,10 +306,9 @@ Vec2 complianceFromJson(const std::string& path) {
 // compliance_rad_per_N_m = [base, junction] or compliance = "file.json" (relative to the
 // rig file's directory), not both; neither: the observer does not see the force (0).
 void readObserverCompliance(Reader& r, ControllerConfig& cc) {
-  const bool keys = r.table().get("compliance_rad_per_N_m") != nullptr;
+  const bool keys = r.table().get("compliance_rad_per_N_m") != nullptr;  // read by the table
   const toml::node* file = r.get("compliance");
   Vec2& c = cc.cartesian_adaptive.observer.compliance;
-  c = r.pair("compliance_rad_per_N_m", c, 0.0, 100.0);
   if (keys) cc.compliance_source = "keys";
   if (file == nullptr) return;
   if (keys) r.fail("compliance", "give compliance_rad_per_N_m or compliance (a file), not both", file);
@@ -343,35 +323,43 @@ void readObserverCompliance(Reader& r, ControllerConfig& cc) {
   cc.compliance_source = p.string();
 }
 
-// [controller.cartesian_adaptive]: the gains a rig user sets, over CartesianAdaptiveGains().
-void readCartesianAdaptive(Reader& ct, ControllerConfig& cc) {
-  Reader r = ct.sub("cartesian_adaptive");
-  CartesianAdaptiveGains& g = cc.cartesian_adaptive;
-  g.Kp = r.number("Kp", g.Kp, 0.0, 1e4);
-  g.Kv = r.number("Kv", g.Kv, 0.0, 1e3);
-  g.lambda = r.number("lambda", g.lambda, 0.0, 1e3);
-  const Vec2 fg = r.pair("force_gain", Vec2::Constant(g.force_gain[0]), 0.0, 1e3);
-  g.force_gain = fg[0] == fg[1] ? Eigen::VectorXd::Constant(1, fg[0]) : Eigen::VectorXd(fg);
-  g.force_limit = r.number("force_limit_N", g.force_limit, 0.0, 100.0);
-  g.load_observer = r.boolean("load_observer", g.load_observer);
-  readObserverCompliance(r, cc);
-  g.observer.camera_noise = r.number("camera_noise_mm", g.observer.camera_noise * 1e3, 1e-4, 100.0) * 1e-3;
-  g.observer.timing_noise = r.number("timing_noise_ms", g.observer.timing_noise * 1e3, 0.0, 1000.0) * 1e-3;
-  g.observer.jump_gate = r.number("jump_gate", g.observer.jump_gate, 1e-3, 1e6);
-  g.angle_lag = r.number("angle_lag_ms", g.angle_lag * 1e3, 0.0, 1000.0) * 1e-3;
-  g.velocity_cutoff_hz = r.number("velocity_cutoff_hz", g.velocity_cutoff_hz, 0.1, 1e4);
-  g.singularity_damping = r.number("singularity_damping_mm", g.singularity_damping * 1e3, 0.0, 1000.0) * 1e-3;
-  r.finish();
+// A [controller.NAME] table through its settings table (control/controller_settings.hpp).
+template <class S>
+TomlSettingsReader<S> gainsReader(const Reader& ct, const settings::Table<S>& table, const std::string& name) {
+  return std::move(TomlSettingsReader<S>(table, ct.file(), ct.qualified(name)).segments(2));  // a two-segment finger
 }
 
-// [controller.cartesian_fl]: over CartesianFlGains().
-void readCartesianFl(Reader& ct, ControllerConfig& cc) {
-  Reader r = ct.sub("cartesian_fl");
-  CartesianFlGains& g = cc.cartesian_fl;
-  g.lambda = r.number("lambda", g.lambda, 0.0, 1e3);
-  g.velocity_cutoff_hz = r.number("velocity_cutoff_hz", g.velocity_cutoff_hz, 0.1, 1e4);
-  g.singularity_damping = r.number("singularity_damping_mm", g.singularity_damping * 1e3, 0.0, 1000.0) * 1e-3;
-  r.finish();
+// [controller.cartesian_adaptive] over CartesianAdaptiveGains(); its compliance may also come
+// from a file (compliance = "fit.json").
+void readCartesianAdaptive(Reader& ct, ControllerConfig& cc) {
+  Reader r = ct.sub("cartesian_adaptive");
+  gainsReader(ct, cartesianAdaptiveSettings(), "cartesian_adaptive").alsoKnown({"compliance"}).read(r.table(),
+                                                                                               cc.cartesian_adaptive);
+  readObserverCompliance(r, cc);
+}
+
+// [controller.adaptive]: the preset now; the keys are checked now and applied over the
+// preset's gains when the controller is built (makeController), as they override it.
+void readAdaptive(Reader& ct, ControllerConfig& cc) {
+  Reader a = ct.sub("adaptive");
+  cc.adaptive_preset = a.string("preset", cc.adaptive_preset, {"normalised", "thesis"});
+  const auto keys = gainsReader(ct, adaptiveSlidingSettings(), "adaptive").alsoKnown({"preset"});
+  AdaptiveSlidingGains checked;
+  keys.read(a.table(), checked);
+  cc.adaptive_keys = [keys, t = a.table()](AdaptiveSlidingGains& g) { keys.read(t, g); };
+}
+
+// [controller]: the controller's name, the model's scale and each controller's table.
+void readController(Reader& root, ControllerConfig& cc) {
+  Reader ct = root.sub("controller");
+  cc.name = ct.string("name", "adaptive", singleFingerControllerNames());
+  cc.estimate_scale = ct.number("estimate_scale", 1.0, 0.05, 20.0);
+  readAdaptive(ct, cc);
+  gainsReader(ct, pidSettings(), "pid").read(ct.sub("pid").table(), cc.pid);
+  gainsReader(ct, constantPressureSettings(), "constant").read(ct.sub("constant").table(), cc.constant);
+  readCartesianAdaptive(ct, cc);
+  gainsReader(ct, cartesianFlSettings(), "cartesian_fl").read(ct.sub("cartesian_fl").table(), cc.cartesian_fl);
+  ct.finish();
 }
 
 // [virtual_rig]: the plant's settings from its table (plant/virtual_rig_config.hpp), and the
@@ -411,21 +399,8 @@ void checkVirtualRig(const toml::table& tbl, const RigConfig& c) {
   }
 }
 
-}  // namespace
-
-RigConfig loadRigConfig(const std::string& path) {
-  toml::table tbl;
-  try {
-    tbl = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
-    throw ConfigError(os.str());
-  }
-  RigConfig c;
-  c.source = path;
-  Reader root(tbl, "", path);
-
+// [transport]: the board's link.
+void readTransport(Reader& root, RigConfig& c) {
   Reader tr = root.sub("transport", true);
   c.transport = tr.string("kind", "serial", {"serial", "can"});
   c.device = tr.string("device", c.device);
@@ -433,7 +408,10 @@ RigConfig loadRigConfig(const std::string& path) {
   if (io::SerialTransport::baudConstant(c.baud) == 0) tr.fail("baud", "unsupported baud rate " + std::to_string(c.baud));
   c.can_interface = tr.string("interface", c.can_interface);
   tr.finish();
+}
 
+// [loop] and [safety]: the period, its real-time settings and the supervisor's limits.
+void readLoop(Reader& root, RigConfig& c) {
   Reader lp = root.sub("loop");
   c.loop.rate_hz = lp.number("rate_hz", 1000.0, 1.0, 10000.0);
   c.realtime = lp.string("realtime", "try", {"enforce", "try", "ignore"});
@@ -448,55 +426,22 @@ RigConfig loadRigConfig(const std::string& path) {
   c.loop.max_out_of_sequence = static_cast<int>(sf.integer("max_out_of_sequence", 10, 0, 1000000));
   sf.finish();
   if (c.loop.watchdog_s * c.loop.rate_hz < 2.0)
-    throw ConfigError(path + ": safety.watchdog_ms: must be at least two loop periods");
+    throw ConfigError(root.file() + ": safety.watchdog_ms: must be at least two loop periods");
+}
 
-  readSegments(root, c.loop);
-
-  Reader ct = root.sub("controller");
-  c.controller.name = ct.string("name", "adaptive", singleFingerControllerNames());
-  c.controller.estimate_scale = ct.number("estimate_scale", 1.0, 0.05, 20.0);
-  {
-    Reader a = ct.sub("adaptive");
-    c.controller.Kv = a.pair("Kv", c.controller.Kv, 0.0);
-    c.controller.Kp = a.pair("Kp", c.controller.Kp, 0.0);
-    c.controller.Lambda = a.pair("Lambda", c.controller.Lambda, 0.0);
-    c.controller.adaptive_preset = a.string("preset", c.controller.adaptive_preset, {"normalised", "thesis"});
-    c.controller.Ld = a.number("Ld", c.controller.Ld, 0.0);
-    c.controller.s_dead_zone = a.number("s_dead_zone", c.controller.s_dead_zone, 0.0);
-    c.controller.leakage = a.number("leakage", c.controller.leakage, 0.0);
-    c.controller.composite_weight = a.number("composite_weight", c.controller.composite_weight, 0.0);
-    c.controller.valve_lag = a.pair("valve_lag_ms", c.controller.valve_lag * 1e3, 0.0, 1000.0) * 1e-3;
-    c.controller.estimate_valve_lag = a.boolean("estimate_valve_lag", true);
-    c.controller.estimate_force = a.boolean("estimate_force", true);
-    c.controller.force_gain = a.pair("force_gain", c.controller.force_gain, 0.0);
-    a.finish();
-    Reader p = ct.sub("pid");
-    c.controller.kp = p.pair("kp", c.controller.kp, 0.0);
-    c.controller.ki = p.pair("ki", c.controller.ki, 0.0);
-    c.controller.kd = p.pair("kd", c.controller.kd, 0.0);
-    p.finish();
-    Reader k = ct.sub("constant");
-    c.controller.constant_p = k.pair("p_bar", c.controller.constant_p, 0.0, 10.0);
-    k.finish();
-    readCartesianAdaptive(ct, c.controller);
-    readCartesianFl(ct, c.controller);
-  }
-  ct.finish();
-
+// [reference]: the bending-angle sine (or hold) of --reference config.
+void readReference(Reader& root, ReferenceConfig& r) {
   Reader rf = root.sub("reference");
-  c.reference.kind = rf.string("kind", "sine", {"sine", "hold"});
-  c.reference.offset = rf.pair("offset_rad", c.reference.offset, -M_PI, M_PI);
-  c.reference.amplitude = rf.pair("amplitude_rad", c.reference.amplitude, 0.0, M_PI);
-  c.reference.omega = rf.pair("omega_rad_s", c.reference.omega, 0.0, 1000.0);
-  c.reference.phase = rf.pair("phase_rad", c.reference.phase, -2 * M_PI, 2 * M_PI);
+  r.kind = rf.string("kind", "sine", {"sine", "hold"});
+  r.offset = rf.pair("offset_rad", r.offset, -M_PI, M_PI);
+  r.amplitude = rf.pair("amplitude_rad", r.amplitude, 0.0, M_PI);
+  r.omega = rf.pair("omega_rad_s", r.omega, 0.0, 1000.0);
+  r.phase = rf.pair("phase_rad", r.phase, -2 * M_PI, 2 * M_PI);
   rf.finish();
+}
 
-  Reader lg = root.sub("log");
-  c.log_path = lg.string("path", "");
-  lg.finish();
-
-  readVirtualRig(root, c);
-
+// [tip]: the fingertip stream and the Cartesian controllers' reference.
+void readTip(Reader& root, RigConfig& c) {
   Reader tp = root.sub("tip");
   c.tip.source = tp.string("source", "none", {"none", "udp"});
   c.tip.bind = tp.string("bind", c.tip.bind);
@@ -514,7 +459,33 @@ RigConfig loadRigConfig(const std::string& path) {
                             : rt::RigLoopConfig::TipStaleReaction::Vent;
   c.tip.reference = tp.string("reference", c.tip.reference);
   tp.finish();
+}
 
+}  // namespace
+
+RigConfig loadRigConfig(const std::string& path) {
+  toml::table tbl;
+  try {
+    tbl = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    throw ConfigError(os.str());
+  }
+  RigConfig c;
+  c.source = path;
+  Reader root(tbl, "", path);
+
+  readTransport(root, c);
+  readLoop(root, c);
+  readSegments(root, c.loop);
+  readController(root, c.controller);
+  readReference(root, c.reference);
+  Reader lg = root.sub("log");
+  c.log_path = lg.string("path", "");
+  lg.finish();
+  readVirtualRig(root, c);
+  readTip(root, c);
   readGripper(root, c);
   readHand(root, c);
   if (c.gripper.present && c.hand.present)

@@ -4,13 +4,12 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
 #include "config_error.hpp"
-#include "softgrip/control/cartesian_adaptive_controller.hpp"
-#include "softgrip/control/cartesian_fl_controller.hpp"
-#include "softgrip/control/shaped_locked_controller.hpp"
+#include "softgrip/control/controller_settings.hpp"
 #include "softgrip/plant/virtual_rig_config.hpp"
 #include "softgrip/io/board_emulator.hpp"
 #include "softgrip/rt/rig_loop.hpp"
@@ -34,21 +33,14 @@ struct TipConfig {
 
 struct ControllerConfig {
   std::string name = "adaptive";  ///< "adaptive" | "pid" | "constant" | "cartesian-adaptive" | "cartesian-fl"
-  Vec2 Kv = Vec2::Constant(0.002), Kp = Vec2::Constant(0.015), Lambda = Vec2::Constant(10.0);
-  /// Adaptation gain preset (control/adaptive_gain_presets.hpp): "normalised" | "thesis".
+  /// [controller.adaptive]: the preset (control/adaptive_gain_presets.hpp: "normalised" |
+  /// "thesis") and the table's keys, applied over the preset's gains when the controller is
+  /// built (the normalised preset needs the finger's model; the keys were checked at load).
   std::string adaptive_preset = "normalised";
-  /// Overrides of the preset; NaN: the preset's value.
-  double Ld = NAN;           ///< one scalar for every parameter (the thesis's form)
-  double s_dead_zone = NAN;  ///< [rad/s]
-  double leakage = NAN;      ///< [1/s]
-  double composite_weight = NAN;  ///< [rad/(N m s)], NaN: the preset's
-  Vec2 valve_lag = Vec2::Constant(NAN);  ///< start value of the lead's T_v [s], NaN: the preset's
-  bool estimate_valve_lag = true;
-  bool estimate_force = true;
-  /// Force adaptation gain P^-1 [N/m] of eq. 4-8 (the control layer's default; docs/control.md).
-  Vec2 force_gain = Vec2::Constant(3.0);
-  Vec2 kp = Vec2::Constant(0.03), ki = Vec2::Constant(1.2), kd = Vec2(0.004, 0.0005);
-  Vec2 constant_p = Vec2::Constant(0.5);
+  std::function<void(AdaptiveSlidingGains&)> adaptive_keys = [](AdaptiveSlidingGains&) {};
+  /// [controller.pid] and [controller.constant] over their structs' defaults.
+  PidGains pid;
+  ConstantPressureGains constant;
   double estimate_scale = 1.0;  ///< controller's model = scale * thesis parameters (mass, K, D)
   /// [controller.cartesian_adaptive] and [controller.cartesian_fl]: the fingertip controllers'
   /// gains (the control layer's defaults when absent); p_max and the slope limit come from the rig.

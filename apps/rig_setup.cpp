@@ -13,7 +13,6 @@
 namespace softgrip::apps {
 
 namespace {
-Eigen::VectorXd dyn(const Vec2& v) { return Eigen::VectorXd(v); }
 
 FingerModelT<2> controllerModel(const RigConfig& c, const IdentifiedParams* params) {
   FingerModelT<2> est = FingerModelT<2>::thesis();
@@ -76,13 +75,21 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
                                                const IdentifiedParams* params) {
   const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
   const FingerModelT<2> est = controllerModel(c, params);
-  if (name == "constant") return std::make_unique<ConstantPressureController2>(c.controller.constant_p);
+  if (name == "constant") {
+    try {
+      return std::make_unique<ConstantPressureController2>(Vec2(broadcastGain(c.controller.constant.p, 2, "p")));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("controller.constant.p_bar: ") + e.what());
+    }
+  }
   const ControllerName* entry = findController(name);
-  if (entry != nullptr && entry->space == ReferenceSpace::Gripper)
-    throw ConfigError("--controller " + name + ": " + toString(entry->space) +
-                      "; softgrip-rig drives one finger");
   if (entry == nullptr || entry->fingertip())
     throw ConfigError("--controller " + name + ": expected one of " + controllerNameList());
+  try {
+    requireFingers(*entry, 1);  // softgrip-rig drives one finger (--gripper, --hand: the others)
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("--controller " + name + ": " + e.what());
+  }
   AdaptiveSlidingGains a;
   try {
     a = adaptiveGainsPreset<2>(c.controller.adaptive_preset, est,
@@ -90,28 +97,14 @@ std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::st
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("controller.adaptive.preset: ") + e.what());
   }
-  a.Kv = dyn(c.controller.Kv);
-  a.Kp = dyn(c.controller.Kp);
-  a.Lambda = dyn(c.controller.Lambda);
-  if (std::isfinite(c.controller.Ld)) a.Ld = Eigen::VectorXd::Constant(1, c.controller.Ld);
-  if (std::isfinite(c.controller.s_dead_zone))
-    a.s_dead_zone = Eigen::VectorXd::Constant(1, c.controller.s_dead_zone);
-  if (std::isfinite(c.controller.leakage)) a.leakage = c.controller.leakage;
-  if (std::isfinite(c.controller.composite_weight)) a.composite_weight = c.controller.composite_weight;
-  if (c.controller.valve_lag.allFinite()) a.valve_lag = dyn(c.controller.valve_lag);
+  c.controller.adaptive_keys(a);  // [controller.adaptive]'s keys over the preset
   // the lag estimate needs a start value > 0: with a lag of 0 (lead off) there is none to run
-  a.estimate_valve_lag = a.estimate_valve_lag && c.controller.estimate_valve_lag &&
-                         a.valve_lag.minCoeff() > 0.0;
-  a.estimate_force = c.controller.estimate_force;
-  a.force_gain = dyn(c.controller.force_gain);
+  a.estimate_valve_lag = a.estimate_valve_lag && a.valve_lag.minCoeff() > 0.0;
   a.p_max = p_max;
   // The controller knows the supervisor's slope limit, so that its adaptation laws (and the
   // PID integrator) hold while it binds instead of winding up (docs/control.md).
   a.rate_limit = c.loop.rate_limit_bar_per_s;
-  PidGains p;
-  p.kp = dyn(c.controller.kp);
-  p.ki = dyn(c.controller.ki);
-  p.kd = dyn(c.controller.kd);
+  PidGains p = c.controller.pid;  // [controller.pid]
   p.p_max = p_max;
   p.rate_limit = c.loop.rate_limit_bar_per_s;
   try {

@@ -34,8 +34,13 @@ template <class S>
 class TomlSettingsReader {
  public:
   /// `path`: the dotted name of the TOML table read ("virtual_rig"), for messages.
+  /// The keys are the table's as a file spells them (settings::asWritten: "valve_lag_ms"); a
+  /// field the host sets (setByHost) is refused with its reason.
   TomlSettingsReader(const settings::Table<S>& table, std::string file, std::string path)
-      : t_(table), file_(std::move(file)), path_(std::move(path)) {}
+      : t_(settings::asWritten(table)), file_(std::move(file)), path_(std::move(path)) {
+    for (const settings::Field<S>& f : t_.fields)
+      if (!f.host_sets.empty()) refused_[f.name] = f.host_sets;
+  }
 
   /// Top-level keys the caller reads itself: neither read nor refused here.
   TomlSettingsReader& alsoKnown(std::vector<std::string> keys) {
@@ -50,6 +55,12 @@ class TomlSettingsReader {
   /// An old key: refused with the new key's name and the value converted (value * scale).
   TomlSettingsReader& renamed(const std::string& old_key, std::string new_key, double scale) {
     renamed_[old_key] = {std::move(new_key), scale};
+    return *this;
+  }
+
+  /// A per-segment list must have 1 entry (every segment) or this many (0: any).
+  TomlSettingsReader& segments(std::size_t n) {
+    segments_ = n;
     return *this;
   }
 
@@ -128,7 +139,7 @@ class TomlSettingsReader {
   void readField(const settings::Field<S>& f, const toml::node& n, S& s) const {
     const std::string& key = f.name;
     switch (f.kind) {
-      case settings::Kind::Number: f.number(s) = number(f, key, n); break;
+      case settings::Kind::Number: f.number(s) = number(f, key, n) * f.file_scale; break;
       case settings::Kind::Integer:
       case settings::Kind::Unsigned: {
         if (!n.is_integer()) fail(key, std::string("expected an integer, got ") + typeName(n), n);
@@ -151,12 +162,19 @@ class TomlSettingsReader {
       }
       case settings::Kind::Vec2: {
         const std::vector<double> v = numbers(f, key, n, 2);
-        f.vec2(s) = settings::Vec2(v[0], v[1]);
+        f.vec2(s) = settings::Vec2(v[0], v[1]) * f.file_scale;
         break;
       }
-      case settings::Kind::Vector:
-        f.vector(s) = n.is_array() ? numbers(f, key, n) : std::vector<double>{number(f, key, n)};
+      case settings::Kind::Vector: {
+        std::vector<double> v = n.is_array() ? numbers(f, key, n) : std::vector<double>{number(f, key, n)};
+        const std::size_t most = f.per_segment && segments_ != 0 ? segments_ : f.max_entries;
+        if (most != 0 && v.size() > most)
+          fail(key, "expected a number or an array of " + std::to_string(most) + (f.per_segment ? " (one per segment)" : "") +
+                        ", got " + std::to_string(v.size()) + " entries", n);
+        for (double& x : v) x *= f.file_scale;
+        f.set_vector(s, v);
         break;
+      }
       case settings::Kind::Vec2List: {
         const toml::array* a = n.as_array();
         if (a == nullptr) fail(key, std::string("expected an array of [x, y] pairs, got ") + typeName(n), n);
@@ -171,11 +189,12 @@ class TomlSettingsReader {
     }
   }
 
-  const settings::Table<S>& t_;
+  const settings::Table<S> t_;
   std::string file_, path_;
   std::vector<std::string> also_;
   std::map<std::string, std::string> refused_;
   std::map<std::string, Rename> renamed_;
+  std::size_t segments_ = 0;
 };
 
 /// Where in the file the dotted `key` ("camera.rate", "force.times[2]", "a/b": a) under the

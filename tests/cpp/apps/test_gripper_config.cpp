@@ -162,5 +162,5 @@ TEST(GripperConfig, ShapedLockedGainsOverTheirPreset) {
   EXPECT_FALSE(l.gripper.gains.pressure_lead);
   const std::string e = errorWith("kv_L = 1.5", "kv_L = 1.5\nkv_l = 2");
   EXPECT_TRUE(std::regex_search(e, std::regex(R"(:\d+:\d+: gripper\.shaped_locked\.kv_l: unknown key)"))) << e;
-  EXPECT_NE(errorWith("kv_L = 1.5", "kv_L = -1").find("gripper.shaped_locked.kv_L: must be in"), std::string::npos);
+  EXPECT_NE(errorWith("kv_L = 1.5", "kv_L = -1").find("gripper.shaped_locked.kv_L: -1 N s/m must be >= 0 N s/m"), std::string::npos);
 }

@@ -37,7 +37,7 @@ TEST(RigConfig, ExamplesLoadWithTheirDocumentedValues) {
   EXPECT_DOUBLE_EQ(c.loop.segment[0].flex.per_count, 0.001);
   EXPECT_DOUBLE_EQ(c.loop.segment[0].valve.counts_per_bar, 1365);
   EXPECT_EQ(c.controller.name, "adaptive");
-  EXPECT_DOUBLE_EQ(c.controller.kd[1], 0.0005);
+  EXPECT_DOUBLE_EQ(c.controller.pid.kd[1], 0.0005);
   EXPECT_DOUBLE_EQ(c.reference.offset[1], 0.8);
   const RigConfig b = loadRigConfig(std::string(SOFTGRIP_EXAMPLES_DIR) + "/rig_serial_board.toml");
   EXPECT_EQ(b.device, "/dev/ttyACM0");
@@ -229,7 +229,7 @@ TEST(RigConfig, TipReferencesByName) {
     makeController(c, "shaped-locked");
     ADD_FAILURE() << "shaped-locked built for one finger";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("two-finger gripper controller; softgrip-rig drives one finger"),
+    EXPECT_NE(std::string(e.what()).find("controller 'shaped-locked' drives K = 2, not K = 1; for K = 1: pid, adaptive_sliding"),
               std::string::npos) << e.what();
   }
   EXPECT_THROW(makeTipController(c, "shaped-locked"), ConfigError);
@@ -426,23 +426,23 @@ TEST(RigConfig, CartesianAdaptiveKeysReachTheController) {
 TEST(RigConfig, CartesianBadValuesAreRefusedByKey) {
   struct Case { const char* table; const char* expect; };
   const Case cases[] = {
-      {"[controller.cartesian_adaptive]\nKp = -1", "controller.cartesian_adaptive.Kp: must be in [0, "},
+      {"[controller.cartesian_adaptive]\nKp = -1", "controller.cartesian_adaptive.Kp: -1 N/m must be in [0, 10000] N/m"},
       {"[controller.cartesian_adaptive]\nlambda = \"5\"", "controller.cartesian_adaptive.lambda: expected a number"},
       {"[controller.cartesian_adaptive]\nforce_gain = [1, 2, 3]", "controller.cartesian_adaptive.force_gain: expected a number or an array of 2"},
-      {"[controller.cartesian_adaptive]\nforce_limit_N = -0.1", "controller.cartesian_adaptive.force_limit_N: must be in"},
+      {"[controller.cartesian_adaptive]\nforce_limit_N = -0.1", "controller.cartesian_adaptive.force_limit_N: -0.1 N must be in [0, 100] N"},
       {"[controller.cartesian_adaptive]\nload_observer = 1", "controller.cartesian_adaptive.load_observer: expected true or false"},
-      {"[controller.cartesian_adaptive]\ncompliance_rad_per_N_m = [2, -3]", "controller.cartesian_adaptive.compliance_rad_per_N_m[1]: must be in [0, 100]"},
-      {"[controller.cartesian_adaptive]\nangle_lag_ms = 2000", "controller.cartesian_adaptive.angle_lag_ms: must be in [0, 1000]"},
-      {"[controller.cartesian_adaptive]\ntiming_noise_ms = -1", "controller.cartesian_adaptive.timing_noise_ms: must be in [0, 1000]"},
-      {"[controller.cartesian_adaptive]\njump_gate = 0", "controller.cartesian_adaptive.jump_gate: must be in"},
-      {"[controller.cartesian_adaptive]\nvelocity_cutoff_hz = 0", "controller.cartesian_adaptive.velocity_cutoff_hz: must be in"},
+      {"[controller.cartesian_adaptive]\ncompliance_rad_per_N_m = [2, -3]", "controller.cartesian_adaptive.compliance_rad_per_N_m[1]: -3 rad/(N m) must be in [0, 100]"},
+      {"[controller.cartesian_adaptive]\nangle_lag_ms = 2000", "controller.cartesian_adaptive.angle_lag_ms: 2000 ms exceeds its bound: must be in [0, 1000] ms"},
+      {"[controller.cartesian_adaptive]\ntiming_noise_ms = -1", "controller.cartesian_adaptive.timing_noise_ms: -1 ms must be in [0, 1000] ms"},
+      {"[controller.cartesian_adaptive]\njump_gate = 0", "controller.cartesian_adaptive.jump_gate: 0 must be in"},
+      {"[controller.cartesian_adaptive]\nvelocity_cutoff_hz = 0", "controller.cartesian_adaptive.velocity_cutoff_hz: 0 Hz must be in"},
       {"[controller.cartesian_adaptive]\nkp = 2", "controller.cartesian_adaptive.kp: unknown key"},
       {"[controller.cartesian_adaptive]\ncompliance = 2", "controller.cartesian_adaptive.compliance: expected the path"},
-      {"[controller.cartesian_adaptive]\ncompliance = \"x.json\"\ncompliance_rad_per_N_m = 1",
+      {"[controller.cartesian_adaptive]\ncompliance = \"x.json\"\ncompliance_rad_per_N_m = [1, 1]",
        "controller.cartesian_adaptive.compliance: give compliance_rad_per_N_m or compliance (a file), not both"},
       {"[controller.cartesian_adaptive]\ncompliance = \"no_such_compliance.json\"",
        "no_such_compliance.json: cannot read the compliance file"},
-      {"[controller.cartesian_fl]\nlambda = -2", "controller.cartesian_fl.lambda: must be in [0, "},
+      {"[controller.cartesian_fl]\nlambda = -2", "controller.cartesian_fl.lambda: -2 1/s must be in [0, "},
       {"[controller.cartesian_fl]\nKp = 2", "controller.cartesian_fl.Kp: unknown key"},
   };
   for (const Case& k : cases) {

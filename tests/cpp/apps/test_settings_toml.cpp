@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "settings_toml.hpp"
+#include "softgrip/control/controller_settings.hpp"
 #include "softgrip/plant/virtual_rig_config.hpp"
 
 using namespace softgrip;
@@ -89,7 +90,7 @@ TEST(SettingsToml, EveryFieldOfTheVirtualRigTableIsReadAtAnotherValue) {
       case settings::Kind::Bool: f.flag(want) = !f.flagOf(want); break;
       case settings::Kind::Choice: f.set_choice(want, (f.get_choice(want) + 1) % static_cast<int>(f.choices.size())); break;
       case settings::Kind::Vec2: f.vec2(want) += settings::Vec2(0.25, -0.5); break;
-      case settings::Kind::Vector: f.vector(want) = {0.125, 0.25, 0.5}; break;
+      case settings::Kind::Vector: f.set_vector(want, {0.125, 0.25, 0.5}); break;
       case settings::Kind::Vec2List: f.vec2_list(want) = {settings::Vec2(1, 2), settings::Vec2(3, 4)}; break;
     }
     const std::string text = tomlLine(f, tomlText(f, want));
@@ -179,4 +180,123 @@ TEST(SettingsToml, AFieldAddedToTheDeclarationIsReadCheckedAndListed) {
   EXPECT_FALSE(settings::firstViolation(after, off).has_value());
   off.nozzle.enabled = true;
   EXPECT_EQ(settings::firstViolation(after, off)->first, "nozzle.bore");
+}
+
+// ---- the controllers' gains tables (control/controller_settings.hpp) ------------------------
+// Every field of every gains table is read from the rig's TOML spelling (valve_lag_ms for the
+// struct's valve_lag in s) at a value beside its default, and a field the rig sets itself is
+// refused with the reason; a field added to a declaration is covered with no edit here.
+
+namespace {
+// The field's value in the file's unit (stored / file_scale) as TOML text.
+template <class S>
+std::string writtenText(const settings::Field<S>& f, const S& s) {
+  S scaled = s;
+  const double k = 1.0 / f.file_scale;
+  switch (f.kind) {
+    case settings::Kind::Number: f.number(scaled) *= k; break;
+    case settings::Kind::Vec2: f.vec2(scaled) *= k; break;
+    case settings::Kind::Vector: {
+      std::vector<double> v = f.vectorOf(s);
+      for (double& x : v) x *= k;
+      f.set_vector(scaled, v);
+      break;
+    }
+    default: break;
+  }
+  return tomlText(f, scaled);
+}
+
+template <class S>
+void nudge(const settings::Field<S>& f, S& s) {
+  switch (f.kind) {
+    case settings::Kind::Number: f.number(s) = nudged(f.bounds, f.numberOf(s)); break;
+    case settings::Kind::Integer: f.set_int(s, f.get_int(s) + (f.bounds.contains(f.get_int(s) + 1.0) ? 1 : -1)); break;
+    case settings::Kind::Unsigned: f.unsigned_int(s) += 7; break;
+    case settings::Kind::Bool: f.flag(s) = !f.flagOf(s); break;
+    case settings::Kind::Choice: f.set_choice(s, (f.get_choice(s) + 1) % static_cast<int>(f.choices.size())); break;
+    case settings::Kind::Vec2: f.vec2(s) = settings::Vec2(nudged(f.bounds, f.vec2Of(s)[0]), nudged(f.bounds, f.vec2Of(s)[1])); break;
+    case settings::Kind::Vector: f.set_vector(s, {nudged(f.bounds, 0.125), nudged(f.bounds, 0.25)}); break;
+    case settings::Kind::Vec2List: f.vec2_list(s) = {settings::Vec2(1, 2)}; break;
+  }
+}
+
+// Equal up to the rounding of the unit's factor (x / 1e-3 * 1e-3).
+template <class S>
+void expectSame(const settings::Field<S>& f, const S& got, const S& want, const std::string& text) {
+  auto near = [&](double a, double b) { EXPECT_NEAR(a, b, 1e-12 * std::max(1.0, std::abs(b))) << f.name << " from\n" << text; };
+  switch (f.kind) {
+    case settings::Kind::Number: near(f.numberOf(got), f.numberOf(want)); break;
+    case settings::Kind::Vec2: for (int i = 0; i < 2; ++i) near(f.vec2Of(got)[i], f.vec2Of(want)[i]); break;
+    case settings::Kind::Vector: {
+      const auto a = f.vectorOf(got), b = f.vectorOf(want);
+      ASSERT_EQ(a.size(), b.size()) << f.name;
+      for (std::size_t i = 0; i < a.size(); ++i) near(a[i], b[i]);
+      break;
+    }
+    default: EXPECT_EQ(tomlText(f, got), tomlText(f, want)) << f.name << " from\n" << text;
+  }
+}
+
+template <class S>
+int everyGainIsReadInItsFileSpelling(const settings::Table<S>& table) {
+  const settings::Table<S> written = settings::asWritten(table);
+  int read = 0;
+  for (std::size_t i = 0; i < table.fields.size(); ++i) {
+    const auto& f = table.fields[i];
+    const auto& w = written.fields[i];
+    S want{};
+    nudge(f, want);
+    const std::string text = tomlLine(w, writtenText(f, want));
+    if (!f.host_sets.empty()) {
+      EXPECT_NE(errorOf(table, text).find(w.name + ": " + f.host_sets), std::string::npos) << errorOf(table, text);
+      continue;
+    }
+    expectSame(f, readToml(table, text), want, text);
+    ++read;
+  }
+  return read;
+}
+}  // namespace
+
+TEST(SettingsToml, EveryFieldOfEveryGainsTableIsReadInTheRigsSpelling) {
+  EXPECT_EQ(everyGainIsReadInItsFileSpelling(pidSettings()), 4);
+  EXPECT_GE(everyGainIsReadInItsFileSpelling(adaptiveSlidingSettings()), 20);
+  EXPECT_GE(everyGainIsReadInItsFileSpelling(cartesianAdaptiveSettings()), 25);
+  EXPECT_GE(everyGainIsReadInItsFileSpelling(cartesianFlSettings()), 3);
+  EXPECT_EQ(everyGainIsReadInItsFileSpelling(constantPressureSettings()), 1);
+  EXPECT_GE(everyGainIsReadInItsFileSpelling(shapedLockedSettings()), 35);
+}
+
+// A gains struct that gains a field: the declaration's new line (in the file's ms) is all the
+// rig's TOML reader needs to read it, convert it, check its bounds in the file's unit and list it.
+namespace {
+struct PidPlus : PidGains {
+  double added = 0.004;  // the new gain [s]
+};
+settings::Entry<PidPlus> pidPart() {  // PidGains' own table, reached through the base
+  return settings::detail::nestedVia<PidPlus, PidGains>("", [](PidPlus& s) -> PidGains& { return s; }, pidSettings(), "", {});
+}
+settings::Table<PidPlus> pidPlusTable(bool with_added) {
+  using namespace settings;
+  if (!with_added) return {pidPart()};
+  return {pidPart(),
+          number("added", &PidPlus::added, "s", closed(0.0, 0.1), "the new gain").inFile("added_ms", "ms", 1e-3)};
+}
+}  // namespace
+
+TEST(SettingsToml, AFieldAddedToAGainsDeclarationIsReadInItsFileUnitAndListed) {
+  const auto before = pidPlusTable(false), after = pidPlusTable(true);
+  const std::string unknown = errorOf(before, "added_ms = 5\n");
+  EXPECT_NE(unknown.find("added_ms: unknown key; expected one of: kp, ki, kd, velocity_cutoff_hz"), std::string::npos)
+      << unknown;
+  EXPECT_DOUBLE_EQ(readToml(after, "added_ms = 5\n").added, 5e-3);
+  EXPECT_DOUBLE_EQ(readToml(after, "kp = [0.5, 0.25]\nadded_ms = 5\n").kp[1], 0.25);  // the old fields still read
+  EXPECT_NE(errorOf(after, "added_ms = 150\n").find("added_ms: 150 ms exceeds its bound: must be in [0, 100] ms"),
+            std::string::npos)
+      << errorOf(after, "added_ms = 150\n");
+  EXPECT_NE(errorOf(after, "typo = 1\n").find("expected one of: kp, ki, kd, velocity_cutoff_hz, p_max, rate_limit, added_ms"),
+            std::string::npos)
+      << errorOf(after, "typo = 1\n");
+  EXPECT_NE(errorOf(after, "p_max = 1\n").find("p_max: set by the rig from its segments' p_max_bar"), std::string::npos);
 }

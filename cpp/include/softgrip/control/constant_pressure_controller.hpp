@@ -6,6 +6,11 @@
 
 namespace softgrip {
 
+/// Its one setting (the rig's [controller.constant]).
+struct ConstantPressureGains {
+  Eigen::VectorXd p = Eigen::VectorXd::Constant(1, 0.5);  ///< [bar], 1 (every chamber) or n entries
+};
+
 template <int N>
 class ConstantPressureControllerT final : public ControllerT<N> {
  public:

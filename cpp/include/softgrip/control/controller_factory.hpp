@@ -1,7 +1,9 @@
 // Controllers by name, for configuration files and the rig's command line. One table names
 // every controller softgrip builds by name: its canonical name (what name() returns, what logs
 // and Python show), the spelling softgrip-rig's command line has always accepted, and its
-// reference space: bending angles, the fingertip, or the two-finger gripper (chapter 7).
+// reference space: bending angles, the fingertip, or the two-finger gripper (chapter 7); the
+// finger counts K it drives; and the name of its gains table (control/controller_settings.hpp:
+// the rig's [controller.<gains>] table, the sweep's and docs' controller keys).
 // Construction allocates; step() does not.
 #pragma once
 
@@ -34,22 +36,32 @@ inline const char* toString(ReferenceSpace s) {
   return "unknown";
 }
 
+/// Any number of fingers (a joint controller runs on each through FingerwiseController).
+inline constexpr int kAnyFingers = 0;
+
 struct ControllerName {
   const char* name;      ///< canonical: the controller's name()
   const char* alias;     ///< the command-line spelling (the same when there is none)
   ReferenceSpace space;  ///< the reference it follows
+  int fingers;           ///< the one K it drives, or kAnyFingers
+  const char* gains;     ///< its gains table (controller_settings.hpp; the rig's [controller.<gains>])
   bool fingertip() const { return space == ReferenceSpace::Fingertip; }
+  bool drives(int k) const { return k >= 1 && (fingers == kAnyFingers || fingers == k); }
+  /// "any number of fingers", "K = 1"
+  std::string fingersText() const {
+    return fingers == kAnyFingers ? std::string("any number of fingers") : "K = " + std::to_string(fingers);
+  }
 };
 
 /// The one table of controller names (the constant-pressure controller is the rig's test
 /// helper: softgrip-rig builds it from its config).
 inline constexpr std::array<ControllerName, 6> kControllerNames{{
-    {"pid", "pid", ReferenceSpace::Joint},
-    {"adaptive_sliding", "adaptive", ReferenceSpace::Joint},
-    {"constant", "constant", ReferenceSpace::Joint},
-    {"cartesian_adaptive", "cartesian-adaptive", ReferenceSpace::Fingertip},
-    {"cartesian_fl", "cartesian-fl", ReferenceSpace::Fingertip},
-    {"shaped-locked", "shaped-locked", ReferenceSpace::Gripper},
+    {"pid", "pid", ReferenceSpace::Joint, kAnyFingers, "pid"},
+    {"adaptive_sliding", "adaptive", ReferenceSpace::Joint, kAnyFingers, "adaptive"},
+    {"constant", "constant", ReferenceSpace::Joint, kAnyFingers, "constant"},
+    {"cartesian_adaptive", "cartesian-adaptive", ReferenceSpace::Fingertip, 1, "cartesian_adaptive"},
+    {"cartesian_fl", "cartesian-fl", ReferenceSpace::Fingertip, 1, "cartesian_fl"},
+    {"shaped-locked", "shaped-locked", ReferenceSpace::Gripper, 2, "shaped_locked"},
 }};
 
 /// The entry whose canonical name or alias is `name`, or null.
@@ -67,6 +79,22 @@ inline std::string controllerNameList() {
     if (std::string(c.alias) != c.name) out += " (or " + std::string(c.alias) + ")";
   }
   return out;
+}
+
+/// The controllers that drive k fingers, as "pid, adaptive_sliding (or adaptive), ...".
+inline std::string controllersFor(int k) {
+  std::string out;
+  for (const ControllerName& c : kControllerNames)
+    if (c.drives(k)) out += (out.empty() ? "" : ", ") + std::string(c.name);
+  return out;
+}
+
+/// Refuses a controller that does not drive k fingers, naming what it drives and which do.
+/// @throw std::invalid_argument "controller 'x' drives K = 2, not K = 3; for K = 3: pid, ...".
+inline void requireFingers(const ControllerName& c, int k) {
+  if (c.drives(k)) return;
+  throw std::invalid_argument("controller '" + std::string(c.name) + "' drives " + c.fingersText() + ", not K = " +
+                              std::to_string(k) + "; for K = " + std::to_string(k) + ": " + controllersFor(k));
 }
 
 /// Names makeController accepts (kept for callers of the old list).

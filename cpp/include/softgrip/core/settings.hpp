@@ -97,6 +97,17 @@ struct Field {
   /// the value in use).
   std::function<double(const S&)> written;
   bool per_segment = false;  ///< a Vector with one entry per chamber/segment
+  /// +infinity is a value too ("none": a rate limit of infinity is no limit).
+  bool infinity_ok = false;
+  /// How a config file spells it when that differs (the rig's TOML: "valve_lag_ms"): its key
+  /// (the leaf), unit, and the factor that turns the file's number into the stored one.
+  std::string file_key, file_unit;
+  double file_scale = 1.0;
+  /// Set by the program that hosts the struct (the rig sets p_max from its segments), with the
+  /// reason; a config file may not set it ("" : it may).
+  std::string host_sets;
+  bool as_written = false;  ///< a field of asWritten(): name, unit, bounds in the file's form
+  std::size_t max_entries = 0;  ///< a Vector of at most this many entries (0: any)
 
   // How to reach the value; only the member of the field's kind is set.
   std::function<double&(S&)> number;
@@ -107,7 +118,8 @@ struct Field {
   std::function<int(const S&)> get_choice;
   std::function<void(S&, int)> set_choice;
   std::function<Vec2&(S&)> vec2;
-  std::function<std::vector<double>&(S&)> vector;
+  std::function<std::vector<double>(const S&)> get_vector;
+  std::function<void(S&, const std::vector<double>&)> set_vector;
   std::function<Vec2List&(S&)> vec2_list;
   /// Bounds hold (validate()) only while this is true, e.g. while its group is enabled;
   /// empty: always. Readers check every value they are given.
@@ -117,11 +129,19 @@ struct Field {
   Field& noneAt(double v) { none_at = v, none_reads_as = v; return *this; }
   Field& noneReadsAs(double v) { none_reads_as = v; return *this; }
   Field& writtenAs(std::function<double(const S&)> w) { written = std::move(w); return *this; }
+  Field& orInfinity() { infinity_ok = true; return *this; }
+  /// A config file writes it as `key` in `unit`; stored = written * scale.
+  Field& inFile(std::string key, std::string unit, double scale) {
+    file_key = std::move(key), file_unit = std::move(unit), file_scale = scale;
+    return *this;
+  }
+  Field& setByHost(std::string why) { host_sets = std::move(why); return *this; }
+  Field& atMost(std::size_t entries) { max_entries = entries; return *this; }
 
   double& numberOf(const S& s) const { return number(const_cast<S&>(s)); }
   bool& flagOf(const S& s) const { return flag(const_cast<S&>(s)); }
   Vec2& vec2Of(const S& s) const { return vec2(const_cast<S&>(s)); }
-  std::vector<double>& vectorOf(const S& s) const { return vector(const_cast<S&>(s)); }
+  std::vector<double> vectorOf(const S& s) const { return get_vector(s); }
   Vec2List& vec2ListOf(const S& s) const { return vec2_list(const_cast<S&>(s)); }
   std::uint64_t& unsignedOf(const S& s) const { return unsigned_int(const_cast<S&>(s)); }
 
@@ -272,7 +292,19 @@ Field<S> vec2(std::string name, Vec2 S::*m, std::string unit, Bounds b, std::str
 template <class S>
 Field<S> vector(std::string name, std::vector<double> S::*m, std::string unit, Bounds b, std::string doc) {
   Field<S> f = detail::make<S>(std::move(name), Kind::Vector, std::move(unit), b, std::move(doc));
-  f.vector = [m](S& s) -> std::vector<double>& { return s.*m; };
+  f.get_vector = [m](const S& s) { return s.*m; };
+  f.set_vector = [m](S& s, const std::vector<double>& v) { s.*m = v; };
+  return f;
+}
+
+/// A gain vector (Eigen): one entry applies to every segment, or one per segment.
+template <class S>
+Field<S> vector(std::string name, Eigen::VectorXd S::*m, std::string unit, Bounds b, std::string doc) {
+  Field<S> f = detail::make<S>(std::move(name), Kind::Vector, std::move(unit), b, std::move(doc));
+  f.get_vector = [m](const S& s) { return std::vector<double>((s.*m).data(), (s.*m).data() + (s.*m).size()); };
+  f.set_vector = [m](S& s, const std::vector<double>& v) {
+    s.*m = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  };
   return f;
 }
 
@@ -300,6 +332,8 @@ Field<S> lift(const Field<Sub>& f, Get get, const std::string& prefix,
   o.name = prefix.empty() ? f.name : prefix + "." + f.name;
   o.kind = f.kind, o.unit = f.unit, o.bounds = f.bounds, o.doc = f.doc;
   o.choices = f.choices, o.none_at = f.none_at, o.none_reads_as = f.none_reads_as, o.per_segment = f.per_segment;
+  o.infinity_ok = f.infinity_ok, o.file_key = f.file_key, o.file_unit = f.file_unit, o.file_scale = f.file_scale;
+  o.host_sets = f.host_sets, o.as_written = f.as_written, o.max_entries = f.max_entries;
   auto sub = [get](const S& s) -> Sub& { return get(const_cast<S&>(s)); };
   if (f.number) o.number = [sub, g = f.number](S& s) -> double& { return g(sub(s)); };
   if (f.written) o.written = [sub, g = f.written](const S& s) { return g(sub(s)); };
@@ -310,7 +344,8 @@ Field<S> lift(const Field<Sub>& f, Get get, const std::string& prefix,
   if (f.get_choice) o.get_choice = [sub, g = f.get_choice](const S& s) { return g(sub(s)); };
   if (f.set_choice) o.set_choice = [sub, g = f.set_choice](S& s, int v) { g(sub(s), v); };
   if (f.vec2) o.vec2 = [sub, g = f.vec2](S& s) -> Vec2& { return g(sub(s)); };
-  if (f.vector) o.vector = [sub, g = f.vector](S& s) -> std::vector<double>& { return g(sub(s)); };
+  if (f.get_vector) o.get_vector = [sub, g = f.get_vector](const S& s) { return g(sub(s)); };
+  if (f.set_vector) o.set_vector = [sub, g = f.set_vector](S& s, const std::vector<double>& v) { g(sub(s), v); };
   if (f.vec2_list) o.vec2_list = [sub, g = f.vec2_list](S& s) -> Vec2List& { return g(sub(s)); };
   o.active = [sub, inner = f.active, guard](const S& s) { return (!guard || guard(s)) && (!inner || inner(sub(s))); };
   return o;
@@ -379,6 +414,7 @@ template <class S>
 std::optional<std::string> Field<S>::violation(double v) const {
   const bool integral = kind == Kind::Integer || kind == Kind::Unsigned;
   if (none_at && v >= *none_at) return std::nullopt;  // "never" (None)
+  if (infinity_ok && v == kInf) return std::nullopt;  // "none"
   if (integral ? (bounds.contains(v) && v == std::floor(v)) : bounds.contains(v)) return std::nullopt;
   const std::string value = withUnit(formatNumber(v), integral ? "" : unit);
   if (!std::isfinite(v)) return value + " must be finite";
@@ -406,7 +442,7 @@ std::optional<std::pair<std::string, std::string>> firstViolation(const Table<S>
           bad = check(f, f.name + "[" + std::to_string(i) + "]", f.vec2Of(s)[i]);
         break;
       case Kind::Vector: {
-        const auto& v = f.vectorOf(s);
+        const std::vector<double> v = f.vectorOf(s);
         for (std::size_t i = 0; i < v.size() && !bad; ++i)
           bad = check(f, f.name + "[" + std::to_string(i) + "]", v[i]);
         break;
@@ -427,6 +463,22 @@ std::optional<std::pair<std::string, std::string>> firstViolation(const Table<S>
     if (bad) return bad;
   }
   return std::nullopt;
+}
+
+/// The table as a config file spells it: each field under its file key, unit and bounds (in
+/// the file's unit), file_scale left on it for the reader to store written * file_scale.
+template <class S>
+Table<S> asWritten(const Table<S>& t) {
+  Table<S> out = t;
+  for (Field<S>& f : out.fields) {
+    if (f.file_key.empty()) continue;
+    const std::string g = f.group();
+    f.name = g.empty() ? f.file_key : g + "." + f.file_key;
+    f.unit = f.file_unit;
+    f.bounds.lo /= f.file_scale, f.bounds.hi /= f.file_scale;
+    f.as_written = true;
+  }
+  return out;
 }
 
 /// "'a', 'b' or 'c'" for messages.
