@@ -4,6 +4,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
 #include <set>
 #include <utility>
@@ -15,6 +16,8 @@
 #include "registry.hpp"
 #include "record_dict.hpp"
 #include "rig_handle.hpp"
+#include "settings_dict.hpp"
+#include "softgrip/control/controller_settings.hpp"
 #include "softgrip/control.hpp"
 #include "softgrip/plant/ideal_rig.hpp"
 
@@ -386,35 +389,38 @@ py::dict defaultGains() {
   return out;
 }
 
-double numberArg(const py::dict& kw, const char* key, double fallback) {
-  return kw.contains(key) ? kw[key].cast<double>() : fallback;
-}
-
-void refuseUnknownGains(const py::dict& kw, const std::set<std::string>& known, const char* who) {
+// kw without the keys a binding reads itself (a preset, standard errors): the rest is the
+// gains table's (control/controller_settings.hpp).
+py::dict without(const py::dict& kw, std::initializer_list<const char*> keys) {
+  py::dict out;
   for (auto item : kw) {
     const std::string k = py::str(item.first);
-    if (known.count(k)) continue;
-    std::string list;
-    for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
-    throw py::key_error(std::string(who) + ": unknown gain '" + k + "'; expected one of: " + list);
+    if (std::find_if(keys.begin(), keys.end(), [&](const char* x) { return k == x; }) == keys.end())
+      out[item.first] = item.second;
   }
+  return out;
 }
 
-// A gains struct's number fields by Python key: one table gives both the keys a controller
-// accepts and how each is read.
-template <class Gains>
-using NumberFields = std::vector<std::pair<const char*, double Gains::*>>;
-
-template <class Gains>
-std::set<std::string> keysOf(const NumberFields<Gains>& fields, std::initializer_list<const char*> more) {
-  std::set<std::string> keys(more.begin(), more.end());
-  for (const auto& f : fields) keys.insert(f.first);
-  return keys;
+// The gains tables by the name the registry gives each controller (ControllerName::gains):
+// each as the dict readers take it and as softgrip-rig's TOML spells it.
+template <class S>
+py::dict bothForms(const settings::Table<S>& t) {
+  py::dict d;
+  d["dict"] = settingsTable(t);
+  d["file"] = settingsTable(settings::asWritten(t));
+  return d;
 }
-
-template <class Gains>
-void readNumbers(const py::dict& kw, const NumberFields<Gains>& fields, Gains& g) {
-  for (const auto& [key, field] : fields) g.*field = numberArg(kw, key, g.*field);
+py::dict controllerSettings() {
+  py::dict out;
+  out["pid"] = bothForms(pidSettings());
+  out["adaptive"] = bothForms(adaptiveSlidingSettings());
+  out["constant"] = bothForms(constantPressureSettings());
+  out["cartesian_adaptive"] = bothForms(cartesianAdaptiveSettings());
+  out["cartesian_fl"] = bothForms(cartesianFlSettings());
+  out["shaped_locked"] = bothForms(shapedLockedSettings());
+  for (const ControllerName& c : kControllerNames)
+    if (!out.contains(c.gains)) throw std::logic_error(std::string("no gains table '") + c.gains + "'");
+  return out;
 }
 
 void bindControllers(py::module_& m) {
@@ -427,12 +433,18 @@ void bindControllers(py::module_& m) {
             d["space"] = c.space == ReferenceSpace::Joint       ? "joint"
                          : c.space == ReferenceSpace::Fingertip ? "fingertip"
                                                                 : "gripper";
+            d["fingers"] = c.fingers;
+            d["gains"] = c.gains;
             out.append(d);
           }
           return out;
         },
         "The control layer's one table of controller names (control/controller_factory.hpp): "
-        "[{name (canonical, the controller's .name), alias (softgrip-rig's spelling), space}].");
+        "[{name (canonical, the controller's .name), alias (softgrip-rig's spelling), space, "
+        "fingers (the one K it drives; 0: any), gains (its table in controller_settings())}].");
+  m.def("controller_settings", &controllerSettings,
+        "The controllers' gains tables (control/controller_settings.hpp) by the registry's gains name: "
+        "{name: {'dict': the Python dict's keys, 'file': softgrip-rig's TOML spelling}}.");
   m.def("default_gains", &defaultGains, "The C++ controllers' default gains: {'pid': Table 4.2, 'adaptive_thesis': Table 4.1 + force_gain}.");
   py::class_<ControllerHandle>(m, "Controller", R"doc(
 A bending-angle controller: step(dt, q, qd, ...) -> chamber pressure commands [bar].
@@ -491,25 +503,13 @@ whole hand's command. Signals are the fingers' own, prefixed 'f<i>_'.
       .def_property_readonly("fingers", [](const FingerwiseHandle& h) { return h.fingers; });
 
   py::class_<PidHandle, ControllerHandle>(m, "PidController")
-      .def(py::init([](py::handle alpha, py::handle kp, py::handle ki, py::handle kd,
-                       double cutoff, double p_max, double rate_limit) {
+      .def(py::init([](py::handle alpha, py::dict kw) {
              Array aa = asArray(alpha, "alpha_hat");
              if (aa.ndim() != 1 || aa.shape(0) < 1)
                throw py::value_error("alpha_hat: expected shape (n,), got " + shapeOf(aa));
              const int n = int(aa.shape(0));
-             auto gain = [&](py::handle g, const char* name) {
-               Array ga = asArray(g, name);
-               if (ga.ndim() == 0) return VectorXd::Constant(1, *ga.data()).eval();
-               if (ga.ndim() != 1) throw py::value_error(std::string(name) + ": expected a number or shape (n,)");
-               return vectorArg(g, ga.shape(0), name);
-             };
              PidGains g;
-             g.kp = gain(kp, "kp");
-             g.ki = gain(ki, "ki");
-             g.kd = gain(kd, "kd");
-             g.velocity_cutoff_hz = cutoff;
-             g.p_max = p_max;
-             g.rate_limit = rate_limit;
+             readSettings(kw, pidSettings(), g, "PidController");
              const VectorXd a = vectorArg(alpha, n, "alpha_hat");
              PidHandle h;
              h.n = n;
@@ -520,10 +520,8 @@ whole hand's command. Signals are the fingers' own, prefixed 'f<i>_'.
              });
              return h;
            }),
-           py::arg("alpha_hat"), py::arg("kp") = 0.03, py::arg("ki") = 1.2,
-           py::arg("kd") = std::vector<double>{0.004, 0.0005},
-           py::arg("velocity_cutoff_hz") = 20.0, py::arg("p_max") = 2.0,
-           py::arg("rate_limit") = std::numeric_limits<double>::infinity());
+           py::arg("alpha_hat"), py::arg("gains") = py::dict(),
+           "alpha_hat (n,) [N m/bar]; gains: dict of the PidGains table (controller_settings()['pid']).");
 
   py::class_<AdaptiveHandle, ControllerHandle>(m, "AdaptiveSlidingController")
       .def(py::init([](const FingerHandle& est, py::dict kw) {
@@ -543,37 +541,8 @@ whole hand's command. Signals are the fingers' own, prefixed 'f<i>_'.
                return est.model2 ? adaptiveGainsPreset<2>(preset, *est.model2, theta_std)
                                  : adaptiveGainsPreset<Dynamic>(preset, est.model, theta_std);
              });
-             auto vec = [&](const char* key, VectorXd& out) {
-               if (!kw.contains(key)) return;
-               Array a = asArray(kw[key], key);
-               if (a.ndim() == 0) out = VectorXd::Constant(1, *a.data());
-               else if (a.ndim() == 1) out = vectorArg(kw[key], a.shape(0), key);
-               else throw py::value_error(std::string(key) + ": expected a number or a vector");
-             };
-             using AG = AdaptiveSlidingGains;
-             static const NumberFields<AG> numbers = {
-                 {"leakage", &AG::leakage}, {"force_leakage", &AG::force_leakage},
-                 {"force_limit", &AG::force_limit}, {"theta_max_factor", &AG::theta_max_factor},
-                 {"velocity_cutoff_hz", &AG::velocity_cutoff_hz}, {"p_max", &AG::p_max},
-                 {"rate_limit", &AG::rate_limit}, {"composite_weight", &AG::composite_weight},
-                 {"forgetting", &AG::forgetting}, {"prediction_cutoff_hz", &AG::prediction_cutoff_hz},
-                 {"sensor_lag", &AG::sensor_lag}, {"pressure_loop_time", &AG::pressure_loop_time},
-                 {"valve_slew_limit", &AG::valve_slew_limit}};
-             static const std::set<std::string> known = keysOf(numbers, {
-                 "Kv", "Kp", "Lambda", "Ld", "force_gain", "theta_min", "theta_max", "s_dead_zone",
-                 "valve_lag", "adapt_parameters", "estimate_force", "estimate_valve_lag", "preset",
-                 "theta_std"});
-             refuseUnknownGains(kw, known, "AdaptiveSlidingController");
-             vec("Kv", g.Kv); vec("Kp", g.Kp); vec("Lambda", g.Lambda); vec("Ld", g.Ld);
-             vec("force_gain", g.force_gain); vec("theta_min", g.theta_min);
-             vec("theta_max", g.theta_max);
-             vec("s_dead_zone", g.s_dead_zone);
-             vec("valve_lag", g.valve_lag);
-             readNumbers(kw, numbers, g);
-             auto flag = [&](const char* key, bool& out) { if (kw.contains(key)) out = kw[key].cast<bool>(); };
-             flag("adapt_parameters", g.adapt_parameters);
-             flag("estimate_force", g.estimate_force);
-             flag("estimate_valve_lag", g.estimate_valve_lag);
+             // the preset's gains, the table's keys over them
+             readSettings(without(kw, {"preset", "theta_std"}), adaptiveSlidingSettings(), g, "AdaptiveSlidingController");
              AdaptiveHandle h;
              h.n = est.n();
              translate([&] {
@@ -766,44 +735,13 @@ void bindTipControl(py::module_& m) {
       });
 
   using AG = CartesianAdaptiveGains;
-  static const NumberFields<AG> adaptive_numbers = {
-      {"Kp", &AG::Kp}, {"Kv", &AG::Kv}, {"lambda", &AG::lambda}, {"prediction_gain", &AG::prediction_gain},
-      {"singularity_damping", &AG::singularity_damping}, {"length_min_factor", &AG::length_min_factor},
-      {"length_max_factor", &AG::length_max_factor}, {"alpha_min_factor", &AG::alpha_min_factor},
-      {"alpha_max_factor", &AG::alpha_max_factor}, {"theta_max_factor", &AG::theta_max_factor},
-      {"tip_dead_zone", &AG::tip_dead_zone}, {"velocity_cutoff_hz", &AG::velocity_cutoff_hz},
-      {"p_max", &AG::p_max}, {"rate_limit", &AG::rate_limit}, {"force_limit", &AG::force_limit},
-      {"force_leakage", &AG::force_leakage}, {"angle_lag", &AG::angle_lag}};
-  using OS = TipLoadObserverSettings;
-  static const NumberFields<OS> observer_numbers = {
-      {"camera_noise", &OS::camera_noise}, {"length_prior", &OS::length_prior},
-      {"length_walk", &OS::length_walk}, {"force_prior", &OS::force_prior},
-      {"force_walk", &OS::force_walk}, {"force_jump", &OS::force_jump}, {"jump_gate", &OS::jump_gate},
-      {"timing_noise", &OS::timing_noise}};
-  static const std::set<std::string> adaptive_keys = [] {
-    std::set<std::string> k = keysOf(adaptive_numbers, {"preset", "Ld", "Lk", "La", "force_gain",
-                                                        "load_observer", "compliance", "jump_confirm"});
-    for (const auto& f : observer_numbers) k.insert(f.first);
-    return k;
-  }();
   py::class_<CartesianAdaptiveHandle, TipControllerHandle>(m, "CartesianAdaptiveController")
       .def(py::init([](const FingerHandle& est, py::dict kw) {
-             refuseUnknownGains(kw, adaptive_keys, "CartesianAdaptiveController");
              const std::string preset = kw.contains("preset") ? kw["preset"].cast<std::string>() : "default";
              if (preset != "default" && preset != "thesis")
                throw py::value_error("CartesianAdaptiveController preset: expected 'default' or 'thesis', got '" + preset + "'");
              AG g = preset == "thesis" ? cartesianThesisGains() : AG();
-             auto vec = [&](const char* key, VectorXd& out) {
-               if (!kw.contains(key)) return;
-               Array a = asArray(kw[key], key);
-               out = a.ndim() == 0 ? VectorXd::Constant(1, *a.data()) : vectorArg(kw[key], a.shape(0), key);
-             };
-             readNumbers(kw, adaptive_numbers, g);
-             vec("Ld", g.Ld); vec("Lk", g.Lk); vec("La", g.La); vec("force_gain", g.force_gain);
-             readNumbers(kw, observer_numbers, g.observer);
-             if (kw.contains("load_observer")) g.load_observer = kw["load_observer"].cast<bool>();
-             if (kw.contains("jump_confirm")) g.observer.jump_confirm = kw["jump_confirm"].cast<int>();
-             if (kw.contains("compliance")) g.observer.compliance = vectorArg(kw["compliance"], 2, "compliance");
+             readSettings(without(kw, {"preset"}), cartesianAdaptiveSettings(), g, "CartesianAdaptiveController");
              return makeTipHandle<CartesianAdaptiveControllerT, CartesianAdaptiveHandle>(est, g);
            }),
            py::arg("estimate"), py::arg("gains") = py::dict(),
@@ -816,15 +754,10 @@ void bindTipControl(py::module_& m) {
       }, "Effective segment lengths L_hat [m].");
 
   using FG = CartesianFlGains;
-  static const NumberFields<FG> fl_numbers = {
-      {"lambda", &FG::lambda}, {"singularity_damping", &FG::singularity_damping},
-      {"velocity_cutoff_hz", &FG::velocity_cutoff_hz}, {"p_max", &FG::p_max}, {"rate_limit", &FG::rate_limit}};
-  static const std::set<std::string> fl_keys = keysOf(fl_numbers, {});
   py::class_<CartesianFlHandle, TipControllerHandle>(m, "CartesianFlController")
       .def(py::init([](const FingerHandle& nominal, py::dict kw) {
-             refuseUnknownGains(kw, fl_keys, "CartesianFlController");
              FG g;
-             readNumbers(kw, fl_numbers, g);
+             readSettings(kw, cartesianFlSettings(), g, "CartesianFlController");
              return makeTipHandle<CartesianFlControllerT, CartesianFlHandle>(nominal, g);
            }),
            py::arg("nominal"), py::arg("gains") = py::dict(),

@@ -13,7 +13,9 @@
 #include "finger_handle.hpp"
 #include "gripper_controller_handle.hpp"
 #include "registry.hpp"
+#include "settings_dict.hpp"
 #include "softgrip/control/controller_factory.hpp"
+#include "softgrip/control/controller_settings.hpp"
 #include "softgrip/control/gripping_spring.hpp"
 #include "softgrip/control/shaped_locked_controller.hpp"
 
@@ -22,44 +24,6 @@ namespace {
 
 using Eigen::VectorXd;
 
-// Every gain of ShapedLockedGains by its Python key (one table: parsing, refusing and listing).
-using NumberField = double ShapedLockedGains::*;
-const std::map<std::string, NumberField>& numberFields() {
-  static const std::map<std::string, NumberField> f = {
-      {"kp_L", &ShapedLockedGains::kp_L}, {"kv_L", &ShapedLockedGains::kv_L},
-      {"lambda_1", &ShapedLockedGains::lambda_1}, {"Gamma_Lk", &ShapedLockedGains::Gamma_Lk},
-      {"Gamma_Ld", &ShapedLockedGains::Gamma_Ld}, {"P_L", &ShapedLockedGains::P_L},
-      {"k_E", &ShapedLockedGains::k_E}, {"kd_E", &ShapedLockedGains::kd_E},
-      {"lambda_2", &ShapedLockedGains::lambda_2}, {"Gamma_Ed", &ShapedLockedGains::Gamma_Ed},
-      {"P_E", &ShapedLockedGains::P_E}, {"gripping_stiffness", &ShapedLockedGains::gripping_stiffness},
-      {"prediction_gain", &ShapedLockedGains::prediction_gain},
-      {"force_limit", &ShapedLockedGains::force_limit},
-      {"length_min_factor", &ShapedLockedGains::length_min_factor},
-      {"length_max_factor", &ShapedLockedGains::length_max_factor},
-      {"theta_min_factor", &ShapedLockedGains::theta_min_factor},
-      {"theta_max_factor", &ShapedLockedGains::theta_max_factor},
-      {"singularity_damping", &ShapedLockedGains::singularity_damping},
-      {"singularity_band", &ShapedLockedGains::singularity_band},
-      {"velocity_cutoff_hz", &ShapedLockedGains::velocity_cutoff_hz},
-      {"p_max", &ShapedLockedGains::p_max}, {"rate_limit", &ShapedLockedGains::rate_limit},
-      {"valve_lag", &ShapedLockedGains::valve_lag}, {"pressure_loop_time", &ShapedLockedGains::pressure_loop_time},
-      {"sensor_lag", &ShapedLockedGains::sensor_lag},
-      {"valve_lag_segment2", &ShapedLockedGains::valve_lag_segment2},
-      {"friction_min", &ShapedLockedGains::friction_min}, {"object_mass", &ShapedLockedGains::object_mass},
-      {"grip_margin", &ShapedLockedGains::grip_margin}, {"grip_aim", &ShapedLockedGains::grip_aim}, {"grip_force_min", &ShapedLockedGains::grip_force_min},
-      {"grip_force_max", &ShapedLockedGains::grip_force_max},
-      {"load_filter_time", &ShapedLockedGains::load_filter_time},
-      {"prior_fade_time", &ShapedLockedGains::prior_fade_time},
-      {"disturbance_max", &ShapedLockedGains::disturbance_max}};
-  return f;
-}
-
-std::string knownKeys() {
-  std::string list = "preset, use_camera_tips, gripping_feedforward, pressure_lead, regulate_squeeze";
-  for (const auto& [k, _] : numberFields()) list += ", " + k;
-  return list;
-}
-
 ShapedLockedGains presetGains(const std::string& preset) {
   if (const auto g = shapedLockedPreset(preset)) return *g;
   std::string names;
@@ -67,49 +31,17 @@ ShapedLockedGains presetGains(const std::string& preset) {
   throw py::value_error("ShapedLockedController preset: expected one of " + names + ", got '" + preset + "'");
 }
 
+// The preset ("default" unless given), the gains table's keys over it (controller_settings.hpp).
 ShapedLockedGains parseGains(const py::dict& kw) {
-  const std::string preset = kw.contains("preset") ? kw["preset"].cast<std::string>() : "default";
-  ShapedLockedGains g = presetGains(preset);
-  for (auto item : kw) {
-    const std::string k = py::str(item.first);
-    if (k == "preset") continue;
-    if (k == "use_camera_tips") {
-      g.use_camera_tips = item.second.cast<bool>();
-      continue;
-    }
-    if (k == "gripping_feedforward") {
-      g.gripping_feedforward = item.second.cast<bool>();
-      continue;
-    }
-    if (k == "pressure_lead") {
-      g.pressure_lead = item.second.cast<bool>();
-      continue;
-    }
-    if (k == "regulate_squeeze") {
-      g.regulate_squeeze = item.second.cast<bool>();
-      continue;
-    }
-    const auto it = numberFields().find(k);
-    if (it == numberFields().end())
-      throw py::key_error("ShapedLockedController: unknown gain '" + k + "'; expected one of: " + knownKeys());
-    try {
-      g.*(it->second) = item.second.cast<double>();
-    } catch (const py::cast_error&) {
-      throw py::value_error("ShapedLockedController gain '" + k + "': expected a number");
-    }
-  }
+  ShapedLockedGains g = presetGains(kw.contains("preset") ? kw["preset"].cast<std::string>() : "default");
+  py::dict rest;
+  for (auto item : kw)
+    if (std::string(py::str(item.first)) != "preset") rest[item.first] = item.second;
+  readSettings(rest, shapedLockedSettings(), g, "ShapedLockedController");
   return g;
 }
 
-py::dict gainsDict(const ShapedLockedGains& g) {
-  py::dict d;
-  for (const auto& [k, f] : numberFields()) d[py::str(k)] = g.*f;
-  d["use_camera_tips"] = g.use_camera_tips;
-  d["gripping_feedforward"] = g.gripping_feedforward;
-  d["pressure_lead"] = g.pressure_lead;
-  d["regulate_squeeze"] = g.regulate_squeeze;
-  return d;
-}
+py::dict gainsDict(const ShapedLockedGains& g) { return settingsDict(g, shapedLockedSettings()); }
 
 const FingerModelT<2>& twoSegments(const FingerHandle& f, const char* name) {
   if (!f.model2)

@@ -126,11 +126,14 @@ class Reader {
           x = {number(v, key)};  // one number: a list of one
         } else {
           const Array a = asArray(v, key.c_str());
-          if (a.ndim() != 1) fail(key, "expected a number or shape (k,), got " + shapeOf(a));
-          x.assign(a.data(), a.data() + a.shape(0));
+          if (a.ndim() > 1) fail(key, "expected a number or shape (k,), got " + shapeOf(a));
+          x.assign(a.data(), a.data() + (a.ndim() == 0 ? 1 : a.shape(0)));  // a numpy scalar: one
         }
+        if (f.max_entries != 0 && x.size() > f.max_entries)
+          fail(key, "expected a number or at most " + std::to_string(f.max_entries) + " entries, got " +
+                        std::to_string(x.size()));
         for (std::size_t i = 0; i < x.size(); ++i) checked(f, key + "[" + std::to_string(i) + "]", x[i]);
-        f.vector(s) = x;
+        f.set_vector(s, x);
         break;
       }
       case Kind::Vec2List: {
@@ -180,6 +183,17 @@ py::object value(const Field<S>& f, const S& s) {
   return py::none();
 }
 
+// A default in the file's unit: numbers and lists of numbers times k.
+inline py::object scaled(py::handle v, double k) {
+  if (py::isinstance<py::float_>(v)) return py::float_(v.cast<double>() * k);
+  if (py::isinstance<py::list>(v)) {
+    py::list out;
+    for (auto x : v) out.append(scaled(x, k));
+    return out;
+  }
+  return py::reinterpret_borrow<py::object>(v);
+}
+
 }  // namespace settings_dict
 
 /// The dict (nested groups as sub-dicts) -> s, over s's current values. `where` heads the
@@ -223,6 +237,7 @@ py::dict settingsTable(const settings::Table<S>& table) {
     r["kind"] = settings::kindName(f.kind);
     r["unit"] = f.unit;
     r["default"] = settings_dict::value(f, defaults);
+    if (f.as_written && f.file_scale != 1.0) r["default"] = settings_dict::scaled(r["default"], 1.0 / f.file_scale);
     const bool bounded = f.kind == settings::Kind::Number || f.kind == settings::Kind::Integer ||
                          f.kind == settings::Kind::Unsigned || f.kind == settings::Kind::Vec2 ||
                          f.kind == settings::Kind::Vector || f.kind == settings::Kind::Vec2List;
@@ -235,6 +250,11 @@ py::dict settingsTable(const settings::Table<S>& table) {
     r["choices"] = f.choices;
     r["per_segment"] = f.per_segment;
     r["none_means_never"] = f.none_at.has_value();
+    r["infinity_ok"] = f.infinity_ok;
+    r["file_key"] = f.file_key;
+    r["file_unit"] = f.file_unit;
+    r["file_scale"] = f.file_scale;
+    r["host_sets"] = f.host_sets;
     fields.append(r);
   }
   for (const auto& g : table.groups) {

@@ -59,8 +59,7 @@ PID_GAINS = _DEFAULTS["pid"]
 ADAPTIVE_GAINS = _DEFAULTS["adaptive_thesis"]
 
 
-def PidController(finger, *, kp=PID_GAINS["kp"], ki=PID_GAINS["ki"], kd=PID_GAINS["kd"], velocity_cutoff_hz=20.0,
-                  p_max=2.0, rate_limit=float("inf")) -> Controller:
+def PidController(finger, **gains) -> Controller:
     """Per-segment PID on the bending angle, torque -> pressure through alpha_hat.
 
     Parameters
@@ -77,11 +76,12 @@ def PidController(finger, *, kp=PID_GAINS["kp"], ki=PID_GAINS["ki"], kd=PID_GAIN
     rate_limit : float
         Slope limit of the command [bar/s] (the rig supervisor's); the integrator also holds
         while it binds. Default: none.
+
+    The keys are the PidGains table's (``softgrip.settings.controller_settings()["pid"]``,
+    declared once in C++); an unknown key is a KeyError naming the known ones.
     """
     alpha = np.asarray(getattr(finger, "alpha", finger), dtype=float)
-    return _core.PidController(alpha, kp=kp, ki=ki, kd=kd,
-                               velocity_cutoff_hz=velocity_cutoff_hz, p_max=p_max,
-                               rate_limit=rate_limit)
+    return _core.PidController(alpha, dict(gains))
 
 
 def PythonController(impl, n: int = 2, name: str = "python") -> Controller:

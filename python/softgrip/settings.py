@@ -12,7 +12,8 @@ import math
 from dataclasses import dataclass
 from typing import Any, Optional
 
-__all__ = ["Setting", "Group", "SettingsTable", "rig_settings", "gripper_settings", "tables"]
+__all__ = ["Setting", "Group", "SettingsTable", "rig_settings", "gripper_settings", "controller_settings",
+           "tables"]
 
 
 @dataclass(frozen=True)
@@ -30,6 +31,11 @@ class Setting:
     choices: tuple[str, ...]
     per_segment: bool
     none_means_never: bool  # None (the default "never") is a value
+    infinity_ok: bool = False  # +inf is a value ("none": no rate limit)
+    file_key: str = ""  # a config file's spelling of the leaf ("valve_lag_ms"), "" : the name
+    file_unit: str = ""
+    file_scale: float = 1.0  # stored = written * file_scale
+    host_sets: str = ""  # set by the host (the rig), not by a file: why
 
     @property
     def numeric(self) -> bool:
@@ -38,6 +44,8 @@ class Setting:
     def contains(self, v: float) -> bool:
         """v within the bounds (an integer kind: and integral)."""
         if self.none_means_never and v is None:
+            return True
+        if self.infinity_ok and v == math.inf:
             return True
         if not math.isfinite(v):
             return False
@@ -99,6 +107,28 @@ def gripper_settings() -> SettingsTable:
     return _table("gripper", _core.gripper_settings())
 
 
+def controller_settings(form: str = "dict") -> dict[str, SettingsTable]:
+    """The controllers' gains tables (control/controller_settings.hpp) by the registry's gains
+    name (``softgrip.control.CONTROLLER_NAMES[i]["gains"]``: pid, adaptive, constant,
+    cartesian_adaptive, cartesian_fl, shaped_locked). ``form``: "dict", the keys the Python
+    controllers take; "file", softgrip-rig's TOML spelling (``valve_lag_ms``), where a
+    field's ``file_scale`` turns the file's number into the dict's."""
+    from . import _core
+
+    if form not in ("dict", "file"):
+        raise ValueError(f"form {form!r}: expected 'dict' or 'file'")
+    return {name: _table(name, both[form]) for name, both in _core.controller_settings().items()}
+
+
+#: The rig config table each controller's gains are written in (docs/rig.md).
+RIG_GAINS_TABLE = {"shaped_locked": "gripper.shaped_locked"}
+
+
 def tables() -> dict[str, SettingsTable]:
-    """Every exported settings table by name (the docs generator writes one key table each)."""
-    return {"virtual_rig": rig_settings(), "gripper": gripper_settings()}
+    """Every exported settings table by name (the docs generator writes one key table each):
+    the virtual rig's and gripper's, and each controller's gains as softgrip-rig's TOML
+    spells them, under the rig table's name (``controller.pid``, ``gripper.shaped_locked``)."""
+    out = {"virtual_rig": rig_settings(), "gripper": gripper_settings()}
+    for name, t in controller_settings("file").items():
+        out[RIG_GAINS_TABLE.get(name, "controller." + name)] = t
+    return out

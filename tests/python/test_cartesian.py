@@ -43,7 +43,7 @@ def test_a_fingertip_controller_is_refused_on_a_rig_without_a_camera():
 
 
 def test_unknown_gain_is_refused_by_name():
-    with pytest.raises(KeyError, match="unknown gain 'Kq'"):
+    with pytest.raises(KeyError, match="unknown key 'Kq'"):
         cartesian.CartesianAdaptiveController(softgrip.Finger.thesis(), Kq=1.0)
 
 

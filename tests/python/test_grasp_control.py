@@ -31,7 +31,7 @@ def test_thesis_preset_is_tables_6_1_and_6_2():
 
 def test_bad_gains_are_named():
     f = softgrip.Finger.thesis()
-    with pytest.raises(KeyError, match="unknown gain 'kp'.*kp_L"):
+    with pytest.raises(KeyError, match="unknown key 'kp'.*kp_L"):
         grasp_control.ShapedLockedController(f, f, kp=3.0)
     with pytest.raises(ValueError, match="preset.*'slope_limited'.*'tesis'"):
         grasp_control.ShapedLockedController(f, f, preset="tesis")

@@ -103,4 +103,4 @@ def test_a_hand_config_with_a_shared_channel_or_no_hand_is_refused_with_its_key(
     run = run_rig(APPS, plain, "--hand", "--offline", "--duration", "0.1")
     assert run.returncode == EXIT["config"] and "has no [hand] table" in run.stderr, run.stderr
     run = run_rig(APPS, write_hand_config(tmp_path, "x", controller='"cartesian-adaptive"'), "--hand", "--offline")
-    assert run.returncode == EXIT["config"] and "one bending-angle controller per finger" in run.stderr, run.stderr
+    assert run.returncode == EXIT["config"] and "controller 'cartesian_adaptive' drives K = 1, not K = 3; for K = 3: pid, adaptive_sliding, constant" in run.stderr, run.stderr

@@ -17,12 +17,46 @@ else:  # pragma: no cover
 
 __all__ = ["RIG_GAIN_KEYS", "write_gains", "load_gains", "controller_from_gains"]
 
-#: The keys of softgrip-rig's [controller.<name>] tables (apps/rig_config.cpp).
+from ..settings import controller_settings
+
+_DICT = controller_settings("dict")  # the gains tables, declared once in C++
+_FILE = controller_settings("file")
+#: Keys of a table the rig config reads that are not gains fields (the preset's name).
+_TABLE_KEYS = {"adaptive": ("preset",), "pid": ()}
+
+#: The keys (Python's spelling) of softgrip-rig's [controller.<name>] tables: the gains
+#: table's fields but those the rig sets itself (p_max, rate_limit), and the preset.
 RIG_GAIN_KEYS: dict[str, tuple[str, ...]] = {
-    "adaptive": ("Kv", "Kp", "Lambda", "preset", "Ld", "s_dead_zone", "leakage", "estimate_force",
-                 "force_gain"),
-    "pid": ("kp", "ki", "kd"),
+    name: _TABLE_KEYS[name] + tuple(f.name for f in _DICT[name].fields if not f.host_sets)
+    for name in _TABLE_KEYS
 }
+
+
+def _scaled(v: Any, k: float) -> Any:
+    if isinstance(v, bool) or isinstance(v, str):
+        return v
+    if isinstance(v, (list, tuple)):
+        return [_scaled(x, k) for x in v]
+    return float(v) * k if k != 1.0 else v
+
+
+def _file_key(controller: str, key: str) -> tuple[str, float]:
+    """The rig file's spelling of a dict key and the factor file = dict * factor."""
+    if key in _TABLE_KEYS[controller]:
+        return key, 1.0
+    f = _DICT[controller][key]
+    return (f.file_key or f.name), 1.0 / f.file_scale
+
+
+def _dict_key(controller: str, key: str) -> tuple[str, float]:
+    """The dict key of a rig file's key and the factor dict = file * factor; KeyError if none."""
+    if key in _TABLE_KEYS[controller]:
+        return key, 1.0
+    i = _FILE[controller].names().index(key)  # ValueError: unknown
+    f = _DICT[controller].fields[i]
+    if f.host_sets:
+        raise ValueError(key)
+    return f.name, f.file_scale
 
 
 def _toml_value(v: Any) -> str:
@@ -48,7 +82,9 @@ def write_gains(path, controller: str, gains: dict[str, Any], comments: Iterable
         raise ValueError(f"gains {bad}: softgrip-rig's [controller.{controller}] accepts {list(RIG_GAIN_KEYS[controller])}")
     lines = [f"# {c}" for c in comments]
     lines += ["[controller]", f'name = "{controller}"', "", f"[controller.{controller}]"]
-    lines += [f"{k} = {_toml_value(v)}" for k, v in gains.items()]
+    for k, v in gains.items():
+        key, factor = _file_key(controller, k)
+        lines.append(f"{key} = {_toml_value(_scaled(v, factor))}")
     path = Path(path)
     path.write_text("\n".join(lines) + "\n")
     return path
@@ -68,10 +104,16 @@ def load_gains(path) -> tuple[str, dict[str, Any]]:
     name = {"adaptive_sliding": "adaptive"}.get(ctl["name"], ctl["name"])
     if name not in RIG_GAIN_KEYS:
         raise ValueError(f"{path}: controller.name {ctl['name']!r}: expected one of {sorted(RIG_GAIN_KEYS)}")
-    gains = dict(ctl.get(name, {}))
-    bad = sorted(set(gains) - set(RIG_GAIN_KEYS[name]))
+    gains, bad = {}, []
+    for k, v in dict(ctl.get(name, {})).items():
+        try:
+            key, factor = _dict_key(name, k)
+        except ValueError:
+            bad.append(k)
+            continue
+        gains[key] = _scaled(v, factor)
     if bad:
-        raise ValueError(f"{path}: controller.{name}: unknown key(s) {bad}")
+        raise ValueError(f"{path}: controller.{name}: unknown key(s) {sorted(bad)}")
     return name, gains
 
 

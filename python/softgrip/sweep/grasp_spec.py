@@ -37,9 +37,9 @@ TABLES = ("study", "finger", "finger1", "finger2", "rig", "rig1", "rig2", "objec
 
 
 def _controller_keys() -> tuple[str, ...]:
-    from .._core import shaped_locked_gains
+    from ..settings import controller_settings  # the gains table, declared once in C++
 
-    return ("preset", *sorted(shaped_locked_gains("default")))
+    return ("preset", *sorted(controller_settings("dict")["shaped_locked"].names()))
 
 
 #: Controllers of a grasp study and the keyword arguments a spec may set or draw.

@@ -29,18 +29,27 @@ class SpecError(ValueError):
     """A spec the user must fix; the message starts with ``FILE:LINE: key:``."""
 
 
+def _controller_keys() -> tuple[dict, dict]:
+    """The keys of each finger controller a spec may set (its gains table's, declared once in
+    C++, and the preset) and those ``softgrip tune`` may search: the numeric ones
+    softgrip-rig's [controller.<name>] accepts that have a default value to search around."""
+    from ..settings import controller_settings
+    from .gains import RIG_GAIN_KEYS
+
+    tables = controller_settings("dict")
+    keys = {"adaptive": ("preset",) + tuple(tables["adaptive"].names()), "pid": tuple(tables["pid"].names())}
+    tunable = {name: tuple(f.name for f in tables[name].fields
+                           if f.name in RIG_GAIN_KEYS[name] and f.kind in ("number", "vector")
+                           and f.default not in ([], None))
+               for name in keys}
+    return keys, tunable
+
+
 #: Keyword arguments of each controller (softgrip.control) a spec may set or draw.
-CONTROLLER_KEYS: dict[str, tuple[str, ...]] = {
-    "adaptive": ("preset", "Kv", "Kp", "Lambda", "Ld", "force_gain", "adapt_parameters",
-                 "estimate_force", "force_limit", "theta_max_factor", "velocity_cutoff_hz",
-                 "p_max", "rate_limit", "s_dead_zone", "leakage", "force_leakage"),
-    "pid": ("kp", "ki", "kd", "velocity_cutoff_hz", "p_max", "rate_limit"),
-}
+CONTROLLER_KEYS: dict[str, tuple[str, ...]]
 #: Gains ``softgrip tune`` may search: those softgrip-rig's [controller.<name>] tables accept.
-TUNABLE: dict[str, tuple[str, ...]] = {
-    "adaptive": ("Kv", "Kp", "Lambda", "Ld", "s_dead_zone", "leakage", "force_gain"),
-    "pid": ("kp", "ki", "kd"),
-}
+TUNABLE: dict[str, tuple[str, ...]]
+CONTROLLER_KEYS, TUNABLE = _controller_keys()
 REFERENCES = ("thesis_adaptive_free", "thesis_adaptive_constrained", "thesis_pid")
 FINGER_KEYS = ("lengths", "masses", "stiffness", "damping", "alpha")
 ESTIMATE_KEYS = ("scale", "masses", "stiffness", "damping", "alpha")
@@ -215,6 +224,17 @@ def _check_types(c: _Checker, t: dict, keys: dict) -> None:
                 c.fail(f"study.{k}", f"expected {getattr(kind, '__name__', 'a string or a table')}, got {v!r}")
 
 
+def _require_fingers(c: _Checker, name: str, k: int) -> None:
+    """The registry (control/controller_factory.hpp) says which K each controller drives."""
+    from ..control import CONTROLLER_NAMES, controller_entry
+
+    entry = controller_entry(name)
+    if entry is not None and entry["fingers"] not in (0, k):
+        ok = [e["name"] for e in CONTROLLER_NAMES if e["fingers"] in (0, k)]
+        c.fail("study.controllers", f"controller {name!r} drives K = {entry['fingers']}, not K = {k}; "
+                                    f"for K = {k}: {', '.join(ok)}")
+
+
 def _study_table(c: _Checker, t: dict) -> dict:
     _check_types(c, t, STUDY_KEYS)
     out = dict(kind=t.get("kind", "finger"), runs=t.get("runs", 100), seed=t.get("seed", 1), duration=float(t.get("duration", 20.0)),
@@ -236,6 +256,7 @@ def _study_table(c: _Checker, t: dict) -> dict:
     for name in out["controllers"]:
         if name not in CONTROLLER_KEYS:
             c.fail("study.controllers", f"unknown controller {name!r}; expected some of {sorted(CONTROLLER_KEYS)}")
+        _require_fingers(c, name, out["fingers"])
     if not out["controllers"] or len(set(out["controllers"])) != len(out["controllers"]):
         c.fail("study.controllers", f"expected distinct controller names, got {out['controllers']!r}")
     ref = out["reference"]
