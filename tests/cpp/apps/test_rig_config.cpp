@@ -10,6 +10,7 @@
 #include "config_edit.hpp"
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
+#include "softgrip/control/adaptive_gain_presets.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
 #include "softgrip/control/cartesian_adaptive_controller.hpp"
 #include "softgrip/control/cartesian_fl_controller.hpp"
@@ -479,4 +480,58 @@ TEST(RigConfig, CartesianComplianceFromAnIdentifyComplianceFile) {
   std::ofstream(dir + "neg_compliance.json") << "{\"compliance\": [1, -2]}";
   e = cartesianError("[controller.cartesian_adaptive]\ncompliance = \"neg_compliance.json\"");
   EXPECT_NE(e.find("neg_compliance.json:1:20: compliance[1]: must be finite and in [0, 100]"), std::string::npos) << e;
+}
+
+namespace {
+// A joint controller's commands over 50 periods of a sine, from rest at q = (0.3, 0.4).
+std::vector<double> jointCommands(softgrip::ControllerT<2>& c) {
+  softgrip::MeasurementT<2> m;
+  m.q = softgrip::Vec2(0.3, 0.4);
+  m.dq.setZero();
+  m.p = softgrip::Vec2(0.2, 0.3);
+  m.has_p = true;
+  c.reset(m);
+  std::vector<double> out;
+  for (int k = 0; k < 50; ++k) {
+    m.t = 1e-3 * k;
+    softgrip::ReferenceT<2> r;
+    r.q = softgrip::Vec2::Constant(0.8 + 0.4 * std::sin(2.0 * m.t));
+    r.dq = softgrip::Vec2::Constant(0.8 * std::cos(2.0 * m.t));
+    r.ddq = softgrip::Vec2::Constant(-1.6 * std::sin(2.0 * m.t));
+    const softgrip::Vec2& p = c.step(1e-3, m, r);
+    out.push_back(p[0]);
+    out.push_back(p[1]);
+    m.p = p;
+  }
+  return out;
+}
+}  // namespace
+
+// [controller.adaptive]'s keys override the preset's gains: the rig's controller commands bit
+// for bit what one built here from the normalised preset with those keys over it does.
+TEST(RigConfig, AdaptiveKeysOverThePresetReachTheController) {
+  std::string text = readFile(kExample);
+  text = std::regex_replace(text, std::regex("\nKv = 0.002\n"),
+                            "\nKv = [0.004, 0.003]\nvalve_lag_ms = [20, 40]\nleakage = 0.01\nforgetting = 0.1\n");
+  const std::string path = ::testing::TempDir() + "adaptive_keys_rig.toml";
+  std::ofstream(path) << text;
+  const RigConfig c = loadRigConfig(path);
+  const softgrip::FingerModelT<2> est = softgrip::FingerModelT<2>::thesis();
+  softgrip::AdaptiveSlidingGains g = softgrip::adaptiveGainsPreset<2>("normalised", est);
+  g.Kv = softgrip::Vec2(0.004, 0.003);
+  g.valve_lag = softgrip::Vec2(0.02, 0.04);
+  g.leakage = 0.01;
+  g.forgetting = 0.1;
+  g.p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
+  g.rate_limit = c.loop.rate_limit_bar_per_s;
+  softgrip::AdaptiveSlidingControllerT<2> direct(est, g);
+  const std::vector<double> want = jointCommands(direct);
+  EXPECT_EQ(jointCommands(*makeController(c, "adaptive")), want);
+  EXPECT_NE(jointCommands(*makeController(loadRigConfig(kExample), "adaptive")), want);
+  // and the PID's keys: [controller.pid] of the example is Table 4.2, PidGains()' defaults
+  softgrip::PidGains p;
+  p.p_max = g.p_max;
+  p.rate_limit = g.rate_limit;
+  softgrip::PidControllerT<2> pid(est.alpha, p);
+  EXPECT_EQ(jointCommands(*makeController(c, "pid")), jointCommands(pid));
 }
