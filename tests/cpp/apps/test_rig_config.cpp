@@ -10,6 +10,7 @@
 #include "config_edit.hpp"
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
+#include "softgrip/control/adaptive_gain_presets.hpp"
 #include "softgrip/control/adaptive_sliding_controller.hpp"
 #include "softgrip/control/cartesian_adaptive_controller.hpp"
 #include "softgrip/control/cartesian_fl_controller.hpp"
@@ -37,7 +38,7 @@ TEST(RigConfig, ExamplesLoadWithTheirDocumentedValues) {
   EXPECT_DOUBLE_EQ(c.loop.segment[0].flex.per_count, 0.001);
   EXPECT_DOUBLE_EQ(c.loop.segment[0].valve.counts_per_bar, 1365);
   EXPECT_EQ(c.controller.name, "adaptive");
-  EXPECT_DOUBLE_EQ(c.controller.kd[1], 0.0005);
+  EXPECT_DOUBLE_EQ(c.controller.pid.kd[1], 0.0005);
   EXPECT_DOUBLE_EQ(c.reference.offset[1], 0.8);
   const RigConfig b = loadRigConfig(std::string(SOFTGRIP_EXAMPLES_DIR) + "/rig_serial_board.toml");
   EXPECT_EQ(b.device, "/dev/ttyACM0");
@@ -229,7 +230,7 @@ TEST(RigConfig, TipReferencesByName) {
     makeController(c, "shaped-locked");
     ADD_FAILURE() << "shaped-locked built for one finger";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("two-finger gripper controller; softgrip-rig drives one finger"),
+    EXPECT_NE(std::string(e.what()).find("controller 'shaped-locked' drives K = 2, not K = 1; for K = 1: pid, adaptive_sliding"),
               std::string::npos) << e.what();
   }
   EXPECT_THROW(makeTipController(c, "shaped-locked"), ConfigError);
@@ -426,23 +427,23 @@ TEST(RigConfig, CartesianAdaptiveKeysReachTheController) {
 TEST(RigConfig, CartesianBadValuesAreRefusedByKey) {
   struct Case { const char* table; const char* expect; };
   const Case cases[] = {
-      {"[controller.cartesian_adaptive]\nKp = -1", "controller.cartesian_adaptive.Kp: must be in [0, "},
+      {"[controller.cartesian_adaptive]\nKp = -1", "controller.cartesian_adaptive.Kp: -1 N/m must be in [0, 10000] N/m"},
       {"[controller.cartesian_adaptive]\nlambda = \"5\"", "controller.cartesian_adaptive.lambda: expected a number"},
       {"[controller.cartesian_adaptive]\nforce_gain = [1, 2, 3]", "controller.cartesian_adaptive.force_gain: expected a number or an array of 2"},
-      {"[controller.cartesian_adaptive]\nforce_limit_N = -0.1", "controller.cartesian_adaptive.force_limit_N: must be in"},
+      {"[controller.cartesian_adaptive]\nforce_limit_N = -0.1", "controller.cartesian_adaptive.force_limit_N: -0.1 N must be in [0, 100] N"},
       {"[controller.cartesian_adaptive]\nload_observer = 1", "controller.cartesian_adaptive.load_observer: expected true or false"},
-      {"[controller.cartesian_adaptive]\ncompliance_rad_per_N_m = [2, -3]", "controller.cartesian_adaptive.compliance_rad_per_N_m[1]: must be in [0, 100]"},
-      {"[controller.cartesian_adaptive]\nangle_lag_ms = 2000", "controller.cartesian_adaptive.angle_lag_ms: must be in [0, 1000]"},
-      {"[controller.cartesian_adaptive]\ntiming_noise_ms = -1", "controller.cartesian_adaptive.timing_noise_ms: must be in [0, 1000]"},
-      {"[controller.cartesian_adaptive]\njump_gate = 0", "controller.cartesian_adaptive.jump_gate: must be in"},
-      {"[controller.cartesian_adaptive]\nvelocity_cutoff_hz = 0", "controller.cartesian_adaptive.velocity_cutoff_hz: must be in"},
+      {"[controller.cartesian_adaptive]\ncompliance_rad_per_N_m = [2, -3]", "controller.cartesian_adaptive.compliance_rad_per_N_m[1]: -3 rad/(N m) must be in [0, 100]"},
+      {"[controller.cartesian_adaptive]\nangle_lag_ms = 2000", "controller.cartesian_adaptive.angle_lag_ms: 2000 ms exceeds its bound: must be in [0, 1000] ms"},
+      {"[controller.cartesian_adaptive]\ntiming_noise_ms = -1", "controller.cartesian_adaptive.timing_noise_ms: -1 ms must be in [0, 1000] ms"},
+      {"[controller.cartesian_adaptive]\njump_gate = 0", "controller.cartesian_adaptive.jump_gate: 0 must be in"},
+      {"[controller.cartesian_adaptive]\nvelocity_cutoff_hz = 0", "controller.cartesian_adaptive.velocity_cutoff_hz: 0 Hz must be in"},
       {"[controller.cartesian_adaptive]\nkp = 2", "controller.cartesian_adaptive.kp: unknown key"},
       {"[controller.cartesian_adaptive]\ncompliance = 2", "controller.cartesian_adaptive.compliance: expected the path"},
-      {"[controller.cartesian_adaptive]\ncompliance = \"x.json\"\ncompliance_rad_per_N_m = 1",
+      {"[controller.cartesian_adaptive]\ncompliance = \"x.json\"\ncompliance_rad_per_N_m = [1, 1]",
        "controller.cartesian_adaptive.compliance: give compliance_rad_per_N_m or compliance (a file), not both"},
       {"[controller.cartesian_adaptive]\ncompliance = \"no_such_compliance.json\"",
        "no_such_compliance.json: cannot read the compliance file"},
-      {"[controller.cartesian_fl]\nlambda = -2", "controller.cartesian_fl.lambda: must be in [0, "},
+      {"[controller.cartesian_fl]\nlambda = -2", "controller.cartesian_fl.lambda: -2 1/s must be in [0, "},
       {"[controller.cartesian_fl]\nKp = 2", "controller.cartesian_fl.Kp: unknown key"},
   };
   for (const Case& k : cases) {
@@ -479,4 +480,58 @@ TEST(RigConfig, CartesianComplianceFromAnIdentifyComplianceFile) {
   std::ofstream(dir + "neg_compliance.json") << "{\"compliance\": [1, -2]}";
   e = cartesianError("[controller.cartesian_adaptive]\ncompliance = \"neg_compliance.json\"");
   EXPECT_NE(e.find("neg_compliance.json:1:20: compliance[1]: must be finite and in [0, 100]"), std::string::npos) << e;
+}
+
+namespace {
+// A joint controller's commands over 50 periods of a sine, from rest at q = (0.3, 0.4).
+std::vector<double> jointCommands(softgrip::ControllerT<2>& c) {
+  softgrip::MeasurementT<2> m;
+  m.q = softgrip::Vec2(0.3, 0.4);
+  m.dq.setZero();
+  m.p = softgrip::Vec2(0.2, 0.3);
+  m.has_p = true;
+  c.reset(m);
+  std::vector<double> out;
+  for (int k = 0; k < 50; ++k) {
+    m.t = 1e-3 * k;
+    softgrip::ReferenceT<2> r;
+    r.q = softgrip::Vec2::Constant(0.8 + 0.4 * std::sin(2.0 * m.t));
+    r.dq = softgrip::Vec2::Constant(0.8 * std::cos(2.0 * m.t));
+    r.ddq = softgrip::Vec2::Constant(-1.6 * std::sin(2.0 * m.t));
+    const softgrip::Vec2& p = c.step(1e-3, m, r);
+    out.push_back(p[0]);
+    out.push_back(p[1]);
+    m.p = p;
+  }
+  return out;
+}
+}  // namespace
+
+// [controller.adaptive]'s keys override the preset's gains: the rig's controller commands bit
+// for bit what one built here from the normalised preset with those keys over it does.
+TEST(RigConfig, AdaptiveKeysOverThePresetReachTheController) {
+  std::string text = readFile(kExample);
+  text = std::regex_replace(text, std::regex("\nKv = 0.002\n"),
+                            "\nKv = [0.004, 0.003]\nvalve_lag_ms = [20, 40]\nleakage = 0.01\nforgetting = 0.1\n");
+  const std::string path = ::testing::TempDir() + "adaptive_keys_rig.toml";
+  std::ofstream(path) << text;
+  const RigConfig c = loadRigConfig(path);
+  const softgrip::FingerModelT<2> est = softgrip::FingerModelT<2>::thesis();
+  softgrip::AdaptiveSlidingGains g = softgrip::adaptiveGainsPreset<2>("normalised", est);
+  g.Kv = softgrip::Vec2(0.004, 0.003);
+  g.valve_lag = softgrip::Vec2(0.02, 0.04);
+  g.leakage = 0.01;
+  g.forgetting = 0.1;
+  g.p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
+  g.rate_limit = c.loop.rate_limit_bar_per_s;
+  softgrip::AdaptiveSlidingControllerT<2> direct(est, g);
+  const std::vector<double> want = jointCommands(direct);
+  EXPECT_EQ(jointCommands(*makeController(c, "adaptive")), want);
+  EXPECT_NE(jointCommands(*makeController(loadRigConfig(kExample), "adaptive")), want);
+  // and the PID's keys: [controller.pid] of the example is Table 4.2, PidGains()' defaults
+  softgrip::PidGains p;
+  p.p_max = g.p_max;
+  p.rate_limit = g.rate_limit;
+  softgrip::PidControllerT<2> pid(est.alpha, p);
+  EXPECT_EQ(jointCommands(*makeController(c, "pid")), jointCommands(pid));
 }
