@@ -43,6 +43,15 @@ def _id(p):
     return f"{p[0]}.{p[1].name}"
 
 
+def _gains(f, value) -> dict:
+    """{name: value}, a dotted name (a nested table's field: "sequence.hold_time") nested."""
+    *groups, key = f.name.split(".")
+    out = {key: value}
+    for g in reversed(groups):
+        out = {g: out}
+    return out
+
+
 def _inside(f):
     """A value in bounds beside the default (the kind's shape)."""
     if f.kind == "bool":
@@ -69,9 +78,14 @@ def test_every_gain_is_accepted_by_its_controllers_dict_reader(name, f):
         value = [0.0] * 6 if f.name == "theta_min" else [1e3] * 6
     elif f.name in ("Ld",) and name == "cartesian_adaptive":
         value = [0.02]
+    elif f.default is None:  # "never" (None): any finite value in bounds
+        value = max(f.lo, 0.0) + 1.0
     else:
         value = _inside(f)
-    BUILD[name]({f.name: value})
+    gains = _gains(f, value)
+    if f.name == "sequence.enabled":  # the sequence loads the grip-force law's squeeze
+        gains["regulate_squeeze"] = True
+    BUILD[name](gains)
 
 
 @pytest.mark.parametrize("name,f", [p for p in FIELDS if p[1].kind == "number" and math.isfinite(p[1].lo)],
@@ -79,7 +93,7 @@ def test_every_gain_is_accepted_by_its_controllers_dict_reader(name, f):
 def test_a_gain_just_below_its_bound_is_refused_naming_the_key(name, f):
     bad = f.lo if f.lo_open else math.nextafter(f.lo, -math.inf)
     with pytest.raises(ValueError, match=rf"\b{f.name} = "):
-        BUILD[name]({f.name: bad})
+        BUILD[name](_gains(f, bad))
 
 
 def test_unknown_gains_are_refused_listing_the_table():

@@ -147,20 +147,28 @@ def _locked_rmse(res, transient):
     return np.sqrt(np.mean((mid - res.reference["xL"][keep]) ** 2, axis=0))
 
 
-def test_a_row_matches_the_grasp_rebuilt_by_hand_from_its_inputs():
-    s = grasp_study(runs=2)
-    row = run_index(s, 1)[0]
+def _rebuilt(row, plant, support=None, **gripper):
+    """The row's gripper and the controller's finger models, built here from its inputs."""
     base = softgrip.Finger.thesis()
     k = [row["finger.stiffness_1"], row["finger.stiffness_2"]]
     f1 = base.replace(stiffness=k)
     f2 = base.replace(stiffness=k, masses=[row["finger2.masses_1"], row["finger2.masses_2"]])
     tau = [row["rig1.time_constant_1"], row["rig1.time_constant_2"]]
-    rig = grasp.thesis_gripper(f1, f2, plant="virtual", config={
-        "finger1": {"seed": row["rig1.seed"], "time_constant": tau}, "finger2": {"seed": row["rig2.seed"]},
-        "object": {"mass": row["object.mass"]}, "contact": {"friction": row["contact.friction"]}})
+    config = {"finger1": {"seed": row["rig1.seed"], "time_constant": tau}, "finger2": {"seed": row["rig2.seed"]},
+              "object": {"mass": row["object.mass"]}, "contact": {"friction": row["contact.friction"]}}
+    if support:
+        config["support"] = support
+    rig = grasp.thesis_gripper(f1, f2, plant=plant, config=config, **gripper)
     sc = row["estimate.scale"]
     est = [f.replace(masses=list(np.multiply(f.masses, sc)), stiffness=list(np.multiply(f.stiffness, sc)),
                      damping=list(np.multiply(f.damping, sc))) for f in (f1, f2)]
+    return rig, est
+
+
+def test_a_row_matches_the_grasp_rebuilt_by_hand_from_its_inputs():
+    s = grasp_study(runs=2)
+    row = run_index(s, 1)[0]
+    rig, est = _rebuilt(row, "virtual")
     gains = dict(chapter7.RIG_GAINS, p_max=3.0, gripping_stiffness=chapter7.design_stiffness(), use_camera_tips=True,
                  kv_L=row["shaped-locked.kv_L"])
     ctrl = softgrip.grasp_control.ShapedLockedController(*est, **gains)
@@ -308,18 +316,7 @@ def test_a_sequence_study_makes_its_grasp_on_a_support_like_the_run_built_by_han
     assert "scale = 1.0" in text
     s = parse_spec(text.replace("duration = 2.0", "duration = 3.0"), "g.toml")
     row = run_index(s, 0)[0]
-    base = softgrip.Finger.thesis()
-    k = [row["finger.stiffness_1"], row["finger.stiffness_2"]]
-    f1 = base.replace(stiffness=k)
-    f2 = base.replace(stiffness=k, masses=[row["finger2.masses_1"], row["finger2.masses_2"]])
-    tau = [row["rig1.time_constant_1"], row["rig1.time_constant_2"]]
-    rig = grasp.thesis_gripper(f1, f2, plant="ideal", force=None, config={
-        "finger1": {"seed": row["rig1.seed"], "time_constant": tau}, "finger2": {"seed": row["rig2.seed"]},
-        "object": {"mass": row["object.mass"]}, "contact": {"friction": row["contact.friction"]},
-        "support": {"enabled": True}})
-    sc = row["estimate.scale"]
-    est = [f.replace(masses=list(np.multiply(f.masses, sc)), stiffness=list(np.multiply(f.stiffness, sc)),
-                     damping=list(np.multiply(f.damping, sc))) for f in (f1, f2)]
+    rig, est = _rebuilt(row, "ideal", force=None, support={"enabled": True})
     gains = dict(chapter7.GAINS, p_max=3.0, gripping_stiffness=chapter7.design_stiffness(), regulate_squeeze=True,
                  friction_min=0.5, object_mass=0.02, grip_force_min=0.5, sequence={"enabled": True, "hold_time": 0.5})
     res = grasp.simulate(rig, softgrip.grasp_control.ShapedLockedController(*est, **gains), grasp.thesis_reference(), 3.0)
