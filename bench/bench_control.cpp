@@ -153,6 +153,10 @@ int main() {
     ShapedLockedController grip_law(estimate, estimate, GripperFrame{}, gr);
     std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law: regulate_squeeze)\n",
                 gripperStepNanoseconds(grip_law, false));
+    gr.sequence.enabled = true;  // the grasp made: the sequence's decision on top of the law
+    ShapedLockedController grip_seq(estimate, estimate, GripperFrame{}, gr);
+    std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law and the grasp sequence)\n",
+                gripperStepNanoseconds(grip_seq, false));
     std::printf("  shaped-locked      %7.1f ns  (two fingers, camera tips, length adaptation)\n",
                 gripperStepNanoseconds(grip_cam, true));
   }
