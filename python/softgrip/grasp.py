@@ -266,37 +266,35 @@ def simulate(rig, controller, reference: GraspReference, duration: float, *,
              q0: Optional[Sequence[float]] = None, p0: Optional[Sequence[float]] = None) -> GraspResult:
     """Run a gripper controller on a GripperRig from rest at q0 (4 angles [rad]), the chambers at
     p0 (4 pressures [bar]; None: vented). Default (neither given): the grasp already made at the
-    reference's start, :func:`start_state` with the rig's fingers and :func:`start_squeeze`. The object starts at rest between the tips."""
+    reference's start, :func:`start_state` with the rig's fingers and :func:`start_squeeze`. The object starts at rest between the tips.
+    A controller whose gains enable the grasp sequence makes its own grasp: by default the
+    fingers start open (``start_width``) at rest around the object, which rests on the rig's
+    support (docs/control.md, "Made, held, placed")."""
     if not isinstance(reference, GraspReference):
         raise TypeError(f"a gripper controller follows a softgrip.grasp.GraspReference (x_L, x_E), "
                         f"not a {type(reference).__name__}")
-    sequence = getattr(controller, "gains", {}).get("sequence", {})
-    if sequence.get("enabled", False):
-        return _simulate_sequence(rig, controller, reference, duration, sequence, q0, p0)
+    cfg = rig.config
+    if getattr(controller, "gains", {}).get("sequence", {}).get("enabled", False) and cfg["object_enabled"] \
+            and not cfg["support"]["enabled"]:
+        raise ValueError("a grasp sequence makes its grasp on an object that rests on a support: build the "
+                         "GripperRig with config={'support': {'enabled': True}}")
     if q0 is None:
-        cfg = rig.config
-        q0, p_hold = start_state(rig.finger_model(0), rig.finger_model(1), reference,
-                                 min(cfg["finger1"]["p_max"], cfg["finger2"]["p_max"]), cfg["base_separation"],
-                                 squeeze=start_squeeze(controller, reference) if cfg["object_enabled"] else 0.0)
-        p0 = p_hold if p0 is None else p0
+        q0, p_start = _default_start(rig, controller, reference)
+        p0 = p_start if p0 is None else p0
     d = _core.simulate_grasp(rig, controller, reference, float(duration), np.asarray(q0, dtype=float),
                              None if p0 is None else np.asarray(p0, dtype=float))
     return GraspResult.from_record(Record.from_run(d, source=f"grasp.simulate({d['controller']})"))
 
 
-def _simulate_sequence(rig, controller, reference, duration, sequence, q0, p0) -> GraspResult:
-    """A grasp made by the controller's sequence: the fingers start open (``start_width``) at
-    rest around the object, which rests on the rig's support (docs/control.md, "Made, held,
-    placed")."""
+def _default_start(rig, controller, reference: GraspReference) -> tuple[np.ndarray, np.ndarray]:
+    """(q0, p0): the grasp already made at the reference's start, or, under a sequence, the
+    fingers open around the object on its support, held there at rest."""
     cfg = rig.config
-    if cfg["object_enabled"] and not cfg["support"]["enabled"]:
-        raise ValueError("a grasp sequence makes its grasp on an object that rests on a support: build the "
-                         "GripperRig with config={'support': {'enabled': True}}")
-    if q0 is None:
-        p_max = min(cfg["finger1"]["p_max"], cfg["finger2"]["p_max"])
-        f1, f2 = rig.finger_model(0), rig.finger_model(1)
-        q0 = start_angles(f1, f2, reference, p_max, cfg["base_separation"], width=sequence["start_width"])
-        p0 = grasp_pressures(f1, f2, q0, reference, 0.0, p_max) if p0 is None else p0
-    d = _core.simulate_grasp(rig, controller, reference, float(duration), np.asarray(q0, dtype=float),
-                             None if p0 is None else np.asarray(p0, dtype=float))
-    return GraspResult.from_record(Record.from_run(d, source=f"grasp.simulate({d['controller']}, sequence)"))
+    p_max = min(cfg["finger1"]["p_max"], cfg["finger2"]["p_max"])
+    sequence = getattr(controller, "gains", {}).get("sequence", {})
+    if not sequence.get("enabled", False):
+        return start_state(rig.finger_model(0), rig.finger_model(1), reference, p_max, cfg["base_separation"],
+                           squeeze=start_squeeze(controller, reference) if cfg["object_enabled"] else 0.0)
+    f1, f2 = rig.finger_model(0), rig.finger_model(1)
+    q0 = start_angles(f1, f2, reference, p_max, cfg["base_separation"], width=sequence["start_width"])
+    return q0, grasp_pressures(f1, f2, q0, reference, 0.0, p_max)

@@ -67,7 +67,7 @@ void GraspedObject::reset(const Vec3& pose, const Vec3& velocity, double t0) {
     contact_[i] = ContactState{};
   }
   support_present_ = sup_.enabled;
-  support_y_ = support_start_y_ = lowestCorner(pose_);
+  support_y_ = support_start_y_ = lowestCorner(pose_, R_);
   slideAnchors();  // anchors of the tips already touching, and the contact states
 }
 
@@ -75,26 +75,26 @@ void GraspedObject::setSupport(bool present) {
   if (!sup_.enabled || present == support_present_) return;
   support_present_ = present;
   // Put back, it comes up until it touches the object's lowest corner, never into the object.
-  if (present) support_y_ = std::max(support_start_y_, lowestCorner(pose_));
+  if (present) support_y_ = std::max(support_start_y_, lowestCorner(pose_, R_));
 }
 
-double GraspedObject::lowestCorner(const Vec3& x) const {
-  const Mat2 R = objectRotation(x[2]);
+std::array<Vec2, 4> GraspedObject::corners(const Mat2& R) const {
   const double h = 0.5 * obj_.side;
+  return {R * Vec2(h, h), R * Vec2(-h, h), R * Vec2(h, -h), R * Vec2(-h, -h)};
+}
+
+double GraspedObject::lowestCorner(const Vec3& x, const Mat2& R) const {
   double y = -std::numeric_limits<double>::infinity();
-  for (const Vec2 c : {Vec2(h, h), Vec2(-h, h), Vec2(h, -h), Vec2(-h, -h)}) y = std::max(y, x[1] + (R * c).y());
+  for (const Vec2& r : corners(R)) y = std::max(y, x[1] + r.y());
   return y;
 }
 
 // Each corner below the surface (y down) is pushed up by k d + c d' (never pulled) and
 // dragged along it by the regularised Coulomb force -mu f_n tanh(v / v0).
-Vec3 GraspedObject::supportWrench(const Vec3& x, const Vec3& xd) const {
+Vec3 GraspedObject::supportWrench(const Vec3& x, const Mat2& R, const Vec3& xd) const {
   Vec3 w = Vec3::Zero();
   if (!support_present_) return w;
-  const Mat2 R = objectRotation(x[2]);
-  const double h = 0.5 * obj_.side;
-  for (const Vec2 c : {Vec2(h, h), Vec2(-h, h), Vec2(h, -h), Vec2(-h, -h)}) {
-    const Vec2 r = R * c;
+  for (const Vec2& r : corners(R)) {
     const double depth = x[1] + r.y() - support_y_;
     if (depth <= 0.0) continue;
     const Vec2 v = xd.head<2>() + xd[2] * perp(r);
@@ -106,7 +106,7 @@ Vec3 GraspedObject::supportWrench(const Vec3& x, const Vec3& xd) const {
   return w;
 }
 
-double GraspedObject::supportForce() const { return -supportWrench(pose_, vel_)[1]; }
+double GraspedObject::supportForce() const { return -supportWrench(pose_, R_, vel_)[1]; }
 
 void GraspedObject::setTip(int i, const Vec2& position, const Vec2& velocity) {
   tip_[check(i)] = position;
@@ -179,7 +179,7 @@ Vec3 GraspedObject::acceleration(const Vec3& x, const Vec3& xd) const {
     f += on_object;
     torque += cross(e.point - x.head<2>(), on_object);
   }
-  const Vec3 s = supportWrench(x, xd);
+  const Vec3 s = supportWrench(x, R, xd);
   f += s.head<2>();
   torque += s[2];
   return Vec3(f.x() / obj_.mass, f.y() / obj_.mass, torque / inertia_);
@@ -240,7 +240,7 @@ void GraspedObject::slideAnchors() {
 void GraspedObject::detectDrop() {
   if (dropped()) return;
   // Resting on the support is not a drop: it is where the object is picked from and placed.
-  if (support_present_ && lowestCorner(pose_) > support_y_) {
+  if (support_present_ && lowestCorner(pose_, R_) > support_y_) {
     last_contact_t_ = t_;
     return;
   }
@@ -258,13 +258,11 @@ double GraspedObject::energy() const {
     if (c.touching)
       e += 0.5 * con_.stiffness * c.depth * c.depth + 0.5 * con_.tangential_stiffness * c.stretch * c.stretch;
   }
-  if (support_present_) {
-    const double h = 0.5 * obj_.side;
-    for (const Vec2 c : {Vec2(h, h), Vec2(-h, h), Vec2(h, -h), Vec2(-h, -h)}) {
-      const double depth = pose_[1] + (R_ * c).y() - support_y_;
+  if (support_present_)
+    for (const Vec2& r : corners(R_)) {
+      const double depth = pose_[1] + r.y() - support_y_;
       if (depth > 0.0) e += 0.5 * sup_.stiffness * depth * depth;
     }
-  }
   return e;
 }
 

@@ -81,8 +81,6 @@ class GraspSequence {
   bool supportWanted() const { return supportWanted(phase_); }
   static bool supportWanted(GraspPhase p) { return p < GraspPhase::Hold || p >= GraspPhase::Release; }
   double feltSqueeze() const { return felt_; }
-  /// The width's rate [m/s], low-passed twice over contact_time.
-  double measuredWidthRate() const { return rate_; }
   const GraspSequenceSettings& settings() const { return s_; }
 
  private:

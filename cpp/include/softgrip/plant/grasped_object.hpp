@@ -159,9 +159,12 @@ class GraspedObject {
   Vec3 acceleration(const Vec3& x, const Vec3& xd) const;
   void slideAnchors();
   void detectDrop();
-  /// Force (x, y) and torque about the centre from the support on the object at x, xd.
-  Vec3 supportWrench(const Vec3& x, const Vec3& xd) const;
-  double lowestCorner(const Vec3& x) const;  ///< y of the object's lowest corner [m]
+  /// The corners' offsets from the centre for the rotation R of the object's angle.
+  std::array<Vec2, 4> corners(const Mat2& R) const;
+  /// Force (x, y) and torque about the centre from the support on the object at x (R: its
+  /// rotation), xd.
+  Vec3 supportWrench(const Vec3& x, const Mat2& R, const Vec3& xd) const;
+  double lowestCorner(const Vec3& x, const Mat2& R) const;  ///< y of the object's lowest corner [m]
 
   GraspedObjectConfig obj_;
   FingertipContactConfig con_;
