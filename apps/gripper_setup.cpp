@@ -71,15 +71,16 @@ GripperRigConfig gripperRigConfig(const RigConfig& c) {
   g.finger[1].p_max = std::max(c.loop.segment[2].p_max_bar, c.loop.segment[3].p_max_bar);
   g.frame.base_separation = c.gripper.base_separation;
   g.object_enabled = c.gripper.object;
+  g.support = c.gripper.support;
   return g;
 }
 
-Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_s) {
+Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_s, bool against_faces) {
   const double face = 0.5 * g.frame.base_separation - 0.5 * g.object.side;  // in each finger's own frame
   Vec<4> q0;
   for (int i = 0; i < 2; ++i) {
     VirtualRigConfig fc = g.finger[i];
-    fc.obstacle.enabled = true;
+    fc.obstacle.enabled = against_faces;
     fc.obstacle.point = Vec2(face, 0.0);
     fc.obstacle.normal = Vec2(-1.0, 0.0);
     fc.obstacle.stiffness = g.contact.stiffness;
@@ -96,19 +97,38 @@ Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_
   return q0;
 }
 
-GripperRigPlant::GripperRigPlant(const RigConfig& c, const GripperRigConfig& g)
-    : rig_(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), g) {
-  if (c.gripper.object) {
-    const Vec2 p = c.gripper.start_pressure;
-    const Vec<4> q0 = graspStartAngles(rig_.config(), p);
-    rig_.reset(q0);  // (places the object centred between the tips, turned to their line)
-    const Vec3 pose = rig_.objectPose();
-    rig_.reset(q0, pose, Vec<4>(p[0], p[1], p[0], p[1]));
-  } else {
-    Vec<4> q0;
-    q0 << c.virtual_rig.q0, c.gripper.q0_finger2;
-    rig_.reset(q0);
+GripperStart gripperStart(const RigConfig& c, const GripperRigConfig& g) {
+  GripperStart s;
+  const Vec2 p = c.gripper.start_pressure;
+  if (!g.object_enabled) {
+    s.q0 << c.virtual_rig.q0, c.gripper.q0_finger2;
+    return s;
   }
+  s.p0 << p, p;
+  s.pressurised = true;
+  const bool open = g.support.enabled;
+  s.q0 = graspStartAngles(g, p, 3.0, /*against_faces=*/!open);
+  if (!open) return s;
+  // Open around the object on its support: the object goes between the tips (the rig's reset),
+  // so each tip must stand clear of its face.
+  GripperRig probe(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), g);
+  probe.reset(s.q0);
+  s.gap = 0.5 * (probe.tip(0) - probe.tip(1)).norm() - 0.5 * g.object.side - g.contact.tip_radius;
+  if (!(s.gap > 0.0)) {
+    std::ostringstream os;
+    os << "gripper.start_pressure_bar: with gripper.support the fingers start open around the object, but at ["
+       << p[0] << ", " << p[1] << "] bar their tips stand " << 1e3 * (probe.tip(0) - probe.tip(1)).norm()
+       << " mm apart, inside the " << 1e3 * g.object.side << " mm object: lower the pressures";
+    throw ConfigError(os.str());
+  }
+  return s;
+}
+
+GripperRigPlant::GripperRigPlant(const RigConfig& c, const GripperRigConfig& g)
+    : rig_(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), g), start_(gripperStart(c, rig_.config())) {
+  rig_.reset(start_.q0);  // (places the object centred between the tips, turned to their line)
+  if (start_.pressurised) rig_.reset(start_.q0, rig_.objectPose(), start_.p0);
+  start_pose_ = rig_.objectPose();
 }
 
 void GripperRigPlant::read(double q[2], double p[2]) const {
@@ -117,13 +137,15 @@ void GripperRigPlant::read(double q[2], double p[2]) const {
 }
 
 void GripperRigPlant::report(std::FILE* out) const {
-  const Vec3 pose = rig_.objectPose();
+  const Vec3 pose = rig_.objectPose(), vel = rig_.objectVelocity();
   const Vec<4> pc = rig_.chamberPressure();
   std::fprintf(out,
                "gripper_final object_enabled=%d object_x_m=%.6f object_y_m=%.6f object_angle_rad=%.6f dropped=%d "
-               "drop_time_s=%.4f p_chamber_bar=%.4f,%.4f,%.4f,%.4f\n",
+               "drop_time_s=%.4f p_chamber_bar=%.4f,%.4f,%.4f,%.4f object_speed_m_s=%.6f support_present=%d "
+               "support_force_N=%.5f start_gap_m=%.6f start_x_m=%.6f start_y_m=%.6f\n",
                rig_.config().object_enabled ? 1 : 0, pose[0], pose[1], pose[2], rig_.dropped() ? 1 : 0,
-               rig_.dropTime(), pc[0], pc[1], pc[2], pc[3]);
+               rig_.dropTime(), pc[0], pc[1], pc[2], pc[3], vel.head<2>().norm(), rig_.supportPresent() ? 1 : 0,
+               rig_.supportPresent() ? rig_.object().supportForce() : 0.0, start_.gap, start_pose_[0], start_pose_[1]);
 }
 
 }  // namespace softgrip::apps

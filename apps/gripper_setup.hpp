@@ -34,15 +34,27 @@ GripperRigConfig gripperRigConfig(const RigConfig& c);
 
 /// A grasp already made (the C++ twin of softgrip.gripper.grasp_start): each finger settled
 /// alone for `settle_s` at chamber pressures p [bar] (segment 1, 2) against a fixed wall
-/// where the object's side face will be (the rig's contact stiffness and damping). Returns
-/// the four angles q0; rig.reset(q0, pose, p0) then starts with the fingers in their contact
-/// equilibrium and only the object's weight not yet carried.
-Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_s = 3.0);
+/// where the object's side face will be (the rig's contact stiffness and damping); without
+/// `against_faces`, settled in free air (the fingers open around an object on its support).
+/// Returns the four angles q0; rig.reset(q0, pose, p0) then starts with the fingers in their
+/// contact equilibrium and only the object's weight not yet carried.
+Vec<4> graspStartAngles(const GripperRigConfig& g, const Vec2& p, double settle_s = 3.0, bool against_faces = true);
+
+/// Where the virtual gripper starts, the same for softgrip-virtual-rig --gripper and the
+/// offline twin: without the object at rest at virtual_rig.q0_rad and gripper.q0_finger2_rad,
+/// vented; with it, both fingers at gripper.start_pressure_bar, the valves holding them, either
+/// holding the object (the grasp made) or, with [gripper.support], open around it on its
+/// support. @throw ConfigError when the open fingers' tips would stand inside the object.
+struct GripperStart {
+  Vec<4> q0 = Vec<4>::Zero();
+  Vec<4> p0 = Vec<4>::Zero();
+  bool pressurised = false;  ///< the chambers start at p0 (else vented)
+  double gap = 0.0;          ///< [m] open start: each tip's clearance from its face (else 0)
+};
+GripperStart gripperStart(const RigConfig& c, const GripperRigConfig& g);
 
 /// Adapts GripperRig (plant layer) to the board emulator: four segments, finger 1 on the
-/// config's segments 1-2, finger 2 on 3-4. With the object it starts holding it at
-/// gripper.start_pressure_bar (both fingers alike, the valves holding it); without, at rest
-/// at virtual_rig.q0_rad and gripper.q0_finger2_rad, vented.
+/// config's segments 1-2, finger 2 on 3-4, started at gripperStart().
 class GripperRigPlant : public io::BoardPlant {
  public:
   explicit GripperRigPlant(const RigConfig& c) : GripperRigPlant(c, gripperRigConfig(c)) {}
@@ -59,12 +71,16 @@ class GripperRigPlant : public io::BoardPlant {
   void read(double q[2], double p[2]) const override;
   void vent() override { rig_.setCommand(Vec<4>::Zero()); }
   /// One line "gripper_final object_enabled=0|1 object_x_m=.. object_y_m=.. object_angle_rad=..
-  /// dropped=0|1 drop_time_s=.. p_chamber_bar=a,b,c,d" (what the end-to-end test reads).
+  /// dropped=0|1 drop_time_s=.. p_chamber_bar=a,b,c,d object_speed_m_s=.. support_present=0|1
+  /// support_force_N=.. start_gap_m=.. start_x_m=.. start_y_m=.." (what the end-to-end test
+  /// reads; start_*: the object's centre at the start).
   void report(std::FILE* out) const;
   GripperRig& rig() { return rig_; }
 
  private:
   GripperRig rig_;
+  GripperStart start_;
+  Vec3 start_pose_ = Vec3::Zero();
   std::function<void(const GripperRig&)> on_advance_;
 };
 

@@ -241,6 +241,17 @@ void readGripper(Reader& root, RigConfig& c) {
   c.gripper.object = g.boolean("object", true);
   c.gripper.q0_finger2 = g.pair("q0_finger2_rad", Vec2::Zero(), -M_PI, M_PI);
   c.gripper.start_pressure = g.pair("start_pressure_bar", c.gripper.start_pressure, 0.0, 10.0);
+  Reader support = g.sub("support");
+  TomlSettingsReader<SupportConfig>(supportSettings(), g.file(), support.path()).read(support.table(), c.gripper.support);
+  try {
+    c.gripper.support.validate();  // (the rule between its keys: return_at after remove_at)
+  } catch (const InvalidRigConfig& e) {
+    const toml::node& n = locate(support.table(), e.key().substr(e.key().find('.') + 1));
+    std::ostringstream os;
+    os << c.source << ":" << n.source().begin.line << ":" << n.source().begin.column << ": gripper."
+       << std::string(e.what()).substr(std::string("GripperRigConfig: ").size());
+    throw ConfigError(os.str());
+  }
   readShapedLocked(g, c.gripper);
   readSegments(g, c.loop, 2);
   requireOwnChannels(root, c.loop, 4, 2, [](int s) {

@@ -10,6 +10,7 @@
 
 #include "config_error.hpp"
 #include "softgrip/control/controller_settings.hpp"
+#include "softgrip/plant/grasped_object.hpp"
 #include "softgrip/plant/virtual_rig_config.hpp"
 #include "softgrip/io/board_emulator.hpp"
 #include "softgrip/rt/rig_loop.hpp"
@@ -77,6 +78,10 @@ struct GripperConfig {
   /// Virtual rig only, with the object: it starts held, both fingers at these chamber
   /// pressures (segment 1, 2) [bar] in their contact equilibrium (apps/gripper_setup.hpp).
   Vec2 start_pressure = Vec2(1.0, 1.5);
+  /// Virtual rig only: [gripper.support], the support the object rests on (plant/grasped_object.hpp).
+  /// Enabled, the grasp is not made: the fingers start open at start_pressure_bar around the
+  /// object on it, and it goes and comes back on its schedule (remove_at, return_at).
+  SupportConfig support;
   /// [gripper.shaped_locked]: the preset ("default": ShapedLockedGains(), "thesis": Tables
   /// 6.1, 6.2) with the keys given there over it; p_max and the slope limit come from the rig.
   std::string preset = "default";

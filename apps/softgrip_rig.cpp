@@ -24,6 +24,7 @@
 #include "rig_setup.hpp"
 #include "softgrip/control/closed_loop.hpp"
 #include "softgrip/control/grasp_loop.hpp"
+#include "softgrip/control/sequenced_grasp_reference.hpp"
 #include "softgrip/plant/gripper_rig.hpp"
 #include "softgrip/rt/supervisor.hpp"
 #include "softgrip/io/errors.hpp"
@@ -91,35 +92,32 @@ rt::LogRow offlineRow(Eigen::Index k, const Eigen::VectorXd& t, const Eigen::Mat
 
 // The gripper's offline twin: the grasp simulator with the rig's signal path and the take-over
 // of the gripper run (its commands start from the measured chambers), on the virtual gripper
-// softgrip-virtual-rig --gripper emulates (apps::GripperRigPlant's start: holding the object at
-// gripper.start_pressure_bar, or at rest without it).
+// softgrip-virtual-rig --gripper emulates, from the same start (apps::gripperStart).
 int runOfflineGripper(const apps::RigConfig& cfg, GripperControllerT& ctrl, const GraspReferenceGenerator& ref,
                       double duration, const std::string& log_path, int delay, rt::RecordSettings settings) {
   GripperRig rig(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), apps::gripperRigConfig(cfg));
-  Vec<4> q0, p0 = Vec<4>::Zero();
-  const bool holding = cfg.gripper.object;
-  if (holding) {
-    const Vec2 p = cfg.gripper.start_pressure;
-    q0 = apps::graspStartAngles(rig.config(), p);
-    p0 << p, p;
-  } else {
-    q0 << cfg.virtual_rig.q0, cfg.gripper.q0_finger2;
-  }
+  const apps::GripperStart start = apps::gripperStart(cfg, rig.config());
   rt::SupervisorT<4> sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s);
   GraspLoopOptions path = apps::rigSignalPathOf<4, GripperReference>(cfg.loop.segment, 4, sup, delay);
   path.take_over = true;
   settings.emplace_back("offline_delay", std::to_string(delay));
   rt::LogWriter w(log_path, rt::rigLayout(rt::LogSpace::Gripper, ctrl.signals().names()), settings);
-  const GraspLog log = simulateGrasp(rig, ctrl, ref, duration > 0 ? duration : 5.0, q0, holding ? &p0 : nullptr, path);
+  const GraspLog log = simulateGrasp(rig, ctrl, ref, duration > 0 ? duration : 5.0, start.q0,
+                                     start.pressurised ? &start.p0 : nullptr, path);
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
     const rt::LogRow row = offlineRow(k, log.t, log.q_meas, log.p_meas, log.p_cmd, log.reference, log.fault, log.signals);
     while (!w.push(row)) {
     }
   }
   w.close();
+  char verdict[64];
+  std::snprintf(verdict, sizeof verdict, "dropped at %.3f s", log.drop_time);
   std::printf("offline run: %lld periods of %s written to %s; object %s\n", static_cast<long long>(log.t.size()),
               ctrl.name().c_str(), log_path.empty() ? "(nowhere)" : log_path.c_str(),
-              !log.object_enabled ? "none" : log.dropped ? "dropped" : "held");
+              !log.object_enabled    ? "none"
+              : log.dropped          ? verdict
+              : rig.supportPresent() ? "held, on its support at the end"
+                                     : "held");
   return 0;
 }
 
@@ -262,7 +260,7 @@ int main(int argc, char** argv) {
   std::shared_ptr<TipReferenceGenerator> tip_ref;
   std::unique_ptr<io::TipReceiver> tips;
   std::unique_ptr<GripperControllerT> grip_ctrl;   // or the two-finger gripper's
-  std::shared_ptr<GraspReferenceGenerator> grip_ref;
+  std::shared_ptr<const GraspReferenceGenerator> grip_ref;
   std::unique_ptr<FingerwiseControllerT<2>> hand_ctrl;  // or a hand's, K fingers
   std::shared_ptr<apps::StackedReference> hand_ref;
   rt::RealtimeMode rt_mode;
@@ -288,7 +286,8 @@ int main(int argc, char** argv) {
                                 "calibration; examples/gripper.toml, docs/rig.md)");
       grip_ctrl = apps::makeGripperController(cfg, controller_name.empty() ? cfg.gripper.controller : controller_name,
                                               params.get());
-      grip_ref = apps::makeGraspReference(reference_arg == "config" ? cfg.gripper.reference : reference_arg);
+      grip_ref = onGraspClock(*grip_ctrl, apps::makeGraspReference(reference_arg == "config" ? cfg.gripper.reference
+                                                                                            : reference_arg));
     } else if (apps::isTipController(name)) {
       tip_ctrl = apps::makeTipController(cfg, name, params.get());
       tip_ref = apps::makeTipReference(reference_arg == "config" ? cfg.tip.reference : reference_arg);

@@ -36,9 +36,7 @@ py::dict runGrasp(GripperRig& rig, GripperControllerHandle& c, const GraspRefere
   Vec<4> p = Vec<4>::Zero();
   const bool hold = !p0.is_none();
   if (hold) p = vectorArg(p0, 4, "p0");
-  // A sequenced grasp follows its path on the sequence's clock.
-  std::shared_ptr<const GraspReferenceGenerator> ref = r.g;
-  if (c.get().gains().sequence.enabled) ref = std::make_shared<SequencedGraspReference>(r.g, c.get().sequence());
+  const std::shared_ptr<const GraspReferenceGenerator> ref = onGraspClock(c.get(), r.g);
   GraspLog log;
   {
     py::gil_scoped_release release;  // the run touches no Python object

@@ -202,6 +202,113 @@ def test_the_offline_twin_holds_the_grasp_for_a_minute_within_the_slope_limit(tm
     assert_commands_keep_the_slope(read_log(log_path))
 
 
+#: The grasp made over the wire: the fingers start open around the object on its support. The
+#: path lifts the object first (y down: -3 mm of sine), so the support under it carries nothing
+#: from the moment the grasp is loaded (~1.8 s) until the operator takes it away at 3 s; after
+#: 60.5 s on the path the sequence places it (2 s), and the operator puts the support back at
+#: 63 s, while the object is being set down from above its pick point (docs/rig.md, "The grasp
+#: made, held and released over the wire").
+LIFT_FIRST_REFERENCE = '"sine:0,0.0823,0.003,-0.003,1,0.02,0"'
+OPEN_START = "[0.59, 1.86]"  # bar: the fingers' tips 34 mm apart around the 20 mm object
+SUPPORT_AWAY = (3.0, 63.0)   # s, the operator's schedule on the board's clock
+SEQUENCE = {"hold_time": 60.5, "place_time": 2.0}
+MADE_RUN = 68.0  # s: close and load ~1.8, hold 60.5, place 2, release 0.5, open ~1
+
+
+def made_grasp_config(tmp_path, device: str, **keys) -> "Path":
+    """slope_limited_config with the fingers open around the object on a scheduled support and
+    the shaped-locked controller's grasp sequence on."""
+    cfg = slope_limited_config(tmp_path, device, reference=LIFT_FIRST_REFERENCE, start_pressure_bar=OPEN_START,
+                               **keys)
+    text = cfg.read_text()
+    support = (f"[gripper.support]\nenabled = true\nremove_at = {SUPPORT_AWAY[0]}\nreturn_at = {SUPPORT_AWAY[1]}\n\n"
+               "[gripper.shaped_locked.sequence]\nenabled = true\n"
+               + "".join(f"{k} = {v}\n" for k, v in SEQUENCE.items()) + "\n")
+    text, n = re.subn(r"(?m)^\[\[gripper.segment\]\]", support + "[[gripper.segment]]", text, count=1)
+    assert n == 1
+    cfg.write_text(text)
+    return cfg
+
+
+def assert_made_held_placed(log, final: dict):
+    """The sequence's phases in order, each once (close, load, hold, place, release, open,
+    done), the hold as long as asked, and, by the virtual rig's truth: never dropped, the
+    tips started clear of the faces, and at the end the object rests on its support, still,
+    square, where it was picked."""
+    phase = log["ctrl_grasp_phase"].astype(int)
+    changes = phase[np.r_[True, np.diff(phase) != 0]]
+    np.testing.assert_array_equal(changes, np.arange(7))
+    t = controller_time(log)
+    hold = t[phase == 2]
+    assert hold[-1] - hold[0] >= SEQUENCE["hold_time"] - 2e-3, (hold[0], hold[-1])
+    # the grasp was loaded before the support went, and placed after it came back
+    assert hold[0] < SUPPORT_AWAY[0] and t[phase == 3][0] < SUPPORT_AWAY[1] < t[phase == 4][0]
+    assert final["dropped"] == "0", final
+    assert float(final["start_gap_m"]) >= 0.005, final  # each tip at least 5 mm from its face
+    assert final["support_present"] == "1", final
+    mass, g = 0.02, 9.81  # the virtual rig's object (docs/virtual_rig.md)
+    assert abs(float(final["support_force_N"]) - mass * g) <= 0.1 * mass * g, final  # resting on it alone
+    assert float(final["object_speed_m_s"]) <= 1e-4, final
+    assert abs(float(final["object_angle_rad"])) <= 0.05, final
+    moved = np.hypot(float(final["object_x_m"]) - float(final["start_x_m"]),
+                     float(final["object_y_m"]) - float(final["start_y_m"]))
+    assert moved <= 0.010, final
+
+
+def test_the_grasp_is_made_held_for_a_minute_and_released_over_the_rig(tmp_path, link):
+    # softgrip-rig against softgrip-virtual-rig over the real pty: the controller closes on an
+    # object it was told only bounds of (<= 20 g, friction >= 0.8), feels the contact, loads
+    # it, holds it on the path for 60.5 s with the support away for 60 s, sets it down and lets
+    # go. Judged by the virtual rig's verdict and the board's clock; the commands keep the
+    # supervisor's 20 bar/s and p_max 2 bar.
+    cfg = made_grasp_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000")
+    log_path = tmp_path / "made.csv"
+    with VirtualRig(APPS, cfg, link, "--gripper", duration=MADE_RUN + 30) as vr:
+        run = run_rig(APPS, cfg, "--gripper", "--duration", str(MADE_RUN), "--log", str(log_path),
+                      timeout=MADE_RUN + 30)
+        time.sleep(0.05)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "faults             none" in run.stdout
+    log = read_log(log_path)
+    assert_commands_keep_the_slope(log)
+    assert np.all(log["ctrl_squeeze_target"] <= 0.8 + 1e-9)
+    assert_made_held_placed(log, gripper_final(vr))
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3, 4, 5])
+def test_the_offline_twin_makes_holds_and_releases_the_grasp(tmp_path, seed):
+    # The same run without the link (the rig's loop against the virtual gripper in-process,
+    # the same start and support schedule), over seeds of the virtual rig's noise.
+    cfg = made_grasp_config(tmp_path, str(tmp_path / "unused"))
+    cfg.write_text(re.sub(r"(?m)^seed = 1\b", f"seed = {seed}", cfg.read_text()))
+    log_path = tmp_path / "twin.csv"
+    run = run_rig(APPS, cfg, "--gripper", "--offline", "--duration", str(MADE_RUN), "--log", str(log_path), timeout=120)
+    assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+    assert "object held, on its support at the end" in run.stdout, run.stdout
+    log = read_log(log_path)
+    assert_commands_keep_the_slope(log)
+    phase = log["ctrl_grasp_phase"].astype(int)
+    np.testing.assert_array_equal(phase[np.r_[True, np.diff(phase) != 0]], np.arange(7))
+
+
+def test_a_support_schedule_that_returns_before_it_goes_is_refused_at_its_line(tmp_path):
+    cfg = made_grasp_config(tmp_path, str(tmp_path / "unused"))
+    text = cfg.read_text().replace(f"return_at = {SUPPORT_AWAY[1]}", "return_at = 1.0")
+    cfg.write_text(text)
+    line = 1 + text[:text.index("return_at = 1.0")].count("\n")
+    run = run_rig(APPS, cfg, "--gripper", "--offline", "--duration", "1")
+    assert run.returncode == EXIT["config"], run.stdout + run.stderr
+    assert f"gripper.toml:{line}:" in run.stderr and "support.return_at" in run.stderr, run.stderr
+
+
+def test_open_fingers_that_would_stand_inside_the_object_are_refused(tmp_path):
+    cfg = made_grasp_config(tmp_path, str(tmp_path / "unused"))
+    cfg.write_text(cfg.read_text().replace(f"start_pressure_bar = {OPEN_START}", "start_pressure_bar = [1.0, 1.5]"))
+    run = run_rig(APPS, cfg, "--gripper", "--offline", "--duration", "1")
+    assert run.returncode == EXIT["config"], run.stdout + run.stderr
+    assert "inside the 20 mm object" in run.stderr, run.stderr
+
+
 def test_nan_on_finger2_flex_vents_both_fingers(tmp_path, link):
     # NaN on flex channel 2 (finger 2, segment 1) from 0.5 s: SensorFault (exit 7) naming
     # finger 2, the Vent after the faulty frame on the board's side, and after it all four

@@ -37,7 +37,13 @@ void GraspedObjectConfig::validate() const { validateBy(graspedObjectSettings(),
 
 void FingertipContactConfig::validate() const { validateBy(fingertipContactSettings(), *this, "contact"); }
 
-void SupportConfig::validate() const { validateBy(supportSettings(), *this, "support"); }
+void SupportConfig::validate() const {
+  validateBy(supportSettings(), *this, "support");
+  if (std::isfinite(return_at) && !(return_at > remove_at))
+    throw InvalidRigConfig("support.return_at", "GripperRigConfig: support.return_at = " + std::to_string(return_at) +
+                                                    " s must come after support.remove_at (the support is put back "
+                                                    "only once it has been taken away)");
+}
 
 GraspedObject::GraspedObject(const GraspedObjectConfig& object, const FingertipContactConfig& contact,
                              const SupportConfig& support)

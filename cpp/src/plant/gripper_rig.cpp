@@ -148,6 +148,10 @@ void GripperRig::handTipsToObject() {
 }
 
 void GripperRig::advance() {
+  if (cfg_.object_enabled && cfg_.support.scheduled()) {
+    const double t = time();
+    object_.setSupport(t < cfg_.support.remove_at || t >= cfg_.support.return_at);
+  }
   const int n = substeps();
   const double h = cfg_.finger[0].period() / n;
   for (int s = 0; s < n; ++s) {

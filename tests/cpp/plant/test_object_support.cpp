@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "softgrip/plant/grasped_object.hpp"
+#include "softgrip/plant/gripper_rig.hpp"
 
 using namespace softgrip;
 
@@ -116,5 +117,47 @@ TEST(ObjectSupport, BadConfigIsRefusedNamingTheKey) {
     FAIL() << "a negative support friction was accepted";
   } catch (const InvalidRigConfig& e) {
     EXPECT_NE(std::string(e.what()).find("support.friction"), std::string::npos) << e.what();
+  }
+}
+
+// A scheduled support (SupportConfig::remove_at, return_at) in the gripper: present before
+// remove_at, gone from it, back from return_at, on the rig's clock and nobody's word.
+// Plausible bugs: the schedule one period late or early, a support that never comes back, a
+// runner's setSupport overriding the schedule, a put-back into the fallen object.
+TEST(ObjectSupport, AScheduledSupportGoesAndComesBackOnTheRigsClock) {
+  GripperRigConfig cfg;
+  cfg.finger[0].flex_noise = cfg.finger[0].pressure_noise = 0.0;
+  cfg.finger[1] = cfg.finger[0];
+  cfg.support.enabled = true;
+  cfg.support.remove_at = 0.050;
+  cfg.support.return_at = 0.120;
+  GripperRig g(FingerModelT<2>::thesis(), FingerModelT<2>::thesis(), cfg);
+  g.reset(Vec<4>::Zero());  // straight fingers, tips 200 mm apart: only the support holds the object
+  const double start_y = g.objectPose()[1];
+  const double T = cfg.finger[0].period();
+  for (int k = 0; k < 200; ++k) {
+    const double t = g.time();
+    const bool want = t < cfg.support.remove_at - 1e-12 || t >= cfg.support.return_at - 1e-12;
+    g.setSupport(!want);  // a runner's word is ignored by a scheduled support
+    g.advance();
+    ASSERT_EQ(g.supportPresent(), want) << "t = " << t;
+    ASSERT_NEAR(g.time(), (k + 1) * T, 1e-12);
+  }
+  // It fell for 70 ms (about g t^2 / 2 = 24 mm): the support came back under it, not into it.
+  const double fell = g.objectPose()[1] - start_y;
+  EXPECT_GT(fell, 0.5 * 0.5 * kG * 0.07 * 0.07);
+  EXPECT_NEAR(g.object().supportHeight() - g.objectPose()[1], 0.5 * cfg.object.side, 2e-3);
+}
+
+TEST(ObjectSupport, AScheduleThatReturnsBeforeItGoesIsRefusedByName) {
+  SupportConfig s;
+  s.enabled = true;
+  s.remove_at = 2.0;
+  s.return_at = 1.0;
+  try {
+    s.validate();
+    FAIL() << "a return before the removal was accepted";
+  } catch (const InvalidRigConfig& e) {
+    EXPECT_EQ(e.key(), "support.return_at");
   }
 }

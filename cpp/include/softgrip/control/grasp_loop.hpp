@@ -108,8 +108,9 @@ GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspRefe
       options.take_over);
   // A controller that makes its grasp says when the object may leave its support
   // (grasp_sequence.hpp): the support is taken away and put back on its word, as the arm
-  // carrying the hand would lift the object off a table and set it down.
-  const int phase_signal = controller.signals().index("grasp_phase");
+  // carrying the hand would lift the object off a table and set it down. A scheduled support
+  // (the virtual rig's, which hears nothing from the controller) keeps its own schedule.
+  const int phase_signal = rig.config().support.scheduled() ? -1 : controller.signals().index("grasp_phase");
   MeasurementT<4> m = rig.measurement();
   auto sense = [&] {
     m = rig.measurement();

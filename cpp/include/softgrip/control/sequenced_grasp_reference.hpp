@@ -11,6 +11,7 @@
 
 #include "softgrip/control/grasp_reference.hpp"
 #include "softgrip/control/grasp_sequence.hpp"
+#include "softgrip/control/shaped_locked_controller.hpp"
 
 namespace softgrip {
 
@@ -51,5 +52,14 @@ class SequencedGraspReference final : public GraspReferenceGenerator {
   std::shared_ptr<const GraspReferenceGenerator> path_;
   const GraspSequence& seq_;
 };
+
+/// `path` as `controller` follows it: on its grasp sequence's clock when it makes its grasp
+/// (a shaped-locked controller with the sequence enabled), else `path` itself.
+inline std::shared_ptr<const GraspReferenceGenerator> onGraspClock(
+    const GripperControllerT& controller, std::shared_ptr<const GraspReferenceGenerator> path) {
+  const auto* sl = dynamic_cast<const ShapedLockedController*>(&controller);
+  if (sl == nullptr || !sl->gains().sequence.enabled) return path;
+  return std::make_shared<SequencedGraspReference>(std::move(path), sl->sequence());
+}
 
 }  // namespace softgrip

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <limits>
 
 #include "softgrip/core/types.hpp"
@@ -77,6 +78,13 @@ struct SupportConfig {
   double damping = 5.0;        ///< [N s/m] per corner: near-critical for 20 g on two corners
   double friction = 0.5;       ///< Coulomb coefficient of the object on the support
   double slip_speed = 1e-3;    ///< [m/s] friction's tanh regularisation (a slow creep, not a stick)
+  /// An operator's schedule on the rig's clock [s]: taken away at remove_at, put back at
+  /// return_at (GripperRig::advance). For a plant behind a wire, whose controller cannot tell
+  /// it when (the virtual rig): infinity leaves it to the runner, which follows the
+  /// controller's grasp sequence.
+  double remove_at = std::numeric_limits<double>::infinity();
+  double return_at = std::numeric_limits<double>::infinity();
+  bool scheduled() const { return enabled && std::isfinite(remove_at); }
   /// @throw InvalidRigConfig naming the key ("support.friction").
   void validate() const;
 };
@@ -224,6 +232,11 @@ inline const settings::Table<SupportConfig>& supportSettings() {
       number("damping", &C::damping, "N s/m", nonNegative(), "normal damping per corner"),
       number("friction", &C::friction, "", nonNegative(), "Coulomb coefficient of the object on the support"),
       number("slip_speed", &C::slip_speed, "m/s", positive(), "the support friction's tanh regularisation speed"),
+      number("remove_at", &C::remove_at, "s", nonNegative(),
+             "taken away at this time of the rig's clock (inf: when the controller's grasp sequence says)")
+          .orInfinity(),
+      number("return_at", &C::return_at, "s", nonNegative(), "put back at this time (with remove_at; inf: never)")
+          .orInfinity(),
   };
   return t;
 }

@@ -86,6 +86,7 @@ class GripperRig {
   /// Take the object's support away or put it back (GraspedObject::setSupport; no effect
   /// without an enabled support). A runner does it when the controller says the grasp is
   /// loaded or placed, as the arm carrying a hand lifts it off a table and sets it down.
+  /// A scheduled support (SupportConfig::scheduled) follows its schedule in advance() instead.
   void setSupport(bool present) {
     if (cfg_.object_enabled) object_.setSupport(present);
   }
