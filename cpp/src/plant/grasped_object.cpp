@@ -39,7 +39,7 @@ void FingertipContactConfig::validate() const { validateBy(fingertipContactSetti
 
 void SupportConfig::validate() const {
   validateBy(supportSettings(), *this, "support");
-  if (std::isfinite(return_at) && !(return_at > remove_at))
+  if (std::isfinite(remove_at) && std::isfinite(return_at) && !(return_at > remove_at))
     throw InvalidRigConfig("support.return_at", "GripperRigConfig: support.return_at = " + std::to_string(return_at) +
                                                     " s must come after support.remove_at (the support is put back "
                                                     "only once it has been taken away)");

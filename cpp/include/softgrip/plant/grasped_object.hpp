@@ -235,7 +235,7 @@ inline const settings::Table<SupportConfig>& supportSettings() {
       number("remove_at", &C::remove_at, "s", nonNegative(),
              "taken away at this time of the rig's clock (inf: when the controller's grasp sequence says)")
           .orInfinity(),
-      number("return_at", &C::return_at, "s", nonNegative(), "put back at this time (with remove_at; inf: never)")
+      number("return_at", &C::return_at, "s", nonNegative(), "put back at this time (only with a finite remove_at; inf: never)")
           .orInfinity(),
   };
   return t;
