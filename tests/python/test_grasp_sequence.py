@@ -9,6 +9,7 @@ import pytest
 import softgrip
 from softgrip import grasp, grasp_control
 from softgrip.experiments import chapter7
+from softgrip.uncertainty import scaled_estimate
 
 G = 9.81
 FINGER = softgrip.Finger.thesis()
@@ -17,13 +18,13 @@ TOLD = dict(regulate_squeeze=True, friction_min=0.5, object_mass=0.020, grip_mar
 PHASES = ("close", "load", "hold", "place", "release", "open", "done")
 
 
-def made_grasp(plant, side, mass, friction, hold=3.0, seed=7, **sequence):
+def made_grasp(plant, side, mass, friction, hold=3.0, seed=7, estimate=FINGER, **sequence):
     cfg = {"object": {"side": side, "mass": mass}, "contact": {"friction": friction}, "support": {"enabled": True}}
     rig = grasp.thesis_gripper(FINGER, FINGER, plant=plant, force=None, seed=seed, config=cfg)
     gains = dict(chapter7.RIG_GAINS if plant == "virtual" else chapter7.GAINS, **TOLD,
                  grip_force_max=0.8 if plant == "virtual" else 2.0, use_camera_tips=plant == "virtual",
                  sequence=dict(enabled=True, hold_time=hold, **sequence))
-    c = grasp_control.ShapedLockedController(FINGER, FINGER, **gains)
+    c = grasp_control.ShapedLockedController(estimate, estimate, **gains)
     return grasp.simulate(rig, c, grasp.thesis_reference(), hold + 5.0)
 
 
@@ -95,3 +96,28 @@ def test_a_sequence_needs_a_support_and_the_grip_law():
         grasp_control.ShapedLockedController(FINGER, FINGER, **dict(TOLD, sequence={"enabled": True, "close_speed": -1}))
     with pytest.raises(KeyError, match="closing_speed"):
         grasp_control.ShapedLockedController(FINGER, FINGER, **dict(TOLD, sequence={"closing_speed": 1}))
+
+
+@pytest.mark.parametrize("plant", ["ideal", "virtual"])
+@pytest.mark.parametrize("scale, alpha", [(1.1, 1.0), (0.9, 1.0), (1.0, 0.9)])
+def test_a_told_model_that_is_off_still_closes_on_its_reference_and_makes_the_grasp(plant, scale, alpha):
+    """Masses, K and D told 10 % off, or the pressure gains 10 % off: the felt force each
+    finger has while it touches nothing is the model's error (the free-motion baseline), fed
+    forward, so the true width (the plant's tips) follows the closing reference, and the
+    contact is felt at the object, not at the start. Without the baseline the tips ran 18 mm
+    open in 0.2 s at 5 % and slammed shut."""
+    est = scaled_estimate(FINGER, scale, alpha=alpha)
+    side = 0.020
+    r = made_grasp(plant, side, 0.012, 0.7, hold=2.0, estimate=est)
+    phase = r.signals["grasp_phase"].astype(int)
+    width = np.linalg.norm(r.tip[:, :2] - r.tip[:, 2:], axis=1)
+    closing = (phase == 0) & (r.signals["width_ref"] >= side + 0.002)  # free: 2 mm before the faces
+    follow = np.abs(width[closing] - r.signals["width_ref"][closing])
+    bound = 0.5e-3 if plant == "ideal" else 1.5e-3  # the virtual rig: noise, valve lags and the camera
+    assert np.percentile(follow, 95) <= bound, np.percentile(follow, 95)
+    # contact where the faces are (point tips: the width is the side), not before the closing
+    # reference could have reached them from 34 mm at 10 mm/s
+    load = np.argmax(phase == 1)
+    assert abs(width[load] - side) <= 0.5e-3 and r.t[load] >= (0.034 - side) / 0.01 - 0.05, (r.t[load], width[load])
+    assert not r.dropped, r.drop_time
+    assert set(phase) == set(range(len(PHASES)))

@@ -40,6 +40,7 @@ void GraspSequenceSettings::validate() const {
   need(release_time > 0.0 && std::isfinite(release_time), "release_time", release_time, "> 0 s");
   need(open_speed > 0.0 && std::isfinite(open_speed), "open_speed", open_speed, "> 0 m/s");
   need(open_gap >= 0.0 && std::isfinite(open_gap), "open_gap", open_gap, ">= 0 m");
+  need(baseline_time > 0.0, "baseline_time", baseline_time, "> 0 s (inf: the start's only)");
 }
 
 GraspSequence::GraspSequence(const GraspSequenceSettings& s) : s_(s) { s_.validate(); }
@@ -47,7 +48,8 @@ GraspSequence::GraspSequence(const GraspSequenceSettings& s) : s_(s) { s_.valida
 void GraspSequence::reset(double t, double width) {
   felt_ = scale_ = contact_squeeze_ = rate_ = 0.0;
   free_felt_ = 0.0;
-  made_width_ = width_ref_ = width_f_ = width;
+  made_width_ = width_ref_ = width_f_ = start_ref_ = width;
+  cue_time_ = 0.0;
   width_rate_ = -s_.close_speed;
   hold_t0_ = place_t0_ = std::numeric_limits<double>::infinity();
   enter(GraspPhase::Close, t);
@@ -107,10 +109,17 @@ void GraspSequence::close(double t, double dt, double width) {
   // contact filter): a told model that is off feels a squeeze where there is none, and that
   // offset is not contact. A stall is a width that stands behind its reference, not one
   // that runs away from it.
+  // Neither counts before the reference has closed a stall gap: the tips start clear of the
+  // faces, and in the first periods the width has not yet begun to follow (it lags, standing
+  // still) while the commands settle.
   const double lag = width - width_ref_;
-  const bool felt = felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap && still();
-  const bool stalled = lag >= s_.stall_gap && still();
-  if (felt || stalled) {
+  const bool under_way = start_ref_ - width_ref_ >= s_.stall_gap;
+  const bool felt = under_way && felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap && still();
+  const bool stalled = under_way && lag >= s_.stall_gap && still();
+  // A cue must persist for twice the contact filter's time: the pads stay on the object,
+  // while a command's chatter makes blips of either cue that come and go.
+  cue_time_ = felt || stalled ? cue_time_ + dt : 0.0;
+  if (cue_time_ >= 2.0 * s_.contact_time - 1e-12) {
     made_width_ = width;
     contact_squeeze_ = std::max(0.0, felt_ - free_felt_);
     width_rate_ = 0.0;

@@ -234,12 +234,13 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
   grasp_axis_ = Vec2::UnitX();
   tau_.setZero();
   for (std::size_t i = 0; i < 2; ++i) {
-    x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = static_[i] = felt_[i] = Vec2::Zero();
+    x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = static_[i] = felt_[i] = baseline_[i] = Vec2::Zero();
     kin_[i].length = L_hat_.segment<2>(2 * Eigen::Index(i));
     computeKinematics(kin_[i], kin_data_[i], Vec2(m.q.segment<2>(2 * Eigen::Index(i))));
     x_[i] = frame_.pointToGripper(int(i), kin_data_[i].tip);
   }
   seq_.reset(m.t, (x_[0] - x_[1]).norm());
+  baseline_ready_ = false;
   // A slope-limited command starts from the chambers' pressures (a grasp already made is
   // held, not dropped while the command ramps up from 0); m.p is zero on a vented plant.
   loop_.clear();
@@ -356,9 +357,10 @@ const Vec<4>& ShapedLockedController::step(double dt, const MeasurementT<4>& m, 
   T_E_ += spring_;
   F_[0] = 0.5 * T_L_ + T_E_;
   F_[1] = 0.5 * T_L_ - T_E_;
+  if (g_.regulate_squeeze) feltTipForces(m);
+  if (g_.sequence.enabled) followBaseline(dt);
   tau_.head<2>().noalias() = J_[0].transpose() * F_[0];
   tau_.tail<2>().noalias() = J_[1].transpose() * F_[1];
-  if (g_.regulate_squeeze) feltTipForces(m);
   if (regulate) regulateSqueeze(dt, r);
   const Vec<4>& p = alloc_.allocate(tau_, dt);
   adapt(dt, dq);
@@ -384,6 +386,28 @@ void ShapedLockedController::feltTipForces(const MeasurementT<4>& m) {
   felt_[1] = staticTipForce(1, model_[1].alpha.cwiseProduct(m.p.tail<2>()));
 }
 
+// A finger that touches nothing, at rest or moving slowly, feels through the told model only
+// the model's error: J^+T (K - K_0) q and the like, which at the open start's bend is several
+// times the contact force the sequence looks for (5 % in K: ~0.2 N). Taken at the start, where
+// the fingers stand open, and followed while the width is positioned, that baseline is fed
+// forward (so the tips go where the told model says) and taken off what the pads feel (so a
+// squeeze is the contact's). Fed forward, it also integrates whatever force the loops still
+// ask for: the width loop's integral action, at rate 1 / baseline_time. In contact it stays
+// as it was at the touch.
+// Until baseline_time has passed, the baseline is the mean of every sample since the start
+// (one noisy sample would be fed forward as a step), then a low-pass of that time constant.
+void ShapedLockedController::followBaseline(double dt) {
+  baseline_age_ = baseline_ready_ ? baseline_age_ + dt : dt;
+  const double memory = std::min(g_.sequence.baseline_time, baseline_age_);
+  const double a = seq_.positionsWidth() && std::isfinite(memory) ? std::min(1.0, dt / memory) : 0.0;
+  for (std::size_t k = 0; k < 2; ++k) {
+    baseline_[k] += (baseline_ready_ ? a : 1.0) * (felt_[k] - baseline_[k]);
+    felt_[k] -= baseline_[k];
+    F_[k] += baseline_[k];
+  }
+  baseline_ready_ = true;
+}
+
 // The sequence reads the squeeze the pressures make (half the pads' difference along the
 // axis) and the width; entering the hold starts the grip law afresh, so the told mass's
 // prior fades from the lift, not from the first touch (on the support the load is not felt).
@@ -407,7 +431,9 @@ void ShapedLockedController::regulateSqueeze(double dt, const GripperReference& 
     if (ph == GraspPhase::Load) squeeze_ = std::max(seq_.contactSqueeze(), seq_.squeezeScale() * squeeze_);
     if (ph == GraspPhase::Release) squeeze_ *= seq_.squeezeScale();
   }
-  const double made = 0.5 * (a.dot(staticTipForce(1, tau_.tail<2>())) - a.dot(staticTipForce(0, tau_.head<2>())));
+  // (what the torques make by the told model, less its error: the pads' squeeze)
+  const Vec2 f0 = staticTipForce(0, tau_.head<2>()) - baseline_[0], f1 = staticTipForce(1, tau_.tail<2>()) - baseline_[1];
+  const double made = 0.5 * (a.dot(f1) - a.dot(f0));
   const Vec2 add = (squeeze_ - made) * a;
   tau_.head<2>().noalias() -= J_[0].transpose() * add;
   tau_.tail<2>().noalias() += J_[1].transpose() * add;

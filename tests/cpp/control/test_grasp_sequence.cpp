@@ -53,10 +53,11 @@ TEST(GraspSequence, ClosesAtItsSpeedUntilTheFeltSqueezeSaysContact) {
   ASSERT_EQ(d.seq.phase(), GraspPhase::Load);
   // low-passed 0.1 N crosses 0.04 N after -tau ln(1 - 0.4) = 10.2 ms, but contact waits for
   // the width to stand (its twice low-passed rate falls from 10 to 5 mm/s after x tau with
-  // (1 + x) e^-x = 1/2, x = 1.6783: 33.6 ms) and to lag its reference by 0.5 mm (50 ms)
+  // (1 + x) e^-x = 1/2, x = 1.6783: 33.6 ms) and to lag its reference by 0.5 mm (50 ms), and
+  // then for the cue to persist 2 tau (40 ms)
   const double x = 1.678347;
   ASSERT_NEAR((1 + x) * std::exp(-x), 0.5, 1e-6);
-  EXPECT_NEAR(d.t, t_touch + std::max(x * 0.02, 0.25 * 0.002 / 0.01), 2e-3);
+  EXPECT_NEAR(d.t, t_touch + std::max(x * 0.02, 0.25 * 0.002 / 0.01) + 2 * 0.02, 2e-3);
   EXPECT_NEAR(d.seq.widthReference(), 0.034 - 0.01 * d.t, 2e-5);
   EXPECT_FALSE(d.seq.positionsWidth());
   EXPECT_TRUE(d.seq.supportWanted());
@@ -77,7 +78,22 @@ TEST(GraspSequence, AStalledWidthIsContactToo) {
   auto width = [&](double) { return std::max(0.025, d.seq.widthReference()); };  // stops at 25 mm
   d.runUntilChange(10.0, width, [](double) { return 0.0; }, 1.0);
   ASSERT_EQ(d.seq.phase(), GraspPhase::Load);
-  EXPECT_NEAR(d.seq.widthReference(), 0.025 - 0.002, 1.1e-5);  // 2 mm behind
+  EXPECT_NEAR(d.seq.widthReference(), 0.025 - 0.002 - 0.01 * 2 * 0.02, 1.1e-5);  // 2 mm behind, then 40 ms
+}
+
+// Plausible bugs: a contact cue that counts from the first period, where the width has not
+// begun to follow its reference (it stands still and lags) and the felt squeeze jumps as the
+// commands settle (the virtual rig's noise put 0.07 N there).
+TEST(GraspSequence, NoContactBeforeTheReferenceHasClosedAStallGap) {
+  Driven d(sequenceSettings());
+  auto width = [](double) { return 0.034; };     // the tips stand where they started
+  auto felt = [](double) { return 0.1; };        // and a squeeze is felt from the start
+  d.runUntilChange(10.0, width, felt, 1.0);
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Load);
+  // the felt cue needs the width 0.5 mm behind (50 ms) and still (at once: it never moved),
+  // the felt filter at 0.04 N (10 ms): all before the reference has closed 2 mm (200 ms);
+  // then the cue persists 40 ms
+  EXPECT_NEAR(d.t, 0.002 / 0.01 + 2 * 0.02, 2e-3);
 }
 
 // Plausible bugs: closing for ever on nothing, or squeezing on an empty hand.

@@ -49,6 +49,11 @@ struct GraspSequenceSettings {
   double release_time = 0.5;   ///< [s] the squeeze's ramp down to zero
   double open_speed = 0.01;    ///< [m/s] the opening reference's speed
   double open_gap = 0.005;     ///< [m] per pad: how far beyond the made width the tips open
+  /// [s] time constant of the free-motion baseline: the tip force each finger's pressures make
+  /// by the told model while it touches nothing is the model's error, fed forward and taken
+  /// off what the pads feel (shaped_locked_controller.cpp); taken at the start, followed while
+  /// the width is positioned, frozen in contact. inf: the start's value only.
+  double baseline_time = 0.5;
   /// @throw std::invalid_argument naming the first bad field.
   void validate() const;
 };
@@ -92,7 +97,8 @@ class GraspSequence {
   GraspSequenceSettings s_;
   GraspPhase phase_ = GraspPhase::Close;
   double phase_t0_ = 0.0, hold_t0_ = 0.0, place_t0_ = 0.0;
-  double width_ref_ = 0.0, width_rate_ = 0.0, made_width_ = 0.0;
+  double width_ref_ = 0.0, width_rate_ = 0.0, made_width_ = 0.0, start_ref_ = 0.0;
+  double cue_time_ = 0.0;  // [s] a contact cue has held
   double felt_ = 0.0, scale_ = 0.0, contact_squeeze_ = 0.0;
   double width_f_ = 0.0, rate_ = 0.0;  // the measured width low-passed, and its rate
   double free_felt_ = 0.0;             // the felt squeeze's slow average while closing
@@ -117,6 +123,9 @@ inline const settings::Table<GraspSequenceSettings>& graspSequenceSettings() {
       number("release_time", &C::release_time, "s", positive(), "the squeeze's ramp down to zero"),
       number("open_speed", &C::open_speed, "m/s", positive(), "the opening width reference's speed"),
       number("open_gap", &C::open_gap, "m", nonNegative(), "per pad: how far beyond the made width the tips open"),
+      number("baseline_time", &C::baseline_time, "s", positive(),
+             "the free-motion baseline's time constant (the told model's error, fed forward and taken off the felt forces; inf: the start's only)")
+          .orInfinity(),
   };
   return t;
 }

@@ -183,6 +183,7 @@ class ShapedLockedController final : public GripperControllerT {
   /// The reference the laws follow: r, with the width the sequence's while it positions it.
   GripperReference sequenced(const GripperReference& r) const;
   void feltTipForces(const MeasurementT<4>& m);
+  void followBaseline(double dt);
   void advanceSequence(double t, double dt);
   void publishSignals();
 
@@ -208,6 +209,9 @@ class ShapedLockedController final : public GripperControllerT {
   GripForceLaw grip_;
   GraspSequence seq_;
   std::array<Vec2, 2> felt_;  // each tip's force the measured pressures make by the told model [N]
+  std::array<Vec2, 2> baseline_;  // felt_ in free motion: the told model's error [N] (sequence only)
+  bool baseline_ready_ = false;
+  double baseline_age_ = 0.0;  // [s] since the first sample
   double squeeze_ = 0.0;  // the squeeze the command makes by the told model [N]
   PressureAllocationT<4> alloc_;
   PressureLoopT<4> loop_;
