@@ -116,9 +116,10 @@ void GraspSequence::close(double t, double dt, double width) {
   const bool under_way = start_ref_ - width_ref_ >= s_.stall_gap;
   const bool felt = under_way && felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap && still();
   const bool stalled = under_way && lag >= s_.stall_gap && still();
-  // A cue must persist for twice the contact filter's time: the pads stay on the object,
-  // while a command's chatter makes blips of either cue that come and go.
-  cue_time_ = felt || stalled ? cue_time_ + dt : 0.0;
+  // A cue must have held for twice the contact filter's time more than it has not: the pads
+  // stay on the object, while a command's chatter makes blips of either cue that come and go
+  // (and flickers a true one).
+  cue_time_ = felt || stalled ? cue_time_ + dt : std::max(0.0, cue_time_ - dt);
   if (cue_time_ >= 2.0 * s_.contact_time - 1e-12) {
     made_width_ = width;
     contact_squeeze_ = std::max(0.0, felt_ - free_felt_);
