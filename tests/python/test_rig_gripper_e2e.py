@@ -272,7 +272,9 @@ def test_the_grasp_is_made_held_for_a_minute_and_released_over_the_rig(tmp_path,
     log = read_log(log_path)
     assert_commands_keep_the_slope(log)
     assert np.all(log["ctrl_squeeze_target"] <= 0.8 + 1e-9)
-    assert_made_held_placed(log, gripper_final(vr))
+    final = gripper_final(vr)
+    print("virtual rig:", final)
+    assert_made_held_placed(log, final)
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3, 4, 5])
