@@ -137,8 +137,13 @@ int main() {
   gradient.load_observer = false;
   CartesianAdaptiveController2 cart_gradient(estimate, gradient);
   CartesianFlController2 cart_fl(estimate);
+  CartesianAdaptiveGains with_bias = with_load;
+  with_bias.torque_gain = Eigen::VectorXd::Constant(1, 0.05);  // the 5 mm step's (docs/control.md)
+  CartesianAdaptiveController2 cart_bias(estimate, with_bias);
   std::printf("  cartesian_adaptive %7.1f ns  (load observer, compliance (2, 3) rad/(N m), 60 Hz camera)\n",
               tipStepNanoseconds(cart));
+  std::printf("  cartesian_adaptive %7.1f ns  (the same with the joint torque bias, torque_gain 0.05)\n",
+              tipStepNanoseconds(cart_bias));
   std::printf("  cartesian_adaptive %7.1f ns  (gradient length law: load_observer false)\n",
               tipStepNanoseconds(cart_gradient));
   std::printf("  cartesian_fl       %7.1f ns\n", tipStepNanoseconds(cart_fl));

@@ -24,7 +24,7 @@ from typing import Optional
 
 import numpy as np
 
-from . import _core, cartesian
+from . import _core, cartesian, tip_step
 from .experiments import chapter6
 from .finger import Finger
 from .tip_reach import hold_under_load
@@ -34,7 +34,6 @@ FORCE = np.array(chapter6.FORCE)
 WINDOW = chapter6.FORCE_WINDOW
 P_MAX = chapter6.P_MAX
 ELLIPSE = (0.006, 0.005)   # [m] amplitudes: a 12 x 10 mm ellipse
-STEP = 0.005               # [m]
 
 IDEAL = {"time_constant": [0.0], "rate_limit": 1e6, "flex_noise": 0.0, "flex_quantum": 0.0,
          "flex_cutoff": 0.0, "pressure_noise": 0.0}
@@ -124,11 +123,11 @@ ANGLE_LAG = {"ideal": 0.0, "virtual": chapter6.FLEX_DELAY}
 GAINS: dict = {}
 
 
-def controller(name: str, finger: Finger, compliance, plant: str = "ideal"):
+def controller(name: str, finger: Finger, compliance, plant: str = "ideal", gains=None):
     est = chapter6.scaled_estimate(finger)
     if name == "adaptive":
         return cartesian.CartesianAdaptiveController(est, p_max=P_MAX, compliance=list(compliance),
-                                                     angle_lag=ANGLE_LAG[plant], **GAINS)
+                                                     angle_lag=ANGLE_LAG[plant], **dict(GAINS, **(gains or {})))
     if name == "fl":
         return cartesian.CartesianFlController(est, p_max=P_MAX)
     raise ValueError(f"controller: expected 'adaptive' or 'fl', got {name!r}")
@@ -151,32 +150,14 @@ def run(finger, ref, ctrl: str, plant: str, seed: int, compliance, load: bool) -
     return Run(rmse, offset, lerr, r)
 
 
-def step_response(finger, centre, plant: str, seed: int, compliance, t_step=8.0, duration=11.0):
-    """A 5 mm step along the direction that stays held, from rest at ``centre`` after t_step s
-    of adaptation: (time to enter and stay within max(2 %, 0.2 mm) [s] (inf: not by the end),
-    overshoot [fraction], mean and largest distance from the target in the last second [m])."""
-    for d in (np.array([1.0, 0.0]), np.array([-1.0, 0.0]), np.array([0.0, 1.0]), np.array([0.0, -1.0])):
-        x1 = centre + STEP * d
-        if holds(finger, np.array([centre, x1])):
-            break
-    ref = cartesian.step(centre, x1, t_step)
-    r = cartesian.simulate(rig(finger, plant, seed, np.zeros(2)), controller("adaptive", finger, compliance, plant),
-                           ref, duration, q0=chapter6.start_angles(finger, ref))
-    after = r.t >= t_step
-    err = np.linalg.norm(r.tip[after] - x1, axis=1)
-    band = max(0.02 * STEP, 2e-4)
-    outside = np.nonzero(err > band)[0]
-    ta = r.t[after]
-    if not len(outside):
-        settle = 0.0
-    elif outside[-1] + 1 < len(ta):
-        settle = float(ta[outside[-1] + 1] - t_step)
-    else:
-        settle = float("inf")  # still outside at the end of the run
-    overshoot = float(max(0.0, np.max((r.tip[after] - x1) @ d)) / STEP)
-    last = r.t >= duration - 1.0
-    e_last = r.tip[last] - x1
-    return settle, overshoot, float(np.linalg.norm(e_last.mean(axis=0))), float(np.max(np.linalg.norm(e_last, axis=1)))
+def step_response(finger, centre, plant: str, seed: int, compliance, gains=None, camera=None):
+    """The 5 mm step (``softgrip.tip_step``) from rest at ``centre`` on ``plant`` with the
+    adaptive controller (``gains`` over GAINS): its StepMetrics, judged by the true tip."""
+    ctrl = controller("adaptive", finger, compliance, plant, gains)
+    start = cartesian.step(centre, centre, tip_step.T_STEP)
+    m, _ = tip_step.run_step(rig(finger, plant, seed, np.zeros(2), camera=camera), ctrl, finger, centre, holds,
+                             chapter6.start_angles(finger, start))
+    return m
 
 
 def finger_rows(name: str, finger: Finger, compliance, plants=("ideal", "virtual"), seed: int = 100,
@@ -194,21 +175,24 @@ def finger_rows(name: str, finger: Finger, compliance, plants=("ideal", "virtual
             f0, f1 = (run(finger, ref, "fl", plant, seed, compliance, ld) for ld in (False, True))
             rows.append({"finger": name, "path": pname, "plant": plant, "held": True,
                          "amplitude": amp, "centre": centre, "adaptive": a0.rmse, "adaptive_load": a1.rmse,
-                         "offset": a1.offset, "length_error": a1.length_error, "fl": f0.rmse, "fl_load": f1.rmse})
+                         "offset": a1.offset, "length_error": a1.length_error, "fl": f0.rmse, "fl_load": f1.rmse,
+                         "runs": {"adaptive": a0, "adaptive_load": a1, "fl": f0, "fl_load": f1}})
     centre = paths[1][1][2]
     if step and centre is not None:
         for plant in plants:
-            settle, over, off, worst = step_response(finger, centre, plant, seed, compliance)
-            steps.append({"finger": name, "plant": plant, "settle": settle, "overshoot": over,
-                          "final_offset": off, "final_worst": worst})
+            m = step_response(finger, centre, plant, seed, compliance)
+            steps.append({"finger": name, "plant": plant, "entry": m.entry, "settle": m.settle,
+                          "overshoot": m.overshoot, "final_offset": m.final_offset,
+                          "final_worst": m.final_worst, "rest_worst": m.rest_worst})
     return rows, steps
 
 
 TABLE_HEADER = ["| finger | path (size [mm]) | plant | adaptive, no load [mm] | with 0.2 N [mm] | offset 6-15 s [mm] "
                 "| max L error 6-15 s | FL, no load [mm] | FL, with 0.2 N [mm] |",
                 "|---|---|---|---|---|---|---|---|---|"]
-STEP_HEADER = ["| finger | plant | 5 mm step: within max(2 %, 0.2 mm) from [s] | overshoot "
-               "| last second: mean offset, largest error [mm] |", "|---|---|---|---|---|"]
+STEP_HEADER = ["| finger | plant | 5 mm step: first within max(2 %, 0.2 mm) [s] | stays within from [s] "
+               "| overshoot | last second: mean offset, largest error [mm] | at rest before: largest [mm] |",
+               "|---|---|---|---|---|---|---|"]
 
 
 def row_line(r: dict) -> str:
@@ -221,6 +205,6 @@ def row_line(r: dict) -> str:
 
 
 def step_line(s: dict) -> str:
-    settle = "not by 3 s" if not np.isfinite(s["settle"]) else f"{s['settle']:.2f}"
-    return (f"| {s['finger']} | {s['plant']} | {settle} | {s['overshoot']:.1%} "
-            f"| {s['final_offset'] * 1e3:.3f}, {s['final_worst'] * 1e3:.2f} |")
+    when = lambda v: f"not by {tip_step.AFTER:g} s" if not np.isfinite(v) else f"{v:.2f}"  # noqa: E731
+    return (f"| {s['finger']} | {s['plant']} | {when(s['entry'])} | {when(s['settle'])} | {s['overshoot']:.1%} "
+            f"| {s['final_offset'] * 1e3:.3f}, {s['final_worst'] * 1e3:.2f} | {s['rest_worst'] * 1e3:.2f} |")

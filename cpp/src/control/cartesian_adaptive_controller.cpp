@@ -21,6 +21,7 @@ std::vector<std::string> cartesianSignalNames(int n) {
   per_segment("damping_hat_");
   per_segment("alpha_hat_");
   per_segment("tau_");
+  per_segment("torque_hat_");
   names.push_back("tip_from_camera");
   names.push_back("fx_hat");
   names.push_back("fy_hat");
@@ -85,6 +86,10 @@ CartesianAdaptiveControllerT<N>::CartesianAdaptiveControllerT(const FingerModelT
   La_ = broadcastGain(g.La, n, "cartesian adaptive La");
   Lf_ = broadcastGain(g.force_gain, 2, "cartesian adaptive force_gain");
   force_limit_ = g.force_limit;
+  Gd_ = broadcastGain(g.torque_gain, n, "cartesian adaptive torque_gain");
+  torque_limit_ = g.torque_limit;
+  if (!(torque_limit_ >= 0.0) || !std::isfinite(torque_limit_))
+    throw std::invalid_argument("cartesian adaptive torque_limit: expected a finite value >= 0");
   force_leakage_ = g.force_leakage;
   if (!(force_limit_ >= 0.0) || !std::isfinite(force_limit_))
     throw std::invalid_argument("cartesian adaptive force_limit: expected a finite value >= 0");
@@ -102,7 +107,7 @@ CartesianAdaptiveControllerT<N>::CartesianAdaptiveControllerT(const FingerModelT
   alpha_max_ = g.alpha_max_factor * alpha0_;
   L_hat_ = L0_;
   alpha_hat_ = alpha0_;
-  dqr_ = ddqr_ = s_ = s_eff_ = tau_ = tmp_ = Vec<N>::Zero(n);
+  dqr_ = ddqr_ = s_ = s_eff_ = tau_ = tmp_ = d_hat_ = Vec<N>::Zero(n);
   YJ_.setZero(2, n);
   observer_.reset(L0_, L_min_, L_max_);
   if (!(g.angle_lag >= 0.0) || !std::isfinite(g.angle_lag))
@@ -125,6 +130,7 @@ void CartesianAdaptiveControllerT<N>::reset(const MeasurementT<N>& m) {
   de_.setZero();
   F_.setZero();
   f_hat_.setZero();
+  d_hat_.setZero();
   f_obs_.setZero();
   observer_.reset(L0_, L_min_, L_max_);
   alloc_.zero();
@@ -164,6 +170,7 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   const RegressorMat<N>& Y = dynamicRegressor(model_, data_, m.q, dq, dqr_, ddqr_);
   tau_.noalias() = Y * theta_hat_;
   tau_.noalias() -= J.transpose() * (F_ + f_hat_ + f_obs_);
+  tau_ += d_hat_;
   const Vec<N>& p = alloc_.allocate(tau_, dt);
 
   // Anti-windup: a segment clipped in the direction s asks for teaches nothing.
@@ -185,6 +192,9 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   const Vec2 js = J * s_eff_;
   f_hat_ += dt * (Lf_.cwiseProduct(js) - force_leakage_ * f_hat_);
   f_hat_ = f_hat_.cwiseMax(-force_limit_).cwiseMin(force_limit_);
+  // The joint torque bias (a constant column of the regressor), projected onto its box.
+  d_hat_ -= dt * Gd_.cwiseProduct(s_eff_);
+  d_hat_ = d_hat_.cwiseMax(-torque_limit_).cwiseMin(torque_limit_);
   adaptLengths(dt, dq, any_blocked);
   x_kin_ = kin_data_.tip;  // Y_k(q) L_hat with the L_hat this step started from
   publishSignals();
@@ -254,6 +264,7 @@ void CartesianAdaptiveControllerT<N>::publishSignals() {
   signals_.set(k, theta_hat_); k += 3 * n;
   signals_.set(k, alpha_hat_); k += n;
   signals_.set(k, tau_); k += n;
+  signals_.set(k, d_hat_); k += n;
   signals_[k++] = tips_.hasCamera() ? 1.0 : 0.0;
   signals_.set(k, f_hat_); k += 2;
   signals_.set(k, f_obs_); k += 2;
@@ -288,6 +299,8 @@ double CartesianAdaptiveControllerT<N>::lyapunov(const FingerModelT<N>& truth, c
     const double df = f_true[i] - f_hat_[i];
     if (Lf_[i] > 0.0) v += 0.5 * df * df / Lf_[i];
   }
+  for (Eigen::Index i = 0; i < q.size(); ++i)  // the truth has no torque bias: d = 0
+    if (Gd_[i] > 0.0) v += 0.5 * d_hat_[i] * d_hat_[i] / Gd_[i];
   return v;
 }
 

@@ -135,13 +135,14 @@ std::shared_ptr<TipCurveReference> reachableEllipse(const FingerModel2& f) {
 
 struct LyapunovRun {
   double e_first = 0, e_last = 0, worst_rise = 0, v0 = 0, v_end = 0, q_min = 1e9;
-  Vec2 f_hat_end = Vec2::Zero();
+  Vec2 f_hat_end = Vec2::Zero(), d_hat_end = Vec2::Zero(), q_end = Vec2::Zero();
 };
 
 // The ideal rig gives exact dq and an exact, current tip; mu is tiny so that
 // J_hat J_hat^+ = I, as the analysis assumes; p_max is out of reach (no saturation).
 LyapunovRun runOnIdealRig(double dynamics_factor, const Vec2& tip_force = Vec2::Zero(), double force_gain = 0.0,
-                          bool adapt_model = true) {
+                          bool adapt_model = true, double torque_gain = 0.0,
+                          std::shared_ptr<TipCurveReference> path = nullptr) {
   const FingerModel2 truth = FingerModel2::thesis();
   IdealRigConfig rc;
   rc.integrator = Method::Ros2;
@@ -157,9 +158,10 @@ LyapunovRun runOnIdealRig(double dynamics_factor, const Vec2& tip_force = Vec2::
   g.Lk = Eigen::VectorXd::Constant(1, 0.02);
   g.La = Eigen::VectorXd::Constant(1, 1e-4);
   g.force_gain = Eigen::VectorXd::Constant(1, force_gain);
+  g.torque_gain = Eigen::VectorXd::Constant(1, torque_gain);
   if (!adapt_model) g.Ld = g.Lk = g.La = Eigen::VectorXd::Zero(1);
   CartesianAdaptiveController2 c(test::scaledEstimate(dynamics_factor), g);
-  const auto ref = reachableEllipse(truth);
+  const auto ref = path ? path : reachableEllipse(truth);
   TipClosedLoopOptionsT<2> opt;
   opt.analysis = [&c](const FingerModel2& tr, const Vec2& q, const Vec2& dq, const TipReference& r, const Vec2& f) {
     return c.lyapunov(tr, q, dq, r, f);
@@ -177,6 +179,8 @@ LyapunovRun runOnIdealRig(double dynamics_factor, const Vec2& tip_force = Vec2::
   out.v0 = log.analysis[0];
   out.v_end = log.analysis[log.t.size() - 1];
   out.f_hat_end = c.forceHat();
+  out.d_hat_end = c.torqueHat();
+  out.q_end = log.q.row(log.t.size() - 1).transpose();
   return out;
 }
 
@@ -214,6 +218,36 @@ TEST(CartesianAdaptive, AConstantTipForceIsEstimatedAndLyapunovNeverIncreases) {
   EXPECT_LT((force_only.f_hat_end - f).norm(), 0.02 * f.norm()) << force_only.f_hat_end.transpose();
   EXPECT_LT(force_only.e_last, 1e-4);
   const LyapunovRun blind = runOnIdealRig(1.0, f, 0.0, false);
+  EXPECT_GT(blind.e_last, 1e-3);
+}
+
+// The joint torque bias (d_hat' = -Gamma s, tau += d_hat): with the dynamics 30 % off and every
+// law on, V with its term 1/2 |d_hat|^2 / Gamma (the truth has no bias) never increases beyond
+// the 1 kHz discretisation (one rise of 7e-4 V(0) in the first period, as without the bias). Held at a point under a constant tip force, the model exact and
+// held and no force estimate, d_hat ends as the torque that force exerts, -J(q)^T f with J the
+// truth's Jacobian at the final angles (the model's kinematics, not the controller's), and the
+// tip is on the point; with Gamma = 0 the same force leaves an offset.
+TEST(CartesianAdaptive, TheTorqueBiasKeepsLyapunovAndCancelsAConstantTorque) {
+  const LyapunovRun all = runOnIdealRig(0.7, Vec2::Zero(), 0.0, true, 0.05);
+  EXPECT_GT(all.q_min, 0.4);
+  EXPECT_LT(all.worst_rise, 1e-3 * all.v0);
+  // It falls, but not by most of V(0) as without the bias (0.18 V(0)): the bias takes the
+  // model's residual at a pose at once, and what is left to teach the parameters is smaller
+  // (measured 0.84 V(0) at 20 s).
+  EXPECT_LT(all.v_end, 0.9 * all.v0);
+
+  const FingerModel2 truth = FingerModel2::thesis();
+  const Vec2 point = tipFromLengths<2>(Vec2(0.9, 1.1), truth.length);
+  const auto hold = ellipseTipReference(point, Vec2::Zero(), Vec2(1.0, 1.0), Vec2::Zero());
+  const Vec2 f(0.05, -0.03);
+  const LyapunovRun biased = runOnIdealRig(1.0, f, 0.0, false, 0.05, hold);
+  FingerData2 d(truth);
+  computeKinematics(truth, d, biased.q_end);
+  const Vec2 expected = -d.J_tip.transpose() * f;
+  EXPECT_LT((biased.d_hat_end - expected).norm(), 0.02 * expected.norm())
+      << biased.d_hat_end.transpose() << " vs " << expected.transpose();
+  EXPECT_LT(biased.e_last, 1e-4);
+  const LyapunovRun blind = runOnIdealRig(1.0, f, 0.0, false, 0.0, hold);
   EXPECT_GT(blind.e_last, 1e-3);
 }
 

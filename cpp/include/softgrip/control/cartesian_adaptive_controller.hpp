@@ -15,8 +15,10 @@
 //   L_hat'     =  Lk [Y_J(q, dq)^T (Kp + lambda Kv) e + gamma_p Y_k(q_c)^T eps]  (5-17, below)
 //   alpha_hat' =  La p .* s
 //   f_hat'     =  P^-1 J_hat s          (the external tip force, as the joint controller's 4-8)
+//   d_hat'     = -Gamma s               (a constant joint torque the model misses; tau += d_hat)
 // With V = 1/2 s^T M s + 1/2 (Kp + lambda Kv) |e|^2 + 1/2 |Dtheta|^2_{Ld^-1}
 //          + 1/2 |DL|^2_{Lk^-1} + 1/2 |Dalpha|^2_{La^-1} + 1/2 |f - f_hat|^2_P
+//          + 1/2 |d - d_hat|^2_{Gamma^-1}
 // these laws give V' = -s^T D s - Kv |de|^2 - lambda Kp |e|^2 <= 0 for a constant tip force f
 // (plus s^T (J - J_hat)^T f, which vanishes as the lengths converge). The task velocity is the
 // estimated one, J_hat dq (a 60 Hz camera with 25 ms latency cannot be differentiated), and
@@ -78,6 +80,13 @@ struct CartesianAdaptiveGains {
   Eigen::VectorXd force_gain = Eigen::VectorXd::Constant(1, 2.0);
   double force_limit = 1.0;       ///< |f_hat_x|, |f_hat_y| <= force_limit [N]
   double force_leakage = 0.0;     ///< [1/s]: f_hat' -= force_leakage f_hat (sigma-modification)
+  /// Joint torque bias adaptation Gamma [N m/rad] (d_hat' [N m/s] = -Gamma s [rad/s]), 1 or n;
+  /// 0: none. The model's error at a pose is a joint torque; lifted through J_hat^T a tip
+  /// force reaches it only as |J_hat|^2, and the finger's weak direction (the smaller
+  /// singular value of J, ~14 mm on the thesis finger against ~100 mm) is then left to the
+  /// slow parameter laws: a 5 mm step along it took 1.3-1.6 s (docs/control.md, "The 5 mm step").
+  Eigen::VectorXd torque_gain = Eigen::VectorXd::Constant(1, 0.0);
+  double torque_limit = 0.05;     ///< |d_hat_i| <= torque_limit [N m]
   /// Lengths and the tip load from the camera (TipLoadObserverT, docs/control.md "Load
   /// rejection"): L_hat is the observer's (the length law above is off), the observed force
   /// f_obs is cancelled through J_hat^T beside f_hat, and the tip is the camera carried to
@@ -118,6 +127,7 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
   const ThetaVec<N>& thetaHat() const { return theta_hat_; }  ///< [masses, K, D]
   const Vec<N>& alphaHat() const { return alpha_hat_; }     ///< [N m/bar]
   const Vec2& forceHat() const { return f_hat_; }           ///< f_hat [N], base frame
+  const Vec<N>& torqueHat() const { return d_hat_; }        ///< d_hat [N m], per segment
   /// The observed tip load f_obs [N] (0 without the load observer or a camera).
   const Vec2& observedForce() const { return f_obs_; }
   /// True while the tip is the kinematics alone (no camera sample yet): curvature only.
@@ -142,6 +152,8 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
   ThetaVec<N> Ld_, theta0_, theta_max_, theta_hat_, ytheta_;
   Vec<N> Lk_, L0_, L_hat_, L_min_, L_max_;
   Vec<N> La_, alpha0_, alpha_hat_, alpha_min_, alpha_max_;
+  Vec<N> Gd_, d_hat_;
+  double torque_limit_ = 0.0;
   PressureAllocationT<N> alloc_;
   VelocityFilterT<N> filter_;
   TipEstimatorT<N> tips_;

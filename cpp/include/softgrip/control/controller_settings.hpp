@@ -136,6 +136,10 @@ inline const settings::Table<CartesianAdaptiveGains>& cartesianAdaptiveSettings(
       number("force_limit", &G::force_limit, "N", closed(0.0, 100.0), "bound of each force estimate component")
           .inFile("force_limit_N", "N", 1.0),
       number("force_leakage", &G::force_leakage, "1/s", nonNegative(), "sigma-modification of f_hat"),
+      vector("torque_gain", &G::torque_gain, "N m/rad", closed(0.0, 10.0), "joint torque bias adaptation Gamma, 1 or n (0: none)")
+          .perSegment(),
+      number("torque_limit", &G::torque_limit, "N m", closed(0.0, 10.0), "bound of each torque bias component")
+          .inFile("torque_limit_Nm", "N m", 1.0),
       flag("load_observer", &G::load_observer, "lengths and tip load from the camera (TipLoadObserver)"),
       inlined(&G::observer, tipLoadObserverTable()),
       number("angle_lag", &G::angle_lag, "s", closed(0.0, 1.0), "the flex chain's delay a camera sample is matched by")
