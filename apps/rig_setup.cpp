@@ -1,6 +1,10 @@
 #include "rig_setup.hpp"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <sstream>
+#include <stdexcept>
 
 #include "softgrip/control/adaptive_gain_presets.hpp"
 #include "softgrip/control/cartesian_adaptive_controller.hpp"
@@ -136,6 +140,19 @@ VirtualRigPlant::VirtualRigPlant(const RigConfig& c, const VirtualRigConfig& v) 
 void VirtualRigPlant::read(double q[2], double p[2]) const {
   const MeasurementT<2>& m = rig_.measurement();
   for (int i = 0; i < 2; ++i) q[i] = m.q[i], p[i] = m.p[i];
+}
+
+TipTruthLog::TipTruthLog(std::int64_t period_us, std::size_t rows) : period_us_(period_us) { rows_.reserve(rows); }
+
+void TipTruthLog::write(const std::string& path) const {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("--truth-log " + path + ": cannot write: " + std::strerror(errno));
+  std::fputs("board_time_us,t,x_tip,y_tip\n", f);
+  for (std::size_t k = 0; k < rows_.size(); ++k)
+    std::fprintf(f, "%lld,%.17g,%.17g,%.17g\n", static_cast<long long>((k + 1) * period_us_), rows_[k].t,
+                 rows_[k].tip.x(), rows_[k].tip.y());
+  const bool ok = std::ferror(f) == 0;
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("--truth-log " + path + ": write failed");
 }
 
 }  // namespace softgrip::apps

@@ -84,4 +84,27 @@ class VirtualRigPlant : public io::BoardPlant {
   std::function<void(const VirtualRig2&)> on_advance_;
 };
 
+/// The plant's true (deflected) tip at every board sample, written at exit as a CSV
+/// (softgrip-virtual-rig --truth-log): softgrip-rig's log has only the camera's tip, so a
+/// Cartesian run over the wire is judged by the truth through this file, joined on the board
+/// clock. Row k is the k-th sample, stamped as the board stamps it: k periods of whole us.
+class TipTruthLog {
+ public:
+  /// period_us: the board's sample period [us]; rows: how many to keep room for.
+  TipTruthLog(std::int64_t period_us, std::size_t rows);
+  void onSample(const VirtualRig2& rig) { rows_.push_back({rig.time(), rig.tip()}); }
+  /// Columns board_time_us, t [s], x_tip, y_tip [m] (finger base frame), 17 significant
+  /// digits. @throw std::runtime_error naming the path when it cannot be written.
+  void write(const std::string& path) const;
+  std::size_t size() const { return rows_.size(); }
+
+ private:
+  struct Row {
+    double t;
+    Vec2 tip;
+  };
+  std::int64_t period_us_;
+  std::vector<Row> rows_;
+};
+
 }  // namespace softgrip::apps

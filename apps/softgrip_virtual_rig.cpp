@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -41,7 +42,7 @@ const char* kUsage =
     "         [--adc-overrun-at S [--adc-overrun-frames N]] [--self-vent-at S]\n"
     "         [--tip-udp HOST:PORT [--camera-dropout-at S --camera-dropout-ms MS]\n"
     "          [--tip-silent-at S --tip-silent-ms MS] [--malformed-tip-at S [--malformed-tip-count N]]\n"
-    "          [--tip-future-at S [--tip-future-s S]]]\n"
+    "          [--tip-future-at S [--tip-future-s S]]] [--truth-log PATH]\n"
     "Emulates the rig's board on a pty (its path is printed as 'pty <path>'); --link makes a\n"
     "symlink to it. Fault injection times are seconds after the handshake. See docs/rig.md.\n"
     "--tip-udp sends the camera's frames ([virtual_rig.camera], turned on) to the rig's tip\n"
@@ -52,6 +53,8 @@ const char* kUsage =
     "cameras send their tips (finger ids tip.finger, tip.finger + 1), in the gripper frame.\n"
     "--hand serves the hand of [hand]: K fingers of two segments on [[segment]]'s and [[hand.segment]]'s\n"
     "     channels (the board needs --channels 2K or more).\n"
+    "--truth-log PATH (one finger): at exit writes the plant's true tip at every board sample\n"
+    "     (board_time_us, t, x_tip, y_tip) and prints 'truth_log rows=N path=PATH'.\n"
     "--channels N: the board serves N flex, pressure and valve channels (1..16, default 4; HelloAck).\n"
     "--version without a value (last, or before another --option) prints\n"
     "'softgrip-virtual-rig VERSION (wire protocol vN)' and exits; --version V claims protocol version V\n"
@@ -77,7 +80,7 @@ int main(int argc, char** argv) {
   double duration = -1;
   std::string realtime = "try";
   io::FaultInjection fi;
-  std::string tip_udp;
+  std::string tip_udp, truth_log;
   bool gripper = false, hand = false;
   int channels = io::kDefaultChannels;
   double dropout_at = -1, dropout_ms = 0;
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
     else if (a == "--adc-overrun-frames") fi.adc_overrun_frames = static_cast<int>(number("--adc-overrun-frames", val()));
     else if (a == "--self-vent-at") fi.self_vent_at_s = number("--self-vent-at", val());
     else if (a == "--tip-udp") tip_udp = val();
+    else if (a == "--truth-log") truth_log = val();
     else if (a == "--camera-dropout-at") dropout_at = number("--camera-dropout-at", val());
     else if (a == "--camera-dropout-ms") dropout_ms = number("--camera-dropout-ms", val());
     else if (a == "--tip-silent-at") tf.silent_at_s = number("--tip-silent-at", val());
@@ -168,6 +172,8 @@ int main(int argc, char** argv) {
     if (hand && !cfg.hand.present)
       throw apps::ConfigError("--hand: " + config + " has no [hand] table (fingers 2..K's [[hand.segment]] "
                               "calibration; docs/rig.md, \"A hand of K fingers\")");
+    if (!truth_log.empty() && (gripper || hand))
+      throw apps::ConfigError("--truth-log: one finger only (the gripper prints 'gripper_final ...' at exit)");
     if (hand && channels < 2 * cfg.hand.fingers)
       throw apps::ConfigError("--hand: " + std::to_string(cfg.hand.fingers) + " fingers need " +
                               std::to_string(2 * cfg.hand.fingers) + " channels; give --channels " +
@@ -206,9 +212,16 @@ int main(int argc, char** argv) {
         grip->onAdvance([&tips](const GripperRig& g) {
           for (std::size_t f = 0; f < tips.size(); ++f) tips[f]->onSample(g.time(), g.measurement().tips[f]);
         });
-      else
-        finger->onAdvance([&tips](const VirtualRig2& rig) { tips[0]->onSample(rig); });
     }
+    // The board's sample period in whole us, as it stamps its frames (io/board_emulator.cpp).
+    const std::int64_t period_us = static_cast<std::int64_t>(std::llround(1e9 / cfg.loop.rate_hz)) / 1000;
+    // Room for the run (or two minutes) at the board's rate: no growth while it streams.
+    apps::TipTruthLog truth(period_us, static_cast<std::size_t>(cfg.loop.rate_hz * (duration > 0 ? duration + 1 : 120)));
+    if (finger && (!tips.empty() || !truth_log.empty()))
+      finger->onAdvance([&tips, &truth, record = !truth_log.empty()](const VirtualRig2& rig) {
+        if (!tips.empty()) tips[0]->onSample(rig);
+        if (record) truth.onSample(rig);
+      });
     io::BoardConfig bc;
     bc.rate_hz = cfg.loop.rate_hz;
     bc.command_timeout_s = cfg.virtual_rig.command_timeout_s;
@@ -247,6 +260,10 @@ int main(int argc, char** argv) {
       for (const auto& t : tips) sent += t->sent(), malformed += t->malformedSent();
       std::printf("tip_stats sent=%llu malformed=%llu\n", static_cast<unsigned long long>(sent),
                   static_cast<unsigned long long>(malformed));
+    }
+    if (!truth_log.empty()) {
+      truth.write(truth_log);
+      std::printf("truth_log rows=%zu path=%s\n", truth.size(), truth_log.c_str());
     }
     if (!link.empty()) ::unlink(link.c_str());
     ::close(slave);

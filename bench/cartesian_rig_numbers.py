@@ -15,7 +15,8 @@ none (0) or the fit of ``chapter6.compliance_study`` (the virtual rig's load-cel
 ``compliance = "fit.json"`` in [controller.cartesian_adaptive]; angle_lag_ms = the virtual
 rig's flex delay.
 
-The rig and its twin are judged from their logs: the camera's tip (each frame once, at its
+The pty rig is judged by the plant's true tip (softgrip-virtual-rig --truth-log, joined to the
+rig's log on the board clock, t >= 2 s) and, as its twin, from its log: the camera's tip (each frame once, at its
 capture time) against the reference at that time, t >= 2 s. That includes the camera's
 noise (0.2 mm per axis), so the table also gives sqrt(RMSE^2 - 2 sigma^2), the tip's own
 error if the noise is white and independent of it. The Python rows are the plant's true tip
@@ -47,7 +48,7 @@ from softgrip.finger import Finger
 from softgrip.record import read
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
-from rig_harness import VirtualRig, find_apps  # noqa: E402
+from rig_harness import VirtualRig, find_apps, read_log, read_truth_log, true_tip_rmse  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 CAMERA_NOISE = chapter6.CAMERA["noise"]  # [m] per axis (--camera-noise-mm sets it)
@@ -144,14 +145,17 @@ def rig_run(apps, d: Path, args, load, compliance_file, controller, offline: boo
     log = d / ("offline.csv" if offline else "run.csv")
     cmd = [str(apps / "softgrip-rig"), "--config", str(cfg), "--params", str(d / "params.json"),
            "--controller", controller, "--duration", str(args.duration), "--log", str(log)]
+    truth = d / "truth.csv"
     if offline:
         r = subprocess.run(cmd + ["--offline"], capture_output=True, text=True, timeout=600)
     else:
-        with VirtualRig(apps, cfg, link, "--tip-udp", f"127.0.0.1:{port}", duration=args.duration + 30):
+        with VirtualRig(apps, cfg, link, "--tip-udp", f"127.0.0.1:{port}", "--truth-log", str(truth),
+                        duration=args.duration + 30):
             r = subprocess.run(cmd, capture_output=True, text=True, timeout=args.duration + 60)
     if r.returncode != 0:
         sys.exit(f"softgrip-rig exit {r.returncode}: {r.stderr.strip()}")
-    return log_numbers(log, Finger.thesis().lengths)
+    true_rmse = None if offline else true_tip_rmse(read_log(log), read_truth_log(truth), TRANSIENT)[0]
+    return (*log_numbers(log, Finger.thesis().lengths), true_rmse)
 
 
 def python_rmse(finger, ref, plant, compliance, load, controller, seed, duration):
@@ -193,10 +197,10 @@ def main():
         cases.append(("cartesian-fl", False))
     print(f"thesis finger, 12 x 10 mm ellipse about ({centre[0] * 1e3:.1f}, {centre[1] * 1e3:.1f}) mm, "
           f"{args.duration:g} s, camera noise {args.camera_noise_mm:g} mm, rig keys {args.set}, identified compliance {fit.compliance[0]:.3f}, {fit.compliance[1]:.3f} rad/(N m)")
-    print("| controller | observer compliance | load | pty rig: camera [mm] | offline twin: camera [mm] "
+    print("| controller | observer compliance | load | pty rig: true tip [mm] | pty rig: camera [mm] | offline twin: camera [mm] "
           "| Python ideal: true tip (camera) [mm] | Python virtual: true tip (camera) [mm] "
-          "| pty rig / ideal (camera, noise removed / true) | pty rig: observed force 6-15 s [N], max L error, load jumps |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| pty rig / ideal (true tip / true tip) | pty rig: observed force 6-15 s [N], max L error, load jumps |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     mm = lambda v: f"{v * 1e3:.2f}"  # noqa: E731
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
@@ -208,7 +212,7 @@ def main():
                 d.mkdir()
                 (d / "params.json").write_text((root / "params.json").read_text())
                 cfile = str(root / "fit.json") if with_c else None
-                rig, frames, f_obs, lerr, jumps = rig_run(apps, d, args, load, cfile, controller, offline=False)
+                rig, frames, f_obs, lerr, jumps, rig_true = rig_run(apps, d, args, load, cfile, controller, offline=False)
                 off, *_ = rig_run(apps, d, args, load, cfile, controller, offline=True)
                 pc = fit.compliance if with_c else np.zeros(2)
                 pname = "adaptive" if controller == "cartesian-adaptive" else "fl"
@@ -218,9 +222,9 @@ def main():
                 jump_text = f"{jumps} jumps" if with_c else "-"
                 est = "-" if f_obs is None else f"({f_obs[0]:.3f}, {f_obs[1]:.3f}), {lerr * 100:.2f} %, {jump_text}"
                 print(f"| {controller} | {'identified' if with_c else 'none (0)'} | {'0.2 N 5-15 s' if load else 'none'} "
-                      f"| {mm(rig)} ({frames} frames; {mm(denoised(rig))} noise removed) "
+                      f"| {mm(rig_true)} | {mm(rig)} ({frames} frames; {mm(denoised(rig))} noise removed) "
                       f"| {mm(off)} ({mm(denoised(off))}) | {mm(ideal)} ({mm(ideal_cam)}) | {mm(virt)} ({mm(virt_cam)}) "
-                      f"| {rig / ideal_cam:.1f}x, {denoised(rig) / ideal:.1f}x | {est} |", flush=True)
+                      f"| {rig_true / ideal:.1f}x | {est} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -144,6 +144,35 @@ def read_log(path: Path) -> np.ndarray:
     return np.rec.fromarrays(list(cols.values()), names=list(cols))
 
 
+TRUTH_HEADER = "board_time_us,t,x_tip,y_tip"
+
+
+def read_truth_log(path: Path) -> dict:
+    """softgrip-virtual-rig --truth-log's CSV (the plant's true tip per board sample), read
+    with numpy's reader, not softgrip's: board_time_us (int), t [s], tip (T, 2) [m]."""
+    header = Path(path).read_text().split("\n", 1)[0]
+    if header != TRUTH_HEADER:
+        raise ValueError(f"{path}: line 1: expected {TRUTH_HEADER!r}, got {header!r}")
+    a = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {"board_time_us": a[:, 0].astype(np.int64), "t": a[:, 1], "tip": a[:, 2:4]}
+
+
+def true_tip_rmse(log, truth: dict, t_from: float = 2.0) -> tuple[float, int]:
+    """(RMSE [m] of the plant's true tip against the log's reference x_d, rows) over the log's
+    rows from t_from s after its first on the board clock, each matched to the truth row of
+    the same board time (every log row must have one)."""
+    bt = np.rint(np.asarray(log["board_time_us"], float)).astype(np.int64)
+    k = np.minimum(np.searchsorted(truth["board_time_us"], bt), len(truth["board_time_us"]) - 1)
+    missing = truth["board_time_us"][k] != bt
+    if missing.any():
+        raise ValueError(f"{int(missing.sum())} of {len(bt)} log rows have no truth row (first at board time "
+                         f"{bt[np.argmax(missing)]} us)")
+    keep = (bt - bt[0]) * 1e-6 >= t_from
+    tip = truth["tip"][k[keep]]
+    e = np.hypot(tip[:, 0] - np.asarray(log["xd_x"])[keep], tip[:, 1] - np.asarray(log["xd_y"])[keep])
+    return float(np.sqrt(np.mean(e ** 2))), int(keep.sum())
+
+
 def summary_value(stdout: str, label: str) -> list[float]:
     """Numbers on the summary line that starts with `label`."""
     for line in stdout.splitlines():

@@ -17,7 +17,8 @@ import time
 import numpy as np
 import pytest
 
-from rig_harness import EXIT, VirtualRig, find_apps, read_log, run_rig, summary_value, write_config
+from rig_harness import (EXIT, VirtualRig, find_apps, read_log, read_truth_log, run_rig, summary_value,
+                         true_tip_rmse, write_config)
 
 APPS = find_apps()
 pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip
@@ -57,6 +58,7 @@ def compliant_rig_config(tmp_path, link, port, compliance_json):
 
 
 def test_identified_compliance_lets_the_rig_see_the_load_over_the_wire(tmp_path):
+    from softgrip import cartesian_numbers as cn
     from softgrip.experiments import chapter6
     from softgrip.finger import Finger
 
@@ -67,12 +69,14 @@ def test_identified_compliance_lets_the_rig_see_the_load_over_the_wire(tmp_path)
     port = free_udp_port()
     link = tmp_path / "vrig"
     cfg, finger = compliant_rig_config(tmp_path, link, port, fit_path)
-    log_path = tmp_path / "run.csv"
-    with VirtualRig(APPS, cfg, link, "--tip-udp", f"127.0.0.1:{port}") as vr:
+    log_path, truth_path = tmp_path / "run.csv", tmp_path / "truth.csv"
+    with VirtualRig(APPS, cfg, link, "--tip-udp", f"127.0.0.1:{port}", "--truth-log", str(truth_path)) as vr:
         run = run_rig(APPS, cfg, "--controller", "cartesian-adaptive", "--duration", str(DURATION),
                       "--log", str(log_path), timeout=60.0)
         time.sleep(0.05)
     assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+    truth = read_truth_log(truth_path)
+    assert f"truth_log rows={len(truth['t'])} path={truth_path}" in vr.lines, vr.lines[-5:]
     assert vr.event("vent_received") is not None, vr.lines
     log = read_log(log_path)
     assert summary_value(run.stdout, "log rows / dropped") == [len(log), 0]
@@ -109,3 +113,17 @@ def test_identified_compliance_lets_the_rig_see_the_load_over_the_wire(tmp_path)
     # Standing at the ellipse's centre would score ~5.5 mm; the bench measures ~1 mm under this
     # load on 20 s (docs/control.md); 2 mm leaves a busy host's late periods their margin.
     assert rmse < 2e-3, rmse
+
+    # The plant's true tip (softgrip-virtual-rig --truth-log), joined to the log on the board
+    # clock. Its first sample is within 1 mm of the tip of the start angles (the finger's own
+    # kinematics; no load yet, so no deflection; 1 mm: the unpressurised finger falls back for
+    # the board's first periods before the rig's commands reach it), so it is in the finger base
+    # frame and in metres; then the same bound on the truth as on the camera, which carries
+    # 0.2 mm of noise the truth has not.
+    assert np.all(np.diff(truth["board_time_us"]) == 1000) and np.all(np.diff(truth["t"]) > 0)
+    q0 = chapter6.start_angles(finger, cn.ellipse_path(finger)[0])
+    assert np.linalg.norm(truth["tip"][0] - np.asarray(finger.tip(q0))) < 1e-3, (truth["tip"][0], finger.tip(q0))
+    true_rmse, rows = true_tip_rmse(log, truth, 2.0)
+    assert rows == int(np.sum(t >= 2.0))
+    print(f"true-tip RMSE t >= 2 s: {true_rmse * 1e3:.2f} mm over {rows} rows")
+    assert true_rmse < 2e-3, true_rmse
