@@ -1,6 +1,7 @@
 """Figures of the Cartesian tools: the workspace with a reference (``softgrip workspace``) and
 the tip error against force (``softgrip identify-compliance``, like thesis Fig 3-15).
-Positions are shown in mm in the finger base frame with y down (the rig's fingers hang)."""
+Positions are shown in mm in the finger base frame with y down (the rig's fingers hang).
+``plot_tip_runs``: the fingertip controllers on one path under a load window (reproduce 6)."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from matplotlib.figure import Figure
 
 from .plotting import PathLike, save_figure
 
-__all__ = ["plot_workspace", "plot_compliance"]
+__all__ = ["plot_workspace", "plot_compliance", "plot_tip_runs"]
 
 
 def plot_workspace(kinematic, static, static_ok, path: PathLike, check=None, nearest=None,
@@ -62,4 +63,46 @@ def plot_compliance(result, path: PathLike):
         ax.set_ylabel(f"{name} error [mm]")
         ax.legend(fontsize=8)
     ax.set_xlabel("tip force |F| [N]")
+    return save_figure(fig, path)
+
+
+def plot_tip_runs(runs: dict, window, path: PathLike, title: str = "", transient: float = 2.0):
+    """The path, each controller's true tip (t >= transient) and its error against time, with
+    the load window shaded and each run's RMSE in its label. runs: label -> (TipRunResult,
+    RMSE [m]), the first run's reference drawn as the path; window: (start, end) [s] of the load."""
+    fig = Figure(figsize=(11.0, 5.5), layout="constrained")
+    ax_xy, ax_e = fig.add_subplot(1, 2, 1), fig.add_subplot(2, 2, 2)
+    ax_f = fig.add_subplot(2, 2, 4, sharex=ax_e)
+    first = next(iter(runs.values()))[0]
+    ax_xy.plot(first.xd[:, 0] * 1e3, first.xd[:, 1] * 1e3, "k--", lw=1, label="path (reference)")
+    for i, (label, (r, rmse)) in enumerate(runs.items()):
+        lab = f"{label}: RMSE {rmse * 1e3:.2f} mm"
+        on = (r.t >= window[0]) & (r.t < window[1])
+        late = r.t >= transient
+        ax_xy.plot(r.tip[late, 0] * 1e3, r.tip[late, 1] * 1e3, lw=0.8, color=f"C{i}", label=lab)
+        ax_xy.plot(r.tip[on, 0] * 1e3, r.tip[on, 1] * 1e3, ".", ms=1, color=f"C{i}", alpha=0.3)
+        ax_e.plot(r.t, np.linalg.norm(r.error, axis=1) * 1e3, lw=0.8, color=f"C{i}", label=lab)
+        if "fx_obs" in r.signals:
+            ax_f.plot(r.t, r.signals["fx_obs"], lw=0.8, color=f"C{i}", label=f"{label}: observed x")
+            ax_f.plot(r.t, r.signals["fy_obs"], lw=0.8, ls=":", color=f"C{i}", label=f"{label}: observed y")
+    ax_f.plot(first.t, first.f_tip[:, 0], "k", lw=1, label="applied x")
+    ax_f.plot(first.t, first.f_tip[:, 1], "k:", lw=1, label="applied y")
+    ax_xy.set_aspect("equal")
+    ax_xy.invert_yaxis()  # y down: the finger hangs
+    ax_xy.set_xlabel("x [mm]")
+    ax_xy.set_ylabel("y [mm]")
+    ax_xy.legend(fontsize=7, loc="best")
+    ax_xy.set_title(f"path and true tips, t >= {transient:g} s (dots: under the load)", fontsize=9)
+    ax_e.set_yscale("log")
+    ax_e.set_ylim(bottom=1e-3)  # [mm]: the start's exact 0 is off the scale
+    ax_e.set_ylabel("|tip - x_d| [mm]")
+    ax_e.legend(fontsize=7)
+    ax_f.set_ylabel("tip force [N]")
+    ax_f.set_xlabel("t [s]")
+    ax_f.legend(fontsize=6, ncol=2)
+    for ax in (ax_e, ax_f):
+        ax.axvspan(window[0], window[1], color="0.85", zorder=0)
+        ax.grid(alpha=0.3)
+    if title:
+        fig.suptitle(title, fontsize=10)
     return save_figure(fig, path)

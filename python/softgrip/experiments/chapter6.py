@@ -200,8 +200,9 @@ def _plots(out: Path, comps: dict, comp_fit, data) -> list:
         fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
         for ax, j, lab in ((axes[0], 0, "x"), (axes[1], 1, "y")):
             ax.plot(c.adaptive.t, c.adaptive.xd[:, j] * 1e3, "k--", lw=1, label="reference")
-            ax.plot(c.adaptive.t, c.adaptive.tip[:, j] * 1e3, label="adaptive Jacobian")
-            ax.plot(c.fl.t, c.fl.tip[:, j] * 1e3, label="feedback linearisation")
+            ax.plot(c.adaptive.t, c.adaptive.tip[:, j] * 1e3,
+                    label=f"adaptive Jacobian (RMSE {c.rmse_adaptive * 1e3:.2f} mm)")
+            ax.plot(c.fl.t, c.fl.tip[:, j] * 1e3, label=f"feedback linearisation (RMSE {c.rmse_fl * 1e3:.2f} mm)")
             ax.set_ylabel(f"{lab} [mm]")
         L = np.c_[c.adaptive.signals["length_hat_1"], c.adaptive.signals["length_hat_2"]]
         axes[2].plot(c.adaptive.t, L * 1e3)
@@ -236,6 +237,28 @@ def _plots(out: Path, comps: dict, comp_fit, data) -> list:
     return figs
 
 
+def _load_plots(out: Path, load_rows) -> list:
+    """One figure per held path of the load-rejection table, on its last plant: the path, the
+    true tips of the adaptive controller (without and with the load) and of feedback
+    linearisation (with it), their errors and the observed against the applied force."""
+    from ..plotting_cartesian import plot_tip_runs
+    last = {}
+    for r in load_rows:
+        if r["held"]:
+            last[r["path"]] = r  # rows come ideal then virtual: keep the last plant
+    figs = []
+    for pname, r in last.items():
+        runs = {"adaptive, 0.2 N": (r["runs"]["adaptive_load"].result, r["adaptive_load"]),
+                "adaptive, no load": (r["runs"]["adaptive"].result, r["adaptive"]),
+                "feedback linearisation, 0.2 N": (r["runs"]["fl_load"].result, r["fl_load"])}
+        slug = "ch6_shrunk" if pname.startswith("ch6") else "ellipse"
+        title = (f"{r['finger']} finger, {pname}, {r['plant']} plant: estimates at 70 %, the identified compliance,\n"
+                 f"{np.hypot(*FORCE):g} N along +x over the shaded window; RMSE of the true tip, t >= {TRANSIENT:g} s "
+                 "(issue 24: <= 0.5 mm without the load, <= 1 mm with it)")
+        figs.append(Path(plot_tip_runs(runs, FORCE_WINDOW, out / f"ch6_load_{slug}.png", title)))
+    return figs
+
+
 def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) -> ChapterReport:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -258,6 +281,8 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
     load_rows, load_steps = cn.finger_rows("thesis", finger, fit.compliance,
                                            ("ideal",) if quick else ("ideal", "virtual"), seed=64)
     figs = _plots(out, comps, fit, data)
+    load_figs = _load_plots(out, load_rows)
+    figs += load_figs
 
     rows = [{"path": k, "controller": ctrl, "rmse_mm": 1e3 * v}
             for k, c in comps.items() for ctrl, v in (("adaptive_jacobian", c.rmse_adaptive),
@@ -277,6 +302,8 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
         "compliant model predicts held-out forces 5x better than rigid PCC": bool(hold_rms * 5 < rigid_rms),
         "adaptive beats feedback linearisation (reachable path)": bool(r.rmse_adaptive < r.rmse_fl),
         "kinematic estimate converges towards the camera's tip": bool(r.kin_error_end < 0.5 * r.kin_error_start),
+        "adaptive beats feedback linearisation under the load (every held path)": bool(all(
+            x["adaptive_load"] < x["fl_load"] for x in load_rows if x["held"])),
         "commands within [0, p_max]": bool(all(
             (c.adaptive.p_cmd.min() >= 0) and (c.adaptive.p_cmd.max() <= P_MAX + 1e-12) for c in comps.values())),
     }
@@ -314,8 +341,11 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
         "Issue 24's targets: <= 0.5 mm without load, <= 1 mm with it, offset <= 0.2 mm one second after "
         "the load came on, the lengths within 1 %.", "",
         *cn.TABLE_HEADER, *[cn.row_line(x) for x in load_rows], "",
+        *[f"![{p.stem}]({p.name})" for p in load_figs], "",
+        "The 5 mm step of the reference (issue 24: within max(2 %, 0.2 mm) within 1 s, overshoot <= 10 %; "
+        "`python bench/cartesian_step_study.py` for every finger):", "",
         *cn.STEP_HEADER, *[cn.step_line(x) for x in load_steps],
-        "", *[f"![{p.stem}]({p.name})" for p in figs]]
+        "", *[f"![{p.stem}]({p.name})" for p in figs if p not in load_figs]]
     step(5, "done")
     return ChapterReport(chapter=6, title=TITLE, markdown="\n".join(lines), tables={"rmse": table},
                          figures=figs, checks=checks)
