@@ -216,7 +216,8 @@ int main(int argc, char** argv) {
     // The board's sample period in whole us, as it stamps its frames (io/board_emulator.cpp).
     const std::int64_t period_us = static_cast<std::int64_t>(std::llround(1e9 / cfg.loop.rate_hz)) / 1000;
     // Room for the run (or two minutes) at the board's rate: no growth while it streams.
-    apps::TipTruthLog truth(period_us, static_cast<std::size_t>(cfg.loop.rate_hz * (duration > 0 ? duration + 1 : 120)));
+    const double keep_s = truth_log.empty() ? 0.0 : (duration > 0 ? duration + 1 : 120);
+    apps::TipTruthLog truth(period_us, static_cast<std::size_t>(cfg.loop.rate_hz * keep_s));
     if (finger && (!tips.empty() || !truth_log.empty()))
       finger->onAdvance([&tips, &truth, record = !truth_log.empty()](const VirtualRig2& rig) {
         if (!tips.empty()) tips[0]->onSample(rig);

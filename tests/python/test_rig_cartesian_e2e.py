@@ -127,3 +127,15 @@ def test_identified_compliance_lets_the_rig_see_the_load_over_the_wire(tmp_path)
     assert rows == int(np.sum(t >= 2.0))
     print(f"true-tip RMSE t >= 2 s: {true_rmse * 1e3:.2f} mm over {rows} rows")
     assert true_rmse < 2e-3, true_rmse
+
+
+def test_the_truth_log_is_one_fingers_and_says_so(tmp_path):
+    import subprocess
+
+    from rig_harness import REPO
+
+    out = tmp_path / "truth.csv"
+    r = subprocess.run([str(APPS / "softgrip-virtual-rig"), "--config", str(REPO / "examples" / "gripper.toml"),
+                        "--gripper", "--truth-log", str(out)], capture_output=True, text=True, timeout=30)
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "--truth-log: one finger only" in r.stderr and not out.exists(), r.stderr
