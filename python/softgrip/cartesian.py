@@ -72,7 +72,9 @@ def CartesianAdaptiveController(estimate, preset: str = "default", **gains) -> T
     La, singularity_damping [m], length_/alpha_ min/max factors, theta_max_factor,
     tip_dead_zone [m], velocity_cutoff_hz, p_max [bar], rate_limit [bar/s], and the external
     tip-force estimate: force_gain [N/m] (0: none, as eq. 5-15), force_limit [N],
-    force_leakage [1/s]. The estimate is the signals ``fx_hat``, ``fy_hat``.
+    force_leakage [1/s]. The estimate is the signals ``fx_hat``, ``fy_hat``. The joint torque
+    bias (default off; docs/control.md "The 5 mm step"): torque_gain [N m/rad] (d_hat' =
+    -torque_gain s, tau += d_hat), torque_limit [N m]; signals ``torque_hat_<i>``.
 
     The load observer (default on, off in "thesis"; docs/control.md "Load rejection"):
     load_observer (bool), compliance (base, junction) [rad/(N m)] as ``softgrip
