@@ -73,6 +73,8 @@ TESTS = {
         "test_control", "AdaptiveSlidingController.LyapunovFunctionIsNonIncreasingWithWrongEstimates"),
     "lyapunov-tip-force": gtest(
         "test_control", "AdaptiveSlidingController.LyapunovFunctionIsNonIncreasingUnderAConstantTipForce"),
+    "cartesian-torque-bias": gtest(
+        "test_control", "CartesianAdaptive.TheTorqueBiasKeepsLyapunovAndCancelsAConstantTorque"),
     "chapter5": pytest_("tests/python/test_chapter5.py"),
     "scripted-clean": gtest("test_rig_loop_scripted", "RigLoopScripted.CleanStream*"),
     "scripted-stamp-past": gtest("test_rig_loop_scripted", "RigLoopScripted.OneFrameStampedInThePast*"),
@@ -136,6 +138,11 @@ MUTANTS = [
     Mutant("F_hat' sign flipped (4-8)", ASC,
            "f_hat_ += dt * Lf_.cwiseProduct(js);",
            "f_hat_ -= dt * Lf_.cwiseProduct(js);", "lyapunov-tip-force"),
+    Mutant("d_hat' sign flipped (the Cartesian joint torque bias)", "cpp/src/control/cartesian_adaptive_controller.cpp",
+           "d_hat_ -= dt * Gd_.cwiseProduct(s_eff_);",
+           "d_hat_ += dt * Gd_.cwiseProduct(s_eff_);", "cartesian-torque-bias"),
+    Mutant("d_hat left out of the Cartesian torque", "cpp/src/control/cartesian_adaptive_controller.cpp",
+           "  tau_ += d_hat_;\n", "", "cartesian-torque-bias"),
     # --- broken controllers on chapter 5 (docs/control.md's table and rankings)
     Mutant("no parameter adaptation (Ld = 0)", ASC,
            "adapt_parameters_(g.adapt_parameters)", "adapt_parameters_(false)", "chapter5"),
