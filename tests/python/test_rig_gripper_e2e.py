@@ -142,6 +142,18 @@ def slope_limited_config(tmp_path, device: str, reference: str = SLOW_REFERENCE,
     return cfg
 
 
+def run_over_the_rig(cfg, link, duration: float, log_path) -> dict:
+    """softgrip-rig --gripper against softgrip-virtual-rig --gripper over the pty for
+    `duration` s of run: it must end without a fault; returns the virtual rig's report."""
+    with VirtualRig(APPS, cfg, link, "--gripper", duration=duration + 30) as vr:
+        run = run_rig(APPS, cfg, "--gripper", "--duration", str(duration), "--log", str(log_path),
+                      timeout=duration + 30)
+        time.sleep(0.05)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "faults             none" in run.stdout
+    return gripper_final(vr)
+
+
 def assert_commands_keep_the_slope(log):
     """Every command within [0, p_max] and each step within the slope limit over the host time
     between the two rows (the record's t: the period's wake-up), as the supervisor limits it."""
@@ -160,13 +172,7 @@ def test_the_grasp_is_held_for_a_minute_over_the_rig_within_the_slope_limit(tmp_
     cfg = slope_limited_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000")
     duration = 60.0
     log_path = tmp_path / "hold.csv"
-    with VirtualRig(APPS, cfg, link, "--gripper", duration=duration + 30) as vr:
-        run = run_rig(APPS, cfg, "--gripper", "--duration", str(duration), "--log", str(log_path),
-                      timeout=duration + 30)
-        time.sleep(0.05)
-    assert run.returncode == 0, run.stdout + run.stderr
-    assert "faults             none" in run.stdout
-    final = gripper_final(vr)
+    final = run_over_the_rig(cfg, link, duration, log_path)
     assert final["dropped"] == "0" or float(final["drop_time_s"]) >= duration, final
     log = read_log(log_path)
     assert_commands_keep_the_slope(log)
@@ -263,17 +269,11 @@ def test_the_grasp_is_made_held_for_a_minute_and_released_over_the_rig(tmp_path,
     # supervisor's 20 bar/s and p_max 2 bar.
     cfg = made_grasp_config(tmp_path, str(link), watchdog_ms="1000", command_timeout_ms="2000")
     log_path = tmp_path / "made.csv"
-    with VirtualRig(APPS, cfg, link, "--gripper", duration=MADE_RUN + 30) as vr:
-        run = run_rig(APPS, cfg, "--gripper", "--duration", str(MADE_RUN), "--log", str(log_path),
-                      timeout=MADE_RUN + 30)
-        time.sleep(0.05)
-    assert run.returncode == 0, run.stdout + run.stderr
-    assert "faults             none" in run.stdout
+    final = run_over_the_rig(cfg, link, MADE_RUN, log_path)
+    print("virtual rig:", final)
     log = read_log(log_path)
     assert_commands_keep_the_slope(log)
     assert np.all(log["ctrl_squeeze_target"] <= 0.8 + 1e-9)
-    final = gripper_final(vr)
-    print("virtual rig:", final)
     assert_made_held_placed(log, final)
 
 
