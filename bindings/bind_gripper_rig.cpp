@@ -46,6 +46,7 @@ py::dict contactDict(const ContactState& s) {
   d["tangential_force"] = s.tangential_force;
   d["sliding"] = s.sliding;
   d["slip_distance"] = s.slip_distance;
+  d["slip_speed"] = s.slip_speed;
   d["point"] = Eigen::Vector2d(s.point);
   d["normal"] = Eigen::Vector2d(s.normal);
   d["depth"] = s.depth;

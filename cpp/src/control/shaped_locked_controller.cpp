@@ -29,6 +29,7 @@ std::vector<std::string> shapedLockedSignalNames() {
   names.push_back("tip_from_camera");
   for (const char* t : {"squeeze_target", "squeeze_need", "load_felt_x", "load_felt_y"}) names.push_back(t);
   for (const char* t : {"grasp_phase", "squeeze_felt", "width_ref"}) names.push_back(t);
+  for (const char* t : {"slip_tripped", "slip_use", "slip_squeeze"}) names.push_back(t);
   return names;
 }
 
@@ -180,7 +181,7 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
     : g_(g), frame_(frame), use_camera_(g.use_camera_tips), model_{estimate1, estimate2},
       kin_{estimate1, estimate2}, data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)},
       kin_data_{FingerDataT<2>(estimate1), FingerDataT<2>(estimate2)}, tips_{TipEstimatorT<2>(2), TipEstimatorT<2>(2)},
-      grip_(g.gripSettings()), seq_(g.sequence), alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
+      grip_(g.gripSettings()), seq_(g.sequence), slip_(g.slip), alloc_(stackedAlpha(estimate1, estimate2), g.p_max, g.rate_limit),
       loop_(chamberLags(g), g.pressure_loop_time, g.p_max,
             g.pressure_lead ? PressureLoopMode::Lead : PressureLoopMode::Boost, g.rate_limit),
       filter_(4, g.velocity_cutoff_hz), signals_(shapedLockedSignalNames()) {
@@ -198,6 +199,8 @@ ShapedLockedController::ShapedLockedController(const FingerModelT<2>& estimate1,
     requireFinite(v, v > 0.0, what, "a finite value > 0");
   if (g.sequence.enabled && !g.regulate_squeeze)
     throw std::invalid_argument("shaped-locked sequence: needs regulate_squeeze = true (the sequence loads the grip-force law's squeeze)");
+  if (g.slip.enabled && !g.regulate_squeeze)
+    throw std::invalid_argument("shaped-locked slip.enabled: needs regulate_squeeze = true (the detector raises the grip-force law's target)");
   if (!(g.length_min_factor > 0.0 && g.length_min_factor <= 1.0 && g.length_max_factor >= 1.0))
     throw std::invalid_argument("shaped-locked length bounds: need 0 < length_min_factor <= 1 <= length_max_factor");
   if (!(g.theta_min_factor > 0.0 && g.theta_min_factor <= 1.0 && g.theta_max_factor >= 1.0))
@@ -230,6 +233,7 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
   e_E_.setZero(); de_E_.setZero(); s_E_.setZero();
   T_L_.setZero(); T_E_.setZero(); spring_.setZero();
   grip_.reset();
+  slip_.reset();
   squeeze_ = 0.0;
   grasp_axis_ = Vec2::UnitX();
   tau_.setZero();
@@ -401,7 +405,13 @@ void ShapedLockedController::regulateSqueeze(double dt, const GripperReference& 
   // Friction carries the load across the axis; along it the pads' normal forces do (the
   // locked law's). Along the axis the felt sum is also where the two fingers' squeezes fail
   // to cancel (valve lags, model error): fed back, it would raise the squeeze that made it.
-  squeeze_ = grip_.update(dt, felt - a * a.dot(felt), r.ddxL);
+  const Vec2 load = felt - a * a.dot(felt);
+  squeeze_ = grip_.update(dt, load, r.ddxL);
+  // Slip is watched once the object hangs in the pads (the hold and the place, or a grasp
+  // already made): on its support the pads carry nothing and the use means nothing.
+  const bool lifted = !g_.sequence.enabled || seq_.phase() == GraspPhase::Hold || seq_.phase() == GraspPhase::Place;
+  const double felt_squeeze = 0.5 * (a.dot(felt_[1]) - a.dot(felt_[0]));
+  squeeze_ = slip_.update(dt, load, felt_squeeze, squeeze_, grip_.settings(), lifted);
   if (g_.sequence.enabled) {
     const GraspPhase ph = seq_.phase();
     if (ph == GraspPhase::Load) squeeze_ = std::max(seq_.contactSqueeze(), seq_.squeezeScale() * squeeze_);
@@ -508,6 +518,9 @@ void ShapedLockedController::publishSignals() {
   signals_[k++] = g_.sequence.enabled ? double(int(seq_.phase())) : -1.0;
   signals_[k++] = seq_.feltSqueeze();
   signals_[k++] = g_.sequence.enabled && seq_.positionsWidth() ? seq_.widthReference() : 0.0;
+  signals_[k++] = slip_.tripped() ? 1.0 : 0.0;
+  signals_[k++] = slip_.use();
+  signals_[k++] = slip_.raised();
 }
 
 }  // namespace softgrip

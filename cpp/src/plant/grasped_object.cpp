@@ -169,7 +169,7 @@ void GraspedObject::tipJacobians(int i, const Vec2& w, Mat2& stiffness, Mat2& da
 }
 
 Vec3 GraspedObject::acceleration(const Vec3& x, const Vec3& xd) const {
-  Vec2 f = obj_.mass * obj_.gravity;
+  Vec2 f = obj_.mass * obj_.gravity + obj_.pushAt(t_);
   double torque = 0.0;
   const Mat2 R = objectRotation(x[2]);
   for (int i = 0; i < 2; ++i) {
@@ -189,6 +189,7 @@ Vec3 GraspedObject::acceleration(const Vec3& x, const Vec3& xd) const {
 // gravity of free fall, second order and symplectic for the conservative (frictionless,
 // undamped) contact; the velocity-dependent forces use the half-step velocity.
 void GraspedObject::step(double h) {
+  h_ = h;
   const Vec3 v_half = vel_ + 0.5 * h * acceleration(pose_, vel_);
   pose_ += h * v_half;
   R_ = objectRotation(pose_[2]);
@@ -209,6 +210,7 @@ void GraspedObject::slideAnchors() {
     ContactState& s = contact_[i];
     Eval e = evaluate(tip_[i], tip_vel_[i], pose_, R_, vel_, a);
     s.sliding = false;
+    s.slip_speed = 0.0;
     if (!e.touching) {
       a.set = false;
       s.in_contact = false;
@@ -225,6 +227,7 @@ void GraspedObject::slideAnchors() {
         a.local = R.transpose() * (c + R * a.local + moved * e.tangent - c);
         s.slip_distance += std::abs(moved);
         s.sliding = true;
+        s.slip_speed = h_ > 0.0 ? std::abs(moved) / h_ : 0.0;
       }
     }
     e = evaluate(tip_[i], tip_vel_[i], pose_, R_, vel_, a);

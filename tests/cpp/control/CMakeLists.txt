@@ -2,7 +2,7 @@ softgrip_gtest(test_control
   SOURCES test_pressure_allocation.cpp test_velocity_filter.cpp test_reference.cpp
           test_pid_controller.cpp test_adaptive_sliding_controller.cpp test_adaptive_gain_presets.cpp
           test_closed_loop.cpp test_cartesian.cpp test_tip_load_observer.cpp test_grasp_reference.cpp test_valve_lag_estimator.cpp
-          test_composite_adaptation.cpp test_fingerwise.cpp test_grasp_sequence.cpp ${SOFTGRIP_TEST_HEAP_ALLOCATIONS}
+          test_composite_adaptation.cpp test_fingerwise.cpp test_grasp_sequence.cpp test_slip_detector.cpp ${SOFTGRIP_TEST_HEAP_ALLOCATIONS}
   DEPS softgrip_control softgrip_plant softgrip_model)
 
 # Typed control spaces: a TipReference handed to a joint controller must not compile.

@@ -232,6 +232,8 @@ inline const settings::Table<ShapedLockedGains>& shapedLockedSettings() {
           .inFile("disturbance_max_N", "N", 1.0),
       nested("sequence", &G::sequence, graspSequenceSettings(),
              "the grasp made by the controller: close on contact, load, hold, place, release (docs/control.md)"),
+      nested("slip", &G::slip, slipDetectorSettings(),
+             "slip read from the felt friction use: the squeeze raised when the load outruns it (docs/control.md)"),
   };
   return t;
 }

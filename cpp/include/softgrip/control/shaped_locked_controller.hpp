@@ -34,6 +34,7 @@
 #include "softgrip/control/gripper_regressors.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
 #include "softgrip/control/pressure_loop.hpp"
+#include "softgrip/control/slip_detector.hpp"
 #include "softgrip/control/tip_estimator.hpp"
 #include "softgrip/control/velocity_filter.hpp"
 #include "softgrip/model/gripper_frame.hpp"
@@ -109,6 +110,9 @@ struct ShapedLockedGains {
   /// The grasp as a sequence (grasp_sequence.hpp: close on contact, load, hold, place,
   /// release); needs regulate_squeeze. Off: the grasp is already made at the start.
   GraspSequenceSettings sequence;
+  /// Slip read from the felt friction use (slip_detector.hpp): raises the squeeze target when
+  /// the load outruns the squeeze; needs regulate_squeeze. Off by default.
+  SlipDetectorSettings slip;
   GripForceSettings gripSettings() const;
 };
 
@@ -174,6 +178,7 @@ class ShapedLockedController final : public GripperControllerT {
   const GripForceLaw& grip() const { return grip_; }
   /// The grasp's sequence (its phase is meaningful when gains().sequence.enabled).
   const GraspSequence& sequence() const { return seq_; }
+  const SlipDetector& slip() const { return slip_; }
 
  private:
   void fingerKinematics(int i, const MeasurementT<4>& m, const Vec4& dq);
@@ -207,6 +212,7 @@ class ShapedLockedController final : public GripperControllerT {
   std::array<Vec2, 2> static_;  // K_0 q + G_0(q) + D_0 dq per finger: the told model in slow motion [N m]
   GripForceLaw grip_;
   GraspSequence seq_;
+  SlipDetector slip_;
   std::array<Vec2, 2> felt_;  // each tip's force the measured pressures make by the told model [N]
   double squeeze_ = 0.0;  // the squeeze the command makes by the told model [N]
   PressureAllocationT<4> alloc_;

@@ -35,6 +35,13 @@ struct GraspedObjectConfig {
   double mass = 0.02;                 ///< [kg] (thesis: 20 g)
   double inertia = 0.0;               ///< [kg m^2] about the centre; 0 = uniform square m a^2 / 6
   Vec2 gravity = Vec2(0.0, 9.81);     ///< [m/s^2] gripper frame (y points down)
+  /// A force on the object's centre [N] (gripper frame) over [push_start, push_end): a load
+  /// put on or into the held object (a part dropped into a cup, a tug), the slip tests' cause.
+  Vec2 push = Vec2::Zero();
+  double push_start = 1e300;          ///< [s]; none: never
+  double push_end = 1e300;            ///< [s]; none: to the end of the run
+  /// The push at time t [N].
+  Vec2 pushAt(double t) const { return t >= push_start && t < push_end ? push : Vec2::Zero(); }
   /// Inertia in use [kg m^2].
   double inertiaInUse() const { return inertia > 0.0 ? inertia : mass * side * side / 6.0; }
   /// @throw InvalidRigConfig naming the key ("object.mass").
@@ -87,6 +94,9 @@ struct ContactState {
   double normal_force = 0.0;      ///< [N] >= 0, on the tip along the outward normal
   double tangential_force = 0.0;  ///< [N] signed along the face tangent (perp of the normal)
   bool sliding = false;           ///< the anchor slid in the last step (|f_t| reached mu f_n)
+  /// [m/s] how fast the anchor slid on the object over the last step (0 while it sticks):
+  /// the plant's truth of slip, for tests and logs; no controller reads it.
+  double slip_speed = 0.0;
   double slip_distance = 0.0;     ///< [m] accumulated sliding of the anchor on the object since reset
   Vec2 point = Vec2::Zero();      ///< [m] contact point on the object's surface, gripper frame
   Vec2 normal = Vec2::Zero();     ///< outward unit normal of the object there
@@ -178,6 +188,7 @@ class GraspedObject {
   std::array<Anchor, 2> anchor_;
   std::array<ContactState, 2> contact_;
   double t_ = 0.0, last_contact_t_ = 0.0, drop_time_ = -1.0;
+  double h_ = 0.0;  // the last step's length [s] (the anchors' slip speed)
 };
 
 // ---- the settings tables (core/settings.hpp): the object's and the contact's keys, declared
@@ -194,6 +205,9 @@ inline const settings::Table<GraspedObjectConfig>& graspedObjectSettings() {
           .noneReadsAs(0.0)
           .writtenAs([](const C& c) { return c.inertiaInUse(); }),
       vec2("gravity", &C::gravity, "m/s^2", anyFinite(), "gravity in the gripper frame (y down)"),
+      vec2("push", &C::push, "N", anyFinite(), "a force on the object's centre (gripper frame) over [push_start, push_end)"),
+      number("push_start", &C::push_start, "s", anyFinite(), "when the push starts; none: never").noneAt(1e300),
+      number("push_end", &C::push_end, "s", anyFinite(), "when it ends; none: to the end of the run").noneAt(1e300),
   };
   return t;
 }
