@@ -83,7 +83,7 @@ def test_every_gain_is_accepted_by_its_controllers_dict_reader(name, f):
     else:
         value = _inside(f)
     gains = _gains(f, value)
-    if f.name == "sequence.enabled":  # the sequence loads the grip-force law's squeeze
+    if f.name in ("sequence.enabled", "slip.enabled"):  # both act on the grip-force law's squeeze
         gains["regulate_squeeze"] = True
     BUILD[name](gains)
 

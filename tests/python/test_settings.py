@@ -178,7 +178,7 @@ def test_a_gripper_value_just_outside_is_refused_by_the_dict_reader_and_the_gras
 @pytest.mark.parametrize("f", [f for f in GRIPPER_OWN if f.name.startswith(("object.", "contact."))], ids=lambda f: f.name)
 def test_every_object_and_contact_key_is_a_grasp_sweep_key(f):
     group, _, leaf = f.name.rpartition(".")
-    value = f.default if f.kind == "number" else f.default
+    value = 1.0 if f.default is None else f.default  # "never" (None) is left out of TOML: a time
     study = parse_spec(f"{GRASP_SPEC}[{group}]\n{leaf} = {value!r}\n", "g.toml")
     assert [(p.group, p.key) for p in study.parameters] == [(group, leaf)]
 
