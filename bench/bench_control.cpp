@@ -157,6 +157,10 @@ int main() {
     ShapedLockedController grip_seq(estimate, estimate, GripperFrame{}, gr);
     std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law and the grasp sequence)\n",
                 gripperStepNanoseconds(grip_seq, false));
+    gr.slip.enabled = true;  // the slip detector on the law's target
+    ShapedLockedController grip_slip(estimate, estimate, GripperFrame{}, gr);
+    std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law, sequence and slip detector)\n",
+                gripperStepNanoseconds(grip_slip, false));
     std::printf("  shaped-locked      %7.1f ns  (two fingers, camera tips, length adaptation)\n",
                 gripperStepNanoseconds(grip_cam, true));
   }

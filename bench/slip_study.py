@@ -107,8 +107,10 @@ def main() -> None:
     ap.add_argument("--off", action="store_true", help="the detector off (the grip-force law alone)")
     ap.add_argument("--trip-share", type=float, default=None, help="slip.trip_share (default: the gains')")
     ap.add_argument("--filter-time", type=float, default=None, help="slip.filter_time [s] (default: the gains')")
+    ap.add_argument("--dwell-time", type=float, default=None, help="slip.dwell_time [s] (default: the gains')")
     a = ap.parse_args()
-    det = {k: v for k, v in (("trip_share", a.trip_share), ("filter_time", a.filter_time)) if v is not None}
+    det = {k: v for k, v in (("trip_share", a.trip_share), ("filter_time", a.filter_time),
+                                         ("dwell_time", a.dwell_time)) if v is not None}
     jobs = []
     for plant in a.plants.split(","):
         for ci, case in enumerate(("push", "heavy", "slick")):

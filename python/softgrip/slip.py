@@ -4,16 +4,18 @@ detector did (docs/control.md, "Slip").
 The truth is the plant's contact state: each pad's accumulated slide of its friction anchor on
 the object (the record's ``slip_c1``, ``slip_c2``; GraspedObject's elasto-plastic pad law), whose
 rate is how fast a pad slides. The controller never reads it; it logs its own view,
-``ctrl_slip_tripped`` (its felt friction use at or above the trip share) and
-``ctrl_squeeze_target``. Here the two are set side by side:
+``ctrl_slip_tripped`` (its felt friction use at or above the trip share, held for the dwell) and
+``ctrl_grip_force`` (the squeeze per pad it commands: the law's target or the detector's raised
+one, whichever is higher). Here the two are set side by side:
 
 - a **slip event** is a stretch of periods in which some pad slides faster than ``speed``
   (1 mm/s by default), gaps shorter than ``quiet`` merged, in which a pad slid at least
   ``min_slide`` (0.2 mm: the pad's own stick stretch); its onset is its first period, its stop the first period after which
   both pads stay below ``speed`` for ``quiet``;
 - a **trigger** is a rising edge of ``slip_tripped``;
-- an event is **detected** when a trigger comes in [onset - ``lead``, onset + ``window``] and
-  the squeeze target rose by then; its latency is the trigger's time after the onset (0 when it
+- an event is **detected** when a trigger comes in [onset - ``lead``, onset + ``window``]; it
+  is also said whether the commanded squeeze rose between the period before the trigger and
+  onset + ``window``; its latency is the trigger's time after the onset (0 when it
   tripped before the pad slid: the squeeze was already rising);
 - a **false trigger** is one with no slip event in [trigger - ``window``, trigger + ``lead``].
 """
@@ -86,7 +88,7 @@ class SlipReport:
     onsets: list = field(default_factory=list)
     stops: list = field(default_factory=list)        #: stop - onset per event (inf: never stopped)
     latencies: list = field(default_factory=list)    #: per event: trigger - onset (>= 0), nan if missed
-    rose: list = field(default_factory=list)         #: per event: the squeeze target rose within the window
+    rose: list = field(default_factory=list)         #: per event: the commanded squeeze rose within the window
     false_triggers: int = 0
     trigger_count: int = 0
     duration: float = 0.0
@@ -100,7 +102,7 @@ def judge(result, window: float = 0.05, lead: float = 0.1, speed: float = SLIP_S
           quiet: float = 0.02, after: float = 0.0, min_slide: float = MIN_SLIDE) -> SlipReport:
     """The run's slip events (from ``after`` [s] on) against the detector's triggers."""
     t = np.asarray(result.t, dtype=float)
-    target = np.asarray(result.signals["squeeze_target"], dtype=float)
+    target = np.asarray(result.signals["grip_force"], dtype=float)  # the commanded squeeze
     trig = triggers(result)
     rep = SlipReport(duration=float(t[-1] - t[0]) if len(t) else 0.0, trigger_count=int(np.sum(trig >= after)))
     events = [e for e in slip_events(result, speed, quiet, min_slide) if e[0] >= after]

@@ -99,7 +99,7 @@ def test_an_object_heavier_than_told_is_caught_at_the_lift(plant, side, mass, mu
         assert rep.latencies[k] <= 0.05, (rep.onsets[k], rep.latencies[k])
         assert rep.stops[k] <= 0.05 + VALVE_LAG[plant], (rep.onsets[k], rep.stops[k])
     # the squeeze stays within the configured maximum
-    assert np.max(r.signals["squeeze_target"]) <= (0.8 if plant == "virtual" else 2.0) + 1e-12
+    assert np.max(r.signals["grip_force"]) <= (0.8 if plant == "virtual" else 2.0) + 1e-12
 
 
 @pytest.mark.parametrize("plant,side,mass,mu,seed", [("ideal", 0.021, 0.015, 0.7, 21), ("ideal", 0.018, 0.006, 0.5, 23)])

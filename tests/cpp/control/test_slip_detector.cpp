@@ -3,6 +3,7 @@
 // to its documented value, holds it, then relaxes it at its documented rate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -31,30 +32,35 @@ GripForceSettings law() {
 
 // A load step from 0 to L with the squeeze N steady: the filtered load after n periods is
 // L (1 - r^n), r = exp(-dt / filter_time), so the use |L_f| / (2 mu N) first reaches the share
-// at n = ceil(ln(1 - share 2 mu N / L) / ln r). Plausible bugs: the raw load read, the use's
-// denominator the target instead of the felt squeeze, mu or the factor 2 dropped.
+// at n = ceil(ln(1 - share 2 mu N / L) / ln r), and it trips once it has stood there for
+// dwell_time: on period n + dwell / dt - 1. Plausible bugs: the raw load read, the use's
+// denominator the target instead of the felt squeeze, mu or the factor 2 dropped, no dwell.
 TEST(SlipDetector, TripsOnThePeriodTheFilteredUseReachesItsShare) {
-  const SlipDetectorSettings s = on();
-  const GripForceSettings g = law();
-  SlipDetector d(s);
-  d.reset();
-  const double N = 0.4, L = 0.6;  // use -> 0.6 / (2 0.5 0.4) = 1.5
-  // the squeeze's own filter starts at 0 too: hold it steady first
-  for (int k = 0; k < 200; ++k) EXPECT_DOUBLE_EQ(d.update(kDt, Vec2::Zero(), N, 0.3, g, true), 0.3);
-  EXPECT_FALSE(d.tripped());
-  const double r = std::exp(-kDt / s.filter_time);
-  const int n = int(std::ceil(std::log(1.0 - s.trip_share * 2.0 * g.friction_min * N / L) / std::log(r)));
-  int tripped_at = -1;
-  double out = 0.0;
-  for (int k = 1; k <= 100 && tripped_at < 0; ++k) {
-    out = d.update(kDt, Vec2(0.0, L), N, 0.3, g, true);
-    if (d.tripped()) tripped_at = k;
+  for (double dwell : {0.0, 0.005}) {  // the default's and the virtual rig preset's
+    SlipDetectorSettings s = on();
+    s.dwell_time = dwell;
+    const GripForceSettings g = law();
+    SlipDetector d(s);
+    d.reset();
+    const double N = 0.4, L = 0.6;  // use -> 0.6 / (2 0.5 0.4) = 1.5
+    // the squeeze's own filter starts at 0 too: hold it steady first
+    for (int k = 0; k < 200; ++k) EXPECT_DOUBLE_EQ(d.update(kDt, Vec2::Zero(), N, 0.3, g, true), 0.3);
+    EXPECT_FALSE(d.tripped());
+    const double r = std::exp(-kDt / s.filter_time);
+    const int n = int(std::ceil(std::log(1.0 - s.trip_share * 2.0 * g.friction_min * N / L) / std::log(r)));
+    int tripped_at = -1;
+    double out = 0.0;
+    for (int k = 1; k <= 100 && tripped_at < 0; ++k) {
+      out = d.update(kDt, Vec2(0.0, L), N, 0.3, g, true);
+      if (d.tripped()) tripped_at = k;
+    }
+    const int at = n + std::max(0, int(std::lround(dwell / kDt)) - 1);
+    EXPECT_EQ(tripped_at, at) << dwell;
+    EXPECT_EQ(d.trips(), 1);
+    const double Lf = L * (1.0 - std::pow(r, at));
+    EXPECT_NEAR(out, s.boost * g.aim * g.margin * Lf / (2.0 * g.friction_min), 1e-12);
+    EXPECT_GT(out, 0.3);
   }
-  EXPECT_EQ(tripped_at, n);
-  EXPECT_EQ(d.trips(), 1);
-  const double Lf = L * (1.0 - std::pow(r, n));
-  EXPECT_NEAR(out, s.boost * g.aim * g.margin * Lf / (2.0 * g.friction_min), 1e-12);
-  EXPECT_GT(out, 0.3);
 }
 
 // Plausible bugs: tripping while the object is on its support, or with the detector off.
@@ -83,8 +89,8 @@ TEST(SlipDetector, HoldsTheRaisedTargetThenRelaxesAtItsTimeConstantAndKeepsTheCa
   g.force_max = 0.8;
   SlipDetector d(s);
   d.reset();
-  for (int k = 0; k < 200; ++k) d.update(kDt, Vec2::Zero(), 0.4, 0.3, g, true);
-  for (int k = 0; k < 200; ++k) d.update(kDt, Vec2(0.0, 2.0), 0.4, 0.3, g, true);  // use 5: far past
+  for (int k = 0; k < 200; ++k) d.update(kDt, Vec2::Zero(), 0.4, 0.1, g, true);
+  for (int k = 0; k < 200; ++k) d.update(kDt, Vec2(0.0, 2.0), 0.4, 0.1, g, true);  // use 5: far past
   ASSERT_TRUE(d.tripped());
   EXPECT_DOUBLE_EQ(d.raised(), g.force_max);  // 1.5 x 1.8 x 2 N: capped
   // the load falls back (use 0.25): the trip ends once the filter has followed it; the raised
@@ -92,14 +98,14 @@ TEST(SlipDetector, HoldsTheRaisedTargetThenRelaxesAtItsTimeConstantAndKeepsTheCa
   std::vector<double> out;
   int last = -1;
   for (int k = 0; k < 4000; ++k) {
-    out.push_back(d.update(kDt, Vec2(0.0, 0.2), 0.4, 0.3, g, true));
+    out.push_back(d.update(kDt, Vec2(0.0, 0.2), 0.4, 0.1, g, true));
     if (d.tripped()) last = k;
   }
   ASSERT_GE(last, 0);
   const int hold = int(std::round(s.hold_time / kDt)), relax = int(std::round(s.relax_time / kDt));
   EXPECT_DOUBLE_EQ(out[std::size_t(last + hold - 1)], g.force_max);
   EXPECT_NEAR(out[std::size_t(last + hold + relax)], g.force_max * std::exp(-1.0), 2e-3 * g.force_max);
-  EXPECT_DOUBLE_EQ(out.back(), 0.3);  // the law's target again
+  EXPECT_DOUBLE_EQ(out.back(), 0.1);  // the law's target again
   EXPECT_EQ(d.trips(), 1);
 }
 
@@ -121,6 +127,9 @@ TEST(SlipDetector, BadSettingsAreRefusedNamingTheKey) {
   s = on();
   s.boost = 0.9;
   refused(s, "boost");
+  s = on();
+  s.dwell_time = -1e-3;
+  refused(s, "dwell_time");
   s = on();
   s.relax_time = NAN;
   refused(s, "relax_time");

@@ -300,7 +300,7 @@ TEST(GraspedObject, StepDoesNotAllocate) {
 // A push on the object (object.push over [push_start, push_end)) beyond what the pads' friction
 // carries: the pads stick before it, slide during it at the object's own speed (the tips are
 // fixed, so the anchor slides on the object as fast as the object moves past them: the truth
-// signal slip_speed against the object's velocity), and stick again once the object, slowed by
+// signal slip_speed against the object's own displacement per step), and stick again once the object, slowed by
 // the friction left over, stands. Plausible bugs: the push applied outside its window or in the
 // wrong frame, slip_speed per period instead of per step, left set once the pad sticks again.
 TEST(GraspedObject, APushBeyondTheFrictionSlidesThePadsOnlyWhileTheObjectMoves) {
@@ -310,32 +310,38 @@ TEST(GraspedObject, APushBeyondTheFrictionSlidesThePadsOnlyWhileTheObjectMoves) 
   const double fn = 2.0 * 0.5 * obj.mass * kG / c.friction;  // 2 mu fn = 2 m g
   obj.push = Vec2(0.0, 2.0 * obj.mass * kG);                   // 3 m g down in all: a = g
   obj.push_start = 0.5;
-  obj.push_end = 0.53;
+  obj.push_end = 0.52;
   GraspedObject o(obj, c);
   const double half = 0.5 * obj.side, depth = fn / c.stiffness, y0 = 0.08;
   o.setTip(0, Vec2(half - depth, y0), Vec2::Zero());
   o.setTip(1, Vec2(-half + depth, y0), Vec2::Zero());
   o.reset(Vec3(0.0, y0, 0.0));
-  double first_slide = -1.0, last_slide = -1.0;
+  double first_slide = -1.0, last_slide = -1.0, y_push = 0.0;
   for (int k = 1; k <= 2000; ++k) {
+    if (std::abs(o.time() - obj.push_start) < 0.5 * kH) y_push = o.pose()[1];
+    const double y_before = o.pose()[1];
     o.step(kH);
+    const double moved = (o.pose()[1] - y_before) / kH;  // the object's mean speed over the step
     const double t = o.time();
     if (o.contact(0).sliding && first_slide < 0.0) first_slide = t;
     if (o.contact(0).sliding) last_slide = t;
     EXPECT_EQ(o.contact(0).sliding, o.contact(0).slip_speed > 0.0) << t;
-    if (t > 0.505 && t < 0.53) {  // past the stick transient, at the friction limit
+    if (t > 0.505 && t < 0.52) {  // past the stick transient, at the friction limit
       ASSERT_TRUE(o.contact(0).sliding) << t;
-      EXPECT_NEAR(o.contact(0).slip_speed, std::abs(o.velocity()[1]), 0.02 * std::abs(o.velocity()[1]) + 1e-4) << t;
+      EXPECT_NEAR(o.contact(0).slip_speed, std::abs(moved), 0.01 * std::abs(moved) + 1e-5) << t;
       EXPECT_NEAR(std::abs(o.contact(0).tangential_force), c.friction * fn, 1e-9);
     }
   }
   EXPECT_GE(first_slide, obj.push_start);
   EXPECT_LT(first_slide, obj.push_start + 0.005);  // 37 um of anchor stretch at g: ~3 ms
-  // after the push: v = g 30 ms, slowed at g by the friction left over: stands ~30 ms later
-  EXPECT_NEAR(last_slide, obj.push_end + 0.03, 0.005);
+  // after the push: v = g 20 ms, slowed at g by the friction left over: stands ~20 ms later
+  EXPECT_NEAR(last_slide, obj.push_end + 0.02, 0.005);
   EXPECT_EQ(o.contact(0).slip_speed, 0.0);
   EXPECT_NEAR(o.velocity()[1], 0.0, 1e-3);
   EXPECT_FALSE(o.dropped());
-  // slid as far as the object fell: 2 x g (30 ms)^2 / 2, less the stick transient
-  EXPECT_NEAR(o.contact(0).slip_distance, kG * 0.03 * 0.03, 2e-4);
+  // the anchor slid as far as the object moved past the fixed tips, but for the change of the
+  // anchor spring's stretch (at most mu f_n / k_t = 74 um); and a few mm, not a drop
+  const double limit = c.friction * fn / c.tangential_stiffness;
+  EXPECT_NEAR(o.contact(0).slip_distance, o.pose()[1] - y_push, limit);
+  EXPECT_GT(o.contact(0).slip_distance, 1e-3);
 }

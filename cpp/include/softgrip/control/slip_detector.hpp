@@ -7,8 +7,8 @@
 // sits at 1 / (aim x margin) (0.56 at the defaults). u climbs only when the load outruns the
 // squeeze: a load put on the object faster than the valves follow, an object heavier than the
 // squeeze was made for (at the lift), a path accelerating harder than the law expected. The pads
-// of friction mu >= mu_min slip at u = mu / mu_min >= 1; the detector trips earlier, at
-// u >= trip_share (< 1), and raises the squeeze target at once to
+// of friction mu >= mu_min slip at u = mu / mu_min >= 1; the detector trips earlier, once
+// u >= trip_share (< 1) has held for dwell_time, and raises the squeeze target at once to
 //     boost x aim x margin x |L| / (2 mu_min)    (at most force_max),
 // following |L| while it trips, held for hold_time after the last trip, then relaxed back to
 // the law's target over relax_time. L and N are the felt ones (the measured pressures and
@@ -35,6 +35,10 @@ struct SlipDetectorSettings {
   bool enabled = false;
   double trip_share = 0.85;    ///< trips at a felt friction use |L| / (2 N mu_min) of this (< 1)
   double filter_time = 0.01;   ///< [s] low-pass of the felt load and squeeze it reads
+  /// [s] the use must stay at or above trip_share this long before it trips (0: at once). The
+  /// virtual rig's pressure chatter lifts it past the share for a few ms at a time in a steady
+  /// hold: its preset waits 5 ms (shapedLockedVirtualRigGains).
+  double dwell_time = 0.0;
   double boost = 1.5;          ///< the tripped target: boost x aim x margin x the felt need
   double hold_time = 0.5;      ///< [s] the raised target is held this long after the last trip
   double relax_time = 1.0;     ///< [s] then it relaxes to the law's target with this time constant
@@ -47,6 +51,7 @@ struct SlipDetectorSettings {
     };
     need(trip_share > 0.0 && trip_share <= 1.0, "trip_share", trip_share, "in (0, 1]");
     need(filter_time > 0.0, "filter_time", filter_time, "> 0 s");
+    need(dwell_time >= 0.0, "dwell_time", dwell_time, ">= 0 s");
     need(boost >= 1.0, "boost", boost, ">= 1");
     need(hold_time >= 0.0, "hold_time", hold_time, ">= 0 s");
     need(relax_time > 0.0, "relax_time", relax_time, "> 0 s");
@@ -58,7 +63,7 @@ class SlipDetector {
   explicit SlipDetector(const SlipDetectorSettings& s = SlipDetectorSettings()) : s_(s) { s_.validate(); }
 
   void reset() {
-    load_ = squeeze_ = use_ = raised_ = 0.0;
+    load_ = squeeze_ = use_ = raised_ = above_ = 0.0;
     since_trip_ = std::numeric_limits<double>::infinity();
     tripped_ = false;
     trips_ = 0;
@@ -73,7 +78,8 @@ class SlipDetector {
     squeeze_ += k * (squeeze - squeeze_);
     // a squeeze below the law's floor carries no meaning for the use (contact not yet made)
     use_ = load_ / (2.0 * g.friction_min * std::max(squeeze_, std::max(g.force_min, 1e-6)));
-    const bool trip = s_.enabled && armed && use_ >= s_.trip_share;
+    above_ = s_.enabled && armed && use_ >= s_.trip_share ? above_ + dt : 0.0;
+    const bool trip = above_ > 0.0 && above_ >= s_.dwell_time - 1e-9;
     if (trip && !tripped_) ++trips_;
     tripped_ = trip;
     since_trip_ = trip ? 0.0 : since_trip_ + dt;
@@ -96,6 +102,7 @@ class SlipDetector {
  private:
   SlipDetectorSettings s_;
   double load_ = 0.0, squeeze_ = 0.0, use_ = 0.0, raised_ = 0.0;
+  double above_ = 0.0;  // [s] the use has stood at or above the share this long
   double since_trip_ = std::numeric_limits<double>::infinity();
   bool tripped_ = false;
   int trips_ = 0;
@@ -109,6 +116,7 @@ inline const settings::Table<SlipDetectorSettings>& slipDetectorSettings() {
       flag("enabled", &C::enabled, "raise the squeeze when the felt friction use says slip (needs regulate_squeeze)"),
       number("trip_share", &C::trip_share, "", closed(1e-3, 1.0), "trips at |L| / (2 N friction_min) of this"),
       number("filter_time", &C::filter_time, "s", closed(1e-6, 1.0), "low-pass of the felt load and squeeze it reads"),
+      number("dwell_time", &C::dwell_time, "s", closed(0.0, 1.0), "the use stands at or above the share this long before it trips"),
       number("boost", &C::boost, "", closed(1.0, 10.0), "tripped target: boost x grip_aim x grip_margin x the felt need"),
       number("hold_time", &C::hold_time, "s", closed(0.0, 100.0), "the raised target holds this long after the last trip"),
       number("relax_time", &C::relax_time, "s", closed(1e-6, 100.0), "then relaxes to the law's with this time constant"),
