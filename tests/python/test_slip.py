@@ -72,16 +72,17 @@ def test_a_push_that_slides_the_pads_raises_the_squeeze_within_50_ms_and_the_sli
         assert rep.stops[k] <= 0.05 + VALVE_LAG[plant], (rep.onsets[k], rep.stops[k])
 
 
-def test_on_the_ideal_plant_the_detector_slides_the_pads_less_than_the_law_alone(pushed):
-    """On the virtual rig it does not (docs/control.md, "Slip": the squeeze is at its 0.8 N cap
-    either way and the valves lag); there both must hold the object."""
+def test_on_the_ideal_plant_the_detector_never_slides_the_pads_further_than_the_law_alone(pushed):
+    """(7.1 -> 5.4 mm for the 18 g object; a 12 g one's 0.5 mm slide is over before the raise
+    tells.) On the virtual rig the two are within 0.2 mm (docs/control.md, "Slip": the squeeze
+    is at its 0.8 N cap either way and the valves lag), which is not claimed; both must hold."""
     (plant, *_), t_push, runs = pushed
     slid = {}
     for on, r in runs.items():
         k0, k1 = np.searchsorted(r.t, t_push), np.searchsorted(r.t, place_time(r))
         slid[on] = float(np.max(r.slip[k1] - r.slip[k0]))
     if plant == "ideal":
-        assert runs[False].dropped or slid[True] < slid[False], slid
+        assert runs[False].dropped or slid[True] <= slid[False], slid
     else:
         assert not runs[True].dropped and not runs[False].dropped, slid
 

@@ -131,7 +131,8 @@ ShapedLockedGains shapedLockedVirtualRigGains() {
   // slips 2.0-2.5 mm, with 2x 1.0-1.3 mm; docs/control.md)
   g.sensor_lag = 2.0 / (2.0 * M_PI * 30.0);
   // the lead's chatter lifts the felt friction use past the slip detector's share for a few
-  // ms at a time in a steady hold (6.9 trips a minute without a dwell; docs/control.md, "Slip")
+  // ms at a time in a steady hold: a higher share and a dwell (docs/control.md, "Slip")
+  g.slip.trip_share = 0.85;
   g.slip.dwell_time = 0.005;
   return g;
 }

@@ -33,11 +33,11 @@ namespace softgrip {
 
 struct SlipDetectorSettings {
   bool enabled = false;
-  double trip_share = 0.85;    ///< trips at a felt friction use |L| / (2 N mu_min) of this (< 1)
+  double trip_share = 0.8;     ///< trips at a felt friction use |L| / (2 N mu_min) of this (< 1)
   double filter_time = 0.01;   ///< [s] low-pass of the felt load and squeeze it reads
   /// [s] the use must stay at or above trip_share this long before it trips (0: at once). The
   /// virtual rig's pressure chatter lifts it past the share for a few ms at a time in a steady
-  /// hold: its preset waits 5 ms (shapedLockedVirtualRigGains).
+  /// hold: its preset trips at 0.85 after 5 ms (shapedLockedVirtualRigGains).
   double dwell_time = 0.0;
   double boost = 1.5;          ///< the tripped target: boost x aim x margin x the felt need
   double hold_time = 0.5;      ///< [s] the raised target is held this long after the last trip
@@ -114,7 +114,7 @@ inline const settings::Table<SlipDetectorSettings>& slipDetectorSettings() {
   using namespace settings;
   static const Table<C> t{
       flag("enabled", &C::enabled, "raise the squeeze when the felt friction use says slip (needs regulate_squeeze)"),
-      number("trip_share", &C::trip_share, "", closed(1e-3, 1.0), "trips at |L| / (2 N friction_min) of this"),
+      number("trip_share", &C::trip_share, "", closed(1e-3, 1.0), "trips at a felt friction use L / (2 N friction_min) of this"),
       number("filter_time", &C::filter_time, "s", closed(1e-6, 1.0), "low-pass of the felt load and squeeze it reads"),
       number("dwell_time", &C::dwell_time, "s", closed(0.0, 1.0), "the use stands at or above the share this long before it trips"),
       number("boost", &C::boost, "", closed(1.0, 10.0), "tripped target: boost x grip_aim x grip_margin x the felt need"),
