@@ -3,8 +3,7 @@ plant's truth, which it never reads (each pad's slide on the object, softgrip.sl
 gripper plants (the ideal one, the virtual rig with its valve lags, noise and cameras) slip is
 induced by a push on the object and by an object heavier than the controller was told; the
 squeeze target must rise within 50 ms of a pad starting to slide and the slide stop within
-50 ms plus the valve lag; held runs of 60 s on the ideal plant must trip at most once (on the
-virtual rig they do not: docs/control.md)."""
+50 ms plus the valve lag; held runs of 60 s must trip at most once."""
 
 import numpy as np
 import pytest
@@ -103,10 +102,11 @@ def test_an_object_heavier_than_told_is_caught_at_the_lift(plant, side, mass, mu
     assert np.max(r.signals["grip_force"]) <= (0.8 if plant == "virtual" else 2.0) + 1e-12
 
 
-@pytest.mark.parametrize("plant,side,mass,mu,seed", [("ideal", 0.021, 0.015, 0.7, 21), ("ideal", 0.018, 0.006, 0.5, 23)])
-def test_a_held_minute_trips_at_most_once_on_the_ideal_plant(plant, side, mass, mu, seed):
-    """On the virtual rig the target is not met at the default settings (docs/control.md, "Slip":
-    6.9 trips a minute over bench/slip_study.py's held runs), so it is not claimed here."""
+@pytest.mark.parametrize("plant,side,mass,mu,seed", [("ideal", 0.021, 0.015, 0.7, 21), ("ideal", 0.018, 0.006, 0.5, 23),
+                                                     ("virtual", 0.019, 0.008, 0.9, 23), ("virtual", 0.024, 0.019, 0.5, 29)])
+def test_a_held_minute_trips_at_most_once(plant, side, mass, mu, seed):
+    """The virtual rig with little room (docs/control.md, "Slip": 2 trips in 6 minutes of
+    bench/slip_study.py's held runs)."""
     r = held(plant, side, mass, mu, 60.0, seed)
     assert not r.dropped, r.drop_time
     trips = slip.triggers(r)
