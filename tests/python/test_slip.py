@@ -45,7 +45,7 @@ def judged(r, after):
 
 
 # (plant, side, mass, friction, seed): objects other than the thesis's, pads near the told bound
-PUSHED = [("ideal", 0.018, 0.012, 0.55, 3), ("ideal", 0.023, 0.018, 0.5, 5), ("virtual", 0.019, 0.010, 0.55, 3),
+PUSHED = [("ideal", 0.018, 0.012, 0.55, 3), ("ideal", 0.023, 0.018, 0.5, 5), ("virtual", 0.019, 0.012, 0.55, 3),
           ("virtual", 0.022, 0.016, 0.6, 5)]
 
 
