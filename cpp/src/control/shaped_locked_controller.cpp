@@ -401,9 +401,8 @@ void ShapedLockedController::feltTipForces(const MeasurementT<4>& m) {
 // forward (so the tips go where the told model says) and taken off what the pads feel (so a
 // squeeze is the contact's). Fed forward, it also integrates whatever force the loops still
 // ask for: the width loop's integral action, at rate 1 / baseline_time. In contact it stays
-// as it was at the touch.
-// Until baseline_time has passed, the baseline is the mean of every sample since the start
-// (one noisy sample would be fed forward as a step), then a low-pass of that time constant.
+// as it was at the touch. Until baseline_time has passed it is the mean of every sample since
+// the start (one noisy sample would be fed forward as a step), then a low-pass of that time.
 void ShapedLockedController::followBaseline(double dt) {
   baseline_age_ = baseline_ready_ ? baseline_age_ + dt : dt;
   const double memory = std::min(g_.sequence.baseline_time, baseline_age_);
