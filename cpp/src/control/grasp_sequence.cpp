@@ -22,25 +22,11 @@ const char* toString(GraspPhase p) {
 }
 
 void GraspSequenceSettings::validate() const {
-  auto need = [](bool ok, const char* what, double v, const char* bound) {
-    if (!ok || std::isnan(v))
-      throw std::invalid_argument(std::string("grasp sequence: ") + what + " = " + std::to_string(v) +
-                                  ", expected " + bound);
-  };
-  need(start_width > 0.0 && std::isfinite(start_width), "start_width", start_width, "> 0 m");
-  need(close_speed > 0.0 && std::isfinite(close_speed), "close_speed", close_speed, "> 0 m/s");
-  need(contact_force > 0.0 && std::isfinite(contact_force), "contact_force", contact_force, "> 0 N");
-  need(contact_time > 0.0 && std::isfinite(contact_time), "contact_time", contact_time, "> 0 s");
-  need(stall_gap > 0.0 && std::isfinite(stall_gap), "stall_gap", stall_gap, "> 0 m");
-  need(min_width >= 0.0 && min_width < start_width, "min_width", min_width, "in [0, start_width)");
-  need(load_time > 0.0 && std::isfinite(load_time), "load_time", load_time, "> 0 s");
-  need(loaded_share > 0.0 && loaded_share <= 1.0, "loaded_share", loaded_share, "in (0, 1]");
-  need(hold_time >= 0.0, "hold_time", hold_time, ">= 0 s (inf: hold to the end)");
-  need(place_time > 0.0 && std::isfinite(place_time), "place_time", place_time, "> 0 s");
-  need(release_time > 0.0 && std::isfinite(release_time), "release_time", release_time, "> 0 s");
-  need(open_speed > 0.0 && std::isfinite(open_speed), "open_speed", open_speed, "> 0 m/s");
-  need(open_gap >= 0.0 && std::isfinite(open_gap), "open_gap", open_gap, ">= 0 m");
-  need(baseline_time > 0.0, "baseline_time", baseline_time, "> 0 s (inf: the start's only)");
+  if (const auto v = settings::firstViolation(graspSequenceSettings(), *this))
+    throw std::invalid_argument("grasp sequence: " + v->first + " = " + v->second);
+  if (!(min_width < start_width))
+    throw std::invalid_argument("grasp sequence: min_width = " + std::to_string(min_width) +
+                                " m must be below start_width = " + std::to_string(start_width) + " m");
 }
 
 GraspSequence::GraspSequence(const GraspSequenceSettings& s) : s_(s) { s_.validate(); }
@@ -67,9 +53,14 @@ void GraspSequence::enter(GraspPhase p, double t) {
 }
 
 void GraspSequence::update(double t, double dt, double width, double felt_squeeze, double target) {
-  const double a = 1.0 - std::exp(-dt / s_.contact_time);
+  if (dt != dt_) {  // (the period is constant: the exponentials once)
+    dt_ = dt;
+    fast_ = 1.0 - std::exp(-dt / s_.contact_time);
+    slow_ = 1.0 - std::exp(-dt / (10.0 * s_.contact_time));
+  }
+  const double a = fast_;
   felt_ += a * (felt_squeeze - felt_);
-  if (phase_ == GraspPhase::Close) free_felt_ += (1.0 - std::exp(-dt / (10.0 * s_.contact_time))) * (felt_ - free_felt_);
+  if (phase_ == GraspPhase::Close) free_felt_ += slow_ * (felt_ - free_felt_);
   const double dw = a * (width - width_f_);
   width_f_ += dw;
   rate_ += a * (dw / dt - rate_);

@@ -99,6 +99,7 @@ class GraspSequence {
   double phase_t0_ = 0.0, hold_t0_ = 0.0, place_t0_ = 0.0;
   double width_ref_ = 0.0, width_rate_ = 0.0, made_width_ = 0.0, start_ref_ = 0.0;
   double cue_time_ = 0.0;  // [s] a contact cue has held
+  double dt_ = -1.0, fast_ = 0.0, slow_ = 0.0;  // the two low-passes' factors at dt_
   double felt_ = 0.0, scale_ = 0.0, contact_squeeze_ = 0.0;
   double width_f_ = 0.0, rate_ = 0.0;  // the measured width low-passed, and its rate
   double free_felt_ = 0.0;             // the felt squeeze's slow average while closing

@@ -43,19 +43,7 @@ struct SlipDetectorSettings {
   double hold_time = 0.5;      ///< [s] the raised target is held this long after the last trip
   double relax_time = 1.0;     ///< [s] then it relaxes to the law's target with this time constant
   /// @throw std::invalid_argument naming the first bad field.
-  void validate() const {
-    auto need = [](bool ok, const char* what, double v, const char* bound) {
-      if (!ok || !std::isfinite(v))
-        throw std::invalid_argument(std::string("slip detector: slip.") + what + " = " + std::to_string(v) +
-                                    ", expected " + bound);
-    };
-    need(trip_share > 0.0 && trip_share <= 1.0, "trip_share", trip_share, "in (0, 1]");
-    need(filter_time > 0.0, "filter_time", filter_time, "> 0 s");
-    need(dwell_time >= 0.0, "dwell_time", dwell_time, ">= 0 s");
-    need(boost >= 1.0, "boost", boost, ">= 1");
-    need(hold_time >= 0.0, "hold_time", hold_time, ">= 0 s");
-    need(relax_time > 0.0, "relax_time", relax_time, "> 0 s");
-  }
+  void validate() const;
 };
 
 class SlipDetector {
@@ -73,7 +61,12 @@ class SlipDetector {
   /// law's target [N] and its settings; `armed` false (the object not yet lifted) only
   /// follows the readings. Returns the squeeze target to use [N].
   double update(double dt, const Vec2& load, double squeeze, double target, const GripForceSettings& g, bool armed) {
-    const double k = 1.0 - std::exp(-dt / s_.filter_time);
+    if (dt != dt_) {  // (the period is constant: the exponentials once)
+      dt_ = dt;
+      k_ = 1.0 - std::exp(-dt / s_.filter_time);
+      relax_ = std::exp(-dt / s_.relax_time);
+    }
+    const double k = k_;
     load_ += k * (load.norm() - load_);
     squeeze_ += k * (squeeze - squeeze_);
     // a squeeze below the law's floor carries no meaning for the use (contact not yet made)
@@ -87,7 +80,7 @@ class SlipDetector {
       const double want = s_.boost * g.aim * g.margin * load_ / (2.0 * g.friction_min);
       raised_ = std::max(raised_, std::min(want, g.force_max));
     } else if (since_trip_ > s_.hold_time) {
-      raised_ *= std::exp(-dt / s_.relax_time);
+      raised_ *= relax_;
     }
     return std::max(target, raised_);
   }
@@ -106,6 +99,7 @@ class SlipDetector {
   double since_trip_ = std::numeric_limits<double>::infinity();
   bool tripped_ = false;
   int trips_ = 0;
+  double dt_ = -1.0, k_ = 0.0, relax_ = 1.0;  // the filter's and the relaxation's factors at dt_
 };
 
 /// The detector's settings (core/settings.hpp): the gains' "slip" table.
@@ -122,6 +116,11 @@ inline const settings::Table<SlipDetectorSettings>& slipDetectorSettings() {
       number("relax_time", &C::relax_time, "s", closed(1e-6, 100.0), "then relaxes to the law's with this time constant"),
   };
   return t;
+}
+
+inline void SlipDetectorSettings::validate() const {
+  if (const auto v = settings::firstViolation(slipDetectorSettings(), *this))
+    throw std::invalid_argument("slip detector: slip." + v->first + " = " + v->second);
 }
 
 }  // namespace softgrip
