@@ -95,3 +95,23 @@ def test_no_squeeze_drops_the_object_and_the_run_says_so():
     after = run.t > run.drop_time + 0.05
     # independent of the verdict: the object ends well below the tips' midpoint
     assert run.object[after][-1, 1] - run.locked[after][-1, 1] > 0.02
+
+
+def test_the_record_carries_each_tips_contact_force_in_the_gripper_frame():
+    # The grasp record shares the finger record's tip-force columns (fx_f*, fy_f*). With no
+    # field on the tips, a tip feels only the object: nothing out of contact, and in contact a
+    # push away from the object's centre (a finger-frame force not mirrored for finger 1, or a
+    # tip column in place of the force, fails one of the two).
+    rig = grasp.thesis_gripper(FINGER, FINGER, plant="ideal", force=None)
+    run = grasp.simulate(rig, grasp_control.ShapedLockedController(FINGER, FINGER, p_max=3.0),
+                         grasp.thesis_reference(), 0.1)
+    c = run.record.columns
+    for i in (1, 2):
+        f = np.column_stack([c[f"fx_f{i}"], c[f"fy_f{i}"]])
+        away = run.tip[:, 2 * i - 2:2 * i] - run.object[:, :2]
+        touching = run.in_contact[:, i - 1]
+        assert touching.sum() > 20 and (~touching).sum() > 0
+        assert np.all(f[~touching] == 0.0)
+        push = np.sum(f * away, axis=1)[touching]
+        assert np.all(push >= 0.0) and np.mean(push > 0.0) > 0.8
+

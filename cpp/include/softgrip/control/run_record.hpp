@@ -58,26 +58,25 @@ inline Eigen::MatrixXd xThenY(const Eigen::MatrixXd& xy) {
 }
 }  // namespace detail
 
-/// The closed-loop simulator's log as a record of one finger or a hand of log.fingers
-/// (joint or fingertip space, with the truth, the tip force, the camera tip when the rig had
-/// one, the analysis when logged).
-inline RunRecord toRecord(const ClosedLoopLog& log) {
+namespace detail {
+// The record's blocks in record::columns() order: the common columns, then the object's when
+// the run had one.
+inline RunRecord recordOf(const ClosedLoopLog& log, unsigned groups, const GraspLog* grasp) {
   RunRecord r;
   const Eigen::Index T = log.t.size();
   r.layout.fingers = log.fingers;
   r.layout.segments = static_cast<int>(log.q.cols()) / log.fingers;
   r.layout.space = log.space;
-  r.layout.groups = record::kTruth | record::kTipForce | (log.measurement.cols() > 0 ? record::kTipSample : 0u) |
-                    (log.analysis.size() > 0 ? record::kAnalysis : 0u);
+  r.layout.groups = groups;
   r.layout.signals = log.signal_names;
-  detail::RecordFiller f(r, T);
+  RecordFiller f(r, T);
   f.block(log.t);
   f.block(log.q_meas);
   f.block(log.p_meas);
   f.block(log.p_cmd);
   f.block(log.reference);
   f.block(log.fault);
-  if (log.measurement.cols() > 0) {  // tip_t, tip_x, tip_y, tip_valid, tip_seq; 0 where invalid, as the rig
+  if (groups & record::kTipSample) {  // tip_t, tip_x, tip_y, tip_valid, tip_seq; 0 where invalid, as the rig
     Eigen::MatrixXd tip = log.measurement;
     for (Eigen::Index k = 0; k < T; ++k)
       if (tip(k, 3) == 0.0) tip(k, 1) = tip(k, 2) = 0.0;
@@ -86,43 +85,35 @@ inline RunRecord toRecord(const ClosedLoopLog& log) {
   f.block(log.q);
   f.block(log.dq);
   f.block(log.p_chamber);
-  f.block(detail::xThenY(log.tip));
-  f.block(detail::xThenY(log.tip_force));
-  if (log.analysis.size() > 0) f.block(log.analysis);
+  f.block(xThenY(log.tip));
+  f.block(xThenY(log.tip_force));
+  if (grasp) {
+    for (const auto* m : {&grasp->object, &grasp->object_velocity, &grasp->normal_force, &grasp->tangential_force,
+                          &grasp->slip})
+      f.block(*m);
+    f.block(grasp->in_contact);
+  }
+  if (groups & record::kAnalysis) f.block(log.analysis);
   f.block(log.signals);
   f.done();
   return r;
 }
+}  // namespace detail
+
+/// The closed-loop simulator's log as a record of one finger or a hand of log.fingers
+/// (joint or fingertip space, with the truth, the tip force, the camera tip when the rig had
+/// one, the analysis when logged).
+inline RunRecord toRecord(const ClosedLoopLog& log) {
+  return detail::recordOf(log,
+                          record::kTruth | record::kTipForce | (log.measurement.cols() > 0 ? record::kTipSample : 0u) |
+                              (log.analysis.size() > 0 ? record::kAnalysis : 0u),
+                          nullptr);
+}
 
 /// The grasp simulator's log as a record of two fingers of two segments (gripper space, with
-/// the fingers' truth and the object's).
+/// the fingers' truth, their tip forces and the object's truth).
 inline RunRecord toRecord(const GraspLog& log) {
-  RunRecord r;
-  r.layout.fingers = 2;
-  r.layout.segments = 2;
-  r.layout.space = record::Space::Gripper;
-  r.layout.groups = record::kTruth | record::kObject;
-  r.layout.signals = log.signal_names;
-  detail::RecordFiller f(r, log.t.size());
-  f.block(log.t);
-  f.block(log.q_meas);
-  f.block(log.p_meas);
-  f.block(log.p_cmd);
-  f.block(log.reference);
-  f.block(log.fault);
-  f.block(log.q);
-  f.block(log.dq);
-  f.block(log.p_chamber);
-  f.block(detail::xThenY(log.tip));
-  f.block(log.object);
-  f.block(log.object_velocity);
-  f.block(log.normal_force);
-  f.block(log.tangential_force);
-  f.block(log.slip);
-  f.block(log.in_contact);
-  f.block(log.signals);
-  f.done();
-  return r;
+  return detail::recordOf(log, record::kTruth | record::kTipForce | record::kObject, &log);
 }
 
 }  // namespace softgrip

@@ -77,6 +77,11 @@ class GripperRig {
   Vec<4> command() const { return stack(rigs_[0].command(), rigs_[1].command()); }
   /// True tip of finger i (0 or 1) [m], gripper frame, with base and junction deflection.
   Vec2 tip(int finger) const;
+  /// Both tips (x1, y1, x2, y2) [m] and the external forces on them [N], gripper frame.
+  Vec<4> tip() const { return stack(tip(0), tip(1)); }
+  Vec<4> tipForce() const {
+    return stack(GripperFrame::vectorToGripper(0, rigs_[0].tipForce()), GripperFrame::vectorToGripper(1, rigs_[1].tipForce()));
+  }
   /// Object pose (x, y [m], angle [rad]) and velocity; zero when the object is disabled.
   Vec3 objectPose() const { return cfg_.object_enabled ? object_.pose() : Vec3::Zero(); }
   Vec3 objectVelocity() const { return cfg_.object_enabled ? object_.velocity() : Vec3::Zero(); }
