@@ -59,6 +59,10 @@ AdaptiveSlidingControllerT<N>::AdaptiveSlidingControllerT(const FingerModelT<N>&
   if (!(force_limit_ >= 0.0) || !std::isfinite(force_limit_))
     throw std::invalid_argument("adaptive force_limit: expected a finite value >= 0");
   theta0_ = dynamicParameters(model_);
+  if (!(g.contact_residual >= 0.0) || !std::isfinite(g.contact_residual))
+    throw std::invalid_argument("adaptive contact_residual: expected a finite value >= 0 [rad]");
+  contact_bound_ = g.contact_residual * theta0_.segment(n, n).cwiseAbs();
+  if (g.contact_residual == 0.0) contact_bound_.setConstant(std::numeric_limits<double>::infinity());
   if (g.theta_min.size() == 0) {
     theta_min_ = ThetaVec<N>::Zero(3 * n);
   } else if (g.theta_min.size() == 3 * n) {
@@ -233,20 +237,23 @@ bool AdaptiveSlidingControllerT<N>::filterPrediction(double dt, const Measuremen
 template <int N>
 void AdaptiveSlidingControllerT<N>::adaptParameters(double dt, const RegressorMat<N>& Y, bool predict) {
   ytheta_.noalias() = Y.transpose() * s_eff_;
+  const RegressorMat<N>* Z = nullptr;
   if (predict) {
     const RegressorMat<N>& W = dynamicRegressor(model_, pdata_, q_pred_.filtered(), q_pred_.rate(),
                                                 q_pred_.rate(), ddq_pred_);
-    const RegressorMat<N>& Z = dynamicRegressor(model_, zdata_, qd_pred_.filtered(), qd_pred_.rate(),
-                                                qd_pred_.rate(), ddqd_pred_);
+    Z = &dynamicRegressor(model_, zdata_, qd_pred_.filtered(), qd_pred_.rate(), qd_pred_.rate(), ddqd_pred_);
     e_pred_.noalias() = W * theta_hat_;
     e_pred_ -= tau_pred_.filtered();
+    predict = (e_pred_.cwiseAbs().array() <= contact_bound_.array()).all();  // else a contact's torque
+  }
+  if (predict) {
     // (each product into its own preallocated result: a scaled product needs a temporary,
     // and step() must not allocate at Dynamic size)
-    wte_.noalias() = Z.transpose() * e_pred_;
+    wte_.noalias() = Z->transpose() * e_pred_;
     ytheta_ += composite_weight_ * wte_;
     // the prior's pull: forgetting diag(1/Ld) (theta_hat - theta(0)), through P below
     ytheta_ += forgetting_ * info0_.diagonal().cwiseProduct(theta_hat_ - theta0_);
-    wtw_.noalias() = Z.transpose() * Z;
+    wtw_.noalias() = Z->transpose() * *Z;
     info_ += dt * (composite_weight_ * wtw_ - forgetting_ * (info_ - info0_));
     llt_.compute(info_);
     step_ = ytheta_;

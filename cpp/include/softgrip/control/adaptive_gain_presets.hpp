@@ -56,6 +56,10 @@ struct AdaptationScaling {
   /// are learnt within a second or two of motion.
   double composite_weight = 5e4;
   double forgetting = 0.05;
+  /// Contact guard [rad] (AdaptiveSlidingGains::contact_residual). A guard this loose lets an
+  /// estimate 30 % off learn (a tighter one refuses the very residual that teaches it) and
+  /// still refuses the largest contact residuals; docs/control.md, "Adaptation in contact".
+  double contact_residual = 0.3;
   /// Start value of the valve lag the lead compensates [s]; estimated online from there.
   double valve_lag = 0.05;
 };
@@ -113,6 +117,7 @@ AdaptiveSlidingGains adaptiveGainsPreset(const std::string& name, const FingerMo
   g.force_leakage = s.force_leakage;
   g.composite_weight = s.composite_weight;
   g.forgetting = s.forgetting;
+  g.contact_residual = s.contact_residual;
   g.valve_lag = Eigen::VectorXd::Constant(1, s.valve_lag);
   g.estimate_valve_lag = s.valve_lag > 0.0;
   return g;

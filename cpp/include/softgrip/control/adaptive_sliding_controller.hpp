@@ -96,6 +96,11 @@ struct AdaptiveSlidingGains {
   /// gradient law 4-9 alone). With R > 0 the gain Ld becomes the initial covariance of a
   /// least-squares estimate and the law learns from the applied torque alpha p_meas too.
   double composite_weight = 0.0;
+  /// Contact guard of the composite law [rad]: a period whose prediction residual |e_i|
+  /// exceeds contact_residual x K_i(0) on any segment teaches the composite term nothing (that
+  /// period runs the gradient law alone). The prediction assumes a free tip, so a torque that
+  /// large is a contact's, and learnt it would become stiffness. 0: no guard.
+  double contact_residual = 0.0;
   /// Forgetting rate of the least-squares information towards its start diag(1/Ld) [1/s]:
   /// the memory of the estimate (~1/forgetting s); keeps the gain from vanishing.
   double forgetting = 0.05;
@@ -169,6 +174,7 @@ class AdaptiveSlidingControllerT final : public ControllerT<N> {
   Vec<N> Kv_, Kp_, Lambda_, dead_zone_;
   double leakage_, force_leakage_;
   ThetaVec<N> Ld_, theta0_, theta_min_, theta_max_, theta_hat_;
+  Vec<N> contact_bound_;  ///< |e_i| above it: a contact period (contact_residual K_i(0)) [N m]
   Vec2 Lf_ = Vec2::Constant(3.0), f_hat_ = Vec2::Zero();
   bool adapt_parameters_, estimate_force_;
   double force_limit_;

@@ -77,6 +77,8 @@ inline const settings::Table<AdaptiveSlidingGains>& adaptiveSlidingSettings() {
       controller_settings::rateLimit(&G::rate_limit),
       number("composite_weight", &G::composite_weight, "rad/(N m s)", nonNegative(),
              "weight R of the prediction error in the composite law (0: off)"),
+      number("contact_residual", &G::contact_residual, "rad", nonNegative(),
+             "the composite law skips periods whose residual exceeds this x K(0) (0: never)"),
       number("forgetting", &G::forgetting, "1/s", nonNegative(), "forgetting of the least-squares information"),
       number("prediction_cutoff_hz", &G::prediction_cutoff_hz, "Hz", positive(), "corner of the prediction filter"),
       number("sensor_lag", &G::sensor_lag, "s", closed(0.0, 1.0), "the flex chain's lag, matched on the pressure")
