@@ -195,19 +195,30 @@ void fingerPid(double seconds, int repeats) {
   report("finger-pid", seconds, repeats, ms, "late RMSE " + std::to_string(lateRmse(log.q, log.jointReference())) + " rad");
 }
 
+// Chapter 7's grasp on the virtual plant, as softgrip.experiments.chapter7.run_protocol(finger,
+// "virtual") sets it up: 3 bar valves, the cameras, 0.3 N down on both tips from 1 s, the
+// gripping spring's design stiffness, the start angles and grasp pressures it computes.
 void grasp(double seconds, int repeats) {
   const FingerModel2 f = FingerModel2::thesis();
   GripperRigConfig cfg;
   for (int i = 0; i < 2; ++i) {
-    cfg.finger[i].camera.enabled = true;  // the virtual plant: the camera on both fingers
-    cfg.finger[i].seed = 7 + 101 * i;
+    VirtualRigConfig& c = cfg.finger[i];
+    c.p_max = 3.0;
+    c.camera.enabled = true;
+    c.force.enabled = true;
+    c.force.start = 1.0;
+    c.force.force = Vec2(0.0, 0.3);
+    c.seed = 71 + 101 * i;
   }
   GripperRig rig(f, f, cfg);
   ShapedLockedGains g = shapedLockedVirtualRigGains();
+  g.p_max = 3.0;
+  g.gripping_stiffness = 30.65625;  // chapter7.design_stiffness(): 50 g, friction 0.8, safety 2
   g.use_camera_tips = true;
   ShapedLockedController c(f, f, GripperFrame{}, g);
   const auto ref = thesisGraspReference();
-  const Vec<4> q0(1.0, 1.4, 1.0, 1.4), p0(1.0, 1.2, 1.0, 1.2);  // a grasp in hand (test_one_period_gripper)
+  const Vec<4> q0(0.443794317, 1.768831205, 0.900782313, 0.727678575);  // grasp.start_angles
+  const Vec<4> p0(0.920228639, 2.022103548, 1.391118341, 0.938323936);  // grasp.grasp_pressures
   GraspLog log;
   const double ms = medianMs([&] { log = runGrasp(rig, c, *ref, seconds, q0, p0); }, repeats);
   report("grasp", seconds, repeats, ms, log.dropped ? "object DROPPED" : "object held");

@@ -201,7 +201,7 @@ def profile_cases(driver: Path, seconds: float, work: Path, verbose: bool) -> li
 
 # --- the Python runs ---------------------------------------------------------------------------
 
-PY_SETUP = {
+PY_SETUP = {  # case -> the setup, ending in `run`, one run (SECONDS: the run's length)
     "python closed loop": """
         import softgrip
         from softgrip import _core, control, references
@@ -211,6 +211,21 @@ PY_SETUP = {
         c = control.AdaptiveSlidingController(chapter5.controller_estimate(finger), preset="normalised")
         ref = references.thesis_adaptive_free()
         run = lambda: control.simulate_closed_loop(rig, c, ref, SECONDS)
+    """,
+    "python sweep run": """
+        import itertools
+        from pathlib import Path
+        from softgrip.sweep import parse_spec
+        from softgrip.sweep.run import run_index
+        text = Path(SPEC).read_text().replace("runs = 1000 ", "runs = 10 ", 1)
+        text = text.replace("duration = 20.0", f"duration = {SECONDS}").replace("transient = 10.0", "transient = 1.0")
+        text = text.replace('controllers = ["adaptive", "pid"]', 'controllers = ["adaptive"]')
+        head, tail = text.split("[controller.pid]")
+        text = head + tail.split("\\n", 2)[2]  # the PID's table (its header comment and one line) out
+        study = parse_spec(text, "profile")
+        index = itertools.count()
+        # one run of the study as a sweep's worker runs it: draw, build, simulate, score
+        run = lambda: run_index(study, next(index))
     """,
     "python ident simulation": """
         import numpy as np
@@ -225,13 +240,23 @@ PY_SETUP = {
         run = lambda: chain.apply(_core.simulate_sampled(finger, q0, dq0, P, 1e-3, 1), 1e-3, q0, dq0)
     """,
 }
-# the C++ functions a Python run calls: everything in them is _core's, the rest is Python's
-PY_CORE = {"python closed loop": r"softgrip::simulateClosedLoop<|logDict\(",
-           "python ident simulation": r"softgrip::simulateSampled<"}
+SPEC = Path(__file__).resolve().parents[1] / "examples" / "sweep_fidelity.toml"
+# case -> (the C++ functions the run calls into: everything in them is _core's, the rest is
+# Python's; the plant's function)
+PY_CORE = {"python closed loop": (r"softgrip::simulateClosedLoop<|logDict\(", PLANT),
+           "python sweep run": (r"softgrip::simulateClosedLoop<|logDict\(", PLANT),
+           "python ident simulation": (r"softgrip::simulateSampled<", ROS2)}
+PY_WHAT = {"python closed loop": "from Python: simulate_closed_loop, the finger-adaptive case",
+           "python sweep run": "from Python: one sweep run (examples/sweep_fidelity.toml, adaptive)",
+           "python ident simulation": "from Python: simulate_sampled + the sensor chain"}
+
+
+def setup_code(setup: str, seconds: float) -> str:
+    return textwrap.dedent(setup).replace("SECONDS", repr(seconds)).replace("SPEC", repr(str(SPEC)))
 
 
 def python_script(setup: str, runs: int, seconds: float) -> str:
-    body = textwrap.dedent(setup).replace("SECONDS", repr(seconds))
+    body = setup_code(setup, seconds)
     return body + "\nrun()\n" * 1 + f"for _ in range({runs - 1}):\n    run()\n"
 
 
@@ -253,29 +278,29 @@ def profile_python(seconds: float, work: Path) -> list[dict]:
             profs[runs] = Profile(out)
         one = lambda f: (f(profs[3]) - f(profs[1])) / 2  # noqa: E731
         total = one(lambda p: p.total)
-        row = dict(case=case, what="from Python: " + ("simulate_closed_loop, the finger-adaptive case"
-                                                      if "loop" in case else "simulate_sampled + sensor chain"))
-        row.update(split_python(profs, one, total, periods, PY_CORE[case]))
+        row = dict(case=case, what=PY_WHAT[case])
+        row.update(split_python(one, total, periods, *PY_CORE[case]))
         row["wall_ms"] = python_wall_ms(setup, seconds)
         rows.append(row)
     return rows
 
 
-def split_python(profs, one, total, periods, core_pattern) -> dict:
-    plant = one(lambda p: p.inclusive(PLANT))
-    sensing = one(lambda p: p.inclusive(SENSING))
+def split_python(one, total, periods, core_pattern, plant_pattern) -> dict:
+    plant = one(lambda p: p.inclusive(plant_pattern))
+    sensing = one(lambda p: p.inclusive(SENSING, callers=plant_pattern))
     control = one(lambda p: p.inclusive(CONTROL))
     reference = one(lambda p: p.inclusive(REFERENCE))
     core = one(lambda p: p.inclusive(core_pattern))
+    to_dict = one(lambda p: p.inclusive(r"logDict\("))
     per = lambda x: x / periods  # noqa: E731
     return dict(total=per(total), plant=per(plant - sensing), sensing=per(sensing), control=per(control),
                 reference=per(reference), rest=per(core - plant - control - reference), python=per(total - core),
-                rest_parts=[])
+                rest_parts=[("logDict (the C++ log -> a dict of numpy arrays)", to_dict)] if to_dict else [])
 
 
 def python_wall_ms(setup: str, seconds: float) -> float:
     ns: dict = {}
-    exec(textwrap.dedent(setup).replace("SECONDS", repr(seconds)), ns)
+    exec(setup_code(setup, seconds), ns)
     ns["run"]()
     times = []
     for _ in range(3):
@@ -303,15 +328,17 @@ def profile_segments(driver: Path, work: Path, ns: range, calls: int) -> dict[in
     return out
 
 
-def cubic_shares(ns, ys) -> list[float]:
-    """Least-squares y = a + b n + c n^2 + d n^3; the share of each term at the largest n."""
+def cubic_fit(ns, ys):
+    """Non-negative least squares y = a + b n + c n^2 + d n^3 (an unconstrained fit of four
+    terms to these counts trades large terms of opposite sign): (a, b, c, d) and each term's
+    share at the largest n."""
     import numpy as np
+    from scipy.optimize import nnls
 
     n = np.asarray(ns, float)
-    A = np.column_stack([n ** k for k in range(4)])
-    coef = np.linalg.lstsq(A, np.asarray(ys, float), rcond=None)[0]
+    coef = nnls(np.column_stack([n ** k for k in range(4)]), np.asarray(ys, float))[0]
     terms = coef * n[-1] ** np.arange(4)
-    return list(terms / terms.sum())
+    return coef, terms / terms.sum()
 
 
 def slope(ns, ys) -> float:
@@ -367,8 +394,9 @@ def print_segments(table: dict[int, dict[str, float]]) -> None:
                   ", ".join(f"{k} {slope(sub, [table[n][k] for n in sub]):.2f}" for k in names))
     if len(ns) >= 5:
         for k in names:
-            shares = cubic_shares(ns, [table[n][k] for n in ns])
-            print(f"{k}: fit a + b n + c n^2 + d n^3, shares of the terms at n = {ns[-1]}: " +
+            coef, shares = cubic_fit(ns, [table[n][k] for n in ns])
+            print(f"{k}: non-negative fit {coef[0]:.0f} + {coef[1]:.0f} n + {coef[2]:.1f} n^2 + {coef[3]:.2f} n^3; "
+                  f"at n = {ns[-1]} the terms' shares " +
                   ", ".join(f"{t} {100 * v:.0f}%" for t, v in zip(("1", "n", "n^2", "n^3"), shares)))
 
 
