@@ -97,6 +97,12 @@ class Profile:
         return sum(c for (caller, callee), c in self.edges.items()
                    if callee in inside and caller not in inside and (by is None or caller in by))
 
+    def inclusive_object(self, name: str) -> int:
+        """Instructions in every call into a function of the object file whose path contains
+        `name` from a function of another object (e.g. Python -> softgrip's _core)."""
+        inside = lambda f: name in self.object_of.get(f, "")  # noqa: E731
+        return sum(c for (caller, callee), c in self.edges.items() if inside(callee) and not inside(caller))
+
     def calls_into(self, pattern: str) -> dict[str, int]:
         """Who calls the matching functions (caller -> instructions), for checking a split."""
         inside = self.functions(pattern)
@@ -241,11 +247,11 @@ PY_SETUP = {  # case -> the setup, ending in `run`, one run (SECONDS: the run's 
     """,
 }
 SPEC = Path(__file__).resolve().parents[1] / "examples" / "sweep_fidelity.toml"
-# case -> (the C++ functions the run calls into: everything in them is _core's, the rest is
-# Python's; the plant's function)
-PY_CORE = {"python closed loop": (r"softgrip::simulateClosedLoop<|logDict\(", PLANT),
-           "python sweep run": (r"softgrip::simulateClosedLoop<|logDict\(", PLANT),
-           "python ident simulation": (r"softgrip::simulateSampled<", ROS2)}
+# case -> the plant's function in the installed _core (a Release build: the bindings' own
+# functions have no symbols and identification's ROS2 steps are inlined, so that run's _core
+# call is not split). Everything in calls from outside _core into _core is _core's (the C++
+# run and the conversion of its log to numpy arrays); the rest of the run is Python's.
+PY_PLANT = {"python closed loop": PLANT, "python sweep run": PLANT, "python ident simulation": None}
 PY_WHAT = {"python closed loop": "from Python: simulate_closed_loop, the finger-adaptive case",
            "python sweep run": "from Python: one sweep run (examples/sweep_fidelity.toml, adaptive)",
            "python ident simulation": "from Python: simulate_sampled + the sensor chain"}
@@ -279,23 +285,26 @@ def profile_python(seconds: float, work: Path) -> list[dict]:
         one = lambda f: (f(profs[3]) - f(profs[1])) / 2  # noqa: E731
         total = one(lambda p: p.total)
         row = dict(case=case, what=PY_WHAT[case])
-        row.update(split_python(one, total, periods, *PY_CORE[case]))
+        row.update(split_python(one, total, periods, PY_PLANT[case]))
         row["wall_ms"] = python_wall_ms(setup, seconds)
         rows.append(row)
     return rows
 
 
-def split_python(one, total, periods, core_pattern, plant_pattern) -> dict:
-    plant = one(lambda p: p.inclusive(plant_pattern))
-    sensing = one(lambda p: p.inclusive(SENSING, callers=plant_pattern))
-    control = one(lambda p: p.inclusive(CONTROL))
-    reference = one(lambda p: p.inclusive(REFERENCE))
-    core = one(lambda p: p.inclusive(core_pattern))
-    to_dict = one(lambda p: p.inclusive(r"logDict\("))
+def split_python(one, total, periods, plant_pattern) -> dict:
+    core = one(lambda p: p.inclusive_object("softgrip/_core"))
+    if plant_pattern is None:  # not split: all of _core's call as the plant's
+        plant = sensing = control = reference = 0.0
+        plant = core
+    else:
+        plant = one(lambda p: p.inclusive(plant_pattern))
+        sensing = one(lambda p: p.inclusive(SENSING, callers=plant_pattern))
+        control = one(lambda p: p.inclusive(CONTROL))
+        reference = one(lambda p: p.inclusive(REFERENCE))
     per = lambda x: x / periods  # noqa: E731
     return dict(total=per(total), plant=per(plant - sensing), sensing=per(sensing), control=per(control),
                 reference=per(reference), rest=per(core - plant - control - reference), python=per(total - core),
-                rest_parts=[("logDict (the C++ log -> a dict of numpy arrays)", to_dict)] if to_dict else [])
+                rest_parts=[])
 
 
 def python_wall_ms(setup: str, seconds: float) -> float:
