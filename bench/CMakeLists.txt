@@ -15,5 +15,7 @@ endforeach()
 
 # The profiling driver (bench/profile_runs.py runs it under callgrind): one simulated run per
 # invocation, its top-level functions kept out of line so that the profile can tell them apart.
-add_executable(profile_runs ${CMAKE_CURRENT_SOURCE_DIR}/profile_runs.cpp)
-target_link_libraries(profile_runs PRIVATE softgrip_model softgrip_plant softgrip_control)
+if(TARGET softgrip_plant AND TARGET softgrip_control)
+  add_executable(profile_runs ${CMAKE_CURRENT_SOURCE_DIR}/profile_runs.cpp)
+  target_link_libraries(profile_runs PRIVATE softgrip_model softgrip_plant softgrip_control)
+endif()
