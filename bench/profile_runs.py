@@ -294,8 +294,7 @@ def profile_python(seconds: float, work: Path) -> list[dict]:
 def split_python(one, total, periods, plant_pattern) -> dict:
     core = one(lambda p: p.inclusive_object("softgrip/_core"))
     if plant_pattern is None:  # not split: all of _core's call as the plant's
-        plant = sensing = control = reference = 0.0
-        plant = core
+        plant, sensing, control, reference = core, 0.0, 0.0, 0.0
     else:
         plant = one(lambda p: p.inclusive(plant_pattern))
         sensing = one(lambda p: p.inclusive(SENSING, callers=plant_pattern))
