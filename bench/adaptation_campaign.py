@@ -14,7 +14,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python")
 import numpy as np  # noqa: E402
 import test_adaptation_scaling as T  # noqa: E402
 import softgrip  # noqa: E402
-from softgrip import _core, control, references  # noqa: E402
+from softgrip import _core
+from softgrip.finger import control, references  # noqa: E402
 from softgrip.experiments import chapter5  # noqa: E402
 
 

@@ -10,7 +10,8 @@ import time
 import numpy as np
 
 import softgrip
-from softgrip import cartesian, control, references
+from softgrip.tip import control as cartesian
+from softgrip.finger import control, references
 from softgrip.experiments import chapter6
 
 

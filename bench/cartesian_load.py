@@ -20,7 +20,7 @@ import argparse
 import numpy as np
 
 import softgrip
-from softgrip import cartesian
+from softgrip.tip import control as cartesian
 from softgrip.experiments import chapter6
 
 P_MAX = chapter6.P_MAX

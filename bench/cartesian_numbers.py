@@ -2,7 +2,7 @@
 
 Per finger (the thesis finger, docs/control.md's three random fingers and three from --seed),
 path (the chapter-6 path shrunk to fit, a 12 x 10 mm ellipse; both held at rest with and
-without the load) and plant (ideal, virtual: softgrip.cartesian_numbers): the RMSE of the true
+without the load) and plant (ideal, virtual: softgrip.experiments.chapter6_load): the RMSE of the true
 tip over t >= 2 s of 20 s without load and with 0.2 N along +x from 5 to 15 s, for the adaptive
 Jacobian controller (load observer, the compliance identified from the load-cell holds) and
 feedback linearisation; the mean offset one second after the load came on and the largest
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import argparse
 
-from softgrip import cartesian_numbers as cn
+from softgrip.experiments import chapter6_load as cn
 from softgrip.experiments import chapter6
 
 

@@ -2,10 +2,10 @@
 "Load rejection over the pty rig"): softgrip-rig --controller cartesian-adaptive on a real pty
 against softgrip-virtual-rig --tip-udp (the board and the camera's tip stream, 60 Hz / 25 ms),
 beside the same controller in the rig's offline twin (softgrip-rig --offline) and in the
-Python simulations of bench/cartesian_numbers.py (softgrip.cartesian_numbers: the ideal plant
+Python simulations of bench/cartesian_numbers.py (softgrip.experiments.chapter6_load: the ideal plant
 and the virtual one).
 
-Setting (chapter 6, as softgrip.cartesian_numbers): the thesis finger as the plant, the
+Setting (chapter 6, as softgrip.experiments.chapter6_load): the thesis finger as the plant, the
 controller's model at 70 % (lengths, masses, K, D, alpha; given to the rig with --params),
 base and junction compliance 2 and 3 rad/(N m), the 12 x 10 mm ellipse of
 ``cartesian_numbers.ellipse_path`` (omega 1 rad/s; held at rest with and without the load),
@@ -42,10 +42,11 @@ from pathlib import Path
 
 import numpy as np
 
-from softgrip import cartesian, cartesian_numbers as cn
+from softgrip.tip import control as cartesian
+from softgrip.experiments import chapter6_load as cn
 from softgrip.experiments import chapter6
-from softgrip.finger import Finger
-from softgrip.record import read
+from softgrip.finger.model import Finger
+from softgrip.rig.record import read
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 from rig_harness import VirtualRig, find_apps, read_log, read_truth_log, true_tip_rmse  # noqa: E402
@@ -70,11 +71,11 @@ def write_params(path: Path, est: Finger) -> None:
 
 def rig_config(d: Path, link: Path, port: int, centre, amp, q0, load: bool, compliance_file: str | None,
                seed: int, observer=()) -> Path:
-    """examples/rig.toml with chapter 6's virtual rig (softgrip.cartesian_numbers 'virtual':
+    """examples/rig.toml with chapter 6's virtual rig (softgrip.experiments.chapter6_load 'virtual':
     the plant's defaults, its compliance and load, the camera) and the tip stream."""
     text = (REPO / "examples" / "rig.toml").read_text()
     text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{link}"', text)
-    # the plant's own defaults (softgrip.cartesian_numbers' virtual plant sets no noise keys)
+    # the plant's own defaults (softgrip.experiments.chapter6_load' virtual plant sets no noise keys)
     text = re.sub(r"(?m)^(flex_noise|pressure_noise) = .*\n", "", text)
 
     def sub(key, value):
@@ -159,7 +160,7 @@ def rig_run(apps, d: Path, args, load, compliance_file, controller, offline: boo
 
 
 def python_rmse(finger, ref, plant, compliance, load, controller, seed, duration):
-    """softgrip.cartesian_numbers.run for `duration` s: the true tip's RMSE over t >= 2 s and
+    """softgrip.experiments.chapter6_load.run for `duration` s: the true tip's RMSE over t >= 2 s and
     the camera-tip one the rig's logs are judged by."""
     r = cartesian.simulate(cn.rig(finger, plant, seed, cn.FORCE if load else np.zeros(2)),
                            cn.controller(controller, finger, np.asarray(compliance, float), plant), ref,

@@ -1,7 +1,7 @@
 """The 5 mm step of issue 24 item 3 per finger and plant (docs/control.md, "The 5 mm step").
 
 Chapter 6's setting (estimates at 70 %, base and junction compliance, the controller given
-the compliance identified from the load-cell holds; softgrip.cartesian_numbers): from rest at
+the compliance identified from the load-cell holds; softgrip.experiments.chapter6_load): from rest at
 the centre of each finger's 12 x 10 mm ellipse (or, where none is held, of its shrunk
 chapter-6 path) after 8 s of adaptation, a 5 mm step of the
 reference (no shaping), judged by the plant's true tip: when it first comes within
@@ -18,7 +18,7 @@ from __future__ import annotations
 import argparse
 import ast
 
-from softgrip import cartesian_numbers as cn
+from softgrip.experiments import chapter6_load as cn
 from softgrip.experiments import chapter6
 
 

@@ -11,7 +11,8 @@ import statistics
 import time
 
 import softgrip
-from softgrip import _core, control, references
+from softgrip import _core
+from softgrip.finger import control, references
 from softgrip.experiments import chapter5
 
 

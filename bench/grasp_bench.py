@@ -12,7 +12,7 @@ import time
 import numpy as np
 
 import softgrip
-from softgrip import grasp
+from softgrip.hands import grasp
 from softgrip.experiments import chapter7
 
 DURATION = 10.0

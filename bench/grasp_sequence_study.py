@@ -19,9 +19,9 @@ from multiprocessing import Pool
 import numpy as np
 
 import softgrip
-from softgrip import grasp, grasp_control
+from softgrip.hands import grasp, shaped_locked as grasp_control
 from softgrip.experiments import chapter7
-from softgrip.uncertainty import scaled_estimate
+from softgrip.study.uncertainty import scaled_estimate
 
 FINGER = softgrip.Finger.thesis()
 #: what the controller is told: the study's bounds, and the grip's floor and cap

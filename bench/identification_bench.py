@@ -10,9 +10,9 @@ import time
 
 import softgrip
 from softgrip import _core
-from softgrip.identification import equation_error, identify
-from softgrip.excitation import multisine, run_on_rig
-from softgrip.riglog import RigLog
+from softgrip.finger.identification import equation_error, identify
+from softgrip.finger.excitation import multisine, run_on_rig
+from softgrip.rig.log import RigLog
 
 
 def median_time(fn, repeats):

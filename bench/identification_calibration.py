@@ -24,8 +24,8 @@ from scipy import stats
 
 import softgrip
 from softgrip import _core
-from softgrip.identification import identify
-from softgrip.excitation import multisine, ramp, run_on_rig
+from softgrip.finger.identification import identify
+from softgrip.finger.excitation import multisine, ramp, run_on_rig
 
 NAMES = ["K1", "K2", "D1", "D2", "alpha1", "alpha2"]
 ONE_SIGMA, TWO_SIGMA = math.erf(1 / math.sqrt(2)), math.erf(2 / math.sqrt(2))

@@ -5,7 +5,7 @@ Logs from the independent generator of the tests (tests/python/independent_rig.p
 LSODA on the plain numpy finger model, its own valve lag, multisine and ramp; the angle read
 late from the dense output, white noise, a *digital* scipy Butterworth or Bessel filter,
 optional ADC quantisation; softgrip's sensor model is not used). Per finger (drawn by
-softgrip.uncertainty.random_finger: lengths 50-90 mm, masses 10-30 g, K 0.04-0.10, D 2-5 mN m
+softgrip.study.uncertainty.random_finger: lengths 50-90 mm, masses 10-30 g, K 0.04-0.10, D 2-5 mN m
 s, alpha 0.05-0.09, valve lags 20-80 ms) ``--chains`` chains: butter or bessel, order 1-3,
 corner 15-45 Hz, delay 0-4 ms, quantum 0 or 1.5 mrad, noise seed. Each log is identified by
 the default `identify(log, known=...)` (the assumed chain: rc 1 at 30 Hz, no delay; the chain
@@ -35,9 +35,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 
 import independent_rig as ir  # noqa: E402
-from softgrip.identification import identify  # noqa: E402
-from softgrip.riglog import RigLog  # noqa: E402
-from softgrip.uncertainty import random_finger  # noqa: E402
+from softgrip.finger.identification import identify  # noqa: E402
+from softgrip.rig.log import RigLog  # noqa: E402
+from softgrip.study.uncertainty import random_finger  # noqa: E402
 
 NAMES = ["K_1", "K_2", "D_1", "D_2", "alpha_1", "alpha_2"]
 TARGET_BIAS = {"K": 0.02, "D": 0.05, "alpha": 0.02}

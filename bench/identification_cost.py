@@ -28,7 +28,7 @@ import time
 def make_log(path: str, duration: float, seed: int = 1) -> int:
     import softgrip
     from softgrip import _core
-    from softgrip.excitation import multisine, run_on_rig
+    from softgrip.finger.excitation import multisine, run_on_rig
 
     log = run_on_rig(_core.VirtualRig(softgrip.Finger.thesis(), None, seed),
                      multisine(duration=duration))
@@ -37,9 +37,9 @@ def make_log(path: str, duration: float, seed: int = 1) -> int:
 
 
 def identify_case(path: str, case: str):
-    from softgrip.identification import identify
-    from softgrip.riglog import RigLog
-    from softgrip.sensor import SensorChain
+    from softgrip.finger.identification import identify
+    from softgrip.rig.log import RigLog
+    from softgrip.finger.sensor import SensorChain
 
     log = RigLog.read_csv(path)
     if case == "known":
@@ -61,7 +61,7 @@ def memory_child(path: str, case: str) -> None:
     import tracemalloc
 
     import softgrip  # noqa: F401  (the baseline is after the import)
-    import softgrip.identification  # noqa: F401
+    import softgrip.finger.identification  # noqa: F401
 
     base = peak_rss()
     tracemalloc.start()

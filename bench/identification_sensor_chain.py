@@ -27,8 +27,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 
 import independent_rig as ir  # noqa: E402
-from softgrip.identification import identify  # noqa: E402
-from softgrip.riglog import RigLog  # noqa: E402
+from softgrip.finger.identification import identify  # noqa: E402
+from softgrip.rig.log import RigLog  # noqa: E402
 
 
 def draw(rng):

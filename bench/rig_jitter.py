@@ -24,8 +24,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-from softgrip.live_feed import FeedReceiver
-from softgrip.record import read as read_record
+from softgrip.rig.live_feed import FeedReceiver
+from softgrip.rig.record import read as read_record
 
 REPO = Path(__file__).resolve().parents[1]
 

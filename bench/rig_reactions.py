@@ -86,7 +86,7 @@ def board_watchdog(apps, tmp):
 def sigint_in_handshake(apps, tmp):
     import tty
 
-    from softgrip import protocol
+    from softgrip.rig import protocol
 
     master, slave = os.openpty()
     tty.setraw(slave)

@@ -10,7 +10,7 @@ friction >= 0.5, mass <= 20 g) and holds it on the chapter-7 path. Slip is induc
   heavy    an object 1.5-2.5 x heavier than the told bound (30-50 g), judged from the lift;
   slick    pads of friction 0.3-0.4, below the told bound (what the detector cannot see);
 and held runs (no push, the told bounds true) of `--held` s count the false triggers. Truth is
-the plant's contact state (softgrip.slip: a pad sliding faster than 1 mm/s for at least 0.2 mm);
+the plant's contact state (softgrip.hands.slip: a pad sliding faster than 1 mm/s for at least 0.2 mm);
 the controller reads only its pressures, angles and (virtual rig) camera tips. Prints per plant
 and case: events, detected within 50 ms, latency (median / max), stop time (median / max)
 against 50 ms + the valve lag, and false triggers per minute.
@@ -25,7 +25,7 @@ from multiprocessing import Pool
 import numpy as np
 
 import softgrip
-from softgrip import grasp, grasp_control, slip
+from softgrip.hands import grasp, shaped_locked as grasp_control, slip
 from softgrip.experiments import chapter7
 
 FINGER = softgrip.Finger.thesis()

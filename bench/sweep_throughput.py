@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 import softgrip
-from softgrip.sweep import local_client, parse_spec, sweep
+from softgrip.study import local_client, parse_spec, sweep
 
 SPEC = Path(__file__).resolve().parents[1] / "examples" / "sweep_fidelity.toml"
 
@@ -41,7 +41,7 @@ def rate(client, runs: int) -> tuple[float, float]:
 def cpu_per_run(runs: int) -> tuple[float, float]:
     """(median CPU time, median wall time) [s] of one run in this process: the CPU time does
     not count the time other processes had the core, the wall time does."""
-    from softgrip.sweep.run import run_index
+    from softgrip.study.run import run_index
 
     s = study(runs)
     cpu, wall = [], []

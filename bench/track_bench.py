@@ -19,7 +19,7 @@ import time
 import cv2
 import numpy as np
 
-from softgrip import tip_stream as ts
+from softgrip.rig import tip_stream as ts
 from softgrip.tracking import TipTracker
 from softgrip.tracking import render
 from softgrip.tracking.calibration import BoardSpec, FingerMarker, board_pose, calibrate_from_board

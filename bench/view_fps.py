@@ -18,9 +18,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 import softgrip
-from softgrip import control, references
-from softgrip.live_feed import FeedReceiver
-from softgrip.live_view import RunView
+from softgrip.finger import control, references
+from softgrip.rig.live_feed import FeedReceiver
+from softgrip.rig.live_view import RunView
 
 
 def main() -> None:

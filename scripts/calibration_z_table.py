@@ -13,8 +13,8 @@ import numpy as np
 
 import softgrip
 from softgrip import _core
-from softgrip.calibration import approach_directions, calibrate, find_holds
-from softgrip.excitation import calibration_staircase, run_on_rig
+from softgrip.finger.calibration import approach_directions, calibrate, find_holds
+from softgrip.finger.excitation import calibration_staircase, run_on_rig
 
 KEYS = ("offset", "scale", "hysteresis", "drift")
 

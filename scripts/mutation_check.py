@@ -109,7 +109,7 @@ class Mutant:
 
 
 ASC = "cpp/src/control/adaptive_sliding_controller.cpp"
-SWEEP_RUNNER = "python/softgrip/sweep/runner.py"
+SWEEP_RUNNER = "python/softgrip/study/runner.py"
 BATCHES = "    return [indices[k:k + size] for k in range(0, len(indices), size)]\n"
 MUTANTS = [
     # --- no allocation in a control step (a dynamic Eigen temporary, as issue 9 names it)
@@ -208,13 +208,13 @@ MUTANTS = [
     Mutant("board channel count check off by one", "cpp/src/rt/rig_loop.cpp",
            "if (want[k] >= have[k])", "if (want[k] > have[k])", "board-channels"),
     # --- identification
-    Mutant("output-error standard errors 2x too large", "python/softgrip/identification.py",
+    Mutant("output-error standard errors 2x too large", "python/softgrip/finger/identification.py",
            "se = np.sqrt(np.maximum(np.diag(cov), 0.0))\n    rms",
            "se = 2.0 * np.sqrt(np.maximum(np.diag(cov), 0.0))\n    rms", "se-calibration"),
-    Mutant("output-error standard errors 2x too small", "python/softgrip/identification.py",
+    Mutant("output-error standard errors 2x too small", "python/softgrip/finger/identification.py",
            "se = np.sqrt(np.maximum(np.diag(cov), 0.0))\n    rms",
            "se = 0.5 * np.sqrt(np.maximum(np.diag(cov), 0.0))\n    rms", "se-calibration"),
-    Mutant("equation error: known part with the wrong sign", "python/softgrip/identification.py",
+    Mutant("equation error: known part with the wrong sign", "python/softgrip/finger/identification.py",
            "b = -known_part[:, i]", "b = known_part[:, i]", "equation-error-exact"),
     # --- the sweep: every run exactly once (issue 27)
     Mutant("sweep batcher drops a trailing partial batch", SWEEP_RUNNER, BATCHES,

@@ -7,31 +7,35 @@ conveniences: numpy in and out, named results, identification, experiments, plot
 Main entry points
 -----------------
 - :class:`Finger`, :func:`simulate`: the PCC model (thesis chapter 4) and open-loop runs.
-- :class:`VirtualRig`, :mod:`softgrip.excitation`, :class:`RigLog`: the simulated rig and its logs.
+- :class:`VirtualRig`, :mod:`softgrip.finger.excitation`, :class:`RigLog`: the simulated rig and its logs.
 - :func:`identify`, :func:`validate`: parameters with standard errors from rig logs.
-- :mod:`softgrip.control`, :mod:`softgrip.references`: PID and adaptive-sliding controllers,
+- :mod:`softgrip.finger.control`, :mod:`softgrip.finger.references`: PID and adaptive-sliding controllers,
   references, :func:`simulate_closed_loop` (thesis chapter 5).
 - ``softgrip reproduce``: every implemented thesis experiment, as a Markdown report.
 """
 
-from . import cartesian, control, references
+from . import old_paths
 from ._core import Energy, VirtualRig, default_rig_config
-from .control import (
+from .finger import control, references
+from .finger.control import (
     AdaptiveSlidingController,
     ClosedLoopResult,
     IdealRig,
     PidController,
     simulate_closed_loop,
 )
-from .finger import Finger
-from .identification import IdentificationResult, identify, load_parameters, save_parameters
-from .excitation import Protocol, multisine, ramp, run_on_rig, validation_sine
-from . import record
-from .record import Record
-from .dataframe import read_log, to_dataframe
-from .riglog import RigLog, RigLogError
-from .simulate import Trajectory, simulate
-from .validation import ValidationResult, validate
+from .finger.excitation import Protocol, multisine, ramp, run_on_rig, validation_sine
+from .finger.identification import IdentificationResult, identify, load_parameters, save_parameters
+from .finger.model import Finger
+from .finger.simulate import Trajectory, simulate
+from .finger.validation import ValidationResult, validate
+from .rig import record
+from .rig.dataframe import read_log, to_dataframe
+from .rig.log import RigLog, RigLogError
+from .rig.record import Record
+from .tip import control as cartesian
+
+old_paths.install()
 
 __all__ = [
     "AdaptiveSlidingController",

@@ -5,7 +5,7 @@ which they need, is vendored); these shims put them on the PATH of the environme
 installed softgrip and replace themselves with the real process (signals, exit codes and
 timing are the executable's own). One exception: ``softgrip-rig --mcap OUT.mcap`` keeps this
 process as the rig's parent, to convert the run's record to MCAP after the rig exits
-(:mod:`softgrip.rig_mcap`).
+(:mod:`softgrip.rig.mcap_wrapper`).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def _exec(name: str) -> None:
 
 def rig_main() -> None:
     """softgrip-rig; with ``--mcap OUT.mcap`` it runs as this process's child and its record is
-    converted to MCAP after it exits (softgrip.rig_mcap: never in the rig's process)."""
+    converted to MCAP after it exits (softgrip.rig.mcap_wrapper: never in the rig's process)."""
     args = sys.argv[1:]
     if any(a in ("-h", "--help") for a in args):
         import subprocess
@@ -46,7 +46,7 @@ def rig_main() -> None:
         print(MCAP_HELP)
         raise SystemExit(code)
     if any(a == "--mcap" or a.startswith("--mcap=") for a in args):
-        from .rig_mcap import run_with_mcap
+        from .rig.mcap_wrapper import run_with_mcap
 
         raise SystemExit(run_with_mcap(executable("softgrip-rig"), args))
     _exec("softgrip-rig")

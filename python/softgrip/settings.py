@@ -1,5 +1,5 @@
 """The settings tables declared once in C++ (core/settings.hpp; the virtual rig's in
-plant/virtual_rig_config.hpp), as Python sees them: what ``softgrip.sweep`` takes its rig keys
+plant/virtual_rig_config.hpp), as Python sees them: what ``softgrip.study`` takes its rig keys
 from and what ``scripts/gen_settings_docs.py`` writes docs' key tables from.
 
 Each :class:`Setting` is one dotted key (``camera.rate``) with its kind, unit, default (the
@@ -109,7 +109,7 @@ def gripper_settings() -> SettingsTable:
 
 def controller_settings(form: str = "dict") -> dict[str, SettingsTable]:
     """The controllers' gains tables (control/controller_settings.hpp) by the registry's gains
-    name (``softgrip.control.CONTROLLER_NAMES[i]["gains"]``: pid, adaptive, constant,
+    name (``softgrip.finger.control.CONTROLLER_NAMES[i]["gains"]``: pid, adaptive, constant,
     cartesian_adaptive, cartesian_fl, shaped_locked). ``form``: "dict", the keys the Python
     controllers take; "file", softgrip-rig's TOML spelling (``valve_lag_ms``), where a
     field's ``file_scale`` turns the file's number into the dict's."""

@@ -137,8 +137,8 @@ def run_rig(apps: Path, config: Path, *args: str, timeout: float = 20.0) -> subp
 
 def read_log(path: Path) -> np.ndarray:
     """A rig record's columns as a structured array (log["q_1"], len(log), log.dtype.names),
-    read by softgrip.record (the header block checked against the schema)."""
-    from softgrip.record import read
+    read by softgrip.rig.record (the header block checked against the schema)."""
+    from softgrip.rig.record import read
 
     cols = read(path).columns
     return np.rec.fromarrays(list(cols.values()), names=list(cols))

@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import _core, control, references
-from softgrip.uncertainty import random_finger, scaled_estimate
+from softgrip import _core
+from softgrip.finger import control, references
+from softgrip.study.uncertainty import random_finger, scaled_estimate
 
 N_FINGERS = 20
 SEED = 11
@@ -24,7 +25,7 @@ DURATION, AFTER = 20.0, 10.0
 
 
 def draw_finger(rng):
-    return random_finger(rng)  # the package's definition (softgrip.uncertainty), shared with sweeps
+    return random_finger(rng)  # the package's definition (softgrip.study.uncertainty), shared with sweeps
 
 
 def scaled(f, k):

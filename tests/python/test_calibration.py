@@ -11,12 +11,12 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import softgrip
-import softgrip.record
+import softgrip.rig.record
 from softgrip import _core, apps, cli
-from softgrip.calibration import (Calibration, FlexFit, PressureFit, approach_directions, calibrate, find_holds,
+from softgrip.finger.calibration import (Calibration, FlexFit, PressureFit, approach_directions, calibrate, find_holds,
                                   read_jig_csv)
-from softgrip.excitation import calibration_staircase, run_on_rig
-from softgrip.rig_toml_calibration import new_constants, read_segments, updated_config
+from softgrip.finger.excitation import calibration_staircase, run_on_rig
+from softgrip.rig.toml_calibration import new_constants, read_segments, updated_config
 
 from rig_harness import REPO
 
@@ -162,7 +162,7 @@ def written(tmp_path_factory):
     d = tmp_path_factory.mktemp("calibrate")
     hidden = hidden_constants(41)
     rec, proto = session(141, hidden)
-    softgrip.record.write(rec, d / "cal.csv")
+    softgrip.rig.record.write(rec, d / "cal.csv")
     assert cli.main(["calibrate", str(d / "cal.csv"), "--config", str(CONFIG), "--out", str(d / "rig.toml"),
                      "--json", str(d / "cal.json")]) == 0
     return d, hidden, rec
@@ -235,7 +235,7 @@ def test_compare_reports_the_constant_that_drifted_between_sessions(tmp_path, ca
     moved["flex_offset"][1] += 0.02      # segment 2's sensor slipped by 20 mrad
     moved["pressure_offset"][0] += 0.01  # and chamber 1's sensor by 10 mbar
     for name, h, seed in (("a", hidden, 111), ("b", moved, 112)):
-        softgrip.record.write(session(seed, h, truth=False)[0], tmp_path / f"{name}.csv")
+        softgrip.rig.record.write(session(seed, h, truth=False)[0], tmp_path / f"{name}.csv")
         assert cli.main(["calibrate", str(tmp_path / f"{name}.csv"), "--json", str(tmp_path / f"{name}.json")]) == 0
     capsys.readouterr()
     assert cli.main(["calibrate", "--compare", str(tmp_path / "a.json"), str(tmp_path / "b.json")]) == 0
@@ -252,7 +252,7 @@ def test_compare_reports_the_constant_that_drifted_between_sessions(tmp_path, ca
 ])
 def test_bad_input_is_refused_naming_what_and_where(tmp_path, capsys, args, message):
     rig = _core.VirtualRig(FINGER, {"camera": {"enabled": True}}, seed=5)
-    softgrip.record.write(run_on_rig(rig, calibration_staircase(cycles=1, hold=1.6, move=0.5)).record,
+    softgrip.rig.record.write(run_on_rig(rig, calibration_staircase(cycles=1, hold=1.6, move=0.5)).record,
                           tmp_path / "log.csv")
     (tmp_path / "jig.csv").write_text("t,segment,angle\n1.0,1,0.5\n2.0,1\n")
     args = [a.replace("LOG", str(tmp_path / "log.csv")).replace("JIG", str(tmp_path / "jig.csv")) for a in args]
@@ -262,7 +262,7 @@ def test_bad_input_is_refused_naming_what_and_where(tmp_path, capsys, args, mess
 
 def test_a_log_without_camera_tips_or_jig_is_refused(tmp_path, capsys):
     rig = _core.VirtualRig(FINGER, None, seed=1)
-    softgrip.record.write(run_on_rig(rig, calibration_staircase(cycles=1, hold=1.6, move=0.5)).record,
+    softgrip.rig.record.write(run_on_rig(rig, calibration_staircase(cycles=1, hold=1.6, move=0.5)).record,
                           tmp_path / "log.csv")
     assert cli.main(["calibrate", str(tmp_path / "log.csv")]) == 2
     assert "no camera tips" in capsys.readouterr().err

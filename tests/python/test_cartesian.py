@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import _core, cartesian, control, references
+from softgrip import _core
+from softgrip.tip import control as cartesian
+from softgrip.finger import control, references
 
 
 def pcc_tip(q, L):

@@ -1,9 +1,9 @@
-"""softgrip.chain_shape: the spread of the parameters over the sensor-chain shapes a log
+"""softgrip.finger.chain_shape: the spread of the parameters over the sensor-chain shapes a log
 cannot tell apart, on linear problems whose answer is known in closed form."""
 
 import numpy as np
 
-from softgrip.chain_shape import ShapeAlternative, shape_variance, vuong_statistic
+from softgrip.finger.chain_shape import ShapeAlternative, shape_variance, vuong_statistic
 
 
 def kept_fit(rng, k=4000, n=2, p=3):

@@ -49,7 +49,7 @@ def test_bad_logs_are_refused_naming_file_line_column_and_nothing_is_written(
         ramp_log, tmp_path, capsys, edit, message):
     # the ramp as a plain table (a bare header row t,p_cmd_1,p_1,q_1,...: identification's own
     # format; a record's header block is checked by tests/python/test_record.py)
-    from softgrip.riglog import RigLog
+    from softgrip.rig.log import RigLog
 
     full = RigLog.read_csv(ramp_log)
     plain = RigLog.from_arrays(t=full.t, p_cmd=full.p_cmd, p=full.p, q=full.q).write_csv(tmp_path / "plain.csv")
@@ -95,12 +95,12 @@ def test_subcommands_can_come_from_other_modules(monkeypatch):
 
     mod.register = register
     monkeypatch.setitem(sys.modules, "softgrip_fake_cmd", mod)
-    monkeypatch.setattr(cli, "COMMAND_MODULES", cli.COMMAND_MODULES + ["softgrip_fake_cmd"])
+    monkeypatch.setattr(cli, "COMMANDS", {**cli.COMMANDS, "hello": "softgrip_fake_cmd"})
     assert cli.main(["hello"]) == 7
 
 
 def test_identify_reads_a_log_with_only_t_p_q(ramp_log, tmp_path, capsys):
-    from softgrip.riglog import RigLog
+    from softgrip.rig.log import RigLog
 
     full = RigLog.read_csv(ramp_log)
     slim = RigLog.from_arrays(t=full.t, p=full.p, q=full.q)
@@ -175,7 +175,7 @@ def test_identify_estimates_an_unknown_chain_and_prints_it_with_errors(tmp_path,
     ident = json.loads(out.read_text())["identification"]
     assert ident["sensor"]["estimated"] is True and ident["sensor"]["std_errors"]["delay"] > 0
     # the truth: two 20 Hz sections (2 x 7.5 ms at 1 kHz) and 2 ms, within 1 ms
-    from softgrip.sensor import SensorChain
+    from softgrip.finger.sensor import SensorChain
 
     keys = ("family", "order", "cutoff", "delay")
     est = SensorChain(**{k: ident["sensor"][k] for k in keys})

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import _core, control, references
+from softgrip import _core
+from softgrip.finger import control, references
 from softgrip.experiments import chapter5
 
 
@@ -63,7 +64,7 @@ def test_closed_loop_log_becomes_a_rig_log_that_round_trips(finger, tmp_path):
                                        references.thesis_pid(), 0.5)
     log = res.to_riglog()
     path = log.write_csv(tmp_path / "run.csv")
-    back = softgrip.riglog.RigLog.read_csv(path)
+    back = softgrip.rig.log.RigLog.read_csv(path)
     np.testing.assert_allclose(back.q, res.q_meas)
     np.testing.assert_allclose(back.p_cmd, res.p_cmd)
     np.testing.assert_allclose(back.qd, res.qd)

@@ -12,7 +12,7 @@ import pytest
 import compliance_generator as gen
 import planar_finger as pf
 import softgrip
-from softgrip.compliance import ComplianceData, deflected_tips, identify_compliance
+from softgrip.finger.compliance import ComplianceData, deflected_tips, identify_compliance
 
 SEEDS = range(60)
 

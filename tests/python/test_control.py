@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import control
+from softgrip.finger import control
 
 
 @pytest.fixture

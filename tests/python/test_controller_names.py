@@ -1,15 +1,15 @@
 """The control layer's one table of controller names (control/controller_factory.hpp, exported
-as softgrip.control.CONTROLLER_NAMES): every controller name the sweep and softgrip tune accept
+as softgrip.finger.control.CONTROLLER_NAMES): every controller name the sweep and softgrip tune accept
 is in it, in the right reference space, and the controller the sweep builds reports the
 table's canonical name (what logs and results show)."""
 
 import pytest
 
 import softgrip
-from softgrip.control import CONTROLLER_NAMES, controller_entry
-from softgrip.sweep.grasp_spec import GRASP_CONTROLLERS
-from softgrip.sweep.run import build_controller
-from softgrip.sweep.spec import CONTROLLER_KEYS, TUNABLE
+from softgrip.finger.control import CONTROLLER_NAMES, controller_entry
+from softgrip.study.grasp_spec import GRASP_CONTROLLERS
+from softgrip.study.run import build_controller
+from softgrip.study.spec import CONTROLLER_KEYS, TUNABLE
 
 
 def test_the_table_names_each_controller_once():

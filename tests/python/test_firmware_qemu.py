@@ -1,6 +1,6 @@
 """The board firmware (firmware/) against the real host: the ELF cross-compiled with
 arm-none-eabi-gcc runs in qemu-system-arm, its protocol UART on a pty, and softgrip-rig (or
-this test, with the independent Python codec softgrip.protocol) speaks to it there.
+this test, with the independent Python codec softgrip.rig.protocol) speaks to it there.
 
 In QEMU the sensors and valves are the firmware's plant model (firmware/targets/qemu/plant.c)
 behind the same hardware layer a real board implements; the UARTs and the tick timer are the
@@ -27,8 +27,8 @@ import pytest
 from firmware_harness import Qemu, build_firmware, missing_tools, parse_event
 from rig_harness import EXIT, REPO, find_apps, run_rig, summary_value
 
-from softgrip import protocol as P
-from softgrip.record import read
+from softgrip.rig import protocol as P
+from softgrip.rig.record import read
 
 MISSING = missing_tools()
 pytestmark = [
@@ -281,7 +281,7 @@ def test_firmware_watchdog_vents_when_the_rig_dies(elfs, tmp_path):
 
 @pytest.mark.parametrize("target", TARGETS)
 def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path, target):
-    """The board, spoken to by the independent Python codec (softgrip.protocol): the HelloAck,
+    """The board, spoken to by the independent Python codec (softgrip.rig.protocol): the HelloAck,
     then one frame per board tick in sequence, and with no command ever sent the watchdog
     vents on tick hello + 51, flagged in exactly the frames from that tick on."""
     with Qemu(target, elfs[target], tmp_path / "console.txt") as q:
@@ -378,7 +378,7 @@ def hostile_stream(rng: np.random.Generator, n: int) -> bytes:
 def test_firmware_and_the_python_codec_agree_on_hostile_frames(elfs, tmp_path):
     """The C codec compiled for the Cortex-M, judged frame by frame against the independent
     Python codec: a stream of valid, mutated, lying and garbage frames after a Hello; the board's
-    own account at the final Vent must equal what softgrip.protocol makes of the same bytes:
+    own account at the final Vent must equal what softgrip.rig.protocol makes of the same bytes:
     every command it decodes (with the board's channel count) applied, everything else refused.
     On the lm3s6965evb: on the mps2-an385 the ~20 kB took so long to pass QEMU's one-byte CMSDK
     UART beside two CPU hogs that two valid commands arrived more than 50 board ticks apart

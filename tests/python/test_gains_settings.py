@@ -11,13 +11,15 @@ from pathlib import Path
 import pytest
 
 import softgrip
-from softgrip import cartesian, control, grasp_control
-from softgrip.control import CONTROLLER_NAMES
+from softgrip.tip import control as cartesian
+from softgrip.finger import control
+from softgrip.hands import shaped_locked as grasp_control
+from softgrip.finger.control import CONTROLLER_NAMES
 from softgrip.settings import controller_settings, tables
 from softgrip.settings_docs import render
-from softgrip.sweep.gains import RIG_GAIN_KEYS, load_gains, write_gains
-from softgrip.sweep.grasp_spec import GRASP_CONTROLLERS
-from softgrip.sweep.spec import CONTROLLER_KEYS, SpecError, parse_spec
+from softgrip.study.gains import RIG_GAIN_KEYS, load_gains, write_gains
+from softgrip.study.grasp_spec import GRASP_CONTROLLERS
+from softgrip.study.spec import CONTROLLER_KEYS, SpecError, parse_spec
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -138,7 +140,7 @@ def test_the_rig_gains_file_writes_the_rigs_spelling_and_reads_back(name, tmp_pa
 def test_a_sweep_refuses_a_controller_that_does_not_drive_its_fingers():
     # the registry says shaped-locked drives K = 2; a finger study of K = 3 has none of it
     with pytest.raises(SpecError, match="drives K = 2, not K = 3"):
-        from softgrip.sweep import spec as S
+        from softgrip.study import spec as S
 
         c = S._Checker("x.toml", "")
         S._require_fingers(c, "shaped-locked", 3)

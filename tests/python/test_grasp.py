@@ -1,4 +1,4 @@
-"""softgrip.grasp and softgrip.grasp_workspace: the chapter-7 references against both fingers'
+"""softgrip.hands.grasp and softgrip.hands.workspace: the chapter-7 references against both fingers'
 workspaces, the grasp's start state, the closed loop's log and its verdicts.
 
 Independent computations: the tips of the start state come from each finger's own forward
@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import grasp, grasp_control
-from softgrip.grasp_workspace import (THESIS_CHAPTER7_LOCKED, THESIS_CHAPTER7_SHAPED, check_grasp,
+from softgrip.hands import grasp, shaped_locked as grasp_control
+from softgrip.hands.workspace import (THESIS_CHAPTER7_LOCKED, THESIS_CHAPTER7_SHAPED, check_grasp,
                                       nearest_reachable_grasp, tip_paths, to_finger, to_gripper)
 
 FINGER = softgrip.Finger.thesis()
@@ -83,7 +83,7 @@ def test_simulate_refuses_a_single_finger_reference():
     rig = grasp.thesis_gripper(FINGER, FINGER, plant="ideal")
     ctrl = grasp_control.ShapedLockedController(FINGER, FINGER, p_max=3.0)
     with pytest.raises(TypeError, match="GraspReference"):
-        grasp.simulate(rig, ctrl, softgrip.cartesian.thesis_path(), 0.1)
+        grasp.simulate(rig, ctrl, softgrip.tip.control.thesis_path(), 0.1)
 
 
 def test_no_squeeze_drops_the_object_and_the_run_says_so():

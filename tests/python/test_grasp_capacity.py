@@ -11,8 +11,8 @@ from hypothesis import given, settings, strategies as st
 
 import softgrip
 from softgrip.experiments.chapter6 import random_finger
-from softgrip.grasp_capacity import capacity, carried_mass, pad_squeeze
-from softgrip.gripper import GripperRig, grasp_start
+from softgrip.hands.capacity import capacity, carried_mass, pad_squeeze
+from softgrip.hands.gripper import GripperRig, grasp_start
 
 THESIS = softgrip.Finger.thesis()
 OTHER = random_finger(np.random.default_rng(5))  # 82 + 82 mm, K and alpha unlike the thesis's

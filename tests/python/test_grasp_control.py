@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import softgrip
-from softgrip import grasp_control
+from softgrip.hands import shaped_locked as grasp_control
 
 BASES = (np.array([0.1, 0.0]), np.array([-0.1, 0.0]))
 MIRROR = (np.diag([-1.0, 1.0]), np.eye(2))  # finger 1 (index 0) bends towards -x

@@ -16,7 +16,8 @@ from hypothesis import given, settings, strategies as st
 from scipy import signal
 
 import softgrip
-from softgrip import _core, grasp, grasp_control
+from softgrip import _core
+from softgrip.hands import grasp, shaped_locked as grasp_control
 
 T_V, T_D = 0.05, 0.005  # valve lag, wanted loop time [s]
 

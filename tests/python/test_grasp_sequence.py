@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import grasp, grasp_control
+from softgrip.hands import grasp, shaped_locked as grasp_control
 from softgrip.experiments import chapter7
-from softgrip.uncertainty import scaled_estimate
+from softgrip.study.uncertainty import scaled_estimate
 
 G = 9.81
 FINGER = softgrip.Finger.thesis()

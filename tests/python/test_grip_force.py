@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import grasp, grasp_control
+from softgrip.hands import grasp, shaped_locked as grasp_control
 from softgrip.experiments import chapter7
 
 G = 9.81

@@ -1,11 +1,11 @@
-"""softgrip.gripper.GripperRig: the bindings, the config dict and its errors (the physics is
+"""softgrip.hands.gripper.GripperRig: the bindings, the config dict and its errors (the physics is
 tested in C++: tests/cpp/plant/test_gripper_rig.cpp, test_grasped_object.cpp)."""
 
 import numpy as np
 import pytest
 
 import softgrip
-from softgrip.gripper import GripperRig, grasp_start
+from softgrip.hands.gripper import GripperRig, grasp_start
 
 FINGER = softgrip.Finger.thesis()
 QUIET = {"flex_noise": 0.0, "flex_quantum": 0.0, "pressure_noise": 0.0}

@@ -11,8 +11,9 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import softgrip
-from softgrip import control, hand, references
-from softgrip.finger import THESIS_PARAMETERS
+from softgrip.finger import control, references
+from softgrip.hands import hand
+from softgrip.finger.model import THESIS_PARAMETERS
 
 
 def other_finger(scale: float) -> softgrip.Finger:

@@ -9,10 +9,10 @@ import pytest
 
 import softgrip
 from softgrip import _core
-from softgrip.identification import (denoise_pressure, equation_error, identify,
+from softgrip.finger.identification import (denoise_pressure, equation_error, identify,
                                      load_parameters, save_parameters, spectral_covariance)
-from softgrip.excitation import multisine, ramp, run_on_rig
-from softgrip.riglog import RigLog
+from softgrip.finger.excitation import multisine, ramp, run_on_rig
+from softgrip.rig.log import RigLog
 
 THESIS = softgrip.Finger.thesis()
 OTHER = THESIS.replace(stiffness=[0.09, 0.05], damping=[0.004, 0.002], alpha=[0.06, 0.08])
@@ -62,7 +62,7 @@ def test_multisine_gives_K_alpha_within_2pc_and_D_within_10pc(finger, seed):
 def test_plain_least_squares_errors_would_be_far_too_small():
     """The residuals are strongly correlated (smoothing, the sensor filter, slow model error):
     the white-noise formula sigma^2 (A^T A)^-1 underestimates the errors several times."""
-    from softgrip.identification import _smooth
+    from softgrip.finger.identification import _smooth
 
     log = run_on_rig(_core.VirtualRig(THESIS, None, 5), ramp())
     res = equation_error(log)
@@ -166,7 +166,7 @@ def test_output_error_reaches_the_least_squares_optimum(monkeypatch):
     tight tolerances on the same residual) does, within a fraction of a standard error."""
     from scipy import optimize
 
-    import softgrip.identification as ident
+    import softgrip.finger.identification as ident
 
     log = run_on_rig(_core.VirtualRig(OTHER, None, 9), ramp())
     ee = equation_error(log, known=OTHER)

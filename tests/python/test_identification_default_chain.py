@@ -4,7 +4,7 @@ standard errors honest? The larger study is bench/identification_chain_study.py.
 
 Logs from the independent generator (independent_rig.py: LSODA on the numpy finger model, a
 digital scipy Butterworth/Bessel chain, the angle read late from the dense output); fingers
-from softgrip.uncertainty.random_finger. z = (estimate - truth) / reported standard error.
+from softgrip.study.uncertainty.random_finger. z = (estimate - truth) / reported standard error.
 """
 
 import math
@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 import independent_rig as ir
-from softgrip.identification import identify
-from softgrip.riglog import RigLog
-from softgrip.uncertainty import random_finger
+from softgrip.finger.identification import identify
+from softgrip.rig.log import RigLog
+from softgrip.study.uncertainty import random_finger
 
 
 def finger(seed):

@@ -15,10 +15,10 @@ import pytest
 import independent_rig as ir
 import softgrip
 from softgrip import _core
-from softgrip.identification import identify
-from softgrip.excitation import multisine, run_on_rig
-from softgrip.riglog import RigLog
-from softgrip.sensor import SensorChain
+from softgrip.finger.identification import identify
+from softgrip.finger.excitation import multisine, run_on_rig
+from softgrip.rig.log import RigLog
+from softgrip.finger.sensor import SensorChain
 
 EXCITATION = ir.Multisine(duration=20.0)
 

@@ -17,7 +17,7 @@ from scipy.optimize import fsolve
 import numpy_model
 import planar_finger as pf
 import softgrip
-from softgrip.inverse_kinematics import Reach, inverse_kinematics, static_angles
+from softgrip.tip.inverse_kinematics import Reach, inverse_kinematics, static_angles
 
 THESIS = softgrip.Finger.thesis()
 P_MAX = 2.0

@@ -2,7 +2,7 @@
 controller with its camera load observer on chapter 6's compliant finger under a tip load.
 
 The observer is checked against a second implementation written here in numpy: the same
-Kalman filter, its measurement model from ``softgrip.compliance.deflected_tips`` (the
+Kalman filter, its measurement model from ``softgrip.finger.compliance.deflected_tips`` (the
 identification's own deflection, not the C++ one), the capture angles interpolated from the
 run's record. The claims (offset under the load, lengths not absorbing it) are checked on the
 plant's true tip and true lengths.
@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import cartesian, cartesian_numbers as cn
-from softgrip.compliance import deflected_tips
+from softgrip.tip import control as cartesian
+from softgrip.experiments import chapter6_load as cn
+from softgrip.finger.compliance import deflected_tips
 from softgrip.experiments import chapter6
 
 COMPLIANCE = np.array(chapter6.COMPLIANCE)

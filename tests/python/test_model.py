@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 import softgrip
 from symbolic_model import SymbolicFinger
 
-THESIS = softgrip.finger.THESIS_PARAMETERS
+THESIS = softgrip.finger.model.THESIS_PARAMETERS
 OTHER = dict(lengths=[0.05, 0.09], masses=[0.03, 0.012], stiffness=[0.11, 0.05],
              damping=[0.004, 0.002], alpha=[0.05, 0.09], gravity=[1.5, 9.0])
 
@@ -212,7 +212,7 @@ def test_thesis_finger_is_table_3_2():
 
 
 def test_python_gain_constants_are_the_cpp_defaults():
-    from softgrip import control
+    from softgrip.finger import control
     # Table 4.2 and Table 4.1 (+ the force gain), as the docs print them
     assert control.PID_GAINS == {"kp": 0.03, "ki": 1.2, "kd": (0.004, 0.0005)}
     assert control.ADAPTIVE_GAINS == {"Kv": 0.002, "Kp": 0.015, "Ld": 0.001, "Lambda": 10.0, "force_gain": 3.0}

@@ -1,4 +1,4 @@
-"""The wire protocol: the pure-Python implementation (softgrip.protocol) and the C++ one
+"""The wire protocol: the pure-Python implementation (softgrip.rig.protocol) and the C++ one
 (softgrip._core.io) agree byte for byte on every message, and each decodes the other's
 frames. COBS is checked against the published examples, CRC-32 against zlib."""
 from __future__ import annotations
@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 import protocol_strategies
 
-from softgrip import protocol as P
+from softgrip.rig import protocol as P
 
 core_io = pytest.importorskip("softgrip._core").io
 

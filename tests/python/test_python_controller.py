@@ -1,5 +1,5 @@
 """A controller written in Python runs in the closed-loop simulator behind the C++ controller
-interface (softgrip.control.PythonController) and gives what the same law written in C++
+interface (softgrip.finger.control.PythonController) and gives what the same law written in C++
 gives: a P law (the C++ PID with ki = kd = 0) against the exact-model rig and against the
 noisy virtual rig, command for command."""
 from __future__ import annotations
@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import _core, control, references
+from softgrip import _core
+from softgrip.finger import control, references
 
 KP, P_MAX = 0.03, 2.0
 

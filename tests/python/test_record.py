@@ -12,9 +12,11 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import softgrip
-from softgrip import control, grasp, grasp_control, record, references
+from softgrip.finger import control, references
+from softgrip.hands import grasp, shaped_locked as grasp_control
+from softgrip.rig import record
 from softgrip.cli import main
-from softgrip.record import Record, RecordError
+from softgrip.rig.record import Record, RecordError
 
 
 def seg_name(base, K, k, i):

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.interpolate import CubicSpline
 
-from softgrip import references
+from softgrip.finger import references
 
 
 @given(offset=st.floats(-1, 1), amplitude=st.floats(0, 1), omega=st.floats(0.1, 10),

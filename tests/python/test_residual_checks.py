@@ -5,7 +5,7 @@ parameter shift it reports is the bias an omitted delay causes (Frisch-Waugh, by
 import numpy as np
 import pytest
 
-from softgrip.residual_checks import timing_check
+from softgrip.finger.residual_checks import timing_check
 
 DT = 1e-3
 

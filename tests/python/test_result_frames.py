@@ -14,24 +14,26 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import cartesian, grasp, validation
+from softgrip.tip import control as cartesian
+from softgrip.hands import grasp
+from softgrip.finger import validation
 from softgrip.cli import main
-from softgrip.tip_reach import ProjectedReference, reachable_reference
+from softgrip.tip.reach import ProjectedReference, reachable_reference
 
 from test_views import closed_loop, grasp_run, hand_run, parse_csv, tip_run
 
 #: Result types that have a time series: each has .to_dataframe().
 WITH_TIME_SERIES = {
-    "softgrip.control.ClosedLoopResult", "softgrip.cartesian.TipRunResult", "softgrip.grasp.GraspResult",
-    "softgrip.riglog.RigLog", "softgrip.record.Record", "softgrip.simulate.Trajectory",
-    "softgrip.validation.ValidationResult", "softgrip.tip_reach.ProjectedReference",
+    "softgrip.finger.control.ClosedLoopResult", "softgrip.tip.control.TipRunResult", "softgrip.hands.grasp.GraspResult",
+    "softgrip.rig.log.RigLog", "softgrip.rig.record.Record", "softgrip.finger.simulate.Trajectory",
+    "softgrip.finger.validation.ValidationResult", "softgrip.tip.reach.ProjectedReference",
 }
-#: Result types without one, and why (the sweep's table: softgrip.sweep.results_frame).
+#: Result types without one, and why (the sweep's table: softgrip.study.results_frame).
 WITHOUT = {
-    "softgrip.identification.IdentificationResult": "parameters and their standard errors",
-    "softgrip.compliance.ComplianceResult": "steady-state samples of a fit, not a run",
-    "softgrip.inverse_kinematics.IKResult": "one pose",
-    "softgrip.sweep.tune.TuneResult": "the tuning trials (trials.csv)",
+    "softgrip.finger.identification.IdentificationResult": "parameters and their standard errors",
+    "softgrip.finger.compliance.ComplianceResult": "steady-state samples of a fit, not a run",
+    "softgrip.tip.inverse_kinematics.IKResult": "one pose",
+    "softgrip.study.tune.TuneResult": "the tuning trials (trials.csv)",
 }
 
 

@@ -35,9 +35,9 @@ def free_udp_port() -> int:
 
 
 def compliant_rig_config(tmp_path, link, port, compliance_json):
-    from softgrip import cartesian_numbers as cn
+    from softgrip.experiments import chapter6_load as cn
     from softgrip.experiments import chapter6
-    from softgrip.finger import Finger
+    from softgrip.finger.model import Finger
 
     finger = Finger.thesis()
     ref, amp, centre = cn.ellipse_path(finger)  # held at rest with and without the load
@@ -58,9 +58,9 @@ def compliant_rig_config(tmp_path, link, port, compliance_json):
 
 
 def test_identified_compliance_lets_the_rig_see_the_load_over_the_wire(tmp_path):
-    from softgrip import cartesian_numbers as cn
+    from softgrip.experiments import chapter6_load as cn
     from softgrip.experiments import chapter6
-    from softgrip.finger import Finger
+    from softgrip.finger.model import Finger
 
     # the fit from the virtual rig's load-cell holds, written as identify-compliance writes it
     fit, *_ = chapter6.compliance_study(Finger.thesis())

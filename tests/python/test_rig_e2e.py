@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip.riglog import RigLog
+from softgrip.rig.log import RigLog
 
 from rig_harness import EXIT, VirtualRig, find_apps, read_log, run_rig, summary_value, tracking_rmse, write_config
 
@@ -88,7 +88,8 @@ def test_offline_twin_with_the_force_estimate_tracks_like_the_closed_loop_simula
     # supervisor's slope limit, its adaptation laws integrated the torque the supervisor held
     # back during the start from rest: F_hat wound up and the twin tracked 1.5x worse.
     np = pytest.importorskip("numpy")
-    from softgrip import Finger, _core, control, references
+    from softgrip import Finger, _core
+    from softgrip.finger import control, references
 
     cfg = write_config(tmp_path, str(link), estimate_force="true")
     twin = run_rig(APPS, cfg, "--controller", "adaptive", "--reference", "free", "--duration", "5",
@@ -330,13 +331,13 @@ def test_board_disappearing_is_a_transport_error(tmp_path, link):
 
 
 def test_the_offline_twins_record_reads_back_with_the_configs_reference_and_settings(tmp_path, link):
-    # softgrip-rig's C++ LogWriter -> softgrip.record: the layout, the header's settings, and the
+    # softgrip-rig's C++ LogWriter -> softgrip.rig.record: the layout, the header's settings, and the
     # reference columns against examples/rig.toml's q_d = 0.8 + 0.4 sin(2t) evaluated here
     cfg = write_config(tmp_path, str(link))
     path = tmp_path / "offline.csv"
     run = run_rig(APPS, cfg, "--controller", "adaptive", "--duration", "0.5", "--offline", "--log", str(path))
     assert run.returncode == 0, run.stderr
-    rec = softgrip.record.read(path)
+    rec = softgrip.rig.record.read(path)
     assert (rec.fingers, rec.segments, rec.space, rec.groups) == (1, 2, "joint", ("rig_timing",))
     assert rec.settings["runner"] == "softgrip-rig --offline" and rec.settings["controller"] == "adaptive_sliding"
     assert rec.settings["config"] == str(cfg)

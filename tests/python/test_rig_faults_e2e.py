@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from softgrip import protocol
+from softgrip.rig import protocol
 
 from rig_harness import EXIT, REPO, VirtualRig, find_apps, read_log, run_rig, summary_value, write_config
 

@@ -13,7 +13,7 @@ import pytest
 
 from rig_harness import EXIT, REPO, VirtualRig, find_apps, run_rig
 
-from softgrip.record import read
+from softgrip.rig.record import read
 
 APPS = find_apps()
 pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip

@@ -1,6 +1,6 @@
 """Rig and virtual-rig runs written as MCAP (docs/views.md, docs/rig.md "The log"): the
 `softgrip-rig` entry point with `--mcap OUT.mcap` runs the executable as its child and converts
-the run's CSV record after the child has exited (softgrip.rig_mcap; the rig's own process, and
+the run's CSV record after the child has exited (softgrip.rig.mcap_wrapper; the rig's own process, and
 so its control thread, never does), and `softgrip rig-sim --out run.mcap` writes a Python
 virtual-rig run as MCAP directly. Every MCAP file is read with the `mcap` package's reader, each
 message validated against its channel's schema with jsonschema, every value checked against
@@ -17,7 +17,7 @@ import pytest
 
 from softgrip.apps import BIN
 from softgrip.cli import main
-from softgrip.rig_mcap import EXIT_MCAP_FAILED, split_mcap
+from softgrip.rig.mcap_wrapper import EXIT_MCAP_FAILED, split_mcap
 
 from rig_harness import VirtualRig, write_config
 from test_sweep_views import check_against_csv

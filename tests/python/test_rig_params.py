@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import softgrip.record
+import softgrip.rig.record
 from softgrip import apps, cli
 
 REPO = Path(__file__).resolve().parents[2]
@@ -42,7 +42,7 @@ def test_log_identify_control_starts_the_controller_at_the_identified_model(iden
     r = run_rig("--params", str(identified), "--controller", "adaptive", "--duration", "2",
                 "--log", str(log))
     assert r.returncode == 0, r.stderr
-    rows = softgrip.record.read(log).columns
+    rows = softgrip.rig.record.read(log).columns
     # the first row's estimate is theta_hat(0) after one adaptation step (dt = 1 ms): the
     # file's values to within what one step can move them, not the thesis finger's
     for i in (1, 2):
@@ -66,7 +66,7 @@ def test_params_with_a_different_model_changes_the_controller(identified, tmp_pa
     log = tmp_path / "run.csv"
     r = run_rig("--params", str(other), "--duration", "0.01", "--log", str(log))
     assert r.returncode == 0, r.stderr
-    rows = softgrip.record.read(log).columns
+    rows = softgrip.rig.record.read(log).columns
     assert rows["ctrl_stiffness_hat_1"][0] == pytest.approx(0.05, rel=1e-3)
     assert rows["ctrl_stiffness_hat_2"][0] == pytest.approx(0.09, rel=1e-3)
 

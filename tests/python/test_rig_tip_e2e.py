@@ -85,7 +85,7 @@ def test_cartesian_adaptive_tracks_the_camera_tip_over_udp(tmp_path):
     assert n["accepted"] >= 250 and n["accepted"] == n["received"], n
     assert summary_value(run.stdout, "tip stale periods")[0] == 0
     rmse, frames = camera_tracking_rmse(log)
-    from softgrip.riglog import RigLog
+    from softgrip.rig.log import RigLog
 
     assert len(RigLog.read_csv(tmp_path / "run.csv")) == len(log)  # the strict reader takes it (no NaN)
     # the same run in-process (--offline: simulator, same controller, camera model on)

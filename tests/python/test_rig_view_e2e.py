@@ -22,8 +22,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 import softgrip
 from softgrip.cli import main
-from softgrip.live_feed import FeedReceiver
-from softgrip.live_view import RunView
+from softgrip.rig.live_feed import FeedReceiver
+from softgrip.rig.live_view import RunView
 
 from rig_harness import VirtualRig, find_apps, write_config
 

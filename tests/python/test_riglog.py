@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from softgrip.riglog import RigLog, RigLogError
+from softgrip.rig.log import RigLog, RigLogError
 
 HEADER = "t,p_cmd_1,p_1,q_1,p_cmd_2,p_2,q_2"
 
@@ -101,7 +101,7 @@ def test_missing_file_names_the_path(tmp_path):
 
 def test_failed_write_leaves_no_file(tmp_path, monkeypatch):
     log = RigLog.from_arrays(t=[0.0, 0.001], p=[[1.0], [1.0]], q=[[0.0], [0.1]])
-    import softgrip.riglog as rl
+    import softgrip.rig.log as rl
 
     def boom(*a, **k):
         raise OSError("disk full")

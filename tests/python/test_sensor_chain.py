@@ -1,4 +1,4 @@
-"""The sensor chain model (softgrip.sensor) against independent computations: the virtual
+"""The sensor chain model (softgrip.finger.sensor) against independent computations: the virtual
 rig's recursion written out, scipy's analog frequency responses, exact delayed sines, the
 ramp response that defines the group delay; and the virtual rig's configurable chain."""
 
@@ -12,8 +12,8 @@ from scipy import signal
 
 import softgrip
 from softgrip import _core
-from softgrip.excitation import run_on_rig, validation_sine
-from softgrip.sensor import SensorChain
+from softgrip.finger.excitation import run_on_rig, validation_sine
+from softgrip.finger.sensor import SensorChain
 
 DT = 1e-3
 

@@ -13,7 +13,7 @@ import softgrip
 from softgrip import _core
 from softgrip.settings import rig_settings
 from softgrip.settings_docs import PAGES, generate, render
-from softgrip.sweep.spec import SpecError, parse_spec
+from softgrip.study.spec import SpecError, parse_spec
 
 from pathlib import Path
 

@@ -1,5 +1,5 @@
 """Slip (docs/control.md, "Slip"): the shaped-locked controller's slip detector judged by the
-plant's truth, which it never reads (each pad's slide on the object, softgrip.slip). On both
+plant's truth, which it never reads (each pad's slide on the object, softgrip.hands.slip). On both
 gripper plants (the ideal one, the virtual rig with its valve lags, noise and cameras) slip is
 induced by a push on the object and by an object heavier than the controller was told; the
 squeeze target must rise within 50 ms of a pad starting to slide and the slide stop within
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import grasp, grasp_control, slip
+from softgrip.hands import grasp, shaped_locked as grasp_control, slip
 from softgrip.experiments import chapter7
 
 G = 9.81

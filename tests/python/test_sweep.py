@@ -21,14 +21,15 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import softgrip
-from softgrip import _core, control, references
+from softgrip import _core
+from softgrip.finger import control, references
 from softgrip.cli import main
-from softgrip.sweep import SpecError, controller_from_gains, load_gains, parse_spec, sweep
-from softgrip.sweep import distributions as D
-from softgrip.sweep.run import draw_inputs, run_index
-from softgrip.sweep.interrupt import deferred_interrupt
-from softgrip.sweep.runner import local_client
-from softgrip.uncertainty import scaled_estimate
+from softgrip.study import SpecError, controller_from_gains, load_gains, parse_spec, sweep
+from softgrip.study import distributions as D
+from softgrip.study.run import draw_inputs, run_index
+from softgrip.study.interrupt import deferred_interrupt
+from softgrip.study.runner import local_client
+from softgrip.study.uncertainty import scaled_estimate
 
 from rig_harness import EXAMPLE_CONFIG, require_apps
 

@@ -21,10 +21,10 @@ import pyarrow.parquet as pq
 import pytest
 from hypothesis import HealthCheck, example, given, settings, strategies as st
 
-from softgrip.sweep import parse_spec, sweep
-from softgrip.sweep.run import draw_inputs, run_index
-from softgrip.sweep.runner import _batch_size, batches, scatter_study
-from softgrip.sweep.tune import _rmse
+from softgrip.study import parse_spec, sweep
+from softgrip.study.run import draw_inputs, run_index
+from softgrip.study.runner import _batch_size, batches, scatter_study
+from softgrip.study.tune import _rmse
 
 # Runs of 20 ms (20 control periods): the promise is about bookkeeping, not physics.
 TINY = """

@@ -12,13 +12,13 @@ import pyarrow.parquet as pq
 import pytest
 
 import softgrip
-from softgrip import grasp
+from softgrip.hands import grasp
 from softgrip.cli import main
 from softgrip.experiments import chapter7
-from softgrip.sweep import SpecError, parse_spec, sweep
-from softgrip.sweep.grasp_run import simulate_grasp_run
-from softgrip.sweep.run import draw_inputs, run_index
-from softgrip.sweep.runner import local_client
+from softgrip.study import SpecError, parse_spec, sweep
+from softgrip.study.grasp_run import simulate_grasp_run
+from softgrip.study.run import draw_inputs, run_index
+from softgrip.study.runner import local_client
 
 from rig_harness import EXAMPLE_CONFIG
 from test_sweep import SMALL, serial_rows
@@ -171,7 +171,7 @@ def test_a_row_matches_the_grasp_rebuilt_by_hand_from_its_inputs():
     rig, est = _rebuilt(row, "virtual")
     gains = dict(chapter7.RIG_GAINS, p_max=3.0, gripping_stiffness=chapter7.design_stiffness(), use_camera_tips=True,
                  kv_L=row["shaped-locked.kv_L"])
-    ctrl = softgrip.grasp_control.ShapedLockedController(*est, **gains)
+    ctrl = softgrip.hands.shaped_locked.ShapedLockedController(*est, **gains)
     res = grasp.simulate(rig, ctrl, grasp.thesis_reference(), 2.0)
     lx, ly = _locked_rmse(res, 0.05)
     assert np.all(np.isfinite([lx, ly]))
@@ -272,7 +272,7 @@ def test_cli_grasp_sweep_report_and_replay(tmp_path, capsys):
     assert "every score as in the table" in capsys.readouterr().out
     folder = out / f"replay-{worst}"
     assert (folder / "run.png").is_file()
-    rec = softgrip.record.read(folder / "log.csv")  # the run's record
+    rec = softgrip.rig.record.read(folder / "log.csv")  # the run's record
     assert (rec.fingers, rec.segments, rec.space) == (2, 2, "gripper") and rec.settings["run"] == table[worst]["run"]
     assert rec.outcome["dropped"] and rec.outcome["drop_time"] == table[worst]["drop_time"]
     log = rec.columns
@@ -319,7 +319,7 @@ def test_a_sequence_study_makes_its_grasp_on_a_support_like_the_run_built_by_han
     rig, est = _rebuilt(row, "ideal", force=None, support={"enabled": True})
     gains = dict(chapter7.GAINS, p_max=3.0, gripping_stiffness=chapter7.design_stiffness(), regulate_squeeze=True,
                  friction_min=0.5, object_mass=0.02, grip_force_min=0.5, sequence={"enabled": True, "hold_time": 0.5})
-    res = grasp.simulate(rig, softgrip.grasp_control.ShapedLockedController(*est, **gains), grasp.thesis_reference(), 3.0)
+    res = grasp.simulate(rig, softgrip.hands.shaped_locked.ShapedLockedController(*est, **gains), grasp.thesis_reference(), 3.0)
     assert set(res.signals["grasp_phase"].astype(int)) >= {0, 1, 2, 3}  # made, held, placing
     assert row["max_slip"] == pytest.approx(res.slip.max(), rel=1e-12)
     assert row["rmse_locked_y"] == pytest.approx(_locked_rmse(res, 0.05)[1], rel=1e-12)

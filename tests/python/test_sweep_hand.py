@@ -1,5 +1,5 @@
 """A study of hands ([study] fingers = K): every finger drawn on its own stream, run through
-softgrip.hand. Finger 1 of a hand is the one-finger study's run, to the bit (its draws do not
+softgrip.hands.hand. Finger 1 of a hand is the one-finger study's run, to the bit (its draws do not
 move and the fingers do not touch); finger k is a one-finger run built by hand from its own
 inputs; the table has per-finger results; bad values are refused at their line."""
 
@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import _core, control, references
-from softgrip.sweep import SpecError, parse_spec
-from softgrip.sweep.run import build_controller, build_finger, build_rig_config, draw_inputs, finger_values, run_index
+from softgrip import _core
+from softgrip.finger import control, references
+from softgrip.study import SpecError, parse_spec
+from softgrip.study.run import build_controller, build_finger, build_rig_config, draw_inputs, finger_values, run_index
 
 from test_sweep import SMALL
 
@@ -52,8 +53,8 @@ def test_a_hand_of_no_fingers_or_too_many_is_refused_at_its_line(value):
 
 
 def test_a_hand_study_runs_on_the_cluster_and_writes_its_table(tmp_path):
-    from softgrip.sweep import sweep
-    from softgrip.sweep.runner import local_client
+    from softgrip.study import sweep
+    from softgrip.study.runner import local_client
 
     s = spec(3)
     with local_client(2, threads=True) as client:
@@ -63,7 +64,7 @@ def test_a_hand_study_runs_on_the_cluster_and_writes_its_table(tmp_path):
     serial = {(r["run"], r["controller"]): r["rmse_f3"] for i in range(s.total_runs) for r in run_index(s, i)}
     assert {(r["run"], r["controller"]): r["rmse_f3"] for r in table} == serial
     assert (tmp_path / "out" / "results.parquet").exists()
-    from softgrip.sweep.report import summary
+    from softgrip.study.report import summary
 
     assert "a hand of 3 fingers" in summary(arrow, s)
 

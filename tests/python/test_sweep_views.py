@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 from softgrip.cli import main
-from softgrip.sweep import parse_spec, results_frame, sweep
-from softgrip.sweep.runner import local_client
-from softgrip.sweep.worst_logs import write_worst_logs
+from softgrip.study import parse_spec, results_frame, sweep
+from softgrip.study.runner import local_client
+from softgrip.study.worst_logs import write_worst_logs
 
 from test_views import column_of, parse_csv, read_with_mcap_package
 

@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import cartesian, control
-from softgrip.inverse_kinematics import inverse_kinematics
-from softgrip.tip_reach import reachable_reference, tip_rmse
-from softgrip.workspace import ReachRaster
+from softgrip.tip import control as cartesian
+from softgrip.finger import control
+from softgrip.tip.inverse_kinematics import inverse_kinematics
+from softgrip.tip.reach import reachable_reference, tip_rmse
+from softgrip.tip.workspace import ReachRaster
 
 P_MAX = 2.0
 FINGER = softgrip.Finger.thesis()
@@ -55,7 +56,7 @@ def test_every_reachable_point_is_in_the_workspace_and_the_nearest_of_it(project
 
 def test_a_run_is_scored_against_both_paths(projected):
     rig = control.IdealRig(FINGER, tip_force=[0.0, 0.0], integrator="ros2")
-    q0 = softgrip.inverse_kinematics.inverse_kinematics(FINGER, projected.reachable[0], p_max=P_MAX).q
+    q0 = softgrip.tip.inverse_kinematics.inverse_kinematics(FINGER, projected.reachable[0], p_max=P_MAX).q
     run = cartesian.simulate(rig, cartesian.CartesianAdaptiveController(FINGER, p_max=P_MAX),
                              projected.reference, 8.0, q0=q0)
     score = tip_rmse(run, projected, transient=2.0)
@@ -75,7 +76,7 @@ def test_a_held_point_is_where_the_virtual_rig_rests_under_the_load():
     """hold_under_load's angles and pressures, fed to the compliant virtual rig (no valve lag,
     no noise) with the same constant force: it comes to rest with its true tip on the point."""
     from softgrip import _core
-    from softgrip.tip_reach import hold_under_load
+    from softgrip.tip.reach import hold_under_load
     f = softgrip.Finger.thesis()
     c, force = (2.0, 3.0), np.array([0.2, -0.05])
     pts = np.array([f.tip(np.array([0.9, 1.1])), f.tip(np.array([1.2, 0.8]))])
@@ -90,7 +91,7 @@ def test_a_held_point_is_where_the_virtual_rig_rests_under_the_load():
 
 
 def test_a_point_needing_negative_pressure_under_the_load_is_not_held():
-    from softgrip.tip_reach import hold_under_load
+    from softgrip.tip.reach import hold_under_load
     f = softgrip.Finger.thesis()
     x = f.tip(np.array([0.3, 0.3]))  # little bent: a push along +x needs venting below 0
     assert hold_under_load(f, [x], np.zeros(2), (2.0, 3.0), p_max=2.0).holds[0]
@@ -99,8 +100,8 @@ def test_a_point_needing_negative_pressure_under_the_load_is_not_held():
 
 
 def test_the_record_marks_the_projected_samples(tmp_path):
-    from softgrip import record
-    from softgrip.tip_reach import mark_projected, projected_rows, reachable_reference
+    from softgrip.rig import record
+    from softgrip.tip.reach import mark_projected, projected_rows, reachable_reference
     f = softgrip.Finger.thesis()
     proj = reachable_reference(f, cartesian.thesis_path(), 2.0, p_max=2.0, rate=25)
     run = cartesian.simulate(control.IdealRig(f), cartesian.CartesianFlController(f), proj.reference, 2.0,

@@ -1,4 +1,4 @@
-"""The 5 mm step of issue 24 (softgrip.tip_step): its judge against responses whose entry,
+"""The 5 mm step of issue 24 (softgrip.tip.step): its judge against responses whose entry,
 settling and overshoot are known in closed form, and the step itself on the ideal plant of
 chapter 6's setting (docs/control.md, "The 5 mm step")."""
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from softgrip import tip_step
+from softgrip.tip import step as tip_step
 
 DT = 1e-3
 X0 = np.array([0.09, 0.07])
@@ -62,9 +62,9 @@ def test_a_tip_that_never_arrives_is_never_settled_and_wander_at_rest_is_seen():
 
 @pytest.fixture(scope="module")
 def thesis_setting():
-    from softgrip import cartesian_numbers as cn
+    from softgrip.experiments import chapter6_load as cn
     from softgrip.experiments import chapter6
-    from softgrip.finger import Finger
+    from softgrip.finger.model import Finger
 
     f = Finger.thesis()
     fit, *_ = chapter6.compliance_study(f)

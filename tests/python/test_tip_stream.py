@@ -1,5 +1,5 @@
 """The tip stream datagram (docs/protocol.md, "Tip stream"): the pure-Python codec
-(softgrip.tip_stream, zlib's CRC-32) and the C++ one (softgrip._core.io) agree byte for byte,
+(softgrip.rig.tip_stream, zlib's CRC-32) and the C++ one (softgrip._core.io) agree byte for byte,
 decode each other's datagrams, and refuse the same malformed datagrams for the same reason."""
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from softgrip import tip_stream as ts
+from softgrip.rig import tip_stream as ts
 from softgrip import _core
 
 core_io = _core.io

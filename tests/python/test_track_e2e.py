@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from softgrip import _core
-from softgrip import tip_stream as ts
+from softgrip.rig import tip_stream as ts
 from softgrip.tracking import render
 from softgrip.tracking.calibration import BoardSpec, board_pose, calibrate_from_board, FingerMarker
 

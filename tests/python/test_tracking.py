@@ -1,6 +1,6 @@
 """`softgrip track` without a camera (docs/tracking.md, "Testing without a camera").
 
-A renderer (softgrip.tracking.render) draws two PCC fingers, simulated by softgrip.simulate,
+A renderer (softgrip.tracking.render) draws two PCC fingers, simulated by softgrip.finger.simulate,
 with an ArUco marker on each tip, through a tilted pinhole camera, with blur, noise, changing
 light and occluded markers, into a lossless FFV1 video. The tracker is calibrated from a
 rendered ChArUco board (not from the renderer's homography), runs as `softgrip track` on the
@@ -17,7 +17,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from softgrip import tip_stream as ts
+from softgrip.rig import tip_stream as ts
 from softgrip.cli import main
 from softgrip.tracking import Calibration, CalibrationError, TipTracker
 from softgrip.tracking import render

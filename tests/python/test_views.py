@@ -6,7 +6,7 @@ DataFrame with `softgrip.read_log`.
 The MCAP files are read with the `mcap` package's reader, not softgrip's; every message is
 validated with `jsonschema` against its channel's schema, and every value is checked against
 the CSV parsed by the `csv` module, at the column the convention of docs/conventions.md
-section 5 gives the field (spelled out here, not taken from softgrip.record_channels)."""
+section 5 gives the field (spelled out here, not taken from softgrip.rig.channels)."""
 
 from __future__ import annotations
 
@@ -22,10 +22,13 @@ from mcap.reader import make_reader
 from mcap.writer import Writer
 
 import softgrip
-from softgrip import cartesian, control, grasp, grasp_control, hand, record, references
+from softgrip.tip import control as cartesian
+from softgrip.finger import control, references
+from softgrip.hands import grasp, shaped_locked as grasp_control, hand
+from softgrip.rig import record
 from softgrip.cli import main
 from softgrip.experiments import chapter6
-from softgrip.record import Record, RecordError
+from softgrip.rig.record import Record, RecordError
 
 from rig_harness import find_apps, run_rig, write_config
 
@@ -233,7 +236,7 @@ def random_record(K, n, space, groups, n_signals, T, seed):
        groups=st.lists(st.sampled_from(record.GROUPS), unique=True), n_signals=st.integers(0, 3),
        T=st.integers(0, 6), seed=st.integers(0, 2**32 - 1))
 def test_any_record_round_trips_through_mcap_bit_for_bit(tmp_path_factory, layout, groups, n_signals, T, seed):
-    from softgrip.mcap_log import read_mcap
+    from softgrip.rig.mcap_log import read_mcap
 
     rec = random_record(*layout, groups, n_signals, T, seed)
     path = tmp_path_factory.mktemp("mcap") / "r.mcap"
@@ -289,7 +292,7 @@ def test_read_log_gives_the_same_frame_for_csv_and_mcap_with_units_in_attrs(run_
 
 @pytest.mark.parametrize("make", [closed_loop, tip_run, grasp_run])
 def test_a_result_converts_to_the_frame_of_its_record(make, tmp_path):
-    from softgrip.dataframe import from_dataframe
+    from softgrip.rig.dataframe import from_dataframe
 
     res = make()
     df = res.to_dataframe()
@@ -318,7 +321,7 @@ def test_a_rig_log_converts_to_a_frame_through_its_record(tmp_path):
 
 
 def test_the_view_draws_the_records_columns_and_marks_its_fault(tmp_path, capsys):
-    from softgrip.live_view import RunView
+    from softgrip.rig.live_view import RunView
 
     path = faulted_tip_record().write(tmp_path / "fault.csv")
     _, names, cols = parse_csv(path)
@@ -356,7 +359,7 @@ def rows_datagram(run_id, first, data):
 
 
 def test_the_feed_receiver_decodes_rows_by_index_and_refuses_what_is_not_the_feed():
-    from softgrip.live_feed import FeedReceiver
+    from softgrip.rig.live_feed import FeedReceiver
 
     rec = closed_loop().to_record()
     data = np.column_stack(list(rec.columns.values()))

@@ -6,7 +6,7 @@ import pytest
 
 import softgrip
 from softgrip import _core
-from softgrip.excitation import multisine, ramp, run_on_rig, validation_sine
+from softgrip.finger.excitation import multisine, ramp, run_on_rig, validation_sine
 
 
 @pytest.fixture(scope="module")

@@ -12,8 +12,8 @@ import pytest
 
 import planar_finger as pf
 import softgrip
-from softgrip.inverse_kinematics import Reach
-from softgrip.workspace import (THESIS_CHAPTER6_PATH, EllipsePath, ReachRaster, check_path,
+from softgrip.tip.inverse_kinematics import Reach
+from softgrip.tip.workspace import (THESIS_CHAPTER6_PATH, EllipsePath, ReachRaster, check_path,
                                 nearest_reachable_path, q_max, static_tips)
 
 THESIS = softgrip.Finger.thesis()

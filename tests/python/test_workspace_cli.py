@@ -33,7 +33,7 @@ def test_thesis_path_is_reported_out_of_reach_with_intervals_and_a_nearest_path(
 def test_reference_in_mm_inside_reach_checks_clean(tmp_path):
     # tips of the thesis finger at statically reachable angles, written in mm
     f = softgrip.Finger.thesis()
-    from softgrip.inverse_kinematics import static_angles
+    from softgrip.tip.inverse_kinematics import static_angles
 
     qs = [static_angles(f, [1.2 + 0.2 * np.sin(a), 1.0 + 0.3 * np.cos(a)]) for a in np.linspace(0, 3, 12)]
     z = pf.tip(np.asarray(f.lengths), np.array(qs))

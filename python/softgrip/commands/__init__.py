@@ -1,5 +1,5 @@
-"""Subcommands of ``softgrip`` that live in their own modules (see softgrip.cli), and the
-argument types they share."""
+"""The subcommands of ``softgrip``, one module each (the table is :data:`softgrip.cli.COMMANDS`),
+and what they share: the error a user can fix and the argument types."""
 
 from __future__ import annotations
 
@@ -18,4 +18,25 @@ def positive(what: str):
             raise argparse.ArgumentTypeError(f"{text}: {what} must be > 0")
         return v
 
+    return parse
+
+
+class UserError(Exception):
+    """An error the user can fix; printed without a traceback."""
+
+
+def bounded(kind, lo, hi, unit, flag):
+    """An argparse type: a ``kind`` in [lo, hi] ``unit``; the error says which bound."""
+    import argparse
+
+    def parse(text):
+        try:
+            v = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a{'n integer' if kind is int else ' number'}") from None
+        if not (lo <= v <= hi):
+            raise argparse.ArgumentTypeError(f"{text} {unit} is outside [{lo}, {hi}]".replace("  ", " "))
+        return v
+
+    parse.__name__ = flag
     return parse

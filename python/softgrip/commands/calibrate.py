@@ -9,8 +9,8 @@ from pathlib import Path
 
 
 def _load_finger(params):
-    from ..finger import Finger
-    from ..identification import load_parameters
+    from ..finger.model import Finger
+    from ..finger.identification import load_parameters
 
     if params:
         return load_parameters(params, require_dynamics=False)[0], params
@@ -18,8 +18,8 @@ def _load_finger(params):
 
 
 def _calibrate_log(path, args):
-    from ..calibration import calibrate, read_jig_csv
-    from ..record import read
+    from ..finger.calibration import calibrate, read_jig_csv
+    from ..rig.record import read
 
     finger, _ = _load_finger(args.params)
     jig = read_jig_csv(args.jig) if args.jig else None
@@ -29,7 +29,7 @@ def _calibrate_log(path, args):
 
 def _load(path, args):
     """A calibration result: a JSON file (--json of an earlier run) or a log to calibrate."""
-    from ..calibration import Calibration
+    from ..finger.calibration import Calibration
 
     if str(path).endswith(".json"):
         try:
@@ -53,8 +53,8 @@ def _print_estimates(cal) -> None:
 
 
 def _write_tables(cal, args) -> None:
-    from ..riglog import atomic_write_text
-    from ..rig_toml_calibration import new_constants, read_segments, snippet, updated_config
+    from ..rig.log import atomic_write_text
+    from ..rig.toml_calibration import new_constants, read_segments, snippet, updated_config
 
     segments = read_segments(args.config)
     constants = new_constants(segments, cal)
@@ -68,7 +68,7 @@ def _write_tables(cal, args) -> None:
 
 
 def _compare(args) -> int:
-    from ..calibration import compare
+    from ..finger.calibration import compare
 
     old, new = _load(args.compare[0], args), _load(args.compare[1], args)
     print(f"drift from {args.compare[0]} to {args.compare[1]}:")
@@ -94,7 +94,7 @@ def _run(args) -> int:
           f"{_load_finger(args.params)[1]}")
     _print_estimates(cal)
     if args.json:
-        from ..riglog import atomic_write_text
+        from ..rig.log import atomic_write_text
 
         atomic_write_text(args.json, json.dumps(cal.to_dict(), indent=2) + "\n")
         print(f"result: {args.json}")
@@ -104,7 +104,7 @@ def _run(args) -> int:
 
 
 def register(sub) -> None:
-    from ..calibration import DEFAULT_MAX_ANGLE_SE, DEFAULT_MIN_HOLD, DEFAULT_MIN_STEP, DEFAULT_SETTLE
+    from ..finger.calibration import DEFAULT_MAX_ANGLE_SE, DEFAULT_MIN_HOLD, DEFAULT_MIN_STEP, DEFAULT_SETTLE
 
     p = sub.add_parser("calibrate", help="flex and pressure sensor calibration from a rig log (rig.toml tables)",
                        description="Fits each flex channel's offset, scale, hysteresis and drift from the "

@@ -1,6 +1,6 @@
 """``softgrip convert IN OUT``: a run's record from one file format to another (docs/views.md),
 told by the extensions: ``.csv`` (the record, docs/conventions.md section 5) and ``.mcap``
-(for Foxglove, softgrip.mcap_log). Both ways carry every value bit for bit; a v0 log (before
+(for Foxglove, softgrip.rig.mcap_log). Both ways carry every value bit for bit; a v0 log (before
 the record) is refused with the command that converts it first (softgrip record convert)."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ FORMATS = (".csv", ".mcap")
 def _format(path: str, what: str) -> str:
     ext = Path(path).suffix.lower()
     if ext not in FORMATS:
-        from ..cli import UserError
+        from . import UserError
 
         raise UserError(f"{what} {path}: unknown format '{ext or '(no extension)'}'; expected "
                         f"{' or '.join(FORMATS)}")
@@ -21,13 +21,13 @@ def _format(path: str, what: str) -> str:
 
 
 def _convert(args) -> int:
-    from ..dataframe import read_record
-    from ..mcap_log import write_mcap
+    from ..rig.dataframe import read_record
+    from ..rig.mcap_log import write_mcap
 
     _format(args.input, "input")
     out = _format(args.output, "output")
     if Path(args.input).resolve() == Path(args.output).resolve():
-        from ..cli import UserError
+        from . import UserError
 
         raise UserError(f"input and output are the same file ({args.input})")
     try:
@@ -37,7 +37,7 @@ def _convert(args) -> int:
         else:
             rec.write(args.output)
     except RuntimeError as exc:  # the mcap package missing
-        from ..cli import UserError
+        from . import UserError
 
         raise UserError(str(exc)) from None
     print(f"{args.output}: {len(rec)} periods, {rec.fingers} x {rec.segments} {rec.space}, "

@@ -91,7 +91,7 @@ def apps_dir() -> Path:
 
 def _app_version(path: Path, want: str) -> Result:
     """Runs `path --version` and compares its version and wire protocol with this package's."""
-    from ..protocol import PROTOCOL_VERSION
+    from ..rig.protocol import PROTOCOL_VERSION
 
     if not path.is_file():
         return Result("rig", "missing", f"{path.name}: not in {path.parent}")
@@ -120,7 +120,7 @@ def check_rig(args) -> Result:
     parts = [_app_version(where / name, want) for name in APPS]
     res = _worst("rig", parts)
     if res.ok:
-        from ..protocol import PROTOCOL_VERSION
+        from ..rig.protocol import PROTOCOL_VERSION
 
         res.detail = f"{', '.join(p.detail for p in parts)} (wire protocol v{PROTOCOL_VERSION}) in {where}"
     else:

@@ -31,11 +31,11 @@ def _numbers(what: str):
 
 
 def _capacity(args) -> int:
-    from ..cli import UserError
-    from ..finger import Finger
-    from ..grasp_capacity import GRAVITY, capacity
-    from ..identification import load_parameters
-    from ..riglog import atomic_write_text
+    from . import UserError
+    from ..finger.model import Finger
+    from ..hands.capacity import GRAVITY, capacity
+    from ..finger.identification import load_parameters
+    from ..rig.log import atomic_write_text
 
     finger = load_parameters(args.params)[0] if args.params else Finger.thesis()
     side, sep = args.side * 1e-3, args.base_separation * 1e-3

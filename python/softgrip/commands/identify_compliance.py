@@ -12,9 +12,9 @@ FORCE_BINS = (0.0, 0.1, 0.2, 0.3, 0.4, 0.5)
 
 
 def _identify_compliance(args) -> int:
-    from ..compliance import identify_compliance, joint_names, read_compliance_csv
-    from ..finger import Finger
-    from ..identification import load_parameters
+    from ..finger.compliance import identify_compliance, joint_names, read_compliance_csv
+    from ..finger.model import Finger
+    from ..finger.identification import load_parameters
 
     data = read_compliance_csv(args.log)
     if args.params:
@@ -35,12 +35,12 @@ def _identify_compliance(args) -> int:
     for w in res.warnings:
         print(f"warning: {w}")
     if args.plot:
-        from ..plotting_cartesian import plot_compliance
+        from ..plot.tip import plot_compliance
 
         plot_compliance(res, args.plot)
         print(f"figure: {args.plot}")
     if args.out:
-        from ..riglog import atomic_write_text
+        from ..rig.log import atomic_write_text
 
         atomic_write_text(args.out, json.dumps(res.to_dict(), indent=2) + "\n")
         print(f"result: {args.out}")

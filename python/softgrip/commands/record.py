@@ -6,7 +6,7 @@ from __future__ import annotations
 
 
 def _convert(args) -> int:
-    from ..record import convert
+    from ..rig.record import convert
 
     rec = convert(args.old, args.new)
     missing = rec.settings.get("v0_missing", [])
@@ -16,7 +16,7 @@ def _convert(args) -> int:
 
 
 def _show(args) -> int:
-    from ..dataframe import read_record
+    from ..rig.dataframe import read_record
 
     rec = read_record(args.log)  # a CSV or an MCAP file (softgrip convert)
     print(f"schema {rec.version}: {len(rec)} periods, {rec.fingers} fingers x {rec.segments} segments, "

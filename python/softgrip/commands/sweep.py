@@ -8,8 +8,7 @@ import time
 
 
 def _user_error(msg: str) -> ValueError:
-    # a ValueError: cli.main prints it as one line also under `python -m softgrip.cli`,
-    # where cli.UserError is __main__'s class, not the one this module would import
+    # cli.main prints a ValueError as one line, as it does a commands.UserError
     return ValueError(msg)
 
 
@@ -22,7 +21,7 @@ def _client(args):
             return Client(args.scheduler, timeout="10s")
         except OSError as exc:
             raise _user_error(f"--scheduler {args.scheduler}: {exc}") from None
-    from ..sweep import local_client
+    from ..study import local_client
 
     return local_client(args.workers)
 
@@ -49,9 +48,9 @@ def _grasp_replayed(folder, row: dict, scores: dict) -> int:
 
 
 def _sweep(args) -> int:
-    from ..sweep import load_spec, sweep
-    from ..sweep.interrupt import deferred_interrupt
-    from ..sweep.report import replay, write_report
+    from ..study import load_spec, sweep
+    from ..study.interrupt import deferred_interrupt
+    from ..study.report import replay, write_report
 
     if args.replay:
         if not args.replay[1].isdigit():
@@ -78,7 +77,7 @@ def _sweep(args) -> int:
             table = sweep(study, client, out=out, resume=args.resume, progress=not args.no_progress)
         except KeyboardInterrupt:
             interrupted = True
-            from ..sweep.results import ResultStore
+            from ..study.results import ResultStore
 
             table = ResultStore.read(out)
         finally:
@@ -98,7 +97,7 @@ def _worst_logs(out, study, table, n: int) -> int:
     a replay does not give its row's score."""
     if n == 0 or table.num_rows == 0:
         return 0
-    from ..sweep.worst_logs import write_worst_logs
+    from ..study.worst_logs import write_worst_logs
 
     try:
         logs = write_worst_logs(out, study, table, n)
@@ -112,9 +111,9 @@ def _worst_logs(out, study, table, n: int) -> int:
 
 
 def _tune(args) -> int:
-    from ..sweep import load_spec
-    from ..sweep.interrupt import deferred_interrupt
-    from ..sweep.tune import tune
+    from ..study import load_spec
+    from ..study.interrupt import deferred_interrupt
+    from ..study.tune import tune
 
     study = load_spec(args.spec)
     client = _client(args)

@@ -16,7 +16,7 @@ DEFAULT_CALIBRATION = "track_calibration.json"
 
 
 def _user_error(msg: str):
-    from ..cli import UserError
+    from . import UserError
 
     return UserError(msg)
 
@@ -122,7 +122,7 @@ def _overlay(frame, samples, cal):
 
 
 def _track(args) -> int:
-    from .. import tip_stream as ts
+    from ..rig import tip_stream as ts
     from ..tracking import Calibration, TipTracker
 
     if args.track_command == "calibrate":

@@ -1,4 +1,4 @@
-"""``softgrip view``: a run's record drawn by softgrip.live_view (docs/views.md).
+"""``softgrip view``: a run's record drawn by softgrip.rig.live_view (docs/views.md).
 
 - ``softgrip view --listen 127.0.0.1:47300``: live, the rows ``softgrip-rig --publish
   127.0.0.1:47300`` sends while it runs (in a window; with ``--png`` the last frame is saved);
@@ -11,8 +11,8 @@ import time
 
 
 def _live(args) -> int:
-    from ..live_feed import FeedReceiver
-    from ..live_view import RunView
+    from ..rig.live_feed import FeedReceiver
+    from ..rig.live_view import RunView
 
     interactive, plt = _pyplot()
     fig = plt.figure(figsize=(11.0, 7.5)) if interactive else None
@@ -50,7 +50,7 @@ def _live(args) -> int:
 
 
 def _finish(args, view, rx, window) -> None:
-    from ..plotting import save_figure
+    from ..plot.figure import save_figure
 
     rx.stop()
     rx.poll(0.0)
@@ -85,9 +85,9 @@ def _pyplot():
 
 
 def _static(args) -> int:
-    from ..dataframe import read_record
-    from ..live_view import RunView
-    from ..plotting import save_figure
+    from ..rig.dataframe import read_record
+    from ..rig.live_view import RunView
+    from ..plot.figure import save_figure
 
     rec = read_record(args.log)
     interactive, plt = _pyplot()
@@ -104,7 +104,7 @@ def _static(args) -> int:
 
 
 def _view(args) -> int:
-    from ..cli import UserError
+    from . import UserError
 
     if (args.log is None) == (args.listen is None):
         raise UserError("give a LOG to draw, or --listen HOST:PORT for a running softgrip-rig --publish")

@@ -14,14 +14,14 @@ REFERENCE_COLUMNS = (("x", "y", 1.0), ("x_mm", "y_mm", 1e-3))
 
 
 def _user_error(msg: str):
-    from ..cli import UserError
+    from . import UserError
 
     return UserError(msg)
 
 
 def read_reference(path):
     """(t [s], xy [m]) of a reference CSV; errors name the file, line and column."""
-    from ..riglog import RigLog, RigLogError
+    from ..rig.log import RigLog, RigLogError
 
     log = RigLog.read_csv(path, require=("t",))
     for cx, cy, scale in REFERENCE_COLUMNS:
@@ -32,8 +32,8 @@ def read_reference(path):
 
 
 def _finger(args):
-    from ..finger import Finger
-    from ..identification import load_parameters
+    from ..finger.model import Finger
+    from ..finger.identification import load_parameters
 
     if args.params:
         return load_parameters(args.params)[0], args.params
@@ -41,9 +41,8 @@ def _finger(args):
 
 
 def _workspace(args) -> int:
-    from ..inverse_kinematics import Reach
-    from ..workspace import (THESIS_CHAPTER6_PATH, check_path, kinematic_tips,
-                             nearest_reachable_path, q_max, static_tips)
+    from ..tip.inverse_kinematics import Reach
+    from ..tip.workspace import THESIS_CHAPTER6_PATH, check_path, kinematic_tips, nearest_reachable_path, q_max, static_tips
 
     if args.check and args.thesis:
         raise _user_error("give --check REFERENCE.csv or --thesis 6, not both")
@@ -83,14 +82,14 @@ def _workspace(args) -> int:
                 "scale": near.scale, "centre_m": near.centre.tolist(), "shift_m": near.shift.tolist(),
                 "margin_m": near.margin, **({"ellipse": near.ellipse.to_dict()} if near.ellipse else {})}
     if args.plot:
-        from ..plotting_cartesian import plot_workspace
+        from ..plot.tip import plot_workspace
 
         st, ok = static_tips(finger, args.p_max)
         plot_workspace(kinematic_tips(finger, args.p_max), st, ok, args.plot, check=check,
                        nearest=nearest_xy, title=f"{source}, p_max {args.p_max:g} bar")
         print(f"figure: {args.plot}")
     if args.out:
-        from ..riglog import atomic_write_text
+        from ..rig.log import atomic_write_text
 
         atomic_write_text(args.out, json.dumps(summary, indent=2) + "\n")
         print(f"summary: {args.out}")

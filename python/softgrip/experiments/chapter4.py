@@ -19,11 +19,11 @@ from typing import Callable, Optional
 import numpy as np
 
 from .. import _core
-from ..finger import THESIS_PARAMETERS, Finger
-from ..identification import IdentificationResult, identify, save_parameters
-from ..plotting import plot_identification, plot_pressures, plot_validation
-from ..excitation import multisine, ramp, run_on_rig, validation_sine
-from ..validation import THESIS_VALIDATION_RMSE, validate
+from ..finger.model import THESIS_PARAMETERS, Finger
+from ..finger.identification import IdentificationResult, identify, save_parameters
+from ..plot.finger import plot_identification, plot_pressures, plot_validation
+from ..finger.excitation import multisine, ramp, run_on_rig, validation_sine
+from ..finger.validation import THESIS_VALIDATION_RMSE, validate
 from .report import ChapterReport
 
 TITLE = "Dynamic model: identification and validation (thesis chapter 4, Tables 3.2 and 3.4)"

@@ -22,9 +22,9 @@ from typing import Callable, Optional
 import numpy as np
 
 from .. import _core
-from ..control import AdaptiveSlidingController, ClosedLoopResult, PidController, simulate_closed_loop
-from ..finger import Finger
-from .. import references
+from ..finger.control import AdaptiveSlidingController, ClosedLoopResult, PidController, simulate_closed_loop
+from ..finger.model import Finger
+from ..finger import references
 from .report import ChapterReport
 
 TITLE = "Bending angle control of the soft finger"

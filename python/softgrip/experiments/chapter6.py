@@ -7,7 +7,7 @@ At fixed pressures the load cell intercepts the tip at several positions; each h
 averaged once settled into one sample (flex angles, load-cell force, camera tip). The rigid
 PCC tip from the measured angles and nominal lengths misses the camera's tip by more as the
 force grows (the thesis's Fig 3-15); one least-squares fit of the two compliances over part
-of the forces (``softgrip.compliance``) then predicts the held-out ones.
+of the forces (``softgrip.finger.compliance``) then predicts the held-out ones.
 
 Section 6.3, the controllers. The thesis's protocol: estimates of lengths, masses, stiffness,
 damping and alpha at 70 % of the truth, the compliance on, a 0.2 N tip force over a window,
@@ -26,25 +26,16 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from .. import _core, cartesian
-from ..compliance import ComplianceData, deflected_tips, identify_compliance
-from ..finger import Finger
-from ..workspace import THESIS_CHAPTER6_PATH, nearest_reachable_path
+from .. import _core
+from ..tip import control as cartesian
+from ..finger.compliance import ComplianceData, deflected_tips, identify_compliance
+from ..finger.model import Finger
+from ..tip.workspace import THESIS_CHAPTER6_PATH, nearest_reachable_path
+from .chapter6_setting import (CAMERA, COMPLIANCE, DURATION, ESTIMATE_SCALE, FLEX_DELAY, FORCE, FORCE_WINDOW,
+                               P_MAX, TRANSIENT, random_finger, scaled_estimate, start_angles)
 from .report import ChapterReport
 
 TITLE = "Interaction with the environment and Cartesian control"
-
-COMPLIANCE = (2.0, 3.0)        # base, junction [rad/(N m)]: the truth of this chapter
-ESTIMATE_SCALE = 0.7           # the thesis: estimates at 70 % of the actual quantities
-FORCE = (0.2, 0.0)             # [N], the thesis's 0.2 N (direction: ours, +x)
-FORCE_WINDOW = (5.0, 15.0)     # [s], dashed on the plots
-DURATION, TRANSIENT = 20.0, 2.0
-P_MAX = 2.0
-CAMERA = {"enabled": True, "rate": 60.0, "latency": 0.025, "noise": 2e-4}
-#: The delay of the rig's flex chain (its default first-order 30 Hz low-pass, 1 / (2 pi f_c)):
-#: the adaptive controller's `angle_lag`, matching a camera sample to the angles it was taken at.
-FLEX_DELAY = 1.0 / (2 * np.pi * 30.0)
-
 
 # ---- section 6.1: the force experiment ---------------------------------------------------------
 
@@ -64,7 +55,7 @@ def _faces(finger: Finger, levels):
     """One load-cell face per contact level p_c [bar]: through the static tip at (p_c, p_c),
     half a millimetre further along the way the tip moves as the pressure rises, facing
     back against that motion (so more pressure pushes the tip into it)."""
-    from ..inverse_kinematics import static_angles
+    from ..tip.inverse_kinematics import static_angles
     faces = []
     for pc in levels:
         x0 = np.asarray(finger.tip(np.asarray(static_angles(finger, np.array([pc, pc])))))
@@ -112,24 +103,6 @@ def compliance_study(finger: Finger, seed: int = 61):
 
 
 # ---- section 6.3: the controllers --------------------------------------------------------------
-
-def scaled_estimate(finger: Finger, k: float = ESTIMATE_SCALE) -> Finger:
-    """Lengths, masses, stiffness, damping and alpha all at k of the truth."""
-    s = lambda v: list(k * np.asarray(v, float))
-    return finger.replace(lengths=s(finger.lengths), masses=s(finger.masses),
-                          stiffness=s(finger.stiffness), damping=s(finger.damping),
-                          alpha=s(finger.alpha))
-
-
-def random_finger(rng: np.random.Generator) -> Finger:
-    """A two-segment finger unlike the thesis's (lengths 50-90 mm, masses 10-30 g, K, D,
-    alpha in ranges around Table 3.2): docs/control.md's random fingers are the first three of
-    ``np.random.default_rng(3)``."""
-    return Finger(
-        lengths=list(rng.uniform(0.05, 0.09, 2)), masses=list(rng.uniform(0.010, 0.030, 2)),
-        stiffness=list(rng.uniform(0.04, 0.10, 2)), damping=list(rng.uniform(0.002, 0.005, 2)),
-        alpha=list(rng.uniform(0.05, 0.09, 2)), gravity=[0.0, 9.81])
-
 
 def chapter6_rig(finger: Finger, seed: int, compliance=COMPLIANCE, force=FORCE, window=FORCE_WINDOW):
     return _core.VirtualRig(finger, {
@@ -181,20 +154,13 @@ def compare(finger: Finger, reference, seed: int, q0, duration: float = DURATION
                       float(d[ada.t < 1.0].mean()), float(d[ada.t >= ada.t[-1] - 1.0].mean()))
 
 
-def start_angles(finger: Finger, reference):
-    """Bending angles whose tip is the reference's start (inverse kinematics, q >= 0)."""
-    from ..inverse_kinematics import inverse_kinematics
-    x0 = reference.at(0.0)[0]
-    return np.asarray(inverse_kinematics(finger, x0, p_max=P_MAX).q)
-
-
 # ---- the chapter -------------------------------------------------------------------------------
 
 def _plots(out: Path, comps: dict, comp_fit, data) -> list:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from ..plotting_cartesian import plot_compliance
+    from ..plot.tip import plot_compliance
     figs = [Path(plot_compliance(comp_fit, out / "ch6_force_error.png"))]
     for name, c in comps.items():
         fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
@@ -241,7 +207,7 @@ def _load_plots(out: Path, load_rows) -> list:
     """One figure per held path of the load-rejection table, on its last plant: the path, the
     true tips of the adaptive controller (without and with the load) and of feedback
     linearisation (with it), their errors and the observed against the applied force."""
-    from ..plotting_cartesian import plot_tip_runs
+    from ..plot.tip import plot_tip_runs
     last = {}
     for r in load_rows:
         if r["held"]:
@@ -277,7 +243,7 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
     comps["as_printed"] = compare(finger, printed, seed=63, q0=start_angles(finger, printed),
                                   compliance=fit.compliance)
     step(4, "load rejection: the numbers")
-    from .. import cartesian_numbers as cn  # it builds on this module
+    from . import chapter6_load as cn  # it builds on this module
     load_rows, load_steps = cn.finger_rows("thesis", finger, fit.compliance,
                                            ("ideal",) if quick else ("ideal", "virtual"), seed=64)
     figs = _plots(out, comps, fit, data)

@@ -5,7 +5,7 @@ are 200 mm apart; the shaped-and-locked controller (Tables 6.1, 6.2) follows
 X_Ed = (20, 0) mm and X_Ld = (10 + 10 sin 3t, 81 - 17 sin 3t) mm with 0.3 N on both fingertips
 from t = 1 s. Steps:
 
-1. both tips' references against both fingers' workspaces (``softgrip.grasp_workspace``):
+1. both tips' references against both fingers' workspaces (``softgrip.hands.workspace``):
    reachable as printed from 3 bar, not under the rig's 2 bar (the nearest reachable locked
    path at 2 bar is reported);
 2. the plant the thesis simulated (no valve lag, no sensor noise: none is mentioned), the
@@ -28,11 +28,10 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from .. import grasp, grasp_control
-from ..finger import Finger
-from ..grasp_workspace import (THESIS_CHAPTER7_LOCKED, THESIS_CHAPTER7_SHAPED, check_grasp,
-                               nearest_reachable_grasp)
-from ..plotting_grasp import animate, plot_grasp_map, plot_object, plot_pressures, plot_systems
+from ..hands import grasp, shaped_locked as grasp_control
+from ..finger.model import Finger
+from ..hands.workspace import THESIS_CHAPTER7_LOCKED, THESIS_CHAPTER7_SHAPED, check_grasp, nearest_reachable_grasp
+from ..plot.grasp import animate, plot_grasp_map, plot_object, plot_pressures, plot_systems
 from .report import ChapterReport
 
 TITLE = "In-hand object manipulation with two soft fingers"

@@ -1,5 +1,5 @@
 """Fingertip tracking by camera (docs/tracking.md): ArUco markers on the fingertips, a
-pixel -> plane homography, and the UDP tip stream (:mod:`softgrip.tip_stream`).
+pixel -> plane homography, and the UDP tip stream (:mod:`softgrip.rig.tip_stream`).
 
 Needs OpenCV (``pip install "softgrip[track]"``, the ``opencv-python-headless`` wheel);
 importing this package without it raises ImportError naming that extra.

@@ -258,10 +258,10 @@ class Demo:
 def two_finger_demo(frames: int = 90, fps: float = 60.0, seed: int = 0, finger=None,
                     homography: Optional[np.ndarray] = None) -> Demo:
     """Two thesis fingers facing each other (bases at x = -/+0.095 m), driven by sinusoidal
-    pressures through ``softgrip.simulate``; finger 0's marker fully covered for frames
+    pressures through ``softgrip.finger.simulate``; finger 0's marker fully covered for frames
     30-37, finger 1's half covered for frames 60-65."""
-    from ..finger import Finger
-    from ..simulate import simulate
+    from ..finger.model import Finger
+    from ..finger.simulate import simulate
 
     f = finger or Finger.thesis()
     dt, T = 1.0 / fps, (frames - 1) / fps

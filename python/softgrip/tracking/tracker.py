@@ -14,7 +14,7 @@ from typing import List
 
 import numpy as np
 
-from .. import tip_stream as ts
+from ..rig import tip_stream as ts
 from .calibration import Calibration
 from .markers import MarkerDetector, to_grey
 
