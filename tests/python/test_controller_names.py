@@ -8,7 +8,7 @@ import pytest
 import softgrip
 from softgrip.finger.control import CONTROLLER_NAMES, controller_entry
 from softgrip.study.grasp_spec import GRASP_CONTROLLERS
-from softgrip.study.run import build_controller
+from softgrip.study.finger_run import build_controller
 from softgrip.study.spec import CONTROLLER_KEYS, TUNABLE
 
 

@@ -208,6 +208,21 @@ def test_cli_is_only_the_registry_of_subcommands():
     assert list(sub.choices) == list(cli.COMMANDS), "the table and the parser name different subcommands"
 
 
+def long_functions():
+    files = sorted(PACKAGE.rglob("*.py")) + sorted((REPO / "bench").glob("*.py"))
+    for path in files:
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                lines = node.end_lineno - node.lineno + 1
+                if lines > MAX_FUNCTION_LINES:
+                    yield f"{path.relative_to(REPO)}:{node.lineno}: {node.name} has {lines} lines"
+
+
+def test_no_python_function_is_longer_than_80_lines():
+    long = list(long_functions())
+    assert not long, "\n".join(long)
+
+
 def test_every_old_module_path_imports_the_new_module_and_warns_naming_it():
     import importlib
     import sys

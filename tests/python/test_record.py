@@ -14,7 +14,7 @@ from hypothesis import given, settings, strategies as st
 import softgrip
 from softgrip.finger import control, references
 from softgrip.hands import grasp, shaped_locked as grasp_control
-from softgrip.rig import record
+from softgrip.rig import record, record_v0
 from softgrip.cli import main
 from softgrip.rig.record import Record, RecordError
 
@@ -176,7 +176,7 @@ def test_a_v0_column_the_record_has_no_place_for_is_refused_by_name(tmp_path):
     old = tmp_path / "old.csv"
     write_v0(old, V0_JOINT + ",mystery")
     with pytest.raises(RecordError, match=r":1:17: column 'mystery' has no place in the record"):
-        record.convert(old, tmp_path / "new.csv")
+        record_v0.convert(old, tmp_path / "new.csv")
     assert not (tmp_path / "new.csv").exists()
 
 

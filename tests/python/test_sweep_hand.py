@@ -12,7 +12,8 @@ import softgrip
 from softgrip import _core
 from softgrip.finger import control, references
 from softgrip.study import SpecError, parse_spec
-from softgrip.study.run import build_controller, build_finger, build_rig_config, draw_inputs, finger_values, run_index
+from softgrip.study.finger_run import build_controller, build_finger, build_rig_config, finger_values
+from softgrip.study.run import draw_inputs, run_index
 
 from test_sweep import SMALL
 

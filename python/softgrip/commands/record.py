@@ -6,7 +6,7 @@ from __future__ import annotations
 
 
 def _convert(args) -> int:
-    from ..rig.record import convert
+    from ..rig.record_v0 import convert
 
     rec = convert(args.old, args.new)
     missing = rec.settings.get("v0_missing", [])

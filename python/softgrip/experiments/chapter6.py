@@ -31,8 +31,10 @@ from ..tip import control as cartesian
 from ..finger.compliance import ComplianceData, deflected_tips, identify_compliance
 from ..finger.model import Finger
 from ..tip.workspace import THESIS_CHAPTER6_PATH, nearest_reachable_path
-from .chapter6_setting import (CAMERA, COMPLIANCE, DURATION, ESTIMATE_SCALE, FLEX_DELAY, FORCE, FORCE_WINDOW,
-                               P_MAX, TRANSIENT, random_finger, scaled_estimate, start_angles)
+from .chapter6_setting import (  # the chapter's setting, also read as chapter6.NAME
+    CAMERA, COMPLIANCE, DURATION, ESTIMATE_SCALE, FLEX_DELAY, FORCE, FORCE_WINDOW, P_MAX, TRANSIENT,
+    random_finger, scaled_estimate, start_angles)
+from . import chapter6_load as cn
 from .report import ChapterReport
 
 TITLE = "Interaction with the environment and Cartesian control"
@@ -225,6 +227,94 @@ def _load_plots(out: Path, load_rows) -> list:
     return figs
 
 
+def _rmse_table(out: Path, comps: dict) -> Path:
+    rows = [{"path": k, "controller": ctrl, "rmse_mm": 1e3 * v}
+            for k, c in comps.items() for ctrl, v in (("adaptive_jacobian", c.rmse_adaptive),
+                                                       ("feedback_linearisation", c.rmse_fl))]
+    table = out / "ch6_rmse.csv"
+    with open(table, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["path", "controller", "rmse_mm"])
+        w.writeheader()
+        w.writerows(rows)
+    return table
+
+
+def _checks(fit, hold_rms: float, rigid_rms: float, comps: dict, load_rows: list) -> dict:
+    c_true = np.asarray(COMPLIANCE)
+    z = (fit.compliance - c_true) / fit.std_error
+    rel = np.abs(fit.compliance / c_true - 1)
+    r = comps["reachable"]
+    return {
+        "compliance within 5 % of the truth": bool(np.all(rel < 0.05)),
+        "truth inside 3 standard errors": bool(np.all(np.abs(z) < 3)),
+        "compliant model predicts held-out forces 5x better than rigid PCC": bool(hold_rms * 5 < rigid_rms),
+        "adaptive beats feedback linearisation (reachable path)": bool(r.rmse_adaptive < r.rmse_fl),
+        "kinematic estimate converges towards the camera's tip": bool(r.kin_error_end < 0.5 * r.kin_error_start),
+        "adaptive beats feedback linearisation under the load (every held path)": bool(all(
+            x["adaptive_load"] < x["fl_load"] for x in load_rows if x["held"])),
+        "commands within [0, p_max]": bool(all(
+            (c.adaptive.p_cmd.min() >= 0) and (c.adaptive.p_cmd.max() <= P_MAX + 1e-12) for c in comps.values())),
+    }
+
+
+def _force_lines(fit, hold_rms: float, rigid_rms: float, data) -> list[str]:
+    """Section 6.1: the compliance identified against the truth, the held-out prediction."""
+    c_true = np.asarray(COMPLIANCE)
+    z = (fit.compliance - c_true) / fit.std_error
+    return [
+        "### 6.1 The tip under load", "",
+        f"Thesis finger, base and junction compliance {COMPLIANCE[0]:g} and {COMPLIANCE[1]:g} rad/(N m) "
+        f"(the truth), a load cell met at four poses (contact at 0.4..1.0 bar, pushed by up to 0.9 bar more), camera "
+        f"{CAMERA['rate']:g} Hz, {CAMERA['noise'] * 1e3:g} mm noise; {len(data)} holds in contact.", "",
+        "| joint | identified [rad/(N m)] | std. error | truth | z |", "|---|---|---|---|---|",
+        *[f"| {name} | {fit.compliance[i]:.3f} | {fit.std_error[i]:.3f} | {c_true[i]:g} | {z[i]:+.2f} |"
+          for i, name in enumerate(("base", "junction"))],
+        "",
+        f"Fitted on the forces up to the median; on the others the compliant model's tip RMS error is "
+        f"{hold_rms * 1e3:.3f} mm against {rigid_rms * 1e3:.2f} mm for rigid PCC with the nominal lengths.", "",
+    ]
+
+
+def _control_lines(comps: dict, near) -> list[str]:
+    """Section 6.3: both controllers on the reachable path and on the path as printed."""
+    e = near.ellipse
+    r = comps["reachable"]
+    return [
+        "### 6.3 Cartesian control", "",
+        "Estimates at 70 % (lengths, masses, stiffness, damping, alpha), the compliance on, "
+        f"{np.hypot(*FORCE):g} N from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s, the camera's latency "
+        f"({CAMERA['latency'] * 1e3:g} ms) and noise; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s. "
+        "The path as printed leaves the reach of the 67 + 77 mm finger (by up to 22 mm: "
+        "`softgrip workspace --thesis 6`); the reachable path is the largest copy of it that fits "
+        f"around the same centre: amplitudes {e.amplitudes[0] * 1e3:.1f} x {e.amplitudes[1] * 1e3:.1f} mm "
+        f"(scale {near.scale:.3f}). The thesis does not print its Table 5.2; this one stands alone.", "",
+        "| path | adaptive Jacobian [mm] | feedback linearisation [mm] |", "|---|---|---|",
+        *[f"| {k} | {c.rmse_adaptive * 1e3:.2f} | {c.rmse_fl * 1e3:.2f} |" for k, c in comps.items()],
+        "",
+        f"Kinematic estimate Y_k(q) L_hat against the true tip (reachable path): "
+        f"{r.kin_error_start * 1e3:.1f} mm in the first second, {r.kin_error_end * 1e3:.2f} mm in the last.",
+    ]
+
+
+def _load_lines(load_rows: list, load_steps: list, load_figs: list, figs: list) -> list[str]:
+    """Section 6.4 (not in the thesis): load rejection in the task space and the 5 mm step."""
+    return [
+        "", "### 6.4 Load rejection in the task space (not in the thesis)", "",
+        "The adaptive Jacobian controller with its camera load observer (docs/control.md, \"Load rejection\"), "
+        "the compliance identified in 6.1, against feedback linearisation, on paths the finger holds at rest "
+        f"with and without the load; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s, "
+        f"{np.hypot(*FORCE):g} N along +x from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s. Plant `ideal`: "
+        "no valve lag, no sensor noise or filter, a noise-free camera; `virtual`: this chapter's rig. "
+        "Issue 24's targets: <= 0.5 mm without load, <= 1 mm with it, offset <= 0.2 mm one second after "
+        "the load came on, the lengths within 1 %.", "",
+        *cn.TABLE_HEADER, *[cn.row_line(x) for x in load_rows], "",
+        *[f"![{p.stem}]({p.name})" for p in load_figs], "",
+        "The 5 mm step of the reference (issue 24: within max(2 %, 0.2 mm) within 1 s, overshoot <= 10 %; "
+        "`python bench/cartesian_step_study.py` for every finger):", "",
+        *cn.STEP_HEADER, *[cn.step_line(x) for x in load_steps],
+        "", *[f"![{p.stem}]({p.name})" for p in figs if p not in load_figs]]
+
+
 def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) -> ChapterReport:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -243,75 +333,15 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
     comps["as_printed"] = compare(finger, printed, seed=63, q0=start_angles(finger, printed),
                                   compliance=fit.compliance)
     step(4, "load rejection: the numbers")
-    from . import chapter6_load as cn  # it builds on this module
     load_rows, load_steps = cn.finger_rows("thesis", finger, fit.compliance,
                                            ("ideal",) if quick else ("ideal", "virtual"), seed=64)
     figs = _plots(out, comps, fit, data)
     load_figs = _load_plots(out, load_rows)
     figs += load_figs
-
-    rows = [{"path": k, "controller": ctrl, "rmse_mm": 1e3 * v}
-            for k, c in comps.items() for ctrl, v in (("adaptive_jacobian", c.rmse_adaptive),
-                                                       ("feedback_linearisation", c.rmse_fl))]
-    table = out / "ch6_rmse.csv"
-    with open(table, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=["path", "controller", "rmse_mm"])
-        w.writeheader()
-        w.writerows(rows)
-    c_true = np.asarray(COMPLIANCE)
-    z = (fit.compliance - c_true) / fit.std_error
-    rel = np.abs(fit.compliance / c_true - 1)
-    r = comps["reachable"]
-    checks = {
-        "compliance within 5 % of the truth": bool(np.all(rel < 0.05)),
-        "truth inside 3 standard errors": bool(np.all(np.abs(z) < 3)),
-        "compliant model predicts held-out forces 5x better than rigid PCC": bool(hold_rms * 5 < rigid_rms),
-        "adaptive beats feedback linearisation (reachable path)": bool(r.rmse_adaptive < r.rmse_fl),
-        "kinematic estimate converges towards the camera's tip": bool(r.kin_error_end < 0.5 * r.kin_error_start),
-        "adaptive beats feedback linearisation under the load (every held path)": bool(all(
-            x["adaptive_load"] < x["fl_load"] for x in load_rows if x["held"])),
-        "commands within [0, p_max]": bool(all(
-            (c.adaptive.p_cmd.min() >= 0) and (c.adaptive.p_cmd.max() <= P_MAX + 1e-12) for c in comps.values())),
-    }
-    e = near.ellipse
-    lines = [
-        "### 6.1 The tip under load", "",
-        f"Thesis finger, base and junction compliance {COMPLIANCE[0]:g} and {COMPLIANCE[1]:g} rad/(N m) "
-        f"(the truth), a load cell met at four poses (contact at 0.4..1.0 bar, pushed by up to 0.9 bar more), camera "
-        f"{CAMERA['rate']:g} Hz, {CAMERA['noise'] * 1e3:g} mm noise; {len(data)} holds in contact.", "",
-        "| joint | identified [rad/(N m)] | std. error | truth | z |", "|---|---|---|---|---|",
-        *[f"| {name} | {fit.compliance[i]:.3f} | {fit.std_error[i]:.3f} | {c_true[i]:g} | {z[i]:+.2f} |"
-          for i, name in enumerate(("base", "junction"))],
-        "",
-        f"Fitted on the forces up to the median; on the others the compliant model's tip RMS error is "
-        f"{hold_rms * 1e3:.3f} mm against {rigid_rms * 1e3:.2f} mm for rigid PCC with the nominal lengths.", "",
-        "### 6.3 Cartesian control", "",
-        "Estimates at 70 % (lengths, masses, stiffness, damping, alpha), the compliance on, "
-        f"{np.hypot(*FORCE):g} N from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s, the camera's latency "
-        f"({CAMERA['latency'] * 1e3:g} ms) and noise; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s. "
-        "The path as printed leaves the reach of the 67 + 77 mm finger (by up to 22 mm: "
-        "`softgrip workspace --thesis 6`); the reachable path is the largest copy of it that fits "
-        f"around the same centre: amplitudes {e.amplitudes[0] * 1e3:.1f} x {e.amplitudes[1] * 1e3:.1f} mm "
-        f"(scale {near.scale:.3f}). The thesis does not print its Table 5.2; this one stands alone.", "",
-        "| path | adaptive Jacobian [mm] | feedback linearisation [mm] |", "|---|---|---|",
-        *[f"| {k} | {c.rmse_adaptive * 1e3:.2f} | {c.rmse_fl * 1e3:.2f} |" for k, c in comps.items()],
-        "",
-        f"Kinematic estimate Y_k(q) L_hat against the true tip (reachable path): "
-        f"{r.kin_error_start * 1e3:.1f} mm in the first second, {r.kin_error_end * 1e3:.2f} mm in the last.",
-        "", "### 6.4 Load rejection in the task space (not in the thesis)", "",
-        "The adaptive Jacobian controller with its camera load observer (docs/control.md, \"Load rejection\"), "
-        "the compliance identified in 6.1, against feedback linearisation, on paths the finger holds at rest "
-        f"with and without the load; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s, "
-        f"{np.hypot(*FORCE):g} N along +x from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s. Plant `ideal`: "
-        "no valve lag, no sensor noise or filter, a noise-free camera; `virtual`: this chapter's rig. "
-        "Issue 24's targets: <= 0.5 mm without load, <= 1 mm with it, offset <= 0.2 mm one second after "
-        "the load came on, the lengths within 1 %.", "",
-        *cn.TABLE_HEADER, *[cn.row_line(x) for x in load_rows], "",
-        *[f"![{p.stem}]({p.name})" for p in load_figs], "",
-        "The 5 mm step of the reference (issue 24: within max(2 %, 0.2 mm) within 1 s, overshoot <= 10 %; "
-        "`python bench/cartesian_step_study.py` for every finger):", "",
-        *cn.STEP_HEADER, *[cn.step_line(x) for x in load_steps],
-        "", *[f"![{p.stem}]({p.name})" for p in figs if p not in load_figs]]
+    table = _rmse_table(out, comps)
+    checks = _checks(fit, hold_rms, rigid_rms, comps, load_rows)
+    lines = (_force_lines(fit, hold_rms, rigid_rms, data) + _control_lines(comps, near)
+             + _load_lines(load_rows, load_steps, load_figs, figs))
     step(5, "done")
     return ChapterReport(chapter=6, title=TITLE, markdown="\n".join(lines), tables={"rmse": table},
                          figures=figs, checks=checks)

@@ -126,31 +126,17 @@ def _rmse_row(name, r):
             "max_slip_mm": float(r.slip[-1].max() * 1e3)}
 
 
-def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) -> ChapterReport:
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    finger = Finger.thesis()
-    total = 6
-    step = (lambda d, label: progress(d, total, label)) if progress else (lambda d, label: None)
-
-    step(0, "references against both workspaces")
-    reach, near = _reach(finger)
-    step(1, "the plant the thesis simulated")
-    runs = {"thesis plant": run_protocol(finger, "ideal")}
-    step(2, "the virtual rig")
-    runs["virtual rig"] = run_protocol(finger, "virtual")
-    step(3, "too little grip")
-    weak = {
+def _weak_grips(finger: Finger) -> dict:
+    """Too little grip: the thesis preset, no gripping spring, friction 0.1."""
+    return {
         "thesis preset (Tables 6.1/6.2 in SI)": run_protocol(finger, "ideal", 4.0, preset="thesis"),
         "no gripping spring": run_protocol(finger, "ideal", 4.0, gripping_stiffness=0.0),
         "friction 0.1": run_protocol(finger, "ideal", 4.0, config={"contact": {"friction": 0.1}}),
     }
-    step(4, "grip map")
-    K = np.geomspace(1.0, 60.0, 4 if quick else 6)
-    mu = np.array([0.1, 0.3, 0.6, 1.0]) if quick else np.array([0.1, 0.2, 0.4, 0.6, 0.8, 1.0])
-    gmap = grasp_map(finger, K, mu, 3.0 if quick else 5.0)
 
-    step(5, "figures")
+
+def _figures(out: Path, finger: Finger, runs: dict, gmap) -> tuple[list, Path]:
+    """The systems, pressures, object and grasp-map figures, and the grasp's animation."""
     figs = [plot_systems(runs, out / "ch7_systems.png"),
             plot_pressures(runs["thesis plant"], out / "ch7_pressures_thesis_plant.png", "(thesis plant)"),
             plot_pressures(runs["virtual rig"], out / "ch7_pressures_virtual_rig.png", "(virtual rig)"),
@@ -158,8 +144,11 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
             plot_grasp_map(gmap.stiffness, gmap.friction, gmap.held, gmap.drop_time, out / "ch7_grasp_map.png",
                            rule=lambda m: grasp_control.gripping_spring_stiffness(
                                0.020, m, THESIS_CHAPTER7_SHAPED[0], 1.0))]
-    gif = animate(runs["thesis plant"], finger, finger, out / "ch7_grasp.gif", fps=5)
+    return figs, animate(runs["thesis plant"], finger, finger, out / "ch7_grasp.gif", fps=5)
 
+
+def _tables(out: Path, runs: dict, weak: dict, gmap) -> dict:
+    """ch7_rmse.csv (one row per run) and ch7_grasp_map.csv (held and drop time per cell)."""
     rows = [_rmse_row(k, r) for k, r in {**runs, **weak}.items()]
     table = out / "ch7_rmse.csv"
     with open(table, "w", newline="") as fh:
@@ -173,10 +162,13 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
         for i, k in enumerate(gmap.stiffness):
             for j, m in enumerate(gmap.friction):
                 w.writerow([f"{k:.4g}", f"{m:g}", int(gmap.held[i, j]), f"{gmap.drop_time[i, j]:.3f}"])
+    return {"rmse": table, "grasp_map": map_csv}
 
+
+def _checks(reach: dict, runs: dict, weak: dict, gmap) -> dict:
     ideal, virt = runs["thesis plant"], runs["virtual rig"]
     lim = TABLE_6_4
-    checks = {
+    return {
         "references reachable as printed from 3 bar": bool(reach[grasp.P_MAX_THESIS].reachable),
         "locked RMSE at or below Table 6.4 (thesis plant)": bool(np.all(ideal.rmse_locked() <= lim["locked"])),
         "shaped RMSE at or below Table 6.4 (thesis plant)": bool(np.all(ideal.rmse_shaped() <= lim["shaped"])),
@@ -189,6 +181,10 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
         "commands within [0, p_max]": bool(all(r.p_cmd.min() >= 0 and r.p_cmd.max() <= grasp.P_MAX_THESIS + 1e-12
                                                for r in runs.values())),
     }
+
+
+def _markdown(reach: dict, near, runs: dict, weak: dict, figs: list, gif: Path) -> str:
+    lim = TABLE_6_4
     d2, d3 = reach[RIG_P_MAX].max_distance, reach[grasp.P_MAX_THESIS].max_distance
     e = near.ellipse
 
@@ -227,6 +223,33 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
         "falls (the rig's drop verdict); the map below shows where the grasp holds over K_s and the "
         "friction coefficient (dashed: the rule's K_s for the 20 g object with safety factor 1).", "",
         *[f"![{p.stem}]({p.name})" for p in figs], f"![{gif.stem}]({gif.name})"]
+    return "\n".join(lines)
+
+
+def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) -> ChapterReport:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    finger = Finger.thesis()
+    total = 6
+    step = (lambda d, label: progress(d, total, label)) if progress else (lambda d, label: None)
+
+    step(0, "references against both workspaces")
+    reach, near = _reach(finger)
+    step(1, "the plant the thesis simulated")
+    runs = {"thesis plant": run_protocol(finger, "ideal")}
+    step(2, "the virtual rig")
+    runs["virtual rig"] = run_protocol(finger, "virtual")
+    step(3, "too little grip")
+    weak = _weak_grips(finger)
+    step(4, "grip map")
+    K = np.geomspace(1.0, 60.0, 4 if quick else 6)
+    mu = np.array([0.1, 0.3, 0.6, 1.0]) if quick else np.array([0.1, 0.2, 0.4, 0.6, 0.8, 1.0])
+    gmap = grasp_map(finger, K, mu, 3.0 if quick else 5.0)
+    step(5, "figures")
+    figs, gif = _figures(out, finger, runs, gmap)
+    tables = _tables(out, runs, weak, gmap)
+    checks = _checks(reach, runs, weak, gmap)
+    markdown = _markdown(reach, near, runs, weak, figs, gif)
     step(6, "done")
-    return ChapterReport(chapter=7, title=TITLE, markdown="\n".join(lines),
-                         tables={"rmse": table, "grasp_map": map_csv}, figures=figs + [gif], checks=checks)
+    return ChapterReport(chapter=7, title=TITLE, markdown=markdown, tables=tables, figures=figs + [gif],
+                         checks=checks)

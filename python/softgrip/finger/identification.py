@@ -39,7 +39,6 @@ import math
 import os
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional, Union
@@ -51,6 +50,7 @@ from .. import _core
 from .model import THESIS_PARAMETERS, Finger
 from ..rig.log import RigLog, atomic_write_text
 from .chain_shape import ShapeAlternative, shape_variance
+from .gauss_newton import FitResult as _FitResult, gauss_newton as _gauss_newton  # tests patch these names
 from .residual_checks import TimingCheck, timing_check
 from .sandwich import batch_means_covariance, spectral_covariance  # re-exported
 from .sensor import FAMILIES, MAX_ORDER, SensorChain
@@ -425,6 +425,259 @@ def sensor_candidates(family: Optional[str] = None, order: Optional[int] = None)
     return out
 
 
+def _physical_start(values: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """x >= 0 and its scales from a start's K, D, alpha; a poorly excited or negative damping
+    becomes a physical guess."""
+    x = values.copy()
+    sc = np.abs(x).copy()
+    for i in range(n):
+        if not x[n + i] > 0:
+            x[n + i] = 0.04 * max(x[i], 1e-6)  # D/K of 40 ms
+        sc[n + i] = max(sc[n + i], x[n + i])
+    sc[sc == 0] = 1.0
+    return np.maximum(x, 1e-9), sc
+
+
+def _rms(fit) -> float:
+    return float(np.sqrt(np.mean(fit.r ** 2)))
+
+
+class _OutputErrorFit:
+    """What the steps of one output-error identification share: the log's (denoised)
+    pressures and readings, the model's known part, the simulations (cached for the log's
+    pressures, so a chain parameter's Jacobian column costs only the filtering) and one
+    Gauss-Newton fit. x = [K, D, alpha] (+ [tau, delay] when the chain is estimated)."""
+
+    def __init__(self, log: RigLog, base: Finger, skip: float, denoise: bool, workers: Optional[int],
+                 fine_substeps: int, max_iterations: int, estimate_sensor: bool):
+        self.log, self.base, self.n, self.m, self.dt = log, base, log.n, 3 * log.n, log.dt
+        if denoise:
+            p, self.gain, self.sigma = _denoise(log.p)
+            self.p = np.ascontiguousarray(p)
+        else:
+            self.p, self.gain, self.sigma = np.ascontiguousarray(log.p), None, np.zeros(log.n)
+        self.y = log.q
+        # Initial state from a local cubic fit (zero phase) of the first readings.
+        w = max(5, int(round(0.05 / self.dt)) | 1)
+        self.ys = signal.savgol_filter(self.y[: 4 * w], w, 3, axis=0, mode="interp")
+        self.dys = signal.savgol_filter(self.y[: 4 * w], w, 3, deriv=1, delta=self.dt, axis=0, mode="interp")
+        self.mask = (log.t - log.t[0]) >= skip
+        self.lengths, self.masses, self.gravity = base.lengths, base.masses, base.gravity
+        self.workers = max(1, min(4, os.cpu_count() or 1)) if workers is None else workers
+        self.fine_substeps, self.max_iterations = fine_substeps, max_iterations
+        self.estimate_sensor = estimate_sensor
+        self.full_scale: Optional[np.ndarray] = None
+        self._cache: dict = {}
+        self._lock = threading.Lock()
+
+    def start_state(self, chain):
+        # The reading lags the angle by the chain's delay: undo it (first order in the rate).
+        return self.ys[0] + chain.group_delay(self.dt) * self.dys[0], self.dys[0].copy()
+
+    def model(self, theta):
+        n, m = self.n, self.m
+        return _core.Finger(self.lengths, self.masses, theta[:n], theta[n:2 * n], theta[2 * n:m], self.gravity)
+
+    def angles(self, theta, q0, dq0, pressure, substeps):
+        """Simulated angles; cached for the log's pressures."""
+        key = None if pressure is not None else (theta[:self.m].tobytes(), q0.tobytes(), substeps)
+        with self._lock:
+            q = self._cache.get(key) if key else None
+        if q is None:
+            q = _core.simulate_sampled(self.model(theta), q0, dq0, self.p if pressure is None else pressure,
+                                       self.dt, substeps)
+            if key:
+                with self._lock:
+                    self._cache[key] = q
+                    # A Jacobian needs its p simulations and the base one: more entries
+                    # only hold memory
+                    while len(self._cache) > 12:
+                        self._cache.pop(next(iter(self._cache)))
+        return q
+
+    def problem(self, shape, q0, dq0):
+        """(chain of x, reading of x) for a chain shape."""
+        m = self.m
+
+        def chain_of(x):
+            return shape.with_time_constant(x[m], x[m + 1]) if self.estimate_sensor else shape
+
+        def reading(x, pressure=None, substeps=1):
+            return chain_of(x).apply(self.angles(x, q0, dq0, pressure, substeps), self.dt, q0, dq0)
+
+        return chain_of, reading
+
+    def filtered(self, shape, x, q0, dq0):
+        """The residual of shape's chain at x (corner and delay from x) on the cached simulation."""
+        m = self.m
+        return shape.with_time_constant(x[m], x[m + 1]).apply(
+            self.angles(x, q0, dq0, None, 1), self.dt, q0, dq0)[self.mask] - self.y[self.mask]
+
+    def fit(self, shape, x_start, q0, dq0, free=slice(None), project=None):
+        """Gauss-Newton over the parameters ``free`` of x (the others held; with ``project``,
+        the residual's part they would explain to first order removed)."""
+        _, reading = self.problem(shape, q0, dq0)
+        held = x_start.copy()
+
+        def residual(xv, level):
+            full = held.copy()
+            full[free] = xv
+            r = (reading(full, substeps=level) - self.y)[self.mask]
+            return r if project is None else project(r)
+
+        lm = _gauss_newton(residual, x_start[free], self.full_scale[free], fine_level=self.fine_substeps,
+                           iterations=self.max_iterations * (2 if self.estimate_sensor else 1),
+                           workers=self.workers)
+        full = held.copy()
+        full[free] = lm.x
+        lm.x = full
+        return lm
+
+
+def _start_from_assumed_fit(of: _OutputErrorFit, shape, x0, q0, dq0, from_fit, tau0, d0):
+    """A start from the assumed chain's fit: K, D, alpha moved by what its timing check says
+    modelling the extra delay would do, the chain lengthened by it."""
+    m = of.m
+    extra = float(np.mean(from_fit.timing.delay))
+    x0[:m] = np.maximum(from_fit.values + from_fit.timing.parameter_shift[:m], 1e-9)
+    x0[m + 1] = max(d0 + extra, 1e-6)
+    x0[m] = max(tau0 + min(d0 + extra, 0.0), 1e-4)  # a faster chain: less filter
+    pre = of.fit(shape, x0, q0, dq0, free=slice(m, m + 2))
+    return pre, shape.with_time_constant(pre.x[m], pre.x[m + 1])
+
+
+def _start_near_the_chain(of: _OutputErrorFit, shape, x0, q0, dq0):
+    """A start near the chain: its corner and delay from a few corners with the
+    equation-error K, D, alpha held (cheap: one simulation, cached), then equation error
+    again through that chain (its bias follows the chain's delay)."""
+    m = of.m
+    pre = None
+    for fc in (10.0, 25.0, 60.0):
+        xs = x0.copy()
+        xs[m], xs[m + 1] = 1.0 / (2 * math.pi * fc), 1e-6
+        c = of.fit(shape, xs, q0, dq0, free=slice(m, m + 2))
+        pre = c if pre is None or _rms(c) < _rms(pre) else pre
+    chain1 = shape.with_time_constant(pre.x[m], pre.x[m + 1])
+    ee1 = equation_error(of.log, of.base, sensor=chain1)
+    pre.x = np.r_[_physical_start(ee1.values, of.n)[0], pre.x[m:m + 2]]
+    return pre, chain1
+
+
+def _screen_shape(of: _OutputErrorFit, cand, lm, q0, dq0, project, total):
+    """Another shape's corner and delay with K, D, alpha held but the part of the residual
+    their refit would explain removed; (fit with K, D, alpha refitted to first order, the
+    shape as a nuisance alternative)."""
+    m, dt = of.m, of.dt
+    # The log pins the low-frequency delay, not how it splits between the filter and the
+    # pure delay: start from the best of a few splits (each one filtering of the cached
+    # simulation), then fit corner and delay.
+    unit = cand.with_time_constant(1e-3, 0.0).group_delay(dt) / 1e-3  # delay per tau
+    starts = []
+    for share in (1.0, 0.8, 0.6, 0.4, 0.2):
+        xc = lm.x.copy()
+        xc[m] = max(share * total / unit, 1e-4) if unit > 0 else lm.x[m]
+        xc[m + 1] = max(total - cand.with_time_constant(xc[m], 0.0).group_delay(dt), 1e-6)
+        rc = project(of.filtered(cand, xc, q0, dq0))
+        starts.append((float(np.sum(rc ** 2)), share, xc))
+    xc = min(starts, key=lambda e: e[0])[2]
+    c_fit = of.fit(cand, xc, q0, dq0, free=slice(m, m + 2), project=project)
+    raw = of.filtered(cand, c_fit.x, q0, dq0)
+    held_x = c_fit.x.copy()
+    # its K, D, alpha refitted to first order: the joint refit's start
+    c_fit.x[:m] -= np.linalg.lstsq(lm.J[..., :m].reshape(-1, m), raw.reshape(-1), rcond=None)[0]
+    desc = cand.with_time_constant(c_fit.x[m], c_fit.x[m + 1]).describe()
+    return c_fit, ShapeAlternative(desc, held_x, raw)
+
+
+def _fit_with_sensor(of: _OutputErrorFit, chain0, x0, scale, from_fit, candidates):
+    """K, D, alpha with the chain's corner and delay, its order and family chosen by
+    comparing fits: (shape, fit, start state, fits compared, the shapes as alternatives)."""
+    m = of.m
+    tau0, d0 = chain0.time_constant, chain0.delay
+    x0 = np.r_[x0, max(tau0, 1e-4), max(d0, 1e-6)]
+    of.full_scale = np.r_[scale, max(tau0, 1e-3), 1e-3]
+    q0, dq0 = of.start_state(chain0)
+    shape = chain0 if chain0.b is None else SensorChain()
+    if from_fit is not None and from_fit.timing is not None:
+        pre, chain1 = _start_from_assumed_fit(of, shape, x0, q0, dq0, from_fit, tau0, d0)
+    else:
+        pre, chain1 = _start_near_the_chain(of, shape, x0, q0, dq0)
+    q0, dq0 = of.start_state(chain1)
+    lm = of.fit(shape, pre.x, q0, dq0)
+    fits = [(shape.with_time_constant(lm.x[m], lm.x[m + 1]).describe(), _rms(lm))]
+    # Order and family: fit each other shape's corner and delay with K, D, alpha held (cheap:
+    # the simulations are cached) but the residual's part that refitting them would explain
+    # removed (to first order, with this fit's Jacobian: without it the held K, D, alpha of
+    # this shape pull the others' corner and delay off), then refit all jointly for the best.
+    Q = np.linalg.qr(lm.J[..., :m].reshape(-1, m))[0]
+
+    def project(r):
+        flat = r.reshape(-1)
+        return (flat - Q @ (Q.T @ flat)).reshape(r.shape)
+
+    total = shape.with_time_constant(lm.x[m], lm.x[m + 1]).group_delay(of.dt)
+    screened, alternatives = [], []
+    for cand in (candidates if candidates is not None else sensor_candidates()):
+        if (cand.family, cand.order) == (shape.family, shape.order):
+            continue
+        c_fit, alternative = _screen_shape(of, cand, lm, q0, dq0, project, total)
+        screened.append((_rms(c_fit), cand, c_fit))
+        fits.append((alternative.description + " (corner and delay; K, D, alpha to first order)", _rms(c_fit)))
+        alternatives.append((cand, alternative))
+    screened.sort(key=lambda e: e[0])
+    if screened and screened[0][0] < _rms(lm):
+        cand, c_fit = screened[0][1], screened[0][2]
+        q0c, dq0c = of.start_state(cand.with_time_constant(c_fit.x[m], c_fit.x[m + 1]))
+        lm_c = of.fit(cand, c_fit.x, q0c, dq0c)
+        fits.append((cand.with_time_constant(lm_c.x[m], lm_c.x[m + 1]).describe(), _rms(lm_c)))
+        if _rms(lm_c) < _rms(lm):
+            alternatives = [a for a in alternatives if a[0] != cand] + [(shape, ShapeAlternative(
+                shape.with_time_constant(lm.x[m], lm.x[m + 1]).describe(), lm.x, lm.r))]
+            shape, lm, q0, dq0 = cand, lm_c, q0c, dq0c
+    return shape, lm, q0, dq0, fits, alternatives
+
+
+def _output_error_result(of: _OutputErrorFit, start, shape, lm, q0, dq0, fits, alternatives,
+                         check: bool, delay_prior: Optional[float]) -> IdentificationResult:
+    """The fit's result: standard errors (correlated residuals, input noise, and the spread
+    over the chain shapes the log cannot tell apart), the timing check, the warnings."""
+    m, dt, mask = of.m, of.dt, of.mask
+    chain_of, reading = of.problem(shape, q0, dq0)
+    x, r, J = lm.x, lm.r, lm.J
+    chain = chain_of(x)
+    cov = spectral_covariance(J, r, dt=dt)
+    cov += _input_noise_covariance(
+        lambda th, pr: reading(th, np.ascontiguousarray(pr)), x, of.p, of.gain, of.sigma, J, mask)
+    shapes = []
+    if of.estimate_sensor and alternatives:
+        # The errors so far are conditional on the shape kept: add the spread over the
+        # shapes the log cannot tell apart from it (softgrip.finger.chain_shape).
+        spread, shapes = shape_variance(J, r, x, [a for _, a in alternatives])
+        cov[np.diag_indices_from(cov)] += spread
+    se_all = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    rms_ch = np.sqrt((r ** 2).mean(axis=0))
+    exc = excitation_levels(J.reshape(-1, x.size), x, of.y[mask].reshape(-1))
+    res = _result(of.base, x[:m], se_all[:m], "output-error", start.condition_number, rms_ch,
+                  r.shape[0], of.log, exc[:m])
+    res.start = start
+    res.sensor = chain
+    res.sensor_estimated = bool(of.estimate_sensor)
+    res.sensor_fits = fits
+    res.sensor_shapes = [(d, v, c) for d, v, c, _ in shapes]
+    if of.estimate_sensor:
+        tau, se_tau = x[m], se_all[m]
+        res.sensor_std_errors = {
+            "cutoff": float(se_tau / (2 * math.pi * tau ** 2)) if chain.cutoff else None,
+            "delay": float(se_all[m + 1])}
+    if check:
+        rate = np.gradient(reading(x, substeps=2 if lm.fine else 1), dt, axis=0)[mask]
+        res.timing = timing_check(J, r, rate, dt, prior=None if of.estimate_sensor else delay_prior)
+        _apply_timing_check(res, m)
+    if not lm.converged:
+        res.warnings.append(f"output-error refinement did not converge: {lm.message}")
+    return res
+
+
 def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[float] = 30.0,
                  skip: float = 0.2, blocks: int = 20, max_iterations: int = 10,
                  fine_substeps: int = 2, denoise: bool = True,
@@ -456,222 +709,20 @@ def output_error(log: RigLog, start: IdentificationResult, cutoff: Optional[floa
     workers : threads for the Jacobian's simulations (default: the CPU count, at most 4)
     """
     t0 = time.perf_counter()
-    n = log.n
-    base = start.finger
+    of = _OutputErrorFit(log, start.finger, skip, denoise, workers, fine_substeps, max_iterations,
+                         estimate_sensor)
     chain0 = sensor or start.sensor or SensorChain(cutoff=cutoff or None)
-    if workers is None:
-        workers = max(1, min(4, os.cpu_count() or 1))
-    dt = log.dt
-    if denoise:
-        p, gain, sigma = _denoise(log.p)
-        p = np.ascontiguousarray(p)
-    else:
-        p, gain, sigma = np.ascontiguousarray(log.p), None, np.zeros(n)
-    y = log.q
-    # Initial state from a local cubic fit (zero phase) of the first readings.
-    w = max(5, int(round(0.05 / dt)) | 1)
-    ys = signal.savgol_filter(y[: 4 * w], w, 3, axis=0, mode="interp")
-    dys = signal.savgol_filter(y[: 4 * w], w, 3, deriv=1, delta=dt, axis=0, mode="interp")
-    mask = (log.t - log.t[0]) >= skip
-    lengths, masses, gravity = base.lengths, base.masses, base.gravity
-    m = 3 * n
-
-    def start_state(chain):
-        # The reading lags the angle by the chain's delay: undo it (first order in the rate).
-        return ys[0] + chain.group_delay(dt) * dys[0], dys[0].copy()
-
-    def model(theta):
-        return _core.Finger(lengths, masses, theta[:n], theta[n:2 * n], theta[2 * n:m], gravity)
-
-    cache: dict = {}
-    lock = threading.Lock()
-
-    def angles(theta, q0, dq0, pressure, substeps):
-        """Simulated angles; cached for the log's pressures (a Jacobian column of a chain
-        parameter then costs only the filtering)."""
-        key = None if pressure is not None else (theta[:m].tobytes(), q0.tobytes(), substeps)
-        with lock:
-            q = cache.get(key) if key else None
-        if q is None:
-            q = _core.simulate_sampled(model(theta), q0, dq0, p if pressure is None else pressure,
-                                     dt, substeps)
-            if key:
-                with lock:
-                    cache[key] = q
-                    # A Jacobian needs its p simulations and the base one; more entries only
-                    # held memory (48 were 0.8 kB per sample of the log)
-                    while len(cache) > 12:
-                        cache.pop(next(iter(cache)))
-        return q
-
-    def problem(shape, q0, dq0):
-        """(chain of x, reading of x) for a chain shape; x = [K, D, alpha] (+ [tau, delay])."""
-        def chain_of(x):
-            return shape.with_time_constant(x[m], x[m + 1]) if estimate_sensor else shape
-
-        def reading(x, pressure=None, substeps=1):
-            return chain_of(x).apply(angles(x, q0, dq0, pressure, substeps), dt, q0, dq0)
-
-        return chain_of, reading
-
-    def physical(values):
-        x = values.copy()
-        sc = np.abs(x).copy()
-        for i in range(n):  # a poorly excited or negative damping start: a physical guess
-            if not x[n + i] > 0:
-                x[n + i] = 0.04 * max(x[i], 1e-6)  # D/K of 40 ms
-            sc[n + i] = max(sc[n + i], x[n + i])
-        sc[sc == 0] = 1.0
-        return np.maximum(x, 1e-9), sc
-
-    x0, scale = physical(start.values)
-
-    def fit(shape, x_start, q0, dq0, free=slice(None), project=None):
-        """Gauss-Newton over the parameters ``free`` of x (the others held; with ``project``,
-        the residual's part they would explain to first order removed)."""
-        _, reading = problem(shape, q0, dq0)
-        held = x_start.copy()
-
-        def residual(xv, level):
-            full = held.copy()
-            full[free] = xv
-            r = (reading(full, substeps=level) - y)[mask]
-            return r if project is None else project(r)
-
-        lm = _gauss_newton(residual, x_start[free], full_scale[free], fine_level=fine_substeps,
-                           iterations=max_iterations * (2 if estimate_sensor else 1),
-                           workers=workers)
-        full = held.copy()
-        full[free] = lm.x
-        lm.x = full
-        return lm
-
-    fits, alternatives = [], []
+    x0, scale = _physical_start(start.values, log.n)
     if estimate_sensor:
-        tau0, d0 = chain0.time_constant, chain0.delay
-        x0 = np.r_[x0, max(tau0, 1e-4), max(d0, 1e-6)]
-        full_scale = np.r_[scale, max(tau0, 1e-3), 1e-3]
-        q0, dq0 = start_state(chain0)
-        shape = chain0 if chain0.b is None else SensorChain()
-        rms = lambda f: float(np.sqrt(np.mean(f.r ** 2)))  # noqa: E731
-        if from_fit is not None and from_fit.timing is not None:
-            # A start from the assumed chain's fit: K, D, alpha moved by what its timing
-            # check says modelling the extra delay would do, the chain lengthened by it.
-            extra = float(np.mean(from_fit.timing.delay))
-            x0[:m] = np.maximum(from_fit.values + from_fit.timing.parameter_shift[:m], 1e-9)
-            x0[m + 1] = max(d0 + extra, 1e-6)
-            x0[m] = max(tau0 + min(d0 + extra, 0.0), 1e-4)  # a faster chain: less filter
-            pre = fit(shape, x0, q0, dq0, free=slice(m, m + 2))
-            chain1 = shape.with_time_constant(pre.x[m], pre.x[m + 1])
-        else:
-            # A start near the chain: its corner and delay from a few corners with the
-            # equation-error K, D, alpha held (cheap: one simulation, cached), then equation
-            # error again through that chain (its bias follows the chain's delay).
-            pre = None
-            for fc in (10.0, 25.0, 60.0):
-                xs = x0.copy()
-                xs[m], xs[m + 1] = 1.0 / (2 * math.pi * fc), 1e-6
-                c = fit(shape, xs, q0, dq0, free=slice(m, m + 2))
-                pre = c if pre is None or rms(c) < rms(pre) else pre
-            chain1 = shape.with_time_constant(pre.x[m], pre.x[m + 1])
-            ee1 = equation_error(log, base, sensor=chain1)
-            pre.x = np.r_[physical(ee1.values)[0], pre.x[m:m + 2]]
-        q0, dq0 = start_state(chain1)
-        lm = fit(shape, pre.x, q0, dq0)
-        fits.append((shape.with_time_constant(lm.x[m], lm.x[m + 1]).describe(), rms(lm)))
-        # Order and family: fit each other shape's corner and delay with K, D, alpha held
-        # (cheap: the simulations are cached) but the residual's part that refitting them
-        # would explain removed (to first order, with this fit's Jacobian: without it the
-        # held K, D, alpha of this shape pull the others' corner and delay off), then refit
-        # all jointly for the best one.
-        Q = np.linalg.qr(lm.J[..., :m].reshape(-1, m))[0]
-
-        def project(r):
-            flat = r.reshape(-1)
-            return (flat - Q @ (Q.T @ flat)).reshape(r.shape)
-
-        total = shape.with_time_constant(lm.x[m], lm.x[m + 1]).group_delay(dt)
-        screened = []
-        for cand in (candidates if candidates is not None else sensor_candidates()):
-            if (cand.family, cand.order) == (shape.family, shape.order):
-                continue
-            # The log pins the low-frequency delay, not how it splits between the filter
-            # and the pure delay: start from the best of a few splits (each one filtering
-            # of the cached simulation), then fit corner and delay.
-            unit = cand.with_time_constant(1e-3, 0.0).group_delay(dt) / 1e-3  # delay per tau
-            starts = []
-            for share in (1.0, 0.8, 0.6, 0.4, 0.2):
-                xc = lm.x.copy()
-                xc[m] = max(share * total / unit, 1e-4) if unit > 0 else lm.x[m]
-                xc[m + 1] = max(total - cand.with_time_constant(xc[m], 0.0).group_delay(dt), 1e-6)
-                rc = project(cand.with_time_constant(xc[m], xc[m + 1]).apply(
-                    angles(xc, q0, dq0, None, 1), dt, q0, dq0)[mask] - y[mask])
-                starts.append((float(np.sum(rc ** 2)), share, xc))
-            xc = min(starts, key=lambda e: e[0])[2]
-            c_fit = fit(cand, xc, q0, dq0, free=slice(m, m + 2), project=project)
-            raw = cand.with_time_constant(c_fit.x[m], c_fit.x[m + 1]).apply(
-                angles(c_fit.x, q0, dq0, None, 1), dt, q0, dq0)[mask] - y[mask]
-            held_x = c_fit.x.copy()
-            # its K, D, alpha refitted to first order: the joint refit's start
-            c_fit.x[:m] -= np.linalg.lstsq(lm.J[..., :m].reshape(-1, m), raw.reshape(-1),
-                                           rcond=None)[0]
-            screened.append((rms(c_fit), cand, c_fit))
-            desc = cand.with_time_constant(c_fit.x[m], c_fit.x[m + 1]).describe()
-            fits.append((desc + " (corner and delay; K, D, alpha to first order)", rms(c_fit)))
-            alternatives.append((cand, ShapeAlternative(desc, held_x, raw)))
-        screened.sort(key=lambda e: e[0])
-        if screened and screened[0][0] < rms(lm):
-            cand = screened[0][1]
-            chain_c = cand.with_time_constant(screened[0][2].x[m], screened[0][2].x[m + 1])
-            q0c, dq0c = start_state(chain_c)
-            lm_c = fit(cand, screened[0][2].x, q0c, dq0c)
-            fits.append((cand.with_time_constant(lm_c.x[m], lm_c.x[m + 1]).describe(), rms(lm_c)))
-            if rms(lm_c) < rms(lm):
-                alternatives = [a for a in alternatives if a[0] != cand] + [(shape, ShapeAlternative(
-                    shape.with_time_constant(lm.x[m], lm.x[m + 1]).describe(), lm.x, lm.r))]
-                shape, lm, q0, dq0 = cand, lm_c, q0c, dq0c
+        shape, lm, q0, dq0, fits, alternatives = _fit_with_sensor(of, chain0, x0, scale, from_fit, candidates)
     else:
-        full_scale = scale
-        shape = chain0
-        q0, dq0 = start_state(chain0)
+        of.full_scale, shape, fits, alternatives = scale, chain0, [], []
+        q0, dq0 = of.start_state(chain0)
         # Coarse iterations with one ROS2 step per sample, then polish with two: the
         # integrator's own error (~4e-5 rad on fast data, second order) would otherwise bias
         # D by ~0.1 %.
-        lm = fit(shape, x0, q0, dq0)
-    chain_of, reading = problem(shape, q0, dq0)
-    x, r, J = lm.x, lm.r, lm.J
-    chain = chain_of(x)
-    cov = spectral_covariance(J, r, dt=dt)
-    cov += _input_noise_covariance(
-        lambda th, pr: reading(th, np.ascontiguousarray(pr)), x, p, gain, sigma, J, mask)
-    shapes = []
-    if estimate_sensor and alternatives:
-        # The errors so far are conditional on the shape kept: add the spread over the
-        # shapes the log cannot tell apart from it (softgrip.finger.chain_shape).
-        spread, shapes = shape_variance(J, r, x, [a for _, a in alternatives])
-        cov[np.diag_indices_from(cov)] += spread
-    se_all = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    rms_ch = np.sqrt((r ** 2).mean(axis=0))
-    exc = excitation_levels(J.reshape(-1, x.size), x, y[mask].reshape(-1))
-    res = _result(base, x[:m], se_all[:m], "output-error", start.condition_number, rms_ch,
-                  r.shape[0], log, exc[:m])
-    res.start = start
-    res.sensor = chain
-    res.sensor_estimated = bool(estimate_sensor)
-    res.sensor_fits = fits
-    res.sensor_shapes = [(d, v, c) for d, v, c, _ in shapes]
-    if estimate_sensor:
-        tau, se_tau = x[m], se_all[m]
-        res.sensor_std_errors = {
-            "cutoff": float(se_tau / (2 * math.pi * tau ** 2)) if chain.cutoff else None,
-            "delay": float(se_all[m + 1])}
-    if check:
-        rate = np.gradient(reading(x, substeps=2 if lm.fine else 1), dt, axis=0)[mask]
-        res.timing = timing_check(J, r, rate, dt,
-                                  prior=None if estimate_sensor else delay_prior)
-        _apply_timing_check(res, m)
-    if not lm.converged:
-        res.warnings.append(f"output-error refinement did not converge: {lm.message}")
+        lm = of.fit(shape, x0, q0, dq0)
+    res = _output_error_result(of, start, shape, lm, q0, dq0, fits, alternatives, check, delay_prior)
     res.timings = dict(start.timings)
     res.timings["output_error"] = time.perf_counter() - t0
     res.timings["output_error_simulations"] = int(lm.nfev)
@@ -704,125 +755,6 @@ def _apply_timing_check(res: IdentificationResult, m: int) -> None:
         f"{np.max(res.std_errors / np.maximum(res.std_errors_unwidened, 1e-300)):.1f}x); "
         "give the right chain (--sensor-order/--sensor-cutoff/--sensor-delay) or estimate it "
         "(--estimate-sensor)")
-
-
-@dataclass
-class _FitResult:
-    x: np.ndarray
-    r: np.ndarray      # (rows, n) residuals at x
-    J: np.ndarray      # (rows, n, p) Jacobian near x
-    nfev: int          # simulations run
-    converged: bool
-    message: str
-    fine: bool         # whether the finer simulator was needed
-
-
-def _gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.02,
-                  workers=1, restarts=3) -> _FitResult:
-    """Gauss-Newton (Levenberg-Marquardt safeguarded) for a simulation residual, x >= 0.
-
-    ``residual(x, level)`` -> (rows, n), ``level`` the simulator's sub-steps per sample.
-    A forward-difference Jacobian costs p simulations. The iteration starts with one and
-    Broyden's rank-1 updates (one simulation per step) until the steps are below 0.3
-    standard errors, then takes a fresh Jacobian there and finishes with chord steps: with
-    the starting Jacobian alone (frozen or updated) the iteration stops short along the flat
-    valley of a poorly excited parameter (the fixed point is J^T r = 0 for the Jacobian
-    used, so it must be evaluated near the optimum; test
-    ``test_output_error_reaches_the_least_squares_optimum`` compares with scipy). A stage stops when every step is below ``precision`` times the
-    parameter's (white-noise) standard error, i.e. when it no longer matters statistically. Then the residual is re-evaluated with the finer simulator; when that
-    changes it by more than 2 % of its RMS, Gauss-Newton continues there with the last
-    Jacobian (accurate at this point, so the chord steps converge).
-    """
-    x = np.asarray(x0, dtype=float).copy()
-    count = [0]
-
-    def res(xv, level):
-        count[0] += 1
-        return residual(xv, level)
-
-    def jac(xv, rv, level):
-        # The p simulations are independent and release the GIL: run them on `workers` threads.
-        hs = [1e-5 * max(abs(xv[j]), scale[j]) for j in range(xv.size)]
-
-        def column(j):
-            xh = xv.copy()
-            xh[j] += hs[j]
-            return (residual(xh, level) - rv) / hs[j]
-
-        count[0] += xv.size
-        if workers > 1:
-            with ThreadPoolExecutor(max_workers=workers) as pool:
-                cols = list(pool.map(column, range(xv.size)))
-        else:
-            cols = [column(j) for j in range(xv.size)]
-        return np.stack(cols, axis=-1)
-
-    normal = {}  # (J^T J, scaled) of the current Jacobian: chord steps reuse it
-
-    def gn_step(J, rv, lam):
-        J2 = J.reshape(-1, x.size)
-        if normal.get("id") is not J or normal.get("version") != normal.get("seen"):
-            normal.update(id=J, seen=normal.get("version"), H=(J2.T @ J2) * np.outer(scale, scale))
-        H = normal["H"]
-        g = (J2.T @ rv.reshape(-1)) * scale
-        A = H + lam * np.diag(np.diag(H))
-        try:
-            step = -np.linalg.solve(A, g) * scale
-        except np.linalg.LinAlgError:  # a parameter without effect (e.g. held at a bound)
-            step = -np.linalg.lstsq(A, g, rcond=None)[0] * scale
-        sigma2 = float(np.sum(rv ** 2)) / max(rv.size - x.size, 1)
-        se = np.sqrt(np.maximum(np.diag(np.linalg.pinv(H)) * sigma2, 0.0)) * scale
-        return step, se
-
-    def iterate(xv, rv, level, mode, J=None, loose=1.0):
-        """mode 'fresh': new Jacobian each step; 'broyden': rank-1 updates; 'fixed': chord."""
-        cost = float(np.sum(rv ** 2))
-        lam = 0.0
-        for it in range(iterations):
-            if J is None or (mode == "fresh" and it > 0):
-                J = jac(xv, rv, level)
-            while True:
-                step, se = gn_step(J, rv, lam)
-                xn = np.maximum(xv + step, 1e-12 * scale)
-                rn = res(xn, level)
-                cn = float(np.sum(rn ** 2))
-                if cn <= cost or lam > 1e6:
-                    break
-                lam = max(10.0 * lam, 1e-3)  # shorten and turn towards the gradient
-            if cn > cost:
-                return xv, rv, J, False
-            sv = xn - xv
-            if mode == "broyden" and sv @ sv > 0:  # J += (dr - J s) s^T / s^T s
-                J2 = J.reshape(-1, xv.size)
-                J2 += np.outer((rn - rv).reshape(-1) - J2 @ sv, sv / (sv @ sv))
-                normal["version"] = normal.get("version", 0) + 1  # J changed in place
-            done = bool(np.all(np.abs(xn - xv) <= loose * precision * np.maximum(se, 1e-15)))
-            xv, rv, cost = xn, rn, cn
-            lam = lam / 10.0 if lam > 1e-6 else 0.0
-            if done:
-                return xv, rv, J, True
-        return xv, rv, J, False
-
-    r = res(x, 1)
-    # Broyden updates walk most of the way for one simulation per step; a fresh Jacobian at
-    # the end makes the fixed point the true optimum (and serves the covariance).
-    x, r, _, _ = iterate(x, r, 1, "broyden", loose=15.0)
-    # One fresh Jacobian near the optimum; chord steps with it converge to within a small
-    # fraction of a standard error (the fixed point moves by (J(x) - J(x*))^T r).
-    x, r, J, ok = iterate(x, r, 1, "fixed", J=jac(x, r, 1))
-    # Still moving after the iteration limit (a start far down a curved valley, e.g. with the
-    # sensor chain estimated): a fresh Jacobian where it got to, up to `restarts` times.
-    for _ in range(restarts):
-        if ok:
-            break
-        x, r, J, ok = iterate(x, r, 1, "fixed", J=jac(x, r, 1))
-    fine = False
-    if fine_level > 1:
-        rf = res(x, fine_level)
-        if np.sqrt(np.mean((rf - r) ** 2)) > 0.02 * np.sqrt(np.mean(r ** 2)):
-            fine = True
-            x, r, J, ok = iterate(x, rf, fine_level, "fixed", J=J)
-    return _FitResult(x, r, J, count[0], ok, "converged" if ok else "iteration limit", fine)
 
 
 def identify(log: Union[RigLog, str, Path], known=None, refine: bool = True,
