@@ -12,6 +12,11 @@ Main entry points
 - :mod:`softgrip.finger.control`, :mod:`softgrip.finger.references`: PID and adaptive-sliding controllers,
   references, :func:`simulate_closed_loop` (thesis chapter 5).
 - ``softgrip reproduce``: every implemented thesis experiment, as a Markdown report.
+
+The subpackages are the domains (docs/architecture.md, "The Python package"): ``finger``,
+``tip``, ``hands``, ``rig``, ``study``, ``plot``, ``experiments``, ``commands``, ``tracking``.
+A module path from before that split imports through :mod:`softgrip.old_paths`, warning with
+the new one.
 """
 
 from . import old_paths

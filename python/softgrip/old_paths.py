@@ -13,6 +13,7 @@ import importlib
 import importlib.abc
 import importlib.util
 import sys
+import types
 import warnings
 
 __all__ = ["MOVED", "install"]
@@ -111,7 +112,19 @@ class _OldPaths(importlib.abc.MetaPathFinder):
         return importlib.util.spec_from_loader(fullname, _Alias("softgrip." + MOVED[fullname[9:]]))
 
 
+class _Package(types.ModuleType):
+    """softgrip itself: importing an old path binds the module to its old name on the package,
+    which must not replace a name the package exports (``softgrip.simulate`` is the function,
+    the old ``softgrip.simulate`` module is ``softgrip.finger.simulate``)."""
+
+    def __setattr__(self, name, value):
+        if not (isinstance(value, types.ModuleType) and name in MOVED
+                and not isinstance(self.__dict__.get(name, value), types.ModuleType)):
+            super().__setattr__(name, value)
+
+
 def install() -> None:
     """Put the finder first on ``sys.meta_path`` (once)."""
+    sys.modules["softgrip"].__class__ = _Package
     if not any(isinstance(f, _OldPaths) for f in sys.meta_path):
         sys.meta_path.insert(0, _OldPaths())

@@ -140,10 +140,10 @@ def test_the_rig_gains_file_writes_the_rigs_spelling_and_reads_back(name, tmp_pa
 def test_a_sweep_refuses_a_controller_that_does_not_drive_its_fingers():
     # the registry says shaped-locked drives K = 2; a finger study of K = 3 has none of it
     with pytest.raises(SpecError, match="drives K = 2, not K = 3"):
-        from softgrip.study import spec as S
+        from softgrip.study import finger_spec, spec_tables
 
-        c = S._Checker("x.toml", "")
-        S._require_fingers(c, "shaped-locked", 3)
+        c = spec_tables._Checker("x.toml", "")
+        finger_spec._require_fingers(c, "shaped-locked", 3)
 
 
 def test_every_gain_the_rig_reads_is_in_the_generated_docs():

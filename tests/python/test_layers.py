@@ -254,5 +254,9 @@ def test_an_old_path_serves_from_imports_and_the_package_names_stay():
     from softgrip.study.spec import parse_spec as new_parse
 
     assert plot_systems is new_plot and parse_spec is new_parse
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        import softgrip.simulate  # noqa: F401  the old module path: the package keeps its function
+    assert callable(softgrip.simulate) and softgrip.simulate.__module__ == "softgrip.finger.simulate"
     for name in softgrip.__all__:
         assert getattr(softgrip, name) is not None, name

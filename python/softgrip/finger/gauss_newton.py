@@ -21,11 +21,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FitResult", "gauss_newton"]
+__all__ = ["GaussNewtonFit", "gauss_newton"]
 
 
 @dataclass
-class FitResult:
+class GaussNewtonFit:
     x: np.ndarray
     r: np.ndarray      # (rows, n) residuals at x
     J: np.ndarray      # (rows, n, p) Jacobian near x
@@ -117,7 +117,7 @@ class _Solver:
 
 
 def gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.02,
-                 workers=1, restarts=3) -> FitResult:
+                 workers=1, restarts=3) -> GaussNewtonFit:
     """x >= 0 minimising the sum of squares of ``residual(x, level)`` from ``x0`` (the stages
     are this module's doc); ``scale`` [per parameter] sets the Jacobian's steps."""
     solver = _Solver(residual, np.asarray(scale), iterations, precision, workers)
@@ -141,4 +141,4 @@ def gauss_newton(residual, x0, scale, fine_level=2, iterations=10, precision=0.0
         if np.sqrt(np.mean((rf - r) ** 2)) > 0.02 * np.sqrt(np.mean(r ** 2)):
             fine = True
             x, r, J, ok = solver.iterate(x, rf, fine_level, "fixed", J=J)
-    return FitResult(x, r, J, solver.count, ok, "converged" if ok else "iteration limit", fine)
+    return GaussNewtonFit(x, r, J, solver.count, ok, "converged" if ok else "iteration limit", fine)

@@ -50,7 +50,7 @@ from .. import _core
 from .model import THESIS_PARAMETERS, Finger
 from ..rig.log import RigLog, atomic_write_text
 from .chain_shape import ShapeAlternative, shape_variance
-from .gauss_newton import FitResult as _FitResult, gauss_newton as _gauss_newton  # tests patch these names
+from .gauss_newton import GaussNewtonFit as _FitResult, gauss_newton as _gauss_newton  # tests patch these names
 from .residual_checks import TimingCheck, timing_check
 from .sandwich import batch_means_covariance, spectral_covariance  # re-exported
 from .sensor import FAMILIES, MAX_ORDER, SensorChain

@@ -12,7 +12,7 @@ with a :class:`FingerwiseController` (one bending-angle controller per finger):
 
 >>> import softgrip
 >>> from softgrip.finger import control, references
-from softgrip.hands import hand
+>>> from softgrip.hands import hand
 >>> f = softgrip.Finger.thesis()
 >>> rig = hand.HandRig([f, f, f], placements=hand.opposed(2, 1, 0.12))
 >>> c = hand.FingerwiseController([control.PidController(f) for _ in range(3)])

@@ -5,7 +5,7 @@ JSON-Schema channels (the map of :mod:`softgrip.rig.channels`: ``/run``, ``/fing
 ``/finger<k>/camera_tip``, ``/reference``, ``/rig_timing``, ``/object``, ``/controller``), one
 message per channel and period, logged at the period's time; the run's events
 (:mod:`softgrip.rig.events`) on ``/events`` as ``foxglove.Log``; the record's header block
-(layout, units, settings, outcome) as the metadata ``softgrip.rig.record`` and the settings, one
+(layout, units, settings, outcome) as the metadata ``softgrip.record`` and the settings, one
 entry per key, as the metadata ``settings``.
 
 :func:`read_mcap` reads such a file back to the same record: the header through the record's
