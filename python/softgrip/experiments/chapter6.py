@@ -7,7 +7,7 @@ At fixed pressures the load cell intercepts the tip at several positions; each h
 averaged once settled into one sample (flex angles, load-cell force, camera tip). The rigid
 PCC tip from the measured angles and nominal lengths misses the camera's tip by more as the
 force grows (the thesis's Fig 3-15); one least-squares fit of the two compliances over part
-of the forces (``softgrip.compliance``) then predicts the held-out ones.
+of the forces (``softgrip.finger.compliance``) then predicts the held-out ones.
 
 Section 6.3, the controllers. The thesis's protocol: estimates of lengths, masses, stiffness,
 damping and alpha at 70 % of the truth, the compliance on, a 0.2 N tip force over a window,
@@ -26,25 +26,18 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from .. import _core, cartesian
-from ..compliance import ComplianceData, deflected_tips, identify_compliance
-from ..finger import Finger
-from ..workspace import THESIS_CHAPTER6_PATH, nearest_reachable_path
+from .. import _core
+from ..tip import control as cartesian
+from ..finger.compliance import ComplianceData, deflected_tips, identify_compliance
+from ..finger.model import Finger
+from ..tip.workspace import THESIS_CHAPTER6_PATH, nearest_reachable_path
+from .chapter6_setting import (  # the chapter's setting, also read as chapter6.NAME
+    CAMERA, COMPLIANCE, DURATION, ESTIMATE_SCALE, FLEX_DELAY, FORCE, FORCE_WINDOW, P_MAX, TRANSIENT,
+    random_finger, scaled_estimate, start_angles)
+from . import chapter6_load as cn
 from .report import ChapterReport
 
 TITLE = "Interaction with the environment and Cartesian control"
-
-COMPLIANCE = (2.0, 3.0)        # base, junction [rad/(N m)]: the truth of this chapter
-ESTIMATE_SCALE = 0.7           # the thesis: estimates at 70 % of the actual quantities
-FORCE = (0.2, 0.0)             # [N], the thesis's 0.2 N (direction: ours, +x)
-FORCE_WINDOW = (5.0, 15.0)     # [s], dashed on the plots
-DURATION, TRANSIENT = 20.0, 2.0
-P_MAX = 2.0
-CAMERA = {"enabled": True, "rate": 60.0, "latency": 0.025, "noise": 2e-4}
-#: The delay of the rig's flex chain (its default first-order 30 Hz low-pass, 1 / (2 pi f_c)):
-#: the adaptive controller's `angle_lag`, matching a camera sample to the angles it was taken at.
-FLEX_DELAY = 1.0 / (2 * np.pi * 30.0)
-
 
 # ---- section 6.1: the force experiment ---------------------------------------------------------
 
@@ -64,7 +57,7 @@ def _faces(finger: Finger, levels):
     """One load-cell face per contact level p_c [bar]: through the static tip at (p_c, p_c),
     half a millimetre further along the way the tip moves as the pressure rises, facing
     back against that motion (so more pressure pushes the tip into it)."""
-    from ..inverse_kinematics import static_angles
+    from ..tip.inverse_kinematics import static_angles
     faces = []
     for pc in levels:
         x0 = np.asarray(finger.tip(np.asarray(static_angles(finger, np.array([pc, pc])))))
@@ -112,24 +105,6 @@ def compliance_study(finger: Finger, seed: int = 61):
 
 
 # ---- section 6.3: the controllers --------------------------------------------------------------
-
-def scaled_estimate(finger: Finger, k: float = ESTIMATE_SCALE) -> Finger:
-    """Lengths, masses, stiffness, damping and alpha all at k of the truth."""
-    s = lambda v: list(k * np.asarray(v, float))
-    return finger.replace(lengths=s(finger.lengths), masses=s(finger.masses),
-                          stiffness=s(finger.stiffness), damping=s(finger.damping),
-                          alpha=s(finger.alpha))
-
-
-def random_finger(rng: np.random.Generator) -> Finger:
-    """A two-segment finger unlike the thesis's (lengths 50-90 mm, masses 10-30 g, K, D,
-    alpha in ranges around Table 3.2): docs/control.md's random fingers are the first three of
-    ``np.random.default_rng(3)``."""
-    return Finger(
-        lengths=list(rng.uniform(0.05, 0.09, 2)), masses=list(rng.uniform(0.010, 0.030, 2)),
-        stiffness=list(rng.uniform(0.04, 0.10, 2)), damping=list(rng.uniform(0.002, 0.005, 2)),
-        alpha=list(rng.uniform(0.05, 0.09, 2)), gravity=[0.0, 9.81])
-
 
 def chapter6_rig(finger: Finger, seed: int, compliance=COMPLIANCE, force=FORCE, window=FORCE_WINDOW):
     return _core.VirtualRig(finger, {
@@ -181,20 +156,13 @@ def compare(finger: Finger, reference, seed: int, q0, duration: float = DURATION
                       float(d[ada.t < 1.0].mean()), float(d[ada.t >= ada.t[-1] - 1.0].mean()))
 
 
-def start_angles(finger: Finger, reference):
-    """Bending angles whose tip is the reference's start (inverse kinematics, q >= 0)."""
-    from ..inverse_kinematics import inverse_kinematics
-    x0 = reference.at(0.0)[0]
-    return np.asarray(inverse_kinematics(finger, x0, p_max=P_MAX).q)
-
-
 # ---- the chapter -------------------------------------------------------------------------------
 
 def _plots(out: Path, comps: dict, comp_fit, data) -> list:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from ..plotting_cartesian import plot_compliance
+    from ..plot.tip import plot_compliance
     figs = [Path(plot_compliance(comp_fit, out / "ch6_force_error.png"))]
     for name, c in comps.items():
         fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
@@ -241,7 +209,7 @@ def _load_plots(out: Path, load_rows) -> list:
     """One figure per held path of the load-rejection table, on its last plant: the path, the
     true tips of the adaptive controller (without and with the load) and of feedback
     linearisation (with it), their errors and the observed against the applied force."""
-    from ..plotting_cartesian import plot_tip_runs
+    from ..plot.tip import plot_tip_runs
     last = {}
     for r in load_rows:
         if r["held"]:
@@ -257,6 +225,94 @@ def _load_plots(out: Path, load_rows) -> list:
                  "(issue 24: <= 0.5 mm without the load, <= 1 mm with it)")
         figs.append(Path(plot_tip_runs(runs, FORCE_WINDOW, out / f"ch6_load_{slug}.png", title)))
     return figs
+
+
+def _rmse_table(out: Path, comps: dict) -> Path:
+    rows = [{"path": k, "controller": ctrl, "rmse_mm": 1e3 * v}
+            for k, c in comps.items() for ctrl, v in (("adaptive_jacobian", c.rmse_adaptive),
+                                                       ("feedback_linearisation", c.rmse_fl))]
+    table = out / "ch6_rmse.csv"
+    with open(table, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["path", "controller", "rmse_mm"])
+        w.writeheader()
+        w.writerows(rows)
+    return table
+
+
+def _checks(fit, hold_rms: float, rigid_rms: float, comps: dict, load_rows: list) -> dict:
+    c_true = np.asarray(COMPLIANCE)
+    z = (fit.compliance - c_true) / fit.std_error
+    rel = np.abs(fit.compliance / c_true - 1)
+    r = comps["reachable"]
+    return {
+        "compliance within 5 % of the truth": bool(np.all(rel < 0.05)),
+        "truth inside 3 standard errors": bool(np.all(np.abs(z) < 3)),
+        "compliant model predicts held-out forces 5x better than rigid PCC": bool(hold_rms * 5 < rigid_rms),
+        "adaptive beats feedback linearisation (reachable path)": bool(r.rmse_adaptive < r.rmse_fl),
+        "kinematic estimate converges towards the camera's tip": bool(r.kin_error_end < 0.5 * r.kin_error_start),
+        "adaptive beats feedback linearisation under the load (every held path)": bool(all(
+            x["adaptive_load"] < x["fl_load"] for x in load_rows if x["held"])),
+        "commands within [0, p_max]": bool(all(
+            (c.adaptive.p_cmd.min() >= 0) and (c.adaptive.p_cmd.max() <= P_MAX + 1e-12) for c in comps.values())),
+    }
+
+
+def _force_lines(fit, hold_rms: float, rigid_rms: float, data) -> list[str]:
+    """Section 6.1: the compliance identified against the truth, the held-out prediction."""
+    c_true = np.asarray(COMPLIANCE)
+    z = (fit.compliance - c_true) / fit.std_error
+    return [
+        "### 6.1 The tip under load", "",
+        f"Thesis finger, base and junction compliance {COMPLIANCE[0]:g} and {COMPLIANCE[1]:g} rad/(N m) "
+        f"(the truth), a load cell met at four poses (contact at 0.4..1.0 bar, pushed by up to 0.9 bar more), camera "
+        f"{CAMERA['rate']:g} Hz, {CAMERA['noise'] * 1e3:g} mm noise; {len(data)} holds in contact.", "",
+        "| joint | identified [rad/(N m)] | std. error | truth | z |", "|---|---|---|---|---|",
+        *[f"| {name} | {fit.compliance[i]:.3f} | {fit.std_error[i]:.3f} | {c_true[i]:g} | {z[i]:+.2f} |"
+          for i, name in enumerate(("base", "junction"))],
+        "",
+        f"Fitted on the forces up to the median; on the others the compliant model's tip RMS error is "
+        f"{hold_rms * 1e3:.3f} mm against {rigid_rms * 1e3:.2f} mm for rigid PCC with the nominal lengths.", "",
+    ]
+
+
+def _control_lines(comps: dict, near) -> list[str]:
+    """Section 6.3: both controllers on the reachable path and on the path as printed."""
+    e = near.ellipse
+    r = comps["reachable"]
+    return [
+        "### 6.3 Cartesian control", "",
+        "Estimates at 70 % (lengths, masses, stiffness, damping, alpha), the compliance on, "
+        f"{np.hypot(*FORCE):g} N from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s, the camera's latency "
+        f"({CAMERA['latency'] * 1e3:g} ms) and noise; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s. "
+        "The path as printed leaves the reach of the 67 + 77 mm finger (by up to 22 mm: "
+        "`softgrip workspace --thesis 6`); the reachable path is the largest copy of it that fits "
+        f"around the same centre: amplitudes {e.amplitudes[0] * 1e3:.1f} x {e.amplitudes[1] * 1e3:.1f} mm "
+        f"(scale {near.scale:.3f}). The thesis does not print its Table 5.2; this one stands alone.", "",
+        "| path | adaptive Jacobian [mm] | feedback linearisation [mm] |", "|---|---|---|",
+        *[f"| {k} | {c.rmse_adaptive * 1e3:.2f} | {c.rmse_fl * 1e3:.2f} |" for k, c in comps.items()],
+        "",
+        f"Kinematic estimate Y_k(q) L_hat against the true tip (reachable path): "
+        f"{r.kin_error_start * 1e3:.1f} mm in the first second, {r.kin_error_end * 1e3:.2f} mm in the last.",
+    ]
+
+
+def _load_lines(load_rows: list, load_steps: list, load_figs: list, figs: list) -> list[str]:
+    """Section 6.4 (not in the thesis): load rejection in the task space and the 5 mm step."""
+    return [
+        "", "### 6.4 Load rejection in the task space (not in the thesis)", "",
+        "The adaptive Jacobian controller with its camera load observer (docs/control.md, \"Load rejection\"), "
+        "the compliance identified in 6.1, against feedback linearisation, on paths the finger holds at rest "
+        f"with and without the load; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s, "
+        f"{np.hypot(*FORCE):g} N along +x from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s. Plant `ideal`: "
+        "no valve lag, no sensor noise or filter, a noise-free camera; `virtual`: this chapter's rig. "
+        "Issue 24's targets: <= 0.5 mm without load, <= 1 mm with it, offset <= 0.2 mm one second after "
+        "the load came on, the lengths within 1 %.", "",
+        *cn.TABLE_HEADER, *[cn.row_line(x) for x in load_rows], "",
+        *[f"![{p.stem}]({p.name})" for p in load_figs], "",
+        "The 5 mm step of the reference (issue 24: within max(2 %, 0.2 mm) within 1 s, overshoot <= 10 %; "
+        "`python bench/cartesian_step_study.py` for every finger):", "",
+        *cn.STEP_HEADER, *[cn.step_line(x) for x in load_steps],
+        "", *[f"![{p.stem}]({p.name})" for p in figs if p not in load_figs]]
 
 
 def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) -> ChapterReport:
@@ -277,75 +333,15 @@ def run(out: Path, *, quick: bool = False, progress: Optional[Callable] = None) 
     comps["as_printed"] = compare(finger, printed, seed=63, q0=start_angles(finger, printed),
                                   compliance=fit.compliance)
     step(4, "load rejection: the numbers")
-    from .. import cartesian_numbers as cn  # it builds on this module
     load_rows, load_steps = cn.finger_rows("thesis", finger, fit.compliance,
                                            ("ideal",) if quick else ("ideal", "virtual"), seed=64)
     figs = _plots(out, comps, fit, data)
     load_figs = _load_plots(out, load_rows)
     figs += load_figs
-
-    rows = [{"path": k, "controller": ctrl, "rmse_mm": 1e3 * v}
-            for k, c in comps.items() for ctrl, v in (("adaptive_jacobian", c.rmse_adaptive),
-                                                       ("feedback_linearisation", c.rmse_fl))]
-    table = out / "ch6_rmse.csv"
-    with open(table, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=["path", "controller", "rmse_mm"])
-        w.writeheader()
-        w.writerows(rows)
-    c_true = np.asarray(COMPLIANCE)
-    z = (fit.compliance - c_true) / fit.std_error
-    rel = np.abs(fit.compliance / c_true - 1)
-    r = comps["reachable"]
-    checks = {
-        "compliance within 5 % of the truth": bool(np.all(rel < 0.05)),
-        "truth inside 3 standard errors": bool(np.all(np.abs(z) < 3)),
-        "compliant model predicts held-out forces 5x better than rigid PCC": bool(hold_rms * 5 < rigid_rms),
-        "adaptive beats feedback linearisation (reachable path)": bool(r.rmse_adaptive < r.rmse_fl),
-        "kinematic estimate converges towards the camera's tip": bool(r.kin_error_end < 0.5 * r.kin_error_start),
-        "adaptive beats feedback linearisation under the load (every held path)": bool(all(
-            x["adaptive_load"] < x["fl_load"] for x in load_rows if x["held"])),
-        "commands within [0, p_max]": bool(all(
-            (c.adaptive.p_cmd.min() >= 0) and (c.adaptive.p_cmd.max() <= P_MAX + 1e-12) for c in comps.values())),
-    }
-    e = near.ellipse
-    lines = [
-        "### 6.1 The tip under load", "",
-        f"Thesis finger, base and junction compliance {COMPLIANCE[0]:g} and {COMPLIANCE[1]:g} rad/(N m) "
-        f"(the truth), a load cell met at four poses (contact at 0.4..1.0 bar, pushed by up to 0.9 bar more), camera "
-        f"{CAMERA['rate']:g} Hz, {CAMERA['noise'] * 1e3:g} mm noise; {len(data)} holds in contact.", "",
-        "| joint | identified [rad/(N m)] | std. error | truth | z |", "|---|---|---|---|---|",
-        *[f"| {name} | {fit.compliance[i]:.3f} | {fit.std_error[i]:.3f} | {c_true[i]:g} | {z[i]:+.2f} |"
-          for i, name in enumerate(("base", "junction"))],
-        "",
-        f"Fitted on the forces up to the median; on the others the compliant model's tip RMS error is "
-        f"{hold_rms * 1e3:.3f} mm against {rigid_rms * 1e3:.2f} mm for rigid PCC with the nominal lengths.", "",
-        "### 6.3 Cartesian control", "",
-        "Estimates at 70 % (lengths, masses, stiffness, damping, alpha), the compliance on, "
-        f"{np.hypot(*FORCE):g} N from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s, the camera's latency "
-        f"({CAMERA['latency'] * 1e3:g} ms) and noise; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s. "
-        "The path as printed leaves the reach of the 67 + 77 mm finger (by up to 22 mm: "
-        "`softgrip workspace --thesis 6`); the reachable path is the largest copy of it that fits "
-        f"around the same centre: amplitudes {e.amplitudes[0] * 1e3:.1f} x {e.amplitudes[1] * 1e3:.1f} mm "
-        f"(scale {near.scale:.3f}). The thesis does not print its Table 5.2; this one stands alone.", "",
-        "| path | adaptive Jacobian [mm] | feedback linearisation [mm] |", "|---|---|---|",
-        *[f"| {k} | {c.rmse_adaptive * 1e3:.2f} | {c.rmse_fl * 1e3:.2f} |" for k, c in comps.items()],
-        "",
-        f"Kinematic estimate Y_k(q) L_hat against the true tip (reachable path): "
-        f"{r.kin_error_start * 1e3:.1f} mm in the first second, {r.kin_error_end * 1e3:.2f} mm in the last.",
-        "", "### 6.4 Load rejection in the task space (not in the thesis)", "",
-        "The adaptive Jacobian controller with its camera load observer (docs/control.md, \"Load rejection\"), "
-        "the compliance identified in 6.1, against feedback linearisation, on paths the finger holds at rest "
-        f"with and without the load; {DURATION:g} s, RMSE of the true tip over t >= {TRANSIENT:g} s, "
-        f"{np.hypot(*FORCE):g} N along +x from {FORCE_WINDOW[0]:g} to {FORCE_WINDOW[1]:g} s. Plant `ideal`: "
-        "no valve lag, no sensor noise or filter, a noise-free camera; `virtual`: this chapter's rig. "
-        "Issue 24's targets: <= 0.5 mm without load, <= 1 mm with it, offset <= 0.2 mm one second after "
-        "the load came on, the lengths within 1 %.", "",
-        *cn.TABLE_HEADER, *[cn.row_line(x) for x in load_rows], "",
-        *[f"![{p.stem}]({p.name})" for p in load_figs], "",
-        "The 5 mm step of the reference (issue 24: within max(2 %, 0.2 mm) within 1 s, overshoot <= 10 %; "
-        "`python bench/cartesian_step_study.py` for every finger):", "",
-        *cn.STEP_HEADER, *[cn.step_line(x) for x in load_steps],
-        "", *[f"![{p.stem}]({p.name})" for p in figs if p not in load_figs]]
+    table = _rmse_table(out, comps)
+    checks = _checks(fit, hold_rms, rigid_rms, comps, load_rows)
+    lines = (_force_lines(fit, hold_rms, rigid_rms, data) + _control_lines(comps, near)
+             + _load_lines(load_rows, load_steps, load_figs, figs))
     step(5, "done")
     return ChapterReport(chapter=6, title=TITLE, markdown="\n".join(lines), tables={"rmse": table},
                          figures=figs, checks=checks)
