@@ -1,7 +1,7 @@
 """Adaptation in contact against PID, paired draws (docs/control.md, "Adaptation in contact").
 
 For each contact case (a foam wall, a stiff wall, the load cell face) and each draw: a finger
-(the thesis finger or one drawn from softgrip.uncertainty's ranges), valve lags uniform in
+(the thesis finger or one drawn from softgrip.study.uncertainty's ranges), valve lags uniform in
 20-80 ms, an estimate of masses, stiffness and damping scaled uniformly in 0.7-1.3, a wall
 placed where the finger's tip is at q = (0.85, 0.85) rad, so that the chapter-5 constrained
 reference q_d = 0.7 + 0.3 sin 2t presses into it for part of each cycle. Every controller runs
@@ -16,8 +16,9 @@ import argparse
 import numpy as np
 
 import softgrip
-from softgrip import _core, control, references
-from softgrip.uncertainty import random_finger, scaled_estimate
+from softgrip import _core
+from softgrip.finger import control, references
+from softgrip.study.uncertainty import random_finger, scaled_estimate
 
 DURATION, TRANSIENT, P_MAX = 20.0, 5.0, 3.0
 WALL_AT = (0.85, 0.85)  # rad: the tip touches the wall's surface here

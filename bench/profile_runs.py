@@ -210,7 +210,8 @@ def profile_cases(driver: Path, seconds: float, work: Path, verbose: bool) -> li
 PY_SETUP = {  # case -> the setup, ending in `run`, one run (SECONDS: the run's length)
     "python closed loop": """
         import softgrip
-        from softgrip import _core, control, references
+        from softgrip import _core
+        from softgrip.finger import control, references
         from softgrip.experiments import chapter5
         finger = softgrip.Finger.thesis()
         rig = _core.VirtualRig(finger)
@@ -221,8 +222,8 @@ PY_SETUP = {  # case -> the setup, ending in `run`, one run (SECONDS: the run's 
     "python sweep run": """
         import itertools
         from pathlib import Path
-        from softgrip.sweep import parse_spec
-        from softgrip.sweep.run import run_index
+        from softgrip.study import parse_spec
+        from softgrip.study.run import run_index
         text = Path(SPEC).read_text().replace("runs = 1000 ", "runs = 10 ", 1)
         text = text.replace("duration = 20.0", f"duration = {SECONDS}").replace("transient = 10.0", "transient = 1.0")
         text = text.replace('controllers = ["adaptive", "pid"]', 'controllers = ["adaptive"]')
@@ -236,7 +237,8 @@ PY_SETUP = {  # case -> the setup, ending in `run`, one run (SECONDS: the run's 
     "python ident simulation": """
         import numpy as np
         import softgrip
-        from softgrip import _core, identification
+        from softgrip import _core
+        from softgrip.finger import identification
         finger = softgrip.Finger.thesis()
         t = np.arange(int(round(SECONDS * 1000))) * 1e-3
         P = np.column_stack([0.8 + 0.4 * np.sin(3 * t), 0.8 + 0.4 * np.sin(3 * t + 1.57)])

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import softgrip
-from softgrip import _core, control, references
+from softgrip import _core
+from softgrip.finger import control, references
 
 P_MAX = 3.0
 
