@@ -17,6 +17,7 @@
 #include "record_dict.hpp"
 #include "rig_handle.hpp"
 #include "settings_dict.hpp"
+#include "sized.hpp"
 #include "softgrip/control/controller_settings.hpp"
 #include "softgrip/control.hpp"
 #include "softgrip/plant/ideal_rig.hpp"
@@ -27,32 +28,19 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-// ---- handles: one object, fixed N = 2 or Dynamic ---------------------------------------------
+// ---- handles: one object, fixed N = 2 or Dynamic (sized.hpp) ---------------------------------
 
-template <template <int> class T>
-struct Either {
-  std::unique_ptr<T<2>> two;
-  std::unique_ptr<T<Dynamic>> dyn;
-  int n = 0;
-  template <class Fn>
-  decltype(auto) visit(Fn&& fn) { return two ? fn(*two) : fn(*dyn); }
-  template <class Fn>
-  decltype(auto) visit(Fn&& fn) const { return two ? fn(*two) : fn(*dyn); }
-};
-
-struct ControllerHandle : Either<ControllerT> {
-  std::unique_ptr<MeasurementT<2>> m2;  // scratch for step() from Python
-};
+struct ControllerHandle : Sized<ControllerT> {};
 struct PidHandle : ControllerHandle {};
 struct PythonControllerHandle : ControllerHandle {};
 struct AdaptiveHandle : ControllerHandle {};
-struct ReferenceHandle : Either<ReferenceGeneratorT> {};
+struct ReferenceHandle : Sized<ReferenceGeneratorT> {};
 /// A hand's fingerwise controller: it steps the fingers' own controller objects, which the
 /// Python list it was made from keeps alive.
 struct FingerwiseHandle : ControllerHandle {
   py::tuple fingers;
 };
-struct IdealRigHandle : Either<IdealRigT> {};
+struct IdealRigHandle : Sized<IdealRigT> {};
 
 template <int N>
 MeasurementT<N> makeMeasurement(int n, double t, py::handle q, py::handle p, py::handle dq) {
@@ -100,34 +88,48 @@ auto translate(Fn&& fn) -> decltype(fn()) {
   }
 }
 
+// The object of a finger's handle (a controller, an ideal rig): Built<2> on the fixed-size
+// model for a two-segment finger, Built<Dynamic> otherwise.
+template <template <int> class Built, class Handle, class Arg>
+Handle makeForFinger(const FingerHandle& f, const Arg& arg) {
+  Handle h;
+  translate([&] { h.build(f.isTwo(), f.n(), [&](auto N) { return std::make_unique<Built<N>>(f.at<N>(), arg); }); });
+  return h;
+}
+
 // ---- closed loop -----------------------------------------------------------------------------
 
 py::dict logDict(ClosedLoopLog&& log) { return recordDict(toRecord(log), log.controller); }
 
+// what: "controller: built for" or "reference: has".
+void requireRigSize(const char* what, int n, int rig_n) {
+  if (n != rig_n)
+    throw py::value_error(std::string(what) + " " + std::to_string(n) + " segments, the rig has " + std::to_string(rig_n));
+}
+
+// The rig, controller and reference of one run at the same size: a FingerwiseController or a
+// stacked reference is dynamic even for two segments, and runs on a hand.
+template <class RigH, class... H>
+void requireSameSize(const RigH& rig, const H&... h) {
+  if (((h.isTwo() != rig.isTwo()) || ...)) throw std::invalid_argument("closed loop: n = 2 mismatch");
+}
+
 template <class RigH>
 py::dict runClosedLoop(RigH& rig, ControllerHandle& c, const ReferenceHandle& r, double duration,
                        py::object q0, bool log_lyapunov) {
-  const int n = rig.n;
-  if (c.n != n) throw py::value_error("controller: built for " + std::to_string(c.n) +
-                                      " segments, the rig has " + std::to_string(n));
-  if (r.n != n) throw py::value_error("reference: has " + std::to_string(r.n) +
-                                      " segments, the rig has " + std::to_string(n));
-  const VectorXd q = q0.is_none() ? VectorXd::Zero(n) : vectorArg(q0, n, "q0");
+  requireRigSize("controller: built for", c.n, rig.n);
+  requireRigSize("reference: has", r.n, rig.n);
+  const VectorXd q = q0.is_none() ? VectorXd::Zero(rig.n) : vectorArg(q0, rig.n, "q0");
   ClosedLoopLog log;
   translate([&] {
     py::gil_scoped_release release;
-    if (rig.rig2) {
-      if (!c.two || !r.two) throw std::invalid_argument("closed loop: n = 2 mismatch");
-      ClosedLoopOptionsT<2> opt;
-      if (const auto* a = dynamic_cast<const AdaptiveSlidingControllerT<2>*>(c.two.get()); a && log_lyapunov)
+    requireSameSize(rig, c, r);
+    rig.visitSized([&](auto& plant, auto N) {
+      ClosedLoopOptionsT<N> opt;
+      if (const auto* a = dynamic_cast<const AdaptiveSlidingControllerT<N>*>(&c.at<N>()); a && log_lyapunov)
         opt.analysis = lyapunovAnalysis(*a);
-      log = simulateClosedLoop<2>(*rig.rig2, *c.two, *r.two, duration, Vec2(q), opt);
-    } else {
-      ClosedLoopOptionsT<Dynamic> opt;
-      if (const auto* a = dynamic_cast<const AdaptiveSlidingControllerT<Dynamic>*>(c.dyn.get()); a && log_lyapunov)
-        opt.analysis = lyapunovAnalysis(*a);
-      log = simulateClosedLoop<Dynamic>(*rig.rigN, *c.dyn, *r.dyn, duration, q, opt);
-    }
+      log = simulateClosedLoop<N>(plant, c.at<N>(), r.at<N>(), duration, Vec<N>(q), opt);
+    });
     return 0;
   });
   return logDict(std::move(log));
@@ -153,10 +155,7 @@ class BorrowedController final : public ControllerT<N> {
 template <int N>
 std::unique_ptr<ControllerT<Dynamic>> fingerwise(const std::vector<ControllerHandle*>& fingers) {
   std::vector<std::unique_ptr<ControllerT<N>>> borrowed;
-  for (ControllerHandle* h : fingers) {
-    if constexpr (N == 2) borrowed.push_back(std::make_unique<BorrowedController<2>>(*h->two));
-    else borrowed.push_back(std::make_unique<BorrowedController<Dynamic>>(*h->dyn));
-  }
+  for (ControllerHandle* h : fingers) borrowed.push_back(std::make_unique<BorrowedController<N>>(h->at<N>()));
   return std::make_unique<FingerwiseControllerT<N>>(std::move(borrowed));
 }
 
@@ -172,14 +171,14 @@ FingerwiseHandle makeFingerwise(py::sequence controllers) {
     if (!seen.insert(c).second)
       throw py::value_error("FingerwiseController: finger " + std::to_string(fingers.size() + 1) +
                             " has the same controller object as an earlier finger (each finger needs its own state)");
-    two = two && c->two != nullptr;
+    two = two && c->isTwo();
     fingers.push_back(c);
   }
   if (fingers.empty()) throw py::value_error("FingerwiseController: no finger controllers");
   FingerwiseHandle h;
   h.fingers = py::tuple(controllers);
   translate([&] {
-    h.dyn = two ? fingerwise<2>(fingers) : fingerwise<Dynamic>(fingers);
+    h.dyn = bySize(two, [&](auto N) { return fingerwise<N>(fingers); });
     return 0;
   });
   h.n = h.dyn->n();
@@ -188,7 +187,7 @@ FingerwiseHandle makeFingerwise(py::sequence controllers) {
 
 py::dict runHandClosedLoop(HandRigHandle& rig, ControllerHandle& c, const ReferenceHandle& r, double duration,
                            py::object q0) {
-  const int n = rig.n();
+  const int n = rig.n;
   if (!c.dyn || c.n != n)
     throw py::value_error("controller: a hand of " + std::to_string(rig.fingers) + " fingers x " +
                           std::to_string(rig.segments) + " segments runs a FingerwiseController of " +
@@ -209,13 +208,6 @@ py::dict runHandClosedLoop(HandRigHandle& rig, ControllerHandle& c, const Refere
   });
   return logDict(std::move(log));
 }
-
-// Adapt the Either layout of IdealRigHandle to the rig2/rigN names runClosedLoop uses.
-struct IdealView {
-  IdealRigT<2>* rig2;
-  IdealRigT<Dynamic>* rigN;
-  int n;
-};
 
 // ---- binders ---------------------------------------------------------------------------------
 
@@ -255,12 +247,7 @@ void bindReferences(py::module_& m) {
           const VectorXd o = vectorArg(offset, n, "offset"), a = vectorArg(amplitude, n, "amplitude"),
                          w = vectorArg(omega, n, "omega"), ph = vectorArg(phase, n, "phase");
           ReferenceHandle h;
-          h.n = n;
-          translate([&] {
-            if (n == 2) h.two = std::make_unique<SinusoidReferenceT<2>>(o, a, w, ph);
-            else h.dyn = std::make_unique<SinusoidReferenceT<Dynamic>>(o, a, w, ph);
-            return 0;
-          });
+          translate([&] { h.emplace<SinusoidReferenceT>(n, o, a, w, ph); });
           return h;
         }, py::arg("offset"), py::arg("amplitude"), py::arg("omega"), py::arg("phase"),
         "q_d = offset + amplitude sin(omega t + phase), per segment [rad, rad, rad/s, rad].");
@@ -271,12 +258,7 @@ void bindReferences(py::module_& m) {
           const int n = int(qa.shape(0));
           const VectorXd a = vectorArg(q0, n, "q0"), b = vectorArg(q1, n, "q1");
           ReferenceHandle h;
-          h.n = n;
-          translate([&] {
-            if (n == 2) h.two = std::make_unique<SmoothStepReferenceT<2>>(a, b, t0, duration);
-            else h.dyn = std::make_unique<SmoothStepReferenceT<Dynamic>>(a, b, t0, duration);
-            return 0;
-          });
+          translate([&] { h.emplace<SmoothStepReferenceT>(n, a, b, t0, duration); });
           return h;
         }, py::arg("q0"), py::arg("q1"), py::arg("t0"), py::arg("duration"),
         "Quintic (minimum-jerk) step from q0 to q1 [rad] over [t0, t0 + duration] [s].");
@@ -284,8 +266,9 @@ void bindReferences(py::module_& m) {
           if (fingers < 1) throw py::value_error("stacked_reference: fingers must be >= 1, got " + std::to_string(fingers));
           ReferenceHandle h;
           h.n = fingers * finger.n;
-          if (finger.two) h.dyn = std::make_unique<StackedReferenceT<2>>(*finger.two, fingers);
-          else h.dyn = std::make_unique<StackedReferenceT<Dynamic>>(*finger.dyn, fingers);
+          h.dyn = finger.visitSized([&](auto& g, auto N) -> std::unique_ptr<ReferenceGeneratorT<Dynamic>> {
+            return std::make_unique<StackedReferenceT<N>>(g, fingers);
+          });
           return h;
         },
         py::arg("finger"), py::arg("fingers"), py::keep_alive<0, 1>(),
@@ -298,12 +281,7 @@ void bindReferences(py::module_& m) {
           const MatrixXd Q = matrixArg(q, ta.shape(0), qa.shape(1), "q");
           const VectorXd T = vectorArg(t, ta.shape(0), "t");
           ReferenceHandle h;
-          h.n = int(Q.cols());
-          translate([&] {
-            if (h.n == 2) h.two = std::make_unique<SplineReferenceT<2>>(T, Q);
-            else h.dyn = std::make_unique<SplineReferenceT<Dynamic>>(T, Q);
-            return 0;
-          });
+          translate([&] { h.emplace<SplineReferenceT>(int(Q.cols()), T, Q); });
           return h;
         }, py::arg("t"), py::arg("q"),
         "Natural cubic spline through samples t (m,) [s], q (m, n) [rad]; holds the end values.");
@@ -317,11 +295,10 @@ const Vec<N>& stepN(ControllerT<N>& c, int n, double dt, double t, py::handle q,
   return c.step(dt, m, r);
 }
 
-const AdaptiveSlidingControllerT<2>& adaptive2(const AdaptiveHandle& h) {
-  return static_cast<const AdaptiveSlidingControllerT<2>&>(*h.two);
-}
-const AdaptiveSlidingControllerT<Dynamic>& adaptiveN(const AdaptiveHandle& h) {
-  return static_cast<const AdaptiveSlidingControllerT<Dynamic>&>(*h.dyn);
+// fn(the handle's object as the Concrete<N> its constructor built).
+template <template <int> class Concrete, class Handle, class Fn>
+auto asBuilt(const Handle& h, Fn&& fn) {
+  return h.visitSized([&](auto& c, auto N) { return fn(static_cast<const Concrete<N>&>(c)); });
 }
 
 // A controller written in Python, behind the C++ interface, so that the closed-loop simulator
@@ -423,7 +400,7 @@ py::dict controllerSettings() {
   return out;
 }
 
-void bindControllers(py::module_& m) {
+void bindControllerTables(py::module_& m) {
   m.def("controller_names", []() {
           py::list out;
           for (const ControllerName& c : kControllerNames) {
@@ -446,6 +423,9 @@ void bindControllers(py::module_& m) {
         "The controllers' gains tables (control/controller_settings.hpp) by the registry's gains name: "
         "{name: {'dict': the Python dict's keys, 'file': softgrip-rig's TOML spelling}}.");
   m.def("default_gains", &defaultGains, "The C++ controllers' default gains: {'pid': Table 4.2, 'adaptive_thesis': Table 4.1 + force_gain}.");
+}
+
+void bindControllerInterface(py::module_& m) {
   py::class_<ControllerHandle>(m, "Controller", R"doc(
 A bending-angle controller: step(dt, q, qd, ...) -> chamber pressure commands [bar].
 The same C++ object the rig loop runs; state is reset with reset(q).)doc")
@@ -454,14 +434,14 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
         return h.visit([](const auto& c) { return c.name(); });
       })
       .def("reset", [](ControllerHandle& h, py::handle q, py::handle p, py::handle dq, double t) {
-             if (h.two) h.two->reset(makeMeasurement<2>(2, t, q, p, dq));
-             else h.dyn->reset(makeMeasurement<Dynamic>(h.n, t, q, p, dq));
+             h.visitSized([&](auto& c, auto N) { c.reset(makeMeasurement<N>(h.n, t, q, p, dq)); });
            }, py::arg("q"), py::arg("p") = py::none(), py::arg("dq") = py::none(),
            py::arg("t") = 0.0, "Forget all state and start from measured angles q [rad].")
       .def("step", [](ControllerHandle& h, double dt, py::handle q, py::handle qd, py::handle dqd,
                       py::handle ddqd, py::handle p, py::handle dq, double t) {
-             if (h.two) return VectorXd(stepN<2>(*h.two, 2, dt, t, q, p, dq, qd, dqd, ddqd));
-             return VectorXd(stepN<Dynamic>(*h.dyn, h.n, dt, t, q, p, dq, qd, dqd, ddqd));
+             return h.visitSized([&](auto& c, auto N) {
+               return VectorXd(stepN<N>(c, h.n, dt, t, q, p, dq, qd, dqd, ddqd));
+             });
            }, py::arg("dt"), py::arg("q"), py::arg("qd"), py::arg("dqd") = py::none(),
            py::arg("ddqd") = py::none(), py::arg("p") = py::none(), py::arg("dq") = py::none(),
            py::arg("t") = 0.0,
@@ -476,7 +456,9 @@ The same C++ object the rig loop runs; state is reset with reset(q).)doc")
       .def_property_readonly("signals", [](const ControllerHandle& h) {
         return h.visit([](const auto& c) { return signalsDict(c.signals()); });
       }, "Internal signals after the last step, {name: value}.");
+}
 
+void bindPythonAndFingerwise(py::module_& m) {
   py::class_<PythonControllerHandle, ControllerHandle>(m, "PythonController", R"doc(
 A controller written in Python behind the C++ controller interface, for prototyping in the
 closed-loop simulator (softgrip.control.PythonController).)doc")
@@ -487,9 +469,7 @@ closed-loop simulator (softgrip.control.PythonController).)doc")
                                       "() method (reset(t, q, p), step(dt, t, q, p, qd, dqd, ddqd) -> pressures)");
              if (n < 1) throw py::value_error("n: expected >= 1 segments");
              PythonControllerHandle h;
-             h.n = n;
-             if (n == 2) h.two = std::make_unique<PythonControllerT<2>>(impl, n, name);
-             else h.dyn = std::make_unique<PythonControllerT<Dynamic>>(impl, n, name);
+             h.emplace<PythonControllerT>(n, impl, n, name);
              return h;
            }),
            py::arg("impl"), py::arg("n"), py::arg("name") = "python");
@@ -501,7 +481,27 @@ whole hand's command. Signals are the fingers' own, prefixed 'f<i>_'.
 )doc")
       .def(py::init(&makeFingerwise), py::arg("controllers"))
       .def_property_readonly("fingers", [](const FingerwiseHandle& h) { return h.fingers; });
+}
 
+// A preset first (default "thesis": Table 4.1), then the explicit gains on top.
+AdaptiveHandle makeAdaptive(const FingerHandle& est, const py::dict& kw) {
+  const std::string preset = kw.contains("preset") ? kw["preset"].cast<std::string>() : std::string("thesis");
+  VectorXd theta_std;
+  if (kw.contains("theta_std") && !kw["theta_std"].is_none()) {
+    // NaN is allowed here: it marks an estimate without a standard error.
+    Array a = asArray(kw["theta_std"], "theta_std");
+    if (a.ndim() != 1 || a.shape(0) != 3 * est.n())
+      throw py::value_error("theta_std: expected shape (" + std::to_string(3 * est.n()) + ",), got " + shapeOf(a));
+    theta_std = Eigen::Map<const VectorXd>(a.data(), a.shape(0));
+  }
+  AdaptiveSlidingGains g = translate([&] {
+    return bySize(est.isTwo(), [&](auto N) { return adaptiveGainsPreset<N>(preset, est.at<N>(), theta_std); });
+  });
+  readSettings(without(kw, {"preset", "theta_std"}), adaptiveSlidingSettings(), g, "AdaptiveSlidingController");
+  return makeForFinger<AdaptiveSlidingControllerT, AdaptiveHandle>(est, g);
+}
+
+void bindPidAndAdaptive(py::module_& m) {
   py::class_<PidHandle, ControllerHandle>(m, "PidController")
       .def(py::init([](py::handle alpha, py::dict kw) {
              Array aa = asArray(alpha, "alpha_hat");
@@ -512,60 +512,28 @@ whole hand's command. Signals are the fingers' own, prefixed 'f<i>_'.
              readSettings(kw, pidSettings(), g, "PidController");
              const VectorXd a = vectorArg(alpha, n, "alpha_hat");
              PidHandle h;
-             h.n = n;
-             translate([&] {
-               if (n == 2) h.two = std::make_unique<PidControllerT<2>>(Vec2(a), g);
-               else h.dyn = std::make_unique<PidControllerT<Dynamic>>(a, g);
-               return 0;
-             });
+             translate([&] { h.emplace<PidControllerT>(n, a, g); });
              return h;
            }),
            py::arg("alpha_hat"), py::arg("gains") = py::dict(),
            "alpha_hat (n,) [N m/bar]; gains: dict of the PidGains table (controller_settings()['pid']).");
 
   py::class_<AdaptiveHandle, ControllerHandle>(m, "AdaptiveSlidingController")
-      .def(py::init([](const FingerHandle& est, py::dict kw) {
-             // A preset first (default "thesis": Table 4.1), then the explicit gains on top.
-             const std::string preset =
-                 kw.contains("preset") ? kw["preset"].cast<std::string>() : std::string("thesis");
-             VectorXd theta_std;
-             if (kw.contains("theta_std") && !kw["theta_std"].is_none()) {
-               // NaN is allowed here: it marks an estimate without a standard error.
-               Array a = asArray(kw["theta_std"], "theta_std");
-               if (a.ndim() != 1 || a.shape(0) != 3 * est.n())
-                 throw py::value_error("theta_std: expected shape (" + std::to_string(3 * est.n()) +
-                                       ",), got " + shapeOf(a));
-               theta_std = Eigen::Map<const VectorXd>(a.data(), a.shape(0));
-             }
-             AdaptiveSlidingGains g = translate([&] {
-               return est.model2 ? adaptiveGainsPreset<2>(preset, *est.model2, theta_std)
-                                 : adaptiveGainsPreset<Dynamic>(preset, est.model, theta_std);
-             });
-             // the preset's gains, the table's keys over them
-             readSettings(without(kw, {"preset", "theta_std"}), adaptiveSlidingSettings(), g, "AdaptiveSlidingController");
-             AdaptiveHandle h;
-             h.n = est.n();
-             translate([&] {
-               if (est.model2) h.two = std::make_unique<AdaptiveSlidingControllerT<2>>(*est.model2, g);
-               else h.dyn = std::make_unique<AdaptiveSlidingControllerT<Dynamic>>(est.model, g);
-               return 0;
-             });
-             return h;
-           }),
+      .def(py::init(&makeAdaptive),
            py::arg("estimate"), py::arg("gains") = py::dict(),
            "estimate: the controller's Finger (lengths, gravity, alpha known; masses, stiffness, "
            "damping = initial estimate). gains: dict of AdaptiveSlidingGains fields.")
       .def_property_readonly("theta_hat", [](const AdaptiveHandle& h) {
-        return h.two ? VectorXd(adaptive2(h).thetaHat()) : VectorXd(adaptiveN(h).thetaHat());
+        return asBuilt<AdaptiveSlidingControllerT>(h, [](const auto& a) { return VectorXd(a.thetaHat()); });
       }, "Parameter estimate [masses (kg), stiffness (N m/rad), damping (N m s/rad)].")
       .def_property_readonly("Ld", [](const AdaptiveHandle& h) {
-        return h.two ? VectorXd(adaptive2(h).Ld()) : VectorXd(adaptiveN(h).Ld());
+        return asBuilt<AdaptiveSlidingControllerT>(h, [](const auto& a) { return VectorXd(a.Ld()); });
       }, "Per-parameter adaptation gain Ld (order of theta_hat).")
       .def_property_readonly("force_hat", [](const AdaptiveHandle& h) {
-        return h.two ? Vec2(adaptive2(h).forceHat()) : Vec2(adaptiveN(h).forceHat());
+        return asBuilt<AdaptiveSlidingControllerT>(h, [](const auto& a) { return Vec2(a.forceHat()); });
       }, "External tip-force estimate F_hat [N], base frame.")
       .def_property_readonly("sliding_variable", [](const AdaptiveHandle& h) {
-        return h.two ? VectorXd(adaptive2(h).slidingVariable()) : VectorXd(adaptiveN(h).slidingVariable());
+        return asBuilt<AdaptiveSlidingControllerT>(h, [](const auto& a) { return VectorXd(a.slidingVariable()); });
       }, "s = (dq - dq_d) + Lambda (q - q_d) [rad/s] after the last step.");
 }
 
@@ -585,14 +553,7 @@ integrator: "rk4" (sub-stepped explicit RK4, substeps=0: as stability needs) or 
              c.substeps = substeps;
              c.p_max = p_max;
              c.tip_force = Vec2(vectorArg(force, 2, "tip_force"));
-             IdealRigHandle h;
-             h.n = f.n();
-             translate([&] {
-               if (f.model2) h.two = std::make_unique<IdealRigT<2>>(*f.model2, c);
-               else h.dyn = std::make_unique<IdealRigT<Dynamic>>(f.model, c);
-               return 0;
-             });
-             return h;
+             return makeForFinger<IdealRigT, IdealRigHandle>(f, c);
            }),
            py::arg("finger"), py::arg("sample_rate") = 1000.0, py::arg("substeps") = 0,
            py::arg("p_max") = 2.0, py::arg("tip_force") = std::vector<double>{0.0, 0.0},
@@ -612,11 +573,8 @@ integrator: "rk4" (sub-stepped explicit RK4, substeps=0: as stability needs) or 
             if (log_lyapunov) throw py::value_error("log_lyapunov: a hand has no single-finger Lyapunov function");
             return runHandClosedLoop(rig.cast<HandRigHandle&>(), c, r, duration, q0);
           }
-          if (py::isinstance<IdealRigHandle>(rig)) {
-            auto& h = rig.cast<IdealRigHandle&>();
-            IdealView v{h.two.get(), h.dyn.get(), h.n};
-            return runClosedLoop(v, c, r, duration, q0, log_lyapunov);
-          }
+          if (py::isinstance<IdealRigHandle>(rig))
+            return runClosedLoop(rig.cast<IdealRigHandle&>(), c, r, duration, q0, log_lyapunov);
           throw py::type_error("rig: expected a VirtualRig, an IdealRig or a HandRig");
         },
         py::arg("rig"), py::arg("controller"), py::arg("reference"), py::arg("duration"),
@@ -632,7 +590,7 @@ struct TipReferenceHandle {
 };
 template <int N>
 using TipControllerOf = TipControllerT<N>;
-struct TipControllerHandle : Either<TipControllerOf> {};
+struct TipControllerHandle : Sized<TipControllerOf> {};
 struct CartesianAdaptiveHandle : TipControllerHandle {};
 struct CartesianFlHandle : TipControllerHandle {};
 
@@ -640,48 +598,28 @@ TipReferenceHandle tipCurve(std::shared_ptr<const ReferenceGeneratorT<2>> curve)
   return translate([&] { return TipReferenceHandle{std::make_shared<TipCurveReference>(std::move(curve))}; });
 }
 
-// The fixed-size controller for a two-segment finger, the dynamic one otherwise.
-template <template <int> class Controller, class Handle, class Gains>
-Handle makeTipHandle(const FingerHandle& f, const Gains& g) {
-  Handle h;
-  h.n = f.n();
-  translate([&] {
-    if (f.model2) h.two = std::make_unique<Controller<2>>(*f.model2, g);
-    else h.dyn = std::make_unique<Controller<Dynamic>>(f.model, g);
-    return 0;
-  });
-  return h;
-}
-
 template <class RigH>
 py::dict runTipClosedLoop(RigH& rig, TipControllerHandle& c, const TipReferenceHandle& r, double duration,
                           py::object q0, bool log_lyapunov) {
-  const int n = rig.n;
-  if (c.n != n) throw py::value_error("controller: built for " + std::to_string(c.n) +
-                                      " segments, the rig has " + std::to_string(n));
-  const VectorXd q = q0.is_none() ? VectorXd::Zero(n) : vectorArg(q0, n, "q0");
+  requireRigSize("controller: built for", c.n, rig.n);
+  const VectorXd q = q0.is_none() ? VectorXd::Zero(rig.n) : vectorArg(q0, rig.n, "q0");
   ClosedLoopLog log;
   translate([&] {
     py::gil_scoped_release release;
-    if (rig.rig2) {
-      TipClosedLoopOptionsT<2> opt;
-      if (const auto* a = dynamic_cast<const CartesianAdaptiveControllerT<2>*>(c.two.get()); a && log_lyapunov)
-        opt.analysis = [a](const FingerModelT<2>& tr, const Vec2& qq, const Vec2& dq, const TipReference& rr,
+    requireSameSize(rig, c);
+    rig.visitSized([&](auto& plant, auto N) {
+      TipClosedLoopOptionsT<N> opt;
+      if (const auto* a = dynamic_cast<const CartesianAdaptiveControllerT<N>*>(&c.at<N>()); a && log_lyapunov)
+        opt.analysis = [a](const FingerModelT<N>& tr, const Vec<N>& qq, const Vec<N>& dq, const TipReference& rr,
                            const Vec2& f) { return a->lyapunov(tr, qq, dq, rr, f); };
-      log = simulateClosedLoop<2>(*rig.rig2, *c.two, *r.g, duration, Vec2(q), opt);
-    } else {
-      TipClosedLoopOptionsT<Dynamic> opt;
-      if (const auto* a = dynamic_cast<const CartesianAdaptiveControllerT<Dynamic>*>(c.dyn.get()); a && log_lyapunov)
-        opt.analysis = [a](const FingerModelT<Dynamic>& tr, const VectorXd& qq, const VectorXd& dq,
-                           const TipReference& rr, const Vec2& f) { return a->lyapunov(tr, qq, dq, rr, f); };
-      log = simulateClosedLoop<Dynamic>(*rig.rigN, *c.dyn, *r.g, duration, q, opt);
-    }
+      log = simulateClosedLoop<N>(plant, c.at<N>(), *r.g, duration, Vec<N>(q), opt);
+    });
     return 0;
   });
   return logDict(std::move(log));
 }
 
-void bindTipControl(py::module_& m) {
+void bindTipReferences(py::module_& m) {
   py::class_<TipReferenceHandle>(m, "TipReference",
                                  "A fingertip reference x_d(t) [m], finger base frame, with analytic derivatives.")
       .def("at", [](const TipReferenceHandle& h, double t) {
@@ -723,7 +661,9 @@ void bindTipControl(py::module_& m) {
           return tipCurve(translate([&] { return std::make_shared<SplineReferenceT<2>>(T, X); }));
         }, py::arg("t"), py::arg("x"),
         "Natural cubic spline through tip samples t (m,) [s], x (m, 2) [m]; holds the end point.");
+}
 
+void bindTipControllers(py::module_& m) {
   py::class_<TipControllerHandle>(m, "TipController",
                                   "A fingertip (task-space) controller: it follows a TipReference.")
       .def_property_readonly("n", [](const TipControllerHandle& h) { return h.n; })
@@ -742,15 +682,14 @@ void bindTipControl(py::module_& m) {
                throw py::value_error("CartesianAdaptiveController preset: expected 'default' or 'thesis', got '" + preset + "'");
              AG g = preset == "thesis" ? cartesianThesisGains() : AG();
              readSettings(without(kw, {"preset"}), cartesianAdaptiveSettings(), g, "CartesianAdaptiveController");
-             return makeTipHandle<CartesianAdaptiveControllerT, CartesianAdaptiveHandle>(est, g);
+             return makeForFinger<CartesianAdaptiveControllerT, CartesianAdaptiveHandle>(est, g);
            }),
            py::arg("estimate"), py::arg("gains") = py::dict(),
            "estimate: the controller's Finger (lengths = L_hat(0), masses/K/D = theta_hat(0), "
            "alpha = alpha_hat(0)). gains: dict of CartesianAdaptiveGains fields, preset "
            "'default' or 'thesis' (Table 5.1).")
       .def_property_readonly("length_hat", [](const CartesianAdaptiveHandle& h) {
-        return h.two ? VectorXd(static_cast<const CartesianAdaptiveControllerT<2>&>(*h.two).lengthHat())
-                     : VectorXd(static_cast<const CartesianAdaptiveControllerT<Dynamic>&>(*h.dyn).lengthHat());
+        return asBuilt<CartesianAdaptiveControllerT>(h, [](const auto& a) { return VectorXd(a.lengthHat()); });
       }, "Effective segment lengths L_hat [m].");
 
   using FG = CartesianFlGains;
@@ -758,21 +697,20 @@ void bindTipControl(py::module_& m) {
       .def(py::init([](const FingerHandle& nominal, py::dict kw) {
              FG g;
              readSettings(kw, cartesianFlSettings(), g, "CartesianFlController");
-             return makeTipHandle<CartesianFlControllerT, CartesianFlHandle>(nominal, g);
+             return makeForFinger<CartesianFlControllerT, CartesianFlHandle>(nominal, g);
            }),
            py::arg("nominal"), py::arg("gains") = py::dict(),
            "Task-space computed torque with the nominal model and lengths (nothing adapted).");
+}
 
+void bindTipClosedLoop(py::module_& m) {
   m.def("simulate_tip_closed_loop",
         [](py::object rig, TipControllerHandle& c, const TipReferenceHandle& r, double duration,
            py::object q0, bool log_lyapunov) {
           if (py::isinstance<RigHandle>(rig))
             return runTipClosedLoop(rig.cast<RigHandle&>(), c, r, duration, q0, log_lyapunov);
-          if (py::isinstance<IdealRigHandle>(rig)) {
-            auto& h = rig.cast<IdealRigHandle&>();
-            IdealView v{h.two.get(), h.dyn.get(), h.n};
-            return runTipClosedLoop(v, c, r, duration, q0, log_lyapunov);
-          }
+          if (py::isinstance<IdealRigHandle>(rig))
+            return runTipClosedLoop(rig.cast<IdealRigHandle&>(), c, r, duration, q0, log_lyapunov);
           throw py::type_error("rig: expected a VirtualRig or an IdealRig");
         },
         py::arg("rig"), py::arg("controller"), py::arg("reference"), py::arg("duration"),
@@ -782,9 +720,14 @@ void bindTipControl(py::module_& m) {
 
 void bindControl(py::module_& m) {
   bindReferences(m);
-  bindControllers(m);
+  bindControllerTables(m);
+  bindControllerInterface(m);
+  bindPythonAndFingerwise(m);
+  bindPidAndAdaptive(m);
   bindIdealRig(m);
-  bindTipControl(m);
+  bindTipReferences(m);
+  bindTipControllers(m);
+  bindTipClosedLoop(m);
 }
 
 }  // namespace

@@ -100,7 +100,7 @@ MeasurementT<4> measurement(double t, py::handle q, py::handle p, py::handle dq)
   return m;
 }
 
-void bindGripperControl(py::module_& m) {
+void bindPressureLoop(py::module_& m) {
   // The shaped-locked controller's valve-lag compensation alone, for tests against an
   // independent model of the chamber (pressure_loop.hpp).
   using Loop = PressureLoopT<Eigen::Dynamic>;
@@ -120,7 +120,9 @@ void bindGripperControl(py::module_& m) {
              return Eigen::VectorXd(l.command(dt, p_d, p_meas));
            }, py::arg("dt"), py::arg("p_d"), py::arg("p_meas"),
            "The valve command [bar] for the wanted pressures p_d, given the measured ones (boost).");
+}
 
+void bindGainsAndSpring(py::module_& m) {
   m.def("shaped_locked_gains", [](const std::string& preset) { return gainsDict(presetGains(preset)); },
         py::arg("preset") = "default",
         "The ShapedLockedGains of a preset as a dict: 'default' (scaled to the thesis finger and "
@@ -130,7 +132,9 @@ void bindGripperControl(py::module_& m) {
         py::arg("gravity") = 9.81,
         "K_s = s m g / (2 mu w) [N/m]: the squeeze K_s w holds the heaviest object m [kg] by "
         "friction mu on two contacts w [m] apart with safety factor s (eq. 6-63's spring).");
+}
 
+void bindShapedLocked(py::module_& m) {
   py::class_<GripperControllerHandle>(m, "ShapedLockedController", R"doc(
 Two-finger shaped-and-locked controller (chapter 7). q, p and the command stack both fingers:
 (finger 1 segment 1, segment 2, finger 2 segment 1, segment 2); finger 1 sits at +x and is
@@ -186,6 +190,12 @@ mirrored (docs/conventions.md). The reference: locked X_L (tips' midpoint) and s
       .def_property_readonly("force_shaped_hat", [](const GripperControllerHandle& h) { return Vec2(h.get().forceShapedHat()); })
       .def_property_readonly("locked_error", [](const GripperControllerHandle& h) { return Vec2(h.get().lockedError()); })
       .def_property_readonly("shaped_error", [](const GripperControllerHandle& h) { return Vec2(h.get().shapedError()); });
+}
+
+void bindGripperControl(py::module_& m) {
+  bindPressureLoop(m);
+  bindGainsAndSpring(m);
+  bindShapedLocked(m);
 }
 
 }  // namespace

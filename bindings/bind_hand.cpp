@@ -11,6 +11,7 @@
 #include "finger_handle.hpp"
 #include "hand_handle.hpp"
 #include "registry.hpp"
+#include "sized.hpp"
 #include "settings_dict.hpp"
 #include "softgrip/plant/virtual_rig_config.hpp"
 
@@ -93,10 +94,7 @@ HandRigConfig configArg(py::object configs, int fingers, double sample_rate) {
 template <int N>
 HandModelT<N> handModel(const std::vector<const FingerHandle*>& f, HandFrame frame) {
   std::vector<FingerModelT<N>> m;
-  for (const FingerHandle* h : f) {
-    if constexpr (N == 2) m.push_back(*h->model2);
-    else m.push_back(h->model);
-  }
+  for (const FingerHandle* h : f) m.push_back(h->at<N>());
   return HandModelT<N>(std::move(m), std::move(frame));
 }
 
@@ -112,10 +110,10 @@ HandRigHandle makeHand(py::list fingers, py::object placements, py::object confi
   HandFrame frame = frameArg(placements, h.fingers);
   const HandRigConfig cfg = configArg(configs, h.fingers, sample_rate);
   bool two = true;
-  for (const FingerHandle* x : f) two = two && x->model2.has_value();
+  for (const FingerHandle* x : f) two = two && x->isTwo();
   try {
-    if (two) h.rig2 = std::make_unique<HandRigT<2>>(handModel<2>(f, std::move(frame)), cfg);
-    else h.rigN = std::make_unique<HandRigT<Dynamic>>(handModel<Dynamic>(f, std::move(frame)), cfg);
+    h.build(two, h.fingers * h.segments,
+            [&](auto N) { return std::make_unique<HandRigT<N>>(handModel<N>(f, std::move(frame)), cfg); });
   } catch (const std::invalid_argument& e) {
     throw py::value_error(e.what());
   }
@@ -144,7 +142,7 @@ finger-major (finger 1 segment 1..n, finger 2 ...); tips (x1, y1, x2, y2, ...) i
            "configs: one VirtualRig config dict per finger (a finger without a seed gets seed i + 1).")
       .def_property_readonly("fingers", [](const HandRigHandle& h) { return h.fingers; })
       .def_property_readonly("segments", [](const HandRigHandle& h) { return h.segments; })
-      .def_property_readonly("n", [](const HandRigHandle& h) { return h.n(); })
+      .def_property_readonly("n", [](const HandRigHandle& h) { return h.n; })
       .def_property_readonly("placements", [](const HandRigHandle& h) {
         return h.visit([](const auto& r) { return placementList(r.truth().frame()); });
       })
@@ -159,11 +157,11 @@ finger-major (finger 1 segment 1..n, finger 2 ...); tips (x1, y1, x2, y2, ...) i
         });
       }, "Names of the stacked entries: 'f1s1', 'f1s2', 'f2s1', ...")
       .def("reset", [](HandRigHandle& h, py::handle q0) {
-        const VectorXd q = vectorArg(q0, h.n(), "q0");
+        const VectorXd q = vectorArg(q0, h.n, "q0");
         h.visit([&](auto& r) { r.reset(q); });
       }, py::arg("q0"))
       .def("set_command", [](HandRigHandle& h, py::handle p) {
-        const VectorXd v = vectorArg(p, h.n(), "p");
+        const VectorXd v = vectorArg(p, h.n, "p");
         h.visit([&](auto& r) { r.setCommand(v); });
       }, py::arg("p"))
       .def("advance", [](HandRigHandle& h) { h.visit([](auto& r) { r.advance(); }); })

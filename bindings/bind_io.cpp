@@ -229,8 +229,23 @@ py::dict tipToDict(const io::TipSample& s) {
   return d;
 }
 
-void bindIo(py::module_& root) {
-  py::module_ m = root.def_submodule("io", "Rig wire protocol (docs/protocol.md): C++ encoder/decoder");
+auto decodeStream(const py::bytes& data) {  // auto: the typed tuple make_tuple returns names its items in the signature
+  const std::string s = data;
+  FrameDecoder dec;
+  py::list out;
+  Message msg;
+  for (unsigned char c : s)
+    if (dec.feed(c, msg) == FrameDecoder::Result::Message) out.append(toDict(msg));
+  const DecoderStats& st = dec.stats();
+  py::dict stats;
+  stats["frames_ok"] = st.frames_ok;
+  stats["frames_rejected"] = st.frames_rejected;
+  stats["version_mismatches"] = st.version_mismatches;
+  for (int r = 1; r < static_cast<int>(Reject::Count); ++r) stats[rejectName(static_cast<Reject>(r))] = st.by_reason[r];
+  return py::make_tuple(out, stats);
+}
+
+void bindFrameCodec(py::module_& m) {
   m.attr("PROTOCOL_VERSION") = static_cast<int>(kProtocolVersion);
   m.attr("MAX_CHANNELS") = kMaxChannels;
   m.def(
@@ -243,25 +258,29 @@ void bindIo(py::module_& root) {
       },
       py::arg("message"), py::arg("version") = static_cast<int>(kProtocolVersion),
       "One message as a serial frame: COBS(packet) + 0x00.");
-  m.def(
-      "decode_stream",
-      [](const py::bytes& data) {
-        const std::string s = data;
-        FrameDecoder dec;
-        py::list out;
-        Message msg;
-        for (unsigned char c : s)
-          if (dec.feed(c, msg) == FrameDecoder::Result::Message) out.append(toDict(msg));
-        const DecoderStats& st = dec.stats();
-        py::dict stats;
-        stats["frames_ok"] = st.frames_ok;
-        stats["frames_rejected"] = st.frames_rejected;
-        stats["version_mismatches"] = st.version_mismatches;
-        for (int r = 1; r < static_cast<int>(Reject::Count); ++r)
-          stats[rejectName(static_cast<Reject>(r))] = st.by_reason[r];
-        return py::make_tuple(out, stats);
-      },
-      py::arg("data"), "Feeds bytes to a fresh stream decoder: (messages, stats).");
+  m.def("decode_stream", &decodeStream, py::arg("data"), "Feeds bytes to a fresh stream decoder: (messages, stats).");
+}
+
+// The CAN message table as dicts (scripts/gen_dbc.py writes the DBC from it).
+py::list canTableList() {
+  py::list out;
+  for (const CanMessageSpec& c : canTable()) {
+    py::list signals;
+    for (const CanSignal& s : c.signals) {
+      py::dict d;
+      d["name"] = s.name, d["start"] = s.start, d["bits"] = s.bits, d["unit"] = s.unit;
+      d["comment"] = s.comment, d["choices"] = s.choices;
+      signals.append(d);
+    }
+    py::dict d;
+    d["id"] = c.id, d["name"] = c.name, d["dlc"] = c.dlc, d["sender"] = c.from_host ? "HOST" : "BOARD";
+    d["signals"] = signals, d["comment"] = c.comment;
+    out.append(d);
+  }
+  return out;
+}
+
+void bindCan(py::module_& m) {
   m.def(
       "can_encode",
       [](const py::dict& msg) {
@@ -293,27 +312,13 @@ void bindIo(py::module_& root) {
       },
       py::arg("frames"), "Joins CAN frames [(id, data)] into messages.");
   m.def(
-      "can_table",
-      [] {
-        py::list out;
-        for (const CanMessageSpec& c : canTable()) {
-          py::list signals;
-          for (const CanSignal& s : c.signals) {
-            py::dict d;
-            d["name"] = s.name, d["start"] = s.start, d["bits"] = s.bits, d["unit"] = s.unit;
-            d["comment"] = s.comment, d["choices"] = s.choices;
-            signals.append(d);
-          }
-          py::dict d;
-          d["id"] = c.id, d["name"] = c.name, d["dlc"] = c.dlc, d["sender"] = c.from_host ? "HOST" : "BOARD";
-          d["signals"] = signals, d["comment"] = c.comment;
-          out.append(d);
-        }
-        return out;
-      },
+      "can_table", &canTableList,
       "The CAN message table the C++ codec packs frames from (can_table.hpp), in id order:\n"
       "[{'id', 'name', 'dlc', 'sender', 'comment', 'signals': [{'name', 'start', 'bits', 'unit',\n"
       "'comment', 'choices'}]}]. scripts/gen_dbc.py writes docs/softgrip.dbc from it.");
+}
+
+void bindScriptedLoop(py::module_& m) {
   m.def("run_scripted_loop", &runScriptedLoop, py::arg("script"), py::arg("commands"), py::arg("duration"),
         py::arg("rate_limit_bar_per_s") = 20.0, py::arg("watchdog_ms") = 20.0, py::arg("max_out_of_sequence") = 10,
         py::arg("lateness_ms") = std::vector<double>{},
@@ -324,6 +329,9 @@ void bindIo(py::module_& root) {
         "1 mrad, pressure (counts - 400) * 0.5 mbar, valve 1365 counts/bar, p_max 1.5 bar.\n"
         "Returns {'sent': [(t_s, message)], 'steps': [(dt, t)], 'error': None | (type, what),\n"
         "'fault', 'frames_ok', 'frames_lost', 'out_of_sequence', 'controller_dt_refused', ...}.");
+}
+
+void bindTipStream(py::module_& m) {
   m.attr("TIP_STREAM_VERSION") = static_cast<int>(kTipStreamVersion);
   m.def(
       "encode_tip_datagram",
@@ -346,6 +354,14 @@ void bindIo(py::module_& root) {
         return tipToDict(out);
       },
       py::arg("data"), "A datagram -> sample dict, or the reject reason as a str.");
+}
+
+void bindIo(py::module_& root) {
+  py::module_ m = root.def_submodule("io", "Rig wire protocol (docs/protocol.md): C++ encoder/decoder");
+  bindFrameCodec(m);
+  bindCan(m);
+  bindScriptedLoop(m);
+  bindTipStream(m);
 }
 
 const RegisterBinder reg(30, &bindIo);

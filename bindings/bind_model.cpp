@@ -8,6 +8,7 @@
 #include "convert.hpp"
 #include "finger_handle.hpp"
 #include "registry.hpp"
+#include "sized.hpp"
 #include "softgrip/model/simulate_sampled.hpp"
 #include "softgrip/model/stacked_regressor.hpp"
 
@@ -43,8 +44,7 @@ void bindWholeLog(py::module_& m) {
           MatrixXd Y;
           {
             py::gil_scoped_release release;
-            Y = f.model2 ? stackedRegressor<2>(*f.model2, Q, DQ, DDQ)
-                         : stackedRegressor<Dynamic>(f.model, Q, DQ, DDQ);
+            Y = bySize(f.isTwo(), [&](auto N) { return stackedRegressor<N>(f.at<N>(), Q, DQ, DDQ); });
           }
           return Y;
         },
@@ -62,8 +62,7 @@ void bindWholeLog(py::module_& m) {
           MatrixXd Qout;
           {
             py::gil_scoped_release release;
-            Qout = f.model2 ? simulateSampled<2>(*f.model2, q, v, P, dt, substeps)
-                            : simulateSampled<Dynamic>(f.model, q, v, P, dt, substeps);
+            Qout = bySize(f.isTwo(), [&](auto N) { return simulateSampled<N>(f.at<N>(), q, v, P, dt, substeps); });
           }
           return Qout;
         },
@@ -73,7 +72,10 @@ void bindWholeLog(py::module_& m) {
         "between samples; L-stable Rosenbrock (ROS2), so no stiffness sub-steps are needed.");
 }
 
-void bindModel(py::module_& m) {
+using FH = FingerHandle;
+using FingerClass = py::class_<FH>;
+
+void bindEnergy(py::module_& m) {
   py::class_<Energy>(m, "Energy", "Mechanical energy of the finger [J].")
       .def_readonly("kinetic", &Energy::kinetic)
       .def_readonly("gravity", &Energy::gravity, "gravitational potential -sum mu_i g.com_i")
@@ -83,10 +85,11 @@ void bindModel(py::module_& m) {
         return "Energy(kinetic=" + std::to_string(e.kinetic) + ", gravity=" +
                std::to_string(e.gravity) + ", elastic=" + std::to_string(e.elastic) + ")";
       });
+}
 
-  using FH = FingerHandle;
-  py::class_<FH>(m, "Finger", py::dynamic_attr())
-      .def(py::init([](py::handle L, py::handle mu, py::handle K, py::handle D, py::handle a,
+FingerClass bindFingerParameters(py::module_& m) {
+  FingerClass c(m, "Finger", py::dynamic_attr());
+  c.def(py::init([](py::handle L, py::handle mu, py::handle K, py::handle D, py::handle a,
                        py::handle g) { return FH(makeModel(L, mu, K, D, a, g)); }),
            py::arg("lengths"), py::arg("masses"), py::arg("stiffness"), py::arg("damping"),
            py::arg("alpha"), py::arg("gravity") = std::vector<double>{0.0, 9.81})
@@ -98,8 +101,12 @@ void bindModel(py::module_& m) {
       .def_property_readonly("alpha", [](const FH& f) { return VectorXd(f.model.alpha); })
       .def_property_readonly("gravity", [](const FH& f) { return Eigen::Vector2d(f.model.gravity); })
       .def_property_readonly("theta_d", [](const FH& f) { return VectorXd(dynamicParameters(f.model)); },
-                             "dynamic parameters [masses, stiffness, damping]")
-      .def("tip", [](const FH& f, py::handle q) {
+                             "dynamic parameters [masses, stiffness, damping]");
+  return c;
+}
+
+void bindFingerKinematics(FingerClass& c) {
+  c.def("tip", [](const FH& f, py::handle q) {
              computeKinematics(f.model, f.data, vectorArg(q, f.n(), "q"));
              return Eigen::Vector2d(f.data.tip);
            }, py::arg("q"), "Fingertip position [m] in the base frame at bending angles q [rad].")
@@ -154,8 +161,11 @@ void bindModel(py::module_& m) {
            }, py::arg("q"), "Jacobians of the mass points stacked, shape (2n, n).")
       .def("kinematic_regressor", [](const FH& f, py::handle q) {
              return MatrixXd(kinematicRegressor<Dynamic>(vectorArg(q, f.n(), "q")));
-           }, py::arg("q"), "Y_k(q), shape (2, n): tip = Y_k(q) @ lengths.")
-      .def("mass_matrix", [](const FH& f, py::handle q) {
+           }, py::arg("q"), "Y_k(q), shape (2, n): tip = Y_k(q) @ lengths.");
+}
+
+void bindFingerDynamics(FingerClass& c) {
+  c.def("mass_matrix", [](const FH& f, py::handle q) {
              const VectorXd qq = vectorArg(q, f.n(), "q");
              computeDynamics(f.model, f.data, qq, VectorXd::Zero(f.n()).eval());
              return MatrixXd(f.data.M);
@@ -194,7 +204,9 @@ void bindModel(py::module_& m) {
       .def("fastest_rate", [](const FH& f, py::handle q) {
              return fastestRate(f.model, f.data, vectorArg(q, f.n(), "q"));
            }, py::arg("q"), "Fastest eigen-rate of the linearised finger [1/s] (stiffness of the ODE).");
+}
 
+void bindSimulation(py::module_& m) {
   m.def("thesis_parameters", [] {
     // the one definition of the thesis finger (Table 3.2) is FingerModelT::thesis()
     const FingerModelT<Dynamic> t = FingerModelT<Dynamic>::thesis();
@@ -221,8 +233,7 @@ void bindModel(py::module_& m) {
           Trajectory tr;
           {
             py::gil_scoped_release release;
-            tr = f.model2 ? simulateOpenLoop<2>(*f.model2, q, dq, P, F, dt, substeps, mth)
-                          : simulateOpenLoop<Dynamic>(f.model, q, dq, P, F, dt, substeps, mth);
+            tr = bySize(f.isTwo(), [&](auto N) { return simulateOpenLoop<N>(f.at<N>(), q, dq, P, F, dt, substeps, mth); });
           }
           return py::make_tuple(tr.t, tr.q, tr.dq);
         },
@@ -233,7 +244,15 @@ void bindModel(py::module_& m) {
   m.def("rk4_substeps", [](const FH& f, py::handle q, double dt) {
           return rk4Substeps(f.model, vectorArg(q, f.n(), "q"), dt);
         }, py::arg("finger"), py::arg("q"), py::arg("dt"));
-  bindWholeLog(m);  // after Finger: its signatures name the Python type
+}
+
+void bindModel(py::module_& m) {
+  bindEnergy(m);
+  FingerClass finger = bindFingerParameters(m);
+  bindFingerKinematics(finger);
+  bindFingerDynamics(finger);
+  bindSimulation(m);  // after Finger: the signatures below name the Python type
+  bindWholeLog(m);
 }
 
 const RegisterBinder reg(0, &bindModel);

@@ -35,11 +35,6 @@ VirtualRigConfig parseConfig(py::object cfg, py::object seed) {
 
 py::dict configDict(const VirtualRigConfig& c) { return settingsDict(c, virtualRigSettings()); }
 
-// ---- the rig behind Python's VirtualRig: fixed-size fast path for n = 2 ---------------------
-
-// RigHandle lives in rig_handle.hpp so that other layers' bindings (the closed-loop
-// simulator in bind_control.cpp) can take a Python VirtualRig.
-
 // Log of an open-loop protocol: row k is the reading at t_k and the command sent at t_k.
 template <class Rig>
 py::dict runProtocol(Rig& rig, const MatrixXd& P) {
@@ -89,8 +84,10 @@ py::dict runProtocol(Rig& rig, const MatrixXd& P) {
   return out;
 }
 
-void bindRig(py::module_& m) {
-  py::class_<RigHandle>(m, "VirtualRig", R"doc(
+using RigClass = py::class_<RigHandle>;
+
+RigClass bindRigCommands(py::module_& m) {
+  RigClass c(m, "VirtualRig", R"doc(
 The virtual test rig (docs/virtual_rig.md): a true finger behind valves and sensors.
 
 VirtualRig(finger, config=None, seed=None)
@@ -101,8 +98,8 @@ the flex and pressure sensor chain, nested obstacle, force, load_cell and camera
 base/junction_compliance, seed, integrator, substeps.
 Unknown keys raise KeyError naming them; bad values raise ValueError naming the key.
 See softgrip._core.default_rig_config() and docs/virtual_rig.md for defaults.
-)doc")
-      .def(py::init([](const FingerHandle& f, py::object cfg, py::object seed) {
+)doc");
+  c.def(py::init([](const FingerHandle& f, py::object cfg, py::object seed) {
              auto h = std::make_unique<RigHandle>(f, parseConfig(cfg, seed));
              return h;
            }),
@@ -119,8 +116,12 @@ See softgrip._core.default_rig_config() and docs/virtual_rig.md for defaults.
       .def("advance", [](RigHandle& h, int periods) {
              if (periods < 0) throw py::value_error("periods: expected >= 0");
              h.visit([&](auto& r) { for (int k = 0; k < periods; ++k) r.advance(); });
-           }, py::arg("periods") = 1, "Advance by whole sample periods.")
-      .def_property_readonly("measurement", [](const RigHandle& h) {
+           }, py::arg("periods") = 1, "Advance by whole sample periods.");
+  return c;
+}
+
+void bindRigReadings(RigClass& c) {
+  c.def_property_readonly("measurement", [](const RigHandle& h) {
              return h.visit([](const auto& r) {
                const auto& m = r.measurement();
                return py::make_tuple(m.t, VectorXd(m.q), VectorXd(m.p));
@@ -144,8 +145,11 @@ See softgrip._core.default_rig_config() and docs/virtual_rig.md for defaults.
            }, "Latest released camera sample (capture time [s], tip [m], valid, seq).")
       .def_property_readonly("substeps", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.substeps(); }); })
       .def_property_readonly("period", [](const RigHandle& h) { return h.visit([](const auto& r) { return r.config().period(); }); })
-      .def_property_readonly("config", [](const RigHandle& h) { return h.visit([](const auto& r) { return configDict(r.config()); }); })
-      .def("override_flex", [](RigHandle& h, int i, double v) {
+      .def_property_readonly("config", [](const RigHandle& h) { return h.visit([](const auto& r) { return configDict(r.config()); }); });
+}
+
+void bindRigOverridesAndRun(RigClass& c) {
+  c.def("override_flex", [](RigHandle& h, int i, double v) {
              if (i < 0 || i >= h.n) throw py::index_error("override_flex: channel out of range");
              h.visit([&](auto& r) { r.overrideFlex(i, v); });
            }, py::arg("channel"), py::arg("value"))
@@ -162,7 +166,9 @@ Run an open-loop protocol from the current state: p_cmd (k, n) [bar], row j sent
 period. Returns a dict of arrays, row j at time t_j: t, p_cmd, p (measured), q (measured),
 and the truth q_true, dq_true, p_chamber (k, n), tip, f_tip (k, 2); the camera's latest
 sample tip_camera (k, 2) with tip_camera_t, tip_camera_valid (k,), and load_cell (k,) [N].)doc");
+}
 
+void bindRigSettings(py::module_& m) {
   m.def("default_rig_config", []() { return configDict(VirtualRigConfig{}); },
         "The virtual rig's default configuration as a dict (documented in docs/virtual_rig.md).");
   m.def("rig_settings", []() { return settingsTable(virtualRigSettings()); },
@@ -172,7 +178,10 @@ sample tip_camera (k, 2) with tip_camera_t, tip_camera_valid (k,), and load_cell
 }
 
 void bindPlant(py::module_& m) {
-  bindRig(m);
+  RigClass rig = bindRigCommands(m);
+  bindRigReadings(rig);
+  bindRigOverridesAndRun(rig);
+  bindRigSettings(m);
 }
 
 const RegisterBinder reg(10, &bindPlant);

@@ -18,6 +18,13 @@ struct FingerHandle {
     if (model.n() == 2) model2 = model.cast<2>();
   }
   int n() const { return model.n(); }
+  bool isTwo() const { return model2.has_value(); }
+  /// The model at size N (the caller has dispatched on isTwo(), e.g. by bySize).
+  template <int N>
+  const FingerModelT<N>& at() const {
+    if constexpr (N == 2) return *model2;
+    else return model;
+  }
 };
 
 }  // namespace softgrip::py_bind

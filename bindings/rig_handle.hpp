@@ -3,31 +3,21 @@
 // closed-loop simulator, bind_control.cpp) can accept a VirtualRig argument.
 #pragma once
 
-#include <memory>
-
 #include "convert.hpp"
 #include "finger_handle.hpp"
+#include "sized.hpp"
 #include "softgrip/plant/virtual_rig.hpp"
 
 namespace softgrip::py_bind {
 
-struct RigHandle {
-  std::unique_ptr<VirtualRig2> rig2;
-  std::unique_ptr<VirtualRig> rigN;
-  int n = 0;
-
-  RigHandle(const FingerHandle& f, const VirtualRigConfig& c) : n(f.n()) {
+struct RigHandle : Sized<VirtualRigT> {
+  RigHandle(const FingerHandle& f, const VirtualRigConfig& c) {
     try {
-      if (f.model2) rig2 = std::make_unique<VirtualRig2>(*f.model2, c);
-      else rigN = std::make_unique<VirtualRig>(f.model, c);
+      build(f.isTwo(), f.n(), [&](auto N) { return std::make_unique<VirtualRigT<N>>(f.at<N>(), c); });
     } catch (const InvalidRigConfig& e) {
       throw py::value_error(e.what());
     }
   }
-  template <class Fn>
-  decltype(auto) visit(Fn&& fn) { return rig2 ? fn(*rig2) : fn(*rigN); }
-  template <class Fn>
-  decltype(auto) visit(Fn&& fn) const { return rig2 ? fn(*rig2) : fn(*rigN); }
 };
 
 }  // namespace softgrip::py_bind
