@@ -197,13 +197,17 @@ int printCheck(const apps::RigConfig& cfg) {
   std::printf("config ok: %s\n", cfg.source.c_str());
   return 0;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
+// The command line. parseOptions returns -1 to go on, else the exit code (--help, --version,
+// a bad argument).
+struct Options {
   std::string config, controller_name, reference_arg = "config", log_path, device, realtime, params_path, publish;
   double duration = -1;
   bool offline = false, log_given = false, gripper = false, hand = false, check = false;
   int offline_delay = 0;
+};
+
+int parseOptions(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto val = [&]() -> std::string {
@@ -213,29 +217,29 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--config") config = val();
-    else if (a == "--controller") controller_name = val();
-    else if (a == "--reference") reference_arg = val();
-    else if (a == "--log") log_path = val(), log_given = true;
-    else if (a == "--device") device = val();
-    else if (a == "--realtime") realtime = val();
-    else if (a == "--offline") offline = true;
-    else if (a == "--check") check = true;
-    else if (a == "--gripper") gripper = true;
-    else if (a == "--hand") hand = true;
-    else if (a == "--params") params_path = val();
-    else if (a == "--publish") publish = val();
+    if (a == "--config") o.config = val();
+    else if (a == "--controller") o.controller_name = val();
+    else if (a == "--reference") o.reference_arg = val();
+    else if (a == "--log") o.log_path = val(), o.log_given = true;
+    else if (a == "--device") o.device = val();
+    else if (a == "--realtime") o.realtime = val();
+    else if (a == "--offline") o.offline = true;
+    else if (a == "--check") o.check = true;
+    else if (a == "--gripper") o.gripper = true;
+    else if (a == "--hand") o.hand = true;
+    else if (a == "--params") o.params_path = val();
+    else if (a == "--publish") o.publish = val();
     else if (a == "--offline-delay") {
       const std::string v = val();
       if (v != "0" && v != "1")
         return fail(ExitCode::ConfigError, "bad argument", "--offline-delay must be 0 or 1 (periods), not '" + v + "'");
-      offline_delay = v == "1";
+      o.offline_delay = v == "1";
     }
     else if (a == "--duration") {
       const std::string v = val();
       char* end = nullptr;
-      duration = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(duration > 0))
+      o.duration = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(o.duration > 0))
         return fail(ExitCode::ConfigError, "bad argument", "--duration must be a positive number of seconds, not '" + v + "'");
     } else if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
@@ -248,204 +252,282 @@ int main(int argc, char** argv) {
       return static_cast<int>(ExitCode::ConfigError);
     }
   }
-  if (config.empty()) {
+  if (o.config.empty()) {
     std::fprintf(stderr, "softgrip-rig: --config is required\n%s", kUsage);
     return static_cast<int>(ExitCode::ConfigError);
   }
+  return -1;
+}
 
+// What one run drives: exactly one of a bending-angle controller, a fingertip one, the
+// two-finger gripper's or a hand's, with its reference.
+struct Run {
   apps::RigConfig cfg;
-  std::unique_ptr<ControllerT<2>> ctrl;            // a bending-angle controller, or
-  std::unique_ptr<TipControllerT<2>> tip_ctrl;     // a fingertip one
+  std::unique_ptr<ControllerT<2>> ctrl;
   std::unique_ptr<ReferenceGenerator2> ref;
+  std::unique_ptr<TipControllerT<2>> tip_ctrl;
   std::shared_ptr<TipReferenceGenerator> tip_ref;
-  std::unique_ptr<io::TipReceiver> tips;
-  std::unique_ptr<GripperControllerT> grip_ctrl;   // or the two-finger gripper's
+  std::unique_ptr<GripperControllerT> grip_ctrl;
   std::shared_ptr<const GraspReferenceGenerator> grip_ref;
-  std::unique_ptr<FingerwiseControllerT<2>> hand_ctrl;  // or a hand's, K fingers
+  std::unique_ptr<FingerwiseControllerT<2>> hand_ctrl;  // K fingers
   std::shared_ptr<apps::StackedReference> hand_ref;
   rt::RealtimeMode rt_mode;
+
+  std::string name() const {
+    return hand_ctrl ? hand_ctrl->name() : grip_ctrl ? grip_ctrl->name() : tip_ctrl ? tip_ctrl->name() : ctrl->name();
+  }
+  const SignalSet& signals() const {
+    return hand_ctrl ? hand_ctrl->signals() : grip_ctrl ? grip_ctrl->signals()
+           : tip_ctrl ? tip_ctrl->signals() : ctrl->signals();
+  }
+};
+
+void buildHand(const Options& o, Run& r, const apps::IdentifiedParams* params) {
+  if (o.gripper) throw apps::ConfigError("--hand and --gripper: one at a time");
+  if (!r.cfg.hand.present)
+    throw apps::ConfigError("--hand: " + o.config + " has no [hand] table (fingers 2..K's [[hand.segment]] "
+                            "calibration; docs/rig.md, \"A hand of K fingers\")");
+  if (!o.controller_name.empty()) r.cfg.hand.controller = o.controller_name;
+  r.hand_ctrl = apps::makeHandController(r.cfg, params);
+  apps::applyReferenceArg(o.reference_arg, r.cfg.reference);
+  r.hand_ref = std::make_shared<apps::StackedReference>(apps::makeReference(r.cfg.reference), r.cfg.hand.fingers);
+}
+
+void buildGripper(const Options& o, Run& r, const apps::IdentifiedParams* params) {
+  if (!r.cfg.gripper.present)
+    throw apps::ConfigError("--gripper: " + o.config + " has no [gripper] table (finger 2's [[gripper.segment]] "
+                            "calibration; examples/gripper.toml, docs/rig.md)");
+  r.grip_ctrl = apps::makeGripperController(r.cfg, o.controller_name.empty() ? r.cfg.gripper.controller : o.controller_name,
+                                            params);
+  r.grip_ref = onGraspClock(*r.grip_ctrl, apps::makeGraspReference(o.reference_arg == "config" ? r.cfg.gripper.reference
+                                                                                              : o.reference_arg));
+}
+
+void buildFinger(const Options& o, Run& r, const std::string& name, const apps::IdentifiedParams* params) {
+  if (apps::isTipController(name)) {
+    r.tip_ctrl = apps::makeTipController(r.cfg, name, params);
+    r.tip_ref = apps::makeTipReference(o.reference_arg == "config" ? r.cfg.tip.reference : o.reference_arg);
+    if (!o.offline && r.cfg.tip.source == "none")
+      throw apps::ConfigError("--controller " + name + " reads the fingertip, but the rig has no tip source: "
+                              "set [tip] source = \"udp\" in " + o.config);
+    return;
+  }
+  apps::applyReferenceArg(o.reference_arg, r.cfg.reference);
+  r.ctrl = apps::makeController(r.cfg, name, params);
+  r.ref = apps::makeReference(r.cfg.reference);
+}
+
+// Reads the config and builds the controller and reference; throws ConfigError (or
+// invalid_argument for the realtime mode).
+void buildRun(const Options& o, Run& r) {
+  r.cfg = apps::loadRigConfig(o.config);
+  if (!o.device.empty()) r.cfg.device = o.device;
+  std::unique_ptr<apps::IdentifiedParams> params;
+  if (!o.params_path.empty()) params = std::make_unique<apps::IdentifiedParams>(apps::loadIdentifiedParams(o.params_path));
+  if (o.hand) buildHand(o, r, params.get());
+  else if (o.gripper) buildGripper(o, r, params.get());
+  else buildFinger(o, r, o.controller_name.empty() ? r.cfg.controller.name : o.controller_name, params.get());
+  r.rt_mode = rt::parseRealtimeMode(o.realtime.empty() ? r.cfg.realtime : o.realtime);
+}
+
+// --publish refused before anything is opened: -1 to go on, else the exit code.
+int checkPublish(const Options& o) {
+  if (o.publish.empty()) return -1;
+  std::string host;
+  int port = 0;
   try {
-    cfg = apps::loadRigConfig(config);
-    if (!log_given) log_path = cfg.log_path;
-    if (!device.empty()) cfg.device = device;
-    std::unique_ptr<apps::IdentifiedParams> params;
-    if (!params_path.empty()) params = std::make_unique<apps::IdentifiedParams>(apps::loadIdentifiedParams(params_path));
-    const std::string name = controller_name.empty() ? cfg.controller.name : controller_name;
-    if (hand) {
-      if (gripper) throw apps::ConfigError("--hand and --gripper: one at a time");
-      if (!cfg.hand.present)
-        throw apps::ConfigError("--hand: " + config + " has no [hand] table (fingers 2..K's [[hand.segment]] "
-                                "calibration; docs/rig.md, \"A hand of K fingers\")");
-      if (!controller_name.empty()) cfg.hand.controller = controller_name;
-      hand_ctrl = apps::makeHandController(cfg, params.get());
-      apps::applyReferenceArg(reference_arg, cfg.reference);
-      hand_ref = std::make_shared<apps::StackedReference>(apps::makeReference(cfg.reference), cfg.hand.fingers);
-    } else if (gripper) {
-      if (!cfg.gripper.present)
-        throw apps::ConfigError("--gripper: " + config + " has no [gripper] table (finger 2's [[gripper.segment]] "
-                                "calibration; examples/gripper.toml, docs/rig.md)");
-      grip_ctrl = apps::makeGripperController(cfg, controller_name.empty() ? cfg.gripper.controller : controller_name,
-                                              params.get());
-      grip_ref = onGraspClock(*grip_ctrl, apps::makeGraspReference(reference_arg == "config" ? cfg.gripper.reference
-                                                                                            : reference_arg));
-    } else if (apps::isTipController(name)) {
-      tip_ctrl = apps::makeTipController(cfg, name, params.get());
-      tip_ref = apps::makeTipReference(reference_arg == "config" ? cfg.tip.reference : reference_arg);
-      if (!offline && cfg.tip.source == "none")
-        throw apps::ConfigError("--controller " + name + " reads the fingertip, but the rig has no tip source: "
-                                "set [tip] source = \"udp\" in " + config);
-    } else {
-      apps::applyReferenceArg(reference_arg, cfg.reference);
-      ctrl = apps::makeController(cfg, name, params.get());
-      ref = apps::makeReference(cfg.reference);
-    }
-    rt_mode = rt::parseRealtimeMode(realtime.empty() ? cfg.realtime : realtime);
-  } catch (const apps::ConfigError& e) {
-    return fail(ExitCode::ConfigError, "config error", e.what());
+    io::parseHostPort(o.publish, host, port);
   } catch (const std::invalid_argument& e) {
-    return fail(ExitCode::ConfigError, "config error", std::string(realtime.empty() ? "loop.realtime: " : "--realtime: ") + e.what());
+    return fail(ExitCode::ConfigError, "bad argument", std::string("--publish ") + e.what());
   }
-  if (check) return printCheck(cfg);
-  if (!publish.empty()) {  // refused before anything is opened
-    std::string host;
-    int port = 0;
-    try {
-      io::parseHostPort(publish, host, port);
-    } catch (const std::invalid_argument& e) {
-      return fail(ExitCode::ConfigError, "bad argument", std::string("--publish ") + e.what());
-    }
-    if (port == 0) return fail(ExitCode::ConfigError, "bad argument", "--publish " + publish + ": the view's port must not be 0");
-  }
-  if (offline && !publish.empty())
+  if (port == 0) return fail(ExitCode::ConfigError, "bad argument", "--publish " + o.publish + ": the view's port must not be 0");
+  if (o.offline)
     return fail(ExitCode::ConfigError, "bad argument", "--publish is for a run on the link; an --offline run is "
                 "over at once: open its log (softgrip view --log, softgrip convert)");
-  if (offline) {
-    try {
-      const std::string name = hand_ctrl ? hand_ctrl->name() : grip_ctrl ? grip_ctrl->name()
-                               : tip_ctrl ? tip_ctrl->name() : ctrl->name();
-      const rt::RecordSettings settings = {{"runner", "softgrip-rig --offline"}, {"config", config},
-                                           {"controller", name},
-                                           {"reference", reference_arg}, {"rate_hz", std::to_string(cfg.loop.rate_hz)}};
-      if (hand_ctrl) return runOfflineHand(cfg, *hand_ctrl, *hand_ref, duration, log_path, offline_delay, settings);
-      if (grip_ctrl) return runOfflineGripper(cfg, *grip_ctrl, *grip_ref, duration, log_path, offline_delay, settings);
-      if (tip_ctrl) return runOffline<TipReference>(cfg, *tip_ctrl, *tip_ref, duration, log_path, offline_delay, settings);
-      return runOffline<JointReferenceT<2>>(cfg, *ctrl, *ref, duration, log_path, offline_delay, settings);
-    } catch (const std::exception& e) {  // the log could not be opened (path, signals)
-      return fail(ExitCode::ConfigError, "log", e.what());
-    }
-  }
+  return -1;
+}
 
-  // Real time first (mlockall also locks what is allocated below), then the link and log.
+int runOfflineTwin(const Options& o, Run& r, const std::string& log_path) {
   try {
-    const rt::RealtimeResult r = rt::setupRealtime(rt_mode, cfg.priority, cfg.cpu);
-    if (!r.warnings.empty()) std::fprintf(stderr, "softgrip-rig: warning: %s", r.warnings.c_str());
+    const rt::RecordSettings settings = {{"runner", "softgrip-rig --offline"}, {"config", o.config},
+                                         {"controller", r.name()},
+                                         {"reference", o.reference_arg}, {"rate_hz", std::to_string(r.cfg.loop.rate_hz)}};
+    const int delay = o.offline_delay;
+    if (r.hand_ctrl) return runOfflineHand(r.cfg, *r.hand_ctrl, *r.hand_ref, o.duration, log_path, delay, settings);
+    if (r.grip_ctrl) return runOfflineGripper(r.cfg, *r.grip_ctrl, *r.grip_ref, o.duration, log_path, delay, settings);
+    if (r.tip_ctrl) return runOffline<TipReference>(r.cfg, *r.tip_ctrl, *r.tip_ref, o.duration, log_path, delay, settings);
+    return runOffline<JointReferenceT<2>>(r.cfg, *r.ctrl, *r.ref, o.duration, log_path, delay, settings);
+  } catch (const std::exception& e) {  // the log could not be opened (path, signals)
+    return fail(ExitCode::ConfigError, "log", e.what());
+  }
+}
+
+// What a run on the link opens, in the order it is closed in reverse: the link, the tip
+// stream, the view feed (it outlives the log thread), the log.
+struct RunIo {
+  std::unique_ptr<io::Transport> link;
+  std::unique_ptr<io::TipReceiver> tips;
+  std::unique_ptr<rt::RecordPublisher> feed;
+  std::unique_ptr<rt::LogWriter> log;
+};
+
+// Real time first (mlockall also locks what is allocated below), then the link and the tip
+// stream: -1 to go on, else the exit code.
+int openLink(const Run& r, RunIo& io) {
+  try {
+    const rt::RealtimeResult rr = rt::setupRealtime(r.rt_mode, r.cfg.priority, r.cfg.cpu);
+    if (!rr.warnings.empty()) std::fprintf(stderr, "softgrip-rig: warning: %s", rr.warnings.c_str());
   } catch (const rt::RealtimeError& e) {
     return fail(ExitCode::RealtimeError, "RealtimeError", e.what());
   }
-  std::unique_ptr<io::Transport> link;
   try {
-    if (cfg.transport == "can") link = std::make_unique<io::SocketCanTransport>(cfg.can_interface);
-    else link = std::make_unique<io::SerialTransport>(cfg.device, cfg.baud);
+    if (r.cfg.transport == "can") io.link = std::make_unique<io::SocketCanTransport>(r.cfg.can_interface);
+    else io.link = std::make_unique<io::SerialTransport>(r.cfg.device, r.cfg.baud);
   } catch (const io::TransportError& e) {
     return fail(ExitCode::TransportError, "TransportError", e.what());
   }
   // The tip stream serves every finger of the run: one, the gripper's two, a hand's K (finger
   // ids tip.finger, tip.finger + 1, ...; gripper and hand tips in the hand frame).
-  const int run_fingers = hand_ctrl ? cfg.hand.fingers : grip_ctrl ? 2 : 1;
-  if (cfg.tip.source == "udp") {
-    try {
-      tips = std::make_unique<io::TipReceiver>(cfg.tip.bind, cfg.tip.finger, run_fingers);
-    } catch (const io::TransportError& e) {
-      return fail(ExitCode::TransportError, "TransportError", e.what());
-    } catch (const std::invalid_argument& e) {
-      return fail(ExitCode::ConfigError, "config error", std::string("[tip] finger: ") + e.what());
-    }
-  }
-  const SignalSet& signals = hand_ctrl ? hand_ctrl->signals() : grip_ctrl ? grip_ctrl->signals()
-                             : tip_ctrl  ? tip_ctrl->signals() : ctrl->signals();
-  const std::string ctrl_name = hand_ctrl ? hand_ctrl->name() : grip_ctrl ? grip_ctrl->name()
-                                : tip_ctrl  ? tip_ctrl->name() : ctrl->name();
-  std::unique_ptr<rt::RecordPublisher> feed;  // before the log: it outlives the log thread
-  std::unique_ptr<rt::LogWriter> log;
+  const int run_fingers = r.hand_ctrl ? r.cfg.hand.fingers : r.grip_ctrl ? 2 : 1;
+  if (r.cfg.tip.source != "udp") return -1;
   try {
-    // the run's settings in the record's header (docs/conventions.md section 5)
-    const rt::RecordSettings settings = {{"runner", "softgrip-rig"}, {"config", config}, {"controller", ctrl_name},
-                                         {"reference", reference_arg}, {"rate_hz", std::to_string(cfg.loop.rate_hz)},
-                                         {"link", link->describe()}};
+    io.tips = std::make_unique<io::TipReceiver>(r.cfg.tip.bind, r.cfg.tip.finger, run_fingers);
+  } catch (const io::TransportError& e) {
+    return fail(ExitCode::TransportError, "TransportError", e.what());
+  } catch (const std::invalid_argument& e) {
+    return fail(ExitCode::ConfigError, "config error", std::string("[tip] finger: ") + e.what());
+  }
+  return -1;
+}
+
+// The log with the run's settings in its header (docs/conventions.md section 5), and the view
+// feed on it: -1 to go on, else the exit code.
+int openLog(const Options& o, const Run& r, const std::string& log_path, RunIo& io) {
+  try {
+    const rt::RecordSettings settings = {{"runner", "softgrip-rig"}, {"config", o.config}, {"controller", r.name()},
+                                         {"reference", o.reference_arg}, {"rate_hz", std::to_string(r.cfg.loop.rate_hz)},
+                                         {"link", io.link->describe()}};
+    const auto& names = r.signals().names();
     record::Layout layout =
-        hand_ctrl ? record::Layout{cfg.hand.fingers, 2, record::Space::Joint, record::kRigTiming, signals.names()}
-                  : rt::rigLayout(grip_ctrl ? rt::LogSpace::Gripper : tip_ctrl ? rt::LogSpace::Tip : rt::LogSpace::Joint,
-                                  signals.names());
-    if (tips && (hand_ctrl || grip_ctrl)) layout.groups |= record::kTipSample;  // every finger's camera tip
-    log = std::make_unique<rt::LogWriter>(log_path, layout, settings);
+        r.hand_ctrl ? record::Layout{r.cfg.hand.fingers, 2, record::Space::Joint, record::kRigTiming, names}
+                    : rt::rigLayout(r.grip_ctrl ? rt::LogSpace::Gripper : r.tip_ctrl ? rt::LogSpace::Tip : rt::LogSpace::Joint,
+                                    names);
+    if (io.tips && (r.hand_ctrl || r.grip_ctrl)) layout.groups |= record::kTipSample;  // every finger's camera tip
+    io.log = std::make_unique<rt::LogWriter>(log_path, layout, settings);
   } catch (const std::exception& e) {
     return fail(ExitCode::ConfigError, "log", e.what());
   }
-  if (!publish.empty()) {
-    try {
-      feed = std::make_unique<rt::RecordPublisher>(publish, log->header(), log->columnNames().size());
-    } catch (const std::exception& e) {
-      return fail(ExitCode::ConfigError, "bad argument", std::string("--publish ") + e.what());
-    }
-    log->attach(feed.get());
+  if (o.publish.empty()) return -1;
+  try {
+    io.feed = std::make_unique<rt::RecordPublisher>(o.publish, io.log->header(), io.log->columnNames().size());
+  } catch (const std::exception& e) {
+    return fail(ExitCode::ConfigError, "bad argument", std::string("--publish ") + e.what());
   }
+  io.log->attach(io.feed.get());
+  return -1;
+}
+
+void announce(const Run& r, const RunIo& io) {
+  std::fprintf(stdout, "softgrip-rig: %s on %s at %.0f Hz, watchdog %.1f ms\n", r.name().c_str(),
+               io.link->describe().c_str(), r.cfg.loop.rate_hz, r.cfg.loop.watchdog_s * 1e3);
+  if (io.tips)
+    std::fprintf(stdout, "softgrip-rig: tip stream on udp %s (port %d), max age %.1f ms, on stale: %s\n",
+                 r.cfg.tip.bind.c_str(), io.tips->port(), r.cfg.loop.tip_max_age_s * 1e3,
+                 r.cfg.loop.tip_on_stale == rt::RigLoopConfig::TipStaleReaction::Hold ? "hold" : "vent");
+  std::fflush(stdout);
+}
+
+void runLoop(rt::RigLoop& loop, Run& r, double duration) {
+  if (r.hand_ctrl) {
+    const auto& ref = r.hand_ref;
+    const rt::HandReferenceFn reference = [&ref](double t, ReferenceT<Dynamic>& x) { ref->evaluate(t, x); };
+    loop.run(*r.hand_ctrl, reference, rt::RunOptions{r.cfg.hand.fingers, duration, &g_stop});
+  } else if (r.grip_ctrl) {
+    const auto& ref = r.grip_ref;
+    const rt::GripperReferenceFn reference = [&ref](double t, GripperReference& x) { ref->evaluate(t, x); };
+    loop.run(*r.grip_ctrl, reference, duration, g_stop);
+  } else if (r.tip_ctrl) {
+    const auto& ref = r.tip_ref;
+    const rt::TipReferenceFn reference = [&ref](double t, TipReference& x) { ref->evaluate(t, x); };
+    loop.run(*r.tip_ctrl, reference, duration, g_stop);
+  } else {
+    const auto& ref = r.ref;
+    const rt::ReferenceFn reference = [&ref](double t, ReferenceT<2>& x) { ref->evaluate(t, x); };
+    loop.run(*r.ctrl, reference, duration, g_stop);
+  }
+}
+
+// The run on the link; every error after the link was opened has vented (RigLoop) and maps to
+// its exit code.
+int runOnLink(rt::RigLoop& loop, Run& r, double duration) {
+  try {
+    runLoop(loop, r, duration);
+    return 0;
+  } catch (const std::invalid_argument& e) {  // before anything was sent: what the controller reads
+    return fail(ExitCode::ConfigError, "config error", e.what());
+  } catch (const rt::TipStale& e) {
+    return fail(ExitCode::TipStale, "TipStale", std::string(e.what()) + "; vented");
+  } catch (const io::VersionMismatch& e) {
+    // before the first command: refused to start; during the run: a foreign frame, vented
+    return fail(ExitCode::VersionMismatch, "VersionMismatch",
+                std::string(e.what()) + (loop.summary().periods > 0 ? " (a frame during the run); vented" : "; refusing to start"));
+  } catch (const io::ProtocolError& e) {
+    return fail(ExitCode::ProtocolError, "ProtocolError", e.what());
+  } catch (const io::TransportError& e) {
+    return fail(ExitCode::TransportError, "TransportError", e.what());
+  } catch (const io::WatchdogTimeout& e) {
+    return fail(ExitCode::WatchdogTimeout, "WatchdogTimeout", std::string(e.what()) + "; vented");
+  } catch (const io::SensorFault& e) {
+    return fail(ExitCode::SensorFault, "SensorFault", std::string(e.what()) + "; vented");
+  } catch (const rt::ReferenceFault& e) {
+    return fail(ExitCode::ReferenceFault, "ReferenceFault", std::string(e.what()) + "; vented");
+  } catch (const std::exception& e) {
+    return fail(ExitCode::ProtocolError, "error", e.what());
+  }
+}
+
+void printSummary(const rt::RigLoop& loop, const RunIo& io) {
+  std::fputs(loop.summary().report().c_str(), stdout);
+  if (io.feed)
+    std::printf("view feed          %llu rows sent in %llu datagrams to %s, %llu dropped\n",
+                static_cast<unsigned long long>(io.feed->rowsSent()),
+                static_cast<unsigned long long>(io.feed->datagramsSent()), io.feed->address().c_str(),
+                static_cast<unsigned long long>(io.feed->rowsDropped()));
+  if (g_stop) std::fputs("stopped by signal\n", stdout);
+}
+
+void catchStopSignals() {
   struct sigaction sa {};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+}
+}  // namespace
 
-  rt::RigLoop loop(*link, cfg.loop, *log);
-  loop.setTipSource(tips.get());
-  std::fprintf(stdout, "softgrip-rig: %s on %s at %.0f Hz, watchdog %.1f ms\n", ctrl_name.c_str(),
-               link->describe().c_str(), cfg.loop.rate_hz, cfg.loop.watchdog_s * 1e3);
-  if (tips)
-    std::fprintf(stdout, "softgrip-rig: tip stream on udp %s (port %d), max age %.1f ms, on stale: %s\n",
-                 cfg.tip.bind.c_str(), tips->port(), cfg.loop.tip_max_age_s * 1e3,
-                 cfg.loop.tip_on_stale == rt::RigLoopConfig::TipStaleReaction::Hold ? "hold" : "vent");
-  std::fflush(stdout);
-  int code = 0;
+int main(int argc, char** argv) {
+  Options o;
+  if (const int code = parseOptions(argc, argv, o); code >= 0) return code;
+  Run r;
   try {
-    if (hand_ctrl) {
-      const rt::HandReferenceFn reference = [&hand_ref](double t, ReferenceT<Dynamic>& r) { hand_ref->evaluate(t, r); };
-      loop.run(*hand_ctrl, reference, rt::RunOptions{cfg.hand.fingers, duration, &g_stop});
-    } else if (grip_ctrl) {
-      const rt::GripperReferenceFn reference = [&grip_ref](double t, GripperReference& r) { grip_ref->evaluate(t, r); };
-      loop.run(*grip_ctrl, reference, duration, g_stop);
-    } else if (tip_ctrl) {
-      const rt::TipReferenceFn reference = [&tip_ref](double t, TipReference& r) { tip_ref->evaluate(t, r); };
-      loop.run(*tip_ctrl, reference, duration, g_stop);
-    } else {
-      const rt::ReferenceFn reference = [&ref](double t, ReferenceT<2>& r) { ref->evaluate(t, r); };
-      loop.run(*ctrl, reference, duration, g_stop);
-    }
-  } catch (const std::invalid_argument& e) {  // before anything was sent: what the controller reads
-    code = fail(ExitCode::ConfigError, "config error", e.what());
-  } catch (const rt::TipStale& e) {
-    code = fail(ExitCode::TipStale, "TipStale", std::string(e.what()) + "; vented");
-  } catch (const io::VersionMismatch& e) {
-    // before the first command: refused to start; during the run: a foreign frame, vented
-    code = fail(ExitCode::VersionMismatch, "VersionMismatch",
-                std::string(e.what()) + (loop.summary().periods > 0 ? " (a frame during the run); vented" : "; refusing to start"));
-  } catch (const io::ProtocolError& e) {
-    code = fail(ExitCode::ProtocolError, "ProtocolError", e.what());
-  } catch (const io::TransportError& e) {
-    code = fail(ExitCode::TransportError, "TransportError", e.what());
-  } catch (const io::WatchdogTimeout& e) {
-    code = fail(ExitCode::WatchdogTimeout, "WatchdogTimeout", std::string(e.what()) + "; vented");
-  } catch (const io::SensorFault& e) {
-    code = fail(ExitCode::SensorFault, "SensorFault", std::string(e.what()) + "; vented");
-  } catch (const rt::ReferenceFault& e) {
-    code = fail(ExitCode::ReferenceFault, "ReferenceFault", std::string(e.what()) + "; vented");
-  } catch (const std::exception& e) {
-    code = fail(ExitCode::ProtocolError, "error", e.what());
+    buildRun(o, r);
+  } catch (const apps::ConfigError& e) {
+    return fail(ExitCode::ConfigError, "config error", e.what());
+  } catch (const std::invalid_argument& e) {
+    return fail(ExitCode::ConfigError, "config error", std::string(o.realtime.empty() ? "loop.realtime: " : "--realtime: ") + e.what());
   }
-  std::fputs(loop.summary().report().c_str(), stdout);
-  if (feed)
-    std::printf("view feed          %llu rows sent in %llu datagrams to %s, %llu dropped\n",
-                static_cast<unsigned long long>(feed->rowsSent()),
-                static_cast<unsigned long long>(feed->datagramsSent()), feed->address().c_str(),
-                static_cast<unsigned long long>(feed->rowsDropped()));
-  if (g_stop) std::fputs("stopped by signal\n", stdout);
+  if (o.check) return printCheck(r.cfg);
+  if (const int code = checkPublish(o); code >= 0) return code;
+  const std::string log_path = o.log_given ? o.log_path : r.cfg.log_path;
+  if (o.offline) return runOfflineTwin(o, r, log_path);
+  RunIo io;
+  if (const int code = openLink(r, io); code >= 0) return code;
+  if (const int code = openLog(o, r, log_path, io); code >= 0) return code;
+  catchStopSignals();
+  rt::RigLoop loop(*io.link, r.cfg.loop, *io.log);
+  loop.setTipSource(io.tips.get());
+  announce(r, io);
+  const int code = runOnLink(loop, r, o.duration);
+  printSummary(loop, io);
   return code;
 }
