@@ -210,11 +210,10 @@ void BoardEmulator::run(const std::atomic<bool>& stop, double max_s, std::FILE* 
 void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE* events) {
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
   const double dt = period * 1e-9;
-  const FaultInjection& fi = cfg_.faults;
   const std::int64_t t0 = monotonicNs();
   std::int64_t deadline = t0;
   Message m;
-  bool stopped_streaming = false, paused = false, faulted = false;
+  stopped_streaming_ = paused_ = faulted_ = false;
   std::int64_t ticks = 0;
   while (!stop.load(std::memory_order_relaxed)) {
     if (!streaming_) {  // idle: wait for a Hello
@@ -228,71 +227,84 @@ void BoardEmulator::loop(const std::atomic<bool>& stop, double max_s, std::FILE*
     const std::int64_t now = monotonicNs();
     if (max_s > 0 && (now - t0) * 1e-9 > max_s) break;
     while (link_.receive(m, std::chrono::nanoseconds(0)) == RecvStatus::Message) handle(m, now, events);
-
-    // Board-side watchdog: the host stopped commanding -> vent on our own.
-    if (!vented_ && now - last_command_ns_ > static_cast<std::int64_t>(cfg_.command_timeout_s * 1e9)) {
-      vented_ = true;
-      plant_.vent();
-      ev_.command_timeout_ns = now;
-      event(events, "last_command", last_command_ns_);  // the tick that read it
-      event(events, "command_timeout_vent", now);
-    }
+    checkCommandTimeout(now, events);
     plant_.advance(dt);
     ++ticks;
-
     const double ts = (now - ev_.streaming_started_ns) * 1e-9;
-    if (fi.stop_after_s >= 0 && ts >= fi.stop_after_s) {
-      if (!stopped_streaming) {
-        stopped_streaming = true;
-        ev_.streaming_stopped_ns = now;
-        event(events, "streaming_stopped", now);
-      }
-      continue;
-    }
-    if (fi.pause_at_s >= 0 && ts >= fi.pause_at_s && ts < fi.pause_at_s + fi.pause_ms * 1e-3) {
-      if (!paused) {
-        paused = true;
-        event(events, "pause_started", now);
-      }
-      continue;
-    }
-
-    double q[kMaxChannels], p[kMaxChannels];
-    plant_.read(q, p);
-    SensorFrame f;
-    f.channels = static_cast<std::uint8_t>(cfg_.channels);
-    // Stamp with the simulated sampling instant (the plant advances exactly one period per
-    // tick), not the wake-up time: a real board stamps its ADC's sampling clock.
-    f.board_time_us = static_cast<std::uint32_t>(ticks * (period / 1000));
-    if (due(fi.clock_step_at_s, ts)) {
-      if (!clock_stepped_) event(events, "clock_stepped", now);
-      clock_stepped_ = true;
-      f.board_time_us += static_cast<std::uint32_t>(static_cast<std::int64_t>(std::llround(fi.clock_step_ms * 1e3)));
-    }
-    if (due(fi.reserved_status_at_s, ts)) f.status |= 1u << 3;
-    if (due(fi.adc_overrun_at_s, ts) && adc_overruns_left_ != 0) {
-      if (adc_overruns_left_ < 0) adc_overruns_left_ = fi.adc_overrun_frames;
-      --adc_overruns_left_;
-      f.status |= kAdcOverrun;
-    }
-    const bool nan_now = fi.nan_at_s >= 0 && ts >= fi.nan_at_s;
-    const bool oor_now = fi.out_of_range_at_s >= 0 && ts >= fi.out_of_range_at_s;
-    if ((nan_now || oor_now) && !faulted) {
-      faulted = true;
-      ev_.fault_injected_ns = now;
-      event(events, nan_now ? "nan_injected" : "out_of_range_injected", now);
-    }
-    for (int i = 0; i < plant_.segments(); ++i) {
-      const SegmentCalibration& s = cfg_.segment[i];
-      if (nan_now && (fi.nan_channel < 0 ? i == 0 : s.flex.channel == fi.nan_channel)) q[i] = NAN;
-      if (!std::isfinite(q[i]) || !std::isfinite(p[i])) f.status |= kReadingInvalid;
-      f.flex[s.flex.channel] = oor_now ? 65535 : (std::isfinite(q[i]) ? s.flex.toCounts(q[i]) : 65535);
-      f.pressure[s.pressure.channel] = std::isfinite(p[i]) ? s.pressure.toCounts(p[i]) : 65535;
-    }
+    if (silent(ts, now, events)) continue;
+    SensorFrame f = sample(ticks, period, ts, now, events);
     sendExtras(ts, events);
     if (vented_) f.status |= kValvesVented;
     sendFrame(f, ts, events);
   }
+}
+
+void BoardEmulator::checkCommandTimeout(std::int64_t now, std::FILE* events) {
+  // The host stopped commanding -> vent on our own.
+  if (vented_ || now - last_command_ns_ <= static_cast<std::int64_t>(cfg_.command_timeout_s * 1e9)) return;
+  vented_ = true;
+  plant_.vent();
+  ev_.command_timeout_ns = now;
+  event(events, "last_command", last_command_ns_);  // the tick that read it
+  event(events, "command_timeout_vent", now);
+}
+
+bool BoardEmulator::silent(double ts, std::int64_t now, std::FILE* events) {
+  const FaultInjection& fi = cfg_.faults;
+  if (fi.stop_after_s >= 0 && ts >= fi.stop_after_s) {
+    if (!stopped_streaming_) {
+      stopped_streaming_ = true;
+      ev_.streaming_stopped_ns = now;
+      event(events, "streaming_stopped", now);
+    }
+    return true;
+  }
+  if (fi.pause_at_s >= 0 && ts >= fi.pause_at_s && ts < fi.pause_at_s + fi.pause_ms * 1e-3) {
+    if (!paused_) {
+      paused_ = true;
+      event(events, "pause_started", now);
+    }
+    return true;
+  }
+  return false;
+}
+
+SensorFrame BoardEmulator::sample(std::int64_t ticks, std::int64_t period, double ts, std::int64_t now,
+                                  std::FILE* events) {
+  const FaultInjection& fi = cfg_.faults;
+  double q[kMaxChannels], p[kMaxChannels];
+  plant_.read(q, p);
+  SensorFrame f;
+  f.channels = static_cast<std::uint8_t>(cfg_.channels);
+  // Stamp with the simulated sampling instant (the plant advances exactly one period per
+  // tick), not the wake-up time: a real board stamps its ADC's sampling clock.
+  f.board_time_us = static_cast<std::uint32_t>(ticks * (period / 1000));
+  if (due(fi.clock_step_at_s, ts)) {
+    if (!clock_stepped_) event(events, "clock_stepped", now);
+    clock_stepped_ = true;
+    f.board_time_us += static_cast<std::uint32_t>(static_cast<std::int64_t>(std::llround(fi.clock_step_ms * 1e3)));
+  }
+  if (due(fi.reserved_status_at_s, ts)) f.status |= 1u << 3;
+  if (due(fi.adc_overrun_at_s, ts) && adc_overruns_left_ != 0) {
+    if (adc_overruns_left_ < 0) adc_overruns_left_ = fi.adc_overrun_frames;
+    --adc_overruns_left_;
+    f.status |= kAdcOverrun;
+  }
+  const bool nan_now = fi.nan_at_s >= 0 && ts >= fi.nan_at_s;
+  const bool oor_now = fi.out_of_range_at_s >= 0 && ts >= fi.out_of_range_at_s;
+  if ((nan_now || oor_now) && !faulted_) {
+    faulted_ = true;
+    ev_.fault_injected_ns = now;
+    event(events, nan_now ? "nan_injected" : "out_of_range_injected", now);
+  }
+  for (int i = 0; i < plant_.segments(); ++i) {
+    const SegmentCalibration& s = cfg_.segment[i];
+    if (nan_now && (fi.nan_channel < 0 ? i == 0 : s.flex.channel == fi.nan_channel)) q[i] = NAN;
+    if (!std::isfinite(q[i]) || !std::isfinite(p[i])) f.status |= kReadingInvalid;
+    f.flex[s.flex.channel] = oor_now ? 65535 : (std::isfinite(q[i]) ? s.flex.toCounts(q[i]) : 65535);
+    f.pressure[s.pressure.channel] = std::isfinite(p[i]) ? s.pressure.toCounts(p[i]) : 65535;
+  }
+  return f;
 }
 
 }  // namespace softgrip::io

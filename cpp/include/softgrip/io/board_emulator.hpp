@@ -91,6 +91,10 @@ class BoardEmulator {
 
  private:
   void loop(const std::atomic<bool>& stop, double max_s, std::FILE* events);
+  void checkCommandTimeout(std::int64_t now, std::FILE* events);  ///< the board-side watchdog
+  bool silent(double ts, std::int64_t now, std::FILE* events);     ///< stop-after, pause: no frame now
+  /// The frame of tick `ticks` (period [ns]) with the injected sensor faults due at ts.
+  SensorFrame sample(std::int64_t ticks, std::int64_t period, double ts, std::int64_t now, std::FILE* events);
   void handle(const Message& m, std::int64_t now, std::FILE* events);
   void sendFrame(const SensorFrame& f, double ts, std::FILE* events);
   void sendExtras(double ts, std::FILE* events);  ///< heartbeats, Error, foreign frame, self-vent
@@ -113,6 +117,7 @@ class BoardEmulator {
   std::uint64_t history_n_ = 0;
   bool replayed_ = false, reordered_ = false, duplicated_ = false, foreign_sent_ = false, error_sent_ = false;
   bool frozen_ = false, self_vented_ = false, clock_stepped_ = false;
+  bool stopped_streaming_ = false, paused_ = false, faulted_ = false;  ///< of the current run()
   int adc_overruns_left_ = -1;
   std::uint8_t held_[kMaxFrame] = {};  ///< a frame held back to be sent after the next
   std::size_t held_len_ = 0;
