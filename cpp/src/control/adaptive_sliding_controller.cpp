@@ -24,6 +24,21 @@ std::vector<std::string> adaptiveSignalNames(int n) {
   per_segment("e_pred_");
   return names;
 }
+
+void requireNonNegative(double v, const char* name, const char* unit = "") {
+  if (!(v >= 0.0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("adaptive ") + name + ": expected a finite value >= 0" + unit);
+}
+
+// A box bound of theta: `given` (3n entries), or `fallback` when none are given.
+template <int N>
+ThetaVec<N> thetaBound(const Eigen::VectorXd& given, const ThetaVec<N>& fallback, const char* name) {
+  if (given.size() == 0) return fallback;
+  if (given.size() != fallback.size())
+    throw std::invalid_argument(std::string("adaptive ") + name + ": expected 0 or " + std::to_string(fallback.size()) +
+                                " entries");
+  return given;
+}
 }  // namespace
 
 template <int N>
@@ -51,36 +66,18 @@ AdaptiveSlidingControllerT<N>::AdaptiveSlidingControllerT(const FingerModelT<N>&
       throw std::invalid_argument("adaptive Lambda[" + std::to_string(i) + "]: expected > 0");
   Ld_ = broadcastGain(g.Ld, 3 * n, "adaptive Ld");
   dead_zone_ = broadcastGain(g.s_dead_zone, n, "adaptive s_dead_zone");
-  if (!(leakage_ >= 0.0) || !std::isfinite(leakage_))
-    throw std::invalid_argument("adaptive leakage: expected a finite value >= 0");
-  if (!(force_leakage_ >= 0.0) || !std::isfinite(force_leakage_))
-    throw std::invalid_argument("adaptive force_leakage: expected a finite value >= 0");
+  requireNonNegative(leakage_, "leakage");
+  requireNonNegative(force_leakage_, "force_leakage");
   Lf_ = broadcastGain(g.force_gain, 2, "adaptive force_gain");
-  if (!(force_limit_ >= 0.0) || !std::isfinite(force_limit_))
-    throw std::invalid_argument("adaptive force_limit: expected a finite value >= 0");
+  requireNonNegative(force_limit_, "force_limit");
   theta0_ = dynamicParameters(model_);
-  if (!(g.contact_residual >= 0.0) || !std::isfinite(g.contact_residual))
-    throw std::invalid_argument("adaptive contact_residual: expected a finite value >= 0 [rad]");
+  requireNonNegative(g.contact_residual, "contact_residual", " [rad]");
   contact_bound_ = g.contact_residual * theta0_.segment(n, n).cwiseAbs();
   if (g.contact_residual == 0.0) contact_bound_.setConstant(std::numeric_limits<double>::infinity());
-  if (g.theta_min.size() == 0) {
-    theta_min_ = ThetaVec<N>::Zero(3 * n);
-  } else if (g.theta_min.size() == 3 * n) {
-    theta_min_ = g.theta_min;
-  } else {
-    throw std::invalid_argument("adaptive theta_min: expected 0 or " + std::to_string(3 * n) +
-                                " entries");
-  }
-  if (g.theta_max.size() == 0) {
-    if (!(g.theta_max_factor >= 1.0))
-      throw std::invalid_argument("adaptive theta_max_factor: expected >= 1");
-    theta_max_ = g.theta_max_factor * theta0_;
-  } else if (g.theta_max.size() == 3 * n) {
-    theta_max_ = g.theta_max;
-  } else {
-    throw std::invalid_argument("adaptive theta_max: expected 0 or " + std::to_string(3 * n) +
-                                " entries");
-  }
+  theta_min_ = thetaBound<N>(g.theta_min, ThetaVec<N>::Zero(3 * n), "theta_min");
+  if (g.theta_max.size() == 0 && !(g.theta_max_factor >= 1.0))
+    throw std::invalid_argument("adaptive theta_max_factor: expected >= 1");
+  theta_max_ = thetaBound<N>(g.theta_max, g.theta_max_factor * theta0_, "theta_max");
   for (int j = 0; j < 3 * n; ++j)
     if (!(theta_min_[j] <= theta0_[j] && theta0_[j] <= theta_max_[j]))
       throw std::invalid_argument("adaptive bounds: theta_min[" + std::to_string(j) +
@@ -89,12 +86,9 @@ AdaptiveSlidingControllerT<N>::AdaptiveSlidingControllerT(const FingerModelT<N>&
   theta_hat_ = theta0_;
   dqr_ = ddqr_ = s_ = s_eff_ = eq_ = edq_ = tau_ = Vec<N>::Zero(n);
   ytheta_ = ThetaVec<N>::Zero(3 * n);
-  if (!(composite_weight_ >= 0.0) || !std::isfinite(composite_weight_))
-    throw std::invalid_argument("adaptive composite_weight: expected a finite value >= 0");
-  if (!(forgetting_ >= 0.0) || !std::isfinite(forgetting_))
-    throw std::invalid_argument("adaptive forgetting: expected a finite value >= 0");
-  if (!(sensor_lag_ >= 0.0) || !std::isfinite(sensor_lag_))
-    throw std::invalid_argument("adaptive sensor_lag: expected a finite value >= 0 [s]");
+  requireNonNegative(composite_weight_, "composite_weight");
+  requireNonNegative(forgetting_, "forgetting");
+  requireNonNegative(sensor_lag_, "sensor_lag", " [s]");
   for (Eigen::Index j = 0; j < Ld_.size(); ++j)
     if (composite_weight_ > 0.0 && !(Ld_[j] > 0.0))
       throw std::invalid_argument("adaptive Ld[" + std::to_string(j) +
