@@ -121,7 +121,7 @@ struct ShapedLockedGains {
 /// P_E 1 m/N, lambda_2 20 1/s.
 ShapedLockedGains shapedLockedThesisGains();
 
-/// The defaults retuned to hold the chapter-7 grasp on the virtual rig (docs/control.md,
+/// The defaults that hold the chapter-7 grasp on the virtual rig (docs/control.md,
 /// "Holding the grasp through the valve lag"): task gains kd_E 2, k_E 4, lambda_2 6,
 /// lambda_1 6, kv_L 1.5, the gripping spring fed forward, the valves' 30/50 ms lags led per
 /// chamber (pressure_lead, T_d = 1 ms) and the 30 Hz flex filter undone (sensor_lag
