@@ -39,18 +39,21 @@ double timedSteps(Controller& c, const std::vector<Measurement>& ms, const std::
   return medianOf(per_step);
 }
 
-// Median over `batches` of the mean time per step of `per_batch` steps [ns].
-double stepNanoseconds(ControllerT<2>& c, int batches = 200, int per_batch = 1000) {
+// Median over `batches` of the mean time per step of `per_batch` steps [ns], a two-segment
+// finger at either instantiation (N = 2 or Dynamic).
+template <int N>
+double stepNanoseconds(ControllerT<N>& c, int batches = 200, int per_batch = 1000) {
   std::mt19937 rng(1);
   std::normal_distribution<double> noise(0.0, 0.003);
-  SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(2.0, 2.0), Vec2::Zero());
-  std::vector<MeasurementT<2>> ms(per_batch);
-  std::vector<ReferenceT<2>> rs(per_batch);
+  SinusoidReferenceT<N> ref(Vec<N>(Vec2(0.8, 0.8)), Vec<N>(Vec2(0.4, 0.4)), Vec<N>(Vec2(2.0, 2.0)), Vec<N>(Vec2::Zero()));
+  std::vector<MeasurementT<N>> ms(per_batch);
+  std::vector<ReferenceT<N>> rs(per_batch);
   for (int k = 0; k < per_batch; ++k) {
     rs[k] = ref.at(k * 1e-3);
     ms[k].t = k * 1e-3;
-    ms[k].q = rs[k].q + Vec2(noise(rng), noise(rng));
-    ms[k].p = Vec2(0.8, 0.8);
+    ms[k].q = rs[k].q + Vec<N>(Vec2(noise(rng), noise(rng)));
+    ms[k].p = Vec<N>(Vec2(0.8, 0.8));
+    ms[k].dq = Vec<N>(Vec2::Zero());
   }
   return timedSteps(c, ms, rs, batches);
 }
@@ -113,23 +116,23 @@ double closedLoopMilliseconds(Rig& rig, ControllerT<2>& c, const ReferenceGenera
   return medianOf(ms);
 }
 
-}  // namespace
-
-int main() {
-  const FingerModel2 truth = FingerModel2::thesis();
-  FingerModel2 estimate = truth;
-  estimate.mass *= 0.7;
-  estimate.stiffness *= 0.7;
-  estimate.damping *= 0.7;
-  PidController2 pid(truth.alpha);
-  AdaptiveSlidingController2 ada(estimate);
+// Bending-angle steps, with the Dynamic instantiation of the same controllers beside the
+// fixed-size one (what the bindings' N = 2 fast path buys).
+void printJointSteps(const FingerModel2& estimate, PidController2& pid, AdaptiveSlidingController2& ada) {
   std::printf("controller step (median of 200 x 1000 steps):\n");
   std::printf("  pid               %8.1f ns\n", stepNanoseconds(pid));
   std::printf("  adaptive_sliding  %8.1f ns  (thesis preset)\n", stepNanoseconds(ada));
   AdaptiveSlidingController2 ada_n(estimate, adaptiveGainsPreset<2>("normalised", estimate));
   std::printf("  adaptive_sliding  %8.1f ns  (normalised preset: composite law, valve-lag lead and estimate)\n",
               stepNanoseconds(ada_n));
+  const FingerModelT<Dynamic> estimate_n = estimate.cast<Dynamic>();
+  PidControllerT<Dynamic> pid_dyn(estimate_n.alpha);
+  AdaptiveSlidingControllerT<Dynamic> ada_dyn(estimate_n);
+  std::printf("  pid               %8.1f ns  (N dynamic, the same two segments)\n", stepNanoseconds(pid_dyn));
+  std::printf("  adaptive_sliding  %8.1f ns  (N dynamic, thesis preset)\n", stepNanoseconds(ada_dyn));
+}
 
+void printTipSteps(const FingerModel2& estimate) {
   CartesianAdaptiveGains with_load;
   with_load.observer.compliance = Vec2(2.0, 3.0);  // chapter 6's identified compliance
   CartesianAdaptiveController2 cart(estimate, with_load);
@@ -147,29 +150,32 @@ int main() {
   std::printf("  cartesian_adaptive %7.1f ns  (gradient length law: load_observer false)\n",
               tipStepNanoseconds(cart_gradient));
   std::printf("  cartesian_fl       %7.1f ns\n", tipStepNanoseconds(cart_fl));
-  {
-    ShapedLockedGains g;
-    ShapedLockedController grip(estimate, estimate, GripperFrame{}, g);
-    g.use_camera_tips = true;
-    ShapedLockedController grip_cam(estimate, estimate, GripperFrame{}, g);
-    std::printf("  shaped-locked      %7.1f ns  (two fingers, angles only)\n", gripperStepNanoseconds(grip, false));
-    ShapedLockedGains gr;
-    gr.regulate_squeeze = true;
-    ShapedLockedController grip_law(estimate, estimate, GripperFrame{}, gr);
-    std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law: regulate_squeeze)\n",
-                gripperStepNanoseconds(grip_law, false));
-    gr.sequence.enabled = true;  // the grasp made: the sequence's decision on top of the law
-    ShapedLockedController grip_seq(estimate, estimate, GripperFrame{}, gr);
-    std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law and the grasp sequence)\n",
-                gripperStepNanoseconds(grip_seq, false));
-    gr.slip.enabled = true;  // the slip detector on the law's target
-    ShapedLockedController grip_slip(estimate, estimate, GripperFrame{}, gr);
-    std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law, sequence and slip detector)\n",
-                gripperStepNanoseconds(grip_slip, false));
-    std::printf("  shaped-locked      %7.1f ns  (two fingers, camera tips, length adaptation)\n",
-                gripperStepNanoseconds(grip_cam, true));
-  }
+}
 
+void printGripperSteps(const FingerModel2& estimate) {
+  ShapedLockedGains g;
+  ShapedLockedController grip(estimate, estimate, GripperFrame{}, g);
+  g.use_camera_tips = true;
+  ShapedLockedController grip_cam(estimate, estimate, GripperFrame{}, g);
+  std::printf("  shaped-locked      %7.1f ns  (two fingers, angles only)\n", gripperStepNanoseconds(grip, false));
+  ShapedLockedGains gr;
+  gr.regulate_squeeze = true;
+  ShapedLockedController grip_law(estimate, estimate, GripperFrame{}, gr);
+  std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law: regulate_squeeze)\n",
+              gripperStepNanoseconds(grip_law, false));
+  gr.sequence.enabled = true;  // the grasp made: the sequence's decision on top of the law
+  ShapedLockedController grip_seq(estimate, estimate, GripperFrame{}, gr);
+  std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law and the grasp sequence)\n",
+              gripperStepNanoseconds(grip_seq, false));
+  gr.slip.enabled = true;  // the slip detector on the law's target
+  ShapedLockedController grip_slip(estimate, estimate, GripperFrame{}, gr);
+  std::printf("  shaped-locked      %7.1f ns  (two fingers, grip-force law, sequence and slip detector)\n",
+              gripperStepNanoseconds(grip_slip, false));
+  std::printf("  shaped-locked      %7.1f ns  (two fingers, camera tips, length adaptation)\n",
+              gripperStepNanoseconds(grip_cam, true));
+}
+
+void printClosedLoops(const FingerModel2& truth, PidController2& pid, AdaptiveSlidingController2& ada) {
   SinusoidReference2 ref(Vec2(0.8, 0.8), Vec2(0.4, 0.4), Vec2(2.0, 2.0), Vec2::Zero());
   std::printf("20 s closed loop at 1 kHz (median of 5 runs):\n");
   VirtualRigConfig free_cfg;
@@ -196,5 +202,20 @@ int main() {
     std::printf("  %-16s ideal rig, ROS2          %7.1f ms  (%d ROS2 step/period)\n",
                 c->name().c_str(), t_ros2, ideal_ros2.substeps());
   }
+}
+}  // namespace
+
+int main() {
+  const FingerModel2 truth = FingerModel2::thesis();
+  FingerModel2 estimate = truth;
+  estimate.mass *= 0.7;
+  estimate.stiffness *= 0.7;
+  estimate.damping *= 0.7;
+  PidController2 pid(truth.alpha);
+  AdaptiveSlidingController2 ada(estimate);
+  printJointSteps(estimate, pid, ada);
+  printTipSteps(estimate);
+  printGripperSteps(estimate);
+  printClosedLoops(truth, pid, ada);
   return 0;
 }

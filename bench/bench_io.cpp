@@ -81,15 +81,19 @@ bench::Stats rigLoopPeriod() {
 }
 }  // namespace
 
-int main() {
+// A two-channel SensorFrame as the finger's board sends it.
+io::Message fingerFrame() {
   io::SensorFrame f;
   f.board_time_us = 123456;
   f.flex = {1024, 1800, 0, 0};
   f.pressure = {400, 1600, 0, 0};
-  io::Message msg{42, f};
+  return io::Message{42, f};
+}
+
+void benchSerialCodec() {
+  io::Message msg = fingerFrame();
   std::uint8_t frame[io::kMaxFrame];
   const std::size_t n = io::encodeFrame(msg, frame);
-
   report("encodeFrame(SensorFrame)", timePerCall([&] {
            ++msg.seq;
            doNotOptimize(io::encodeFrame(msg, frame));
@@ -125,6 +129,9 @@ int main() {
            for (int i = 0; i < k; ++i) assembler.feed(can[i], out);
            doNotOptimize(out.seq);
          }));
+}
+
+void benchPacketPrimitives() {
   std::uint8_t pkt[io::kMaxPacket] = {1, 2, 3};
   report("crc32 over a 27-byte packet", timePerCall([&] {
            ++pkt[0];
@@ -135,6 +142,9 @@ int main() {
            ++pkt[0];
            doNotOptimize(io::cobsEncode(pkt, 31, enc, sizeof enc));
          }));
+}
+
+void benchHostLoop() {
   rt::SpscRing<rt::LogRow> ring(1024);
   rt::LogRow row, got;
   report("SpscRing<LogRow> push + pop (one thread)", timePerCall([&] {
@@ -143,7 +153,6 @@ int main() {
            ring.pop(got);
            doNotOptimize(got.t);
          }));
-
   rt::FrameAdmission adm(500, 20000);
   std::uint16_t seq = 0;
   std::uint32_t board_us = 0;
@@ -151,12 +160,17 @@ int main() {
            doNotOptimize(adm.sensorFrame(++seq, board_us += 1000, false));
          }));
   report("RigLoop: one period, scripted board, stepped clock", rigLoopPeriod());
+}
 
+// false when no pty could be opened.
+bool benchPtyRoundTrip() {
   int master, slave;
-  if (openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) return 1;
+  if (openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) return false;
   io::makeRaw(slave, 0, "slave");
   auto a = io::SerialTransport::fromFd(master, "master");
   auto b = io::SerialTransport::fromFd(slave, "slave");
+  const io::Message msg = fingerFrame();
+  io::Message out;
   report("pty round trip: send SensorFrame + receive it", timePerCall(
                                                               [&] {
                                                                 a.send(msg);
@@ -164,5 +178,12 @@ int main() {
                                                                 doNotOptimize(out.seq);
                                                               },
                                                               200, 15));
-  return 0;
+  return true;
+}
+
+int main() {
+  benchSerialCodec();
+  benchPacketPrimitives();
+  benchHostLoop();
+  return benchPtyRoundTrip() ? 0 : 1;
 }
