@@ -42,40 +42,35 @@ struct FingerwiseHandle : ControllerHandle {
 };
 struct IdealRigHandle : Sized<IdealRigT> {};
 
+// n entries, or zeros for None. NaN is allowed here on purpose: the controller itself must
+// turn it into a fault.
+VectorXd signalArg(py::handle v, int n, const char* name) {
+  if (v.is_none()) return VectorXd::Zero(n);
+  Array a = asArray(v, name);
+  if (a.ndim() != 1 || a.shape(0) != n)
+    throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) + ",), got " + shapeOf(a));
+  return Eigen::Map<const VectorXd>(a.data(), n);
+}
+
 template <int N>
 MeasurementT<N> makeMeasurement(int n, double t, py::handle q, py::handle p, py::handle dq) {
   MeasurementT<N> m;
   m.t = t;
-  // NaN is allowed here on purpose: the controller itself must turn it into a fault.
-  auto vec = [&](py::handle v, const char* name) -> Vec<N> {
-    Array a = asArray(v, name);
-    if (a.ndim() != 1 || a.shape(0) != n)
-      throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) +
-                            ",), got " + shapeOf(a));
-    return Eigen::Map<const VectorXd>(a.data(), n);
-  };
-  m.q = vec(q, "q");
+  if (q.is_none()) throw py::value_error("q: expected an array of numbers");  // as asArray says
+  m.q = signalArg(q, n, "q");
   m.has_p = !p.is_none();
-  m.p = m.has_p ? vec(p, "p") : Vec<N>(Vec<N>::Zero(n));
+  m.p = signalArg(p, n, "p");
   m.has_dq = !dq.is_none();
-  m.dq = m.has_dq ? vec(dq, "dq") : Vec<N>(Vec<N>::Zero(n));
+  m.dq = signalArg(dq, n, "dq");
   return m;
 }
 
 template <int N>
 ReferenceT<N> makeReference(int n, py::handle q, py::handle dq, py::handle ddq) {
   ReferenceT<N> r;
-  auto vec = [&](py::handle v, const char* name) -> Vec<N> {
-    if (v.is_none()) return Vec<N>::Zero(n);
-    Array a = asArray(v, name);
-    if (a.ndim() != 1 || a.shape(0) != n)
-      throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) +
-                            ",), got " + shapeOf(a));
-    return Eigen::Map<const VectorXd>(a.data(), n);
-  };
-  r.q = vec(q, "qd");
-  r.dq = vec(dq, "dqd");
-  r.ddq = vec(ddq, "ddqd");
+  r.q = signalArg(q, n, "qd");
+  r.dq = signalArg(dq, n, "dqd");
+  r.ddq = signalArg(ddq, n, "ddqd");
   return r;
 }
 
