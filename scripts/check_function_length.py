@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fails when a C++ function is longer than the project's limit (80 lines, docs/architecture.md).
+"""Fails when a C++ function is longer than the project's limit of 80 lines.
 
   python scripts/check_function_length.py [--max 80] [--list N] [DIR_OR_FILE ...]
 
