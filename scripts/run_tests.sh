@@ -5,6 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${SOFTGRIP_JOBS:-2}"
 
+# The short-function rule: no C++ function over 80 lines (the same lengths lizard reports).
+python scripts/check_function_length.py cpp bindings apps bench
+
 # The CTest build hides the system toml++ (scripts/install_deps.sh installs Debian's) from
 # CMake, so the rig apps and their tests are built from the copy vendored in
 # third_party/tomlplusplus, the one a fresh machine's `pip install .` uses; the check below
