@@ -149,6 +149,16 @@ def test_load_cell_reads_the_penetration_times_its_stiffness():
     assert rig.tip_force[0] == pytest.approx(-rig.load_cell_force, rel=1e-9)
 
 
+@pytest.mark.parametrize("table, on", [({"point": [0.07, 0.0]}, True), ({"enabled": False, "point": [0.07, 0.0]}, False)])
+def test_a_load_cell_table_enables_the_face_as_an_obstacle_table_does(table, on):
+    # a table given without `enabled` was silently no face at all, where an obstacle's is one
+    rig = softgrip.VirtualRig(softgrip.Finger.thesis(), {"load_cell": dict(table, noise=0.0)})
+    assert rig.config["load_cell"]["enabled"] is on
+    rig.set_command([1.2, 1.2])
+    rig.advance(3000)
+    assert bool(rig.load_cell_force > 0.0) is on and bool(rig.tip[0] < 0.0705) is on
+
+
 # ---- must show: the adaptive Jacobian controller against feedback linearisation ---------------
 
 def random_finger(rng):

@@ -189,7 +189,7 @@ inline const settings::Table<LoadCellConfig>& loadCellSettings() {
   using C = LoadCellConfig;
   using namespace settings;
   static const Table<C> t{
-      flag("enabled", &C::enabled, "the load cell face of thesis section 6.1"),
+      flag("enabled", &C::enabled, "the load cell face of thesis section 6.1; giving a load_cell table enables it"),
       vec2("point", &C::point, "m", anyFinite(), "a point on its face (default: x = 90 mm)"),
       vec2("normal", &C::normal, "", anyFinite(), "outward normal of the face (normalised)"),
       number("stiffness", &C::stiffness, "N/m", positive(), "a load cell with a rubber pad: 0.1 mm per 0.2 N"),
@@ -268,7 +268,7 @@ inline const settings::Table<VirtualRigConfig>& virtualRigSettings() {
       number("junction_compliance", &C::junction_compliance, "rad/(N m)", nonNegative(),
              "junction deflection beta_1 per moment about the junction (needs n >= 2; 0: off)"),
       nested("load_cell", &C::load_cell, loadCellSettings(), "a load cell face that reads the contact force",
-             {false, true}),
+             {true, true}),
       nested("camera", &C::camera, cameraSettings(), "a camera and tracker that see the tip", {false, true}),
       seed("seed", &C::seed, "noise seed: the same seed gives the same log"),
       choice("integrator", &C::integrator, {{"rk4", Method::Rk4}, {"ros2", Method::Ros2}},
