@@ -236,3 +236,9 @@ def test_softgrip_record_show_prints_the_layout_settings_and_units(good, capsys)
     write_v0(old, V0_JOINT)
     assert main(["record", "show", str(old)]) == 2
     assert f"softgrip record convert {old} NEW.csv" in capsys.readouterr().err
+
+
+def test_the_moved_convert_says_where_it_went():
+    import softgrip.rig.record as rec
+    with pytest.raises(AttributeError, match=r"softgrip\.rig\.record_v0\.convert"):
+        rec.convert

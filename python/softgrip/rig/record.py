@@ -261,6 +261,13 @@ def _check_layout(r: Record) -> None:
                               column=j + 1, name=names[j])
 
 
+def __getattr__(name: str):
+    # the one public name that left this module without an alias (it imports this module)
+    if name == "convert":
+        raise AttributeError("softgrip.record.convert moved: use softgrip.rig.record_v0.convert(old, new)")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 # ---- reading -----------------------------------------------------------------------------------
 
 
