@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from . import distributions as D
 from .spec_tables import (CONTROLLER_KEYS, ESTIMATE_KEYS, FINGER_KEYS, REFERENCES, TUNABLE, Parameter, Study,
-                          _check_types, _Checker, _param, check_worst_logs, controller_parameters, rig_parameters)
+                          _check_types, _Checker, _param, check_run_counts, controller_parameters, rig_parameters)
 
 __all__ = ["parse_finger", "STUDY_KEYS", "TUNE_KEYS"]
 
@@ -37,17 +37,11 @@ def _study_table(c: _Checker, t: dict) -> dict:
                reference=t.get("reference", "thesis_adaptive_free"),
                controllers=t.get("controllers", ["adaptive"]), q0=t.get("q0"), batch=t.get("batch", 0),
                fingers=t.get("fingers", 1), worst_logs=t.get("worst_logs", 0))
-    check_worst_logs(c, out["worst_logs"])
+    check_run_counts(c, out)
     if not 1 <= out["fingers"] <= 8:
         c.fail("study.fingers", f"must be in [1, 8] (a hand of up to 8 fingers), got {out['fingers']}")
     if out["fingers"] > 1 and out["kind"] != "finger":
         c.fail("study.fingers", f"a {out['kind']} study has its own fingers; fingers is for finger studies")
-    if out["runs"] < 1:
-        c.fail("study.runs", f"must be >= 1, got {out['runs']}")
-    if out["batch"] < 0:
-        c.fail("study.batch", f"must be >= 0 (0: automatic), got {out['batch']}")
-    if not (0 <= out["transient"] < out["duration"]):
-        c.fail("study.transient", f"must be in [0, duration = {out['duration']}) s, got {out['transient']}")
     for name in out["controllers"]:
         if name not in CONTROLLER_KEYS:
             c.fail("study.controllers", f"unknown controller {name!r}; expected some of {sorted(CONTROLLER_KEYS)}")

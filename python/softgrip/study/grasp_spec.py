@@ -10,7 +10,7 @@ Tables: ``[finger]`` (both fingers) and ``[finger1]``/``[finger2]`` (one each, o
 from __future__ import annotations
 
 from .spec_tables import (ESTIMATE_KEYS, FINGER_KEYS, Parameter, Study, _check_bounds, _check_types, _Checker, _param,
-                   check_worst_logs, controller_parameters, rig_parameters)
+                   check_run_counts, controller_parameters, rig_parameters)
 
 __all__ = ["parse_grasp", "GRASP_CONTROLLERS", "GRASP_REFERENCES", "OBJECT_KEYS", "CONTACT_KEYS"]
 
@@ -53,13 +53,7 @@ def _grasp_study(c: _Checker, t: dict) -> dict:
                fail_rmse=float("nan"), reference=t.get("reference", "thesis_grasp"),
                controllers=t.get("controllers", ["shaped-locked"]), q0=None, batch=t.get("batch", 0),
                plant=t.get("plant", "virtual"), worst_logs=t.get("worst_logs", 0), rigs=("rig1", "rig2"))
-    check_worst_logs(c, out["worst_logs"])
-    if out["runs"] < 1:
-        c.fail("study.runs", f"must be >= 1, got {out['runs']}")
-    if out["batch"] < 0:
-        c.fail("study.batch", f"must be >= 0 (0: automatic), got {out['batch']}")
-    if not (0 <= out["transient"] < out["duration"]):
-        c.fail("study.transient", f"must be in [0, duration = {out['duration']}) s, got {out['transient']}")
+    check_run_counts(c, out)
     if out["plant"] not in PLANTS:
         c.fail("study.plant", f"unknown plant {out['plant']!r}; expected one of {list(PLANTS)}")
     names = out["controllers"]

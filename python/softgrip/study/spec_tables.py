@@ -225,6 +225,17 @@ def check_worst_logs(c: _Checker, n: int) -> None:
         c.fail("study.worst_logs", f"must be >= 0 (runs per controller to write as logs; 0: none), got {n}")
 
 
+def check_run_counts(c: _Checker, out: dict) -> None:
+    """The [study] checks every kind shares: worst_logs, runs, batch, transient within duration."""
+    check_worst_logs(c, out["worst_logs"])
+    if out["runs"] < 1:
+        c.fail("study.runs", f"must be >= 1, got {out['runs']}")
+    if out["batch"] < 0:
+        c.fail("study.batch", f"must be >= 0 (0: automatic), got {out['batch']}")
+    if not (0 <= out["transient"] < out["duration"]):
+        c.fail("study.transient", f"must be in [0, duration = {out['duration']}) s, got {out['transient']}")
+
+
 def rig_parameters(c: _Checker, group: str, table: dict) -> list[Parameter]:
     """The parameters of a rig table (``group``: rig, or rig1/rig2 of a grasp study), its
     nested tables flattened to dotted keys, each key checked against the rig's."""
