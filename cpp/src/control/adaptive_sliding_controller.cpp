@@ -198,7 +198,11 @@ bool AdaptiveSlidingControllerT<N>::filterPrediction(double dt, const Measuremen
     pred_started_ = true;
     pred_time_ = 0.0;
   } else {
-    const double a = sensor_lag_ > 0.0 ? -std::expm1(-dt / sensor_lag_) : 1.0;
+    if (dt != lag_dt_) {  // the lag's step factor, kept while the period stays the same
+      lag_step_ = sensor_lag_ > 0.0 ? -std::expm1(-dt / sensor_lag_) : 1.0;
+      lag_dt_ = dt;
+    }
+    const double a = lag_step_;
     p_seen_ += a * (m.p - p_seen_);
     qd_seen_ += a * (r.q - qd_seen_);
   }

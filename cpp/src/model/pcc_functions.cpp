@@ -87,6 +87,8 @@ PccFunctions pccFunctions(double q) noexcept {
     f.cosc = evalSeries(kCosc, q);
     f.comx = evalSeries(kComx, q);
     f.comy = evalSeries(kComy, q);
+    f.sin_q = q * f.sinc.v;        // to rounding: sinc is sin q / q to rounding
+    f.cos_q = 1.0 - q * f.cosc.v;  // q cosc = 1 - cos q, no cancellation below 0.3 rad
     return f;
   }
   const double s = std::sin(q), c = std::cos(q);
@@ -96,6 +98,8 @@ PccFunctions pccFunctions(double q) noexcept {
   f.cosc = {omc * iq, (q * s - omc) * iq2, (q * q * c - 2.0 * q * s + 2.0 * omc) * iq3};
   f.comx = {qms * iq2, omc * iq2 - 2.0 * qms * iq3, s * iq2 - 4.0 * omc * iq3 + 6.0 * qms * iq4};
   f.comy = {omc * iq2, s * iq2 - 2.0 * omc * iq3, c * iq2 - 4.0 * s * iq3 + 6.0 * omc * iq4};
+  f.sin_q = s;
+  f.cos_q = c;
   return f;
 }
 

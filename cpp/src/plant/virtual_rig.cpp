@@ -75,7 +75,7 @@ VirtualRigT<N>::VirtualRigT(const FingerModelT<N>& truth, const VirtualRigConfig
   const int n = truth_.n();
   x_.q.setZero(n);
   x_.dq.setZero(n);
-  for (auto* v : {&p_, &p_mid_, &p_cmd_, &tau_, &play_, &flex_override_, &p_override_}) v->setZero(n);
+  for (auto* v : {&p_, &p_mid_, &p_cmd_, &tau_, &valve_gain_, &play_, &flex_override_, &p_override_}) v->setZero(n);
   sensor_errors_ = cfg_.hasSensorErrors();
   flex_state_.setZero(cfg_.flex_order, n);
   // Delay line of true angles: q(t_k - d) needs samples k - m and k - m - 1, m = floor(d / T).
@@ -160,8 +160,12 @@ void VirtualRigT<N>::setCommand(const Vec<N>& p_cmd) {
 template <int N>
 void VirtualRigT<N>::updatePressure(double h) {
   const double max_dp = cfg_.rate_limit * h;
+  if (h != valve_h_) {  // the valves' step factors, kept while the sub-step stays the same
+    for (int i = 0; i < truth_.n(); ++i) valve_gain_[i] = tau_[i] > 0.0 ? -std::expm1(-h / tau_[i]) : 1.0;
+    valve_h_ = h;
+  }
   for (int i = 0; i < truth_.n(); ++i) {
-    const double gain = tau_[i] > 0.0 ? -std::expm1(-h / tau_[i]) : 1.0;
+    const double gain = valve_gain_[i];
     const double dp = std::clamp(gain * (p_cmd_[i] - p_[i]), -max_dp, max_dp);
     p_[i] = std::clamp(p_[i] + dp, 0.0, cfg_.p_max);
   }
@@ -189,6 +193,7 @@ Vec2 VirtualRigT<N>::junction() const {
 // segment 2 onwards about the end of segment 1: w = R(b0) (e1 + R(b1) (tip - e1)).
 template <int N>
 Vec2 VirtualRigT<N>::deflect(const Vec2& tip_pcc, const Vec2& e1) const {
+  if (beta_ == 0.0 && beta1_ == 0.0) return tip_pcc;
   return rotation(beta_) * (e1 + rotation(beta1_) * (tip_pcc - e1));
 }
 
@@ -389,6 +394,7 @@ void VirtualRigT<N>::sampleCamera() {
 
 template <int N>
 Vec2 VirtualRigT<N>::tip() const {
+  if (beta_ == 0.0 && beta1_ == 0.0) return tipFromLengths(x_.q, truth_.length);  // no Jacobians needed
   computeKinematics(truth_, data_, x_.q);
   return deflect(data_.tip, junction());
 }

@@ -168,3 +168,30 @@ TEST(Kinematics, CentreLineEndsAtSegmentEnds) {
   EXPECT_LT((centreLinePoint(model, data, q, 1, 1.0) - data.tip).norm(), 1e-15);
   EXPECT_LT((centreLinePoint(model, data, q, 1, 0.0) - data.base.col(1)).norm(), 1e-15);
 }
+
+// The frames are chained by products of each segment's turn, not by sin and cos of the summed
+// angle: over 16 segments the rounding must not grow beyond a few ulp per segment. Against the
+// tip summed in long double with sin and cos of each frame's own angle.
+TEST(Kinematics, ChainedFramesKeepTheirRoundingOver16Segments) {
+  std::mt19937 rng(7);
+  const auto model = test::randomModel(rng, 16);
+  FingerData data(model);
+  std::uniform_real_distribution<double> angle(-1.5, 1.5);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q(16);
+    for (int i = 0; i < 16; ++i) q[i] = trial == 0 ? 1e-3 * (i - 8) : angle(rng);
+    computeKinematics(model, data, q);
+    long double phi = 0.0L, x = 0.0L, y = 0.0L, length = 0.0L;
+    for (int i = 0; i < 16; ++i) {
+      const long double qi = q[i], L = model.length[i];
+      const long double cosc = qi == 0.0L ? 0.0L : (1.0L - std::cos(qi)) / qi;
+      const long double sinc = qi == 0.0L ? 1.0L : std::sin(qi) / qi;
+      x += L * (std::cos(phi) * cosc + std::sin(phi) * sinc);  // R(phi) (cosc, sinc)
+      y += L * (-std::sin(phi) * cosc + std::cos(phi) * sinc);
+      phi += qi;
+      length += L;
+    }
+    EXPECT_NEAR(data.tip.x(), double(x), 1e-14 * double(length)) << trial;
+    EXPECT_NEAR(data.tip.y(), double(y), 1e-14 * double(length)) << trial;
+  }
+}

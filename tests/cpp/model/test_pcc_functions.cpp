@@ -66,3 +66,16 @@ TEST(PccFunctions, ParityHoldsForNegativeAngles) {
     EXPECT_EQ(a.comy.v, b.comy.v);
   }
 }
+
+// The frame turn the kinematics chain with (sin q, cos q from the same evaluation): against
+// long-double sin and cos, on both sides of the series threshold and at 0.
+TEST(PccFunctions, FrameTurnIsSinAndCosToRounding) {
+  for (double q : {0.0, 1e-9, -1e-4, 0.1, -0.2999, 0.3, 0.3001, 1.0, -2.5, 3.1}) {
+    const auto f = pccFunctions(q);
+    const long double ql = q;
+    EXPECT_NEAR(f.sin_q, double(std::sin(ql)), 2.3e-16) << q;  // 1 ulp of a value <= 1
+    EXPECT_NEAR(f.cos_q, double(std::cos(ql)), 2.3e-16) << q;
+  }
+  EXPECT_EQ(pccFunctions(0.0).sin_q, 0.0);
+  EXPECT_EQ(pccFunctions(0.0).cos_q, 1.0);
+}

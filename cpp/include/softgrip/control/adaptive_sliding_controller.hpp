@@ -190,6 +190,7 @@ class AdaptiveSlidingControllerT final : public ControllerT<N> {
   Vec<N> p_seen_, qd_seen_, tau_applied_, ddq_pred_, ddqd_pred_, e_pred_;
   bool pred_started_ = false;
   double pred_time_ = 0.0;                // since the prediction filters started [s]
+  double lag_dt_ = std::numeric_limits<double>::quiet_NaN(), lag_step_ = 1.0;  // sensor lag's factor for lag_dt_
   ThetaMat info_, info0_;                 // least-squares information, its start diag(1/Ld)
   Eigen::LLT<ThetaMat> llt_;
   ThetaMat wtw_;                          // W^T W

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -41,8 +42,8 @@ class VelocityFilterT {
     // and z(dt) = z_p(dt) + Phi(dt) (z(0) - z_p(0)), where for the double pole at -w
     //   Phi(t) = exp(-w t) [[1 + w t, t], [-w^2 t, 1 - w t]].
     // Exact for ramps, and unlike Tustin it does not ring when dt >> 1/w.
-    const double wt = w_ * dt, e = std::exp(-wt);
-    const double p11 = e * (1.0 + wt), p12 = e * dt, p21 = -e * w_ * wt, p22 = e * (1.0 - wt);
+    if (dt != dt_) transition(dt);
+    const double p11 = phi_[0], p12 = phi_[1], p21 = phi_[2], p22 = phi_[3];
     for (Eigen::Index i = 0; i < x_.size(); ++i) {
       const double b = (q[i] - u_[i]) / dt;
       const double x0 = x_[i] - (u_[i] - 2.0 * b / w_), v0 = v_[i] - b;
@@ -58,7 +59,19 @@ class VelocityFilterT {
   double cornerRadPerSecond() const { return w_; }
 
  private:
+  // Phi(dt), kept while the period stays the same (an exp per sample otherwise).
+  void transition(double dt) {
+    const double wt = w_ * dt, e = std::exp(-wt);
+    phi_[0] = e * (1.0 + wt);
+    phi_[1] = e * dt;
+    phi_[2] = -e * w_ * wt;
+    phi_[3] = e * (1.0 - wt);
+    dt_ = dt;
+  }
+
   double w_ = 2.0 * M_PI * 20.0;
+  double dt_ = std::numeric_limits<double>::quiet_NaN();  // the period phi_ is for; NaN: none yet
+  double phi_[4] = {0.0, 0.0, 0.0, 0.0};
   Vec<N> x_, v_, u_;
 };
 

@@ -19,6 +19,15 @@ inline Mat2 rotation(double phi) {
   return R;
 }
 
+/// R(phi + q) from R(phi) and a segment's functions of q: R(phi) R(q), with the sin and cos of
+/// q that pccFunctions already took (a frame chained this way costs no sin or cos of its own;
+/// it agrees with rotation(phi + q) to a few ulp per segment).
+inline Mat2 turned(const Mat2& R, const PccFunctions& f) {
+  Mat2 Rq;
+  Rq << f.cos_q, f.sin_q, -f.sin_q, f.cos_q;
+  return R * Rq;
+}
+
 /// Positions and Jacobians at configuration q [rad], shape (n).
 /// Writes data.phi_base, seg_*, base, com, tip, tip_angle, J_tip, J_com.
 template <int N>

@@ -22,10 +22,11 @@ template <int N>
 void computeKinematics(const FingerModelT<N>& model, FingerDataT<N>& data, const Vec<N>& q) {
   const int n = model.n();
   double phi = 0.0;
+  Mat2 R = Mat2::Identity();  // rotation(phi)
   Vec2 p = Vec2::Zero();
   for (int i = 0; i < n; ++i) {
     const PccFunctions f = pccFunctions(q[i]);
-    const Mat2 RL = model.length[i] * rotation(phi);
+    const Mat2 RL = model.length[i] * R;
     data.phi_base[i] = phi;
     data.base.col(i) = p;
     data.seg_tip.col(i) = RL * Vec2(f.cosc.v, f.sinc.v);
@@ -37,6 +38,7 @@ void computeKinematics(const FingerModelT<N>& model, FingerDataT<N>& data, const
     data.com.col(i) = p + data.seg_com.col(i);
     p += data.seg_tip.col(i);
     phi += q[i];
+    R = turned(R, f);
   }
   data.tip = p;
   data.tip_angle = phi;
@@ -89,33 +91,33 @@ template <int N>
 Mat2N<N> kinematicRegressor(const Vec<N>& q) {
   const int n = static_cast<int>(q.size());
   Mat2N<N> Y(2, n);
-  double phi = 0.0;
+  Mat2 R = Mat2::Identity();
   for (int i = 0; i < n; ++i) {
     const PccFunctions f = pccFunctions(q[i]);
-    Y.col(i) = rotation(phi) * Vec2(f.cosc.v, f.sinc.v);
-    phi += q[i];
+    Y.col(i) = R * Vec2(f.cosc.v, f.sinc.v);
+    R = turned(R, f);
   }
   return Y;
 }
 
 template <int N>
 void kinematicRegressorInto(const Vec<N>& q, Mat2N<N>& Y) {
-  double phi = 0.0;
+  Mat2 R = Mat2::Identity();
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     const PccFunctions f = pccFunctions(q[i]);
-    Y.col(i) = rotation(phi) * Vec2(f.cosc.v, f.sinc.v);
-    phi += q[i];
+    Y.col(i) = R * Vec2(f.cosc.v, f.sinc.v);
+    R = turned(R, f);
   }
 }
 
 template <int N>
 Vec2 tipFromLengths(const Vec<N>& q, const Vec<N>& L) {
   Vec2 x = Vec2::Zero();
-  double phi = 0.0;
+  Mat2 R = Mat2::Identity();
   for (Eigen::Index j = 0; j < q.size(); ++j) {
     const PccFunctions f = pccFunctions(q[j]);
-    x += L[j] * (rotation(phi) * Vec2(f.cosc.v, f.sinc.v));
-    phi += q[j];
+    x += L[j] * (R * Vec2(f.cosc.v, f.sinc.v));
+    R = turned(R, f);
   }
   return x;
 }
@@ -123,12 +125,12 @@ Vec2 tipFromLengths(const Vec<N>& q, const Vec<N>& L) {
 template <int N>
 void velocityRegressor(const Vec<N>& q, const Vec<N>& dq, Mat2N<N>& Y) {
   const int n = static_cast<int>(q.size());
-  double phi = 0.0, dphi = 0.0;
+  double dphi = 0.0;
+  Mat2 R = Mat2::Identity();
   for (int j = 0; j < n; ++j) {
     const PccFunctions f = pccFunctions(q[j]);
-    const Mat2 R = rotation(phi);
     Y.col(j) = dphi * detail::perp(R * Vec2(f.cosc.v, f.sinc.v)) + dq[j] * (R * Vec2(f.cosc.d1, f.sinc.d1));
-    phi += q[j];
+    R = turned(R, f);
     dphi += dq[j];
   }
 }

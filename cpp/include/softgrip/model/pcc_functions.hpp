@@ -15,9 +15,11 @@ struct Jet {
   double v = 0.0, d1 = 0.0, d2 = 0.0;
 };
 
-/// All PCC functions of one bending angle.
+/// All PCC functions of one bending angle, and sin q, cos q: the turn of the frame of the
+/// segments beyond (so that a chain's frames cost no sin or cos of their own).
 struct PccFunctions {
   Jet sinc, cosc, comx, comy;
+  double sin_q = 0.0, cos_q = 1.0;
 };
 
 /// |q| below which the Taylor series are used. At 0.3 rad the series (to q^16) is exact to

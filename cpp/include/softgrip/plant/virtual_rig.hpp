@@ -18,6 +18,8 @@
 // advance() does not allocate (all buffers are sized in the constructor).
 #pragma once
 
+#include <limits>
+
 #include <random>
 #include <vector>
 
@@ -142,6 +144,8 @@ class VirtualRigT {
   Ros2T<N> ros2_;
   FingerStateT<N> x_;
   Vec<N> p_, p_mid_, p_cmd_, tau_;
+  Vec<N> valve_gain_;  ///< each valve's step factor for a sub-step of valve_h_ [s]
+  double valve_h_ = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd flex_state_;  // (flex_order, n): state of each filter section
   Eigen::MatrixXd delay_line_;  // (floor(delay/T) + 2, n) ring of true angles
   double delay_samples_ = 0.0;  // flex_delay in sample periods
