@@ -442,12 +442,20 @@ bool RigLoop::readTip(std::int64_t wake, bool& tip_ok) {
 
 // Each finger's newest tip (valid or not) into the measurement, its capture time on the
 // measurement clock: m.t minus the tip's age on the host clock (the frame just read is less
-// than a period old, so m.t stands for "now").
+// than a period old, so m.t stands for "now"). That mapping is made once per camera frame, in
+// the period it first arrives, and kept while the frame stays the newest: m.t (the board's
+// sample instant) and the wake-up are not a fixed distance apart on a real host, so mapping
+// it again every period moved the same frame's time by the wake jitter, and a fingertip
+// controller takes a sample whose time changed as a new one (TipEstimatorT::record): over the
+// pty the load observer took each frame ~16 times (docs/control.md, "Load rejection over the
+// pty rig").
 void RigLoop::takeTips(std::int64_t wake) {
   for (int f = 0; f < fingers_; ++f) {
     if (!tips_->hasSample(f)) continue;
     const io::TipSample& s = tips_->newest(f);
     TipSample& m = m_.tips[std::size_t(f)];
+    if (tip_taken_[std::size_t(f)] && m.seq == s.seq) continue;  // this frame's time is set
+    tip_taken_[std::size_t(f)] = true;
     m.t = m_.t - (wake / 1000 - static_cast<std::int64_t>(s.capture_time_us)) * 1e-6;
     m.x = Vec2(s.x, s.y);
     m.valid = s.valid();
@@ -626,6 +634,7 @@ void RigLoop::loop(double duration_s, const std::atomic<bool>& stop) {
   m_.dq.setZero();
   m_.has_dq = false;  // the controllers filter their own velocity from q
   m_.tips.fill(TipSample{});
+  tip_taken_.fill(false);
   have_frame_ = controller_started_ = false;
   frame_ = io::SensorFrame{};
   frame_seq_ = 0;

@@ -103,8 +103,9 @@ auto never = [](int) { return false; };
 using TipRun = ScriptedRun;
 
 TipRun runTips(const BoardScript& script, TipRecorder& ctrl, std::vector<ScriptedTips::Arrival> tips, double seconds,
-               rt::RigLoopConfig cfg, bool with_source = true) {
+               rt::RigLoopConfig cfg, bool with_source = true, const std::vector<std::int64_t>& lateness_ns = {}) {
   rt::SteppedClock clock(script.start_ns - 2 * kMs);
+  clock.setLateness(lateness_ns.data(), static_cast<std::int64_t>(lateness_ns.size()));
   rt::ReplayTransport link(clock, script.build());
   ScriptedTips source(clock, std::move(tips));
   rt::LogWriter log("", ctrl.signals().names(), rt::LogSpace::Tip);
@@ -176,6 +177,40 @@ TEST(RigLoopTip, TheTipCarriesItsCaptureTimeOnTheMeasurementClock) {
   EXPECT_TRUE(r.summary.tip_source);
   // the newest valid tip is at most latency + one camera period + one loop period old
   EXPECT_LE(r.summary.tip_age_max_ms, 25.0 + 16.667 + 1.0);
+}
+
+// A real host wakes up late by a varying amount, so "now" (the wake-up) and m.t (the board
+// frame read then) are not a fixed distance apart. A frame's capture time is mapped onto the
+// measurement clock once, in the period it arrives, and kept bit for bit while it is the
+// newest: a time that moved every period made the fingertip controllers take one frame as
+// ~16 new samples (TipEstimatorT::record).
+TEST(RigLoopTip, AFramesCaptureTimeIsMappedOnceAndKeptThroughWakeJitter) {
+  BoardScript b(300);
+  TipRecorder c;
+  std::vector<std::int64_t> late(400);
+  for (std::size_t i = 0; i < late.size(); ++i) late[i] = static_cast<std::int64_t>((i * 7) % 5) * 50'000;  // 0-0.2 ms
+  const TipRun r = runTips(b, c, camera(20, never, never), 0.25,
+                           tipConfig(0.1, rt::RigLoopConfig::TipStaleReaction::Vent), true, late);
+  ASSERT_FALSE(r.error);
+  const std::vector<Command> cmds = valveCommands(r);
+  ASSERT_EQ(cmds.size(), c.tips.size());
+  int frames = 0, moved = 0;
+  for (std::size_t k = 0; k < c.tips.size(); ++k) {
+    if (!c.tips[k].valid) continue;
+    EXPECT_NEAR(c.times[k], 1e-3 * k, 1e-12) << k;  // board frame k (sent 0.3 ms before the on-time wake-up)
+    const std::uint32_t j = c.tips[k].seq;
+    const double capture_us = static_cast<double>((kStart + std::int64_t(j) * kFramePeriod) / 1000);
+    const double mapped_now = 1e-3 * k - (cmds[k].at_ns / 1000 - capture_us) * 1e-6;
+    if (k == 0 || !c.tips[k - 1].valid || c.tips[k - 1].seq != j) {  // the period it arrived
+      ++frames;
+      EXPECT_NEAR(c.tips[k].t, mapped_now, 1e-12) << k;
+      continue;
+    }
+    EXPECT_EQ(c.tips[k].t, c.tips[k - 1].t) << k;  // kept, bit for bit
+    if (std::abs(mapped_now - c.tips[k].t) > 50e-6) ++moved;
+  }
+  EXPECT_GE(frames, 12);
+  EXPECT_GT(moved, 100);  // mapped again each period, the time would have moved by the jitter
 }
 
 TEST(RigLoopTip, ACameraThatStopsVentsWhenTheNewestValidTipPassesMaxAge) {

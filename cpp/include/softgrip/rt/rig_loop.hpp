@@ -23,6 +23,7 @@
 // and its allocations, period by period).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -236,6 +237,7 @@ class RigLoop {
   LoopMeasurement m_;
   LoopPeriod* period_ = nullptr;  ///< the controller, reference and supervisor of the run
   io::TipSource* tips_ = nullptr;
+  std::array<bool, kMaxFingers> tip_taken_{};  ///< per finger: the newest frame is in m_.tips (time mapped once)
   LogRow row_;
   char why_[256] = {};
 };
