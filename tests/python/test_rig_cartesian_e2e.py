@@ -100,6 +100,15 @@ def test_identified_compliance_lets_the_rig_see_the_load_over_the_wire(tmp_path)
     assert moved < 0.005, (before, L[t >= LOAD_ON].min(axis=0), L[t >= LOAD_ON].max(axis=0))
     assert np.max(np.abs(before / np.asarray(finger.lengths) - 1)) < 0.05, before
 
+    # Each camera frame reaches the controller as one sample: one capture time per camera seq
+    # (mapped again every period, the time moved with the host's wake jitter and the observer
+    # took each frame ~13 times: false load jumps and a bias, docs/control.md). Then the
+    # observer takes the load coming on as a jump and no other: 0 in 20 s without a load
+    # (bench/cartesian_rig_numbers.py), 14-26 before the fix.
+    valid = log["tip_valid"] > 0
+    assert len(set(zip(log["tip_seq"][valid], log["tip_t"][valid]))) == len(set(log["tip_seq"][valid]))
+    assert 1 <= int(log["ctrl_load_jumps"].max()) <= 3, int(log["ctrl_load_jumps"].max())
+
     # the camera's own tip against the path at its capture time (each frame once), t >= 2 s
     new = np.r_[True, (np.diff(log["tip_x"]) != 0) | (np.diff(log["tip_y"]) != 0)]
     first = np.flatnonzero((log["tip_valid"] > 0) & new & (t >= 2.0))
