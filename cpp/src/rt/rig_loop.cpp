@@ -447,7 +447,7 @@ bool RigLoop::readTip(std::int64_t wake, bool& tip_ok) {
 // sample instant) and the wake-up are not a fixed distance apart on a real host, so mapping
 // it again every period moved the same frame's time by the wake jitter, and a fingertip
 // controller takes a sample whose time changed as a new one (TipEstimatorT::record): over the
-// pty the load observer took each frame ~16 times (docs/control.md, "Load rejection over the
+// pty the load observer took each frame ~13 times (docs/control.md, "Load rejection over the
 // pty rig").
 void RigLoop::takeTips(std::int64_t wake) {
   for (int f = 0; f < fingers_; ++f) {

@@ -183,7 +183,7 @@ TEST(RigLoopTip, TheTipCarriesItsCaptureTimeOnTheMeasurementClock) {
 // frame read then) are not a fixed distance apart. A frame's capture time is mapped onto the
 // measurement clock once, in the period it arrives, and kept bit for bit while it is the
 // newest: a time that moved every period made the fingertip controllers take one frame as
-// ~16 new samples (TipEstimatorT::record).
+// ~13 new samples (TipEstimatorT::record).
 TEST(RigLoopTip, AFramesCaptureTimeIsMappedOnceAndKeptThroughWakeJitter) {
   BoardScript b(300);
   TipRecorder c;
