@@ -1,7 +1,7 @@
 """Figures of the two-finger grasp (thesis chapter 7): the locked and shaped systems against
 their references (Figs 6-6 to 6-10), both fingers' pressures (Figs 6-12, 6-13), the object's
-pose, an animation of the fingers and the object (GIF), and the map of where the grasp holds
-over gripping-spring stiffness and friction."""
+pose, an animation of the fingers and the object (GIF), the map of where the grasp holds
+over gripping-spring stiffness and friction, and a grasp study's drops over the capacity."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 
 from ..hands.workspace import to_gripper  # noqa: E402
 
-__all__ = ["plot_systems", "plot_pressures", "plot_object", "animate", "plot_grasp_map"]
+__all__ = ["plot_systems", "plot_pressures", "plot_object", "animate", "plot_grasp_map", "plot_capacity_map"]
 
 
 def _save(fig, path) -> Path:
@@ -150,5 +150,32 @@ def plot_grasp_map(stiffness: Sequence[float], friction: Sequence[float], held: 
     ax.set_xlabel("friction coefficient mu")
     ax.set_ylabel("gripping spring K_s [N/m]")
     ax.set_title("o held, x dropped (at t)", fontsize=9)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def plot_capacity_map(points: dict, curves: dict, share: float, path, title: str = "") -> Path:
+    """A grasp study's runs over (friction, mass [kg]) against what the hand carries.
+
+    points: {"friction", "mass", "dropped"} arrays, one entry per run; curves: label ->
+    (friction, capacity [kg]) arrays, each drawn with its ``share`` line (dashed). Masses are
+    shown in g."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    mu, mass, dropped = (np.asarray(points[k]) for k in ("friction", "mass", "dropped"))
+    dropped = dropped.astype(bool)
+    ax.scatter(mu[~dropped], 1e3 * mass[~dropped], marker="o", s=14, c="C2", label=f"held ({int((~dropped).sum())})")
+    ax.scatter(mu[dropped], 1e3 * mass[dropped], marker="x", s=18, c="C3", label=f"dropped ({int(dropped.sum())})")
+    for i, (label, (m, cap)) in enumerate(curves.items()):
+        dot = "o" if len(m) < 2 else None  # a study at one friction: the curve is one point
+        line, = ax.plot(m, 1e3 * np.asarray(cap), "-", marker=dot, c="k" if i == 0 else f"C{i + 4}", lw=1.2,
+                        label=f"capacity{label}")
+        ax.plot(m, 1e3 * share * np.asarray(cap), "--", marker=dot, mfc="none", c=line.get_color(), lw=1.0,
+                label=f"{100 * share:.0f} % of capacity{label}")
+    ax.set_xlabel("pad friction coefficient")
+    ax.set_ylabel("object mass [g]")
+    if title:
+        ax.set_title(title, fontsize=9)
+    ax.set_ylim(bottom=0.0)
+    ax.legend(fontsize=7, loc="upper left")
     ax.grid(alpha=0.3)
     return _save(fig, path)

@@ -1,4 +1,5 @@
-"""A grasp study's summary (``summary.md``, ``drops.png``) and the replay of one of its rows.
+"""A grasp study's summary (``summary.md``, ``drops.png``, the drop map over the capacity
+``capacity_map.png`` and ``capacity_map.csv``) and the replay of one of its rows.
 
 Rates carry their binomial standard error sqrt(p (1 - p) / n). The drop rate is also given
 against each drawn input, in four equal-width bins of its drawn range.
@@ -12,6 +13,7 @@ import numpy as np
 import pyarrow as pa
 
 from .draw import draw_inputs
+from .grasp_capacity_view import capacity_section
 from .grasp_run import grasp_metrics, simulate_grasp_run
 from .report_common import drawn_columns, fmt, rate, write_logs
 from .spec_tables import Study
@@ -114,7 +116,10 @@ def _worst(t: pa.Table, study: Study, out: str) -> list[str]:
 def write_grasp_report(out, study: Study, t: pa.Table) -> Path:
     out = Path(out)
     path = out / "summary.md"
-    path.write_text(grasp_summary(t, study, str(out)))
+    text = grasp_summary(t, study, str(out))
+    if t.num_rows:
+        text += "\n".join(capacity_section(t, study, out)) + "\n"
+    path.write_text(text)
     _drops(t, study, out / "drops.png")
     return path
 
