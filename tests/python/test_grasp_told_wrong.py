@@ -1,7 +1,6 @@
 """Told wrong (docs/control.md, "Made, held, placed", "Told the object wrong, adaptation on and
-off"): objects whose
-mass the shaped-locked controller is told 50 % off and whose pad friction 30 % off, the grasp
-made on the support and held on the chapter-7 path, with the dynamic adaptation on and off
+off"): objects whose mass the shaped-locked controller is told 50 % off and whose pad friction
+30 % off, the grasp made on the support and held on the chapter-7 path, with the dynamic adaptation on and off
 (Gamma_Ed = Gamma_Ld = 0) on the same object and rig seed. Judged by the plant's truth (the
 object's ``dropped``), never by a number the controller computes. The cases are the study's
 (bench/grasp_told_wrong_study.py) least squeeze: the friction told 30 % high and the mass
