@@ -10,6 +10,7 @@ Prints, per plant: objects held through the hold, placed (at rest on the support
 the largest slip and how far from where it was picked each object was set down.
 
     python bench/grasp_sequence_study.py [--runs 60] [--seed 5] [--hold 4] [--workers 2]
+        [--estimate-scale 1.2] [--frozen-baseline]
 """
 from __future__ import annotations
 
@@ -38,12 +39,12 @@ def draw(seed: int, runs: int) -> np.ndarray:
 
 
 def run(args) -> dict:
-    plant, (side, mass, friction), rig_seed, hold, told, sequence, scale = args
+    plant, (side, mass, friction), rig_seed, hold, told, sequence, scale, pose = args
     cfg = {"object": {"side": side, "mass": mass}, "contact": {"friction": friction}, "support": {"enabled": sequence}}
     rig = grasp.thesis_gripper(FINGER, FINGER, plant=plant, force=None, seed=rig_seed, config=cfg)
     gains = dict(chapter7.RIG_GAINS if plant == "virtual" else chapter7.GAINS, **told,
                  grip_force_max=CAP[plant], use_camera_tips=plant == "virtual",
-                 sequence=dict(enabled=sequence, hold_time=hold))
+                 sequence=dict(enabled=sequence, hold_time=hold, pose_baseline=pose))
     est = scaled_estimate(FINGER, scale)
     c = grasp_control.ShapedLockedController(est, est, **gains)
     r = grasp.simulate(rig, c, grasp.thesis_reference(), hold + 5.0 if sequence else hold)
@@ -75,17 +76,20 @@ def main() -> None:
                     help="the grasp already made at the start, at the reference's 20 mm width (no support)")
     ap.add_argument("--estimate-scale", type=float, default=1.0,
                     help="the controller's finger model: masses, stiffness and damping times this")
+    ap.add_argument("--frozen-baseline", action="store_true",
+                    help="the free-motion baseline frozen at the touch (sequence.pose_baseline = false)")
     a = ap.parse_args()
     told = dict(TOLD, grip_force_min=a.floor, grip_margin=a.margin)
     objects = draw(a.seed, a.runs)
-    jobs = [(plant, tuple(o), 1000 * a.seed + 7 * i, a.hold, told, not a.no_sequence, a.estimate_scale) for plant in a.plants.split(",")
+    jobs = [(plant, tuple(o), 1000 * a.seed + 7 * i, a.hold, told, not a.no_sequence, a.estimate_scale,
+             not a.frozen_baseline) for plant in a.plants.split(",")
             for i, o in enumerate(objects)]
     with Pool(a.workers) as pool:
         rows = pool.map(run, jobs)
     print(f"objects: {a.runs} from seed {a.seed} (sides 17-24 mm, 5-20 g, friction 0.5-1.0), hold {a.hold:g} s, "
           f"grip_force_min {a.floor:g} N, grip_margin {a.margin:g}"
           f"{', the grasp made at the start (no sequence)' if a.no_sequence else ''}, "
-          f"estimates x {a.estimate_scale:g}\n")
+          f"estimates x {a.estimate_scale:g}{', baseline frozen at the touch' if a.frozen_baseline else ''}\n")
     print("| plant | lifted | held through the hold | placed and released at rest | max slip [mm] (median / max) "
           "| set down from where picked [mm] (median / max) |")
     print("|---|---|---|---|---|---|")

@@ -30,6 +30,7 @@ std::vector<std::string> shapedLockedSignalNames() {
   for (const char* t : {"squeeze_target", "squeeze_need", "load_felt_x", "load_felt_y"}) names.push_back(t);
   for (const char* t : {"grasp_phase", "squeeze_felt", "width_ref"}) names.push_back(t);
   for (const char* t : {"slip_tripped", "slip_use", "slip_squeeze"}) names.push_back(t);
+  for (const char* t : kSegmentTags) names.push_back(std::string("stiffness_error_") + t);
   return names;
 }
 
@@ -243,12 +244,14 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
   tau_.setZero();
   for (std::size_t i = 0; i < 2; ++i) {
     x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = static_[i] = felt_[i] = baseline_[i] = Vec2::Zero();
+    joint_felt_[i] = touch_rest_[i] = Vec2::Zero();
+    fit_[i].reset();
     kin_[i].length = L_hat_.segment<2>(2 * Eigen::Index(i));
     computeKinematics(kin_[i], kin_data_[i], Vec2(m.q.segment<2>(2 * Eigen::Index(i))));
     x_[i] = frame_.pointToGripper(int(i), kin_data_[i].tip);
   }
   seq_.reset(m.t, (x_[0] - x_[1]).norm());
-  baseline_ready_ = false;
+  baseline_ready_ = baseline_in_contact_ = false;
   // A slope-limited command starts from the chambers' pressures (a grasp already made is
   // held, not dropped while the command ramps up from 0); m.p is zero on a vented plant.
   loop_.clear();
@@ -390,8 +393,11 @@ Vec2 ShapedLockedController::staticTipForce(int i, const Vec2& tau) const {
 // the internal force is set: the difference of the pads' forces along the axis (which moves
 // the object along it) stays the locked law's.
 void ShapedLockedController::feltTipForces(const MeasurementT<4>& m) {
-  felt_[0] = staticTipForce(0, model_[0].alpha.cwiseProduct(m.p.head<2>()));
-  felt_[1] = staticTipForce(1, model_[1].alpha.cwiseProduct(m.p.tail<2>()));
+  for (int i = 0; i < 2; ++i) {
+    const std::size_t k = std::size_t(i);
+    joint_felt_[k] = model_[k].alpha.cwiseProduct(m.p.segment<2>(2 * i)) - static_[k];
+    felt_[k] = Jpinv_[k].transpose() * joint_felt_[k];
+  }
 }
 
 // A finger that touches nothing, at rest or moving slowly, feels through the told model only
@@ -400,19 +406,36 @@ void ShapedLockedController::feltTipForces(const MeasurementT<4>& m) {
 // the fingers stand open, and followed while the width is positioned, that baseline is fed
 // forward (so the tips go where the told model says) and taken off what the pads feel (so a
 // squeeze is the contact's). Fed forward, it also integrates whatever force the loops still
-// ask for: the width loop's integral action, at rate 1 / baseline_time. In contact it stays
-// as it was at the touch. Until baseline_time has passed it is the mean of every sample since
-// the start (one noisy sample would be fed forward as a step), then a low-pass of that time.
+// ask for: the width loop's integral action, at rate 1 / baseline_time. In contact it keeps
+// its value at the touch, plus (pose_baseline) the change of the model's error along the pose
+// that the stiffness error fitted in free motion makes: the hold moves the fingers far from
+// the touch's bend. Until baseline_time has passed it is the mean of every sample since the
+// start (one noisy sample would be fed forward as a step), then a low-pass of that time.
 void ShapedLockedController::followBaseline(double dt) {
   baseline_age_ = baseline_ready_ ? baseline_age_ + dt : dt;
+  const bool free = seq_.positionsWidth();
   const double memory = std::min(g_.sequence.baseline_time, baseline_age_);
-  const double a = seq_.positionsWidth() && std::isfinite(memory) ? std::min(1.0, dt / memory) : 0.0;
+  const double a = free && std::isfinite(memory) ? std::min(1.0, dt / memory) : 0.0;
   for (std::size_t k = 0; k < 2; ++k) {
-    baseline_[k] += (baseline_ready_ ? a : 1.0) * (felt_[k] - baseline_[k]);
+    if (free) {
+      baseline_[k] += (baseline_ready_ ? a : 1.0) * (felt_[k] - baseline_[k]);
+      if (g_.sequence.pose_baseline)
+        fit_[k].add(dt, g_.sequence.baseline_time, joint_felt_[k], q_.segment<2>(2 * Eigen::Index(k)));
+    } else {
+      if (!baseline_in_contact_) touch_rest_[k] = baseline_[k] - poseError(k);
+      baseline_[k] = touch_rest_[k] + poseError(k);
+    }
     felt_[k] -= baseline_[k];
     F_[k] += baseline_[k];
   }
+  baseline_in_contact_ = !free;
   baseline_ready_ = true;
+}
+
+// The tip force finger k's fitted stiffness error makes at its pose now: J^+T (K - K_0) q [N].
+Vec2 ShapedLockedController::poseError(std::size_t k) const {
+  const Vec2 qk = q_.segment<2>(2 * Eigen::Index(k));
+  return Jpinv_[k].transpose() * fit_[k].stiffnessError().cwiseProduct(qk);
 }
 
 // The sequence reads the squeeze the pressures make (half the pads' difference along the
@@ -550,6 +573,8 @@ void ShapedLockedController::publishSignals() {
   signals_[k++] = slip_.tripped() ? 1.0 : 0.0;
   signals_[k++] = slip_.use();
   signals_[k++] = slip_.raised();
+  signals_.set(k, stiffnessError(0)); k += 2;
+  signals_.set(k, stiffnessError(1)); k += 2;
 }
 
 }  // namespace softgrip

@@ -8,6 +8,7 @@
 
 #include "softgrip/control/grasp_sequence.hpp"
 #include "softgrip/control/sequenced_grasp_reference.hpp"
+#include "softgrip/control/stiffness_error_fit.hpp"
 
 using namespace softgrip;
 
@@ -178,4 +179,27 @@ TEST(SequencedGraspReference, RunsThePathFromTheLiftAndTakesItBackByMinimumJerk)
     EXPECT_TRUE(ref.at(t).dxL.isApprox(v, 1e-6)) << u;
     EXPECT_TRUE(ref.at(t).ddxL.isApprox(a, 1e-5)) << u;
   }
+}
+
+// The stiffness error fit (stiffness_error_fit.hpp): the slope of a line through the origin,
+// checked against the slope the samples were built with. Plausible bugs: the averages'
+// factors swapped (e q over q), the first sample only, one segment's slope for both.
+TEST(StiffnessErrorFit, ReadsEachSegmentsSlopeFromFreeMotion) {
+  StiffnessErrorFit fit;
+  const Vec2 dK(-0.0136, 0.007);  // told 20 % stiff on segment 1, 10 % soft on segment 2
+  double t = 0.0;
+  for (int k = 0; k < 2000; ++k, t += kDt) {
+    // a slow closing bend, and a pressure reading's noise of 2e-4 N m (bounded, zero mean)
+    const Vec2 q(0.4 + 0.1 * t, 1.6 - 0.2 * t);
+    const Vec2 noise = 2e-4 * Vec2(std::sin(977.0 * t), std::cos(1311.0 * t));
+    fit.add(kDt, 0.5, dK.cwiseProduct(q) + noise, q);
+  }
+  EXPECT_NEAR(fit.stiffnessError()[0], dK[0], 0.02 * std::abs(dK[0]));
+  EXPECT_NEAR(fit.stiffnessError()[1], dK[1], 0.02 * std::abs(dK[1]));
+  EXPECT_NEAR(fit.age(), 2.0, 1e-9);
+  // a segment never bent has no slope to read
+  StiffnessErrorFit flat;
+  flat.add(kDt, 0.5, Vec2(1e-3, 1e-3), Vec2(0.0, 0.5));
+  EXPECT_EQ(flat.stiffnessError()[0], 0.0);
+  EXPECT_NEAR(flat.stiffnessError()[1], 1e-3 / 0.5, 1e-12);
 }

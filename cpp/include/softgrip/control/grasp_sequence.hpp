@@ -54,6 +54,11 @@ struct GraspSequenceSettings {
   /// off what the pads feel (shaped_locked_controller.cpp); taken at the start, followed while
   /// the width is positioned, frozen in contact. inf: the start's value only.
   double baseline_time = 0.5;
+  /// The baseline follows the pose once the pads touch: each segment's stiffness error
+  /// K - K_0, fitted in free motion (stiffness_error_fit.hpp), adds the change
+  /// J^+T (K - K_0) (q - q_touch) of the model's error to the baseline frozen at the touch.
+  /// false: the baseline stays as it was at the touch.
+  bool pose_baseline = true;
   /// @throw std::invalid_argument naming the first bad field.
   void validate() const;
 };
@@ -127,6 +132,8 @@ inline const settings::Table<GraspSequenceSettings>& graspSequenceSettings() {
       number("baseline_time", &C::baseline_time, "s", positive(),
              "the free-motion baseline's time constant (the told model's error, fed forward and taken off the felt forces; inf: the start's only)")
           .orInfinity(),
+      flag("pose_baseline", &C::pose_baseline,
+           "in contact, the baseline follows the pose by the stiffness error fitted in free motion (false: frozen at the touch)"),
   };
   return t;
 }

@@ -35,6 +35,7 @@
 #include "softgrip/control/pressure_allocation.hpp"
 #include "softgrip/control/pressure_loop.hpp"
 #include "softgrip/control/slip_detector.hpp"
+#include "softgrip/control/stiffness_error_fit.hpp"
 #include "softgrip/control/tip_estimator.hpp"
 #include "softgrip/control/velocity_filter.hpp"
 #include "softgrip/model/gripper_frame.hpp"
@@ -179,6 +180,9 @@ class ShapedLockedController final : public GripperControllerT {
   /// The grasp's sequence (its phase is meaningful when gains().sequence.enabled).
   const GraspSequence& sequence() const { return seq_; }
   const SlipDetector& slip() const { return slip_; }
+  /// Finger i's stiffness error K - K_0 per segment [N m/rad], fitted in free motion (zero
+  /// unless the sequence's pose_baseline is on).
+  Vec2 stiffnessError(int i) const { return fit_[std::size_t(i)].stiffnessError(); }
 
  private:
   void fingerKinematics(int i, const MeasurementT<4>& m, const Vec4& dq);
@@ -189,6 +193,7 @@ class ShapedLockedController final : public GripperControllerT {
   GripperReference sequenced(const GripperReference& r) const;
   void feltTipForces(const MeasurementT<4>& m);
   void followBaseline(double dt);
+  Vec2 poseError(std::size_t k) const;
   void advanceSequence(double t, double dt);
   void publishSignals();
 
@@ -216,7 +221,10 @@ class ShapedLockedController final : public GripperControllerT {
   SlipDetector slip_;
   std::array<Vec2, 2> felt_;  // each tip's force the measured pressures make by the told model [N]
   std::array<Vec2, 2> baseline_;  // felt_ in free motion: the told model's error [N] (sequence only)
-  bool baseline_ready_ = false;
+  std::array<Vec2, 2> joint_felt_;  // alpha p - K_0 q - G_0 - D_0 dq per finger [N m]
+  std::array<StiffnessErrorFit, 2> fit_;  // K - K_0 from free motion (pose_baseline)
+  std::array<Vec2, 2> touch_rest_;  // baseline at the touch less its stiffness part [N]
+  bool baseline_ready_ = false, baseline_in_contact_ = false;
   double baseline_age_ = 0.0;  // [s] since the first sample
   double squeeze_ = 0.0;  // the squeeze the command makes by the told model [N]
   PressureAllocationT<4> alloc_;
