@@ -30,7 +30,8 @@ std::vector<std::string> shapedLockedSignalNames() {
   for (const char* t : {"squeeze_target", "squeeze_need", "load_felt_x", "load_felt_y"}) names.push_back(t);
   for (const char* t : {"grasp_phase", "squeeze_felt", "width_ref"}) names.push_back(t);
   for (const char* t : {"slip_tripped", "slip_use", "slip_squeeze"}) names.push_back(t);
-  for (const char* t : kSegmentTags) names.push_back(std::string("stiffness_error_") + t);
+  // finger 1's only: a record carries at most 64 signals (finger 2's: stiffnessError(1))
+  for (const char* t : {"f1s1", "f1s2"}) names.push_back(std::string("stiffness_error_") + t);
   return names;
 }
 
@@ -245,7 +246,9 @@ void ShapedLockedController::reset(const MeasurementT<4>& m) {
   for (std::size_t i = 0; i < 2; ++i) {
     x_[i] = v_[i] = F_[i] = dqr_[i] = ddqr_[i] = sq_[i] = static_[i] = felt_[i] = baseline_[i] = Vec2::Zero();
     joint_felt_[i] = touch_rest_[i] = Vec2::Zero();
-    fit_[i].reset();
+    // the pads touch before the contact is declared: at most the time the reference takes
+    // to run a stall gap past them, and the cue's persistence
+    fit_[i].reset(g_.sequence.stall_gap / g_.sequence.close_speed + 2.0 * g_.sequence.contact_time);
     kin_[i].length = L_hat_.segment<2>(2 * Eigen::Index(i));
     computeKinematics(kin_[i], kin_data_[i], Vec2(m.q.segment<2>(2 * Eigen::Index(i))));
     x_[i] = frame_.pointToGripper(int(i), kin_data_[i].tip);
@@ -435,7 +438,7 @@ void ShapedLockedController::followBaseline(double dt) {
 // The tip force finger k's fitted stiffness error makes at its pose now: J^+T (K - K_0) q [N].
 Vec2 ShapedLockedController::poseError(std::size_t k) const {
   const Vec2 qk = q_.segment<2>(2 * Eigen::Index(k));
-  return Jpinv_[k].transpose() * fit_[k].stiffnessError().cwiseProduct(qk);
+  return Jpinv_[k].transpose() * fit_[k].stiffnessErrorHeldBack().cwiseProduct(qk);
 }
 
 // The sequence reads the squeeze the pressures make (half the pads' difference along the
@@ -574,7 +577,6 @@ void ShapedLockedController::publishSignals() {
   signals_[k++] = slip_.use();
   signals_[k++] = slip_.raised();
   signals_.set(k, stiffnessError(0)); k += 2;
-  signals_.set(k, stiffnessError(1)); k += 2;
 }
 
 }  // namespace softgrip

@@ -203,3 +203,25 @@ TEST(StiffnessErrorFit, ReadsEachSegmentsSlopeFromFreeMotion) {
   EXPECT_EQ(flat.stiffnessError()[0], 0.0);
   EXPECT_NEAR(flat.stiffnessError()[1], 1e-3 / 0.5, 1e-12);
 }
+
+// The slope used in contact leaves out the last held_back seconds: the pads press before the
+// contact is declared. Plausible bugs: the newest snapshot read, snapshots never taken.
+TEST(StiffnessErrorFit, TheHeldBackSlopeLeavesOutTheTouch) {
+  StiffnessErrorFit fit;
+  fit.reset(0.24);
+  const Vec2 dK(-0.0136, -0.014), touch(0.05, 0.02);  // [N m/rad]; the pads' torque [N m]
+  double t = 0.0;
+  EXPECT_EQ(fit.stiffnessErrorHeldBack(), Vec2::Zero());  // nothing held back yet
+  for (; t < 1.0 - 1e-9; t += kDt) {
+    const Vec2 q(0.3 + 0.1 * t, 2.0 - 0.3 * t);
+    fit.add(kDt, 0.5, dK.cwiseProduct(q), q);
+  }
+  for (; t < 1.12 - 1e-9; t += kDt) {  // 0.12 s of the pads pressing
+    const Vec2 q(0.3 + 0.1 * t, 2.0 - 0.3 * t);
+    fit.add(kDt, 0.5, dK.cwiseProduct(q) + touch, q);
+  }
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(fit.stiffnessErrorHeldBack()[j], dK[j], 1e-9 * std::abs(dK[j])) << j;
+    EXPECT_GT(std::abs(fit.stiffnessError()[j] - dK[j]), 0.05 * std::abs(dK[j])) << j;
+  }
+}

@@ -180,9 +180,9 @@ class ShapedLockedController final : public GripperControllerT {
   /// The grasp's sequence (its phase is meaningful when gains().sequence.enabled).
   const GraspSequence& sequence() const { return seq_; }
   const SlipDetector& slip() const { return slip_; }
-  /// Finger i's stiffness error K - K_0 per segment [N m/rad], fitted in free motion (zero
-  /// unless the sequence's pose_baseline is on).
-  Vec2 stiffnessError(int i) const { return fit_[std::size_t(i)].stiffnessError(); }
+  /// Finger i's stiffness error K - K_0 per segment [N m/rad], fitted in free motion up to
+  /// the fit's hold-back before now (zero unless the sequence's pose_baseline is on).
+  Vec2 stiffnessError(int i) const { return fit_[std::size_t(i)].stiffnessErrorHeldBack(); }
 
  private:
   void fingerKinematics(int i, const MeasurementT<4>& m, const Vec4& dq);
