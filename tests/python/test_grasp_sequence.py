@@ -121,3 +121,32 @@ def test_a_told_model_that_is_off_still_closes_on_its_reference_and_makes_the_gr
     assert abs(width[load] - side) <= 0.5e-3 and r.t[load] >= (0.034 - side) / 0.01 - 0.05, (r.t[load], width[load])
     assert not r.dropped, r.drop_time
     assert set(phase) == set(range(len(PHASES)))
+
+
+@pytest.mark.parametrize("plant, tolerance", [("ideal", 0.01), ("virtual", 0.10)])
+def test_the_stiffness_error_is_fitted_from_the_free_closing(plant, tolerance):
+    """Told K 20 % stiff (masses and D right): the slope the controller fits in free motion
+    (alpha p - K_0 q - G_0 - D_0 dq against q, per segment) is the true K - K_0 of the two
+    models the test built. Finger 1's segments (the record carries finger 1's only). On the
+    virtual rig the pressures and angles are noisy and filtered: 10 %."""
+    est = scaled_estimate(FINGER, 1.0, stiffness=1.2)
+    r = made_grasp(plant, 0.020, 0.012, 0.7, hold=1.0, estimate=est)
+    hold = np.argmax(r.signals["grasp_phase"] == 2)
+    fitted = np.array([r.signals["stiffness_error_f1s1"][hold], r.signals["stiffness_error_f1s2"][hold]])
+    true = np.asarray(FINGER.stiffness) - np.asarray(est.stiffness)
+    assert np.all(np.abs(fitted - true) <= tolerance * np.abs(true)), (fitted, true)
+
+
+def test_a_model_told_too_stiff_holds_with_the_baseline_that_follows_the_pose():
+    """Masses, K and D told 20 % high, on the virtual rig: an object of the study (seed 47,
+    the first) dropped 2.8 s into the hold with the baseline frozen at the touch, whose
+    model error is the touch's pose's while the path moves the fingers; with the baseline
+    following the pose it is held and placed. Judged by the plant's drop flag."""
+    est = scaled_estimate(FINGER, 1.2)
+    rng = np.random.default_rng(47)  # bench/grasp_sequence_study.py's draw, its first object
+    side, mass, friction = (rng.uniform(lo, hi, 60)[0] for lo, hi in ((0.017, 0.024), (0.005, 0.020), (0.5, 1.0)))
+    frozen = made_grasp("virtual", side, mass, friction, hold=4.0, seed=47000, estimate=est, pose_baseline=False)
+    assert frozen.dropped
+    r = made_grasp("virtual", side, mass, friction, hold=4.0, seed=47000, estimate=est)
+    assert not r.dropped, r.drop_time
+    assert r.signals["grasp_phase"][-1] == 6
