@@ -139,7 +139,7 @@ def test_the_stiffness_error_is_fitted_from_the_free_closing(plant, tolerance):
 
 def test_a_model_told_too_stiff_holds_with_the_baseline_that_follows_the_pose():
     """Masses, K and D told 20 % high, on the virtual rig: an object of the study (seed 47,
-    the first) dropped 2.8 s into the hold with the baseline frozen at the touch, whose
+    the first) dropped 3.8 s into the hold with the baseline frozen at the touch, whose
     model error is the touch's pose's while the path moves the fingers; with the baseline
     following the pose it is held and placed. Judged by the plant's drop flag."""
     est = scaled_estimate(FINGER, 1.2)
