@@ -8,6 +8,7 @@
 
 #include "softgrip/control/grasp_sequence.hpp"
 #include "softgrip/control/sequenced_grasp_reference.hpp"
+#include "softgrip/control/stiffness_error_fit.hpp"
 
 using namespace softgrip;
 
@@ -177,5 +178,50 @@ TEST(SequencedGraspReference, RunsThePathFromTheLiftAndTakesItBackByMinimumJerk)
     const Vec2 a = (ref.at(t + h).dxL - ref.at(t - h).dxL) / (2 * h);
     EXPECT_TRUE(ref.at(t).dxL.isApprox(v, 1e-6)) << u;
     EXPECT_TRUE(ref.at(t).ddxL.isApprox(a, 1e-5)) << u;
+  }
+}
+
+// The stiffness error fit (stiffness_error_fit.hpp): the slope of a line through the origin,
+// checked against the slope the samples were built with. Plausible bugs: the averages'
+// factors swapped (e q over q), the first sample only, one segment's slope for both.
+TEST(StiffnessErrorFit, ReadsEachSegmentsSlopeFromFreeMotion) {
+  StiffnessErrorFit fit;
+  const Vec2 dK(-0.0136, 0.007);  // told 20 % stiff on segment 1, 10 % soft on segment 2
+  double t = 0.0;
+  for (int k = 0; k < 2000; ++k, t += kDt) {
+    // a slow closing bend, and a pressure reading's noise of 2e-4 N m (bounded, zero mean)
+    const Vec2 q(0.4 + 0.1 * t, 1.6 - 0.2 * t);
+    const Vec2 noise = 2e-4 * Vec2(std::sin(977.0 * t), std::cos(1311.0 * t));
+    fit.add(kDt, 0.5, dK.cwiseProduct(q) + noise, q);
+  }
+  EXPECT_NEAR(fit.stiffnessError()[0], dK[0], 0.02 * std::abs(dK[0]));
+  EXPECT_NEAR(fit.stiffnessError()[1], dK[1], 0.02 * std::abs(dK[1]));
+  EXPECT_NEAR(fit.age(), 2.0, 1e-9);
+  // a segment never bent has no slope to read
+  StiffnessErrorFit flat;
+  flat.add(kDt, 0.5, Vec2(1e-3, 1e-3), Vec2(0.0, 0.5));
+  EXPECT_EQ(flat.stiffnessError()[0], 0.0);
+  EXPECT_NEAR(flat.stiffnessError()[1], 1e-3 / 0.5, 1e-12);
+}
+
+// The slope used in contact leaves out the last held_back seconds: the pads press before the
+// contact is declared. Plausible bugs: the newest snapshot read, snapshots never taken.
+TEST(StiffnessErrorFit, TheHeldBackSlopeLeavesOutTheTouch) {
+  StiffnessErrorFit fit;
+  fit.reset(0.24);
+  const Vec2 dK(-0.0136, -0.014), touch(0.05, 0.02);  // [N m/rad]; the pads' torque [N m]
+  double t = 0.0;
+  EXPECT_EQ(fit.stiffnessErrorHeldBack(), Vec2::Zero());  // nothing held back yet
+  for (; t < 1.0 - 1e-9; t += kDt) {
+    const Vec2 q(0.3 + 0.1 * t, 2.0 - 0.3 * t);
+    fit.add(kDt, 0.5, dK.cwiseProduct(q), q);
+  }
+  for (; t < 1.12 - 1e-9; t += kDt) {  // 0.12 s of the pads pressing
+    const Vec2 q(0.3 + 0.1 * t, 2.0 - 0.3 * t);
+    fit.add(kDt, 0.5, dK.cwiseProduct(q) + touch, q);
+  }
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(fit.stiffnessErrorHeldBack()[j], dK[j], 1e-9 * std::abs(dK[j])) << j;
+    EXPECT_GT(std::abs(fit.stiffnessError()[j] - dK[j]), 0.05 * std::abs(dK[j])) << j;
   }
 }
