@@ -138,15 +138,27 @@ def test_the_stiffness_error_is_fitted_from_the_free_closing(plant, tolerance):
 
 
 def test_a_model_told_too_stiff_holds_with_the_baseline_that_follows_the_pose():
-    """Masses, K and D told 20 % high, on the virtual rig: an object of the study (seed 47,
-    the first) dropped 3.8 s into the hold with the baseline frozen at the touch, whose
-    model error is the touch's pose's while the path moves the fingers; with the baseline
-    following the pose it is held and placed. Judged by the plant's drop flag."""
+    """Masses, K and D told 20 % high, on the virtual rig, an object of the study (seed 47,
+    the first). With the baseline frozen at the touch, the model's error along the path is
+    read as load: the felt need per pad swings up to about twice what it does with the
+    baseline that follows the pose, the target sits at the 0.8 N cap, and the plant's pads are
+    squeezed about 1.5 times as hard. With the baseline following the pose the object is held
+    and placed, by the plant's drop flag. (Whether the frozen run then drops is chaotic: it
+    dropped 3.8 s into the hold before the kinematics' frames were chained by products, and
+    is held after; the squeeze it makes is what the baseline decides.)"""
     est = scaled_estimate(FINGER, 1.2)
     rng = np.random.default_rng(47)  # bench/grasp_sequence_study.py's draw, its first object
     side, mass, friction = (rng.uniform(lo, hi, 60)[0] for lo, hi in ((0.017, 0.024), (0.005, 0.020), (0.5, 1.0)))
     frozen = made_grasp("virtual", side, mass, friction, hold=4.0, seed=47000, estimate=est, pose_baseline=False)
-    assert frozen.dropped
     r = made_grasp("virtual", side, mass, friction, hold=4.0, seed=47000, estimate=est)
     assert not r.dropped, r.drop_time
     assert r.signals["grasp_phase"][-1] == 6
+
+    def held(run, values):
+        return values[run.signals["grasp_phase"] == 2]
+
+    need_frozen, need = (np.max(held(x, x.signals["squeeze_need"])) for x in (frozen, r))
+    assert need_frozen >= 1.5 * need, (need_frozen, need)  # measured 0.71 against 0.36 N
+    assert np.max(held(frozen, frozen.signals["squeeze_target"])) >= 0.8 - 1e-9  # the cap
+    normal_frozen, normal = (np.max(np.abs(held(x, x.normal_force))) for x in (frozen, r))
+    assert normal_frozen >= 1.3 * normal, (normal_frozen, normal)  # the plant's: 1.39 against 0.89 N
