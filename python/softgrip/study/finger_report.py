@@ -13,7 +13,7 @@ import numpy as np
 import pyarrow as pa
 
 from .finger_run import simulate_run
-from .report_common import WORST, drawn_columns, fmt, rate, write_logs
+from .report_common import drawn_columns, rate, worst_cases, write_replay
 from .spec_tables import Study
 
 __all__ = ["finger_summary", "write_finger_report", "replay_finger", "worst_rows"]
@@ -87,18 +87,8 @@ def worst_rows(rows: list[dict], controller: str) -> list[int]:
 
 
 def _worst(t: pa.Table, study: Study, out: str) -> list[str]:
-    rows = t.to_pylist()
-    inputs = drawn_columns(t, study)
-    lines = ["", f"## Worst cases ({WORST} per controller, by RMSE)", "",
-             "Re-run one with `softgrip sweep --replay " + out + " ROW` (its rig log and plots; with `--mcap` "
-             "the log as MCAP too).", ""]
-    for c in study.controllers:
-        for k in worst_rows(rows, c)[:WORST]:
-            r = rows[k]
-            shown = ", ".join(f"{n}={fmt(r[n])}" for n in inputs if r.get(n) is not None)
-            lines.append(f"- row {k}: {c}, run {r['run']}, RMSE {r['rmse']:.4f} rad, faults "
-                         f"{r['fault_samples']}: {shown}")
-    return lines
+    return worst_cases(t, study, out, drawn_columns(t, study), worst_rows, "by RMSE",
+                       lambda r: f"RMSE {r['rmse']:.4f} rad, faults {r['fault_samples']}")
 
 
 def write_finger_report(out, study: Study, t: pa.Table) -> Path:
@@ -138,10 +128,7 @@ def replay_finger(out: Path, row: int, stored: dict, study: Study, mcap: bool = 
     res, _, _ = simulate_run(study, int(stored["run"]), stored["controller"])
     late = res.t >= study.transient
     rmse = float(np.sqrt(np.mean(res.error[late] ** 2)))
-    folder = Path(out) / f"replay-{row}"
-    folder.mkdir(exist_ok=True)
-    res.record.settings.update({"study": str(out), "row": row, "run": int(stored["run"])})
-    write_logs(res.record, folder, mcap)
+    folder = write_replay(res.record, out, row, int(stored["run"]), mcap)
     _plot_run(res, folder / "run.png", f"row {row}: {stored['controller']}, run {stored['run']}")
     return folder, rmse
 

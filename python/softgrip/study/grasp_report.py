@@ -15,12 +15,11 @@ import pyarrow as pa
 from .draw import draw_inputs
 from .grasp_capacity_view import capacity_section
 from .grasp_run import grasp_metrics, simulate_grasp_run
-from .report_common import drawn_columns, fmt, rate, write_logs
+from .report_common import WORST, drawn_columns, rate, worst_cases, write_replay
 from .spec_tables import Study
 
 __all__ = ["grasp_summary", "write_grasp_report", "replay_grasp", "worst_rows", "WORST", "BINS"]
 
-WORST = 5
 BINS = 4
 
 
@@ -96,21 +95,15 @@ def worst_rows(rows: list[dict], controller: str) -> list[int]:
 
 
 def _worst(t: pa.Table, study: Study, out: str) -> list[str]:
-    rows = t.to_pylist()
-    inputs = _drawn(t, study)
-    lines = ["", f"## Worst cases ({WORST} per controller: drops first, earliest first, then by locked RMSE)", "",
-             "Re-run one with `softgrip sweep --replay " + out + " ROW` (its log and plot; with `--mcap` the "
-             "log as MCAP too).", ""]
-    for c in study.controllers:
-        for k in worst_rows(rows, c)[:WORST]:
-            r = rows[k]
-            shown = ", ".join(f"{n}={fmt(r[n])}" for n in inputs if r.get(n) is not None)
-            what = (f"not started ({r['error']})" if r["error"] else
-                    f"dropped at {r['drop_time']:.3f} s" if r["dropped"] else "held")
-            lines.append(f"- row {k}: {c}, run {r['run']}, {what}, locked RMSE x/y "
-                         f"{1e3 * r['rmse_locked_x']:.2f}/{1e3 * r['rmse_locked_y']:.2f} mm, max slip "
-                         f"{1e3 * r['max_slip']:.2f} mm, faults {r['fault_samples']}: {shown}")
-    return lines
+    return worst_cases(t, study, out, _drawn(t, study), worst_rows,
+                       "drops first, earliest first, then by locked RMSE", _worst_case)
+
+
+def _worst_case(r: dict) -> str:
+    what = (f"not started ({r['error']})" if r["error"] else
+            f"dropped at {r['drop_time']:.3f} s" if r["dropped"] else "held")
+    return (f"{what}, locked RMSE x/y {1e3 * r['rmse_locked_x']:.2f}/{1e3 * r['rmse_locked_y']:.2f} mm, "
+            f"max slip {1e3 * r['max_slip']:.2f} mm, faults {r['fault_samples']}")
 
 
 def write_grasp_report(out, study: Study, t: pa.Table) -> Path:
@@ -156,10 +149,7 @@ def replay_grasp(out: Path, row: int, stored: dict, study: Study, mcap: bool = F
 
     values = draw_inputs(study, int(stored["run"]))
     res, _ = simulate_grasp_run(study, values, stored["controller"])
-    folder = Path(out) / f"replay-{row}"
-    folder.mkdir(exist_ok=True)
-    res.record.settings.update({"study": str(out), "row": row, "run": int(stored["run"])})
-    write_logs(res.record, folder, mcap)
+    folder = write_replay(res.record, out, row, int(stored["run"]), mcap)
     what = f"dropped at {res.drop_time:.2f} s" if res.dropped else "held"
     plot_systems({f"row {row}: {stored['controller']}, run {stored['run']} ({what})": res}, folder / "run.png")
     return folder, grasp_metrics(study, res)

@@ -1,18 +1,20 @@
 """What the reports of every kind of study share: a rate with its binomial standard error,
-the drawn input columns, a number as the tables print it, and a replay's logs.
+the drawn input columns, a number as the tables print it, the worst-cases section, and a
+replay's folder and logs.
 """
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Callable
 
 import pyarrow as pa
 
 from . import distributions as D
 from .spec_tables import Study
 
-__all__ = ["rate", "drawn_columns", "fmt", "write_logs", "WORST"]
+__all__ = ["rate", "drawn_columns", "fmt", "worst_cases", "write_logs", "write_replay", "WORST"]
 
 WORST = 5  # worst cases listed per controller
 
@@ -32,6 +34,33 @@ def drawn_columns(t: pa.Table, study: Study) -> list[str]:
 
 def fmt(v) -> str:
     return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+def worst_cases(t: pa.Table, study: Study, out: str, inputs: list[str], order: Callable,
+                ordered_by: str, describe: Callable) -> list[str]:
+    """The summary's worst cases: per controller its first ``WORST`` rows in
+    ``order(rows, controller)`` (the kind's ``worst_rows``, described as ``ordered_by``), each
+    as ``describe(row)`` and its drawn ``inputs``, and how to replay one."""
+    rows = t.to_pylist()
+    lines = ["", f"## Worst cases ({WORST} per controller, {ordered_by})", "",
+             f"Re-run one with `softgrip sweep --replay {out} ROW` (its log and plot; with `--mcap` "
+             "the log as MCAP too).", ""]
+    for c in study.controllers:
+        for k in order(rows, c)[:WORST]:
+            r = rows[k]
+            shown = ", ".join(f"{n}={fmt(r[n])}" for n in inputs if r.get(n) is not None)
+            lines.append(f"- row {k}: {c}, run {r['run']}, {describe(r)}: {shown}")
+    return lines
+
+
+def write_replay(rec, out, row: int, run: int, mcap: bool) -> Path:
+    """A replayed row's folder ``out/replay-ROW`` with its record (:func:`write_logs`), whose
+    settings name the study folder, the row and the run."""
+    folder = Path(out) / f"replay-{row}"
+    folder.mkdir(exist_ok=True)
+    rec.settings.update({"study": str(out), "row": row, "run": run})
+    write_logs(rec, folder, mcap)
+    return folder
 
 
 def write_logs(rec, folder: Path, mcap: bool) -> None:
