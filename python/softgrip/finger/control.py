@@ -26,7 +26,7 @@ import numpy as np
 
 from .. import _core
 from ..rig.record import Record
-from ..rig.views import RecordViews
+from ..rig.views import RecordViews, run_fields
 from ..rig.log import RigLog
 
 Controller = _core.Controller
@@ -227,20 +227,10 @@ class ClosedLoopResult(RecordViews):
     def from_record(cls, rec: Record) -> "ClosedLoopResult":
         """The result of a joint-space run from its record (one finger, or a hand: tip and
         f_tip are then (k, 2K), x1, y1, x2, y2, ...)."""
-        c = rec.columns
-
-        def xy(x, y):  # per finger (T, K) each -> (T, 2K) interleaved
-            return np.stack([rec.per_finger(x), rec.per_finger(y)], axis=2).reshape(len(rec.t), -1)
-
-        return cls(t=rec.t, q=rec.flat("q_true"), dq=rec.flat("dq_true"), q_meas=rec.flat("q"),
-                   p_meas=rec.flat("p"), p_cmd=rec.flat("p_cmd"), p_chamber=rec.flat("p_chamber"),
+        return cls(**run_fields(rec), dq=rec.flat("dq_true"), p_meas=rec.flat("p"),
                    qd=rec.flat("qd"), dqd=rec.flat("dqd"), ddqd=rec.flat("ddqd"),
-                   tip=xy("x_tip", "y_tip"), f_tip=xy("fx", "fy"),
-                   fault=rec.fault, signals=rec.signals, lyapunov=c.get("lyapunov"),
-                   controller=rec.settings.get("controller", ""), record=rec)
-
-    def to_record(self) -> Record:
-        return self.record
+                   tip=rec.per_finger_xy("x_tip", "y_tip"), f_tip=rec.per_finger_xy("fx", "fy"),
+                   lyapunov=rec.columns.get("lyapunov"))
 
     @property
     def error(self) -> np.ndarray:

@@ -30,7 +30,7 @@ import numpy as np
 
 from .. import _core
 from ..rig.record import Record
-from ..rig.views import RecordViews
+from ..rig.views import RecordViews, run_fields
 from .workspace import finger_base, to_finger
 from ..tip.inverse_kinematics import inverse_kinematics
 
@@ -185,26 +185,19 @@ class GraspResult(RecordViews):
     @classmethod
     def from_record(cls, rec: Record) -> "GraspResult":
         """The result of a gripper run from its record (two fingers of two segments)."""
-        c = rec.columns
-        xy = lambda a, b: np.column_stack([c[a], c[b]])  # noqa: E731
-        ref = {key: xy(a, b) for key, (a, b) in {
+        ref = {key: rec.stack(a, b) for key, (a, b) in {
             "xL": ("xL_ref", "yL_ref"), "dxL": ("dxL_ref", "dyL_ref"), "ddxL": ("ddxL_ref", "ddyL_ref"),
             "xE": ("xE_ref", "yE_ref"), "dxE": ("dxE_ref", "dyE_ref"), "ddxE": ("ddxE_ref", "ddyE_ref")}.items()}
-        tip = np.column_stack([c["x_tip_f1"], c["y_tip_f1"], c["x_tip_f2"], c["y_tip_f2"]])
-        obj = lambda *names: np.column_stack([c[nm] for nm in names])  # noqa: E731
         out = rec.outcome
-        return cls(t=rec.t, q=rec.flat("q_true"), q_meas=rec.flat("q"), p_cmd=rec.flat("p_cmd"),
-                   p_chamber=rec.flat("p_chamber"), tip=tip, object=obj("object_x", "object_y", "object_angle"),
-                   object_velocity=obj("object_dx", "object_dy", "object_dangle"),
-                   normal_force=obj("normal_force_c1", "normal_force_c2"),
-                   tangential_force=obj("tangential_force_c1", "tangential_force_c2"),
-                   slip=obj("slip_c1", "slip_c2"), in_contact=obj("in_contact_c1", "in_contact_c2").astype(bool),
-                   reference=ref, fault=rec.fault, dropped=bool(out.get("dropped", False)),
-                   drop_time=float(out.get("drop_time", -1.0)), object_enabled=bool(out.get("object_enabled", True)),
-                   signals=rec.signals, controller=rec.settings.get("controller", ""), record=rec)
-
-    def to_record(self) -> Record:
-        return self.record
+        return cls(**run_fields(rec), tip=rec.per_finger_xy("x_tip", "y_tip"),
+                   object=rec.stack("object_x", "object_y", "object_angle"),
+                   object_velocity=rec.stack("object_dx", "object_dy", "object_dangle"),
+                   normal_force=rec.stack("normal_force_c1", "normal_force_c2"),
+                   tangential_force=rec.stack("tangential_force_c1", "tangential_force_c2"),
+                   slip=rec.stack("slip_c1", "slip_c2"),
+                   in_contact=rec.stack("in_contact_c1", "in_contact_c2").astype(bool),
+                   reference=ref, dropped=bool(out.get("dropped", False)),
+                   drop_time=float(out.get("drop_time", -1.0)), object_enabled=bool(out.get("object_enabled", True)))
 
     @property
     def locked(self) -> np.ndarray:

@@ -113,6 +113,18 @@ class Record:
             return None
         return np.stack([self.columns[nm] for nm in names], axis=1)
 
+    def per_finger_xy(self, x: str, y: str) -> Optional[np.ndarray]:
+        """Per-finger columns ``x`` and ``y`` (a tip, a tip force) as (T, 2K): x1, y1, x2, y2, ...,
+        or None when absent."""
+        px, py = self.per_finger(x), self.per_finger(y)
+        if px is None or py is None:
+            return None
+        return np.stack([px, py], axis=2).reshape(len(self), 2 * self.fingers)
+
+    def stack(self, *names: str) -> np.ndarray:
+        """Columns ``names`` side by side, (T, len(names)) (a reference's x and y, an object's pose)."""
+        return np.column_stack([self.columns[nm] for nm in names])
+
     def flat(self, base: str) -> Optional[np.ndarray]:
         """:meth:`per_segment` as (T, K * n), finger-major."""
         a = self.per_segment(base)

@@ -30,7 +30,7 @@ import numpy as np
 
 from .. import _core
 from ..rig.record import Record
-from ..rig.views import RecordViews
+from ..rig.views import RecordViews, run_fields
 
 TipReference = _core.TipReference
 TipController = _core.TipController
@@ -123,16 +123,11 @@ class TipRunResult(RecordViews):
     def from_record(cls, rec: Record) -> "TipRunResult":
         """The result of a fingertip run from its record."""
         c = rec.columns
-        xy = lambda a, b: np.column_stack([c[a], c[b]])  # noqa: E731
         camera = {nm: c[nm] for nm in ("tip_t", "tip_x", "tip_y", "tip_valid", "tip_seq") if nm in c}
-        return cls(t=rec.t, q=rec.flat("q_true"), dq=rec.flat("dq_true"), q_meas=rec.flat("q"),
-                   p_cmd=rec.flat("p_cmd"), p_chamber=rec.flat("p_chamber"), tip=xy("x_tip", "y_tip"),
-                   f_tip=xy("fx", "fy"), xd=xy("xd_x", "xd_y"), dxd=xy("dxd_x", "dxd_y"),
-                   ddxd=xy("ddxd_x", "ddxd_y"), fault=rec.fault, camera=camera, signals=rec.signals,
-                   lyapunov=c.get("lyapunov"), controller=rec.settings.get("controller", ""), record=rec)
-
-    def to_record(self) -> Record:
-        return self.record
+        return cls(**run_fields(rec), dq=rec.flat("dq_true"), tip=rec.per_finger_xy("x_tip", "y_tip"),
+                   f_tip=rec.per_finger_xy("fx", "fy"), xd=rec.stack("xd_x", "xd_y"),
+                   dxd=rec.stack("dxd_x", "dxd_y"), ddxd=rec.stack("ddxd_x", "ddxd_y"), camera=camera,
+                   lyapunov=c.get("lyapunov"))
 
     @property
     def error(self) -> np.ndarray:
