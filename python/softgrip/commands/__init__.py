@@ -1,7 +1,20 @@
 """The subcommands of ``softgrip``, one module each (the table is :data:`softgrip.cli.COMMANDS`),
-and what they share: the error a user can fix and the argument types."""
+and what they share: the error a user can fix, the argument types and the finger a
+``--params`` file names."""
 
 from __future__ import annotations
+
+
+def finger_from_params(path, require_dynamics: bool = True):
+    """(finger, where it came from): the finger of a parameter JSON (``softgrip identify --out``;
+    with ``require_dynamics=False`` its lengths and masses suffice) or, without a path, the
+    thesis finger."""
+    from ..finger.identification import load_parameters
+    from ..finger.model import Finger
+
+    if path:
+        return load_parameters(path, require_dynamics=require_dynamics)[0], str(path)
+    return Finger.thesis(), "thesis Table 3.2"
 
 
 def positive(what: str):

@@ -7,21 +7,14 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-
-def _load_finger(params):
-    from ..finger.model import Finger
-    from ..finger.identification import load_parameters
-
-    if params:
-        return load_parameters(params, require_dynamics=False)[0], params
-    return Finger.thesis(), "thesis Table 3.2"
+from . import finger_from_params
 
 
 def _calibrate_log(path, args):
     from ..finger.calibration import calibrate, read_jig_csv
     from ..rig.record import read
 
-    finger, _ = _load_finger(args.params)
+    finger, _ = finger_from_params(args.params, require_dynamics=False)
     jig = read_jig_csv(args.jig) if args.jig else None
     return calibrate(read(path), finger, jig=jig, settle=args.settle, min_hold=args.min_hold,
                      min_step=args.min_step, max_angle_se=args.max_angle_se)
@@ -91,7 +84,7 @@ def _run(args) -> int:
         raise ValueError("--out writes a copy of --config: give the rig.toml the log was recorded with")
     cal = _calibrate_log(args.log, args)
     print(f"{args.log}: {cal.angle_source} angles, log to t = {cal.t_end:.1f} s; lengths from "
-          f"{_load_finger(args.params)[1]}")
+          f"{finger_from_params(args.params, require_dynamics=False)[1]}")
     _print_estimates(cal)
     if args.json:
         from ..rig.log import atomic_write_text

@@ -31,13 +31,11 @@ def _numbers(what: str):
 
 
 def _capacity(args) -> int:
-    from . import UserError
-    from ..finger.model import Finger
+    from . import UserError, finger_from_params
     from ..hands.capacity import GRAVITY, capacity
-    from ..finger.identification import load_parameters
     from ..rig.log import atomic_write_text
 
-    finger = load_parameters(args.params)[0] if args.params else Finger.thesis()
+    finger, _ = finger_from_params(args.params)
     side, sep = args.side * 1e-3, args.base_separation * 1e-3
     if side >= sep:
         raise UserError(f"--side {args.side} mm must be below --base-separation {args.base_separation} mm")

@@ -13,14 +13,10 @@ FORCE_BINS = (0.0, 0.1, 0.2, 0.3, 0.4, 0.5)
 
 def _identify_compliance(args) -> int:
     from ..finger.compliance import identify_compliance, joint_names, read_compliance_csv
-    from ..finger.model import Finger
-    from ..finger.identification import load_parameters
+    from . import finger_from_params
 
     data = read_compliance_csv(args.log)
-    if args.params:
-        finger, source = load_parameters(args.params, require_dynamics=False)[0], args.params
-    else:
-        finger, source = Finger.thesis(), "thesis Table 3.2"
+    finger, source = finger_from_params(args.params, require_dynamics=False)
     res = identify_compliance(finger, data)
     mm = 1e3
     print(f"{args.log}: {len(data)} steady-state samples, |F| up to "

@@ -6,16 +6,14 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from . import UserError
+from . import UserError, finger_from_params
 
 
 def run(args) -> int:
     from .. import _core
-    from ..finger.model import Finger
-    from ..finger.identification import load_parameters
     from ..finger.excitation import make_protocol, run_on_rig
 
-    truth = load_parameters(args.truth)[0] if args.truth else Finger.thesis()
+    truth, _ = finger_from_params(args.truth)
     config = None
     if args.config:
         try:

@@ -7,7 +7,7 @@ import json
 
 import numpy as np
 
-from . import positive
+from . import finger_from_params, positive
 
 #: Reference CSV: t [s] and x, y [m], or t and x_mm, y_mm [mm] (base frame).
 REFERENCE_COLUMNS = (("x", "y", 1.0), ("x_mm", "y_mm", 1e-3))
@@ -31,22 +31,13 @@ def read_reference(path):
                                  f"header has {list(log.columns)}", line=1)
 
 
-def _finger(args):
-    from ..finger.model import Finger
-    from ..finger.identification import load_parameters
-
-    if args.params:
-        return load_parameters(args.params)[0], args.params
-    return Finger.thesis(), "thesis Table 3.2"
-
-
 def _workspace(args) -> int:
     from ..tip.inverse_kinematics import Reach
     from ..tip.workspace import THESIS_CHAPTER6_PATH, check_path, kinematic_tips, nearest_reachable_path, q_max, static_tips
 
     if args.check and args.thesis:
         raise _user_error("give --check REFERENCE.csv or --thesis 6, not both")
-    finger, source = _finger(args)
+    finger, source = finger_from_params(args.params)
     mm = 1e3
     L = ", ".join(f"{v * mm:.1f}" for v in finger.lengths)
     print(f"finger: {source} (lengths {L} mm), p_max {args.p_max:g} bar")
