@@ -62,15 +62,15 @@ def _capacity(args) -> int:
 
 
 def _plot(path, rows, args) -> None:
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..plot.figure import save_figure
 
     mu = np.array([r[0] for r in rows])
     cap = np.array([1e3 * r[1].mass for r in rows])
     M, U = np.meshgrid(args.masses, mu)
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    fig = Figure(figsize=(6, 4.5), layout="tight")
+    ax = fig.subplots()
     ok = M <= cap[:, None]
     ax.scatter(M[ok], U[ok], marker="o", color="tab:green", label="within capacity")
     ax.scatter(M[~ok], U[~ok], marker="x", color="tab:red", label="beyond: no squeeze holds it")
@@ -79,9 +79,7 @@ def _plot(path, rows, args) -> None:
     ax.set_ylabel("pad friction coefficient")
     ax.set_title(f"what the hand carries: p_max {args.p_max:g} bar, side {args.side:g} mm")
     ax.legend(loc="lower right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 def register(sub) -> None:

@@ -138,15 +138,16 @@ def _write_csv(rows: list[dict], path: Path) -> Path:
 
 
 def _plots(runs: list[Run], out: Path, transient: float) -> list[Path]:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+
+    from ..plot.figure import save_figure
 
     figs = []
     thesis_runs = [r for r in runs if r.thesis_protocol]
     for r in thesis_runs:
         res = r.result
-        fig, ax = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+        fig = Figure(figsize=(9, 8), layout="tight")
+        ax = fig.subplots(3, 1, sharex=True)
         for i, c in enumerate(("C0", "C1")):
             ax[0].plot(res.t, res.qd[:, i], "--", color=c, lw=1, label=f"q_d{i + 1}")
             ax[0].plot(res.t, res.q[:, i], color=c, lw=1.2, label=f"q_{i + 1}")
@@ -163,16 +164,13 @@ def _plots(runs: list[Run], out: Path, transient: float) -> list[Path]:
             a.legend(loc="upper right", fontsize=7, ncol=4)
         ax[0].set_title(f"{r.controller}, {r.mode} motion (thesis protocol); grey line: end of "
                         f"the excluded transient")
-        fig.tight_layout()
-        p = out / f"ch5_{r.controller}_{r.mode}.png"
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
-        figs.append(p)
+        figs.append(save_figure(fig, out / f"ch5_{r.controller}_{r.mode}.png"))
     # Figs 4-20/4-21: both controllers on the same reference.
     for mode in ("free", "constrained"):
         for protocol in ("adaptive", "pid"):
             pair = [r for r in runs if r.mode == mode and r.reference == protocol]
-            fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+            fig = Figure(figsize=(9, 6), layout="tight")
+            ax = fig.subplots(2, 1, sharex=True)
             for r in pair:
                 for i in range(2):
                     ax[i].plot(r.result.t, r.result.error[:, i], lw=1,
@@ -184,15 +182,12 @@ def _plots(runs: list[Run], out: Path, transient: float) -> list[Path]:
                 ax[i].axvline(transient, color="0.7", lw=0.8)
             ax[1].set_xlabel("t [s]")
             ax[0].set_title(f"PID vs adaptive-sliding, {mode} motion, {protocol} reference")
-            fig.tight_layout()
-            p = out / f"ch5_compare_{mode}_{protocol}_reference.png"
-            fig.savefig(p, dpi=110)
-            plt.close(fig)
-            figs.append(p)
+            figs.append(save_figure(fig, out / f"ch5_compare_{mode}_{protocol}_reference.png"))
     # Force estimate and contact force of the adaptive constrained run.
     r = next(r for r in runs if r.controller == "adaptive_sliding" and r.mode == "constrained"
              and r.reference == "adaptive")
-    fig, ax = plt.subplots(figsize=(9, 3.5))
+    fig = Figure(figsize=(9, 3.5), layout="tight")
+    ax = fig.subplots()
     ax.plot(r.result.t, r.result.f_tip[:, 0], label="true contact force f_x")
     ax.plot(r.result.t, r.result.signals["fx_hat"], label="F_hat x")
     ax.plot(r.result.t, r.result.signals["fy_hat"], label="F_hat y")
@@ -201,11 +196,7 @@ def _plots(runs: list[Run], out: Path, transient: float) -> list[Path]:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("adaptive-sliding, constrained: external-force estimate (absorbs model error too)")
-    fig.tight_layout()
-    p = out / "ch5_force_estimate.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    figs.append(p)
+    figs.append(save_figure(fig, out / "ch5_force_estimate.png"))
     return figs
 
 

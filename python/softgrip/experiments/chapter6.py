@@ -159,13 +159,15 @@ def compare(finger: Finger, reference, seed: int, q0, duration: float = DURATION
 # ---- the chapter -------------------------------------------------------------------------------
 
 def _plots(out: Path, comps: dict, comp_fit, data) -> list:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+
+    from ..plot.figure import save_figure
     from ..plot.tip import plot_compliance
+
     figs = [Path(plot_compliance(comp_fit, out / "ch6_force_error.png"))]
     for name, c in comps.items():
-        fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+        fig = Figure(figsize=(9, 9), layout="tight")
+        axes = fig.subplots(3, 1, sharex=True)
         for ax, j, lab in ((axes[0], 0, "x"), (axes[1], 1, "y")):
             ax.plot(c.adaptive.t, c.adaptive.xd[:, j] * 1e3, "k--", lw=1, label="reference")
             ax.plot(c.adaptive.t, c.adaptive.tip[:, j] * 1e3,
@@ -182,12 +184,9 @@ def _plots(out: Path, comps: dict, comp_fit, data) -> list:
             ax.grid(alpha=0.3)
         axes[0].legend(fontsize=8)
         axes[0].set_title(f"{name}: estimates at 70 %, compliance, 0.2 N over the dotted window")
-        fig.tight_layout()
-        p = out / f"ch6_tracking_{name}.png"
-        fig.savefig(p, dpi=100)
-        plt.close(fig)
-        figs.append(p)
-        fig, ax = plt.subplots(figsize=(6, 6))
+        figs.append(save_figure(fig, out / f"ch6_tracking_{name}.png", dpi=100))
+        fig = Figure(figsize=(6, 6), layout="tight")
+        ax = fig.subplots()
         kin = np.c_[c.adaptive.signals["xk_hat"], c.adaptive.signals["yk_hat"]]
         ax.plot(c.adaptive.xd[:, 0] * 1e3, c.adaptive.xd[:, 1] * 1e3, "k--", lw=1, label="reference")
         ax.plot(c.adaptive.tip[:, 0] * 1e3, c.adaptive.tip[:, 1] * 1e3, lw=1, label="tip (adaptive)")
@@ -197,11 +196,7 @@ def _plots(out: Path, comps: dict, comp_fit, data) -> list:
         ax.set_xlabel("x [mm]")
         ax.set_ylabel("y [mm]")
         ax.legend(fontsize=8)
-        fig.tight_layout()
-        p = out / f"ch6_path_{name}.png"
-        fig.savefig(p, dpi=100)
-        plt.close(fig)
-        figs.append(p)
+        figs.append(save_figure(fig, out / f"ch6_path_{name}.png", dpi=100))
     return figs
 
 

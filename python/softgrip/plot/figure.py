@@ -13,12 +13,12 @@ __all__ = ["save_figure", "PathLike"]
 PathLike = Union[str, Path]
 
 
-def save_figure(fig: Figure, path: PathLike) -> Path:
+def save_figure(fig: Figure, path: PathLike, dpi: float = 110) -> Path:
     """Save as PNG via a temporary file, so a failed save leaves nothing half-written."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp.png")
     FigureCanvasAgg(fig)
-    fig.savefig(tmp, dpi=110)
+    fig.savefig(tmp, dpi=dpi)
     tmp.replace(path)
     return path

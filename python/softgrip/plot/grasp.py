@@ -8,29 +8,22 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Sequence
 
-import matplotlib
+import numpy as np
+from matplotlib.animation import FuncAnimation, PillowWriter
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
-
-from ..hands.workspace import to_gripper  # noqa: E402
+from ..hands.workspace import to_gripper
+from .figure import save_figure
 
 __all__ = ["plot_systems", "plot_pressures", "plot_object", "animate", "plot_grasp_map", "plot_capacity_map"]
-
-
-def _save(fig, path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return Path(path)
 
 
 def plot_systems(runs: dict, path) -> Path:
     """Locked x, y and shaped x, y against their references (Figs 6-6, 6-7, 6-9, 6-10), one
     line per run (name -> GraspResult)."""
-    fig, axes = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
+    fig = Figure(figsize=(11, 6.5), layout="tight")
+    axes = fig.subplots(2, 2, sharex=True)
     first = next(iter(runs.values()))
     for (row, system, ref_key), label in zip(((0, "locked", "xL"), (1, "shaped", "xE")),
                                               ("locked X_L", "shaped X_E")):
@@ -44,12 +37,13 @@ def plot_systems(runs: dict, path) -> Path:
     for ax in axes[1]:
         ax.set_xlabel("t [s]")
     axes[0, 0].legend(fontsize=8)
-    return _save(fig, path)
+    return save_figure(fig, path, dpi=100)
 
 
 def plot_pressures(run, path, title: str = "") -> Path:
     """Commanded and chamber pressures of both fingers (Figs 6-12, 6-13)."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.5), sharey=True)
+    fig = Figure(figsize=(11, 3.5), layout="tight")
+    axes = fig.subplots(1, 2, sharey=True)
     for f, ax in enumerate(axes):
         for s in range(2):
             c = 2 * f + s
@@ -60,12 +54,13 @@ def plot_pressures(run, path, title: str = "") -> Path:
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("pressure [bar]")
     axes[0].legend(fontsize=7)
-    return _save(fig, path)
+    return save_figure(fig, path, dpi=100)
 
 
 def plot_object(runs: dict, path) -> Path:
     """The object's pose error (centre - x_L, angle) and the contact normal forces."""
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.5))
+    fig = Figure(figsize=(12, 3.5), layout="tight")
+    axes = fig.subplots(1, 3)
     for name, r in runs.items():
         e = r.object_error
         axes[0].plot(r.t, e[:, 0] * 1e3, lw=1, label=f"{name} x")
@@ -79,7 +74,7 @@ def plot_object(runs: dict, path) -> Path:
         ax.set_xlabel("t [s]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    return _save(fig, path)
+    return save_figure(fig, path, dpi=100)
 
 
 def _finger_lines(finger, q, i, base_separation, points: int = 12):
@@ -100,7 +95,9 @@ def animate(run, finger1, finger2, path, side: float = 0.02, base_separation: fl
     per second of simulated time / ``speed``."""
     step = max(1, int(round(speed / (fps * (run.t[1] - run.t[0])))))
     frames = range(0, len(run.t), step)
-    fig, ax = plt.subplots(figsize=(5, 5))
+    fig = Figure(figsize=(5, 5))
+    FigureCanvasAgg(fig)  # the frames are drawn off screen, whatever pyplot's backend
+    ax = fig.subplots()
     ax.set_xlim(-110, 110)
     ax.set_ylim(160, -10)  # y down, as in the gripper
     ax.set_aspect("equal")
@@ -125,7 +122,6 @@ def animate(run, finger1, finger2, path, side: float = 0.02, base_separation: fl
 
     anim = FuncAnimation(fig, draw, frames=frames, blit=True)
     anim.save(path, writer=PillowWriter(fps=fps))
-    plt.close(fig)
     return Path(path)
 
 
@@ -133,7 +129,8 @@ def plot_grasp_map(stiffness: Sequence[float], friction: Sequence[float], held: 
                    drop_time: np.ndarray, path, rule=None) -> Path:
     """Where the grasp holds: held[i, j] for stiffness[i] [N/m], friction[j]; dropped cells show
     their drop time. ``rule`` (friction -> K_s) draws the gripping-spring rule's curve."""
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    fig = Figure(figsize=(6, 4.5), layout="tight")
+    ax = fig.subplots()
     K, mu = np.asarray(stiffness), np.asarray(friction)
     for i, k in enumerate(K):
         for j, m in enumerate(mu):
@@ -151,7 +148,7 @@ def plot_grasp_map(stiffness: Sequence[float], friction: Sequence[float], held: 
     ax.set_ylabel("gripping spring K_s [N/m]")
     ax.set_title("o held, x dropped (at t)", fontsize=9)
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return save_figure(fig, path, dpi=100)
 
 
 def plot_capacity_map(points: dict, curves: dict, share: float, path, title: str = "") -> Path:
@@ -160,7 +157,8 @@ def plot_capacity_map(points: dict, curves: dict, share: float, path, title: str
     points: {"friction", "mass", "dropped"} arrays, one entry per run; curves: label ->
     (friction, capacity [kg]) arrays, each drawn with its ``share`` line (dashed). Masses are
     shown in g."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    fig = Figure(figsize=(6.4, 4.8), layout="tight")
+    ax = fig.subplots()
     mu, mass, dropped = (np.asarray(points[k]) for k in ("friction", "mass", "dropped"))
     dropped = dropped.astype(bool)
     ax.scatter(mu[~dropped], 1e3 * mass[~dropped], marker="o", s=14, c="C2", label=f"held ({int((~dropped).sum())})")
@@ -178,4 +176,4 @@ def plot_capacity_map(points: dict, curves: dict, share: float, path, title: str
     ax.set_ylim(bottom=0.0)
     ax.legend(fontsize=7, loc="upper left")
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return save_figure(fig, path, dpi=100)
