@@ -113,12 +113,7 @@ class RigLog(RecordViews):
         column."""
         if self.record is not None:
             return self.record.fingers * self.record.segments
-        best = 0
-        for name in self.columns:
-            m = _SEGMENT_COLUMN.match(name)
-            if m and m["kind"] in ("q", "p", "p_cmd"):
-                best = max(best, int(m["index"]))
-        return best
+        return _plain_segments(self.columns)
 
     @property
     def t(self) -> np.ndarray:
@@ -127,13 +122,8 @@ class RigLog(RecordViews):
     def segments(self, kind: str) -> Optional[np.ndarray]:
         """Per-segment columns ``kind_1..kind_n`` as (k, n) (a record's of every finger, finger-major),
         or None when any is absent."""
-        if self.record is not None and self.record.fingers > 1:
-            names = [self.record.segment_column(kind, k, i) for k in range(1, self.record.fingers + 1)
-                     for i in range(1, self.record.segments + 1)]
-            if any(nm not in self.columns for nm in names):
-                return None
-            return np.column_stack([self.columns[nm] for nm in names])
-        names = [f"{kind}_{i + 1}" for i in range(self.n)]
+        names = (self.record.segment_columns(kind) if self.record is not None
+                 else [f"{kind}_{i + 1}" for i in range(self.n)])
         if not names or any(nm not in self.columns for nm in names):
             return None
         return np.column_stack([self.columns[nm] for nm in names])
@@ -239,6 +229,16 @@ def _parse(path: str, text: str, require: Sequence[str]) -> RigLog:
     return RigLog(cols, source=path)
 
 
+def _plain_segments(names) -> int:
+    """A plain table's segment count: the largest i of any ``q_i``/``p_i``/``p_cmd_i`` column."""
+    n = 0
+    for nm in names:
+        m = _SEGMENT_COLUMN.match(nm)
+        if m and m["kind"] in ("q", "p", "p_cmd"):
+            n = max(n, int(m["index"]))
+    return n
+
+
 def _check_header(path: str, names: list[str], require: Sequence[str], n: Optional[int] = None,
                   record: Optional[Record] = None) -> None:
     seen: dict[str, int] = {}
@@ -250,15 +250,10 @@ def _check_header(path: str, names: list[str], require: Sequence[str], n: Option
                               line=1, column=j + 1, name=nm)
         seen[nm] = j
     if n is None:
-        n = 0
-        for nm in names:
-            m = _SEGMENT_COLUMN.match(nm)
-            if m and m["kind"] in ("q", "p", "p_cmd"):
-                n = max(n, int(m["index"]))
+        n = _plain_segments(names)
     for req in require:
         if req in SEGMENT_KINDS and record is not None:
-            wanted = [record.segment_column(req, k, i) for k in range(1, record.fingers + 1)
-                      for i in range(1, record.segments + 1)]
+            wanted = record.segment_columns(req)
         elif req == "t" or _SEGMENT_COLUMN.match(req) or req not in SEGMENT_KINDS:
             wanted = [req]
         else:

@@ -82,6 +82,11 @@ class Record:
     def segment_column(self, base: str, finger: int, segment: int) -> str:
         return _core.record_segment_column(base, self.fingers, finger, segment)
 
+    def segment_columns(self, base: str) -> list[str]:
+        """The names of ``base`` for every finger and segment, finger-major (q_1, q_2 or q_f1_s1, ...)."""
+        return [self.segment_column(base, k, i) for k in range(1, self.fingers + 1)
+                for i in range(1, self.segments + 1)]
+
     def finger_column(self, base: str, finger: int) -> str:
         return _core.record_finger_column(base, self.fingers, finger)
 
@@ -100,8 +105,7 @@ class Record:
 
     def per_segment(self, base: str) -> Optional[np.ndarray]:
         """Columns ``base`` of every finger and segment as (T, K, n), or None when absent."""
-        names = [self.segment_column(base, k, i) for k in range(1, self.fingers + 1)
-                 for i in range(1, self.segments + 1)]
+        names = self.segment_columns(base)
         if any(nm not in self.columns for nm in names):
             return None
         return np.stack([self.columns[nm] for nm in names], axis=1).reshape(len(self), self.fingers, self.segments)
