@@ -57,14 +57,19 @@ def find_apps() -> Path | None:
     return None
 
 
-def write_config(tmp_path: Path, device: str, **keys) -> Path:
-    """examples/rig.toml with `device` and any `key=value` replaced (value as TOML text)."""
-    text = EXAMPLE_CONFIG.read_text()
+def write_config(tmp_path: Path, device: str, *, example: Path = EXAMPLE_CONFIG, text_edit=None,
+                 **keys) -> Path:
+    """An example config (examples/rig.toml unless `example` names another) written to
+    tmp_path under its name, with `device` and any `key=value` replaced (value as TOML text),
+    then `text_edit(text)` applied when given."""
+    text = example.read_text()
     text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{device}"', text)
     for key, value in keys.items():
         text, n = re.subn(rf"(?m)^{key} = [^#\n]*", f"{key} = {value} ", text)
         assert n >= 1, key
-    path = tmp_path / "rig.toml"
+    if text_edit:
+        text = text_edit(text)
+    path = tmp_path / example.name
     path.write_text(text)
     return path
 

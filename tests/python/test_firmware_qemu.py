@@ -12,7 +12,6 @@ Skipped, naming what is missing, only when the cross toolchain or QEMU is not in
 from __future__ import annotations
 
 import os
-import re
 import select
 import signal
 import subprocess
@@ -25,7 +24,7 @@ import numpy as np
 import pytest
 
 from firmware_harness import Qemu, build_firmware, missing_tools, parse_event
-from rig_harness import EXIT, REPO, find_apps, run_rig, summary_value
+from rig_harness import EXIT, REPO, find_apps, run_rig, summary_value, write_config
 
 from softgrip.rig import protocol as P
 from softgrip.rig.record import read
@@ -51,13 +50,8 @@ def rig_config(tmp_path, fingers: int, device: str):
     """The example configuration of K fingers on `device`. The host's frame watchdog is
     widened: QEMU's board may deliver its (evenly board-timed) frames in bursts."""
     name, flags = LAYOUTS[fingers]
-    text = (REPO / "examples" / name).read_text()
-    text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{device}"', text)
-    text = re.sub(r"(?m)^watchdog_ms = \d+", "watchdog_ms = 500", text)
-    text = re.sub(r"(?m)^handshake_timeout_ms = \d+", "handshake_timeout_ms = 5000", text)
-    path = tmp_path / name
-    path.write_text(text)
-    return path, flags
+    return write_config(tmp_path, device, example=REPO / "examples" / name, watchdog_ms="500",
+                        handshake_timeout_ms="5000"), flags
 
 
 def open_raw(pty: str) -> int:

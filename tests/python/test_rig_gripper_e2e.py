@@ -16,7 +16,7 @@ import time
 import numpy as np
 import pytest
 
-from rig_harness import EXIT, REPO, VirtualRig, find_apps, read_log, run_rig, summary_value
+from rig_harness import EXIT, REPO, VirtualRig, find_apps, read_log, run_rig, summary_value, write_config
 
 APPS = find_apps()
 pytestmark = pytest.mark.usefixtures("rig_apps")  # missing apps fail, never skip
@@ -36,14 +36,7 @@ def link(tmp_path):
 
 def write_gripper_config(tmp_path, device: str, **keys) -> "Path":
     """examples/gripper.toml with `device` and any `key = value` replaced (value as TOML text)."""
-    text = GRIPPER_CONFIG.read_text()
-    text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{device}"', text)
-    for key, value in keys.items():
-        text, n = re.subn(rf"(?m)^{key} = [^#\n]*", f"{key} = {value} ", text)
-        assert n >= 1, key
-    path = tmp_path / "gripper.toml"
-    path.write_text(text)
-    return path
+    return write_config(tmp_path, device, example=GRIPPER_CONFIG, **keys)
 
 
 def gripper_final(vr: VirtualRig) -> dict:

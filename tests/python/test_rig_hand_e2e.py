@@ -5,13 +5,12 @@ summaries' counts, against the offline twin of the same config; nothing by wall-
 """
 from __future__ import annotations
 
-import re
 import time
 
 import numpy as np
 import pytest
 
-from rig_harness import EXIT, REPO, VirtualRig, find_apps, run_rig
+from rig_harness import EXIT, REPO, VirtualRig, find_apps, run_rig, write_config
 
 from softgrip.rig.record import read
 
@@ -24,16 +23,7 @@ FINGERS = 3
 
 def write_hand_config(tmp_path, device: str, text_edit=None, **keys):
     """examples/hand.toml with `device` and any `key = value` replaced (value as TOML text)."""
-    text = HAND_CONFIG.read_text()
-    text = re.sub(r'(?m)^device = "[^"]*"', f'device = "{device}"', text)
-    for key, value in keys.items():
-        text, n = re.subn(rf"(?m)^{key} = [^#\n]*", f"{key} = {value} ", text)
-        assert n >= 1, key
-    if text_edit:
-        text = text_edit(text)
-    path = tmp_path / "hand.toml"
-    path.write_text(text)
-    return path
+    return write_config(tmp_path, device, example=HAND_CONFIG, text_edit=text_edit, **keys)
 
 
 def rmse_per_segment(rec, t_from=1.0):
