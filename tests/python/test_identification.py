@@ -32,12 +32,20 @@ def z_scores(res, f):
     return (res.values - truth_of(f)) / res.std_errors
 
 
-@pytest.mark.parametrize("finger,seed", [(THESIS, 1), (THESIS, 2), (OTHER, 3), (HEAVY, 4)],
-                         ids=["thesis-1", "thesis-2", "other-3", "heavy-4"])
+#: the fingers (Table 3.2 and two others) and seeds each protocol is identified on
+FINGERS_AND_SEEDS = pytest.mark.parametrize("finger,seed", [(THESIS, 1), (THESIS, 2), (OTHER, 3), (HEAVY, 4)],
+                                            ids=["thesis-1", "thesis-2", "other-3", "heavy-4"])
+
+
+def identified(finger, seed, protocol):
+    """The identification of ``protocol`` run on a virtual rig of ``finger``, and its relative errors."""
+    res = identify(run_on_rig(_core.VirtualRig(finger, None, seed), protocol()), known=finger)
+    return res, rel_error(res, finger)
+
+
+@FINGERS_AND_SEEDS
 def test_ramp_gives_K_alpha_within_5pc_ratio_within_1pc_and_flags_D(finger, seed):
-    log = run_on_rig(_core.VirtualRig(finger, None, seed), ramp())
-    res = identify(log, known=finger)
-    e = rel_error(res, finger)
+    res, e = identified(finger, seed, ramp)
     assert np.all(np.abs(e[[0, 1, 4, 5]]) < 0.05), e
     ratio = (res.values[4:] / res.values[:2]) / (finger.alpha / finger.stiffness)
     assert np.all(np.abs(ratio - 1) < 0.01), ratio
@@ -47,12 +55,9 @@ def test_ramp_gives_K_alpha_within_5pc_ratio_within_1pc_and_flags_D(finger, seed
     assert np.all(np.abs(z_scores(res, finger)) < 3), z_scores(res, finger)
 
 
-@pytest.mark.parametrize("finger,seed", [(THESIS, 1), (THESIS, 2), (OTHER, 3), (HEAVY, 4)],
-                         ids=["thesis-1", "thesis-2", "other-3", "heavy-4"])
+@FINGERS_AND_SEEDS
 def test_multisine_gives_K_alpha_within_2pc_and_D_within_10pc(finger, seed):
-    log = run_on_rig(_core.VirtualRig(finger, None, seed), multisine())
-    res = identify(log, known=finger)
-    e = rel_error(res, finger)
+    res, e = identified(finger, seed, multisine)
     assert np.all(np.abs(e[[0, 1, 4, 5]]) < 0.02), e
     assert np.all(np.abs(e[[2, 3]]) < 0.10), e
     assert res.poorly_excited == []
