@@ -13,7 +13,7 @@ import numpy as np
 import pyarrow as pa
 
 from .finger_run import simulate_run
-from .report_common import drawn_columns, rate, worst_cases, write_replay
+from .report_common import by_controller, design, drawn_columns, rate, worst_cases, write_replay
 from .spec_tables import Study
 
 __all__ = ["finger_summary", "write_finger_report", "replay_finger", "worst_rows"]
@@ -22,9 +22,7 @@ __all__ = ["finger_summary", "write_finger_report", "replay_finger", "worst_rows
 def finger_summary(t: pa.Table, study: Study, out: str = "DIR") -> str:
     rows = t.to_pylist()
     lines = [f"# Study {study.source}", "",
-             f"{study.total_runs} runs x {len(study.controllers)} controller(s) "
-             f"({', '.join(study.controllers)}), seed {study.seed}, {study.duration:g} s each, "
-             f"reference {study.reference}; RMSE of the true angle over t >= {study.transient:g} s, "
+             f"{design(study)}; RMSE of the true angle over t >= {study.transient:g} s, "
              + ("both segments" if study.fingers == 1 else
                 f"every segment of a hand of {study.fingers} fingers (each finger drawn on its own; "
                 f"rmse_f1 .. rmse_f{study.fingers} per finger in the table)")
@@ -32,7 +30,7 @@ def finger_summary(t: pa.Table, study: Study, out: str = "DIR") -> str:
              f"{study.fail_rmse:g} rad. Rows present: {len(rows)}.", "",
              "| controller | runs | failed | with faults | RMSE median | p90 | p99 | max | max p_cmd [bar] | run time median [ms] |",
              "|---|---|---|---|---|---|---|---|---|---|"]
-    by = {c: [r for r in rows if r["controller"] == c] for c in study.controllers}
+    by = by_controller(rows, study)
     for c, rs in by.items():
         if not rs:
             continue

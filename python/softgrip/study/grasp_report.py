@@ -15,7 +15,7 @@ import pyarrow as pa
 from .draw import draw_inputs
 from .grasp_capacity_view import capacity_section
 from .grasp_run import grasp_metrics, simulate_grasp_run
-from .report_common import WORST, drawn_columns, rate, worst_cases, write_replay
+from .report_common import WORST, by_controller, design, drawn_columns, rate, worst_cases, write_replay
 from .spec_tables import Study
 
 __all__ = ["grasp_summary", "write_grasp_report", "replay_grasp", "worst_rows", "WORST", "BINS"]
@@ -36,15 +36,14 @@ def _q(rows, key, q) -> float:
 def grasp_summary(t: pa.Table, study: Study, out: str = "DIR") -> str:
     rows = t.to_pylist()
     lines = [f"# Grasp study {study.source}", "",
-             f"{study.total_runs} runs x {len(study.controllers)} controller(s) ({', '.join(study.controllers)}), "
-             f"{study.plant} plant, seed {study.seed}, {study.duration:g} s each, reference {study.reference}; "
+             f"{design(study, plant=f'{study.plant} plant, ')}; "
              f"RMSE over t >= {study.transient:g} s (a dropped object's run up to its drop). A run fails when the "
              f"object drops, on a controller fault, or a non-finite score. Rows present: {len(rows)}.", "",
              "| controller | runs | dropped | failed | with faults | start unreachable | drop time median [s] | "
              "locked x / y RMSE median [mm] | object x / y RMSE median [mm] | max slip median / max [mm] | "
              "max p_cmd [bar] | run time median [ms] |",
              "|" + "---|" * 12]
-    by = {c: [r for r in rows if r["controller"] == c] for c in study.controllers}
+    by = by_controller(rows, study)
     for c, rs in by.items():
         if not rs:
             continue

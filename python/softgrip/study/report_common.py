@@ -1,6 +1,6 @@
 """What the reports of every kind of study share: a rate with its binomial standard error,
-the drawn input columns, a number as the tables print it, the worst-cases section, and a
-replay's folder and logs.
+what a study ran, its rows per controller, the drawn input columns, a number as the tables
+print it, the worst-cases section, and a replay's folder and logs.
 """
 
 from __future__ import annotations
@@ -14,7 +14,8 @@ import pyarrow as pa
 from . import distributions as D
 from .spec_tables import Study
 
-__all__ = ["rate", "drawn_columns", "fmt", "worst_cases", "write_logs", "write_replay", "WORST"]
+__all__ = ["rate", "design", "by_controller", "drawn_columns", "fmt", "worst_cases", "write_logs", "write_replay",
+           "WORST"]
 
 WORST = 5  # worst cases listed per controller
 
@@ -24,6 +25,18 @@ def rate(k: int, n: int) -> str:
         return "-"
     p = k / n
     return f"{100 * p:.1f} % ± {100 * math.sqrt(p * (1 - p) / n):.1f}"
+
+
+def design(study: Study, plant: str = "") -> str:
+    """What a study ran, as its summary opens: runs, controllers, (``plant``,) seed, duration,
+    reference."""
+    return (f"{study.total_runs} runs x {len(study.controllers)} controller(s) ({', '.join(study.controllers)}), "
+            f"{plant}seed {study.seed}, {study.duration:g} s each, reference {study.reference}")
+
+
+def by_controller(rows: list[dict], study: Study) -> dict:
+    """The table's rows per controller, in the study's order of controllers."""
+    return {c: [r for r in rows if r["controller"] == c] for c in study.controllers}
 
 
 def drawn_columns(t: pa.Table, study: Study) -> list[str]:
