@@ -66,6 +66,15 @@ def small(runs=12, batch=2):
     return parse_spec(SMALL.format(runs=runs, batch=batch), "small.toml")
 
 
+def refusal(text: str, edit: tuple, source: str) -> tuple[str, str]:
+    """The spec ``text`` with ``edit`` (old, new) made, and the SpecError its parse gives."""
+    edited = text.replace(*edit)
+    assert edited != text, edit
+    with pytest.raises(SpecError) as exc:
+        parse_spec(edited, source)
+    return edited, str(exc.value)
+
+
 def serial_rows(study):
     return [r for i in range(study.total_runs) for r in run_index(study, i)]
 
@@ -88,11 +97,7 @@ def comparable(rows):
     (('controllers = ["adaptive", "pid"]', 'controllers = ["adaptive", "lqr"]'), 7, "study.controllers"),
 ])
 def test_unknown_keys_and_distributions_are_refused_with_their_line(edit, line, key):
-    text = SMALL.format(runs=4, batch=1).replace(*edit)
-    assert text != SMALL.format(runs=4, batch=1)
-    with pytest.raises(SpecError) as exc:
-        parse_spec(text, "s.toml")
-    msg = str(exc.value)
+    text, msg = refusal(SMALL.format(runs=4, batch=1), edit, "s.toml")
     if key == "durations":  # a key of [study]: reported with its table
         key = "study.durations"
     assert msg.startswith(f"s.toml:{line}: {key}:"), msg

@@ -21,7 +21,7 @@ from softgrip.study.run import draw_inputs, run_index
 from softgrip.study.runner import local_client
 
 from rig_harness import EXAMPLE_CONFIG
-from test_sweep import SMALL, serial_rows
+from test_sweep import SMALL, refusal, serial_rows
 
 GRASP = """
 [study]
@@ -102,12 +102,8 @@ def test_a_grasp_spec_parses_with_the_chapter7_defaults():
     (('kind = "grasp"', 'kind = "grip"'), 3, "study.kind"),
 ])
 def test_unknown_grasp_keys_are_refused_with_their_line(edit, line, key):
-    text = GRASP.format(runs=2, plant="virtual")
-    edited = text.replace(*edit)
-    assert edited != text
-    with pytest.raises(SpecError) as exc:
-        parse_spec(edited, "g.toml")
-    assert str(exc.value).startswith(f"g.toml:{line}: {key}:"), str(exc.value)
+    _, msg = refusal(GRASP.format(runs=2, plant="virtual"), edit, "g.toml")
+    assert msg.startswith(f"g.toml:{line}: {key}:"), msg
 
 
 def test_grasp_tables_are_refused_in_a_finger_study_and_tune_in_a_grasp_study():
@@ -328,6 +324,5 @@ def test_a_sequence_study_makes_its_grasp_on_a_support_like_the_run_built_by_han
 
 def test_an_unknown_sequence_key_is_refused_with_its_line():
     text = GRASP.format(runs=1, plant="ideal").split("[controller.shaped-locked]")[0] + SEQUENCE.format(hold=0.5)
-    with pytest.raises(SpecError) as exc:
-        parse_spec(text.replace("hold_time", "hold_for"), "g.toml")
-    assert "controller.shaped-locked.sequence.hold_for" in str(exc.value), str(exc.value)
+    _, msg = refusal(text, ("hold_time", "hold_for"), "g.toml")
+    assert "controller.shaped-locked.sequence.hold_for" in msg, msg
