@@ -82,6 +82,11 @@ class Record:
     def segment_column(self, base: str, finger: int, segment: int) -> str:
         return _core.record_segment_column(base, self.fingers, finger, segment)
 
+    def segment_columns(self, base: str) -> list[str]:
+        """The names of ``base`` for every finger and segment, finger-major (q_1, q_2 or q_f1_s1, ...)."""
+        return [self.segment_column(base, k, i) for k in range(1, self.fingers + 1)
+                for i in range(1, self.segments + 1)]
+
     def finger_column(self, base: str, finger: int) -> str:
         return _core.record_finger_column(base, self.fingers, finger)
 
@@ -100,8 +105,7 @@ class Record:
 
     def per_segment(self, base: str) -> Optional[np.ndarray]:
         """Columns ``base`` of every finger and segment as (T, K, n), or None when absent."""
-        names = [self.segment_column(base, k, i) for k in range(1, self.fingers + 1)
-                 for i in range(1, self.segments + 1)]
+        names = self.segment_columns(base)
         if any(nm not in self.columns for nm in names):
             return None
         return np.stack([self.columns[nm] for nm in names], axis=1).reshape(len(self), self.fingers, self.segments)
@@ -112,6 +116,18 @@ class Record:
         if any(nm not in self.columns for nm in names):
             return None
         return np.stack([self.columns[nm] for nm in names], axis=1)
+
+    def per_finger_xy(self, x: str, y: str) -> Optional[np.ndarray]:
+        """Per-finger columns ``x`` and ``y`` (a tip, a tip force) as (T, 2K): x1, y1, x2, y2, ...,
+        or None when absent."""
+        px, py = self.per_finger(x), self.per_finger(y)
+        if px is None or py is None:
+            return None
+        return np.stack([px, py], axis=2).reshape(len(self), 2 * self.fingers)
+
+    def stack(self, *names: str) -> np.ndarray:
+        """Columns ``names`` side by side, (T, len(names)) (a reference's x and y, an object's pose)."""
+        return np.column_stack([self.columns[nm] for nm in names])
 
     def flat(self, base: str) -> Optional[np.ndarray]:
         """:meth:`per_segment` as (T, K * n), finger-major."""
