@@ -374,13 +374,19 @@ void readController(Reader& root, ControllerConfig& cc) {
 }
 
 // [virtual_rig]: the plant's settings from its table (plant/virtual_rig_config.hpp), and the
-// app's own command_timeout_ms and q0_rad.
+// app's own command_timeout_ms, q0_rad and finger (the plant's model file, relative to the rig
+// file's folder as a compliance file is).
 void readVirtualRig(Reader& root, RigConfig& c) {
   Reader vr = root.sub("virtual_rig");
   c.virtual_rig.command_timeout_s = vr.number("command_timeout_ms", 50.0, 1.0, 10000.0) * 1e-3;
   c.virtual_rig.q0 = vr.pair("q0_rad", Vec2::Zero(), -M_PI, M_PI);
+  if (const std::string f = vr.string("finger", ""); !f.empty()) {
+    std::filesystem::path p(f);
+    if (p.is_relative()) p = std::filesystem::path(vr.file()).parent_path() / p;
+    c.virtual_rig.finger = p.string();
+  }
   TomlSettingsReader<VirtualRigConfig>(virtualRigSettings(), vr.file(), "virtual_rig")
-      .alsoKnown({"command_timeout_ms", "q0_rad"})
+      .alsoKnown({"command_timeout_ms", "q0_rad", "finger"})
       .refuse("sample_rate", "set by loop.rate_hz (the virtual rig samples at the loop rate)")
       .refuse("p_max", "set by the segments' p_max_bar (the virtual rig saturates at the larger)")
       // the keys before the table: each names its new form

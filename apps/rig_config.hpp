@@ -58,6 +58,9 @@ struct VirtualRigSection {
   VirtualRigConfig plant;
   double command_timeout_s = 0.05;  ///< the emulated board's own command watchdog
   Vec2 q0 = Vec2::Zero();
+  /// The plant's finger (one-finger runs): a `softgrip identify --out` parameter file, its path
+  /// resolved against the rig file's folder; empty: the thesis finger.
+  std::string finger;
 };
 
 /// The two-finger gripper ([gripper]; softgrip-rig --gripper, softgrip-virtual-rig --gripper):

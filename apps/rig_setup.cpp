@@ -131,9 +131,24 @@ VirtualRigConfig virtualRigConfig(const RigConfig& c) {
   return v;
 }
 
+FingerModelT<2> plantFinger(const RigConfig& c) {
+  if (c.virtual_rig.finger.empty()) return FingerModelT<2>::thesis();
+  try {
+    return loadIdentifiedParams(c.virtual_rig.finger).model;
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("virtual_rig.finger: ") + e.what());
+  }
+}
+
+void requireThesisPlant(const RigConfig& c, const char* mode) {
+  if (!c.virtual_rig.finger.empty())
+    throw ConfigError(std::string(mode) + ": virtual_rig.finger (" + c.virtual_rig.finger +
+                      ") sets the one-finger plant; the gripper's and the hand's fingers are the thesis finger");
+}
+
 VirtualRigPlant::VirtualRigPlant(const RigConfig& c) : VirtualRigPlant(c, virtualRigConfig(c)) {}
 
-VirtualRigPlant::VirtualRigPlant(const RigConfig& c, const VirtualRigConfig& v) : rig_(FingerModelT<2>::thesis(), v) {
+VirtualRigPlant::VirtualRigPlant(const RigConfig& c, const VirtualRigConfig& v) : rig_(plantFinger(c), v) {
   rig_.reset(c.virtual_rig.q0);
 }
 

@@ -30,8 +30,14 @@ std::unique_ptr<TipControllerT<2>> makeTipController(const RigConfig& c, const s
 std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r);
 /// The fingertip reference named by tip.reference / --reference (rig_config.hpp). @throw ConfigError.
 std::shared_ptr<TipReferenceGenerator> makeTipReference(const std::string& spec);
-/// The virtual rig's settings from the config (thesis finger as truth, [virtual_rig] noise).
+/// The virtual rig's settings from the config ([virtual_rig] noise, the loop's rate and p_max).
 VirtualRigConfig virtualRigConfig(const RigConfig& c);
+/// The one-finger plant's model: virtual_rig.finger's parameter file, else the thesis finger.
+/// @throw ConfigError naming virtual_rig.finger and what is wrong with the file.
+FingerModelT<2> plantFinger(const RigConfig& c);
+/// The gripper's and the hand's fingers are the thesis finger: a virtual_rig.finger is refused
+/// for them (`mode`: "--gripper" or "--hand") rather than left unused. @throw ConfigError.
+void requireThesisPlant(const RigConfig& c, const char* mode);
 /// The rig's signal path for the closed-loop simulator (what --offline runs): readings
 /// through the calibration's ADC counts and back (no velocity: the rig has no such sensor),
 /// commands through `supervisor` and the valve's DAC counts, `command_delay` periods late.

@@ -159,7 +159,7 @@ int runOffline(const apps::RigConfig& cfg, ControllerForT<2, Reference>& ctrl, c
   constexpr bool tip = std::is_same_v<Reference, TipReference>;
   VirtualRigConfig vc = apps::virtualRigConfig(cfg);
   if (tip) vc.camera.enabled = true;
-  VirtualRig2 rig(FingerModelT<2>::thesis(), vc);
+  VirtualRig2 rig(apps::plantFinger(cfg), vc);
   rt::Supervisor sup(cfg.loop.segment, cfg.loop.rate_limit_bar_per_s);
   const ClosedLoopOptionsT<2, Reference> path = apps::rigSignalPath<Reference>(cfg.loop.segment, sup, delay);
   settings.emplace_back("offline_delay", std::to_string(delay));
@@ -287,6 +287,7 @@ void buildHand(const Options& o, Run& r, const apps::IdentifiedParams* params) {
   if (!r.cfg.hand.present)
     throw apps::ConfigError("--hand: " + o.config + " has no [hand] table (fingers 2..K's [[hand.segment]] "
                             "calibration; docs/rig.md, \"A hand of K fingers\")");
+  apps::requireThesisPlant(r.cfg, "--hand");
   if (!o.controller_name.empty()) r.cfg.hand.controller = o.controller_name;
   r.hand_ctrl = apps::makeHandController(r.cfg, params);
   apps::applyReferenceArg(o.reference_arg, r.cfg.reference);
@@ -297,6 +298,7 @@ void buildGripper(const Options& o, Run& r, const apps::IdentifiedParams* params
   if (!r.cfg.gripper.present)
     throw apps::ConfigError("--gripper: " + o.config + " has no [gripper] table (finger 2's [[gripper.segment]] "
                             "calibration; examples/gripper.toml, docs/rig.md)");
+  apps::requireThesisPlant(r.cfg, "--gripper");
   r.grip_ctrl = apps::makeGripperController(r.cfg, o.controller_name.empty() ? r.cfg.gripper.controller : o.controller_name,
                                             params);
   r.grip_ref = onGraspClock(*r.grip_ctrl, apps::makeGraspReference(o.reference_arg == "config" ? r.cfg.gripper.reference

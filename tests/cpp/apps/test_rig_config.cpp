@@ -535,3 +535,44 @@ TEST(RigConfig, AdaptiveKeysOverThePresetReachTheController) {
   softgrip::PidControllerT<2> pid(est.alpha, p);
   EXPECT_EQ(jointCommands(*makeController(c, "pid")), jointCommands(pid));
 }
+
+// [virtual_rig] finger = "plant.json": the one-finger plant's model from a `softgrip identify
+// --out` file (relative to the rig file), in the board's plant and the offline twin alike; a
+// bad file is refused naming the key, and the gripper and the hand refuse it.
+TEST(RigConfig, VirtualRigFingerFromAParameterFileIsThePlant) {
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "other_plant.json")
+      << R"({"lengths": [0.061, 0.083], "masses": [0.012, 0.027], "stiffness": [0.05, 0.09],
+             "damping": [0.003, 0.004], "alpha": [0.06, 0.08], "gravity": [0.0, 9.81]})";
+  const std::string text = std::regex_replace(readFile(kExample), std::regex(R"(\[virtual_rig\]([^\n]*)\n)"),
+                                              "[virtual_rig]$1\nfinger = \"other_plant.json\"\n",
+                                              std::regex_constants::format_first_only);
+  const std::string path = dir + "other_plant_rig.toml";
+  std::ofstream(path) << text;
+  const RigConfig c = loadRigConfig(path);
+  EXPECT_EQ(c.virtual_rig.finger, dir + "other_plant.json");
+  const softgrip::FingerModelT<2> m = plantFinger(c);
+  EXPECT_EQ(m.length, softgrip::Vec2(0.061, 0.083));
+  EXPECT_EQ(m.stiffness, softgrip::Vec2(0.05, 0.09));
+  EXPECT_EQ(m.alpha, softgrip::Vec2(0.06, 0.08));
+  VirtualRigPlant plant(c);
+  EXPECT_EQ(plant.rig().truth().length, softgrip::Vec2(0.061, 0.083));
+  EXPECT_EQ(plant.rig().truth().damping, softgrip::Vec2(0.003, 0.004));
+  EXPECT_THROW(requireThesisPlant(c, "--gripper"), ConfigError);
+  EXPECT_NO_THROW(requireThesisPlant(loadRigConfig(kExample), "--gripper"));
+  EXPECT_EQ(plantFinger(loadRigConfig(kExample)).length, softgrip::FingerModelT<2>::thesis().length);
+
+  std::ofstream(dir + "short_plant.json") << R"({"lengths": [0.061], "masses": [0.012, 0.027]})";
+  std::ofstream(path) << std::regex_replace(text, std::regex("other_plant"), "short_plant");
+  try {
+    plantFinger(loadRigConfig(path));
+    ADD_FAILURE() << "a one-length parameter file was taken as the plant";
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("virtual_rig.finger: "), std::string::npos) << w;
+    EXPECT_NE(w.find("short_plant.json"), std::string::npos) << w;
+    EXPECT_NE(w.find("lengths"), std::string::npos) << w;
+  }
+  EXPECT_NE(errorWith(R"(\[virtual_rig\]([^\n]*)\n)", "[virtual_rig]$1\nfinger = 3\n").find("virtual_rig.finger"),
+            std::string::npos);
+}

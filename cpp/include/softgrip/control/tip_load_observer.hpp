@@ -38,7 +38,7 @@ struct TipLoadObserverSettings {
   double length_prior = 0.3;       ///< std of L_hat(0), relative to L_hat(0)
   double length_walk = 1e-5;       ///< [m/sqrt(s)] random walk of the lengths
   double force_prior = 0.02;       ///< [N] std of f_hat(0) = 0
-  double force_walk = 0.01;        ///< [N/sqrt(s)] slow drift of the force
+  double force_walk = 1e-4;        ///< [N/sqrt(s)] slow drift of the force (in effect constant between jumps)
   double force_jump = 0.5;         ///< [N] std added to the force on a jump
   double jump_gate = 12.0;         ///< NIS above which a sample may be a jump of the force
   /// Consecutive samples above the gate that make a jump (a lone one is an outlier: skipped).
