@@ -26,7 +26,14 @@ With --camera-noise-mm 0 the virtual rig's camera is exact (the rig, its twin an
 virtual plant), so the camera's tip at its capture time is the true tip and the rig's
 numbers need no correction.
 
+With --fingers S the same runs are made on the seven fingers of chapter6_load.fingers(S)
+(the thesis finger, docs/control.md's three random fingers and three from seed S), each its
+own plant over the pty (``[virtual_rig] finger``, a parameter file) and in the twin, on its
+own ellipse (``chapter6_load.ellipse_path``), told its model at 70 % and the compliance fitted
+from its own load-cell holds.
+
     python bench/cartesian_rig_numbers.py [--duration 20] [--seed 7] [--fl] [--camera-noise-mm 0.2]
+                                          [--fingers S] [--only-identified]
 """
 
 from __future__ import annotations
@@ -63,14 +70,15 @@ def free_udp_port() -> int:
 
 
 def write_params(path: Path, est: Finger) -> None:
-    """The controller's model as a `softgrip identify --out` parameter file (--params)."""
+    """A finger as a `softgrip identify --out` parameter file (the controller's --params, the
+    plant's [virtual_rig] finger)."""
     path.write_text(json.dumps({"lengths": list(est.lengths), "masses": list(est.masses),
                                 "stiffness": list(est.stiffness), "damping": list(est.damping),
                                 "alpha": list(est.alpha), "gravity": list(est.gravity)}))
 
 
 def rig_config(d: Path, link: Path, port: int, centre, amp, q0, load: bool, compliance_file: str | None,
-               seed: int, observer=()) -> Path:
+               seed: int, observer=(), plant_file: str | None = None) -> Path:
     """examples/rig.toml with chapter 6's virtual rig (softgrip.experiments.chapter6_load 'virtual':
     the plant's defaults, its compliance and load, the camera) and the tip stream."""
     text = (REPO / "examples" / "rig.toml").read_text()
@@ -95,6 +103,8 @@ def rig_config(d: Path, link: Path, port: int, centre, amp, q0, load: bool, comp
     sub("max_age_ms", "200")
     sub("reference", f'"ellipse:{centre[0]:.9f},{centre[1]:.9f},{amp[0]},{amp[1]},1.0"')
     vr = (f"base_compliance = {chapter6.COMPLIANCE[0]}\njunction_compliance = {chapter6.COMPLIANCE[1]}\n")
+    if plant_file:
+        vr += f'finger = "{plant_file}"\n'
     text = text.replace("\n[virtual_rig.camera]", vr + "\n[virtual_rig.camera]", 1)
     extra = "[controller.cartesian_adaptive]\n"
     extra += f"angle_lag_ms = {chapter6.FLEX_DELAY * 1e3:.6f}\n"
@@ -142,7 +152,8 @@ def denoised(rmse: float) -> float:
 def rig_run(apps, d: Path, args, load, compliance_file, controller, offline: bool):
     port = free_udp_port()
     link = d / "vrig"
-    cfg = rig_config(d, link, port, args.centre, args.amp, args.q0, load, compliance_file, args.seed, args.set)
+    cfg = rig_config(d, link, port, args.centre, args.amp, args.q0, load, compliance_file, args.seed, args.set,
+                     args.plant_file)
     log = d / ("offline.csv" if offline else "run.csv")
     cmd = [str(apps / "softgrip-rig"), "--config", str(cfg), "--params", str(d / "params.json"),
            "--controller", controller, "--duration", str(args.duration), "--log", str(log)]
@@ -156,7 +167,7 @@ def rig_run(apps, d: Path, args, load, compliance_file, controller, offline: boo
     if r.returncode != 0:
         sys.exit(f"softgrip-rig exit {r.returncode}: {r.stderr.strip()}")
     true_rmse = None if offline else true_tip_rmse(read_log(log), read_truth_log(truth), TRANSIENT)[0]
-    return (*log_numbers(log, Finger.thesis().lengths), true_rmse)
+    return (*log_numbers(log, args.finger.lengths), true_rmse)
 
 
 def python_rmse(finger, ref, plant, compliance, load, controller, seed, duration):
@@ -171,6 +182,48 @@ def python_rmse(finger, ref, plant, compliance, load, controller, seed, duration
     return float(np.sqrt(np.mean(np.sum(r.error[keep] ** 2, axis=1)))), by_camera
 
 
+HEADER = ("| finger | controller | observer compliance | load | pty rig: true tip [mm] | pty rig: camera [mm] "
+          "| offline twin: camera [mm] | Python ideal: true tip (camera) [mm] | Python virtual: true tip (camera) [mm] "
+          "| pty rig / ideal (true tip / true tip) | pty rig: observed force 6-15 s [N], max L error, load jumps |")
+
+
+def finger_rows(apps, root: Path, name: str, finger: Finger, args, cases):
+    """The table's rows of one finger (its plant, path, estimate and fitted compliance)."""
+    ref, amp, centre = cn.ellipse_path(finger)
+    if ref is None:
+        print(f"| {name} | no 12 x 10 mm ellipse held with and without the load: not run |", flush=True)
+        return
+    args.finger, args.centre, args.amp = finger, centre, amp
+    args.q0 = chapter6.start_angles(finger, ref)
+    fit, *_ = chapter6.compliance_study(finger)  # from the load-cell holds' camera
+    fdir = root / name.replace(" ", "_").replace("#", "")
+    fdir.mkdir()
+    write_params(fdir / "params.json", chapter6.scaled_estimate(finger))
+    write_params(fdir / "plant.json", finger)
+    args.plant_file = None if name == "thesis" else str(fdir / "plant.json")
+    (fdir / "fit.json").write_text(json.dumps(fit.to_dict()))
+    mm = lambda v: f"{v * 1e3:.2f}"  # noqa: E731
+    for controller, with_c in cases:
+        for load in (False, True):
+            d = fdir / f"{controller}-{int(with_c)}-{int(load)}"
+            d.mkdir()
+            (d / "params.json").write_text((fdir / "params.json").read_text())
+            cfile = str(fdir / "fit.json") if with_c else None
+            rig, frames, f_obs, lerr, jumps, rig_true = rig_run(apps, d, args, load, cfile, controller, offline=False)
+            off, *_ = rig_run(apps, d, args, load, cfile, controller, offline=True)
+            pc = fit.compliance if with_c else np.zeros(2)
+            pname = "adaptive" if controller == "cartesian-adaptive" else "fl"
+            ideal, ideal_cam = python_rmse(finger, ref, "ideal", pc, load, pname, args.seed, args.duration)
+            virt, virt_cam = python_rmse(finger, ref, "virtual", pc, load, pname, args.seed, args.duration)
+            # c = 0: the force is not observable and the observer's jump count means nothing
+            jump_text = f"{jumps} jumps" if with_c else "-"
+            est = "-" if f_obs is None else f"({f_obs[0]:.3f}, {f_obs[1]:.3f}), {lerr * 100:.2f} %, {jump_text}"
+            print(f"| {name} | {controller} | {'identified' if with_c else 'none (0)'} | {'0.2 N 5-15 s' if load else 'none'} "
+                  f"| {mm(rig_true)} | {mm(rig)} ({frames} frames; {mm(denoised(rig))} noise removed) "
+                  f"| {mm(off)} ({mm(denoised(off))}) | {mm(ideal)} ({mm(ideal_cam)}) | {mm(virt)} ({mm(virt_cam)}) "
+                  f"| {rig_true / ideal:.1f}x | {est} |", flush=True)
+
+
 def main():
     global CAMERA_NOISE
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -181,51 +234,26 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="a [controller.cartesian_adaptive] key for the rig and its twin (TOML), e.g. timing_noise_ms=15")
     ap.add_argument("--only-identified", action="store_true", help="only the runs with the identified compliance")
+    ap.add_argument("--fingers", type=int, default=None, metavar="S",
+                    help="the seven fingers of chapter6_load.fingers(S), each its own plant (default: the thesis finger)")
     args = ap.parse_args()
     CAMERA_NOISE = args.camera_noise_mm * 1e-3
     apps = find_apps()
     if apps is None:
         sys.exit("softgrip-rig / softgrip-virtual-rig not found (build them, or set SOFTGRIP_APPS_DIR)")
-    finger = Finger.thesis()
-    ref, amp, centre = cn.ellipse_path(finger)
-    args.centre, args.amp = centre, amp
-    args.q0 = chapter6.start_angles(finger, ref)
-    fit, *_ = chapter6.compliance_study(finger)  # from the load-cell holds' camera, 0.2 mm noise
     chapter6.CAMERA = dict(chapter6.CAMERA, noise=CAMERA_NOISE)  # the Python virtual plant's camera
     cases = [("cartesian-adaptive", True)] if args.only_identified else \
         [("cartesian-adaptive", False), ("cartesian-adaptive", True)]
     if args.fl:
         cases.append(("cartesian-fl", False))
-    print(f"thesis finger, 12 x 10 mm ellipse about ({centre[0] * 1e3:.1f}, {centre[1] * 1e3:.1f}) mm, "
-          f"{args.duration:g} s, camera noise {args.camera_noise_mm:g} mm, rig keys {args.set}, identified compliance {fit.compliance[0]:.3f}, {fit.compliance[1]:.3f} rad/(N m)")
-    print("| controller | observer compliance | load | pty rig: true tip [mm] | pty rig: camera [mm] | offline twin: camera [mm] "
-          "| Python ideal: true tip (camera) [mm] | Python virtual: true tip (camera) [mm] "
-          "| pty rig / ideal (true tip / true tip) | pty rig: observed force 6-15 s [N], max L error, load jumps |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    mm = lambda v: f"{v * 1e3:.2f}"  # noqa: E731
+    fingers = [("thesis", Finger.thesis())] if args.fingers is None else cn.fingers(args.fingers)
+    print(f"12 x 10 mm ellipse per finger, {args.duration:g} s, camera noise {args.camera_noise_mm:g} mm, "
+          f"rig keys {args.set}, the compliance fitted per finger")
+    print(HEADER)
+    print("|---" * (HEADER.count("|") - 1) + "|")
     with tempfile.TemporaryDirectory() as tmp:
-        root = Path(tmp)
-        write_params(root / "params.json", chapter6.scaled_estimate(finger))
-        (root / "fit.json").write_text(json.dumps(fit.to_dict()))
-        for controller, with_c in cases:
-            for load in (False, True):
-                d = root / f"{controller}-{int(with_c)}-{int(load)}"
-                d.mkdir()
-                (d / "params.json").write_text((root / "params.json").read_text())
-                cfile = str(root / "fit.json") if with_c else None
-                rig, frames, f_obs, lerr, jumps, rig_true = rig_run(apps, d, args, load, cfile, controller, offline=False)
-                off, *_ = rig_run(apps, d, args, load, cfile, controller, offline=True)
-                pc = fit.compliance if with_c else np.zeros(2)
-                pname = "adaptive" if controller == "cartesian-adaptive" else "fl"
-                ideal, ideal_cam = python_rmse(finger, ref, "ideal", pc, load, pname, args.seed, args.duration)
-                virt, virt_cam = python_rmse(finger, ref, "virtual", pc, load, pname, args.seed, args.duration)
-                # c = 0: the force is not observable and the observer's jump count means nothing
-                jump_text = f"{jumps} jumps" if with_c else "-"
-                est = "-" if f_obs is None else f"({f_obs[0]:.3f}, {f_obs[1]:.3f}), {lerr * 100:.2f} %, {jump_text}"
-                print(f"| {controller} | {'identified' if with_c else 'none (0)'} | {'0.2 N 5-15 s' if load else 'none'} "
-                      f"| {mm(rig_true)} | {mm(rig)} ({frames} frames; {mm(denoised(rig))} noise removed) "
-                      f"| {mm(off)} ({mm(denoised(off))}) | {mm(ideal)} ({mm(ideal_cam)}) | {mm(virt)} ({mm(virt_cam)}) "
-                      f"| {rig_true / ideal:.1f}x | {est} |", flush=True)
+        for name, finger in fingers:
+            finger_rows(apps, Path(tmp), name, finger, args, cases)
 
 
 if __name__ == "__main__":

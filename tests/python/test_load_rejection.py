@@ -82,8 +82,9 @@ class NumpyObserver:
         self.z[n:] = np.clip(self.z[n:], -1.0, 1.0)
 
 
+# The controller's observer at its documented defaults (tip_load_observer.hpp), but compliance.
 SETTINGS = {"compliance": COMPLIANCE, "camera_noise": 2e-4, "length_prior": 0.3, "length_walk": 1e-5,
-            "force_prior": 0.02, "force_walk": 0.01, "force_jump": 0.5, "jump_gate": 12.0, "jump_confirm": 2}
+            "force_prior": 0.02, "force_walk": 1e-4, "force_jump": 0.5, "jump_gate": 12.0, "jump_confirm": 2}
 
 
 def replay(rec, observer):
