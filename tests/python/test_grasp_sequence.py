@@ -162,3 +162,28 @@ def test_a_model_told_too_stiff_holds_with_the_baseline_that_follows_the_pose():
     assert np.max(held(frozen, frozen.signals["squeeze_target"])) >= 0.8 - 1e-9  # the cap
     normal_frozen, normal = (np.max(np.abs(held(x, x.normal_force))) for x in (frozen, r))
     assert normal_frozen >= 1.3 * normal, (normal_frozen, normal)  # the plant's: 1.39 against 0.89 N
+
+
+def test_the_fit_takes_no_samples_while_the_pads_press_before_the_contact_is_declared():
+    """The model told right, on the virtual rig, seed 83's object 28 of the study (20.8 mm,
+    14.3 g, mu 0.61; bench/grasp_sequence_study.py's draw and rig seed). Read through the
+    camera, the width's rate swings with the frames' noise, the contact cue's "stands still"
+    comes and goes, and the contact is declared long after the pads touch (the plant's normal
+    force; measured 1.29 s and 2.01 s), beyond the fit's 0.24 s hold-back. The fit stops taking
+    samples when the pads feel the object (GraspSequence::pressing()), so segment 1's slope is
+    the model's true error, 0, within 3 % of K (measured 0.1 %; 20 % when the pressing was
+    fitted as a stiffness error, and the object was then dropped in the hold)."""
+    rng = np.random.default_rng(83)
+    i = 28
+    side, mass, friction = (rng.uniform(lo, hi, 60)[i] for lo, hi in ((0.017, 0.024), (0.005, 0.020), (0.5, 1.0)))
+    r = made_grasp("virtual", side, mass, friction, hold=4.0, seed=83000 + 7 * i)
+    phase = r.signals["grasp_phase"]
+    touch = r.t[np.argmax(np.any(r.normal_force > 0.0, axis=1))]
+    declared = r.t[np.argmax(phase == 1)]
+    assert declared - touch > 0.24, (touch, declared)  # the case: the hold-back alone leaves the pressing in
+    hold = np.argmax(phase == 2)
+    fitted = np.array([r.signals["stiffness_error_f1s1"][hold], r.signals["stiffness_error_f1s2"][hold]])
+    K = np.asarray(FINGER.stiffness)  # the rig's and the told model's: K - K_0 = 0
+    assert np.all(np.abs(fitted) <= 0.03 * K), fitted / K
+    assert not r.dropped, r.drop_time
+    assert phase[-1] == 6

@@ -32,10 +32,10 @@ void GraspSequenceSettings::validate() const {
 GraspSequence::GraspSequence(const GraspSequenceSettings& s) : s_(s) { s_.validate(); }
 
 void GraspSequence::reset(double t, double width) {
-  felt_ = scale_ = contact_squeeze_ = rate_ = 0.0;
+  felt_ = scale_ = contact_squeeze_ = rate_ = rate_f_ = 0.0;
   free_felt_ = 0.0;
   made_width_ = width_ref_ = width_f_ = start_ref_ = width;
-  cue_time_ = 0.0;
+  cue_time_ = press_time_ = 0.0;
   width_rate_ = -s_.close_speed;
   hold_t0_ = place_t0_ = std::numeric_limits<double>::infinity();
   enter(GraspPhase::Close, t);
@@ -52,7 +52,8 @@ void GraspSequence::enter(GraspPhase p, double t) {
   if (p == GraspPhase::Place) place_t0_ = t;
 }
 
-void GraspSequence::update(double t, double dt, double width, double felt_squeeze, double target) {
+void GraspSequence::update(double t, double dt, double width, double felt_squeeze, double target,
+                           double width_rate) {
   if (dt != dt_) {  // (the period is constant: the exponentials once)
     dt_ = dt;
     fast_ = 1.0 - std::exp(-dt / s_.contact_time);
@@ -63,7 +64,13 @@ void GraspSequence::update(double t, double dt, double width, double felt_squeez
   if (phase_ == GraspPhase::Close) free_felt_ += slow_ * (felt_ - free_felt_);
   const double dw = a * (width - width_f_);
   width_f_ += dw;
-  rate_ += a * (dw / dt - rate_);
+  // a rate given is low-passed twice, as the width's change is (once with the width, once here)
+  if (std::isnan(width_rate)) {
+    rate_ += a * (dw / dt - rate_);
+  } else {
+    rate_f_ += a * (width_rate - rate_f_);
+    rate_ += a * (rate_f_ - rate_);
+  }
   const double in_phase = t - phase_t0_;
   switch (phase_) {
     case GraspPhase::Close: close(t, dt, width); break;
@@ -107,6 +114,13 @@ void GraspSequence::close(double t, double dt, double width) {
   const bool under_way = start_ref_ - width_ref_ >= s_.stall_gap;
   const bool felt = under_way && felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap && still();
   const bool stalled = under_way && lag >= s_.stall_gap && still();
+  // Something pushes the tips (pressing()): the same cues without the width standing still.
+  // Read from a width that is noisy (the virtual rig's camera), still() comes and goes and
+  // the contact can be declared long after the pads press; what the pads feel and the lag
+  // say it at once. It counts down as the cue does, so a blip pauses the fit only as long.
+  const bool pushed = under_way && ((felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap) ||
+                                    lag >= s_.stall_gap);
+  press_time_ = pushed ? press_time_ + dt : std::max(0.0, press_time_ - dt);
   // A cue must have held for twice the contact filter's time more than it has not: the pads
   // stay on the object, while a command's chatter makes blips of either cue that come and go
   // (and flickers a true one).

@@ -413,7 +413,10 @@ void ShapedLockedController::feltTipForces(const MeasurementT<4>& m) {
 // its value at the touch, plus (pose_baseline) the change of the model's error along the pose
 // that the stiffness error fitted in free motion makes: the hold moves the fingers far from
 // the touch's bend. Until baseline_time has passed it is the mean of every sample since the
-// start (one noisy sample would be fed forward as a step), then a low-pass of that time.
+// start (one noisy sample would be fed forward as a step), then a low-pass of that time. The
+// fit takes no sample while the sequence says the tips are pushed: on the virtual rig the
+// contact can be declared 0.7 s after the pads press, and fitted, that pressing read as 20 %
+// of segment 1's K.
 void ShapedLockedController::followBaseline(double dt) {
   baseline_age_ = baseline_ready_ ? baseline_age_ + dt : dt;
   const bool free = seq_.positionsWidth();
@@ -422,7 +425,7 @@ void ShapedLockedController::followBaseline(double dt) {
   for (std::size_t k = 0; k < 2; ++k) {
     if (free) {
       baseline_[k] += (baseline_ready_ ? a : 1.0) * (felt_[k] - baseline_[k]);
-      if (g_.sequence.pose_baseline)
+      if (g_.sequence.pose_baseline && !seq_.pressing())
         fit_[k].add(dt, g_.sequence.baseline_time, joint_felt_[k], q_.segment<2>(2 * Eigen::Index(k)));
     } else {
       if (!baseline_in_contact_) touch_rest_[k] = baseline_[k] - poseError(k);
@@ -448,7 +451,9 @@ void ShapedLockedController::advanceSequence(double t, double dt) {
   const Vec2& a = grasp_axis_;
   const double felt = 0.5 * (a.dot(felt_[1]) - a.dot(felt_[0]));
   const GraspPhase before = seq_.phase();
-  seq_.update(t, dt, (x_[0] - x_[1]).norm(), felt, grip_.target());
+  // the width's rate by the angles: d|x_1 - x_2|/dt = a.(v_1 - v_2), a the grasp axis
+  const double rate = g_.sequence.still_from_angles ? a.dot(v_[0] - v_[1]) : std::numeric_limits<double>::quiet_NaN();
+  seq_.update(t, dt, (x_[0] - x_[1]).norm(), felt, grip_.target(), rate);
   if (before != GraspPhase::Hold && seq_.phase() == GraspPhase::Hold) grip_.reset();
 }
 

@@ -97,6 +97,76 @@ TEST(GraspSequence, NoContactBeforeTheReferenceHasClosedAStallGap) {
   EXPECT_NEAR(d.t, 0.002 / 0.01 + 2 * 0.02, 2e-3);
 }
 
+// The width the virtual rig's camera and angles give, as it read while seed 83's object
+// stood between the pads (the plant's width still to 0.05 mm): it wanders from +0.9 mm to
+// -0.9 mm in 72 ms and jumps back. Its twice low-passed rate swings to -20 mm/s and back, so
+// the width's change says it stands still only now and then [m].
+namespace {
+double wander(double t) { return 0.9e-3 - 0.025 * std::fmod(t, 0.072); }
+}  // namespace
+
+// pressing() (the fit of the model's error takes no samples then) reads what the pads feel
+// and the lag, not whether the width stands still. With the wandering width the contact was
+// declared 0.72 s after the pads touched (seed 83's object on the virtual rig; here, 1.8 s).
+// Plausible bugs: pressing tied to still(), to the contact's persistence, counted in free
+// motion from the wandering lag, or before the reference is under way.
+TEST(GraspSequence, TheTipsPushedAreSaidAtOnceThoughTheWidthWanders) {
+  Driven d(sequenceSettings());
+  const double t_touch = (0.034 - 0.020) / 0.01;
+  auto width = [&](double t) { return std::max(0.020, d.seq.widthReference()) + wander(t); };
+  // the pads press harder as the width loop pushes the reference on: 1 N/s (seed 83's run)
+  auto felt = [&](double t) { return t >= t_touch ? 1.0 * (t - t_touch) : 0.0; };
+  double first = -1.0, last_off = -1.0;
+  while (d.seq.phase() == GraspPhase::Close && d.t < 10.0) {
+    d.t += kDt;
+    d.seq.update(d.t, kDt, width(d.t), felt(d.t), 1.0);
+    if (d.seq.phase() != GraspPhase::Close) break;
+    if (d.seq.pressing() && first < 0.0) first = d.t;
+    if (!d.seq.pressing()) last_off = d.t;
+  }
+  ASSERT_GT(first, 0.0) << "never pressing";
+  EXPECT_GT(first, t_touch) << "pressing in free motion";
+  // the felt squeeze's 0.04 N rise comes some 60 ms after the touch (the ramp through the
+  // 20 ms filter, less the slow average), the lag's 0.5 mm 50 ms after give or take 90 ms (the
+  // wander): within the fit's 0.24 s hold-back, and it stays
+  EXPECT_LT(first - t_touch, 0.15);
+  EXPECT_LT(last_off, first + 0.1) << "the pressing came and went with the wander";
+  EXPECT_FALSE(d.seq.pressing());  // not in the load
+}
+
+// still_from_angles: the width's rate given apart from the width (the tips' rates by the
+// angles) decides whether it stands still; the width's wander then only moves the lag.
+// Plausible bugs: the given rate ignored (the wandering width's change read: the contact
+// comes 1.8 s after the touch), low-passed once instead of twice.
+TEST(GraspSequence, AWidthRateGivenApartFromTheWanderingWidthSaysItStandsStill) {
+  Driven d(sequenceSettings());
+  const double t_touch = (0.034 - 0.020) / 0.01;
+  while (d.seq.phase() == GraspPhase::Close && d.t < 10.0) {
+    d.t += kDt;
+    const double ref = d.seq.widthReference();
+    const double rate = ref > 0.020 ? -0.01 : 0.0;  // the tips' true rate
+    d.seq.update(d.t, kDt, std::max(0.020, ref) + wander(d.t), d.t >= t_touch ? 0.1 : 0.0, 1.0, rate);
+  }
+  ASSERT_EQ(d.seq.phase(), GraspPhase::Load);
+  // the standing still comes 33.6 ms after the touch whatever the wander, then the cue
+  // persists 40 ms; the lag's 0.5 mm comes within 140 ms (true lag 1.4 mm: above any wander)
+  EXPECT_GT(d.t, t_touch + 0.0336 + 0.04 - 2e-3);
+  EXPECT_LT(d.t, t_touch + 0.14 + 0.04 + 2e-3);
+}
+
+TEST(GraspSequence, NoPressingBeforeTheReferenceHasClosedAStallGap) {
+  Driven d(sequenceSettings());
+  auto width = [](double) { return 0.034; };  // the tips stand where they started
+  auto felt = [](double) { return 0.1; };     // and a squeeze is felt from the start
+  while (d.t < 0.002 / 0.01 - 2 * kDt) {
+    d.t += kDt;
+    d.seq.update(d.t, kDt, width(d.t), felt(d.t), 1.0);
+    ASSERT_FALSE(d.seq.pressing()) << d.t;
+  }
+  d.runUntilChange(0.01, width, felt, 1.0);
+  EXPECT_TRUE(d.seq.pressing());
+}
+
 // Plausible bugs: closing for ever on nothing, or squeezing on an empty hand.
 TEST(GraspSequence, NothingBetweenTheTipsOpensThemAgain) {
   Driven d(sequenceSettings());

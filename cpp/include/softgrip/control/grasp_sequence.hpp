@@ -6,8 +6,10 @@
 //           until contact is felt: the squeeze the measured pressures make (low-passed over
 //           contact_time) rises contact_force above its slow average while closing (10 x
 //           contact_time), while the width has stopped closing
-//           (its rate, low-passed twice over contact_time, slower than half close_speed) a
-//           quarter of stall_gap behind its reference, or the width stands stall_gap behind it;
+//           (its rate, low-passed twice over contact_time, slower than half close_speed; the
+//           rate is the measured width's change, or the tips' rates by the angles with
+//           still_from_angles) a quarter of stall_gap behind its reference, or the width
+//           stands stall_gap behind it;
 //   Load    the squeeze target ramps from the contact to the grip law's over load_time; the
 //           phase ends when the felt squeeze reaches loaded_share of the target with the
 //           width standing still (the pads on the object, not a squeeze closing on nothing):
@@ -59,6 +61,11 @@ struct GraspSequenceSettings {
   /// J^+T (K - K_0) (q - q_touch) of the model's error to the baseline frozen at the touch.
   /// false: the baseline stays as it was at the touch.
   bool pose_baseline = true;
+  /// Whether the width stands still (the contact's cues) is read from the tips' rates by the
+  /// measured angles (J dq along the grasp axis), low-passed as the width's change is. false:
+  /// from the change of the measured width, which through a camera jumps by the frame's noise
+  /// at each frame (docs/control.md, "What still fails").
+  bool still_from_angles = false;
   /// @throw std::invalid_argument naming the first bad field.
   void validate() const;
 };
@@ -70,8 +77,10 @@ class GraspSequence {
   /// At the controller's start: time t [s], the measured width [m] (the distance of the tips).
   void reset(double t, double width);
   /// One period at time t: the measured width [m], the squeeze per pad the measured pressures
-  /// make by the told model [N], and the grip law's target [N].
-  void update(double t, double dt, double width, double felt_squeeze, double target);
+  /// make by the told model [N], and the grip law's target [N]; width_rate [m/s], the width's
+  /// rate measured apart from the width (NaN: none, the width's change is read instead).
+  void update(double t, double dt, double width, double felt_squeeze, double target,
+              double width_rate = std::numeric_limits<double>::quiet_NaN());
 
   GraspPhase phase() const { return phase_; }
   double phaseStart() const { return phase_t0_; }
@@ -91,6 +100,12 @@ class GraspSequence {
   bool supportWanted() const { return supportWanted(phase_); }
   static bool supportWanted(GraspPhase p) { return p < GraspPhase::Hold || p >= GraspPhase::Release; }
   double feltSqueeze() const { return felt_; }
+  /// While closing: something pushes the tips (the felt squeeze risen contact_force with the
+  /// width a quarter stall_gap behind its reference, or a stall_gap behind), whether or not
+  /// the width stands still, and for as long again as it did once it stops. The free-motion
+  /// fit of the model's error takes no samples then (the pads' pressing is not its error).
+  /// false in every other phase.
+  bool pressing() const { return phase_ == GraspPhase::Close && press_time_ > 0.0; }
   const GraspSequenceSettings& settings() const { return s_; }
 
  private:
@@ -103,10 +118,12 @@ class GraspSequence {
   GraspPhase phase_ = GraspPhase::Close;
   double phase_t0_ = 0.0, hold_t0_ = 0.0, place_t0_ = 0.0;
   double width_ref_ = 0.0, width_rate_ = 0.0, made_width_ = 0.0, start_ref_ = 0.0;
-  double cue_time_ = 0.0;  // [s] a contact cue has held
+  double cue_time_ = 0.0;    // [s] a contact cue has held
+  double press_time_ = 0.0;  // [s] the tips have been pushed (pressing())
   double dt_ = -1.0, fast_ = 0.0, slow_ = 0.0;  // the two low-passes' factors at dt_
   double felt_ = 0.0, scale_ = 0.0, contact_squeeze_ = 0.0;
   double width_f_ = 0.0, rate_ = 0.0;  // the measured width low-passed, and its rate
+  double rate_f_ = 0.0;                // a width rate given to update(), low-passed once
   double free_felt_ = 0.0;             // the felt squeeze's slow average while closing
 };
 
@@ -134,6 +151,8 @@ inline const settings::Table<GraspSequenceSettings>& graspSequenceSettings() {
           .orInfinity(),
       flag("pose_baseline", &C::pose_baseline,
            "in contact, the baseline follows the pose by the stiffness error fitted in free motion (false: frozen at the touch)"),
+      flag("still_from_angles", &C::still_from_angles,
+           "the width's standing still (contact) read from the tips' rates by the angles, not from the measured width's change"),
   };
   return t;
 }

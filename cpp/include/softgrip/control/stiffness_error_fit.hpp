@@ -14,8 +14,9 @@
 // stiffness error; the caller keeps the error's value at the touch and adds only the change
 // dK (q - q_touch) of it along the pose. The pads press before the contact is declared (on
 // the ideal plant 0.12 s before, and those samples took 11 % off segment 1's slope), so the
-// slope used in contact is read from the averages as they stood held_back earlier. No
-// allocation.
+// caller stops adding samples once the pads feel the object (GraspSequence::pressing()), and
+// the slope used in contact is read from the averages as they stood held_back of samples
+// earlier (the pads touch before they feel it). No allocation.
 #pragma once
 
 #include <algorithm>
