@@ -10,7 +10,7 @@ Prints, per plant: objects held through the hold, placed (at rest on the support
 the largest slip and how far from where it was picked each object was set down.
 
     python bench/grasp_sequence_study.py [--runs 60] [--seed 5] [--hold 4] [--workers 2]
-        [--estimate-scale 1.2] [--frozen-baseline]
+        [--estimate-scale 1.2] [--frozen-baseline] [--still-from-angles]
 """
 from __future__ import annotations
 
@@ -39,19 +39,27 @@ def draw(seed: int, runs: int) -> np.ndarray:
 
 
 def run(args) -> dict:
-    plant, (side, mass, friction), rig_seed, hold, told, sequence, scale, pose = args
+    plant, (side, mass, friction), rig_seed, hold, told, sequence, scale, pose, *still = args
     cfg = {"object": {"side": side, "mass": mass}, "contact": {"friction": friction}, "support": {"enabled": sequence}}
     rig = grasp.thesis_gripper(FINGER, FINGER, plant=plant, force=None, seed=rig_seed, config=cfg)
     gains = dict(chapter7.RIG_GAINS if plant == "virtual" else chapter7.GAINS, **told,
                  grip_force_max=CAP[plant], use_camera_tips=plant == "virtual",
-                 sequence=dict(enabled=sequence, hold_time=hold, pose_baseline=pose))
+                 sequence=dict(enabled=sequence, hold_time=hold, pose_baseline=pose,
+                               **({"still_from_angles": True} if still and still[0] else {})))
     est = scaled_estimate(FINGER, scale)
     c = grasp_control.ShapedLockedController(est, est, **gains)
     r = grasp.simulate(rig, c, grasp.thesis_reference(), hold + 5.0 if sequence else hold)
     phase = r.signals["grasp_phase"]
     lifted = bool(np.any(phase == 2)) or not sequence
     done = bool(phase[-1] == 6)
-    return {"plant": plant, "side": side, "mass": mass, "friction": friction, "lifted": lifted,
+    # the contact: the pads' first touch by the plant's normal force, and its declaration
+    touch = float(r.t[np.argmax(np.any(r.normal_force > 0.0, axis=1))]) if np.any(r.normal_force > 0.0) else np.nan
+    declared = float(r.t[np.argmax(phase == 1)]) if sequence and np.any(phase == 1) else np.nan
+    at_hold = np.argmax(phase == 2) if lifted and sequence else -1
+    fit = np.array([r.signals["stiffness_error_f1s1"][at_hold], r.signals["stiffness_error_f1s2"][at_hold]])
+    return {"touch": touch, "declared": declared,
+            "fit_error": (fit - (np.asarray(FINGER.stiffness) - np.asarray(est.stiffness))) / np.asarray(FINGER.stiffness),
+            "plant": plant, "side": side, "mass": mass, "friction": friction, "lifted": lifted,
             "dropped": r.dropped, "drop_time": r.drop_time, "done": done,
             "placed": done and not r.dropped and float(np.linalg.norm(r.object_velocity[-1, :2])) < 1e-3,
             "set_down_mm": float(np.linalg.norm(r.object[-1, :2] - r.object[0, :2]) * 1e3),
@@ -78,18 +86,21 @@ def main() -> None:
                     help="the controller's finger model: masses, stiffness and damping times this")
     ap.add_argument("--frozen-baseline", action="store_true",
                     help="the free-motion baseline frozen at the touch (sequence.pose_baseline = false)")
+    ap.add_argument("--still-from-angles", action="store_true",
+                    help="the contact's standing still read from the tips' rates by the angles (sequence.still_from_angles)")
     a = ap.parse_args()
     told = dict(TOLD, grip_force_min=a.floor, grip_margin=a.margin)
     objects = draw(a.seed, a.runs)
     jobs = [(plant, tuple(o), 1000 * a.seed + 7 * i, a.hold, told, not a.no_sequence, a.estimate_scale,
-             not a.frozen_baseline) for plant in a.plants.split(",")
+             not a.frozen_baseline, a.still_from_angles) for plant in a.plants.split(",")
             for i, o in enumerate(objects)]
     with Pool(a.workers) as pool:
         rows = pool.map(run, jobs)
     print(f"objects: {a.runs} from seed {a.seed} (sides 17-24 mm, 5-20 g, friction 0.5-1.0), hold {a.hold:g} s, "
           f"grip_force_min {a.floor:g} N, grip_margin {a.margin:g}"
           f"{', the grasp made at the start (no sequence)' if a.no_sequence else ''}, "
-          f"estimates x {a.estimate_scale:g}{', baseline frozen at the touch' if a.frozen_baseline else ''}\n")
+          f"estimates x {a.estimate_scale:g}{', baseline frozen at the touch' if a.frozen_baseline else ''}"
+          f"{', still from the angles' if a.still_from_angles else ''}\n")
     print("| plant | lifted | held through the hold | placed and released at rest | max slip [mm] (median / max) "
           "| set down from where picked [mm] (median / max) |")
     print("|---|---|---|---|---|---|")
@@ -101,12 +112,24 @@ def main() -> None:
         print(f"| {plant} | {share(sum(r['lifted'] for r in rs), n)} | {share(sum(not r['dropped'] for r in rs), n)} "
               f"| {share(sum(r['placed'] for r in rs), n)} | {np.median(slip):.2f} / {slip.max():.2f} "
               f"| {np.nanmedian(down):.2f} / {np.nanmax(down):.2f} |")
+    if not a.no_sequence:
+        print("\n| plant | declared after the touch [s] (median / max) | > 0.24 s | finger 1's fit less K - K_0, "
+              "share of K: segment 1, segment 2 (median / max of |.|) |")
+        print("|---|---|---|---|")
+        for plant in a.plants.split(","):
+            rs = [r for r in rows if r["plant"] == plant]
+            late = np.array([r["declared"] - r["touch"] for r in rs])
+            fit = np.abs(np.array([r["fit_error"] for r in rs]))
+            print(f"| {plant} | {np.nanmedian(late):.2f} / {np.nanmax(late):.2f} | {int(np.sum(late > 0.24))} "
+                  f"| {100 * np.median(fit[:, 0]):.1f} / {100 * fit[:, 0].max():.1f} %, "
+                  f"{100 * np.median(fit[:, 1]):.1f} / {100 * fit[:, 1].max():.1f} % |")
     dropped = [r for r in rows if r["dropped"]]
     if dropped:
         print("\ndropped:")
         for r in dropped:
             print(f"  {r['plant']}: side {r['side'] * 1e3:.1f} mm, {r['mass'] * 1e3:.1f} g, mu {r['friction']:.2f}, "
-                  f"at {r['drop_time']:.2f} s (lifted: {r['lifted']})")
+                  f"at {r['drop_time']:.2f} s (lifted: {r['lifted']}; declared {r['declared'] - r['touch']:.2f} s "
+                  f"after the touch, fit less K - K_0: {100 * r['fit_error'][0]:+.1f} %, {100 * r['fit_error'][1]:+.1f} % of K)")
 
 
 if __name__ == "__main__":

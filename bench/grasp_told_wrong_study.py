@@ -38,7 +38,7 @@ def told_run(args) -> dict:
     side, mass, friction = obj
     told = dict(TOLD, object_mass=fm * mass, friction_min=ff * friction, grip_force_min=floor,
                 **({} if adapt else OFF))
-    row = run((plant, obj, rig_seed, hold, told, True, 1.0))
+    row = run((plant, obj, rig_seed, hold, told, True, 1.0, True))
     return dict(row, mass_told=fm, friction_told=ff, adapt=adapt)
 
 
