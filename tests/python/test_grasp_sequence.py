@@ -164,6 +164,19 @@ def test_a_model_told_too_stiff_holds_with_the_baseline_that_follows_the_pose():
     assert normal_frozen >= 1.3 * normal, (normal_frozen, normal)  # the plant's: 1.39 against 0.89 N
 
 
+def seed_83_object(**sequence):
+    """bench/grasp_sequence_study.py's object 28 of seed 83, its rig seed, the model told right."""
+    rng = np.random.default_rng(83)
+    i = 28
+    side, mass, friction = (rng.uniform(lo, hi, 60)[i] for lo, hi in ((0.017, 0.024), (0.005, 0.020), (0.5, 1.0)))
+    return made_grasp("virtual", side, mass, friction, hold=4.0, seed=83000 + 7 * i, **sequence)
+
+
+def touch_and_declared(r):
+    """The pads' first touch (the plant's normal force) and the contact the sequence declared [s]."""
+    return r.t[np.argmax(np.any(r.normal_force > 0.0, axis=1))], r.t[np.argmax(r.signals["grasp_phase"] == 1)]
+
+
 def test_the_fit_takes_no_samples_while_the_pads_press_before_the_contact_is_declared():
     """The model told right, on the virtual rig, seed 83's object 28 of the study (20.8 mm,
     14.3 g, mu 0.61; bench/grasp_sequence_study.py's draw and rig seed). Read through the
@@ -173,13 +186,9 @@ def test_the_fit_takes_no_samples_while_the_pads_press_before_the_contact_is_dec
     samples when the pads feel the object (GraspSequence::pressing()), so segment 1's slope is
     the model's true error, 0, within 3 % of K (measured 0.1 %; 20 % when the pressing was
     fitted as a stiffness error, and the object was then dropped in the hold)."""
-    rng = np.random.default_rng(83)
-    i = 28
-    side, mass, friction = (rng.uniform(lo, hi, 60)[i] for lo, hi in ((0.017, 0.024), (0.005, 0.020), (0.5, 1.0)))
-    r = made_grasp("virtual", side, mass, friction, hold=4.0, seed=83000 + 7 * i)
+    r = seed_83_object(still_from_angles=False)
     phase = r.signals["grasp_phase"]
-    touch = r.t[np.argmax(np.any(r.normal_force > 0.0, axis=1))]
-    declared = r.t[np.argmax(phase == 1)]
+    touch, declared = touch_and_declared(r)
     assert declared - touch > 0.24, (touch, declared)  # the case: the hold-back alone leaves the pressing in
     hold = np.argmax(phase == 2)
     fitted = np.array([r.signals["stiffness_error_f1s1"][hold], r.signals["stiffness_error_f1s2"][hold]])
@@ -187,3 +196,22 @@ def test_the_fit_takes_no_samples_while_the_pads_press_before_the_contact_is_dec
     assert np.all(np.abs(fitted) <= 0.03 * K), fitted / K
     assert not r.dropped, r.drop_time
     assert phase[-1] == 6
+
+
+def test_standing_still_read_from_the_angles_declares_the_contact_before_the_pads_press_hard():
+    """The same object with sequence.still_from_angles: the width's rate by the angles is not
+    the camera-fused width's wander, so the contact is declared within the fit's 0.24 s
+    hold-back of the first touch (measured 0.17 s; 0.72 s from the width's change), and the
+    free-motion baseline frozen there holds little of the pressing: through the hold the
+    plant's pads press with about the target the law asks (measured 1.0 x; 2.0 x with the
+    late contact)."""
+    late, r = seed_83_object(still_from_angles=False), seed_83_object(still_from_angles=True)
+    touch, declared = touch_and_declared(r)
+    assert declared - touch < 0.24, (touch, declared)
+
+    def pressed_over_target(x):
+        held = (x.signals["grasp_phase"] == 2) & np.all(x.normal_force > 0.0, axis=1)
+        return np.mean(x.normal_force[held]) / np.mean(x.signals["squeeze_target"][held])
+
+    assert pressed_over_target(r) < 1.3 < 1.6 < pressed_over_target(late), (pressed_over_target(r), pressed_over_target(late))
+    assert not r.dropped and r.signals["grasp_phase"][-1] == 6
