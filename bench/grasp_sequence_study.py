@@ -57,7 +57,10 @@ def run(args) -> dict:
     declared = float(r.t[np.argmax(phase == 1)]) if sequence and np.any(phase == 1) else np.nan
     at_hold = np.argmax(phase == 2) if lifted and sequence else -1
     fit = np.array([r.signals["stiffness_error_f1s1"][at_hold], r.signals["stiffness_error_f1s2"][at_hold]])
-    return {"touch": touch, "declared": declared,
+    # the squeeze the plant's pads get in the hold against the one the law asked for
+    held = (phase == 2) & np.all(r.normal_force > 0.0, axis=1)
+    squeeze = float(np.mean(r.normal_force[held]) / np.mean(r.signals["squeeze_target"][held])) if held.any() else np.nan
+    return {"touch": touch, "declared": declared, "squeeze_ratio": squeeze,
             "fit_error": (fit - (np.asarray(FINGER.stiffness) - np.asarray(est.stiffness))) / np.asarray(FINGER.stiffness),
             "plant": plant, "side": side, "mass": mass, "friction": friction, "lifted": lifted,
             "dropped": r.dropped, "drop_time": r.drop_time, "done": done,
@@ -114,15 +117,17 @@ def main() -> None:
               f"| {np.nanmedian(down):.2f} / {np.nanmax(down):.2f} |")
     if not a.no_sequence:
         print("\n| plant | declared after the touch [s] (median / max) | > 0.24 s | finger 1's fit less K - K_0, "
-              "share of K: segment 1, segment 2 (median / max of |.|) |")
-        print("|---|---|---|---|")
+              "share of K: segment 1, segment 2 (median / max of |.|) | the pads' normal force in the hold / "
+              "the target (median / max) |")
+        print("|---|---|---|---|---|")
         for plant in a.plants.split(","):
             rs = [r for r in rows if r["plant"] == plant]
             late = np.array([r["declared"] - r["touch"] for r in rs])
             fit = np.abs(np.array([r["fit_error"] for r in rs]))
             print(f"| {plant} | {np.nanmedian(late):.2f} / {np.nanmax(late):.2f} | {int(np.sum(late > 0.24))} "
                   f"| {100 * np.median(fit[:, 0]):.1f} / {100 * fit[:, 0].max():.1f} %, "
-                  f"{100 * np.median(fit[:, 1]):.1f} / {100 * fit[:, 1].max():.1f} % |")
+                  f"{100 * np.median(fit[:, 1]):.1f} / {100 * fit[:, 1].max():.1f} % "
+                  f"| {np.nanmedian([r['squeeze_ratio'] for r in rs]):.2f} / {np.nanmax([r['squeeze_ratio'] for r in rs]):.2f} |")
     dropped = [r for r in rows if r["dropped"]]
     if dropped:
         print("\ndropped:")
