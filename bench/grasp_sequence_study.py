@@ -7,7 +7,10 @@ back, release, open): docs/control.md, "Made, held, placed". The controller is t
 study's bounds (friction >= 0.5, mass <= 20 g), never the object. Both plants: the ideal one
 (the thesis's) and the virtual rig (valve lags, noise, cameras), each with its own rig seeds.
 Prints, per plant: objects held through the hold, placed (at rest on the support at the end),
-the largest slip and how far from where it was picked each object was set down.
+the largest slip and how far from where it was picked each object was set down; then how long
+after the pads' first touch (the plant's normal force) the contact was declared, finger 1's
+fitted stiffness error less the two models' K - K_0 (share of K), and the plant's normal force
+in the hold over the squeeze target.
 
     python bench/grasp_sequence_study.py [--runs 60] [--seed 5] [--hold 4] [--workers 2]
         [--estimate-scale 1.2] [--frozen-baseline] [--still-from-angles]
