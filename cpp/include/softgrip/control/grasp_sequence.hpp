@@ -64,8 +64,8 @@ struct GraspSequenceSettings {
   /// Whether the width stands still (the contact's cues) is read from the tips' rates by the
   /// measured angles (J dq along the grasp axis), low-passed as the width's change is. false:
   /// from the change of the measured width, which through a camera jumps by the frame's noise
-  /// at each frame (docs/control.md, "What still fails").
-  bool still_from_angles = false;
+  /// at each frame, and on the virtual rig declared the contact up to 0.86 s late (docs/control.md).
+  bool still_from_angles = true;
   /// @throw std::invalid_argument naming the first bad field.
   void validate() const;
 };
