@@ -112,19 +112,18 @@ void GraspSequence::close(double t, double dt, double width) {
   // still) while the commands settle.
   const double lag = width - width_ref_;
   const bool under_way = start_ref_ - width_ref_ >= s_.stall_gap;
-  const bool felt = under_way && felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap && still();
-  const bool stalled = under_way && lag >= s_.stall_gap && still();
-  // Something pushes the tips (pressing()): the same cues without the width standing still.
+  const bool felt_cue = under_way && felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap;
+  const bool stall_cue = under_way && lag >= s_.stall_gap;
+  // Something pushes the tips (pressing()): either cue, whether or not the width stands still.
   // Read from a width that is noisy (the virtual rig's camera), still() comes and goes and
   // the contact can be declared long after the pads press; what the pads feel and the lag
   // say it at once. It counts down as the cue does, so a blip pauses the fit only as long.
-  const bool pushed = under_way && ((felt_ - free_felt_ >= s_.contact_force && lag >= 0.25 * s_.stall_gap) ||
-                                    lag >= s_.stall_gap);
+  const bool pushed = felt_cue || stall_cue;
   press_time_ = pushed ? press_time_ + dt : std::max(0.0, press_time_ - dt);
   // A cue must have held for twice the contact filter's time more than it has not: the pads
   // stay on the object, while a command's chatter makes blips of either cue that come and go
   // (and flickers a true one).
-  cue_time_ = felt || stalled ? cue_time_ + dt : std::max(0.0, cue_time_ - dt);
+  cue_time_ = pushed && still() ? cue_time_ + dt : std::max(0.0, cue_time_ - dt);
   if (cue_time_ >= 2.0 * s_.contact_time - 1e-12) {
     made_width_ = width;
     contact_squeeze_ = std::max(0.0, felt_ - free_felt_);
