@@ -97,6 +97,26 @@ def test_the_capacity_is_held_below_and_dropped_above_at_its_own_squeeze(finger,
     assert plant_drops(finger, c.pressures, friction, 1.1 * c.mass, side)
 
 
+@pytest.mark.parametrize("finger, side, friction, disturbance", [(THESIS, 0.020, 0.3, 0.0), (OTHER, 0.017, 0.8, 0.3)])
+def test_a_squeeze_cap_caps_the_capacity_at_what_friction_carries_on_the_capped_force(finger, side, friction,
+                                                                                      disturbance):
+    """A grip law capped at N_max carries (2 mu N_max - |F|) / (g + a) when the cap binds (the
+    closed form, not the bisection), at pressures whose statics press at least N_max; a cap above
+    the uncapped squeeze changes nothing."""
+    a = 0.178
+    free = capacity(finger, 2.0, side, friction, disturbance=disturbance, acceleration=a, resolution=5)
+    cap = 0.5 * free.normal_force
+    capped = capacity(finger, 2.0, side, friction, disturbance=disturbance, acceleration=a, resolution=5,
+                      squeeze_max=cap)
+    assert capped.mass == pytest.approx((2.0 * friction * cap - disturbance) / (9.81 + a), abs=2e-7)
+    assert capped.normal_force == cap
+    T = 0.5 * (capped.mass * (9.81 + a) + disturbance)
+    assert pad_squeeze(finger, capped.pressures, 0.5 * (0.2 - side), T).normal_force >= cap
+    loose = capacity(finger, 2.0, side, friction, disturbance=disturbance, acceleration=a, resolution=5,
+                     squeeze_max=2.0 * free.normal_force)
+    assert loose.mass == pytest.approx(free.mass, abs=1e-7) and np.array_equal(loose.pressures, free.pressures)
+
+
 def test_a_squeeze_whose_tips_miss_the_faces_carries_nothing():
     """At 2 bar in both chambers the thesis finger curls past the face without pressing it:
     the model says 0, and the plant drops even a 1 g object."""
@@ -111,6 +131,8 @@ def test_bad_input_names_what_is_wrong():
         pad_squeeze(THESIS, [1.0, 1.0], -0.01)
     with pytest.raises(ValueError, match="friction"):
         carried_mass(THESIS, [1.0, 1.5], 0.09, 0.0)
+    with pytest.raises(ValueError, match="squeeze_max: expected a force > 0 N"):
+        carried_mass(THESIS, [1.0, 1.5], 0.09, 0.5, squeeze_max=0.0)
 
 
 def test_the_command_writes_the_map_and_refuses_an_object_wider_than_the_hand(tmp_path, capsys):

@@ -71,10 +71,13 @@ def test_the_map_is_written_as_a_png(study):
 
 def test_the_capacity_column_is_the_capacity_api_for_the_study_s_fingers_width_and_disturbance(study):
     _, rows = study
-    expected = capacity(softgrip.Finger.thesis(), 3.0, 0.020, FRICTION, 0.2, 2000.0, DISTURBANCE, ACCELERATION).mass
+    # the grip law's cap: grip_force_max's default, 2 N (here above what the statics make)
+    expected = capacity(softgrip.Finger.thesis(), 3.0, 0.020, FRICTION, 0.2, 2000.0, DISTURBANCE, ACCELERATION,
+                        squeeze_max=2.0).mass
     assert len(rows) == len(MASSES)
     for r in rows:
         assert float(r["friction"]) == FRICTION
+        assert float(r["squeeze_max_N"]) == 2.0
         assert float(r["disturbance_N"]) == pytest.approx(DISTURBANCE, rel=1e-12)
         assert float(r["acceleration_m_s2"]) == pytest.approx(ACCELERATION, rel=1e-5)
         assert int(r["capacity_exact"]) == 1  # a grid study: its one friction is a curve point
@@ -97,6 +100,21 @@ def test_the_dropped_column_is_the_study_s_and_the_summary_counts_recount_from_t
     line = (f"| shaped-locked | {len(rows)} | {len(below)} | {sum(below)} | {len(middle)} ({sum(middle)}) "
             f"| {len(beyond)} | {len(beyond) - sum(beyond)} |")
     assert line in (out / "summary.md").read_text()
+
+
+def test_a_capped_grip_law_s_capacity_is_what_friction_carries_on_the_cap_and_a_spring_has_none(tmp_path):
+    """grip_force_max 1.5 N binds (the statics make more at 3 bar): the capacity is
+    (2 mu 1.5 - 0.6) / (g + a), written out here; the spring (no grip law) is capped by nothing."""
+    from softgrip.study.grasp_capacity_map import run_context
+
+    capped = parse_spec(SPEC + "grip_force_max = 1.5\n", "capped.toml")
+    rows, _ = capacity_rows(_one_row_table(), capped)
+    assert rows[0]["squeeze_max_N"] == 1.5
+    assert rows[0]["capacity_kg"] == pytest.approx((2 * FRICTION * 1.5 - DISTURBANCE) / (9.81 + ACCELERATION),
+                                                   rel=1e-5)
+    spring = parse_spec(SPEC.replace("regulate_squeeze = true", "regulate_squeeze = false"), "spring.toml")
+    ctx, _, _ = run_context(spring, 0, "shaped-locked", ACCELERATION)
+    assert math.isinf(ctx.squeeze_max)
 
 
 def _one_row_table():

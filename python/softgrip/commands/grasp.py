@@ -42,7 +42,7 @@ def _capacity(args) -> int:
     rows = []
     for mu in args.friction:
         c = capacity(finger, args.p_max, side, float(mu), sep, args.contact_stiffness, args.disturbance,
-                     args.acceleration, args.resolution)
+                     args.acceleration, args.resolution, args.squeeze_max)
         rows.append((float(mu), c))
         print(f"friction {mu:.2f}: carries up to {1e3 * c.mass:.1f} g at p = {np.round(c.pressures, 3).tolist()} bar "
               f"(squeeze {c.normal_force:.3f} N per pad)")
@@ -77,7 +77,8 @@ def _plot(path, rows, args) -> None:
     ax.plot(cap, mu, "k-", label="capacity")
     ax.set_xlabel("object mass [g]")
     ax.set_ylabel("pad friction coefficient")
-    ax.set_title(f"what the hand carries: p_max {args.p_max:g} bar, side {args.side:g} mm")
+    cap_note = "" if np.isinf(args.squeeze_max) else f", squeeze <= {args.squeeze_max:g} N"
+    ax.set_title(f"what the hand carries: p_max {args.p_max:g} bar, side {args.side:g} mm{cap_note}")
     ax.legend(loc="lower right", fontsize=8)
     save_figure(fig, path, dpi=120)
 
@@ -103,6 +104,8 @@ def register(sub) -> None:
     c.add_argument("--acceleration", type=float, default=0.0, help="the path's largest acceleration [m/s^2]")
     c.add_argument("--contact-stiffness", type=positive("--contact-stiffness"), default=2000.0,
                    help="pad contact stiffness [N/m] (default 2000, the gripper rig's)")
+    c.add_argument("--squeeze-max", type=positive("--squeeze-max"), default=np.inf,
+                   help="the grip law's cap on each pad's force [N] (grip_force_max; default: none)")
     c.add_argument("--resolution", type=int, default=9, help="squeezes tried per chamber (default 9)")
     c.add_argument("--out", default="grasp-capacity", help="output folder (default grasp-capacity)")
     c.set_defaults(func=_capacity)

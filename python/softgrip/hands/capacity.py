@@ -20,6 +20,10 @@ mirrored (the thesis gripper), so both pads press alike and the object sits midw
 
 ``capacity`` is the largest carried mass over every constant squeeze p in [0, p_max]^n; a
 study's object whose need exceeds it cannot be held by any squeeze, and says so up front.
+
+A grip-force law that caps its squeeze (``grip_force_max``: soft grippers hold fragile things)
+presses with at most that cap whatever the chambers could make, so its hand carries at most
+(2 mu N_max - |F_dist|) / (g + a_max): ``squeeze_max`` caps N in the balance above.
 """
 
 from __future__ import annotations
@@ -93,17 +97,21 @@ def pad_squeeze(finger, p, face: float, tangential: float = 0.0, contact_stiffne
 
 
 def carried_mass(finger, p, face: float, friction: float, contact_stiffness: float = 2000.0,
-                 disturbance: float = 0.0, acceleration: float = 0.0) -> float:
+                 disturbance: float = 0.0, acceleration: float = 0.0, squeeze_max: float = np.inf) -> float:
     """The heaviest object [kg] two such pads hold at pressures p: the largest m with
-    2 mu N(p, T) >= m (g + a) + |F_dist|, each pad carrying T = (m (g + a) + |F_dist|) / 2."""
+    2 mu min(N(p, T), squeeze_max) >= m (g + a) + |F_dist|, each pad carrying
+    T = (m (g + a) + |F_dist|) / 2 (squeeze_max [N]: the grip law's cap on the pads' force)."""
     if not (friction > 0.0):
         raise ValueError(f"friction: expected a coefficient > 0, got {friction!r}")
+    if not (squeeze_max > 0.0):
+        raise ValueError(f"squeeze_max: expected a force > 0 N (inf: no cap), got {squeeze_max!r}")
     g = GRAVITY + max(0.0, acceleration)
     rest = pad_squeeze(finger, p, face, 0.0, contact_stiffness)
 
     def spare(m):  # what the pads could carry beyond the need [N]
         need = m * g + abs(disturbance)
-        return 2.0 * friction * pad_squeeze(finger, p, face, 0.5 * need, contact_stiffness, start=rest).normal_force - need
+        N = pad_squeeze(finger, p, face, 0.5 * need, contact_stiffness, start=rest).normal_force
+        return 2.0 * friction * min(N, squeeze_max) - need
 
     if spare(0.0) <= 0.0:
         return 0.0
@@ -117,7 +125,9 @@ def carried_mass(finger, p, face: float, friction: float, contact_stiffness: flo
 
 @dataclass(frozen=True)
 class Capacity:
-    """The largest carried mass [kg] over constant squeezes, and the pressures [bar] that make it."""
+    """The largest carried mass [kg] over constant squeezes, the pressures [bar] that make it (the
+    lowest on the grid when a squeeze cap binds) and the pads' normal force there [N] (at most
+    the cap)."""
 
     mass: float
     pressures: np.ndarray
@@ -126,25 +136,26 @@ class Capacity:
 
 def capacity(finger, p_max: float, side: float, friction: float, base_separation: float = 0.2,
              contact_stiffness: float = 2000.0, disturbance: float = 0.0, acceleration: float = 0.0,
-             resolution: int = 9) -> Capacity:
+             resolution: int = 9, squeeze_max: float = np.inf) -> Capacity:
     """The heaviest object of width ``side`` [m] the hand carries at any constant squeeze in
-    [0, p_max]^n (a grid of ``resolution`` per chamber), the fingers ``base_separation`` apart."""
+    [0, p_max]^n (a grid of ``resolution`` per chamber), the fingers ``base_separation`` apart,
+    the pads pressing at most ``squeeze_max`` [N] each (the grip law's cap; inf: none)."""
     face = 0.5 * (base_separation - side)
     best = Capacity(0.0, np.zeros(finger.n), 0.0)
     levels = np.linspace(0.0, p_max, resolution)
     for p in np.array(np.meshgrid(*[levels] * finger.n)).reshape(finger.n, -1).T:
-        m = carried_mass(finger, p, face, friction, contact_stiffness, disturbance, acceleration)
-        if m > best.mass:
+        m = carried_mass(finger, p, face, friction, contact_stiffness, disturbance, acceleration, squeeze_max)
+        if m > best.mass * (1.0 + 1e-9):  # (a binding cap ties many squeezes: the first, lowest, is kept)
             N = pad_squeeze(finger, p, face, 0.5 * (m * (GRAVITY + acceleration) + abs(disturbance)),
                             contact_stiffness).normal_force
-            best = Capacity(m, p.copy(), N)
+            best = Capacity(m, p.copy(), min(N, squeeze_max))
     return best
 
 
 def capacity_map(finger, p_max: float, side: float, frictions, base_separation: float = 0.2,
                  contact_stiffness: float = 2000.0, disturbance: float = 0.0, acceleration: float = 0.0,
-                 resolution: int = 9) -> np.ndarray:
+                 resolution: int = 9, squeeze_max: float = np.inf) -> np.ndarray:
     """capacity(...).mass [kg] for each friction coefficient (the curve a mass x friction map
     is drawn over: an object is within reach below it)."""
     return np.array([capacity(finger, p_max, side, mu, base_separation, contact_stiffness, disturbance,
-                              acceleration, resolution).mass for mu in frictions])
+                              acceleration, resolution, squeeze_max).mass for mu in frictions])

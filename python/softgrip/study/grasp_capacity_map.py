@@ -11,6 +11,8 @@ What is taken from the run (its drawn inputs, ``draw_inputs``), not told by hand
 - the fingers: both must be the same finger (the capacity is that of two identical mirrored
   fingers); a run whose fingers differ is refused, naming the run;
 - p_max: the controller's (the fingers' statics at any squeeze within it);
+- the squeeze cap: the controller's grip_force_max when its grip-force law regulates the
+  squeeze (the pads press no harder, whatever p_max allows), else none;
 - the width, base separation and pad contact stiffness: the gripper's;
 - the disturbance: the sum of the magnitudes of the tip forces the plant applies (the
   chapter-7 protocol's 0.3 N on each tip: 0.6 N, as the grip-force law's bound is told);
@@ -26,7 +28,7 @@ import pyarrow as pa
 
 from ..hands.capacity import capacity
 from .draw import draw_inputs
-from .grasp_run import build_fingers, build_gripper, build_grasp_reference, controller_gains
+from .grasp_run import build_controller, build_fingers, build_gripper, build_grasp_reference
 from .spec_tables import Study
 
 __all__ = ["SHARE", "CapacityContext", "run_context", "curve_frictions", "capacity_rows", "capacity_counts",
@@ -37,8 +39,8 @@ SHARE = 0.8
 RESOLUTION = 9
 CURVE_POINTS = 9  # frictions per capacity curve when the study's frictions are more
 MAX_CONTEXTS = 3  # distinct fingers / widths / p_max a map computes curves for
-CSV_COLUMNS = ("row", "run", "controller", "friction", "mass_kg", "side_m", "p_max_bar", "disturbance_N",
-               "acceleration_m_s2", "capacity_kg", "capacity_exact", "share_of_capacity", "dropped", "drop_time", "error")
+CSV_COLUMNS = ("row", "run", "controller", "friction", "mass_kg", "side_m", "p_max_bar", "squeeze_max_N",
+               "disturbance_N", "acceleration_m_s2", "capacity_kg", "capacity_exact", "share_of_capacity", "dropped", "drop_time", "error")
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,7 @@ class CapacityContext:
     acceleration: float  # [m/s^2]
     base_separation: float  # [m]
     contact_stiffness: float  # [N/m]
+    squeeze_max: float = np.inf  # [N] the grip law's cap on each pad's force (inf: none)
 
 
 def _finger_key(f) -> tuple:
@@ -87,8 +90,10 @@ def run_context(study: Study, run: int, controller: str, acceleration: float) ->
     if not 0.0 < side < sep:
         raise ValueError(f"run {run}: object.side {side!r} m must be > 0 and below the base separation {sep!r} m "
                          f"for the capacity's face at (separation - side) / 2")
-    ctx = CapacityContext(_finger_key(f1), side, float(controller_gains(study, controller, values)["p_max"]),
-                          _tip_disturbance(cfg), acceleration, sep, float(cfg["contact"]["stiffness"]))
+    gains = build_controller(study, controller, values, (f1, f2)).gains
+    cap = float(gains["grip_force_max"]) if gains.get("regulate_squeeze", False) else np.inf
+    ctx = CapacityContext(_finger_key(f1), side, float(gains["p_max"]), _tip_disturbance(cfg), acceleration, sep,
+                          float(cfg["contact"]["stiffness"]), cap)
     return ctx, float(cfg["contact"]["friction"]), float(cfg["object"]["mass"])
 
 
@@ -106,7 +111,7 @@ def _curves(rows: list[dict], fingers: dict) -> dict:
         mu = curve_frictions([r["friction"] for r in rows if r["_context"] == ctx])
         curves[ctx] = (mu, np.array([capacity(fingers[ctx.finger], ctx.p_max, ctx.side, float(m), ctx.base_separation,
                                               ctx.contact_stiffness, ctx.disturbance, ctx.acceleration,
-                                              RESOLUTION).mass for m in mu]))
+                                              RESOLUTION, ctx.squeeze_max).mass for m in mu]))
     return curves
 
 
@@ -120,11 +125,12 @@ def capacity_rows(t: pa.Table, study: Study) -> tuple[list[dict], dict]:
         ctx, mu, mass = run_context(study, int(r["run"]), r["controller"], acceleration)
         fingers.setdefault(ctx.finger, build_fingers(draw_inputs(study, int(r["run"])))[0])
         out.append({"row": k, "run": int(r["run"]), "controller": r["controller"], "friction": mu, "mass_kg": mass,
-                    "side_m": ctx.side, "p_max_bar": ctx.p_max, "disturbance_N": ctx.disturbance,
+                    "side_m": ctx.side, "p_max_bar": ctx.p_max, "squeeze_max_N": ctx.squeeze_max,
+                    "disturbance_N": ctx.disturbance,
                     "acceleration_m_s2": ctx.acceleration, "_context": ctx, "dropped": bool(r["dropped"]),
                     "drop_time": r["drop_time"], "error": r["error"] or ""})
     if (n := len({r["_context"] for r in out})) > MAX_CONTEXTS:
-        raise ValueError(f"the study's runs have {n} different fingers, widths or p_max; the map computes a capacity "
+        raise ValueError(f"the study's runs have {n} different fingers, widths, p_max or squeeze caps; the map computes a capacity "
                          f"curve for each (seconds per friction), at most {MAX_CONTEXTS}")
     curves = _curves(out, fingers)
     for row in out:

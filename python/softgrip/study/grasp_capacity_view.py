@@ -70,8 +70,14 @@ def capacity_section(t: pa.Table, study: Study, out: Path) -> list[str]:
     exact = sum(r["capacity_exact"] for r in rows)
     return head + [
         f"Each run's capacity: the heaviest object two of its fingers carry at any constant squeeze within p_max "
-        f"(softgrip.hands.capacity), at its width, against a disturbance of {c0.disturbance:g} N (the tip forces' "
+        f"(softgrip.hands.capacity){_cap_note(c0)}, at its width, against a disturbance of {c0.disturbance:g} N (the tip forces' "
         f"sum) and the path's {c0.acceleration:.3f} m/s^2, on a curve computed at {mu.size} friction(s) "
         f"({mu.min():.3g}-{mu.max():.3g}) and read at the run's friction ({exact} of {len(rows)} rows exactly at "
         f"a curve point, the rest linear between). `{CSV_NAME}` has every row, `{PNG_NAME}` the map.", ""] + \
         _counts_lines(rows, study)
+
+
+def _cap_note(ctx) -> str:
+    if np.isinf(ctx.squeeze_max):
+        return ""
+    return f", the pads pressing at most the grip law's {ctx.squeeze_max:g} N (grip_force_max)"
