@@ -139,3 +139,19 @@ def test_the_report_of_such_a_study_says_why_it_has_no_map(tmp_path):
     lines = capacity_section(_one_row_table(), s, tmp_path)
     assert any(line.startswith("No capacity map: run 0: finger1 and finger2 differ") for line in lines)
     assert not (tmp_path / "capacity_map.csv").exists() and not np.any([p.suffix == ".png" for p in tmp_path.iterdir()])
+
+
+def test_the_made_grasp_example_parses_and_its_map_is_capped_at_its_grip_law_s_cap():
+    """examples/sweep_grasp_made_virtual.toml (docs/sweep.md, "Made on a support: the sweep_grasp
+    objects"): the grasp made on a support, so no protocol force on the tips, and the map's
+    capacity capped at the example's 1.0 N."""
+    from pathlib import Path
+
+    from softgrip.study import load_spec
+    from softgrip.study.grasp_capacity_map import run_context
+
+    s = load_spec(Path(__file__).resolve().parents[2] / "examples" / "sweep_grasp_made_virtual.toml")
+    assert s.total_runs == 200 and s.plant == "virtual"
+    ctx, mu, mass = run_context(s, 0, "shaped-locked", ACCELERATION)
+    assert ctx.squeeze_max == 1.0 and ctx.disturbance == 0.0 and ctx.p_max == 3.0
+    assert 0.2 <= mu <= 1.0 and 0.010 <= mass <= 0.060
