@@ -143,8 +143,8 @@ def test_the_report_of_such_a_study_says_why_it_has_no_map(tmp_path):
 
 def test_the_made_grasp_example_parses_and_its_map_is_capped_at_its_grip_law_s_cap():
     """examples/sweep_grasp_made_virtual.toml (docs/sweep.md, "Made on a support: the sweep_grasp
-    objects"): the grasp made on a support, so no protocol force on the tips, and the map's
-    capacity capped at the example's 1.0 N."""
+    objects"): the grasp made on a support, so no protocol force on the tips, the map's
+    capacity capped at the example's 1.0 N, and the camera tips not read."""
     from pathlib import Path
 
     from softgrip.study import load_spec
@@ -154,4 +154,9 @@ def test_the_made_grasp_example_parses_and_its_map_is_capped_at_its_grip_law_s_c
     assert s.total_runs == 200 and s.plant == "virtual"
     ctx, mu, mass = run_context(s, 0, "shaped-locked", ACCELERATION)
     assert ctx.squeeze_max == 1.0 and ctx.disturbance == 0.0 and ctx.p_max == 3.0
+    from softgrip.study.draw import draw_inputs
+    from softgrip.study.grasp_run import build_controller, build_fingers
+
+    values = draw_inputs(s, 0)
+    assert build_controller(s, "shaped-locked", values, build_fingers(values)).gains["use_camera_tips"] is False
     assert 0.2 <= mu <= 1.0 and 0.010 <= mass <= 0.060
