@@ -90,6 +90,19 @@ rt::LogRow offlineRow(Eigen::Index k, const Eigen::VectorXd& t, const Eigen::Mat
   return row;
 }
 
+// The camera tips of an offline period (the simulator's tip channels, detail::tipChannelNames)
+// into its log row, as the rig's loop fills them from the tip source.
+void offlineTips(const Eigen::Ref<const Eigen::RowVectorXd>& tips, int fingers, rt::LogRow& row) {
+  for (int f = 0; f < fingers; ++f) {
+    const bool valid = tips[3 * fingers + f] != 0.0;
+    row.tip_t[f] = tips[f];
+    row.tip_x[f] = valid ? tips[fingers + f] : 0.0;  // (NaN in an invalid tip; the record has none)
+    row.tip_y[f] = valid ? tips[2 * fingers + f] : 0.0;
+    row.tip_valid[f] = valid ? 1 : 0;
+    row.tip_seq[f] = static_cast<std::uint32_t>(tips[4 * fingers + f]);
+  }
+}
+
 // The gripper's offline twin: the grasp simulator with the rig's signal path and the take-over
 // of the gripper run (its commands start from the measured chambers), on the virtual gripper
 // softgrip-virtual-rig --gripper emulates, from the same start (apps::gripperStart).
@@ -101,11 +114,14 @@ int runOfflineGripper(const apps::RigConfig& cfg, GripperControllerT& ctrl, cons
   GraspLoopOptions path = apps::rigSignalPathOf<4, GripperReference>(cfg.loop.segment, 4, sup, delay);
   path.take_over = true;
   settings.emplace_back("offline_delay", std::to_string(delay));
-  rt::LogWriter w(log_path, rt::rigLayout(rt::LogSpace::Gripper, ctrl.signals().names()), settings);
+  record::Layout layout = rt::rigLayout(rt::LogSpace::Gripper, ctrl.signals().names());
+  if (cfg.tip.source != "none") layout.groups |= record::kTipSample;  // both cameras' tips, as the rig's log
+  rt::LogWriter w(log_path, layout, settings);
   const GraspLog log = simulateGrasp(rig, ctrl, ref, duration > 0 ? duration : 5.0, start.q0,
                                      start.pressurised ? &start.p0 : nullptr, path);
   for (Eigen::Index k = 0; k < log.t.size(); ++k) {
-    const rt::LogRow row = offlineRow(k, log.t, log.q_meas, log.p_meas, log.p_cmd, log.reference, log.fault, log.signals);
+    rt::LogRow row = offlineRow(k, log.t, log.q_meas, log.p_meas, log.p_cmd, log.reference, log.fault, log.signals);
+    if (log.measurement.cols() > 0) offlineTips(log.measurement.row(k), 2, row);
     while (!w.push(row)) {
     }
   }

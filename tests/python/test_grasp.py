@@ -97,6 +97,32 @@ def test_no_squeeze_drops_the_object_and_the_run_says_so():
     assert run.object[after][-1, 1] - run.locked[after][-1, 1] > 0.02
 
 
+def test_the_record_carries_both_cameras_tips_where_the_tips_were_at_capture():
+    # The virtual plant's cameras (60 Hz, 25 ms late, 0.2 mm noise per axis) in the record's
+    # tip_sample columns, per finger in the gripper frame: each new sample is the true tip at its
+    # capture time within 5 noise sigmas (interpolated from the 1 kHz truth), first seen one
+    # latency after capture, at the camera's rate. Finger 1's camera logged for both, a tip in a
+    # finger's own frame, or the reading's time in place of the capture's, fails.
+    from softgrip.experiments import chapter7
+
+    rig = grasp.thesis_gripper(FINGER, FINGER, plant="virtual", force=None)
+    gains = dict(chapter7.RIG_GAINS, p_max=3.0, gripping_stiffness=chapter7.design_stiffness(), use_camera_tips=True)
+    run = grasp.simulate(rig, grasp_control.ShapedLockedController(FINGER, FINGER, **gains),
+                         grasp.thesis_reference(), 1.0)
+    c, t = run.record.columns, run.t
+    for i in (1, 2):
+        valid = c[f"tip_valid_f{i}"] == 1
+        seq = c[f"tip_seq_f{i}"]
+        new = valid & np.r_[True, np.diff(seq) != 0]
+        assert 58 <= new.sum() <= 60  # 0.975 s of a 60 Hz camera, from its first frame at 25 ms
+        tc = c[f"tip_t_f{i}"][new]
+        assert np.all(np.abs(t[new] - tc - 0.025) <= 0.001 + 1e-9)  # within a period of the latency
+        for axis, truth in (("x", run.tip[:, 2 * i - 2]), ("y", run.tip[:, 2 * i - 1])):
+            seen = c[f"tip_{axis}_f{i}"][new]
+            assert np.max(np.abs(seen - np.interp(tc, t, truth))) < 5 * 2e-4
+        assert np.all(c[f"tip_x_f{i}"][~valid] == 0.0)
+
+
 def test_the_record_carries_each_tips_contact_force_in_the_gripper_frame():
     # The grasp record shares the finger record's tip-force columns (fx_f*, fy_f*). With no
     # field on the tips, a tip feels only the object: nothing out of contact, and in contact a

@@ -385,7 +385,7 @@ def test_the_gripper_run_reads_both_fingers_camera_tips_from_the_tip_stream(tmp_
     # --tip-udp sends both cameras' frames in the gripper frame. Each finger's recorded tip is
     # its camera's, on that finger's side: finger 1 on the +x side, finger 2 on the -x. (Whether
     # the object is held is not this test's: examples/gripper.toml's preset loses it behind the
-    # slope limit with or without the tips.)
+    # slope limit with or without the tips.) Its offline twin records the same columns.
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
@@ -417,3 +417,20 @@ def test_the_gripper_run_reads_both_fingers_camera_tips_from_the_tip_stream(tmp_
         # of the object's centre line, finger 2's on the -x side
         assert (side * x[:50] > 0.003).all(), (f, x[:50])
     assert not np.array_equal(log["tip_x_f1"], log["tip_x_f2"])  # two streams, not one twice
+    # The offline twin of the same config writes the rig's record, tip columns included: its
+    # cameras stand in for the stream, each frame first used one latency (25 ms) after capture,
+    # on its finger's side.
+    twin_path = tmp_path / "twin.csv"
+    twin_run = run_rig(APPS, cfg, "--gripper", "--offline", "--duration", "2", "--log", str(twin_path))
+    assert twin_run.returncode == EXIT["ok"], twin_run.stdout + twin_run.stderr
+    twin = read_log(twin_path)
+    assert twin.dtype.names == log.dtype.names
+    for f, side in ((1, +1.0), (2, -1.0)):
+        valid = twin[f"tip_valid_f{f}"] > 0
+        seq = twin[f"tip_seq_f{f}"]
+        new = valid & np.r_[True, np.diff(seq) != 0]
+        assert 115 <= new.sum() <= 120, (f, new.sum())  # 2 s of a 60 Hz camera
+        age = twin["t"][new] - twin[f"tip_t_f{f}"][new]
+        assert np.all(np.abs(age - 0.025) <= 0.001 + 1e-9), (f, age.min(), age.max())
+        assert (side * twin[f"tip_x_f{f}"][valid][:50] > 0.003).all(), f
+        assert np.all(twin[f"tip_x_f{f}"][~valid] == 0.0)

@@ -158,7 +158,9 @@ TEST(TipReceiver, SequenceWrapsAroundAsNewer) {
   Sender tx(rx.port());
   tx.tip(validTip(0xFFFFFFFFu));
   tx.tip(validTip(0u));  // the next frame after the wrap
-  pollUntil(rx, 2);
+  // on a clock past both captures (frame 0xFFFFFFFF's is 71.6 min: on the host's own clock the
+  // test would depend on how long the host has been up)
+  pollUntil(rx, 2, static_cast<std::int64_t>(validTip(0xFFFFFFFFu).capture_time_us));
   EXPECT_EQ(rx.counts().accepted, 2u);
   EXPECT_EQ(rx.newest().seq, 0u);
 }

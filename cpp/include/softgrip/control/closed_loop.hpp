@@ -39,10 +39,6 @@ using ClosedLoopOptions = ClosedLoopOptionsT<2>;
 template <int N>
 using TipClosedLoopOptionsT = ClosedLoopOptionsT<N, TipReference>;
 
-namespace detail {
-inline const char* kTipChannels[] = {"tip_t", "tip_x", "tip_y", "tip_valid", "tip_seq"};
-}  // namespace detail
-
 /// Run `duration` [s] from rest at q0 [rad]: K = round(duration * sample_rate) samples.
 /// `reference` is a ReferenceGeneratorT<N> for a joint-space controller, a
 /// TipReferenceGenerator for a fingertip controller.
@@ -80,7 +76,7 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerForT<N, Reference>& control
 
   ClosedLoopLog log;
   log.space = joint ? record::Space::Joint : record::Space::Tip;
-  if (provides & kSignalTip) log.measurement_names.assign(std::begin(detail::kTipChannels), std::end(detail::kTipChannels));
+  if (provides & kSignalTip) log.measurement_names = detail::tipChannelNames(int(rig.tip().size() / 2));  // every finger's camera
   detail::sizeLog<Reference>(log, K, n, rig.tip().size(), controller);
   if (analyse) log.analysis.resize(K);
 
@@ -95,9 +91,7 @@ ClosedLoopLog simulateClosedLoop(Rig& rig, ControllerForT<N, Reference>& control
     }
   };
   auto after = [&](Eigen::Index k, const MeasurementT<N>& m) {
-    if (log.measurement.cols() > 0)
-      log.measurement.row(k) << m.tips[0].t, m.tips[0].x.x(), m.tips[0].x.y(), m.tips[0].valid ? 1.0 : 0.0,
-          double(m.tips[0].seq);
+    if (log.measurement.cols() > 0) detail::logTips(log, k, m, log.fingers);
   };
   detail::runPeriods<N, Reference>(rig, controller, reference, 1.0 / rate, options, Vec<N>::Zero(n), log, before,
                                    after);

@@ -23,7 +23,8 @@
 namespace softgrip {
 
 /// The common columns (ClosedLoopLog: q, tip, ... K x 4, finger 1 then finger 2, the tips and
-/// their forces in the gripper frame) and the object's truth.
+/// their forces in the gripper frame; the cameras' tip samples of both fingers when the rig
+/// has them) and the object's truth.
 struct GraspLog : ClosedLoopLog {
   Eigen::MatrixXd object, object_velocity;    ///< object pose (x, y [m], angle [rad]) and its rate, K x 3
   Eigen::MatrixXd normal_force, tangential_force;  ///< per contact [N], K x 2
@@ -70,6 +71,7 @@ GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspRefe
   GraspLog log;
   log.space = record::Space::Gripper;
   log.object_enabled = rig.config().object_enabled;
+  if (rig.provides() & kSignalTip) log.measurement_names = detail::tipChannelNames(2);  // the cameras' tips
   detail::sizeLog<GripperReference>(log, K, 4, 4, controller);
   for (auto* m : {&log.object, &log.object_velocity}) m->resize(K, 3);
   for (auto* m : {&log.normal_force, &log.tangential_force, &log.slip}) m->resize(K, 2);
@@ -86,7 +88,8 @@ GraspLog simulateGrasp(Rig& rig, GripperControllerT& controller, const GraspRefe
   // carrying the hand would lift the object off a table and set it down. A scheduled support
   // (the virtual rig's, which hears nothing from the controller) keeps its own schedule.
   const int phase_signal = rig.config().support.scheduled() ? -1 : controller.signals().index("grasp_phase");
-  auto after = [&](Eigen::Index k, const MeasurementT<4>&) {
+  auto after = [&](Eigen::Index k, const MeasurementT<4>& m) {
+    if (log.measurement.cols() > 0) detail::logTips(log, k, m, 2);
     log.object.row(k) = rig.objectPose().transpose();
     log.object_velocity.row(k) = rig.objectVelocity().transpose();
     for (int i = 0; i < 2; ++i) {

@@ -76,10 +76,12 @@ inline RunRecord recordOf(const ClosedLoopLog& log, unsigned groups, const Grasp
   f.block(log.p_cmd);
   f.block(log.reference);
   f.block(log.fault);
-  if (groups & record::kTipSample) {  // tip_t, tip_x, tip_y, tip_valid, tip_seq; 0 where invalid, as the rig
+  if (groups & record::kTipSample) {  // tip_t, tip_x, tip_y, tip_valid, tip_seq per finger; 0 where invalid, as the rig
     Eigen::MatrixXd tip = log.measurement;
+    const Eigen::Index F = tip.cols() / 5;
     for (Eigen::Index k = 0; k < T; ++k)
-      if (tip(k, 3) == 0.0) tip(k, 1) = tip(k, 2) = 0.0;
+      for (Eigen::Index i = 0; i < F; ++i)
+        if (tip(k, 3 * F + i) == 0.0) tip(k, F + i) = tip(k, 2 * F + i) = 0.0;
     f.block(tip);
   }
   f.block(log.q);
@@ -111,9 +113,12 @@ inline RunRecord toRecord(const ClosedLoopLog& log) {
 }
 
 /// The grasp simulator's log as a record of two fingers of two segments (gripper space, with
-/// the fingers' truth, their tip forces and the object's truth).
+/// the fingers' truth, their tip forces, the object's truth, and both cameras' tips when the
+/// rig had them).
 inline RunRecord toRecord(const GraspLog& log) {
-  return detail::recordOf(log, record::kTruth | record::kTipForce | record::kObject, &log);
+  return detail::recordOf(
+      log, record::kTruth | record::kTipForce | record::kObject | (log.measurement.cols() > 0 ? record::kTipSample : 0u),
+      &log);
 }
 
 }  // namespace softgrip

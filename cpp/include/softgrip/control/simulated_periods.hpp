@@ -34,7 +34,7 @@ struct ClosedLoopLog {
   std::vector<std::string> reference_names;  ///< the reference type's columns
   Eigen::MatrixXd reference;                 ///< K x reference_names.size()
   /// Tip channels of the measurement when the rig has a tip source (tip_t [s], tip_x, tip_y
-  /// [m], tip_valid 0/1, tip_seq), else empty.
+  /// [m], tip_valid 0/1, tip_seq; each for every finger: detail::tipChannelNames), else empty.
   std::vector<std::string> measurement_names;
   Eigen::MatrixXd measurement;               ///< K x measurement_names.size()
   std::vector<std::string> signal_names;     ///< controller's internal signals
@@ -94,6 +94,28 @@ Eigen::Index periodsOf(double duration, double rate, const Options& path, const 
   if (path.command_delay != 0 && path.command_delay != 1)
     throw std::invalid_argument(std::string(who) + ": command_delay must be 0 or 1");
   return std::max<Eigen::Index>(1, Eigen::Index(std::llround(duration * rate)));
+}
+
+/// The measurement's tip channels of `fingers` fingers, in the record's order (its tip_sample
+/// group: each channel for every finger, then the next channel).
+inline std::vector<std::string> tipChannelNames(int fingers) {
+  std::vector<std::string> out;
+  for (const char* c : {"tip_t", "tip_x", "tip_y", "tip_valid", "tip_seq"})
+    for (int f = 1; f <= fingers; ++f) out.push_back(record::fingerColumn(c, fingers, f));
+  return out;
+}
+
+/// Period k's camera tips of the first `fingers` fingers into log.measurement (tipChannelNames).
+template <int N>
+void logTips(ClosedLoopLog& log, Eigen::Index k, const MeasurementT<N>& m, int fingers) {
+  for (int f = 0; f < fingers; ++f) {
+    const TipSample& s = m.tips[std::size_t(f)];
+    log.measurement(k, f) = s.t;
+    log.measurement(k, fingers + f) = s.x.x();
+    log.measurement(k, 2 * fingers + f) = s.x.y();
+    log.measurement(k, 3 * fingers + f) = s.valid ? 1.0 : 0.0;
+    log.measurement(k, 4 * fingers + f) = double(s.seq);
+  }
 }
 
 /// Sizes the common columns of K periods of a plant of n segments and `tips` tip coordinates.
