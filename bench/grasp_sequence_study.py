@@ -45,10 +45,11 @@ def run(args) -> dict:
     plant, (side, mass, friction), rig_seed, hold, told, sequence, scale, pose, *still = args
     cfg = {"object": {"side": side, "mass": mass}, "contact": {"friction": friction}, "support": {"enabled": sequence}}
     rig = grasp.thesis_gripper(FINGER, FINGER, plant=plant, force=None, seed=rig_seed, config=cfg)
-    gains = dict(chapter7.RIG_GAINS if plant == "virtual" else chapter7.GAINS, **told,
+    gains = dict(chapter7.RIG_GAINS if plant == "virtual" else chapter7.GAINS,
                  grip_force_max=CAP[plant], use_camera_tips=plant == "virtual",
                  sequence=dict(enabled=sequence, hold_time=hold, pose_baseline=pose,
                                **({"still_from_angles": True} if still and still[0] else {})))
+    gains.update(told)  # (what the study tells wins: e.g. use_camera_tips = False)
     est = scaled_estimate(FINGER, scale)
     c = grasp_control.ShapedLockedController(est, est, **gains)
     r = grasp.simulate(rig, c, grasp.thesis_reference(), hold + 5.0 if sequence else hold)

@@ -16,6 +16,7 @@ where one held and the other dropped, the largest slip of either pad (median of 
 and how often adaptation on slid less than off; then every object that one of them dropped.
 
     python bench/grasp_told_wrong_study.py [--runs 60] [--seed 47] [--hold 4] [--floor 0.5] [--workers 2]
+        [--no-camera-tips]
 """
 from __future__ import annotations
 
@@ -34,16 +35,17 @@ OFF = dict(Gamma_Ed=0.0, Gamma_Ld=0.0)
 
 def told_run(args) -> dict:
     """One run: (plant, object, rig seed, hold, mass factor, friction factor, adaptation on, floor [N])."""
-    plant, obj, rig_seed, hold, fm, ff, adapt, floor = args
+    plant, obj, rig_seed, hold, fm, ff, adapt, floor, *camera = args
     side, mass, friction = obj
     told = dict(TOLD, object_mass=fm * mass, friction_min=ff * friction, grip_force_min=floor,
-                **({} if adapt else OFF))
+                **({} if adapt else OFF), **({"use_camera_tips": False} if camera and not camera[0] else {}))
     row = run((plant, obj, rig_seed, hold, told, True, 1.0, True))
     return dict(row, mass_told=fm, friction_told=ff, adapt=adapt)
 
 
-def jobs(objects: np.ndarray, seed: int, plants: list[str], hold: float, floor: float) -> list[tuple]:
-    return [(plant, tuple(o), 1000 * seed + 7 * i, hold, fm, ff, adapt, floor)
+def jobs(objects: np.ndarray, seed: int, plants: list[str], hold: float, floor: float,
+         camera: bool = True) -> list[tuple]:
+    return [(plant, tuple(o), 1000 * seed + 7 * i, hold, fm, ff, adapt, floor, camera)
             for plant in plants for fm, ff in itertools.product(MASS_TOLD, FRICTION_TOLD)
             for adapt in (True, False) for i, o in enumerate(objects)]
 
@@ -94,12 +96,14 @@ def main() -> None:
     ap.add_argument("--plants", default="ideal,virtual")
     ap.add_argument("--floor", type=float, default=TOLD["grip_force_min"],
                     help="grip_force_min [N]: below the objects' need the telling decides the squeeze")
+    ap.add_argument("--no-camera-tips", action="store_true",
+                    help="the controller reads flex and pressures only (use_camera_tips = false)")
     a = ap.parse_args()
     plants = a.plants.split(",")
     with Pool(a.workers) as pool:
-        rows = pool.map(told_run, jobs(draw(a.seed, a.runs), a.seed, plants, a.hold, a.floor))
+        rows = pool.map(told_run, jobs(draw(a.seed, a.runs), a.seed, plants, a.hold, a.floor, not a.no_camera_tips))
     print(f"objects: {a.runs} from seed {a.seed} (sides 17-24 mm, 5-20 g, friction 0.5-1.0), made on the support, "
-          f"hold {a.hold:g} s, grip_force_min {a.floor:g} N; told mass x {MASS_TOLD}, friction x {FRICTION_TOLD}; adaptation off: {OFF}\n")
+          f"hold {a.hold:g} s, grip_force_min {a.floor:g} N{'; no camera tips' if a.no_camera_tips else ''}; told mass x {MASS_TOLD}, friction x {FRICTION_TOLD}; adaptation off: {OFF}\n")
     print("\n".join(table(rows, plants)))
     print("\nobjects dropped with adaptation on or off:")
     print("\n".join(drops(rows, plants)) or "  none")
