@@ -62,7 +62,10 @@ CartesianAdaptiveControllerT<N>::CartesianAdaptiveControllerT(const FingerModelT
                                                               const CartesianAdaptiveGains& g)
     : model_(estimate), kin_(estimate), data_(estimate), kin_data_(estimate), Kp_(g.Kp), Kv_(g.Kv),
       lambda_(g.lambda), mu_(g.singularity_damping), dead_zone_(g.tip_dead_zone),
-      alloc_(estimate.alpha, g.p_max, g.rate_limit), filter_(estimate.n(), g.velocity_cutoff_hz),
+      alloc_(estimate.alpha, g.p_max, g.rate_limit),
+      loop_(broadcastGain(g.valve_lag, estimate.n(), "cartesian adaptive valve_lag"), g.pressure_loop_time, g.p_max,
+            PressureLoopMode::Lead, g.rate_limit),
+      filter_(estimate.n(), g.velocity_cutoff_hz),
       tips_(estimate.n()), use_observer_(g.load_observer),
       observer_(estimate.n(), observerSettings(g)),
       signals_(cartesianSignalNames(estimate.n())) {
@@ -134,6 +137,7 @@ void CartesianAdaptiveControllerT<N>::reset(const MeasurementT<N>& m) {
   f_obs_.setZero();
   observer_.reset(L0_, L_min_, L_max_);
   alloc_.zero();
+  loop_.clear();
   fault_ = ControllerFault::Ok;
   signals_.clear();
 }
@@ -144,6 +148,7 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   fault_ = checkControllerInputs(dt, m, r);
   if (fault_ != ControllerFault::Ok) {
     tau_.setZero();
+    loop_.clear();
     return alloc_.zero();
   }
   if (m.has_dq) filter_.reset(m.q, &m.dq); else filter_.update(dt, m.q);
@@ -198,7 +203,8 @@ const Vec<N>& CartesianAdaptiveControllerT<N>::step(double dt, const Measurement
   adaptLengths(dt, dq, any_blocked);
   x_kin_ = kin_data_.tip;  // Y_k(q) L_hat with the L_hat this step started from
   publishSignals();
-  return p;
+  // The laws above learn from the wanted pressure p; the valve gets it through the lead.
+  return loop_.enabled() ? loop_.command(dt, p, m.p) : p;
 }
 
 // The tip now, and one kinematics pass with L_hat at q (J_hat, Y_J and the tip from it).

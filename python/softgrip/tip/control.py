@@ -74,7 +74,10 @@ def CartesianAdaptiveController(estimate, preset: str = "default", **gains) -> T
     tip-force estimate: force_gain [N/m] (0: none, as eq. 5-15), force_limit [N],
     force_leakage [1/s]. The estimate is the signals ``fx_hat``, ``fy_hat``. The joint torque
     bias (default off; docs/control.md "The 5 mm step"): torque_gain [N m/rad] (d_hat' =
-    -torque_gain s, tau += d_hat), torque_limit [N m]; signals ``torque_hat_<i>``.
+    -torque_gain s, tau += d_hat), torque_limit [N m]; signals ``torque_hat_<i>``. The valve
+    lead (default off): valve_lag [s] (number or (n,); the valves' first-order lag T_v, 0:
+    none), pressure_loop_time T_d [s]: the wanted pressure goes to the valve through
+    (1 + T_v s) / (1 + T_d s)^2.
 
     The load observer (default on, off in "thesis"; docs/control.md "Load rejection"):
     load_observer (bool), compliance (base, junction) [rad/(N m)] as ``softgrip

@@ -251,6 +251,66 @@ TEST(CartesianAdaptive, TheTorqueBiasKeepsLyapunovAndCancelsAConstantTorque) {
   EXPECT_GT(blind.e_last, 1e-3);
 }
 
+// The valve lead (valve_lag T_v, pressure_loop_time T_d): the laws learn from the wanted
+// pressure p and the valve gets p through (1 + T_v s) / (1 + T_d s)^2, so that a first-order
+// valve of lag T_v applies p / (1 + T_d s)^2. Two controllers, with and without the lead, fed
+// the same measurements want the same pressures (nothing the lead does feeds back into the
+// laws); the commands of each are put through a first-order valve here (exact for a command
+// held over the period), and the lead's chamber is compared with the wanted pressure put
+// through two first-order lags of T_d (exact, also computed here). Without the lead the
+// chamber lags by T_v = 30 / 50 ms (the mutant: lead off, or T_v given to the wrong chamber).
+TEST(CartesianAdaptive, TheValveLeadMakesALaggingValveApplyTheWantedPressureAfter2Td) {
+  const FingerModel2 f = FingerModel2::thesis();
+  const Vec2 tv(0.03, 0.05);
+  const double td = 0.005, dt = 1e-3;
+  CartesianAdaptiveGains g;
+  g.p_max = 10.0;  // no clipping at the top
+  CartesianAdaptiveController2 plain(test::scaledEstimate(0.7), g);
+  g.valve_lag = tv;
+  g.pressure_loop_time = td;
+  CartesianAdaptiveController2 lead(test::scaledEstimate(0.7), g);
+  MeasurementT<2> m;
+  m.q = Vec2(0.9, 1.1);
+  m.p = Vec2::Zero();
+  m.dq = Vec2::Zero();
+  TipReference r;
+  r.x = tipFromLengths<2>(Vec2(0.9, 1.1), f.length);
+  plain.reset(m);
+  lead.reset(m);
+  Vec2 valve_lead, valve_plain, z1, z2;  // chambers behind each command; p / (1 + T_d s)^2
+  double err_lead = 0.0, err_plain = 0.0, p_range = 0.0, p_low = 1e9;
+  for (int k = 0; k < 3000; ++k) {
+    m.t = k * dt;
+    for (int i = 0; i < 2; ++i) {
+      m.q[i] = (i ? 1.1 : 0.9) + 0.05 * std::sin(2.0 * M_PI * (1.0 + i) * m.t);
+      m.dq[i] = 0.05 * 2.0 * M_PI * (1.0 + i) * std::cos(2.0 * M_PI * (1.0 + i) * m.t);
+    }
+    if (k % 17 == 0) m.tips[0] = {m.t - 0.025, tipFromLengths<2>(m.q, f.length), true, std::uint32_t(k)};
+    const Vec2 p = plain.step(dt, m, r);
+    const Vec2 u = lead.step(dt, m, r);
+    if (k == 0) valve_lead = valve_plain = z1 = z2 = p;
+    if (m.t >= 0.5) {  // the start transients gone (5 T_v)
+      err_lead = std::max(err_lead, (valve_lead - z2).cwiseAbs().maxCoeff());
+      err_plain = std::max(err_plain, (valve_plain - z2).cwiseAbs().maxCoeff());
+      p_range = std::max(p_range, p.maxCoeff());
+      p_low = std::min(p_low, p.minCoeff());
+    }
+    for (int i = 0; i < 2; ++i) {  // the command held over the next period
+      const double av = -std::expm1(-dt / tv[i]), ad = -std::expm1(-dt / td);
+      valve_lead[i] += av * (u[i] - valve_lead[i]);
+      valve_plain[i] += av * (p[i] - valve_plain[i]);
+      z2[i] += ad * (z1[i] - z2[i]);
+      z1[i] += ad * (p[i] - z1[i]);
+    }
+  }
+  EXPECT_GT(p_low, 0.0);  // never clipped at 0: the lead's model holds throughout
+  EXPECT_GT(p_range - p_low, 0.2);  // the wanted pressure moves (measured 0.65-0.92 bar)
+  // the lead's Euler step of p_f (dt / (2 T_d) of a step: measured 2.9e-4 bar) against the
+  // chamber behind the plain command (measured 8.7e-3 bar)
+  EXPECT_LT(err_lead, 5e-4);
+  EXPECT_GT(err_plain, 5e-3);
+}
+
 TEST(CartesianControllers, RefuseARigWithoutATipSource) {
   VirtualRigConfig cfg;  // camera off
   VirtualRig2 rig(FingerModel2::thesis(), cfg);
@@ -269,6 +329,9 @@ TEST(CartesianControllers, StepsDoNotAllocateAndFaultOnNaN) {
   CartesianAdaptiveController2 a(f);
   CartesianFlController2 fl(f);
   CartesianAdaptiveController ad(FingerModel(f.length, f.mass, f.stiffness, f.damping, f.alpha));
+  CartesianAdaptiveGains lead_gains;  // the valve lead on
+  lead_gains.valve_lag = Vec2(0.03, 0.05);
+  CartesianAdaptiveController ad_lead(FingerModel(f.length, f.mass, f.stiffness, f.damping, f.alpha), lead_gains);
   auto steps = [](auto& c, auto q0) {
     using V = decltype(q0);
     MeasurementT<V::RowsAtCompileTime> m;
@@ -296,6 +359,7 @@ TEST(CartesianControllers, StepsDoNotAllocateAndFaultOnNaN) {
   EXPECT_EQ(steps(a, Vec2()), 0);
   EXPECT_EQ(steps(fl, Vec2()), 0);
   EXPECT_EQ(steps(ad, Eigen::VectorXd(2)), 0);
+  EXPECT_EQ(steps(ad_lead, Eigen::VectorXd(2)), 0);
 }
 
 }  // namespace

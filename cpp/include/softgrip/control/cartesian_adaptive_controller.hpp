@@ -10,7 +10,8 @@
 //   s      = dq - dq_r
 //   F      = Kv de + Kp e                                   (task-space "force" [N])
 //   tau    = Y_d(q, dq, dq_r, ddq_r) theta_hat - J_hat^T F - J_hat^T f_hat        (5-15)
-//   p      = clip(tau ./ alpha_hat, 0, p_max)
+//   p      = clip(tau ./ alpha_hat, 0, p_max)   (with valve_lag: the valve gets p through the
+//            lead (1 + T_v s) / (1 + T_d s)^2 of pressure_loop.hpp; the laws learn from p)
 //   theta_hat' = -Ld Y_d^T s                                               (5-16)
 //   L_hat'     =  Lk [Y_J(q, dq)^T (Kp + lambda Kv) e + gamma_p Y_k(q_c)^T eps]  (5-17, below)
 //   alpha_hat' =  La p .* s
@@ -43,6 +44,7 @@
 
 #include "softgrip/control/controller.hpp"
 #include "softgrip/control/pressure_allocation.hpp"
+#include "softgrip/control/pressure_loop.hpp"
 #include "softgrip/control/tip_estimator.hpp"
 #include "softgrip/control/tip_load_observer.hpp"
 #include "softgrip/control/velocity_filter.hpp"
@@ -96,6 +98,12 @@ struct CartesianAdaptiveGains {
   /// [s] the flex chain's delay: a camera sample captured at t_c is matched to the angles read
   /// at t_c + angle_lag (a first-order low-pass at f_c delays by 1/(2 pi f_c)); observer only.
   double angle_lag = 0.0;
+  /// Valve lag T_v per chamber [s], 1 or n (0: none). With T_v > pressure_loop_time the
+  /// wanted pressure p goes through the lead (1 + T_v s) / (1 + T_d s)^2 (pressure_loop.hpp,
+  /// Lead mode) before the valve, so that a first-order valve of lag T_v applies p lagged by
+  /// 2 T_d instead of T_v: the laws above assume the torque they command is applied at once.
+  Eigen::VectorXd valve_lag = Eigen::VectorXd::Zero(1);
+  double pressure_loop_time = 0.005;  ///< T_d [s] of the lead
   double velocity_cutoff_hz = 20.0;
   double p_max = 2.0;             ///< [bar]
   double rate_limit = std::numeric_limits<double>::infinity();  ///< [bar/s], as the rig's
@@ -155,6 +163,7 @@ class CartesianAdaptiveControllerT final : public TipControllerT<N> {
   Vec<N> Gd_, d_hat_;
   double torque_limit_ = 0.0;
   PressureAllocationT<N> alloc_;
+  PressureLoopT<N> loop_;  // the valve-lag lead (off at valve_lag 0)
   VelocityFilterT<N> filter_;
   TipEstimatorT<N> tips_;
   bool use_observer_ = false;

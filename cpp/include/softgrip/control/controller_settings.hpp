@@ -146,6 +146,11 @@ inline const settings::Table<CartesianAdaptiveGains>& cartesianAdaptiveSettings(
       inlined(&G::observer, tipLoadObserverTable()),
       number("angle_lag", &G::angle_lag, "s", closed(0.0, 1.0), "the flex chain's delay a camera sample is matched by")
           .inFile("angle_lag_ms", "ms", 1e-3),
+      vector("valve_lag", &G::valve_lag, "s", closed(0.0, 1.0), "valve lag T_v the lead undoes, 1 or n (0: none)")
+          .perSegment()
+          .inFile("valve_lag_ms", "ms", 1e-3),
+      number("pressure_loop_time", &G::pressure_loop_time, "s", closed(1e-6, 1.0), "time constant T_d of the lead")
+          .inFile("pressure_loop_time_ms", "ms", 1e-3),
       number("velocity_cutoff_hz", &G::velocity_cutoff_hz, "Hz", closed(0.1, 1e4), "corner of the velocity filter"),
       controller_settings::pMax(&G::p_max),
       controller_settings::rateLimit(&G::rate_limit),
