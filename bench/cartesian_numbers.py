@@ -9,6 +9,7 @@ feedback linearisation; the mean offset one second after the load came on and th
 length error then; and a 5 mm step's settling and overshoot.
 
     python bench/cartesian_numbers.py [--seed 24] [--plants ideal,virtual] [--fingers 7]
+        [--set KEY=VALUE] [--lead]
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ import argparse
 from softgrip.experiments import chapter6_load as cn
 from softgrip.experiments import chapter6
 
+from cartesian_step_study import gains_arg
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -25,7 +28,14 @@ def main():
     ap.add_argument("--plants", default="ideal,virtual")
     ap.add_argument("--fingers", type=int, default=7, help="how many of the fingers (in order)")
     ap.add_argument("--no-step", action="store_true")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a gain of the adaptive controller over the defaults, every run (repeatable)")
+    ap.add_argument("--lead", action="store_true",
+                    help="the valve lead told of each plant's valve lags (chapter6_load.VALVE_LAG)")
     a = ap.parse_args()
+    cn.GAINS = dict(cn.GAINS, **gains_arg(a.set))
+    cn.VALVE_LEAD = a.lead
+    print(f"gains over the defaults: {cn.GAINS or 'none'}; valve lead: {a.lead}", flush=True)
     print("\n".join(cn.TABLE_HEADER), flush=True)
     steps = []
     for k, (name, f) in enumerate(cn.fingers(a.seed)[:a.fingers]):

@@ -10,7 +10,7 @@ mean offset and largest error, and the largest distance from the start in the se
 the step (how far the tip wanders at rest). Target: within 1 s, overshoot <= 10 %.
 
     python bench/cartesian_step_study.py [--seed 24] [--plants ideal,virtual] [--fingers 7]
-        [--set torque_gain=0] [--camera-noise-mm 0.2]
+        [--set torque_gain=0] [--camera-noise-mm 0.2] [--lead] [--rig flex_noise=0]
 """
 
 from __future__ import annotations
@@ -42,11 +42,18 @@ def main():
                     help="a gain of the adaptive controller over the defaults (repeatable)")
     ap.add_argument("--camera-noise-mm", type=float, default=None,
                     help="the virtual rig's camera noise (default: chapter 6's 0.2 mm)")
+    ap.add_argument("--lead", action="store_true",
+                    help="the valve lead told of each plant's valve lags (chapter6_load.VALVE_LAG)")
+    ap.add_argument("--rig", action="append", default=[], metavar="KEY=VALUE",
+                    help="a key of the virtual plant's rig configuration (repeatable): flex_noise=0, ...")
     a = ap.parse_args()
+    cn.VALVE_LEAD = a.lead
+    overrides = gains_arg(a.rig)
     gains = gains_arg(a.set)
     camera = None if a.camera_noise_mm is None else dict(chapter6.CAMERA, noise=a.camera_noise_mm * 1e-3)
-    print(f"gains over the defaults: {gains or 'none'}; camera noise: "
-          f"{(camera or chapter6.CAMERA)['noise'] * 1e3:g} mm on the virtual plant (0 on the ideal)")
+    print(f"gains over the defaults: {gains or 'none'}; valve lead: {a.lead}; camera noise: "
+          f"{(camera or chapter6.CAMERA)['noise'] * 1e3:g} mm on the virtual plant (0 on the ideal); "
+          f"virtual plant over chapter 6's: {overrides or 'none'}")
     print("\n".join(cn.STEP_HEADER), flush=True)
     for k, (name, f) in enumerate(cn.fingers(a.seed)[:a.fingers]):
         centre = cn.ellipse_path(f)[2]
@@ -57,7 +64,7 @@ def main():
             continue
         fit, *_ = chapter6.compliance_study(f)
         for plant in a.plants.split(","):
-            m = cn.step_response(f, centre, plant, 100 + k, fit.compliance, gains, camera)
+            m = cn.step_response(f, centre, plant, 100 + k, fit.compliance, gains, camera, overrides)
             print(cn.step_line(dict(vars(m), finger=name, plant=plant)), flush=True)
 
 

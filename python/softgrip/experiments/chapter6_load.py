@@ -40,8 +40,10 @@ IDEAL = {"time_constant": [0.0], "rate_limit": 1e6, "flex_noise": 0.0, "flex_qua
          "flex_cutoff": 0.0, "pressure_noise": 0.0}
 
 
-def rig(finger: Finger, plant: str, seed: int, force=FORCE, window=WINDOW, camera: Optional[dict] = None):
-    """The plant of a run: ``ideal`` or ``virtual`` (module docstring)."""
+def rig(finger: Finger, plant: str, seed: int, force=FORCE, window=WINDOW, camera: Optional[dict] = None,
+        overrides: Optional[dict] = None):
+    """The plant of a run: ``ideal`` or ``virtual`` (module docstring); ``overrides``: keys of
+    the virtual rig's configuration over the virtual plant's (flex_noise=0, ...)."""
     cfg = {"seed": seed, "p_max": P_MAX, "camera": dict(camera or setting.CAMERA),
            "base_compliance": setting.COMPLIANCE[0], "junction_compliance": setting.COMPLIANCE[1],
            "force": {"enabled": True, "start": window[0], "end": window[1], "force": list(force)}}
@@ -51,6 +53,8 @@ def rig(finger: Finger, plant: str, seed: int, force=FORCE, window=WINDOW, camer
         cfg["camera"]["noise"] = 0.0
     elif plant != "virtual":
         raise ValueError(f"plant: expected 'ideal' or 'virtual', got {plant!r}")
+    else:
+        cfg.update(overrides or {})
     return _core.VirtualRig(finger, cfg)
 
 
@@ -123,12 +127,19 @@ ANGLE_LAG = {"ideal": 0.0, "virtual": setting.FLEX_DELAY}
 #: doubles some RMSEs (thesis shrunk path 0.35 -> 0.72 mm, random finger 1's 0.20 -> 3.6 mm).
 GAINS: dict = {}
 
+#: The valves' first-order lags the adaptive controller's lead is told of when VALVE_LEAD is
+#: set (``valve_lag``; docs/control.md "The 5 mm step"): the virtual rig's own time constants
+#: (seg 1, seg 2), none on the ideal plant.
+VALVE_LAG = {"ideal": [0.0], "virtual": [0.03, 0.05]}
+VALVE_LEAD = False
+
 
 def controller(name: str, finger: Finger, compliance, plant: str = "ideal", gains=None):
     est = setting.scaled_estimate(finger)
     if name == "adaptive":
+        lead = {"valve_lag": VALVE_LAG[plant]} if VALVE_LEAD else {}
         return cartesian.CartesianAdaptiveController(est, p_max=P_MAX, compliance=list(compliance),
-                                                     angle_lag=ANGLE_LAG[plant], **dict(GAINS, **(gains or {})))
+                                                     angle_lag=ANGLE_LAG[plant], **dict(lead, **GAINS, **(gains or {})))
     if name == "fl":
         return cartesian.CartesianFlController(est, p_max=P_MAX)
     raise ValueError(f"controller: expected 'adaptive' or 'fl', got {name!r}")
@@ -151,12 +162,13 @@ def run(finger, ref, ctrl: str, plant: str, seed: int, compliance, load: bool) -
     return Run(rmse, offset, lerr, r)
 
 
-def step_response(finger, centre, plant: str, seed: int, compliance, gains=None, camera=None):
+def step_response(finger, centre, plant: str, seed: int, compliance, gains=None, camera=None, overrides=None):
     """The 5 mm step (``softgrip.tip.step``) from rest at ``centre`` on ``plant`` with the
     adaptive controller (``gains`` over GAINS): its StepMetrics, judged by the true tip."""
     ctrl = controller("adaptive", finger, compliance, plant, gains)
     start = cartesian.step(centre, centre, tip_step.T_STEP)
-    m, _ = tip_step.run_step(rig(finger, plant, seed, np.zeros(2), camera=camera), ctrl, finger, centre, holds,
+    m, _ = tip_step.run_step(rig(finger, plant, seed, np.zeros(2), camera=camera, overrides=overrides), ctrl,
+                             finger, centre, holds,
                              setting.start_angles(finger, start))
     return m
 
