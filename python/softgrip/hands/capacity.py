@@ -125,9 +125,9 @@ def carried_mass(finger, p, face: float, friction: float, contact_stiffness: flo
 
 @dataclass(frozen=True)
 class Capacity:
-    """The largest carried mass [kg] over constant squeezes, the pressures [bar] that make it (the
-    lowest on the grid when a squeeze cap binds) and the pads' normal force there [N] (at most
-    the cap)."""
+    """The largest carried mass [kg] over constant squeezes, the pressures [bar] that make it (when
+    a squeeze cap binds, many do: the first on the grid that reaches it) and the pads' normal
+    force there [N] (at most the cap)."""
 
     mass: float
     pressures: np.ndarray
@@ -145,7 +145,7 @@ def capacity(finger, p_max: float, side: float, friction: float, base_separation
     levels = np.linspace(0.0, p_max, resolution)
     for p in np.array(np.meshgrid(*[levels] * finger.n)).reshape(finger.n, -1).T:
         m = carried_mass(finger, p, face, friction, contact_stiffness, disturbance, acceleration, squeeze_max)
-        if m > best.mass * (1.0 + 1e-9):  # (a binding cap ties many squeezes: the first, lowest, is kept)
+        if m > best.mass * (1.0 + 1e-9):  # (a binding cap ties many squeezes: the first is kept)
             N = pad_squeeze(finger, p, face, 0.5 * (m * (GRAVITY + acceleration) + abs(disturbance)),
                             contact_stiffness).normal_force
             best = Capacity(m, p.copy(), min(N, squeeze_max))
