@@ -8,6 +8,13 @@ std::unique_ptr<FingerwiseControllerT<2>> makeHandController(const RigConfig& c,
   return std::make_unique<FingerwiseControllerT<2>>(std::move(fingers));
 }
 
+std::shared_ptr<StackedReference> makeHandReference(const RigConfig& c) {
+  std::vector<std::shared_ptr<const ReferenceGenerator2>> fingers;
+  for (int i = 0; i < c.hand.fingers; ++i)
+    fingers.push_back(makeReference(i == 0 || c.hand.references.empty() ? c.reference : c.hand.references[std::size_t(i - 1)]));
+  return std::make_shared<StackedReference>(std::move(fingers));
+}
+
 HandModelT<2> virtualHandModel(const RigConfig& c) {
   const int K = c.hand.fingers;
   return HandModelT<2>(std::vector<FingerModelT<2>>(std::size_t(K), FingerModelT<2>::thesis()),

@@ -4,11 +4,12 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/fingerwise_controller.hpp"
-#include "softgrip/control/stacked_reference.hpp"
+#include "softgrip/control/reference.hpp"
 #include "softgrip/plant/hand_rig.hpp"
 
 namespace softgrip::apps {
@@ -17,18 +18,29 @@ namespace softgrip::apps {
 /// @throw ConfigError.
 std::unique_ptr<FingerwiseControllerT<2>> makeHandController(const RigConfig& c, const IdentifiedParams* params = nullptr);
 
-/// Every finger follows one bending-angle reference: K stacked copies of it, owning it.
+/// The hand's reference: finger i's bending-angle reference on segments 2i, 2i + 1, owning them.
 class StackedReference final : public ReferenceGeneratorT<Dynamic> {
  public:
-  StackedReference(std::shared_ptr<const ReferenceGenerator2> finger, int fingers)
-      : finger_(std::move(finger)), stacked_(*finger_, fingers) {}
-  int n() const override { return stacked_.n(); }
-  void evaluate(double t, ReferenceT<Dynamic>& out) const override { stacked_.evaluate(t, out); }
+  explicit StackedReference(std::vector<std::shared_ptr<const ReferenceGenerator2>> fingers)
+      : fingers_(std::move(fingers)) {}
+  int n() const override { return 2 * int(fingers_.size()); }
+  void evaluate(double t, ReferenceT<Dynamic>& out) const override {
+    for (std::size_t i = 0; i < fingers_.size(); ++i) {
+      fingers_[i]->evaluate(t, one_);
+      const Eigen::Index at = 2 * Eigen::Index(i);
+      out.q.segment<2>(at) = one_.q;
+      out.dq.segment<2>(at) = one_.dq;
+      out.ddq.segment<2>(at) = one_.ddq;
+    }
+  }
 
  private:
-  std::shared_ptr<const ReferenceGenerator2> finger_;  // (before stacked_, which refers to it)
-  StackedReferenceT<2> stacked_;
+  std::vector<std::shared_ptr<const ReferenceGenerator2>> fingers_;
+  mutable ReferenceT<2> one_{Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero()};
 };
+
+/// Finger 1 on [reference], fingers 2..K on their [[hand.reference]] (or [reference] too).
+std::shared_ptr<StackedReference> makeHandReference(const RigConfig& c);
 
 /// The virtual hand: K thesis fingers, each with [virtual_rig]'s settings and its own noise
 /// seed (the config's + i), placed two groups opposing (placement does not enter a

@@ -260,6 +260,41 @@ void readGripper(Reader& root, RigConfig& c) {
   g.finish();
 }
 
+// [reference] (or one [[hand.reference]]): the bending-angle sine (or hold) of --reference config.
+void readReferenceKeys(Reader& rf, ReferenceConfig& r) {
+  r.kind = rf.string("kind", "sine", {"sine", "hold"});
+  r.offset = rf.pair("offset_rad", r.offset, -M_PI, M_PI);
+  r.amplitude = rf.pair("amplitude_rad", r.amplitude, 0.0, M_PI);
+  r.omega = rf.pair("omega_rad_s", r.omega, 0.0, 1000.0);
+  r.phase = rf.pair("phase_rad", r.phase, -2 * M_PI, 2 * M_PI);
+  rf.finish();
+}
+
+void readReference(Reader& root, ReferenceConfig& r) {
+  Reader rf = root.sub("reference");
+  readReferenceKeys(rf, r);
+}
+
+// [[hand.reference]]: none (every finger follows [reference]) or one per finger 2..K, each
+// over [reference]'s values.
+void readHandReferences(Reader& h, RigConfig& c) {
+  const toml::node* n = h.get("reference");
+  if (n == nullptr) return;
+  const std::string tables = "[[" + h.qualified("reference") + "]]";
+  const toml::array* arr = n->as_array();
+  if (arr == nullptr || !arr->is_array_of_tables()) h.fail("reference", "expected " + tables + " tables", n);
+  const int count = c.hand.fingers - 1;
+  if (int(arr->size()) != count)
+    h.fail("reference", "expected " + std::to_string(count) + " " + tables + " tables (fingers 2.." +
+                            std::to_string(c.hand.fingers) + "), got " + std::to_string(arr->size()), n);
+  for (int i = 0; i < count; ++i) {
+    Reader rf(*arr->get(std::size_t(i))->as_table(), h.qualified("reference[" + std::to_string(i + 1) + "]"), h.file());
+    ReferenceConfig r = c.reference;
+    readReferenceKeys(rf, r);
+    c.hand.references.push_back(r);
+  }
+}
+
 // [hand]: the number of fingers, their controller, fingers 2..K's segments.
 void readHand(Reader& root, RigConfig& c) {
   if (root.table().get("hand") == nullptr) {
@@ -283,6 +318,7 @@ void readHand(Reader& root, RigConfig& c) {
   requireOwnChannels(root, c.loop, 2 * c.hand.fingers, 2, [](int s) {
     return s < 2 ? "segment[" + std::to_string(s + 1) + "]" : "hand.segment[" + std::to_string(s - 1) + "]";
   });
+  readHandReferences(h, c);
   h.finish();
 }
 
@@ -444,17 +480,6 @@ void readLoop(Reader& root, RigConfig& c) {
   sf.finish();
   if (c.loop.watchdog_s * c.loop.rate_hz < 2.0)
     throw ConfigError(root.file() + ": safety.watchdog_ms: must be at least two loop periods");
-}
-
-// [reference]: the bending-angle sine (or hold) of --reference config.
-void readReference(Reader& root, ReferenceConfig& r) {
-  Reader rf = root.sub("reference");
-  r.kind = rf.string("kind", "sine", {"sine", "hold"});
-  r.offset = rf.pair("offset_rad", r.offset, -M_PI, M_PI);
-  r.amplitude = rf.pair("amplitude_rad", r.amplitude, 0.0, M_PI);
-  r.omega = rf.pair("omega_rad_s", r.omega, 0.0, 1000.0);
-  r.phase = rf.pair("phase_rad", r.phase, -2 * M_PI, 2 * M_PI);
-  rf.finish();
 }
 
 // [tip]: the fingertip stream and the Cartesian controllers' reference.

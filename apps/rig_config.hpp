@@ -7,6 +7,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "config_error.hpp"
 #include "softgrip/control/controller_settings.hpp"
@@ -95,11 +96,13 @@ struct GripperConfig {
 /// --hand): finger 1 is the [[segment]] finger, fingers 2..K's segments are [[hand.segment]]
 /// (2 (K - 1) tables, finger-major; they fill loop.segment[2 .. 2K - 1]). Every finger runs
 /// its own `controller` (a bending-angle controller of makeController, on the same model)
-/// and follows the config's [reference]. docs/rig.md, "A hand of K fingers".
+/// and follows the config's [reference], or fingers 2..K their own [[hand.reference]] (K - 1
+/// tables with [reference]'s keys). docs/rig.md, "A hand of K fingers".
 struct HandConfig {
   bool present = false;  ///< the file has a [hand] table
   int fingers = 3;
   std::string controller = "pid";
+  std::vector<ReferenceConfig> references;  ///< fingers 2..K's own; empty: [reference] for all
 };
 
 struct RigConfig {

@@ -307,7 +307,7 @@ void buildHand(const Options& o, Run& r, const apps::IdentifiedParams* params) {
   if (!o.controller_name.empty()) r.cfg.hand.controller = o.controller_name;
   r.hand_ctrl = apps::makeHandController(r.cfg, params);
   apps::applyReferenceArg(o.reference_arg, r.cfg.reference);
-  r.hand_ref = std::make_shared<apps::StackedReference>(apps::makeReference(r.cfg.reference), r.cfg.hand.fingers);
+  r.hand_ref = apps::makeHandReference(r.cfg);
 }
 
 void buildGripper(const Options& o, Run& r, const apps::IdentifiedParams* params) {

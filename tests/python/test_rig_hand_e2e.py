@@ -94,3 +94,45 @@ def test_a_hand_config_with_a_shared_channel_or_no_hand_is_refused_with_its_key(
     assert run.returncode == EXIT["config"] and "has no [hand] table" in run.stderr, run.stderr
     run = run_rig(APPS, write_hand_config(tmp_path, "x", controller='"cartesian-adaptive"'), "--hand", "--offline")
     assert run.returncode == EXIT["config"] and "controller 'cartesian_adaptive' drives K = 1, not K = 3; for K = 3: pid, adaptive_sliding, constant" in run.stderr, run.stderr
+
+
+#: Fingers 2 and 3 on references of their own (finger 1 keeps [reference]: 0.8 + 0.4 sin 2t).
+OWN_REFERENCES = """
+[[hand.reference]]           # finger 2: slower, out of phase, segment 2 lower
+offset_rad = [0.6, 0.5]
+amplitude_rad = 0.2
+omega_rad_s = 1.0
+phase_rad = [1.5, 0.0]
+
+[[hand.reference]]           # finger 3: held (the other keys are [reference]'s)
+kind = "hold"
+offset_rad = [1.0, 0.3]
+"""
+
+
+def test_each_finger_follows_its_own_reference_when_the_hand_gives_one(tmp_path):
+    cfg = write_hand_config(tmp_path, "unused", text_edit=lambda text: text + OWN_REFERENCES)
+    log = tmp_path / "own.csv"
+    run = run_rig(APPS, cfg, "--hand", "--offline", "--duration", "3", "--log", str(log))
+    assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+    rec = read(log)
+    t = rec.t[:, None]
+    want = np.stack([0.8 + 0.4 * np.sin(2.0 * t) * np.ones(2),
+                     np.array([0.6, 0.5]) + 0.2 * np.sin(1.0 * t + np.array([1.5, 0.0])),
+                     np.broadcast_to(np.array([1.0, 0.3]), (len(rec.t), 2))], axis=1)  # (k, K, n)
+    np.testing.assert_allclose(rec.per_segment("qd"), want, atol=1e-9)
+    # and the fingers follow them: each finger's own path, not finger 1's
+    assert (rmse_per_segment(rec) < 0.1).all(), rmse_per_segment(rec)
+
+
+def test_a_hand_reference_for_the_wrong_number_of_fingers_or_with_a_bad_key_is_refused(tmp_path):
+    one = OWN_REFERENCES.split("[[hand.reference]]           # finger 3")[0]
+    cfg = write_hand_config(tmp_path, "unused", text_edit=lambda text: text + one)
+    run = run_rig(APPS, cfg, "--hand", "--offline", "--duration", "0.1")
+    assert run.returncode == EXIT["config"], run.stdout + run.stderr
+    assert "hand.reference: expected 2 [[hand.reference]] tables (fingers 2..3), got 1" in run.stderr, run.stderr
+    typo = OWN_REFERENCES.replace("omega_rad_s = 1.0", "omega = 1.0")
+    cfg = write_hand_config(tmp_path, "unused", text_edit=lambda text: text + typo)
+    run = run_rig(APPS, cfg, "--hand", "--offline", "--duration", "0.1")
+    assert run.returncode == EXIT["config"], run.stdout + run.stderr
+    assert "hand.reference[1].omega: unknown key" in run.stderr, run.stderr
