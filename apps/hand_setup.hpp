@@ -9,7 +9,7 @@
 #include "rig_config.hpp"
 #include "rig_setup.hpp"
 #include "softgrip/control/fingerwise_controller.hpp"
-#include "softgrip/control/reference.hpp"
+#include "softgrip/control/stacked_reference.hpp"
 #include "softgrip/plant/hand_rig.hpp"
 
 namespace softgrip::apps {
@@ -22,21 +22,19 @@ std::unique_ptr<FingerwiseControllerT<2>> makeHandController(const RigConfig& c,
 class StackedReference final : public ReferenceGeneratorT<Dynamic> {
  public:
   explicit StackedReference(std::vector<std::shared_ptr<const ReferenceGenerator2>> fingers)
-      : fingers_(std::move(fingers)) {}
-  int n() const override { return 2 * int(fingers_.size()); }
-  void evaluate(double t, ReferenceT<Dynamic>& out) const override {
-    for (std::size_t i = 0; i < fingers_.size(); ++i) {
-      fingers_[i]->evaluate(t, one_);
-      const Eigen::Index at = 2 * Eigen::Index(i);
-      out.q.segment<2>(at) = one_.q;
-      out.dq.segment<2>(at) = one_.dq;
-      out.ddq.segment<2>(at) = one_.ddq;
-    }
-  }
+      : fingers_(std::move(fingers)), stacked_(pointers(fingers_)) {}
+  int n() const override { return stacked_.n(); }
+  void evaluate(double t, ReferenceT<Dynamic>& out) const override { stacked_.evaluate(t, out); }
 
  private:
-  std::vector<std::shared_ptr<const ReferenceGenerator2>> fingers_;
-  mutable ReferenceT<2> one_{Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero()};
+  static std::vector<const ReferenceGenerator2*> pointers(
+      const std::vector<std::shared_ptr<const ReferenceGenerator2>>& owned) {
+    std::vector<const ReferenceGenerator2*> out;
+    for (const auto& g : owned) out.push_back(g.get());
+    return out;
+  }
+  std::vector<std::shared_ptr<const ReferenceGenerator2>> fingers_;  // (before stacked_, which refers to them)
+  StackedReferenceT<2> stacked_;
 };
 
 /// Finger 1 on [reference], fingers 2..K on their [[hand.reference]] (or [reference] too).
