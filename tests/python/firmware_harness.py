@@ -23,9 +23,12 @@ def missing_tools() -> list[str]:
     return [t for t in TOOLS if shutil.which(t) is None]
 
 
-def build_firmware(out: Path) -> dict[str, Path]:
-    """Cross-compiles every target into out/<target>/softgrip-fw.elf."""
-    subprocess.run(["make", "-s", "-C", str(FIRMWARE), f"BUILD={out}"], check=True, capture_output=True, text=True)
+def build_firmware(out: Path, **make_vars: str) -> dict[str, Path]:
+    """Cross-compiles every target into out/<target>/softgrip-fw.elf (make_vars: the Makefile's
+    SG_FW_* settings, e.g. SG_FW_COMMAND_TIMEOUT_MS="60000")."""
+    settings = [f"{k}={v}" for k, v in make_vars.items()]
+    subprocess.run(["make", "-s", "-C", str(FIRMWARE), f"BUILD={out}", *settings], check=True, capture_output=True,
+                   text=True)
     return {t: out / t / "softgrip-fw.elf" for t in MACHINES}
 
 

@@ -46,6 +46,16 @@ def elfs(tmp_path_factory):
     return build_firmware(tmp_path_factory.mktemp("fw"))
 
 
+#: the watchdog of the board that judges the codec: bytes cross QEMU's UART at the host's pace,
+#: so on a busy host two valid commands may arrive more than the default 50 board ticks apart
+PATIENT_TIMEOUT_MS = 60000
+
+
+@pytest.fixture(scope="module")
+def patient_elfs(tmp_path_factory):
+    return build_firmware(tmp_path_factory.mktemp("fw_patient"), SG_FW_COMMAND_TIMEOUT_MS=str(PATIENT_TIMEOUT_MS))
+
+
 def rig_config(tmp_path, fingers: int, device: str):
     """The example configuration of K fingers on `device`. The host's frame watchdog is
     widened: QEMU's board may deliver its (evenly board-timed) frames in bursts."""
@@ -369,21 +379,25 @@ def hostile_stream(rng: np.random.Generator, n: int) -> bytes:
     return bytes(out)
 
 
-def test_firmware_and_the_python_codec_agree_on_hostile_frames(elfs, tmp_path):
+def test_firmware_and_the_python_codec_agree_on_hostile_frames(patient_elfs, tmp_path):
     """The C codec compiled for the Cortex-M, judged frame by frame against the independent
     Python codec: a stream of valid, mutated, lying and garbage frames after a Hello; the board's
     own account at the final Vent must equal what softgrip.rig.protocol makes of the same bytes:
     every command it decodes (with the board's channel count) applied, everything else refused.
-    On the lm3s6965evb: on the mps2-an385 the ~20 kB took so long to pass QEMU's one-byte CMSDK
-    UART beside two CPU hogs that two valid commands arrived more than 50 board ticks apart
-    (2 of 7 runs) and the board's watchdog vented mid-stream, as it must."""
+    The ~20 kB are written as fast as the pty takes them: the board must lose none (a full
+    receive ring pauses the UART; docs/firmware.md). On a board built with a 60 s watchdog: the
+    bytes cross QEMU's UART at the host's pace, so beside two CPU hogs two valid commands could
+    arrive more than the default 50 board ticks apart and the watchdog vent mid-stream, as it
+    must; the watchdog's own tests use the default build."""
     stream = hostile_stream(np.random.default_rng(28), 600)
     python = P.StreamDecoder()
     decoded = python.feed(stream)
     commands = sum(1 for m in decoded if m["type"] == "ValveCommand" and len(m["valve"]) == CHANNELS)
     refused = sum(python.rejected.values()) + sum(1 for m in decoded if len(m.get("valve", [])) != CHANNELS)
     assert commands >= 200 and refused >= 300 and "foreign version" not in python.rejected
-    with Qemu("lm3s6965evb", elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
+    with Qemu("lm3s6965evb", patient_elfs["lm3s6965evb"], tmp_path / "console.txt") as q:
+        boot = parse_event(q.wait_console("sgfw boot ")[0])
+        assert int(boot["command_timeout_ticks"]) == PATIENT_TIMEOUT_MS  # (1 kHz: the patient build)
         with Drain(q.pty) as drain:
             os.write(drain.fd, P.encode_frame({"type": "Hello", "seq": 0, "version": 2, "flags": 0}))
             q.wait_console("sgfw hello")

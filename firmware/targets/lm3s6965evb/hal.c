@@ -29,11 +29,24 @@ void SysTick_Handler(void) { ++ticks; }
 
 /* Acknowledge first, then drain (as on the mps2-an385): QEMU's PL011 raises the RX interrupt
  * when its FIFO goes from empty to one byte; acknowledged after the drain, a byte arriving in
- * between loses its interrupt and the FIFO fills without another one. */
-void Irq5_Handler(void) {
+ * between loses its interrupt and the FIFO fills without another one. A full ring pauses
+ * receive: the bytes wait in the FIFO (and QEMU holds the rest back) until the main loop has
+ * emptied the ring and drains again. */
+static volatile int rx_paused;
+
+static void drain_rx(void) {
   UART_ICR(UART0) = 0x50u;
-  while (!(UART_FR(UART0) & 0x10u)) sg_rx_push(&rx, (uint8_t)UART_DR(UART0));
+  while (!(UART_FR(UART0) & 0x10u)) {
+    if (sg_rx_full(&rx)) {
+      UART_IMSC(UART0) = 0;
+      rx_paused = 1;
+      return;
+    }
+    sg_rx_push(&rx, (uint8_t)UART_DR(UART0));
+  }
 }
+
+void Irq5_Handler(void) { drain_rx(); }
 
 static void uart_put(uint32_t base, uint8_t byte) {
   while (UART_FR(base) & 0x20u) {
@@ -64,7 +77,16 @@ uint32_t sg_hal_ticks(void) { return ticks; }
 void sg_hal_adc_sample(uint16_t* flex, uint16_t* pressure, int n) { sg_plant_sample(flex, pressure, n); }
 void sg_hal_valve_set(int ch, uint16_t counts) { sg_plant_valve(ch, counts); }
 void sg_hal_vent(void) { sg_plant_vent(); }
-int sg_hal_uart_read(uint8_t* byte) { return sg_rx_pop(&rx, byte); }
+int sg_hal_uart_read(uint8_t* byte) {
+  if (sg_rx_pop(&rx, byte)) return 1;
+  if (!rx_paused) return 0;
+  sg_irq_disable(); /* unmask before the drain: a byte after its last look still interrupts */
+  rx_paused = 0;
+  UART_IMSC(UART0) = 0x50u;
+  drain_rx();
+  sg_irq_enable();
+  return sg_rx_pop(&rx, byte);
+}
 
 void sg_hal_uart_write(const uint8_t* data, size_t n) {
   for (size_t i = 0; i < n; ++i) uart_put(UART0, data[i]);

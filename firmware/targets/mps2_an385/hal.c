@@ -26,15 +26,28 @@ void SysTick_Handler(void) { ++ticks; }
 /* Acknowledge first, then drain. The RX interrupt status is set only when a byte arrives;
  * acknowledged after the drain, a byte arriving between the last "empty" and the
  * acknowledgement loses its interrupt, and with the holding register full the UART takes
- * nothing more: receive stops for good (seen in QEMU on a loaded host, docs/firmware.md). */
-void Irq0_Handler(void) {
+ * nothing more: receive stops for good (seen in QEMU on a loaded host, docs/firmware.md). A
+ * full ring pauses receive: the byte waits in the holding register (and QEMU holds the rest
+ * back) until the main loop has emptied the ring and drains again. */
+static volatile int rx_paused;
+
+static void drain_rx(void) {
   UART_INTCLR(UART0) = 2u;
-  while (UART_STATE(UART0) & 2u) sg_rx_push(&rx, (uint8_t)UART_DATA(UART0));
+  while (UART_STATE(UART0) & 2u) {
+    if (sg_rx_full(&rx)) {
+      UART_CTRL(UART0) = 1u | 2u;
+      rx_paused = 1;
+      return;
+    }
+    sg_rx_push(&rx, (uint8_t)UART_DATA(UART0));
+  }
   if (UART_STATE(UART0) & 8u) { /* a byte overwritten unread: the decoder then refuses its frame */
     UART_STATE(UART0) = 8u;
     ++rx.dropped;
   }
 }
+
+void Irq0_Handler(void) { drain_rx(); }
 
 static void uart_put(uint32_t base, uint8_t byte) {
   while (UART_STATE(base) & 1u) {
@@ -56,7 +69,16 @@ uint32_t sg_hal_ticks(void) { return ticks; }
 void sg_hal_adc_sample(uint16_t* flex, uint16_t* pressure, int n) { sg_plant_sample(flex, pressure, n); }
 void sg_hal_valve_set(int ch, uint16_t counts) { sg_plant_valve(ch, counts); }
 void sg_hal_vent(void) { sg_plant_vent(); }
-int sg_hal_uart_read(uint8_t* byte) { return sg_rx_pop(&rx, byte); }
+int sg_hal_uart_read(uint8_t* byte) {
+  if (sg_rx_pop(&rx, byte)) return 1;
+  if (!rx_paused) return 0;
+  sg_irq_disable(); /* the interrupt on before the drain: a byte after its last look still interrupts */
+  rx_paused = 0;
+  UART_CTRL(UART0) = 1u | 2u | 8u;
+  drain_rx();
+  sg_irq_enable();
+  return sg_rx_pop(&rx, byte);
+}
 
 void sg_hal_uart_write(const uint8_t* data, size_t n) {
   for (size_t i = 0; i < n; ++i) uart_put(UART0, data[i]);
