@@ -14,6 +14,7 @@ ReplayTransport::ReplayTransport(SteppedClock& clock, std::vector<ScriptedMessag
 }
 
 bool ReplayTransport::send(const io::Message& m) {
+  if (clock_.nowNs() >= refuse_from_ && clock_.nowNs() < refuse_until_) return false;
   sent_.push_back({clock_.nowNs(), m});
   return true;
 }

@@ -161,34 +161,35 @@ bool RigLoop::setFault(Fault f, std::int64_t t, const char* fmt, ...) {
   return false;
 }
 
+// A link still full of commands the board has not read refuses the Vent for a while (a
+// board reading more slowly than the host wrote): it is offered again between reads of the
+// board's frames for up to 1 s, and three copies go out once there is room.
 void RigLoop::vent() {
   io::ValveCommand zero;
   zero.channels = board_valves_;
   for (int i = 0; i < segments_; ++i) zero.valve[cfg_.segment[i].valve.channel] = cfg_.segment[i].valve.toCounts(0.0);
-  bool sent = false;
-  for (int k = 0; k < 3; ++k) {
-    try {
-      sent |= link_.send(io::Message{tx_seq_++, io::Vent{}});
-      // before a completed handshake no valve command is ever sent, not even a zero one
-      if (handshake_done_) link_.send(io::Message{tx_seq_++, zero});
-    } catch (const io::TransportError&) {
-      // the link is gone: nothing more can be done from here; the board's own command
-      // watchdog vents (docs/rig.md)
-    }
-  }
-  if (sent) {
-    summary_.vent_sent = true;
-    if (fault_ns_ != 0) summary_.vent_after_fault_ms = (clock_->nowNs() - fault_ns_) / 1e6;
-  }
-  const std::int64_t until = clock_->nowNs() + 100000000;
+  const std::int64_t give_up = clock_->nowNs() + 1000000000;
+  std::int64_t until = give_up;  // then 100 ms after the first copy, for the board's vented frame
+  int copies = 0;
   io::Message m;
   try {
     while (!summary_.vent_confirmed && clock_->nowNs() < until) {
+      while (copies < 3 && link_.send(io::Message{tx_seq_++, io::Vent{}})) {
+        // before a completed handshake no valve command is ever sent, not even a zero one
+        if (handshake_done_) link_.send(io::Message{tx_seq_++, zero});
+        if (++copies == 1) {
+          summary_.vent_sent = true;
+          if (fault_ns_ != 0) summary_.vent_after_fault_ms = (clock_->nowNs() - fault_ns_) / 1e6;
+          until = clock_->nowNs() + 100000000;
+        }
+      }
       if (link_.receive(m, std::chrono::milliseconds(5)) != io::RecvStatus::Message) continue;
       if (const auto* f = std::get_if<io::SensorFrame>(&m.payload))
         summary_.vent_confirmed = (f->status & io::kValvesVented) != 0;
     }
   } catch (const io::TransportError&) {
+    // the link is gone: nothing more can be done from here; the board's own command
+    // watchdog vents (docs/rig.md)
   }
 }
 

@@ -34,6 +34,7 @@ struct BoardScript {
   std::uint8_t hello_ack_version = io::kProtocolVersion;  ///< its frame's version byte
   std::vector<Frame> frames;
   std::vector<rt::ScriptedMessage> extra;  ///< other messages (heartbeats, errors)
+  std::int64_t link_full_from_ns = 0, link_full_until_ns = 0;  ///< the host's sends refused meanwhile
 
   BoardScript(int n, std::int64_t start_ns = 1'000'000'000) : start_ns(start_ns) {
     for (int k = 0; k < n; ++k)
@@ -90,6 +91,7 @@ inline ScriptedRun runScript(const BoardScript& script, ControllerT<2>& ctrl, do
   rt::SteppedClock clock(script.start_ns - 2 * kMs);
   clock.setLateness(lateness_ns.data(), static_cast<std::int64_t>(lateness_ns.size()));
   rt::ReplayTransport link(clock, script.build());
+  link.refuseSends(script.link_full_from_ns, script.link_full_until_ns);
   rt::LogWriter log("", ctrl.signals().names());
   rt::RigLoop loop(link, cfg, log, &clock);
   std::atomic<bool> stop{false};

@@ -420,6 +420,41 @@ TEST(RigLoopScripted, EveryWayOutSendsVentThreeTimesWithAZeroCommand) {
   EXPECT_EQ(zeros, 3);
 }
 
+// A link that stays full at the end of the run (the board reads more slowly than the host
+// wrote) refuses the Vent at first; it is offered again until there is room, not given up.
+TEST(RigLoopScripted, TheVentWaitsForRoomOnAFullLinkAndGoesOutThreeTimes) {
+  BoardScript b(300);
+  b.link_full_from_ns = b.start_ns + 240 * kMs;  // (the run of 0.25 s ends at ~250 ms)
+  b.link_full_until_ns = b.start_ns + 640 * kMs;
+  ConstantController c(1.0);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  EXPECT_TRUE(r.summary.vent_sent);
+  int vents = 0;
+  for (const rt::SentMessage& m : r.sent) {
+    EXPECT_TRUE(m.at_ns < b.link_full_from_ns || m.at_ns >= b.link_full_until_ns);
+    if (std::holds_alternative<io::Vent>(m.message.payload)) {
+      EXPECT_GE(m.at_ns, b.link_full_until_ns);
+      EXPECT_LT(m.at_ns, b.link_full_until_ns + 10 * kMs);  // offered again every 5 ms of reading
+      ++vents;
+    }
+  }
+  EXPECT_EQ(vents, 3);
+}
+
+// The same link full for good: after 1 s of offering it the loop ends without a Vent sent
+// (the board's own watchdog vents), and says so.
+TEST(RigLoopScripted, AVentThatNeverFindsRoomIsReportedNotSent) {
+  BoardScript b(300);
+  b.link_full_from_ns = b.start_ns + 240 * kMs;
+  b.link_full_until_ns = b.start_ns + 10000 * kMs;
+  ConstantController c(1.0);
+  const ScriptedRun r = runScript(b, c, 0.25);
+  EXPECT_FALSE(r.error);
+  EXPECT_FALSE(r.summary.vent_sent);
+  EXPECT_TRUE(r.sent.empty() || r.sent.back().at_ns < b.link_full_from_ns);
+}
+
 namespace {
 class FaultingController : public ConstantController {
  public:

@@ -37,12 +37,15 @@ class ReplayTransport final : public io::Transport {
   std::string describe() const override { return "scripted board"; }
 
   const std::vector<SentMessage>& sent() const { return sent_; }
+  /// A full link from `from_ns` until `until_ns`: send() refuses (returns false, records nothing).
+  void refuseSends(std::int64_t from_ns, std::int64_t until_ns) { refuse_from_ = from_ns, refuse_until_ = until_ns; }
 
  private:
   SteppedClock& clock_;
   std::vector<ScriptedMessage> script_;
   std::size_t next_ = 0;
   std::vector<SentMessage> sent_;
+  std::int64_t refuse_from_ = 0, refuse_until_ = 0;
   io::LinkStats stats_;
 };
 
