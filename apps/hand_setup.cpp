@@ -2,9 +2,32 @@
 
 namespace softgrip::apps {
 
+namespace {
+// Finger i's [[hand.finger]] table (i = 1..K-1), or nullptr: finger 1's models.
+const HandFingerConfig* ownModels(const RigConfig& c, int i) {
+  return i > 0 && !c.hand.finger.empty() ? &c.hand.finger[std::size_t(i - 1)] : nullptr;
+}
+
+IdentifiedParams loadFingerFile(const std::string& path, int i, const char* key) {
+  try {
+    return loadIdentifiedParams(path);
+  } catch (const ConfigError& e) {
+    throw ConfigError("hand.finger[" + std::to_string(i) + "]." + key + ": " + e.what());
+  }
+}
+}  // namespace
+
 std::unique_ptr<FingerwiseControllerT<2>> makeHandController(const RigConfig& c, const IdentifiedParams* params) {
   std::vector<std::unique_ptr<ControllerT<2>>> fingers;
-  for (int i = 0; i < c.hand.fingers; ++i) fingers.push_back(makeController(c, c.hand.controller, params));
+  for (int i = 0; i < c.hand.fingers; ++i) {
+    const HandFingerConfig* own = ownModels(c, i);
+    if (own != nullptr && !own->params.empty()) {
+      const IdentifiedParams p = loadFingerFile(own->params, i, "params");
+      fingers.push_back(makeController(c, c.hand.controller, &p, i));
+    } else {
+      fingers.push_back(makeController(c, c.hand.controller, params, i));
+    }
+  }
   return std::make_unique<FingerwiseControllerT<2>>(std::move(fingers));
 }
 
@@ -17,8 +40,13 @@ std::shared_ptr<StackedReference> makeHandReference(const RigConfig& c) {
 
 HandModelT<2> virtualHandModel(const RigConfig& c) {
   const int K = c.hand.fingers;
-  return HandModelT<2>(std::vector<FingerModelT<2>>(std::size_t(K), FingerModelT<2>::thesis()),
-                       HandFrame::opposed((K + 1) / 2, K / 2, 0.2));
+  const FingerModelT<2> first = plantFinger(c);
+  std::vector<FingerModelT<2>> fingers;
+  for (int i = 0; i < K; ++i) {
+    const HandFingerConfig* own = ownModels(c, i);
+    fingers.push_back(own != nullptr && !own->plant.empty() ? loadFingerFile(own->plant, i, "plant").model : first);
+  }
+  return HandModelT<2>(std::move(fingers), HandFrame::opposed((K + 1) / 2, K / 2, 0.2));
 }
 
 HandRigConfig virtualHandConfig(const RigConfig& c) {

@@ -275,24 +275,30 @@ void readReference(Reader& root, ReferenceConfig& r) {
   readReferenceKeys(rf, r);
 }
 
-// [[hand.reference]]: none (every finger follows [reference]) or one per finger 2..K, each
-// over [reference]'s values.
-void readHandReferences(Reader& h, RigConfig& c) {
-  const toml::node* n = h.get("reference");
+// The K - 1 tables [[hand.<key>]] (fingers 2..K), or none: read(table reader, finger index 2..K).
+template <class ReadOne>
+void readFingerTables(Reader& h, const RigConfig& c, const char* key, ReadOne read) {
+  const toml::node* n = h.get(key);
   if (n == nullptr) return;
-  const std::string tables = "[[" + h.qualified("reference") + "]]";
+  const std::string tables = "[[" + h.qualified(key) + "]]";
   const toml::array* arr = n->as_array();
-  if (arr == nullptr || !arr->is_array_of_tables()) h.fail("reference", "expected " + tables + " tables", n);
+  if (arr == nullptr || !arr->is_array_of_tables()) h.fail(key, "expected " + tables + " tables", n);
   const int count = c.hand.fingers - 1;
   if (int(arr->size()) != count)
-    h.fail("reference", "expected " + std::to_string(count) + " " + tables + " tables (fingers 2.." +
-                            std::to_string(c.hand.fingers) + "), got " + std::to_string(arr->size()), n);
+    h.fail(key, "expected " + std::to_string(count) + " " + tables + " tables (fingers 2.." +
+                    std::to_string(c.hand.fingers) + "), got " + std::to_string(arr->size()), n);
   for (int i = 0; i < count; ++i) {
-    Reader rf(*arr->get(std::size_t(i))->as_table(), h.qualified("reference[" + std::to_string(i + 1) + "]"), h.file());
-    ReferenceConfig r = c.reference;
-    readReferenceKeys(rf, r);
-    c.hand.references.push_back(r);
+    Reader rf(*arr->get(std::size_t(i))->as_table(), h.qualified(std::string(key) + "[" + std::to_string(i + 1) + "]"),
+              h.file());
+    read(rf);
   }
+}
+
+// A model file's path as written, relative to the rig file's folder; "" stays "".
+std::string besideRigFile(const Reader& r, const std::string& path) {
+  std::filesystem::path p(path);
+  if (path.empty() || p.is_absolute()) return path;
+  return (std::filesystem::path(r.file()).parent_path() / p).string();
 }
 
 // [hand]: the number of fingers, their controller, fingers 2..K's segments.
@@ -318,7 +324,18 @@ void readHand(Reader& root, RigConfig& c) {
   requireOwnChannels(root, c.loop, 2 * c.hand.fingers, 2, [](int s) {
     return s < 2 ? "segment[" + std::to_string(s + 1) + "]" : "hand.segment[" + std::to_string(s - 1) + "]";
   });
-  readHandReferences(h, c);
+  readFingerTables(h, c, "reference", [&](Reader& rf) {  // each over [reference]'s values
+    ReferenceConfig r = c.reference;
+    readReferenceKeys(rf, r);
+    c.hand.references.push_back(r);
+  });
+  readFingerTables(h, c, "finger", [&](Reader& rf) {
+    HandFingerConfig f;
+    f.params = besideRigFile(rf, rf.string("params", ""));
+    f.plant = besideRigFile(rf, rf.string("plant", ""));
+    rf.finish();
+    c.hand.finger.push_back(f);
+  });
   h.finish();
 }
 
@@ -416,11 +433,7 @@ void readVirtualRig(Reader& root, RigConfig& c) {
   Reader vr = root.sub("virtual_rig");
   c.virtual_rig.command_timeout_s = vr.number("command_timeout_ms", 50.0, 1.0, 10000.0) * 1e-3;
   c.virtual_rig.q0 = vr.pair("q0_rad", Vec2::Zero(), -M_PI, M_PI);
-  if (const std::string f = vr.string("finger", ""); !f.empty()) {
-    std::filesystem::path p(f);
-    if (p.is_relative()) p = std::filesystem::path(vr.file()).parent_path() / p;
-    c.virtual_rig.finger = p.string();
-  }
+  c.virtual_rig.finger = besideRigFile(vr, vr.string("finger", ""));
   TomlSettingsReader<VirtualRigConfig>(virtualRigSettings(), vr.file(), "virtual_rig")
       .alsoKnown({"command_timeout_ms", "q0_rad", "finger"})
       .refuse("sample_rate", "set by loop.rate_hz (the virtual rig samples at the loop rate)")

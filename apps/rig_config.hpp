@@ -95,14 +95,23 @@ struct GripperConfig {
 /// A hand of K fingers of two segments ([hand]; softgrip-rig --hand, softgrip-virtual-rig
 /// --hand): finger 1 is the [[segment]] finger, fingers 2..K's segments are [[hand.segment]]
 /// (2 (K - 1) tables, finger-major; they fill loop.segment[2 .. 2K - 1]). Every finger runs
-/// its own `controller` (a bending-angle controller of makeController, on the same model)
-/// and follows the config's [reference], or fingers 2..K their own [[hand.reference]] (K - 1
-/// tables with [reference]'s keys). docs/rig.md, "A hand of K fingers".
+/// its own `controller` (a bending-angle controller of makeController) on finger 1's model or
+/// its own ([[hand.finger]], K - 1 tables), and follows the config's [reference], or fingers
+/// 2..K their own [[hand.reference]] (K - 1 tables with [reference]'s keys). docs/rig.md, "A
+/// hand of K fingers".
+/// One of fingers 2..K's [[hand.finger]] tables: its own models, each path resolved against
+/// the rig file's folder; empty: finger 1's.
+struct HandFingerConfig {
+  std::string params;  ///< the controller's model: a parameter file as --params
+  std::string plant;   ///< virtual rig only: the plant's finger, as virtual_rig.finger
+};
+
 struct HandConfig {
   bool present = false;  ///< the file has a [hand] table
   int fingers = 3;
   std::string controller = "pid";
   std::vector<ReferenceConfig> references;  ///< fingers 2..K's own; empty: [reference] for all
+  std::vector<HandFingerConfig> finger;     ///< fingers 2..K's own models; empty: finger 1's for all
 };
 
 struct RigConfig {

@@ -76,8 +76,9 @@ std::shared_ptr<TipReferenceGenerator> makeTipReference(const std::string& spec)
 }
 
 std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name,
-                                               const IdentifiedParams* params) {
-  const double p_max = std::min(c.loop.segment[0].p_max_bar, c.loop.segment[1].p_max_bar);
+                                               const IdentifiedParams* params, int finger) {
+  const std::size_t s0 = 2 * std::size_t(finger);
+  const double p_max = std::min(c.loop.segment[s0].p_max_bar, c.loop.segment[s0 + 1].p_max_bar);
   const FingerModelT<2> est = controllerModel(c, params);
   if (name == "constant") {
     try {
@@ -143,7 +144,7 @@ FingerModelT<2> plantFinger(const RigConfig& c) {
 void requireThesisPlant(const RigConfig& c, const char* mode) {
   if (!c.virtual_rig.finger.empty())
     throw ConfigError(std::string(mode) + ": virtual_rig.finger (" + c.virtual_rig.finger +
-                      ") sets the one-finger plant; the gripper's and the hand's fingers are the thesis finger");
+                      ") sets the plant of one finger or of a hand; the gripper's fingers are the thesis finger");
 }
 
 VirtualRigPlant::VirtualRigPlant(const RigConfig& c) : VirtualRigPlant(c, virtualRigConfig(c)) {}

@@ -19,9 +19,10 @@ namespace softgrip::apps {
 /// "adaptive" (gains of controller.adaptive.preset, default the finger-scaled "normalised"),
 /// "pid" (Table 4.2) or "constant". The controllers' model: the identification result
 /// `params` when given (its standard errors scale the normalised adaptation gains), else
-/// estimate_scale x thesis finger. p_max of the controller = the smaller segment p_max_bar.
+/// estimate_scale x thesis finger. p_max of the controller = the smaller p_max_bar of the
+/// finger's segments (finger i: loop.segment[2i], [2i + 1]).
 std::unique_ptr<ControllerT<2>> makeController(const RigConfig& c, const std::string& name,
-                                               const IdentifiedParams* params = nullptr);
+                                               const IdentifiedParams* params = nullptr, int finger = 0);
 /// "cartesian-adaptive" ([controller.cartesian_adaptive] over CartesianAdaptiveGains(), p_max
 /// and the slope limit of the rig) or "cartesian-fl" ([controller.cartesian_fl]), on the same
 /// model as makeController. @throw ConfigError.
@@ -32,11 +33,11 @@ std::unique_ptr<ReferenceGenerator2> makeReference(const ReferenceConfig& r);
 std::shared_ptr<TipReferenceGenerator> makeTipReference(const std::string& spec);
 /// The virtual rig's settings from the config ([virtual_rig] noise, the loop's rate and p_max).
 VirtualRigConfig virtualRigConfig(const RigConfig& c);
-/// The one-finger plant's model: virtual_rig.finger's parameter file, else the thesis finger.
-/// @throw ConfigError naming virtual_rig.finger and what is wrong with the file.
+/// The plant's model of a finger, or a hand's finger 1: virtual_rig.finger's parameter file,
+/// else the thesis finger. @throw ConfigError naming virtual_rig.finger and what is wrong with the file.
 FingerModelT<2> plantFinger(const RigConfig& c);
-/// The gripper's and the hand's fingers are the thesis finger: a virtual_rig.finger is refused
-/// for them (`mode`: "--gripper" or "--hand") rather than left unused. @throw ConfigError.
+/// The gripper's fingers are the thesis finger: a virtual_rig.finger is refused for them
+/// (`mode`: "--gripper") rather than left unused. @throw ConfigError.
 void requireThesisPlant(const RigConfig& c, const char* mode);
 /// The rig's signal path for the closed-loop simulator (what --offline runs): readings
 /// through the calibration's ADC counts and back (no velocity: the rig has no such sensor),

@@ -303,7 +303,6 @@ void buildHand(const Options& o, Run& r, const apps::IdentifiedParams* params) {
   if (!r.cfg.hand.present)
     throw apps::ConfigError("--hand: " + o.config + " has no [hand] table (fingers 2..K's [[hand.segment]] "
                             "calibration; docs/rig.md, \"A hand of K fingers\")");
-  apps::requireThesisPlant(r.cfg, "--hand");
   if (!o.controller_name.empty()) r.cfg.hand.controller = o.controller_name;
   r.hand_ctrl = apps::makeHandController(r.cfg, params);
   apps::applyReferenceArg(o.reference_arg, r.cfg.reference);

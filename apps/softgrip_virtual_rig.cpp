@@ -201,7 +201,6 @@ void checkAgainstConfig(const Options& o, const apps::RigConfig& cfg) {
     throw apps::ConfigError("--hand: " + o.config + " has no [hand] table (fingers 2..K's [[hand.segment]] "
                             "calibration; docs/rig.md, \"A hand of K fingers\")");
   if (o.gripper) apps::requireThesisPlant(cfg, "--gripper");
-  if (o.hand) apps::requireThesisPlant(cfg, "--hand");
   if (!o.truth_log.empty() && (o.gripper || o.hand))
     throw apps::ConfigError("--truth-log: one finger only (the gripper prints 'gripper_final ...' at exit)");
   if (o.hand && o.channels < 2 * cfg.hand.fingers)

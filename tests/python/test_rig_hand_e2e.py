@@ -5,6 +5,7 @@ summaries' counts, against the offline twin of the same config; nothing by wall-
 """
 from __future__ import annotations
 
+import json
 import time
 
 import numpy as np
@@ -12,6 +13,7 @@ import pytest
 
 from rig_harness import EXIT, REPO, VirtualRig, find_apps, run_rig, write_config
 
+from softgrip.finger.model import Finger
 from softgrip.rig.record import read
 
 APPS = find_apps()
@@ -136,3 +138,73 @@ def test_a_hand_reference_for_the_wrong_number_of_fingers_or_with_a_bad_key_is_r
     run = run_rig(APPS, cfg, "--hand", "--offline", "--duration", "0.1")
     assert run.returncode == EXIT["config"], run.stdout + run.stderr
     assert "hand.reference[1].omega: unknown key" in run.stderr, run.stderr
+
+
+#: Finger 2's own finger: other lengths, masses, stiffness, damping and gains than the thesis's
+#: (tests/python/test_rig_plant_finger_e2e.py's; alpha / K = 0.75, 1.33 rad/bar against 1.12, 0.89).
+OTHER = dict(lengths=[0.055, 0.080], masses=[0.012, 0.027], stiffness=[0.08, 0.06], damping=[0.003, 0.004],
+             alpha=[0.06, 0.08], gravity=[0.0, 9.81])
+OWN_FINGER = """
+[[hand.finger]]              # finger 2
+{keys}
+
+[[hand.finger]]              # finger 3: finger 1's models
+"""
+
+
+def settled_mean(rec, t_from=1.0):
+    return rec.per_segment("q")[rec.t >= t_from].mean(axis=0)  # (K, n)
+
+
+def test_a_finger_with_a_plant_of_its_own_settles_where_that_finger_alone_does(tmp_path):
+    """Under constant pressure the hand's twin against two one-finger twins of the same file
+    (softgrip-rig without --hand drives finger 1 alone): finger 2 on its own plant, fingers 1
+    and 3 on the thesis finger, which settles 0.1 rad and more away."""
+    (tmp_path / "other.json").write_text(json.dumps(OTHER))
+    cfg = write_hand_config(tmp_path, "unused", text_edit=lambda text: text + OWN_FINGER.format(keys='plant = "other.json"'))
+    hand = run_rig(APPS, cfg, "--hand", "--offline", "--controller", "constant", "--duration", "2",
+                   "--log", str(tmp_path / "hand.csv"))
+    assert hand.returncode == EXIT["ok"], hand.stdout + hand.stderr
+    alone = {}
+    for name, edit in {"thesis": None, "other": lambda text: text.replace("\n[virtual_rig.camera]",
+                                                                           '\nfinger = "other.json"\n\n[virtual_rig.camera]', 1)}.items():
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "other.json").write_text(json.dumps(OTHER))
+        one = write_hand_config(tmp_path / name, "unused", text_edit=edit)
+        r = run_rig(APPS, one, "--offline", "--controller", "constant", "--duration", "2", "--log", str(tmp_path / f"{name}.csv"))
+        assert r.returncode == EXIT["ok"], r.stdout + r.stderr
+        alone[name] = settled_mean(read(tmp_path / f"{name}.csv"))[0]
+    q = settled_mean(read(tmp_path / "hand.csv"))
+    assert np.abs(alone["other"] - alone["thesis"]).max() > 0.1, alone
+    np.testing.assert_allclose(q[1], alone["other"], atol=5e-3)  # (3 mrad flex noise, other seeds)
+    np.testing.assert_allclose(q[0], alone["thesis"], atol=5e-3)
+    np.testing.assert_allclose(q[2], alone["thesis"], atol=5e-3)
+
+
+def test_a_finger_with_a_controller_model_of_its_own_starts_from_it(tmp_path):
+    """The adaptive controller's parameter estimate (masses, K, D; its record signals) starts
+    at finger 2's file and at the thesis finger x estimate_scale (1) for fingers 1 and 3."""
+    (tmp_path / "other.json").write_text(json.dumps(OTHER))
+    cfg = write_hand_config(tmp_path, "unused", text_edit=lambda text: text + OWN_FINGER.format(keys='params = "other.json"'))
+    run = run_rig(APPS, cfg, "--hand", "--offline", "--controller", "adaptive", "--duration", "0.01",
+                  "--log", str(tmp_path / "hand.csv"))
+    assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+    rec = read(tmp_path / "hand.csv")
+    thesis = Finger.thesis()
+    for finger, model in ((1, thesis.to_dict()), (2, OTHER), (3, thesis.to_dict())):
+        for name in ("mass", "stiffness", "damping"):
+            got = [rec.signals[f"f{finger}_{name}_hat_{j}"][0] for j in (1, 2)]
+            np.testing.assert_allclose(got, model["masses" if name == "mass" else name], rtol=1e-3,
+                                       err_msg=f"finger {finger} {name}")
+
+
+def test_a_hand_finger_table_of_the_wrong_count_a_bad_key_or_a_missing_file_is_refused(tmp_path):
+    one = OWN_FINGER.split("[[hand.finger]]              # finger 3")[0]
+    for text, message in ((one.format(keys=""), "hand.finger: expected 2 [[hand.finger]] tables (fingers 2..3), got 1"),
+                          (OWN_FINGER.format(keys='model = "x.json"'), "hand.finger[1].model: unknown key"),
+                          (OWN_FINGER.format(keys='plant = "absent.json"'), "hand.finger[1].plant: ")):
+        cfg = write_hand_config(tmp_path, "unused", text_edit=lambda t, extra=text: t + extra)
+        run = run_rig(APPS, cfg, "--hand", "--offline", "--duration", "0.1")
+        assert run.returncode == EXIT["config"], run.stdout + run.stderr
+        assert message in run.stderr, run.stderr
+    assert "absent.json" in run.stderr, run.stderr
