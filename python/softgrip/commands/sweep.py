@@ -28,9 +28,12 @@ def _client(args):
 
 def _close(client, args) -> None:
     """Close the client, and the LocalCluster it started (never an existing scheduler)."""
-    client.close()
     if client.cluster is not None and not args.scheduler:
-        client.cluster.close()
+        from ..study.runner import close_local_client
+
+        close_local_client(client)
+    else:
+        client.close()
 
 
 def _grasp_replayed(folder, row: dict, scores: dict) -> int:

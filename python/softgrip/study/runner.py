@@ -9,6 +9,7 @@ workers, and the client keeps exactly one result per task (its future's).
 
 from __future__ import annotations
 
+import logging
 import os
 import signal
 import threading
@@ -24,7 +25,7 @@ from .results import ResultStore, rows_to_table
 from .run import run_index
 from .spec import Study, load_spec
 
-__all__ = ["sweep", "run_batch", "local_client", "batches", "each_completed", "scatter_study"]
+__all__ = ["sweep", "run_batch", "local_client", "close_local_client", "batches", "each_completed", "scatter_study"]
 
 
 def run_batch(study: Study, indices: list[int], override: Optional[dict] = None) -> list[dict]:
@@ -62,6 +63,28 @@ def local_client(workers: Optional[int] = None, threads: bool = False):
         if old is not None:
             signal.signal(signal.SIGINT, old)
     return Client(cluster)
+
+
+def _quiet_distributed_logs() -> None:
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+
+
+def close_local_client(client) -> None:
+    """Close a client of ``local_client`` and its cluster. Every process is told to log
+    nothing of Dask's first: a worker whose heartbeat finds the scheduler already closing logs
+    an ERROR with a traceback (seen after a Ctrl-C on a loaded machine), which is not news."""
+    try:
+        client.run(_quiet_distributed_logs)
+    except Exception:  # (a worker already gone: closing is all that is left to do)
+        pass
+    logger = logging.getLogger("distributed")
+    level = logger.level
+    logger.setLevel(logging.CRITICAL)  # this process's scheduler and nannies
+    try:
+        client.close()
+        client.cluster.close()
+    finally:
+        logger.setLevel(level)
 
 
 def _workers(client) -> int:
@@ -107,8 +130,7 @@ def sweep(spec: Union[Study, str, Path], client=None, *, out=None, resume: bool 
             if bar is not None:
                 bar.close()
             if own:
-                client.close()
-                client.cluster.close()
+                close_local_client(client)
             if store is not None:
                 store.finalize(study.controllers)
     if store is not None:

@@ -19,7 +19,7 @@ import numpy as np
 from . import distributions as D
 from .gains import RIG_GAIN_KEYS, write_gains
 from .interrupt import deferred_interrupt
-from .runner import _workers, batches, each_completed, local_client, run_batch, scatter_study
+from .runner import _workers, batches, close_local_client, each_completed, local_client, run_batch, scatter_study
 from .spec import Study, load_spec
 
 __all__ = ["TuneResult", "tune"]
@@ -101,8 +101,7 @@ def tune(spec, client=None, *, out, workers: Optional[int] = None, progress: boo
             baseline = _rmse(client, shared, held_out, {})
         finally:
             if own:
-                client.close()
-                client.cluster.close()
+                close_local_client(client)
     q = t["quantile"]
     res = TuneResult(name, gains, best.value, float(np.quantile(holdout, q)), float(np.quantile(baseline, q)), q,
                      trials, failed=int(np.sum(holdout > study.fail_rmse)),
