@@ -54,8 +54,10 @@ HandRigConfig virtualHandConfig(const RigConfig& c) {
   HandRigConfig h;
   h.sample_rate = v.sample_rate;
   for (int i = 0; i < c.hand.fingers; ++i) {
-    VirtualRigConfig f = v;
-    f.seed = v.seed + std::uint64_t(i);
+    const HandFingerConfig* own = ownModels(c, i);
+    VirtualRigConfig f = own != nullptr ? own->virtual_rig : v;
+    f.sample_rate = v.sample_rate;
+    if (own == nullptr) f.seed = v.seed + std::uint64_t(i);
     f.camera.enabled = false;  // (a hand's run reads no tips)
     f.p_max = std::max(c.loop.segment[2 * i].p_max_bar, c.loop.segment[2 * i + 1].p_max_bar);
     h.finger.push_back(f);

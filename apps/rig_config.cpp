@@ -333,6 +333,14 @@ void readHand(Reader& root, RigConfig& c) {
     HandFingerConfig f;
     f.params = besideRigFile(rf, rf.string("params", ""));
     f.plant = besideRigFile(rf, rf.string("plant", ""));
+    f.virtual_rig = c.virtual_rig.plant;
+    f.virtual_rig.seed += std::uint64_t(c.hand.finger.size() + 1);
+    Reader vr = rf.sub("virtual_rig");
+    TomlSettingsReader<VirtualRigConfig>(virtualRigSettings(), vr.file(), rf.qualified("virtual_rig"))
+        .refuse("sample_rate", "set by loop.rate_hz (the virtual rig samples at the loop rate)")
+        .refuse("p_max", "set by the finger's segments' p_max_bar")
+        .refuse("camera", "a hand's run reads no tips")
+        .read(vr.table(), f.virtual_rig);
     rf.finish();
     c.hand.finger.push_back(f);
   });

@@ -104,6 +104,9 @@ struct GripperConfig {
 struct HandFingerConfig {
   std::string params;  ///< the controller's model: a parameter file as --params
   std::string plant;   ///< virtual rig only: the plant's finger, as virtual_rig.finger
+  /// Virtual rig only: [hand.finger.virtual_rig]'s keys over [virtual_rig]'s (with the seed
+  /// + i of finger i + 1): this finger's sensors and valves.
+  VirtualRigConfig virtual_rig;
 };
 
 struct HandConfig {

@@ -208,3 +208,28 @@ def test_a_hand_finger_table_of_the_wrong_count_a_bad_key_or_a_missing_file_is_r
         assert run.returncode == EXIT["config"], run.stdout + run.stderr
         assert message in run.stderr, run.stderr
     assert "absent.json" in run.stderr, run.stderr
+
+
+def test_a_finger_with_a_sensor_chain_of_its_own_reads_its_own_noise(tmp_path):
+    """[hand.finger.virtual_rig] flex_noise = 0.009 on finger 2 ([virtual_rig]'s 0.003), under
+    constant pressure: finger 2 reads, to the bit, what it reads in a hand whose every finger is
+    told 0.009, and fingers 1 and 3 what they read in a hand told 0.003 (finger i + 1 keeps the
+    seed + i either way); the two hands' readings scatter 2.5 x apart."""
+    def angles(name, flex_noise, extra=""):
+        (tmp_path / name).mkdir()
+        cfg = write_hand_config(tmp_path / name, "unused", flex_noise=flex_noise, text_edit=lambda text: text + extra)
+        run = run_rig(APPS, cfg, "--hand", "--offline", "--controller", "constant", "--duration", "3",
+                      "--log", str(tmp_path / name / "hand.csv"))
+        assert run.returncode == EXIT["ok"], run.stdout + run.stderr
+        rec = read(tmp_path / name / "hand.csv")
+        return rec.per_segment("q")[rec.t >= 1.0]  # (k, K, n)
+
+    own = angles("own", "0.003", OWN_FINGER.format(keys="[hand.finger.virtual_rig]\nflex_noise = 0.009"))
+    quiet, noisy = angles("quiet", "0.003"), angles("noisy", "0.009")
+    assert np.all(noisy.std(axis=0) > 2.0 * quiet.std(axis=0)), (noisy.std(axis=0), quiet.std(axis=0))
+    np.testing.assert_array_equal(own[:, 1], noisy[:, 1])
+    np.testing.assert_array_equal(own[:, [0, 2]], quiet[:, [0, 2]])
+    bad = OWN_FINGER.format(keys="[hand.finger.virtual_rig]\nsample_rate = 500")
+    run = run_rig(APPS, write_hand_config(tmp_path, "unused", text_edit=lambda text: text + bad), "--hand", "--offline",
+                  "--duration", "0.1")
+    assert run.returncode == EXIT["config"] and "hand.finger[1].virtual_rig.sample_rate" in run.stderr, run.stderr
