@@ -364,11 +364,26 @@ int checkPublish(const Options& o) {
   return -1;
 }
 
+// The models the run's controllers started from (and, offline, the plants they ran on), for
+// the record's header: --params, and a hand's [[hand.finger]] files by finger.
+void addModelSettings(const Options& o, const Run& r, bool offline, rt::RecordSettings& s) {
+  if (!o.params_path.empty()) s.emplace_back("params", o.params_path);
+  if (offline && !r.cfg.virtual_rig.finger.empty()) s.emplace_back("virtual_rig.finger", r.cfg.virtual_rig.finger);
+  if (!r.hand_ctrl) return;
+  for (std::size_t i = 0; i < r.cfg.hand.finger.size(); ++i) {
+    const apps::HandFingerConfig& f = r.cfg.hand.finger[i];
+    const std::string finger = "hand.finger" + std::to_string(i + 2);
+    if (!f.params.empty()) s.emplace_back(finger + ".params", f.params);
+    if (offline && !f.plant.empty()) s.emplace_back(finger + ".plant", f.plant);
+  }
+}
+
 int runOfflineTwin(const Options& o, Run& r, const std::string& log_path) {
   try {
-    const rt::RecordSettings settings = {{"runner", "softgrip-rig --offline"}, {"config", o.config},
-                                         {"controller", r.name()},
-                                         {"reference", o.reference_arg}, {"rate_hz", std::to_string(r.cfg.loop.rate_hz)}};
+    rt::RecordSettings settings = {{"runner", "softgrip-rig --offline"}, {"config", o.config},
+                                   {"controller", r.name()},
+                                   {"reference", o.reference_arg}, {"rate_hz", std::to_string(r.cfg.loop.rate_hz)}};
+    addModelSettings(o, r, true, settings);
     const int delay = o.offline_delay;
     if (r.hand_ctrl) return runOfflineHand(r.cfg, *r.hand_ctrl, *r.hand_ref, o.duration, log_path, delay, settings);
     if (r.grip_ctrl) return runOfflineGripper(r.cfg, *r.grip_ctrl, *r.grip_ref, o.duration, log_path, delay, settings);
@@ -421,9 +436,10 @@ int openLink(const Run& r, RunIo& io) {
 // feed on it: -1 to go on, else the exit code.
 int openLog(const Options& o, const Run& r, const std::string& log_path, RunIo& io) {
   try {
-    const rt::RecordSettings settings = {{"runner", "softgrip-rig"}, {"config", o.config}, {"controller", r.name()},
-                                         {"reference", o.reference_arg}, {"rate_hz", std::to_string(r.cfg.loop.rate_hz)},
-                                         {"link", io.link->describe()}};
+    rt::RecordSettings settings = {{"runner", "softgrip-rig"}, {"config", o.config}, {"controller", r.name()},
+                                   {"reference", o.reference_arg}, {"rate_hz", std::to_string(r.cfg.loop.rate_hz)},
+                                   {"link", io.link->describe()}};
+    addModelSettings(o, r, false, settings);
     const auto& names = r.signals().names();
     record::Layout layout =
         r.hand_ctrl ? record::Layout{r.cfg.hand.fingers, 2, record::Space::Joint, record::kRigTiming, names}

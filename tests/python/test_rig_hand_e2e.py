@@ -174,7 +174,11 @@ def test_a_finger_with_a_plant_of_its_own_settles_where_that_finger_alone_does(t
         r = run_rig(APPS, one, "--offline", "--controller", "constant", "--duration", "2", "--log", str(tmp_path / f"{name}.csv"))
         assert r.returncode == EXIT["ok"], r.stdout + r.stderr
         alone[name] = settled_mean(read(tmp_path / f"{name}.csv"))[0]
-    q = settled_mean(read(tmp_path / "hand.csv"))
+    rec = read(tmp_path / "hand.csv")
+    # the record says which finger ran on which plant
+    assert rec.settings["hand.finger2.plant"] == str(tmp_path / "other.json"), rec.settings
+    assert not any(k.startswith("hand.finger3") for k in rec.settings), rec.settings
+    q = settled_mean(rec)
     assert np.abs(alone["other"] - alone["thesis"]).max() > 0.1, alone
     np.testing.assert_allclose(q[1], alone["other"], atol=5e-3)  # (3 mrad flex noise, other seeds)
     np.testing.assert_allclose(q[0], alone["thesis"], atol=5e-3)
@@ -190,6 +194,7 @@ def test_a_finger_with_a_controller_model_of_its_own_starts_from_it(tmp_path):
                   "--log", str(tmp_path / "hand.csv"))
     assert run.returncode == EXIT["ok"], run.stdout + run.stderr
     rec = read(tmp_path / "hand.csv")
+    assert rec.settings["hand.finger2.params"] == str(tmp_path / "other.json"), rec.settings
     thesis = Finger.thesis()
     for finger, model in ((1, thesis.to_dict()), (2, OTHER), (3, thesis.to_dict())):
         for name in ("mass", "stiffness", "damping"):
