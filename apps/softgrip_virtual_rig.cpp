@@ -58,7 +58,7 @@ const char* kUsage =
     "--channels N: the board serves N flex, pressure and valve channels (1..16, default 4; HelloAck).\n"
     "--version without a value (last, or before another --option) prints\n"
     "'softgrip-virtual-rig VERSION (wire protocol vN)' and exits; --version V claims protocol version V\n"
-    "(--version 1: a board of protocol v1, which softgrip-rig refuses).\n";
+    "(--version 1 or 2: a board of protocol v1 or v2, which softgrip-rig refuses).\n";
 
 #ifndef SOFTGRIP_VERSION
 #error "SOFTGRIP_VERSION (the CMake project version) must be defined by the build (apps/CMakeLists.txt)"

@@ -61,6 +61,10 @@ Message fromDict(const py::dict& d) {
     a.n_pressure = field<std::uint8_t>(d, "n_pressure");
     a.n_valves = field<std::uint8_t>(d, "n_valves");
     a.sample_rate_hz = field<std::uint16_t>(d, "sample_rate_hz");
+    const std::string target = field<std::string>(d, "target");
+    if (!a.setTarget(target))
+      throw py::value_error("HelloAck target '" + target + "': at most " + std::to_string(kMaxTarget) +
+                            " printable ASCII characters, no space");
     m.payload = a;
   } else if (type == "SensorFrame") {
     SensorFrame f;
@@ -101,6 +105,7 @@ py::dict toDict(const Message& m) {
   } else if (const auto* a = std::get_if<HelloAck>(&m.payload)) {
     d["version"] = a->version, d["n_flex"] = a->n_flex, d["n_pressure"] = a->n_pressure;
     d["n_valves"] = a->n_valves, d["sample_rate_hz"] = a->sample_rate_hz;
+    d["target"] = std::string(a->targetName());
   } else if (const auto* f = std::get_if<SensorFrame>(&m.payload)) {
     d["board_time_us"] = f->board_time_us, d["flex"] = list(f->flex, f->channels);
     d["pressure"] = list(f->pressure, f->channels);

@@ -89,6 +89,14 @@ void sg_board_init(sg_board* b, const sg_board_config* cfg) {
   b->state = SG_STATE_IDLE;
 }
 
+/* The HAL's target name up to its first character a HelloAck cannot carry (at most 24). */
+static void copy_target(char* out) {
+  const char* t = sg_hal_target();
+  size_t n = 0;
+  for (; n < SG_MAX_TARGET && t[n] > 0x20 && t[n] <= 0x7E; ++n) out[n] = t[n];
+  out[n] = 0;
+}
+
 /* A Hello ends the session running (if any): its final account, since frames go on after a
  * vent, and the HelloAck below takes a sequence number between its frames and the next's. */
 static void on_hello(sg_board* b, const sg_hello* h, uint32_t now) {
@@ -98,6 +106,7 @@ static void on_hello(sg_board* b, const sg_hello* h, uint32_t now) {
   ack.u.hello_ack.version = SG_PROTOCOL_VERSION;
   ack.u.hello_ack.n_flex = ack.u.hello_ack.n_pressure = ack.u.hello_ack.n_valves = b->cfg.channels;
   ack.u.hello_ack.sample_rate_hz = b->cfg.rate_hz;
+  copy_target(ack.u.hello_ack.target);
   const uint16_t ack_seq = send(b, &ack); /* a host of another version learns ours from it and refuses */
   if (h->version != SG_PROTOCOL_VERSION) {
     ++b->counts.refused_hello;

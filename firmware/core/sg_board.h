@@ -45,10 +45,10 @@ typedef struct {
 } sg_board;
 
 void sg_board_init(sg_board* b, const sg_board_config* cfg);
-/* "sgfw <event> target=<sg_hal_target()> protocol=2 tick=... channels=... rate_hz=...
+/* "sgfw <event> target=<sg_hal_target()> protocol=3 tick=... channels=... rate_hz=...
  * command_timeout_ticks=... max_pressure_counts=...[ ack_seq=...]" on the console: at boot
- * (ack_seq < 0: none) and at every accepted Hello with the seq of its HelloAck (the HelloAck
- * of protocol v2 has no field for the target). */
+ * (ack_seq < 0: none) and at every accepted Hello with the seq of its HelloAck (which names
+ * the same target). */
 void sg_board_banner(const sg_board* b, const char* event, uint32_t now, int32_t ack_seq);
 /* One byte from the protocol UART, at hardware tick `now`. */
 void sg_board_on_byte(sg_board* b, uint8_t byte, uint32_t now);

@@ -34,9 +34,25 @@ static void get_counts(const uint8_t* p, uint16_t* c, int n) {
   for (int i = 0; i < SG_MAX_CHANNELS; ++i) c[i] = i < n ? get16(p + 2 * i) : 0;
 }
 #endif
-static int is_variable(uint8_t type) { return type == SG_SENSOR_FRAME || type == SG_VALVE_COMMAND; }
-/* Where a variable-size payload says how many channels it carries (its last fixed byte). */
-static size_t channels_offset(uint8_t type) { return (type == SG_SENSOR_FRAME ? SG_SENSOR_FIXED : SG_VALVE_FIXED) - 1; }
+static int is_variable(uint8_t type) {
+  return type == SG_SENSOR_FRAME || type == SG_VALVE_COMMAND || type == SG_HELLO_ACK;
+}
+/* Where a variable-size payload says how long its tail is (its last fixed byte). */
+static size_t count_offset(uint8_t type) {
+  return (type == SG_SENSOR_FRAME ? SG_SENSOR_FIXED : type == SG_VALVE_COMMAND ? SG_VALVE_FIXED : SG_HELLO_ACK_FIXED) - 1;
+}
+/* A target name is what a console line or a log header can carry as one word. */
+static int valid_target(const char* s, size_t n) {
+  if (n > SG_MAX_TARGET) return 0;
+  for (size_t i = 0; i < n; ++i)
+    if (s[i] <= 0x20 || s[i] > 0x7E) return 0;
+  return 1;
+}
+static size_t target_length(const sg_hello_ack* a) {
+  size_t n = 0;
+  while (n <= SG_MAX_TARGET && a->target[n] != 0) ++n;
+  return n;
+}
 
 int sg_known_type(uint8_t type) {
   switch (type) {
@@ -50,7 +66,7 @@ size_t sg_payload_size(uint8_t type, int channels) {
   const size_t n = (size_t)channels;
   switch (type) {
     case SG_HELLO: return 4;
-    case SG_HELLO_ACK: return 8;
+    case SG_HELLO_ACK: return SG_HELLO_ACK_FIXED + n; /* n: the target's length */
     case SG_SENSOR_FRAME: return SG_SENSOR_FIXED + 4 * n; /* flex[n], pressure[n] */
     case SG_VALVE_COMMAND: return SG_VALVE_FIXED + 2 * n;
     case SG_HEARTBEAT: return 6;
@@ -60,20 +76,22 @@ size_t sg_payload_size(uint8_t type, int channels) {
 }
 
 /* Whether n received payload bytes are the size the type implies (for SensorFrame and
- * ValveCommand: the size their channel count implies; the count is read only if received). */
+ * ValveCommand: the size their channel count implies, for HelloAck its target's length; the
+ * count is read only if received). */
 static enum sg_reject check_size(uint8_t type, const uint8_t* p, size_t n) {
   if (!sg_known_type(type)) return SG_UNKNOWN_TYPE;
   if (!is_variable(type)) return n == sg_payload_size(type, 0) ? SG_OK : SG_BAD_LENGTH;
-  if (n <= channels_offset(type)) return SG_BAD_LENGTH; /* not even the count arrived */
-  const int channels = p[channels_offset(type)];
-  if (!valid_channels(channels)) return SG_BAD_FIELD;
-  return n == sg_payload_size(type, channels) ? SG_OK : SG_BAD_LENGTH;
+  if (n <= count_offset(type)) return SG_BAD_LENGTH; /* not even the count arrived */
+  const int count = p[count_offset(type)];
+  if (type == SG_HELLO_ACK ? count > (int)SG_MAX_TARGET : !valid_channels(count)) return SG_BAD_FIELD;
+  return n == sg_payload_size(type, count) ? SG_OK : SG_BAD_LENGTH;
 }
 
 int sg_encodable(const sg_msg* m) {
   if (!sg_known_type(m->type)) return 0;
   if (m->type == SG_SENSOR_FRAME) return valid_channels(m->u.sensor.channels);
   if (m->type == SG_VALVE_COMMAND) return valid_channels(m->u.valve.channels);
+  if (m->type == SG_HELLO_ACK) return valid_target(m->u.hello_ack.target, target_length(&m->u.hello_ack));
   return 1;
 }
 
@@ -95,7 +113,10 @@ size_t sg_encode_payload(const sg_msg* m, uint8_t* p) {
       put16(p, a->version);
       p[2] = a->n_flex, p[3] = a->n_pressure, p[4] = a->n_valves, p[5] = 0;
       put16(p + 6, a->sample_rate_hz);
-      return 8;
+      const size_t n = target_length(a);
+      p[8] = (uint8_t)n;
+      memcpy(p + SG_HELLO_ACK_FIXED, a->target, n);
+      return SG_HELLO_ACK_FIXED + n;
     }
     case SG_SENSOR_FRAME: {
       const sg_sensor_frame* f = &m->u.sensor;
@@ -125,6 +146,9 @@ static enum sg_reject decode_fields(uint8_t type, const uint8_t* p, sg_msg* m) {
       m->u.hello_ack.version = get16(p);
       m->u.hello_ack.n_flex = p[2], m->u.hello_ack.n_pressure = p[3], m->u.hello_ack.n_valves = p[4];
       m->u.hello_ack.sample_rate_hz = get16(p + 6);
+      if (!valid_target((const char*)p + SG_HELLO_ACK_FIXED, p[8])) return SG_BAD_FIELD;
+      memcpy(m->u.hello_ack.target, p + SG_HELLO_ACK_FIXED, p[8]);
+      m->u.hello_ack.target[p[8]] = 0;
       break;
     case SG_SENSOR_FRAME: {
       sg_sensor_frame* f = &m->u.sensor;

@@ -33,7 +33,8 @@ void sg_hal_console(const char* text);
  * count is no longer `seen_tick` (checked with interrupts masked, so that neither can slip
  * in between the check and the sleep); may return at once. */
 void sg_hal_idle(uint32_t seen_tick);
-/* The name of the build target, e.g. "mps2-an385". */
+/* The name of the build target, e.g. "mps2-an385": 1..24 printable ASCII characters without
+ * a space (the HelloAck carries it up to its first character outside that). */
 const char* sg_hal_target(void);
 
 #ifdef __cplusplus

@@ -1,4 +1,4 @@
-/* The softgrip wire protocol v2 (docs/protocol.md) for C: constants and one message struct.
+/* The softgrip wire protocol v3 (docs/protocol.md) for C: constants and one message struct.
  * Shared by the board firmware and the host (cpp/src/io wraps this codec), so the tree has
  * one codec. C11, no heap, no OS. */
 #ifndef SG_PROTOCOL_H
@@ -11,12 +11,14 @@
 extern "C" {
 #endif
 
-#define SG_PROTOCOL_VERSION 2u
+#define SG_PROTOCOL_VERSION 3u
 #define SG_MAX_CHANNELS 16
 #define SG_HEADER_SIZE 5u
 #define SG_CRC_SIZE 4u
 #define SG_SENSOR_FIXED 7u /* board_time_us u32, status u16, channels u8 */
 #define SG_VALVE_FIXED 1u  /* channels u8 */
+#define SG_HELLO_ACK_FIXED 9u /* version u16, 3 channel counts u8, reserved u8, sample_rate_hz u16, target length u8 */
+#define SG_MAX_TARGET 24u     /* the board's build target: printable ASCII, no space */
 #define SG_MAX_PAYLOAD (SG_SENSOR_FIXED + 4u * SG_MAX_CHANNELS)
 #define SG_MAX_PACKET (SG_HEADER_SIZE + SG_MAX_PAYLOAD + SG_CRC_SIZE)
 #define SG_COBS_MAX_ENCODED_SIZE(n) ((n) + (n) / 254u + 1u)
@@ -61,6 +63,7 @@ typedef struct {
   uint16_t version;
   uint8_t n_flex, n_pressure, n_valves;
   uint16_t sample_rate_hz;
+  char target[SG_MAX_TARGET + 1]; /* NUL-terminated; "" for a board that does not say */
 } sg_hello_ack;
 typedef struct {
   uint32_t board_time_us;

@@ -7,6 +7,8 @@ from hypothesis import strategies as st
 u8, u16, u32 = (st.integers(0, 2**k - 1) for k in (8, 16, 32))
 MAX_CHANNELS = 16
 channel_counts = st.integers(1, MAX_CHANNELS)
+# a HelloAck's build target: 0..24 printable ASCII characters without a space
+targets = st.text(alphabet=st.characters(min_codepoint=0x21, max_codepoint=0x7E), max_size=24)
 
 
 def messages(count_bits: int = 16):
@@ -24,7 +26,8 @@ def messages(count_bits: int = 16):
     return st.one_of(
         st.fixed_dictionaries({"type": st.just("Hello"), "seq": u16, "version": u16, "flags": u16}),
         st.fixed_dictionaries({"type": st.just("HelloAck"), "seq": u16, "version": u16, "n_flex": channel_counts,
-                               "n_pressure": channel_counts, "n_valves": channel_counts, "sample_rate_hz": u16}),
+                               "n_pressure": channel_counts, "n_valves": channel_counts, "sample_rate_hz": u16,
+                               "target": targets}),
         sensor,
         valve,
         st.fixed_dictionaries({"type": st.just("Vent"), "seq": u16}),

@@ -50,7 +50,7 @@ def expected_signals(msg: dict) -> dict[str, dict[str, int]]:
                 for g, vals in enumerate(groups(msg["valve"]))}
     name = {"Hello": "HELLO", "HelloAck": "HELLO_ACK", "Vent": "VENT", "Heartbeat": "HEARTBEAT",
             "Error": "ERROR"}[t]
-    fields = {k: v for k, v in msg.items() if k not in ("type", "seq")}
+    fields = {k: v for k, v in msg.items() if k not in ("type", "seq", "target")}  # (no target on CAN)
     return {name: {"seq": s, **fields}}
 
 
@@ -83,7 +83,7 @@ def test_cpp_assembles_what_cantools_encodes(msg):
     frames = [(db.get_message_by_name(n).frame_id, db.get_message_by_name(n).encode(sig))
               for n, sig in expected_signals(msg).items()]
     (decoded,) = core_io.can_decode(frames)
-    want = dict(msg)
+    want = dict(msg) | ({"target": ""} if msg["type"] == "HelloAck" else {})  # CAN carries no target
     assert decoded == want | {"seq": msg["seq"] & 0xFF}
 
 

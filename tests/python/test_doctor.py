@@ -50,7 +50,7 @@ def fake_apps(folder: Path, version: str) -> Path:
     folder.mkdir()
     for name in ("softgrip-rig", "softgrip-virtual-rig"):
         script = folder / name
-        script.write_text(f"#!/bin/sh\necho '{name} {version} (wire protocol v2)'\n")
+        script.write_text(f"#!/bin/sh\necho '{name} {version} (wire protocol v3)'\n")
         script.chmod(script.stat().st_mode | stat.S_IXUSR)
     return folder
 

@@ -222,10 +222,13 @@ def run_layout(elfs, tmp_path, target: str, fingers: int, duration: float):
     # The rig waits 100 ms of its own clock for a vented frame, which a QEMU board running
     # behind real time may not send in time; the board's console line is its confirmation.
     assert "vent               sent" in run.stdout, run.stdout
-    # the handshake names the build target, the protocol and the board's channels; Hellos the
-    # host repeated before QEMU read the pty each restarted the session (docs/protocol.md)
+    # the handshake names the build target, the protocol and the board's channels, on the
+    # board's console and in the HelloAck the host read; Hellos the host repeated before QEMU
+    # read the pty each restarted the session (docs/protocol.md)
     hello = [e for e in events if e["event"] == "hello"][-1]
-    assert (hello["target"], hello["protocol"], hello["channels"]) == (q.machine, "2", str(CHANNELS))
+    assert (hello["target"], hello["protocol"], hello["channels"]) == (q.machine, "3", str(CHANNELS))
+    assert (f"board              {q.machine} (protocol v3, {CHANNELS} flex, {CHANNELS} pressure, {CHANNELS} valve "
+            "channels, 1000 Hz)\n") in run.stdout, run.stdout
     assert hello["tick"] == vent["hello_tick"]
     assert "vent_over_pressure" not in {e["event"] for e in events}
     ticks = check_stream(log, run.stdout, events)
@@ -293,15 +296,15 @@ def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path, tar
         fd = open_raw(q.pty)
         dec = P.StreamDecoder()
         try:
-            os.write(fd, P.encode_frame({"type": "Hello", "seq": 0, "version": 2, "flags": 0}))
+            os.write(fd, P.encode_frame({"type": "Hello", "seq": 0, "version": P.PROTOCOL_VERSION, "flags": 0}))
             got = read_messages(fd, dec, lambda g: len(g) >= 301)
         finally:
             os.close(fd)
         hello = parse_event(q.wait_console("sgfw hello")[0])
         vent = parse_event(q.wait_console("sgfw vent_watchdog")[0])
     ack, frames = got[0], got[1:301]
-    assert ack == {"type": "HelloAck", "seq": ack["seq"], "version": 2, "n_flex": CHANNELS, "n_pressure": CHANNELS,
-                   "n_valves": CHANNELS, "sample_rate_hz": 1000}
+    assert ack == {"type": "HelloAck", "seq": ack["seq"], "version": P.PROTOCOL_VERSION, "n_flex": CHANNELS,
+                   "n_pressure": CHANNELS, "n_valves": CHANNELS, "sample_rate_hz": 1000, "target": q.machine}
     assert hello["target"] == q.machine and int(hello["ack_seq"]) == ack["seq"] and dec.rejected == {}
     assert [f["seq"] for f in frames] == list(range(ack["seq"] + 1, ack["seq"] + 301))
     t0 = int(hello["tick"])
@@ -315,31 +318,32 @@ def test_board_handshakes_streams_and_vents_without_commands(elfs, tmp_path, tar
 
 @pytest.mark.parametrize("target", TARGETS)
 def test_version_mismatch_is_refused(elfs, tmp_path, target):
-    """A host of another protocol version gets no session: a CRC-valid v1 frame is not
-    answered, a v2 Hello announcing version 3 is answered with the board's version (so that
+    """A host of another protocol version gets no session: CRC-valid v1 and v2 frames are not
+    answered, a v3 Hello announcing version 4 is answered with the board's version (so that
     host can refuse) but starts no stream. Judged by the board's sequence numbers."""
     with Qemu(target, elfs[target], tmp_path / "console.txt") as q:
         fd = open_raw(q.pty)
         dec = P.StreamDecoder()
         try:
-            os.write(fd, P.encode_frame({"type": "Hello", "seq": 0, "version": 1, "flags": 0}, version=1))
-            os.write(fd, P.encode_frame({"type": "Hello", "seq": 1, "version": 3, "flags": 0}))
+            for old in (1, 2):
+                os.write(fd, P.encode_frame({"type": "Hello", "seq": 0, "version": old, "flags": 0}, version=old))
+            os.write(fd, P.encode_frame({"type": "Hello", "seq": 1, "version": P.PROTOCOL_VERSION + 1, "flags": 0}))
             q.wait_console("sgfw refused_hello")
-            os.write(fd, P.encode_frame({"type": "Hello", "seq": 2, "version": 2, "flags": 0}))
+            os.write(fd, P.encode_frame({"type": "Hello", "seq": 2, "version": P.PROTOCOL_VERSION, "flags": 0}))
             got = read_messages(fd, dec, lambda g: len(g) >= 3)
         finally:
             os.close(fd)
         events = [parse_event(x) for x in q.console_lines()]
     refused_ack, ack, first_frame = got[:3]
-    assert refused_ack["type"] == "HelloAck" and refused_ack["version"] == 2  # the v1 frame got nothing
+    assert refused_ack["type"] == "HelloAck" and refused_ack["version"] == 3  # the v1, v2 frames got nothing
     assert ack["type"] == "HelloAck" and ack["seq"] == refused_ack["seq"] + 1  # no frame streamed in between
     assert first_frame["type"] == "SensorFrame" and first_frame["seq"] == ack["seq"] + 1
     assert dec.rejected == {}
     kinds = [e["event"] for e in events]
     assert kinds.index("foreign_version") < kinds.index("refused_hello") < kinds.index("hello")
-    assert next(e for e in events if e["event"] == "foreign_version")["version"] == "1"
+    assert [e["version"] for e in events if e["event"] == "foreign_version"] == ["1", "2"]
     refused = next(e for e in events if e["event"] == "refused_hello")
-    assert refused["version"] == "3" and int(refused["ack_seq"]) == refused_ack["seq"]
+    assert refused["version"] == "4" and int(refused["ack_seq"]) == refused_ack["seq"]
 
 
 def hostile_stream(rng: np.random.Generator, n: int) -> bytes:
@@ -399,7 +403,7 @@ def test_firmware_and_the_python_codec_agree_on_hostile_frames(patient_elfs, tmp
         boot = parse_event(q.wait_console("sgfw boot ")[0])
         assert int(boot["command_timeout_ticks"]) == PATIENT_TIMEOUT_MS  # (1 kHz: the patient build)
         with Drain(q.pty) as drain:
-            os.write(drain.fd, P.encode_frame({"type": "Hello", "seq": 0, "version": 2, "flags": 0}))
+            os.write(drain.fd, P.encode_frame({"type": "Hello", "seq": 0, "version": P.PROTOCOL_VERSION, "flags": 0}))
             q.wait_console("sgfw hello")
             for i in range(0, len(stream), 512):  # (a pty takes a few KiB at a time)
                 os.write(drain.fd, stream[i:i + 512])

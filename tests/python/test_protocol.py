@@ -75,8 +75,9 @@ def test_a_changed_byte_is_rejected_by_both(msg, pos, delta):
 
 
 def test_foreign_version_is_not_decoded():
-    frame = P.encode_frame({"type": "Vent", "seq": 1}, version=3)
-    assert core_io.encode_frame({"type": "Vent", "seq": 1}, version=3) == frame
+    other = P.PROTOCOL_VERSION + 1
+    frame = P.encode_frame({"type": "Vent", "seq": 1}, version=other)
+    assert core_io.encode_frame({"type": "Vent", "seq": 1}, version=other) == frame
     decoded, stats = core_io.decode_stream(frame)
     assert decoded == [] and stats["version_mismatches"] == 1
     with pytest.raises(P.ProtocolError, match="foreign version"):
@@ -146,14 +147,50 @@ def test_hostile_channel_counts_get_the_same_verdict_from_both(code, count, carr
 
 @given(st.sampled_from(["n_flex", "n_pressure", "n_valves"]), st.sampled_from([0, 17, 255]))
 def test_a_hello_ack_announcing_0_or_more_than_16_channels_is_refused_by_both(key, n):
-    ack = {"type": "HelloAck", "seq": 0, "version": 2, "n_flex": 4, "n_pressure": 4, "n_valves": 4,
-           "sample_rate_hz": 1000, key: n}
+    ack = {"type": "HelloAck", "seq": 0, "version": P.PROTOCOL_VERSION, "n_flex": 4, "n_pressure": 4, "n_valves": 4,
+           "sample_rate_hz": 1000, "target": "b", key: n}
     frame = P.encode_frame(ack)
     assert frame == core_io.encode_frame(ack)  # (the encoders can write it: a hostile board)
     with pytest.raises(P.ProtocolError, match="bad field"):
         P.decode_frame(frame[:-1])
     decoded, stats = core_io.decode_stream(frame)
     assert decoded == [] and stats["bad field"] == 1
+
+
+def hello_ack_packet(length: int, target: bytes) -> bytes:
+    """A HelloAck written from docs/protocol.md: 9 fixed bytes (the last the target's length),
+    then the target; the len byte consistent with what is sent, CRC valid."""
+    payload = struct.pack("<HBBBBHB", P.PROTOCOL_VERSION, 4, 4, 4, 0, 1000, length) + target
+    return P.frame_of(P.HEADER.pack(P.PROTOCOL_VERSION, 0x02, 9, len(payload)) + payload)
+
+
+def test_a_hello_ack_carries_its_target_after_its_length():
+    frame = hello_ack_packet(11, b"lm3s6965evb")
+    want = {"type": "HelloAck", "seq": 9, "version": P.PROTOCOL_VERSION, "n_flex": 4, "n_pressure": 4,
+            "n_valves": 4, "sample_rate_hz": 1000, "target": "lm3s6965evb"}
+    assert P.decode_frame(frame[:-1]) == want
+    assert core_io.decode_stream(frame)[0] == [want]
+
+
+@pytest.mark.parametrize("length, target, reason", [
+    (25, b"a" * 25, "bad field"), (3, b"a b", "bad field"), (2, b"a\x7f", "bad field"),
+    (2, "\u00e9".encode(), "bad field"), (3, b"ab", "bad length"), (1, b"ab", "bad length")])
+def test_a_hostile_hello_ack_target_gets_the_same_verdict_from_both(length, target, reason):
+    frame = hello_ack_packet(length, target)
+    with pytest.raises(P.ProtocolError, match=reason):
+        P.decode_frame(frame[:-1])
+    decoded, stats = core_io.decode_stream(frame)
+    assert decoded == [] and stats[reason] == 1
+
+
+@pytest.mark.parametrize("target", ["a" * 25, "two words", "caf\u00e9"])
+def test_encoders_refuse_a_target_a_hello_ack_cannot_carry(target):
+    ack = {"type": "HelloAck", "seq": 0, "version": P.PROTOCOL_VERSION, "n_flex": 4, "n_pressure": 4,
+           "n_valves": 4, "sample_rate_hz": 1000, "target": target}
+    with pytest.raises(ValueError, match="printable ASCII"):
+        P.encode_frame(ack)
+    with pytest.raises(ValueError, match="printable ASCII"):
+        core_io.encode_frame(ack)
 
 
 def test_encoders_refuse_channel_counts_outside_1_to_16():

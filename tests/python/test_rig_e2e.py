@@ -68,6 +68,9 @@ def test_five_second_adaptive_run_tracks_and_accounts_for_every_period(tmp_path,
     assert 0 <= periods - len(log) - waiting <= 1, (periods, len(log), waiting)
     assert "vent               sent, confirmed by the board" in run.stdout
     assert vr.event("vent_received") is not None
+    # the board named by its HelloAck: the virtual rig's target, its default 4 channels of each
+    assert ("board              softgrip-virtual-rig (protocol v3, 4 flex, 4 pressure, 4 valve channels, "
+            "1000 Hz)\n") in run.stdout
     # "plus whatever else a controller logs": one ctrl_<name> column per controller signal,
     # named as the controller (through the bindings) names them, in the rig log and in the
     # offline twin's alike, read by the rig-log reader with the extra columns kept
@@ -189,11 +192,12 @@ def test_the_virtual_rig_refuses_a_channel_count_above_16(tmp_path, link):
     assert r.returncode == 2 and "--channels in [1, 16]" in r.stderr, r.stderr
 
 
-def test_wrong_protocol_version_refuses_to_start(tmp_path, link):
-    # a board of protocol v1 (4 fixed channels): refused at its HelloAck, with what to do
-    run, vr, log = run_fault(tmp_path, link, ["--version", "1"], EXIT["version"])
-    assert ("VersionMismatch: protocol version mismatch: softgrip-rig speaks v2, the board v1 (update the "
-            "board's firmware to protocol v2, or run a softgrip release that speaks v1)") in run.stderr
+@pytest.mark.parametrize("version", ["1", "2"])
+def test_wrong_protocol_version_refuses_to_start(tmp_path, link, version):
+    # a board of protocol v1 (4 fixed channels) or v2 (no target): refused at its HelloAck, with what to do
+    run, vr, log = run_fault(tmp_path, link, ["--version", version], EXIT["version"])
+    assert (f"VersionMismatch: protocol version mismatch: softgrip-rig speaks v3, the board v{version} (update the "
+            f"board's firmware to protocol v3, or run a softgrip release that speaks v{version})") in run.stderr
     assert vr.event("first_command") is None  # not a single valve command
     assert vr.event("vent_received") is not None
     assert len(log) == 0

@@ -145,8 +145,8 @@ def test_frozen_board_does_not_feed_the_watchdog(tmp_path, link):
 def test_foreign_version_mid_run_is_a_version_mismatch(tmp_path, link):
     run, vr, log = fault_run(tmp_path, link, ["--foreign-at", "0.5"])
     assert run.returncode == EXIT["version"], run.stdout + run.stderr  # was 4 (ProtocolError)
-    assert ("VersionMismatch: protocol version mismatch: softgrip-rig speaks v2, the board v3 (update softgrip "
-            "to a release that speaks protocol v3) (a frame during the run); vented") in run.stderr
+    assert ("VersionMismatch: protocol version mismatch: softgrip-rig speaks v3, the board v4 (update softgrip "
+            "to a release that speaks protocol v4) (a frame during the run); vented") in run.stderr
     assert abs(log["board_time_us"][-1] * 1e-6 - 0.5) < 0.01
     assert_slope_limited_on_host_time(log)
     assert_complete(run, vr, log)

@@ -1,5 +1,5 @@
 """A hand of three fingers on the rig: softgrip-rig --hand against softgrip-virtual-rig --hand,
-real processes on a real pty, six chambers on one board served over protocol v2's channels
+real processes on a real pty, six chambers on one board served over protocol v3's channels
 (examples/hand.toml; docs/rig.md, "A hand of K fingers"). Judged by the record and the
 summaries' counts, against the offline twin of the same config; nothing by wall-clock time.
 """

@@ -15,7 +15,7 @@ V = core_io.PROTOCOL_VERSION
 
 def hello_ack(version=V, n_flex=4, n_pressure=4, n_valves=4) -> dict:
     return {"type": "HelloAck", "seq": 0, "version": version, "n_flex": n_flex, "n_pressure": n_pressure,
-            "n_valves": n_valves, "sample_rate_hz": 1000}
+            "n_valves": n_valves, "sample_rate_hz": 1000, "target": "scripted"}
 
 
 def frames(n: int, channels: int = 4, start_seq: int = 1) -> list:
@@ -33,11 +33,12 @@ def sent_types(r: dict) -> list[str]:
     return [m["type"] for _, m in r["sent"]]
 
 
-def test_a_v1_board_is_refused_with_what_to_do():
-    r = run([(0.0, 1, hello_ack(version=1))] + frames(20))
-    assert r["error"] == ("VersionMismatch", "protocol version mismatch: softgrip-rig speaks v2, the board v1 "
-                                             "(update the board's firmware to protocol v2, or run a softgrip "
-                                             "release that speaks v1)")
+@pytest.mark.parametrize("version", [1, 2])
+def test_a_v1_or_v2_board_is_refused_with_what_to_do(version):
+    r = run([(0.0, version, hello_ack(version=version))] + frames(20))
+    assert r["error"] == ("VersionMismatch", f"protocol version mismatch: softgrip-rig speaks v3, the board v{version} "
+                                             "(update the board's firmware to protocol v3, or run a softgrip "
+                                             f"release that speaks v{version})")
     assert "ValveCommand" not in sent_types(r) and "Vent" in sent_types(r)
 
 

@@ -33,7 +33,7 @@ def frame(seq: int, t_us: int, status: int = 0) -> dict:
 def boards(draw):
     n = draw(st.integers(20, 250))
     script = [(0.0, V, {"type": "HelloAck", "seq": 0, "version": V, "n_flex": 4, "n_pressure": 4,
-                        "n_valves": 4, "sample_rate_hz": 1000})]
+                        "n_valves": 4, "sample_rate_hz": 1000, "target": "scripted"})]
     seq, t_us = 0, 0
     for k in range(n):
         seq += draw(seq_step)

@@ -53,12 +53,16 @@ BoardEmulator::BoardEmulator(SerialTransport& link, BoardPlant& plant, const Boa
 
 void BoardEmulator::handle(const Message& m, std::int64_t now, std::FILE* events) {
   if (std::holds_alternative<Hello>(m.payload)) {
-    HelloAck ack;  // (a v1 board's HelloAck has the same payload, under version byte 1)
+    HelloAck ack;
     ack.version = static_cast<std::uint16_t>(cfg_.faults.version);
     ack.n_flex = ack.n_pressure = ack.n_valves = static_cast<std::uint8_t>(cfg_.channels);
     ack.sample_rate_hz = static_cast<std::uint16_t>(cfg_.rate_hz);
-    std::uint8_t frame[kMaxFrame];
-    const std::size_t n = encodeFrame(Message{seq_++, ack}, frame, static_cast<std::uint8_t>(cfg_.faults.version));
+    ack.setTarget("softgrip-virtual-rig");
+    // A v1 or v2 board's HelloAck is the first 8 bytes of v3's (no target), under its version byte.
+    std::uint8_t pkt[kMaxPacket], frame[kMaxFrame];
+    const std::size_t full = encodePayload(ack, pkt + kHeaderSize);
+    const std::size_t len = cfg_.faults.version < 3 ? 8 : full;
+    const std::size_t n = sg_seal_frame(pkt, static_cast<std::uint8_t>(cfg_.faults.version), SG_HELLO_ACK, seq_++, len, frame);
     link_.sendRaw(frame, n);
     if (cfg_.faults.version == kProtocolVersion) {  // a (new) host: start or restart
       if (!streaming_) {

@@ -23,7 +23,10 @@ sg_msg toC(const Message& msg) {
   c.type = static_cast<std::uint8_t>(typeOf(msg.payload));
   std::visit(Overload{
                  [&](const Hello& m) { c.u.hello = {m.version, m.flags}; },
-                 [&](const HelloAck& m) { c.u.hello_ack = {m.version, m.n_flex, m.n_pressure, m.n_valves, m.sample_rate_hz}; },
+                 [&](const HelloAck& m) {
+                   c.u.hello_ack = {m.version, m.n_flex, m.n_pressure, m.n_valves, m.sample_rate_hz, {}};
+                   std::copy(m.target.begin(), m.target.end(), c.u.hello_ack.target);
+                 },
                  [&](const SensorFrame& m) {
                    c.u.sensor.board_time_us = m.board_time_us;
                    c.u.sensor.status = m.status;
@@ -52,6 +55,7 @@ void fromC(const sg_msg& c, Message& out) {
       m.version = c.u.hello_ack.version;
       m.n_flex = c.u.hello_ack.n_flex, m.n_pressure = c.u.hello_ack.n_pressure, m.n_valves = c.u.hello_ack.n_valves;
       m.sample_rate_hz = c.u.hello_ack.sample_rate_hz;
+      std::copy(std::begin(c.u.hello_ack.target), std::end(c.u.hello_ack.target), m.target.begin());
       return;
     }
     case SG_SENSOR_FRAME: {  // filled in place: this runs once per received frame

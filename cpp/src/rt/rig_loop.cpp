@@ -81,6 +81,7 @@ const char* faultName(Fault f) {
 
 std::string RunSummary::report() const {
   char buf[1024];
+  std::string s = "board              " + (board.empty() ? std::string("none answered") : board) + "\n";
   std::snprintf(buf, sizeof(buf),
                 "periods run        %lld\n"
                 "overruns           %lld (periods skipped %lld)\n"
@@ -104,7 +105,7 @@ std::string RunSummary::report() const {
                 commands_clamped, fault == Fault::None ? "none" : faultName(fault),
                 fault == Fault::None ? "" : ": ", fault_message.c_str(),
                 vent_sent ? "sent" : "NOT sent", vent_sent ? (vent_confirmed ? ", confirmed by the board" : ", not confirmed by the board") : "");
-  std::string s = buf;
+  s += buf;
   const AdmissionCounts& a = admission;
   std::snprintf(buf, sizeof(buf),
                 "out of sequence    %llu (duplicate %llu, reordered %llu, replayed %llu, board time not advancing %llu, "
@@ -210,6 +211,7 @@ bool RigLoop::handshake(const std::atomic<bool>& stop) {
     if (r != io::RecvStatus::Message) continue;
     if (const auto* a = std::get_if<io::HelloAck>(&m.payload)) {
       if (a->version != io::kProtocolVersion) throw io::VersionMismatch(io::kProtocolVersion, a->version);
+      summary_.board = describeBoard(*a);
       checkBoardChannels(*a);
       board_rate_hz_ = a->sample_rate_hz;
       board_valves_ = a->n_valves;
@@ -223,6 +225,13 @@ bool RigLoop::handshake(const std::atomic<bool>& stop) {
   }
   throw io::ProtocolError("no handshake answer (HelloAck) from " + link_.describe() + " within " +
                           std::to_string(cfg_.handshake_timeout_s) + " s");
+}
+
+std::string RigLoop::describeBoard(const io::HelloAck& a) {
+  const std::string_view target = a.targetName();
+  return (target.empty() ? std::string("(unnamed)") : std::string(target)) + " (protocol v" +
+         std::to_string(a.version) + ", " + std::to_string(a.n_flex) + " flex, " + std::to_string(a.n_pressure) +
+         " pressure, " + std::to_string(a.n_valves) + " valve channels, " + std::to_string(a.sample_rate_hz) + " Hz)";
 }
 
 // Every segment of the run must read and drive channels the board has: a board with fewer

@@ -8,7 +8,7 @@ channel count of a SensorFrame or ValveCommand is the length of its lists (1..16
 
 >>> frame = encode_frame({"type": "Vent", "seq": 258})
 >>> frame.hex()
-'0502210201050989f3be00'
+'050321020105b9a0938300'
 >>> decode_frame(frame[:-1])
 {'type': 'Vent', 'seq': 258}
 """
@@ -18,17 +18,17 @@ import struct
 import zlib
 from dataclasses import dataclass, field
 
-PROTOCOL_VERSION = 2
+PROTOCOL_VERSION = 3
 HEADER = struct.Struct("<BBHB")  # version, type, seq, payload length
 MAX_CHANNELS = 16  # flex, pressure or valve channels of a board: K fingers x n segments <= 16
 # SensorFrame status bits defined (ADC overrun, valves vented, reading invalid); the others
 # are reserved and must be 0.
 STATUS_DEFINED = 0x7
+MAX_TARGET = 24  # a HelloAck's build-target name: printable ASCII, no space
 
 # Fixed-size types: type code -> (name, struct of the payload, field names).
 LAYOUTS: dict[int, tuple[str, struct.Struct, tuple[str, ...]]] = {
     0x01: ("Hello", struct.Struct("<HH"), ("version", "flags")),
-    0x02: ("HelloAck", struct.Struct("<HBBBxH"), ("version", "n_flex", "n_pressure", "n_valves", "sample_rate_hz")),
     0x21: ("Vent", struct.Struct("<"), ()),
     0x30: ("Heartbeat", struct.Struct("<IBB"), ("time_us", "state", "error_count")),
     0x3F: ("Error", struct.Struct("<HH"), ("code", "detail")),
@@ -39,7 +39,10 @@ VARIABLE: dict[int, tuple[str, struct.Struct, tuple[str, ...], tuple[str, ...]]]
     0x10: ("SensorFrame", struct.Struct("<IHB"), ("board_time_us", "status"), ("flex", "pressure")),
     0x20: ("ValveCommand", struct.Struct("<B"), (), ("valve",)),
 }
-TYPE_CODES = {name: code for code, (name, *_) in (LAYOUTS | VARIABLE).items()}
+# HelloAck: these fields, the target's length (u8), then the target's characters.
+HELLO_ACK = struct.Struct("<HBBBxHB")
+HELLO_ACK_FIELDS = ("version", "n_flex", "n_pressure", "n_valves", "sample_rate_hz")
+TYPE_CODES = {name: code for code, (name, *_) in (LAYOUTS | VARIABLE).items()} | {"HelloAck": 0x02}
 MAX_PAYLOAD = max(head.size + 2 * MAX_CHANNELS * len(arrays) for _, head, _, arrays in VARIABLE.values())
 
 
@@ -103,8 +106,18 @@ def channels_of(msg: dict) -> int:
     return n
 
 
+def _valid_target(target: bytes) -> bool:
+    return len(target) <= MAX_TARGET and all(0x20 < b <= 0x7E for b in target)
+
+
 def encode_payload(msg: dict) -> tuple[int, bytes]:
     code = TYPE_CODES[msg["type"]]
+    if code == 0x02:
+        target = msg["target"].encode("utf-8")
+        if not _valid_target(target):
+            raise ValueError(f"HelloAck target {msg['target']!r}: at most {MAX_TARGET} printable ASCII characters, "
+                             "no space")
+        return code, HELLO_ACK.pack(*(msg[k] for k in HELLO_ACK_FIELDS), len(target)) + target
     if code in VARIABLE:
         _, head, names, arrays = VARIABLE[code]
         n = channels_of(msg)
@@ -143,17 +156,34 @@ def _decode_variable(code: int, payload: bytes) -> dict:
     return msg
 
 
+def _decode_hello_ack(payload: bytes) -> dict:
+    if len(payload) < HELLO_ACK.size:
+        raise ProtocolError("bad length", "shorter than its target's length")
+    *values, n = HELLO_ACK.unpack(payload[:HELLO_ACK.size])
+    if n > MAX_TARGET:
+        raise ProtocolError("bad field", f"target of {n} characters (0..{MAX_TARGET})")
+    if len(payload) != HELLO_ACK.size + n:  # the target's length, not the length byte, says the size
+        raise ProtocolError("bad length", f"{len(payload)} bytes for a target of {n}")
+    msg: dict = {"type": "HelloAck", **dict(zip(HELLO_ACK_FIELDS, values))}
+    if payload[5] != 0:
+        raise ProtocolError("bad field", "reserved byte")
+    for k in ("n_flex", "n_pressure", "n_valves"):
+        if not 1 <= msg[k] <= MAX_CHANNELS:
+            raise ProtocolError("bad field", f"{k} {msg[k]} (1..{MAX_CHANNELS})")
+    target = payload[HELLO_ACK.size:]
+    if not _valid_target(target):
+        raise ProtocolError("bad field", "target: printable ASCII without a space")
+    msg["target"] = target.decode("ascii")
+    return msg
+
+
 def _decode_fixed(code: int, payload: bytes) -> dict:
+    if code == 0x02:
+        return _decode_hello_ack(payload)
     name, layout, names = LAYOUTS[code]
     if len(payload) != layout.size:
         raise ProtocolError("bad length")
     msg: dict = {"type": name, **dict(zip(names, layout.unpack(payload)))}
-    if name == "HelloAck":
-        if payload[5] != 0:
-            raise ProtocolError("bad field", "reserved byte")
-        for k in ("n_flex", "n_pressure", "n_valves"):
-            if not 1 <= msg[k] <= MAX_CHANNELS:
-                raise ProtocolError("bad field", f"{k} {msg[k]} (1..{MAX_CHANNELS})")
     if name == "Heartbeat" and msg["state"] > 3:
         raise ProtocolError("bad field", "state")
     return msg
@@ -169,7 +199,7 @@ def decode_packet(pkt: bytes) -> dict:
     version, code, seq, length = HEADER.unpack(body[:HEADER.size])
     if version != PROTOCOL_VERSION:
         raise ProtocolError("foreign version", f"v{version} (this is v{PROTOCOL_VERSION})")
-    if code not in LAYOUTS and code not in VARIABLE:
+    if code not in TYPE_CODES.values():
         raise ProtocolError("unknown type", hex(code))
     payload = body[HEADER.size:]
     if length != len(payload):  # never trust the length byte

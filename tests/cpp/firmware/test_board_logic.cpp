@@ -105,7 +105,8 @@ TEST_F(BoardLogic, AnswersHelloWithItsVersionChannelsAndRateThenStreamsOneFrameP
   EXPECT_EQ(a.n_flex, 6);
   EXPECT_EQ(a.n_valves, 6);
   EXPECT_EQ(a.sample_rate_hz, 1000);
-  EXPECT_NE(hal.console.back().find("sgfw hello target=host-test protocol=2 tick=7 channels=6"), std::string::npos);
+  EXPECT_EQ(a.targetName(), "host-test");  // sg_hal_target() of this file's HAL
+  EXPECT_NE(hal.console.back().find("sgfw hello target=host-test protocol=3 tick=7 channels=6"), std::string::npos);
   EXPECT_NE(hal.console.back().find(" ack_seq=" + std::to_string(ack[0].seq) + "\n"), std::string::npos);
   for (std::uint32_t t = 8; t <= 20; ++t) command(t);
   // frames follow the ticks exactly: one per tick, stamped with the tick's sampling instant
@@ -144,24 +145,24 @@ TEST_F(BoardLogic, AHelloEndsTheSessionWithItsAccountAndTheConsoleNamesEveryHell
   send(Message{tx_seq++, Hello{}}, 15);         // after tick 15's frame
   send(Message{tx_seq++, Hello{}}, 15, 1);      // (a v1 frame: not answered, no seq taken)
   sg_board_on_ticks(&board, 16);
-  Message v3{tx_seq++, Hello{3, 0}};
-  send(v3, 16);                                  // refused: answered, and no session
+  Message v4{tx_seq++, Hello{4, 0}};
+  send(v4, 16);                                  // refused: answered, and no session
   const auto msgs = received();
   std::vector<std::uint16_t> acks, frames;
   for (const Message& m : msgs) (std::holds_alternative<HelloAck>(m.payload) ? acks : frames).push_back(m.seq);
   ASSERT_EQ(acks.size(), 3u);
   EXPECT_EQ(frames, (std::vector<std::uint16_t>{1, 2, 3, 4, 6}));
   const std::vector<std::string> want = {
-      "sgfw hello target=host-test protocol=2 tick=10 channels=6 rate_hz=1000 command_timeout_ticks=50 "
+      "sgfw hello target=host-test protocol=3 tick=10 channels=6 rate_hz=1000 command_timeout_ticks=50 "
       "max_pressure_counts=3400 ack_seq=0\n",
       "sgfw session_end tick=15 last_command_tick=11 hello_tick=10 sampled_tick=15 frames=4 skipped_ticks=1 "
       "overruns=1 commands=1 rejected=0\n",
-      "sgfw hello target=host-test protocol=2 tick=15 channels=6 rate_hz=1000 command_timeout_ticks=50 "
+      "sgfw hello target=host-test protocol=3 tick=15 channels=6 rate_hz=1000 command_timeout_ticks=50 "
       "max_pressure_counts=3400 ack_seq=5\n",
       "sgfw foreign_version tick=15 version=1\n",
       "sgfw session_end tick=16 last_command_tick=15 hello_tick=15 sampled_tick=16 frames=1 skipped_ticks=0 "
       "overruns=0 commands=0 rejected=0\n",
-      "sgfw refused_hello tick=16 version=3 ack_seq=7\n"};
+      "sgfw refused_hello tick=16 version=4 ack_seq=7\n"};
   EXPECT_EQ(hal.console, want);
 }
 
@@ -233,11 +234,11 @@ TEST_F(BoardLogic, ACommandOfAnotherChannelCountIsRefusedAndDoesNotFeedTheWatchd
 }
 
 TEST_F(BoardLogic, AHostOfAnotherVersionIsRefused) {
-  // a CRC-valid frame of version 3: not decoded, not answered
-  send(Message{tx_seq++, Hello{3, 0}}, 5, 3);
+  // a CRC-valid frame of version 4: not decoded, not answered
+  send(Message{tx_seq++, Hello{4, 0}}, 5, 4);
   EXPECT_TRUE(received().empty());
   EXPECT_EQ(board.counts.foreign_version, 1u);
-  // a v2 frame whose Hello says version 1: answered with our version (the host refuses on
+  // a v3 frame whose Hello says version 1: answered with our version (the host refuses on
   // it) but no session starts
   send(Message{tx_seq++, Hello{1, 0}}, 6);
   const auto msgs = received();

@@ -110,10 +110,11 @@ static std::vector<Message> sampleMessages() {
   ValveCommand vc16 = vc;
   vc16.channels = kMaxChannels;
   vc16.valve[15] = 0xABCD;
-  HelloAck ack;
+  HelloAck ack, named;
   ack.sample_rate_hz = 1000;
   ack.n_valves = kMaxChannels;
-  return {Message{0, Hello{}},         Message{1, ack},
+  named.setTarget("abcdefghijklmnopqrstuvwx");  // the longest name, 24 characters
+  return {Message{0, Hello{}},         Message{1, ack},  Message{4, named},
           Message{0xFFFF, sf},         Message{2, one},  Message{3, hand},
           Message{7, vc},              Message{11, vc16},
           Message{8, Vent{}},          Message{9, Heartbeat{123456, BoardState::Streaming, 3}},
@@ -152,7 +153,7 @@ TEST(FrameCodec, SensorFrameLayoutIsLittleEndianAtDocumentedOffsets) {
   const std::size_t n = encodeFrame(Message{0x3412, sf}, frame);
   const long m = cobsDecode(frame, n - 1, pkt, sizeof(pkt));
   ASSERT_EQ(m, 5 + 7 + 4 * 3 + 4);
-  EXPECT_EQ(pkt[0], 2);  // version 2
+  EXPECT_EQ(pkt[0], 3);  // version 3
   EXPECT_EQ(pkt[1], 0x10);
   EXPECT_EQ(pkt[2], 0x12);
   EXPECT_EQ(pkt[3], 0x34);
@@ -282,12 +283,61 @@ TEST(FrameCodec, ChannelCountAbove16IsABadFieldAndOneDisagreeingWithLenABadLengt
 TEST(FrameCodec, HelloAckWithAChannelCountOutside1To16IsABadField) {
   for (int k = 2; k <= 4; ++k)
     for (int c : {0, 17}) {
-      Bytes p{kProtocolVersion, 0x02, 0, 0, 8, 2, 0, 4, 4, 4, 0, 0xE8, 0x03};
+      Bytes p{kProtocolVersion, 0x02, 0, 0, 9, 3, 0, 4, 4, 4, 0, 0xE8, 0x03, 0};
       p[5 + k] = static_cast<std::uint8_t>(c);
       FrameDecoder d;
       EXPECT_EQ(feedAll(d, frameOf(p)), FrameDecoder::Result::Rejected);
       EXPECT_EQ(d.stats().by_reason[int(Reject::BadField)], 1u) << k << " " << c;
     }
+}
+
+// docs/protocol.md's layout, written byte by byte: the fixed 9 bytes, then the target.
+TEST(FrameCodec, HelloAckCarriesTheBoardsTargetAfterItsLength) {
+  const Bytes p{kProtocolVersion, 0x02, 7, 0, 13, 3, 0, 6, 5, 4, 0, 0xE8, 0x03, 4, 'm', 'p', 's', '2'};
+  FrameDecoder d;
+  Message m;
+  for (std::uint8_t b : frameOf(p)) d.feed(b, m);
+  ASSERT_EQ(d.stats().frames_ok, 1u);
+  const auto& a = std::get<HelloAck>(m.payload);
+  EXPECT_EQ(a.targetName(), "mps2");
+  EXPECT_EQ(m.seq, 7);
+  EXPECT_EQ(int(a.n_flex) * 100 + a.n_pressure * 10 + a.n_valves, 654);
+  EXPECT_EQ(a.sample_rate_hz, 1000);
+}
+
+TEST(FrameCodec, AHelloAckTargetTooLongUnprintableOrMiscountedIsRefused) {
+  auto ack = [](std::uint8_t n, const std::string& t) {
+    Bytes p{kProtocolVersion, 0x02, 0, 0, static_cast<std::uint8_t>(9 + t.size()), 3, 0, 4, 4, 4, 0, 0xE8, 0x03, n};
+    p.insert(p.end(), t.begin(), t.end());
+    return p;
+  };
+  const std::pair<Bytes, Reject> cases[] = {
+      {ack(25, std::string(25, 'a')), Reject::BadField},  // longer than 24
+      {ack(3, "a b"), Reject::BadField},                   // a space
+      {ack(2, "a\x7f"), Reject::BadField},                // DEL
+      {ack(2, "\xc3\xa9"), Reject::BadField},             // not ASCII
+      {ack(3, "ab"), Reject::BadLength},                   // says 3, carries 2
+      {ack(1, "ab"), Reject::BadLength},
+  };
+  for (const auto& [p, why] : cases) {
+    FrameDecoder d;
+    EXPECT_EQ(feedAll(d, frameOf(p)), FrameDecoder::Result::Rejected);
+    EXPECT_EQ(d.stats().by_reason[int(why)], 1u) << p.size();
+  }
+  HelloAck a;
+  EXPECT_FALSE(a.setTarget(std::string(25, 'a')));
+  EXPECT_FALSE(a.setTarget("two words"));
+  EXPECT_TRUE(a.targetName().empty());  // a refused name leaves the target as it was
+  a.target.fill('a');  // 25 characters and no NUL: not encodable
+  EXPECT_FALSE(encodable(a));
+}
+
+// A v2 board's HelloAck (8 bytes, no target) under version byte 2: refused by its version
+// before its layout is read, so the host can name the board's version.
+TEST(FrameCodec, AVersion2HelloAckIsReportedAsForeignNotDecoded) {
+  FrameDecoder d;
+  EXPECT_EQ(feedAll(d, frameOf({2, 0x02, 0, 0, 8, 2, 0, 4, 4, 4, 0, 0xE8, 0x03})), FrameDecoder::Result::ForeignVersion);
+  EXPECT_EQ(d.stats().last_foreign_version, 2);
 }
 
 TEST(FrameCodec, AVersion1FrameIsReportedAsForeignNotDecoded) {

@@ -520,26 +520,33 @@ TEST(RigLoop, WrongProtocolVersionRefusesToStartWithoutCommanding) {
   EXPECT_EQ(ctrl.steps, 0);
 }
 
-TEST(RigLoop, AVersion1BoardIsRefusedSayingWhatToDo) {
-  PtyPair pty;
-  io::FaultInjection fi;
-  fi.version = 1;  // a board of protocol v1: 4 fixed channels, the same HelloAck under version byte 1
-  BoardThread board(pty.master, fi);
-  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-  rt::LogWriter log("");
-  rt::RigLoop loop(link, testLoopConfig(), log);
-  ConstantController ctrl(0.5);
-  std::atomic<bool> stop{false};
-  try {
-    loop.run(ctrl, zeroReference, 1.0, stop);
-    FAIL() << "a v1 board was accepted";
-  } catch (const io::VersionMismatch& e) {
-    EXPECT_EQ(e.theirs(), 1);
-    EXPECT_STREQ(e.what(), "protocol version mismatch: softgrip-rig speaks v2, the board v1 (update the board's "
-                           "firmware to protocol v2, or run a softgrip release that speaks v1)");
+// Boards of protocol v1 (4 fixed channels) and v2 (no target in the HelloAck): each answers
+// with its own version byte and is refused at that answer, the message saying what to do.
+TEST(RigLoop, AVersion1OrVersion2BoardIsRefusedSayingWhatToDo) {
+  for (int version : {1, 2}) {
+    PtyPair pty;
+    io::FaultInjection fi;
+    fi.version = version;
+    BoardThread board(pty.master, fi);
+    auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+    rt::LogWriter log("");
+    rt::RigLoop loop(link, testLoopConfig(), log);
+    ConstantController ctrl(0.5);
+    std::atomic<bool> stop{false};
+    try {
+      loop.run(ctrl, zeroReference, 1.0, stop);
+      FAIL() << "a v" << version << " board was accepted";
+    } catch (const io::VersionMismatch& e) {
+      EXPECT_EQ(e.theirs(), version);
+      const std::string v = std::to_string(version);
+      EXPECT_EQ(std::string(e.what()), "protocol version mismatch: softgrip-rig speaks v3, the board v" + v +
+                                           " (update the board's firmware to protocol v3, or run a softgrip "
+                                           "release that speaks v" + v + ")");
+    }
+    EXPECT_EQ(board.events().commands, 0u);
+    EXPECT_TRUE(board.ventedAndStopped());
+    EXPECT_EQ(loop.summary().board, "");  // its HelloAck was not read
   }
-  EXPECT_EQ(board.events().commands, 0u);
-  EXPECT_TRUE(board.ventedAndStopped());
 }
 
 TEST(RigLoop, ASixteenChannelBoardServesAOneFingerRun) {

@@ -285,17 +285,31 @@ std::string what(const ScriptedRun& r) {
 }
 }  // namespace
 
-TEST(RigLoopScripted, AV1BoardIsRefusedAtItsHelloAckWithoutAValveCommand) {
+TEST(RigLoopScripted, AV1OrV2BoardIsRefusedAtItsHelloAckWithoutAValveCommand) {
+  for (std::uint8_t version : {1, 2}) {
+    BoardScript b(100);
+    b.hello_ack_version = version;  // (the frame's version byte is what the host judges)
+    b.hello_ack.version = version;
+    SwingController c(1.5);
+    const ScriptedRun r = runScript(b, c, 0.05);
+    ASSERT_TRUE(threw<io::VersionMismatch>(r));
+    EXPECT_NE(what(r).find("the board v" + std::to_string(version) + " (update the board's firmware to protocol v3"),
+              std::string::npos) << what(r);
+    EXPECT_EQ(r.summary.fault, rt::Fault::Version);
+    EXPECT_FALSE(anyValveCommand(r));
+    EXPECT_TRUE(r.summary.vent_sent);
+  }
+}
+
+// The summary names the board as its HelloAck does (the build target, then the counts).
+TEST(RigLoopScripted, TheSummaryNamesTheBoardItsHelloAckDescribes) {
   BoardScript b(100);
-  b.hello_ack_version = 1;  // (v1's HelloAck payload is v2's)
-  b.hello_ack.version = 1;
+  ASSERT_TRUE(b.hello_ack.setTarget("bench-board-7"));
+  b.hello_ack.n_flex = 4, b.hello_ack.n_pressure = 5, b.hello_ack.n_valves = 6;
   SwingController c(1.5);
   const ScriptedRun r = runScript(b, c, 0.05);
-  ASSERT_TRUE(threw<io::VersionMismatch>(r));
-  EXPECT_NE(what(r).find("the board v1 (update the board's firmware to protocol v2"), std::string::npos) << what(r);
-  EXPECT_EQ(r.summary.fault, rt::Fault::Version);
-  EXPECT_FALSE(anyValveCommand(r));
-  EXPECT_TRUE(r.summary.vent_sent);
+  EXPECT_EQ(r.summary.board, "bench-board-7 (protocol v3, 4 flex, 5 pressure, 6 valve channels, 1000 Hz)");
+  EXPECT_EQ(r.summary.report().rfind("board              bench-board-7 (protocol v3", 0), 0u);
 }
 
 TEST(RigLoopScripted, ABoardWithFewerChannelsThanTheSegmentsUseIsRefused) {

@@ -24,10 +24,11 @@ constexpr std::size_t kMaxPayload = kSensorFrameFixed + 4 * kMaxChannels;
 constexpr std::size_t kMaxPacket = kHeaderSize + kMaxPayload + kCrcSize;
 constexpr std::size_t kMaxFrame = cobsMaxEncodedSize(kMaxPacket) + 1;
 static_assert(kMaxFrame == SG_MAX_FRAME && kMaxPacket == SG_MAX_PACKET && kMaxChannels == SG_MAX_CHANNELS &&
-                  kProtocolVersion == SG_PROTOCOL_VERSION,
+                  kProtocolVersion == SG_PROTOCOL_VERSION && kMaxTarget == SG_MAX_TARGET,
               "the C++ protocol constants are the C codec's");
 
-/// Whether p can be sent: a SensorFrame or ValveCommand carries 1..kMaxChannels channels.
+/// Whether p can be sent: a SensorFrame or ValveCommand carries 1..kMaxChannels channels, a
+/// HelloAck a target HelloAck::setTarget accepts.
 bool encodable(const Payload& p);
 /// Writes the little-endian payload of p (encodable) into out (capacity >= kMaxPayload);
 /// returns its size.

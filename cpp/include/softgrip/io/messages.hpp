@@ -9,14 +9,16 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <variant>
 
 namespace softgrip::io {
 
 /// Protocol version spoken by this build. Bump on any layout change (docs/protocol.md).
-constexpr std::uint8_t kProtocolVersion = 2;
+constexpr std::uint8_t kProtocolVersion = 3;
 constexpr int kMaxChannels = 16;     ///< most flex, pressure or valve channels a board may serve
 constexpr int kDefaultChannels = 4;  ///< a board of two fingers of two segments (the virtual rig's default)
+constexpr int kMaxTarget = 24;       ///< longest build-target name a HelloAck carries
 
 /// Counts of every channel; a message uses the first `channels` entries, the rest stay 0.
 using Counts = std::array<std::uint16_t, kMaxChannels>;
@@ -41,6 +43,20 @@ struct HelloAck {
   /// Channels the board serves, each 1..kMaxChannels.
   std::uint8_t n_flex = kDefaultChannels, n_pressure = kDefaultChannels, n_valves = kDefaultChannels;
   std::uint16_t sample_rate_hz = 1000;
+  /// The board's build target (e.g. "lm3s6965evb"), NUL-terminated: up to kMaxTarget
+  /// printable ASCII characters without a space; empty for a board that does not say.
+  std::array<char, kMaxTarget + 1> target{};
+
+  std::string_view targetName() const { return target.data(); }
+  /// Sets the target; false (target unchanged) for a name a HelloAck cannot carry.
+  bool setTarget(std::string_view name) {
+    if (name.size() > static_cast<std::size_t>(kMaxTarget)) return false;
+    for (char ch : name)
+      if (ch <= 0x20 || ch > 0x7E) return false;
+    target.fill(0);
+    name.copy(target.data(), name.size());
+    return true;
+  }
 };
 /// Status bits of a sensor frame.
 enum SensorStatus : std::uint16_t {

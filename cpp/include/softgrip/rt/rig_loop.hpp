@@ -121,6 +121,9 @@ enum class Fault { None, Transport, Protocol, Version, Watchdog, Sensor, Referen
 const char* faultName(Fault f);
 
 struct RunSummary {
+  /// The board that answered the handshake, as its HelloAck says: "<target> (protocol vN,
+  /// ... channels, R Hz)"; empty if none answered. (A CAN link carries no target name.)
+  std::string board;
   std::int64_t periods = 0, overruns = 0;
   std::int64_t periods_skipped = 0;  ///< deadlines dropped after overruns (wall time kept)
   std::int64_t jitter_median_ns = 0, jitter_p99_ns = 0, jitter_max_ns = 0;
@@ -192,6 +195,7 @@ class RigLoop {
  private:
   bool handshake(const std::atomic<bool>& stop);  ///< false if stopped first
   void checkBoardChannels(const io::HelloAck& ack) const;  ///< throws io::ProtocolError
+  static std::string describeBoard(const io::HelloAck& ack);  ///< RunSummary::board
   /// The checks every run makes before anything is sent (the list at run()).
   void checkRun(const std::string& controller, unsigned reads, int signals, record::Space space, int fingers,
                 int segments) const;
