@@ -19,7 +19,7 @@ VectorXd randomVector(std::mt19937& rng, int n, double scale) {
 
 TEST(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
   std::mt19937 rng(10);
-  for (int n : {1, 2, 4}) {
+  for (int n : {1, 2, 4, 9, 16}) {
     const auto model = test::randomModel(rng, n);
     FingerData data(model);
     for (int trial = 0; trial < 50; ++trial) {
@@ -32,9 +32,46 @@ TEST(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
   }
 }
 
+// The dynamic-size assembly adds segment i's terms into the leading (i+1) x (i+1) block
+// only; the sums over every segment's whole 2 x n Jacobians (eq. 3-18 as written, plain
+// loops) must be the same, whatever n (past 8, where Eigen's products change kernels), and
+// the fixed-size path must agree at n = 2.
+TEST(Dynamics, DynamicSizeAssemblyIsTheSumOverWholeJacobians) {
+  std::mt19937 rng(17);
+  for (int n : {1, 2, 3, 8, 9, 16}) {
+    const auto model = test::randomModel(rng, n);
+    FingerData data(model);
+    for (int trial = 0; trial < 10; ++trial) {
+      const VectorXd q = randomVector(rng, n, 2.5), dq = randomVector(rng, n, 3.0);
+      computeDynamics(model, data, q, dq);
+      MatrixXd M = MatrixXd::Zero(n, n), C = MatrixXd::Zero(n, n);
+      VectorXd G = VectorXd::Zero(n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          for (int r = 0; r < 2; ++r) G[j] -= model.mass[i] * data.J_com(2 * i + r, j) * model.gravity[r];
+          for (int k = 0; k < n; ++k)
+            for (int r = 0; r < 2; ++r) {
+              M(j, k) += model.mass[i] * data.J_com(2 * i + r, j) * data.J_com(2 * i + r, k);
+              C(j, k) += model.mass[i] * data.J_com(2 * i + r, j) * data.dJ_com(2 * i + r, k);
+            }
+        }
+      EXPECT_LT((data.M - M).norm(), 1e-14 * M.norm()) << "n=" << n;
+      EXPECT_LT((data.C - C).norm(), 1e-14 * (C.norm() + 1e-12)) << "n=" << n;
+      EXPECT_LT((data.G - G).norm(), 1e-14 * (G.norm() + 1e-12)) << "n=" << n;
+      if (n == 2) {
+        const FingerModelT<2> fixed = model.cast<2>();
+        FingerDataT<2> fd(fixed);
+        computeDynamics(fixed, fd, Vec<2>(q), Vec<2>(dq));
+        EXPECT_LT((fd.M - data.M).norm(), 1e-15 * M.norm());
+        EXPECT_LT((fd.C - data.C).norm(), 1e-15 * (C.norm() + 1e-12));
+      }
+    }
+  }
+}
+
 TEST(Dynamics, MdotMinusTwoCIsSkewSymmetric) {
   std::mt19937 rng(11);
-  for (int n : {1, 2, 4}) {
+  for (int n : {1, 2, 4, 9, 16}) {
     const auto model = test::randomModel(rng, n);
     FingerData data(model), dp(model), dm(model);
     for (int trial = 0; trial < 30; ++trial) {
@@ -72,7 +109,7 @@ TEST(Dynamics, GravityTorqueIsGradientOfPotential) {
 
 TEST(Dynamics, RegressorTimesParametersEqualsModelTorque) {
   std::mt19937 rng(13);
-  for (int n : {1, 2, 4}) {
+  for (int n : {1, 2, 4, 9, 16}) {
     const auto model = test::randomModel(rng, n);
     FingerData data(model);
     for (int trial = 0; trial < 30; ++trial) {

@@ -505,25 +505,11 @@ TEST(RigLoop, OutOfRangeReadingIsASensorFaultAndVents) {
   EXPECT_TRUE(board.ventedAndStopped());
 }
 
-TEST(RigLoop, WrongProtocolVersionRefusesToStartWithoutCommanding) {
-  PtyPair pty;
-  io::FaultInjection fi;
-  fi.version = io::kProtocolVersion + 1;
-  BoardThread board(pty.master, fi);
-  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-  rt::LogWriter log("");
-  rt::RigLoop loop(link, testLoopConfig(), log);
-  ConstantController ctrl(0.5);
-  std::atomic<bool> stop{false};
-  EXPECT_THROW(loop.run(ctrl, zeroReference, 1.0, stop), io::VersionMismatch);
-  EXPECT_EQ(board.events().commands, 0u);  // not a single valve command
-  EXPECT_EQ(ctrl.steps, 0);
-}
-
-// Boards of protocol v1 (4 fixed channels) and v2 (no target in the HelloAck): each answers
-// with its own version byte and is refused at that answer, the message saying what to do.
-TEST(RigLoop, AVersion1OrVersion2BoardIsRefusedSayingWhatToDo) {
-  for (int version : {1, 2}) {
+// Boards of protocol v1 (4 fixed channels), v2 (no target in the HelloAck) and v4 (newer than
+// this host): each answers with its own version byte and is refused at that answer, without a
+// valve command or a controller step, the message saying what to do.
+TEST(RigLoop, ABoardOfAnotherVersionIsRefusedSayingWhatToDoWithoutCommanding) {
+  for (int version : {1, 2, io::kProtocolVersion + 1}) {
     PtyPair pty;
     io::FaultInjection fi;
     fi.version = version;
@@ -539,11 +525,14 @@ TEST(RigLoop, AVersion1OrVersion2BoardIsRefusedSayingWhatToDo) {
     } catch (const io::VersionMismatch& e) {
       EXPECT_EQ(e.theirs(), version);
       const std::string v = std::to_string(version);
-      EXPECT_EQ(std::string(e.what()), "protocol version mismatch: softgrip-rig speaks v3, the board v" + v +
-                                           " (update the board's firmware to protocol v3, or run a softgrip "
-                                           "release that speaks v" + v + ")");
+      const std::string advice = version < io::kProtocolVersion
+                                     ? "update the board's firmware to protocol v3, or run a softgrip release that speaks v" + v
+                                     : "update softgrip to a release that speaks protocol v" + v;
+      EXPECT_EQ(std::string(e.what()),
+                "protocol version mismatch: softgrip-rig speaks v3, the board v" + v + " (" + advice + ")");
     }
-    EXPECT_EQ(board.events().commands, 0u);
+    EXPECT_EQ(board.events().commands, 0u);  // not a single valve command
+    EXPECT_EQ(ctrl.steps, 0);
     EXPECT_TRUE(board.ventedAndStopped());
     EXPECT_EQ(loop.summary().board, "");  // its HelloAck was not read
   }

@@ -59,13 +59,28 @@ void computeDynamics(const FingerModelT<N>& model, FingerDataT<N>& data, const V
   data.M.setZero();
   data.C.setZero();
   data.G.setZero();
-  for (int i = 0; i < n; ++i) {
-    const auto Jc = data.J_com.template block<2, N>(2 * i, 0, 2, n);
-    const auto dJc = data.dJ_com.template block<2, N>(2 * i, 0, 2, n);
-    const double mu = model.mass[i];
-    data.M.noalias() += mu * Jc.transpose() * Jc;
-    data.C.noalias() += mu * Jc.transpose() * dJc;
-    data.G.noalias() -= mu * Jc.transpose() * model.gravity;
+  if constexpr (N == Dynamic) {
+    // Segment i's centre of mass moves with q_0..q_i only: its Jacobian's columns beyond i
+    // are 0, so its term fills the leading (i+1) x (i+1) block. Coefficient-wise products
+    // (lazyProduct): a depth of 2 is too shallow for Eigen's blocked product to pay.
+    for (int i = 0; i < n; ++i) {
+      const int c = i + 1;
+      const auto Jc = data.J_com.block(2 * i, 0, 2, c);
+      const auto dJc = data.dJ_com.block(2 * i, 0, 2, c);
+      const double mu = model.mass[i];
+      data.M.topLeftCorner(c, c).noalias() += mu * Jc.transpose().lazyProduct(Jc);
+      data.C.topLeftCorner(c, c).noalias() += mu * Jc.transpose().lazyProduct(dJc);
+      data.G.head(c).noalias() -= mu * Jc.transpose() * model.gravity;
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const auto Jc = data.J_com.template block<2, N>(2 * i, 0, 2, n);
+      const auto dJc = data.dJ_com.template block<2, N>(2 * i, 0, 2, n);
+      const double mu = model.mass[i];
+      data.M.noalias() += mu * Jc.transpose() * Jc;
+      data.C.noalias() += mu * Jc.transpose() * dJc;
+      data.G.noalias() -= mu * Jc.transpose() * model.gravity;
+    }
   }
 }
 
