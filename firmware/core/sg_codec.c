@@ -62,8 +62,8 @@ int sg_known_type(uint8_t type) {
   }
 }
 
-size_t sg_payload_size(uint8_t type, int channels) {
-  const size_t n = (size_t)channels;
+size_t sg_payload_size(uint8_t type, int count) {
+  const size_t n = (size_t)count;
   switch (type) {
     case SG_HELLO: return 4;
     case SG_HELLO_ACK: return SG_HELLO_ACK_FIXED + n; /* n: the target's length */

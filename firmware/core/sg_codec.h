@@ -13,11 +13,13 @@
 extern "C" {
 #endif
 
-/* Payload size of a message of this type carrying `channels` channels (the fixed types
- * ignore it); 0 for Vent and for an unknown type (sg_known_type tells them apart). */
-size_t sg_payload_size(uint8_t type, int channels);
+/* Payload size of a message of this type carrying `count` channels (for a HelloAck: a target
+ * of `count` characters; the fixed types ignore it); 0 for Vent and for an unknown type
+ * (sg_known_type tells them apart). */
+size_t sg_payload_size(uint8_t type, int count);
 int sg_known_type(uint8_t type);
-/* Whether m can be sent: a known type, a SensorFrame / ValveCommand of 1..16 channels. */
+/* Whether m can be sent: a known type, a SensorFrame / ValveCommand of 1..16 channels, a
+ * HelloAck whose target is 0..24 printable ASCII characters without a space. */
 int sg_encodable(const sg_msg* m);
 /* Writes m's little-endian payload (m encodable) into out (>= SG_MAX_PAYLOAD); its size. */
 size_t sg_encode_payload(const sg_msg* m, uint8_t* out);
