@@ -486,23 +486,32 @@ TEST(RigLoop, WatchdogVentsWhenTheBoardStopsStreaming) {
   EXPECT_GE(silent_ms, 20.0) << why;
 }
 
-TEST(RigLoop, OutOfRangeReadingIsASensorFaultAndVents) {
+namespace {
+// A loop at testLoopConfig() and a constant 0.5 bar, against a board thread with these faults
+// on a fresh pty.
+struct FaultyBoardRun {
+  explicit FaultyBoardRun(const io::FaultInjection& fi) : board(pty.master, fi) {}
   PtyPair pty;
+  BoardThread board;
+  io::SerialTransport link = io::SerialTransport::fromFd(pty.slave, "pty slave");
+  rt::LogWriter log{""};
+  rt::RigLoop loop{link, testLoopConfig(), log};
+  ConstantController ctrl{0.5};
+  std::atomic<bool> stop{false};
+};
+}  // namespace
+
+TEST(RigLoop, OutOfRangeReadingIsASensorFaultAndVents) {
   io::FaultInjection fi;
   fi.out_of_range_at_s = 0.05;
-  BoardThread board(pty.master, fi);
-  auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-  rt::LogWriter log("");
-  rt::RigLoop loop(link, testLoopConfig(), log);
-  ConstantController ctrl(0.5);
-  std::atomic<bool> stop{false};
+  FaultyBoardRun r(fi);
   try {
-    loop.run(ctrl, zeroReference, -1, stop);  // (the fault ends it)
+    r.loop.run(r.ctrl, zeroReference, -1, r.stop);  // (the fault ends it)
     FAIL() << "no SensorFault";
   } catch (const io::SensorFault& e) {
     EXPECT_NE(std::string(e.what()).find("segment 1 flex reading"), std::string::npos) << e.what();
   }
-  EXPECT_TRUE(board.ventedAndStopped());
+  EXPECT_TRUE(r.board.ventedAndStopped());
 }
 
 // Boards of protocol v1 (4 fixed channels), v2 (no target in the HelloAck) and v4 (newer than
@@ -510,17 +519,11 @@ TEST(RigLoop, OutOfRangeReadingIsASensorFaultAndVents) {
 // valve command or a controller step, the message saying what to do.
 TEST(RigLoop, ABoardOfAnotherVersionIsRefusedSayingWhatToDoWithoutCommanding) {
   for (int version : {1, 2, io::kProtocolVersion + 1}) {
-    PtyPair pty;
     io::FaultInjection fi;
     fi.version = version;
-    BoardThread board(pty.master, fi);
-    auto link = io::SerialTransport::fromFd(pty.slave, "pty slave");
-    rt::LogWriter log("");
-    rt::RigLoop loop(link, testLoopConfig(), log);
-    ConstantController ctrl(0.5);
-    std::atomic<bool> stop{false};
+    FaultyBoardRun r(fi);
     try {
-      loop.run(ctrl, zeroReference, 1.0, stop);
+      r.loop.run(r.ctrl, zeroReference, 1.0, r.stop);
       FAIL() << "a v" << version << " board was accepted";
     } catch (const io::VersionMismatch& e) {
       EXPECT_EQ(e.theirs(), version);
@@ -531,10 +534,10 @@ TEST(RigLoop, ABoardOfAnotherVersionIsRefusedSayingWhatToDoWithoutCommanding) {
       EXPECT_EQ(std::string(e.what()),
                 "protocol version mismatch: softgrip-rig speaks v3, the board v" + v + " (" + advice + ")");
     }
-    EXPECT_EQ(board.events().commands, 0u);  // not a single valve command
-    EXPECT_EQ(ctrl.steps, 0);
-    EXPECT_TRUE(board.ventedAndStopped());
-    EXPECT_EQ(loop.summary().board, "");  // its HelloAck was not read
+    EXPECT_EQ(r.board.events().commands, 0u);  // not a single valve command
+    EXPECT_EQ(r.ctrl.steps, 0);
+    EXPECT_TRUE(r.board.ventedAndStopped());
+    EXPECT_EQ(r.loop.summary().board, "");  // its HelloAck was not read
   }
 }
 
