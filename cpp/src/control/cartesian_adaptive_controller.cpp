@@ -116,6 +116,9 @@ CartesianAdaptiveControllerT<N>::CartesianAdaptiveControllerT(const FingerModelT
   if (!(g.angle_lag >= 0.0) || !std::isfinite(g.angle_lag))
     throw std::invalid_argument("cartesian adaptive angle_lag: expected a finite value >= 0");
   if (use_observer_) tips_.setAngleLag(g.angle_lag);
+  if (!(g.camera_residual_time >= 0.0) || !std::isfinite(g.camera_residual_time))
+    throw std::invalid_argument("cartesian adaptive camera_residual_time: expected a finite value >= 0");
+  tips_.setResidualTime(g.camera_residual_time);
 }
 
 template <int N>

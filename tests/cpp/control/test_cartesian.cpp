@@ -125,6 +125,67 @@ TEST(TipEstimator, CarriesALateCameraSampleToNow) {
   EXPECT_LT(worst_camera, 0.1 * kinematics_alone);
 }
 
+// With a residual time constant tau the camera only supplies the model's error, low-passed
+// over the frames; the motion comes from the angles at once. The camera sees the true tip
+// plus an offset d (the lengths' error, say) that steps from d1 to d2 at 0.3 s. Frames come
+// every 17 ms, so after the step the residual is, in closed form,
+// d2 + (d1 - d2) exp(-(t_c - t_last) / tau), t_last the capture time of the last frame before.
+TEST(TipEstimator, AResidualTimeFollowsTheModelsErrorAtItsRateAndTheMotionAtOnce) {
+  const Vec2 L(0.067, 0.077), d1(0.002, -0.001), d2(-0.001, 0.003);
+  const double tau = 0.1, t_step = 0.3;
+  TipEstimatorT<2> est(2);
+  est.setResidualTime(tau);
+  auto q_of = [](double t) { return Vec2(0.5 + 0.3 * std::sin(2 * t), 0.7 + 0.2 * std::cos(3 * t)); };
+  MeasurementT<2> m = test::measurement(0.0, q_of(0.0));
+  double t_last = -1.0, t_cam = -1.0;
+  int checked = 0;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = k * 1e-3;
+    m.t = t;
+    m.q = q_of(t);
+    if (k >= 25 && (k - 25) % 17 == 0) {  // 25 ms late
+      t_cam = t - 0.025;
+      if (t_cam < t_step) t_last = t_cam;
+      m.tips[0] = {t_cam, Vec2(tipByFormula(q_of(t_cam), L) + (t_cam < t_step ? d1 : d2)), true, std::uint32_t(k)};
+    }
+    const Vec2 x = est.update(m, L);
+    if (t_cam < 0.0) continue;
+    const Vec2 r = t_cam < t_step ? d1 : Vec2(d2 + (d1 - d2) * std::exp(-(t_cam - t_last) / tau));
+    ASSERT_LT((x - (tipByFormula(q_of(t), L) + r)).norm(), 1e-12) << "t = " << t;
+    ++checked;
+  }
+  EXPECT_GT(checked, 900);
+}
+
+// On white camera noise of sigma per frame, a first-order low-pass with a = 1 - exp(-h/tau)
+// leaves a variance of a / (2 - a) sigma^2 per axis. Checked over 20 000 frames at rest, as a
+// z-score against the sample variance's standard error for the AR(1) process it is
+// (2 s^4 (1 + rho^2) / ((1 - rho^2) N), rho = 1 - a).
+TEST(TipEstimator, AResidualTimeAveragesTheCameraNoiseAsAFirstOrderLowPass) {
+  const Vec2 L(0.067, 0.077), q(0.6, 0.8);
+  const double tau = 0.2, h = 1.0 / 60.0, sigma = 2e-4;
+  TipEstimatorT<2> est(2);
+  est.setResidualTime(tau);
+  std::mt19937 gen(7);
+  std::normal_distribution<double> noise(0.0, sigma);
+  MeasurementT<2> m = test::measurement(0.0, q);
+  const Vec2 truth = tipByFormula(q, L);
+  const int frames = 20000, warmup = 200;
+  double sum2 = 0.0;
+  for (int k = 0; k < frames + warmup; ++k) {
+    m.t = (k + 1) * h;
+    m.tips[0] = {k * h, Vec2(truth + Vec2(noise(gen), noise(gen))), true, std::uint32_t(k)};
+    const Vec2 e = est.update(m, L) - truth;
+    if (k >= warmup) sum2 += e.squaredNorm();
+  }
+  const double var = sum2 / (2.0 * frames);  // per axis, mean known (0)
+  const double a = 1.0 - std::exp(-h / tau), rho = 1.0 - a;
+  const double expected = a / (2.0 - a) * sigma * sigma;
+  const double se = std::sqrt(2.0 * (1 + rho * rho) / ((1 - rho * rho) * 2.0 * frames)) * expected;
+  EXPECT_LT(std::abs(var - expected) / se, 3.0) << "variance " << var << " expected " << expected;
+  EXPECT_LT(var, 0.05 * sigma * sigma);  // tau = 12 frames: under a twentieth of the raw noise
+}
+
 // A reachable ellipse: 5 mm around the tip at q = (0.9, 1.1), where the thesis finger is
 // far from its singularity and the path keeps every angle above 0.4 rad (checked below), so
 // no chamber has to vent to follow it.

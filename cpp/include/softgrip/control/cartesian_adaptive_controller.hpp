@@ -98,6 +98,10 @@ struct CartesianAdaptiveGains {
   /// [s] the flex chain's delay: a camera sample captured at t_c is matched to the angles read
   /// at t_c + angle_lag (a first-order low-pass at f_c delays by 1/(2 pi f_c)); observer only.
   double angle_lag = 0.0;
+  /// [s] time constant of the camera's residual x_cam - x_capture (TipEstimatorT): the
+  /// camera's frame-to-frame noise is averaged over it, the model's error is followed at its
+  /// rate; 0: each frame's residual as it is.
+  double camera_residual_time = 0.0;
   /// Valve lag T_v per chamber [s], 1 or n (0: none). With T_v > pressure_loop_time the
   /// wanted pressure p goes through the lead (1 + T_v s) / (1 + T_d s)^2 (pressure_loop.hpp,
   /// Lead mode) before the valve, so that a first-order valve of lag T_v applies p lagged by

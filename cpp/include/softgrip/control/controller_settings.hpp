@@ -146,6 +146,9 @@ inline const settings::Table<CartesianAdaptiveGains>& cartesianAdaptiveSettings(
       inlined(&G::observer, tipLoadObserverTable()),
       number("angle_lag", &G::angle_lag, "s", closed(0.0, 1.0), "the flex chain's delay a camera sample is matched by")
           .inFile("angle_lag_ms", "ms", 1e-3),
+      number("camera_residual_time", &G::camera_residual_time, "s", closed(0.0, 10.0),
+             "time constant over which the camera's residual x_cam - x_model is averaged (0: none)")
+          .inFile("camera_residual_time_ms", "ms", 1e-3),
       vector("valve_lag", &G::valve_lag, "s", closed(0.0, 1.0), "valve lag T_v the lead undoes, 1 or n (0: none)")
           .perSegment()
           .inFile("valve_lag_ms", "ms", 1e-3),

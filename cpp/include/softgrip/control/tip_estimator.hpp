@@ -8,11 +8,17 @@
 // through the whole position. Without any valid sample yet the estimate is the kinematics
 // alone, Y_k(q_now) L_hat; an invalid (lost) sample is skipped and the last valid one is
 // carried forward; a sample older than the history is carried from the oldest angles kept.
+// The camera's residual r = x_cam - x_capture is the kinematic model's error plus the
+// camera's noise; the model's error changes only with the pose, the noise every frame. With
+// a residual time constant tau > 0 the estimate is x_now + r_f, r_f a first-order low-pass of
+// r over the frames (r_f += (1 - exp(-dt_c / tau)) (r - r_f), dt_c between capture times):
+// the frame-to-frame noise is averaged, the tip's motion still comes from the angles at once.
 // The loop, not the estimator, decides when a camera is stale enough to be a fault
 // (softgrip-rig's tip watchdog). No allocation after construction.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 
 #include "softgrip/core/controller_types.hpp"
 #include "softgrip/model/kinematics.hpp"
@@ -33,6 +39,8 @@ class TipEstimatorT {
     count_ = 0;
     head_ = 0;
     have_camera_ = false;
+    fresh_ = false;
+    residual_.setZero();
   }
 
   /// Record this period's angles, take the measurement's tip sample if it is new and valid,
@@ -54,7 +62,9 @@ class TipEstimatorT {
     have_camera_ = true;
     ++samples_;
     seq_ = m.tips[0].seq;
+    t_prev_ = samples_ == 1 ? m.tips[0].t : t_cam_;
     t_cam_ = m.tips[0].t;
+    fresh_ = true;
     x_cam_ = m.tips[0].x;
     anglesAt(t_cam_ + angle_lag_, q_cap_);
     kinematicRegressorInto<N>(q_cap_, Y_cap_);
@@ -62,14 +72,32 @@ class TipEstimatorT {
   }
   /// The estimate from the model's tip now and at the capture angles [m] (any tip model: the
   /// rigid Y_k L_hat, or a deflected one): x_cam + x_now - x_capture, x_now without a camera.
+  /// With a residual time constant the residual x_cam - x_capture is taken at each new
+  /// sample's first carry and low-passed over the samples.
   const Vec2& carry(const Vec2& x_now, const Vec2& x_capture) {
-    x_ = have_camera_ ? Vec2(x_cam_ + x_now - x_capture) : x_now;
+    if (!have_camera_) {
+      x_ = x_now;
+    } else if (tau_ <= 0.0) {
+      x_ = x_cam_ + x_now - x_capture;
+    } else {
+      if (fresh_) {
+        const Vec2 r = x_cam_ - x_capture;
+        const double a = samples_ == 1 ? 1.0 : 1.0 - std::exp(-std::max(0.0, t_cam_ - t_prev_) / tau_);
+        residual_ += a * (r - residual_);
+        fresh_ = false;
+      }
+      x_ = x_now + residual_;
+    }
     return x_;
   }
 
   /// [s]: the angles read at t describe the finger at t - lag (the flex chain's delay), so a
   /// sample captured at t_c is matched to the angles read at t_c + lag (default 0).
   void setAngleLag(double lag) { angle_lag_ = lag; }
+  /// [s] the residual's time constant tau (0: each sample's residual as it is).
+  void setResidualTime(double tau) { tau_ = tau; }
+  /// The low-passed residual r_f [m] (tau > 0; 0 before a camera sample).
+  const Vec2& residual() const { return residual_; }
   const Vec2& tip() const { return x_; }
   bool hasCamera() const { return have_camera_; }
   long samples() const { return samples_; }  ///< valid camera samples taken since reset
@@ -104,11 +132,11 @@ class TipEstimatorT {
   Eigen::VectorXd t_;
   Eigen::MatrixXd q_;
   Eigen::Index head_ = 0, count_ = 0;
-  bool have_camera_ = false;
+  bool have_camera_ = false, fresh_ = false;
   long samples_ = 0;
   std::uint32_t seq_ = 0;
-  double t_cam_ = 0.0, angle_lag_ = 0.0;
-  Vec2 x_cam_ = Vec2::Zero(), x_ = Vec2::Zero();
+  double t_cam_ = 0.0, t_prev_ = 0.0, angle_lag_ = 0.0, tau_ = 0.0;
+  Vec2 x_cam_ = Vec2::Zero(), x_ = Vec2::Zero(), residual_ = Vec2::Zero();
   Vec<N> q_cap_, interp_;
   Mat2N<N> Y_cap_;
 };
