@@ -58,17 +58,40 @@ class ResultStore:
         os.replace(tmp, self.parts / f"{name}.parquet")  # atomic: a part is whole or absent
 
     def table(self, controllers: list[str]) -> pa.Table:
+        """Every part's rows in one table, sorted by run then the controllers' order."""
         tables = [pq.read_table(p) for p in sorted(self.parts.glob("*.parquet"))]
         if not tables:
-            return pa.table({"run": pa.array([], pa.int64()), "controller": pa.array([], pa.string())})
-        t = pa.concat_tables(tables, promote_options="default")
-        order = {c: i for i, c in enumerate(controllers)}
-        key = pa.array([order.get(c, len(order)) for c in t.column("controller").to_pylist()])
-        t = t.append_column("_order", key).sort_by([("run", "ascending"), ("_order", "ascending")])
-        return t.drop_columns(["_order"])
+            return _EMPTY
+        return _sorted(pa.concat_tables(tables, promote_options="default"), controllers)
 
     def finalize(self, controllers: list[str]) -> pa.Table:
-        t = self.table(controllers)
+        """Write results.parquet and results.csv and return their table.
+
+        The parts are streamed in name order: a part holds one batch, a contiguous slice of
+        the sorted runs to do, and is named by its first run, so name order is run order, and
+        at most one row group (65 536 rows) of them is in memory while writing. Few row groups
+        also make the table read back in a few chunks, not one per part (read all at once,
+        concatenated and sorted, a 10^4-run study's parts took 78 MB for a 2.3 MB table:
+        docs/benchmarks.md, "Sweep scaling"). Parts whose runs overlap (not written by this
+        store) fall back to the sort of the whole."""
+        parts = sorted(self.parts.glob("*.parquet"))
+        if not parts:
+            t = _EMPTY
+        elif not _ascending(parts):
+            t = self.table(controllers)
+        else:
+            schema = pa.unify_schemas([pq.read_schema(p) for p in parts], promote_options="default")
+            with pq.ParquetWriter(self.dir / "results.parquet", schema) as pw, \
+                    pacsv.CSVWriter(self.dir / "results.csv", schema) as cw:
+                group: list[pa.Table] = []
+                for k, p in enumerate(parts):
+                    group.append(_sorted(_conform(pq.read_table(p), schema), controllers))
+                    if sum(g.num_rows for g in group) >= _ROW_GROUP or k == len(parts) - 1:
+                        t = pa.concat_tables(group)  # one row group: read back as a few chunks, not one per part
+                        pw.write_table(t, row_group_size=max(t.num_rows, 1))
+                        cw.write_table(t)
+                        group = []
+            return pq.read_table(self.dir / "results.parquet")
         pq.write_table(t, self.dir / "results.parquet")
         pacsv.write_csv(t, self.dir / "results.csv")
         return t
@@ -76,3 +99,36 @@ class ResultStore:
     @staticmethod
     def read(out) -> pa.Table:
         return pq.read_table(Path(out) / "results.parquet")
+
+
+_ROW_GROUP = 1 << 16  # rows per row group of results.parquet
+_EMPTY = pa.table({"run": pa.array([], pa.int64()), "controller": pa.array([], pa.string())})
+
+
+def _sorted(t: pa.Table, controllers: list[str]) -> pa.Table:
+    order = {c: i for i, c in enumerate(controllers)}
+    key = pa.array([order.get(c, len(order)) for c in t.column("controller").to_pylist()])
+    t = t.append_column("_order", key).sort_by([("run", "ascending"), ("_order", "ascending")])
+    return t.drop_columns(["_order"])
+
+
+def _conform(t: pa.Table, schema: pa.Schema) -> pa.Table:
+    """``t`` in ``schema``'s columns and types: a column it lacks is null, a null-typed one cast."""
+    cols = [t.column(f.name).cast(f.type) if f.name in t.column_names else pa.nulls(len(t), f.type)
+            for f in schema]
+    return pa.Table.from_arrays(cols, schema=schema)
+
+
+def _ascending(parts: list[Path]) -> bool:
+    """Whether each part's runs all come after the previous part's."""
+    last = -1
+    for p in parts:
+        runs = pq.read_table(p, columns=["run"]).column("run").to_pylist()
+        if not runs:
+            continue
+        lo, hi = min(runs), max(runs)
+        if lo <= last:
+            return False
+        last = hi
+    return True
+

@@ -132,9 +132,9 @@ def sweep(spec: Union[Study, str, Path], client=None, *, out=None, resume: bool 
             if own:
                 close_local_client(client)
             if store is not None:
-                store.finalize(study.controllers)
+                table = store.finalize(study.controllers)
     if store is not None:
-        return store.table(study.controllers)
+        return table
     return _memory_table(memory, study.controllers)
 
 
