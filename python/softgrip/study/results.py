@@ -70,10 +70,10 @@ class ResultStore:
         The parts are streamed in name order: a part holds one batch, a contiguous slice of
         the sorted runs to do, and is named by its first run, so name order is run order, and
         at most one row group (65 536 rows) of them is in memory while writing. Few row groups
-        also make the table read back in a few chunks, not one per part (read all at once,
-        concatenated and sorted, a 10^4-run study's parts took 78 MB for a 2.3 MB table:
-        docs/benchmarks.md, "Sweep scaling"). Parts whose runs overlap (not written by this
-        store) fall back to the sort of the whole."""
+        also make the table read back in a few chunks, not one per part (one row group per
+        part made reading it back cost 59 MB for a 2.3 MB table: docs/benchmarks.md, "Sweep
+        scaling"). Parts whose runs overlap (not written by this store) fall back to the sort
+        of the whole."""
         parts = sorted(self.parts.glob("*.parquet"))
         if not parts:
             t = _EMPTY
