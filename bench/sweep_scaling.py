@@ -30,15 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
-SPEC = Path(__file__).resolve().parents[1] / "examples" / "sweep_fidelity.toml"
-
-
-def study_text(runs: int, duration: float) -> str:
-    text = SPEC.read_text().replace("runs = 1000 ", f"runs = {runs} ", 1)
-    text = text.replace("duration = 20.0 ", f"duration = {duration} ", 1)
-    text = text.replace("transient = 10.0 ", f"transient = {duration / 2} ", 1)
-    text = text.replace('controllers = ["adaptive", "pid"]', 'controllers = ["adaptive"]')
-    return text.split("[controller.pid]")[0] + text.split("[controller.pid]")[1].split("\n", 2)[2]
+from sweep_throughput import study_text  # (this folder is on sys.path when run as a script)
 
 
 def status_kb(key: str = "VmHWM") -> int:
@@ -116,8 +108,14 @@ def external_cluster(workers: int = 2):
         if time.monotonic() > deadline:
             raise RuntimeError("dask scheduler did not start within 60 s")
         time.sleep(0.1)
-    time.sleep(0.5)  # the file is written before it is complete on a slow host
-    address = json.loads(scheduler_file.read_text())["address"]
+    while True:  # the file can exist before it is whole
+        try:
+            address = json.loads(scheduler_file.read_text())["address"]
+            break
+        except (json.JSONDecodeError, KeyError):
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.1)
     for _ in range(workers):
         procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address,
                                        "--nthreads", "1", "--nworkers", "1", "--dashboard-address", ":0"],

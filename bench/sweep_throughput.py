@@ -19,11 +19,17 @@ from softgrip.study import local_client, parse_spec, sweep
 SPEC = Path(__file__).resolve().parents[1] / "examples" / "sweep_fidelity.toml"
 
 
-def study(runs: int):
+def study_text(runs: int, duration: float = 20.0) -> str:
+    """The example study, adaptive only, of ``runs`` runs of ``duration`` s (RMSE over the second half)."""
     text = SPEC.read_text().replace("runs = 1000 ", f"runs = {runs} ", 1)
+    text = text.replace("duration = 20.0 ", f"duration = {duration} ", 1)
+    text = text.replace("transient = 10.0 ", f"transient = {duration / 2} ", 1)
     text = text.replace('controllers = ["adaptive", "pid"]', 'controllers = ["adaptive"]')
-    text = text.split("[controller.pid]")[0] + text.split("[controller.pid]")[1].split("\n", 2)[2]
-    s = parse_spec(text, "bench")
+    return text.split("[controller.pid]")[0] + text.split("[controller.pid]")[1].split("\n", 2)[2]
+
+
+def study(runs: int):
+    s = parse_spec(study_text(runs), "bench")
     assert s.total_runs == runs and s.controllers == ["adaptive"] and s.duration == 20.0
     return s
 

@@ -75,26 +75,35 @@ class ResultStore:
         scaling"). Parts whose runs overlap (not written by this store) fall back to the sort
         of the whole."""
         parts = sorted(self.parts.glob("*.parquet"))
-        if not parts:
-            t = _EMPTY
-        elif not _ascending(parts):
-            t = self.table(controllers)
-        else:
-            schema = pa.unify_schemas([pq.read_schema(p) for p in parts], promote_options="default")
-            with pq.ParquetWriter(self.dir / "results.parquet", schema) as pw, \
-                    pacsv.CSVWriter(self.dir / "results.csv", schema) as cw:
-                group: list[pa.Table] = []
-                for k, p in enumerate(parts):
-                    group.append(_sorted(_conform(pq.read_table(p), schema), controllers))
-                    if sum(g.num_rows for g in group) >= _ROW_GROUP or k == len(parts) - 1:
-                        t = pa.concat_tables(group)  # one row group: read back as a few chunks, not one per part
-                        pw.write_table(t, row_group_size=max(t.num_rows, 1))
-                        cw.write_table(t)
-                        group = []
+        if parts and self._stream(parts, controllers):
             return pq.read_table(self.dir / "results.parquet")
+        t = self.table(controllers)
         pq.write_table(t, self.dir / "results.parquet")
         pacsv.write_csv(t, self.dir / "results.csv")
         return t
+
+    def _stream(self, parts: list[Path], controllers: list[str]) -> bool:
+        """Write the parts in name order, a row group at a time; False (the files left to be
+        overwritten) at the first part whose runs do not all come after the previous part's."""
+        schema = pa.unify_schemas([pq.read_schema(p) for p in parts], promote_options="default")
+        last, group, rows = -1, [], 0
+        with pq.ParquetWriter(self.dir / "results.parquet", schema) as pw, \
+                pacsv.CSVWriter(self.dir / "results.csv", schema) as cw:
+            for k, p in enumerate(parts):
+                t = _sorted(_conform(pq.read_table(p), schema), controllers)
+                if t.num_rows:
+                    runs = t.column("run")
+                    if runs[0].as_py() <= last:
+                        return False
+                    last = runs[-1].as_py()
+                group.append(t)
+                rows += t.num_rows
+                if rows >= _ROW_GROUP or k == len(parts) - 1:
+                    t = pa.concat_tables(group)  # one row group: read back as a few chunks, not one per part
+                    pw.write_table(t, row_group_size=max(t.num_rows, 1))
+                    cw.write_table(t)
+                    group, rows = [], 0
+        return True
 
     @staticmethod
     def read(out) -> pa.Table:
@@ -117,18 +126,4 @@ def _conform(t: pa.Table, schema: pa.Schema) -> pa.Table:
     cols = [t.column(f.name).cast(f.type) if f.name in t.column_names else pa.nulls(len(t), f.type)
             for f in schema]
     return pa.Table.from_arrays(cols, schema=schema)
-
-
-def _ascending(parts: list[Path]) -> bool:
-    """Whether each part's runs all come after the previous part's."""
-    last = -1
-    for p in parts:
-        runs = pq.read_table(p, columns=["run"]).column("run").to_pylist()
-        if not runs:
-            continue
-        lo, hi = min(runs), max(runs)
-        if lo <= last:
-            return False
-        last = hi
-    return True
 
